@@ -1,0 +1,203 @@
+"""A robot description: what a URDF says, as frozen dataclasses of SI floats.
+
+Every element keeps the line it came from, so findings and errors can point at it.
+A description is built once per file (see `loading.load_description`) and carries the
+exact text it was built from, from which the Pinocchio model is built too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A placement relative to a parent frame: translation xyz in [m], rpy in [rad]."""
+
+    xyz: Vec3 = (0.0, 0.0, 0.0)
+    rpy: Vec3 = (0.0, 0.0, 0.0)
+
+    def rotation(self) -> np.ndarray:
+        """The 3×3 rotation of the URDF rpy convention, R = Rz(yaw) Ry(pitch) Rx(roll)."""
+        r, p, y = self.rpy
+        cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+        return np.array([
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ])
+
+
+@dataclass(frozen=True)
+class Inertial:
+    """A link's mass properties.
+
+    Attributes:
+        mass: in [kg].
+        origin: the centre of mass (xyz, [m]) and the axes of `inertia` (rpy), link frame.
+        inertia: (ixx, ixy, ixz, iyy, iyz, izz) in [kg·m²], about the centre of mass.
+        line: the line of <inertial>.
+    """
+
+    mass: float
+    origin: Pose
+    inertia: tuple[float, float, float, float, float, float]
+    line: int | None = None
+
+    def tensor(self) -> np.ndarray:
+        """The 3×3 inertia tensor about the centre of mass, in the `origin` axes [kg·m²]."""
+        ixx, ixy, ixz, iyy, iyz, izz = self.inertia
+        return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """A visual or collision shape.
+
+    Attributes:
+        role: "visual" or "collision".
+        shape: "box", "cylinder", "sphere" or "mesh".
+        size: box (x, y, z), cylinder (radius, length), sphere (radius,) in [m];
+            mesh: its scale.
+        origin: placement in the link frame.
+        filename: the mesh file as written, or "".
+        line: the line of <visual>/<collision>.
+    """
+
+    role: str
+    shape: str
+    size: tuple[float, ...]
+    origin: Pose
+    filename: str = ""
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class Link:
+    """A URDF link: its mass properties (None when it has no <inertial>) and shapes."""
+
+    name: str
+    inertial: Inertial | None
+    geometries: tuple[Geometry, ...] = ()
+    line: int | None = None
+
+
+@dataclass(frozen=True)
+class Mimic:
+    """q = multiplier · q_joint + offset."""
+
+    joint: str
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A URDF joint.
+
+    Attributes:
+        name, type, parent, child: as in the URDF.
+        origin: the child frame in the parent link frame.
+        axis: unit axis in the joint frame.
+        lower, upper: position limits in [rad] or [m], None when absent.
+        effort: in [N·m] or [N]; velocity: in [rad/s] or [m/s]; None when absent.
+        damping: viscous friction in [N·m·s/rad] or [N·s/m].
+        friction: Coulomb friction in [N·m] or [N].
+        mimic: the joint this one follows, or None.
+        line: the line of <joint>.
+    """
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    origin: Pose = field(default_factory=Pose)
+    axis: Vec3 = (1.0, 0.0, 0.0)
+    lower: float | None = None
+    upper: float | None = None
+    effort: float | None = None
+    velocity: float | None = None
+    damping: float = 0.0
+    friction: float = 0.0
+    mimic: Mimic | None = None
+    line: int | None = None
+
+    @property
+    def moves(self) -> bool:
+        """Whether the joint has a degree of freedom of its own (not fixed, not mimic)."""
+        return self.type != "fixed" and self.mimic is None
+
+
+@dataclass(frozen=True)
+class Description:
+    """A whole robot as its URDF describes it.
+
+    Attributes:
+        name: the robot's name.
+        path: the file it was read from, as the user named it.
+        sha256: the digest of the file's bytes.
+        links, joints: in document order.
+        root: the root link.
+        text: the exact URDF text (not part of the cached form).
+    """
+
+    name: str
+    path: str
+    sha256: str
+    links: tuple[Link, ...]
+    joints: tuple[Joint, ...]
+    root: str
+    text: str = field(default="", repr=False, compare=False)
+
+    def link(self, name: str) -> Link:
+        """The link of that name."""
+        return next(link for link in self.links if link.name == name)
+
+    def joint(self, name: str) -> Joint:
+        """The joint of that name."""
+        return next(joint for joint in self.joints if joint.name == name)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready form (without the text)."""
+        data = asdict(self)
+        del data["text"]
+        return data
+
+    @staticmethod
+    def from_dict(data: dict[str, Any], text: str, path: str) -> Description:
+        """Rebuild from `to_dict` output, with the text and path of this load."""
+        def pose(d: dict) -> Pose:
+            return Pose(tuple(d["xyz"]), tuple(d["rpy"]))  # type: ignore[arg-type]
+
+        links = tuple(
+            Link(
+                name=link["name"],
+                inertial=None if link["inertial"] is None else Inertial(
+                    mass=link["inertial"]["mass"],
+                    origin=pose(link["inertial"]["origin"]),
+                    inertia=tuple(link["inertial"]["inertia"]),  # type: ignore[arg-type]
+                    line=link["inertial"]["line"],
+                ),
+                geometries=tuple(
+                    replace(Geometry(**g), size=tuple(g["size"]), origin=pose(g["origin"]))
+                    for g in link["geometries"]
+                ),
+                line=link["line"],
+            )
+            for link in data["links"]
+        )
+        joints = tuple(
+            replace(
+                Joint(**joint),
+                origin=pose(joint["origin"]),
+                axis=tuple(joint["axis"]),
+                mimic=None if joint["mimic"] is None else Mimic(**joint["mimic"]),
+            )
+            for joint in data["joints"]
+        )
+        return Description(data["name"], path, data["sha256"], links, joints, data["root"], text)
