@@ -15,7 +15,7 @@ import numpy as np
 from robodyn.description import Description
 from robodyn.errors import InputError, ModelError
 
-STANDARD_GRAVITY = (0.0, 0.0, -9.80665)
+STANDARD_GRAVITY = (0.0, 0.0, -9.81)  # Pinocchio's and MuJoCo's default
 
 
 @dataclass(frozen=True)
@@ -149,13 +149,21 @@ def build_model(
             "robodyn computes fixed-base robots",
             "make the joint fixed, or split the robot at it",
         )
+    notes = []
     try:
         model = pin.buildModelFromXML(description.text, True)
+        independent_mimic = False
     except (RuntimeError, ValueError) as exc:
-        raise ModelError(f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
+        if "mimic" not in str(exc):
+            raise ModelError(f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
+        model = pin.buildModelFromXML(description.text, False)  # Pinocchio's mimic limits
+        independent_mimic = True
+        mimics = [j.name for j in description.joints if j.mimic is not None]
+        notes.append(f"Pinocchio cannot couple the mimic joints ({exc}); "
+                     f"{', '.join(mimics)} are computed as independent joints")
     model.gravity.linear = np.asarray(gravity, dtype=float)
-    joints = _moving_joints(model, description)
-    robot = RobotModel(description, model, None, joints)
+    joints = _moving_joints(model, description, independent_mimic)
+    robot = RobotModel(description, model, None, joints, notes=notes)
     if armature:
         _apply_armature(robot, armature)
     if payload is not None:
@@ -164,8 +172,16 @@ def build_model(
     return robot
 
 
-def _moving_joints(model: Any, description: Description) -> tuple[ModelJoint, ...]:
-    """The moving joints of the model, checked against the description."""
+def _moving_joints(
+    model: Any, description: Description, independent_mimic: bool
+) -> tuple[ModelJoint, ...]:
+    """The moving joints of the model, checked against the description.
+
+    With `independent_mimic`, mimic joints count as joints of their own.
+    """
+    def moves(joint: Any) -> bool:
+        return joint.type != "fixed" and (joint.mimic is None or independent_mimic)
+
     by_name = {joint.name: joint for joint in description.joints}
     joints = []
     for index in range(1, model.njoints):
@@ -174,7 +190,7 @@ def _moving_joints(model: Any, description: Description) -> tuple[ModelJoint, ..
             continue
         name = model.names[index]
         urdf = by_name.get(name)
-        if urdf is None or not urdf.moves:
+        if urdf is None or not moves(urdf):
             raise ModelError(f"{description.path}: Pinocchio's joint '{name}' is not a moving "
                              "joint of the URDF as robodyn read it")
         continuous = urdf.type == "continuous"
@@ -185,7 +201,7 @@ def _moving_joints(model: Any, description: Description) -> tuple[ModelJoint, ..
             effort=urdf.effort, velocity=urdf.velocity,
             damping=urdf.damping, friction=urdf.friction,
         ))
-    expected = [joint.name for joint in description.joints if joint.moves]
+    expected = [joint.name for joint in description.joints if moves(joint)]
     if sorted(expected) != sorted(joint.name for joint in joints):
         raise ModelError(f"{description.path}: Pinocchio's moving joints "
                          f"{[j.name for j in joints]} differ from the URDF's {expected}")

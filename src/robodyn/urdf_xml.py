@@ -217,11 +217,6 @@ def _joint_problems(
                         f"parent joint '{parent_of[ends['child']][0]}'",
                         "a link is the child of exactly one joint")
         return
-    if kind in ("revolute", "prismatic"):
-        limit = joint.find("limit")
-        if limit is None or limit.get("lower") is None or limit.get("upper") is None:
-            yield URDFError(path, line, f"joint '{name}' ({kind}) has no <limit lower upper>",
-                            "URDF requires <limit lower=… upper=… effort=… velocity=…>")
     joints[name] = joint
     parent_of[ends["child"]] = (name, ends["parent"])
 

@@ -1,0 +1,35 @@
+"""JSON output of a calculation: the contract's shape, SI values, units per joint."""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from robodyn.results import Result
+
+
+def _number(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def result_data(result: Result) -> dict[str, Any]:
+    """The JSON-ready dict of a result: command, robot, joints, each column, units, info."""
+    data: dict[str, Any] = {"command": result.command, "robot": result.robot,
+                            "joints": result.joints}
+    for col in result.columns:
+        data[col.key] = [_number(v) for v in col.values]
+    data["units"] = {col.key: [kind.si for kind in col.kinds] for col in result.columns}
+    data.update(result.info)
+    if result.notes:
+        data["notes"] = result.notes
+    for key, (_, matrix) in result.matrices.items():
+        data[key] = np.asarray(matrix).tolist()
+    return data
+
+
+def render_json(result: Result) -> str:
+    """The result as indented JSON text."""
+    return json.dumps(result_data(result), indent=2, ensure_ascii=False) + "\n"

@@ -1,0 +1,30 @@
+"""Markdown output of a calculation: a pipe table with units in the headings."""
+
+from __future__ import annotations
+
+from robodyn.render.layout import cells, headings, info_lines
+from robodyn.results import Result, format_number
+
+
+def _row(items: list[str]) -> str:
+    return "| " + " | ".join(item.replace("|", "\\|") for item in items) + " |"
+
+
+def render_markdown(result: Result) -> str:
+    """The result as a Markdown section: heading, table, facts, notes, matrices."""
+    titles = headings(result)
+    lines = [f"### robodyn {result.command}: {result.robot}", "", _row(titles),
+             "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
+    lines += [_row(row) for row in cells(result)]
+    extra = info_lines(result) + result.notes
+    if extra:
+        lines.append("")
+        lines += [f"- {line}" for line in extra]
+    for _, (title, matrix) in result.matrices.items():
+        lines += ["", f"**{title}**", ""]
+        size = len(matrix)
+        lines += [_row([""] + result.joints[:size]),
+                  "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
+        lines += [_row([name] + [format_number(v) for v in matrix[i]])
+                  for i, name in enumerate(result.joints[:size])]
+    return "\n".join(lines) + "\n"
