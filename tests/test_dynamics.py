@@ -246,3 +246,15 @@ def test_batch_equals_single_state_calls(rng):
     for i in range(0, 50, 7):
         np.testing.assert_allclose(batch[i], inverse_dynamics(robot, q[i], v[i], a[i]).tau,
                                    rtol=1e-13, atol=1e-12)
+
+
+@pytest.mark.parametrize("name, count", [("pendulum", 201), ("pendulum", 1), ("ir6", 1)])
+def test_batch_of_one_joint_or_one_row(name, count, rng):
+    """Batches with nv = 1 or N = 1 keep their shape (Pinocchio squeezes them)."""
+    robot = build_model(load_description(name))
+    n = len(robot.joints)
+    q, v, a = rng.uniform(-2, 2, (3, count, n))
+    batch = inverse_dynamics_batch(robot, q, v, a)
+    assert batch.shape == (count, n)
+    np.testing.assert_allclose(batch[-1], inverse_dynamics(robot, q[-1], v[-1], a[-1]).tau,
+                               rtol=1e-13, atol=1e-12)

@@ -210,9 +210,10 @@ def inverse_dynamics_batch(
     v = np.asfortranarray(velocities.T, dtype=float)
     a = np.asfortranarray(accelerations.T, dtype=float)
     pool = pin.ModelPool(robot.model, max(1, threads))
-    tau = np.asfortranarray(np.empty((robot.model.nv, count)))
-    pin.rneaInParallel(max(1, threads), pool, q, v, a, tau)
-    result = tau.T
+    # The form that fills a given output array corrupts the heap when nv = 1 (pin 4.1:
+    # "free(): invalid pointer"); the returning form squeezes a dimension of size 1.
+    tau = np.asarray(pin.rneaInParallel(max(1, threads), pool, q, v, a))
+    result = tau.reshape(robot.model.nv, count).T
     if friction:
         result = result + friction_torques(robot, velocities)
     return result

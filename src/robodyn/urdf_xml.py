@@ -71,6 +71,12 @@ def parse_xml(data: bytes, path: str) -> Any:
     """
     from lxml import etree
 
+    if b"<!ENTITY" in data:
+        raise URDFError(
+            path, data[: data.index(b"<!ENTITY")].count(b"\n") + 1,
+            "the document declares a DTD or entities, which a URDF never needs",
+            "remove the <!DOCTYPE …> block; robodyn does not expand entities",
+        )
     parser = etree.XMLParser(
         resolve_entities=False,
         no_network=True,

@@ -1,0 +1,90 @@
+"""Building models: joints as users count them, mimic joints, payloads, refusals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import corpus_urdf, sample
+from robodyn.errors import InputError, ModelError
+from robodyn.loading import load_description
+from robodyn.model import Payload, build_model, default_payload_frame
+
+
+def _variant(tmp_path, name, old, new):
+    """A copy of a sample robot with one piece of text replaced."""
+    path = tmp_path / f"{name}-variant.urdf"
+    text = sample(name).read_text()
+    assert old in text
+    path.write_text(text.replace(old, new))
+    return load_description(str(path), use_cache=False)
+
+
+def test_continuous_joint_counts_once_though_pinocchio_stores_two():
+    """ir6's continuous wrist_3 is one user joint, two configuration entries."""
+    robot = build_model(load_description("ir6"))
+    assert robot.names[-1] == "wrist_3" and len(robot.joints) == 6
+    assert robot.model.nq == 7 and robot.model.nv == 6
+    assert robot.joints[-1].nq == 2 and robot.joints[-1].lower is None
+
+
+def test_mimic_joint_is_driven_not_counted():
+    """panda's second finger mimics the first: 8 user joints, not 9."""
+    path = corpus_urdf("panda_description/urdf/panda.urdf")
+    robot = build_model(load_description(str(path)))
+    assert "panda_finger_joint2" not in robot.names and len(robot.joints) == 8
+    assert robot.notes == []
+
+
+def test_mimic_that_pinocchio_cannot_couple_becomes_independent_with_a_note():
+    """romeo's mimic joints defeat Pinocchio's coupling: independent joints, said so."""
+    path = corpus_urdf("romeo_description/urdf/romeo.urdf")
+    robot = build_model(load_description(str(path)))
+    mimics = [j.name for j in robot.description.joints if j.mimic is not None]
+    assert mimics and set(mimics) <= set(robot.names)
+    assert "computed as independent joints" in robot.notes[0]
+
+
+def test_floating_joint_is_refused_clearly(tmp_path):
+    """A floating joint gives a ModelError naming file, line and joint."""
+    description = _variant(tmp_path, "pendulum", 'type="revolute"', 'type="floating"')
+    with pytest.raises(ModelError, match=r"pendulum-variant\.urdf:\d+: joint 'pivot' is "
+                                         "floating"):
+        build_model(description)
+
+
+def test_robot_without_moving_joint_is_refused(tmp_path):
+    """A robot whose joints are all fixed has nothing to compute."""
+    description = _variant(tmp_path, "pendulum", 'type="revolute"', 'type="fixed"')
+    with pytest.raises(ModelError, match="has no moving joint"):
+        build_model(description)
+
+
+def test_default_payload_frame_is_the_deepest_link():
+    """The payload goes to the end of the longest chain: tool0 on both arms."""
+    assert default_payload_frame(build_model(load_description("ir6"))) == "tool0"
+    assert default_payload_frame(build_model(load_description("scara"))) == "tool0"
+
+
+def test_payload_on_the_fixed_base_is_refused():
+    """A payload on a frame welded to the world loads no joint: an input error."""
+    with pytest.raises(InputError, match="fixed to the world"):
+        build_model(load_description("ir6"), payload=Payload(1.0, "base_link"))
+
+
+def test_payload_on_unknown_frame_lists_links():
+    """An unknown payload frame names the links that exist."""
+    with pytest.raises(InputError, match="no frame named 'gripper'.*tool0"):
+        build_model(load_description("ir6"), payload=Payload(1.0, "gripper"))
+
+
+def test_armature_for_unknown_joint_is_refused():
+    """Rotor inertia for a joint that does not move is an input error listing joints."""
+    with pytest.raises(InputError, match="'flange', which is not a moving joint"):
+        build_model(load_description("ir6"), armature={"flange": 0.1})
+
+
+def test_gravity_is_set_on_the_model():
+    """The gravity vector reaches Pinocchio's model."""
+    robot = build_model(load_description("pendulum"), gravity=(1.0, 2.0, 3.0))
+    np.testing.assert_array_equal(robot.model.gravity.linear, [1.0, 2.0, 3.0])
