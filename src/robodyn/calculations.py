@@ -47,7 +47,7 @@ def _kinds(robot: RobotModel, quantity: str) -> list[units.Kind]:
 
 def _info(robot: RobotModel, loads: Loads) -> dict:
     """Facts every calculation states: gravity, payload frame, wrench and its convention."""
-    info: dict = {"gravity": [float(v) for v in robot.model.gravity.linear]}
+    info: dict = {"gravity_vector": [float(v) for v in robot.model.gravity.linear]}
     if robot.payload_frame is not None:
         info["payload_frame"] = robot.payload_frame
     if loads.wrench is not None:
@@ -59,7 +59,8 @@ def _info(robot: RobotModel, loads: Loads) -> dict:
             "moment": [float(v) for v in w.moment],
             "convention": "exerted by the robot on its environment; tau includes J^T F",
         }
-    info["friction"] = "URDF <dynamics> damping and friction" if loads.friction else "off"
+    info["friction_model"] = ("damping*qd + friction*sign(qd) from URDF <dynamics>"
+                              if loads.friction else "off")
     return info
 
 
@@ -111,7 +112,7 @@ def gravity(robot: RobotModel, q: np.ndarray, loads: Loads,
                    column("tau_without_payload", "τ without payload", bare, kinds),
                    column("payload_delta", "Δ payload", tau - bare, kinds)]
     info = _info(robot, loads)
-    del info["friction"]  # a static pose feels no friction
+    del info["friction_model"]  # a static pose feels no friction
     return Result("gravity", robot.description.name, robot.names, columns, info)
 
 
@@ -119,7 +120,7 @@ def wrench(robot: RobotModel, q: np.ndarray, applied: Wrench) -> Result:
     """Jᵀ F: the joint torques that balance a wrench the robot exerts at a frame."""
     tau = wrench_torques(robot, q, applied)
     info = _info(robot, Loads(wrench=applied))
-    del info["friction"], info["gravity"]
+    del info["friction_model"], info["gravity_vector"]
     return Result("wrench", robot.description.name, robot.names,
                   [column("tau", "τ = Jᵀ F", tau, _kinds(robot, "tau"))], info)
 

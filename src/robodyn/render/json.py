@@ -22,6 +22,9 @@ def result_data(result: Result) -> dict[str, Any]:
     for col in result.columns:
         data[col.key] = [_number(v) for v in col.values]
     data["units"] = {col.key: [kind.si for kind in col.kinds] for col in result.columns}
+    clash = set(data) & set(result.info)
+    if clash:
+        raise ValueError(f"result facts {sorted(clash)} would overwrite columns")
     data.update(result.info)
     if result.notes:
         data["notes"] = result.notes
