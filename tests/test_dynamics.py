@@ -234,7 +234,7 @@ def test_wrench_references_agree_when_transformed(rng):
 
 def test_jacobian_of_unknown_frame_lists_links(arm):
     """An unknown frame is an input error that names the links that exist."""
-    with pytest.raises(InputError, match="no frame named 'hand'.*link1, link2"):
+    with pytest.raises(InputError, match=r"no frame named 'hand'.*link1, link2"):
         frame_jacobian(arm, np.zeros(2), "hand", "local")
 
 

@@ -25,7 +25,7 @@ def test_bundled_robots_are_addressable_by_name():
 
 def test_unknown_robot_lists_the_bundled_ones():
     """A ROBOT that is neither a file nor a sample is an input error listing the samples."""
-    with pytest.raises(InputError, match="bundled robots: .*ir6"):
+    with pytest.raises(InputError, match=r"bundled robots: .*ir6"):
         load_description("no_such_robot")
 
 

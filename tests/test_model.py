@@ -74,7 +74,7 @@ def test_payload_on_the_fixed_base_is_refused():
 
 def test_payload_on_unknown_frame_lists_links():
     """An unknown payload frame names the links that exist."""
-    with pytest.raises(InputError, match="no frame named 'gripper'.*tool0"):
+    with pytest.raises(InputError, match=r"no frame named 'gripper'.*tool0"):
         build_model(load_description("ir6"), payload=Payload(1.0, "gripper"))
 
 

@@ -145,7 +145,7 @@ def test_mimic_joint_torque_is_the_projection_of_mujocos(rng):
     robot = build_model(load_description(str(corpus_urdf("panda_description/urdf/panda.urdf"))))
     model = mujoco_model(robot.description.text)
     assert len(robot.joints) == 8 and model.nv == 9  # MuJoCo treats the mimic as free
-    names = robot.names + ["panda_finger_joint2"]
+    names = [*robot.names, "panda_finger_joint2"]
     for q, v, a in _states(robot, rng):
         q9, v9, a9 = (np.append(x, x[-1]) for x in (q, v, a))  # multiplier 1, offset 0
         data, dofs = mujoco_state(model, names, q9, v9, a9)

@@ -20,8 +20,8 @@ def pendulum():
 
 
 def write_csv(path, header, rows):
-    path.write_text(",".join(header) + "\n" + "\n".join(",".join(repr(float(v)) for v in r) for r in rows)
-                    + "\n")
+    body = "\n".join(",".join(repr(float(v)) for v in row) for row in rows)
+    path.write_text(",".join(header) + "\n" + body + "\n")
     return str(path)
 
 
@@ -126,7 +126,7 @@ def test_empty_cell_is_reported(tmp_path, pendulum):
 
 def test_unknown_format_and_missing_file(tmp_path, pendulum):
     """Only .csv and .parquet are trajectories; a missing file is named."""
-    with pytest.raises(InputError, match="unknown trajectory format '.xlsx'"):
+    with pytest.raises(InputError, match=r"unknown trajectory format '\.xlsx'"):
         read_trajectory(str(tmp_path / "a.xlsx"), pendulum)
     with pytest.raises(InputError, match="no such file"):
         read_trajectory(str(tmp_path / "a.csv"), pendulum)

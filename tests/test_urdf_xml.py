@@ -44,7 +44,7 @@ def test_external_entity_is_refused_without_reading_the_file(tmp_path):
 def test_entity_expansion_bomb_is_refused_quickly():
     """A billion-laughs document is refused in well under a second, unexpanded."""
     entities = '<!ENTITY a0 "lol">' + "".join(
-        f'<!ENTITY a{i} "{"&a%d;" % (i - 1) * 10}">' for i in range(1, 10))
+        f'<!ENTITY a{i} "{f"&a{i - 1};" * 10}">' for i in range(1, 10))
     data = (f'<?xml version="1.0"?><!DOCTYPE robot [{entities}]>'
             '<robot name="r"><link name="&a9;"/></robot>').encode()
     start = time.perf_counter()
@@ -55,7 +55,8 @@ def test_entity_expansion_bomb_is_refused_quickly():
 
 def test_malformed_xml_names_the_line():
     """Broken XML is an error with the file and line lxml reports."""
-    with pytest.raises(URDFError, match=r"x\.urdf:4: malformed XML: Opening and ending tag mismatch: link line 3"):
+    mismatch = r"x\.urdf:4: malformed XML: Opening and ending tag mismatch: link line 3"
+    with pytest.raises(URDFError, match=mismatch):
         parse_xml(b'<?xml version="1.0"?>\n<robot name="r">\n<link name="a">\n</robot>', "x.urdf")
 
 

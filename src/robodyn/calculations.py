@@ -151,17 +151,19 @@ def inverse_trajectory(
         robot: the model.
         trajectory: the states.
         loads: friction on or off (a wrench is not supported over a trajectory).
-        progress: called with the number of samples done after each chunk, or None.
-        chunk: samples per batch.
+        progress: called with the number of samples done after each chunk, or None to
+            compute all samples in one batch.
+        chunk: samples per batch when reporting progress.
 
     Returns:
         τ of shape (N, n_joints) and the summary.
     """
     count = len(trajectory.t)
+    step = chunk if progress is not None else max(count, 1)
     tau = np.empty((count, len(robot.joints)))
     threads = max(1, min(os.cpu_count() or 1, 8))
-    for start in range(0, count, chunk):
-        stop = min(count, start + chunk)
+    for start in range(0, count, step):
+        stop = min(count, start + step)
         tau[start:stop] = inverse_dynamics_batch(
             robot, trajectory.q[start:stop], trajectory.qd[start:stop],
             trajectory.qdd[start:stop], friction=loads.friction, threads=threads)

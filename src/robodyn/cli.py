@@ -163,16 +163,16 @@ def _build(robot: str, options: dict[str, Any], *, payload: bool = True) -> Any:
         com = (0.0, 0.0, 0.0)
         if options.get("payload_com"):
             com = tuple(parse_vector(options["payload_com"], units.LENGTH, "--payload-com", 3))
-        load = Payload(mass, options.get("payload_frame"), com,  # type: ignore[arg-type]
+        load = Payload(mass, options.get("payload_frame"), com,
                        _inertia(options.get("payload_inertia")))
     elif payload and (options.get("payload_frame") or options.get("payload_com")):
         raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
     armature = load_armature(options["rotors"]) if options.get("rotors") else None
-    robot = build_model(description, gravity=gravity, payload=load, armature=armature)
+    model = build_model(description, gravity=gravity, payload=load, armature=armature)
     if payload:  # the unloaded twin of a payload run would repeat them
-        for note in robot.notes:
+        for note in model.notes:
             warn(note)
-    return robot
+    return model
 
 
 def _inertia(text: str | None) -> tuple[tuple[float, ...], ...]:

@@ -172,7 +172,7 @@ class Description:
     def from_dict(data: dict[str, Any], text: str, path: str) -> Description:
         """Rebuild from `to_dict` output, with the text and path of this load."""
         def pose(d: dict) -> Pose:
-            return Pose(tuple(d["xyz"]), tuple(d["rpy"]))  # type: ignore[arg-type]
+            return Pose(tuple(d["xyz"]), tuple(d["rpy"]))
 
         links = tuple(
             Link(
@@ -180,7 +180,7 @@ class Description:
                 inertial=None if link["inertial"] is None else Inertial(
                     mass=link["inertial"]["mass"],
                     origin=pose(link["inertial"]["origin"]),
-                    inertia=tuple(link["inertial"]["inertia"]),  # type: ignore[arg-type]
+                    inertia=tuple(link["inertial"]["inertia"]),
                     line=link["inertial"]["line"],
                 ),
                 geometries=tuple(

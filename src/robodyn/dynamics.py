@@ -11,6 +11,7 @@ environment at a frame, so it costs the joints Jᵀ F_ext.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -58,7 +59,7 @@ class InverseTerms:
     coriolis_matrix: np.ndarray
 
 
-def _reference_frame(reference: str):  # type: ignore[no-untyped-def]
+def _reference_frame(reference: str) -> Any:
     import pinocchio as pin
 
     try:

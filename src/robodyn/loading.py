@@ -67,7 +67,8 @@ def parse_description(data: bytes, text: str, path: str, digest: str) -> Descrip
     try:
         robot = URDF._parse_robot(xml_element=root)
     except Exception as exc:  # yourdfpy raises bare KeyError/TypeError on odd input
-        raise URDFError(path, None, f"yourdfpy cannot read it: {type(exc).__name__}: {exc}") from exc
+        detail = f"{type(exc).__name__}: {exc}"
+        raise URDFError(path, None, f"yourdfpy cannot read it: {detail}") from exc
     lines = {(e.tag, e.get("name")): e.sourceline for e in root if e.tag in ("link", "joint")}
     inertial_lines = {
         e.get("name"): e.find("inertial").sourceline
@@ -142,10 +143,12 @@ def _geometry(role: str, item: Any, line: int | None) -> Geometry | None:
         return Geometry(role, "sphere", (float(geometry.sphere.radius),), origin, "", line)
     if geometry.mesh is not None:
         scale = geometry.mesh.scale
-        size = (1.0, 1.0, 1.0) if scale is None else tuple(float(v) for v in
-                                                           (scale if hasattr(scale, "__len__")
-                                                            else (scale,) * 3))
-        return Geometry(role, "mesh", size, origin, str(geometry.mesh.filename), line)
+        if scale is None:
+            scale = (1.0, 1.0, 1.0)
+        elif not hasattr(scale, "__len__"):
+            scale = (scale,) * 3
+        return Geometry(role, "mesh", tuple(float(v) for v in scale), origin,
+                        str(geometry.mesh.filename), line)
     return None
 
 

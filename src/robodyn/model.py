@@ -155,7 +155,8 @@ def build_model(
         independent_mimic = False
     except (RuntimeError, ValueError) as exc:
         if "mimic" not in str(exc):
-            raise ModelError(f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
+            raise ModelError(
+                f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
         model = pin.buildModelFromXML(description.text, False)  # Pinocchio's mimic limits
         independent_mimic = True
         mimics = [j.name for j in description.joints if j.mimic is not None]

@@ -48,8 +48,12 @@ def _format_of(path: str) -> str:
     return suffix
 
 
-def _read_table(path: str) -> Any:
-    """Read a CSV or Parquet file into a pyarrow Table."""
+def _read_table(path: str, numeric: list[str]) -> Any:
+    """Read a CSV or Parquet file into a pyarrow Table.
+
+    CSV columns named in `numeric` are parsed as float64 directly; if a cell is not a
+    number the file is read again untyped, so the caller can name the row and column.
+    """
     import pyarrow as pa
 
     suffix = _format_of(path)
@@ -59,7 +63,11 @@ def _read_table(path: str) -> Any:
         if suffix == ".csv":
             import pyarrow.csv as pacsv
 
-            return pacsv.read_csv(path)
+            types = pacsv.ConvertOptions(column_types=dict.fromkeys(numeric, pa.float64()))
+            try:
+                return pacsv.read_csv(path, convert_options=types)
+            except pa.ArrowInvalid:
+                return pacsv.read_csv(path)
         import pyarrow.parquet as pq
 
         return pq.read_table(path)
@@ -78,7 +86,7 @@ def _numeric(table: Any, name: str, path: str) -> np.ndarray:
         bad = next((i for i, v in enumerate(values) if _not_number(v)), 0)
         shown = "an empty cell" if values[bad] is None else repr(values[bad])
         raise InputError(f"{path}: data row {bad + 1}, column '{name}': {shown} is not a number")
-    values = data.to_numpy(zero_copy_only=False).astype(float)
+    values = np.asarray(data.to_numpy(zero_copy_only=False), dtype=float)
     finite = np.isfinite(values)
     if not finite.all():
         bad = int(np.argmin(finite))
@@ -106,9 +114,9 @@ def read_trajectory(path: str, robot: RobotModel) -> Trajectory:
         InputError: unreadable file, missing or unknown columns, values that are not
             finite numbers, times that do not increase, too few rows.
     """
-    table = _read_table(path)
     names = robot.names
-    expected = {"t"} | {f"{p}_{n}" for p in ("q", "qd", "qdd") for n in names}
+    expected = ["t"] + [f"{p}_{n}" for p in ("q", "qd", "qdd") for n in names]
+    table = _read_table(path, expected)
     columns = table.column_names
     unknown = [c for c in columns if c not in expected]
     if unknown:
@@ -151,16 +159,45 @@ def _derivative(table: Any, prefix: str, names: list[str], base: np.ndarray, t: 
     return result
 
 
-def write_torques(path: str, t: np.ndarray, names: list[str], tau: np.ndarray) -> None:
-    """Write `t, tau_<joint>…` to a CSV or Parquet file, atomically, full precision."""
+def _torque_table(t: np.ndarray, names: list[str], tau: np.ndarray) -> Any:
+    """The pyarrow Table `t, tau_<joint>…`."""
     import pyarrow as pa
 
-    suffix = _format_of(path)
-    table = pa.table({"t": t, **{f"tau_{n}": tau[:, i] for i, n in enumerate(names)}})
-    if suffix == ".csv":
-        import pyarrow.csv as pacsv
+    return pa.table({"t": t, **{f"tau_{n}": tau[:, i] for i, n in enumerate(names)}})
 
-        write_with(path, lambda temporary: pacsv.write_csv(table, temporary))
+
+def _csv_bytes(table: Any) -> list[bytes]:
+    """CSV text of a table, formatted in slices on every core (pyarrow frees the GIL).
+
+    The slices concatenate to exactly what one `write_csv` call writes.
+    """
+    import os
+    from concurrent.futures import ThreadPoolExecutor
+
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
+
+    parts = max(1, min(os.cpu_count() or 1, 8, table.num_rows // 10_000 or 1))
+    bounds = [table.num_rows * i // parts for i in range(parts + 1)]
+
+    def write(index: int) -> bytes:
+        sink = pa.BufferOutputStream()
+        piece = table.slice(bounds[index], bounds[index + 1] - bounds[index])
+        pacsv.write_csv(piece, sink, pacsv.WriteOptions(include_header=index == 0))
+        return bytes(sink.getvalue())
+
+    with ThreadPoolExecutor(parts) as pool:
+        return list(pool.map(write, range(parts)))
+
+
+def write_torques(path: str, t: np.ndarray, names: list[str], tau: np.ndarray) -> None:
+    """Write `t, tau_<joint>…` to a CSV or Parquet file, atomically, full precision."""
+    table = _torque_table(t, names, tau)
+    if _format_of(path) == ".csv":
+        def write_csv(temporary: str) -> None:
+            with open(temporary, "wb") as handle:
+                handle.writelines(_csv_bytes(table))
+        write_with(path, write_csv)
     else:
         import pyarrow.parquet as pq
 
@@ -169,13 +206,7 @@ def write_torques(path: str, t: np.ndarray, names: list[str], tau: np.ndarray) -
 
 def torques_csv(t: np.ndarray, names: list[str], tau: np.ndarray) -> bytes:
     """`t, tau_<joint>…` as CSV bytes, for stdout."""
-    import pyarrow as pa
-    import pyarrow.csv as pacsv
-
-    table = pa.table({"t": t, **{f"tau_{n}": tau[:, i] for i, n in enumerate(names)}})
-    sink = pa.BufferOutputStream()
-    pacsv.write_csv(table, sink)
-    return bytes(sink.getvalue())
+    return b"".join(_csv_bytes(_torque_table(t, names, tau)))
 
 
 def summarize(robot: RobotModel, trajectory: Trajectory, tau: np.ndarray) -> Result:
@@ -204,7 +235,7 @@ def summarize(robot: RobotModel, trajectory: Trajectory, tau: np.ndarray) -> Res
             column("peak_power", "peak |τ q̇|", np.abs(tau * trajectory.qd).max(axis=0),
                    [units.POWER] * len(joints)),
         ],
-        info={"samples": int(len(trajectory.t)),
+        info={"samples": len(trajectory.t),
               "duration": f"{trajectory.t[-1] - trajectory.t[0]:g} s"},
     )
     if trajectory.derived:

@@ -96,7 +96,8 @@ def parse_items(text: str, option: str) -> list[Item]:
             else:
                 pieces.append(token)
     if not pieces:
-        raise InputError(f"{option}: no values given", "write numbers separated by spaces or commas")
+        raise InputError(f"{option}: no values given",
+                         "write numbers separated by spaces or commas")
     items = []
     for piece in pieces:
         named = _NAMED.match(piece)

@@ -23,7 +23,7 @@ def render_markdown(result: Result) -> str:
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)
-        lines += [_row([""] + result.joints[:size]),
+        lines += [_row(["", *result.joints[:size]]),
                   "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
         lines += [_row([name] + [format_number(v) for v in matrix[i]])
                   for i, name in enumerate(result.joints[:size])]

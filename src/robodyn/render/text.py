@@ -9,12 +9,13 @@ import contextlib
 import io
 import sys
 from collections.abc import Callable, Iterator
+from typing import Any
 
 from robodyn.render.layout import cells, headings, info_lines
 from robodyn.results import Result, format_number
 
 
-def _console(file: io.StringIO):  # type: ignore[no-untyped-def]
+def _console(file: io.StringIO) -> Any:
     from rich.console import Console
 
     terminal = sys.stdout.isatty()
