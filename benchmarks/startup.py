@@ -48,7 +48,7 @@ def main() -> None:
     for _ in range(args.repeats):
         ours += time_process(command, 1, env)
         bare += time_process([sys.executable, "-c", BARE, urdf, Q], 1)
-    json_times = time_process(command + ["--format", "json"], args.repeats, env)
+    json_times = time_process([*command, "--format", "json"], args.repeats, env)
     shutil.rmtree(cache, ignore_errors=True)
     print(f"bare Pinocchio script        median {median(bare) * 1e3:7.1f} ms")
     print(f"robodyn gravity (table)      median {median(ours) * 1e3:7.1f} ms   "

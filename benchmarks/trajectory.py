@@ -18,7 +18,6 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-
 from _common import corpus_dir, median, time_process
 
 BARE = """
