@@ -68,6 +68,17 @@ def mujoco_state(model, names, q, v, a=None):  # type: ignore[no-untyped-def]
     return data, np.array(dofs)
 
 
+def pytest_addoption(parser):  # type: ignore[no-untyped-def]
+    parser.addoption("--regenerate", action="store_true",
+                     help="Rewrite golden files (README examples, reports) from current output.")
+
+
+@pytest.fixture
+def regenerate(request) -> bool:  # type: ignore[no-untyped-def]
+    """Whether to rewrite golden files instead of comparing with them."""
+    return bool(request.config.getoption("--regenerate"))
+
+
 @pytest.fixture
 def rng() -> np.random.Generator:
     """A seeded generator: every random state in the tests is reproducible."""

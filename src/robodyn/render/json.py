@@ -33,6 +33,17 @@ def result_data(result: Result) -> dict[str, Any]:
     return data
 
 
+def dumps(value: Any, indent: str = "") -> str:
+    """JSON text, indented, with lists of plain values kept on one line."""
+    inner = indent + "  "
+    if isinstance(value, dict) and value:
+        items = [f"{inner}{json.dumps(k)}: {dumps(v, inner)}" for k, v in value.items()]
+        return "{\n" + ",\n".join(items) + f"\n{indent}}}"
+    if isinstance(value, list) and any(isinstance(v, dict | list) for v in value):
+        return "[\n" + ",\n".join(inner + dumps(v, inner) for v in value) + f"\n{indent}]"
+    return json.dumps(value, ensure_ascii=False)
+
+
 def render_json(result: Result) -> str:
-    """The result as indented JSON text."""
-    return json.dumps(result_data(result), indent=2, ensure_ascii=False) + "\n"
+    """The result as JSON text."""
+    return dumps(result_data(result)) + "\n"
