@@ -6,20 +6,25 @@ from robodyn.render.layout import cells, headings, info_lines
 from robodyn.results import Result, format_number
 
 
+def _escape(text: str) -> str:
+    """Text safe in Markdown: no HTML tags or entities, no stray table pipes."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
 def _row(items: list[str]) -> str:
-    return "| " + " | ".join(item.replace("|", "\\|") for item in items) + " |"
+    return "| " + " | ".join(_escape(item).replace("|", "\\|") for item in items) + " |"
 
 
 def render_markdown(result: Result) -> str:
     """The result as a Markdown section: heading, table, facts, notes, matrices."""
     titles = headings(result)
-    lines = [f"### robodyn {result.command}: {result.robot}", "", _row(titles),
+    lines = [f"### robodyn {result.command}: {_escape(result.robot)}", "", _row(titles),
              "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
     lines += [_row(row) for row in cells(result)]
     extra = info_lines(result) + result.notes
     if extra:
         lines.append("")
-        lines += [f"- {line}" for line in extra]
+        lines += [f"- {_escape(line)}" for line in extra]
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)
