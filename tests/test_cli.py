@@ -122,6 +122,16 @@ def test_wrench_names_its_reference_and_convention():
         assert "reference local" in out
 
 
+def test_wrench_with_payload_adds_the_payload_weight():
+    """wrench --payload: τ = Jᵀ F + the payload's holding torque (not the robot's weight)."""
+    args = ["--q", POSE, "--frame", "tool0", "--force", "0 0 -50"]
+    data = run_json("wrench", "ir6", *args, "--payload", "2 kg")
+    # the tool is 0.425 m out from shoulder_lift with the upper arm horizontal
+    assert data["payload_torque"][1] == pytest.approx(2 * G * 0.425, rel=1e-12)
+    assert data["wrench_torque"][1] == pytest.approx(-50 * 0.425, rel=1e-12)
+    assert data["tau"][1] == pytest.approx((2 * G - 50) * 0.425, rel=1e-12)
+
+
 def test_prismatic_units_in_every_format():
     """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json."""
     args = ["gravity", "scara", "--q", "0 0 0.1 0"]

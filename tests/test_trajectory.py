@@ -139,3 +139,15 @@ def test_effort_limit_excess_is_noted(tmp_path, pendulum):
                      np.column_stack([t, np.zeros(11), np.zeros(11), np.full(11, 100.0)]))
     _, summary = inverse_trajectory(pendulum, read_trajectory(path, pendulum), Loads())
     assert any("exceeds the effort limit 10 N·m" in note for note in summary.notes)
+
+
+def test_progress_callback_sees_every_sample(tmp_path, pendulum):
+    """With a progress callback, chunks cover all samples once and match one batch."""
+    t = np.linspace(0, 1, 1001)
+    path = write_csv(tmp_path / "long.csv", ["t", "q_pivot"], np.column_stack([t, np.sin(t)]))
+    trajectory = read_trajectory(path, pendulum)
+    counts: list[int] = []
+    chunked, _ = inverse_trajectory(pendulum, trajectory, Loads(), counts.append, chunk=300)
+    whole, _ = inverse_trajectory(pendulum, trajectory, Loads())
+    assert counts == [300, 300, 300, 101]
+    np.testing.assert_array_equal(chunked, whole)

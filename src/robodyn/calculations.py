@@ -116,13 +116,27 @@ def gravity(robot: RobotModel, q: np.ndarray, loads: Loads,
     return Result("gravity", robot.description.name, robot.names, columns, info)
 
 
-def wrench(robot: RobotModel, q: np.ndarray, applied: Wrench) -> Result:
-    """Jᵀ F: the joint torques that balance a wrench the robot exerts at a frame."""
-    tau = wrench_torques(robot, q, applied)
+def wrench(robot: RobotModel, q: np.ndarray, applied: Wrench,
+           unloaded: RobotModel | None = None) -> Result:
+    """Jᵀ F: the joint torques that balance a wrench the robot exerts at a frame.
+
+    With `unloaded` (the robot without the payload `robot` carries), also the torques
+    that carry the payload's weight, so τ = Jᵀ F + Δg_payload (the robot's own weight
+    excluded).
+    """
+    kinds = _kinds(robot, "tau")
+    balance = wrench_torques(robot, q, applied)
     info = _info(robot, Loads(wrench=applied))
-    del info["friction_model"], info["gravity_vector"]
-    return Result("wrench", robot.description.name, robot.names,
-                  [column("tau", "τ = Jᵀ F", tau, _kinds(robot, "tau"))], info)
+    del info["friction_model"]
+    if unloaded is None:
+        del info["gravity_vector"]
+        columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
+    else:
+        carry = gravity_torques(robot, q) - gravity_torques(unloaded, q)
+        columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
+                   column("wrench_torque", "Jᵀ F", balance, kinds),
+                   column("payload_torque", "payload weight", carry, kinds)]
+    return Result("wrench", robot.description.name, robot.names, columns, info)
 
 
 def textbook_forward(mass_matrix: np.ndarray, bias: np.ndarray, gravity_torque: np.ndarray,

@@ -424,13 +424,15 @@ def gravity(options: dict[str, Any]) -> None:
 @robot_argument()
 @state_options("q")
 @wrench_options(frame_required=True)
+@load_options
 @output_options
 @command_options
 def wrench(options: dict[str, Any]) -> None:
     """Joint torques τ = Jᵀ F that balance a wrench the robot exerts at a frame.
 
     F is the wrench the robot exerts on its environment (pushing down on a table is a
-    force along -z in world axes); the output names the reference used.
+    force along -z in world axes); the output names the reference used. With --payload,
+    τ also carries the payload's weight (the robot's own weight is left out: see gravity).
 
     \b
     Example:
@@ -438,10 +440,11 @@ def wrench(options: dict[str, Any]) -> None:
     """
     from robodyn.calculations import wrench as calculate
 
-    robot = _build(options["robot"], options, payload=False)
+    robot = _build(options["robot"], options)
+    unloaded = _build(options["robot"], options, payload=False) if options["payload"] else None
     q = _positions(robot, options["q"])
-    _emit(calculate(robot, q, _wrench(robot, options, required=True)), options["fmt"],
-          options["output"])
+    _emit(calculate(robot, q, _wrench(robot, options, required=True), unloaded),
+          options["fmt"], options["output"])
 
 
 def main() -> None:
