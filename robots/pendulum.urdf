@@ -7,7 +7,7 @@
     <inertial>
       <origin xyz="0 0 0"/>
       <mass value="2.0"/>
-      <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/>
+      <inertia ixx="0.00333333" ixy="0" ixz="0" iyy="0.00333333" iyz="0" izz="0.00333333"/>
     </inertial>
     <collision>
       <geometry><box size="0.1 0.1 0.1"/></geometry>

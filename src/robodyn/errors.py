@@ -35,16 +35,21 @@ class URDFError(InputError):
         line: the line of the offending element, or None.
         message: what is wrong with it.
         hint: what to do about it.
+        rule: the check rule it is a finding of (structure family).
+        subject: the link or joint concerned, or None.
     """
 
     def __init__(
-        self, path: str, line: int | None, message: str, hint: str | None = None
+        self, path: str, line: int | None, message: str, hint: str | None = None,
+        rule: str = "S004", subject: str | None = None,
     ) -> None:
         where = path if line is None else f"{path}:{line}"
         super().__init__(f"{where}: {message}", hint)
         self.path = path
         self.line = line
         self.detail = message
+        self.rule = rule
+        self.subject = subject
 
 
 class ModelError(RobodynError):

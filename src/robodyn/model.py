@@ -122,6 +122,7 @@ def build_model(
     gravity: tuple[float, float, float] | np.ndarray = STANDARD_GRAVITY,
     payload: Payload | None = None,
     armature: dict[str, float] | None = None,
+    mimic: bool = True,
 ) -> RobotModel:
     """Build the Pinocchio model of a description.
 
@@ -130,6 +131,7 @@ def build_model(
         gravity: the gravity vector in the world frame [m/s²].
         payload: a load to attach, or None.
         armature: rotor inertia reflected to each named joint [kg·m²] or [kg].
+        mimic: couple mimic joints to their drivers (False: every joint independent).
 
     Returns:
         The model, fixed base, with its moving joints in Pinocchio's order.
@@ -151,10 +153,10 @@ def build_model(
         )
     notes = []
     try:
-        model = pin.buildModelFromXML(description.text, True)
-        independent_mimic = False
+        model = pin.buildModelFromXML(description.text, mimic)
+        independent_mimic = not mimic
     except (RuntimeError, ValueError) as exc:
-        if "mimic" not in str(exc):
+        if not mimic or "mimic" not in str(exc):
             raise ModelError(
                 f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
         model = pin.buildModelFromXML(description.text, False)  # Pinocchio's mimic limits

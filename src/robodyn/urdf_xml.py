@@ -50,20 +50,22 @@ def read_bytes(path: Path) -> bytes:
     """Read a URDF file, refusing what is missing, not a file, or unreasonably large."""
     shown = str(path)
     if not path.exists():
-        raise URDFError(shown, None, "no such file", "give a .urdf path or a bundled robot's name")
+        raise URDFError(shown, None, "no such file", "give a .urdf path or a bundled robot's name",
+                        rule="S001")
     if not path.is_file():
-        raise URDFError(shown, None, "not a file")
+        raise URDFError(shown, None, "not a file", rule="S001")
     size = path.stat().st_size
     if size > MAX_BYTES:
-        raise URDFError(shown, None, f"file of {size} bytes exceeds {MAX_BYTES} bytes")
+        raise URDFError(shown, None, f"file of {size} bytes exceeds {MAX_BYTES} bytes",
+                        rule="S001")
     try:
         return path.read_bytes()
     except OSError as exc:
-        raise URDFError(shown, None, f"cannot read: {exc.strerror}") from exc
+        raise URDFError(shown, None, f"cannot read: {exc.strerror}", rule="S001") from exc
 
 
-def parse_xml(data: bytes, path: str) -> Any:
-    """Parse URDF bytes into an lxml root element, safely.
+def parse_xml(data: bytes, path: str, *, comments: bool = False) -> Any:
+    """Parse URDF bytes into an lxml root element, safely (comments kept if asked).
 
     Raises:
         URDFError: malformed XML, a DTD with entity declarations, or a root that is not
@@ -75,7 +77,7 @@ def parse_xml(data: bytes, path: str) -> Any:
         raise URDFError(
             path, data[: data.index(b"<!ENTITY")].count(b"\n") + 1,
             "the document declares a DTD or entities, which a URDF never needs",
-            "remove the <!DOCTYPE …> block; robodyn does not expand entities",
+            "remove the <!DOCTYPE …> block; robodyn does not expand entities", rule="S003",
         )
     parser = etree.XMLParser(
         resolve_entities=False,
@@ -83,26 +85,27 @@ def parse_xml(data: bytes, path: str) -> Any:
         load_dtd=False,
         dtd_validation=False,
         huge_tree=False,
-        remove_comments=True,
+        remove_comments=not comments,
         remove_pis=True,
     )
     try:
         root = etree.fromstring(data, parser=parser)
     except etree.XMLSyntaxError as exc:
         message = exc.msg if hasattr(exc, "msg") and exc.msg else str(exc)
-        raise URDFError(path, exc.lineno, f"malformed XML: {message}") from exc
+        raise URDFError(path, exc.lineno, f"malformed XML: {message}", rule="S002") from exc
     except ValueError as exc:
-        raise URDFError(path, None, f"malformed XML: {exc}") from exc
+        raise URDFError(path, None, f"malformed XML: {exc}", rule="S002") from exc
     if root is None:
-        raise URDFError(path, None, "malformed XML: empty document")
+        raise URDFError(path, None, "malformed XML: empty document", rule="S002")
     dtd = root.getroottree().docinfo.internalDTD
     if dtd is not None and (list(dtd.iterentities()) or list(dtd.elements())):
         raise URDFError(
             path, 1, "the document declares a DTD or entities, which a URDF never needs",
-            "remove the <!DOCTYPE …> block; robodyn does not expand entities",
+            "remove the <!DOCTYPE …> block; robodyn does not expand entities", rule="S003",
         )
     if any(isinstance(node, etree._Entity) for node in root.iter()):
-        raise URDFError(path, 1, "the document uses entity references, which robodyn refuses")
+        raise URDFError(path, 1, "the document uses entity references, which robodyn refuses",
+                        rule="S003")
     if root.tag != "robot":
         raise URDFError(path, root.sourceline, f"the root element is <{root.tag}>, not <robot>")
     return root
@@ -117,6 +120,13 @@ def _describe(element: Any) -> str:
     return f"{element.tag} '{element.get('name', '?')}'"
 
 
+def _number_error(owner: Any, element: Any, path: str, message: str,
+                  hint: str | None = None) -> URDFError:
+    """A problem with a numeric attribute of a <link> or <joint>."""
+    return URDFError(path, element.sourceline, message, hint, rule="S005",
+                     subject=owner.get("name"))
+
+
 def _number_problems(owner: Any, specs: tuple, path: str) -> Iterator[URDFError]:
     """Problems with the numeric attributes below one <link> or <joint>."""
     for sub, attribute, count, required in specs:
@@ -125,24 +135,24 @@ def _number_problems(owner: Any, specs: tuple, path: str) -> Iterator[URDFError]
             where = f"{_describe(owner)}: <{element.tag} {attribute}=\"{raw}\">"
             if raw is None:
                 if required:
-                    yield URDFError(
-                        path, element.sourceline,
+                    yield _number_error(
+                        owner, element, path,
                         f"{_describe(owner)}: <{element.tag}> lacks the attribute '{attribute}'",
                         "URDF requires it; write 0 if that is the value",
                     )
                 continue
             fields = raw.split()
             if len(fields) != count:
-                yield URDFError(path, element.sourceline, f"{where}: expected {count} numbers")
+                yield _number_error(owner, element, path, f"{where}: expected {count} numbers")
                 continue
             for field in fields:
                 try:
                     value = float(field)
                 except ValueError:
-                    yield URDFError(path, element.sourceline, f"{where}: '{field}' is not a number")
+                    yield _number_error(owner, element, path, f"{where}: '{field}' is not a number")
                     break
                 if not math.isfinite(value):
-                    yield URDFError(path, element.sourceline, f"{where}: '{field}' is not finite")
+                    yield _number_error(owner, element, path, f"{where}: '{field}' is not finite")
                     break
 
 
@@ -164,7 +174,7 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
         elif name in links:
             problems.append(URDFError(
                 path, link.sourceline, f"link '{name}' is defined twice",
-                f"the first is at line {links[name].sourceline}",
+                f"the first is at line {links[name].sourceline}", subject=name,
             ))
         else:
             links[name] = link
@@ -174,7 +184,9 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
     joints: dict[str, Any] = {}
     parent_of: dict[str, tuple[str, str]] = {}  # child link -> (joint, parent link)
     for joint in root.iterfind("joint"):
-        problems.extend(_joint_problems(joint, joints, links, parent_of, path))
+        for problem in _joint_problems(joint, joints, links, parent_of, path):
+            problem.subject = joint.get("name")
+            problems.append(problem)
         problems.extend(_number_problems(joint, _JOINT_NUMBERS, path))
     for joint in joints.values():
         mimic = joint.find("mimic")
@@ -182,6 +194,7 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
             problems.append(URDFError(
                 path, mimic.sourceline,
                 f"joint '{joint.get('name')}' mimics '{mimic.get('joint')}', which does not exist",
+                subject=joint.get("name"),
             ))
     if links and not problems:
         problems.extend(_tree_problems(links, parent_of, path))

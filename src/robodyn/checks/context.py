@@ -1,0 +1,92 @@
+"""What every check module is given: the file, its description, model, and tree facts."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from functools import cached_property
+
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.rules import RULES
+from robodyn.description import Description, Joint, Link
+from robodyn.findings import Finding, Severity
+from robodyn.model import RobotModel
+
+
+@dataclass
+class Target:
+    """One URDF being checked.
+
+    Attributes:
+        path: the file as the user named it.
+        description: what it says.
+        robot: its Pinocchio model, or None when none could be built for dynamics.
+        options: the run's settings.
+    """
+
+    path: str
+    description: Description
+    robot: RobotModel | None
+    options: CheckOptions
+    findings: list[Finding] = field(default_factory=list)
+
+    def finding(self, rule: str, subject: str | None, message: str, hint: str = "",
+                line: int | None = None, severity: Severity | None = None) -> Finding:
+        """A finding of `rule` (its default severity unless given)."""
+        return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
+                       hint, line)
+
+    @cached_property
+    def parent_joint(self) -> dict[str, Joint]:
+        """Child link name → the joint above it."""
+        return {joint.child: joint for joint in self.description.joints}
+
+    @cached_property
+    def welded(self) -> set[str]:
+        """Links joined to the root by fixed joints only: they never move."""
+        welded = set()
+        for link in self.description.links:
+            name = link.name
+            while name in self.parent_joint and self.parent_joint[name].type == "fixed":
+                name = self.parent_joint[name].parent
+            if name == self.description.root:
+                welded.add(link.name)
+        return welded
+
+    def moves(self, link: Link) -> bool:
+        """Whether a link is carried by at least one moving joint."""
+        return link.name not in self.welded
+
+    @cached_property
+    def children(self) -> dict[str, list[str]]:
+        """Link name → the links directly below it."""
+        below: dict[str, list[str]] = {}
+        for joint in self.description.joints:
+            below.setdefault(joint.parent, []).append(joint.child)
+        return below
+
+    def subtree(self, link: str) -> Iterator[str]:
+        """A link and every link below it."""
+        stack = [link]
+        while stack:
+            name = stack.pop()
+            yield name
+            stack.extend(self.children.get(name, []))
+
+    def rigid_body(self, link: str) -> Iterator[str]:
+        """A link and the links welded to it by fixed joints below it."""
+        stack = [link]
+        while stack:
+            name = stack.pop()
+            yield name
+            stack.extend(j.child for j in self.description.joints
+                         if j.parent == name and j.type == "fixed")
+
+    def mass(self, link: str) -> float:
+        """The mass of one link [kg] (0 without <inertial>)."""
+        inertial = self.description.link(link).inertial
+        return 0.0 if inertial is None else max(inertial.mass, 0.0)
+
+    def where(self, link: Link) -> str:
+        """'moving link' or 'link welded to the world', for messages."""
+        return "moving link" if self.moves(link) else "link welded to the world"

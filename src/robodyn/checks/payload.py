@@ -1,0 +1,70 @@
+"""Payload: what a payload does to the holding torques, and how much the robot can hold.
+
+Holding torque is affine in payload mass, τ(m) = g₀(q) + m g₁(q), so the largest mass
+for which every |τ_j| stays within the URDF effort limit at every sampled pose is
+computed exactly, not by search.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from robodyn.checks.context import Target
+from robodyn.checks.sampling import sample_positions
+from robodyn.dynamics import gravity_torques
+from robodyn.findings import Finding
+from robodyn.model import Payload, build_model
+
+
+def check_payload(target: Target) -> Iterator[Finding]:
+    """P001–P003 for the payload of the options, if any."""
+    payload = target.options.payload
+    if payload is None or target.robot is None:
+        return
+    bare = target.robot
+    unit = build_model(target.description, gravity=target.options.gravity, mimic=False,
+                       payload=Payload(1.0, payload.frame, payload.com, payload.inertia))
+    poses = sample_positions(bare, target.options.samples, target.options.seed)
+    g0 = np.array([gravity_torques(bare, q) for q in poses])
+    g1 = np.array([gravity_torques(unit, q) for q in poses]) - g0
+    loaded = g0 + payload.mass * g1
+    frame = unit.payload_frame
+    names = bare.names
+    delta = np.abs(payload.mass * g1).max(axis=0)
+    yield target.finding(
+        "P001", None, f"a {payload.mass:g} kg payload at '{frame}' adds up to "
+        + ", ".join(f"{n} {d:.4g}" for n, d in zip(names, delta, strict=True))
+        + f" (N·m or N) of holding torque over {len(poses)} sampled poses")
+    limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
+                       for j in bare.joints])
+    for j, joint in enumerate(bare.joints):
+        worst = int(np.argmax(np.abs(loaded[:, j])))
+        if abs(loaded[worst, j]) > limits[j]:
+            yield target.finding(
+                "P002", joint.name, f"with {payload.mass:g} kg at '{frame}', joint "
+                f"'{joint.name}' must hold {abs(loaded[worst, j]):.4g} at "
+                f"q = ({', '.join(f'{v:.3g}' for v in poses[worst])}), above its effort limit "
+                f"{limits[j]:g}", "use a lighter payload, or a stronger actuator",
+                target.description.joint(joint.name).line)
+    yield from _capacity(target, names, limits, g0, g1, frame)
+
+
+def _capacity(target: Target, names: list[str], limits: np.ndarray, g0: np.ndarray,
+              g1: np.ndarray, frame: str | None) -> Iterator[Finding]:
+    """P003: max m with |g₀ + m g₁| ≤ limit for every joint and pose."""
+    if not np.isfinite(limits).any():
+        return
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = np.where(np.abs(g1) > 1e-12,
+                         (limits - g0 * np.sign(g1)) / np.abs(g1), np.inf)
+    bound = np.where(np.abs(g0) > limits, 0.0, bound)
+    pose, joint = np.unravel_index(int(np.argmin(bound)), bound.shape)
+    capacity = float(bound[pose, joint])
+    if not np.isfinite(capacity):
+        return
+    yield target.finding(
+        "P003", None, f"the largest payload at '{frame}' whose holding torques stay within "
+        f"the effort limits over {len(g0)} sampled poses is {max(capacity, 0.0):.4g} kg, "
+        f"limited by joint '{names[joint]}'")

@@ -1,0 +1,117 @@
+"""Every rule of `robodyn check`: stable code, family, default severity, what it means.
+
+docs/rules.md explains each one at length (why, tolerance, an example, the fix); a test
+keeps the two in step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robodyn.findings import Severity
+
+E, W, I = Severity.ERROR, Severity.WARNING, Severity.INFO
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A check rule.
+
+    Attributes:
+        code: stable identifier ("I003"); the letter is the family.
+        name: short kebab-case name ("triangle-inequality").
+        family: "structure", "inertia", "units", "geometry", "dynamics" or "payload".
+        severity: default severity.
+        summary: one line on what it reports.
+    """
+
+    code: str
+    name: str
+    family: str
+    severity: Severity
+    summary: str
+
+
+_RULES = [
+    Rule("S001", "unreadable-file", "structure", E, "the file cannot be read as UTF-8 text"),
+    Rule("S002", "malformed-xml", "structure", E, "the XML is not well formed"),
+    Rule("S003", "entities-refused", "structure", E, "the file declares a DTD or entities"),
+    Rule("S004", "invalid-structure", "structure", E,
+         "names, duplicates, joint types, parent and child links, the tree"),
+    Rule("S005", "invalid-number", "structure", E,
+         "a numeric attribute that is missing, not a number or not finite"),
+    Rule("S006", "model-rejected", "structure", E, "Pinocchio cannot build a model"),
+    Rule("S007", "floating-joint", "structure", I,
+         "a floating or planar joint: the fixed-base dynamics checks are skipped"),
+    Rule("S008", "missing-position-limits", "structure", W,
+         "a revolute or prismatic joint without lower/upper limits (taken as 0, 0)"),
+    Rule("I001", "nonpositive-mass", "inertia", E, "a body with mass ≤ 0"),
+    Rule("I002", "inertia-not-psd", "inertia", E,
+         "a negative principal moment of inertia"),
+    Rule("I003", "triangle-inequality", "inertia", E,
+         "principal moments that violate J1 + J2 ≥ J3"),
+    Rule("I004", "degenerate-pseudo-inertia", "inertia", W,
+         "the pseudo-inertia is only semidefinite: a point mass, rod or lamina"),
+    Rule("I005", "missing-inertial", "inertia", W, "a moving link without <inertial>"),
+    Rule("I006", "massless-subtree", "inertia", E,
+         "a joint that moves no mass at all (singular mass matrix)"),
+    Rule("U001", "implausible-density", "units", W,
+         "the uniform box with the link's mass and inertia has an implausible density"),
+    Rule("U002", "mass-reads-as-grams", "units", W, "a mass that reads as grams"),
+    Rule("U003", "inertia-reads-as-kg-mm2", "units", W, "an inertia that reads as kg·mm²"),
+    Rule("U004", "length-reads-as-mm", "units", W,
+         "link offsets or a robot size that read as millimetres"),
+    Rule("U005", "placeholder-inertia", "units", W,
+         "an identity or power-of-ten isotropic tensor on a kilogram link"),
+    Rule("U006", "reused-inertia", "units", W,
+         "one inertia tensor reused on links of different mass"),
+    Rule("G001", "com-outside-geometry", "geometry", W,
+         "the centre of mass lies outside the link's shapes"),
+    Rule("G002", "inertia-mismatches-geometry", "geometry", W,
+         "the inertia differs from the shapes' inertia at the link's mass"),
+    Rule("G003", "principal-axes-mismatch", "geometry", W,
+         "the inertia's principal axes contradict the shape's (long axis, largest moment)"),
+    Rule("D001", "mass-matrix-asymmetric", "dynamics", E, "M(q) is not symmetric"),
+    Rule("D002", "mass-matrix-not-pd", "dynamics", E, "M(q) is not positive definite"),
+    Rule("D003", "mass-matrix-ill-conditioned", "dynamics", W,
+         "M(q) is nearly singular (condition number above the limit)"),
+    Rule("D004", "kinetic-energy", "dynamics", E,
+         "½ q̇ᵀ M q̇ is not positive or disagrees with the kinetic energy"),
+    Rule("D005", "coriolis-not-skew", "dynamics", E, "Ṁ − 2C is not skew-symmetric"),
+    Rule("D006", "rnea-inconsistent", "dynamics", E, "RNEA differs from M q̈ + C q̇ + g"),
+    Rule("D007", "static-gravity-inconsistent", "dynamics", E,
+         "RNEA at rest differs from g(q)"),
+    Rule("D008", "drift-without-gravity", "dynamics", E,
+         "a resting robot accelerates without gravity"),
+    Rule("D009", "gravity-sign", "dynamics", E,
+         "g(q) is not the gradient of the potential energy, or gravity points up"),
+    Rule("D010", "energy-drift", "dynamics", W,
+         "an unforced, frictionless simulation does not conserve energy"),
+    Rule("P001", "payload-holding-torque", "payload", I,
+         "the holding torque a payload adds, per joint"),
+    Rule("P002", "payload-exceeds-effort", "payload", W,
+         "with the payload, a holding torque exceeds the URDF effort limit"),
+    Rule("P003", "payload-capacity", "payload", I,
+         "the largest payload for which the holding torques stay within the limits"),
+]
+
+RULES: dict[str, Rule] = {rule.code: rule for rule in _RULES}
+FAMILIES = ("structure", "inertia", "units", "geometry", "dynamics", "payload")
+
+
+def expand(selectors: list[str]) -> set[str]:
+    """Rule codes named by codes, code prefixes ("I", "D00") or family names.
+
+    Raises:
+        ValueError: a selector that names no rule.
+    """
+    chosen: set[str] = set()
+    for selector in selectors:
+        key = selector.strip()
+        matched = {code for code, rule in RULES.items()
+                   if code.startswith(key.upper()) or rule.family == key.lower()
+                   or rule.name == key.lower()}
+        if not key or not matched:
+            raise ValueError(selector)
+        chosen |= matched
+    return chosen

@@ -1,0 +1,159 @@
+"""Running the checks on files: load, build, run each family, filter, suppress."""
+
+from __future__ import annotations
+
+import fnmatch
+import re
+from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
+
+from robodyn.checks.context import Target
+from robodyn.checks.dynamics import check_dynamics
+from robodyn.checks.geometry import check_geometry
+from robodyn.checks.inertia import check_inertia
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.payload import check_payload
+from robodyn.checks.plausibility import check_plausibility
+from robodyn.checks.rules import RULES
+from robodyn.errors import InputError, ModelError, RobodynError, URDFError
+from robodyn.findings import CheckReport, Finding
+
+FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
+    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+_SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
+
+
+def find_urdfs(paths: Iterable[str]) -> list[str]:
+    """Files to check: each path as given, folders searched for *.urdf (sorted)."""
+    found: list[str] = []
+    for path in paths:
+        folder = Path(path)
+        if folder.is_dir():
+            found += sorted(str(p) for p in folder.rglob("*.urdf"))
+        else:
+            found.append(path)
+    return found
+
+
+def check_paths(paths: list[str], options: CheckOptions,
+                progress: Callable[[int], None] | None = None) -> CheckReport:
+    """Check every file; a file that cannot be read becomes findings, the rest go on."""
+    report = CheckReport()
+    for path in paths:
+        report.files.append(path)
+        report.findings += check_file(path, options)
+        if progress is not None:
+            progress(1)
+    return report
+
+
+def check_file(path: str, options: CheckOptions) -> list[Finding]:
+    """All findings for one file, filtered by the options and inline suppressions."""
+    findings, suppressed = _raw_findings(path, options)
+    chosen = [f for f in findings if _selected(f, path, options)]
+    return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
+
+
+def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict]:
+    from robodyn.loading import load_description
+    from robodyn.model import build_model
+
+    try:
+        description = load_description(path)
+    except URDFError as exc:
+        return _structure_findings(exc), {}
+    except InputError as exc:
+        return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
+                        exc.hint or "")], {}
+    target = Target(path, description, None, options)
+    findings = list(_limit_findings(target))
+    try:
+        # Every joint independent: Pinocchio's energy algorithms refuse mimic joints, and
+        # each mimic joint's own body is then checked too.
+        target.robot = build_model(description, gravity=options.gravity, mimic=False)
+    except ModelError as exc:
+        findings.append(_model_finding(target, exc))
+    except RobodynError as exc:
+        findings.append(target.finding("S006", None, exc.message, exc.hint or ""))
+    for family in FAMILIES:
+        findings += family(target)
+    return findings, _suppressions(description.text.encode(), path)
+
+
+def _structure_findings(error: URDFError) -> list[Finding]:
+    """Every structural problem of a file that does not load (not just the first)."""
+    from robodyn.urdf_xml import parse_xml, read_bytes, structure_problems
+
+    problems = [error]
+    if error.rule in ("S004", "S005"):
+        try:
+            root = parse_xml(read_bytes(Path(error.path)), error.path)
+            problems = structure_problems(root, error.path) or [error]
+        except URDFError:
+            pass
+    return [Finding(p.path, p.rule, RULES[p.rule].severity, p.subject, p.detail,
+                    p.hint or "", p.line) for p in problems]
+
+
+def _model_finding(target: Target, error: ModelError) -> Finding:
+    """S006, or S007 for floating/planar joints and robots with no moving joint."""
+    text = error.message.split(": ", 1)[-1] if error.message.startswith(target.path) else \
+        error.message
+    if "floating" in text or "planar" in text or "no moving joint" in text:
+        return target.finding("S007", None, text + "; the dynamics checks are skipped",
+                              error.hint or "")
+    return target.finding("S006", None, text, error.hint or "")
+
+
+def _limit_findings(target: Target) -> Iterator[Finding]:
+    """S008: revolute or prismatic joints whose <limit> has no lower/upper."""
+    for joint in target.description.joints:
+        if joint.type in ("revolute", "prismatic") and joint.mimic is None and (
+                joint.lower is None or joint.upper is None):
+            yield target.finding(
+                "S008", joint.name, f"{joint.type} joint '{joint.name}' has no lower/upper "
+                "limits; URDF parsers take them as 0, 0 (the joint cannot move)",
+                "add lower= and upper= to its <limit>, or make it continuous", joint.line)
+
+
+def _selected(finding: Finding, path: str, options: CheckOptions) -> bool:
+    """Whether --select/--ignore and per-file ignores keep a finding."""
+    if options.select and finding.rule not in options.select:
+        return False
+    if finding.rule in options.ignore:
+        return False
+    return not any(finding.rule in codes and fnmatch.fnmatch(path, pattern)
+                   for pattern, codes in options.per_file_ignores.items())
+
+
+def _suppressions(data: bytes, path: str) -> dict[str | None, set[str]]:
+    """Rule codes suppressed per element by `<!-- robodyn: ignore I003 U001 -->`.
+
+    The comment stands inside the <link> or <joint> it applies to, or directly before it.
+    """
+    from lxml import etree
+
+    from robodyn.checks.rules import expand
+    from robodyn.urdf_xml import parse_xml
+
+    root = parse_xml(data, path, comments=True)
+    suppressed: dict[str | None, set[str]] = {}
+    for comment in root.iter(etree.Comment):
+        match = _SUPPRESS.search(comment.text or "")
+        if match is None:
+            continue
+        owner = comment.getparent()
+        while owner is not None and owner.tag not in ("link", "joint"):
+            owner = owner.getparent()
+        if owner is None:
+            owner = comment.getnext()
+            while owner is not None and not isinstance(owner.tag, str):
+                owner = owner.getnext()
+        if owner is None or owner.tag not in ("link", "joint"):
+            continue
+        try:
+            codes = expand(re.split(r"[,\s]+", match.group(1).strip()))
+        except ValueError:
+            continue
+        suppressed.setdefault(owner.get("name"), set()).update(codes)
+    return suppressed

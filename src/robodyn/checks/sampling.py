@@ -1,0 +1,25 @@
+"""Configurations sampled within the joint limits, seeded and reproducible."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robodyn.model import RobotModel
+
+
+def joint_ranges(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper position per joint: URDF limits, else ±π rad or ±0.1 m."""
+    lower, upper = [], []
+    for joint in robot.joints:
+        default = 0.1 if joint.prismatic else np.pi
+        low = -default if joint.lower is None else joint.lower
+        high = default if joint.upper is None else joint.upper
+        lower.append(low)
+        upper.append(max(high, low))
+    return np.array(lower), np.array(upper)
+
+
+def sample_positions(robot: RobotModel, count: int, seed: int) -> np.ndarray:
+    """`count` joint-position vectors drawn uniformly within the ranges, shape (count, n)."""
+    lower, upper = joint_ranges(robot)
+    return np.random.default_rng(seed).uniform(lower, upper, (count, len(lower)))

@@ -1,0 +1,101 @@
+"""Unforced, frictionless simulation for the energy-drift check (Pinocchio's ABA)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.model import RobotModel
+from robodyn.state import configuration
+
+INTEGRATORS = ("rk4", "euler", "semi-implicit")
+
+
+@dataclass(frozen=True)
+class Run:
+    """The outcome of a simulation.
+
+    Attributes:
+        drift: max |E(t) − E(0)| divided by the largest kinetic energy reached.
+        peak_kinetic: the largest kinetic energy [J].
+        names: the joints simulated (locked ones left out).
+        travel: per simulated joint, the largest distance from the start [rad] or [m].
+    """
+
+    drift: float
+    peak_kinetic: float
+    names: list[str]
+    travel: np.ndarray
+
+
+def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
+             duration: float, lock: tuple[str, ...] = ()) -> Run:
+    """Release the robot from rest at `start` with τ = 0 and integrate.
+
+    Args:
+        robot: the model (gravity as set on it).
+        start: joint positions [rad] or [m].
+        integrator: "rk4", "euler" or "semi-implicit" (Euler on v, then q).
+        dt: step [s]; duration: simulated time [s].
+        lock: joints held at their start position.
+    """
+    import pinocchio as pin
+
+    model = robot.model
+    q = configuration(robot, start)
+    names = robot.names
+    if lock:
+        ids = [model.getJointId(name) for name in lock]
+        model = pin.buildReducedModel(model, ids, q)
+        keep = [i for i, name in enumerate(names) if name not in lock]
+        names = [names[i] for i in keep]
+        q = pin.integrate(model, pin.neutral(model), start[keep])
+    data = model.createData()
+    v = np.zeros(model.nv)
+    tau = np.zeros(model.nv)
+
+    def acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return np.asarray(pin.aba(model, data, q, v, tau))
+
+    def energy(q: np.ndarray, v: np.ndarray) -> tuple[float, float]:
+        kinetic = pin.computeKineticEnergy(model, data, q, v)
+        return kinetic, kinetic + pin.computePotentialEnergy(model, data, q)
+
+    _, initial = energy(q, v)
+    start_q = q.copy()
+    drift = peak = 0.0
+    travel = np.zeros(model.nv)
+    for _ in range(max(1, round(duration / dt))):
+        q, v = _step(model, acceleration, q, v, dt, integrator)
+        kinetic, total = energy(q, v)
+        if not np.isfinite(total):
+            return Run(float("inf"), peak, names, np.full(model.nv, np.inf))
+        peak = max(peak, kinetic)
+        drift = max(drift, abs(total - initial))
+        travel = np.maximum(travel, np.abs(pin.difference(model, start_q, q)))
+    return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel)
+
+
+def _step(model: object, acceleration: object, q: np.ndarray, v: np.ndarray, dt: float,
+          integrator: str) -> tuple[np.ndarray, np.ndarray]:
+    """One step of the chosen integrator (configurations advanced by pin.integrate)."""
+    import pinocchio as pin
+
+    f = acceleration
+    if integrator == "euler":
+        a = f(q, v)  # type: ignore[operator]
+        return pin.integrate(model, q, dt * v), v + dt * a
+    if integrator == "semi-implicit":
+        v = v + dt * f(q, v)  # type: ignore[operator]
+        return pin.integrate(model, q, dt * v), v
+    k1v, k1a = v, f(q, v)  # type: ignore[operator]
+    q2 = pin.integrate(model, q, 0.5 * dt * k1v)
+    k2v, k2a = v + 0.5 * dt * k1a, f(q2, v + 0.5 * dt * k1a)  # type: ignore[operator]
+    q3 = pin.integrate(model, q, 0.5 * dt * k2v)
+    k3v, k3a = v + 0.5 * dt * k2a, f(q3, v + 0.5 * dt * k2a)  # type: ignore[operator]
+    q4 = pin.integrate(model, q, dt * k3v)
+    k4v, k4a = v + dt * k3a, f(q4, v + dt * k3a)  # type: ignore[operator]
+    velocity = (k1v + 2 * k2v + 2 * k3v + k4v) / 6
+    return (pin.integrate(model, q, dt * velocity),
+            v + dt * (k1a + 2 * k2a + 2 * k3a + k4a) / 6)

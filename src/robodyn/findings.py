@@ -1,0 +1,80 @@
+"""Findings: what a check says about a file, and the report that decides the exit code."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+
+class Severity(IntEnum):
+    """How bad a finding is; ordered, so `--fail-on` compares them."""
+
+    INFO = 0
+    WARNING = 1
+    ERROR = 2
+
+    @property
+    def label(self) -> str:
+        """'info', 'warning' or 'error'."""
+        return self.name.lower()
+
+    @staticmethod
+    def parse(text: str) -> Severity:
+        """A severity from its label."""
+        return Severity[text.upper()]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One problem (or fact) found in one file.
+
+    Attributes:
+        path: the file, as the user named it.
+        rule: the rule's stable code ("I003").
+        severity: how bad it is.
+        subject: the link or joint concerned, or None for the whole file.
+        message: what is wrong, with the numbers.
+        hint: what to do about it.
+        line: the line of the element concerned, or None.
+    """
+
+    path: str
+    rule: str
+    severity: Severity
+    subject: str | None
+    message: str
+    hint: str = ""
+    line: int | None = None
+
+
+@dataclass
+class CheckReport:
+    """The findings of a check run over several files, in file order."""
+
+    files: list[str] = field(default_factory=list)
+    findings: list[Finding] = field(default_factory=list)
+
+    def counts(self) -> dict[str, int]:
+        """Number of findings per severity label."""
+        counts = {s.label: 0 for s in reversed(Severity)}
+        for finding in self.findings:
+            counts[finding.severity.label] += 1
+        return counts
+
+    def summary(self) -> dict[str, object]:
+        """The JSON summary: files checked and findings per severity."""
+        return {"files": len(self.files), **self.counts()}
+
+    def by_file(self) -> dict[str, list[Finding]]:
+        """Findings grouped by file, every checked file present."""
+        grouped: dict[str, list[Finding]] = {path: [] for path in self.files}
+        for finding in self.findings:
+            grouped.setdefault(finding.path, []).append(finding)
+        return grouped
+
+    def exit_code(self, fail_on: str) -> int:
+        """1 if any finding is at or above `fail_on` ("error", "warning", "never"), else 0."""
+        if fail_on == "never":
+            return 0
+        threshold = Severity.parse(fail_on)
+        return int(any(f.severity >= threshold for f in self.findings))
