@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from conftest import sample
 from robodyn.cli import cli
+from support import sample
 
 POSE = "0, -90 deg, 90 deg, 0, 0, 0"
 G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001
@@ -292,7 +292,7 @@ def test_internal_error_is_one_line_and_exit_4(monkeypatch):
 
 # ------------------------------------------------------------------ the program itself
 
-@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench"])
+@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench", "check"])
 def test_every_help_ends_with_a_runnable_example(command):
     """Each command's --help ends with an example that runs and exits 0."""
     import shlex

@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import corpus_dir, sample
 from robodyn import loading
 from robodyn.errors import InputError, RobodynError, URDFError
 from robodyn.loading import load_description
 from robodyn.model import build_model
 from robodyn.samples import sample_robots
+from support import corpus_dir, sample
 
 
 def test_bundled_robots_are_addressable_by_name():

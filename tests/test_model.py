@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import corpus_urdf, sample
 from robodyn.errors import InputError, ModelError
 from robodyn.loading import load_description
 from robodyn.model import Payload, build_model, default_payload_frame
+from support import corpus_urdf, sample
 
 
 def _variant(tmp_path, name, old, new):

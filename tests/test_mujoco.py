@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conftest import corpus_urdf, mujoco_model, mujoco_state, sample
 from robodyn.dynamics import (
     Wrench,
     forward_dynamics,
@@ -19,6 +18,7 @@ from robodyn.dynamics import (
 )
 from robodyn.loading import load_description
 from robodyn.model import build_model
+from support import corpus_urdf, mujoco_model, mujoco_state, sample
 
 mujoco = pytest.importorskip("mujoco")
 

@@ -447,6 +447,128 @@ def wrench(options: dict[str, Any]) -> None:
           options["fmt"], options["output"])
 
 
+@cli.command()
+@click.argument("robots", nargs=-1, required=True, metavar="ROBOT...")
+@click.option("--format", "fmt", default="text", show_default=True,
+              type=click.Choice(["text", "json", "github", "sarif", "junit", "md", "html"]),
+              help="Report format.")
+@click.option("--output", "-o", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Write the report to FILE (atomically) instead of stdout.")
+@click.option("--fail-on", type=click.Choice(["error", "warning", "never"]),
+              help="Exit 1 when a finding is at or above this (default error).")
+@click.option("--select", multiple=True, metavar="RULES",
+              help="Only these rules: codes, prefixes or families, comma-separated.")
+@click.option("--ignore", multiple=True, metavar="RULES", help="Skip these rules.")
+@click.option("--samples", type=click.IntRange(1, 100000), help="Configurations sampled (16).")
+@click.option("--seed", type=int, help="Seed of the sampled configurations (0).")
+@click.option("--integrator", type=click.Choice(["rk4", "euler", "semi-implicit"]),
+              help="Integrator of the energy-drift simulation (rk4).")
+@click.option("--dt", type=click.FloatRange(min=1e-7, max=1.0), help="Its step [s] (0.001).")
+@click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
+              help="Its length [s] (1).")
+@click.option("--lock", multiple=True, metavar="JOINT", help="Hold a joint in the simulation.")
+@click.option("--gravity", metavar="\"GX GY GZ\"", help="Gravity [m/s²] (0 0 -9.81).")
+@click.option("--payload", metavar="MASS", help="Assess a payload, e.g. \"5 kg\".")
+@click.option("--payload-frame", metavar="FRAME", help="Frame carrying the payload.")
+@click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
+@click.option("--config", "config_path", type=click.Path(dir_okay=False, exists=True),
+              help="A pyproject.toml to read [tool.robodyn] from (default: found upward).")
+@click.option("--no-config", is_flag=True, help="Ignore any [tool.robodyn] configuration.")
+@command_options
+def check(options: dict[str, Any]) -> None:
+    """Lint URDF mass properties and run engineering diagnostics on the model.
+
+    ROBOT is a .urdf file, a folder (searched for *.urdf) or a bundled robot. A file
+    that cannot be read is an error finding and the others are still checked. Exit 0:
+    nothing at or above --fail-on; 1: something is; 2: usage error.
+
+    \b
+    Example:
+      robodyn check ir6 scara --fail-on warning
+    """
+    from robodyn.checks.runner import check_paths, find_urdfs
+    from robodyn.files import write_text
+    from robodyn.render import check_renderer
+
+    settings, fail_on = _check_settings(options)
+    paths = find_urdfs(options["robots"])
+    if len(paths) >= 10 and sys.stderr.isatty():
+        from robodyn.render.text import progress
+
+        with progress(len(paths), "checking") as advance:
+            report = check_paths(paths, settings, advance)
+    else:
+        report = check_paths(paths, settings)
+    text = check_renderer(options["fmt"])(report, fail_on)
+    if options["output"]:
+        write_text(options["output"], text)
+    else:
+        click.echo(text, nl=False)
+    sys.exit(report.exit_code(fail_on))
+
+
+def _codes(values: tuple[str, ...], option: str) -> set[str]:
+    """Rule codes from --select/--ignore values (comma-separated codes or families)."""
+    from robodyn.checks.rules import expand
+
+    names = [part for value in values for part in value.split(",") if part.strip()]
+    try:
+        return expand(names)
+    except ValueError as exc:
+        raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
+
+
+def _check_settings(options: dict[str, Any]) -> tuple[Any, str]:
+    """CheckOptions from [tool.robodyn] overridden by the command line, and --fail-on."""
+    from pathlib import Path
+
+    from robodyn import units
+    from robodyn.checks.config import find_pyproject, load_config
+    from robodyn.checks.options import CheckOptions
+    from robodyn.model import Payload
+    from robodyn.vectors import parse_scalar, parse_vector
+
+    settings: dict[str, Any] = {}
+    if not options["no_config"]:
+        found = (Path(options["config_path"]) if options["config_path"]
+                 else find_pyproject(Path.cwd()))
+        if found is not None:
+            settings = load_config(found)
+    fail_on = options["fail_on"] or settings.pop("fail_on", "error")
+    settings.pop("fail_on", None)
+    if fail_on not in ("error", "warning", "never"):
+        raise RobodynError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
+    for name in ("samples", "seed", "integrator", "dt", "duration"):
+        if options[name] is not None:
+            settings[name] = options[name]
+    if options["select"]:
+        settings["select"] = _codes(options["select"], "--select")
+    if options["ignore"]:
+        settings["ignore"] = set(settings.get("ignore", set())) | _codes(options["ignore"],
+                                                                        "--ignore")
+    if options["lock"]:
+        settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
+    if "density_min" in settings or "density_max" in settings:
+        low, high = CheckOptions().density_range
+        settings["density_range"] = (settings.pop("density_min", low),
+                                     settings.pop("density_max", high))
+    if options["gravity"]:
+        settings["gravity"] = tuple(parse_vector(options["gravity"], units.ACCELERATION,
+                                                 "--gravity", 3))
+    if options["payload"]:
+        com = (tuple(parse_vector(options["payload_com"], units.LENGTH, "--payload-com", 3))
+               if options["payload_com"] else (0.0, 0.0, 0.0))
+        settings["payload"] = Payload(parse_scalar(options["payload"], units.MASS, "--payload"),
+                                      options["payload_frame"], com)
+    elif options["payload_frame"] or options["payload_com"]:
+        raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
+    for name in ("select", "ignore", "lock"):
+        if name in settings:
+            settings[name] = (tuple(settings[name]) if name == "lock"
+                              else frozenset(settings[name]))
+    return CheckOptions(**settings), fail_on
+
+
 def main() -> None:
     """The console script's entry point."""
     cli(prog_name="robodyn")

@@ -72,6 +72,14 @@ class CheckReport:
             grouped.setdefault(finding.path, []).append(finding)
         return grouped
 
+    def tally(self) -> str:
+        """'3 files: 1 error, 2 warnings, 0 info'."""
+        counts = self.counts()
+        files = len(self.files)
+        return (f"{files} file{'s' * (files != 1)}: {counts['error']} "
+                f"error{'s' * (counts['error'] != 1)}, {counts['warning']} "
+                f"warning{'s' * (counts['warning'] != 1)}, {counts['info']} info")
+
     def exit_code(self, fail_on: str) -> int:
         """1 if any finding is at or above `fail_on` ("error", "warning", "never"), else 0."""
         if fail_on == "never":

@@ -28,11 +28,17 @@ class Target:
     description: Description
     robot: RobotModel | None
     options: CheckOptions
-    findings: list[Finding] = field(default_factory=list)
+    flagged: set[str] = field(default_factory=set)
 
     def finding(self, rule: str, subject: str | None, message: str, hint: str = "",
                 line: int | None = None, severity: Severity | None = None) -> Finding:
-        """A finding of `rule` (its default severity unless given)."""
+        """A finding of `rule` (its default severity unless given).
+
+        A link with an inertia (I001–I003) or units (U001–U005) finding is marked
+        flagged, so that later rules do not report the same defect again.
+        """
+        if subject is not None and rule[0] in "IU" and rule[1:] <= "005" and rule != "I004":
+            self.flagged.add(subject)
         return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
                        hint, line)
 

@@ -68,7 +68,7 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
         # violation is of the order of |Ṁ| ~ |M| |q̇|: judge relative to at least 1e-6 of it
         scale = float(np.abs(dM).max() + np.abs(C).max()) + 1e-6 * float(
             np.abs(M).max() * np.abs(v).max())
-        skew = float(np.abs(N + N.T).max()) / scale
+        skew = float(np.abs(N + N.T).max()) / max(scale, 1e-300)
         if skew > SKEW:
             note("D005", skew, f"at {_pose(positions)}, Ṁ − 2C is not skew-symmetric "
                  f"(|N + Nᵀ| is {skew:.3g} of |Ṁ| + |C|)")
@@ -197,9 +197,9 @@ def _energy_drift(target: Target) -> Iterator[Finding]:
     if run.drift <= options.drift_limit:
         return
     lower, upper = joint_ranges(target.robot)
-    flown = [name for name, low, high, travel in zip(run.names, lower, upper, run.travel,
-                                                     strict=False)
-             if travel > 10 * max(high - low, 1.0)]
+    ranges = dict(zip(target.robot.names, upper - lower, strict=True))
+    flown = [name for name, travel in zip(run.names, run.travel, strict=True)
+             if travel > 10 * max(ranges[name], 1.0)]
     away = (f"; joints that fly away: {', '.join(flown)} (lock them with --lock)"
             if flown else "")
     yield target.finding(

@@ -47,11 +47,12 @@ def _volume_and_inertia(shape: Geometry) -> tuple[float, np.ndarray, np.ndarray]
 
 
 def check_geometry(target: Target) -> Iterator[Finding]:
-    """G001–G003 for links with primitive shapes and an <inertial>."""
+    """G001–G003 for links with primitive shapes and a valid, plausible <inertial>."""
     for link in target.description.links:
         shapes = _shapes(link)
         if (link.inertial is None or link.inertial.mass < target.options.min_mass
-                or not any(link.inertial.inertia) or not shapes):
+                or not any(link.inertial.inertia) or not shapes
+                or link.name in target.flagged):
             continue
         yield from _link_geometry(target, link, shapes)
 

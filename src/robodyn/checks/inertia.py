@@ -10,6 +10,7 @@ defects are reported as warnings (other tools, and a floating base, still reject
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
@@ -71,7 +72,7 @@ def _link_findings(target: Target, link: Link) -> Iterator[Finding]:
             "J1 + J2 = J3 but never goes below", line, severity)
 
 
-def _body_inertia(target: Target, link: str):  # type: ignore[no-untyped-def]
+def _body_inertia(target: Target, link: str) -> Any:
     """The Pinocchio inertia of a link and all links welded below it, in its frame.
 
     Raises:
@@ -111,6 +112,8 @@ def _moving_bodies(target: Target) -> Iterator[Finding]:
                 "give the links below it their mass and inertia, or make the joint fixed",
                 joint.line)
             continue
+        if any(name in target.flagged for name in target.rigid_body(joint.child)):
+            continue  # a link of this body is invalid: I001–I003 reported it
         try:
             body = _body_inertia(target, joint.child)
         except RuntimeError:  # a tensor Pinocchio refuses: I002 has reported it

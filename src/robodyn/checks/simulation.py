@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robodyn.errors import InputError
 from robodyn.model import RobotModel
 from robodyn.state import configuration
 
@@ -44,19 +45,26 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
 
     model = robot.model
     q = configuration(robot, start)
-    names = robot.names
-    if lock:
-        ids = [model.getJointId(name) for name in lock]
-        model = pin.buildReducedModel(model, ids, q)
-        keep = [i for i, name in enumerate(names) if name not in lock]
-        names = [names[i] for i in keep]
-        q = pin.integrate(model, pin.neutral(model), start[keep])
+    unknown = [name for name in lock if name not in robot.names]
+    if unknown:
+        raise InputError(f"--lock: no moving joint named '{unknown[0]}'",
+                         f"the joints are {', '.join(robot.names)}")
+    free = np.array([joint.name not in lock for joint in robot.joints])
+    names = [name for name, keep in zip(robot.names, free, strict=True) if keep]
     data = model.createData()
     v = np.zeros(model.nv)
     tau = np.zeros(model.nv)
 
     def acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return np.asarray(pin.aba(model, data, q, v, tau))
+        if free.all():
+            return np.asarray(pin.aba(model, data, q, v, tau))
+        # locked joints keep q̇ = q̈ = 0, so the free ones obey M_ff q̈_f = −(C q̇ + g)_f
+        M = np.asarray(pin.crba(model, data, q))
+        M = np.triu(M) + np.triu(M, 1).T
+        bias = np.asarray(pin.nonLinearEffects(model, data, q, v))
+        a = np.zeros(model.nv)
+        a[free] = np.linalg.solve(M[np.ix_(free, free)], -bias[free])
+        return a
 
     def energy(q: np.ndarray, v: np.ndarray) -> tuple[float, float]:
         kinetic = pin.computeKineticEnergy(model, data, q, v)
@@ -70,11 +78,11 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
         q, v = _step(model, acceleration, q, v, dt, integrator)
         kinetic, total = energy(q, v)
         if not np.isfinite(total):
-            return Run(float("inf"), peak, names, np.full(model.nv, np.inf))
+            return Run(float("inf"), peak, names, np.full(int(free.sum()), np.inf))
         peak = max(peak, kinetic)
         drift = max(drift, abs(total - initial))
         travel = np.maximum(travel, np.abs(pin.difference(model, start_q, q)))
-    return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel)
+    return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel[free])
 
 
 def _step(model: object, acceleration: object, q: np.ndarray, v: np.ndarray, dt: float,

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from importlib import import_module
 
+from robodyn.findings import CheckReport
 from robodyn.results import Result
 
 #: Format name -> "module:function" of the renderer of a calculation result.
@@ -20,4 +21,23 @@ def calculation_renderer(name: str) -> Callable[[Result], str]:
     """The function that renders a calculation result in format `name`."""
     module, function = CALCULATION_FORMATS[name].split(":")
     renderer: Callable[[Result], str] = getattr(import_module(module), function)
+    return renderer
+
+
+#: Format name -> "module:function" of the renderer of a check report.
+CHECK_FORMATS = {
+    "text": "robodyn.render.text:render_check_text",
+    "json": "robodyn.render.json:render_check_json",
+    "github": "robodyn.render.github:render_github",
+    "sarif": "robodyn.render.sarif:render_sarif",
+    "junit": "robodyn.render.junit:render_junit",
+    "md": "robodyn.render.markdown:render_check_markdown",
+    "html": "robodyn.render.html:render_check_html",
+}
+
+
+def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
+    """The function that renders a check report in format `name` (given --fail-on)."""
+    module, function = CHECK_FORMATS[name].split(":")
+    renderer: Callable[[CheckReport, str], str] = getattr(import_module(module), function)
     return renderer

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from robodyn.findings import CheckReport
 from robodyn.results import Result
 
 
@@ -47,3 +48,18 @@ def dumps(value: Any, indent: str = "") -> str:
 def render_json(result: Result) -> str:
     """The result as JSON text."""
     return dumps(result_data(result)) + "\n"
+
+
+def check_data(report: CheckReport, fail_on: str) -> dict[str, Any]:
+    """The contract's shape: findings (path, rule, severity, subject, message, hint, line)."""
+    findings = [{"path": f.path, "rule": f.rule, "severity": f.severity.label,
+                 "subject": f.subject, "message": f.message, "hint": f.hint, "line": f.line}
+                for f in report.findings]
+    return {"findings": findings,
+            "summary": {**report.summary(), "fail_on": fail_on,
+                        "exit_code": report.exit_code(fail_on)}}
+
+
+def render_check_json(report: CheckReport, fail_on: str) -> str:
+    """A check report as JSON text."""
+    return dumps(check_data(report, fail_on)) + "\n"

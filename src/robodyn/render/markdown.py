@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from robodyn.checks.rules import RULES
+from robodyn.findings import CheckReport
 from robodyn.render.layout import cells, headings, info_lines
 from robodyn.results import Result, format_number
 
@@ -32,4 +34,21 @@ def render_markdown(result: Result) -> str:
                   "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
         lines += [_row([name] + [format_number(v) for v in matrix[i]])
                   for i, name in enumerate(result.joints[:size])]
+    return "\n".join(lines) + "\n"
+
+
+def render_check_markdown(report: CheckReport, fail_on: str) -> str:
+    """A check report as Markdown: a summary line, then a table of findings per file."""
+    lines = ["## robodyn check", "",
+             f"{report.tally()} (fail on {fail_on}: exit {report.exit_code(fail_on)})"]
+    for path, findings in report.by_file().items():
+        lines += ["", f"### `{_escape(path)}`", ""]
+        if not findings:
+            lines.append("No findings.")
+            continue
+        lines += [_row(["line", "rule", "severity", "subject", "message"]),
+                  "| ---: | --- | --- | --- | --- |"]
+        lines += [_row([str(f.line or ""), f"{f.rule} {RULES[f.rule].name}", f.severity.label,
+                        f.subject or "", f.message + (f" — {f.hint}" if f.hint else "")])
+                  for f in findings]
     return "\n".join(lines) + "\n"

@@ -11,6 +11,8 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any
 
+from robodyn.checks.rules import RULES
+from robodyn.findings import CheckReport
 from robodyn.render.layout import cells, headings, info_lines
 from robodyn.results import Result, format_number
 
@@ -59,3 +61,30 @@ def progress(total: int, description: str) -> Iterator[Callable[[int], None]]:
     with Progress(console=Console(stderr=True), transient=True) as bar:
         task = bar.add_task(description, total=total)
         yield lambda count: bar.advance(task, count)
+
+
+_STYLE = {"error": "bold red", "warning": "yellow", "info": "cyan"}
+
+
+def render_check_text(report: CheckReport, fail_on: str) -> str:
+    """Findings grouped by file, with line, rule, severity, message and hint; a summary."""
+    from rich.text import Text
+
+    buffer = io.StringIO()
+    console = _console(buffer)
+    for path, findings in report.by_file().items():
+        console.print(Text(path, style="bold underline"))
+        if not findings:
+            console.print(Text("  no findings", style="green"))
+        for f in findings:
+            line = Text("  ")
+            line.append(f"{f.line}:" if f.line is not None else "-:", style="dim")
+            line.append(f" {f.rule} ", style="bold")
+            line.append(f.severity.label, style=_STYLE[f.severity.label])
+            line.append(f" {RULES[f.rule].name}: {f.message}")
+            console.print(line)
+            if f.hint:
+                console.print(Text(f"      hint: {f.hint}", style="dim"))
+    console.print(Text(f"checked {report.tally()}; fail on {fail_on}: exit "
+                       f"{report.exit_code(fail_on)}", style="bold"))
+    return buffer.getvalue()

@@ -1,0 +1,54 @@
+"""SARIF 2.1.0, the format of GitHub code scanning and other static-analysis viewers."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from robodyn import __version__
+from robodyn.checks.rules import RULES
+from robodyn.findings import CheckReport, Severity
+from robodyn.render.json import dumps
+
+SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
+_LEVEL = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.INFO: "note"}
+
+
+def _uri(path: str) -> str:
+    """A relative URI where the file is below the working directory, else absolute."""
+    resolved = Path(path).resolve()
+    try:
+        return resolved.relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return resolved.as_uri()
+
+
+def sarif_data(report: CheckReport) -> dict[str, Any]:
+    """The SARIF log as a dict: one run, every rule described, one result per finding."""
+    codes = sorted(RULES)
+    rules = [{"id": code, "name": RULES[code].name,
+              "shortDescription": {"text": RULES[code].summary},
+              "properties": {"family": RULES[code].family},
+              "defaultConfiguration": {"level": _LEVEL[RULES[code].severity]}}
+             for code in codes]
+    results = []
+    for f in report.findings:
+        location: dict[str, Any] = {"artifactLocation": {"uri": _uri(f.path)}}
+        if f.line is not None:
+            location["region"] = {"startLine": f.line}
+        text = f.message + (f" Hint: {f.hint}" if f.hint else "")
+        result: dict[str, Any] = {"ruleId": f.rule, "ruleIndex": codes.index(f.rule),
+                                  "level": _LEVEL[f.severity], "message": {"text": text},
+                                  "locations": [{"physicalLocation": location}]}
+        if f.subject is not None:
+            result["locations"][0]["logicalLocations"] = [{"name": f.subject}]
+        results.append(result)
+    driver = {"name": "robodyn", "version": __version__, "rules": rules,
+              "informationUri": "https://pypi.org/project/robodyn/"}
+    return {"$schema": SCHEMA, "version": "2.1.0",
+            "runs": [{"tool": {"driver": driver}, "results": results}]}
+
+
+def render_sarif(report: CheckReport, fail_on: str) -> str:
+    """A check report as SARIF 2.1.0 JSON text."""
+    return dumps(sarif_data(report)) + "\n"

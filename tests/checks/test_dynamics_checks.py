@@ -1,0 +1,53 @@
+"""Dynamics diagnostics: singular M, gravity sign, energy drift, with the samples clean."""
+
+from __future__ import annotations
+
+import pytest
+from check_support import findings, only
+
+from robodyn.findings import Severity
+from robodyn.samples import samples_dir
+
+
+def test_singular_mass_matrix_names_the_joint(variant):
+    """D002: a point-mass bob on its own axis: the pivot moves no inertia."""
+    path = variant("pendulum", '<origin xyz="0 0 -0.5"/>\n      <mass value="1.0"/>\n      '
+                   '<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>',
+                   '<origin xyz="0 0 0"/>\n      <mass value="1.0"/>\n      '
+                   '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>')
+    (f,) = only(path, "D002")
+    assert f.severity == Severity.ERROR and f.subject == "pivot"
+    assert "not positive definite" in f.message
+
+
+def test_gravity_pointing_up_is_caught_and_explained():
+    """D009: gravity "0 0 9.81" is reported with the reason."""
+    (f,) = only(str(samples_dir() / "ir6.urdf"), "D009", gravity=(0.0, 0.0, 9.81))
+    assert f.severity == Severity.ERROR and "points up" in f.message
+    assert "fall" in f.message
+
+
+def test_explicit_euler_drifts_and_rk4_does_not():
+    """D010: explicit Euler at 10 ms drifts in energy; RK4 at 1 ms conserves it."""
+    path = str(samples_dir() / "two_link_arm.urdf")
+    (f,) = only(path, "D010", integrator="euler", dt=0.01)
+    assert f.severity == Severity.WARNING and "euler simulation" in f.message
+    assert only(path, "D010") == []
+
+
+def test_fast_prismatic_joint_is_named_when_it_flies_away(variant):
+    """D010: an unlimited light joint that flies away is named, with --lock as the fix."""
+    path = variant("scara", '<limit lower="0" upper="0.2" effort="200" velocity="1.1"/>',
+                   '<limit lower="0" upper="0.0001" effort="200" velocity="1.1"/>')
+    (f,) = only(path, "D010", integrator="euler", dt=0.05, duration=3.0, drift_limit=1e-12)
+    assert "joints that fly away: quill" in f.message
+    locked = only(path, "D010", integrator="euler", dt=0.05, duration=3.0, drift_limit=1e-12,
+                  lock=("quill",))
+    assert all("quill" not in finding.message for finding in locked)
+
+
+@pytest.mark.parametrize("robot", ["pendulum", "two_link_arm", "ir6", "scara"])
+def test_identities_hold_on_the_samples(robot):
+    """D001, D004–D008 never fire on valid models (Pinocchio's identities hold)."""
+    rules = {f.rule for f in findings(str(samples_dir() / f"{robot}.urdf"), samples=32)}
+    assert not rules & {"D001", "D002", "D004", "D005", "D006", "D007", "D008", "D009"}

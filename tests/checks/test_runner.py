@@ -1,0 +1,135 @@
+"""Running check over files: structure findings, other files still checked, suppression."""
+
+from __future__ import annotations
+
+import pytest
+from check_support import findings, only
+
+from robodyn.checks.config import load_config
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.rules import RULES, expand
+from robodyn.checks.runner import check_paths, find_urdfs
+from robodyn.errors import InputError
+from robodyn.findings import Severity
+from robodyn.samples import samples_dir
+
+BROKEN = {
+    "malformed.urdf": ("<robot name='r'>\n<link name='a'>\n</robot>", "S002", 3),
+    "entity.urdf": ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY e SYSTEM '
+                    '"file:///etc/passwd">]>\n<robot name="r"><link name="&e;"/></robot>',
+                    "S003", 2),
+    "duplicate.urdf": ("<robot name='r'>\n<link name='a'/>\n<link name='a'/>\n</robot>",
+                       "S004", 3),
+    "text.urdf": ("<robot name='r'>\n<link name='a'>\n<inertial>\n<mass value='heavy'/>\n"
+                  "</inertial></link></robot>", "S005", 4),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN))
+def test_unreadable_files_become_structure_findings(tmp_path, name):
+    """Each broken file gives its structure finding with the right line; no exception."""
+    text, rule, line = BROKEN[name]
+    path = tmp_path / name
+    path.write_text(text)
+    (f,) = findings(str(path))
+    assert (f.rule, f.severity, f.line) == (rule, Severity.ERROR, line)
+    assert "root:" not in f.message  # /etc/passwd is never read
+
+
+def test_every_structure_problem_is_reported_not_just_the_first(tmp_path):
+    """Two bad numbers and a duplicate link: three findings."""
+    path = tmp_path / "many.urdf"
+    path.write_text("<robot name='r'><link name='a'><inertial><mass value='x'/>"
+                    "<inertia ixx='y' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial>"
+                    "</link><link name='a'/></robot>")
+    assert sorted(f.rule for f in findings(str(path))) == ["S004", "S005", "S005"]
+
+
+def test_a_broken_file_does_not_stop_the_others(tmp_path):
+    """check over several files: the missing one is a finding, the good ones are checked."""
+    good = str(samples_dir() / "ir6.urdf")
+    report = check_paths([str(tmp_path / "missing.urdf"), good], CheckOptions())
+    assert report.files[1] == good
+    assert [f.rule for f in report.findings] == ["S001"]
+    assert report.exit_code("error") == 1 and report.exit_code("never") == 0
+
+
+def test_folders_are_searched_for_urdfs():
+    """A folder argument expands to its *.urdf files, sorted."""
+    found = find_urdfs([str(samples_dir())])
+    assert [p.rsplit("/", 1)[-1] for p in found] == sorted(
+        ["ir6.urdf", "pendulum.urdf", "scara.urdf", "two_link_arm.urdf"])
+
+
+def test_robot_without_moving_joint_is_informational(variant):
+    """S007: every joint fixed: an info finding, no error."""
+    path = variant("pendulum", 'type="revolute"', 'type="fixed"')
+    (f,) = [f for f in findings(path) if f.rule.startswith("S")]
+    assert f.rule == "S007" and f.severity == Severity.INFO
+
+
+def test_missing_position_limits(variant):
+    """S008: a revolute joint without lower/upper."""
+    path = variant("pendulum", '<limit lower="-3.14159" upper="3.14159" effort="10" '
+                   'velocity="6"/>', '<limit effort="10" velocity="6"/>')
+    (f,) = only(path, "S008")
+    assert f.subject == "pivot" and f.severity == Severity.WARNING
+
+
+def test_inline_comment_suppresses_a_rule_for_its_element(variant):
+    """<!-- robodyn: ignore U002 --> inside the link silences that rule there only."""
+    path = variant("ir6", '<mass value="2.3"/>',
+                   '<mass value="2300"/><!-- robodyn: ignore U002 -->',
+                   '<mass value="1.2"/>', '<mass value="1200"/>')
+    assert [f.subject for f in only(path, "U002")] == ["wrist_1_link"]
+
+
+def test_comment_before_an_element_suppresses_by_family(variant):
+    """A comment right before <link> applies to it; families work as selectors."""
+    path = variant("ir6", '<link name="forearm_link">',
+                   '<!-- robodyn: ignore units -->\n  <link name="forearm_link">',
+                   '<mass value="2.3"/>', '<mass value="2300"/>')
+    assert only(path, "U002") == []
+
+
+def test_select_and_ignore(variant):
+    """select keeps only the named rules; ignore drops them."""
+    path = variant("ir6", '<mass value="2.3"/>', '<mass value="-2.3"/>')
+    assert {f.rule for f in findings(path, select=frozenset({"I001"}))} == {"I001"}
+    assert only(path, "I001", ignore=frozenset(expand(["inertia"]))) == []
+
+
+def test_per_file_ignores_match_globs(variant):
+    """per-file-ignores apply to matching paths only."""
+    path = variant("ir6", '<mass value="2.3"/>', '<mass value="-2.3"/>')
+    assert only(path, "I001", per_file_ignores={"*/variant.urdf": frozenset({"I001"})}) == []
+    assert only(path, "I001", per_file_ignores={"*/other.urdf": frozenset({"I001"})})
+
+
+def test_expand_selectors():
+    """Codes, prefixes, families and names select rules; an unknown one is refused."""
+    assert expand(["I003"]) == {"I003"}
+    assert expand(["payload"]) == {"P001", "P002", "P003"}
+    assert expand(["triangle-inequality"]) == {"I003"}
+    assert expand(["G"]) == {"G001", "G002", "G003"}
+    with pytest.raises(ValueError):
+        expand(["X999"])
+
+
+def test_config_is_read_and_checked(tmp_path):
+    """[tool.robodyn] keys map to options; unknown keys and rules are input errors."""
+    config = tmp_path / "pyproject.toml"
+    config.write_text('[tool.robodyn]\nselect = ["inertia"]\nfail-on = "warning"\n'
+                      'samples = 4\ndensity-min = 20\n'
+                      'per-file-ignores = { "legacy/*.urdf" = ["U"] }\n')
+    settings = load_config(config)
+    assert settings["select"] == {c for c in RULES if c.startswith("I")}
+    assert settings["fail_on"] == "warning" and settings["samples"] == 4
+    assert settings["density_min"] == 20.0
+    assert settings["per_file_ignores"]["legacy/*.urdf"] == frozenset(expand(["U"]))
+    config.write_text("[tool.robodyn]\nselekt = []\n")
+    with pytest.raises(InputError, match="unknown key 'selekt'"):
+        load_config(config)
+    config.write_text('[tool.robodyn]\nignore = ["Z1"]\n')
+    with pytest.raises(InputError, match="unknown rule"):
+        load_config(config)

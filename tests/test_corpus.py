@@ -1,0 +1,125 @@
+"""The example-robot-data corpus: known defects are reported, clean robots stay quiet.
+
+Also keeps the per-rule counts in docs/rules.md current (`pytest --regenerate`).
+"""
+
+from __future__ import annotations
+
+import collections
+import re
+from pathlib import Path
+
+import pytest
+
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.rules import RULES
+from robodyn.checks.runner import check_paths, find_urdfs
+from robodyn.findings import Severity
+from support import corpus_dir
+
+RULES_DOC = Path(__file__).resolve().parents[1] / "docs" / "rules.md"
+CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kinova.urdf",
+         "so100.urdf", "ur3_robot.urdf", "ur10_robot.urdf", "talos_reduced.urdf",
+         "g1_29dof_rev_1_0.urdf", "a1.urdf", "laikago.urdf", "solo.urdf"]
+#: (file, rule, subject or None) from the measured defects in FIELD_NOTES.md
+KNOWN = [
+    ("ur5_robot.urdf", "U001", "wrist_1_link"),
+    ("ur5_robot.urdf", "U001", "wrist_2_link"),
+    ("ur5_robot.urdf", "U001", "wrist_3_link"),
+    ("simple_humanoid.urdf", "U005", None),
+    ("tiago.urdf", "U005", None),
+    ("romeo.urdf", "I006", None),
+    ("romeo.urdf", "D002", None),
+    ("romeo_laas_small.urdf", "I002", None),
+    ("romeo_small.urdf", "I003", None),
+    ("allegro_left_hand.urdf", "I003", None),
+    ("pr2.urdf", "I003", None),
+    ("icub.urdf", "D003", None),
+    ("go1.urdf", "I003", "base"),
+]
+
+
+@pytest.fixture(scope="module")
+def report():
+    """One check run over the whole corpus, default options."""
+    return check_paths(find_urdfs([str(corpus_dir())]), CheckOptions())
+
+
+def _by_name(report):
+    grouped = collections.defaultdict(list)
+    for path, findings in report.by_file().items():
+        grouped[Path(path).name].extend(findings)
+    return grouped
+
+
+@pytest.mark.parametrize("name, rule, subject", KNOWN)
+def test_known_defect_is_reported(report, name, rule, subject):
+    """Each defect measured in the field notes is found (at its element when named)."""
+    found = [f for f in _by_name(report)[name] if f.rule == rule]
+    assert found, f"{name}: no {rule}"
+    if subject is not None:
+        assert subject in {f.subject for f in found}
+        finding = next(f for f in found if f.subject == subject)
+        assert finding.line is not None
+
+
+def test_welded_defect_is_told_apart(report):
+    """go1's rank-one base tensor is welded to the world: a warning that says so."""
+    (finding,) = [f for f in _by_name(report)["go1.urdf"] if f.subject == "base"]
+    assert finding.severity == Severity.WARNING and "welded to the world" in finding.message
+
+
+@pytest.mark.parametrize("name", CLEAN)
+def test_clean_robot_gets_no_warning(report, name):
+    """Robots with sound mass properties get no warning or error."""
+    noisy = [f"{f.rule} {f.subject}" for f in _by_name(report)[name]
+             if f.severity >= Severity.WARNING]
+    assert noisy == []
+
+
+def test_nothing_crashes_and_every_file_is_reported(report):
+    """All ~69 files are checked in one run; each finding's rule is a known rule."""
+    assert len(report.files) >= 60
+    assert all(f.rule in RULES for f in report.findings)
+
+
+def counts_table(report) -> str:
+    """The Markdown table of findings per rule over the corpus."""
+    per_rule = collections.Counter(f.rule for f in report.findings)
+    files = collections.defaultdict(set)
+    for f in report.findings:
+        files[f.rule].add(Path(f.path).name)
+    quiet = [path for path, fs in report.by_file().items()
+             if not any(f.severity >= Severity.WARNING for f in fs)]
+    noisy_clean = [n for n in CLEAN if any(f.severity >= Severity.WARNING
+                                           for f in _by_name(report)[n])]
+    lines = [f"{len(report.files)} files; {len(quiet)} get no warning or error. Of the "
+             f"{len(CLEAN)} robots known to be clean ({', '.join(CLEAN)}), "
+             f"{len(noisy_clean)} get a warning: a false-alarm rate of "
+             f"{len(noisy_clean) / len(CLEAN):.0%}. All {len(KNOWN)} defects measured in "
+             "FIELD_NOTES are reported.", "",
+             "| rule | findings | files |", "| --- | ---: | ---: |"]
+    lines += [f"| {code} {RULES[code].name} | {per_rule[code]} | {len(files[code])} |"
+              for code in sorted(RULES) if per_rule[code]]
+    return "\n".join(lines)
+
+
+def test_rules_doc_counts_are_current(report, regenerate):
+    """docs/rules.md shows the corpus counts of the current rules."""
+    text = RULES_DOC.read_text(encoding="utf-8")
+    pattern = re.compile(r"(<!-- corpus-counts:start -->\n).*?(<!-- corpus-counts:end -->)",
+                         re.S)
+    current = pattern.sub(lambda m: m.group(1) + counts_table(report) + "\n" + m.group(2),
+                          text)
+    if regenerate:
+        RULES_DOC.write_text(current, encoding="utf-8")
+        return
+    assert text == current
+
+
+@pytest.mark.parametrize("code", sorted(RULES))
+def test_every_rule_is_documented(code):
+    """docs/rules.md has a section for each rule with its code, name and severity."""
+    rule = RULES[code]
+    assert f"### {code} {rule.name} ({rule.severity.label})" in RULES_DOC.read_text(
+        encoding="utf-8")
