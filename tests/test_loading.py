@@ -55,6 +55,14 @@ def test_changed_file_is_parsed_anew(tmp_path, monkeypatch):
     assert load_description(str(urdf)).link("bob").inertial.mass == 1.5
 
 
+def test_cache_is_keyed_by_the_parsing_code(tmp_path, monkeypatch):
+    """A change to robodyn's parsing code gives new cache keys: no stale acceptance."""
+    monkeypatch.setenv("ROBODYN_CACHE_DIR", str(tmp_path))
+    before = loading._cache_file("0" * 64)
+    monkeypatch.setattr(loading, "_parser_digest", lambda: "changed")
+    assert loading._cache_file("0" * 64) != before
+
+
 def test_corrupt_cache_is_ignored(tmp_path, monkeypatch):
     """A cache file that is not valid JSON is ignored and the file parsed."""
     monkeypatch.setenv("ROBODYN_CACHE_DIR", str(tmp_path))

@@ -88,3 +88,24 @@ def test_gravity_is_set_on_the_model():
     """The gravity vector reaches Pinocchio's model."""
     robot = build_model(load_description("pendulum"), gravity=(1.0, 2.0, 3.0))
     np.testing.assert_array_equal(robot.model.gravity.linear, [1.0, 2.0, 3.0])
+
+
+def test_c_level_stderr_is_captured_not_leaked(capfd):
+    """What C code writes to fd 2 inside captured_stderr is held, never printed."""
+    import os
+
+    from robodyn.model import captured_stderr
+
+    with captured_stderr() as said:
+        os.write(2, b"Error:   joint [j]: limit has no effort\n")
+    assert "limit has no effort" in said.read()
+    assert capfd.readouterr().err == ""
+
+
+def test_urdfdom_words_drop_source_locations():
+    """urdfdom's messages reach the user without its C++ file and line."""
+    from robodyn.model import _urdfdom_words
+
+    text = ("Error:   No name given for the robot.\n"
+            "         at line 121 in /project/urdfdom/urdf_parser/src/model.cpp\n")
+    assert _urdfdom_words(text) == "No name given for the robot."

@@ -89,6 +89,11 @@ def test_root_must_be_robot():
      "expected 3 numbers"),
     (LINK.format("a") + LINK.format("b") + joint("j", "a", "b", extra='<axis xyz="1 0 x"/>'),
      "joint 'j': <axis xyz=\"1 0 x\">: 'x' is not a number"),
+    (LINK.format("a") + LINK.format("b") + joint("j", "a", "b", extra='<axis xyz="0 0 0"/>'),
+     "joint 'j': <axis xyz=\"0 0 0\"> has zero length"),
+    (LINK.format("a") + LINK.format("b") + '<joint name="j" type="revolute"><parent link="a"/>'
+     '<child link="b"/><limit lower="-1" upper="1" velocity="1"/></joint>',
+     "joint 'j': <limit> lacks the attribute 'effort'"),
 ])
 def test_structural_problems_are_named(body, message):
     """Each structural defect gives a message naming the element and value."""

@@ -12,6 +12,7 @@ import hashlib
 import json
 import os
 import tempfile
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -180,8 +181,20 @@ def _joint(joint: Any, line: int) -> Joint:
     )
 
 
+@cache
+def _parser_digest() -> str:
+    """A digest of the code that reads and checks URDFs: a change to it empties the cache."""
+    folder = Path(__file__).parent
+    code = hashlib.sha256()
+    for name in ("urdf_xml.py", "loading.py", "description.py"):
+        code.update((folder / name).read_bytes())
+    return code.hexdigest()[:16]
+
+
 def _cache_file(digest: str) -> Path:
-    return Path(cache_dir()) / "descriptions" / f"{digest}-{__version__}-{_CACHE_FORMAT}.json"
+    """Where the description of a file with this digest is cached."""
+    key = f"{digest}-{__version__}-{_CACHE_FORMAT}-{_parser_digest()}"
+    return Path(cache_dir()) / "descriptions" / f"{key}.json"
 
 
 def _read_cache(digest: str, text: str, path: str) -> Description | None:

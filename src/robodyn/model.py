@@ -7,6 +7,11 @@ two can never disagree. Gravity, a payload and rotor inertia (armature) are appl
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -153,13 +158,16 @@ def build_model(
         )
     notes = []
     try:
-        model = pin.buildModelFromXML(description.text, mimic)
+        with captured_stderr() as said:
+            model = pin.buildModelFromXML(description.text, mimic)
         independent_mimic = not mimic
     except (RuntimeError, ValueError) as exc:
         if not mimic or "mimic" not in str(exc):
+            detail = _urdfdom_words(said.read()) or str(exc)
             raise ModelError(
-                f"{description.path}: Pinocchio cannot build the model: {exc}") from exc
-        model = pin.buildModelFromXML(description.text, False)  # Pinocchio's mimic limits
+                f"{description.path}: Pinocchio cannot build the model: {detail}") from exc
+        with captured_stderr():
+            model = pin.buildModelFromXML(description.text, False)  # its mimic limits
         independent_mimic = True
         mimics = [j.name for j in description.joints if j.mimic is not None]
         notes.append(f"Pinocchio cannot couple the mimic joints ({exc}); "
@@ -173,6 +181,45 @@ def build_model(
         _attach_payload(robot, payload)
     robot.data = model.createData()
     return robot
+
+
+def _urdfdom_words(text: str) -> str:
+    """urdfdom's error lines without their source locations, joined with '; '."""
+    import re
+
+    text = re.sub(r"\s+at line \d+ in \S+", "", text)
+    parts = [re.sub(r"^Error:\s*", "", part.strip()) for part in text.splitlines()]
+    return "; ".join(part for part in parts if part)
+
+
+class _Captured:
+    """What a C library wrote to stderr while captured."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+    def read(self) -> str:
+        return self.text
+
+
+@contextlib.contextmanager
+def captured_stderr() -> Iterator[_Captured]:
+    """Capture what C code (urdfdom inside Pinocchio) writes to file descriptor 2.
+
+    Errors reach the user as one robodyn line, with urdfdom's words in it.
+    """
+    captured = _Captured()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.text = sink.read().decode("utf-8", "replace")
 
 
 def _moving_joints(

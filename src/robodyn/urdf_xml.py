@@ -37,8 +37,8 @@ _JOINT_NUMBERS = (
     ("axis", "xyz", 3, False),
     ("limit", "lower", 1, False),
     ("limit", "upper", 1, False),
-    ("limit", "effort", 1, False),
-    ("limit", "velocity", 1, False),
+    ("limit", "effort", 1, True),  # urdfdom, and so Pinocchio, require both
+    ("limit", "velocity", 1, True),
     ("dynamics", "damping", 1, False),
     ("dynamics", "friction", 1, False),
     ("mimic", "multiplier", 1, False),
@@ -189,6 +189,7 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
             problems.append(problem)
         problems.extend(_number_problems(joint, _JOINT_NUMBERS, path))
     for joint in joints.values():
+        problems.extend(_axis_problems(joint, path))
         mimic = joint.find("mimic")
         if mimic is not None and mimic.get("joint") not in joints:
             problems.append(URDFError(
@@ -238,6 +239,23 @@ def _joint_problems(
         return
     joints[name] = joint
     parent_of[ends["child"]] = (name, ends["parent"])
+
+
+def _axis_problems(joint: Any, path: str) -> Iterator[URDFError]:
+    """A moving joint's <axis> must not be the zero vector."""
+    axis = joint.find("axis")
+    if axis is None or joint.get("type") not in ("revolute", "continuous", "prismatic"):
+        return
+    try:
+        values = [float(v) for v in (axis.get("xyz") or "1 0 0").split()]
+    except ValueError:
+        return  # reported as a number problem
+    if len(values) == 3 and not any(values):
+        yield URDFError(path, axis.sourceline,
+                        f"joint '{joint.get('name')}': <axis xyz=\"{axis.get('xyz')}\"> has "
+                        "zero length, so the joint moves along nothing",
+                        "give the unit axis of the joint, e.g. \"0 0 1\"", rule="S005",
+                        subject=joint.get("name"))
 
 
 def _tree_problems(
