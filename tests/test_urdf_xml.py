@@ -83,6 +83,8 @@ def test_root_must_be_robot():
     ('<link name="a"><inertial><mass value="abc"/></inertial></link>',
      "link 'a': <mass value=\"abc\">: 'abc' is not a number"),
     ('<link name="a"><inertial><mass value="nan"/></inertial></link>', "'nan' is not finite"),
+    ('<link name="a"><inertial><mass value="1e300"/></inertial></link>',
+     "1e300 exceeds 1e+12 in magnitude"),
     ('<link name="a"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1"/>'
      '</inertial></link>', "<inertia> lacks the attribute 'ixy'"),
     ('<link name="a"><inertial><origin xyz="0 0"/><mass value="1"/></inertial></link>',
@@ -142,8 +144,7 @@ def test_any_attribute_text_gives_a_clear_problem_or_none(value):
         return
     found = structure_problems(root, "x.urdf")
     try:
-        accepted = len(value.split()) == 1 and float(value) == float(value) and abs(
-            float(value)) != float("inf")
+        accepted = len(value.split()) == 1 and abs(float(value)) <= 1e12
     except ValueError:
         accepted = False
     assert (found == []) == accepted

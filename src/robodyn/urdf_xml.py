@@ -16,6 +16,7 @@ from typing import Any
 from robodyn.errors import URDFError
 
 MAX_BYTES = 64 * 1024 * 1024
+MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) is larger
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
@@ -153,6 +154,12 @@ def _number_problems(owner: Any, specs: tuple, path: str) -> Iterator[URDFError]
                     break
                 if not math.isfinite(value):
                     yield _number_error(owner, element, path, f"{where}: '{field}' is not finite")
+                    break
+                if abs(value) > MAX_MAGNITUDE and element.tag != "limit":  # ±1e16: unlimited
+                    yield _number_error(
+                        owner, element, path, f"{where}: {field} exceeds {MAX_MAGNITUDE:g} in "
+                        "magnitude: no robot has such a number, and it overflows the dynamics",
+                        "write the value in SI units")
                     break
 
 

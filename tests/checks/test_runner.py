@@ -18,6 +18,8 @@ BROKEN = {
     "entity.urdf": ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY e SYSTEM '
                     '"file:///etc/passwd">]>\n<robot name="r"><link name="&e;"/></robot>',
                     "S003", 2),
+    "bomb.urdf": ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY a "lol"><!ENTITY b "&a;&a;&a;'
+                  '&a;&a;&a;&a;&a;">]>\n<robot name="r"><link name="&b;"/></robot>', "S003", 2),
     "duplicate.urdf": ("<robot name='r'>\n<link name='a'/>\n<link name='a'/>\n</robot>",
                        "S004", 3),
     "text.urdf": ("<robot name='r'>\n<link name='a'>\n<inertial>\n<mass value='heavy'/>\n"

@@ -54,6 +54,11 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
     for positions in sample_positions(robot, options.samples, options.seed):
         q = configuration(robot, positions)
         v, a = rng.uniform(-1, 1, (2, n))
+        if not np.isfinite(mass_matrix(robot, positions)).all():
+            yield target.finding(
+                "D002", None, f"at {_pose(positions)}, M(q) overflows to non-finite values: "
+                "the masses, inertias or lengths are absurdly large", _HINTS["D002"])
+            return  # nothing else can be judged on this model
         _mass_matrix_checks(robot, q, positions, note, options.condition_limit)
         energy = pin.computeKineticEnergy(model, data, q, v)
         M = mass_matrix(robot, positions)

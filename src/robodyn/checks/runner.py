@@ -7,6 +7,8 @@ import re
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
+import numpy as np
+
 from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
 from robodyn.checks.geometry import check_geometry
@@ -75,8 +77,9 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
         findings.append(_model_finding(target, exc))
     except RobodynError as exc:
         findings.append(target.finding("S006", None, exc.message, exc.hint or ""))
-    for family in FAMILIES:
-        findings += family(target)
+    with np.errstate(all="ignore"):  # absurd numbers overflow; the rules report them
+        for family in FAMILIES:
+            findings += family(target)
     return findings, _suppressions(description.text.encode(), path)
 
 

@@ -7,13 +7,16 @@ import numpy as np
 from robodyn.model import RobotModel
 
 
+UNLIMITED = 1e3  # [rad] or [m]: wider limits (the ±1e16 idiom) mean "no limit"
+
+
 def joint_ranges(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper position per joint: URDF limits, else ±π rad or ±0.1 m."""
     lower, upper = [], []
     for joint in robot.joints:
         default = 0.1 if joint.prismatic else np.pi
-        low = -default if joint.lower is None else joint.lower
-        high = default if joint.upper is None else joint.upper
+        low = -default if joint.lower is None or joint.lower < -UNLIMITED else joint.lower
+        high = default if joint.upper is None or joint.upper > UNLIMITED else joint.upper
         lower.append(low)
         upper.append(max(high, low))
     return np.array(lower), np.array(upper)
