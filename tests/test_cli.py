@@ -11,6 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
+
 from support import sample
 
 POSE = "0, -90 deg, 90 deg, 0, 0, 0"

@@ -15,6 +15,7 @@ from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import RULES
 from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.findings import Severity
+
 from support import corpus_dir
 
 RULES_DOC = Path(__file__).resolve().parents[1] / "docs" / "rules.md"

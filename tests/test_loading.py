@@ -14,6 +14,7 @@ from robodyn.errors import InputError, RobodynError, URDFError
 from robodyn.loading import load_description
 from robodyn.model import build_model
 from robodyn.samples import sample_robots
+
 from support import corpus_dir, sample
 
 

@@ -8,6 +8,7 @@ import pytest
 from robodyn.errors import InputError, ModelError
 from robodyn.loading import load_description
 from robodyn.model import Payload, build_model, default_payload_frame
+
 from support import corpus_urdf, sample
 
 

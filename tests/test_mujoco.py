@@ -18,6 +18,7 @@ from robodyn.dynamics import (
 )
 from robodyn.loading import load_description
 from robodyn.model import build_model
+
 from support import corpus_urdf, mujoco_model, mujoco_state, sample
 
 mujoco = pytest.importorskip("mujoco")

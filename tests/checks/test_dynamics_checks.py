@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import pytest
-from check_support import findings, only
 
 from robodyn.findings import Severity
 from robodyn.samples import samples_dir
+
+from check_support import findings, only
 
 
 def test_singular_mass_matrix_names_the_joint(variant):

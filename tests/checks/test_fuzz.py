@@ -7,8 +7,9 @@ import re
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from check_support import findings
 from robodyn.samples import samples_dir
+
+from check_support import findings
 
 TEXT = (samples_dir() / "ir6.urdf").read_text()
 NUMBERS = [m.span() for m in re.finditer(r"(?<=[\" ])-?\d+(\.\d+)?(e-?\d+)?(?=[\" ])", TEXT)]

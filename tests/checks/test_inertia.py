@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from check_support import findings, line_of, only
 
 from robodyn.findings import Severity
+
+from check_support import findings, line_of, only
 
 UPPER = '<inertia ixx="0.13279" ixy="0" ixz="0" iyy="0.13279" iyz="0" izz="0.012705"/>'
 

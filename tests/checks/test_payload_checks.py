@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import pytest
-from check_support import only
 
 from robodyn.findings import Severity
 from robodyn.model import Payload
 from robodyn.samples import samples_dir
+
+from check_support import only
 
 SCARA = str(samples_dir() / "scara.urdf")
 

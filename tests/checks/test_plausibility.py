@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from check_support import only
-
 from robodyn.findings import Severity
+
+from check_support import only
 
 FOREARM_MASS = '<mass value="2.3"/>'
 FOREARM = '<inertia ixx="0.0303723" ixy="0" ixz="0" iyy="0.0303723" iyz="0" izz="0.00184"/>'

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from check_support import findings, only
 
 from robodyn.checks.config import load_config
 from robodyn.checks.options import CheckOptions
@@ -12,6 +11,8 @@ from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.errors import InputError
 from robodyn.findings import Severity
 from robodyn.samples import samples_dir
+
+from check_support import findings, only
 
 BROKEN = {
     "malformed.urdf": ("<robot name='r'>\n<link name='a'>\n</robot>", "S002", 3),

@@ -6,7 +6,6 @@ import numpy as np
 
 from robodyn.model import RobotModel
 
-
 UNLIMITED = 1e3  # [rad] or [m]: wider limits (the ±1e16 idiom) mean "no limit"
 
 
