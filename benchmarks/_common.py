@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import statistics
 import subprocess
 import sys
@@ -17,6 +18,15 @@ def corpus_dir() -> Path:
     if not folder.is_dir():
         sys.exit("benchmarks need example-robot-data: pip install '.[test]'")
     return folder
+
+
+def robodyn_executable() -> str:
+    """The robodyn console script beside this interpreter (a pyenv shim adds its own cost)."""
+    script = Path(sys.executable).parent / "robodyn"
+    found = str(script) if script.exists() else shutil.which("robodyn")
+    if found is None:
+        sys.exit("robodyn is not installed: pip install .")
+    return found
 
 
 def time_process(argv: list[str], repeats: int, env: dict | None = None) -> list[float]:

@@ -18,7 +18,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from _common import corpus_dir, median, time_process
+from _common import corpus_dir, median, robodyn_executable, time_process
 
 BARE = """
 import sys
@@ -51,10 +51,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     corpus = str(corpus_dir())
-    script = Path(sys.executable).parent / "robodyn"
-    robodyn = str(script) if script.exists() else shutil.which("robodyn")
-    if robodyn is None:
-        sys.exit("robodyn is not installed")
+    robodyn = robodyn_executable()
     cache = tempfile.mkdtemp(prefix="robodyn-bench-")
     env = {**os.environ, "ROBODYN_CACHE_DIR": cache}
     command = [robodyn, "check", corpus, "--format", "json", "--fail-on", "never"]

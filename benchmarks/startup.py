@@ -14,9 +14,8 @@ import os
 import shutil
 import sys
 import tempfile
-from pathlib import Path
 
-from _common import corpus_dir, median, time_process
+from _common import corpus_dir, median, robodyn_executable, time_process
 
 Q = "0 -0.785 0 -2.356 0 1.571 0.785 0.02"
 BARE = """
@@ -35,11 +34,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=15)
     args = parser.parse_args()
     urdf = str(corpus_dir() / "panda_description" / "urdf" / "panda.urdf")
-    # The console script beside this interpreter (a pyenv shim on PATH adds its own cost).
-    script = Path(sys.executable).parent / "robodyn"
-    robodyn = str(script) if script.exists() else shutil.which("robodyn")
-    if robodyn is None:
-        sys.exit("robodyn is not installed")
+    robodyn = robodyn_executable()
     cache = tempfile.mkdtemp(prefix="robodyn-bench-")
     env = {**os.environ, "ROBODYN_CACHE_DIR": cache}
     command = [robodyn, "gravity", urdf, "--q", Q]

@@ -18,7 +18,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from _common import corpus_dir, median, time_process
+from _common import corpus_dir, median, robodyn_executable, time_process
 
 BARE = """
 import sys
@@ -60,10 +60,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=7)
     args = parser.parse_args()
     urdf = str(corpus_dir() / "panda_description" / "urdf" / "panda.urdf")
-    script = Path(sys.executable).parent / "robodyn"
-    robodyn = str(script) if script.exists() else shutil.which("robodyn")
-    if robodyn is None:
-        sys.exit("robodyn is not installed")
+    robodyn = robodyn_executable()
     folder = Path(tempfile.mkdtemp(prefix="robodyn-bench-"))
     env = {**os.environ, "ROBODYN_CACHE_DIR": str(folder / "cache")}
     trajectory = folder / "trajectory.csv"
