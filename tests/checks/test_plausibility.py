@@ -59,3 +59,27 @@ def test_offsets_in_millimetres(variant):
     path = variant("ir6", '<origin xyz="0 -0.12 0.425"/>', '<origin xyz="0 -120 425"/>')
     (f,) = only(path, "U004")
     assert f.subject == "elbow" and "reads as millimetres (0.44" in f.message
+
+
+def test_power_of_ten_placeholder_on_a_heavy_link(variant):
+    """U005: 1e-3 kg·m² on an 8.4 kg upper arm is a 3 cm box at 3e5 kg/m³: a placeholder."""
+    path = variant("ir6", '<inertia ixx="0.13279" ixy="0" ixz="0" iyy="0.13279" iyz="0" '
+                   'izz="0.012705"/>', '<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" '
+                   'iyz="0" izz="0.001"/>')
+    (f,) = only(path, "U005")
+    assert f.subject == "upper_arm_link" and "placeholder" in f.message
+
+
+def test_a_sphere_has_a_round_isotropic_tensor(variant):
+    """The pendulum's 1 kg, 5 cm bob really has I = 2/5 m r² = 0.001: not a placeholder."""
+    from robodyn.samples import samples_dir
+
+    assert only(str(samples_dir() / "pendulum.urdf"), "U005") == []
+
+
+def test_round_tensor_on_the_welded_base_is_left_alone(variant):
+    """A round but plausible tensor on the base (welded) is not flagged."""
+    path = variant("ir6", '<inertia ixx="0.00895833" ixy="0" ixz="0" iyy="0.00895833" '
+                   'iyz="0" izz="0.01125"/>', '<inertia ixx="0.01" ixy="0" ixz="0" '
+                   'iyy="0.01" iyz="0" izz="0.01"/>')
+    assert only(path, "U005") == []
