@@ -100,11 +100,6 @@ class RobotModel:
         """Per moving joint, whether it is prismatic."""
         return [joint.prismatic for joint in self.joints]
 
-    @property
-    def frames(self) -> list[str]:
-        """The names of the model's frames (links and joints), without duplicates."""
-        return list(dict.fromkeys(frame.name for frame in self.model.frames))
-
     def frame_id(self, name: str) -> int:
         """The Pinocchio index of a frame, preferring the link (body) frame of that name.
 

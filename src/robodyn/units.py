@@ -49,7 +49,6 @@ FORCE = Kind("force", "N", "N", "N, kN")
 MASS = Kind("mass", "kg", "kg", "kg, g")
 INERTIA = Kind("moment of inertia", "kg*m^2", "kg·m²", "kg*m^2")
 POWER = Kind("power", "W", "W", "W, kW")
-TIME = Kind("time", "s", "s", "s, ms")
 NUMBER = Kind("number", "", "", "no unit")
 
 

@@ -18,7 +18,6 @@ from robodyn.findings import Finding
 from robodyn.state import configuration
 
 EXACT = 1e-9  # relative agreement of identities that hold to rounding
-DIFFERENCE = 1e-5  # relative agreement against finite differences
 SKEW = 1e-6  # Ṁ − 2C from RNEA derivatives: rounding accumulates, a real defect is O(1)
 
 
@@ -98,17 +97,6 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
         yield target.finding(rule, subject, message, _HINTS[rule], line)
     yield from _gravity_direction(target)
     yield from _energy_drift(target)
-
-
-def _positions(robot: Any, q: np.ndarray) -> np.ndarray:
-    """User joint positions of a Pinocchio configuration (continuous joints: atan2)."""
-    values = []
-    for joint in robot.joints:
-        if joint.nq == 1:
-            values.append(q[joint.idx_q])
-        else:
-            values.append(np.arctan2(q[joint.idx_q + 1], q[joint.idx_q]))
-    return np.array(values)
 
 
 def _mass_matrix_rate(model: Any, data: Any, q: np.ndarray, v: np.ndarray) -> np.ndarray:
