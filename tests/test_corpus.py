@@ -37,6 +37,7 @@ KNOWN = [
     ("pr2.urdf", "I003", None),
     ("icub.urdf", "D003", None),
     ("go1.urdf", "I003", "base"),
+    ("alex_psyonic_hands.urdf", "I003", "LeftPsyonicAbilityBaseLink"),
 ]
 
 

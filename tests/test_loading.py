@@ -64,6 +64,21 @@ def test_cache_is_keyed_by_the_parsing_code(tmp_path, monkeypatch):
     assert loading._cache_file("0" * 64) != before
 
 
+def test_lenient_load_drops_a_broken_mimic_and_is_never_cached(tmp_path, monkeypatch):
+    """A mimic of a missing joint: strict loads refuse it even after a lenient load."""
+    monkeypatch.setenv("ROBODYN_CACHE_DIR", str(tmp_path / "cache"))
+    urdf = tmp_path / "mimic.urdf"
+    urdf.write_text(sample("two_link_arm").read_text().replace(
+        '<axis xyz="0 -1 0"/>\n    <limit lower="-3.14159" upper="3.14159" effort="20"',
+        '<axis xyz="0 -1 0"/>\n    <mimic joint="ghost"/>\n    <limit lower="-3.14159" '
+        'upper="3.14159" effort="20"'))
+    lenient = load_description(str(urdf), lenient=True)
+    assert lenient.joint("elbow").mimic is None
+    assert not list((tmp_path / "cache").rglob("*.json"))
+    with pytest.raises(URDFError, match="mimics 'ghost', which does not exist"):
+        load_description(str(urdf))
+
+
 def test_corrupt_cache_is_ignored(tmp_path, monkeypatch):
     """A cache file that is not valid JSON is ignored and the file parsed."""
     monkeypatch.setenv("ROBODYN_CACHE_DIR", str(tmp_path))

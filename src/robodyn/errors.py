@@ -37,11 +37,13 @@ class URDFError(InputError):
         hint: what to do about it.
         rule: the check rule it is a finding of (structure family).
         subject: the link or joint concerned, or None.
+        fatal: whether the description cannot be built at all (False: `check` can go on
+            without the offending element, e.g. a mimic of a joint that does not exist).
     """
 
     def __init__(
         self, path: str, line: int | None, message: str, hint: str | None = None,
-        rule: str = "S004", subject: str | None = None,
+        rule: str = "S004", subject: str | None = None, fatal: bool = True,
     ) -> None:
         where = path if line is None else f"{path}:{line}"
         super().__init__(f"{where}: {message}", hint)
@@ -50,6 +52,7 @@ class URDFError(InputError):
         self.detail = message
         self.rule = rule
         self.subject = subject
+        self.fatal = fatal
 
 
 class ModelError(RobodynError):

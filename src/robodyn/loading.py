@@ -26,12 +26,15 @@ from robodyn.urdf_xml import parse_xml, read_bytes, structure_problems
 _CACHE_FORMAT = 1
 
 
-def load_description(robot: str, *, use_cache: bool = True) -> Description:
+def load_description(robot: str, *, use_cache: bool = True,
+                     lenient: bool = False) -> Description:
     """Load the URDF a ROBOT argument names (a path or a bundled robot's name).
 
     Args:
         robot: a path to a .urdf file or the name of a bundled sample robot.
         use_cache: whether to use the on-disk cache of parsed descriptions.
+        lenient: accept problems that leave the description usable (a mimic of a missing
+            joint: the mimic is dropped). Such descriptions are never cached.
 
     Returns:
         The checked description.
@@ -51,18 +54,26 @@ def load_description(robot: str, *, use_cache: bool = True) -> Description:
     use_cache = use_cache and not os.environ.get("ROBODYN_NO_CACHE")
     if use_cache and (cached := _read_cache(digest, text, shown)) is not None:
         return cached
-    description = parse_description(data, text, shown, digest)
-    if use_cache:
+    description, flawless = parse_description(data, text, shown, digest, lenient=lenient)
+    if use_cache and flawless:
         _write_cache(description)
     return description
 
 
-def parse_description(data: bytes, text: str, path: str, digest: str) -> Description:
-    """Parse and check URDF bytes, and convert them with yourdfpy (no cache)."""
+def parse_description(data: bytes, text: str, path: str, digest: str,
+                      lenient: bool = False) -> tuple[Description, bool]:
+    """Parse and check URDF bytes, and convert them with yourdfpy (no cache).
+
+    Returns:
+        The description, and whether the file had no problem at all.
+    """
     root = parse_xml(data, path)
     problems = structure_problems(root, path)
-    if problems:
-        raise problems[0]
+    if problems and not (lenient and all(not p.fatal for p in problems)):
+        raise next(p for p in problems if p.fatal or not lenient)
+    for problem in problems:  # non-fatal: a mimic of a missing joint
+        joint = next(j for j in root.iterfind("joint") if j.get("name") == problem.subject)
+        joint.remove(joint.find("mimic"))
     from yourdfpy import URDF
 
     try:
@@ -88,7 +99,7 @@ def parse_description(data: bytes, text: str, path: str, digest: str) -> Descrip
     joints = tuple(_joint(joint, lines[("joint", joint.name)]) for joint in robot.joints)
     children = {joint.child for joint in joints}
     root_link = next(link.name for link in links if link.name not in children)
-    return Description(robot.name, path, digest, links, joints, root_link, text)
+    return Description(robot.name, path, digest, links, joints, root_link, text), not problems
 
 
 def _pose(matrix: Any) -> Pose:

@@ -202,7 +202,8 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
             problems.append(URDFError(
                 path, mimic.sourceline,
                 f"joint '{joint.get('name')}' mimics '{mimic.get('joint')}', which does not exist",
-                subject=joint.get("name"),
+                "name an existing joint, or remove the <mimic>", subject=joint.get("name"),
+                fatal=False,
             ))
     if links and not problems:
         problems.extend(_tree_problems(links, parent_of, path))

@@ -48,6 +48,15 @@ def test_every_structure_problem_is_reported_not_just_the_first(tmp_path):
     assert sorted(f.rule for f in findings(str(path))) == ["S004", "S005", "S005"]
 
 
+def test_a_broken_mimic_is_reported_and_the_rest_checked(variant):
+    """S004 for a mimic of a missing joint, and the links are still judged."""
+    path = variant("ir6", '<joint name="wrist_3" type="continuous">',
+                   '<joint name="wrist_3" type="continuous">\n    <mimic joint="ghost"/>',
+                   '<mass value="2.3"/>', '<mass value="-2.3"/>')
+    rules = {(f.rule, f.subject) for f in findings(path)}
+    assert ("S004", "wrist_3") in rules and ("I001", "forearm_link") in rules
+
+
 def test_a_broken_file_does_not_stop_the_others(tmp_path):
     """check over several files: the missing one is a finding, the good ones are checked."""
     good = str(samples_dir() / "ir6.urdf")

@@ -60,15 +60,21 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     from robodyn.loading import load_description
     from robodyn.model import build_model
 
+    findings: list[Finding] = []
     try:
         description = load_description(path)
     except URDFError as exc:
-        return _structure_findings(exc), {}
+        problems = _structure_problems(exc)
+        findings = [Finding(p.path, p.rule, RULES[p.rule].severity, p.subject, p.detail,
+                            p.hint or "", p.line) for p in problems]
+        if any(p.fatal for p in problems):
+            return findings, {}
+        description = load_description(path, lenient=True)  # check the rest of the file
     except InputError as exc:
         return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
                         exc.hint or "")], {}
     target = Target(path, description, None, options)
-    findings = list(_limit_findings(target))
+    findings += _limit_findings(target)
     try:
         # Every joint independent: Pinocchio's energy algorithms refuse mimic joints, and
         # each mimic joint's own body is then checked too.
@@ -83,19 +89,17 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     return findings, _suppressions(description.text.encode(), path)
 
 
-def _structure_findings(error: URDFError) -> list[Finding]:
+def _structure_problems(error: URDFError) -> list[URDFError]:
     """Every structural problem of a file that does not load (not just the first)."""
     from robodyn.urdf_xml import parse_xml, read_bytes, structure_problems
 
-    problems = [error]
-    if error.rule in ("S004", "S005"):
-        try:
-            root = parse_xml(read_bytes(Path(error.path)), error.path)
-            problems = structure_problems(root, error.path) or [error]
-        except URDFError:
-            pass
-    return [Finding(p.path, p.rule, RULES[p.rule].severity, p.subject, p.detail,
-                    p.hint or "", p.line) for p in problems]
+    if error.rule not in ("S004", "S005"):
+        return [error]
+    try:
+        root = parse_xml(read_bytes(Path(error.path)), error.path)
+    except URDFError:
+        return [error]
+    return structure_problems(root, error.path) or [error]
 
 
 def _model_finding(target: Target, error: ModelError) -> Finding:
