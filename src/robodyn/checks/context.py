@@ -12,6 +12,9 @@ from robodyn.description import Description, Joint, Link
 from robodyn.findings import Finding, Severity
 from robodyn.model import RobotModel
 
+_INVALID = {"I001", "I002", "I003"}
+_FLAGGING = _INVALID | {"U001", "U002", "U003", "U004", "U005", "U006"}
+
 
 @dataclass
 class Target:
@@ -29,16 +32,20 @@ class Target:
     robot: RobotModel | None
     options: CheckOptions
     flagged: set[str] = field(default_factory=set)
+    invalid: set[str] = field(default_factory=set)
 
     def finding(self, rule: str, subject: str | None, message: str, hint: str = "",
                 line: int | None = None, severity: Severity | None = None) -> Finding:
         """A finding of `rule` (its default severity unless given).
 
-        A link with an inertia (I001–I003) or units (U001–U005) finding is marked
-        flagged, so that later rules do not report the same defect again.
+        A link with an inertia (I001–I003) or units (U001–U006) finding is marked
+        flagged, so that later rules do not report the same defect again; one with an
+        I001–I003 finding is also marked invalid (the model is then not physical).
         """
-        if subject is not None and rule[0] in "IU" and rule[1:] <= "005" and rule != "I004":
+        if subject is not None and rule in _FLAGGING:
             self.flagged.add(subject)
+            if rule in _INVALID:
+                self.invalid.add(subject)
         return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
                        hint, line)
 

@@ -92,11 +92,14 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
             note("D008", drift, f"at {_pose(positions)}, with gravity off a robot at rest "
                  f"accelerates ({drift:.3g} rad/s² or m/s²)")
         _gradient_check(robot, q, positions, g, note)
+    if target.invalid:  # identities of physical models say nothing about invalid inertias
+        worst = {rule: entry for rule, entry in worst.items() if rule in ("D002", "D003")}
     for rule, (_, message, subject) in worst.items():
         line = None if subject is None else target.description.joint(subject).line
         yield target.finding(rule, subject, message, _HINTS[rule], line)
     yield from _gravity_direction(target)
-    yield from _energy_drift(target)
+    if "D002" not in worst and not target.invalid:  # no simulation of a singular model
+        yield from _energy_drift(target)
 
 
 def _mass_matrix_rate(model: Any, data: Any, q: np.ndarray, v: np.ndarray) -> np.ndarray:
