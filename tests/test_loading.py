@@ -112,6 +112,16 @@ def test_bad_files_raise_urdf_errors(tmp_path, content, message):
     assert str(urdf) in str(caught.value)
 
 
+def test_declared_latin1_encoding_is_honoured(tmp_path):
+    """A file declaring ISO-8859-1 loads like its UTF-8 twin."""
+    text = sample("pendulum").read_text().replace('<?xml version="1.0"?>',
+                                                  '<?xml version="1.0" encoding="ISO-8859-1"?>')
+    urdf = tmp_path / "latin1.urdf"
+    urdf.write_bytes(text.replace("A one-link", "A one-link \u00e9").encode("latin-1"))
+    assert load_description(str(urdf)).joint("pivot") == load_description("pendulum").joint(
+        "pivot")
+
+
 def test_directory_and_oversized_file_are_refused(tmp_path, monkeypatch):
     """A folder is not a file; a file past the size limit is refused before reading."""
     with pytest.raises(URDFError, match="not a file"):

@@ -46,10 +46,7 @@ def load_description(robot: str, *, use_cache: bool = True,
     path = resolve_robot(robot)
     data = read_bytes(path)
     shown = robot if Path(robot).exists() else str(path)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise URDFError(shown, None, f"not UTF-8 text (byte {exc.start})") from exc
+    text = _decode(data, shown)
     digest = hashlib.sha256(data).hexdigest()
     use_cache = use_cache and not os.environ.get("ROBODYN_NO_CACHE")
     if use_cache and (cached := _read_cache(digest, text, shown)) is not None:
@@ -58,6 +55,25 @@ def load_description(robot: str, *, use_cache: bool = True,
     if use_cache and flawless:
         _write_cache(description)
     return description
+
+
+def _decode(data: bytes, path: str) -> str:
+    """The file's text: UTF-8, or the encoding its XML declaration names."""
+    import re
+
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        declared = re.match(rb"""\s*<\?xml[^>]*encoding=["']([A-Za-z0-9._-]+)["']""", data)
+        if declared is None:
+            raise URDFError(path, None, f"not UTF-8 text (byte {exc.start})", rule="S001",
+                            hint="save the file as UTF-8, or declare its encoding") from exc
+        encoding = declared.group(1).decode("ascii")
+        try:
+            return data.decode(encoding)
+        except (LookupError, UnicodeDecodeError) as error:
+            raise URDFError(path, 1, f"neither UTF-8 nor its declared encoding {encoding}",
+                            rule="S001") from error
 
 
 def parse_description(data: bytes, text: str, path: str, digest: str,
