@@ -232,9 +232,10 @@ def test_wrench_references_agree_when_transformed(rng):
                                                           "local-world-aligned"))).max() > 1e-3
 
 
-def test_jacobian_of_unknown_frame_lists_links(arm):
-    """An unknown frame is an input error that names the links that exist."""
-    with pytest.raises(InputError, match=r"no frame named 'hand'.*link1, link2"):
+def test_jacobian_of_unknown_frame_lists_frames(arm):
+    """An unknown frame is an input error that names the frames: links, then joints."""
+    with pytest.raises(InputError, match=r"no frame named 'hand'.*the frames are base, link1, "
+                                         r"link2, tip, shoulder, elbow, tip_joint"):
         frame_jacobian(arm, np.zeros(2), "hand", "local")
 
 

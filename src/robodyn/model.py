@@ -104,13 +104,14 @@ class RobotModel:
         """The Pinocchio index of a frame, preferring the link (body) frame of that name.
 
         Raises:
-            InputError: no such frame; lists the links.
+            InputError: no such frame; lists the frames that exist (links, then joints).
         """
         import pinocchio as pin
 
         if not self.model.existFrame(name):
-            links = [link.name for link in self.description.links]
-            raise InputError(f"no frame named '{name}'", f"the links are {', '.join(links)}")
+            frames = [link.name for link in self.description.links] + [
+                joint.name for joint in self.description.joints]
+            raise InputError(f"no frame named '{name}'", f"the frames are {', '.join(frames)}")
         if self.model.existFrame(name, pin.FrameType.BODY):
             return int(self.model.getFrameId(name, pin.FrameType.BODY))
         return int(self.model.getFrameId(name))

@@ -99,5 +99,6 @@ def test_joint_moving_no_mass_is_an_error_at_the_joint(variant):
                    'izz="0"/>')
     (f,) = only(path, "I006")
     assert f.severity == Severity.ERROR and f.subject == "wrist_3"
+    assert "tool0 has no <inertial>" in f.message
     assert f.line == line_of(path, '<joint name="wrist_3"')
     assert only(path, "D002") or only(path, "D003")  # and the model says so too

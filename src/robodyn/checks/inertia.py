@@ -106,9 +106,12 @@ def _moving_bodies(target: Target) -> Iterator[Finding]:
         subtree = list(target.subtree(joint.child))
         child = description.link(joint.child)
         if sum(target.mass(name) for name in subtree) <= 0:
+            bare = [name for name in subtree if description.link(name).inertial is None]
+            why = (f" ({', '.join(bare)} {'has' if len(bare) == 1 else 'have'} no <inertial>)"
+                   if bare else "")
             yield target.finding(
                 "I006", joint.name, f"joint '{joint.name}' ({joint.type}) moves links "
-                f"{', '.join(subtree)} with no mass at all: the mass matrix is singular",
+                f"{', '.join(subtree)} with no mass at all{why}: the mass matrix is singular",
                 "give the links below it their mass and inertia, or make the joint fixed",
                 joint.line)
             continue
