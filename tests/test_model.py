@@ -110,3 +110,15 @@ def test_urdfdom_words_drop_source_locations():
     text = ("Error:   No name given for the robot.\n"
             "         at line 121 in /project/urdfdom/urdf_parser/src/model.cpp\n")
     assert _urdfdom_words(text) == "No name given for the robot."
+
+
+def test_too_many_moving_joints_is_a_clear_error(tmp_path):
+    """Pinocchio's data grows as n³: more than 150 moving joints is refused, not swapped."""
+    links = "".join(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" '
+                    f'ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>' for i in range(152))
+    joints = "".join(f'<joint name="j{i}" type="continuous"><parent link="l{i}"/>'
+                     f'<child link="l{i + 1}"/></joint>' for i in range(151))
+    urdf = tmp_path / "snake.urdf"
+    urdf.write_text(f'<robot name="snake">{links}{joints}</robot>')
+    with pytest.raises(ModelError, match="has 151 moving joints; robodyn models at most 150"):
+        build_model(load_description(str(urdf)))

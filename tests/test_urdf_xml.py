@@ -148,3 +148,12 @@ def test_any_attribute_text_gives_a_clear_problem_or_none(value):
     except ValueError:
         accepted = False
     assert (found == []) == accepted
+
+
+def test_huge_robots_are_refused_quickly():
+    """More links than any robot has is refused before Pinocchio sees the file."""
+    body = "".join(LINK.format(f"l{i}") for i in range(2001))
+    start = time.perf_counter()
+    (problem,) = structure_problems(parse_xml(robot(body), "x.urdf"), "x.urdf")
+    assert "2001 links; robodyn reads at most 2000" in str(problem)
+    assert time.perf_counter() - start < 5.0

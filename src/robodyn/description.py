@@ -8,6 +8,7 @@ exact text it was built from, from which the Pinocchio model is built too.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -154,13 +155,21 @@ class Description:
     root: str
     text: str = field(default="", repr=False, compare=False)
 
+    @cached_property
+    def _links(self) -> dict[str, Link]:
+        return {link.name: link for link in self.links}
+
+    @cached_property
+    def _joints(self) -> dict[str, Joint]:
+        return {joint.name: joint for joint in self.joints}
+
     def link(self, name: str) -> Link:
         """The link of that name."""
-        return next(link for link in self.links if link.name == name)
+        return self._links[name]
 
     def joint(self, name: str) -> Joint:
         """The joint of that name."""
-        return next(joint for joint in self.joints if joint.name == name)
+        return self._joints[name]
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready form (without the text)."""

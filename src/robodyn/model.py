@@ -20,6 +20,7 @@ import numpy as np
 from robodyn.description import Description
 from robodyn.errors import InputError, ModelError
 
+MAX_JOINTS = 150  # Pinocchio's data grows ~ n³: 300 joints take 1.8 GB, 1000 exhaust 24 GB
 STANDARD_GRAVITY = (0.0, 0.0, -9.81)  # Pinocchio's and MuJoCo's default
 
 
@@ -144,6 +145,12 @@ def build_model(
     """
     import pinocchio as pin
 
+    moving = sum(joint.type != "fixed" for joint in description.joints)
+    if moving > MAX_JOINTS:
+        raise ModelError(
+            f"{description.path}: robot '{description.name}' has {moving} moving joints; "
+            f"robodyn models at most {MAX_JOINTS} (Pinocchio's data for 300 already needs "
+            "about 2 GB)", "split the description, or fix the joints you do not need")
     unsupported = [j for j in description.joints if j.type in ("floating", "planar")]
     if unsupported:
         joint = unsupported[0]

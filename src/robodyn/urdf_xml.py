@@ -16,6 +16,7 @@ from typing import Any
 from robodyn.errors import URDFError
 
 MAX_BYTES = 64 * 1024 * 1024
+MAX_LINKS = 2000  # real robots have a few hundred; Pinocchio's parser slows superlinearly
 MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) is larger
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
@@ -171,6 +172,10 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
     targets; every numeric attribute robodyn reads.
     """
     problems: list[URDFError] = []
+    count = sum(1 for _ in root.iterfind("link"))
+    if count > MAX_LINKS:
+        return [URDFError(path, root.sourceline, f"the robot has {count} links; robodyn reads "
+                          f"at most {MAX_LINKS}", "split the description")]
     if not root.get("name"):
         problems.append(URDFError(path, root.sourceline, "<robot> has no name attribute"))
     links: dict[str, Any] = {}

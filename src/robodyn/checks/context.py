@@ -86,14 +86,22 @@ class Target:
             yield name
             stack.extend(self.children.get(name, []))
 
+    @cached_property
+    def fixed_below(self) -> dict[str, list[Joint]]:
+        """Link name → the fixed joints hanging from it."""
+        below: dict[str, list[Joint]] = {}
+        for joint in self.description.joints:
+            if joint.type == "fixed":
+                below.setdefault(joint.parent, []).append(joint)
+        return below
+
     def rigid_body(self, link: str) -> Iterator[str]:
         """A link and the links welded to it by fixed joints below it."""
         stack = [link]
         while stack:
             name = stack.pop()
             yield name
-            stack.extend(j.child for j in self.description.joints
-                         if j.parent == name and j.type == "fixed")
+            stack.extend(j.child for j in self.fixed_below.get(name, []))
 
     def mass(self, link: str) -> float:
         """The mass of one link [kg] (0 without <inertial>)."""

@@ -90,10 +90,9 @@ def _body_inertia(target: Target, link: str) -> Any:
             total += placement.act(pin.Inertia(
                 inertial.mass, np.asarray(inertial.origin.xyz),
                 rotation @ inertial.tensor() @ rotation.T))
-        for joint in target.description.joints:
-            if joint.parent == name and joint.type == "fixed":
-                offset = pin.SE3(joint.origin.rotation(), np.asarray(joint.origin.xyz))
-                stack.append((joint.child, placement * offset))
+        for joint in target.fixed_below.get(name, []):
+            offset = pin.SE3(joint.origin.rotation(), np.asarray(joint.origin.xyz))
+            stack.append((joint.child, placement * offset))
     return total
 
 
