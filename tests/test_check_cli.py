@@ -101,8 +101,9 @@ def test_junit_counts_failures(defective):
 def test_markdown_summary(defective):
     """md: a summary line and a table row per finding."""
     text = check(defective, "--format", "md").stdout
-    assert text.startswith("## robodyn check") and "| I003 triangle-inequality | error |" \
-        in text.replace("| 30 ", "|").replace(" | upper_arm_link", "")
+    assert text.startswith("## robodyn check")
+    rows = [line for line in text.splitlines() if "| I003 triangle-inequality |" in line]
+    assert len(rows) == 1 and "| error | upper_arm_link |" in rows[0]
 
 
 def _evil_urdf(tmp_path):

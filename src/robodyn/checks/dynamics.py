@@ -53,14 +53,14 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
     for positions in sample_positions(robot, options.samples, options.seed):
         q = configuration(robot, positions)
         v, a = rng.uniform(-1, 1, (2, n))
-        if not np.isfinite(mass_matrix(robot, positions)).all():
+        M = mass_matrix(robot, positions)
+        if not np.isfinite(M).all():
             yield target.finding(
                 "D002", None, f"at {_pose(positions)}, M(q) overflows to non-finite values: "
                 "the masses, inertias or lengths are absurdly large", _HINTS["D002"])
             return  # nothing else can be judged on this model
-        _mass_matrix_checks(robot, q, positions, note, options.condition_limit)
+        _mass_matrix_checks(robot, q, positions, M, note, options.condition_limit)
         energy = pin.computeKineticEnergy(model, data, q, v)
-        M = mass_matrix(robot, positions)
         quadratic = 0.5 * v @ M @ v
         if not energy > 0 or abs(energy - quadratic) > EXACT * max(abs(quadratic), 1e-12):
             note("D004", abs(energy - quadratic), f"at {_pose(positions)}, ½ q̇ᵀ M q̇ = "
@@ -114,9 +114,9 @@ def _mass_matrix_rate(model: Any, data: Any, q: np.ndarray, v: np.ndarray) -> np
     return np.column_stack(columns)
 
 
-def _mass_matrix_checks(robot: Any, q: np.ndarray, positions: np.ndarray, note: Any,
-                        condition_limit: float) -> None:
-    """D001 (M from RNEA columns symmetric, equal to CRBA), D002 (Cholesky), D003."""
+def _mass_matrix_checks(robot: Any, q: np.ndarray, positions: np.ndarray, M: np.ndarray,
+                        note: Any, condition_limit: float) -> None:
+    """D001 (M from RNEA columns symmetric, equal to CRBA's M), D002 (Cholesky), D003."""
     import pinocchio as pin
 
     model, data = robot.model, robot.data
@@ -124,7 +124,6 @@ def _mass_matrix_checks(robot: Any, q: np.ndarray, positions: np.ndarray, note: 
     g = np.array(pin.rnea(model, data, q, np.zeros(n), np.zeros(n)))
     columns = np.column_stack([np.array(pin.rnea(model, data, q, np.zeros(n), e)) - g
                                for e in np.eye(n)])
-    M = mass_matrix(robot, positions)
     asymmetry = _relative(columns, columns.T)
     mismatch = _relative(columns, M)
     if max(asymmetry, mismatch) > EXACT:
