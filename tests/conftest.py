@@ -24,7 +24,7 @@ def rng() -> np.random.Generator:
 
 
 @pytest.fixture(autouse=True)
-def private_cache(tmp_path_factory, monkeypatch):  # type: ignore[no-untyped-def]
-    """Each test session caches parsed descriptions in its own folder."""
-    folder = tmp_path_factory.getbasetemp() / "robodyn-cache"
-    monkeypatch.setenv("ROBODYN_CACHE_DIR", str(folder))
+def elsewhere(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
+    """Each test runs in its own empty folder: nothing it (or MuJoCo's log) writes lands
+    in the source tree, and no pyproject.toml of the checkout configures check."""
+    monkeypatch.chdir(tmp_path)

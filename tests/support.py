@@ -9,7 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robodyn.samples import samples_dir
+from robodyn.io.samples import samples_dir
+
+
+def normalized(text: str) -> str:
+    """Output with the versions of robodyn and Pinocchio blanked, for golden files."""
+    return re.sub(r"(robodyn|pinocchio)(\W{1,4})\d+\.\d+\.\d+", r"\1\2X", text)
 
 
 def corpus_dir() -> Path:

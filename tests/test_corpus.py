@@ -35,7 +35,7 @@ KNOWN = [
     ("romeo_small.urdf", "I003", None),
     ("allegro_left_hand.urdf", "I003", None),
     ("pr2.urdf", "I003", None),
-    ("icub.urdf", "D003", None),
+    ("icub.urdf", "I004", "r_lower_leg"),  # zeroed leg tensors: point masses
     ("go1.urdf", "I003", "base"),
     ("alex_psyonic_hands.urdf", "I003", "LeftPsyonicAbilityBaseLink"),
 ]
@@ -69,6 +69,14 @@ def test_welded_defect_is_told_apart(report):
     """go1's rank-one base tensor is welded to the world: a warning that says so."""
     (finding,) = [f for f in _by_name(report)["go1.urdf"] if f.subject == "base"]
     assert finding.severity == Severity.WARNING and "welded to the world" in finding.message
+
+
+def test_point_mass_tensors_are_warnings_not_errors(report):
+    """iCub's "zeroed" tensors (±1e-35…4e-18 kg·m²) are point masses: warnings, no error."""
+    findings = _by_name(report)["icub.urdf"]
+    assert not [f for f in findings if f.severity == Severity.ERROR]
+    assert {"r_hip_pitch", "r_knee", "r_ankle_pitch", "neck_yaw"} <= {
+        f.message.split("'")[1] for f in findings if f.rule == "I004"}
 
 
 @pytest.mark.parametrize("name", CLEAN)

@@ -12,6 +12,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
+from support import normalized
+
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 BLOCK = re.compile(r"```console\n(.*?)```", re.S)
@@ -62,7 +64,7 @@ def test_readme_examples_show_their_real_output(in_scratch_copy, regenerate):
         README.write_text(BLOCK.sub(fill, text), encoding="utf-8")
         return
     for command, shown in cases:
-        assert run_example(command) == shown, command
+        assert normalized(run_example(command)) == normalized(shown), command
 
 
 def test_readme_first_screen_has_install_run_and_test_commands():

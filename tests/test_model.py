@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from robodyn.end_effector import end_effector
 from robodyn.errors import InputError, ModelError
-from robodyn.loading import load_description
-from robodyn.model import Payload, build_model, default_payload_frame
+from robodyn.io.loading import load_description
+from robodyn.model import Payload, build_model
 
 from support import corpus_urdf, sample
 
@@ -18,7 +19,7 @@ def _variant(tmp_path, name, old, new):
     text = sample(name).read_text()
     assert old in text
     path.write_text(text.replace(old, new))
-    return load_description(str(path), use_cache=False)
+    return load_description(str(path))
 
 
 def test_continuous_joint_counts_once_though_pinocchio_stores_two():
@@ -37,13 +38,16 @@ def test_mimic_joint_is_driven_not_counted():
     assert robot.notes == []
 
 
-def test_mimic_that_pinocchio_cannot_couple_becomes_independent_with_a_note():
-    """romeo's mimic joints defeat Pinocchio's coupling: independent joints, said so."""
+def test_mimic_joints_pinocchio_cannot_couple_are_coupled_by_robodyn():
+    """romeo's mimic joints defeat Pinocchio's parser; robodyn couples them through G."""
     path = corpus_urdf("romeo_description/urdf/romeo.urdf")
     robot = build_model(load_description(str(path)))
     mimics = [j.name for j in robot.description.joints if j.mimic is not None]
-    assert mimics and set(mimics) <= set(robot.names)
-    assert "computed as independent joints" in robot.notes[0]
+    assert mimics and not set(mimics) & set(robot.names)
+    assert {m.name for m in robot.mimics} == set(mimics)
+    for mimic in robot.mimics:
+        urdf = robot.description.joint(mimic.name).mimic
+        assert robot.coupling[mimic.idx_v, mimic.driver] == pytest.approx(urdf.multiplier)
 
 
 def test_floating_joint_is_refused_clearly(tmp_path):
@@ -61,10 +65,10 @@ def test_robot_without_moving_joint_is_refused(tmp_path):
         build_model(description)
 
 
-def test_default_payload_frame_is_the_deepest_link():
-    """The payload goes to the end of the longest chain: tool0 on both arms."""
-    assert default_payload_frame(build_model(load_description("ir6"))) == "tool0"
-    assert default_payload_frame(build_model(load_description("scara"))) == "tool0"
+def test_default_payload_frame_is_the_tool_flange():
+    """The payload goes to the frame named like a tool: tool0 on both arms."""
+    assert end_effector(load_description("ir6")) == "tool0"
+    assert end_effector(load_description("scara")) == "tool0"
 
 
 def test_payload_on_the_fixed_base_is_refused():
@@ -81,7 +85,7 @@ def test_payload_on_unknown_frame_lists_links():
 
 def test_armature_for_unknown_joint_is_refused():
     """Rotor inertia for a joint that does not move is an input error listing joints."""
-    with pytest.raises(InputError, match="'flange', which is not a moving joint"):
+    with pytest.raises(InputError, match="--rotors: no moving joint named 'flange'"):
         build_model(load_description("ir6"), armature={"flange": 0.1})
 
 

@@ -13,6 +13,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
+from support import normalized
+
 REPORTS = Path(__file__).resolve().parents[1] / "reports"
 UPRIGHT = "0, -90 deg, 90 deg, 0, 0, 0"
 
@@ -43,7 +45,7 @@ def test_report_is_current(name, regenerate):
     path = REPORTS / name
     if regenerate:
         path.write_text(text, encoding="utf-8")
-    assert path.read_text(encoding="utf-8") == text
+    assert normalized(path.read_text(encoding="utf-8")) == normalized(text)
 
 
 def test_every_report_has_a_command():

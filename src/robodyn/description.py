@@ -1,13 +1,13 @@
 """A robot description: what a URDF says, as frozen dataclasses of SI floats.
 
 Every element keeps the line it came from, so findings and errors can point at it.
-A description is built once per file (see `loading.load_description`) and carries the
-exact text it was built from, from which the Pinocchio model is built too.
+A description is built once per file (see `io.loading.load_description`) and carries
+the exact text it was built from, from which the Pinocchio model is built too.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -104,7 +104,7 @@ class Joint:
     Attributes:
         name, type, parent, child: as in the URDF.
         origin: the child frame in the parent link frame.
-        axis: unit axis in the joint frame.
+        axis: unit axis in the joint frame (normalised, as Pinocchio does).
         lower, upper: position limits in [rad] or [m], None when absent.
         effort: in [N·m] or [N]; velocity: in [rad/s] or [m/s]; None when absent.
         damping: viscous friction in [N·m·s/rad] or [N·s/m].
@@ -144,7 +144,10 @@ class Description:
         sha256: the digest of the file's bytes.
         links, joints: in document order.
         root: the root link.
-        text: the exact URDF text (not part of the cached form).
+        text: the exact URDF text Pinocchio builds its model from.
+        problems: structural problems accepted in loading (cosmetic ones, and with
+            `lenient` loading parts that were dropped), for `check` to report.
+        notes: what a user should be told about the loading (skipped elements).
     """
 
     name: str
@@ -154,6 +157,8 @@ class Description:
     joints: tuple[Joint, ...]
     root: str
     text: str = field(default="", repr=False, compare=False)
+    problems: tuple[Any, ...] = field(default=(), repr=False, compare=False)
+    notes: tuple[str, ...] = field(default=(), repr=False, compare=False)
 
     @cached_property
     def _links(self) -> dict[str, Link]:
@@ -170,43 +175,3 @@ class Description:
     def joint(self, name: str) -> Joint:
         """The joint of that name."""
         return self._joints[name]
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready form (without the text)."""
-        data = asdict(self)
-        del data["text"]
-        return data
-
-    @staticmethod
-    def from_dict(data: dict[str, Any], text: str, path: str) -> Description:
-        """Rebuild from `to_dict` output, with the text and path of this load."""
-        def pose(d: dict) -> Pose:
-            return Pose(tuple(d["xyz"]), tuple(d["rpy"]))
-
-        links = tuple(
-            Link(
-                name=link["name"],
-                inertial=None if link["inertial"] is None else Inertial(
-                    mass=link["inertial"]["mass"],
-                    origin=pose(link["inertial"]["origin"]),
-                    inertia=tuple(link["inertial"]["inertia"]),
-                    line=link["inertial"]["line"],
-                ),
-                geometries=tuple(
-                    replace(Geometry(**g), size=tuple(g["size"]), origin=pose(g["origin"]))
-                    for g in link["geometries"]
-                ),
-                line=link["line"],
-            )
-            for link in data["links"]
-        )
-        joints = tuple(
-            replace(
-                Joint(**joint),
-                origin=pose(joint["origin"]),
-                axis=tuple(joint["axis"]),
-                mimic=None if joint["mimic"] is None else Mimic(**joint["mimic"]),
-            )
-            for joint in data["joints"]
-        )
-        return Description(data["name"], path, data["sha256"], links, joints, data["root"], text)

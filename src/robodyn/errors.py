@@ -5,6 +5,11 @@ The command-line interface turns these into one `Error: …` line and exit code 
 
 from __future__ import annotations
 
+import re
+from collections.abc import Iterable
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]")
+
 
 class RobodynError(Exception):
     """Base class of every error a user's input or model can cause.
@@ -39,11 +44,14 @@ class URDFError(InputError):
         subject: the link or joint concerned, or None.
         fatal: whether the description cannot be built at all (False: `check` can go on
             without the offending element, e.g. a mimic of a joint that does not exist).
+        cosmetic: whether leaving the element out changes no dynamics (a broken
+            <visual>): calculations go on with a warning.
     """
 
     def __init__(
         self, path: str, line: int | None, message: str, hint: str | None = None,
         rule: str = "S004", subject: str | None = None, fatal: bool = True,
+        cosmetic: bool = False,
     ) -> None:
         where = path if line is None else f"{path}:{line}"
         super().__init__(f"{where}: {message}", hint)
@@ -53,7 +61,35 @@ class URDFError(InputError):
         self.rule = rule
         self.subject = subject
         self.fatal = fatal
+        self.cosmetic = cosmetic
 
 
 class ModelError(RobodynError):
     """A description that parses but gives no usable dynamic model."""
+
+
+class NameNotFound(InputError):
+    """A joint, frame or other name that does not exist; suggests the closest ones.
+
+    Args:
+        what: where the name came from ("--frame", "--q").
+        kind: what it names ("frame", "joint").
+        name: the name given.
+        names: the names that exist.
+    """
+
+    def __init__(self, what: str, kind: str, name: str, names: Iterable[str]) -> None:
+        import difflib
+
+        self.name = name
+        self.names = list(names)
+        close = difflib.get_close_matches(name, self.names, n=3, cutoff=0.5)
+        shown = ", ".join(self.names[:40]) + (" …" if len(self.names) > 40 else "")
+        hint = (f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+                ) + f"the names are {shown}"
+        super().__init__(f"{what}: no {kind} named '{name}'", hint)
+
+
+def one_line(text: str) -> str:
+    """A message safe to print as one line: control characters and newlines escaped."""
+    return _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)

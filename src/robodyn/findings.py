@@ -53,6 +53,7 @@ class CheckReport:
 
     files: list[str] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
+    config: str | None = None
 
     def counts(self) -> dict[str, int]:
         """Number of findings per severity label."""
@@ -62,8 +63,8 @@ class CheckReport:
         return counts
 
     def summary(self) -> dict[str, object]:
-        """The JSON summary: files checked and findings per severity."""
-        return {"files": len(self.files), **self.counts()}
+        """The JSON summary: files checked, findings per severity, the config file used."""
+        return {"files": len(self.files), **self.counts(), "config": self.config}
 
     def by_file(self) -> dict[str, list[Finding]]:
         """Findings grouped by file, every checked file present."""

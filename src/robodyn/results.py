@@ -1,4 +1,9 @@
-"""What a calculation returns to the renderers: per-joint columns with units, and notes."""
+"""What a calculation returns: per-joint columns with units, the inputs, notes.
+
+A `Result` is the public answer of the Python API (`result["tau"]` is a NumPy array in
+SI units, `result.units["tau"]` its unit per joint) and what every renderer consumes.
+It records the inputs it was computed for, so a pasted result says what it means.
+"""
 
 from __future__ import annotations
 
@@ -8,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from robodyn.units import Kind
+from robodyn.inputs.units import Kind
 
 
 @dataclass(frozen=True)
@@ -20,30 +25,40 @@ class Column:
         title: its heading in tables ("τ", "g(q)").
         values: one value per joint, SI (NaN where there is none).
         kinds: the kind (and so the unit) of each joint's value.
+        text: words instead of numbers (a joint's type), or None.
     """
 
     key: str
     title: str
     values: np.ndarray
     kinds: tuple[Kind, ...]
+    text: tuple[str, ...] | None = None
 
     @property
     def uniform_kind(self) -> Kind | None:
         """The one kind of every value, or None when joints differ (revolute and prismatic)."""
         return self.kinds[0] if len(set(self.kinds)) == 1 else None
 
+    @property
+    def units(self) -> list[str]:
+        """The SI unit of each value, pint-parsable ("N*m", "N"; "" for none)."""
+        return [kind.si for kind in self.kinds]
+
 
 @dataclass
 class Result:
-    """The outcome of one command, ready to render.
+    """The outcome of one calculation.
 
     Attributes:
-        command: "inverse", "forward", "gravity" or "wrench".
+        command: "inverse", "forward", "gravity", "wrench", "joints".
         robot: the robot's name.
         joints: joint names, in the order of every column.
         columns: the quantities; the first is the answer (`tau` or `qdd`).
-        info: facts about the calculation, as JSON-ready values (frame, reference, gravity).
+        info: facts about the answer (reference of a wrench, derived columns).
+        inputs: what it was computed for: state, gravity, payload, rotors, friction,
+            wrench, versions (JSON-ready, SI).
         notes: sentences shown under tables ("derivatives computed from q(t)").
+        warnings: what the user must hear (limits exceeded), shown with "warning:".
         matrices: named square matrices (M, C) with their titles, when asked for.
     """
 
@@ -52,8 +67,28 @@ class Result:
     joints: list[str]
     columns: list[Column]
     info: dict[str, Any] = field(default_factory=dict)
+    inputs: dict[str, Any] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        """A column's values (SI) or a matrix, by key: result["tau"], result["mass_matrix"]."""
+        for col in self.columns:
+            if col.key == key:
+                return col.values
+        if key in self.matrices:
+            return self.matrices[key][1]
+        raise KeyError(f"{key!r}: the result has {', '.join(self.keys())}")
+
+    def keys(self) -> list[str]:
+        """The keys of its columns and matrices."""
+        return [col.key for col in self.columns] + list(self.matrices)
+
+    @property
+    def units(self) -> dict[str, list[str]]:
+        """Each column's SI unit per joint."""
+        return {col.key: col.units for col in self.columns}
 
 
 def column(key: str, title: str, values: Sequence[float] | np.ndarray,
@@ -62,9 +97,20 @@ def column(key: str, title: str, values: Sequence[float] | np.ndarray,
     return Column(key, title, np.asarray(values, dtype=float), tuple(kinds))
 
 
-def format_number(value: float) -> str:
-    """A number for people: six significant digits, "—" for none."""
+def text_column(key: str, title: str, words: Sequence[str]) -> Column:
+    """A Column of words (joint types, frame names)."""
+    from robodyn.inputs.units import NUMBER
+
+    return Column(key, title, np.full(len(words), np.nan), (NUMBER,) * len(words),
+                  tuple(words))
+
+
+def format_number(value: float, scale: float = 0.0) -> str:
+    """A number for people: six significant digits, "—" for none, and 0 for rounding
+    noise (below 1e-12 of `scale`, the largest magnitude beside it)."""
     if value is None or not np.isfinite(value):
         return "—"
+    if abs(value) <= 1e-12 * scale:
+        return "0"
     text = f"{value:.6g}"
     return "0" if text == "-0" else text

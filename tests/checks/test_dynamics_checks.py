@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robodyn.findings import Severity
-from robodyn.samples import samples_dir
+from robodyn.io.samples import samples_dir
 
 from check_support import findings, only
 

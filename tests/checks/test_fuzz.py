@@ -7,7 +7,7 @@ import re
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from robodyn.samples import samples_dir
+from robodyn.io.samples import samples_dir
 
 from check_support import findings
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from robodyn.findings import Severity
+from robodyn.io.samples import samples_dir
 from robodyn.model import Payload
-from robodyn.samples import samples_dir
 
 from check_support import only
 

@@ -72,7 +72,7 @@ def test_power_of_ten_placeholder_on_a_heavy_link(variant):
 
 def test_a_sphere_has_a_round_isotropic_tensor(variant):
     """The pendulum's 1 kg, 5 cm bob really has I = 2/5 m r² = 0.001: not a placeholder."""
-    from robodyn.samples import samples_dir
+    from robodyn.io.samples import samples_dir
 
     assert only(str(samples_dir() / "pendulum.urdf"), "U005") == []
 

@@ -10,7 +10,7 @@ from robodyn.checks.rules import RULES, expand
 from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.errors import InputError
 from robodyn.findings import Severity
-from robodyn.samples import samples_dir
+from robodyn.io.samples import samples_dir
 
 from check_support import findings, only
 
@@ -24,6 +24,7 @@ BROKEN = {
     "duplicate.urdf": ("<robot name='r'>\n<link name='a'/>\n<link name='a'/>\n</robot>",
                        "S004", 3),
     "text.urdf": ("<robot name='r'>\n<link name='a'>\n<inertial>\n<mass value='heavy'/>\n"
+                  "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/>\n"
                   "</inertial></link></robot>", "S005", 4),
 }
 

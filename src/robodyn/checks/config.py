@@ -7,10 +7,16 @@
     samples = 32
     density-min = 20.0
     per-file-ignores = { "legacy/*.urdf" = ["U"] }
+
+The search stops at a repository root (a folder with .git) and never reads a folder or
+file owned by another user (anyone's /tmp/pyproject.toml must not switch rules off).
+Every value is checked, with the bounds of the command line.
 """
 
 from __future__ import annotations
 
+import math
+import os
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -18,7 +24,9 @@ from typing import Any
 from robodyn.checks.rules import expand
 from robodyn.errors import InputError
 
-#: key in [tool.robodyn] -> (CheckOptions field or None, type)
+MAX_CONFIG_BYTES = 1024 * 1024
+
+#: key in [tool.robodyn] -> (CheckOptions field, type)
 KEYS: dict[str, tuple[str, type]] = {
     "select": ("select", list),
     "ignore": ("ignore", list),
@@ -36,37 +44,72 @@ KEYS: dict[str, tuple[str, type]] = {
     "min-mass": ("min_mass", float),
     "lock": ("lock", list),
     "per-file-ignores": ("per_file_ignores", dict),
+    "jobs": ("jobs", int),
 }
 
 
+def _owned(path: Path) -> bool:
+    """Whether the current user owns a file or folder (root trusts only root's)."""
+    try:
+        return os.stat(path).st_uid == os.getuid()
+    except OSError:
+        return False
+
+
 def find_pyproject(start: Path) -> Path | None:
-    """The nearest pyproject.toml at or above `start` that has a [tool.robodyn] table."""
+    """The nearest pyproject.toml at or above `start` that has a [tool.robodyn] table.
+
+    Stops at a repository root and at the first folder not owned by the user.
+
+    Raises:
+        InputError: a pyproject.toml on the way that is not valid TOML.
+    """
     for folder in [start, *start.parents]:
+        if not _owned(folder):
+            return None
         candidate = folder / "pyproject.toml"
-        if candidate.is_file():
-            try:
-                data = tomllib.loads(candidate.read_text(encoding="utf-8"))
-            except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
-                continue
-            if "robodyn" in data.get("tool", {}):
-                return candidate
+        if (candidate.is_file() and _owned(candidate)
+                and "robodyn" in _read(candidate).get("tool", {})):
+            return candidate
+        if (folder / ".git").exists():
+            return None
     return None
+
+
+def _read(path: Path) -> dict[str, Any]:
+    """A pyproject.toml's tables.
+
+    Raises:
+        InputError: it cannot be read or is not valid TOML (robodyn cannot tell whether
+            it meant to configure robodyn).
+    """
+    from robodyn.io.files import read_input
+
+    data = read_input(path, "pyproject.toml", MAX_CONFIG_BYTES)
+    try:
+        table = tomllib.loads(data.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: not valid TOML ({exc})",
+                         "fix it, or run check with --no-config") from exc
+    tool = table.get("tool", {})
+    if not isinstance(tool, dict):
+        raise InputError(f"{path}: 'tool' is not a table", "write [tool.robodyn]")
+    return table
 
 
 def load_config(path: Path) -> dict[str, Any]:
     """The [tool.robodyn] settings of a pyproject.toml, checked, by CheckOptions field.
 
     Raises:
-        InputError: unreadable TOML, an unknown key, a value of the wrong type or an
-            unknown rule.
+        InputError: unreadable TOML, an unknown key, a value of the wrong type or out
+            of bounds, or an unknown rule.
     """
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read [tool.robodyn]: {exc}") from exc
-    table = data.get("tool", {}).get("robodyn", {})
+    table = _read(path).get("tool", {}).get("robodyn", {})
+    if not isinstance(table, dict):
+        raise InputError(f"{path}: [tool.robodyn] is not a table")
     settings: dict[str, Any] = {}
-    for key, value in table.items():
+    for key, raw in table.items():
+        value: Any = raw
         if key.replace("_", "-") not in KEYS:
             raise InputError(f"{path}: [tool.robodyn] has an unknown key '{key}'",
                              f"the keys are {', '.join(KEYS)}")
@@ -76,15 +119,29 @@ def load_config(path: Path) -> dict[str, Any]:
         if not isinstance(value, kind) or isinstance(value, bool):
             raise InputError(f"{path}: [tool.robodyn] {key} = {value!r}: expected "
                              f"{kind.__name__}")
+        if kind is float and not math.isfinite(float(raw)):
+            raise InputError(f"{path}: [tool.robodyn] {key} = {value!r}: expected a finite "
+                             "number")
+        if isinstance(raw, list) and not all(isinstance(v, str) for v in raw):
+            raise InputError(f"{path}: [tool.robodyn] {key}: expected a list of strings")
         settings[name] = value
     try:
         for name in ("select", "ignore"):
             if name in settings:
-                settings[name] = expand([str(v) for v in settings[name]])
+                settings[name] = expand(settings[name])
         if "per_file_ignores" in settings:
             settings["per_file_ignores"] = {
                 str(pattern): frozenset(expand([str(v) for v in codes]))
-                for pattern, codes in settings["per_file_ignores"].items()}
-    except (ValueError, TypeError) as exc:
+                for pattern, codes in _pattern_lists(path, settings["per_file_ignores"])}
+    except ValueError as exc:
         raise InputError(f"{path}: [tool.robodyn] names an unknown rule '{exc}'") from exc
     return settings
+
+
+def _pattern_lists(path: Path, table: dict[str, Any]) -> list[tuple[str, list[Any]]]:
+    items = list(table.items())
+    for pattern, codes in items:
+        if not isinstance(codes, list):
+            raise InputError(f"{path}: [tool.robodyn] per-file-ignores \"{pattern}\": expected "
+                             "a list of rules")
+    return items

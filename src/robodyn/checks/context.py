@@ -5,6 +5,9 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Any
+
+import numpy as np
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import RULES
@@ -33,6 +36,7 @@ class Target:
     options: CheckOptions
     flagged: set[str] = field(default_factory=set)
     invalid: set[str] = field(default_factory=set)
+    evidence: dict[str, Any] = field(default_factory=dict)
 
     def finding(self, rule: str, subject: str | None, message: str, hint: str = "",
                 line: int | None = None, severity: Severity | None = None) -> Finding:
@@ -48,6 +52,21 @@ class Target:
                 self.invalid.add(subject)
         return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
                        hint, line)
+
+    @cached_property
+    def pin_names(self) -> list[str]:
+        """The model's joint names by Pinocchio velocity index (the order of its vectors)."""
+        assert self.robot is not None
+        return [j.name for j in sorted(self.robot.every_joint, key=lambda j: j.idx_v)]
+
+    def still_model(self) -> tuple[Any, Any]:
+        """The model with gravity off, and a data for it (built once)."""
+        if "_still" not in self.evidence:
+            assert self.robot is not None
+            model = self.robot.model.copy()
+            model.gravity.linear = np.zeros(3)
+            self.evidence["_still"] = (model, model.createData())
+        return self.evidence["_still"]
 
     @cached_property
     def parent_joint(self) -> dict[str, Joint]:

@@ -18,6 +18,8 @@ from robodyn.checks.context import Target
 from robodyn.description import Link
 from robodyn.findings import Finding, Severity
 
+POINT_FLOOR = 1e-12  # [kg·m²]: moments this small are a point mass plus rounding (iCub's
+# "zeroed" tensors are ±1e-35…4e-18); a 1 g body 30 µm across has 1e-12
 WELDED = ("; it is welded to the world, so it cannot change fixed-base dynamics, but "
           "simulators and floating-base models reject it")
 
@@ -54,7 +56,7 @@ def _link_findings(target: Target, link: Link) -> Iterator[Finding]:
             f"({mass:g} kg, principal moments {j1:.3g}, {j2:.3g}, {j3:.3g} kg·m²)" + welded,
             "give the link's real mass in kg (weigh it, or take it from CAD)", line, severity)
         return
-    if j1 < -1e-12 * scale:
+    if j1 < -max(1e-12 * scale, POINT_FLOOR):
         yield target.finding(
             "I002", link.name, f"{target.where(link)} '{link.name}': the inertia tensor has "
             f"a negative principal moment {j1:.4g} kg·m² (moments {j1:.4g}, {j2:.4g}, "
@@ -63,7 +65,7 @@ def _link_findings(target: Target, link: Link) -> Iterator[Finding]:
             "tools often report products of inertia with the opposite sign", line, severity)
         return
     margin = (j1 + j2 - j3) / scale
-    if margin < -target.options.triangle_tolerance:
+    if j1 + j2 - j3 < -POINT_FLOOR and margin < -target.options.triangle_tolerance:
         yield target.finding(
             "I003", link.name, f"{target.where(link)} '{link.name}': principal moments "
             f"{j1:.4g} + {j2:.4g} < {j3:.4g} kg·m² (short by {-margin:.2%} of the largest); "

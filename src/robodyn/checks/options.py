@@ -4,7 +4,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from robodyn.errors import InputError
 from robodyn.model import STANDARD_GRAVITY, Payload
+
+INTEGRATORS = ("rk4", "euler", "semi-implicit")
+MAX_STEPS = 1_000_000  # of the energy-drift simulation: ~20 s of ABA calls
 
 
 @dataclass(frozen=True)
@@ -24,6 +28,7 @@ class CheckOptions:
         lock: joints held fixed in the dynamics checks.
         select, ignore: rule codes to run and to skip (empty select: all).
         per_file_ignores: glob → rule codes skipped for matching files.
+        jobs: files checked at once (processes).
     """
 
     density_range: tuple[float, float] = (10.0, 30000.0)
@@ -42,3 +47,33 @@ class CheckOptions:
     select: frozenset[str] = frozenset()
     ignore: frozenset[str] = frozenset()
     per_file_ignores: dict[str, frozenset[str]] = field(default_factory=dict)
+    jobs: int = 1
+
+    def __post_init__(self) -> None:
+        """Refuse settings out of bounds, wherever they came from (options or config)."""
+        low, high = self.density_range
+        bounds = [
+            ("samples", self.samples, 1 <= self.samples <= 100_000, "from 1 to 100000"),
+            ("seed", self.seed, 0 <= self.seed < 2**32, "from 0 to 2^32 − 1"),
+            ("integrator", self.integrator, self.integrator in INTEGRATORS,
+             f"one of {', '.join(INTEGRATORS)}"),
+            ("dt", self.dt, 1e-7 <= self.dt <= 1.0, "from 1e-7 to 1 s"),
+            ("duration", self.duration, 0.0 <= self.duration <= 3600.0, "from 0 to 3600 s"),
+            ("drift-limit", self.drift_limit, 0.0 < self.drift_limit < 1e6, "a positive number"),
+            ("condition-limit", self.condition_limit, 1.0 < self.condition_limit < 1e300,
+             "above 1"),
+            ("triangle-tolerance", self.triangle_tolerance,
+             0.0 <= self.triangle_tolerance < 1.0, "from 0 to 1"),
+            ("density-min", low, 0.0 < low < high < 1e9, "positive and below density-max"),
+            ("min-mass", self.min_mass, 0.0 <= self.min_mass < 1e6, "a mass ≥ 0 [kg]"),
+            ("jobs", self.jobs, 1 <= self.jobs <= 64, "from 1 to 64"),
+        ]
+        for name, value, ok, expected in bounds:
+            if not ok:
+                raise InputError(f"check setting {name} = {value!r}: expected {expected}")
+        if self.duration / self.dt > MAX_STEPS:
+            raise InputError(f"check settings duration {self.duration:g} s and dt {self.dt:g} s "
+                             f"ask for {self.duration / self.dt:.3g} steps; at most "
+                             f"{MAX_STEPS} are simulated", "use a larger dt or a shorter duration")
+        if self.payload is not None and not 0.0 <= self.payload.mass <= 1e6:
+            raise InputError(f"--payload: mass {self.payload.mass:g} kg must be from 0 to 1e6")

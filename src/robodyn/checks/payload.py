@@ -13,7 +13,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.sampling import sample_positions
-from robodyn.dynamics import gravity_torques
+from robodyn.dynamics.terms import gravity_torques
 from robodyn.findings import Finding
 from robodyn.model import Payload, build_model
 

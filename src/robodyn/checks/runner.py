@@ -26,12 +26,20 @@ _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
 def find_urdfs(paths: Iterable[str]) -> list[str]:
-    """Files to check: each path as given, folders searched for *.urdf (sorted)."""
+    """Files to check: each path as given, folders searched for *.urdf (sorted).
+
+    Raises:
+        InputError: a folder with no URDF in it (a mistyped path must not pass CI).
+    """
     found: list[str] = []
     for path in paths:
         folder = Path(path)
         if folder.is_dir():
-            found += sorted(str(p) for p in folder.rglob("*.urdf"))
+            inside = sorted(str(p) for p in folder.rglob("*.urdf") if p.is_file())
+            if not inside:
+                raise InputError(f"{path}: the folder holds no .urdf file",
+                                 "give the folder of the robot's URDFs, or the files")
+            found += inside
         else:
             found.append(path)
     return found
@@ -56,23 +64,23 @@ def check_file(path: str, options: CheckOptions) -> list[Finding]:
     return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
 
 
+def _problem_finding(problem: URDFError) -> Finding:
+    return Finding(problem.path, problem.rule, RULES[problem.rule].severity, problem.subject,
+                   problem.detail, problem.hint or "", problem.line)
+
+
 def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict]:
-    from robodyn.loading import load_description
+    from robodyn.io.loading import load_description
     from robodyn.model import build_model
 
-    findings: list[Finding] = []
     try:
-        description = load_description(path)
+        description = load_description(path, lenient=True)  # judge the rest of a file
     except URDFError as exc:
-        problems = _structure_problems(exc)
-        findings = [Finding(p.path, p.rule, RULES[p.rule].severity, p.subject, p.detail,
-                            p.hint or "", p.line) for p in problems]
-        if any(p.fatal for p in problems):
-            return findings, {}
-        description = load_description(path, lenient=True)  # check the rest of the file
+        return [_problem_finding(p) for p in _structure_problems(exc)], {}
     except InputError as exc:
         return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
                         exc.hint or "")], {}
+    findings = [_problem_finding(p) for p in description.problems]
     target = Target(path, description, None, options)
     findings += _limit_findings(target)
     try:
@@ -86,17 +94,19 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     with np.errstate(all="ignore"):  # absurd numbers overflow; the rules report them
         for family in FAMILIES:
             findings += family(target)
-    return findings, _suppressions(description.text.encode(), path)
+    return findings, _suppressions(description.text, path)
 
 
 def _structure_problems(error: URDFError) -> list[URDFError]:
     """Every structural problem of a file that does not load (not just the first)."""
-    from robodyn.urdf_xml import parse_xml, read_bytes, structure_problems
+    from robodyn.io.structure import structure_problems
+    from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
 
     if error.rule not in ("S004", "S005"):
         return [error]
     try:
-        root = parse_xml(read_bytes(Path(error.path)), error.path)
+        data = read_bytes(Path(error.path))
+        root = parse_xml(decode(data, error.path), error.path)
     except URDFError:
         return [error]
     return structure_problems(root, error.path) or [error]
@@ -133,34 +143,37 @@ def _selected(finding: Finding, path: str, options: CheckOptions) -> bool:
                    for pattern, codes in options.per_file_ignores.items())
 
 
-def _suppressions(data: bytes, path: str) -> dict[str | None, set[str]]:
+def _suppressions(text: str, path: str) -> dict[str | None, set[str]]:
     """Rule codes suppressed per element by `<!-- robodyn: ignore I003 U001 -->`.
 
     The comment stands inside the <link> or <joint> it applies to, or directly before it.
+    One pass over the tree: linear in the number of comments.
     """
     from lxml import etree
 
     from robodyn.checks.rules import expand
-    from robodyn.urdf_xml import parse_xml
+    from robodyn.io.urdf_xml import parse_xml
 
-    root = parse_xml(data, path, comments=True)
+    root = parse_xml(text, path, comments=True)
     suppressed: dict[str | None, set[str]] = {}
-    for comment in root.iter(etree.Comment):
-        match = _SUPPRESS.search(comment.text or "")
-        if match is None:
-            continue
-        owner = comment.getparent()
-        while owner is not None and owner.tag not in ("link", "joint"):
-            owner = owner.getparent()
-        if owner is None:
-            owner = comment.getnext()
-            while owner is not None and not isinstance(owner.tag, str):
-                owner = owner.getnext()
-        if owner is None or owner.tag not in ("link", "joint"):
-            continue
+
+    def note(owner: object, comment: object) -> None:
+        match = _SUPPRESS.search(comment.text or "")  # type: ignore[attr-defined]
+        if match is None or owner is None:
+            return
         try:
             codes = expand(re.split(r"[,\s]+", match.group(1).strip()))
         except ValueError:
-            continue
-        suppressed.setdefault(owner.get("name"), set()).update(codes)
+            return
+        suppressed.setdefault(owner.get("name"), set()).update(codes)  # type: ignore[attr-defined]
+
+    for element in root.iter("link", "joint"):
+        for comment in element.iter(etree.Comment):
+            note(element, comment)
+    following = None
+    for child in reversed(list(root)):
+        if child.tag is etree.Comment:
+            note(following, child)
+        elif isinstance(child.tag, str):
+            following = child if child.tag in ("link", "joint") else None
     return suppressed

@@ -6,11 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robodyn.errors import InputError
+from robodyn.errors import NameNotFound
 from robodyn.model import RobotModel
-from robodyn.state import configuration
-
-INTEGRATORS = ("rk4", "euler", "semi-implicit")
 
 
 @dataclass(frozen=True)
@@ -22,12 +19,16 @@ class Run:
         peak_kinetic: the largest kinetic energy [J].
         names: the joints simulated (locked ones left out).
         travel: per simulated joint, the largest distance from the start [rad] or [m].
+        time, kinetic, potential: the energy [J] over time [s], from the start.
     """
 
     drift: float
     peak_kinetic: float
     names: list[str]
     travel: np.ndarray
+    time: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
 
 
 def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
@@ -44,19 +45,22 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
     import pinocchio as pin
 
     model = robot.model
-    q = configuration(robot, start)
-    unknown = [name for name in lock if name not in robot.names]
+    q = robot.configuration(start)
+    every = [joint.name for joint in robot.every_joint]
+    unknown = [name for name in lock if name not in every]
     if unknown:
-        raise InputError(f"--lock: no moving joint named '{unknown[0]}'",
-                         f"the joints are {', '.join(robot.names)}")
-    free = np.array([joint.name not in lock for joint in robot.joints])
-    names = [name for name, keep in zip(robot.names, free, strict=True) if keep]
+        raise NameNotFound("--lock", "moving joint", unknown[0], every)
+    locked = {joint.idx_v for joint in robot.every_joint if joint.name in lock}
+    free = np.array([index not in locked for index in range(model.nv)])
+    names = [joint.name for joint in sorted(robot.every_joint, key=lambda j: j.idx_v)
+             if joint.idx_v not in locked]
     data = model.createData()
     v = np.zeros(model.nv)
     tau = np.zeros(model.nv)
+    unlocked = bool(free.all())
 
     def acceleration(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        if free.all():
+        if unlocked:
             return np.asarray(pin.aba(model, data, q, v, tau))
         # locked joints keep q̇ = q̈ = 0, so the free ones obey M_ff q̈_f = −(C q̇ + g)_f
         M = np.asarray(pin.crba(model, data, q))
@@ -70,19 +74,28 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
         kinetic = pin.computeKineticEnergy(model, data, q, v)
         return kinetic, kinetic + pin.computePotentialEnergy(model, data, q)
 
-    _, initial = energy(q, v)
+    steps = max(1, round(duration / dt))
+    kinetic = np.zeros(steps + 1)
+    potential = np.zeros(steps + 1)
+    kinetic[0], total = energy(q, v)
+    potential[0] = total - kinetic[0]
     start_q = q.copy()
-    drift = peak = 0.0
     travel = np.zeros(model.nv)
-    for _ in range(max(1, round(duration / dt))):
+    for step in range(1, steps + 1):
         q, v = _step(model, acceleration, q, v, dt, integrator)
-        kinetic, total = energy(q, v)
+        kinetic[step], total = energy(q, v)
+        potential[step] = total - kinetic[step]
         if not np.isfinite(total):
-            return Run(float("inf"), peak, names, np.full(int(free.sum()), np.inf))
-        peak = max(peak, kinetic)
-        drift = max(drift, abs(total - initial))
-        travel = np.maximum(travel, np.abs(pin.difference(model, start_q, q)))
-    return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel[free])
+            return Run(float("inf"), float(np.nanmax(kinetic[:step])), names,
+                       np.full(int(free.sum()), np.inf), np.arange(step) * dt,
+                       kinetic[:step], potential[:step])
+        if step % 10 == 0 or step == steps:
+            travel = np.maximum(travel, np.abs(pin.difference(model, start_q, q)))
+    totals = kinetic + potential
+    peak = float(kinetic.max())
+    drift = float(np.abs(totals - totals[0]).max())
+    return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel[free],
+               np.arange(steps + 1) * dt, kinetic, potential)
 
 
 def _step(model: object, acceleration: object, q: np.ndarray, v: np.ndarray, dt: float,

@@ -1,20 +1,34 @@
-"""CSV output of a calculation: one row per joint, full precision, a unit per column."""
+"""CSV output of a calculation: one row per joint, full precision, a unit per column.
+
+The inputs it was computed for come first, as `# key: value` comment lines (pandas:
+`read_csv(..., comment="#")`); the joints' own inputs (q, q̇, q̈ or τ) are columns.
+"""
 
 from __future__ import annotations
 
 import csv
 import io
 
+from robodyn.render.layout import input_lines
 from robodyn.results import Result
+
+_STATE = ("q", "qd", "qdd", "tau")
 
 
 def render_csv(result: Result) -> str:
-    """Rows `joint, <column>…, <column>_unit…`; values are SI with full precision."""
+    """Rows `joint, <column>…, <input>…, <column>_unit…, <input>_unit…`, SI, full precision."""
     buffer = io.StringIO()
+    for line in input_lines(result.inputs) + [f"warning: {w}" for w in result.warnings]:
+        buffer.write(f"# {line}\n")
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["joint"] + [c.key for c in result.columns]
-                    + [f"{c.key}_unit" for c in result.columns])
+    inputs = {key: result.inputs[key] for key in _STATE if key in result.inputs}
+    units = result.inputs.get("units", {})
+    columns = [c for c in result.columns]
+    keys = [c.key for c in columns] + [f"input_{key}" for key in inputs]
+    writer.writerow(["joint"] + keys + [f"{key}_unit" for key in keys])
     for row, name in enumerate(result.joints):
-        writer.writerow([name] + [repr(float(c.values[row])) for c in result.columns]
-                        + [c.kinds[row].si for c in result.columns])
+        values = [c.text[row] if c.text is not None else repr(float(c.values[row]))
+                  for c in columns] + [repr(float(v[row])) for v in inputs.values()]
+        unit_cells = [c.kinds[row].si for c in columns] + [units[key][row] for key in inputs]
+        writer.writerow([name, *values, *unit_cells])
     return buffer.getvalue()

@@ -21,16 +21,18 @@ def result_data(result: Result) -> dict[str, Any]:
     data: dict[str, Any] = {"command": result.command, "robot": result.robot,
                             "joints": result.joints}
     for col in result.columns:
-        data[col.key] = [_number(v) for v in col.values]
-    data["units"] = {col.key: [kind.si for kind in col.kinds] for col in result.columns}
-    clash = set(data) & set(result.info)
+        data[col.key] = (list(col.text) if col.text is not None
+                         else [_number(v) for v in col.values])
+    data["units"] = {col.key: col.units for col in result.columns if col.text is None}
+    for key, (_, matrix) in result.matrices.items():
+        data[key] = np.asarray(matrix).tolist()
+    clash = set(data) & (set(result.info) | {"inputs", "warnings", "notes"})
     if clash:
         raise ValueError(f"result facts {sorted(clash)} would overwrite columns")
     data.update(result.info)
-    if result.notes:
-        data["notes"] = result.notes
-    for key, (_, matrix) in result.matrices.items():
-        data[key] = np.asarray(matrix).tolist()
+    data["inputs"] = result.inputs
+    data["warnings"] = result.warnings
+    data["notes"] = result.notes
     return data
 
 

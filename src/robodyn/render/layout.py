@@ -1,27 +1,43 @@
-"""What the table-like formats (terminal, Markdown) share: headings, cells, fact lines."""
+"""What the table-like formats (terminal, Markdown, CSV) share: headings, cells, footers."""
 
 from __future__ import annotations
 
-from robodyn.results import Result, format_number
+from typing import Any
+
+import numpy as np
+
+from robodyn.results import Column, Result, format_number
+
+_SYMBOLS = {"q": "q", "qd": "q̇", "qdd": "q̈", "tau": "τ"}
 
 
 def headings(result: Result) -> list[str]:
-    """'joint', each column's title with its unit when uniform, and 'unit' if any is not."""
+    """'joint', each column's title with its unit when uniform (units per cell if not)."""
     titles = ["joint"]
     for col in result.columns:
         kind = col.uniform_kind
-        titles.append(col.title if kind is None or not kind.pretty
+        titles.append(col.title if col.text is not None or kind is None or not kind.pretty
                       else f"{col.title} [{kind.pretty}]")
     return titles
 
 
+def _scale(col: Column) -> float:
+    finite = col.values[np.isfinite(col.values)]
+    return float(np.abs(finite).max()) if finite.size else 0.0
+
+
 def cells(result: Result) -> list[list[str]]:
-    """One row per joint; a value whose column mixes units carries its own unit."""
+    """One row per joint; rounding noise beside large values prints as 0; a value whose
+    column mixes units carries its own unit."""
+    scales = [_scale(col) for col in result.columns]
     rows = []
     for i, name in enumerate(result.joints):
         row = [name]
-        for col in result.columns:
-            text = format_number(col.values[i])
+        for col, scale in zip(result.columns, scales, strict=True):
+            if col.text is not None:
+                row.append(col.text[i])
+                continue
+            text = format_number(col.values[i], scale)
             if col.uniform_kind is None and text != "—" and col.kinds[i].pretty:
                 text = f"{text} {col.kinds[i].pretty}"
             row.append(text)
@@ -29,17 +45,81 @@ def cells(result: Result) -> list[list[str]]:
     return rows
 
 
+def matrix_rows(names: list[str], matrix: np.ndarray) -> list[list[str]]:
+    """Rows of a square matrix for people, noise below 1e-12 of its largest entry as 0."""
+    scale = float(np.abs(matrix).max(initial=0.0))
+    return [[name] + [format_number(v, scale) for v in matrix[i]]
+            for i, name in enumerate(names)]
+
+
 def _fact(value: object) -> str:
     """A fact for people: numbers trimmed, lists space-separated, dicts as key=value."""
+    if isinstance(value, bool):
+        return "on" if value else "off"
     if isinstance(value, float):
         return format_number(value)
     if isinstance(value, list | tuple):
         return " ".join(_fact(v) for v in value)
     if isinstance(value, dict):
         return "; ".join(f"{k} {_fact(v)}" for k, v in value.items())
-    return str(value)
+    return "none" if value is None else str(value)
+
+
+def _vector(values: list[float], unit_names: list[str]) -> str:
+    """'0 0.5 1 [rad]', or each value with its unit when the units differ."""
+    pretty = [_pretty(u) for u in unit_names]
+    if len(set(pretty)) == 1:
+        return " ".join(format_number(v) for v in values) + (f" [{pretty[0]}]" if pretty[0]
+                                                              else "")
+    return ", ".join(f"{format_number(v)} {p}".strip() for v, p in
+                     zip(values, pretty, strict=True))
+
+
+def _pretty(si: str) -> str:
+    return si.replace("*", "·").replace("^2", "²")
+
+
+def input_lines(inputs: dict[str, Any]) -> list[str]:
+    """The inputs a result was computed for, as 'name: value' lines for a footer."""
+    lines = []
+    state = [f"{_SYMBOLS[key]} = {_vector(inputs[key], inputs['units'][key])}"
+             for key in ("q", "qd", "qdd", "tau") if key in inputs]
+    if state:
+        lines.append("state: " + "; ".join(state))
+    if "trajectory" in inputs:
+        lines.append(f"trajectory: {inputs['trajectory']}")
+    loads = []
+    if "gravity" in inputs:
+        loads.append(f"gravity {_fact(inputs['gravity'])} m/s²")
+    payload = inputs.get("payload")
+    if "payload" in inputs:
+        loads.append("payload none" if payload is None else
+                     f"payload {format_number(payload['mass'])} kg at {payload['frame']} "
+                     f"(CoM {_fact(payload['com'])} m)")
+    if "rotors" in inputs:
+        loads.append(f"rotors {_fact(inputs['rotors'])}")
+    if "friction" in inputs:
+        loads.append("friction " + ("URDF <dynamics>" if inputs["friction"] else "off"))
+    if loads:
+        lines.append("loads: " + "; ".join(loads))
+    wrench = inputs.get("wrench")
+    if wrench:
+        lines.append(f"wrench at {wrench['frame']} ({wrench['reference']}, exerted by the "
+                     f"robot): force {_fact(wrench['force'])} N, moment "
+                     f"{_fact(wrench['moment'])} N·m")
+    versions = inputs.get("versions")
+    if versions:
+        lines.append(", ".join(f"{name} {version}" for name, version in versions.items()))
+    return lines
 
 
 def info_lines(result: Result) -> list[str]:
-    """The result's facts as 'key: value' lines."""
-    return [f"{key.replace('_', ' ')}: {_fact(value)}" for key, value in result.info.items()]
+    """The result's facts as 'key: value' lines (the wrench's is in the inputs)."""
+    skip = {"wrench", "limits_exceeded"}
+    return [f"{key.replace('_', ' ')}: {_fact(value)}" for key, value in result.info.items()
+            if key not in skip and value is not None]
+
+
+def footer(result: Result) -> list[str]:
+    """Everything under a table: facts, notes, inputs."""
+    return info_lines(result) + result.notes + input_lines(result.inputs)

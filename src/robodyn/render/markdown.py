@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from robodyn.checks.rules import RULES
 from robodyn.findings import CheckReport
-from robodyn.render.layout import cells, headings, info_lines
-from robodyn.results import Result, format_number
+from robodyn.render.layout import cells, footer, headings, matrix_rows
+from robodyn.results import Result
 
 
 def _escape(text: str) -> str:
@@ -23,17 +23,16 @@ def render_markdown(result: Result) -> str:
     lines = [f"### robodyn {result.command}: {_escape(result.robot)}", "", _row(titles),
              "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
     lines += [_row(row) for row in cells(result)]
-    extra = info_lines(result) + result.notes
-    if extra:
-        lines.append("")
-        lines += [f"- {_escape(line)}" for line in extra]
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)
         lines += [_row(["", *result.joints[:size]]),
                   "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
-        lines += [_row([name] + [format_number(v) for v in matrix[i]])
-                  for i, name in enumerate(result.joints[:size])]
+        lines += [_row(row) for row in matrix_rows(result.joints[:size], matrix)]
+    extra = [f"warning: {w}" for w in result.warnings] + footer(result)
+    if extra:
+        lines.append("")
+        lines += [f"- {_escape(line)}" for line in extra]
     return "\n".join(lines) + "\n"
 
 

@@ -13,16 +13,18 @@ from typing import Any
 
 from robodyn.checks.rules import RULES
 from robodyn.findings import CheckReport
-from robodyn.render.layout import cells, headings, info_lines
-from robodyn.results import Result, format_number
+from robodyn.render.layout import cells, footer, headings, matrix_rows
+from robodyn.results import Result
 
 
 def _console(file: io.StringIO) -> Any:
+    """A console writing to `file`: the terminal's width and styles on a terminal; else
+    plain text, never wrapped (paths and messages stay whole for grep and CI logs)."""
     from rich.console import Console
 
     terminal = sys.stdout.isatty()
-    return Console(file=file, width=None if terminal else 120, force_terminal=terminal,
-                   highlight=False, soft_wrap=False)
+    return Console(file=file, width=None if terminal else 10_000, force_terminal=terminal,
+                   highlight=False, markup=False, soft_wrap=not terminal)
 
 
 def render_table(result: Result) -> str:
@@ -38,17 +40,17 @@ def render_table(result: Result) -> str:
     for row in cells(result):
         table.add_row(*row)
     console.print(table)
-    for line in info_lines(result) + result.notes:
-        console.print(line, markup=False)
     for _, (title, matrix) in result.matrices.items():
         size = len(matrix)
         grid = Table(title=title, title_justify="left")
         grid.add_column("")
         for name in result.joints[:size]:
             grid.add_column(name, justify="right")
-        for i, name in enumerate(result.joints[:size]):
-            grid.add_row(name, *(format_number(v) for v in matrix[i]))
+        for row in matrix_rows(result.joints[:size], matrix):
+            grid.add_row(*row)
         console.print(grid)
+    for line in footer(result):
+        console.print(line, markup=False, soft_wrap=True)
     return buffer.getvalue()
 
 

@@ -1,0 +1,480 @@
+"""The Python API: what every robodyn command computes, without a subprocess.
+
+    >>> import robodyn
+    >>> robot = robodyn.load("ir6", payload="2 kg")
+    >>> result = robot.inverse(q="0, -90 deg, 90 deg, 0, 0, 0", qdd="1 1 1 0 0 0", terms=True)
+    >>> result["tau"], result.units["tau"]
+
+Values may be text as a user types it (units allowed), plain numbers in SI units, or
+{joint: value} maps; the checks and errors are those of the command line, which only
+parses strings into these functions and renders what they return.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+
+from robodyn import __version__
+from robodyn.dynamics.forward import forward_dynamics, solve_forward
+from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
+from robodyn.dynamics.wrench import REFERENCES, Wrench, wrench_torques
+from robodyn.errors import InputError, ModelError
+from robodyn.inputs import units
+from robodyn.inputs.coerce import Value, as_joint_vector, as_scalar, as_vector
+from robodyn.inputs.state import outside_limits
+from robodyn.inputs.vectors import JOINT_QUANTITY_KINDS
+from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
+from robodyn.results import Result, column, text_column
+
+WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
+
+
+@dataclass(frozen=True)
+class Loads:
+    """What acts on the robot besides its own dynamics, as the user gave it (SI).
+
+    Attributes:
+        gravity: [m/s²], world frame.
+        payload: a rigid load at a frame, or None.
+        rotors: the rotor side file it came from, or None; armature: reflected rotor
+            inertia per joint [kg·m²] or [kg].
+        friction: whether the URDF's damping and Coulomb friction apply.
+    """
+
+    gravity: tuple[float, float, float] = STANDARD_GRAVITY
+    payload: Payload | None = None
+    rotors: str | None = None
+    armature: dict[str, float] = field(default_factory=dict)
+    friction: bool = True
+
+
+def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
+         payload_frame: str | None = None, payload_com: Value | None = None,
+         payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
+         friction: bool = True, mimic: bool = True) -> Robot:
+    """Load a URDF (a path or a bundled robot's name) with its loads.
+
+    Args:
+        robot: a .urdf path or a bundled robot ("pendulum", "two_link_arm", "ir6", "scara").
+        gravity: the gravity vector [m/s²] (default 0 0 −9.81).
+        payload: the payload mass ("2 kg", or kg); None for none.
+        payload_frame: the frame carrying it (default: the robot's one end effector).
+        payload_com: its centre of mass in that frame [m].
+        payload_inertia: its inertia about its centre of mass [kg·m²]: 3 principal
+            values (frame axes) or 6 (ixx iyy izz ixy ixz iyz); default a point mass.
+        rotors: a TOML side file of rotor inertia per joint, or {joint: armature}.
+        friction: apply the URDF's <dynamics> damping and friction.
+        mimic: couple mimic joints to the joints they follow (False: every joint free).
+
+    Raises:
+        InputError: an unreadable or invalid URDF, or a bad value.
+        ModelError: a URDF that gives no usable model.
+    """
+    from robodyn.inputs.rotors import load_armature
+    from robodyn.io.loading import load_description
+
+    description = load_description(robot)
+    spec = Loads(
+        gravity=STANDARD_GRAVITY if gravity is None else tuple(
+            as_vector(gravity, units.ACCELERATION, "gravity", 3)),
+        payload=_payload(payload, payload_frame, payload_com, payload_inertia),
+        rotors=rotors if isinstance(rotors, str) else None,
+        armature=(load_armature(rotors) if isinstance(rotors, str) else dict(rotors or {})),
+        friction=friction,
+    )
+    model = build_model(description, gravity=spec.gravity, payload=spec.payload,
+                        armature=spec.armature, mimic=mimic)
+    return Robot(model, spec, mimic, source=robot)
+
+
+def _payload(mass: str | float | None, frame: str | None, com: Value | None,
+             inertia: Value | None) -> Payload | None:
+    """A Payload from the API's arguments, or None without a mass."""
+    if mass is None:
+        if frame is not None or com is not None or inertia is not None:
+            raise InputError("payload_frame, payload_com and payload_inertia need a payload mass",
+                             "give --payload MASS")
+        return None
+    value = as_scalar(mass, units.MASS, "--payload")
+    if value < 0:
+        raise InputError(f"--payload: mass {value:g} kg is negative")
+    centre = (0.0, 0.0, 0.0) if com is None else tuple(
+        as_vector(com, units.LENGTH, "--payload-com", 3))
+    return Payload(value, frame, centre, _inertia(inertia))
+
+
+def _inertia(value: Value | None) -> tuple[tuple[float, ...], ...]:
+    """A payload inertia from 3 (principal) or 6 values [kg·m²], checked to be physical."""
+    if value is None:
+        return ((0.0,) * 3,) * 3
+    values = as_vector(value, units.INERTIA, "--payload-inertia")
+    if len(values) not in (3, 6):
+        raise InputError("--payload-inertia: expected 3 values (IXX IYY IZZ) or 6 "
+                         "(IXX IYY IZZ IXY IXZ IYZ)")
+    ixx, iyy, izz, ixy, ixz, iyz = list(values) + [0.0] * (6 - len(values))
+    tensor = ((ixx, ixy, ixz), (ixy, iyy, iyz), (ixz, iyz, izz))
+    moments = np.linalg.eigvalsh(np.array(tensor))
+    if moments[0] < -1e-12 * max(abs(moments).max(), 1e-300) or (
+            moments[0] + moments[1] < moments[2] * (1 - 1e-9)):
+        shown = ", ".join(f"{m:.4g}" for m in moments)
+        raise InputError(f"--payload-inertia: principal moments {shown} kg·m² are not those "
+                         "of a rigid body (each ≥ 0, J1 + J2 ≥ J3)")
+    return tensor
+
+
+class Robot:
+    """A robot ready for calculations: its description, Pinocchio model and loads.
+
+    Attributes:
+        model: the `RobotModel` (description, Pinocchio model and data, joints).
+        loads: the loads it carries.
+    """
+
+    def __init__(self, model: RobotModel, loads: Loads, mimic: bool = True,
+                 source: str | None = None) -> None:
+        self.model = model
+        self.loads = loads
+        self.source = source or model.description.path
+        self._mimic = mimic
+        self._positional = False
+
+    @property
+    def name(self) -> str:
+        """The robot's name in its URDF."""
+        return self.model.description.name
+
+    @property
+    def joints(self) -> list[str]:
+        """The joints every vector has one value for, in order (the URDF file's)."""
+        return self.model.names
+
+    @property
+    def notes(self) -> list[str]:
+        """What loading the URDF and building its model left to say."""
+        return list(self.model.description.notes) + self.model.notes
+
+    @cached_property
+    def unloaded(self) -> RobotModel:
+        """The same robot without its payload."""
+        return build_model(self.model.description, gravity=self.loads.gravity,
+                           armature=self.loads.armature, mimic=self._mimic)
+
+    # ---------------------------------------------------------------- inputs
+
+    def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau")."""
+        return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
+                               what or quantity)
+
+    def make_wrench(self, frame: str | None = None, force: Value | None = None,
+                    moment: Value | None = None, reference: str = "local-world-aligned",
+                    what: str = "--frame") -> Wrench | None:
+        """A wrench the robot exerts at a frame (default: its end effector), or None."""
+        from robodyn.end_effector import end_effector
+
+        if force is None and moment is None:
+            if frame is not None:
+                raise InputError(f"{what} '{frame}' needs a force and/or a moment",
+                                 "give --force and/or --moment")
+            return None
+        if reference not in REFERENCES:
+            raise InputError(f"unknown reference '{reference}'",
+                             f"use one of {', '.join(REFERENCES)}")
+        frame = frame or end_effector(self.model.description, "--frame")
+        self.model.frame_id(frame, what)
+        zero = np.zeros(3)
+        return Wrench(
+            frame=frame,
+            force=zero if force is None else as_vector(force, units.FORCE, "--force", 3),
+            moment=zero if moment is None else as_vector(moment, units.TORQUE, "--moment", 3),
+            reference=reference)
+
+    # ---------------------------------------------------------------- calculations
+
+    def inverse(self, q: Value, qd: Value | None = None, qdd: Value | None = None, *,
+                frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                terms: bool = False, matrices: bool = False) -> Result:
+        """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
+
+        Args:
+            q: joint positions [rad] or [m]; qd: velocities [rad/s] or [m/s];
+                qdd: accelerations [rad/s²] or [m/s²] (default 0).
+            frame, force, moment, reference: a wrench the robot exerts at a frame
+                (force [N], moment [N·m]), which τ then balances (Jᵀ F).
+            terms: add columns M q̈, C q̇, g, Jᵀ F_ext, τ_f (summing to τ).
+            matrices: add M(q) and C(q, q̇).
+        """
+        state = self._state(q, qd=qd, qdd=qdd)
+        applied = self.make_wrench(frame, force, moment, reference)
+        parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
+                                 wrench=applied, friction=self.loads.friction)
+        kinds = self._kinds("tau")
+        columns = [column("tau", "τ", parts.tau, kinds)]
+        if terms:
+            columns += [column("inertial", "M q̈", parts.inertial, kinds),
+                        column("coriolis", "C q̇", parts.coriolis, kinds),
+                        column("gravity", "g", parts.gravity, kinds),
+                        column("external", "Jᵀ F_ext", parts.external, kinds),
+                        column("friction", "τ_f", parts.friction, kinds)]
+        result = self._result("inverse", columns, state, applied)
+        if matrices:
+            result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
+            result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
+        return _finished(result, self.model)
+
+    def forward(self, q: Value, qd: Value | None = None, tau: Value | None = None, *,
+                frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None,
+                reference: str = "local-world-aligned") -> Result:
+        """Joint accelerations q̈ [rad/s²] or [m/s²] that torques τ produce at (q, q̇).
+
+        Raises:
+            ModelError: the mass matrix is singular (joints that move no mass).
+        """
+        state = self._state(q, qd=qd, tau=tau)
+        applied = self.make_wrench(frame, force, moment, reference)
+        qdd = forward_dynamics(self.model, state["q"], state["qd"], state["tau"],
+                               wrench=applied, friction=self.loads.friction)
+        result = self._result("forward", [column("qdd", "q̈", qdd, self._kinds("qdd"))],
+                              state, applied)
+        if self.loads.friction:
+            result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
+        return _finished(result, self.model)
+
+    def gravity(self, q: Value, *, frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None,
+                reference: str = "local-world-aligned") -> Result:
+        """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
+
+        With a payload, also the torques without it and the difference.
+        """
+        state = self._state(q)
+        applied = self.make_wrench(frame, force, moment, reference)
+        tau = self._holding(self.model, state["q"], applied)
+        kinds = self._kinds("tau")
+        columns = [column("tau", "τ", tau, kinds)]
+        if self.loads.payload is not None:
+            bare = self._holding(self.unloaded, state["q"], applied)
+            columns = [column("tau", "τ with payload", tau, kinds),
+                       column("tau_without_payload", "τ without payload", bare, kinds),
+                       column("payload_delta", "Δ payload", tau - bare, kinds)]
+        result = self._result("gravity", columns, state, applied, friction=False)
+        return _finished(result, self.model)
+
+    def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
+               moment: Value | None = None, reference: str = "local-world-aligned") -> Result:
+        """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
+
+        With a payload, τ also carries the payload's weight (the robot's own weight is
+        left out: see `gravity`).
+        """
+        state = self._state(q)
+        applied = self.make_wrench(frame, force, moment, reference)
+        if applied is None:
+            raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
+        kinds = self._kinds("tau")
+        balance = wrench_torques(self.model, state["q"], applied)
+        columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
+        if self.loads.payload is not None:
+            carry = (gravity_torques(self.model, state["q"])
+                     - gravity_torques(self.unloaded, state["q"]))
+            columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
+                       column("wrench_torque", "Jᵀ F", balance, kinds),
+                       column("payload_torque", "payload weight", carry, kinds)]
+        result = self._result("wrench", columns, state, applied, friction=False)
+        return _finished(result, self.model)
+
+    def inverse_trajectory(self, path: str, *, output: str | None = None,
+                           inputs: tuple[str, ...] | list[str] = (),
+                           on_progress: Callable[[int, int], None] | None = None) -> Result:
+        """τ(t) of every row of a trajectory file, and its per-joint summary.
+
+        Args:
+            path: a CSV or Parquet file of t, q_<joint> [, qd_<joint>, qdd_<joint>]
+                (header units allowed: "q_elbow [deg]"); missing derivatives are derived.
+            output: where τ(t) goes: a .csv or .parquet file, "-" for CSV on stdout, or
+                None for nowhere (the summary only).
+            inputs: files that `output` must not replace (the URDF is added).
+            on_progress: called with (rows done, rows in all) after each chunk.
+
+        Returns:
+            The summary: peak and RMS τ, peak speed and power against the URDF limits;
+            its warnings say which limits were exceeded.
+        """
+        from robodyn.dynamics.trajectory import run_trajectory
+        from robodyn.io.trajectory import TorqueWriter, read_chunks, read_layout
+
+        layout = read_layout(path, self.model)
+        chunks = read_chunks(layout, self.model)
+        done = [0]
+
+        def progress(rows: int) -> None:
+            done[0] += rows
+            if on_progress is not None:
+                on_progress(done[0], layout.rows)
+
+        if output is None:
+            summary = run_trajectory(self.model, chunks, self.loads.friction, None, progress)
+        else:
+            protected = [path, self.model.description.path, *inputs]
+            with TorqueWriter(output, self.joints, protected) as writer:
+                summary = run_trajectory(self.model, chunks, self.loads.friction,
+                                         writer.write, progress)
+        result = summary.result()
+        result.inputs = self.inputs()
+        result.inputs["trajectory"] = path
+        result.info["torques"] = output
+        if layout.derived:
+            result.info["derived"] = list(layout.derived)
+            result.notes.append("computed from q(t) by second-order finite differences "
+                                f"(numpy.gradient): {', '.join(layout.derived)}")
+        if output is not None and output != "-":
+            result.notes.append(f"τ(t) written to {output}")
+        return result
+
+    def joint_table(self) -> Result:
+        """The joints every vector follows, in order: type, limits, friction, frames."""
+        model = self.model
+        description = model.description
+        joints = model.joints
+        dof = [units.LENGTH if j.prismatic else units.ANGLE for j in joints]
+        effort = [units.FORCE if j.prismatic else units.TORQUE for j in joints]
+        speed = [units.VELOCITY if j.prismatic else units.ANGULAR_VELOCITY for j in joints]
+        nan = np.nan
+        pin_order = sorted(joints, key=lambda j: j.idx_v)
+        columns = [
+            text_column("type", "type", [j.type for j in joints]),
+            column("lower", "lower", [nan if j.lower is None else j.lower for j in joints], dof),
+            column("upper", "upper", [nan if j.upper is None else j.upper for j in joints], dof),
+            column("effort", "effort", [nan if j.effort is None else j.effort for j in joints],
+                   effort),
+            column("velocity", "velocity",
+                   [nan if j.velocity is None else j.velocity for j in joints], speed),
+            text_column("parent", "parent link", [description.joint(j.name).parent
+                                                  for j in joints]),
+            text_column("child", "child link", [description.joint(j.name).child
+                                                for j in joints]),
+            column("pinocchio_index", "Pinocchio #", [pin_order.index(j) for j in joints],
+                   [units.NUMBER] * len(joints)),
+        ]
+        result = Result("joints", self.name, self.joints, columns,
+                        inputs={"robot": self.source})
+        result.notes.append("every vector takes one value per joint in this order (the URDF "
+                            "file's), or name=value pairs")
+        if [j.name for j in pin_order] != self.joints:
+            result.notes.append("Pinocchio orders these joints differently (depth first): "
+                                "see the Pinocchio # column")
+        for mimic in model.mimics:
+            driver = joints[mimic.driver or 0].name
+            result.notes.append(f"joint '{mimic.name}' follows '{driver}': q = "
+                                f"{mimic.multiplier:g}·q_{driver} + {mimic.offset:g}")
+        return result
+
+    # ---------------------------------------------------------------- helpers
+
+    def _state(self, q: Value, **others: Value | None) -> dict[str, np.ndarray]:
+        """SI vectors of the state given (q and others), each checked."""
+        state = {"q": self.values(q, "q", "--q")}
+        for name, value in others.items():
+            state[name] = self.values(value, name, f"--{name}")
+        self._positional = any(
+            value is not None and not isinstance(value, Mapping)
+            and not (isinstance(value, str) and "=" in value)
+            for value in (q, *others.values()))
+        return state
+
+    @cached_property
+    def order_differs(self) -> bool:
+        """Whether Pinocchio orders the joints otherwise than the URDF file does."""
+        return [j.idx_v for j in self.model.joints] != sorted(j.idx_v for j in self.model.joints)
+
+    def _kinds(self, quantity: str) -> list[units.Kind]:
+        return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
+
+    def _holding(self, model: RobotModel, q: np.ndarray, applied: Wrench | None) -> np.ndarray:
+        tau = gravity_torques(model, q)
+        return tau if applied is None else tau + wrench_torques(model, q, applied)
+
+    def _result(self, command: str, columns: list, state: dict[str, np.ndarray],
+                applied: Wrench | None, friction: bool = True) -> Result:
+        """A result with the inputs it was computed for and its warnings."""
+        result = Result(command, self.name, self.joints, columns,
+                        inputs=self.inputs(state, applied, friction))
+        if applied is not None:
+            result.info["wrench"] = {"frame": applied.frame, "reference": applied.reference,
+                                     "convention": WRENCH_CONVENTION}
+        result.warnings += outside_limits(self.model, state["q"])
+        if self._positional and self.order_differs:
+            result.notes.append("positional values are in the URDF file's joint order, not "
+                                "Pinocchio's (robodyn joints lists it)")
+        return result
+
+    def inputs(self, state: dict[str, np.ndarray] | None = None,
+               applied: Wrench | None = None, friction: bool = True) -> dict[str, Any]:
+        """The record of what a result was computed for (JSON-ready, SI units)."""
+        import pinocchio as pin
+
+        record: dict[str, Any] = {"robot": self.source}
+        for name, values in (state or {}).items():
+            record[name] = [float(v) for v in values]
+        if state:
+            record["units"] = {name: [k.si for k in self._kinds(name)] for name in state}
+        record["gravity"] = [float(v) for v in self.loads.gravity]
+        payload = self.loads.payload
+        record["payload"] = None if payload is None else {
+            "mass": payload.mass, "frame": self.model.payload_frame,
+            "com": list(payload.com), "inertia": [list(row) for row in payload.inertia]}
+        record["rotors"] = self.loads.rotors
+        if friction:
+            record["friction"] = self.loads.friction
+        if applied is not None:
+            record["wrench"] = {"frame": applied.frame, "reference": applied.reference,
+                                "force": [float(v) for v in applied.force],
+                                "moment": [float(v) for v in applied.moment]}
+        record["versions"] = {"robodyn": __version__, "pinocchio": pin.__version__}
+        return record
+
+
+def _finished(result: Result, model: RobotModel) -> Result:
+    """The result, unless a value is not finite (then a model error: never print NaN)."""
+    for col in result.columns:
+        if col.text is None and not np.isfinite(col.values).all():
+            raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "
+                             "or the model's numbers overflow")
+    return result
+
+
+def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,
+                    external: Value | None = None) -> Result:
+    """q̈ of M q̈ = τ − c − g − τ_ext for numbers given by hand (no URDF).
+
+    Args:
+        mass_matrix: M, symmetric positive definite [kg·m²]; bias: c = C q̇; gravity: g;
+            tau: τ; external: τ_ext = Jᵀ F_ext (all [N·m]).
+    """
+    M = np.asarray(mass_matrix, dtype=float)
+
+    def vector(value: Value | None, what: str) -> np.ndarray | None:
+        return None if value is None else as_vector(value, units.TORQUE, what)
+
+    qdd = solve_forward(M, as_vector(bias, units.TORQUE, "--bias"),
+                        as_vector(gravity, units.TORQUE, "--gravity-torque"),
+                        as_vector(tau, units.TORQUE, "--tau"),
+                        vector(external, "--external-torque"))
+    names = [f"joint {i + 1}" for i in range(len(qdd))]
+    result = Result("forward", "(hand-entered M, c, g)", names,
+                    [column("qdd", "q̈", qdd, [units.ANGULAR_ACCELERATION] * len(qdd))],
+                    {"equation": "M qdd = tau - c - g - tau_ext (Cholesky solve)"})
+    result.inputs = {"mass_matrix": M.tolist(), "versions": {"robodyn": __version__}}
+    result.notes.append("units: M [kg·m²], c, g, τ [N·m] give q̈ [rad/s²] "
+                        "(any consistent set works)")
+    return result
+
+
+__all__ = ["Loads", "Robot", "forward_by_hand", "load"]

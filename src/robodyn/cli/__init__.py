@@ -1,0 +1,92 @@
+"""The `robodyn` command line: parse strings, call one API function, render, exit.
+
+Exit codes: 0 success; 1 check found findings at or above --fail-on (or a trajectory
+exceeded a limit with --fail-on-limits); 2 usage error; 3 input or model error (one
+`Error: …` line); 4 internal error; 130 interrupted (Ctrl-C); 141 output pipe closed.
+Heavy modules (numpy, pinocchio, lxml, pint, rich, pyarrow) are imported inside the
+commands, so `robodyn --help` is instant.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any
+
+import click
+
+from robodyn import __version__
+from robodyn.errors import RobodynError, one_line
+
+EXIT_FINDINGS = 1
+EXIT_INPUT_ERROR = 3
+EXIT_INTERNAL_ERROR = 4
+EXIT_INTERRUPTED = 130
+EXIT_BROKEN_PIPE = 141
+
+
+class RobodynGroup(click.Group):
+    """A click group that turns our errors into one line and the contract's exit code."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except RobodynError as exc:
+            click.echo(f"Error: {one_line(str(exc))}", err=True)
+            ctx.exit(EXIT_INPUT_ERROR)
+        except (click.exceptions.Exit, click.ClickException, click.Abort):
+            raise
+        except KeyboardInterrupt:
+            click.echo("Interrupted: nothing was written", err=True)
+            ctx.exit(EXIT_INTERRUPTED)
+        except BrokenPipeError:
+            _silence_stdout()
+            ctx.exit(EXIT_BROKEN_PIPE)
+        except Exception as exc:
+            if (ctx.obj or {}).get("debug") or os.environ.get("ROBODYN_DEBUG"):
+                raise
+            first = str(exc).splitlines()[0] if str(exc) else ""
+            click.echo(f"Internal error: {type(exc).__name__}: {one_line(first)}; "
+                       "rerun with --debug for a traceback", err=True)
+            ctx.exit(EXIT_INTERNAL_ERROR)
+
+
+def _silence_stdout() -> None:
+    """After the reader of stdout went away, let Python's exit flush into nothing."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
+
+
+@click.group(cls=RobodynGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.option("--debug", is_flag=True, help="Show a traceback for internal errors.")
+@click.version_option(__version__, prog_name="robodyn")
+@click.pass_context
+def cli(ctx: click.Context, debug: bool) -> None:
+    """Robot dynamics at the terminal: torques, accelerations, holding torques, Jᵀ F,
+    and a linter of URDF mass properties.
+
+    ROBOT is a .urdf file or a bundled sample robot: pendulum, two_link_arm, ir6, scara.
+    Values take units ("30 deg", "100 mm", "5 N*m"); plain numbers are SI.
+
+    \b
+    Example:
+      robodyn gravity ir6 --q "0, -45 deg, 90 deg, 0, 0, 0"
+    """
+    ctx.obj = {"debug": debug}
+
+
+def main() -> None:
+    """The console script's entry point."""
+    try:
+        cli(prog_name="robodyn")
+    except KeyboardInterrupt:  # raised outside a command (while click parses)
+        sys.exit(EXIT_INTERRUPTED)
+    except BrokenPipeError:
+        _silence_stdout()
+        sys.exit(EXIT_BROKEN_PIPE)
+
+
+from robodyn.cli import calculate, check, joints  # noqa: E402, F401  (registers commands)

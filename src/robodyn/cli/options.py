@@ -1,0 +1,94 @@
+"""Options shared by the commands, each defined once as a decorator."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from typing import Any
+
+import click
+
+STATE_HELP = {
+    "q": "Joint positions: one per joint [rad|m] in `robodyn joints` order, or name=value "
+         "pairs.",
+    "qd": "Joint velocities [rad/s|m/s] (default 0).",
+    "qdd": "Joint accelerations [rad/s²|m/s²] (default 0).",
+    "tau": "Applied joint torques [N·m|N].",
+}
+CALCULATION_FORMATS = ("table", "json", "csv", "md")
+
+
+def _stack(function: Callable, options: list[Callable]) -> Callable:
+    for option in reversed(options):
+        function = option(function)
+    return function
+
+
+def robot_argument(required: bool = True) -> Callable:
+    """ROBOT: a .urdf path or a bundled robot's name."""
+    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]")
+
+
+def state_options(*names: str) -> Callable:
+    """--q, --qd, --qdd, --tau as asked: per-joint vectors with optional units."""
+    def decorate(function: Callable) -> Callable:
+        return _stack(function, [click.option(f"--{name}", name, metavar="VECTOR",
+                                              help=STATE_HELP[name]) for name in names])
+    return decorate
+
+
+def load_options(function: Callable) -> Callable:
+    """Gravity, payload, rotor inertia and friction options."""
+    return _stack(function, [
+        click.option("--gravity", metavar="\"GX GY GZ\"",
+                     help="Gravity in the world frame [m/s²] (default \"0 0 -9.81\")."),
+        click.option("--payload", metavar="MASS", help="Payload mass, e.g. \"2 kg\"."),
+        click.option("--payload-frame", metavar="FRAME",
+                     help="Frame carrying the payload (default: the tool flange, if the "
+                          "robot has one end effector)."),
+        click.option("--payload-com", metavar="\"X Y Z\"",
+                     help="Payload centre of mass in that frame [m] (default 0 0 0)."),
+        click.option("--payload-inertia", metavar="\"IXX IYY IZZ [IXY IXZ IYZ]\"",
+                     help="Payload inertia about its centre of mass [kg·m²] (default: point)."),
+        click.option("--rotors", type=click.Path(dir_okay=False), metavar="FILE",
+                     help="TOML side file of rotor inertia and gear ratio per joint."),
+        click.option("--no-friction", is_flag=True,
+                     help="Ignore URDF <dynamics> damping and friction."),
+    ])
+
+
+def wrench_options(frame_required: bool) -> Callable:
+    """The end-effector wrench: frame, force, moment, reference."""
+    def decorate(function: Callable) -> Callable:
+        return _stack(function, [
+            click.option("--frame", required=frame_required, metavar="FRAME",
+                         help="Frame the wrench acts at" + ("." if frame_required else
+                                                            " (default: the tool flange).")),
+            click.option("--force", metavar="\"FX FY FZ\"",
+                         help="Force the robot exerts on its environment [N]."),
+            click.option("--moment", metavar="\"MX MY MZ\"",
+                         help="Moment the robot exerts on its environment [N·m]."),
+            click.option("--reference", default="local-world-aligned", show_default=True,
+                         type=click.Choice(["world", "local", "local-world-aligned"]),
+                         help="Axes (and point) of force and moment."),
+        ])
+    return decorate
+
+
+def output_options(function: Callable) -> Callable:
+    """--format and --output (the format follows the suffix unless given)."""
+    return _stack(function, [
+        click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
+                     help="Output format (default: from --output's suffix, else table)."),
+        click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+                     metavar="FILE", help="Write the result to FILE (atomically); - is "
+                                          "stdout."),
+    ])
+
+
+def command_options(function: Callable) -> Callable:
+    """Pass every option of a command as one dict `options`."""
+    @functools.wraps(function)
+    def wrapper(**options: Any) -> Any:
+        return function(options)
+    return wrapper

@@ -1,0 +1,47 @@
+"""Inverse dynamics of many states at once, with Pinocchio's rneaInParallel."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robodyn.dynamics.terms import friction_torques
+from robodyn.model import RobotModel
+
+
+def inverse_dynamics_batch(
+    robot: RobotModel,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    accelerations: np.ndarray,
+    *,
+    friction: bool = True,
+    threads: int = 2,
+    pool: object | None = None,
+) -> np.ndarray:
+    """τ for many states at once.
+
+    Args:
+        positions, velocities, accelerations: shape (N, n_joints), SI per joint.
+        friction: whether to add the URDF friction.
+        threads: worker threads.
+        pool: a `pin.ModelPool` of the robot's model to reuse across calls, or None.
+
+    Returns:
+        τ of shape (N, n_joints) [N·m] or [N].
+    """
+    import pinocchio as pin
+
+    count = positions.shape[0]
+    threads = max(1, threads)
+    q = np.asfortranarray(robot.configurations(positions))
+    v = np.asfortranarray(robot.expand(velocities).T)
+    a = np.asfortranarray(robot.expand(accelerations).T)
+    if pool is None:
+        pool = pin.ModelPool(robot.model, threads)
+    # The form that fills a given output array corrupts the heap when nv = 1 (pin 4.1:
+    # "free(): invalid pointer"); the returning form squeezes a dimension of size 1.
+    tau = np.asarray(pin.rneaInParallel(threads, pool, q, v, a))
+    result = robot.reduce(tau.reshape(robot.model.nv, count).T)
+    if friction:
+        result = result + friction_torques(robot, velocities)
+    return result

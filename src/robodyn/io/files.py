@@ -1,0 +1,160 @@
+"""Reading input files safely, and writing outputs atomically without harm.
+
+Inputs must be regular files of bounded size (a FIFO, /dev/zero or a folder is refused
+before anything is read). Outputs are written to a temporary file beside the target and
+renamed onto it, so a reader never sees a partial file and a failed command leaves none.
+An output is refused when it is one of the command's inputs, a hard link, or a symlink
+owned by someone else; a symlink of the user's own is written through (its target is
+replaced); a device or FIFO (/dev/stdout, /dev/null) is written directly. A new file gets
+the permissions the umask gives; an existing file keeps its own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
+
+from robodyn.errors import InputError
+
+
+def read_input(path: str | Path, what: str, limit: int) -> bytes:
+    """The bytes of an input file.
+
+    Args:
+        path: the file.
+        what: what it is, for messages ("URDF", "trajectory", "rotor file").
+        limit: the largest size accepted [bytes].
+
+    Raises:
+        InputError: no such file, a symlink loop, a folder, a FIFO or device, no
+            permission, larger than `limit`.
+    """
+    info = input_status(path, what)
+    if info.st_size > limit:
+        raise InputError(f"{path}: the {what} has {info.st_size} bytes, more than the "
+                         f"{limit} robodyn reads")
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(limit + 1)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read the {what}: {exc.strerror}") from exc
+    if len(data) > limit:
+        raise InputError(f"{path}: the {what} has more than the {limit} bytes robodyn reads")
+    return data
+
+
+def input_status(path: str | Path, what: str) -> os.stat_result:
+    """The status of an input that must be a regular file.
+
+    Raises:
+        InputError: it is missing, unreachable, or not a regular file.
+    """
+    try:
+        info = os.stat(path)
+    except OSError as exc:
+        reason = "no such file" if isinstance(exc, FileNotFoundError) else exc.strerror
+        raise InputError(f"{path}: cannot open the {what}: {reason}") from exc
+    if not stat.S_ISREG(info.st_mode):
+        kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
+        raise InputError(f"{path}: the {what} is {kind}", f"give the path of a {what} file")
+    return info
+
+
+def _same_file(a: os.stat_result, b: os.stat_result) -> bool:
+    return (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino)
+
+
+def _target(path: Path, inputs: Iterable[str | Path]) -> tuple[Path, os.stat_result | None]:
+    """Where to write `path`, and the status of what is there now (None: nothing).
+
+    Raises:
+        InputError: the output is an input, a hard link, or someone else's symlink.
+    """
+    try:
+        link = os.lstat(path)
+    except FileNotFoundError:
+        return path, None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write the output here: {exc.strerror}") from exc
+    if stat.S_ISLNK(link.st_mode) and link.st_uid != os.getuid():
+        raise InputError(f"{path}: the output is a symlink owned by someone else",
+                         "write to a path of your own")
+    try:
+        info = os.stat(path)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write the output here: {exc.strerror}") from exc
+    for source in inputs:
+        with contextlib.suppress(OSError):
+            if _same_file(info, os.stat(source)):
+                raise InputError(f"{path}: the output is the input {source}; robodyn never "
+                                 "writes over its inputs", "give another --output path")
+    if stat.S_ISDIR(info.st_mode):
+        raise InputError(f"{path}: the output is a folder", "give a file name")
+    if stat.S_ISREG(info.st_mode) and info.st_nlink > 1:
+        raise InputError(f"{path}: the output has {info.st_nlink} hard links; replacing it "
+                         "would break them", "give another --output path")
+    resolved = Path(os.path.realpath(path)) if stat.S_ISLNK(link.st_mode) else path
+    return resolved, info
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator[str]:
+    """Yield a path to write the output to; on success it becomes `path`, else vanishes.
+
+    Devices and FIFOs are written directly (there is nothing to replace).
+
+    Raises:
+        InputError: the folder does not exist or cannot be written, or the target is
+            refused (see the module's docstring).
+    """
+    target, existing = _target(Path(path), inputs)
+    if existing is not None and not stat.S_ISREG(existing.st_mode):
+        yield str(target)
+        return
+    folder = target.parent if str(target.parent) else Path(".")
+    try:
+        handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.",
+                                             suffix=".tmp")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write here: {exc.strerror}") from exc
+    os.close(handle)
+    try:
+        yield temporary
+        if existing is not None:
+            os.chmod(temporary, stat.S_IMODE(existing.st_mode))
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(temporary, 0o666 & ~umask)
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+
+
+def write_text(path: str | Path, text: str, inputs: Iterable[str | Path] = ()) -> None:
+    """Write text to `path` atomically (UTF-8), never over one of `inputs`."""
+    write_bytes(path, text.encode("utf-8"), inputs)
+
+
+def write_bytes(path: str | Path, data: bytes, inputs: Iterable[str | Path] = ()) -> None:
+    """Write bytes to `path` atomically, never over one of `inputs`."""
+    def write(temporary: str) -> None:
+        with open(temporary, "wb") as handle:
+            handle.write(data)
+    write_with(path, write, inputs)
+
+
+def write_with(path: str | Path, writer: Callable[[str], object],
+               inputs: Iterable[str | Path] = ()) -> None:
+    """Let `writer` fill a temporary path, then move it onto `path` atomically."""
+    with atomic_path(path, inputs) as temporary:
+        try:
+            writer(temporary)
+        except OSError as exc:
+            raise InputError(f"{path}: cannot write: {exc.strerror}") from exc

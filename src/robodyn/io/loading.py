@@ -1,0 +1,155 @@
+"""Loading a URDF into a `Description`: read once, parse safely, check, convert.
+
+The bytes are read once and decoded; lxml parses the text with DTDs refused; `structure`
+checks every element and number with urdfdom's rules; the same tree is converted here
+into frozen dataclasses of SI floats, and the same text is what Pinocchio builds its
+model from. Nothing is cached: parsing a few hundred links takes milliseconds, and an
+answer can never come from a stale or poisoned cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+from typing import Any
+
+from robodyn.description import Description, Geometry, Inertial, Joint, Link, Mimic, Pose
+from robodyn.io.samples import resolve_robot
+from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
+from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
+
+
+def load_description(robot: str, *, lenient: bool = False) -> Description:
+    """Load the URDF a ROBOT argument names (a path or a bundled robot's name).
+
+    Args:
+        robot: a path to a .urdf file or the name of a bundled sample robot.
+        lenient: accept problems that leave a usable description (a mimic of a missing
+            joint: the mimic is dropped), as `check` does to judge the rest of a file.
+            Cosmetic problems (a broken <visual>) are always accepted, as notes.
+
+    Returns:
+        The checked description; `notes` says what was skipped or assumed.
+
+    Raises:
+        InputError: unreadable file, malformed XML, or an invalid robot description
+            (the first problem found, with file and line).
+    """
+    path, notes = resolve_robot(robot)
+    shown = robot if path == Path(robot) else str(path)
+    data = read_bytes(path)
+    return parse_description(data, shown, lenient=lenient, notes=notes)
+
+
+def parse_description(data: bytes, path: str, *, lenient: bool = False,
+                      notes: tuple[str, ...] = ()) -> Description:
+    """Parse, check and convert URDF bytes; `path` names them in messages."""
+    text = decode(data, path)
+    root = parse_xml(text, path)
+    problems = structure_problems(root, path)
+    blocking = [p for p in problems if p.fatal or not (lenient or p.cosmetic)]
+    if blocking:
+        raise blocking[0]
+    dropped = {p.subject for p in problems if not p.fatal and not p.cosmetic}
+    notes = notes + tuple(f"{p} (skipped)" for p in problems if p.cosmetic)
+    links = tuple(_link(element) for element in root.iterfind("link"))
+    joints = tuple(_joint(element, element.get("name") in dropped)
+                   for element in root.iterfind("joint"))
+    children = {joint.child for joint in joints}
+    root_link = next(link.name for link in links if link.name not in children)
+    return Description(
+        name=root.get("name"), path=path, sha256=hashlib.sha256(data).hexdigest(),
+        links=links, joints=joints, root=root_link, text=text,
+        problems=tuple(problems), notes=notes)
+
+
+def _vector(element: Any, attribute: str, default: tuple[float, ...]) -> tuple[float, ...]:
+    """An attribute's checked numbers, or the default when the element or it is absent."""
+    raw = None if element is None else element.get(attribute)
+    if raw is None:
+        return default
+    values = parse_numbers(raw)
+    assert values is not None  # structure_problems refused anything else
+    return tuple(values)
+
+
+def _scalar(element: Any, attribute: str, default: float | None) -> float | None:
+    values = _vector(element, attribute, () if default is None else (default,))
+    return values[0] if values else None
+
+
+def _pose(element: Any) -> Pose:
+    """The <origin> below an element (identity when absent)."""
+    origin = None if element is None else element.find("origin")
+    return Pose(_vector(origin, "xyz", (0.0,) * 3), _vector(origin, "rpy", (0.0,) * 3))  # type: ignore[arg-type]
+
+
+def _link(element: Any) -> Link:
+    """A <link>: its inertial (None when absent) and its readable shapes."""
+    inertial = None
+    node = element.find("inertial")
+    if node is not None:
+        tensor = node.find("inertia")
+        inertial = Inertial(
+            mass=float(_scalar(node.find("mass"), "value", None)),  # type: ignore[arg-type]
+            origin=_pose(node),
+            inertia=tuple(float(_scalar(tensor, name, None))  # type: ignore[arg-type]
+                          for name in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")),
+            line=node.sourceline,
+        )
+    shapes = [_geometry(shape) for role in ("visual", "collision")
+              for shape in element.iterfind(role)
+              if not any(shape_problems(element, shape, ""))]
+    return Link(element.get("name"), inertial, tuple(g for g in shapes if g is not None),
+                element.sourceline)
+
+
+def _geometry(shape: Any) -> Geometry | None:
+    """A <visual>/<collision> shape, or None when urdfdom would skip it."""
+    geometry = shape.find("geometry")
+    kinds = [] if geometry is None else [c for c in geometry if isinstance(c.tag, str)]
+    if not kinds or kinds[0].tag not in SHAPES:
+        return None
+    node, origin = kinds[0], _pose(shape)
+    if node.tag == "box":
+        size = _vector(node, "size", ())
+    elif node.tag == "cylinder":
+        size = (_scalar(node, "radius", None), _scalar(node, "length", None))  # type: ignore[assignment]
+    elif node.tag == "sphere":
+        size = (_scalar(node, "radius", None),)  # type: ignore[assignment]
+    else:
+        if not node.get("filename"):
+            return None
+        return Geometry(shape.tag, "mesh", _vector(node, "scale", (1.0,) * 3), origin,
+                        node.get("filename"), shape.sourceline)
+    if any(value is None for value in size):
+        return None
+    return Geometry(shape.tag, node.tag, size, origin, "", shape.sourceline)
+
+
+def _joint(element: Any, drop_mimic: bool) -> Joint:
+    """A <joint>, its axis normalised as Pinocchio does; its mimic unless dropped."""
+    limit, dynamics, mimic = (element.find(tag) for tag in ("limit", "dynamics", "mimic"))
+    axis = _vector(element.find("axis"), "xyz", (1.0, 0.0, 0.0))
+    norm = sum(v * v for v in axis) ** 0.5
+    if norm > 0:
+        axis = tuple(v / norm for v in axis)
+    has_limit = limit is not None
+    return Joint(
+        name=element.get("name"),
+        type=element.get("type"),
+        parent=element.find("parent").get("link"),
+        child=element.find("child").get("link"),
+        origin=_pose(element),
+        axis=axis,  # type: ignore[arg-type]
+        lower=_scalar(limit, "lower", None) if has_limit else None,
+        upper=_scalar(limit, "upper", None) if has_limit else None,
+        effort=_scalar(limit, "effort", None) if has_limit else None,
+        velocity=_scalar(limit, "velocity", None) if has_limit else None,
+        damping=float(_scalar(dynamics, "damping", 0.0)),  # type: ignore[arg-type]
+        friction=float(_scalar(dynamics, "friction", 0.0)),  # type: ignore[arg-type]
+        mimic=None if mimic is None or drop_mimic else Mimic(
+            mimic.get("joint"), float(_scalar(mimic, "multiplier", 1.0)),  # type: ignore[arg-type]
+            float(_scalar(mimic, "offset", 0.0))),  # type: ignore[arg-type]
+        line=element.sourceline,
+    )

@@ -1,0 +1,106 @@
+"""Reading URDF bytes safely into an lxml tree.
+
+Untrusted URDFs are normal in CI. The text is decoded first (UTF-8, a byte-order mark,
+or the encoding its XML declaration names), and a document with any DTD, entity,
+XInclude or processing instruction is refused before an XML parser sees it: a URDF
+needs none of them, and a DTD's attribute defaults would make lxml and urdfdom read
+different robots from one file. The parser then resolves nothing and fetches nothing.
+"""
+
+from __future__ import annotations
+
+import codecs
+import re
+from pathlib import Path
+from typing import Any
+
+from robodyn.errors import InputError, URDFError
+
+MAX_BYTES = 64 * 1024 * 1024
+_DECLARATION = re.compile(r"""\A(\s*<\?xml\b[^>]*?)\s+encoding\s*=\s*(["'])([A-Za-z0-9._-]+)\2""")
+_REFUSED = re.compile(r"<!DOCTYPE|<!ENTITY|<!ATTLIST|<!ELEMENT|<!NOTATION")
+XINCLUDE = "{http://www.w3.org/2001/XInclude}"
+
+
+def read_bytes(path: Path) -> bytes:
+    """Read a URDF file (see `files.read_input`), problems as rule S001 of check."""
+    from robodyn.io.files import read_input
+
+    try:
+        return read_input(path, "URDF", MAX_BYTES)
+    except InputError as exc:
+        raise URDFError(str(path), None, exc.message.split(": ", 1)[-1], exc.hint,
+                        rule="S001") from exc
+
+
+def decode(data: bytes, path: str) -> str:
+    """The document's text, without an encoding declaration (it is now a str).
+
+    A byte-order mark wins; else UTF-8; else the encoding the XML declaration names.
+    """
+    for mark, codec in ((codecs.BOM_UTF8, "utf-8-sig"), (codecs.BOM_UTF32_LE, "utf-32"),
+                        (codecs.BOM_UTF32_BE, "utf-32"), (codecs.BOM_UTF16_LE, "utf-16"),
+                        (codecs.BOM_UTF16_BE, "utf-16")):
+        if data.startswith(mark):
+            return _without_declared_encoding(_decode_as(data, codec, path))
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        head = data[:200].replace(b"\x00", b"").decode("ascii", "replace")
+        declared = _DECLARATION.match(head)
+        if declared is None:
+            raise URDFError(path, None, f"not UTF-8 text (byte {exc.start})", rule="S001",
+                            hint="save the file as UTF-8, or declare its encoding") from exc
+        text = _decode_as(data, declared.group(3), path)
+    return _without_declared_encoding(text)
+
+
+def _decode_as(data: bytes, encoding: str, path: str) -> str:
+    try:
+        return data.decode(encoding)
+    except (LookupError, UnicodeDecodeError) as exc:
+        raise URDFError(path, 1, f"neither UTF-8 nor its declared encoding {encoding}",
+                        rule="S001") from exc
+
+
+def _without_declared_encoding(text: str) -> str:
+    """Drop `encoding="…"` from the XML declaration: the text is decoded already."""
+    return _DECLARATION.sub(r"\1", text, count=1)
+
+
+def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
+    """Parse URDF text into an lxml root element, safely (comments kept if asked).
+
+    Raises:
+        URDFError: a DTD, entity or XInclude (S003); malformed XML (S002); a root that
+            is not <robot> (S004).
+    """
+    from lxml import etree
+
+    refused = _REFUSED.search(text)
+    if refused is not None:
+        raise URDFError(
+            path, text.count("\n", 0, refused.start()) + 1,
+            f"the document contains {refused.group()}: DTDs, entities and XInclude are "
+            "refused (a URDF needs none, and they can read files or change values)",
+            "remove the <!DOCTYPE …> block", rule="S003")
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                             dtd_validation=False, huge_tree=False,
+                             remove_comments=not comments, remove_pis=True)
+    try:
+        root = etree.fromstring(text.encode("utf-8"), parser=parser)
+    except etree.XMLSyntaxError as exc:
+        message = " ".join((exc.msg or str(exc)).split())
+        raise URDFError(path, exc.lineno, f"malformed XML: {message}", rule="S002") from exc
+    except ValueError as exc:
+        raise URDFError(path, None, f"malformed XML: {exc}", rule="S002") from exc
+    if root is None:
+        raise URDFError(path, None, "malformed XML: empty document", rule="S002")
+    if root.tag != "robot":
+        tag = root.tag if isinstance(root.tag, str) else "?"
+        raise URDFError(path, root.sourceline, f"the root element is <{tag}>, not <robot>")
+    for element in root.iter():
+        if isinstance(element.tag, str) and element.tag.startswith(XINCLUDE):
+            raise URDFError(path, element.sourceline, "the document uses XInclude, which "
+                            "robodyn refuses (it reads other files)", rule="S003")
+    return root

@@ -1,0 +1,375 @@
+"""The command line through click's CliRunner: outputs, exit codes, messages."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from robodyn.cli import cli
+
+from support import sample
+
+POSE = "0, -90 deg, 90 deg, 0, 0, 0"
+G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001
+
+
+def run(*args: str, code: int = 0):
+    """Run robodyn with arguments; assert the exit code."""
+    result = CliRunner().invoke(cli, list(args), catch_exceptions=False)
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    return result
+
+
+def run_json(*args: str) -> dict:
+    return json.loads(run(*args, "--format", "json").stdout)
+
+
+def assert_one_line_error(result, *fragments: str) -> None:
+    """Exit 3, exactly one 'Error: …' line on stderr, no traceback, nothing on stdout."""
+    assert result.exit_code == 3, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("Error: "), result.stderr
+    assert "Traceback" not in result.stderr and result.stdout == ""
+    for fragment in fragments:
+        assert fragment in lines[0], lines[0]
+
+
+def error(*args: str):
+    return CliRunner().invoke(cli, list(args), catch_exceptions=False)
+
+
+# ------------------------------------------------------------------ results
+
+def test_inverse_json_has_the_contract_shape():
+    """inverse JSON: command, robot, joints, tau, units; tau matches the pendulum's closed form."""
+    q, v, a = 0.7, 1.3, -2.0
+    data = run_json("inverse", "pendulum", "--q", str(q), "--qd", str(v), "--qdd", str(a))
+    assert data["command"] == "inverse" and data["robot"] == "pendulum"
+    assert data["joints"] == ["pivot"] and data["units"]["tau"] == ["N*m"]
+    expected = (IB + MB * LB**2) * a + MB * G * LB * np.sin(q) + 0.05 * v + 0.1
+    assert data["tau"][0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_inverse_terms_add_up_and_matrices_are_printed():
+    """--terms gives each term, summing to τ; --matrices adds a symmetric M and C."""
+    data = run_json("inverse", "ir6", "--q", POSE, "--qd", "0.1 0.2 0.3 0.4 0.5 0.6",
+                    "--qdd", "1 1 1 1 1 1", "--terms", "--matrices", "--force", "0 0 -10")
+    total = sum(np.array(data[k]) for k in ("inertial", "coriolis", "gravity", "external",
+                                            "friction"))
+    np.testing.assert_allclose(data["tau"], total, rtol=1e-12, atol=1e-12)
+    M = np.array(data["mass_matrix"])
+    np.testing.assert_array_equal(M, M.T)
+    assert np.array(data["coriolis_matrix"]).shape == (6, 6)
+    assert data["wrench"]["frame"] == "tool0"
+    assert data["wrench"]["reference"] == "local-world-aligned"
+
+
+def test_no_friction_removes_the_friction_term():
+    """--no-friction: τ has no damping or Coulomb part."""
+    data = run_json("inverse", "pendulum", "--q", "0", "--qd", "2", "--no-friction")
+    assert data["tau"] == [0.0] and data["inputs"]["friction"] is False
+
+
+def test_named_joint_values_and_units_on_the_command_line():
+    """--q "shoulder=90 deg" sets one joint; g matches the two-link closed form."""
+    data = run_json("gravity", "two_link_arm", "--q", "elbow=90 deg")
+    # link 1 horizontal, link 2 straight up: only link 1's mass and joint 2's mass at l1
+    np.testing.assert_allclose(data["tau"], [(1.0 + 0.5) * G * 1.0, 0.0], atol=1e-12)
+
+
+def test_textbook_forward_reproduces_the_lesson():
+    """forward with M, c, g, τ by hand gives q̈ = [27.8/7, 11.3/7]."""
+    args = ["forward", "--mass-matrix", "4 1; 1 2", "--bias", "0.5 -0.2",
+            "--gravity-torque", "12 3", "--tau", "30 10"]
+    data = run_json(*args)
+    np.testing.assert_allclose(data["qdd"], [27.8 / 7, 11.3 / 7], rtol=1e-14)
+    table = run(*args).stdout
+    assert "3.97143" in table and "1.61429" in table
+
+
+def test_forward_on_a_robot_inverts_inverse():
+    """forward(inverse(q̈)) = q̈ through the CLI, friction included."""
+    qdd = "0.5, -1, 2, 0.1, 0.2, -0.3"
+    tau = run_json("inverse", "ir6", "--q", POSE, "--qd", "1 1 1 1 1 1", "--qdd", qdd)["tau"]
+    result = run_json("forward", "ir6", "--q", POSE, "--qd", "1 1 1 1 1 1",
+                      "--tau", " ".join(repr(t) for t in tau))
+    np.testing.assert_allclose(result["qdd"], [0.5, -1, 2, 0.1, 0.2, -0.3], atol=1e-9)
+
+
+def test_gravity_with_payload_shows_both_and_the_difference():
+    """--payload: τ with and without, and their difference = m g l sin q at the bob."""
+    q = 0.4
+    data = run_json("gravity", "pendulum", "--q", str(q), "--payload", "500 g",
+                    "--payload-frame", "bob", "--payload-com", "0 0 -500 mm")
+    assert data["payload_delta"][0] == pytest.approx(0.5 * G * LB * np.sin(q), rel=1e-12)
+    assert data["tau"][0] == pytest.approx(data["tau_without_payload"][0]
+                                           + data["payload_delta"][0])
+    assert data["inputs"]["payload"] == {"mass": 0.5, "frame": "bob", "com": [0.0, 0.0, -0.5],
+                                         "inertia": [[0.0] * 3] * 3}
+
+
+def test_wrench_names_its_reference_and_convention():
+    """wrench: τ = Jᵀ F, and every format says which reference was used."""
+    data = run_json("wrench", "ir6", "--q", POSE, "--frame", "tool0", "--force", "0 0 -50")
+    assert data["tau"][1] == pytest.approx(-50 * 0.425, rel=1e-12)  # upper arm horizontal
+    assert "exerted by the robot" in data["wrench"]["convention"]
+    for fmt in ("table", "md"):
+        out = run("wrench", "ir6", "--q", POSE, "--frame", "tool0", "--force", "0 0 -50",
+                  "--reference", "local", "--format", fmt).stdout
+        assert "wrench at tool0 (local, exerted by the robot)" in out
+
+
+def test_wrench_with_payload_adds_the_payload_weight():
+    """wrench --payload: τ = Jᵀ F + the payload's holding torque (not the robot's weight)."""
+    args = ["--q", POSE, "--frame", "tool0", "--force", "0 0 -50"]
+    data = run_json("wrench", "ir6", *args, "--payload", "2 kg")
+    # the tool is 0.425 m out from shoulder_lift with the upper arm horizontal
+    assert data["payload_torque"][1] == pytest.approx(2 * G * 0.425, rel=1e-12)
+    assert data["wrench_torque"][1] == pytest.approx(-50 * 0.425, rel=1e-12)
+    assert data["tau"][1] == pytest.approx((2 * G - 50) * 0.425, rel=1e-12)
+
+
+def test_prismatic_units_in_every_format():
+    """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json."""
+    args = ["gravity", "scara", "--q", "0 0 0.1 0"]
+    assert run_json(*args)["units"]["tau"] == ["N*m", "N*m", "N", "N*m"]
+    table = run(*args).stdout
+    assert "-7.848 N" in table and "0 N·m" in table
+    csv_text = [line for line in run(*args, "--format", "csv").stdout.splitlines()
+                if not line.startswith("#")]
+    assert csv_text[0] == "joint,tau,input_q,tau_unit,input_q_unit"
+    assert csv_text[3].startswith("quill,-7.848") and csv_text[3].endswith(",N,m")
+    assert "| quill | -7.848 N |" in run(*args, "--format", "md").stdout
+
+
+def test_output_file_is_written_and_stdout_is_empty(tmp_path):
+    """--output writes the rendered result to the file only."""
+    target = tmp_path / "g.json"
+    result = run("gravity", "ir6", "--q", POSE, "--format", "json", "--output", str(target))
+    assert result.stdout == "" and json.loads(target.read_text())["command"] == "gravity"
+
+
+def test_failed_command_leaves_no_output_file(tmp_path):
+    """A bad input never leaves a partial or empty output file behind."""
+    target = tmp_path / "g.json"
+    assert_one_line_error(error("gravity", "ir6", "--q", "1 2", "--output", str(target)))
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_state_outside_limits_warns_and_computes():
+    """A pose past the limits is computed (exit 0) with a warning on stderr."""
+    result = run("gravity", "scara", "--q", "0 0 0.3 0", "--format", "json")
+    assert "warning: joint 'quill' at 0.3 m is outside its limits" in result.stderr
+    assert json.loads(result.stdout)["tau"][2] == pytest.approx(-0.8 * G)
+
+
+def test_rotor_file_adds_armature(tmp_path):
+    """--rotors: J_rotor G² adds to the pendulum's inertia."""
+    rotors = tmp_path / "rotors.toml"
+    rotors.write_text("[pivot]\nrotor_inertia = 1e-4\ngear_ratio = 10\n")
+    data = run_json("inverse", "pendulum", "--q", "0", "--qdd", "2", "--rotors", str(rotors))
+    assert data["tau"][0] == pytest.approx((IB + MB * LB**2 + 0.01) * 2, rel=1e-12)
+
+
+def test_custom_gravity_is_used_and_reported():
+    """--gravity sets the vector; outputs state it."""
+    data = run_json("gravity", "pendulum", "--q", "90 deg", "--gravity", "0 0 -1.62")
+    assert data["tau"][0] == pytest.approx(MB * 1.62 * LB)
+    assert data["inputs"]["gravity"] == [0.0, 0.0, -1.62]
+
+
+# ------------------------------------------------------------------ trajectories
+
+def _trajectory(tmp_path, rows=50):
+    t = np.linspace(0, 1, rows)
+    path = tmp_path / "traj.csv"
+    lines = ["t,q_pivot"] + [f"{float(ti)!r},{float(0.5 * np.sin(3 * ti))!r}" for ti in t]
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("fmt", ["json", "table", "md", "csv"])
+def test_trajectory_to_file_with_summary_on_stdout(tmp_path, fmt):
+    """--trajectory --output: τ(t) in the file, the summary on stdout in any format."""
+    out = tmp_path / "tau.csv"
+    result = run("inverse", "pendulum", "--trajectory", str(_trajectory(tmp_path)),
+                 "--output", str(out), "--format", fmt)
+    if fmt == "json":
+        summary = json.loads(result.stdout)
+        assert summary["samples"] == 50 and "peak_tau" in summary and "rms_tau" in summary
+        assert summary["derived"] == ["qd_pivot", "qdd_pivot"]
+        assert summary["torques"] == str(out)
+    else:
+        assert ("rms_tau" if fmt == "csv" else "RMS τ") in result.stdout
+        assert "warning" not in result.stderr
+    rows = out.read_text().splitlines()
+    assert rows[0] == '"t","tau_pivot"' and len(rows) == 51
+
+
+def test_trajectory_summary_to_a_file_in_the_format_of_its_suffix(tmp_path):
+    """--summary s.json writes the JSON summary there; stdout stays empty."""
+    summary = tmp_path / "s.json"
+    result = run("inverse", "pendulum", "--trajectory", str(_trajectory(tmp_path)),
+                 "--output", str(tmp_path / "tau.parquet"), "--summary", str(summary))
+    assert result.stdout == "" and json.loads(summary.read_text())["samples"] == 50
+    assert (tmp_path / "tau.parquet").is_file()
+
+
+def test_trajectory_torques_to_stdout_with_dash(tmp_path):
+    """-o - : τ(t) CSV goes to stdout, the summary to stderr."""
+    result = run("inverse", "pendulum", "--trajectory", str(_trajectory(tmp_path)), "-o", "-")
+    assert result.stdout.splitlines()[0] == '"t","tau_pivot"'
+    assert "peak |τ|" in result.stderr
+
+
+def test_trajectory_limits_are_warnings_and_fail_on_limits_exits_1(tmp_path):
+    """A trajectory past the effort limit warns with 'warning:'; --fail-on-limits exits 1."""
+    t = np.linspace(0, 1, 11)
+    path = tmp_path / "hard.csv"
+    path.write_text("t,q_pivot,qd_pivot,qdd_pivot\n" + "".join(
+        f"{float(ti)!r},0,0,100\n" for ti in t))
+    result = run("inverse", "pendulum", "--trajectory", str(path), "--format", "json")
+    assert "warning: joint 'pivot': |τ| exceeds its effort limit 10 N·m" in result.stderr
+    assert json.loads(result.stdout)["limits_exceeded"] is True
+    run("inverse", "pendulum", "--trajectory", str(path), "--fail-on-limits", code=1)
+
+
+def test_trajectory_refuses_single_state_options(tmp_path):
+    """--trajectory with --q is a usage error (exit 2)."""
+    result = error("inverse", "pendulum", "--trajectory", str(_trajectory(tmp_path)),
+                   "--q", "0")
+    assert result.exit_code == 2 and "--q does not go with --trajectory" in result.stderr
+
+
+# ------------------------------------------------------------------ errors
+
+@pytest.mark.parametrize("args, fragments", [
+    (["gravity", "no_such_robot", "--q", "0"], ["no_such_robot", "the names are ir6"]),
+    (["gravity", "ir6", "--q", "1 2"], ["expected 6 values, one per joint (shoulder_pan"]),
+    (["gravity", "ir6", "--q", "0, 3 kg, 0, 0, 0, 0"],
+     ["--q of joint 'shoulder_lift': '3 kg' is not an angle"]),
+    (["gravity", "ir6", "--q", "wrist_9=1"], ["no joint named 'wrist_9'", "wrist_3"]),
+    (["wrench", "ir6", "--q", POSE, "--frame", "hand", "--force", "1 0 0"],
+     ["no frame named 'hand'", "tool0"]),
+    (["gravity", "ir6", "--q", POSE, "--payload", "2 kg", "--payload-frame", "base_link"],
+     ["fixed to the world"]),
+    (["gravity", "ir6", "--q", POSE, "--payload", "2 m"], ["'2 m' is not a mass"]),
+    (["gravity", "ir6", "--q", POSE, "--gravity", "0 -9.81"], ["expected 3 values"]),
+    (["forward", "--mass-matrix", "1 2; 2 1", "--bias", "0 0", "--gravity-torque", "0 0",
+      "--tau", "1 1"], ["not positive definite"]),
+    (["forward", "--mass-matrix", "1 0; 0 1", "--bias", "0 0 0", "--gravity-torque", "0 0",
+      "--tau", "1 1"], ["--bias: expected 2 values"]),
+    (["inverse", "ir6", "--q", POSE, "--rotors", "/nonexistent/rotors.toml"],
+     ["cannot open the rotor file: no such file"]),
+    (["inverse", "pendulum", "--trajectory", "/nonexistent/t.csv"], ["no such file"]),
+])
+def test_bad_inputs_give_one_clear_line_and_exit_3(args, fragments):
+    """Every bad input: exit 3, one 'Error:' line naming what is wrong, no traceback."""
+    assert_one_line_error(error(*args), *fragments)
+
+
+@pytest.mark.parametrize("text, fragments", [
+    ("<robot name='r'><link name='a'>", ["bad.urdf:1: malformed XML"]),
+    ('<?xml version="1.0"?>\n<!DOCTYPE r [<!ENTITY e SYSTEM "file:///etc/passwd">]>\n'
+     "<robot name='r'><link name='&e;'/></robot>", ["DTDs, entities and XInclude are refused"]),
+    ("<robot name='r'><link name='a'><inertial><mass value='heavy'/><inertia ixx='1' ixy='0' "
+     "ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link></robot>",
+     ["link 'a'", "'heavy' is not a number"]),
+    ("<robot name='r'><link name='a'><inertial><inertia ixx='1' ixy='0' ixz='0' iyy='1' "
+     "iyz='0' izz='1'/></inertial></link></robot>", ["link 'a': <inertial> has no <mass>"]),
+    ("<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='fixed'>"
+     "<parent link='a'/><child link='b'/></joint></robot>", ["has no moving joint"]),
+    ("<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='floating'>"
+     "<parent link='a'/><child link='b'/></joint></robot>", ["joint 'j' is floating"]),
+])
+def test_bad_urdfs_give_one_clear_line_and_exit_3(tmp_path, text, fragments):
+    """Malformed, hostile or unusable URDFs: exit 3 with file, element and value."""
+    urdf = tmp_path / "bad.urdf"
+    urdf.write_text(text)
+    result = error("gravity", str(urdf), "--q", "0")
+    assert_one_line_error(result, str(urdf), *fragments)
+    assert "root:" not in result.stderr  # /etc/passwd never leaks
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["gravity", "ir6"], "--q is required"),
+    (["forward", "--tau", "1"], "give ROBOT, or --mass-matrix"),
+    (["gravity", "ir6", "--format", "table", "--q", POSE, "-o", "g.json"],
+     "--format table does not match --output g.json"),
+    (["wrench", "ir6", "--q", POSE, "--frame", "tool0"], "give --force and/or --moment"),
+    (["gravity", "ir6", "--q", POSE, "--format", "xml"], "Invalid value for '--format'"),
+    (["gravity", "ir6", "--q", POSE, "--payload-com", "0 0 1"], "need --payload MASS"),
+])
+def test_usage_errors_exit_2(args, fragment):
+    """Missing or clashing options are click usage errors: exit 2."""
+    result = error(*args)
+    assert result.exit_code == 2 and fragment in result.stderr
+
+
+def test_internal_error_is_one_line_and_exit_4(monkeypatch):
+    """An unexpected exception: exit 4, one line pointing to --debug; --debug re-raises."""
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("boom")
+    monkeypatch.setattr("robodyn.api.gravity_torques", broken)
+    result = error("gravity", "ir6", "--q", POSE)
+    assert result.exit_code == 4 and "Traceback" not in result.stderr
+    assert result.stderr.strip() == ("Internal error: ZeroDivisionError: boom; rerun with "
+                                     "--debug for a traceback")
+    with pytest.raises(ZeroDivisionError):
+        CliRunner().invoke(cli, ["--debug", "gravity", "ir6", "--q", POSE],
+                           catch_exceptions=False)
+
+
+# ------------------------------------------------------------------ the program itself
+
+@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench", "check"])
+def test_every_help_ends_with_a_runnable_example(command):
+    """Each command's --help ends with an example that runs and exits 0."""
+    import shlex
+
+    text = run(command, "--help").stdout
+    example = text.split("Example")[-1].split("Options:")[0]
+    lines = [line.strip() for line in example.replace("\\\n", " ").splitlines()
+             if line.strip().startswith("robodyn")]
+    assert lines
+    for line in lines:
+        run(*shlex.split(line)[1:])
+
+
+def test_help_imports_no_heavy_module():
+    """`robodyn --help` loads neither numpy, Pinocchio, yourdfpy, pint, rich nor pyarrow."""
+    code = ("import sys; from robodyn.cli import cli\n"
+            "try:\n    cli(['--help'])\nexcept SystemExit:\n    pass\n"
+            "heavy = {'numpy', 'pinocchio', 'yourdfpy', 'pint', 'rich', 'pyarrow', 'trimesh'}\n"
+            "print(sorted(heavy & {m.split('.')[0] for m in sys.modules}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_one_off_calculation_skips_yourdfpy_and_pint_when_cached():
+    """A repeated one-off calculation with plain numbers imports neither yourdfpy nor pint."""
+    code = ("import sys; from robodyn.cli import cli\n"
+            "for _ in range(2):\n"
+            "    try:\n        cli(['gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', 'json'])\n"
+            "    except SystemExit:\n        pass\n"
+            "    if _ == 0:\n"
+            "        [sys.modules.pop(m) for m in list(sys.modules) if m.split('.')[0] in "
+            "('yourdfpy', 'pint', 'trimesh')]\n"
+            "print(sorted({'yourdfpy', 'pint', 'trimesh'} & {m.split('.')[0] for m in "
+            "sys.modules}))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]"
+
+
+def test_python_dash_m_runs_the_cli():
+    """`python -m robodyn` is the same program."""
+    result = subprocess.run([sys.executable, "-m", "robodyn", "gravity", str(sample("pendulum")),
+                             "--q", "0", "--format", "json"], capture_output=True, text=True)
+    assert result.returncode == 0 and json.loads(result.stdout)["tau"] == [0.0]

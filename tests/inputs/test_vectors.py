@@ -1,0 +1,116 @@
+"""Reading vectors with units and joint names."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robodyn.errors import InputError
+from robodyn.inputs import units
+from robodyn.inputs.vectors import parse_joint_vector, parse_matrix, parse_scalar, parse_vector
+
+NAMES = ["base", "lift", "quill"]
+PRISMATIC = [False, False, True]
+
+
+def q(text: str) -> np.ndarray:
+    return parse_joint_vector(text, NAMES, PRISMATIC, "q", "--q")
+
+
+@pytest.mark.parametrize("text", ["0, 30 deg, 100 mm", "0 30deg 0.1 m", "0,30 deg,10 cm",
+                                  "0 0.5235987755982988 0.1"])
+def test_positional_values_with_units(text):
+    """Commas or spaces, units attached or apart, all give SI values."""
+    np.testing.assert_allclose(q(text), [0.0, math.radians(30), 0.1], rtol=1e-15)
+
+
+def test_named_values_leave_others_zero():
+    """name=value pairs set those joints; the others are 0."""
+    np.testing.assert_allclose(q("lift=90 deg, quill=5 mm"), [0, math.pi / 2, 0.005])
+
+
+@pytest.mark.parametrize("text, message", [
+    ("1 2", "expected 3 values, one per joint (base, lift, quill), got 2"),
+    ("wrist=1", "no joint named 'wrist'"),
+    ("base=1, base=2", "joint 'base' is given twice"),
+    ("base=1 2 3", "mix of positional and name=value"),
+    ("0, 3 kg, 0", "--q of joint 'lift': '3 kg' is not an angle"),
+    ("0, 0, 30 deg", "--q of joint 'quill': '30 deg' is not a length"),
+    ("0, 0, 1 parsec/s", "is not a length"),
+    ("nan 0 0", "'nan' is not a number"),
+    ("", "no values given"),
+    ("0, 0, 1 blorp", "unknown unit 'blorp'"),
+])
+def test_bad_joint_vectors_are_named(text, message):
+    """Each bad vector is an input error that says what was expected."""
+    with pytest.raises(InputError) as caught:
+        q(text)
+    assert message in str(caught.value)
+
+
+def test_torque_units_by_joint_type():
+    """τ takes N·m on revolute and N on prismatic joints."""
+    tau = parse_joint_vector("1 N*m, 2000 mN*m, 3 N", NAMES, PRISMATIC, "tau", "--tau")
+    np.testing.assert_allclose(tau, [1, 2, 3])
+    with pytest.raises(InputError, match="'3 N' is not a torque"):
+        parse_joint_vector("3 N, 2, 3", NAMES, PRISMATIC, "tau", "--tau")
+
+
+def test_velocity_and_acceleration_units():
+    """q̇ and q̈ accept angular and linear rates by joint type."""
+    qd = parse_joint_vector("180 deg/s, 1 rad/s, 10 mm/s", NAMES, PRISMATIC, "qd", "--qd")
+    np.testing.assert_allclose(qd, [math.pi, 1, 0.01])
+    qdd = parse_joint_vector("0, 0, 9.81 m/s^2", NAMES, PRISMATIC, "qdd", "--qdd")
+    np.testing.assert_allclose(qdd, [0, 0, 9.81])
+
+
+def test_shared_trailing_unit_applies_to_all_entries():
+    """'0 0 50 mm' is three lengths in millimetres."""
+    np.testing.assert_allclose(parse_vector("0 0 50 mm", units.LENGTH, "--com", 3), [0, 0, 0.05])
+    np.testing.assert_allclose(parse_vector("0, 0, -9.81", units.ACCELERATION, "--g", 3),
+                               [0, 0, -9.81])
+
+
+def test_vector_size_is_enforced():
+    """A 3-vector option refuses two values."""
+    with pytest.raises(InputError, match="expected 3 values, got 2"):
+        parse_vector("1 2", units.FORCE, "--force", 3)
+
+
+def test_scalar_mass_in_grams():
+    """'500 g' is 0.5 kg."""
+    assert parse_scalar("500 g", units.MASS, "--payload") == pytest.approx(0.5)
+
+
+def test_matrix_rows():
+    """Rows separated by ';' of equal length."""
+    np.testing.assert_array_equal(parse_matrix("4 1; 1 2", "--m"), [[4, 1], [1, 2]])
+    with pytest.raises(InputError, match="rows of different lengths"):
+        parse_matrix("4 1; 1", "--m")
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=3, max_size=3),
+       st.sampled_from([("deg", math.pi / 180), ("rad", 1.0), ("", 1.0)]))
+def test_formatted_numbers_round_trip(values, unit):
+    """Any finite numbers written with repr and a unit read back as the same SI values."""
+    name, factor = unit
+    text = ", ".join(f"{v!r} {name}".strip() for v in values[:2]) + f", {values[2]!r} m"
+    parsed = q(text)
+    np.testing.assert_allclose(parsed[:2], np.array(values[:2]) * factor, rtol=1e-14, atol=0)
+    assert parsed[2] == values[2]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=40))
+def test_any_text_is_read_or_refused_cleanly(text):
+    """Whatever a user types, the result is values or an InputError, never a crash."""
+    try:
+        values = q(text)
+    except InputError:
+        return
+    assert values.shape == (3,) and np.isfinite(values).all()

@@ -1,0 +1,258 @@
+"""Trajectories: reading in chunks, derived derivatives, τ(t) against closed forms, summaries."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robodyn.api import load
+from robodyn.errors import InputError
+from robodyn.io import trajectory
+from robodyn.io.trajectory import TorqueWriter, read_chunks, read_layout
+
+G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001
+
+
+@pytest.fixture(scope="module")
+def pendulum():
+    return load("pendulum")
+
+
+def write_csv(path, header, rows):
+    body = "\n".join(",".join(repr(float(v)) for v in row) for row in rows)
+    path.write_text(",".join(header) + "\n" + body + "\n")
+    return str(path)
+
+
+def swing(t):
+    """q = 0.8 sin(2t) and its exact derivatives."""
+    return 0.8 * np.sin(2 * t), 1.6 * np.cos(2 * t), -3.2 * np.sin(2 * t)
+
+
+def states(path, robot):
+    """Every row of a trajectory as whole arrays (t, q, qd, qdd)."""
+    chunks = list(read_chunks(read_layout(path, robot.model), robot.model))
+    return tuple(np.concatenate([getattr(c, key) for c in chunks])
+                 for key in ("t", "q", "qd", "qdd"))
+
+
+def read_torques(path):
+    import pyarrow.csv as pacsv
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(path) if str(path).endswith(".parquet") else pacsv.read_csv(path)
+    return {name: table.column(name).to_numpy() for name in table.column_names}
+
+
+def test_given_derivatives_give_closed_form_torques(tmp_path):
+    """With q, qd, qdd given, τ(t) equals the pendulum's closed form row by row."""
+    robot = load("pendulum", friction=False)
+    t = np.linspace(0, 2, 201)
+    q, qd, qdd = swing(t)
+    path = write_csv(tmp_path / "swing.csv", ["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+                     np.column_stack([t, q, qd, qdd]))
+    summary = robot.inverse_trajectory(path, output=str(tmp_path / "tau.csv"))
+    expected = (IB + MB * LB**2) * qdd + MB * G * LB * np.sin(q)
+    written = read_torques(tmp_path / "tau.csv")
+    np.testing.assert_allclose(written["tau_pivot"], expected, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(written["t"], t)
+    assert "derived" not in summary.info
+    assert summary["peak_tau"][0] == pytest.approx(np.abs(expected).max())
+    assert summary["rms_tau"][0] == pytest.approx(np.sqrt(np.mean(expected**2)))
+    assert summary["peak_effort_ratio"][0] == pytest.approx(np.abs(expected).max() / 10.0)
+    assert summary["peak_power"][0] == pytest.approx(np.abs(expected * qd).max())
+    assert summary["peak_tau_time"][0] == t[np.argmax(np.abs(expected))]
+
+
+def test_missing_derivatives_are_derived_and_said(tmp_path, pendulum):
+    """From q(t) alone, qd and qdd come from finite differences, accurate and reported."""
+    t = np.linspace(0, 2, 2001)
+    q, qd, qdd = swing(t)
+    path = write_csv(tmp_path / "q.csv", ["t", "q_pivot"], np.column_stack([t, q]))
+    _, _, got_qd, got_qdd = states(path, pendulum)
+    np.testing.assert_allclose(got_qd[:, 0], qd, atol=1e-4)
+    np.testing.assert_allclose(got_qdd[1:-1, 0], qdd[1:-1], atol=2e-3)
+    summary = pendulum.inverse_trajectory(path)
+    assert summary.info["derived"] == ["qd_pivot", "qdd_pivot"]
+    assert any("finite differences (numpy.gradient): qd_pivot, qdd_pivot" in note
+               for note in summary.notes)
+
+
+def test_uneven_time_steps_are_differentiated_correctly(tmp_path, pendulum):
+    """A quadratic q(t) on an uneven grid gives exact second-order derivatives."""
+    t = np.sort(np.random.default_rng(3).uniform(0, 1, 50))
+    q = 0.5 * 3.0 * t**2 + 2.0 * t
+    path = write_csv(tmp_path / "uneven.csv", ["t", "q_pivot"], np.column_stack([t, q]))
+    _, _, qd, qdd = states(path, pendulum)
+    np.testing.assert_allclose(qd[:, 0], 3.0 * t + 2.0, rtol=1e-9)
+    np.testing.assert_allclose(qdd[:, 0], 3.0, rtol=1e-7)
+
+
+@settings(max_examples=40, deadline=None)
+@given(rows=st.integers(3, 60), chunk=st.integers(1, 9), seed=st.integers(0, 2**16))
+def test_chunked_derivatives_equal_whole_file_gradients(tmp_path_factory, rows, chunk, seed):
+    """However the file is cut into chunks, every row gets numpy.gradient's exact value."""
+    robot = load("two_link_arm")
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.001, 0.01, rows))
+    q = rng.normal(size=(rows, 2))
+    folder = tmp_path_factory.mktemp("chunks")
+    path = write_csv(folder / "q.csv", ["t", "q_shoulder", "q_elbow"], np.column_stack([t, q]))
+    qd = np.gradient(q, t, axis=0, edge_order=2)
+    qdd = np.gradient(qd, t, axis=0, edge_order=2)
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    parquet = str(folder / "q.parquet")
+    pq.write_table(pa.table({"t": t, "q_shoulder": q[:, 0], "q_elbow": q[:, 1]}), parquet)
+    original = trajectory.CHUNK_ROWS
+    trajectory.CHUNK_ROWS = chunk
+    try:
+        _, got_q, got_qd, got_qdd = states(parquet, robot)
+    finally:
+        trajectory.CHUNK_ROWS = original
+    np.testing.assert_array_equal(got_q, q)
+    np.testing.assert_array_equal(got_qd, qd)
+    np.testing.assert_array_equal(got_qdd, qdd)
+    _, _, whole_qd, _ = states(path, robot)
+    np.testing.assert_array_equal(whole_qd, qd)
+
+
+def test_header_units_give_the_si_torques(tmp_path):
+    """The same motion in degrees and milliseconds, with header units, gives the SI τ."""
+    robot = load("pendulum")
+    t = np.linspace(0, 1, 101)
+    q, qd, qdd = swing(t)
+    si = write_csv(tmp_path / "si.csv", ["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+                   np.column_stack([t, q, qd, qdd]))
+    degrees = write_csv(tmp_path / "deg.csv", ["t [ms]", "q_pivot [deg]", "qd_pivot [deg/s]",
+                                              "qdd_pivot [deg/s^2]"],
+                        np.column_stack([t * 1e3, np.degrees(q), np.degrees(qd),
+                                         np.degrees(qdd)]))
+    robot.inverse_trajectory(si, output=str(tmp_path / "a.csv"))
+    robot.inverse_trajectory(degrees, output=str(tmp_path / "b.csv"))
+    a, b = read_torques(tmp_path / "a.csv"), read_torques(tmp_path / "b.csv")
+    np.testing.assert_allclose(b["tau_pivot"], a["tau_pivot"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(b["t"], a["t"], rtol=1e-12)
+
+
+def test_header_unit_of_the_wrong_kind_names_the_column(tmp_path, pendulum):
+    """q_pivot [mm] on a revolute joint is an input error naming the column."""
+    path = write_csv(tmp_path / "mm.csv", ["t", "q_pivot [mm]"], [[0, 0], [1, 1], [2, 2]])
+    with pytest.raises(InputError, match=r"column 'q_pivot \[mm\]': '1 mm' is not an angle"):
+        read_layout(path, pendulum.model)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_written_torques_read_back_exactly(tmp_path, suffix):
+    """τ(t) files keep every digit, CSV or Parquet, and appear whole or not at all."""
+    t = np.array([0.0, 0.1, 0.2])
+    tau = np.array([[1 / 3, 2e-17], [np.pi, -1e300], [0.1, 7.0]])
+    path = tmp_path / f"tau{suffix}"
+    with TorqueWriter(str(path), ["a", "b"], []) as writer:
+        writer.write(t[:2], tau[:2])
+        assert not path.exists()
+        writer.write(t[2:], tau[2:])
+    table = read_torques(path)
+    assert list(table) == ["t", "tau_a", "tau_b"]
+    np.testing.assert_array_equal(table["tau_b"], tau[:, 1])
+    assert not list(tmp_path.glob(".*tmp"))
+
+
+def test_a_failed_run_leaves_no_output(tmp_path, pendulum):
+    """A bad row late in the file stops the run and no τ(t) file is left behind."""
+    rows = [[i * 0.01, 0.1] for i in range(10)] + [[0.05, 0.1]]
+    path = write_csv(tmp_path / "late.csv", ["t", "q_pivot"], rows)
+    with pytest.raises(InputError, match=r"t = 0\.05 s does not increase"):
+        pendulum.inverse_trajectory(path, output=str(tmp_path / "tau.parquet"))
+    assert list(tmp_path.iterdir()) == [tmp_path / "late.csv"]
+
+
+@pytest.mark.parametrize("header, rows, message", [
+    (["q_pivot"], [[0.0]], "missing column t"),
+    (["t"], [[0.0]], "missing column q_pivot"),
+    (["t", "q_pivot", "qd_pivt"], [[0.0, 0.0, 0.0]],
+     "unknown column 'qd_pivt'.*did you mean 'qd_pivot'"),
+    (["t", "q_pivot"], [[0.0, 0.0], [0.0, 1.0], [0.1, 1.0]], "data row 2: t = 0 s does not"),
+    (["t", "q_pivot"], [[0.0, 0.0], [0.1, 1.0]], "2 rows are too few to derive qd_pivot"),
+    (["t", "q_pivot", "q_pivot [deg]"], [[0.0, 0.0, 0.0]], "both give q_pivot"),
+    (["t", "q_pivot"], [], "a header but no data rows"),
+])
+def test_bad_trajectories_are_named(tmp_path, pendulum, header, rows, message):
+    """Each defect of a trajectory file is an input error naming what is wrong."""
+    path = write_csv(tmp_path / "bad.csv", header, rows)
+    with pytest.raises(InputError, match=message):
+        pendulum.inverse_trajectory(path)
+
+
+def test_text_in_a_number_column_names_the_column_and_value(tmp_path, pendulum):
+    """A cell that is not a number is reported with its column and value."""
+    path = tmp_path / "text.csv"
+    path.write_text("t,q_pivot\n0,0\n0.1,abc\n0.2,0\n")
+    with pytest.raises(InputError, match="column 'q_pivot': 'abc' is not a number"):
+        pendulum.inverse_trajectory(str(path))
+
+
+def test_empty_cell_is_reported(tmp_path, pendulum):
+    """A missing value is reported with its row."""
+    path = tmp_path / "hole.csv"
+    path.write_text("t,q_pivot\n0,0\n0.1,\n0.2,0\n")
+    with pytest.raises(InputError, match="data row 2, column 'q_pivot'"):
+        pendulum.inverse_trajectory(str(path))
+
+
+def test_boolean_parquet_column_is_refused(tmp_path, pendulum):
+    """A Parquet column of booleans is not a number column: an input error, not a crash."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    path = str(tmp_path / "bool.parquet")
+    pq.write_table(pa.table({"t": [0.0, 1.0, 2.0], "q_pivot": [True, False, True]}), path)
+    with pytest.raises(InputError, match="column 'q_pivot' holds bool, not numbers"):
+        pendulum.inverse_trajectory(path)
+
+
+def test_unknown_format_and_missing_file(tmp_path, pendulum):
+    """Only .csv and .parquet are trajectories; a missing file is named."""
+    with pytest.raises(InputError, match=r"unknown trajectory format '\.xlsx'"):
+        pendulum.inverse_trajectory(str(tmp_path / "a.xlsx"))
+    with pytest.raises(InputError, match="no such file"):
+        pendulum.inverse_trajectory(str(tmp_path / "a.csv"))
+
+
+def test_effort_limit_excess_is_a_warning(tmp_path, pendulum):
+    """A peak above the URDF effort limit is a warning naming joint, limit and count."""
+    t = np.linspace(0, 1, 11)
+    path = write_csv(tmp_path / "hard.csv", ["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+                     np.column_stack([t, np.zeros(11), np.zeros(11), np.full(11, 100.0)]))
+    summary = pendulum.inverse_trajectory(path)
+    assert summary.info["limits_exceeded"] is True
+    assert any("exceeds its effort limit 10 N·m in 11 of 11 samples" in w
+               for w in summary.warnings)
+
+
+def test_progress_sees_every_sample_and_chunks_change_nothing(tmp_path, pendulum, monkeypatch):
+    """Progress reports cover all rows; small chunks give the same torques as one batch."""
+    t = np.linspace(0, 1, 1001)
+    path = write_csv(tmp_path / "long.csv", ["t", "q_pivot"], np.column_stack([t, np.sin(t)]))
+    pendulum.inverse_trajectory(path, output=str(tmp_path / "whole.csv"))
+    monkeypatch.setattr(trajectory, "CHUNK_ROWS", 300)
+    monkeypatch.setattr(trajectory, "_csv_reader", _small_blocks(trajectory._csv_reader))
+    seen: list[tuple[int, int]] = []
+    pendulum.inverse_trajectory(path, output=str(tmp_path / "chunked.csv"),
+                                on_progress=lambda done, total: seen.append((done, total)))
+    assert len(seen) > 1 and seen[-1] == (1001, 1001)
+    np.testing.assert_array_equal(read_torques(tmp_path / "chunked.csv")["tau_pivot"],
+                                  read_torques(tmp_path / "whole.csv")["tau_pivot"])
+
+
+def _small_blocks(reader):
+    """A CSV reader with tiny blocks, so a small file arrives in many batches."""
+    def make(path, types):
+        import pyarrow.csv as pacsv
+
+        return pacsv.open_csv(path, read_options=pacsv.ReadOptions(block_size=4096),
+                              convert_options=pacsv.ConvertOptions(column_types=types))
+    return make

@@ -1,0 +1,82 @@
+"""Reading URDF text: hostile XML is refused, structural problems carry file and line."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robodyn.errors import URDFError
+from robodyn.io.structure import structure_problems
+from robodyn.io.urdf_xml import decode, parse_xml
+
+LINK = '<link name="{0}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" ' \
+       'iyy="1" iyz="0" izz="1"/></inertial></link>'
+
+
+def robot(body: str, name: str = "r") -> bytes:
+    return f'<?xml version="1.0"?>\n<robot name="{name}">\n{body}\n</robot>\n'.encode()
+
+
+def joint(name: str, parent: str, child: str, kind: str = "revolute", extra: str = "") -> str:
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><limit lower="-1" upper="1" effort="1" velocity="1"/>'
+            f'{extra}</joint>')
+
+
+def parse(data: bytes, path: str = "x.urdf"):
+    return parse_xml(decode(data, path), path)
+
+
+def problems(data: bytes) -> list[str]:
+    return [str(p) for p in structure_problems(parse(data), "x.urdf")]
+
+
+def test_external_entity_is_refused_without_reading_the_file(tmp_path):
+    """An external entity pointing at a local file is refused; its contents never appear."""
+    secret = tmp_path / "secret.txt"
+    secret.write_text("TOP-SECRET-CONTENTS")
+    data = (f'<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY x SYSTEM "file://{secret}">]>'
+            '<robot name="r"><link name="&x;"/></robot>').encode()
+    with pytest.raises(URDFError) as caught:
+        parse(data, "evil.urdf")
+    assert "TOP-SECRET" not in str(caught.value)
+    assert "evil.urdf" in str(caught.value)
+
+
+def test_entity_expansion_bomb_is_refused_quickly():
+    """A billion-laughs document is refused in well under a second, unexpanded."""
+    entities = '<!ENTITY a0 "lol">' + "".join(
+        f'<!ENTITY a{i} "{f"&a{i - 1};" * 10}">' for i in range(1, 10))
+    data = (f'<?xml version="1.0"?><!DOCTYPE robot [{entities}]>'
+            '<robot name="r"><link name="&a9;"/></robot>').encode()
+    start = time.perf_counter()
+    with pytest.raises(URDFError, match="DTDs, entities and XInclude are refused"):
+        parse(data, "bomb.urdf")
+    assert time.perf_counter() - start < 1.0
+
+
+def test_malformed_xml_names_the_line():
+    """Broken XML is an error with the file and line lxml reports."""
+    mismatch = r"x\.urdf:4: malformed XML: Opening and ending tag mismatch: link line 3"
+    with pytest.raises(URDFError, match=mismatch):
+        parse(b'<?xml version="1.0"?>\n<robot name="r">\n<link name="a">\n</robot>')
+
+
+def test_root_must_be_robot():
+    """A document whose root is not <robot> is refused."""
+    with pytest.raises(URDFError, match="root element is <sdf>"):
+        parse(b"<sdf/>")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=400))
+def test_arbitrary_bytes_never_raise_anything_but_urdf_error(data):
+    """Any bytes at all either parse or raise URDFError: never another exception."""
+    try:
+        root = parse(data, "fuzz.urdf")
+    except URDFError:
+        return
+    structure_problems(root, "fuzz.urdf")
