@@ -36,25 +36,89 @@ def sample(name: str) -> Path:
     return samples_dir() / f"{name}.urdf"
 
 
-def mujoco_model(urdf_text: str):  # type: ignore[no-untyped-def]
+def mujoco_model(urdf_text: str, any_inertia: bool = False):  # type: ignore[no-untyped-def]
     """MuJoCo's model of a URDF: shapes dropped, inertias as written, no passive forces.
 
-    Damping, armature and friction loss are zeroed and constraints and contacts disabled,
-    so that MuJoCo computes the same rigid-body dynamics robodyn does.
+    Damping, armature and friction loss are zeroed and constraints (mimic equalities among
+    them) and contacts disabled, so that MuJoCo computes the rigid-body dynamics of the
+    uncoupled model. With `any_inertia`, inertias MuJoCo refuses to compile are replaced by
+    placeholders and the URDF's own (read by yourdfpy, an independent parser) are written
+    into the compiled model, which MuJoCo then computes with as they are.
     """
     import mujoco
 
     text = re.sub(r"<(visual|collision)\b.*?</\1>|<(visual|collision)\b[^>]*/>", "", urdf_text,
                   flags=re.S)
+    original = text
+    if any_inertia:
+        text = re.sub(r"<inertia\b[^>]*/>", '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" '
+                      'iyz="0"/>', text)
+        text = re.sub(r'<mass\s+value="[^"]*"\s*/>', '<mass value="1"/>', text)
     text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" '
                   r'balanceinertia="false" fusestatic="false"/></mujoco>', text, count=1)
     model = mujoco.MjModel.from_xml_string(text)
+    if any_inertia:
+        _write_inertias(model, original)
     model.dof_damping[:] = 0.0
     model.dof_armature[:] = 0.0
     model.dof_frictionloss[:] = 0.0
     model.opt.disableflags |= (mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
                                | mujoco.mjtDisableBit.mjDSBL_CONTACT)
     return model
+
+
+def _yourdfpy(urdf_text: str):  # type: ignore[no-untyped-def]
+    """yourdfpy's reading of a URDF text (no meshes)."""
+    import io
+
+    import yourdfpy
+
+    return yourdfpy.URDF.load(io.BytesIO(urdf_text.encode()), load_meshes=False,
+                              build_scene_graph=False)
+
+
+def _write_inertias(model, urdf_text: str) -> None:  # type: ignore[no-untyped-def]
+    """The URDF's inertials (per yourdfpy) into a compiled MuJoCo model's bodies."""
+    import mujoco
+
+    for link in _yourdfpy(urdf_text).robot.links:
+        inertial = link.inertial
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link.name)
+        if inertial is None or inertial.mass is None or body < 0:
+            continue
+        origin = np.eye(4) if inertial.origin is None else np.asarray(inertial.origin)
+        tensor = origin[:3, :3] @ np.asarray(inertial.inertia) @ origin[:3, :3].T
+        moments, axes = np.linalg.eigh(tensor)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] *= -1
+        quaternion = np.zeros(4)
+        mujoco.mju_mat2Quat(quaternion, axes.flatten())
+        model.body_mass[body] = inertial.mass
+        model.body_ipos[body] = origin[:3, 3]
+        model.body_iquat[body] = quaternion
+        model.body_inertia[body] = moments
+        model.body_sameframe[body] = 0
+
+
+def coupling(urdf_text: str, names: list[str], mujoco_model_):  # type: ignore[no-untyped-def]
+    """G and the offset of each MuJoCo dof: q_dof = G q_user + offset, from the URDF's
+    <mimic> tags read by yourdfpy (chains followed), independently of robodyn."""
+    joints = {j.name: j for j in _yourdfpy(urdf_text).robot.joints}
+    G = np.zeros((mujoco_model_.nv, len(names)))
+    offset = np.zeros(mujoco_model_.nv)
+    for joint in joints.values():
+        if joint.type == "fixed":
+            continue
+        multiplier, shift, current = 1.0, 0.0, joint
+        while current.mimic is not None:
+            step_m = 1.0 if current.mimic.multiplier is None else float(current.mimic.multiplier)
+            step_o = 0.0 if current.mimic.offset is None else float(current.mimic.offset)
+            multiplier, shift = multiplier * step_m, shift + multiplier * step_o
+            current = joints[current.mimic.joint]
+        dof = mujoco_model_.joint(joint.name).dofadr[0]
+        G[dof, names.index(current.name)] = multiplier
+        offset[dof] = shift
+    return G, offset
 
 
 def mujoco_state(model, names, q, v, a=None):  # type: ignore[no-untyped-def]

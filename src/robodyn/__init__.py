@@ -1,3 +1,22 @@
-"""robodyn: a command-line calculator and validator for robot rigid-body dynamics."""
+"""robodyn: a command-line calculator and validator for robot rigid-body dynamics.
+
+The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
+`inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
+`robodyn.check(paths, ...)` gives a `CheckReport`. They are imported on first use, so
+`import robodyn` (and the command line's start-up) stays light.
+"""
+
+from __future__ import annotations
+
+from typing import Any
 
 __version__ = "0.1.0"
+__all__ = ["check", "forward_by_hand", "load"]
+
+
+def __getattr__(name: str) -> Any:
+    if name in __all__:
+        from robodyn import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'robodyn' has no attribute {name!r}")

@@ -477,4 +477,23 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
     return result
 
 
-__all__ = ["Loads", "Robot", "forward_by_hand", "load"]
+def check(paths: str | list[str], **settings: Any) -> Any:
+    """Lint URDFs and run the engineering diagnostics, as `robodyn check` does.
+
+    Args:
+        paths: URDF files, folders (searched for *.urdf) or bundled robots' names.
+        settings: `checks.options.CheckOptions` fields (samples, seed, integrator, dt,
+            duration, gravity, payload, lock, select, ignore, jobs …); no pyproject.toml
+            is read.
+
+    Returns:
+        The `CheckReport`: `findings`, `exit_code(fail_on)`, `summary()`.
+    """
+    from robodyn.checks.options import CheckOptions
+    from robodyn.checks.runner import check_paths, find_urdfs
+
+    found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
+    return check_paths(found, CheckOptions(**settings))
+
+
+__all__ = ["Loads", "Robot", "check", "forward_by_hand", "load"]

@@ -83,10 +83,9 @@ class NameNotFound(InputError):
 
         self.name = name
         self.names = list(names)
-        close = difflib.get_close_matches(name, self.names, n=3, cutoff=0.5)
+        close = difflib.get_close_matches(name, self.names, n=1, cutoff=0.5)
         shown = ", ".join(self.names[:40]) + (" …" if len(self.names) > 40 else "")
-        hint = (f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
-                ) + f"the names are {shown}"
+        hint = (f"did you mean '{close[0]}'? " if close else "") + f"the names are {shown}"
         super().__init__(f"{what}: no {kind} named '{name}'", hint)
 
 

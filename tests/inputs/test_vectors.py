@@ -114,3 +114,35 @@ def test_any_text_is_read_or_refused_cleanly(text):
     except InputError:
         return
     assert values.shape == (3,) and np.isfinite(values).all()
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("[0, 1, 2]", [0.0, 1.0, 2.0]),
+    ("0, 1 2", [0.0, 1.0, 2.0]),
+    ("-pi/2, pi, 3*pi/4", [-np.pi / 2, np.pi, 3 * np.pi / 4]),
+    ("2pi 0 0", [2 * np.pi, 0.0, 0.0]),
+    ("90°, 45 deg, -pi / 4 rad", [np.pi / 2, np.pi / 4, -np.pi / 4]),
+])
+def test_spellings_engineers_write(text, expected):
+    """Brackets, mixed separators, pi expressions and ° are understood."""
+    values = parse_joint_vector(text, ["a", "b", "c"], [False] * 3, "q", "--q")
+    np.testing.assert_allclose(values, expected, rtol=1e-15)
+
+
+def test_name_equals_with_spaces():
+    """`name = 30 deg` (spaces around =) is a named value."""
+    values = parse_joint_vector("b = 30 deg, c=1", ["a", "b", "c"], [False] * 3, "q", "--q")
+    np.testing.assert_allclose(values, [0.0, np.pi / 6, 1.0])
+
+
+@pytest.mark.parametrize("text", ["5 Nm", "5 N m", "5 N*m", "5 N·m", "5 N * m",
+                                  "5000 mN*m", "0.005 kN*m"])
+def test_torque_spellings(text):
+    """Nm, N m, N*m, N·m, mN*m, kN*m all read as newton-metres."""
+    assert parse_scalar(text, units.TORQUE, "--tau") == pytest.approx(5.0, rel=1e-12)
+
+
+def test_refused_values_say_what_was_understood():
+    """A wrong count lists the values read."""
+    with pytest.raises(InputError, match=r"got 2: 0, 30 deg"):
+        parse_joint_vector("0, 30 deg", ["a", "b", "c"], [False] * 3, "q", "--q")

@@ -14,7 +14,8 @@ import numpy as np
 from robodyn.checks.context import Target
 from robodyn.checks.sampling import sample_positions
 from robodyn.dynamics.terms import gravity_torques
-from robodyn.findings import Finding
+from robodyn.errors import RobodynError
+from robodyn.findings import Finding, Severity
 from robodyn.model import Payload, build_model
 
 
@@ -24,8 +25,13 @@ def check_payload(target: Target) -> Iterator[Finding]:
     if payload is None or target.robot is None:
         return
     bare = target.robot
-    unit = build_model(target.description, gravity=target.options.gravity, mimic=False,
-                       payload=Payload(1.0, payload.frame, payload.com, payload.inertia))
+    try:
+        unit = build_model(target.description, gravity=target.options.gravity, mimic=False,
+                           payload=Payload(1.0, payload.frame, payload.com, payload.inertia))
+    except RobodynError as exc:
+        yield target.finding("P001", None, f"the payload cannot be placed: {exc.message}",
+                             exc.hint or "", severity=Severity.WARNING)
+        return
     poses = sample_positions(bare, target.options.samples, target.options.seed)
     g0 = np.array([gravity_torques(bare, q) for q in poses])
     g1 = np.array([gravity_torques(unit, q) for q in poses]) - g0
@@ -33,10 +39,13 @@ def check_payload(target: Target) -> Iterator[Finding]:
     frame = unit.payload_frame
     names = bare.names
     delta = np.abs(payload.mass * g1).max(axis=0)
+    suffix = ["N" if j.prismatic else "N·m" for j in bare.joints]
+    target.evidence["payload"] = {"frame": frame, "mass": payload.mass, "poses": poses,
+                                  "g0": g0, "g1": g1}
     yield target.finding(
         "P001", None, f"a {payload.mass:g} kg payload at '{frame}' adds up to "
-        + ", ".join(f"{n} {d:.4g}" for n, d in zip(names, delta, strict=True))
-        + f" (N·m or N) of holding torque over {len(poses)} sampled poses")
+        + ", ".join(f"{n} {d:.4g} {u}" for n, d, u in zip(names, delta, suffix, strict=True))
+        + f" of holding torque over {len(poses)} sampled poses")
     limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
                        for j in bare.joints])
     for j, joint in enumerate(bare.joints):
@@ -44,9 +53,9 @@ def check_payload(target: Target) -> Iterator[Finding]:
         if abs(loaded[worst, j]) > limits[j]:
             yield target.finding(
                 "P002", joint.name, f"with {payload.mass:g} kg at '{frame}', joint "
-                f"'{joint.name}' must hold {abs(loaded[worst, j]):.4g} at "
+                f"'{joint.name}' must hold {abs(loaded[worst, j]):.4g} {suffix[j]} at "
                 f"q = ({', '.join(f'{v:.3g}' for v in poses[worst])}), above its effort limit "
-                f"{limits[j]:g}", "use a lighter payload, or a stronger actuator",
+                f"{limits[j]:g} {suffix[j]}", "use a lighter payload, or a stronger actuator",
                 target.description.joint(joint.name).line)
     yield from _capacity(target, names, limits, g0, g1, frame)
 
@@ -64,6 +73,7 @@ def _capacity(target: Target, names: list[str], limits: np.ndarray, g0: np.ndarr
     capacity = float(bound[pose, joint])
     if not np.isfinite(capacity):
         return
+    target.evidence["payload"]["capacity"] = (max(capacity, 0.0), names[joint])
     yield target.finding(
         "P003", None, f"the largest payload at '{frame}' whose holding torques stay within "
         f"the effort limits over {len(g0)} sampled poses is {max(capacity, 0.0):.4g} kg, "

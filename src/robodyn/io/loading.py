@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from robodyn.description import Description, Geometry, Inertial, Joint, Link, Mimic, Pose
+from robodyn.errors import URDFError
 from robodyn.io.samples import resolve_robot
 from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
 from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
@@ -46,6 +47,10 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
     """Parse, check and convert URDF bytes; `path` names them in messages."""
     text = decode(data, path)
     root = parse_xml(text, path)
+    if path.endswith(".xacro") or _unexpanded(root):
+        raise URDFError(path, root.sourceline, "this is a xacro file, not a URDF",
+                        f"expand it first: python -m pip install xacro && xacro {path} > "
+                        "robot.urdf", rule="S001")
     problems = structure_problems(root, path)
     blocking = [p for p in problems if p.fatal or not (lenient or p.cosmetic)]
     if blocking:
@@ -61,6 +66,16 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
         name=root.get("name"), path=path, sha256=hashlib.sha256(data).hexdigest(),
         links=links, joints=joints, root=root_link, text=text,
         problems=tuple(problems), notes=notes)
+
+
+def _unexpanded(root: Any) -> bool:
+    """Whether a document still needs xacro: macros, properties or ${…} in link/joint values."""
+    for element in root.iter():
+        tag = element.tag if isinstance(element.tag, str) else ""
+        if "xacro" in tag and tag.rsplit("}", 1)[-1] in ("property", "macro", "arg"):
+            return True
+    return any("${" in value for element in root.iter("link", "joint")
+               for node in element.iter() for value in node.attrib.values())
 
 
 def _vector(element: Any, attribute: str, default: tuple[float, ...]) -> tuple[float, ...]:

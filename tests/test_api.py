@@ -1,0 +1,83 @@
+"""The Python API: the same numbers and errors as the command line, without a subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import robodyn
+from robodyn.cli import cli
+from robodyn.errors import InputError, NameNotFound
+
+POSE = "0, -90 deg, 90 deg, 0, 0, 0"
+
+
+def test_text_si_numbers_and_maps_give_the_same_state():
+    """q as text with units, as SI numbers, or as {joint: value}: one answer."""
+    robot = robodyn.load("ir6")
+    by_text = robot.gravity(q=POSE)["tau"]
+    by_numbers = robot.gravity(q=[0, -np.pi / 2, np.pi / 2, 0, 0, 0])["tau"]
+    by_map = robot.gravity(q={"shoulder_lift": "-90 deg", "elbow": np.pi / 2})["tau"]
+    np.testing.assert_array_equal(by_text, by_numbers)
+    np.testing.assert_array_equal(by_text, by_map)
+
+
+def test_api_equals_the_command_line():
+    """robot.inverse(...) gives exactly what `robodyn inverse --format json` prints."""
+    robot = robodyn.load("ir6", payload="2 kg")
+    result = robot.inverse(q=POSE, qd="0.1 0.2 0.3 0 0 0", qdd="1 1 1 0 0 0", terms=True)
+    cli_data = json.loads(CliRunner().invoke(cli, [
+        "inverse", "ir6", "--q", POSE, "--qd", "0.1 0.2 0.3 0 0 0", "--qdd", "1 1 1 0 0 0",
+        "--terms", "--payload", "2 kg", "--format", "json"]).stdout)
+    for key in ("tau", "inertial", "coriolis", "gravity", "external", "friction"):
+        assert list(result[key]) == cli_data[key]
+    assert result.units["tau"] == cli_data["units"]["tau"] == ["N*m"] * 6
+    assert result.inputs["payload"]["mass"] == 2.0
+
+
+def test_api_errors_are_the_command_lines():
+    """The API raises robodyn's errors, with the same messages."""
+    robot = robodyn.load("ir6")
+    with pytest.raises(NameNotFound, match="did you mean 'wrist_3'"):
+        robot.gravity(q={"wrist3": 1.0})
+    with pytest.raises(InputError, match="'3 kg' is not an angle"):
+        robot.gravity(q="0, 3 kg, 0, 0, 0, 0")
+    with pytest.raises(InputError, match="expected 6 values"):
+        robot.gravity(q=[0.0, 1.0])
+    with pytest.raises(InputError, match="must be finite"):
+        robot.gravity(q=[np.nan] * 6)
+
+
+def test_result_keys_and_matrices():
+    """A Result gives its columns and matrices by key, and lists them."""
+    result = robodyn.load("two_link_arm").inverse(q=[0.3, 0.4], qd=[1, 0], matrices=True)
+    assert result.keys() == ["tau", "mass_matrix", "coriolis_matrix"]
+    assert result["mass_matrix"].shape == (2, 2)
+    with pytest.raises(KeyError, match="the result has tau"):
+        result["qdd"]
+
+
+def test_check_returns_the_report():
+    """robodyn.check(paths) gives the CheckReport the CLI renders."""
+    report = robodyn.check(["ir6", "scara"], samples=4)
+    assert report.files == ["ir6", "scara"] and report.exit_code("warning") == 0
+
+
+def test_forward_by_hand():
+    """The textbook example through the API."""
+    result = robodyn.forward_by_hand(np.array([[4.0, 1.0], [1.0, 2.0]]), "0.5 -0.2", [12, 3],
+                                     [30, 10])
+    np.testing.assert_allclose(result["qdd"], [27.8 / 7, 11.3 / 7], rtol=1e-14)
+
+
+def test_import_robodyn_is_light():
+    """`import robodyn` imports neither numpy nor Pinocchio until the API is used."""
+    code = "import sys, robodyn; print(sorted({'numpy', 'pinocchio'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]"
