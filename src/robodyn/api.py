@@ -42,7 +42,8 @@ class Loads:
         gravity: [m/s²], world frame.
         payload: a rigid load at a frame, or None.
         rotors: the rotor side file it came from, or None; armature: reflected rotor
-            inertia per joint [kg·m²] or [kg].
+            inertia per joint [kg·m²] or [kg]; joint_friction: per joint, the side
+            file's "damping" [N·m·s/rad] and "friction" [N·m] replacing <dynamics>.
         friction: whether the URDF's damping and Coulomb friction apply.
     """
 
@@ -51,6 +52,7 @@ class Loads:
     rotors: str | None = None
     armature: dict[str, float] = field(default_factory=dict)
     friction: bool = True
+    joint_friction: dict[str, dict[str, float]] = field(default_factory=dict)
 
 
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
@@ -67,7 +69,8 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         payload_com: its centre of mass in that frame [m].
         payload_inertia: its inertia about its centre of mass [kg·m²]: 3 principal
             values (frame axes) or 6 (ixx iyy izz ixy ixz iyz); default a point mass.
-        rotors: a TOML side file of rotor inertia per joint, or {joint: armature}.
+        rotors: a TOML side file of rotor inertia (and damping, friction) per joint, or
+            {joint: armature}.
         friction: apply the URDF's <dynamics> damping and friction.
         mimic: couple mimic joints to the joints they follow (False: every joint free).
 
@@ -75,20 +78,23 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         InputError: an unreadable or invalid URDF, or a bad value.
         ModelError: a URDF that gives no usable model.
     """
-    from robodyn.inputs.rotors import load_armature
+    from robodyn.inputs.rotors import load_rotors
     from robodyn.io.loading import load_description
 
     description = load_description(robot)
+    armature, joint_friction = (load_rotors(rotors) if isinstance(rotors, str)
+                                else (dict(rotors or {}), {}))
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
         payload=_payload(payload, payload_frame, payload_com, payload_inertia),
         rotors=rotors if isinstance(rotors, str) else None,
-        armature=(load_armature(rotors) if isinstance(rotors, str) else dict(rotors or {})),
+        armature=armature,
         friction=friction,
+        joint_friction=joint_friction,
     )
     model = build_model(description, gravity=spec.gravity, payload=spec.payload,
-                        armature=spec.armature, mimic=mimic)
+                        armature=spec.armature, mimic=mimic, friction=joint_friction)
     return Robot(model, spec, mimic, source=robot)
 
 
@@ -162,7 +168,8 @@ class Robot:
     def unloaded(self) -> RobotModel:
         """The same robot without its payload."""
         return build_model(self.model.description, gravity=self.loads.gravity,
-                           armature=self.loads.armature, mimic=self._mimic)
+                           armature=self.loads.armature, mimic=self._mimic,
+                           friction=self.loads.joint_friction)
 
     # ---------------------------------------------------------------- inputs
 
@@ -196,10 +203,24 @@ class Robot:
 
     # ---------------------------------------------------------------- calculations
 
+    def read_state(self, source: str | Any = "-") -> Any:
+        """The first joint state of a file, of stdin ("-") or of a text stream:
+        `ros2 topic echo` output, JSON, or a {joint: value} map (`io.stream`).
+
+        Returns:
+            An `io.stream.StateValues`: q, qd, tau as {joint: value} maps of this robot's
+            joints (qd, tau None when the state gives none); pass them as the q, qd and
+            measured (inverse, gravity) or tau (forward) arguments.
+        """
+        from robodyn.io.stream import read_state
+
+        return read_state(source, self.joints)
+
     def inverse(self, q: Value, qd: Value | None = None, qdd: Value | None = None, *,
                 frame: str | None = None, force: Value | None = None,
                 moment: Value | None = None, reference: str = "local-world-aligned",
-                terms: bool = False, matrices: bool = False) -> Result:
+                terms: bool = False, matrices: bool = False,
+                measured: Value | None = None) -> Result:
         """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
 
         Args:
@@ -209,6 +230,8 @@ class Robot:
                 (force [N], moment [N·m]), which τ then balances (Jᵀ F).
             terms: add columns M q̈, C q̇, g, Jᵀ F_ext, τ_f (summing to τ).
             matrices: add M(q) and C(q, q̇).
+            measured: measured torques [N·m] or [N] (a joint state's effort), shown
+                beside τ with the residual τ_meas − τ.
         """
         state = self._state(q, qd=qd, qdd=qdd)
         applied = self.make_wrench(frame, force, moment, reference)
@@ -222,6 +245,7 @@ class Robot:
                         column("gravity", "g", parts.gravity, kinds),
                         column("external", "Jᵀ F_ext", parts.external, kinds),
                         column("friction", "τ_f", parts.friction, kinds)]
+        columns += self._measured(measured, parts.tau)
         result = self._result("inverse", columns, state, applied)
         if matrices:
             result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
@@ -248,11 +272,12 @@ class Robot:
         return _finished(result, self.model)
 
     def gravity(self, q: Value, *, frame: str | None = None, force: Value | None = None,
-                moment: Value | None = None,
-                reference: str = "local-world-aligned") -> Result:
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                measured: Value | None = None) -> Result:
         """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
 
-        With a payload, also the torques without it and the difference.
+        With a payload, also the torques without it and the difference; with `measured`
+        torques (a resting robot's joint state), those and the residual τ_meas − τ.
         """
         state = self._state(q)
         applied = self.make_wrench(frame, force, moment, reference)
@@ -264,6 +289,7 @@ class Robot:
             columns = [column("tau", "τ with payload", tau, kinds),
                        column("tau_without_payload", "τ without payload", bare, kinds),
                        column("payload_delta", "Δ payload", tau - bare, kinds)]
+        columns += self._measured(measured, tau)
         result = self._result("gravity", columns, state, applied, friction=False)
         return _finished(result, self.model)
 
@@ -292,50 +318,66 @@ class Robot:
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
                            inputs: tuple[str, ...] | list[str] = (),
-                           on_progress: Callable[[int, int], None] | None = None) -> Result:
-        """τ(t) of every row of a trajectory file, and its per-joint summary.
+                           on_progress: Callable[[int, int], None] | None = None,
+                           topic: str | None = None, time_source: str = "auto",
+                           units: str | Mapping[str, str] | None = None,
+                           smooth: str | float | None = "auto") -> Result:
+        """τ(t) of every sample of a run, its per-joint summary, and (when the run has
+        measured torques) the model against them.
 
         Args:
-            path: a CSV or Parquet file of t, q_<joint> [, qd_<joint>, qdd_<joint>]
-                (header units allowed: "q_elbow [deg]"); missing derivatives are derived.
+            path: a CSV or Parquet file of t, q_<joint> [, qd_, qdd_, tau_<joint>]
+                (header units allowed: "q_elbow [deg]"); a rosbag2 folder, .mcap, .db3
+                or ROS 1 .bag of sensor_msgs/JointState; a .yaml/.json file of joint
+                states (`ros2 topic echo` output) or "-" for them on stdin.
             output: where τ(t) goes: a .csv or .parquet file, "-" for CSV on stdout, or
                 None for nowhere (the summary only).
             inputs: files that `output` must not replace (the URDF is added).
             on_progress: called with (rows done, rows in all) after each chunk.
+            topic: a bag's JointState topic (default: its only one).
+            time_source: "auto" (header stamps, or receive times when all are 0),
+                "header" or "receive".
+            units: units of values without one ("deg", "deg, ms", or {"angle": "deg"}).
+            smooth: "auto" (Savitzky–Golay over 0.05 s for bags and streams,
+                numpy.gradient for tables), "off", or a window ("50 ms", or [s]).
 
         Returns:
-            The summary: peak and RMS τ, peak speed and power against the URDF limits;
-            its warnings say which limits were exceeded.
+            The summary: peak and RMS τ, peak speed and power against the URDF limits
+            (warnings say which were exceeded); with measured torques, the groups
+            "comparison" (residual_rms, residual_peak, explained) and "friction_fit",
+            and `series` (decimated t, tau_measured, tau_model) for plots.
         """
-        from robodyn.dynamics.trajectory import run_trajectory
-        from robodyn.io.trajectory import TorqueWriter, read_chunks, read_layout
+        from robodyn.dynamics.trajectory import describe_run, run_trajectory
+        from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
+        from robodyn.io.torque_writer import TorqueWriter
 
-        layout = read_layout(path, self.model)
-        chunks = read_chunks(layout, self.model)
+        defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
+        run = open_run(path, self.model, RunOptions(topic, time_source, defaults,
+                                                    parse_smooth(smooth)))
         done = [0]
 
         def progress(rows: int) -> None:
             done[0] += rows
             if on_progress is not None:
-                on_progress(done[0], layout.rows)
+                on_progress(done[0], run.rows)
 
+        friction = self.loads.friction
         if output is None:
-            summary = run_trajectory(self.model, chunks, self.loads.friction, None, progress)
+            summary = run_trajectory(self.model, run.chunks, friction, None, progress,
+                                     run.measured)
         else:
             protected = [path, self.model.description.path, *inputs]
-            with TorqueWriter(output, self.joints, protected) as writer:
-                summary = run_trajectory(self.model, chunks, self.loads.friction,
-                                         writer.write, progress)
+            with TorqueWriter(output, self.joints, protected, run.measured) as writer:
+                summary = run_trajectory(self.model, run.chunks, friction, writer.write,
+                                         progress, run.measured)
         result = summary.result()
         result.inputs = self.inputs()
         result.inputs["trajectory"] = path
         result.info["torques"] = output
-        if layout.derived:
-            result.info["derived"] = list(layout.derived)
-            result.notes.append("computed from q(t) by second-order finite differences "
-                                f"(numpy.gradient): {', '.join(layout.derived)}")
+        describe_run(result, run, friction)
         if output is not None and output != "-":
-            result.notes.append(f"τ(t) written to {output}")
+            result.notes.append(f"τ(t) written to {output}"
+                                + (" (with tau_measured_<joint>)" if run.measured else ""))
         return result
 
     def joint_table(self) -> Result:
@@ -394,6 +436,15 @@ class Robot:
         """Whether Pinocchio orders the joints otherwise than the URDF file does."""
         return [j.idx_v for j in self.model.joints] != sorted(j.idx_v for j in self.model.joints)
 
+    def _measured(self, measured: Value | None, tau: np.ndarray) -> list:
+        """Columns τ_meas and τ_meas − τ, or none without a measurement."""
+        if measured is None:
+            return []
+        values = self.values(measured, "tau", "measured effort")
+        kinds = self._kinds("tau")
+        return [column("tau_measured", "τ_meas", values, kinds),
+                column("residual", "τ_meas − τ", values - tau, kinds)]
+
     def _kinds(self, quantity: str) -> list[units.Kind]:
         return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
 
@@ -433,6 +484,8 @@ class Robot:
         record["rotors"] = self.loads.rotors
         if friction:
             record["friction"] = self.loads.friction
+            if self.loads.friction and self.loads.joint_friction:
+                record["friction_from_rotors"] = list(self.loads.joint_friction)
         if applied is not None:
             record["wrench"] = {"frame": applied.frame, "reference": applied.reference,
                                 "force": [float(v) for v in applied.force],

@@ -215,6 +215,7 @@ def build_model(
     payload: Payload | None = None,
     armature: dict[str, float] | None = None,
     mimic: bool = True,
+    friction: dict[str, dict[str, float]] | None = None,
 ) -> RobotModel:
     """Build the Pinocchio model of a description.
 
@@ -225,6 +226,8 @@ def build_model(
         armature: rotor inertia reflected to each named joint [kg·m²] or [kg].
         mimic: couple mimic joints to their drivers (False: every joint independent,
             each mimic joint a joint of the user's own).
+        friction: per named joint, "damping" and/or "friction" replacing its URDF
+            <dynamics> values (a rotor side file's).
 
     Returns:
         The model, fixed base.
@@ -247,6 +250,8 @@ def build_model(
                 f"{description.path}: Pinocchio cannot build the model: {detail}") from exc
     model.gravity.linear = np.asarray(gravity, dtype=float)
     joints, mimics = _model_joints(model, description, mimic)
+    if friction:
+        joints, mimics = _replace_friction(joints, mimics, friction)
     _check_agreement(model, description)
     robot = RobotModel(description, model, None, joints, mimics)
     if armature:
@@ -395,6 +400,25 @@ def _check_agreement(model: Any, description: Description) -> None:
         raise ModelError(f"{description.path}: Pinocchio reads a total mass of {theirs:g} kg "
                          f"where robodyn reads {ours:g} kg",
                          "report this file: the two parsers disagree on it")
+
+
+def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, ...],
+                      friction: dict[str, dict[str, float]]
+                      ) -> tuple[tuple[ModelJoint, ...], tuple[ModelJoint, ...]]:
+    """The joints with the damping and friction a side file gives in place of <dynamics>."""
+    import dataclasses
+
+    names = [joint.name for joint in joints + mimics]
+    for name in friction:
+        if name not in names:
+            raise NameNotFound("--rotors", "moving joint", name, names)
+
+    def replaced(joint: ModelJoint) -> ModelJoint:
+        given = friction.get(joint.name, {})
+        return dataclasses.replace(joint, damping=given.get("damping", joint.damping),
+                                   friction=given.get("friction", joint.friction))
+
+    return tuple(map(replaced, joints)), tuple(map(replaced, mimics))
 
 
 def _apply_armature(robot: RobotModel, armature: dict[str, float]) -> None:

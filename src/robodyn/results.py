@@ -45,6 +45,24 @@ class Column:
         return [kind.si for kind in self.kinds]
 
 
+@dataclass(frozen=True)
+class ColumnGroup:
+    """A further per-joint table of a result (measured torques against the model).
+
+    Attributes:
+        key: its name ("comparison", "friction_fit").
+        title: its heading.
+        columns: its quantities, one value per joint each.
+        nested: in JSON, a list (in joint order) of {column key: value} under `key`,
+            instead of each column as a list of its own at the top level.
+    """
+
+    key: str
+    title: str
+    columns: list[Column]
+    nested: bool = False
+
+
 @dataclass
 class Result:
     """The outcome of one calculation.
@@ -60,6 +78,9 @@ class Result:
         notes: sentences shown under tables ("derivatives computed from q(t)").
         warnings: what the user must hear (limits exceeded), shown with "warning:".
         matrices: named square matrices (M, C) with their titles, when asked for.
+        groups: further per-joint tables (measured τ against the model, friction fit).
+        series: time series for plots (decimated): "t" [s] (M,), "tau_measured" and
+            "tau_model" (M, n) [N·m] or [N]; empty when there are none.
     """
 
     command: str
@@ -71,10 +92,16 @@ class Result:
     notes: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+    groups: list[ColumnGroup] = field(default_factory=list)
+    series: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def all_columns(self) -> list[Column]:
+        """The columns of the main table and of every group."""
+        return self.columns + [col for group in self.groups for col in group.columns]
 
     def __getitem__(self, key: str) -> np.ndarray:
         """A column's values (SI) or a matrix, by key: result["tau"], result["mass_matrix"]."""
-        for col in self.columns:
+        for col in self.all_columns():
             if col.key == key:
                 return col.values
         if key in self.matrices:
@@ -82,13 +109,13 @@ class Result:
         raise KeyError(f"{key!r}: the result has {', '.join(self.keys())}")
 
     def keys(self) -> list[str]:
-        """The keys of its columns and matrices."""
-        return [col.key for col in self.columns] + list(self.matrices)
+        """The keys of its columns (groups' included) and matrices."""
+        return [col.key for col in self.all_columns()] + list(self.matrices)
 
     @property
     def units(self) -> dict[str, list[str]]:
-        """Each column's SI unit per joint."""
-        return {col.key: col.units for col in self.columns}
+        """Each column's SI unit per joint (groups' included)."""
+        return {col.key: col.units for col in self.all_columns()}
 
 
 def column(key: str, title: str, values: Sequence[float] | np.ndarray,

@@ -76,7 +76,8 @@ def test_missing_derivatives_are_derived_and_said(tmp_path, pendulum):
     np.testing.assert_allclose(got_qdd[1:-1, 0], qdd[1:-1], atol=2e-3)
     summary = pendulum.inverse_trajectory(path)
     assert summary.info["derived"] == ["qd_pivot", "qdd_pivot"]
-    assert any("finite differences (numpy.gradient): qd_pivot, qdd_pivot" in note
+    assert any("finite differences (numpy.gradient" in note and note.endswith(
+        ": qd_pivot, qdd_pivot")
                for note in summary.notes)
 
 

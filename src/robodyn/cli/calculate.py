@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from typing import Any
 
 import click
@@ -14,10 +13,12 @@ from robodyn.cli.options import (
     load_options,
     output_options,
     robot_argument,
+    state_option,
     state_options,
+    trajectory_options,
     wrench_options,
 )
-from robodyn.cli.output import emit, progress_bar, resolve_format, tell, warn
+from robodyn.cli.output import emit, resolve_format, tell, warn
 
 
 def load_robot(options: dict[str, Any]) -> Any:
@@ -41,7 +42,8 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
     """The files a command reads, which its output must never replace."""
     from robodyn.io.samples import resolve_robot
 
-    files = [options[name] for name in ("rotors", "trajectory") if options.get(name)]
+    files = [options[name] for name in ("rotors", "trajectory", "state")
+             if options.get(name) and options[name] != "-"]
     if options.get("robot"):
         files.append(str(resolve_robot(options["robot"])[0]))
     return files
@@ -69,15 +71,49 @@ def _require(options: dict[str, Any], *names: str) -> None:
             raise click.UsageError(f"--{name} is required")
 
 
+def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> dict[str, Any]:
+    """The vectors a command takes, from its options and from --state if given.
+
+    --state gives q (position), and where the command uses them q̇ (velocity) and the
+    effort ("measured" τ, or "tau" to apply); an explicit --qd or --tau wins over the
+    state's, and --q with --state is a usage error.
+    """
+    values = {name: options.get(name) for name in ("q", "qd", "qdd", "tau")}
+    if not options.get("state"):
+        _require(options, "q")
+        return values
+    if options.get("q"):
+        raise click.UsageError("--q and --state both give q: use one")
+    state = robot.read_state(options["state"])
+    values["q"] = state.q
+    notes = []
+    if "qd" in uses:
+        if values["qd"] is None and state.qd is not None:
+            values["qd"] = state.qd
+        elif values["qd"] is None:
+            notes.append("the joint state has no velocity: q̇ = 0")
+    if "measured" in uses and state.tau is not None:
+        values["measured"] = state.tau
+    if "tau" in uses and values["tau"] is None:
+        if state.tau is None:
+            raise click.UsageError("the joint state has no effort: give --tau")
+        values["tau"] = state.tau
+    if "qdd" in uses and values["qdd"] is None:
+        notes.append("a joint state has no acceleration: q̈ = 0 (give --qdd)")
+    stamp = "" if state.stamp is None else f" (stamp {state.stamp / 1e9:.9f} s)"
+    values["notes"] = [f"state from {state.source}{stamp}", *notes]
+    return values
+
+
 @cli.command()
 @robot_argument()
 @state_options("q", "qd", "qdd")
+@state_option
 @load_options
 @wrench_options(frame_required=False)
 @click.option("--terms", is_flag=True, help="Show each term: M q̈, C q̇, g, Jᵀ F_ext, τ_f.")
 @click.option("--matrices", is_flag=True, help="Also print M(q) and C(q, q̇).")
-@click.option("--trajectory", type=click.Path(dir_okay=False), metavar="FILE",
-              help="CSV or Parquet of t, q_<joint> [, qd_<joint>, qdd_<joint>].")
+@trajectory_options
 @click.option("--summary", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE",
               help="With --trajectory: write the summary to FILE (format from its suffix).")
 @click.option("--fail-on-limits", is_flag=True,
@@ -87,57 +123,42 @@ def _require(options: dict[str, Any], *names: str) -> None:
 def inverse(options: dict[str, Any]) -> None:
     """Joint torques τ that a state (q, q̇, q̈) requires: inverse dynamics.
 
-    With --trajectory, τ(t) for every row, written to --output (CSV or Parquet by its
-    suffix; `-o -` is CSV on stdout), and a per-joint summary of peak and RMS torque,
-    speed and power against the URDF limits, on stdout (or --summary FILE).
+    With --state, q and q̇ come from a joint state (`ros2 topic echo` output; - is
+    stdin) and its effort is shown beside τ with the residual.
+
+    With --trajectory, τ(t) for every sample of a run (a CSV or Parquet table, a ROS
+    bag, or joint states), written to --output (CSV or Parquet by its suffix; `-o -`
+    is CSV on stdout), and a per-joint summary of peak and RMS torque, speed and power
+    against the URDF limits, on stdout (or --summary FILE). When the run has measured
+    torques (bag efforts, tau_<joint> columns), the summary compares the model with
+    them: residual RMS and peak, the share explained, and a viscous + Coulomb friction
+    fit with standard errors.
 
     \b
     Examples:
       robodyn inverse ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --qdd "1 1 1 0 0 0" --terms
       robodyn inverse two_link_arm --q "shoulder=30 deg" --payload "1 kg"
+      echo '{"position": {"pivot": "30 deg"}, "effort": {"pivot": 2.5}}' \\
+          | robodyn inverse pendulum --state -
     """
+    from robodyn.cli.trajectory import inverse_trajectory, refuse_trajectory_options
+
     if options["trajectory"]:
-        return _inverse_trajectory(options)
-    for name in ("summary", "fail_on_limits"):
-        if options[name]:
-            raise click.UsageError(f"--{name.replace('_', '-')} goes with --trajectory")
-    _require(options, "q")
+        return inverse_trajectory(options)
+    refuse_trajectory_options(options)
     robot = load_robot(options)
-    result = robot.inverse(options["q"], options["qd"], options["qdd"],
+    values = joint_state(options, robot, ("qd", "qdd", "measured"))
+    result = robot.inverse(values["q"], values["qd"], values["qdd"],
                            **_wrench_arguments(options), terms=options["terms"],
-                           matrices=options["matrices"])
+                           matrices=options["matrices"], measured=values.get("measured"))
+    result.notes += values.get("notes", [])
     render(result, options)
-
-
-def _inverse_trajectory(options: dict[str, Any]) -> None:
-    """inverse --trajectory: τ(t) to --output, the summary to stdout or --summary."""
-    from robodyn.render import calculation_renderer
-
-    clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame")
-                if options[name]] + [f"--{n}" for n in ("terms", "matrices") if options[n]]
-    if clashing:
-        raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
-    output = options["output"]
-    robot = load_robot(options)
-    with progress_bar("inverse dynamics") as bar:
-        summary = robot.inverse_trajectory(options["trajectory"], output=output,
-                                           inputs=inputs_of(options), on_progress=bar)
-    target = options["summary"]
-    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
-    for message in summary.warnings:
-        warn(message)
-    text = calculation_renderer(fmt)(summary)
-    if target is None and output == "-":
-        click.echo(text, nl=False, err=True)  # stdout carries τ(t)
-    else:
-        emit(text, target, inputs_of(options))
-    if options["fail_on_limits"] and summary.info.get("limits_exceeded"):
-        sys.exit(1)
 
 
 @cli.command()
 @robot_argument(required=False)
 @state_options("q", "qd", "tau")
+@state_option
 @load_options
 @wrench_options(frame_required=False)
 @click.option("--mass-matrix", metavar="\"M11 M12; M21 M22\"",
@@ -153,22 +174,30 @@ def forward(options: dict[str, Any]) -> None:
 
     Without ROBOT, solves M q̈ = τ − c − g − τ_ext for numbers given by hand.
 
+    With --state, q, q̇ and τ come from a joint state (position, velocity, effort).
+
     \b
     Examples:
       robodyn forward ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --tau "0 10 5 0 0 0"
       robodyn forward --mass-matrix "4 1; 1 2" --bias "0.5 -0.2" \\
           --gravity-torque "12 3" --tau "30 10"
+      echo '{"pivot": "30 deg"}' | robodyn forward pendulum --state - --tau 1
     """
     if options["robot"] is None:
+        if options["state"]:
+            raise click.UsageError("--state needs ROBOT")
         return _forward_by_hand(options)
     if options["mass_matrix"] or options["bias"] or options["gravity_torque"] or options[
             "external_torque"]:
         raise click.UsageError("--mass-matrix, --bias, --gravity-torque and --external-torque "
                                "are for use without ROBOT")
-    _require(options, "q", "tau")
     robot = load_robot(options)
-    render(robot.forward(options["q"], options["qd"], options["tau"],
-                         **_wrench_arguments(options)), options)
+    values = joint_state(options, robot, ("qd", "tau"))
+    _require(values, "tau")
+    result = robot.forward(values["q"], values["qd"], values["tau"],
+                           **_wrench_arguments(options))
+    result.notes += values.get("notes", [])
+    render(result, options)
 
 
 def _forward_by_hand(options: dict[str, Any]) -> None:
@@ -189,6 +218,7 @@ def _forward_by_hand(options: dict[str, Any]) -> None:
 @cli.command()
 @robot_argument()
 @state_options("q")
+@state_option
 @load_options
 @wrench_options(frame_required=False)
 @output_options
@@ -196,18 +226,26 @@ def _forward_by_hand(options: dict[str, Any]) -> None:
 def gravity(options: dict[str, Any]) -> None:
     """Holding torques g(q) of a pose; with --payload, with and without it.
 
+    With --state, q comes from a joint state, and its effort (a robot at rest) is shown
+    beside g(q) with the residual.
+
     \b
-    Example:
+    Examples:
       robodyn gravity ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --payload "5 kg"
+      ros2 topic echo --once /joint_states | robodyn gravity my_robot.urdf --state -
     """
-    _require(options, "q")
     robot = load_robot(options)
-    render(robot.gravity(options["q"], **_wrench_arguments(options)), options)
+    values = joint_state(options, robot, ("measured",))
+    result = robot.gravity(values["q"], **_wrench_arguments(options),
+                           measured=values.get("measured"))
+    result.notes += values.get("notes", [])
+    render(result, options)
 
 
 @cli.command()
 @robot_argument()
 @state_options("q")
+@state_option
 @wrench_options(frame_required=True)
 @load_options
 @output_options
@@ -219,12 +257,19 @@ def wrench(options: dict[str, Any]) -> None:
     force along -z in world axes); the output names the reference used. With --payload,
     τ also carries the payload's weight (the robot's own weight is left out: see gravity).
 
+    With --state, q comes from a joint state.
+
     \b
-    Example:
+    Examples:
       robodyn wrench ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --frame tool0 --force "0 0 -50"
+      echo '{"pivot": 0.5}' | robodyn wrench pendulum --state - --force "1 0 0"
     """
-    _require(options, "q")
     if options["force"] is None and options["moment"] is None:
         raise click.UsageError("give --force and/or --moment")
+    if not options["state"]:
+        _require(options, "q")
     robot = load_robot(options)
-    render(robot.wrench(options["q"], **_wrench_arguments(options)), options)
+    values = joint_state(options, robot, ())
+    result = robot.wrench(values["q"], **_wrench_arguments(options))
+    result.notes += values.get("notes", [])
+    render(result, options)

@@ -37,6 +37,38 @@ def state_options(*names: str) -> Callable:
     return decorate
 
 
+def state_option(function: Callable) -> Callable:
+    """--state FILE|-: q, q̇ and the effort from a joint state (ros2 topic echo, JSON)."""
+    return click.option(
+        "--state", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE|-",
+        help="Take q (and q̇, and the effort as the measured or applied τ) from a joint "
+             "state: `ros2 topic echo` YAML, JSON, or a {joint: value} map; - reads the "
+             "first one on stdin.")(function)
+
+
+def trajectory_options(function: Callable) -> Callable:
+    """--trajectory RUN and how to read it: topic, time source, units, smoothing."""
+    return _stack(function, [
+        click.option("--trajectory", type=click.Path(allow_dash=True), metavar="RUN",
+                     help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
+                          "a rosbag2 folder, .mcap, .db3 or ROS 1 .bag; a .yaml/.json of "
+                          "joint states, or - for them on stdin."),
+        click.option("--topic", metavar="TOPIC",
+                     help="With a bag: the sensor_msgs/JointState topic (default: the "
+                          "bag's only one)."),
+        click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
+                     help="With a bag or stream: header stamps, or the receive times "
+                          "(default auto: stamps, or receive times when all are 0)."),
+        click.option("--trajectory-units", metavar="UNITS",
+                     help="Units of values whose header has none, e.g. \"deg\" or \"deg, "
+                          "ms\" (q_ in deg, qd_ in deg/s, qdd_ in deg/s², t in ms)."),
+        click.option("--smooth", metavar="auto|off|WINDOW",
+                     help="Derive q̇, q̈ by Savitzky–Golay fits (order 4) over WINDOW "
+                          "(\"50 ms\"), or off (numpy.gradient). Default auto: 50 ms for "
+                          "bags and streams, numpy.gradient for tables."),
+    ])
+
+
 def load_options(function: Callable) -> Callable:
     """Gravity, payload, rotor inertia and friction options."""
     return _stack(function, [

@@ -1,7 +1,9 @@
 """Inverse dynamics over a trajectory: τ(t) chunk by chunk, and its summary.
 
 The summary gives, per joint, the peak and RMS torque, the peak speed and power, each
-against the URDF's effort and velocity limits; exceeded limits are warnings.
+against the URDF's effort and velocity limits; exceeded limits are warnings. When the
+run has measured torques, it also compares them with the model's
+(`dynamics.comparison`: residuals, the share explained, a friction fit, plot series).
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from typing import Any
 import numpy as np
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
+from robodyn.dynamics.comparison import Comparison
+from robodyn.dynamics.terms import friction_torques
 from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import Result, column
@@ -39,6 +43,7 @@ class Summary:
         self.lower = np.array([-np.inf if j.lower is None else j.lower for j in robot.joints])
         self.upper = np.array([np.inf if j.upper is None else j.upper for j in robot.joints])
         self.outside = np.zeros(n, dtype=int)
+        self.comparison: Comparison | None = None
 
     def add(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> None:
         """Fold in rows: times [s], positions, velocities and torques (N, n)."""
@@ -100,6 +105,10 @@ class Summary:
                     f"{self.upper[i]:g}] {unit} in {self.outside[i]} of {self.count} samples; "
                     "computed anyway")
         result.info["limits_exceeded"] = exceeded
+        if self.comparison is not None:
+            result.groups = self.comparison.groups()
+            result.series = self.comparison.series()
+            result.notes += self.comparison.fit_notes()
         return result
 
 
@@ -109,30 +118,38 @@ def threads() -> int:
 
 
 def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
-                   write: Callable[[np.ndarray, np.ndarray], None] | None = None,
-                   progress: Callable[[int], None] | None = None) -> Summary:
+                   write: Callable[..., None] | None = None,
+                   progress: Callable[[int], None] | None = None,
+                   measured: Iterable[str] = ()) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
         robot: the model.
-        chunks: an iterable of `io.trajectory.Chunk`.
+        chunks: an iterable of `io.windows.Chunk`.
         friction: whether the URDF friction applies.
-        write: called with (t, τ) per chunk, or None.
+        write: called with (t, τ, τ_measured or None) per chunk, or None.
         progress: called with the number of rows done per chunk, or None.
+        measured: the joints whose measured torques (`Chunk.tau`) are compared with τ.
     """
     import pinocchio as pin
 
     count = threads()
     pool = pin.ModelPool(robot.model, count)
     summary = Summary(robot)
+    mask = np.isin(robot.names, list(measured))
+    if mask.any():
+        summary.comparison = Comparison(robot, mask)
     for chunk in chunks:
-        tau = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd, friction=friction,
-                                     threads=count, pool=pool)
+        rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd, friction=False,
+                                       threads=count, pool=pool)
+        tau = rigid + friction_torques(robot, chunk.qd) if friction else rigid
         if not np.isfinite(tau).all():
             raise_nonfinite(robot)
         if write is not None:
-            write(chunk.t, tau)
+            write(chunk.t, tau, chunk.tau)
         summary.add(chunk.t, chunk.q, chunk.qd, tau)
+        if summary.comparison is not None:
+            summary.comparison.add(chunk.t, chunk.qd, tau, rigid, chunk.tau)
         if progress is not None:
             progress(len(chunk.t))
     return summary
@@ -144,3 +161,30 @@ def raise_nonfinite(robot: RobotModel) -> None:
 
     raise ModelError(f"{robot.description.path}: τ(t) is not finite: the trajectory's "
                      "values or the model's numbers overflow")
+
+
+def describe_run(result: Result, run: Any, friction: bool) -> None:
+    """Say in a trajectory's result what was read, derived and compared, and how."""
+    if run.kind != "table":
+        result.info["source"] = run.kind
+    if run.derived:
+        result.info["derived"] = list(run.derived)
+        result.info["derivatives"] = run.derivation.record()
+        result.notes.append(f"derived from q(t) by {run.derivation.describe()}: "
+                            f"{', '.join(run.derived)}")
+        if run.derivation.method == "gradient" and run.kind != "table":
+            result.notes.append("plain differences amplify the noise of recorded positions; "
+                                "--smooth WINDOW fits them instead")
+    result.notes += run.notes
+    if not run.measured:
+        return
+    result.info["measured"] = list(run.measured)
+    source = "the JointState efforts" if run.kind != "table" else "the tau_<joint> columns"
+    model = "rigid-body τ + URDF friction" if friction else "rigid-body τ (no friction)"
+    result.notes.append(f"τ_meas: {source}; residual = τ_meas − τ_model ({model}); "
+                        "explained = 1 − ‖τ_meas − τ_model‖² / ‖τ_meas − mean(τ_meas)‖²")
+    result.notes.append("friction fit: b·q̇ + c·sign(q̇) by least squares on τ_meas − "
+                        "τ_rigid (the URDF's friction left out), over samples faster than "
+                        "0.01 rad/s (0.001 m/s); standard errors by automated blocking "
+                        "(Jonsson 2018) for correlated residuals; use b, c as <dynamics "
+                        "damping=\"b\" friction=\"c\"/> or damping, friction in --rotors")

@@ -60,6 +60,9 @@ MASS = Kind("mass", "kg", "kg", "kg, g", (1, 0, 0, 0))
 INERTIA = Kind("moment of inertia", "kg*m^2", "kg·m²", "kg*m^2, kg*cm^2", (1, 2, 0, 0))
 POWER = Kind("power", "W", "W", "W, kW", (1, 2, -3, 0))
 TIME = Kind("time", "s", "s", "s, ms", (0, 0, 1, 0))
+ROTARY_DAMPING = Kind("rotary damping", "N*m*s/rad", "N·m·s/rad", "N*m*s/rad",
+                      (1, 2, -1, -1))
+LINEAR_DAMPING = Kind("linear damping", "N*s/m", "N·s/m", "N*s/m", (1, 0, -1, 0))
 NUMBER = Kind("number", "", "", "no unit")
 
 _PREFIXES = {"": 1.0, "k": 1e3, "M": 1e6, "G": 1e9, "c": 1e-2, "m": 1e-3, "u": 1e-6,

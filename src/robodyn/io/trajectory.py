@@ -1,12 +1,14 @@
-"""Trajectories: reading q(t) files in chunks, deriving missing derivatives, writing τ(t).
+"""Trajectory tables: CSV and Parquet files of q(t), read in chunks.
 
 A trajectory is a table with a column `t` and, per joint, `q_<joint>` and optionally
-`qd_<joint>`, `qdd_<joint>`. Values are SI (s; rad or m, per second, per second squared)
-unless a header names a unit: `t [ms]`, `q_elbow [deg]`, `qd_elbow [deg/s]`. CSV and
-Parquet are read and written with pyarrow, chunk by chunk, so memory stays bounded at
-any length; missing derivatives are second-order finite differences (`numpy.gradient`,
-uneven steps allowed), computed on overlapping windows so that every row gets exactly
-the value a whole-file gradient gives.
+`qd_<joint>`, `qdd_<joint>`, and `tau_<joint>`: a measured torque (a recorded effort,
+or the torque `robodyn simulate` applied), which the model's τ is then compared with.
+Values are SI (s; rad or m, per second, per second squared; N·m or N) unless a header
+names a unit (`t [ms]`, `q_elbow [deg]`, `qd_elbow [deg/s]`, `tau_elbow [N*m]`) or
+`default_units` gives one for the columns without. CSV and Parquet are read with
+pyarrow, chunk by chunk, so memory stays bounded at any length; missing derivatives
+are computed on overlapping windows (`io.windows`), so every row gets exactly the value
+a whole-file computation gives.
 """
 
 from __future__ import annotations
@@ -21,32 +23,23 @@ import numpy as np
 
 from robodyn.errors import InputError, one_line
 from robodyn.inputs import units
+from robodyn.io.derivatives import WINDOW_PROBE, Derivation
+from robodyn.io.torque_writer import TorqueWriter
+from robodyn.io.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.model import RobotModel
 
 FORMATS = (".csv", ".parquet")
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
 CHUNK_ROWS = 65_536
-CONTEXT = 3  # rows of context either side of a window: enough for q → qd → qdd at edges
 _HEADER = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[([^\[\]]*)\])?\s*$")
 _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qd": (units.ANGULAR_VELOCITY, units.VELOCITY),
-                  "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION)}
-
-
-@dataclass(frozen=True)
-class Chunk:
-    """Consecutive rows of a trajectory, SI.
-
-    Attributes:
-        t: times [s], shape (N,).
-        q, qd, qdd: shape (N, n_joints), per joint.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
+                  "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION),
+                  "tau": (units.TORQUE, units.FORCE)}
+QUANTITIES = tuple(_QUANTITY_KIND)
+__all__ = ["Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_chunks",
+           "read_layout"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +52,7 @@ class Layout:
         scale: per file column, the factor to SI.
         derived: the derivative columns computed from q(t) ("qd_elbow", …).
         rows: the number of data rows.
+        measured: the joints with a measured torque column (tau_<joint>).
     """
 
     path: str
@@ -67,9 +61,11 @@ class Layout:
     scale: dict[str, float]
     derived: tuple[str, ...]
     rows: int
+    measured: tuple[str, ...] = ()
 
 
-def _format_of(path: str) -> str:
+def format_of(path: str) -> str:
+    """The table format of a path's suffix (.csv or .parquet)."""
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
         raise InputError(f"{path}: unknown trajectory format '{suffix}'",
@@ -86,8 +82,16 @@ def _header(name: str, path: str) -> tuple[str, str]:
     return match.group(1), (match.group(2) or "").strip()
 
 
-def read_layout(path: str, robot: RobotModel) -> Layout:
+def read_layout(path: str, robot: RobotModel,
+                default_units: dict[str, str] | None = None) -> Layout:
     """Read a trajectory file's header and check it against the robot's joints.
+
+    Args:
+        path: the .csv or .parquet file.
+        robot: the model whose joints the columns name.
+        default_units: units for columns without one in their header, by kind ("angle",
+            "length", "time", "torque", "force"): {"angle": "deg"} reads q_ in deg, qd_
+            in deg/s and qdd_ in deg/s².
 
     Raises:
         InputError: unreadable file, unknown, duplicated or missing columns, a unit of
@@ -95,7 +99,7 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
     """
     from robodyn.io.files import input_status
 
-    _format_of(path)
+    format_of(path)
     info = input_status(path, "trajectory")
     if info.st_size > MAX_BYTES:
         raise InputError(f"{path}: the trajectory has {info.st_size} bytes, more than the "
@@ -115,6 +119,7 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
                              "both give " + base, "keep one of them")
         seen[base] = raw
         if base == "t":
+            unit = unit or (default_units or {}).get("time", "")
             time, scale[raw] = raw, _factor(unit, units.TIME, raw, path)
             continue
         quantity, _, joint = base.partition("_")
@@ -126,11 +131,13 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
             raise InputError(
                 f"{path}: unknown column '{one_line(raw)}'",
                 (f"did you mean '{close[0]}'? " if close else "")
-                + "expected t, then q_<joint>, qd_<joint>, qdd_<joint> for joints "
+                + "expected t, then q_<joint>, qd_<joint>, qdd_<joint>, tau_<joint> for joints "
                 f"{', '.join(robot.names[:12])}" + (" …" if len(robot.names) > 12 else ""))
         index = joints[joint]
-        kind = _QUANTITY_KIND[quantity][int(robot.joints[index].prismatic)]
+        prismatic = robot.joints[index].prismatic
+        kind = _QUANTITY_KIND[quantity][int(prismatic)]
         columns[(quantity, index)] = raw
+        unit = unit or default_unit(default_units or {}, quantity, prismatic)
         scale[raw] = _factor(unit, kind, raw, path)
     missing = (["t"] if time is None else []) + [
         f"q_{name}" for i, name in enumerate(robot.names) if ("q", i) not in columns]
@@ -146,7 +153,18 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
         raise InputError(f"{path}: {rows} rows are too few to derive {derived[0]} from q(t)",
                          "give at least 3 rows, or the qd_ and qdd_ columns")
     assert time is not None
-    return Layout(path, columns, time, scale, derived, rows)
+    measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
+    return Layout(path, columns, time, scale, derived, rows, measured)
+
+
+def default_unit(defaults: dict[str, str], quantity: str, prismatic: bool) -> str:
+    """The unit of a column without one: from the defaults by kind, "" for SI."""
+    if quantity == "tau":
+        return defaults.get("force" if prismatic else "torque", "")
+    base = defaults.get("length" if prismatic else "angle", "")
+    if not base:
+        return ""
+    return {"q": base, "qd": f"{base}/s", "qdd": f"{base}/s^2"}[quantity]
 
 
 def _factor(unit: str, kind: units.Kind, column: str, path: str) -> float:
@@ -249,7 +267,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
             raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
                              f"{t[bad]:g} s does not increase")
         arrays = {}
-        for quantity in ("q", "qd", "qdd"):
+        for quantity in QUANTITIES:
             present = [(quantity, i) in layout.columns for i in range(n)]
             if any(present):
                 arrays[quantity] = np.column_stack([
@@ -260,131 +278,46 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         last_t = t[-1]
 
 
-def read_chunks(layout: Layout, robot: RobotModel) -> Iterator[Chunk]:
-    """The trajectory in chunks of SI rows, missing derivatives derived.
+def read_chunks(layout: Layout, robot: RobotModel,
+                how: Derivation | None = None) -> Iterator[Chunk]:
+    """The trajectory in chunks of SI rows, missing derivatives derived (see
+    `open_chunks`)."""
+    return open_chunks(layout, robot, how)[1]
 
-    Derivatives are computed on windows with `CONTEXT` rows of the neighbouring chunks
-    either side, so each row's value equals that of `numpy.gradient` over the whole file.
+
+def open_chunks(layout: Layout, robot: RobotModel, how: Derivation | None = None
+                ) -> tuple[Derivation, Iterator[Chunk]]:
+    """The derivation used and the trajectory's chunks of SI rows.
+
+    Args:
+        layout: the file's layout (`read_layout`).
+        robot: the model.
+        how: how to derive missing derivatives (default numpy.gradient); a Savitzky–Golay
+            window's sample count is fixed from the first `WINDOW_PROBE` steps.
+
+    Raises:
+        InputError: bad rows, or fewer rows than a Savitzky–Golay window.
     """
-    n = len(robot.joints)
-    pending: list[tuple[np.ndarray, dict[str, np.ndarray]]] = []
-    previous: tuple[np.ndarray, dict[str, np.ndarray]] | None = None
-    for piece in _regrouped(_raw_chunks(layout, n)):
-        pending.append(piece)
-        if len(pending) == 2:
-            yield _window(previous, pending[0], pending[1])
-            previous = pending.pop(0)
-    if pending:
-        yield _window(previous, pending[0], None)
+    how = how or Derivation()
+    pieces = _raw_chunks(layout, len(robot.joints))
+    if layout.derived and how.method != "gradient":
+        pieces, how = _fixed(layout, pieces, how)
+    return how, derived_chunks(pieces, how)
 
 
-def _regrouped(chunks: Iterator[tuple[np.ndarray, dict]]) -> Iterator[tuple[np.ndarray, dict]]:
-    """Chunks of at least CONTEXT rows (small batches merged), so windows can overlap."""
-    held: list[tuple[np.ndarray, dict]] = []
-    for chunk in chunks:
-        held.append(chunk)
-        if sum(len(t) for t, _ in held) >= max(CONTEXT, 1):
-            yield _concatenate(held)
-            held = []
-    if held:
-        yield _concatenate(held)
+def _fixed(layout: Layout, pieces: Iterator[Piece], how: Derivation
+           ) -> tuple[Iterator[Piece], Derivation]:
+    """The window's sample count from the first rows (which are then replayed)."""
+    import itertools
 
-
-def _concatenate(parts: list[tuple[np.ndarray, dict]]) -> tuple[np.ndarray, dict]:
-    if len(parts) == 1:
-        return parts[0]
-    t = np.concatenate([p[0] for p in parts])
-    return t, {key: np.concatenate([p[1][key] for p in parts]) for key in parts[0][1]}
-
-
-def _window(before: tuple | None, core: tuple, after: tuple | None) -> Chunk:
-    """The core chunk's rows, derivatives computed with the neighbours' context rows."""
-    t, arrays = core
-    need = [key for key in ("qd", "qdd") if key not in arrays or np.isnan(arrays[key]).any()]
-    if not need:
-        return Chunk(t, arrays["q"], arrays["qd"], arrays["qdd"])
-    left = 0 if before is None else CONTEXT
-    parts = ([] if before is None else [_tail(before, CONTEXT)]) + [core] + (
-        [] if after is None else [_head(after, CONTEXT)])
-    window_t, window = _concatenate(parts)
-    core_rows = slice(left, left + len(t))
-    qd = _fill(window.get("qd"), window["q"], window_t)
-    qdd = _fill(window.get("qdd"), qd, window_t)
-    return Chunk(t, arrays["q"], qd[core_rows], qdd[core_rows])
-
-
-def _tail(chunk: tuple, count: int) -> tuple:
-    t, arrays = chunk
-    return t[-count:], {key: value[-count:] for key, value in arrays.items()}
-
-
-def _head(chunk: tuple, count: int) -> tuple:
-    t, arrays = chunk
-    return t[:count], {key: value[:count] for key, value in arrays.items()}
-
-
-def _fill(given: np.ndarray | None, base: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """Given columns where present (not NaN), else the time derivative of `base`."""
-    if given is not None and not np.isnan(given).any():
-        return given
-    gradient = np.gradient(base, t, axis=0, edge_order=2)
-    if given is None:
-        return gradient
-    return np.where(np.isnan(given), gradient, given)
-
-
-class TorqueWriter:
-    """Writes `t, tau_<joint>…` chunk by chunk to a CSV or Parquet file (or CSV stdout).
-
-    The file appears only when `close()` succeeds (atomically); `abort()` leaves nothing.
-    """
-
-    def __init__(self, path: str, names: list[str], inputs: list[str]) -> None:
-        import pyarrow as pa
-
-        from robodyn.io.files import atomic_path
-
-        self.path = path
-        self.schema = pa.schema([("t", pa.float64())] + [(f"tau_{n}", pa.float64())
-                                                        for n in names])
-        self._stdout = path == "-"
-        self._target = None if self._stdout else atomic_path(path, inputs)
-        if not self._stdout:
-            _format_of(path)
-        self._writer: Any = None
-        self._sink: Any = None
-
-    def __enter__(self) -> TorqueWriter:
-        import sys
-
-        import pyarrow.csv as pacsv
-
-        if self._stdout:
-            self._writer = pacsv.CSVWriter(sys.stdout.buffer, self.schema)
-            return self
-        assert self._target is not None
-        temporary = self._target.__enter__()
-        if self.path.lower().endswith(".parquet"):
-            import pyarrow.parquet as pq
-
-            self._writer = pq.ParquetWriter(temporary, self.schema)
-        else:
-            self._writer = pacsv.CSVWriter(temporary, self.schema)
-        return self
-
-    def write(self, t: np.ndarray, tau: np.ndarray) -> None:
-        """Append rows: times [s] and torques (N, n) [N·m] or [N]."""
-        import pyarrow as pa
-
-        arrays = [pa.array(t)] + [pa.array(tau[:, i]) for i in range(tau.shape[1])]
-        self._writer.write(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
-
-    def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
-        import sys
-
-        self._writer.close()
-        if self._stdout:
-            sys.stdout.buffer.flush()
-            return
-        assert self._target is not None
-        self._target.__exit__(kind, error, trace)
+    head: list[Piece] = []
+    for piece in pieces:
+        head.append(piece)
+        if sum(len(t) for t, _ in head) > WINDOW_PROBE:
+            break
+    how = how.fixed(concatenate(head)[0]) if head else how
+    if layout.rows < how.samples:
+        raise InputError(f"{layout.path}: {layout.rows} rows are fewer than the "
+                         f"Savitzky–Golay window of {how.samples} samples ({how.window:g} s)",
+                         "give a shorter --smooth window, or --smooth off")
+    return itertools.chain(head, pieces), how

@@ -23,7 +23,7 @@ def render_csv(result: Result) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     inputs = {key: result.inputs[key] for key in _STATE if key in result.inputs}
     units = result.inputs.get("units", {})
-    columns = [c for c in result.columns]
+    columns = result.all_columns()
     keys = [c.key for c in columns] + [f"input_{key}" for key in inputs]
     writer.writerow(["joint"] + keys + [f"{key}_unit" for key in keys])
     for row, name in enumerate(result.joints):

@@ -20,10 +20,16 @@ def result_data(result: Result) -> dict[str, Any]:
     """The JSON-ready dict of a result: command, robot, joints, each column, units, info."""
     data: dict[str, Any] = {"command": result.command, "robot": result.robot,
                             "joints": result.joints}
-    for col in result.columns:
+    flat = result.columns + [c for g in result.groups if not g.nested for c in g.columns]
+    for col in flat:
         data[col.key] = (list(col.text) if col.text is not None
                          else [_number(v) for v in col.values])
-    data["units"] = {col.key: col.units for col in result.columns if col.text is None}
+    data["units"] = {col.key: col.units for col in flat if col.text is None}
+    for group in result.groups:
+        if group.nested:
+            data[group.key] = [{col.key: _number(col.values[i]) for col in group.columns}
+                               for i in range(len(result.joints))]
+            data["units"][group.key] = {col.key: col.units for col in group.columns}
     for key, (_, matrix) in result.matrices.items():
         data[key] = np.asarray(matrix).tolist()
     clash = set(data) & (set(result.info) | {"inputs", "warnings", "notes"})

@@ -11,10 +11,11 @@ from robodyn.results import Column, Result, format_number
 _SYMBOLS = {"q": "q", "qd": "q̇", "qdd": "q̈", "tau": "τ"}
 
 
-def headings(result: Result) -> list[str]:
-    """'joint', each column's title with its unit when uniform (units per cell if not)."""
+def headings(result: Result, columns: list[Column] | None = None) -> list[str]:
+    """'joint', each column's title with its unit when uniform (units per cell if not);
+    of the main table, or of `columns` (a group's)."""
     titles = ["joint"]
-    for col in result.columns:
+    for col in result.columns if columns is None else columns:
         kind = col.uniform_kind
         titles.append(col.title if col.text is not None or kind is None or not kind.pretty
                       else f"{col.title} [{kind.pretty}]")
@@ -26,14 +27,15 @@ def _scale(col: Column) -> float:
     return float(np.abs(finite).max()) if finite.size else 0.0
 
 
-def cells(result: Result) -> list[list[str]]:
+def cells(result: Result, columns: list[Column] | None = None) -> list[list[str]]:
     """One row per joint; rounding noise beside large values prints as 0; a value whose
-    column mixes units carries its own unit."""
-    scales = [_scale(col) for col in result.columns]
+    column mixes units carries its own unit. Of the main table, or of `columns`."""
+    columns = result.columns if columns is None else columns
+    scales = [_scale(col) for col in columns]
     rows = []
     for i, name in enumerate(result.joints):
         row = [name]
-        for col, scale in zip(result.columns, scales, strict=True):
+        for col, scale in zip(columns, scales, strict=True):
             if col.text is not None:
                 row.append(col.text[i])
                 continue
@@ -99,7 +101,9 @@ def input_lines(inputs: dict[str, Any]) -> list[str]:
     if "rotors" in inputs:
         loads.append(f"rotors {_fact(inputs['rotors'])}")
     if "friction" in inputs:
-        loads.append("friction " + ("URDF <dynamics>" if inputs["friction"] else "off"))
+        loads.append("friction " + ("URDF <dynamics>" if inputs["friction"] else "off")
+                     + (f" (rotor file for {', '.join(inputs['friction_from_rotors'])})"
+                        if inputs.get("friction_from_rotors") else ""))
     if loads:
         lines.append("loads: " + "; ".join(loads))
     wrench = inputs.get("wrench")

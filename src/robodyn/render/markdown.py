@@ -23,6 +23,11 @@ def render_markdown(result: Result) -> str:
     lines = [f"### robodyn {result.command}: {_escape(result.robot)}", "", _row(titles),
              "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
     lines += [_row(row) for row in cells(result)]
+    for group in result.groups:
+        titles = headings(result, group.columns)
+        lines += ["", f"**{_escape(group.title)}**", "", _row(titles),
+                  "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
+        lines += [_row(row) for row in cells(result, group.columns)]
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)

@@ -40,6 +40,13 @@ def render_table(result: Result) -> str:
     for row in cells(result):
         table.add_row(*row)
     console.print(table)
+    for group in result.groups:
+        extra = Table(title=group.title, title_justify="left")
+        for index, title in enumerate(headings(result, group.columns)):
+            extra.add_column(title, justify="left" if index == 0 else "right")
+        for row in cells(result, group.columns):
+            extra.add_row(*row)
+        console.print(extra)
     for _, (title, matrix) in result.matrices.items():
         size = len(matrix)
         grid = Table(title=title, title_justify="left")

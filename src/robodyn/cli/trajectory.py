@@ -1,0 +1,52 @@
+"""inverse --trajectory: τ(t) of a run to --output, its summary to stdout or --summary."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import click
+
+from robodyn.cli.options import CALCULATION_FORMATS
+from robodyn.cli.output import emit, progress_bar, resolve_format, warn
+
+READING_OPTIONS = ("topic", "time_source", "trajectory_units", "smooth")
+
+
+def refuse_trajectory_options(options: dict[str, Any]) -> None:
+    """Options that only go with --trajectory are a usage error without it."""
+    for name in ("summary", "fail_on_limits", *READING_OPTIONS):
+        if options.get(name):
+            raise click.UsageError(f"--{name.replace('_', '-')} goes with --trajectory")
+
+
+def inverse_trajectory(options: dict[str, Any]) -> None:
+    """τ(t) to --output, the summary to stdout (or stderr when τ(t) is on stdout) or to
+    --summary; --fail-on-limits exits 1 when a limit is exceeded."""
+    from robodyn.cli.calculate import inputs_of, load_robot
+    from robodyn.render import calculation_renderer
+
+    clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame",
+                                          "state") if options.get(name)]
+    clashing += [f"--{n}" for n in ("terms", "matrices") if options[n]]
+    if clashing:
+        raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
+    output = options["output"]
+    robot = load_robot(options)
+    with progress_bar("inverse dynamics") as bar:
+        summary = robot.inverse_trajectory(
+            options["trajectory"], output=output, inputs=inputs_of(options),
+            on_progress=bar, topic=options["topic"],
+            time_source=options["time_source"] or "auto",
+            units=options["trajectory_units"], smooth=options["smooth"] or "auto")
+    target = options["summary"]
+    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
+    for message in summary.warnings:
+        warn(message)
+    text = calculation_renderer(fmt)(summary)
+    if target is None and output == "-":
+        click.echo(text, nl=False, err=True)  # stdout carries τ(t)
+    else:
+        emit(text, target, inputs_of(options))
+    if options["fail_on_limits"] and summary.info.get("limits_exceeded"):
+        sys.exit(1)

@@ -1,0 +1,288 @@
+"""A run to compute τ(t) for, from any source: a table, a bag, or a stream of states.
+
+- CSV and Parquet tables (`io.trajectory`) are streamed in chunks; derivatives are
+  derived on overlapping windows. Default: numpy.gradient (planned trajectories are
+  smooth; the existing behaviour), `smooth` for Savitzky–Golay fits.
+- Bags (`io.bags`) and streams of joint states (`ros2 topic echo` YAML or JSON files,
+  "-" for stdin; `io.stream`) are read into arrays of their samples; derivatives are
+  derived on the whole arrays. Default: Savitzky–Golay order 4 over 0.05 s, since
+  recorded positions carry encoder noise that plain differences amplify by 1/h²
+  (61 rad/s² of q̈ error at 1 kHz for 1e-4 rad of noise, against 0.5 with the fit).
+
+JointState messages are SI by ROS convention (REP 103); `units` still rescales their
+positions, velocities and efforts if a driver publishes degrees.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from robodyn.errors import InputError
+from robodyn.inputs import units
+from robodyn.io.derivatives import DEFAULT_WINDOW, Derivation, derive
+from robodyn.io.joint_states import TIME_SOURCES, Group, JointStates, merge
+from robodyn.io.windows import Chunk
+from robodyn.model import RobotModel
+
+STREAM_SUFFIXES = (".yaml", ".yml", ".json")
+_BASE_KINDS = (units.ANGLE, units.LENGTH, units.TIME, units.TORQUE, units.FORCE)
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How to read a run.
+
+    Attributes:
+        topic: the bag's JointState topic (default: its only one).
+        time: "auto", "header" or "receive" (bags and streams).
+        units: units for values without one, by kind ("angle": "deg", "time": "ms").
+        smooth: "auto" (Savitzky–Golay for recorded runs, numpy.gradient for tables),
+            "off" (numpy.gradient) or a Savitzky–Golay window [s].
+    """
+
+    topic: str | None = None
+    time: str = "auto"
+    units: dict[str, str] = field(default_factory=dict)
+    smooth: str | float = "auto"
+
+
+@dataclass
+class Run:
+    """A run opened for reading.
+
+    Attributes:
+        path: what it was read from ("-" for stdin).
+        kind: "table", "bag" or "stream".
+        rows: its samples.
+        derived: the derivatives computed ("qd_elbow", "qdd_elbow", …).
+        derivation: how they were computed.
+        measured: the joints with measured torques.
+        notes: what reading it did (merging, time origin).
+        chunks: its rows, SI, in order.
+    """
+
+    path: str
+    kind: str
+    rows: int
+    derived: tuple[str, ...]
+    derivation: Derivation
+    measured: tuple[str, ...]
+    notes: list[str]
+    chunks: Iterator[Chunk]
+
+
+def parse_units(text: str | None) -> dict[str, str]:
+    """"deg, ms" → {"angle": "deg", "time": "ms"}: one unit per kind (angle, length,
+    time, torque, force), separated by commas (or spaces between simple units)."""
+    if not text or not text.strip():
+        return {}
+    tokens = [x.strip() for x in (text.split(",") if "," in text else text.split())]
+    found: dict[str, str] = {}
+    for token in filter(None, tokens):
+        parsed = units.parse_unit(token)
+        kind = next((k for k in _BASE_KINDS if parsed is not None and parsed[1] == k.dimension),
+                    None)
+        if kind is None:
+            raise InputError(f"--trajectory-units: '{token}' is not a unit of angle, length, "
+                             "time, torque or force", "e.g. --trajectory-units \"deg, ms\"")
+        if kind.name in found:
+            raise InputError(f"--trajectory-units: two {kind.name} units: "
+                             f"{found[kind.name]} and {token}")
+        found[kind.name] = token
+    return found
+
+
+def parse_smooth(value: str | float | None) -> str | float:
+    """--smooth: "auto", "off", or a window ("50 ms", "0.05") in [s]."""
+    if value is None:
+        return "auto"
+    if isinstance(value, int | float):
+        window = float(value)
+    elif value.strip().lower() in ("auto", "off"):
+        return value.strip().lower()
+    else:
+        from robodyn.inputs.coerce import as_scalar
+
+        window = as_scalar(value, units.TIME, "--smooth")
+    if not window > 0:
+        raise InputError(f"--smooth: the window must be longer than 0 s, got {window:g}",
+                         "give e.g. --smooth \"50 ms\", or --smooth off")
+    return window
+
+
+def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) -> Run:
+    """Open a trajectory of any kind for reading.
+
+    Raises:
+        InputError: an unreadable run, or one that does not fit the robot.
+    """
+    from robodyn.io.bags import is_bag
+
+    options = options or RunOptions()
+    if options.time not in TIME_SOURCES:
+        raise InputError(f"unknown time source '{options.time}'",
+                         f"use {', '.join(TIME_SOURCES)}")
+    if path == "-" or Path(path).suffix.lower() in STREAM_SUFFIXES:
+        return _from_states(path, "stream", _read_stream(path, robot, options), robot, options)
+    if is_bag(path):
+        from robodyn.io.bags import read_bag
+
+        _no_time_unit(path, options)
+        states = read_bag(path, robot.names, options.topic, options.time)
+        return _from_states(path, "bag", states, robot, options)
+    if options.topic is not None:
+        raise InputError(f"{path}: --topic is for bags, not tables")
+    return _from_table(path, robot, options)
+
+
+def _derivation(smooth: str | float, recorded: bool) -> Derivation:
+    if smooth == "off" or (smooth == "auto" and not recorded):
+        return Derivation("gradient")
+    return Derivation("savgol", DEFAULT_WINDOW if smooth == "auto" else float(smooth))
+
+
+def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
+    from robodyn.io.trajectory import open_chunks, read_layout
+
+    layout = read_layout(path, robot, options.units)
+    how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
+    return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks)
+
+
+def _no_time_unit(path: str, options: RunOptions) -> None:
+    if "time" in options.units:
+        raise InputError(f"{path}: --trajectory-units {options.units['time']}: the times of "
+                         "joint states are stamps, in ns", "leave the time unit out")
+
+
+def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
+                 options: RunOptions) -> Run:
+    """A run of merged joint states: scaled, derivatives derived on the whole arrays."""
+    names = robot.names
+    q, qd, tau = _scaled(states, robot, options.units)
+    rows = len(states.t)
+    how = _derivation(options.smooth, recorded=True).fixed(states.t)
+    if rows < max(how.samples, 3):
+        raise InputError(f"{path}: {rows} samples are too few to derive q̈"
+                         + (f" with a Savitzky–Golay window of {how.samples} samples"
+                            if how.samples else ""),
+                         "record a longer run" + (", or give --smooth off" if how.samples
+                                                  else ""))
+    given = np.zeros(len(names), dtype=bool) if qd is None else ~np.isnan(qd).all(axis=0)
+    speed, acceleration = derive(states.t, q, qd, None, how)
+    derived = tuple([f"qd_{n}" for n, g in zip(names, given, strict=True) if not g]
+                    + [f"qdd_{n}" for n in names])
+    measured = () if tau is None else tuple(
+        n for n, col in zip(names, tau.T, strict=True) if not np.isnan(col).all())
+    return Run(path, kind, rows, derived, how, measured, states.notes,
+               _slices(states.t, q, speed, acceleration, tau if measured else None))
+
+
+def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) -> tuple:
+    """Positions, velocities and efforts in SI, from the units the user says they are."""
+    from robodyn.io.trajectory import default_unit
+
+    if not defaults:
+        return states.position, states.velocity, states.effort
+    out: list[np.ndarray | None] = []
+    for quantity, values in (("q", states.position), ("qd", states.velocity),
+                             ("tau", states.effort)):
+        if values is None:
+            out.append(None)
+            continue
+        factors = [units.to_si(1.0, unit, _kind(quantity, j.prismatic), "--trajectory-units")
+                   if (unit := default_unit(defaults, quantity, j.prismatic)) else 1.0
+                   for j in robot.joints]
+        out.append(values * np.array(factors))
+    return tuple(out)
+
+
+def _kind(quantity: str, prismatic: bool) -> units.Kind:
+    from robodyn.inputs.vectors import JOINT_QUANTITY_KINDS
+
+    return JOINT_QUANTITY_KINDS[quantity][int(prismatic)]
+
+
+def _slices(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+            tau: np.ndarray | None) -> Iterator[Chunk]:
+    from robodyn.io.trajectory import CHUNK_ROWS
+
+    for start in range(0, len(t), CHUNK_ROWS):
+        rows = slice(start, start + CHUNK_ROWS)
+        yield Chunk(t[rows], q[rows], qd[rows], qdd[rows], None if tau is None else tau[rows])
+
+
+def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStates:
+    """The joint states of a YAML/JSON file, or of stdin ("-"), merged by time."""
+    from robodyn.io.stream import MAX_BYTES, parse_states
+
+    _no_time_unit(path, options)
+    if path == "-":
+        text = sys.stdin.read(MAX_BYTES + 1)
+        source = "standard input"
+    else:
+        from robodyn.io.files import read_input
+
+        text = read_input(Path(path), "trajectory", MAX_BYTES).decode("utf-8", "replace")
+        source = path
+    if len(text) > MAX_BYTES:
+        raise InputError(f"{source}: more than {MAX_BYTES} bytes of joint states")
+    states = parse_states(text, source)
+    wanted = set(robot.names)
+    seen: set[str] = set()
+    buckets: dict[tuple, list[tuple[int, int, object]]] = {}
+    for number, state in enumerate(states):
+        if state.stamp is None:
+            raise InputError(f"{source}: joint state {number + 1} has no header stamp or t",
+                             "a trajectory needs times: echo JointState messages, or give "
+                             "t [s] in each map")
+        seen.update(state.position)
+        names = tuple(n for n in state.position if n in wanted)
+        key = (names, state.velocity is not None, state.effort is not None)
+        buckets.setdefault(key, []).append((number, state.stamp, state))
+    groups = [_group(key, items, robot, source) for key, items in buckets.items() if key[0]]
+    receive = np.array([s.stamp for s in states], dtype=np.int64)
+    try:
+        return merge(groups, receive, robot.names, "header" if options.time != "receive"
+                     else "receive", seen)
+    except InputError as exc:
+        raise InputError(f"{source}: {exc.message}", exc.hint) from None
+
+
+def _group(key: tuple, items: list, robot: RobotModel, source: str) -> Group:
+    """States of the same joints as one group, their values in SI."""
+    names, has_v, has_e = key
+    prismatic = {j.name: j.prismatic for j in robot.joints}
+
+    def rows(field_name: str, quantity: str) -> np.ndarray:
+        out = np.full((len(items), len(names)), np.nan)
+        for r, (number, _, state) in enumerate(items):
+            values = getattr(state, field_name)
+            for c, name in enumerate(names):
+                if name in values:
+                    out[r, c] = _si(values[name], _kind(quantity, prismatic[name]),
+                                    f"{source}: joint state {number + 1}, {field_name} of "
+                                    f"'{name}'")
+        return out
+
+    return Group(np.array([i for i, _, _ in items]), np.array([s for _, s, _ in items],
+                                                              dtype=np.int64),
+                 names, rows("position", "q"), rows("velocity", "qd") if has_v else None,
+                 rows("effort", "tau") if has_e else None)
+
+
+def _si(value: object, kind: units.Kind, where: str) -> float:
+    """A state's value: a number (SI), or text with a unit ("30 deg")."""
+    if isinstance(value, str):
+        from robodyn.inputs.coerce import as_scalar
+
+        return as_scalar(value, kind, where)
+    return float(value)  # type: ignore[arg-type]
+
+
+__all__ = ["Run", "RunOptions", "open_run", "parse_smooth", "parse_units"]

@@ -1,0 +1,84 @@
+"""τ(t) written chunk by chunk to CSV or Parquet (or CSV on stdout), atomically."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+FORMATS = (".csv", ".parquet")
+
+
+class TorqueWriter:
+    """Writes `t, tau_<joint>…` (and `tau_measured_<joint>…` when a run has measured
+    torques) chunk by chunk to a CSV or Parquet file, or as CSV to stdout ("-").
+
+    The file appears only when the block ends without an error (atomically); an error
+    leaves nothing.
+
+    Args:
+        path: a .csv or .parquet file, or "-".
+        names: the joints, in column order.
+        inputs: files the output must not replace.
+        measured: the joints with measured torques (their columns follow the model's).
+    """
+
+    def __init__(self, path: str, names: list[str], inputs: list[str],
+                 measured: list[str] | tuple[str, ...] = ()) -> None:
+        import pyarrow as pa
+
+        from robodyn.io.files import atomic_path
+
+        self.path = path
+        self.measured = [names.index(name) for name in measured]
+        self.schema = pa.schema([("t", pa.float64())]
+                                + [(f"tau_{n}", pa.float64()) for n in names]
+                                + [(f"tau_measured_{names[i]}", pa.float64())
+                                   for i in self.measured])
+        self._stdout = path == "-"
+        if not self._stdout:
+            from robodyn.io.trajectory import format_of
+
+            format_of(path)
+        self._target = None if self._stdout else atomic_path(path, inputs)
+        self._writer: Any = None
+
+    def __enter__(self) -> TorqueWriter:
+        import sys
+
+        import pyarrow.csv as pacsv
+
+        if self._stdout:
+            self._writer = pacsv.CSVWriter(sys.stdout.buffer, self.schema)
+            return self
+        assert self._target is not None
+        temporary = self._target.__enter__()
+        if self.path.lower().endswith(".parquet"):
+            import pyarrow.parquet as pq
+
+            self._writer = pq.ParquetWriter(temporary, self.schema)
+        else:
+            self._writer = pacsv.CSVWriter(temporary, self.schema)
+        return self
+
+    def write(self, t: np.ndarray, tau: np.ndarray, measured: np.ndarray | None = None) -> None:
+        """Append rows: times [s], model torques (N, n) [N·m] or [N], and the measured
+        torques (N, n) when the writer has measured columns."""
+        import pyarrow as pa
+
+        columns = [t] + [tau[:, i] for i in range(tau.shape[1])]
+        if self.measured:
+            assert measured is not None
+            columns += [measured[:, i] for i in self.measured]
+        arrays = [pa.array(np.ascontiguousarray(c)) for c in columns]
+        self._writer.write(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
+
+    def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
+        import sys
+
+        self._writer.close()
+        if self._stdout:
+            sys.stdout.buffer.flush()
+            return
+        assert self._target is not None
+        self._target.__exit__(kind, error, trace)
