@@ -39,3 +39,31 @@ def test_bad_rotor_files_are_named(tmp_path, text, message):
     with pytest.raises(InputError, match=message) as caught:
         load_armature(path)
     assert path in str(caught.value)
+
+
+def test_damping_and_friction_replace_the_urdf_dynamics(tmp_path):
+    """damping and friction per joint replace <dynamics>: τ_f = b·q̇ + c·sign(q̇)."""
+    from robodyn.api import load
+    from robodyn.inputs.rotors import load_rotors
+
+    path = write(tmp_path, "[pivot]\ndamping = 0.8\nfriction = 0.3\n[other]\narmature = 1\n")
+    armature, friction = load_rotors(path)
+    assert armature == {"other": 1.0} and friction == {"pivot": {"damping": 0.8,
+                                                                 "friction": 0.3}}
+    only = write(tmp_path, "[pivot]\nfriction = 0.3\n")
+    result = load("pendulum", rotors=only).inverse(q=[0], qd=[2.0], terms=True)
+    assert result["friction"][0] == pytest.approx(0.05 * 2.0 + 0.3)  # URDF damping kept
+    assert result.inputs["friction_from_rotors"] == ["pivot"]
+
+
+@pytest.mark.parametrize("text, message", [
+    ("[pivot]\ndamping = \"0.8 N*m*s/rad\"\n", "expected a number in SI units"),
+    ("[pivot]\nfriction = -0.1\n", "must be a number from 0"),
+    ("[pivt]\nfriction = 0.1\n", "no moving joint named 'pivt'.*did you mean 'pivot'"),
+])
+def test_bad_friction_entries_are_named(tmp_path, text, message):
+    """Friction in a side file: SI numbers of a joint that exists."""
+    from robodyn.api import load
+
+    with pytest.raises(InputError, match=message):
+        load("pendulum", rotors=write(tmp_path, text))

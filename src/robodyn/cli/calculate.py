@@ -71,6 +71,11 @@ def _require(options: dict[str, Any], *names: str) -> None:
             raise click.UsageError(f"--{name} is required")
 
 
+def seconds(stamp: int) -> str:
+    """A stamp [ns] as seconds with every digit: 1700000000.000000005."""
+    return f"{stamp // 1_000_000_000}.{stamp % 1_000_000_000:09d}"
+
+
 def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> dict[str, Any]:
     """The vectors a command takes, from its options and from --state if given.
 
@@ -100,7 +105,7 @@ def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> d
         values["tau"] = state.tau
     if "qdd" in uses and values["qdd"] is None:
         notes.append("a joint state has no acceleration: q̈ = 0 (give --qdd)")
-    stamp = "" if state.stamp is None else f" (stamp {state.stamp / 1e9:.9f} s)"
+    stamp = "" if state.stamp is None else f" (stamp {seconds(state.stamp)} s)"
     values["notes"] = [f"state from {state.source}{stamp}", *notes]
     return values
 
@@ -262,7 +267,7 @@ def wrench(options: dict[str, Any]) -> None:
     \b
     Examples:
       robodyn wrench ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --frame tool0 --force "0 0 -50"
-      echo '{"pivot": 0.5}' | robodyn wrench pendulum --state - --force "1 0 0"
+      echo '{"pivot": 0.5}' | robodyn wrench pendulum --state - --frame bob --force "1 0 0"
     """
     if options["force"] is None and options["moment"] is None:
         raise click.UsageError("give --force and/or --moment")

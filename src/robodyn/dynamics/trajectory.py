@@ -164,27 +164,29 @@ def raise_nonfinite(robot: RobotModel) -> None:
 
 
 def describe_run(result: Result, run: Any, friction: bool) -> None:
-    """Say in a trajectory's result what was read, derived and compared, and how."""
+    """Say in a trajectory's result what was read, derived and compared, and how (before
+    the notes the summary already has)."""
+    said: list[str] = []
     if run.kind != "table":
         result.info["source"] = run.kind
     if run.derived:
         result.info["derived"] = list(run.derived)
         result.info["derivatives"] = run.derivation.record()
-        result.notes.append(f"derived from q(t) by {run.derivation.describe()}: "
-                            f"{', '.join(run.derived)}")
+        said.append(f"derived from q(t) by {run.derivation.describe()}: "
+                    f"{', '.join(run.derived)}")
         if run.derivation.method == "gradient" and run.kind != "table":
-            result.notes.append("plain differences amplify the noise of recorded positions; "
-                                "--smooth WINDOW fits them instead")
-    result.notes += run.notes
-    if not run.measured:
-        return
-    result.info["measured"] = list(run.measured)
-    source = "the JointState efforts" if run.kind != "table" else "the tau_<joint> columns"
-    model = "rigid-body τ + URDF friction" if friction else "rigid-body τ (no friction)"
-    result.notes.append(f"τ_meas: {source}; residual = τ_meas − τ_model ({model}); "
-                        "explained = 1 − ‖τ_meas − τ_model‖² / ‖τ_meas − mean(τ_meas)‖²")
-    result.notes.append("friction fit: b·q̇ + c·sign(q̇) by least squares on τ_meas − "
-                        "τ_rigid (the URDF's friction left out), over samples faster than "
-                        "0.01 rad/s (0.001 m/s); standard errors by automated blocking "
-                        "(Jonsson 2018) for correlated residuals; use b, c as <dynamics "
-                        "damping=\"b\" friction=\"c\"/> or damping, friction in --rotors")
+            said.append("plain differences amplify the noise of recorded positions; "
+                        "--smooth WINDOW fits them instead")
+    said += run.notes
+    if run.measured:
+        result.info["measured"] = list(run.measured)
+        source = "the JointState efforts" if run.kind != "table" else "the tau_<joint> columns"
+        model = "rigid-body τ + URDF friction" if friction else "rigid-body τ (no friction)"
+        said.append(f"τ_meas: {source}; residual = τ_meas − τ_model ({model}); explained = "
+                    "1 − ‖τ_meas − τ_model‖² / ‖τ_meas − mean(τ_meas)‖²")
+        said.append("friction fit: b·q̇ + c·sign(q̇) by least squares on τ_meas − τ_rigid "
+                    "(the URDF's friction left out), over samples faster than 0.01 rad/s "
+                    "(0.001 m/s); standard errors by automated blocking (Jonsson 2018) for "
+                    "correlated residuals; use b, c as <dynamics damping=\"b\" "
+                    "friction=\"c\"/> or damping, friction in --rotors")
+    result.notes[:0] = said

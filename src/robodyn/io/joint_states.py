@@ -120,7 +120,8 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes)
     qd = _given(qd, joints, "velocity", notes)
     tau = _given(tau, joints, "effort", notes)
-    notes.append(f"t = 0 is the {source} {int(times[0]) / 1e9:.9f} s")
+    origin = int(times[0])
+    notes.append(f"t = 0 is the {source} {origin // 10**9}.{origin % 10**9:09d} s")
     return JointStates((times - times[0]).astype(np.float64) / 1e9, int(times[0]), q, qd, tau,
                        notes)
 

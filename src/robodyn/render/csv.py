@@ -24,7 +24,9 @@ def render_csv(result: Result) -> str:
     inputs = {key: result.inputs[key] for key in _STATE if key in result.inputs}
     units = result.inputs.get("units", {})
     columns = result.all_columns()
-    keys = [c.key for c in columns] + [f"input_{key}" for key in inputs]
+    keys = [c.key for c in result.columns] + [
+        f"{g.key}_{c.key}" if g.nested else c.key for g in result.groups for c in g.columns
+    ] + [f"input_{key}" for key in inputs]
     writer.writerow(["joint"] + keys + [f"{key}_unit" for key in keys])
     for row, name in enumerate(result.joints):
         values = [c.text[row] if c.text is not None else repr(float(c.values[row]))

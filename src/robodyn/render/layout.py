@@ -119,7 +119,7 @@ def input_lines(inputs: dict[str, Any]) -> list[str]:
 
 def info_lines(result: Result) -> list[str]:
     """The result's facts as 'key: value' lines (the wrench's is in the inputs)."""
-    skip = {"wrench", "limits_exceeded"}
+    skip = {"wrench", "limits_exceeded", "derivatives"}  # the notes say how, in words
     return [f"{key.replace('_', ' ')}: {_fact(value)}" for key, value in result.info.items()
             if key not in skip and value is not None]
 

@@ -1,0 +1,191 @@
+"""Recorded runs and joint states at the command line: bags, streams, --state, options."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from robodyn.cli import cli
+
+from bag_support import T0, Message, Other, write_joint_state_bag, write_messages
+
+G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001  # the pendulum: point mass at 0.5 m, plus a rod
+DAMPING, FRICTION = 0.05, 0.1  # its <dynamics>
+
+
+def run(*args: str, code: int = 0, stdin: str | None = None):
+    """Run robodyn with arguments (and stdin); assert the exit code."""
+    result = CliRunner().invoke(cli, list(args), input=stdin, catch_exceptions=False)
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    return result
+
+
+def swing(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """q = 0.8 sin(2t), its derivatives, and the pendulum's closed-form torque."""
+    q, qd, qdd = 0.8 * np.sin(2 * t), 1.6 * np.cos(2 * t), -3.2 * np.sin(2 * t)
+    tau = (IB + MB * LB**2) * qdd + MB * G * LB * np.sin(q)
+    return q, qd, qdd, tau + DAMPING * qd + FRICTION * np.sign(qd)
+
+
+@pytest.fixture
+def bag(tmp_path: Path) -> str:
+    """A pendulum swinging for 4 s at 250 Hz, efforts from the closed form."""
+    t = np.arange(1001) / 250
+    q, qd, _, tau = swing(t)
+    return str(write_joint_state_bag(tmp_path / "swing.mcap", "mcap-file", t, ["pivot"],
+                                     q[:, None], qd[:, None], tau[:, None]))
+
+
+def test_bag_summary_in_json_has_the_comparison_in_joint_order(bag: str) -> None:
+    """JSON: residual_rms, residual_peak, explained as per-joint lists; friction_fit as
+    one {viscous, viscous_se, coulomb, coulomb_se, …} per joint; the derivation named."""
+    data = json.loads(run("inverse", "pendulum", "--trajectory", bag, "--format",
+                          "json").stdout)
+    assert data["joints"] == ["pivot"]
+    assert data["residual_rms"][0] < 1e-3 and data["residual_peak"][0] < 1e-2
+    assert data["explained"][0] == pytest.approx(1.0, abs=1e-6)
+    (fit,) = data["friction_fit"]
+    assert fit["viscous"] == pytest.approx(DAMPING, abs=1e-3)
+    assert fit["coulomb"] == pytest.approx(FRICTION, abs=1e-3)
+    assert {"viscous_se", "coulomb_se", "samples", "rms"} <= set(fit)
+    assert data["units"]["friction_fit"]["viscous"] == ["N*m*s/rad"]
+    assert data["derivatives"] == {"method": "savitzky-golay", "window_s": 0.05,
+                                   "samples": 13, "polynomial_order": 4, "causal": False}
+    assert data["derived"] == ["qdd_pivot"] and data["source"] == "bag"
+
+
+def test_bag_summary_table_shows_both_tables(bag: str, tmp_path: Path) -> None:
+    """The table format prints the comparison and the friction fit; -o gets τ_meas too."""
+    out = tmp_path / "tau.parquet"
+    text = run("inverse", "pendulum", "--trajectory", bag, "-o", str(out)).stdout
+    assert "measured τ against the model" in text and "friction fitted to τ_meas" in text
+    assert "damping b [N·m·s/rad]" in text
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(out)
+    assert table.column_names == ["t", "tau_pivot", "tau_measured_pivot"]
+    np.testing.assert_allclose(table.column("tau_measured_pivot").to_numpy(),
+                               swing(np.arange(1001) / 250)[3], rtol=1e-15)
+
+
+def test_smooth_off_and_a_window_are_said(bag: str) -> None:
+    """--smooth off uses numpy.gradient (and says plain differences amplify noise);
+    --smooth "20 ms" at 250 Hz 5 samples, raised to the least for order 4: 7."""
+    off = json.loads(run("inverse", "pendulum", "--trajectory", bag, "--smooth", "off",
+                         "--format", "json").stdout)
+    assert off["derivatives"] == {"method": "numpy.gradient", "order": 2}
+    assert any("plain differences amplify the noise" in note for note in off["notes"])
+    window = json.loads(run("inverse", "pendulum", "--trajectory", bag, "--smooth", "20 ms",
+                            "--format", "json").stdout)
+    assert window["derivatives"]["samples"] == 7
+
+
+def test_an_echo_stream_on_stdin_is_a_trajectory(tmp_path: Path) -> None:
+    """`ros2 topic echo /joint_states | robodyn inverse ROBOT --trajectory -`."""
+    t = np.arange(201) / 100
+    q, qd, _, tau = (values.tolist() for values in swing(t))
+    documents = []
+    for k in range(len(t)):
+        stamp = T0 + round(t[k] * 1e9)
+        documents.append(
+            f"header:\n  stamp:\n    sec: {stamp // 10**9}\n    nanosec: {stamp % 10**9}\n"
+            f"  frame_id: ''\nname:\n- pivot\n- other\nposition:\n- {q[k]!r}\n- 0.0\n"
+            f"velocity:\n- {qd[k]!r}\n- 0.0\neffort:\n- {tau[k]!r}\n- 0.0\n---\n")
+    data = json.loads(run("inverse", "pendulum", "--trajectory", "-", "--format", "json",
+                          stdin="".join(documents)).stdout)
+    assert data["source"] == "stream" and data["samples"] == 201
+    assert data["residual_rms"][0] < 2e-3
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--topic", "/nope"], "no topic /nope (hint: JointState topics: /joint_states"),
+    (["--trajectory-units", "ms"], "the times of joint states are stamps"),
+    (["--smooth", "-5 ms"], "--smooth: the window must be longer than 0 s"),
+    (["--smooth", "5 kg"], "'5 kg' is not a time"),
+])
+def test_bad_reading_options_are_one_line_errors(bag: str, args: list[str], message: str
+                                                ) -> None:
+    """A bad topic, unit or window: exit 3 with one line."""
+    result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", bag, *args])
+    assert result.exit_code == 3 and message in result.stderr, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_several_joint_state_topics_need_topic(tmp_path: Path) -> None:
+    """Two JointState topics: exit 3 listing them; --topic picks one."""
+    messages = [Message(T0 + k * 10**7, T0 + k * 10**7, ["pivot"], [0.1 * k],
+                        topic=topic) for k in range(10) for topic in ("/a", "/b")]
+    path = str(write_messages(tmp_path / "two.bag", "ros1", [*messages, Other(T0)]))
+    result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", path])
+    assert result.exit_code == 3
+    assert "2 JointState topics: /a (sensor_msgs/msg/JointState, 10 messages), /b" in \
+        result.stderr and "choose one with --topic" in result.stderr
+    run("inverse", "pendulum", "--trajectory", path, "--topic", "/b")
+
+
+def test_reading_options_need_a_trajectory() -> None:
+    """--topic, --smooth … without --trajectory, and --state with --q: usage errors."""
+    result = CliRunner().invoke(cli, ["inverse", "pendulum", "--q", "0", "--topic", "/js"])
+    assert result.exit_code == 2 and "--topic goes with --trajectory" in result.stderr
+    result = CliRunner().invoke(cli, ["gravity", "pendulum", "--q", "0", "--state", "-"],
+                                input='{"pivot": 0}')
+    assert result.exit_code == 2 and "--q and --state both give q" in result.stderr
+
+
+ECHO_ONCE = ("header:\n  stamp:\n    sec: 1700000000\n    nanosec: 5\n  frame_id: ''\n"
+             "name:\n- extra\n- pivot\nposition:\n- 9.0\n- 0.5235987755982988\n"
+             "velocity:\n- 0.0\n- 1.0\neffort:\n- 0.0\n- 2.5\n---\n")
+
+
+def test_state_on_stdin_for_gravity_shows_the_effort_beside_it() -> None:
+    """`ros2 topic echo --once /joint_states | robodyn gravity ROBOT --state -`: q from
+    the message (extra joints ignored), its effort beside g(q), the residual."""
+    data = json.loads(run("gravity", "pendulum", "--state", "-", "--format", "json",
+                          stdin=ECHO_ONCE).stdout)
+    expected = MB * G * LB * np.sin(np.pi / 6)
+    assert data["tau"][0] == pytest.approx(expected, rel=1e-12)
+    assert data["tau_measured"] == [2.5]
+    assert data["residual"][0] == pytest.approx(2.5 - expected, rel=1e-12)
+    assert data["inputs"]["q"] == [0.5235987755982988]
+    assert "state from standard input (stamp 1700000000.000000005 s)" in data["notes"]
+
+
+def test_state_gives_inverse_its_velocity_and_forward_its_torque() -> None:
+    """inverse takes q, q̇ from the state (q̈ 0, said); forward takes q, q̇ and τ = effort."""
+    inverse = json.loads(run("inverse", "pendulum", "--state", "-", "--format", "json",
+                             stdin=ECHO_ONCE).stdout)
+    assert inverse["inputs"]["qd"] == [1.0] and inverse["inputs"]["qdd"] == [0.0]
+    assert any("q̈ = 0 (give --qdd)" in note for note in inverse["notes"])
+    stated = json.loads(run("forward", "pendulum", "--state", "-", "--format", "json",
+                            stdin=ECHO_ONCE).stdout)
+    typed = json.loads(run("forward", "pendulum", "--q", "0.5235987755982988", "--qd", "1",
+                           "--tau", "2.5", "--format", "json").stdout)
+    assert stated["qdd"] == typed["qdd"]
+    given = json.loads(run("forward", "pendulum", "--state", "-", "--tau", "0", "--format",
+                           "json", stdin=ECHO_ONCE).stdout)
+    assert given["inputs"]["tau"] == [0.0]
+
+
+def test_state_maps_with_units_and_for_wrench(tmp_path: Path) -> None:
+    """A {joint: value} map with units, from a file; wrench takes q from it."""
+    path = tmp_path / "state.yaml"
+    path.write_text("pivot: 30 deg\n")
+    by_file = json.loads(run("wrench", "pendulum", "--state", str(path), "--frame", "bob",
+                             "--force", "1 0 0", "--format", "json").stdout)
+    typed = json.loads(run("wrench", "pendulum", "--q", "30 deg", "--frame", "bob",
+                           "--force", "1 0 0", "--format", "json").stdout)
+    assert by_file["tau"] == typed["tau"]
+    result = CliRunner().invoke(cli, ["forward", "pendulum", "--state", str(path)])
+    assert result.exit_code == 2 and "the joint state has no effort: give --tau" in \
+        result.stderr
+
+
+def test_a_state_missing_a_joint_is_an_input_error() -> None:
+    """A message without one of the robot's joints: exit 3 naming it."""
+    result = CliRunner().invoke(cli, ["gravity", "ir6", "--state", "-"], input=ECHO_ONCE)
+    assert result.exit_code == 3
+    assert "no position for joints shoulder_pan, shoulder_lift" in result.stderr

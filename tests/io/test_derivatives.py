@@ -1,0 +1,135 @@
+"""Derivatives of sampled positions: Savitzky–Golay fits and numpy.gradient, whole or in
+chunks, against closed forms and the published Savitzky–Golay weights."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robodyn.api import load
+from robodyn.io import trajectory
+from robodyn.io.derivatives import Derivation, derive, local_fit, window_samples
+from robodyn.io.trajectory import open_chunks, read_layout
+
+
+def signal(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """0.8 sin(π t) + 0.3 sin(4π t) and its exact derivatives."""
+    w, a = np.pi * np.array([1.0, 4.0]), np.array([0.8, 0.3])
+    arg = np.outer(t, w)
+    return np.sin(arg) @ a, (np.cos(arg) * w) @ a, -(np.sin(arg) * w**2) @ a
+
+
+@pytest.mark.parametrize(("order", "first_weights", "second_weights"), [
+    (2, np.array([-2, -1, 0, 1, 2]) / 10, np.array([2, -1, -2, -1, 2]) / 7),
+    (3, np.array([1, -8, 0, 8, -1]) / 12, np.array([2, -1, -2, -1, 2]) / 7),
+])
+def test_interior_weights_are_savitzky_and_golays(order, first_weights, second_weights):
+    """Fits over 5 samples give the weights of Savitzky and Golay's 1964 tables (over h
+    and h²): quadratic and cubic."""
+    h = 0.01
+    t = np.arange(5) * h
+    for k in range(5):
+        impulse = np.zeros((5, 1))
+        impulse[k] = 1.0
+        first, second = local_fit(t, impulse, 5, order)
+        assert first[2, 0] == pytest.approx(first_weights[k] / h, rel=1e-12, abs=1e-9)
+        assert second[2, 0] == pytest.approx(second_weights[k] / h**2, rel=1e-12)
+
+
+@pytest.mark.parametrize("uneven", [False, True])
+def test_quartics_are_exact_at_every_sample(uneven: bool) -> None:
+    """A degree-4 polynomial's derivatives come out exact, ends and uneven steps included."""
+    rng = np.random.default_rng(2)
+    t = np.sort(rng.uniform(0, 1, 400)) if uneven else np.linspace(0, 1, 400)
+    q = (2 - t + 3 * t**2 - 0.5 * t**4)[:, None]
+    first, second = local_fit(t, q, 15, 4)
+    np.testing.assert_allclose(first[:, 0], -1 + 6 * t - 2 * t**3, atol=1e-7)
+    np.testing.assert_allclose(second[:, 0], 6 - 6 * t**2, atol=1e-5)
+
+
+def test_agrees_with_scipy_savgol_filter() -> None:
+    """Uniform steps: scipy.signal.savgol_filter(mode='interp') gives the same values."""
+    savgol = pytest.importorskip("scipy.signal").savgol_filter
+    t = np.arange(1000) * 1e-3
+    q = np.random.default_rng(0).normal(size=(1000, 3))
+    first, second = local_fit(t, q, 51, 4)
+    for derivative, ours in ((1, first), (2, second)):
+        theirs = savgol(q, 51, 4, deriv=derivative, delta=1e-3, axis=0, mode="interp")
+        np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * np.abs(theirs).max())
+
+
+def test_smoothing_beats_plain_differences_on_noisy_data() -> None:
+    """1 kHz positions with 1e-4 rad of noise: q̈ by SG order 4 over 0.05 s is within
+    1 rad/s² RMS, plain differences twice are off by tens."""
+    t = np.arange(5001) * 1e-3
+    q, qd, qdd = signal(t)
+    noisy = (q + np.random.default_rng(3).normal(0, 1e-4, t.size))[:, None]
+    how = Derivation("savgol").fixed(t)
+    assert how.samples == 51
+    smooth_qd, smooth_qdd = derive(t, noisy, None, None, how)
+    plain_qd, plain_qdd = derive(t, noisy, None, None, Derivation("gradient"))
+
+    def rms(x: np.ndarray) -> float:
+        return float(np.sqrt(np.mean(x**2)))
+
+    assert rms(smooth_qdd[:, 0] - qdd) < 1.0 < 20 < rms(plain_qdd[:, 0] - qdd)
+    assert rms(smooth_qd[:, 0] - qd) < rms(plain_qd[:, 0] - qd) / 10
+
+
+def test_recorded_velocity_is_differentiated_for_the_acceleration() -> None:
+    """With q̇ given, q̈ is the fit's derivative of q̇, and q̇ is kept as given."""
+    t = np.linspace(0, 2, 801)
+    q, qd, qdd = signal(t)
+    given_qd = np.column_stack([qd, np.full_like(qd, np.nan)])
+    speed, acceleration = derive(t, np.column_stack([q, q]), given_qd, None,
+                                 Derivation("savgol", 0.02).fixed(t))
+    np.testing.assert_array_equal(speed[:, 0], qd)
+    np.testing.assert_allclose(acceleration[:, 0], qdd, atol=2e-3)
+    np.testing.assert_allclose(acceleration[10:-10, 1], qdd[10:-10], atol=2e-3)
+    np.testing.assert_allclose(acceleration[:, 1], qdd, atol=2e-2)  # the ends: one-sided
+
+
+def test_window_rules() -> None:
+    """The window is odd, from the median step, and at least order + 2 samples."""
+    assert window_samples(np.arange(100) * 1e-3, 0.05, 4) == 51
+    assert window_samples(np.arange(100) * 2e-3, 0.05, 4) == 25
+    assert window_samples(np.arange(100) * 1e-2, 0.05, 4) == 7
+    with pytest.raises(ValueError, match="odd"):
+        local_fit(np.arange(30.0), np.zeros((30, 1)), 20, 3)
+    with pytest.raises(ValueError, match="fewer than the window"):
+        local_fit(np.arange(10.0), np.zeros((10, 1)), 11, 3)
+
+
+def _write(path, t, q):  # type: ignore[no-untyped-def]
+    rows = "\n".join(f"{a!r},{b!r},{c!r}" for a, b, c in zip(
+        t.tolist(), q[:, 0].tolist(), q[:, 1].tolist(), strict=True))
+    path.write_text("t,q_shoulder,q_elbow\n" + rows + "\n")
+    return str(path)
+
+
+@settings(max_examples=30, deadline=None)
+@given(rows=st.integers(12, 80), chunk=st.integers(1, 9), seed=st.integers(0, 2**16))
+def test_chunked_fits_equal_whole_file_fits(tmp_path_factory, rows, chunk, seed):
+    """However the file is cut into chunks, every row gets the whole-file fit's value."""
+    robot = load("two_link_arm").model
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.choice([1e-3, 1e-3, 1e-3, rng.uniform(5e-4, 2e-3)], rows))
+    q = rng.normal(size=(rows, 2))
+    path = _write(tmp_path_factory.mktemp("fits") / "q.csv", t, q)
+    how = Derivation("savgol", 0.009).fixed(t)
+    whole_qd, whole_qdd = derive(t, q, None, None, how)
+    original = trajectory.CHUNK_ROWS
+    trajectory.CHUNK_ROWS = chunk
+    try:
+        used, chunks = open_chunks(read_layout(path, robot), robot, Derivation("savgol", 0.009))
+        got = list(chunks)
+    finally:
+        trajectory.CHUNK_ROWS = original
+    assert used == how
+    scale = np.abs(whole_qdd).max()
+    np.testing.assert_allclose(np.concatenate([c.qd for c in got]), whole_qd, rtol=0,
+                               atol=1e-10 * np.abs(whole_qd).max())
+    np.testing.assert_allclose(np.concatenate([c.qdd for c in got]), whole_qdd, rtol=0,
+                               atol=1e-10 * scale)
