@@ -31,12 +31,17 @@ def examples(text: str) -> list[tuple[str, str]]:
 
 
 def run_example(command: str) -> str:
-    """What a user sees for an example command: stdout and stderr, and $? if echoed."""
+    """What a user sees for an example command: stdout and stderr, and $? if echoed;
+    `cat FILE | robodyn …` gives the file on stdin."""
     echo = command.endswith("; echo $?")
     command = command.removesuffix("; echo $?").removeprefix(INSTALL)
+    stdin = None
+    if command.startswith("cat ") and " | robodyn " in command:
+        source, command = command.split(" | ", 1)
+        stdin = Path(shlex.split(source)[1]).read_text(encoding="utf-8")
     argv = shlex.split(command)
     assert argv[0] == "robodyn", command
-    result = CliRunner().invoke(cli, argv[1:], prog_name="robodyn")
+    result = CliRunner().invoke(cli, argv[1:], prog_name="robodyn", input=stdin)
     output = result.output + (f"{result.exit_code}\n" if echo else "")
     assert echo or result.exit_code == 0, output
     return output

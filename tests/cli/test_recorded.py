@@ -189,3 +189,30 @@ def test_a_state_missing_a_joint_is_an_input_error() -> None:
     result = CliRunner().invoke(cli, ["gravity", "ir6", "--state", "-"], input=ECHO_ONCE)
     assert result.exit_code == 3
     assert "no position for joints shoulder_pan, shoulder_lift" in result.stderr
+
+
+def test_trajectory_units_are_checked(tmp_path: Path) -> None:
+    """--trajectory-units takes one unit per kind; anything else is a one-line error."""
+    path = tmp_path / "deg.csv"
+    path.write_text("t,q_pivot\n0,0\n1,10\n2,20\n")
+    data = json.loads(run("inverse", "pendulum", "--trajectory", str(path),
+                          "--trajectory-units", "deg", "--format", "json").stdout)
+    assert data["peak_qd"][0] == pytest.approx(np.radians(10))
+    for units, message in (("kg", "'kg' is not a unit of angle, length, time, torque or "
+                                  "force"), ("deg, rad", "two angle units: deg and rad")):
+        result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", str(path),
+                                          "--trajectory-units", units])
+        assert result.exit_code == 3 and message in result.stderr, result.stderr
+
+
+def test_nothing_is_written_into_a_bag_folder(tmp_path: Path) -> None:
+    """--summary over the metadata.yaml of the bag being read is refused."""
+    t = np.arange(100) / 100
+    q, qd, _, tau = swing(t)
+    folder = write_joint_state_bag(tmp_path / "run", "sqlite3", t, ["pivot"], q[:, None],
+                                   qd[:, None], tau[:, None])
+    before = (folder / "metadata.yaml").read_bytes()
+    result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", str(folder),
+                                      "--summary", str(folder / "metadata.yaml")])
+    assert result.exit_code == 3 and "robodyn never writes over its inputs" in result.stderr
+    assert (folder / "metadata.yaml").read_bytes() == before

@@ -40,10 +40,15 @@ def load_robot(options: dict[str, Any]) -> Any:
 
 def inputs_of(options: dict[str, Any]) -> list[str]:
     """The files a command reads, which its output must never replace."""
+    from pathlib import Path
+
     from robodyn.io.samples import resolve_robot
 
     files = [options[name] for name in ("rotors", "trajectory", "state")
              if options.get(name) and options[name] != "-"]
+    run = options.get("trajectory")
+    if run and Path(run).is_dir():  # a rosbag2 folder: never write over what is in it
+        files += [str(p) for p in Path(run).iterdir() if p.is_file()]
     if options.get("robot"):
         files.append(str(resolve_robot(options["robot"])[0]))
     return files
@@ -71,6 +76,15 @@ def _require(options: dict[str, Any], *names: str) -> None:
             raise click.UsageError(f"--{name} is required")
 
 
+def refuse_a_terminal(what: str) -> None:
+    """Reading stdin from a terminal would wait for typing: a usage error instead."""
+    import sys
+
+    if sys.stdin.isatty():
+        raise click.UsageError(f"{what} reads standard input, which is a terminal: pipe joint "
+                               "states in (ros2 topic echo --once /joint_states | robodyn …)")
+
+
 def seconds(stamp: int) -> str:
     """A stamp [ns] as seconds with every digit: 1700000000.000000005."""
     return f"{stamp // 1_000_000_000}.{stamp % 1_000_000_000:09d}"
@@ -89,6 +103,8 @@ def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> d
         return values
     if options.get("q"):
         raise click.UsageError("--q and --state both give q: use one")
+    if options["state"] == "-":
+        refuse_a_terminal("--state -")
     state = robot.read_state(options["state"])
     values["q"] = state.q
     notes = []

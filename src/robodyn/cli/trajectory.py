@@ -23,7 +23,7 @@ def refuse_trajectory_options(options: dict[str, Any]) -> None:
 def inverse_trajectory(options: dict[str, Any]) -> None:
     """τ(t) to --output, the summary to stdout (or stderr when τ(t) is on stdout) or to
     --summary; --fail-on-limits exits 1 when a limit is exceeded."""
-    from robodyn.cli.calculate import inputs_of, load_robot
+    from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
     from robodyn.render import calculation_renderer
 
     clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame",
@@ -32,6 +32,8 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     if clashing:
         raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
     output = options["output"]
+    if options["trajectory"] == "-":
+        refuse_a_terminal("--trajectory -")
     robot = load_robot(options)
     with progress_bar("inverse dynamics") as bar:
         summary = robot.inverse_trajectory(
