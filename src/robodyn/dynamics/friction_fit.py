@@ -159,10 +159,11 @@ class _Level:
     def add(self, w: np.ndarray) -> np.ndarray:
         """Fold in complete blocks (N, n, 5); return the next level's complete blocks."""
         self.sum += w.sum(axis=0)
-        self.squares += np.einsum("bna,bnc->nac", w, w)
+        by_joint = np.ascontiguousarray(w.transpose(1, 0, 2))  # (n, N, 5): BLAS per joint
+        self.squares += by_joint.transpose(0, 2, 1) @ by_joint
         if self.previous is not None:
-            self.lagged += np.einsum("na,nc->nac", self.previous, w[0])
-        self.lagged += np.einsum("bna,bnc->nac", w[:-1], w[1:])
+            self.lagged += self.previous[:, :, None] * w[0][:, None, :]
+        self.lagged += by_joint[:, :-1].transpose(0, 2, 1) @ by_joint[:, 1:]
         self.previous = w[-1].copy()
         self.blocks += len(w)
         if self.carry is not None:
