@@ -138,6 +138,30 @@ def load_config(path: Path) -> dict[str, Any]:
     return settings
 
 
+def option_fields(settings: dict[str, Any]) -> tuple[dict[str, Any], str | None]:
+    """`load_config`'s settings as `CheckOptions` keyword arguments, and the fail-on named.
+
+    Raises:
+        InputError: a fail-on other than error, warning or never.
+    """
+    from robodyn.checks.options import CheckOptions
+
+    fields = dict(settings)
+    fail_on = fields.pop("fail_on", None)
+    if fail_on is not None and fail_on not in ("error", "warning", "never"):
+        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
+    if "density_min" in fields or "density_max" in fields:
+        low, high = CheckOptions().density_range
+        fields["density_range"] = (fields.pop("density_min", low),
+                                   fields.pop("density_max", high))
+    for name in ("select", "ignore"):
+        if name in fields:
+            fields[name] = frozenset(fields[name])
+    if "lock" in fields:
+        fields["lock"] = tuple(fields["lock"])
+    return fields, fail_on
+
+
 def _pattern_lists(path: Path, table: dict[str, Any]) -> list[tuple[str, list[Any]]]:
     items = list(table.items())
     for pattern, codes in items:

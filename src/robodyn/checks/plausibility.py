@@ -19,6 +19,8 @@ from robodyn.description import Link
 from robodyn.findings import Finding
 
 TYPICAL = (200.0, 10000.0)  # the density a corrected value should reach to be the answer
+#: unit mistake → the factor correcting it changes the box density by (tried in this order)
+READINGS = {"kg·mm²": 1e9, "g and g·m²": 1e-3, "g": 1000 ** -2.5}
 MAX_OFFSET = 5.0  # [m] a joint or centre-of-mass offset longer than this reads as mm
 MAX_EXTENT = 20.0  # [m] a robot larger than this reads as mm
 
@@ -32,8 +34,34 @@ def box_of(mass: float, moments: np.ndarray) -> tuple[float, float, float] | Non
     return tuple(math.sqrt(s) for s in squares)  # type: ignore[return-value]
 
 
+def box_equivalent(link: Link) -> tuple[tuple[float, float, float], float] | None:
+    """Sides [m] and density [kg/m³] of the uniform box with a link's mass and principal
+    moments; None without one (a negative moment, or the triangle inequality broken)."""
+    assert link.inertial is not None
+    moments = principal_moments(link)
+    if moments[0] < 0 or link.inertial.mass <= 0:
+        return None
+    box = box_of(link.inertial.mass, moments)
+    if box is None:
+        return None
+    return box, link.inertial.mass / (box[0] * box[1] * box[2])
+
+
 def _typical(density: float) -> bool:
     return TYPICAL[0] <= density <= TYPICAL[1]
+
+
+def unit_reading(density: float) -> str | None:
+    """The unit mistake that brings a box density [kg/m³] into the typical range.
+
+    Returns:
+        "kg·mm²" (the inertia is 10⁶ too large), "g and g·m²" (mass and inertia are
+        10³ too large), "g" (the mass alone is 10³ too large), or None.
+    """
+    for reading, factor in READINGS.items():
+        if _typical(density * factor):
+            return reading
+    return None
 
 
 def _is_placeholder(link: Link) -> bool:
@@ -59,13 +87,11 @@ def _density(target: Target, link: Link) -> Iterator[Finding]:
     """U001/U002/U003/U005 from the box-equivalent density of one link."""
     assert link.inertial is not None
     mass, line = link.inertial.mass, link.inertial.line
+    equivalent = box_equivalent(link)
+    if equivalent is None:
+        return
+    box, density = equivalent
     moments = principal_moments(link)
-    if moments[0] < 0:
-        return
-    box = box_of(mass, moments)
-    if box is None:
-        return
-    density = mass / (box[0] * box[1] * box[2])
     low, high = target.options.density_range
     if low <= density <= high:
         return
@@ -80,14 +106,14 @@ def _density(target: Target, link: Link) -> Iterator[Finding]:
             "U005", link.name, f"{facts}: the isotropic {link.inertial.inertia[0]:g} kg·m² "
             "tensor looks like a placeholder", f"use the link's real inertia; for its mass, "
             f"{plausible}", line)
-    elif _typical(density * 1e9):
+    elif (reading := unit_reading(density)) == "kg·mm²":
         yield target.finding(
             "U003", link.name, f"{facts}: the inertia reads as kg·mm² (divided by 10⁶ it gives "
             f"{density * 1e9:.3g} kg/m³)", "convert the inertia to kg·m²: divide by 1e6",
             line)
-    elif _typical(density / 1000 ** 2.5) or _typical(density / 1000):
-        both = _typical(density / 1000)
-        corrected = density / 1000 if both else density / 1000 ** 2.5
+    elif reading is not None:
+        both = reading == "g and g·m²"
+        corrected = density * READINGS[reading]
         yield target.finding(
             "U002", link.name, f"{facts}: the mass reads as grams ({mass / 1000:g} kg"
             f"{' with the inertia in g·m²' if both else ''} gives {corrected:.3g} kg/m³)",

@@ -17,11 +17,13 @@ from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
+from robodyn.description import Description
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, Finding
 
-FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
-    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
+    check_inertia, check_plausibility, check_geometry)
+FAMILIES = (*LINK_FAMILIES, check_dynamics, check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
@@ -60,6 +62,24 @@ def check_paths(paths: list[str], options: CheckOptions,
 def check_file(path: str, options: CheckOptions) -> list[Finding]:
     """All findings for one file, filtered by the options and inline suppressions."""
     findings, suppressed = _raw_findings(path, options)
+    return _kept(findings, suppressed, path, options)
+
+
+def check_links(description: Description, options: CheckOptions) -> list[Finding]:
+    """The findings of the link rules (inertia, units, geometry) on a loaded description,
+    filtered and suppressed as `check_file` does; no model is built, no dynamics run.
+
+    `robodyn fix` plans from these and re-checks its corrected text with them.
+    """
+    target = Target(description.path, description, None, options)
+    with np.errstate(all="ignore"):
+        findings = [f for family in LINK_FAMILIES for f in family(target)]
+    suppressed = _suppressions(description.text, description.path)
+    return _kept(findings, suppressed, description.path, options)
+
+
+def _kept(findings: list[Finding], suppressed: dict[str | None, set[str]], path: str,
+          options: CheckOptions) -> list[Finding]:
     chosen = [f for f in findings if _selected(f, path, options)]
     return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
 
