@@ -135,3 +135,26 @@ def mujoco_state(model, names, q, v, a=None):  # type: ignore[no-untyped-def]
             data.qacc[joint.dofadr[0]] = a[i]
         dofs.append(int(joint.dofadr[0]))
     return data, np.array(dofs)
+
+
+_ATTRIBUTE = re.compile(r"""([\w:-]+)\s*=\s*("[^"]*"|'[^']*')""")
+
+
+def changed_values(original: str, fixed: str) -> list[tuple[str, str, str]]:
+    """(attribute, old, new) of each attribute value that differs between two texts,
+    asserting that nothing else does: the text around the values is identical, the line
+    count equal, and only <mass value> and <inertia i..> values changed."""
+    assert original.count("\n") == fixed.count("\n")
+    assert original.count("\r") == fixed.count("\r")
+    before, after = _ATTRIBUTE.split(original), _ATTRIBUTE.split(fixed)
+    assert len(before) == len(after)
+    changed = []
+    for index in range(0, len(before) - 1, 3):  # text, name, quoted value, text, ...
+        assert before[index] == after[index], (before[index], after[index])
+        assert before[index + 1] == after[index + 1]
+        old, new = before[index + 2], after[index + 2]
+        if old != new:
+            assert re.fullmatch(r"value|i[xyz][xyz]", before[index + 1]), before[index + 1]
+            changed.append((before[index + 1], old[1:-1], new[1:-1]))
+    assert before[-1] == after[-1]
+    return changed

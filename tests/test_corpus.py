@@ -16,7 +16,7 @@ from robodyn.checks.rules import RULES
 from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.findings import Severity
 
-from support import corpus_dir
+from support import changed_values, corpus_dir
 
 RULES_DOC = Path(__file__).resolve().parents[1] / "docs" / "rules.md"
 CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kinova.urdf",
@@ -133,3 +133,56 @@ def test_every_rule_is_documented(code):
     rule = RULES[code]
     assert f"### {code} {rule.name} ({rule.severity.label})" in RULES_DOC.read_text(
         encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def plans():
+    """robodyn fix planned on every corpus file that loads, default settings."""
+    from robodyn.checks.fix import plan_fixes
+    from robodyn.errors import InputError
+
+    planned = {}
+    for path in find_urdfs([str(corpus_dir())]):
+        try:
+            planned[path] = plan_fixes(path, CheckOptions())
+        except InputError:  # check reports it (S004); fix needs a file that loads
+            continue
+    return planned
+
+
+def test_fix_on_the_corpus_changes_values_only_and_answers_every_finding(plans):
+    """Over the corpus: every finding of a rule fix answers is fixed or refused with a
+    reason; only <mass>/<inertia> values change; the re-check has none of the fixed."""
+    from robodyn.checks.corrections import FIXABLE
+    from robodyn.checks.runner import check_links
+    from robodyn.io.loading import parse_description
+
+    assert len(plans) >= 60
+    for path, plan in plans.items():
+        before = check_links(parse_description(plan.original, path, lenient=True),
+                             CheckOptions())
+        answered = [c.finding for c, _ in plan.corrections] + [r.finding for r in plan.unfixed]
+        assert sorted((f.rule, f.subject) for f in before if f.rule in FIXABLE) == sorted(
+            (f.rule, f.subject) for f in answered), path
+        assert all(r.reason for r in plan.unfixed)
+        changed_values(plan.original.decode(), plan.fixed.decode())
+        fixed = {(c.finding.rule, c.finding.subject) for c, _ in plan.corrections}
+        assert not fixed & {(f.rule, f.subject) for f in plan.remaining}
+
+
+def test_fix_corrects_the_slight_corpus_defect_and_refuses_the_others(plans):
+    """romeo_laas_small: LShoulderYaw_link's tensor, 0.18 % short of the triangle
+    inequality, gets the nearest valid one; its other tensors, 4–23 % off, are refused;
+    UR5's and iCub's findings are not of a kind fix answers: nothing changes."""
+    by_name = {Path(path).name: plan for path, plan in plans.items()}
+    romeo = by_name["romeo_laas_small.urdf"]
+    assert [(c.finding.rule, c.finding.subject) for c, _ in romeo.corrections] == [
+        ("I003", "LShoulderYaw_link")]
+    assert {r.finding.subject for r in romeo.unfixed} == {
+        "LElbowYaw_link", "body", "LHipPitch_link", "RHipPitch_link"}
+    for name in ("ur5_robot.urdf", "icub.urdf"):
+        plan = by_name[name]
+        assert plan.corrections == plan.unfixed == [] and plan.fixed == plan.original
+        assert plan.remaining and plan.exit_code("error") == 0
+    fixed = sum(len(plan.corrections) for plan in plans.values())
+    assert fixed == 1

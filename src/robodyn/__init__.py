@@ -2,8 +2,9 @@
 
 The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
 `inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
-`robodyn.check(paths, ...)` gives a `CheckReport`. They are imported on first use, so
-`import robodyn` (and the command line's start-up) stays light.
+`robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`. They
+are imported on first use, so `import robodyn` (and the command line's start-up) stays
+light.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-__all__ = ["check", "forward_by_hand", "load"]
+__all__ = ["check", "fix", "forward_by_hand", "load"]
 
 
 def __getattr__(name: str) -> Any:

@@ -496,4 +496,25 @@ def check(paths: str | list[str], **settings: Any) -> Any:
     return check_paths(found, CheckOptions(**settings))
 
 
-__all__ = ["Loads", "Robot", "check", "forward_by_hand", "load"]
+def fix(robot: str, **settings: Any) -> Any:
+    """Plan the sure corrections of a URDF's mass properties, as `robodyn fix` does.
+
+    Nothing is written: the plan holds the corrected bytes.
+
+    Args:
+        robot: a .urdf path or a bundled robot's name.
+        settings: `checks.options.CheckOptions` fields (density_range, min_mass,
+            triangle_tolerance, ignore …); no pyproject.toml is read.
+
+    Returns:
+        The `checks.fix.FixPlan`: `corrections` (each finding with the attribute
+        changes answering it), `unfixed` (with why), `remaining` (the link rules'
+        findings on the corrected file), `fixed` (bytes), `diff()`, `exit_code(fail_on)`.
+    """
+    from robodyn.checks.fix import plan_fixes
+    from robodyn.checks.options import CheckOptions
+
+    return plan_fixes(robot, CheckOptions(**settings))
+
+
+__all__ = ["Loads", "Robot", "check", "fix", "forward_by_hand", "load"]

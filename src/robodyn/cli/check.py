@@ -88,29 +88,34 @@ def _codes(values: tuple[str, ...], option: str) -> set[str]:
         raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
 
 
+def configured_settings(options: dict[str, Any]
+                        ) -> tuple[dict[str, Any], str | None, Path | None]:
+    """The [tool.robodyn] settings --config names or that are found upward (none with
+    --no-config), as CheckOptions fields; the fail-on they set; the file read."""
+    from robodyn.checks.config import find_pyproject, load_config, option_fields
+
+    if options["no_config"]:
+        return {}, None, None
+    found = (Path(options["config_path"]) if options["config_path"]
+             else find_pyproject(Path.cwd()))
+    if found is None:
+        return {}, None, None
+    return (*option_fields(load_config(found)), found)
+
+
 def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
     """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
     the configuration file used (or None)."""
     import os
 
-    from robodyn.checks.config import find_pyproject, load_config
     from robodyn.checks.options import CheckOptions
     from robodyn.errors import InputError
     from robodyn.inputs import units
     from robodyn.inputs.coerce import as_vector
     from robodyn.model import Payload
 
-    settings: dict[str, Any] = {}
-    found = None
-    if not options["no_config"]:
-        found = (Path(options["config_path"]) if options["config_path"]
-                 else find_pyproject(Path.cwd()))
-        if found is not None:
-            settings = load_config(found)
-    fail_on = options["fail_on"] or settings.pop("fail_on", "error")
-    settings.pop("fail_on", None)
-    if fail_on not in ("error", "warning", "never"):
-        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
+    settings, configured, found = configured_settings(options)
+    fail_on = options["fail_on"] or configured or "error"
     for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
         if options[name] is not None:
             settings[name] = options[name]
@@ -122,10 +127,6 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
                                                                         "--ignore")
     if options["lock"]:
         settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
-    if "density_min" in settings or "density_max" in settings:
-        low, high = CheckOptions().density_range
-        settings["density_range"] = (settings.pop("density_min", low),
-                                     settings.pop("density_max", high))
     if options["gravity"]:
         settings["gravity"] = tuple(as_vector(options["gravity"], units.ACCELERATION,
                                               "--gravity", 3))

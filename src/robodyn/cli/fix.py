@@ -1,0 +1,106 @@
+"""`robodyn fix`: write the sure corrections of a URDF's mass properties."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from robodyn.cli import cli
+from robodyn.cli.check import configured_settings
+from robodyn.cli.options import command_options, robot_argument
+
+
+@cli.command()
+@robot_argument()
+@click.option("--diff", "as_diff", is_flag=True,
+              help="Print the corrections as a unified diff on stdout (the default).")
+@click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+              metavar="FILE", help="Write the corrected URDF to FILE (atomically, never "
+                                   "over the input); - is stdout.")
+@click.option("--in-place", is_flag=True, help="Correct the file itself (atomically).")
+@click.option("--fail-on", type=click.Choice(["error", "warning", "never"]),
+              help="Exit 1 when the corrected file still has a finding of the link rules "
+                   "at or above this (default error).")
+@click.option("--config", "config_path", type=click.Path(dir_okay=False),
+              help="A pyproject.toml to read [tool.robodyn] from (default: found upward).")
+@click.option("--no-config", is_flag=True, help="Ignore any [tool.robodyn] configuration.")
+@command_options
+def fix(options: dict[str, Any]) -> None:
+    """Correct the mass properties that have a sure correction; say why for the rest.
+
+    Sure corrections: a mass in grams (U002) or an inertia in kg·mm² (U003) divided
+    back, a tensor far from its shapes' recomputed from them (G002), and the nearest
+    valid tensor for a slightly broken one (I002, I003). Only those attribute values
+    change; formatting, comments and line count stay. The input is never modified
+    without --in-place. Each change, and each finding left alone, is listed on stderr.
+    Exit 0: the corrected file has no link-rule finding at or above --fail-on; 1: it
+    has; 3: the URDF cannot be read.
+
+    \b
+    Examples:
+      robodyn fix arm.urdf                       # the diff, on stdout
+      robodyn fix arm.urdf -o arm.fixed.urdf
+      robodyn fix arm.urdf --in-place
+    """
+    from robodyn.api import fix as plan_fix
+    from robodyn.render.fix import render_fix_report
+
+    chosen = [name for name in ("as_diff", "output", "in_place") if options[name]]
+    if len(chosen) > 1:
+        flags = {"as_diff": "--diff", "output": "--output", "in_place": "--in-place"}
+        raise click.UsageError(f"{flags[chosen[0]]} and {flags[chosen[1]]} exclude each "
+                               "other")
+    settings, configured, _ = configured_settings(options)
+    fail_on = options["fail_on"] or configured or "error"
+    plan = plan_fix(options["robot"], **settings)
+    if options["in_place"]:
+        _write_in_place(plan, options["robot"])
+    elif options["output"]:
+        _write_output(plan, options["output"], options["robot"])
+    else:
+        click.echo(plan.diff(), nl=False)
+    click.echo(render_fix_report(plan), err=True, nl=False)
+    sys.exit(plan.exit_code(fail_on))
+
+
+def _resolved(robot: str) -> Path:
+    from robodyn.io.samples import resolve_robot
+
+    return resolve_robot(robot)[0]
+
+
+def _write_output(plan: Any, output: str, robot: str) -> None:
+    """The corrected bytes to FILE (atomically, never over the input) or stdout."""
+    from robodyn.io.files import write_bytes
+
+    if output == "-":
+        sys.stdout.buffer.write(plan.fixed)
+        sys.stdout.flush()
+        return
+    write_bytes(output, plan.fixed, [str(_resolved(robot))])
+
+
+def _write_in_place(plan: Any, robot: str) -> None:
+    """The corrected bytes over the input, atomically, if it is still what was read.
+
+    Raises:
+        InputError: a bundled robot, or a file that changed while it was being fixed.
+    """
+    from robodyn.errors import InputError
+    from robodyn.io.files import write_bytes
+    from robodyn.io.samples import samples_dir
+    from robodyn.io.urdf_xml import read_bytes
+
+    path = _resolved(robot)
+    if path.resolve().parent == samples_dir().resolve():
+        raise InputError(f"{robot}: a bundled robot is part of robodyn and is not corrected "
+                         "in place", f"write a copy: robodyn fix {robot} -o {robot}.urdf")
+    if not plan.corrections:
+        return
+    if read_bytes(path) != plan.original:
+        raise InputError(f"{plan.path}: the file changed while robodyn was fixing it; "
+                         "nothing was written", "run robodyn fix again")
+    write_bytes(path, plan.fixed)
