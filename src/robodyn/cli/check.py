@@ -9,6 +9,7 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
+from robodyn.cli.completion import complete_frame, complete_joint, complete_robot
 from robodyn.cli.options import command_options
 from robodyn.cli.output import emit, resolve_format
 
@@ -16,7 +17,8 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 
 
 @cli.command()
-@click.argument("robots", nargs=-1, required=True, metavar="ROBOT...")
+@click.argument("robots", nargs=-1, required=True, metavar="ROBOT...",
+                shell_complete=complete_robot)
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
               help="Report format (default: from --output's suffix, else text).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
@@ -34,10 +36,12 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 @click.option("--dt", type=click.FloatRange(min=1e-7, max=1.0), help="Its step [s] (0.001).")
 @click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
               help="Its length [s] (1).")
-@click.option("--lock", multiple=True, metavar="JOINT", help="Hold a joint in the simulation.")
+@click.option("--lock", multiple=True, metavar="JOINT", shell_complete=complete_joint,
+              help="Hold a joint in the simulation.")
 @click.option("--gravity", metavar="\"GX GY GZ\"", help="Gravity [m/s²] (0 0 -9.81).")
 @click.option("--payload", metavar="MASS", help="Assess a payload, e.g. \"5 kg\".")
-@click.option("--payload-frame", metavar="FRAME", help="Frame carrying the payload.")
+@click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
+              help="Frame carrying the payload.")
 @click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")

@@ -8,6 +8,12 @@ from typing import Any
 
 import click
 
+from robodyn.cli.completion import (
+    complete_frame,
+    complete_joint_values,
+    complete_robot,
+)
+
 STATE_HELP = {
     "q": "Joint positions: one per joint [rad|m] in `robodyn joints` order, or name=value "
          "pairs.",
@@ -26,14 +32,17 @@ def _stack(function: Callable, options: list[Callable]) -> Callable:
 
 def robot_argument(required: bool = True) -> Callable:
     """ROBOT: a .urdf path or a bundled robot's name."""
-    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]")
+    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]",
+                          shell_complete=complete_robot)
 
 
 def state_options(*names: str) -> Callable:
     """--q, --qd, --qdd, --tau as asked: per-joint vectors with optional units."""
     def decorate(function: Callable) -> Callable:
         return _stack(function, [click.option(f"--{name}", name, metavar="VECTOR",
-                                              help=STATE_HELP[name]) for name in names])
+                                              help=STATE_HELP[name],
+                                              shell_complete=complete_joint_values)
+                                 for name in names])
     return decorate
 
 
@@ -43,7 +52,7 @@ def load_options(function: Callable) -> Callable:
         click.option("--gravity", metavar="\"GX GY GZ\"",
                      help="Gravity in the world frame [m/s²] (default \"0 0 -9.81\")."),
         click.option("--payload", metavar="MASS", help="Payload mass, e.g. \"2 kg\"."),
-        click.option("--payload-frame", metavar="FRAME",
+        click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
                      help="Frame carrying the payload (default: the tool flange, if the "
                           "robot has one end effector)."),
         click.option("--payload-com", metavar="\"X Y Z\"",
@@ -62,6 +71,7 @@ def wrench_options(frame_required: bool) -> Callable:
     def decorate(function: Callable) -> Callable:
         return _stack(function, [
             click.option("--frame", required=frame_required, metavar="FRAME",
+                         shell_complete=complete_frame,
                          help="Frame the wrench acts at" + ("." if frame_required else
                                                             " (default: the tool flange).")),
             click.option("--force", metavar="\"FX FY FZ\"",

@@ -1,0 +1,136 @@
+"""Shell completion: robots for ROBOT; frame and joint names of the robot on the line.
+
+click drives it (`_ROBODYN_COMPLETE=bash_source robodyn` prints the script to source;
+zsh_source and fish_source likewise). The robot already typed on the command line is
+read with lxml only (no model is built); completion never fails and never prints: a
+robot that cannot be read completes nothing.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from typing import Any
+
+import click
+from click.shell_completion import (
+    BashComplete,
+    CompletionItem,
+    add_completion_class,
+    split_arg_string,
+)
+
+_NAMED = re.compile(r"([^\s,=\[\]]+)\s*=")
+
+
+class EqualsAwareBash(BashComplete):
+    """Bash completion that reads `elbow=0.5,sh` as one word, as the other shells do.
+
+    Bash breaks words at "=" (COMP_WORDBREAKS), so it hands click `elbow`, `=`,
+    `0.5,sh`; this glues them back for click and answers with the part after the last
+    "=", which is the word bash replaces.
+    """
+
+    def get_completion_args(self) -> tuple[list[str], str]:
+        words = split_arg_string(os.environ["COMP_WORDS"])
+        cword = int(os.environ["COMP_CWORD"])
+        merged: list[str] = []
+        position, typed = len(words), 0
+        for index, word in enumerate(words):
+            if merged and (word == "=" or words[index - 1] == "="):
+                typed = len(merged[-1])
+                merged[-1] += word
+            else:
+                typed = 0
+                merged.append(word)
+            if index == cword:
+                position = len(merged) - 1
+                self._before = merged[-1][:typed]  # what bash does not replace
+        if cword >= len(words):
+            position, self._before = len(merged), ""
+        self._word = merged[position] if position < len(merged) else ""
+        return merged[1:position], self._word
+
+    def format_completion(self, item: CompletionItem) -> str:
+        value = str(item.value)
+        option, equals, _ = self._word.partition("=")
+        if option.startswith("-") and equals and not value.startswith(option):
+            value = f"{option}={value}"  # click completed the value of --option=value
+        if item.type == "plain" and value.startswith(self._before):
+            value = value[len(self._before):]
+        return f"{item.type},{value}"
+
+
+add_completion_class(EqualsAwareBash, "bash")
+
+
+def complete_robot(ctx: click.Context, param: click.Parameter,
+                   incomplete: str) -> list[CompletionItem]:
+    """Files (the shell completes them), and the bundled robots whose names match."""
+    try:
+        from robodyn.io.samples import sample_robots
+
+        names = [name for name in sample_robots() if name.startswith(incomplete)]
+    except Exception:  # completion must never fail
+        names = []
+    return [CompletionItem(incomplete, type="file"),
+            *(CompletionItem(name, help="bundled robot") for name in names)]
+
+
+def complete_frame(ctx: click.Context, param: click.Parameter,
+                   incomplete: str) -> list[CompletionItem]:
+    """The frames (links, then joints) of the robot on the command line that match."""
+    description = _description(ctx)
+    if description is None:
+        return []
+    names = [link.name for link in description.links] + [
+        joint.name for joint in description.joints]
+    return [CompletionItem(name) for name in dict.fromkeys(names)
+            if name.startswith(incomplete)]
+
+
+def complete_joint(ctx: click.Context, param: click.Parameter,
+                   incomplete: str) -> list[CompletionItem]:
+    """The moving joints of the robot on the command line that match (for --lock)."""
+    return [CompletionItem(name) for name in _joints(ctx) if name.startswith(incomplete)]
+
+
+def complete_joint_values(ctx: click.Context, param: click.Parameter,
+                          incomplete: str) -> list[CompletionItem]:
+    """`name=` for the next entry of a name=value vector, joints not yet named.
+
+    "elbow=0.5,sh" completes to "elbow=0.5,shoulder_pan=", "elbow=0.5,shoulder_lift=";
+    nothing is offered inside a value or after positional values.
+    """
+    cut = max(incomplete.rfind(","), incomplete.rfind(" ")) + 1
+    head, last = incomplete[:cut], incomplete[cut:]
+    if "=" in last or (head.strip(" ,[") and "=" not in head):
+        return []
+    named = set(_NAMED.findall(head))
+    return [CompletionItem(f"{head}{name}=") for name in _joints(ctx)
+            if name.startswith(last) and name not in named]
+
+
+def _joints(ctx: click.Context) -> list[str]:
+    """The moving, non-mimic joints of the robot on the command line, in file order."""
+    description = _description(ctx)
+    return [] if description is None else [j.name for j in description.joints if j.moves]
+
+
+def _description(ctx: click.Context) -> Any:
+    """The description of the ROBOT on the command line, or None (never an error).
+
+    While an option still waits for its value, click leaves the positional arguments
+    unprocessed in `ctx.args`; ROBOT is then the first of them.
+    """
+    robots = ctx.params.get("robots") or ()
+    robot = ctx.params.get("robot") or (robots[0] if robots else None) or next(
+        iter(ctx.args), None)
+    if not robot:
+        return None
+    try:
+        from robodyn.io.loading import load_description
+
+        return load_description(str(robot), lenient=True)
+    except Exception:  # completion must never fail or print
+        return None
