@@ -84,3 +84,60 @@ def test_ci_runs_the_readme_test_command():
 def test_every_command_is_in_the_readme_tour(command):
     """Each robodyn command has an example in the README."""
     assert f"$ robodyn {command} " in README.read_text(encoding="utf-8")
+
+
+CI_DOC = ROOT / "docs" / "ci.md"
+
+
+def ci_commands() -> list[str]:
+    """The robodyn commands of docs/ci.md's YAML: `run:`/`script:` lines and their blocks."""
+    yaml = pytest.importorskip("yaml", reason="PyYAML comes with pre-commit, a test "
+                               "dependency")
+    commands = []
+    for block in re.findall(r"```yaml\n(.*?)```", CI_DOC.read_text(encoding="utf-8"), re.S):
+        data = yaml.safe_load(block)
+        assert data is not None, block
+
+        def walk(node: object) -> None:
+            if isinstance(node, dict):
+                for key, value in node.items():
+                    if key in ("run", "script"):
+                        lines = value if isinstance(value, list) else str(value).splitlines()
+                        commands.extend(line.strip() for line in lines
+                                        if line.strip().startswith("robodyn "))
+                    walk(value)
+            elif isinstance(node, list):
+                for item in node:
+                    walk(item)
+        walk(data)
+    return commands
+
+
+def test_ci_doc_yaml_is_valid_and_its_commands_work(tmp_path, monkeypatch):
+    """Every YAML block of docs/ci.md parses, and each robodyn command in them runs on a
+    folder of robots (exit 0 or 1) and writes a SARIF or JUnit report CI can read."""
+    import json
+    from xml.etree import ElementTree as ET
+
+    commands = ci_commands()
+    assert len(commands) >= 2
+    (tmp_path / "urdf").mkdir()
+    shutil.copy(ROOT / "robots" / "ir6.urdf", tmp_path / "urdf" / "arm.urdf")
+    shutil.copy(ROOT / "tests" / "data" / "bad_arm.urdf", tmp_path / "urdf" / "bad_arm.urdf")
+    monkeypatch.chdir(tmp_path)
+    for command in commands:
+        result = CliRunner().invoke(cli, shlex.split(command)[1:], prog_name="robodyn")
+        assert result.exit_code in (0, 1), (command, result.output)
+    sarif = json.loads((tmp_path / "robodyn.sarif").read_text())
+    assert sarif["version"] == "2.1.0" and sarif["runs"][0]["results"]
+    assert {r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
+            for r in sarif["runs"][0]["results"]} == {"urdf/bad_arm.urdf"}
+    suites = ET.parse(tmp_path / "robodyn-junit.xml").getroot()
+    assert int(suites.get("failures")) >= 1
+
+
+def test_ci_doc_names_the_hook_the_repository_ships():
+    """docs/ci.md configures the hook id that .pre-commit-hooks.yaml defines."""
+    hooks = (ROOT / ".pre-commit-hooks.yaml").read_text(encoding="utf-8")
+    assert "id: robodyn-check" in hooks and "id: robodyn-check" in CI_DOC.read_text(
+        encoding="utf-8")

@@ -1,0 +1,95 @@
+"""The pre-commit hook: its manifest, and `pre-commit try-repo` on a throwaway repository.
+
+`pre-commit try-repo REPO` installs the hook from REPO's HEAD plus its *tracked*
+uncommitted changes (it makes a shadow commit of `git add -u`); untracked files are left
+out. So the test commits a copy of exactly what `pip install .` needs from the working
+tree into a throwaway repository and tries that: it tests the code on disk, committed or
+not. pre-commit then builds a virtual environment and pip-installs robodyn with its
+dependencies, which takes a while (about 30 s here, from pip's cache).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HOOKS = ROOT / ".pre-commit-hooks.yaml"
+NEEDED = ("pyproject.toml", "README.md", ".pre-commit-hooks.yaml", "src", "robots")
+
+
+def test_manifest_is_valid_and_matches_robot_descriptions():
+    """pre-commit accepts the manifest; the hook takes .urdf and .urdf.xacro files only
+    (xacro macro files are not robots of their own)."""
+    clientlib = pytest.importorskip("pre_commit.clientlib", reason="pre-commit is a test "
+                                    "dependency: pip install '.[test]'")
+    (hook,) = clientlib.load_manifest(str(HOOKS))
+    assert hook["id"] == "robodyn-check" and hook["language"] == "python"
+    assert hook["entry"] == "robodyn check"
+    files = re.compile(hook["files"])
+    assert all(files.search(name) for name in ("arm.urdf", "urdf/ur5.urdf.xacro"))
+    assert not any(files.search(name) for name in ("materials.xacro", "arm.urdf.bak",
+                                                   "README.md"))
+
+
+def git(*args: str, cwd: Path) -> None:
+    """Run git quietly with a throwaway identity."""
+    subprocess.run(["git", "-c", "user.name=robodyn tests", "-c", "user.email=tests@invalid",
+                    "-c", "commit.gpgsign=false", *args], cwd=cwd, check=True,
+                   capture_output=True)
+
+
+@pytest.fixture
+def repositories(tmp_path):
+    """(hook repository: a commit of the working tree's installable files, a robot
+    description repository with a good and a bad URDF staged)."""
+    pytest.importorskip("pre_commit", reason="pre-commit is a test dependency: "
+                        "pip install '.[test]'")
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    for name in NEEDED:
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, hook / name, ignore=shutil.ignore_patterns(
+                "__pycache__", "*.egg-info", "*.pyc"))
+        else:
+            shutil.copy(source, hook / name)
+    git("init", "-q", cwd=hook)
+    git("add", ".", cwd=hook)
+    git("commit", "-q", "-m", "robodyn as it is on disk", cwd=hook)
+    robots = tmp_path / "description"
+    (robots / "urdf").mkdir(parents=True)
+    shutil.copy(ROOT / "robots" / "ir6.urdf", robots / "urdf" / "good.urdf")
+    shutil.copy(ROOT / "tests" / "data" / "bad_arm.urdf", robots / "urdf" / "bad.urdf")
+    git("init", "-q", cwd=robots)
+    git("add", ".", cwd=robots)
+    return hook, robots
+
+
+def try_repo(hook: Path, robots: Path, *files: str) -> subprocess.CompletedProcess:
+    """`pre-commit try-repo HOOK robodyn-check --files FILES` in the description repo."""
+    env = {**os.environ, "PRE_COMMIT_HOME": str(robots.parent / "pre-commit-home"),
+           "PRE_COMMIT_COLOR": "never"}
+    return subprocess.run([sys.executable, "-m", "pre_commit", "try-repo", str(hook),
+                           "robodyn-check", "--files", *files], cwd=robots, env=env,
+                          capture_output=True, text=True, timeout=1200)
+
+
+def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
+    """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
+    and passes good.urdf."""
+    hook, robots = repositories
+    good = try_repo(hook, robots, "urdf/good.urdf")
+    assert good.returncode == 0, good.stdout + good.stderr
+    assert "robodyn check" in good.stdout and "Passed" in good.stdout
+    bad = try_repo(hook, robots, "urdf/bad.urdf", "urdf/good.urdf")
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert "Failed" in bad.stdout and "I003 error triangle-inequality" in bad.stdout
