@@ -256,8 +256,9 @@ def test_xacro_and_broken_files_are_input_errors(tmp_path):
     path = tmp_path / "arm.urdf.xacro"
     path.write_text('<robot name="a" xmlns:xacro="http://www.ros.org/wiki/xacro">'
                     '<xacro:property name="m" value="1"/><link name="a"/></robot>')
-    with pytest.raises(InputError, match="xacro"):
+    with pytest.raises(InputError, match="fix edits URDF files") as raised:
         robodyn.fix(str(path))
+    assert "xacro" in str(raised.value.hint)
     broken = tmp_path / "broken.urdf"
     broken.write_text("<robot name='a'><link name='a'></robot>")
     with pytest.raises(InputError, match="malformed"):

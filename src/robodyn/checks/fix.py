@@ -19,6 +19,7 @@ from robodyn.checks.corrections import FIXABLE, Correction, Refusal, Scaled, cor
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_links
 from robodyn.description import Description
+from robodyn.errors import InputError
 from robodyn.findings import Finding, Severity
 from robodyn.io.editing import (
     Document,
@@ -102,8 +103,8 @@ def plan_fixes(robot: str, options: CheckOptions) -> FixPlan:
     """Plan the corrections of one URDF (a path or a bundled robot's name).
 
     Raises:
-        InputError: the file cannot be read or loaded (fix needs a URDF that loads), or
-            its encoding cannot be written back byte for byte.
+        InputError: a xacro file; a file that cannot be read or loaded (fix needs a URDF
+            that loads); an encoding that cannot be written back byte for byte.
     """
     from robodyn.io.loading import parse_description
     from robodyn.io.samples import resolve_robot
@@ -111,6 +112,11 @@ def plan_fixes(robot: str, options: CheckOptions) -> FixPlan:
 
     file, _ = resolve_robot(robot)
     shown = robot  # a bundled robot by its name
+    if file.name.endswith(".xacro"):
+        raise InputError(f"{robot}: fix edits URDF files; a xacro file's values can be "
+                         "expressions and macro arguments, which robodyn does not rewrite",
+                         f"expand it (xacro {robot} > robot.urdf), run robodyn fix "
+                         "robot.urdf --diff, and carry the values back into the xacro")
     data = read_bytes(file)
     description = parse_description(data, shown, lenient=True)
     source = read_source(data, shown)
