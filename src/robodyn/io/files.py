@@ -113,7 +113,7 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator
     """
     target, existing = _target(Path(path), inputs)
     if existing is not None and not stat.S_ISREG(existing.st_mode):
-        yield str(target)
+        yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
         return
     folder = target.parent if str(target.parent) else Path(".")
     try:

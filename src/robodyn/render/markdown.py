@@ -40,6 +40,8 @@ def render_check_markdown(report: CheckReport, fail_on: str) -> str:
     """A check report as Markdown: a summary line, then a table of findings per file."""
     lines = ["## robodyn check", "",
              f"{report.tally()} (fail on {fail_on}: exit {report.exit_code(fail_on)})"]
+    if report.config:
+        lines += ["", f"config: `{_escape(report.config)}`"]
     for path, findings in report.by_file().items():
         lines += ["", f"### `{_escape(path)}`", ""]
         if not findings:

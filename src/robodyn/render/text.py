@@ -89,4 +89,6 @@ def render_check_text(report: CheckReport, fail_on: str) -> str:
                 console.print(Text(f"      hint: {f.hint}", style="dim"))
     console.print(Text(f"checked {report.tally()}; fail on {fail_on}: exit "
                        f"{report.exit_code(fail_on)}", style="bold"))
+    if report.config:
+        console.print(Text(f"config: {report.config}", style="dim"))
     return buffer.getvalue()
