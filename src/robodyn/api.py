@@ -20,10 +20,13 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
-from robodyn.dynamics.forward import forward_dynamics, solve_forward
+from robodyn.dynamics.base import BaseState
+from robodyn.dynamics.contacts import Contact
+from robodyn.dynamics.forward import forward_motion, solve_forward
 from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
 from robodyn.dynamics.wrench import REFERENCES, Wrench, wrench_torques
 from robodyn.errors import InputError, ModelError
+from robodyn.floating import base_state, contact_list, describe, mobile_hint
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_joint_vector, as_scalar, as_vector
 from robodyn.inputs.state import outside_limits
@@ -32,6 +35,7 @@ from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.results import Result, column, text_column
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
+FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
 
 
 @dataclass(frozen=True)
@@ -56,7 +60,7 @@ class Loads:
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
          payload_frame: str | None = None, payload_com: Value | None = None,
          payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
-         friction: bool = True, mimic: bool = True) -> Robot:
+         friction: bool = True, mimic: bool = True, base: str = "fixed") -> Robot:
     """Load a URDF (a path or a bundled robot's name) with its loads.
 
     Args:
@@ -70,6 +74,8 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         rotors: a TOML side file of rotor inertia per joint, or {joint: armature}.
         friction: apply the URDF's <dynamics> damping and friction.
         mimic: couple mimic joints to the joints they follow (False: every joint free).
+        base: "fixed" (the root link welded to the world) or "floating" (a free body: its
+            pose, twist and acceleration are inputs, the wrench it needs an output).
 
     Raises:
         InputError: an unreadable or invalid URDF, or a bad value.
@@ -88,7 +94,10 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         friction=friction,
     )
     model = build_model(description, gravity=spec.gravity, payload=spec.payload,
-                        armature=spec.armature, mimic=mimic)
+                        armature=spec.armature, mimic=mimic, base=base)
+    hint = mobile_hint(model)
+    if hint is not None:
+        model.notes.append(hint)
     return Robot(model, spec, mimic, source=robot)
 
 
@@ -162,7 +171,8 @@ class Robot:
     def unloaded(self) -> RobotModel:
         """The same robot without its payload."""
         return build_model(self.model.description, gravity=self.loads.gravity,
-                           armature=self.loads.armature, mimic=self._mimic)
+                           armature=self.loads.armature, mimic=self._mimic,
+                           base=self.model.base)
 
     # ---------------------------------------------------------------- inputs
 
@@ -199,7 +209,10 @@ class Robot:
     def inverse(self, q: Value, qd: Value | None = None, qdd: Value | None = None, *,
                 frame: str | None = None, force: Value | None = None,
                 moment: Value | None = None, reference: str = "local-world-aligned",
-                terms: bool = False, matrices: bool = False) -> Result:
+                terms: bool = False, matrices: bool = False, base_pose: Value | None = None,
+                base_twist: Value | None = None, base_acc: Value | None = None,
+                contacts: list[str] | None = None,
+                friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
         """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
 
         Args:
@@ -207,13 +220,22 @@ class Robot:
                 qdd: accelerations [rad/s²] or [m/s²] (default 0).
             frame, force, moment, reference: a wrench the robot exerts at a frame
                 (force [N], moment [N·m]), which τ then balances (Jᵀ F).
-            terms: add columns M q̈, C q̇, g, Jᵀ F_ext, τ_f (summing to τ).
+            terms: add columns M q̈, C q̇, g, Jᵀ F_ext, τ_f (and −Jᵀ f of the contacts),
+                summing to τ.
             matrices: add M(q) and C(q, q̇).
+            base_pose, base_twist, base_acc: a floating base's pose ("x y z roll pitch
+                yaw" or x y z qx qy qz qw), twist and acceleration, world axes.
+            contacts: frames where the environment carries a floating robot ("FRAME",
+                "FRAME:point" or "FRAME:6d"); their forces balance the base.
+            friction_coefficient: μ the contacts' friction ratios are judged against.
         """
         state = self._state(q, qd=qd, qdd=qdd)
         applied = self.make_wrench(frame, force, moment, reference)
+        base = base_state(self.model, base_pose, base_twist, base_acc)
+        touching = contact_list(self.model, contacts)
         parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
-                                 wrench=applied, friction=self.loads.friction)
+                                 wrench=applied, friction=self.loads.friction, base=base,
+                                 contacts=touching)
         kinds = self._kinds("tau")
         columns = [column("tau", "τ", parts.tau, kinds)]
         if terms:
@@ -222,7 +244,15 @@ class Robot:
                         column("gravity", "g", parts.gravity, kinds),
                         column("external", "Jᵀ F_ext", parts.external, kinds),
                         column("friction", "τ_f", parts.friction, kinds)]
-        result = self._result("inverse", columns, state, applied)
+            if touching:
+                columns.append(column("contact", "−Jᵀ f_contacts", parts.contact, kinds))
+        result = self._result("inverse", columns, state, applied, base=base,
+                              contacts=touching)
+        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+                         friction_coefficient)
+        if parts.balance is not None and parts.balance.redundant:
+            result.notes.append("the contacts are statically indeterminate: their forces are "
+                                "the minimum-norm solution (coplanar feet: no friction)")
         if matrices:
             result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
             result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
@@ -230,41 +260,79 @@ class Robot:
 
     def forward(self, q: Value, qd: Value | None = None, tau: Value | None = None, *,
                 frame: str | None = None, force: Value | None = None,
-                moment: Value | None = None,
-                reference: str = "local-world-aligned") -> Result:
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                base_pose: Value | None = None, base_twist: Value | None = None,
+                contacts: list[str] | None = None) -> Result:
         """Joint accelerations q̈ [rad/s²] or [m/s²] that torques τ produce at (q, q̇).
+
+        A floating base is unactuated: its acceleration (world axes) is in the result's
+        info; with contacts (held still by the environment), so are their forces.
 
         Raises:
             ModelError: the mass matrix is singular (joints that move no mass).
         """
         state = self._state(q, qd=qd, tau=tau)
         applied = self.make_wrench(frame, force, moment, reference)
-        qdd = forward_dynamics(self.model, state["q"], state["qd"], state["tau"],
-                               wrench=applied, friction=self.loads.friction)
-        result = self._result("forward", [column("qdd", "q̈", qdd, self._kinds("qdd"))],
-                              state, applied)
+        base = base_state(self.model, base_pose, base_twist)
+        touching = contact_list(self.model, contacts) if self.model.floating or not contacts \
+            else [Contact.parse(c) for c in contacts]
+        motion = forward_motion(self.model, state["q"], state["qd"], state["tau"],
+                                wrench=applied, friction=self.loads.friction, base=base,
+                                contacts=touching)
+        result = self._result("forward", [column("qdd", "q̈", motion.qdd,
+                                                 self._kinds("qdd"))],
+                              state, applied, base=base, contacts=touching)
+        if motion.base_acceleration is not None:
+            result.info["base"] = {"frame": self.model.base_frame, "axes": "world",
+                                   "point": "base origin",
+                                   "acceleration": [float(v) for v in motion.base_acceleration]}
+        if touching:
+            result.info["contacts"] = [
+                {"frame": c.frame, "kind": c.kind, "force": [float(v) for v in f[:3]],
+                 **({"moment": [float(v) for v in f[3:]]} if c.kind == "6d" else {})}
+                for c, f in zip(touching, motion.contact_forces, strict=True)]
+            if motion.redundant:
+                result.notes.append("the contacts are redundant: their forces are the "
+                                    "minimum-norm solution of Pinocchio's proximal solver")
         if self.loads.friction:
             result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
         return _finished(result, self.model)
 
     def gravity(self, q: Value, *, frame: str | None = None, force: Value | None = None,
-                moment: Value | None = None,
-                reference: str = "local-world-aligned") -> Result:
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                base_pose: Value | None = None, contacts: list[str] | None = None,
+                friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
         """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
 
-        With a payload, also the torques without it and the difference.
+        With a payload, also the torques without it and the difference. A floating
+        robot standing on contacts: the torques and contact forces that hold it (the
+        base wrench is then zero); without contacts, the wrench its base needs.
         """
         state = self._state(q)
         applied = self.make_wrench(frame, force, moment, reference)
-        tau = self._holding(self.model, state["q"], applied)
+        base = base_state(self.model, base_pose)
+        touching = contact_list(self.model, contacts)
+        zero = np.zeros(len(self.joints))
+
+        def holding(model: RobotModel) -> Any:
+            return inverse_dynamics(model, state["q"], zero, zero, wrench=applied,
+                                    friction=False, base=base, contacts=touching)
+
+        parts = holding(self.model)
         kinds = self._kinds("tau")
-        columns = [column("tau", "τ", tau, kinds)]
+        columns = [column("tau", "τ", parts.tau, kinds)]
         if self.loads.payload is not None:
-            bare = self._holding(self.unloaded, state["q"], applied)
-            columns = [column("tau", "τ with payload", tau, kinds),
+            bare = holding(self.unloaded).tau
+            columns = [column("tau", "τ with payload", parts.tau, kinds),
                        column("tau_without_payload", "τ without payload", bare, kinds),
-                       column("payload_delta", "Δ payload", tau - bare, kinds)]
-        result = self._result("gravity", columns, state, applied, friction=False)
+                       column("payload_delta", "Δ payload", parts.tau - bare, kinds)]
+        result = self._result("gravity", columns, state, applied, friction=False, base=base,
+                              contacts=touching)
+        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+                         friction_coefficient)
+        if parts.balance is not None and parts.balance.redundant:
+            result.notes.append("the contacts are statically indeterminate: their forces are "
+                                "the minimum-norm solution (coplanar feet: no friction)")
         return _finished(result, self.model)
 
     def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
@@ -397,15 +465,30 @@ class Robot:
     def _kinds(self, quantity: str) -> list[units.Kind]:
         return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
 
-    def _holding(self, model: RobotModel, q: np.ndarray, applied: Wrench | None) -> np.ndarray:
-        tau = gravity_torques(model, q)
-        return tau if applied is None else tau + wrench_torques(model, q, applied)
+    def _whole_body(self, result: Result, positions: np.ndarray, base: BaseState | None,
+                    base_wrench: np.ndarray | None, balance: Any,
+                    friction_coefficient: float) -> None:
+        """A floating robot's base wrench, contacts, total mass and CoM into a result."""
+        if not self.model.floating:
+            return
+        q = self.model.configuration(positions, None if base is None else base.pose)
+        result.warnings += describe(self.model, result.info, q, base_wrench, balance,
+                                    friction_coefficient)
 
     def _result(self, command: str, columns: list, state: dict[str, np.ndarray],
-                applied: Wrench | None, friction: bool = True) -> Result:
+                applied: Wrench | None, friction: bool = True, base: BaseState | None = None,
+                contacts: list[Contact] | None = None) -> Result:
         """A result with the inputs it was computed for and its warnings."""
         result = Result(command, self.name, self.joints, columns,
                         inputs=self.inputs(state, applied, friction))
+        if self.model.floating:
+            assert base is not None
+            result.inputs["base"] = {"type": "floating", "frame": self.model.base_frame,
+                                     "pose": [float(v) for v in base.pose],
+                                     "twist": [float(v) for v in base.twist],
+                                     "acceleration": [float(v) for v in base.acceleration]}
+        if contacts:
+            result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in contacts]
         if applied is not None:
             result.info["wrench"] = {"frame": applied.frame, "reference": applied.reference,
                                      "convention": WRENCH_CONVENTION}
@@ -442,11 +525,19 @@ class Robot:
 
 
 def _finished(result: Result, model: RobotModel) -> Result:
-    """The result, unless a value is not finite (then a model error: never print NaN)."""
+    """The result, unless a value is not finite (then a model error: never print NaN);
+    torques beyond a joint's URDF effort limit are warnings."""
     for col in result.columns:
         if col.text is None and not np.isfinite(col.values).all():
             raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "
                              "or the model's numbers overflow")
+    if result.command in ("inverse", "gravity", "wrench"):
+        tau = result.columns[0].values
+        for value, joint in zip(tau, model.joints, strict=True):
+            if joint.effort is not None and joint.effort > 0 and abs(value) > joint.effort:
+                unit = "N" if joint.prismatic else "N·m"
+                result.warnings.append(f"joint '{joint.name}' needs |τ| = {abs(value):.4g} "
+                                       f"{unit}, above its effort limit {joint.effort:g} {unit}")
     return result
 
 

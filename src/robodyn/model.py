@@ -9,7 +9,10 @@ and makes forward dynamics of coupled robots possible (Pinocchio's ABA refuses m
 joints). Gravity, a payload and rotor inertia (armature) are applied here.
 
 The user's joints are the moving, non-mimic joints in the order the URDF file lists them
-(Pinocchio orders joints depth-first, which differs on branched robots).
+(Pinocchio orders joints depth-first, which differs on branched robots). A floating base
+is Pinocchio's free-flyer at the root (or the URDF's own floating root joint): its six
+degrees of freedom come first in Pinocchio's vectors and are never one of the user's
+joints; its pose is given apart (`configurations(…, base=…)`).
 """
 
 from __future__ import annotations
@@ -27,8 +30,11 @@ import numpy as np
 from robodyn.description import Description, Joint
 from robodyn.errors import InputError, ModelError, NameNotFound
 
+MOVING_TYPES = ("revolute", "continuous", "prismatic")
 MAX_JOINTS = 150  # Pinocchio's data grows ~ n³: 300 joints take 1.8 GB, 1000 exhaust 24 GB
 STANDARD_GRAVITY = (0.0, 0.0, -9.81)  # Pinocchio's and MuJoCo's default
+BASES = ("fixed", "floating")
+IDENTITY_POSE = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # x y z, quaternion x y z w
 
 
 @dataclass(frozen=True)
@@ -98,6 +104,8 @@ class RobotModel:
         mimics: the mimic joints, each driven by one of `joints`.
         payload_frame: the frame carrying the payload, or None without one.
         notes: what the user should be told about the model.
+        base: "fixed" (the root link welded to the world) or "floating" (a free-flyer).
+        base_frame: the link the floating base moves (the root link), or None.
     """
 
     description: Description
@@ -107,6 +115,8 @@ class RobotModel:
     mimics: tuple[ModelJoint, ...] = ()
     payload_frame: str | None = None
     notes: list[str] = field(default_factory=list)
+    base: str = "fixed"
+    base_frame: str | None = None
 
     def __post_init__(self) -> None:
         self._order = np.array([joint.idx_v for joint in self.joints], dtype=int)
@@ -130,6 +140,11 @@ class RobotModel:
     def coupled(self) -> bool:
         """Whether mimic joints couple the model's joints (else G is a permutation)."""
         return bool(self.mimics)
+
+    @property
+    def floating(self) -> bool:
+        """Whether the base is a free body (six degrees of freedom first in Pinocchio's v)."""
+        return self.base == "floating"
 
     @property
     def every_joint(self) -> tuple[ModelJoint, ...]:
@@ -157,11 +172,14 @@ class RobotModel:
 
     # ---------------------------------------------------------------- coordinates
 
-    def configurations(self, positions: np.ndarray) -> np.ndarray:
-        """Pinocchio configurations of user joint positions.
+    def configurations(self, positions: np.ndarray, base: np.ndarray | None = None
+                       ) -> np.ndarray:
+        """Pinocchio configurations of user joint positions (and base poses).
 
         Args:
             positions: shape (N, n_joints), [rad] or [m] per user joint.
+            base: floating base only: poses (N, 7) or (7,), x y z [m] and a unit quaternion
+                x y z w; default the identity at the origin.
 
         Returns:
             Shape (nq, N): what `pin.integrate(model, pin.neutral(model), G q + offset)`
@@ -169,6 +187,9 @@ class RobotModel:
         """
         positions = np.atleast_2d(np.asarray(positions, dtype=float))
         q = np.empty((self.model.nq, positions.shape[0]))
+        if self.floating:
+            pose = np.asarray(IDENTITY_POSE if base is None else base, dtype=float)
+            q[:7] = np.broadcast_to(pose, (positions.shape[0], 7)).T
         for joint in self.every_joint:
             if joint.index is not None:
                 values = positions[:, joint.index]
@@ -181,9 +202,11 @@ class RobotModel:
                 q[joint.idx_q + 1] = np.sin(values)
         return q
 
-    def configuration(self, positions: np.ndarray) -> np.ndarray:
-        """The Pinocchio configuration (nq,) of one vector of user joint positions."""
-        return self.configurations(np.asarray(positions, dtype=float)[None, :])[:, 0]
+    def configuration(self, positions: np.ndarray, base: np.ndarray | None = None
+                      ) -> np.ndarray:
+        """The Pinocchio configuration (nq,) of one vector of user joint positions (and,
+        for a floating base, its pose x y z qx qy qz qw)."""
+        return self.configurations(np.asarray(positions, dtype=float)[None, :], base)[:, 0]
 
     def expand(self, values: np.ndarray) -> np.ndarray:
         """Velocities or accelerations (…, n) of the user's joints → Pinocchio's (…, nv)."""
@@ -201,6 +224,11 @@ class RobotModel:
             return torques @ self.coupling
         return torques[..., self._order]
 
+    def gather(self, values: np.ndarray) -> np.ndarray:
+        """The user's joints' entries of a motion vector (…, nv): positions' rates,
+        velocities, accelerations (a mimic joint's follow from its driver's)."""
+        return np.asarray(values)[..., self._order]
+
     def reduce_matrix(self, matrix: np.ndarray) -> np.ndarray:
         """A matrix of Pinocchio's velocity space (nv × nv) → the user's: Gᵀ A G."""
         if self.coupled:
@@ -215,6 +243,7 @@ def build_model(
     payload: Payload | None = None,
     armature: dict[str, float] | None = None,
     mimic: bool = True,
+    base: str = "fixed",
 ) -> RobotModel:
     """Build the Pinocchio model of a description.
 
@@ -225,9 +254,11 @@ def build_model(
         armature: rotor inertia reflected to each named joint [kg·m²] or [kg].
         mimic: couple mimic joints to their drivers (False: every joint independent,
             each mimic joint a joint of the user's own).
+        base: "fixed" (the root link welded to the world) or "floating" (a free-flyer at
+            the root; a URDF whose root joint is already floating uses that joint).
 
     Returns:
-        The model, fixed base.
+        The model.
 
     Raises:
         ModelError: Pinocchio rejects the text, a floating or planar joint, no moving
@@ -237,18 +268,23 @@ def build_model(
     """
     import pinocchio as pin
 
-    _refuse_unsupported(description)
+    root_joint = _refuse_unsupported(description, base)
     with captured_stderr() as said:
         try:
-            model = pin.buildModelFromXML(description.text)
+            if base == "floating" and root_joint is None:
+                model = pin.buildModelFromXML(description.text, pin.JointModelFreeFlyer())
+            else:
+                model = pin.buildModelFromXML(description.text)
         except (RuntimeError, ValueError) as exc:
             detail = _urdfdom_words(said.read()) or str(exc)
             raise ModelError(
                 f"{description.path}: Pinocchio cannot build the model: {detail}") from exc
     model.gravity.linear = np.asarray(gravity, dtype=float)
-    joints, mimics = _model_joints(model, description, mimic)
+    joints, mimics = _model_joints(model, description, mimic, base == "floating")
     _check_agreement(model, description)
-    robot = RobotModel(description, model, None, joints, mimics)
+    robot = RobotModel(description, model, None, joints, mimics, base=base,
+                       base_frame=None if base == "fixed" else (
+                           description.root if root_joint is None else root_joint.child))
     if armature:
         _apply_armature(robot, armature)
     if payload is not None:
@@ -257,21 +293,36 @@ def build_model(
     return robot
 
 
-def _refuse_unsupported(description: Description) -> None:
-    """Too many joints for Pinocchio's memory, or joints a fixed base cannot have."""
+def _refuse_unsupported(description: Description, base: str) -> Joint | None:
+    """Too many joints for Pinocchio's memory, or joints the base cannot have.
+
+    Returns:
+        The URDF's own floating root joint, when the base is floating and it has one.
+    """
+    if base not in BASES:
+        raise InputError(f"--base: '{base}' is not a base", "use fixed or floating")
     moving = sum(joint.type != "fixed" for joint in description.joints)
     if moving > MAX_JOINTS:
         raise ModelError(
             f"{description.path}: robot '{description.name}' has {moving} moving joints; "
             f"robodyn models at most {MAX_JOINTS} (Pinocchio's data for 300 already needs "
             "about 2 GB)", "split the description, or fix the joints you do not need")
-    unsupported = [j for j in description.joints if j.type in ("floating", "planar")]
-    if unsupported:
-        joint = unsupported[0]
-        raise ModelError(
-            f"{description.path}:{joint.line}: joint '{joint.name}' is {joint.type}; "
-            "robodyn computes fixed-base robots",
-            "make the joint fixed, or split the robot at it")
+    root_joint = None
+    for joint in description.joints:
+        if joint.type == "floating" and base == "floating" and root_joint is None and (
+                joint.parent == description.root):
+            root_joint = joint
+            continue
+        if joint.type in ("floating", "planar"):
+            where = ("a floating base is its root joint only" if joint.type == "floating"
+                     else "robodyn does not model planar joints")
+            raise ModelError(
+                f"{description.path}:{joint.line}: joint '{joint.name}' is {joint.type}; "
+                f"{where}",
+                "give --base floating for a floating root joint" if (
+                    joint.type == "floating" and joint.parent == description.root)
+                else "make the joint fixed, or split the robot at it")
+    return root_joint
 
 
 def _urdfdom_words(text: str) -> str:
@@ -345,26 +396,30 @@ def _drivers(description: Description, couple: bool) -> dict[str, tuple[str, flo
     return resolved
 
 
-def _model_joints(model: Any, description: Description, couple: bool
+def _model_joints(model: Any, description: Description, couple: bool, floating: bool
                   ) -> tuple[tuple[ModelJoint, ...], tuple[ModelJoint, ...]]:
-    """The user's joints (file order) and the mimic joints, checked against the model."""
+    """The user's joints (file order) and the mimic joints, checked against the model.
+
+    A floating base (Pinocchio's joint 1) is none of them.
+    """
     drivers = _drivers(description, couple)
+    moving = [j.name for j in description.joints if j.type in MOVING_TYPES]
     index: dict[str, int] = {}
-    for joint in description.joints:
-        if joint.type != "fixed" and joint.name not in drivers:
-            index[joint.name] = len(index)
-    pinocchio = {model.names[i]: model.joints[i] for i in range(1, model.njoints)}
-    moving = [j.name for j in description.joints if j.type != "fixed"]
+    for name in moving:
+        if name not in drivers:
+            index[name] = len(index)
+    first = 2 if floating else 1
+    pinocchio = {model.names[i]: model.joints[i] for i in range(first, model.njoints)}
     if sorted(moving) != sorted(pinocchio):
         raise ModelError(f"{description.path}: Pinocchio's moving joints {sorted(pinocchio)} "
                          f"differ from the URDF's {sorted(moving)}")
-    if not index:
+    if not index and not floating:
         raise ModelError(
             f"{description.path}: robot '{description.name}' has no moving joint",
             "every joint is fixed (or follows another): there is nothing to compute")
     joints, mimics = [], []
     for urdf in description.joints:
-        if urdf.type == "fixed":
+        if urdf.type not in MOVING_TYPES:
             continue
         entry = _model_joint(urdf, pinocchio[urdf.name])
         if urdf.name in drivers:

@@ -71,7 +71,7 @@ def test_folders_are_searched_for_urdfs():
     """A folder argument expands to its *.urdf files, sorted."""
     found = find_urdfs([str(samples_dir())])
     assert [p.rsplit("/", 1)[-1] for p in found] == sorted(
-        ["ir6.urdf", "pendulum.urdf", "scara.urdf", "two_link_arm.urdf"])
+        ["ir6.urdf", "pendulum.urdf", "quadruped.urdf", "scara.urdf", "two_link_arm.urdf"])
 
 
 def test_robot_without_moving_joint_is_informational(variant):

@@ -36,7 +36,7 @@ def test_clean_robots_exit_0():
     """The sample robots pass with --fail-on warning."""
     result = check(str(samples_dir()), "--fail-on", "warning")
     assert result.exit_code == 0, result.output
-    assert "checked 4 files: 0 errors, 0 warnings" in result.stdout
+    assert "checked 5 files: 0 errors, 0 warnings" in result.stdout
 
 
 @pytest.mark.parametrize("fail_on, code", [("error", 1), ("warning", 1), ("never", 0)])

@@ -87,8 +87,14 @@ def test_absurd_numbers_never_print_nan(args, fragment):
 
 def test_a_non_finite_result_is_a_model_error_not_a_printed_nan(monkeypatch):
     """Should a calculation ever overflow, the command fails (exit 3) instead of printing."""
-    monkeypatch.setattr("robodyn.api.gravity_torques",
-                        lambda robot, q: np.full(len(q), np.nan))
+    from robodyn.dynamics import terms
+
+    real = terms.inverse_dynamics
+
+    def overflowing(*args, **kwargs):
+        parts = real(*args, **kwargs)
+        return terms.InverseTerms(**{**parts.__dict__, "tau": parts.tau * np.nan})
+    monkeypatch.setattr("robodyn.api.inverse_dynamics", overflowing)
     assert "tau is not finite" in one_error(CliRunner().invoke(cli, ["gravity", "ir6", "--q",
                                                                      POSE]))
 

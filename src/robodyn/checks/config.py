@@ -45,6 +45,9 @@ KEYS: dict[str, tuple[str, type]] = {
     "lock": ("lock", list),
     "per-file-ignores": ("per_file_ignores", dict),
     "jobs": ("jobs", int),
+    "base": ("base", str),
+    "contacts": ("contacts", list),
+    "friction-coefficient": ("friction_coefficient", float),
 }
 
 

@@ -50,14 +50,17 @@ class Target:
             self.flagged.add(subject)
             if rule in _INVALID:
                 self.invalid.add(subject)
-        return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
+        return Finding(self.path, rule, RULES[rule].severity if severity is None else severity,
+                       subject, message,
                        hint, line)
 
     @cached_property
     def pin_names(self) -> list[str]:
         """The model's joint names by Pinocchio velocity index (the order of its vectors)."""
         assert self.robot is not None
-        return [j.name for j in sorted(self.robot.every_joint, key=lambda j: j.idx_v)]
+        base = ["base_x", "base_y", "base_z", "base_rx", "base_ry", "base_rz"]
+        return base[:6 * self.robot.floating] + [
+            j.name for j in sorted(self.robot.every_joint, key=lambda j: j.idx_v)]
 
     def still_model(self) -> tuple[Any, Any]:
         """The model with gravity off, and a data for it (built once)."""
@@ -75,8 +78,11 @@ class Target:
 
     @cached_property
     def welded(self) -> set[str]:
-        """Links joined to the root by fixed joints only: they never move."""
-        welded = set()
+        """Links joined to the root by fixed joints only: they never move (none does when
+        the base floats)."""
+        welded: set[str] = set()
+        if self.options.base == "floating":
+            return welded
         for link in self.description.links:
             name = link.name
             while name in self.parent_joint and self.parent_joint[name].type == "fixed":

@@ -74,12 +74,19 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
     if target.invalid:  # identities of physical models say nothing about invalid inertias
         entries = {rule: entry for rule, entry in entries.items() if rule in ("D002", "D003")}
     for rule, (_, message, subject) in entries.items():
-        line = None if subject is None else target.description.joint(subject).line
+        line = _line(target, subject)
         yield target.finding(rule, subject, message, _HINTS[rule], line)
     yield from _gravity_direction(target)
     yield from _coupled(target, poses)
     if "D002" not in entries and not target.invalid:  # no simulation of a singular model
         yield from _energy_drift(target)
+
+
+def _line(target: Target, subject: str | None) -> int | None:
+    """The line of a joint a finding concerns (None for the base or the whole robot)."""
+    if subject is None or subject.startswith("base_"):
+        return None
+    return target.description.joint(subject).line
 
 
 def _sample(target: Target, positions: np.ndarray, rng: np.random.Generator,
@@ -271,8 +278,7 @@ def _coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
         M = coupled.reduce_matrix(symmetric(pin.crba(independent.model, independent.data, q)))
         _definiteness(target, M, positions, worst, coupled.names, " of the coupled model")
     for rule, (_, message, subject) in worst.entries.items():
-        line = None if subject is None else description.joint(subject).line
-        yield target.finding(rule, subject, message, _HINTS[rule], line)
+        yield target.finding(rule, subject, message, _HINTS[rule], _line(target, subject))
     target.evidence["coupled"] = worst.measured
     followers = ", ".join(f"{m.name} = {m.multiplier:g}·{coupled.joints[m.driver or 0].name}"
                           f"{f' + {m.offset:g}' if m.offset else ''}" for m in coupled.mimics)

@@ -29,6 +29,12 @@ class CheckOptions:
         select, ignore: rule codes to run and to skip (empty select: all).
         per_file_ignores: glob → rule codes skipped for matching files.
         jobs: files checked at once (processes).
+        base: "fixed" or "floating" (the whole body's mass matrix, base included, is
+            judged, and nothing is welded to the world).
+        contacts: frames the robot stands on ("FRAME[:point|:6d]"): the stance's static
+            balance is judged (D013); friction_coefficient: μ for it.
+        srdf, stance: the SRDF and its <group_state> giving the stance (default: every
+            joint at 0, the base at the origin).
     """
 
     density_range: tuple[float, float] = (10.0, 30000.0)
@@ -48,6 +54,11 @@ class CheckOptions:
     ignore: frozenset[str] = frozenset()
     per_file_ignores: dict[str, frozenset[str]] = field(default_factory=dict)
     jobs: int = 1
+    base: str = "fixed"
+    contacts: tuple[str, ...] = ()
+    friction_coefficient: float = 0.5
+    srdf: str | None = None
+    stance: str | None = None
 
     def __post_init__(self) -> None:
         """Refuse settings out of bounds, wherever they came from (options or config)."""
@@ -67,6 +78,9 @@ class CheckOptions:
             ("density-min", low, 0.0 < low < high < 1e9, "positive and below density-max"),
             ("min-mass", self.min_mass, 0.0 <= self.min_mass < 1e6, "a mass ≥ 0 [kg]"),
             ("jobs", self.jobs, 1 <= self.jobs <= 64, "from 1 to 64"),
+            ("base", self.base, self.base in ("fixed", "floating"), "fixed or floating"),
+            ("friction-coefficient", self.friction_coefficient,
+             0.0 <= self.friction_coefficient < 1e3, "a number ≥ 0"),
         ]
         for name, value, ok, expected in bounds:
             if not ok:
@@ -75,5 +89,8 @@ class CheckOptions:
             raise InputError(f"check settings duration {self.duration:g} s and dt {self.dt:g} s "
                              f"ask for {self.duration / self.dt:.3g} steps; at most "
                              f"{MAX_STEPS} are simulated", "use a larger dt or a shorter duration")
+        if self.contacts and self.base != "floating":
+            raise InputError("check --contact needs --base floating (a fixed base stands on "
+                             "the world)", "add --base floating")
         if self.payload is not None and not 0.0 <= self.payload.mass <= 1e6:
             raise InputError(f"--payload: mass {self.payload.mass:g} kg must be from 0 to 1e6")

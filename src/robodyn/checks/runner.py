@@ -11,6 +11,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
+from robodyn.checks.floating import check_floating
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
 from robodyn.checks.options import CheckOptions
@@ -21,7 +22,8 @@ from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, Finding
 
 FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
-    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+    check_inertia, check_plausibility, check_geometry, check_dynamics, check_floating,
+    check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
@@ -86,7 +88,8 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     try:
         # Every joint independent: Pinocchio's energy algorithms refuse mimic joints, and
         # each mimic joint's own body is then checked too.
-        target.robot = build_model(description, gravity=options.gravity, mimic=False)
+        target.robot = build_model(description, gravity=options.gravity, mimic=False,
+                                   base=options.base)
     except ModelError as exc:
         findings.append(_model_finding(target, exc))
     except RobodynError as exc:

@@ -10,6 +10,7 @@ import click
 from robodyn.cli import cli
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
+    body_options,
     command_options,
     load_options,
     output_options,
@@ -32,9 +33,54 @@ def load_robot(options: dict[str, Any]) -> Any:
                  payload=options.get("payload"), payload_frame=options.get("payload_frame"),
                  payload_com=options.get("payload_com"),
                  payload_inertia=options.get("payload_inertia"), rotors=options.get("rotors"),
-                 friction=not options.get("no_friction", False))
+                 friction=not options.get("no_friction", False),
+                 base=options.get("base") or "fixed")
     tell(robot.notes)
     return robot
+
+
+def posture(robot: Any, options: dict[str, Any]) -> tuple[Any, Any]:
+    """--q and --base-pose, over an SRDF --stance when one is given."""
+    from robodyn.inputs.stance import read_stance
+    from robodyn.inputs.vectors import parse_items
+
+    q, pose = options.get("q"), options.get("base_pose")
+    if options.get("stance") and not options.get("srdf"):
+        raise click.UsageError("--stance needs --srdf FILE")
+    if not options.get("srdf"):
+        if q is None:
+            raise click.UsageError("--q is required")
+        return q, pose
+    stance = read_stance(options["srdf"], options.get("stance"))
+    values = {name: value for name, value in stance.joints.items() if name in robot.joints}
+    ignored = sorted(set(stance.joints) - set(robot.joints))
+    if ignored:
+        warn(f"stance '{stance.name}': {len(ignored)} joints are not the robot's own and are "
+             f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})")
+    if q is not None:
+        items = parse_items(q, "--q")
+        if all(item.name for item in items):
+            given = robot.values(q, "q", "--q")
+            for item in items:
+                values[str(item.name)] = float(given[robot.joints.index(item.name)])
+        else:
+            values = robot.values(q, "q", "--q")  # positional: the stance is replaced
+    if pose is None and stance.base is not None and robot.model.floating:
+        pose = stance.base
+    return values, pose
+
+
+def _body(options: dict[str, Any], *names: str) -> dict[str, Any]:
+    """The floating-base and contact arguments of the API call, from the options."""
+    arguments = {"base_pose": options.get("base_pose")}
+    for name in names:
+        if name == "contacts":
+            arguments["contacts"] = list(options.get("contacts") or ()) or None
+        elif name == "friction_coefficient":
+            arguments[name] = options.get(name, 0.5)
+        else:
+            arguments[name] = options.get(name)
+    return arguments
 
 
 def inputs_of(options: dict[str, Any]) -> list[str]:
@@ -82,6 +128,7 @@ def _require(options: dict[str, Any], *names: str) -> None:
               help="With --trajectory: write the summary to FILE (format from its suffix).")
 @click.option("--fail-on-limits", is_flag=True,
               help="With --trajectory: exit 1 when a torque or speed exceeds its URDF limit.")
+@body_options(twist=True, acceleration=True)
 @output_options
 @command_options
 def inverse(options: dict[str, Any]) -> None:
@@ -101,11 +148,12 @@ def inverse(options: dict[str, Any]) -> None:
     for name in ("summary", "fail_on_limits"):
         if options[name]:
             raise click.UsageError(f"--{name.replace('_', '-')} goes with --trajectory")
-    _require(options, "q")
     robot = load_robot(options)
-    result = robot.inverse(options["q"], options["qd"], options["qdd"],
-                           **_wrench_arguments(options), terms=options["terms"],
-                           matrices=options["matrices"])
+    q, pose = posture(robot, options)
+    result = robot.inverse(q, options["qd"], options["qdd"], **_wrench_arguments(options),
+                           terms=options["terms"], matrices=options["matrices"],
+                           **{**_body(options, "base_twist", "base_acc", "contacts",
+                                      "friction_coefficient"), "base_pose": pose})
     render(result, options)
 
 
@@ -113,8 +161,11 @@ def _inverse_trajectory(options: dict[str, Any]) -> None:
     """inverse --trajectory: τ(t) to --output, the summary to stdout or --summary."""
     from robodyn.render import calculation_renderer
 
-    clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame")
+    clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame",
+                                         "base_pose", "base_twist", "base_acc", "srdf")
                 if options[name]] + [f"--{n}" for n in ("terms", "matrices") if options[n]]
+    clashing += ["--contact"] if options["contacts"] else []
+    clashing += ["--base floating"] if options["base"] == "floating" else []
     if clashing:
         raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
     output = options["output"]
@@ -146,6 +197,7 @@ def _inverse_trajectory(options: dict[str, Any]) -> None:
 @click.option("--gravity-torque", metavar="VECTOR", help="With --mass-matrix: g(q).")
 @click.option("--external-torque", metavar="VECTOR",
               help="With --mass-matrix: τ_ext = Jᵀ F_ext (default 0).")
+@body_options(twist=True)
 @output_options
 @command_options
 def forward(options: dict[str, Any]) -> None:
@@ -165,10 +217,12 @@ def forward(options: dict[str, Any]) -> None:
             "external_torque"]:
         raise click.UsageError("--mass-matrix, --bias, --gravity-torque and --external-torque "
                                "are for use without ROBOT")
-    _require(options, "q", "tau")
+    _require(options, "tau")
     robot = load_robot(options)
-    render(robot.forward(options["q"], options["qd"], options["tau"],
-                         **_wrench_arguments(options)), options)
+    q, pose = posture(robot, options)
+    render(robot.forward(q, options["qd"], options["tau"], **_wrench_arguments(options),
+                         **{**_body(options, "base_twist", "contacts"), "base_pose": pose}),
+           options)
 
 
 def _forward_by_hand(options: dict[str, Any]) -> None:
@@ -191,6 +245,7 @@ def _forward_by_hand(options: dict[str, Any]) -> None:
 @state_options("q")
 @load_options
 @wrench_options(frame_required=False)
+@body_options()
 @output_options
 @command_options
 def gravity(options: dict[str, Any]) -> None:
@@ -199,10 +254,15 @@ def gravity(options: dict[str, Any]) -> None:
     \b
     Example:
       robodyn gravity ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --payload "5 kg"
+
+    A legged robot standing on its feet: --base floating --contact FOOT… (one per foot;
+    FRAME:6d for a flat sole); the contact forces and the torques that hold it.
     """
-    _require(options, "q")
     robot = load_robot(options)
-    render(robot.gravity(options["q"], **_wrench_arguments(options)), options)
+    q, pose = posture(robot, options)
+    render(robot.gravity(q, **_wrench_arguments(options),
+                         **{**_body(options, "contacts", "friction_coefficient"),
+                            "base_pose": pose}), options)
 
 
 @cli.command()

@@ -39,6 +39,16 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 @click.option("--payload", metavar="MASS", help="Assess a payload, e.g. \"5 kg\".")
 @click.option("--payload-frame", metavar="FRAME", help="Frame carrying the payload.")
 @click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
+@click.option("--base", type=click.Choice(["fixed", "floating"]),
+              help="floating: judge the whole body, base included (nothing is welded).")
+@click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
+              help="With --base floating: a frame the robot stands on; the stance's balance "
+                   "is judged (repeatable).")
+@click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
+              help="μ the stance's contacts are judged against (0.5).")
+@click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+              help="An SRDF whose --stance is the stance judged (default: joints at 0).")
+@click.option("--stance", metavar="NAME", help="A <group_state> of --srdf.")
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")
 @click.option("--config", "config_path", type=click.Path(dir_okay=False),
@@ -111,9 +121,12 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
     settings.pop("fail_on", None)
     if fail_on not in ("error", "warning", "never"):
         raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
-    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
+    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs", "base",
+                 "friction_coefficient", "srdf", "stance"):
         if options[name] is not None:
             settings[name] = options[name]
+    if options["contacts"]:
+        settings["contacts"] = list(options["contacts"])
     settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
     if options["select"]:
         settings["select"] = _codes(options["select"], "--select")
@@ -138,8 +151,8 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
         settings["payload"] = Payload(float(mass), options["payload_frame"], com)
     elif options["payload_frame"] or options["payload_com"]:
         raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
-    for name in ("select", "ignore", "lock"):
+    for name in ("select", "ignore", "lock", "contacts"):
         if name in settings:
-            settings[name] = (tuple(settings[name]) if name == "lock"
+            settings[name] = (tuple(settings[name]) if name in ("lock", "contacts")
                               else frozenset(settings[name]))
     return CheckOptions(**settings), fail_on, found

@@ -92,3 +92,44 @@ def command_options(function: Callable) -> Callable:
     def wrapper(**options: Any) -> Any:
         return function(options)
     return wrapper
+
+
+def body_options(twist: bool = False, acceleration: bool = False,
+                 contacts: bool = True) -> Callable:
+    """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance."""
+    def decorate(function: Callable) -> Callable:
+        options = [
+            click.option("--base", type=click.Choice(["fixed", "floating"]),
+                         help="fixed: the root link welded to the world (default); "
+                              "floating: a free body, whose wrench is an output."),
+            click.option("--base-pose", metavar="\"X Y Z ROLL PITCH YAW\"",
+                         help="Floating base pose in the world [m, rad] (or 7 values with a "
+                              "quaternion qx qy qz qw)."),
+        ]
+        if twist:
+            options.append(click.option("--base-twist", metavar="\"VX VY VZ WX WY WZ\"",
+                                        help="Floating base velocity, world axes "
+                                             "[m/s, rad/s]."))
+        if acceleration:
+            options.append(click.option("--base-acc", metavar="\"AX AY AZ ΑX ΑY ΑZ\"",
+                                        help="Floating base acceleration, world axes "
+                                             "[m/s², rad/s²]."))
+        if contacts:
+            options += [
+                click.option("--contact", "contacts", multiple=True,
+                             metavar="FRAME[:point|:6d]",
+                             help="A frame the environment holds (repeatable): a foot, a "
+                                  "wheel, a sole (6d), a hand on a wall."),
+                click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
+                             default=0.5, show_default=True,
+                             help="μ the contacts' friction ratios are judged against."),
+            ]
+        options += [
+            click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+                         help="An SRDF whose --stance gives the joint positions and base "
+                              "pose (--q and --base-pose override it)."),
+            click.option("--stance", metavar="NAME",
+                         help="A <group_state> of --srdf (default: its first)."),
+        ]
+        return _stack(function, options)
+    return decorate

@@ -3,17 +3,42 @@
 Solves M q̈ = τ − C q̇ − g − Jᵀ F_ext − τ_f. Uncoupled robots use Pinocchio's ABA; robots
 with mimic joints (which ABA refuses) solve the projected system Gᵀ M G q̈ = τ − Gᵀ h by
 a Cholesky factorisation, as does the hand calculation. M⁻¹ is never formed. A mass
-matrix that is singular is a model error naming the joints that move no mass.
+matrix that is singular is a model error naming the joints that move no mass. A
+floating base is unactuated; with contacts, Pinocchio's constraintDynamics gives q̈ and
+the contact forces.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
-from robodyn.dynamics.terms import friction_torques, symmetric
-from robodyn.dynamics.wrench import Wrench, wrench_torques
+from robodyn.dynamics.base import BaseState, full_velocity, world_acceleration
+from robodyn.dynamics.base import configuration as base_configuration
+from robodyn.dynamics.contacts import Contact, constrained_forward
+from robodyn.dynamics.terms import friction_forces, symmetric
+from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError, ModelError
 from robodyn.model import RobotModel
+
+
+@dataclass(frozen=True)
+class Motion:
+    """The outcome of forward dynamics.
+
+    Attributes:
+        qdd: the user's joints' accelerations [rad/s²] or [m/s²].
+        base_acceleration: a floating base's p̈ [m/s²] and ω̇ [rad/s²], world axes, or None.
+        contact_forces: the forces the contacts apply to the robot (world axes), one row
+            per contact (3 or 6 values), or [].
+        redundant: whether the contacts over-determine the motion (forces: minimum norm).
+    """
+
+    qdd: np.ndarray
+    base_acceleration: np.ndarray | None = None
+    contact_forces: list[np.ndarray] = field(default_factory=list)
+    redundant: bool = False
 
 
 def forward_dynamics(
@@ -26,16 +51,38 @@ def forward_dynamics(
     friction: bool = True,
     validate: bool = True,
 ) -> np.ndarray:
-    """q̈ from τ [rad/s²] or [m/s²].
+    """q̈ from τ [rad/s²] or [m/s²] (a floating base at rest at the origin, no contacts).
+
+    See `forward_motion` for the arguments and errors.
+    """
+    return forward_motion(robot, positions, velocities, torques, wrench=wrench,
+                          friction=friction, validate=validate).qdd
+
+
+def forward_motion(
+    robot: RobotModel,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    torques: np.ndarray,
+    *,
+    wrench: Wrench | None = None,
+    friction: bool = True,
+    validate: bool = True,
+    base: BaseState | None = None,
+    contacts: list[Contact] | None = None,
+) -> Motion:
+    """The accelerations that torques τ produce, and the contact forces.
 
     Args:
         robot: the model.
         positions, velocities: the state, SI per joint.
-        torques: applied joint torques [N·m] or [N].
+        torques: applied joint torques [N·m] or [N] (a floating base is unactuated).
         wrench: a wrench the robot exerts at a frame, or None.
         friction: whether the URDF's damping and Coulomb friction act (sign(0) = 0).
         validate: factor M to refuse a singular model (False in simulation loops,
             where the result is checked for finiteness only).
+        base: a floating base's pose and twist (world axes); None: at rest at the origin.
+        contacts: frames held still by the environment (Pinocchio's constraintDynamics).
 
     Raises:
         ModelError: M(q) is singular (massless joints), or the result is not finite.
@@ -43,27 +90,63 @@ def forward_dynamics(
     import pinocchio as pin
 
     model, data = robot.model, robot.data
-    q = robot.configuration(positions)
-    v = np.asarray(velocities, dtype=float)
-    effective = np.asarray(torques, dtype=float).copy()
+    state = base if base is not None or not robot.floating else BaseState.at_rest()
+    q = base_configuration(robot, positions, state)
+    v_full = full_velocity(robot, state, np.asarray(velocities, dtype=float))
+    passive = np.zeros(model.nv)  # what acts besides the joint torques, as generalized forces
     if wrench is not None:
-        effective -= wrench_torques(robot, positions, wrench)
+        passive += wrench_forces(robot, q, wrench)
     if friction:
-        effective -= friction_torques(robot, v)
-    v_full = robot.expand(v)
+        passive += friction_forces(robot, v_full)
+    tau = np.asarray(torques, dtype=float)
     if robot.coupled:
-        M = robot.reduce_matrix(symmetric(pin.crba(model, data, q)))
-        bias = robot.reduce(np.array(pin.nonLinearEffects(model, data, q, v_full)))
-        return cholesky_solve(M, effective - bias, robot.names, robot.description.path)
+        G = _generalized_coupling(robot)
+        M = G.T @ symmetric(pin.crba(model, data, q)) @ G
+        bias = np.array(pin.nonLinearEffects(model, data, q, v_full))
+        rhs = np.concatenate([np.zeros(G.shape[1] - len(tau)), tau]) - G.T @ (bias + passive)
+        names = ["base"] * (G.shape[1] - len(robot.joints)) + robot.names
+        if contacts:
+            raise ModelError(f"{robot.description.path}: forward dynamics with contacts does "
+                             "not yet handle mimic joints", "drop --contact, or the <mimic> tags")
+        reduced = cholesky_solve(M, rhs, names, robot.description.path)
+        return _motion(robot, state, G @ reduced, None, [], False)
+    applied = robot.expand(tau) - passive  # the joints' own torques scattered (no coupling)
+    if contacts:
+        a_full, forces, redundant = constrained_forward(robot, q, v_full, applied, contacts)
+        return _motion(robot, state, a_full, forces, contacts, redundant)
     if validate:
-        M = robot.reduce_matrix(symmetric(pin.crba(model, data, q)))
-        cholesky(M, robot.names, robot.description.path)
-    tau_full = robot.expand(effective)
-    qdd = robot.reduce(np.array(pin.aba(model, data, q, v_full, tau_full)))
-    if not np.isfinite(qdd).all():
+        M = symmetric(pin.crba(model, data, q))
+        names = [j.name for j in sorted(robot.every_joint, key=lambda j: j.idx_v)]
+        cholesky(M, ["base"] * (model.nv - len(names)) + names, robot.description.path)
+    a_full = np.array(pin.aba(model, data, q, v_full, applied))
+    if not np.isfinite(a_full).all():
         raise ModelError(f"{robot.description.path}: q̈ is not finite: the mass matrix is "
                          "singular or the inputs overflow")
-    return qdd
+    return _motion(robot, state, a_full, None, [], False)
+
+
+def _generalized_coupling(robot: RobotModel) -> np.ndarray:
+    """G with a floating base's six identity columns first: v_full = G [v_base, v]."""
+    if not robot.floating:
+        return robot.coupling
+    G = np.zeros((robot.model.nv, 6 + len(robot.joints)))
+    G[:6, :6] = np.eye(6)
+    G[:, 6:] = robot.coupling
+    return G
+
+
+def _motion(robot: RobotModel, state: BaseState | None, a_full: np.ndarray,
+            forces: np.ndarray | None, contacts: list[Contact], redundant: bool) -> Motion:
+    """The user's view of Pinocchio's accelerations and constraint forces."""
+    split = []
+    start = 0
+    for contact in contacts:
+        assert forces is not None
+        split.append(forces[start:start + contact.size])
+        start += contact.size
+    base = None if not robot.floating or state is None else world_acceleration(state,
+                                                                               a_full[:6])
+    return Motion(robot.gather(a_full), base, split, redundant)
 
 
 def singular_joints(M: np.ndarray, names: list[str]) -> list[str]:

@@ -3,18 +3,23 @@
     τ = M(q) q̈ + C(q, q̇) q̇ + g(q) + J(q)ᵀ F_ext + τ_f
 
 Every rigid-body algorithm is Pinocchio's (rnea, crba, Coriolis, gravity); each runs on
-the uncoupled model and is projected through the coupling G of mimic joints. Friction
-τ_f = damping·q̇ + friction·sign(q̇) is added here, per joint of the model (mimic
-joints included), since Pinocchio's rnea and aba ignore it.
+the uncoupled model, in its full velocity space (a floating base's six first), and is
+projected through the coupling G of mimic joints. Friction τ_f = damping·q̇ +
+friction·sign(q̇) is added here, per joint of the model (mimic joints included), since
+Pinocchio's rnea and aba ignore it. With contacts, the contact forces' share −Jᵀ f is a
+term of its own.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from robodyn.dynamics.wrench import Wrench, wrench_torques
+from robodyn.dynamics.base import BaseState, full_acceleration, full_velocity, world_wrench
+from robodyn.dynamics.base import configuration as base_configuration
+from robodyn.dynamics.contacts import Balance, Contact, balance
+from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.model import RobotModel
 
 
@@ -26,6 +31,11 @@ class InverseTerms:
         tau: the total, from Pinocchio's rnea plus the external and friction terms.
         inertial: M q̈; coriolis: C q̇; gravity: g; external: Jᵀ F_ext; friction: τ_f.
         mass_matrix: M (symmetric) and coriolis_matrix: C, in the user's joints.
+        contact: −Jᵀ f of the contact forces, per joint (zero without contacts).
+        base_wrench: for a floating base, what the environment must still apply to it
+            (world axes, about its origin: fx fy fz [N], mx my mz [N·m]); zero when the
+            contacts hold the robot.
+        balance: the contact forces and whether they hold the pose, or None.
     """
 
     tau: np.ndarray
@@ -36,22 +46,33 @@ class InverseTerms:
     friction: np.ndarray
     mass_matrix: np.ndarray
     coriolis_matrix: np.ndarray
+    contact: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    base_wrench: np.ndarray | None = None
+    balance: Balance | None = None
 
 
-def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
-    """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇)) per user joint [N·m] or [N].
+def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
+    """damping·q̇ + friction·sign(q̇) per joint of Pinocchio's model (the base feels none).
 
     Args:
-        velocities: (…, n) user joint velocities [rad/s] or [m/s]; sign(0) = 0, so a
-            joint at rest feels no Coulomb friction (stiction is not modelled).
+        v: (…, nv) Pinocchio's velocities; sign(0) = 0, so a joint at rest feels no
+            Coulomb friction (stiction is not modelled).
     """
     damping = np.zeros(robot.model.nv)
     coulomb = np.zeros(robot.model.nv)
     for joint in robot.every_joint:
         damping[joint.idx_v] = joint.damping
         coulomb[joint.idx_v] = joint.friction
-    v = robot.expand(velocities)
-    return robot.reduce(damping * v + coulomb * np.sign(v))
+    return damping * v + coulomb * np.sign(v)
+
+
+def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
+    """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇)) per user joint [N·m] or [N].
+
+    Args:
+        velocities: (…, n) user joint velocities [rad/s] or [m/s].
+    """
+    return robot.reduce(friction_forces(robot, robot.expand(velocities)))
 
 
 def symmetric(upper: np.ndarray) -> np.ndarray:
@@ -68,11 +89,13 @@ def mass_matrix(robot: RobotModel, positions: np.ndarray) -> np.ndarray:
     return robot.reduce_matrix(symmetric(full))
 
 
-def gravity_torques(robot: RobotModel, positions: np.ndarray) -> np.ndarray:
-    """g(q): the holding torques of a pose [N·m] or [N]."""
+def gravity_torques(robot: RobotModel, positions: np.ndarray,
+                    base: np.ndarray | None = None) -> np.ndarray:
+    """g(q): the holding torques of a pose [N·m] or [N] (a floating base's pose x y z qx qy
+    qz qw, held by the world)."""
     import pinocchio as pin
 
-    q = robot.configuration(positions)
+    q = robot.configuration(positions, base)
     return robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
 
 
@@ -84,6 +107,8 @@ def inverse_dynamics(
     *,
     wrench: Wrench | None = None,
     friction: bool = True,
+    base: BaseState | None = None,
+    contacts: list[Contact] | None = None,
 ) -> InverseTerms:
     """The torques a state requires, term by term.
 
@@ -93,31 +118,48 @@ def inverse_dynamics(
             accelerations [rad/s²] or [m/s²].
         wrench: a wrench the robot exerts, or None.
         friction: whether to add the URDF's damping and Coulomb friction.
+        base: a floating base's pose, twist and acceleration (world axes); None: at rest
+            at the origin.
+        contacts: where the environment carries a floating robot (their forces balance
+            the base; see `contacts.balance`).
 
     Returns:
-        τ and each of its terms; M q̈ + C q̇ + g equals Pinocchio's rnea to rounding.
+        τ and each of its terms; M q̈ + C q̇ + g + Jᵀ F_ext + τ_f + contact equals τ to
+        rounding; for a floating base, the wrench the base needs and the contact forces.
     """
     import pinocchio as pin
 
     model, data = robot.model, robot.data
-    q = robot.configuration(positions)
-    v = np.asarray(velocities, dtype=float)
-    a = np.asarray(accelerations, dtype=float)
-    v_full, a_full = robot.expand(v), robot.expand(a)
-    rnea = robot.reduce(np.array(pin.rnea(model, data, q, v_full, a_full)))
-    n = len(robot.joints)
-    external = np.zeros(n) if wrench is None else wrench_torques(robot, positions, wrench)
-    friction_term = friction_torques(robot, v) if friction else np.zeros(n)
-    M = robot.reduce_matrix(symmetric(pin.crba(model, data, q)))
-    C = robot.reduce_matrix(np.array(pin.computeCoriolisMatrix(model, data, q, v_full)))
-    g = robot.reduce(np.array(pin.computeGeneralizedGravity(model, data, q)))
+    state = base if base is not None or not robot.floating else BaseState.at_rest()
+    if not robot.floating:
+        state = None
+    q = base_configuration(robot, positions, state)
+    v, a = np.asarray(velocities, dtype=float), np.asarray(accelerations, dtype=float)
+    v_full = full_velocity(robot, state, v)
+    a_full = full_acceleration(robot, state, a)
+    rnea = np.array(pin.rnea(model, data, q, v_full, a_full))
+    external = np.zeros(model.nv) if wrench is None else wrench_forces(robot, q, wrench)
+    friction_term = friction_forces(robot, v_full) if friction else np.zeros(model.nv)
+    M_full = symmetric(pin.crba(model, data, q))
+    C_full = np.array(pin.computeCoriolisMatrix(model, data, q, v_full))
+    g_full = np.array(pin.computeGeneralizedGravity(model, data, q))
+    total = rnea + external + friction_term
+    balanced = None
+    contact_term = np.zeros(model.nv)
+    if contacts:
+        balanced = balance(robot, q, total, contacts)
+        contact_term = balanced.joint_forces - total
+        total = balanced.joint_forces
     return InverseTerms(
-        tau=rnea + external + friction_term,
-        inertial=M @ a,
-        coriolis=C @ v,
-        gravity=g,
-        external=external,
-        friction=friction_term,
-        mass_matrix=M,
-        coriolis_matrix=C,
+        tau=robot.reduce(total),
+        inertial=robot.reduce(M_full @ a_full),
+        coriolis=robot.reduce(C_full @ v_full),
+        gravity=robot.reduce(g_full),
+        external=robot.reduce(external),
+        friction=robot.reduce(friction_term),
+        mass_matrix=robot.reduce_matrix(M_full),
+        coriolis_matrix=robot.reduce_matrix(C_full),
+        contact=robot.reduce(contact_term),
+        base_wrench=None if state is None else world_wrench(state, total[:6]),
+        balance=balanced,
     )

@@ -64,13 +64,19 @@ def full_jacobian(robot: RobotModel, q: np.ndarray, frame: str, reference: str) 
 
 
 def frame_jacobian(robot: RobotModel, positions: np.ndarray, frame: str,
-                   reference: str) -> np.ndarray:
-    """The 6 × n Jacobian of a frame in the user's joints, J G, at positions [rad] or [m]."""
-    full = full_jacobian(robot, robot.configuration(positions), frame, reference)
+                   reference: str, base: np.ndarray | None = None) -> np.ndarray:
+    """The 6 × n Jacobian of a frame in the user's joints, J G, at positions [rad] or [m]
+    (and a floating base's pose x y z qx qy qz qw)."""
+    full = full_jacobian(robot, robot.configuration(positions, base), frame, reference)
     return robot.reduce(full)
 
 
-def wrench_torques(robot: RobotModel, positions: np.ndarray, wrench: Wrench) -> np.ndarray:
+def wrench_forces(robot: RobotModel, q: np.ndarray, wrench: Wrench) -> np.ndarray:
+    """J_fullᵀ F: Pinocchio's generalized forces (nv) that balance a wrench at a frame."""
+    return wrench.vector @ full_jacobian(robot, q, wrench.frame, wrench.reference)
+
+
+def wrench_torques(robot: RobotModel, positions: np.ndarray, wrench: Wrench,
+                   base: np.ndarray | None = None) -> np.ndarray:
     """Jᵀ F: the joint torques [N·m] or [N] that balance a wrench exerted at a frame."""
-    full = full_jacobian(robot, robot.configuration(positions), wrench.frame, wrench.reference)
-    return robot.reduce(wrench.vector @ full)
+    return robot.reduce(wrench_forces(robot, robot.configuration(positions, base), wrench))

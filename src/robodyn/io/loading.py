@@ -56,7 +56,11 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
     if blocking:
         raise blocking[0]
     dropped = {p.subject for p in problems if not p.fatal and not p.cosmetic}
-    notes = notes + tuple(f"{p} (skipped)" for p in problems if p.cosmetic)
+    cosmetic = [p for p in problems if p.cosmetic]
+    if cosmetic:
+        more = f" and {len(cosmetic) - 1} more (robodyn check lists them)" if len(cosmetic) > 1 \
+            else ""
+        notes = (*notes, f"{cosmetic[0]} (skipped{more})")
     links = tuple(_link(element) for element in root.iterfind("link"))
     joints = tuple(_joint(element, element.get("name") in dropped)
                    for element in root.iterfind("joint"))

@@ -52,14 +52,15 @@ def matrix_rows(names: list[str], matrix: np.ndarray) -> list[list[str]]:
             for i, name in enumerate(names)]
 
 
-def _fact(value: object) -> str:
-    """A fact for people: numbers trimmed, lists space-separated, dicts as key=value."""
+def _fact(value: object, scale: float = 0.0) -> str:
+    """A fact for people: numbers trimmed (noise below 1e-12 of `scale` as 0), lists
+    space-separated, dicts as key=value."""
     if isinstance(value, bool):
-        return "on" if value else "off"
+        return "yes" if value else "no"
     if isinstance(value, float):
-        return format_number(value)
+        return format_number(value, scale)
     if isinstance(value, list | tuple):
-        return " ".join(_fact(v) for v in value)
+        return " ".join(_fact(v, scale) for v in value)
     if isinstance(value, dict):
         return "; ".join(f"{k} {_fact(v)}" for k, v in value.items())
     return "none" if value is None else str(value)
@@ -107,17 +108,66 @@ def input_lines(inputs: dict[str, Any]) -> list[str]:
         lines.append(f"wrench at {wrench['frame']} ({wrench['reference']}, exerted by the "
                      f"robot): force {_fact(wrench['force'])} N, moment "
                      f"{_fact(wrench['moment'])} N·m")
+    base = inputs.get("base")
+    if base:
+        lines.append(f"floating base {base['frame']}: pose {_fact(base['pose'][:3])} m, "
+                     f"quaternion {_fact(base['pose'][3:])}" + (
+                         f"; twist {_fact(base['twist'])}" if any(base["twist"]) else "") + (
+                         f"; acceleration {_fact(base['acceleration'])}"
+                         if any(base["acceleration"]) else ""))
+    if inputs.get("contacts"):
+        lines.append(f"contacts: {', '.join(inputs['contacts'])}")
     versions = inputs.get("versions")
     if versions:
         lines.append(", ".join(f"{name} {version}" for name, version in versions.items()))
     return lines
 
 
+def _base_line(base: dict[str, Any], weight: float) -> str:
+    """A floating base's wrench or acceleration, with units (noise beside the weight: 0)."""
+    where = f"base {base['frame']} (world axes, at its origin)"
+    if base.get("wrench") is not None:
+        f, m = base["wrench"][:3], base["wrench"][3:]
+        return (f"{where}: the environment must apply force {_fact(f, weight)} N, moment "
+                f"{_fact(m, weight)} N·m")
+    a = base.get("acceleration") or [0.0] * 6
+    return f"{where}: acceleration {_fact(a[:3])} m/s², angular {_fact(a[3:])} rad/s²"
+
+
+def _contact_line(contact: dict[str, Any], scale: float) -> str:
+    """One contact's force (applied by the environment to the robot), with units."""
+    line = (f"contact {contact['frame']} ({contact['kind']}): force "
+            f"{_fact(contact['force'], scale)} N (world axes, on the robot)")
+    if contact.get("moment") is not None:
+        line += f", moment {_fact(contact['moment'], scale)} N·m"
+    if "normal_force" in contact:
+        ratio = contact["friction_ratio"]
+        line += (f"; normal {format_number(contact['normal_force'], scale)} N, friction ratio "
+                 + ("∞ (it pulls)" if ratio is None else format_number(ratio, 1.0)))
+    if contact.get("cop") is not None:
+        line += f"; centre of pressure {_fact(contact['cop'])} m in its frame"
+    return line
+
+
 def info_lines(result: Result) -> list[str]:
-    """The result's facts as 'key: value' lines (the wrench's is in the inputs)."""
-    skip = {"wrench", "limits_exceeded"}
-    return [f"{key.replace('_', ' ')}: {_fact(value)}" for key, value in result.info.items()
-            if key not in skip and value is not None]
+    """The result's facts as lines (the wrench's is in the inputs), with units."""
+    lines = []
+    gravity = float(np.linalg.norm(result.inputs.get("gravity") or [0.0]))
+    weight = float(result.info.get("total_mass") or 0.0) * max(gravity, 1.0)
+    for key, value in result.info.items():
+        if key in ("wrench", "limits_exceeded") or value is None:
+            continue
+        if key == "base":
+            lines.append(_base_line(value, weight))
+        elif key == "contacts":
+            lines += [_contact_line(contact, weight) for contact in value]
+        elif key == "total_mass":
+            lines.append(f"total mass: {format_number(value)} kg")
+        elif key == "com":
+            lines.append(f"centre of mass: {_fact(value)} m (world)")
+        else:
+            lines.append(f"{key.replace('_', ' ')}: {_fact(value)}")
+    return lines
 
 
 def footer(result: Result) -> list[str]:

@@ -1,0 +1,130 @@
+"""A floating base: its pose, twist and acceleration, and the wrench on it, in world axes.
+
+Pinocchio's free-flyer stores the pose as x y z and a quaternion (x y z w), and the twist
+v = [Rᵀ ṗ, ω_local] in the base's own axes; robodyn's inputs and outputs are in world
+axes, at the base origin. Conversions (measured against finite differences):
+
+    v_lin = Rᵀ ṗ                 v_ang = Rᵀ ω
+    a_lin = Rᵀ p̈ − v_ang × v_lin  a_ang = Rᵀ ω̇
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.errors import InputError
+from robodyn.model import IDENTITY_POSE, RobotModel
+
+
+@dataclass(frozen=True)
+class BaseState:
+    """The state of a floating base, world axes, at its origin.
+
+    Attributes:
+        pose: x y z [m] and a unit quaternion qx qy qz qw.
+        twist: linear velocity [m/s] and angular velocity [rad/s].
+        acceleration: linear [m/s²] and angular [rad/s²].
+    """
+
+    pose: np.ndarray
+    twist: np.ndarray
+    acceleration: np.ndarray
+
+    @staticmethod
+    def at_rest(pose: np.ndarray | None = None) -> BaseState:
+        """A base at rest, at `pose` (default the origin, unrotated)."""
+        return BaseState(np.asarray(IDENTITY_POSE if pose is None else pose, dtype=float),
+                         np.zeros(6), np.zeros(6))
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """The base's orientation in the world, a 3×3 rotation."""
+        return rotation(self.pose)
+
+
+def rotation(pose: np.ndarray) -> np.ndarray:
+    """The rotation of a pose's quaternion (x y z w)."""
+    x, y, z, w = pose[3:7] / np.linalg.norm(pose[3:7])
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def pose_from(values: np.ndarray, what: str = "--base-pose") -> np.ndarray:
+    """A pose from 6 values (x y z roll pitch yaw, R = Rz(yaw) Ry(pitch) Rx(roll)) or 7
+    (x y z qx qy qz qw).
+
+    Raises:
+        InputError: another count, or a quaternion that is far from unit length.
+    """
+    values = np.asarray(values, dtype=float)
+    if values.size == 6:
+        roll, pitch, yaw = values[3:]
+        cr, sr, cp, sp = np.cos(roll / 2), np.sin(roll / 2), np.cos(pitch / 2), np.sin(pitch / 2)
+        cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
+        quaternion = np.array([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+                               cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy])
+        return np.concatenate([values[:3], quaternion])
+    if values.size == 7:
+        norm = float(np.linalg.norm(values[3:]))
+        if not 0.9 < norm < 1.1:
+            raise InputError(f"{what}: the quaternion ({', '.join(f'{v:g}' for v in values[3:])})"
+                             f" has length {norm:g}, not 1", "give qx qy qz qw of a rotation")
+        return np.concatenate([values[:3], values[3:] / norm])
+    raise InputError(f"{what}: expected 6 values (x y z roll pitch yaw) or 7 (x y z qx qy qz qw)"
+                     f", got {values.size}")
+
+
+def local_velocity(state: BaseState) -> np.ndarray:
+    """Pinocchio's free-flyer velocity [Rᵀ ṗ, Rᵀ ω] of a world-axes twist."""
+    R = state.rotation
+    return np.concatenate([R.T @ state.twist[:3], R.T @ state.twist[3:]])
+
+
+def local_acceleration(state: BaseState) -> np.ndarray:
+    """Pinocchio's free-flyer acceleration of world-axes p̈ and ω̇ (see the module)."""
+    R = state.rotation
+    velocity = local_velocity(state)
+    return np.concatenate([R.T @ state.acceleration[:3] - np.cross(velocity[3:], velocity[:3]),
+                           R.T @ state.acceleration[3:]])
+
+
+def world_acceleration(state: BaseState, local: np.ndarray) -> np.ndarray:
+    """World-axes p̈ and ω̇ of a free-flyer acceleration (the inverse of the above)."""
+    R = state.rotation
+    velocity = local_velocity(state)
+    return np.concatenate([R @ (local[:3] + np.cross(velocity[3:], velocity[:3])),
+                           R @ local[3:]])
+
+
+def world_wrench(state: BaseState, local: np.ndarray) -> np.ndarray:
+    """A generalized force on the free-flyer (base axes, about its origin) in world axes."""
+    R = state.rotation
+    return np.concatenate([R @ local[:3], R @ local[3:6]])
+
+
+def full_velocity(robot: RobotModel, state: BaseState | None, joints: np.ndarray) -> np.ndarray:
+    """Pinocchio's v of the user's joint velocities and the base's twist."""
+    v = robot.expand(joints)
+    if robot.floating and state is not None:
+        v[:6] = local_velocity(state)
+    return v
+
+
+def full_acceleration(robot: RobotModel, state: BaseState | None,
+                      joints: np.ndarray) -> np.ndarray:
+    """Pinocchio's a of the user's joint accelerations and the base's acceleration."""
+    a = robot.expand(joints)
+    if robot.floating and state is not None:
+        a[:6] = local_acceleration(state)
+    return a
+
+
+def configuration(robot: RobotModel, positions: np.ndarray,
+                  state: BaseState | None) -> np.ndarray:
+    """Pinocchio's q of the user's joint positions and the base's pose."""
+    return robot.configuration(positions, None if state is None else state.pose)
