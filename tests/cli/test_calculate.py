@@ -352,17 +352,14 @@ def test_help_imports_no_heavy_module():
     assert out.strip().splitlines()[-1] == "[]"
 
 
-def test_one_off_calculation_skips_yourdfpy_and_pint_when_cached():
-    """A repeated one-off calculation with plain numbers imports neither yourdfpy nor pint."""
-    code = ("import sys; from robodyn.cli import cli\n"
-            "for _ in range(2):\n"
-            "    try:\n        cli(['gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', 'json'])\n"
-            "    except SystemExit:\n        pass\n"
-            "    if _ == 0:\n"
-            "        [sys.modules.pop(m) for m in list(sys.modules) if m.split('.')[0] in "
-            "('yourdfpy', 'pint', 'trimesh')]\n"
-            "print(sorted({'yourdfpy', 'pint', 'trimesh'} & {m.split('.')[0] for m in "
-            "sys.modules}))")
+@pytest.mark.parametrize("fmt", ["json", "table"])
+def test_one_off_calculation_imports_nothing_heavy(fmt):
+    """A plain-SI gravity run imports none of yourdfpy, trimesh, scipy, pint, rich, pyarrow."""
+    code = ("import sys; from robodyn.cli import main\n"
+            f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', '{fmt}']\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "heavy = {'yourdfpy', 'trimesh', 'scipy', 'pint', 'rich', 'pyarrow', 'matplotlib'}\n"
+            "print(sorted(heavy & {m.split('.')[0] for m in sys.modules}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"

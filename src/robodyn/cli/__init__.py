@@ -79,7 +79,13 @@ def cli(ctx: click.Context, debug: bool) -> None:
 
 
 def main() -> None:
-    """The console script's entry point."""
+    """The console script's entry point.
+
+    BLAS runs on one thread unless the user says otherwise: robodyn's matrices are small
+    (≤ 150 joints), where OpenBLAS's pool costs ~65 ms to start and makes eigh 12–37×
+    slower on two shared cores; Pinocchio's own pool does the batch work.
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         cli(prog_name="robodyn")
     except KeyboardInterrupt:  # raised outside a command (while click parses)

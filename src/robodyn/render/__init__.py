@@ -4,13 +4,15 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from importlib import import_module
+from typing import TYPE_CHECKING
 
-from robodyn.findings import CheckReport
-from robodyn.results import Result
+if TYPE_CHECKING:
+    from robodyn.findings import CheckReport
+    from robodyn.results import Result
 
 #: Format name -> "module:function" of the renderer of a calculation result.
 CALCULATION_FORMATS = {
-    "table": "robodyn.render.text:render_table",
+    "table": "robodyn.render.table:render_table",
     "json": "robodyn.render.json:render_json",
     "csv": "robodyn.render.csv:render_csv",
     "md": "robodyn.render.markdown:render_markdown",

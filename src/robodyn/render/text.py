@@ -1,4 +1,4 @@
-"""Terminal output with rich: tables, and a progress bar for long runs.
+"""Terminal output with rich: check's coloured findings, and a progress bar for long runs.
 
 The only module that imports rich.
 """
@@ -13,8 +13,6 @@ from typing import Any
 
 from robodyn.checks.rules import RULES
 from robodyn.findings import CheckReport
-from robodyn.render.layout import cells, footer, headings, matrix_rows
-from robodyn.results import Result
 
 
 def _console(file: io.StringIO) -> Any:
@@ -25,33 +23,6 @@ def _console(file: io.StringIO) -> Any:
     terminal = sys.stdout.isatty()
     return Console(file=file, width=None if terminal else 10_000, force_terminal=terminal,
                    highlight=False, markup=False, soft_wrap=not terminal)
-
-
-def render_table(result: Result) -> str:
-    """The result as a rich table with units in the headings, then facts and notes."""
-    from rich.table import Table
-
-    buffer = io.StringIO()
-    console = _console(buffer)
-    console.print(f"robodyn {result.command}: {result.robot}", style="bold", markup=False)
-    table = Table()
-    for index, title in enumerate(headings(result)):
-        table.add_column(title, justify="left" if index == 0 else "right")
-    for row in cells(result):
-        table.add_row(*row)
-    console.print(table)
-    for _, (title, matrix) in result.matrices.items():
-        size = len(matrix)
-        grid = Table(title=title, title_justify="left")
-        grid.add_column("")
-        for name in result.joints[:size]:
-            grid.add_column(name, justify="right")
-        for row in matrix_rows(result.joints[:size], matrix):
-            grid.add_row(*row)
-        console.print(grid)
-    for line in footer(result):
-        console.print(line, markup=False, soft_wrap=True)
-    return buffer.getvalue()
 
 
 @contextlib.contextmanager
