@@ -1,7 +1,8 @@
-"""Helpers shared by the benchmark scripts: the corpus, and timing whole processes."""
+"""Helpers shared by the benchmark scripts: the corpus, timing whole processes, memory."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import statistics
 import subprocess
@@ -29,15 +30,31 @@ def robodyn_executable() -> str:
     return found
 
 
+def run_process(argv: list[str], env: dict | None = None) -> tuple[float, float]:
+    """Wall-clock seconds and peak resident memory [MB] of one run (which must succeed)."""
+    start = time.perf_counter()
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, env=env)
+    _, status, usage = os.wait4(process.pid, 0)
+    elapsed = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) not in (0, 1):
+        sys.exit(f"benchmark command failed: {' '.join(argv)}")
+    return elapsed, usage.ru_maxrss / 1024
+
+
 def time_process(argv: list[str], repeats: int, env: dict | None = None) -> list[float]:
-    """Wall-clock seconds of `repeats` runs of a command (which must succeed)."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, env=env)
-        times.append(time.perf_counter() - start)
-    return times
+    """Wall-clock seconds of `repeats` runs of a command."""
+    return [run_process(argv, env)[0] for _ in range(repeats)]
 
 
 def median(values: list[float]) -> float:
     return statistics.median(values)
+
+
+def interleaved(commands: dict[str, list[str]], repeats: int,
+                env: dict | None = None) -> dict[str, list[tuple[float, float]]]:
+    """Each command run `repeats` times, interleaved (so load affects all alike)."""
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
+    for _ in range(repeats):
+        for name, argv in commands.items():
+            runs[name].append(run_process(argv, env))
+    return runs

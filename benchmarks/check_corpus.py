@@ -1,10 +1,11 @@
-"""Checking a folder of URDFs: `robodyn check` on the example-robot-data corpus.
+"""Checking URDFs: `robodyn check` on the whole example-robot-data corpus, and on the
+largest robot (tiago_dual, 101 joints), against a hand-written script.
 
-Times one `robodyn check <corpus> --format json` invocation (goal: under a minute on
-this machine) against a bare Pinocchio script that builds every model and factors its
-mass matrix at the same number of sampled configurations, both as fresh processes in
-this one run, and prints the ratio. robodyn does far more (36 rules, an RK4
-simulation per robot); the ratio says what that costs.
+The script does the core diagnostics by hand, per robot: build the model, then at 16
+random configurations CRBA + eigvalsh + the Coriolis matrix + RNEA, then a 1000-step RK4
+simulation of ABA from rest. robodyn runs every rule (about 40) on top. Both are fresh
+processes, interleaved, in this one invocation; goal: within 1.5x on the corpus, and
+tiago_dual in under 0.5 s (16 samples) and 4 s (256 samples).
 
     python benchmarks/check_corpus.py [--repeats 3]
 """
@@ -12,37 +13,50 @@ simulation per robot); the ratio says what that costs.
 from __future__ import annotations
 
 import argparse
-import os
-import shutil
 import sys
-import tempfile
 from pathlib import Path
 
-from _common import corpus_dir, median, robodyn_executable, time_process
+from _common import corpus_dir, interleaved, median, robodyn_executable
 
-BARE = """
+SCRIPT = """
 import sys
 from pathlib import Path
 import numpy as np
 import pinocchio as pin
-failed = 0
-for path in sorted(Path(sys.argv[1]).rglob("*.urdf")):
+paths = [Path(p) for p in sys.argv[1:]]
+paths = [q for p in paths for q in (sorted(p.rglob("*.urdf")) if p.is_dir() else [p])]
+for path in paths:
     try:
-        model = pin.buildModelFromXML(path.read_text(), True)
+        model = pin.buildModelFromXML(path.read_text())
     except Exception:
-        failed += 1
+        continue
+    if model.nv == 0:
         continue
     data = model.createData()
     rng = np.random.default_rng(0)
+    low = np.where(np.isfinite(model.lowerPositionLimit), model.lowerPositionLimit, -np.pi)
+    high = np.where(np.isfinite(model.upperPositionLimit), model.upperPositionLimit, np.pi)
     for _ in range(16):
-        q = pin.randomConfiguration(model) if np.isfinite(
-            model.upperPositionLimit).all() else pin.neutral(model)
+        q = pin.neutral(model)
+        v, a = rng.uniform(-1, 1, (2, model.nv))
         M = pin.crba(model, data, q)
-        try:
-            np.linalg.cholesky(np.triu(M) + np.triu(M, 1).T)
-        except np.linalg.LinAlgError:
-            pass
-print(failed)
+        np.linalg.eigvalsh(np.triu(M) + np.triu(M, 1).T)
+        pin.computeCoriolisMatrix(model, data, q, v)
+        pin.rnea(model, data, q, v, a)
+    q, v, tau, dt = pin.neutral(model), np.zeros(model.nv), np.zeros(model.nv), 1e-3
+    def f(q, v):
+        return pin.aba(model, data, q, v, tau)
+    for _ in range(1000):
+        k1v, k1a = v, f(q, v)
+        k2v = v + 0.5 * dt * k1a
+        k2a = f(pin.integrate(model, q, 0.5 * dt * k1v), k2v)
+        k3v = v + 0.5 * dt * k2a
+        k3a = f(pin.integrate(model, q, 0.5 * dt * k2v), k3v)
+        k4v = v + dt * k3a
+        k4a = f(pin.integrate(model, q, dt * k3v), k4v)
+        q = pin.integrate(model, q, dt * (k1v + 2 * k2v + 2 * k3v + k4v) / 6)
+        v = v + dt * (k1a + 2 * k2a + 2 * k3a + k4a) / 6
+        pin.computeKineticEnergy(model, data, q, v) + pin.computePotentialEnergy(model, data, q)
 """
 
 
@@ -51,22 +65,28 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     corpus = str(corpus_dir())
+    tiago = str(corpus_dir() / "tiago_description" / "robots" / "tiago_dual.urdf")
     robodyn = robodyn_executable()
-    cache = tempfile.mkdtemp(prefix="robodyn-bench-")
-    env = {**os.environ, "ROBODYN_CACHE_DIR": cache}
-    command = [robodyn, "check", corpus, "--format", "json", "--fail-on", "never"]
-    cold = time_process(command, 1, env)[0]
-    ours, bare = [], []
-    for _ in range(args.repeats):
-        ours += time_process(command, 1, env)
-        bare += time_process([sys.executable, "-c", BARE, corpus], 1)
-    shutil.rmtree(cache, ignore_errors=True)
+    check = [robodyn, "check", "--format", "json", "--fail-on", "never"]
+    runs = interleaved({
+        "script": [sys.executable, "-c", SCRIPT, corpus],
+        "robodyn": [*check, corpus],
+        "robodyn -j 1": [*check, "--jobs", "1", corpus],
+        "tiago 16": [*check, tiago],
+        "tiago 256": [*check, "--samples", "256", tiago],
+    }, args.repeats)
+    script = median([t for t, _ in runs["script"]])
     count = len(list(Path(corpus).rglob("*.urdf")))
     print(f"{count} URDFs of example-robot-data")
-    print(f"bare Pinocchio build + 16 x crba/Cholesky  median {median(bare):6.2f} s")
-    print(f"robodyn check, every rule (cached parse)   median {median(ours):6.2f} s   "
-          f"ratio {median(ours) / median(bare):.1f}x")
-    print(f"robodyn check, first run (parsing all)            {cold:6.2f} s")
+    print(f"hand-written core diagnostics    median {script:6.2f} s")
+    for name in ("robodyn", "robodyn -j 1"):
+        ours = median([t for t, _ in runs[name]])
+        title = f"{name} check, every rule"
+        print(f"{title:32s} median {ours:6.2f} s   ratio {ours / script:.2f}x")
+    for name, goal in (("tiago 16", 0.5), ("tiago 256", 4.0)):
+        ours = median([t for t, _ in runs[name]])
+        print(f"check tiago_dual, {name.split()[1]:>3} samples    median {ours:6.2f} s   "
+              f"(goal {goal:g} s)")
 
 
 if __name__ == "__main__":
