@@ -103,3 +103,12 @@ def test_the_completion_scripts_are_printed(kind, marker):
     result = CliRunner().invoke(cli, [], prog_name="robodyn",
                                 env={"_ROBODYN_COMPLETE": f"{kind}_source"})
     assert result.exit_code == 0 and marker in result.stdout
+
+
+def test_contact_frames_then_their_kind():
+    """--contact completes the frames, then :point and :6d after a colon (bash too)."""
+    assert "FL_foot" in completions("gravity", "quadruped", "--contact", incomplete="FL_f")
+    assert completions("check", "quadruped", "--contact", incomplete="FL_foot:") == [
+        "FL_foot:point", "FL_foot:6d"]
+    words = ["robodyn", "gravity", "quadruped", "--contact", "FL_foot", ":", "6"]
+    assert shell("bash", words, 6).split() == ["plain,6d"]

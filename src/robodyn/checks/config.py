@@ -45,6 +45,9 @@ KEYS: dict[str, tuple[str, type]] = {
     "lock": ("lock", list),
     "per-file-ignores": ("per_file_ignores", dict),
     "jobs": ("jobs", int),
+    "base": ("base", str),
+    "contacts": ("contacts", list),
+    "friction-coefficient": ("friction_coefficient", float),
 }
 
 
@@ -157,8 +160,9 @@ def option_fields(settings: dict[str, Any]) -> tuple[dict[str, Any], str | None]
     for name in ("select", "ignore"):
         if name in fields:
             fields[name] = frozenset(fields[name])
-    if "lock" in fields:
-        fields["lock"] = tuple(fields["lock"])
+    for name in ("lock", "contacts"):
+        if name in fields:
+            fields[name] = tuple(fields[name])
     return fields, fail_on
 
 

@@ -21,14 +21,16 @@ from click.shell_completion import (
 )
 
 _NAMED = re.compile(r"([^\s,=\[\]]+)\s*=")
+_BREAKS = ("=", ":")  # of bash's COMP_WORDBREAKS, the ones robodyn's values contain
 
 
 class EqualsAwareBash(BashComplete):
-    """Bash completion that reads `elbow=0.5,sh` as one word, as the other shells do.
+    """Bash completion that reads `elbow=0.5,sh` and `foot:po` as one word each, as the
+    other shells do.
 
-    Bash breaks words at "=" (COMP_WORDBREAKS), so it hands click `elbow`, `=`,
+    Bash breaks words at "=" and ":" (COMP_WORDBREAKS), so it hands click `elbow`, `=`,
     `0.5,sh`; this glues them back for click and answers with the part after the last
-    "=", which is the word bash replaces.
+    break, which is the word bash replaces.
     """
 
     def get_completion_args(self) -> tuple[list[str], str]:
@@ -37,7 +39,7 @@ class EqualsAwareBash(BashComplete):
         merged: list[str] = []
         position, typed = len(words), 0
         for index, word in enumerate(words):
-            if merged and (word == "=" or words[index - 1] == "="):
+            if merged and (word in _BREAKS or words[index - 1] in _BREAKS):
                 typed = len(merged[-1])
                 merged[-1] += word
             else:
@@ -87,6 +89,16 @@ def complete_frame(ctx: click.Context, param: click.Parameter,
         joint.name for joint in description.joints]
     return [CompletionItem(name) for name in dict.fromkeys(names)
             if name.startswith(incomplete)]
+
+
+def complete_contact(ctx: click.Context, param: click.Parameter,
+                     incomplete: str) -> list[CompletionItem]:
+    """FRAME[:point|:6d]: the frames that match, then the contact kinds after a colon."""
+    frame, colon, kind = incomplete.partition(":")
+    if not colon:
+        return complete_frame(ctx, param, incomplete)
+    return [CompletionItem(f"{frame}:{name}") for name in ("point", "6d")
+            if name.startswith(kind)]
 
 
 def complete_joint(ctx: click.Context, param: click.Parameter,
