@@ -11,17 +11,20 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
+from robodyn.checks.floating import check_floating
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
+from robodyn.description import Description
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, Finding
 
-FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
-    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
+    check_inertia, check_plausibility, check_geometry)
+FAMILIES = (*LINK_FAMILIES, check_dynamics, check_floating, check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
@@ -60,6 +63,24 @@ def check_paths(paths: list[str], options: CheckOptions,
 def check_file(path: str, options: CheckOptions) -> list[Finding]:
     """All findings for one file, filtered by the options and inline suppressions."""
     findings, suppressed = _raw_findings(path, options)
+    return _kept(findings, suppressed, path, options)
+
+
+def check_links(description: Description, options: CheckOptions) -> list[Finding]:
+    """The findings of the link rules (inertia, units, geometry) on a loaded description,
+    filtered and suppressed as `check_file` does; no model is built, no dynamics run.
+
+    `robodyn fix` plans from these and re-checks its corrected text with them.
+    """
+    target = Target(description.path, description, None, options)
+    with np.errstate(all="ignore"):
+        findings = [f for family in LINK_FAMILIES for f in family(target)]
+    suppressed = _suppressions(description.text, description.path)
+    return _kept(findings, suppressed, description.path, options)
+
+
+def _kept(findings: list[Finding], suppressed: dict[str | None, set[str]], path: str,
+          options: CheckOptions) -> list[Finding]:
     chosen = [f for f in findings if _selected(f, path, options)]
     return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
 
@@ -86,7 +107,8 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     try:
         # Every joint independent: Pinocchio's energy algorithms refuse mimic joints, and
         # each mimic joint's own body is then checked too.
-        target.robot = build_model(description, gravity=options.gravity, mimic=False)
+        target.robot = build_model(description, gravity=options.gravity, mimic=False,
+                                   base=options.base)
     except ModelError as exc:
         findings.append(_model_finding(target, exc))
     except RobodynError as exc:

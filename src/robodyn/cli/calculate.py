@@ -9,6 +9,7 @@ import click
 from robodyn.cli import cli
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
+    body_options,
     command_options,
     load_options,
     output_options,
@@ -33,9 +34,54 @@ def load_robot(options: dict[str, Any]) -> Any:
                  payload=options.get("payload"), payload_frame=options.get("payload_frame"),
                  payload_com=options.get("payload_com"),
                  payload_inertia=options.get("payload_inertia"), rotors=options.get("rotors"),
-                 friction=not options.get("no_friction", False))
+                 friction=not options.get("no_friction", False),
+                 base=options.get("base") or "fixed")
     tell(robot.notes)
     return robot
+
+
+def posture(robot: Any, options: dict[str, Any]) -> tuple[Any, Any]:
+    """--q and --base-pose, over an SRDF --stance when one is given."""
+    from robodyn.inputs.stance import read_stance
+    from robodyn.inputs.vectors import parse_items
+
+    q, pose = options.get("q"), options.get("base_pose")
+    if options.get("stance") and not options.get("srdf"):
+        raise click.UsageError("--stance needs --srdf FILE")
+    if not options.get("srdf"):
+        if q is None:
+            raise click.UsageError("--q is required")
+        return q, pose
+    stance = read_stance(options["srdf"], options.get("stance"))
+    values = {name: value for name, value in stance.joints.items() if name in robot.joints}
+    ignored = sorted(set(stance.joints) - set(robot.joints))
+    if ignored:
+        warn(f"stance '{stance.name}': {len(ignored)} joints are not the robot's own and are "
+             f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})")
+    if q is not None:
+        items = parse_items(q, "--q")
+        if all(item.name for item in items):
+            given = robot.values(q, "q", "--q")
+            for item in items:
+                values[str(item.name)] = float(given[robot.joints.index(item.name)])
+        else:
+            values = robot.values(q, "q", "--q")  # positional: the stance is replaced
+    if pose is None and stance.base is not None and robot.model.floating:
+        pose = stance.base
+    return values, pose
+
+
+def _body(options: dict[str, Any], *names: str) -> dict[str, Any]:
+    """The floating-base and contact arguments of the API call, from the options."""
+    arguments = {"base_pose": options.get("base_pose")}
+    for name in names:
+        if name == "contacts":
+            arguments["contacts"] = list(options.get("contacts") or ()) or None
+        elif name == "friction_coefficient":
+            arguments[name] = options.get(name, 0.5)
+        else:
+            arguments[name] = options.get(name)
+    return arguments
 
 
 def inputs_of(options: dict[str, Any]) -> list[str]:
@@ -97,12 +143,15 @@ def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> d
     effort ("measured" τ, or "tau" to apply); an explicit --qd or --tau wins over the
     state's, and --q with --state is a usage error.
     """
-    values = {name: options.get(name) for name in ("q", "qd", "qdd", "tau")}
+    values = {name: options.get(name) for name in ("q", "qd", "qdd", "tau", "base_pose")}
     if not options.get("state"):
-        _require(options, "q")
+        if "srdf" in options:  # the commands that take an SRDF stance
+            values["q"], values["base_pose"] = posture(robot, options)
+        _require(values, "q")
         return values
-    if options.get("q"):
-        raise click.UsageError("--q and --state both give q: use one")
+    for name in ("q", "srdf", "stance"):
+        if options.get(name):
+            raise click.UsageError(f"--{name} and --state both give q: use one")
     if options["state"] == "-":
         refuse_a_terminal("--state -")
     state = robot.read_state(options["state"])
@@ -139,6 +188,7 @@ def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> d
               help="With --trajectory: write the summary to FILE (format from its suffix).")
 @click.option("--fail-on-limits", is_flag=True,
               help="With --trajectory: exit 1 when a torque or speed exceeds its URDF limit.")
+@body_options(twist=True, acceleration=True)
 @output_options
 @command_options
 def inverse(options: dict[str, Any]) -> None:
@@ -171,7 +221,10 @@ def inverse(options: dict[str, Any]) -> None:
     values = joint_state(options, robot, ("qd", "qdd", "measured"))
     result = robot.inverse(values["q"], values["qd"], values["qdd"],
                            **_wrench_arguments(options), terms=options["terms"],
-                           matrices=options["matrices"], measured=values.get("measured"))
+                           matrices=options["matrices"], measured=values.get("measured"),
+                           **{**_body(options, "base_twist", "base_acc", "contacts",
+                                      "friction_coefficient"),
+                              "base_pose": values["base_pose"]})
     result.notes += values.get("notes", [])
     render(result, options)
 
@@ -188,6 +241,7 @@ def inverse(options: dict[str, Any]) -> None:
 @click.option("--gravity-torque", metavar="VECTOR", help="With --mass-matrix: g(q).")
 @click.option("--external-torque", metavar="VECTOR",
               help="With --mass-matrix: τ_ext = Jᵀ F_ext (default 0).")
+@body_options(twist=True)
 @output_options
 @command_options
 def forward(options: dict[str, Any]) -> None:
@@ -216,7 +270,9 @@ def forward(options: dict[str, Any]) -> None:
     values = joint_state(options, robot, ("qd", "tau"))
     _require(values, "tau")
     result = robot.forward(values["q"], values["qd"], values["tau"],
-                           **_wrench_arguments(options))
+                           **_wrench_arguments(options),
+                           **{**_body(options, "base_twist", "contacts"),
+                              "base_pose": values["base_pose"]})
     result.notes += values.get("notes", [])
     render(result, options)
 
@@ -242,6 +298,7 @@ def _forward_by_hand(options: dict[str, Any]) -> None:
 @state_option
 @load_options
 @wrench_options(frame_required=False)
+@body_options()
 @output_options
 @command_options
 def gravity(options: dict[str, Any]) -> None:
@@ -254,11 +311,16 @@ def gravity(options: dict[str, Any]) -> None:
     Examples:
       robodyn gravity ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --payload "5 kg"
       ros2 topic echo --once /joint_states | robodyn gravity my_robot.urdf --state -
+
+    A legged robot standing on its feet: --base floating --contact FOOT… (one per foot;
+    FRAME:6d for a flat sole); the contact forces and the torques that hold it.
     """
     robot = load_robot(options)
     values = joint_state(options, robot, ("measured",))
     result = robot.gravity(values["q"], **_wrench_arguments(options),
-                           measured=values.get("measured"))
+                           measured=values.get("measured"),
+                           **{**_body(options, "contacts", "friction_coefficient"),
+                              "base_pose": values["base_pose"]})
     result.notes += values.get("notes", [])
     render(result, options)
 

@@ -9,6 +9,12 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
+from robodyn.cli.completion import (
+    complete_contact,
+    complete_frame,
+    complete_joint,
+    complete_robot,
+)
 from robodyn.cli.options import command_options
 from robodyn.cli.output import emit, resolve_format
 
@@ -16,7 +22,8 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 
 
 @cli.command()
-@click.argument("robots", nargs=-1, required=True, metavar="ROBOT...")
+@click.argument("robots", nargs=-1, required=True, metavar="ROBOT...",
+                shell_complete=complete_robot)
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
               help="Report format (default: from --output's suffix, else text).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
@@ -34,11 +41,24 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 @click.option("--dt", type=click.FloatRange(min=1e-7, max=1.0), help="Its step [s] (0.001).")
 @click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
               help="Its length [s] (1).")
-@click.option("--lock", multiple=True, metavar="JOINT", help="Hold a joint in the simulation.")
+@click.option("--lock", multiple=True, metavar="JOINT", shell_complete=complete_joint,
+              help="Hold a joint in the simulation.")
 @click.option("--gravity", metavar="\"GX GY GZ\"", help="Gravity [m/s²] (0 0 -9.81).")
 @click.option("--payload", metavar="MASS", help="Assess a payload, e.g. \"5 kg\".")
-@click.option("--payload-frame", metavar="FRAME", help="Frame carrying the payload.")
+@click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
+              help="Frame carrying the payload.")
 @click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
+@click.option("--base", type=click.Choice(["fixed", "floating"]),
+              help="floating: judge the whole body, base included (nothing is welded).")
+@click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
+              shell_complete=complete_contact,
+              help="With --base floating: a frame the robot stands on; the stance's balance "
+                   "is judged (repeatable).")
+@click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
+              help="μ the stance's contacts are judged against (0.5).")
+@click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+              help="An SRDF whose --stance is the stance judged (default: joints at 0).")
+@click.option("--stance", metavar="NAME", help="A <group_state> of --srdf.")
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")
 @click.option("--config", "config_path", type=click.Path(dir_okay=False),
@@ -88,32 +108,40 @@ def _codes(values: tuple[str, ...], option: str) -> set[str]:
         raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
 
 
+def configured_settings(options: dict[str, Any]
+                        ) -> tuple[dict[str, Any], str | None, Path | None]:
+    """The [tool.robodyn] settings --config names or that are found upward (none with
+    --no-config), as CheckOptions fields; the fail-on they set; the file read."""
+    from robodyn.checks.config import find_pyproject, load_config, option_fields
+
+    if options["no_config"]:
+        return {}, None, None
+    found = (Path(options["config_path"]) if options["config_path"]
+             else find_pyproject(Path.cwd()))
+    if found is None:
+        return {}, None, None
+    return (*option_fields(load_config(found)), found)
+
+
 def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
     """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
     the configuration file used (or None)."""
     import os
 
-    from robodyn.checks.config import find_pyproject, load_config
     from robodyn.checks.options import CheckOptions
     from robodyn.errors import InputError
     from robodyn.inputs import units
     from robodyn.inputs.coerce import as_vector
     from robodyn.model import Payload
 
-    settings: dict[str, Any] = {}
-    found = None
-    if not options["no_config"]:
-        found = (Path(options["config_path"]) if options["config_path"]
-                 else find_pyproject(Path.cwd()))
-        if found is not None:
-            settings = load_config(found)
-    fail_on = options["fail_on"] or settings.pop("fail_on", "error")
-    settings.pop("fail_on", None)
-    if fail_on not in ("error", "warning", "never"):
-        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
-    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
+    settings, configured, found = configured_settings(options)
+    fail_on = options["fail_on"] or configured or "error"
+    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs", "base",
+                 "friction_coefficient", "srdf", "stance"):
         if options[name] is not None:
             settings[name] = options[name]
+    if options["contacts"]:
+        settings["contacts"] = list(options["contacts"])
     settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
     if options["select"]:
         settings["select"] = _codes(options["select"], "--select")
@@ -122,10 +150,6 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
                                                                         "--ignore")
     if options["lock"]:
         settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
-    if "density_min" in settings or "density_max" in settings:
-        low, high = CheckOptions().density_range
-        settings["density_range"] = (settings.pop("density_min", low),
-                                     settings.pop("density_max", high))
     if options["gravity"]:
         settings["gravity"] = tuple(as_vector(options["gravity"], units.ACCELERATION,
                                               "--gravity", 3))
@@ -138,8 +162,8 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
         settings["payload"] = Payload(float(mass), options["payload_frame"], com)
     elif options["payload_frame"] or options["payload_com"]:
         raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
-    for name in ("select", "ignore", "lock"):
+    for name in ("select", "ignore", "lock", "contacts"):
         if name in settings:
-            settings[name] = (tuple(settings[name]) if name == "lock"
+            settings[name] = (tuple(settings[name]) if name in ("lock", "contacts")
                               else frozenset(settings[name]))
     return CheckOptions(**settings), fail_on, found

@@ -26,9 +26,12 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
     from robodyn.render import calculation_renderer
 
-    clashing = [f"--{name}" for name in ("q", "qd", "qdd", "force", "moment", "frame",
-                                          "state") if options.get(name)]
+    clashing = [f"--{name.replace('_', '-')}" for name in (
+        "q", "qd", "qdd", "force", "moment", "frame", "state", "base_pose", "base_twist",
+        "base_acc", "srdf") if options.get(name)]
     clashing += [f"--{n}" for n in ("terms", "matrices") if options[n]]
+    clashing += ["--contact"] if options.get("contacts") else []
+    clashing += ["--base floating"] if options.get("base") == "floating" else []
     if clashing:
         raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
     output = options["output"]
