@@ -216,3 +216,23 @@ def test_nothing_is_written_into_a_bag_folder(tmp_path: Path) -> None:
                                       "--summary", str(folder / "metadata.yaml")])
     assert result.exit_code == 3 and "robodyn never writes over its inputs" in result.stderr
     assert (folder / "metadata.yaml").read_bytes() == before
+
+
+def test_a_joint_without_effort_is_not_compared(tmp_path: Path) -> None:
+    """A driver reporting no effort for one joint (NaN): that joint's comparison is null
+    in JSON and a note says so; the others are compared, prismatic ones in N·s/m."""
+    t = np.arange(300) / 250
+    scale = np.array([1, 2, 3, 4])
+    q = 0.3 * np.sin(t[:, None] * scale) + np.array([0, 0, 0.1, 0])
+    qd = 0.3 * scale * np.cos(t[:, None] * scale)
+    names = ["j1", "j2", "quill", "j4"]
+    messages = [Message(T0 + k * 4_000_000, T0 + k * 4_000_000, names, q[k], qd[k],
+                        [1.0 + 0.1 * qd[k, 0], np.nan, 2.0 + qd[k, 2], 3.0]) for k in range(300)]
+    path = str(write_messages(tmp_path / "scara.mcap", "mcap-file", messages))
+    data = json.loads(run("inverse", "scara", "--trajectory", path, "--format", "json").stdout)
+    assert data["measured"] == ["j1", "quill", "j4"]
+    assert data["residual_rms"][1] is None and data["friction_fit"][1]["viscous"] is None
+    assert data["residual_rms"][0] is not None
+    assert data["units"]["friction_fit"]["viscous"] == ["N*m*s/rad", "N*m*s/rad", "N*s/m",
+                                                        "N*m*s/rad"]
+    assert "no measured torque for j2: not compared" in data["notes"]

@@ -180,6 +180,9 @@ def describe_run(result: Result, run: Any, friction: bool) -> None:
     said += run.notes
     if run.measured:
         result.info["measured"] = list(run.measured)
+        unmeasured = [name for name in result.joints if name not in run.measured]
+        if unmeasured:
+            said.append(f"no measured torque for {', '.join(unmeasured)}: not compared")
         source = "the JointState efforts" if run.kind != "table" else "the tau_<joint> columns"
         model = "rigid-body τ + URDF friction" if friction else "rigid-body τ (no friction)"
         said.append(f"τ_meas: {source}; residual = τ_meas − τ_model ({model}); explained = "
