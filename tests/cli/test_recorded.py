@@ -236,3 +236,20 @@ def test_a_joint_without_effort_is_not_compared(tmp_path: Path) -> None:
     assert data["units"]["friction_fit"]["viscous"] == ["N*m*s/rad", "N*m*s/rad", "N*s/m",
                                                         "N*m*s/rad"]
     assert "no measured torque for j2: not compared" in data["notes"]
+
+
+def test_a_terminal_on_stdin_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
+    """--state - with stdin a terminal is a usage error, not a wait for typing."""
+    import sys
+
+    import click
+
+    from robodyn.cli.calculate import refuse_a_terminal
+
+    class Terminal:
+        def isatty(self) -> bool:
+            return True
+
+    monkeypatch.setattr(sys, "stdin", Terminal())
+    with pytest.raises(click.UsageError, match="standard input, which is a terminal"):
+        refuse_a_terminal("--state -")

@@ -320,3 +320,26 @@ def test_layouts_that_vary_use_the_fast_path_per_layout(tmp_path: Path) -> None:
         fast, slow = read_bag(path, NAMES, fast=True), read_bag(path, NAMES, fast=False)
         np.testing.assert_array_equal(fast.position, slow.position)
         np.testing.assert_array_equal(fast.position, q)
+
+
+def test_an_oversized_message_is_refused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A message larger than any joint state is refused, naming it."""
+    t = np.arange(5) * 1e-3
+    path = str(write_joint_state_bag(tmp_path / "b.mcap", "mcap-file", t, NAMES,
+                                     motion(t)[0]))
+    monkeypatch.setattr(bags, "MAX_MESSAGE_BYTES", 100)
+    with pytest.raises(InputError, match=r"/joint_states: message 1 has \d+ bytes, more than "
+                                         "the 100"):
+        read_bag(path, NAMES)
+
+
+def test_batches_by_bytes_change_nothing(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+                                         ) -> None:
+    """Batches cut by size give the arrays one batch gives."""
+    t = np.arange(300) * 1e-3
+    q, qd, _ = motion(t)
+    path = str(write_joint_state_bag(tmp_path / "b", "sqlite3", t, NAMES, q, qd))
+    monkeypatch.setattr(bags, "BATCH_BYTES", 5000)
+    got = read_bag(path, NAMES)
+    np.testing.assert_array_equal(got.position, q)
+    np.testing.assert_array_equal(got.velocity, qd)

@@ -151,3 +151,11 @@ def test_read_state_matches_the_robot_joints(tmp_path: Path) -> None:
     path.write_text('{"position": {"a": 1, "b": 2}, "velocity": {"a": 1}}')
     with pytest.raises(InputError, match="the velocity of some joints but not of b"):
         read_state(str(path), ["a", "b"])
+
+
+@pytest.mark.parametrize("text", ["[" * 100_000, '{"a":' * 50_000,
+                                  "".join(" " * i + "a:\n" for i in range(3000))])
+def test_deep_nesting_is_an_input_error(text: str) -> None:
+    """Hostile nesting is a one-line input error, not a crash."""
+    with pytest.raises(InputError, match="nested too deeply"):
+        parse_states(text)

@@ -8,10 +8,13 @@ The topic is `topic` or the bag's one sensor_msgs/msg/JointState topic. Its mess
 are read in batches of `BATCH` raw messages, each decoded at once into arrays of the
 robot's joints (the raw bytes are then dropped), and merged by time
 (`io.joint_states`). So a bag is held in memory as arrays of its JointState samples,
-not as bytes: at most `MAX_MESSAGES` messages (about 3 h at 500 Hz), whatever else
-(camera images …) the bag holds. Messages are decoded with typestores of robodyn's
-choosing (ROS 2 Humble for CDR, Noetic for ROS 1: JointState has the same layout in
-every distribution), so bags without message definitions read too.
+not as bytes: at most `MAX_MESSAGES` messages (about 3 h at 500 Hz) of at most
+`MAX_MESSAGE_BYTES` each, whatever else (camera images …) the bag holds.
+
+Messages are decoded with typestores of robodyn's choosing (ROS 2 Humble for CDR,
+Noetic for ROS 1: JointState has the same layout in every distribution), so bags without
+message definitions read too, and no message definition a bag carries is ever turned
+into code.
 """
 
 from __future__ import annotations
@@ -27,7 +30,9 @@ from robodyn.io.joint_states import JointStates, merge
 
 BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 MAX_MESSAGES = 5_000_000
-BATCH = 65_536
+MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
+BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
+BATCH_BYTES = 64 * 1024**2
 
 
 def is_bag(path: str) -> bool:
@@ -140,16 +145,21 @@ def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder
     groups: list = []
     receive: list[int] = []
     raws: list[bytes] = []
-    first = 0
+    first = size = 0
     for _, timestamp, raw in reader.messages(connections=connections):
         receive.append(timestamp)
         raws.append(raw)
+        size += len(raw)
         if len(receive) > MAX_MESSAGES:
             raise InputError(f"{path}: {topic} has more than {MAX_MESSAGES} messages",
                              "cut the bag into shorter runs")
-        if len(raws) == BATCH:
+        if len(raw) > MAX_MESSAGE_BYTES:
+            raise InputError(f"{path}: {topic}: message {len(receive)} has {len(raw)} bytes, "
+                             f"more than the {MAX_MESSAGE_BYTES} of any joint state robodyn "
+                             "reads")
+        if len(raws) == BATCH or size > BATCH_BYTES:
             groups += decoder.decode(raws, first, receive)
-            first, raws = first + len(raws), []
+            first, raws, size = first + len(raws), [], 0
     if raws:
         groups += decoder.decode(raws, first, receive)
     if not receive:

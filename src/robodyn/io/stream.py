@@ -28,6 +28,7 @@ from robodyn.errors import InputError, one_line
 from robodyn.io import echo
 
 MAX_BYTES = 512 * 1024**2
+FIRST_STATE_BYTES = 16 * 1024**2  # read at most this for the first state of a stream
 _LOST = re.compile(r"^A message was lost!!!\n(?:\t[^\n]*\n)*?\t[^\n]*---\n", re.MULTILINE)
 _SEPARATOR = re.compile(r"^---[ \t]*$", re.MULTILINE)
 _INFO_KEYS = {"source_timestamp", "received_timestamp"}
@@ -54,6 +55,14 @@ def parse_states(text: str, source: str = "standard input") -> list[State]:
     Raises:
         InputError: naming the source, the document (or JSON value) and the field.
     """
+    try:
+        return _parse(text, source)
+    except RecursionError:
+        raise InputError(f"{source}: the joint states are nested too deeply",
+                         "a joint state is a map of lists of numbers") from None
+
+
+def _parse(text: str, source: str) -> list[State]:
     stripped = text.lstrip()
     if not stripped:
         raise InputError(f"{source}: no joint states")
@@ -77,27 +86,63 @@ def parse_states(text: str, source: str = "standard input") -> list[State]:
 
 def read_first_state(stream: TextIO, source: str = "standard input") -> State:
     """The first joint state of a stream, reading no further than its end (so
-    `ros2 topic echo /joint_states | robodyn … --state -` takes one message and exits)."""
-    text, size = "", 0
+    `ros2 topic echo /joint_states | robodyn … --state -` takes one message and exits).
+
+    Each YAML document is parsed once, when its `---` arrives; a JSON value when its
+    brackets close. At most `FIRST_STATE_BYTES` are read.
+    """
+    lines: list[str] = []
+    size, depth, json = 0, 0, None
     for line in stream:
         size += len(line)
-        if size > MAX_BYTES:
-            raise InputError(f"{source}: more than {MAX_BYTES} bytes before a joint state")
-        text += line
-        if _complete(text):
-            try:
-                return parse_states(text, source)[0]
-            except InputError:
-                continue  # an info document or a notice only: read on
-    return parse_states(text, source)[0]
+        if size > FIRST_STATE_BYTES:
+            raise InputError(f"{source}: more than {FIRST_STATE_BYTES} bytes before a joint "
+                             "state")
+        lines.append(line)
+        if json is None and line.strip():
+            json = line.lstrip()[0] in "[{"
+        if json:
+            depth = _depth(line, depth)
+            if depth <= 0 and _is_json("".join(lines).lstrip()):
+                return parse_states("".join(lines), source)[0]
+        elif _SEPARATOR.match(line.rstrip("\n")) or line.rstrip().endswith("---"):
+            states = _states("".join(lines), source)
+            if states:
+                return states[0]
+            lines = []  # a message-info document or a lost-message notice
+    return parse_states("".join(lines), source)[0]
 
 
-def _complete(text: str) -> bool:
-    """Whether the text so far ends a JSON value or a YAML document."""
-    stripped = text.lstrip()
-    if stripped[:1] in ("[", "{") and _is_json(stripped):
-        return True
-    return bool(_SEPARATOR.search(text)) and bool(text.strip("-\n \t"))
+def _depth(line: str, depth: int) -> int:
+    """The bracket depth after a line of JSON (brackets inside strings skipped)."""
+    quoted = escaped = False
+    for char in line:
+        if quoted:
+            if escaped:
+                escaped = False
+            elif char == "\\":
+                escaped = True
+            elif char == '"':
+                quoted = False
+        elif char == '"':
+            quoted = True
+        elif char in "[{":
+            depth += 1
+        elif char in "]}":
+            depth -= 1
+    return depth
+
+
+def _states(text: str, source: str) -> list[State]:
+    """The states of a text; none (not an error) when it holds only skipped documents."""
+    if not text.replace("-", "").strip():
+        return []
+    try:
+        return parse_states(text, source)
+    except InputError as exc:
+        if exc.message == f"{source}: no joint states":
+            return []
+        raise
 
 
 def _is_json(text: str) -> bool:
