@@ -257,3 +257,18 @@ def _small_blocks(reader):
         return pacsv.open_csv(path, read_options=pacsv.ReadOptions(block_size=4096),
                               convert_options=pacsv.ConvertOptions(column_types=types))
     return make
+
+
+def test_measured_torque_columns_take_units_and_name_a_wrong_one(tmp_path, pendulum):
+    """tau_<joint> is a measured torque: [N*mm] converts, [deg] is an error naming it."""
+    path = write_csv(tmp_path / "tau.csv", ["t", "q_pivot", "tau_pivot [N*mm]"],
+                     [[0, 0, 1000], [1, 1, 2000], [2, 2, 3000]])
+    layout = read_layout(path, pendulum.model)
+    assert layout.measured == ("pivot",)
+    (chunk,) = read_chunks(layout, pendulum.model)
+    np.testing.assert_allclose(chunk.tau[:, 0], [1.0, 2.0, 3.0])
+    bad = write_csv(tmp_path / "bad.csv", ["t", "q_pivot", "tau_pivot [deg]"],
+                    [[0, 0, 0], [1, 1, 1], [2, 2, 2]])
+    with pytest.raises(InputError, match=r"column 'tau_pivot \[deg\]': '1 deg' is not a "
+                                         "torque"):
+        read_layout(bad, pendulum.model)
