@@ -117,7 +117,9 @@ def test_any_attribute_text_gives_a_clear_problem_or_none(value):
         return
     found = structure_problems(root, "x.urdf")
     stored = root.find("link/inertial/mass").get("value")  # as XML normalised it
-    plain = re.fullmatch(r"\s*[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?", stored)
+    # after XML's normalisation only spaces can lead a value (Python's \s would also take
+    # U+0085, which urdfdom's stream does not skip)
+    plain = re.fullmatch(r" *[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?", stored)
     accepted = plain is not None and abs(float(stored)) <= 1e12
     assert (found == []) == accepted, (value, found)
 
