@@ -56,11 +56,14 @@ class Loads:
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
          payload_frame: str | None = None, payload_com: Value | None = None,
          payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
-         friction: bool = True, mimic: bool = True) -> Robot:
-    """Load a URDF (a path or a bundled robot's name) with its loads.
+         friction: bool = True, mimic: bool = True,
+         xacro_args: Mapping[str, str] | None = None,
+         package_paths: Mapping[str, str] | None = None) -> Robot:
+    """Load a URDF or xacro file (or a bundled robot by name) with its loads.
 
     Args:
-        robot: a .urdf path or a bundled robot ("pendulum", "two_link_arm", "ir6", "scara").
+        robot: a .urdf or .urdf.xacro path, or a bundled robot ("pendulum",
+            "two_link_arm", "ir6", "scara").
         gravity: the gravity vector [m/s²] (default 0 0 −9.81).
         payload: the payload mass ("2 kg", or kg); None for none.
         payload_frame: the frame carrying it (default: the robot's one end effector).
@@ -70,6 +73,9 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         rotors: a TOML side file of rotor inertia per joint, or {joint: armature}.
         friction: apply the URDF's <dynamics> damping and friction.
         mimic: couple mimic joints to the joints they follow (False: every joint free).
+        xacro_args: `<xacro:arg>` values of a xacro file, by name.
+        package_paths: ROS package name → its folder, for `$(find …)` and
+            `package://…` (ROS_PACKAGE_PATH is searched too).
 
     Raises:
         InputError: an unreadable or invalid URDF, or a bad value.
@@ -77,8 +83,9 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     """
     from robodyn.inputs.rotors import load_armature
     from robodyn.io.loading import load_description
+    from robodyn.io.packages import Sources
 
-    description = load_description(robot)
+    description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
@@ -477,11 +484,14 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
     return result
 
 
-def check(paths: str | list[str], **settings: Any) -> Any:
+def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None,
+          package_paths: Mapping[str, str] | None = None, **settings: Any) -> Any:
     """Lint URDFs and run the engineering diagnostics, as `robodyn check` does.
 
     Args:
-        paths: URDF files, folders (searched for *.urdf) or bundled robots' names.
+        paths: URDF or xacro files, folders (searched for *.urdf and *.urdf.xacro) or
+            bundled robots' names.
+        xacro_args, package_paths: as for `load`.
         settings: `checks.options.CheckOptions` fields (samples, seed, integrator, dt,
             duration, gravity, payload, lock, select, ignore, jobs …); no pyproject.toml
             is read.
@@ -491,9 +501,11 @@ def check(paths: str | list[str], **settings: Any) -> Any:
     """
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_paths, find_urdfs
+    from robodyn.io.packages import Sources
 
     found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
-    return check_paths(found, CheckOptions(**settings))
+    sources = Sources.of(xacro_args, package_paths)
+    return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
 __all__ = ["Loads", "Robot", "check", "forward_by_hand", "load"]

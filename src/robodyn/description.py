@@ -35,6 +35,27 @@ class Pose:
 
 
 @dataclass(frozen=True)
+class Location:
+    """Where an element was written: its file and line, and what the line counts.
+
+    Attributes:
+        file: the file, as shown to the user (the robot file as named, an included
+            xacro file relative to the working folder when inside it).
+        line: the line, or None.
+        kind: "urdf" (a line of the URDF), "xacro-source" (of the xacro file that
+            wrote the element), "xacro-expansion" (of the expanded text: the source is
+            unknown), or "" without a line.
+        calls: for a xacro source, the macro calls that produced the element, innermost
+            first: (file, line, macro name).
+    """
+
+    file: str
+    line: int | None
+    kind: str = "urdf"
+    calls: tuple[tuple[str, int, str], ...] = ()
+
+
+@dataclass(frozen=True)
 class Inertial:
     """A link's mass properties.
 
@@ -148,6 +169,10 @@ class Description:
         problems: structural problems accepted in loading (cosmetic ones, and with
             `lenient` loading parts that were dropped), for `check` to report.
         notes: what a user should be told about the loading (skipped elements).
+        source_map: for a xacro file, line of the expanded text → where the element
+            starting there was written; None for a URDF.
+        files: every file read (a xacro file's includes and YAML files too).
+        packages: the `io.packages.PackageResolver` that finds its meshes.
     """
 
     name: str
@@ -159,6 +184,25 @@ class Description:
     text: str = field(default="", repr=False, compare=False)
     problems: tuple[Any, ...] = field(default=(), repr=False, compare=False)
     notes: tuple[str, ...] = field(default=(), repr=False, compare=False)
+    source_map: dict[int, Location] | None = field(default=None, repr=False, compare=False)
+    files: tuple[str, ...] = field(default=(), repr=False, compare=False)
+    packages: Any = field(default=None, repr=False, compare=False)
+
+    def locate(self, line: int | None) -> Location:
+        """Where the element at `line` of `text` was written (xacro source if known)."""
+        if line is None:
+            return Location(self.path, None, "")
+        if self.source_map is None:
+            return Location(self.path, line)
+        return self.source_map.get(line) or Location(self.path, line, "xacro-expansion")
+
+    def where(self, line: int | None) -> str:
+        """The element at `line` of `text` for a message: 'robot.urdf:12',
+        'urdf/leg.xacro:12' or 'robot.urdf.xacro (line 40 of its xacro expansion)'."""
+        from robodyn.errors import chain, where
+
+        found = self.locate(line)
+        return where(self.path, found.line, found.file, found.kind) + chain(found.calls, 1)
 
     @cached_property
     def _links(self) -> dict[str, Link]:

@@ -36,7 +36,7 @@ class URDFError(InputError):
     """A URDF that cannot be read or is not a valid robot description.
 
     Args:
-        path: the file.
+        path: the file, as the user named it.
         line: the line of the offending element, or None.
         message: what is wrong with it.
         hint: what to do about it.
@@ -46,15 +46,20 @@ class URDFError(InputError):
             without the offending element, e.g. a mimic of a joint that does not exist).
         cosmetic: whether leaving the element out changes no dynamics (a broken
             <visual>): calculations go on with a warning.
+        file: the file `line` is in when it is not `path` (a xacro include), or None.
+        line_kind: what `line` counts: "urdf", "xacro-source" or "xacro-expansion"
+            (a line of the expanded text, when the xacro source is unknown).
+        calls: for a xacro source, the macro calls that produced the element,
+            innermost first: (file, line, macro name).
     """
 
     def __init__(
         self, path: str, line: int | None, message: str, hint: str | None = None,
         rule: str = "S004", subject: str | None = None, fatal: bool = True,
-        cosmetic: bool = False,
+        cosmetic: bool = False, file: str | None = None, line_kind: str = "urdf",
+        calls: tuple[tuple[str, int, str], ...] = (),
     ) -> None:
-        where = path if line is None else f"{path}:{line}"
-        super().__init__(f"{where}: {message}", hint)
+        super().__init__(f"{where(path, line, file, line_kind)}: {message}{chain(calls)}", hint)
         self.path = path
         self.line = line
         self.detail = message
@@ -62,6 +67,28 @@ class URDFError(InputError):
         self.subject = subject
         self.fatal = fatal
         self.cosmetic = cosmetic
+        self.file = file
+        self.line_kind = line_kind
+        self.calls = calls
+        self.problems: tuple[URDFError, ...] = ()  # every problem of the file, when known
+
+
+def where(path: str, line: int | None, file: str | None = None,
+          line_kind: str = "urdf") -> str:
+    """'robot.urdf:12', 'common.xacro:12', 'robot.urdf.xacro (line 40 of its xacro
+    expansion)' or 'robot.urdf'."""
+    if line is None:
+        return file or path
+    if line_kind == "xacro-expansion":
+        return f"{path} (line {line} of its xacro expansion)"
+    return f"{file or path}:{line}"
+
+
+def chain(calls: tuple[tuple[str, int, str], ...], shown: int = 2) -> str:
+    """' (in macro 'leg' called at robot.urdf.xacro:40)' for the innermost calls."""
+    text = "".join(f" (in macro '{name}' called at {file}:{line})"
+                   for file, line, name in calls[:shown])
+    return text + (f" (… {len(calls) - shown} more)" if len(calls) > shown else "")
 
 
 class ModelError(RobodynError):

@@ -36,6 +36,11 @@ class Finding:
         message: what is wrong, with the numbers.
         hint: what to do about it.
         line: the line of the element concerned, or None.
+        file: the file `line` is in when it is not `path` (an included xacro file).
+        line_kind: what `line` counts: "urdf", "xacro-source", "xacro-expansion" (a
+            line of the expanded text: the xacro source is unknown), "" without a line.
+        calls: for a xacro source, the macro calls that produced the element,
+            innermost first: (file, line, macro name).
     """
 
     path: str
@@ -45,6 +50,29 @@ class Finding:
     message: str
     hint: str = ""
     line: int | None = None
+    file: str | None = None
+    line_kind: str = "urdf"
+    calls: tuple[tuple[str, int, str], ...] = ()
+
+    @property
+    def source(self) -> str:
+        """The file `line` is in (an included xacro file, or `path`)."""
+        return self.file or self.path
+
+    @property
+    def source_line(self) -> int | None:
+        """`line` when it is a line of `source` (not of a xacro expansion), else None."""
+        return None if self.line_kind == "xacro-expansion" else self.line
+
+    @property
+    def where(self) -> str:
+        """The location as text: '12', 'urdf/common.xacro:12', 'expansion line 40', '-'."""
+        if self.line is None:
+            return "-"
+        if self.line_kind == "xacro-expansion":
+            return f"expansion line {self.line}"
+        return f"{self.file}:{self.line}" if self.file and self.file != self.path \
+            else str(self.line)
 
 
 @dataclass

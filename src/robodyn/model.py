@@ -269,7 +269,7 @@ def _refuse_unsupported(description: Description) -> None:
     if unsupported:
         joint = unsupported[0]
         raise ModelError(
-            f"{description.path}:{joint.line}: joint '{joint.name}' is {joint.type}; "
+            f"{description.where(joint.line)}: joint '{joint.name}' is {joint.type}; "
             "robodyn computes fixed-base robots",
             "make the joint fixed, or split the robot at it")
 
@@ -332,11 +332,11 @@ def _drivers(description: Description, couple: bool) -> dict[str, tuple[str, flo
             multiplier, offset = (multiplier * current.mimic.multiplier,
                                   offset + multiplier * current.mimic.offset)
             if target.type == "fixed":
-                raise ModelError(f"{description.path}:{joint.line}: joint '{joint.name}' "
+                raise ModelError(f"{description.where(joint.line)}: joint '{joint.name}' "
                                  f"mimics the fixed joint '{target.name}'",
                                  "mimic a moving joint, or make this one fixed")
             if target.name in seen:
-                raise ModelError(f"{description.path}:{joint.line}: the mimic joints "
+                raise ModelError(f"{description.where(joint.line)}: the mimic joints "
                                  f"{', '.join(seen)} follow each other in a cycle",
                                  "let one of them be driven by no other joint")
             seen.append(target.name)

@@ -124,7 +124,7 @@ def test_expand_selectors():
     assert expand(["I003"]) == {"I003"}
     assert expand(["payload"]) == {"P001", "P002", "P003"}
     assert expand(["triangle-inequality"]) == {"I003"}
-    assert expand(["G"]) == {"G001", "G002", "G003"}
+    assert expand(["G"]) == {f"G00{i}" for i in range(1, 8)}
     with pytest.raises(ValueError):
         expand(["X999"])
 

@@ -56,10 +56,14 @@ def test_warnings_alone_fail_only_fail_on_warning(tmp_path):
 
 
 def test_json_has_the_contract_shape(defective):
-    """JSON: findings with path, rule, severity, subject, message, hint, line; summary."""
+    """JSON: findings with path, rule, severity, subject, message, hint, line (and where
+    the line is: file, line_kind, calls); summary."""
     data = json.loads(check(defective, "--format", "json").stdout)
-    keys = {"path", "rule", "severity", "subject", "message", "hint", "line"}
+    keys = {"path", "rule", "severity", "subject", "message", "hint", "line", "file",
+            "line_kind", "calls"}
     assert all(set(f) == keys for f in data["findings"])
+    assert {(f["file"], f["line_kind"]) for f in data["findings"] if f["line"]} == {
+        (defective, "urdf")}
     rules = {(f["rule"], f["severity"], f["subject"]) for f in data["findings"]}
     assert ("I003", "error", "upper_arm_link") in rules
     assert ("U002", "warning", "forearm_link") in rules

@@ -162,7 +162,7 @@ def test_dash_is_stdout():
 
 def test_check_of_a_folder_without_urdf_is_an_input_error(tmp_path):
     """A mistyped folder in CI must fail: exit 3, not a green run."""
-    assert "holds no .urdf file" in one_error(CliRunner().invoke(cli, ["check",
+    assert "holds no .urdf or .urdf.xacro file" in one_error(CliRunner().invoke(cli, ["check",
                                                                      str(tmp_path)]))
 
 
@@ -240,12 +240,3 @@ def test_default_payload_frame_is_the_flange_not_a_finger(robot, frame):
     from robodyn.api import load
 
     assert load(str(corpus_urdf(robot)), payload="1 kg").model.payload_frame == frame
-
-
-def test_xacro_input_gets_a_clear_next_step(tmp_path):
-    """A .xacro file is detected: exit 3 with the command that expands it."""
-    xacro = tmp_path / "arm.urdf.xacro"
-    xacro.write_text('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">'
-                     '<xacro:property name="m" value="1"/><link name="a"/></robot>')
-    assert "this is a xacro file" in one_error(CliRunner().invoke(
-        cli, ["gravity", str(xacro), "--q", "0"]))

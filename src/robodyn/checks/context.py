@@ -45,13 +45,28 @@ class Target:
         A link with an inertia (I001–I003) or units (U001–U006) finding is marked
         flagged, so that later rules do not report the same defect again; one with an
         I001–I003 finding is also marked invalid (the model is then not physical).
+        `line` is a line of the description's text; a xacro file's findings point at
+        the xacro source of the element instead, where it is known.
         """
         if subject is not None and rule in _FLAGGING:
             self.flagged.add(subject)
             if rule in _INVALID:
                 self.invalid.add(subject)
+        where = self.description.locate(line)
         return Finding(self.path, rule, severity or RULES[rule].severity, subject, message,
-                       hint, line)
+                       hint, where.line, _other_file(where.file, self.path), where.kind,
+                       where.calls)
+
+    def wants(self, code: str) -> bool:
+        """Whether the run reports rule `code` for this file (--select, --ignore and
+        per-file ignores), so that costly work for unwanted rules is skipped."""
+        import fnmatch
+
+        options = self.options
+        if (options.select and code not in options.select) or code in options.ignore:
+            return False
+        return not any(code in codes and fnmatch.fnmatch(self.path, pattern)
+                       for pattern, codes in options.per_file_ignores.items())
 
     @cached_property
     def pin_names(self) -> list[str]:
@@ -130,3 +145,8 @@ class Target:
     def where(self, link: Link) -> str:
         """'moving link' or 'link welded to the world', for messages."""
         return "moving link" if self.moves(link) else "link welded to the world"
+
+
+def _other_file(file: str, path: str) -> str | None:
+    """The file a location is in, or None when it is the checked file itself."""
+    return None if file == path else file

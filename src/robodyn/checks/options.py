@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from robodyn.errors import InputError
+from robodyn.io.packages import Sources
 from robodyn.model import STANDARD_GRAVITY, Payload
 
 INTEGRATORS = ("rk4", "euler", "semi-implicit")
@@ -29,6 +30,7 @@ class CheckOptions:
         select, ignore: rule codes to run and to skip (empty select: all).
         per_file_ignores: glob → rule codes skipped for matching files.
         jobs: files checked at once (processes).
+        sources: xacro arguments and package folders of the files.
     """
 
     density_range: tuple[float, float] = (10.0, 30000.0)
@@ -48,6 +50,7 @@ class CheckOptions:
     ignore: frozenset[str] = frozenset()
     per_file_ignores: dict[str, frozenset[str]] = field(default_factory=dict)
     jobs: int = 1
+    sources: Sources = field(default_factory=Sources.of)
 
     def __post_init__(self) -> None:
         """Refuse settings out of bounds, wherever they came from (options or config)."""

@@ -116,9 +116,15 @@ def _reused_tensors(target: Target) -> Iterator[Finding]:
         if abs(mass - other_mass) > 0.01 * max(mass, other_mass):
             yield target.finding(
                 "U006", link.name, f"link '{link.name}' ({mass:g} kg) has the same inertia "
-                f"tensor as link '{other.name}' ({other_mass:g} kg), line "
-                f"{other.inertial.line}: a copied placeholder?",
+                f"tensor as link '{other.name}' ({other_mass:g} kg), "
+                f"{_line(target, other.inertial.line)}: a copied placeholder?",
                 "give each link the inertia of its own shape and mass", link.inertial.line)
+
+
+def _line(target: Target, line: int | None) -> str:
+    """'line 12' of a URDF; 'leg.xacro:12' or an expansion line of a xacro file."""
+    found = target.description.locate(line)
+    return f"line {line}" if found.kind == "urdf" else f"at {target.description.where(line)}"
 
 
 def _millimetres(target: Target) -> Iterator[Finding]:

@@ -13,6 +13,7 @@ from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
+from robodyn.checks.mesh_geometry import check_meshes
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
@@ -21,12 +22,16 @@ from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, Finding
 
 FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
-    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+    check_inertia, check_plausibility, check_geometry, check_meshes, check_dynamics,
+    check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
 def find_urdfs(paths: Iterable[str]) -> list[str]:
-    """Files to check: each path as given, folders searched for *.urdf (sorted).
+    """Files to check: each path as given, folders searched for *.urdf and *.urdf.xacro.
+
+    In a folder, `robot.urdf` beside a `robot.urdf.xacro` is taken as generated from it
+    and skipped: the xacro file is checked, and its findings point at its lines.
 
     Raises:
         InputError: a folder with no URDF in it (a mistyped path must not pass CI).
@@ -35,11 +40,13 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     for path in paths:
         folder = Path(path)
         if folder.is_dir():
-            inside = sorted(str(p) for p in folder.rglob("*.urdf") if p.is_file())
+            inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
+                            for p in folder.rglob(pattern) if p.is_file())
+            sources = {p.with_suffix("") for p in inside if p.suffix == ".xacro"}
             if not inside:
-                raise InputError(f"{path}: the folder holds no .urdf file",
+                raise InputError(f"{path}: the folder holds no .urdf or .urdf.xacro file",
                                  "give the folder of the robot's URDFs, or the files")
-            found += inside
+            found += [str(p) for p in inside if p not in sources]
         else:
             found.append(path)
     return found
@@ -66,7 +73,8 @@ def check_file(path: str, options: CheckOptions) -> list[Finding]:
 
 def _problem_finding(problem: URDFError) -> Finding:
     return Finding(problem.path, problem.rule, RULES[problem.rule].severity, problem.subject,
-                   problem.detail, problem.hint or "", problem.line)
+                   problem.detail, problem.hint or "", problem.line, problem.file,
+                   problem.line_kind if problem.line is not None else "", problem.calls)
 
 
 def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict]:
@@ -74,9 +82,10 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     from robodyn.model import build_model
 
     try:
-        description = load_description(path, lenient=True)  # judge the rest of a file
+        # lenient: judge the rest of a file
+        description = load_description(path, lenient=True, sources=options.sources)
     except URDFError as exc:
-        return [_problem_finding(p) for p in _structure_problems(exc)], {}
+        return [_problem_finding(p) for p in exc.problems or (exc,)], {}
     except InputError as exc:
         return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
                         exc.hint or "")], {}
@@ -95,21 +104,6 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
         for family in FAMILIES:
             findings += family(target)
     return findings, _suppressions(description.text, path)
-
-
-def _structure_problems(error: URDFError) -> list[URDFError]:
-    """Every structural problem of a file that does not load (not just the first)."""
-    from robodyn.io.structure import structure_problems
-    from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
-
-    if error.rule not in ("S004", "S005"):
-        return [error]
-    try:
-        data = read_bytes(Path(error.path))
-        root = parse_xml(decode(data, error.path), error.path)
-    except URDFError:
-        return [error]
-    return structure_problems(root, error.path) or [error]
 
 
 def _model_finding(target: Target, error: ModelError) -> Finding:

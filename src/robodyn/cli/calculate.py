@@ -32,7 +32,9 @@ def load_robot(options: dict[str, Any]) -> Any:
                  payload=options.get("payload"), payload_frame=options.get("payload_frame"),
                  payload_com=options.get("payload_com"),
                  payload_inertia=options.get("payload_inertia"), rotors=options.get("rotors"),
-                 friction=not options.get("no_friction", False))
+                 friction=not options.get("no_friction", False),
+                 xacro_args=options.get("xacro_args"), package_paths=options.get("package_paths"))
+    options["_files"] = robot.model.description.files
     tell(robot.notes)
     return robot
 
@@ -44,7 +46,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
     files = [options[name] for name in ("rotors", "trajectory") if options.get(name)]
     if options.get("robot"):
         files.append(str(resolve_robot(options["robot"])[0]))
-    return files
+    return files + list(options.get("_files", ()))
 
 
 def render(result: Any, options: dict[str, Any]) -> None:

@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.options import command_options
+from robodyn.cli.options import command_options, source_options
 from robodyn.cli.output import emit, resolve_format
 
 CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
@@ -17,6 +17,7 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 
 @cli.command()
 @click.argument("robots", nargs=-1, required=True, metavar="ROBOT...")
+@source_options
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
               help="Report format (default: from --output's suffix, else text).")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
@@ -49,7 +50,8 @@ CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 def check(options: dict[str, Any]) -> None:
     """Lint URDF mass properties and run engineering diagnostics on the model.
 
-    ROBOT is a .urdf file, a folder (searched for *.urdf) or a bundled robot. A file
+    ROBOT is a .urdf or .urdf.xacro file, a folder (searched for both) or a bundled
+    robot. A file
     that cannot be read is an error finding and the others are still checked; a folder
     with no URDF is an input error. Exit 0: nothing at or above --fail-on; 1: something
     is; 2: usage error; 3: bad input.
@@ -98,6 +100,7 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
     from robodyn.errors import InputError
     from robodyn.inputs import units
     from robodyn.inputs.coerce import as_vector
+    from robodyn.io.packages import Sources
     from robodyn.model import Payload
 
     settings: dict[str, Any] = {}
@@ -138,6 +141,7 @@ def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
         settings["payload"] = Payload(float(mass), options["payload_frame"], com)
     elif options["payload_frame"] or options["payload_com"]:
         raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
+    settings["sources"] = Sources.of(options["xacro_args"], options["package_paths"])
     for name in ("select", "ignore", "lock"):
         if name in settings:
             settings[name] = (tuple(settings[name]) if name == "lock"

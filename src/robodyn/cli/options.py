@@ -25,8 +25,39 @@ def _stack(function: Callable, options: list[Callable]) -> Callable:
 
 
 def robot_argument(required: bool = True) -> Callable:
-    """ROBOT: a .urdf path or a bundled robot's name."""
-    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]")
+    """ROBOT (a .urdf or .urdf.xacro path, or a bundled robot's name) and the options
+    of its sources: --xacro-arg, --package-path."""
+    def decorate(function: Callable) -> Callable:
+        function = source_options(function)
+        return click.argument("robot", required=required,
+                              metavar="ROBOT" if required else "[ROBOT]")(function)
+    return decorate
+
+
+def _pairs(separator: str, shape: str) -> Callable:
+    """A click callback: NAME<separator>VALUE strings into a {NAME: VALUE} dict."""
+    def parse(ctx: click.Context, param: click.Parameter, values: tuple[str, ...]) -> dict:
+        pairs: dict[str, str] = {}
+        for value in values:
+            name, found, rest = value.partition(separator)
+            if not found or not name.strip() or (separator == "=" and not rest):
+                raise click.BadParameter(f"'{value}': expected {shape}")
+            pairs[name.strip()] = rest
+        return pairs
+    return parse
+
+
+def source_options(function: Callable) -> Callable:
+    """--xacro-arg NAME:=VALUE and --package-path NAME=DIR, both repeatable."""
+    return _stack(function, [
+        click.option("--xacro-arg", "xacro_args", multiple=True, metavar="NAME:=VALUE",
+                     callback=_pairs(":=", "NAME:=VALUE"),
+                     help="A xacro argument (<xacro:arg>) for .xacro input; repeatable."),
+        click.option("--package-path", "package_paths", multiple=True, metavar="NAME=DIR",
+                     callback=_pairs("=", "NAME=DIR"),
+                     help="Where ROS package NAME is ($(find NAME), package://NAME/…); "
+                          "repeatable; ROS_PACKAGE_PATH is searched too."),
+    ])
 
 
 def state_options(*names: str) -> Callable:

@@ -1,10 +1,11 @@
 """Loading a URDF into a `Description`: read once, parse safely, check, convert.
 
-The bytes are read once and decoded; lxml parses the text with DTDs refused; `structure`
-checks every element and number with urdfdom's rules; the same tree is converted here
-into frozen dataclasses of SI floats, and the same text is what Pinocchio builds its
-model from. Nothing is cached: parsing a few hundred links takes milliseconds, and an
-answer can never come from a stale or poisoned cache.
+The bytes are read once and decoded (a xacro file is expanded first, in a sandbox, and
+its elements keep the xacro lines that wrote them); lxml parses the text with DTDs
+refused; `structure` checks every element and number with urdfdom's rules; the same
+tree is converted here into frozen dataclasses of SI floats, and the same text is what
+Pinocchio builds its model from. Nothing is cached: parsing a few hundred links takes
+milliseconds, and an answer can never come from a stale or poisoned cache.
 """
 
 from __future__ import annotations
@@ -13,47 +14,105 @@ import hashlib
 from pathlib import Path
 from typing import Any
 
-from robodyn.description import Description, Geometry, Inertial, Joint, Link, Mimic, Pose
+from robodyn.description import (
+    Description,
+    Geometry,
+    Inertial,
+    Joint,
+    Link,
+    Location,
+    Mimic,
+    Pose,
+)
 from robodyn.errors import URDFError
+from robodyn.io.packages import PackageResolver, Sources
 from robodyn.io.samples import resolve_robot
 from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
 from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
+from robodyn.io.xacro import Expansion, expand_xacro, is_xacro
 
 
-def load_description(robot: str, *, lenient: bool = False) -> Description:
-    """Load the URDF a ROBOT argument names (a path or a bundled robot's name).
+def load_description(robot: str, *, lenient: bool = False,
+                     sources: Sources | None = None) -> Description:
+    """Load the robot a ROBOT argument names: a .urdf, a .xacro, or a bundled robot.
+
+    A `.xacro` file (and a `.urdf` that still holds xacro macros or `${…}`) is expanded
+    in the sandbox of `io.xacro`; its elements then point at the xacro lines that wrote
+    them.
 
     Args:
-        robot: a path to a .urdf file or the name of a bundled sample robot.
+        robot: a path to a .urdf or .urdf.xacro file or the name of a bundled robot.
         lenient: accept problems that leave a usable description (a mimic of a missing
             joint: the mimic is dropped), as `check` does to judge the rest of a file.
             Cosmetic problems (a broken <visual>) are always accepted, as notes.
+        sources: xacro arguments and package folders (default: ROS_PACKAGE_PATH only).
 
     Returns:
         The checked description; `notes` says what was skipped or assumed.
 
     Raises:
-        InputError: unreadable file, malformed XML, or an invalid robot description
-            (the first problem found, with file and line).
+        InputError: unreadable file, malformed XML, a failed xacro expansion, or an
+            invalid robot description (the first problem found, with file and line).
     """
     path, notes = resolve_robot(robot)
     shown = robot if path == Path(robot) else str(path)
-    data = read_bytes(path)
-    return parse_description(data, shown, lenient=lenient, notes=notes)
+    sources = Sources.of() if sources is None else sources
+    data = read_bytes(path)  # also for a xacro file: unreadable files fail alike
+    packages = PackageResolver(path, sources)
+    if not is_xacro(path):
+        text = decode(data, shown)
+        root = parse_xml(text, shown)
+        if not _unexpanded(root):
+            return _describe(text, root, shown, hashlib.sha256(data).hexdigest(), lenient,
+                             notes, packages=packages, files=(shown,))
+        notes += (f"{shown} uses xacro macros: expanded with xacro",)
+    expansion = expand_xacro(path, shown, sources)
+    return _from_expansion(expansion, shown, lenient, notes, packages)
+
+
+def _from_expansion(expansion: Expansion, shown: str, lenient: bool, notes: tuple[str, ...],
+                    packages: PackageResolver) -> Description:
+    """The description of a xacro file's expansion, its lines mapped to the xacro source."""
+    text = expansion.text
+    try:
+        root = parse_xml(text, shown)
+    except URDFError as exc:
+        raise _relocated(exc, {}) from exc
+    elements = [e for e in root.iter() if isinstance(e.tag, str)]
+    source_map = {} if len(elements) != len(expansion.sources) else {
+        e.sourceline: s for e, s in zip(elements, expansion.sources, strict=True)
+        if s is not None}
+    notes += tuple(f"xacro: {w}" for w in expansion.warnings)
+    return _describe(text, root, shown, hashlib.sha256(text.encode()).hexdigest(), lenient,
+                     notes, packages=packages, files=expansion.files, source_map=source_map)
 
 
 def parse_description(data: bytes, path: str, *, lenient: bool = False,
                       notes: tuple[str, ...] = ()) -> Description:
-    """Parse, check and convert URDF bytes; `path` names them in messages."""
+    """Parse, check and convert URDF bytes; `path` names them in messages.
+
+    Raises:
+        URDFError: as `load_description`; xacro text is refused (it needs its files).
+    """
     text = decode(data, path)
     root = parse_xml(text, path)
-    if path.endswith(".xacro") or _unexpanded(root):
-        raise URDFError(path, root.sourceline, "this is a xacro file, not a URDF",
-                        f"expand it first: python -m pip install xacro && xacro {path} > "
-                        "robot.urdf", rule="S001")
+    if _unexpanded(root):
+        raise URDFError(path, root.sourceline, "this is xacro text, not a URDF",
+                        "give robodyn the .xacro file itself, which it expands", rule="S010")
+    return _describe(text, root, path, hashlib.sha256(data).hexdigest(), lenient, notes)
+
+
+def _describe(text: str, root: Any, path: str, digest: str, lenient: bool,
+              notes: tuple[str, ...], *, packages: PackageResolver | None = None,
+              files: tuple[str, ...] = (),
+              source_map: dict[int, Location] | None = None) -> Description:
+    """Check a parsed tree and convert it; problems point at the xacro source if any."""
     problems = structure_problems(root, path)
+    if source_map is not None:
+        problems = [_relocated(p, source_map) for p in problems]
     blocking = [p for p in problems if p.fatal or not (lenient or p.cosmetic)]
     if blocking:
+        blocking[0].problems = tuple(problems)
         raise blocking[0]
     dropped = {p.subject for p in problems if not p.fatal and not p.cosmetic}
     notes = notes + tuple(f"{p} (skipped)" for p in problems if p.cosmetic)
@@ -63,9 +122,22 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
     children = {joint.child for joint in joints}
     root_link = next(link.name for link in links if link.name not in children)
     return Description(
-        name=root.get("name"), path=path, sha256=hashlib.sha256(data).hexdigest(),
-        links=links, joints=joints, root=root_link, text=text,
-        problems=tuple(problems), notes=notes)
+        name=root.get("name"), path=path, sha256=digest, links=links, joints=joints,
+        root=root_link, text=text, problems=tuple(problems), notes=notes,
+        source_map=source_map, files=files, packages=packages)
+
+
+def _relocated(problem: URDFError, source_map: dict[int, Location]) -> URDFError:
+    """A problem found in a xacro expansion, pointed at the xacro line that wrote it."""
+    found = source_map.get(problem.line) if problem.line is not None else None
+    if found is None:
+        found = Location(problem.path, problem.line,
+                         "xacro-expansion" if problem.line is not None else "")
+    moved = URDFError(problem.path, found.line, problem.detail, problem.hint, problem.rule,
+                      problem.subject, problem.fatal, problem.cosmetic,
+                      None if found.file == problem.path else found.file, found.kind,
+                      found.calls)
+    return moved
 
 
 def _unexpanded(root: Any) -> bool:

@@ -20,11 +20,13 @@ def render_github(report: CheckReport, fail_on: str) -> str:
     """`::error file=…,line=…,title=…::message` lines, escaped as GitHub requires."""
     lines = []
     for f in report.findings:
-        properties = [f"file={_property(f.path)}"]
-        if f.line is not None:
-            properties.append(f"line={f.line}")
+        properties = [f"file={_property(f.source)}"]
+        if f.source_line is not None:
+            properties.append(f"line={f.source_line}")
         properties.append(f"title={_property(f'{f.rule} {RULES[f.rule].name}')}")
         message = f.message + (f" (hint: {f.hint})" if f.hint else "")
+        if f.line is not None and f.source_line is None:
+            message += f" ({f.where} of {f.path})"
         lines.append(f"::{_COMMAND[f.severity]} {','.join(properties)}::{_data(message)}")
     lines.append(f"robodyn check: {report.tally()}")
     return "\n".join(lines) + "\n"

@@ -34,7 +34,7 @@ def render_check_html(report: CheckReport, fail_on: str) -> str:
                      "<th>subject</th><th>message</th><th>hint</th></tr>")
         for f in findings:
             parts.append(
-                f'<tr class="{f.severity.label}"><td>{f.line or ""}</td>'
+                f'<tr class="{f.severity.label}"><td>{escape(f.where) if f.line else ""}</td>'
                 f"<td>{escape(f.rule)} {escape(RULES[f.rule].name)}</td>"
                 f"<td>{f.severity.label}</td><td>{escape(f.subject or '')}</td>"
                 f"<td>{escape(f.message)}</td><td>{escape(f.hint)}</td></tr>")

@@ -53,9 +53,14 @@ def render_json(result: Result) -> str:
 
 
 def check_data(report: CheckReport, fail_on: str) -> dict[str, Any]:
-    """The contract's shape: findings (path, rule, severity, subject, message, hint, line)."""
+    """The contract's shape: findings (path, rule, severity, subject, message, hint, line),
+    and where the line is: `file` (the file it is in), `line_kind` ("urdf",
+    "xacro-source", "xacro-expansion") and, for xacro sources, the macro `calls`."""
     findings = [{"path": f.path, "rule": f.rule, "severity": f.severity.label,
-                 "subject": f.subject, "message": f.message, "hint": f.hint, "line": f.line}
+                 "subject": f.subject, "message": f.message, "hint": f.hint, "line": f.line,
+                 "file": f.source, "line_kind": f.line_kind if f.line is not None else None,
+                 "calls": [{"file": file, "line": line, "macro": name}
+                           for file, line, name in f.calls]}
                 for f in report.findings]
     return {"findings": findings,
             "summary": {**report.summary(), "fail_on": fail_on,

@@ -18,7 +18,7 @@ def render_junit(report: CheckReport, fail_on: str) -> str:
         suite = ET.SubElement(suites, "testsuite", name=path,
                               tests=str(max(1, len(failing))), failures=str(len(failing)))
         for f in failing:
-            where = f" (line {f.line})" if f.line is not None else ""
+            where = f" (line {f.where})" if f.line is not None else ""
             case = ET.SubElement(suite, "testcase", classname=path,
                                  name=f"{f.rule} {RULES[f.rule].name}: {f.subject or path}")
             failure = ET.SubElement(case, "failure", type=f.severity.label,

@@ -47,7 +47,8 @@ def render_check_markdown(report: CheckReport, fail_on: str) -> str:
             continue
         lines += [_row(["line", "rule", "severity", "subject", "message"]),
                   "| ---: | --- | --- | --- | --- |"]
-        lines += [_row([str(f.line or ""), f"{f.rule} {RULES[f.rule].name}", f.severity.label,
-                        f.subject or "", f.message + (f" — {f.hint}" if f.hint else "")])
+        lines += [_row([f.where if f.line is not None else "", f"{f.rule} {RULES[f.rule].name}",
+                        f.severity.label, f.subject or "",
+                        f.message + (f" — {f.hint}" if f.hint else "")])
                   for f in findings]
     return "\n".join(lines) + "\n"

@@ -33,15 +33,23 @@ def sarif_data(report: CheckReport) -> dict[str, Any]:
              for code in codes]
     results = []
     for f in report.findings:
-        location: dict[str, Any] = {"artifactLocation": {"uri": _uri(f.path)}}
-        if f.line is not None:
-            location["region"] = {"startLine": f.line}
+        location: dict[str, Any] = {"artifactLocation": {"uri": _uri(f.source)}}
+        if f.source_line is not None:
+            location["region"] = {"startLine": f.source_line}
         text = f.message + (f" Hint: {f.hint}" if f.hint else "")
+        if f.line is not None and f.source_line is None:
+            text += f" ({f.where} of {f.path}.)"
         result: dict[str, Any] = {"ruleId": f.rule, "ruleIndex": codes.index(f.rule),
                                   "level": _LEVEL[f.severity], "message": {"text": text},
                                   "locations": [{"physicalLocation": location}]}
         if f.subject is not None:
             result["locations"][0]["logicalLocations"] = [{"name": f.subject}]
+        if f.calls:
+            result["relatedLocations"] = [
+                {"id": i, "message": {"text": f"macro '{name}' called here"},
+                 "physicalLocation": {"artifactLocation": {"uri": _uri(file)},
+                                      "region": {"startLine": line}}}
+                for i, (file, line, name) in enumerate(f.calls)]
         results.append(result)
     driver = {"name": "robodyn", "version": __version__, "rules": rules,
               "informationUri": "https://pypi.org/project/robodyn/"}

@@ -80,7 +80,7 @@ def render_check_text(report: CheckReport, fail_on: str) -> str:
             console.print(Text("  no findings", style="green"))
         for f in findings:
             line = Text("  ")
-            line.append(f"{f.line}:" if f.line is not None else "-:", style="dim")
+            line.append(f"{f.where}:", style="dim")
             line.append(f" {f.rule} ", style="bold")
             line.append(f.severity.label, style=_STYLE[f.severity.label])
             line.append(f" {RULES[f.rule].name}: {f.message}")
