@@ -17,7 +17,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _common import corpus_dir
 
 CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kinova.urdf",
@@ -32,7 +31,7 @@ def link_records(path: Path) -> list[dict]:
 
     try:
         description = load_description(str(path), lenient=True)
-    except Exception as exc:  # noqa: BLE001 - a survey records and goes on
+    except Exception as exc:
         print(f"  {path.name}: {exc}")
         return []
     records = []
@@ -44,6 +43,31 @@ def link_records(path: Path) -> list[dict]:
 
 def percentiles(values: list[float]) -> str:
     return " / ".join(f"{v:.3g}" for v in np.percentile(values, [1, 5, 25, 50, 75, 95, 99]))
+
+
+def criteria() -> dict[str, object]:
+    """Each mesh rule's test at its threshold (as in checks/mesh_rules.py)."""
+    from robodyn.checks import mesh_rules as m
+
+    low, high = m.DENSITY_RANGE
+    return {
+        f"G001 CoM outside hull by > max({m.COM_MARGIN} m, {m.COM_FRACTION} diagonal)":
+            lambda r: r["outside"] > max(m.COM_MARGIN, m.COM_FRACTION * r["diagonal"]),
+        f"G002 trace ratio (solid and hull) outside 1/{m.TRACE_RATIO:g}..{m.TRACE_RATIO:g}":
+            lambda r: all(not 1 / m.TRACE_RATIO <= r[k] <= m.TRACE_RATIO
+                          for k in ("trace_ratio", "hull_trace_ratio")),
+        f"G003 swap fit < {m.FIT} with distance > {m.MISFIT}, or anisotropy >= "
+        f"{m.ANISOTROPY:g} and axes ratio > {m.AXES_RATIO:g}":
+            lambda r: (r["swap_fit"] < m.FIT and r["distance"] > m.MISFIT)
+            or (r["anisotropy"] >= m.ANISOTROPY and r["axes_ratio"] > m.AXES_RATIO),
+        f"G004 size ratio > {m.SIZE_RATIO:g} or < 1/{m.SIZE_RATIO:g}":
+            lambda r: not 1 / m.SIZE_RATIO <= r["size_ratio"] <= m.SIZE_RATIO,
+        f"G005 density outside {low:g}..{high:g} kg/m³":
+            lambda r: not low <= r["density"] <= high,
+        f"G006 origin fit < {m.FIT}, distance and shift > {m.MISFIT}":
+            lambda r: r["origin_fit"] < m.FIT and r["distance"] > m.MISFIT
+            and r["origin_shift"] > m.MISFIT,
+    }
 
 
 def main() -> None:
@@ -61,9 +85,15 @@ def main() -> None:
             distinct.append(r)
     print(f"{len(distinct)} distinct links; solid {sum(r['solid'] for r in distinct)}")
     for name in ("trace_ratio", "distance", "outside_rel", "density", "size_ratio",
-                 "origin_fit", "axes_ratio"):
+                 "origin_fit", "swap_fit", "axes_ratio"):
         values = [r[name] for r in distinct if r.get(name) is not None]
         print(f"{name:12s} percentiles 1/5/25/50/75/95/99: {percentiles(values)}")
+    for label, test in criteria().items():
+        hits = [r for r in distinct if test(r)]  # type: ignore[operator]
+        clean = [r for r in records if r["urdf"] in CLEAN and test(r)]  # type: ignore[operator]
+        print(f"{label}: {len(hits)} of {len(distinct)} links, {len(clean)} on clean robots")
+        for r in hits:
+            print(f"    {r['urdf']} {r['link']}")
     if args.json:
         Path(args.json).write_text(json.dumps(records, default=float, indent=0))
 

@@ -31,6 +31,27 @@ def corpus_urdf(relative: str) -> Path:
     return path
 
 
+def stock_xacro(path: Path, packages: dict[str, Path], **args: str) -> str:
+    """Stock xacro's expansion of a trusted file, in this process, with `$(find NAME)`
+    mapped onto `packages` (stock xacro needs ROS's ament index for it)."""
+    import xacro
+    import xacro.substitution_args as substitution
+
+    saved = substitution._eval_find, dict(substitution._eval_dict)
+
+    def find(name: str) -> str:
+        return str(packages[name])
+
+    substitution._eval_find = find
+    substitution._eval_dict["find"] = find
+    try:
+        return xacro.process_file(str(path), mappings=dict(args)).toprettyxml(indent="  ")
+    finally:
+        substitution._eval_find = saved[0]
+        substitution._eval_dict.clear()
+        substitution._eval_dict.update(saved[1])
+
+
 def sample(name: str) -> Path:
     """A bundled robot's URDF."""
     return samples_dir() / f"{name}.urdf"

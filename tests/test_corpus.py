@@ -38,6 +38,12 @@ KNOWN = [
     ("icub.urdf", "I004", "r_lower_leg"),  # zeroed leg tensors: point masses
     ("go1.urdf", "I003", "base"),
     ("alex_psyonic_hands.urdf", "I003", "LeftPsyonicAbilityBaseLink"),
+    # measured against the meshes (docs/rules.md, benchmarks/mesh_calibration.py)
+    ("alex_nub_hands.urdf", "G001", "leftNub"),  # centre of mass 1.5 m off the nub
+    ("finger_edu.urdf", "G001", "finger_base_link"),
+    ("romeo.urdf", "G006", "LHipPitchLink"),
+    ("simple_humanoid.urdf", "G005", "BODY"),  # 27 kg in 4.1 m³
+    ("romeo_laas_small.urdf", "S012", "torso"),  # file:///usr/Romeo/…: outside, not read
 ]
 
 
@@ -107,7 +113,7 @@ def counts_table(report) -> str:
              f"{len(CLEAN)} robots known to be clean ({', '.join(CLEAN)}), "
              f"{len(noisy_clean)} get a warning: a false-alarm rate of "
              f"{len(noisy_clean) / len(CLEAN):.0%}. All {len(KNOWN)} defects measured in "
-             "FIELD_NOTES are reported.", "",
+             "FIELD_NOTES and against the meshes are reported.", "",
              "| rule | findings | files |", "| --- | ---: | ---: |"]
     lines += [f"| {code} {RULES[code].name} | {per_rule[code]} | {len(files[code])} |"
               for code in sorted(RULES) if per_rule[code]]

@@ -30,25 +30,30 @@ _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 def find_urdfs(paths: Iterable[str]) -> list[str]:
     """Files to check: each path as given, folders searched for *.urdf and *.urdf.xacro.
 
-    In a folder, `robot.urdf` beside a `robot.urdf.xacro` is taken as generated from it
-    and skipped: the xacro file is checked, and its findings point at its lines.
+    In a folder, a `robot.urdf` whose xacro banner says it was generated from a
+    `.urdf.xacro` file found too is skipped (the xacro file is checked, and its findings
+    point at its lines), and so are `.urdf.xacro` macro libraries (files that only
+    define macros for others to include).
 
     Raises:
         InputError: a folder with no URDF in it (a mistyped path must not pass CI).
     """
+    from robodyn.io.xacro import generated_from, is_macro_library
+
     found: list[str] = []
     for path in paths:
         folder = Path(path)
-        if folder.is_dir():
-            inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
-                            for p in folder.rglob(pattern) if p.is_file())
-            sources = {p.with_suffix("") for p in inside if p.suffix == ".xacro"}
-            if not inside:
-                raise InputError(f"{path}: the folder holds no .urdf or .urdf.xacro file",
-                                 "give the folder of the robot's URDFs, or the files")
-            found += [str(p) for p in inside if p not in sources]
-        else:
+        if not folder.is_dir():
             found.append(path)
+            continue
+        inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
+                        for p in folder.rglob(pattern) if p.is_file())
+        if not inside:
+            raise InputError(f"{path}: the folder holds no .urdf or .urdf.xacro file",
+                             "give the folder of the robot's URDFs, or the files")
+        xacros = {p.name for p in inside if p.suffix == ".xacro" and not is_macro_library(p)}
+        found += [str(p) for p in inside if (p.name in xacros if p.suffix == ".xacro"
+                                             else generated_from(p) not in xacros)]
     return found
 
 

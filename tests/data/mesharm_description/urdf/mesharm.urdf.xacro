@@ -5,7 +5,7 @@
        swapped_axes  the upper arm's tensor with x and z exchanged
        about_origin  the forearm's tensor about the link origin, not its centre of mass
        wrong_body    the hand carries the upper arm's mass and tensor
-       fifty         the hand's tensor 50 times too large
+       thousand      the hand's tensor 1000 times too large
        mm_no_scale   the base mesh (drawn in millimetres) without its scale -->
 <robot name="mesharm" xmlns:xacro="http://www.ros.org/wiki/xacro">
   <xacro:arg name="defect" default="none"/>
@@ -45,7 +45,7 @@
   <xacro:unless value="${defect == 'wrong_body'}">
     <xacro:mesh_link name="hand" mesh="hand.dae">
       <xacro:box_inertial m="${hand['mass']}" x="${hand['x']}" y="${hand['y']}" z="${hand['z']}"
-                          factor="${50 if defect == 'fifty' else 1}"/>
+                          factor="${1000 if defect == 'thousand' else 1}"/>
     </xacro:mesh_link>
   </xacro:unless>
   <link name="tool0"/>

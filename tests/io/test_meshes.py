@@ -1,0 +1,81 @@
+"""Mesh files: found only inside the allowed folders, read from bytes by trimesh, refused
+when they are not what a mesh file should be."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from robodyn.io.meshes import MeshProblem, mesh_file, read_mesh
+from robodyn.io.packages import PackageResolver, Sources
+
+MESHES = Path(__file__).resolve().parents[1] / "data" / "mesharm_description" / "meshes"
+
+
+@pytest.fixture
+def package(tmp_path):  # type: ignore[no-untyped-def]
+    """A package with a robot file and a meshes/ folder; its resolver."""
+    root = tmp_path / "pkg"
+    (root / "meshes").mkdir(parents=True)
+    (root / "urdf").mkdir()
+    (root / "package.xml").write_text("<package><name>pkg</name></package>")
+    (root / "urdf/r.urdf").write_text('<robot name="r"><link name="a"/></robot>')
+    return root, PackageResolver(root / "urdf/r.urdf", Sources())
+
+
+@pytest.mark.parametrize("name", ["base.stl", "upper_arm.stl", "forearm.obj", "hand.dae"])
+def test_formats_read_as_watertight_solids(name):
+    """STL, OBJ and COLLADA (pycollada) read as one watertight mesh."""
+    mesh, watertight = read_mesh(MESHES / name, name)
+    assert watertight and len(mesh.faces) > 0 and mesh.volume > 0
+
+
+def test_reads_are_copies():
+    """Changing a mesh read does not change the cached one."""
+    first, _ = read_mesh(MESHES / "hand.dae", "hand.dae")
+    first.apply_scale(10.0)
+    second, _ = read_mesh(MESHES / "hand.dae", "hand.dae")
+    assert second.extents == pytest.approx([0.08, 0.06, 0.04])
+
+
+def test_collada_unit_is_applied(package):
+    """<unit meter="0.001"> scales the mesh (trimesh only records it)."""
+    root, _ = package
+    text = (MESHES / "hand.dae").read_text().replace("<asset>",
+                                                     '<asset><unit meter="0.001"/>', 1)
+    (root / "meshes/mm.dae").write_text(text)
+    mesh, _ = read_mesh(root / "meshes/mm.dae", "mm.dae")
+    assert mesh.extents == pytest.approx([0.08e-3, 0.06e-3, 0.04e-3])
+
+
+@pytest.mark.parametrize("filename, rule, message", [
+    ("package://pkg/meshes/none.stl", "S011", "does not exist"),
+    ("package://other/m.stl", "S011", "package 'other' not found"),
+    ("/etc/passwd", "S012", "outside the allowed folders"),
+    ("package://pkg/../../x.stl", "S012", "points outside package 'pkg'"),
+    ("package://pkg/meshes/folder.stl", "S012", "not a regular file"),
+])
+def test_unusable_mesh_files_are_problems(package, filename, rule, message):
+    """Missing, unknown, outside or not a file: a problem with its rule, nothing read."""
+    root, resolver = package
+    (root / "meshes/folder.stl").mkdir()
+    with pytest.raises(MeshProblem) as info:
+        mesh_file(filename, resolver)
+    assert info.value.rule == rule and message in info.value.message
+
+
+@pytest.mark.parametrize("name, content, message", [
+    ("robot.mesh", b"ogre", "cannot read .mesh files"),
+    ("empty.obj", b"# nothing here\n", "holds no triangles"),
+    ("entity.dae", b'<?xml version="1.0"?><!DOCTYPE c [<!ENTITY x SYSTEM "file:///etc/passwd">]>'
+                   b"<COLLADA/>", "declares entities"),
+    ("broken.dae", b"<COLLADA><not closed", "cannot be read"),
+])
+def test_unreadable_meshes_are_s013(package, name, content, message):
+    """Formats trimesh cannot read, files without triangles, COLLADA with entities."""
+    root, resolver = package
+    (root / "meshes" / name).write_bytes(content)
+    with pytest.raises(MeshProblem) as info:
+        read_mesh(mesh_file(f"package://pkg/meshes/{name}", resolver), name)
+    assert info.value.rule == "S013" and message in info.value.message
