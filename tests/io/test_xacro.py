@@ -19,6 +19,7 @@ from support import stock_xacro
 DATA = Path(__file__).resolve().parents[1] / "data"
 XACRO = DATA / "xacro"
 MESHARM = DATA / "mesharm_description"
+IR6_XACRO = XACRO / "ir6.urdf.xacro"
 MARKER = Path("/tmp/PWNED_xacro")
 
 
@@ -204,3 +205,24 @@ def test_guard_refuses_escapes(expression):
 
     with pytest.raises(UnsafeExpression):
         check_expression(expression)
+
+
+def test_unknown_source_falls_back_to_the_expansion_line_and_says_so():
+    """Where no xacro line is known, a finding gives the expansion's line, marked so."""
+    import dataclasses
+
+    from robodyn.checks.context import Target
+    from robodyn.checks.options import CheckOptions
+    from robodyn.findings import CheckReport
+    from robodyn.render.github import render_github
+
+    description = dataclasses.replace(load_description(str(XACRO / "ir6.urdf.xacro")),
+                                      source_map={})
+    line = description.link("forearm_link").inertial.line
+    finding = Target(str(IR6_XACRO), description, None, CheckOptions()).finding(
+        "U001", "forearm_link", "a message", line=line)
+    assert (finding.line, finding.line_kind, finding.file) == (line, "xacro-expansion", None)
+    assert finding.where == f"expansion line {line}"
+    assert description.where(line).endswith(f"(line {line} of its xacro expansion)")
+    annotation = render_github(CheckReport([finding.path], [finding]), "error").splitlines()[0]
+    assert ",line=" not in annotation and f"(expansion line {line} of " in annotation

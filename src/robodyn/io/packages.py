@@ -77,11 +77,14 @@ class Sources:
             if not Path(folder).expanduser().is_dir():
                 raise InputError(f"--package-path {name}={folder}: {folder} is not a folder")
             folders[name] = str(Path(folder).expanduser().resolve())
+        arguments = {}
         for name, value in (xacro_args or {}).items():
-            if not name or not isinstance(value, str):
-                raise InputError(f"--xacro-arg {name!r}: expected NAME:=VALUE with a text value")
+            if not name or not isinstance(value, str | int | float):
+                raise InputError(f"--xacro-arg {name!r}: expected NAME:=VALUE, VALUE text or a "
+                                 "number")
+            arguments[name] = str(value)
         ros = (os.environ if environ is None else environ).get("ROS_PACKAGE_PATH", "")
-        return cls(dict(xacro_args or {}), folders,
+        return cls(arguments, folders,
                    tuple(d for d in ros.split(os.pathsep) if d))
 
 

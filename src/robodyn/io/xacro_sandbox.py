@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from robodyn.io.packages import PackageResolver, ResolveError, Sources, is_within
+from robodyn.io.xacro_dom import add_call, elements, linear_replace_node
 from robodyn.io.xacro_guard import UnsafeExpression, safe_eval, substitution_eval
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
@@ -126,7 +127,7 @@ def _patched(session: _Session) -> Any:
     for name in ("parse", "eval_all", "handle_macro_call", "check_attrs"):
         setattr(xacro, name, hooks[name])
     xacro.safe_eval = safe_eval
-    xacro.replace_node = _linear_replace_node
+    xacro.replace_node = linear_replace_node
     xacro.open = hooks["open"]  # a module global shadows the builtin inside load_yaml
     xacro.all_includes = []
     xacro.root_dir = os.curdir
@@ -226,7 +227,7 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
         if done and site is not None:
             child = before.nextSibling if before is not None else parent.firstChild
             while child is not None and child is not after:
-                _add_call(child, (site[0], site[1], name))
+                add_call(child, (site[0], site[1], name))
                 child = child.nextSibling
         session.leaf = None
         return done
@@ -241,49 +242,6 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
     return {"parse": parse, "find": find, "env": env, "optenv": optenv, "eval": evaluate,
             "open": guarded_open, "eval_all": eval_all, "check_attrs": check_attrs,
             "handle_macro_call": handle_macro_call, "clone": clone}
-
-
-def _linear_replace_node(node: Any, by: Any, content_only: bool = False) -> None:
-    """xacro.xmlutils.replace_node in O(siblings + moved): the same result, spliced at once."""
-    parent = node.parentNode
-    moved = []
-    for doc in ([] if by is None else by if isinstance(by, list) else [by]):
-        if content_only:
-            moved.extend(doc.childNodes)
-            doc.childNodes[:] = []
-        else:
-            if doc.parentNode is not None:
-                doc.parentNode.removeChild(doc)
-            moved.append(doc)
-    siblings = parent.childNodes
-    i = siblings.index(node)
-    siblings[i:i + 1] = moved
-    node.parentNode = node.previousSibling = node.nextSibling = None
-    previous = siblings[i - 1] if i > 0 else None
-    for kid in moved:
-        kid.parentNode, kid.previousSibling = parent, previous
-        if previous is not None:
-            previous.nextSibling = kid
-        previous = kid
-    following = siblings[i + len(moved)] if i + len(moved) < len(siblings) else None
-    if previous is not None:
-        previous.nextSibling = following
-    if following is not None:
-        following.previousSibling = previous
-
-
-def _add_call(node: Any, call: tuple[str, int, str]) -> None:
-    if node.nodeType == node.ELEMENT_NODE:
-        node._rd_calls = (*getattr(node, "_rd_calls", ()), call)
-        for child in node.childNodes:
-            _add_call(child, call)
-
-
-def _elements(node: Any) -> Any:
-    for child in node.childNodes:
-        if child.nodeType == child.ELEMENT_NODE:
-            yield child
-            yield from _elements(child)
 
 
 def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
@@ -312,7 +270,7 @@ def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
             raise describe(exc, session.leaf or (session.stack[-1] if session.stack
                                                  else None), session.calls, top) from None
         table: dict[str, int] = {}
-        located = [_located(element, table) for element in _elements(document)]
+        located = [_located(element, table) for element in elements(document)]
         try:
             text = document.toprettyxml(indent="  ")
         except Exception as exc:  # e.g. an <xacro:attribute> number
