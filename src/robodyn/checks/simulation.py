@@ -1,4 +1,8 @@
-"""Unforced, frictionless simulation for the energy-drift check (Pinocchio's ABA)."""
+"""Unforced, frictionless simulation for the energy-drift check (Pinocchio's ABA).
+
+It runs on Pinocchio's configurations of the model with every joint independent, advanced
+by `pin.integrate`, with the integrator step `simulate` uses (`dynamics.integrators`).
+"""
 
 from __future__ import annotations
 
@@ -6,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robodyn.dynamics.integrators import step as advance
 from robodyn.errors import NameNotFound
 from robodyn.model import RobotModel
 
@@ -81,8 +86,14 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
     potential[0] = total - kinetic[0]
     start_q = q.copy()
     travel = np.zeros(model.nv)
+    def derivative(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return acceleration(q, v)
+
+    def integrate(q: np.ndarray, displacement: np.ndarray) -> np.ndarray:
+        return pin.integrate(model, q, displacement)
+
     for step in range(1, steps + 1):
-        q, v = _step(model, acceleration, q, v, dt, integrator)
+        q, v = advance(integrator, integrate, derivative, (step - 1) * dt, q, v, dt)
         kinetic[step], total = energy(q, v)
         potential[step] = total - kinetic[step]
         if not np.isfinite(total):
@@ -96,27 +107,3 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
     drift = float(np.abs(totals - totals[0]).max())
     return Run(drift / peak if peak > 1e-12 else 0.0, peak, names, travel[free],
                np.arange(steps + 1) * dt, kinetic, potential)
-
-
-def _step(model: object, acceleration: object, q: np.ndarray, v: np.ndarray, dt: float,
-          integrator: str) -> tuple[np.ndarray, np.ndarray]:
-    """One step of the chosen integrator (configurations advanced by pin.integrate)."""
-    import pinocchio as pin
-
-    f = acceleration
-    if integrator == "euler":
-        a = f(q, v)  # type: ignore[operator]
-        return pin.integrate(model, q, dt * v), v + dt * a
-    if integrator == "semi-implicit":
-        v = v + dt * f(q, v)  # type: ignore[operator]
-        return pin.integrate(model, q, dt * v), v
-    k1v, k1a = v, f(q, v)  # type: ignore[operator]
-    q2 = pin.integrate(model, q, 0.5 * dt * k1v)
-    k2v, k2a = v + 0.5 * dt * k1a, f(q2, v + 0.5 * dt * k1a)  # type: ignore[operator]
-    q3 = pin.integrate(model, q, 0.5 * dt * k2v)
-    k3v, k3a = v + 0.5 * dt * k2a, f(q3, v + 0.5 * dt * k2a)  # type: ignore[operator]
-    q4 = pin.integrate(model, q, dt * k3v)
-    k4v, k4a = v + dt * k3a, f(q4, v + dt * k3a)  # type: ignore[operator]
-    velocity = (k1v + 2 * k2v + 2 * k3v + k4v) / 6
-    return (pin.integrate(model, q, dt * velocity),
-            v + dt * (k1a + 2 * k2a + 2 * k3a + k4a) / 6)
