@@ -23,6 +23,10 @@ CASES = [
     ("kg·m²", units.INERTIA, "kg*m**2"), ("g*cm^2", units.INERTIA, "g*cm**2"),
     ("kg mm^2", units.INERTIA, "kg*mm**2"), ("ms", units.TIME, "ms"),
     ("min", units.TIME, "minute"), ("kW", units.POWER, "kW"),
+    ("N·m/rad", units.STIFFNESS, "N*m/rad"), ("Nm/deg", units.STIFFNESS, "N*m/degree"),
+    ("N/mm", units.LINEAR_STIFFNESS, "N/mm"), ("N·m·s/rad", units.DAMPING, "N*m*s/rad"),
+    ("Nms/rad", units.DAMPING, "N*m*s/rad"), ("N*s/mm", units.LINEAR_DAMPING, "N*s/mm"),
+    ("1/s²", units.RATE_SQUARED, "1/s**2"), ("Hz", units.RATE, "Hz"), ("kJ", units.ENERGY, "kJ"),
 ]
 
 

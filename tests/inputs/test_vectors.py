@@ -146,3 +146,10 @@ def test_refused_values_say_what_was_understood():
     """A wrong count lists the values read."""
     with pytest.raises(InputError, match=r"got 2: 0, 30 deg"):
         parse_joint_vector("0, 30 deg", ["a", "b", "c"], [False] * 3, "q", "--q")
+
+
+def test_a_reciprocal_unit_joins_its_number():
+    """"100 1/s², 50 1/s^2" is two values with the unit 1/s²; "1/pi, 1/2" stays numbers."""
+    assert parse_vector("100 1/s², 50 1/s^2", units.RATE_SQUARED, "--kp").tolist() == [100, 50]
+    assert parse_vector("1/pi, 1/2", units.NUMBER, "x").tolist() == pytest.approx(
+        [1 / math.pi, 0.5])

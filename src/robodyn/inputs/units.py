@@ -60,6 +60,14 @@ MASS = Kind("mass", "kg", "kg", "kg, g", (1, 0, 0, 0))
 INERTIA = Kind("moment of inertia", "kg*m^2", "kg·m²", "kg*m^2, kg*cm^2", (1, 2, 0, 0))
 POWER = Kind("power", "W", "W", "W, kW", (1, 2, -3, 0))
 TIME = Kind("time", "s", "s", "s, ms", (0, 0, 1, 0))
+ENERGY = Kind("energy", "J", "J", "J, kJ", (1, 2, -2, 0))
+STIFFNESS = Kind("angular stiffness", "N*m/rad", "N·m/rad", "N*m/rad, N*m/deg", (1, 2, -2, -1))
+LINEAR_STIFFNESS = Kind("stiffness", "N/m", "N/m", "N/m, N/mm", (1, 0, -2, 0))
+DAMPING = Kind("angular damping", "N*m*s/rad", "N·m·s/rad", "N*m*s/rad, N*m*s/deg",
+               (1, 2, -1, -1))
+LINEAR_DAMPING = Kind("damping", "N*s/m", "N·s/m", "N*s/m, N*s/mm", (1, 0, -1, 0))
+RATE = Kind("rate", "1/s", "1/s", "1/s, Hz", (0, 0, -1, 0))
+RATE_SQUARED = Kind("squared rate", "1/s^2", "1/s²", "1/s^2", (0, 0, -2, 0))
 NUMBER = Kind("number", "", "", "no unit")
 
 _PREFIXES = {"": 1.0, "k": 1e3, "M": 1e6, "G": 1e9, "c": 1e-2, "m": 1e-3, "u": 1e-6,
@@ -87,6 +95,7 @@ _ALIASES = {"degree": "deg", "degrees": "deg", "radian": "rad", "radians": "rad"
             "metre": "m", "metres": "m", "gram": "g", "grams": "g", "kilogram": "kg",
             "kilograms": "kg", "newton": "N", "newtons": "N", "rpm": "rev/min",
             "Nm": "N*m", "Nmm": "N*mm", "kgm": "kg*m", "mNm": "mN*m", "kNm": "kN*m"}
+_GLUED_PRODUCTS = {"Nms": "N*m*s", "Nmms": "N*mm*s"}  # damping: N·m·s/rad
 _SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
 _FACTOR = re.compile(r"([^\s*/^]+?)(?:\^\(?(-?\d+)\)?|\*\*(-?\d+)|(-?\d+))?$")
 _GLUED = re.compile(r"^(k?g|N|kN|mN)(m|mm|cm)(\^?\d*)$")  # "kgm^2", "Nm": glued products
@@ -133,6 +142,8 @@ def _power(token: str) -> tuple[float, Dimension] | None:
     """One factor with an optional power ("m^2", "s2", "cm^2"), glued forms expanded."""
     if token == "1":
         return 1.0, (0, 0, 0, 0)
+    if token in _GLUED_PRODUCTS:
+        return parse_unit(_GLUED_PRODUCTS[token])
     glued = _GLUED.match(token)
     if glued is not None and _symbol(token) is None:
         first, second, power = glued.groups()

@@ -24,6 +24,7 @@ MAX_MAGNITUDE = 1e12  # as for URDF numbers: no robot quantity is larger, in SI
 _NUMBER = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 _ATOM = rf"(?:{_NUMBER}|pi|π)"
 _EXPRESSION = re.compile(rf"[+-]?{_ATOM}(?:\s*[*/]\s*{_ATOM}|(?<=[0-9])(?:pi|π))*")
+_RECIPROCAL = re.compile(r"1/(?!pi\b|π)[A-Za-z]")  # "1/s", "1/s^2": a unit, not 1 ÷ s
 _NAMED = re.compile(r"([A-Za-z_][\w.\-/:]*)=(.*)", re.DOTALL)
 
 #: The kind of each joint quantity, for (revolute or continuous, prismatic) joints.
@@ -90,7 +91,10 @@ def _split_value(text: str, option: str) -> tuple[float, str]:
 
 
 def _starts_value(token: str) -> bool:
-    """Whether a token begins a new value (a number or a name=value pair)."""
+    """Whether a token begins a new value (a number or a name=value pair); a reciprocal
+    unit ("1/s²") does not."""
+    if _RECIPROCAL.match(token):
+        return False
     return bool(_EXPRESSION.match(token)) or bool(_NAMED.match(token))
 
 
