@@ -81,3 +81,19 @@ def test_import_robodyn_is_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_simulate_returns_a_summary_with_the_run_for_plots():
+    """Robot.simulate: the summary Result, its `run` (t, q, desired, τ, limits) and progress."""
+    seen = []
+    robot = robodyn.load("two_link_arm")
+    result = robot.simulate(q0="0 0", duration=0.2, controller="pd-gravity",
+                            target="0.3 -0.2", kp=80,
+                            on_progress=lambda done, total: seen.append((done, total)))
+    run = result.run
+    assert result.command == "simulate" and result.robot == "two_link_arm"
+    assert result.keys()[:3] == ["final_error", "max_error", "settling_time"]
+    assert run.t.shape == (201,) and run.q.shape == run.tau.shape == run.desired.shape
+    assert run.desired[0].tolist() == [0.3, -0.2]
+    assert run.limits.effort.tolist() == [50.0, 20.0] and run.limits.upper[0] == 3.14159
+    assert seen[-1] == (200, 200) and len(seen) > 10

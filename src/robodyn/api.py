@@ -334,9 +334,57 @@ class Robot:
             result.info["derived"] = list(layout.derived)
             result.notes.append("computed from q(t) by second-order finite differences "
                                 f"(numpy.gradient): {', '.join(layout.derived)}")
+        if layout.ignored:
+            shown = ", ".join(layout.ignored[:8]) + (" …" if len(layout.ignored) > 8 else "")
+            result.notes.append(f"columns read as a simulate run's and not used: {shown}")
         if output is not None and output != "-":
             result.notes.append(f"τ(t) written to {output}")
         return result
+
+    def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
+                 duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",
+                 target: Value | None = None, kp: Value | None = None,
+                 kd: Value | None = None, reference: str | Mapping[str, Any] | None = None,
+                 integrator: str = "rk4", saturate: bool = False, frame: str | None = None,
+                 force: Value | None = None, moment: Value | None = None,
+                 wrench_reference: str = "local-world-aligned", output: str | None = None,
+                 inputs: tuple[str, ...] | list[str] = (),
+                 on_progress: Callable[[int, int], None] | None = None) -> Result:
+        """Integrate the equation of motion under a controller, from (q0, q̇0).
+
+        Args:
+            q0, qd0: the start state [rad] or [m], [rad/s] or [m/s] (qd0 default 0;
+                with a reference, both default to its first row).
+            duration: how long [s] (default: the reference's span); dt: the step [s].
+            controller: "none", "gravity", "pd-gravity" or "computed-torque".
+            target: the set point [rad] or [m] of pd-gravity or computed-torque; or
+            reference: a trajectory file (t, q_<joint> [, qd_, qdd_]) or a map of
+                arrays {"t", "q", "qd", "qdd"} to track.
+            kp, kd: gains, one for all or one per joint: pd-gravity [N·m/rad],
+                [N·m·s/rad] ([N/m], [N·s/m]); computed-torque [1/s²], [1/s]. kd
+                defaults to critical damping of the linearised loop.
+            integrator: "rk4", "semi-implicit" (MuJoCo's Euler) or "euler".
+            saturate: clip τ to the URDF effort limits (each clip is counted).
+            frame, force, moment, wrench_reference: a constant wrench the robot exerts
+                at a frame during the run (force [N], moment [N·m]).
+            output: where the run goes: .csv or .parquet, "-" for CSV on stdout, or None.
+            inputs: files `output` must not replace (the URDF and reference are added).
+            on_progress: called with (steps done, steps in all) as the run advances.
+
+        Returns:
+            The summary (final and largest error, settling time to 2 %, peak τ against
+            the limits, energy); `result.run` holds the time series for plots.
+
+        Raises:
+            InputError: bad values; ModelError: a singular model or a diverging run.
+        """
+        from robodyn.simulation import run_simulation
+
+        applied = self.make_wrench(frame, force, moment, wrench_reference)
+        return run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
+                              target=target, kp=kp, kd=kd, reference=reference,
+                              integrator=integrator, saturate=saturate, wrench=applied,
+                              output=output, inputs=inputs, on_progress=on_progress)
 
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, friction, frames."""

@@ -50,7 +50,7 @@ class Result:
     """The outcome of one calculation.
 
     Attributes:
-        command: "inverse", "forward", "gravity", "wrench", "joints".
+        command: "inverse", "forward", "gravity", "wrench", "joints", "simulate".
         robot: the robot's name.
         joints: joint names, in the order of every column.
         columns: the quantities; the first is the answer (`tau` or `qdd`).
@@ -60,6 +60,8 @@ class Result:
         notes: sentences shown under tables ("derivatives computed from q(t)").
         warnings: what the user must hear (limits exceeded), shown with "warning:".
         matrices: named square matrices (M, C) with their titles, when asked for.
+        run: the time series of a simulation (`dynamics.simulate.Run`: t, q, q̇, q̈, τ,
+            the desired positions, energies, limits), or None; renderers ignore it.
     """
 
     command: str
@@ -71,6 +73,7 @@ class Result:
     notes: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+    run: Any = None
 
     def __getitem__(self, key: str) -> np.ndarray:
         """A column's values (SI) or a matrix, by key: result["tau"], result["mass_matrix"]."""

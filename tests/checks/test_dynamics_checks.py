@@ -52,3 +52,20 @@ def test_identities_hold_on_the_samples(robot):
     """D001, D004–D008 never fire on valid models (Pinocchio's identities hold)."""
     rules = {f.rule for f in findings(str(samples_dir() / f"{robot}.urdf"), samples=32)}
     assert not rules & {"D001", "D002", "D004", "D005", "D006", "D007", "D008", "D009"}
+
+
+def test_checks_energy_simulation_is_simulates():
+    """D010's run (Pinocchio configurations) and `simulate` (joint values) share their
+    integrator step: the same energies, released from the same pose."""
+    import numpy as np
+
+    from robodyn.api import load
+    from robodyn.checks.simulation import simulate
+
+    robot = load("ir6", friction=False)
+    start = np.array([0.1, -1.0, 1.2, -0.4, 0.3, 2.5])
+    for integrator in ("rk4", "semi-implicit", "euler"):
+        check_run = simulate(robot.model, start, integrator, 1e-3, 0.5)
+        run = robot.simulate(q0=start, duration=0.5, integrator=integrator).run
+        np.testing.assert_allclose(check_run.kinetic, run.kinetic, rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(check_run.potential, run.potential, rtol=1e-9, atol=1e-12)

@@ -327,7 +327,8 @@ def test_internal_error_is_one_line_and_exit_4(monkeypatch):
 
 # ------------------------------------------------------------------ the program itself
 
-@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench", "check"])
+@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench", "check",
+                                     "simulate"])
 def test_every_help_ends_with_a_runnable_example(command):
     """Each command's --help ends with an example that runs and exits 0."""
     import shlex

@@ -256,3 +256,34 @@ def _small_blocks(reader):
         return pacsv.open_csv(path, read_options=pacsv.ReadOptions(block_size=4096),
                               convert_options=pacsv.ConvertOptions(column_types=types))
     return make
+
+
+def test_a_simulate_runs_extra_columns_are_read_and_ignored(tmp_path, pendulum):
+    """tau_<joint>, qref_<joint> and the energy columns (units checked) are known: the
+    layout lists them as ignored and the states are those of t, q_, qd_, qdd_."""
+    header = ["t", "q_pivot", "qd_pivot", "qdd_pivot", "tau_pivot [N*m]", "qref_pivot [deg]",
+              "kinetic_energy", "potential_energy [J]", "total_energy"]
+    rows = [[0.0, 0.1, 0.0, 1.0, 9.0, 5.0, 1.0, 2.0, 3.0],
+            [0.1, 0.2, 1.0, 1.0, 9.0, 5.0, 1.0, 2.0, 3.0]]
+    path = write_csv(tmp_path / "run.csv", header, rows)
+    layout = read_layout(path, pendulum.model)
+    assert layout.ignored == tuple(header[4:]) and not layout.derived
+    _t, q, _qd, qdd = states(path, pendulum)
+    assert q[:, 0].tolist() == [0.1, 0.2] and qdd[:, 0].tolist() == [1.0, 1.0]
+    summary = pendulum.inverse_trajectory(path)
+    assert any("not used: tau_pivot [N*m]" in note for note in summary.notes)
+
+
+@pytest.mark.parametrize("column, message", [
+    ("tau_pivt", "unknown column 'tau_pivt'.*did you mean 'tau_pivot'"),
+    ("kinetic_enrgy", "did you mean 'kinetic_energy'"),
+    ("tau_pivot [deg]", "is not a torque"),
+    ("qref_pivot [N]", "is not an angle"),
+    ("total_energy [m]", "is not an energy"),
+])
+def test_typos_in_a_runs_columns_are_refused(tmp_path, pendulum, column, message):
+    """A misspelt extra column, or one with a unit of the wrong kind, is still an error."""
+    path = write_csv(tmp_path / "run.csv", ["t", "q_pivot", column], [[0, 0, 0], [1, 0, 0],
+                                                                      [2, 0, 0]])
+    with pytest.raises(InputError, match=message):
+        read_layout(path, pendulum.model)

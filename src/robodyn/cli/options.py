@@ -57,8 +57,9 @@ def load_options(function: Callable) -> Callable:
     ])
 
 
-def wrench_options(frame_required: bool) -> Callable:
-    """The end-effector wrench: frame, force, moment, reference."""
+def wrench_options(frame_required: bool, reference: str = "--reference") -> Callable:
+    """The end-effector wrench: frame, force, moment, and the option naming its axes
+    (`--reference`, or another name where --reference means something else)."""
     def decorate(function: Callable) -> Callable:
         return _stack(function, [
             click.option("--frame", required=frame_required, metavar="FRAME",
@@ -68,7 +69,8 @@ def wrench_options(frame_required: bool) -> Callable:
                          help="Force the robot exerts on its environment [N]."),
             click.option("--moment", metavar="\"MX MY MZ\"",
                          help="Moment the robot exerts on its environment [N·m]."),
-            click.option("--reference", default="local-world-aligned", show_default=True,
+            click.option(reference, reference.removeprefix("--").replace("-", "_"),
+                         default="local-world-aligned", show_default=True,
                          type=click.Choice(["world", "local", "local-world-aligned"]),
                          help="Axes (and point) of force and moment."),
         ])

@@ -76,6 +76,32 @@ def gravity_torques(robot: RobotModel, positions: np.ndarray) -> np.ndarray:
     return robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
 
 
+def required_torques(
+    robot: RobotModel,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    accelerations: np.ndarray,
+    *,
+    wrench: Wrench | None = None,
+    friction: bool = True,
+) -> np.ndarray:
+    """τ = rnea(q, q̇, q̈) + Jᵀ F_ext + τ_f [N·m] or [N], without the separate terms.
+
+    The τ of `inverse_dynamics`, at the cost of one rnea (for control loops).
+    """
+    import pinocchio as pin
+
+    q = robot.configuration(positions)
+    v = np.asarray(velocities, dtype=float)
+    tau = robot.reduce(np.array(pin.rnea(robot.model, robot.data, q, robot.expand(v),
+                                         robot.expand(accelerations))))
+    if wrench is not None:
+        tau = tau + wrench_torques(robot, positions, wrench)
+    if friction:
+        tau = tau + friction_torques(robot, v)
+    return tau
+
+
 def inverse_dynamics(
     robot: RobotModel,
     positions: np.ndarray,

@@ -101,6 +101,18 @@ def _target(path: Path, inputs: Iterable[str | Path]) -> tuple[Path, os.stat_res
     return resolved, info
 
 
+def check_output(path: str | Path, inputs: Iterable[str | Path] = ()) -> None:
+    """Refuse an output before the work that fills it, by the rules `atomic_path` keeps.
+
+    Raises:
+        InputError: the target is refused, or its folder does not exist.
+    """
+    target, existing = _target(Path(path), inputs)
+    folder = target.parent if str(target.parent) else Path(".")
+    if existing is None and not folder.is_dir():
+        raise InputError(f"{path}: cannot write here: the folder {folder} does not exist")
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator[str]:
     """Yield a path to write the output to; on success it becomes `path`, else vanishes.

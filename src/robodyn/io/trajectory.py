@@ -32,6 +32,11 @@ _HEADER = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[([^\[\]]*)\])?\s*$")
 _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qd": (units.ANGULAR_VELOCITY, units.VELOCITY),
                   "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION)}
+#: Per-joint columns a simulate run adds (applied τ, the controller's desired q): known,
+#: their units checked, and not used as inputs.
+RUN_QUANTITY_KIND = {"tau": (units.TORQUE, units.FORCE), "qref": (units.ANGLE, units.LENGTH)}
+#: The energy columns of a simulate run [J], likewise known and not used as inputs.
+ENERGY_COLUMNS = ("kinetic_energy", "potential_energy", "total_energy")
 
 
 @dataclass(frozen=True)
@@ -59,6 +64,8 @@ class Layout:
         scale: per file column, the factor to SI.
         derived: the derivative columns computed from q(t) ("qd_elbow", …).
         rows: the number of data rows.
+        ignored: known columns that are not inputs (a simulate run's tau_<joint>,
+            qref_<joint> and energies).
     """
 
     path: str
@@ -67,6 +74,7 @@ class Layout:
     scale: dict[str, float]
     derived: tuple[str, ...]
     rows: int
+    ignored: tuple[str, ...] = ()
 
 
 def _format_of(path: str) -> str:
@@ -108,6 +116,7 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
     scale: dict[str, float] = {}
     time = None
     seen: dict[str, str] = {}
+    ignored: list[str] = []
     for raw in names:
         base, unit = _header(raw, path)
         if base in seen:
@@ -118,16 +127,11 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
             time, scale[raw] = raw, _factor(unit, units.TIME, raw, path)
             continue
         quantity, _, joint = base.partition("_")
+        if _run_column(base, unit, raw, path, robot):
+            ignored.append(raw)
+            continue
         if quantity not in _QUANTITY_KIND or joint not in joints:
-            import difflib
-
-            expected = [f"{p}_{name}" for p in _QUANTITY_KIND for name in robot.names]
-            close = difflib.get_close_matches(base, expected, n=1)
-            raise InputError(
-                f"{path}: unknown column '{one_line(raw)}'",
-                (f"did you mean '{close[0]}'? " if close else "")
-                + "expected t, then q_<joint>, qd_<joint>, qdd_<joint> for joints "
-                f"{', '.join(robot.names[:12])}" + (" …" if len(robot.names) > 12 else ""))
+            raise _unknown_column(raw, base, path, robot)
         index = joints[joint]
         kind = _QUANTITY_KIND[quantity][int(robot.joints[index].prismatic)]
         columns[(quantity, index)] = raw
@@ -146,7 +150,35 @@ def read_layout(path: str, robot: RobotModel) -> Layout:
         raise InputError(f"{path}: {rows} rows are too few to derive {derived[0]} from q(t)",
                          "give at least 3 rows, or the qd_ and qdd_ columns")
     assert time is not None
-    return Layout(path, columns, time, scale, derived, rows)
+    return Layout(path, columns, time, scale, derived, rows, tuple(ignored))
+
+
+def _run_column(base: str, unit: str, raw: str, path: str, robot: RobotModel) -> bool:
+    """Whether a column is one a simulate run adds (its unit checked if it has one)."""
+    quantity, _, joint = base.partition("_")
+    if base in ENERGY_COLUMNS:
+        _factor(unit, units.ENERGY, raw, path)
+        return True
+    if quantity in RUN_QUANTITY_KIND and joint in robot.names:
+        prismatic = robot.joints[robot.names.index(joint)].prismatic
+        _factor(unit, RUN_QUANTITY_KIND[quantity][int(prismatic)], raw, path)
+        return True
+    return False
+
+
+def _unknown_column(raw: str, base: str, path: str, robot: RobotModel) -> InputError:
+    """The error for a column that is none of the known ones, with the closest name."""
+    import difflib
+
+    expected = ([f"{p}_{name}" for p in (*_QUANTITY_KIND, *RUN_QUANTITY_KIND)
+                 for name in robot.names] + list(ENERGY_COLUMNS))
+    close = difflib.get_close_matches(base, expected, n=1)
+    return InputError(
+        f"{path}: unknown column '{one_line(raw)}'",
+        (f"did you mean '{close[0]}'? " if close else "")
+        + "expected t, then q_<joint>, qd_<joint>, qdd_<joint> for joints "
+        f"{', '.join(robot.names[:12])}" + (" …" if len(robot.names) > 12 else "")
+        + " (a simulate run's tau_<joint>, qref_<joint> and energies are read and ignored)")
 
 
 def _factor(unit: str, kind: units.Kind, column: str, path: str) -> float:

@@ -79,13 +79,31 @@ def _pretty(si: str) -> str:
     return si.replace("*", "·").replace("^2", "²")
 
 
+def _settings(settings: dict[str, Any], unit_names: dict[str, list[str]]) -> str:
+    """A simulation's settings for people: "controller pd-gravity; dt 0.001 s; …"."""
+    parts = []
+    gain_units = settings.get("gain_units", {})
+    for key, value in settings.items():
+        if key == "dt":
+            parts.append(f"dt {format_number(value)} s")
+        elif key == "target" and "q" in unit_names:
+            parts.append(f"target {_vector(value, unit_names['q'])}")
+        elif key in gain_units:
+            parts.append(f"{key} {_vector(value, gain_units[key])}")
+        elif key != "gain_units":
+            parts.append(f"{key} {_fact(value)}")
+    return "; ".join(parts)
+
+
 def input_lines(inputs: dict[str, Any]) -> list[str]:
     """The inputs a result was computed for, as 'name: value' lines for a footer."""
     lines = []
     state = [f"{_SYMBOLS[key]} = {_vector(inputs[key], inputs['units'][key])}"
              for key in ("q", "qd", "qdd", "tau") if key in inputs]
     if state:
-        lines.append("state: " + "; ".join(state))
+        lines.append(("start: " if "simulation" in inputs else "state: ") + "; ".join(state))
+    if "simulation" in inputs:
+        lines.append("simulation: " + _settings(inputs["simulation"], inputs.get("units", {})))
     if "trajectory" in inputs:
         lines.append(f"trajectory: {inputs['trajectory']}")
     loads = []

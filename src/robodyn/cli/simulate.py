@@ -1,0 +1,113 @@
+"""The simulate command: the equation of motion integrated under a controller."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import click
+
+from robodyn.cli import cli
+from robodyn.cli.calculate import inputs_of, load_robot
+from robodyn.cli.options import (
+    CALCULATION_FORMATS,
+    command_options,
+    load_options,
+    robot_argument,
+    wrench_options,
+)
+from robodyn.cli.output import emit, progress_bar, resolve_format, warn
+
+# The library's choices (dynamics.controllers.CONTROLLERS, dynamics.integrators.INTEGRATORS),
+# spelled out so that `robodyn --help` imports no numpy; a test keeps them equal.
+CONTROLLER_CHOICES = ("none", "gravity", "pd-gravity", "computed-torque")
+INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
+
+
+@cli.command()
+@robot_argument()
+@click.option("--q0", metavar="VECTOR",
+              help="Start positions [rad|m], one per joint or name=value (default with "
+                   "--reference: its first row).")
+@click.option("--qd0", metavar="VECTOR", help="Start velocities [rad/s|m/s] (default 0).")
+@click.option("--duration", metavar="T",
+              help="Simulated time, e.g. 2s or 2 (default: the reference's span).")
+@click.option("--dt", metavar="DT", default="1 ms", show_default=True,
+              help="Integration step, e.g. 1ms or 0.001.")
+@click.option("--controller", type=click.Choice(CONTROLLER_CHOICES), default="none",
+              show_default=True,
+              help="none: τ = 0; gravity: τ = g(q); pd-gravity: Kp e + Kd ė + g(q); "
+                   "computed-torque: M(q)(q̈_d + Kd ė + Kp e) + C q̇ + g + τ_f.")
+@click.option("--target", metavar="VECTOR",
+              help="Set point [rad|m] of pd-gravity or computed-torque.")
+@click.option("--reference", type=click.Path(dir_okay=False), metavar="TRAJECTORY",
+              help="CSV or Parquet of t, q_<joint> [, qd_, qdd_] to track (pd-gravity, "
+                   "computed-torque).")
+@click.option("--kp", metavar="GAINS",
+              help="Proportional gain, one for all or one per joint: pd-gravity [N·m/rad], "
+                   "computed-torque [1/s²].")
+@click.option("--kd", metavar="GAINS",
+              help="Derivative gain: pd-gravity [N·m·s/rad], computed-torque [1/s] "
+                   "(default: critical damping).")
+@click.option("--integrator", type=click.Choice(INTEGRATOR_CHOICES), default="rk4",
+              show_default=True,
+              help="rk4; semi-implicit (q̇ then q, MuJoCo's Euler); euler (explicit).")
+@click.option("--saturate", is_flag=True,
+              help="Clip τ to the URDF effort limits; each clipped row is counted.")
+@load_options
+@wrench_options(frame_required=False, reference="--wrench-reference")
+@click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+              metavar="RUN", help="Write the run (t, q_, qd_, qdd_, tau_, energies) to RUN: "
+                                  ".csv or .parquet; - is CSV on stdout.")
+@click.option("--summary", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE",
+              help="Write the summary to FILE (format from its suffix) instead of stdout.")
+@click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
+              help="Format of the summary (default: from --summary's suffix, else table).")
+@click.option("--fail-on-limits", is_flag=True,
+              help="Exit 1 when τ, q̇ or q exceeds a URDF limit during the run.")
+@command_options
+def simulate(options: dict[str, Any]) -> None:
+    """Integrate the equation of motion under a controller and summarise the run.
+
+    The controllers use the robot as loaded (payload, rotors, friction, the wrench at
+    --frame): gravity holds any start pose, pd-gravity goes to --target, computed-torque
+    tracks --reference exactly. The summary gives the final and largest error, the
+    settling time to 2 % of the initial error, peak τ against the effort limits and the
+    energy; the run goes to --output, readable by `inverse --trajectory`.
+
+    \b
+    Examples:
+      robodyn simulate pendulum --q0 "90 deg" --duration 2s --dt 1ms -o fall.csv
+      robodyn simulate two_link_arm --q0 "0 0" --controller pd-gravity \\
+          --target "45 deg, -30 deg" --kp 200 --duration 3s
+    """
+    robot = load_robot(options)
+    files = inputs_of(options) + ([options["reference"]] if options["reference"] else [])
+    wrench = {"frame": options["frame"], "force": options["force"],
+              "moment": options["moment"], "wrench_reference": options["wrench_reference"]}
+    with progress_bar("simulate") as bar:
+        summary = robot.simulate(
+            options["q0"], options["qd0"], duration=options["duration"], dt=options["dt"],
+            controller=options["controller"], target=options["target"], kp=options["kp"],
+            kd=options["kd"], reference=options["reference"],
+            integrator=options["integrator"], saturate=options["saturate"], **wrench,
+            output=options["output"], inputs=files, on_progress=bar)
+    _report(summary, options, files)
+
+
+def _report(summary: Any, options: dict[str, Any], files: list[str]) -> None:
+    """Warnings to stderr; the summary to stdout, --summary, or stderr when stdout
+    carries the run."""
+    from robodyn.render import calculation_renderer
+
+    target = options["summary"]
+    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
+    for message in summary.warnings:
+        warn(message)
+    text = calculation_renderer(fmt)(summary)
+    if target is None and options["output"] == "-":
+        click.echo(text, nl=False, err=True)
+    else:
+        emit(text, target, files)
+    if options["fail_on_limits"] and summary.info.get("limits_exceeded"):
+        sys.exit(1)

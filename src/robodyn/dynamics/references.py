@@ -1,0 +1,114 @@
+"""What a controller aims at: a fixed target, or a reference q(t) sampled in a file.
+
+A sampled reference is interpolated between its rows by quintic Hermite polynomials
+through each row's q, q̇ and q̈, so the interpolant's position, velocity and acceleration
+are one consistent motion that passes exactly through every row. A controller that
+tracks the interpolant exactly (computed torque) therefore reproduces the rows exactly.
+Before its first row the reference holds the first position, after its last row the last
+position, both at rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.errors import InputError
+
+
+@dataclass(frozen=True)
+class Target:
+    """A fixed set point: q* per joint [rad] or [m], at rest."""
+
+    q: np.ndarray
+
+    @property
+    def start(self) -> float:
+        """The time the target starts to hold [s]."""
+        return 0.0
+
+    def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q*, 0, 0) at any time."""
+        zero = np.zeros_like(self.q)
+        return self.q, zero, zero
+
+
+class Reference:
+    """A reference motion sampled at times t, interpolated by quintic Hermite polynomials.
+
+    Args:
+        t: sample times [s], shape (N,), strictly increasing.
+        q, qd, qdd: shape (N, n), per joint, SI.
+
+    Raises:
+        InputError: shapes that disagree, times that do not increase, values not finite.
+    """
+
+    def __init__(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
+                 source: str = "the reference") -> None:
+        self.t = np.asarray(t, dtype=float).reshape(-1)
+        self.q, self.qd, self.qdd = (np.atleast_2d(np.asarray(a, dtype=float))
+                                     for a in (q, qd, qdd))
+        self.source = source
+        shapes = {self.q.shape, self.qd.shape, self.qdd.shape}
+        if len(shapes) != 1 or self.q.shape[0] != self.t.size or self.t.size == 0:
+            raise InputError(f"{source}: t, q, qd and qdd must have one row per sample, got "
+                             f"{self.t.size} times and shapes {sorted(shapes)}")
+        if not all(np.isfinite(a).all() for a in (self.t, self.q, self.qd, self.qdd)):
+            raise InputError(f"{source}: the reference holds values that are not finite")
+        if (np.diff(self.t) <= 0).any():
+            raise InputError(f"{source}: the reference's times do not increase")
+
+    @property
+    def start(self) -> float:
+        """Its first time [s]."""
+        return float(self.t[0])
+
+    @property
+    def end(self) -> float:
+        """Its last time [s]."""
+        return float(self.t[-1])
+
+    def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, q̇, q̈) of the reference at time t [s], SI per joint."""
+        times = self.t
+        if times.size == 1 or t < times[0]:
+            return self._rest(0)
+        if t > times[-1]:
+            return self._rest(-1)
+        i = int(np.searchsorted(times, t, side="right")) - 1
+        if t == times[i] or i == times.size - 1:
+            return self._row(i)
+        h = times[i + 1] - times[i]
+        return quintic(self.q[i], self.qd[i] * h, self.qdd[i] * h * h, self.q[i + 1],
+                       self.qd[i + 1] * h, self.qdd[i + 1] * h * h, (t - times[i]) / h, h)
+
+    def _row(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.q[i], self.qd[i], self.qdd[i]
+
+    def _rest(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        zero = np.zeros_like(self.q[i])
+        return self.q[i], zero, zero
+
+
+def quintic(p0: np.ndarray, v0: np.ndarray, a0: np.ndarray, p1: np.ndarray, v1: np.ndarray,
+            a1: np.ndarray, s: float, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The quintic through (p, v, a) at s = 0 and s = 1, at s, with derivatives per time.
+
+    Args:
+        p0, p1: positions at either end; v0, v1 and a0, a1: first and second derivatives
+            with respect to s (velocity·h, acceleration·h²).
+        s: where, in [0, 1]; h: the interval's duration [s].
+
+    Returns:
+        (position, velocity [per s], acceleration [per s²]).
+    """
+    dp = p1 - p0
+    c3 = 10 * dp - 6 * v0 - 4 * v1 - (3 * a0 - a1) / 2
+    c4 = -15 * dp + 8 * v0 + 7 * v1 + (3 * a0 - 2 * a1) / 2
+    c5 = 6 * dp - 3 * (v0 + v1) - (a0 - a1) / 2
+    position = p0 + s * (v0 + s * (a0 / 2 + s * (c3 + s * (c4 + s * c5))))
+    velocity = v0 + s * (a0 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))
+    acceleration = a0 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))
+    return position, velocity / h, acceleration / (h * h)

@@ -1,0 +1,275 @@
+"""Simulation: the equation of motion integrated under a controller's torques.
+
+    M(q) q̈ = τ − C(q, q̇) q̇ − g(q) − Jᵀ F_ext − τ_f(q̇),   τ = sat(controller(t, q, q̇))
+
+q̈ is Pinocchio's ABA (or, with mimic joints, the Cholesky solve of Gᵀ M G q̈ = τ − Gᵀ h)
+through `forward_dynamics`; the state is the user's joint values (one per joint, a mimic
+joint following its driver, a continuous joint's angle counting turns: advancing it is
+what `pin.integrate` does to its (cos, sin)). The controller is a continuous-time law,
+evaluated wherever the integrator evaluates the dynamics (each RK4 stage); with
+`saturate`, its command is clipped to the URDF effort limits. Each recorded row holds the
+state, the q̈ and the τ at that instant, so inverse dynamics of a row gives back its τ.
+With friction, joints at rest stick while their Coulomb friction holds them
+(`dynamics.stiction`), so a run comes to rest instead of chattering.
+
+`Plant` is where a floating base or contacts plug in: its `accelerations`, `integrate`
+and `energies` are all the loop asks of the robot.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.dynamics.controllers import Controller
+from robodyn.dynamics.forward import forward_dynamics
+from robodyn.dynamics.integrators import step
+from robodyn.dynamics.stiction import StickSlip
+from robodyn.dynamics.wrench import Wrench
+from robodyn.errors import ModelError
+from robodyn.model import RobotModel
+
+MAX_STEPS = 1_000_000  # ~100 s of Python per million RK4 steps; ~30 values kept per step
+
+
+class Plant:
+    """The robot the controller acts on.
+
+    Args:
+        robot: the model (gravity, payload, armature as loaded).
+        friction: whether the URDF's damping and Coulomb friction act (joints at rest
+            stick while their Coulomb friction holds them: `dynamics.stiction`).
+        wrench: the constant wrench the robot exerts at a frame, or None.
+    """
+
+    def __init__(self, robot: RobotModel, friction: bool = True,
+                 wrench: Wrench | None = None) -> None:
+        self.robot, self.friction, self.wrench = robot, friction, wrench
+        stick = StickSlip(robot, wrench) if friction else None
+        self.stiction = stick if stick is not None and stick.sticky.any() else None
+
+    def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """q̈ [rad/s²] or [m/s²] under joint torques τ [N·m] or [N]."""
+        if self.stiction is not None:
+            return self.stiction.accelerations(q, qd, tau)
+        return forward_dynamics(self.robot, q, qd, tau, wrench=self.wrench,
+                                friction=self.friction, validate=False)
+
+    def settle(self, q: np.ndarray, passed: np.ndarray, after: np.ndarray,
+               command: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """q̇ at the end of a step, the joints that passed through rest in it (a mask)
+        stopped there if friction holds them."""
+        if self.stiction is None:
+            return after
+        return self.stiction.settle(q, passed, after, command)
+
+    def sticky(self) -> np.ndarray:
+        """Per joint, whether Coulomb friction can hold it at rest (a mask)."""
+        if self.stiction is None:
+            return np.zeros(len(self.robot.joints), dtype=bool)
+        return self.stiction.sticky
+
+    def integrate(self, q: np.ndarray, displacement: np.ndarray) -> np.ndarray:
+        """Joint values advanced by a displacement [rad] or [m]."""
+        return q + displacement
+
+    def energies(self, q: np.ndarray, qd: np.ndarray) -> tuple[float, float]:
+        """(kinetic, potential) energy [J], rotor inertia included."""
+        import pinocchio as pin
+
+        robot = self.robot
+        config, v = robot.configuration(q), robot.expand(qd)
+        kinetic = pin.computeKineticEnergy(robot.model, robot.data, config, v)
+        return float(kinetic), float(pin.computePotentialEnergy(robot.model, robot.data,
+                                                                config))
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The URDF limits per user joint, SI: NaN (effort, velocity) or ±inf where none."""
+
+    effort: np.ndarray
+    velocity: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+
+def joint_limits(robot: RobotModel) -> Limits:
+    """The limits of the user's joints (a limit ≤ 0 counts as none)."""
+    joints = robot.joints
+
+    def positive(value: float | None) -> float:
+        return np.nan if value is None or value <= 0 else value
+
+    return Limits(
+        effort=np.array([positive(j.effort) for j in joints]),
+        velocity=np.array([positive(j.velocity) for j in joints]),
+        lower=np.array([-np.inf if j.lower is None else j.lower for j in joints]),
+        upper=np.array([np.inf if j.upper is None else j.upper for j in joints]))
+
+
+@dataclass(frozen=True)
+class Run:
+    """A simulated run: one row per step, everything a plot or a summary needs.
+
+    Attributes:
+        joints, prismatic: the joints, in order, and which of them translate.
+        controller, integrator: their names; dt: the step [s]; saturate: whether τ was
+            clipped to the effort limits.
+        t: times [s], shape (N,).
+        q, qd, qdd: positions, velocities, accelerations (N, n), SI per joint.
+        tau: the applied joint torques (N, n) [N·m] or [N].
+        desired: the positions the controller aims at (N, n), or None (no aim).
+        saturated: (N, n), where the command was clipped.
+        stuck: (N, n), where Coulomb friction held the joint at rest.
+        kinetic, potential: energies (N,) [J].
+        limits: the URDF limits.
+    """
+
+    joints: list[str]
+    prismatic: list[bool]
+    controller: str
+    integrator: str
+    dt: float
+    saturate: bool
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    desired: np.ndarray | None
+    saturated: np.ndarray
+    stuck: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
+    limits: Limits
+
+    @property
+    def energy(self) -> np.ndarray:
+        """Total mechanical energy (N,) [J]."""
+        return self.kinetic + self.potential
+
+    @property
+    def error(self) -> np.ndarray | None:
+        """desired − q (N, n), or None without an aim."""
+        return None if self.desired is None else self.desired - self.q
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The run as trajectory-file columns, in order: t, then per joint q_, qd_, qdd_,
+        tau_ (and qref_, the desired positions, with an aim), then the energies [J]."""
+        from robodyn.io.trajectory import ENERGY_COLUMNS
+
+        columns = {"t": self.t}
+        series = [("q", self.q), ("qd", self.qd), ("qdd", self.qdd), ("tau", self.tau)]
+        if self.desired is not None:
+            series.append(("qref", self.desired))
+        for prefix, values in series:
+            for i, name in enumerate(self.joints):
+                columns[f"{prefix}_{name}"] = values[:, i]
+        columns.update(zip(ENERGY_COLUMNS, (self.kinetic, self.potential, self.energy),
+                           strict=True))
+        return columns
+
+
+def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarray, *,
+             dt: float, steps: int, integrator: str = "rk4", start: float = 0.0,
+             saturate: bool = False,
+             on_progress: Callable[[int, int], None] | None = None) -> Run:
+    """Integrate the closed loop from (q0, q̇0) for `steps` steps of `dt`.
+
+    Args:
+        plant: the robot; controller: the torque law.
+        q0, qd0: the initial state, SI per joint.
+        dt: the step [s]; steps: how many; integrator: "rk4", "semi-implicit", "euler".
+        start: the time of the first row [s].
+        saturate: clip τ to ±effort limit where the URDF gives one.
+        on_progress: called with (steps done, steps in all) about every 1 % of the run.
+
+    Raises:
+        ModelError: the state or the accelerations stop being finite (the run diverges).
+        KeyboardInterrupt: passes through; nothing is kept.
+    """
+    robot = plant.robot
+    limits = joint_limits(robot)
+    bound = np.where(np.isnan(limits.effort), np.inf, limits.effort) if saturate else None
+    n = len(robot.joints)
+    t = start + dt * np.arange(steps + 1)
+    q_rows, qd_rows, qdd_rows, tau_rows = (np.empty((steps + 1, n)) for _ in range(4))
+    clipped = np.zeros((steps + 1, n), dtype=bool)
+    energies = np.empty((steps + 1, 2))
+    aims = controller.desired(start) is not None
+    desired = np.empty((steps + 1, n)) if aims else None
+
+    def command(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        tau = controller.torques(time, q, qd)
+        return tau if bound is None else np.clip(tau, -bound, bound)
+
+    crossings = _Crossings(n)
+
+    def derivative(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        crossings.see(qd)
+        return plant.accelerations(q, qd, command(time, q, qd))
+
+    q, qd = np.asarray(q0, dtype=float).copy(), np.asarray(qd0, dtype=float).copy()
+    every = max(1, steps // 100)
+    for k in range(steps + 1):
+        try:
+            requested = controller.torques(t[k], q, qd)
+            tau = requested if bound is None else np.clip(requested, -bound, bound)
+            qdd = plant.accelerations(q, qd, tau)
+            _require_finite(robot, q, qd, qdd, tau)
+            q_rows[k], qd_rows[k], qdd_rows[k], tau_rows[k] = q, qd, qdd, tau
+            clipped[k] = tau != requested
+            energies[k] = plant.energies(q, qd)
+            if desired is not None:
+                desired[k] = controller.desired(t[k])
+            if k < steps:
+                crossings.start(qd)
+                q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt, qdd)
+                crossings.see(qd)
+                qd = plant.settle(q, crossings.passed, qd,
+                                  functools.partial(command, t[k + 1], q))
+        except ModelError as exc:
+            raise _diverged(robot, t[k], exc.message) from exc
+        except np.linalg.LinAlgError as exc:  # a mass matrix singular mid-run
+            raise _diverged(robot, t[k], "the mass matrix became singular") from exc
+        if on_progress is not None and (k % every == 0 or k == steps):
+            on_progress(k, steps)
+    stuck = plant.sticky() & (qd_rows == 0) & (qdd_rows == 0)
+    return Run(robot.names, robot.prismatic, controller.name, integrator, dt, saturate, t,
+               q_rows, qd_rows, qdd_rows, tau_rows, desired, clipped, stuck, energies[:, 0],
+               energies[:, 1], limits)
+
+
+class _Crossings:
+    """Which joints' velocities change sign within a step, at any stage."""
+
+    def __init__(self, joints: int) -> None:
+        self.sign = np.zeros(joints)
+        self.passed = np.zeros(joints, dtype=bool)
+
+    def start(self, qd: np.ndarray) -> None:
+        """A step starts from velocities q̇."""
+        self.sign = np.sign(qd)
+        self.passed = np.zeros(len(qd), dtype=bool)
+
+    def see(self, qd: np.ndarray) -> None:
+        """The step evaluates (or ends at) velocities q̇."""
+        self.passed |= qd * self.sign < 0
+
+
+def _require_finite(robot: RobotModel, *values: np.ndarray) -> None:
+    """Every value finite, else a model error (never a NaN in a run)."""
+    if not all(np.isfinite(value).all() for value in values):
+        raise ModelError(f"{robot.description.path}: the state is not finite")
+
+
+def _diverged(robot: RobotModel, time: float, reason: str) -> ModelError:
+    """The error of a run that stopped at `time`."""
+    prefix = f"{robot.description.path}: "
+    reason = reason.removeprefix(prefix)
+    return ModelError(f"{prefix}the simulation diverged at t = {time:.6g} s ({reason})",
+                      "use a smaller --dt, --integrator rk4, or smaller gains")
