@@ -54,6 +54,10 @@ def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
     from robodyn.io.files import check_output
     from robodyn.io.run_file import check_run_path, write_run
 
+    if robot.model.floating:
+        raise InputError(f"simulate: robot '{robot.name}' has a floating base; simulate runs "
+                         "fixed-base robots (a floating base and contacts are not simulated "
+                         "yet)", "load it with base=\"fixed\"")
     _choose(controller, CONTROLLERS, "--controller")
     _choose(integrator, INTEGRATORS, "--integrator")
     notes: list[str] = []

@@ -359,3 +359,10 @@ def test_gains_take_one_value_per_joint_or_units():
     for other in (named, in_degrees):
         assert np.allclose(other.run.tau, per_joint.run.tau, rtol=1e-12, atol=1e-12)
     assert per_joint.inputs["simulation"]["kp"] == [100.0, 50.0]
+
+
+def test_a_floating_base_is_refused_by_name():
+    """A robot loaded with a floating base is an input error, not a wrong run."""
+    robot = load("quadruped", base="floating")
+    with pytest.raises(InputError, match="has a floating base; simulate runs fixed-base"):
+        robot.simulate(q0=np.zeros(len(robot.joints)), duration=0.1)

@@ -9,6 +9,7 @@ import click
 
 from robodyn.cli import cli
 from robodyn.cli.calculate import inputs_of, load_robot
+from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
     command_options,
@@ -26,10 +27,11 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
 
 @cli.command()
 @robot_argument()
-@click.option("--q0", metavar="VECTOR",
+@click.option("--q0", metavar="VECTOR", shell_complete=complete_joint_values,
               help="Start positions [rad|m], one per joint or name=value (default with "
                    "--reference: its first row).")
-@click.option("--qd0", metavar="VECTOR", help="Start velocities [rad/s|m/s] (default 0).")
+@click.option("--qd0", metavar="VECTOR", shell_complete=complete_joint_values,
+              help="Start velocities [rad/s|m/s] (default 0).")
 @click.option("--duration", metavar="T",
               help="Simulated time, e.g. 2s or 2 (default: the reference's span).")
 @click.option("--dt", metavar="DT", default="1 ms", show_default=True,
@@ -38,15 +40,15 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
               show_default=True,
               help="none: τ = 0; gravity: τ = g(q); pd-gravity: Kp e + Kd ė + g(q); "
                    "computed-torque: M(q)(q̈_d + Kd ė + Kp e) + C q̇ + g + τ_f.")
-@click.option("--target", metavar="VECTOR",
+@click.option("--target", metavar="VECTOR", shell_complete=complete_joint_values,
               help="Set point [rad|m] of pd-gravity or computed-torque.")
 @click.option("--reference", type=click.Path(dir_okay=False), metavar="TRAJECTORY",
               help="CSV or Parquet of t, q_<joint> [, qd_, qdd_] to track (pd-gravity, "
                    "computed-torque).")
-@click.option("--kp", metavar="GAINS",
+@click.option("--kp", metavar="GAINS", shell_complete=complete_joint_values,
               help="Proportional gain, one for all or one per joint: pd-gravity [N·m/rad], "
                    "computed-torque [1/s²].")
-@click.option("--kd", metavar="GAINS",
+@click.option("--kd", metavar="GAINS", shell_complete=complete_joint_values,
               help="Derivative gain: pd-gravity [N·m·s/rad], computed-torque [1/s] "
                    "(default: critical damping).")
 @click.option("--integrator", type=click.Choice(INTEGRATOR_CHOICES), default="rk4",
