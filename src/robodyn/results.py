@@ -68,7 +68,7 @@ class Result:
     """The outcome of one calculation.
 
     Attributes:
-        command: "inverse", "forward", "gravity", "wrench", "joints".
+        command: "inverse", "forward", "gravity", "wrench", "joints", "simulate".
         robot: the robot's name.
         joints: joint names, in the order of every column.
         columns: the quantities; the first is the answer (`tau` or `qdd`).
@@ -81,6 +81,8 @@ class Result:
         groups: further per-joint tables (measured τ against the model, friction fit).
         series: time series for plots (decimated): "t" [s] (M,), "tau_measured" and
             "tau_model" (M, n) [N·m] or [N]; empty when there are none.
+        run: the time series of a simulation (`dynamics.simulate.Run`: t, q, q̇, q̈, τ,
+            the desired positions, energies, limits), or None; renderers ignore it.
     """
 
     command: str
@@ -94,6 +96,7 @@ class Result:
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
     groups: list[ColumnGroup] = field(default_factory=list)
     series: dict[str, np.ndarray] = field(default_factory=dict)
+    run: Any = None
 
     def all_columns(self) -> list[Column]:
         """The columns of the main table and of every group."""

@@ -272,3 +272,37 @@ def test_measured_torque_columns_take_units_and_name_a_wrong_one(tmp_path, pendu
     with pytest.raises(InputError, match=r"column 'tau_pivot \[deg\]': '1 deg' is not a "
                                          "torque"):
         read_layout(bad, pendulum.model)
+
+
+def test_a_simulate_runs_extra_columns_are_read_and_ignored(tmp_path, pendulum):
+    """qref_<joint> and the energy columns (units checked) are known: the layout lists
+    them as ignored; tau_<joint> is the measured torque; the states are those of t, q_,
+    qd_, qdd_."""
+    header = ["t", "q_pivot", "qd_pivot", "qdd_pivot", "tau_pivot [N*m]", "qref_pivot [deg]",
+              "kinetic_energy", "potential_energy [J]", "total_energy"]
+    rows = [[0.0, 0.1, 0.0, 1.0, 9.0, 5.0, 1.0, 2.0, 3.0],
+            [0.1, 0.2, 1.0, 1.0, 9.0, 5.0, 1.0, 2.0, 3.0]]
+    path = write_csv(tmp_path / "run.csv", header, rows)
+    layout = read_layout(path, pendulum.model)
+    assert layout.ignored == tuple(header[5:]) and not layout.derived
+    assert layout.measured == ("pivot",)
+    _t, q, _qd, qdd = states(path, pendulum)
+    assert q[:, 0].tolist() == [0.1, 0.2] and qdd[:, 0].tolist() == [1.0, 1.0]
+    summary = pendulum.inverse_trajectory(path)
+    assert any("not used: qref_pivot [deg], kinetic_energy" in note for note in summary.notes)
+    assert summary.info["measured"] == ["pivot"]
+
+
+@pytest.mark.parametrize("column, message", [
+    ("tau_pivt", "unknown column 'tau_pivt'.*did you mean 'tau_pivot'"),
+    ("kinetic_enrgy", "did you mean 'kinetic_energy'"),
+    ("tau_pivot [deg]", "is not a torque"),
+    ("qref_pivot [N]", "is not an angle"),
+    ("total_energy [m]", "is not an energy"),
+])
+def test_typos_in_a_runs_columns_are_refused(tmp_path, pendulum, column, message):
+    """A misspelt extra column, or one with a unit of the wrong kind, is still an error."""
+    path = write_csv(tmp_path / "run.csv", ["t", "q_pivot", column], [[0, 0, 0], [1, 0, 0],
+                                                                      [2, 0, 0]])
+    with pytest.raises(InputError, match=message):
+        read_layout(path, pendulum.model)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from robodyn.errors import InputError
+from robodyn.io.packages import Sources
 from robodyn.model import STANDARD_GRAVITY, Payload
 
 INTEGRATORS = ("rk4", "euler", "semi-implicit")
@@ -35,6 +36,7 @@ class CheckOptions:
             balance is judged (D013); friction_coefficient: μ for it.
         srdf, stance: the SRDF and its <group_state> giving the stance (default: every
             joint at 0, the base at the origin).
+        sources: xacro arguments and package folders of the files.
     """
 
     density_range: tuple[float, float] = (10.0, 30000.0)
@@ -59,6 +61,7 @@ class CheckOptions:
     friction_coefficient: float = 0.5
     srdf: str | None = None
     stance: str | None = None
+    sources: Sources = field(default_factory=Sources.of)
 
     def __post_init__(self) -> None:
         """Refuse settings out of bounds, wherever they came from (options or config)."""

@@ -79,7 +79,7 @@ class Comparison:
         joints = self.robot.joints
         n = len(joints)
         torque = [units.FORCE if j.prismatic else units.TORQUE for j in joints]
-        damping = [units.LINEAR_DAMPING if j.prismatic else units.ROTARY_DAMPING
+        damping = [units.LINEAR_DAMPING if j.prismatic else units.DAMPING
                    for j in joints]
         count = max(self.count, 1)
         with np.errstate(divide="ignore", invalid="ignore"):

@@ -178,6 +178,9 @@ def describe_run(result: Result, run: Any, friction: bool) -> None:
             said.append("plain differences amplify the noise of recorded positions; "
                         "--smooth WINDOW fits them instead")
     said += run.notes
+    if run.ignored:
+        shown = ", ".join(run.ignored[:8]) + (" …" if len(run.ignored) > 8 else "")
+        said.append(f"columns read as a simulate run's and not used: {shown}")
     if run.measured:
         result.info["measured"] = list(run.measured)
         unmeasured = [name for name in result.joints if name not in run.measured]

@@ -64,6 +64,7 @@ class Run:
         measured: the joints with measured torques.
         notes: what reading it did (merging, time origin).
         chunks: its rows, SI, in order.
+        ignored: known columns not used (a simulate run's qref_<joint> and energies).
     """
 
     path: str
@@ -74,6 +75,7 @@ class Run:
     measured: tuple[str, ...]
     notes: list[str]
     chunks: Iterator[Chunk]
+    ignored: tuple[str, ...] = ()
 
 
 def parse_units(text: str | None) -> dict[str, str]:
@@ -151,7 +153,8 @@ def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
 
     layout = read_layout(path, robot, options.units)
     how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
-    return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks)
+    return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks,
+               layout.ignored)
 
 
 def _no_time_unit(path: str, options: RunOptions) -> None:

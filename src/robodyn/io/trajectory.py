@@ -40,6 +40,11 @@ _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
 QUANTITIES = tuple(_QUANTITY_KIND)
 __all__ = ["Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_chunks",
            "read_layout"]
+#: Per-joint columns a simulate run adds besides tau_<joint> (the controller's desired q):
+#: known, their units checked, and not used as inputs.
+RUN_QUANTITY_KIND = {"qref": (units.ANGLE, units.LENGTH)}
+#: The energy columns of a simulate run [J], likewise known and not used as inputs.
+ENERGY_COLUMNS = ("kinetic_energy", "potential_energy", "total_energy")
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,8 @@ class Layout:
         derived: the derivative columns computed from q(t) ("qd_elbow", …).
         rows: the number of data rows.
         measured: the joints with a measured torque column (tau_<joint>).
+        ignored: known columns that are not inputs (a simulate run's qref_<joint> and
+            energies).
     """
 
     path: str
@@ -62,6 +69,7 @@ class Layout:
     derived: tuple[str, ...]
     rows: int
     measured: tuple[str, ...] = ()
+    ignored: tuple[str, ...] = ()
 
 
 def format_of(path: str) -> str:
@@ -112,6 +120,7 @@ def read_layout(path: str, robot: RobotModel,
     scale: dict[str, float] = {}
     time = None
     seen: dict[str, str] = {}
+    ignored: list[str] = []
     for raw in names:
         base, unit = _header(raw, path)
         if base in seen:
@@ -123,16 +132,11 @@ def read_layout(path: str, robot: RobotModel,
             time, scale[raw] = raw, _factor(unit, units.TIME, raw, path)
             continue
         quantity, _, joint = base.partition("_")
+        if _run_column(base, unit, raw, path, robot):
+            ignored.append(raw)
+            continue
         if quantity not in _QUANTITY_KIND or joint not in joints:
-            import difflib
-
-            expected = [f"{p}_{name}" for p in _QUANTITY_KIND for name in robot.names]
-            close = difflib.get_close_matches(base, expected, n=1)
-            raise InputError(
-                f"{path}: unknown column '{one_line(raw)}'",
-                (f"did you mean '{close[0]}'? " if close else "")
-                + "expected t, then q_<joint>, qd_<joint>, qdd_<joint>, tau_<joint> for joints "
-                f"{', '.join(robot.names[:12])}" + (" …" if len(robot.names) > 12 else ""))
+            raise _unknown_column(raw, base, path, robot)
         index = joints[joint]
         prismatic = robot.joints[index].prismatic
         kind = _QUANTITY_KIND[quantity][int(prismatic)]
@@ -154,7 +158,7 @@ def read_layout(path: str, robot: RobotModel,
                          "give at least 3 rows, or the qd_ and qdd_ columns")
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
-    return Layout(path, columns, time, scale, derived, rows, measured)
+    return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored))
 
 
 def default_unit(defaults: dict[str, str], quantity: str, prismatic: bool) -> str:
@@ -165,6 +169,35 @@ def default_unit(defaults: dict[str, str], quantity: str, prismatic: bool) -> st
     if not base:
         return ""
     return {"q": base, "qd": f"{base}/s", "qdd": f"{base}/s^2"}[quantity]
+
+
+def _run_column(base: str, unit: str, raw: str, path: str, robot: RobotModel) -> bool:
+    """Whether a column is one a simulate run adds (its unit checked if it has one)."""
+    quantity, _, joint = base.partition("_")
+    if base in ENERGY_COLUMNS:
+        _factor(unit, units.ENERGY, raw, path)
+        return True
+    if quantity in RUN_QUANTITY_KIND and joint in robot.names:
+        prismatic = robot.joints[robot.names.index(joint)].prismatic
+        _factor(unit, RUN_QUANTITY_KIND[quantity][int(prismatic)], raw, path)
+        return True
+    return False
+
+
+def _unknown_column(raw: str, base: str, path: str, robot: RobotModel) -> InputError:
+    """The error for a column that is none of the known ones, with the closest name."""
+    import difflib
+
+    expected = ([f"{p}_{name}" for p in (*_QUANTITY_KIND, *RUN_QUANTITY_KIND)
+                 for name in robot.names] + list(ENERGY_COLUMNS))
+    close = difflib.get_close_matches(base, expected, n=1)
+    return InputError(
+        f"{path}: unknown column '{one_line(raw)}'",
+        (f"did you mean '{close[0]}'? " if close else "")
+        + "expected t, then q_<joint>, qd_<joint>, qdd_<joint> and tau_<joint> (a measured "
+        f"torque) for joints {', '.join(robot.names[:12])}"
+        + (" …" if len(robot.names) > 12 else "")
+        + " (a simulate run's qref_<joint> and energies are read and ignored)")
 
 
 def _factor(unit: str, kind: units.Kind, column: str, path: str) -> float:
