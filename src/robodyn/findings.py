@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import IntEnum
+from typing import Any
 
 
 class Severity(IntEnum):
@@ -48,19 +49,60 @@ class Finding:
 
 
 @dataclass
+class FileResult:
+    """What checking one file gave: its findings and the numbers measured on the way.
+
+    Attributes:
+        path: the file, as the user named it.
+        findings: its findings, filtered by the options and inline suppressions.
+        evidence: the measured numbers, pass or fail, by name (see
+            `checks.context.Target.evidence`); empty when the file did not load.
+        description: what the file says, or None when it could not be read.
+    """
+
+    path: str
+    findings: list[Finding]
+    evidence: dict[str, Any] = field(default_factory=dict)
+    description: Any = None
+
+    @property
+    def verdict(self) -> str:
+        """"errors", "warnings" or "pass" (info findings do not count)."""
+        worst = max((f.severity for f in self.findings), default=Severity.INFO)
+        return {Severity.ERROR: "errors", Severity.WARNING: "warnings"}.get(worst, "pass")
+
+    def counts(self) -> dict[str, int]:
+        """Number of findings per severity label."""
+        return count_severities(self.findings)
+
+
+def count_severities(findings: list[Finding]) -> dict[str, int]:
+    """Number of findings per severity label, worst first."""
+    counts = {s.label: 0 for s in reversed(Severity)}
+    for finding in findings:
+        counts[finding.severity.label] += 1
+    return counts
+
+
+@dataclass
 class CheckReport:
-    """The findings of a check run over several files, in file order."""
+    """The findings of a check run over several files, in file order.
+
+    Attributes:
+        files: the files checked.
+        findings: every file's findings, in file order.
+        config: the configuration file used, or None.
+        results: per file, its findings and evidence (`FileResult`), in file order.
+    """
 
     files: list[str] = field(default_factory=list)
     findings: list[Finding] = field(default_factory=list)
     config: str | None = None
+    results: list[FileResult] = field(default_factory=list)
 
     def counts(self) -> dict[str, int]:
         """Number of findings per severity label."""
-        counts = {s.label: 0 for s in reversed(Severity)}
-        for finding in self.findings:
-            counts[finding.severity.label] += 1
-        return counts
+        return count_severities(self.findings)
 
     def summary(self) -> dict[str, object]:
         """The JSON summary: files checked, findings per severity, the config file used."""

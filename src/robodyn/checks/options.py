@@ -29,6 +29,8 @@ class CheckOptions:
         select, ignore: rule codes to run and to skip (empty select: all).
         per_file_ignores: glob → rule codes skipped for matching files.
         jobs: files checked at once (processes).
+        collect: also gather what a report shows beyond the rules' own numbers (the
+            model's tables, the holding-torque envelopes); off for plain checks.
     """
 
     density_range: tuple[float, float] = (10.0, 30000.0)
@@ -48,6 +50,7 @@ class CheckOptions:
     ignore: frozenset[str] = frozenset()
     per_file_ignores: dict[str, frozenset[str]] = field(default_factory=dict)
     jobs: int = 1
+    collect: bool = False
 
     def __post_init__(self) -> None:
         """Refuse settings out of bounds, wherever they came from (options or config)."""

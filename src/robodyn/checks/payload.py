@@ -12,6 +12,7 @@ from collections.abc import Iterator
 import numpy as np
 
 from robodyn.checks.context import Target
+from robodyn.checks.holding import holding_envelope
 from robodyn.checks.sampling import sample_positions
 from robodyn.dynamics.terms import gravity_torques
 from robodyn.errors import RobodynError
@@ -20,34 +21,49 @@ from robodyn.model import Payload, build_model
 
 
 def check_payload(target: Target) -> Iterator[Finding]:
-    """P001–P003 for the payload of the options, if any."""
+    """P001–P003 for the payload of the options, if any.
+
+    Evidence: "payload" (g₀ and g₁ per sampled pose, the capacity overall and per
+    joint) and, when a report collects it, "holding" (`checks.holding`).
+    """
+    if target.robot is None:
+        return
     payload = target.options.payload
-    if payload is None or target.robot is None:
-        return
     bare = target.robot
-    try:
-        unit = build_model(target.description, gravity=target.options.gravity, mimic=False,
-                           payload=Payload(1.0, payload.frame, payload.com, payload.inertia))
-    except RobodynError as exc:
-        yield target.finding("P001", None, f"the payload cannot be placed: {exc.message}",
-                             exc.hint or "", severity=Severity.WARNING)
-        return
+    unit = None
+    if payload is not None:
+        try:
+            unit = build_model(target.description, gravity=target.options.gravity,
+                               mimic=False, payload=Payload(1.0, payload.frame, payload.com,
+                                                            payload.inertia))
+        except RobodynError as exc:
+            yield target.finding("P001", None, f"the payload cannot be placed: {exc.message}",
+                                 exc.hint or "", severity=Severity.WARNING)
     poses = sample_positions(bare, target.options.samples, target.options.seed)
+    if target.options.collect:
+        target.evidence["holding"] = holding_envelope(
+            bare, poses, unit, 0.0 if payload is None else payload.mass)
+    if unit is None or payload is None:
+        return
     g0 = np.array([gravity_torques(bare, q) for q in poses])
     g1 = np.array([gravity_torques(unit, q) for q in poses]) - g0
     loaded = g0 + payload.mass * g1
     frame = unit.payload_frame
     names = bare.names
     delta = np.abs(payload.mass * g1).max(axis=0)
+    delta = np.where(delta > 1e-12 * delta.max(initial=0.0), delta, 0.0)  # rounding → 0
     suffix = ["N" if j.prismatic else "N·m" for j in bare.joints]
-    target.evidence["payload"] = {"frame": frame, "mass": payload.mass, "poses": poses,
-                                  "g0": g0, "g1": g1}
+    target.evidence["payload"] = {
+        "frame": frame, "mass": payload.mass, "poses": poses, "g0": g0, "g1": g1,
+        "names": names, "added": delta, "peak_without": np.abs(g0).max(axis=0),
+        "peak_with": np.abs(loaded).max(axis=0)}
     yield target.finding(
         "P001", None, f"a {payload.mass:g} kg payload at '{frame}' adds up to "
         + ", ".join(f"{n} {d:.4g} {u}" for n, d, u in zip(names, delta, suffix, strict=True))
         + f" of holding torque over {len(poses)} sampled poses")
     limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
                        for j in bare.joints])
+    target.evidence["payload"]["limits"] = limits
     for j, joint in enumerate(bare.joints):
         worst = int(np.argmax(np.abs(loaded[:, j])))
         if abs(loaded[worst, j]) > limits[j]:
@@ -74,6 +90,7 @@ def _capacity(target: Target, names: list[str], limits: np.ndarray, g0: np.ndarr
     if not np.isfinite(capacity):
         return
     target.evidence["payload"]["capacity"] = (max(capacity, 0.0), names[joint])
+    target.evidence["payload"]["per_joint"] = np.maximum(bound.min(axis=0), 0.0)
     yield target.finding(
         "P003", None, f"the largest payload at '{frame}' whose holding torques stay within "
         f"the effort limits over {len(g0)} sampled poses is {max(capacity, 0.0):.4g} kg, "

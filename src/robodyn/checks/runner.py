@@ -18,7 +18,7 @@ from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
-from robodyn.findings import CheckReport, Finding
+from robodyn.findings import CheckReport, FileResult, Finding
 
 FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
     check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
@@ -47,11 +47,16 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
 
 def check_paths(paths: list[str], options: CheckOptions,
                 progress: Callable[[int], None] | None = None) -> CheckReport:
-    """Check every file; a file that cannot be read becomes findings, the rest go on."""
+    """Check every file; a file that cannot be read becomes findings, the rest go on.
+
+    The report keeps each file's `FileResult` (findings and evidence) in `results`.
+    """
     report = CheckReport()
     for path in paths:
+        result = check_file_result(path, options)
         report.files.append(path)
-        report.findings += check_file(path, options)
+        report.findings += result.findings
+        report.results.append(result)
         if progress is not None:
             progress(1)
     return report
@@ -59,9 +64,20 @@ def check_paths(paths: list[str], options: CheckOptions,
 
 def check_file(path: str, options: CheckOptions) -> list[Finding]:
     """All findings for one file, filtered by the options and inline suppressions."""
-    findings, suppressed = _raw_findings(path, options)
+    return check_file_result(path, options).findings
+
+
+def check_file_result(path: str, options: CheckOptions) -> FileResult:
+    """One file's findings (filtered by the options and inline suppressions) and the
+    numbers the checks measured, pass or fail (see `Target.evidence`)."""
+    findings, suppressed, target = _raw_findings(path, options)
     chosen = [f for f in findings if _selected(f, path, options)]
-    return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
+    kept = [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
+    if target is None:
+        return FileResult(path, kept)
+    evidence = {key: value for key, value in target.evidence.items()
+                if not key.startswith("_")}  # private: Pinocchio objects reused by checks
+    return FileResult(path, kept, evidence, target.description)
 
 
 def _problem_finding(problem: URDFError) -> Finding:
@@ -69,17 +85,21 @@ def _problem_finding(problem: URDFError) -> Finding:
                    problem.detail, problem.hint or "", problem.line)
 
 
-def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict]:
+def _raw_findings(path: str, options: CheckOptions
+                  ) -> tuple[list[Finding], dict, Target | None]:
+    """Every finding of a file, its inline suppressions, and the target (None when the
+    file could not be loaded)."""
+    from robodyn.checks.inventory import collect_inventory
     from robodyn.io.loading import load_description
     from robodyn.model import build_model
 
     try:
         description = load_description(path, lenient=True)  # judge the rest of a file
     except URDFError as exc:
-        return [_problem_finding(p) for p in _structure_problems(exc)], {}
+        return [_problem_finding(p) for p in _structure_problems(exc)], {}, None
     except InputError as exc:
         return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
-                        exc.hint or "")], {}
+                        exc.hint or "")], {}, None
     findings = [_problem_finding(p) for p in description.problems]
     target = Target(path, description, None, options)
     findings += _limit_findings(target)
@@ -94,7 +114,9 @@ def _raw_findings(path: str, options: CheckOptions) -> tuple[list[Finding], dict
     with np.errstate(all="ignore"):  # absurd numbers overflow; the rules report them
         for family in FAMILIES:
             findings += family(target)
-    return findings, _suppressions(description.text, path)
+        if options.collect:
+            collect_inventory(target)
+    return findings, _suppressions(description.text, path), target
 
 
 def _structure_problems(error: URDFError) -> list[URDFError]:

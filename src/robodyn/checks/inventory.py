@@ -1,0 +1,89 @@
+"""The model's inventory for reports: every link's and joint's numbers, and the totals.
+
+Collected only when a report asks (`CheckOptions.collect`), into `Target.evidence`:
+"links" (mass, centre of mass, principal moments, box-equivalent density), "joints"
+(type, axis, limits, friction, mimic) and "totals" (the whole robot's mass and centre
+of mass at the reference pose, by Pinocchio).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from robodyn.checks.context import Target
+from robodyn.checks.inertia import principal_moments
+from robodyn.checks.plausibility import box_of
+from robodyn.checks.sampling import joint_ranges
+
+
+def collect_inventory(target: Target) -> None:
+    """Store the links, joints and totals of the target as evidence."""
+    target.evidence["links"] = [_link_row(target, link) for link in target.description.links]
+    target.evidence["joints"] = [_joint_row(joint) for joint in target.description.joints]
+    if target.robot is not None:
+        target.evidence["totals"] = _totals(target)
+
+
+def _link_row(target: Target, link: Any) -> dict[str, Any]:
+    """One link: mass [kg], CoM [m] (link frame), principal moments [kg·m²], density
+    [kg/m³] of the uniform box with that mass and those moments (None if there is none)."""
+    row: dict[str, Any] = {"name": link.name, "moving": target.moves(link), "mass": None,
+                           "com": None, "moments": None, "density": None, "line": link.line}
+    inertial = link.inertial
+    if inertial is None:
+        return row
+    moments = principal_moments(link)
+    row.update(mass=inertial.mass, com=tuple(inertial.origin.xyz), moments=tuple(moments),
+               line=inertial.line or link.line)
+    if inertial.mass > 0 and moments[0] >= 0:
+        box = box_of(inertial.mass, moments)
+        if box is not None:
+            row["density"] = inertial.mass / (box[0] * box[1] * box[2])
+    return row
+
+
+def _joint_row(joint: Any) -> dict[str, Any]:
+    """One joint as the URDF gives it, SI: limits [rad] or [m], effort [N·m] or [N],
+    velocity [rad/s] or [m/s], damping, Coulomb friction."""
+    mimic = None if joint.mimic is None else (joint.mimic.joint, joint.mimic.multiplier,
+                                             joint.mimic.offset)
+    return {"name": joint.name, "type": joint.type, "parent": joint.parent,
+            "child": joint.child, "axis": tuple(joint.axis), "lower": joint.lower,
+            "upper": joint.upper, "effort": joint.effort, "velocity": joint.velocity,
+            "damping": joint.damping, "friction": joint.friction, "mimic": mimic,
+            "line": joint.line}
+
+
+def reference_pose(target: Target) -> np.ndarray:
+    """Joint positions [rad] or [m] of the reference pose: 0, clipped into each joint's
+    limits; a mimic joint follows its driver."""
+    robot = target.robot
+    assert robot is not None
+    lower, upper = joint_ranges(robot)
+    values = dict(zip(robot.names, np.clip(0.0, lower, upper), strict=True))
+    for joint in target.description.joints:
+        mimic = joint.mimic
+        if mimic is not None and joint.name in values and mimic.joint in values:
+            values[joint.name] = mimic.multiplier * values[mimic.joint] + mimic.offset
+    return np.array([values[name] for name in robot.names])
+
+
+def _totals(target: Target) -> dict[str, Any]:
+    """Masses [kg] and centres of mass [m] (world frame) at the reference pose: of the
+    moving bodies (Pinocchio's centerOfMass) and of the whole robot (with the bodies
+    welded to the world)."""
+    import pinocchio as pin
+
+    robot = target.robot
+    assert robot is not None
+    pose = reference_pose(target)
+    q = robot.configuration(pose)
+    moving_com = np.array(pin.centerOfMass(robot.model, robot.data, q))
+    moving = float(robot.data.mass[0])
+    fixed = robot.model.inertias[0]
+    total = moving + float(fixed.mass)
+    com = (moving * moving_com + float(fixed.mass) * np.array(fixed.lever)) / max(total, 1e-300)
+    return {"pose": pose, "names": list(robot.names), "moving_mass": moving,
+            "moving_com": moving_com, "mass": total, "com": com}
