@@ -82,7 +82,7 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
-        payload=_payload(payload, payload_frame, payload_com, payload_inertia),
+        payload=make_payload(payload, payload_frame, payload_com, payload_inertia),
         rotors=rotors if isinstance(rotors, str) else None,
         armature=(load_armature(rotors) if isinstance(rotors, str) else dict(rotors or {})),
         friction=friction,
@@ -92,9 +92,15 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     return Robot(model, spec, mimic, source=robot)
 
 
-def _payload(mass: str | float | None, frame: str | None, com: Value | None,
-             inertia: Value | None) -> Payload | None:
-    """A Payload from the API's arguments, or None without a mass."""
+def make_payload(mass: str | float | None, frame: str | None = None, com: Value | None = None,
+                 inertia: Value | None = None) -> Payload | None:
+    """A Payload from the API's arguments (mass [kg], frame, CoM [m], inertia [kg·m²]:
+    text with units or SI numbers), or None without a mass.
+
+    Raises:
+        InputError: a frame, CoM or inertia without a mass, a negative mass, an
+            inertia that is not a rigid body's.
+    """
     if mass is None:
         if frame is not None or com is not None or inertia is not None:
             raise InputError("payload_frame, payload_com and payload_inertia need a payload mass",
@@ -292,7 +298,8 @@ class Robot:
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
                            inputs: tuple[str, ...] | list[str] = (),
-                           on_progress: Callable[[int, int], None] | None = None) -> Result:
+                           on_progress: Callable[[int, int], None] | None = None,
+                           series: int = 0) -> Result:
         """τ(t) of every row of a trajectory file, and its per-joint summary.
 
         Args:
@@ -302,11 +309,16 @@ class Robot:
                 None for nowhere (the summary only).
             inputs: files that `output` must not replace (the URDF is added).
             on_progress: called with (rows done, rows in all) after each chunk.
+            series: also keep τ(t), q̇(t) and power for plots, decimated to about this
+                many points (each the min and max of its rows, so peaks survive; exact
+                for runs this short): `result.series`, a `dynamics.series.Series`.
+                0 keeps none.
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits;
             its warnings say which limits were exceeded.
         """
+        from robodyn.dynamics.series import Series
         from robodyn.dynamics.trajectory import run_trajectory
         from robodyn.io.trajectory import TorqueWriter, read_chunks, read_layout
 
@@ -319,14 +331,17 @@ class Robot:
             if on_progress is not None:
                 on_progress(done[0], layout.rows)
 
+        kept = Series(self.joints, series) if series > 0 else None
         if output is None:
-            summary = run_trajectory(self.model, chunks, self.loads.friction, None, progress)
+            summary = run_trajectory(self.model, chunks, self.loads.friction, None, progress,
+                                     kept)
         else:
             protected = [path, self.model.description.path, *inputs]
             with TorqueWriter(output, self.joints, protected) as writer:
                 summary = run_trajectory(self.model, chunks, self.loads.friction,
-                                         writer.write, progress)
+                                         writer.write, progress, kept)
         result = summary.result()
+        result.series = kept
         result.inputs = self.inputs()
         result.inputs["trajectory"] = path
         result.info["torques"] = output

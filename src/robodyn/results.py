@@ -60,6 +60,8 @@ class Result:
         notes: sentences shown under tables ("derivatives computed from q(t)").
         warnings: what the user must hear (limits exceeded), shown with "warning:".
         matrices: named square matrices (M, C) with their titles, when asked for.
+        series: time series kept for plots (`dynamics.series.Series` of a trajectory),
+            or None.
     """
 
     command: str
@@ -71,6 +73,7 @@ class Result:
     notes: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+    series: Any = None
 
     def __getitem__(self, key: str) -> np.ndarray:
         """A column's values (SI) or a matrix, by key: result["tau"], result["mass_matrix"]."""

@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
+from robodyn.dynamics.series import Series
 from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import Result, column
@@ -110,7 +111,8 @@ def threads() -> int:
 
 def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
                    write: Callable[[np.ndarray, np.ndarray], None] | None = None,
-                   progress: Callable[[int], None] | None = None) -> Summary:
+                   progress: Callable[[int], None] | None = None,
+                   series: Series | None = None) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
@@ -119,6 +121,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         friction: whether the URDF friction applies.
         write: called with (t, τ) per chunk, or None.
         progress: called with the number of rows done per chunk, or None.
+        series: a `Series` that also keeps τ(t), q̇(t) and power for plots, or None.
     """
     import pinocchio as pin
 
@@ -133,6 +136,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         if write is not None:
             write(chunk.t, tau)
         summary.add(chunk.t, chunk.q, chunk.qd, tau)
+        if series is not None:
+            series.add(chunk.t, chunk.qd, tau)
         if progress is not None:
             progress(len(chunk.t))
     return summary
