@@ -2,7 +2,8 @@
 
 The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
 `inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
-`robodyn.check(paths, ...)` gives a `CheckReport`. They are imported on first use, so
+`robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.report(robot, "ir6.html",
+...)` writes a robot's report (see `robodyn.reporting`). They are imported on first use, so
 `import robodyn` (and the command line's start-up) stays light.
 """
 
@@ -11,10 +12,14 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-__all__ = ["check", "forward_by_hand", "load"]
+__all__ = ["check", "forward_by_hand", "load", "report"]
 
 
 def __getattr__(name: str) -> Any:
+    if name == "report":
+        from robodyn.reporting import report
+
+        return report
     if name in __all__:
         from robodyn import api
 

@@ -98,12 +98,14 @@ def test_junit_counts_failures(defective):
     assert root.get("failures") == "0" and root.get("tests") == "1"
 
 
-def test_markdown_summary(defective):
-    """md: a summary line and a table row per finding."""
+def test_markdown_is_the_report(defective):
+    """md: the robot's report (verdict, then a row per finding with its hint)."""
     text = check(defective, "--format", "md").stdout
-    assert text.startswith("## robodyn check")
+    assert text.startswith("# robodyn report: ir6") and "> **ERRORS: 1 error" in text
     rows = [line for line in text.splitlines() if "| I003 triangle-inequality |" in line]
-    assert len(rows) == 1 and "| error | upper_arm_link |" in rows[0]
+    assert len(rows) == 1 and rows[0].startswith("| error | I003 triangle-inequality | "
+                                                 "upper_arm_link |")
+    assert "recompute the tensor" in rows[0]
 
 
 def _evil_urdf(tmp_path):
@@ -141,7 +143,7 @@ def test_html_in_a_real_browser(tmp_path):
         capture_output=True, text=True, timeout=120, check=True).stdout
     assert "<script" not in dom.lower()
     assert "&lt;script&gt;alert" in dom  # shown as text in the table
-    assert 'id="summary"' in dom and "1 file: 0 errors, 2 warnings" in dom
+    assert 'id="verdict"' in dom and "WARNINGS: 0 errors, 2 warnings" in dom
 
 
 def test_output_is_written_atomically(tmp_path, defective):

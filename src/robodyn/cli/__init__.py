@@ -89,4 +89,4 @@ def main() -> None:
         sys.exit(EXIT_BROKEN_PIPE)
 
 
-from robodyn.cli import calculate, check, joints  # noqa: E402, F401  (registers commands)
+from robodyn.cli import calculate, check, joints, report  # noqa: E402, F401  (registers commands)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
+from dataclasses import replace
 from typing import Any
 
 import click
@@ -11,40 +11,28 @@ import click
 from robodyn.cli import cli
 from robodyn.cli.options import command_options
 from robodyn.cli.output import emit, resolve_format
+from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options, command_line
 
 CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
+REPORT_FORMATS = ("md", "html")
 
 
 @cli.command()
 @click.argument("robots", nargs=-1, required=True, metavar="ROBOT...")
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
-              help="Report format (default: from --output's suffix, else text).")
+              help="Report format (default: from --output's suffix, else text). md and "
+                   "html are the full reports, with a page per robot.")
 @click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
               metavar="FILE", help="Write the report to FILE (atomically); - is stdout.")
-@click.option("--fail-on", type=click.Choice(["error", "warning", "never"]),
+@click.option("--fail-on", type=click.Choice(FAIL_ON),
               help="Exit 1 when a finding is at or above this (default error).")
-@click.option("--select", multiple=True, metavar="RULES",
-              help="Only these rules: codes, prefixes or families, comma-separated.")
-@click.option("--ignore", multiple=True, metavar="RULES", help="Skip these rules.")
-@click.option("--samples", type=click.IntRange(1, 100000), help="Configurations sampled (16).")
-@click.option("--seed", type=click.IntRange(0, 2**32 - 1),
-              help="Seed of the sampled configurations (0).")
-@click.option("--integrator", type=click.Choice(["rk4", "euler", "semi-implicit"]),
-              help="Integrator of the energy-drift simulation (rk4).")
-@click.option("--dt", type=click.FloatRange(min=1e-7, max=1.0), help="Its step [s] (0.001).")
-@click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
-              help="Its length [s] (1).")
-@click.option("--lock", multiple=True, metavar="JOINT", help="Hold a joint in the simulation.")
+@check_settings_options
 @click.option("--gravity", metavar="\"GX GY GZ\"", help="Gravity [m/s²] (0 0 -9.81).")
 @click.option("--payload", metavar="MASS", help="Assess a payload, e.g. \"5 kg\".")
 @click.option("--payload-frame", metavar="FRAME", help="Frame carrying the payload.")
 @click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")
-@click.option("--config", "config_path", type=click.Path(dir_okay=False),
-              help="A pyproject.toml to read [tool.robodyn] from (default: found upward, "
-                   "up to the repository root).")
-@click.option("--no-config", is_flag=True, help="Ignore any [tool.robodyn] configuration.")
 @command_options
 def check(options: dict[str, Any]) -> None:
     """Lint URDF mass properties and run engineering diagnostics on the model.
@@ -54,15 +42,22 @@ def check(options: dict[str, Any]) -> None:
     with no URDF is an input error. Exit 0: nothing at or above --fail-on; 1: something
     is; 2: usage error; 3: bad input.
 
+    --format html or md (or -o FILE.html / FILE.md) writes the full report of each
+    robot (see `robodyn report`); for several robots, FILE is an index linking one
+    page per robot, written beside it.
+
     \b
     Example:
       robodyn check ir6 scara --fail-on warning
+      robodyn check ir6 scara -o check.html
     """
     from robodyn.checks.runner import check_paths, find_urdfs
     from robodyn.render import check_renderer
 
-    settings, fail_on, config = _check_settings(options)
+    settings, fail_on, config = check_settings(options)
     fmt = resolve_format(options["fmt"], options["output"], CHECK_FORMATS, "text")
+    if fmt in REPORT_FORMATS:
+        settings = replace(settings, collect=True)
     paths = find_urdfs(options["robots"])
     if len(paths) >= 10 and sys.stderr.isatty():
         from robodyn.render.text import progress
@@ -73,73 +68,23 @@ def check(options: dict[str, Any]) -> None:
         report = check_paths(paths, settings)
     report.config = None if config is None else str(config)
     inputs = paths + ([str(config)] if config else [])
-    emit(check_renderer(fmt)(report, fail_on), options["output"], inputs)
+    if fmt in REPORT_FORMATS:
+        _write_reports(report, settings, fail_on, fmt, options["output"], inputs)
+    else:
+        emit(check_renderer(fmt)(report, fail_on), options["output"], inputs)
     sys.exit(report.exit_code(fail_on))
 
 
-def _codes(values: tuple[str, ...], option: str) -> set[str]:
-    """Rule codes from --select/--ignore values (comma-separated codes or families)."""
-    from robodyn.checks.rules import expand
+def _write_reports(report: Any, settings: Any, fail_on: str, fmt: str, output: str | None,
+                   inputs: list[str]) -> None:
+    """check's HTML or Markdown: the full report of each robot (and an index)."""
+    from robodyn.render.report import check_pages
+    from robodyn.reporting import from_check
 
-    names = [part for value in values for part in value.split(",") if part.strip()]
-    try:
-        return expand(names)
-    except ValueError as exc:
-        raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
-
-
-def _check_settings(options: dict[str, Any]) -> tuple[Any, str, Path | None]:
-    """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
-    the configuration file used (or None)."""
-    import os
-
-    from robodyn.checks.config import find_pyproject, load_config
-    from robodyn.checks.options import CheckOptions
-    from robodyn.errors import InputError
-    from robodyn.inputs import units
-    from robodyn.inputs.coerce import as_vector
-    from robodyn.model import Payload
-
-    settings: dict[str, Any] = {}
-    found = None
-    if not options["no_config"]:
-        found = (Path(options["config_path"]) if options["config_path"]
-                 else find_pyproject(Path.cwd()))
-        if found is not None:
-            settings = load_config(found)
-    fail_on = options["fail_on"] or settings.pop("fail_on", "error")
-    settings.pop("fail_on", None)
-    if fail_on not in ("error", "warning", "never"):
-        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
-    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
-        if options[name] is not None:
-            settings[name] = options[name]
-    settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
-    if options["select"]:
-        settings["select"] = _codes(options["select"], "--select")
-    if options["ignore"]:
-        settings["ignore"] = set(settings.get("ignore", set())) | _codes(options["ignore"],
-                                                                        "--ignore")
-    if options["lock"]:
-        settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
-    if "density_min" in settings or "density_max" in settings:
-        low, high = CheckOptions().density_range
-        settings["density_range"] = (settings.pop("density_min", low),
-                                     settings.pop("density_max", high))
-    if options["gravity"]:
-        settings["gravity"] = tuple(as_vector(options["gravity"], units.ACCELERATION,
-                                              "--gravity", 3))
-    if options["payload"]:
-        com = (tuple(as_vector(options["payload_com"], units.LENGTH, "--payload-com", 3))
-               if options["payload_com"] else (0.0, 0.0, 0.0))
-        mass = as_vector(options["payload"], units.MASS, "--payload", 1)[0]
-        if mass < 0:
-            raise InputError(f"--payload: mass {mass:g} kg is negative")
-        settings["payload"] = Payload(float(mass), options["payload_frame"], com)
-    elif options["payload_frame"] or options["payload_com"]:
-        raise click.UsageError("--payload-frame and --payload-com need --payload MASS")
-    for name in ("select", "ignore", "lock"):
-        if name in settings:
-            settings[name] = (tuple(settings[name]) if name == "lock"
-                              else frozenset(settings[name]))
-    return CheckOptions(**settings), fail_on, found
+    command = command_line()
+    pages = [from_check(result, settings, fail_on, command, report.config)
+             for result in report.results]
+    text = check_pages(pages, output, fmt, command, fail_on, report.exit_code(fail_on),
+                       inputs)
+    if text is not None:
+        click.echo(text, nl=False)

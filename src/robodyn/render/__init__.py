@@ -31,9 +31,8 @@ CHECK_FORMATS = {
     "github": "robodyn.render.github:render_github",
     "sarif": "robodyn.render.sarif:render_sarif",
     "junit": "robodyn.render.junit:render_junit",
-    "md": "robodyn.render.markdown:render_check_markdown",
-    "html": "robodyn.render.html:render_check_html",
 }
+# md and html of check are the full reports: `render.report.check_pages`.
 
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from robodyn.checks.rules import RULES
-from robodyn.findings import CheckReport
 from robodyn.render.layout import cells, footer, headings, matrix_rows
 from robodyn.results import Result
 
@@ -33,21 +31,4 @@ def render_markdown(result: Result) -> str:
     if extra:
         lines.append("")
         lines += [f"- {_escape(line)}" for line in extra]
-    return "\n".join(lines) + "\n"
-
-
-def render_check_markdown(report: CheckReport, fail_on: str) -> str:
-    """A check report as Markdown: a summary line, then a table of findings per file."""
-    lines = ["## robodyn check", "",
-             f"{report.tally()} (fail on {fail_on}: exit {report.exit_code(fail_on)})"]
-    for path, findings in report.by_file().items():
-        lines += ["", f"### `{_escape(path)}`", ""]
-        if not findings:
-            lines.append("No findings.")
-            continue
-        lines += [_row(["line", "rule", "severity", "subject", "message"]),
-                  "| ---: | --- | --- | --- | --- |"]
-        lines += [_row([str(f.line or ""), f"{f.rule} {RULES[f.rule].name}", f.severity.label,
-                        f.subject or "", f.message + (f" — {f.hint}" if f.hint else "")])
-                  for f in findings]
     return "\n".join(lines) + "\n"

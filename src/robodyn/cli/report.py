@@ -1,0 +1,65 @@
+"""`robodyn report`: one robot's diagnostics as an HTML or Markdown report, with plots."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import click
+
+from robodyn.cli import cli
+from robodyn.cli.options import command_options, load_options, robot_argument
+from robodyn.cli.output import resolve_format
+from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options, command_line
+
+
+@cli.command()
+@robot_argument()
+@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+              metavar="FILE.html|FILE.md",
+              help="The report: .html (one self-contained page) or .md (plots as SVG files "
+                   "in FILE-plots/ beside it).")
+@click.option("--trajectory", type=click.Path(dir_okay=False), metavar="FILE",
+              help="Also plot τ(t), q̇(t) and power of this trajectory (CSV or Parquet) "
+                   "against the limits.")
+@load_options
+@check_settings_options
+@click.option("--fail-on", type=click.Choice(FAIL_ON),
+              help="Exit 1 when a finding is at or above this (default never).")
+@click.option("--timestamp", is_flag=True,
+              help="Record when the report was made (off: the same inputs give the same "
+                   "bytes).")
+@command_options
+def report(options: dict[str, Any]) -> None:
+    """Write a report of one robot a design review can read: the verdict, the findings,
+    the model's links and joints, every diagnostic with its measured numbers, and plots
+    (energy drift, holding torques against the effort limits, payload capacity, the
+    spectrum of M; with --trajectory, τ(t), q̇(t) and power).
+
+    The same inputs always give the same bytes (seeded samples, no timestamp unless
+    asked), so reports can be committed and diffed. A robot with several end effectors
+    needs --payload-frame with --payload.
+
+    \b
+    Example:
+      robodyn report ir6 --payload "5 kg" -o ir6.html
+      robodyn report scara -o scara.md
+    """
+    from robodyn.cli.calculate import inputs_of
+    from robodyn.reporting import report as make_report
+
+    resolve_format(None, options["output"], ("html", "md"), "html")
+    if not options["output"].lower().endswith((".html", ".htm", ".md", ".markdown")):
+        raise click.UsageError(f"--output {options['output']}: a report is FILE.html or "
+                               "FILE.md")
+    settings, fail_on, config = check_settings(options, fail_on_default="never")
+    fields = {name: getattr(settings, name) for name in settings.__dataclass_fields__}
+    made = make_report(
+        options["robot"], options["output"], trajectory=options["trajectory"],
+        rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
+        command=command_line(), config=None if config is None else str(config),
+        protected=tuple(inputs_of(options)), timestamp=options["timestamp"], **fields)
+    counts = made.result.counts()
+    click.echo(f"{options['output']}: {made.result.verdict} ({counts['error']} errors, "
+               f"{counts['warning']} warnings, {counts['info']} info)", err=True)
+    sys.exit(made.exit_code)

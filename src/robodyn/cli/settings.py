@@ -1,0 +1,149 @@
+"""The settings `check` and `report` share: options, [tool.robodyn], and the command line.
+
+Each option is defined once (`check_settings_options`); `check_settings` merges the
+configuration found upward from the working directory with the command line (which
+wins) into `CheckOptions`; `command_line` is the command as the user ran it, for
+reports.
+"""
+
+from __future__ import annotations
+
+import shlex
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+FAIL_ON = ("error", "warning", "never")
+
+
+def check_settings_options(function: Callable) -> Callable:
+    """--select … --no-config: what to judge, how to sample and simulate, the config."""
+    options = [
+        click.option("--select", multiple=True, metavar="RULES",
+                     help="Only these rules: codes, prefixes or families, comma-separated."),
+        click.option("--ignore", multiple=True, metavar="RULES", help="Skip these rules."),
+        click.option("--samples", type=click.IntRange(1, 100000),
+                     help="Configurations sampled (16)."),
+        click.option("--seed", type=click.IntRange(0, 2**32 - 1),
+                     help="Seed of the sampled configurations (0)."),
+        click.option("--integrator", type=click.Choice(["rk4", "euler", "semi-implicit"]),
+                     help="Integrator of the energy-drift simulation (rk4)."),
+        click.option("--dt", type=click.FloatRange(min=1e-7, max=1.0),
+                     help="Its step [s] (0.001)."),
+        click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
+                     help="Its length [s] (1)."),
+        click.option("--lock", multiple=True, metavar="JOINT",
+                     help="Hold a joint in the simulation."),
+        click.option("--config", "config_path", type=click.Path(dir_okay=False),
+                     help="A pyproject.toml to read [tool.robodyn] from (default: found "
+                          "upward, up to the repository root)."),
+        click.option("--no-config", is_flag=True,
+                     help="Ignore any [tool.robodyn] configuration."),
+    ]
+    for option in reversed(options):
+        function = option(function)
+    return function
+
+
+def _codes(values: tuple[str, ...], option: str) -> set[str]:
+    """Rule codes from --select/--ignore values (comma-separated codes or families)."""
+    from robodyn.checks.rules import expand
+
+    names = [part for value in values for part in value.split(",") if part.strip()]
+    try:
+        return expand(names)
+    except ValueError as exc:
+        raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
+
+
+def check_settings(options: dict[str, Any], fail_on_default: str = "error"
+                   ) -> tuple[Any, str, Path | None]:
+    """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
+    the configuration file used (or None)."""
+    import os
+
+    from robodyn.checks.config import find_pyproject, load_config
+    from robodyn.checks.options import CheckOptions
+    from robodyn.errors import InputError
+
+    settings: dict[str, Any] = {}
+    found = None
+    if not options["no_config"]:
+        found = (Path(options["config_path"]) if options["config_path"]
+                 else find_pyproject(Path.cwd()))
+        if found is not None:
+            settings = load_config(found)
+    fail_on = options["fail_on"] or settings.pop("fail_on", fail_on_default)
+    settings.pop("fail_on", None)
+    if fail_on not in FAIL_ON:
+        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
+    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
+        if options.get(name) is not None:
+            settings[name] = options[name]
+    settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
+    if options["select"]:
+        settings["select"] = _codes(options["select"], "--select")
+    if options["ignore"]:
+        settings["ignore"] = set(settings.get("ignore", set())) | _codes(options["ignore"],
+                                                                        "--ignore")
+    if options["lock"]:
+        settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
+    if "density_min" in settings or "density_max" in settings:
+        low, high = CheckOptions().density_range
+        settings["density_range"] = (settings.pop("density_min", low),
+                                     settings.pop("density_max", high))
+    settings.update(_loads(options))
+    for name in ("select", "ignore", "lock"):
+        if name in settings:
+            settings[name] = (tuple(settings[name]) if name == "lock"
+                              else frozenset(settings[name]))
+    return CheckOptions(**settings), fail_on, found
+
+
+def _loads(options: dict[str, Any]) -> dict[str, Any]:
+    """Gravity and payload from the command line, SI."""
+    from robodyn.api import make_payload
+    from robodyn.inputs import units
+    from robodyn.inputs.coerce import as_vector
+
+    loads: dict[str, Any] = {}
+    if options.get("gravity"):
+        loads["gravity"] = tuple(as_vector(options["gravity"], units.ACCELERATION,
+                                           "--gravity", 3))
+    extras = [name for name in ("payload_frame", "payload_com", "payload_inertia")
+              if options.get(name)]
+    if not options.get("payload") and extras:
+        raise click.UsageError("--payload-frame, --payload-com and --payload-inertia need "
+                               "--payload MASS")
+    if options.get("payload"):
+        loads["payload"] = make_payload(options["payload"], options.get("payload_frame"),
+                                        options.get("payload_com"),
+                                        options.get("payload_inertia"))
+    return loads
+
+
+def command_line() -> str:
+    """The running command as a user would type it again: `robodyn COMMAND` and every
+    argument and option given on the command line, in the command's order."""
+    from click.core import ParameterSource
+
+    ctx = click.get_current_context()
+    parts = ["robodyn", ctx.info_name or ""]
+    for param in ctx.command.params:
+        name = param.name or ""
+        if ctx.get_parameter_source(name) is not ParameterSource.COMMANDLINE:
+            continue
+        value = ctx.params[name]
+        values = list(value) if isinstance(value, tuple | list) else [value]
+        if isinstance(param, click.Argument):
+            parts += [str(v) for v in values]
+            continue
+        flag = max(param.opts, key=len)
+        if getattr(param, "is_flag", False):
+            parts.append(flag)
+            continue
+        for item in values:
+            parts += [flag, str(item)]
+    return shlex.join(parts)

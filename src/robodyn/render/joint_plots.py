@@ -1,0 +1,118 @@
+"""Per-joint plots for reports: one small panel per joint, against its URDF limits.
+
+Holding torque over each joint's range, and a trajectory's τ(t), q̇(t) and power. Drawn
+with `render.plots` (the module that imports matplotlib); revolute positions are shown
+in degrees, prismatic ones in millimetres.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from robodyn.render.plots import (
+    BLUE,
+    ORANGE,
+    PANEL,
+    band,
+    figure,
+    keep_visible,
+    limit_lines,
+    panels,
+    plain,
+    small_multiples,
+    svg_text,
+)
+
+
+def _size(count: int) -> tuple[float, float]:
+    rows, columns = panels(count)
+    return PANEL[0] * columns + 0.2, PANEL[1] * rows + 0.5
+
+
+def holding_plot(holding: dict[str, Any], frame: str | None) -> str:
+    """Each joint's holding torque over its range against its effort limit.
+
+    Args:
+        holding: the envelope of `checks.holding.holding_envelope`: per joint, the
+            lowest and highest holding torque [N·m] or [N] over the other joints'
+            sampled poses at each position [rad] or [m], without and with a payload.
+        frame: the frame carrying the payload, for the legend.
+    """
+    names = holding["names"]
+    low, high = holding["bare"]
+    loaded = holding["loaded"]
+    with figure(*_size(len(names))) as fig:
+        axes = small_multiples(fig, len(names))
+        for j, (ax, name) in enumerate(zip(axes, names, strict=True)):
+            prismatic = holding["prismatic"][j]
+            x = holding["positions"][j] * (1000.0 if prismatic else 180.0 / np.pi)
+            band(ax, x, low[j], high[j], BLUE, "without payload")
+            shown = [low[j], high[j]]
+            if loaded is not None:
+                band(ax, x, loaded[0][j], loaded[1][j], ORANGE,
+                     plain(f"with {holding['mass']:g} kg at {frame}"))
+                shown += [loaded[0][j], loaded[1][j]]
+            limit_lines(ax, holding["effort"][j], "effort limit")
+            keep_visible(ax, shown, holding["effort"][j])
+            ax.set_title(plain(name), loc="left")
+            ax.set_xlabel("position [mm]" if prismatic else "position [deg]")
+            ax.set_ylabel("holding force [N]" if prismatic else "holding torque [N·m]")
+        _legend(fig, axes)
+        return svg_text(fig)
+
+
+def trajectory_plot(series: Any, quantity: str, limits: np.ndarray,
+                    prismatic: list[bool]) -> str:
+    """A trajectory's τ(t), q̇(t) or power per joint, against the limits.
+
+    Args:
+        series: the `dynamics.series.Series` of the run.
+        quantity: "tau", "qd" or "power".
+        limits: per joint, the effort [N·m] or [N], velocity [rad/s] or [m/s], or
+            effort × velocity [W] limit (NaN where the URDF gives none).
+        prismatic: per joint, whether it is prismatic (for the units).
+    """
+    names = series.names
+    time = series.time
+    low, high = series.band(quantity)
+    label = LABELS[quantity] + (" (min–max per bucket)" if not series.exact else "")
+    with figure(*_size(len(names))) as fig:
+        axes = small_multiples(fig, len(names))
+        for j, (ax, name) in enumerate(zip(axes, names, strict=True)):
+            band(ax, time, low[:, j], high[:, j], BLUE, label)
+            limit_lines(ax, limits[j], _limit_label(quantity))
+            keep_visible(ax, [low[:, j], high[:, j]], limits[j])
+            ax.set_title(plain(name), loc="left")
+            ax.set_xlabel("t [s]")
+            ax.set_ylabel(_unit_label(quantity, prismatic[j]))
+        _legend(fig, axes)
+        return svg_text(fig)
+
+
+LABELS = {"tau": r"$\tau(t)$", "qd": r"$\dot q(t)$", "power": r"$\tau\,\dot q(t)$"}
+
+
+def _limit_label(quantity: str) -> str:
+    return {"tau": "effort limit", "qd": "velocity limit",
+            "power": "effort × velocity limit"}[quantity]
+
+
+def _unit_label(quantity: str, prismatic: bool) -> str:
+    if quantity == "tau":
+        return "force [N]" if prismatic else "torque [N·m]"
+    if quantity == "qd":
+        return "speed [m/s]" if prismatic else "speed [rad/s]"
+    return "power [W]"
+
+
+def _legend(fig: Any, axes: list[Any]) -> None:
+    """One legend for all panels, above them (each label once)."""
+    seen: dict[str, Any] = {}
+    for ax in axes:
+        for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(text, handle)
+    if seen:
+        fig.legend(list(seen.values()), list(seen), loc="outside upper center",
+                   ncols=min(len(seen), 4), frameon=False)

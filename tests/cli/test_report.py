@@ -1,0 +1,120 @@
+"""robodyn report, and check --format html|md: files, exit codes, determinism."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from robodyn.cli import cli
+
+ROOT = Path(__file__).resolve().parents[2]
+BAD = str(ROOT / "tests" / "data" / "bad_arm.urdf")
+SWING = str(ROOT / "tests" / "data" / "swing.csv")
+
+
+def run(*args: str):  # type: ignore[no-untyped-def]
+    return CliRunner().invoke(cli, list(args), catch_exceptions=False)
+
+
+def test_report_writes_a_page_and_says_its_verdict():
+    """report -o FILE.html: the page, exit 0, one line on stderr with the verdict."""
+    result = run("report", "ir6", "--payload", "5 kg", "-o", "ir6.html")
+    assert result.exit_code == 0, result.output
+    assert result.stdout == "" and "ir6.html: pass (0 errors, 0 warnings, 2 info)" in \
+        result.stderr
+    html = Path("ir6.html").read_text()
+    assert "robodyn report ir6 --output ir6.html --payload &#x27;5 kg&#x27;" in html
+    assert 'class="verdict pass"' in html and "P003 payload-capacity" in html
+
+
+def test_fail_on_sets_the_exit_code_of_a_report():
+    """A report exits 0 by default, 1 with --fail-on error on a defective robot."""
+    assert run("report", BAD, "-o", "bad.md").exit_code == 0
+    assert run("report", BAD, "-o", "bad.md", "--fail-on", "error").exit_code == 1
+    assert Path("bad-plots", "energy.svg").is_file() is False  # I003: not simulated
+    assert Path("bad-plots", "spectrum.svg").is_file()
+
+
+def test_trajectory_adds_its_section_and_plots():
+    """--trajectory: the summary table and τ(t), q̇(t), power plots."""
+    result = run("report", "pendulum", "--trajectory", SWING, "-o", "pendulum.md")
+    assert result.exit_code == 0, result.output
+    text = Path("pendulum.md").read_text()
+    assert "## Trajectory: torque, speed and power against the limits" in text
+    for key in ("tau", "qd", "power"):
+        assert f"(pendulum-plots/trajectory-{key}.svg)" in text
+
+
+def test_same_inputs_same_bytes_and_a_timestamp_only_when_asked():
+    """Two runs give identical files; --timestamp adds when it was made."""
+    run("report", "scara", "-o", "a.html")
+    first = Path("a.html").read_bytes()
+    run("report", "scara", "-o", "a.html")
+    assert Path("a.html").read_bytes() == first and b"<dt>made</dt>" not in first
+    run("report", "scara", "-o", "a.html", "--timestamp")
+    assert b"<dt>made</dt>" in Path("a.html").read_bytes()
+
+
+@pytest.mark.parametrize("args, code, fragment", [
+    (["report", "ir6"], 2, "Missing option '--output'"),
+    (["report", "ir6", "-o", "ir6.pdf"], 2, "a report is FILE.html or FILE.md"),
+    (["report", "ir6", "-o", "ir6.json"], 2, "writes html, md, not json"),
+    (["report", "no_such_robot", "-o", "x.html"], 3, "no_such_robot"),
+    (["report", "ir6", "--payload-frame", "tool0", "-o", "x.html"], 2, "need --payload MASS"),
+    (["report", "ir6", "--payload", "1 kg", "--payload-frame", "nowhere", "-o", "x.html"], 3,
+     "nowhere"),
+    (["report", "pendulum", "--trajectory", "missing.csv", "-o", "x.html"], 3, "missing.csv"),
+])
+def test_report_usage_and_input_errors(args, code, fragment):
+    """Bad options exit 2, bad inputs 3 (one line), and no report is written."""
+    result = run(*args)
+    assert result.exit_code == code and fragment in result.stderr, result.output
+    assert not list(Path.cwd().glob("x.*"))
+
+
+def test_several_end_effectors_need_the_payload_frame(tmp_path):
+    """A two-armed robot with --payload and no frame: exit 3 naming the end effectors."""
+    text = (ROOT / "robots" / "two_link_arm.urdf").read_text()
+    second = ('<link name="arm_b"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" '
+              'ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link><joint name="b" '
+              'type="revolute"><parent link="base"/><child link="arm_b"/><axis xyz="0 0 1"/>'
+              '<limit lower="-1" upper="1" effort="10" velocity="1"/></joint></robot>')
+    path = tmp_path / "two_arms.urdf"
+    path.write_text(text.replace("</robot>", second))
+    result = run("report", str(path), "--payload", "1 kg", "-o", "x.html")
+    assert result.exit_code == 3 and "end effectors" in result.stderr
+    assert run("report", str(path), "--payload", "1 kg", "--payload-frame", "tip", "-o",
+               "x.html").exit_code == 0
+
+
+def test_check_html_for_several_robots_links_one_page_each(tmp_path):
+    """check -o out/index.html over two robots: the index links two pages beside it."""
+    out = tmp_path / "out"
+    out.mkdir()
+    result = run("check", "ir6", BAD, "-o", str(out / "index.html"))
+    assert result.exit_code == 1
+    assert sorted(p.name for p in out.iterdir()) == ["bad_arm.html", "index.html", "ir6.html"]
+    index = (out / "index.html").read_text()
+    assert 'href="ir6.html"' in index and 'href="bad_arm.html"' in index
+    assert "ERRORS: 2 files, 1 error, 1 warning, 0 info" in index
+
+
+def test_check_md_on_stdout_has_every_robot_without_plots():
+    """check --format md to stdout: the index, then each robot's report, no images."""
+    result = run("check", "ir6", BAD, "--format", "md")
+    assert result.exit_code == 1
+    text = result.stdout
+    assert text.startswith("# robodyn check") and "## robodyn report: bad\\_arm" not in text
+    assert "## robodyn report: bad_arm" in text and "## robodyn report: ir6" in text
+    assert "![" not in text and "-o FILE.html or FILE.md" in text
+
+
+def test_check_html_on_stdout_is_one_page_with_every_robot():
+    """check --format html to stdout: one page, the index linking each robot's article."""
+    result = run("check", "ir6", "scara", "--format", "html")
+    assert result.exit_code == 0
+    html = result.stdout
+    assert html.count("<article") == 3 and 'href="#robot1"' in html
+    assert 'id="robot2-plot-energy"' in html and html.count("<!DOCTYPE html>") == 1

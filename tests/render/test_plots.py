@@ -1,0 +1,52 @@
+"""Plots: deterministic SVG bytes, names that are never markup or mathtext."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from xml.etree import ElementTree as ET
+
+import numpy as np
+
+from robodyn.render.plots import capacity_plot, energy_plot, plain
+
+SVG = "{http://www.w3.org/2000/svg}"
+MAKE = """
+import sys
+from robodyn.reporting import report
+report("ir6", sys.argv[1], payload=__import__("robodyn.model").model.Payload(2.0))
+"""
+
+
+def test_reports_are_byte_identical_across_processes(tmp_path):
+    """The same report made by two Python processes: the same bytes, page and plots."""
+    outputs = []
+    for run in ("one", "two"):
+        folder = tmp_path / run
+        folder.mkdir()
+        subprocess.run([sys.executable, "-c", MAKE, "ir6.md"], check=True,
+                       cwd=folder, capture_output=True)
+        outputs.append({p.relative_to(folder): p.read_bytes()
+                        for p in sorted(folder.rglob("*")) if p.is_file()})
+    assert outputs[0] == outputs[1] and len(outputs[0]) == 5
+
+
+def test_svg_has_no_metadata_date_or_random_ids():
+    """matplotlib's metadata (date, creator, version) is left out; ids come from a salt."""
+    t = np.linspace(0, 1, 11)
+    svg = energy_plot(t, t**2, -t, 1e-4, 1.0)
+    assert "<metadata" not in svg and "Matplotlib v" not in svg and "dc:date" not in svg
+    assert svg == energy_plot(t, t**2, -t, 1e-4, 1.0)
+
+
+def test_hostile_names_are_text_in_the_svg():
+    """Names with markup, dollars (mathtext) and a comment end: the SVG still parses, has
+    no element from them, and matplotlib drew them as text."""
+    names = ["<script>alert(1)</script>", "$\\frac{1}{0}$", "a --> b"]
+    svg = capacity_plot(names, np.array([1.0, np.inf, 2.0]), 1.0, names[0], 0.5)
+    root = ET.fromstring(svg)
+    tags = {element.tag.removeprefix(SVG) for element in root.iter()}
+    assert "script" not in tags and not tags - {"svg", "defs", "style", "g", "path", "use",
+                                                "clipPath", "rect"}
+    assert "alert(1)" in svg  # in the comment matplotlib writes before each text
+    assert plain("$5 \\$") == "\\$5 \\\\$"
