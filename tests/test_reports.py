@@ -1,53 +1,69 @@
-"""reports/: Markdown reports of the sample robots, regenerated and compared here.
+"""reports/: the report of every sample robot and of a defective one, kept current.
 
-`python -m pytest tests/test_reports.py --regenerate` rewrites them.
+The commands below (listed in reports/README.md) are run in a scratch copy of robots/
+and tests/data/; every file they write must equal the one in reports/, byte for byte
+once the versions of robodyn and Pinocchio are blanked, and reports/ must hold nothing
+else. `python -m pytest tests/test_reports.py --regenerate` rewrites reports/.
 """
 
 from __future__ import annotations
 
 import shlex
+import shutil
 from pathlib import Path
 
-import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
 
 from support import normalized
 
-REPORTS = Path(__file__).resolve().parents[1] / "reports"
-UPRIGHT = "0, -90 deg, 90 deg, 0, 0, 0"
+ROOT = Path(__file__).resolve().parents[1]
+REPORTS = ROOT / "reports"
+ROBOTS = "robots tests/data/bad_arm.urdf"
 
-#: report file -> the robodyn arguments that produce it (with --format md)
-COMMANDS = {
-    "ir6-gravity-payload.md": ["gravity", "ir6", "--q", UPRIGHT, "--payload", "5 kg",
-                               "--payload-com", "0 0 50 mm"],
-    "ir6-inverse-terms.md": ["inverse", "ir6", "--q", UPRIGHT, "--qd", "1 1 1 1 1 1",
-                             "--qdd", "2 2 2 2 2 2", "--terms"],
-    "ir6-wrench.md": ["wrench", "ir6", "--q", UPRIGHT, "--frame", "tool0",
-                      "--force", "0 0 -50", "--moment", "0 2 0"],
-    "scara-gravity.md": ["gravity", "scara", "--q", "0, 90 deg, 100 mm, 0"],
-    "two_link_arm-inverse-matrices.md": ["inverse", "two_link_arm", "--q", "30 deg, 45 deg",
-                                         "--qd", "1 -1", "--qdd", "2 0", "--terms",
-                                         "--matrices"],
-    "pendulum-forward.md": ["forward", "pendulum", "--q", "60 deg", "--qd", "1",
-                            "--tau", "2"],
-}
+#: The commands that make reports/, run from the repository's root.
+COMMANDS = [
+    f"robodyn check {ROBOTS} --fail-on never -o reports/index.md",
+    f"robodyn check {ROBOTS} --fail-on never -o reports/html/index.html",
+    'robodyn report robots/ir6.urdf --payload "5 kg" --payload-com "0 0 50 mm" '
+    "-o reports/ir6-payload.md",
+    "robodyn report robots/pendulum.urdf --trajectory tests/data/swing.csv "
+    "-o reports/pendulum-swing.md",
+]
 
 
-@pytest.mark.parametrize("name", sorted(COMMANDS))
-def test_report_is_current(name, regenerate):
-    """Each report equals what robodyn prints for its command now."""
-    result = CliRunner().invoke(cli, [*COMMANDS[name], "--format", "md"])
-    assert result.exit_code == 0, result.output
-    command = shlex.join(["robodyn", *COMMANDS[name], "--format", "md"])
-    text = f"<!-- {command} -->\n" + result.stdout
-    path = REPORTS / name
+def _files(folder: Path) -> dict[str, Path]:
+    """Every file under a folder by its relative path, README.md left out."""
+    return {str(p.relative_to(folder)): p for p in sorted(folder.rglob("*"))
+            if p.is_file() and p.name != "README.md"}
+
+
+def test_reports_are_current(tmp_path, monkeypatch, regenerate):
+    """Running the commands again gives reports/ exactly (--regenerate rewrites it)."""
+    shutil.copytree(ROOT / "robots", tmp_path / "robots")
+    shutil.copytree(ROOT / "tests" / "data", tmp_path / "tests" / "data")
+    (tmp_path / "reports" / "html").mkdir(parents=True)
+    monkeypatch.chdir(tmp_path)
+    for command in COMMANDS:
+        result = CliRunner().invoke(cli, shlex.split(command)[1:], catch_exceptions=False)
+        assert result.exit_code == 0, (command, result.output)
+    made = _files(tmp_path / "reports")
     if regenerate:
-        path.write_text(text, encoding="utf-8")
-    assert normalized(path.read_text(encoding="utf-8")) == normalized(text)
+        for stale in set(_files(REPORTS)) - set(made):
+            (REPORTS / stale).unlink()
+        for name, path in made.items():
+            (REPORTS / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path, REPORTS / name)
+    kept = _files(REPORTS)
+    assert sorted(kept) == sorted(made), "reports/ holds files no command makes, or lacks some"
+    for name, path in made.items():
+        ours = normalized(path.read_text(encoding="utf-8"))
+        assert normalized(kept[name].read_text(encoding="utf-8")) == ours, name
 
 
-def test_every_report_has_a_command():
-    """No stale report lingers in reports/ without the command that makes it."""
-    assert {p.name for p in REPORTS.glob("*.md")} - {"README.md"} == set(COMMANDS)
+def test_the_readme_lists_the_commands():
+    """reports/README.md shows each command that makes the reports."""
+    text = (REPORTS / "README.md").read_text(encoding="utf-8")
+    for command in COMMANDS:
+        assert f"    {command}\n" in text, command

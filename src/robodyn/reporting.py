@@ -100,6 +100,8 @@ def _payload_text(result: FileResult, options: CheckOptions) -> str:
 
 
 def report(robot: str, output: str | None = None, *, trajectory: str | None = None,
+           payload: Any = None, payload_frame: str | None = None, payload_com: Any = None,
+           payload_inertia: Any = None, gravity: Any = None,
            rotors: str | None = None, friction: bool = True, fail_on: str = "never",
            command: str | None = None, config: str | None = None,
            protected: tuple[str, ...] = (), timestamp: bool = False,
@@ -111,6 +113,10 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         output: the report file: .html (one self-contained page) or .md (with its plots
             as SVG files in a folder beside it); None writes nothing.
         trajectory: a CSV or Parquet trajectory to run through inverse dynamics.
+        payload: its mass ("5 kg", or kg), or a `model.Payload`; None for none.
+        payload_frame, payload_com, payload_inertia: where it is (default: the robot's
+            one end effector), its centre of mass [m] and inertia [kg·m²], as for `load`.
+        gravity: [m/s²] (default 0 0 −9.81).
         rotors: a TOML side file of rotor inertia (shown per joint, used for τ(t)).
         friction: whether τ(t) includes the URDF's <dynamics> friction.
         fail_on: the severity at which `exit_code` is 1.
@@ -122,14 +128,25 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         settings: `CheckOptions` fields (payload, gravity, samples, seed, …).
 
     Raises:
-        InputError: an unreadable robot, trajectory or rotor file, or a payload that
-            cannot be placed (a robot with several end effectors needs its frame).
+        InputError: a robot, trajectory or rotor file that cannot be opened, or a
+            payload that cannot be placed (a robot with several end effectors needs its
+            frame). A URDF that opens but does not parse is reported (its findings).
     """
+    from robodyn.api import make_payload
     from robodyn.checks.runner import check_file_result
+    from robodyn.inputs import units
+    from robodyn.inputs.coerce import as_vector
+    from robodyn.io.files import input_status
     from robodyn.io.samples import resolve_robot
+    from robodyn.model import Payload
 
-    options = replace(CheckOptions(**settings), collect=True)
+    if payload is not None and not isinstance(payload, Payload):
+        payload = make_payload(payload, payload_frame, payload_com, payload_inertia)
+    if gravity is not None:
+        settings["gravity"] = tuple(as_vector(gravity, units.ACCELERATION, "gravity", 3))
+    options = replace(CheckOptions(**settings), payload=payload, collect=True)
     path = str(resolve_robot(robot)[0])
+    input_status(path, "URDF")  # a mistyped path is an error, not a report of one finding
     loaded = _loaded(robot, options, rotors, friction) if (
         trajectory or rotors or options.payload) else None
     result = check_file_result(robot, options)

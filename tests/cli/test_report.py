@@ -22,7 +22,7 @@ def test_report_writes_a_page_and_says_its_verdict():
     """report -o FILE.html: the page, exit 0, one line on stderr with the verdict."""
     result = run("report", "ir6", "--payload", "5 kg", "-o", "ir6.html")
     assert result.exit_code == 0, result.output
-    assert result.stdout == "" and "ir6.html: pass (0 errors, 0 warnings, 2 info)" in \
+    assert result.stdout == "" and "ir6.html: PASS: 0 errors, 0 warnings, 2 info" in \
         result.stderr
     html = Path("ir6.html").read_text()
     assert "robodyn report ir6 --output ir6.html --payload &#x27;5 kg&#x27;" in html
@@ -62,6 +62,7 @@ def test_same_inputs_same_bytes_and_a_timestamp_only_when_asked():
     (["report", "ir6", "-o", "ir6.pdf"], 2, "a report is FILE.html or FILE.md"),
     (["report", "ir6", "-o", "ir6.json"], 2, "writes html, md, not json"),
     (["report", "no_such_robot", "-o", "x.html"], 3, "no_such_robot"),
+    (["report", "missing.urdf", "-o", "x.html"], 3, "missing.urdf: cannot open the URDF"),
     (["report", "ir6", "--payload-frame", "tool0", "-o", "x.html"], 2, "need --payload MASS"),
     (["report", "ir6", "--payload", "1 kg", "--payload-frame", "nowhere", "-o", "x.html"], 3,
      "nowhere"),
@@ -72,6 +73,17 @@ def test_report_usage_and_input_errors(args, code, fragment):
     result = run(*args)
     assert result.exit_code == code and fragment in result.stderr, result.output
     assert not list(Path.cwd().glob("x.*"))
+
+
+def test_a_file_that_does_not_parse_is_reported(tmp_path):
+    """A URDF that opens but is not XML: a report whose verdict is its S002 error."""
+    path = tmp_path / "broken.urdf"
+    path.write_text("<robot name='r'><link name='a'>")
+    result = run("report", str(path), "-o", "broken.md", "--fail-on", "error")
+    assert result.exit_code == 1
+    text = Path("broken.md").read_text()
+    assert "> **ERRORS: 1 error" in text and "S002 malformed-xml" in text
+    assert "Not run: no model could be built" in text
 
 
 def test_several_end_effectors_need_the_payload_frame(tmp_path):

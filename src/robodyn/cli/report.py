@@ -59,7 +59,8 @@ def report(options: dict[str, Any]) -> None:
         rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
         command=command_line(), config=None if config is None else str(config),
         protected=tuple(inputs_of(options)), timestamp=options["timestamp"], **fields)
-    counts = made.result.counts()
-    click.echo(f"{options['output']}: {made.result.verdict} ({counts['error']} errors, "
-               f"{counts['warning']} warnings, {counts['info']} info)", err=True)
+    from robodyn.render.report.verdict import HEADLINES, tally
+
+    verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
+    click.echo(f"{options['output']}: {verdict}", err=True)
     sys.exit(made.exit_code)
