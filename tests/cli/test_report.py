@@ -130,3 +130,24 @@ def test_check_html_on_stdout_is_one_page_with_every_robot():
     html = result.stdout
     assert html.count("<article") == 3 and 'href="#robot1"' in html
     assert 'id="robot2-plot-energy"' in html and html.count("<!DOCTYPE html>") == 1
+
+
+def test_rotors_show_per_joint_and_enter_the_trajectory(tmp_path):
+    """--rotors: the armature column has the reflected inertia J·G² = 0.5, and the
+    trajectory's peak torque is the one computed with that rotor (not without it)."""
+    import robodyn
+
+    rotors = tmp_path / "rotors.toml"
+    rotors.write_text("[pivot]\nrotor_inertia = 5e-5\ngear_ratio = 100\n")
+    assert run("report", "pendulum", "--trajectory", SWING, "--rotors", str(rotors), "-o",
+               "with.md").exit_code == 0
+    text = Path("with.md").read_text()
+    joint = next(line for line in text.splitlines() if line.startswith("| pivot | revolute"))
+    assert joint.split(" | ")[9] == "0.5"
+    summary = next(line for line in text.splitlines()
+                   if line.startswith("| pivot |") and line.count("|") == 10)
+    shown = float(summary.split(" | ")[1])
+    loaded = robodyn.load("pendulum", rotors=str(rotors)).inverse_trajectory(SWING)
+    bare = robodyn.load("pendulum").inverse_trajectory(SWING)
+    assert shown == pytest.approx(loaded["peak_tau"][0], rel=1e-5)
+    assert abs(shown - bare["peak_tau"][0]) > 0.1
