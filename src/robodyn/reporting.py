@@ -80,6 +80,11 @@ def describe_settings(result: FileResult, options: CheckOptions,
                                   f"{options.duration:g} s from rest, tolerance "
                                   f"{options.drift_limit:g}"),
              ("condition limit", f"{options.condition_limit:g}")]
+    if options.base != "fixed":
+        rows.append(("base", f"{options.base} (the whole body, nothing welded)"))
+    if options.contacts:
+        rows.append(("contacts", f"{', '.join(options.contacts)} (friction coefficient "
+                                 f"{options.friction_coefficient:g})"))
     if options.lock:
         rows.append(("locked in the simulation", ", ".join(options.lock)))
     if options.select:

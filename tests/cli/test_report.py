@@ -151,3 +151,16 @@ def test_rotors_show_per_joint_and_enter_the_trajectory(tmp_path):
     bare = robodyn.load("pendulum").inverse_trajectory(SWING)
     assert shown == pytest.approx(loaded["peak_tau"][0], rel=1e-5)
     assert abs(shown - bare["peak_tau"][0]) > 0.1
+
+
+def test_a_floating_base_check_as_report():
+    """check --base floating --contact … -o FILE.md: the report has D012 and D013, says
+    the base is floating, and nothing is welded."""
+    feet = [arg for foot in ("FL_foot", "FR_foot", "HL_foot", "HR_foot")
+            for arg in ("--contact", foot)]
+    result = run("check", str(ROOT / "robots" / "quadruped.urdf"), "--base", "floating",
+                 *feet, "-o", "quadruped.md")
+    assert result.exit_code == 0, result.output
+    text = Path("quadruped.md").read_text()
+    assert "D012 floating-base" in text and "D013 stance-balance" in text
+    assert "- **base**: floating" in text and "(13 moving, 0 welded to the world)" in text

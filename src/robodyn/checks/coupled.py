@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from robodyn.checks.context import Target
-from robodyn.checks.measures import HINTS, Worst, definiteness
+from robodyn.checks.measures import HINTS, Worst, definiteness, joint_line
 from robodyn.dynamics.terms import symmetric
 from robodyn.findings import Finding
 
@@ -44,8 +44,7 @@ def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
         M = coupled.reduce_matrix(symmetric(pin.crba(independent.model, independent.data, q)))
         definiteness(target, M, positions, worst, coupled.names, " of the coupled model")
     for rule, (_, message, subject) in worst.entries.items():
-        line = None if subject is None else description.joint(subject).line
-        yield target.finding(rule, subject, message, HINTS[rule], line)
+        yield target.finding(rule, subject, message, HINTS[rule], joint_line(target, subject))
     target.evidence["coupled"] = worst.measured
     target.evidence["coupled_where"] = worst.where
     followers = ", ".join(f"{m.name} = {m.multiplier:g}·{coupled.joints[m.driver or 0].name}"

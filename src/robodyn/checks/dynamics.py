@@ -26,6 +26,7 @@ from robodyn.checks.measures import (
     STILL,
     Worst,
     definiteness,
+    joint_line,
     pose_text,
     relative,
 )
@@ -76,8 +77,7 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
         entries = {rule: entry for rule, entry in entries.items() if rule in ("D002", "D003")}
         skipped["identities"] = f"not judged: {UNPHYSICAL}, so its identities say nothing"
     for rule, (_, message, subject) in entries.items():
-        line = None if subject is None else target.description.joint(subject).line
-        yield target.finding(rule, subject, message, HINTS[rule], line)
+        yield target.finding(rule, subject, message, HINTS[rule], joint_line(target, subject))
     yield from _gravity_direction(target)
     yield from check_coupled(target, poses)
     if "D002" in entries:  # no simulation of a singular model

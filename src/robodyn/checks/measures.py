@@ -28,6 +28,13 @@ def relative(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.abs(a - b).max(initial=0)) / scale
 
 
+def joint_line(target: Target, subject: str | None) -> int | None:
+    """The line of a joint a finding concerns (None for the base or the whole robot)."""
+    if subject is None or subject.startswith("base_"):
+        return None
+    return target.description.joint(subject).line
+
+
 def pose_text(values: np.ndarray) -> str:
     """'q = (0.1, -0.5)' for messages."""
     return "q = (" + ", ".join(f"{v:.3g}" for v in values) + ")"

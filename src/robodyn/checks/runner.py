@@ -11,17 +11,20 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
+from robodyn.checks.floating import check_floating
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
+from robodyn.description import Description
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, FileResult, Finding
 
-FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
-    check_inertia, check_plausibility, check_geometry, check_dynamics, check_payload)
+LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
+    check_inertia, check_plausibility, check_geometry)
+FAMILIES = (*LINK_FAMILIES, check_dynamics, check_floating, check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
@@ -71,13 +74,32 @@ def check_file_result(path: str, options: CheckOptions) -> FileResult:
     """One file's findings (filtered by the options and inline suppressions) and the
     numbers the checks measured, pass or fail (see `Target.evidence`)."""
     findings, suppressed, target = _raw_findings(path, options)
-    chosen = [f for f in findings if _selected(f, path, options)]
-    kept = [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
+    kept = _kept(findings, suppressed, path, options)
     if target is None:
         return FileResult(path, kept)
     evidence = {key: value for key, value in target.evidence.items()
                 if not key.startswith("_")}  # private: Pinocchio objects reused by checks
     return FileResult(path, kept, evidence, target.description)
+
+
+def check_links(description: Description, options: CheckOptions) -> list[Finding]:
+    """The findings of the link rules (inertia, units, geometry) on a loaded description,
+    filtered and suppressed as `check_file` does; no model is built, no dynamics run.
+
+    `robodyn fix` plans from these and re-checks its corrected text with them.
+    """
+    target = Target(description.path, description, None, options)
+    with np.errstate(all="ignore"):
+        findings = [f for family in LINK_FAMILIES for f in family(target)]
+    suppressed = _suppressions(description.text, description.path)
+    return _kept(findings, suppressed, description.path, options)
+
+
+def _kept(findings: list[Finding], suppressed: dict[str | None, set[str]], path: str,
+          options: CheckOptions) -> list[Finding]:
+    """The findings the options select and no inline comment suppresses."""
+    chosen = [f for f in findings if _selected(f, path, options)]
+    return [f for f in chosen if f.rule not in suppressed.get(f.subject, set())]
 
 
 def _problem_finding(problem: URDFError) -> Finding:
@@ -106,7 +128,8 @@ def _raw_findings(path: str, options: CheckOptions
     try:
         # Every joint independent: Pinocchio's energy algorithms refuse mimic joints, and
         # each mimic joint's own body is then checked too.
-        target.robot = build_model(description, gravity=options.gravity, mimic=False)
+        target.robot = build_model(description, gravity=options.gravity, mimic=False,
+                                   base=options.base)
     except ModelError as exc:
         findings.append(_model_finding(target, exc))
     except RobodynError as exc:

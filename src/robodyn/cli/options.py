@@ -8,6 +8,13 @@ from typing import Any
 
 import click
 
+from robodyn.cli.completion import (
+    complete_contact,
+    complete_frame,
+    complete_joint_values,
+    complete_robot,
+)
+
 STATE_HELP = {
     "q": "Joint positions: one per joint [rad|m] in `robodyn joints` order, or name=value "
          "pairs.",
@@ -26,14 +33,17 @@ def _stack(function: Callable, options: list[Callable]) -> Callable:
 
 def robot_argument(required: bool = True) -> Callable:
     """ROBOT: a .urdf path or a bundled robot's name."""
-    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]")
+    return click.argument("robot", required=required, metavar="ROBOT" if required else "[ROBOT]",
+                          shell_complete=complete_robot)
 
 
 def state_options(*names: str) -> Callable:
     """--q, --qd, --qdd, --tau as asked: per-joint vectors with optional units."""
     def decorate(function: Callable) -> Callable:
         return _stack(function, [click.option(f"--{name}", name, metavar="VECTOR",
-                                              help=STATE_HELP[name]) for name in names])
+                                              help=STATE_HELP[name],
+                                              shell_complete=complete_joint_values)
+                                 for name in names])
     return decorate
 
 
@@ -43,7 +53,7 @@ def load_options(function: Callable) -> Callable:
         click.option("--gravity", metavar="\"GX GY GZ\"",
                      help="Gravity in the world frame [m/s²] (default \"0 0 -9.81\")."),
         click.option("--payload", metavar="MASS", help="Payload mass, e.g. \"2 kg\"."),
-        click.option("--payload-frame", metavar="FRAME",
+        click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
                      help="Frame carrying the payload (default: the tool flange, if the "
                           "robot has one end effector)."),
         click.option("--payload-com", metavar="\"X Y Z\"",
@@ -62,6 +72,7 @@ def wrench_options(frame_required: bool) -> Callable:
     def decorate(function: Callable) -> Callable:
         return _stack(function, [
             click.option("--frame", required=frame_required, metavar="FRAME",
+                         shell_complete=complete_frame,
                          help="Frame the wrench acts at" + ("." if frame_required else
                                                             " (default: the tool flange).")),
             click.option("--force", metavar="\"FX FY FZ\"",
@@ -92,3 +103,44 @@ def command_options(function: Callable) -> Callable:
     def wrapper(**options: Any) -> Any:
         return function(options)
     return wrapper
+
+
+def body_options(twist: bool = False, acceleration: bool = False,
+                 contacts: bool = True) -> Callable:
+    """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance."""
+    def decorate(function: Callable) -> Callable:
+        options = [
+            click.option("--base", type=click.Choice(["fixed", "floating"]),
+                         help="fixed: the root link welded to the world (default); "
+                              "floating: a free body, whose wrench is an output."),
+            click.option("--base-pose", metavar="\"X Y Z ROLL PITCH YAW\"",
+                         help="Floating base pose in the world [m, rad] (or 7 values with a "
+                              "quaternion qx qy qz qw)."),
+        ]
+        if twist:
+            options.append(click.option("--base-twist", metavar="\"VX VY VZ WX WY WZ\"",
+                                        help="Floating base velocity, world axes "
+                                             "[m/s, rad/s]."))
+        if acceleration:
+            options.append(click.option("--base-acc", metavar="\"AX AY AZ ΑX ΑY ΑZ\"",
+                                        help="Floating base acceleration, world axes "
+                                             "[m/s², rad/s²]."))
+        if contacts:
+            options += [
+                click.option("--contact", "contacts", multiple=True,
+                             metavar="FRAME[:point|:6d]", shell_complete=complete_contact,
+                             help="A frame the environment holds (repeatable): a foot, a "
+                                  "wheel, a sole (6d), a hand on a wall."),
+                click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
+                             default=0.5, show_default=True,
+                             help="μ the contacts' friction ratios are judged against."),
+            ]
+        options += [
+            click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+                         help="An SRDF whose --stance gives the joint positions and base "
+                              "pose (--q and --base-pose override it)."),
+            click.option("--stance", metavar="NAME",
+                         help="A <group_state> of --srdf (default: its first)."),
+        ]
+        return _stack(function, options)
+    return decorate

@@ -20,6 +20,8 @@ FAIL_ON = ("error", "warning", "never")
 
 def check_settings_options(function: Callable) -> Callable:
     """--select … --no-config: what to judge, how to sample and simulate, the config."""
+    from robodyn.cli.completion import complete_joint
+
     options = [
         click.option("--select", multiple=True, metavar="RULES",
                      help="Only these rules: codes, prefixes or families, comma-separated."),
@@ -34,7 +36,7 @@ def check_settings_options(function: Callable) -> Callable:
                      help="Its step [s] (0.001)."),
         click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
                      help="Its length [s] (1)."),
-        click.option("--lock", multiple=True, metavar="JOINT",
+        click.option("--lock", multiple=True, metavar="JOINT", shell_complete=complete_joint,
                      help="Hold a joint in the simulation."),
         click.option("--config", "config_path", type=click.Path(dir_okay=False),
                      help="A pyproject.toml to read [tool.robodyn] from (default: found "
@@ -58,30 +60,37 @@ def _codes(values: tuple[str, ...], option: str) -> set[str]:
         raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
 
 
+def configured_settings(options: dict[str, Any]
+                        ) -> tuple[dict[str, Any], str | None, Path | None]:
+    """The [tool.robodyn] settings --config names or that are found upward (none with
+    --no-config), as CheckOptions fields; the fail-on they set; the file read."""
+    from robodyn.checks.config import find_pyproject, load_config, option_fields
+
+    if options["no_config"]:
+        return {}, None, None
+    found = (Path(options["config_path"]) if options["config_path"]
+             else find_pyproject(Path.cwd()))
+    if found is None:
+        return {}, None, None
+    return (*option_fields(load_config(found)), found)
+
+
 def check_settings(options: dict[str, Any], fail_on_default: str = "error"
                    ) -> tuple[Any, str, Path | None]:
     """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
     the configuration file used (or None)."""
     import os
 
-    from robodyn.checks.config import find_pyproject, load_config
     from robodyn.checks.options import CheckOptions
-    from robodyn.errors import InputError
 
-    settings: dict[str, Any] = {}
-    found = None
-    if not options["no_config"]:
-        found = (Path(options["config_path"]) if options["config_path"]
-                 else find_pyproject(Path.cwd()))
-        if found is not None:
-            settings = load_config(found)
-    fail_on = options["fail_on"] or settings.pop("fail_on", fail_on_default)
-    settings.pop("fail_on", None)
-    if fail_on not in FAIL_ON:
-        raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
-    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs"):
+    settings, configured, found = configured_settings(options)
+    fail_on = options["fail_on"] or configured or fail_on_default
+    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs", "base",
+                 "friction_coefficient", "srdf", "stance"):
         if options.get(name) is not None:
             settings[name] = options[name]
+    if options.get("contacts"):
+        settings["contacts"] = list(options["contacts"])
     settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
     if options["select"]:
         settings["select"] = _codes(options["select"], "--select")
@@ -90,14 +99,10 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
                                                                         "--ignore")
     if options["lock"]:
         settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
-    if "density_min" in settings or "density_max" in settings:
-        low, high = CheckOptions().density_range
-        settings["density_range"] = (settings.pop("density_min", low),
-                                     settings.pop("density_max", high))
     settings.update(_loads(options))
-    for name in ("select", "ignore", "lock"):
+    for name in ("select", "ignore", "lock", "contacts"):
         if name in settings:
-            settings[name] = (tuple(settings[name]) if name == "lock"
+            settings[name] = (tuple(settings[name]) if name in ("lock", "contacts")
                               else frozenset(settings[name]))
     return CheckOptions(**settings), fail_on, found
 
