@@ -60,11 +60,14 @@ class Loads:
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
          payload_frame: str | None = None, payload_com: Value | None = None,
          payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
-         friction: bool = True, mimic: bool = True, base: str = "fixed") -> Robot:
-    """Load a URDF (a path or a bundled robot's name) with its loads.
+         friction: bool = True, mimic: bool = True, base: str = "fixed",
+         xacro_args: Mapping[str, str] | None = None,
+         package_paths: Mapping[str, str] | None = None) -> Robot:
+    """Load a URDF or xacro file (or a bundled robot by name) with its loads.
 
     Args:
-        robot: a .urdf path or a bundled robot ("pendulum", "two_link_arm", "ir6", "scara").
+        robot: a .urdf or .urdf.xacro path, or a bundled robot ("pendulum",
+            "two_link_arm", "ir6", "scara").
         gravity: the gravity vector [m/s²] (default 0 0 −9.81).
         payload: the payload mass ("2 kg", or kg); None for none.
         payload_frame: the frame carrying it (default: the robot's one end effector).
@@ -76,6 +79,9 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         mimic: couple mimic joints to the joints they follow (False: every joint free).
         base: "fixed" (the root link welded to the world) or "floating" (a free body: its
             pose, twist and acceleration are inputs, the wrench it needs an output).
+        xacro_args: `<xacro:arg>` values of a xacro file, by name.
+        package_paths: ROS package name → its folder, for `$(find …)` and
+            `package://…` (ROS_PACKAGE_PATH is searched too).
 
     Raises:
         InputError: an unreadable or invalid URDF, or a bad value.
@@ -83,8 +89,9 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     """
     from robodyn.inputs.rotors import load_armature
     from robodyn.io.loading import load_description
+    from robodyn.io.packages import Sources
 
-    description = load_description(robot)
+    description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
@@ -417,9 +424,57 @@ class Robot:
             result.info["derived"] = list(layout.derived)
             result.notes.append("computed from q(t) by second-order finite differences "
                                 f"(numpy.gradient): {', '.join(layout.derived)}")
+        if layout.ignored:
+            shown = ", ".join(layout.ignored[:8]) + (" …" if len(layout.ignored) > 8 else "")
+            result.notes.append(f"columns read as a simulate run's and not used: {shown}")
         if output is not None and output != "-":
             result.notes.append(f"τ(t) written to {output}")
         return result
+
+    def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
+                 duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",
+                 target: Value | None = None, kp: Value | None = None,
+                 kd: Value | None = None, reference: str | Mapping[str, Any] | None = None,
+                 integrator: str = "rk4", saturate: bool = False, frame: str | None = None,
+                 force: Value | None = None, moment: Value | None = None,
+                 wrench_reference: str = "local-world-aligned", output: str | None = None,
+                 inputs: tuple[str, ...] | list[str] = (),
+                 on_progress: Callable[[int, int], None] | None = None) -> Result:
+        """Integrate the equation of motion under a controller, from (q0, q̇0).
+
+        Args:
+            q0, qd0: the start state [rad] or [m], [rad/s] or [m/s] (qd0 default 0;
+                with a reference, both default to its first row).
+            duration: how long [s] (default: the reference's span); dt: the step [s].
+            controller: "none", "gravity", "pd-gravity" or "computed-torque".
+            target: the set point [rad] or [m] of pd-gravity or computed-torque; or
+            reference: a trajectory file (t, q_<joint> [, qd_, qdd_]) or a map of
+                arrays {"t", "q", "qd", "qdd"} to track.
+            kp, kd: gains, one for all or one per joint: pd-gravity [N·m/rad],
+                [N·m·s/rad] ([N/m], [N·s/m]); computed-torque [1/s²], [1/s]. kd
+                defaults to critical damping of the linearised loop.
+            integrator: "rk4", "semi-implicit" (MuJoCo's Euler) or "euler".
+            saturate: clip τ to the URDF effort limits (each clip is counted).
+            frame, force, moment, wrench_reference: a constant wrench the robot exerts
+                at a frame during the run (force [N], moment [N·m]).
+            output: where the run goes: .csv or .parquet, "-" for CSV on stdout, or None.
+            inputs: files `output` must not replace (the URDF and reference are added).
+            on_progress: called with (steps done, steps in all) as the run advances.
+
+        Returns:
+            The summary (final and largest error, settling time to 2 %, peak τ against
+            the limits, energy); `result.run` holds the time series for plots.
+
+        Raises:
+            InputError: bad values; ModelError: a singular model or a diverging run.
+        """
+        from robodyn.simulation import run_simulation
+
+        applied = self.make_wrench(frame, force, moment, wrench_reference)
+        return run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
+                              target=target, kp=kp, kd=kd, reference=reference,
+                              integrator=integrator, saturate=saturate, wrench=applied,
+                              output=output, inputs=inputs, on_progress=on_progress)
 
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, friction, frames."""
@@ -583,11 +638,14 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
     return result
 
 
-def check(paths: str | list[str], **settings: Any) -> Any:
+def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None,
+          package_paths: Mapping[str, str] | None = None, **settings: Any) -> Any:
     """Lint URDFs and run the engineering diagnostics, as `robodyn check` does.
 
     Args:
-        paths: URDF files, folders (searched for *.urdf) or bundled robots' names.
+        paths: URDF or xacro files, folders (searched for *.urdf and *.urdf.xacro) or
+            bundled robots' names.
+        xacro_args, package_paths: as for `load`.
         settings: `checks.options.CheckOptions` fields (samples, seed, integrator, dt,
             duration, gravity, payload, lock, select, ignore, jobs …); no pyproject.toml
             is read.
@@ -597,9 +655,11 @@ def check(paths: str | list[str], **settings: Any) -> Any:
     """
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_paths, find_urdfs
+    from robodyn.io.packages import Sources
 
     found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
-    return check_paths(found, CheckOptions(**settings))
+    sources = Sources.of(xacro_args, package_paths)
+    return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
 def fix(robot: str, **settings: Any) -> Any:

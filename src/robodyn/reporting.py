@@ -91,6 +91,9 @@ def describe_settings(result: FileResult, options: CheckOptions,
         rows.append(("rules selected", ", ".join(sorted(options.select))))
     if options.ignore:
         rows.append(("rules ignored", ", ".join(sorted(options.ignore))))
+    xacro_args = options.sources.xacro_args
+    if xacro_args:
+        rows.append(("xacro arguments", " ".join(f"{k}:={v}" for k, v in xacro_args.items())))
     rows.append(("configuration", config or "none"))
     return rows
 
@@ -191,7 +194,9 @@ def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: boo
                 payload=None if payload is None else payload.mass,
                 payload_frame=None if payload is None else payload.frame,
                 payload_com=None if payload is None else list(payload.com),
-                payload_inertia=inertia, rotors=rotors, friction=friction)
+                payload_inertia=inertia, rotors=rotors, friction=friction,
+                xacro_args=options.sources.xacro_args,
+                package_paths=options.sources.package_paths)
 
 
 def _python_call(robot: str, output: str | None) -> str:

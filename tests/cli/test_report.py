@@ -164,3 +164,15 @@ def test_a_floating_base_check_as_report():
     text = Path("quadruped.md").read_text()
     assert "D012 floating-base" in text and "D013 stance-balance" in text
     assert "- **base**: floating" in text and "(13 moving, 0 welded to the world)" in text
+
+
+def test_a_xacro_robot_is_reported_at_its_source_lines():
+    """A .urdf.xacro with a planted defect: its finding points at the included file and
+    line, and the report records the xacro arguments."""
+    mesharm = ROOT / "tests" / "data" / "mesharm_description" / "urdf" / "mesharm.urdf.xacro"
+    result = run("report", str(mesharm), "--xacro-arg", "defect:=com_off", "-o", "arm.md")
+    assert result.exit_code == 0, result.output
+    text = Path("arm.md").read_text()
+    assert "parts.xacro:" in text and "- **xacro arguments**: defect:=com\\_off" not in text
+    assert "- **xacro arguments**: defect:=com_off" in text
+    assert "--xacro-arg defect:=com_off" in text

@@ -14,6 +14,7 @@ from robodyn.checks.dynamics import check_dynamics
 from robodyn.checks.floating import check_floating
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
+from robodyn.checks.mesh_geometry import check_meshes
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
@@ -24,27 +25,37 @@ from robodyn.findings import CheckReport, FileResult, Finding
 
 LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
     check_inertia, check_plausibility, check_geometry)
-FAMILIES = (*LINK_FAMILIES, check_dynamics, check_floating, check_payload)
+FAMILIES = (*LINK_FAMILIES, check_meshes, check_dynamics, check_floating, check_payload)
 _SUPPRESS = re.compile(r"robodyn:\s*ignore\s+([A-Za-z0-9_,\s-]+)")
 
 
 def find_urdfs(paths: Iterable[str]) -> list[str]:
-    """Files to check: each path as given, folders searched for *.urdf (sorted).
+    """Files to check: each path as given, folders searched for *.urdf and *.urdf.xacro.
+
+    In a folder, a `robot.urdf` whose xacro banner says it was generated from a
+    `.urdf.xacro` file found too is skipped (the xacro file is checked, and its findings
+    point at its lines), and so are `.urdf.xacro` macro libraries (files that only
+    define macros for others to include).
 
     Raises:
         InputError: a folder with no URDF in it (a mistyped path must not pass CI).
     """
+    from robodyn.io.xacro import generated_from, is_macro_library
+
     found: list[str] = []
     for path in paths:
         folder = Path(path)
-        if folder.is_dir():
-            inside = sorted(str(p) for p in folder.rglob("*.urdf") if p.is_file())
-            if not inside:
-                raise InputError(f"{path}: the folder holds no .urdf file",
-                                 "give the folder of the robot's URDFs, or the files")
-            found += inside
-        else:
+        if not folder.is_dir():
             found.append(path)
+            continue
+        inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
+                        for p in folder.rglob(pattern) if p.is_file())
+        if not inside:
+            raise InputError(f"{path}: the folder holds no .urdf or .urdf.xacro file",
+                             "give the folder of the robot's URDFs, or the files")
+        xacros = {p.name for p in inside if p.suffix == ".xacro" and not is_macro_library(p)}
+        found += [str(p) for p in inside if (p.name in xacros if p.suffix == ".xacro"
+                                             else generated_from(p) not in xacros)]
     return found
 
 
@@ -104,7 +115,8 @@ def _kept(findings: list[Finding], suppressed: dict[str | None, set[str]], path:
 
 def _problem_finding(problem: URDFError) -> Finding:
     return Finding(problem.path, problem.rule, RULES[problem.rule].severity, problem.subject,
-                   problem.detail, problem.hint or "", problem.line)
+                   problem.detail, problem.hint or "", problem.line, problem.file,
+                   problem.line_kind if problem.line is not None else "", problem.calls)
 
 
 def _raw_findings(path: str, options: CheckOptions
@@ -116,9 +128,10 @@ def _raw_findings(path: str, options: CheckOptions
     from robodyn.model import build_model
 
     try:
-        description = load_description(path, lenient=True)  # judge the rest of a file
+        # lenient: judge the rest of a file
+        description = load_description(path, lenient=True, sources=options.sources)
     except URDFError as exc:
-        return [_problem_finding(p) for p in _structure_problems(exc)], {}, None
+        return [_problem_finding(p) for p in exc.problems or (exc,)], {}, None
     except InputError as exc:
         return [Finding(path, "S001", RULES["S001"].severity, None, exc.message,
                         exc.hint or "")], {}, None
@@ -140,21 +153,6 @@ def _raw_findings(path: str, options: CheckOptions
         if options.collect:
             collect_inventory(target)
     return findings, _suppressions(description.text, path), target
-
-
-def _structure_problems(error: URDFError) -> list[URDFError]:
-    """Every structural problem of a file that does not load (not just the first)."""
-    from robodyn.io.structure import structure_problems
-    from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
-
-    if error.rule not in ("S004", "S005"):
-        return [error]
-    try:
-        data = read_bytes(Path(error.path))
-        root = parse_xml(decode(data, error.path), error.path)
-    except URDFError:
-        return [error]
-    return structure_problems(root, error.path) or [error]
 
 
 def _model_finding(target: Target, error: ModelError) -> Finding:

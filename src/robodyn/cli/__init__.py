@@ -95,4 +95,11 @@ def main() -> None:
         sys.exit(EXIT_BROKEN_PIPE)
 
 
-from robodyn.cli import calculate, check, fix, joints, report  # noqa: E402, F401  (registers commands)
+from robodyn.cli import (  # noqa: E402, F401  (registers commands)
+    calculate,
+    check,
+    fix,
+    joints,
+    report,
+    simulate,
+)

@@ -34,7 +34,9 @@ def load_robot(options: dict[str, Any]) -> Any:
                  payload_com=options.get("payload_com"),
                  payload_inertia=options.get("payload_inertia"), rotors=options.get("rotors"),
                  friction=not options.get("no_friction", False),
-                 base=options.get("base") or "fixed")
+                 base=options.get("base") or "fixed", xacro_args=options.get("xacro_args"),
+                 package_paths=options.get("package_paths"))
+    options["_files"] = robot.model.description.files
     tell(robot.notes)
     return robot
 
@@ -90,7 +92,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
     files = [options[name] for name in ("rotors", "trajectory") if options.get(name)]
     if options.get("robot"):
         files.append(str(resolve_robot(options["robot"])[0]))
-    return files
+    return files + list(options.get("_files", ()))
 
 
 def render(result: Any, options: dict[str, Any]) -> None:

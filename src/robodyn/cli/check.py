@@ -10,7 +10,7 @@ import click
 
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_contact, complete_frame, complete_robot
-from robodyn.cli.options import command_options
+from robodyn.cli.options import command_options, source_options
 from robodyn.cli.output import emit, resolve_format
 from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options, command_line
 
@@ -21,6 +21,7 @@ REPORT_FORMATS = ("md", "html")
 @cli.command()
 @click.argument("robots", nargs=-1, required=True, metavar="ROBOT...",
                 shell_complete=complete_robot)
+@source_options
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
               help="Report format (default: from --output's suffix, else text). md and "
                    "html are the full reports, with a page per robot.")
@@ -51,7 +52,8 @@ REPORT_FORMATS = ("md", "html")
 def check(options: dict[str, Any]) -> None:
     """Lint URDF mass properties and run engineering diagnostics on the model.
 
-    ROBOT is a .urdf file, a folder (searched for *.urdf) or a bundled robot. A file
+    ROBOT is a .urdf or .urdf.xacro file, a folder (searched for both) or a bundled
+    robot. A file
     that cannot be read is an error finding and the others are still checked; a folder
     with no URDF is an input error. Exit 0: nothing at or above --fail-on; 1: something
     is; 2: usage error; 3: bad input.

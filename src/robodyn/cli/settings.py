@@ -100,6 +100,11 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
     if options["lock"]:
         settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
     settings.update(_loads(options))
+    if "xacro_args" in options or "package_paths" in options:
+        from robodyn.io.packages import Sources
+
+        settings["sources"] = Sources.of(options.get("xacro_args"),
+                                         options.get("package_paths"))
     for name in ("select", "ignore", "lock", "contacts"):
         if name in settings:
             settings[name] = (tuple(settings[name]) if name in ("lock", "contacts")
@@ -141,6 +146,9 @@ def command_line() -> str:
         if ctx.get_parameter_source(name) is not ParameterSource.COMMANDLINE:
             continue
         value = ctx.params[name]
+        if isinstance(value, dict):  # NAME:=VALUE or NAME=DIR pairs, as typed
+            separator = ":=" if ":=" in (param.metavar or "") else "="
+            value = [f"{key}{separator}{item}" for key, item in value.items()]
         values = list(value) if isinstance(value, tuple | list) else [value]
         if isinstance(param, click.Argument):
             parts += [str(v) for v in values]

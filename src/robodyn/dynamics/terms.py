@@ -99,6 +99,31 @@ def gravity_torques(robot: RobotModel, positions: np.ndarray,
     return robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
 
 
+def required_torques(
+    robot: RobotModel,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    accelerations: np.ndarray,
+    *,
+    wrench: Wrench | None = None,
+    friction: bool = True,
+) -> np.ndarray:
+    """τ = rnea(q, q̇, q̈) + Jᵀ F_ext + τ_f [N·m] or [N], without the separate terms.
+
+    The τ of `inverse_dynamics`, at the cost of one rnea (for control loops).
+    """
+    import pinocchio as pin
+
+    q = robot.configuration(positions)
+    v_full = robot.expand(np.asarray(velocities, dtype=float))
+    full = np.array(pin.rnea(robot.model, robot.data, q, v_full, robot.expand(accelerations)))
+    if wrench is not None:
+        full += wrench_forces(robot, q, wrench)
+    if friction:
+        full += friction_forces(robot, v_full)
+    return robot.reduce(full)
+
+
 def inverse_dynamics(
     robot: RobotModel,
     positions: np.ndarray,

@@ -16,11 +16,17 @@ HEADLINES = {"pass": "PASS", "warnings": "WARNINGS", "errors": "ERRORS"}
 
 def finding_line(finding: Finding) -> str:
     """'I003 triangle-inequality · upper_arm_link · line 33: message'."""
-    where = " · ".join(part for part in (finding.subject,
-                                         f"line {finding.line}" if finding.line else "")
-                       if part)
+    where = " · ".join(part for part in (finding.subject, _location(finding)) if part)
     return (f"{finding.rule} {RULES[finding.rule].name}" + (f" · {where}" if where else "")
             + f": {finding.message}")
+
+
+def _location(finding: Finding) -> str:
+    """'line 33', 'urdf/arm.xacro:12', 'expansion line 40', or '' without a line."""
+    if finding.line is None:
+        return ""
+    where = finding.where
+    return f"line {where}" if where.isdigit() else where
 
 
 def tally(counts: dict[str, int]) -> str:
@@ -80,7 +86,7 @@ def findings_section(report: Any) -> Section:
         section.blocks.append(Paragraph("No findings."))
         return section
     rows = [[f.severity.label, f"{f.rule} {RULES[f.rule].name}", f.subject or "",
-             str(f.line or ""), f.message, f.hint] for f in findings]
+             f.where if f.line is not None else "", f.message, f.hint] for f in findings]
     section.blocks.append(Table(["severity", "rule", "subject", "line", "message", "hint"],
                                 rows, "lllrll",
                                 row_classes=[f.severity.label for f in findings]))
