@@ -100,7 +100,7 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
-        payload=_payload(payload, payload_frame, payload_com, payload_inertia),
+        payload=make_payload(payload, payload_frame, payload_com, payload_inertia),
         rotors=rotors if isinstance(rotors, str) else None,
         armature=armature,
         friction=friction,
@@ -115,9 +115,15 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     return Robot(model, spec, mimic, source=robot)
 
 
-def _payload(mass: str | float | None, frame: str | None, com: Value | None,
-             inertia: Value | None) -> Payload | None:
-    """A Payload from the API's arguments, or None without a mass."""
+def make_payload(mass: str | float | None, frame: str | None = None, com: Value | None = None,
+                 inertia: Value | None = None) -> Payload | None:
+    """A Payload from the API's arguments (mass [kg], frame, CoM [m], inertia [kg·m²]:
+    text with units or SI numbers), or None without a mass.
+
+    Raises:
+        InputError: a frame, CoM or inertia without a mass, a negative mass, an
+            inertia that is not a rigid body's.
+    """
     if mass is None:
         if frame is not None or com is not None or inertia is not None:
             raise InputError("payload_frame, payload_com and payload_inertia need a payload mass",
@@ -398,7 +404,7 @@ class Robot:
                            on_progress: Callable[[int, int], None] | None = None,
                            topic: str | None = None, time_source: str = "auto",
                            units: str | Mapping[str, str] | None = None,
-                           smooth: str | float | None = "auto") -> Result:
+                           smooth: str | float | None = "auto", series: int = 0) -> Result:
         """τ(t) of every sample of a run, its per-joint summary, and (when the run has
         measured torques) the model against them.
 
@@ -417,13 +423,19 @@ class Robot:
             units: units of values without one ("deg", "deg, ms", or {"angle": "deg"}).
             smooth: "auto" (Savitzky–Golay over 0.05 s for bags and streams,
                 numpy.gradient for tables), "off", or a window ("50 ms", or [s]).
+            series: also keep τ(t), q̇(t) and power for plots, decimated to about this
+                many points (each the min and max of its rows, so peaks survive; exact
+                for runs this short): `result.series`, a `dynamics.series.Series`.
+                0 keeps none, unless the run has measured torques: then about 1000
+                points, with "tau_measured" beside "tau".
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits
             (warnings say which were exceeded); with measured torques, the groups
             "comparison" (residual_rms, residual_peak, explained) and "friction_fit",
-            and `series` (decimated t, tau_measured, tau_model) for plots.
+            and `series` with τ_meas beside τ_model for plots.
         """
+        from robodyn.dynamics.series import Series
         from robodyn.dynamics.trajectory import describe_run, run_trajectory
         from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
         from robodyn.io.torque_writer import TorqueWriter
@@ -439,15 +451,18 @@ class Robot:
                 on_progress(done[0], run.rows)
 
         friction = self.loads.friction
+        kept = (Series(self.joints, series or 1000, measured=bool(run.measured))
+                if series > 0 or run.measured else None)
         if output is None:
             summary = run_trajectory(self.model, run.chunks, friction, None, progress,
-                                     run.measured)
+                                     run.measured, kept)
         else:
             protected = [path, self.model.description.path, *inputs]
             with TorqueWriter(output, self.joints, protected, run.measured) as writer:
                 summary = run_trajectory(self.model, run.chunks, friction, writer.write,
-                                         progress, run.measured)
+                                         progress, run.measured, kept)
         result = summary.result()
+        result.series = kept
         result.inputs = self.inputs()
         result.inputs["trajectory"] = path
         result.info["torques"] = output

@@ -79,8 +79,8 @@ class Result:
         warnings: what the user must hear (limits exceeded), shown with "warning:".
         matrices: named square matrices (M, C) with their titles, when asked for.
         groups: further per-joint tables (measured τ against the model, friction fit).
-        series: time series for plots (decimated): "t" [s] (M,), "tau_measured" and
-            "tau_model" (M, n) [N·m] or [N]; empty when there are none.
+        series: time series kept for plots (`dynamics.series.Series` of a trajectory),
+            or None.
         run: the time series of a simulation (`dynamics.simulate.Run`: t, q, q̇, q̈, τ,
             the desired positions, energies, limits), or None; renderers ignore it.
     """
@@ -95,7 +95,7 @@ class Result:
     warnings: list[str] = field(default_factory=list)
     matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
     groups: list[ColumnGroup] = field(default_factory=list)
-    series: dict[str, np.ndarray] = field(default_factory=dict)
+    series: Any = None
     run: Any = None
 
     def all_columns(self) -> list[Column]:

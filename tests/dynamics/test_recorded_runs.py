@@ -244,15 +244,21 @@ def test_an_echo_stream_gives_the_bags_result(recording: Recording, bag: str,
     assert from_echo.info["source"] == "stream" and from_bag.info["source"] == "bag"
 
 
-def test_the_plot_series_is_decimated_and_true(bag: str, recording: Recording) -> None:
-    """result.series holds every k-th sample of t, τ_meas and τ_model, at most 2000."""
+def test_the_plot_series_holds_the_measured_torque(bag: str, recording: Recording) -> None:
+    """With measured torques, result.series keeps τ_meas beside τ_model: each bucket's
+    lowest and highest measured value are those of the efforts in its time span."""
     result = robodyn.load("ir6").inverse_trajectory(bag)
     series = result.series
-    assert 1000 <= len(series["t"]) <= 2000
-    step = round(series["t"][1] * RATE)
-    np.testing.assert_allclose(series["t"], recording.t[::step], atol=1e-12)
-    np.testing.assert_array_equal(series["tau_measured"], recording.effort[::step])
-    assert np.abs(series["tau_model"] - recording.effort[::step]).max() < 5 * SIGMA
+    assert series.rows == len(recording.t) and not series.exact
+    low, high = series.band("tau_measured")
+    model_low, model_high = series.band("tau")
+    assert 1000 <= len(series.time) <= 2000
+    size = round(series.rows / len(series.time))  # rows per bucket (a power of 2)
+    for k in range(0, len(series.time) - 1, 97):
+        inside = np.abs(recording.t - series.time[k]) <= (size - 1) / RATE / 2 + 1e-9
+        np.testing.assert_array_equal(low[k], recording.effort[inside].min(axis=0))
+        np.testing.assert_array_equal(high[k], recording.effort[inside].max(axis=0))
+    assert np.abs(model_high - high).max() < 5 * SIGMA and np.abs(model_low - low).max() < 5 * SIGMA
 
 
 def test_a_bag_without_efforts_has_no_comparison(recording: Recording, tmp_path: Path) -> None:
@@ -260,5 +266,5 @@ def test_a_bag_without_efforts_has_no_comparison(recording: Recording, tmp_path:
     path = write_joint_state_bag(tmp_path / "run.mcap", "mcap-file", recording.t,
                                  recording.names, recording.q, recording.qd)
     result = robodyn.load("ir6").inverse_trajectory(str(path))
-    assert not result.groups and not result.series and "measured" not in result.info
+    assert not result.groups and result.series is None and "measured" not in result.info
     assert result["peak_tau"].shape == (6,)

@@ -30,6 +30,8 @@ class CheckOptions:
         select, ignore: rule codes to run and to skip (empty select: all).
         per_file_ignores: glob → rule codes skipped for matching files.
         jobs: files checked at once (processes).
+        collect: also gather what a report shows beyond the rules' own numbers (the
+            model's tables, the holding-torque envelopes); off for plain checks.
         base: "fixed" or "floating" (the whole body's mass matrix, base included, is
             judged, and nothing is welded to the world).
         contacts: frames the robot stands on ("FRAME[:point|:6d]"): the stance's static
@@ -56,6 +58,7 @@ class CheckOptions:
     ignore: frozenset[str] = frozenset()
     per_file_ignores: dict[str, frozenset[str]] = field(default_factory=dict)
     jobs: int = 1
+    collect: bool = False
     base: str = "fixed"
     contacts: tuple[str, ...] = ()
     friction_coefficient: float = 0.5

@@ -9,8 +9,8 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.check import configured_settings
 from robodyn.cli.options import command_options, robot_argument
+from robodyn.cli.settings import configured_settings
 
 
 @cli.command()

@@ -4,9 +4,8 @@ Per joint with a measured torque: the residual e = τ_meas − τ_model (its RMS
 peak with the time), the share of the measured torque's variance the model explains,
 1 − ‖τ_meas − τ_model‖² / ‖τ_meas − mean(τ_meas)‖², and the viscous and Coulomb friction
 that best explain τ_meas − τ_rigid (`dynamics.friction_fit`; τ_rigid leaves the URDF's
-own friction out, so the fit is what `<dynamics damping friction>` should say). For
-plots, a decimated copy of t, τ_meas and τ_model is kept: every k-th sample, with k
-doubling whenever `POINTS` would be exceeded.
+own friction out, so the fit is what `<dynamics damping friction>` should say). The
+plots' time series are `dynamics.series.Series`'s.
 """
 
 from __future__ import annotations
@@ -18,11 +17,9 @@ from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import ColumnGroup, column
 
-POINTS = 2000  # at most this many (and at least half as many) samples kept for plots
-
 
 class Comparison:
-    """Residual statistics, friction fit and plot series of a run with measured torques.
+    """Residual statistics and friction fit of a run with measured torques.
 
     Args:
         robot: the model.
@@ -40,8 +37,6 @@ class Comparison:
         self.peak = np.zeros(n)
         self.peak_time = np.full(n, np.nan)
         self.fitter = FrictionFitter([j.prismatic for j in robot.joints])
-        self.stride = 1
-        self._plot: list[np.ndarray] = []  # rows [sample number, t, τ_meas…, τ_model…]
 
     def add(self, t: np.ndarray, qd: np.ndarray, model: np.ndarray, rigid: np.ndarray,
             measured: np.ndarray) -> None:
@@ -60,19 +55,7 @@ class Comparison:
         self.peak = np.where(better, best, self.peak)
         self.peak_time = np.where(better, t[rows], self.peak_time)
         self.fitter.add(qd, np.where(self.measured, tau - rigid, 0.0))
-        self._keep(self.count, np.column_stack([t, tau, model]))
         self.count += len(t)
-
-    def _keep(self, first: int, rows: np.ndarray) -> None:
-        """Every `stride`-th sample of the run (by its number) for plots."""
-        number = np.arange(first, first + len(rows))
-        self._plot.append(np.column_stack([number, rows])[number % self.stride == 0])
-        if sum(len(p) for p in self._plot) > POINTS:
-            whole = np.concatenate(self._plot)
-            while len(whole) > POINTS:
-                self.stride *= 2
-                whole = whole[whole[:, 0] % self.stride == 0]
-            self._plot = [whole]
 
     def groups(self) -> list[ColumnGroup]:
         """Two tables: measured against the model, and the friction fit."""
@@ -126,12 +109,3 @@ class Comparison:
                              f"blocks of {fit.block} samples: its friction standard errors "
                              "are rough (a longer run helps)")
         return notes
-
-    def series(self) -> dict[str, np.ndarray]:
-        """Decimated t [s] (M,), τ_meas and τ_model (M, n), for plots (every `stride`-th
-        sample; unmeasured joints' τ_meas NaN)."""
-        n = len(self.measured)
-        rows = np.concatenate(self._plot) if self._plot else np.empty((0, 2 + 2 * n))
-        measured = rows[:, 2:2 + n].copy()
-        measured[:, ~self.measured] = np.nan
-        return {"t": rows[:, 1], "tau_measured": measured, "tau_model": rows[:, 2 + n:]}

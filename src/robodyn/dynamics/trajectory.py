@@ -16,6 +16,7 @@ import numpy as np
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
 from robodyn.dynamics.comparison import Comparison
+from robodyn.dynamics.series import Series
 from robodyn.dynamics.terms import friction_torques
 from robodyn.inputs import units
 from robodyn.model import RobotModel
@@ -107,7 +108,6 @@ class Summary:
         result.info["limits_exceeded"] = exceeded
         if self.comparison is not None:
             result.groups = self.comparison.groups()
-            result.series = self.comparison.series()
             result.notes += self.comparison.fit_notes()
         return result
 
@@ -120,7 +120,7 @@ def threads() -> int:
 def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
                    write: Callable[..., None] | None = None,
                    progress: Callable[[int], None] | None = None,
-                   measured: Iterable[str] = ()) -> Summary:
+                   measured: Iterable[str] = (), series: Series | None = None) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
@@ -130,6 +130,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         write: called with (t, τ, τ_measured or None) per chunk, or None.
         progress: called with the number of rows done per chunk, or None.
         measured: the joints whose measured torques (`Chunk.tau`) are compared with τ.
+        series: a `Series` that also keeps τ(t), q̇(t), power (and τ_meas) for plots, or
+            None.
     """
     import pinocchio as pin
 
@@ -150,6 +152,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         summary.add(chunk.t, chunk.q, chunk.qd, tau)
         if summary.comparison is not None:
             summary.comparison.add(chunk.t, chunk.qd, tau, rigid, chunk.tau)
+        if series is not None:
+            series.add(chunk.t, chunk.qd, tau, chunk.tau)
         if progress is not None:
             progress(len(chunk.t))
     return summary
