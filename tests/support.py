@@ -13,8 +13,11 @@ from robodyn.io.samples import samples_dir
 
 
 def normalized(text: str) -> str:
-    """Output with the versions of robodyn and Pinocchio blanked, for golden files."""
-    return re.sub(r"(robodyn|pinocchio)(\W{1,4})\d+\.\d+\.\d+", r"\1\2X", text)
+    """Output with the versions of robodyn and Pinocchio blanked, and numbers at the level
+    of rounding (exponent −9 or below: they differ with the CPU and BLAS) shown as ≈0, for
+    golden files."""
+    text = re.sub(r"(robodyn|pinocchio)(\W{1,4})\d+\.\d+\.\d+", r"\1\2X", text)
+    return re.sub(r"-?\d+(?:\.\d+)?e-(?:0?9|[1-9]\d)\b", "≈0", text)
 
 
 def corpus_dir() -> Path:

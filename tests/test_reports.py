@@ -1,13 +1,18 @@
 """reports/: the report of every sample robot and of a defective one, kept current.
 
 The commands below (listed in reports/README.md) are run in a scratch copy of robots/
-and tests/data/; every file they write must equal the one in reports/, byte for byte
-once the versions of robodyn and Pinocchio are blanked, and reports/ must hold nothing
-else. `python -m pytest tests/test_reports.py --regenerate` rewrites reports/.
+and tests/data/; every file they write must equal the one in reports/, and reports/ must
+hold nothing else. `python -m pytest tests/test_reports.py --regenerate` rewrites
+reports/. The comparison blanks what another machine may print otherwise and is no
+content: the versions of robodyn and Pinocchio, residuals at the level of rounding
+(exponents of −9 and below, which differ with the CPU and BLAS), and the coordinates
+inside SVG plots (the plots' structure, titles and labels are compared). Byte-identical
+output on one machine is tested in tests/render.
 """
 
 from __future__ import annotations
 
+import re
 import shlex
 import shutil
 from pathlib import Path
@@ -17,6 +22,15 @@ from click.testing import CliRunner
 from robodyn.cli import cli
 
 from support import normalized
+
+COORDINATE = re.compile(r"-?\d+\.\d+")
+
+
+def stable(text: str) -> str:
+    """A report's text without what differs between machines (see the module)."""
+    text = normalized(text)
+    return re.sub(r"<svg\b.*?</svg>", lambda m: COORDINATE.sub("#", m.group()), text,
+                  flags=re.S)
 
 ROOT = Path(__file__).resolve().parents[1]
 REPORTS = ROOT / "reports"
@@ -58,8 +72,8 @@ def test_reports_are_current(tmp_path, monkeypatch, regenerate):
     kept = _files(REPORTS)
     assert sorted(kept) == sorted(made), "reports/ holds files no command makes, or lacks some"
     for name, path in made.items():
-        ours = normalized(path.read_text(encoding="utf-8"))
-        assert normalized(kept[name].read_text(encoding="utf-8")) == ours, name
+        ours = stable(path.read_text(encoding="utf-8"))
+        assert stable(kept[name].read_text(encoding="utf-8")) == ours, name
 
 
 def test_the_readme_lists_the_commands():
