@@ -36,7 +36,7 @@ from robodyn.inputs.vectors import Item, parse_items
 from robodyn.results import Result
 
 if TYPE_CHECKING:
-    from robodyn.api import Robot
+    from robodyn.robot import Robot
 
 MAX_DURATION = 3600.0  # [s]
 DT_RANGE = (1e-7, 1.0)  # [s]

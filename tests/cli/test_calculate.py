@@ -315,7 +315,7 @@ def test_internal_error_is_one_line_and_exit_4(monkeypatch):
     """An unexpected exception: exit 4, one line pointing to --debug; --debug re-raises."""
     def broken(*args, **kwargs):
         raise ZeroDivisionError("boom")
-    monkeypatch.setattr("robodyn.api.inverse_dynamics", broken)
+    monkeypatch.setattr("robodyn.robot.inverse_dynamics", broken)
     result = error("gravity", "ir6", "--q", POSE)
     assert result.exit_code == 4 and "Traceback" not in result.stderr
     assert result.stderr.strip() == ("Internal error: ZeroDivisionError: boom; rerun with "

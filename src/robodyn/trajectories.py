@@ -1,0 +1,60 @@
+"""Inverse dynamics over a recorded or planned run: τ(t) streamed out, and its summary.
+
+The run is a CSV or Parquet table, a bag of joint states, or joint states on stdin
+(`io/runs.py` opens each); `dynamics/trajectory.py` computes τ chunk by chunk.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING
+
+from robodyn.results import Result
+
+if TYPE_CHECKING:
+    from robodyn.robot import Robot
+
+
+def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
+                     inputs: tuple[str, ...] | list[str] = (),
+                     on_progress: Callable[[int, int], None] | None = None,
+                     topic: str | None = None, time_source: str = "auto",
+                     units: str | Mapping[str, str] | None = None,
+                     smooth: str | float | None = "auto", series: int = 0) -> Result:
+    """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
+    from robodyn.dynamics.series import Series
+    from robodyn.dynamics.trajectory import describe_run, run_trajectory
+    from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
+    from robodyn.io.torque_writer import TorqueWriter
+
+    defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
+    run = open_run(path, robot.model,
+                   RunOptions(topic, time_source, defaults, parse_smooth(smooth)))
+    done = [0]
+
+    def progress(rows: int) -> None:
+        done[0] += rows
+        if on_progress is not None:
+            on_progress(done[0], run.rows)
+
+    friction = robot.loads.friction
+    kept = (Series(robot.joints, series or 1000, measured=bool(run.measured))
+            if series > 0 or run.measured else None)
+    if output is None:
+        summary = run_trajectory(robot.model, run.chunks, friction, None, progress,
+                                 run.measured, kept)
+    else:
+        protected = [path, robot.model.description.path, *inputs]
+        with TorqueWriter(output, robot.joints, protected, run.measured) as writer:
+            summary = run_trajectory(robot.model, run.chunks, friction, writer.write,
+                                     progress, run.measured, kept)
+    result = summary.result()
+    result.series = kept
+    result.inputs = robot.inputs()
+    result.inputs["trajectory"] = path
+    result.info["torques"] = output
+    describe_run(result, run, friction)
+    if output is not None and output != "-":
+        result.notes.append(f"τ(t) written to {output}"
+                            + (" (with tau_measured_<joint>)" if run.measured else ""))
+    return result
