@@ -1,0 +1,221 @@
+"""The model robodyn computes on: Pinocchio's model of a description and its joints.
+
+`RobotModel` maps the user's joints (file order, mimic joints coupled) to Pinocchio's
+vectors and back; `build.py` makes one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robodyn.description import Description
+from robodyn.errors import NameNotFound
+
+MOVING_TYPES = ("revolute", "continuous", "prismatic")
+MAX_JOINTS = 150  # Pinocchio's data grows ~ n³: 300 joints take 1.8 GB, 1000 exhaust 24 GB
+STANDARD_GRAVITY = (0.0, 0.0, -9.81)  # Pinocchio's and MuJoCo's default
+BASES = ("fixed", "floating")
+IDENTITY_POSE = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # x y z, quaternion x y z w
+
+
+@dataclass(frozen=True)
+class ModelJoint:
+    """A joint of the Pinocchio model with a degree of freedom.
+
+    Attributes:
+        name, type: as in the URDF ("revolute", "continuous", "prismatic").
+        idx_q, nq: where it sits in Pinocchio's configuration (a continuous joint has nq 2).
+        idx_v: its index in Pinocchio's velocities, accelerations and torques.
+        lower, upper: position limits in [rad] or [m] (None for continuous or absent).
+        effort, velocity: limits in [N·m] or [N], [rad/s] or [m/s] (None when absent).
+        damping, friction: viscous [N·m·s/rad] and Coulomb [N·m] friction from <dynamics>.
+        index: its place in the user's vectors, or None for a mimic joint.
+        driver, multiplier, offset: for a mimic joint, the user joint it follows:
+            q = multiplier · q_driver + offset.
+    """
+
+    name: str
+    type: str
+    idx_q: int
+    nq: int
+    idx_v: int
+    lower: float | None
+    upper: float | None
+    effort: float | None
+    velocity: float | None
+    damping: float
+    friction: float
+    index: int | None = None
+    driver: int | None = None
+    multiplier: float = 1.0
+    offset: float = 0.0
+
+    @property
+    def prismatic(self) -> bool:
+        """Whether the joint translates (values in m, forces in N)."""
+        return self.type == "prismatic"
+
+
+@dataclass(frozen=True)
+class Payload:
+    """A rigid load attached to a frame.
+
+    Attributes:
+        mass: in [kg].
+        frame: the frame it is attached to, or None for the end effector.
+        com: its centre of mass in that frame [m].
+        inertia: its 3×3 inertia about its centre of mass, frame axes [kg·m²]
+            (zeros: a point mass).
+    """
+
+    mass: float
+    frame: str | None = None
+    com: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    inertia: tuple[tuple[float, ...], ...] = ((0.0,) * 3,) * 3
+
+
+@dataclass
+class RobotModel:
+    """A description with its (uncoupled) Pinocchio model, data and joint coupling.
+
+    Attributes:
+        description: what the URDF says.
+        model, data: Pinocchio's model, every joint independent, and a data for it.
+        joints: the user's joints, in the URDF file's order (the order of every vector).
+        mimics: the mimic joints, each driven by one of `joints`.
+        payload_frame: the frame carrying the payload, or None without one.
+        notes: what the user should be told about the model.
+        base: "fixed" (the root link welded to the world) or "floating" (a free-flyer).
+        base_frame: the link the floating base moves (the root link), or None.
+    """
+
+    description: Description
+    model: Any
+    data: Any
+    joints: tuple[ModelJoint, ...]
+    mimics: tuple[ModelJoint, ...] = ()
+    payload_frame: str | None = None
+    notes: list[str] = field(default_factory=list)
+    base: str = "fixed"
+    base_frame: str | None = None
+
+    def __post_init__(self) -> None:
+        self._order = np.array([joint.idx_v for joint in self.joints], dtype=int)
+        n, nv = len(self.joints), self.model.nv
+        self.coupling = np.zeros((nv, n))
+        self.coupling[self._order, np.arange(n)] = 1.0
+        for mimic in self.mimics:
+            self.coupling[mimic.idx_v, mimic.driver] += mimic.multiplier
+
+    @property
+    def names(self) -> list[str]:
+        """The user's joints' names, in order."""
+        return [joint.name for joint in self.joints]
+
+    @property
+    def prismatic(self) -> list[bool]:
+        """Per user joint, whether it is prismatic."""
+        return [joint.prismatic for joint in self.joints]
+
+    @property
+    def coupled(self) -> bool:
+        """Whether mimic joints couple the model's joints (else G is a permutation)."""
+        return bool(self.mimics)
+
+    @property
+    def floating(self) -> bool:
+        """Whether the base is a free body (six degrees of freedom first in Pinocchio's v)."""
+        return self.base == "floating"
+
+    @property
+    def every_joint(self) -> tuple[ModelJoint, ...]:
+        """The user's joints, then the mimic joints."""
+        return self.joints + self.mimics
+
+    def frame_names(self) -> list[str]:
+        """Every frame a user may name: links, then joints, in file order."""
+        return [link.name for link in self.description.links] + [
+            joint.name for joint in self.description.joints]
+
+    def frame_id(self, name: str, what: str = "--frame") -> int:
+        """The Pinocchio index of a frame, preferring the link (body) frame of that name.
+
+        Raises:
+            NameNotFound: no such frame; suggests the closest and lists them all.
+        """
+        import pinocchio as pin
+
+        if name not in self.frame_names() or not self.model.existFrame(name):
+            raise NameNotFound(what, "frame", name, self.frame_names())
+        if self.model.existFrame(name, pin.FrameType.BODY):
+            return int(self.model.getFrameId(name, pin.FrameType.BODY))
+        return int(self.model.getFrameId(name))
+
+    # ---------------------------------------------------------------- coordinates
+
+    def configurations(self, positions: np.ndarray, base: np.ndarray | None = None
+                       ) -> np.ndarray:
+        """Pinocchio configurations of user joint positions (and base poses).
+
+        Args:
+            positions: shape (N, n_joints), [rad] or [m] per user joint.
+            base: floating base only: poses (N, 7) or (7,), x y z [m] and a unit quaternion
+                x y z w; default the identity at the origin.
+
+        Returns:
+            Shape (nq, N): what `pin.integrate(model, pin.neutral(model), G q + offset)`
+            gives, computed joint by joint for a whole batch.
+        """
+        positions = np.atleast_2d(np.asarray(positions, dtype=float))
+        q = np.empty((self.model.nq, positions.shape[0]))
+        if self.floating:
+            pose = np.asarray(IDENTITY_POSE if base is None else base, dtype=float)
+            q[:7] = np.broadcast_to(pose, (positions.shape[0], 7)).T
+        for joint in self.every_joint:
+            if joint.index is not None:
+                values = positions[:, joint.index]
+            else:
+                values = joint.multiplier * positions[:, joint.driver] + joint.offset
+            if joint.nq == 1:
+                q[joint.idx_q] = values
+            else:  # continuous: unit complex number
+                q[joint.idx_q] = np.cos(values)
+                q[joint.idx_q + 1] = np.sin(values)
+        return q
+
+    def configuration(self, positions: np.ndarray, base: np.ndarray | None = None
+                      ) -> np.ndarray:
+        """The Pinocchio configuration (nq,) of one vector of user joint positions (and,
+        for a floating base, its pose x y z qx qy qz qw)."""
+        return self.configurations(np.asarray(positions, dtype=float)[None, :], base)[:, 0]
+
+    def expand(self, values: np.ndarray) -> np.ndarray:
+        """Velocities or accelerations (…, n) of the user's joints → Pinocchio's (…, nv)."""
+        values = np.asarray(values, dtype=float)
+        if self.coupled:
+            return values @ self.coupling.T
+        full = np.zeros((*values.shape[:-1], self.model.nv))
+        full[..., self._order] = values
+        return full
+
+    def reduce(self, torques: np.ndarray) -> np.ndarray:
+        """Pinocchio's generalized forces (…, nv) → the user's joints (…, n): Gᵀ τ."""
+        torques = np.asarray(torques, dtype=float)
+        if self.coupled:
+            return torques @ self.coupling
+        return torques[..., self._order]
+
+    def gather(self, values: np.ndarray) -> np.ndarray:
+        """The user's joints' entries of a motion vector (…, nv): positions' rates,
+        velocities, accelerations (a mimic joint's follow from its driver's)."""
+        return np.asarray(values)[..., self._order]
+
+    def reduce_matrix(self, matrix: np.ndarray) -> np.ndarray:
+        """A matrix of Pinocchio's velocity space (nv × nv) → the user's: Gᵀ A G."""
+        if self.coupled:
+            return self.coupling.T @ matrix @ self.coupling
+        return matrix[np.ix_(self._order, self._order)]
+
