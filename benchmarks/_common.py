@@ -30,10 +30,17 @@ def robodyn_executable() -> str:
     return found
 
 
+def installed_environment() -> dict[str, str]:
+    """This environment as an installed package sees it: bytecode caches written and used
+    (PYTHONDONTWRITEBYTECODE, set on some machines, would time compiling every module)."""
+    return {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run_process(argv: list[str], env: dict | None = None) -> tuple[float, float]:
     """Wall-clock seconds and peak resident memory [MB] of one run (which must succeed)."""
     start = time.perf_counter()
-    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, env=env)
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL,
+                               env=installed_environment() if env is None else env)
     _, status, usage = os.wait4(process.pid, 0)
     elapsed = time.perf_counter() - start
     if os.waitstatus_to_exitcode(status) not in (0, 1):
@@ -52,8 +59,11 @@ def median(values: list[float]) -> float:
 
 def interleaved(commands: dict[str, list[str]], repeats: int,
                 env: dict | None = None) -> dict[str, list[tuple[float, float]]]:
-    """Each command run `repeats` times, interleaved (so load affects all alike)."""
+    """Each command run `repeats` times, interleaved (so load affects all alike), after
+    one unrecorded run of each (bytecode caches, page cache)."""
     runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
+    for argv in commands.values():
+        run_process(argv, env)
     for _ in range(repeats):
         for name, argv in commands.items():
             runs[name].append(run_process(argv, env))

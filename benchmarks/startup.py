@@ -48,12 +48,15 @@ def main() -> None:
         "fresh": [robodyn, "gravity", str(fresh), "--q", Q],
     }, args.repeats)
     shutil.rmtree(folder, ignore_errors=True)
-    bare = median([t for t, _ in runs["bare"]])
-    print(f"bare Pinocchio script          median {bare * 1e3:7.1f} ms")
+    bare = [t for t, _ in runs["bare"]]
+    print(f"bare Pinocchio script          median {median(bare) * 1e3:7.1f} ms   "
+          f"fastest {min(bare) * 1e3:7.1f} ms")
     for name, title in (("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
                         ("fresh", "robodyn, a file never seen")):
-        ours = median([t for t, _ in runs[name]])
-        print(f"{title:30s} median {ours * 1e3:7.1f} ms   ratio {ours / bare:.2f}x")
+        ours = [t for t, _ in runs[name]]
+        print(f"{title:30s} median {median(ours) * 1e3:7.1f} ms   fastest "
+              f"{min(ours) * 1e3:7.1f} ms   ratio {median(ours) / median(bare):.2f}x "
+              f"(fastest {min(ours) / min(bare):.2f}x)")
 
 
 if __name__ == "__main__":

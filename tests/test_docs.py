@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from robodyn.cli import cli
+from robodyn.cli import COMMANDS, cli
 
 from support import normalized
 
@@ -85,7 +85,7 @@ def test_ci_runs_the_readme_test_command():
     assert 'python -m pip install ".[test]"' in script and "python -m pytest" in script
 
 
-@pytest.mark.parametrize("command", sorted(cli.commands))
+@pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_command_is_in_the_readme_tour(command):
     """Each robodyn command has an example in the README."""
     assert f"$ robodyn {command} " in README.read_text(encoding="utf-8")

@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
-from robodyn.dynamics.forward import solve_forward
 from robodyn.errors import InputError
 from robodyn.floating import mobile_hint
 from robodyn.inputs import units
@@ -59,13 +58,18 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         InputError: an unreadable or invalid URDF, or a bad value.
         ModelError: a URDF that gives no usable model.
     """
-    from robodyn.inputs.rotors import load_rotors
     from robodyn.io.loading import load_description
     from robodyn.io.packages import Sources
 
     description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
-    armature, joint_friction = (load_rotors(rotors) if isinstance(rotors, str)
-                                else (dict(rotors or {}), {}))
+    armature: dict[str, float] = {}
+    joint_friction: dict[str, dict[str, float]] = {}
+    if isinstance(rotors, str):
+        from robodyn.inputs.rotors import load_rotors
+
+        armature, joint_friction = load_rotors(rotors)
+    elif rotors:
+        armature = dict(rotors)
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
@@ -133,6 +137,8 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
         mass_matrix: M, symmetric positive definite [kg·m²]; bias: c = C q̇; gravity: g;
             tau: τ; external: τ_ext = Jᵀ F_ext (all [N·m]).
     """
+    from robodyn.dynamics.forward import solve_forward
+
     M = np.asarray(mass_matrix, dtype=float)
 
     def vector(value: Value | None, what: str) -> np.ndarray | None:

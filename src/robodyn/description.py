@@ -1,4 +1,4 @@
-"""A robot description: what a URDF says, as frozen dataclasses of SI floats.
+"""A robot description: what a URDF says, as immutable records of SI floats.
 
 Every element keeps the line it came from, so findings and errors can point at it.
 A description is built once per file (see `io.loading.load_description`) and carries
@@ -9,15 +9,17 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 Vec3 = tuple[float, float, float]
 
+# The element records are named tuples (immutable, compared by value): a module of frozen
+# dataclasses costs ~0.5 ms of start-up per class, a named tuple a tenth of that.
 
-@dataclass(frozen=True)
-class Pose:
+
+class Pose(NamedTuple):
     """A placement relative to a parent frame: translation xyz in [m], rpy in [rad]."""
 
     xyz: Vec3 = (0.0, 0.0, 0.0)
@@ -34,8 +36,7 @@ class Pose:
         ])
 
 
-@dataclass(frozen=True)
-class Location:
+class Location(NamedTuple):
     """Where an element was written: its file and line, and what the line counts.
 
     Attributes:
@@ -55,8 +56,7 @@ class Location:
     calls: tuple[tuple[str, int, str], ...] = ()
 
 
-@dataclass(frozen=True)
-class Inertial:
+class Inertial(NamedTuple):
     """A link's mass properties.
 
     Attributes:
@@ -77,8 +77,7 @@ class Inertial:
         return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
 
 
-@dataclass(frozen=True)
-class Geometry:
+class Geometry(NamedTuple):
     """A visual or collision shape.
 
     Attributes:
@@ -99,8 +98,7 @@ class Geometry:
     line: int | None = None
 
 
-@dataclass(frozen=True)
-class Link:
+class Link(NamedTuple):
     """A URDF link: its mass properties (None when it has no <inertial>) and shapes."""
 
     name: str
@@ -109,8 +107,7 @@ class Link:
     line: int | None = None
 
 
-@dataclass(frozen=True)
-class Mimic:
+class Mimic(NamedTuple):
     """q = multiplier · q_joint + offset."""
 
     joint: str
@@ -118,8 +115,7 @@ class Mimic:
     offset: float = 0.0
 
 
-@dataclass(frozen=True)
-class Joint:
+class Joint(NamedTuple):
     """A URDF joint.
 
     Attributes:
@@ -138,7 +134,7 @@ class Joint:
     type: str
     parent: str
     child: str
-    origin: Pose = field(default_factory=Pose)
+    origin: Pose = Pose()
     axis: Vec3 = (1.0, 0.0, 0.0)
     lower: float | None = None
     upper: float | None = None
@@ -162,7 +158,8 @@ class Description:
     Attributes:
         name: the robot's name.
         path: the file it was read from, as the user named it.
-        sha256: the digest of the file's bytes.
+        source: the bytes it was read from (a xacro file: its expansion, UTF-8);
+            `sha256` is their digest.
         links, joints: in document order.
         root: the root link.
         text: the exact URDF text Pinocchio builds its model from.
@@ -177,7 +174,7 @@ class Description:
 
     name: str
     path: str
-    sha256: str
+    source: bytes = field(repr=False)
     links: tuple[Link, ...]
     joints: tuple[Joint, ...]
     root: str
@@ -203,6 +200,13 @@ class Description:
 
         found = self.locate(line)
         return where(self.path, found.line, found.file, found.kind) + chain(found.calls, 1)
+
+    @cached_property
+    def sha256(self) -> str:
+        """The SHA-256 digest of `source`, in hex."""
+        import hashlib  # only reports show it; OpenSSL costs start-up time
+
+        return hashlib.sha256(self.source).hexdigest()
 
     @cached_property
     def _links(self) -> dict[str, Link]:

@@ -9,17 +9,19 @@ about its origin), zero when the contacts hold the robot.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.dynamics.base import BaseState, pose_from
-from robodyn.dynamics.contacts import Balance, Contact, ContactForce
 from robodyn.errors import InputError
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_vector
 from robodyn.inputs.vectors import parse_items
 from robodyn.model import RobotModel
+
+if TYPE_CHECKING:
+    from robodyn.dynamics.base import BaseState
+    from robodyn.dynamics.contacts import Balance, Contact, ContactForce
 
 FEET = ("foot", "feet", "sole", "toe", "wheel", "contact", "ankle")
 
@@ -43,6 +45,8 @@ def base_state(robot: RobotModel, pose: Value | None = None, twist: Value | None
         if given:
             raise InputError(f"{given[0]} needs a floating base", "add --base floating")
         return None
+    from robodyn.dynamics.base import BaseState, pose_from
+
     state = BaseState.at_rest()
     return BaseState(
         state.pose if pose is None else pose_from(_pose_values(pose)),
@@ -84,6 +88,8 @@ def contact_list(robot: RobotModel, contacts: Sequence[str | Contact] | None) ->
     if not robot.floating:
         raise InputError("--contact needs a floating base: with a fixed base the world "
                          "already carries the robot", "add --base floating")
+    from robodyn.dynamics.contacts import Contact
+
     parsed = [c if isinstance(c, Contact) else Contact.parse(c) for c in contacts]
     seen = set()
     for contact in parsed:

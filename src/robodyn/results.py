@@ -9,15 +9,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from robodyn.inputs.units import Kind
 
 
-@dataclass(frozen=True)
-class Column:
+class Column(NamedTuple):
     """One per-joint quantity.
 
     Attributes:
@@ -45,8 +44,7 @@ class Column:
         return [kind.si for kind in self.kinds]
 
 
-@dataclass(frozen=True)
-class ColumnGroup:
+class ColumnGroup(NamedTuple):
     """A further per-joint table of a result (measured torques against the model).
 
     Attributes:

@@ -10,16 +10,12 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robodyn import __version__
-from robodyn.dynamics.base import BaseState
-from robodyn.dynamics.contacts import Contact
-from robodyn.dynamics.forward import forward_motion
 from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
-from robodyn.dynamics.wrench import REFERENCES, Wrench, wrench_torques
 from robodyn.errors import InputError, ModelError
 from robodyn.floating import base_state, contact_list, describe
 from robodyn.inputs import units
@@ -28,6 +24,11 @@ from robodyn.inputs.state import outside_limits
 from robodyn.inputs.vectors import JOINT_QUANTITY_KINDS
 from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.results import Result, column
+
+if TYPE_CHECKING:
+    from robodyn.dynamics.base import BaseState
+    from robodyn.dynamics.contacts import Contact
+    from robodyn.dynamics.wrench import Wrench
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
@@ -103,13 +104,14 @@ class Robot:
                     moment: Value | None = None, reference: str = "local-world-aligned",
                     what: str = "--frame") -> Wrench | None:
         """A wrench the robot exerts at a frame (default: its end effector), or None."""
-        from robodyn.end_effector import end_effector
-
         if force is None and moment is None:
             if frame is not None:
                 raise InputError(f"{what} '{frame}' needs a force and/or a moment",
                                  "give --force and/or --moment")
             return None
+        from robodyn.dynamics.wrench import REFERENCES, Wrench
+        from robodyn.end_effector import end_effector
+
         if reference not in REFERENCES:
             raise InputError(f"unknown reference '{reference}'",
                              f"use one of {', '.join(REFERENCES)}")
@@ -209,8 +211,14 @@ class Robot:
         state = self._state(q, qd=qd, tau=tau)
         applied = self.make_wrench(frame, force, moment, reference)
         base = base_state(self.model, base_pose, base_twist)
-        touching = contact_list(self.model, contacts) if self.model.floating or not contacts \
-            else [Contact.parse(c) for c in contacts]
+        if self.model.floating or not contacts:
+            touching = contact_list(self.model, contacts)
+        else:  # forward_motion refuses contacts of a fixed base, naming them
+            from robodyn.dynamics.contacts import Contact
+
+            touching = [Contact.parse(c) for c in contacts]
+        from robodyn.dynamics.forward import forward_motion
+
         motion = forward_motion(self.model, state["q"], state["qd"], state["tau"],
                                 wrench=applied, friction=self.loads.friction, base=base,
                                 contacts=touching)
@@ -286,6 +294,8 @@ class Robot:
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
         kinds = self._kinds("tau")
+        from robodyn.dynamics.wrench import wrench_torques
+
         balance = wrench_torques(self.model, state["q"], applied)
         columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
         if self.loads.payload is not None:

@@ -373,3 +373,36 @@ def test_python_dash_m_runs_the_cli():
     result = subprocess.run([sys.executable, "-m", "robodyn", "gravity", str(sample("pendulum")),
                              "--q", "0", "--format", "json"], capture_output=True, text=True)
     assert result.returncode == 0 and json.loads(result.stdout)["tau"] == [0.0]
+
+
+def test_commands_are_registered_where_the_group_looks_for_them():
+    """Every module the group imports on demand defines exactly the commands it lists."""
+    import importlib
+
+    import click
+
+    from robodyn.cli import COMMANDS, cli
+
+    for module in set(COMMANDS.values()):
+        importlib.import_module(f"robodyn.cli.{module}")
+    assert set(cli.commands) == set(COMMANDS)
+    assert cli.list_commands(click.Context(cli)) == sorted(COMMANDS)
+
+
+def test_one_off_calculation_imports_only_its_own_path():
+    """`gravity` on a plain URDF (table output) loads no other command, no floating base,
+    contacts, wrench, TOML, JSON or completion machinery, no xacro child process (each
+    costs start-up time; see benchmarks/startup.py)."""
+    code = ("import sys; from robodyn.cli import main\n"
+            "sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0']\n"
+            "try:\n    main()\nexcept SystemExit:\n    pass\n"
+            "print(' '.join(sorted(sys.modules)))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    loaded = set(out.strip().splitlines()[-1].split())
+    unwanted = {"robodyn.cli.check", "robodyn.cli.report", "robodyn.cli.simulate",
+                "robodyn.cli.fix", "robodyn.dynamics.contacts", "robodyn.dynamics.base",
+                "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.inputs.rotors",
+                "robodyn.inputs.stance", "click.shell_completion", "tomllib", "tempfile",
+                "subprocess", "hashlib", "json"}
+    assert loaded & unwanted == set()

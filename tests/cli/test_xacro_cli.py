@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import click
 import pytest
 from click.testing import CliRunner
 
@@ -38,7 +39,9 @@ def xacro_command(path: Path, output: Path, *args: str) -> Path:
 
 def test_every_robot_command_takes_the_source_options():
     """Each command with a ROBOT argument has --xacro-arg and --package-path."""
-    for name, command in cli.commands.items():
+    context = click.Context(cli)
+    for name in cli.list_commands(context):
+        command = cli.get_command(context, name)
         params = {p.name for p in command.params}
         if params & {"robot", "robots"}:
             assert {"xacro_args", "package_paths"} <= params, name

@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robodyn.errors import URDFError
-from robodyn.io.structure import structure_problems
+from robodyn.io.structure import NUMBER, parse_numbers, structure_problems
 from robodyn.io.urdf_xml import decode, parse_xml
 
 LINK = '<link name="{0}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" ' \
@@ -131,3 +131,21 @@ def test_huge_robots_are_refused_quickly():
     (problem,) = structure_problems(parse(robot(body)), "x.urdf")
     assert "2001 links; robodyn reads at most 2000" in str(problem)
     assert time.perf_counter() - start < 5.0
+
+
+def _fields_one_by_one(raw: str) -> list[float] | None:
+    """urdfdom's reading, literally: split at spaces, every non-empty field a decimal."""
+    values = []
+    for field in raw.split(" "):
+        if field:
+            if NUMBER.match(field) is None:
+                return None
+            values.append(float(field))
+    return values
+
+
+@settings(max_examples=3000, deadline=None)
+@given(st.text(st.sampled_from(list("0123456789 .eE+-\t\nx٣")), max_size=24))
+def test_numbers_are_read_as_urdfdom_splits_them(raw):
+    """The one-pattern reading of an attribute agrees with the field-by-field one."""
+    assert parse_numbers(raw) == _fields_one_by_one(raw)

@@ -4,11 +4,13 @@ Exit codes: 0 success; 1 check found findings at or above --fail-on (or a trajec
 exceeded a limit with --fail-on-limits); 2 usage error; 3 input or model error (one
 `Error: …` line); 4 internal error; 130 interrupted (Ctrl-C); 141 output pipe closed.
 Heavy modules (numpy, pinocchio, lxml, pint, rich, pyarrow) are imported inside the
-commands, so `robodyn --help` is instant.
+commands, so `robodyn --help` is instant; a command's own module is imported only when it
+runs (or when --help lists them all).
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from typing import Any
@@ -25,8 +27,29 @@ EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
 
 
+COMMANDS = {  # each command → the module of robodyn.cli that defines it
+    "inverse": "calculate", "forward": "calculate", "gravity": "calculate",
+    "wrench": "calculate", "check": "check", "fix": "fix", "joints": "joints",
+    "report": "report", "simulate": "simulate",
+}
+
+
 class RobodynGroup(click.Group):
-    """A click group that turns our errors into one line and the contract's exit code."""
+    """A click group that turns our errors into one line and the contract's exit code,
+    and imports a command's module when the command is asked for."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(COMMANDS)
+
+    def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
+        if name not in self.commands and name in COMMANDS:
+            importlib.import_module(f"robodyn.cli.{COMMANDS[name]}")
+        return super().get_command(ctx, name)
+
+    def main(self, *args: Any, **kwargs: Any) -> Any:
+        if "_ROBODYN_COMPLETE" in os.environ:  # a shell asks for completions
+            importlib.import_module("robodyn.cli.bash_completion")
+        return super().main(*args, **kwargs)
 
     def invoke(self, ctx: click.Context) -> Any:
         try:
@@ -94,12 +117,3 @@ def main() -> None:
         _silence_stdout()
         sys.exit(EXIT_BROKEN_PIPE)
 
-
-from robodyn.cli import (  # noqa: E402, F401  (registers commands)
-    calculate,
-    check,
-    fix,
-    joints,
-    report,
-    simulate,
-)

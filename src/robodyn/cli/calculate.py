@@ -44,9 +44,6 @@ def load_robot(options: dict[str, Any]) -> Any:
 
 def posture(robot: Any, options: dict[str, Any]) -> tuple[Any, Any]:
     """--q and --base-pose, over an SRDF --stance when one is given."""
-    from robodyn.inputs.stance import read_stance
-    from robodyn.inputs.vectors import parse_items
-
     q, pose = options.get("q"), options.get("base_pose")
     if options.get("stance") and not options.get("srdf"):
         raise click.UsageError("--stance needs --srdf FILE")
@@ -54,6 +51,9 @@ def posture(robot: Any, options: dict[str, Any]) -> tuple[Any, Any]:
         if q is None:
             raise click.UsageError("--q is required")
         return q, pose
+    from robodyn.inputs.stance import read_stance
+    from robodyn.inputs.vectors import parse_items
+
     stance = read_stance(options["srdf"], options.get("stance"))
     values = {name: value for name, value in stance.joints.items() if name in robot.joints}
     ignored = sorted(set(stance.joints) - set(robot.joints))

@@ -4,71 +4,29 @@ click drives it (`_ROBODYN_COMPLETE=bash_source robodyn` prints the script to so
 zsh_source and fish_source likewise). The robot already typed on the command line is
 read with lxml only (no model is built); completion never fails and never prints: a
 robot that cannot be read completes nothing.
+
+The completion functions import click's completion module only when a shell asks; bash's
+word breaking is handled by `cli/bash_completion.py`, registered by the group's `main`.
 """
 
 from __future__ import annotations
 
-import os
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
-from click.shell_completion import (
-    BashComplete,
-    CompletionItem,
-    add_completion_class,
-    split_arg_string,
-)
 
-_NAMED = re.compile(r"([^\s,=\[\]]+)\s*=")
-_BREAKS = ("=", ":")  # of bash's COMP_WORDBREAKS, the ones robodyn's values contain
+if TYPE_CHECKING:
+    from click.shell_completion import CompletionItem
 
-
-class EqualsAwareBash(BashComplete):
-    """Bash completion that reads `elbow=0.5,sh` and `foot:po` as one word each, as the
-    other shells do.
-
-    Bash breaks words at "=" and ":" (COMP_WORDBREAKS), so it hands click `elbow`, `=`,
-    `0.5,sh`; this glues them back for click and answers with the part after the last
-    break, which is the word bash replaces.
-    """
-
-    def get_completion_args(self) -> tuple[list[str], str]:
-        words = split_arg_string(os.environ["COMP_WORDS"])
-        cword = int(os.environ["COMP_CWORD"])
-        merged: list[str] = []
-        position, typed = len(words), 0
-        for index, word in enumerate(words):
-            if merged and (word in _BREAKS or words[index - 1] in _BREAKS):
-                typed = len(merged[-1])
-                merged[-1] += word
-            else:
-                typed = 0
-                merged.append(word)
-            if index == cword:
-                position = len(merged) - 1
-                self._before = merged[-1][:typed]  # what bash does not replace
-        if cword >= len(words):
-            position, self._before = len(merged), ""
-        self._word = merged[position] if position < len(merged) else ""
-        return merged[1:position], self._word
-
-    def format_completion(self, item: CompletionItem) -> str:
-        value = str(item.value)
-        option, equals, _ = self._word.partition("=")
-        if option.startswith("-") and equals and not value.startswith(option):
-            value = f"{option}={value}"  # click completed the value of --option=value
-        if item.type == "plain" and value.startswith(self._before):
-            value = value[len(self._before):]
-        return f"{item.type},{value}"
-
-
-add_completion_class(EqualsAwareBash, "bash")
+_NAMED = r"([^\s,=\[\]]+)\s*="  # a `name=` of a name=value vector
 
 
 def complete_robot(ctx: click.Context, param: click.Parameter,
                    incomplete: str) -> list[CompletionItem]:
     """Files (the shell completes them), and the bundled robots whose names match."""
+    from click.shell_completion import CompletionItem
+
     try:
         from robodyn.io.samples import sample_robots
 
@@ -82,6 +40,8 @@ def complete_robot(ctx: click.Context, param: click.Parameter,
 def complete_frame(ctx: click.Context, param: click.Parameter,
                    incomplete: str) -> list[CompletionItem]:
     """The frames (links, then joints) of the robot on the command line that match."""
+    from click.shell_completion import CompletionItem
+
     description = _description(ctx)
     if description is None:
         return []
@@ -94,6 +54,8 @@ def complete_frame(ctx: click.Context, param: click.Parameter,
 def complete_contact(ctx: click.Context, param: click.Parameter,
                      incomplete: str) -> list[CompletionItem]:
     """FRAME[:point|:6d]: the frames that match, then the contact kinds after a colon."""
+    from click.shell_completion import CompletionItem
+
     frame, colon, kind = incomplete.partition(":")
     if not colon:
         return complete_frame(ctx, param, incomplete)
@@ -104,6 +66,8 @@ def complete_contact(ctx: click.Context, param: click.Parameter,
 def complete_joint(ctx: click.Context, param: click.Parameter,
                    incomplete: str) -> list[CompletionItem]:
     """The moving joints of the robot on the command line that match (for --lock)."""
+    from click.shell_completion import CompletionItem
+
     return [CompletionItem(name) for name in _joints(ctx) if name.startswith(incomplete)]
 
 
@@ -114,11 +78,13 @@ def complete_joint_values(ctx: click.Context, param: click.Parameter,
     "elbow=0.5,sh" completes to "elbow=0.5,shoulder_pan=", "elbow=0.5,shoulder_lift=";
     nothing is offered inside a value or after positional values.
     """
+    from click.shell_completion import CompletionItem
+
     cut = max(incomplete.rfind(","), incomplete.rfind(" ")) + 1
     head, last = incomplete[:cut], incomplete[cut:]
     if "=" in last or (head.strip(" ,[") and "=" not in head):
         return []
-    named = set(_NAMED.findall(head))
+    named = set(re.findall(_NAMED, head))
     return [CompletionItem(f"{head}{name}=") for name in _joints(ctx)
             if name.startswith(last) and name not in named]
 

@@ -13,14 +13,16 @@ term of its own.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robodyn.dynamics.base import BaseState, full_acceleration, full_velocity, world_wrench
-from robodyn.dynamics.base import configuration as base_configuration
-from robodyn.dynamics.contacts import Balance, Contact, balance
-from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.model import RobotModel
+
+if TYPE_CHECKING:
+    from robodyn.dynamics.base import BaseState
+    from robodyn.dynamics.contacts import Balance, Contact
+    from robodyn.dynamics.wrench import Wrench
 
 
 @dataclass(frozen=True)
@@ -118,6 +120,8 @@ def required_torques(
     v_full = robot.expand(np.asarray(velocities, dtype=float))
     full = np.array(pin.rnea(robot.model, robot.data, q, v_full, robot.expand(accelerations)))
     if wrench is not None:
+        from robodyn.dynamics.wrench import wrench_forces
+
         full += wrench_forces(robot, q, wrench)
     if friction:
         full += friction_forces(robot, v_full)
@@ -155,15 +159,23 @@ def inverse_dynamics(
     import pinocchio as pin
 
     model, data = robot.model, robot.data
-    state = base if base is not None or not robot.floating else BaseState.at_rest()
-    if not robot.floating:
-        state = None
-    q = base_configuration(robot, positions, state)
     v, a = np.asarray(velocities, dtype=float), np.asarray(accelerations, dtype=float)
-    v_full = full_velocity(robot, state, v)
-    a_full = full_acceleration(robot, state, a)
+    state = None
+    if robot.floating:
+        from robodyn.dynamics import base as floating
+
+        state = base if base is not None else floating.BaseState.at_rest()
+        q = floating.configuration(robot, positions, state)
+        v_full = floating.full_velocity(robot, state, v)
+        a_full = floating.full_acceleration(robot, state, a)
+    else:
+        q, v_full, a_full = robot.configuration(positions), robot.expand(v), robot.expand(a)
     rnea = np.array(pin.rnea(model, data, q, v_full, a_full))
-    external = np.zeros(model.nv) if wrench is None else wrench_forces(robot, q, wrench)
+    external = np.zeros(model.nv)
+    if wrench is not None:
+        from robodyn.dynamics.wrench import wrench_forces
+
+        external = wrench_forces(robot, q, wrench)
     friction_term = friction_forces(robot, v_full) if friction else np.zeros(model.nv)
     M_full = symmetric(pin.crba(model, data, q))
     C_full = np.array(pin.computeCoriolisMatrix(model, data, q, v_full))
@@ -172,6 +184,8 @@ def inverse_dynamics(
     balanced = None
     contact_term = np.zeros(model.nv)
     if contacts:
+        from robodyn.dynamics.contacts import balance
+
         balanced = balance(robot, q, total, contacts)
         contact_term = balanced.joint_forces - total
         total = balanced.joint_forces
@@ -185,6 +199,6 @@ def inverse_dynamics(
         mass_matrix=robot.reduce_matrix(M_full),
         coriolis_matrix=robot.reduce_matrix(C_full),
         contact=robot.reduce(contact_term),
-        base_wrench=None if state is None else world_wrench(state, total[:6]),
+        base_wrench=None if state is None else floating.world_wrench(state, total[:6]),
         balance=balanced,
     )

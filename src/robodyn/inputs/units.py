@@ -13,9 +13,8 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 from functools import cache
-from typing import Any
+from typing import Any, NamedTuple
 
 from robodyn.errors import InputError
 
@@ -23,8 +22,7 @@ from robodyn.errors import InputError
 Dimension = tuple[int, int, int, int]
 
 
-@dataclass(frozen=True)
-class Kind:
+class Kind(NamedTuple):
     """A physical kind of value and its SI unit.
 
     Attributes:

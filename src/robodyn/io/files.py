@@ -14,7 +14,6 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
-import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
@@ -128,6 +127,8 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator
         yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
         return
     folder = target.parent if str(target.parent) else Path(".")
+    import tempfile  # here: reading inputs should not pay for it
+
     try:
         handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.",
                                              suffix=".tmp")

@@ -10,7 +10,6 @@ milliseconds, and an answer can never come from a stale or poisoned cache.
 
 from __future__ import annotations
 
-import hashlib
 from pathlib import Path
 from typing import Any
 
@@ -63,7 +62,7 @@ def load_description(robot: str, *, lenient: bool = False,
         text = decode(data, shown)
         root = parse_xml(text, shown)
         if not _unexpanded(root):
-            return _describe(text, root, shown, hashlib.sha256(data).hexdigest(), lenient,
+            return _describe(text, root, shown, data, lenient,
                              notes, packages=packages, files=(shown,))
         notes += (f"{shown} uses xacro macros: expanded with xacro",)
     expansion = expand_xacro(path, shown, sources)
@@ -83,7 +82,7 @@ def _from_expansion(expansion: Expansion, shown: str, lenient: bool, notes: tupl
         e.sourceline: s for e, s in zip(elements, expansion.sources, strict=True)
         if s is not None}
     notes += tuple(f"xacro: {w}" for w in expansion.warnings)
-    return _describe(text, root, shown, hashlib.sha256(text.encode()).hexdigest(), lenient,
+    return _describe(text, root, shown, text.encode(), lenient,
                      notes, packages=packages, files=expansion.files, source_map=source_map)
 
 
@@ -99,10 +98,10 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
     if _unexpanded(root):
         raise URDFError(path, root.sourceline, "this is xacro text, not a URDF",
                         "give robodyn the .xacro file itself, which it expands", rule="S010")
-    return _describe(text, root, path, hashlib.sha256(data).hexdigest(), lenient, notes)
+    return _describe(text, root, path, data, lenient, notes)
 
 
-def _describe(text: str, root: Any, path: str, digest: str, lenient: bool,
+def _describe(text: str, root: Any, path: str, source: bytes, lenient: bool,
               notes: tuple[str, ...], *, packages: PackageResolver | None = None,
               files: tuple[str, ...] = (),
               source_map: dict[int, Location] | None = None) -> Description:
@@ -120,13 +119,13 @@ def _describe(text: str, root: Any, path: str, digest: str, lenient: bool,
         more = f" and {len(cosmetic) - 1} more (robodyn check lists them)" if len(cosmetic) > 1 \
             else ""
         notes = (*notes, f"{cosmetic[0]} (skipped{more})")
-    links = tuple(_link(element) for element in root.iterfind("link"))
+    links = tuple(_link(element, bool(cosmetic)) for element in root.iterfind("link"))
     joints = tuple(_joint(element, element.get("name") in dropped)
                    for element in root.iterfind("joint"))
     children = {joint.child for joint in joints}
     root_link = next(link.name for link in links if link.name not in children)
     return Description(
-        name=root.get("name"), path=path, sha256=digest, links=links, joints=joints,
+        name=root.get("name"), path=path, source=source, links=links, joints=joints,
         root=root_link, text=text, problems=tuple(problems), notes=notes,
         source_map=source_map, files=files, packages=packages)
 
@@ -175,8 +174,9 @@ def _pose(element: Any) -> Pose:
     return Pose(_vector(origin, "xyz", (0.0,) * 3), _vector(origin, "rpy", (0.0,) * 3))  # type: ignore[arg-type]
 
 
-def _link(element: Any) -> Link:
-    """A <link>: its inertial (None when absent) and its readable shapes."""
+def _link(element: Any, some_unreadable: bool) -> Link:
+    """A <link>: its inertial (None when absent) and its readable shapes (when the
+    structure check found `some_unreadable` shapes in the file, those are left out)."""
     inertial = None
     node = element.find("inertial")
     if node is not None:
@@ -190,7 +190,7 @@ def _link(element: Any) -> Link:
         )
     shapes = [_geometry(shape) for role in ("visual", "collision")
               for shape in element.iterfind(role)
-              if not any(shape_problems(element, shape, ""))]
+              if not (some_unreadable and any(shape_problems(element, shape, "")))]
     return Link(element.get("name"), inertial, tuple(g for g in shapes if g is not None),
                 element.sourceline)
 

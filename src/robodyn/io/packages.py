@@ -22,16 +22,20 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
+from types import MappingProxyType
+from typing import NamedTuple
 
 from robodyn.errors import InputError
 
 MAX_DEPTH = 4
 IGNORE_MARKERS = ("CATKIN_IGNORE", "COLCON_IGNORE", "AMENT_IGNORE")
-_NAME = re.compile(rb"<name>\s*([^<\s]+)\s*</name>")
-_PACKAGE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
-_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*://")
+# Patterns compiled on first use (re caches them): most runs resolve no package.
+_NAME = rb"<name>\s*([^<\s]+)\s*</name>"
+_PACKAGE_NAME = r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$"
+_SCHEME = r"^[A-Za-z][A-Za-z0-9+.-]*://"
+_NONE: Mapping[str, str] = MappingProxyType({})
 
 
 class ResolveError(Exception):
@@ -46,8 +50,7 @@ class ResolveError(Exception):
         self.refused = refused
 
 
-@dataclass(frozen=True)
-class Sources:
+class Sources(NamedTuple):
     """Where a robot's files may come from: xacro arguments and package folders.
 
     Attributes:
@@ -56,8 +59,8 @@ class Sources:
         ros_package_path: the folders of ROS_PACKAGE_PATH, in order.
     """
 
-    xacro_args: Mapping[str, str] = field(default_factory=dict)
-    package_paths: Mapping[str, str] = field(default_factory=dict)
+    xacro_args: Mapping[str, str] = _NONE
+    package_paths: Mapping[str, str] = _NONE
     ros_package_path: tuple[str, ...] = ()
 
     @classmethod
@@ -71,7 +74,7 @@ class Sources:
         """
         folders = {}
         for name, folder in (package_paths or {}).items():
-            if not _PACKAGE_NAME.match(name or ""):
+            if not re.match(_PACKAGE_NAME, name or ""):
                 raise InputError(f"--package-path {name}={folder}: '{name}' is not a package "
                                  "name", "write NAME=DIR, e.g. my_robot_description=src/my_robot")
             if not Path(folder).expanduser().is_dir():
@@ -95,7 +98,7 @@ def package_xml_name(folder: Path) -> str | None:
             data = stream.read(65536)
     except OSError:
         return None
-    match = _NAME.search(data)
+    match = re.search(_NAME, data)
     return match.group(1).decode("utf-8", "replace") if match else None
 
 
@@ -129,19 +132,36 @@ class PackageResolver:
     """
 
     def __init__(self, top: Path, sources: Sources | None = None) -> None:
-        sources = sources or Sources()
-        self.top = Path(top).resolve()
-        self.base_dir = self.top.parent
-        self.explicit = {n: Path(d).resolve() for n, d in sources.package_paths.items()}
-        self.own: dict[str, Path] = {}
-        found = enclosing_package(self.top)
-        if found is not None:
-            name, folder = found
-            self.own = {name: folder, folder.name: folder}
-        self.search_dirs = [Path(d).resolve() for d in sources.ros_package_path
-                            if Path(d).is_dir()]
+        self._given = Path(top)
+        self._sources = sources or Sources()
         self._crawled: dict[Path, dict[str, Path]] = {}
         self._resolved: dict[str, Path | ResolveError] = {}
+
+    # The folders are looked up when first needed (a run that reads no mesh never does).
+    @cached_property
+    def top(self) -> Path:
+        return self._given.resolve()
+
+    @cached_property
+    def base_dir(self) -> Path:
+        return self.top.parent
+
+    @cached_property
+    def explicit(self) -> dict[str, Path]:
+        return {n: Path(d).resolve() for n, d in self._sources.package_paths.items()}
+
+    @cached_property
+    def own(self) -> dict[str, Path]:
+        found = enclosing_package(self.top)
+        if found is None:
+            return {}
+        name, folder = found
+        return {name: folder, folder.name: folder}
+
+    @cached_property
+    def search_dirs(self) -> list[Path]:
+        return [Path(d).resolve() for d in self._sources.ros_package_path
+                if Path(d).is_dir()]
 
     def roots(self) -> list[Path]:
         """Every folder reads may happen in."""
@@ -153,7 +173,7 @@ class PackageResolver:
         Raises:
             ResolveError: no such package among the sources.
         """
-        if not _PACKAGE_NAME.match(name or ""):
+        if not re.match(_PACKAGE_NAME, name or ""):
             raise ResolveError(f"'{name}' is not a package name")
         for table in (self.explicit, self.own):
             if name in table:
@@ -234,7 +254,7 @@ class PackageResolver:
             return path
         if uri.startswith("file://"):
             path = Path(uri[len("file://"):])
-        elif _SCHEME.match(uri):
+        elif re.match(_SCHEME, uri):
             raise ResolveError(f"'{uri}': unsupported URI scheme")
         else:
             path = self.base_dir / uri

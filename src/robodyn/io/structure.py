@@ -25,7 +25,9 @@ MAX_LINKS = 2000  # real robots have a few hundred; Pinocchio's parser slows sup
 MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) is larger
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVING = ("revolute", "continuous", "prismatic")
-NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z")
+_DECIMAL = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+NUMBER = re.compile(_DECIMAL + r"\Z")
+_NUMBERS = re.compile(rf" *(?:{_DECIMAL}(?: +{_DECIMAL})*)? *\Z")  # fields split at spaces
 SHAPES = ("box", "cylinder", "sphere", "mesh")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
@@ -66,16 +68,13 @@ _JOINT_NUMBERS = (
 
 
 def parse_numbers(raw: str) -> list[float] | None:
-    """The numbers of an attribute in urdfdom's grammar, or None if one is not a number."""
-    fields = raw.split(" ")
-    values = []
-    for field in fields:
-        if not field:
-            continue
-        if NUMBER.match(field) is None:
-            return None
-        values.append(float(field))
-    return values
+    """The numbers of an attribute in urdfdom's grammar, or None if one is not a number.
+
+    urdfdom splits the text at spaces (only) and reads each non-empty field.
+    """
+    if _NUMBERS.match(raw) is None:
+        return None
+    return [float(field) for field in raw.split(" ") if field]
 
 
 def describe(element: Any) -> str:
@@ -108,7 +107,7 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
         for problem in _joint_problems(joint, joints, links, parent_of, path):
             problem.subject = joint.get("name")
             problems.append(problem)
-        problems.extend(_number_problems(joint, _JOINT_NUMBERS, path))
+        problems.extend(_number_problems(joint, _JOINT_ELEMENTS, path))
     for joint in joints.values():
         problems.extend(_axis_problems(joint, path))
         problems.extend(_mimic_problems(joint, joints, path))
@@ -131,7 +130,7 @@ def _links(root: Any, path: str, problems: list[URDFError]) -> dict[str, Any]:
         else:
             links[name] = link
         problems.extend(_inertial_problems(link, path))
-        problems.extend(_number_problems(link, _LINK_NUMBERS, path))
+        problems.extend(_number_problems(link, _LINK_ELEMENTS, path))
         for role in ("visual", "collision"):
             for shape in link.iterfind(role):
                 problems.extend(shape_problems(link, shape, path))
@@ -182,32 +181,44 @@ def shape_problems(link: Any, shape: Any, path: str) -> Iterator[URDFError]:
     if shape.tag == "visual" and material is not None and not material.get("name"):
         yield problem("has a <material> without name")
         return
-    for problem_ in _number_problems(shape, _SHAPE_NUMBERS, path, owner=link):
+    for problem_ in _number_problems(shape, _SHAPE_ELEMENTS, path, owner=link):
         problem_.fatal, problem_.cosmetic, problem_.rule = False, True, "S009"
         yield problem_
 
 
+def _by_element(specs: tuple) -> tuple[tuple[str, tuple[tuple[str, int, bool], ...]], ...]:
+    """The specs grouped by element path: (path, ((attribute, count, required), …))."""
+    paths = dict.fromkeys(sub for sub, *_ in specs)
+    return tuple((sub, tuple((a, c, r) for s, a, c, r in specs if s == sub)) for sub in paths)
+
+
+_LINK_ELEMENTS, _SHAPE_ELEMENTS, _JOINT_ELEMENTS = (
+    _by_element(specs) for specs in (_LINK_NUMBERS, _SHAPE_NUMBERS, _JOINT_NUMBERS))
+
+
 def _number_problems(element: Any, specs: tuple, path: str,
                      owner: Any = None) -> Iterator[URDFError]:
-    """Problems with the numeric attributes below an element (of a <link> or <joint>)."""
+    """Problems with the numeric attributes below an element (of a <link> or <joint>), in
+    document order; `specs` grouped by `_by_element`."""
     owner = element if owner is None else owner
     name = owner.get("name")
-    for sub, attribute, count, required in specs:
+    for sub, attributes in specs:
         for node in element.iterfind(sub):
-            raw = node.get(attribute)
-            if raw is None:
-                if required:
+            for attribute, count, required in attributes:
+                raw = node.get(attribute)
+                if raw is None:
+                    if required:
+                        yield URDFError(path, node.sourceline,
+                                        f"{describe(owner)}: <{node.tag}> lacks the attribute "
+                                        f"'{attribute}'", "URDF requires it; write 0 if that "
+                                        "is the value", rule="S005", subject=name)
+                    continue
+                message = _number_message(raw, count, node.tag != "limit")
+                if message is not None:
                     yield URDFError(path, node.sourceline,
-                                    f"{describe(owner)}: <{node.tag}> lacks the attribute "
-                                    f"'{attribute}'", "URDF requires it; write 0 if that is "
-                                    "the value", rule="S005", subject=name)
-                continue
-            message = _number_message(raw, count, node.tag != "limit")
-            if message is not None:
-                yield URDFError(path, node.sourceline,
-                                f"{describe(owner)}: <{node.tag} {attribute}=\"{raw}\">: "
-                                f"{message}", "write plain decimal numbers in SI units, "
-                                "separated by spaces", rule="S005", subject=name)
+                                    f"{describe(owner)}: <{node.tag} {attribute}=\"{raw}\">: "
+                                    f"{message}", "write plain decimal numbers in SI units, "
+                                    "separated by spaces", rule="S005", subject=name)
 
 
 def _number_message(raw: str, count: int, bounded: bool) -> str | None:

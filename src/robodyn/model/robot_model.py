@@ -7,7 +7,7 @@ vectors and back; `build.py` makes one.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -59,8 +59,7 @@ class ModelJoint:
         return self.type == "prismatic"
 
 
-@dataclass(frozen=True)
-class Payload:
+class Payload(NamedTuple):
     """A rigid load attached to a frame.
 
     Attributes:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-import tempfile
 from collections.abc import Iterator
+from typing import Any
 
 
 def _urdfdom_words(text: str) -> str:
@@ -37,7 +37,7 @@ def captured_stderr() -> Iterator[_Captured]:
     captured = _Captured()
     sys.stderr.flush()
     saved = os.dup(2)
-    with tempfile.TemporaryFile() as sink:
+    with _sink() as sink:
         os.dup2(sink.fileno(), 2)
         try:
             yield captured
@@ -47,3 +47,12 @@ def captured_stderr() -> Iterator[_Captured]:
             sink.seek(0)
             captured.text = sink.read(65536).decode("utf-8", "replace")
 
+
+
+def _sink() -> Any:
+    """An anonymous file in memory (Linux), or a temporary file elsewhere."""
+    if hasattr(os, "memfd_create"):
+        return open(os.memfd_create("robodyn-stderr"), "w+b")
+    import tempfile  # costs start-up time where memfd serves
+
+    return tempfile.TemporaryFile()

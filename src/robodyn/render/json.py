@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.findings import CheckReport
-from robodyn.results import Result
+if TYPE_CHECKING:
+    from robodyn.findings import CheckReport
+    from robodyn.results import Result
 
 
 def _number(value: float) -> float | None:
