@@ -5,8 +5,6 @@ A description is built once per file (see `io.loading.load_description`) and car
 the exact text it was built from, from which the Pinocchio model is built too.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, NamedTuple
@@ -15,8 +13,10 @@ import numpy as np
 
 Vec3 = tuple[float, float, float]
 
-# The element records are named tuples (immutable, compared by value): a module of frozen
-# dataclasses costs ~0.5 ms of start-up per class, a named tuple a tenth of that.
+# The element records are named tuples (immutable, compared by value): a frozen dataclass
+# costs ~0.5 ms of start-up per class, a named tuple a tenth of that, provided its
+# annotations are objects (so no `from __future__ import annotations` in the modules
+# defining them: typing.NamedTuple would compile each annotation string).
 
 
 class Pose(NamedTuple):

@@ -5,8 +5,6 @@ SI units, `result.units["tau"]` its unit per joint) and what every renderer cons
 It records the inputs it was computed for, so a pasted result says what it means.
 """
 
-from __future__ import annotations
-
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple

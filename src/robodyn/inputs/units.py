@@ -9,8 +9,6 @@ Angles are a dimension of their own here, so "3 kg" is never an angle and "30 de
 never a number.
 """
 
-from __future__ import annotations
-
 import math
 import re
 from functools import cache

@@ -7,8 +7,6 @@ is in the SI unit of its kind. Every value returned is a finite SI float of magn
 at most 1e12.
 """
 
-from __future__ import annotations
-
 import math
 import re
 from collections.abc import Sequence

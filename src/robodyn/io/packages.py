@@ -17,8 +17,6 @@ Only the allowed roots may be read: the robot file's folder, its own package, ev
 resolving symlinks, so a link to /etc inside a package is still outside.
 """
 
-from __future__ import annotations
-
 import os
 import re
 from collections.abc import Iterable, Mapping
@@ -66,7 +64,7 @@ class Sources(NamedTuple):
     @classmethod
     def of(cls, xacro_args: Mapping[str, str] | None = None,
            package_paths: Mapping[str, str | os.PathLike] | None = None,
-           environ: Mapping[str, str] | None = None) -> Sources:
+           environ: Mapping[str, str] | None = None) -> "Sources":
         """Checked sources; ROS_PACKAGE_PATH is read from `environ` (default os.environ).
 
         Raises:

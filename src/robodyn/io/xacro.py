@@ -10,8 +10,6 @@ xacro is imported: CPU time (the timeout + 1 s), address space 1 GiB, no file wr
 the xacro file and line that wrote it and the macro calls that produced it.
 """
 
-from __future__ import annotations
-
 import os
 import re
 import sys

@@ -182,7 +182,7 @@ def _model_joints(model: Any, description: Description, couple: bool, floating: 
             mimics.append(ModelJoint(**{**entry, "driver": index[driver],
                                         "multiplier": multiplier, "offset": offset}))
         else:
-            joints.append(ModelJoint(**entry, index=index[urdf.name]))
+            joints.append(ModelJoint(**entry, position=index[urdf.name]))
     return tuple(joints), tuple(mimics)
 
 
@@ -211,8 +211,6 @@ def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, 
                       friction: dict[str, dict[str, float]]
                       ) -> tuple[tuple[ModelJoint, ...], tuple[ModelJoint, ...]]:
     """The joints with the damping and friction a side file gives in place of <dynamics>."""
-    import dataclasses
-
     names = [joint.name for joint in joints + mimics]
     for name in friction:
         if name not in names:
@@ -220,8 +218,8 @@ def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, 
 
     def replaced(joint: ModelJoint) -> ModelJoint:
         given = friction.get(joint.name, {})
-        return dataclasses.replace(joint, damping=given.get("damping", joint.damping),
-                                   friction=given.get("friction", joint.friction))
+        return joint._replace(damping=given.get("damping", joint.damping),
+                              friction=given.get("friction", joint.friction))
 
     return tuple(map(replaced, joints)), tuple(map(replaced, mimics))
 

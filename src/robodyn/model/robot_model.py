@@ -4,8 +4,6 @@
 vectors and back; `build.py` makes one.
 """
 
-from __future__ import annotations
-
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -21,8 +19,7 @@ BASES = ("fixed", "floating")
 IDENTITY_POSE = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # x y z, quaternion x y z w
 
 
-@dataclass(frozen=True)
-class ModelJoint:
+class ModelJoint(NamedTuple):
     """A joint of the Pinocchio model with a degree of freedom.
 
     Attributes:
@@ -32,7 +29,7 @@ class ModelJoint:
         lower, upper: position limits in [rad] or [m] (None for continuous or absent).
         effort, velocity: limits in [N·m] or [N], [rad/s] or [m/s] (None when absent).
         damping, friction: viscous [N·m·s/rad] and Coulomb [N·m] friction from <dynamics>.
-        index: its place in the user's vectors, or None for a mimic joint.
+        position: its place in the user's vectors, or None for a mimic joint.
         driver, multiplier, offset: for a mimic joint, the user joint it follows:
             q = multiplier · q_driver + offset.
     """
@@ -48,7 +45,7 @@ class ModelJoint:
     velocity: float | None
     damping: float
     friction: float
-    index: int | None = None
+    position: int | None = None
     driver: int | None = None
     multiplier: float = 1.0
     offset: float = 0.0
@@ -174,8 +171,8 @@ class RobotModel:
             pose = np.asarray(IDENTITY_POSE if base is None else base, dtype=float)
             q[:7] = np.broadcast_to(pose, (positions.shape[0], 7)).T
         for joint in self.every_joint:
-            if joint.index is not None:
-                values = positions[:, joint.index]
+            if joint.position is not None:
+                values = positions[:, joint.position]
             else:
                 values = joint.multiplier * positions[:, joint.driver] + joint.offset
             if joint.nq == 1:
