@@ -1,7 +1,8 @@
 """One-off calculation start-up: `robodyn gravity` on panda against a bare Pinocchio script.
 
-Fresh processes, interleaved, in this one invocation; the ratio of the medians is what
-matters (goal: within 1.15x). robodyn keeps no cache, so a run on a file it has never
+Fresh processes, interleaved, in this one invocation. The ratio is the median of the
+per-round ratios (each round runs every command once, back to back, so a slow spell of
+a shared machine affects both sides of a ratio alike); goal: within 1.15x. robodyn keeps no cache, so a run on a file it has never
 seen (a new copy each time: what CI always does) costs the same as any other; the
 script shows both.
 
@@ -54,9 +55,10 @@ def main() -> None:
     for name, title in (("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
                         ("fresh", "robodyn, a file never seen")):
         ours = [t for t, _ in runs[name]]
+        paired = median([o / b for o, b in zip(ours, bare, strict=True)])
         print(f"{title:30s} median {median(ours) * 1e3:7.1f} ms   fastest "
-              f"{min(ours) * 1e3:7.1f} ms   ratio {median(ours) / median(bare):.2f}x "
-              f"(fastest {min(ours) / min(bare):.2f}x)")
+              f"{min(ours) * 1e3:7.1f} ms   ratio {paired:.2f}x (medians "
+              f"{median(ours) / median(bare):.2f}x, fastest {min(ours) / min(bare):.2f}x)")
 
 
 if __name__ == "__main__":

@@ -8,7 +8,6 @@ the inputs it was computed for.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
@@ -22,7 +21,7 @@ from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_joint_vector, as_vector
 from robodyn.inputs.state import outside_limits
 from robodyn.inputs.vectors import JOINT_QUANTITY_KINDS
-from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
+from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column
 
 if TYPE_CHECKING:
@@ -32,27 +31,6 @@ if TYPE_CHECKING:
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
-
-
-@dataclass(frozen=True)
-class Loads:
-    """What acts on the robot besides its own dynamics, as the user gave it (SI).
-
-    Attributes:
-        gravity: [m/s²], world frame.
-        payload: a rigid load at a frame, or None.
-        rotors: the rotor side file it came from, or None; armature: reflected rotor
-            inertia per joint [kg·m²] or [kg]; joint_friction: per joint, the side
-            file's "damping" [N·m·s/rad] and "friction" [N·m] replacing <dynamics>.
-        friction: whether the URDF's damping and Coulomb friction apply.
-    """
-
-    gravity: tuple[float, float, float] = STANDARD_GRAVITY
-    payload: Payload | None = None
-    rotors: str | None = None
-    armature: dict[str, float] = field(default_factory=dict)
-    friction: bool = True
-    joint_friction: dict[str, dict[str, float]] = field(default_factory=dict)
 
 
 class Robot:

@@ -5,10 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robodyn.api import load
+from robodyn.cli import cli
 from robodyn.io import trajectory
 from robodyn.io.derivatives import Derivation, derive, local_fit, window_samples
 from robodyn.io.trajectory import open_chunks, read_layout
@@ -110,9 +112,13 @@ def _write(path, t, q):  # type: ignore[no-untyped-def]
 
 
 @settings(max_examples=30, deadline=None)
-@given(rows=st.integers(12, 80), chunk=st.integers(1, 9), seed=st.integers(0, 2**16))
+@given(rows=st.integers(20, 80), chunk=st.integers(1, 9), seed=st.integers(0, 2**16))
 def test_chunked_fits_equal_whole_file_fits(tmp_path_factory, rows, chunk, seed):
-    """However the file is cut into chunks, every row gets the whole-file fit's value."""
+    """However the file is cut into chunks, every row gets the whole-file fit's value.
+
+    Steps are ≥ 0.5 ms, so the 9 ms window spans at most 19 samples: 20 rows always fit
+    (a shorter file is refused: test_a_run_shorter_than_the_window_is_refused).
+    """
     robot = load("two_link_arm").model
     rng = np.random.default_rng(seed)
     t = np.cumsum(rng.choice([1e-3, 1e-3, 1e-3, rng.uniform(5e-4, 2e-3)], rows))
@@ -133,3 +139,13 @@ def test_chunked_fits_equal_whole_file_fits(tmp_path_factory, rows, chunk, seed)
                                atol=1e-10 * np.abs(whole_qd).max())
     np.testing.assert_allclose(np.concatenate([c.qdd for c in got]), whole_qdd, rtol=0,
                                atol=1e-10 * scale)
+
+
+def test_a_run_shorter_than_the_window_is_refused(tmp_path):
+    """12 samples 0.7 ms apart cannot fill a 9 ms window: one line naming both, exit 3."""
+    t = np.arange(12) * 7e-4
+    path = _write(tmp_path / "short.csv", t, np.stack([np.sin(t), np.cos(t)], axis=1))
+    result = CliRunner().invoke(cli, ["inverse", "two_link_arm", "--trajectory", path,
+                                      "--smooth", "0.009"])
+    assert result.exit_code == 3
+    assert "12 rows are fewer than the Savitzky–Golay window of 13 samples" in result.output

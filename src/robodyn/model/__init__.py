@@ -22,6 +22,7 @@ from robodyn.model.robot_model import (
     MAX_JOINTS,
     MOVING_TYPES,
     STANDARD_GRAVITY,
+    Loads,
     ModelJoint,
     Payload,
     RobotModel,
@@ -29,5 +30,5 @@ from robodyn.model.robot_model import (
 from robodyn.model.urdfdom import _urdfdom_words, captured_stderr
 
 __all__ = ["BASES", "IDENTITY_POSE", "MAX_JOINTS", "MOVING_TYPES", "STANDARD_GRAVITY",
-           "ModelJoint", "Payload", "RobotModel", "_urdfdom_words", "build_model",
+           "Loads", "ModelJoint", "Payload", "RobotModel", "_urdfdom_words", "build_model",
            "captured_stderr"]

@@ -6,6 +6,7 @@ and the model is checked against the description it came from.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -29,10 +30,10 @@ def build_model(
     *,
     gravity: tuple[float, float, float] | np.ndarray = STANDARD_GRAVITY,
     payload: Payload | None = None,
-    armature: dict[str, float] | None = None,
+    armature: Mapping[str, float] | None = None,
     mimic: bool = True,
     base: str = "fixed",
-    friction: dict[str, dict[str, float]] | None = None,
+    friction: Mapping[str, Mapping[str, float]] | None = None,
 ) -> RobotModel:
     """Build the Pinocchio model of a description.
 
@@ -208,7 +209,7 @@ def _check_agreement(model: Any, description: Description) -> None:
 
 
 def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, ...],
-                      friction: dict[str, dict[str, float]]
+                      friction: Mapping[str, Mapping[str, float]]
                       ) -> tuple[tuple[ModelJoint, ...], tuple[ModelJoint, ...]]:
     """The joints with the damping and friction a side file gives in place of <dynamics>."""
     names = [joint.name for joint in joints + mimics]
@@ -224,7 +225,7 @@ def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, 
     return tuple(map(replaced, joints)), tuple(map(replaced, mimics))
 
 
-def _apply_armature(robot: RobotModel, armature: dict[str, float]) -> None:
+def _apply_armature(robot: RobotModel, armature: Mapping[str, float]) -> None:
     """Add reflected rotor inertia to each named joint (Pinocchio's model.armature)."""
     index = {joint.name: joint.idx_v for joint in robot.every_joint}
     values = np.array(robot.model.armature, dtype=float)

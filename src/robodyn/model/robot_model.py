@@ -4,7 +4,9 @@
 vectors and back; `build.py` makes one.
 """
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -16,6 +18,7 @@ MOVING_TYPES = ("revolute", "continuous", "prismatic")
 MAX_JOINTS = 150  # Pinocchio's data grows ~ n³: 300 joints take 1.8 GB, 1000 exhaust 24 GB
 STANDARD_GRAVITY = (0.0, 0.0, -9.81)  # Pinocchio's and MuJoCo's default
 BASES = ("fixed", "floating")
+_NONE: Mapping[str, Any] = MappingProxyType({})  # an empty mapping no one can fill
 IDENTITY_POSE = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # x y z, quaternion x y z w
 
 
@@ -71,6 +74,26 @@ class Payload(NamedTuple):
     frame: str | None = None
     com: tuple[float, float, float] = (0.0, 0.0, 0.0)
     inertia: tuple[tuple[float, ...], ...] = ((0.0,) * 3,) * 3
+
+
+class Loads(NamedTuple):
+    """What acts on the robot besides its own dynamics, as the user gave it (SI).
+
+    Attributes:
+        gravity: [m/s²], world frame.
+        payload: a rigid load at a frame, or None.
+        rotors: the rotor side file it came from, or None; armature: reflected rotor
+            inertia per joint [kg·m²] or [kg]; joint_friction: per joint, the side
+            file's "damping" [N·m·s/rad] and "friction" [N·m] replacing <dynamics>.
+        friction: whether the URDF's damping and Coulomb friction apply.
+    """
+
+    gravity: tuple[float, float, float] = STANDARD_GRAVITY
+    payload: Payload | None = None
+    rotors: str | None = None
+    armature: Mapping[str, float] = _NONE
+    friction: bool = True
+    joint_friction: Mapping[str, Mapping[str, float]] = _NONE
 
 
 @dataclass
