@@ -31,6 +31,11 @@ print(pin.computeGeneralizedGravity(model, data, q))
 """
 
 
+# The bare script as robodyn runs it: BLAS on one thread, and the two libraries every run
+# of robodyn imports (its command line, its hardened XML parser). No robodyn can be faster.
+FLOOR = "import os; os.environ['OPENBLAS_NUM_THREADS'] = '1'; import click, lxml.etree\n"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21)
@@ -44,6 +49,7 @@ def main() -> None:
     bare_q = "0 -0.785 0 -2.356 0 1.571 0.785 0.02 0.02"
     runs = interleaved({
         "bare": [sys.executable, "-c", BARE, urdf, bare_q],
+        "floor": [sys.executable, "-c", FLOOR + BARE, urdf, bare_q],
         "table": [robodyn, "gravity", urdf, "--q", Q],
         "json": [robodyn, "gravity", urdf, "--q", Q, "--format", "json"],
         "fresh": [robodyn, "gravity", str(fresh), "--q", Q],
@@ -52,7 +58,8 @@ def main() -> None:
     bare = [t for t, _ in runs["bare"]]
     print(f"bare Pinocchio script          median {median(bare) * 1e3:7.1f} ms   "
           f"fastest {min(bare) * 1e3:7.1f} ms")
-    for name, title in (("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
+    for name, title in (("floor", "bare + click, lxml, 1 thread"),
+                        ("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
                         ("fresh", "robodyn, a file never seen")):
         ours = [t for t, _ in runs[name]]
         paired = median([o / b for o, b in zip(ours, bare, strict=True)])

@@ -59,7 +59,7 @@ class ColumnGroup(NamedTuple):
     nested: bool = False
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity (its arrays have no single truth value)
 class Result:
     """The outcome of one calculation.
 

@@ -93,7 +93,7 @@ def test_a_non_finite_result_is_a_model_error_not_a_printed_nan(monkeypatch):
 
     def overflowing(*args, **kwargs):
         parts = real(*args, **kwargs)
-        return terms.InverseTerms(**{**parts.__dict__, "tau": parts.tau * np.nan})
+        return parts._replace(tau=parts.tau * np.nan)
     monkeypatch.setattr("robodyn.robot.inverse_dynamics", overflowing)
     assert "tau is not finite" in one_error(CliRunner().invoke(cli, ["gravity", "ir6", "--q",
                                                                      POSE]))

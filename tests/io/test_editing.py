@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import codecs
+import re
 from decimal import Decimal
 
 import pytest
@@ -102,7 +103,7 @@ def test_decimal_shift_is_exact_for_any_number(value, exponent):
     """For any written number the shifted text is exactly value · 10^exponent, in URDF's
     number grammar."""
     text = shift_decimal(str(value), exponent)
-    assert NUMBER.match(text)
+    assert re.match(NUMBER, text)
     assert Decimal(text) == value.scaleb(exponent)
 
 
@@ -113,7 +114,7 @@ def test_computed_values_keep_the_precision_and_notation_they_replace(value, lik
     notation (plain when the exponent is 0), and stays within that rounding of the value."""
     text = written(value, like)
     digits = max(significant_digits(like), 6)
-    assert NUMBER.match(text)
+    assert re.match(NUMBER, text)
     assert abs(float(text) - value) <= 0.51 * 10 ** (1 - digits) * abs(value)
     exponent = Decimal(text).adjusted()
     assert ("e" in text) == ("e" in like) or exponent == 0 or not -7 <= exponent < 16

@@ -138,7 +138,7 @@ def _fields_one_by_one(raw: str) -> list[float] | None:
     values = []
     for field in raw.split(" "):
         if field:
-            if NUMBER.match(field) is None:
+            if re.match(NUMBER, field) is None:
                 return None
             values.append(float(field))
     return values

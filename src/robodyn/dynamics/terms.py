@@ -10,10 +10,7 @@ Pinocchio's rnea and aba ignore it. With contacts, the contact forces' share −
 term of its own.
 """
 
-from __future__ import annotations
-
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
@@ -25,8 +22,7 @@ if TYPE_CHECKING:
     from robodyn.dynamics.wrench import Wrench
 
 
-@dataclass(frozen=True)
-class InverseTerms:
+class InverseTerms(NamedTuple):
     """Each term of the equation of motion at one state, per joint [N·m] or [N].
 
     Attributes:
@@ -48,9 +44,9 @@ class InverseTerms:
     friction: np.ndarray
     mass_matrix: np.ndarray
     coriolis_matrix: np.ndarray
-    contact: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    contact: np.ndarray = np.zeros(0)  # never written to: a default shared safely
     base_wrench: np.ndarray | None = None
-    balance: Balance | None = None
+    balance: "Balance | None" = None
 
 
 def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
@@ -107,7 +103,7 @@ def required_torques(
     velocities: np.ndarray,
     accelerations: np.ndarray,
     *,
-    wrench: Wrench | None = None,
+    wrench: "Wrench | None" = None,
     friction: bool = True,
 ) -> np.ndarray:
     """τ = rnea(q, q̇, q̈) + Jᵀ F_ext + τ_f [N·m] or [N], without the separate terms.
@@ -134,10 +130,10 @@ def inverse_dynamics(
     velocities: np.ndarray,
     accelerations: np.ndarray,
     *,
-    wrench: Wrench | None = None,
+    wrench: "Wrench | None" = None,
     friction: bool = True,
-    base: BaseState | None = None,
-    contacts: list[Contact] | None = None,
+    base: "BaseState | None" = None,
+    contacts: "list[Contact] | None" = None,
 ) -> InverseTerms:
     """The torques a state requires, term by term.
 

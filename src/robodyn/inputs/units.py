@@ -93,8 +93,8 @@ _ALIASES = {"degree": "deg", "degrees": "deg", "radian": "rad", "radians": "rad"
             "Nm": "N*m", "Nmm": "N*mm", "kgm": "kg*m", "mNm": "mN*m", "kNm": "kN*m"}
 _GLUED_PRODUCTS = {"Nms": "N*m*s", "Nmms": "N*mm*s"}  # damping: N·m·s/rad
 _SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
-_FACTOR = re.compile(r"([^\s*/^]+?)(?:\^\(?(-?\d+)\)?|\*\*(-?\d+)|(-?\d+))?$")
-_GLUED = re.compile(r"^(k?g|N|kN|mN)(m|mm|cm)(\^?\d*)$")  # "kgm^2", "Nm": glued products
+_FACTOR = r"([^\s*/^]+?)(?:\^\(?(-?\d+)\)?|\*\*(-?\d+)|(-?\d+))?$"  # compiled on first use
+_GLUED = r"^(k?g|N|kN|mN)(m|mm|cm)(\^?\d*)$"  # "kgm^2", "Nm": glued products
 
 
 def _symbol(token: str) -> tuple[float, Dimension] | None:
@@ -140,14 +140,14 @@ def _power(token: str) -> tuple[float, Dimension] | None:
         return 1.0, (0, 0, 0, 0)
     if token in _GLUED_PRODUCTS:
         return parse_unit(_GLUED_PRODUCTS[token])
-    glued = _GLUED.match(token)
+    glued = re.match(_GLUED, token)
     if glued is not None and _symbol(token) is None:
         first, second, power = glued.groups()
         head, tail = _power(first), _power(second + power)
         if head is None or tail is None:
             return None
         return head[0] * tail[0], tuple(a + b for a, b in zip(head[1], tail[1], strict=True))  # type: ignore[return-value]
-    match = _FACTOR.match(token)
+    match = re.match(_FACTOR, token)
     if match is None:
         return None
     base = match.group(1)

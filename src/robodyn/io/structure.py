@@ -26,7 +26,7 @@ MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVING = ("revolute", "continuous", "prismatic")
 _DECIMAL = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
-NUMBER = re.compile(_DECIMAL + r"\Z")
+NUMBER = _DECIMAL + r"\Z"  # one field (compiled on first use: for messages only)
 _NUMBERS = re.compile(rf" *(?:{_DECIMAL}(?: +{_DECIMAL})*)? *\Z")  # fields split at spaces
 SHAPES = ("box", "cylinder", "sphere", "mesh")
 
@@ -227,7 +227,7 @@ def _number_message(raw: str, count: int, bounded: bool) -> str | None:
         return "a space after the number (urdfdom then reads no number at all)"
     values = parse_numbers(raw)
     if values is None:
-        bad = next(f for f in raw.split(" ") if f and NUMBER.match(f) is None)
+        bad = next(f for f in raw.split(" ") if f and re.match(NUMBER, f) is None)
         return f"'{bad}' is not a number"
     if len(values) != count:
         return f"expected {count} number{'s' * (count > 1)}, got {len(values)}"

@@ -96,7 +96,7 @@ class Loads(NamedTuple):
     joint_friction: Mapping[str, Mapping[str, float]] = _NONE
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity, as every model is its own
 class RobotModel:
     """A description with its (uncoupled) Pinocchio model, data and joint coupling.
 
