@@ -22,8 +22,8 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
                      units: str | Mapping[str, str] | None = None,
                      smooth: str | float | None = "auto", series: int = 0) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
-    from robodyn.dynamics.series import Series
     from robodyn.dynamics.trajectory import describe_run, run_trajectory
+    from robodyn.io.background import WriteBehind, read_ahead
     from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
     from robodyn.io.torque_writer import TorqueWriter
 
@@ -38,15 +38,20 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
             on_progress(done[0], run.rows)
 
     friction = robot.loads.friction
-    kept = (Series(robot.joints, series or 1000, measured=bool(run.measured))
-            if series > 0 or run.measured else None)
+    kept = None
+    if series > 0 or run.measured:
+        from robodyn.dynamics.series import Series
+
+        kept = Series(robot.joints, series or 1000, measured=bool(run.measured))
+    chunks = read_ahead(run.chunks)  # the next chunk is read while this one is computed
     if output is None:
-        summary = run_trajectory(robot.model, run.chunks, friction, None, progress,
+        summary = run_trajectory(robot.model, chunks, friction, None, progress,
                                  run.measured, kept)
     else:
         protected = [path, robot.model.description.path, *inputs]
-        with TorqueWriter(output, robot.joints, protected, run.measured) as writer:
-            summary = run_trajectory(robot.model, run.chunks, friction, writer.write,
+        with TorqueWriter(output, robot.joints, protected, run.measured, run.rows) as writer, \
+                WriteBehind(writer.write) as behind:  # …and the last one written
+            summary = run_trajectory(robot.model, chunks, friction, behind.put,
                                      progress, run.measured, kept)
     result = summary.result()
     result.series = kept

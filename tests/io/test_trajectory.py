@@ -240,23 +240,14 @@ def test_progress_sees_every_sample_and_chunks_change_nothing(tmp_path, pendulum
     path = write_csv(tmp_path / "long.csv", ["t", "q_pivot"], np.column_stack([t, np.sin(t)]))
     pendulum.inverse_trajectory(path, output=str(tmp_path / "whole.csv"))
     monkeypatch.setattr(trajectory, "CHUNK_ROWS", 300)
-    monkeypatch.setattr(trajectory, "_csv_reader", _small_blocks(trajectory._csv_reader))
+    monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)  # a small file in many batches
+    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)  # …read by pyarrow
     seen: list[tuple[int, int]] = []
     pendulum.inverse_trajectory(path, output=str(tmp_path / "chunked.csv"),
                                 on_progress=lambda done, total: seen.append((done, total)))
     assert len(seen) > 1 and seen[-1] == (1001, 1001)
     np.testing.assert_array_equal(read_torques(tmp_path / "chunked.csv")["tau_pivot"],
                                   read_torques(tmp_path / "whole.csv")["tau_pivot"])
-
-
-def _small_blocks(reader):
-    """A CSV reader with tiny blocks, so a small file arrives in many batches."""
-    def make(path, types):
-        import pyarrow.csv as pacsv
-
-        return pacsv.open_csv(path, read_options=pacsv.ReadOptions(block_size=4096),
-                              convert_options=pacsv.ConvertOptions(column_types=types))
-    return make
 
 
 def test_measured_torque_columns_take_units_and_name_a_wrong_one(tmp_path, pendulum):
@@ -306,3 +297,54 @@ def test_typos_in_a_runs_columns_are_refused(tmp_path, pendulum, column, message
                                                                       [2, 0, 0]])
     with pytest.raises(InputError, match=message):
         read_layout(path, pendulum.model)
+
+
+def _swing_file(tmp_path, rows):
+    t = np.linspace(0, 1, rows)
+    q, qd, qdd = swing(t)
+    return write_csv(tmp_path / "swing.csv", ["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+                     np.column_stack([t, q, qd, qdd]))
+
+
+@pytest.mark.parametrize("output", ["tau.csv", "-"])
+def test_the_pyarrow_free_path_writes_the_same_bytes(tmp_path, pendulum, monkeypatch,
+                                                     capsysbinary, output):
+    """A short run read and written without pyarrow gives the bytes pyarrow gives."""
+    path = _swing_file(tmp_path, 500)
+
+    def run(name):
+        target = "-" if output == "-" else str(tmp_path / name)
+        pendulum.inverse_trajectory(path, output=target)
+        return capsysbinary.readouterr().out if output == "-" else (
+            tmp_path / name).read_bytes()
+
+    plain = run("plain.csv")
+    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)
+    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_ROWS", 0)
+    assert run("arrow.csv") == plain and plain.count(b"\n") == 501
+
+
+def test_a_large_file_is_counted_roughly_and_checked_as_read(tmp_path, pendulum,
+                                                             monkeypatch):
+    """Beyond COUNTED_BYTES the row count is an estimate (progress only): the torques are
+    the same, and a file with too few rows is refused when its end is reached."""
+    path = _swing_file(tmp_path, 3000)
+    pendulum.inverse_trajectory(path, output=str(tmp_path / "counted.csv"))
+    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)
+    monkeypatch.setattr(trajectory, "COUNTED_BYTES", 0)
+    monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)
+    layout = read_layout(path, pendulum.model)
+    assert not layout.exact and layout.rows != 3000
+    seen: list[tuple[int, int]] = []
+    pendulum.inverse_trajectory(path, output=str(tmp_path / "estimated.csv"),
+                                on_progress=lambda done, total: seen.append((done, total)))
+    assert seen[-1][0] == 3000
+    assert (tmp_path / "estimated.csv").read_bytes() == (tmp_path / "counted.csv").read_bytes()
+    empty = tmp_path / "empty.csv"
+    empty.write_text("t,q_pivot\n")
+    with pytest.raises(InputError, match="header but no data rows"):
+        pendulum.inverse_trajectory(str(empty), output=str(tmp_path / "none.csv"))
+    two = write_csv(tmp_path / "two.csv", ["t", "q_pivot"], [[0, 0], [1, 1]])
+    with pytest.raises(InputError, match="2 rows are too few to derive qd_pivot"):
+        pendulum.inverse_trajectory(two, output=str(tmp_path / "none.csv"))
+    assert not (tmp_path / "none.csv").exists()

@@ -10,17 +10,19 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
-from robodyn.dynamics.comparison import Comparison
-from robodyn.dynamics.series import Series
 from robodyn.dynamics.terms import friction_torques
 from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import Result, column
+
+if TYPE_CHECKING:
+    from robodyn.dynamics.comparison import Comparison
+    from robodyn.dynamics.series import Series
 
 
 class Summary:
@@ -140,6 +142,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
     summary = Summary(robot)
     mask = np.isin(robot.names, list(measured))
     if mask.any():
+        from robodyn.dynamics.comparison import Comparison
+
         summary.comparison = Comparison(robot, mask)
     for chunk in chunks:
         rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd, friction=False,

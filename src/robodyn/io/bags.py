@@ -20,13 +20,15 @@ into code.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robodyn.errors import InputError, one_line
-from robodyn.io.joint_state_codec import JOINT_STATE, Decoder
 from robodyn.io.joint_states import JointStates, merge
+
+if TYPE_CHECKING:
+    from robodyn.io.joint_state_codec import Decoder
 
 BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 MAX_MESSAGES = 5_000_000
@@ -63,6 +65,8 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     try:
         with _reader(target, kind) as reader:
             chosen = _choose_topic(path, reader.topics, topic)
+            from robodyn.io.joint_state_codec import Decoder
+
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder)
         return merge(groups, receive, joints, time, decoder.seen)
@@ -116,6 +120,8 @@ def _describe(topics: dict[str, Any]) -> str:
 
 def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
     """The topic asked for (checked to be a JointState), or the bag's only one."""
+    from robodyn.io.joint_state_codec import JOINT_STATE
+
     states = {k: v for k, v in topics.items() if v.msgtype == JOINT_STATE}
     if topic is not None:
         if topic not in topics:

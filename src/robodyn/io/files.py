@@ -127,14 +127,11 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator
         yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
         return
     folder = target.parent if str(target.parent) else Path(".")
-    import tempfile  # here: reading inputs should not pay for it
-
-    try:
-        handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.",
-                                             suffix=".tmp")
+    temporary = str(folder / f".{target.name}.{os.urandom(6).hex()}.tmp")
+    try:  # created new (never an existing file or link), readable by the owner only
+        os.close(os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
     except OSError as exc:
         raise InputError(f"{path}: cannot write here: {exc.strerror}") from exc
-    os.close(handle)
     try:
         yield temporary
         if existing is not None:

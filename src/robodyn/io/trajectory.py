@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +24,7 @@ import numpy as np
 from robodyn.errors import InputError, one_line
 from robodyn.inputs import units
 from robodyn.io.derivatives import WINDOW_PROBE, Derivation
+from robodyn.io.plain_csv import PlainTable, read_plain
 from robodyn.io.torque_writer import TorqueWriter
 from robodyn.io.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.model import RobotModel
@@ -31,7 +32,9 @@ from robodyn.model import RobotModel
 FORMATS = (".csv", ".parquet")
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
-CHUNK_ROWS = 65_536
+CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
+BLOCK_BYTES = 1 << 20  # pyarrow's CSV blocks: 1 MiB parses fastest and holds least memory
+COUNTED_BYTES = 64 * 1024**2  # up to this size, a CSV's rows are counted before reading
 _HEADER = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[([^\[\]]*)\])?\s*$")
 _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qd": (units.ANGULAR_VELOCITY, units.VELOCITY),
@@ -56,10 +59,13 @@ class Layout:
         columns: per (quantity, joint index), the file's column name.
         scale: per file column, the factor to SI.
         derived: the derivative columns computed from q(t) ("qd_elbow", …).
-        rows: the number of data rows.
+        rows: the number of data rows; for a CSV file of more than COUNTED_BYTES, an
+            estimate from its first block (for progress; the rows are checked as read).
         measured: the joints with a measured torque column (tau_<joint>).
         ignored: known columns that are not inputs (a simulate run's qref_<joint> and
             energies).
+        exact: whether `rows` is exact.
+        plain: a small CSV file of plain numbers, already read (`io.plain_csv`), or None.
     """
 
     path: str
@@ -70,6 +76,8 @@ class Layout:
     rows: int
     measured: tuple[str, ...] = ()
     ignored: tuple[str, ...] = ()
+    exact: bool = True
+    plain: PlainTable | None = field(default=None, repr=False, compare=False)
 
 
 def format_of(path: str) -> str:
@@ -112,7 +120,11 @@ def read_layout(path: str, robot: RobotModel,
     if info.st_size > MAX_BYTES:
         raise InputError(f"{path}: the trajectory has {info.st_size} bytes, more than the "
                          f"{MAX_BYTES} robodyn reads")
-    names, rows = _columns_and_rows(path)
+    plain = read_plain(path) if path.lower().endswith(".csv") else None
+    if plain is not None:
+        names, rows, exact = plain.names, plain.num_rows, True
+    else:
+        names, rows, exact = _columns_and_rows(path, info.st_size)
     if len(names) > MAX_COLUMNS:
         raise InputError(f"{path}: {len(names)} columns; robodyn reads at most {MAX_COLUMNS}")
     joints = {name: i for i, name in enumerate(robot.names)}
@@ -151,14 +163,21 @@ def read_layout(path: str, robot: RobotModel,
                          "per joint")
     derived = tuple(f"{p}_{name}" for p in ("qd", "qdd") for i, name in enumerate(robot.names)
                     if (p, i) not in columns)
+    if exact:
+        _check_rows(path, rows, derived)
+    assert time is not None
+    measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
+    return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
+                  plain)
+
+
+def _check_rows(path: str, rows: int, derived: tuple[str, ...]) -> None:
+    """A trajectory needs data rows, and three to derive q̇ and q̈ from q(t)."""
     if rows == 0:
         raise InputError(f"{path}: the trajectory has a header but no data rows")
     if derived and rows < 3:
         raise InputError(f"{path}: {rows} rows are too few to derive {derived[0]} from q(t)",
                          "give at least 3 rows, or the qd_ and qdd_ columns")
-    assert time is not None
-    measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
-    return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored))
 
 
 def default_unit(defaults: dict[str, str], quantity: str, prismatic: bool) -> str:
@@ -207,8 +226,13 @@ def _factor(unit: str, kind: units.Kind, column: str, path: str) -> float:
     return units.to_si(1.0, unit, kind, f"{path}: column '{one_line(column)}'")
 
 
-def _columns_and_rows(path: str) -> tuple[list[str], int]:
-    """The column names and the number of data rows, reading the file once, streamed."""
+def _columns_and_rows(path: str, size: int) -> tuple[list[str], int, bool]:
+    """The column names, the number of data rows and whether that number is exact.
+
+    A Parquet file says; a CSV file is counted with its first column read as text (a
+    quick pass of pyarrow's own parser), or, beyond COUNTED_BYTES, estimated from the
+    rows of its first block.
+    """
     import pyarrow as pa
 
     try:
@@ -216,24 +240,35 @@ def _columns_and_rows(path: str) -> tuple[list[str], int]:
             import pyarrow.parquet as pq
 
             metadata = pq.ParquetFile(path).metadata
-            return list(metadata.schema.names), metadata.num_rows
-        rows = 0
+            return list(metadata.schema.names), metadata.num_rows, True
         reader = _csv_reader(path, {})
-        for batch in reader:
+        names = list(reader.schema.names)
+        if size > COUNTED_BYTES:
+            first = reader.read_next_batch() if names else None
+            rows = 0 if first is None else first.num_rows
+            return names, max(rows, round(rows * size / BLOCK_BYTES)), False
+        rows = 0
+        counter = _csv_reader(path, {names[0]: pa.string()}, names[:1]) if len(
+            set(names)) == len(names) else reader
+        for batch in counter:
             rows += batch.num_rows
-        return list(reader.schema.names), rows
+        return names, rows, True
+    except StopIteration:
+        return names, 0, True
     except (pa.ArrowInvalid, pa.ArrowTypeError, OSError) as exc:
         raise InputError(f"{path}: cannot read the trajectory: "
                          f"{one_line(str(exc).splitlines()[0])}") from exc
 
 
-def _csv_reader(path: str, types: dict[str, Any]) -> Any:
-    """pyarrow's streaming CSV reader, with the given columns typed."""
+def _csv_reader(path: str, types: dict[str, Any], columns: list[str] | None = None) -> Any:
+    """pyarrow's streaming CSV reader, with the given columns typed (only `columns`, when
+    given, converted)."""
     import pyarrow.csv as pacsv
 
     return pacsv.open_csv(
-        path, read_options=pacsv.ReadOptions(block_size=1 << 22),
-        convert_options=pacsv.ConvertOptions(column_types=types, strings_can_be_null=True))
+        path, read_options=pacsv.ReadOptions(block_size=BLOCK_BYTES),
+        convert_options=pacsv.ConvertOptions(column_types=types, strings_can_be_null=True,
+                                             include_columns=columns or []))
 
 
 def _batches(layout: Layout) -> Iterator[Any]:
@@ -262,7 +297,7 @@ def _bad_cell(layout: Layout, message: str) -> InputError:
     if found is None:
         return InputError(f"{layout.path}: cannot read the trajectory: "
                           f"{one_line(message.splitlines()[0])}")
-    names = _columns_and_rows(layout.path)[0]
+    names = _csv_reader(layout.path, {}).schema.names
     column = names[int(found.group(1))]
     return InputError(f"{layout.path}: column '{one_line(column)}': "
                       f"'{one_line(found.group(2))}' is not a number")
@@ -270,13 +305,16 @@ def _bad_cell(layout: Layout, message: str) -> InputError:
 
 def _numeric(batch: Any, name: str, layout: Layout, first_row: int) -> np.ndarray:
     """One column of a batch as SI float64, naming the first row that is not finite."""
-    import pyarrow as pa
+    if isinstance(batch, PlainTable):
+        values = batch.column(name)
+    else:
+        import pyarrow as pa
 
-    data = batch.column(name)
-    if not (pa.types.is_floating(data.type) or pa.types.is_integer(data.type)):
-        raise InputError(f"{layout.path}: column '{one_line(name)}' holds {data.type}, not "
-                         "numbers")
-    values = np.asarray(data.to_numpy(zero_copy_only=False), dtype=float)
+        data = batch.column(name)
+        if not (pa.types.is_floating(data.type) or pa.types.is_integer(data.type)):
+            raise InputError(f"{layout.path}: column '{one_line(name)}' holds {data.type}, "
+                             "not numbers")
+        values = np.asarray(data.to_numpy(zero_copy_only=False), dtype=float)
     if layout.scale[name] != 1.0:
         values = values * layout.scale[name]
     finite = np.isfinite(values)
@@ -287,12 +325,28 @@ def _numeric(batch: Any, name: str, layout: Layout, first_row: int) -> np.ndarra
     return values
 
 
+def _grouped(batches: Iterator[Any]) -> Iterator[Any]:
+    """The batches as tables of at least CHUNK_ROWS rows (the last may have fewer)."""
+    import pyarrow as pa
+
+    held, rows = [], 0
+    for batch in batches:
+        if batch.num_rows:
+            held.append(batch)
+            rows += batch.num_rows
+        if rows >= CHUNK_ROWS:
+            yield pa.Table.from_batches(held)
+            held, rows = [], 0
+    if held:
+        yield pa.Table.from_batches(held)
+
+
 def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, np.ndarray]]]:
-    """(t, {"q": …, "qd": … or absent, …}) per batch, SI, t checked to increase."""
+    """(t, {"q": …, "qd": … or absent, …}) per chunk of rows, SI, t checked to increase;
+    the number of rows is checked at the end when it was only estimated."""
     first_row, last_t = 0, -np.inf
-    for batch in _batches(layout):
-        if batch.num_rows == 0:
-            continue
+    tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
+    for batch in tables:
         t = _numeric(batch, layout.time, layout, first_row)
         steps = np.diff(np.concatenate([[last_t], t]))
         if (steps <= 0).any():
@@ -309,6 +363,8 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         yield t, arrays
         first_row += batch.num_rows
         last_t = t[-1]
+    if not layout.exact:
+        _check_rows(layout.path, first_row, layout.derived)
 
 
 def read_chunks(layout: Layout, robot: RobotModel,
@@ -344,13 +400,16 @@ def _fixed(layout: Layout, pieces: Iterator[Piece], how: Derivation
     import itertools
 
     head: list[Piece] = []
+    whole = True  # whether the head holds every row
     for piece in pieces:
         head.append(piece)
         if sum(len(t) for t, _ in head) > WINDOW_PROBE:
+            whole = False
             break
     how = how.fixed(concatenate(head)[0]) if head else how
-    if layout.rows < how.samples:
-        raise InputError(f"{layout.path}: {layout.rows} rows are fewer than the "
+    rows = sum(len(t) for t, _ in head) if whole else layout.rows
+    if rows < how.samples:
+        raise InputError(f"{layout.path}: {rows} rows are fewer than the "
                          f"Savitzky–Golay window of {how.samples} samples ({how.window:g} s)",
                          "give a shorter --smooth window, or --smooth off")
     return itertools.chain(head, pieces), how
