@@ -2,9 +2,9 @@
 
 Fresh processes, interleaved, in this one invocation. The ratio is the median of the
 per-round ratios (each round runs every command once, back to back, so a slow spell of
-a shared machine affects both sides of a ratio alike); goal: within 1.15x. robodyn keeps no cache, so a run on a file it has never
-seen (a new copy each time: what CI always does) costs the same as any other; the
-script shows both.
+a shared machine affects both sides of a ratio alike); goal: within 1.15x. robodyn
+keeps no cache, so a run on a file it has never seen (a new copy each time: what CI
+always does) costs the same as any other; the script shows both.
 
     python benchmarks/startup.py [--repeats 21]
 """

@@ -27,6 +27,18 @@ class RobodynError(Exception):
     def __str__(self) -> str:
         return self.message if self.hint is None else f"{self.message} (hint: {self.hint})"
 
+    def __reduce__(self) -> tuple:
+        """Pickled as its attributes (subclasses' arguments differ from `args`): `check
+        --jobs` sends findings' problems from worker processes."""
+        return _restore, (type(self), self.args, self.__dict__)
+
+
+def _restore(kind: type[RobodynError], args: tuple, state: dict) -> RobodynError:
+    error: RobodynError = Exception.__new__(kind)
+    error.args = args
+    error.__dict__.update(state)
+    return error
+
 
 class InputError(RobodynError):
     """Bad input: an unreadable or invalid URDF, a bad value, an unknown frame."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import fnmatch
+import os
 import re
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
@@ -66,14 +67,104 @@ def check_paths(paths: list[str], options: CheckOptions,
     The report keeps each file's `FileResult` (findings and evidence) in `results`.
     """
     report = CheckReport()
-    for path in paths:
-        result = check_file_result(path, options)
+    for path, result in zip(paths, _results(paths, options, progress or _quiet), strict=True):
         report.files.append(path)
         report.findings += result.findings
         report.results.append(result)
-        if progress is not None:
-            progress(1)
     return report
+
+
+def _quiet(done: int) -> None:
+    pass
+
+
+def _results(paths: list[str], options: CheckOptions,
+             progress: Callable[[int], None]) -> list[FileResult]:
+    """Each file's result, in the order of `paths`: checked in `options.jobs` forked
+    processes when there are several files (largest first, so one big robot does not
+    finish last alone), else here. The results are those of checking serially: a
+    worker that fails or dies leaves its files to be checked here, where the error is
+    reported as it would have been.
+    """
+    jobs = min(options.jobs, len(paths))
+    results: list[FileResult | None] = [None] * len(paths)
+    if jobs > 1 and hasattr(os, "fork"):
+        results = _in_workers(paths, options, jobs, progress)
+    for index, result in enumerate(results):
+        if result is None:
+            results[index] = check_file_result(paths[index], options)
+            progress(1)
+    return results  # type: ignore[return-value]
+
+
+_WORK: tuple[list[str], CheckOptions] | None = None  # what forked workers check
+
+
+def _in_workers(paths: list[str], options: CheckOptions, jobs: int,
+                progress: Callable[[int], None]) -> list[FileResult | None]:
+    """Results from forked workers (None where a worker could not give one).
+
+    A worker takes a folder's files together (robot variants share their meshes, which
+    it then reads once), the largest folders first.
+    """
+    import concurrent.futures as futures
+    import multiprocessing
+    import pickle
+
+    global _WORK
+    results: list[FileResult | None] = [None] * len(paths)
+    _WORK = (paths, options)  # inherited by the forked workers, not pickled to them
+    try:
+        context = multiprocessing.get_context("fork")
+        with futures.ProcessPoolExecutor(jobs, mp_context=context) as pool:
+            pending = [pool.submit(_check_in_worker, group) for group in _groups(paths)]
+            for done in futures.as_completed(pending):
+                for index, packed in done.result() if done.exception() is None else ():
+                    try:
+                        results[index] = pickle.loads(packed) if packed else None
+                    except Exception:  # checked here instead
+                        continue
+                    progress(1)
+    except futures.process.BrokenProcessPool:
+        pass  # a worker died: what it left is checked here
+    finally:
+        _WORK = None
+    return results
+
+
+def _groups(paths: list[str]) -> list[list[int]]:
+    """Indices of `paths` by folder, the largest folders (in bytes) first."""
+    folders: dict[str, list[int]] = {}
+    for index, path in enumerate(paths):
+        folders.setdefault(os.path.dirname(os.path.abspath(path)), []).append(index)
+    return sorted(folders.values(), key=lambda group: -sum(_size(paths[i]) for i in group))
+
+
+def _check_in_worker(group: list[int]) -> list[tuple[int, bytes | None]]:
+    """In a worker: each file's result, pickled (None where it cannot be; the parent
+    then checks that file itself)."""
+    from robodyn.dynamics.batch import limit_threads
+
+    assert _WORK is not None
+    paths, options = _WORK
+    limit_threads(1)
+    return [(index, _packed(paths[index], options)) for index in group]
+
+
+def _packed(path: str, options: CheckOptions) -> bytes | None:
+    import pickle
+
+    try:
+        return pickle.dumps(check_file_result(path, options))
+    except Exception:  # the parent repeats it, and reports it as serial would
+        return None
+
+
+def _size(path: str) -> int:
+    try:
+        return os.stat(path).st_size
+    except OSError:
+        return 0
 
 
 def check_file(path: str, options: CheckOptions) -> list[Finding]:

@@ -7,6 +7,19 @@ import numpy as np
 from robodyn.dynamics.terms import friction_torques
 from robodyn.model import RobotModel
 
+_MOST_THREADS: int | None = None  # no cap
+
+
+def limit_threads(count: int) -> None:
+    """Run Pinocchio's parallel algorithms on at most `count` threads in this process.
+
+    They use OpenMP (libgomp), whose thread team does not survive `fork`: a process
+    forked after a parallel region ran hangs in its next region of more than one thread.
+    `check --jobs` workers run on one (the files are the parallelism there).
+    """
+    global _MOST_THREADS
+    _MOST_THREADS = count
+
 
 def inverse_dynamics_batch(
     robot: RobotModel,
@@ -32,7 +45,7 @@ def inverse_dynamics_batch(
     import pinocchio as pin
 
     count = positions.shape[0]
-    threads = max(1, threads)
+    threads = max(1, threads if _MOST_THREADS is None else min(threads, _MOST_THREADS))
     q = np.asfortranarray(robot.configurations(positions))
     v = np.asfortranarray(robot.expand(velocities).T)
     a = np.asfortranarray(robot.expand(accelerations).T)
