@@ -290,7 +290,9 @@ class Robot:
                            on_progress: Callable[[int, int], None] | None = None,
                            topic: str | None = None, time_source: str = "auto",
                            units: str | Mapping[str, str] | None = None,
-                           smooth: str | float | None = "auto", series: int = 0) -> Result:
+                           smooth: str | float | None = "auto", series: int = 0,
+                           contacts: list[str] | None = None,
+                           friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
         """τ(t) of every sample of a run, its per-joint summary, and (when the run has
         measured torques) the model against them.
 
@@ -314,6 +316,14 @@ class Robot:
                 for runs this short): `result.series`, a `dynamics.series.Series`.
                 0 keeps none, unless the run has measured torques: then about 1000
                 points, with "tau_measured" beside "tau".
+            contacts: a floating robot's contacts ("FRAME", "FRAME:point", "FRAME:6d")
+                carrying it through the whole run; each row is balanced as `inverse`
+                balances one state, and the forces go to `output` as f_<frame>_x|y|z.
+                Without contacts a floating robot's base wrench (what the environment
+                must apply to the base, world axes) goes there as base_fx … base_mz. A
+                table gives the base's pose as base_x, base_y, base_z and base_roll,
+                base_pitch, base_yaw or base_qx … base_qw (else it is held at the origin).
+            friction_coefficient: μ the contacts' friction ratios are judged against.
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits
@@ -326,7 +336,8 @@ class Robot:
         return inverse_over_run(self, path, output=output, inputs=inputs,
                                 on_progress=on_progress, topic=topic,
                                 time_source=time_source, units=units, smooth=smooth,
-                                series=series)
+                                series=series, contacts=contacts,
+                                friction_coefficient=friction_coefficient)
 
     def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
                  duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",
@@ -336,7 +347,10 @@ class Robot:
                  force: Value | None = None, moment: Value | None = None,
                  wrench_reference: str = "local-world-aligned", output: str | None = None,
                  inputs: tuple[str, ...] | list[str] = (),
-                 on_progress: Callable[[int, int], None] | None = None) -> Result:
+                 on_progress: Callable[[int, int], None] | None = None,
+                 base_pose: Value | None = None, base_twist: Value | None = None,
+                 contacts: list[str] | None = None,
+                 friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
         """Integrate the equation of motion under a controller, from (q0, q̇0).
 
         Args:
@@ -357,21 +371,30 @@ class Robot:
             output: where the run goes: .csv or .parquet, "-" for CSV on stdout, or None.
             inputs: files `output` must not replace (the URDF and reference are added).
             on_progress: called with (steps done, steps in all) as the run advances.
+            base_pose, base_twist: a floating base's start pose ("x y z roll pitch yaw"
+                or x y z qx qy qz qw) and velocity (world axes [m/s, rad/s], default 0).
+            contacts: frames of a floating robot held where they are at t = 0
+                ("FRAME", "FRAME:point" or "FRAME:6d"); q̈ is then Pinocchio's
+                constrained dynamics, and the contact forces are summarised.
+            friction_coefficient: μ the contacts' friction ratios are judged against.
 
         Returns:
             The summary (final and largest error, settling time to 2 %, peak τ against
-            the limits, energy); `result.run` holds the time series for plots.
+            the limits, energy; a floating base's motion and the contact forces);
+            `result.run` holds the time series for plots.
 
         Raises:
             InputError: bad values; ModelError: a singular model or a diverging run.
         """
-        from robodyn.simulation import run_simulation
+        from robodyn.simulation import Body, run_simulation
 
         applied = self.make_wrench(frame, force, moment, wrench_reference)
         return run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
                               target=target, kp=kp, kd=kd, reference=reference,
                               integrator=integrator, saturate=saturate, wrench=applied,
-                              output=output, inputs=inputs, on_progress=on_progress)
+                              output=output, inputs=inputs, on_progress=on_progress,
+                              body=Body(base_pose, base_twist, contacts,
+                                        friction_coefficient))
 
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, frames (and which

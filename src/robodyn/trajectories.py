@@ -20,7 +20,9 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
                      on_progress: Callable[[int, int], None] | None = None,
                      topic: str | None = None, time_source: str = "auto",
                      units: str | Mapping[str, str] | None = None,
-                     smooth: str | float | None = "auto", series: int = 0) -> Result:
+                     smooth: str | float | None = "auto", series: int = 0,
+                     contacts: list[str] | None = None,
+                     friction_coefficient: float = 0.5) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
     from robodyn.dynamics.trajectory import describe_run, run_trajectory
     from robodyn.io.background import WriteBehind, read_ahead
@@ -43,17 +45,34 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
         from robodyn.dynamics.series import Series
 
         kept = Series(robot.joints, series or 1000, measured=bool(run.measured))
+    from robodyn.floating import contact_list
+
+    body = None
+    if robot.model.floating:
+        from robodyn.dynamics.floating_run import WholeBody
+
+        body = WholeBody(robot.model, contact_list(robot.model, contacts),
+                         friction_coefficient)
+    elif contacts:
+        contact_list(robot.model, contacts)  # refused: a fixed base needs no contacts
     chunks = read_ahead(run.chunks)  # the next chunk is read while this one is computed
     if output is None:
         summary = run_trajectory(robot.model, chunks, friction, None, progress,
-                                 run.measured, kept)
+                                 run.measured, kept, body)
     else:
         protected = [path, robot.model.description.path, *inputs]
-        with TorqueWriter(output, robot.joints, protected, run.measured, run.rows) as writer, \
+        extra = body.columns if body is not None else []
+        with TorqueWriter(output, robot.joints, protected, run.measured, run.rows,
+                          extra) as writer, \
                 WriteBehind(writer.write) as behind:  # …and the last one written
             summary = run_trajectory(robot.model, chunks, friction, behind.put,
-                                     progress, run.measured, kept)
+                                     progress, run.measured, kept, body)
     result = summary.result()
+    if body is not None:
+        if contacts:
+            result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in body.contacts]
+        if not run.base:
+            result.notes.append("no base_ columns: the base is held at the origin, at rest")
     result.series = kept
     result.inputs = robot.inputs()
     result.inputs["trajectory"] = path

@@ -348,3 +348,21 @@ def test_a_large_file_is_counted_roughly_and_checked_as_read(tmp_path, pendulum,
     with pytest.raises(InputError, match="2 rows are too few to derive qd_pivot"):
         pendulum.inverse_trajectory(two, output=str(tmp_path / "none.csv"))
     assert not (tmp_path / "none.csv").exists()
+
+
+def test_gradient_is_numpys_unequal_step_formula_in_every_window():
+    """robodyn's differences are numpy.gradient's (edge_order=2) at unequal steps, bit
+    for bit, and a window of a run with equal steps gets the whole run's values (numpy
+    itself would switch formulas on such a window)."""
+    from robodyn.io.derivatives import gradient
+
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.5, 1.5, 64))
+    y = rng.normal(size=(64, 3))
+    assert np.array_equal(gradient(y, t), np.gradient(y, t, axis=0, edge_order=2))
+    t = np.arange(400) * 1e-3
+    y = np.sin(t)[:, None] * [1.0, 2.0]
+    whole = gradient(y, t)
+    for start in range(0, 390, 13):
+        window = slice(start, start + 9)
+        assert np.array_equal(gradient(y[window], t[window])[1:-1], whole[window][1:-1])

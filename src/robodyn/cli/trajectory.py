@@ -25,13 +25,12 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     --summary; --fail-on-limits exits 1 when a limit is exceeded."""
     from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
     from robodyn.render import calculation_renderer
+    from robodyn.robot import FRICTION_COEFFICIENT
 
     clashing = [f"--{name.replace('_', '-')}" for name in (
         "q", "qd", "qdd", "force", "moment", "frame", "state", "base_pose", "base_twist",
         "base_acc", "srdf") if options.get(name)]
     clashing += [f"--{n}" for n in ("terms", "matrices") if options[n]]
-    clashing += ["--contact"] if options.get("contacts") else []
-    clashing += ["--base floating"] if options.get("base") == "floating" else []
     if clashing:
         raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
     output = options["output"]
@@ -43,7 +42,9 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
             options["trajectory"], output=output, inputs=inputs_of(options),
             on_progress=bar, topic=options["topic"],
             time_source=options["time_source"] or "auto",
-            units=options["trajectory_units"], smooth=options["smooth"] or "auto")
+            units=options["trajectory_units"], smooth=options["smooth"] or "auto",
+            contacts=list(options.get("contacts") or ()),
+            friction_coefficient=options.get("friction_coefficient") or FRICTION_COEFFICIENT)
     target = options["summary"]
     fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
     for message in summary.warnings:

@@ -46,12 +46,18 @@ class BaseState:
 
 def rotation(pose: np.ndarray) -> np.ndarray:
     """The rotation of a pose's quaternion (x y z w)."""
-    x, y, z, w = pose[3:7] / np.linalg.norm(pose[3:7])
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return rotations(np.asarray(pose[3:7])[None, :])[0]
+
+
+def rotations(quaternions: np.ndarray) -> np.ndarray:
+    """The rotations (N, 3, 3) of quaternions (N, 4), x y z w, normalised first."""
+    quaternions = np.asarray(quaternions, dtype=float)
+    x, y, z, w = (quaternions / np.linalg.norm(quaternions, axis=1)[:, None]).T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+    ], 1)
 
 
 def pose_from(values: np.ndarray, what: str = "--base-pose") -> np.ndarray:
@@ -63,12 +69,7 @@ def pose_from(values: np.ndarray, what: str = "--base-pose") -> np.ndarray:
     """
     values = np.asarray(values, dtype=float)
     if values.size == 6:
-        roll, pitch, yaw = values[3:]
-        cr, sr, cp, sp = np.cos(roll / 2), np.sin(roll / 2), np.cos(pitch / 2), np.sin(pitch / 2)
-        cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
-        quaternion = np.array([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                               cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy])
-        return np.concatenate([values[:3], quaternion])
+        return np.concatenate([values[:3], quaternions_from_rpy(values[None, 3:])[0]])
     if values.size == 7:
         norm = float(np.linalg.norm(values[3:]))
         if not 0.9 < norm < 1.1:
@@ -77,6 +78,29 @@ def pose_from(values: np.ndarray, what: str = "--base-pose") -> np.ndarray:
         return np.concatenate([values[:3], values[3:] / norm])
     raise InputError(f"{what}: expected 6 values (x y z roll pitch yaw) or 7 (x y z qx qy qz qw)"
                      f", got {values.size}")
+
+
+def quaternions_from_rpy(rpy: np.ndarray) -> np.ndarray:
+    """Unit quaternions (N, 4), x y z w, of roll-pitch-yaw angles (N, 3) [rad],
+    R = Rz(yaw) Ry(pitch) Rx(roll) (as `pose_from`)."""
+    half = np.asarray(rpy, dtype=float) / 2
+    cr, cp, cy = np.cos(half).T
+    sr, sp, sy = np.sin(half).T
+    return np.column_stack([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+                            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy])
+
+
+def world_rates(quaternion: np.ndarray, rate: np.ndarray, second: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """World-axes ω and ω̇ (N, 3) of unit quaternions (N, 4), x y z w, and their first and
+    second time derivatives: ω = 2 vec(q̇ ⊗ q̄) and ω̇ = 2 vec(q̈ ⊗ q̄) (the term
+    q̇ ⊗ conj(q̇) = |q̇|² is real)."""
+
+    def vector(p: np.ndarray) -> np.ndarray:  # vec(p ⊗ q̄)
+        return (quaternion[:, 3:] * p[:, :3] - p[:, 3:] * quaternion[:, :3]
+                - np.cross(p[:, :3], quaternion[:, :3]))
+
+    return 2 * vector(rate), 2 * vector(second)
 
 
 def local_velocity(state: BaseState) -> np.ndarray:

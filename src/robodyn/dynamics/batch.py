@@ -42,19 +42,26 @@ def inverse_dynamics_batch(
     Returns:
         τ of shape (N, n_joints) [N·m] or [N].
     """
+    q = robot.configurations(positions)
+    v = robot.expand(velocities).T
+    a = robot.expand(accelerations).T
+    result = robot.reduce(generalized_forces(robot, q, v, a, threads, pool))
+    if friction:
+        result = result + friction_torques(robot, velocities)
+    return result
+
+
+def generalized_forces(robot: RobotModel, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                       threads: int = 2, pool: object | None = None) -> np.ndarray:
+    """RNEA of many whole-model states: q (nq, N), v and a (nv, N) → (N, nv)."""
     import pinocchio as pin
 
-    count = positions.shape[0]
+    count = q.shape[1]
     threads = max(1, threads if _MOST_THREADS is None else min(threads, _MOST_THREADS))
-    q = np.asfortranarray(robot.configurations(positions))
-    v = np.asfortranarray(robot.expand(velocities).T)
-    a = np.asfortranarray(robot.expand(accelerations).T)
     if pool is None:
         pool = pin.ModelPool(robot.model, threads)
     # The form that fills a given output array corrupts the heap when nv = 1 (pin 4.1:
     # "free(): invalid pointer"); the returning form squeezes a dimension of size 1.
-    tau = np.asarray(pin.rneaInParallel(threads, pool, q, v, a))
-    result = robot.reduce(tau.reshape(robot.model.nv, count).T)
-    if friction:
-        result = result + friction_torques(robot, velocities)
-    return result
+    tau = np.asarray(pin.rneaInParallel(threads, pool, np.asfortranarray(q),
+                                        np.asfortranarray(v), np.asfortranarray(a)))
+    return tau.reshape(robot.model.nv, count).T

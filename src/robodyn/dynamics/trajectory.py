@@ -22,6 +22,7 @@ from robodyn.results import Result, column
 
 if TYPE_CHECKING:
     from robodyn.dynamics.comparison import Comparison
+    from robodyn.dynamics.floating_run import WholeBody
     from robodyn.dynamics.series import Series
 
 
@@ -47,6 +48,7 @@ class Summary:
         self.upper = np.array([np.inf if j.upper is None else j.upper for j in robot.joints])
         self.outside = np.zeros(n, dtype=int)
         self.comparison: Comparison | None = None
+        self.body: WholeBody | None = None
 
     def add(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> None:
         """Fold in rows: times [s], positions, velocities and torques (N, n)."""
@@ -108,6 +110,8 @@ class Summary:
                     f"{self.upper[i]:g}] {unit} in {self.outside[i]} of {self.count} samples; "
                     "computed anyway")
         result.info["limits_exceeded"] = exceeded
+        if self.body is not None:
+            self.body.describe(result.info, result.warnings)
         if self.comparison is not None:
             result.groups = self.comparison.groups()
             result.notes += self.comparison.fit_notes()
@@ -122,7 +126,8 @@ def threads() -> int:
 def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
                    write: Callable[..., None] | None = None,
                    progress: Callable[[int], None] | None = None,
-                   measured: Iterable[str] = (), series: Series | None = None) -> Summary:
+                   measured: Iterable[str] = (), series: Series | None = None,
+                   body: WholeBody | None = None) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
@@ -134,6 +139,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         measured: the joints whose measured torques (`Chunk.tau`) are compared with τ.
         series: a `Series` that also keeps τ(t), q̇(t), power (and τ_meas) for plots, or
             None.
+        body: for a floating robot, its `WholeBody` (the base's motion from the chunks'
+            poses; the base wrench or contact forces, passed to `write` last).
     """
     import pinocchio as pin
 
@@ -145,14 +152,19 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         from robodyn.dynamics.comparison import Comparison
 
         summary.comparison = Comparison(robot, mask)
+    summary.body = body
     for chunk in chunks:
-        rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd, friction=False,
-                                       threads=count, pool=pool)
+        extra = None
+        if body is not None:
+            rigid, extra = body.add(chunk, count, pool)
+        else:
+            rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd,
+                                           friction=False, threads=count, pool=pool)
         tau = rigid + friction_torques(robot, chunk.qd) if friction else rigid
-        if not np.isfinite(tau).all():
+        if not np.isfinite(tau).all() or (extra is not None and not np.isfinite(extra).all()):
             raise_nonfinite(robot)
         if write is not None:
-            write(chunk.t, tau, chunk.tau)
+            write(chunk.t, tau, chunk.tau, extra)
         summary.add(chunk.t, chunk.q, chunk.qd, tau)
         if summary.comparison is not None:
             summary.comparison.add(chunk.t, chunk.qd, tau, rigid, chunk.tau)

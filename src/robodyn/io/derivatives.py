@@ -104,8 +104,8 @@ def derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray 
     qd = nan if qd is None else qd
     qdd = nan if qdd is None else qdd
     if how.method == "gradient":
-        speed = _filled(qd, lambda: np.gradient(q, t, axis=0, edge_order=2))
-        return speed, _filled(qdd, lambda: np.gradient(speed, t, axis=0, edge_order=2))
+        speed = _filled(qd, lambda: gradient(q, t))
+        return speed, _filled(qdd, lambda: gradient(speed, t))
     speed, acceleration = qd.copy(), qdd.copy()
     need_qd = np.isnan(qd).any(axis=0)
     need_qdd = np.isnan(qdd).any(axis=0)
@@ -121,6 +121,27 @@ def derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray 
         acceleration[:, from_qd] = np.where(np.isnan(qdd[:, from_qd]), first,
                                             qdd[:, from_qd])
     return speed, acceleration
+
+
+def gradient(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """dy/dt (N, n) by second-order differences at any spacing, at the ends too: what
+    `numpy.gradient(y, t, axis=0, edge_order=2)` computes, always with the formulas of
+    unequal steps. numpy switches to its equal-step formulas when every step of t is
+    bitwise equal, so a window of a run would get other last digits than the whole run.
+    """
+    y = np.asarray(y, dtype=float)
+    h = np.diff(np.asarray(t, dtype=float))[:, None]
+    out = np.empty_like(y)
+    h1, h2 = h[:-1], h[1:]
+    out[1:-1] = (-h2 / (h1 * (h1 + h2)) * y[:-2] + (h2 - h1) / (h1 * h2) * y[1:-1]
+                 + h1 / (h2 * (h1 + h2)) * y[2:])
+    a, b = h[0], h[1]
+    out[0] = (-(2 * a + b) / (a * (a + b)) * y[0] + (a + b) / (a * b) * y[1]
+              - a / (b * (a + b)) * y[2])
+    a, b = h[-2], h[-1]
+    out[-1] = (b / (a * (a + b)) * y[-3] - (a + b) / (a * b) * y[-2]
+               + (2 * b + a) / (b * (a + b)) * y[-1])
+    return out
 
 
 def _filled(given: np.ndarray, compute: Callable[[], np.ndarray]) -> np.ndarray:

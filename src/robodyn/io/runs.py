@@ -65,6 +65,7 @@ class Run:
         notes: what reading it did (merging, time origin).
         chunks: its rows, SI, in order.
         ignored: known columns not used (a simulate run's qref_<joint> and energies).
+        base: whether the rows give a floating base's pose.
     """
 
     path: str
@@ -76,6 +77,7 @@ class Run:
     notes: list[str]
     chunks: Iterator[Chunk]
     ignored: tuple[str, ...] = ()
+    base: bool = False
 
 
 def parse_units(text: str | None) -> dict[str, str]:
@@ -154,7 +156,7 @@ def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
     layout = read_layout(path, robot, options.units)
     how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
     return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks,
-               layout.ignored)
+               layout.ignored, any(key[0] == "base" for key in layout.columns))
 
 
 def _no_time_unit(path: str, options: RunOptions) -> None:

@@ -26,17 +26,20 @@ class TorqueWriter:
         inputs: files the output must not replace.
         measured: the joints with measured torques (their columns follow the model's).
         rows: how many rows the run has (known or estimated), or None.
+        extra: names of further columns (a floating base's wrench or contact forces),
+            written last.
     """
 
     def __init__(self, path: str, names: list[str], inputs: list[str],
-                 measured: list[str] | tuple[str, ...] = (), rows: int | None = None) -> None:
+                 measured: list[str] | tuple[str, ...] = (), rows: int | None = None,
+                 extra: list[str] | tuple[str, ...] = ()) -> None:
         from robodyn.io.files import atomic_path
         from robodyn.io.plain_csv import PLAIN_ROWS, plain_names
 
         self.path = path
         self.measured = [names.index(name) for name in measured]
         self.columns = (["t"] + [f"tau_{n}" for n in names]
-                        + [f"tau_measured_{names[i]}" for i in self.measured])
+                        + [f"tau_measured_{names[i]}" for i in self.measured] + list(extra))
         self._plain = (rows is not None and rows <= PLAIN_ROWS and plain_names(self.columns)
                        and not path.lower().endswith(".parquet"))
         self._stdout = path == "-"
@@ -78,13 +81,17 @@ class TorqueWriter:
             self._writer = pacsv.CSVWriter(temporary, self._schema)
         return self
 
-    def write(self, t: np.ndarray, tau: np.ndarray, measured: np.ndarray | None = None) -> None:
-        """Append rows: times [s], model torques (N, n) [N·m] or [N], and the measured
-        torques (N, n) when the writer has measured columns."""
+    def write(self, t: np.ndarray, tau: np.ndarray, measured: np.ndarray | None = None,
+              extra: np.ndarray | None = None) -> None:
+        """Append rows: times [s], model torques (N, n) [N·m] or [N], the measured
+        torques (N, n) when the writer has measured columns, and the extra columns
+        (N, k) when it has any."""
         columns = [t] + [tau[:, i] for i in range(tau.shape[1])]
         if self.measured:
             assert measured is not None
             columns += [measured[:, i] for i in self.measured]
+        if extra is not None:
+            columns += [extra[:, i] for i in range(extra.shape[1])]
         if self._plain:
             self._writer.write(columns)
             return

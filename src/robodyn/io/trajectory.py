@@ -9,6 +9,12 @@ names a unit (`t [ms]`, `q_elbow [deg]`, `qd_elbow [deg/s]`, `tau_elbow [N*m]`) 
 pyarrow, chunk by chunk, so memory stays bounded at any length; missing derivatives
 are computed on overlapping windows (`io.windows`), so every row gets exactly the value
 a whole-file computation gives.
+
+A floating-base robot's table may give the base's pose per row: `base_x`, `base_y`,
+`base_z` [m] and either `base_roll`, `base_pitch`, `base_yaw` [rad] (R = Rz Ry Rx) or a
+unit quaternion `base_qx`, `base_qy`, `base_qz`, `base_qw` (world axes); the base's twist
+and acceleration are derived from it like q̇ and q̈. Without them the base is held at
+the origin.
 """
 
 from __future__ import annotations
@@ -48,6 +54,15 @@ __all__ = ["Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_
 RUN_QUANTITY_KIND = {"qref": (units.ANGLE, units.LENGTH)}
 #: The energy columns of a simulate run [J], likewise known and not used as inputs.
 ENERGY_COLUMNS = ("kinetic_energy", "potential_energy", "total_energy")
+#: A floating base's pose columns, in the order of `("base", k)` in `Layout.columns`.
+BASE_POSITION = ("base_x", "base_y", "base_z")
+BASE_RPY = ("base_roll", "base_pitch", "base_yaw")
+BASE_QUATERNION = ("base_qx", "base_qy", "base_qz", "base_qw")
+BASE_COLUMNS = (*BASE_POSITION, *BASE_RPY, *BASE_QUATERNION)
+_BASE_KIND = {**dict.fromkeys(BASE_POSITION, units.LENGTH), **dict.fromkeys(BASE_RPY, units.ANGLE),
+              **dict.fromkeys(BASE_QUATERNION, units.NUMBER)}
+#: A simulate run's contact forces f_<frame>_x|y|z [N] (world axes), known and not used.
+_CONTACT_FORCE = re.compile(r"^f_(.+)_[xyz]$")
 
 
 @dataclass(frozen=True)
@@ -56,7 +71,8 @@ class Layout:
 
     Attributes:
         path: the file.
-        columns: per (quantity, joint index), the file's column name.
+        columns: per (quantity, joint index), the file's column name; a floating base's
+            pose columns as ("base", index in BASE_COLUMNS).
         scale: per file column, the factor to SI.
         derived: the derivative columns computed from q(t) ("qd_elbow", …).
         rows: the number of data rows; for a CSV file of more than COUNTED_BYTES, an
@@ -143,6 +159,16 @@ def read_layout(path: str, robot: RobotModel,
             unit = unit or (default_units or {}).get("time", "")
             time, scale[raw] = raw, _factor(unit, units.TIME, raw, path)
             continue
+        if base in _BASE_KIND:
+            if not robot.floating:
+                raise InputError(f"{path}: column '{one_line(raw)}' is a floating base's pose, "
+                                 "and the robot's base is fixed to the world",
+                                 "add --base floating, or leave the base_ columns out")
+            columns[("base", BASE_COLUMNS.index(base))] = raw
+            unit = unit or (default_units or {}).get(
+                {units.LENGTH: "length", units.ANGLE: "angle"}.get(_BASE_KIND[base], ""), "")
+            scale[raw] = _factor(unit, _BASE_KIND[base], raw, path)
+            continue
         quantity, _, joint = base.partition("_")
         if _run_column(base, unit, raw, path, robot):
             ignored.append(raw)
@@ -163,12 +189,33 @@ def read_layout(path: str, robot: RobotModel,
                          "per joint")
     derived = tuple(f"{p}_{name}" for p in ("qd", "qdd") for i, name in enumerate(robot.names)
                     if (p, i) not in columns)
+    if _base_columns(columns, path):
+        derived += ("base twist", "base acceleration")
     if exact:
         _check_rows(path, rows, derived)
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
     return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
                   plain)
+
+
+def _base_columns(columns: dict[tuple[str, int], str], path: str) -> bool:
+    """Whether the base's pose is given; its columns must make whole groups."""
+    given = [name for k, name in enumerate(BASE_COLUMNS) if ("base", k) in columns]
+    groups = (BASE_POSITION, BASE_RPY, BASE_QUATERNION)
+    for group in groups:
+        present = [name for name in group if name in given]
+        if present and len(present) < len(group):
+            missing = [name for name in group if name not in present]
+            raise InputError(f"{path}: base column{'s' * (len(missing) > 1)} "
+                             f"{', '.join(missing)} missing beside {', '.join(present)}",
+                             "give the base's position as base_x, base_y, base_z and its "
+                             "orientation as base_roll, base_pitch, base_yaw or base_qx, "
+                             "base_qy, base_qz, base_qw")
+    if set(BASE_RPY) <= set(given) and set(BASE_QUATERNION) <= set(given):
+        raise InputError(f"{path}: the base's orientation is given twice (roll, pitch, yaw "
+                         "and a quaternion)", "keep one of them")
+    return bool(given)
 
 
 def _check_rows(path: str, rows: int, derived: tuple[str, ...]) -> None:
@@ -196,6 +243,10 @@ def _run_column(base: str, unit: str, raw: str, path: str, robot: RobotModel) ->
     if base in ENERGY_COLUMNS:
         _factor(unit, units.ENERGY, raw, path)
         return True
+    force = _CONTACT_FORCE.match(base)
+    if force is not None and force.group(1) in robot.frame_names():
+        _factor(unit, units.FORCE, raw, path)
+        return True
     if quantity in RUN_QUANTITY_KIND and joint in robot.names:
         prismatic = robot.joints[robot.names.index(joint)].prismatic
         _factor(unit, RUN_QUANTITY_KIND[quantity][int(prismatic)], raw, path)
@@ -216,7 +267,9 @@ def _unknown_column(raw: str, base: str, path: str, robot: RobotModel) -> InputE
         + "expected t, then q_<joint>, qd_<joint>, qdd_<joint> and tau_<joint> (a measured "
         f"torque) for joints {', '.join(robot.names[:12])}"
         + (" …" if len(robot.names) > 12 else "")
-        + " (a simulate run's qref_<joint> and energies are read and ignored)")
+        + " (a simulate run's qref_<joint>, energies and contact forces are read and "
+        "ignored)" + ("; a floating base's pose: base_x, base_y, base_z and base_roll, "
+                      "base_pitch, base_yaw or base_qx … base_qw" if robot.floating else ""))
 
 
 def _factor(unit: str, kind: units.Kind, column: str, path: str) -> float:
@@ -345,6 +398,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
     """(t, {"q": …, "qd": … or absent, …}) per chunk of rows, SI, t checked to increase;
     the number of rows is checked at the end when it was only estimated."""
     first_row, last_t = 0, -np.inf
+    last_quaternion: np.ndarray | None = None
     tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
     for batch in tables:
         t = _numeric(batch, layout.time, layout, first_row)
@@ -360,11 +414,50 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
                 arrays[quantity] = np.column_stack([
                     _numeric(batch, layout.columns[(quantity, i)], layout, first_row)
                     if present[i] else np.full(batch.num_rows, np.nan) for i in range(n)])
+        arrays.setdefault("q", np.empty((batch.num_rows, n)))  # a robot with no joints
+        if any(key[0] == "base" for key in layout.columns):
+            arrays["base"], last_quaternion = _base_poses(batch, layout, first_row,
+                                                          last_quaternion)
         yield t, arrays
         first_row += batch.num_rows
         last_t = t[-1]
     if not layout.exact:
         _check_rows(layout.path, first_row, layout.derived)
+
+
+def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray | None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The base's poses (N, 7): x y z and a unit quaternion x y z w, each quaternion the
+    sign of the one before (q and −q are one rotation; derivatives need the continuous
+    one); and the last quaternion, for the next batch."""
+    from robodyn.dynamics.base import quaternions_from_rpy
+
+    rows = batch.num_rows
+
+    def values(k: int) -> np.ndarray:
+        name = layout.columns.get(("base", k))
+        return np.zeros(rows) if name is None else _numeric(batch, name, layout, first_row)
+
+    position = np.column_stack([values(k) for k in range(3)])
+    if ("base", 6) in layout.columns:
+        quaternion = np.column_stack([values(k) for k in range(6, 10)])
+        norm = np.linalg.norm(quaternion, axis=1)
+        bad = (norm < 0.9) | (norm > 1.1)
+        if bad.any():
+            row = int(np.argmax(bad))
+            raise InputError(f"{layout.path}: data row {first_row + row + 1}: the base "
+                             f"quaternion has length {norm[row]:g}, not 1",
+                             "give base_qx … base_qw of a rotation")
+        quaternion = quaternion / norm[:, None]
+    elif ("base", 3) in layout.columns:
+        quaternion = quaternions_from_rpy(np.column_stack([values(k) for k in range(3, 6)]))
+    else:
+        quaternion = np.tile([0.0, 0.0, 0.0, 1.0], (rows, 1))
+    before = np.concatenate([[quaternion[0] if previous is None else previous],
+                             quaternion[:-1]])
+    flips = np.cumprod(np.where(np.einsum("ij,ij->i", quaternion, before) < 0, -1.0, 1.0))
+    quaternion = quaternion * flips[:, None]
+    return np.column_stack([position, quaternion]), quaternion[-1]
 
 
 def read_chunks(layout: Layout, robot: RobotModel,

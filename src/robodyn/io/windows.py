@@ -28,6 +28,9 @@ class Chunk:
         q, qd, qdd: shape (N, n_joints), per joint.
         tau: measured torques (N, n_joints) [N·m] or [N], NaN for joints without one;
             None when the run has none.
+        base: a floating base's poses (N, 7), x y z [m] and a unit quaternion x y z w
+            (world axes), or None (held at the origin); base_rate, base_rate2: their
+            first and second time derivatives, component by component.
     """
 
     t: np.ndarray
@@ -35,6 +38,9 @@ class Chunk:
     qd: np.ndarray
     qdd: np.ndarray
     tau: np.ndarray | None = None
+    base: np.ndarray | None = None
+    base_rate: np.ndarray | None = None
+    base_rate2: np.ndarray | None = None
 
 
 def context_rows(how: Derivation) -> int:
@@ -86,17 +92,24 @@ def _window(before: Piece | None, core: Piece, after: Piece | None, how: Derivat
             context: int) -> Chunk:
     """The core piece's rows, derivatives computed with the neighbours' context rows."""
     t, arrays = core
-    tau = arrays.get("tau")
+    tau, base = arrays.get("tau"), arrays.get("base")
     need = [k for k in ("qd", "qdd") if k not in arrays or np.isnan(arrays[k]).any()]
-    if not need:
+    if not need and base is None:
         return Chunk(t, arrays["q"], arrays["qd"], arrays["qdd"], tau)
     left = 0 if before is None else min(context, len(before[0]))
     parts = ([] if before is None else [_rows(before, -left, None)]) + [core] + (
         [] if after is None else [_rows(after, 0, context)])
     window_t, window = concatenate(parts)
-    qd, qdd = derive(window_t, window["q"], window.get("qd"), window.get("qdd"), how)
     rows = slice(left, left + len(t))
-    return Chunk(t, arrays["q"], qd[rows], qdd[rows], tau)
+    if need:
+        qd, qdd = derive(window_t, window["q"], window.get("qd"), window.get("qdd"), how)
+        qd, qdd = qd[rows], qdd[rows]
+    else:
+        qd, qdd = arrays["qd"], arrays["qdd"]
+    if base is None:
+        return Chunk(t, arrays["q"], qd, qdd, tau)
+    rate, rate2 = derive(window_t, window["base"], None, None, how)
+    return Chunk(t, arrays["q"], qd, qdd, tau, base, rate[rows], rate2[rows])
 
 
 def _rows(piece: Piece, start: int, stop: int | None) -> Piece:

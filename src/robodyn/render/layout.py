@@ -152,12 +152,24 @@ def _base_line(base: dict[str, Any], weight: float) -> str:
         f, m = base["wrench"][:3], base["wrench"][3:]
         return (f"{where}: the environment must apply force {_fact(f, weight)} N, moment "
                 f"{_fact(m, weight)} N·m")
+    if base.get("peak_force") is not None:  # over a run
+        return (f"{where}: the environment must apply up to {format_number(base['peak_force'])}"
+                f" N (at t = {format_number(base['peak_force_time'])} s; RMS "
+                f"{format_number(base['rms_force'])} N) and "
+                f"{format_number(base['peak_moment'])} N·m (at t = "
+                f"{format_number(base['peak_moment_time'])} s; RMS "
+                f"{format_number(base['rms_moment'])} N·m)")
     a = base.get("acceleration") or [0.0] * 6
     return f"{where}: acceleration {_fact(a[:3])} m/s², angular {_fact(a[3:])} rad/s²"
 
 
 def _contact_line(contact: dict[str, Any], scale: float) -> str:
     """One contact's force (applied by the environment to the robot), with units."""
+    if "peak_normal_force" in contact:  # over a run
+        return (f"contact {contact['frame']} ({contact['kind']}): normal force "
+                f"{format_number(contact['min_normal_force'])} to "
+                f"{format_number(contact['peak_normal_force'])} N, friction ratio up to "
+                f"{format_number(contact['peak_friction_ratio'])}")
     line = (f"contact {contact['frame']} ({contact['kind']}): force "
             f"{_fact(contact['force'], scale)} N (world axes, on the robot)")
     if contact.get("moment") is not None:
