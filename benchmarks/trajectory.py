@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -83,7 +84,10 @@ def write_trajectory(path: Path, rows: int) -> None:
 def one(rows: int, repeats: int, folder: Path) -> None:
     urdf = str(corpus_dir() / "panda_description" / "urdf" / "panda.urdf")
     trajectory = folder / f"trajectory-{rows}.csv"
-    write_trajectory(trajectory, rows)
+    # written by a child: a parent grown to hold the rows would pass its peak memory on
+    # to every process it starts (Linux keeps ru_maxrss across exec)
+    subprocess.run([sys.executable, __file__, "--write", str(trajectory), str(rows)],
+                   check=True)
     out = {name: folder / f"tau-{name}-{rows}.csv" for name in ("bare", "best", "robodyn")}
     runs = interleaved({
         "bare": [sys.executable, "-c", BARE, urdf, str(trajectory), str(out["bare"])],
@@ -109,7 +113,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, nargs="+", default=[1000, 1_000_000])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--write", nargs=2, metavar=("FILE", "ROWS"), help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.write:
+        write_trajectory(Path(args.write[0]), int(args.write[1]))
+        return
     folder = Path(tempfile.mkdtemp(prefix="robodyn-bench-"))
     try:
         for rows in args.rows:

@@ -2,9 +2,11 @@
 
 `report(...)` (also `robodyn.report`) checks one robot with everything a report shows
 collected (`CheckOptions.collect`), optionally runs a trajectory through inverse
-dynamics keeping τ(t), q̇(t) and power for plots, and writes the report as HTML or
-Markdown (`render.report`). `RobotReport` is what the renderers read; `check --format
-html|md` builds one per file from its `FileResult`.
+dynamics keeping τ(t), q̇(t) and power for plots (τ_meas beside τ_model when the run
+has measured torques; q(t) beside its target when it is a simulate run with qref_
+columns), and writes the report as HTML or Markdown (`render.report`). `RobotReport`
+is what the renderers read; `check --format html|md` builds one per file from its
+`FileResult`.
 """
 
 from __future__ import annotations
@@ -33,6 +35,9 @@ class RobotReport:
         versions: robodyn's and Pinocchio's versions.
         armature: rotor inertia per joint from --rotors [kg·m²] or [kg].
         trajectory: the summary of a trajectory run (with its `series`), or None.
+        targets: q(t) and the target qref(t) of a simulate run given as the trajectory,
+            decimated like its `series` (`dynamics.series.Bands` of "q" and "qref"), or
+            None when the run has no qref_ columns.
     """
 
     result: FileResult
@@ -43,6 +48,7 @@ class RobotReport:
     versions: dict[str, str] = field(default_factory=dict)
     armature: dict[str, float] = field(default_factory=dict)
     trajectory: Result | None = None
+    targets: Any = None
 
     @property
     def title(self) -> str:
@@ -166,6 +172,7 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             made.settings.append(("rotors", rotors))
     if trajectory and loaded is not None:
         made.trajectory = loaded.inverse_trajectory(trajectory, series=SERIES_POINTS)
+        made.targets = run_targets(trajectory, loaded.model)
         made.settings += [("trajectory", trajectory),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
     if timestamp:
@@ -197,6 +204,22 @@ def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: boo
                 payload_inertia=inertia, rotors=rotors, friction=friction,
                 xacro_args=options.sources.xacro_args,
                 package_paths=options.sources.package_paths)
+
+
+def run_targets(path: str, robot: Any, points: int = SERIES_POINTS) -> Any:
+    """q(t) [rad] or [m] and its target qref(t) of a run file with qref_ columns (what
+    `robodyn simulate -o` writes), as min/max bands of about `points` buckets; None for
+    a run without them."""
+    from robodyn.dynamics.series import Bands
+    from robodyn.io.run_targets import find_targets, read_targets
+
+    targets = find_targets(path, robot)
+    if targets is None:
+        return None
+    bands = Bands(robot.names, points, ("q", "qref"))
+    for t, q, qref in read_targets(targets):
+        bands.fold(t, [q, qref])
+    return bands
 
 
 def _python_call(robot: str, output: str | None) -> str:

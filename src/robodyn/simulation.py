@@ -3,12 +3,15 @@
 Values are text with units, SI numbers or {joint: value} maps, as everywhere in the API.
 The run starts at t = 0, or at the reference's first time; a reference's first row is
 the default start state. The summary is a `Result` whose `run` holds the time series.
+A floating robot's state includes its base (`dynamics.floating_plant`), its controllers
+are the whole-body ones (`dynamics.whole_body`), and with contacts their forces are
+recorded and summarised (`dynamics.floating_summary`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -24,22 +27,45 @@ from robodyn.dynamics.controllers import (
     critical_damping,
     linearised,
 )
+from robodyn.dynamics.floating_plant import FloatingPlant
 from robodyn.dynamics.forward import forward_dynamics
 from robodyn.dynamics.integrators import INTEGRATORS
 from robodyn.dynamics.references import Reference, Target
 from robodyn.dynamics.simulate import MAX_STEPS, Plant, simulate
 from robodyn.dynamics.wrench import Wrench
 from robodyn.errors import InputError, NameNotFound
+from robodyn.floating import base_state, contact_list
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_scalar
 from robodyn.inputs.vectors import Item, parse_items
 from robodyn.results import Result
 
 if TYPE_CHECKING:
+    from robodyn.dynamics.base import BaseState
+    from robodyn.dynamics.contacts import Contact
     from robodyn.robot import Robot
 
 MAX_DURATION = 3600.0  # [s]
 DT_RANGE = (1e-7, 1.0)  # [s]
+
+
+class Body(NamedTuple):
+    """A floating robot's start and contacts, as the API takes them.
+
+    Attributes:
+        pose: the base's start pose ("x y z roll pitch yaw" or x y z qx qy qz qw).
+        twist: its start velocity, world axes [m/s, rad/s].
+        contacts: frames held where they are at t = 0 ("FRAME[:point|:6d]").
+        friction_coefficient: μ the contacts' friction ratios are judged against.
+    """
+
+    pose: Value | None = None
+    twist: Value | None = None
+    contacts: Sequence[str | Contact] | None = None
+    friction_coefficient: float = 0.5
+
+
+FIXED = Body()  # nothing given: a fixed base, or a floating one at rest at the origin
 
 
 def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
@@ -48,18 +74,21 @@ def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
                    reference: str | Mapping[str, Any] | None, integrator: str,
                    saturate: bool, wrench: Wrench | None, output: str | None,
                    inputs: tuple[str, ...] | list[str],
-                   on_progress: Callable[[int, int], None] | None) -> Result:
+                   on_progress: Callable[[int, int], None] | None,
+                   body: Body = FIXED) -> Result:
     """Simulate, summarise and (with `output`) write the run: see `Robot.simulate`."""
     from robodyn.dynamics.simulation_summary import summarise
     from robodyn.io.files import check_output
     from robodyn.io.run_file import check_run_path, write_run
 
-    if robot.model.floating:
-        raise InputError(f"simulate: robot '{robot.name}' has a floating base; simulate runs "
-                         "fixed-base robots (a floating base and contacts are not simulated "
-                         "yet)", "load it with base=\"fixed\"")
     _choose(controller, CONTROLLERS, "--controller")
     _choose(integrator, INTEGRATORS, "--integrator")
+    base = base_state(robot.model, body.pose, body.twist)
+    contacts = contact_list(robot.model, body.contacts)
+    if base is not None:
+        from robodyn.dynamics.whole_body import require_contacts
+
+        require_contacts(controller, contacts)
     notes: list[str] = []
     path = reference if isinstance(reference, str) else None
     aim_reference = None if reference is None else _reference(robot, reference, notes)
@@ -73,13 +102,21 @@ def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
             check_output(output, protected)
     aim = _aim(robot, controller, target, aim_reference)
     gains = _gains(robot, controller, kp, kd, aim, start, notes)
-    law = _controller(robot, controller, q_start, aim, gains, wrench)
-    plant = Plant(robot.model, robot.loads.friction, wrench)
     forward_dynamics(robot.model, q_start, qd_start, np.zeros(len(q_start)),
                      friction=False)  # a singular mass matrix fails here, naming joints
-    run = simulate(plant, law, q_start, qd_start, dt=dt_value, steps=steps,
-                   integrator=integrator, start=start, saturate=saturate,
-                   on_progress=on_progress)
+    if base is None:
+        plant: Plant | FloatingPlant = Plant(robot.model, robot.loads.friction, wrench)
+        law = _controller(robot, controller, q_start, aim, gains, wrench)
+        state = q_start, qd_start
+    else:
+        plant = FloatingPlant(robot.model, robot.loads.friction, wrench, contacts)
+        law = _whole_body(plant, robot, controller, q_start, aim, gains, wrench)
+        state = FloatingPlant.start(base.pose, base.twist, q_start, qd_start)
+        if _dissipates(robot):
+            notes.append("Coulomb friction of a floating robot uses sign(q̇), joints slower "
+                         "than 1e-9 rad/s at rest (no stiction model)")
+    run = simulate(plant, law, *state, dt=dt_value, steps=steps, integrator=integrator,
+                   start=start, saturate=saturate, on_progress=on_progress)
     linear = None
     if gains is not None and aim is not None:
         linear = linearised(robot.model, controller, aim.at(start)[0], gains,
@@ -90,6 +127,11 @@ def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
     result.inputs = robot.inputs({"q": q_start, "qd": qd_start}, wrench)
     result.inputs["simulation"] = _settings(controller, integrator, dt_value, steps, saturate,
                                             path, aim, gains, robot.model.prismatic)
+    if base is not None:
+        from robodyn.dynamics.floating_summary import describe_run
+
+        _body_inputs(robot, result, base, contacts, body.friction_coefficient)
+        describe_run(robot.model, run, result, body.friction_coefficient)
     result.notes = notes + result.notes
     result.run = run
     if output is not None:
@@ -280,6 +322,34 @@ def _controller(robot: Robot, name: str, q_start: np.ndarray, aim: Target | Refe
     if name == "pd-gravity":
         return PDGravity(model, aim, gains, wrench)
     return ComputedTorque(model, aim, gains, wrench, robot.loads.friction)
+
+
+def _whole_body(plant: FloatingPlant, robot: Robot, name: str, q_start: np.ndarray,
+                aim: Target | Reference | None, gains: Gains | None,
+                wrench: Wrench | None) -> Controller:
+    """The controller of a floating robot (`dynamics.whole_body`)."""
+    from robodyn.dynamics import whole_body
+
+    if name == "none":
+        return NoTorque(len(robot.joints))
+    if name == "gravity":
+        return whole_body.WholeBodyGravity(plant, q_start, wrench)
+    assert aim is not None and gains is not None
+    if name == "pd-gravity":
+        return whole_body.WholeBodyPD(plant, aim, gains, wrench)
+    return whole_body.WholeBodyComputedTorque(plant, aim, gains, wrench, robot.loads.friction)
+
+
+def _body_inputs(robot: Robot, result: Result, base: BaseState, contacts: list[Contact],
+                 friction_coefficient: float) -> None:
+    """The floating base's start and the contacts into the result's inputs."""
+    result.inputs["base"] = {"type": "floating", "frame": robot.model.base_frame,
+                             "pose": [float(v) for v in base.pose],
+                             "twist": [float(v) for v in base.twist],
+                             "acceleration": [0.0] * 6}
+    if contacts:
+        result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in contacts]
+        result.inputs["simulation"]["friction_coefficient"] = friction_coefficient
 
 
 def _dissipates(robot: Robot) -> bool:

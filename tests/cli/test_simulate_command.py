@@ -56,7 +56,7 @@ def test_inverse_of_the_run_gives_back_its_tau():
     result = CliRunner().invoke(cli, ["inverse", "two_link_arm", "--trajectory", "run.parquet",
                                       "-o", "tau.csv"], catch_exceptions=False)
     assert result.exit_code == 0, result.stderr
-    assert "not used: qref_shoulder" in result.stdout
+    assert "not inputs of τ: qref_shoulder" in result.stdout
     assert "measured τ against the model" in result.stdout
     recorded, computed = read("run.parquet"), read("tau.csv")
     for joint in ("shoulder", "elbow"):

@@ -361,8 +361,8 @@ def test_gains_take_one_value_per_joint_or_units():
     assert per_joint.inputs["simulation"]["kp"] == [100.0, 50.0]
 
 
-def test_a_floating_base_is_refused_by_name():
-    """A robot loaded with a floating base is an input error, not a wrong run."""
-    robot = load("quadruped", base="floating")
-    with pytest.raises(InputError, match="has a floating base; simulate runs fixed-base"):
-        robot.simulate(q0=np.zeros(len(robot.joints)), duration=0.1)
+def test_base_values_need_a_floating_base():
+    """A base pose or twist for a fixed-base robot is an input error, not ignored."""
+    robot = load("quadruped")
+    with pytest.raises(InputError, match="--base-pose needs a floating base"):
+        robot.simulate(q0=np.zeros(len(robot.joints)), duration=0.1, base_pose="0 0 1 0 0 0")

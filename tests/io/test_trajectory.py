@@ -280,7 +280,8 @@ def test_a_simulate_runs_extra_columns_are_read_and_ignored(tmp_path, pendulum):
     _t, q, _qd, qdd = states(path, pendulum)
     assert q[:, 0].tolist() == [0.1, 0.2] and qdd[:, 0].tolist() == [1.0, 1.0]
     summary = pendulum.inverse_trajectory(path)
-    assert any("not used: qref_pivot [deg], kinetic_energy" in note for note in summary.notes)
+    assert any("not inputs of τ: qref_pivot [deg], kinetic_energy" in note
+               for note in summary.notes)
     assert summary.info["measured"] == ["pivot"]
 
 

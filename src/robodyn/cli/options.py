@@ -171,7 +171,7 @@ def command_options(function: Callable) -> Callable:
 
 
 def body_options(twist: bool = False, acceleration: bool = False,
-                 contacts: bool = True) -> Callable:
+                 contacts: bool = True, stance: bool = True) -> Callable:
     """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance."""
     def decorate(function: Callable) -> Callable:
         options = [
@@ -200,7 +200,7 @@ def body_options(twist: bool = False, acceleration: bool = False,
                              default=0.5, show_default=True,
                              help="μ the contacts' friction ratios are judged against."),
             ]
-        options += [
+        options += [] if not stance else [
             click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
                          help="An SRDF whose --stance gives the joint positions and base "
                               "pose (--q and --base-pose override it)."),

@@ -20,8 +20,10 @@ from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options
               help="The report: .html (one self-contained page) or .md (plots as SVG files "
                    "in FILE-plots/ beside it).")
 @click.option("--trajectory", type=click.Path(dir_okay=False), metavar="FILE",
-              help="Also plot τ(t), q̇(t) and power of this trajectory (CSV or Parquet) "
-                   "against the limits.")
+              help="Also plot τ(t), q̇(t) and power of this trajectory (CSV, Parquet or "
+                   "a bag) against the limits; with measured torques (tau_<joint>, "
+                   "JointState effort), τ_meas against the model; for a simulate run, "
+                   "q(t) against its target (qref_<joint>).")
 @load_options
 @check_settings_options
 @click.option("--fail-on", type=click.Choice(FAIL_ON),
@@ -34,7 +36,8 @@ def report(options: dict[str, Any]) -> None:
     """Write a report of one robot a design review can read: the verdict, the findings,
     the model's links and joints, every diagnostic with its measured numbers, and plots
     (energy drift, holding torques against the effort limits, payload capacity, the
-    spectrum of M; with --trajectory, τ(t), q̇(t) and power).
+    spectrum of M; with --trajectory, τ(t), q̇(t) and power, τ_meas against the model
+    for a recorded run, and q(t) against the target for a simulate run).
 
     The same inputs always give the same bytes (seeded samples, no timestamp unless
     asked), so reports can be committed and diffed. A robot with several end effectors

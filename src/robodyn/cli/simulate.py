@@ -8,10 +8,11 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.calculate import inputs_of, load_robot
+from robodyn.cli.calculate import body_arguments, inputs_of, load_robot
 from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
+    body_options,
     command_options,
     load_options,
     robot_argument,
@@ -58,6 +59,7 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
               help="Clip τ to the URDF effort limits; each clipped row is counted.")
 @load_options
 @wrench_options(frame_required=False, reference="--wrench-reference")
+@body_options(twist=True, stance=False)
 @click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
               metavar="RUN", help="Write the run (t, q_, qd_, qdd_, tau_, energies) to RUN: "
                                   ".csv or .parquet; - is CSV on stdout.")
@@ -77,11 +79,21 @@ def simulate(options: dict[str, Any]) -> None:
     settling time to 2 % of the initial error, peak τ against the effort limits and the
     energy; the run goes to --output, readable by `inverse --trajectory`.
 
+    With --base floating the base is free (start at --base-pose, --base-twist); each
+    --contact frame is held where it is at t = 0 (q̈ from Pinocchio's constrained
+    dynamics). gravity then holds the standing torques of `gravity --base floating
+    --contact …`; the summary adds the base's motion and, per contact, the peak and
+    least normal force, whether it pulled and the peak friction ratio against μ; the run
+    adds base_x … base_qw and f_<frame>_x/_y/_z.
+
     \b
     Examples:
       robodyn simulate pendulum --q0 "90 deg" --duration 2s --dt 1ms -o fall.csv
       robodyn simulate two_link_arm --q0 "0 0" --controller pd-gravity \\
           --target "45 deg, -30 deg" --kp 200 --duration 3s
+      robodyn simulate quadruped --base floating --base-pose "0 0 0.35 0 0 0" \\
+          --q0 "0.6 -1.2 0.6 -1.2 0.6 -1.2 0.6 -1.2" --controller gravity --duration 0.2s \\
+          --contact FL_foot --contact FR_foot --contact HL_foot --contact HR_foot
     """
     robot = load_robot(options)
     files = inputs_of(options) + ([options["reference"]] if options["reference"] else [])
@@ -93,7 +105,8 @@ def simulate(options: dict[str, Any]) -> None:
             controller=options["controller"], target=options["target"], kp=options["kp"],
             kd=options["kd"], reference=options["reference"],
             integrator=options["integrator"], saturate=options["saturate"], **wrench,
-            output=options["output"], inputs=files, on_progress=bar)
+            output=options["output"], inputs=files, on_progress=bar,
+            **body_arguments(options, "base_twist", "contacts", "friction_coefficient"))
     _report(summary, options, files)
 
 

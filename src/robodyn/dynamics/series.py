@@ -6,7 +6,8 @@ joint's τ, q̇ and power τ·q̇ over its rows, so peaks survive decimation. Wh
 no longer than `points` rows each bucket is one row (the series is exact); beyond that,
 neighbouring buckets are merged in pairs whenever their number passes 2 × `points`.
 A run with measured torques also keeps "tau_measured" (NaN for joints without one), so
-τ_meas can be drawn against the model's τ.
+τ_meas can be drawn against the model's τ. `Bands` is the folding itself, for any
+named per-joint quantities (a simulate run's q(t) and its target, for a report).
 """
 
 from __future__ import annotations
@@ -16,21 +17,22 @@ import numpy as np
 QUANTITIES = ("tau", "qd", "power")
 
 
-class Series:
-    """Decimated min/max series of τ [N·m] or [N], q̇ [rad/s] or [m/s] and power [W].
+class Bands:
+    """Decimated min/max series of named per-joint quantities (SI), in bounded memory.
 
     Attributes:
         names: the joints, in the order of the columns.
         points: the number of buckets a plot should need (at most twice as many are kept).
+        quantities: the names of the quantities, in the order `fold` takes them.
         rows: the rows folded in so far.
     """
 
-    def __init__(self, names: list[str], points: int = 1000, measured: bool = False) -> None:
+    def __init__(self, names: list[str], points: int, quantities: tuple[str, ...]) -> None:
         if points < 1:
             raise ValueError("points must be at least 1")
         self.names = list(names)
         self.points = points
-        self.quantities = QUANTITIES + (("tau_measured",) if measured else ())
+        self.quantities = quantities
         self.rows = 0
         self._size = 1  # rows per bucket
         width = len(self.quantities) * len(names)
@@ -40,13 +42,8 @@ class Series:
         self._pending_t = np.empty(0)
         self._pending = np.empty((0, width))
 
-    def add(self, t: np.ndarray, qd: np.ndarray, tau: np.ndarray,
-            measured: np.ndarray | None = None) -> None:
-        """Fold in rows: times (N,) [s], velocities and torques (N, n), and the measured
-        torques (N, n) when the series keeps them."""
-        parts = [tau, qd, tau * qd]
-        if "tau_measured" in self.quantities:
-            parts.append(np.full_like(tau, np.nan) if measured is None else measured)
+    def fold(self, t: np.ndarray, parts: list[np.ndarray]) -> None:
+        """Fold in rows: times (N,) [s] and one (N, n) array per quantity, in order."""
         values = np.concatenate(parts, axis=1)
         self.rows += len(t)
         rows_t = np.concatenate([self._pending_t, t])
@@ -100,9 +97,26 @@ class Series:
         return t.mean(axis=1)
 
     def band(self, quantity: str) -> tuple[np.ndarray, np.ndarray]:
-        """The lowest and highest value per bucket of "tau", "qd", "power" (or
-        "tau_measured"), each (B, n)."""
+        """The lowest and highest value per bucket of a quantity ("tau", "qd", "power",
+        "tau_measured" of a `Series`), each (B, n)."""
         n = len(self.names)
         offset = self.quantities.index(quantity) * n
         _, low, high = self._buckets()
         return low[:, offset:offset + n], high[:, offset:offset + n]
+
+
+class Series(Bands):
+    """Decimated min/max series of τ [N·m] or [N], q̇ [rad/s] or [m/s] and power [W]
+    (and the measured τ, when `measured`)."""
+
+    def __init__(self, names: list[str], points: int = 1000, measured: bool = False) -> None:
+        super().__init__(names, points, QUANTITIES + (("tau_measured",) if measured else ()))
+
+    def add(self, t: np.ndarray, qd: np.ndarray, tau: np.ndarray,
+            measured: np.ndarray | None = None) -> None:
+        """Fold in rows: times (N,) [s], velocities and torques (N, n), and the measured
+        torques (N, n) when the series keeps them."""
+        parts = [tau, qd, tau * qd]
+        if "tau_measured" in self.quantities:
+            parts.append(np.full_like(tau, np.nan) if measured is None else measured)
+        self.fold(t, parts)

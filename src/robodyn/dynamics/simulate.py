@@ -12,15 +12,18 @@ state, the q̈ and the τ at that instant, so inverse dynamics of a row gives ba
 With friction, joints at rest stick while their Coulomb friction holds them
 (`dynamics.stiction`), so a run comes to rest instead of chattering.
 
-`Plant` is where a floating base or contacts plug in: its `accelerations`, `integrate`
-and `energies` are all the loop asks of the robot.
+`Plant` is the fixed-base robot; `dynamics.floating_plant.FloatingPlant` the floating one
+(its state starts with the base's pose and twist, `pose_size` and `twist_size` entries,
+and its contacts' forces are recorded per row). Their `motion`, `integrate` and
+`energies` are all the loop asks of the robot.
 """
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,11 +35,16 @@ from robodyn.dynamics.wrench import Wrench
 from robodyn.errors import ModelError
 from robodyn.model import RobotModel
 
+if TYPE_CHECKING:
+    from robodyn.dynamics.floating_plant import FloatingPlant
+
+#: A floating base's pose in a run file: position [m] and unit quaternion, world frame.
+BASE_COLUMNS = ("base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw")
 MAX_STEPS = 1_000_000  # ~100 s of Python per million RK4 steps; ~30 values kept per step
 
 
 class Plant:
-    """The robot the controller acts on.
+    """The robot the controller acts on (a fixed base: the state is the user's joints).
 
     Args:
         robot: the model (gravity, payload, armature as loaded).
@@ -50,6 +58,18 @@ class Plant:
         self.robot, self.friction, self.wrench = robot, friction, wrench
         stick = StickSlip(robot, wrench) if friction else None
         self.stiction = stick if stick is not None and stick.sticky.any() else None
+
+    pose_size, twist_size = 0, 0  # no base in the state
+    contacts: list[Any] = []  # noqa: RUF012 (never written to)
+
+    def motion(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """q̈ under τ, and the contact forces (none)."""
+        return self.accelerations(q, qd, tau), np.zeros(0)
+
+    def base_twist(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The base's twist (none: the base is fixed)."""
+        return np.zeros(0)
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q̈ [rad/s²] or [m/s²] under joint torques τ [N·m] or [N]."""
@@ -127,6 +147,10 @@ class Run:
         stuck: (N, n), where Coulomb friction held the joint at rest.
         kinetic, potential: energies (N,) [J].
         limits: the URDF limits.
+        base: a floating base's poses (N, 7), x y z [m] and a unit quaternion qx qy qz
+            qw, or None; base_twist: its velocity (N, 6) [m/s, rad/s], world axes.
+        contacts: the contacts held; forces: what they apply to the robot (N, Σ 3 or 6),
+            world axes [N] (and [N·m] for a 6d contact), or None.
     """
 
     joints: list[str]
@@ -146,6 +170,10 @@ class Run:
     kinetic: np.ndarray
     potential: np.ndarray
     limits: Limits
+    base: np.ndarray | None = None
+    base_twist: np.ndarray | None = None
+    contacts: list[Any] = field(default_factory=list)
+    forces: np.ndarray | None = None
 
     @property
     def energy(self) -> np.ndarray:
@@ -159,7 +187,9 @@ class Run:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The run as trajectory-file columns, in order: t, then per joint q_, qd_, qdd_,
-        tau_ (and qref_, the desired positions, with an aim), then the energies [J]."""
+        tau_ (and qref_, the desired positions, with an aim), a floating base's pose
+        (`BASE_COLUMNS`), per contact f_<frame>_x/_y/_z [N] (and m_<frame>_x/_y/_z [N·m]
+        for a 6d contact), then the energies [J]."""
         from robodyn.io.trajectory import ENERGY_COLUMNS
 
         columns = {"t": self.t}
@@ -169,20 +199,37 @@ class Run:
         for prefix, values in series:
             for i, name in enumerate(self.joints):
                 columns[f"{prefix}_{name}"] = values[:, i]
+        if self.base is not None:
+            columns.update(zip(BASE_COLUMNS, self.base.T, strict=True))
+        columns.update(self.contact_columns())
         columns.update(zip(ENERGY_COLUMNS, (self.kinetic, self.potential, self.energy),
                            strict=True))
         return columns
 
+    def contact_columns(self) -> dict[str, np.ndarray]:
+        """f_<frame>_x/_y/_z (and m_<frame>_x/_y/_z of a 6d contact) per contact."""
+        columns: dict[str, np.ndarray] = {}
+        start = 0
+        for contact in self.contacts:
+            assert self.forces is not None
+            names = [f"f_{contact.frame}_{axis}" for axis in "xyz"]
+            if contact.kind == "6d":
+                names += [f"m_{contact.frame}_{axis}" for axis in "xyz"]
+            for name in names:
+                columns[name] = self.forces[:, start]
+                start += 1
+        return columns
 
-def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarray, *,
-             dt: float, steps: int, integrator: str = "rk4", start: float = 0.0,
-             saturate: bool = False,
+
+def simulate(plant: Plant | FloatingPlant, controller: Controller, q0: np.ndarray,
+             qd0: np.ndarray, *, dt: float, steps: int, integrator: str = "rk4",
+             start: float = 0.0, saturate: bool = False,
              on_progress: Callable[[int, int], None] | None = None) -> Run:
     """Integrate the closed loop from (q0, q̇0) for `steps` steps of `dt`.
 
     Args:
-        plant: the robot; controller: the torque law.
-        q0, qd0: the initial state, SI per joint.
+        plant: the robot; controller: the torque law (of the plant's state).
+        q0, qd0: the initial state, SI per joint (a floating plant's: the base first).
         dt: the step [s]; steps: how many; integrator: "rk4", "semi-implicit", "euler".
         start: the time of the first row [s].
         saturate: clip τ to ±effort limit where the URDF gives one.
@@ -196,8 +243,11 @@ def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarr
     limits = joint_limits(robot)
     bound = np.where(np.isnan(limits.effort), np.inf, limits.effort) if saturate else None
     n = len(robot.joints)
+    P, V = plant.pose_size, plant.twist_size  # the base's entries in q and q̇ (or 0)
     t = start + dt * np.arange(steps + 1)
     q_rows, qd_rows, qdd_rows, tau_rows = (np.empty((steps + 1, n)) for _ in range(4))
+    base_rows, twist_rows = np.empty((steps + 1, P)), np.empty((steps + 1, V))
+    force_rows = np.empty((steps + 1, sum(c.size for c in plant.contacts)))
     clipped = np.zeros((steps + 1, n), dtype=bool)
     energies = np.empty((steps + 1, 2))
     aims = controller.desired(start) is not None
@@ -210,7 +260,7 @@ def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarr
     crossings = _Crossings(n)
 
     def derivative(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        crossings.see(qd)
+        crossings.see(qd[V:])
         return plant.accelerations(q, qd, command(time, q, qd))
 
     q, qd = np.asarray(q0, dtype=float).copy(), np.asarray(qd0, dtype=float).copy()
@@ -219,17 +269,19 @@ def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarr
         try:
             requested = controller.torques(t[k], q, qd)
             tau = requested if bound is None else np.clip(requested, -bound, bound)
-            qdd = plant.accelerations(q, qd, tau)
-            _require_finite(robot, q, qd, qdd, tau)
-            q_rows[k], qd_rows[k], qdd_rows[k], tau_rows[k] = q, qd, qdd, tau
+            qdd, force_rows[k] = plant.motion(q, qd, tau)
+            _require_finite(robot, q, qd, qdd, tau, force_rows[k])
+            q_rows[k], qd_rows[k], qdd_rows[k], tau_rows[k] = q[P:], qd[V:], qdd[V:], tau
+            if P:
+                base_rows[k], twist_rows[k] = q[:P], plant.base_twist(q, qd)
             clipped[k] = tau != requested
             energies[k] = plant.energies(q, qd)
             if desired is not None:
                 desired[k] = controller.desired(t[k])
             if k < steps:
-                crossings.start(qd)
+                crossings.start(qd[V:])
                 q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt, qdd)
-                crossings.see(qd)
+                crossings.see(qd[V:])
                 qd = plant.settle(q, crossings.passed, qd,
                                   functools.partial(command, t[k + 1], q))
         except ModelError as exc:
@@ -241,7 +293,8 @@ def simulate(plant: Plant, controller: Controller, q0: np.ndarray, qd0: np.ndarr
     stuck = plant.sticky() & (qd_rows == 0) & (qdd_rows == 0)
     return Run(robot.names, robot.prismatic, controller.name, integrator, dt, saturate, t,
                q_rows, qd_rows, qdd_rows, tau_rows, desired, clipped, stuck, energies[:, 0],
-               energies[:, 1], limits)
+               energies[:, 1], limits, base_rows if P else None, twist_rows if P else None,
+               list(plant.contacts), force_rows if plant.contacts else None)
 
 
 class _Crossings:

@@ -200,7 +200,7 @@ def describe_run(result: Result, run: Any, friction: bool) -> None:
     said += run.notes
     if run.ignored:
         shown = ", ".join(run.ignored[:8]) + (" …" if len(run.ignored) > 8 else "")
-        said.append(f"columns read as a simulate run's and not used: {shown}")
+        said.append(f"columns of a simulate run, read but not inputs of τ: {shown}")
     if run.measured:
         result.info["measured"] = list(run.measured)
         unmeasured = [name for name in result.joints if name not in run.measured]

@@ -61,8 +61,9 @@ BASE_QUATERNION = ("base_qx", "base_qy", "base_qz", "base_qw")
 BASE_COLUMNS = (*BASE_POSITION, *BASE_RPY, *BASE_QUATERNION)
 _BASE_KIND = {**dict.fromkeys(BASE_POSITION, units.LENGTH), **dict.fromkeys(BASE_RPY, units.ANGLE),
               **dict.fromkeys(BASE_QUATERNION, units.NUMBER)}
-#: A simulate run's contact forces f_<frame>_x|y|z [N] (world axes), known and not used.
-_CONTACT_FORCE = re.compile(r"^f_(.+)_[xyz]$")
+#: A simulate run's contact forces f_<frame>_x|y|z [N] and moments m_<frame>_x|y|z [N·m]
+#: (world axes), known and not used.
+_CONTACT_FORCE = re.compile(r"^([fm])_(.+)_[xyz]$")
 
 
 @dataclass(frozen=True)
@@ -244,8 +245,8 @@ def _run_column(base: str, unit: str, raw: str, path: str, robot: RobotModel) ->
         _factor(unit, units.ENERGY, raw, path)
         return True
     force = _CONTACT_FORCE.match(base)
-    if force is not None and force.group(1) in robot.frame_names():
-        _factor(unit, units.FORCE, raw, path)
+    if force is not None and force.group(2) in robot.frame_names():
+        _factor(unit, units.FORCE if force.group(1) == "f" else units.TORQUE, raw, path)
         return True
     if quantity in RUN_QUANTITY_KIND and joint in robot.names:
         prismatic = robot.joints[robot.names.index(joint)].prismatic

@@ -1,6 +1,7 @@
 """Per-joint plots for reports: one small panel per joint, against its URDF limits.
 
-Holding torque over each joint's range, and a trajectory's τ(t), q̇(t) and power. Drawn
+Holding torque over each joint's range; a trajectory's τ(t), q̇(t) and power, its
+measured τ against the model's, and a simulate run's q(t) against its target. Drawn
 with `render.plots` (the module that imports matplotlib); revolute positions are shown
 in degrees, prismatic ones in millimetres.
 """
@@ -91,6 +92,91 @@ def trajectory_plot(series: Any, quantity: str, limits: np.ndarray,
         return svg_text(fig)
 
 
+def measured_plot(series: Any, prismatic: list[bool]) -> str:
+    """A recorded run's measured τ against the model's τ [N·m] or [N] per joint, over
+    time, each panel's range the data's (the τ(t) plot has them against the limits).
+
+    Args:
+        series: the `dynamics.series.Series` of the run, with "tau_measured" (NaN for
+            joints without a measured torque).
+        prismatic: per joint, whether it is prismatic (for the units).
+    """
+    model = series.band("tau")
+    measured = series.band("tau_measured")
+    shown = [(model, BLUE, MODEL_LABEL, ""), (measured, ORANGE, MEASURED_LABEL, "not measured")]
+    return _over_time(series, shown, np.full(len(prismatic), np.nan),
+                      [_unit_label("tau", p) for p in prismatic], None)
+
+
+def targets_plot(bands: Any, prismatic: list[bool]) -> str:
+    """A simulate run's q(t) against the controller's target qref(t) per joint, in
+    degrees (revolute) or millimetres (prismatic).
+
+    Args:
+        bands: the `dynamics.series.Bands` of "q" and "qref" [rad] or [m] (NaN for
+            joints without a target).
+        prismatic: per joint, whether it is prismatic.
+    """
+    factor = np.where(prismatic, 1000.0, 180.0 / np.pi)
+    q = tuple(values * factor for values in bands.band("q"))
+    qref = tuple(values * factor for values in bands.band("qref"))
+    shown = [(q, BLUE, r"$q(t)$", ""), (qref, ORANGE, r"target $q_\mathrm{ref}(t)$", "no target")]
+    return _over_time(bands, shown, np.full(len(prismatic), np.nan),
+                      ["position [mm]" if p else "position [deg]" for p in prismatic], None)
+
+
+Shown = tuple[tuple[np.ndarray, np.ndarray], str, str, str]
+
+
+def _over_time(bands: Any, shown: list[Shown], limits: np.ndarray, ylabels: list[str],
+               limit_label: str | None) -> str:
+    """Small multiples of quantities over time per joint, against ±limits (None: none).
+
+    Args:
+        bands: what has `names`, `time` [s] and `exact` (a `Series` or `Bands`).
+        shown: per quantity, its (low, high) bands (B, n), colour, legend label, and
+            what a panel's title says when the joint has none of it (all NaN).
+        limits: per joint, the ± limit drawn (NaN for none); ylabels: per joint.
+        limit_label: the limit's legend label; None keeps the y range to the data.
+    """
+    suffix = " (min–max per bucket)" if not bands.exact else ""
+    with figure(*_size(len(bands.names))) as fig:
+        axes = small_multiples(fig, len(bands.names))
+        for j, (ax, name) in enumerate(zip(axes, bands.names, strict=True)):
+            drawn, absent = [], []
+            for (low, high), color, label, missing in shown:
+                if np.isfinite(low[:, j]).any():
+                    band(ax, bands.time, low[:, j], high[:, j], color, label + suffix)
+                    drawn += [low[:, j], high[:, j]]
+                elif missing:
+                    absent.append(missing)
+            if limit_label is None:
+                _data_range(ax, drawn)
+            else:
+                limit_lines(ax, limits[j], limit_label)
+                keep_visible(ax, drawn, limits[j])
+            ax.set_title(plain(name) + "".join(f" ({why})" for why in absent), loc="left")
+            ax.set_xlabel("t [s]")
+            ax.set_ylabel(ylabels[j])
+        _legend(fig, axes)
+        return svg_text(fig)
+
+
+def _data_range(ax: Any, values: list[np.ndarray]) -> None:
+    """Y limits around the data with a margin, never zoomed into rounding noise (a span
+    below 1e-9 of the largest value, or of 1, is widened to ±1)."""
+    data = np.concatenate([v[np.isfinite(v)] for v in values] + [np.empty(0)])
+    low, high = (float(data.min()), float(data.max())) if data.size else (0.0, 0.0)
+    span = high - low
+    if span <= 1e-9 * max(abs(low), abs(high), 1.0):
+        middle = 0.5 * (low + high)
+        ax.set_ylim(middle - 1.0, middle + 1.0)
+        return
+    ax.set_ylim(low - 0.08 * span, high + 0.08 * span)
+
+
+MODEL_LABEL = r"$\tau_\mathrm{model}(t)$"
+MEASURED_LABEL = r"$\tau_\mathrm{meas}(t)$"
 LABELS = {"tau": r"$\tau(t)$", "qd": r"$\dot q(t)$", "power": r"$\tau\,\dot q(t)$"}
 
 

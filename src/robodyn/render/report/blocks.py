@@ -1,6 +1,6 @@
 """The parts a report is made of, before it is HTML or Markdown.
 
-Section builders (`verdict`, `model`, `diagnostics`, `holding`, `trajectory`) turn a
+Section builders (`verdict`, `model`, `diagnostics`, `holding`, `trajectory`, …) turn a
 `RobotReport` into these; `html` and `markdown` write them. Every string here is plain
 text (names straight from the URDF included): the writers escape it for their format.
 """

@@ -8,7 +8,9 @@ from typing import Any
 from robodyn.render.report.blocks import Code, Document, Link, Paragraph, Section, Table, Verdict
 from robodyn.render.report.diagnostics import diagnostics_section
 from robodyn.render.report.holding import holding_section
+from robodyn.render.report.measured import measured_section
 from robodyn.render.report.model import model_section
+from robodyn.render.report.targets import targets_section
 from robodyn.render.report.trajectory import trajectory_section
 from robodyn.render.report.verdict import (
     HEADLINES,
@@ -24,9 +26,10 @@ def build_document(report: Any, plots: bool = True) -> Document:
     """The document of one `RobotReport`; `plots` False leaves the plots out."""
     sections = [findings_section(report), model_section(report),
                 diagnostics_section(report, plots), holding_section(report, plots)]
-    moving = trajectory_section(report, plots)
-    if moving is not None:
-        sections.append(moving)
+    for run in (trajectory_section(report, plots), measured_section(report, plots),
+                targets_section(report, plots)):
+        if run is not None:
+            sections.append(run)
     sections.append(produced_section(report))
     if not plots:
         sections[0].blocks.append(Paragraph(

@@ -30,9 +30,7 @@ def trajectory_section(report: Any, plots: bool) -> Section | None:
 
     effort, velocity = summary["effort_limit"], summary["velocity_limit"]
     prismatic = [kind.si == "N" for kind in summary.columns[0].kinds]
-    how = ("every sample is drawn" if series.exact else
-           f"{series.rows} samples are drawn as the min–max band of {len(series.time)} "
-           "buckets, so peaks survive")
+    how = how_drawn(series)
     for quantity, title, limits in (
             ("tau", "Joint torque τ(t)", effort),
             ("qd", "Joint speed q̇(t)", velocity),
@@ -42,3 +40,10 @@ def trajectory_section(report: Any, plots: bool) -> Section | None:
             trajectory_plot(series, quantity, np.asarray(limits, dtype=float), prismatic),
             f"Dashed: the URDF limit (for power, effort × velocity); {how}."))
     return section
+
+
+def how_drawn(bands: Any) -> str:
+    """How a plot over time shows its run: every sample, or min–max bands of buckets."""
+    return ("every sample is drawn" if bands.exact else
+            f"{bands.rows} samples are drawn as the min–max band of {len(bands.time)} "
+            "buckets, so peaks survive")
