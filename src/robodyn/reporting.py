@@ -171,7 +171,9 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         if rotors:
             made.settings.append(("rotors", rotors))
     if trajectory and loaded is not None:
-        made.trajectory = loaded.inverse_trajectory(trajectory, series=SERIES_POINTS)
+        made.trajectory = loaded.inverse_trajectory(
+            trajectory, series=SERIES_POINTS, contacts=list(options.contacts) or None,
+            friction_coefficient=options.friction_coefficient)
         made.targets = run_targets(trajectory, loaded.model)
         made.settings += [("trajectory", trajectory),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
@@ -202,7 +204,7 @@ def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: boo
                 payload_frame=None if payload is None else payload.frame,
                 payload_com=None if payload is None else list(payload.com),
                 payload_inertia=inertia, rotors=rotors, friction=friction,
-                xacro_args=options.sources.xacro_args,
+                base=options.base, xacro_args=options.sources.xacro_args,
                 package_paths=options.sources.package_paths)
 
 

@@ -176,3 +176,28 @@ def test_a_xacro_robot_is_reported_at_its_source_lines():
     assert "parts.xacro:" in text and "- **xacro arguments**: defect:=com\\_off" not in text
     assert "- **xacro arguments**: defect:=com_off" in text
     assert "--xacro-arg defect:=com_off" in text
+
+
+FEET = ("FL_foot", "FR_foot", "HL_foot", "HR_foot")
+
+
+def test_report_judges_a_legged_robot_standing_and_its_run_on_its_feet(tmp_path):
+    """report --base floating --contact …: the whole body and the stance are judged
+    (D012, D013: the feet carry the weight), and a run's rows are balanced by the feet."""
+    contacts = [arg for foot in FEET for arg in ("--contact", foot)]
+    stance = "FL_knee=-1.2, FR_knee=-1.2, HL_knee=-1.2, HR_knee=-1.2"
+    run_file = tmp_path / "stand.csv"
+    simulated = run("simulate", "quadruped", "--base", "floating", "--base-pose",
+                    "0 0 350 mm 0 0 0", "--q0", stance, *contacts, "--controller", "gravity",
+                    "--duration", "0.05", "--no-friction", "-o", str(run_file))
+    assert simulated.exit_code == 0, simulated.output
+    page = tmp_path / "quadruped.md"
+    result = run("report", "quadruped", "--base", "floating", *contacts, "--trajectory",
+                 str(run_file), "--no-friction", "-o", str(page))
+    assert result.exit_code == 0, result.output
+    text = page.read_text()
+    assert "D012 floating-base" in text and "D013 stance-balance" in text
+    assert "the stance is held" in text
+    assert "**contacts**: FL_foot, FR_foot, HL_foot, HR_foot" in text
+    fixed = run("report", "quadruped", "--contact", "FL_foot", "-o", str(tmp_path / "f.md"))
+    assert fixed.exit_code == 3 and "--base floating" in fixed.output

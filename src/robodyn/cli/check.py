@@ -9,10 +9,16 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.completion import complete_contact, complete_frame, complete_robot
+from robodyn.cli.completion import complete_frame, complete_robot
 from robodyn.cli.options import command_options, source_options
 from robodyn.cli.output import emit, resolve_format
-from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options, command_line
+from robodyn.cli.settings import (
+    FAIL_ON,
+    check_settings,
+    check_settings_options,
+    command_line,
+    stance_options,
+)
 
 CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 REPORT_FORMATS = ("md", "html")
@@ -35,17 +41,7 @@ REPORT_FORMATS = ("md", "html")
 @click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
               help="Frame carrying the payload.")
 @click.option("--payload-com", metavar="\"X Y Z\"", help="Payload centre of mass [m].")
-@click.option("--base", type=click.Choice(["fixed", "floating"]),
-              help="floating: judge the whole body, base included (nothing is welded).")
-@click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
-              shell_complete=complete_contact,
-              help="With --base floating: a frame the robot stands on; the stance's balance "
-                   "is judged (repeatable).")
-@click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
-              help="μ the stance's contacts are judged against (0.5).")
-@click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
-              help="An SRDF whose --stance is the stance judged (default: joints at 0).")
-@click.option("--stance", metavar="NAME", help="A <group_state> of --srdf.")
+@stance_options
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")
 @command_options

@@ -10,7 +10,13 @@ import click
 from robodyn.cli import cli
 from robodyn.cli.options import command_options, load_options, robot_argument
 from robodyn.cli.output import resolve_format
-from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options, command_line
+from robodyn.cli.settings import (
+    FAIL_ON,
+    check_settings,
+    check_settings_options,
+    command_line,
+    stance_options,
+)
 
 
 @cli.command()
@@ -25,6 +31,7 @@ from robodyn.cli.settings import FAIL_ON, check_settings, check_settings_options
                    "JointState effort), τ_meas against the model; for a simulate run, "
                    "q(t) against its target (qref_<joint>).")
 @load_options
+@stance_options
 @check_settings_options
 @click.option("--fail-on", type=click.Choice(FAIL_ON),
               help="Exit 1 when a finding is at or above this (default never).")
@@ -39,6 +46,10 @@ def report(options: dict[str, Any]) -> None:
     spectrum of M; with --trajectory, τ(t), q̇(t) and power, τ_meas against the model
     for a recorded run, and q(t) against the target for a simulate run).
 
+    A legged robot is judged standing with --base floating --contact FOOT… (the whole
+    body; the stance's balance, from --srdf/--stance or joints at 0); with --trajectory,
+    its τ(t) then takes the base's pose columns and the contacts carry every row.
+
     The same inputs always give the same bytes (seeded samples, no timestamp unless
     asked), so reports can be committed and diffed. A robot with several end effectors
     needs --payload-frame with --payload.
@@ -47,6 +58,8 @@ def report(options: dict[str, Any]) -> None:
     Example:
       robodyn report ir6 --payload "5 kg" -o ir6.html
       robodyn report scara -o scara.md
+      robodyn report quadruped --base floating --contact FL_foot --contact FR_foot \
+          --contact HL_foot --contact HR_foot -o quadruped.html
     """
     from robodyn.cli.calculate import inputs_of
     from robodyn.reporting import report as make_report

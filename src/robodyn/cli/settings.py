@@ -18,6 +18,31 @@ import click
 FAIL_ON = ("error", "warning", "never")
 
 
+def stance_options(function: Callable) -> Callable:
+    """--base, --contact, --friction-coefficient, --srdf, --stance: how check and report
+    judge a floating robot (the whole body; the stance's balance)."""
+    from robodyn.cli.completion import complete_contact
+
+    options = [
+        click.option("--base", type=click.Choice(["fixed", "floating"]),
+                     help="floating: judge the whole body, base included (nothing is "
+                          "welded)."),
+        click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
+                     shell_complete=complete_contact,
+                     help="With --base floating: a frame the robot stands on; the stance's "
+                          "balance is judged (repeatable)."),
+        click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
+                     help="μ the stance's contacts are judged against (0.5)."),
+        click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+                     help="An SRDF whose --stance is the stance judged (default: joints "
+                          "at 0)."),
+        click.option("--stance", metavar="NAME", help="A <group_state> of --srdf."),
+    ]
+    for option in reversed(options):
+        function = option(function)
+    return function
+
+
 def check_settings_options(function: Callable) -> Callable:
     """--select … --no-config: what to judge, how to sample and simulate, the config."""
     from robodyn.cli.completion import complete_joint
