@@ -201,3 +201,23 @@ def test_report_judges_a_legged_robot_standing_and_its_run_on_its_feet(tmp_path)
     assert "**contacts**: FL_foot, FR_foot, HL_foot, HR_foot" in text
     fixed = run("report", "quadruped", "--contact", "FL_foot", "-o", str(tmp_path / "f.md"))
     assert fixed.exit_code == 3 and "--base floating" in fixed.output
+
+
+def test_report_reads_a_rosbag2_folder(tmp_path):
+    """report --trajectory takes what inverse --trajectory takes: a rosbag2 folder too,
+    and plots its efforts against the model."""
+    import numpy as np
+
+    from bag_support import write_joint_state_bag
+
+    t = np.arange(0, 1, 0.01)
+    q = 0.5 * np.sin(2 * t)
+    folder = write_joint_state_bag(tmp_path / "run", "sqlite3", t, ["pivot"], q[:, None],
+                                   effort=(3.0 * np.sin(t))[:, None])
+    assert folder.is_dir()
+    page = tmp_path / "p.md"
+    result = run("report", "pendulum", "--trajectory", str(folder), "-o", str(page))
+    assert result.exit_code == 0, result.output
+    text = page.read_text()
+    assert "Recorded run: measured torque against the model" in text
+    assert (tmp_path / "p-plots" / "trajectory-measured.svg").exists()

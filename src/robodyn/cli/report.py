@@ -25,7 +25,7 @@ from robodyn.cli.settings import (
               metavar="FILE.html|FILE.md",
               help="The report: .html (one self-contained page) or .md (plots as SVG files "
                    "in FILE-plots/ beside it).")
-@click.option("--trajectory", type=click.Path(dir_okay=False), metavar="FILE",
+@click.option("--trajectory", type=click.Path(), metavar="RUN",
               help="Also plot τ(t), q̇(t) and power of this trajectory (CSV, Parquet or "
                    "a bag) against the limits; with measured torques (tau_<joint>, "
                    "JointState effort), τ_meas against the model; for a simulate run, "
