@@ -189,8 +189,10 @@ def info_lines(result: Result) -> list[str]:
     gravity = float(np.linalg.norm(result.inputs.get("gravity") or [0.0]))
     weight = float(result.info.get("total_mass") or 0.0) * max(gravity, 1.0)
     for key, value in result.info.items():
-        if key in ("wrench", "limits_exceeded", "derivatives") or value is None:
-            continue  # the wrench is in the inputs; the notes say in words how derived
+        if key in ("wrench", "limits_exceeded", "derivatives", "floating_base",
+                   "contact_forces") or value is None:
+            continue  # the wrench is in the inputs; the notes say in words how derived,
+            # and a simulate run's base and contacts, with units
         if key == "base":
             lines.append(_base_line(value, weight))
         elif key == "contacts":
