@@ -249,3 +249,18 @@ def test_a_quaternion_that_is_not_unit_is_refused_by_row(tmp_path):
                                       "--trajectory", str(run)])
     assert result.exit_code == 3
     assert "data row 3" in result.output and "length 3" in result.output
+
+
+def test_a_base_held_still_gives_the_fixed_base_torques(tmp_path):
+    """A floating run without base columns holds the base at the origin: the joints need
+    the torques of the robot bolted there, and the base wrench is what holds it."""
+    bag = str(Path(__file__).resolve().parents[1] / "data" / "ir6_run.mcap")
+    fixed, floating = tmp_path / "fixed.csv", tmp_path / "floating.csv"
+    load("ir6").inverse_trajectory(bag, output=str(fixed))
+    result = load("ir6", base="floating").inverse_trajectory(bag, output=str(floating))
+    ours = np.genfromtxt(floating, delimiter=",", names=True)
+    theirs = np.genfromtxt(fixed, delimiter=",", names=True)
+    for name in theirs.dtype.names:
+        np.testing.assert_allclose(ours[name], theirs[name], rtol=1e-12, atol=1e-12)
+    assert "base_fz" in ours.dtype.names and (ours["base_fz"] > 0).all()  # it holds it up
+    assert any("held at the origin" in note for note in result.notes)
