@@ -107,6 +107,11 @@ class ModelError(RobodynError):
     """A description that parses but gives no usable dynamic model."""
 
 
+class OptionError(InputError):
+    """A missing or clashing option (or argument of the API): the command line's usage
+    error, exit 2."""
+
+
 class NameNotFound(InputError):
     """A joint, frame or other name that does not exist; suggests the closest ones.
 

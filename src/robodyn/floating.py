@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.errors import InputError
+from robodyn.errors import InputError, OptionError
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_vector
 from robodyn.inputs.vectors import parse_items
@@ -43,7 +43,7 @@ def base_state(robot: RobotModel, pose: Value | None = None, twist: Value | None
         given = [name for name, value in (("--base-pose", pose), ("--base-twist", twist),
                                           ("--base-acc", acceleration)) if value is not None]
         if given:
-            raise InputError(f"{given[0]} needs a floating base", "add --base floating")
+            raise OptionError(f"{given[0]} needs a floating base", "add --base floating")
         return None
     from robodyn.dynamics.base import BaseState, pose_from
 
@@ -86,7 +86,7 @@ def contact_list(robot: RobotModel, contacts: Sequence[str | Contact] | None) ->
     if not contacts:
         return []
     if not robot.floating:
-        raise InputError("--contact needs a floating base: with a fixed base the world "
+        raise OptionError("--contact needs a floating base: with a fixed base the world "
                          "already carries the robot", "add --base floating")
     from robodyn.dynamics.contacts import Contact
 

@@ -33,7 +33,7 @@ from robodyn.dynamics.integrators import INTEGRATORS
 from robodyn.dynamics.references import Reference, Target
 from robodyn.dynamics.simulate import MAX_STEPS, Plant, simulate
 from robodyn.dynamics.wrench import Wrench
-from robodyn.errors import InputError, NameNotFound
+from robodyn.errors import InputError, NameNotFound, OptionError
 from robodyn.floating import base_state, contact_list
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_scalar
@@ -175,7 +175,7 @@ def _start(robot: Robot, q0: Value | None, qd0: Value | None, reference: Referen
     """The initial state: as given, else the reference's first row."""
     if q0 is None:
         if reference is None:
-            raise InputError("--q0 is required", "give the start pose, or --reference FILE")
+            raise OptionError("--q0 is required", "give the start pose, or --reference FILE")
         q_start, qd_start, _ = reference.at(reference.start)
         return q_start.copy(), (qd_start.copy() if qd0 is None
                                 else robot.values(qd0, "qd", "--qd0"))
@@ -190,7 +190,7 @@ def _steps(robot: Robot, duration: Value | None, dt: Value, reference: Reference
         raise InputError(f"--dt: {step:g} s is outside {DT_RANGE[0]:g} … {DT_RANGE[1]:g} s")
     if duration is None:
         if reference is None:
-            raise InputError("--duration is required", "give e.g. --duration 2s")
+            raise OptionError("--duration is required", "give e.g. --duration 2s")
         span = reference.end - reference.start
     else:
         span = as_scalar(duration, units.TIME, "--duration")  # type: ignore[arg-type]
@@ -214,11 +214,11 @@ def _aim(robot: Robot, controller: str, target: Value | None, reference: Referen
     if controller in ("none", "gravity"):
         for given, option in ((target, "--target"), (reference, "--reference")):
             if given is not None:
-                raise InputError(f"{option} does not go with --controller {controller}",
+                raise OptionError(f"{option} does not go with --controller {controller}",
                                  "use pd-gravity or computed-torque")
         return None
     if (target is None) == (reference is None):
-        raise InputError(f"--controller {controller} needs --target or --reference (one)")
+        raise OptionError(f"--controller {controller} needs --target or --reference (one)")
     return reference if reference is not None else Target(robot.values(target, "q", "--target"))
 
 
@@ -228,12 +228,12 @@ def _gains(robot: Robot, controller: str, kp: Value | None, kd: Value | None,
     if controller not in GAIN_KINDS:
         for given, option in ((kp, "--kp"), (kd, "--kd")):
             if given is not None:
-                raise InputError(f"{option} does not go with --controller {controller}",
+                raise OptionError(f"{option} does not go with --controller {controller}",
                                  "gains are for pd-gravity and computed-torque")
         return None
     assert aim is not None
     if kp is None:
-        raise InputError(f"--controller {controller} needs --kp",
+        raise OptionError(f"--controller {controller} needs --kp",
                          "give one gain for all joints or one per joint")
     kinds = GAIN_KINDS[controller]
     kp_values = gain_vector(robot, kp, kinds["kp"], "--kp")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
@@ -68,10 +69,22 @@ def test_an_arm_gets_no_legged_hint():
     assert "looks legged" not in run("gravity", "ir6", "--q", "0 0 0 0 0 0").stderr
 
 
+@pytest.mark.parametrize("args", [
+    ["gravity", "ir6", "--q", "0 0 0 0 0 0", "--base-pose", "0 0 1 0 0 0"],
+    ["gravity", "ir6", "--q", "0 0 0 0 0 0", "--contact", "tool0"],
+    ["simulate", "ir6", "--q0", "0 0 0 0 0 0", "--duration", "0.01", "--contact", "tool0"],
+    ["inverse", "pendulum", "--trajectory",
+     str(Path(__file__).parents[1] / "data" / "swing.csv"), "--contact", "bob"],
+])
+def test_base_options_without_a_floating_base_are_usage_errors(args):
+    """--base-pose or --contact on a fixed base clash with it: exit 2, one line."""
+    result = CliRunner().invoke(cli, args)
+    assert result.exit_code == 2, result.stderr
+    assert "needs a floating base" in result.stderr and "--base floating" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize("args, fragment", [
-    (["gravity", "ir6", "--q", "0 0 0 0 0 0", "--base-pose", "0 0 1 0 0 0"],
-     "--base-pose needs a floating base"),
-    (["gravity", "ir6", "--q", "0 0 0 0 0 0", "--contact", "tool0"], "needs a floating base"),
     (["gravity", str(corpus_urdf(SOLO)), "--base", "floating", "--q", "FL_KFE=0", "--contact",
       "FL_FOT"], "did you mean 'FL_FOOT'"),
     (["gravity", str(corpus_urdf(SOLO)), "--base", "floating", "--q", "FL_KFE=0",

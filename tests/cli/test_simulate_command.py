@@ -149,6 +149,20 @@ def test_a_wrench_at_a_frame_acts_during_the_run():
     (["pendulum", "--duration", "1"], "--q0 is required"),
     (["pendulum", "--q0", "1"], "--duration is required"),
     (["pendulum", "--q0", "1", "--duration", "1", "--kp", "5"], "--kp does not go"),
+    (["pendulum", "--q0", "1", "--duration", "1", "--controller", "pd-gravity"],
+     "needs --target or --reference"),
+])
+def test_missing_or_clashing_options_are_usage_errors(args, fragment, tmp_path):
+    """A required option missing, or one that does not go with the others: exit 2, one
+    Error line, no file written."""
+    result = CliRunner().invoke(cli, ["simulate", *args], catch_exceptions=False)
+    assert result.exit_code == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("Error: ") and fragment in lines[0]
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("args, fragment", [
     (["pendulum", "--q0", "1", "--duration", "1 kg"], "is not a time"),
     (["pendulum", "--q0", "1", "--duration", "1", "-o", "run.json"],
      "a run is written as CSV or Parquet"),
@@ -156,7 +170,7 @@ def test_a_wrench_at_a_frame_acts_during_the_run():
       "0", "--kp", "10 1/s^2"], "is not an angular stiffness"),
 ])
 def test_bad_options_are_one_line_errors(args, fragment, tmp_path):
-    """Missing or ill-dimensioned values: exit 3, one Error line, no file written."""
+    """Ill-dimensioned values: exit 3, one Error line, no file written."""
     result = CliRunner().invoke(cli, ["simulate", *args], catch_exceptions=False)
     assert result.exit_code == 3, result.stderr
     lines = result.stderr.strip().splitlines()

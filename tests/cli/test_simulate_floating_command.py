@@ -71,8 +71,9 @@ def test_computed_torque_of_a_free_floating_base_is_refused():
 
 
 def test_a_contact_on_a_fixed_base_is_refused():
-    """--contact without --base floating: exit 3, the hint names --base floating."""
+    """--contact without --base floating: a usage error (exit 2), the hint names
+    --base floating."""
     result = run("quadruped", "--q0", "0.6 -1.2 0.6 -1.2 0.6 -1.2 0.6 -1.2", *FEET[:2],
-                 "--duration", "0.1", code=3)
+                 "--duration", "0.1", code=2)
     assert "--contact needs a floating base" in result.stderr and "--base floating" \
         in result.stderr

@@ -18,9 +18,10 @@ from typing import Any
 import click
 
 from robodyn import __version__
-from robodyn.errors import RobodynError, one_line
+from robodyn.errors import OptionError, RobodynError, one_line
 
 EXIT_FINDINGS = 1
+EXIT_USAGE = 2
 EXIT_INPUT_ERROR = 3
 EXIT_INTERNAL_ERROR = 4
 EXIT_INTERRUPTED = 130
@@ -54,6 +55,9 @@ class RobodynGroup(click.Group):
     def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
+        except OptionError as exc:  # a missing or clashing option: a usage error
+            click.echo(f"Error: {one_line(str(exc))}", err=True)
+            ctx.exit(EXIT_USAGE)
         except RobodynError as exc:
             click.echo(f"Error: {one_line(str(exc))}", err=True)
             ctx.exit(EXIT_INPUT_ERROR)
@@ -91,7 +95,8 @@ def cli(ctx: click.Context, debug: bool) -> None:
     """Robot dynamics at the terminal: torques, accelerations, holding torques, Jᵀ F,
     and a linter of URDF mass properties.
 
-    ROBOT is a .urdf file or a bundled sample robot: pendulum, two_link_arm, ir6, scara.
+    ROBOT is a .urdf or .urdf.xacro file or a bundled sample robot: pendulum,
+    two_link_arm, ir6, scara, quadruped.
     Values take units ("30 deg", "100 mm", "5 N*m"); plain numbers are SI.
 
     \b

@@ -67,7 +67,10 @@ class Comparison:
         count = max(self.count, 1)
         with np.errstate(divide="ignore", invalid="ignore"):
             spread = self.squares - self.sum**2 / count
-            explained = np.where(spread > 0, 1 - self.error_squares / spread, np.nan)
+            # the spread is a difference of sums: below 1e-10 of them it is their rounding
+            # (a constant τ_meas), and no share of it can be explained
+            explained = np.where(spread > 1e-10 * self.squares,
+                                 1 - self.error_squares / spread, np.nan)
         hide = np.where(self.measured, 1.0, np.nan)
         comparison = ColumnGroup("comparison", "measured τ against the model", [
             column("rms_measured", "RMS τ_meas", np.sqrt(self.squares / count) * hide, torque),

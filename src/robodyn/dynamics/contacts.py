@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from robodyn.errors import InputError, ModelError
+from robodyn.errors import InputError, ModelError, OptionError
 from robodyn.model import RobotModel
 
 KINDS = ("point", "6d")
@@ -119,7 +119,7 @@ def balance(robot: RobotModel, q: np.ndarray, tau_full: np.ndarray,
         contacts: where the environment touches the robot.
     """
     if not robot.floating:
-        raise InputError("--contact needs a floating base: with a fixed base the world "
+        raise OptionError("--contact needs a floating base: with a fixed base the world "
                          "already carries the robot", "add --base floating")
     J = jacobian(robot, q, contacts)
     A, b = J[:, :6].T, tau_full[:6]
@@ -131,8 +131,11 @@ def balance(robot: RobotModel, q: np.ndarray, tau_full: np.ndarray,
     forces = _reports(robot, q, contacts, f)
     held, reason = residual <= BALANCE, ""
     if not held:
-        reason = (f"no contact forces balance the base (a wrench of {residual * scale:.3g} "
-                  "is left over): the robot would tip or fall")
+        left = A @ f - b
+        reason = (f"no contact forces balance the base (a force of "
+                  f"{np.linalg.norm(left[:3]):.3g} N and a moment of "
+                  f"{np.linalg.norm(left[3:]):.3g} N·m are left over, base axes): the robot "
+                  "would tip or fall")
     elif any(c.pulls for c in forces):
         pulling = ", ".join(c.contact.frame for c in forces if c.pulls)
         held = _push_only(A, b, contacts, _up(robot))

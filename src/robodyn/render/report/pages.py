@@ -103,8 +103,29 @@ def check_pages(reports: list[Any], output: str | None, fmt: str, command: str,
         files.update(page_files(report, name, fmt))
     files[target.name] = (render_html([index]) if fmt == "html"
                           else render_markdown(index, None)[0])
+    for name in names:
+        _refuse_foreign(target.parent / name, output)
     write_files(target.parent, files, inputs)
     return None
+
+
+_MARKS = (b"<title>robodyn report: ", b"# robodyn report: ")
+
+
+def _refuse_foreign(path: Path, output: str) -> None:
+    """A page written beside the index never replaces a file robodyn did not write
+    (the index itself, named by -o, is the user's choice)."""
+    try:
+        with open(path, "rb") as existing:
+            head = existing.read(4096)
+    except FileNotFoundError:
+        return
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be written beside {output}: {exc.strerror}") from exc
+    if not any(mark in head for mark in _MARKS):
+        raise InputError(f"{path} exists and is not a robodyn report: the page of that "
+                         f"robot, written beside {output}, would replace it",
+                         "give -o a file in a folder of its own")
 
 
 def _page_names(reports: list[Any], index: str, fmt: str) -> list[str]:
