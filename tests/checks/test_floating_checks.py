@@ -68,3 +68,13 @@ def test_contacts_need_a_floating_base():
     """check --contact without --base floating is an input error."""
     with pytest.raises(InputError, match="needs --base floating"):
         CheckOptions(contacts=("FL_foot",))
+
+
+@pytest.mark.parametrize("path", ["pr2_description/urdf/pr2.urdf",
+                                  "tiago_pro_description/robots/tiago_pro.urdf",
+                                  "talos_data/robots/talos_full_v2.urdf"])
+def test_mimic_robots_are_judged_coupled_with_a_floating_base(path):
+    """The coupled model of a floating robot with mimic joints is built floating too (it
+    was built fixed, and Gᵀ M G failed on the base's six rows): D011 and D012 are given."""
+    rules = {f.rule for f in _findings(path, base="floating")}
+    assert {"D011", "D012"} <= rules

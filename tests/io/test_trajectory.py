@@ -94,15 +94,20 @@ def test_uneven_time_steps_are_differentiated_correctly(tmp_path, pendulum):
 @settings(max_examples=40, deadline=None)
 @given(rows=st.integers(3, 60), chunk=st.integers(1, 9), seed=st.integers(0, 2**16))
 def test_chunked_derivatives_equal_whole_file_gradients(tmp_path_factory, rows, chunk, seed):
-    """However the file is cut into chunks, every row gets numpy.gradient's exact value."""
+    """However the file is cut into chunks, every row gets the whole file's exact value
+    (numpy.gradient's, to rounding)."""
+    from robodyn.io.derivatives import gradient
+
     robot = load("two_link_arm")
     rng = np.random.default_rng(seed)
     t = np.cumsum(rng.uniform(0.001, 0.01, rows))
     q = rng.normal(size=(rows, 2))
     folder = tmp_path_factory.mktemp("chunks")
     path = write_csv(folder / "q.csv", ["t", "q_shoulder", "q_elbow"], np.column_stack([t, q]))
-    qd = np.gradient(q, t, axis=0, edge_order=2)
-    qdd = np.gradient(qd, t, axis=0, edge_order=2)
+    qd = gradient(q, t)
+    qdd = gradient(qd, t)
+    numpy_qd = np.gradient(q, t, axis=0, edge_order=2)
+    np.testing.assert_allclose(qd, numpy_qd, rtol=1e-11, atol=1e-11 * np.abs(numpy_qd).max())
     import pyarrow as pa
     import pyarrow.parquet as pq
 
@@ -352,18 +357,43 @@ def test_a_large_file_is_counted_roughly_and_checked_as_read(tmp_path, pendulum,
 
 
 def test_gradient_is_numpys_unequal_step_formula_in_every_window():
-    """robodyn's differences are numpy.gradient's (edge_order=2) at unequal steps, bit
-    for bit, and a window of a run with equal steps gets the whole run's values (numpy
-    itself would switch formulas on such a window)."""
+    """robodyn's differences are numpy.gradient's (edge_order=2) at unequal steps (to
+    rounding), exactly 0 on a constant column, and a window of a run with equal steps
+    gets the whole run's values bit for bit (numpy itself would switch formulas)."""
     from robodyn.io.derivatives import gradient
 
     rng = np.random.default_rng(3)
     t = np.cumsum(rng.uniform(0.5, 1.5, 64))
     y = rng.normal(size=(64, 3))
-    assert np.array_equal(gradient(y, t), np.gradient(y, t, axis=0, edge_order=2))
+    np.testing.assert_allclose(gradient(y, t), np.gradient(y, t, axis=0, edge_order=2),
+                               rtol=1e-12, atol=1e-12)
+    decimal = np.arange(1, 51) * 0.001  # steps equal only to rounding
+    still = np.full((50, 2), 0.7312)
+    assert np.abs(np.gradient(still, decimal, axis=0, edge_order=2)).max() > 0  # numpy's
+    assert not gradient(still, decimal).any() and not gradient(gradient(still, decimal),
+                                                               decimal).any()
     t = np.arange(400) * 1e-3
     y = np.sin(t)[:, None] * [1.0, 2.0]
     whole = gradient(y, t)
     for start in range(0, 390, 13):
         window = slice(start, start + 9)
         assert np.array_equal(gradient(y[window], t[window])[1:-1], whole[window][1:-1])
+
+
+@pytest.mark.parametrize("smooth", ["off", "20 ms"])
+def test_a_joint_held_still_has_no_friction_chatter(tmp_path, smooth):
+    """q held exactly constant on a robot with Coulomb friction: q̇ is exactly 0 in every
+    row (differences and Savitzky–Golay alike), so τ is the holding torque in every row,
+    not ±c of a rounding-level q̇."""
+    robot = load("quadruped")
+    assert any(j.friction for j in robot.model.joints)
+    names = robot.joints
+    t = np.arange(1, 81) * 0.001  # decimal times: equal steps only to rounding
+    q = np.tile([0.3, -0.9] * 4, (len(t), 1))
+    path = write_csv(tmp_path / "still.csv", ["t", *[f"q_{n}" for n in names]],
+                     np.column_stack([t, q]))
+    out = tmp_path / "tau.csv"
+    robot.inverse_trajectory(path, output=str(out), smooth=smooth)
+    tau = np.genfromtxt(out, delimiter=",", skip_header=1)[:, 1:]
+    holding = robot.gravity(q[0])["tau"]
+    np.testing.assert_allclose(tau, np.tile(holding, (len(t), 1)), rtol=0, atol=1e-12)

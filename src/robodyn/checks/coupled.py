@@ -27,7 +27,8 @@ def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
                                        for j in description.joints):
         return
     try:
-        coupled = build_model(description, gravity=target.options.gravity)
+        coupled = build_model(description, gravity=target.options.gravity,
+                              base=target.options.base)
     except RobodynError as exc:
         yield target.finding("D011", None, f"the mimic joints cannot be coupled ({exc.message}"
                              "); every joint was judged independent", HINTS["D011"])

@@ -124,23 +124,23 @@ def derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray 
 
 
 def gradient(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """dy/dt (N, n) by second-order differences at any spacing, at the ends too: what
-    `numpy.gradient(y, t, axis=0, edge_order=2)` computes, always with the formulas of
-    unequal steps. numpy switches to its equal-step formulas when every step of t is
-    bitwise equal, so a window of a run would get other last digits than the whole run.
+    """dy/dt (N, n) by second-order differences at any spacing, at the ends too: the
+    formulas of `numpy.gradient(y, t, axis=0, edge_order=2)` for unequal steps, written
+    on the differences of y, so a constant column has derivative exactly 0 (numpy's
+    weights sum to ~1e-16, which Coulomb friction's sign(q̇) turns into ±c on a joint
+    held still) and a window of a run gets the whole run's values, bit for bit (numpy
+    switches formulas when every step of a window is bitwise equal).
     """
     y = np.asarray(y, dtype=float)
     h = np.diff(np.asarray(t, dtype=float))[:, None]
+    d = np.diff(y, axis=0)
     out = np.empty_like(y)
     h1, h2 = h[:-1], h[1:]
-    out[1:-1] = (-h2 / (h1 * (h1 + h2)) * y[:-2] + (h2 - h1) / (h1 * h2) * y[1:-1]
-                 + h1 / (h2 * (h1 + h2)) * y[2:])
+    out[1:-1] = (h2 / (h1 * (h1 + h2)) * d[:-1] + h1 / (h2 * (h1 + h2)) * d[1:])
     a, b = h[0], h[1]
-    out[0] = (-(2 * a + b) / (a * (a + b)) * y[0] + (a + b) / (a * b) * y[1]
-              - a / (b * (a + b)) * y[2])
+    out[0] = (2 * a + b) / (a * (a + b)) * d[0] - a / (b * (a + b)) * d[1]
     a, b = h[-2], h[-1]
-    out[-1] = (b / (a * (a + b)) * y[-3] - (a + b) / (a * b) * y[-2]
-               + (2 * b + a) / (b * (a + b)) * y[-1])
+    out[-1] = -b / (a * (a + b)) * d[-2] + (2 * b + a) / (b * (a + b)) * d[-1]
     return out
 
 
@@ -159,7 +159,8 @@ def local_fit(t: np.ndarray, y: np.ndarray, samples: int, order: int
 
     Each sample's window is the `samples` samples centred on it, shifted inwards at the
     ends of the arrays. Windows of uniform steps use Savitzky–Golay weights scaled by
-    their mean step; others a least-squares fit of their own.
+    their mean step; others a least-squares fit of their own. A window whose values are
+    all equal gives derivatives of exactly 0.
 
     Raises:
         ValueError: fewer samples than the window, or a window not larger than order.
@@ -182,7 +183,10 @@ def local_fit(t: np.ndarray, y: np.ndarray, samples: int, order: int
         index = rest[low:low + _BATCH]
         columns = starts[index, None] + np.arange(samples)
         weights = _weights(t[columns] - t[index, None], order)  # (c, 2, w)
-        out[:, index] = np.moveaxis(weights @ y[columns], 1, 0)
+        values = y[columns]  # (c, w, k)
+        fitted = np.moveaxis(weights @ values, 1, 0)
+        fitted[:, np.ptp(values, axis=1) == 0] = 0.0  # a still window: exactly at rest
+        out[:, index] = fitted
     return out[0], out[1]
 
 
@@ -203,6 +207,11 @@ def _filter(t: np.ndarray, y: np.ndarray, centres: np.ndarray, samples: int,
     views = np.lib.stride_tricks.sliding_window_view(y, samples, axis=0)  # (n-w+1, k, w)
     first = (views @ unit[0])[centres - half] / h[:, None]
     second = (views @ unit[1])[centres - half] / (h**2)[:, None]
+    # the weights sum to 0 only to rounding: a still window is set exactly at rest (a
+    # held joint's encoder repeats its value, and sign(q̇) of 1e-12 is Coulomb's ±c)
+    still = (views.max(axis=2) == views.min(axis=2))[centres - half]
+    first[still] = 0.0
+    second[still] = 0.0
     return np.stack([first, second])
 
 
