@@ -33,7 +33,7 @@ from robodyn.dynamics.integrators import INTEGRATORS
 from robodyn.dynamics.references import Reference, Target
 from robodyn.dynamics.simulate import MAX_STEPS, Plant, simulate
 from robodyn.dynamics.wrench import Wrench
-from robodyn.errors import InputError, NameNotFound, OptionError
+from robodyn.errors import InputError, ModelError, NameNotFound, OptionError
 from robodyn.floating import base_state, contact_list
 from robodyn.inputs import units
 from robodyn.inputs.coerce import Value, as_scalar
@@ -89,6 +89,11 @@ def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
         from robodyn.dynamics.whole_body import require_contacts
 
         require_contacts(controller, contacts)
+    if contacts and robot.model.coupled:
+        raise ModelError(f"{robot.model.description.path}: the constrained dynamics of "
+                         "contacts do not yet handle mimic joints, so this robot cannot be "
+                         "simulated on its contacts", "simulate it without --contact (it "
+                         "falls freely), or without the <mimic> tags")
     notes: list[str] = []
     path = reference if isinstance(reference, str) else None
     aim_reference = None if reference is None else _reference(robot, reference, notes)

@@ -77,3 +77,15 @@ def test_a_contact_on_a_fixed_base_is_refused():
                  "--duration", "0.1", code=2)
     assert "--contact needs a floating base" in result.stderr and "--base floating" \
         in result.stderr
+
+
+def test_contacts_on_a_robot_with_mimic_joints_are_refused_up_front():
+    """The constrained dynamics do not couple mimic joints yet: said before the run, as
+    what it is (not as a divergence with a hint about the step)."""
+    from support import corpus_urdf
+
+    result = run(str(corpus_urdf("pr2_description/urdf/pr2.urdf")), "--base", "floating",
+                 "--q0", "r_shoulder_pan_joint=0", "--contact", "fl_caster_l_wheel_link",
+                 "--duration", "0.01", code=3)
+    assert "do not yet handle mimic joints" in result.stderr
+    assert "diverged" not in result.stderr and "--dt" not in result.stderr
