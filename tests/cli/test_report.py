@@ -237,3 +237,18 @@ def test_check_pages_never_replace_a_file_robodyn_did_not_write(tmp_path):
     assert result.exit_code == 3
     assert "scara.html exists and is not a robodyn report" in result.stderr
     assert mine.read_text() == "<html>my notes</html>"
+
+
+def test_a_report_never_prints_nan(tmp_path):
+    """romeo_laas_small's M is singular, so ABA's zero-gravity acceleration is not finite:
+    the report says so instead of printing nan."""
+    import re
+
+    from support import corpus_urdf
+
+    page = tmp_path / "r.md"
+    path = corpus_urdf("romeo_description/urdf/romeo_laas_small.urdf")
+    run("report", str(path), "-o", str(page))
+    text = page.read_text()
+    assert "— (not finite)" in text
+    assert not re.search(r"\bnan\b", text, re.I)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from robodyn.render.report.blocks import Paragraph, Plot, Section, Table
 from robodyn.render.report.verdict import pose
 
@@ -93,8 +95,9 @@ def _table(report: Any, evidence: dict[str, Any]) -> Table:
         cell, row_class = _result(report, rule, beyond, judged)
         if tolerance_key is None and key != "min_eigenvalue_negated":
             cell, row_class = "", ""
-        rows.append([what, rule, f"{value:.3g}" + (f" {unit}" if unit else ""), tolerance,
-                     pose(where.get(key)), cell])
+        shown = (f"{value:.3g}" + (f" {unit}" if unit else "")) if np.isfinite(value) \
+            else "— (not finite)"  # e.g. ABA of a singular M
+        rows.append([what, rule, shown, tolerance, pose(where.get(key)), cell])
         classes.append(row_class)
     gravity = evidence["gravity"]
     cell, row_class = _result(report, "D009", gravity[2] > 0, True)
