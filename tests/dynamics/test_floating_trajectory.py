@@ -264,3 +264,31 @@ def test_a_base_held_still_gives_the_fixed_base_torques(tmp_path):
         np.testing.assert_allclose(ours[name], theirs[name], rtol=1e-12, atol=1e-12)
     assert "base_fz" in ours.dtype.names and (ours["base_fz"] > 0).all()  # it holds it up
     assert any("held at the origin" in note for note in result.notes)
+
+
+@pytest.mark.parametrize("robot, header", [
+    ("pendulum", "t,q_pivot"),
+    (str(DATA / "box4.urdf"), "t,base_x,base_y,base_z"),
+])
+def test_values_that_overflow_are_one_line_model_errors(tmp_path, robot, header):
+    """1e308 and −1e308 in turn overflow the differences: exit 3 in one line, no numpy
+    warning on stderr, no file."""
+    run = tmp_path / "huge.csv"
+    width = header.count(",")
+    rows = [[0, 1e308], [0.1, -1e308], [0.2, 1e308]]
+    run.write_text(header + "\n" + "\n".join(
+        ",".join(str(v) for v in [t] + [0.0] * (width - 1) + [value]) for t, value in rows)
+        + "\n")
+    out = tmp_path / "tau.csv"
+    args = ["inverse", robot, "--trajectory", str(run), "-o", str(out)]
+    if robot.endswith(".urdf"):
+        args += ["--base", "floating"]
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = CliRunner().invoke(cli, args)
+    assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert result.exit_code == 3
+    assert result.stderr.strip().splitlines() == [result.stderr.strip()]
+    assert "not finite" in result.stderr and not out.exists()

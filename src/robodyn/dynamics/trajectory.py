@@ -154,18 +154,14 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         summary.comparison = Comparison(robot, mask)
     summary.body = body
     for chunk in chunks:
-        extra = None
-        if body is not None:
-            rigid, extra = body.add(chunk, count, pool)
-        else:
-            rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd,
-                                           friction=False, threads=count, pool=pool)
-        tau = rigid + friction_torques(robot, chunk.qd) if friction else rigid
+        with np.errstate(all="ignore"):  # absurd values overflow: refused just below
+            tau, rigid, extra = _torques(robot, chunk, friction, body, count, pool)
         if not np.isfinite(tau).all() or (extra is not None and not np.isfinite(extra).all()):
             raise_nonfinite(robot)
         if write is not None:
             write(chunk.t, tau, chunk.tau, extra)
-        summary.add(chunk.t, chunk.q, chunk.qd, tau)
+        with np.errstate(all="ignore"):
+            summary.add(chunk.t, chunk.q, chunk.qd, tau)
         if summary.comparison is not None:
             summary.comparison.add(chunk.t, chunk.qd, tau, rigid, chunk.tau)
         if series is not None:
@@ -173,6 +169,19 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         if progress is not None:
             progress(len(chunk.t))
     return summary
+
+
+def _torques(robot: RobotModel, chunk: Any, friction: bool, body: WholeBody | None,
+             count: int, pool: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """A chunk's τ, its rigid-body part, and a floating robot's per-row columns."""
+    extra = None
+    if body is not None:
+        rigid, extra = body.add(chunk, count, pool)
+    else:
+        rigid = inverse_dynamics_batch(robot, chunk.q, chunk.qd, chunk.qdd,
+                                       friction=False, threads=count, pool=pool)
+    tau = rigid + friction_torques(robot, chunk.qd) if friction else rigid
+    return tau, rigid, extra
 
 
 def raise_nonfinite(robot: RobotModel) -> None:

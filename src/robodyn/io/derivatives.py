@@ -2,8 +2,9 @@
 
 Two methods, chosen by `Derivation`:
 
-- ``gradient``: `numpy.gradient` (second-order central differences, uneven steps
-  allowed), q̇ from q and q̈ from q̇. Exact for quadratics; it amplifies noise by 1/h²,
+- ``gradient``: the formulas of `numpy.gradient` (second-order central differences,
+  uneven steps allowed; see `gradient` for why not numpy's function), q̇ from q and q̈
+  from q̇. Exact for quadratics; it amplifies noise by 1/h²,
   so it suits planned (noise-free) trajectories.
 - ``savgol``: around every sample, a polynomial of degree `order` (4) is fitted by least
   squares to the `samples` samples nearest it (a centred window spanning `window`
@@ -63,8 +64,8 @@ class Derivation:
     def describe(self) -> str:
         """The method in words, for notes."""
         if self.method == "gradient":
-            return ("second-order finite differences (numpy.gradient; q̈ from q̇), no "
-                    "smoothing")
+            return ("second-order finite differences (numpy.gradient's formulas; q̈ from "
+                    "q̇), no smoothing")
         return (f"Savitzky–Golay fits of order {self.order} over {self.samples} samples "
                 f"({self.window:g} s window, centred: non-causal, no lag; q̈ from the "
                 "recorded q̇ where there is one)")
@@ -100,6 +101,12 @@ def derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray 
     Returns:
         (q̇, q̈), each (N, n).
     """
+    with np.errstate(all="ignore"):  # absurd values overflow: τ(t) is then refused
+        return _derive(t, q, qd, qdd, how)
+
+
+def _derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray | None,
+            how: Derivation) -> tuple[np.ndarray, np.ndarray]:
     nan = np.full_like(q, np.nan)
     qd = nan if qd is None else qd
     qdd = nan if qdd is None else qdd

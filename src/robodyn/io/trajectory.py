@@ -442,7 +442,8 @@ def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray
     position = np.column_stack([values(k) for k in range(3)])
     if ("base", 6) in layout.columns:
         quaternion = np.column_stack([values(k) for k in range(6, 10)])
-        norm = np.linalg.norm(quaternion, axis=1)
+        with np.errstate(over="ignore"):
+            norm = np.linalg.norm(quaternion, axis=1)
         bad = (norm < 0.9) | (norm > 1.1)
         if bad.any():
             row = int(np.argmax(bad))
