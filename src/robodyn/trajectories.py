@@ -49,9 +49,9 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
 
     body = None
     if robot.model.floating:
-        from robodyn.dynamics.floating_run import WholeBody
+        from robodyn.dynamics.floating_run import FloatingRun
 
-        body = WholeBody(robot.model, contact_list(robot.model, contacts),
+        body = FloatingRun(robot.model, contact_list(robot.model, contacts),
                          friction_coefficient)
     elif contacts:
         contact_list(robot.model, contacts)  # refused: a fixed base needs no contacts

@@ -107,7 +107,7 @@ def balanced(robot: RobotModel, t: np.ndarray, q: np.ndarray, tau_full: np.ndarr
     return remaining, forces
 
 
-class WholeBody:
+class FloatingRun:
     """A floating robot's whole body over a run, chunk by chunk: the joint torques, and
     the base wrench (no contacts) or the contact forces per row, with their summary.
 

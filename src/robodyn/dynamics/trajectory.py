@@ -22,7 +22,7 @@ from robodyn.results import Result, column
 
 if TYPE_CHECKING:
     from robodyn.dynamics.comparison import Comparison
-    from robodyn.dynamics.floating_run import WholeBody
+    from robodyn.dynamics.floating_run import FloatingRun
     from robodyn.dynamics.series import Series
 
 
@@ -48,7 +48,7 @@ class Summary:
         self.upper = np.array([np.inf if j.upper is None else j.upper for j in robot.joints])
         self.outside = np.zeros(n, dtype=int)
         self.comparison: Comparison | None = None
-        self.body: WholeBody | None = None
+        self.body: FloatingRun | None = None
 
     def add(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> None:
         """Fold in rows: times [s], positions, velocities and torques (N, n)."""
@@ -127,7 +127,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
                    write: Callable[..., None] | None = None,
                    progress: Callable[[int], None] | None = None,
                    measured: Iterable[str] = (), series: Series | None = None,
-                   body: WholeBody | None = None) -> Summary:
+                   body: FloatingRun | None = None) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
@@ -139,7 +139,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         measured: the joints whose measured torques (`Chunk.tau`) are compared with τ.
         series: a `Series` that also keeps τ(t), q̇(t), power (and τ_meas) for plots, or
             None.
-        body: for a floating robot, its `WholeBody` (the base's motion from the chunks'
+        body: for a floating robot, its `FloatingRun` (the base's motion from the chunks'
             poses; the base wrench or contact forces, passed to `write` last).
     """
     import pinocchio as pin
@@ -171,7 +171,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
     return summary
 
 
-def _torques(robot: RobotModel, chunk: Any, friction: bool, body: WholeBody | None,
+def _torques(robot: RobotModel, chunk: Any, friction: bool, body: FloatingRun | None,
              count: int, pool: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """A chunk's τ, its rigid-body part, and a floating robot's per-row columns."""
     extra = None
