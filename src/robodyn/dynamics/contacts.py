@@ -102,7 +102,9 @@ def jacobian(robot: RobotModel, q: np.ndarray, contacts: list[Contact]) -> np.nd
     return np.vstack(rows) if rows else np.zeros((0, robot.model.nv))
 
 
-def _up(robot: RobotModel) -> np.ndarray:
+def up_direction(robot: RobotModel) -> np.ndarray:
+    """The unit vector against gravity (world z when there is none): normal forces are
+    measured along it."""
     gravity = np.asarray(robot.model.gravity.linear, dtype=float)
     norm = float(np.linalg.norm(gravity))
     return -gravity / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
@@ -138,7 +140,7 @@ def balance(robot: RobotModel, q: np.ndarray, tau_full: np.ndarray,
                   "would tip or fall")
     elif any(c.pulls for c in forces):
         pulling = ", ".join(c.contact.frame for c in forces if c.pulls)
-        held = _push_only(A, b, contacts, _up(robot))
+        held = _push_only(A, b, contacts, up_direction(robot))
         reason = (f"the minimum-norm forces pull at {pulling}, though push-only forces exist"
                   if held else f"balance needs pulling at {pulling}: no push-only forces hold "
                   "this pose")
@@ -150,7 +152,7 @@ def _reports(robot: RobotModel, q: np.ndarray, contacts: list[Contact],
     import pinocchio as pin
 
     pin.framesForwardKinematics(robot.model, robot.data, q)
-    up = _up(robot)
+    up = up_direction(robot)
     reports, start = [], 0
     for contact in contacts:
         force = f[start:start + 3]

@@ -16,23 +16,24 @@ import numpy as np
 
 from robodyn.dynamics.base import rotations, world_rates
 from robodyn.dynamics.contacts import Contact, balance
+from robodyn.io.windows import Chunk
 from robodyn.model import IDENTITY_POSE, RobotModel
 
 
-def whole_body_states(robot: RobotModel, chunk: object
+def whole_body_states(robot: RobotModel, chunk: Chunk
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Pinocchio's q (nq, N), v and a (nv, N) of a chunk's rows, base included, and the
     base rotations (N, 3, 3)."""
-    t, positions = chunk.t, chunk.q  # type: ignore[attr-defined]
-    pose = chunk.base  # type: ignore[attr-defined]
+    pose = chunk.base
     if pose is None:
-        pose = np.broadcast_to(np.asarray(IDENTITY_POSE), (len(t), 7))
-    q = robot.configurations(positions, pose)
-    v = robot.expand(chunk.qd).T  # type: ignore[attr-defined]
-    a = robot.expand(chunk.qdd).T  # type: ignore[attr-defined]
+        pose = np.broadcast_to(np.asarray(IDENTITY_POSE), (len(chunk.t), 7))
+    q = robot.configurations(chunk.q, pose)
+    v = robot.expand(chunk.qd).T
+    a = robot.expand(chunk.qdd).T
     R = rotations(pose[:, 3:])
-    if chunk.base is not None:  # type: ignore[attr-defined]
-        rate, rate2 = chunk.base_rate, chunk.base_rate2  # type: ignore[attr-defined]
+    if chunk.base is not None:
+        rate, rate2 = chunk.base_rate, chunk.base_rate2
+        assert rate is not None and rate2 is not None
         omega, omega_rate = world_rates(pose[:, 3:], rate[:, 3:], rate2[:, 3:])
         v_lin = np.einsum("nji,nj->ni", R, rate[:, :3])  # Rᵀ ṗ
         v_ang = np.einsum("nji,nj->ni", R, omega)
@@ -135,13 +136,13 @@ class FloatingRun:
             return [f"base_{part}{axis}" for part in "fm" for axis in "xyz"]
         return [f"f_{c.frame}_{axis}" for c in self.tally.contacts for axis in "xyz"]
 
-    def add(self, chunk: object, threads: int, pool: object) -> tuple[np.ndarray, np.ndarray]:
+    def add(self, chunk: Chunk, threads: int, pool: object) -> tuple[np.ndarray, np.ndarray]:
         """A chunk's rigid-body joint torques (N, n) and its per-row columns."""
         from robodyn.dynamics.batch import generalized_forces
 
         q, v, a, R = whole_body_states(self.robot, chunk)
         full = generalized_forces(self.robot, q, v, a, threads, pool)
-        t = chunk.t  # type: ignore[attr-defined]
+        t = chunk.t
         if self.tally is not None:
             remaining, forces = balanced(self.robot, t, q, full, self.tally)
             return self.robot.reduce(remaining), forces

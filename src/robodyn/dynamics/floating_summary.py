@@ -15,17 +15,12 @@ from typing import Any
 
 import numpy as np
 
+from robodyn.dynamics.contacts import up_direction
 from robodyn.dynamics.simulate import Run
 from robodyn.model import RobotModel
 from robodyn.results import Result
 
 PULL = 1e-9  # a normal force below −PULL·max(1, weight) [N] counts as pulling
-
-
-def _up(robot: RobotModel) -> np.ndarray:
-    gravity = np.asarray(robot.model.gravity.linear, dtype=float)
-    norm = float(np.linalg.norm(gravity))
-    return -gravity / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
 
 
 def _frames(robot: RobotModel, run: Run) -> tuple[np.ndarray, list[np.ndarray], list[Any]]:
@@ -95,7 +90,7 @@ def _contacts(robot: RobotModel, run: Run, result: Result, places: list[np.ndarr
               turns: list[Any], weight: float, mu: float) -> None:
     """The per-contact numbers, their sum against the weight, and the warnings."""
     assert run.forces is not None
-    up = _up(robot)
+    up = up_direction(robot)
     records, normals, start = [], [], 0
     for contact, place, turn in zip(run.contacts, places, turns, strict=True):
         force = run.forces[:, start:start + 3]
