@@ -156,12 +156,12 @@ def test_check_folder_takes_xacro_files_and_skips_their_generated_urdf(tmp_path)
 @pytest.mark.parametrize("args, absent", [
     (["gravity", "ir6", "--q", "0 0 0 0 0 0"], ["trimesh", "xacro", "yourdfpy"]),
     (["gravity", str(IR6), "--q", "0 0 0 0 0 0"], ["trimesh", "xacro", "yourdfpy"]),
-    (["check", "ir6"], ["trimesh", "xacro"]),
-    (["check", str(MESHARM), "--select", "inertia,units,dynamics"], ["trimesh"]),
+    (["check", "ir6"], ["trimesh", "xacro", "scipy"]),
+    (["check", str(MESHARM), "--select", "inertia,units,dynamics"], ["trimesh", "scipy"]),
 ])
 def test_heavy_modules_stay_out_of_the_way(args, absent):
-    """Calculations never import trimesh or xacro (xacro runs in the child); check reads
-    meshes only when a mesh rule runs on a link with a mesh."""
+    """Calculations never import trimesh or xacro (xacro runs in the child); check never
+    imports trimesh or scipy for STL, OBJ or COLLADA meshes."""
     code = ("import sys; from robodyn.cli import cli\n"
             f"try:\n    cli({args!r})\nexcept SystemExit:\n    pass\n"
             f"print(sorted(set({absent!r}) & {{m.split('.')[0] for m in sys.modules}}))")
@@ -170,11 +170,14 @@ def test_heavy_modules_stay_out_of_the_way(args, absent):
     assert out.strip().splitlines()[-1] == "[]"
 
 
-def test_check_of_a_mesh_robot_reads_its_meshes():
-    """The other side of the import test: mesh rules on mesharm do import trimesh."""
+def test_check_of_a_mesh_robot_reads_its_meshes_without_mesh_libraries():
+    """The other side of the import test: mesh rules on mesharm read its four meshes (STL,
+    OBJ, COLLADA) with robodyn's own readers; trimesh, pycollada and scipy stay out."""
     code = ("import sys; from robodyn.cli import cli\n"
             f"try:\n    cli(['check', {str(MESHARM)!r}])\nexcept SystemExit:\n    pass\n"
-            "print('trimesh' in sys.modules)")
+            "from robodyn.io import meshes\n"
+            "print(len(meshes._CACHE), sorted({'trimesh', 'collada', 'scipy'} & "
+            "{m.split('.')[0] for m in sys.modules}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
-    assert out.strip().splitlines()[-1] == "True"
+    assert out.strip().splitlines()[-1] == "4 []"

@@ -1,10 +1,11 @@
-"""Mesh files: found only inside the allowed folders, read from bytes by trimesh, refused
-when they are not what a mesh file should be."""
+"""Mesh files: found only inside the allowed folders, read from bytes by robodyn's own
+readers, refused when they are not what a mesh file should be."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from robodyn.io.meshes import MeshProblem, mesh_file, read_mesh
@@ -24,29 +25,35 @@ def package(tmp_path):  # type: ignore[no-untyped-def]
     return root, PackageResolver(root / "urdf/r.urdf", Sources())
 
 
-@pytest.mark.parametrize("name", ["base.stl", "upper_arm.stl", "forearm.obj", "hand.dae"])
-def test_formats_read_as_watertight_solids(name):
-    """STL, OBJ and COLLADA (pycollada) read as one watertight mesh."""
-    mesh, watertight = read_mesh(MESHES / name, name)
-    assert watertight and len(mesh.faces) > 0 and mesh.volume > 0
+@pytest.mark.parametrize("name, triangles", [("base.stl", 12), ("upper_arm.stl", 192),
+                                             ("forearm.obj", 192), ("hand.dae", 12)])
+def test_formats_read_as_closed_surfaces(name, triangles):
+    """STL, OBJ and COLLADA each read as one closed surface of the file's triangles."""
+    surface = read_mesh(MESHES / name, name)
+    assert surface.closed and surface.triangles.shape == (triangles, 3, 3)
+    assert len(surface.points) == (8 if triangles == 12 else 98)
 
 
-def test_reads_are_copies():
-    """Changing a mesh read does not change the cached one."""
-    first, _ = read_mesh(MESHES / "hand.dae", "hand.dae")
-    first.apply_scale(10.0)
-    second, _ = read_mesh(MESHES / "hand.dae", "hand.dae")
-    assert second.extents == pytest.approx([0.08, 0.06, 0.04])
+def test_reads_cannot_be_changed():
+    """The cached surface is read-only: no caller can change what the next one reads."""
+    surface = read_mesh(MESHES / "hand.dae", "hand.dae")
+    with pytest.raises(ValueError):
+        surface.triangles[0, 0, 0] = 1.0
+    with pytest.raises(ValueError):
+        surface.points[0, 0] = 1.0
+    assert read_mesh(MESHES / "hand.dae", "hand.dae").extents == pytest.approx(
+        [0.08, 0.06, 0.04])
 
 
 def test_collada_unit_is_applied(package):
-    """<unit meter="0.001"> scales the mesh (trimesh only records it)."""
+    """<unit meter="0.001"> scales the mesh."""
     root, _ = package
     text = (MESHES / "hand.dae").read_text().replace("<asset>",
                                                      '<asset><unit meter="0.001"/>', 1)
     (root / "meshes/mm.dae").write_text(text)
-    mesh, _ = read_mesh(root / "meshes/mm.dae", "mm.dae")
-    assert mesh.extents == pytest.approx([0.08e-3, 0.06e-3, 0.04e-3])
+    surface = read_mesh(root / "meshes/mm.dae", "mm.dae")
+    assert surface.extents == pytest.approx([0.08e-3, 0.06e-3, 0.04e-3])
+    assert np.ptp(surface.points, axis=0) == pytest.approx([0.08e-3, 0.06e-3, 0.04e-3])
 
 
 @pytest.mark.parametrize("filename, rule, message", [
@@ -73,7 +80,7 @@ def test_unusable_mesh_files_are_problems(package, filename, rule, message):
     ("broken.dae", b"<COLLADA><not closed", "cannot be read"),
 ])
 def test_unreadable_meshes_are_s013(package, name, content, message):
-    """Formats trimesh cannot read, files without triangles, COLLADA with entities."""
+    """Formats robodyn cannot read, files without triangles, COLLADA with entities."""
     root, resolver = package
     (root / "meshes" / name).write_bytes(content)
     with pytest.raises(MeshProblem) as info:

@@ -2,44 +2,26 @@
 
 A link's collision shapes are taken, else its visual ones; meshes are read (`io.meshes`),
 scaled by their `scale`, placed by their `<origin>` and joined with any boxes,
-cylinders and spheres of the same role. When every part is watertight the solid is
-used; otherwise (the rule for COLLADA files: 4 of 257 in example-robot-data are
-watertight) its convex hull. trimesh computes the mass properties of either.
+cylinders and spheres of the same role. When every part is closed (`meshes.closed`) and
+bounds a positive volume the solid is used; otherwise its convex hull. `solids`
+computes the mass properties of either.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from robodyn.description import Geometry, Link, Pose
-from robodyn.io.meshes import MeshProblem, file_key, mesh_file, read_mesh
+from robodyn.checks import solids
+from robodyn.checks.solids import Fill
+from robodyn.description import Geometry, Link
+from robodyn.io.meshes import MeshProblem, file_key, mesh_file, read_mesh, vertices
 from robodyn.io.packages import PackageResolver
 
 MAX_BODIES = 4096
 _BODIES: dict[tuple, MeshBody | None] = {}
-
-
-@dataclass(frozen=True)
-class Fill:
-    """A volume's mass properties at unit density: volume [m³], centroid [m], inertia
-    about the centroid [m⁵] (link axes)."""
-
-    volume: float
-    centroid: np.ndarray
-    inertia: np.ndarray
-
-    def tensor(self, mass: float, about: np.ndarray | None = None) -> np.ndarray:
-        """The inertia [kg·m²] of this volume filled uniformly with `mass` [kg], about its
-        centroid or about a point [m] (parallel axis theorem), link axes."""
-        tensor = self.inertia * (mass / self.volume)
-        if about is None:
-            return tensor
-        d = self.centroid - about
-        return tensor + mass * (d @ d * np.eye(3) - np.outer(d, d))
 
 
 @dataclass
@@ -123,78 +105,43 @@ def mesh_body(shapes: list[Geometry], packages: PackageResolver) -> MeshBody | N
 
 
 def _body(shapes: list[Geometry], files: list[Path | None]) -> MeshBody | None:
-    import trimesh
-
     parts = [_part(shape, file) for shape, file in zip(shapes, files, strict=True)]
-    meshes = [mesh for mesh, _ in parts]
-    joined: Any = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
-    hull = _hull(np.asarray(joined.vertices, dtype=float))
+    joined = np.concatenate([triangles for triangles, _, _ in parts])
+    corners = np.concatenate([points for _, _, points in parts])
+    hull = solids.hull(corners)
     if hull is None:
         return None
     solid = None
-    if all(watertight and mesh.volume > 0 for mesh, watertight in parts) \
-            and joined.volume > 1e-15:
-        solid = _fill(joined)
+    if all(closed for _, closed, _ in parts):
+        fills = [solids.fill(triangles) for triangles, _, _ in parts]
+        if all(f.volume > 0 for f in fills):
+            whole = solids.fill(joined) if len(parts) > 1 else fills[0]
+            solid = whole if whole.volume > 1e-15 else None
     fill, normals, offsets, diagonal = hull
     return MeshBody(shapes[0].role, [s.filename for s in shapes if s.filename], solid,
-                    fill, np.asarray(joined.extents, dtype=float), diagonal, normals, offsets)
+                    fill, corners.max(0) - corners.min(0), diagonal, normals, offsets)
 
 
-def _hull(points: np.ndarray) -> tuple[Fill, np.ndarray, np.ndarray, float] | None:
-    """The convex hull (scipy's qhull): its fill, face normals and offsets, diagonal [m];
-    None when the points span no volume."""
-    from scipy.spatial import ConvexHull, QhullError
-    from trimesh.triangles import mass_properties
-
-    try:
-        hull = ConvexHull(points)
-    except (QhullError, ValueError):
-        return None
-    if not hull.volume > 1e-15:
-        return None
-    normals, offsets = hull.equations[:, :3], -hull.equations[:, 3]
-    triangles = points[hull.simplices]
-    winding = np.einsum("ij,ij->i", np.cross(triangles[:, 1] - triangles[:, 0],
-                                             triangles[:, 2] - triangles[:, 0]), normals)
-    triangles[winding < 0] = triangles[winding < 0][:, ::-1]  # outward, as the normals
-    properties = mass_properties(triangles)
-    fill = Fill(float(properties.volume), np.asarray(properties.center_mass, dtype=float),
-                np.asarray(properties.inertia, dtype=float))
-    corners = points[hull.vertices]
-    return fill, normals, offsets, float(np.linalg.norm(corners.max(0) - corners.min(0)))
-
-
-def _fill(mesh: Any) -> Fill:
-    return Fill(float(mesh.volume), np.asarray(mesh.center_mass, dtype=float),
-                np.asarray(mesh.moment_inertia, dtype=float))
-
-
-def _part(shape: Geometry, file: Path | None) -> tuple[Any, bool]:
-    """One shape as a trimesh in the link frame, and whether it is watertight."""
-    import trimesh
-
-    watertight = True
+def _part(shape: Geometry, file: Path | None) -> tuple[np.ndarray, bool, np.ndarray]:
+    """One shape's triangles in the link frame [m], whether they are closed, and their
+    distinct corners."""
     if file is not None:
-        mesh, watertight = read_mesh(file, shape.filename)
-        scale = np.eye(4)
-        scale[:3, :3] = np.diag(shape.size)
-        mesh.apply_transform(scale)
-    elif shape.shape == "box":
-        mesh = trimesh.creation.box(shape.size)
-    elif shape.shape == "cylinder":
-        mesh = trimesh.creation.cylinder(radius=shape.size[0], height=shape.size[1],
-                                         sections=64)
+        surface = read_mesh(file, shape.filename)
+        scale = np.asarray(shape.size, dtype=float)
+        triangles, closed, points = surface.triangles * scale, surface.closed, \
+            surface.points * scale
+        if np.prod(scale) < 0:
+            triangles = triangles[:, ::-1]  # a mirroring scale turns the winding inside out
     else:
-        mesh = trimesh.creation.icosphere(subdivisions=3, radius=shape.size[0])
-    mesh.apply_transform(_matrix(shape.origin))
-    return mesh, watertight
-
-
-def _matrix(pose: Pose) -> np.ndarray:
-    matrix = np.eye(4)
-    matrix[:3, :3] = pose.rotation()
-    matrix[:3, 3] = pose.xyz
-    return matrix
+        if shape.shape == "box":
+            triangles = solids.box(shape.size)
+        elif shape.shape == "cylinder":
+            triangles = solids.cylinder(shape.size[0], shape.size[1])
+        else:
+            triangles = solids.sphere(shape.size[0])
+        closed, points = True, vertices(triangles)[0]
+    rotation, offset = shape.origin.rotation(), np.asarray(shape.origin.xyz, dtype=float)
+    return triangles @ rotation.T + offset, closed, points @ rotation.T + offset
 
 
 __all__ = ["Fill", "MeshBody", "MeshProblem", "mesh_body", "mesh_shapes"]

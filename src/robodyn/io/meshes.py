@@ -3,20 +3,22 @@
 `mesh_file` resolves a `<mesh filename>` (package://, file://, relative, absolute) with
 the description's `packages.PackageResolver` and refuses what must not be opened: a file
 outside the allowed folders, anything but a regular file, more than 64 MiB. `read_mesh`
-reads the bytes itself and hands them to trimesh (imported here only: ~0.6 s), so a
-COLLADA or OBJ file cannot make trimesh open textures or material files elsewhere; a
-COLLADA file that declares entities is refused, and its `<unit meter>` is applied
-(trimesh records it but never scales). Meshes are cached by path, size and modification
-time for the whole run: a folder of robot variants shares its mesh files.
+reads the bytes itself and parses them (`mesh_readers`: STL, OBJ and COLLADA without
+trimesh), so no mesh can make a reader open textures or material files elsewhere; a
+COLLADA file that declares entities is refused, and its `<unit meter>` is applied.
+Meshes are cached by path, size and modification time for the whole run: a folder of
+robot variants shares its mesh files.
 """
 
 from __future__ import annotations
 
-import io
 import re
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
+import numpy as np
+
+from robodyn.io.mesh_readers import read_triangles
 from robodyn.io.packages import PackageResolver, ResolveError
 
 MAX_MESH_BYTES = 64 * 1024 * 1024
@@ -24,9 +26,27 @@ FORMATS = {".stl": "stl", ".obj": "obj", ".dae": "dae", ".ply": "ply", ".off": "
            ".glb": "glb", ".gltf": "gltf"}
 _UNIT = re.compile(rb"<unit\b[^>]*\bmeter\s*=\s*[\"']([^\"']+)[\"']")
 _ENTITY = re.compile(rb"<!ENTITY|<!DOCTYPE", re.I)
-_CACHE: dict[tuple[str, int, int], Any] = {}
+_CACHE: dict[tuple[str, int, int], Surface] = {}
 _CACHED_FACES = [0]
 MAX_CACHED_FACES = 20_000_000
+MERGE_DIGITS = 8  # corners closer than 1e-8 (file units) are one vertex
+
+
+@dataclass(frozen=True)
+class Surface:
+    """A mesh file's triangles in metres (its `<unit>` applied, not yet its URDF scale):
+    `triangles` (m, 3, 3) and their distinct corners `points` (n, 3), read-only; `closed`
+    when it bounds a volume (see `closed`: judged in the file's own units)."""
+
+    triangles: np.ndarray
+    closed: bool
+    points: np.ndarray
+
+    @property
+    def extents(self) -> np.ndarray:
+        """Of the axis-aligned bounding box [m]."""
+        corners = self.triangles.reshape(-1, 3)
+        return corners.max(0) - corners.min(0)
 
 
 class MeshProblem(Exception):
@@ -77,56 +97,94 @@ def file_key(path: Path) -> tuple[str, int, int]:
     return str(path), status.st_size, status.st_mtime_ns
 
 
-def read_mesh(path: Path, filename: str) -> tuple[Any, bool]:
-    """The mesh in a file as one `trimesh.Trimesh` (scene flattened; a copy, free to
-    change) and whether it is watertight, cached per run.
+def read_mesh(path: Path, filename: str) -> Surface:
+    """The triangles in a mesh file, cached per run.
 
     Raises:
-        MeshProblem: S013 for a format trimesh cannot read, a file with no triangles or
-            a COLLADA file that declares entities.
+        MeshProblem: S013 for a format robodyn cannot read, a file that cannot be parsed,
+            one with no triangles, or a COLLADA file that declares entities.
     """
     key = file_key(path)
     if key not in _CACHE:
-        mesh = _load(path, filename)
+        surface = _load(path, filename)
         if _CACHED_FACES[0] > MAX_CACHED_FACES:
             _CACHE.clear()
             _CACHED_FACES[0] = 0
-        _CACHE[key] = (mesh, bool(mesh.is_watertight))
-        _CACHED_FACES[0] += len(mesh.faces)
-    mesh, watertight = _CACHE[key]
-    return mesh.copy(), watertight
+        _CACHE[key] = surface
+        _CACHED_FACES[0] += len(surface.triangles)
+    return _CACHE[key]
 
 
-def _load(path: Path, filename: str) -> Any:
-    import trimesh
-
+def _load(path: Path, filename: str) -> Surface:
     kind = FORMATS.get(path.suffix.lower())
     if kind is None:
         raise MeshProblem("S013", f"mesh '{filename}': robodyn cannot read {path.suffix} "
                           "files (STL, OBJ, DAE, PLY, OFF, glTF)",
                           "export the mesh as STL, OBJ or DAE")
     data = path.read_bytes()
-    if kind == "dae" and _ENTITY.search(data[:65536]):
+    if kind == "dae" and _ENTITY.search(data):
         raise MeshProblem("S013", f"mesh '{filename}': the COLLADA file declares entities "
                           "(refused)", "export it again without a DOCTYPE")
     try:
-        mesh = trimesh.load(io.BytesIO(data), file_type=kind, force="mesh")
-    except Exception as exc:  # trimesh and its readers raise anything on a broken file
+        with np.errstate(all="ignore"):
+            triangles = read_triangles(data, kind)
+    except Exception as exc:  # a parser (lxml, numpy, trimesh) on a broken file
         first = (str(exc).splitlines() or [""])[0][:160]
         raise MeshProblem("S013", f"mesh '{filename}' cannot be read: "
                           f"{type(exc).__name__}: {first}", "export the mesh again") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+    if len(triangles) == 0:
         raise MeshProblem("S013", f"mesh '{filename}' holds no triangles",
                           "export the mesh with its faces")
+    points, faces = vertices(triangles)
+    watertight = _closed(faces, len(points))
     unit = _UNIT.search(data[:65536]) if kind == "dae" else None
     if unit is not None:
         try:
             factor = float(unit.group(1))
         except ValueError:
             factor = 1.0
-        if factor > 0 and factor != 1.0:
-            mesh.apply_scale(factor)
-    return mesh
+        if factor > 0 and factor != 1.0 and np.isfinite(factor):
+            triangles, points = triangles * factor, points * factor
+    triangles.flags.writeable = points.flags.writeable = False
+    return Surface(triangles, watertight, points)
+
+
+def vertices(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct corners (joined on the merge grid; each the first of its group) and,
+    for every corner of every triangle, its index among them: (n, 3), (m, 3)."""
+    corners = triangles.reshape(-1, 3)
+    if len(corners) == 0:
+        return corners, np.zeros((0, 3), dtype=np.int64)
+    keys = np.round(corners * 10.0**MERGE_DIGITS).astype(np.int64)
+    with np.errstate(over="ignore"):  # a hash: wrapping is what it should do
+        hashed = keys @ np.array([73856093, 19349663, 83492791], dtype=np.int64)
+    order = np.argsort(hashed, kind="stable")
+    ordered = keys[order]
+    starts = np.ones(len(ordered), dtype=bool)
+    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.cumsum(starts) - 1
+    index = np.empty(len(corners), dtype=np.int64)
+    index[order] = group
+    return corners[order[starts]], index.reshape(-1, 3)
+
+
+def closed(triangles: np.ndarray) -> bool:
+    """Whether every edge is shared by exactly two triangles, with corners joined on a
+    1e-8 grid; an empty surface is not closed. Only positions count: normals and texture
+    coordinates that split a vertex for rendering do not open a surface."""
+    if len(triangles) == 0:
+        return False
+    points, faces = vertices(triangles)
+    return _closed(faces, len(points))
+
+
+def _closed(faces: np.ndarray, count: int) -> bool:
+    edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]),
+                    axis=1)
+    codes = np.sort(edges[:, 0] * count + edges[:, 1])
+    boundaries = np.flatnonzero(np.diff(codes)) + 1
+    runs = np.diff(np.concatenate([[0], boundaries, [len(codes)]]))
+    return bool((runs == 2).all())
 
 
 def clear_cache() -> None:

@@ -1,0 +1,328 @@
+"""Mesh file formats read from bytes into triangles: STL (binary and ASCII), OBJ and
+COLLADA here, with numpy and lxml only; PLY, OFF and glTF through trimesh (imported for
+them alone: it costs ~0.6 s with scipy).
+
+Every reader returns the triangles' corners as one (m, 3, 3) float array in the file's
+units, placed as the file places them (COLLADA's node transforms). Only positions are
+kept: normals, texture coordinates and materials are rendering data, and no file a mesh
+refers to (OBJ's mtllib, COLLADA's images) is opened. Triangles with a non-finite corner
+are dropped. A file that cannot be parsed raises `ValueError` with what was wrong.
+"""
+
+from __future__ import annotations
+
+import io
+import re
+import warnings
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+
+_STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)")
+
+
+def read_triangles(data: bytes, kind: str) -> np.ndarray:
+    """The (m, 3, 3) triangle corners of a mesh file's bytes; `kind` as in
+    `meshes.FORMATS` ("stl", "obj", "dae", …)."""
+    readers: dict[str, Callable[[bytes], np.ndarray]] = {"stl": _stl, "obj": _obj,
+                                                         "dae": _collada}
+    found = readers[kind](data) if kind in readers else _trimesh(data, kind)
+    corners = np.asarray(found, dtype=np.float64).reshape(-1, 3, 3)
+    return corners[np.isfinite(corners).all(axis=(1, 2))]
+
+
+def _stl(data: bytes) -> np.ndarray:
+    """Binary when the size is that of the count in its header, else ASCII."""
+    if len(data) >= 84:
+        count = int.from_bytes(data[80:84], "little")
+        if len(data) == 84 + 50 * count:
+            records = np.frombuffer(data, dtype=np.dtype([
+                ("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")]),
+                count=count, offset=84)
+            return records["corners"].astype(float)
+    found = _STL_VERTEX.findall(data)
+    if not found and not data.lstrip().startswith(b"solid"):
+        raise ValueError("neither binary STL (its size does not match its triangle count) "
+                         "nor ASCII STL")
+    if len(found) % 3:
+        raise ValueError(f"ASCII STL with {len(found)} vertices, not a multiple of 3")
+    return np.array(found, dtype=float)
+
+
+def _obj(data: bytes) -> np.ndarray:
+    """`v` and `f` lines (polygons as fans from their first corner; indices from 1,
+    negative ones counted back from the last vertex so far)."""
+    vertex_lines = _OBJ_VERTEX.findall(data)
+    face_lines = _OBJ_FACE.findall(data)
+    vertices = _rows(vertex_lines, "a vertex", least=3)[:, :3]
+    if any(b"-" in line for line in face_lines):
+        return _obj_in_order(data)
+    corners: list[np.ndarray] = []
+    widths = [len(line.split()) for line in face_lines]
+    for count in sorted(set(widths)):
+        lines = face_lines if len(set(widths)) == 1 else [
+            line for line, width in zip(face_lines, widths, strict=True) if width == count]
+        indices = _rows([_OBJ_SLASHES.sub(b"", line) for line in lines], "a face",
+                        least=3, kind=np.int64) - 1
+        corners.append(indices[:, _fans(np.array([count]))].reshape(-1))
+    flat = np.concatenate(corners) if corners else np.zeros(0, np.int64)
+    if flat.size and (flat.min() < 0 or flat.max() >= len(vertices)):
+        raise ValueError("a face refers to a vertex that is not defined")
+    return vertices[flat]
+
+
+_OBJ_VERTEX = re.compile(rb"^[ \t]*v[ \t]+([^\r\n]*)", re.M)
+_OBJ_FACE = re.compile(rb"^[ \t]*f[ \t]+([^\r\n]*)", re.M)
+_OBJ_SLASHES = re.compile(rb"/[^\s]*")
+
+
+def _rows(lines: list[bytes], what: str, least: int, kind: type = float) -> np.ndarray:
+    """Lines of numbers as one (n, k) array: k numbers each (the least of the lines'
+    counts when they differ), at least `least`."""
+    if not lines:
+        return np.zeros((0, least), dtype=kind)
+    counts = {len(line.split()) for line in lines}
+    if len(counts) == 1 and min(counts) >= least:
+        return _parse(b" ".join(lines), kind).reshape(len(lines), -1)
+    rows = [_parse(line, kind) for line in lines]
+    width = min(row.size for row in rows)
+    if width < least:
+        raise ValueError(f"{what} with {width} numbers")
+    return np.array([row[:width] for row in rows])
+
+
+def _parse(text: bytes, kind: type = float) -> np.ndarray:
+    """Whitespace-separated numbers; anything else is a ValueError."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return np.fromstring(text, dtype=kind, sep=" ")
+        except (DeprecationWarning, ValueError):
+            raise ValueError(f"not a number in '{text[:40].decode('utf-8', 'replace')}"
+                             "…'") from None
+
+
+def _obj_in_order(data: bytes) -> np.ndarray:
+    """OBJ line by line, for files with negative (relative) indices."""
+    positions: list[list[str]] = []
+    corners: list[int] = []
+    for number, raw in enumerate(data.decode("utf-8", "replace").splitlines(), start=1):
+        fields = raw.split()
+        if not fields:
+            continue
+        if fields[0] == "v":
+            if len(fields) < 4:
+                raise ValueError(f"line {number}: a vertex needs x y z")
+            positions.append(fields[1:4])
+        elif fields[0] == "f":
+            indices = [int(field.split("/", 1)[0]) for field in fields[1:]]
+            count = len(positions)
+            indices = [i - 1 if i > 0 else count + i for i in indices]
+            if any(not 0 <= i < count for i in indices):
+                raise ValueError(f"line {number}: a face refers to a vertex that is not "
+                                 "defined")
+            for k in range(1, len(indices) - 1):
+                corners += (indices[0], indices[k], indices[k + 1])
+    vertices = np.array(positions, dtype=float).reshape(-1, 3)
+    return vertices[np.array(corners, dtype=np.intp)]
+
+
+def _collada(data: bytes) -> np.ndarray:
+    """The triangles of every <instance_geometry> in the file's scene (its
+    <instance_visual_scene>, else its first visual scene), through the node transforms:
+    <triangles>, <polylist> and <polygons> (fans); lines and points have no volume."""
+    from lxml import etree
+
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                             huge_tree=True)
+    root = etree.fromstring(data, parser)
+    ids = _Scope((element.get("id"), element) for element in root.iter() if element.get("id"))
+    scene = _scene(root, ids)
+    parts = [] if scene is None else list(_instances(scene, np.eye(4), ids, 0))
+    if not parts:
+        return np.zeros((0, 3, 3))
+    return np.concatenate(parts)
+
+
+class _Scope(dict):
+    """A COLLADA file's elements by id, and the geometries parsed so far (a geometry
+    instanced twice, or positions shared by primitives, are parsed once)."""
+
+    def parsed(self, key: str, make: Callable[[], Any]) -> Any:
+        memo = self.setdefault("\0parsed", {})
+        if key not in memo:
+            memo[key] = make()
+        return memo[key]
+
+
+def _local(element: object) -> str:
+    tag = getattr(element, "tag", None)
+    return tag.rsplit("}", 1)[-1] if isinstance(tag, str) else ""
+
+
+def _children(element: object, name: str) -> Iterator:
+    return (child for child in element if _local(child) == name)  # type: ignore[attr-defined]
+
+
+def _target(url: str | None, ids: _Scope) -> object | None:
+    return ids.get(url[1:]) if url and url.startswith("#") else None
+
+
+def _scene(root: object, ids: _Scope) -> object | None:
+    for scene in _children(root, "scene"):
+        for instance in _children(scene, "instance_visual_scene"):
+            return _target(instance.get("url"), ids)
+    for library in _children(root, "library_visual_scenes"):
+        for scene in _children(library, "visual_scene"):
+            return scene
+    return None
+
+
+def _instances(node: object, parent: np.ndarray, ids: _Scope, depth: int) -> Iterator[np.ndarray]:
+    """The triangles under a node (or visual scene), placed by its transforms."""
+    if depth > 64:
+        raise ValueError("nodes nested more than 64 deep (a node that instances itself?)")
+    matrix = parent @ _transform(node)
+    for child in node:  # type: ignore[attr-defined]
+        name = _local(child)
+        if name == "instance_geometry":
+            geometry = _target(child.get("url"), ids)
+            if geometry is not None:
+                parts: list[np.ndarray] = ids.parsed(child.get("url") or "",
+                                                     _geometry_reader(geometry, ids))
+                for corners in parts:
+                    yield corners @ matrix[:3, :3].T + matrix[:3, 3]
+        elif name == "node":
+            yield from _instances(child, matrix, ids, depth + 1)
+        elif name == "instance_node":
+            target = _target(child.get("url"), ids)
+            if target is not None:
+                yield from _instances(target, matrix, ids, depth + 1)
+
+
+def _numbers(element: object, kind: type = float) -> np.ndarray:
+    text = getattr(element, "text", None) or ""
+    return _parse(text.encode(), kind)
+
+
+def _transform(node: object) -> np.ndarray:
+    """A node's <matrix>, <translate>, <rotate> and <scale> elements, composed in order."""
+    matrix = np.eye(4)
+    for element in node:  # type: ignore[attr-defined]
+        name = _local(element)
+        if name not in ("matrix", "translate", "rotate", "scale"):
+            continue
+        values = _numbers(element)
+        step = np.eye(4)
+        if name == "matrix" and values.size == 16:
+            step = values.reshape(4, 4)
+        elif name == "translate" and values.size == 3:
+            step[:3, 3] = values
+        elif name == "scale" and values.size == 3:
+            step[:3, :3] = np.diag(values)
+        elif name == "rotate" and values.size == 4:
+            step[:3, :3] = _rotation(values[:3], np.radians(values[3]))
+        else:
+            raise ValueError(f"<{name}> with {values.size} numbers")
+        matrix = matrix @ step
+    return matrix
+
+
+def _rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    norm = np.linalg.norm(axis)
+    if norm == 0:
+        return np.eye(3)
+    x, y, z = axis / norm
+    k = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    return np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+def _geometry_reader(geometry: object, ids: _Scope) -> Callable[[], list[np.ndarray]]:
+    return lambda: list(_geometry(geometry, ids))
+
+
+def _geometry(geometry: object, ids: _Scope) -> Iterator[np.ndarray]:
+    """Each triangle primitive of a <geometry>'s <mesh> as (m, 3, 3) corners."""
+    for mesh in _children(geometry, "mesh"):
+        for primitive in mesh:
+            kind = _local(primitive)
+            if kind not in ("triangles", "polylist", "polygons"):
+                continue
+            corners = _primitive(primitive, kind, ids)
+            if corners is not None:
+                yield corners
+
+
+def _primitive(primitive: object, kind: str, ids: _Scope) -> np.ndarray | None:
+    inputs = list(_children(primitive, "input"))
+    stride = 1 + max((int(i.get("offset", "0")) for i in inputs), default=0)
+    vertex = next((i for i in inputs if i.get("semantic") == "VERTEX"), None)
+    if vertex is None:
+        return None
+    source = vertex.get("source") or ""
+    positions = ids.parsed(source, lambda: _positions(_target(source, ids), ids))
+    offset = int(vertex.get("offset", "0"))
+    if kind == "polygons":
+        polygons = [_numbers(p, np.int64) for p in _children(primitive, "p")]
+        counts = np.array([p.size // stride for p in polygons], dtype=np.int64)
+        indices = np.concatenate(polygons) if polygons else np.zeros(0, np.int64)
+    else:
+        indices = _parse(" ".join(p.text or "" for p in _children(primitive, "p")).encode(),
+                         np.int64)
+        if kind == "polylist":
+            vcount = next(_children(primitive, "vcount"), None)
+            counts = _numbers(vcount, np.int64)
+        else:
+            counts = np.full(indices.size // (3 * stride), 3, dtype=np.int64)
+    if indices.size % stride or counts.sum() * stride != indices.size:
+        raise ValueError(f"<{kind}> has {indices.size} indices for {counts.sum()} corners "
+                         f"of {stride} inputs")
+    corner = indices[offset::stride]
+    if corner.size and (corner.min() < 0 or corner.max() >= len(positions)):
+        raise ValueError(f"<{kind}> refers to a vertex that is not defined")
+    return positions[corner[_fans(counts)]]
+
+
+def _fans(counts: np.ndarray) -> np.ndarray:
+    """Corner indices of each polygon as a fan of triangles from its first corner."""
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+    starts, counts = starts[counts >= 3], counts[counts >= 3]
+    if (counts == 3).all():
+        return (starts[:, None] + np.arange(3)).reshape(-1)
+    first = np.repeat(starts, counts - 2)
+    step = np.concatenate([np.arange(1, c - 1) for c in counts]) if counts.size else first
+    return np.stack([first, first + step, first + step + 1], axis=1).reshape(-1)
+
+
+def _positions(vertices: object, ids: _Scope) -> np.ndarray:
+    """The POSITION source of a <vertices> element as (n, 3)."""
+    if vertices is None:
+        raise ValueError("a VERTEX input refers to no <vertices>")
+    for put in _children(vertices, "input"):
+        if put.get("semantic") == "POSITION":
+            return _source(_target(put.get("source"), ids))
+    raise ValueError("<vertices> has no POSITION input")
+
+
+def _source(source: object) -> np.ndarray:
+    if source is None:
+        raise ValueError("a POSITION input refers to no <source>")
+    array = next(_children(source, "float_array"), None)
+    values = _numbers(array)
+    stride = 3
+    for technique in _children(source, "technique_common"):
+        for accessor in _children(technique, "accessor"):
+            stride = int(accessor.get("stride", "3"))
+    if stride < 3 or values.size % stride:
+        raise ValueError(f"a position <source> of {values.size} numbers in rows of {stride}")
+    return values.reshape(-1, stride)[:, :3]
+
+
+def _trimesh(data: bytes, kind: str) -> np.ndarray:
+    import trimesh
+
+    mesh = trimesh.load(io.BytesIO(data), file_type=kind, force="mesh")
+    if not isinstance(mesh, trimesh.Trimesh):
+        return np.zeros((0, 3, 3))
+    return np.asarray(mesh.triangles, dtype=float)
