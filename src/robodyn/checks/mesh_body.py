@@ -31,7 +31,7 @@ class MeshBody:
     Attributes:
         role: "collision" or "visual".
         files: the mesh filenames as written.
-        solid: the watertight solid, or None when a part is not watertight.
+        solid: the solid, or None when a part is not closed (`meshes.closed`).
         hull: the convex hull.
         extents: of the axis-aligned bounding box [m]; diagonal: the hull's [m].
         normals, offsets: the hull's faces, n·x ≤ d inside.

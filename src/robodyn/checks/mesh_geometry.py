@@ -6,7 +6,7 @@ include a mesh, the meshes are read and taken as one uniform body of the link's 
 (`mesh_body`), and compared with the `<inertial>`: units of the mesh (G004), centre
 of mass (G001), density (G005), the inertia tensor (G002, G006 about the wrong point,
 G007 the tensor of another link) and its axes (G003). One finding per link, the first
-of these that applies. trimesh is imported only when a link qualifies.
+of these that applies. Meshes are read only when a link qualifies.
 """
 
 from __future__ import annotations

@@ -136,7 +136,7 @@ def _load(path: Path, filename: str) -> Surface:
         raise MeshProblem("S013", f"mesh '{filename}' holds no triangles",
                           "export the mesh with its faces")
     points, faces = vertices(triangles)
-    watertight = _closed(faces, len(points))
+    is_closed = _closed(faces, len(points))
     unit = _UNIT.search(data[:65536]) if kind == "dae" else None
     if unit is not None:
         try:
@@ -146,7 +146,7 @@ def _load(path: Path, filename: str) -> Surface:
         if factor > 0 and factor != 1.0 and np.isfinite(factor):
             triangles, points = triangles * factor, points * factor
     triangles.flags.writeable = points.flags.writeable = False
-    return Surface(triangles, watertight, points)
+    return Surface(triangles, is_closed, points)
 
 
 def vertices(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
