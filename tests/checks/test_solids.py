@@ -146,3 +146,46 @@ def test_primitives_are_trimeshs():
         assert fill.volume == pytest.approx(theirs.volume, rel=1e-12)
         assert fill.inertia == pytest.approx(theirs.moment_inertia, rel=1e-9, abs=1e-15)
         assert np.ptp(mine.reshape(-1, 3), axis=0) == pytest.approx(theirs.extents, rel=1e-12)
+
+
+THIN_SETS = """
+import numpy as np
+from robodyn.checks import solids
+rng = np.random.default_rng(7)
+answers = []
+def judged(points):
+    found = solids.hull(points)
+    return found is None or found[0].volume > 0
+tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0.3, 0.3, 1e-8]])
+answers.append(solids.hull(tetrahedron)[0].volume == __import__("pytest").approx(1e-8 / 6))
+for thinness in (2e-9, 5e-9, 1e-8, 2e-8, 4.4e-8, 1e-7, 1e-6, 1e-4, 9e-4, 2e-3):
+    for count in (5, 40, 400):
+        flat = np.column_stack([rng.uniform(-1, 1, (count, 2)),
+                                thinness * rng.uniform(-1, 1, count)])
+        rotation = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+        points = (flat @ rotation.T).astype(np.float32).astype(float) * 1000 * 0.001
+        answers.append(judged(points))
+plate = np.array([[x, y, 0.0] for x in np.linspace(0, 1, 40) for y in np.linspace(0, 1, 40)])
+tilted = (plate @ np.linalg.qr(rng.standard_normal((3, 3)))[0].T).astype(np.float32)
+answers.append(judged(tilted.astype(float)))
+print(all(answers), len(answers))
+"""
+
+
+def test_thin_point_sets_never_reach_coals_qhull():
+    """Sets thinner than 1e-3 of their size go to scipy's Qhull (coal's crashes the
+    process on them: a tetrahedron 1e-8 high, float32 plates rotated off the axes,
+    thinness up to 4.4e-8 did); run in a child, so a crash is a failure, not the end."""
+    import subprocess
+    import sys
+
+    done = subprocess.run([sys.executable, "-c", THIN_SETS], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr[-500:]
+    assert done.stdout.split() == ["True", "32"]
+
+
+@pytest.mark.parametrize("scale", [1e-60, 1e70, 1e150, 1e300])
+def test_hulls_of_absurd_sizes_have_no_volume_not_an_overflow(scale):
+    """Coordinates whose hull moments (size⁵) leave float64: None, no OverflowError."""
+    assert solids.hull(np.vstack([np.zeros(3), np.eye(3)]) * scale) is None

@@ -14,7 +14,7 @@ import pytest
 
 from robodyn.checks import solids
 from robodyn.io.mesh_readers import read_triangles
-from robodyn.io.meshes import FORMATS, MeshProblem, closed, mesh_file, read_mesh
+from robodyn.io.meshes import FORMATS, MeshProblem, closed, mesh_file, read_mesh, vertices
 from robodyn.io.packages import PackageResolver, Sources
 
 from support import corpus_dir
@@ -222,3 +222,69 @@ def test_broken_meshes_are_one_s013_line(tmp_path, name, content, message):
         read_mesh(*_write(tmp_path, name, content))
     assert info.value.rule == "S013" and message in info.value.message
     assert "\n" not in info.value.message
+
+
+def _fan_out(depth: int) -> str:
+    """A COLLADA scene whose library nodes each instance the next one twice: 2^depth
+    instances of one triangle from a file of a few KB."""
+    nodes = "".join(f'<node id="n{i}"><instance_node url="#n{i + 1}"/>'
+                    f'<instance_node url="#n{i + 1}"/></node>' for i in range(depth))
+    geometry = COLLADA.format(unit="1").split("<library_nodes>")[0]
+    return (geometry + f'<library_nodes>{nodes}<node id="n{depth}"><instance_geometry '
+            'url="#cube"/></node></library_nodes><library_visual_scenes><visual_scene '
+            'id="s"><instance_node url="#n0"/></visual_scene></library_visual_scenes>'
+            '<scene><instance_visual_scene url="#s"/></scene></COLLADA>')
+
+
+@pytest.mark.parametrize("name, content, message", [
+    ("fan.dae", _fan_out(40), "nodes and geometries instanced"),
+    ("many.dae", COLLADA.format(unit="1").replace(
+        '<node><scale>2 1 1</scale><instance_geometry url="#cube"/></node>',
+        '<node>' + '<instance_geometry url="#cube"/>' * 200_000 + '</node>'),
+     "nodes and geometries instanced"),
+    ("negative.dae", COLLADA.format(unit="1").replace("<vcount>4 4 4 4</vcount>",
+                                                      "<vcount>-999999996 1000000000 4 "
+                                                      "4</vcount>"), "negative <vcount>"),
+    ("huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + "f 1 2 3\n" * 2_000_001,
+     "more than 2,000,000 triangles"),
+])
+def test_meshes_that_multiply_are_refused_before_they_fill_memory(tmp_path, name, content,
+                                                                  message):
+    """A tree of instances that doubles 40 times, 200,000 instances of one geometry, a
+    negative polygon size, 2 million and one faces: S013, before the triangles exist."""
+    with pytest.raises(MeshProblem) as info:
+        read_mesh(*_write(tmp_path, name, content))
+    assert info.value.rule == "S013" and message in info.value.message
+
+
+def test_lenient_where_exporters_differ(tmp_path):
+    """What trimesh reads, robodyn reads: a stray two-corner face is skipped, old Mac line
+    ends (CR only), upper-case ASCII STL keywords, a UTF-16 COLLADA file (its unit
+    applied), faces of a thousand different sizes."""
+    obj = "v 0 0 0\rv 1 0 0\rv 0 1 0\rv 0 0 1\rf 1 2\rf 1 3 2\rf 1 2 4\rf 1 4 3\rf 2 3 4\r"
+    assert read_mesh(*_write(tmp_path, "mac.obj", obj)).closed
+    box = solids.box((1.0, 1.0, 1.0))
+    upper = _stl_ascii(box).upper().replace("SOLID PART0", "solid part0")
+    assert solids.fill(read_mesh(*_write(tmp_path, "up.stl", upper)).triangles).volume == \
+        pytest.approx(1.0)
+    utf16 = COLLADA.format(unit="0.01").encode("utf-16")
+    small = read_mesh(*_write(tmp_path, "wide.dae", utf16))
+    assert solids.fill(np.asarray(small.triangles[:12])).volume == pytest.approx(2e-6)
+    ring = "".join(f"v {math.cos(a)} {math.sin(a)} 0\n"
+                   for a in np.linspace(0, 2 * math.pi, 1002)[:-1])
+    faces = "".join("f " + " ".join(str(k) for k in range(1, n + 1)) + "\n"
+                    for n in range(3, 1002))
+    polygons = read_mesh(*_write(tmp_path, "sizes.obj", ring + faces)).triangles
+    assert len(polygons) == sum(n - 2 for n in range(3, 1002))
+
+
+def test_corners_are_joined_by_position_not_by_hash():
+    """Two corners whose grid keys share a hash stay apart, equal ones join: a closed
+    tetrahedron built on such a pair is closed; a cube 10¹² file units out (past int64
+    on the grid) is closed too."""
+    points = np.array([[0, 0, 0], [0.19349663, -0.73856093, 0], [0, 0, 0.5],
+                       [0.5, 0.5, 0.1]])
+    faces = [[0, 1, 2], [1, 0, 3], [0, 2, 3], [2, 1, 3]]
+    assert closed(points[faces]) and len(vertices(points[faces])[0]) == 4
+    far = solids.box((1.0, 1.0, 1.0)) + 1e12
+    assert closed(far) and len(vertices(far)[0]) == 8

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 FLAT = 1e-9  # a point set thinner than this fraction of its extent spans no volume
+THIN = 1e-3  # thinner than this, scipy's Qhull (coal's crashes the process on thin sets)
 
 
 @dataclass(frozen=True)
@@ -65,37 +66,45 @@ def _inertia(second: np.ndarray) -> np.ndarray:
 def hull(points: np.ndarray) -> tuple[Fill, np.ndarray, np.ndarray, float] | None:
     """The convex hull of points: its fill, outward face normals and offsets (n·x ≤ d
     inside) and the diagonal of its bounding box; None when the points span no volume."""
-    if len(points) < 4:
+    if len(points) < 4 or not np.isfinite(points).all():
         return None
     low, high = points.min(0), points.max(0)
-    centre, extent = (high + low) / 2, float(np.max(high - low))
-    if not 0 < extent < np.inf:
+    centre, extent = (high + low) / 2, np.float64(np.max(high - low))
+    if not 1e-50 < extent < 1e50:  # beyond, a hull's moments (extent⁵) leave float64
         return None
     unit = (points - centre) / extent  # Qhull on coordinates of order one
     spread = np.linalg.svd(unit - unit.mean(0), compute_uv=False)
-    if spread[-1] <= FLAT * spread[0]:
+    thinness = spread[-1] / spread[0]
+    if not thinness > FLAT:
         return None
-    shape, corners, normals, offsets = _qhull(unit)
-    if not shape.volume * extent**3 > 1e-15:
+    found = _qhull(unit) if thinness >= THIN else _scipy_hull(unit)
+    if found is None:
+        return None
+    shape, corners, normals, offsets = found
+    volume = float(shape.volume * extent**3)
+    if not volume > 1e-15:
         return None
     placed = corners * extent + centre
-    return (Fill(shape.volume * extent**3, shape.centroid * extent + centre,
-                 shape.inertia * extent**5),
+    return (Fill(volume, shape.centroid * extent + centre, shape.inertia * extent**5),
             normals, offsets * extent + normals @ centre,
             float(np.linalg.norm(placed.max(0) - placed.min(0))))
 
 
-def _qhull(unit: np.ndarray) -> tuple[Fill, np.ndarray, np.ndarray, np.ndarray]:
-    """The hull of points that span a volume: its fill, corners, outward normals and
-    offsets (n·x ≤ d inside). Qhull through coal, which also integrates the hull; or
-    scipy's Qhull when coal's hull cannot hold the result (coal keeps at most 255
-    neighbours per corner)."""
+Hull = tuple[Fill, np.ndarray, np.ndarray, np.ndarray]
+
+
+def _qhull(unit: np.ndarray) -> Hull | None:
+    """The hull of points that span a volume and are not thin: its fill, corners, outward
+    normals and offsets (n·x ≤ d inside). Qhull through coal, which also integrates the
+    hull; or scipy's Qhull when coal's hull cannot hold the result (coal keeps at most
+    255 neighbours per corner). Qhull's precision reports are off ("Pp"): coal turns
+    a report into a crash, and a report does not change the hull Qhull builds."""
     import coal
 
     cloud = coal.StdVec_Vec3s()
     cloud.extend(unit)
     try:
-        shape = coal.ConvexBase.convexHull(cloud, True, "Qt")
+        shape = coal.ConvexBase.convexHull(cloud, True, "Qt Pp")
     except RuntimeError:
         return _scipy_hull(unit)
     corners = np.array(shape.points(), dtype=float).reshape(-1, 3)
@@ -107,10 +116,15 @@ def _qhull(unit: np.ndarray) -> tuple[Fill, np.ndarray, np.ndarray, np.ndarray]:
     return Fill(volume, centroid, (inertia + inertia.T) / 2), corners, normals, offsets
 
 
-def _scipy_hull(unit: np.ndarray) -> tuple[Fill, np.ndarray, np.ndarray, np.ndarray]:
-    from scipy.spatial import ConvexHull
+def _scipy_hull(unit: np.ndarray) -> Hull | None:
+    """scipy's Qhull, which reports its failures as exceptions (thin sets, coal's
+    neighbour limit); None when it finds no volume."""
+    from scipy.spatial import ConvexHull, QhullError
 
-    found = ConvexHull(unit)
+    try:
+        found = ConvexHull(unit)
+    except (QhullError, ValueError):
+        return None
     normals = found.equations[:, :3]
     triangles = unit[found.simplices]
     winding = np.einsum("ij,ij->i", np.cross(triangles[:, 1] - triangles[:, 0],

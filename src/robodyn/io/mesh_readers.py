@@ -19,7 +19,10 @@ from typing import Any
 
 import numpy as np
 
-_STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)")
+MAX_TRIANGLES = 2_000_000  # per file, after COLLADA's instancing (144 MB of corners; the
+# largest binary STL under the 64 MiB file limit has 1.34 million, the corpus's 351,394)
+MAX_INSTANCES = 100_000  # COLLADA nodes and geometries visited in one scene
+_STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)", re.I)
 
 
 def read_triangles(data: bytes, kind: str) -> np.ndarray:
@@ -42,7 +45,7 @@ def _stl(data: bytes) -> np.ndarray:
                 count=count, offset=84)
             return records["corners"].astype(float)
     found = _STL_VERTEX.findall(data)
-    if not found and not data.lstrip().startswith(b"solid"):
+    if not found and not data.lstrip().lower().startswith(b"solid"):
         raise ValueError("neither binary STL (its size does not match its triangle count) "
                          "nor ASCII STL")
     if len(found) % 3:
@@ -51,20 +54,34 @@ def _stl(data: bytes) -> np.ndarray:
 
 
 def _obj(data: bytes) -> np.ndarray:
-    """`v` and `f` lines (polygons as fans from their first corner; indices from 1,
-    negative ones counted back from the last vertex so far)."""
+    """`v` and `f` lines (polygons as fans from their first corner, faces of fewer than
+    three corners skipped; indices from 1, negative ones counted back from the last
+    vertex defined before the face)."""
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
     vertex_lines = _OBJ_VERTEX.findall(data)
-    face_lines = _OBJ_FACE.findall(data)
     vertices = _rows(vertex_lines, "a vertex", least=3)[:, :3]
-    if any(b"-" in line for line in face_lines):
-        return _obj_in_order(data)
+    faces = list(_OBJ_FACE.finditer(data))
+    lines = [face.group(1) for face in faces]
+    before = None  # vertices defined before each face, for negative indices
+    if any(b"-" in line for line in lines):
+        starts = np.array([v.start() for v in _OBJ_VERTEX.finditer(data)], dtype=np.int64)
+        before = np.searchsorted(starts, np.array([f.start() for f in faces], dtype=np.int64))
+    widths = np.array([len(line.split()) for line in lines], dtype=np.int64)
+    _afford(int(np.maximum(widths - 2, 0).sum()))
+    order = np.argsort(widths, kind="stable")
+    bounds = np.flatnonzero(np.diff(widths[order])) + 1
     corners: list[np.ndarray] = []
-    widths = [len(line.split()) for line in face_lines]
-    for count in sorted(set(widths)):
-        lines = face_lines if len(set(widths)) == 1 else [
-            line for line, width in zip(face_lines, widths, strict=True) if width == count]
-        indices = _rows([_OBJ_SLASHES.sub(b"", line) for line in lines], "a face",
-                        least=3, kind=np.int64) - 1
+    for group in np.split(order, bounds) if len(order) else []:
+        count = int(widths[group[0]])
+        if count < 3:
+            continue
+        indices = _rows([_OBJ_SLASHES.sub(b"", lines[k]) for k in group], "a face",
+                        least=count, kind=np.int64)
+        if (indices == 0).any():
+            raise ValueError("a face refers to vertex 0 (OBJ counts from 1)")
+        base = before[group][:, None] if before is not None else 0
+        indices = np.where(indices > 0, indices - 1, base + indices)
         corners.append(indices[:, _fans(np.array([count]))].reshape(-1))
     flat = np.concatenate(corners) if corners else np.zeros(0, np.int64)
     if flat.size and (flat.min() < 0 or flat.max() >= len(vertices)):
@@ -103,29 +120,20 @@ def _parse(text: bytes, kind: type = float) -> np.ndarray:
                              "…'") from None
 
 
-def _obj_in_order(data: bytes) -> np.ndarray:
-    """OBJ line by line, for files with negative (relative) indices."""
-    positions: list[list[str]] = []
-    corners: list[int] = []
-    for number, raw in enumerate(data.decode("utf-8", "replace").splitlines(), start=1):
-        fields = raw.split()
-        if not fields:
-            continue
-        if fields[0] == "v":
-            if len(fields) < 4:
-                raise ValueError(f"line {number}: a vertex needs x y z")
-            positions.append(fields[1:4])
-        elif fields[0] == "f":
-            indices = [int(field.split("/", 1)[0]) for field in fields[1:]]
-            count = len(positions)
-            indices = [i - 1 if i > 0 else count + i for i in indices]
-            if any(not 0 <= i < count for i in indices):
-                raise ValueError(f"line {number}: a face refers to a vertex that is not "
-                                 "defined")
-            for k in range(1, len(indices) - 1):
-                corners += (indices[0], indices[k], indices[k + 1])
-    vertices = np.array(positions, dtype=float).reshape(-1, 3)
-    return vertices[np.array(corners, dtype=np.intp)]
+def _afford(triangles: int) -> None:
+    if triangles > MAX_TRIANGLES:
+        raise ValueError(f"more than {MAX_TRIANGLES:,} triangles (simplify the mesh)")
+
+
+def as_utf8(data: bytes) -> bytes:
+    """XML bytes in UTF-8: a UTF-16 or UTF-32 file (by its byte order mark) re-encoded,
+    its XML declaration dropped (it would name the old encoding)."""
+    for mark, codec in ((b"\xff\xfe\x00\x00", "utf-32"), (b"\x00\x00\xfe\xff", "utf-32"),
+                        (b"\xff\xfe", "utf-16"), (b"\xfe\xff", "utf-16")):
+        if data.startswith(mark):
+            text = data.decode(codec, "replace")
+            return re.sub(r"^\s*<\?xml[^>]*\?>", "", text).encode("utf-8")
+    return data
 
 
 def _collada(data: bytes) -> np.ndarray:
@@ -138,6 +146,7 @@ def _collada(data: bytes) -> np.ndarray:
                              huge_tree=True)
     root = etree.fromstring(data, parser)
     ids = _Scope((element.get("id"), element) for element in root.iter() if element.get("id"))
+    ids.budget = [MAX_TRIANGLES, MAX_INSTANCES]
     scene = _scene(root, ids)
     parts = [] if scene is None else list(_instances(scene, np.eye(4), ids, 0))
     if not parts:
@@ -147,7 +156,19 @@ def _collada(data: bytes) -> np.ndarray:
 
 class _Scope(dict):
     """A COLLADA file's elements by id, and the geometries parsed so far (a geometry
-    instanced twice, or positions shared by primitives, are parsed once)."""
+    instanced twice, or positions shared by primitives, are parsed once), and what the
+    scene may still take: triangles, and node or geometry visits (a tree of instances
+    doubles at every level)."""
+
+    budget: list[int]
+
+    def spend(self, triangles: int) -> None:
+        self.budget[0] -= triangles
+        self.budget[1] -= 1
+        if self.budget[0] < 0:
+            raise ValueError(f"more than {MAX_TRIANGLES:,} triangles after instancing")
+        if self.budget[1] < 0:
+            raise ValueError(f"more than {MAX_INSTANCES:,} nodes and geometries instanced")
 
     def parsed(self, key: str, make: Callable[[], Any]) -> Any:
         memo = self.setdefault("\0parsed", {})
@@ -183,6 +204,7 @@ def _instances(node: object, parent: np.ndarray, ids: _Scope, depth: int) -> Ite
     """The triangles under a node (or visual scene), placed by its transforms."""
     if depth > 64:
         raise ValueError("nodes nested more than 64 deep (a node that instances itself?)")
+    ids.spend(0)
     matrix = parent @ _transform(node)
     for child in node:  # type: ignore[attr-defined]
         name = _local(child)
@@ -192,6 +214,7 @@ def _instances(node: object, parent: np.ndarray, ids: _Scope, depth: int) -> Ite
                 parts: list[np.ndarray] = ids.parsed(child.get("url") or "",
                                                      _geometry_reader(geometry, ids))
                 for corners in parts:
+                    ids.spend(len(corners))
                     yield corners @ matrix[:3, :3].T + matrix[:3, 3]
         elif name == "node":
             yield from _instances(child, matrix, ids, depth + 1)
@@ -273,6 +296,8 @@ def _primitive(primitive: object, kind: str, ids: _Scope) -> np.ndarray | None:
         if kind == "polylist":
             vcount = next(_children(primitive, "vcount"), None)
             counts = _numbers(vcount, np.int64)
+            if (counts < 0).any():
+                raise ValueError("<polylist> with a negative <vcount>")
         else:
             counts = np.full(indices.size // (3 * stride), 3, dtype=np.int64)
     if indices.size % stride or counts.sum() * stride != indices.size:
@@ -281,6 +306,7 @@ def _primitive(primitive: object, kind: str, ids: _Scope) -> np.ndarray | None:
     corner = indices[offset::stride]
     if corner.size and (corner.min() < 0 or corner.max() >= len(positions)):
         raise ValueError(f"<{kind}> refers to a vertex that is not defined")
+    _afford(int(np.maximum(counts - 2, 0).sum()))
     return positions[corner[_fans(counts)]]
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robodyn.io.mesh_readers import read_triangles
+from robodyn.io.mesh_readers import as_utf8, read_triangles
 from robodyn.io.packages import PackageResolver, ResolveError
 
 MAX_MESH_BYTES = 64 * 1024 * 1024
@@ -122,6 +122,8 @@ def _load(path: Path, filename: str) -> Surface:
                           "files (STL, OBJ, DAE, PLY, OFF, glTF)",
                           "export the mesh as STL, OBJ or DAE")
     data = path.read_bytes()
+    if kind == "dae":
+        data = as_utf8(data)
     if kind == "dae" and _ENTITY.search(data):
         raise MeshProblem("S013", f"mesh '{filename}': the COLLADA file declares entities "
                           "(refused)", "export it again without a DOCTYPE")
@@ -155,13 +157,23 @@ def vertices(triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     corners = triangles.reshape(-1, 3)
     if len(corners) == 0:
         return corners, np.zeros((0, 3), dtype=np.int64)
-    keys = np.round(corners * 10.0**MERGE_DIGITS).astype(np.int64)
-    with np.errstate(over="ignore"):  # a hash: wrapping is what it should do
-        hashed = keys @ np.array([73856093, 19349663, 83492791], dtype=np.int64)
-    order = np.argsort(hashed, kind="stable")
-    ordered = keys[order]
-    starts = np.ones(len(ordered), dtype=bool)
-    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    grid = corners * 10.0**MERGE_DIGITS
+    if np.abs(grid).max() < 2.0**62:
+        keys = np.round(grid).astype(np.int64)
+        with np.errstate(over="ignore"):  # a hash: wrapping is what it should do
+            hashed = keys @ np.array([73856093, 19349663, 83492791], dtype=np.int64)
+        order = np.argsort(hashed, kind="stable")
+        ordered, hashes = keys[order], hashed[order]
+        differs = (ordered[1:] != ordered[:-1]).any(axis=1)
+        if (differs & (hashes[1:] == hashes[:-1])).any():  # two corners share a hash
+            order = np.lexsort(keys.T[::-1])
+            ordered = keys[order]
+            differs = (ordered[1:] != ordered[:-1]).any(axis=1)
+    else:  # beyond int64 on the grid (corners past 4.6e10 file units): exact equality
+        order = np.lexsort(corners.T[::-1])
+        ordered = corners[order]
+        differs = (ordered[1:] != ordered[:-1]).any(axis=1)
+    starts = np.concatenate([[True], differs])
     group = np.cumsum(starts) - 1
     index = np.empty(len(corners), dtype=np.int64)
     index[order] = group
