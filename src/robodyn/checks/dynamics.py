@@ -134,8 +134,8 @@ def _sample(target: Target, positions: np.ndarray, rng: np.random.Generator,
     if error > EXACT:
         worst.note("D007", error, f"at {pose_text(positions)}, RNEA at rest and g(q) differ by "
                    f"{error:.3g} relative")
-    still = target.still_model()
-    drift = float(np.abs(pin.aba(still[0], still[1], q, zero, zero)).max())
+    with target.gravity_off() as (still, still_data):
+        drift = float(np.abs(pin.aba(still, still_data, q, zero, zero)).max())
     worst.measure("zero_gravity_acceleration", drift, positions)
     if drift > STILL:
         worst.note("D008", drift, f"at {pose_text(positions)}, with gravity off a robot at rest "

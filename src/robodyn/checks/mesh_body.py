@@ -128,8 +128,9 @@ def _part(shape: Geometry, file: Path | None) -> tuple[np.ndarray, bool, np.ndar
     if file is not None:
         surface = read_mesh(file, shape.filename)
         scale = np.asarray(shape.size, dtype=float)
-        triangles, closed, points = surface.triangles * scale, surface.closed, \
-            surface.points * scale
+        triangles, closed, points = surface.triangles, surface.closed, surface.points
+        if (scale != 1).any():
+            triangles, points = triangles * scale, points * scale
         if np.prod(scale) < 0:
             triangles = triangles[:, ::-1]  # a mirroring scale turns the winding inside out
     else:
@@ -140,6 +141,8 @@ def _part(shape: Geometry, file: Path | None) -> tuple[np.ndarray, bool, np.ndar
         else:
             triangles = solids.sphere(shape.size[0])
         closed, points = True, vertices(triangles)[0]
+    if shape.origin.xyz == (0.0, 0.0, 0.0) and shape.origin.rpy == (0.0, 0.0, 0.0):
+        return triangles, closed, points  # read-only arrays of the cache: nobody writes
     rotation, offset = shape.origin.rotation(), np.asarray(shape.origin.xyz, dtype=float)
     return triangles @ rotation.T + offset, closed, points @ rotation.T + offset
 

@@ -67,6 +67,7 @@ def _obj(data: bytes) -> np.ndarray:
     if any(b"-" in line for line in lines):
         starts = np.array([v.start() for v in _OBJ_VERTEX.finditer(data)], dtype=np.int64)
         before = np.searchsorted(starts, np.array([f.start() for f in faces], dtype=np.int64))
+    bare = _OBJ_SLASHES.sub(b"", b"\n".join(lines)).split(b"\n") if lines else []
     widths = np.array([len(line.split()) for line in lines], dtype=np.int64)
     _afford(int(np.maximum(widths - 2, 0).sum()))
     order = np.argsort(widths, kind="stable")
@@ -76,8 +77,7 @@ def _obj(data: bytes) -> np.ndarray:
         count = int(widths[group[0]])
         if count < 3:
             continue
-        indices = _rows([_OBJ_SLASHES.sub(b"", lines[k]) for k in group], "a face",
-                        least=count, kind=np.int64)
+        indices = _rows([bare[k] for k in group], "a face", least=count, kind=np.int64)
         if (indices == 0).any():
             raise ValueError("a face refers to vertex 0 (OBJ counts from 1)")
         base = before[group][:, None] if before is not None else 0
