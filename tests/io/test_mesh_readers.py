@@ -49,7 +49,7 @@ def test_every_corpus_mesh_reads_as_trimesh_reads_it(kind):
 
     files = [p for p in FILES if FORMATS[p.suffix.lower()] == kind]
     assert len(files) > {"stl": 400, "obj": 80, "dae": 280}[kind]
-    worst, empty = 0.0, []
+    empty = []
     for path in files:
         data = path.read_bytes()
         mine = read_triangles(data, kind)
@@ -61,7 +61,6 @@ def test_every_corpus_mesh_reads_as_trimesh_reads_it(kind):
         assert mine.shape == (len(theirs.faces), 3, 3), path
         error = float(np.abs(_moments(mine) - _moments(np.asarray(theirs.triangles))).max())
         assert error <= AGREEMENT[kind], (path, error)
-        worst = max(worst, error)
     assert empty == ([] if kind != "dae" else ["anymal_foot.dae"])
 
 
@@ -210,6 +209,7 @@ def test_collada_scene_transforms_primitives_and_units(tmp_path):
     ("count.dae", COLLADA.format(unit="1").replace("<vcount>4 4 4 4</vcount>",
                                                    "<vcount>4 4 4 5</vcount>"), "indices for"),
     ("undefined.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n", "not defined"),
+    ("corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /1 2 3\n", "without its vertex index"),
     ("short.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
      "endloop\nendfacet\nendsolid s\n", "not a multiple of 3"),
     ("garbage.stl", b"\x00\x01" * 100, "neither binary STL"),
@@ -217,7 +217,8 @@ def test_collada_scene_transforms_primitives_and_units(tmp_path):
 def test_broken_meshes_are_one_s013_line(tmp_path, name, content, message):
     """Text where numbers belong, an index past the end, a node that instances itself, a
     DOCTYPE after the first 64 KiB, a vcount that does not match, an OBJ face on a
-    missing vertex, a truncated ASCII STL, bytes that are no STL: S013 with the reason."""
+    missing vertex or with a corner that has no index, a truncated ASCII STL, bytes that
+    are no STL: S013 with the reason."""
     with pytest.raises(MeshProblem) as info:
         read_mesh(*_write(tmp_path, name, content))
     assert info.value.rule == "S013" and message in info.value.message

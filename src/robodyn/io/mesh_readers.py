@@ -77,7 +77,10 @@ def _obj(data: bytes) -> np.ndarray:
         count = int(widths[group[0]])
         if count < 3:
             continue
-        indices = _rows([bare[k] for k in group], "a face", least=count, kind=np.int64)
+        indices = _parse(b" ".join(bare[k] for k in group), np.int64)
+        if indices.size != len(group) * count:
+            raise ValueError("a face corner without its vertex index (as in '/2')")
+        indices = indices.reshape(-1, count)
         if (indices == 0).any():
             raise ValueError("a face refers to vertex 0 (OBJ counts from 1)")
         base = before[group][:, None] if before is not None else 0

@@ -122,8 +122,7 @@ def _load(path: Path, filename: str) -> Surface:
                           "files (STL, OBJ, DAE, PLY, OFF, glTF)",
                           "export the mesh as STL, OBJ or DAE")
     data = path.read_bytes()
-    if kind == "dae":
-        data = as_utf8(data)
+    data = as_utf8(data) if kind == "dae" else data
     if kind == "dae" and _ENTITY.search(data):
         raise MeshProblem("S013", f"mesh '{filename}': the COLLADA file declares entities "
                           "(refused)", "export it again without a DOCTYPE")
