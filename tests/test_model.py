@@ -126,3 +126,26 @@ def test_too_many_moving_joints_is_a_clear_error(tmp_path):
     urdf.write_text(f'<robot name="snake">{links}{joints}</robot>')
     with pytest.raises(ModelError, match="has 151 moving joints; robodyn models at most 150"):
         build_model(load_description(str(urdf)))
+
+
+def test_end_effector_candidates_are_links_so_a_robot_without_foot_names_has_no_hint():
+    """`floating.mobile_hint` skips the end-effector search when no link is named like a
+    foot: valid because every candidate is a link's name. Checked on the whole corpus."""
+    from robodyn.end_effector import tool_candidates
+    from robodyn.errors import RobodynError
+    from robodyn.floating import mobile_hint
+
+    from support import corpus_dir
+
+    seen = legged = 0
+    for path in sorted(corpus_dir().rglob("*.urdf")):
+        try:
+            robot = build_model(load_description(str(path), lenient=True))
+        except RobodynError:
+            continue
+        description = robot.description
+        links = {link.name for link in description.links}
+        assert set(tool_candidates(description)) <= links, path.name
+        legged += mobile_hint(robot) is not None
+        seen += 1
+    assert seen >= 50 and legged >= 5

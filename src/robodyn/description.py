@@ -5,7 +5,6 @@ A description is built once per file (see `io.loading.load_description`) and car
 the exact text it was built from, from which the Pinocchio model is built too.
 """
 
-from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, NamedTuple
 
@@ -151,9 +150,8 @@ class Joint(NamedTuple):
         return self.type != "fixed" and self.mimic is None
 
 
-@dataclass(frozen=True)
 class Description:
-    """A whole robot as its URDF describes it.
+    """A whole robot as its URDF describes it; immutable, compared by what it says.
 
     Attributes:
         name: the robot's name.
@@ -170,20 +168,61 @@ class Description:
             starting there was written; None for a URDF.
         files: every file read (a xacro file's includes and YAML files too).
         packages: the `io.packages.PackageResolver` that finds its meshes.
+
+    Two descriptions are equal when name, path, source, links, joints and root are.
+    (A plain class: a frozen dataclass costs a millisecond of every run's start-up.)
     """
 
     name: str
     path: str
-    source: bytes = field(repr=False)
+    source: bytes
     links: tuple[Link, ...]
     joints: tuple[Joint, ...]
     root: str
-    text: str = field(default="", repr=False, compare=False)
-    problems: tuple[Any, ...] = field(default=(), repr=False, compare=False)
-    notes: tuple[str, ...] = field(default=(), repr=False, compare=False)
-    source_map: dict[int, Location] | None = field(default=None, repr=False, compare=False)
-    files: tuple[str, ...] = field(default=(), repr=False, compare=False)
-    packages: Any = field(default=None, repr=False, compare=False)
+    text: str
+    problems: tuple[Any, ...]
+    notes: tuple[str, ...]
+    source_map: dict[int, Location] | None
+    files: tuple[str, ...]
+    packages: Any
+
+    def __init__(self, name: str, path: str, source: bytes, links: tuple[Link, ...],
+                 joints: tuple[Joint, ...], root: str, text: str = "",
+                 problems: tuple[Any, ...] = (), notes: tuple[str, ...] = (),
+                 source_map: dict[int, Location] | None = None, files: tuple[str, ...] = (),
+                 packages: Any = None) -> None:
+        self.__dict__.update(
+            name=name, path=path, source=source, links=links, joints=joints, root=root,
+            text=text, problems=problems, notes=notes, source_map=source_map, files=files,
+            packages=packages)
+
+    def replace(self, **changes: Any) -> "Description":
+        """A copy with some attributes changed (`source_map={}`)."""
+        fields = ("name", "path", "source", "links", "joints", "root", "text", "problems",
+                  "notes", "source_map", "files", "packages")
+        return Description(**{name: changes.pop(name, self.__dict__[name])
+                              for name in fields}, **changes)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"a Description is immutable: cannot set '{name}'")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"a Description is immutable: cannot delete '{name}'")
+
+    def _identity(self) -> tuple:
+        return self.name, self.path, self.source, self.links, self.joints, self.root
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._identity() == other._identity()
+
+    def __hash__(self) -> int:
+        return hash(self._identity())
+
+    def __repr__(self) -> str:
+        return (f"Description(name={self.name!r}, path={self.path!r}, "
+                f"links=<{len(self.links)}>, joints=<{len(self.joints)}>, root={self.root!r})")
 
     def locate(self, line: int | None) -> Location:
         """Where the element at `line` of `text` was written (xacro source if known)."""

@@ -151,11 +151,13 @@ def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
 
 def mobile_hint(robot: RobotModel) -> str | None:
     """For a fixed-base model of a robot that looks legged or wheeled, the note to give."""
-    from robodyn.end_effector import tool_candidates
-
     description = robot.description
     if robot.floating or description.root == "world":
         return None
+    if not any(word in link.name.lower() for link in description.links for word in FEET):
+        return None  # the feet below are links named so: an arm is done without the search
+    from robodyn.end_effector import tool_candidates
+
     feet = [name for name in tool_candidates(description)
             if any(word in name.lower() for word in FEET)]
     named = [link.name for link in description.links

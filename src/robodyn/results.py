@@ -6,7 +6,6 @@ It records the inputs it was computed for, so a pasted result says what it means
 """
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -59,7 +58,6 @@ class ColumnGroup(NamedTuple):
     nested: bool = False
 
 
-@dataclass(eq=False)  # compared by identity (its arrays have no single truth value)
 class Result:
     """The outcome of one calculation.
 
@@ -81,18 +79,31 @@ class Result:
             the desired positions, energies, limits), or None; renderers ignore it.
     """
 
-    command: str
-    robot: str
-    joints: list[str]
-    columns: list[Column]
-    info: dict[str, Any] = field(default_factory=dict)
-    inputs: dict[str, Any] = field(default_factory=dict)
-    notes: list[str] = field(default_factory=list)
-    warnings: list[str] = field(default_factory=list)
-    matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
-    groups: list[ColumnGroup] = field(default_factory=list)
-    series: Any = None
-    run: Any = None
+    # Compared by identity (its arrays have no single truth value). (A plain class: a
+    # dataclass costs start-up time on every run.)
+
+    def __init__(self, command: str, robot: str, joints: list[str], columns: list[Column],
+                 info: dict[str, Any] | None = None, inputs: dict[str, Any] | None = None,
+                 notes: list[str] | None = None, warnings: list[str] | None = None,
+                 matrices: dict[str, tuple[str, np.ndarray]] | None = None,
+                 groups: list[ColumnGroup] | None = None, series: Any = None,
+                 run: Any = None) -> None:
+        self.command = command
+        self.robot = robot
+        self.joints = joints
+        self.columns = columns
+        self.info: dict[str, Any] = {} if info is None else info
+        self.inputs: dict[str, Any] = {} if inputs is None else inputs
+        self.notes: list[str] = [] if notes is None else notes
+        self.warnings: list[str] = [] if warnings is None else warnings
+        self.matrices: dict[str, tuple[str, np.ndarray]] = {} if matrices is None else matrices
+        self.groups: list[ColumnGroup] = [] if groups is None else groups
+        self.series = series
+        self.run = run
+
+    def __repr__(self) -> str:
+        return (f"Result(command={self.command!r}, robot={self.robot!r}, "
+                f"keys={self.keys()!r})")
 
     def all_columns(self) -> list[Column]:
         """The columns of the main table and of every group."""

@@ -389,12 +389,14 @@ def test_commands_are_registered_where_the_group_looks_for_them():
     assert cli.list_commands(click.Context(cli)) == sorted(COMMANDS)
 
 
-def test_one_off_calculation_imports_only_its_own_path():
-    """`gravity` on a plain URDF (table output) loads no other command, no floating base,
-    contacts, wrench, TOML, JSON or completion machinery, no xacro child process (each
-    costs start-up time; see benchmarks/startup.py)."""
+@pytest.mark.parametrize("fmt", ["table", "json"])
+def test_one_off_calculation_imports_only_its_own_path(fmt):
+    """`gravity` on a plain URDF loads no other command, no floating base, contacts,
+    wrench, TOML, JSON or completion machinery, no xacro child process, no end-effector
+    search, dataclasses or Unicode tables (each costs start-up time; see
+    benchmarks/startup.py)."""
     code = ("import sys; from robodyn.cli import main\n"
-            "sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0']\n"
+            f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', '{fmt}']\n"
             "try:\n    main()\nexcept SystemExit:\n    pass\n"
             "print(' '.join(sorted(sys.modules)))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -404,5 +406,6 @@ def test_one_off_calculation_imports_only_its_own_path():
                 "robodyn.cli.fix", "robodyn.dynamics.contacts", "robodyn.dynamics.base",
                 "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.inputs.rotors",
                 "robodyn.inputs.stance", "click.shell_completion", "tomllib", "tempfile",
-                "subprocess", "hashlib", "json"}
+                "subprocess", "hashlib", "json", "robodyn.io.xacro", "robodyn.end_effector",
+                "dataclasses", "unicodedata"}
     assert loaded & unwanted == set()

@@ -153,3 +153,21 @@ def test_a_reciprocal_unit_joins_its_number():
     assert parse_vector("100 1/s², 50 1/s^2", units.RATE_SQUARED, "--kp").tolist() == [100, 50]
     assert parse_vector("1/pi, 1/2", units.NUMBER, "x").tolist() == pytest.approx(
         [1 / math.pi, 0.5])
+
+
+@settings(max_examples=3000, deadline=None)
+@given(st.text(st.sampled_from(list("0123456789 .eE+-,\t٣_inafx[]")), max_size=20))
+def test_plain_numbers_read_as_the_general_grammar_reads_them(text):
+    """The shortcut for plain numbers gives the general grammar's items, or steps aside."""
+    from robodyn.inputs.vectors import _items, _plain_numbers
+
+    plain = _plain_numbers(text)
+    try:
+        general = _items(text, "--q")
+    except InputError:
+        assert plain is None
+        return
+    if plain is not None:
+        assert plain == general
+        assert [math.copysign(1, a.number) for a in plain] == [
+            math.copysign(1, b.number) for b in general]  # -0 stays -0

@@ -21,6 +21,17 @@ def test_bundled_robots_are_addressable_by_name():
     assert load_description("ir6").name == "ir6"
 
 
+@pytest.mark.parametrize("name", ["ir6", "pendulum", "quadruped", "ir6.urdf", "IR6", "", ".",
+                                  "..", "robots/ir6", "*", "ir?", "ir6\x00", "./ir6"])
+def test_a_name_is_a_bundled_robot_exactly_when_the_listing_has_it(name, tmp_path,
+                                                                    monkeypatch):
+    """The direct look-up of a bundled robot agrees with the listing of them all."""
+    from robodyn.io.samples import _sample
+
+    monkeypatch.chdir(tmp_path)  # no file of that name here
+    assert _sample(name) == sample_robots().get(name)
+
+
 def test_unknown_robot_lists_the_bundled_ones():
     """A ROBOT that is neither a file nor a sample is an input error listing the samples."""
     with pytest.raises(InputError, match=r"no file or bundled robot named 'pendulm'.*did you "

@@ -145,7 +145,8 @@ def _fields_one_by_one(raw: str) -> list[float] | None:
 
 
 @settings(max_examples=3000, deadline=None)
-@given(st.text(st.sampled_from(list("0123456789 .eE+-\t\nx٣")), max_size=24))
+@given(st.text(st.sampled_from(list("0123456789 .eE+-\t\nx٣_inaf")), max_size=24))
 def test_numbers_are_read_as_urdfdom_splits_them(raw):
-    """The one-pattern reading of an attribute agrees with the field-by-field one."""
+    """The reading of an attribute by its characters and float() agrees with urdfdom's
+    grammar field by field (float() alone would take "inf", "1_0" or "٣")."""
     assert parse_numbers(raw) == _fields_one_by_one(raw)

@@ -80,3 +80,26 @@ def test_arbitrary_bytes_never_raise_anything_but_urdf_error(data):
     except URDFError:
         return
     structure_problems(root, "fuzz.urdf")
+
+
+def test_the_first_refused_declaration_is_the_one_named():
+    """Of several DTD declarations, the error names the first in the document, at its line."""
+    data = (b'<?xml version="1.0"?>\n<!-- a note -->\n<!NOTATION n SYSTEM "x">\n'
+            b'<!DOCTYPE robot [<!ENTITY e "1">]>\n<robot name="r"/>')
+    with pytest.raises(URDFError, match=r"x\.urdf:3: the document contains <!NOTATION"):
+        parse(data)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ('<?xml version="1.0" encoding="UTF-8"?><robot name="encoding"/>',
+     '<?xml version="1.0"?><robot name="encoding"/>'),
+    ("<?xml version='1.0' encoding='latin-1' standalone='yes'?><robot/>",
+     "<?xml version='1.0' standalone='yes'?><robot/>"),
+    ('<?xml version="1.0"?><robot name="r" encoding="UTF-8"/>',
+     '<?xml version="1.0"?><robot name="r" encoding="UTF-8"/>'),
+    ('<robot name="encoding"/>', '<robot name="encoding"/>'),
+    ('no markup, encoding="x"', 'no markup, encoding="x"'),
+])
+def test_only_the_declarations_encoding_is_dropped(text, expected):
+    """The decoded text loses `encoding=…` of its XML declaration and nothing else."""
+    assert decode(text.encode(), "x.urdf") == expected

@@ -209,15 +209,12 @@ def test_guard_refuses_escapes(expression):
 
 def test_unknown_source_falls_back_to_the_expansion_line_and_says_so():
     """Where no xacro line is known, a finding gives the expansion's line, marked so."""
-    import dataclasses
-
     from robodyn.checks.context import Target
     from robodyn.checks.options import CheckOptions
     from robodyn.findings import CheckReport
     from robodyn.render.github import render_github
 
-    description = dataclasses.replace(load_description(str(XACRO / "ir6.urdf.xacro")),
-                                      source_map={})
+    description = load_description(str(XACRO / "ir6.urdf.xacro")).replace(source_map={})
     line = description.link("forearm_link").inertial.line
     finding = Target(str(IR6_XACRO), description, None, CheckOptions()).finding(
         "U001", "forearm_link", "a message", line=line)

@@ -21,9 +21,13 @@ from robodyn.inputs.units import Kind
 MAX_MAGNITUDE = 1e12  # as for URDF numbers: no robot quantity is larger, in SI
 _NUMBER = r"(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
 _ATOM = rf"(?:{_NUMBER}|pi|π)"
-_EXPRESSION = re.compile(rf"[+-]?{_ATOM}(?:\s*[*/]\s*{_ATOM}|(?<=[0-9])(?:pi|π))*")
-_RECIPROCAL = re.compile(r"1/(?!pi\b|π)[A-Za-z]")  # "1/s", "1/s^2": a unit, not 1 ÷ s
-_NAMED = re.compile(r"([A-Za-z_][\w.\-/:]*)=(.*)", re.DOTALL)
+# The patterns are compiled on first use (re caches them): plain numbers never need them.
+_EXPRESSION = rf"[+-]?{_ATOM}(?:\s*[*/]\s*{_ATOM}|(?<=[0-9])(?:pi|π))*"
+_RECIPROCAL = r"1/(?!pi\b|π)[A-Za-z]"  # "1/s", "1/s^2": a unit, not 1 ÷ s
+_NAMED = r"([A-Za-z_][\w.\-/:]*)=(.*)"
+# The characters of plain decimal numbers: with only these, float() reads exactly the
+# numbers _NUMBER matches (with a sign), as no underscore, space, inf or nan can occur.
+_DECIMAL_CHARACTERS = frozenset("0123456789.eE+-")
 
 #: The kind of each joint quantity, for (revolute or continuous, prismatic) joints.
 JOINT_QUANTITY_KINDS: dict[str, tuple[Kind, Kind]] = {
@@ -76,7 +80,7 @@ def _evaluate(expression: str) -> float:
 def _split_value(text: str, option: str) -> tuple[float, str]:
     """Split "30 deg" into (30.0, "deg"), "-pi/2" into (-1.5708, "")."""
     stripped = text.strip()
-    match = _EXPRESSION.match(stripped)
+    match = re.match(_EXPRESSION, stripped)
     if match is None:
         raise InputError(
             f"{option}: '{stripped}' is not a number",
@@ -90,9 +94,9 @@ def _split_value(text: str, option: str) -> tuple[float, str]:
 def _starts_value(token: str) -> bool:
     """Whether a token begins a new value (a number or a name=value pair); a reciprocal
     unit ("1/s²") does not."""
-    if _RECIPROCAL.match(token):
+    if re.match(_RECIPROCAL, token):
         return False
-    return bool(_EXPRESSION.match(token)) or bool(_NAMED.match(token))
+    return bool(re.match(_EXPRESSION, token)) or bool(re.match(_NAMED, token, re.DOTALL))
 
 
 def _tokens(text: str) -> list[str]:
@@ -121,17 +125,40 @@ def parse_items(text: str, option: str) -> list[Item]:
     Raises:
         InputError: an empty vector or a value that is not a number.
     """
+    plain = _plain_numbers(text)
+    return plain if plain is not None else _items(text, option)
+
+
+def _items(text: str, option: str) -> list[Item]:
+    """`parse_items` by the general grammar."""
     pieces = _tokens(text)
     if not pieces:
         raise InputError(f"{option}: no values given",
                          "write numbers separated by spaces or commas")
     items = []
     for piece in pieces:
-        named = _NAMED.match(piece)
+        named = re.match(_NAMED, piece, re.DOTALL)
         name, value = (named.group(1), named.group(2)) if named else (None, piece)
         number, unit = _split_value(value, option)
         items.append(Item(name, number, unit, piece))
     return items
+
+
+def _plain_numbers(text: str) -> list[Item] | None:
+    """The items of a vector of plain finite decimal numbers ("0 -0.785, 1e-3"), read
+    without the general grammar; None for anything else (units, names, pi, brackets)."""
+    items = []
+    for token in text.replace(",", " ").split():
+        if not _DECIMAL_CHARACTERS.issuperset(token):
+            return None
+        try:
+            number = float(token)
+        except ValueError:
+            return None
+        if not math.isfinite(number):
+            return None
+        items.append(Item(None, number, "", token))
+    return items or None
 
 
 def _understood(items: list[Item]) -> str:

@@ -11,7 +11,7 @@ milliseconds, and an answer can never come from a stale or poisoned cache.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from robodyn.description import (
     Description,
@@ -28,7 +28,9 @@ from robodyn.io.packages import PackageResolver, Sources
 from robodyn.io.samples import resolve_robot
 from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
 from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
-from robodyn.io.xacro import Expansion, expand_xacro, is_xacro
+
+if TYPE_CHECKING:
+    from robodyn.io.xacro import Expansion
 
 
 def load_description(robot: str, *, lenient: bool = False,
@@ -65,8 +67,15 @@ def load_description(robot: str, *, lenient: bool = False,
             return _describe(text, root, shown, data, lenient,
                              notes, packages=packages, files=(shown,))
         notes += (f"{shown} uses xacro macros: expanded with xacro",)
+    from robodyn.io.xacro import expand_xacro
+
     expansion = expand_xacro(path, shown, sources)
     return _from_expansion(expansion, shown, lenient, notes, packages)
+
+
+def is_xacro(path: Path) -> bool:
+    """Whether a file is xacro input by its name (`robot.urdf.xacro`, `robot.xacro`)."""
+    return path.name.lower().endswith(".xacro")
 
 
 def _from_expansion(expansion: Expansion, shown: str, lenient: bool, notes: tuple[str, ...],

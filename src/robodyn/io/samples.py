@@ -36,14 +36,21 @@ def resolve_robot(robot: str) -> tuple[Path, tuple[str, ...]]:
         InputError: neither a file nor a bundled robot; suggests the closest robots.
     """
     path = Path(robot)
-    samples = sample_robots()
-    bare = robot in samples
+    sample = _sample(robot)
     if os.path.lexists(path):
         note = (f"'{robot}' is the file ./{robot} here, not the bundled robot of that name "
-                f"(write ./{robot} to say you mean the file)",) if bare else ()
+                f"(write ./{robot} to say you mean the file)",) if sample else ()
         return path, note
-    if bare:
-        return samples[robot], ()
+    if sample is not None:
+        return sample, ()
     if os.sep in robot or "." in path.name:
         return path, ()  # a path: reading it reports why it cannot be read
-    raise NameNotFound("ROBOT", "file or bundled robot", robot, samples)
+    raise NameNotFound("ROBOT", "file or bundled robot", robot, sample_robots())
+
+
+def _sample(name: str) -> Path | None:
+    """The bundled robot of that name (a key of `sample_robots`), or None."""
+    if not name or os.sep in name or name in (".", ".."):
+        return None
+    candidate = samples_dir() / f"{name}.urdf"
+    return candidate if candidate.is_file() else None

@@ -25,9 +25,11 @@ MAX_LINKS = 2000  # real robots have a few hundred; Pinocchio's parser slows sup
 MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) is larger
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVING = ("revolute", "continuous", "prismatic")
-_DECIMAL = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
-NUMBER = _DECIMAL + r"\Z"  # one field (compiled on first use: for messages only)
-_NUMBERS = re.compile(rf" *(?:{_DECIMAL}(?: +{_DECIMAL})*)? *\Z")  # fields split at spaces
+NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z"  # urdfdom's grammar
+# Fields of NUMBER separated by spaces are text of these characters that float() reads
+# field by field: with no underscore, other white space, inf or nan possible, float()'s
+# grammar is NUMBER's. (Checked so, as a pattern costs start-up time to compile.)
+_NUMBER_CHARACTERS = frozenset("0123456789.eE+- ")
 SHAPES = ("box", "cylinder", "sphere", "mesh")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
@@ -72,9 +74,12 @@ def parse_numbers(raw: str) -> list[float] | None:
 
     urdfdom splits the text at spaces (only) and reads each non-empty field.
     """
-    if _NUMBERS.match(raw) is None:
+    if not _NUMBER_CHARACTERS.issuperset(raw):
         return None
-    return [float(field) for field in raw.split(" ") if field]
+    try:
+        return [float(field) for field in raw.split(" ") if field]
+    except ValueError:
+        return None
 
 
 def describe(element: Any) -> str:

@@ -17,8 +17,8 @@ from typing import Any
 from robodyn.errors import InputError, URDFError
 
 MAX_BYTES = 64 * 1024 * 1024
-_DECLARATION = re.compile(r"""\A(\s*<\?xml\b[^>]*?)\s+encoding\s*=\s*(["'])([A-Za-z0-9._-]+)\2""")
-_REFUSED = re.compile(r"<!DOCTYPE|<!ENTITY|<!ATTLIST|<!ELEMENT|<!NOTATION")
+_DECLARATION = r"""\A(\s*<\?xml\b[^>]*?)\s+encoding\s*=\s*(["'])([A-Za-z0-9._-]+)\2"""
+_REFUSED = ("<!DOCTYPE", "<!ENTITY", "<!ATTLIST", "<!ELEMENT", "<!NOTATION")
 XINCLUDE = "{http://www.w3.org/2001/XInclude}"
 
 
@@ -47,7 +47,7 @@ def decode(data: bytes, path: str) -> str:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         head = data[:200].replace(b"\x00", b"").decode("ascii", "replace")
-        declared = _DECLARATION.match(head)
+        declared = re.match(_DECLARATION, head)
         if declared is None:
             raise URDFError(path, None, f"not UTF-8 text (byte {exc.start})", rule="S001",
                             hint="save the file as UTF-8, or declare its encoding") from exc
@@ -65,7 +65,10 @@ def _decode_as(data: bytes, encoding: str, path: str) -> str:
 
 def _without_declared_encoding(text: str) -> str:
     """Drop `encoding="…"` from the XML declaration: the text is decoded already."""
-    return _DECLARATION.sub(r"\1", text, count=1)
+    end = text.find(">")
+    if "encoding" not in (text if end < 0 else text[:end]):  # the declaration ends at '>'
+        return text
+    return re.sub(_DECLARATION, r"\1", text, count=1)
 
 
 def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
@@ -77,11 +80,12 @@ def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
     """
     from lxml import etree
 
-    refused = _REFUSED.search(text)
-    if refused is not None:
+    found = [(at, token) for token in _REFUSED if (at := text.find(token)) >= 0]
+    if found:
+        at, token = min(found)
         raise URDFError(
-            path, text.count("\n", 0, refused.start()) + 1,
-            f"the document contains {refused.group()}: DTDs, entities and XInclude are "
+            path, text.count("\n", 0, at) + 1,
+            f"the document contains {token}: DTDs, entities and XInclude are "
             "refused (a URDF needs none, and they can read files or change values)",
             "remove the <!DOCTYPE …> block", rule="S003")
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,

@@ -43,11 +43,6 @@ _SIGNALS = {9: "killed (CPU time limit)", 24: "CPU time limit exceeded",
             25: "it tried to write a file"}
 
 
-def is_xacro(path: Path) -> bool:
-    """Whether a file is xacro input by its name (`robot.urdf.xacro`, `robot.xacro`)."""
-    return path.name.lower().endswith(".xacro")
-
-
 def generated_from(path: Path) -> str | None:
     """The file name a URDF says xacro generated it from (its banner comment), or None."""
     try:

@@ -5,7 +5,6 @@ vectors and back; `build.py` makes one.
 """
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, NamedTuple
 
@@ -96,7 +95,6 @@ class Loads(NamedTuple):
     joint_friction: Mapping[str, Mapping[str, float]] = _NONE
 
 
-@dataclass(eq=False)  # compared by identity, as every model is its own
 class RobotModel:
     """A description with its (uncoupled) Pinocchio model, data and joint coupling.
 
@@ -111,17 +109,22 @@ class RobotModel:
         base_frame: the link the floating base moves (the root link), or None.
     """
 
-    description: Description
-    model: Any
-    data: Any
-    joints: tuple[ModelJoint, ...]
-    mimics: tuple[ModelJoint, ...] = ()
-    payload_frame: str | None = None
-    notes: list[str] = field(default_factory=list)
-    base: str = "fixed"
-    base_frame: str | None = None
+    # Compared by identity, as every model is its own. (A plain class: a dataclass costs
+    # start-up time on every run.)
 
-    def __post_init__(self) -> None:
+    def __init__(self, description: Description, model: Any, data: Any,
+                 joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, ...] = (),
+                 payload_frame: str | None = None, notes: list[str] | None = None,
+                 base: str = "fixed", base_frame: str | None = None) -> None:
+        self.description = description
+        self.model = model
+        self.data = data
+        self.joints = joints
+        self.mimics = mimics
+        self.payload_frame = payload_frame
+        self.notes: list[str] = [] if notes is None else notes
+        self.base = base
+        self.base_frame = base_frame
         self._order = np.array([joint.idx_v for joint in self.joints], dtype=int)
         n, nv = len(self.joints), self.model.nv
         self.coupling = np.zeros((nv, n))

@@ -8,12 +8,20 @@ wide characters two).
 
 from __future__ import annotations
 
-import unicodedata
 from collections.abc import Sequence
+
+# Latin and the Greek letters ("τ [N·m]") take one cell each (tests/render/test_boxes.py
+# checks it against unicodedata, whose import the common tables so avoid).
+_ONE_CELL = frozenset(chr(code) for code in (*range(0x300), *range(0x391, 0x3A2),
+                                             *range(0x3A3, 0x3CA)))
 
 
 def width(text: str) -> int:
     """The cells a string takes on a terminal."""
+    if _ONE_CELL.issuperset(text):
+        return len(text)
+    import unicodedata  # only for other text: its import costs start-up time
+
     cells = 0
     for char in text:
         if unicodedata.combining(char):
