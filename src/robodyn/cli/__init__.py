@@ -89,7 +89,8 @@ def _silence_stdout() -> None:
 
 @click.group(cls=RobodynGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--debug", is_flag=True, help="Show a traceback for internal errors.")
-@click.version_option(__version__, prog_name="robodyn")
+@click.version_option(__version__, prog_name="robodyn",
+                      message="%(prog)s, version %(version)s")  # click's, without gettext
 @click.pass_context
 def cli(ctx: click.Context, debug: bool) -> None:
     """Robot dynamics at the terminal: torques, accelerations, holding torques, Jᵀ F,

@@ -10,7 +10,7 @@ import click
 
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
-from robodyn.cli.options import command_options, source_options
+from robodyn.cli.options import FILE_OR_DASH, command_options, source_options
 from robodyn.cli.output import emit, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
@@ -31,7 +31,7 @@ REPORT_FORMATS = ("md", "html")
 @click.option("--format", "fmt", type=click.Choice(CHECK_FORMATS),
               help="Report format (default: from --output's suffix, else text). md and "
                    "html are the full reports, with a page per robot.")
-@click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+@click.option("--output", "-o", type=FILE_OR_DASH,
               metavar="FILE", help="Write the report to FILE (atomically); - is stdout.")
 @click.option("--fail-on", type=click.Choice(FAIL_ON),
               help="Exit 1 when a finding is at or above this (default error).")

@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.options import command_options, robot_argument
+from robodyn.cli.options import FILE, FILE_OR_DASH, command_options, robot_argument
 from robodyn.cli.settings import configured_settings
 
 
@@ -17,14 +17,14 @@ from robodyn.cli.settings import configured_settings
 @robot_argument()
 @click.option("--diff", "as_diff", is_flag=True,
               help="Print the corrections as a unified diff on stdout (the default).")
-@click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+@click.option("--output", "-o", type=FILE_OR_DASH,
               metavar="FILE", help="Write the corrected URDF to FILE (atomically, never "
                                    "over the input); - is stdout.")
 @click.option("--in-place", is_flag=True, help="Correct the file itself (atomically).")
 @click.option("--fail-on", type=click.Choice(["error", "warning", "never"]),
               help="Exit 1 when the corrected file still has a finding of the link rules "
                    "at or above this (default error).")
-@click.option("--config", "config_path", type=click.Path(dir_okay=False),
+@click.option("--config", "config_path", type=FILE,
               help="A pyproject.toml to read [tool.robodyn] from (default: found upward).")
 @click.option("--no-config", is_flag=True, help="Ignore any [tool.robodyn] configuration.")
 @command_options

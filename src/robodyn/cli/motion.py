@@ -16,6 +16,7 @@ from robodyn.cli.calculate import (
     wrench_arguments,
 )
 from robodyn.cli.options import (
+    FILE_OR_DASH,
     body_options,
     command_options,
     load_options,
@@ -37,7 +38,7 @@ from robodyn.cli.options import (
 @click.option("--terms", is_flag=True, help="Show each term: M q̈, C q̇, g, Jᵀ F_ext, τ_f.")
 @click.option("--matrices", is_flag=True, help="Also print M(q) and C(q, q̇).")
 @trajectory_options
-@click.option("--summary", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE",
+@click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
               help="With --trajectory: write the summary to FILE (format from its suffix).")
 @click.option("--fail-on-limits", is_flag=True,
               help="With --trajectory: exit 1 when a torque or speed exceeds its URDF limit.")

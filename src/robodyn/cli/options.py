@@ -24,6 +24,12 @@ STATE_HELP = {
 }
 CALCULATION_FORMATS = ("table", "json", "csv", "md")
 
+# click's parameter types hold no state, so every option shares one of each: making one
+# asks gettext for its name (~0.1 ms of a one-off run's start-up each).
+FILE = click.Path(dir_okay=False)
+FILE_OR_DASH = click.Path(dir_okay=False, allow_dash=True)
+PATH_OR_DASH = click.Path(allow_dash=True)
+
 
 def _stack(function: Callable, options: list[Callable]) -> Callable:
     for option in reversed(options):
@@ -81,7 +87,7 @@ def state_options(*names: str) -> Callable:
 def state_option(function: Callable) -> Callable:
     """--state FILE|-: q, q̇ and the effort from a joint state (ros2 topic echo, JSON)."""
     return click.option(
-        "--state", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE|-",
+        "--state", type=FILE_OR_DASH, metavar="FILE|-",
         help="Take q (and q̇, and the effort as the measured or applied τ) from a joint "
              "state: `ros2 topic echo` YAML, JSON, or a {joint: value} map; - reads the "
              "first one on stdin.")(function)
@@ -90,7 +96,7 @@ def state_option(function: Callable) -> Callable:
 def trajectory_options(function: Callable) -> Callable:
     """--trajectory RUN and how to read it: topic, time source, units, smoothing."""
     return _stack(function, [
-        click.option("--trajectory", type=click.Path(allow_dash=True), metavar="RUN",
+        click.option("--trajectory", type=PATH_OR_DASH, metavar="RUN",
                      help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
                           "a rosbag2 folder, .mcap, .db3 or ROS 1 .bag; a .yaml/.json of "
                           "joint states, or - for them on stdin."),
@@ -123,7 +129,7 @@ def load_options(function: Callable) -> Callable:
                      help="Payload centre of mass in that frame [m] (default 0 0 0)."),
         click.option("--payload-inertia", metavar="\"IXX IYY IZZ [IXY IXZ IYZ]\"",
                      help="Payload inertia about its centre of mass [kg·m²] (default: point)."),
-        click.option("--rotors", type=click.Path(dir_okay=False), metavar="FILE",
+        click.option("--rotors", type=FILE, metavar="FILE",
                      help="TOML side file of rotor inertia and gear ratio per joint."),
         click.option("--no-friction", is_flag=True,
                      help="Ignore URDF <dynamics> damping and friction."),
@@ -156,7 +162,7 @@ def output_options(function: Callable) -> Callable:
     return _stack(function, [
         click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
                      help="Output format (default: from --output's suffix, else table)."),
-        click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+        click.option("--output", "-o", type=FILE_OR_DASH,
                      metavar="FILE", help="Write the result to FILE (atomically); - is "
                                           "stdout."),
     ])
@@ -201,7 +207,7 @@ def body_options(twist: bool = False, acceleration: bool = False,
                              help="μ the contacts' friction ratios are judged against."),
             ]
         options += [] if not stance else [
-            click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+            click.option("--srdf", type=FILE, metavar="FILE",
                          help="An SRDF whose --stance gives the joint positions and base "
                               "pose (--q and --base-pose override it)."),
             click.option("--stance", metavar="NAME",

@@ -8,7 +8,7 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.options import command_options, load_options, robot_argument
+from robodyn.cli.options import FILE, command_options, load_options, robot_argument
 from robodyn.cli.output import resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
@@ -21,7 +21,7 @@ from robodyn.cli.settings import (
 
 @cli.command()
 @robot_argument()
-@click.option("--output", "-o", required=True, type=click.Path(dir_okay=False),
+@click.option("--output", "-o", required=True, type=FILE,
               metavar="FILE.html|FILE.md",
               help="The report: .html (one self-contained page) or .md (plots as SVG files "
                    "in FILE-plots/ beside it).")

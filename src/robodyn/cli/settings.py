@@ -15,6 +15,8 @@ from typing import Any
 
 import click
 
+from robodyn.cli.options import FILE
+
 FAIL_ON = ("error", "warning", "never")
 
 
@@ -33,7 +35,7 @@ def stance_options(function: Callable) -> Callable:
                           "balance is judged (repeatable)."),
         click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                      help="μ the stance's contacts are judged against (0.5)."),
-        click.option("--srdf", type=click.Path(dir_okay=False), metavar="FILE",
+        click.option("--srdf", type=FILE, metavar="FILE",
                      help="An SRDF whose --stance is the stance judged (default: joints "
                           "at 0)."),
         click.option("--stance", metavar="NAME", help="A <group_state> of --srdf."),
@@ -63,7 +65,7 @@ def check_settings_options(function: Callable) -> Callable:
                      help="Its length [s] (1)."),
         click.option("--lock", multiple=True, metavar="JOINT", shell_complete=complete_joint,
                      help="Hold a joint in the simulation."),
-        click.option("--config", "config_path", type=click.Path(dir_okay=False),
+        click.option("--config", "config_path", type=FILE,
                      help="A pyproject.toml to read [tool.robodyn] from (default: found "
                           "upward, up to the repository root)."),
         click.option("--no-config", is_flag=True,

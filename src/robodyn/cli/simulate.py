@@ -12,6 +12,8 @@ from robodyn.cli.calculate import body_arguments, inputs_of, load_robot
 from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
+    FILE,
+    FILE_OR_DASH,
     body_options,
     command_options,
     load_options,
@@ -43,7 +45,7 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
                    "computed-torque: M(q)(q̈_d + Kd ė + Kp e) + C q̇ + g + τ_f.")
 @click.option("--target", metavar="VECTOR", shell_complete=complete_joint_values,
               help="Set point [rad|m] of pd-gravity or computed-torque.")
-@click.option("--reference", type=click.Path(dir_okay=False), metavar="TRAJECTORY",
+@click.option("--reference", type=FILE, metavar="TRAJECTORY",
               help="CSV or Parquet of t, q_<joint> [, qd_, qdd_] to track (pd-gravity, "
                    "computed-torque).")
 @click.option("--kp", metavar="GAINS", shell_complete=complete_joint_values,
@@ -60,10 +62,10 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
 @load_options
 @wrench_options(frame_required=False, reference="--wrench-reference")
 @body_options(twist=True, stance=False)
-@click.option("--output", "-o", type=click.Path(dir_okay=False, allow_dash=True),
+@click.option("--output", "-o", type=FILE_OR_DASH,
               metavar="RUN", help="Write the run (t, q_, qd_, qdd_, tau_, energies) to RUN: "
                                   ".csv or .parquet; - is CSV on stdout.")
-@click.option("--summary", type=click.Path(dir_okay=False, allow_dash=True), metavar="FILE",
+@click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
               help="Write the summary to FILE (format from its suffix) instead of stdout.")
 @click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
               help="Format of the summary (default: from --summary's suffix, else table).")

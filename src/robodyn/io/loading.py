@@ -3,7 +3,7 @@
 The bytes are read once and decoded (a xacro file is expanded first, in a sandbox, and
 its elements keep the xacro lines that wrote them); lxml parses the text with DTDs
 refused; `structure` checks every element and number with urdfdom's rules; the same
-tree is converted here into frozen dataclasses of SI floats, and the same text is what
+tree is converted here into immutable records of SI floats, and the same text is what
 Pinocchio builds its model from. Nothing is cached: parsing a few hundred links takes
 milliseconds, and an answer can never come from a stale or poisoned cache.
 """
