@@ -455,3 +455,42 @@ def test_parallel_first_runs_share_nothing(tmp_path):
     outputs = [p.communicate(timeout=120) for p in processes]
     assert all(p.returncode == 0 for p in processes), [o[1] for o in outputs]
     assert len({json.dumps(json.loads(o[0])["tau"]) for o in outputs}) == 1
+
+
+# ------------------------------------------------------------ names the system refuses
+
+LONG = "a" * 300  # longer than a file name may be (255 bytes): the system refuses it
+
+
+@pytest.mark.parametrize("args", [
+    ["gravity", LONG, "--q", "0"],
+    ["check", LONG],
+    ["gravity", f"{LONG}/robot.urdf", "--q", "0"],
+    ["gravity", "ir6", "--q", POSE, "-o", f"{LONG}.json"],
+    ["gravity", "ir6", "--q", POSE, "--rotors", f"{LONG}.toml"],
+    ["gravity", "ir6", "--state", f"{LONG}.yaml"],
+    ["gravity", "ir6", "--q", POSE, "--package-path", f"p={LONG}"],
+    ["inverse", "ir6", "--trajectory", f"{LONG}.csv"],
+    ["check", "ir6", "--config", f"{LONG}.toml"],
+    ["check", "ir6", "--base", "floating", "--srdf", f"{LONG}.srdf"],
+], ids=lambda args: " ".join(a[:12] for a in args))
+def test_a_name_too_long_for_a_file_is_a_one_line_input_error(args, tmp_path, monkeypatch):
+    """ENAMETOOLONG is the user's path, not robodyn's bug: exit 3 (check: an S001 finding,
+    exit 1), one line, never 'Internal error'."""
+    monkeypatch.chdir(tmp_path)
+    result = invoke(*args)
+    if args[0] == "check" and args[1] == LONG:
+        assert result.exit_code == 1 and "S001" in result.stdout
+        assert "Internal error" not in result.stderr
+    else:
+        assert "a" * 40 in one_error(result)
+
+
+def test_a_file_with_a_long_name_is_read(tmp_path, monkeypatch):
+    """A 251-byte file name is allowed, though '<name>.urdf' as a bundled robot is not."""
+    monkeypatch.chdir(tmp_path)
+    name = "b" * 246 + ".urdf"
+    (tmp_path / name).write_bytes(sample("pendulum").read_bytes())
+    result = invoke("gravity", name, "--q", "0", "--format", "json")
+    assert result.exit_code == 0 and json.loads(result.stdout)["robot"] == "pendulum"
+    assert invoke("check", name).exit_code == 0

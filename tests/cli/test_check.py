@@ -182,6 +182,21 @@ def test_bad_config_is_an_input_error(tmp_path, defective, monkeypatch):
 
 
 @pytest.mark.parametrize("args, fragment", [
+    (["--config", "missing.toml"], "missing.toml: cannot open the configuration file"),
+    (["--srdf", "robot.srdf"], "check --srdf needs --base floating"),
+    (["--stance", "standing"], "check --stance needs --base floating"),
+    (["--contact", "tool0"], "check --contact needs --base floating"),
+])
+def test_check_input_errors_exit_3(defective, args, fragment, tmp_path, monkeypatch):
+    """Settings that cannot be used are input errors, one line each: none is ignored."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "robot.srdf").write_text("<robot name='r'/>")
+    result = check(defective, *args)
+    assert result.exit_code == 3 and fragment in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("args, fragment", [
     (["--select", "Q123"], "no rule or family 'Q123'"),
     (["--format", "pdf"], "Invalid value for '--format'"),
     (["--payload-frame", "tool0"], "need --payload MASS"),

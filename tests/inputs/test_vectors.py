@@ -42,6 +42,12 @@ def test_named_values_leave_others_zero():
     ("0, 0, 30 deg", "--q of joint 'quill': '30 deg' is not a length"),
     ("0, 0, 1 parsec/s", "is not a length"),
     ("nan 0 0", "'nan' is not a number"),
+    ("0 0 nan", "'nan' is not a number"),
+    ("0 0 inf", "'inf' is not a number"),
+    ("0 0 -", "'-' is not a number"),
+    ("0 0 .", "'.' is not a number"),
+    ("0 0 +-1", "'+-1' is not a number"),
+    ("0 0 ١", "'١' is not a number"),
     ("", "no values given"),
     ("0, 0, 1 blorp", "unknown unit 'blorp'"),
 ])

@@ -103,3 +103,11 @@ def test_the_first_refused_declaration_is_the_one_named():
 def test_only_the_declarations_encoding_is_dropped(text, expected):
     """The decoded text loses `encoding=…` of its XML declaration and nothing else."""
     assert decode(text.encode(), "x.urdf") == expected
+
+
+def test_a_declaration_in_a_comment_is_refused_with_a_hint_that_says_so():
+    """The DTD tokens are refused anywhere, comments too; the hint names the one found."""
+    data = b'<?xml version="1.0"?>\n<!-- was: <!ENTITY x "1"> -->\n<robot name="r"/>'
+    with pytest.raises(URDFError, match=r"x\.urdf:2: .*<!ENTITY.*remove the <!ENTITY …> "
+                                         r"declaration \(refused even inside a comment\)"):
+        parse(data)

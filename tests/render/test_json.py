@@ -11,10 +11,12 @@ from robodyn.render.json import dumps
 
 
 def json_dumps(value, indent=""):
-    """The indented layout of `dumps`, with every leaf and key written by `json`."""
+    """The indented layout of `dumps`, with every leaf and key written by `json` (a key
+    as an object's key, so 1 is "1")."""
     inner = indent + "  "
     if isinstance(value, dict) and value:
-        items = [f"{inner}{json.dumps(k)}: {json_dumps(v, inner)}" for k, v in value.items()]
+        items = [f"{inner}{json.dumps({k: 0})[1:-4]}: {json_dumps(v, inner)}"
+                 for k, v in value.items()]
         return "{\n" + ",\n".join(items) + f"\n{indent}}}"
     if isinstance(value, list) and any(isinstance(v, dict | list) for v in value):
         return "[\n" + ",\n".join(inner + json_dumps(v, inner) for v in value) + f"\n{indent}]"
@@ -58,3 +60,7 @@ def test_what_json_cannot_write_is_a_type_error(value):
         json_dumps(value)
     with pytest.raises(TypeError):
         dumps(value)
+
+
+def test_keys_that_are_not_text_are_written_as_json_writes_object_keys():
+    assert dumps({1: 2, None: [3], 1.5: True}) == '{\n  "1": 2,\n  "null": [3],\n  "1.5": true\n}'

@@ -88,7 +88,7 @@ def _read(path: Path) -> dict[str, Any]:
     """
     from robodyn.io.files import read_input
 
-    data = read_input(path, "pyproject.toml", MAX_CONFIG_BYTES)
+    data = read_input(path, "configuration file", MAX_CONFIG_BYTES)
     try:
         table = tomllib.loads(data.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

@@ -98,5 +98,9 @@ class CheckOptions:
         if self.contacts and self.base != "floating":
             raise InputError("check --contact needs --base floating (a fixed base stands on "
                              "the world)", "add --base floating")
+        if (self.srdf or self.stance) and self.base != "floating":
+            raise InputError(f"check --{'srdf' if self.srdf else 'stance'} needs --base "
+                             "floating (it gives the stance of a robot on its feet)",
+                             "add --base floating")
         if self.payload is not None and not 0.0 <= self.payload.mass <= 1e6:
             raise InputError(f"--payload: mass {self.payload.mass:g} kg must be from 0 to 1e6")

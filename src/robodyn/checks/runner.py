@@ -46,8 +46,8 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     found: list[str] = []
     for path in paths:
         folder = Path(path)
-        if not folder.is_dir():
-            found.append(path)
+        if not os.path.isdir(folder):  # False for any name the system cannot look up
+            found.append(path)  # reading it says why it is not a URDF
             continue
         inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
                         for p in folder.rglob(pattern) if p.is_file())

@@ -72,6 +72,10 @@ class RobodynGroup(click.Group):
         except Exception as exc:
             if (ctx.obj or {}).get("debug") or os.environ.get("ROBODYN_DEBUG"):
                 raise
+            if isinstance(exc, OSError) and exc.filename is not None:  # a path the system
+                click.echo(f"Error: {one_line(str(exc.filename))}: "  # refuses (too long)
+                           f"{one_line(exc.strerror or str(exc))}", err=True)
+                ctx.exit(EXIT_INPUT_ERROR)
             first = str(exc).splitlines()[0] if str(exc) else ""
             click.echo(f"Internal error: {type(exc).__name__}: {one_line(first)}; "
                        "rerun with --debug for a traceback", err=True)

@@ -88,6 +88,7 @@ def body_arguments(options: dict[str, Any], *names: str) -> dict[str, Any]:
 
 def inputs_of(options: dict[str, Any]) -> list[str]:
     """The files a command reads, which its output must never replace."""
+    import os
     from pathlib import Path
 
     from robodyn.io.samples import resolve_robot
@@ -95,7 +96,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
     files = [options[name] for name in ("rotors", "trajectory", "state")
              if options.get(name) and options[name] != "-"]
     run = options.get("trajectory")
-    if run and Path(run).is_dir():  # a rosbag2 folder: never write over what is in it
+    if run and os.path.isdir(run):  # a rosbag2 folder: never write over what is in it
         files += [str(p) for p in Path(run).iterdir() if p.is_file()]
     if options.get("robot"):
         files.append(str(resolve_robot(options["robot"])[0]))

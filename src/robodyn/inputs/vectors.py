@@ -93,10 +93,18 @@ def _split_value(text: str, option: str) -> tuple[float, str]:
 
 def _starts_value(token: str) -> bool:
     """Whether a token begins a new value (a number or a name=value pair); a reciprocal
-    unit ("1/s²") does not."""
+    unit ("1/s²") does not. No unit begins with a sign, a point or a digit, and words
+    float() reads ("nan", "inf") are meant as numbers: each is a value, so its message
+    is "'nan' is not a number", not a count of values that hid it in a unit."""
     if re.match(_RECIPROCAL, token):
         return False
-    return bool(re.match(_EXPRESSION, token)) or bool(re.match(_NAMED, token, re.DOTALL))
+    if token[:1] in "+-.0123456789" or re.match(_NAMED, token, re.DOTALL):
+        return True
+    try:
+        float(token)
+    except ValueError:
+        return bool(re.match(_EXPRESSION, token))
+    return True
 
 
 def _tokens(text: str) -> list[str]:

@@ -75,7 +75,7 @@ class Sources(NamedTuple):
             if not re.match(_PACKAGE_NAME, name or ""):
                 raise InputError(f"--package-path {name}={folder}: '{name}' is not a package "
                                  "name", "write NAME=DIR, e.g. my_robot_description=src/my_robot")
-            if not Path(folder).expanduser().is_dir():
+            if not os.path.isdir(Path(folder).expanduser()):  # False for a name too long
                 raise InputError(f"--package-path {name}={folder}: {folder} is not a folder")
             folders[name] = str(Path(folder).expanduser().resolve())
         arguments = {}

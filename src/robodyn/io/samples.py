@@ -53,4 +53,4 @@ def _sample(name: str) -> Path | None:
     if not name or os.sep in name or name in (".", ".."):
         return None
     candidate = samples_dir() / f"{name}.urdf"
-    return candidate if candidate.is_file() else None
+    return candidate if os.path.isfile(candidate) else None  # False for a name too long

@@ -228,7 +228,7 @@ def _number_problems(element: Any, specs: tuple, path: str,
 
 def _number_message(raw: str, count: int, bounded: bool) -> str | None:
     """What is wrong with an attribute's numbers, or None."""
-    if count == 1 and raw != raw.rstrip():
+    if count == 1 and raw.strip() and raw != raw.rstrip():
         return "a space after the number (urdfdom then reads no number at all)"
     values = parse_numbers(raw)
     if values is None:
@@ -238,7 +238,7 @@ def _number_message(raw: str, count: int, bounded: bool) -> str | None:
         return f"expected {count} number{'s' * (count > 1)}, got {len(values)}"
     for value in values:
         if not math.isfinite(value):
-            return f"{value} is not finite"
+            return f"'{raw}' is not a finite number"
         if bounded and abs(value) > MAX_MAGNITUDE:  # limits may use ±1e16 for "none"
             return (f"{value:g} exceeds {MAX_MAGNITUDE:g} in magnitude: no robot has such "
                     "a number, and it overflows the dynamics")

@@ -87,7 +87,8 @@ def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
             path, text.count("\n", 0, at) + 1,
             f"the document contains {token}: DTDs, entities and XInclude are "
             "refused (a URDF needs none, and they can read files or change values)",
-            "remove the <!DOCTYPE …> block", rule="S003")
+            f"remove the {token} …> declaration (refused even inside a comment)",
+            rule="S003")
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              dtd_validation=False, huge_tree=False,
                              remove_comments=not comments, remove_pis=True)

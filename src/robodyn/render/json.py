@@ -80,8 +80,8 @@ def _ascii(char: str) -> str:
 
 
 def _key(key: Any) -> str:
-    """A key of an indented object, as `json.dumps(key)` writes it."""
-    return _string(key, ascii_only=True) if isinstance(key, str) else _compact(key)
+    """A key of an indented object, as `json.dumps({key: …})` writes it (ASCII)."""
+    return _string(_key_text(key), ascii_only=True)
 
 
 def _key_text(key: Any) -> str:
