@@ -12,7 +12,7 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-from support import sample
+from support import corpus_dir, sample
 
 POSE = "0, -90 deg, 90 deg, 0, 0, 0"
 G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001
@@ -355,14 +355,19 @@ def test_help_imports_no_heavy_module():
     assert out.strip().splitlines()[-1] == "[]"
 
 
+# The console script's run, with what it imported printed as its process ends (an exit
+# handler: main() ends the process without the interpreter's teardown).
+AT_EXIT = ("import atexit, sys; from robodyn.cli import main\n"
+           "atexit.register(lambda: print({}))\n")
+
+
 @pytest.mark.parametrize("fmt", ["json", "table"])
 def test_one_off_calculation_imports_nothing_heavy(fmt):
     """A plain-SI gravity run imports none of yourdfpy, trimesh, scipy, pint, rich, pyarrow."""
-    code = ("import sys; from robodyn.cli import main\n"
-            f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', '{fmt}']\n"
-            "try:\n    main()\nexcept SystemExit:\n    pass\n"
-            "heavy = {'yourdfpy', 'trimesh', 'scipy', 'pint', 'rich', 'pyarrow', 'matplotlib'}\n"
-            "print(sorted(heavy & {m.split('.')[0] for m in sys.modules}))")
+    code = (AT_EXIT.format("sorted({'yourdfpy', 'trimesh', 'scipy', 'pint', 'rich', "
+                           "'pyarrow', 'matplotlib'} & {m.split('.')[0] for m in sys.modules})")
+            + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
+            f"'--format', '{fmt}']\nmain()")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip().splitlines()[-1] == "[]"
@@ -395,10 +400,9 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
     wrench, TOML, JSON or completion machinery, no xacro child process, no end-effector
     search, dataclasses or Unicode tables (each costs start-up time; see
     benchmarks/startup.py)."""
-    code = ("import sys; from robodyn.cli import main\n"
-            f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', '--format', '{fmt}']\n"
-            "try:\n    main()\nexcept SystemExit:\n    pass\n"
-            "print(' '.join(sorted(sys.modules)))")
+    code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
+            + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
+            f"'--format', '{fmt}']\nmain()")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     loaded = set(out.strip().splitlines()[-1].split())
@@ -409,3 +413,55 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "subprocess", "hashlib", "json", "robodyn.io.xacro", "robodyn.end_effector",
                 "dataclasses", "unicodedata"}
     assert loaded & unwanted == set()
+
+
+def console(code: str, cwd) -> subprocess.CompletedProcess:
+    """Run `code` in a fresh interpreter, as the console script would."""
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=cwd, timeout=120)
+
+
+@pytest.mark.parametrize(("args", "status"), [
+    (["gravity", "pendulum", "--q", "0.5"], 0), (["gravity", "pendulum"], 2),
+    (["gravity", "pendulum", "--q", "0 1"], 3), (["check", "bad.urdf"], 1),
+])
+def test_the_console_entry_keeps_exit_codes_and_every_byte(args, status, tmp_path,
+                                                            monkeypatch):
+    """main() ends the process without the interpreter's teardown: the exit code and the
+    whole output (flushed first) are the command's."""
+    (tmp_path / "bad.urdf").write_text(sample("pendulum").read_text().replace(
+        'ixx="0.001"', 'ixx="-0.001"'))
+    monkeypatch.chdir(tmp_path)
+    code = (f"import sys; from robodyn.cli import main; sys.argv = ['robodyn', *{args!r}]\n"
+            "main()")
+    result = console(code, tmp_path)
+    assert result.returncode == status, result.stderr
+    in_process = CliRunner().invoke(cli, args, prog_name="robodyn")
+    assert (result.stdout, result.stderr) == (in_process.stdout, in_process.stderr)
+
+
+def test_the_console_entry_flushes_a_large_output_completely(tmp_path):
+    code = ("import sys; from robodyn.cli import main\n"
+            f"sys.argv = ['robodyn', 'check', {str(corpus_dir())!r}, '--format', 'json',"
+            " '--fail-on', 'never']\nmain()")
+    result = console(code, tmp_path)
+    assert result.returncode == 0 and len(json.loads(result.stdout)["findings"]) > 100
+
+
+def test_exit_handlers_and_threads_still_finish(tmp_path):
+    """The short exit runs atexit handlers and skips the teardown of modules (an object
+    left in one is never finalized); with another thread alive, Python exits as usual
+    (and waits for it)."""
+    for thread in (False, True):
+        code = ("import atexit, sys, threading, time\n"
+                "atexit.register(lambda: print('handler ran', file=sys.stderr))\n"
+                "class Left:\n    def __del__(self):\n        sys.stderr.write('torn down')\n"
+                "left = Left()\n"
+                "def late():\n    time.sleep(0.5)\n    open('late.txt', 'w').write('done')\n"
+                f"if {thread}:\n    threading.Thread(target=late).start()\n"
+                "from robodyn.cli import main\n"
+                "sys.argv = ['robodyn', 'gravity', 'pendulum', '--q', '0']\nmain()")
+        result = console(code, tmp_path)
+        assert result.returncode == 0 and "handler ran" in result.stderr
+        assert (tmp_path / "late.txt").exists() == thread
+        assert ("torn down" in result.stderr) == thread

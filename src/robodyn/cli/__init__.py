@@ -126,4 +126,39 @@ def main() -> None:
     except BrokenPipeError:
         _silence_stdout()
         sys.exit(EXIT_BROKEN_PIPE)
+    except SystemExit as done:  # click ends every run so
+        _end_now(done.code)
+        raise
+
+
+def _end_now(code: Any) -> None:
+    """End the process without the interpreter's teardown, when that is safe.
+
+    The command is done and its files are written (atomically, closed); what is left is
+    freeing every module, ~25 ms, most of it Pinocchio's and numpy's: a tenth of a
+    one-off calculation. In Python's own order: with no thread but this one running,
+    the exit handlers run (atexit: worker pools, temporary folders, what they print),
+    stdout and stderr are flushed, and the process ends. With another thread, or for an
+    exit that is not a plain code, Python exits as usual.
+    """
+    import atexit
+
+    def threads() -> int:
+        threading = sys.modules.get("threading")  # not imported: no thread was started
+        return threading.active_count() if threading else 1
+
+    if not isinstance(code, int | None) or threads() > 1:
+        return
+    atexit._run_exitfuncs()
+    if threads() > 1:  # started by a handler: let Python wait for it
+        return
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BrokenPipeError:  # the reader went away after the command wrote its last line
+        _silence_stdout()
+        code = EXIT_BROKEN_PIPE
+    except (OSError, ValueError):
+        return
+    os._exit(code or 0)
 
