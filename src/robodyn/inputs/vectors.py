@@ -98,7 +98,7 @@ def _starts_value(token: str) -> bool:
     is "'nan' is not a number", not a count of values that hid it in a unit."""
     if re.match(_RECIPROCAL, token):
         return False
-    if token[:1] in "+-.0123456789" or re.match(_NAMED, token, re.DOTALL):
+    if (token and token[0] in "+-.0123456789") or re.match(_NAMED, token, re.DOTALL):
         return True
     try:
         float(token)
