@@ -197,11 +197,11 @@ class Description:
             packages=packages)
 
     def replace(self, **changes: Any) -> "Description":
-        """A copy with some attributes changed (`source_map={}`)."""
-        fields = ("name", "path", "source", "links", "joints", "root", "text", "problems",
-                  "notes", "source_map", "files", "packages")
-        return Description(**{name: changes.pop(name, self.__dict__[name])
-                              for name in fields}, **changes)
+        """A copy with some attributes changed (`source_map={}`); an unknown name is a
+        TypeError, as for the constructor."""
+        kept = {name: value for name, value in self.__dict__.items()
+                if name in self.__annotations__}  # not the cached properties
+        return Description(**{**kept, **changes})
 
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"a Description is immutable: cannot set '{name}'")
