@@ -3,11 +3,15 @@
 Stock xacro runs any Python a file hides in `${(lambda: …)()}` or `$(eval …)`, reads
 any file (`xacro:include`, `xacro.load_yaml`) and environment variable, and can run for
 ever (`${9**9**9}`). So `io.xacro_sandbox` runs in a child process started as
-`python -E -s` with an environment of PATH and LANG only and these limits set before
-xacro is imported: CPU time (the timeout + 1 s), address space 1 GiB, no file writes
-(RLIMIT_FSIZE 0), 64 open files, no core dump; the parent kills it after the timeout +
-2 s and caps its output. The child answers with the expanded XML and, for each element,
-the xacro file and line that wrote it and the macro calls that produced it.
+`python -I` (isolated: no script or working folder on sys.path, no PYTHON* variables,
+no user site) with an empty environment, in a fresh empty temporary folder, so no
+module in the robot's package or the user's folder can shadow one the child imports.
+Its first statement sets the limits, before any other import: CPU time (the timeout +
+1 s), address space 1 GiB, no file writes (RLIMIT_FSIZE 0), 64 open files, no core
+dump. It then puts the folder holding robodyn/ first on sys.path and imports the
+installed `xacro`. The parent kills it after the timeout + 2 s and caps its output. The
+child answers with the expanded XML and, for each element, the xacro file and line that
+wrote it and the macro calls that produced it.
 """
 
 import os
@@ -24,15 +28,17 @@ TIMEOUT = 10.0  # [s] of one expansion
 MEMORY_BYTES = 1024**3
 OUTPUT_CAP = 72 * 1024 * 1024  # the XML (≤ 64 MiB as a URDF) and its source map
 _BOOTSTRAP = """
-import json, resource, sys
-request = json.loads(sys.stdin.readline())
-cpu = int(request["timeout"]) + 1
+import resource, sys
+cpu, memory = int(sys.argv[1]), int(sys.argv[2])
 resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
-resource.setrlimit(resource.RLIMIT_AS, (request["memory"], request["memory"]))
+resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
 resource.setrlimit(resource.RLIMIT_FSIZE, (0, 0))
 resource.setrlimit(resource.RLIMIT_NOFILE, (64, 64))
 resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
-sys.path.insert(0, request["code"])
+import json
+request = json.loads(sys.stdin.readline())
+if request["code"] not in sys.path:
+    sys.path.insert(0, request["code"])
 sys.setrecursionlimit(4000)
 from robodyn.io.xacro_sandbox import main
 main(request)
@@ -101,7 +107,8 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
     code = str(Path(__file__).resolve().parents[2])  # the folder holding robodyn/
     request = {"path": str(path.resolve()), "args": dict(sources.xacro_args),
                "package_paths": dict(sources.package_paths),
-               "ros_package_path": list(sources.ros_package_path), "timeout": timeout,
+               "ros_package_path": [os.path.abspath(d) for d in sources.ros_package_path],
+               "timeout": timeout,
                "memory": MEMORY_BYTES, "code": code}
     answer = _run(request, shown, timeout)
     show = _Display(path, shown)
@@ -124,13 +131,15 @@ def _run(request: dict[str, Any], shown: str, timeout: float) -> dict[str, Any]:
     """The child's JSON answer; its crashes, kills and timeouts as S010 errors."""
     import json
     import subprocess
+    import tempfile
 
-    environment = {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), "LANG": "C.UTF-8"}
+    command = [sys.executable, "-I", "-B", "-X", "utf8", "-c", _BOOTSTRAP,
+               str(int(timeout) + 1), str(request["memory"])]
     try:
-        process = subprocess.run(
-            [sys.executable, "-E", "-s", "-c", _BOOTSTRAP], input=json.dumps(request) + "\n",
-            capture_output=True, text=True, timeout=timeout + 2, env=environment,
-            cwd=str(Path(request["path"]).parent))
+        with tempfile.TemporaryDirectory(prefix="robodyn-xacro-") as empty:
+            process = subprocess.run(
+                command, input=json.dumps(request) + "\n", capture_output=True, text=True,
+                timeout=timeout + 2, env={}, cwd=empty)
     except subprocess.TimeoutExpired:
         raise URDFError(shown, None, f"xacro expansion timed out after {timeout:g} s "
                         "(a runaway macro?)", rule="S010") from None

@@ -1,6 +1,7 @@
 """The child side of xacro expansion: the `xacro` package, patched into a sandbox.
 
-Runs in the subprocess `io.xacro` starts (rlimits set, no environment). For one
+Runs in the subprocess `io.xacro` starts (isolated, rlimits set, no environment, in an
+empty working folder: relative paths and `$(cwd)` mean the robot file's folder). For one
 expansion it swaps into the xacro modules, and restores afterwards:
 
 - `${…}`, `$(eval …)` and YAML `!radians "…"`: the AST guard (`xacro_guard`);
@@ -23,7 +24,6 @@ from __future__ import annotations
 import contextlib
 import io
 import json
-import os
 import sys
 import threading
 import time
@@ -93,7 +93,7 @@ class _Session:
 
     def check_read(self, filename: str) -> Path:
         path = Path(filename)
-        path = (path if path.is_absolute() else Path.cwd() / path).resolve()
+        path = (path if path.is_absolute() else self.top.parent / path).resolve()
         if not is_within(path, self.roots):
             raise Refused(f"reading {path} refused: outside the package paths and the "
                           f"folder of {self.top.name}")
@@ -130,7 +130,7 @@ def _patched(session: _Session) -> Any:
     xacro.replace_node = linear_replace_node
     xacro.open = hooks["open"]  # a module global shadows the builtin inside load_yaml
     xacro.all_includes = []
-    xacro.root_dir = os.curdir
+    xacro.root_dir = str(session.top.parent)  # the child's working folder is empty
     symbols = xacro.create_global_symbols()
     for unsafe in ("type", "vars"):
         symbols["python"].pop(unsafe, None)
