@@ -2,7 +2,9 @@
 
 Kinds, by path: a rosbag2 folder (metadata.yaml with sqlite3 `.db3` or `.mcap`
 storage), a bare `.mcap` or `.db3` file, a ROS 1 `.bag`. Compressed bags (ROS 1
-bz2/lz4 chunks; rosbag2 zstd files, messages or mcap chunks) are read as they are.
+bz2/lz4 chunks; rosbag2 zstd files, messages or mcap chunks) are read as they are,
+through rosbags' decompressors bounded by `io.bag_inflate` (a chunk declaring more than
+the bag's size allows is refused before it is inflated).
 
 The topic is `topic` or the bag's one sensor_msgs/msg/JointState topic. Its messages
 are read in batches of `BATCH` raw messages, each decoded at once into arrays of the
@@ -59,11 +61,13 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     Raises:
         InputError: naming the bag, the topic and what is wrong.
     """
+    from robodyn.io.bag_inflate import InflateRefused, bag_size, bounded
+
     target = Path(path)
     kind = _kind(target)
     chosen = topic
     try:
-        with _reader(target, kind) as reader:
+        with bounded(bag_size(target)), _reader(target, kind) as reader:
             chosen = _choose_topic(path, reader.topics, topic)
             from robodyn.io.joint_state_codec import Decoder
 
@@ -74,6 +78,9 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         if exc.message.startswith(path):
             raise
         raise InputError(f"{path}: {chosen}: {exc.message}", exc.hint) from None
+    except InflateRefused as exc:
+        raise InputError(f"{path}: {exc}", "robodyn bounds what a bag may inflate (see "
+                         "docs/security.md); split the bag or record smaller chunks") from None
     except Exception as exc:  # rosbags raises ReaderError, struct, OS and apsw errors
         text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"{path}: cannot read the bag: {one_line(text)}",
