@@ -17,8 +17,8 @@ read, `bounded` replaces rosbags' decompressors with ones that
 
 A real JointState bag inflates 7- to 12-fold in all (zstd MCAP, bz2 and lz4 ROS 1, a
 robot at rest; one zstd chunk of 1 MiB 21-fold), so the ratios leave room; a run file
-under 1 MB inflates at most 32 MiB per chunk and 40 MB in all (measured: 9 s and 143 MB
-at worst, 40 MB of the smallest MCAP records rosbags walks one by one).
+under 1 MB inflates at most 32 MiB per chunk and 24 MB in all (measured at worst, 24 MB
+of the smallest MCAP records, which rosbags walks one by one: 8.6 s, 143 MB).
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ from typing import Any
 MAX_CHUNK_BYTES = 256 * 1024**2  # [B] declared uncompressed size of one chunk, any bag
 CHUNK_FLOOR = 8 * 1024**2  # [B] a chunk of a small bag may always declare this much
 CHUNK_RATIO = 32  # a chunk may declare up to this many times the bag's size
-TOTAL_FLOOR = 32 * 1024**2  # [B] inflated in all, for a small bag
-TOTAL_RATIO = 40  # inflated in all, per byte of the bag
+TOTAL_FLOOR = 24 * 1024**2  # [B] inflated in all, for a small bag
+TOTAL_RATIO = 24  # inflated in all, per byte of the bag
 MAX_MESSAGE_BYTES = 1024**2  # a compressed rosbag2 message inflates to at most this
 
 
