@@ -37,6 +37,7 @@ class Message:
     effort: Sequence[float] = ()
     topic: str = "/joint_states"
     frame_id: str = ""
+    nanosec: int | None = None  # written as the stamp's nanosec instead (a broken recorder)
 
 
 @dataclass
@@ -93,7 +94,8 @@ def write_messages(path: Path, kind: str, messages: Iterable[Message | Other],
                 writer.write(connection(m.topic, string.__msgtype__), m.receive_ns, raw)
                 continue
             stamp = stamp_type(sec=m.stamp_ns // 1_000_000_000,
-                               nanosec=m.stamp_ns % 1_000_000_000)
+                               nanosec=m.stamp_ns % 1_000_000_000 if m.nanosec is None
+                               else m.nanosec)
             head = (header(seq=seq, stamp=stamp, frame_id=m.frame_id) if ros1
                     else header(stamp=stamp, frame_id=m.frame_id))
             msg = joint_state(header=head, name=list(m.names),

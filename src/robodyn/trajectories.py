@@ -24,6 +24,7 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
                      contacts: list[str] | None = None,
                      friction_coefficient: float = 0.5) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
+    from robodyn.dynamics.run_guard import RunSource
     from robodyn.dynamics.trajectory import describe_run, run_trajectory
     from robodyn.io.background import WriteBehind, read_ahead
     from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
@@ -56,9 +57,10 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
     elif contacts:
         contact_list(robot.model, contacts)  # refused: a fixed base needs no contacts
     chunks = read_ahead(run.chunks)  # the next chunk is read while this one is computed
+    source = RunSource(path, "data row" if run.kind == "table" else "sample", run.derived)
     if output is None:
         summary = run_trajectory(robot.model, chunks, friction, None, progress,
-                                 run.measured, kept, body)
+                                 run.measured, kept, body, source)
     else:
         protected = [path, robot.model.description.path, *inputs]
         extra = body.columns if body is not None else []
@@ -66,7 +68,7 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
                           extra) as writer, \
                 WriteBehind(writer.write) as behind:  # …and the last one written
             summary = run_trajectory(robot.model, chunks, friction, behind.put,
-                                     progress, run.measured, kept, body)
+                                     progress, run.measured, kept, body, source)
     result = summary.result()
     if body is not None:
         if contacts:

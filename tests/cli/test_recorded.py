@@ -101,6 +101,64 @@ def test_an_echo_stream_on_stdin_is_a_trajectory(tmp_path: Path) -> None:
     assert data["residual_rms"][0] < 2e-3
 
 
+def _maps(times: list[str]) -> str:
+    """A stream of {t, pivot} maps, one per time (as written)."""
+    return "".join(f"t: {t}\npivot: {0.01 * k}\n---\n" for k, t in enumerate(times))
+
+
+@pytest.mark.parametrize(("times", "message"), [
+    ([*(f"{k / 100}" for k in range(1, 30)), "1e400"],
+     "Error: standard input: document 30: t = inf s is not a time of a run"),
+    ([*(f"{k / 100}" for k in range(1, 30)), "1e20"],
+     "Error: standard input: document 30: t = 1e+20 s is not a time of a run"),
+])
+def test_absurd_times_of_a_stream_are_input_errors(times: list[str], message: str) -> None:
+    """t: 1e400 or 1e20 s in a stream: exit 3 naming the document and t, not exit 4."""
+    result = run("inverse", "pendulum", "--trajectory", "-", code=3, stdin=_maps(times))
+    assert result.stderr.startswith(message) and "Traceback" not in result.stderr
+
+
+def test_a_stream_of_maps_may_start_at_t_0() -> None:
+    """t = 0 is a time the user wrote, not an unset header stamp: 100 samples at 10 ms."""
+    data = json.loads(run("inverse", "pendulum", "--trajectory", "-", "--format", "json",
+                          stdin=_maps([f"{k / 100}" for k in range(100)])).stdout)
+    assert data["samples"] == 100 and data["duration"] == pytest.approx(0.99)
+
+
+def test_a_header_stamp_of_1e20_s_is_an_input_error() -> None:
+    """`sec: 100000000000000000000` in an echo stream: exit 3 naming document and field."""
+    documents = "".join(
+        f"header:\n  stamp:\n    sec: {10**20 if k == 3 else 1700000000}\n    nanosec: "
+        f"{k * 10**7}\n  frame_id: ''\nname:\n- pivot\nposition:\n- {0.01 * k}\n"
+        "velocity: []\neffort: []\n---\n" for k in range(40))
+    result = run("inverse", "pendulum", "--trajectory", "-", code=3, stdin=documents)
+    assert result.stderr.startswith("Error: standard input: document 4: header stamp sec = "
+                                    "100000000000000000000 is outside 0 … 4294967295")
+
+
+@pytest.mark.parametrize("column", ["q_pivot", "qd_pivot", "tau_pivot"])
+def test_an_overflowing_value_is_one_error_and_no_numpy_warning(tmp_path: Path,
+                                                                column: str) -> None:
+    """One value of 1e160 in a run: exit 3 naming the file, row, time and joint; with
+    warnings turned into errors nothing of numpy's is raised (it would be exit 4)."""
+    import warnings
+
+    t = np.arange(50) / 100
+    values = {"q_pivot": 0.1 * t, "qd_pivot": np.full(50, 0.1), "tau_pivot": np.ones(50)}
+    values[column] = values[column].copy()
+    values[column][20] = 1e160
+    path = tmp_path / "run.csv"
+    path.write_text("t," + ",".join(values) + "\n" + "".join(
+        f"{float(t[k])!r}," + ",".join(repr(float(v[k])) for v in values.values()) + "\n"
+        for k in range(50)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = run("inverse", "pendulum", "--trajectory", str(path), code=3)
+    assert result.stderr.startswith(f"Error: {path}: data row 21 (t = 0.2 s), joint 'pivot': ")
+    assert f"{column} = 1e+160" in result.stderr
+    assert "RuntimeWarning" not in result.stderr and len(result.stderr.splitlines()) == 1
+
+
 @pytest.mark.parametrize(("args", "message"), [
     (["--topic", "/nope"], "no topic /nope (hint: JointState topics: /joint_states"),
     (["--trajectory-units", "ms"], "the times of joint states are stamps"),

@@ -343,3 +343,25 @@ def test_batches_by_bytes_change_nothing(tmp_path: Path, monkeypatch: pytest.Mon
     got = read_bag(path, NAMES)
     np.testing.assert_array_equal(got.position, q)
     np.testing.assert_array_equal(got.velocity, qd)
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_a_stamp_beyond_a_second_of_nanoseconds_is_an_error(tmp_path: Path, kind: str,
+                                                            fast: bool) -> None:
+    """nanosec ≥ 10⁹ is not a time: an error naming the message and the field."""
+    messages = [Message(T0 + k * 10**6, T0 + k * 10**6, NAMES, np.zeros(7),
+                        nanosec=3_000_000_000 if k == 4 else None) for k in range(10)]
+    path = str(write_messages(bag_path(tmp_path, kind), kind, messages))
+    with pytest.raises(InputError, match=r"/joint_states: message 5 \(received [0-9.]+ s\): "
+                                         r"header stamp nanosec = 3000000000 is outside"):
+        read_bag(path, NAMES, fast=fast)
+
+
+def test_stamps_at_the_end_of_32_bit_seconds_are_read(tmp_path: Path, kind: str) -> None:
+    """sec = 2³¹ − 1 (the last int32 second) with 1 ms steps: times exact, no overflow."""
+    start = (2**31 - 1) * 10**9
+    messages = [Message(start + k * 10**6, start + k * 10**6, NAMES, np.full(7, 0.1 * k))
+                for k in range(20)]
+    got = read_bag(str(write_messages(bag_path(tmp_path, kind), kind, messages)), NAMES)
+    np.testing.assert_allclose(got.t, np.arange(20) * 1e-3, rtol=0, atol=1e-12)
+    assert got.origin_ns == start

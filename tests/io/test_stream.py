@@ -108,6 +108,15 @@ def test_values_with_units_and_field_maps() -> None:
     ('{"a": 1', "document 1: not YAML"),
     ("a: [1\n", "document 1: not YAML"),
     ('{"position": {}}', "document 1: no positions"),
+    ("t: 1e400\na: 1\n", "document 1: t = inf s is not a time of a run"),
+    ('{"t": 1e20, "a": 1}', "document 1: t = 1e+20 s is not a time of a run"),
+    ("a: 1\n---\nheader:\n  stamp:\n    sec: 100000000000000000000\n    nanosec: 0\n"
+     "name: [a]\nposition: [1.0]\n",
+     "document 2: header stamp sec = 100000000000000000000 is outside 0 … 4294967295"),
+    ("header:\n  stamp:\n    sec: 5\n    nanosec: 1000000000\nname: [a]\nposition: [1.0]\n",
+     "document 1: header stamp nanosec = 1000000000 is outside 0 … 999999999"),
+    ("header:\n  stamp:\n    sec: -1\n    nanosec: 0\nname: [a]\nposition: [1.0]\n",
+     "document 1: header stamp sec = -1 is outside"),
 ])
 def test_errors(text: str, message: str) -> None:
     """Each defect is an input error naming the document and field."""

@@ -185,6 +185,16 @@ def test_a_failed_run_leaves_no_output(tmp_path, pendulum):
     (["t", "q_pivot"], [[0.0, 0.0], [0.1, 1.0]], "2 rows are too few to derive qd_pivot"),
     (["t", "q_pivot", "q_pivot [deg]"], [[0.0, 0.0, 0.0]], "both give q_pivot"),
     (["t", "q_pivot"], [], "a header but no data rows"),
+    (["t", "q_pivot"], [[-1.7e308, 0.0], [1.7e308, 1.0], [1.79e308, 1.0]],
+     r"data row 2: t = 1\.7e\+308 s: the step from the row before overflows"),
+    (["t", "q_pivot"], [[0.0, 0.0], [1e-300, 1.0], [2e-300, 0.0]],
+     r"bad.csv: data row 1 \(t = 0 s\), joint 'pivot': velocity qd_pivot \(derived from "
+     r"q\(t\)\) = (nan|inf) is not finite"),
+    (["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+     [[0.0, 0.0, 0.0, 0.0], [0.1, 1e160, 0.0, 0.0], [0.2, 0.0, 0.0, 0.0]],
+     r"data row 2 \(t = 0\.1 s\), joint 'pivot': position q_pivot = 1e\+160 is beyond"),
+    (["t", "q_pivot", "tau_pivot"], [[0.0, 0.0, 1.0], [0.1, 0.1, 1e160], [0.2, 0.0, 0.0]],
+     r"data row 2 \(t = 0\.1 s\), joint 'pivot': measured torque tau_pivot = 1e\+160"),
 ])
 def test_bad_trajectories_are_named(tmp_path, pendulum, header, rows, message):
     """Each defect of a trajectory file is an input error naming what is wrong."""

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
+from robodyn.dynamics.run_guard import RunSource, check_inputs, check_torques
 from robodyn.dynamics.terms import friction_torques
 from robodyn.inputs import units
 from robodyn.model import RobotModel
@@ -127,7 +128,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
                    write: Callable[..., None] | None = None,
                    progress: Callable[[int], None] | None = None,
                    measured: Iterable[str] = (), series: Series | None = None,
-                   body: FloatingRun | None = None) -> Summary:
+                   body: FloatingRun | None = None,
+                   source: RunSource | None = None) -> Summary:
     """τ(t) of every chunk of states (Pinocchio's rneaInParallel), written and summarised.
 
     Args:
@@ -141,6 +143,12 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
             None.
         body: for a floating robot, its `FloatingRun` (the base's motion from the chunks'
             poses; the base wrench or contact forces, passed to `write` last).
+        source: the run the chunks come from, for errors.
+
+    Raises:
+        InputError: a value not finite or beyond `run_guard.MAX_MAGNITUDE`, naming the
+            run's row, time and joint.
+        ModelError: τ not finite (or beyond that bound) at a row.
     """
     import pinocchio as pin
 
@@ -153,11 +161,14 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
 
         summary.comparison = Comparison(robot, mask)
     summary.body = body
+    source = source or RunSource()
+    done = 0
     for chunk in chunks:
+        check_inputs(robot, chunk, done, mask, source)
         with np.errstate(all="ignore"):  # absurd values overflow: refused just below
             tau, rigid, extra = _torques(robot, chunk, friction, body, count, pool)
-        if not np.isfinite(tau).all() or (extra is not None and not np.isfinite(extra).all()):
-            raise_nonfinite(robot)
+        check_torques(robot, chunk, tau, extra, done, source)
+        done += len(chunk.t)
         if write is not None:
             write(chunk.t, tau, chunk.tau, extra)
         with np.errstate(all="ignore"):
@@ -182,14 +193,6 @@ def _torques(robot: RobotModel, chunk: Any, friction: bool, body: FloatingRun | 
                                        friction=False, threads=count, pool=pool)
     tau = rigid + friction_torques(robot, chunk.qd) if friction else rigid
     return tau, rigid, extra
-
-
-def raise_nonfinite(robot: RobotModel) -> None:
-    """τ(t) overflowed: a model error, never a NaN in a file."""
-    from robodyn.errors import ModelError
-
-    raise ModelError(f"{robot.description.path}: τ(t) is not finite: the trajectory's "
-                     "values or the model's numbers overflow")
 
 
 def describe_run(result: Result, run: Any, friction: bool) -> None:

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robodyn.errors import InputError, one_line
-from robodyn.io.joint_states import Group
+from robodyn.io.joint_states import Group, check_stamps
 
 JOINT_STATE = "sensor_msgs/msg/JointState"
 MAX_LAYOUTS = 64  # distinct layouts decoded with numpy before rosbags takes the rest
@@ -83,6 +83,7 @@ class Decoder:
                     receive: Sequence[int]) -> Group:
         sec = _view(block, layout.sec, 1, "<u4" if self.ros1 else "<i4")[:, 0]
         nsec = _view(block, layout.sec + 4, 1, "<u4")[:, 0]
+        check_stamps(sec, nsec, index, receive)
         (po, pn), (vo, vn), (eo, en) = layout.arrays
         _check_sizes(layout.names, pn, vn, en, int(index[0]), receive)
         k = len(layout.names)
@@ -120,7 +121,9 @@ class Decoder:
             _check_sizes(names, len(msg.position), len(msg.velocity), len(msg.effort),
                          first + i, receive)
             key = (names, len(msg.velocity) > 0, len(msg.effort) > 0)
-            stamp = int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
+            sec, nsec = int(msg.header.stamp.sec), int(msg.header.stamp.nanosec)
+            check_stamps(np.array([sec]), np.array([nsec]), np.array([first + i]), receive)
+            stamp = sec * 1_000_000_000 + nsec
             buckets.setdefault(key, []).append((first + i, stamp, msg))
         groups = []
         for (names, has_v, has_e), items in buckets.items():

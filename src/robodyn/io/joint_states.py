@@ -18,6 +18,7 @@ ignored, a missing one an error) and merged by time:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +26,7 @@ import numpy as np
 from robodyn.errors import InputError
 
 CLOCK_JUMP_NS = 1_000_000_000  # a header stamp going back further than this is an error
+MAX_SECONDS = 2**32  # a ROS time's seconds fit 32 bits (uint32 in ROS 1, int32 in ROS 2)
 TIME_SOURCES = ("auto", "header", "receive")
 
 
@@ -67,6 +69,35 @@ class JointStates:
     notes: list[str] = field(default_factory=list)
 
 
+def stamp_problem(sec: int, nanosec: int) -> str | None:
+    """What is wrong with a header stamp (seconds, nanoseconds), or None: seconds in
+    0 … 2³² − 1, nanoseconds in 0 … 10⁹ − 1 (builtin_interfaces/Time)."""
+    if not 0 <= sec < MAX_SECONDS:
+        return f"header stamp sec = {sec} is outside 0 … {MAX_SECONDS - 1}"
+    if not 0 <= nanosec < 1_000_000_000:
+        return f"header stamp nanosec = {nanosec} is outside 0 … 999999999"
+    return None
+
+
+def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
+                 receive: Sequence[int]) -> None:
+    """Refuse a message whose header stamp is not a time (see `stamp_problem`).
+
+    Args:
+        sec, nanosec: the messages' stamps, as integers.
+        index: their message numbers (0-based), for the error.
+        receive: every message's receive time [ns].
+    """
+    bad = (sec < 0) | (sec >= MAX_SECONDS) | (nanosec < 0) | (nanosec >= 1_000_000_000)
+    if bad.any():
+        row = int(np.argmax(bad))
+        message = int(index[row])
+        raise InputError(f"message {message + 1} (received {receive[message] / 1e9:.9f} s): "
+                         f"{stamp_problem(int(sec[row]), int(nanosec[row]))}",
+                         "a stamp is seconds and nanoseconds below one second since "
+                         "the epoch: the recorder wrote something else")
+
+
 def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
           seen: set[str]) -> JointStates:
     """The messages' samples of `joints`, by time.
@@ -76,7 +107,7 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         receive: every message's receive time [ns], in receive order (int64).
         joints: the robot's joint names, in the order of the columns wanted.
         time: "auto" (header stamp, or receive time when every stamp is 0), "header",
-            "receive".
+            "receive", or "given" (`receive` holds times the user wrote, 0 allowed).
         seen: every joint name the messages carry (for messages about missing joints).
 
     Raises:
@@ -140,8 +171,8 @@ def _finite_positions(group: Group, joints: list[str], cols: list[int],
 def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
            ) -> tuple[np.ndarray, str]:
     """Each message's time [ns] (its stamp, or its receive time), and which it is."""
-    if time == "receive":
-        return receive.copy(), "receive time"
+    if time in ("receive", "given"):
+        return receive.copy(), "receive time" if time == "receive" else "given t"
     stamp = np.empty(len(receive), dtype=np.int64)
     for group in groups:
         stamp[group.index] = group.stamp

@@ -252,9 +252,10 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
         buckets.setdefault(key, []).append((number, state.stamp, state))
     groups = [_group(key, items, robot, source) for key, items in buckets.items() if key[0]]
     receive = np.array([s.stamp for s in states], dtype=np.int64)
+    time = ("given" if all(s.timed for s in states) else
+            "header" if options.time != "receive" else "receive")
     try:
-        return merge(groups, receive, robot.names, "header" if options.time != "receive"
-                     else "receive", seen)
+        return merge(groups, receive, robot.names, time, seen)
     except InputError as exc:
         raise InputError(f"{source}: {exc.message}", exc.hint) from None
 

@@ -26,6 +26,7 @@ from typing import Any, TextIO
 
 from robodyn.errors import InputError, one_line
 from robodyn.io import echo
+from robodyn.io.joint_states import MAX_SECONDS, stamp_problem
 
 MAX_BYTES = 512 * 1024**2
 FIRST_STATE_BYTES = 16 * 1024**2  # read at most this for the first state of a stream
@@ -40,13 +41,15 @@ class State:
     """One joint state: per field (position, velocity, effort), values by joint name.
 
     Values are SI numbers, or text with a unit ("30 deg") from a map; a field not given
-    is None. `stamp` is the header stamp or `t` [ns], or None.
+    is None. `stamp` is the header stamp or `t` [ns], or None; `timed`: whether it is
+    `t` (a time the user wrote, which may be 0), not a header stamp.
     """
 
     position: dict[str, Any]
     velocity: dict[str, Any] | None
     effort: dict[str, Any] | None
     stamp: int | None
+    timed: bool = False
 
 
 def parse_states(text: str, source: str = "standard input") -> list[State]:
@@ -213,23 +216,32 @@ def _state(value: Any, where: str) -> State | None:
                          f"{type(value).__name__}")
     if _INFO_KEYS & value.keys():
         return None
-    stamp = _time(value, where)
+    stamp, timed = _time(value, where), "t" in value
     if "name" in value or any(isinstance(value.get(f), list) for f in _FIELDS):
-        return _joint_state(value, where, stamp)
+        return _joint_state(value, where, stamp, timed)
     if any(f in value for f in _FIELDS):
         maps = {f: _names_map(value.get(f), f"{where}, {f}") for f in _FIELDS}
         if not maps["position"]:
             raise InputError(f"{where}: no positions")
         return State(maps["position"], maps["velocity"] or None, maps["effort"] or None,
-                     stamp)
+                     stamp, timed)
     position = {str(k): v for k, v in value.items() if k != "t"}
-    return State(_names_map(position, where), None, None, stamp)
+    return State(_names_map(position, where), None, None, stamp, timed)
 
 
 def _time(value: dict[str, Any], where: str) -> int | None:
-    """The header stamp, or `t` [s], in [ns]; None without either (or a zero stamp)."""
+    """The header stamp, or `t` [s], in [ns]; None without either (or a zero stamp).
+
+    Raises:
+        InputError: a t that is not finite or beyond 2³² s, a stamp outside
+            builtin_interfaces/Time's range (`joint_states.stamp_problem`).
+    """
     if "t" in value:
-        return round(_number(value["t"], f"{where}, t") * 1e9)
+        t = _number(value["t"], f"{where}, t")
+        if not (math.isfinite(t) and abs(t) < MAX_SECONDS):
+            raise InputError(f"{where}: t = {t:g} s is not a time of a run",
+                             f"give t in seconds, within ±{MAX_SECONDS} s")
+        return round(t * 1e9)
     header = value.get("header")
     stamp = header.get("stamp") if isinstance(header, dict) else None
     if not isinstance(stamp, dict):
@@ -237,10 +249,15 @@ def _time(value: dict[str, Any], where: str) -> int | None:
     sec, nsec = stamp.get("sec", stamp.get("secs")), stamp.get("nanosec", stamp.get("nsecs", 0))
     if not isinstance(sec, int) or not isinstance(nsec, int):
         return None
+    problem = stamp_problem(sec, nsec)
+    if problem is not None:
+        raise InputError(f"{where}: {problem}", "a stamp is seconds since the epoch and "
+                         "nanoseconds below one second")
     return sec * 1_000_000_000 + nsec or None
 
 
-def _joint_state(value: dict[str, Any], where: str, stamp: int | None) -> State:
+def _joint_state(value: dict[str, Any], where: str, stamp: int | None,
+                 timed: bool = False) -> State:
     names = value.get("name") or []
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         raise InputError(f"{where}: name is not a list of joint names")
@@ -253,7 +270,7 @@ def _joint_state(value: dict[str, Any], where: str, stamp: int | None) -> State:
     if not position:
         raise InputError(f"{where}: no positions")
     return State(position, _array(value, "velocity", names, where) or None,
-                 _array(value, "effort", names, where) or None, stamp)
+                 _array(value, "effort", names, where) or None, stamp, timed)
 
 
 def _array(value: dict[str, Any], key: str, names: list[str], where: str) -> dict[str, float]:

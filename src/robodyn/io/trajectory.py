@@ -403,7 +403,14 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
     tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
     for batch in tables:
         t = _numeric(batch, layout.time, layout, first_row)
-        steps = np.diff(np.concatenate([[last_t], t]))
+        with np.errstate(over="ignore"):
+            steps = np.diff(t, prepend=last_t)
+        overflow = np.isinf(steps) & (np.arange(len(t)) + first_row > 0)
+        if overflow.any():
+            bad = int(np.argmax(overflow))
+            raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
+                             f"{t[bad]:g} s: the step from the row before overflows",
+                             "give t in seconds from the start of the run")
         if (steps <= 0).any():
             bad = int(np.argmax(steps <= 0))
             raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
