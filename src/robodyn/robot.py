@@ -292,7 +292,9 @@ class Robot:
                            units: str | Mapping[str, str] | None = None,
                            smooth: str | float | None = "auto", series: int = 0,
                            contacts: list[str] | None = None,
-                           friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
+                           friction_coefficient: float = FRICTION_COEFFICIENT,
+                           hold: Value | None = None,
+                           lock: Mapping[str, Value | None] | None = None) -> Result:
         """τ(t) of every sample of a run, its per-joint summary, and (when the run has
         measured torques) the model against them.
 
@@ -324,6 +326,12 @@ class Robot:
                 table gives the base's pose as base_x, base_y, base_z and base_roll,
                 base_pitch, base_yaw or base_qx … base_qw (else it is held at the origin).
             friction_coefficient: μ the contacts' friction ratios are judged against.
+            hold: where joints the run lacks are held still (q̇ = q̈ = 0), like `q` of
+                `inverse` (text, numbers in joint order, {name: value}); a joint it does
+                not name is held at 0, or at the limit nearest 0 when 0 is outside its
+                limits. `info["held"]` and a note say which joints were held, and where.
+            lock: joints held still whether or not the run has them, {name: value, or
+                None for its `hold` value}.
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits
@@ -337,7 +345,8 @@ class Robot:
                                 on_progress=on_progress, topic=topic,
                                 time_source=time_source, units=units, smooth=smooth,
                                 series=series, contacts=contacts,
-                                friction_coefficient=friction_coefficient)
+                                friction_coefficient=friction_coefficient, hold=hold,
+                                lock=lock)
 
     def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
                  duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",

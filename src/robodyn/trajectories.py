@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from robodyn.results import Result
 
 if TYPE_CHECKING:
+    from robodyn.inputs.coerce import Value
     from robodyn.robot import Robot
 
 
@@ -22,17 +23,27 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
                      units: str | Mapping[str, str] | None = None,
                      smooth: str | float | None = "auto", series: int = 0,
                      contacts: list[str] | None = None,
-                     friction_coefficient: float = 0.5) -> Result:
+                     friction_coefficient: float = 0.5, hold: Value | None = None,
+                     lock: Mapping[str, Value | None] | None = None) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
     from robodyn.dynamics.run_guard import RunSource
     from robodyn.dynamics.trajectory import describe_run, run_trajectory
     from robodyn.io.background import WriteBehind, read_ahead
-    from robodyn.io.runs import RunOptions, open_run, parse_smooth, parse_units
+    from robodyn.io.runs import (
+        RunOptions,
+        hold_values,
+        lock_values,
+        open_run,
+        parse_smooth,
+        parse_units,
+    )
     from robodyn.io.torque_writer import TorqueWriter
 
     defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
     run = open_run(path, robot.model,
-                   RunOptions(topic, time_source, defaults, parse_smooth(smooth)))
+                   RunOptions(topic, time_source, defaults, parse_smooth(smooth),
+                              hold_values(robot.model, hold),
+                              lock_values(robot.model, lock or {})))
     done = [0]
 
     def progress(rows: int) -> None:
@@ -79,6 +90,8 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
     result.inputs = robot.inputs()
     result.inputs["trajectory"] = path
     result.info["torques"] = output
+    if run.held:
+        result.info["held"] = dict(run.held)
     describe_run(result, run, friction)
     if output is not None and output != "-":
         result.notes.append(f"τ(t) written to {output}"

@@ -240,10 +240,10 @@ def test_trajectory_limits_are_warnings_and_fail_on_limits_exits_1(tmp_path):
 
 
 def test_trajectory_refuses_single_state_options(tmp_path):
-    """--trajectory with --q is a usage error (exit 2)."""
+    """--trajectory with --qd is a usage error (exit 2); --q gives held joints' values."""
     result = error("inverse", "pendulum", "--trajectory", str(_trajectory(tmp_path)),
-                   "--q", "0")
-    assert result.exit_code == 2 and "--q does not go with --trajectory" in result.stderr
+                   "--qd", "0")
+    assert result.exit_code == 2 and "--qd does not go with --trajectory" in result.stderr
 
 
 # ------------------------------------------------------------------ errors

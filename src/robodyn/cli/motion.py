@@ -20,6 +20,7 @@ from robodyn.cli.options import (
     body_options,
     command_options,
     load_options,
+    lock_option,
     output_options,
     robot_argument,
     state_option,
@@ -38,6 +39,9 @@ from robodyn.cli.options import (
 @click.option("--terms", is_flag=True, help="Show each term: M q̈, C q̇, g, Jᵀ F_ext, τ_f.")
 @click.option("--matrices", is_flag=True, help="Also print M(q) and C(q, q̇).")
 @trajectory_options
+@lock_option("With --trajectory: hold JOINT still at VALUE for the whole run (default: its "
+             "--q value, else 0 within its limits), e.g. --lock \"panda_finger_joint1=20 mm\"."
+             " Joints the run lacks are held so without it.", metavar="JOINT[=VALUE]")
 @click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
               help="With --trajectory: write the summary to FILE (format from its suffix).")
 @click.option("--fail-on-limits", is_flag=True,
@@ -57,7 +61,9 @@ def inverse(options: dict[str, Any]) -> None:
     against the URDF limits, on stdout (or --summary FILE). When the run has measured
     torques (bag efforts, tau_<joint> columns), the summary compares the model with
     them: residual RMS and peak, the share explained, and a viscous + Coulomb friction
-    fit with standard errors.
+    fit with standard errors. Joints the run lacks (a log without the gripper) are
+    held still at their --q value (else 0, moved into their limits), and the summary
+    says so; --lock JOINT=VALUE holds a joint the run has.
 
     \b
     Examples:

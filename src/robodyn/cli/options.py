@@ -11,6 +11,7 @@ import click
 from robodyn.cli.completion import (
     complete_contact,
     complete_frame,
+    complete_joint,
     complete_joint_values,
     complete_robot,
 )
@@ -91,6 +92,26 @@ def state_option(function: Callable) -> Callable:
         help="Take q (and q̇, and the effort as the measured or applied τ) from a joint "
              "state: `ros2 topic echo` YAML, JSON, or a {joint: value} map; - reads the "
              "first one on stdin.")(function)
+
+
+def lock_option(help_text: str, metavar: str = "JOINT") -> Callable:
+    """--lock: joints held still (repeatable, comma-separated), completed from the
+    robot's joints: check's simulation and a run's inverse dynamics share it."""
+    return click.option("--lock", multiple=True, metavar=metavar,
+                        shell_complete=complete_joint, help=help_text)
+
+
+def lock_items(values: tuple[str, ...] | list[str]) -> dict[str, str | None]:
+    """--lock values ("a,b=10 mm", repeated) as {joint: value as written, or None}."""
+    items: dict[str, str | None] = {}
+    for value in values:
+        for part in filter(None, (p.strip() for p in value.split(","))):
+            name, equals, given = part.partition("=")
+            if name.strip() in items:
+                raise click.BadParameter(f"joint '{name.strip()}' is given twice",
+                                         param_hint="--lock")
+            items[name.strip()] = given.strip() if equals else None
+    return items
 
 
 def trajectory_options(function: Callable) -> Callable:

@@ -15,7 +15,7 @@ from typing import Any
 
 import click
 
-from robodyn.cli.options import FILE
+from robodyn.cli.options import FILE, lock_option
 
 FAIL_ON = ("error", "warning", "never")
 
@@ -47,8 +47,6 @@ def stance_options(function: Callable) -> Callable:
 
 def check_settings_options(function: Callable) -> Callable:
     """--select … --no-config: what to judge, how to sample and simulate, the config."""
-    from robodyn.cli.completion import complete_joint
-
     options = [
         click.option("--select", multiple=True, metavar="RULES",
                      help="Only these rules: codes, prefixes or families, comma-separated."),
@@ -63,8 +61,7 @@ def check_settings_options(function: Callable) -> Callable:
                      help="Its step [s] (0.001)."),
         click.option("--duration", type=click.FloatRange(min=0.0, max=3600.0),
                      help="Its length [s] (1)."),
-        click.option("--lock", multiple=True, metavar="JOINT", shell_complete=complete_joint,
-                     help="Hold a joint in the simulation."),
+        lock_option("Hold a joint in the simulation."),
         click.option("--config", "config_path", type=FILE,
                      help="A pyproject.toml to read [tool.robodyn] from (default: found "
                           "upward, up to the repository root)."),

@@ -15,7 +15,7 @@ READING_OPTIONS = ("topic", "time_source", "trajectory_units", "smooth")
 
 def refuse_trajectory_options(options: dict[str, Any]) -> None:
     """Options that only go with --trajectory are a usage error without it."""
-    for name in ("summary", "fail_on_limits", *READING_OPTIONS):
+    for name in ("summary", "fail_on_limits", "lock", *READING_OPTIONS):
         if options.get(name):
             raise click.UsageError(f"--{name.replace('_', '-')} goes with --trajectory")
 
@@ -24,11 +24,13 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     """τ(t) to --output, the summary to stdout (or stderr when τ(t) is on stdout) or to
     --summary; --fail-on-limits exits 1 when a limit is exceeded."""
     from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
+    from robodyn.cli.options import lock_items
+    from robodyn.io.runs import HELD_NOTES
     from robodyn.render import calculation_renderer
     from robodyn.robot import FRICTION_COEFFICIENT
 
     clashing = [f"--{name.replace('_', '-')}" for name in (
-        "q", "qd", "qdd", "force", "moment", "frame", "state", "base_pose", "base_twist",
+        "qd", "qdd", "force", "moment", "frame", "state", "base_pose", "base_twist",
         "base_acc", "srdf") if options.get(name)]
     clashing += [f"--{n}" for n in ("terms", "matrices") if options[n]]
     if clashing:
@@ -44,11 +46,15 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
             time_source=options["time_source"] or "auto",
             units=options["trajectory_units"], smooth=options["smooth"] or "auto",
             contacts=list(options.get("contacts") or ()),
-            friction_coefficient=options.get("friction_coefficient") or FRICTION_COEFFICIENT)
+            friction_coefficient=options.get("friction_coefficient") or FRICTION_COEFFICIENT,
+            hold=options["q"], lock=lock_items(options["lock"]))
     target = options["summary"]
     fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
     for message in summary.warnings:
         warn(message)
+    for note in summary.notes:
+        if note.startswith(HELD_NOTES):
+            click.echo(f"note: {note}", err=True)
     text = calculation_renderer(fmt)(summary)
     if target is None and output == "-":
         click.echo(text, nl=False, err=True)  # stdout carries τ(t)

@@ -45,7 +45,7 @@ def is_bag(path: str) -> bool:
 
 
 def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",
-             fast: bool = True) -> JointStates:
+             fast: bool = True, holdable: bool = False) -> JointStates:
     """The joint states of a bag's JointState topic, one column per robot joint.
 
     Args:
@@ -55,6 +55,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         time: "auto" (header stamps, or receive times when every stamp is 0), "header",
             "receive".
         fast: decode repeated layouts with numpy (False: rosbags for every message).
+        holdable: allow joints no message carries (`joint_states.merge`).
 
     Raises:
         InputError: naming the bag, the topic and what is wrong.
@@ -69,7 +70,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
 
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder)
-        return merge(groups, receive, joints, time, decoder.seen)
+        return merge(groups, receive, joints, time, decoder.seen, holdable)
     except InputError as exc:
         if exc.message.startswith(path):
             raise

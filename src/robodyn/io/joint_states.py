@@ -59,6 +59,7 @@ class JointStates:
         position: (N, n); velocity, effort: (N, n) with NaN columns where not given, or
             None when no joint has one.
         notes: what merging did (interpolation, sorting, the time origin).
+        absent: the joints no message carries (their columns NaN; `merge(holdable=True)`).
     """
 
     t: np.ndarray
@@ -67,6 +68,7 @@ class JointStates:
     velocity: np.ndarray | None
     effort: np.ndarray | None
     notes: list[str] = field(default_factory=list)
+    absent: tuple[str, ...] = ()
 
 
 def stamp_problem(sec: int, nanosec: int) -> str | None:
@@ -99,7 +101,7 @@ def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
 
 
 def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
-          seen: set[str]) -> JointStates:
+          seen: set[str], holdable: bool = False) -> JointStates:
     """The messages' samples of `joints`, by time.
 
     Args:
@@ -109,16 +111,42 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         time: "auto" (header stamp, or receive time when every stamp is 0), "header",
             "receive", or "given" (`receive` holds times the user wrote, 0 allowed).
         seen: every joint name the messages carry (for messages about missing joints).
+        holdable: whether joints the messages never carry are allowed (their columns
+            NaN, named in `JointStates.absent`, for the caller to hold); a run of none
+            of the joints is an error still.
 
     Raises:
-        InputError: a missing joint, clashing values, a NaN position, a clock reset.
+        InputError: a missing joint (any, or all when holdable), clashing values, a NaN
+            position, a clock reset.
     """
-    notes: list[str] = []
     missing = [name for name in joints if name not in seen]
-    if missing:
+    if missing and (not holdable or len(missing) == len(joints)):
         shown = ", ".join(sorted(seen)[:20]) + (" …" if len(seen) > 20 else "")
-        raise InputError(f"no joint{'s' * (len(missing) > 1)} {', '.join(missing[:12])} in "
-                         "the joint states", f"they carry {shown or 'no joints'}")
+        raise InputError(f"no joint{'s' * (len(missing) > 1)} {', '.join(missing[:12])}"
+                         f"{' …' if len(missing) > 12 else ''} in the joint states",
+                         f"they carry {shown or 'no joints'}")
+    if not missing:
+        return _merge(groups, receive, joints, time)
+    present = [name for name in joints if name in seen]
+    states = _merge(groups, receive, present, time)
+    columns = [joints.index(name) for name in present]
+
+    def widened(values: np.ndarray | None) -> np.ndarray | None:
+        if values is None:
+            return None
+        out = np.full((len(values), len(joints)), np.nan)
+        out[:, columns] = values
+        return out
+
+    return JointStates(states.t, states.origin_ns, widened(states.position),  # type: ignore[arg-type]
+                       widened(states.velocity), widened(states.effort), states.notes,
+                       tuple(missing))
+
+
+def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
+           ) -> JointStates:
+    """`merge` of joints that every one appears in some message."""
+    notes: list[str] = []
     n, column = len(joints), {name: j for j, name in enumerate(joints)}
     stamps, source = _times(groups, receive, time, notes)
     total = len(receive)

@@ -52,7 +52,9 @@ def find_targets(path: str, robot: RobotModel) -> Targets | None:
         return None
     from robodyn.io.trajectory import read_layout
 
-    layout = read_layout(path, robot)
+    layout = read_layout(path, robot, holdable=True)
+    if layout.absent:
+        return None  # not a simulate run: those give every joint
     refs: dict[str, tuple[str, float]] = {}
     for raw in layout.ignored:
         base, unit = _split(raw)

@@ -11,6 +11,13 @@
 
 JointState messages are SI by ROS convention (REP 103); `units` still rescales their
 positions, velocities and efforts if a driver publishes degrees.
+
+Held joints: a joint the run lacks (a real arm's log has no gripper joints) is held for
+the whole run, q̇ = q̈ = 0, at its `RunOptions.hold` value (`--q`), or else at 0, moved
+into its limits when 0 lies outside them (`rest_value`); `RunOptions.lock` holds a joint
+at a value whatever the run says (`--lock JOINT=VALUE`). `Run.held` and a note say which
+joints were held and where. Mimic joints follow their leaders through the model's
+coupling. A run that carries none of the robot's joints is an error naming them.
 """
 
 from __future__ import annotations
@@ -30,6 +37,7 @@ from robodyn.io.windows import Chunk
 from robodyn.model import RobotModel
 
 STREAM_SUFFIXES = (".yaml", ".yml", ".json")
+HELD_NOTES = ("joint not in the run", "joints not in the run", "joint locked", "joints locked")
 _BASE_KINDS = (units.ANGLE, units.LENGTH, units.TIME, units.TORQUE, units.FORCE)
 
 
@@ -43,12 +51,18 @@ class RunOptions:
         units: units for values without one, by kind ("angle": "deg", "time": "ms").
         smooth: "auto" (Savitzky–Golay for recorded runs, numpy.gradient for tables),
             "off" (numpy.gradient) or a Savitzky–Golay window [s].
+        hold: the values [rad] or [m] of joints the run may lack, by name (others:
+            `rest_value`).
+        lock: joints held at these values [rad] or [m] whether or not the run has them
+            (None: at their `hold` value, or `rest_value`).
     """
 
     topic: str | None = None
     time: str = "auto"
     units: dict[str, str] = field(default_factory=dict)
     smooth: str | float = "auto"
+    hold: dict[str, float] = field(default_factory=dict)
+    lock: dict[str, float | None] = field(default_factory=dict)
 
 
 @dataclass
@@ -66,6 +80,7 @@ class Run:
         chunks: its rows, SI, in order.
         ignored: known columns not used (a simulate run's qref_<joint> and energies).
         base: whether the rows give a floating base's pose.
+        held: the joints held still, by name, at their values [rad] or [m].
     """
 
     path: str
@@ -78,6 +93,49 @@ class Run:
     chunks: Iterator[Chunk]
     ignored: tuple[str, ...] = ()
     base: bool = False
+    held: dict[str, float] = field(default_factory=dict)
+
+
+def rest_value(lower: float | None, upper: float | None) -> float:
+    """Where a joint the run lacks is held by default [rad] or [m]: 0, or the limit
+    nearest to 0 when 0 is outside [lower, upper]."""
+    value = 0.0 if lower is None else max(0.0, lower)
+    return value if upper is None else min(value, upper)
+
+
+def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
+    """--q beside a run: the values [rad] or [m] of the joints it gives (every joint when
+    positional, the named ones of `name=value` pairs or a map), for joints the run lacks."""
+    from robodyn.inputs.coerce import as_joint_vector
+    from robodyn.inputs.vectors import parse_items
+
+    if value is None:
+        return {}
+    names = robot.names
+    if isinstance(value, str):
+        items = parse_items(value, "--q")
+        named = {i.name for i in items} if all(i.name for i in items) else set(names)
+    else:
+        named = {str(k) for k in value} if isinstance(value, dict) else set(names)
+    vector = as_joint_vector(value, names, [j.prismatic for j in robot.joints],  # type: ignore[arg-type]
+                             "q", "--q")
+    return {n: float(v) for n, v in zip(names, vector, strict=True) if n in named}
+
+
+def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
+    """--lock JOINT[=VALUE]: {joint: value [rad] or [m], or None (its --q value or
+    `rest_value`)}, from a map of values (None or "" for none)."""
+    from robodyn.errors import NameNotFound
+    from robodyn.inputs.coerce import as_scalar
+
+    out: dict[str, float | None] = {}
+    for name, value in dict(lock).items():  # type: ignore[call-overload]
+        if name not in robot.names:
+            raise NameNotFound("--lock", "joint", str(name), robot.names)
+        joint = robot.joints[robot.names.index(name)]
+        out[name] = None if value is None or value == "" else as_scalar(
+            value, _kind("q", joint.prismatic), f"--lock {name}")
+    return out
 
 
 def parse_units(text: str | None) -> dict[str, str]:
@@ -128,6 +186,12 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     from robodyn.io.bags import is_bag
 
     options = options or RunOptions()
+    unknown = [name for name in [*options.hold, *options.lock] if name not in robot.names]
+    if unknown:
+        from robodyn.errors import NameNotFound
+
+        raise NameNotFound("--lock" if unknown[0] in options.lock else "--q", "joint",
+                           unknown[0], robot.names)
     if options.time not in TIME_SOURCES:
         raise InputError(f"unknown time source '{options.time}'",
                          f"use {', '.join(TIME_SOURCES)}")
@@ -137,7 +201,7 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
         from robodyn.io.bags import read_bag
 
         _no_time_unit(path, options)
-        states = read_bag(path, robot.names, options.topic, options.time)
+        states = read_bag(path, robot.names, options.topic, options.time, holdable=True)
         return _from_states(path, "bag", states, robot, options)
     if options.topic is not None:
         raise InputError(f"{path}: --topic is for bags, not tables")
@@ -153,10 +217,59 @@ def _derivation(smooth: str | float, recorded: bool) -> Derivation:
 def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
     from robodyn.io.trajectory import open_chunks, read_layout
 
-    layout = read_layout(path, robot, options.units)
+    layout = read_layout(path, robot, options.units, holdable=True)
     how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
-    return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks,
-               layout.ignored, any(key[0] == "base" for key in layout.columns))
+    held = _held(robot, layout.absent, options)
+    notes = _held_notes(robot, held, layout.absent)
+    return Run(path, "table", layout.rows, _unheld(layout.derived, held), how,
+               layout.measured, notes, _holding(chunks, robot, held), layout.ignored,
+               any(key[0] == "base" for key in layout.columns), held)
+
+
+def _held(robot: RobotModel, absent: tuple[str, ...], options: RunOptions
+          ) -> dict[str, float]:
+    """The joints held and their values [rad] or [m]: --lock's, then the absent ones at
+    their --q value or `rest_value`; in the robot's joint order."""
+    held = {}
+    for joint in robot.joints:
+        if joint.name in options.lock or joint.name in absent:
+            value = options.lock.get(joint.name)
+            held[joint.name] = value if value is not None else options.hold.get(
+                joint.name, rest_value(joint.lower, joint.upper))
+    return held
+
+
+def _held_notes(robot: RobotModel, held: dict[str, float], absent: tuple[str, ...]
+                ) -> list[str]:
+    """What holding did, in one note per kind (absent, locked)."""
+    unit = {j.name: "m" if j.prismatic else "rad" for j in robot.joints}
+    notes = []
+    for names, why in (([n for n in held if n in absent], "not in the run"),
+                       ([n for n in held if n not in absent], "locked")):
+        if names:
+            shown = ", ".join(f"{n} = {held[n]:g} {unit[n]}" for n in names)
+            notes.append(f"joint{'s' * (len(names) > 1)} {why}, held still (q̇ = q̈ = 0): "
+                         f"{shown}" + (" (give other values with --q or --lock JOINT=VALUE)"
+                                       if why == "not in the run" else ""))
+    return notes
+
+
+def _unheld(derived: tuple[str, ...], held: dict[str, float]) -> tuple[str, ...]:
+    """The derived columns, held joints' left out (theirs are 0)."""
+    return tuple(c for c in derived if c.partition("_")[2] not in held)
+
+
+def _holding(chunks: Iterator[Chunk], robot: RobotModel, held: dict[str, float]
+             ) -> Iterator[Chunk]:
+    """The chunks with the held joints at their values, q̇ = q̈ = 0."""
+    columns = [robot.names.index(name) for name in held]
+    values = np.array(list(held.values()))
+    for chunk in chunks:
+        if columns:
+            chunk.q[:, columns] = values
+            chunk.qd[:, columns] = 0.0
+            chunk.qdd[:, columns] = 0.0
+        yield chunk
 
 
 def _no_time_unit(path: str, options: RunOptions) -> None:
@@ -179,13 +292,17 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
                          "record a longer run" + (", or give --smooth off" if how.samples
                                                   else ""))
     given = np.zeros(len(names), dtype=bool) if qd is None else ~np.isnan(qd).all(axis=0)
+    held = _held(robot, states.absent, options)
+    q[:, [names.index(n) for n in held]] = list(held.values())
     speed, acceleration = derive(states.t, q, qd, None, how)
-    derived = tuple([f"qd_{n}" for n, g in zip(names, given, strict=True) if not g]
-                    + [f"qdd_{n}" for n in names])
+    derived = _unheld(tuple([f"qd_{n}" for n, g in zip(names, given, strict=True) if not g]
+                            + [f"qdd_{n}" for n in names]), held)
     measured = () if tau is None else tuple(
         n for n, col in zip(names, tau.T, strict=True) if not np.isnan(col).all())
-    return Run(path, kind, rows, derived, how, measured, states.notes,
-               _slices(states.t, q, speed, acceleration, tau if measured else None))
+    notes = states.notes + _held_notes(robot, held, states.absent)
+    chunks = _holding(_slices(states.t, q, speed, acceleration, tau if measured else None),
+                      robot, held)
+    return Run(path, kind, rows, derived, how, measured, notes, chunks, held=held)
 
 
 def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) -> tuple:
@@ -255,7 +372,7 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
     time = ("given" if all(s.timed for s in states) else
             "header" if options.time != "receive" else "receive")
     try:
-        return merge(groups, receive, robot.names, time, seen)
+        return merge(groups, receive, robot.names, time, seen, holdable=True)
     except InputError as exc:
         raise InputError(f"{source}: {exc.message}", exc.hint) from None
 
@@ -291,4 +408,4 @@ def _si(value: object, kind: units.Kind, where: str) -> float:
     return float(value)  # type: ignore[arg-type]
 
 
-__all__ = ["Run", "RunOptions", "open_run", "parse_smooth", "parse_units"]
+__all__ = ["Run", "RunOptions", "open_run", "parse_smooth", "parse_units", "rest_value"]

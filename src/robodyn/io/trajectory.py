@@ -83,6 +83,8 @@ class Layout:
             energies).
         exact: whether `rows` is exact.
         plain: a small CSV file of plain numbers, already read (`io.plain_csv`), or None.
+        absent: the joints without a q_<joint> column (`read_layout(holdable=True)`):
+            read as 0, for the caller to hold.
     """
 
     path: str
@@ -95,6 +97,7 @@ class Layout:
     ignored: tuple[str, ...] = ()
     exact: bool = True
     plain: PlainTable | None = field(default=None, repr=False, compare=False)
+    absent: tuple[str, ...] = ()
 
 
 def format_of(path: str) -> str:
@@ -116,7 +119,7 @@ def _header(name: str, path: str) -> tuple[str, str]:
 
 
 def read_layout(path: str, robot: RobotModel,
-                default_units: dict[str, str] | None = None) -> Layout:
+                default_units: dict[str, str] | None = None, holdable: bool = False) -> Layout:
     """Read a trajectory file's header and check it against the robot's joints.
 
     Args:
@@ -125,6 +128,8 @@ def read_layout(path: str, robot: RobotModel,
         default_units: units for columns without one in their header, by kind ("angle",
             "length", "time", "torque", "force"): {"angle": "deg"} reads q_ in deg, qd_
             in deg/s and qdd_ in deg/s².
+        holdable: allow joints without a q_<joint> column (`Layout.absent`), unless the
+            file has none of the joints.
 
     Raises:
         InputError: unreadable file, unknown, duplicated or missing columns, a unit of
@@ -182,14 +187,23 @@ def read_layout(path: str, robot: RobotModel,
         columns[(quantity, index)] = raw
         unit = unit or default_unit(default_units or {}, quantity, prismatic)
         scale[raw] = _factor(unit, kind, raw, path)
+    absent = [name for i, name in enumerate(robot.names) if ("q", i) not in columns]
+    if holdable and time is not None and len(absent) < len(robot.names):
+        for i, name in enumerate(robot.names):
+            if name in absent and any((p, i) in columns for p in ("qd", "qdd")):
+                raise InputError(f"{path}: joint '{name}' has derivative columns but no "
+                                 f"q_{name}", f"add q_{name}, or leave its qd_, qdd_ out")
+        absent_joints = tuple(absent)
+    else:
+        absent_joints = ()
     missing = (["t"] if time is None else []) + [
-        f"q_{name}" for i, name in enumerate(robot.names) if ("q", i) not in columns]
+        f"q_{name}" for name in absent if name not in absent_joints]
     if missing:
         raise InputError(f"{path}: missing column{'s' * (len(missing) > 1)} "
                          f"{', '.join(missing[:12])}", "the header needs t and q_<joint> "
                          "per joint")
     derived = tuple(f"{p}_{name}" for p in ("qd", "qdd") for i, name in enumerate(robot.names)
-                    if (p, i) not in columns)
+                    if (p, i) not in columns and name not in absent_joints)
     if _base_columns(columns, path):
         derived += ("base twist", "base acceleration")
     if exact:
@@ -197,7 +211,7 @@ def read_layout(path: str, robot: RobotModel,
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
     return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
-                  plain)
+                  plain, absent_joints)
 
 
 def _base_columns(columns: dict[tuple[str, int], str], path: str) -> bool:
@@ -421,7 +435,8 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
             if any(present):
                 arrays[quantity] = np.column_stack([
                     _numeric(batch, layout.columns[(quantity, i)], layout, first_row)
-                    if present[i] else np.full(batch.num_rows, np.nan) for i in range(n)])
+                    if present[i] else np.full(batch.num_rows, np.nan if quantity != "q"
+                                               else 0.0) for i in range(n)])
         arrays.setdefault("q", np.empty((batch.num_rows, n)))  # a robot with no joints
         if any(key[0] == "base" for key in layout.columns):
             arrays["base"], last_quaternion = _base_poses(batch, layout, first_row,
