@@ -2,10 +2,12 @@
 
 Messages (from a bag, or a stream of `ros2 topic echo` documents) arrive as groups that
 share their joint names. They are matched to the robot's joints by name (extra joints
-ignored, a missing one an error) and merged by time:
+ignored, a missing one an error, or with `holdable` left for the caller to hold; none of
+them an error always) and merged by time:
 
 - Time is the header stamp; if every stamp is 0, the receive time (a note says so);
-  some stamps 0 is an error. Stamps out of order are sorted (a note); a jump back of
+  some stamps 0 is an error; a stamp outside builtin_interfaces/Time's range (seconds
+  0 … 2³² − 1, nanoseconds below 10⁹) is an error naming the message. Stamps out of order are sorted (a note); a jump back of
   more than 1 s is an error (a clock reset).
 - Messages at one time are merged (two drivers that stamp alike); an exact duplicate is
   dropped, two different values of one joint at one time are an error.
