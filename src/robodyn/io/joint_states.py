@@ -7,8 +7,8 @@ them an error always) and merged by time:
 
 - Time is the header stamp; if every stamp is 0, the receive time (a note says so);
   some stamps 0 is an error; a stamp outside builtin_interfaces/Time's range (seconds
-  0 … 2³² − 1, nanoseconds below 10⁹) is an error naming the message. Stamps out of order are sorted (a note); a jump back of
-  more than 1 s is an error (a clock reset).
+  0 … 2³² − 1, nanoseconds below 10⁹) is an error naming the message. Stamps out of
+  order are sorted (a note); a jump back of more than 1 s is an error (a clock reset).
 - Messages at one time are merged (two drivers that stamp alike); an exact duplicate is
   dropped, two different values of one joint at one time are an error.
 - If some time lacks a joint, each joint is interpolated linearly onto the times of the
