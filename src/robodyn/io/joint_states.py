@@ -2,11 +2,13 @@
 
 Messages (from a bag, or a stream of `ros2 topic echo` documents) arrive as groups that
 share their joint names. They are matched to the robot's joints by name (extra joints
-ignored, a missing one an error) and merged by time:
+ignored, a missing one an error, or with `holdable` left for the caller to hold; none of
+them an error always) and merged by time:
 
 - Time is the header stamp; if every stamp is 0, the receive time (a note says so);
-  some stamps 0 is an error. Stamps out of order are sorted (a note); a jump back of
-  more than 1 s is an error (a clock reset).
+  some stamps 0 is an error; a stamp outside builtin_interfaces/Time's range (seconds
+  0 … 2³² − 1, nanoseconds below 10⁹) is an error naming the message. Stamps out of
+  order are sorted (a note); a jump back of more than 1 s is an error (a clock reset).
 - Messages at one time are merged (two drivers that stamp alike); an exact duplicate is
   dropped, two different values of one joint at one time are an error.
 - If some time lacks a joint, each joint is interpolated linearly onto the times of the
@@ -18,6 +20,7 @@ ignored, a missing one an error) and merged by time:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +28,7 @@ import numpy as np
 from robodyn.errors import InputError
 
 CLOCK_JUMP_NS = 1_000_000_000  # a header stamp going back further than this is an error
+MAX_SECONDS = 2**32  # a ROS time's seconds fit 32 bits (uint32 in ROS 1, int32 in ROS 2)
 TIME_SOURCES = ("auto", "header", "receive")
 
 
@@ -57,6 +61,7 @@ class JointStates:
         position: (N, n); velocity, effort: (N, n) with NaN columns where not given, or
             None when no joint has one.
         notes: what merging did (interpolation, sorting, the time origin).
+        absent: the joints no message carries (their columns NaN; `merge(holdable=True)`).
     """
 
     t: np.ndarray
@@ -65,10 +70,40 @@ class JointStates:
     velocity: np.ndarray | None
     effort: np.ndarray | None
     notes: list[str] = field(default_factory=list)
+    absent: tuple[str, ...] = ()
+
+
+def stamp_problem(sec: int, nanosec: int) -> str | None:
+    """What is wrong with a header stamp (seconds, nanoseconds), or None: seconds in
+    0 … 2³² − 1, nanoseconds in 0 … 10⁹ − 1 (builtin_interfaces/Time)."""
+    if not 0 <= sec < MAX_SECONDS:
+        return f"header stamp sec = {sec} is outside 0 … {MAX_SECONDS - 1}"
+    if not 0 <= nanosec < 1_000_000_000:
+        return f"header stamp nanosec = {nanosec} is outside 0 … 999999999"
+    return None
+
+
+def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
+                 receive: Sequence[int]) -> None:
+    """Refuse a message whose header stamp is not a time (see `stamp_problem`).
+
+    Args:
+        sec, nanosec: the messages' stamps, as integers.
+        index: their message numbers (0-based), for the error.
+        receive: every message's receive time [ns].
+    """
+    bad = (sec < 0) | (sec >= MAX_SECONDS) | (nanosec < 0) | (nanosec >= 1_000_000_000)
+    if bad.any():
+        row = int(np.argmax(bad))
+        message = int(index[row])
+        raise InputError(f"message {message + 1} (received {receive[message] / 1e9:.9f} s): "
+                         f"{stamp_problem(int(sec[row]), int(nanosec[row]))}",
+                         "a stamp is seconds and nanoseconds below one second since "
+                         "the epoch: the recorder wrote something else")
 
 
 def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
-          seen: set[str]) -> JointStates:
+          seen: set[str], holdable: bool = False) -> JointStates:
     """The messages' samples of `joints`, by time.
 
     Args:
@@ -76,18 +111,44 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         receive: every message's receive time [ns], in receive order (int64).
         joints: the robot's joint names, in the order of the columns wanted.
         time: "auto" (header stamp, or receive time when every stamp is 0), "header",
-            "receive".
+            "receive", or "given" (`receive` holds times the user wrote, 0 allowed).
         seen: every joint name the messages carry (for messages about missing joints).
+        holdable: whether joints the messages never carry are allowed (their columns
+            NaN, named in `JointStates.absent`, for the caller to hold); a run of none
+            of the joints is an error still.
 
     Raises:
-        InputError: a missing joint, clashing values, a NaN position, a clock reset.
+        InputError: a missing joint (any, or all when holdable), clashing values, a NaN
+            position, a clock reset.
     """
-    notes: list[str] = []
     missing = [name for name in joints if name not in seen]
-    if missing:
+    if missing and (not holdable or len(missing) == len(joints)):
         shown = ", ".join(sorted(seen)[:20]) + (" …" if len(seen) > 20 else "")
-        raise InputError(f"no joint{'s' * (len(missing) > 1)} {', '.join(missing[:12])} in "
-                         "the joint states", f"they carry {shown or 'no joints'}")
+        raise InputError(f"no joint{'s' * (len(missing) > 1)} {', '.join(missing[:12])}"
+                         f"{' …' if len(missing) > 12 else ''} in the joint states",
+                         f"they carry {shown or 'no joints'}")
+    if not missing:
+        return _merge(groups, receive, joints, time)
+    present = [name for name in joints if name in seen]
+    states = _merge(groups, receive, present, time)
+    columns = [joints.index(name) for name in present]
+
+    def widened(values: np.ndarray | None) -> np.ndarray | None:
+        if values is None:
+            return None
+        out = np.full((len(values), len(joints)), np.nan)
+        out[:, columns] = values
+        return out
+
+    return JointStates(states.t, states.origin_ns, widened(states.position),  # type: ignore[arg-type]
+                       widened(states.velocity), widened(states.effort), states.notes,
+                       tuple(missing))
+
+
+def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
+           ) -> JointStates:
+    """`merge` of joints that every one appears in some message."""
+    notes: list[str] = []
     n, column = len(joints), {name: j for j, name in enumerate(joints)}
     stamps, source = _times(groups, receive, time, notes)
     total = len(receive)
@@ -140,8 +201,8 @@ def _finite_positions(group: Group, joints: list[str], cols: list[int],
 def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
            ) -> tuple[np.ndarray, str]:
     """Each message's time [ns] (its stamp, or its receive time), and which it is."""
-    if time == "receive":
-        return receive.copy(), "receive time"
+    if time in ("receive", "given"):
+        return receive.copy(), "receive time" if time == "receive" else "given t"
     stamp = np.empty(len(receive), dtype=np.int64)
     for group in groups:
         stamp[group.index] = group.stamp
