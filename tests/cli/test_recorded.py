@@ -42,7 +42,8 @@ def bag(tmp_path: Path) -> str:
 
 def test_bag_summary_in_json_has_the_comparison_in_joint_order(bag: str) -> None:
     """JSON: residual_rms, residual_peak, explained as per-joint lists; friction_fit as
-    one {viscous, viscous_se, coulomb, coulomb_se, …} per joint; the derivation named."""
+    one {viscous, viscous_se, coulomb, coulomb_se, …} per joint; the derivation named
+    (the closed form's positions are noise-free: numpy.gradient, and why)."""
     data = json.loads(run("inverse", "pendulum", "--trajectory", bag, "--format",
                           "json").stdout)
     assert data["joints"] == ["pivot"]
@@ -53,8 +54,9 @@ def test_bag_summary_in_json_has_the_comparison_in_joint_order(bag: str) -> None
     assert fit["coulomb"] == pytest.approx(FRICTION, abs=1e-3)
     assert {"viscous_se", "coulomb_se", "samples", "rms"} <= set(fit)
     assert data["units"]["friction_fit"]["viscous"] == ["N*m*s/rad"]
-    assert data["derivatives"] == {"method": "savitzky-golay", "window_s": 0.05,
-                                   "samples": 13, "polynomial_order": 4, "causal": False}
+    choice = data["derivatives"].pop("choice")
+    assert data["derivatives"] == {"method": "numpy.gradient", "order": 2}
+    assert choice.startswith("the data are noise-free (noise of q̇ ")
     assert data["derived"] == ["qdd_pivot"] and data["source"] == "bag"
 
 

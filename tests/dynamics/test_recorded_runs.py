@@ -87,16 +87,17 @@ def table(result: robodyn.api.Result, key: str) -> np.ndarray:
 
 def test_residual_is_at_the_noise_level(bag: str) -> None:
     """With ir6's own friction, τ_meas − τ_model is the noise: RMS within 10 % of σ,
-    peak within 5 σ, and the model explains ≥ 99 % of every joint's torque variance."""
+    peak within 5 σ, and the model explains ≥ 99 % of every joint's torque variance; its
+    closed-form positions are noise-free, so q̈ is numpy.gradient's of q̇, said so."""
     result = robodyn.load("ir6").inverse_trajectory(bag)
     np.testing.assert_allclose(result["residual_rms"], SIGMA, rtol=0.1)
     assert (result["residual_peak"] < 5 * SIGMA).all()
     assert (result["explained"] > 0.99).all()
     assert result.info["measured"] == result.joints
-    assert result.info["derivatives"]["method"] == "savitzky-golay"
-    assert any(note.startswith("derived from q(t) by Savitzky–Golay fits of order 4 over 25 "
-                               "samples (0.05 s window, centred: non-causal")
-               for note in result.notes)
+    assert result.info["derivatives"]["method"] == "numpy.gradient"
+    assert any(note.startswith("derived from q(t) by second-order finite differences")
+               and "; the data are noise-free (noise of q̇ " in note for note in result.notes)
+    assert not any("disagree" in note for note in result.notes)
 
 
 def test_friction_is_found_within_its_confidence_intervals(bag: str,

@@ -17,6 +17,8 @@ from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import ColumnGroup, column
 
+DISAGREE = 0.5  # a share explained below this: the model and the data disagree
+
 
 class Comparison:
     """Residual statistics and friction fit of a run with measured torques.
@@ -65,12 +67,7 @@ class Comparison:
         damping = [units.LINEAR_DAMPING if j.prismatic else units.DAMPING
                    for j in joints]
         count = max(self.count, 1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            spread = self.squares - self.sum**2 / count
-            # the spread is a difference of sums: below 1e-10 of them it is their rounding
-            # (a constant τ_meas), and no share of it can be explained
-            explained = np.where(spread > 1e-10 * self.squares,
-                                 1 - self.error_squares / spread, np.nan)
+        explained = self.explained()
         hide = np.where(self.measured, 1.0, np.nan)
         comparison = ColumnGroup("comparison", "measured τ against the model", [
             column("rms_measured", "RMS τ_meas", np.sqrt(self.squares / count) * hide, torque),
@@ -92,6 +89,32 @@ class Comparison:
             column("block", "SE block", [f.block for f in fits], [units.NUMBER] * n),
         ], nested=True)
         return [comparison, friction]
+
+    def explained(self) -> np.ndarray:
+        """Per joint, the share of τ_meas's variance the model explains (NaN where
+        τ_meas is constant or not measured)."""
+        count = max(self.count, 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            spread = self.squares - self.sum**2 / count
+            # the spread is a difference of sums: below 1e-10 of them it is their rounding
+            # (a constant τ_meas), and no share of it can be explained
+            return np.where(spread > 1e-10 * self.squares,
+                            1 - self.error_squares / spread, np.nan)
+
+    def disagreement_notes(self) -> list[str]:
+        """A plain sentence for each measured joint whose share explained is below
+        `DISAGREE` (or negative: the model is worse than τ_meas's mean)."""
+        notes = []
+        for joint, share, measured in zip(self.robot.joints, self.explained(),
+                                          self.measured, strict=True):
+            if measured and share < DISAGREE:
+                notes.append(
+                    f"joint '{joint.name}': the model and the data disagree: the model "
+                    f"explains {max(share, 0.0):.0%} of the measured torque's variance "
+                    f"(explained {share:.3g} < {DISAGREE:g}); before trusting the model "
+                    "or the friction fit, check the URDF's masses, inertias and friction, "
+                    "the torque's sign and units, and the derivatives' window (--smooth)")
+        return notes
 
     def fits(self) -> list[JointFit]:
         """The friction fit of every joint (a reason instead for unmeasured joints)."""

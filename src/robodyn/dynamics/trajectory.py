@@ -114,7 +114,8 @@ class Summary:
             self.body.describe(result.info, result.warnings)
         if self.comparison is not None:
             result.groups = self.comparison.groups()
-            result.notes += self.comparison.fit_notes()
+            result.notes += (self.comparison.disagreement_notes()
+                             + self.comparison.fit_notes())
         return result
 
 
@@ -203,7 +204,8 @@ def describe_run(result: Result, run: Any, friction: bool) -> None:
         result.info["derivatives"] = run.derivation.record()
         said.append(f"derived from q(t) by {run.derivation.describe()}: "
                     f"{', '.join(run.derived)}")
-        if run.derivation.method == "gradient" and run.kind != "table":
+        if (run.derivation.method == "gradient" and run.kind != "table"
+                and not run.derivation.choice):
             said.append("plain differences amplify the noise of recorded positions; "
                         "--smooth WINDOW fits them instead")
     said += run.notes

@@ -31,7 +31,7 @@ DEFAULT_ORDER = 4
 UNIFORM_RTOL = 1e-3  # steps within 0.1 % of a window's mean step use the filter weights
 WINDOW_PROBE = 1000  # the window's sample count comes from the median of these first steps
 GRADIENT_CONTEXT = 3  # rows either side that q → q̇ → q̈ by numpy.gradient needs
-_BATCH = 20_000
+_BATCH = 2_000_000  # window samples fitted at once: (2·order + 1)·8 B each, ~150 MB
 
 
 @dataclass(frozen=True)
@@ -39,16 +39,19 @@ class Derivation:
     """How missing derivatives are computed.
 
     Attributes:
-        method: "gradient" (numpy.gradient) or "savgol" (local polynomial fits).
+        method: "gradient" (numpy.gradient), "savgol" (local polynomial fits), or "auto"
+            (either, chosen from the data: `io.window_choice.resolve`, before use).
         window: the span of a Savitzky–Golay window [s].
         order: the degree of its polynomial.
         samples: its sample count (odd), once fixed from the steps; 0 before.
+        choice: how the method and window were chosen, in words ("" when given).
     """
 
     method: str = "gradient"
     window: float = DEFAULT_WINDOW
     order: int = DEFAULT_ORDER
     samples: int = 0
+    choice: str = ""
 
     @property
     def context(self) -> int:
@@ -64,18 +67,24 @@ class Derivation:
     def describe(self) -> str:
         """The method in words, for notes."""
         if self.method == "gradient":
-            return ("second-order finite differences (numpy.gradient's formulas; q̈ from "
+            said = ("second-order finite differences (numpy.gradient's formulas; q̈ from "
                     "q̇), no smoothing")
-        return (f"Savitzky–Golay fits of order {self.order} over {self.samples} samples "
-                f"({self.window:g} s window, centred: non-causal, no lag; q̈ from the "
-                "recorded q̇ where there is one)")
+        else:
+            said = (f"Savitzky–Golay fits of order {self.order} over {self.samples} "
+                    f"samples ({self.window * 1e3:.3g} ms window, centred: non-causal, no "
+                    "lag; q̈ from the recorded q̇ where there is one)")
+        return f"{said}; {self.choice}" if self.choice else said
 
     def record(self) -> dict[str, object]:
         """The method as JSON-ready facts."""
         if self.method == "gradient":
-            return {"method": "numpy.gradient", "order": 2}
-        return {"method": "savitzky-golay", "window_s": self.window, "samples": self.samples,
-                "polynomial_order": self.order, "causal": False}
+            out: dict[str, object] = {"method": "numpy.gradient", "order": 2}
+        else:
+            out = {"method": "savitzky-golay", "window_s": self.window,
+                   "samples": self.samples, "polynomial_order": self.order, "causal": False}
+        if self.choice:
+            out["choice"] = self.choice
+        return out
 
 
 def window_samples(t: np.ndarray, window: float, order: int) -> int:
@@ -186,8 +195,9 @@ def local_fit(t: np.ndarray, y: np.ndarray, samples: int, order: int
     if uniform.size:
         out[:, uniform] = _filter(t, y, uniform, samples, order)
     rest = np.setdiff1d(np.arange(n), uniform, assume_unique=True)
-    for low in range(0, rest.size, _BATCH):
-        index = rest[low:low + _BATCH]
+    batch = max(1, _BATCH // samples)
+    for low in range(0, rest.size, batch):
+        index = rest[low:low + batch]
         columns = starts[index, None] + np.arange(samples)
         weights = _weights(t[columns] - t[index, None], order)  # (c, 2, w)
         values = y[columns]  # (c, w, k)

@@ -24,8 +24,9 @@ import numpy as np
 
 from robodyn.errors import InputError
 from robodyn.inputs import units
-from robodyn.io.derivatives import DEFAULT_WINDOW, Derivation, derive
+from robodyn.io.derivatives import Derivation, derive
 from robodyn.io.joint_states import TIME_SOURCES, Group, JointStates, merge
+from robodyn.io.window_choice import resolve
 from robodyn.io.windows import Chunk
 from robodyn.model import RobotModel
 
@@ -144,17 +145,18 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     return _from_table(path, robot, options)
 
 
-def _derivation(smooth: str | float, recorded: bool) -> Derivation:
-    if smooth == "off" or (smooth == "auto" and not recorded):
-        return Derivation("gradient")
-    return Derivation("savgol", DEFAULT_WINDOW if smooth == "auto" else float(smooth))
+def _derivation(smooth: str | float) -> Derivation:
+    """--smooth as a derivation: "auto" is chosen from the data once they are read."""
+    if smooth in ("off", "auto"):
+        return Derivation("gradient" if smooth == "off" else "auto")
+    return Derivation("savgol", float(smooth))
 
 
 def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
     from robodyn.io.trajectory import open_chunks, read_layout
 
     layout = read_layout(path, robot, options.units)
-    how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
+    how, chunks = open_chunks(layout, robot, _derivation(options.smooth))
     return Run(path, "table", layout.rows, layout.derived, how, layout.measured, [], chunks,
                layout.ignored, any(key[0] == "base" for key in layout.columns))
 
@@ -171,7 +173,8 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
     rows = len(states.t)
-    how = _derivation(options.smooth, recorded=True).fixed(states.t)
+    how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
+                  np.array([not j.prismatic for j in robot.joints]))
     if rows < max(how.samples, 3):
         raise InputError(f"{path}: {rows} samples are too few to derive q̈"
                          + (f" with a Savitzky–Golay window of {how.samples} samples"

@@ -477,7 +477,8 @@ def open_chunks(layout: Layout, robot: RobotModel, how: Derivation | None = None
         layout: the file's layout (`read_layout`).
         robot: the model.
         how: how to derive missing derivatives (default numpy.gradient); a Savitzky–Golay
-            window's sample count is fixed from the first `WINDOW_PROBE` steps.
+            window's sample count is fixed from the first `WINDOW_PROBE` steps; "auto"
+            chooses from the first rows (`io.window_choice`).
 
     Raises:
         InputError: bad rows, or fewer rows than a Savitzky–Golay window.
@@ -485,23 +486,30 @@ def open_chunks(layout: Layout, robot: RobotModel, how: Derivation | None = None
     how = how or Derivation()
     pieces = _raw_chunks(layout, len(robot.joints))
     if layout.derived and how.method != "gradient":
-        pieces, how = _fixed(layout, pieces, how)
+        pieces, how = _fixed(layout, pieces, how, robot)
     return how, derived_chunks(pieces, how)
 
 
-def _fixed(layout: Layout, pieces: Iterator[Piece], how: Derivation
+def _fixed(layout: Layout, pieces: Iterator[Piece], how: Derivation, robot: RobotModel
            ) -> tuple[Iterator[Piece], Derivation]:
-    """The window's sample count from the first rows (which are then replayed)."""
+    """The window's sample count from the first rows (which are then replayed); for
+    "auto", the derivation itself, chosen from the first `PROBE_ROWS` rows."""
     import itertools
+
+    from robodyn.io.window_choice import PROBE_ROWS, resolve
 
     head: list[Piece] = []
     whole = True  # whether the head holds every row
+    probe = PROBE_ROWS if how.method == "auto" else WINDOW_PROBE
     for piece in pieces:
         head.append(piece)
-        if sum(len(t) for t, _ in head) > WINDOW_PROBE:
+        if sum(len(t) for t, _ in head) > probe:
             whole = False
             break
-    how = how.fixed(concatenate(head)[0]) if head else how
+    if head:
+        t, arrays = concatenate(head)
+        how = resolve(how, t, arrays["q"], arrays.get("qd"), "table",
+                      np.array([not j.prismatic for j in robot.joints]))
     rows = sum(len(t) for t, _ in head) if whole else layout.rows
     if rows < how.samples:
         raise InputError(f"{layout.path}: {rows} rows are fewer than the "
