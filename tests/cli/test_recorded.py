@@ -255,3 +255,25 @@ def test_a_terminal_on_stdin_is_refused(monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.setattr(sys, "stdin", Terminal())
     with pytest.raises(click.UsageError, match="standard input, which is a terminal"):
         refuse_a_terminal("--state -")
+
+
+def test_a_model_that_explains_under_half_is_said_to_disagree(tmp_path: Path) -> None:
+    """Efforts of the wrong sign (explained < 0): a plain sentence naming the joint, in
+    JSON and in Markdown; the right sign gets none."""
+    t = np.arange(1001) / 250
+    q, qd, _, tau = swing(t)
+    flipped = str(write_joint_state_bag(tmp_path / "flipped.mcap", "mcap-file", t, ["pivot"],
+                                        q[:, None], qd[:, None], -tau[:, None]))
+    data = json.loads(run("inverse", "pendulum", "--trajectory", flipped, "--format",
+                          "json").stdout)
+    assert data["explained"][0] < 0
+    said = [note for note in data["notes"] if "disagree" in note]
+    assert said == [note for note in said if note.startswith(
+        "joint 'pivot': the model and the data disagree: the model explains 0% of the "
+        "measured torque's variance (explained ")]
+    assert len(said) == 1 and "< 0.5)" in said[0]
+    markdown = run("inverse", "pendulum", "--trajectory", flipped, "--format", "md").stdout
+    assert "joint 'pivot': the model and the data disagree" in markdown
+    right = str(write_joint_state_bag(tmp_path / "right.mcap", "mcap-file", t, ["pivot"],
+                                      q[:, None], qd[:, None], tau[:, None]))
+    assert "disagree" not in run("inverse", "pendulum", "--trajectory", right).stdout
