@@ -309,8 +309,10 @@ class Robot:
             time_source: "auto" (header stamps, or receive times when all are 0),
                 "header" or "receive".
             units: units of values without one ("deg", "deg, ms", or {"angle": "deg"}).
-            smooth: "auto" (Savitzky–Golay over 0.05 s for bags and streams,
-                numpy.gradient for tables), "off", or a window ("50 ms", or [s]).
+            smooth: "auto" (chosen from the run's first rows, whatever its source:
+                numpy.gradient where they are noise-free, else the Savitzky–Golay
+                window of least estimated q̈ error; `io.window_choice`), "off"
+                (numpy.gradient), or a window ("50 ms", or [s]).
             series: also keep τ(t), q̇(t) and power for plots, decimated to about this
                 many points (each the min and max of its rows, so peaks survive; exact
                 for runs this short): `result.series`, a `dynamics.series.Series`.

@@ -44,16 +44,29 @@ def motion(t: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def test_the_noise_is_told_from_the_motion() -> None:
     """White noise on jittered steps is estimated within 10 %; smooth motion sampled
-    coarsely (50 Hz, 1.2 Hz at most) is not taken for noise (below 1e-6 of its
-    amplitude), so it keeps numpy.gradient."""
+    coarsely (50 Hz, up to 1.2 Hz) is not taken for noise (below 1e-6 of its amplitude):
+    said noise-free, too coarse for numpy.gradient (0.8 % off), it gets the shortest fit,
+    whose q̈ (inside) is within 3e-4 of the closed form's RMS, numpy.gradient's not
+    within 10× that."""
     t = jittered(4.0, 1)
     q, _, _ = motion(t, 3)
     noisy = q + np.random.default_rng(2).normal(0, SIGMA_Q, q.shape)
     np.testing.assert_allclose(noise(t, noisy), SIGMA_Q, rtol=0.1)
     coarse = np.arange(500) * 0.02
-    assert (noise(coarse, motion(coarse, 3)[0]) < 1e-6).all()
-    how = choose(coarse, motion(coarse, 3)[0], None)
-    assert how is not None and how.method == "gradient"
+    q, _, qdd = motion(coarse, 3)
+    assert (noise(coarse, q) < 1e-6).all()
+    how = choose(coarse, q, None)
+    assert how is not None and how.method == "savgol" and how.samples <= 11
+    assert how.choice.startswith("the data are noise-free (noise of q ")
+    assert "but too coarse for numpy.gradient" in how.choice
+    scale = np.sqrt(np.mean(qdd**2, axis=0))
+
+    def error(derived: np.ndarray) -> np.ndarray:
+        return np.sqrt(np.mean((derived[5:-5] - qdd[5:-5]) ** 2, axis=0)) / scale
+
+    fit = derive(coarse, q, None, None, how)[1]
+    plain = derive(coarse, q, None, None, Derivation("gradient"))[1]
+    assert (error(fit) < 3e-4).all() and (error(plain) > 10 * error(fit)).all()
 
 
 def test_a_noise_free_planned_sine_keeps_numpy_gradient() -> None:

@@ -111,8 +111,9 @@ def trajectory_options(function: Callable) -> Callable:
                           "ms\" (q_ in deg, qd_ in deg/s, qdd_ in deg/s², t in ms)."),
         click.option("--smooth", metavar="auto|off|WINDOW",
                      help="Derive q̇, q̈ by Savitzky–Golay fits (order 4) over WINDOW "
-                          "(\"50 ms\"), or off (numpy.gradient). Default auto: 50 ms for "
-                          "bags and streams, numpy.gradient for tables."),
+                          "(\"50 ms\"), or off (numpy.gradient). Default auto: chosen "
+                          "from the data (numpy.gradient if noise-free, else the window "
+                          "of least estimated q̈ error); the output says which."),
     ])
 
 

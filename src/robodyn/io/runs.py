@@ -1,13 +1,17 @@
 """A run to compute τ(t) for, from any source: a table, a bag, or a stream of states.
 
 - CSV and Parquet tables (`io.trajectory`) are streamed in chunks; derivatives are
-  derived on overlapping windows. Default: numpy.gradient (planned trajectories are
-  smooth; the existing behaviour), `smooth` for Savitzky–Golay fits.
+  derived on overlapping windows.
 - Bags (`io.bags`) and streams of joint states (`ros2 topic echo` YAML or JSON files,
   "-" for stdin; `io.stream`) are read into arrays of their samples; derivatives are
-  derived on the whole arrays. Default: Savitzky–Golay order 4 over 0.05 s, since
-  recorded positions carry encoder noise that plain differences amplify by 1/h²
-  (61 rad/s² of q̈ error at 1 kHz for 1e-4 rad of noise, against 0.5 with the fit).
+  derived on the whole arrays.
+
+Whatever the source, `smooth="auto"` chooses the derivation from the run's first rows
+(`io.window_choice`): numpy.gradient where they are noise-free (planned trajectories,
+what `simulate` writes), else Savitzky–Golay order 4 over the window of least estimated
+q̈ error (recorded positions carry encoder noise that plain differences amplify by 1/h²:
+61 rad/s² of q̈ error at 1 kHz for 1e-4 rad of noise). A run too short to judge keeps
+its kind's old default: numpy.gradient for tables, 0.05 s fits for bags and streams.
 
 JointState messages are SI by ROS convention (REP 103); `units` still rescales their
 positions, velocities and efforts if a driver publishes degrees.
@@ -42,8 +46,8 @@ class RunOptions:
         topic: the bag's JointState topic (default: its only one).
         time: "auto", "header" or "receive" (bags and streams).
         units: units for values without one, by kind ("angle": "deg", "time": "ms").
-        smooth: "auto" (Savitzky–Golay for recorded runs, numpy.gradient for tables),
-            "off" (numpy.gradient) or a Savitzky–Golay window [s].
+        smooth: "auto" (chosen from the data: `io.window_choice`), "off"
+            (numpy.gradient) or a Savitzky–Golay window [s].
     """
 
     topic: str | None = None

@@ -14,7 +14,9 @@ only, so that a streamed file needs bounded memory and every chunking gets the c
    for noise, and quantised or encoder noise is.
 2. Noise-free. If σ adds less than `NOISE_FREE` of the RMS of q̈ to numpy.gradient's
    q̈ on every column (σ·√0.375/h² from q, σ·√0.5/h from q̇), the data are noise-free:
-   numpy.gradient keeps them as exact as their sampling allows (nothing is smoothed).
+   numpy.gradient keeps them exact (nothing is smoothed), unless its truncation error
+   (its q̈ against an order-6 fit over 9 samples) exceeds `ACCURACY` of q̈'s RMS, as for
+   fast motion sampled at 100 Hz: then step 3 picks a fit (the shortest, as a rule).
 3. Window. Otherwise, for odd windows of 7 samples up to `MAX_WINDOW` (×≈1.25), the
    error of the order-4 fit's q̈ is estimated at up to `CENTRES` interior samples as
    bias² + variance: the variance σ²·Σw² from the fit's own weights (uneven steps
@@ -85,12 +87,21 @@ def choose(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
     moving = np.ptp(y, axis=0) > 0
     sigma = noise(t, y)
     h = float(np.median(np.diff(t)))
-    scale = _rms_rate(t, y, order)
+    rate = _gradient_rate(t, y, order)
+    scale = np.sqrt(np.mean(rate**2, axis=0))
     gain = np.where(order == 2, math.sqrt(0.375) / h**2, math.sqrt(0.5) / h)
     steps = _steps_words(t)
     words = _noise_words(sigma, recorded, angular)
     if not np.any(moving & (sigma * gain > NOISE_FREE * scale)):
-        return Derivation("gradient", choice=f"the data are noise-free ({words}){steps}")
+        coarse = _gradient_bias(t, y, order, rate)
+        if not np.any(moving & (coarse > ACCURACY * scale)):
+            return Derivation("gradient", choice=f"the data are noise-free ({words}){steps}")
+        samples, error = _best_window(t, y, order, sigma, scale, moving)
+        return Derivation("savgol", samples * h, DEFAULT_ORDER, samples,
+                          choice=f"the data are noise-free ({words}) but too coarse for "
+                                 f"numpy.gradient (its q̈ off by {coarse[moving].max():.2g}"
+                                 f" RMS): the fit of least estimated q̈ error ({error:.2g})"
+                                 f"{steps}")
     samples, error = _best_window(t, y, order, sigma, scale, moving)
     return Derivation("savgol", samples * h, DEFAULT_ORDER, samples,
                       choice=f"chosen from the data ({words}; estimated q̈ error "
@@ -115,13 +126,28 @@ def noise(t: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.sqrt(np.maximum(variance, 0.0))
 
 
-def _rms_rate(t: np.ndarray, y: np.ndarray, order: np.ndarray) -> np.ndarray:
-    """The RMS of q̈ by numpy.gradient's formulas, per column (its scale)."""
+def _gradient_rate(t: np.ndarray, y: np.ndarray, order: np.ndarray) -> np.ndarray:
+    """q̈ by numpy.gradient's formulas, per column."""
     from robodyn.io.derivatives import gradient
 
     first = gradient(y, t)
-    rate = np.where(order == 2, gradient(first, t), first)
-    return np.sqrt(np.mean(rate**2, axis=0))
+    return np.where(order == 2, gradient(first, t), first)
+
+
+def _gradient_bias(t: np.ndarray, y: np.ndarray, order: np.ndarray,
+                   rate: np.ndarray) -> np.ndarray:
+    """The RMS of numpy.gradient's q̈ less an order-6 fit's over 9 samples, per column:
+    on noise-free data, gradient's truncation error (the fit's is of higher order)."""
+    centres = np.unique(np.linspace(4, len(t) - 5, CENTRES).astype(int))
+    columns = centres[:, None] + np.arange(-4, 5)
+    weights = _weights(t[columns] - t[centres, None], REFERENCE_ORDER)  # (c, 2, 9)
+    out = np.empty(y.shape[1])
+    for derivative in (1, 2):
+        which = order == derivative
+        if which.any():
+            fit = np.einsum("cw,cwk->ck", weights[:, derivative - 1], y[columns][:, :, which])
+            out[which] = np.sqrt(np.mean((rate[centres][:, which] - fit) ** 2, axis=0))
+    return out
 
 
 def _best_window(t: np.ndarray, y: np.ndarray, order: np.ndarray, sigma: np.ndarray,
