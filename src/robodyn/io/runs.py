@@ -1,13 +1,17 @@
 """A run to compute τ(t) for, from any source: a table, a bag, or a stream of states.
 
 - CSV and Parquet tables (`io.trajectory`) are streamed in chunks; derivatives are
-  derived on overlapping windows. Default: numpy.gradient (planned trajectories are
-  smooth; the existing behaviour), `smooth` for Savitzky–Golay fits.
+  derived on overlapping windows.
 - Bags (`io.bags`) and streams of joint states (`ros2 topic echo` YAML or JSON files,
   "-" for stdin; `io.stream`) are read into arrays of their samples; derivatives are
-  derived on the whole arrays. Default: Savitzky–Golay order 4 over 0.05 s, since
-  recorded positions carry encoder noise that plain differences amplify by 1/h²
-  (61 rad/s² of q̈ error at 1 kHz for 1e-4 rad of noise, against 0.5 with the fit).
+  derived on the whole arrays.
+
+Whatever the source, `smooth="auto"` chooses the derivation from the run's first rows
+(`io.window_choice`): numpy.gradient where they are noise-free (planned trajectories,
+what `simulate` writes), else Savitzky–Golay order 4 over the window of least estimated
+q̈ error (recorded positions carry encoder noise that plain differences amplify by 1/h²:
+61 rad/s² of q̈ error at 1 kHz for 1e-4 rad of noise). A run too short to judge keeps
+its kind's old default: numpy.gradient for tables, 0.05 s fits for bags and streams.
 
 JointState messages are SI by ROS convention (REP 103); `units` still rescales their
 positions, velocities and efforts if a driver publishes degrees.
@@ -31,8 +35,9 @@ import numpy as np
 
 from robodyn.errors import InputError
 from robodyn.inputs import units
-from robodyn.io.derivatives import DEFAULT_WINDOW, Derivation, derive
+from robodyn.io.derivatives import Derivation, derive
 from robodyn.io.joint_states import TIME_SOURCES, Group, JointStates, merge
+from robodyn.io.window_choice import resolve
 from robodyn.io.windows import Chunk
 from robodyn.model import RobotModel
 
@@ -49,8 +54,8 @@ class RunOptions:
         topic: the bag's JointState topic (default: its only one).
         time: "auto", "header" or "receive" (bags and streams).
         units: units for values without one, by kind ("angle": "deg", "time": "ms").
-        smooth: "auto" (Savitzky–Golay for recorded runs, numpy.gradient for tables),
-            "off" (numpy.gradient) or a Savitzky–Golay window [s].
+        smooth: "auto" (chosen from the data: `io.window_choice`), "off"
+            (numpy.gradient) or a Savitzky–Golay window [s].
         hold: the values [rad] or [m] of joints the run may lack, by name (others:
             `rest_value`).
         lock: joints held at these values [rad] or [m] whether or not the run has them
@@ -208,17 +213,18 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     return _from_table(path, robot, options)
 
 
-def _derivation(smooth: str | float, recorded: bool) -> Derivation:
-    if smooth == "off" or (smooth == "auto" and not recorded):
-        return Derivation("gradient")
-    return Derivation("savgol", DEFAULT_WINDOW if smooth == "auto" else float(smooth))
+def _derivation(smooth: str | float) -> Derivation:
+    """--smooth as a derivation: "auto" is chosen from the data once they are read."""
+    if smooth in ("off", "auto"):
+        return Derivation("gradient" if smooth == "off" else "auto")
+    return Derivation("savgol", float(smooth))
 
 
 def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
     from robodyn.io.trajectory import open_chunks, read_layout
 
     layout = read_layout(path, robot, options.units, holdable=True)
-    how, chunks = open_chunks(layout, robot, _derivation(options.smooth, recorded=False))
+    how, chunks = open_chunks(layout, robot, _derivation(options.smooth))
     held = _held(robot, layout.absent, options)
     notes = _held_notes(robot, held, layout.absent)
     return Run(path, "table", layout.rows, _unheld(layout.derived, held), how,
@@ -284,7 +290,8 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
     rows = len(states.t)
-    how = _derivation(options.smooth, recorded=True).fixed(states.t)
+    how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
+                  np.array([not j.prismatic for j in robot.joints]))
     if rows < max(how.samples, 3):
         raise InputError(f"{path}: {rows} samples are too few to derive q̈"
                          + (f" with a Savitzky–Golay window of {how.samples} samples"
