@@ -4,9 +4,9 @@ Fresh processes, interleaved, in this one invocation. The ratio is the median of
 per-round ratios (each round runs every command once, back to back, so a slow spell of
 a shared machine affects both sides of a ratio alike); goal: within 1.15x. robodyn
 keeps no cache, so a run on a file it has never seen (a new copy each time: what CI
-always does) costs the same as any other; the script shows both. robodyn's console
-script ends its process without the interpreter's teardown once its output is flushed;
-the bare script's "no teardown" row shows what that saves any Pinocchio program.
+always does) costs the same as any other; the script shows both. Both sides end as
+Python programs do, with the interpreter's teardown (freeing Pinocchio's and numpy's
+modules), which every Pinocchio program pays alike.
 
     python benchmarks/startup.py [--repeats 21]
 """
@@ -36,9 +36,6 @@ print(pin.computeGeneralizedGravity(model, data, q))
 # The bare script as robodyn runs it: BLAS on one thread, and the two libraries every run
 # of robodyn imports (its command line, its hardened XML parser).
 FLOOR = "import os; os.environ['OPENBLAS_NUM_THREADS'] = '1'; import click, lxml.etree\n"
-# The bare script ending as robodyn's console script ends, without the interpreter's
-# teardown (freeing Pinocchio's and numpy's modules): what that teardown costs.
-SHORT_EXIT = "\nimport os; sys.stdout.flush(); os._exit(0)\n"
 
 
 def main() -> None:
@@ -55,7 +52,6 @@ def main() -> None:
     runs = interleaved({
         "bare": [sys.executable, "-c", BARE, urdf, bare_q],
         "floor": [sys.executable, "-c", FLOOR + BARE, urdf, bare_q],
-        "short": [sys.executable, "-c", BARE + SHORT_EXIT, urdf, bare_q],
         "table": [robodyn, "gravity", urdf, "--q", Q],
         "json": [robodyn, "gravity", urdf, "--q", Q, "--format", "json"],
         "fresh": [robodyn, "gravity", str(fresh), "--q", Q],
@@ -65,7 +61,6 @@ def main() -> None:
     print(f"bare Pinocchio script          median {median(bare) * 1e3:7.1f} ms   "
           f"fastest {min(bare) * 1e3:7.1f} ms")
     for name, title in (("floor", "bare + click, lxml, 1 thread"),
-                        ("short", "bare, no teardown (os._exit)"),
                         ("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
                         ("fresh", "robodyn, a file never seen")):
         ours = [t for t, _ in runs[name]]

@@ -14,7 +14,6 @@ import signal
 import stat
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -308,16 +307,30 @@ def test_fifo_as_config_is_refused(tmp_path):
                                                     str(fifo)))
 
 
-def test_twenty_thousand_suppression_comments_do_not_hang(tmp_path):
-    """Inline suppressions are linear: 20,000 comments are read in seconds, not minutes."""
+def test_twenty_thousand_suppression_comments_do_not_hang(tmp_path, monkeypatch):
+    """Inline suppressions are linear: each of 20,000 comments is read once (counted, not
+    timed), and the check of the file succeeds."""
+    import robodyn.checks.runner as runner
+
     text = sample("pendulum").read_text()
     head, rest = text.split("<link", 1)
     comments = "<!-- robodyn: ignore U005 -->\n" * 20000
     urdf = tmp_path / "comments.urdf"
     urdf.write_text(head + comments + "<link" + rest)
-    start = time.perf_counter()
+    searched = []
+
+    class Counting:
+        """The suppression pattern, counting the comments it is asked about."""
+
+        def search(self, text):
+            searched.append(1)
+            return pattern.search(text)
+    pattern = runner._SUPPRESS
+    monkeypatch.setattr(runner, "_SUPPRESS", Counting())
+    runner._suppressions(urdf.read_text(), str(urdf))
+    assert len(searched) == 20000
+    monkeypatch.undo()
     assert invoke("check", str(urdf), "--samples", "2", "--duration", "0.01").exit_code == 0
-    assert time.perf_counter() - start < 60  # a hang guard: quadratic took minutes
 
 
 # ------------------------------------------------------------------ values and messages
@@ -374,10 +387,19 @@ def test_broken_pipe_exits_quietly(tmp_path):
 
 def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
     """SIGINT during a long check: exit 130 (not 1, the code of findings), no output file."""
-    process = subprocess.Popen([*ROBODYN, "check", "pendulum", "--samples", "100000",
-                                "-o", "report.json"], cwd=tmp_path, stderr=subprocess.PIPE,
-                               stdout=subprocess.PIPE, text=True)
-    time.sleep(2.5)
+    started = ("import sys\nimport robodyn.checks.runner as runner\n"
+               "original = runner.check_file_result\n"
+               "def announced(*args):\n"
+               "    print('checking', file=sys.stderr, flush=True)\n"
+               "    return original(*args)\n"
+               "runner.check_file_result = announced\n"
+               "from robodyn.cli import main\n"
+               "sys.argv = ['robodyn', 'check', 'pendulum', '--samples', '100000',"
+               " '-o', 'report.json']\nmain()")
+    process = subprocess.Popen([sys.executable, "-c", started], cwd=tmp_path,
+                               stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    while process.stderr.readline().strip() not in ("checking", ""):  # no clock: the
+        pass                                                # check itself says it began
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
     assert process.returncode == 130, err

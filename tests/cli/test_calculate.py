@@ -319,10 +319,34 @@ def test_internal_error_is_one_line_and_exit_4(monkeypatch):
     result = error("gravity", "ir6", "--q", POSE)
     assert result.exit_code == 4 and "Traceback" not in result.stderr
     assert result.stderr.strip() == ("Internal error: ZeroDivisionError: boom; rerun with "
-                                     "--debug for a traceback")
-    with pytest.raises(ZeroDivisionError):
-        CliRunner().invoke(cli, ["--debug", "gravity", "ir6", "--q", POSE],
-                           catch_exceptions=False)
+                                     "--debug for a traceback (robodyn --debug gravity …)")
+    for args in (["--debug", "gravity", "ir6", "--q", POSE],
+                 ["gravity", "--debug", "ir6", "--q", POSE],
+                 ["gravity", "ir6", "--q", POSE, "--debug"]):
+        with pytest.raises(ZeroDivisionError):
+            CliRunner().invoke(cli, args, catch_exceptions=False)
+
+
+@pytest.mark.parametrize("command", ["inverse", "forward", "gravity", "wrench", "check",
+                                     "fix", "joints", "report", "simulate"])
+def test_every_command_takes_debug_after_its_name(command, monkeypatch):
+    """`robodyn COMMAND --debug …` is accepted by every command and turns debug on."""
+    import click
+
+    seen = {}
+    original = click.Context.invoke
+
+    def spy(self, callback, *args, **kwargs):
+        if self.command.name == command:
+            seen["debug"] = (self.obj or {}).get("debug")
+            raise click.exceptions.Exit(0)
+        return original(self, callback, *args, **kwargs)
+    monkeypatch.setattr(click.Context, "invoke", spy)
+    required = {"wrench": ["--frame", "tip"], "report": ["-o", "r.html"]}.get(command, [])
+    result = CliRunner().invoke(cli, [command, "--debug", "pendulum", *required],
+                                prog_name="robodyn")
+    assert "No such option" not in result.output and seen == {"debug": True}
+    assert "--debug" in CliRunner().invoke(cli, [command, "--help"]).output
 
 
 # ------------------------------------------------------------------ the program itself
@@ -356,7 +380,7 @@ def test_help_imports_no_heavy_module():
 
 
 # The console script's run, with what it imported printed as its process ends (an exit
-# handler: main() ends the process without the interpreter's teardown).
+# handler, which runs before the interpreter's teardown frees the modules).
 AT_EXIT = ("import atexit, sys; from robodyn.cli import main\n"
            "atexit.register(lambda: print({}))\n")
 
@@ -427,8 +451,8 @@ def console(code: str, cwd) -> subprocess.CompletedProcess:
 ])
 def test_the_console_entry_keeps_exit_codes_and_every_byte(args, status, tmp_path,
                                                             monkeypatch):
-    """main() ends the process without the interpreter's teardown: the exit code and the
-    whole output (flushed first) are the command's."""
+    """main() ends the process with Python's own exit: the exit code and the whole output
+    are the command's."""
     (tmp_path / "bad.urdf").write_text(sample("pendulum").read_text().replace(
         'ixx="0.001"', 'ixx="-0.001"'))
     monkeypatch.chdir(tmp_path)
@@ -441,27 +465,9 @@ def test_the_console_entry_keeps_exit_codes_and_every_byte(args, status, tmp_pat
 
 
 def test_the_console_entry_flushes_a_large_output_completely(tmp_path):
+    """A large JSON report through the console entry arrives whole."""
     code = ("import sys; from robodyn.cli import main\n"
             f"sys.argv = ['robodyn', 'check', {str(corpus_dir())!r}, '--format', 'json',"
             " '--fail-on', 'never']\nmain()")
     result = console(code, tmp_path)
     assert result.returncode == 0 and len(json.loads(result.stdout)["findings"]) > 100
-
-
-def test_exit_handlers_and_threads_still_finish(tmp_path):
-    """The short exit runs atexit handlers and skips the teardown of modules (an object
-    left in one is never finalized); with another thread alive, Python exits as usual
-    (and waits for it)."""
-    for thread in (False, True):
-        code = ("import atexit, sys, threading, time\n"
-                "atexit.register(lambda: print('handler ran', file=sys.stderr))\n"
-                "class Left:\n    def __del__(self):\n        sys.stderr.write('torn down')\n"
-                "left = Left()\n"
-                "def late():\n    time.sleep(0.5)\n    open('late.txt', 'w').write('done')\n"
-                f"if {thread}:\n    threading.Thread(target=late).start()\n"
-                "from robodyn.cli import main\n"
-                "sys.argv = ['robodyn', 'gravity', 'pendulum', '--q', '0']\nmain()")
-        result = console(code, tmp_path)
-        assert result.returncode == 0 and "handler ran" in result.stderr
-        assert (tmp_path / "late.txt").exists() == thread
-        assert ("torn down" in result.stderr) == thread

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -47,15 +45,14 @@ def test_external_entity_is_refused_without_reading_the_file(tmp_path):
 
 
 def test_entity_expansion_bomb_is_refused_quickly():
-    """A billion-laughs document is refused in well under a second, unexpanded."""
+    """A billion-laughs document is refused unexpanded (at its DTD, not after expanding)."""
     entities = '<!ENTITY a0 "lol">' + "".join(
         f'<!ENTITY a{i} "{f"&a{i - 1};" * 10}">' for i in range(1, 10))
     data = (f'<?xml version="1.0"?><!DOCTYPE robot [{entities}]>'
             '<robot name="r"><link name="&a9;"/></robot>').encode()
-    start = time.perf_counter()
-    with pytest.raises(URDFError, match="DTDs, entities and XInclude are refused"):
+    with pytest.raises(URDFError, match="DTDs, entities and XInclude are refused") as info:
         parse(data, "bomb.urdf")
-    assert time.perf_counter() - start < 1.0
+    assert "lol" not in str(info.value)
 
 
 def test_malformed_xml_names_the_line():

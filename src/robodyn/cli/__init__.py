@@ -45,7 +45,10 @@ class RobodynGroup(click.Group):
     def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
         if name not in self.commands and name in COMMANDS:
             importlib.import_module(f"robodyn.cli.{COMMANDS[name]}")
-        return super().get_command(ctx, name)
+        command = super().get_command(ctx, name)
+        if command is not None and not any(p.name == "debug" for p in command.params):
+            command.params.append(_debug_option())
+        return command
 
     def main(self, *args: Any, **kwargs: Any) -> Any:
         if "_ROBODYN_COMPLETE" in os.environ:  # a shell asks for completions
@@ -78,8 +81,18 @@ class RobodynGroup(click.Group):
                 ctx.exit(EXIT_INPUT_ERROR)
             first = str(exc).splitlines()[0] if str(exc) else ""
             click.echo(f"Internal error: {type(exc).__name__}: {one_line(first)}; "
-                       "rerun with --debug for a traceback", err=True)
+                       f"rerun with --debug for a traceback (robodyn --debug "
+                       f"{ctx.invoked_subcommand or 'COMMAND'} …)", err=True)
             ctx.exit(EXIT_INTERNAL_ERROR)
+
+
+def _debug_option() -> click.Option:
+    """`--debug` after the command too (`robodyn check --debug …`): the group's flag."""
+    def set_debug(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+        if value:  # the group's {"debug": …}, which every command's context shares
+            ctx.ensure_object(dict)["debug"] = True
+    return click.Option(["--debug"], is_flag=True, expose_value=False, is_eager=True,
+                        callback=set_debug, help="Show a traceback for internal errors.")
 
 
 def _silence_stdout() -> None:
@@ -126,39 +139,18 @@ def main() -> None:
     except BrokenPipeError:
         _silence_stdout()
         sys.exit(EXIT_BROKEN_PIPE)
-    except SystemExit as done:  # click ends every run so
-        _end_now(done.code)
+    except SystemExit:  # click ends every run so; Python's own exit follows
+        _flush_stdout()
         raise
 
 
-def _end_now(code: Any) -> None:
-    """End the process without the interpreter's teardown, when that is safe.
-
-    The command is done and its files are written (atomically, closed); what is left is
-    freeing every module, ~25 ms, most of it Pinocchio's and numpy's: a tenth of a
-    one-off calculation. In Python's own order: with no thread but this one running,
-    the exit handlers run (atexit: worker pools, temporary folders, what they print),
-    stdout and stderr are flushed, and the process ends. With another thread, or for an
-    exit that is not a plain code, Python exits as usual.
-    """
-    import atexit
-
-    def threads() -> int:
-        threading = sys.modules.get("threading")  # not imported: no thread was started
-        return threading.active_count() if threading else 1
-
-    if not isinstance(code, int | None) or threads() > 1:
-        return
-    atexit._run_exitfuncs()
-    if threads() > 1:  # started by a handler: let Python wait for it
-        return
+def _flush_stdout() -> None:
+    """Flush stdout before Python's exit, so a reader gone after the command's last line
+    is a quiet exit 141, not 'Exception ignored' at the interpreter's teardown."""
     try:
         sys.stdout.flush()
-        sys.stderr.flush()
-    except BrokenPipeError:  # the reader went away after the command wrote its last line
+    except BrokenPipeError:
         _silence_stdout()
-        code = EXIT_BROKEN_PIPE
+        sys.exit(EXIT_BROKEN_PIPE)
     except (OSError, ValueError):
-        return
-    os._exit(code or 0)
-
+        pass
