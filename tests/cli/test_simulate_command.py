@@ -185,3 +185,37 @@ def test_the_choices_are_the_librarys():
     from robodyn.dynamics.integrators import INTEGRATORS
 
     assert CONTROLLER_CHOICES == CONTROLLERS and INTEGRATOR_CHOICES == INTEGRATORS
+
+
+SRDF = """<robot name="two_link_arm">
+  <group name="arm"><joint name="shoulder"/><joint name="elbow"/></group>
+  <group_state name="bent" group="arm">
+    <joint name="shoulder" value="0.3"/><joint name="elbow" value="-0.7"/>
+  </group_state>
+  <group_state name="other" group="arm">
+    <joint name="shoulder" value="1.1"/><joint name="elbow" value="0.2"/>
+  </group_state>
+</robot>
+"""
+
+
+@pytest.mark.parametrize(("extra", "start"), [
+    ([], [0.3, -0.7]),                                  # the first <group_state>
+    (["--stance", "other"], [1.1, 0.2]),                # the one named
+    (["--stance", "other", "--q0", "elbow=0.5"], [1.1, 0.5]),  # --q0 by name wins
+    (["--q0", "0.1 0.2"], [0.1, 0.2]),                  # positional --q0 replaces it
+])
+def test_srdf_stance_gives_the_start_positions(extra, start, tmp_path, monkeypatch):
+    """--srdf/--stance start the run at the stance (as gravity's q); --q0 overrides."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "arm.srdf").write_text(SRDF)
+    run("two_link_arm", "--srdf", "arm.srdf", *extra, "--controller", "gravity",
+        "--duration", "0.01s", "-o", "run.csv")
+    columns = read("run.csv")
+    assert [columns["q_shoulder"][0], columns["q_elbow"][0]] == pytest.approx(start)
+
+
+def test_stance_without_srdf_is_a_usage_error():
+    """--stance names a state of --srdf: alone it is a usage error (exit 2)."""
+    result = run("two_link_arm", "--stance", "bent", "--duration", "0.01s", code=2)
+    assert "--stance needs --srdf FILE" in result.stderr

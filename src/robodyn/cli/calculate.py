@@ -42,32 +42,33 @@ def load_robot(options: dict[str, Any]) -> Any:
     return robot
 
 
-def posture(robot: Any, options: dict[str, Any]) -> tuple[Any, Any]:
-    """--q and --base-pose, over an SRDF --stance when one is given."""
-    q, pose = options.get("q"), options.get("base_pose")
+def posture(robot: Any, options: dict[str, Any], name: str = "q") -> tuple[Any, Any]:
+    """--q (simulate's --q0: `name`) and --base-pose, over an SRDF --stance when one is
+    given."""
+    q, pose, flag = options.get(name), options.get("base_pose"), f"--{name}"
     if options.get("stance") and not options.get("srdf"):
         raise click.UsageError("--stance needs --srdf FILE")
     if not options.get("srdf"):
         if q is None:
-            raise click.UsageError("--q is required")
+            raise click.UsageError(f"{flag} is required")
         return q, pose
     from robodyn.inputs.stance import read_stance
     from robodyn.inputs.vectors import parse_items
 
     stance = read_stance(options["srdf"], options.get("stance"))
-    values = {name: value for name, value in stance.joints.items() if name in robot.joints}
+    values = {joint: value for joint, value in stance.joints.items() if joint in robot.joints}
     ignored = sorted(set(stance.joints) - set(robot.joints))
     if ignored:
         warn(f"stance '{stance.name}': {len(ignored)} joints are not the robot's own and are "
              f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})")
     if q is not None:
-        items = parse_items(q, "--q")
+        items = parse_items(q, flag)
         if all(item.name for item in items):
-            given = robot.values(q, "q", "--q")
+            given = robot.values(q, "q", flag)
             for item in items:
                 values[str(item.name)] = float(given[robot.joints.index(item.name)])
         else:
-            values = robot.values(q, "q", "--q")  # positional: the stance is replaced
+            values = robot.values(q, "q", flag)  # positional: the stance is replaced
     if pose is None and stance.base is not None and robot.model.floating:
         pose = stance.base
     return values, pose
@@ -93,7 +94,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
 
     from robodyn.io.samples import resolve_robot
 
-    files = [options[name] for name in ("rotors", "trajectory", "state")
+    files = [options[name] for name in ("rotors", "trajectory", "state", "srdf")
              if options.get(name) and options[name] != "-"]
     run = options.get("trajectory")
     if run and os.path.isdir(run):  # a rosbag2 folder: never write over what is in it

@@ -177,8 +177,9 @@ def command_options(function: Callable) -> Callable:
 
 
 def body_options(twist: bool = False, acceleration: bool = False,
-                 contacts: bool = True, stance: bool = True) -> Callable:
-    """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance."""
+                 contacts: bool = True, stance: bool = True, q: str = "--q") -> Callable:
+    """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance (over
+    which `q`, the command's joint positions, and --base-pose win)."""
     def decorate(function: Callable) -> Callable:
         options = [
             click.option("--base", type=click.Choice(["fixed", "floating"]),
@@ -209,7 +210,7 @@ def body_options(twist: bool = False, acceleration: bool = False,
         options += [] if not stance else [
             click.option("--srdf", type=FILE, metavar="FILE",
                          help="An SRDF whose --stance gives the joint positions and base "
-                              "pose (--q and --base-pose override it)."),
+                              f"pose ({q} and --base-pose override it)."),
             click.option("--stance", metavar="NAME",
                          help="A <group_state> of --srdf (default: its first)."),
         ]

@@ -8,7 +8,7 @@ from typing import Any
 import click
 
 from robodyn.cli import cli
-from robodyn.cli.calculate import body_arguments, inputs_of, load_robot
+from robodyn.cli.calculate import body_arguments, inputs_of, load_robot, posture
 from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
@@ -61,7 +61,7 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
               help="Clip τ to the URDF effort limits; each clipped row is counted.")
 @load_options
 @wrench_options(frame_required=False, reference="--wrench-reference")
-@body_options(twist=True, stance=False)
+@body_options(twist=True, q="--q0")
 @click.option("--output", "-o", type=FILE_OR_DASH,
               metavar="RUN", help="Write the run (t, q_, qd_, qdd_, tau_, energies) to RUN: "
                                   ".csv or .parquet; - is CSV on stdout.")
@@ -81,7 +81,8 @@ def simulate(options: dict[str, Any]) -> None:
     settling time to 2 % of the initial error, peak τ against the effort limits and the
     energy; the run goes to --output, readable by `inverse --trajectory`.
 
-    With --base floating the base is free (start at --base-pose, --base-twist); each
+    --srdf/--stance start it at an SRDF <group_state> (as gravity's q; --q0 and
+    --base-pose override it). With --base floating the base is free (start at --base-pose, --base-twist); each
     --contact frame is held where it is at t = 0 (q̈ from Pinocchio's constrained
     dynamics). gravity then holds the standing torques of `gravity --base floating
     --contact …`; the summary adds the base's motion and, per contact, the peak and
@@ -98,6 +99,8 @@ def simulate(options: dict[str, Any]) -> None:
           --contact FL_foot --contact FR_foot --contact HL_foot --contact HR_foot
     """
     robot = load_robot(options)
+    if options["srdf"] or options["stance"]:  # q0 (and the base pose) from the stance
+        options["q0"], options["base_pose"] = posture(robot, options, "q0")
     files = inputs_of(options) + ([options["reference"]] if options["reference"] else [])
     wrench = {"frame": options["frame"], "force": options["force"],
               "moment": options["moment"], "wrench_reference": options["wrench_reference"]}
