@@ -81,6 +81,35 @@ def test_shared_trailing_unit_applies_to_all_entries():
                                [0, 0, -9.81])
 
 
+@pytest.mark.parametrize(("text", "expected"), [
+    ("1 1 1 0 0 0 deg", [math.radians(1)] * 3 + [0] * 3),
+    ("1, 2, 3, 4, 5, 6 deg", [math.radians(v) for v in range(1, 7)]),
+    ("0, 30 deg, 1, 2, 3, 4", [0, math.radians(30), 1, 2, 3, 4]),  # mixed: per value
+    ("1 2 3 4 5 6", [1, 2, 3, 4, 5, 6]),
+])
+def test_a_trailing_unit_after_bare_numbers_applies_to_all(text, expected):
+    """'1 1 1 0 0 0 deg' is six angles in degrees; a unit among others stays its own."""
+    six = [f"j{i}" for i in range(6)]
+    np.testing.assert_allclose(parse_joint_vector(text, six, [False] * 6, "q", "--q"),
+                               expected, rtol=1e-15)
+
+
+def test_a_trailing_unit_on_mixed_joints():
+    """'10 20 5 mm' is lengths for every joint: an error naming the revolute one; with a
+    unit per value, or a fitting one on all-prismatic joints, it is read."""
+    with pytest.raises(InputError) as caught:
+        q("10 20 5 mm")
+    assert str(caught.value).startswith(
+        "--q: the unit 'mm' after the last value applies to every value, but joint 'base' "
+        "is revolute and takes an angle")
+    np.testing.assert_allclose(q("10 deg, 20 deg, 5 mm"),
+                               [math.radians(10), math.radians(20), 0.005])
+    np.testing.assert_allclose(parse_joint_vector("10 20 mm", ["x", "y"], [True, True], "q",
+                                                  "--q"), [0.01, 0.02])
+    tau = parse_joint_vector("1 2 3 kN", ["x", "y", "z"], [True] * 3, "tau", "--tau")
+    np.testing.assert_allclose(tau, [1000, 2000, 3000])
+
+
 def test_vector_size_is_enforced():
     """A 3-vector option refuses two values."""
     with pytest.raises(InputError, match="expected 3 values, got 2"):
@@ -105,7 +134,8 @@ def test_matrix_rows():
 def test_formatted_numbers_round_trip(values, unit):
     """Any finite numbers written with repr and a unit read back as the same SI values."""
     name, factor = unit
-    text = ", ".join(f"{v!r} {name}".strip() for v in values[:2]) + f", {values[2]!r} m"
+    last = " m" if name else ""  # after bare numbers a unit would apply to all of them
+    text = ", ".join(f"{v!r} {name}".strip() for v in values[:2]) + f", {values[2]!r}{last}"
     parsed = q(text)
     np.testing.assert_allclose(parsed[:2], np.array(values[:2]) * factor, rtol=1e-14, atol=0)
     assert parsed[2] == values[2]

@@ -3,7 +3,8 @@
 A vector is values separated by commas and/or spaces, optionally in brackets, each a
 number (or a simple expression of numbers and pi: "-pi/2", "3*pi/4") with an optional
 unit, or `name=value` pairs for named joints (the others are 0). A number without a unit
-is in the SI unit of its kind. Every value returned is a finite SI float of magnitude
+is in the SI unit of its kind, except that a unit written once after a list of bare
+numbers ("1 1 1 0 0 0 deg", "0 0 50 mm") applies to all of them. Every value returned is a finite SI float of magnitude
 at most 1e12.
 """
 
@@ -257,9 +258,36 @@ def parse_joint_vector(
             f"{option}: expected {len(names)} value{'s' * (len(names) != 1)}, one per joint "
             f"({shown}), got {len(items)}: {_understood(items)}",
             f"or name only some joints: \"{names[-1]}=0.5\"")
-    for i, item in enumerate(items):
+    values[-1] = items[-1].to_si(kinds[-1], f"{option} of joint '{names[-1]}'")
+    items = _shared_unit(items, kinds, names, prismatic, option)
+    for i, item in enumerate(items[:-1]):
         values[i] = item.to_si(kinds[i], f"{option} of joint '{names[i]}'")
     return values
+
+
+def _shared_unit(items: list[Item], kinds: Sequence[Kind], names: Sequence[str],
+                 prismatic: Sequence[bool], option: str) -> list[Item]:
+    """The items with a unit written once after bare numbers ("1 1 1 0 0 0 deg") given to
+    each of them, as people read it; mixed units ("0, 30 deg, 100 mm") stay per value. A
+    bare 0 is 0 in any unit, so "0, 0, 9.81 m/s^2" fits revolute joints before a prismatic.
+
+    Raises:
+        InputError: the shared unit does not fit a joint's kind (deg for a prismatic one).
+    """
+    unit = items[-1].unit
+    if len(items) < 2 or not unit or any(item.unit for item in items[:-1]):
+        return items
+    for i in range(len(items) - 1):
+        if kinds[i] != kinds[-1] and items[i].number != 0:  # a bare 0 is 0 in any unit
+            kind = kinds[i]
+            raise InputError(
+                f"{option}: the unit '{unit}' after the last value applies to every value, "
+                f"but joint '{names[i]}' is {'prismatic' if prismatic[i] else 'revolute'} "
+                f"and takes {kind.article} {kind.name}",
+                f"give each value its own unit, e.g. \"0 rad, 30 deg, 100 mm\", or name the "
+                "joints: \"joint=30 deg\"")
+    return [Item(item.name, item.number, unit if kind == kinds[-1] else "", item.text)
+            for item, kind in zip(items[:-1], kinds, strict=False)] + items[-1:]
 
 
 def parse_matrix(text: str, option: str) -> np.ndarray:
