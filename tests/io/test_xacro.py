@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from xml.dom import minidom
 
 import pytest
 
@@ -91,7 +92,6 @@ BROKEN = {
     "syntax": (3, "invalid expression: invalid syntax"),
     "missing_package": (3, "package 'no_such_pkg' not found"),
     "package_uri_include": (3, "instead of package://pkg/"),
-    "typed_attribute": (None, "xacro cannot write its result"),
     "bad_include_xml": (4, "malformed XML: mismatched tag"),  # the line in malformed.xacro
 }
 
@@ -110,6 +110,19 @@ def test_broken_files_fail_in_one_located_line(name):
                                    f"{XACRO / 'broken/macro_error.urdf.xacro'}:8)")
     if name == "bad_include_xml":
         assert Path(error.file).name == "malformed.xacro"
+
+
+def test_a_computed_xacro_attribute_is_written_as_text():
+    """`<xacro:attribute name="extra" value="${2 * 3}">` gives extra="6" whichever xacro
+    pyproject allows (2.2 writes the text; 2.0–2.1 left a number minidom cannot write)."""
+    from robodyn.io.xacro_dom import stringify_attributes
+
+    description = load_description(str(XACRO / "typed_attribute.urdf.xacro"))
+    assert '<link extra="6" name="a">' in description.text
+    document = minidom.parseString("<robot><link name='a'/></robot>")
+    document.documentElement.firstChild.setAttribute("extra", 6)  # as xacro 2.0 leaves it
+    stringify_attributes(document)
+    assert 'extra="6"' in document.toprettyxml()
 
 
 HOSTILE = {

@@ -82,10 +82,10 @@ def simulate(options: dict[str, Any]) -> None:
     energy; the run goes to --output, readable by `inverse --trajectory`.
 
     --srdf/--stance start it at an SRDF <group_state> (as gravity's q; --q0 and
-    --base-pose override it). With --base floating the base is free (start at --base-pose, --base-twist); each
-    --contact frame is held where it is at t = 0 (q̈ from Pinocchio's constrained
-    dynamics). gravity then holds the standing torques of `gravity --base floating
-    --contact …`; the summary adds the base's motion and, per contact, the peak and
+    --base-pose override it). With --base floating the base is free (start at
+    --base-pose, --base-twist); each --contact frame is held where it is at t = 0 (q̈
+    from Pinocchio's constrained dynamics). gravity then holds the standing torques of
+    `gravity --base floating --contact …`; the summary adds the base's motion and, per contact, the peak and
     least normal force, whether it pulled and the peak friction ratio against μ; the run
     adds base_x … base_qw and f_<frame>_x/_y/_z.
 

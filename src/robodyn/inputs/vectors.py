@@ -4,8 +4,8 @@ A vector is values separated by commas and/or spaces, optionally in brackets, ea
 number (or a simple expression of numbers and pi: "-pi/2", "3*pi/4") with an optional
 unit, or `name=value` pairs for named joints (the others are 0). A number without a unit
 is in the SI unit of its kind, except that a unit written once after a list of bare
-numbers ("1 1 1 0 0 0 deg", "0 0 50 mm") applies to all of them. Every value returned is a finite SI float of magnitude
-at most 1e12.
+numbers ("1 1 1 0 0 0 deg", "0 0 50 mm") applies to all of them. Every value returned
+is a finite SI float of magnitude at most 1e12.
 """
 
 import math
@@ -284,7 +284,7 @@ def _shared_unit(items: list[Item], kinds: Sequence[Kind], names: Sequence[str],
                 f"{option}: the unit '{unit}' after the last value applies to every value, "
                 f"but joint '{names[i]}' is {'prismatic' if prismatic[i] else 'revolute'} "
                 f"and takes {kind.article} {kind.name}",
-                f"give each value its own unit, e.g. \"0 rad, 30 deg, 100 mm\", or name the "
+                "give each value its own unit, e.g. \"0 rad, 30 deg, 100 mm\", or name the "
                 "joints: \"joint=30 deg\"")
     return [Item(item.name, item.number, unit if kind == kinds[-1] else "", item.text)
             for item, kind in zip(items[:-1], kinds, strict=False)] + items[-1:]

@@ -43,6 +43,16 @@ def add_call(node: Any, call: tuple[str, int, str]) -> None:
             add_call(child, call)
 
 
+def stringify_attributes(document: Any) -> None:
+    """Every attribute value as text, as xacro ≥ 2.2 writes `<xacro:attribute value="${2 * 3}">`
+    ("6"); xacro 2.0–2.1 leave the number, which minidom cannot write. One result across
+    the versions pyproject allows."""
+    for element in elements(document):
+        for name, value in list(element.attributes.items()):
+            if not isinstance(value, str):
+                element.setAttribute(name, str(value))
+
+
 def elements(node: Any) -> Any:
     """Every element below a node, in document order."""
     for child in node.childNodes:

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from robodyn.io.packages import PackageResolver, ResolveError, Sources, is_within
-from robodyn.io.xacro_dom import add_call, elements, linear_replace_node
+from robodyn.io.xacro_dom import add_call, elements, linear_replace_node, stringify_attributes
 from robodyn.io.xacro_guard import UnsafeExpression, safe_eval, substitution_eval
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
@@ -271,12 +271,12 @@ def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
                                                  else None), session.calls, top) from None
         table: dict[str, int] = {}
         located = [_located(element, table) for element in elements(document)]
+        stringify_attributes(document)
         try:
             text = document.toprettyxml(indent="  ")
-        except Exception as exc:  # e.g. an <xacro:attribute> number
+        except Exception as exc:
             raise XacroFailure(str(top), None, f"xacro cannot write its result: "
-                               f"{type(exc).__name__}: {exc} (an <xacro:attribute> whose "
-                               "value is not a string?)") from None
+                               f"{type(exc).__name__}: {exc}") from None
     warnings = [" ".join(w.split()) for w in stderr.getvalue().split("warning: ") if w.strip()]
     return {"xml": text, "files": list(table), "sources": located, "warnings": warnings,
             "read": list(dict.fromkeys(session.files))}
