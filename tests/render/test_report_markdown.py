@@ -86,3 +86,29 @@ def test_stale_plots_are_removed(tmp_path):
     report("scara", str(page))
     assert not (folder / "old.svg").exists() and (folder / "notes.txt").exists()
     assert {p.stem for p in folder.glob("*.svg")} == {"spectrum", "energy", "holding"}
+
+
+def test_rounding_residuals_print_alike_on_every_install():
+    """A residual 1000× below its tolerance is shown as '< tolerance/1000' with no pose:
+    its digits and the pose of the largest differ with CPU and BLAS, the report does not."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from robodyn.render.report.diagnostics import _table
+
+    report = SimpleNamespace(result=SimpleNamespace(findings=[]))
+
+    def rows(residual, where, gradient):
+        evidence = {"measured": {"asymmetry": residual, "gravity_gradient_error": gradient},
+                    "where": {"asymmetry": np.array(where),
+                              "gravity_gradient_error": np.array(where)},
+                    "tolerances": {"exact": 1e-9, "gradient": 1e-4}, "gravity": [0, 0, -9.81]}
+        return _table(report, evidence).rows
+
+    one, other = rows(4.93e-16, [-1.07, 2.95], 4e-10), rows(6.4e-16, [-5.23, 4.18], 5e-10)
+    assert one == other
+    assert one[0][2:5] == ["< 1e-12 relative", "≤ 1e-09", "any (rounding)"]
+    assert one[1][2] == "< 1e-07 relative"
+    judged = rows(2e-10, [0.5, 1.0], 3e-5)  # within 1000× of the tolerance: shown, with pose
+    assert judged[0][2] == "2e-10 relative" and judged[0][4] == "q = (0.5, 1)"

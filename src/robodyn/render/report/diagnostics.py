@@ -10,6 +10,12 @@ from robodyn.render.report.blocks import Paragraph, Plot, Section, Table
 from robodyn.render.report.verdict import pose
 
 #: (measured quantity, rule, what it is, the tolerance's key, how the number reads)
+#: A residual this far below its tolerance is rounding: its digits, and which sampled
+#: pose gives the largest, differ with the CPU, BLAS and library versions, so a report
+#: shows "< tolerance / 1000" and no pose (byte-identical reports across installs; the
+#: JSON evidence keeps the numbers and poses).
+ROUNDING = 1e-3
+
 ROWS = [
     ("asymmetry", "D001", "M(q) symmetric: M from RNEA columns vs its transpose",
      "exact", "relative"),
@@ -97,7 +103,11 @@ def _table(report: Any, evidence: dict[str, Any]) -> Table:
             cell, row_class = "", ""
         shown = (f"{value:.3g}" + (f" {unit}" if unit else "")) if np.isfinite(value) \
             else "— (not finite)"  # e.g. ABA of a singular M
-        rows.append([what, rule, shown, tolerance, pose(where.get(key)), cell])
+        at = pose(where.get(key))
+        floor = tolerances[tolerance_key] * ROUNDING if tolerance_key else 0.0
+        if tolerance_key != "condition" and abs(value) < floor:
+            shown, at = f"< {floor:g}" + (f" {unit}" if unit else ""), "any (rounding)"
+        rows.append([what, rule, shown, tolerance, at, cell])
         classes.append(row_class)
     gravity = evidence["gravity"]
     cell, row_class = _result(report, "D009", gravity[2] > 0, True)
