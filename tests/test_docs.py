@@ -17,7 +17,7 @@ from support import normalized
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 BLOCK = re.compile(r"```console\n(.*?)```", re.S)
-INSTALL = "python -m pip install . && "
+INSTALL = "python3 -m venv .venv && . .venv/bin/activate && python -m pip install . && "
 
 
 def examples(text: str) -> list[tuple[str, str]]:
@@ -73,16 +73,20 @@ def test_readme_examples_show_their_real_output(in_scratch_copy, regenerate):
 
 
 def test_readme_first_screen_has_install_run_and_test_commands():
-    """The first screen: one install-and-run command on a sample robot, one test command."""
+    """The first screen: one install-and-run command on a sample robot that works on a
+    fresh machine (a new virtual environment first), one test command, and Chromium."""
     first_screen = "\n".join(README.read_text(encoding="utf-8").splitlines()[:40])
     assert f"$ {INSTALL}robodyn inverse ir6" in first_screen
     assert '$ python -m pip install ".[test]" && python -m pytest' in first_screen
+    assert "`apt-get install chromium`" in first_screen
 
 
 def test_ci_runs_the_readme_test_command():
-    """.ci/run installs the test extra and runs the README's test command."""
+    """.ci/run does what the README's first screen says: a new virtual environment, the
+    test extra installed into it, the README's test command."""
     script = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
-    assert 'python -m pip install ".[test]"' in script and "python -m pytest" in script
+    assert re.search(r"^python3 -m venv (\S+)\n(?:#.*\n)*\. \1/bin/activate$", script, re.M)
+    assert 'python -m pip install ".[test]" && python -m pytest' in script
 
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
