@@ -135,16 +135,21 @@ def test_wrench_with_payload_adds_the_payload_weight():
 
 
 def test_prismatic_units_in_every_format():
-    """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json."""
+    """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json;
+    tables keep one style: both units in the heading (revolute's first), bare cells, a
+    line naming the prismatic joints, the state as '… [rad | m]'."""
     args = ["gravity", "scara", "--q", "0 0 0.1 0"]
     assert run_json(*args)["units"]["tau"] == ["N*m", "N*m", "N", "N*m"]
     table = run(*args).stdout
-    assert "-7.848 N" in table and "0 N·m" in table
+    assert "┃ joint ┃ τ [N·m | N] ┃" in table and "│ quill │      -7.848 │" in table
+    assert "units [revolute | prismatic]: prismatic joints quill\n" in table
+    assert "state: q = 0 0 0.1 0 [rad | m]\n" in table and " N·m │" not in table
     csv_text = [line for line in run(*args, "--format", "csv").stdout.splitlines()
                 if not line.startswith("#")]
     assert csv_text[0] == "joint,tau,input_q,tau_unit,input_q_unit"
     assert csv_text[3].startswith("quill,-7.848") and csv_text[3].endswith(",N,m")
-    assert "| quill | -7.848 N |" in run(*args, "--format", "md").stdout
+    markdown = run(*args, "--format", "md").stdout
+    assert "| joint | τ [N·m \\| N] |" in markdown and "| quill | -7.848 |" in markdown
 
 
 def test_output_file_is_written_and_stdout_is_empty(tmp_path):

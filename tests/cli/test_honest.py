@@ -125,7 +125,7 @@ def test_every_format_shows_the_inputs(fmt):
     """Table footer, Markdown bullets and CSV comment lines carry the state and loads."""
     out = run("gravity", "scara", "--q", "0, 90 deg, 100 mm, 0", "--payload", "1 kg",
               "--format", fmt).stdout
-    assert "q = 0 rad, 1.5708 rad, 0.1 m, 0 rad" in out
+    assert "q = 0 1.5708 0.1 0 [rad | m]" in out
     assert "payload 1 kg at tool0" in out and "pinocchio" in out
 
 

@@ -11,15 +11,41 @@ from robodyn.results import Column, Result, format_number
 _SYMBOLS = {"q": "q", "qd": "q̇", "qdd": "q̈", "tau": "τ"}
 
 
+def _rotational_first(kind: Any) -> tuple[int, int]:
+    """Sort key: a revolute joint's kind (angle, torque) before a prismatic one's."""
+    return (-kind.dimension[3], -kind.dimension[1])
+
+
+def _column_units(col: Column) -> list[Any]:
+    """A column's kinds, revolute's before prismatic's ([N·m, N] for τ)."""
+    unique = {kind.pretty: kind for kind in col.kinds if kind.pretty}
+    return sorted(unique.values(), key=_rotational_first)
+
+
 def headings(result: Result, columns: list[Column] | None = None) -> list[str]:
-    """'joint', each column's title with its unit when uniform (units per cell if not);
-    of the main table, or of `columns` (a group's)."""
+    """'joint', each column's title with its unit; a column of mixed units (revolute and
+    prismatic joints) names both, revolute's first: "τ [N·m | N]" (`mixed_units_note`
+    says which joints are prismatic). Of the main table, or of `columns` (a group's)."""
     titles = ["joint"]
     for col in result.columns if columns is None else columns:
-        kind = col.uniform_kind
-        titles.append(col.title if col.text is not None or kind is None or not kind.pretty
-                      else f"{col.title} [{kind.pretty}]")
+        units = [] if col.text is not None else _column_units(col)
+        titles.append(f"{col.title} [{' | '.join(k.pretty for k in units)}]" if units
+                      else col.title)
     return titles
+
+
+def mixed_units_note(result: Result) -> list[str]:
+    """The line under a table whose columns mix units: which joints take the second."""
+    prismatic: list[str] = []
+    for col in result.all_columns():
+        units = [] if col.text is not None else _column_units(col)
+        if len(units) > 1:
+            prismatic += [name for name, kind in zip(result.joints, col.kinds, strict=False)
+                          if kind.pretty and kind.pretty != units[0].pretty]
+    if not prismatic:
+        return []
+    names = ", ".join(dict.fromkeys(prismatic))
+    return [f"units [revolute | prismatic]: prismatic joints {names}"]
 
 
 def _scale(col: Column) -> float:
@@ -28,21 +54,16 @@ def _scale(col: Column) -> float:
 
 
 def cells(result: Result, columns: list[Column] | None = None) -> list[list[str]]:
-    """One row per joint; rounding noise beside large values prints as 0; a value whose
-    column mixes units carries its own unit. Of the main table, or of `columns`."""
+    """One row per joint; rounding noise beside large values prints as 0; units are in
+    the headings. Of the main table, or of `columns`."""
     columns = result.columns if columns is None else columns
     scales = [_scale(col) for col in columns]
     rows = []
     for i, name in enumerate(result.joints):
         row = [name]
         for col, scale in zip(columns, scales, strict=True):
-            if col.text is not None:
-                row.append(col.text[i])
-                continue
-            text = format_number(col.values[i], scale)
-            if col.uniform_kind is None and text != "—" and col.kinds[i].pretty:
-                text = f"{text} {col.kinds[i].pretty}"
-            row.append(text)
+            row.append(col.text[i] if col.text is not None
+                       else format_number(col.values[i], scale))
         rows.append(row)
     return rows
 
@@ -69,13 +90,12 @@ def _fact(value: object, scale: float = 0.0) -> str:
 
 
 def _vector(values: list[float], unit_names: list[str]) -> str:
-    """'0 0.5 1 [rad]', or each value with its unit when the units differ."""
-    pretty = [_pretty(u) for u in unit_names]
-    if len(set(pretty)) == 1:
-        return " ".join(format_number(v) for v in values) + (f" [{pretty[0]}]" if pretty[0]
-                                                              else "")
-    return ", ".join(f"{format_number(v)} {p}".strip() for v, p in
-                     zip(values, pretty, strict=True))
+    """'0 0.5 1 [rad]'; with revolute and prismatic joints '0 0 0.1 0 [rad | m]', as the
+    tables' headings (revolute's unit first)."""
+    pretty = [_pretty(u) for u in unit_names if u]
+    units = sorted(set(pretty), key=lambda u: (not ("rad" in u or "N·m" in u), pretty.index(u)))
+    return " ".join(format_number(v) for v in values) + (f" [{' | '.join(units)}]" if units
+                                                          else "")
 
 
 def _pretty(si: str) -> str:
@@ -207,5 +227,6 @@ def info_lines(result: Result) -> list[str]:
 
 
 def footer(result: Result) -> list[str]:
-    """Everything under a table: facts, notes, inputs."""
-    return info_lines(result) + result.notes + input_lines(result.inputs)
+    """Everything under a table: which joints take the second unit, facts, notes, inputs."""
+    return mixed_units_note(result) + info_lines(result) + result.notes + \
+        input_lines(result.inputs)
