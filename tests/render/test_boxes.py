@@ -30,3 +30,63 @@ def test_widths_are_the_unicode_tables(text):
 def test_columns_line_up_with_wide_and_combining_text():
     table = draw(["joint", "τ"], [["関節", "1 N·m"], ["q̈", "2 N·m"]]).splitlines()
     assert len({width(line) for line in table}) == 1
+
+
+def _results():
+    """Tables of every shape: terms of a 6-axis arm, mixed units, matrices, a run summary."""
+    from pathlib import Path
+
+    from robodyn.api import load
+
+    ir6, scara = load("ir6"), load("scara")
+    swing = Path(__file__).resolve().parents[1] / "data" / "swing.csv"
+    runs = [load("pendulum").inverse_trajectory(str(swing))]
+    return [ir6.inverse(q="0, -90 deg, 90 deg, 0, 0, 0", qdd=[1, 1, 1, 0, 0, 0], terms=True),
+            scara.inverse(q="0 0 0.1 0", qdd="1 1 1 1", terms=True),
+            ir6.forward(q=[0] * 6, tau=[0] * 6), *runs]
+
+
+@pytest.mark.parametrize("limit", [40, 60, 80, 120])
+def test_tables_fit_the_terminal_and_keep_every_number(limit):
+    """At 40/60/80/120 columns no line is wider, and every number of the full-width table
+    is still there, whole."""
+    import re
+
+    from robodyn.render.table import render_table
+
+    number = re.compile(r"-?\d+(?:\.\d+)?(?:e[+-]?\d+)?")
+    for result in _results():
+        full, narrow = render_table(result, 10_000), render_table(result, limit)
+        assert max(cells(line) for line in narrow.splitlines()) <= limit, narrow
+        tokens = sorted(number.findall(narrow))
+        for value in number.findall(full):
+            assert value in tokens, (value, narrow)
+            tokens.remove(value)
+
+
+def test_piped_tables_keep_their_full_width(monkeypatch):
+    """Not on a terminal (a pipe, a file), the width is not limited, COLUMNS or not: the
+    bytes are the same everywhere."""
+    import io
+    import sys
+
+    from robodyn.render.boxes import terminal_width
+
+    monkeypatch.setenv("COLUMNS", "40")
+    monkeypatch.setattr(sys, "stdout", io.StringIO())
+    assert terminal_width() is None
+
+
+def test_a_terminal_gives_its_width(monkeypatch):
+    """On a terminal the table fits COLUMNS (or the terminal's size)."""
+    import io
+    import sys
+
+    from robodyn.render.boxes import terminal_width
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+    monkeypatch.setenv("COLUMNS", "63")
+    monkeypatch.setattr(sys, "stdout", Terminal())
+    assert terminal_width() == 63

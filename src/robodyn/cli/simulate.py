@@ -85,9 +85,9 @@ def simulate(options: dict[str, Any]) -> None:
     --base-pose override it). With --base floating the base is free (start at
     --base-pose, --base-twist); each --contact frame is held where it is at t = 0 (q̈
     from Pinocchio's constrained dynamics). gravity then holds the standing torques of
-    `gravity --base floating --contact …`; the summary adds the base's motion and, per contact, the peak and
-    least normal force, whether it pulled and the peak friction ratio against μ; the run
-    adds base_x … base_qw and f_<frame>_x/_y/_z.
+    `gravity --base floating --contact …`; the summary adds the base's motion and, per
+    contact, the peak and least normal force, whether it pulled and the peak friction
+    ratio against μ; the run adds base_x … base_qw and f_<frame>_x/_y/_z.
 
     \b
     Examples:

@@ -3,7 +3,10 @@
 The calculation commands print one small table and exit; rich costs ~40 ms to import for
 it, a tenth of the whole run. This draws the same heavy-headed box (┏━┳┓ ┃ ┡━╇┩ │ └─┴┘)
 with widths measured as a terminal shows them (combining marks take no cell, East Asian
-wide characters two).
+wide characters two). A table wider than the terminal is drawn vertically (one block per
+row, "heading  value" lines), and long lines wrap at spaces, so no line is wider than
+the terminal and every number stays whole; piped output keeps its full width, so scripts
+and the README's examples see the same bytes on every terminal.
 """
 
 from __future__ import annotations
@@ -30,13 +33,71 @@ def width(text: str) -> int:
     return cells
 
 
+def terminal_width() -> int | None:
+    """The columns of the terminal stdout is (COLUMNS wins), or None when stdout is piped
+    or a file: then tables keep their full width."""
+    import os
+    import shutil
+    import sys
+
+    try:
+        if not sys.stdout.isatty():
+            return None
+    except (AttributeError, ValueError):
+        return None
+    columns = shutil.get_terminal_size(fallback=(80, 24)).columns
+    return max(int(os.environ.get("COLUMNS", "0") or 0) or columns, 20)
+
+
+def wrap(line: str, limit: int | None, indent: str = "  ") -> list[str]:
+    """A line as lines of at most `limit` cells, broken at spaces (a word wider than the
+    limit is cut); the continuation lines indented."""
+    if limit is None or width(line) <= limit:
+        return [line]
+    lines: list[str] = []
+    current = ""
+    for word in line.split(" "):
+        candidate = f"{current} {word}" if current else (indent if lines else "") + word
+        if width(candidate) <= limit:
+            current = candidate
+            continue
+        if current:
+            lines.append(current)
+        current = indent + word
+        while width(current) > limit:  # a word wider than the line: cut it
+            cut = limit
+            while width(current[:cut]) > limit:
+                cut -= 1
+            lines.append(current[:cut])
+            current = indent + current[cut:]
+    lines.append(current)
+    return lines
+
+
+def _vertical(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str | None,
+              limit: int) -> str:
+    """A table too wide for the terminal: per row its first cell, then 'heading  value'."""
+    labels = headings[1:]
+    label_size = max((width(label) for label in labels), default=0)
+    lines = [] if title is None else wrap(title, limit)
+    for row in rows:
+        lines += wrap(f"{headings[0]} {row[0]}" if headings[0] else row[0], limit)
+        for label, value in zip(labels, row[1:], strict=True):
+            text = f"  {_pad(label, label_size, False)}  {value}"
+            if width(text) > limit:
+                text = f"  {label}: {value}"
+            lines += wrap(text, limit, "      ")
+    return "\n".join(lines) + "\n"
+
+
 def _pad(text: str, size: int, right: bool) -> str:
     space = " " * (size - width(text))
     return space + text if right else text + space
 
 
 def draw(headings: Sequence[str], rows: Sequence[Sequence[str]],
-         right: Sequence[bool] | None = None, title: str | None = None) -> str:
+         right: Sequence[bool] | None = None, title: str | None = None,
+         limit: int | None = None) -> str:
     """A table: a heavy heading row, a light body; columns right-aligned where asked.
 
     Args:
@@ -44,10 +105,16 @@ def draw(headings: Sequence[str], rows: Sequence[Sequence[str]],
         rows: the cells, one list per row.
         right: per column, whether to right-align (default: all but the first).
         title: a line above the table, or None.
+        limit: the widest line allowed [cells] (None: any); a wider table is drawn
+            vertically.
     """
     count = len(headings)
     right = [index > 0 for index in range(count)] if right is None else list(right)
     sizes = [max([width(headings[i])] + [width(row[i]) for row in rows]) for i in range(count)]
+    if limit is not None and sum(sizes) + 3 * count + 1 > limit:
+        return _vertical(headings, rows, title, limit)
+    if limit is not None and title is not None and width(title) > limit:
+        return "\n".join(wrap(title, limit)) + "\n" + draw(headings, rows, right)
 
     def line(left: str, fill: str, middle: str, end: str) -> str:
         return left + middle.join(fill * (size + 2) for size in sizes) + end

@@ -2,20 +2,23 @@
 
 from __future__ import annotations
 
-from robodyn.render.boxes import draw
+from robodyn.render.boxes import draw, terminal_width, wrap
 from robodyn.render.layout import cells, footer, headings, matrix_rows
 from robodyn.results import Result
 
 
-def render_table(result: Result) -> str:
-    """The result as box tables with units in the headings, then facts, notes, inputs."""
+def render_table(result: Result, width: int | None = None) -> str:
+    """The result as box tables with units in the headings, then facts, notes, inputs;
+    no line wider than `width` cells (default: the terminal's; piped: any width)."""
+    limit = terminal_width() if width is None else width
     parts = [draw(headings(result), cells(result),
-                  title=f"robodyn {result.command}: {result.robot}")]
+                  title=f"robodyn {result.command}: {result.robot}", limit=limit)]
     for group in result.groups:
         parts.append(draw(headings(result, group.columns), cells(result, group.columns),
-                          title=group.title))
+                          title=group.title, limit=limit))
     for _, (title, matrix) in result.matrices.items():
         names = result.joints[:len(matrix)]
-        parts.append(draw(["", *names], matrix_rows(names, matrix), title=title))
-    lines = footer(result)
+        parts.append(draw(["", *names], matrix_rows(names, matrix), title=title,
+                          limit=limit))
+    lines = [part for line in footer(result) for part in wrap(line, limit)]
     return "".join(parts) + "".join(f"{line}\n" for line in lines)
