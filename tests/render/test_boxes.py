@@ -90,3 +90,19 @@ def test_a_terminal_gives_its_width(monkeypatch):
     monkeypatch.setenv("COLUMNS", "63")
     monkeypatch.setattr(sys, "stdout", Terminal())
     assert terminal_width() == 63
+
+
+def test_a_table_written_to_a_file_keeps_its_full_width(monkeypatch):
+    """With -o FILE the table in the file is the full table even when stdout is a
+    narrow terminal; only what goes to the terminal is fitted."""
+    import robodyn
+    import robodyn.render.table as table
+    from robodyn.render import calculation_renderer
+
+    result = robodyn.load("ir6").inverse(q=[0, -1.5, 1.5, 0, 0, 0], qdd=[1, 1, 1, 0, 0, 0],
+                                         terms=True)
+    full = calculation_renderer("table", "-")(result)
+    monkeypatch.setattr(table, "terminal_width", lambda: 40)
+    assert max(cells(line) for line in calculation_renderer("table")(result).splitlines()) <= 40
+    assert calculation_renderer("table", "tau.txt")(result) == full
+    assert max(cells(line) for line in full.splitlines()) > 40

@@ -124,7 +124,7 @@ def _report(summary: Any, options: dict[str, Any], files: list[str]) -> None:
     fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
     for message in summary.warnings:
         warn(message)
-    text = calculation_renderer(fmt)(summary)
+    text = calculation_renderer(fmt, target)(summary)
     if target is None and options["output"] == "-":
         click.echo(text, nl=False, err=True)
     else:

@@ -55,7 +55,7 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     for note in summary.notes:
         if note.startswith(HELD_NOTES):
             click.echo(f"note: {note}", err=True)
-    text = calculation_renderer(fmt)(summary)
+    text = calculation_renderer(fmt, target)(summary)
     if target is None and output == "-":
         click.echo(text, nl=False, err=True)  # stdout carries τ(t)
     else:

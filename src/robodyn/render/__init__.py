@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from importlib import import_module
 from typing import TYPE_CHECKING
 
@@ -19,10 +20,13 @@ CALCULATION_FORMATS = {
 }
 
 
-def calculation_renderer(name: str) -> Callable[[Result], str]:
-    """The function that renders a calculation result in format `name`."""
+def calculation_renderer(name: str, output: str | None = None) -> Callable[[Result], str]:
+    """The function that renders a calculation result in format `name`; a table written
+    to a file (`output` not None or "-") keeps its full width, whatever the terminal."""
     module, function = CALCULATION_FORMATS[name].split(":")
-    renderer: Callable[[Result], str] = getattr(import_module(module), function)
+    renderer: Callable[..., str] = getattr(import_module(module), function)
+    if name == "table" and output not in (None, "-"):
+        return partial(renderer, fit=False)
     return renderer
 
 

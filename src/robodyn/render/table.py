@@ -7,10 +7,11 @@ from robodyn.render.layout import cells, footer, headings, matrix_rows
 from robodyn.results import Result
 
 
-def render_table(result: Result, width: int | None = None) -> str:
+def render_table(result: Result, width: int | None = None, fit: bool = True) -> str:
     """The result as box tables with units in the headings, then facts, notes, inputs;
-    no line wider than `width` cells (default: the terminal's; piped: any width)."""
-    limit = terminal_width() if width is None else width
+    no line wider than `width` cells (default: the terminal's; piped, or `fit` False
+    for a file: any width)."""
+    limit = terminal_width() if width is None and fit else width
     parts = [draw(headings(result), cells(result),
                   title=f"robodyn {result.command}: {result.robot}", limit=limit)]
     for group in result.groups:
