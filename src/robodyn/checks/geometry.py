@@ -43,7 +43,7 @@ def _volume_and_inertia(shape: Geometry) -> tuple[float, np.ndarray, np.ndarray]
         side = volume * (3 * r * r + length * length) / 12
         return volume, np.array([r, r, length / 2]), np.diag([side, side, volume * r * r / 2])
     (r,) = shape.size
-    volume = 4 / 3 * math.pi * r**3
+    volume = 4 / 3 * math.pi * r * r * r  # r**3 raises OverflowError past 1e103
     return volume, np.array([r, r, r]), np.eye(3) * 0.4 * volume * r * r
 
 

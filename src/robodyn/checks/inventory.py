@@ -14,7 +14,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.inertia import principal_moments
-from robodyn.checks.plausibility import box_of
+from robodyn.checks.plausibility import box_density, box_of
 from robodyn.checks.sampling import joint_ranges
 
 
@@ -40,7 +40,7 @@ def _link_row(target: Target, link: Any) -> dict[str, Any]:
     if inertial.mass > 0 and moments[0] >= 0:
         box = box_of(inertial.mass, moments)
         if box is not None:
-            row["density"] = inertial.mass / (box[0] * box[1] * box[2])
+            row["density"] = box_density(inertial.mass, box)
     return row
 
 

@@ -44,7 +44,20 @@ def box_equivalent(link: Link) -> tuple[tuple[float, float, float], float] | Non
     box = box_of(link.inertial.mass, moments)
     if box is None:
         return None
-    return box, link.inertial.mass / (box[0] * box[1] * box[2])
+    return box, box_density(link.inertial.mass, box)
+
+
+def box_density(mass: float, box: tuple[float, float, float]) -> float:
+    """The density [kg/m³] of a box of this mass [kg] and these sides [m]; inf when the
+    box's volume underflows to 0 (sides of 1e-160 m: a point mass, not a number to
+    divide by)."""
+    volume = box[0] * box[1] * box[2]
+    return mass / volume if volume > 0 else math.inf
+
+
+def _number(value: float) -> str:
+    """A density for a message: 3 digits, or "over 1e308" past the largest float."""
+    return f"{value:.3g}" if math.isfinite(value) else "over 1e308"
 
 
 def _typical(density: float) -> bool:
@@ -98,7 +111,7 @@ def _density(target: Target, link: Link) -> Iterator[Finding]:
     sides = " × ".join(f"{s:.3g}" for s in sorted(box, reverse=True))
     facts = (f"{target.where(link)} '{link.name}': {mass:g} kg with principal moments "
              f"{moments[0]:.3g}, {moments[1]:.3g}, {moments[2]:.3g} kg·m² is a uniform box of "
-             f"{sides} m at {density:.3g} kg/m³")
+             f"{sides} m at {_number(density)} kg/m³")
     side = (mass / 1000.0) ** (1 / 3)
     plausible = f"about {mass * side**2 / 6:.2g} kg·m² per axis (a {side:.2g} m cube of 1000 kg/m³)"
     if _is_placeholder(link):

@@ -48,11 +48,17 @@ def nearest_valid(tensor: np.ndarray, margin: float = 0.0) -> Projection:
         The projection; entries that the correction moves by less than 1e-12 of the
         largest moment keep their exact value (a diagonal tensor stays diagonal).
     """
-    moments, axes = np.linalg.eigh(tensor)
+    size = float(np.abs(tensor).max())
+    if not 0 < size < np.inf:  # the zero tensor is valid; an infinite one has no moments
+        moments = np.linalg.eigvalsh(tensor) if size == 0 else np.full(3, np.inf)
+        return Projection(tensor.copy(), moments, moments, 0.0)
+    # On the tensor over its largest entry: subnormal or huge entries (1e-320, 1e308)
+    # would underflow the tolerances below, or overflow the moments, in kg·m².
+    moments, axes = np.linalg.eigh(tensor / size)
     rows = _TRIANGLES - margin
     best = None
-    for size in range(4):
-        for active in itertools.combinations(range(3), size):
+    for count in range(4):
+        for active in itertools.combinations(range(3), count):
             candidate = _onto(moments, rows[list(active)])
             if np.all(rows @ candidate >= -1e-12 * np.abs(moments).max()) and (
                     best is None or np.linalg.norm(candidate - moments)
@@ -60,10 +66,10 @@ def nearest_valid(tensor: np.ndarray, margin: float = 0.0) -> Projection:
                 best = candidate
     assert best is not None  # the origin is always feasible
     delta = axes @ np.diag(best - moments) @ axes.T
-    scale = max(np.abs(moments).max(), 1e-300)
+    scale = np.abs(moments).max()  # > 0: the tensor over its largest entry is not zero
     delta[np.abs(delta) < 1e-12 * scale] = 0.0
-    valid = tensor + delta
-    return Projection(valid, moments, np.linalg.eigvalsh(valid),
+    valid = tensor + delta * size
+    return Projection(valid, moments * size, np.linalg.eigvalsh(valid),
                       float(np.abs(best - moments).max() / scale))
 
 
