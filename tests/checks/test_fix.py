@@ -134,13 +134,15 @@ def test_slightly_negative_moment_becomes_the_nearest_valid_tensor(variant, tmp_
 
 def test_nearest_tensor_that_check_would_call_implausible_is_taken_back(variant):
     """I002 from a product of inertia on a cylinder: the nearest valid tensor is a rod
-    4 mm thick at 4.5e5 kg/m³, which check reports (U002), so nothing is written."""
+    4 mm thick at 4.5e5 kg/m³, which check reports (U001: a rod's tensor, not grams), so
+    nothing is written."""
     path = variant("ir6", WRIST, WRIST.replace('iyy="0.00192"', 'iyy="0.00096"').replace(
         'iyz="0"', 'iyz="0.000965"'))
     plan = robodyn.fix(path)
     assert plan.corrections == [] and plan.fixed == plan.original
     (refusal,) = plan.unfixed
-    assert refusal.finding.rule == "I002" and "still report U002" in refusal.reason
+    assert refusal.finding.rule == "I002" and "still report U001" in refusal.reason
+    assert "the tensor is a thin rod's" in refusal.reason
 
 
 def test_badly_broken_tensor_is_not_guessed(variant):
@@ -160,16 +162,18 @@ def test_badly_broken_tensor_is_not_guessed(variant):
     ("1000", '<inertia ixx="13.205" ixy="0" ixz="0" iyy="13.205" iyz="0" izz="0.8"/>',
      "placeholder"),
     ("2300", '<inertia ixx="30.6858" ixy="0" ixz="0" iyy="47.9358" iyz="0" izz="78.5833"/>',
-     "thin plate"),
+     "the tensor is a thin plate's"),
 ])
-def test_grams_reading_is_refused_when_something_argues_against_it(variant, mass, inertia,
-                                                                   reason):
-    """U002 is not fixed for a sub-gram result, a round placeholder, or a flat tensor."""
+def test_grams_reading_is_not_offered_when_something_argues_against_it(variant, mass,
+                                                                       inertia, reason):
+    """A sub-gram result, a round placeholder or a flat tensor: check says so (U001, not
+    U002), and fix, with no grams finding to answer, changes nothing."""
     path = variant("ir6", FOREARM_MASS + "\n      " + FOREARM,
                    f'<mass value="{mass}"/>\n      {inertia}')
+    (u001,) = [f for f in findings(path) if f.subject == "forearm_link" and f.rule == "U001"]
+    assert reason in u001.message
     plan = robodyn.fix(path)
-    (refusal,) = plan.unfixed
-    assert refusal.finding.rule == "U002" and reason in refusal.reason
+    assert [r for r in plan.unfixed if r.finding.rule == "U002"] == []
     assert plan.fixed == plan.original
 
 

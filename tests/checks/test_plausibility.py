@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 from robodyn.findings import Severity
 
 from check_support import only
@@ -83,3 +85,64 @@ def test_round_tensor_on_the_welded_base_is_left_alone(variant):
                    'iyz="0" izz="0.01125"/>', '<inertia ixx="0.01" ixy="0" ixz="0" '
                    'iyy="0.01" iyz="0" izz="0.01"/>')
     assert only(path, "U005") == []
+
+
+#: The corpus links U002 once called grams although fix refused every one: flat tensors,
+#: sub-gram readings and a placeholder mass; (file, link, what U001 says instead).
+NOT_GRAMS = [
+    *[(f"allegro_hand_description/urdf/allegro_{side}_hand.urdf", f"link_{n}.0", "flat")
+      for side in ("left", "right") for n in (1, 5, 9)],
+    ("anymal_b_simple_description/robots/anymal-kinova.urdf", "jaco_front_hatch_support_v2",
+     "0.205 g would be lighter"),
+    ("anymal_b_simple_description/robots/anymal-kinova.urdf", "jaco_mounting_block",
+     "0.1741 g would be lighter"),
+    ("finger_edu_description/robots/finger_edu.urdf", "base_link",
+     "exactly 1 kg is a placeholder"),
+    ("human_description/robots/human.urdf", "left_clavicle", "flat"),
+    ("human_description/robots/human.urdf", "right_clavicle", "flat"),
+    ("romeo_description/urdf/romeo.urdf", "RShoulderYawLink", "flat"),
+    ("romeo_description/urdf/romeo.urdf", "RElbowYawLink", "flat"),
+    *[(f"tiago_description/robots/{name}.urdf", "xtion_link", "0.2197 g would be lighter")
+      for name in ("tiago", "tiago_dual", "tiago_no_hand")],
+]
+
+
+def _link_findings(relative: str):  # type: ignore[no-untyped-def]
+    """The link rules' findings (no dynamics) of one corpus file, default options."""
+    from robodyn.checks.options import CheckOptions
+    from robodyn.checks.runner import check_links
+    from robodyn.io.loading import load_description
+    from support import corpus_urdf
+
+    description = load_description(str(corpus_urdf(relative)), lenient=True)
+    return check_links(description, CheckOptions())
+
+
+@pytest.mark.parametrize("relative, link, why", NOT_GRAMS)
+def test_corpus_links_that_do_not_read_as_grams(relative, link, why):
+    """The 16 corpus links with a dense box that grams would explain but their numbers
+    argue against: U001 says which argument (flat tensor, sub-gram, placeholder), no U002."""
+    mine = [f for f in _link_findings(relative) if f.subject == link]
+    assert [f.rule for f in mine if f.rule == "U002"] == []
+    (u001,) = [f for f in mine if f.rule == "U001"]
+    assert ("the tensor is a thin plate's" if why == "flat" else why) in \
+        u001.message
+
+
+def test_corpus_has_no_grams_finding_fix_would_refuse():
+    """No U002 on the corpus is left for fix to refuse: each one check reports, fix corrects."""
+    import robodyn
+    from support import corpus_urdf
+
+    for relative in sorted({relative for relative, _, _ in NOT_GRAMS}):
+        plan = robodyn.fix(str(corpus_urdf(relative)))
+        assert [r for r in plan.unfixed if r.finding.rule == "U002"] == [], relative
+
+
+def test_flat_tensor_reads_as_flat_not_grams(variant):
+    """A 2300 'kg' forearm with a plate's tensor (J1 + J2 = J3): U001 names the flat tensor."""
+    path = variant("ir6", FOREARM_MASS + "\n      " + FOREARM, '<mass value="2300"/>\n      '
+                   '<inertia ixx="30.6858" ixy="0" ixz="0" iyy="47.9358" iyz="0" izz="78.5833"/>')
+    assert only(path, "U002") == []
+    (f,) = only(path, "U001")
+    assert "the tensor is a thin plate's (J1 + J2 ≈ J3)" in f.message and "recompute the inertia" in f.hint

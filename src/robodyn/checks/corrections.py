@@ -3,10 +3,10 @@
 `robodyn fix` answers five rules, and only where the numbers leave no doubt:
 
 - U002, the mass reads as grams: the mass (and the inertia, when the finding says the
-  inertia is in g·m² too) divided by 1000, exactly in decimal; not when the uniform box
-  of the link is a thin plate (its density then says more about a flat tensor than
-  about units), when the mass read as grams would be under 1 g, or when the mass is a
-  power of ten (a placeholder, not a weighing).
+  inertia is in g·m² too) divided by 1000, exactly in decimal. check reports U002 only
+  when nothing argues against grams (`plausibility.grams_objection`: a flat tensor, a
+  sub-gram result, a power-of-ten mass are U001 instead); fix refuses on the same
+  grounds should a U002 reach it otherwise.
 - U003, the inertia reads as kg·mm²: the six values divided by 10⁶.
 - G002, the inertia is far from its shapes': the tensor of the shapes filled uniformly
   with the link's mass, about its centre of mass, in its `<inertial>` axes; not when the
@@ -21,7 +21,6 @@ Every other case is a `Refusal` that says why.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -29,7 +28,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.geometry import Filled, filled_inertia
-from robodyn.checks.plausibility import box_equivalent, unit_reading
+from robodyn.checks.plausibility import box_equivalent, grams_objection, unit_reading
 from robodyn.checks.tensors import nearest_valid
 from robodyn.description import Link
 from robodyn.findings import Finding
@@ -38,7 +37,6 @@ FIXABLE = ("U002", "U003", "G002", "I002", "I003")
 INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 SLIGHT = 0.01  # I002/I003: the largest move of a principal moment, of the largest moment
 MARGIN = 1e-3  # the corrected tensor keeps J_i + J_j − J_k ≥ this × trace: never a lamina
-THIN = 0.05  # U002: a box thinner than this (smallest over largest side) is a plate
 #: Where G002's correction finds a link's shapes filled with its mass, about its centre of
 #: mass: the first source that answers (not None) is used. Primitive shapes here; a source
 #: of the same form for mesh shapes plugs in beside it.
@@ -100,23 +98,13 @@ def correct(target: Target, finding: Finding) -> Correction | Refusal:
 def _grams(finding: Finding, link: Link) -> Correction | Refusal:
     """U002: divide by 1000 what reads as grams (and g·m²), when nothing argues against."""
     assert link.inertial is not None
-    mass = link.inertial.mass
     equivalent = box_equivalent(link)
     reading = None if equivalent is None else unit_reading(equivalent[1])
     if equivalent is None or reading not in ("g", "g and g·m²"):
         return Refusal(finding, "its numbers do not read as grams with these settings")
-    box = equivalent[0]
-    if min(box) < THIN * max(box):
-        sides = " × ".join(f"{s:.3g}" for s in sorted(box, reverse=True))
-        return Refusal(finding, f"its uniform box ({sides} m) is a thin plate, so its high "
-                       "density may come from a flat tensor rather than from grams; check "
-                       "the mass and the inertia")
-    if mass < 1:
-        return Refusal(finding, f"{mass:g} g would be lighter than any robot link; the "
-                       "inertia is more likely too small than the mass in grams")
-    if abs(math.log10(mass) - round(math.log10(mass))) < 1e-12:
-        return Refusal(finding, f"a mass of exactly {mass:g} is a placeholder, not a "
-                       "weighing in grams; give the link's real mass")
+    objection = grams_objection(link, equivalent[0])
+    if objection is not None:  # check reports U001 then; a U002 from elsewhere is refused
+        return Refusal(finding, objection + "; check the mass and the inertia")
     values: dict[tuple[str, str], Scaled | Computed] = {("mass", "value"): Scaled(-3)}
     if reading == "g and g·m²":
         values.update({("inertia", name): Scaled(-3) for name in INERTIA})

@@ -21,6 +21,7 @@ from robodyn.findings import Finding
 TYPICAL = (200.0, 10000.0)  # the density a corrected value should reach to be the answer
 #: unit mistake → the factor correcting it changes the box density by (tried in this order)
 READINGS = {"kg·mm²": 1e9, "g and g·m²": 1e-3, "g": 1000 ** -2.5}
+THIN = 0.05  # a box thinner than this (smallest over largest side) is a plate: a flat tensor
 MAX_OFFSET = 5.0  # [m] a joint or centre-of-mass offset longer than this reads as mm
 MAX_EXTENT = 20.0  # [m] a robot larger than this reads as mm
 
@@ -124,19 +125,49 @@ def _density(target: Target, link: Link) -> Iterator[Finding]:
             "U003", link.name, f"{facts}: the inertia reads as kg·mm² (divided by 10⁶ it gives "
             f"{density * 1e9:.3g} kg/m³)", "convert the inertia to kg·m²: divide by 1e6",
             line)
-    elif reading is not None:
+    elif reading is not None and (objection := grams_objection(link, box)) is None:
         both = reading == "g and g·m²"
         corrected = density * READINGS[reading]
         yield target.finding(
             "U002", link.name, f"{facts}: the mass reads as grams ({mass / 1000:g} kg"
             f"{' with the inertia in g·m²' if both else ''} gives {corrected:.3g} kg/m³)",
             "write the mass in kg" + (" and the inertia in kg·m²" if both else ""), line)
+    elif reading is not None and objection is not None:
+        yield target.finding(
+            "U001", link.name, f"{facts}, outside {low:g}–{high:g} kg/m³: {objection}",
+            f"recompute the inertia of the solid part; for {mass:g} kg, {plausible}", line)
     else:
         judgement = "far too small" if density > high else "far too large"
         yield target.finding(
             "U001", link.name, f"{facts}, outside {low:g}–{high:g} kg/m³: the inertia is "
             f"{judgement} for the mass", f"check mass and inertia; for {mass:g} kg, "
             f"{plausible}", line)
+
+
+def grams_objection(link: Link, box: tuple[float, float, float]) -> str | None:
+    """Why a link whose box density [kg/m³] would become typical with the mass in grams
+    does not read as grams, for U001's message; None when nothing argues against it.
+
+    A thin tensor (the box thinner than THIN of its length: a plate, J1 + J2 ≈ J3, or a
+    rod, J1 ≈ 0) inflates the density whatever the units; a mass under 1 "g" is lighter than any
+    robot link, so the inertia is too small rather than the mass too large; a mass that
+    is a power of ten is a placeholder, not a weighing.
+    """
+    assert link.inertial is not None
+    mass = link.inertial.mass
+    sides = sorted(box)
+    if sides[0] < THIN * sides[2]:
+        shape = "rod's (J1 ≈ 0)" if sides[1] < THIN * sides[2] else "plate's (J1 + J2 ≈ J3)"
+        return (f"the tensor is a thin {shape}, not the mass in grams: its box is "
+                f"{sides[0]:.3g} m thick, {sides[0] / sides[2]:.2g} of its length, and so "
+                "thin a tensor inflates the density in any unit")
+    if mass < 1:
+        return (f"the inertia is far too small for the mass; it does not read as grams "
+                f"({mass:g} g would be lighter than any robot link)")
+    if abs(math.log10(mass) - round(math.log10(mass))) < 1e-12:
+        return (f"the inertia is far too small for the mass; a mass of exactly {mass:g} "
+                "kg is a placeholder, not a weighing in grams")
+    return None
 
 
 def _reused_tensors(target: Target) -> Iterator[Finding]:
