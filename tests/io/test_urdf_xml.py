@@ -111,3 +111,56 @@ def test_a_declaration_in_a_comment_is_refused_with_a_hint_that_says_so():
     with pytest.raises(URDFError, match=r"x\.urdf:2: .*<!ENTITY.*remove the <!ENTITY …> "
                                          r"declaration \(refused even inside a comment\)"):
         parse(data)
+
+
+PENDULUM_DECLARATION = '<?xml version="1.0"?>'
+
+
+@pytest.mark.parametrize("head, line, says", [
+    ('<?xml version="0.0"?>', 1, 'version="0.0"'),
+    ('\n<?xml version="1.0"?>', 2, "after 1 blank line"),
+    ('\n\n<?xml version="0.0" encoding="UTF-8"?>', 3, "after 2 blank lines and"),
+])
+def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says):
+    """pybullet_data's `<?xml version="0.0"?>` and a blank line before the declaration:
+    read (urdfdom and Pinocchio do), one S014 warning at the declaration's line, and the
+    same robot as the regular file: Pinocchio builds the text robodyn holds."""
+    import numpy as np
+    import pinocchio as pin
+
+    import robodyn
+    from robodyn.checks.options import CheckOptions
+    from robodyn.checks.runner import check_file
+    from robodyn.io.samples import samples_dir
+
+    original = (samples_dir() / "pendulum.urdf").read_text()
+    assert original.startswith(PENDULUM_DECLARATION)
+    path = tmp_path / "irregular.urdf"
+    path.write_text(head + original[len(PENDULUM_DECLARATION):])
+    with pytest.raises(Exception, match="ersion|declaration"):  # what lxml alone says
+        from lxml import etree
+        etree.fromstring(path.read_bytes())
+    robot_ = robodyn.load(str(path))
+    description = robot_.model.description
+    assert description.problems[0].rule == "S014"
+    assert any("XML 1.0" in note for note in robot_.notes)
+    model = pin.buildModelFromXML(description.text)
+    assert model.nq == 1 and model.inertias[1].mass == pytest.approx(1.0)
+    regular = robodyn.load(str(samples_dir() / "pendulum.urdf"))
+    q = [0.7]
+    assert np.allclose(robot_.gravity(q).columns[0].values,
+                       regular.gravity(q).columns[0].values, rtol=0, atol=1e-12)
+    (finding,) = [f for f in check_file(str(path), CheckOptions()) if f.rule.startswith("S")]
+    assert (finding.rule, finding.severity.label, finding.line) == ("S014", "warning", line)
+    assert says in finding.message and "XML 1.0" in finding.message
+    for other in (f for f in check_file(str(path), CheckOptions()) if f.line):
+        assert path.read_text().splitlines()[other.line - 1].strip(), other  # lines kept
+
+
+def test_a_regular_declaration_is_no_finding():
+    """`<?xml version='1.1' standalone="yes"?>` at the start, or none: no S014."""
+    from robodyn.io.urdf_xml import declaration_problem
+
+    for text in ("<?xml version='1.1' standalone=\"yes\"?>\n<robot/>", "<robot/>",
+                 '<?xml version="1.0"?><robot/>'):
+        assert declaration_problem(text, "x.urdf") is None

@@ -55,6 +55,8 @@ _RULES = [
          "a <mesh> file outside the allowed folders, or not a regular file: not read"),
     Rule("S013", "mesh-unreadable", "structure", WARN,
          "a <mesh> file the mesh rules need that cannot be read as triangles"),
+    Rule("S014", "irregular-xml-declaration", "structure", WARN,
+         "an XML declaration after blank lines or with a version other than 1.x (read)"),
     Rule("I001", "nonpositive-mass", "inertia", ERR, "a body with mass ≤ 0"),
     Rule("I002", "inertia-not-psd", "inertia", ERR,
          "a negative principal moment of inertia"),

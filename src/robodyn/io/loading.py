@@ -27,7 +27,7 @@ from robodyn.errors import URDFError
 from robodyn.io.packages import PackageResolver, Sources
 from robodyn.io.samples import resolve_robot
 from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
-from robodyn.io.urdf_xml import decode, parse_xml, read_bytes
+from robodyn.io.urdf_xml import decode, declaration_problem, parse_xml, read_bytes
 
 if TYPE_CHECKING:
     from robodyn.io.xacro import Expansion
@@ -128,6 +128,10 @@ def _describe(text: str, root: Any, path: str, source: bytes, lenient: bool,
         more = f" and {len(cosmetic) - 1} more (robodyn check lists them)" if len(cosmetic) > 1 \
             else ""
         notes = (*notes, f"{cosmetic[0]} (skipped{more})")
+    declaration = declaration_problem(text, path)
+    if declaration is not None:  # read as XML 1.0: a warning, nothing left out
+        problems = [declaration, *problems]
+        notes = (*notes, str(declaration))
     links = tuple(_link(element, bool(cosmetic)) for element in root.iterfind("link"))
     joints = tuple(_joint(element, element.get("name") in dropped)
                    for element in root.iterfind("joint"))

@@ -20,6 +20,9 @@ MAX_BYTES = 64 * 1024 * 1024
 _DECLARATION = r"""\A(\s*<\?xml\b[^>]*?)\s+encoding\s*=\s*(["'])([A-Za-z0-9._-]+)\2"""
 _REFUSED = ("<!DOCTYPE", "<!ENTITY", "<!ATTLIST", "<!ELEMENT", "<!NOTATION")
 XINCLUDE = "{http://www.w3.org/2001/XInclude}"
+#: an XML declaration at the start of the text, after any blank lines
+_LEADING_DECLARATION = re.compile(r"\A(\s*)(<\?xml\b[^>]*?\?>)")
+_VERSION = re.compile(r"""\bversion\s*=\s*(["'])([^"']*)\1""")
 
 
 def read_bytes(path: Path) -> bytes:
@@ -71,8 +74,50 @@ def _without_declared_encoding(text: str) -> str:
     return re.sub(_DECLARATION, r"\1", text, count=1)
 
 
+def declaration_problem(text: str, path: str) -> URDFError | None:
+    """S014 (a warning): an XML declaration lxml refuses but urdfdom and Pinocchio read,
+    after blank lines or with a version other than 1.x; None for a regular one."""
+    found = _declaration_slips(text)
+    if found is None:
+        return None
+    line, slips = found
+    return URDFError(path, line, f"the XML declaration {' and '.join(slips)}: XML parsers refuse it, urdfdom and "
+                     "Pinocchio read the file, and so does robodyn (as XML 1.0)",
+                     'start the file with <?xml version="1.0"?>', rule="S014", fatal=False)
+
+
+def _declaration_slips(text: str) -> tuple[int, list[str]] | None:
+    """The line of a leading XML declaration and what is irregular about it, or None."""
+    match = _LEADING_DECLARATION.match(text)
+    if match is None:
+        return None
+    slips = []
+    if match.group(1):
+        lines = match.group(1).count("\n")
+        slips.append(f"comes after {lines} blank line{'' if lines == 1 else 's'}" if lines
+                     else "comes after white space")
+    version = _VERSION.search(match.group(2))
+    if version is None or not re.fullmatch(r"1\.[0-9]+", version.group(2)):
+        shown = "no version" if version is None else f'version="{version.group(2)}"'
+        slips.append(f"has {shown}")
+    return (match.group(1).count("\n") + 1, slips) if slips else None
+
+
+def _parsable(text: str) -> str:
+    """The text with an irregular leading declaration (see `declaration_problem`) blanked
+    out, same lines and columns: the text is decoded already, so lxml needs none."""
+    if _declaration_slips(text) is None:
+        return text
+    match = _LEADING_DECLARATION.match(text)
+    assert match is not None
+    return match.group(1) + " " * len(match.group(2)) + text[match.end():]
+
+
 def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
     """Parse URDF text into an lxml root element, safely (comments kept if asked).
+
+    An XML declaration after blank lines or with version "0.0" (both in pybullet_data)
+    is read as if absent, like urdfdom does; `declaration_problem` reports it.
 
     Raises:
         URDFError: a DTD, entity or XInclude (S003); malformed XML (S002); a root that
@@ -93,7 +138,7 @@ def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
                              dtd_validation=False, huge_tree=False,
                              remove_comments=not comments, remove_pis=True)
     try:
-        root = etree.fromstring(text.encode("utf-8"), parser=parser)
+        root = etree.fromstring(_parsable(text).encode("utf-8"), parser=parser)
     except etree.XMLSyntaxError as exc:
         message = " ".join((exc.msg or str(exc)).split())
         raise URDFError(path, exc.lineno, f"malformed XML: {message}", rule="S002") from exc
