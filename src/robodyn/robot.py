@@ -31,6 +31,7 @@ if TYPE_CHECKING:
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
+UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
 
 
 class Robot:
@@ -250,6 +251,7 @@ class Robot:
             columns = [column("tau", "τ with payload", parts.tau, kinds),
                        column("tau_without_payload", "τ without payload", bare, kinds),
                        column("payload_delta", "Δ payload", parts.tau - bare, kinds)]
+        columns += self._limit_columns(parts.tau)
         columns += self._measured(measured, parts.tau)
         result = self._result("gravity", columns, state, applied, friction=False, base=base,
                               contacts=touching)
@@ -421,6 +423,16 @@ class Robot:
         """Whether Pinocchio orders the joints otherwise than the URDF file does."""
         return [j.idx_v for j in self.model.joints] != sorted(j.idx_v for j in self.model.joints)
 
+    def _limit_columns(self, tau: np.ndarray) -> list:
+        """Columns of each joint's URDF effort limit [N·m] or [N] and |τ|/limit (how much
+        of it holding takes), NaN (null in JSON) where the URDF gives no limit."""
+        limits = np.array([np.nan if j.effort is None or j.effort <= 0 else j.effort
+                           for j in self.model.joints])
+        with np.errstate(invalid="ignore"):
+            ratio = np.abs(tau) / limits
+        return [column("effort_limit", "limit", limits, self._kinds("tau")),
+                column("effort_ratio", "τ/limit", ratio, [units.NUMBER] * len(limits))]
+
     def _measured(self, measured: Value | None, tau: np.ndarray) -> list:
         """Columns τ_meas and τ_meas − τ, or none without a measurement."""
         if measured is None:
@@ -498,6 +510,8 @@ def _finished(result: Result, model: RobotModel) -> Result:
     """The result, unless a value is not finite (then a model error: never print NaN);
     torques beyond a joint's URDF effort limit are warnings."""
     for col in result.columns:
+        if col.key in UNLIMITED:  # NaN: the URDF gives no limit
+            continue
         if col.text is None and not np.isfinite(col.values).all():
             raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "
                              "or the model's numbers overflow")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 
@@ -142,9 +143,11 @@ def test_prismatic_units_in_every_format():
     assert "-7.848 N" in table and "0 N·m" in table
     csv_text = [line for line in run(*args, "--format", "csv").stdout.splitlines()
                 if not line.startswith("#")]
-    assert csv_text[0] == "joint,tau,input_q,tau_unit,input_q_unit"
-    assert csv_text[3].startswith("quill,-7.848") and csv_text[3].endswith(",N,m")
+    assert csv_text[0] == ("joint,tau,effort_limit,effort_ratio,input_q,tau_unit,"
+                           "effort_limit_unit,effort_ratio_unit,input_q_unit")
+    assert csv_text[3].startswith("quill,-7.848") and csv_text[3].endswith(",N,N,,m")
     assert "| quill | -7.848 N |" in run(*args, "--format", "md").stdout
+    assert run_json(*args)["units"]["effort_limit"] == ["N*m", "N*m", "N", "N*m"]
 
 
 def test_output_file_is_written_and_stdout_is_empty(tmp_path):
@@ -465,3 +468,29 @@ def test_exit_handlers_and_threads_still_finish(tmp_path):
         assert result.returncode == 0 and "handler ran" in result.stderr
         assert (tmp_path / "late.txt").exists() == thread
         assert ("torn down" in result.stderr) == thread
+
+
+def test_gravity_shows_each_joints_effort_limit_and_the_share_holding_takes(tmp_path):
+    """gravity: effort_limit and effort_ratio = |τ|/limit per joint in JSON (null where the
+    URDF gives no limit), the same columns in the table, CSV and Markdown; the pendulum's
+    closed form m g l sin q against its effort="10"."""
+    q = 0.7
+    tau = MB * G * LB * np.sin(q)
+    data = run_json("gravity", "pendulum", "--q", str(q))
+    assert data["effort_limit"] == [10.0] and data["units"]["effort_limit"] == ["N*m"]
+    assert data["effort_ratio"][0] == pytest.approx(abs(tau) / 10.0, rel=1e-9)
+    text = sample("pendulum").read_text().replace('type="revolute"', 'type="continuous"')
+    text = re.sub(r"<limit [^>]*/>", "", text)
+    assert "<limit" not in text
+    unlimited = tmp_path / "unlimited.urdf"
+    unlimited.write_text(text)
+    data = run_json("gravity", str(unlimited), "--q", str(q))
+    assert data["effort_limit"] == [None] and data["effort_ratio"] == [None]
+    assert data["tau"][0] == pytest.approx(tau, rel=1e-9)
+    table = run("gravity", "pendulum", "--q", str(q)).stdout
+    assert "limit [N·m]" in table and "τ/limit" in table
+    csv = run("gravity", "pendulum", "--q", str(q), "--format", "csv").stdout
+    header = next(line for line in csv.splitlines() if line.startswith("joint,"))
+    assert header.startswith("joint,tau,effort_limit,effort_ratio")
+    markdown = run("gravity", "pendulum", "--q", str(q), "--format", "md").stdout
+    assert "| limit [N·m] | τ/limit |" in markdown
