@@ -1,8 +1,9 @@
 """Payload: what a payload does to the holding torques, and how much the robot can hold.
 
 Holding torque is affine in payload mass, τ(m) = g₀(q) + m g₁(q), so the largest mass
-for which every |τ_j| stays within the URDF effort limit at every sampled pose is
-computed exactly, not by search.
+for which every |τ_j| stays within the URDF effort limit is closed form at each pose; its
+worst case over the joint ranges is searched from the worst sampled poses
+(`checks.capacity`), and the finding says how.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from robodyn.checks.capacity import Capacity, worst_case
 from robodyn.checks.context import Target
 from robodyn.checks.holding import holding_envelope
 from robodyn.checks.sampling import sample_positions
@@ -64,34 +66,41 @@ def check_payload(target: Target) -> Iterator[Finding]:
     limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
                        for j in bare.joints])
     target.evidence["payload"]["limits"] = limits
+    found = worst_case(bare, unit, limits, poses, g0, g1) if np.isfinite(limits).any() \
+        else None
+    candidates, held = poses, loaded
+    if found is not None:  # the searched worst pose too: a sample may miss the excess
+        at = gravity_torques(bare, found.pose)
+        at_unit = gravity_torques(unit, found.pose) - at
+        candidates = np.vstack([poses, found.pose])
+        held = np.vstack([loaded, at + payload.mass * at_unit])
     for j, joint in enumerate(bare.joints):
-        worst = int(np.argmax(np.abs(loaded[:, j])))
-        if abs(loaded[worst, j]) > limits[j]:
+        worst = int(np.argmax(np.abs(held[:, j])))
+        if abs(held[worst, j]) > limits[j]:
             yield target.finding(
                 "P002", joint.name, f"with {payload.mass:g} kg at '{frame}', joint "
-                f"'{joint.name}' must hold {abs(loaded[worst, j]):.4g} {suffix[j]} at "
-                f"q = ({', '.join(f'{v:.3g}' for v in poses[worst])}), above its effort limit "
-                f"{limits[j]:g} {suffix[j]}", "use a lighter payload, or a stronger actuator",
-                target.description.joint(joint.name).line)
-    yield from _capacity(target, names, limits, g0, g1, frame)
+                f"'{joint.name}' must hold {abs(held[worst, j]):.4g} {suffix[j]} at "
+                f"q = ({', '.join(f'{v:.3g}' for v in candidates[worst])}), above its effort "
+                f"limit {limits[j]:g} {suffix[j]}", "use a lighter payload, or a stronger "
+                "actuator", target.description.joint(joint.name).line)
+    if found is not None:
+        yield _capacity(target, bare.names, found, frame)
 
 
-def _capacity(target: Target, names: list[str], limits: np.ndarray, g0: np.ndarray,
-              g1: np.ndarray, frame: str | None) -> Iterator[Finding]:
-    """P003: max m with |g₀ + m g₁| ≤ limit for every joint and pose."""
-    if not np.isfinite(limits).any():
-        return
-    with np.errstate(divide="ignore", invalid="ignore"):
-        bound = np.where(np.abs(g1) > 1e-12,
-                         (limits - g0 * np.sign(g1)) / np.abs(g1), np.inf)
-    bound = np.where(np.abs(g0) > limits, 0.0, bound)
-    pose, joint = np.unravel_index(int(np.argmin(bound)), bound.shape)
-    capacity = float(bound[pose, joint])
-    if not np.isfinite(capacity):
-        return
-    target.evidence["payload"]["capacity"] = (max(capacity, 0.0), names[joint])
-    target.evidence["payload"]["per_joint"] = np.maximum(bound.min(axis=0), 0.0)
-    yield target.finding(
+def _capacity(target: Target, names: list[str], found: Capacity, frame: str | None
+              ) -> Finding:
+    """P003: the largest m with |g₀ + m g₁| ≤ limit for every joint over the joint ranges
+    (the samples, then a descent from the worst of them: `checks.capacity`)."""
+    evidence = target.evidence["payload"]
+    evidence["capacity"] = (found.mass, names[found.joint])
+    evidence["per_joint"] = found.per_joint
+    evidence["capacity_pose"] = found.pose
+    evidence["capacity_sampled"] = found.sampled
+    evidence["capacity_method"] = found.method
+    pose = ", ".join(f"{v:.3g}" for v in found.pose)
+    lower = (f"lower than the {found.sampled:.4g} kg of the samples alone"
+             if found.mass < found.sampled * (1 - 1e-9) else "no lower than the samples")
+    return target.finding(
         "P003", None, f"the largest payload at '{frame}' whose holding torques stay within "
-        f"the effort limits over {len(g0)} sampled poses is {max(capacity, 0.0):.4g} kg, "
-        f"limited by joint '{names[joint]}'")
+        f"the effort limits over the joint ranges is {found.mass:.4g} kg, limited by joint "
+        f"'{names[found.joint]}' at q = ({pose}) (searched: {found.method}; {lower})")

@@ -52,11 +52,26 @@ def holding_section(report: Any, plots: bool) -> Section:
             capacity_plot(payload["names"], payload["per_joint"], capacity[0], capacity[1],
                           payload["mass"]),
             "The largest payload at the frame for which each joint's holding torque stays "
-            "within its effort limit at every sampled pose; the smallest is the robot's."))
+            "within its effort limit at every pose seen (the samples, and where the "
+            "search descended from them); the smallest is the robot's."))
+    if capacity is not None:
+        section.blocks.append(Paragraph(_capacity_text(payload)))
     elif capacity is None:
         section.blocks.append(Paragraph("No payload capacity: no joint the payload loads "
                                         "has an effort limit.", "note"))
     return section
+
+
+def _capacity_text(payload: dict[str, Any]) -> str:
+    """Where the capacity binds and how it was found."""
+    mass, joint = payload["capacity"]
+    pose = ", ".join(f"{v:.3g}" for v in payload["capacity_pose"])
+    sampled = payload["capacity_sampled"]
+    compared = (f"the samples alone gave {sampled:.4g} kg" if sampled > mass * (1 + 1e-9)
+                else "no lower than the samples")
+    return (f"Payload capacity {mass:.4g} kg, the worst case over the joint ranges: joint "
+            f"'{joint}' binds at q = ({pose}). Searched: {payload['capacity_method']}; "
+            f"{compared}.")
 
 
 def _amount(values: np.ndarray, j: int, unit: str) -> str:

@@ -70,8 +70,10 @@ def key_numbers(evidence: dict[str, Any], options: Any) -> list[str]:
     capacity = evidence.get("payload", {}).get("capacity")
     if capacity is not None:
         frame = evidence["payload"]["frame"]
-        lines.append(f"payload capacity {capacity[0]:.4g} kg at {frame}, limited by joint "
-                     f"{capacity[1]}")
+        pose = ", ".join(f"{v:.3g}" for v in evidence["payload"]["capacity_pose"])
+        lines.append(f"payload capacity {capacity[0]:.4g} kg at {frame} (worst case over the "
+                     f"joint ranges), limited by joint {capacity[1]} at q = ({pose}); "
+                     f"searched: {evidence['payload']['capacity_method']}")
     totals = evidence.get("totals")
     if totals is not None:
         lines.append(f"mass {totals['mass']:.4g} kg ({totals['moving_mass']:.4g} kg moving)")

@@ -1,0 +1,160 @@
+"""Payload capacity: the worst case over the joint ranges, searched, not only sampled.
+
+Holding torque is affine in the payload mass, g(q, m) = g₀(q) + m g₁(q), so at one pose
+the largest mass every joint can hold is closed form:
+
+    capacity(q) = min_j (limit_j − sign(g₁ⱼ) g₀ⱼ) / |g₁ⱼ|   (0 where |g₀ⱼ| > limit_j)
+
+The capacity of the robot is its minimum over the joint ranges. A sample of poses only
+bounds it from above (on panda with 3 kg at its TCP: 4.04 kg over 16 poses, 3.4 kg over
+1000, 3.28–3.30 kg over 20 000), so each joint's own bound, a smooth function of q, is
+descended inside the joint ranges from the samples where it is lowest (projected
+gradient steps with Pinocchio's analytic ∂g/∂q; scipy.optimize would cost 1.5 s to
+import). The answer is the capacity at a real pose, lower than or equal to every
+sample's; each descent finds a local minimum, so a lower one may exist elsewhere.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.checks.sampling import joint_ranges
+from robodyn.dynamics.terms import gravity_torques
+from robodyn.model import RobotModel
+
+STARTS = 2  # descents per joint, from this many of its worst samples
+ITERATIONS = 100  # projected-gradient steps of one descent, at most (panda: 3.261 kg;
+# 200 steps give 3.260 kg, at twice the time)
+LEVER = 1e-12  # |g₁ⱼ| [N·m/kg] below this: the payload does not load the joint
+
+
+@dataclass(frozen=True)
+class Capacity:
+    """The largest payload every joint holds at every pose found.
+
+    Attributes:
+        mass: the capacity [kg] (≥ 0).
+        joint: the index of the joint that binds there.
+        pose: the joint positions where it binds [rad] or [m].
+        per_joint: each joint's own smallest bound over the poses seen [kg] (inf: never
+            binds).
+        sampled: the smallest capacity over the samples alone [kg].
+        method: how it was found, for messages.
+    """
+
+    mass: float
+    joint: int
+    pose: np.ndarray
+    per_joint: np.ndarray
+    sampled: float
+    method: str
+
+
+def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
+    """Each joint's largest payload [kg] at each pose, from g₀, g₁ (..., n) [N·m] or [N]
+    and the effort limits (n,) (inf: none); inf where the payload does not load a joint,
+    0 where the robot alone already exceeds the limit."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bound = np.where(np.abs(g1) > LEVER, (limits - g0 * np.sign(g1)) / np.abs(g1), np.inf)
+    return np.where(np.abs(g0) > limits, 0.0, bound)
+
+
+def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np.ndarray,
+               g0: np.ndarray, g1: np.ndarray, starts: int = STARTS) -> Capacity | None:
+    """The smallest capacity over the joint ranges; None when no joint the payload loads
+    has a limit.
+
+    min over q of min over j of bound_j(q) is min over j of min over q of bound_j(q): so
+    each joint's own bound is descended from the `starts` samples where it is lowest,
+    and the capacity is the lowest pose found (the samples' included).
+
+    Args:
+        bare, unit: the model without payload, and with a 1 kg payload.
+        limits: effort limits per joint (inf: none).
+        poses: sampled joint positions (S, n); g0, g1: their g₀ and g₁ (S, n).
+        starts: descents per joint, from this many of its worst samples.
+    """
+    sampled = bounds(limits, g0, g1)
+    per_pose = sampled.min(axis=1)
+    if not np.isfinite(per_pose).any():
+        return None
+    per_joint = sampled.min(axis=0)
+    best_pose, best = poses[int(np.argmin(per_pose))], float(per_pose.min())
+    lower, upper = joint_ranges(bare)
+    descended = 0
+    for joint in np.flatnonzero(np.isfinite(per_joint)):
+        for start in np.argsort(sampled[:, joint], kind="stable")[:starts]:
+            pose = _projected_descent(bare, unit, limits, int(joint), poses[start],
+                                      lower, upper)
+            found = _at(bare, unit, limits, pose)
+            per_joint = np.minimum(per_joint, found)
+            descended += 1
+            if found.min() < best:
+                best_pose, best = pose, float(found.min())
+    final = _at(bare, unit, limits, best_pose)
+    method = (f"{len(poses)} sampled poses + gradient descent on each loaded joint's bound "
+              f"from its {min(starts, len(poses))} worst ({descended} descents)")
+    return Capacity(max(best, 0.0), int(np.argmin(final)), np.array(best_pose, dtype=float),
+                    np.maximum(per_joint, 0.0), max(float(per_pose.min()), 0.0), method)
+
+
+def _at(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.ndarray
+        ) -> np.ndarray:
+    """Each joint's bound [kg] at one pose."""
+    g0 = gravity_torques(bare, pose)
+    return bounds(limits, g0, gravity_torques(unit, pose) - g0)
+
+
+def gravity_and_derivative(robot: RobotModel, pose: np.ndarray
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """g(q) [N·m] or [N] of the user's joints and its Jacobian ∂g/∂q (n, n), by
+    Pinocchio's analytic derivatives (a continuous joint's derivative is by its angle)."""
+    import pinocchio as pin
+
+    q = robot.configuration(pose, None)
+    gravity = robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
+    derivative = np.asarray(pin.computeGeneralizedGravityDerivatives(robot.model, robot.data, q))
+    return gravity, robot.reduce_matrix(derivative)
+
+
+def _binding(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.ndarray,
+             joint: int) -> tuple[float, np.ndarray]:
+    """One joint's bound [kg] at a pose and its gradient [kg/rad] or [kg/m]:
+    b = (L − s g₀ⱼ)/|g₁ⱼ| with s = sign g₁ⱼ, so ∇b = −s (∇g₀ⱼ + b ∇g₁ⱼ)/|g₁ⱼ|."""
+    g0, d0 = gravity_and_derivative(bare, pose)
+    gu, du = gravity_and_derivative(unit, pose)
+    g1, d1 = gu[joint] - g0[joint], du[joint] - d0[joint]
+    if abs(g1) <= LEVER:
+        return np.inf, np.zeros(len(pose))
+    sign = np.sign(g1)
+    bound = (limits[joint] - sign * g0[joint]) / abs(g1)
+    return float(bound), -sign * (d0[joint] + bound * d1) / abs(g1)
+
+
+def _projected_descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,
+                       pose: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Minimise one joint's bound over the box of the joint ranges: projected gradient
+    steps of Barzilai–Borwein length, each backtracked until it lowers the bound."""
+    value, gradient = _binding(bare, unit, limits, pose, joint)
+    span = float(np.max(upper - lower, initial=1.0))
+    step = 0.1 * span / max(float(np.abs(gradient).max()), 1e-12)
+    for _ in range(ITERATIONS):
+        if not np.isfinite(value):
+            break
+        for _ in range(30):  # backtracking
+            trial = np.clip(pose - step * gradient, lower, upper)
+            trial_value, trial_gradient = _binding(bare, unit, limits, trial, joint)
+            if trial_value < value - 1e-4 * float(gradient @ (pose - trial)):
+                break
+            step /= 4
+        else:
+            break
+        moved, turned = trial - pose, trial_gradient - gradient
+        pose, value, gradient = trial, trial_value, trial_gradient
+        if float(np.abs(moved).max()) < 1e-9 * span:
+            break
+        curvature = float(moved @ turned)
+        step = float(moved @ moved) / curvature if curvature > 0 else 10 * step
+    return pose
