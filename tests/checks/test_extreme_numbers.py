@@ -55,7 +55,7 @@ def test_link_rules_survive_extreme_floats(tmp_path_factory, mass, inertia, shap
     path.write_text(text)
     try:
         description = parse_description(text.encode(), str(path), lenient=True)
-    except Exception as exc:  # noqa: BLE001 - a refusal of the file is an answer too
+    except Exception as exc:
         assert type(exc).__name__ == "URDFError", exc
         return
     options = CheckOptions()

@@ -112,6 +112,7 @@ def _link_findings(relative: str):  # type: ignore[no-untyped-def]
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_links
     from robodyn.io.loading import load_description
+
     from support import corpus_urdf
 
     description = load_description(str(corpus_urdf(relative)), lenient=True)
@@ -132,6 +133,7 @@ def test_corpus_links_that_do_not_read_as_grams(relative, link, why):
 def test_corpus_has_no_grams_finding_fix_would_refuse():
     """No U002 on the corpus is left for fix to refuse: each one check reports, fix corrects."""
     import robodyn
+
     from support import corpus_urdf
 
     for relative in sorted({relative for relative, _, _ in NOT_GRAMS}):
@@ -145,4 +147,5 @@ def test_flat_tensor_reads_as_flat_not_grams(variant):
                    '<inertia ixx="30.6858" ixy="0" ixz="0" iyy="47.9358" iyz="0" izz="78.5833"/>')
     assert only(path, "U002") == []
     (f,) = only(path, "U001")
-    assert "the tensor is a thin plate's (J1 + J2 ≈ J3)" in f.message and "recompute the inertia" in f.hint
+    assert "the tensor is a thin plate's (J1 + J2 ≈ J3)" in f.message
+    assert "recompute the inertia" in f.hint

@@ -137,7 +137,7 @@ def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says
     assert original.startswith(PENDULUM_DECLARATION)
     path = tmp_path / "irregular.urdf"
     path.write_text(head + original[len(PENDULUM_DECLARATION):])
-    with pytest.raises(Exception, match="ersion|declaration"):  # what lxml alone says
+    with pytest.raises(Exception, match=r"ersion|declaration"):  # what lxml alone says
         from lxml import etree
         etree.fromstring(path.read_bytes())
     robot_ = robodyn.load(str(path))

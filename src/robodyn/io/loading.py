@@ -27,7 +27,7 @@ from robodyn.errors import URDFError
 from robodyn.io.packages import PackageResolver, Sources
 from robodyn.io.samples import resolve_robot
 from robodyn.io.structure import SHAPES, parse_numbers, shape_problems, structure_problems
-from robodyn.io.urdf_xml import decode, declaration_problem, parse_xml, read_bytes
+from robodyn.io.urdf_xml import declaration_problem, decode, parse_xml, read_bytes
 
 if TYPE_CHECKING:
     from robodyn.io.xacro import Expansion

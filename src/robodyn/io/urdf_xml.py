@@ -81,8 +81,9 @@ def declaration_problem(text: str, path: str) -> URDFError | None:
     if found is None:
         return None
     line, slips = found
-    return URDFError(path, line, f"the XML declaration {' and '.join(slips)}: XML parsers refuse it, urdfdom and "
-                     "Pinocchio read the file, and so does robodyn (as XML 1.0)",
+    return URDFError(path, line, f"the XML declaration {' and '.join(slips)}: XML parsers "
+                     "refuse it, urdfdom and Pinocchio read the file, and so does robodyn "
+                     "(as XML 1.0)",
                      'start the file with <?xml version="1.0"?>', rule="S014", fatal=False)
 
 
