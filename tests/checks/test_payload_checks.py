@@ -62,7 +62,7 @@ def test_capacity_of_the_planar_arm_is_its_closed_form_worst_case():
         1, abs=1e-6)
     (f,) = only(path, "P003", payload=Payload(1.0, "tip"))
     assert f"is {exact:.4g} kg, limited by joint 'shoulder'" in f.message
-    assert "searched: 16 sampled poses + gradient descent on each loaded joint's bound" in \
+    assert "searched: 16 sampled poses + L-BFGS-B descent on each loaded joint's bound" in \
         f.message
 
 

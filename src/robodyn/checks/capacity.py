@@ -8,10 +8,10 @@ the largest mass every joint can hold is closed form:
 The capacity of the robot is its minimum over the joint ranges. A sample of poses only
 bounds it from above (on panda with 3 kg at its TCP: 4.04 kg over 16 poses, 3.4 kg over
 1000, 3.28–3.30 kg over 20 000), so each joint's own bound, a smooth function of q, is
-descended inside the joint ranges from the samples where it is lowest (projected
-gradient steps with Pinocchio's analytic ∂g/∂q; scipy.optimize would cost 1.5 s to
-import). The answer is the capacity at a real pose, lower than or equal to every
-sample's; each descent finds a local minimum, so a lower one may exist elsewhere.
+descended inside the joint ranges from the samples where it is lowest (scipy's
+L-BFGS-B with bounds, on Pinocchio's analytic ∂g/∂q). The answer is the capacity at
+a real pose, lower than or equal to every sample's; each descent finds a local minimum,
+so a lower one may exist elsewhere.
 """
 
 from __future__ import annotations
@@ -25,8 +25,7 @@ from robodyn.dynamics.terms import gravity_torques
 from robodyn.model import RobotModel
 
 STARTS = 2  # descents per joint, from this many of its worst samples
-ITERATIONS = 100  # projected-gradient steps of one descent, at most (panda: 3.261 kg;
-# 200 steps give 3.260 kg, at twice the time)
+ITERATIONS = 100  # L-BFGS-B iterations of one descent, at most
 LEVER = 1e-12  # |g₁ⱼ| [N·m/kg] below this: the payload does not load the joint
 
 
@@ -50,6 +49,13 @@ class Capacity:
     per_joint: np.ndarray
     sampled: float
     method: str
+
+
+def pose_words(pose: np.ndarray) -> str:
+    """A pose as printed: two decimals, no minus sign on a zero ("-2.06, -4.71, 0"), so a
+    search that ends a rounding away on another install prints the same words."""
+    words = (f"{v:.2f}".rstrip("0").rstrip(".") for v in pose)
+    return ", ".join("0" if w in ("-0", "0", "") else w for w in words)
 
 
 def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
@@ -86,15 +92,14 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
     descended = 0
     for joint in np.flatnonzero(np.isfinite(per_joint)):
         for start in np.argsort(sampled[:, joint], kind="stable")[:starts]:
-            pose = _projected_descent(bare, unit, limits, int(joint), poses[start],
-                                      lower, upper)
+            pose = _descent(bare, unit, limits, int(joint), poses[start], lower, upper)
             found = _at(bare, unit, limits, pose)
             per_joint = np.minimum(per_joint, found)
             descended += 1
             if found.min() < best:
                 best_pose, best = pose, float(found.min())
     final = _at(bare, unit, limits, best_pose)
-    method = (f"{len(poses)} sampled poses + gradient descent on each loaded joint's bound "
+    method = (f"{len(poses)} sampled poses + L-BFGS-B descent on each loaded joint's bound "
               f"from its {min(starts, len(poses))} worst ({descended} descents)")
     return Capacity(max(best, 0.0), int(np.argmin(final)), np.array(best_pose, dtype=float),
                     np.maximum(per_joint, 0.0), max(float(per_pose.min()), 0.0), method)
@@ -133,28 +138,20 @@ def _binding(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.nd
     return float(bound), -sign * (d0[joint] + bound * d1) / abs(g1)
 
 
-def _projected_descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,
-                       pose: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Minimise one joint's bound over the box of the joint ranges: projected gradient
-    steps of Barzilai–Borwein length, each backtracked until it lowers the bound."""
-    value, gradient = _binding(bare, unit, limits, pose, joint)
-    span = float(np.max(upper - lower, initial=1.0))
-    step = 0.1 * span / max(float(np.abs(gradient).max()), 1e-12)
-    for _ in range(ITERATIONS):
-        if not np.isfinite(value):
-            break
-        for _ in range(30):  # backtracking
-            trial = np.clip(pose - step * gradient, lower, upper)
-            trial_value, trial_gradient = _binding(bare, unit, limits, trial, joint)
-            if trial_value < value - 1e-4 * float(gradient @ (pose - trial)):
-                break
-            step /= 4
-        else:
-            break
-        moved, turned = trial - pose, trial_gradient - gradient
-        pose, value, gradient = trial, trial_value, trial_gradient
-        if float(np.abs(moved).max()) < 1e-9 * span:
-            break
-        curvature = float(moved @ turned)
-        step = float(moved @ moved) / curvature if curvature > 0 else 10 * step
-    return pose
+def _descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,
+             pose: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Minimise one joint's bound over the box of the joint ranges from `pose`, by
+    scipy's L-BFGS-B with the analytic gradient; the start where the bound is not finite
+    there (the payload does not load the joint)."""
+    from scipy.optimize import minimize
+
+    def bound(x: np.ndarray) -> tuple[float, np.ndarray]:
+        value, gradient = _binding(bare, unit, limits, x, joint)
+        return (value, gradient) if np.isfinite(value) else (1e300, np.zeros(len(x)))
+
+    if not np.isfinite(_binding(bare, unit, limits, pose, joint)[0]):
+        return pose
+    found = minimize(bound, np.clip(pose, lower, upper), jac=True, method="L-BFGS-B",
+                     bounds=list(zip(lower, upper, strict=True)),
+                     options={"maxiter": ITERATIONS})
+    return np.asarray(found.x, dtype=float)

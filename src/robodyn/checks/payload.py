@@ -12,7 +12,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from robodyn.checks.capacity import Capacity, worst_case
+from robodyn.checks.capacity import Capacity, pose_words, worst_case
 from robodyn.checks.context import Target
 from robodyn.checks.holding import holding_envelope
 from robodyn.checks.sampling import sample_positions
@@ -97,7 +97,7 @@ def _capacity(target: Target, names: list[str], found: Capacity, frame: str | No
     evidence["capacity_pose"] = found.pose
     evidence["capacity_sampled"] = found.sampled
     evidence["capacity_method"] = found.method
-    pose = ", ".join(f"{v:.3g}" for v in found.pose)
+    pose = pose_words(found.pose)
     lower = (f"lower than the {found.sampled:.4g} kg of the samples alone"
              if found.mass < found.sampled * (1 - 1e-9) else "no lower than the samples")
     return target.finding(

@@ -111,7 +111,8 @@ def render(result: Any, options: dict[str, Any]) -> None:
     fmt = resolve_format(options["fmt"], options["output"], CALCULATION_FORMATS, "table")
     for message in result.warnings:
         warn(message)
-    emit(calculation_renderer(fmt, options["output"])(result), options["output"], inputs_of(options))
+    text = calculation_renderer(fmt, options["output"])(result)
+    emit(text, options["output"], inputs_of(options))
 
 
 def wrench_arguments(options: dict[str, Any]) -> dict[str, Any]:

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from robodyn.checks.capacity import pose_words
 from robodyn.render.report.blocks import Paragraph, Plot, Section, Table
 
 NO_PAYLOAD = ("No payload was assessed: --payload MASS (with --payload-frame on a robot with "
@@ -65,7 +66,7 @@ def holding_section(report: Any, plots: bool) -> Section:
 def _capacity_text(payload: dict[str, Any]) -> str:
     """Where the capacity binds and how it was found."""
     mass, joint = payload["capacity"]
-    pose = ", ".join(f"{v:.3g}" for v in payload["capacity_pose"])
+    pose = pose_words(payload["capacity_pose"])
     sampled = payload["capacity_sampled"]
     compared = (f"the samples alone gave {sampled:.4g} kg" if sampled > mass * (1 + 1e-9)
                 else "no lower than the samples")

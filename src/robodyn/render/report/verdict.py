@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from robodyn.checks.capacity import pose_words
 from robodyn.checks.rules import RULES
 from robodyn.findings import Finding, Severity
 from robodyn.render.report.blocks import Code, Facts, Paragraph, Section, Table, Verdict
@@ -70,7 +71,7 @@ def key_numbers(evidence: dict[str, Any], options: Any) -> list[str]:
     capacity = evidence.get("payload", {}).get("capacity")
     if capacity is not None:
         frame = evidence["payload"]["frame"]
-        pose = ", ".join(f"{v:.3g}" for v in evidence["payload"]["capacity_pose"])
+        pose = pose_words(evidence["payload"]["capacity_pose"])
         lines.append(f"payload capacity {capacity[0]:.4g} kg at {frame} (worst case over the "
                      f"joint ranges), limited by joint {capacity[1]} at q = ({pose}); "
                      f"searched: {evidence['payload']['capacity_method']}")
