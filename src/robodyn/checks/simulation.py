@@ -10,9 +10,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robodyn.dynamics.integrators import Chart
 from robodyn.dynamics.integrators import step as advance
 from robodyn.errors import NameNotFound
 from robodyn.model import RobotModel
+
+
+#: Pinocchio's joints whose configuration space is curved (not a vector space, nor SO(2)).
+CURVED = ("JointModelFreeFlyer", "JointModelSpherical", "JointModelPlanar")
+
+
+def _chart(model: object) -> Chart | None:
+    """RK4's chart of a model with a curved joint: δ̇ = (∂(q0 ⊕ δ)/∂δ)⁻¹ q̇; else None."""
+    import pinocchio as pin
+
+    joints = model.joints  # type: ignore[attr-defined]
+    if not any(joints[i].shortname() in CURVED for i in range(1, len(joints))):
+        return None
+
+    def rate(q: np.ndarray, displacement: np.ndarray, v: np.ndarray) -> np.ndarray:
+        jacobian = pin.dIntegrate(model, q, displacement, pin.ArgumentPosition.ARG1)
+        return np.linalg.solve(jacobian, v)
+    return rate
 
 
 @dataclass(frozen=True)
@@ -92,8 +111,10 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
     def integrate(q: np.ndarray, displacement: np.ndarray) -> np.ndarray:
         return pin.integrate(model, q, displacement)
 
+    chart = _chart(model)
     for step in range(1, steps + 1):
-        q, v = advance(integrator, integrate, derivative, (step - 1) * dt, q, v, dt)
+        q, v = advance(integrator, integrate, derivative, (step - 1) * dt, q, v, dt,
+                       chart=chart)
         kinetic[step], total = energy(q, v)
         potential[step] = total - kinetic[step]
         if not np.isfinite(total):

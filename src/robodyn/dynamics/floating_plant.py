@@ -11,9 +11,9 @@ contact frame is held where it is (rigid, bilateral, J q̈ = −J̇ q̇), withou
 stabilisation; the summary reports how far the frames drifted from where they were at
 t = 0. The contact forces are what the environment applies to the robot, world axes.
 
-RK4 advances the base's orientation by the exponential of its averaged stage velocities
-(as MuJoCo's RK4 does): exact for a base turning about a fixed axis, second order when it
-tumbles (a free fall's centre of mass is off its parabola by 4e-9 m after 0.5 s at 1 ms).
+RK4 runs in the chart at the step's start (`chart`: a stage's ω becomes the rate of the
+displacement from the start through the inverse right Jacobian of SO(3)'s exponential),
+so it is fourth order when the base tumbles too (error ×1/16 per halved step).
 
 Coulomb friction uses sign(q̇) with joints slower than `REST` counted at rest (no
 stiction model here): a robot held at rest by its controller does not chatter on the
@@ -132,6 +132,15 @@ class FloatingPlant:
         """The state's positions advanced by Δ = Δt·q̇: the base on R³ × SO(3)."""
         pose = self.group.integrate(np.asarray(q[:POSE], dtype=float), displacement[:TWIST])
         return np.concatenate([pose, q[POSE:] + displacement[TWIST:]])
+
+    def chart(self, q: np.ndarray, displacement: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """δ̇ of a displacement δ from q moving at q̇: the base's ω through
+        (∂(R ⊕ δ)/∂δ)⁻¹, the rest as it is (see `dynamics.integrators`)."""
+        jacobian = self.group.dIntegrate_dv(np.asarray(q[:POSE], dtype=float),
+                                            displacement[:TWIST])
+        rate = np.array(qd, dtype=float)
+        rate[:TWIST] = np.linalg.solve(jacobian, qd[:TWIST])
+        return rate
 
     def energies(self, q: np.ndarray, qd: np.ndarray) -> tuple[float, float]:
         """(kinetic, potential) energy [J] of the whole body."""

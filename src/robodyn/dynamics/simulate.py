@@ -53,6 +53,8 @@ class Plant:
         wrench: the constant wrench the robot exerts at a frame, or None.
     """
 
+    chart = None  # the user's joint coordinates are flat: RK4 needs no chart
+
     def __init__(self, robot: RobotModel, friction: bool = True,
                  wrench: Wrench | None = None) -> None:
         self.robot, self.friction, self.wrench = robot, friction, wrench
@@ -280,7 +282,8 @@ def simulate(plant: Plant | FloatingPlant, controller: Controller, q0: np.ndarra
                 desired[k] = controller.desired(t[k])
             if k < steps:
                 crossings.start(qd[V:])
-                q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt, qdd)
+                q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt, qdd,
+                             plant.chart)
                 crossings.see(qd[V:])
                 qd = plant.settle(q, crossings.passed, qd,
                                   functools.partial(command, t[k + 1], q))
