@@ -45,16 +45,15 @@ def _com(robot, run):
 
 def test_a_tumbling_robot_in_free_fall_moves_its_com_on_a_parabola():
     """τ = 0, no contacts, thrown spinning with its legs swinging: c(t) = c0 + ċ0 t + ½ g t²
-    to 1e-8 m over 0.5 s (RK4, 1 ms: 4e-9; the base's rotation advances by exponentials of
-    the stage velocities, as MuJoCo's does, so the error falls as dt², 1e-9 at 0.5 ms),
-    while the base turns and the joints move."""
+    to 1e-11 m over 0.5 s (RK4, 1 ms: 7e-13, ×1/16 per halved step), while the base
+    turns and the joints move."""
     robot = _quadruped(friction=False)
     result = robot.simulate(**TUMBLE, duration=0.5)
     run = result.run
     com, velocity = _com(robot, run)
     t = run.t[:, None]
     expected = com[0] + velocity * t + 0.5 * G * t**2
-    assert np.abs(com - expected).max() < 1e-8
+    assert np.abs(com - expected).max() < 1e-11
     assert result.info["floating_base"]["rotation"] > 0.5
     assert np.abs(run.q[-1] - run.q[0]).max() > 0.1
     assert result.info["energy_drift"] < 1e-8
@@ -63,8 +62,8 @@ def test_a_tumbling_robot_in_free_fall_moves_its_com_on_a_parabola():
 @pytest.mark.parametrize("integrator", ["semi-implicit", "rk4"])
 def test_free_fall_matches_mujoco_step_for_step(integrator):
     """The tumbling fall against MuJoCo's free joint with the same step: semi-implicit is
-    mjINT_EULER to 1e-9 (base pose and joints) over 0.5 s; RK4 joints to 1e-9, the base to
-    1e-6 (MuJoCo's RK4 combines the free joint's stages its own way)."""
+    mjINT_EULER and RK4 is mjINT_RK4, both to 1e-9 (base pose and joints) over 0.5 s
+    (RK4's stages combined in the chart at the step's start, as MuJoCo's are: 2e-15)."""
     mujoco = pytest.importorskip("mujoco")
     robot = _quadruped(friction=False)
     run = robot.simulate(**TUMBLE, duration=0.5, integrator=integrator).run
@@ -86,7 +85,7 @@ def test_free_fall_matches_mujoco_step_for_step(integrator):
         base_error = max(base_error, float(np.abs(pose - run.base[k]).max()))
         joint_error = max(joint_error, float(np.abs(data.qpos[addresses] - run.q[k]).max()))
     assert joint_error < 1e-9
-    assert base_error < (1e-9 if integrator == "semi-implicit" else 1e-6)
+    assert base_error < 1e-9
     assert np.abs(run.base[-1, :3] - run.base[0, :3]).max() > 0.5  # it did fall
 
 
