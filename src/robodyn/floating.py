@@ -21,7 +21,7 @@ from robodyn.model import RobotModel
 
 if TYPE_CHECKING:
     from robodyn.dynamics.base import BaseState
-    from robodyn.dynamics.contacts import Balance, Contact, ContactForce
+    from robodyn.dynamics.contacts import Balance, Contact, ContactForce, ContactMotion
 
 FEET = ("foot", "feet", "sole", "toe", "wheel", "contact", "ankle")
 
@@ -105,10 +105,13 @@ def _vector(values: np.ndarray | None) -> list[float] | None:
 
 
 def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str, Any]:
-    """One contact's JSON: frame, kind, force (and moment), normal force, friction ratio."""
+    """One contact's JSON: frame, kind, the ground's normal, force (and moment), normal
+    force, friction ratio (of the minimum-norm force; "slips": that force is outside the
+    cone, which another distribution may avoid: see "held")."""
     ratio = force.friction_ratio
     record: dict[str, Any] = {
         "frame": force.contact.frame, "kind": force.contact.kind,
+        "normal": _vector(force.normal),
         "force": _vector(force.force),
         "normal_force": force.normal_force,
         "friction_ratio": ratio if np.isfinite(ratio) else None,
@@ -122,7 +125,8 @@ def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str
 
 def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
              base_wrench: np.ndarray | None, balance: Balance | None,
-             friction_coefficient: float) -> list[str]:
+             friction_coefficient: float,
+             motion: list[ContactMotion] | None = None) -> list[str]:
     """Put the base, contacts and totals into a result's info; return its warnings."""
     import pinocchio as pin
 
@@ -138,14 +142,57 @@ def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
     result_info["contacts"] = [contact_record(f, friction_coefficient) for f in balance.forces]
     result_info["held"] = balance.held
     result_info["friction_coefficient"] = friction_coefficient
+    least = balance.least_friction
+    if least is not None:
+        result_info["least_friction_coefficient"] = least if np.isfinite(least) else None
+    if balance.torque_range is not None:
+        result_info["torque_range"] = {
+            "over": "the contact forces inside every friction cone at friction_coefficient",
+            "joints": {name: [_finite(low), _finite(high)] for name, (low, high)
+                       in zip(robot.names, balance.torque_range, strict=True)}}
     if balance.reason:
         result_info["reason"] = balance.reason
         warnings.append(f"the pose is {'held, but ' if balance.held else 'not held: '}"
                         f"{balance.reason}")
-    for force in balance.forces:
-        if force.normal_force > 0 and force.friction_ratio > friction_coefficient:
-            warnings.append(f"contact '{force.contact.frame}' would slip: friction ratio "
-                            f"{force.friction_ratio:.3g} above μ = {friction_coefficient:g}")
+    if motion is not None:
+        warnings += _motion(result_info, motion)
+    return warnings
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def _motion(result_info: dict[str, Any], motion: list[ContactMotion]) -> list[str]:
+    """The contact frames' velocities and accelerations into info; a warning for each
+    contact that the state moves."""
+    records, warnings = [], []
+    for item in motion:
+        record: dict[str, Any] = {"frame": item.contact.frame,
+                                  "velocity": _vector(item.velocity[:3]),
+                                  "acceleration": _vector(item.acceleration[:3]),
+                                  "violated": item.violated}
+        if item.contact.kind == "6d":
+            record["angular_velocity"] = _vector(item.velocity[3:])
+            record["angular_acceleration"] = _vector(item.acceleration[3:])
+        records.append(record)
+        if item.violated:
+            speed = float(np.linalg.norm(item.velocity[:3]))
+            accel = float(np.linalg.norm(item.acceleration[:3]))
+            extra = ""
+            if item.contact.kind == "6d":
+                extra = (f", turning at {np.linalg.norm(item.velocity[3:]):.3g} rad/s and "
+                         f"{np.linalg.norm(item.acceleration[3:]):.3g} rad/s²")
+            warnings.append(
+                f"contact '{item.contact.frame}' is violated: the state moves its frame at "
+                f"{speed:.3g} m/s and accelerates it at {accel:.3g} m/s²{extra} (world axes; "
+                "a held contact stays still): the base and joint accelerations do not keep "
+                "it on the ground, so the forces are those of a different motion")
+    result_info["contact_motion"] = {
+        "axes": "world", "violated": any(item.violated for item in motion),
+        "contacts": records,
+        "units": {"velocity": "m/s", "acceleration": "m/s²", "angular_velocity": "rad/s",
+                  "angular_acceleration": "rad/s²"}}
     return warnings
 
 

@@ -31,6 +31,10 @@ if TYPE_CHECKING:
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
+_INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
+                  "minimum-norm solution; \"held\" asks whether "
+                  "any distribution inside the friction cones exists, and the joint torques "
+                  "can move within the range given over those")
 
 
 class Robot:
@@ -149,7 +153,7 @@ class Robot:
         touching = contact_list(self.model, contacts)
         parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
                                  wrench=applied, friction=self.loads.friction, base=base,
-                                 contacts=touching)
+                                 contacts=touching, friction_coefficient=friction_coefficient)
         kinds = self._kinds("tau")
         columns = [column("tau", "τ", parts.tau, kinds)]
         if terms:
@@ -164,10 +168,9 @@ class Robot:
         result = self._result("inverse", columns, state, applied, base=base,
                               contacts=touching)
         self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
-                         friction_coefficient)
+                         friction_coefficient, parts.contact_motion)
         if parts.balance is not None and parts.balance.redundant:
-            result.notes.append("the contacts are statically indeterminate: their forces are "
-                                "the minimum-norm solution (coplanar feet: no friction)")
+            result.notes.append(_INDETERMINATE)
         if matrices:
             result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
             result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
@@ -240,7 +243,8 @@ class Robot:
 
         def holding(model: RobotModel) -> Any:
             return inverse_dynamics(model, state["q"], zero, zero, wrench=applied,
-                                    friction=False, base=base, contacts=touching)
+                                    friction=False, base=base, contacts=touching,
+                                    friction_coefficient=friction_coefficient)
 
         parts = holding(self.model)
         kinds = self._kinds("tau")
@@ -256,8 +260,7 @@ class Robot:
         self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
                          friction_coefficient)
         if parts.balance is not None and parts.balance.redundant:
-            result.notes.append("the contacts are statically indeterminate: their forces are "
-                                "the minimum-norm solution (coplanar feet: no friction)")
+            result.notes.append(_INDETERMINATE)
         return _finished(result, self.model)
 
     def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
@@ -435,13 +438,14 @@ class Robot:
 
     def _whole_body(self, result: Result, positions: np.ndarray, base: BaseState | None,
                     base_wrench: np.ndarray | None, balance: Any,
-                    friction_coefficient: float) -> None:
-        """A floating robot's base wrench, contacts, total mass and CoM into a result."""
+                    friction_coefficient: float, motion: Any = None) -> None:
+        """A floating robot's base wrench, contacts (and how the state moves them), total
+        mass and CoM into a result."""
         if not self.model.floating:
             return
         q = self.model.configuration(positions, None if base is None else base.pose)
         result.warnings += describe(self.model, result.info, q, base_wrench, balance,
-                                    friction_coefficient)
+                                    friction_coefficient, motion)
 
     def _result(self, command: str, columns: list, state: dict[str, np.ndarray],
                 applied: Wrench | None, friction: bool = True, base: BaseState | None = None,

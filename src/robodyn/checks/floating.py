@@ -4,8 +4,9 @@ With `--base floating` the top-left blocks of the whole-body mass matrix are the
 mass and the moment of its centre of mass, M[:3, :3] = m I and M[:3, 3:6] = −m [c]×
 (base axes, c from the base origin): D012 checks them against Pinocchio's total mass and
 centre of mass and reports both. With `--contact` frames, D013 judges the stance (an SRDF
-`--stance`, else every joint at 0): whether push-only contact forces hold it, whether a
-contact slips (friction ratio above μ), whether a joint needs more than its effort limit.
+`--stance`, else every joint at 0): whether some contact forces inside every friction cone
+(about the ground's normal, at μ) hold it, the least μ that would, and whether a joint
+needs more than its effort limit.
 """
 
 from __future__ import annotations
@@ -92,31 +93,35 @@ def _balance(target: Target, positions: np.ndarray, pose: np.ndarray | None
     for contact in contacts:
         robot.frame_id(contact.frame, "--contact")
     zero = np.zeros(len(robot.joints))
+    mu = options.friction_coefficient
     parts = inverse_dynamics(robot, positions, zero, zero, friction=False,
-                             base=BaseState.at_rest(pose), contacts=contacts)
+                             base=BaseState.at_rest(pose), contacts=contacts,
+                             friction_coefficient=mu)
     held = parts.balance
     assert held is not None
     target.evidence["stance"] = {"positions": positions, "tau": parts.tau, "balance": held}
+    least = held.least_friction
     if not held.held:
+        slips = least is not None and np.isfinite(least)
         yield target.finding("D013", None, f"the stance is not held on {len(contacts)} "
-                             f"contacts: {held.reason}", "check the contact frames and the "
-                             "stance (--srdf/--stance), or use 6d contacts for flat feet",
-                             severity=Severity.ERROR)
+                             f"contacts: {held.reason}",
+                             f"raise μ to {least:.4g} if the ground allows" if slips else
+                             "check the contact frames and the stance (--srdf/--stance), or "
+                             "use 6d contacts for flat feet",
+                             severity=Severity.WARNING if slips else Severity.ERROR)
         return
-    mu = options.friction_coefficient
-    problems = [f"contact '{f.contact.frame}' would slip: friction ratio "
-                f"{f.friction_ratio:.3g} above μ = {mu:g}" for f in held.forces
-                if f.friction_ratio > mu]
+    problems = []
     for tau, joint in zip(parts.tau, robot.joints, strict=True):
         if joint.effort is not None and 0 < joint.effort < abs(tau):
             problems.append(f"joint '{joint.name}' needs {abs(tau):.4g}, above its effort "
                             f"limit {joint.effort:g}")
     for problem in problems:
         yield target.finding("D013", None, f"in the stance, {problem}",
-                             "raise μ if the ground allows, or the joint's effort limit if "
-                             "its motor allows")
+                             "raise the joint's effort limit if its motor allows")
     if not problems:
         weight = float(np.sum([f.normal_force for f in held.forces]))
         forces = ", ".join(f"{f.contact.frame} {f.normal_force:.4g} N" for f in held.forces)
+        need = "" if least is None else f"; it needs μ ≥ {least:.4g} (μ = {mu:g})"
         yield target.finding("D013", None, f"the stance is held: normal forces {forces} "
-                             f"({weight:.6g} N in all)", severity=Severity.INFO)
+                             f"({weight:.6g} N in all, minimum-norm){need}",
+                             severity=Severity.INFO)

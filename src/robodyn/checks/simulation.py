@@ -15,7 +15,6 @@ from robodyn.dynamics.integrators import step as advance
 from robodyn.errors import NameNotFound
 from robodyn.model import RobotModel
 
-
 #: Pinocchio's joints whose configuration space is curved (not a vector space, nor SO(2)).
 CURVED = ("JointModelFreeFlyer", "JointModelSpherical", "JointModelPlanar")
 

@@ -12,6 +12,7 @@ from robodyn.cli.options import (
     CALCULATION_FORMATS,
     body_options,
     command_options,
+    contact_texts,
     load_options,
     output_options,
     robot_argument,
@@ -78,7 +79,7 @@ def body_arguments(options: dict[str, Any], *names: str) -> dict[str, Any]:
     arguments = {"base_pose": options.get("base_pose")}
     for name in names:
         if name == "contacts":
-            arguments["contacts"] = list(options.get("contacts") or ()) or None
+            arguments["contacts"] = contact_texts(options) or None
         elif name == "friction_coefficient":
             arguments[name] = options.get(name, 0.5)
         else:

@@ -176,6 +176,22 @@ def command_options(function: Callable) -> Callable:
     return wrapper
 
 
+CONTACT_NORMAL = click.option(
+    "--contact-normal", metavar="\"NX NY NZ\"|frame",
+    help="The ground's normal the friction cones are about, world axes (default 0 0 1), "
+         "or 'frame' for each contact frame's z axis; FRAME@NX,NY,NZ sets one contact's.")
+
+
+def contact_texts(options: dict[str, Any]) -> list[str]:
+    """The --contact values, each given --contact-normal unless it names its own (@…)."""
+    normal = options.get("contact_normal")
+    contacts = list(options.get("contacts") or ())
+    if not normal:
+        return contacts
+    suffix = "@" + ",".join(normal.replace(",", " ").split())
+    return [text if "@" in text else text + suffix for text in contacts]
+
+
 def body_options(twist: bool = False, acceleration: bool = False,
                  contacts: bool = True, stance: bool = True) -> Callable:
     """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance."""
@@ -205,6 +221,7 @@ def body_options(twist: bool = False, acceleration: bool = False,
                 click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                              default=0.5, show_default=True,
                              help="μ the contacts' friction ratios are judged against."),
+                CONTACT_NORMAL,
             ]
         options += [] if not stance else [
             click.option("--srdf", type=FILE, metavar="FILE",

@@ -15,7 +15,7 @@ from typing import Any
 
 import click
 
-from robodyn.cli.options import FILE
+from robodyn.cli.options import CONTACT_NORMAL, FILE, contact_texts
 
 FAIL_ON = ("error", "warning", "never")
 
@@ -35,6 +35,7 @@ def stance_options(function: Callable) -> Callable:
                           "balance is judged (repeatable)."),
         click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                      help="μ the stance's contacts are judged against (0.5)."),
+        CONTACT_NORMAL,
         click.option("--srdf", type=FILE, metavar="FILE",
                      help="An SRDF whose --stance is the stance judged (default: joints "
                           "at 0)."),
@@ -117,7 +118,7 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
         if options.get(name) is not None:
             settings[name] = options[name]
     if options.get("contacts"):
-        settings["contacts"] = list(options["contacts"])
+        settings["contacts"] = contact_texts(options)
     settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
     if options["select"]:
         settings["select"] = _codes(options["select"], "--select")

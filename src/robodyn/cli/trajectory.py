@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from robodyn.cli.options import CALCULATION_FORMATS
+from robodyn.cli.options import CALCULATION_FORMATS, contact_texts
 from robodyn.cli.output import emit, progress_bar, resolve_format, warn
 
 READING_OPTIONS = ("topic", "time_source", "trajectory_units", "smooth")
@@ -43,7 +43,7 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
             on_progress=bar, topic=options["topic"],
             time_source=options["time_source"] or "auto",
             units=options["trajectory_units"], smooth=options["smooth"] or "auto",
-            contacts=list(options.get("contacts") or ()),
+            contacts=contact_texts(options),
             friction_coefficient=options.get("friction_coefficient") or FRICTION_COEFFICIENT)
     target = options["summary"]
     fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")

@@ -57,9 +57,10 @@ class ContactTally:
 
     Attributes:
         contacts: the contacts, in order.
-        min_normal, peak_normal: per contact [N]; peak_ratio: the largest |f_t| / f_n.
-        unheld: rows whose pose the contacts cannot hold (push-only); first_unheld: the
-            time of the first [s], or None.
+        min_normal, peak_normal: per contact [N] (along its ground normal); peak_ratio:
+            the largest |f_t| / f_n of the minimum-norm forces.
+        unheld: rows whose pose no distribution inside the friction cones holds;
+            first_unheld: the time of the first [s], or None.
         rows: rows balanced.
     """
 
@@ -86,13 +87,16 @@ class ContactTally:
 
 
 def balanced(robot: RobotModel, t: np.ndarray, q: np.ndarray, tau_full: np.ndarray,
-             tally: ContactTally) -> tuple[np.ndarray, np.ndarray]:
+             tally: ContactTally, friction_coefficient: float = 0.5
+             ) -> tuple[np.ndarray, np.ndarray]:
     """Each row balanced by the contacts: the generalized forces left for the joints
-    (N, nv) and the contact forces (N, 3 per contact), world axes, on the robot."""
+    (N, nv) and the contact forces (N, 3 per contact), world axes, on the robot; a row is
+    unheld when no distribution inside the friction cones at μ balances it."""
     remaining = np.empty_like(tau_full)
     forces = np.empty((len(t), 3 * len(tally.contacts)))
     for row in range(len(t)):
-        held = balance(robot, q[:, row], tau_full[row], tally.contacts)
+        held = balance(robot, q[:, row], tau_full[row], tally.contacts,
+                       friction_coefficient, detail=False)
         remaining[row] = held.joint_forces
         for k, force in enumerate(held.forces):
             forces[row, 3 * k:3 * k + 3] = force.force
@@ -144,7 +148,8 @@ class FloatingRun:
         full = generalized_forces(self.robot, q, v, a, threads, pool)
         t = chunk.t
         if self.tally is not None:
-            remaining, forces = balanced(self.robot, t, q, full, self.tally)
+            remaining, forces = balanced(self.robot, t, q, full, self.tally,
+                                         self.friction_coefficient)
             return self.robot.reduce(remaining), forces
         wrench = base_wrenches(full[:, :6], R)
         for k, part in enumerate((wrench[:, :3], wrench[:, 3:])):
@@ -176,9 +181,12 @@ class FloatingRun:
         info["friction_coefficient"] = self.friction_coefficient
         for contact, ratio in zip(tally.contacts, tally.peak_ratio, strict=True):
             if ratio > self.friction_coefficient:
-                warnings.append(f"contact '{contact.frame}' would slip: friction ratio up to "
-                                f"{ratio:.3g}, above μ = {self.friction_coefficient:g}")
+                warnings.append(f"contact '{contact.frame}': the minimum-norm force's friction "
+                                f"ratio reaches {ratio:.3g}, above μ = "
+                                f"{self.friction_coefficient:g} (the rows it holds have other "
+                                "forces inside every cone)")
         if tally.unheld:
             warnings.append(f"the contacts cannot hold the robot in {tally.unheld} of "
                             f"{tally.rows} samples (first at t = {tally.first_unheld:g} s): "
-                            "balance needs pulling, or no contact forces balance the base")
+                            "no forces inside the friction cones balance the base (a contact "
+                            "would slip or must pull, or the robot tips)")

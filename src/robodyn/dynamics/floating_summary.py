@@ -1,7 +1,8 @@
 """The floating base and the contacts of a simulated run, summarised.
 
 The base: where it and the centre of mass started and ended, and how far the base turned.
-Per contact: the peak and least normal force (along −gravity: what pushes the robot up),
+Per contact: the peak and least normal force (along the ground's normal, world +z unless
+the contact gives its own: never −gravity, which a tilted gravity turns off the ground),
 whether it pulled (a negative normal force: the simulated contacts are bilateral, a real
 foot would have lifted), the peak friction ratio |f_t| / f_n over the rows where it
 pushes, against μ, and how far its frame drifted from where it was held at t = 0 (the
@@ -15,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from robodyn.dynamics.contacts import up_direction
+from robodyn.dynamics.contacts import normals
 from robodyn.dynamics.simulate import Run
 from robodyn.model import RobotModel
 from robodyn.results import Result
@@ -89,14 +90,14 @@ def _triple(values: np.ndarray) -> str:
 def _contacts(robot: RobotModel, run: Run, result: Result, places: list[np.ndarray],
               turns: list[Any], weight: float, mu: float) -> None:
     """The per-contact numbers, their sum against the weight, and the warnings."""
-    assert run.forces is not None
-    up = up_direction(robot)
-    records, normals, start = [], [], 0
-    for contact, place, turn in zip(run.contacts, places, turns, strict=True):
+    assert run.forces is not None and run.base is not None
+    axes = normals(robot, robot.configuration(run.q[0], run.base[0]), run.contacts)
+    records, sums, start = [], [], 0
+    for contact, place, turn, up in zip(run.contacts, places, turns, axes, strict=True):
         force = run.forces[:, start:start + 3]
         start += contact.size
         normal = force @ up
-        normals.append(normal)
+        sums.append(normal)
         tangential = np.linalg.norm(force - normal[:, None] * up, axis=1)
         pushing = normal > PULL * max(1.0, weight)
         ratio = float((tangential[pushing] / normal[pushing]).max()) if pushing.any() else None
@@ -104,7 +105,7 @@ def _contacts(robot: RobotModel, run: Run, result: Result, places: list[np.ndarr
         pulled = bool(pulling.any())
         drift = float(np.linalg.norm(place - place[0], axis=1).max())
         record: dict[str, Any] = {
-            "frame": contact.frame, "kind": contact.kind,
+            "frame": contact.frame, "kind": contact.kind, "normal": [float(v) for v in up],
             "peak_normal_force": float(normal.max()), "min_normal_force": float(normal.min()),
             "pulled": pulled, "peak_friction_ratio": ratio,
             "slipped": ratio is not None and ratio > mu, "drift": drift}
@@ -118,7 +119,7 @@ def _contacts(robot: RobotModel, run: Run, result: Result, places: list[np.ndarr
             f"{drift:.3g} m")
         _warn(result, contact.frame, normal,
               float(run.t[int(np.argmax(pulling))]) if pulled else None, ratio, mu)
-    total = np.sum(normals, axis=0)
+    total = np.sum(sums, axis=0)
     result.info["contact_forces"] = {
         "axes": "world", "on": "the robot", "friction_coefficient": mu,
         "weight": weight, "normal_force_sum": [float(total.min()), float(total.max())],

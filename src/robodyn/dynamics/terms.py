@@ -18,7 +18,7 @@ from robodyn.model import RobotModel
 
 if TYPE_CHECKING:
     from robodyn.dynamics.base import BaseState
-    from robodyn.dynamics.contacts import Balance, Contact
+    from robodyn.dynamics.contacts import Balance, Contact, ContactMotion
     from robodyn.dynamics.wrench import Wrench
 
 
@@ -34,6 +34,8 @@ class InverseTerms(NamedTuple):
             (world axes, about its origin: fx fy fz [N], mx my mz [N·m]); zero when the
             contacts hold the robot.
         balance: the contact forces and whether they hold the pose, or None.
+        contact_motion: how each contact frame moves in the state (`contacts.ContactMotion`:
+            a held contact neither moves nor accelerates), or None.
     """
 
     tau: np.ndarray
@@ -47,6 +49,7 @@ class InverseTerms(NamedTuple):
     contact: np.ndarray = np.zeros(0)  # never written to: a default shared safely
     base_wrench: np.ndarray | None = None
     balance: "Balance | None" = None
+    contact_motion: "list[ContactMotion] | None" = None
 
 
 def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
@@ -134,6 +137,7 @@ def inverse_dynamics(
     friction: bool = True,
     base: "BaseState | None" = None,
     contacts: "list[Contact] | None" = None,
+    friction_coefficient: float = 0.5,
 ) -> InverseTerms:
     """The torques a state requires, term by term.
 
@@ -146,7 +150,7 @@ def inverse_dynamics(
         base: a floating base's pose, twist and acceleration (world axes); None: at rest
             at the origin.
         contacts: where the environment carries a floating robot (their forces balance
-            the base; see `contacts.balance`).
+            the base; see `contacts.balance`); friction_coefficient: their μ.
 
     Returns:
         τ and each of its terms; M q̈ + C q̇ + g + Jᵀ F_ext + τ_f + contact equals τ to
@@ -178,11 +182,13 @@ def inverse_dynamics(
     g_full = np.array(pin.computeGeneralizedGravity(model, data, q))
     total = rnea + external + friction_term
     balanced = None
+    moving = None
     contact_term = np.zeros(model.nv)
     if contacts:
-        from robodyn.dynamics.contacts import balance
+        from robodyn.dynamics.contacts import balance, contact_motion
 
-        balanced = balance(robot, q, total, contacts)
+        balanced = balance(robot, q, total, contacts, friction_coefficient)
+        moving = contact_motion(robot, q, v_full, a_full, contacts)
         contact_term = balanced.joint_forces - total
         total = balanced.joint_forces
     return InverseTerms(
@@ -197,4 +203,5 @@ def inverse_dynamics(
         contact=robot.reduce(contact_term),
         base_wrench=None if state is None else floating.world_wrench(state, total[:6]),
         balance=balanced,
+        contact_motion=moving,
     )

@@ -183,6 +183,25 @@ def _contact_line(contact: dict[str, Any], scale: float) -> str:
     return line
 
 
+def _range_line(ranges: dict[str, Any]) -> str:
+    """Each joint's least and largest torque over the valid contact forces."""
+    def bound(value: float | None, sign: str) -> str:
+        return f"{sign}∞" if value is None else format_number(value)
+
+    parts = [f"{name} {bound(low, '−')} … {bound(high, '+')}"
+             for name, (low, high) in ranges["joints"].items()]
+    return ("joint torques over the contact forces inside every friction cone [N·m or N]: "
+            + ", ".join(parts))
+
+
+def _motion_line(motion: dict[str, Any]) -> str:
+    """Whether the state keeps the contact frames still."""
+    moving = [c["frame"] for c in motion["contacts"] if c["violated"]]
+    if not moving:
+        return "contact frames: still (J q̇ = 0, J q̈ + J̇ q̇ = 0)"
+    return f"contact frames moved by the state: {', '.join(moving)} (the contact is violated)"
+
+
 def info_lines(result: Result) -> list[str]:
     """The result's facts as lines (the wrench's is in the inputs), with units."""
     lines = []
@@ -197,6 +216,10 @@ def info_lines(result: Result) -> list[str]:
             lines.append(_base_line(value, weight))
         elif key == "contacts":
             lines += [_contact_line(contact, weight) for contact in value]
+        elif key == "torque_range":
+            lines.append(_range_line(value))
+        elif key == "contact_motion":
+            lines.append(_motion_line(value))
         elif key == "total_mass":
             lines.append(f"total mass: {format_number(value)} kg")
         elif key == "com":
