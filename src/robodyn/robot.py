@@ -33,8 +33,8 @@ WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
 _INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
                   "minimum-norm solution; \"held\" asks whether "
-                  "any distribution inside the friction cones exists, and the joint torques "
-                  "can move within the range given over those")
+                  "any distribution inside the friction cones exists, and when one does the "
+                  "joint torques can move within the range shown over those")
 
 
 class Robot:

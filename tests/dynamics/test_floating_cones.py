@@ -1,0 +1,163 @@
+"""Friction cones about the ground's normal, and contacts a state moves.
+
+Closed forms: a robot standing at rest on flat ground under gravity g carries −m g in its
+feet; along the ground's normal n the feet push m |g·n| in all and tangentially m |g_t|,
+so any distribution has some foot with |f_t|/f_n ≥ |g_t|/|g·n|, and parallel forces
+(each along −g) reach it whenever the line of gravity through the CoM meets the support
+polygon: the least μ is |g_t|/|g·n| exactly. A base translating with the joints still
+moves every foot with it: J q̇ = ṗ_base and J q̈ + J̇ q̇ = p̈_base.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robodyn.api import load
+from robodyn.dynamics.contacts import Contact
+from robodyn.errors import InputError
+
+from support import corpus_dir, corpus_urdf
+
+SOLO = "solo_description/robots/solo12.urdf"
+FEET = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"]
+TILTED = np.array([0.0, -3.0, -9.34])  # [m/s²]
+QUADRUPED_FEET = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
+STANCE = [0.6, -1.2] * 4
+
+
+def _solo(gravity=TILTED):
+    """solo12 floating under `gravity`, and its SRDF standing stance (q, base pose)."""
+    from robodyn.inputs.stance import read_stance
+
+    robot = load(str(corpus_urdf(SOLO)), base="floating",
+                 gravity=" ".join(f"{v:g}" for v in gravity))
+    stance = read_stance(str(corpus_dir() / "solo_description/srdf/solo.srdf"), "standing")
+    q = [stance.joints.get(name, 0.0) for name in robot.joints]
+    return robot, q, stance.base
+
+
+def test_tilted_gravity_on_flat_ground_needs_its_tangent_ratio():
+    """solo12 on flat ground, g = (0, −3, −9.34): not held at μ = 0.2 (it was 'held', judged
+    about −g), the least μ is 3/9.34 = 0.3212 to 1e-5, held at μ = 0.33."""
+    robot, q, pose = _solo()
+    low = robot.gravity(q, base_pose=pose, contacts=FEET, friction_coefficient=0.2)
+    assert low.info["held"] is False
+    assert low.info["least_friction_coefficient"] == pytest.approx(3 / 9.34, rel=1e-5)
+    assert any("not held" in w and "0.3212" in w for w in low.warnings)
+    assert all(c["normal"] == [0.0, 0.0, 1.0] for c in low.info["contacts"])
+    weight = 2.5 * 9.34  # [N] along the ground's normal
+    assert sum(c["normal_force"] for c in low.info["contacts"]) == pytest.approx(weight,
+                                                                                rel=1e-4)
+    high = robot.gravity(q, base_pose=pose, contacts=FEET, friction_coefficient=0.33)
+    assert high.info["held"] is True
+
+
+def test_ground_perpendicular_to_gravity_needs_no_friction():
+    """The ground's normal along −g (FRAME@NX,NY,NZ): the least μ is 0, held at μ = 0."""
+    robot, q, pose = _solo()
+    normal = ",".join(f"{v:g}" for v in -TILTED)
+    result = robot.gravity(q, base_pose=pose, contacts=[f"{f}@{normal}" for f in FEET],
+                           friction_coefficient=0.0)
+    assert result.info["held"] is True
+    assert result.info["least_friction_coefficient"] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_the_torque_range_holds_every_valid_distribution():
+    """Upright gravity, μ = 0.5: the minimum-norm τ and τ of distributions made inside the
+    cones by hand (minimum norm plus null-space moves, checked with the exact cone) all
+    lie within each joint's reported range, which is not a point."""
+    import pinocchio as pin
+
+    from robodyn.dynamics.contacts import jacobian
+
+    robot, q, pose = _solo(np.array([0.0, 0.0, -9.81]))
+    result = robot.gravity(q, base_pose=pose, contacts=FEET, friction_coefficient=0.5)
+    ranges = np.array(list(result.info["torque_range"]["joints"].values()), dtype=float)
+    tau = result.columns[0].values
+    assert np.all(ranges[:, 0] <= tau + 1e-9) and np.all(tau <= ranges[:, 1] + 1e-9)
+    assert (ranges[:, 1] - ranges[:, 0]).max() > 0.1
+    model = robot.model
+    config = model.configuration(np.asarray(q), np.asarray(pose))
+    full = np.array(pin.computeGeneralizedGravity(model.model, model.data, config))
+    J = jacobian(model, config, [Contact(f) for f in FEET])
+    A = J[:, :6].T
+    f0 = np.linalg.lstsq(A, full[:6], rcond=None)[0]
+    null = np.linalg.svd(A)[2][6:].T
+    rng = np.random.default_rng(1)
+    tried = 0
+    for _ in range(200):
+        f = f0 + null @ rng.normal(size=null.shape[1]) * 2.0
+        parts = f.reshape(4, 3)
+        if not np.all(np.linalg.norm(parts[:, :2], axis=1) <= 0.5 * parts[:, 2]):
+            continue
+        tried += 1
+        moved = model.reduce(full - J.T @ f)
+        assert np.all(ranges[:, 0] <= moved + 1e-7) and np.all(moved <= ranges[:, 1] + 1e-7)
+    assert tried > 10
+
+
+def test_the_frame_normal_follows_the_feet():
+    """FRAME@frame takes the frame's own z axis at the pose (Pinocchio's oMf), world axes."""
+    import pinocchio as pin
+
+    robot, q, pose = _solo()
+    result = robot.gravity(q, base_pose=pose, contacts=[f"{f}@frame" for f in FEET],
+                           friction_coefficient=0.2)
+    model = robot.model
+    pin.framesForwardKinematics(model.model, model.data,
+                                model.configuration(np.asarray(q), np.asarray(pose)))
+    for contact in result.info["contacts"]:
+        axis = model.data.oMf[model.model.getFrameId(contact["frame"])].rotation[:, 2]
+        assert np.allclose(contact["normal"], axis, atol=1e-12)
+        force = np.array(contact["force"])
+        assert contact["normal_force"] == pytest.approx(float(axis @ force), abs=1e-12)
+
+
+@pytest.mark.parametrize("text", ["FL_FOOT@0,0,0", "FL_FOOT@1,2", "FL_FOOT@up"])
+def test_a_bad_normal_is_refused(text):
+    """A normal that is not 3 finite numbers with a length is an input error."""
+    with pytest.raises(InputError, match="normal"):
+        Contact.parse(text)
+
+
+def test_the_simulated_summary_measures_along_the_ground_normal():
+    """The standing quadruped under tilted gravity (held by the bilateral contacts): the
+    normal forces sum to m·9.34 (along +z), not m·|g|."""
+    robot = load("quadruped", base="floating", gravity="0 -3 -9.34", friction=False)
+    result = robot.simulate(STANCE, base_pose="0 0 0.35 0 0 0", contacts=QUADRUPED_FEET,
+                            controller="gravity", duration=0.01)
+    sums = result.info["contact_forces"]["normal_force_sum"]
+    assert sums == pytest.approx([9.8 * 9.34] * 2, rel=1e-6)
+
+
+def test_a_base_acceleration_violates_the_contacts():
+    """inverse with the base accelerated by (1, 0, 0) m/s² and moving at (0.5, 0, 0) m/s,
+    joints still: every foot moves with the base, J q̇ = (0.5, 0, 0), J q̈ + J̇ q̇ =
+    (1, 0, 0); a warning says so and the JSON records it."""
+    robot = load("quadruped", base="floating")
+    result = robot.inverse(STANCE, base_pose="0 0 0.35 0 0 0", base_twist="0.5 0 0 0 0 0",
+                           base_acc="1 0 0 0 0 0", contacts=QUADRUPED_FEET)
+    motion = result.info["contact_motion"]
+    assert motion["violated"] is True
+    for contact in motion["contacts"]:
+        assert contact["velocity"] == pytest.approx([0.5, 0, 0], abs=1e-12)
+        assert contact["acceleration"] == pytest.approx([1, 0, 0], abs=1e-12)
+    assert sum("is violated" in w for w in result.warnings) == 4
+
+
+def test_a_state_at_rest_keeps_the_contacts():
+    """At rest no contact moves: nothing is violated and nothing warns of it."""
+    robot = load("quadruped", base="floating")
+    result = robot.inverse(STANCE, base_pose="0 0 0.35 0 0 0", contacts=QUADRUPED_FEET)
+    assert result.info["contact_motion"]["violated"] is False
+    assert not any("violated" in w for w in result.warnings)
+
+
+def test_a_6d_contact_reports_its_turning():
+    """A spinning base (ω = (0, 0, 2) rad/s) turns a 6d contact: angular velocity (0, 0, 2)."""
+    robot = load("quadruped", base="floating")
+    result = robot.inverse(STANCE, base_pose="0 0 0.35 0 0 0", base_twist="0 0 0 0 0 2",
+                           contacts=["FL_foot:6d", "HR_foot:6d"])
+    for contact in result.info["contact_motion"]["contacts"]:
+        assert contact["angular_velocity"] == pytest.approx([0, 0, 2], abs=1e-12)
