@@ -218,6 +218,7 @@ class Robot:
             if motion.redundant:
                 result.notes.append("the contacts are redundant: their forces are the "
                                     "minimum-norm solution of Pinocchio's proximal solver")
+            result.warnings += self._moving_contacts(state, base, touching)
         if self.loads.friction:
             result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
         return _finished(result, self.model)
@@ -432,6 +433,24 @@ class Robot:
         kinds = self._kinds("tau")
         return [column("tau_measured", "τ_meas", values, kinds),
                 column("residual", "τ_meas − τ", values - tau, kinds)]
+
+    def _moving_contacts(self, state: dict[str, np.ndarray], base: BaseState | None,
+                         contacts: list[Contact]) -> list[str]:
+        """forward's contacts are held where they are: a warning for each frame the
+        state's velocities move (J q̇ ≠ 0), which no held contact does."""
+        from robodyn.dynamics import base as floating
+        from robodyn.dynamics.contacts import contact_motion
+
+        if base is None or not self.model.floating:
+            return []
+        q = floating.configuration(self.model, state["q"], base)
+        v = floating.full_velocity(self.model, base, state["qd"])
+        moving = contact_motion(self.model, q, v, np.zeros(self.model.model.nv), contacts)
+        return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} "
+                "m/s in this state (J q̇ ≠ 0, world axes): a held contact does not, so the "
+                "constrained q̈ keeps it moving as it is"
+                for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
+                    np.abs(v).max()))]
 
     def _kinds(self, quantity: str) -> list[units.Kind]:
         return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]

@@ -161,3 +161,40 @@ def test_a_6d_contact_reports_its_turning():
                            contacts=["FL_foot:6d", "HR_foot:6d"])
     for contact in result.info["contact_motion"]["contacts"]:
         assert contact["angular_velocity"] == pytest.approx([0, 0, 2], abs=1e-12)
+
+
+def test_a_run_that_moves_its_contacts_says_so(tmp_path):
+    """The box on four feet over a run whose base slides with x = ½ t² (1 m/s²): every
+    foot moves with it (peak speed 0.3 m/s at t = 0.3 s, acceleration 1 m/s²), a warning
+    counts the rows; the same run held still moves nothing."""
+    from pathlib import Path
+
+    box = str(Path(__file__).resolve().parents[1] / "data" / "box4.urdf")
+    robot = load(box, base="floating")
+    t = [float(v) for v in np.linspace(0.0, 0.3, 31)]
+    rows = "\n".join(f"{v!r},{0.5 * v * v!r},0,0,0,0,0" for v in t)
+    header = "t,base_x,base_y,base_z,base_roll,base_pitch,base_yaw\n"
+    sliding = tmp_path / "slide.csv"
+    sliding.write_text(header + rows + "\n")
+    result = robot.inverse_trajectory(str(sliding), contacts=QUADRUPED_FEET)
+    assert result.info["contacts_moved"] == len(t)
+    for contact in result.info["contacts"]:
+        assert contact["peak_speed"] == pytest.approx(0.3, rel=1e-6)
+        assert contact["peak_acceleration"] == pytest.approx(1.0, rel=1e-6)
+    assert any("moves a contact frame" in w for w in result.warnings)
+    still = tmp_path / "still.csv"
+    still.write_text(header + "\n".join(f"{v!r},0,0,0,0,0,0" for v in t) + "\n")
+    quiet = robot.inverse_trajectory(str(still), contacts=QUADRUPED_FEET)
+    assert quiet.info["contacts_moved"] == 0
+    assert not any("moves a contact frame" in w for w in quiet.warnings)
+
+
+def test_forward_warns_of_a_contact_the_state_moves():
+    """forward on contacts with the base moving at (0.2, 0, 0) m/s: each foot moves with it
+    (J q̇ = (0.2, 0, 0)), a warning per foot; at rest, none."""
+    robot = load("quadruped", base="floating")
+    moving = robot.forward(STANCE, base_pose="0 0 0.35 0 0 0", base_twist="0.2 0 0 0 0 0",
+                           contacts=QUADRUPED_FEET)
+    assert sum("moves at 0.2 m/s" in w for w in moving.warnings) == 4
+    still = robot.forward(STANCE, base_pose="0 0 0.35 0 0 0", contacts=QUADRUPED_FEET)
+    assert not any("moves at" in w for w in still.warnings)

@@ -368,15 +368,17 @@ class ContactMotion:
 
 
 def contact_motion(robot: RobotModel, q: np.ndarray, v: np.ndarray, a: np.ndarray,
-                   contacts: list[Contact]) -> list[ContactMotion]:
+                   contacts: list[Contact], data: Any = None) -> list[ContactMotion]:
     """Each contact frame's velocity and acceleration under Pinocchio's (q, q̇, q̈).
 
     The tolerances: 1e-9·max(1, |q̇|∞) for velocities, 1e-9·max(1, |q̈|∞, |q̇|∞², |g|) for
     accelerations (rounding of a state that keeps the contacts still is far below).
+    `data`: Pinocchio's data to work in (default a new one).
     """
     import pinocchio as pin
 
-    model, data = robot.model, robot.model.createData()
+    model = robot.model
+    data = model.createData() if data is None else data
     pin.forwardKinematics(model, data, q, v, a)
     pin.updateFramePlacements(model, data)
     speed = float(np.abs(v).max(initial=0.0))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robodyn.dynamics.base import rotations, world_rates
-from robodyn.dynamics.contacts import Contact, balance
+from robodyn.dynamics.contacts import Contact, balance, contact_motion
 from robodyn.io.windows import Chunk
 from robodyn.model import IDENTITY_POSE, RobotModel
 
@@ -61,6 +61,9 @@ class ContactTally:
             the largest |f_t| / f_n of the minimum-norm forces.
         unheld: rows whose pose no distribution inside the friction cones holds;
             first_unheld: the time of the first [s], or None.
+        peak_speed, peak_acceleration: per contact, the largest |J q̇| [m/s] and
+            |J q̈ + J̇ q̇| [m/s²] of its frame origin (a held contact's are 0).
+        moved: rows in which the run moves a contact frame; first_moved: the first's time.
         rows: rows balanced.
     """
 
@@ -68,8 +71,12 @@ class ContactTally:
     min_normal: np.ndarray = field(init=False)
     peak_normal: np.ndarray = field(init=False)
     peak_ratio: np.ndarray = field(init=False)
+    peak_speed: np.ndarray = field(init=False)
+    peak_acceleration: np.ndarray = field(init=False)
     unheld: int = 0
     first_unheld: float | None = None
+    moved: int = 0
+    first_moved: float | None = None
     rows: int = 0
 
     def __post_init__(self) -> None:
@@ -77,24 +84,48 @@ class ContactTally:
         self.min_normal = np.full(n, np.inf)
         self.peak_normal = np.full(n, -np.inf)
         self.peak_ratio = np.zeros(n)
+        self.peak_speed = np.zeros(n)
+        self.peak_acceleration = np.zeros(n)
 
     def record(self) -> list[dict[str, object]]:
-        """Per contact: frame, kind, min and peak normal force [N], peak friction ratio."""
+        """Per contact: frame, kind, min and peak normal force [N], peak friction ratio,
+        the peak speed [m/s] and acceleration [m/s²] of its frame."""
         return [{"frame": c.frame, "kind": c.kind, "min_normal_force": float(low),
-                 "peak_normal_force": float(high), "peak_friction_ratio": float(ratio)}
-                for c, low, high, ratio in zip(self.contacts, self.min_normal,
-                                               self.peak_normal, self.peak_ratio, strict=True)]
+                 "peak_normal_force": float(high), "peak_friction_ratio": float(ratio),
+                 "peak_speed": float(speed), "peak_acceleration": float(accel)}
+                for c, low, high, ratio, speed, accel in zip(
+                    self.contacts, self.min_normal, self.peak_normal, self.peak_ratio,
+                    self.peak_speed, self.peak_acceleration, strict=True)]
+
+    def see_motion(self, robot: RobotModel, time: float, q: np.ndarray, v: np.ndarray,
+                   a: np.ndarray, data: object) -> None:
+        """One row's contact frame velocities and accelerations into the peaks."""
+        moving = contact_motion(robot, q, v, a, self.contacts, data)
+        for k, item in enumerate(moving):
+            self.peak_speed[k] = max(self.peak_speed[k], float(np.linalg.norm(item.velocity[:3])))
+            self.peak_acceleration[k] = max(self.peak_acceleration[k],
+                                            float(np.linalg.norm(item.acceleration[:3])))
+        if any(item.violated for item in moving):
+            self.moved += 1
+            if self.first_moved is None:
+                self.first_moved = time
 
 
 def balanced(robot: RobotModel, t: np.ndarray, q: np.ndarray, tau_full: np.ndarray,
-             tally: ContactTally, friction_coefficient: float = 0.5
+             tally: ContactTally, friction_coefficient: float = 0.5,
+             rates: tuple[np.ndarray, np.ndarray] | None = None
              ) -> tuple[np.ndarray, np.ndarray]:
     """Each row balanced by the contacts: the generalized forces left for the joints
     (N, nv) and the contact forces (N, 3 per contact), world axes, on the robot; a row is
-    unheld when no distribution inside the friction cones at μ balances it."""
+    unheld when no distribution inside the friction cones at μ balances it. With `rates`
+    (Pinocchio's v and a, (nv, N)), how each row moves the contact frames is tallied."""
     remaining = np.empty_like(tau_full)
     forces = np.empty((len(t), 3 * len(tally.contacts)))
+    data = robot.model.createData()
     for row in range(len(t)):
+        if rates is not None:
+            tally.see_motion(robot, float(t[row]), q[:, row], rates[0][:, row],
+                             rates[1][:, row], data)
         held = balance(robot, q[:, row], tau_full[row], tally.contacts,
                        friction_coefficient, detail=False)
         remaining[row] = held.joint_forces
@@ -149,7 +180,7 @@ class FloatingRun:
         t = chunk.t
         if self.tally is not None:
             remaining, forces = balanced(self.robot, t, q, full, self.tally,
-                                         self.friction_coefficient)
+                                         self.friction_coefficient, (v, a))
             return self.robot.reduce(remaining), forces
         wrench = base_wrenches(full[:, :6], R)
         for k, part in enumerate((wrench[:, :3], wrench[:, 3:])):
@@ -185,6 +216,13 @@ class FloatingRun:
                                 f"ratio reaches {ratio:.3g}, above μ = "
                                 f"{self.friction_coefficient:g} (the rows it holds have other "
                                 "forces inside every cone)")
+        if tally.moved:
+            warnings.append(f"the run moves a contact frame in {tally.moved} of {tally.rows} "
+                            f"samples (first at t = {tally.first_moved:g} s; peak speed "
+                            f"{tally.peak_speed.max():.3g} m/s, acceleration "
+                            f"{tally.peak_acceleration.max():.3g} m/s²): the contacts are "
+                            "violated, so their forces are those of a different motion")
+        info["contacts_moved"] = tally.moved
         if tally.unheld:
             warnings.append(f"the contacts cannot hold the robot in {tally.unheld} of "
                             f"{tally.rows} samples (first at t = {tally.first_unheld:g} s): "
