@@ -150,6 +150,7 @@ def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
             "over": "the contact forces inside every friction cone at friction_coefficient",
             "joints": {name: [_finite(low), _finite(high)] for name, (low, high)
                        in zip(robot.names, balance.torque_range, strict=True)}}
+    warnings += _gravity_off_the_ground(robot, balance)
     if balance.reason:
         result_info["reason"] = balance.reason
         warnings.append(f"the pose is {'held, but ' if balance.held else 'not held: '}"
@@ -157,6 +158,23 @@ def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
     if motion is not None:
         warnings += _motion(result_info, motion)
     return warnings
+
+
+def _gravity_off_the_ground(robot: RobotModel, balance: Balance) -> list[str]:
+    """A warning when gravity is more than 45° from a contact's −normal: the ground is
+    likely not the default world z = const (a y-up world, a wall not named)."""
+    gravity = np.asarray(robot.model.gravity.linear, dtype=float)
+    size = float(np.linalg.norm(gravity))
+    if size == 0:
+        return []
+    off = [f.contact.frame for f in balance.forces if float(-gravity @ f.normal) < size
+           * np.cos(np.pi / 4)]
+    if not off:
+        return []
+    return [f"gravity ({' '.join(f'{v:g}' for v in gravity)} m/s²) is more than 45° from the "
+            f"ground's normal at {', '.join(off)}: friction is judged about that normal "
+            "(world +z unless given); if the ground is another plane, give --contact-normal "
+            "or FRAME@NX,NY,NZ"]
 
 
 def _finite(value: float) -> float | None:

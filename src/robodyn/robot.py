@@ -479,7 +479,7 @@ class Robot:
                                      "twist": [float(v) for v in base.twist],
                                      "acceleration": [float(v) for v in base.acceleration]}
         if contacts:
-            result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in contacts]
+            result.inputs["contacts"] = [c.text for c in contacts]
         if applied is not None:
             result.info["wrench"] = {"frame": applied.frame, "reference": applied.reference,
                                      "convention": WRENCH_CONVENTION}

@@ -353,7 +353,7 @@ def _body_inputs(robot: Robot, result: Result, base: BaseState, contacts: list[C
                              "twist": [float(v) for v in base.twist],
                              "acceleration": [0.0] * 6}
     if contacts:
-        result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in contacts]
+        result.inputs["contacts"] = [c.text for c in contacts]
         result.inputs["simulation"]["friction_coefficient"] = friction_coefficient
 
 

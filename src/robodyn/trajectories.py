@@ -70,7 +70,7 @@ def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
     result = summary.result()
     if body is not None:
         if contacts:
-            result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in body.contacts]
+            result.inputs["contacts"] = [c.text for c in body.contacts]
         if not run.base:
             result.notes.append("no base_ columns: the base is held at the origin, at rest")
     result.series = kept

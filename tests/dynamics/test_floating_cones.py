@@ -198,3 +198,14 @@ def test_forward_warns_of_a_contact_the_state_moves():
     assert sum("moves at 0.2 m/s" in w for w in moving.warnings) == 4
     still = robot.forward(STANCE, base_pose="0 0 0.35 0 0 0", contacts=QUADRUPED_FEET)
     assert not any("moves at" in w for w in still.warnings)
+
+
+def test_gravity_far_from_the_ground_normal_is_a_warning():
+    """A y-up world (g = (0, −9.81, 0)) with the default ground +z: a warning names the
+    contacts and --contact-normal; with @0,1,0 the warning goes and the input records it."""
+    robot, q, pose = _solo(np.array([0.0, -9.81, 0.0]))
+    result = robot.gravity(q, base_pose=pose, contacts=FEET)
+    assert any("more than 45°" in w and "--contact-normal" in w for w in result.warnings)
+    given = robot.gravity(q, base_pose=pose, contacts=[f"{f}@0,1,0" for f in FEET])
+    assert not any("more than 45°" in w for w in given.warnings)
+    assert given.inputs["contacts"][0] == "FL_FOOT:point@0,1,0"

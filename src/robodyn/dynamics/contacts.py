@@ -58,6 +58,15 @@ class Contact:
     def size(self) -> int:
         return 3 if self.kind == "point" else 6
 
+    @property
+    def text(self) -> str:
+        """FRAME:KIND, then @frame or @NX,NY,NZ when the contact names its normal."""
+        if self.normal is None:
+            return f"{self.frame}:{self.kind}"
+        if isinstance(self.normal, str):
+            return f"{self.frame}:{self.kind}@{self.normal}"
+        return f"{self.frame}:{self.kind}@" + ",".join(f"{v:.6g}" for v in self.normal)
+
     @staticmethod
     def parse(text: str) -> Contact:
         """FRAME, FRAME:point or FRAME:6d, each optionally @NX,NY,NZ (the ground's normal,
