@@ -215,9 +215,10 @@ def body_options(twist: bool = False, acceleration: bool = False,
         if contacts:
             options += [
                 click.option("--contact", "contacts", multiple=True,
-                             metavar="FRAME[:point|:6d]", shell_complete=complete_contact,
+                             metavar="FRAME[:point|:6d][@N]", shell_complete=complete_contact,
                              help="A frame the environment holds (repeatable): a foot, a "
-                                  "wheel, a sole (6d), a hand on a wall."),
+                                  "wheel, a sole (6d), a hand on a wall; @NX,NY,NZ or @frame: "
+                                  "its ground normal (default: --contact-normal)."),
                 click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                              default=0.5, show_default=True,
                              help="μ the contacts' friction ratios are judged against."),

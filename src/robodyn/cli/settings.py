@@ -29,7 +29,7 @@ def stance_options(function: Callable) -> Callable:
         click.option("--base", type=click.Choice(["fixed", "floating"]),
                      help="floating: judge the whole body, base included (nothing is "
                           "welded)."),
-        click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
+        click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d][@N]",
                      shell_complete=complete_contact,
                      help="With --base floating: a frame the robot stands on; the stance's "
                           "balance is judged (repeatable)."),
