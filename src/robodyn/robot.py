@@ -32,6 +32,10 @@ if TYPE_CHECKING:
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
 UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
+_INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
+                  "minimum-norm solution; \"held\" asks whether "
+                  "any distribution inside the friction cones exists, and when one does the "
+                  "joint torques can move within the range shown over those")
 
 
 class Robot:
@@ -150,7 +154,7 @@ class Robot:
         touching = contact_list(self.model, contacts)
         parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
                                  wrench=applied, friction=self.loads.friction, base=base,
-                                 contacts=touching)
+                                 contacts=touching, friction_coefficient=friction_coefficient)
         kinds = self._kinds("tau")
         columns = [column("tau", "τ", parts.tau, kinds)]
         if terms:
@@ -165,10 +169,9 @@ class Robot:
         result = self._result("inverse", columns, state, applied, base=base,
                               contacts=touching)
         self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
-                         friction_coefficient)
+                         friction_coefficient, parts.contact_motion)
         if parts.balance is not None and parts.balance.redundant:
-            result.notes.append("the contacts are statically indeterminate: their forces are "
-                                "the minimum-norm solution (coplanar feet: no friction)")
+            result.notes.append(_INDETERMINATE)
         if matrices:
             result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
             result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
@@ -216,6 +219,7 @@ class Robot:
             if motion.redundant:
                 result.notes.append("the contacts are redundant: their forces are the "
                                     "minimum-norm solution of Pinocchio's proximal solver")
+            result.warnings += self._moving_contacts(state, base, touching)
         if self.loads.friction:
             result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
         return _finished(result, self.model)
@@ -241,7 +245,8 @@ class Robot:
 
         def holding(model: RobotModel) -> Any:
             return inverse_dynamics(model, state["q"], zero, zero, wrench=applied,
-                                    friction=False, base=base, contacts=touching)
+                                    friction=False, base=base, contacts=touching,
+                                    friction_coefficient=friction_coefficient)
 
         parts = holding(self.model)
         kinds = self._kinds("tau")
@@ -258,8 +263,7 @@ class Robot:
         self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
                          friction_coefficient)
         if parts.balance is not None and parts.balance.redundant:
-            result.notes.append("the contacts are statically indeterminate: their forces are "
-                                "the minimum-norm solution (coplanar feet: no friction)")
+            result.notes.append(_INDETERMINATE)
         return _finished(result, self.model)
 
     def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
@@ -453,18 +457,37 @@ class Robot:
         return [column("tau_measured", "τ_meas", values, kinds),
                 column("residual", "τ_meas − τ", values - tau, kinds)]
 
+    def _moving_contacts(self, state: dict[str, np.ndarray], base: BaseState | None,
+                         contacts: list[Contact]) -> list[str]:
+        """forward's contacts are held where they are: a warning for each frame the
+        state's velocities move (J q̇ ≠ 0), which no held contact does."""
+        from robodyn.dynamics import base as floating
+        from robodyn.dynamics.contacts import contact_motion
+
+        if base is None or not self.model.floating:
+            return []
+        q = floating.configuration(self.model, state["q"], base)
+        v = floating.full_velocity(self.model, base, state["qd"])
+        moving = contact_motion(self.model, q, v, np.zeros(self.model.model.nv), contacts)
+        return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} "
+                "m/s in this state (J q̇ ≠ 0, world axes): a held contact does not, so the "
+                "constrained q̈ keeps it moving as it is"
+                for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
+                    np.abs(v).max()))]
+
     def _kinds(self, quantity: str) -> list[units.Kind]:
         return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
 
     def _whole_body(self, result: Result, positions: np.ndarray, base: BaseState | None,
                     base_wrench: np.ndarray | None, balance: Any,
-                    friction_coefficient: float) -> None:
-        """A floating robot's base wrench, contacts, total mass and CoM into a result."""
+                    friction_coefficient: float, motion: Any = None) -> None:
+        """A floating robot's base wrench, contacts (and how the state moves them), total
+        mass and CoM into a result."""
         if not self.model.floating:
             return
         q = self.model.configuration(positions, None if base is None else base.pose)
         result.warnings += describe(self.model, result.info, q, base_wrench, balance,
-                                    friction_coefficient)
+                                    friction_coefficient, motion)
 
     def _result(self, command: str, columns: list, state: dict[str, np.ndarray],
                 applied: Wrench | None, friction: bool = True, base: BaseState | None = None,
@@ -479,7 +502,7 @@ class Robot:
                                      "twist": [float(v) for v in base.twist],
                                      "acceleration": [float(v) for v in base.acceleration]}
         if contacts:
-            result.inputs["contacts"] = [f"{c.frame}:{c.kind}" for c in contacts]
+            result.inputs["contacts"] = [c.text for c in contacts]
         if applied is not None:
             result.info["wrench"] = {"frame": applied.frame, "reference": applied.reference,
                                      "convention": WRENCH_CONVENTION}

@@ -198,6 +198,22 @@ def command_options(function: Callable) -> Callable:
     return wrapper
 
 
+CONTACT_NORMAL = click.option(
+    "--contact-normal", metavar="\"NX NY NZ\"|frame",
+    help="The ground's normal the friction cones are about, world axes (default 0 0 1), "
+         "or 'frame' for each contact frame's z axis; FRAME@NX,NY,NZ sets one contact's.")
+
+
+def contact_texts(options: dict[str, Any]) -> list[str]:
+    """The --contact values, each given --contact-normal unless it names its own (@…)."""
+    normal = options.get("contact_normal")
+    contacts = list(options.get("contacts") or ())
+    if not normal:
+        return contacts
+    suffix = "@" + ",".join(normal.replace(",", " ").split())
+    return [text if "@" in text else text + suffix for text in contacts]
+
+
 def body_options(twist: bool = False, acceleration: bool = False,
                  contacts: bool = True, stance: bool = True, q: str = "--q") -> Callable:
     """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance (over
@@ -222,12 +238,14 @@ def body_options(twist: bool = False, acceleration: bool = False,
         if contacts:
             options += [
                 click.option("--contact", "contacts", multiple=True,
-                             metavar="FRAME[:point|:6d]", shell_complete=complete_contact,
+                             metavar="FRAME[:point|:6d][@N]", shell_complete=complete_contact,
                              help="A frame the environment holds (repeatable): a foot, a "
-                                  "wheel, a sole (6d), a hand on a wall."),
+                                  "wheel, a sole (6d), a hand on a wall; @NX,NY,NZ or @frame: "
+                                  "its ground normal (default: --contact-normal)."),
                 click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                              default=0.5, show_default=True,
                              help="μ the contacts' friction ratios are judged against."),
+                CONTACT_NORMAL,
             ]
         options += [] if not stance else [
             click.option("--srdf", type=FILE, metavar="FILE",

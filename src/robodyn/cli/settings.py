@@ -15,7 +15,7 @@ from typing import Any
 
 import click
 
-from robodyn.cli.options import FILE, lock_option
+from robodyn.cli.options import CONTACT_NORMAL, FILE, contact_texts, lock_option
 
 FAIL_ON = ("error", "warning", "never")
 
@@ -29,12 +29,13 @@ def stance_options(function: Callable) -> Callable:
         click.option("--base", type=click.Choice(["fixed", "floating"]),
                      help="floating: judge the whole body, base included (nothing is "
                           "welded)."),
-        click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d]",
+        click.option("--contact", "contacts", multiple=True, metavar="FRAME[:point|:6d][@N]",
                      shell_complete=complete_contact,
                      help="With --base floating: a frame the robot stands on; the stance's "
                           "balance is judged (repeatable)."),
         click.option("--friction-coefficient", type=click.FloatRange(min=0.0),
                      help="μ the stance's contacts are judged against (0.5)."),
+        CONTACT_NORMAL,
         click.option("--srdf", type=FILE, metavar="FILE",
                      help="An SRDF whose --stance is the stance judged (default: joints "
                           "at 0)."),
@@ -114,7 +115,7 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
         if options.get(name) is not None:
             settings[name] = options[name]
     if options.get("contacts"):
-        settings["contacts"] = list(options["contacts"])
+        settings["contacts"] = contact_texts(options)
     settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
     if options["select"]:
         settings["select"] = _codes(options["select"], "--select")
