@@ -86,12 +86,15 @@ class FileResult:
         evidence: the measured numbers, pass or fail, by name (see
             `checks.context.Target.evidence`); empty when the file did not load.
         description: what the file says, or None when it could not be read.
+        read: the files a worker process had read when it checked this one (its xacro
+            includes, meshes…), which no output may replace; empty when checked here.
     """
 
     path: str
     findings: list[Finding]
     evidence: dict[str, Any] = field(default_factory=dict)
     description: Any = None
+    read: tuple[str, ...] = ()
 
     @property
     def verdict(self) -> str:

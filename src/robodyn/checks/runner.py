@@ -66,8 +66,12 @@ def check_paths(paths: list[str], options: CheckOptions,
 
     The report keeps each file's `FileResult` (findings and evidence) in `results`.
     """
+    from robodyn.io.files import note_read
+
     report = CheckReport()
     for path, result in zip(paths, _results(paths, options, progress or _quiet), strict=True):
+        for read in result.read:  # what a worker read is an input of this run too
+            note_read(read)
         report.files.append(path)
         report.findings += result.findings
         report.results.append(result)
@@ -154,8 +158,12 @@ def _check_in_worker(group: list[int]) -> list[tuple[int, bytes | None]]:
 def _packed(path: str, options: CheckOptions) -> bytes | None:
     import pickle
 
+    from robodyn.io.files import files_read
+
     try:
-        return pickle.dumps(check_file_result(path, options))
+        result = check_file_result(path, options)
+        result.read = tuple(files_read())
+        return pickle.dumps(result)
     except Exception:  # the parent repeats it, and reports it as serial would
         return None
 

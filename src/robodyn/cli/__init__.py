@@ -53,6 +53,9 @@ class RobodynGroup(click.Group):
         return super().main(*args, **kwargs)
 
     def invoke(self, ctx: click.Context) -> Any:
+        files = sys.modules.get("robodyn.io.files")
+        if files is not None:  # a command run before in this process (tests, the API)
+            files.forget_reads()
         try:
             return super().invoke(ctx)
         except OptionError as exc:  # a missing or clashing option: a usage error

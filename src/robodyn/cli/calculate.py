@@ -107,6 +107,10 @@ def render(result: Any, options: dict[str, Any]) -> None:
     """Warnings to stderr, the result to stdout or --output in the format asked."""
     from robodyn.render import calculation_renderer
 
+    from robodyn.io.files import check_output
+
+    if options["output"] not in (None, "-"):
+        check_output(options["output"], inputs_of(options))  # an input: the first to say
     fmt = resolve_format(options["fmt"], options["output"], CALCULATION_FORMATS, "table")
     for message in result.warnings:
         warn(message)

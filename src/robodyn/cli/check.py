@@ -66,7 +66,11 @@ def check(options: dict[str, Any]) -> None:
     from robodyn.checks.runner import check_paths, find_urdfs
     from robodyn.render import check_renderer
 
+    from robodyn.io.files import check_output
+
     settings, fail_on, config = check_settings(options)
+    if options["output"] not in (None, "-"):  # naming an input: the first thing to say
+        check_output(options["output"], [*options["robots"], *([str(config)] if config else [])])
     fmt = resolve_format(options["fmt"], options["output"], CHECK_FORMATS, "text")
     if fmt in REPORT_FORMATS:
         settings = replace(settings, collect=True)

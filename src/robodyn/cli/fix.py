@@ -103,4 +103,4 @@ def _write_in_place(plan: Any, robot: str) -> None:
     if read_bytes(path) != plan.original:
         raise InputError(f"{plan.path}: the file changed while robodyn was fixing it; "
                          "nothing was written", "run robodyn fix again")
-    write_bytes(path, plan.fixed)
+    write_bytes(path, plan.fixed, replacing=path)  # the URDF itself, never its other inputs

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import sys
 from collections.abc import Callable, Iterable, Iterator
+from typing import Any
 from pathlib import Path
 
 import click
@@ -26,26 +27,58 @@ def warn(message: str) -> None:
 
 
 def resolve_format(fmt: str | None, output: str | None, allowed: Iterable[str],
-                   default: str) -> str:
-    """The format to write: --format, else the one --output's suffix names, else default.
+                   default: str, option: str = "--output") -> str:
+    """The format to write: --format, else the one --output's suffix names, else default
+    (a name without a suffix).
 
     Raises:
-        click.UsageError: --format contradicts the suffix, or the suffix names a format
-            the command cannot write.
+        click.UsageError: --format contradicts the suffix, the suffix names a format the
+            command cannot write, or (without --format) a suffix robodyn writes no
+            format for (`-o x.xlsx` must not get a box-drawing table).
     """
     allowed = tuple(allowed)
     implied = None
-    if output and output != "-":
-        implied = SUFFIXES.get(Path(output).suffix.lower())
+    suffix = Path(output).suffix.lower() if output and output != "-" else ""
+    if suffix:
+        implied = SUFFIXES.get(suffix)
+        if implied == "table" and "table" not in allowed and "text" in allowed:
+            implied = "text"  # .txt: check's text
     if fmt is None:
+        if implied is None and suffix:
+            raise click.UsageError(f"{option} {output}: robodyn writes no '{suffix}' files; "
+                                   f"this command writes {suffixes_of(allowed)}")
         if implied is not None and implied not in allowed:
-            raise click.UsageError(f"--output {output}: this command writes "
+            raise click.UsageError(f"{option} {output}: this command writes "
                                    f"{', '.join(allowed)}, not {implied}")
         return implied or default
-    if implied is not None and implied != fmt and not (fmt == "table" and implied == "text"):
-        raise click.UsageError(f"--format {fmt} does not match --output {output} (a "
+    if implied is not None and implied != fmt:
+        raise click.UsageError(f"--format {fmt} does not match {option} {output} (a "
                                f"{implied} suffix)")
     return fmt
+
+
+def suffixes_of(formats: Iterable[str]) -> str:
+    """'table (.txt), json (.json)…': each format with the suffixes that name it."""
+    parts = []
+    for fmt in formats:
+        found = [s for s, f in SUFFIXES.items() if f == ("table" if fmt == "text" else fmt)]
+        parts.append(f"{fmt} ({', '.join(found)})" if found else fmt)
+    return ", ".join(parts)
+
+
+def check_run_output(output: str | None, summary: str = "--summary") -> None:
+    """Refuse `-o` of a run (τ(t), a simulated run) named like a summary: it is .csv or
+    .parquet, and the summary has its own option.
+
+    Raises:
+        click.UsageError: -o names a .json, .md, .txt… file.
+    """
+    if not output or output == "-":
+        return
+    suffix = Path(output).suffix.lower()
+    if suffix in SUFFIXES and suffix != ".csv":
+        raise click.UsageError(f"--output {output}: --output is the run (.csv or .parquet); "
+                               f"write the summary with {summary} {output}")
 
 
 def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
@@ -56,6 +89,26 @@ def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
         write_text(output, text, inputs)
     else:
         click.echo(text, nl=False)
+
+
+def check_summary(options: dict[str, Any], files: list[str], formats: Iterable[str]) -> None:
+    """Refuse --summary (its format, its path) before the run is computed and written."""
+    from robodyn.io.files import check_output
+
+    if options["summary"] not in (None, "-"):
+        check_output(options["summary"], files)  # an input: the first thing to say
+    resolve_format(options["fmt"], options["summary"], formats, "table", "--summary")
+    check_run_output(options["output"])
+    if options["summary"] not in (None, "-"):
+        if options["output"] not in (None, "-") and _same_path(options["summary"],
+                                                               options["output"]):
+            raise click.UsageError("--summary and --output name the same file")
+
+
+def _same_path(a: str, b: str) -> bool:
+    import os
+
+    return os.path.realpath(a) == os.path.realpath(b)
 
 
 def tell(notes: Iterable[str]) -> None:

@@ -64,7 +64,12 @@ def report(options: dict[str, Any]) -> None:
     from robodyn.cli.calculate import inputs_of
     from robodyn.reporting import report as make_report
 
-    resolve_format(None, options["output"], ("html", "md"), "html")
+    from pathlib import Path
+
+    from robodyn.cli.output import SUFFIXES
+
+    if Path(options["output"]).suffix.lower() in SUFFIXES:  # names another format
+        resolve_format(None, options["output"], ("html", "md"), "html")
     if not options["output"].lower().endswith((".html", ".htm", ".md", ".markdown")):
         raise click.UsageError(f"--output {options['output']}: a report is FILE.html or "
                                "FILE.md")

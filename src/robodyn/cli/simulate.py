@@ -20,7 +20,7 @@ from robodyn.cli.options import (
     robot_argument,
     wrench_options,
 )
-from robodyn.cli.output import emit, progress_bar, resolve_format, warn
+from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
 
 # The library's choices (dynamics.controllers.CONTROLLERS, dynamics.integrators.INTEGRATORS),
 # spelled out so that `robodyn --help` imports no numpy; a test keeps them equal.
@@ -99,6 +99,7 @@ def simulate(options: dict[str, Any]) -> None:
     """
     robot = load_robot(options)
     files = inputs_of(options) + ([options["reference"]] if options["reference"] else [])
+    check_summary(options, files, CALCULATION_FORMATS)
     wrench = {"frame": options["frame"], "force": options["force"],
               "moment": options["moment"], "wrench_reference": options["wrench_reference"]}
     with progress_bar("simulate") as bar:
@@ -118,7 +119,7 @@ def _report(summary: Any, options: dict[str, Any], files: list[str]) -> None:
     from robodyn.render import calculation_renderer
 
     target = options["summary"]
-    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
+    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table", "--summary")
     for message in summary.warnings:
         warn(message)
     text = calculation_renderer(fmt)(summary)

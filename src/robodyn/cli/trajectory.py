@@ -8,7 +8,7 @@ from typing import Any
 import click
 
 from robodyn.cli.options import CALCULATION_FORMATS
-from robodyn.cli.output import emit, progress_bar, resolve_format, warn
+from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
 
 READING_OPTIONS = ("topic", "time_source", "trajectory_units", "smooth")
 
@@ -37,6 +37,7 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
     if options["trajectory"] == "-":
         refuse_a_terminal("--trajectory -")
     robot = load_robot(options)
+    check_summary(options, inputs_of(options), CALCULATION_FORMATS)
     with progress_bar("inverse dynamics") as bar:
         summary = robot.inverse_trajectory(
             options["trajectory"], output=output, inputs=inputs_of(options),
@@ -46,7 +47,7 @@ def inverse_trajectory(options: dict[str, Any]) -> None:
             contacts=list(options.get("contacts") or ()),
             friction_coefficient=options.get("friction_coefficient") or FRICTION_COEFFICIENT)
     target = options["summary"]
-    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table")
+    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table", "--summary")
     for message in summary.warnings:
         warn(message)
     text = calculation_renderer(fmt)(summary)

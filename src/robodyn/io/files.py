@@ -4,7 +4,10 @@ Inputs must be regular files of bounded size (a FIFO, /dev/zero or a folder is r
 before anything is read). Outputs are written to a temporary file beside the target and
 renamed onto it, so a reader never sees a partial file and a failed command leaves none.
 An output is refused when it is one of the command's inputs, a hard link, or a symlink
-owned by someone else; a symlink of the user's own is written through (its target is
+owned by someone else; the inputs are those a command names and every file read in this
+run (`note_read`: the URDF, its xacro includes and YAML files, meshes, trajectories, rotor
+and SRDF files, configuration), compared by device and inode (so also through a symlink
+or a hard link) and by resolved path; a symlink of the user's own is written through (its target is
 replaced); a device or FIFO (/dev/stdout, /dev/null) is written directly. A new file gets
 the permissions the umask gives; an existing file keeps its own.
 """
@@ -18,6 +21,51 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 from robodyn.errors import InputError
+
+
+_READ: dict[tuple[int, int], str] = {}  # (st_dev, st_ino) of each file read → its path
+_READ_PATHS: set[str] = set()  # their resolved paths
+
+
+def note_read(path: str | Path, info: os.stat_result | None = None) -> None:
+    """Remember that this run read `path` (status `info`, else looked up): no output of
+    the run may replace it. A file that cannot be looked up is not remembered."""
+    try:
+        info = info or os.stat(path)
+        _READ_PATHS.add(os.path.realpath(path))
+    except (OSError, ValueError):
+        return
+    _READ.setdefault((info.st_dev, info.st_ino), str(path))
+
+
+def files_read() -> list[str]:
+    """Every file this run read (see `note_read`), as first named."""
+    return list(_READ.values())
+
+
+def forget_reads() -> None:
+    """Start a new run: no file counts as read (each command of the CLI; tests)."""
+    _READ.clear()
+    _READ_PATHS.clear()
+
+
+def is_input(path: str | Path, inputs: Iterable[str | Path] = ()) -> str | None:
+    """The input `path` is (one of `inputs` or a file read in this run), or None; by
+    device and inode, else by resolved path."""
+    try:
+        info = os.stat(path)
+    except (OSError, ValueError):
+        return None
+    for source in inputs:
+        with contextlib.suppress(OSError, ValueError):
+            if _same_file(info, os.stat(source)):
+                return str(source)
+    if (info.st_dev, info.st_ino) in _READ:
+        return _READ[info.st_dev, info.st_ino]
+    with contextlib.suppress(OSError, ValueError):
+        if os.path.realpath(path) in _READ_PATHS:
+            return str(path)
+    return None
 
 
 def read_input(path: str | Path, what: str, limit: int) -> bytes:
@@ -60,6 +108,7 @@ def input_status(path: str | Path, what: str) -> os.stat_result:
     if not stat.S_ISREG(info.st_mode):
         kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
         raise InputError(f"{path}: the {what} is {kind}", f"give the path of a {what} file")
+    note_read(path, info)
     return info
 
 
@@ -67,8 +116,17 @@ def _same_file(a: os.stat_result, b: os.stat_result) -> bool:
     return (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino)
 
 
-def _target(path: Path, inputs: Iterable[str | Path]) -> tuple[Path, os.stat_result | None]:
+def _is(path: str | Path, other: str | Path) -> bool:
+    try:
+        return os.path.samefile(path, other)
+    except (OSError, ValueError):
+        return False
+
+
+def _target(path: Path, inputs: Iterable[str | Path], replacing: str | Path | None = None
+            ) -> tuple[Path, os.stat_result | None]:
     """Where to write `path`, and the status of what is there now (None: nothing).
+    `replacing`: the one input this write may replace (`fix --in-place`).
 
     Raises:
         InputError: the output is an input, a hard link, or someone else's symlink.
@@ -86,16 +144,15 @@ def _target(path: Path, inputs: Iterable[str | Path]) -> tuple[Path, os.stat_res
         info = os.stat(path)
     except OSError as exc:
         raise InputError(f"{path}: cannot write the output here: {exc.strerror}") from exc
-    for source in inputs:
-        with contextlib.suppress(OSError):
-            if _same_file(info, os.stat(source)):
-                raise InputError(f"{path}: the output is the input {source}; robodyn never "
-                                 "writes over its inputs", "give another --output path")
+    source = None if replacing is not None and _is(path, replacing) else is_input(path, inputs)
+    if source is not None:
+        raise InputError(f"{path}: the output is the input {source}; robodyn never "
+                         "writes over its inputs", "give another output path")
     if stat.S_ISDIR(info.st_mode):
         raise InputError(f"{path}: the output is a folder", "give a file name")
     if stat.S_ISREG(info.st_mode) and info.st_nlink > 1:
         raise InputError(f"{path}: the output has {info.st_nlink} hard links; replacing it "
-                         "would break them", "give another --output path")
+                         "would break them", "give another output path")
     resolved = Path(os.path.realpath(path)) if stat.S_ISLNK(link.st_mode) else path
     return resolved, info
 
@@ -113,7 +170,8 @@ def check_output(path: str | Path, inputs: Iterable[str | Path] = ()) -> None:
 
 
 @contextlib.contextmanager
-def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator[str]:
+def atomic_path(path: str | Path, inputs: Iterable[str | Path] = (),
+                replacing: str | Path | None = None) -> Iterator[str]:
     """Yield a path to write the output to; on success it becomes `path`, else vanishes.
 
     Devices and FIFOs are written directly (there is nothing to replace).
@@ -122,7 +180,7 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = ()) -> Iterator
         InputError: the folder does not exist or cannot be written, or the target is
             refused (see the module's docstring).
     """
-    target, existing = _target(Path(path), inputs)
+    target, existing = _target(Path(path), inputs, replacing)
     if existing is not None and not stat.S_ISREG(existing.st_mode):
         yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
         return
@@ -152,18 +210,20 @@ def write_text(path: str | Path, text: str, inputs: Iterable[str | Path] = ()) -
     write_bytes(path, text.encode("utf-8"), inputs)
 
 
-def write_bytes(path: str | Path, data: bytes, inputs: Iterable[str | Path] = ()) -> None:
-    """Write bytes to `path` atomically, never over one of `inputs`."""
+def write_bytes(path: str | Path, data: bytes, inputs: Iterable[str | Path] = (),
+                replacing: str | Path | None = None) -> None:
+    """Write bytes to `path` atomically, never over one of `inputs` or a file read in
+    this run (but `replacing`, the one input it may replace)."""
     def write(temporary: str) -> None:
         with open(temporary, "wb") as handle:
             handle.write(data)
-    write_with(path, write, inputs)
+    write_with(path, write, inputs, replacing)
 
 
 def write_with(path: str | Path, writer: Callable[[str], object],
-               inputs: Iterable[str | Path] = ()) -> None:
+               inputs: Iterable[str | Path] = (), replacing: str | Path | None = None) -> None:
     """Let `writer` fill a temporary path, then move it onto `path` atomically."""
-    with atomic_path(path, inputs) as temporary:
+    with atomic_path(path, inputs, replacing) as temporary:
         try:
             writer(temporary)
         except OSError as exc:

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from robodyn.io.files import note_read
 from robodyn.io.mesh_readers import as_utf8, read_triangles
 from robodyn.io.packages import PackageResolver, ResolveError
 
@@ -85,6 +86,7 @@ def mesh_file(filename: str, packages: PackageResolver) -> Path:
                           "fix the filename, or add the mesh file")
     if not path.is_file():
         raise MeshProblem("S012", f"mesh '{filename}': {path} is not a regular file; not read")
+    note_read(path)  # an input: no output of this run may replace it
     if path.stat().st_size > MAX_MESH_BYTES:
         raise MeshProblem("S012", f"mesh '{filename}': {path} is larger than "
                           f"{MAX_MESH_BYTES // 2**20} MiB; not read", "simplify the mesh")

@@ -112,6 +112,10 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
                         _hint(answer["error"]), rule="S010",
                         file=None if file == shown else file, line_kind="xacro-source",
                         calls=calls)
+    from robodyn.io.files import note_read
+
+    for read in (*answer["files"], *answer["read"]):  # absolute: no output may replace them
+        note_read(read)
     files = [show(f) for f in answer["files"]]
     located = tuple(None if s is None else Location(
         files[s[0]], s[1], "xacro-source", tuple((files[f], n, m) for f, n, m in s[2]))

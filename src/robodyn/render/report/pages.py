@@ -58,9 +58,12 @@ def write_report(report: Any, output: str, inputs: Iterable[str] = ()) -> None:
 def write_files(folder: Path, files: dict[str, str], inputs: Iterable[str] = ()) -> None:
     """Write `files` (relative path → text) into `folder`, atomically, in order; remove
     the SVGs of their plot folders that are no longer part of a page."""
-    from robodyn.io.files import write_text
+    from robodyn.io.files import check_output, is_input, write_text
 
     inputs = list(inputs)
+    for relative in files:  # every target refused or not before anything is written
+        if (folder / relative).parent.is_dir():
+            check_output(folder / relative, inputs)
     plot_folders: dict[Path, set[str]] = {}
     for relative in files:
         if "/" in relative:
@@ -76,7 +79,7 @@ def write_files(folder: Path, files: dict[str, str], inputs: Iterable[str] = ())
         write_text(folder / relative, content, inputs)
     for path, names in plot_folders.items():
         for stale in sorted(path.glob("*.svg")):
-            if stale.name not in names:
+            if stale.name not in names and is_input(stale, inputs) is None:
                 stale.unlink()
 
 
