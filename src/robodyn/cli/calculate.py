@@ -105,9 +105,8 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
 
 def render(result: Any, options: dict[str, Any]) -> None:
     """Warnings to stderr, the result to stdout or --output in the format asked."""
-    from robodyn.render import calculation_renderer
-
     from robodyn.io.files import check_output
+    from robodyn.render import calculation_renderer
 
     if options["output"] not in (None, "-"):
         check_output(options["output"], inputs_of(options))  # an input: the first to say

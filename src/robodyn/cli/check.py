@@ -64,9 +64,8 @@ def check(options: dict[str, Any]) -> None:
       robodyn check ir6 scara -o check.html
     """
     from robodyn.checks.runner import check_paths, find_urdfs
-    from robodyn.render import check_renderer
-
     from robodyn.io.files import check_output
+    from robodyn.render import check_renderer
 
     settings, fail_on, config = check_settings(options)
     if options["output"] not in (None, "-"):  # naming an input: the first thing to say

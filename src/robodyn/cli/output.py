@@ -10,8 +10,8 @@ from __future__ import annotations
 import contextlib
 import sys
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -99,10 +99,9 @@ def check_summary(options: dict[str, Any], files: list[str], formats: Iterable[s
         check_output(options["summary"], files)  # an input: the first thing to say
     resolve_format(options["fmt"], options["summary"], formats, "table", "--summary")
     check_run_output(options["output"])
-    if options["summary"] not in (None, "-"):
-        if options["output"] not in (None, "-") and _same_path(options["summary"],
-                                                               options["output"]):
-            raise click.UsageError("--summary and --output name the same file")
+    named = [options[name] for name in ("summary", "output") if options[name] not in (None, "-")]
+    if len(named) == 2 and _same_path(*named):
+        raise click.UsageError("--summary and --output name the same file")
 
 
 def _same_path(a: str, b: str) -> bool:

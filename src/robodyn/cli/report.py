@@ -61,12 +61,11 @@ def report(options: dict[str, Any]) -> None:
       robodyn report quadruped --base floating --contact FL_foot --contact FR_foot \
           --contact HL_foot --contact HR_foot -o quadruped.html
     """
-    from robodyn.cli.calculate import inputs_of
-    from robodyn.reporting import report as make_report
-
     from pathlib import Path
 
+    from robodyn.cli.calculate import inputs_of
     from robodyn.cli.output import SUFFIXES
+    from robodyn.reporting import report as make_report
 
     if Path(options["output"]).suffix.lower() in SUFFIXES:  # names another format
         resolve_format(None, options["output"], ("html", "md"), "html")

@@ -22,7 +22,6 @@ from pathlib import Path
 
 from robodyn.errors import InputError
 
-
 _READ: dict[tuple[int, int], str] = {}  # (st_dev, st_ino) of each file read → its path
 _READ_PATHS: set[str] = set()  # their resolved paths
 
