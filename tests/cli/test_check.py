@@ -213,3 +213,32 @@ def test_check_payload_options(tmp_path):
                             "--format", "json").stdout)
     capacity = next(f for f in data["findings"] if f["rule"] == "P003")
     assert f"{200 / 9.81 - 0.8:.4g} kg" in capacity["message"]
+
+
+@pytest.mark.parametrize("fail_on", ["error", "warning", "never"])
+@pytest.mark.parametrize("robots", [["/nonexistent"], ["pendulum", "missing/arm.urdf"],
+                                    ["pendulum", "no_such_robot"]])
+def test_a_path_that_does_not_exist_is_exit_3_whatever_fail_on(tmp_path, monkeypatch,
+                                                              robots, fail_on):
+    """A ROBOT that does not exist is an input error (one line, exit 3), never a finding
+    --fail-on never lets pass; nothing is written."""
+    monkeypatch.chdir(tmp_path)
+    result = check(*robots, "--fail-on", fail_on, "-o", "out.json")
+    assert result.exit_code == 3, result.output
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("Error: ") and robots[-1].split("/")[-1] \
+        in lines[0]
+    assert not (tmp_path / "out.json").exists()
+
+
+def test_an_existing_unreadable_file_is_a_finding_and_the_others_are_checked(tmp_path):
+    """A dangling link and a non-URDF among several: S001/S002 findings, pendulum still
+    checked, --fail-on never exits 0."""
+    (tmp_path / "dangling.urdf").symlink_to(tmp_path / "moved.urdf")
+    (tmp_path / "empty.urdf").write_text("")
+    result = check("pendulum", str(tmp_path / "dangling.urdf"), str(tmp_path / "empty.urdf"),
+                   "--fail-on", "never", "--format", "json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert sorted(f["rule"] for f in data["findings"]) == ["S001", "S002"]
+    assert data["summary"]["files"] == 3

@@ -38,8 +38,12 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     point at its lines), and so are `.urdf.xacro` macro libraries (files that only
     define macros for others to include).
 
+    A path that does not exist at all (and names no bundled robot) is an input error,
+    whatever --fail-on: a mistyped path must not pass CI. One that exists but cannot be
+    read is left to `check_paths`, which reports it as a finding (S001).
+
     Raises:
-        InputError: a folder with no URDF in it (a mistyped path must not pass CI).
+        InputError: a path that does not exist, or a folder with no URDF in it.
     """
     from robodyn.io.xacro import generated_from, is_macro_library
 
@@ -47,6 +51,7 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     for path in paths:
         folder = Path(path)
         if not os.path.isdir(folder):  # False for any name the system cannot look up
+            _require_existing(path)
             found.append(path)  # reading it says why it is not a URDF
             continue
         inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
@@ -58,6 +63,26 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
         found += [str(p) for p in inside if (p.name in xacros if p.suffix == ".xacro"
                                              else generated_from(p) not in xacros)]
     return found
+
+
+def _require_existing(path: str) -> None:
+    """Refuse a ROBOT that is no file, folder or link (dangling or not) and no bundled
+    robot.
+
+    Raises:
+        InputError: no such file or folder; NameNotFound for a bare unknown name.
+    """
+    from robodyn.io.samples import resolve_robot
+
+    resolved, _ = resolve_robot(path)
+    try:
+        os.lstat(resolved)
+    except (FileNotFoundError, NotADirectoryError):
+        raise InputError(f"{path}: no such file or folder",
+                         "check the path; a file that exists but cannot be read is "
+                         "reported as finding S001") from None
+    except (OSError, ValueError):
+        pass  # exists, perhaps, but cannot be looked up: reading it reports why
 
 
 def check_paths(paths: list[str], options: CheckOptions,

@@ -50,8 +50,9 @@ def check(options: dict[str, Any]) -> None:
 
     ROBOT is a .urdf or .urdf.xacro file, a folder (searched for both) or a bundled
     robot. A file
-    that cannot be read is an error finding and the others are still checked; a folder
-    with no URDF is an input error. Exit 0: nothing at or above --fail-on; 1: something
+    that exists but cannot be read is an error finding and the others are still
+    checked; a path that does not exist, or a folder with no URDF, is an input error
+    (exit 3, whatever --fail-on). Exit 0: nothing at or above --fail-on; 1: something
     is; 2: usage error; 3: bad input.
 
     --format html or md (or -o FILE.html / FILE.md) writes the full report of each
