@@ -6,6 +6,7 @@ import json
 import os
 import shutil
 import subprocess
+from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import pytest
@@ -242,3 +243,27 @@ def test_an_existing_unreadable_file_is_a_finding_and_the_others_are_checked(tmp
     data = json.loads(result.stdout)
     assert sorted(f["rule"] for f in data["findings"]) == ["S001", "S002"]
     assert data["summary"]["files"] == 3
+
+
+@pytest.mark.parametrize("fmt", ["text", "json", "github", "sarif", "junit", "md", "html"])
+def test_a_robot_that_is_a_symlink_loop_is_an_s001_finding(tmp_path, monkeypatch, fmt):
+    """ROBOT a symlink loop, among others: an S001 finding in every format (SARIF's URI
+    too), exit 1, never the RuntimeError of Path.resolve (exit 4)."""
+    monkeypatch.chdir(tmp_path)
+    Path("loop.urdf").symlink_to("loop.urdf")
+    result = check("pendulum", "loop.urdf", "--format", fmt)
+    assert result.exit_code == 1, result.output
+    assert "loop.urdf" in result.stdout and "Internal error" not in result.stderr
+
+
+def test_a_mesh_that_is_a_symlink_loop_is_s011(tmp_path, monkeypatch):
+    """The mesh arm with its forearm mesh a symlink loop: S011 naming the loop, exit 0."""
+    monkeypatch.chdir(tmp_path)
+    shutil.copytree(Path(__file__).parents[1] / "data/mesharm_description", "m")
+    Path("m/meshes/forearm.obj").unlink()
+    Path("m/meshes/forearm.obj").symlink_to("forearm.obj")
+    result = check("m/urdf/mesharm.urdf.xacro", "--format", "json")
+    assert result.exit_code == 0, result.output
+    found = json.loads(result.stdout)["findings"]
+    assert {f["rule"] for f in found} == {"S011"}
+    assert all("symlink loop" in f["message"] for f in found)

@@ -72,6 +72,38 @@ def test_unusable_mesh_files_are_problems(package, filename, rule, message):
     assert info.value.rule == rule and message in info.value.message
 
 
+@pytest.mark.parametrize("filename", [
+    "package://pkg/meshes/loop.stl", "../meshes/loop.stl", "package://pkg/loops/a.stl",
+    "package://pkg/meshes/twin_a.stl"])
+def test_a_symlink_loop_is_a_mesh_finding(package, filename):
+    """A mesh that is a symlink loop (itself, a pair, a looping folder): S011 naming the
+    loop, not a RuntimeError of Path.resolve (exit 4)."""
+    root, resolver = package
+    (root / "meshes/loop.stl").symlink_to("loop.stl")
+    (root / "meshes/twin_a.stl").symlink_to("twin_b.stl")
+    (root / "meshes/twin_b.stl").symlink_to("twin_a.stl")
+    (root / "loops").symlink_to("loops")
+    with pytest.raises(MeshProblem) as info:
+        mesh_file(filename, resolver)
+    assert info.value.rule == "S011" and "symlink loop" in info.value.message
+
+
+def test_package_and_robot_folders_that_loop_are_no_crash(tmp_path):
+    """A package folder, a ROS_PACKAGE_PATH entry and the robot's own path that loop:
+    package lookups answer (not found), never raise RuntimeError."""
+    from robodyn.io.packages import ResolveError
+
+    (tmp_path / "p").symlink_to("p")
+    (tmp_path / "r.urdf").symlink_to("r.urdf")
+    resolver = PackageResolver(tmp_path / "r.urdf", Sources(
+        package_paths={"pkg": str(tmp_path / "p")}, ros_package_path=(str(tmp_path / "p"),)))
+    with pytest.raises(ResolveError):
+        resolver.find("other")
+    with pytest.raises(MeshProblem) as info:
+        mesh_file("package://pkg/m.stl", resolver)
+    assert info.value.rule in ("S011", "S012")
+
+
 @pytest.mark.parametrize("name, content, message", [
     ("robot.mesh", b"ogre", "cannot read .mesh files"),
     ("empty.obj", b"# nothing here\n", "holds no triangles"),

@@ -12,6 +12,8 @@ robot variants shares its mesh files.
 
 from __future__ import annotations
 
+import errno
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -82,6 +84,9 @@ def mesh_file(filename: str, packages: PackageResolver) -> Path:
                           "give --package-path NAME=DIR or set ROS_PACKAGE_PATH" if
                           "package '" in str(exc) else "fix the filename") from None
     if not path.exists():
+        if _loops(path):  # `packages.real` keeps the link of a loop
+            raise MeshProblem("S011", f"mesh '{filename}': {path} is a symlink loop",
+                              "point the link at the mesh file")
         raise MeshProblem("S011", f"mesh '{filename}': {path} does not exist",
                           "fix the filename, or add the mesh file")
     if not path.is_file():
@@ -91,6 +96,15 @@ def mesh_file(filename: str, packages: PackageResolver) -> Path:
         raise MeshProblem("S012", f"mesh '{filename}': {path} is larger than "
                           f"{MAX_MESH_BYTES // 2**20} MiB; not read", "simplify the mesh")
     return path
+
+
+def _loops(path: Path) -> bool:
+    """Whether looking `path` up goes round a symlink loop (ELOOP)."""
+    try:
+        os.stat(path)
+    except OSError as exc:
+        return exc.errno == errno.ELOOP
+    return False
 
 
 def file_key(path: Path) -> tuple[str, int, int]:

@@ -77,7 +77,7 @@ class Sources(NamedTuple):
                                  "name", "write NAME=DIR, e.g. my_robot_description=src/my_robot")
             if not os.path.isdir(Path(folder).expanduser()):  # False for a name too long
                 raise InputError(f"--package-path {name}={folder}: {folder} is not a folder")
-            folders[name] = str(Path(folder).expanduser().resolve())
+            folders[name] = str(real(Path(folder).expanduser()))
         arguments = {}
         for name, value in (xacro_args or {}).items():
             if not name or not isinstance(value, str | int | float):
@@ -87,6 +87,13 @@ class Sources(NamedTuple):
         ros = (os.environ if environ is None else environ).get("ROS_PACKAGE_PATH", "")
         return cls(arguments, folders,
                    tuple(d for d in ros.split(os.pathsep) if d))
+
+
+def real(path: str | os.PathLike) -> Path:
+    """The absolute path with every symlink resolved that can be: `Path.resolve()`, which
+    raises RuntimeError on a symlink loop (Python < 3.13); here the loop's link is kept,
+    and reading it then fails as a missing file does (ELOOP)."""
+    return Path(os.path.realpath(os.path.abspath(path)))
 
 
 def package_xml_name(folder: Path) -> str | None:
@@ -102,7 +109,7 @@ def package_xml_name(folder: Path) -> str | None:
 
 def enclosing_package(path: Path, levels: int = 5) -> tuple[str, Path] | None:
     """(name, folder) of the nearest folder above `path` that holds a package.xml."""
-    folder = Path(path).resolve().parent
+    folder = real(path).parent
     for _ in range(levels):
         name = package_xml_name(folder)
         if name is not None:
@@ -116,8 +123,8 @@ def enclosing_package(path: Path, levels: int = 5) -> tuple[str, Path] | None:
 def is_within(path: Path, roots: Iterable[Path], resolved_roots: bool = False) -> bool:
     """Whether `path` (symlinks resolved) lies inside one of the roots (resolved, unless
     the caller says they are already)."""
-    resolved = Path(path).resolve()
-    folders = roots if resolved_roots else (Path(r).resolve() for r in roots)
+    resolved = real(path)
+    folders = roots if resolved_roots else (real(r) for r in roots)
     return any(resolved == root or root in resolved.parents for root in folders)
 
 
@@ -138,7 +145,7 @@ class PackageResolver:
     # The folders are looked up when first needed (a run that reads no mesh never does).
     @cached_property
     def top(self) -> Path:
-        return self._given.resolve()
+        return real(self._given)
 
     @cached_property
     def base_dir(self) -> Path:
@@ -146,7 +153,7 @@ class PackageResolver:
 
     @cached_property
     def explicit(self) -> dict[str, Path]:
-        return {n: Path(d).resolve() for n, d in self._sources.package_paths.items()}
+        return {n: real(d) for n, d in self._sources.package_paths.items()}
 
     @cached_property
     def own(self) -> dict[str, Path]:
@@ -158,7 +165,7 @@ class PackageResolver:
 
     @cached_property
     def search_dirs(self) -> list[Path]:
-        return [Path(d).resolve() for d in self._sources.ros_package_path
+        return [real(d) for d in self._sources.ros_package_path
                 if Path(d).is_dir()]
 
     def roots(self) -> list[Path]:
@@ -180,10 +187,10 @@ class PackageResolver:
             if package_xml_name(folder) == name:
                 return folder
             if (folder / name).is_dir():
-                return (folder / name).resolve()
+                return real(folder / name)
             hit = self._crawl(folder).get(name)
             if hit is not None:
-                return hit.resolve()
+                return real(hit)
         for folder in self.top.parents:
             if folder.name == name and is_within(folder, self.roots()):
                 return folder
@@ -245,7 +252,7 @@ class PackageResolver:
             if not relative:
                 raise ResolveError(f"'{uri}' names no file inside the package")
             root = self.find(name)
-            path = (root / relative).resolve()
+            path = real(root / relative)
             if not is_within(path, [root], resolved_roots=True):
                 raise ResolveError(f"'{uri}' points outside package '{name}' ({path})",
                                    refused=True)
@@ -256,7 +263,7 @@ class PackageResolver:
             raise ResolveError(f"'{uri}': unsupported URI scheme")
         else:
             path = self.base_dir / uri
-        path = path.resolve()
+        path = real(path)
         if not is_within(path, self.roots(), resolved_roots=True):
             raise ResolveError(f"{path} is outside the allowed folders "
                                f"({', '.join(str(r) for r in dict.fromkeys(self.roots()))})",

@@ -18,7 +18,7 @@ from typing import Any, NamedTuple
 
 from robodyn.description import Location
 from robodyn.errors import URDFError
-from robodyn.io.packages import Sources
+from robodyn.io.packages import Sources, real
 
 TIMEOUT = 10.0  # [s] of one expansion
 MEMORY_BYTES = 1024**3
@@ -99,7 +99,7 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
         URDFError: rule S010, one line, at the xacro file and line where known.
     """
     code = str(Path(__file__).resolve().parents[2])  # the folder holding robodyn/
-    request = {"path": str(path.resolve()), "args": dict(sources.xacro_args),
+    request = {"path": str(real(path)), "args": dict(sources.xacro_args),
                "package_paths": dict(sources.package_paths),
                "ros_package_path": list(sources.ros_package_path), "timeout": timeout,
                "memory": MEMORY_BYTES, "code": code}
@@ -166,7 +166,7 @@ class _Display:
     files inside the working folder relative to it, others absolute."""
 
     def __init__(self, top: Path, shown: str) -> None:
-        self.top, self.shown, self.cwd = str(top.resolve()), shown, Path.cwd().resolve()
+        self.top, self.shown, self.cwd = str(real(top)), shown, real(Path.cwd())
 
     def __call__(self, file: str) -> str:
         if file == self.top:
