@@ -475,15 +475,10 @@ LONG = "a" * 300  # longer than a file name may be (255 bytes): the system refus
     ["check", "ir6", "--base", "floating", "--srdf", f"{LONG}.srdf"],
 ], ids=lambda args: " ".join(a[:12] for a in args))
 def test_a_name_too_long_for_a_file_is_a_one_line_input_error(args, tmp_path, monkeypatch):
-    """ENAMETOOLONG is the user's path, not robodyn's bug: exit 3 (check: an S001 finding,
-    exit 1), one line, never 'Internal error'."""
+    """ENAMETOOLONG is the user's path, not robodyn's bug: exit 3, one line, never
+    'Internal error' (check too: such a path cannot exist, so it is no S001 finding)."""
     monkeypatch.chdir(tmp_path)
-    result = invoke(*args)
-    if args[0] == "check" and args[1] == LONG:
-        assert result.exit_code == 1 and "S001" in result.stdout
-        assert "Internal error" not in result.stderr
-    else:
-        assert "a" * 40 in one_error(result)
+    assert "a" * 40 in one_error(invoke(*args))
 
 
 def test_a_file_with_a_long_name_is_read(tmp_path, monkeypatch):

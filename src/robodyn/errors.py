@@ -8,7 +8,12 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 
-_CONTROL = r"[\x00-\x1f\x7f-\x9f\u2028\u2029]"  # compiled on first use
+# What must never reach a terminal or a reader raw: C0 and C1 controls, DEL, the line and
+# paragraph separators, and the bidirectional marks and overrides (a "Trojan Source"
+# U+202E reverses the text after it). Compiled on first use.
+_BIDI = "\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069"
+_CONTROL = f"[\\x00-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"
+_UNSAFE = f"[\\x00-\\x08\\x0b-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"  # tab and newline kept
 
 
 class RobodynError(Exception):
@@ -134,7 +139,26 @@ class NameNotFound(InputError):
 
 
 def one_line(text: str) -> str:
-    """A message safe to print as one line: control characters and newlines escaped."""
+    """A message safe to print as one line: control characters, newlines and bidi
+    marks escaped (`visible`)."""
     if text.isprintable():  # the usual message: nothing to escape
         return text
-    return re.sub(_CONTROL, lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
+    return re.sub(_CONTROL, _escaped, text)
+
+
+def visible(text: str, json: bool = False) -> str:
+    """Text safe to show or write: every control character but tab and newline, DEL, the
+    C1 controls, U+2028/9 and the bidi marks and overrides escaped as `\\x00`,
+    `\\u202e` (as `\\u0000` in JSON text, where that is the string's own escape).
+    What renderers return passes through it (`render.shown`)."""
+    if re.search(_UNSAFE, text) is None:
+        return text  # the usual output: nothing to escape
+    return re.sub(_UNSAFE, _json_escaped if json else _escaped, text)
+
+
+def _escaped(match: re.Match[str]) -> str:
+    return match.group().encode("unicode_escape").decode("ascii")
+
+
+def _json_escaped(match: re.Match[str]) -> str:
+    return f"\\u{ord(match.group()):04x}"

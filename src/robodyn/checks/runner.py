@@ -72,17 +72,22 @@ def _require_existing(path: str) -> None:
     Raises:
         InputError: no such file or folder; NameNotFound for a bare unknown name.
     """
+    import errno
+
     from robodyn.io.samples import resolve_robot
 
     resolved, _ = resolve_robot(path)
     try:
         os.lstat(resolved)
-    except (FileNotFoundError, NotADirectoryError):
-        raise InputError(f"{path}: no such file or folder",
-                         "check the path; a file that exists but cannot be read is "
-                         "reported as finding S001") from None
-    except (OSError, ValueError):
-        pass  # exists, perhaps, but cannot be looked up: reading it reports why
+    except OSError as exc:
+        if exc.errno in (errno.ENOENT, errno.ENOTDIR, errno.ENAMETOOLONG):  # cannot exist
+            reason = "no such file or folder" if exc.errno != errno.ENAMETOOLONG else \
+                exc.strerror
+            raise InputError(f"{path}: {reason}", "check the path; a file that exists but "
+                             "cannot be read is reported as finding S001") from None
+        # EACCES, ELOOP…: it exists, perhaps, but cannot be reached: reading it says why
+    except ValueError:  # a NUL in the name
+        raise InputError(f"{path}: not a file name (it holds a NUL byte)") from None
 
 
 def check_paths(paths: list[str], options: CheckOptions,

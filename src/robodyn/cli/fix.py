@@ -46,6 +46,7 @@ def fix(options: dict[str, Any]) -> None:
       robodyn fix arm.urdf --in-place
     """
     from robodyn.api import fix as plan_fix
+    from robodyn.errors import visible
     from robodyn.render.fix import render_fix_report
 
     chosen = [name for name in ("as_diff", "output", "in_place") if options[name]]
@@ -62,7 +63,7 @@ def fix(options: dict[str, Any]) -> None:
         _write_output(plan, options["output"], options["robot"])
     else:
         click.echo(plan.diff(), nl=False)
-    click.echo(render_fix_report(plan), err=True, nl=False)
+    click.echo(visible(render_fix_report(plan)), err=True, nl=False)
     sys.exit(plan.exit_code(fail_on))
 
 

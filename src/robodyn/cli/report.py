@@ -17,6 +17,7 @@ from robodyn.cli.settings import (
     command_line,
     stance_options,
 )
+from robodyn.errors import one_line
 
 
 @cli.command()
@@ -82,5 +83,5 @@ def report(options: dict[str, Any]) -> None:
     from robodyn.render.report.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
-    click.echo(f"{options['output']}: {verdict}", err=True)
+    click.echo(one_line(f"{options['output']}: {verdict}"), err=True)
     sys.exit(made.exit_code)

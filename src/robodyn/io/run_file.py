@@ -20,10 +20,13 @@ from robodyn.io.trajectory import FORMATS
 
 
 def _table(columns: Mapping[str, np.ndarray]) -> Any:
-    """The columns as a pyarrow Table of float64 columns."""
+    """The columns as a pyarrow Table of float64 columns, their names `visible` (a joint
+    name's bidi override or control character is escaped in the header)."""
     import pyarrow as pa
 
-    return pa.table({key: pa.array(np.asarray(value, dtype=float), type=pa.float64())
+    from robodyn.errors import visible
+
+    return pa.table({visible(key): pa.array(np.asarray(value, dtype=float), type=pa.float64())
                      for key, value in columns.items()})
 
 

@@ -33,13 +33,15 @@ class TorqueWriter:
     def __init__(self, path: str, names: list[str], inputs: list[str],
                  measured: list[str] | tuple[str, ...] = (), rows: int | None = None,
                  extra: list[str] | tuple[str, ...] = ()) -> None:
+        from robodyn.errors import visible
         from robodyn.io.files import atomic_path
         from robodyn.io.plain_csv import PLAIN_ROWS, plain_names
 
         self.path = path
         self.measured = [names.index(name) for name in measured]
-        self.columns = (["t"] + [f"tau_{n}" for n in names]
-                        + [f"tau_measured_{names[i]}" for i in self.measured] + list(extra))
+        self.columns = [visible(c) for c in (  # a joint name's controls escaped
+            ["t"] + [f"tau_{n}" for n in names]
+            + [f"tau_measured_{names[i]}" for i in self.measured] + list(extra))]
         self._plain = (rows is not None and rows <= PLAIN_ROWS and plain_names(self.columns)
                        and not path.lower().endswith(".parquet"))
         self._stdout = path == "-"

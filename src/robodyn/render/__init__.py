@@ -1,4 +1,10 @@
-"""Renderers: one module per output format, looked up by name."""
+"""Renderers: one module per output format, looked up by name.
+
+What a renderer returns passes through `errors.visible` here, the one place: no control
+character, C1 control or bidi override from a file (a mesh's bytes, a CSV header, a
+joint name) reaches a terminal or a report raw. Check's text keeps rich's colours, so
+its findings are escaped before they are drawn instead.
+"""
 
 from __future__ import annotations
 
@@ -21,9 +27,11 @@ CALCULATION_FORMATS = {
 
 def calculation_renderer(name: str) -> Callable[[Result], str]:
     """The function that renders a calculation result in format `name`."""
+    from robodyn.errors import visible
+
     module, function = CALCULATION_FORMATS[name].split(":")
     renderer: Callable[[Result], str] = getattr(import_module(module), function)
-    return renderer
+    return lambda result: visible(renderer(result), json=name == "json")
 
 
 #: Format name -> "module:function" of the renderer of a check report.
@@ -39,6 +47,29 @@ CHECK_FORMATS = {
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
     """The function that renders a check report in format `name` (given --fail-on)."""
+    from robodyn.errors import visible
+
     module, function = CHECK_FORMATS[name].split(":")
     renderer: Callable[[CheckReport, str], str] = getattr(import_module(module), function)
-    return renderer
+
+    def render(report: CheckReport, fail_on: str) -> str:
+        text = renderer(visible_report(report), fail_on)
+        return text if name == "text" else visible(text, json=name in ("json", "sarif"))
+    return render
+
+
+def visible_report(report: CheckReport) -> CheckReport:
+    """A copy of a check report whose paths, names, messages and hints are `visible`."""
+    from dataclasses import replace
+
+    from robodyn.errors import visible
+
+    def shown(text: str | None) -> str | None:
+        return None if text is None else visible(text)
+
+    findings = [replace(f, path=visible(f.path), subject=shown(f.subject),
+                        message=visible(f.message), hint=visible(f.hint), file=shown(f.file),
+                        calls=tuple((visible(a), n, visible(m)) for a, n, m in f.calls))
+                for f in report.findings]
+    return replace(report, files=[visible(p) for p in report.files], findings=findings,
+                   config=shown(report.config))

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from robodyn.errors import InputError
+from robodyn.errors import InputError, visible
 from robodyn.render.report.document import build_document, build_index
 from robodyn.render.report.html import render_html
 from robodyn.render.report.markdown import render_markdown, slug
@@ -76,7 +76,7 @@ def write_files(folder: Path, files: dict[str, str], inputs: Iterable[str] = ())
             raise InputError(f"{path}: cannot make the folder for the plots: "
                              f"{exc.strerror}") from exc
     for relative, content in files.items():
-        write_text(folder / relative, content, inputs)
+        write_text(folder / relative, visible(content), inputs)
     for path, names in plot_folders.items():
         for stale in sorted(path.glob("*.svg")):
             if stale.name not in names and is_input(stale, inputs) is None:
@@ -96,7 +96,7 @@ def check_pages(reports: list[Any], output: str | None, fmt: str, command: str,
         write_report(reports[0], output, inputs)
         return None
     if output in (None, "-"):
-        return _one_stream(reports, fmt, command, fail_on, exit_code)
+        return visible(_one_stream(reports, fmt, command, fail_on, exit_code))
     assert output is not None
     target = Path(output)
     names = _page_names(reports, target.name, fmt)

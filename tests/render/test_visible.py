@@ -1,0 +1,130 @@
+"""No control character, C1 control or bidi override from a file survives raw in any
+output: error lines, warnings, every check format, every calculation format, reports."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from robodyn.cli import cli
+from robodyn.errors import one_line, visible
+from robodyn.findings import CheckReport, Finding, Severity
+from robodyn.inputs.units import TORQUE
+from robodyn.render import CALCULATION_FORMATS, CHECK_FORMATS, calculation_renderer, check_renderer
+from robodyn.render.report.pages import check_pages
+from robodyn.results import Column, Result
+
+# Written out here, not taken from robodyn: C0 but tab and newline, DEL, C1, the line and
+# paragraph separators, and the bidi marks, embeddings, overrides and isolates.
+UNSAFE = ({*range(0x00, 0x09), *range(0x0B, 0x20), *range(0x7F, 0xA0), 0x2028, 0x2029,
+           0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)})
+HOSTILE = st.text(st.sampled_from([*map(chr, sorted(UNSAFE)), "a", "é", "τ", " ", "\\",
+                                   "<", "&", "|", "%", ",", '"']), min_size=1, max_size=16)
+DATA = Path(__file__).resolve().parents[1] / "data"
+
+
+def raw(text: str, allowed: str = "\t\n") -> list[str]:
+    """The unsafe characters left in `text`."""
+    return [c for c in text if ord(c) in UNSAFE and c not in allowed]
+
+
+def test_visible_escapes_exactly_the_unsafe_characters():
+    """Every unsafe code point is escaped, tab and newline kept, other text unchanged."""
+    for code in UNSAFE:
+        assert raw(visible(chr(code))) == []
+        assert raw(visible(chr(code), json=True)) == []
+        assert raw(one_line(chr(code)), allowed="") == []
+    assert visible("a\tb\nc τ·² é") == "a\tb\nc τ·² é"
+    assert visible("\u202e", json=True) == "\\u202e" and visible("\x85") == "\\x85"
+
+
+def report_of(path: str, subject: str, message: str, hint: str) -> CheckReport:
+    """A check report of one file with one finding of each severity."""
+    findings = [Finding(path, "S001", Severity.ERROR, subject, message, hint, 3, path),
+                Finding(path, "I003", Severity.WARNING, subject, message, hint, None),
+                Finding(path, "U002", Severity.INFO, None, message, hint, 7, None,
+                        "xacro-source", ((path, 2, subject),))]
+    return CheckReport(files=[path], findings=findings, config=path)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(HOSTILE, HOSTILE, HOSTILE, HOSTILE)
+@pytest.mark.parametrize("fmt", sorted(CHECK_FORMATS))
+def test_no_unsafe_character_survives_a_check_format(fmt, path, subject, message, hint):
+    """Paths, subjects, messages and hints with controls and bidi marks: none raw in any
+    check format; the JSON ones still parse."""
+    text = check_renderer(fmt)(report_of(path, subject, message, hint), "error")
+    assert raw(text) == [], fmt
+    if fmt in ("json", "sarif"):
+        json.loads(text)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(HOSTILE, HOSTILE, HOSTILE)
+@pytest.mark.parametrize("fmt", sorted(CALCULATION_FORMATS))
+def test_no_unsafe_character_survives_a_calculation_format(fmt, robot, joint, note):
+    """Robot and joint names, notes and warnings: none raw in table, json, csv or md."""
+    column = Column("tau", "τ", np.array([1.5]), (TORQUE,))
+    result = Result("gravity", robot, [joint], [column], notes=[note], warnings=[note],
+                    inputs={"q": [0.0], "units": {"q": ["rad"]}})
+    text = calculation_renderer(fmt)(result)
+    assert raw(text) == [], fmt
+    if fmt == "json":
+        assert json.loads(text)["joints"] == [joint]  # JSON's own escape: the name itself
+
+
+@pytest.mark.parametrize("fmt", ["md", "html"])
+def test_no_unsafe_character_survives_a_check_report_page(fmt):
+    """check --format md/html on stdout (the full report) escapes them too."""
+    from robodyn.checks.options import CheckOptions
+    from robodyn.findings import FileResult
+    from robodyn.reporting import from_check
+
+    bad = "arm\u202e\x85\x1b[2J"
+    result = FileResult(bad, report_of(bad, bad, bad, bad).findings)
+    page = from_check(result, CheckOptions(collect=True), "error", "robodyn check", None)
+    assert raw(check_pages([page, page], None, fmt, "robodyn check", "error", 1)) == []
+
+
+def test_mesh_bytes_and_bidi_names_reach_no_output_raw(tmp_path, monkeypatch):
+    """A mesh holding NUL, DEL and ESC (its parse error quotes them) and a URDF joint named
+    with U+202E and a C1 control: escaped on stdout, on stderr, in every check format,
+    the report, and in a CSV run's header."""
+    monkeypatch.chdir(tmp_path)
+    shutil.copytree(DATA / "mesharm_description", "m")
+    Path("m/meshes/forearm.obj").write_bytes(b"v 1 2 3\nv 1 x\x00\x7f\x1b[31m\nf 1 2 3\n")
+    runner = CliRunner()
+    for fmt in ("text", "github", "sarif", "junit", "json", "md", "html"):
+        result = runner.invoke(cli, ["check", "m/urdf/mesharm.urdf.xacro", "--format", fmt,
+                                     "--fail-on", "warning"])
+        assert result.exit_code == 1 and "forearm.obj" in result.stdout, result.output
+        assert raw(result.stdout) == [] and raw(result.stderr) == [], fmt
+    urdf = (DATA.parent.parent / "robots/pendulum.urdf").read_text()
+    Path("bidi.urdf").write_text(urdf.replace('"pivot"', '"pi\u202e\x85vot"'))
+    for args in (["gravity", "bidi.urdf", "--q", "0"], ["joints", "bidi.urdf"],
+                 ["check", "bidi.urdf", "--format", "html"],
+                 ["simulate", "bidi.urdf", "--q0", "0", "--duration", "0.01", "--dt",
+                  "0.005", "-o", "-"], ["gravity", "bidi.urdf", "--q", "0 0"]):
+        result = runner.invoke(cli, args)
+        assert result.exit_code in (0, 3), result.output
+        assert raw(result.stdout) == [] and raw(result.stderr) == [], args
+    assert runner.invoke(cli, ["report", "bidi.urdf", "-o", "r.md"]).exit_code == 0
+    written = [p.read_text() for p in Path(".").glob("r*") if p.is_file()]
+    written += [p.read_text() for p in Path("r-plots").glob("*")]
+    assert written and all(raw(text) == [] for text in written)
+
+
+def test_a_csv_header_bidi_override_is_escaped_in_the_error_line(tmp_path):
+    """A trajectory column 'q_\\u202epivot': the one Error line shows it escaped."""
+    run = tmp_path / "b.csv"
+    run.write_text("t,q_\u202epivot\n0,0\n0.1,0\n", encoding="utf-8")
+    result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", str(run)])
+    assert result.exit_code == 3 and raw(result.stderr, allowed="\n") == [], result.stderr
+    assert "\\u202e" in result.stderr and len(result.stderr.strip().splitlines()) == 1
