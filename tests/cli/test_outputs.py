@@ -138,10 +138,12 @@ def test_a_suffix_robodyn_cannot_write_is_refused(tmp_path, monkeypatch, command
      "-o", "summary.md"],
 ])
 def test_a_run_output_named_like_a_summary_points_at_summary(tmp_path, monkeypatch, command):
-    """-o summary.json of a run: a usage error saying to use --summary; nothing written."""
+    """-o summary.json of a run: one Error line (exit 3) saying to use --summary; nothing
+    written."""
     monkeypatch.chdir(tmp_path)
     result = invoke(*command)
-    assert result.exit_code == 2, result.output
+    assert result.exit_code == 3, result.output
+    assert len(result.stderr.strip().splitlines()) == 1
     assert f"--summary {command[-1]}" in result.stderr
     assert list(tmp_path.iterdir()) == []
 

@@ -71,14 +71,18 @@ def check_run_output(output: str | None, summary: str = "--summary") -> None:
     .parquet, and the summary has its own option.
 
     Raises:
-        click.UsageError: -o names a .json, .md, .txt… file.
+        InputError: -o names a .json, .md, .txt… file (exit 3, as any run file robodyn
+            cannot write).
     """
+    from robodyn.errors import InputError
+
     if not output or output == "-":
         return
     suffix = Path(output).suffix.lower()
     if suffix in SUFFIXES and suffix != ".csv":
-        raise click.UsageError(f"--output {output}: --output is the run (.csv or .parquet); "
-                               f"write the summary with {summary} {output}")
+        raise InputError(f"{output}: a run is written as CSV or Parquet (.csv, .parquet); "
+                         "--output is the run, not its summary",
+                         f"write the summary with {summary} {output}")
 
 
 def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
