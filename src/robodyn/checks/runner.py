@@ -38,8 +38,12 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     point at its lines), and so are `.urdf.xacro` macro libraries (files that only
     define macros for others to include).
 
+    A path that does not exist at all (and names no bundled robot) is an input error,
+    whatever --fail-on: a mistyped path must not pass CI. One that exists but cannot be
+    read is left to `check_paths`, which reports it as a finding (S001).
+
     Raises:
-        InputError: a folder with no URDF in it (a mistyped path must not pass CI).
+        InputError: a path that does not exist, or a folder with no URDF in it.
     """
     from robodyn.io.xacro import generated_from, is_macro_library
 
@@ -47,6 +51,7 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     for path in paths:
         folder = Path(path)
         if not os.path.isdir(folder):  # False for any name the system cannot look up
+            _require_existing(path)
             found.append(path)  # reading it says why it is not a URDF
             continue
         inside = sorted(p for pattern in ("*.urdf", "*.urdf.xacro")
@@ -60,14 +65,43 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     return found
 
 
+def _require_existing(path: str) -> None:
+    """Refuse a ROBOT that is no file, folder or link (dangling or not) and no bundled
+    robot.
+
+    Raises:
+        InputError: no such file or folder; NameNotFound for a bare unknown name.
+    """
+    import errno
+
+    from robodyn.io.samples import resolve_robot
+
+    resolved, _ = resolve_robot(path)
+    try:
+        os.lstat(resolved)
+    except OSError as exc:
+        if exc.errno in (errno.ENOENT, errno.ENOTDIR, errno.ENAMETOOLONG):  # cannot exist
+            reason = "no such file or folder" if exc.errno != errno.ENAMETOOLONG else \
+                exc.strerror
+            raise InputError(f"{path}: {reason}", "check the path; a file that exists but "
+                             "cannot be read is reported as finding S001") from None
+        # EACCES, ELOOP…: it exists, perhaps, but cannot be reached: reading it says why
+    except ValueError:  # a NUL in the name
+        raise InputError(f"{path}: not a file name (it holds a NUL byte)") from None
+
+
 def check_paths(paths: list[str], options: CheckOptions,
                 progress: Callable[[int], None] | None = None) -> CheckReport:
     """Check every file; a file that cannot be read becomes findings, the rest go on.
 
     The report keeps each file's `FileResult` (findings and evidence) in `results`.
     """
+    from robodyn.io.files import note_read
+
     report = CheckReport()
     for path, result in zip(paths, _results(paths, options, progress or _quiet), strict=True):
+        for read in result.read:  # what a worker read is an input of this run too
+            note_read(read)
         report.files.append(path)
         report.findings += result.findings
         report.results.append(result)
@@ -154,8 +188,12 @@ def _check_in_worker(group: list[int]) -> list[tuple[int, bytes | None]]:
 def _packed(path: str, options: CheckOptions) -> bytes | None:
     import pickle
 
+    from robodyn.io.files import files_read
+
     try:
-        return pickle.dumps(check_file_result(path, options))
+        result = check_file_result(path, options)
+        result.read = tuple(files_read())
+        return pickle.dumps(result)
     except Exception:  # the parent repeats it, and reports it as serial would
         return None
 

@@ -17,6 +17,7 @@ from robodyn.cli.settings import (
     command_line,
     stance_options,
 )
+from robodyn.errors import one_line
 
 
 @cli.command()
@@ -61,10 +62,14 @@ def report(options: dict[str, Any]) -> None:
       robodyn report quadruped --base floating --contact FL_foot --contact FR_foot \
           --contact HL_foot --contact HR_foot -o quadruped.html
     """
+    from pathlib import Path
+
     from robodyn.cli.calculate import inputs_of
+    from robodyn.cli.output import SUFFIXES
     from robodyn.reporting import report as make_report
 
-    resolve_format(None, options["output"], ("html", "md"), "html")
+    if Path(options["output"]).suffix.lower() in SUFFIXES:  # names another format
+        resolve_format(None, options["output"], ("html", "md"), "html")
     if not options["output"].lower().endswith((".html", ".htm", ".md", ".markdown")):
         raise click.UsageError(f"--output {options['output']}: a report is FILE.html or "
                                "FILE.md")
@@ -78,5 +83,5 @@ def report(options: dict[str, Any]) -> None:
     from robodyn.render.report.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
-    click.echo(f"{options['output']}: {verdict}", err=True)
+    click.echo(one_line(f"{options['output']}: {verdict}"), err=True)
     sys.exit(made.exit_code)

@@ -22,7 +22,7 @@ from typing import Any, NamedTuple
 
 from robodyn.description import Location
 from robodyn.errors import URDFError
-from robodyn.io.packages import Sources
+from robodyn.io.packages import Sources, real
 
 TIMEOUT = 10.0  # [s] of one expansion
 MEMORY_BYTES = 1024**3
@@ -105,7 +105,7 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
         URDFError: rule S010, one line, at the xacro file and line where known.
     """
     code = str(Path(__file__).resolve().parents[2])  # the folder holding robodyn/
-    request = {"path": str(path.resolve()), "args": dict(sources.xacro_args),
+    request = {"path": str(real(path)), "args": dict(sources.xacro_args),
                "package_paths": dict(sources.package_paths),
                "ros_package_path": [os.path.abspath(d) for d in sources.ros_package_path],
                "timeout": timeout,
@@ -119,6 +119,10 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
                         _hint(answer["error"]), rule="S010",
                         file=None if file == shown else file, line_kind="xacro-source",
                         calls=calls)
+    from robodyn.io.files import note_read
+
+    for read in (*answer["files"], *answer["read"]):  # absolute: no output may replace them
+        note_read(read)
     files = [show(f) for f in answer["files"]]
     located = tuple(None if s is None else Location(
         files[s[0]], s[1], "xacro-source", tuple((files[f], n, m) for f, n, m in s[2]))
@@ -171,7 +175,7 @@ class _Display:
     files inside the working folder relative to it, others absolute."""
 
     def __init__(self, top: Path, shown: str) -> None:
-        self.top, self.shown, self.cwd = str(top.resolve()), shown, Path.cwd().resolve()
+        self.top, self.shown, self.cwd = str(real(top)), shown, real(Path.cwd())
 
     def __call__(self, file: str) -> str:
         if file == self.top:
