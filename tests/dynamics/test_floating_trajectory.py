@@ -291,4 +291,5 @@ def test_values_that_overflow_are_one_line_model_errors(tmp_path, robot, header)
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
     assert result.exit_code == 3
     assert result.stderr.strip().splitlines() == [result.stderr.strip()]
-    assert "not finite" in result.stderr and not out.exists()
+    assert ("not finite" in result.stderr or "is beyond ±1e+100" in result.stderr) \
+        and not out.exists()
