@@ -70,7 +70,7 @@ def main() -> None:
     parser.add_argument("--messages", type=int, default=100_000)
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    from robodyn.io.samples import resolve_robot
+    from robodyn.description.samples import resolve_robot
 
     urdf = str(resolve_robot("ir6")[0])
     folder = Path(tempfile.mkdtemp())

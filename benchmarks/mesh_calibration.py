@@ -27,7 +27,7 @@ CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kino
 def link_records(path: Path) -> list[dict]:
     """The statistics of each judged link of one URDF."""
     from robodyn.checks.mesh_geometry import measure
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
 
     try:
         description = load_description(str(path), lenient=True)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 
 def normalized(text: str) -> str:

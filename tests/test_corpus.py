@@ -161,7 +161,7 @@ def test_fix_on_the_corpus_changes_values_only_and_answers_every_finding(plans):
     reason; only <mass>/<inertia> values change; the re-check has none of the fixed."""
     from robodyn.checks.corrections import FIXABLE
     from robodyn.checks.runner import check_links
-    from robodyn.io.loading import parse_description
+    from robodyn.description.load import parse_description
 
     assert len(plans) >= 60
     for path, plan in plans.items():

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.end_effector import end_effector
+from robodyn.description.end_effector import end_effector
+from robodyn.description.load import load_description
 from robodyn.errors import InputError, ModelError
-from robodyn.io.loading import load_description
 from robodyn.model import Payload, build_model
 
 from support import corpus_urdf, sample
@@ -131,9 +131,9 @@ def test_too_many_moving_joints_is_a_clear_error(tmp_path):
 def test_end_effector_candidates_are_links_so_a_robot_without_foot_names_has_no_hint():
     """`floating.mobile_hint` skips the end-effector search when no link is named like a
     foot: valid because every candidate is a link's name. Checked on the whole corpus."""
-    from robodyn.end_effector import tool_candidates
+    from robodyn.calc.floating import mobile_hint
+    from robodyn.description.end_effector import tool_candidates
     from robodyn.errors import RobodynError
-    from robodyn.floating import mobile_hint
 
     from support import corpus_dir
 

@@ -3,7 +3,7 @@
 The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
 `inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
 `robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`;
-`robodyn.report(robot, "ir6.html", ...)` writes a robot's report (see `robodyn.reporting`).
+`robodyn.report(robot, "ir6.html", ...)` writes a robot's report (see `robodyn.reports.robot_report`).
 They are imported on first use, so `import robodyn` (and the command line's start-up)
 stays light.
 """
@@ -18,7 +18,7 @@ __all__ = ["check", "fix", "forward_by_hand", "load", "report"]
 
 def __getattr__(name: str) -> Any:
     if name == "report":
-        from robodyn.reporting import report
+        from robodyn.reports.robot_report import report
 
         return report
     if name in __all__:

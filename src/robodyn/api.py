@@ -18,13 +18,13 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
+from robodyn.calc.floating import mobile_hint
+from robodyn.calc.robot import Loads, Robot
 from robodyn.errors import InputError
-from robodyn.floating import mobile_hint
-from robodyn.inputs import units
-from robodyn.inputs.coerce import Value, as_scalar, as_vector
 from robodyn.model import STANDARD_GRAVITY, Payload, build_model
 from robodyn.results import Result, column
-from robodyn.robot import Loads, Robot
+from robodyn.values import units
+from robodyn.values.coerce import Value, as_scalar, as_vector
 
 
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
@@ -58,14 +58,14 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         InputError: an unreadable or invalid URDF, or a bad value.
         ModelError: a URDF that gives no usable model.
     """
-    from robodyn.io.loading import load_description
-    from robodyn.io.packages import Sources
+    from robodyn.description.load import load_description
+    from robodyn.description.packages import Sources
 
     description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
     armature: dict[str, float] = {}
     joint_friction: dict[str, dict[str, float]] = {}
     if isinstance(rotors, str):
-        from robodyn.inputs.rotors import load_rotors
+        from robodyn.values.rotors import load_rotors
 
         armature, joint_friction = load_rotors(rotors)
     elif rotors:
@@ -175,7 +175,7 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     """
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_paths, find_urdfs
-    from robodyn.io.packages import Sources
+    from robodyn.description.packages import Sources
 
     found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
     sources = Sources.of(xacro_args, package_paths)

@@ -10,7 +10,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from robodyn.inputs.units import Kind
+from robodyn.values.units import Kind
 
 
 class Column(NamedTuple):
@@ -75,7 +75,7 @@ class Result:
         groups: further per-joint tables (measured τ against the model, friction fit).
         series: time series kept for plots (`dynamics.series.Series` of a trajectory),
             or None.
-        run: the time series of a simulation (`dynamics.simulate.Run`: t, q, q̇, q̈, τ,
+        run: the time series of a simulation (`dynamics.simulation.loop.Run`: t, q, q̇, q̈, τ,
             the desired positions, energies, limits), or None; renderers ignore it.
     """
 
@@ -136,7 +136,7 @@ def column(key: str, title: str, values: Sequence[float] | np.ndarray,
 
 def text_column(key: str, title: str, words: Sequence[str]) -> Column:
     """A Column of words (joint types, frame names)."""
-    from robodyn.inputs.units import NUMBER
+    from robodyn.values.units import NUMBER
 
     return Column(key, title, np.full(len(words), np.nan), (NUMBER,) * len(words),
                   tuple(words))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 
 @pytest.fixture

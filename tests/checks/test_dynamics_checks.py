@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
+from robodyn.description.samples import samples_dir
 from robodyn.findings import Severity
-from robodyn.io.samples import samples_dir
 
 from check_support import findings, only
 

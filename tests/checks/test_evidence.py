@@ -7,7 +7,7 @@ import pytest
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file, check_file_result, check_paths
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 from robodyn.model import Payload
 
 G = 9.81

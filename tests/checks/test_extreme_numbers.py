@@ -13,7 +13,7 @@ from robodyn.checks.inventory import collect_inventory
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_links
 from robodyn.checks.tensors import nearest_valid
-from robodyn.io.loading import parse_description
+from robodyn.description.load import parse_description
 
 from check_support import findings
 

@@ -6,9 +6,9 @@ import pytest
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file
+from robodyn.description.load import load_description
 from robodyn.errors import InputError
 from robodyn.findings import Severity
-from robodyn.io.loading import load_description
 
 from support import corpus_dir, corpus_urdf
 

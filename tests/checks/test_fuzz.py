@@ -7,7 +7,7 @@ import re
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 from check_support import findings
 

@@ -14,7 +14,7 @@ UPPER = '<inertia ixx="0.13279" ixy="0" ixz="0" iyy="0.13279" iyz="0" izz="0.012
 @pytest.mark.parametrize("robot", ["pendulum", "two_link_arm", "ir6", "scara"])
 def test_sample_robots_are_clean(robot):
     """The bundled robots have no finding at all."""
-    from robodyn.io.samples import samples_dir
+    from robodyn.description.samples import samples_dir
 
     assert findings(str(samples_dir() / f"{robot}.urdf")) == []
 

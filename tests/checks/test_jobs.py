@@ -13,8 +13,8 @@ from robodyn.checks import runner
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_paths
 from robodyn.cli import cli
+from robodyn.description.samples import samples_dir
 from robodyn.errors import URDFError
-from robodyn.io.samples import samples_dir
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="workers are forked")
 

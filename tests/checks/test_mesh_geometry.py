@@ -11,8 +11,8 @@ import pytest
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file
+from robodyn.description.packages import Sources
 from robodyn.findings import Severity
-from robodyn.io.packages import Sources
 
 PACKAGE = Path(__file__).resolve().parents[1] / "data" / "mesharm_description"
 MESHARM = str(PACKAGE / "urdf" / "mesharm.urdf.xacro")
@@ -76,7 +76,7 @@ def _arm_with_mesh(tmp_path: Path, filename: str) -> str:
     """A copy of the package with a URDF of mesharm whose hand has meshes `filename`."""
     import shutil
 
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
 
     text = load_description(MESHARM).text.replace(
         "package://mesharm_description/meshes/hand.dae", filename)
@@ -102,7 +102,7 @@ def test_unusable_meshes_are_findings_not_crashes(tmp_path, filename, rule):
 def test_box_mesh_has_the_box_closed_form_inertia():
     """The hand's COLLADA box gives m(b² + c²)/12 … about its centre, volume a·b·c."""
     from robodyn.checks.mesh_body import mesh_body
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
 
     description = load_description(MESHARM)
     hand = [g for g in description.link("hand").geometries if g.role == "collision"]
@@ -119,7 +119,7 @@ def test_box_mesh_has_the_box_closed_form_inertia():
 def test_scaled_millimetre_mesh_equals_the_metre_box():
     """base.stl, drawn in mm and scaled by 0.001, is the 0.2 × 0.2 × 0.1 m box."""
     from robodyn.checks.mesh_body import mesh_body
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
 
     description = load_description(MESHARM)
     base = [g for g in description.link("base_link").geometries if g.role == "collision"]

@@ -74,7 +74,7 @@ def test_power_of_ten_placeholder_on_a_heavy_link(variant):
 
 def test_a_sphere_has_a_round_isotropic_tensor(variant):
     """The pendulum's 1 kg, 5 cm bob really has I = 2/5 m r² = 0.001: not a placeholder."""
-    from robodyn.io.samples import samples_dir
+    from robodyn.description.samples import samples_dir
 
     assert only(str(samples_dir() / "pendulum.urdf"), "U005") == []
 
@@ -111,7 +111,7 @@ def _link_findings(relative: str):  # type: ignore[no-untyped-def]
     """The link rules' findings (no dynamics) of one corpus file, default options."""
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_links
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
 
     from support import corpus_urdf
 

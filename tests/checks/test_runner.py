@@ -8,9 +8,9 @@ from robodyn.checks.config import load_config
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import RULES, expand
 from robodyn.checks.runner import check_paths, find_urdfs
+from robodyn.description.samples import samples_dir
 from robodyn.errors import InputError
 from robodyn.findings import Severity
-from robodyn.io.samples import samples_dir
 
 from check_support import findings, only
 

@@ -13,8 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robodyn.checks import solids
-from robodyn.io.mesh_readers import read_triangles
-from robodyn.io.meshes import FORMATS, closed, vertices
+from robodyn.description.meshes.readers import read_triangles
+from robodyn.description.meshes.surface import FORMATS, closed, vertices
 
 from support import corpus_dir
 

@@ -323,7 +323,7 @@ def test_internal_error_is_one_line_and_exit_4(monkeypatch):
     """An unexpected exception: exit 4, one line pointing to --debug; --debug re-raises."""
     def broken(*args, **kwargs):
         raise ZeroDivisionError("boom")
-    monkeypatch.setattr("robodyn.robot.inverse_dynamics", broken)
+    monkeypatch.setattr("robodyn.calc.robot.inverse_dynamics", broken)
     result = error("gravity", "ir6", "--q", POSE)
     assert result.exit_code == 4 and "Traceback" not in result.stderr
     assert result.stderr.strip() == ("Internal error: ZeroDivisionError: boom; rerun with "
@@ -440,9 +440,9 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
     loaded = set(out.strip().splitlines()[-1].split())
     unwanted = {"robodyn.cli.check", "robodyn.cli.report", "robodyn.cli.simulate",
                 "robodyn.cli.fix", "robodyn.dynamics.contacts", "robodyn.dynamics.base",
-                "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.inputs.rotors",
-                "robodyn.inputs.stance", "click.shell_completion", "tomllib", "tempfile",
-                "subprocess", "hashlib", "json", "robodyn.io.xacro", "robodyn.end_effector",
+                "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.values.rotors",
+                "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
+                "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion", "robodyn.description.end_effector",
                 "dataclasses", "unicodedata"}
     assert loaded & unwanted == set()
 

@@ -13,7 +13,7 @@ import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 EVIL_NAME = '<script>alert("x")</script>'
 

@@ -12,7 +12,7 @@ import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 from support import changed_values
 

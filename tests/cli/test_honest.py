@@ -94,7 +94,7 @@ def test_a_non_finite_result_is_a_model_error_not_a_printed_nan(monkeypatch):
     def overflowing(*args, **kwargs):
         parts = real(*args, **kwargs)
         return parts._replace(tau=parts.tau * np.nan)
-    monkeypatch.setattr("robodyn.robot.inverse_dynamics", overflowing)
+    monkeypatch.setattr("robodyn.calc.robot.inverse_dynamics", overflowing)
     assert "tau is not finite" in one_error(CliRunner().invoke(cli, ["gravity", "ir6", "--q",
                                                                      POSE]))
 
@@ -137,9 +137,9 @@ def test_forward_table_gives_the_unit_of_qdd():
 
 def test_rounding_noise_prints_as_zero_but_json_keeps_it():
     """6e-32 beside 58.99 is 0 in a table; JSON keeps every digit."""
-    from robodyn.inputs import units
     from robodyn.render.layout import cells
     from robodyn.results import Result, column
+    from robodyn.values import units
 
     result = Result("gravity", "r", ["a", "b"],
                     [column("tau", "τ", [58.99, 6.2e-32], [units.TORQUE] * 2)])

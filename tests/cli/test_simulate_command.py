@@ -91,7 +91,7 @@ def test_summary_file_and_run_file_together(tmp_path):
 def test_ctrl_c_stops_cleanly_and_writes_nothing(tmp_path, monkeypatch):
     """An interrupt in the middle of the loop exits 130 and leaves no file, not even a
     temporary one."""
-    from robodyn.dynamics import simulate
+    from robodyn.dynamics.simulation import loop as simulate
 
     calls = []
 
@@ -181,8 +181,8 @@ def test_bad_options_are_one_line_errors(args, fragment, tmp_path):
 def test_the_choices_are_the_librarys():
     """The CLI's spelled-out choices equal the controllers and integrators the library has."""
     from robodyn.cli.simulate import CONTROLLER_CHOICES, INTEGRATOR_CHOICES
-    from robodyn.dynamics.controllers import CONTROLLERS
-    from robodyn.dynamics.integrators import INTEGRATORS
+    from robodyn.dynamics.simulation.controllers import CONTROLLERS
+    from robodyn.dynamics.simulation.integrators import INTEGRATORS
 
     assert CONTROLLER_CHOICES == CONTROLLERS and INTEGRATOR_CHOICES == INTEGRATORS
 

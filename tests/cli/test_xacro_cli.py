@@ -175,7 +175,7 @@ def test_check_of_a_mesh_robot_reads_its_meshes_without_mesh_libraries():
     OBJ, COLLADA) with robodyn's own readers; trimesh, pycollada and scipy stay out."""
     code = ("import sys; from robodyn.cli import cli\n"
             f"try:\n    cli(['check', {str(MESHARM)!r}])\nexcept SystemExit:\n    pass\n"
-            "from robodyn.io import meshes\n"
+            "from robodyn.description.meshes import surface as meshes\n"
             "print(len(meshes._CACHE), sorted({'trimesh', 'collada', 'scipy'} & "
             "{m.split('.')[0] for m in sys.modules}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from robodyn.description.load import load_description
 from robodyn.dynamics import (
     Wrench,
     forward_dynamics,
@@ -18,7 +19,6 @@ from robodyn.dynamics import (
     wrench_torques,
 )
 from robodyn.errors import InputError
-from robodyn.io.loading import load_description
 from robodyn.model import Payload, build_model
 
 G = 9.81

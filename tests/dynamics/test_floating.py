@@ -20,9 +20,9 @@ from click.testing import CliRunner
 from mujoco_floating import contact_forces, floating_model, site_jacobian, state
 from robodyn.api import load
 from robodyn.cli import cli
+from robodyn.description.stance import read_stance
 from robodyn.dynamics.base import BaseState, pose_from
 from robodyn.dynamics.contacts import Contact, balance
-from robodyn.inputs.stance import read_stance
 
 from support import corpus_dir, corpus_urdf
 

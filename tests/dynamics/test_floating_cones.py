@@ -28,7 +28,7 @@ STANCE = [0.6, -1.2] * 4
 
 def _solo(gravity=TILTED):
     """solo12 floating under `gravity`, and its SRDF standing stance (q, base pose)."""
-    from robodyn.inputs.stance import read_stance
+    from robodyn.description.stance import read_stance
 
     robot = load(str(corpus_urdf(SOLO)), base="floating",
                  gravity=" ".join(f"{v:g}" for v in gravity))

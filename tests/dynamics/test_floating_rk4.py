@@ -13,7 +13,7 @@ import pytest
 
 from robodyn.api import load
 from robodyn.dynamics.base import rotation
-from robodyn.dynamics.integrators import step
+from robodyn.dynamics.simulation.integrators import step
 
 I1, I3, MASS = 0.1, 0.25, 2.0
 OMEGA = np.array([1.0, 0.5, 3.0])  # [rad/s], world axes at t = 0

@@ -19,8 +19,8 @@ from click.testing import CliRunner
 from mujoco_floating import floating_model, state
 from robodyn.api import load
 from robodyn.cli import cli
+from robodyn.description.samples import samples_dir
 from robodyn.dynamics.base import BaseState, full_acceleration, full_velocity, pose_from
-from robodyn.io.samples import samples_dir
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 FEET = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
@@ -152,7 +152,7 @@ def test_quaternion_columns_give_the_roll_pitch_yaw_answer(quadruped, tmp_path, 
 
 def test_chunks_do_not_change_the_base_derivatives(quadruped, tmp_path, monkeypatch):
     """Windows overlap across chunks: the base wrench is the same at any chunk size."""
-    import robodyn.io.trajectory as trajectory
+    import robodyn.runs.tables as trajectory
 
     names = quadruped.joints
     t = np.arange(0, 0.2, 1e-3)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.dynamics.integrators import INTEGRATORS, step
+from robodyn.dynamics.simulation.integrators import INTEGRATORS, step
 
 
 def _add(q, displacement):

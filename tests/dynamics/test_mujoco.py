@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from robodyn.description.load import load_description
 from robodyn.dynamics import (
     Wrench,
     forward_dynamics,
@@ -16,7 +17,6 @@ from robodyn.dynamics import (
     mass_matrix,
     wrench_torques,
 )
-from robodyn.io.loading import load_description
 from robodyn.model import build_model
 
 from support import corpus_urdf, mujoco_model, mujoco_state, sample

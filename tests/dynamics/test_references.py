@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.dynamics.references import Reference, Target
+from robodyn.dynamics.simulation.references import Reference, Target
 from robodyn.errors import InputError
 
 

@@ -12,7 +12,7 @@ import pytest
 
 from robodyn.api import load
 from robodyn.checks.options import CheckOptions
-from robodyn.dynamics.simulation_summary import ENERGY_DRIFT_LIMIT, settling_times
+from robodyn.dynamics.simulation.summary import ENERGY_DRIFT_LIMIT, settling_times
 from robodyn.dynamics.terms import mass_matrix
 from robodyn.errors import InputError, ModelError
 

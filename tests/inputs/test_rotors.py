@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from robodyn.errors import InputError
-from robodyn.inputs.rotors import load_armature
+from robodyn.values.rotors import load_armature
 
 
 def write(tmp_path, text):
@@ -44,7 +44,7 @@ def test_bad_rotor_files_are_named(tmp_path, text, message):
 def test_damping_and_friction_replace_the_urdf_dynamics(tmp_path):
     """damping and friction per joint replace <dynamics>: τ_f = b·q̇ + c·sign(q̇)."""
     from robodyn.api import load
-    from robodyn.inputs.rotors import load_rotors
+    from robodyn.values.rotors import load_rotors
 
     path = write(tmp_path, "[pivot]\ndamping = 0.8\nfriction = 0.3\n[other]\narmature = 1\n")
     armature, friction = load_rotors(path)

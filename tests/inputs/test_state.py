@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from robodyn.inputs.state import outside_limits
-from robodyn.io.loading import load_description
+from robodyn.calc.limits import outside_limits
+from robodyn.description.load import load_description
 from robodyn.model import build_model
 
 

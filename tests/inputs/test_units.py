@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from robodyn.errors import InputError
-from robodyn.inputs import units
-from robodyn.inputs.units import parse_unit, to_si
+from robodyn.values import units
+from robodyn.values.units import parse_unit, to_si
 
 #: (unit as a user writes it, the kind it is, the same unit in pint's spelling)
 CASES = [
@@ -59,7 +59,7 @@ def test_plain_spellings_never_load_pint():
     import subprocess
     import sys
 
-    code = ("import sys\nfrom robodyn.inputs.units import to_si, TORQUE, ANGLE\n"
+    code = ("import sys\nfrom robodyn.values.units import to_si, TORQUE, ANGLE\n"
             "to_si(1, 'Nm', TORQUE, 'x'); to_si(1, 'deg', ANGLE, 'x')\n"
             "print('pint' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

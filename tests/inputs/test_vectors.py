@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robodyn.errors import InputError
-from robodyn.inputs import units
-from robodyn.inputs.vectors import parse_joint_vector, parse_matrix, parse_scalar, parse_vector
+from robodyn.values import units
+from robodyn.values.vectors import parse_joint_vector, parse_matrix, parse_scalar, parse_vector
 
 NAMES = ["base", "lift", "quill"]
 PRISMATIC = [False, False, True]
@@ -195,7 +195,7 @@ def test_a_reciprocal_unit_joins_its_number():
 @given(st.text(st.sampled_from(list("0123456789 .eE+-,\t٣_inafx[]")), max_size=20))
 def test_plain_numbers_read_as_the_general_grammar_reads_them(text):
     """The shortcut for plain numbers gives the general grammar's items, or steps aside."""
-    from robodyn.inputs.vectors import _items, _plain_numbers
+    from robodyn.values.vectors import _items, _plain_numbers
 
     plain = _plain_numbers(text)
     try:

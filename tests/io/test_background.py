@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from robodyn.io.background import WriteBehind, read_ahead
+from robodyn.runs.background import WriteBehind, read_ahead
 
 
 def test_items_arrive_in_order_from_another_thread():

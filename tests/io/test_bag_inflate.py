@@ -15,7 +15,7 @@ import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
-from robodyn.io.bag_inflate import MAX_MESSAGE_BYTES
+from robodyn.runs.bag_inflate import MAX_MESSAGE_BYTES
 
 from bag_support import Message, write_messages
 
@@ -93,7 +93,7 @@ def test_bombs_stay_within_a_memory_limit(tmp_path, bomb):
     path = tmp_path / "bomb.mcap"
     path.write_bytes(_mcap(bomb, HUGE))
     code = ("import resource, sys; resource.setrlimit(resource.RLIMIT_AS, (768 << 20,) * 2)\n"
-            "from robodyn.errors import InputError\nfrom robodyn.io.bags import read_bag\n"
+            "from robodyn.errors import InputError\nfrom robodyn.runs.bags import read_bag\n"
             f"try:\n    read_bag({str(path)!r}, ['joint1'])\n"
             "except InputError as exc:\n    print('refused', exc.message)\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -140,7 +140,7 @@ def test_compressed_bags_still_read(tmp_path, compression):
     import rosbags.rosbag2.reader as reader
     import rosbags.rosbag2.storage_mcap as mcap
 
-    from robodyn.io.bags import read_bag
+    from robodyn.runs.bags import read_bag
 
     before = (dict(mcap.DECOMPRESSORS), reader.zstd)
     kind = "mcap" if compression == "storage" else "sqlite3"

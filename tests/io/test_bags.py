@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from robodyn.errors import InputError
-from robodyn.io import bags
-from robodyn.io.bags import read_bag
+from robodyn.runs import bags
+from robodyn.runs.bags import read_bag
 
 from bag_support import (
     KINDS,

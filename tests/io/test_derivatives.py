@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 from robodyn.api import load
 from robodyn.cli import cli
-from robodyn.io import trajectory
-from robodyn.io.derivatives import Derivation, derive, local_fit, window_samples
-from robodyn.io.trajectory import open_chunks, read_layout
+from robodyn.runs import tables as trajectory
+from robodyn.runs.derivatives import Derivation, derive, local_fit, window_samples
+from robodyn.runs.tables import open_chunks, read_layout
 
 
 def signal(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,8 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from robodyn.errors import InputError
-from robodyn.io.editing import (
+from robodyn.description.edit import (
     Document,
     read_source,
     replace_spans,
@@ -19,7 +18,8 @@ from robodyn.io.editing import (
     significant_digits,
     written,
 )
-from robodyn.io.structure import NUMBER
+from robodyn.description.structure import NUMBER
+from robodyn.errors import InputError
 
 TEXT = """<?xml version="1.0"?>
 <!-- a fake <link name="arm"><inertial><mass value="9"/></inertial></link> -->

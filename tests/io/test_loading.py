@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robodyn.description.load import load_description
+from robodyn.description.samples import sample_robots
 from robodyn.errors import InputError, RobodynError, URDFError
-from robodyn.io.loading import load_description
-from robodyn.io.samples import sample_robots
 from robodyn.model import build_model
 
 from support import corpus_dir, sample
@@ -26,7 +26,7 @@ def test_bundled_robots_are_addressable_by_name():
 def test_a_name_is_a_bundled_robot_exactly_when_the_listing_has_it(name, tmp_path,
                                                                     monkeypatch):
     """The direct look-up of a bundled robot agrees with the listing of them all."""
-    from robodyn.io.samples import _sample
+    from robodyn.description.samples import _sample
 
     monkeypatch.chdir(tmp_path)  # no file of that name here
     assert _sample(name) == sample_robots().get(name)
@@ -96,7 +96,7 @@ def test_directory_and_oversized_file_are_refused(tmp_path, monkeypatch):
         load_description(str(tmp_path))
     urdf = tmp_path / "big.urdf"
     urdf.write_bytes(sample("pendulum").read_bytes())
-    monkeypatch.setattr("robodyn.io.urdf_xml.MAX_BYTES", 100)
+    monkeypatch.setattr("robodyn.description.xml.MAX_BYTES", 100)
     with pytest.raises(URDFError, match="more than the 100 robodyn reads"):
         load_description(str(urdf))
 

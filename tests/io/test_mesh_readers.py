@@ -13,9 +13,16 @@ import numpy as np
 import pytest
 
 from robodyn.checks import solids
-from robodyn.io.mesh_readers import read_triangles
-from robodyn.io.meshes import FORMATS, MeshProblem, closed, mesh_file, read_mesh, vertices
-from robodyn.io.packages import PackageResolver, Sources
+from robodyn.description.meshes.readers import read_triangles
+from robodyn.description.meshes.surface import (
+    FORMATS,
+    MeshProblem,
+    closed,
+    mesh_file,
+    read_mesh,
+    vertices,
+)
+from robodyn.description.packages import PackageResolver, Sources
 
 from support import corpus_dir
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robodyn.io.meshes import MeshProblem, mesh_file, read_mesh
-from robodyn.io.packages import PackageResolver, Sources
+from robodyn.description.meshes.surface import MeshProblem, mesh_file, read_mesh
+from robodyn.description.packages import PackageResolver, Sources
 
 MESHES = Path(__file__).resolve().parents[1] / "data" / "mesharm_description" / "meshes"
 
@@ -91,7 +91,7 @@ def test_a_symlink_loop_is_a_mesh_finding(package, filename):
 def test_package_and_robot_folders_that_loop_are_no_crash(tmp_path):
     """A package folder, a ROS_PACKAGE_PATH entry and the robot's own path that loop:
     package lookups answer (not found), never raise RuntimeError."""
-    from robodyn.io.packages import ResolveError
+    from robodyn.description.packages import ResolveError
 
     (tmp_path / "p").symlink_to("p")
     (tmp_path / "r.urdf").symlink_to("r.urdf")

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from robodyn.description.packages import PackageResolver, ResolveError, Sources, enclosing_package
 from robodyn.errors import InputError
-from robodyn.io.packages import PackageResolver, ResolveError, Sources, enclosing_package
 
 
 def _package(folder: Path, name: str) -> Path:

@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robodyn.io import plain_csv
-from robodyn.io.plain_csv import PlainWriter, arrow_number, read_plain
+from robodyn.runs import plain_csv
+from robodyn.runs.plain_csv import PlainWriter, arrow_number, read_plain
 
 
 def arrow_csv(columns: dict[str, list[float]]) -> bytes:

@@ -7,8 +7,8 @@ import pytest
 
 from robodyn.api import load
 from robodyn.errors import InputError
-from robodyn.io.run_file import write_run
-from robodyn.io.trajectory import read_chunks, read_layout
+from robodyn.runs.run_file import write_run
+from robodyn.runs.tables import read_chunks, read_layout
 
 
 @pytest.fixture(scope="module")

@@ -16,8 +16,8 @@ from pathlib import Path
 import pytest
 
 from robodyn.errors import InputError
-from robodyn.io import echo
-from robodyn.io.stream import parse_states, read_first_state, read_state
+from robodyn.runs import echo
+from robodyn.runs.stream import parse_states, read_first_state, read_state
 
 ECHO = Path(__file__).resolve().parents[1] / "data" / "echo"
 NAMES = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"]

@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from robodyn.description.structure import NUMBER, parse_numbers, structure_problems
+from robodyn.description.xml import decode, parse_xml
 from robodyn.errors import URDFError
-from robodyn.io.structure import NUMBER, parse_numbers, structure_problems
-from robodyn.io.urdf_xml import decode, parse_xml
 
 LINK = '<link name="{0}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" ' \
        'iyy="1" iyz="0" izz="1"/></inertial></link>'

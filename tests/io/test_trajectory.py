@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 
 from robodyn.api import load
 from robodyn.errors import InputError
-from robodyn.io import trajectory
-from robodyn.io.trajectory import TorqueWriter, read_chunks, read_layout
+from robodyn.runs import tables as trajectory
+from robodyn.runs.tables import TorqueWriter, read_chunks, read_layout
 
 G, MB, LB, IB = 9.81, 1.0, 0.5, 0.001
 
@@ -96,7 +96,7 @@ def test_uneven_time_steps_are_differentiated_correctly(tmp_path, pendulum):
 def test_chunked_derivatives_equal_whole_file_gradients(tmp_path_factory, rows, chunk, seed):
     """However the file is cut into chunks, every row gets the whole file's exact value
     (numpy.gradient's, to rounding)."""
-    from robodyn.io.derivatives import gradient
+    from robodyn.runs.derivatives import gradient
 
     robot = load("two_link_arm")
     rng = np.random.default_rng(seed)
@@ -256,7 +256,7 @@ def test_progress_sees_every_sample_and_chunks_change_nothing(tmp_path, pendulum
     pendulum.inverse_trajectory(path, output=str(tmp_path / "whole.csv"))
     monkeypatch.setattr(trajectory, "CHUNK_ROWS", 300)
     monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)  # a small file in many batches
-    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)  # …read by pyarrow
+    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)  # …read by pyarrow
     seen: list[tuple[int, int]] = []
     pendulum.inverse_trajectory(path, output=str(tmp_path / "chunked.csv"),
                                 on_progress=lambda done, total: seen.append((done, total)))
@@ -335,8 +335,8 @@ def test_the_pyarrow_free_path_writes_the_same_bytes(tmp_path, pendulum, monkeyp
             tmp_path / name).read_bytes()
 
     plain = run("plain.csv")
-    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)
-    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_ROWS", 0)
+    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)
+    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_ROWS", 0)
     assert run("arrow.csv") == plain and plain.count(b"\n") == 501
 
 
@@ -346,7 +346,7 @@ def test_a_large_file_is_counted_roughly_and_checked_as_read(tmp_path, pendulum,
     the same, and a file with too few rows is refused when its end is reached."""
     path = _swing_file(tmp_path, 3000)
     pendulum.inverse_trajectory(path, output=str(tmp_path / "counted.csv"))
-    monkeypatch.setattr("robodyn.io.plain_csv.PLAIN_BYTES", 0)
+    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)
     monkeypatch.setattr(trajectory, "COUNTED_BYTES", 0)
     monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)
     layout = read_layout(path, pendulum.model)
@@ -370,7 +370,7 @@ def test_gradient_is_numpys_unequal_step_formula_in_every_window():
     """robodyn's differences are numpy.gradient's (edge_order=2) at unequal steps (to
     rounding), exactly 0 on a constant column, and a window of a run with equal steps
     gets the whole run's values bit for bit (numpy itself would switch formulas)."""
-    from robodyn.io.derivatives import gradient
+    from robodyn.runs.derivatives import gradient
 
     rng = np.random.default_rng(3)
     t = np.cumsum(rng.uniform(0.5, 1.5, 64))

@@ -6,9 +6,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from robodyn.description.structure import structure_problems
+from robodyn.description.xml import decode, parse_xml
 from robodyn.errors import URDFError
-from robodyn.io.structure import structure_problems
-from robodyn.io.urdf_xml import decode, parse_xml
 
 LINK = '<link name="{0}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" ' \
        'iyy="1" iyz="0" izz="1"/></inertial></link>'
@@ -128,7 +128,7 @@ def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says
     import robodyn
     from robodyn.checks.options import CheckOptions
     from robodyn.checks.runner import check_file
-    from robodyn.io.samples import samples_dir
+    from robodyn.description.samples import samples_dir
 
     original = (samples_dir() / "pendulum.urdf").read_text()
     assert original.startswith(PENDULUM_DECLARATION)
@@ -156,7 +156,7 @@ def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says
 
 def test_a_regular_declaration_is_no_finding():
     """`<?xml version='1.1' standalone="yes"?>` at the start, or none: no S014."""
-    from robodyn.io.urdf_xml import declaration_problem
+    from robodyn.description.xml import declaration_problem
 
     for text in ("<?xml version='1.1' standalone=\"yes\"?>\n<robot/>", "<robot/>",
                  '<?xml version="1.0"?><robot/>'):

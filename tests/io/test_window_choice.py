@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 import robodyn
-from robodyn.io import trajectory
-from robodyn.io.derivatives import Derivation, derive
-from robodyn.io.trajectory import open_chunks, read_layout
-from robodyn.io.window_choice import PROBE_ROWS, choose, noise, resolve
+from robodyn.runs import tables as trajectory
+from robodyn.runs.derivatives import Derivation, derive
+from robodyn.runs.tables import open_chunks, read_layout
+from robodyn.runs.window_choice import PROBE_ROWS, choose, noise, resolve
 
 from bag_support import write_joint_state_bag
 from support import mujoco_model, mujoco_state, sample

@@ -9,10 +9,10 @@ from xml.dom import minidom
 
 import pytest
 
+from robodyn.description.load import load_description
+from robodyn.description.packages import Sources
+from robodyn.description.xacro.expansion import expand_xacro
 from robodyn.errors import URDFError
-from robodyn.io.loading import load_description
-from robodyn.io.packages import Sources
-from robodyn.io.xacro import expand_xacro
 
 from support import stock_xacro
 
@@ -115,7 +115,7 @@ def test_broken_files_fail_in_one_located_line(name):
 def test_a_computed_xacro_attribute_is_written_as_text():
     """`<xacro:attribute name="extra" value="${2 * 3}">` gives extra="6" whichever xacro
     pyproject allows (2.2 writes the text; 2.0–2.1 left a number minidom cannot write)."""
-    from robodyn.io.xacro_dom import stringify_attributes
+    from robodyn.description.xacro.dom import stringify_attributes
 
     description = load_description(str(XACRO / "typed_attribute.urdf.xacro"))
     assert '<link extra="6" name="a">' in description.text
@@ -181,7 +181,7 @@ def test_in_process_sandbox_restores_xacro():
     import xacro
     import xacro.substitution_args as substitution
 
-    from robodyn.io.xacro_sandbox import XacroFailure, expand
+    from robodyn.description.xacro.sandbox import XacroFailure, expand
 
     before = (xacro.parse, xacro.eval_all, xacro.safe_eval, xacro.replace_node,
               xacro._global_symbols, substitution._eval_find, dict(substitution._eval_dict))
@@ -200,7 +200,7 @@ def test_in_process_sandbox_restores_xacro():
 ])
 def test_guard_accepts_what_xacro_files_write(expression):
     """Ordinary xacro expressions pass the guard."""
-    from robodyn.io.xacro_guard import check_expression
+    from robodyn.description.xacro.guard import check_expression
 
     check_expression(expression)
 
@@ -212,7 +212,7 @@ def test_guard_accepts_what_xacro_files_write(expression):
 ])
 def test_guard_refuses_escapes(expression):
     """Introspection, lambdas, := and str.format are refused, nested scopes included."""
-    from robodyn.io.xacro_guard import UnsafeExpression, check_expression
+    from robodyn.description.xacro.guard import UnsafeExpression, check_expression
 
     with pytest.raises(UnsafeExpression):
         check_expression(expression)

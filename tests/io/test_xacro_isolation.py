@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 
 import robodyn
-from robodyn.io import xacro as xacro_input
-from robodyn.io.packages import Sources
-from robodyn.io.xacro import expand_xacro
+from robodyn.description.packages import Sources
+from robodyn.description.xacro import expansion as xacro_input
+from robodyn.description.xacro.expansion import expand_xacro
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 IR6 = DATA / "xacro" / "ir6.urdf.xacro"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.io.samples import samples_dir
+from robodyn.description.samples import samples_dir
 
 EVIL_LINK = "<script>alert(1)</script>"
 EVIL_JOINT = "$\\alpha$ <b>elbow</b> & -->"
@@ -41,7 +41,7 @@ def hostile_reports(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
     """The hostile robot's report with a payload and its trajectory, as HTML and as
     Markdown (with its plot folder)."""
     from robodyn.model import Payload
-    from robodyn.reporting import report
+    from robodyn.reports.robot_report import report
 
     urdf, trajectory = hostile
     folder = tmp_path_factory.mktemp("reports")

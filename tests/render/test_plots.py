@@ -13,7 +13,7 @@ from robodyn.render.plots import capacity_plot, energy_plot, plain
 SVG = "{http://www.w3.org/2000/svg}"
 MAKE = """
 import sys
-from robodyn.reporting import report
+from robodyn.reports.robot_report import report
 report("ir6", sys.argv[1], payload=__import__("robodyn.model").model.Payload(2.0))
 """
 

@@ -8,7 +8,7 @@ import base64
 import numpy as np
 import pytest
 
-from robodyn.reporting import report
+from robodyn.reports.robot_report import report
 
 from conftest import EVIL_JOINT, EVIL_LINK
 

@@ -8,7 +8,7 @@ from xml.etree import ElementTree as ET
 
 from markdown_it import MarkdownIt
 
-from robodyn.reporting import report
+from robodyn.reports.robot_report import report
 
 from conftest import EVIL_JOINT, EVIL_LINK
 
@@ -95,7 +95,7 @@ def test_rounding_residuals_print_alike_on_every_install():
 
     import numpy as np
 
-    from robodyn.render.report.diagnostics import _table
+    from robodyn.reports.diagnostics import _table
 
     report = SimpleNamespace(result=SimpleNamespace(findings=[]))
 

@@ -79,7 +79,7 @@ def bands(lines, color):  # type: ignore[no-untyped-def]
 @pytest.fixture(scope="session")
 def made(simulated):  # type: ignore[no-untyped-def]
     """The RobotReport of the simulate run (what the renderers read)."""
-    from robodyn.reporting import report
+    from robodyn.reports.robot_report import report
 
     return report("two_link_arm", trajectory=str(simulated[0]))
 
@@ -132,7 +132,7 @@ def test_a_bags_joint_state_effort_is_drawn_against_the_model(tmp_path, monkeypa
     """A ROS bag with JointState effort: the report's τ_meas and τ_model are the
     tau_measured_ and tau_ columns `inverse` writes for the bag; the page has the plot."""
     from robodyn.render.joint_plots import measured_plot
-    from robodyn.reporting import report
+    from robodyn.reports.robot_report import report
 
     bag = str(Path(__file__).resolve().parents[1] / "data" / "ir6_run.mcap")
     invoke("inverse", "ir6", "--trajectory", bag, "-o", str(tmp_path / "tau.csv"))
@@ -172,7 +172,7 @@ def test_long_runs_are_decimated_keeping_the_extremes(simulated):
     """q and qref of a run longer than the points asked for: bounded buckets, each band
     holding the extremes of the file's columns."""
     from robodyn.api import load
-    from robodyn.reporting import run_targets
+    from robodyn.reports.robot_report import run_targets
 
     run = columns(simulated[0])
     targets = run_targets(str(simulated[0]), load("two_link_arm").model, points=40)
@@ -190,7 +190,7 @@ def test_parquet_and_header_units_give_the_same_targets(simulated, tmp_path):
     import pyarrow.parquet as pq
 
     from robodyn.api import load
-    from robodyn.reporting import run_targets
+    from robodyn.reports.robot_report import run_targets
 
     model = load("two_link_arm").model
     table = pacsv.read_csv(simulated[0])
@@ -210,7 +210,7 @@ def test_parquet_and_header_units_give_the_same_targets(simulated, tmp_path):
 
 def test_runs_without_targets_or_measured_torques_add_nothing(tmp_path):
     """A trajectory of q only: no comparison section, no target plot."""
-    from robodyn.reporting import report
+    from robodyn.reports.robot_report import report
 
     t = np.linspace(0, 1, 101)
     (tmp_path / "q.csv").write_text("t,q_shoulder,q_elbow\n" + "\n".join(
@@ -226,7 +226,7 @@ def test_runs_without_targets_or_measured_torques_add_nothing(tmp_path):
 def hostile_run(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
     """The hostile robot's trajectory with measured torques and targets added, and its
     reports as HTML and Markdown."""
-    from robodyn.reporting import report
+    from robodyn.reports.robot_report import report
 
     urdf, trajectory = hostile
     lines = trajectory.read_text().splitlines()
@@ -274,7 +274,7 @@ def test_run_plots_are_drawn_in_the_browser(browser, hostile_run):
 
 MAKE = """
 import sys
-from robodyn.reporting import report
+from robodyn.reports.robot_report import report
 report("two_link_arm", sys.argv[1], trajectory=sys.argv[2])
 """
 

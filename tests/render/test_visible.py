@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 from robodyn.cli import cli
 from robodyn.errors import one_line, visible
 from robodyn.findings import CheckReport, Finding, Severity
-from robodyn.inputs.units import TORQUE
 from robodyn.render import CALCULATION_FORMATS, CHECK_FORMATS, calculation_renderer, check_renderer
-from robodyn.render.report.pages import check_pages
+from robodyn.reports.pages import check_pages
 from robodyn.results import Column, Result
+from robodyn.values.units import TORQUE
 
 # Written out here, not taken from robodyn: C0 but tab and newline, DEL, C1, the line and
 # paragraph separators, and the bidi marks, embeddings, overrides and isolates.
@@ -85,7 +85,7 @@ def test_no_unsafe_character_survives_a_check_report_page(fmt):
     """check --format md/html on stdout (the full report) escapes them too."""
     from robodyn.checks.options import CheckOptions
     from robodyn.findings import FileResult
-    from robodyn.reporting import from_check
+    from robodyn.reports.robot_report import from_check
 
     bad = "arm\u202e\x85\x1b[2J"
     result = FileResult(bad, report_of(bad, bad, bad, bad).findings)

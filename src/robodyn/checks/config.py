@@ -86,7 +86,7 @@ def _read(path: Path) -> dict[str, Any]:
         InputError: it cannot be read or is not valid TOML (robodyn cannot tell whether
             it meant to configure robodyn).
     """
-    from robodyn.io.files import read_input
+    from robodyn.files import read_input
 
     data = read_input(path, "configuration file", MAX_CONFIG_BYTES)
     try:

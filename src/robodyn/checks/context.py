@@ -12,7 +12,7 @@ import numpy as np
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import RULES
-from robodyn.description import Description, Joint, Link
+from robodyn.description.records import Description, Joint, Link
 from robodyn.findings import Finding, Severity
 from robodyn.model import RobotModel
 

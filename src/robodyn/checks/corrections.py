@@ -30,7 +30,7 @@ from robodyn.checks.context import Target
 from robodyn.checks.geometry import Filled, filled_inertia
 from robodyn.checks.plausibility import box_equivalent, grams_objection, unit_reading
 from robodyn.checks.tensors import nearest_valid
-from robodyn.description import Link
+from robodyn.description.records import Link
 from robodyn.findings import Finding
 
 FIXABLE = ("U002", "U003", "G002", "I002", "I003")

@@ -2,7 +2,7 @@
 
 The link rules run on the file; each finding of a rule fix answers gets its sure
 correction or a refusal (`checks.corrections`). The corrections are written into the
-file's own text, attribute value by attribute value (`io.editing`), and the result is
+file's own text, attribute value by attribute value (`description.edit`), and the result is
 checked again: a link whose corrected values would still be reported, or would now
 raise an inertia or units finding it did not have, gets its original values back and
 its finding is listed as not fixed. Nothing else of the file changes: the other links
@@ -18,10 +18,7 @@ from robodyn.checks.context import Target
 from robodyn.checks.corrections import FIXABLE, Correction, Refusal, Scaled, correct
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_links
-from robodyn.description import Description
-from robodyn.errors import InputError
-from robodyn.findings import Finding, Severity
-from robodyn.io.editing import (
+from robodyn.description.edit import (
     Document,
     line_of,
     read_source,
@@ -29,6 +26,9 @@ from robodyn.io.editing import (
     shift_decimal,
     written,
 )
+from robodyn.description.records import Description
+from robodyn.errors import InputError
+from robodyn.findings import Finding, Severity
 
 
 @dataclass(frozen=True)
@@ -106,9 +106,9 @@ def plan_fixes(robot: str, options: CheckOptions) -> FixPlan:
         InputError: a xacro file; a file that cannot be read or loaded (fix needs a URDF
             that loads); an encoding that cannot be written back byte for byte.
     """
-    from robodyn.io.loading import parse_description
-    from robodyn.io.samples import resolve_robot
-    from robodyn.io.urdf_xml import read_bytes
+    from robodyn.description.load import parse_description
+    from robodyn.description.samples import resolve_robot
+    from robodyn.description.xml import read_bytes
 
     file, _ = resolve_robot(robot)
     shown = robot  # a bundled robot by its name

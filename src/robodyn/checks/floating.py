@@ -34,7 +34,7 @@ def check_floating(target: Target) -> Iterator[Finding]:
 
 def _stance(target: Target) -> tuple[np.ndarray, np.ndarray | None]:
     """The stance's joint positions and base pose."""
-    from robodyn.inputs.stance import read_stance
+    from robodyn.description.stance import read_stance
 
     assert target.robot is not None
     positions = np.zeros(len(target.robot.joints))

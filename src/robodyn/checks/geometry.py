@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robodyn.checks.context import Target
-from robodyn.description import Geometry, Link
+from robodyn.description.records import Geometry, Link
 from robodyn.findings import Finding
 
 INERTIA_RATIO = 10.0  # the link's and the shapes' inertia may differ by this factor

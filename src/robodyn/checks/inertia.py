@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from robodyn.checks.context import Target
-from robodyn.description import Link
+from robodyn.description.records import Link
 from robodyn.findings import Finding, Severity
 
 POINT_FLOOR = 1e-12  # [kg·m²]: moments this small are a point mass plus rounding (iCub's

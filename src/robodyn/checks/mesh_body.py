@@ -1,6 +1,6 @@
 """The solid a link's meshes make: volume, centroid, inertia, convex hull (link frame).
 
-A link's collision shapes are taken, else its visual ones; meshes are read (`io.meshes`),
+A link's collision shapes are taken, else its visual ones; meshes are read (`description.meshes.surface`),
 scaled by their `scale`, placed by their `<origin>` and joined with any boxes,
 cylinders and spheres of the same role. When every part is closed (`meshes.closed`) and
 bounds a positive volume the solid is used; otherwise its convex hull. `solids`
@@ -16,9 +16,9 @@ import numpy as np
 
 from robodyn.checks import solids
 from robodyn.checks.solids import Fill
-from robodyn.description import Geometry, Link
-from robodyn.io.meshes import MeshProblem, file_key, mesh_file, read_mesh, vertices
-from robodyn.io.packages import PackageResolver
+from robodyn.description.meshes.surface import MeshProblem, file_key, mesh_file, read_mesh, vertices
+from robodyn.description.packages import PackageResolver
+from robodyn.description.records import Geometry, Link
 
 MAX_BODIES = 4096
 _BODIES: dict[tuple, MeshBody | None] = {}

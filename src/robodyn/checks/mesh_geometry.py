@@ -19,9 +19,9 @@ import numpy as np
 from robodyn.checks.context import Target
 from robodyn.checks.mesh_body import MeshBody, MeshProblem, mesh_body, mesh_shapes
 from robodyn.checks.mesh_rules import MESH_RULES, judge, metrics
-from robodyn.description import Description, Link
+from robodyn.description.meshes.surface import mesh_file
+from robodyn.description.records import Description, Link
 from robodyn.findings import Finding
-from robodyn.io.meshes import mesh_file
 
 POINT_MASS = 1e-12  # [kg·m²]: a smaller tensor is a point mass (I004), not a shape
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.mesh_body import MeshBody
-from robodyn.description import Link
+from robodyn.description.records import Link
 from robodyn.findings import Finding
 
 MESH_RULES = ("S013", "G001", "G002", "G003", "G004", "G005", "G006", "G007")

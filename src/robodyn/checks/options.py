@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from robodyn.description.packages import Sources
 from robodyn.errors import InputError
-from robodyn.io.packages import Sources
 from robodyn.model import STANDARD_GRAVITY, Payload
 
 INTEGRATORS = ("rk4", "euler", "semi-implicit")

@@ -15,7 +15,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.checks.inertia import principal_moments
-from robodyn.description import Link
+from robodyn.description.records import Link
 from robodyn.findings import Finding
 
 TYPICAL = (200.0, 10000.0)  # the density a corrected value should reach to be the answer

@@ -20,7 +20,7 @@ from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
-from robodyn.description import Description
+from robodyn.description.records import Description
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.findings import CheckReport, FileResult, Finding
 
@@ -45,7 +45,7 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     Raises:
         InputError: a path that does not exist, or a folder with no URDF in it.
     """
-    from robodyn.io.xacro import generated_from, is_macro_library
+    from robodyn.description.xacro.expansion import generated_from, is_macro_library
 
     found: list[str] = []
     for path in paths:
@@ -74,7 +74,7 @@ def _require_existing(path: str) -> None:
     """
     import errno
 
-    from robodyn.io.samples import resolve_robot
+    from robodyn.description.samples import resolve_robot
 
     resolved, _ = resolve_robot(path)
     try:
@@ -96,7 +96,7 @@ def check_paths(paths: list[str], options: CheckOptions,
 
     The report keeps each file's `FileResult` (findings and evidence) in `results`.
     """
-    from robodyn.io.files import note_read
+    from robodyn.files import note_read
 
     report = CheckReport()
     for path, result in zip(paths, _results(paths, options, progress or _quiet), strict=True):
@@ -188,7 +188,7 @@ def _check_in_worker(group: list[int]) -> list[tuple[int, bytes | None]]:
 def _packed(path: str, options: CheckOptions) -> bytes | None:
     import pickle
 
-    from robodyn.io.files import files_read
+    from robodyn.files import files_read
 
     try:
         result = check_file_result(path, options)
@@ -253,7 +253,7 @@ def _raw_findings(path: str, options: CheckOptions
     """Every finding of a file, its inline suppressions, and the target (None when the
     file could not be loaded)."""
     from robodyn.checks.inventory import collect_inventory
-    from robodyn.io.loading import load_description
+    from robodyn.description.load import load_description
     from robodyn.model import build_model
 
     try:
@@ -324,7 +324,7 @@ def _suppressions(text: str, path: str) -> dict[str | None, set[str]]:
     from lxml import etree
 
     from robodyn.checks.rules import expand
-    from robodyn.io.urdf_xml import parse_xml
+    from robodyn.description.xml import parse_xml
 
     root = parse_xml(text, path, comments=True)
     suppressed: dict[str | None, set[str]] = {}

@@ -1,7 +1,7 @@
 """Unforced, frictionless simulation for the energy-drift check (Pinocchio's ABA).
 
 It runs on Pinocchio's configurations of the model with every joint independent, advanced
-by `pin.integrate`, with the integrator step `simulate` uses (`dynamics.integrators`).
+by `pin.integrate`, with the integrator step `simulate` uses (`dynamics.simulation.integrators`).
 """
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robodyn.dynamics.integrators import Chart
-from robodyn.dynamics.integrators import step as advance
+from robodyn.dynamics.simulation.integrators import Chart
+from robodyn.dynamics.simulation.integrators import step as advance
 from robodyn.errors import NameNotFound
 from robodyn.model import RobotModel
 

@@ -56,7 +56,7 @@ class RobodynGroup(click.Group):
         return super().main(*args, **kwargs)
 
     def invoke(self, ctx: click.Context) -> Any:
-        files = sys.modules.get("robodyn.io.files")
+        files = sys.modules.get("robodyn.files")
         if files is not None:  # a command run before in this process (tests, the API)
             files.forget_reads()
         try:

@@ -53,8 +53,8 @@ def posture(robot: Any, options: dict[str, Any], name: str = "q") -> tuple[Any, 
         if q is None:
             raise click.UsageError(f"{flag} is required")
         return q, pose
-    from robodyn.inputs.stance import read_stance
-    from robodyn.inputs.vectors import parse_items
+    from robodyn.description.stance import read_stance
+    from robodyn.values.vectors import parse_items
 
     stance = read_stance(options["srdf"], options.get("stance"))
     values = {joint: value for joint, value in stance.joints.items() if joint in robot.joints}
@@ -93,7 +93,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
     import os
     from pathlib import Path
 
-    from robodyn.io.samples import resolve_robot
+    from robodyn.description.samples import resolve_robot
 
     files = [options[name] for name in ("rotors", "trajectory", "state", "srdf")
              if options.get(name) and options[name] != "-"]
@@ -107,7 +107,7 @@ def inputs_of(options: dict[str, Any]) -> list[str]:
 
 def render(result: Any, options: dict[str, Any]) -> None:
     """Warnings to stderr, the result to stdout or --output in the format asked."""
-    from robodyn.io.files import check_output
+    from robodyn.files import check_output
     from robodyn.render import calculation_renderer
 
     if options["output"] not in (None, "-"):

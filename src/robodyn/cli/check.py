@@ -65,7 +65,7 @@ def check(options: dict[str, Any]) -> None:
       robodyn check ir6 scara -o check.html
     """
     from robodyn.checks.runner import check_paths, find_urdfs
-    from robodyn.io.files import check_output
+    from robodyn.files import check_output
     from robodyn.render import check_renderer
 
     settings, fail_on, config = check_settings(options)
@@ -94,8 +94,8 @@ def check(options: dict[str, Any]) -> None:
 def _write_reports(report: Any, settings: Any, fail_on: str, fmt: str, output: str | None,
                    inputs: list[str]) -> None:
     """check's HTML or Markdown: the full report of each robot (and an index)."""
-    from robodyn.render.report import check_pages
-    from robodyn.reporting import from_check
+    from robodyn.reports import check_pages
+    from robodyn.reports.robot_report import from_check
 
     command = command_line()
     pages = [from_check(result, settings, fail_on, command, report.config)

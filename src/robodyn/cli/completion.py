@@ -28,7 +28,7 @@ def complete_robot(ctx: click.Context, param: click.Parameter,
     from click.shell_completion import CompletionItem
 
     try:
-        from robodyn.io.samples import sample_robots
+        from robodyn.description.samples import sample_robots
 
         names = [name for name in sample_robots() if name.startswith(incomplete)]
     except Exception:  # completion must never fail
@@ -107,7 +107,7 @@ def _description(ctx: click.Context) -> Any:
     if not robot:
         return None
     try:
-        from robodyn.io.loading import load_description
+        from robodyn.description.load import load_description
 
         return load_description(str(robot), lenient=True)
     except Exception:  # completion must never fail or print

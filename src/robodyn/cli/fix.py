@@ -68,14 +68,14 @@ def fix(options: dict[str, Any]) -> None:
 
 
 def _resolved(robot: str) -> Path:
-    from robodyn.io.samples import resolve_robot
+    from robodyn.description.samples import resolve_robot
 
     return resolve_robot(robot)[0]
 
 
 def _write_output(plan: Any, output: str, robot: str) -> None:
     """The corrected bytes to FILE (atomically, never over the input) or stdout."""
-    from robodyn.io.files import write_bytes
+    from robodyn.files import write_bytes
 
     if output == "-":
         sys.stdout.buffer.write(plan.fixed)
@@ -90,10 +90,10 @@ def _write_in_place(plan: Any, robot: str) -> None:
     Raises:
         InputError: a bundled robot, or a file that changed while it was being fixed.
     """
+    from robodyn.description.samples import samples_dir
+    from robodyn.description.xml import read_bytes
     from robodyn.errors import InputError
-    from robodyn.io.files import write_bytes
-    from robodyn.io.samples import samples_dir
-    from robodyn.io.urdf_xml import read_bytes
+    from robodyn.files import write_bytes
 
     path = _resolved(robot)
     if path.resolve().parent == samples_dir().resolve():

@@ -140,7 +140,7 @@ def forward(options: dict[str, Any]) -> None:
 def _forward_by_hand(options: dict[str, Any]) -> None:
     """forward without ROBOT: the hand calculation."""
     from robodyn.api import forward_by_hand
-    from robodyn.inputs.vectors import parse_matrix
+    from robodyn.values.vectors import parse_matrix
 
     needed = ["mass_matrix", "bias", "gravity_torque", "tau"]
     missing = [f"--{n.replace('_', '-')}" for n in needed if options[n] is None]

@@ -87,7 +87,7 @@ def check_run_output(output: str | None, summary: str = "--summary") -> None:
 
 def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
     """Text to stdout (`output` None or "-") or, atomically, to a file."""
-    from robodyn.io.files import write_text
+    from robodyn.files import write_text
 
     if output and output != "-":
         write_text(output, text, inputs)
@@ -97,7 +97,7 @@ def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
 
 def check_summary(options: dict[str, Any], files: list[str], formats: Iterable[str]) -> None:
     """Refuse --summary (its format, its path) before the run is computed and written."""
-    from robodyn.io.files import check_output
+    from robodyn.files import check_output
 
     if options["summary"] not in (None, "-"):
         check_output(options["summary"], files)  # an input: the first thing to say

@@ -66,7 +66,7 @@ def report(options: dict[str, Any]) -> None:
 
     from robodyn.cli.calculate import inputs_of
     from robodyn.cli.output import SUFFIXES
-    from robodyn.reporting import report as make_report
+    from robodyn.reports.robot_report import report as make_report
 
     if Path(options["output"]).suffix.lower() in SUFFIXES:  # names another format
         resolve_format(None, options["output"], ("html", "md"), "html")
@@ -80,7 +80,7 @@ def report(options: dict[str, Any]) -> None:
         rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
         command=command_line(), config=None if config is None else str(config),
         protected=tuple(inputs_of(options)), timestamp=options["timestamp"], **fields)
-    from robodyn.render.report.verdict import HEADLINES, tally
+    from robodyn.reports.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
     click.echo(one_line(f"{options['output']}: {verdict}"), err=True)

@@ -126,7 +126,7 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
         settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
     settings.update(_loads(options))
     if "xacro_args" in options or "package_paths" in options:
-        from robodyn.io.packages import Sources
+        from robodyn.description.packages import Sources
 
         settings["sources"] = Sources.of(options.get("xacro_args"),
                                          options.get("package_paths"))
@@ -140,8 +140,8 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
 def _loads(options: dict[str, Any]) -> dict[str, Any]:
     """Gravity and payload from the command line, SI."""
     from robodyn.api import make_payload
-    from robodyn.inputs import units
-    from robodyn.inputs.coerce import as_vector
+    from robodyn.values import units
+    from robodyn.values.coerce import as_vector
 
     loads: dict[str, Any] = {}
     if options.get("gravity"):

@@ -23,11 +23,11 @@ def refuse_trajectory_options(options: dict[str, Any]) -> None:
 def inverse_trajectory(options: dict[str, Any]) -> None:
     """τ(t) to --output, the summary to stdout (or stderr when τ(t) is on stdout) or to
     --summary; --fail-on-limits exits 1 when a limit is exceeded."""
+    from robodyn.calc.robot import FRICTION_COEFFICIENT
     from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
     from robodyn.cli.options import lock_items
-    from robodyn.io.runs import HELD_NOTES
     from robodyn.render import calculation_renderer
-    from robodyn.robot import FRICTION_COEFFICIENT
+    from robodyn.runs.open import HELD_NOTES
 
     clashing = [f"--{name.replace('_', '-')}" for name in (
         "qd", "qdd", "force", "moment", "frame", "state", "base_pose", "base_twist",

@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from robodyn.dynamics.friction_fit import FrictionFitter, JointFit
-from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import ColumnGroup, column
+from robodyn.values import units
 
 DISAGREE = 0.5  # a share explained below this: the model and the data disagree
 

@@ -2,7 +2,7 @@
 environment must apply to the base, or the contacts' forces that carry it.
 
 The base's twist and acceleration come from the derivatives of its pose columns
-(`io.windows.Chunk.base_rate`, `base_rate2`): ṗ and p̈ directly, ω = 2 vec(q̇ ⊗ q̄) and
+(`runs.windows.Chunk.base_rate`, `base_rate2`): ṗ and p̈ directly, ω = 2 vec(q̇ ⊗ q̄) and
 ω̇ = 2 vec(q̈ ⊗ q̄) of the quaternion's, then Pinocchio's free-flyer v and a as
 `dynamics.base` converts one state. With contacts, each row is balanced as `inverse
 --contact` balances one state (minimum-norm forces, `dynamics.contacts.balance`).
@@ -16,8 +16,8 @@ import numpy as np
 
 from robodyn.dynamics.base import rotations, world_rates
 from robodyn.dynamics.contacts import Contact, balance, contact_motion
-from robodyn.io.windows import Chunk
 from robodyn.model import IDENTITY_POSE, RobotModel
+from robodyn.runs.windows import Chunk
 
 
 def whole_body_states(robot: RobotModel, chunk: Chunk

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from robodyn.errors import InputError, ModelError
-from robodyn.io.windows import Chunk
 from robodyn.model import RobotModel
+from robodyn.runs.windows import Chunk
 
 MAX_MAGNITUDE = 1e100  # [SI] beyond any joint value, rate or torque; its square is finite
 _QUANTITIES = (("q", "position"), ("qd", "velocity"), ("qdd", "acceleration"),

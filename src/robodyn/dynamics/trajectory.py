@@ -17,9 +17,9 @@ import numpy as np
 from robodyn.dynamics.batch import inverse_dynamics_batch
 from robodyn.dynamics.run_guard import RunSource, check_inputs, check_torques
 from robodyn.dynamics.terms import friction_torques
-from robodyn.inputs import units
 from robodyn.model import RobotModel
 from robodyn.results import Result, column
+from robodyn.values import units
 
 if TYPE_CHECKING:
     from robodyn.dynamics.comparison import Comparison
@@ -135,7 +135,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
 
     Args:
         robot: the model.
-        chunks: an iterable of `io.windows.Chunk`.
+        chunks: an iterable of `runs.windows.Chunk`.
         friction: whether the URDF friction applies.
         write: called with (t, τ, τ_measured or None) per chunk, or None.
         progress: called with the number of rows done per chunk, or None.

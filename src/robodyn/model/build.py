@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from robodyn.description import Description, Joint
+from robodyn.description.records import Description, Joint
 from robodyn.errors import InputError, ModelError, NameNotFound
 from robodyn.model.robot_model import (
     BASES,
@@ -240,7 +240,7 @@ def _attach_payload(robot: RobotModel, payload: Payload) -> None:
     """Append the payload's inertia to the joint that carries its frame."""
     import pinocchio as pin
 
-    from robodyn.end_effector import end_effector
+    from robodyn.description.end_effector import end_effector
 
     name = payload.frame or end_effector(robot.description)
     frame = robot.model.frames[robot.frame_id(name, "--payload-frame")]

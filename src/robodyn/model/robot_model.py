@@ -10,7 +10,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from robodyn.description import Description
+from robodyn.description.records import Description
 from robodyn.errors import NameNotFound
 
 MOVING_TYPES = ("revolute", "continuous", "prismatic")

@@ -47,7 +47,7 @@ CHECK_FORMATS = {
     "sarif": "robodyn.render.sarif:render_sarif",
     "junit": "robodyn.render.junit:render_junit",
 }
-# md and html of check are the full reports: `render.report.check_pages`.
+# md and html of check are the full reports: `reports.check_pages`.
 
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:

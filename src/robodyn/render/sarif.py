@@ -16,7 +16,7 @@ _LEVEL = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.INFO: "
 
 def _uri(path: str) -> str:
     """A relative URI where the file is below the working directory, else absolute."""
-    from robodyn.io.packages import real
+    from robodyn.description.packages import real
 
     resolved = real(path)  # a symlink loop (an S001 finding) is kept as it is
     try:

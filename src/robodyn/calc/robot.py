@@ -1,0 +1,560 @@
+"""A robot ready for calculations: the `Robot` that `robodyn.load` returns.
+
+Each method is one command's calculation: it takes values as text with units, SI
+numbers or {joint: value} maps, runs the dynamics, and returns a `Result` that records
+the inputs it was computed for.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from robodyn import __version__
+from robodyn.calc.floating import base_state, contact_list, describe
+from robodyn.calc.limits import outside_limits
+from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
+from robodyn.errors import InputError, ModelError
+from robodyn.model import Loads, RobotModel, build_model
+from robodyn.results import Result, column
+from robodyn.values import units
+from robodyn.values.coerce import Value, as_joint_vector, as_vector
+from robodyn.values.vectors import JOINT_QUANTITY_KINDS
+
+if TYPE_CHECKING:
+    from robodyn.dynamics.base import BaseState
+    from robodyn.dynamics.contacts import Contact
+    from robodyn.dynamics.wrench import Wrench
+
+WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
+FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
+UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
+_INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
+                  "minimum-norm solution; \"held\" asks whether "
+                  "any distribution inside the friction cones exists, and when one does the "
+                  "joint torques can move within the range shown over those")
+
+
+class Robot:
+    """A robot ready for calculations: its description, Pinocchio model and loads.
+
+    Attributes:
+        model: the `RobotModel` (description, Pinocchio model and data, joints).
+        loads: the loads it carries.
+    """
+
+    def __init__(self, model: RobotModel, loads: Loads, mimic: bool = True,
+                 source: str | None = None) -> None:
+        self.model = model
+        self.loads = loads
+        self.source = source or model.description.path
+        self._mimic = mimic
+        self._positional = False
+
+    @property
+    def name(self) -> str:
+        """The robot's name in its URDF."""
+        return self.model.description.name
+
+    @property
+    def joints(self) -> list[str]:
+        """The joints every vector has one value for, in order (the URDF file's)."""
+        return self.model.names
+
+    @property
+    def notes(self) -> list[str]:
+        """What loading the URDF and building its model left to say."""
+        return list(self.model.description.notes) + self.model.notes
+
+    @cached_property
+    def unloaded(self) -> RobotModel:
+        """The same robot without its payload."""
+        return build_model(self.model.description, gravity=self.loads.gravity,
+                           armature=self.loads.armature, mimic=self._mimic,
+                           base=self.model.base, friction=self.loads.joint_friction)
+
+    # ---------------------------------------------------------------- inputs
+
+    def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau")."""
+        return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
+                               what or quantity)
+
+    def make_wrench(self, frame: str | None = None, force: Value | None = None,
+                    moment: Value | None = None, reference: str = "local-world-aligned",
+                    what: str = "--frame") -> Wrench | None:
+        """A wrench the robot exerts at a frame (default: its end effector), or None."""
+        if force is None and moment is None:
+            if frame is not None:
+                raise InputError(f"{what} '{frame}' needs a force and/or a moment",
+                                 "give --force and/or --moment")
+            return None
+        from robodyn.description.end_effector import end_effector
+        from robodyn.dynamics.wrench import REFERENCES, Wrench
+
+        if reference not in REFERENCES:
+            raise InputError(f"unknown reference '{reference}'",
+                             f"use one of {', '.join(REFERENCES)}")
+        frame = frame or end_effector(self.model.description, "--frame")
+        self.model.frame_id(frame, what)
+        zero = np.zeros(3)
+        return Wrench(
+            frame=frame,
+            force=zero if force is None else as_vector(force, units.FORCE, "--force", 3),
+            moment=zero if moment is None else as_vector(moment, units.TORQUE, "--moment", 3),
+            reference=reference)
+
+    # ---------------------------------------------------------------- calculations
+
+    def read_state(self, source: str | Any = "-") -> Any:
+        """The first joint state of a file, of stdin ("-") or of a text stream:
+        `ros2 topic echo` output, JSON, or a {joint: value} map (`runs.stream`).
+
+        Returns:
+            An `runs.stream.StateValues`: q, qd, tau as {joint: value} maps of this robot's
+            joints (qd, tau None when the state gives none); pass them as the q, qd and
+            measured (inverse, gravity) or tau (forward) arguments.
+        """
+        from robodyn.runs.stream import read_state
+
+        return read_state(source, self.joints)
+
+    def inverse(self, q: Value, qd: Value | None = None, qdd: Value | None = None, *,
+                frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                terms: bool = False, matrices: bool = False, base_pose: Value | None = None,
+                base_twist: Value | None = None, base_acc: Value | None = None,
+                contacts: list[str] | None = None,
+                friction_coefficient: float = FRICTION_COEFFICIENT,
+                measured: Value | None = None) -> Result:
+        """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
+
+        Args:
+            q: joint positions [rad] or [m]; qd: velocities [rad/s] or [m/s];
+                qdd: accelerations [rad/s²] or [m/s²] (default 0).
+            frame, force, moment, reference: a wrench the robot exerts at a frame
+                (force [N], moment [N·m]), which τ then balances (Jᵀ F).
+            terms: add columns M q̈, C q̇, g, Jᵀ F_ext, τ_f (and −Jᵀ f of the contacts),
+                summing to τ.
+            matrices: add M(q) and C(q, q̇).
+            base_pose, base_twist, base_acc: a floating base's pose ("x y z roll pitch
+                yaw" or x y z qx qy qz qw), twist and acceleration, world axes.
+            contacts: frames where the environment carries a floating robot ("FRAME",
+                "FRAME:point" or "FRAME:6d"); their forces balance the base.
+            friction_coefficient: μ the contacts' friction ratios are judged against.
+            measured: measured torques [N·m] or [N] (a joint state's effort), shown
+                beside τ with the residual τ_meas − τ.
+        """
+        state = self._state(q, qd=qd, qdd=qdd)
+        applied = self.make_wrench(frame, force, moment, reference)
+        base = base_state(self.model, base_pose, base_twist, base_acc)
+        touching = contact_list(self.model, contacts)
+        parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
+                                 wrench=applied, friction=self.loads.friction, base=base,
+                                 contacts=touching, friction_coefficient=friction_coefficient)
+        kinds = self._kinds("tau")
+        columns = [column("tau", "τ", parts.tau, kinds)]
+        if terms:
+            columns += [column("inertial", "M q̈", parts.inertial, kinds),
+                        column("coriolis", "C q̇", parts.coriolis, kinds),
+                        column("gravity", "g", parts.gravity, kinds),
+                        column("external", "Jᵀ F_ext", parts.external, kinds),
+                        column("friction", "τ_f", parts.friction, kinds)]
+            if touching:
+                columns.append(column("contact", "−Jᵀ f_contacts", parts.contact, kinds))
+        columns += self._measured(measured, parts.tau)
+        result = self._result("inverse", columns, state, applied, base=base,
+                              contacts=touching)
+        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+                         friction_coefficient, parts.contact_motion)
+        if parts.balance is not None and parts.balance.redundant:
+            result.notes.append(_INDETERMINATE)
+        if matrices:
+            result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
+            result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
+        return _finished(result, self.model)
+
+    def forward(self, q: Value, qd: Value | None = None, tau: Value | None = None, *,
+                frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                base_pose: Value | None = None, base_twist: Value | None = None,
+                contacts: list[str] | None = None) -> Result:
+        """Joint accelerations q̈ [rad/s²] or [m/s²] that torques τ produce at (q, q̇).
+
+        A floating base is unactuated: its acceleration (world axes) is in the result's
+        info; with contacts (held still by the environment), so are their forces.
+
+        Raises:
+            ModelError: the mass matrix is singular (joints that move no mass).
+        """
+        state = self._state(q, qd=qd, tau=tau)
+        applied = self.make_wrench(frame, force, moment, reference)
+        base = base_state(self.model, base_pose, base_twist)
+        if self.model.floating or not contacts:
+            touching = contact_list(self.model, contacts)
+        else:  # forward_motion refuses contacts of a fixed base, naming them
+            from robodyn.dynamics.contacts import Contact
+
+            touching = [Contact.parse(c) for c in contacts]
+        from robodyn.dynamics.forward import forward_motion
+
+        motion = forward_motion(self.model, state["q"], state["qd"], state["tau"],
+                                wrench=applied, friction=self.loads.friction, base=base,
+                                contacts=touching)
+        result = self._result("forward", [column("qdd", "q̈", motion.qdd,
+                                                 self._kinds("qdd"))],
+                              state, applied, base=base, contacts=touching)
+        if motion.base_acceleration is not None:
+            result.info["base"] = {"frame": self.model.base_frame, "axes": "world",
+                                   "point": "base origin",
+                                   "acceleration": [float(v) for v in motion.base_acceleration]}
+        if touching:
+            result.info["contacts"] = [
+                {"frame": c.frame, "kind": c.kind, "force": [float(v) for v in f[:3]],
+                 **({"moment": [float(v) for v in f[3:]]} if c.kind == "6d" else {})}
+                for c, f in zip(touching, motion.contact_forces, strict=True)]
+            if motion.redundant:
+                result.notes.append("the contacts are redundant: their forces are the "
+                                    "minimum-norm solution of Pinocchio's proximal solver")
+            result.warnings += self._moving_contacts(state, base, touching)
+        if self.loads.friction:
+            result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
+        return _finished(result, self.model)
+
+    def gravity(self, q: Value, *, frame: str | None = None, force: Value | None = None,
+                moment: Value | None = None, reference: str = "local-world-aligned",
+                base_pose: Value | None = None, contacts: list[str] | None = None,
+                friction_coefficient: float = FRICTION_COEFFICIENT,
+                measured: Value | None = None) -> Result:
+        """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
+
+        With a payload, also the torques without it and the difference. A floating
+        robot standing on contacts: the torques and contact forces that hold it (the
+        base wrench is then zero); without contacts, the wrench its base needs. With
+        `measured` torques (a resting robot's joint state), those and the residual
+        τ_meas − τ.
+        """
+        state = self._state(q)
+        applied = self.make_wrench(frame, force, moment, reference)
+        base = base_state(self.model, base_pose)
+        touching = contact_list(self.model, contacts)
+        zero = np.zeros(len(self.joints))
+
+        def holding(model: RobotModel) -> Any:
+            return inverse_dynamics(model, state["q"], zero, zero, wrench=applied,
+                                    friction=False, base=base, contacts=touching,
+                                    friction_coefficient=friction_coefficient)
+
+        parts = holding(self.model)
+        kinds = self._kinds("tau")
+        columns = [column("tau", "τ", parts.tau, kinds)]
+        if self.loads.payload is not None:
+            bare = holding(self.unloaded).tau
+            columns = [column("tau", "τ with payload", parts.tau, kinds),
+                       column("tau_without_payload", "τ without payload", bare, kinds),
+                       column("payload_delta", "Δ payload", parts.tau - bare, kinds)]
+        columns += self._limit_columns(parts.tau)
+        columns += self._measured(measured, parts.tau)
+        result = self._result("gravity", columns, state, applied, friction=False, base=base,
+                              contacts=touching)
+        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+                         friction_coefficient)
+        if parts.balance is not None and parts.balance.redundant:
+            result.notes.append(_INDETERMINATE)
+        return _finished(result, self.model)
+
+    def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
+               moment: Value | None = None, reference: str = "local-world-aligned") -> Result:
+        """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
+
+        With a payload, τ also carries the payload's weight (the robot's own weight is
+        left out: see `gravity`).
+        """
+        state = self._state(q)
+        applied = self.make_wrench(frame, force, moment, reference)
+        if applied is None:
+            raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
+        kinds = self._kinds("tau")
+        from robodyn.dynamics.wrench import wrench_torques
+
+        balance = wrench_torques(self.model, state["q"], applied)
+        columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
+        if self.loads.payload is not None:
+            carry = (gravity_torques(self.model, state["q"])
+                     - gravity_torques(self.unloaded, state["q"]))
+            columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
+                       column("wrench_torque", "Jᵀ F", balance, kinds),
+                       column("payload_torque", "payload weight", carry, kinds)]
+        result = self._result("wrench", columns, state, applied, friction=False)
+        return _finished(result, self.model)
+
+    def inverse_trajectory(self, path: str, *, output: str | None = None,
+                           inputs: tuple[str, ...] | list[str] = (),
+                           on_progress: Callable[[int, int], None] | None = None,
+                           topic: str | None = None, time_source: str = "auto",
+                           units: str | Mapping[str, str] | None = None,
+                           smooth: str | float | None = "auto", series: int = 0,
+                           contacts: list[str] | None = None,
+                           friction_coefficient: float = FRICTION_COEFFICIENT,
+                           hold: Value | None = None,
+                           lock: Mapping[str, Value | None] | None = None) -> Result:
+        """τ(t) of every sample of a run, its per-joint summary, and (when the run has
+        measured torques) the model against them.
+
+        Args:
+            path: a CSV or Parquet file of t, q_<joint> [, qd_, qdd_, tau_<joint>]
+                (header units allowed: "q_elbow [deg]"); a rosbag2 folder, .mcap, .db3
+                or ROS 1 .bag of sensor_msgs/JointState; a .yaml/.json file of joint
+                states (`ros2 topic echo` output) or "-" for them on stdin.
+            output: where τ(t) goes: a .csv or .parquet file, "-" for CSV on stdout, or
+                None for nowhere (the summary only).
+            inputs: files that `output` must not replace (the URDF is added).
+            on_progress: called with (rows done, rows in all) after each chunk.
+            topic: a bag's JointState topic (default: its only one).
+            time_source: "auto" (header stamps, or receive times when all are 0),
+                "header" or "receive".
+            units: units of values without one ("deg", "deg, ms", or {"angle": "deg"}).
+            smooth: "auto" (chosen from the run's first rows, whatever its source:
+                numpy.gradient where they are noise-free, else the Savitzky–Golay
+                window of least estimated q̈ error; `runs.window_choice`), "off"
+                (numpy.gradient), or a window ("50 ms", or [s]).
+            series: also keep τ(t), q̇(t) and power for plots, decimated to about this
+                many points (each the min and max of its rows, so peaks survive; exact
+                for runs this short): `result.series`, a `dynamics.series.Series`.
+                0 keeps none, unless the run has measured torques: then about 1000
+                points, with "tau_measured" beside "tau".
+            contacts: a floating robot's contacts ("FRAME", "FRAME:point", "FRAME:6d")
+                carrying it through the whole run; each row is balanced as `inverse`
+                balances one state, and the forces go to `output` as f_<frame>_x|y|z.
+                Without contacts a floating robot's base wrench (what the environment
+                must apply to the base, world axes) goes there as base_fx … base_mz. A
+                table gives the base's pose as base_x, base_y, base_z and base_roll,
+                base_pitch, base_yaw or base_qx … base_qw (else it is held at the origin).
+            friction_coefficient: μ the contacts' friction ratios are judged against.
+            hold: where joints the run lacks are held still (q̇ = q̈ = 0), like `q` of
+                `inverse` (text, numbers in joint order, {name: value}); a joint it does
+                not name is held at 0, or at the limit nearest 0 when 0 is outside its
+                limits. `info["held"]` and a note say which joints were held, and where.
+            lock: joints held still whether or not the run has them, {name: value, or
+                None for its `hold` value}.
+
+        Returns:
+            The summary: peak and RMS τ, peak speed and power against the URDF limits
+            (warnings say which were exceeded); with measured torques, the groups
+            "comparison" (residual_rms, residual_peak, explained) and "friction_fit",
+            and `series` with τ_meas beside τ_model for plots.
+        """
+        from robodyn.calc.trajectories import inverse_over_run
+
+        return inverse_over_run(self, path, output=output, inputs=inputs,
+                                on_progress=on_progress, topic=topic,
+                                time_source=time_source, units=units, smooth=smooth,
+                                series=series, contacts=contacts,
+                                friction_coefficient=friction_coefficient, hold=hold,
+                                lock=lock)
+
+    def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
+                 duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",
+                 target: Value | None = None, kp: Value | None = None,
+                 kd: Value | None = None, reference: str | Mapping[str, Any] | None = None,
+                 integrator: str = "rk4", saturate: bool = False, frame: str | None = None,
+                 force: Value | None = None, moment: Value | None = None,
+                 wrench_reference: str = "local-world-aligned", output: str | None = None,
+                 inputs: tuple[str, ...] | list[str] = (),
+                 on_progress: Callable[[int, int], None] | None = None,
+                 base_pose: Value | None = None, base_twist: Value | None = None,
+                 contacts: list[str] | None = None,
+                 friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
+        """Integrate the equation of motion under a controller, from (q0, q̇0).
+
+        Args:
+            q0, qd0: the start state [rad] or [m], [rad/s] or [m/s] (qd0 default 0;
+                with a reference, both default to its first row).
+            duration: how long [s] (default: the reference's span); dt: the step [s].
+            controller: "none", "gravity", "pd-gravity" or "computed-torque".
+            target: the set point [rad] or [m] of pd-gravity or computed-torque; or
+            reference: a trajectory file (t, q_<joint> [, qd_, qdd_]) or a map of
+                arrays {"t", "q", "qd", "qdd"} to track.
+            kp, kd: gains, one for all or one per joint: pd-gravity [N·m/rad],
+                [N·m·s/rad] ([N/m], [N·s/m]); computed-torque [1/s²], [1/s]. kd
+                defaults to critical damping of the linearised loop.
+            integrator: "rk4", "semi-implicit" (MuJoCo's Euler) or "euler".
+            saturate: clip τ to the URDF effort limits (each clip is counted).
+            frame, force, moment, wrench_reference: a constant wrench the robot exerts
+                at a frame during the run (force [N], moment [N·m]).
+            output: where the run goes: .csv or .parquet, "-" for CSV on stdout, or None.
+            inputs: files `output` must not replace (the URDF and reference are added).
+            on_progress: called with (steps done, steps in all) as the run advances.
+            base_pose, base_twist: a floating base's start pose ("x y z roll pitch yaw"
+                or x y z qx qy qz qw) and velocity (world axes [m/s, rad/s], default 0).
+            contacts: frames of a floating robot held where they are at t = 0
+                ("FRAME", "FRAME:point" or "FRAME:6d"); q̈ is then Pinocchio's
+                constrained dynamics, and the contact forces are summarised.
+            friction_coefficient: μ the contacts' friction ratios are judged against.
+
+        Returns:
+            The summary (final and largest error, settling time to 2 %, peak τ against
+            the limits, energy; a floating base's motion and the contact forces);
+            `result.run` holds the time series for plots.
+
+        Raises:
+            InputError: bad values; ModelError: a singular model or a diverging run.
+        """
+        from robodyn.calc.simulation import Body, run_simulation
+
+        applied = self.make_wrench(frame, force, moment, wrench_reference)
+        return run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
+                              target=target, kp=kp, kd=kd, reference=reference,
+                              integrator=integrator, saturate=saturate, wrench=applied,
+                              output=output, inputs=inputs, on_progress=on_progress,
+                              body=Body(base_pose, base_twist, contacts,
+                                        friction_coefficient))
+
+    def joint_table(self) -> Result:
+        """The joints every vector follows, in order: type, limits, frames (and which
+        joints follow which)."""
+        from robodyn.calc.joint_listing import joint_table
+
+        return joint_table(self)
+
+    # ---------------------------------------------------------------- helpers
+
+    def _state(self, q: Value, **others: Value | None) -> dict[str, np.ndarray]:
+        """SI vectors of the state given (q and others), each checked."""
+        state = {"q": self.values(q, "q", "--q")}
+        for name, value in others.items():
+            state[name] = self.values(value, name, f"--{name}")
+        self._positional = any(
+            value is not None and not isinstance(value, Mapping)
+            and not (isinstance(value, str) and "=" in value)
+            for value in (q, *others.values()))
+        return state
+
+    @cached_property
+    def order_differs(self) -> bool:
+        """Whether Pinocchio orders the joints otherwise than the URDF file does."""
+        return [j.idx_v for j in self.model.joints] != sorted(j.idx_v for j in self.model.joints)
+
+    def _limit_columns(self, tau: np.ndarray) -> list:
+        """Columns of each joint's URDF effort limit [N·m] or [N] and |τ|/limit (how much
+        of it holding takes), NaN (null in JSON) where the URDF gives no limit."""
+        limits = np.array([np.nan if j.effort is None or j.effort <= 0 else j.effort
+                           for j in self.model.joints])
+        with np.errstate(invalid="ignore"):
+            ratio = np.abs(tau) / limits
+        return [column("effort_limit", "limit", limits, self._kinds("tau")),
+                column("effort_ratio", "τ/limit", ratio, [units.NUMBER] * len(limits))]
+
+    def _measured(self, measured: Value | None, tau: np.ndarray) -> list:
+        """Columns τ_meas and τ_meas − τ, or none without a measurement."""
+        if measured is None:
+            return []
+        values = self.values(measured, "tau", "measured effort")
+        kinds = self._kinds("tau")
+        return [column("tau_measured", "τ_meas", values, kinds),
+                column("residual", "τ_meas − τ", values - tau, kinds)]
+
+    def _moving_contacts(self, state: dict[str, np.ndarray], base: BaseState | None,
+                         contacts: list[Contact]) -> list[str]:
+        """forward's contacts are held where they are: a warning for each frame the
+        state's velocities move (J q̇ ≠ 0), which no held contact does."""
+        from robodyn.dynamics import base as floating
+        from robodyn.dynamics.contacts import contact_motion
+
+        if base is None or not self.model.floating:
+            return []
+        q = floating.configuration(self.model, state["q"], base)
+        v = floating.full_velocity(self.model, base, state["qd"])
+        moving = contact_motion(self.model, q, v, np.zeros(self.model.model.nv), contacts)
+        return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} "
+                "m/s in this state (J q̇ ≠ 0, world axes): a held contact does not, so the "
+                "constrained q̈ keeps it moving as it is"
+                for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
+                    np.abs(v).max()))]
+
+    def _kinds(self, quantity: str) -> list[units.Kind]:
+        return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
+
+    def _whole_body(self, result: Result, positions: np.ndarray, base: BaseState | None,
+                    base_wrench: np.ndarray | None, balance: Any,
+                    friction_coefficient: float, motion: Any = None) -> None:
+        """A floating robot's base wrench, contacts (and how the state moves them), total
+        mass and CoM into a result."""
+        if not self.model.floating:
+            return
+        q = self.model.configuration(positions, None if base is None else base.pose)
+        result.warnings += describe(self.model, result.info, q, base_wrench, balance,
+                                    friction_coefficient, motion)
+
+    def _result(self, command: str, columns: list, state: dict[str, np.ndarray],
+                applied: Wrench | None, friction: bool = True, base: BaseState | None = None,
+                contacts: list[Contact] | None = None) -> Result:
+        """A result with the inputs it was computed for and its warnings."""
+        result = Result(command, self.name, self.joints, columns,
+                        inputs=self.inputs(state, applied, friction))
+        if self.model.floating:
+            assert base is not None
+            result.inputs["base"] = {"type": "floating", "frame": self.model.base_frame,
+                                     "pose": [float(v) for v in base.pose],
+                                     "twist": [float(v) for v in base.twist],
+                                     "acceleration": [float(v) for v in base.acceleration]}
+        if contacts:
+            result.inputs["contacts"] = [c.text for c in contacts]
+        if applied is not None:
+            result.info["wrench"] = {"frame": applied.frame, "reference": applied.reference,
+                                     "convention": WRENCH_CONVENTION}
+        result.warnings += outside_limits(self.model, state["q"])
+        if self._positional and self.order_differs:
+            result.notes.append("positional values are in the URDF file's joint order, not "
+                                "Pinocchio's (robodyn joints lists it)")
+        return result
+
+    def inputs(self, state: dict[str, np.ndarray] | None = None,
+               applied: Wrench | None = None, friction: bool = True) -> dict[str, Any]:
+        """The record of what a result was computed for (JSON-ready, SI units)."""
+        import pinocchio as pin
+
+        record: dict[str, Any] = {"robot": self.source}
+        for name, values in (state or {}).items():
+            record[name] = [float(v) for v in values]
+        if state:
+            record["units"] = {name: [k.si for k in self._kinds(name)] for name in state}
+        record["gravity"] = [float(v) for v in self.loads.gravity]
+        payload = self.loads.payload
+        record["payload"] = None if payload is None else {
+            "mass": payload.mass, "frame": self.model.payload_frame,
+            "com": list(payload.com), "inertia": [list(row) for row in payload.inertia]}
+        record["rotors"] = self.loads.rotors
+        if friction:
+            record["friction"] = self.loads.friction
+            if self.loads.friction and self.loads.joint_friction:
+                record["friction_from_rotors"] = list(self.loads.joint_friction)
+        if applied is not None:
+            record["wrench"] = {"frame": applied.frame, "reference": applied.reference,
+                                "force": [float(v) for v in applied.force],
+                                "moment": [float(v) for v in applied.moment]}
+        record["versions"] = {"robodyn": __version__, "pinocchio": pin.__version__}
+        return record
+
+
+def _finished(result: Result, model: RobotModel) -> Result:
+    """The result, unless a value is not finite (then a model error: never print NaN);
+    torques beyond a joint's URDF effort limit are warnings."""
+    for col in result.columns:
+        if col.key in UNLIMITED:  # NaN: the URDF gives no limit
+            continue
+        if col.text is None and not np.isfinite(col.values).all():
+            raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "
+                             "or the model's numbers overflow")
+    if result.command in ("inverse", "gravity", "wrench"):
+        tau = result.columns[0].values
+        for value, joint in zip(tau, model.joints, strict=True):
+            if joint.effort is not None and joint.effort > 0 and abs(value) > joint.effort:
+                unit = "N" if joint.prismatic else "N·m"
+                result.warnings.append(f"joint '{joint.name}' needs |τ| = {abs(value):.4g} "
+                                       f"{unit}, above its effort limit {joint.effort:g} {unit}")
+    return result
+

@@ -1,0 +1,2 @@
+"""xacro input: the sandboxed child process (`expansion`) and its side (`sandbox`, `guard`,
+`messages`, `dom`, `failures`)."""

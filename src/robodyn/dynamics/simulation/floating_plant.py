@@ -1,0 +1,152 @@
+"""The plant of a floating robot: its base free, optionally held at contacts.
+
+The state is the base and the user's joints:
+
+    q = [x y z, qx qy qz qw, joints…]     q̇ = [ṗ (world axes), ω (base axes), joints…]
+
+which is MuJoCo's free joint (so "semi-implicit" is its mjINT_EULER step for step). The
+base advances on R³ × SO(3) (`pin.liegroups`: p ⊕ Δp, R ⊕ exp(Δω)); joints as in the
+fixed-base plant. q̈ is Pinocchio's ABA, or with contacts its constraintDynamics: each
+contact frame is held where it is (rigid, bilateral, J q̈ = −J̇ q̇), without Baumgarte
+stabilisation; the summary reports how far the frames drifted from where they were at
+t = 0. The contact forces are what the environment applies to the robot, world axes.
+
+RK4 runs in the chart at the step's start (`chart`: a stage's ω becomes the rate of the
+displacement from the start through the inverse right Jacobian of SO(3)'s exponential),
+so it is fourth order when the base tumbles too (error ×1/16 per halved step).
+
+Coulomb friction uses sign(q̇) with joints slower than `REST` counted at rest (no
+stiction model here): a robot held at rest by its controller does not chatter on the
+1e-16 rad/s that rounding leaves.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from robodyn.dynamics.base import BaseState, rotation
+from robodyn.dynamics.contacts import Contact
+from robodyn.dynamics.forward import forward_motion
+from robodyn.dynamics.wrench import Wrench
+from robodyn.model import RobotModel
+
+POSE, TWIST = 7, 6  # the base's entries in q and q̇
+REST = 1e-9  # [rad/s] or [m/s]: below it a joint feels no Coulomb friction
+
+
+def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
+    """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇)) [N·m] or [N], joints slower than `REST`
+    counted at rest (their damping, below REST·damping, left out with it)."""
+    from robodyn.dynamics.terms import friction_forces
+
+    v = robot.expand(velocities)
+    return robot.reduce(friction_forces(robot, np.where(np.abs(v) < REST, 0.0, v)))
+
+
+class FloatingPlant:
+    """A robot whose base is a free body, on `contacts` held by the environment.
+
+    Args:
+        robot: a floating-base model (gravity, payload, armature as loaded).
+        friction: whether the URDF's damping and Coulomb friction act.
+        wrench: the constant wrench the robot exerts at a frame, or None.
+        contacts: frames held where they are (none: the robot flies or falls).
+    """
+
+    pose_size, twist_size = POSE, TWIST
+
+    def __init__(self, robot: RobotModel, friction: bool = True,
+                 wrench: Wrench | None = None, contacts: list[Contact] | None = None) -> None:
+        import pinocchio as pin
+
+        self.robot, self.friction, self.wrench = robot, friction, wrench
+        self.contacts = list(contacts or [])
+        self.group = pin.liegroups.R3() * pin.liegroups.SO3()
+
+    # ---------------------------------------------------------------- the state
+
+    def base_state(self, q: np.ndarray, qd: np.ndarray) -> BaseState:
+        """The base's pose and world-axes twist [m/s, rad/s] of a state."""
+        pose = np.asarray(q[:POSE], dtype=float)
+        twist = np.concatenate([qd[:3], rotation(pose) @ qd[3:TWIST]])
+        return BaseState(pose, twist, np.zeros(6))
+
+    def base_twist(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The base's velocity [m/s] and angular velocity [rad/s], world axes."""
+        return self.base_state(q, qd).twist
+
+    def pinocchio_state(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pinocchio's configuration and velocity (free-flyer twist in base axes)."""
+        robot = self.robot
+        config = robot.configuration(q[POSE:], q[:POSE])
+        v = robot.expand(qd[TWIST:])
+        v[:3] = rotation(q[:POSE]).T @ qd[:3]
+        v[3:6] = qd[3:TWIST]
+        return config, v
+
+    @staticmethod
+    def start(pose: np.ndarray, twist: np.ndarray, q: np.ndarray, qd: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """The state of a base pose, a world-axes twist and joint values."""
+        omega = rotation(pose).T @ np.asarray(twist[3:], dtype=float)
+        return (np.concatenate([pose, q]),
+                np.concatenate([twist[:3], omega, qd]))
+
+    # ---------------------------------------------------------------- what the loop asks
+
+    def motion(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """The state's acceleration [p̈, ω̇ (base axes), q̈] and the stacked contact forces
+        on the robot (world axes; [N], and [N·m] for a 6d contact) under joint torques τ."""
+        state = self.base_state(q, qd)
+        joints = np.asarray(qd[TWIST:], dtype=float)
+        torques = np.asarray(tau, dtype=float)
+        if self.friction:
+            torques = torques - friction_torques(self.robot, joints)
+        motion = forward_motion(self.robot, q[POSE:], joints, torques, wrench=self.wrench,
+                                friction=False, validate=False, base=state,
+                                contacts=self.contacts)
+        assert motion.base_acceleration is not None
+        rates = np.concatenate([motion.base_acceleration[:3],
+                                state.rotation.T @ motion.base_acceleration[3:], motion.qdd])
+        forces = (np.concatenate(motion.contact_forces) if motion.contact_forces
+                  else np.zeros(0))
+        return rates, forces
+
+    def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The state's acceleration under joint torques τ [N·m] or [N]."""
+        return self.motion(q, qd, tau)[0]
+
+    def settle(self, q: np.ndarray, passed: np.ndarray, after: np.ndarray,
+               command: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """q̇ at the end of a step (no stiction model for a floating robot)."""
+        return after
+
+    def sticky(self) -> np.ndarray:
+        """No joint sticks (a mask over the user's joints)."""
+        return np.zeros(len(self.robot.joints), dtype=bool)
+
+    def integrate(self, q: np.ndarray, displacement: np.ndarray) -> np.ndarray:
+        """The state's positions advanced by Δ = Δt·q̇: the base on R³ × SO(3)."""
+        pose = self.group.integrate(np.asarray(q[:POSE], dtype=float), displacement[:TWIST])
+        return np.concatenate([pose, q[POSE:] + displacement[TWIST:]])
+
+    def chart(self, q: np.ndarray, displacement: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """δ̇ of a displacement δ from q moving at q̇: the base's ω through
+        (∂(R ⊕ δ)/∂δ)⁻¹, the rest as it is (see `dynamics.simulation.integrators`)."""
+        jacobian = self.group.dIntegrate_dv(np.asarray(q[:POSE], dtype=float),
+                                            displacement[:TWIST])
+        rate = np.array(qd, dtype=float)
+        rate[:TWIST] = np.linalg.solve(jacobian, qd[:TWIST])
+        return rate
+
+    def energies(self, q: np.ndarray, qd: np.ndarray) -> tuple[float, float]:
+        """(kinetic, potential) energy [J] of the whole body."""
+        import pinocchio as pin
+
+        model, data = self.robot.model, self.robot.data
+        config, v = self.pinocchio_state(q, qd)
+        return (float(pin.computeKineticEnergy(model, data, config, v)),
+                float(pin.computePotentialEnergy(model, data, config)))

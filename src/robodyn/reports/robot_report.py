@@ -1,0 +1,235 @@
+"""A robot's report: the check's findings and measured numbers, the model, a trajectory.
+
+`report(...)` (also `robodyn.report`) checks one robot with everything a report shows
+collected (`CheckOptions.collect`), optionally runs a trajectory through inverse
+dynamics keeping τ(t), q̇(t) and power for plots (τ_meas beside τ_model when the run
+has measured torques; q(t) beside its target when it is a simulate run with qref_
+columns), and writes the report as HTML or Markdown (`reports`). `RobotReport`
+is what the renderers read; `check --format html|md` builds one per file from its
+`FileResult`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from robodyn import __version__
+from robodyn.checks.options import CheckOptions
+from robodyn.findings import FileResult
+from robodyn.results import Result
+
+SERIES_POINTS = 1000  # buckets of a trajectory's τ(t), q̇(t) and power kept for plots
+
+
+@dataclass
+class RobotReport:
+    """Everything one robot's report shows.
+
+    Attributes:
+        result: the check's findings and evidence for the file.
+        options: the check settings used.
+        fail_on: the severity at which the command exits 1 ("never" for a report).
+        command: the command line that produced the report.
+        settings: what the report was made with, for people: (name, value) pairs.
+        versions: robodyn's and Pinocchio's versions.
+        armature: rotor inertia per joint from --rotors [kg·m²] or [kg].
+        trajectory: the summary of a trajectory run (with its `series`), or None.
+        targets: q(t) and the target qref(t) of a simulate run given as the trajectory,
+            decimated like its `series` (`dynamics.series.Bands` of "q" and "qref"), or
+            None when the run has no qref_ columns.
+    """
+
+    result: FileResult
+    options: CheckOptions
+    fail_on: str = "never"
+    command: str = ""
+    settings: list[tuple[str, str]] = field(default_factory=list)
+    versions: dict[str, str] = field(default_factory=dict)
+    armature: dict[str, float] = field(default_factory=dict)
+    trajectory: Result | None = None
+    targets: Any = None
+
+    @property
+    def title(self) -> str:
+        """The robot's name in its URDF, else the file's path."""
+        description = self.result.description
+        return self.result.path if description is None else description.name
+
+    @property
+    def exit_code(self) -> int:
+        """What the command exits with for this robot under `fail_on`."""
+        from robodyn.findings import CheckReport
+
+        return CheckReport(findings=self.result.findings).exit_code(self.fail_on)
+
+
+def versions() -> dict[str, str]:
+    """robodyn's and Pinocchio's versions."""
+    import pinocchio as pin
+
+    return {"robodyn": __version__, "pinocchio": pin.__version__}
+
+
+def describe_settings(result: FileResult, options: CheckOptions,
+                      config: str | None = None) -> list[tuple[str, str]]:
+    """The inputs and settings of a check, as (name, value) pairs for people."""
+    description = result.description
+    rows = [("URDF", result.path)]
+    if description is not None:
+        rows += [("robot", description.name), ("SHA-256", description.sha256)]
+    gravity = " ".join(f"{v:g}" for v in options.gravity)
+    rows += [("gravity", f"{gravity} m/s²"), ("payload", _payload_text(result, options)),
+             ("sampled poses", f"{options.samples} (seed {options.seed}, uniform within the "
+                               "joint limits)"),
+             ("energy-drift run", f"{options.integrator}, dt {options.dt:g} s, "
+                                  f"{options.duration:g} s from rest, tolerance "
+                                  f"{options.drift_limit:g}"),
+             ("condition limit", f"{options.condition_limit:g}")]
+    if options.base != "fixed":
+        rows.append(("base", f"{options.base} (the whole body, nothing welded)"))
+    if options.contacts:
+        rows.append(("contacts", f"{', '.join(options.contacts)} (friction coefficient "
+                                 f"{options.friction_coefficient:g})"))
+    if options.lock:
+        rows.append(("locked in the simulation", ", ".join(options.lock)))
+    if options.select:
+        rows.append(("rules selected", ", ".join(sorted(options.select))))
+    if options.ignore:
+        rows.append(("rules ignored", ", ".join(sorted(options.ignore))))
+    xacro_args = options.sources.xacro_args
+    if xacro_args:
+        rows.append(("xacro arguments", " ".join(f"{k}:={v}" for k, v in xacro_args.items())))
+    rows.append(("configuration", config or "none"))
+    return rows
+
+
+def _payload_text(result: FileResult, options: CheckOptions) -> str:
+    payload = options.payload
+    if payload is None:
+        return "none"
+    frame = result.evidence.get("payload", {}).get("frame") or payload.frame or "(default)"
+    com = " ".join(f"{v:g}" for v in payload.com)
+    return f"{payload.mass:g} kg at {frame}, CoM {com} m"
+
+
+def report(robot: str, output: str | None = None, *, trajectory: str | None = None,
+           payload: Any = None, payload_frame: str | None = None, payload_com: Any = None,
+           payload_inertia: Any = None, gravity: Any = None,
+           rotors: str | None = None, friction: bool = True, fail_on: str = "never",
+           command: str | None = None, config: str | None = None,
+           protected: tuple[str, ...] = (), timestamp: bool = False,
+           **settings: Any) -> RobotReport:
+    """Check one robot and make its report; write it to `output` (.html or .md).
+
+    Args:
+        robot: a .urdf path or a bundled robot's name.
+        output: the report file: .html (one self-contained page) or .md (with its plots
+            as SVG files in a folder beside it); None writes nothing.
+        trajectory: a CSV or Parquet trajectory to run through inverse dynamics.
+        payload: its mass ("5 kg", or kg), or a `model.Payload`; None for none.
+        payload_frame, payload_com, payload_inertia: where it is (default: the robot's
+            one end effector), its centre of mass [m] and inertia [kg·m²], as for `load`.
+        gravity: [m/s²] (default 0 0 −9.81).
+        rotors: a TOML side file of rotor inertia (shown per joint, used for τ(t)).
+        friction: whether τ(t) includes the URDF's <dynamics> friction.
+        fail_on: the severity at which `exit_code` is 1.
+        command: the command line to record (default: this call, in Python).
+        config: the configuration file the settings came from, to record.
+        protected: files the output must never replace (the inputs are added).
+        timestamp: record when the report was made (off: the same inputs give the same
+            bytes, so reports can be committed and diffed).
+        settings: `CheckOptions` fields (payload, gravity, samples, seed, …).
+
+    Raises:
+        InputError: a robot, trajectory or rotor file that cannot be opened, or a
+            payload that cannot be placed (a robot with several end effectors needs its
+            frame). A URDF that opens but does not parse is reported (its findings).
+    """
+    from robodyn.api import make_payload
+    from robodyn.checks.runner import check_file_result
+    from robodyn.description.samples import resolve_robot
+    from robodyn.files import input_status
+    from robodyn.model import Payload
+    from robodyn.values import units
+    from robodyn.values.coerce import as_vector
+
+    if payload is not None and not isinstance(payload, Payload):
+        payload = make_payload(payload, payload_frame, payload_com, payload_inertia)
+    if gravity is not None:
+        settings["gravity"] = tuple(as_vector(gravity, units.ACCELERATION, "gravity", 3))
+    options = replace(CheckOptions(**settings), payload=payload, collect=True)
+    path = str(resolve_robot(robot)[0])
+    input_status(path, "URDF")  # a mistyped path is an error, not a report of one finding
+    loaded = _loaded(robot, options, rotors, friction) if (
+        trajectory or rotors or options.payload) else None
+    result = check_file_result(robot, options)
+    made = RobotReport(result, options, fail_on, command or _python_call(robot, output),
+                       describe_settings(result, options, config), versions())
+    if loaded is not None:
+        made.armature = dict(loaded.loads.armature)
+        if rotors:
+            made.settings.append(("rotors", rotors))
+    if trajectory and loaded is not None:
+        made.trajectory = loaded.inverse_trajectory(
+            trajectory, series=SERIES_POINTS, contacts=list(options.contacts) or None,
+            friction_coefficient=options.friction_coefficient)
+        made.targets = run_targets(trajectory, loaded.model)
+        made.settings += [("trajectory", trajectory),
+                          ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
+    if timestamp:
+        from datetime import UTC, datetime
+
+        made.settings.append(("made", datetime.now(UTC).isoformat(timespec="seconds")))
+    if output is not None:
+        from robodyn.reports import write_report
+
+        inputs = [path, *(f for f in (trajectory, rotors, config) if f), *protected]
+        write_report(made, output, inputs)
+    return made
+
+
+def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Any:
+    """The API's robot with the report's loads (a payload that cannot be placed, or an
+    unknown rotor joint, is an input error here rather than a finding)."""
+    from robodyn.api import load
+
+    payload = options.payload
+    inertia = None
+    if payload is not None:
+        (ixx, ixy, ixz), (_, iyy, iyz), (_, _, izz) = payload.inertia
+        inertia = [ixx, iyy, izz, ixy, ixz, iyz]
+    return load(robot, gravity=list(options.gravity),
+                payload=None if payload is None else payload.mass,
+                payload_frame=None if payload is None else payload.frame,
+                payload_com=None if payload is None else list(payload.com),
+                payload_inertia=inertia, rotors=rotors, friction=friction,
+                base=options.base, xacro_args=options.sources.xacro_args,
+                package_paths=options.sources.package_paths)
+
+
+def run_targets(path: str, robot: Any, points: int = SERIES_POINTS) -> Any:
+    """q(t) [rad] or [m] and its target qref(t) of a run file with qref_ columns (what
+    `robodyn simulate -o` writes), as min/max bands of about `points` buckets; None for
+    a run without them."""
+    from robodyn.dynamics.series import Bands
+    from robodyn.runs.run_targets import find_targets, read_targets
+
+    targets = find_targets(path, robot)
+    if targets is None:
+        return None
+    bands = Bands(robot.names, points, ("q", "qref"))
+    for t, q, qref in read_targets(targets):
+        bands.fold(t, [q, qref])
+    return bands
+
+
+def _python_call(robot: str, output: str | None) -> str:
+    return f"robodyn.report({robot!r}" + ("" if output is None else f", {output!r}") + ")"
+
+
+def from_check(result: FileResult, options: CheckOptions, fail_on: str, command: str,
+               config: str | None = None) -> RobotReport:
+    """The report of one file of a `check --format html|md` run."""
+    return RobotReport(result, options, fail_on, command,
+                       describe_settings(result, options, config), versions())

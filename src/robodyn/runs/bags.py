@@ -1,0 +1,181 @@
+"""Joint states from ROS bags, read with the pure-Python `rosbags` (no ROS install).
+
+Kinds, by path: a rosbag2 folder (metadata.yaml with sqlite3 `.db3` or `.mcap`
+storage), a bare `.mcap` or `.db3` file, a ROS 1 `.bag`. Compressed bags (ROS 1
+bz2/lz4 chunks; rosbag2 zstd files, messages or mcap chunks) are read as they are,
+through rosbags' decompressors bounded by `runs.bag_inflate` (a chunk declaring more than
+the bag's size allows is refused before it is inflated).
+
+The topic is `topic` or the bag's one sensor_msgs/msg/JointState topic. Its messages
+are read in batches of `BATCH` raw messages, each decoded at once into arrays of the
+robot's joints (the raw bytes are then dropped), and merged by time
+(`runs.joint_states`). So a bag is held in memory as arrays of its JointState samples,
+not as bytes: at most `MAX_MESSAGES` messages (about 3 h at 500 Hz) of at most
+`MAX_MESSAGE_BYTES` each, whatever else (camera images …) the bag holds.
+
+Messages are decoded with typestores of robodyn's choosing (ROS 2 Humble for CDR,
+Noetic for ROS 1: JointState has the same layout in every distribution), so bags without
+message definitions read too, and no message definition a bag carries is ever turned
+into code.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from robodyn.errors import InputError, one_line
+from robodyn.runs.joint_states import JointStates, merge
+
+if TYPE_CHECKING:
+    from robodyn.runs.joint_state_codec import Decoder
+
+BAG_SUFFIXES = (".mcap", ".db3", ".bag")
+MAX_MESSAGES = 5_000_000
+MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
+BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
+BATCH_BYTES = 64 * 1024**2
+
+
+def is_bag(path: str) -> bool:
+    """Whether a trajectory path names a bag (a folder, or a .mcap/.db3/.bag file)."""
+    target = Path(path)
+    return target.is_dir() or target.suffix.lower() in BAG_SUFFIXES or (
+        target.name == "metadata.yaml")
+
+
+def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",
+             fast: bool = True, holdable: bool = False) -> JointStates:
+    """The joint states of a bag's JointState topic, one column per robot joint.
+
+    Args:
+        path: a rosbag2 folder, a .mcap, .db3 or ROS 1 .bag file.
+        joints: the robot's joint names (others in the messages are ignored).
+        topic: the JointState topic; default the bag's only one.
+        time: "auto" (header stamps, or receive times when every stamp is 0), "header",
+            "receive".
+        fast: decode repeated layouts with numpy (False: rosbags for every message).
+        holdable: allow joints no message carries (`joint_states.merge`).
+
+    Raises:
+        InputError: naming the bag, the topic and what is wrong.
+    """
+    from robodyn.runs.bag_inflate import InflateRefused, bag_size, bounded
+
+    target = Path(path)
+    kind = _kind(target)
+    chosen = topic
+    try:
+        with bounded(bag_size(target)), _reader(target, kind) as reader:
+            chosen = _choose_topic(path, reader.topics, topic)
+            from robodyn.runs.joint_state_codec import Decoder
+
+            decoder = Decoder(kind == "ros1", joints, fast)
+            groups, receive = _read_messages(path, reader, chosen, decoder)
+        return merge(groups, receive, joints, time, decoder.seen, holdable)
+    except InputError as exc:
+        if exc.message.startswith(path):
+            raise
+        raise InputError(f"{path}: {chosen}: {exc.message}", exc.hint) from None
+    except InflateRefused as exc:
+        raise InputError(f"{path}: {exc}", "robodyn bounds what a bag may inflate (see "
+                         "docs/security.md); split the bag or record smaller chunks") from None
+    except Exception as exc:  # rosbags raises ReaderError, struct, OS and apsw errors
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"{path}: cannot read the bag: {one_line(text)}",
+                         "is it a complete rosbag2 folder, .mcap, .db3 or ROS 1 .bag?"
+                         ) from exc
+
+
+def _kind(path: Path) -> str:
+    """'rosbag2' (a folder or a bare .mcap/.db3) or 'ros1'."""
+    if path.name == "metadata.yaml":
+        raise InputError(f"{path}: give the rosbag2 folder, not its metadata.yaml",
+                         f"use {path.parent}")
+    if not path.exists():
+        raise InputError(f"{path}: no such file or folder")
+    if path.is_dir():
+        if (path / "metadata.yaml").is_file():
+            return "rosbag2"
+        inside = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
+        raise InputError(f"{path}: a folder without metadata.yaml is not a rosbag2 bag",
+                         f"give the storage file itself, e.g. {path / inside[0]}" if inside
+                         else "give a rosbag2 folder, a .mcap, .db3 or .bag file, a CSV or "
+                         "Parquet file")
+    if path.suffix != path.suffix.lower():
+        raise InputError(f"{path}: rosbags opens only lower-case suffixes",
+                         f"rename it to {path.with_suffix(path.suffix.lower()).name}")
+    return "ros1" if path.suffix == ".bag" else "rosbag2"
+
+
+def _reader(path: Path, kind: str) -> Any:
+    if kind == "ros1":
+        from rosbags.rosbag1 import Reader as Ros1Reader
+
+        return Ros1Reader(path)
+    from rosbags.rosbag2 import Reader
+
+    return Reader(path)
+
+
+def _describe(topics: dict[str, Any]) -> str:
+    return ", ".join(f"{name} ({info.msgtype}, {info.msgcount} message"
+                     f"{'' if info.msgcount == 1 else 's'})"
+                     for name, info in sorted(topics.items())) or "none"
+
+
+def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
+    """The topic asked for (checked to be a JointState), or the bag's only one."""
+    from robodyn.runs.joint_state_codec import JOINT_STATE
+
+    states = {k: v for k, v in topics.items() if v.msgtype == JOINT_STATE}
+    if topic is not None:
+        if topic not in topics:
+            raise InputError(f"{path}: no topic {topic}",
+                             f"JointState topics: {_describe(states)}" if states
+                             else f"topics: {_describe(topics)}")
+        if topics[topic].msgtype != JOINT_STATE:
+            raise InputError(f"{path}: topic {topic} is {topics[topic].msgtype}, not "
+                             f"{JOINT_STATE}", f"JointState topics: {_describe(states)}")
+        return topic
+    if len(states) == 1:
+        return next(iter(states))
+    if not states:
+        raise InputError(f"{path}: no {JOINT_STATE} topic", f"topics: {_describe(topics)}")
+    raise InputError(f"{path}: {len(states)} JointState topics: {_describe(states)}",
+                     "choose one with --topic")
+
+
+def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder
+                   ) -> tuple[list, np.ndarray]:
+    """The topic's messages decoded in batches, and every receive time [ns]."""
+    count = reader.topics[topic].msgcount
+    if count > MAX_MESSAGES:
+        raise InputError(f"{path}: {topic} has {count} messages; robodyn reads at most "
+                         f"{MAX_MESSAGES}", "cut the bag into shorter runs")
+    connections = [c for c in reader.connections if c.topic == topic]
+    groups: list = []
+    receive: list[int] = []
+    raws: list[bytes] = []
+    first = size = 0
+    for _, timestamp, raw in reader.messages(connections=connections):
+        receive.append(timestamp)
+        raws.append(raw)
+        size += len(raw)
+        if len(receive) > MAX_MESSAGES:
+            raise InputError(f"{path}: {topic} has more than {MAX_MESSAGES} messages",
+                             "cut the bag into shorter runs")
+        if len(raw) > MAX_MESSAGE_BYTES:
+            raise InputError(f"{path}: {topic}: message {len(receive)} has {len(raw)} bytes, "
+                             f"more than the {MAX_MESSAGE_BYTES} of any joint state robodyn "
+                             "reads")
+        if len(raws) == BATCH or size > BATCH_BYTES:
+            groups += decoder.decode(raws, first, receive)
+            first, raws, size = first + len(raws), [], 0
+    if raws:
+        groups += decoder.decode(raws, first, receive)
+    if not receive:
+        raise InputError(f"{path}: topic {topic} has no messages")
+    return groups, np.asarray(receive, dtype=np.int64)

@@ -1,0 +1,117 @@
+"""τ(t) written chunk by chunk to CSV or Parquet (or CSV on stdout), atomically.
+
+A short τ(t) (at most `plain_csv.PLAIN_ROWS` rows) is written as CSV without pyarrow,
+in the same bytes pyarrow writes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+FORMATS = (".csv", ".parquet")
+
+
+class TorqueWriter:
+    """Writes `t, tau_<joint>…` (and `tau_measured_<joint>…` when a run has measured
+    torques) chunk by chunk to a CSV or Parquet file, or as CSV to stdout ("-").
+
+    The file appears only when the block ends without an error (atomically); an error
+    leaves nothing.
+
+    Args:
+        path: a .csv or .parquet file, or "-".
+        names: the joints, in column order.
+        inputs: files the output must not replace.
+        measured: the joints with measured torques (their columns follow the model's).
+        rows: how many rows the run has (known or estimated), or None.
+        extra: names of further columns (a floating base's wrench or contact forces),
+            written last.
+    """
+
+    def __init__(self, path: str, names: list[str], inputs: list[str],
+                 measured: list[str] | tuple[str, ...] = (), rows: int | None = None,
+                 extra: list[str] | tuple[str, ...] = ()) -> None:
+        from robodyn.errors import visible
+        from robodyn.files import atomic_path
+        from robodyn.runs.plain_csv import PLAIN_ROWS, plain_names
+
+        self.path = path
+        self.measured = [names.index(name) for name in measured]
+        self.columns = [visible(c) for c in (  # a joint name's controls escaped
+            ["t"] + [f"tau_{n}" for n in names]
+            + [f"tau_measured_{names[i]}" for i in self.measured] + list(extra))]
+        self._plain = (rows is not None and rows <= PLAIN_ROWS and plain_names(self.columns)
+                       and not path.lower().endswith(".parquet"))
+        self._stdout = path == "-"
+        if not self._stdout:
+            from robodyn.runs.tables import format_of
+
+            format_of(path)
+        self._target = None if self._stdout else atomic_path(path, inputs)
+        self._writer: Any = None
+        self._file: Any = None
+
+    def __enter__(self) -> TorqueWriter:
+        import sys
+
+        if self._plain:
+            from robodyn.runs.plain_csv import PlainWriter
+
+            if self._stdout:
+                self._writer = PlainWriter(sys.stdout.buffer, self.columns)
+                return self
+            assert self._target is not None
+            self._file = open(self._target.__enter__(), "wb")
+            self._writer = PlainWriter(self._file, self.columns)
+            return self
+        import pyarrow as pa
+        import pyarrow.csv as pacsv
+
+        self._schema = pa.schema([(name, pa.float64()) for name in self.columns])
+        if self._stdout:
+            self._writer = pacsv.CSVWriter(sys.stdout.buffer, self._schema)
+            return self
+        assert self._target is not None
+        temporary = self._target.__enter__()
+        if self.path.lower().endswith(".parquet"):
+            import pyarrow.parquet as pq
+
+            self._writer = pq.ParquetWriter(temporary, self._schema)
+        else:
+            self._writer = pacsv.CSVWriter(temporary, self._schema)
+        return self
+
+    def write(self, t: np.ndarray, tau: np.ndarray, measured: np.ndarray | None = None,
+              extra: np.ndarray | None = None) -> None:
+        """Append rows: times [s], model torques (N, n) [N·m] or [N], the measured
+        torques (N, n) when the writer has measured columns, and the extra columns
+        (N, k) when it has any."""
+        columns = [t] + [tau[:, i] for i in range(tau.shape[1])]
+        if self.measured:
+            assert measured is not None
+            columns += [measured[:, i] for i in self.measured]
+        if extra is not None:
+            columns += [extra[:, i] for i in range(extra.shape[1])]
+        if self._plain:
+            self._writer.write(columns)
+            return
+        import pyarrow as pa
+
+        arrays = [pa.array(np.ascontiguousarray(c)) for c in columns]
+        self._writer.write(pa.RecordBatch.from_arrays(arrays, schema=self._schema))
+
+    def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
+        import sys
+
+        if self._plain:
+            if self._file is not None:
+                self._file.close()
+        else:
+            self._writer.close()
+        if self._stdout:
+            sys.stdout.buffer.flush()
+            return
+        assert self._target is not None
+        self._target.__exit__(kind, error, trace)

@@ -1,0 +1,1 @@
+"""User values: units, vectors, coercion of API arguments, the rotor side file."""
