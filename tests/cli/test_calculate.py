@@ -442,7 +442,8 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "robodyn.cli.fix", "robodyn.dynamics.contacts", "robodyn.dynamics.base",
                 "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.values.rotors",
                 "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
-                "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion", "robodyn.description.end_effector",
+                "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion",
+                "robodyn.description.end_effector",
                 "dataclasses", "unicodedata"}
     assert loaded & unwanted == set()
 

@@ -1,10 +1,10 @@
 """The solid a link's meshes make: volume, centroid, inertia, convex hull (link frame).
 
-A link's collision shapes are taken, else its visual ones; meshes are read (`description.meshes.surface`),
-scaled by their `scale`, placed by their `<origin>` and joined with any boxes,
-cylinders and spheres of the same role. When every part is closed (`meshes.closed`) and
-bounds a positive volume the solid is used; otherwise its convex hull. `solids`
-computes the mass properties of either.
+A link's collision shapes are taken, else its visual ones; meshes are read
+(`description.meshes.surface`), scaled by their `scale`, placed by their `<origin>` and
+joined with any boxes, cylinders and spheres of the same role. When every part is closed
+(`meshes.closed`) and bounds a positive volume the solid is used; otherwise its convex
+hull. `solids` computes the mass properties of either.
 """
 
 from __future__ import annotations

@@ -22,7 +22,8 @@ from robodyn.cli.options import (
 )
 from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
 
-# The library's choices (dynamics.simulation.controllers.CONTROLLERS, dynamics.simulation.integrators.INTEGRATORS),
+# The library's choices (dynamics.simulation.controllers.CONTROLLERS,
+# dynamics.simulation.integrators.INTEGRATORS),
 # spelled out so that `robodyn --help` imports no numpy; a test keeps them equal.
 CONTROLLER_CHOICES = ("none", "gravity", "pd-gravity", "computed-torque")
 INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")

@@ -38,8 +38,8 @@ def load_description(robot: str, *, lenient: bool = False,
     """Load the robot a ROBOT argument names: a .urdf, a .xacro, or a bundled robot.
 
     A `.xacro` file (and a `.urdf` that still holds xacro macros or `${…}`) is expanded
-    in the sandbox of `description.xacro.expansion`; its elements then point at the xacro lines that wrote
-    them.
+    in the sandbox of `description.xacro.expansion`; its elements then point at the xacro
+    lines that wrote them.
 
     Args:
         robot: a path to a .urdf or .urdf.xacro file or the name of a bundled robot.

@@ -5,8 +5,9 @@ so a lambda or comprehension hides its names, and `$(eval)` runs with every buil
 (`open`, `exec`). Here every node of the parsed expression, nested scopes included, is
 checked against an allowlist; names starting with `__`, private and introspection
 attributes (`_x`, `f_*`, `gi_*`, `co_*`, …) and `str.format` (which reads attributes
-named in its argument) are refused. The sandboxing subprocess (`description.xacro.expansion`) stays the
-real boundary; this layer gives readable errors and closes the known escapes.
+named in its argument) are refused. The sandboxing subprocess
+(`description.xacro.expansion`) stays the real boundary; this layer gives readable errors
+and closes the known escapes.
 """
 
 from __future__ import annotations
