@@ -22,7 +22,6 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -30,12 +29,12 @@ import numpy as np
 from robodyn.errors import InputError, one_line
 from robodyn.model import RobotModel
 from robodyn.runs.derivatives import WINDOW_PROBE, Derivation
+from robodyn.runs.formats import FORMATS, format_of
 from robodyn.runs.plain_csv import PlainTable, read_plain
 from robodyn.runs.torque_writer import TorqueWriter
 from robodyn.runs.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.values import units
 
-FORMATS = (".csv", ".parquet")
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
 CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
@@ -47,7 +46,7 @@ _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION),
                   "tau": (units.TORQUE, units.FORCE)}
 QUANTITIES = tuple(_QUANTITY_KIND)
-__all__ = ["Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_chunks",
+__all__ = ["FORMATS", "Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_chunks",
            "read_layout"]
 #: Per-joint columns a simulate run adds besides tau_<joint> (the controller's desired q):
 #: known, their units checked, and not used as inputs.
@@ -98,15 +97,6 @@ class Layout:
     exact: bool = True
     plain: PlainTable | None = field(default=None, repr=False, compare=False)
     absent: tuple[str, ...] = ()
-
-
-def format_of(path: str) -> str:
-    """The table format of a path's suffix (.csv or .parquet)."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in FORMATS:
-        raise InputError(f"{path}: unknown trajectory format '{suffix}'",
-                         f"use {' or '.join(FORMATS)}")
-    return suffix
 
 
 def _header(name: str, path: str) -> tuple[str, str]:

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-FORMATS = (".csv", ".parquet")
+from robodyn.runs.formats import format_of
 
 
 class TorqueWriter:
@@ -46,8 +46,6 @@ class TorqueWriter:
                        and not path.lower().endswith(".parquet"))
         self._stdout = path == "-"
         if not self._stdout:
-            from robodyn.runs.tables import format_of
-
             format_of(path)
         self._target = None if self._stdout else atomic_path(path, inputs)
         self._writer: Any = None
