@@ -12,8 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from robodyn.description.packages import ResolveError
+from robodyn.description.xacro.failures import Refused, XacroFailure
 from robodyn.description.xacro.guard import UnsafeExpression
-from robodyn.description.xacro.sandbox import Refused, XacroFailure
 
 
 def _one_line(text: object) -> str:

@@ -40,25 +40,12 @@ from robodyn.description.xacro.dom import (
     linear_replace_node,
     stringify_attributes,
 )
+from robodyn.description.xacro.failures import Refused, XacroFailure
 from robodyn.description.xacro.guard import UnsafeExpression, safe_eval, substitution_eval
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
 MAX_ELEMENTS = 200_000
 _LOCK = threading.Lock()
-
-
-class XacroFailure(Exception):
-    """A located, one-line expansion failure."""
-
-    def __init__(self, file: str | None, line: int | None, message: str,
-                 calls: list[tuple[str, int, str]] | None = None) -> None:
-        super().__init__(message)
-        self.file, self.line, self.message = file, line, message
-        self.calls = calls or []  # (file, line, macro), innermost first
-
-
-class Refused(Exception):
-    """A read outside the sandbox (never swallowed by `optional="true"`)."""
 
 
 class _LineBuilder(xml.dom.expatbuilder.ExpatBuilderNS):
