@@ -16,6 +16,7 @@ import numpy as np
 
 from robodyn.errors import InputError
 from robodyn.model import IDENTITY_POSE, RobotModel
+from robodyn.model.rotations import quaternions_from_rpy
 
 
 @dataclass(frozen=True)
@@ -78,16 +79,6 @@ def pose_from(values: np.ndarray, what: str = "--base-pose") -> np.ndarray:
         return np.concatenate([values[:3], values[3:] / norm])
     raise InputError(f"{what}: expected 6 values (x y z roll pitch yaw) or 7 (x y z qx qy qz qw)"
                      f", got {values.size}")
-
-
-def quaternions_from_rpy(rpy: np.ndarray) -> np.ndarray:
-    """Unit quaternions (N, 4), x y z w, of roll-pitch-yaw angles (N, 3) [rad],
-    R = Rz(yaw) Ry(pitch) Rx(roll) (as `pose_from`)."""
-    half = np.asarray(rpy, dtype=float) / 2
-    cr, cp, cy = np.cos(half).T
-    sr, sp, sy = np.sin(half).T
-    return np.column_stack([sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy])
 
 
 def world_rates(quaternion: np.ndarray, rate: np.ndarray, second: np.ndarray

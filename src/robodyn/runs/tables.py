@@ -443,7 +443,7 @@ def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray
     """The base's poses (N, 7): x y z and a unit quaternion x y z w, each quaternion the
     sign of the one before (q and −q are one rotation; derivatives need the continuous
     one); and the last quaternion, for the next batch."""
-    from robodyn.dynamics.base import quaternions_from_rpy
+    from robodyn.model.rotations import quaternions_from_rpy
 
     rows = batch.num_rows
 
