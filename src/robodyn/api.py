@@ -18,115 +18,12 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
-from robodyn.calc.floating import mobile_hint
+from robodyn.calc.loading import load
+from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
-from robodyn.errors import InputError
-from robodyn.model import STANDARD_GRAVITY, Payload, build_model
 from robodyn.results import Result, column
 from robodyn.values import units
-from robodyn.values.coerce import Value, as_scalar, as_vector
-
-
-def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
-         payload_frame: str | None = None, payload_com: Value | None = None,
-         payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
-         friction: bool = True, mimic: bool = True, base: str = "fixed",
-         xacro_args: Mapping[str, str] | None = None,
-         package_paths: Mapping[str, str] | None = None) -> Robot:
-    """Load a URDF or xacro file (or a bundled robot by name) with its loads.
-
-    Args:
-        robot: a .urdf or .urdf.xacro path, or a bundled robot ("pendulum",
-            "two_link_arm", "ir6", "scara").
-        gravity: the gravity vector [m/s²] (default 0 0 −9.81).
-        payload: the payload mass ("2 kg", or kg); None for none.
-        payload_frame: the frame carrying it (default: the robot's one end effector).
-        payload_com: its centre of mass in that frame [m].
-        payload_inertia: its inertia about its centre of mass [kg·m²]: 3 principal
-            values (frame axes) or 6 (ixx iyy izz ixy ixz iyz); default a point mass.
-        rotors: a TOML side file of rotor inertia (and damping, friction) per joint, or
-            {joint: armature}.
-        friction: apply the URDF's <dynamics> damping and friction.
-        mimic: couple mimic joints to the joints they follow (False: every joint free).
-        base: "fixed" (the root link welded to the world) or "floating" (a free body: its
-            pose, twist and acceleration are inputs, the wrench it needs an output).
-        xacro_args: `<xacro:arg>` values of a xacro file, by name.
-        package_paths: ROS package name → its folder, for `$(find …)` and
-            `package://…` (ROS_PACKAGE_PATH is searched too).
-
-    Raises:
-        InputError: an unreadable or invalid URDF, or a bad value.
-        ModelError: a URDF that gives no usable model.
-    """
-    from robodyn.description.load import load_description
-    from robodyn.description.packages import Sources
-
-    description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
-    armature: dict[str, float] = {}
-    joint_friction: dict[str, dict[str, float]] = {}
-    if isinstance(rotors, str):
-        from robodyn.values.rotors import load_rotors
-
-        armature, joint_friction = load_rotors(rotors)
-    elif rotors:
-        armature = dict(rotors)
-    spec = Loads(
-        gravity=STANDARD_GRAVITY if gravity is None else tuple(
-            as_vector(gravity, units.ACCELERATION, "gravity", 3)),
-        payload=make_payload(payload, payload_frame, payload_com, payload_inertia),
-        rotors=rotors if isinstance(rotors, str) else None,
-        armature=armature,
-        friction=friction,
-        joint_friction=joint_friction,
-    )
-    model = build_model(description, gravity=spec.gravity, payload=spec.payload,
-                        armature=spec.armature, mimic=mimic, base=base,
-                        friction=joint_friction)
-    hint = mobile_hint(model)
-    if hint is not None:
-        model.notes.append(hint)
-    return Robot(model, spec, mimic, source=robot)
-
-
-def make_payload(mass: str | float | None, frame: str | None = None, com: Value | None = None,
-                 inertia: Value | None = None) -> Payload | None:
-    """A Payload from the API's arguments (mass [kg], frame, CoM [m], inertia [kg·m²]:
-    text with units or SI numbers), or None without a mass.
-
-    Raises:
-        InputError: a frame, CoM or inertia without a mass, a negative mass, an
-            inertia that is not a rigid body's.
-    """
-    if mass is None:
-        if frame is not None or com is not None or inertia is not None:
-            raise InputError("payload_frame, payload_com and payload_inertia need a payload mass",
-                             "give --payload MASS")
-        return None
-    value = as_scalar(mass, units.MASS, "--payload")
-    if value < 0:
-        raise InputError(f"--payload: mass {value:g} kg is negative")
-    centre = (0.0, 0.0, 0.0) if com is None else tuple(
-        as_vector(com, units.LENGTH, "--payload-com", 3))
-    return Payload(value, frame, centre, _inertia(inertia))
-
-
-def _inertia(value: Value | None) -> tuple[tuple[float, ...], ...]:
-    """A payload inertia from 3 (principal) or 6 values [kg·m²], checked to be physical."""
-    if value is None:
-        return ((0.0,) * 3,) * 3
-    values = as_vector(value, units.INERTIA, "--payload-inertia")
-    if len(values) not in (3, 6):
-        raise InputError("--payload-inertia: expected 3 values (IXX IYY IZZ) or 6 "
-                         "(IXX IYY IZZ IXY IXZ IYZ)")
-    ixx, iyy, izz, ixy, ixz, iyz = list(values) + [0.0] * (6 - len(values))
-    tensor = ((ixx, ixy, ixz), (ixy, iyy, iyz), (ixz, iyz, izz))
-    moments = np.linalg.eigvalsh(np.array(tensor))
-    if moments[0] < -1e-12 * max(abs(moments).max(), 1e-300) or (
-            moments[0] + moments[1] < moments[2] * (1 - 1e-9)):
-        shown = ", ".join(f"{m:.4g}" for m in moments)
-        raise InputError(f"--payload-inertia: principal moments {shown} kg·m² are not those "
-                         "of a rigid body (each ≥ 0, J1 + J2 ≥ J3)")
-    return tensor
+from robodyn.values.coerce import Value, as_vector
 
 
 def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,

@@ -139,7 +139,7 @@ def check_settings(options: dict[str, Any], fail_on_default: str = "error"
 
 def _loads(options: dict[str, Any]) -> dict[str, Any]:
     """Gravity and payload from the command line, SI."""
-    from robodyn.api import make_payload
+    from robodyn.calc.loading import make_payload
     from robodyn.values import units
     from robodyn.values.coerce import as_vector
 

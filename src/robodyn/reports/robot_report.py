@@ -146,7 +146,7 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             payload that cannot be placed (a robot with several end effectors needs its
             frame). A URDF that opens but does not parse is reported (its findings).
     """
-    from robodyn.api import make_payload
+    from robodyn.calc.loading import make_payload
     from robodyn.checks.runner import check_file_result
     from robodyn.description.samples import resolve_robot
     from robodyn.files import input_status
@@ -192,7 +192,7 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
 def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Any:
     """The API's robot with the report's loads (a payload that cannot be placed, or an
     unknown rotor joint, is an input error here rather than a finding)."""
-    from robodyn.api import load
+    from robodyn.calc.loading import load
 
     payload = options.payload
     inertia = None
