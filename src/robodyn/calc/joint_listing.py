@@ -10,10 +10,10 @@ from robodyn.results import Result, column, text_column
 from robodyn.values import units
 
 if TYPE_CHECKING:
-    from robodyn.calc.robot import Robot
+    from robodyn.calc.robot_like import RobotLike
 
 
-def joint_table(robot: Robot) -> Result:
+def joint_table(robot: RobotLike) -> Result:
         """The joints every vector follows, in order: type, limits, friction, frames."""
         model = robot.model
         description = model.description

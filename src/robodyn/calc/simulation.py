@@ -41,7 +41,7 @@ from robodyn.values.coerce import Value, as_scalar
 from robodyn.values.vectors import Item, parse_items
 
 if TYPE_CHECKING:
-    from robodyn.calc.robot import Robot
+    from robodyn.calc.robot_like import RobotLike
     from robodyn.dynamics.base import BaseState
     from robodyn.dynamics.contacts import Contact
 
@@ -68,7 +68,7 @@ class Body(NamedTuple):
 FIXED = Body()  # nothing given: a fixed base, or a floating one at rest at the origin
 
 
-def run_simulation(robot: Robot, q0: Value | None, qd0: Value | None, *,
+def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
                    duration: Value | None, dt: Value, controller: str,
                    target: Value | None, kp: Value | None, kd: Value | None,
                    reference: str | Mapping[str, Any] | None, integrator: str,
@@ -152,7 +152,7 @@ def _choose(value: str, allowed: tuple[str, ...], what: str) -> None:
         raise InputError(f"{what}: unknown choice '{value}'", f"use one of {', '.join(allowed)}")
 
 
-def _reference(robot: Robot, reference: str | Mapping[str, Any], notes: list[str]
+def _reference(robot: RobotLike, reference: str | Mapping[str, Any], notes: list[str]
                ) -> Reference:
     """A Reference from a trajectory file or a {"t", "q"[, "qd", "qdd"]} map of arrays."""
     if isinstance(reference, str):
@@ -175,7 +175,7 @@ def _reference(robot: Robot, reference: str | Mapping[str, Any], notes: list[str
     return Reference(reference["t"], q, reference.get("qd", zero), reference.get("qdd", zero))
 
 
-def _start(robot: Robot, q0: Value | None, qd0: Value | None, reference: Reference | None
+def _start(robot: RobotLike, q0: Value | None, qd0: Value | None, reference: Reference | None
            ) -> tuple[np.ndarray, np.ndarray]:
     """The initial state: as given, else the reference's first row."""
     if q0 is None:
@@ -187,7 +187,7 @@ def _start(robot: Robot, q0: Value | None, qd0: Value | None, reference: Referen
     return robot.values(q0, "q", "--q0"), robot.values(qd0, "qd", "--qd0")
 
 
-def _steps(robot: Robot, duration: Value | None, dt: Value, reference: Reference | None,
+def _steps(robot: RobotLike, duration: Value | None, dt: Value, reference: Reference | None,
            notes: list[str]) -> tuple[float, int]:
     """The step [s] and the number of steps, checked."""
     step = as_scalar(dt, units.TIME, "--dt")  # type: ignore[arg-type]
@@ -213,7 +213,7 @@ def _steps(robot: Robot, duration: Value | None, dt: Value, reference: Reference
     return step, steps
 
 
-def _aim(robot: Robot, controller: str, target: Value | None, reference: Reference | None
+def _aim(robot: RobotLike, controller: str, target: Value | None, reference: Reference | None
          ) -> Target | Reference | None:
     """The target or reference of a controller that needs one (exactly one of them)."""
     if controller in ("none", "gravity"):
@@ -227,7 +227,7 @@ def _aim(robot: Robot, controller: str, target: Value | None, reference: Referen
     return reference if reference is not None else Target(robot.values(target, "q", "--target"))
 
 
-def _gains(robot: Robot, controller: str, kp: Value | None, kd: Value | None,
+def _gains(robot: RobotLike, controller: str, kp: Value | None, kd: Value | None,
            aim: Target | Reference | None, start: float, notes: list[str]) -> Gains | None:
     """Kp and Kd per joint; Kd defaults to critical damping of the linearised loop."""
     if controller not in GAIN_KINDS:
@@ -250,7 +250,7 @@ def _gains(robot: Robot, controller: str, kp: Value | None, kd: Value | None,
     return Gains(kp_values, kd_values)
 
 
-def gain_vector(robot: Robot, value: Value, kinds: tuple[units.Kind, units.Kind],
+def gain_vector(robot: RobotLike, value: Value, kinds: tuple[units.Kind, units.Kind],
                 what: str) -> np.ndarray:
     """Gains ≥ 0 per joint, SI: one value for all, one per joint, or name=value for all.
 
@@ -316,7 +316,7 @@ def _numeric_gains(value: Value, names: list[str], what: str) -> np.ndarray:
     return values
 
 
-def _controller(robot: Robot, name: str, q_start: np.ndarray, aim: Target | Reference | None,
+def _controller(robot: RobotLike, name: str, q_start: np.ndarray, aim: Target | Reference | None,
                 gains: Gains | None, wrench: Wrench | None) -> Controller:
     model = robot.model
     if name == "none":
@@ -329,7 +329,7 @@ def _controller(robot: Robot, name: str, q_start: np.ndarray, aim: Target | Refe
     return ComputedTorque(model, aim, gains, wrench, robot.loads.friction)
 
 
-def _whole_body(plant: FloatingPlant, robot: Robot, name: str, q_start: np.ndarray,
+def _whole_body(plant: FloatingPlant, robot: RobotLike, name: str, q_start: np.ndarray,
                 aim: Target | Reference | None, gains: Gains | None,
                 wrench: Wrench | None) -> Controller:
     """The controller of a floating robot (`dynamics.simulation.whole_body`)."""
@@ -345,7 +345,7 @@ def _whole_body(plant: FloatingPlant, robot: Robot, name: str, q_start: np.ndarr
     return whole_body.WholeBodyComputedTorque(plant, aim, gains, wrench, robot.loads.friction)
 
 
-def _body_inputs(robot: Robot, result: Result, base: BaseState, contacts: list[Contact],
+def _body_inputs(robot: RobotLike, result: Result, base: BaseState, contacts: list[Contact],
                  friction_coefficient: float) -> None:
     """The floating base's start and the contacts into the result's inputs."""
     result.inputs["base"] = {"type": "floating", "frame": robot.model.base_frame,
@@ -357,7 +357,7 @@ def _body_inputs(robot: Robot, result: Result, base: BaseState, contacts: list[C
         result.inputs["simulation"]["friction_coefficient"] = friction_coefficient
 
 
-def _dissipates(robot: Robot) -> bool:
+def _dissipates(robot: RobotLike) -> bool:
     """Whether friction acts: on, and some joint has damping or Coulomb friction."""
     return robot.loads.friction and any(
         joint.damping or joint.friction for joint in robot.model.every_joint)

@@ -12,11 +12,11 @@ from typing import TYPE_CHECKING
 from robodyn.results import Result
 
 if TYPE_CHECKING:
-    from robodyn.calc.robot import Robot
+    from robodyn.calc.robot_like import RobotLike
     from robodyn.values.coerce import Value
 
 
-def inverse_over_run(robot: Robot, path: str, *, output: str | None = None,
+def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
                      inputs: tuple[str, ...] | list[str] = (),
                      on_progress: Callable[[int, int], None] | None = None,
                      topic: str | None = None, time_source: str = "auto",
