@@ -1,0 +1,140 @@
+"""The package layout's layers: imports point one way and no two modules import each other.
+
+Every import of src/robodyn is read from the source (an ast walk, so imports inside
+functions and under TYPE_CHECKING count as much as those at the top). A module belongs
+to its top-level package (or is a top-level module); each of those has a layer, and
+nothing imports from a layer above its own. Within a layer, packages may import each
+other one way only, and no chain of module imports comes back to where it started.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+#: Top to bottom: a unit imports only from its own layer or those below it.
+LAYERS = (
+    ("cli", "__main__"),
+    ("api", "robodyn"),  # `robodyn` is the package's __init__: lazy `load`, `report`
+    ("calc", "reports", "checks", "render"),
+    ("dynamics", "runs"),
+    ("model",),
+    ("description",),
+    ("values", "errors", "files", "findings", "results"),
+)
+LAYER = {unit: depth for depth, units in enumerate(LAYERS) for unit in units}
+#: Names anything may import from the package's __init__ (not a dependency on the API).
+FROM_ROOT = {"__version__"}
+
+
+def modules() -> dict[str, Path]:
+    """Every module of robodyn by dotted name."""
+    found = {}
+    for path in sorted((SRC / "robodyn").rglob("*.py")):
+        parts = list(path.relative_to(SRC).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        found[".".join(parts)] = path
+    return found
+
+
+def imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """The robodyn modules `name` imports, anywhere in its source."""
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names if alias.name.startswith("robodyn")}
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module or ""
+            if not target.startswith("robodyn"):
+                continue
+            for alias in node.names:
+                if f"{target}.{alias.name}" in known:
+                    found.add(f"{target}.{alias.name}")
+                elif target != "robodyn" or alias.name not in FROM_ROOT:
+                    found.add(target)
+    return found - {name}
+
+
+def unit(name: str) -> str:
+    """The top-level package or module a dotted name belongs to ("robodyn" for the root)."""
+    parts = name.split(".")
+    return parts[1] if len(parts) > 1 else "robodyn"
+
+
+GRAPH = {name: imports(name, path, set(modules())) for name, path in modules().items()}
+
+
+def test_every_package_has_a_layer():
+    """Each top-level package and module of src/robodyn is placed in a layer."""
+    unplaced = sorted({unit(name) for name in GRAPH} - set(LAYER))
+    assert unplaced == [], f"add to LAYERS (or move into a package): {unplaced}"
+
+
+@pytest.mark.parametrize("name", sorted(GRAPH))
+def test_no_import_goes_up_a_layer(name):
+    """A module imports only from its own layer or the layers below it."""
+    upward = sorted(target for target in GRAPH[name]
+                    if LAYER.get(unit(target), 0) < LAYER.get(unit(name), 0))
+    assert upward == [], f"{name} (layer {LAYER.get(unit(name))}) imports from above: {upward}"
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one node (Tarjan's algorithm)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(node: str) -> None:
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        for target in graph.get(node, ()):
+            if target not in index:
+                visit(target)
+                low[node] = min(low[node], low[target])
+            elif target in stack:
+                low[node] = min(low[node], index[target])
+        if low[node] == index[node]:
+            component = []
+            while True:
+                top = stack.pop()
+                component.append(top)
+                if top == node:
+                    break
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for node in sorted(graph):
+        if node not in index:
+            visit(node)
+    return found
+
+
+def test_packages_import_each_other_one_way():
+    """No two top-level packages import each other, directly or through others."""
+    packages: dict[str, set[str]] = {}
+    for name, targets in GRAPH.items():
+        packages.setdefault(unit(name), set()).update(
+            unit(t) for t in targets if unit(t) != unit(name))
+    assert cycles(packages) == []
+
+
+def test_no_module_import_cycle():
+    """No chain of module imports (in functions and TYPE_CHECKING blocks too) comes back."""
+    assert cycles(GRAPH) == []
+
+
+def test_the_walk_sees_imports_inside_functions_and_type_checking():
+    """The graph holds an import made only inside a function and one only for types."""
+    assert "robodyn.calc.trajectories" in GRAPH["robodyn.calc.robot"]  # inside a method
+    assert "robodyn.calc.robot_like" in GRAPH["robodyn.calc.trajectories"]  # TYPE_CHECKING
