@@ -1,7 +1,8 @@
 """The child side of xacro expansion: the `xacro` package, patched into a sandbox.
 
-Runs in the subprocess `description.xacro.expansion` starts (isolated, rlimits set, no environment, in an
-empty working folder: relative paths and `$(cwd)` mean the robot file's folder). For one
+Runs in the subprocess `description.xacro.expansion` starts (isolated, rlimits set, no
+environment, in an empty working folder: relative paths and `$(cwd)` mean the robot
+file's folder). For one
 expansion it swaps into the xacro modules, and restores afterwards:
 
 - `${…}`, `$(eval …)` and YAML `!radians "…"`: the AST guard (`xacro_guard`);
