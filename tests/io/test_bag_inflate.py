@@ -148,3 +148,86 @@ def test_compressed_bags_still_read(tmp_path, compression):
     states = read_bag(str(folder), ["joint1"])
     np.testing.assert_array_equal(states.position[:, 0], 0.001 * np.arange(50))
     assert (dict(mcap.DECOMPRESSORS), reader.zstd) == before
+
+
+def _list_storage_again(folder: Path, times: int) -> None:
+    """Rewrite a rosbag2 folder's metadata.yaml to list its storage file `times` times."""
+    import yaml
+
+    meta = folder / "metadata.yaml"
+    document = yaml.safe_load(meta.read_text())
+    info = document["rosbag2_bagfile_information"]
+    info["relative_file_paths"] = info["relative_file_paths"] * times
+    meta.write_text(yaml.safe_dump(document))
+
+
+@pytest.mark.parametrize("kind", ["sqlite3", "mcap"])
+def test_a_storage_file_listed_twice_is_refused(tmp_path, kind):
+    """metadata.yaml listing one storage file 1000 times is refused before any read."""
+    folder = write_messages(tmp_path / "bag", kind, _states())
+    _list_storage_again(folder, 1000)
+    assert "relative_file_paths lists" in _run(folder)
+
+
+def test_a_storage_file_under_a_folder_prefix_still_reads(tmp_path):
+    """Foxy's entries carry the bag folder's name; rosbags reads them by name, so do we."""
+    import yaml
+
+    from robodyn.io.bags import read_bag
+
+    folder = write_messages(tmp_path / "bag", "sqlite3", _states())
+    meta = folder / "metadata.yaml"
+    document = yaml.safe_load(meta.read_text())
+    info = document["rosbag2_bagfile_information"]
+    info["relative_file_paths"] = [f"bag/{p}" for p in info["relative_file_paths"]]
+    meta.write_text(yaml.safe_dump(document))
+    assert len(read_bag(str(folder), ["joint1"]).t) == 50
+
+
+def test_a_storage_file_resolving_outside_the_folder_is_refused(tmp_path):
+    """A storage entry that is a symlink out of the bag folder is refused."""
+    folder = write_messages(tmp_path / "bag", "sqlite3", _states())
+    storage = next(p for p in folder.iterdir() if p.suffix == ".db3")
+    outside = storage.rename(tmp_path / storage.name)
+    storage.symlink_to(outside)
+    assert "resolves outside the bag folder" in _run(folder)
+
+
+def _repeat_chunk_indexes(path: Path, times: int) -> None:
+    """Forge an MCAP's summary so that every chunk index record is listed `times` times
+    (the footer's summary offset and CRC are zeroed, as a writer may leave them)."""
+    data = bytearray(path.read_bytes())
+    footer = len(data) - 8 - 29
+    (start,) = struct.unpack_from("<Q", data, footer + 9)
+    out, at = bytearray(data[:start]), start
+    while data[at] not in (0x02, 0x0E):
+        (size,) = struct.unpack_from("<Q", data, at + 1)
+        record = bytes(data[at:at + 9 + size])
+        out += record * (times if record[0] == 0x08 else 1)
+        at += 9 + size
+    tail = bytearray(data[footer:])
+    tail[17:29] = bytes(12)
+    path.write_bytes(bytes(out + tail))
+
+
+def test_a_chunk_listed_many_times_is_refused(tmp_path):
+    """An MCAP whose summary lists its chunk 1000 times is refused, naming the chunk."""
+    folder = write_messages(tmp_path / "bag", "mcap", _states())
+    _repeat_chunk_indexes(next(folder.glob("*.mcap")), 1000)
+    assert re.search(r"lists the chunk at byte \d+ more than once", _run(folder))
+
+
+def test_messages_read_are_bounded_by_the_bag_size(tmp_path, monkeypatch):
+    """Without the listing checks, re-read messages still run out of the read budget:
+    a storage file listed again (uncompressed sqlite3) and a chunk indexed again."""
+    from robodyn.io import bag_inflate, bags
+
+    monkeypatch.setattr(bags, "_check_storage_files", lambda *_: None)
+    monkeypatch.setattr(bags, "_check_chunk_indexes", lambda *_: None)
+    monkeypatch.setattr(bag_inflate, "TOTAL_FLOOR", 0)
+    listed = write_messages(tmp_path / "listed", "sqlite3", _states())
+    _list_storage_again(listed, 1000)
+    assert re.search(r"message \d+ takes the bytes read from this bag", _run(listed))
+    indexed = write_messages(tmp_path / "indexed", "mcap", _states())
+    _repeat_chunk_indexes(next(indexed.glob("*.mcap")), 1000)
+    assert "uncompressed MCAP chunk" in _run(indexed)

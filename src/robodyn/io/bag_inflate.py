@@ -13,7 +13,12 @@ read, `bounded` replaces rosbags' decompressors with ones that
   more than what is left of the budget;
 - count everything inflated against one budget per read: max(`TOTAL_FLOOR`,
   `TOTAL_RATIO` × the bag's size), which bounds the time too (a chunk that rosbags
-  inflates again, per pass or per topic switch, counts again).
+  inflates again, per pass or per topic switch, counts again; so does an uncompressed
+  MCAP chunk, which a summary may list many times);
+- count every message read (its bytes and `MESSAGE_OVERHEAD`) against a second budget
+  of the same size, which bounds uncompressed storage too: a message is read once per
+  entry of a storage file, chunk or index that lists it, so a forged `metadata.yaml` or
+  chunk index listing one file or chunk a thousand times runs out of it.
 
 A real JointState bag inflates 7- to 12-fold in all (zstd MCAP, bz2 and lz4 ROS 1, a
 robot at rest; one zstd chunk of 1 MiB 21-fold), so the ratios leave room; a run file
@@ -35,6 +40,7 @@ CHUNK_RATIO = 32  # a chunk may declare up to this many times the bag's size
 TOTAL_FLOOR = 24 * 1024**2  # [B] inflated in all, for a small bag
 TOTAL_RATIO = 24  # inflated in all, per byte of the bag
 MAX_MESSAGE_BYTES = 1024**2  # a compressed rosbag2 message inflates to at most this
+MESSAGE_OVERHEAD = 32  # [B] counted per message read, besides its bytes (an empty one too)
 
 
 class InflateRefused(Exception):
@@ -52,6 +58,7 @@ class Budget:
         self.chunk_limit = min(MAX_CHUNK_BYTES, max(CHUNK_FLOOR, CHUNK_RATIO * size))
         self.total = max(TOTAL_FLOOR, TOTAL_RATIO * size)
         self.left = self.total
+        self.messages_left = self.total
 
     def declare(self, what: str, declared: int) -> None:
         """Refuse a chunk whose declared size is over the chunk limit."""
@@ -66,6 +73,15 @@ class Budget:
             raise InflateRefused(f"{what} would take the bytes inflated from this bag past "
                                  f"{self.total} (robodyn's bound for a bag this size)")
         self.left -= size
+
+    def read(self, count: int, size: int) -> None:
+        """Count the `count`-th message read, of `size` bytes; refuse when the message
+        budget is spent (a bag whose files or chunks are listed again and again)."""
+        self.messages_left -= size + MESSAGE_OVERHEAD
+        if self.messages_left < 0:
+            raise InflateRefused(f"message {count} takes the bytes read from this bag past "
+                                 f"{self.total} (robodyn's bound for a bag this size; are its "
+                                 "files or chunks listed more than once?)")
 
 
 def bag_size(path: Path) -> int:
@@ -114,6 +130,12 @@ def _chunk(budget: Budget, kind: str, new: Callable[[], Any], what: str, data: b
     return inflate(new, data, declared, f"{what}, declaring {declared} bytes,")
 
 
+def _plain_chunk(budget: Budget, data: bytes, declared: int) -> bytes:
+    """An uncompressed MCAP chunk, counted as inflated (a summary may list it often)."""
+    budget.take(f"an uncompressed MCAP chunk ({len(data)} bytes)", len(data))
+    return data
+
+
 @contextlib.contextmanager
 def bounded(size: int) -> Iterator[Budget]:
     """rosbags' decompressors replaced by bounded ones for one read of a bag of `size`
@@ -129,6 +151,7 @@ def bounded(size: int) -> Iterator[Budget]:
     for kind in ("zstd", "lz4"):
         mcap.DECOMPRESSORS[kind] = functools.partial(_chunk, budget, kind, new[kind],
                                                      "an MCAP chunk")
+    mcap.DECOMPRESSORS[""] = functools.partial(_plain_chunk, budget)
     bounded_read = _ros1_read_chunk(budget, new, saved_read_chunk)
     ros1.Reader.read_chunk = bounded_read  # type: ignore[method-assign, assignment]
     ros2.zstd = _Rosbag2Zstd(budget, saved_zstd)  # type: ignore[assignment]

@@ -21,7 +21,7 @@ into code.
 
 from __future__ import annotations
 
-from pathlib import Path
+from pathlib import Path, PurePath
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -30,6 +30,7 @@ from robodyn.errors import InputError, one_line
 from robodyn.io.joint_states import JointStates, merge
 
 if TYPE_CHECKING:
+    from robodyn.io.bag_inflate import Budget
     from robodyn.io.joint_state_codec import Decoder
 
 BAG_SUFFIXES = (".mcap", ".db3", ".bag")
@@ -37,6 +38,7 @@ MAX_MESSAGES = 5_000_000
 MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
 BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
 BATCH_BYTES = 64 * 1024**2
+METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
 
 
 def is_bag(path: str) -> bool:
@@ -67,13 +69,16 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     target = Path(path)
     kind = _kind(target)
     chosen = topic
+    if target.is_dir():
+        _check_storage_files(path, target)
     try:
-        with bounded(bag_size(target)), _reader(target, kind) as reader:
+        with bounded(bag_size(target)) as budget, _reader(target, kind) as reader:
+            _check_chunk_indexes(path, reader)
             chosen = _choose_topic(path, reader.topics, topic)
             from robodyn.io.joint_state_codec import Decoder
 
             decoder = Decoder(kind == "ros1", joints, fast)
-            groups, receive = _read_messages(path, reader, chosen, decoder)
+            groups, receive = _read_messages(path, reader, chosen, decoder, budget)
         return merge(groups, receive, joints, time, decoder.seen, holdable)
     except InputError as exc:
         if exc.message.startswith(path):
@@ -108,6 +113,62 @@ def _kind(path: Path) -> str:
         raise InputError(f"{path}: rosbags opens only lower-case suffixes",
                          f"rename it to {path.with_suffix(path.suffix.lower()).name}")
     return "ros1" if path.suffix == ".bag" else "rosbag2"
+
+
+def _check_storage_files(path: str, folder: Path) -> None:
+    """Refuse a rosbag2 folder whose metadata.yaml lists a storage file twice or one
+    resolving outside the folder (rosbags reads a file once per entry, by its name only:
+    Foxy's entries carry the folder's name).
+
+    Raises:
+        InputError: naming the entry.
+    """
+    from robodyn.io.stream import _yaml_load
+
+    meta = folder / "metadata.yaml"
+    where = f"{path}: metadata.yaml"
+    if meta.stat().st_size > METADATA_BYTES:
+        raise InputError(f"{where}: {meta.stat().st_size} bytes, more than the "
+                         f"{METADATA_BYTES} of any metadata.yaml robodyn reads")
+    document = _yaml_load(meta.read_text(encoding="utf-8", errors="replace"), where)
+    info = document.get("rosbag2_bagfile_information") if isinstance(document, dict) else None
+    entries = info.get("relative_file_paths") if isinstance(info, dict) else None
+    if not isinstance(entries, list):
+        return  # rosbags says what is missing
+    root, seen = folder.resolve(), set()
+    for number, entry in enumerate(entries, 1):
+        if not isinstance(entry, str):
+            raise InputError(f"{where}: relative_file_paths entry {number} is not a file name")
+        resolved = (folder / PurePath(entry).name).resolve()  # rosbags keeps the name
+        if resolved.parent != root:
+            raise InputError(f"{where}: relative_file_paths entry {number} "
+                             f"{one_line(repr(entry))} resolves outside the bag folder")
+        if resolved in seen:
+            raise InputError(f"{where}: relative_file_paths lists {one_line(repr(entry))} "
+                             f"again (entry {number})",
+                             "each storage file is listed once; is metadata.yaml forged?")
+        seen.add(resolved)
+
+
+def _check_chunk_indexes(path: str, reader: Any) -> None:
+    """Refuse a bag whose summary lists one chunk more than once (rosbags would read its
+    messages once per listing).
+
+    Raises:
+        InputError: naming the chunk's byte offset.
+    """
+    storage = getattr(reader, "storage", None)
+    storages = getattr(storage, "storages", [storage]) if storage is not None else []
+    lists = [[c.pos for c in reader.chunk_infos]] if hasattr(reader, "chunk_infos") else []
+    lists += [[c.chunk_start_offset for c in s.chunks] for s in storages
+              if isinstance(getattr(s, "chunks", None), list)]
+    for offsets in lists:
+        seen: set[int] = set()
+        for offset in offsets:
+            if offset in seen:
+                raise InputError(f"{path}: the summary lists the chunk at byte {offset} more than "
+                                 "once", "is the bag's index forged? reindex the bag")
+            seen.add(offset)
 
 
 def _reader(path: Path, kind: str) -> Any:
@@ -148,7 +209,7 @@ def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
                      "choose one with --topic")
 
 
-def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder
+def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder, budget: Budget
                    ) -> tuple[list, np.ndarray]:
     """The topic's messages decoded in batches, and every receive time [ns]."""
     count = reader.topics[topic].msgcount
@@ -164,6 +225,7 @@ def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder
         receive.append(timestamp)
         raws.append(raw)
         size += len(raw)
+        budget.read(len(receive), len(raw))
         if len(receive) > MAX_MESSAGES:
             raise InputError(f"{path}: {topic} has more than {MAX_MESSAGES} messages",
                              "cut the bag into shorter runs")
