@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -186,10 +188,14 @@ def test_a_failed_run_leaves_no_output(tmp_path, pendulum):
     (["t", "q_pivot", "q_pivot [deg]"], [[0.0, 0.0, 0.0]], "both give q_pivot"),
     (["t", "q_pivot"], [], "a header but no data rows"),
     (["t", "q_pivot"], [[-1.7e308, 0.0], [1.7e308, 1.0], [1.79e308, 1.0]],
-     r"data row 2: t = 1\.7e\+308 s: the step from the row before overflows"),
+     r"data row 1: t = -1\.7e\+308 s is beyond ±1e\+12 s"),
+    (["t", "q_pivot"], [[0.0, 0.0], [1e300, 1.0], [2e300, 0.0]],
+     r"data row 2: t = 1e\+300 s is beyond ±1e\+12 s"),
     (["t", "q_pivot"], [[0.0, 0.0], [1e-300, 1.0], [2e-300, 0.0]],
-     r"bad.csv: data row 1 \(t = 0 s\), joint 'pivot': velocity qd_pivot \(derived from "
-     r"q\(t\)\) = (nan|inf) is not finite"),
+     r"bad.csv: data row 2: t = 1e-300 s is less than 1e-09 s after the row before "
+     r"\(t = 0 s\)"),
+    (["t", "q_pivot"], [[0.0, 0.0], [5e-324, 1.0], [0.1, 0.0]],
+     r"data row 2: t = 4\.9\d*e-324 s is less than 1e-09 s"),
     (["t", "q_pivot", "qd_pivot", "qdd_pivot"],
      [[0.0, 0.0, 0.0, 0.0], [0.1, 1e160, 0.0, 0.0], [0.2, 0.0, 0.0, 0.0]],
      r"data row 2 \(t = 0\.1 s\), joint 'pivot': position q_pivot = 1e\+160 is beyond"),
@@ -197,10 +203,13 @@ def test_a_failed_run_leaves_no_output(tmp_path, pendulum):
      r"data row 2 \(t = 0\.1 s\), joint 'pivot': measured torque tau_pivot = 1e\+160"),
 ])
 def test_bad_trajectories_are_named(tmp_path, pendulum, header, rows, message):
-    """Each defect of a trajectory file is an input error naming what is wrong."""
+    """Each defect of a trajectory file is an input error naming what is wrong, and
+    numpy warns of nothing on the way."""
     path = write_csv(tmp_path / "bad.csv", header, rows)
-    with pytest.raises(InputError, match=message):
-        pendulum.inverse_trajectory(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InputError, match=message):
+            pendulum.inverse_trajectory(path)
 
 
 def test_text_in_a_number_column_names_the_column_and_value(tmp_path, pendulum):

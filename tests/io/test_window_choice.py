@@ -3,6 +3,7 @@ a Savitzky–Golay window near the best fixed one for a noisy, irregularly stamp
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +97,35 @@ def test_a_short_run_keeps_its_kinds_default() -> None:
     assert (bag.method, bag.samples) == ("savgol", 7) and "too few" in bag.choice
     given = resolve(Derivation("savgol", 0.05), t, q, None, "bag")
     assert given.choice == "" and given.samples == 7
+
+
+def test_a_recorded_run_shorter_than_the_default_window_gets_one_that_fits() -> None:
+    """20 samples at 1 kHz (the default window needs 51): a 9-sample fit, exact on a
+    quartic; 5 samples: numpy.gradient, exact on a line; each said."""
+    t = np.arange(20) * 1e-3
+    q = (t**4 - t**2)[:, None]
+    short = resolve(Derivation("auto"), t, q, None, "bag")
+    assert (short.method, short.samples) == ("savgol", 9)
+    assert "fewer than the 51" in short.choice and "9 samples" in short.choice
+    _, qdd = derive(t, q, None, None, short)
+    np.testing.assert_allclose(qdd[:, 0], 12 * t**2 - 2, rtol=1e-6, atol=1e-6)
+    five = resolve(Derivation("auto"), t[:5], 3 * t[:5, None], None, "bag")
+    assert five.method == "gradient" and "numpy.gradient" in five.choice
+    _, qdd = derive(t[:5], 3 * t[:5, None], None, None, five)
+    np.testing.assert_allclose(qdd, 0.0, atol=1e-9)
+
+
+@pytest.mark.parametrize("column", ["q", "qd"])
+def test_values_beyond_any_joints_are_not_judged(column: str) -> None:
+    """A q of 1e160 or a q̇ of 1e308 in the first rows: no choice is computed (its squares
+    would overflow, with numpy's warnings); the run's checks refuse the value."""
+    t = np.arange(200) * 1e-3
+    q, qd = np.sin(t)[:, None], np.cos(t)[:, None]
+    (q if column == "q" else qd)[50] = 1e160 if column == "q" else 1e308
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert choose(t, q, qd) is None
+        assert resolve(Derivation("auto"), t, q, qd, "table").method == "gradient"
 
 
 class Log:

@@ -38,6 +38,8 @@ from robodyn.model import RobotModel
 FORMATS = (".csv", ".parquet")
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
+MAX_TIME = 1e12  # [s] |t| of any row (~32 000 years): steps stay finite, squares too
+MIN_STEP = 1e-9  # [s] between rows (a ROS stamp's resolution): 1/step stays finite
 CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
 BLOCK_BYTES = 1 << 20  # pyarrow's CSV blocks: 1 MiB parses fastest and holds least memory
 COUNTED_BYTES = 64 * 1024**2  # up to this size, a CSV's rows are counted before reading
@@ -417,18 +419,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
     tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
     for batch in tables:
         t = _numeric(batch, layout.time, layout, first_row)
-        with np.errstate(over="ignore"):
-            steps = np.diff(t, prepend=last_t)
-        overflow = np.isinf(steps) & (np.arange(len(t)) + first_row > 0)
-        if overflow.any():
-            bad = int(np.argmax(overflow))
-            raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
-                             f"{t[bad]:g} s: the step from the row before overflows",
-                             "give t in seconds from the start of the run")
-        if (steps <= 0).any():
-            bad = int(np.argmax(steps <= 0))
-            raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
-                             f"{t[bad]:g} s does not increase")
+        _check_times(layout.path, t, first_row, last_t)
         arrays = {}
         for quantity in QUANTITIES:
             present = [(quantity, i) in layout.columns for i in range(n)]
@@ -446,6 +437,33 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         last_t = t[-1]
     if not layout.exact:
         _check_rows(layout.path, first_row, layout.derived)
+
+
+def _check_times(path: str, t: np.ndarray, first_row: int, last_t: float) -> None:
+    """Refuse a time beyond ±MAX_TIME, or one not at least MIN_STEP after the row before
+    (`last_t`: the last time of the chunk before, −inf for the first): such steps make
+    the derivatives' divisions overflow.
+
+    Raises:
+        InputError: naming the row and its t.
+    """
+    beyond = ~(np.abs(t) <= MAX_TIME)
+    if beyond.any():
+        bad = int(np.argmax(beyond))
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = {t[bad]:g} s is "
+                         + ("not a number" if np.isnan(t[bad]) else f"beyond ±{MAX_TIME:g} s"),
+                         "give t in seconds from the start of the run")
+    steps = np.diff(t, prepend=last_t)
+    if (steps <= 0).any():
+        bad = int(np.argmax(steps <= 0))
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = "
+                         f"{t[bad]:g} s does not increase")
+    if (steps < MIN_STEP).any():
+        bad = int(np.argmax(steps < MIN_STEP))
+        before = t[bad - 1] if bad else last_t
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = {t[bad]:g} s is less "
+                         f"than {MIN_STEP:g} s after the row before (t = {before:g} s)",
+                         "is t in seconds? rows this close make derivatives overflow")
 
 
 def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray | None

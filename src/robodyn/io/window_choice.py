@@ -58,16 +58,49 @@ def resolve(how: Derivation, t: np.ndarray, q: np.ndarray, qd: np.ndarray | None
     chosen = choose(t, q, qd, angular)
     if chosen is not None:
         return chosen
+    if not _judgeable(q, qd):
+        return Derivation("gradient", choice="values beyond any joint's (refused below)")
     why = (f"the default for {'tables' if kind == 'table' else 'recorded runs'}: "
            f"{len(t)} samples are too few to tell noise from motion")
     if kind == "table":
         return Derivation("gradient", choice=why)
-    return replace(Derivation("savgol", DEFAULT_WINDOW).fixed(t), choice=why)
+    default = Derivation("savgol", DEFAULT_WINDOW).fixed(t)
+    if default.samples <= len(t):
+        return replace(default, choice=why)
+    return _short_run(t, default.samples)
+
+
+def _short_run(t: np.ndarray, wanted: int) -> Derivation:
+    """A recorded run shorter than the default window: the longest odd window of at
+    most half its samples, or numpy.gradient when that is under DEFAULT_ORDER + 3."""
+    samples = (len(t) // 2 - 1) | 1
+    why = (f"{len(t)} samples are too few to tell noise from motion, and fewer than the "
+           f"{wanted} of the default {DEFAULT_WINDOW * 1e3:g} ms window")
+    if samples < DEFAULT_ORDER + 3:
+        return Derivation("gradient", choice=f"{why}: numpy.gradient")
+    h = float(np.median(np.diff(t)))
+    return Derivation("savgol", samples * h, DEFAULT_ORDER, samples,
+                      choice=f"{why}: a window of {samples} samples (half the run)")
+
+
+def _judgeable(q: np.ndarray, qd: np.ndarray | None) -> bool:
+    """Whether the first rows' values are finite and within MAX_MAGNITUDE (else their
+    squares overflow; `dynamics.run_guard` refuses them with their row)."""
+    from robodyn.dynamics.run_guard import MAX_MAGNITUDE
+
+    rows = np.asarray(q[:PROBE_ROWS], dtype=float)
+    if not np.all(np.abs(rows) <= MAX_MAGNITUDE):
+        return False
+    if qd is None:
+        return True
+    rates = np.asarray(qd[:PROBE_ROWS], dtype=float)
+    return bool(np.all(np.isnan(rates) | (np.abs(rates) <= MAX_MAGNITUDE)))
 
 
 def choose(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
            angular: np.ndarray | None = None) -> Derivation | None:
-    """The derivation the first rows of a run call for, or None for too few rows.
+    """The derivation the first rows of a run call for, or None for too few rows (or
+    values no joint has, which the run's checks refuse).
 
     Args:
         t: times [s] (N,), increasing.
@@ -75,7 +108,7 @@ def choose(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
         angular: per joint, whether its unit is rad (else m), for the words.
     """
     t = np.asarray(t[:PROBE_ROWS], dtype=float)
-    if len(t) < MIN_ROWS:
+    if len(t) < MIN_ROWS or not _judgeable(q, qd):
         return None
     q = np.asarray(q[:PROBE_ROWS], dtype=float)
     recorded = (np.zeros(q.shape[1], dtype=bool) if qd is None
