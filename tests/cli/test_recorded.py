@@ -335,3 +335,31 @@ def test_a_model_that_explains_under_half_is_said_to_disagree(tmp_path: Path) ->
     right = str(write_joint_state_bag(tmp_path / "right.mcap", "mcap-file", t, ["pivot"],
                                       q[:, None], qd[:, None], tau[:, None]))
     assert "disagree" not in run("inverse", "pendulum", "--trajectory", right).stdout
+
+
+@pytest.mark.parametrize("name", ["l1.mcap", "l1.bag", "l1.csv", "l1"])
+def test_a_trajectory_that_is_a_symlink_loop_says_so(tmp_path: Path, name: str) -> None:
+    """A trajectory whose links loop (a pair, any suffix or none): one Error line naming
+    the loop, exit 3, not "no such file" or "unknown trajectory format"."""
+    other = tmp_path / f"l2{Path(name).suffix}"
+    (tmp_path / name).symlink_to(other)
+    other.symlink_to(tmp_path / name)
+    result = run("inverse", "pendulum", "--trajectory", str(tmp_path / name), code=3)
+    errors = [line for line in result.stderr.splitlines() if line.startswith("Error:")]
+    assert len(errors) == 1 and "is a symlink loop" in errors[0], result.stderr
+
+
+@pytest.mark.parametrize("count", [5, 20, 51])
+def test_auto_smoothing_reads_a_bag_shorter_than_its_window(tmp_path: Path, count: int
+                                                            ) -> None:
+    """5 to 51 messages at 1 kHz (the default window needs 51): --smooth auto reads them
+    as --smooth off does, saying the window it fell back to."""
+    t = np.arange(count) / 1000
+    q, qd, _, tau = swing(t)
+    path = str(write_joint_state_bag(tmp_path / "short.mcap", "mcap-file", t, ["pivot"],
+                                     q[:, None], None, tau[:, None]))
+    run("inverse", "pendulum", "--trajectory", path, "--smooth", "off")
+    data = json.loads(run("inverse", "pendulum", "--trajectory", path, "--format",
+                          "json").stdout)
+    assert data["derivatives"]["method"] in ("numpy.gradient", "savitzky-golay")
+    assert "too few" in data["derivatives"]["choice"]

@@ -99,6 +99,9 @@ def _kind(path: Path) -> str:
     if path.name == "metadata.yaml":
         raise InputError(f"{path}: give the rosbag2 folder, not its metadata.yaml",
                          f"use {path.parent}")
+    from robodyn.io.files import refuse_loop
+
+    refuse_loop(path, "bag")
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
     if path.is_dir():

@@ -15,6 +15,7 @@ the permissions the umask gives; an existing file keeps its own.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import stat
 from collections.abc import Callable, Iterable, Iterator
@@ -109,6 +110,23 @@ def input_status(path: str | Path, what: str) -> os.stat_result:
         raise InputError(f"{path}: the {what} is {kind}", f"give the path of a {what} file")
     note_read(path, info)
     return info
+
+
+def refuse_loop(path: str | Path, what: str) -> None:
+    """Refuse a path whose lookup goes round a symlink loop (ELOOP), which
+    `Path.exists()` reports as missing.
+
+    Raises:
+        InputError: naming the path and the loop.
+    """
+    try:
+        os.stat(path)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise InputError(f"{path}: the {what} is a symlink loop",
+                             "give the file the links should point to") from None
+    except ValueError:
+        pass  # a NUL in the path: the caller's open says so
 
 
 def _same_file(a: os.stat_result, b: os.stat_result) -> bool:

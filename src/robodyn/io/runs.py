@@ -189,6 +189,7 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
         InputError: an unreadable run, or one that does not fit the robot.
     """
     from robodyn.io.bags import is_bag
+    from robodyn.io.files import refuse_loop
 
     options = options or RunOptions()
     unknown = [name for name in [*options.hold, *options.lock] if name not in robot.names]
@@ -200,6 +201,8 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     if options.time not in TIME_SOURCES:
         raise InputError(f"unknown time source '{options.time}'",
                          f"use {', '.join(TIME_SOURCES)}")
+    if path != "-":
+        refuse_loop(path, "trajectory")
     if path == "-" or Path(path).suffix.lower() in STREAM_SUFFIXES:
         return _from_states(path, "stream", _read_stream(path, robot, options), robot, options)
     if is_bag(path):

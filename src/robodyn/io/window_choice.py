@@ -80,7 +80,7 @@ def _short_run(t: np.ndarray, wanted: int) -> Derivation:
         return Derivation("gradient", choice=f"{why}: numpy.gradient")
     h = float(np.median(np.diff(t)))
     return Derivation("savgol", samples * h, DEFAULT_ORDER, samples,
-                      choice=f"{why}: a window of {samples} samples (half the run)")
+                      choice=f"{why}: a window of {samples} samples (at most half the run)")
 
 
 def _judgeable(q: np.ndarray, qd: np.ndarray | None) -> bool:
