@@ -355,7 +355,7 @@ def test_auto_smoothing_reads_a_bag_shorter_than_its_window(tmp_path: Path, coun
     """5 to 51 messages at 1 kHz (the default window needs 51): --smooth auto reads them
     as --smooth off does, saying the window it fell back to."""
     t = np.arange(count) / 1000
-    q, qd, _, tau = swing(t)
+    q, _, _, tau = swing(t)
     path = str(write_joint_state_bag(tmp_path / "short.mcap", "mcap-file", t, ["pivot"],
                                      q[:, None], None, tau[:, None]))
     run("inverse", "pendulum", "--trajectory", path, "--smooth", "off")

@@ -162,3 +162,38 @@ def test_lock_and_q_go_with_a_trajectory_only() -> None:
     usage = runner.invoke(cli, ["inverse", str(URDF), "--q", "0 0 0 -1 0 1 0 0", "--lock",
                                 "panda_joint1"])
     assert usage.exit_code == 2 and "--lock goes with --trajectory" in usage.stderr
+
+
+def _with_fingers(path: Path, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
+                  qdd: np.ndarray, finger: float, finger2: np.ndarray) -> str:
+    """A CSV of the arm, q_panda_finger_joint1 = `finger` and the mimic finger 2's
+    q column `finger2` (with its qd column, 0)."""
+    header = ["t", *(f"{p}_{n}" for p in ("q", "qd", "qdd") for n in ARM),
+              "q_panda_finger_joint1", "q_panda_finger_joint2", "qd_panda_finger_joint2"]
+    rows = np.column_stack([t, q, qd, qdd, np.full(len(t), finger), finger2,
+                            np.zeros(len(t))])
+    path.write_text(",".join(header) + "\n" + "\n".join(
+        ",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+    return str(path)
+
+
+def test_a_mimic_joints_columns_are_checked_and_ignored(tmp_path: Path) -> None:
+    """q_panda_finger_joint2 (a mimic of finger 1, multiplier 1) equal to finger 1's:
+    accepted, said in a note, τ(t) equals rnea; off the coupling: an error naming the row,
+    t and the joint."""
+    t = np.arange(60) * 0.01
+    q, qd, qdd = arm_motion(t)
+    robot = robodyn.load(str(URDF), friction=False)
+    run = _with_fingers(tmp_path / "fingers.csv", t, q, qd, qdd, 0.02, np.full(60, 0.02))
+    result = robot.inverse_trajectory(run, output=str(tmp_path / "tau.csv"))
+    np.testing.assert_allclose(torques(tmp_path / "tau.csv"),
+                               pinocchio_torques(q, qd, qdd, 0.02), rtol=1e-12, atol=1e-10)
+    assert any(n.startswith("mimic joint columns q_panda_finger_joint2, "
+                            "qd_panda_finger_joint2: checked") for n in result.notes)
+    finger2 = np.full(60, 0.02)
+    finger2[41] = 0.03
+    bad = _with_fingers(tmp_path / "bad.csv", t, q, qd, qdd, 0.02, finger2)
+    with pytest.raises(InputError, match=r"bad.csv: data row 42 \(t = 0\.41 s\), mimic joint "
+                       r"'panda_finger_joint2': q_panda_finger_joint2 = 0\.03, but its "
+                       r"coupling gives 0\.02"):
+        robot.inverse_trajectory(bad)

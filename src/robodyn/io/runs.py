@@ -30,6 +30,7 @@ import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -40,6 +41,9 @@ from robodyn.io.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.io.window_choice import resolve
 from robodyn.io.windows import Chunk
 from robodyn.model import RobotModel
+
+if TYPE_CHECKING:
+    from robodyn.io.trajectory import Layout
 
 STREAM_SUFFIXES = (".yaml", ".yml", ".json")
 HELD_NOTES = ("joint not in the run", "joints not in the run", "joint locked", "joints locked")
@@ -229,10 +233,21 @@ def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
     layout = read_layout(path, robot, options.units, holdable=True)
     how, chunks = open_chunks(layout, robot, _derivation(options.smooth))
     held = _held(robot, layout.absent, options)
-    notes = _held_notes(robot, held, layout.absent)
+    notes = [*_held_notes(robot, held, layout.absent), *_coupled_notes(layout)]
     return Run(path, "table", layout.rows, _unheld(layout.derived, held), how,
                layout.measured, notes, _holding(chunks, robot, held), layout.ignored,
                any(key[0] == "base" for key in layout.columns), held)
+
+
+def _coupled_notes(layout: Layout) -> list[str]:
+    """The note on a table's mimic-joint columns: checked through the coupling, ignored."""
+    if not layout.coupled:
+        return []
+    shown = ", ".join(c.column for c in layout.coupled[:8]) + (
+        " …" if len(layout.coupled) > 8 else "")
+    return [f"mimic joint columns {shown}: checked against their leaders through the "
+            "coupling (q = multiplier · q_leader + offset), otherwise ignored (a mimic "
+            "joint follows its leader)"]
 
 
 def _held(robot: RobotModel, absent: tuple[str, ...], options: RunOptions

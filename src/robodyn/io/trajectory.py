@@ -39,6 +39,7 @@ FORMATS = (".csv", ".parquet")
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
 MAX_TIME = 1e12  # [s] |t| of any row (~32 000 years): steps stay finite, squares too
+MIMIC_TOLERANCE = 1e-4  # a mimic joint's column may be off its coupling by this × (1 + |value|)
 MIN_STEP = 1e-9  # [s] between rows (a ROS stamp's resolution): 1/step stays finite
 CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
 BLOCK_BYTES = 1 << 20  # pyarrow's CSV blocks: 1 MiB parses fastest and holds least memory
@@ -69,6 +70,24 @@ _CONTACT_FORCE = re.compile(r"^([fm])_(.+)_[xyz]$")
 
 
 @dataclass(frozen=True)
+class Coupled:
+    """A mimic joint's column: q = multiplier · q_leader + offset (q̇, q̈: no offset).
+
+    Attributes:
+        quantity: "q", "qd", "qdd" or "tau"; column: the file's column name.
+        joint, leader: the mimic joint's name and its leader's; driver: the leader's index.
+    """
+
+    quantity: str
+    column: str
+    joint: str
+    leader: str
+    driver: int
+    multiplier: float
+    offset: float
+
+
+@dataclass(frozen=True)
 class Layout:
     """How a trajectory file's columns map onto a robot's joints.
 
@@ -87,6 +106,9 @@ class Layout:
         plain: a small CSV file of plain numbers, already read (`io.plain_csv`), or None.
         absent: the joints without a q_<joint> column (`read_layout(holdable=True)`):
             read as 0, for the caller to hold.
+        coupled: a mimic joint's columns (`Coupled`): not inputs (the joint follows its
+            leader), checked against the leader's values through the coupling
+            (`MIMIC_TOLERANCE`), then ignored.
     """
 
     path: str
@@ -100,6 +122,7 @@ class Layout:
     exact: bool = True
     plain: PlainTable | None = field(default=None, repr=False, compare=False)
     absent: tuple[str, ...] = ()
+    coupled: tuple[Coupled, ...] = ()
 
 
 def format_of(path: str) -> str:
@@ -152,6 +175,8 @@ def read_layout(path: str, robot: RobotModel,
     if len(names) > MAX_COLUMNS:
         raise InputError(f"{path}: {len(names)} columns; robodyn reads at most {MAX_COLUMNS}")
     joints = {name: i for i, name in enumerate(robot.names)}
+    mimics = {joint.name: joint for joint in robot.mimics}
+    coupled: list[Coupled] = []
     columns: dict[tuple[str, int], str] = {}
     scale: dict[str, float] = {}
     time = None
@@ -180,6 +205,15 @@ def read_layout(path: str, robot: RobotModel,
         quantity, _, joint = base.partition("_")
         if _run_column(base, unit, raw, path, robot):
             ignored.append(raw)
+            continue
+        if quantity in _QUANTITY_KIND and joint in mimics:
+            prismatic = mimics[joint].prismatic
+            unit = unit or default_unit(default_units or {}, quantity, prismatic)
+            scale[raw] = _factor(unit, _QUANTITY_KIND[quantity][int(prismatic)], raw, path)
+            mimic = mimics[joint]
+            driver = int(mimic.driver)  # type: ignore[arg-type]
+            coupled.append(Coupled(quantity, raw, joint, robot.names[driver], driver,
+                                   mimic.multiplier, mimic.offset))
             continue
         if quantity not in _QUANTITY_KIND or joint not in joints:
             raise _unknown_column(raw, base, path, robot)
@@ -213,7 +247,7 @@ def read_layout(path: str, robot: RobotModel,
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
     return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
-                  plain, absent_joints)
+                  plain, absent_joints, tuple(coupled))
 
 
 def _base_columns(columns: dict[tuple[str, int], str], path: str) -> bool:
@@ -429,6 +463,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
                     if present[i] else np.full(batch.num_rows, np.nan if quantity != "q"
                                                else 0.0) for i in range(n)])
         arrays.setdefault("q", np.empty((batch.num_rows, n)))  # a robot with no joints
+        _check_coupled(batch, layout, arrays, t, first_row)
         if any(key[0] == "base" for key in layout.columns):
             arrays["base"], last_quaternion = _base_poses(batch, layout, first_row,
                                                           last_quaternion)
@@ -437,6 +472,31 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         last_t = t[-1]
     if not layout.exact:
         _check_rows(layout.path, first_row, layout.derived)
+
+
+def _check_coupled(batch: Any, layout: Layout, arrays: dict[str, np.ndarray],
+                   t: np.ndarray, first_row: int) -> None:
+    """Refuse a mimic joint's q, q̇ or q̈ column off its coupling with its leader,
+    q = multiplier · q_leader + offset (where the leader's value is given; τ unchecked).
+
+    Raises:
+        InputError: naming the row, its t, the joint, its value and the coupled one.
+    """
+    for mimic in layout.coupled:
+        if mimic.quantity not in arrays or mimic.quantity == "tau":
+            continue
+        values = _numeric(batch, mimic.column, layout, first_row)
+        offset = mimic.offset if mimic.quantity == "q" else 0.0
+        expected = mimic.multiplier * arrays[mimic.quantity][:, mimic.driver] + offset
+        off = np.abs(values - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
+        if off.any():
+            bad = int(np.argmax(off))
+            raise InputError(
+                f"{layout.path}: data row {first_row + bad + 1} (t = {t[bad]:g} s), mimic "
+                f"joint '{mimic.joint}': {mimic.column} = {values[bad]:g}, but its coupling "
+                f"gives {expected[bad]:g} ({mimic.multiplier:g} × {mimic.quantity}_"
+                f"{mimic.leader} + {offset:g})",
+                "a mimic joint follows its leader: fix the column, or leave it out")
 
 
 def _check_times(path: str, t: np.ndarray, first_row: int, last_t: float) -> None:
