@@ -15,9 +15,9 @@ import numpy as np
 
 from robodyn.errors import InputError, ModelError
 from robodyn.model import RobotModel
+from robodyn.runs.window_choice import MAX_MAGNITUDE
 from robodyn.runs.windows import Chunk
 
-MAX_MAGNITUDE = 1e100  # [SI] beyond any joint value, rate or torque; its square is finite
 _QUANTITIES = (("q", "position"), ("qd", "velocity"), ("qdd", "acceleration"),
                ("tau", "measured torque"))
 

@@ -37,6 +37,9 @@ from robodyn.values import units
 
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
+MAX_TIME = 1e12  # [s] |t| of any row (~32 000 years): steps stay finite, squares too
+MIMIC_TOLERANCE = 1e-4  # a mimic joint's column may be off its coupling by this × (1 + |value|)
+MIN_STEP = 1e-9  # [s] between rows (a ROS stamp's resolution): 1/step stays finite
 CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
 BLOCK_BYTES = 1 << 20  # pyarrow's CSV blocks: 1 MiB parses fastest and holds least memory
 COUNTED_BYTES = 64 * 1024**2  # up to this size, a CSV's rows are counted before reading
@@ -66,6 +69,24 @@ _CONTACT_FORCE = re.compile(r"^([fm])_(.+)_[xyz]$")
 
 
 @dataclass(frozen=True)
+class Coupled:
+    """A mimic joint's column: q = multiplier · q_leader + offset (q̇, q̈: no offset).
+
+    Attributes:
+        quantity: "q", "qd", "qdd" or "tau"; column: the file's column name.
+        joint, leader: the mimic joint's name and its leader's; driver: the leader's index.
+    """
+
+    quantity: str
+    column: str
+    joint: str
+    leader: str
+    driver: int
+    multiplier: float
+    offset: float
+
+
+@dataclass(frozen=True)
 class Layout:
     """How a trajectory file's columns map onto a robot's joints.
 
@@ -84,6 +105,9 @@ class Layout:
         plain: a small CSV file of plain numbers, already read (`runs.plain_csv`), or None.
         absent: the joints without a q_<joint> column (`read_layout(holdable=True)`):
             read as 0, for the caller to hold.
+        coupled: a mimic joint's columns (`Coupled`): not inputs (the joint follows its
+            leader), checked against the leader's values through the coupling
+            (`MIMIC_TOLERANCE`), then ignored.
     """
 
     path: str
@@ -97,6 +121,7 @@ class Layout:
     exact: bool = True
     plain: PlainTable | None = field(default=None, repr=False, compare=False)
     absent: tuple[str, ...] = ()
+    coupled: tuple[Coupled, ...] = ()
 
 
 def _header(name: str, path: str) -> tuple[str, str]:
@@ -140,6 +165,8 @@ def read_layout(path: str, robot: RobotModel,
     if len(names) > MAX_COLUMNS:
         raise InputError(f"{path}: {len(names)} columns; robodyn reads at most {MAX_COLUMNS}")
     joints = {name: i for i, name in enumerate(robot.names)}
+    mimics = {joint.name: joint for joint in robot.mimics}
+    coupled: list[Coupled] = []
     columns: dict[tuple[str, int], str] = {}
     scale: dict[str, float] = {}
     time = None
@@ -168,6 +195,15 @@ def read_layout(path: str, robot: RobotModel,
         quantity, _, joint = base.partition("_")
         if _run_column(base, unit, raw, path, robot):
             ignored.append(raw)
+            continue
+        if quantity in _QUANTITY_KIND and joint in mimics:
+            prismatic = mimics[joint].prismatic
+            unit = unit or default_unit(default_units or {}, quantity, prismatic)
+            scale[raw] = _factor(unit, _QUANTITY_KIND[quantity][int(prismatic)], raw, path)
+            mimic = mimics[joint]
+            driver = int(mimic.driver)  # type: ignore[arg-type]
+            coupled.append(Coupled(quantity, raw, joint, robot.names[driver], driver,
+                                   mimic.multiplier, mimic.offset))
             continue
         if quantity not in _QUANTITY_KIND or joint not in joints:
             raise _unknown_column(raw, base, path, robot)
@@ -201,7 +237,7 @@ def read_layout(path: str, robot: RobotModel,
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
     return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
-                  plain, absent_joints)
+                  plain, absent_joints, tuple(coupled))
 
 
 def _base_columns(columns: dict[tuple[str, int], str], path: str) -> bool:
@@ -407,18 +443,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
     tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
     for batch in tables:
         t = _numeric(batch, layout.time, layout, first_row)
-        with np.errstate(over="ignore"):
-            steps = np.diff(t, prepend=last_t)
-        overflow = np.isinf(steps) & (np.arange(len(t)) + first_row > 0)
-        if overflow.any():
-            bad = int(np.argmax(overflow))
-            raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
-                             f"{t[bad]:g} s: the step from the row before overflows",
-                             "give t in seconds from the start of the run")
-        if (steps <= 0).any():
-            bad = int(np.argmax(steps <= 0))
-            raise InputError(f"{layout.path}: data row {first_row + bad + 1}: t = "
-                             f"{t[bad]:g} s does not increase")
+        _check_times(layout.path, t, first_row, last_t)
         arrays = {}
         for quantity in QUANTITIES:
             present = [(quantity, i) in layout.columns for i in range(n)]
@@ -428,6 +453,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
                     if present[i] else np.full(batch.num_rows, np.nan if quantity != "q"
                                                else 0.0) for i in range(n)])
         arrays.setdefault("q", np.empty((batch.num_rows, n)))  # a robot with no joints
+        _check_coupled(batch, layout, arrays, t, first_row)
         if any(key[0] == "base" for key in layout.columns):
             arrays["base"], last_quaternion = _base_poses(batch, layout, first_row,
                                                           last_quaternion)
@@ -436,6 +462,58 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         last_t = t[-1]
     if not layout.exact:
         _check_rows(layout.path, first_row, layout.derived)
+
+
+def _check_coupled(batch: Any, layout: Layout, arrays: dict[str, np.ndarray],
+                   t: np.ndarray, first_row: int) -> None:
+    """Refuse a mimic joint's q, q̇ or q̈ column off its coupling with its leader,
+    q = multiplier · q_leader + offset (where the leader's value is given; τ unchecked).
+
+    Raises:
+        InputError: naming the row, its t, the joint, its value and the coupled one.
+    """
+    for mimic in layout.coupled:
+        if mimic.quantity not in arrays or mimic.quantity == "tau":
+            continue
+        values = _numeric(batch, mimic.column, layout, first_row)
+        offset = mimic.offset if mimic.quantity == "q" else 0.0
+        expected = mimic.multiplier * arrays[mimic.quantity][:, mimic.driver] + offset
+        off = np.abs(values - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
+        if off.any():
+            bad = int(np.argmax(off))
+            raise InputError(
+                f"{layout.path}: data row {first_row + bad + 1} (t = {t[bad]:g} s), mimic "
+                f"joint '{mimic.joint}': {mimic.column} = {values[bad]:g}, but its coupling "
+                f"gives {expected[bad]:g} ({mimic.multiplier:g} × {mimic.quantity}_"
+                f"{mimic.leader} + {offset:g})",
+                "a mimic joint follows its leader: fix the column, or leave it out")
+
+
+def _check_times(path: str, t: np.ndarray, first_row: int, last_t: float) -> None:
+    """Refuse a time beyond ±MAX_TIME, or one not at least MIN_STEP after the row before
+    (`last_t`: the last time of the chunk before, −inf for the first): such steps make
+    the derivatives' divisions overflow.
+
+    Raises:
+        InputError: naming the row and its t.
+    """
+    beyond = ~(np.abs(t) <= MAX_TIME)
+    if beyond.any():
+        bad = int(np.argmax(beyond))
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = {t[bad]:g} s is "
+                         + ("not a number" if np.isnan(t[bad]) else f"beyond ±{MAX_TIME:g} s"),
+                         "give t in seconds from the start of the run")
+    steps = np.diff(t, prepend=last_t)
+    if (steps <= 0).any():
+        bad = int(np.argmax(steps <= 0))
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = "
+                         f"{t[bad]:g} s does not increase")
+    if (steps < MIN_STEP).any():
+        bad = int(np.argmax(steps < MIN_STEP))
+        before = t[bad - 1] if bad else last_t
+        raise InputError(f"{path}: data row {first_row + bad + 1}: t = {t[bad]:g} s is less "
+                         f"than {MIN_STEP:g} s after the row before (t = {before:g} s)",
+                         "is t in seconds? rows this close make derivatives overflow")
 
 
 def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray | None
