@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-__all__ = ["check", "fix", "forward_by_hand", "load", "report"]
+__all__ = ["check", "excite", "fix", "forward_by_hand", "load", "report"]
 
 
 def __getattr__(name: str) -> Any:

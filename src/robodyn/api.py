@@ -100,4 +100,21 @@ def fix(robot: str, **settings: Any) -> Any:
     return plan_fixes(robot, CheckOptions(**settings))
 
 
-__all__ = ["Loads", "Robot", "check", "fix", "forward_by_hand", "load"]
+def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
+           package_paths: Mapping[str, str] | None = None, **options: Any) -> Result:
+    """An excitation trajectory for identification, as `robodyn excite` computes it.
+
+    Args:
+        robot: a URDF or xacro file or a bundled robot's name; xacro_args,
+            package_paths: as for `load`.
+        options: `Robot.excite`'s: duration [s], harmonics, base_frequency [Hz], rate
+            [Hz], seed, margin, acceleration_limit, output (.csv or .parquet).
+
+    Returns:
+        The summary `Result` (condition number, random trajectories' median, the shares
+        of the limits used per joint).
+    """
+    return load(robot, xacro_args=xacro_args, package_paths=package_paths).excite(**options)
+
+
+__all__ = ["Loads", "Robot", "check", "excite", "fix", "forward_by_hand", "load"]

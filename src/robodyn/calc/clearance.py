@@ -1,0 +1,198 @@
+"""A simple collision check for excitation trajectories: links as chains of spheres.
+
+Each link's collision primitives (spheres, boxes, cylinders of the URDF) are covered by
+spheres in the link frame: a sphere by itself, a cylinder or box by spheres along its
+longest axis that contain it. Pinocchio's frame placements put them in the world per
+sample. A trajectory is clear when no moving link's spheres go below the ground (the
+plane z = 0 of the world, gravity's floor) and no two links' spheres overlap, except
+pairs that may: links carried by the same joint or by a joint and its parent, and pairs
+that already overlap (or lie below the ground) at the reference configuration (the
+middle of the joint ranges), which the URDF's shapes draw in contact. Collision meshes
+are not checked (said so).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from robodyn.description.records import Geometry
+
+if TYPE_CHECKING:
+    from robodyn.model.robot_model import RobotModel
+
+
+@dataclass(frozen=True)
+class Spheres:
+    """One link's covering spheres: centres (s, 3) [m] in the link frame, radii (s,) [m],
+    the Pinocchio frame of the link and the joint that carries it."""
+
+    link: str
+    frame: int
+    joint: int
+    centres: np.ndarray
+    radii: np.ndarray
+
+
+def covering(shape: Geometry) -> tuple[np.ndarray, np.ndarray]:
+    """Spheres (centres (s, 3) and radii [m], link frame) containing one primitive."""
+    if shape.shape == "sphere":
+        centres, radii = np.zeros((1, 3)), np.array([shape.size[0]])
+    else:
+        if shape.shape == "cylinder":
+            extents = np.array([2 * shape.size[0], 2 * shape.size[0], shape.size[1]])
+            axis = 2
+            across = shape.size[0]
+        else:  # box
+            extents = np.asarray(shape.size, dtype=float)
+            axis = int(np.argmax(extents))
+            across = float(np.hypot(*np.delete(extents, axis)) / 2)
+        length = extents[axis]
+        count = max(1, int(np.ceil(length / max(across, 1e-9))))
+        along = -length / 2 + length * (np.arange(count) + 0.5) / count
+        centres = np.zeros((count, 3))
+        centres[:, axis] = along
+        radii = np.full(count, np.hypot(across, length / (2 * count)))
+    rotation, offset = shape.origin.rotation(), np.asarray(shape.origin.xyz, dtype=float)
+    return centres @ rotation.T + offset, radii
+
+
+class Clearance:
+    """The clearance function of a robot: positions (M, n) → one clearance [m] per
+    checked link (ground) and pair (self-collision), each the least over the samples.
+
+    Attributes:
+        bodies: the links with primitive collision shapes.
+        pairs: the link pairs checked; grounded: the links checked against the ground.
+        skipped_meshes: links whose collision shapes include meshes (not checked).
+    """
+
+    def __init__(self, model: RobotModel, reference: np.ndarray) -> None:
+        import pinocchio as pin
+
+        self.model = model
+        self.data = model.model.createData()
+        self.bodies: list[Spheres] = []
+        self.skipped_meshes: list[str] = []
+        for link in model.description.links:
+            shapes = [g for g in link.geometries if g.role == "collision"]
+            if any(g.shape == "mesh" for g in shapes):
+                self.skipped_meshes.append(link.name)
+            shapes = [g for g in shapes if g.shape in ("sphere", "box", "cylinder")]
+            if not shapes or not model.model.existFrame(link.name, pin.FrameType.BODY):
+                continue
+            frame = int(model.model.getFrameId(link.name, pin.FrameType.BODY))
+            parts = [covering(g) for g in shapes]
+            self.bodies.append(Spheres(link.name, frame, int(model.model.frames[frame].parentJoint),
+                                       np.vstack([c for c, _ in parts]),
+                                       np.concatenate([r for _, r in parts])))
+        self._owner = np.concatenate([np.full(len(b.radii), k)
+                                      for k, b in enumerate(self.bodies)] or [np.zeros(0, int)])
+        self._local = np.vstack([b.centres for b in self.bodies] or [np.zeros((0, 3))])
+        self._radii = np.concatenate([b.radii for b in self.bodies] or [np.zeros(0)])
+        everything = [(i, k) for i in range(len(self.bodies)) for k in range(i)]
+        ground, gaps = self._gaps(np.asarray(reference, dtype=float)[None, :], everything)
+        parents = model.model.parents
+        self.grounded = [i for i, b in enumerate(self.bodies)
+                         if b.joint != 0 and ground[0, i] > 0]
+        self.pairs = [(i, k) for (i, k), gap in zip(everything, gaps[0], strict=True)
+                      if not _adjacent(self.bodies[i].joint, self.bodies[k].joint, parents)
+                      and gap > 0]
+
+    @property
+    def checked(self) -> bool:
+        """Whether anything is checked (links with primitives that can collide)."""
+        return bool(self.grounded or self.pairs)
+
+    def __call__(self, positions: np.ndarray) -> np.ndarray:
+        return self.per_sample(positions).min(axis=0)
+
+    def per_sample(self, positions: np.ndarray) -> np.ndarray:
+        """(M, C): each checked link's height above the ground and each checked pair's
+        gap [m], at each sample."""
+        ground, gaps = self._gaps(positions, self.pairs)
+        return np.hstack([ground[:, self.grounded], gaps])
+
+    def gradient(self, positions: np.ndarray, step: float = 1e-7
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The clearances (C,), the sample each is reached at (C,), and their derivative
+        by that sample's positions (C, n) [m/rad | 1] (central differences)."""
+        values = self.per_sample(positions)
+        where = values.argmin(axis=0)
+        samples = np.unique(where)
+        n = positions.shape[1]
+        offsets = np.vstack([step * np.eye(n), -step * np.eye(n)])
+        rows = (positions[samples][:, None, :] + offsets[None]).reshape(-1, n)
+        moved = self.per_sample(rows).reshape(len(samples), 2, n, -1)
+        slope = (moved[:, 0] - moved[:, 1]) / (2 * step)  # (U, n, C)
+        lookup = np.searchsorted(samples, where)
+        derivative = slope[lookup, :, np.arange(values.shape[1])]
+        return values.min(axis=0), where, derivative
+
+    def first_contact(self, t: np.ndarray, positions: np.ndarray) -> str | None:
+        """The first sample's contact in words ("forearm_link and the ground at t = 2.3
+        s"), or None when the run is clear."""
+        values = self.per_sample(positions)
+        hit = np.flatnonzero((values < 0).any(axis=1))
+        if not len(hit):
+            return None
+        index = int(np.flatnonzero(values[hit[0]] < 0)[0])
+        if index < len(self.grounded):
+            what = f"{self.bodies[self.grounded[index]].link} and the ground"
+        else:
+            i, k = self.pairs[index - len(self.grounded)]
+            what = f"{self.bodies[i].link} and {self.bodies[k].link}"
+        return f"{what} at t = {t[hit[0]]:.4g} s"
+
+    def _world(self, positions: np.ndarray) -> np.ndarray:
+        """Every sphere's centre (M, S, 3) [m] in the world at each sample."""
+        import pinocchio as pin
+
+        model, data = self.model.model, self.data
+        frames = [b.frame for b in self.bodies]
+        configurations = self.model.configurations(positions)
+        placements = np.empty((configurations.shape[1], len(frames), 3, 4))
+        for i, column in enumerate(configurations.T):
+            pin.framesForwardKinematics(model, data, column)
+            for k, frame in enumerate(frames):
+                placements[i, k] = data.oMf[frame].homogeneous[:3]
+        chosen = placements[:, self._owner]
+        return (np.einsum("mspq,sq->msp", chosen[..., :3], self._local)
+                + chosen[..., 3])
+
+    def _gaps(self, positions: np.ndarray, pairs: list[tuple[int, int]]
+              ) -> tuple[np.ndarray, np.ndarray]:
+        """Per sample, each body's least height above the ground (M, bodies) and each
+        pair's least gap (M, pairs) [m]."""
+        count, M = len(self.bodies), len(positions)
+        if not count:
+            return np.zeros((M, 0)), np.zeros((M, len(pairs)))
+        world = self._world(positions)
+        low = world[:, :, 2] - self._radii
+        ground = np.column_stack([low[:, self._owner == k].min(axis=1) for k in range(count)])
+        gaps = np.full((M, len(pairs)), np.inf)
+        if pairs:
+            first, second, which = self._sphere_pairs(pairs)
+            apart = np.linalg.norm(world[:, first] - world[:, second], axis=2)
+            apart -= self._radii[first] + self._radii[second]
+            for index in range(len(pairs)):
+                gaps[:, index] = apart[:, which == index].min(axis=1)
+        return ground, gaps
+
+    def _sphere_pairs(self, pairs: list[tuple[int, int]]
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The sphere indices of body pairs, and the pair each belongs to."""
+        first, second, which = [], [], []
+        for index, (i, k) in enumerate(pairs):
+            a, b = np.flatnonzero(self._owner == i), np.flatnonzero(self._owner == k)
+            first.append(np.repeat(a, len(b)))
+            second.append(np.tile(b, len(a)))
+            which.append(np.full(len(a) * len(b), index))
+        return np.concatenate(first), np.concatenate(second), np.concatenate(which)
+
+
+def _adjacent(a: int, b: int, parents: list[int]) -> bool:
+    """Whether two Pinocchio joints are the same or one is the other's parent."""
+    return a == b or parents[a] == b or parents[b] == a

@@ -1,0 +1,230 @@
+"""`robodyn excite`'s body: user values → an optimised excitation trajectory, its file and
+its summary (see `identification.excitation` for the family and the criterion)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from robodyn import __version__
+from robodyn.errors import InputError
+from robodyn.results import Result, column
+from robodyn.values import units
+from robodyn.values.coerce import Value, as_scalar
+
+if TYPE_CHECKING:
+    from robodyn.calc.clearance import Clearance
+    from robodyn.calc.robot_like import RobotLike
+    from robodyn.identification.excitation import Bounds, Excitation, Fourier
+
+SAMPLES_PER_PERIOD = 20  # optimisation samples per period of the highest harmonic
+MAX_ROWS = 10_000_000  # rows of the written trajectory
+CRITERION = ("condition number of the column-scaled base regressor (Pinocchio's "
+             "computeJointTorqueRegressor plus rotor inertia, viscous and Coulomb friction "
+             "per joint; base columns by QR with column pivoting) stacked over the samples")
+
+
+def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
+           base_frequency: Value | None = None, rate: Value = 100.0, seed: int = 0,
+           margin: Value = 0.1, acceleration_limit: Value | None = None,
+           output: str | None = None, inputs: Sequence[str] = ()) -> Result:
+    """An excitation trajectory of the robot, optimised for identification.
+
+    Args:
+        duration: T [s], a whole number of base periods; harmonics: K ≥ 2.
+        base_frequency: f [Hz] (default 1/T: one period).
+        rate: the written trajectory's samples per second [Hz]; seed: the random starts'.
+        margin: the share of each limit kept free (0.1 or "10%"): positions within
+            (1 − margin) of the half range about its middle, |q̇| ≤ (1 − margin)·limit.
+        acceleration_limit: |q̈| limits [rad/s²|m/s²], one for all or one per joint.
+        output: a .csv or .parquet file of t, q_, qd_, qdd_ (written atomically, never over
+            one of `inputs`), or None.
+
+    Returns:
+        The summary: per joint the shares of its limits used; the condition number, what
+        random trajectories of the family reach, the criterion, the collision check.
+
+    Raises:
+        InputError: a bad value, a robot without moving joints or with a floating base,
+            a joint without position and velocity limits, no trajectory clear of collisions.
+    """
+    from robodyn.calc.clearance import Clearance
+    from robodyn.identification.excitation import optimise
+    from robodyn.runs.run_file import check_run_path, write_run
+
+    family = _family(duration, harmonics, base_frequency)
+    step = 1 / _positive(rate, units.RATE, "--rate")
+    rows = round(family.duration / step) + 1
+    if rows > MAX_ROWS:
+        raise InputError(f"--rate: {rows} rows at {1 / step:g} Hz over {family.duration:g} s; "
+                         f"at most {MAX_ROWS}")
+    if output is not None:
+        check_run_path(output)
+    bounds = _bounds(robot, _share(margin), acceleration_limit)
+    clearance = Clearance(robot.model, bounds.middle)
+    checked = clearance if clearance.checked else None
+    count = int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
+                        * family.duration))
+    samples = np.arange(max(count, 50)) * family.duration / max(count, 50)
+    try:
+        found = optimise(robot.model, family, bounds, samples, seed=seed, clearance=checked)
+    except ValueError as exc:
+        raise InputError(f"{robot.model.description.path}: {exc}", "lower --margin or check "
+                         "the collision shapes") from None
+    t = np.linspace(0.0, family.duration, rows)
+    x, contact = _fitted(found, bounds, t, checked)
+    q, qd, qdd = family.states(x, t)
+    if output is not None:
+        columns = {"t": t}
+        for j, name in enumerate(robot.joints):
+            columns |= {f"q_{name}": q[:, j], f"qd_{name}": qd[:, j], f"qdd_{name}": qdd[:, j]}
+        write_run(output, columns, [robot.model.description.path, *inputs])
+    return _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output, seed)
+
+
+def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
+    """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
+    from robodyn.identification.excitation import Fourier
+
+    span = _positive(duration, units.TIME, "--duration")
+    if int(harmonics) != harmonics or harmonics < 2:
+        raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
+                         "fixed by starting and ending at rest: give 2 or more")
+    frequency = (1 / span if base_frequency is None
+                 else _positive(base_frequency, units.RATE, "--base-frequency"))
+    periods = span * frequency
+    if abs(periods - round(periods)) > 1e-9 * max(1.0, periods) or round(periods) < 1:
+        raise InputError(f"--duration {span:g} s is {periods:g} periods of --base-frequency "
+                         f"{frequency:g} Hz; it must be a whole number of them",
+                         f"give --duration {max(1, round(periods)) / frequency:g} s")
+    return Fourier(int(harmonics), frequency, span)
+
+
+def _positive(value: Value, kind: units.Kind, what: str) -> float:
+    number = as_scalar(value, kind, what)  # type: ignore[arg-type]
+    if not np.isfinite(number) or number <= 0:
+        raise InputError(f"{what}: {number:g} {kind.si} must be positive")
+    return number
+
+
+def _share(margin: Value) -> float:
+    """A margin as a fraction in [0, 1): 0.1, "0.1" or "10%"."""
+    text = str(margin).strip()
+    try:
+        share = float(text[:-1]) / 100 if text.endswith("%") else float(text)
+    except ValueError:
+        raise InputError(f"--margin: '{text}' is not a share (e.g. 10% or 0.1)") from None
+    if not 0 <= share < 1:
+        raise InputError(f"--margin: {text} is outside [0, 100 %)")
+    return share
+
+
+def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bounds:
+    """The limits with the margin: positions, velocities, given accelerations."""
+    from robodyn.identification.excitation import Bounds
+
+    model = robot.model
+    where = model.description.path
+    if model.floating:
+        raise InputError(f"{where}: excite moves the joints of a fixed-base robot",
+                         "load it with its base fixed (the default)")
+    if not model.joints:
+        raise InputError(f"{where}: the robot has no moving joint to excite")
+    lower = np.array([np.nan if j.lower is None else j.lower for j in model.joints])
+    upper = np.array([np.nan if j.upper is None else j.upper for j in model.joints])
+    lower, upper = np.where(upper > lower, lower, np.nan), np.where(upper > lower, upper, np.nan)
+    velocity = np.array([np.inf if not j.velocity else j.velocity for j in model.joints])
+    for j, joint in enumerate(model.joints):
+        if not np.isfinite(upper[j]) and not np.isfinite(velocity[j]):
+            raise InputError(f"{where}: joint '{joint.name}' has neither position nor "
+                             "velocity limits, so nothing bounds its motion",
+                             "give it <limit lower upper velocity> in the URDF")
+    limit = np.full(len(model.joints), np.inf)
+    if acceleration is not None:
+        limit = _per_joint(robot, acceleration)
+        if not (limit > 0).all():
+            raise InputError("--acceleration-limit: every limit must be positive")
+    middle, half = (lower + upper) / 2, (upper - lower) / 2
+    keep = 1 - share
+    return Bounds(middle - keep * half, middle + keep * half, keep * velocity, keep * limit)
+
+
+def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
+    """Acceleration limits [rad/s²|m/s²]: one value for every joint, or one per joint."""
+    try:
+        one = as_scalar(value, units.ANGULAR_ACCELERATION,  # type: ignore[arg-type]
+                        "--acceleration-limit")
+    except (InputError, TypeError, ValueError):
+        return robot.values(value, "qdd", "--acceleration-limit")
+    return np.full(len(robot.joints), one)
+
+
+def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearance | None
+            ) -> tuple[np.ndarray, str | None]:
+    """The coefficients scaled into the limits on the written samples too, and shrunk
+    until clear there; the contact left, if any."""
+    from robodyn.identification.excitation import amplitude_scale, clear, scaled
+
+    x = scaled(found.coefficients,
+               np.minimum(1.0, amplitude_scale(found.family, found.coefficients, bounds, t)))
+    if clearance is None:
+        return x, None
+    kept = clear(x, found.family, t, clearance)
+    if kept is None:
+        return x, clearance.first_contact(t, found.family.states(x, t)[0])
+    return kept, None
+
+
+def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
+             run: tuple[np.ndarray, ...], clearance: Clearance, contact: str | None,
+             output: str | None, seed: int) -> Result:
+    """The per-joint shares of the limits, the conditioning and the checks, as a Result."""
+    t, q, qd, qdd = run
+    n = len(robot.joints)
+    used = bounds.used(q, qd, qdd)
+    keep = found.family
+    columns = [column("q_min", "q min", q.min(axis=0), _kinds(robot, "q")),
+               column("q_max", "q max", q.max(axis=0), _kinds(robot, "q")),
+               column("position_used", "range used", used[0], [units.NUMBER] * n),
+               column("velocity_used", "q̇ limit used", used[1], [units.NUMBER] * n),
+               column("acceleration_used", "q̈ limit used", used[2], [units.NUMBER] * n)]
+    result = Result("excite", robot.name, robot.joints, columns)
+    random = np.array(found.random_conditions)
+    result.info = {
+        "condition_number": found.condition,
+        "random_median": float(np.median(random)), "random_best": float(random.min()),
+        "random_sets": len(random), "base_columns": found.base_columns,
+        "regressor_columns": found.total_columns, "samples": len(found.samples),
+        "rows": len(t), "duration": keep.duration, "harmonics": keep.harmonics,
+        "base_frequency": keep.base_frequency, "seed": seed,
+        "optimiser": f"scipy SLSQP, {found.iterations} iterations: {found.message}",
+        "criterion": CRITERION,
+        "collisions": _collision_words(clearance, contact)}
+    if output is not None:
+        result.info["trajectory"] = output
+    result.inputs = {"robot": robot.source, "versions": {"robodyn": __version__}}
+    result.notes.append("used: the share of each limit with the margin taken off the "
+                        "URDF's (position about the middle of its range)")
+    if contact is not None:
+        result.warnings.append(f"the trajectory touches: {contact}")
+    return result
+
+
+def _collision_words(clearance: Clearance, contact: str | None) -> str:
+    """What the collision check covered, in words."""
+    if not clearance.bodies:
+        return "not checked: the URDF has no primitive collision geometry"
+    words = (f"{len(clearance.pairs)} link pairs and {len(clearance.grounded)} links "
+             "against the ground (z = 0) checked with covering spheres: "
+             + ("clear" if contact is None else f"touching ({contact})"))
+    if clearance.skipped_meshes:
+        words += f"; collision meshes not checked ({', '.join(clearance.skipped_meshes)})"
+    return words
+
+
+def _kinds(robot: RobotLike, quantity: str) -> list[units.Kind]:
+    from robodyn.values.vectors import JOINT_QUANTITY_KINDS
+
+    return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in robot.model.prismatic]
