@@ -79,13 +79,16 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
-def fix(robot: str, **settings: Any) -> Any:
+def fix(robot: str, *, from_meshes: bool = False, **settings: Any) -> Any:
     """Plan the sure corrections of a URDF's mass properties, as `robodyn fix` does.
 
     Nothing is written: the plan holds the corrected bytes.
 
     Args:
         robot: a .urdf path or a bundled robot's name.
+        from_meshes: each link's inertia from its collision (else visual) mesh filled
+            with its mass, instead of the rules' sure corrections (a link whose mesh is
+            missing or open is refused, with the reason).
         settings: `checks.options.CheckOptions` fields (density_range, min_mass,
             triangle_tolerance, ignore …); no pyproject.toml is read.
 
@@ -97,7 +100,7 @@ def fix(robot: str, **settings: Any) -> Any:
     from robodyn.checks.fix import plan_fixes
     from robodyn.checks.options import CheckOptions
 
-    return plan_fixes(robot, CheckOptions(**settings))
+    return plan_fixes(robot, CheckOptions(**settings), from_meshes=from_meshes)
 
 
 def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,

@@ -133,7 +133,7 @@ def _from_shapes(target: Target, finding: Finding, link: Link) -> Correction | R
     tensor = rotation.T @ filled.tensor @ rotation  # into the <inertial> axes
     return Correction(
         finding, f"recomputed from its {filled.role} {filled.kind} filled uniformly with "
-        f"its {link.inertial.mass:g} kg ({filled.density:.3g} kg/m³)", _tensor_values(tensor))
+        f"its {link.inertial.mass:g} kg ({filled.density:.3g} kg/m³)", tensor_values(tensor))
 
 
 def _nearest(finding: Finding, link: Link) -> Correction | Refusal:
@@ -149,10 +149,10 @@ def _nearest(finding: Finding, link: Link) -> Correction | Refusal:
     return Correction(
         finding, f"the nearest valid tensor, same principal axes: moments {before} → "
         f"{after} kg·m² (moved {projection.change:.2%} of the largest)",
-        _tensor_values(projection.tensor))
+        tensor_values(projection.tensor))
 
 
-def _tensor_values(tensor: np.ndarray) -> dict[tuple[str, str], Scaled | Computed]:
+def tensor_values(tensor: np.ndarray) -> dict[tuple[str, str], Scaled | Computed]:
     """The six URDF entries of a tensor; rounding noise (below 1e-12 of the largest
     moment, from rotations by ±π/2) is written as the exact zero it stands for."""
     tensor = np.where(np.abs(tensor) < 1e-12 * np.abs(np.diag(tensor)).max(), 0.0, tensor)

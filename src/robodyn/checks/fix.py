@@ -14,6 +14,8 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from robodyn.checks.context import Target
 from robodyn.checks.corrections import FIXABLE, Correction, Refusal, Scaled, correct
 from robodyn.checks.options import CheckOptions
@@ -26,6 +28,7 @@ from robodyn.description.edit import (
     shift_decimal,
     written,
 )
+from robodyn.description.packages import PackageResolver
 from robodyn.description.records import Description
 from robodyn.errors import InputError
 from robodyn.findings import Finding, Severity
@@ -99,8 +102,12 @@ class FixPlan:
         return int(any(f.severity >= threshold for f in self.remaining))
 
 
-def plan_fixes(robot: str, options: CheckOptions) -> FixPlan:
+def plan_fixes(robot: str, options: CheckOptions, from_meshes: bool = False) -> FixPlan:
     """Plan the corrections of one URDF (a path or a bundled robot's name).
+
+    With `from_meshes`, every link with an <inertial> gets the tensor of its meshes
+    filled with its mass (`mesh_inertia.inertia_from_meshes`, taken about the written
+    centre of mass and into the written axes) instead, or is refused with the reason.
 
     Raises:
         InputError: a xacro file; a file that cannot be read or loaded (fix needs a URDF
@@ -122,7 +129,9 @@ def plan_fixes(robot: str, options: CheckOptions) -> FixPlan:
     source = read_source(data, shown)
     document = Document(source.text)
     before = check_links(description, options)
-    corrections, unfixed = _proposals(Target(shown, description, None, options), before)
+    packages = PackageResolver(file, options.sources)
+    corrections, unfixed = (_from_meshes(shown, description, packages) if from_meshes else
+                            _proposals(Target(shown, description, None, options), before))
     known = {(f.rule, f.subject) for f in before}
     while True:
         edits = _edits(document, corrections, unfixed)
@@ -157,6 +166,39 @@ def _proposals(target: Target, findings: list[Finding]
             refusals.append(Refusal(finding, "another correction changes this link already"))
         else:
             corrections[str(finding.subject)] = answer
+    return corrections, refusals
+
+
+def _from_meshes(path: str, description: Description, packages: PackageResolver
+                 ) -> tuple[dict[str, Correction], list[Refusal]]:
+    """A correction from its meshes for every link with an <inertial>, or a refusal."""
+    from robodyn.checks.corrections import tensor_values
+    from robodyn.checks.mesh_inertia import inertia_from_meshes
+
+    corrections: dict[str, Correction] = {}
+    refusals = []
+    for link in description.links:
+        if link.inertial is None:
+            continue
+        finding = Finding(path, "mesh", Severity.INFO, link.name,
+                          f"link '{link.name}': inertia from its mesh", "",
+                          link.inertial.line)
+        found = inertia_from_meshes(description, link, packages)
+        if isinstance(found, str):
+            refusals.append(Refusal(finding, found))
+            continue
+        written = np.asarray(link.inertial.origin.xyz)
+        centroid = np.asarray(found.origin.xyz)
+        xx, xy, xz, yy, yz, zz = found.inertia
+        tensor = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
+        offset = centroid - written  # the parallel axis theorem to the written COM
+        tensor = tensor + found.mass * (offset @ offset * np.eye(3) - np.outer(offset, offset))
+        rotation = link.inertial.origin.rotation()
+        summary = (f"the tensor of its mesh filled uniformly with its {found.mass:g} kg, "
+                   f"about the written centre of mass (the mesh's centroid is "
+                   f"{np.linalg.norm(offset) * 1000:.3g} mm from it)")
+        corrections[link.name] = Correction(finding, summary,
+                                            tensor_values(rotation.T @ tensor @ rotation))
     return corrections, refusals
 
 

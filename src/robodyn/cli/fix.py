@@ -21,6 +21,10 @@ from robodyn.cli.settings import configured_settings
               metavar="FILE", help="Write the corrected URDF to FILE (atomically, never "
                                    "over the input); - is stdout.")
 @click.option("--in-place", is_flag=True, help="Correct the file itself (atomically).")
+@click.option("--from-meshes", is_flag=True,
+              help="Each link's inertia from its collision (else visual) mesh filled "
+                   "uniformly with its mass; links whose mesh is missing or open are "
+                   "refused.")
 @click.option("--fail-on", type=click.Choice(["error", "warning", "never"]),
               help="Exit 1 when the corrected file still has a finding of the link rules "
                    "at or above this (default error).")
@@ -44,6 +48,7 @@ def fix(options: dict[str, Any]) -> None:
       robodyn fix arm.urdf                       # the diff, on stdout
       robodyn fix arm.urdf -o arm.fixed.urdf
       robodyn fix arm.urdf --in-place
+      robodyn fix arm.urdf --from-meshes -o arm.meshes.urdf
     """
     from robodyn.api import fix as plan_fix
     from robodyn.errors import visible
@@ -56,7 +61,7 @@ def fix(options: dict[str, Any]) -> None:
                                "other")
     settings, configured, _ = configured_settings(options)
     fail_on = options["fail_on"] or configured or "error"
-    plan = plan_fix(options["robot"], **settings)
+    plan = plan_fix(options["robot"], from_meshes=options["from_meshes"], **settings)
     if options["in_place"]:
         _write_in_place(plan, options["robot"])
     elif options["output"]:

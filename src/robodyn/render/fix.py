@@ -25,7 +25,8 @@ def render_fix_report(plan: Any) -> str:
 
 def _finding(finding: Finding) -> str:
     where = f" (line {finding.line})" if finding.line is not None else ""
-    return f"{finding.rule} {RULES[finding.rule].name} at link '{finding.subject}'{where}"
+    name = RULES[finding.rule].name if finding.rule in RULES else "inertia from meshes"
+    return f"{finding.rule} {name} at link '{finding.subject}'{where}"
 
 
 def _tally(plan: Any) -> str:
