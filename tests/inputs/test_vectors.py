@@ -207,3 +207,43 @@ def test_plain_numbers_read_as_the_general_grammar_reads_them(text):
         assert plain == general
         assert [math.copysign(1, a.number) for a in plain] == [
             math.copysign(1, b.number) for b in general]  # -0 stays -0
+
+
+@pytest.mark.parametrize("text, position", [
+    ("1,,2", 2), (",1,2,3", 1), ("1,2,3,", 4), ("[1, ,2, 3]", 2), ("0 30 deg,,1", 3),
+    (" , ", 1),
+])
+def test_an_empty_field_is_refused_at_its_position(text, position):
+    """An empty field between commas is refused, naming its position: dropping it would
+    shift every later value to the next joint."""
+    with pytest.raises(InputError, match=rf"--q: empty value at position {position} of"):
+        q(text)
+
+
+@pytest.mark.parametrize("text", ["1, 2, 3", "1 2 3", "1,2,3", "1 ,2 , 3", "[1,2,3]"])
+def test_commas_and_spaces_still_separate(text):
+    """One comma, with or without spaces, or spaces alone separate values."""
+    assert q(text).tolist() == [1.0, 2.0, 3.0]
+
+
+@pytest.mark.parametrize("text, character, position", [
+    ("1 \u202e deg 1 1", "\\u202e", 3),
+    ("1\x00 1 1", "\\x00", 2),
+    ("1\u200b, 1, 1", "\\u200b", 2),
+    ("1 1 1\x85", "\\x85", 6),
+    ("\ufeff1 1 1", "\\ufeff", 1),
+    ("1 1 \udcff", "\\udcff", 5),
+])
+def test_control_and_format_characters_are_refused(text, character, position):
+    """A control, bidi or format character (Cc, Cf) in a value is refused, shown escaped,
+    at its position: "1 \\u202e deg" must not read as 1 rad."""
+    with pytest.raises(InputError) as caught:
+        q(text)
+    message = str(caught.value)
+    assert f"'{character}' at position {position}" in message
+    assert message.isprintable()
+
+
+def test_tabs_and_newlines_separate_values():
+    """Tab, newline and carriage return are whitespace between values, not refused."""
+    assert q("1\t2\r\n3").tolist() == [1.0, 2.0, 3.0]

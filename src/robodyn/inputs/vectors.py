@@ -10,12 +10,13 @@ is a finite SI float of magnitude at most 1e12.
 
 import math
 import re
+import unicodedata
 from collections.abc import Sequence
 from typing import NamedTuple
 
 import numpy as np
 
-from robodyn.errors import InputError, NameNotFound
+from robodyn.errors import InputError, NameNotFound, visible
 from robodyn.inputs import units
 from robodyn.inputs.units import Kind
 
@@ -108,17 +109,26 @@ def _starts_value(token: str) -> bool:
     return True
 
 
-def _tokens(text: str) -> list[str]:
-    """Values as written: separators are commas and spaces; a unit joins its number."""
+def _tokens(text: str, option: str) -> list[str]:
+    """Values as written: separators are commas and spaces; a unit joins its number.
+
+    Raises:
+        InputError: an empty field between commas ("1,,1"), before the first or after the
+            last: dropping it would shift every later value to the next joint.
+    """
+    shown = text
     text = text.strip()
     if text[:1] in "[(" and text[-1:] in "])":
         text = text[1:-1]
     text = re.sub(r"\s*=\s*", "=", text)
     text = re.sub(r"\s*([*/])\s*", r"\1", text)  # "pi / 2", "N * m" are one token
     pieces: list[str] = []
-    for chunk in text.split(","):
-        if not chunk.strip():
-            continue
+    chunks = text.split(",")
+    for chunk in chunks:
+        if not chunk.strip() and len(chunks) > 1:
+            raise InputError(f"{option}: empty value at position {len(pieces) + 1} of "
+                             f"'{_escaped(shown)}'",
+                             "separate the values by one comma, or by spaces")
         start = len(pieces)
         for token in chunk.split():
             if len(pieces) > start and not _starts_value(token):
@@ -132,15 +142,45 @@ def parse_items(text: str, option: str) -> list[Item]:
     """Split a vector's text into items.
 
     Raises:
-        InputError: an empty vector or a value that is not a number.
+        InputError: an empty vector or field, a value that is not a number, a control or
+            format character.
     """
+    _refuse_hidden(text, option)
     plain = _plain_numbers(text)
     return plain if plain is not None else _items(text, option)
 
 
+_HIDDEN = ("Cc", "Cf", "Cs", "Zl", "Zp")  # controls, format, lone surrogates, separators
+
+
+def _refuse_hidden(text: str, option: str) -> None:
+    """Refuse a control or format character (Unicode Cc, Cf: a bidi override U+202E, a
+    zero-width space, NUL, …), a line or paragraph separator or a lone surrogate: it hides
+    or reorders what the value shows ("1 \u202e deg" reads as 1 rad). Tab, newline and
+    carriage return are separators."""
+    if text.isprintable():  # the usual value: nothing hidden
+        return
+    for index, character in enumerate(text):
+        if character not in "\t\n\r" and unicodedata.category(character) in _HIDDEN:
+            raise InputError(
+                f"{option}: the invisible character '{_escaped(character)}' at position "
+                f"{index + 1} of '{_escaped(text)}'",
+                "retype the value: it may have been pasted with a hidden control or "
+                "direction mark")
+
+
+def _escaped(text: str) -> str:
+    """`visible(text)` with every other hidden character (U+200B, U+FEFF, a lone
+    surrogate) escaped too, as `\\u200b`."""
+    return visible("".join(
+        character.encode("unicode_escape", "backslashreplace").decode("ascii")
+        if unicodedata.category(character) in _HIDDEN and character not in "\t\n\r"
+        else character for character in text))
+
+
 def _items(text: str, option: str) -> list[Item]:
     """`parse_items` by the general grammar."""
-    pieces = _tokens(text)
+    pieces = _tokens(text, option)
     if not pieces:
         raise InputError(f"{option}: no values given",
                          "write numbers separated by spaces or commas")
@@ -155,7 +195,10 @@ def _items(text: str, option: str) -> list[Item]:
 
 def _plain_numbers(text: str) -> list[Item] | None:
     """The items of a vector of plain finite decimal numbers ("0 -0.785, 1e-3"), read
-    without the general grammar; None for anything else (units, names, pi, brackets)."""
+    without the general grammar; None for anything else (units, names, pi, brackets, an
+    empty field between commas)."""
+    if "," in text and any(not chunk.strip() for chunk in text.split(",")):
+        return None
     items = []
     for token in text.replace(",", " ").split():
         if not _DECIMAL_CHARACTERS.issuperset(token):
