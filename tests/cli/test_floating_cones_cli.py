@@ -90,3 +90,13 @@ def test_check_judges_the_stance_against_the_ground():
     (finding,) = [f for f in check_file(str(corpus_urdf(SOLO)), options) if f.rule == "D013"]
     assert finding.severity == Severity.WARNING
     assert "not held" in finding.message and "0.3212" in finding.message
+
+
+@pytest.mark.parametrize("normal", ["0 0 0", "0 0", "a b c", "0 0 nan"])
+def test_a_bad_contact_normal_names_its_option(normal):
+    """A --contact-normal without a direction is refused as --contact-normal, not as the
+    --contact FOOT@… it would be spliced into."""
+    result = run("gravity", str(corpus_urdf(SOLO)), "--base", "floating", *STANCE, *FEET,
+                 "--contact-normal", normal, code=3)
+    assert f"Error: --contact-normal: the normal '{normal}'" in result.stderr
+    assert "--contact FL_FOOT" not in result.stderr

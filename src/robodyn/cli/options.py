@@ -205,11 +205,19 @@ CONTACT_NORMAL = click.option(
 
 
 def contact_texts(options: dict[str, Any]) -> list[str]:
-    """The --contact values, each given --contact-normal unless it names its own (@…)."""
+    """The --contact values, each given --contact-normal unless it names its own (@…).
+
+    Raises:
+        InputError: a --contact-normal that is not "frame" or 3 numbers with a length,
+            named as that option (not as the --contact it is spliced into).
+    """
+    from robodyn.dynamics.contacts import parse_normal
+
     normal = options.get("contact_normal")
     contacts = list(options.get("contacts") or ())
     if not normal:
         return contacts
+    parse_normal(normal, "--contact-normal")
     suffix = "@" + ",".join(normal.replace(",", " ").split())
     return [text if "@" in text else text + suffix for text in contacts]
 

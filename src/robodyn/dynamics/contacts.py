@@ -77,11 +77,13 @@ class Contact:
             raise InputError(f"--contact {text}: the kind '{kind}' is neither point nor 6d",
                              "write FRAME, FRAME:point or FRAME:6d (then @NX,NY,NZ or "
                              "@frame for the ground's normal)")
-        return Contact(frame, kind, _normal(normal_text, text) if at else None)
+        return Contact(frame, kind, parse_normal(normal_text, f"--contact {text}")
+                       if at else None)
 
 
-def _normal(text: str, contact: str) -> tuple[float, float, float] | str:
-    """A contact's normal from "frame" or "NX,NY,NZ" (commas or spaces), made unit."""
+def parse_normal(text: str, what: str) -> tuple[float, float, float] | str:
+    """A contact's normal from "frame" or "NX,NY,NZ" (commas or spaces), made unit; `what`
+    is where it came from ("--contact FOOT@0,0,1", "--contact-normal"), for messages."""
     if text.strip().lower() == "frame":
         return "frame"
     parts = text.replace(",", " ").split()
@@ -91,7 +93,7 @@ def _normal(text: str, contact: str) -> tuple[float, float, float] | str:
         values = np.zeros(0)
     size = float(np.linalg.norm(values)) if len(values) == 3 else 0.0
     if not (np.isfinite(size) and size > 0):
-        raise InputError(f"--contact {contact}: the normal '{text}' is not 3 finite numbers "
+        raise InputError(f"{what}: the normal '{text}' is not 3 finite numbers "
                          "with a length", "write FRAME@0,0,1 (world axes) or FRAME@frame")
     unit = values / size
     return (float(unit[0]), float(unit[1]), float(unit[2]))
