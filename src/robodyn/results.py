@@ -5,6 +5,7 @@ SI units, `result.units["tau"]` its unit per joint) and what every renderer cons
 It records the inputs it was computed for, so a pasted result says what it means.
 """
 
+import sys
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
@@ -22,6 +23,8 @@ class Column(NamedTuple):
         values: one value per joint, SI (NaN where there is none).
         kinds: the kind (and so the unit) of each joint's value.
         text: words instead of numbers (a joint's type), or None.
+        given: values the description gives (a URDF limit), printed as they are: never
+            rounded to 0 as noise beside larger ones, as computed values are.
     """
 
     key: str
@@ -29,6 +32,7 @@ class Column(NamedTuple):
     values: np.ndarray
     kinds: tuple[Kind, ...]
     text: tuple[str, ...] | None = None
+    given: bool = False
 
     @property
     def uniform_kind(self) -> Kind | None:
@@ -129,9 +133,9 @@ class Result:
 
 
 def column(key: str, title: str, values: Sequence[float] | np.ndarray,
-           kinds: Sequence[Kind]) -> Column:
-    """A Column from any sequence of values."""
-    return Column(key, title, np.asarray(values, dtype=float), tuple(kinds))
+           kinds: Sequence[Kind], given: bool = False) -> Column:
+    """A Column from any sequence of values (`given`: as the description gives them)."""
+    return Column(key, title, np.asarray(values, dtype=float), tuple(kinds), given=given)
 
 
 def text_column(key: str, title: str, words: Sequence[str]) -> Column:
@@ -143,11 +147,16 @@ def text_column(key: str, title: str, words: Sequence[str]) -> Column:
 
 
 def format_number(value: float, scale: float = 0.0) -> str:
-    """A number for people: six significant digits, "—" for none, and 0 for rounding
-    noise (below 1e-12 of `scale`, the largest magnitude beside it)."""
-    if value is None or not np.isfinite(value):
+    """A number for people: six significant digits, "—" for none (NaN), "∞" for an
+    infinite one (a ratio to a limit too small for a float), and 0 for rounding noise
+    (below 1e-12 of `scale`, the largest magnitude beside it)."""
+    if value is None or np.isnan(value):
         return "—"
+    if np.isinf(value):
+        return "∞" if value > 0 else "-∞"
     if abs(value) <= 1e-12 * scale:
         return "0"
+    if 0 < abs(value) < sys.float_info.min:  # subnormal: fewer digits than .6g shows
+        return repr(float(value))  # 1e-320, not 9.99989e-321
     text = f"{value:.6g}"
     return "0" if text == "-0" else text

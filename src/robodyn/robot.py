@@ -22,7 +22,7 @@ from robodyn.inputs.coerce import Value, as_joint_vector, as_vector
 from robodyn.inputs.state import outside_limits
 from robodyn.inputs.vectors import JOINT_QUANTITY_KINDS
 from robodyn.model import Loads, RobotModel, build_model
-from robodyn.results import Result, column
+from robodyn.results import Result, column, format_number
 
 if TYPE_CHECKING:
     from robodyn.dynamics.base import BaseState
@@ -443,9 +443,9 @@ class Robot:
         of it holding takes), NaN (null in JSON) where the URDF gives no limit."""
         limits = np.array([np.nan if j.effort is None or j.effort <= 0 else j.effort
                            for j in self.model.joints])
-        with np.errstate(invalid="ignore"):
-            ratio = np.abs(tau) / limits
-        return [column("effort_limit", "limit", limits, self._kinds("tau")),
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            ratio = np.abs(tau) / limits  # inf beside a subnormal limit (1e-320)
+        return [column("effort_limit", "limit", limits, self._kinds("tau"), given=True),
                 column("effort_ratio", "τ/limit", ratio, [units.NUMBER] * len(limits))]
 
     def _measured(self, measured: Value | None, tau: np.ndarray) -> list:
@@ -554,7 +554,8 @@ def _finished(result: Result, model: RobotModel) -> Result:
         for value, joint in zip(tau, model.joints, strict=True):
             if joint.effort is not None and joint.effort > 0 and abs(value) > joint.effort:
                 unit = "N" if joint.prismatic else "N·m"
+                limit = format_number(joint.effort)
                 result.warnings.append(f"joint '{joint.name}' needs |τ| = {abs(value):.4g} "
-                                       f"{unit}, above its effort limit {joint.effort:g} {unit}")
+                                       f"{unit}, above its effort limit {limit} {unit}")
     return result
 

@@ -12,7 +12,7 @@ from robodyn.errors import InputError
 from robodyn.findings import Severity
 from robodyn.io.samples import samples_dir
 
-from check_support import findings, only
+from check_support import findings, line_of, only
 
 BROKEN = {
     "malformed.urdf": ("<robot name='r'>\n<link name='a'>\n</robot>", "S002", 3),
@@ -146,3 +146,24 @@ def test_config_is_read_and_checked(tmp_path):
     config.write_text('[tool.robodyn]\nignore = ["Z1"]\n')
     with pytest.raises(InputError, match="unknown rule"):
         load_config(config)
+
+
+@pytest.mark.parametrize("effort, severity, words", [
+    ("1e-320", Severity.WARNING, "effort limit 1e-320 N·m: below 1e-06 N·m"),
+    ("1e-7", Severity.WARNING, "effort limit 1e-07 N·m: below 1e-06 N·m"),
+    ("-5", Severity.WARNING, "effort limit -5 N·m: negative"),
+    ("0", Severity.INFO, "effort limit 0 N·m: read as no limit"),
+])
+def test_an_implausible_effort_limit_is_flagged(variant, effort, severity, words):
+    """S015: a moving joint's effort limit that is no plausible positive number."""
+    path = variant("pendulum", 'effort="10"', f'effort="{effort}"')
+    (f,) = only(path, "S015")
+    line = line_of(path, '<joint name="pivot"')
+    assert (f.subject, f.severity, f.line) == ("pivot", severity, line)
+    assert words in f.message
+
+
+@pytest.mark.parametrize("effort", ["10", "1e-6", "1e16"])
+def test_a_plausible_effort_limit_is_not_flagged(variant, effort):
+    """S015 is quiet for a real actuator's limit, 10⁻⁶ itself and the 1e16 'unlimited' idiom."""
+    assert not only(variant("pendulum", 'effort="10"', f'effort="{effort}"'), "S015")

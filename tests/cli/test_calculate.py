@@ -505,3 +505,20 @@ def test_gravity_shows_each_joints_effort_limit_and_the_share_holding_takes(tmp_
     assert header.startswith("joint,tau,effort_limit,effort_ratio")
     markdown = run("gravity", "pendulum", "--q", str(q), "--format", "md").stdout
     assert "| limit [N·m] | τ/limit |" in markdown
+
+
+def test_a_subnormal_effort_limit_is_shown_as_given_and_its_ratio_infinite(tmp_path):
+    """effort="1e-320": no numpy warning, the limit printed as 1e-320 (not 0 as noise), the
+    ratio ∞ (null in JSON), τ = m g l sin q of the pendulum's 1 kg at 0.5 m."""
+    import warnings
+
+    urdf = tmp_path / "weak.urdf"
+    urdf.write_text(sample("pendulum").read_text().replace('effort="10"', 'effort="1e-320"'))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        data = run_json("gravity", str(urdf), "--q", "0.3")
+        text = run("gravity", str(urdf), "--q", "0.3").stdout
+    assert abs(data["tau"][0]) == pytest.approx(1.0 * G * 0.5 * np.sin(0.3), rel=1e-12)
+    assert data["effort_limit"] == [1e-320] and data["effort_ratio"] == [None]
+    row = next(line for line in text.splitlines() if "pivot" in line)
+    assert re.search(r"1e-320\s*│\s*∞", row), row

@@ -17,6 +17,7 @@ import numpy as np
 
 from robodyn.checks.context import Target
 from robodyn.findings import Finding, Severity
+from robodyn.results import format_number
 
 EXACT = 1e-9
 
@@ -114,7 +115,7 @@ def _balance(target: Target, positions: np.ndarray, pose: np.ndarray | None
     for tau, joint in zip(parts.tau, robot.joints, strict=True):
         if joint.effort is not None and 0 < joint.effort < abs(tau):
             problems.append(f"joint '{joint.name}' needs {abs(tau):.4g}, above its effort "
-                            f"limit {joint.effort:g}")
+                            f"limit {format_number(joint.effort)}")
     for problem in problems:
         yield target.finding("D013", None, f"in the stance, {problem}",
                              "raise the joint's effort limit if its motor allows")

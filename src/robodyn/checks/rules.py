@@ -57,6 +57,8 @@ _RULES = [
          "a <mesh> file the mesh rules need that cannot be read as triangles"),
     Rule("S014", "irregular-xml-declaration", "structure", WARN,
          "an XML declaration after blank lines or with a version other than 1.x (read)"),
+    Rule("S015", "implausible-effort-limit", "structure", WARN,
+         "a moving joint's effort limit that is zero, negative or below 1e-6 N·m or N"),
     Rule("I001", "nonpositive-mass", "inertia", ERR, "a body with mass ≤ 0"),
     Rule("I002", "inertia-not-psd", "inertia", ERR,
          "a negative principal moment of inertia"),

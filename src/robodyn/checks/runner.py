@@ -20,9 +20,9 @@ from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
 from robodyn.checks.rules import RULES
-from robodyn.description import Description
+from robodyn.description import Description, Joint
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
-from robodyn.findings import CheckReport, FileResult, Finding
+from robodyn.findings import CheckReport, FileResult, Finding, Severity
 
 LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
     check_inertia, check_plausibility, check_geometry)
@@ -295,7 +295,8 @@ def _model_finding(target: Target, error: ModelError) -> Finding:
 
 
 def _limit_findings(target: Target) -> Iterator[Finding]:
-    """S008: revolute or prismatic joints whose <limit> has no lower/upper."""
+    """S008: revolute or prismatic joints whose <limit> has no lower/upper; S015: effort
+    limits that are not a plausible positive number."""
     for joint in target.description.joints:
         if joint.type in ("revolute", "prismatic") and joint.mimic is None and (
                 joint.lower is None or joint.upper is None):
@@ -303,6 +304,35 @@ def _limit_findings(target: Target) -> Iterator[Finding]:
                 "S008", joint.name, f"{joint.type} joint '{joint.name}' has no lower/upper "
                 "limits; URDF parsers take them as 0, 0 (the joint cannot move)",
                 "add lower= and upper= to its <limit>, or make it continuous", joint.line)
+        yield from _effort_finding(target, joint)
+
+
+MIN_EFFORT = 1e-6  # [N·m] or [N]: no actuator is weaker (a micro servo gives 1e-3 N·m)
+
+
+def _effort_finding(target: Target, joint: Joint) -> Iterator[Finding]:
+    """S015: a moving joint's effort limit below MIN_EFFORT: a warning when negative or
+    tiny (1e-320: a typo or a unit slip no motor matches; every τ/limit is then ∞), an
+    info when 0, the idiom for "unspecified", which robodyn reads as no limit."""
+    effort = joint.effort
+    if effort is None or joint.type not in ("revolute", "continuous", "prismatic") or \
+            joint.mimic is not None or effort >= MIN_EFFORT:
+        return
+    from robodyn.results import format_number
+
+    unit = "N" if joint.type == "prismatic" else "N·m"
+    shown = f"effort limit {format_number(effort)} {unit}"
+    if effort == 0:
+        yield target.finding(
+            "S015", joint.name, f"{joint.type} joint '{joint.name}' has {shown}: read as no "
+            "limit (τ/limit and the payload rules skip it)",
+            "give the actuator's peak torque or force (0 is read as no limit)",
+            joint.line, severity=Severity.INFO)
+        return
+    reason = "negative" if effort < 0 else f"below {MIN_EFFORT:g} {unit}, weaker than any actuator"
+    yield target.finding(
+        "S015", joint.name, f"{joint.type} joint '{joint.name}' has {shown}: {reason}",
+        f"give the actuator's peak torque or force in {unit} (SI)", joint.line)
 
 
 def _selected(finding: Finding, path: str, options: CheckOptions) -> bool:

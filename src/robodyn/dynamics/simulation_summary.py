@@ -67,10 +67,10 @@ def summarise(run: Run, linear: tuple[np.ndarray, np.ndarray] | None = None,
         columns += [column("natural_frequency", "ω_n", linear[0], [units.ANGULAR_VELOCITY] * n),
                     column("damping_ratio", "ζ", linear[1], [units.NUMBER] * n)]
     peak = np.abs(run.tau).max(axis=0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = peak / run.limits.effort
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = peak / run.limits.effort  # inf beside a subnormal limit
     columns += [column("peak_tau", "peak |τ|", peak, torque),
-                column("effort_limit", "limit", run.limits.effort, torque),
+                column("effort_limit", "limit", run.limits.effort, torque, given=True),
                 column("peak_effort_ratio", "peak/limit", ratio, [units.NUMBER] * n)]
     if run.saturate:
         columns.append(column("saturated", "saturated", run.saturated.sum(axis=0),

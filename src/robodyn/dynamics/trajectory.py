@@ -76,16 +76,16 @@ class Summary:
         n = len(joints)
         torque = [units.FORCE if j.prismatic else units.TORQUE for j in joints]
         speed = [units.VELOCITY if j.prismatic else units.ANGULAR_VELOCITY for j in joints]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ratio = self.peak / self.effort
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            ratio = self.peak / self.effort  # inf beside a subnormal limit
         result = Result("inverse", self.robot.description.name, self.robot.names, [
             column("peak_tau", "peak |τ|", self.peak, torque),
             column("peak_tau_time", "at t", self.peak_time, [units.TIME] * n),
             column("rms_tau", "RMS τ", np.sqrt(self.squares / max(self.count, 1)), torque),
-            column("effort_limit", "limit", self.effort, torque),
+            column("effort_limit", "limit", self.effort, torque, given=True),
             column("peak_effort_ratio", "peak/limit", ratio, [units.NUMBER] * n),
             column("peak_qd", "peak |q̇|", self.peak_speed, speed),
-            column("velocity_limit", "q̇ limit", self.velocity, speed),
+            column("velocity_limit", "q̇ limit", self.velocity, speed, given=True),
             column("peak_power", "peak power", self.peak_power, [units.POWER] * n),
         ])
         result.info.update(samples=self.count, duration=self.end - self.start)

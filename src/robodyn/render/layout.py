@@ -49,6 +49,10 @@ def mixed_units_note(result: Result) -> list[str]:
 
 
 def _scale(col: Column) -> float:
+    """The largest finite magnitude of a computed column (0 for a given one, whose small
+    values are values, not noise)."""
+    if col.given:
+        return 0.0
     finite = col.values[np.isfinite(col.values)]
     return float(np.abs(finite).max()) if finite.size else 0.0
 
