@@ -106,16 +106,18 @@ def _vector(values: np.ndarray | None) -> list[float] | None:
 
 def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str, Any]:
     """One contact's JSON: frame, kind, the ground's normal, force (and moment), normal
-    force, friction ratio (of the minimum-norm force; "slips": that force is outside the
-    cone, which another distribution may avoid: see "held")."""
+    force, friction ratio (of the minimum-norm force; null when it pulls, or when it is
+    "unloaded", carrying nothing: 0/0; "slips": that force is outside the cone, which
+    another distribution may avoid: see "held")."""
     ratio = force.friction_ratio
     record: dict[str, Any] = {
         "frame": force.contact.frame, "kind": force.contact.kind,
         "normal": _vector(force.normal),
         "force": _vector(force.force),
         "normal_force": force.normal_force,
-        "friction_ratio": ratio if np.isfinite(ratio) else None,
-        "slips": bool(not ratio <= friction_coefficient),
+        "friction_ratio": ratio if np.isfinite(ratio) and not force.unloaded else None,
+        "unloaded": force.unloaded,
+        "slips": bool(not force.unloaded and not ratio <= friction_coefficient),
     }
     if force.moment is not None:
         record["moment"] = _vector(force.moment)

@@ -100,3 +100,13 @@ def test_a_bad_contact_normal_names_its_option(normal):
                  "--contact-normal", normal, code=3)
     assert f"Error: --contact-normal: the normal '{normal}'" in result.stderr
     assert "--contact FL_FOOT" not in result.stderr
+
+
+def test_zero_gravity_contacts_are_said_unloaded():
+    """--gravity "0 0 0": each contact 'unloaded', never '∞ (it pulls)' nor a slip reason."""
+    result = run("gravity", str(corpus_urdf(SOLO)), "--base", "floating", *STANCE, *FEET,
+                 "--gravity", "0 0 0")
+    lines = [line for line in result.stdout.splitlines() if line.startswith("contact ")]
+    assert len(lines) == 4 and all("unloaded" in line for line in lines), lines
+    assert "pulls" not in result.stdout and "slip" not in result.stdout + result.stderr
+    assert "held: yes" in result.stdout

@@ -209,3 +209,17 @@ def test_gravity_far_from_the_ground_normal_is_a_warning():
     given = robot.gravity(q, base_pose=pose, contacts=[f"{f}@0,1,0" for f in FEET])
     assert not any("more than 45°" in w for w in given.warnings)
     assert given.inputs["contacts"][0] == "FL_FOOT:point@0,1,0"
+
+
+def test_zero_gravity_leaves_every_contact_unloaded():
+    """g = 0 at rest: no force anywhere (0/0 friction ratios), so each contact is unloaded,
+    neither pulling nor slipping, and the stance is held with no reason to warn."""
+    robot, q, pose = _solo(np.zeros(3))
+    result = robot.gravity(q, base_pose=pose, contacts=FEET)
+    assert result.info["held"] is True
+    for contact in result.info["contacts"]:
+        assert contact["force"] == pytest.approx([0.0, 0.0, 0.0], abs=1e-12)
+        assert contact["unloaded"] is True and contact["slips"] is False
+        assert contact["friction_ratio"] is None
+    assert not any("slip" in w or "pull" in w for w in result.warnings)
+    assert "slip" not in result.info.get("reason", "")

@@ -211,12 +211,12 @@ def contact_texts(options: dict[str, Any]) -> list[str]:
         InputError: a --contact-normal that is not "frame" or 3 numbers with a length,
             named as that option (not as the --contact it is spliced into).
     """
-    from robodyn.dynamics.contacts import parse_normal
-
     normal = options.get("contact_normal")
     contacts = list(options.get("contacts") or ())
     if not normal:
         return contacts
+    from robodyn.dynamics.contacts import parse_normal  # only with contacts: start-up time
+
     parse_normal(normal, "--contact-normal")
     suffix = "@" + ",".join(normal.replace(",", " ").split())
     return [text if "@" in text else text + suffix for text in contacts]

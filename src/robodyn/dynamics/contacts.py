@@ -107,9 +107,12 @@ class ContactForce:
         contact: the contact.
         force: [N]; moment: [N·m] about the frame origin (6d only, else None).
         normal_force: along the ground's normal (`normal`) [N].
-        friction_ratio: |f_t| / f_n (inf when f_n ≤ 0).
+        friction_ratio: |f_t| / f_n (inf when f_n ≤ 0; 0 when `unloaded`: no force needs
+            no friction, and 0 ≤ μ·0 is inside every cone).
         cop: a 6d contact's centre of pressure in its frame's x, y [m], or None.
         normal: the ground's unit normal, world axes.
+        unloaded: the contact carries nothing (force and moment 0 to 1e-12 of the
+            largest, as in zero gravity): neither pulling nor slipping.
     """
 
     contact: Contact
@@ -119,6 +122,7 @@ class ContactForce:
     friction_ratio: float
     cop: np.ndarray | None
     normal: np.ndarray
+    unloaded: bool = False
 
     @property
     def pulls(self) -> bool:
@@ -267,21 +271,23 @@ def _reports(robot: RobotModel, q: np.ndarray, contacts: list[Contact],
 
     pin.framesForwardKinematics(robot.model, robot.data, q)
     reports, start = [], 0
+    tiny = 1e-12 * max(1.0, float(np.abs(f).max()))  # [N], [N·m]: 0 beside the largest
     for contact, up in zip(contacts, axes, strict=True):
         force = f[start:start + 3]
         moment = f[start + 3:start + 6] if contact.kind == "6d" else None
+        unloaded = float(np.abs(f[start:start + contact.size]).max()) <= tiny
         start += contact.size
         normal = float(up @ force)
         tangential = float(np.linalg.norm(force - normal * up))
-        ratio = tangential / normal if normal > 1e-12 * max(1.0, float(np.abs(f).max())) \
-            else float("inf")
+        # 0/0 is no load, not a pull: an unloaded contact needs no friction
+        ratio = 0.0 if unloaded else tangential / normal if normal > tiny else float("inf")
         cop = None
         if moment is not None:
             frame_axes = robot.data.oMf[robot.frame_id(contact.frame, "--contact")].rotation
             local_f, local_m = frame_axes.T @ force, frame_axes.T @ moment
             if abs(local_f[2]) > 1e-12:
                 cop = np.array([-local_m[1] / local_f[2], local_m[0] / local_f[2]])
-        reports.append(ContactForce(contact, force, moment, normal, ratio, cop, up))
+        reports.append(ContactForce(contact, force, moment, normal, ratio, cop, up, unloaded))
     return reports
 
 

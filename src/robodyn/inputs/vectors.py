@@ -10,7 +10,6 @@ is a finite SI float of magnitude at most 1e12.
 
 import math
 import re
-import unicodedata
 from collections.abc import Sequence
 from typing import NamedTuple
 
@@ -160,6 +159,8 @@ def _refuse_hidden(text: str, option: str) -> None:
     carriage return are separators."""
     if text.isprintable():  # the usual value: nothing hidden
         return
+    import unicodedata  # only here: its tables cost start-up time
+
     for index, character in enumerate(text):
         if character not in "\t\n\r" and unicodedata.category(character) in _HIDDEN:
             raise InputError(
@@ -172,6 +173,8 @@ def _refuse_hidden(text: str, option: str) -> None:
 def _escaped(text: str) -> str:
     """`visible(text)` with every other hidden character (U+200B, U+FEFF, a lone
     surrogate) escaped too, as `\\u200b`."""
+    import unicodedata
+
     return visible("".join(
         character.encode("unicode_escape", "backslashreplace").decode("ascii")
         if unicodedata.category(character) in _HIDDEN and character not in "\t\n\r"

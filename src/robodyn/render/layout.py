@@ -198,7 +198,9 @@ def _contact_line(contact: dict[str, Any], scale: float) -> str:
             f"{_fact(contact['force'], scale)} N (world axes, on the robot)")
     if contact.get("moment") is not None:
         line += f", moment {_fact(contact['moment'], scale)} N·m"
-    if "normal_force" in contact:
+    if contact.get("unloaded"):
+        line += "; unloaded (no force: no friction needed)"
+    elif "normal_force" in contact:
         ratio = contact["friction_ratio"]
         line += (f"; normal {format_number(contact['normal_force'], scale)} N, friction ratio "
                  + ("∞ (it pulls)" if ratio is None else format_number(ratio, 1.0)))
