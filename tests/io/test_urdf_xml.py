@@ -117,6 +117,9 @@ PENDULUM_DECLARATION = '<?xml version="1.0"?>'
     ('<?xml version="0.0"?>', 1, 'version="0.0"'),
     ('\n<?xml version="1.0"?>', 2, "after 1 blank line"),
     ('\n\n<?xml version="0.0" encoding="UTF-8"?>', 3, "after 2 blank lines and"),
+    ('<?xml version="1.0"?>\n<?xml version="1.0"?>', 1, "followed by 1 more (line 2)"),
+    ('<?xml version="1.0" standalone="maybe"?>', 1, 'standalone="maybe"'),
+    ('<?xml version="1.0" flavour="urdf"?>', 1, "attributes XML does not allow"),
 ])
 def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says):
     """pybullet_data's `<?xml version="0.0"?>` and a blank line before the declaration:
@@ -134,7 +137,7 @@ def test_irregular_declaration_is_read_with_a_warning(tmp_path, head, line, says
     assert original.startswith(PENDULUM_DECLARATION)
     path = tmp_path / "irregular.urdf"
     path.write_text(head + original[len(PENDULUM_DECLARATION):])
-    with pytest.raises(Exception, match=r"ersion|declaration"):  # what lxml alone says
+    with pytest.raises(Exception, match=r"ersion|declaration|standalone"):  # lxml alone
         from lxml import etree
         etree.fromstring(path.read_bytes())
     robot_ = robodyn.load(str(path))
@@ -161,3 +164,19 @@ def test_a_regular_declaration_is_no_finding():
     for text in ("<?xml version='1.1' standalone=\"yes\"?>\n<robot/>", "<robot/>",
                  '<?xml version="1.0"?><robot/>'):
         assert declaration_problem(text, "x.urdf") is None
+
+
+@pytest.mark.parametrize("codec", ["utf-16-le", "utf-16-be", "utf-32-le", "utf-32-be"])
+def test_utf16_and_utf32_without_a_byte_order_mark_are_transcoded(codec):
+    """UTF-16/32 without a BOM (its bytes are valid UTF-8 with NULs between) is decoded by
+    how "<?" starts it, as the BOM variants are: the text Pinocchio builds has no NUL."""
+    import pinocchio as pin
+
+    from robodyn.io.samples import samples_dir
+
+    original = (samples_dir() / "pendulum.urdf").read_text()
+    declared = original.replace('<?xml version="1.0"?>',
+                                f'<?xml version="1.0" encoding="{codec[:6].upper()}"?>', 1)
+    text = decode(declared.encode(codec), "x.urdf")
+    assert "\x00" not in text and text == original
+    assert pin.buildModelFromXML(text).nq == 1

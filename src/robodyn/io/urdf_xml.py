@@ -22,7 +22,16 @@ _REFUSED = ("<!DOCTYPE", "<!ENTITY", "<!ATTLIST", "<!ELEMENT", "<!NOTATION")
 XINCLUDE = "{http://www.w3.org/2001/XInclude}"
 #: an XML declaration at the start of the text, after any blank lines
 _LEADING_DECLARATION = re.compile(r"\A(\s*)(<\?xml\b[^>]*?\?>)")
+#: a further declaration right after it (urdfdom's tinyxml2 reads any number of them)
+_NEXT_DECLARATION = re.compile(r"\s*(<\?xml\b[^>]*?\?>)")
 _VERSION = re.compile(r"""\bversion\s*=\s*(["'])([^"']*)\1""")
+_STANDALONE = re.compile(r"""\bstandalone\s*=\s*(["'])([^"']*)\1""")
+#: the attributes XML 1.0 allows in a declaration (its encoding is dropped once decoded)
+_REGULAR = re.compile(r"""<\?xml\s+version\s*=\s*(["'])[^"']*\1"""
+                      r"""(?:\s+standalone\s*=\s*(["'])[^"']*\2)?\s*\?>""")
+#: the first bytes of "<?" in UTF-16 and UTF-32 without a byte-order mark (XML 1.0 F.1)
+_UNMARKED = ((b"<\x00\x00\x00", "utf-32-le"), (b"\x00\x00\x00<", "utf-32-be"),
+             (b"<\x00?\x00", "utf-16-le"), (b"\x00<\x00?", "utf-16-be"))
 
 
 def read_bytes(path: Path) -> bytes:
@@ -39,12 +48,18 @@ def read_bytes(path: Path) -> bytes:
 def decode(data: bytes, path: str) -> str:
     """The document's text, without an encoding declaration (it is now a str).
 
-    A byte-order mark wins; else UTF-8; else the encoding the XML declaration names.
+    A byte-order mark wins; else UTF-16 or UTF-32 without one, known by how "<?" starts
+    the file (XML 1.0 appendix F; these bytes are valid UTF-8 with NULs between, which
+    urdfdom cannot read); else UTF-8; else the encoding the XML declaration names. Each is
+    transcoded: the description and Pinocchio both get the decoded text.
     """
     for mark, codec in ((codecs.BOM_UTF8, "utf-8-sig"), (codecs.BOM_UTF32_LE, "utf-32"),
                         (codecs.BOM_UTF32_BE, "utf-32"), (codecs.BOM_UTF16_LE, "utf-16"),
                         (codecs.BOM_UTF16_BE, "utf-16")):
         if data.startswith(mark):
+            return _without_declared_encoding(_decode_as(data, codec, path))
+    for start, codec in _UNMARKED:
+        if data.startswith(start):
             return _without_declared_encoding(_decode_as(data, codec, path))
     try:
         text = data.decode("utf-8")
@@ -76,19 +91,21 @@ def _without_declared_encoding(text: str) -> str:
 
 def declaration_problem(text: str, path: str) -> URDFError | None:
     """S014 (a warning): an XML declaration lxml refuses but urdfdom and Pinocchio read,
-    after blank lines or with a version other than 1.x; None for a regular one."""
+    after blank lines, with a version other than 1.x, a standalone other than yes or no,
+    an attribute XML does not define, or a second one; None for a regular one."""
     found = _declaration_slips(text)
     if found is None:
         return None
-    line, slips = found
+    line, slips, _ = found
     return URDFError(path, line, f"the XML declaration {' and '.join(slips)}: XML parsers "
                      "refuse it, urdfdom and Pinocchio read the file, and so does robodyn "
                      "(as XML 1.0)",
-                     'start the file with <?xml version="1.0"?>', rule="S014", fatal=False)
+                     'start the file with one <?xml version="1.0"?>', rule="S014", fatal=False)
 
 
-def _declaration_slips(text: str) -> tuple[int, list[str]] | None:
-    """The line of a leading XML declaration and what is irregular about it, or None."""
+def _declaration_slips(text: str) -> tuple[int, list[str], list[tuple[int, int]]] | None:
+    """The line of a leading XML declaration, what is irregular about it, and the spans
+    of the declarations to blank out (it and those right after it); None when regular."""
     match = _LEADING_DECLARATION.match(text)
     if match is None:
         return None
@@ -97,21 +114,36 @@ def _declaration_slips(text: str) -> tuple[int, list[str]] | None:
         lines = match.group(1).count("\n")
         slips.append(f"comes after {lines} blank line{'' if lines == 1 else 's'}" if lines
                      else "comes after white space")
-    version = _VERSION.search(match.group(2))
+    declaration = match.group(2)
+    version = _VERSION.search(declaration)
     if version is None or not re.fullmatch(r"1\.[0-9]+", version.group(2)):
         shown = "no version" if version is None else f'version="{version.group(2)}"'
         slips.append(f"has {shown}")
-    return (match.group(1).count("\n") + 1, slips) if slips else None
+    standalone = _STANDALONE.search(declaration)
+    if standalone is not None and standalone.group(2) not in ("yes", "no"):
+        slips.append(f'has standalone="{standalone.group(2)}" (XML allows yes or no)')
+    elif version is not None and not _REGULAR.fullmatch(declaration):
+        slips.append("has attributes XML does not allow there (version, then standalone)")
+    spans = [match.span(2)]
+    while (more := _NEXT_DECLARATION.match(text, spans[-1][1])) is not None:
+        spans.append(more.span(1))
+    if len(spans) > 1:
+        line = text.count("\n", 0, spans[1][0]) + 1
+        slips.append(f"is followed by {len(spans) - 1} more (line {line})")
+    return (match.group(1).count("\n") + 1, slips, spans) if slips else None
 
 
 def _parsable(text: str) -> str:
-    """The text with an irregular leading declaration (see `declaration_problem`) blanked
+    """The text with irregular leading declarations (see `declaration_problem`) blanked
     out, same lines and columns: the text is decoded already, so lxml needs none."""
-    if _declaration_slips(text) is None:
+    found = _declaration_slips(text)
+    if found is None:
         return text
-    match = _LEADING_DECLARATION.match(text)
-    assert match is not None
-    return match.group(1) + " " * len(match.group(2)) + text[match.end():]
+    pieces, at = [], 0
+    for start, end in found[2]:
+        pieces += [text[at:start], " " * (end - start)]
+        at = end
+    return "".join(pieces) + text[at:]
 
 
 def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
