@@ -90,3 +90,23 @@ def test_check_judges_the_stance_against_the_ground():
     (finding,) = [f for f in check_file(str(corpus_urdf(SOLO)), options) if f.rule == "D013"]
     assert finding.severity == Severity.WARNING
     assert "not held" in finding.message and "0.3212" in finding.message
+
+
+@pytest.mark.parametrize("normal", ["0 0 0", "0 0", "a b c", "0 0 nan"])
+def test_a_bad_contact_normal_names_its_option(normal):
+    """A --contact-normal without a direction is refused as --contact-normal, not as the
+    --contact FOOT@… it would be spliced into."""
+    result = run("gravity", str(corpus_urdf(SOLO)), "--base", "floating", *STANCE, *FEET,
+                 "--contact-normal", normal, code=3)
+    assert f"Error: --contact-normal: the normal '{normal}'" in result.stderr
+    assert "--contact FL_FOOT" not in result.stderr
+
+
+def test_zero_gravity_contacts_are_said_unloaded():
+    """--gravity "0 0 0": each contact 'unloaded', never '∞ (it pulls)' nor a slip reason."""
+    result = run("gravity", str(corpus_urdf(SOLO)), "--base", "floating", *STANCE, *FEET,
+                 "--gravity", "0 0 0")
+    lines = [line for line in result.stdout.splitlines() if line.startswith("contact ")]
+    assert len(lines) == 4 and all("unloaded" in line for line in lines), lines
+    assert "pulls" not in result.stdout and "slip" not in result.stdout + result.stderr
+    assert "held: yes" in result.stdout
