@@ -23,7 +23,7 @@ LAYERS = (
     ("calc", "reports", "checks", "render"),
     ("dynamics", "runs"),
     ("model",),
-    ("description",),
+    ("description", "changes"),  # changes → description: one way
     ("values", "errors", "files", "findings", "results"),
 )
 LAYER = {unit: depth for depth, units in enumerate(LAYERS) for unit in units}

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
+from robodyn.calc.diff import diff as diff  # the API's too
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
@@ -100,4 +101,4 @@ def fix(robot: str, **settings: Any) -> Any:
     return plan_fixes(robot, CheckOptions(**settings))
 
 
-__all__ = ["Loads", "Robot", "check", "fix", "forward_by_hand", "load"]
+__all__ = ["Loads", "Robot", "check", "diff", "fix", "forward_by_hand", "load"]

@@ -16,6 +16,7 @@ so a lower one may exist elsewhere.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -143,15 +144,24 @@ def _descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,
     """Minimise one joint's bound over the box of the joint ranges from `pose`, by
     scipy's L-BFGS-B with the analytic gradient; the start where the bound is not finite
     there (the payload does not load the joint)."""
-    from scipy.optimize import minimize
-
     def bound(x: np.ndarray) -> tuple[float, np.ndarray]:
         value, gradient = _binding(bare, unit, limits, x, joint)
         return (value, gradient) if np.isfinite(value) else (1e300, np.zeros(len(x)))
 
     if not np.isfinite(_binding(bare, unit, limits, pose, joint)[0]):
         return pose
-    found = minimize(bound, np.clip(pose, lower, upper), jac=True, method="L-BFGS-B",
+    return descend(bound, pose, lower, upper)
+
+
+def descend(function: Callable[[np.ndarray], tuple[float, np.ndarray]], start: np.ndarray,
+            lower: np.ndarray, upper: np.ndarray, iterations: int = ITERATIONS
+            ) -> np.ndarray:
+    """The pose where a smooth function of the joint positions is least, descended from
+    `start` inside the box of the joint ranges by scipy's L-BFGS-B (`function` gives its
+    value and gradient). Shared by the capacity search and `robodyn diff`'s worst Δg."""
+    from scipy.optimize import minimize
+
+    found = minimize(function, np.clip(start, lower, upper), jac=True, method="L-BFGS-B",
                      bounds=list(zip(lower, upper, strict=True)),
-                     options={"maxiter": ITERATIONS})
+                     options={"maxiter": iterations})
     return np.asarray(found.x, dtype=float)

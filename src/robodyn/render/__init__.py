@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from functools import partial
 from importlib import import_module
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from robodyn.findings import CheckReport
@@ -48,6 +48,25 @@ CHECK_FORMATS = {
     "junit": "robodyn.render.junit:render_junit",
 }
 # md and html of check are the full reports: `reports.check_pages`.
+
+#: Format name -> "module:function" of the renderer of a `robodyn diff` result.
+DIFF_FORMATS = {
+    "table": "robodyn.render.diff_text:render_diff_table",
+    "md": "robodyn.render.diff_markdown:render_diff_markdown",
+    "json": "robodyn.render.diff_json:render_diff_json",
+    "sarif": "robodyn.render.diff_annotations:render_diff_sarif",
+    "github": "robodyn.render.diff_annotations:render_diff_github",
+}
+
+
+def diff_renderer(name: str) -> Callable[[Any], str]:
+    """The function that renders a `changes.record.DiffResult` in format `name`, control
+    characters from files escaped (`errors.visible`)."""
+    from robodyn.errors import visible
+
+    module, function = DIFF_FORMATS[name].split(":")
+    renderer: Callable[[Any], str] = getattr(import_module(module), function)
+    return lambda result: visible(renderer(result), json=name in ("json", "sarif"))
 
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:

@@ -1,0 +1,75 @@
+"""`robodyn diff`: what a change to a URDF does to the robot's dynamics, for a review."""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+import click
+
+from robodyn.cli import cli
+from robodyn.cli.completion import complete_frame, complete_robot
+from robodyn.cli.options import FILE_OR_DASH, command_options, source_options
+from robodyn.cli.settings import FAIL_ON
+
+DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
+
+
+@cli.command()
+@click.argument("old", metavar="OLD", shell_complete=complete_robot)
+@click.argument("new", metavar="NEW", shell_complete=complete_robot)
+@source_options
+@click.option("--q", metavar="VECTOR", help="The pose of the gravity torques (new robot's "
+              "joints; default 0).")
+@click.option("--trajectory", metavar="RUN", help="A run both robots follow: the change in "
+              "peak and RMS torque and peak/limit per joint.")
+@click.option("--payload", metavar="MASS", help="A payload both robots carry, e.g. \"2 kg\".")
+@click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
+              help="Frame of the payload and of the capacity (default: the end effector).")
+@click.option("--format", "fmt", type=click.Choice(DIFF_FORMATS), default="table",
+              show_default=True, help="md: a pull-request comment; sarif and github: the "
+                                      "introduced findings only.")
+@click.option("--output", "-o", type=FILE_OR_DASH, metavar="FILE",
+              help="Write to FILE (atomically); - is stdout.")
+@click.option("--fail-on", type=click.Choice(FAIL_ON), default="error", show_default=True,
+              help="Exit 1 when a finding the change introduced is at or above this.")
+@click.option("--fail-above", "fail_above", multiple=True, metavar="\"QUANTITY PERCENT\"",
+              help="Exit 1 when gravity, peak-torque or payload-capacity changes by more, "
+                   "e.g. \"gravity 10%\"; repeatable.")
+@click.option("--samples", type=click.IntRange(16, 100_000), default=2048, show_default=True,
+              help="Poses sampled for the worst gravity change (then descended).")
+@click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
+              help="Seed of the samples.")
+@command_options
+def diff(options: dict[str, Any]) -> None:
+    """Compare two versions of a robot: semantic changes, dynamic consequences, and the
+    findings the change introduced.
+
+    OLD and NEW are each a .urdf or .urdf.xacro file, a bundled robot, or REV:path (the
+    file at a git revision, read from the repository holding path, with its package's
+    includes and meshes at that revision). Reformatting is no change. Exit 0: nothing
+    introduced at or above --fail-on and no --fail-above exceeded; 1: something is;
+    3: bad input (a revision or file that does not exist, not a robot, two unrelated
+    robots).
+
+    \b
+    Example:
+      robodyn diff origin/main:urdf/arm.urdf.xacro urdf/arm.urdf.xacro --format md
+      robodyn diff HEAD~1:robot.urdf robot.urdf --fail-above "gravity 10%"
+    """
+    from robodyn.calc.diff import diff as compute
+    from robodyn.cli.output import emit
+    from robodyn.render import diff_renderer
+
+    if options["output"] not in (None, "-"):
+        from robodyn.files import check_output
+
+        check_output(options["output"], [options["old"], options["new"]])
+    result = compute(options["old"], options["new"], q=options["q"],
+                     trajectory=options["trajectory"], payload=options["payload"],
+                     payload_frame=options["payload_frame"], fail_on=options["fail_on"],
+                     fail_above=options["fail_above"], xacro_args=options["xacro_args"],
+                     package_paths=options["package_paths"], samples=options["samples"],
+                     seed=options["seed"])
+    emit(diff_renderer(options["fmt"])(result), options["output"])
+    sys.exit(result.exit_code())

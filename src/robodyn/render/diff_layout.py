@@ -1,0 +1,137 @@
+"""What the table and Markdown renderings of `robodyn diff` share: rows of words."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from robodyn.changes.record import DiffResult
+
+_UNITS = {"mass": "kg", "com": "m", "inertia": "kg·m²", "principal_moments": "kg·m²",
+          "origin": "m, rad", "lower": "", "upper": "", "effort": "", "velocity": "",
+          "damping": "", "friction": ""}
+
+
+def number(value: Any) -> str:
+    """A value in few characters: 4 significant digits, lists and maps compacted."""
+    if value is None:
+        return "–"
+    if isinstance(value, (bool, str)):
+        return str(value)
+    if isinstance(value, int | float):
+        return "0" if value == 0 else f"{value:.4g}"
+    if isinstance(value, dict):
+        return ", ".join(f"{k} {number(v)}" for k, v in value.items())
+    if isinstance(value, list | tuple):
+        return "(" + ", ".join(number(v) for v in value) + ")" if not value or not \
+            isinstance(value[0], str) else "; ".join(value)
+    return str(value)
+
+
+def signed(value: float | None) -> str:
+    """A difference with its sign ("+2.3", "−0.1")."""
+    if value is None:
+        return "–"
+    return ("+" if value >= 0 else "−") + number(abs(value))
+
+
+def percent(old: float | None, new: float | None) -> str:
+    """The relative change in %, or "" without one."""
+    if old is None or new is None or old == 0:
+        return ""
+    return f"{100 * (new - old) / abs(old):+.1f} %"
+
+
+def headline(result: DiffResult) -> str:
+    """One sentence: how many changes, the mass change, the findings introduced."""
+    count = len(result.changes)
+    words = [f"{count} change{'s' * (count != 1)}" if count else "no semantic change"]
+    old, new = result.mass
+    if abs(new - old) > 1e-12 * max(old, new, 1e-300):
+        words.append(f"total mass {number(old)} → {number(new)} kg ({percent(old, new)})")
+    capacity = result.capacity
+    if capacity["old"] is not None and capacity["new"] is not None and \
+            abs(capacity["new"] - capacity["old"]) > 1e-9 * max(capacity["old"], 1e-300):
+        words.append(f"payload capacity {number(capacity['old'])} → "
+                     f"{number(capacity['new'])} kg")
+    words.append(f"{len(result.introduced)} finding{'s' * (len(result.introduced) != 1)} "
+                 f"introduced, {len(result.resolved)} resolved")
+    return "; ".join(words)
+
+
+def change_rows(result: DiffResult) -> list[list[str]]:
+    """element, kind, field, old, new of each change."""
+    return [[c.element, c.kind, c.field + (f" [{_UNITS[c.field]}]" if _UNITS.get(c.field)
+                                            else ""), number(c.old), number(c.new)]
+            for c in result.changes]
+
+
+def gravity_rows(result: DiffResult) -> list[list[str]]:
+    """joint, g old, g new, Δg at q, worst |Δg| over the workspace and where."""
+    worst = {w.joint: w for w in result.gravity["worst"]}
+    rows = []
+    for j, name in enumerate(result.joint_names):
+        unit = "N" if result.kinds[j] == "prismatic" else "N·m"
+        w = worst.get(name)
+        rows.append([name, number(result.gravity["old"][j]), number(result.gravity["new"][j]),
+                     signed(result.gravity["delta"][j]),
+                     "–" if w is None else f"{signed(w.delta)}"
+                     + (f" ({100 * w.relative:.1f} %)" if w.relative is not None else ""),
+                     "–" if w is None else number(w.q), unit])
+    return rows
+
+
+GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "unit"]
+
+
+def consequence_rows(result: DiffResult) -> list[list[str]]:
+    """quantity, old, new, Δ of the whole robot."""
+    old, new = result.mass
+    rows = [["total mass [kg]", number(old), number(new), signed(new - old)],
+            ["centre of mass at q [m]", number(result.com[0]), number(result.com[1]),
+             number([b - a for a, b in zip(*result.com, strict=True)])]]
+    capacity = result.capacity
+    if capacity["old"] is not None or capacity["new"] is not None:
+        delta = None if capacity["old"] is None or capacity["new"] is None else \
+            capacity["new"] - capacity["old"]
+        rows.append([f"payload capacity at {capacity['frame']} [kg]", number(capacity["old"]),
+                     number(capacity["new"]), signed(delta)])
+    for key in ("median", "max"):
+        rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
+                     number(result.condition["new"][key]),
+                     percent(result.condition["old"][key], result.condition["new"][key])])
+    return rows
+
+
+def trajectory_rows(result: DiffResult) -> list[list[str]]:
+    """joint, peak τ old → new, RMS τ old → new, peak/limit old → new."""
+    run = result.trajectory
+    if run is None:
+        return []
+    rows = []
+    for j, name in enumerate(result.joint_names):
+        cells = [name]
+        for key in ("peak_tau", "rms_tau", "peak_effort_ratio"):
+            old, new = run[key]["old"][j], run[key]["new"][j]
+            cells.append(f"{number(old)} → {number(new)}"
+                         + (f" ({percent(old, new)})" if percent(old, new) else ""))
+        rows.append(cells)
+    return rows
+
+
+TRAJECTORY_TITLES = ["joint", "peak τ", "RMS τ", "peak/limit"]
+
+
+def finding_rows(result: DiffResult) -> list[list[str]]:
+    """status, severity, rule, element, message of each introduced and resolved finding."""
+    return ([["introduced", f.severity.label, f.rule, f.subject or "–", f.message]
+             for f in result.introduced]
+            + [["resolved", f.severity.label, f.rule, f.subject or "–", f.message]
+               for f in result.resolved])
+
+
+def verdict(result: DiffResult) -> str:
+    """What decides the exit code, in words."""
+    words = [f"{q} changed {c:.1f} % (limit {limit:g} %)" for q, c, limit in result.exceeded]
+    code = result.exit_code()
+    return f"exit {code}" + (": " + "; ".join(words) if words else
+                             f" (--fail-on {result.fail_on}: only introduced findings count)")
