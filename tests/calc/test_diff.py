@@ -1,0 +1,175 @@
+"""robodyn.diff: Δg against Pinocchio called directly, the worst-case search, the
+baseline of findings, --fail-above, renames and bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import robodyn
+from git_support import commit_files
+from robodyn.description.samples import samples_dir
+from robodyn.errors import InputError
+
+IR6 = (samples_dir() / "ir6.urdf").read_text()
+HEAVY = IR6.replace('<mass value="2.3"/>', '<mass value="4.6"/>')
+Q = [0.3, -0.7, 1.1, 0.2, -0.4, 0.5]
+
+
+def configuration(model: pin.Model, angles: np.ndarray) -> np.ndarray:
+    """Pinocchio's q of joint angles (a continuous joint as cos, sin)."""
+    values: list[float] = []
+    for joint, angle in zip(list(model.joints)[1:], angles, strict=True):
+        values += [np.cos(angle), np.sin(angle)] if joint.nq == 2 else [angle]
+    return np.array(values)
+
+
+def ranges(model: pin.Model) -> tuple[np.ndarray, np.ndarray]:
+    """The URDF limits of each joint (a continuous one: ±π)."""
+    pairs = [(-np.pi, np.pi) if joint.nq == 2 else
+             (model.lowerPositionLimit[joint.idx_q], model.upperPositionLimit[joint.idx_q])
+             for joint in list(model.joints)[1:]]
+    return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+
+
+def pinocchio_gravity(text: str, q: np.ndarray) -> np.ndarray:
+    """g(q) of URDF text, straight from Pinocchio (no robodyn)."""
+    model = pin.buildModelFromXML(text)
+    return np.array(pin.computeGeneralizedGravity(model, model.createData(),
+                                                  configuration(model, np.asarray(q))))
+
+
+@pytest.fixture
+def files(tmp_path):
+    """ir6 and ir6 with a forearm twice as heavy, as files."""
+    (tmp_path / "old.urdf").write_text(IR6)
+    (tmp_path / "new.urdf").write_text(HEAVY)
+    return str(tmp_path / "old.urdf"), str(tmp_path / "new.urdf")
+
+
+def test_a_mass_change_gives_pinocchios_delta_g(files):
+    """Δg at q equals Pinocchio's g_new − g_old, joint by joint."""
+    result = robodyn.diff(*files, q=Q, check=False)
+    expected = pinocchio_gravity(HEAVY, Q) - pinocchio_gravity(IR6, Q)
+    assert np.allclose(result.gravity["delta"], expected, rtol=1e-12, atol=1e-12)
+    assert np.allclose(result.gravity["new"], pinocchio_gravity(HEAVY, Q), atol=1e-12)
+    assert result.mass == pytest.approx((17.05, 19.35))
+    assert [(c.element, c.field, c.old, c.new) for c in result.changes] == [
+        ("forearm_link", "mass", 2.3, 4.6)]
+
+
+def test_the_worst_delta_g_beats_thousands_of_random_poses(files):
+    """Each joint's worst |Δg| is at least the largest of 5000 random poses' (Pinocchio)."""
+    result = robodyn.diff(*files, check=False)
+    old, new = pin.buildModelFromXML(IR6), pin.buildModelFromXML(HEAVY)
+    od, nd = old.createData(), new.createData()
+    rng = np.random.default_rng(7)
+    lower, upper = ranges(new)
+    poses = rng.uniform(lower, upper, (5000, 6))
+    deltas = np.array([pin.computeGeneralizedGravity(new, nd, configuration(new, q))
+                       - pin.computeGeneralizedGravity(old, od, configuration(old, q))
+                       for q in poses])
+    for j, worst in enumerate(result.gravity["worst"]):
+        assert abs(worst.delta) >= np.abs(deltas[:, j]).max() - 1e-9
+        at = np.asarray(worst.q)
+        delta = (pin.computeGeneralizedGravity(new, nd, configuration(new, at))
+                 - pin.computeGeneralizedGravity(old, od, configuration(old, at)))[j]
+        assert delta == pytest.approx(worst.delta, abs=1e-9)  # it happens at that pose
+
+
+def test_renamed_joints_are_matched(tmp_path):
+    """A renamed joint keeps its Δg (matched through the rename), and no change else."""
+    (tmp_path / "old.urdf").write_text(IR6)
+    (tmp_path / "new.urdf").write_text(IR6.replace('name="elbow"', 'name="elbow_joint"'))
+    result = robodyn.diff(str(tmp_path / "old.urdf"), str(tmp_path / "new.urdf"), q=Q,
+                          check=False)
+    assert result.renamed == {"elbow": "elbow_joint"}
+    assert np.allclose(result.gravity["delta"], 0.0, atol=1e-12)
+    assert [w.delta for w in result.gravity["worst"]] == [0.0] * 6
+
+
+DEFECT = IR6.replace('izz="0.00184"', 'izz="0.4"')  # a triangle-inequality error (I00x)
+
+
+def test_only_introduced_findings_decide_the_exit_code(tmp_path):
+    """A defect fixed by the change is resolved (exit 0); one added is introduced (1)."""
+    (tmp_path / "good.urdf").write_text(IR6)
+    (tmp_path / "bad.urdf").write_text(DEFECT)
+    good, bad = str(tmp_path / "good.urdf"), str(tmp_path / "bad.urdf")
+    fixed = robodyn.diff(bad, good)
+    assert fixed.introduced == [] and any(f.severity.label == "error" for f in fixed.resolved)
+    assert fixed.exit_code() == 0
+    broken = robodyn.diff(good, bad)
+    assert [f.subject for f in broken.introduced if f.severity.label == "error"]
+    assert broken.exit_code() == 1
+    assert robodyn.diff(good, bad, fail_on="never").exit_code() == 0
+    same = robodyn.diff(bad, bad)
+    assert same.introduced == [] and same.resolved == [] and same.exit_code() == 0
+
+
+def test_fail_above_gravity(files):
+    """--fail-above "gravity 10%" fails on the heavier forearm; 90 % does not."""
+    assert robodyn.diff(*files, fail_above=["gravity 10%"], check=False).exit_code() == 1
+    passed = robodyn.diff(*files, fail_above=["gravity 90%"], check=False)
+    assert passed.exceeded == [] and passed.exit_code() == 0
+    capacity = robodyn.diff(*files, fail_above=[("payload-capacity", 5)], check=False)
+    assert [q for q, _, _ in capacity.exceeded] == ["payload-capacity"]
+
+
+@pytest.mark.parametrize("item, words", [
+    ("gravity", "expected"), ("torque 5%", "unknown quantity"), ("gravity -3%", "must be a number"),
+])
+def test_a_bad_fail_above_is_refused(files, item, words):
+    """A --fail-above that is not "QUANTITY PERCENT": an InputError."""
+    with pytest.raises(InputError, match=words):
+        robodyn.diff(*files, fail_above=[item], check=False)
+
+
+def test_peak_torque_needs_a_run(files):
+    """--fail-above peak-torque without --trajectory is refused."""
+    with pytest.raises(InputError, match="needs --trajectory"):
+        robodyn.diff(*files, fail_above=["peak-torque 5%"], check=False)
+
+
+def test_two_unrelated_robots_are_refused():
+    """Robots with no link or joint in common: an InputError."""
+    with pytest.raises(InputError, match="nothing|no link or joint in common"):
+        robodyn.diff("pendulum", "ir6", check=False)
+
+
+def test_a_file_that_is_not_a_robot_is_refused(tmp_path):
+    """A file that is no URDF: an InputError."""
+    (tmp_path / "x.urdf").write_text("<html/>")
+    with pytest.raises(InputError):
+        robodyn.diff(str(tmp_path / "x.urdf"), "ir6", check=False)
+
+
+def test_two_revisions_of_a_git_repository(tmp_path, monkeypatch):
+    """HEAD~1:path against HEAD:path: the committed mass change, the findings' files as
+    they stand in the repository."""
+    repo = tmp_path / "repo"
+    commit_files(repo, {"urdf/robot.urdf": IR6}, "first")
+    commit_files(repo, {"urdf/robot.urdf": DEFECT}, "second")
+    monkeypatch.chdir(repo)
+    result = robodyn.diff("HEAD~1:urdf/robot.urdf", "HEAD:urdf/robot.urdf")
+    assert [(c.element, c.field) for c in result.changes][:1] == [("forearm_link", "inertia")]
+    assert result.introduced and all(f.path == "urdf/robot.urdf" for f in result.introduced)
+    assert result.paths[0] == "urdf/robot.urdf"
+
+
+def test_xacro_includes_resolve_at_the_revision(tmp_path, monkeypatch):
+    """A change in an included xacro file between revisions is found."""
+    data = samples_dir().parent / "tests" / "data" / "xacro"
+    if not (data / "ir6.urdf.xacro").is_file():
+        pytest.skip("the xacro test data is not beside the samples")
+    main = (data / "ir6.urdf.xacro").read_text()
+    macros = (data / "ir6_macros.xacro").read_text()
+    repo = tmp_path / "repo"
+    commit_files(repo, {"ir6.urdf.xacro": main, "ir6_macros.xacro": macros}, "first")
+    commit_files(repo, {"ir6_macros.xacro": macros.replace("${m}", "${2 * m}", 1)}, "second")
+    monkeypatch.chdir(repo)
+    result = robodyn.diff("HEAD~1:ir6.urdf.xacro", "HEAD:ir6.urdf.xacro", check=False)
+    assert result.changes and {c.field for c in result.changes} >= {"mass"}
+    same = robodyn.diff("HEAD~1:ir6.urdf.xacro", "HEAD~1:ir6.urdf.xacro", check=False)
+    assert same.changes == []
