@@ -134,7 +134,7 @@ def test_peak_torque_needs_a_run(files):
 
 def test_two_unrelated_robots_are_refused():
     """Robots with no link or joint in common: an InputError."""
-    with pytest.raises(InputError, match="nothing|no link or joint in common"):
+    with pytest.raises(InputError, match="no link or joint in common"):
         robodyn.diff("pendulum", "ir6", check=False)
 
 
