@@ -33,7 +33,8 @@ from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.values.coerce import Value
 
 SAMPLES = 2048  # poses sampled for the worst |Δg| (then descended)
-STARTS = 2  # descents per joint, from its worst samples
+STARTS = 1  # descents per joint, from its worst samples
+CAPACITY_JOINTS = 3  # joints whose capacity bound is descended: the lowest sampled
 CONDITION_SAMPLES = 64  # poses of the mass matrix's condition
 CAPACITY_SAMPLES = 256  # poses of the payload capacity (then descended)
 #: A joint's |Δg| is relative to its largest old |g|, at least this share of the robot's
@@ -298,7 +299,8 @@ def _worst(old: RobotModel, new: RobotModel, mapping: np.ndarray, samples: int, 
 
         best = int(np.argmax(np.abs(deltas)))
         pose, value = poses[best], float(deltas[best])
-        for start in np.argsort(-np.abs(deltas), kind="stable")[:STARTS]:
+        unchanged = abs(value) <= ROUNDING * float(np.abs(g_old).max(initial=0.0))
+        for start in [] if unchanged else np.argsort(-np.abs(deltas), kind="stable")[:STARTS]:
             found = descend(objective, poses[start], lower, upper)
             descents += 1
             at = float(_gravity(new, found)[j] - _gravity(old, _placed(held, selection, found))[i])
@@ -309,7 +311,7 @@ def _worst(old: RobotModel, new: RobotModel, mapping: np.ndarray, samples: int, 
         worst.append(WorstDelta(name, value, pose.tolist(),
                                 abs(value) / scale if scale > 0 else None))
     notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + L-BFGS-B from "
-             f"each joint's {STARTS} worst ({descents} descents)"]
+             f"the {STARTS} worst of each joint g changed for ({descents} descents)"]
     if len(matched) < len(mapping):
         notes.append("joints only the new robot has: " + ", ".join(
             new.names[j] for j in np.flatnonzero(mapping < 0)))
@@ -358,7 +360,8 @@ def _capacity(side: Side, payload: Payload | None) -> tuple[Any, str]:
     poses = sample_positions(bare, CAPACITY_SAMPLES, 0)
     g0 = np.array([_gravity(bare, p) for p in poses])
     g1 = np.array([_gravity(unit, p) for p in poses]) - g0
-    return worst_case(bare, unit, limits, poses, g0, g1, starts=1), frame
+    return worst_case(bare, unit, limits, poses, g0, g1, starts=1,
+                      most=CAPACITY_JOINTS), frame
 
 
 def _conditions(old: RobotModel, new: RobotModel, seed: int) -> dict[str, Any]:

@@ -69,7 +69,8 @@ def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
 
 
 def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np.ndarray,
-               g0: np.ndarray, g1: np.ndarray, starts: int = STARTS) -> Capacity | None:
+               g0: np.ndarray, g1: np.ndarray, starts: int = STARTS,
+               most: int | None = None) -> Capacity | None:
     """The smallest capacity over the joint ranges; None when no joint the payload loads
     has a limit.
 
@@ -82,6 +83,9 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
         limits: effort limits per joint (inf: none).
         poses: sampled joint positions (S, n); g0, g1: their g₀ and g₁ (S, n).
         starts: descents per joint, from this many of its worst samples.
+        most: descend only this many joints, those whose sampled bound is lowest (None:
+            every loaded joint); the capacity is the least bound, so the others rarely
+            decide it (`robodyn diff` on long chains).
     """
     sampled = bounds(limits, g0, g1)
     per_pose = sampled.min(axis=1)
@@ -91,7 +95,10 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
     best_pose, best = poses[int(np.argmin(per_pose))], float(per_pose.min())
     lower, upper = joint_ranges(bare)
     descended = 0
-    for joint in np.flatnonzero(np.isfinite(per_joint)):
+    loaded = np.flatnonzero(np.isfinite(per_joint))
+    if most is not None:
+        loaded = loaded[np.argsort(per_joint[loaded], kind="stable")[:most]]
+    for joint in loaded:
         for start in np.argsort(sampled[:, joint], kind="stable")[:starts]:
             pose = _descent(bare, unit, limits, int(joint), poses[start], lower, upper)
             found = _at(bare, unit, limits, pose)
