@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
+from robodyn.calc.diff import diff as diff  # the API's too
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
@@ -120,4 +121,4 @@ def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
     return load(robot, xacro_args=xacro_args, package_paths=package_paths).excite(**options)
 
 
-__all__ = ["Loads", "Robot", "check", "excite", "fix", "forward_by_hand", "load"]
+__all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "load"]

@@ -16,6 +16,7 @@ so a lower one may exist elsewhere.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,7 +69,8 @@ def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
 
 
 def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np.ndarray,
-               g0: np.ndarray, g1: np.ndarray, starts: int = STARTS) -> Capacity | None:
+               g0: np.ndarray, g1: np.ndarray, starts: int = STARTS,
+               most: int | None = None) -> Capacity | None:
     """The smallest capacity over the joint ranges; None when no joint the payload loads
     has a limit.
 
@@ -81,6 +83,9 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
         limits: effort limits per joint (inf: none).
         poses: sampled joint positions (S, n); g0, g1: their g₀ and g₁ (S, n).
         starts: descents per joint, from this many of its worst samples.
+        most: descend only this many joints, those whose sampled bound is lowest (None:
+            every loaded joint); the capacity is the least bound, so the others rarely
+            decide it (`robodyn diff` on long chains).
     """
     sampled = bounds(limits, g0, g1)
     per_pose = sampled.min(axis=1)
@@ -90,7 +95,10 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
     best_pose, best = poses[int(np.argmin(per_pose))], float(per_pose.min())
     lower, upper = joint_ranges(bare)
     descended = 0
-    for joint in np.flatnonzero(np.isfinite(per_joint)):
+    loaded = np.flatnonzero(np.isfinite(per_joint))
+    if most is not None:
+        loaded = loaded[np.argsort(per_joint[loaded], kind="stable")[:most]]
+    for joint in loaded:
         for start in np.argsort(sampled[:, joint], kind="stable")[:starts]:
             pose = _descent(bare, unit, limits, int(joint), poses[start], lower, upper)
             found = _at(bare, unit, limits, pose)
@@ -143,15 +151,24 @@ def _descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,
     """Minimise one joint's bound over the box of the joint ranges from `pose`, by
     scipy's L-BFGS-B with the analytic gradient; the start where the bound is not finite
     there (the payload does not load the joint)."""
-    from scipy.optimize import minimize
-
     def bound(x: np.ndarray) -> tuple[float, np.ndarray]:
         value, gradient = _binding(bare, unit, limits, x, joint)
         return (value, gradient) if np.isfinite(value) else (1e300, np.zeros(len(x)))
 
     if not np.isfinite(_binding(bare, unit, limits, pose, joint)[0]):
         return pose
-    found = minimize(bound, np.clip(pose, lower, upper), jac=True, method="L-BFGS-B",
+    return descend(bound, pose, lower, upper)
+
+
+def descend(function: Callable[[np.ndarray], tuple[float, np.ndarray]], start: np.ndarray,
+            lower: np.ndarray, upper: np.ndarray, iterations: int = ITERATIONS
+            ) -> np.ndarray:
+    """The pose where a smooth function of the joint positions is least, descended from
+    `start` inside the box of the joint ranges by scipy's L-BFGS-B (`function` gives its
+    value and gradient). Shared by the capacity search and `robodyn diff`'s worst Δg."""
+    from scipy.optimize import minimize
+
+    found = minimize(function, np.clip(start, lower, upper), jac=True, method="L-BFGS-B",
                      bounds=list(zip(lower, upper, strict=True)),
-                     options={"maxiter": ITERATIONS})
+                     options={"maxiter": iterations})
     return np.asarray(found.x, dtype=float)
