@@ -21,7 +21,7 @@ LAYERS = (
     ("cli", "__main__"),
     ("api", "robodyn"),  # `robodyn` is the package's __init__: lazy `load`, `report`
     ("calc", "reports", "checks", "render"),
-    ("dynamics", "runs"),
+    ("dynamics", "runs", "identification"),
     ("model",),
     ("description",),
     ("values", "errors", "files", "findings", "results"),

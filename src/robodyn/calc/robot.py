@@ -249,15 +249,17 @@ class Robot:
                                     friction_coefficient=friction_coefficient)
 
         parts = holding(self.model)
+        offset = self._offsets() if not touching else 0.0
+        tau = parts.tau + offset
         kinds = self._kinds("tau")
-        columns = [column("tau", "τ", parts.tau, kinds)]
+        columns = [column("tau", "τ", tau, kinds)]
         if self.loads.payload is not None:
-            bare = holding(self.unloaded).tau
-            columns = [column("tau", "τ with payload", parts.tau, kinds),
+            bare = holding(self.unloaded).tau + offset
+            columns = [column("tau", "τ with payload", tau, kinds),
                        column("tau_without_payload", "τ without payload", bare, kinds),
-                       column("payload_delta", "Δ payload", parts.tau - bare, kinds)]
-        columns += self._limit_columns(parts.tau)
-        columns += self._measured(measured, parts.tau)
+                       column("payload_delta", "Δ payload", tau - bare, kinds)]
+        columns += self._limit_columns(tau)
+        columns += self._measured(measured, tau)
         result = self._result("gravity", columns, state, applied, friction=False, base=base,
                               contacts=touching)
         self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
@@ -265,6 +267,15 @@ class Robot:
         if parts.balance is not None and parts.balance.redundant:
             result.notes.append(_INDETERMINATE)
         return _finished(result, self.model)
+
+    def _offsets(self) -> np.ndarray:
+        """A rotor side file's constant torque offsets per joint [N·m] or [N] (zeros
+        without one, or with friction off)."""
+        from robodyn.dynamics.terms import joint_offsets
+
+        if not self.loads.friction:
+            return np.zeros(len(self.joints))
+        return self.model.reduce(joint_offsets(self.model))
 
     def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
                moment: Value | None = None, reference: str = "local-world-aligned") -> Result:

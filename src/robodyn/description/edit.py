@@ -53,11 +53,17 @@ class Tag:
         name: the element's name.
         parent: the index of the enclosing element's tag, or None for the root.
         values: attribute name → (start, end) of its value's text, between the quotes.
+        attributes_end: the offset after its last attribute (where one can be added);
+        end: the offset after its closing ">" (where a child can be inserted);
+        empty: whether it closes itself ("<origin/>").
     """
 
     name: str
     parent: int | None
     values: dict[str, tuple[int, int]]
+    attributes_end: int = -1
+    end: int = -1
+    empty: bool = False
 
 
 def read_source(data: bytes, path: str) -> Source:
@@ -102,7 +108,8 @@ def scan_tags(text: str) -> list[Tag]:
             group = 2 if attribute.group(2) is not None else 3
             values[attribute.group(1)] = (offset + attribute.start(group),
                                           offset + attribute.end(group))
-        tags.append(Tag(token.group(1), open_tags[-1] if open_tags else None, values))
+        tags.append(Tag(token.group(1), open_tags[-1] if open_tags else None, values,
+                        token.end(2), token.end(), bool(token.group(3))))
         if not token.group(3):
             open_tags.append(len(tags) - 1)
     return tags

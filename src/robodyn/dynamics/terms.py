@@ -53,7 +53,8 @@ class InverseTerms(NamedTuple):
 
 
 def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
-    """damping·q̇ + friction·sign(q̇) per joint of Pinocchio's model (the base feels none).
+    """damping·q̇ + friction·sign(q̇) + offset per joint of Pinocchio's model (the base
+    feels none); the offset is a rotor side file's constant torque (0 by default).
 
     Args:
         v: (…, nv) Pinocchio's velocities; sign(0) = 0, so a joint at rest feels no
@@ -64,11 +65,19 @@ def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
     for joint in robot.every_joint:
         damping[joint.idx_v] = joint.damping
         coulomb[joint.idx_v] = joint.friction
-    return damping * v + coulomb * np.sign(v)
+    return damping * v + coulomb * np.sign(v) + joint_offsets(robot)
+
+
+def joint_offsets(robot: RobotModel) -> np.ndarray:
+    """The constant torque offsets per joint of Pinocchio's model [N·m] or [N] (nv,)."""
+    offsets = np.zeros(robot.model.nv)
+    for joint in robot.every_joint:
+        offsets[joint.idx_v] = joint.torque_offset
+    return offsets
 
 
 def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
-    """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇)) per user joint [N·m] or [N].
+    """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇) + offset) per user joint [N·m] or [N].
 
     Args:
         velocities: (…, n) user joint velocities [rad/s] or [m/s].

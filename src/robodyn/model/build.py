@@ -47,7 +47,7 @@ def build_model(
         base: "fixed" (the root link welded to the world) or "floating" (a free-flyer at
             the root; a URDF whose root joint is already floating uses that joint).
         friction: per named joint, "damping" and/or "friction" replacing its URDF
-            <dynamics> values (a rotor side file's).
+            <dynamics> values, and "offset", a constant torque (a rotor side file's).
 
     Returns:
         The model.
@@ -220,7 +220,8 @@ def _replace_friction(joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, 
     def replaced(joint: ModelJoint) -> ModelJoint:
         given = friction.get(joint.name, {})
         return joint._replace(damping=given.get("damping", joint.damping),
-                              friction=given.get("friction", joint.friction))
+                              friction=given.get("friction", joint.friction),
+                              torque_offset=given.get("offset", joint.torque_offset))
 
     return tuple(map(replaced, joints)), tuple(map(replaced, mimics))
 

@@ -34,6 +34,8 @@ class ModelJoint(NamedTuple):
         position: its place in the user's vectors, or None for a mimic joint.
         driver, multiplier, offset: for a mimic joint, the user joint it follows:
             q = multiplier · q_driver + offset.
+        torque_offset: a constant torque added to the joint's τ [N·m] or [N] (a rotor
+            side file's `offset`; counted with friction).
     """
 
     name: str
@@ -51,6 +53,7 @@ class ModelJoint(NamedTuple):
     driver: int | None = None
     multiplier: float = 1.0
     offset: float = 0.0
+    torque_offset: float = 0.0
 
     @property
     def prismatic(self) -> bool:

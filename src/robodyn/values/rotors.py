@@ -10,9 +10,14 @@ The file is TOML, one table per joint::
     armature = 0.012            # reflected inertia given directly [kg·m²]
     damping = 0.8               # viscous friction [N·m·s/rad] ([N·s/m]): replaces <dynamics>
     friction = 0.3              # Coulomb friction [N·m] ([N]): replaces <dynamics>
+    offset = -0.05              # a constant torque [N·m] ([N]) added to the joint's τ
 
 `damping` and `friction` are numbers in SI, as in URDF `<dynamics>`: what `inverse
---trajectory` fits to measured torques can be written here unchanged.
+--trajectory` fits to measured torques can be written here unchanged. `offset` (any
+sign) is a constant torque added to the joint's τ (a torque sensor's bias, a cable's
+pull): it counts with the joint's friction (inverse, trajectories, simulate, forward;
+dropped by --no-friction) and is added to gravity's holding torques. `robodyn identify`
+writes `armature` and `offset` here.
 """
 
 from __future__ import annotations
@@ -28,8 +33,8 @@ from robodyn.values import units
 MAX_BYTES = 1024 * 1024
 MAX_MAGNITUDE_ARMATURE = 1e12  # [kg·m²]: J·G² of any real motor is far below
 
-_KEYS = {"rotor_inertia", "gear_ratio", "armature", "damping", "friction"}
-_FRICTION_KEYS = ("damping", "friction")
+_KEYS = {"rotor_inertia", "gear_ratio", "armature", "damping", "friction", "offset"}
+_FRICTION_KEYS = ("damping", "friction", "offset")
 
 
 def _value(raw: Any, where: str, kind: units.Kind) -> float:
@@ -55,7 +60,8 @@ def load_armature(path: str) -> dict[str, float]:
 
 def load_rotors(path: str) -> tuple[dict[str, float], dict[str, dict[str, float]]]:
     """Read a rotor file: the armature of each joint it names [kg·m²] or [kg], and the
-    friction that replaces its URDF <dynamics> ({"damping": b, "friction": c}, SI).
+    friction that replaces its URDF <dynamics> ({"damping": b, "friction": c}, SI) with
+    its constant torque offset ({"offset": τ₀} [N·m] or [N]).
 
     Raises:
         InputError: unreadable file, TOML errors, unknown keys, negative values.
@@ -77,8 +83,8 @@ def load_rotors(path: str) -> tuple[dict[str, float], dict[str, dict[str, float]
         if unknown:
             raise InputError(f"{where}: unknown key '{sorted(unknown)[0]}'",
                              f"use {', '.join(sorted(_KEYS))}")
-        chosen = {key: _friction(entry[key], f"{where} {key}") for key in _FRICTION_KEYS
-                  if key in entry}
+        chosen = {key: (_offset if key == "offset" else _friction)(entry[key], f"{where} {key}")
+                  for key in _FRICTION_KEYS if key in entry}
         if chosen:
             friction[joint] = chosen
         if not set(entry) - set(_FRICTION_KEYS):
@@ -108,4 +114,16 @@ def _friction(raw: Any, where: str) -> float:
     if not math.isfinite(value) or not 0.0 <= value <= MAX_MAGNITUDE_ARMATURE:
         raise InputError(f"{where}: {raw!r} must be a number from 0 to "
                          f"{MAX_MAGNITUDE_ARMATURE:g}")
+    return value
+
+
+def _offset(raw: Any, where: str) -> float:
+    """A constant torque offset: a number of either sign, at most 1e12 in size, SI."""
+    if isinstance(raw, bool) or not isinstance(raw, int | float):
+        raise InputError(f"{where}: expected a number in SI units, got {raw!r}",
+                         "write the offset in N·m (N for a prismatic joint)")
+    value = float(raw)
+    if not math.isfinite(value) or not abs(value) <= MAX_MAGNITUDE_ARMATURE:
+        raise InputError(f"{where}: {raw!r} must be a number from "
+                         f"{-MAX_MAGNITUDE_ARMATURE:g} to {MAX_MAGNITUDE_ARMATURE:g}")
     return value

@@ -1,0 +1,372 @@
+"""`identify`: a robot's inertial parameters, friction, rotor inertia and torque offsets
+from recorded runs with measured torques, written back as a URDF and a rotor file.
+
+The runs are opened as every recorded run is (`runs/open.py`: tables, bags, streams;
+joints a run lacks held, mimic joints following their leaders, derivatives chosen from
+the data). A held-out part (`validate`, or the last `holdout` share of each run) is left
+out of the fit. Then (`identification/`): the regressor, the base parameters, per-joint
+noise from least squares, weighted least squares with standard errors, and the
+physically consistent fit toward the URDF's values. Residuals are reported before (the
+URDF's model, what `inverse --trajectory` computes) and after, on both parts.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.errors import InputError, ModelError
+from robodyn.identification.result import (
+    BaseParameter,
+    Identification,
+    JointValues,
+    LinkValues,
+    Residuals,
+)
+
+EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
+HOLDOUT = 0.3
+SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
+
+
+@dataclass
+class _Samples:
+    """Samples of one or more runs, SI: (N, n) each; measured: (n,) per joint."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    measured: np.ndarray
+
+    def part(self, rows: slice) -> _Samples:
+        return _Samples(self.q[rows], self.qd[rows], self.qdd[rows], self.tau[rows],
+                        self.measured)
+
+    @staticmethod
+    def joined(parts: list[_Samples]) -> _Samples:
+        measured = np.all([p.measured for p in parts], axis=0)
+        return _Samples(*(np.concatenate([getattr(p, k) for p in parts])
+                          for k in ("q", "qd", "qdd", "tau")), measured)
+
+
+def read_samples(path: str, robot: object, options: object, notes: list[str]) -> _Samples:
+    """A run's samples with its measured torques, checked.
+
+    Raises:
+        InputError: no measured torque, NaN, constant or saturated torque columns.
+    """
+    from robodyn.runs.open import open_run
+
+    run = open_run(path, robot.model, options)  # type: ignore[attr-defined]
+    joints = robot.model.joints  # type: ignore[attr-defined]
+    chunks = list(run.chunks)
+    if not run.measured:
+        raise InputError(f"{path}: the run has no measured torques (tau_<joint> columns, "
+                         "or a JointState's effort)", "identify fits the model to them")
+    tau = np.concatenate([c.tau for c in chunks if c.tau is not None])
+    q = np.concatenate([c.q for c in chunks])
+    qd = np.concatenate([c.qd for c in chunks])
+    qdd = np.concatenate([c.qdd for c in chunks])
+    measured = np.array([j.name in run.measured for j in joints])
+    for j, joint in enumerate(joints):
+        if not measured[j]:
+            continue
+        _check_column(path, joint, tau[:, j])
+    for where in (q, qd, qdd):
+        bad = np.argwhere(~np.isfinite(where))
+        if bad.size:
+            row, j = bad[0]
+            raise InputError(f"{path}: sample {row + 1}: joint '{joints[j].name}' is not "
+                             "finite", "remove or fill the gap")
+    how = run.derivation
+    notes += [f"{path}: {note}" for note in run.notes]
+    notes.append(f"{path}: {len(q)} samples; derivatives by {how.method}"
+                 + (f" over {how.window:g} s" if getattr(how, "window", None) else ""))
+    return _Samples(q, qd, qdd, tau, measured)
+
+
+def _check_column(path: str, joint: object, tau: np.ndarray) -> None:
+    """A measured torque column that cannot be fitted: NaN, constant or saturated."""
+    name = joint.name  # type: ignore[attr-defined]
+    bad = np.flatnonzero(~np.isfinite(tau))
+    if bad.size:
+        raise InputError(f"{path}: tau_{name}: sample {bad[0] + 1} is not a number "
+                         f"({bad.size} such samples)", "remove or fill the gaps")
+    if np.ptp(tau) == 0:
+        raise InputError(f"{path}: tau_{name}: the measured torque is constant "
+                         f"({tau[0]:g}): a dead or unlogged sensor", "check the log")
+    effort = joint.effort  # type: ignore[attr-defined]
+    for extreme in (tau.max(), tau.min()):
+        share = float(np.mean(tau == extreme))
+        at_limit = effort is not None and abs(extreme) >= effort
+        if share > SATURATED_SHARE or (at_limit and share > 1e-3):
+            raise InputError(f"{path}: tau_{name}: saturated: {100 * share:.1f} % of samples "
+                             f"sit at {extreme:g}", "fit a run that stays within the "
+                             "drive's torque range")
+
+
+def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
+             output: str | None = None, rotors_output: str | None = None,
+             validate: str | None = None, holdout: float | str = HOLDOUT,
+             rotors: str | None = None, offsets: bool = True, smooth: str | float = "auto",
+             units: str | Mapping[str, str] | None = None, topic: str | None = None,
+             time_source: str = "auto", xacro_args: Mapping[str, str] | None = None,
+             package_paths: Mapping[str, str] | None = None) -> Identification:
+    """Identify a robot's parameters from runs with measured torques.
+
+    Args:
+        robot: a URDF or xacro file, or a bundled robot.
+        trajectories: the runs to fit (tables, bags, streams) with tau_<joint> columns.
+        output: the new URDF to write (None: none); rotors_output: the rotor file.
+        validate: a run held out for validation; else `holdout` (a share, 0.3 or "30%")
+            of each run's end.
+        rotors: a rotor side file whose armature and friction are part of the prior.
+        offsets: identify a constant torque offset per joint.
+
+    Returns:
+        The Identification, with the residuals before and after on both parts.
+
+    Raises:
+        InputError: bad runs (no torques, NaN, constant or saturated torque columns, a
+            run of another robot), a run too short or too little excited, outputs over
+            an input.
+    """
+    from robodyn.calc.loading import load
+    from robodyn.files import check_output
+    from robodyn.runs.open import RunOptions, parse_smooth, parse_units
+
+    runs = [trajectories] if isinstance(trajectories, str) else list(trajectories)
+    if not runs:
+        raise InputError("identify needs at least one --trajectory")
+    share = _share(holdout)
+    loaded = load(robot, rotors=rotors, xacro_args=xacro_args, package_paths=package_paths)
+    model = loaded.model
+    if model.floating:
+        raise ModelError(f"{model.description.path}: identify fits fixed-base robots only")
+    inputs = [model.description.path, *runs, *([validate] if validate else []),
+              *([rotors] if rotors else [])]
+    for target in (output, rotors_output):
+        if target is not None:
+            check_output(target, inputs)
+    if output is not None and output == rotors_output:
+        raise InputError(f"{output}: the URDF and the rotor file cannot be one file")
+    defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
+    options = RunOptions(topic, time_source, defaults, parse_smooth(smooth))
+    notes: list[str] = []
+    started = time.perf_counter()
+    read = [read_samples(path, loaded, options, notes) for path in runs]
+    if validate is not None:
+        fit_part, held = _Samples.joined(read), read_samples(validate, loaded, options, notes)
+        validation = validate
+    else:
+        cut = [(len(s.q), int(round(len(s.q) * (1 - share)))) for s in read]
+        fit_part = _Samples.joined([s.part(slice(0, c)) for s, (_, c) in zip(read, cut,
+                                                                          strict=True)])
+        held = _Samples.joined([s.part(slice(c, None)) for s, (_, c) in zip(read, cut,
+                                                                         strict=True)])
+        validation = f"last {100 * share:g} % of each run"
+    found = _identify(loaded, fit_part, held, offsets, runs, notes)
+    found.validation = validation
+    found.seconds = time.perf_counter() - started
+    _write(found, loaded, output, rotors_output, inputs)
+    return found
+
+
+def _share(holdout: float | str) -> float:
+    """--holdout as a share in (0, 1): 0.3, "30%", "30 %"."""
+    text = str(holdout).strip()
+    try:
+        value = float(text.rstrip("%").strip()) / (100 if text.endswith("%") else 1)
+    except ValueError:
+        raise InputError(f"--holdout: '{holdout}' is not a share", "give e.g. 30%") from None
+    if not 0 < value < 1:
+        raise InputError(f"--holdout: '{holdout}' must be between 0 and 100 %")
+    return value
+
+
+def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
+              runs: list[str], notes: list[str]) -> Identification:
+    """The identification proper on the samples read."""
+    from robodyn.identification import base as bases
+    from robodyn.identification import fit, merge, regressor
+
+    model = loaded.model  # type: ignore[attr-defined]
+    where = regressor.layout(model, offsets)
+    n = len(model.joints)
+    measured = fit_part.measured & held.measured
+    if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
+        raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
+                         f"{where.size} parameters", EXCITE)
+    still = [j.name for j, moving in zip(model.joints, np.ptp(fit_part.q, axis=0) > 1e-3,
+                                         strict=True) if not moving]
+    if still:
+        raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
+                         "barely move: the run cannot determine their friction, rotor "
+                         "inertia or the bodies they carry", EXCITE)
+    prior = regressor.prior_parameters(model, where)
+    Y = regressor.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
+    tau = np.where(measured, fit_part.tau, 0.0)
+    order = _drivers(model, where)
+    rms = np.sqrt(np.mean(tau**2, axis=0))
+    scale = fit.parameter_scale(where, prior, rms, np.sqrt(np.mean(fit_part.qd**2, axis=0)),
+                                np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
+    structure = bases.structure(model, where, scale)
+    mask = np.broadcast_to(measured.astype(float), tau.shape)
+    rows = len(tau) * n
+    used = int(mask.sum())
+    plain = bases.determine(bases.gram((Y * mask[..., None]).reshape(rows, -1),
+                                       (tau * mask).ravel()), used, structure, scale)
+    residual = (tau - Y[:, :, structure.independent] @ plain.estimate) * mask
+    noise = fit.joint_noise(residual, len(structure.independent))
+    weights = regressor.row_weights(fit_part.qd, noise, regressor.slow_speeds(fit_part.qd))
+    weights = weights * mask
+    weighted = (Y * weights[..., None]).reshape(rows, -1)
+    target = (tau * weights).ravel()
+    normal = bases.gram(weighted, target)
+    wls = bases.determine(normal, used, structure, scale)
+    _refuse_unexcited(where, structure, wls, runs[0])
+    R, z, _ = fit.reduce_data(normal)
+    carried = merge.carried_parameters(model, where)
+    consistent = fit.consistent_fit(R, z, prior, scale, carried, where)
+    x = consistent.x
+    notes.append(f"prior: the URDF's values, weight λ = {fit.PRIOR_WEIGHT:g} (a Gaussian "
+                 "prior whose standard deviation is each parameter's size); "
+                 f"solved by {consistent.solver}")
+    carries = merge.carries_fixed_links(model, where)
+    if carries:
+        notes.append("fixed links merged into their moving body; the change is written to "
+                     "the moving joint's child link, the fixed links keep their inertials: "
+                     + "; ".join(f"{k} carries {', '.join(v)}" for k, v in carries.items()))
+    base_rows = [BaseParameter(structure.describe(where.names, j),
+                               float(structure.values(prior)[j]), float(wls.estimate[j]),
+                               float(wls.standard_error[j]), float(structure.values(x)[j]),
+                               bool(wls.determined[j]))
+                 for j in range(len(structure.independent))]
+    return Identification(
+        robot=model.description.name, source=model.description.path, runs=runs,
+        validation="", joints=[j.name for j in model.joints],
+        fit=_residuals(model, where, fit_part, measured, prior, x, Y),
+        holdout=_residuals(model, where, held, measured, prior, x),
+        joint_values=_joint_values(model, where, prior, x, noise),
+        links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
+                           carries),
+        base=base_rows, condition=wls.condition, prior_weight=fit.PRIOR_WEIGHT,
+        solver=consistent.solver, notes=notes, x=x, names=where.names)
+
+
+def _drivers(model: object, where: object) -> list[int]:
+    """Per model joint of the layout, the user joint that drives it."""
+    by_name = {j.name: j for j in model.every_joint}  # type: ignore[attr-defined]
+    out = []
+    for name in where.joints:  # type: ignore[attr-defined]
+        joint = by_name[name]
+        out.append(joint.position if joint.position is not None else joint.driver)
+    return out
+
+
+def _refuse_unexcited(where: object, structure: object, wls: object, run: str) -> None:
+    """A run that leaves a joint's friction or offset, or most of the base parameters,
+    undetermined is refused, naming them."""
+    names = where.names  # type: ignore[attr-defined]
+    words = [structure.describe(names, j)  # type: ignore[attr-defined]
+             for j, ok in enumerate(wls.determined) if not ok]  # type: ignore[attr-defined]
+    joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")]
+    if joint_terms or len(words) > len(wls.determined) / 2:  # type: ignore[attr-defined]
+        shown = joint_terms or words
+        more = f" and {len(shown) - 6} more" if len(shown) > 6 else ""
+        raise InputError(f"{run}: the run does not determine {', '.join(shown[:6])}{more} "
+                         f"(standard error above their size; condition number "
+                         f"{wls.condition:.3g})", EXCITE)  # type: ignore[attr-defined]
+
+
+def _residuals(model: object, where: object, part: _Samples, measured: np.ndarray,
+               prior: np.ndarray, x: np.ndarray, Y: np.ndarray | None = None) -> Residuals:
+    """RMS and peak of τ_meas − Y x before (URDF) and after (identified)."""
+    from robodyn.identification.regressor import regressor
+
+    if len(part.q) == 0:
+        empty = np.full(len(measured), np.nan)
+        return Residuals(0, empty, empty, empty, empty)
+    if Y is None:
+        Y = regressor(model, where, part.q, part.qd, part.qdd)  # type: ignore[arg-type]
+
+    def stats(parameters: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        error = part.tau - Y @ parameters
+        rms = np.sqrt(np.mean(error**2, axis=0))
+        peak = np.abs(error).max(axis=0)
+        return np.where(measured, rms, np.nan), np.where(measured, peak, np.nan)
+
+    before, after = stats(prior), stats(x)
+    return Residuals(len(part.q), before[0], before[1], after[0], after[1])
+
+
+def _joint_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
+                  noise: np.ndarray) -> list[JointValues]:
+    """Friction, armature and offset per user joint, URDF → identified."""
+    out = []
+    index = {name: j for j, name in enumerate(where.joints)}  # type: ignore[attr-defined]
+    for u, joint in enumerate(model.joints):  # type: ignore[attr-defined]
+        j = index[joint.name]
+
+        def pair(kind: str, j: int = j) -> tuple[float, float]:
+            column = where.joint_column(kind, j)  # type: ignore[attr-defined]
+            return float(prior[column]), float(x[column])
+
+        offset = (0.0, 0.0)
+        if where.offsets:  # type: ignore[attr-defined]
+            column = where.offset_column(u)  # type: ignore[attr-defined]
+            offset = (float(prior[column]), float(x[column]))
+        out.append(JointValues(joint.name, float(noise[u]), pair("viscous"),
+                               pair("coulomb"), pair("armature"), offset))
+    return out
+
+
+def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
+                 carried: np.ndarray, least: np.ndarray,
+                 carries: dict[str, list[str]]) -> list[LinkValues]:
+    """Per moving joint's child link, mass, COM and principal moments before → after."""
+    from robodyn.identification.merge import inertial_of
+
+    out = []
+    for k, link in enumerate(where.links):  # type: ignore[attr-defined]
+        s = where.body_slice(k)  # type: ignore[attr-defined]
+        old, new = inertial_of(prior[s] - carried[k]), inertial_of(x[s] - carried[k])
+        out.append(LinkValues(link, (old.mass, new.mass), (old.com, new.com),
+                              (tuple(old.principal()), tuple(new.principal())),
+                              float(least[k]), tuple(carries.get(link, ()))))
+    return out
+
+
+def _write(found: Identification, loaded: object, output: str | None,
+           rotors_output: str | None, inputs: list[str]) -> None:
+    """The new URDF and rotor file, atomically, never over an input."""
+    from robodyn.calc.identify_files import rotors_text, urdf_bytes
+    from robodyn.files import write_bytes, write_text
+    from robodyn.identification.merge import carried_parameters, inertial_of
+    from robodyn.identification.regressor import layout
+
+    model = loaded.model  # type: ignore[attr-defined]
+    where = layout(model, bool(found.names and found.names[-1].startswith("offset:")))
+    x = found.x
+    carried = carried_parameters(model, where)
+    links = {link: inertial_of(x[where.body_slice(k)] - carried[k])
+             for k, link in enumerate(where.links)}
+    dynamics = {name: (float(x[where.joint_column("viscous", j)]),
+                       float(x[where.joint_column("coulomb", j)]))
+                for j, name in enumerate(where.joints)}
+    armature = {name: float(x[where.joint_column("armature", j)])
+                for j, name in enumerate(where.joints)}
+    offsets = ({name: float(x[where.offset_column(j)])
+                for j, name in enumerate(where.user_joints)} if where.offsets else {})
+    if output is not None:
+        data = urdf_bytes(model.description.path, model.description.text, links, dynamics)
+        write_bytes(output, data, inputs)
+        found.outputs["urdf"] = output
+    if rotors_output is not None:
+        write_text(rotors_output, rotors_text(", ".join(found.runs), armature, offsets),
+                   inputs)
+        found.outputs["rotors"] = rotors_output

@@ -1,0 +1,127 @@
+"""Base parameters: the combinations of x that torques determine, by QR with pivoting.
+
+The structure comes from the model alone: the regressor of random states (uniform within
+the joint limits, normal velocities and accelerations) with each column scaled by its
+parameter's size, factored by `scipy.linalg.qr(pivoting=True)`; the columns whose pivot
+is above 1e-8 of the first are independent (B), every other one (D) is an exact
+combination of them, Y_D = Y_B β, so the torques see x only through x_B + β x_D.
+
+A run determines less than the structure allows when it moves too little: its own
+weighted regressor on the base columns gives each base parameter a standard error;
+one larger than the parameter's size is not determined by the run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robodyn.identification.regressor import Layout, regressor
+from robodyn.model import RobotModel
+
+RANK_TOLERANCE = 1e-8  # a pivot below this share of the first: a dependent column
+STRUCTURE_SAMPLES = 60  # at least this many random states for the structure
+
+
+@dataclass(frozen=True)
+class BaseSet:
+    """The base parameters of a layout.
+
+    Attributes:
+        independent: columns B (pivot order); dependent: columns D.
+        beta: (|B|, |D|): the base parameters are x_B + beta @ x_D.
+    """
+
+    independent: np.ndarray
+    dependent: np.ndarray
+    beta: np.ndarray
+
+    def values(self, x: np.ndarray) -> np.ndarray:
+        """The base parameters of a full parameter vector."""
+        return x[self.independent] + self.beta @ x[self.dependent]
+
+    def describe(self, names: tuple[str, ...] | list[str], j: int) -> str:
+        """Base parameter j in words: "Izz:shoulder_link + armature:shoulder_pan"."""
+        words = [names[self.independent[j]]]
+        for coefficient, d in zip(self.beta[j], self.dependent, strict=True):
+            if abs(coefficient) > 1e-9:
+                words.append(f"{'-' if coefficient < 0 else '+'} "
+                             f"{'' if abs(abs(coefficient) - 1) < 1e-9 else f'{abs(coefficient):.4g}·'}"
+                             f"{names[d]}")
+        return " ".join(words)
+
+
+def structure(robot: RobotModel, where: Layout, scale: np.ndarray, seed: int = 0) -> BaseSet:
+    """The base set of a model, from random states (deterministic for a seed)."""
+    from scipy.linalg import qr, solve_triangular
+
+    rng = np.random.default_rng(seed)
+    n = len(robot.joints)
+    lower = np.array([-np.pi if j.lower is None else j.lower for j in robot.joints])
+    upper = np.array([np.pi if j.upper is None else j.upper for j in robot.joints])
+    count = max(STRUCTURE_SAMPLES, 8 * where.size // max(n, 1))
+    q = lower + (upper - lower) * rng.random((count, n))
+    qd, qdd = rng.normal(size=(count, n)), rng.normal(size=(count, n))
+    qd[::7] = 0.0  # some states at rest, so Coulomb columns are not all ±1
+    Y = regressor(robot, where, q, qd, qdd).reshape(count * n, where.size) * scale
+    _, R, pivots = qr(Y, mode="economic", pivoting=True)
+    diagonal = np.abs(np.diag(R))
+    rank = int(np.sum(diagonal > RANK_TOLERANCE * diagonal[0]))
+    independent, dependent = pivots[:rank], pivots[rank:]
+    scaled = solve_triangular(R[:rank, :rank], R[:rank, rank:])
+    beta = scaled * scale[independent][:, None] / scale[dependent][None, :]
+    beta[np.abs(beta) < 1e-10 * max(1.0, float(np.abs(beta).max(initial=0)))] = 0.0
+    return BaseSet(np.asarray(independent), np.asarray(dependent), beta)
+
+
+@dataclass(frozen=True)
+class Determined:
+    """What a run determines of the base parameters.
+
+    Attributes:
+        estimate: the weighted least-squares base parameters.
+        standard_error: their standard errors (from the per-joint noise).
+        determined: per base parameter, whether its standard error is below its size.
+        condition: the condition number of the weighted base regressor, columns scaled
+            by the parameters' sizes.
+    """
+
+    estimate: np.ndarray
+    standard_error: np.ndarray
+    determined: np.ndarray
+    condition: float
+
+
+def gram(weighted: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """YᵀY, Yᵀτ and τᵀτ of a stacked, weighted regressor: all least squares needs
+    (one pass over the rows; the rest is P×P)."""
+    return weighted.T @ weighted, weighted.T @ target, float(target @ target)
+
+
+def determine(normal: tuple[np.ndarray, np.ndarray, float], rows: int, base: BaseSet,
+              scale: np.ndarray) -> Determined:
+    """Weighted least squares on the base columns, from the normal equations.
+
+    Args:
+        normal: `gram` of the regressor with each row times its weight (1/σ) and of the
+            measured torques times the same weights.
+        rows: the rows (samples × joints) that carry a weight.
+        scale: each column's parameter size.
+    """
+    A, b, tt = normal
+    chosen = base.independent
+    sizes = scale[chosen]
+    Ab = A[np.ix_(chosen, chosen)] * np.outer(sizes, sizes)
+    bb = b[chosen] * sizes
+    values, vectors = np.linalg.eigh(Ab)
+    top = float(values[-1])
+    condition = float(np.sqrt(top / values[0])) if values[0] > 0 else float("inf")
+    keep = values > 1e-14 * top
+    inverse = (vectors[:, keep] / values[keep]) @ vectors[:, keep].T
+    coefficients = inverse @ bb
+    residual = max(tt - 2 * coefficients @ bb + coefficients @ Ab @ coefficients, 0.0)
+    variance = residual / max(rows - len(chosen), 1)
+    error = np.sqrt(np.maximum(variance * np.diag(inverse), 0.0))
+    error = np.where(keep.all(), error, np.where(np.diag(inverse) > 0, error, np.inf))
+    return Determined(coefficients * sizes, error * sizes, error < 1.0, condition)
