@@ -2,7 +2,7 @@
 
 The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
 `inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
-`robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`;
+`robodyn.identify(robot, runs, ...)` an `Identification`; `robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`;
 `robodyn.report(robot, "ir6.html", ...)` writes a robot's report (see
 `robodyn.reports.robot_report`).
 They are imported on first use, so `import robodyn` (and the command line's start-up)
@@ -14,7 +14,7 @@ from __future__ import annotations
 from typing import Any
 
 __version__ = "0.1.0"
-__all__ = ["check", "fix", "forward_by_hand", "load", "report"]
+__all__ = ["check", "fix", "forward_by_hand", "identify", "load", "report"]
 
 
 def __getattr__(name: str) -> Any:

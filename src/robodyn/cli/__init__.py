@@ -31,7 +31,7 @@ EXIT_BROKEN_PIPE = 141
 COMMANDS = {  # each command → the module of robodyn.cli that defines it
     "inverse": "motion", "forward": "motion", "gravity": "calculate",
     "wrench": "calculate", "check": "check", "fix": "fix", "joints": "joints",
-    "report": "report", "simulate": "simulate",
+    "report": "report", "simulate": "simulate", "identify": "identify",
 }
 
 

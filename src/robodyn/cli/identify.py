@@ -1,0 +1,79 @@
+"""`robodyn identify`: fit a robot's parameters to recorded runs, write them back."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from robodyn.cli import cli
+from robodyn.cli.options import FILE, FILE_OR_DASH, command_options, robot_argument
+
+FORMATS = ("table", "json", "md")
+
+
+@cli.command()
+@robot_argument()
+@click.option("--trajectory", "trajectories", multiple=True, required=True,
+              type=FILE_OR_DASH, metavar="RUN",
+              help="A run with measured torques (CSV/Parquet with tau_<joint>, a bag, "
+                   "ros2 topic echo output); repeatable.")
+@click.option("--output", "-o", type=FILE, metavar="NEW.urdf",
+              help="Write the URDF with the identified inertials and <dynamics>.")
+@click.option("--rotors-output", type=FILE, metavar="NEW.toml",
+              help="Write each joint's armature and offset (the --rotors format).")
+@click.option("--validate", type=FILE, metavar="RUN3",
+              help="A run held out for validation (default: the last --holdout of each).")
+@click.option("--holdout", default="30%", show_default=True, metavar="SHARE",
+              help="The share of each run's end held out when no --validate is given.")
+@click.option("--rotors", type=FILE, metavar="TOML",
+              help="A rotor side file whose armature and friction join the URDF's prior.")
+@click.option("--no-offsets", is_flag=True, help="Identify no constant torque offsets.")
+@click.option("--smooth", default="auto", metavar="auto|off|SECONDS",
+              help="How derivatives are taken (as inverse --trajectory).")
+@click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
+              help="Write the summary to FILE instead of stdout.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
+              show_default=True, help="The summary's format.")
+@command_options
+def identify(options: dict[str, Any]) -> None:
+    """Identify a robot's link inertials, joint friction, rotor inertia and torque
+    offsets from runs with measured torques, and write them back.
+
+    The fit is physically consistent (every link a real body: pseudo-inertia positive
+    definite, masses, armature, damping and Coulomb friction ≥ 0) and pulled toward the
+    URDF's own values where the runs cannot see a parameter. NEW.urdf is the input with
+    its <inertial> and <dynamics damping friction> replaced, comments and formatting
+    kept; NEW.toml gives armature and offset per joint for --rotors. The summary shows
+    per-joint residuals before and after, on the fit and the held-out part. Exit 3 for
+    a run that cannot be fitted (nothing is written).
+
+    \b
+    Example:
+      robodyn identify ir6 --trajectory run.csv --validate run3.csv \\
+          --output ir6.identified.urdf --rotors-output ir6.rotors.toml
+      robodyn inverse ir6.identified.urdf --rotors ir6.rotors.toml --trajectory run3.csv
+    """
+    from robodyn.calc.identify import identify as run_identify
+    from robodyn.cli.output import emit
+    from robodyn.render.identification import RENDERERS
+
+    smooth: str | float = options["smooth"]
+    try:
+        smooth = float(smooth)
+    except ValueError:
+        pass
+    inputs = [*options["trajectories"], *([options["validate"]] if options["validate"]
+                                          else [])]
+    if options["summary"] not in (None, "-"):
+        from robodyn.files import check_output
+
+        check_output(options["summary"], inputs)
+    found = run_identify(
+        options["robot"], list(options["trajectories"]), output=options["output"],
+        rotors_output=options["rotors_output"], validate=options["validate"],
+        holdout=options["holdout"], rotors=options["rotors"],
+        offsets=not options["no_offsets"], smooth=smooth,
+        xacro_args=options.get("xacro_args"), package_paths=options.get("package_paths"))
+    target = options["summary"]
+    emit(RENDERERS[options["fmt"]](found), None if target == "-" else target, inputs)
