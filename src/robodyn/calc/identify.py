@@ -101,9 +101,10 @@ def _check_column(path: str, joint: object, tau: np.ndarray) -> None:
                          f"({tau[0]:g}): a dead or unlogged sensor", "check the log")
     effort = joint.effort  # type: ignore[attr-defined]
     for extreme in (tau.max(), tau.min()):
-        share = float(np.mean(tau == extreme))
+        count = int(np.sum(tau == extreme))
+        share = count / len(tau)
         at_limit = effort is not None and abs(extreme) >= effort
-        if share > SATURATED_SHARE or (at_limit and share > 1e-3):
+        if count > 2 and (share > SATURATED_SHARE or (at_limit and share > 1e-3)):
             raise InputError(f"{path}: tau_{name}: saturated: {100 * share:.1f} % of samples "
                              f"sit at {extreme:g}", "fit a run that stays within the "
                              "drive's torque range")
@@ -221,7 +222,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     plain = bases.determine(bases.gram((Y * mask[..., None]).reshape(rows, -1),
                                        (tau * mask).ravel()), used, structure, scale)
     residual = (tau - Y[:, :, structure.independent] @ plain.estimate) * mask
-    noise = fit.joint_noise(residual, len(structure.independent))
+    noise = fit.joint_noise(residual, len(structure.independent), rms)
     weights = regressor.row_weights(fit_part.qd, noise, regressor.slow_speeds(fit_part.qd))
     weights = weights * mask
     weighted = (Y * weights[..., None]).reshape(rows, -1)

@@ -72,15 +72,14 @@ def parameter_scale(where: Layout, prior: np.ndarray, tau_rms: np.ndarray,
     return scale
 
 
-def joint_noise(residual: np.ndarray, used: int) -> np.ndarray:
+def joint_noise(residual: np.ndarray, used: int, tau_rms: np.ndarray) -> np.ndarray:
     """Per joint noise σ_j from a least-squares residual (N, n), the fit's `used`
-    degrees of freedom shared among the joints."""
+    degrees of freedom shared among the joints; at least 1e-6 of the joint's RMS torque
+    (noise-free data would otherwise weigh rows by 1e12 and the solver lose digits)."""
     samples, joints = residual.shape
     dof = max(samples - used / max(joints, 1), 1.0)
     sigma = np.sqrt((residual**2).sum(axis=0) / dof)
-    positive = sigma[sigma > 0]
-    least = 1e-9 if positive.size == 0 else 1e-6 * float(positive.max())
-    return np.maximum(sigma, least)
+    return np.maximum(sigma, np.maximum(1e-6 * np.asarray(tau_rms), 1e-9))
 
 
 def reduce_data(normal: tuple[np.ndarray, np.ndarray, float]

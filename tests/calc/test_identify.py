@@ -1,0 +1,134 @@
+"""identify on synthetic runs of a perturbed ir6: the truth recovered, bodies physical,
+fixed links written back by the rule, bad runs refused with nothing written."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import robodyn
+from robodyn.calc.loading import load
+from robodyn.errors import InputError
+from robodyn.identification.merge import link_parameters, pseudo_inertia
+from robodyn.identification.regressor import layout, regressor
+from support_identify import IR6, multisine, noisy_run, perturbed, truth_of, write_run
+
+TAU_NOISE = 0.05
+
+
+@pytest.fixture(scope="module")
+def case(tmp_path_factory):
+    """A perturbed ir6 whose fixed tool0 carries 0.8 kg, two noisy runs of it, the fit."""
+    rng = np.random.default_rng(21)
+    folder = tmp_path_factory.mktemp("identify")
+    text = perturbed(IR6.read_text(), rng, fixed_tool=0.8)
+    truth = truth_of(text, rng)
+    start = IR6.read_text().replace('<link name="tool0"/>', '<link name="tool0">'
+                                    '<inertial><origin xyz="0.01 0 0.05"/><mass value="0.8"/>'
+                                    '<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0"'
+                                    ' izz="0.001"/></inertial></link>')
+    assert start != IR6.read_text()
+    robot = folder / "arm.urdf"
+    robot.write_text(start)
+    fit = noisy_run(folder / "fit.csv", truth, rng, seconds=30, rate=100, tau_noise=TAU_NOISE)
+    check = noisy_run(folder / "check.csv", truth, rng, seconds=10, rate=100,
+                      tau_noise=TAU_NOISE)
+    found = robodyn.identify(str(robot), [str(fit)], validate=str(check),
+                             output=str(folder / "new.urdf"),
+                             rotors_output=str(folder / "new.toml"))
+    return folder, truth, found
+
+
+def test_unseen_torques_match_the_truth_within_the_noise(case):
+    """On an unseen noise-free trajectory the identified model's τ is within the τ noise
+    of the truth's on every joint (the URDF's is over 3× off)."""
+    folder, truth, found = case
+    model = load(str(folder / "arm.urdf")).model
+    t, q, qd, qdd = multisine(6, 8, 50, np.random.default_rng(5))
+    predicted = regressor(model, layout(model), q, qd, qdd) @ found.x
+    error = np.sqrt(np.mean((predicted - truth.torques(q, qd, qdd)) ** 2, axis=0))
+    assert np.all(error < TAU_NOISE), error
+    assert np.all(found.holdout.rms_before > 3 * TAU_NOISE)
+
+
+def test_written_model_is_physical_and_reproduces_the_fit(case):
+    """Every link of NEW.urdf has a positive definite pseudo-inertia; NEW.urdf with
+    NEW.toml gives the identified torques; tool0 keeps its URDF inertial (the rule)."""
+    folder, truth, found = case
+    new = load(str(folder / "new.urdf"), rotors=str(folder / "new.toml"))
+    for link in new.model.description.links:
+        if link.inertial is not None:
+            assert np.linalg.eigvalsh(pseudo_inertia(link_parameters(link)))[0] > 0, link.name
+    tool = next(li for li in new.model.description.links if li.name == "tool0")
+    assert tool.inertial.mass == 0.8 and tool.inertial.origin.xyz == (0.01, 0.0, 0.05)
+    t, q, qd, qdd = multisine(6, 2, 50, np.random.default_rng(6))
+    qd[qd == 0] = 1e-9
+    ours = np.array([new.inverse(q=q[i], qd=qd[i], qdd=qdd[i])["tau"] for i in range(len(q))])
+    old = load(str(folder / "arm.urdf")).model
+    expected = regressor(old, layout(old), q, qd, qdd) @ found.x
+    assert np.allclose(ours, expected, atol=1e-6)
+    text = (folder / "new.urdf").read_text()
+    assert text.count("\n") == (folder / "arm.urdf").read_text().count("\n")
+    assert "<!-- ir6: a 6-axis" in text
+
+
+def test_every_armature_and_friction_nonnegative(case):
+    """The consistent fit's armature, damping and Coulomb friction are all ≥ 0."""
+    _, _, found = case
+    for values in found.joint_values:
+        assert values.viscous[1] >= 0 and values.coulomb[1] >= 0 and values.armature[1] >= 0
+
+
+def _run_of(tmp_path, name, tau_change):
+    """A short ir6 run of the URDF's own model with its τ changed by `tau_change`."""
+    rng = np.random.default_rng(3)
+    truth = truth_of(IR6.read_text(), rng)
+    t, q, qd, qdd = multisine(6, 20, 50, rng)
+    tau = truth.torques(q, qd, qdd) + rng.normal(0, 0.05, q.shape)
+    tau_change(tau, q)
+    return write_run(tmp_path / name, truth.joints, t, q, qd, tau)
+
+
+@pytest.mark.parametrize(("change", "words"), [
+    (lambda tau, q: tau.__setitem__((5, 2), np.nan), "data row 6, column 'tau_elbow'"),
+    (lambda tau, q: tau.__setitem__((slice(None), 1), 3.0), "tau_shoulder_lift: the measured "
+                                                            "torque is constant"),
+    (lambda tau, q: np.clip(tau, -1.0, 1.0, out=tau), "saturated"),
+    (lambda tau, q: q.__setitem__((slice(None), 3), 0.2), "wrist_1 barely move"),
+])
+def test_bad_runs_are_refused_and_nothing_is_written(tmp_path, change, words):
+    """NaN, constant, saturated torques and a joint that does not move: an error naming
+    it, and no output file."""
+    run = _run_of(tmp_path, "bad.csv", change)
+    with pytest.raises(InputError, match=words.replace("(", r"\(")):
+        robodyn.identify("ir6", [str(run)], output=str(tmp_path / "new.urdf"),
+                         rotors_output=str(tmp_path / "new.toml"))
+    assert not (tmp_path / "new.urdf").exists() and not (tmp_path / "new.toml").exists()
+
+
+def test_too_short_run_names_excite(tmp_path):
+    """A run of a few samples is refused with `robodyn excite` as the way out."""
+    run = _run_of(tmp_path, "short.csv", lambda tau, q: None)
+    lines = run.read_text().splitlines()[:12]
+    run.write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError, match="excite"):
+        robodyn.identify("ir6", [str(run)])
+
+
+def test_a_run_of_another_robot_is_refused(tmp_path):
+    """A run whose joints are the pendulum's, fitted to ir6: an error, nothing written."""
+    t = np.arange(0, 5, 0.01)
+    write_run(tmp_path / "pend.csv", ["pivot"], t, np.sin(t)[:, None], np.cos(t)[:, None],
+              np.sin(t)[:, None])
+    with pytest.raises(InputError):
+        robodyn.identify("ir6", [str(tmp_path / "pend.csv")], output=str(tmp_path / "n.urdf"))
+    assert not (tmp_path / "n.urdf").exists()
+
+
+def test_output_over_an_input_is_refused(tmp_path):
+    """--output naming the run itself is refused before any work."""
+    run = _run_of(tmp_path, "run.csv", lambda tau, q: None)
+    before = run.read_bytes()
+    with pytest.raises(InputError):
+        robodyn.identify("ir6", [str(run)], output=str(run))
+    assert run.read_bytes() == before
