@@ -93,7 +93,7 @@ def with_fixed_tool(text: str, mass: float) -> str:
 class _Unchanged:
     """A generator whose every draw leaves values as they are."""
 
-    def uniform(self, low: float, high: float, size: int | None = None):  # noqa: ANN201
+    def uniform(self, low: float, high: float, size: int | None = None):
         if size is None:
             return 1.0 if low > 0 else 0.0
         return np.ones(size) if low > 0 else np.zeros(size)

@@ -2,7 +2,8 @@
 
 The Python API (see `robodyn.api`): `robodyn.load(robot, ...)` gives a `Robot` whose
 `inverse`, `forward`, `gravity`, `wrench` and `inverse_trajectory` return `Result`s;
-`robodyn.identify(robot, runs, ...)` an `Identification`; `robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`;
+`robodyn.identify(robot, runs, ...)` an `Identification`;
+`robodyn.check(paths, ...)` gives a `CheckReport`; `robodyn.fix(robot)` a `FixPlan`;
 `robodyn.report(robot, "ir6.html", ...)` writes a robot's report (see
 `robodyn.reports.robot_report`).
 They are imported on first use, so `import robodyn` (and the command line's start-up)

@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
+from robodyn.calc.identify import identify as identify  # robodyn.identify
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
-from robodyn.calc.identify import identify as identify  # robodyn.identify
 from robodyn.calc.robot import Loads, Robot
 from robodyn.results import Result, column
 from robodyn.values import units

@@ -44,7 +44,7 @@ def test_unseen_torques_match_the_truth_within_the_noise(case):
     of the truth's on every joint (the URDF's is over 3× off)."""
     folder, truth, found = case
     model = load(str(folder / "arm.urdf")).model
-    t, q, qd, qdd = multisine(6, 8, 50, np.random.default_rng(5))
+    _, q, qd, qdd = multisine(6, 8, 50, np.random.default_rng(5))
     predicted = regressor(model, layout(model), q, qd, qdd) @ found.x
     error = np.sqrt(np.mean((predicted - truth.torques(q, qd, qdd)) ** 2, axis=0))
     assert np.all(error < TAU_NOISE), error
@@ -54,14 +54,14 @@ def test_unseen_torques_match_the_truth_within_the_noise(case):
 def test_written_model_is_physical_and_reproduces_the_fit(case):
     """Every link of NEW.urdf has a positive definite pseudo-inertia; NEW.urdf with
     NEW.toml gives the identified torques; tool0 keeps its URDF inertial (the rule)."""
-    folder, truth, found = case
+    folder, _, found = case
     new = load(str(folder / "new.urdf"), rotors=str(folder / "new.toml"))
     for link in new.model.description.links:
         if link.inertial is not None:
             assert np.linalg.eigvalsh(pseudo_inertia(link_parameters(link)))[0] > 0, link.name
     tool = next(li for li in new.model.description.links if li.name == "tool0")
     assert tool.inertial.mass == 0.8 and tool.inertial.origin.xyz == (0.01, 0.0, 0.05)
-    t, q, qd, qdd = multisine(6, 2, 50, np.random.default_rng(6))
+    _, q, qd, qdd = multisine(6, 2, 50, np.random.default_rng(6))
     qd[qd == 0] = 1e-9
     ours = np.array([new.inverse(q=q[i], qd=qd[i], qdd=qdd[i])["tau"] for i in range(len(q))])
     old = load(str(folder / "arm.urdf")).model

@@ -49,8 +49,9 @@ class _Samples:
     @staticmethod
     def joined(parts: list[_Samples]) -> _Samples:
         measured = np.all([p.measured for p in parts], axis=0)
-        return _Samples(*(np.concatenate([getattr(p, k) for p in parts])
-                          for k in ("q", "qd", "qdd", "tau")), measured)
+        q, qd, qdd, tau = (np.concatenate([getattr(p, k) for p in parts])
+                           for k in ("q", "qd", "qdd", "tau"))
+        return _Samples(q, qd, qdd, tau, measured)
 
 
 def read_samples(path: str, robot: object, options: object, notes: list[str]) -> _Samples:
@@ -61,7 +62,7 @@ def read_samples(path: str, robot: object, options: object, notes: list[str]) ->
     """
     from robodyn.runs.open import open_run
 
-    run = open_run(path, robot.model, options)  # type: ignore[attr-defined]
+    run = open_run(path, robot.model, options)  # type: ignore[attr-defined, arg-type]
     joints = robot.model.joints  # type: ignore[attr-defined]
     chunks = list(run.chunks)
     if not run.measured:
@@ -164,7 +165,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         fit_part, held = _Samples.joined(read), read_samples(validate, loaded, options, notes)
         validation = validate
     else:
-        cut = [(len(s.q), int(round(len(s.q) * (1 - share)))) for s in read]
+        cut = [(len(s.q), round(len(s.q) * (1 - share))) for s in read]
         fit_part = _Samples.joined([s.part(slice(0, c)) for s, (_, c) in zip(read, cut,
                                                                           strict=True)])
         held = _Samples.joined([s.part(slice(c, None)) for s, (_, c) in zip(read, cut,

@@ -139,8 +139,8 @@ def urdf_bytes(description_path: str, expanded: str, links: dict[str, LinkInerti
 def rotors_text(source: str, armature: dict[str, float], offsets: dict[str, float]) -> str:
     """The rotor side file (values/rotors.py's format) of each joint's armature and
     offset."""
-    lines = [f"# robodyn identify: the rotor inertia reflected to each joint (armature, "
-             f"kg·m², kg for a prismatic joint)", f"# and its constant torque offset (N·m, N) "
+    lines = ["# robodyn identify: the rotor inertia reflected to each joint (armature, "
+             "kg·m², kg for a prismatic joint)", f"# and its constant torque offset (N·m, N) "
              f"identified from {source}"]
     for name in armature:
         lines += ["", f"[{_key(name)}]", f"armature = {number(armature[name])}"]

@@ -58,11 +58,8 @@ def identify(options: dict[str, Any]) -> None:
     from robodyn.cli.output import emit
     from robodyn.render.identification import RENDERERS
 
-    smooth: str | float = options["smooth"]
-    try:
-        smooth = float(smooth)
-    except ValueError:
-        pass
+    text: str = options["smooth"]
+    smooth: str | float = float(text) if text.replace(".", "", 1).isdigit() else text
     inputs = [*options["trajectories"], *([options["validate"]] if options["validate"]
                                           else [])]
     if options["summary"] not in (None, "-"):

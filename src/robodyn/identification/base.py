@@ -46,9 +46,9 @@ class BaseSet:
         words = [names[self.independent[j]]]
         for coefficient, d in zip(self.beta[j], self.dependent, strict=True):
             if abs(coefficient) > 1e-9:
-                words.append(f"{'-' if coefficient < 0 else '+'} "
-                             f"{'' if abs(abs(coefficient) - 1) < 1e-9 else f'{abs(coefficient):.4g}·'}"
-                             f"{names[d]}")
+                size = abs(coefficient)
+                factor = "" if abs(size - 1) < 1e-9 else f"{size:.4g}·"
+                words.append(f"{'-' if coefficient < 0 else '+'} {factor}{names[d]}")
         return " ".join(words)
 
 
