@@ -203,12 +203,13 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", EXCITE)
-    still = [j.name for j, moving in zip(model.joints, np.ptp(fit_part.q, axis=0) > 1e-3,
-                                         strict=True) if not moving]
+    still = [j.name for j, moving, fitted in zip(model.joints, np.ptp(fit_part.q, axis=0)
+                                                 > 1e-3, measured, strict=True)
+             if fitted and not moving]
     if still:
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
-                         "barely move: the run cannot determine their friction, rotor "
-                         "inertia or the bodies they carry", EXCITE)
+                         f"barely move{'s' * (len(still) == 1)}: the run cannot determine "
+                         "their friction, rotor inertia or the bodies they carry", EXCITE)
     prior = regressor.prior_parameters(model, where)
     Y = regressor.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
     tau = np.where(measured, fit_part.tau, 0.0)
@@ -230,7 +231,8 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     target = (tau * weights).ravel()
     normal = bases.gram(weighted, target)
     wls = bases.determine(normal, used, structure, scale)
-    _refuse_unexcited(where, structure, wls, runs[0])
+    fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
+    _refuse_unexcited(where, structure, wls, runs[0], fitted)
     R, z, _ = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
     consistent = fit.consistent_fit(R, z, prior, scale, carried, where)
@@ -270,13 +272,15 @@ def _drivers(model: object, where: object) -> list[int]:
     return out
 
 
-def _refuse_unexcited(where: object, structure: object, wls: object, run: str) -> None:
-    """A run that leaves a joint's friction or offset, or most of the base parameters,
-    undetermined is refused, naming them."""
+def _refuse_unexcited(where: object, structure: object, wls: object, run: str,
+                      fitted: set[str]) -> None:
+    """A run that leaves a measured joint's friction or offset, or most of the base
+    parameters, undetermined is refused, naming them (a held joint's keep the prior)."""
     names = where.names  # type: ignore[attr-defined]
     words = [structure.describe(names, j)  # type: ignore[attr-defined]
              for j, ok in enumerate(wls.determined) if not ok]  # type: ignore[attr-defined]
-    joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")]
+    joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")
+                   and w.split(" ")[0].split(":", 1)[1] in fitted]
     if joint_terms or len(words) > len(wls.determined) / 2:  # type: ignore[attr-defined]
         shown = joint_terms or words
         more = f" and {len(shown) - 6} more" if len(shown) > 6 else ""
