@@ -19,6 +19,7 @@ import numpy as np
 
 from robodyn import __version__
 from robodyn.calc.diff import diff as diff  # the API's too
+from robodyn.calc.identify import identify as identify  # robodyn.identify
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
@@ -121,4 +122,5 @@ def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
     return load(robot, xacro_args=xacro_args, package_paths=package_paths).excite(**options)
 
 
-__all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "load"]
+__all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "identify",
+           "load"]

@@ -32,6 +32,7 @@ COMMANDS = {  # each command → the module of robodyn.cli that defines it
     "inverse": "motion", "forward": "motion", "gravity": "calculate",
     "wrench": "calculate", "check": "check", "fix": "fix", "joints": "joints",
     "report": "report", "simulate": "simulate", "excite": "excite", "diff": "diff",
+    "identify": "identify",
 }
 
 
