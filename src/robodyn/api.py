@@ -79,7 +79,7 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
-def fix(robot: str, **settings: Any) -> Any:
+def fix(robot: str, options: Any = None, **settings: Any) -> Any:
     """Plan the sure corrections of a URDF's mass properties, as `robodyn fix` does.
 
     Nothing is written: the plan holds the corrected bytes.
@@ -88,6 +88,7 @@ def fix(robot: str, **settings: Any) -> Any:
         robot: a .urdf path or a bundled robot's name.
         settings: `checks.options.CheckOptions` fields (density_range, min_mass,
             triangle_tolerance, ignore …); no pyproject.toml is read.
+        options: those settings as one `checks.options.CheckOptions` instead.
 
     Returns:
         The `checks.fix.FixPlan`: `corrections` (each finding with the attribute
@@ -97,7 +98,9 @@ def fix(robot: str, **settings: Any) -> Any:
     from robodyn.checks.fix import plan_fixes
     from robodyn.checks.options import CheckOptions
 
-    return plan_fixes(robot, CheckOptions(**settings))
+    if options is not None and settings:
+        raise TypeError("fix: give options= or settings, not both")
+    return plan_fixes(robot, options if options is not None else CheckOptions(**settings))
 
 
 __all__ = ["Loads", "Robot", "check", "fix", "forward_by_hand", "load"]

@@ -430,8 +430,8 @@ def test_commands_are_registered_where_the_group_looks_for_them():
 def test_one_off_calculation_imports_only_its_own_path(fmt):
     """`gravity` on a plain URDF loads no other command, no floating base, contacts,
     wrench, TOML, JSON or completion machinery, no xacro child process, no end-effector
-    search, dataclasses or Unicode tables (each costs start-up time; see
-    benchmarks/startup.py)."""
+    search or Unicode tables (each costs start-up time; see benchmarks/startup.py).
+    dataclasses may load: the options are frozen dataclasses (calc/options.py)."""
     code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
             + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
             f"'--format', '{fmt}']\nmain()")
@@ -443,8 +443,7 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.values.rotors",
                 "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
                 "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion",
-                "robodyn.description.end_effector",
-                "dataclasses", "unicodedata"}
+                "robodyn.description.end_effector", "unicodedata"}
     assert loaded & unwanted == set()
 
 

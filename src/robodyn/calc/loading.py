@@ -7,6 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from robodyn.calc.floating import mobile_hint
+from robodyn.calc.options import LoadOptions, SourceOptions
 from robodyn.calc.robot import Loads, Robot
 from robodyn.errors import InputError
 from robodyn.model import STANDARD_GRAVITY, Payload, build_model
@@ -19,7 +20,8 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
          payload_inertia: Value | None = None, rotors: str | dict[str, float] | None = None,
          friction: bool = True, mimic: bool = True, base: str = "fixed",
          xacro_args: Mapping[str, str] | None = None,
-         package_paths: Mapping[str, str] | None = None) -> Robot:
+         package_paths: Mapping[str, str] | None = None,
+         options: LoadOptions | None = None, sources: SourceOptions | None = None) -> Robot:
     """Load a URDF or xacro file (or a bundled robot by name) with its loads.
 
     Args:
@@ -40,14 +42,29 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         xacro_args: `<xacro:arg>` values of a xacro file, by name.
         package_paths: ROS package name → its folder, for `$(find …)` and
             `package://…` (ROS_PACKAGE_PATH is searched too).
+        options: gravity … friction as one `LoadOptions` (as the command line gathers
+            them), instead of those arguments.
+        sources: xacro_args and package_paths as one `SourceOptions`, instead.
 
     Raises:
         InputError: an unreadable or invalid URDF, or a bad value.
         ModelError: a URDF that gives no usable model.
+        TypeError: `options` or `sources` with the arguments they stand for.
     """
     from robodyn.description.load import load_description
     from robodyn.description.packages import Sources
 
+    if options is not None:
+        if (gravity, payload, payload_frame, payload_com, payload_inertia, rotors,
+                friction) != (None, None, None, None, None, None, True):
+            raise TypeError("load: give options= or gravity … friction, not both")
+        gravity, payload, payload_frame = options.gravity, options.payload, options.payload_frame
+        payload_com, payload_inertia = options.payload_com, options.payload_inertia
+        rotors, friction = options.rotors, options.friction
+    if sources is not None:
+        if xacro_args is not None or package_paths is not None:
+            raise TypeError("load: give sources= or xacro_args and package_paths, not both")
+        xacro_args, package_paths = sources.xacro_args, sources.package_paths
     description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
     armature: dict[str, float] = {}
     joint_friction: dict[str, dict[str, float]] = {}

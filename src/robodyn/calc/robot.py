@@ -16,6 +16,8 @@ import numpy as np
 from robodyn import __version__
 from robodyn.calc.floating import base_state, contact_list, describe
 from robodyn.calc.limits import outside_limits
+from robodyn.calc.options import FRICTION_COEFFICIENT
+from robodyn.calc.posture import Posture, joint_state
 from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
 from robodyn.errors import InputError, ModelError
 from robodyn.model import Loads, RobotModel, build_model
@@ -30,7 +32,6 @@ if TYPE_CHECKING:
     from robodyn.dynamics.wrench import Wrench
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
-FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative default
 UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
 _INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
                   "minimum-norm solution; \"held\" asks whether "
@@ -122,14 +123,16 @@ class Robot:
 
         return read_state(source, self.joints)
 
-    def inverse(self, q: Value, qd: Value | None = None, qdd: Value | None = None, *,
+    def inverse(self, q: Value | None = None, qd: Value | None = None,
+                qdd: Value | None = None, *,
                 frame: str | None = None, force: Value | None = None,
                 moment: Value | None = None, reference: str = "local-world-aligned",
                 terms: bool = False, matrices: bool = False, base_pose: Value | None = None,
                 base_twist: Value | None = None, base_acc: Value | None = None,
                 contacts: list[str] | None = None,
                 friction_coefficient: float = FRICTION_COEFFICIENT,
-                measured: Value | None = None) -> Result:
+                measured: Value | None = None, state: Any = None, srdf: str | None = None,
+                stance: str | None = None) -> Result:
         """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
 
         Args:
@@ -147,7 +150,13 @@ class Robot:
             friction_coefficient: μ the contacts' friction ratios are judged against.
             measured: measured torques [N·m] or [N] (a joint state's effort), shown
                 beside τ with the residual τ_meas − τ.
+            state, srdf, stance: as for `gravity` (the state's velocities are q̇ unless
+                `qd` is given; its efforts are `measured`).
         """
+        given = self.posture(q, ("qd", "qdd", "measured"), state=state, srdf=srdf,
+                             stance=stance, qd=qd, qdd=qdd, base_pose=base_pose)
+        q, qd, qdd, base_pose = given.q, given.qd, given.qdd, given.base_pose
+        measured = given.measured if measured is None else measured
         state = self._state(q, qd=qd, qdd=qdd)
         applied = self.make_wrench(frame, force, moment, reference)
         base = base_state(self.model, base_pose, base_twist, base_acc)
@@ -175,21 +184,29 @@ class Robot:
         if matrices:
             result.matrices["mass_matrix"] = ("M(q) [SI]", parts.mass_matrix)
             result.matrices["coriolis_matrix"] = ("C(q, q̇) [SI]", parts.coriolis_matrix)
-        return _finished(result, self.model)
+        return _told(_finished(result, self.model), given)
 
-    def forward(self, q: Value, qd: Value | None = None, tau: Value | None = None, *,
+    def forward(self, q: Value | None = None, qd: Value | None = None,
+                tau: Value | None = None, *,
                 frame: str | None = None, force: Value | None = None,
                 moment: Value | None = None, reference: str = "local-world-aligned",
                 base_pose: Value | None = None, base_twist: Value | None = None,
-                contacts: list[str] | None = None) -> Result:
+                contacts: list[str] | None = None, state: Any = None,
+                srdf: str | None = None, stance: str | None = None) -> Result:
         """Joint accelerations q̈ [rad/s²] or [m/s²] that torques τ produce at (q, q̇).
 
         A floating base is unactuated: its acceleration (world axes) is in the result's
         info; with contacts (held still by the environment), so are their forces.
+        `state`, `srdf` and `stance` are as for `gravity` (a state's velocities are q̇
+        and its efforts τ, unless `qd` or `tau` is given).
 
         Raises:
             ModelError: the mass matrix is singular (joints that move no mass).
+            OptionError: a state without efforts and no `tau`.
         """
+        given = self.posture(q, ("qd", "tau"), state=state, srdf=srdf, stance=stance,
+                             qd=qd, tau=tau, base_pose=base_pose)
+        q, qd, tau, base_pose = given.q, given.qd, given.tau, given.base_pose
         state = self._state(q, qd=qd, tau=tau)
         applied = self.make_wrench(frame, force, moment, reference)
         base = base_state(self.model, base_pose, base_twist)
@@ -222,13 +239,15 @@ class Robot:
             result.warnings += self._moving_contacts(state, base, touching)
         if self.loads.friction:
             result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
-        return _finished(result, self.model)
+        return _told(_finished(result, self.model), given)
 
-    def gravity(self, q: Value, *, frame: str | None = None, force: Value | None = None,
-                moment: Value | None = None, reference: str = "local-world-aligned",
-                base_pose: Value | None = None, contacts: list[str] | None = None,
+    def gravity(self, q: Value | None = None, *, frame: str | None = None,
+                force: Value | None = None, moment: Value | None = None,
+                reference: str = "local-world-aligned", base_pose: Value | None = None,
+                contacts: list[str] | None = None,
                 friction_coefficient: float = FRICTION_COEFFICIENT,
-                measured: Value | None = None) -> Result:
+                measured: Value | None = None, state: Any = None, srdf: str | None = None,
+                stance: str | None = None) -> Result:
         """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
 
         With a payload, also the torques without it and the difference. A floating
@@ -236,7 +255,28 @@ class Robot:
         base wrench is then zero); without contacts, the wrench its base needs. With
         `measured` torques (a resting robot's joint state), those and the residual
         τ_meas − τ.
+
+        Args:
+            q: joint positions [rad] or [m] (text, numbers in joint order, or
+                {joint: value}); with `srdf`, they override the stance's (named values
+                one by one, positional ones all).
+            frame, force, moment, reference: a wrench the robot exerts (as `inverse`).
+            base_pose, contacts, friction_coefficient: a floating robot (as `inverse`).
+            measured: measured torques [N·m] or [N], shown with the residual.
+            state: a joint state (a `ros2 topic echo` or JSON file, "-" for stdin, a text
+                stream, or what `read_state` returns) giving q instead, and its efforts
+                as `measured`; notes say where it came from.
+            srdf, stance: an SRDF file and its `<group_state>` (default: the first)
+                giving q and a floating base's pose; `q` and `base_pose` override it.
+
+        Raises:
+            OptionError: no q (none given, no state, no SRDF), or q given twice (`q`,
+                `srdf` or `stance` with `state`), or `stance` without `srdf`.
         """
+        given = self.posture(q, ("measured",), state=state, srdf=srdf, stance=stance,
+                             base_pose=base_pose)
+        q, base_pose = given.q, given.base_pose
+        measured = given.measured if measured is None else measured
         state = self._state(q)
         applied = self.make_wrench(frame, force, moment, reference)
         base = base_state(self.model, base_pose)
@@ -264,16 +304,18 @@ class Robot:
                          friction_coefficient)
         if parts.balance is not None and parts.balance.redundant:
             result.notes.append(_INDETERMINATE)
-        return _finished(result, self.model)
+        return _told(_finished(result, self.model), given)
 
-    def wrench(self, q: Value, frame: str | None = None, force: Value | None = None,
-               moment: Value | None = None, reference: str = "local-world-aligned") -> Result:
+    def wrench(self, q: Value | None = None, frame: str | None = None,
+               force: Value | None = None, moment: Value | None = None,
+               reference: str = "local-world-aligned", *, state: Any = None) -> Result:
         """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
 
         With a payload, τ also carries the payload's weight (the robot's own weight is
-        left out: see `gravity`).
+        left out: see `gravity`). `state`: a joint state giving q (as for `gravity`).
         """
-        state = self._state(q)
+        given = self.posture(q, (), state=state)
+        state = self._state(given.q)
         applied = self.make_wrench(frame, force, moment, reference)
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
@@ -289,7 +331,7 @@ class Robot:
                        column("wrench_torque", "Jᵀ F", balance, kinds),
                        column("payload_torque", "payload weight", carry, kinds)]
         result = self._result("wrench", columns, state, applied, friction=False)
-        return _finished(result, self.model)
+        return _told(_finished(result, self.model), given)
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
                            inputs: tuple[str, ...] | list[str] = (),
@@ -367,7 +409,8 @@ class Robot:
                  on_progress: Callable[[int, int], None] | None = None,
                  base_pose: Value | None = None, base_twist: Value | None = None,
                  contacts: list[str] | None = None,
-                 friction_coefficient: float = FRICTION_COEFFICIENT) -> Result:
+                 friction_coefficient: float = FRICTION_COEFFICIENT,
+                 srdf: str | None = None, stance: str | None = None) -> Result:
         """Integrate the equation of motion under a controller, from (q0, q̇0).
 
         Args:
@@ -394,6 +437,8 @@ class Robot:
                 ("FRAME", "FRAME:point" or "FRAME:6d"); q̈ is then Pinocchio's
                 constrained dynamics, and the contact forces are summarised.
             friction_coefficient: μ the contacts' friction ratios are judged against.
+            srdf, stance: an SRDF and its `<group_state>` (default: the first) to start
+                at (q0 and a floating base's pose; `q0` and `base_pose` override it).
 
         Returns:
             The summary (final and largest error, settling time to 2 %, peak τ against
@@ -405,13 +450,18 @@ class Robot:
         """
         from robodyn.calc.simulation import Body, run_simulation
 
+        given = Posture(q=q0, base_pose=base_pose)
+        if srdf is not None or stance is not None:
+            given = self.posture(q0, srdf=srdf, stance=stance, flag="--q0",
+                                 base_pose=base_pose)
+        q0, base_pose = given.q, given.base_pose
         applied = self.make_wrench(frame, force, moment, wrench_reference)
-        return run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
+        return _told(run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
                               target=target, kp=kp, kd=kd, reference=reference,
                               integrator=integrator, saturate=saturate, wrench=applied,
                               output=output, inputs=inputs, on_progress=on_progress,
                               body=Body(base_pose, base_twist, contacts,
-                                        friction_coefficient))
+                                        friction_coefficient)), given)
 
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, frames (and which
@@ -419,6 +469,21 @@ class Robot:
         from robodyn.calc.joint_listing import joint_table
 
         return joint_table(self)
+
+    def posture(self, q: Value | None, uses: tuple[str, ...] = (), *, state: Any = None,
+                srdf: str | None = None, stance: str | None = None, flag: str = "--q",
+                **given: Value | None) -> Posture:
+        """The state a calculation runs at: `q` (and `base_pose`) over an SRDF stance,
+        or a joint state merged with the values given (`calc.posture.joint_state`;
+        `uses` says what the state's velocities and efforts serve as).
+
+        Raises:
+            OptionError: no q, q given twice, a stance without an SRDF.
+        """
+        if state is None and srdf is None and stance is None and q is not None:
+            return Posture(q=q, **given)
+        return joint_state(self, state, uses, q=q, srdf=srdf, stance=stance, flag=flag,
+                           **given)
 
     # ---------------------------------------------------------------- helpers
 
@@ -538,6 +603,13 @@ class Robot:
                                 "moment": [float(v) for v in applied.moment]}
         record["versions"] = {"robodyn": __version__, "pinocchio": pin.__version__}
         return record
+
+
+def _told(result: Result, given: Posture) -> Result:
+    """The result with the notes and warnings of where its state came from."""
+    result.notes += given.notes
+    result.warnings[:0] = given.warnings
+    return result
 
 
 def _finished(result: Result, model: RobotModel) -> Result:

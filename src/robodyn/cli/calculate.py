@@ -3,16 +3,26 @@ shares: loading the robot, the state, rendering (`motion.py` has inverse and for
 
 from __future__ import annotations
 
-from typing import Any
+import contextlib
+from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.calc.options import (
+    BaseOptions,
+    ContactOptions,
+    LoadOptions,
+    OutputOptions,
+    SourceOptions,
+    StanceOptions,
+    StateOptions,
+    WrenchOptions,
+)
 from robodyn.cli import cli
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
     body_options,
-    command_options,
-    contact_texts,
     load_options,
     output_options,
     robot_argument,
@@ -22,113 +32,80 @@ from robodyn.cli.options import (
 )
 from robodyn.cli.output import emit, resolve_format, tell, warn
 
+if TYPE_CHECKING:
+    from robodyn.calc.posture import Posture
+    from robodyn.calc.robot import Robot
+    from robodyn.results import Result
 
-def load_robot(options: dict[str, Any]) -> Any:
+
+def load_robot(robot: str, sources: SourceOptions, load: LoadOptions,
+               base: BaseOptions | None = None) -> Robot:
     """The API's Robot for ROBOT and the load options; its notes go to stderr."""
-    from robodyn.api import load
+    from robodyn.api import load as load_api
 
-    if (options.get("payload_frame") or options.get("payload_com")
-            or options.get("payload_inertia")) and not options.get("payload"):
+    if load.payload_details_without_mass():
         raise click.UsageError("--payload-frame, --payload-com and --payload-inertia need "
                                "--payload MASS")
-    robot = load(options["robot"], gravity=options.get("gravity"),
-                 payload=options.get("payload"), payload_frame=options.get("payload_frame"),
-                 payload_com=options.get("payload_com"),
-                 payload_inertia=options.get("payload_inertia"), rotors=options.get("rotors"),
-                 friction=not options.get("no_friction", False),
-                 base=options.get("base") or "fixed", xacro_args=options.get("xacro_args"),
-                 package_paths=options.get("package_paths"))
-    options["_files"] = robot.model.description.files
-    tell(robot.notes)
-    return robot
+    loaded = load_api(robot, options=load, sources=sources,
+                      base=(base.base if base else None) or "fixed")
+    tell(loaded.notes)
+    return loaded
 
 
-def posture(robot: Any, options: dict[str, Any], name: str = "q") -> tuple[Any, Any]:
-    """--q (simulate's --q0: `name`) and --base-pose, over an SRDF --stance when one is
-    given."""
-    q, pose, flag = options.get(name), options.get("base_pose"), f"--{name}"
-    if options.get("stance") and not options.get("srdf"):
-        raise click.UsageError("--stance needs --srdf FILE")
-    if not options.get("srdf"):
-        if q is None:
-            raise click.UsageError(f"{flag} is required")
-        return q, pose
-    from robodyn.description.stance import read_stance
-    from robodyn.values.vectors import parse_items
+@contextlib.contextmanager
+def usage_errors() -> Iterator[None]:
+    """The API's OptionError (a missing or clashing value) as click's usage error."""
+    from robodyn.errors import OptionError
 
-    stance = read_stance(options["srdf"], options.get("stance"))
-    values = {joint: value for joint, value in stance.joints.items() if joint in robot.joints}
-    ignored = sorted(set(stance.joints) - set(robot.joints))
-    if ignored:
-        warn(f"stance '{stance.name}': {len(ignored)} joints are not the robot's own and are "
-             f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})")
-    if q is not None:
-        items = parse_items(q, flag)
-        if all(item.name for item in items):
-            given = robot.values(q, "q", flag)
-            for item in items:
-                values[str(item.name)] = float(given[robot.joints.index(item.name)])
-        else:
-            values = robot.values(q, "q", flag)  # positional: the stance is replaced
-    if pose is None and stance.base is not None and robot.model.floating:
-        pose = stance.base
-    return values, pose
+    try:
+        yield
+    except OptionError as exc:
+        raise click.UsageError(str(exc)) from None
 
 
-def body_arguments(options: dict[str, Any], *names: str) -> dict[str, Any]:
-    """The floating-base and contact arguments of the API call, from the options."""
-    arguments = {"base_pose": options.get("base_pose")}
-    for name in names:
-        if name == "contacts":
-            arguments["contacts"] = contact_texts(options) or None
-        elif name == "friction_coefficient":
-            arguments[name] = options.get(name, 0.5)
-        else:
-            arguments[name] = options.get(name)
-    return arguments
+def posture(robot: Robot, q: str | None, base: BaseOptions, stance: StanceOptions,
+            flag: str = "--q") -> Posture:
+    """--q (simulate's --q0: `flag`) and --base-pose, over an SRDF --stance when one is
+    given; the stance's joints the robot lacks are warned of now."""
+    with usage_errors():
+        given = robot.posture(q, srdf=stance.srdf, stance=stance.stance, flag=flag,
+                              base_pose=base.base_pose)
+    for message in given.warnings:
+        warn(message)
+    return given
 
 
-def inputs_of(options: dict[str, Any]) -> list[str]:
-    """The files a command reads, which its output must never replace."""
+def inputs_of(robot: str | None, *files: str | None, loaded: Robot | None = None
+              ) -> list[str]:
+    """The files a command reads (ROBOT, --rotors, --trajectory, --state, --srdf… and
+    the robot's own), which its output must never replace."""
     import os
     from pathlib import Path
 
     from robodyn.description.samples import resolve_robot
 
-    files = [options[name] for name in ("rotors", "trajectory", "state", "srdf")
-             if options.get(name) and options[name] != "-"]
-    run = options.get("trajectory")
-    if run and os.path.isdir(run):  # a rosbag2 folder: never write over what is in it
-        files += [str(p) for p in Path(run).iterdir() if p.is_file()]
-    if options.get("robot"):
-        files.append(str(resolve_robot(options["robot"])[0]))
-    return files + list(options.get("_files", ()))
+    named = [name for name in files if name and name != "-"]
+    found = list(named)
+    for name in named:
+        if os.path.isdir(name):  # a rosbag2 folder: never write over what is in it
+            found += [str(p) for p in Path(name).iterdir() if p.is_file()]
+    if robot:
+        found.append(str(resolve_robot(robot)[0]))
+    return found + (list(loaded.model.description.files) if loaded is not None else [])
 
 
-def render(result: Any, options: dict[str, Any]) -> None:
+def render(result: Result, output: OutputOptions, inputs: list[str]) -> None:
     """Warnings to stderr, the result to stdout or --output in the format asked."""
     from robodyn.files import check_output
     from robodyn.render import calculation_renderer
 
-    if options["output"] not in (None, "-"):
-        check_output(options["output"], inputs_of(options))  # an input: the first to say
-    fmt = resolve_format(options["fmt"], options["output"], CALCULATION_FORMATS, "table")
+    if output.output not in (None, "-"):
+        check_output(output.output, inputs)  # an input: the first thing to say
+    fmt = resolve_format(output.fmt, output.output, CALCULATION_FORMATS, "table")
     for message in result.warnings:
         warn(message)
-    text = calculation_renderer(fmt, options["output"])(result)
-    emit(text, options["output"], inputs_of(options))
-
-
-def wrench_arguments(options: dict[str, Any]) -> dict[str, Any]:
-    return {"frame": options.get("frame"), "force": options.get("force"),
-            "moment": options.get("moment"),
-            "reference": options.get("reference") or "local-world-aligned"}
-
-
-def require(options: dict[str, Any], *names: str) -> None:
-    for name in names:
-        if options.get(name) is None:
-            raise click.UsageError(f"--{name} is required")
+    text = calculation_renderer(fmt, output.output)(result)
+    emit(text, output.output, inputs)
 
 
 def refuse_a_terminal(what: str) -> None:
@@ -140,48 +117,30 @@ def refuse_a_terminal(what: str) -> None:
                                "states in (ros2 topic echo --once /joint_states | robodyn …)")
 
 
-def seconds(stamp: int) -> str:
-    """A stamp [ns] as seconds with every digit: 1700000000.000000005."""
-    return f"{stamp // 1_000_000_000}.{stamp % 1_000_000_000:09d}"
-
-
-def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> dict[str, Any]:
-    """The vectors a command takes, from its options and from --state if given.
+def joint_state(robot: Robot, state: StateOptions, uses: tuple[str, ...],
+                base: BaseOptions | None = None, stance: StanceOptions | None = None
+                ) -> Posture:
+    """The state a command computes at (`calc.posture.joint_state`), from its options and
+    from --state if given.
 
     --state gives q (position), and where the command uses them q̇ (velocity) and the
     effort ("measured" τ, or "tau" to apply); an explicit --qd or --tau wins over the
-    state's, and --q with --state is a usage error.
+    state's, and --q (or --srdf, --stance) with --state is a usage error. Without
+    --state, the commands that take an SRDF (`stance`) start from its stance.
     """
-    values = {name: options.get(name) for name in ("q", "qd", "qdd", "tau", "base_pose")}
-    if not options.get("state"):
-        if "srdf" in options:  # the commands that take an SRDF stance
-            values["q"], values["base_pose"] = posture(robot, options)
-        require(values, "q")
-        return values
-    for name in ("q", "srdf", "stance"):
-        if options.get(name):
-            raise click.UsageError(f"--{name} and --state both give q: use one")
-    if options["state"] == "-":
+    stance = stance or StanceOptions()
+    pose = base.base_pose if base else None
+    if state.state == "-" and not (state.q or stance.srdf or stance.stance):
         refuse_a_terminal("--state -")
-    state = robot.read_state(options["state"])
-    values["q"] = state.q
-    notes = []
-    if "qd" in uses:
-        if values["qd"] is None and state.qd is not None:
-            values["qd"] = state.qd
-        elif values["qd"] is None:
-            notes.append("the joint state has no velocity: q̇ = 0")
-    if "measured" in uses and state.tau is not None:
-        values["measured"] = state.tau
-    if "tau" in uses and values["tau"] is None:
-        if state.tau is None:
-            raise click.UsageError("the joint state has no effort: give --tau")
-        values["tau"] = state.tau
-    if "qdd" in uses and values["qdd"] is None:
-        notes.append("a joint state has no acceleration: q̈ = 0 (give --qdd)")
-    stamp = "" if state.stamp is None else f" (stamp {seconds(state.stamp)} s)"
-    values["notes"] = [f"state from {state.source}{stamp}", *notes]
-    return values
+    if state.state is None and (stance.srdf or stance.stance):
+        given = posture(robot, state.q, base or BaseOptions(), stance)
+        if given.q is None:
+            raise click.UsageError("--q is required")
+        return given
+    with usage_errors():
+        return robot.posture(state.q, uses, state=state.state, srdf=stance.srdf,
+                             stance=stance.stance, qd=state.qd, qdd=state.qdd,
+                             tau=state.tau, base_pose=pose)
 
 
 @cli.command()
@@ -192,8 +151,9 @@ def joint_state(options: dict[str, Any], robot: Any, uses: tuple[str, ...]) -> d
 @wrench_options(frame_required=False)
 @body_options()
 @output_options
-@command_options
-def gravity(options: dict[str, Any]) -> None:
+def gravity(robot: str, sources: SourceOptions, state: StateOptions, load: LoadOptions,
+            wrench: WrenchOptions, base: BaseOptions, contacts: ContactOptions,
+            stance: StanceOptions, output: OutputOptions) -> None:
     """Holding torques g(q) of a pose; with --payload, with and without it.
 
     With --state, q comes from a joint state, and its effort (a robot at rest) is shown
@@ -207,14 +167,16 @@ def gravity(options: dict[str, Any]) -> None:
     A legged robot standing on its feet: --base floating --contact FOOT… (one per foot;
     FRAME:6d for a flat sole); the contact forces and the torques that hold it.
     """
-    robot = load_robot(options)
-    values = joint_state(options, robot, ("measured",))
-    result = robot.gravity(values["q"], **wrench_arguments(options),
-                           measured=values.get("measured"),
-                           **{**body_arguments(options, "contacts", "friction_coefficient"),
-                              "base_pose": values["base_pose"]})
-    result.notes += values.get("notes", [])
-    render(result, options)
+    loaded = load_robot(robot, sources, load, base)
+    given = joint_state(loaded, state, ("measured",), base, stance)
+    result = loaded.gravity(given.q, frame=wrench.frame, force=wrench.force,
+                            moment=wrench.moment, reference=wrench.reference,
+                            measured=given.measured, base_pose=given.base_pose,
+                            contacts=list(contacts.contacts) or None,
+                            friction_coefficient=contacts.mu)
+    result.notes += given.notes
+    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
+                                     loaded=loaded))
 
 
 @cli.command()
@@ -224,8 +186,8 @@ def gravity(options: dict[str, Any]) -> None:
 @wrench_options(frame_required=True)
 @load_options
 @output_options
-@command_options
-def wrench(options: dict[str, Any]) -> None:
+def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: WrenchOptions,
+           load: LoadOptions, output: OutputOptions) -> None:
     """Joint torques τ = Jᵀ F that balance a wrench the robot exerts at a frame.
 
     F is the wrench the robot exerts on its environment (pushing down on a table is a
@@ -239,12 +201,13 @@ def wrench(options: dict[str, Any]) -> None:
       robodyn wrench ir6 --q "0, -90 deg, 90 deg, 0, 0, 0" --frame tool0 --force "0 0 -50"
       echo '{"pivot": 0.5}' | robodyn wrench pendulum --state - --frame bob --force "1 0 0"
     """
-    if options["force"] is None and options["moment"] is None:
+    if wrench.force is None and wrench.moment is None:
         raise click.UsageError("give --force and/or --moment")
-    if not options["state"]:
-        require(options, "q")
-    robot = load_robot(options)
-    values = joint_state(options, robot, ())
-    result = robot.wrench(values["q"], **wrench_arguments(options))
-    result.notes += values.get("notes", [])
-    render(result, options)
+    if not state.state and state.q is None:
+        raise click.UsageError("--q is required")
+    loaded = load_robot(robot, sources, load)
+    given = joint_state(loaded, state, ())
+    result = loaded.wrench(given.q, frame=wrench.frame, force=wrench.force,
+                           moment=wrench.moment, reference=wrench.reference)
+    result.notes += given.notes
+    render(result, output, inputs_of(robot, load.rotors, state.state, loaded=loaded))

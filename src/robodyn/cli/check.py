@@ -4,13 +4,22 @@ from __future__ import annotations
 
 import sys
 from dataclasses import replace
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.calc.options import (
+    BaseOptions,
+    CheckSettings,
+    ContactOptions,
+    LoadOptions,
+    OutputOptions,
+    SourceOptions,
+    StanceOptions,
+)
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
-from robodyn.cli.options import FILE_OR_DASH, command_options, source_options
+from robodyn.cli.options import FILE_OR_DASH, gather, output_record, source_options
 from robodyn.cli.output import emit, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
@@ -19,6 +28,10 @@ from robodyn.cli.settings import (
     command_line,
     stance_options,
 )
+
+if TYPE_CHECKING:
+    from robodyn.checks.options import CheckOptions
+    from robodyn.findings import CheckReport
 
 CHECK_FORMATS = ("text", "json", "github", "sarif", "junit", "md", "html")
 REPORT_FORMATS = ("md", "html")
@@ -44,8 +57,11 @@ REPORT_FORMATS = ("md", "html")
 @stance_options
 @click.option("--jobs", "-j", type=click.IntRange(1, 64),
               help="Files checked at once (default: one per core).")
-@command_options
-def check(options: dict[str, Any]) -> None:
+@gather("load", LoadOptions, ("gravity", "payload", "payload_frame", "payload_com"))
+@output_record
+def check(robots: tuple[str, ...], sources: SourceOptions, output: OutputOptions,
+          settings: CheckSettings, load: LoadOptions, base: BaseOptions,
+          contacts: ContactOptions, stance: StanceOptions) -> None:
     """Lint URDF mass properties and run engineering diagnostics on the model.
 
     ROBOT is a .urdf or .urdf.xacro file, a folder (searched for both) or a bundled
@@ -68,31 +84,32 @@ def check(options: dict[str, Any]) -> None:
     from robodyn.files import check_output
     from robodyn.render import check_renderer
 
-    settings, fail_on, config = check_settings(options)
-    if options["output"] not in (None, "-"):  # naming an input: the first thing to say
-        check_output(options["output"], [*options["robots"], *([str(config)] if config else [])])
-    fmt = resolve_format(options["fmt"], options["output"], CHECK_FORMATS, "text")
+    options, fail_on, config = check_settings(settings, load, sources, base, contacts,
+                                              stance)
+    if output.output not in (None, "-"):  # naming an input: the first thing to say
+        check_output(output.output, [*robots, *([str(config)] if config else [])])
+    fmt = resolve_format(output.fmt, output.output, CHECK_FORMATS, "text")
     if fmt in REPORT_FORMATS:
-        settings = replace(settings, collect=True)
-    paths = find_urdfs(options["robots"])
+        options = replace(options, collect=True)
+    paths = find_urdfs(robots)
     if len(paths) >= 10 and sys.stderr.isatty():
         from robodyn.render.text import progress
 
         with progress(len(paths), "checking") as advance:
-            report = check_paths(paths, settings, advance)
+            report = check_paths(paths, options, advance)
     else:
-        report = check_paths(paths, settings)
+        report = check_paths(paths, options)
     report.config = None if config is None else str(config)
     inputs = paths + ([str(config)] if config else [])
     if fmt in REPORT_FORMATS:
-        _write_reports(report, settings, fail_on, fmt, options["output"], inputs)
+        _write_reports(report, options, fail_on, fmt, output.output, inputs)
     else:
-        emit(check_renderer(fmt)(report, fail_on), options["output"], inputs)
+        emit(check_renderer(fmt)(report, fail_on), output.output, inputs)
     sys.exit(report.exit_code(fail_on))
 
 
-def _write_reports(report: Any, settings: Any, fail_on: str, fmt: str, output: str | None,
-                   inputs: list[str]) -> None:
+def _write_reports(report: CheckReport, settings: CheckOptions, fail_on: str, fmt: str,
+                   output: str | None, inputs: list[str]) -> None:
     """check's HTML or Markdown: the full report of each robot (and an index)."""
     from robodyn.reports import check_pages
     from robodyn.reports.robot_report import from_check

@@ -4,13 +4,17 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.calc.options import CheckSettings, SourceOptions
 from robodyn.cli import cli
-from robodyn.cli.options import FILE, FILE_OR_DASH, command_options, robot_argument
+from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
 from robodyn.cli.settings import configured_settings
+
+if TYPE_CHECKING:
+    from robodyn.checks.fix import FixPlan
 
 
 @cli.command()
@@ -27,8 +31,9 @@ from robodyn.cli.settings import configured_settings
 @click.option("--config", "config_path", type=FILE,
               help="A pyproject.toml to read [tool.robodyn] from (default: found upward).")
 @click.option("--no-config", is_flag=True, help="Ignore any [tool.robodyn] configuration.")
-@command_options
-def fix(options: dict[str, Any]) -> None:
+@gather("settings", CheckSettings, ("config_path", "no_config", "fail_on"))
+def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
+        in_place: bool, settings: CheckSettings) -> None:
     """Correct the mass properties that have a sure correction; say why for the rest.
 
     Sure corrections: a mass in grams (U002) or an inertia in kg·mm² (U003) divided
@@ -49,18 +54,17 @@ def fix(options: dict[str, Any]) -> None:
     from robodyn.errors import visible
     from robodyn.render.fix import render_fix_report
 
-    chosen = [name for name in ("as_diff", "output", "in_place") if options[name]]
+    chosen = [flag for flag, value in (("--diff", as_diff), ("--output", output),
+                                       ("--in-place", in_place)) if value]
     if len(chosen) > 1:
-        flags = {"as_diff": "--diff", "output": "--output", "in_place": "--in-place"}
-        raise click.UsageError(f"{flags[chosen[0]]} and {flags[chosen[1]]} exclude each "
-                               "other")
-    settings, configured, _ = configured_settings(options)
-    fail_on = options["fail_on"] or configured or "error"
-    plan = plan_fix(options["robot"], **settings)
-    if options["in_place"]:
-        _write_in_place(plan, options["robot"])
-    elif options["output"]:
-        _write_output(plan, options["output"], options["robot"])
+        raise click.UsageError(f"{chosen[0]} and {chosen[1]} exclude each other")
+    configured, configured_fail_on, _ = configured_settings(settings)
+    fail_on = settings.fail_on or configured_fail_on or "error"
+    plan = plan_fix(robot, options=configured)
+    if in_place:
+        _write_in_place(plan, robot)
+    elif output:
+        _write_output(plan, output, robot)
     else:
         click.echo(plan.diff(), nl=False)
     click.echo(visible(render_fix_report(plan)), err=True, nl=False)
@@ -73,7 +77,7 @@ def _resolved(robot: str) -> Path:
     return resolve_robot(robot)[0]
 
 
-def _write_output(plan: Any, output: str, robot: str) -> None:
+def _write_output(plan: FixPlan, output: str, robot: str) -> None:
     """The corrected bytes to FILE (atomically, never over the input) or stdout."""
     from robodyn.files import write_bytes
 
@@ -84,7 +88,7 @@ def _write_output(plan: Any, output: str, robot: str) -> None:
     write_bytes(output, plan.fixed, [str(_resolved(robot))])
 
 
-def _write_in_place(plan: Any, robot: str) -> None:
+def _write_in_place(plan: FixPlan, robot: str) -> None:
     """The corrected bytes over the input, atomically, if it is still what was read.
 
     Raises:

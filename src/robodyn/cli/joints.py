@@ -2,18 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
-
+from robodyn.calc.options import LoadOptions, OutputOptions, SourceOptions
 from robodyn.cli import cli
-from robodyn.cli.calculate import load_robot, render
-from robodyn.cli.options import command_options, output_options, robot_argument
+from robodyn.cli.calculate import inputs_of, load_robot, render
+from robodyn.cli.options import output_options, robot_argument
 
 
 @cli.command()
 @robot_argument()
 @output_options
-@command_options
-def joints(options: dict[str, Any]) -> None:
+def joints(robot: str, sources: SourceOptions, output: OutputOptions) -> None:
     """The robot's joints in the order every vector follows, with type, limits and links.
 
     Positional values (--q "0 0.5 …") are matched to joints in this order, which is the
@@ -23,5 +21,5 @@ def joints(options: dict[str, Any]) -> None:
     Example:
       robodyn joints ir6
     """
-    robot = load_robot(options)
-    render(robot.joint_table(), options)
+    loaded = load_robot(robot, sources, LoadOptions())
+    render(loaded.joint_table(), output, inputs_of(robot, loaded=loaded))

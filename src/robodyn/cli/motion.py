@@ -2,23 +2,24 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import click
 
-from robodyn.cli import cli
-from robodyn.cli.calculate import (
-    body_arguments,
-    joint_state,
-    load_robot,
-    render,
-    require,
-    wrench_arguments,
+from robodyn.calc.options import (
+    BaseOptions,
+    ContactOptions,
+    LoadOptions,
+    OutputOptions,
+    RunReadingOptions,
+    SourceOptions,
+    StanceOptions,
+    StateOptions,
+    WrenchOptions,
 )
+from robodyn.cli import cli
+from robodyn.cli.calculate import inputs_of, joint_state, load_robot, render
 from robodyn.cli.options import (
     FILE_OR_DASH,
     body_options,
-    command_options,
     load_options,
     lock_option,
     output_options,
@@ -48,8 +49,10 @@ from robodyn.cli.options import (
               help="With --trajectory: exit 1 when a torque or speed exceeds its URDF limit.")
 @body_options(twist=True, acceleration=True)
 @output_options
-@command_options
-def inverse(options: dict[str, Any]) -> None:
+def inverse(robot: str, sources: SourceOptions, state: StateOptions, load: LoadOptions,
+            wrench: WrenchOptions, terms: bool, matrices: bool, run: RunReadingOptions,
+            lock: tuple[str, ...], fail_on_limits: bool, base: BaseOptions,
+            contacts: ContactOptions, stance: StanceOptions, output: OutputOptions) -> None:
     """Joint torques τ that a state (q, q̇, q̈) requires: inverse dynamics.
 
     With --state, q and q̇ come from a joint state (`ros2 topic echo` output; - is
@@ -72,21 +75,29 @@ def inverse(options: dict[str, Any]) -> None:
       echo '{"position": {"pivot": "30 deg"}, "effort": {"pivot": 2.5}}' \\
           | robodyn inverse pendulum --state -
     """
-    from robodyn.cli.trajectory import inverse_trajectory, refuse_trajectory_options
+    from robodyn.cli.trajectory import (
+        Trajectory,
+        inverse_trajectory,
+        refuse_trajectory_options,
+    )
 
-    if options["trajectory"]:
-        return inverse_trajectory(options)
-    refuse_trajectory_options(options)
-    robot = load_robot(options)
-    values = joint_state(options, robot, ("qd", "qdd", "measured"))
-    result = robot.inverse(values["q"], values["qd"], values["qdd"],
-                           **wrench_arguments(options), terms=options["terms"],
-                           matrices=options["matrices"], measured=values.get("measured"),
-                           **{**body_arguments(options, "base_twist", "base_acc", "contacts",
-                                      "friction_coefficient"),
-                              "base_pose": values["base_pose"]})
-    result.notes += values.get("notes", [])
-    render(result, options)
+    if run.trajectory:
+        return inverse_trajectory(Trajectory(robot, sources, state, load, wrench, terms,
+                                             matrices, run, lock, fail_on_limits, base,
+                                             contacts, stance, output))
+    refuse_trajectory_options(run, lock, fail_on_limits, output)
+    loaded = load_robot(robot, sources, load, base)
+    given = joint_state(loaded, state, ("qd", "qdd", "measured"), base, stance)
+    result = loaded.inverse(given.q, given.qd, given.qdd, frame=wrench.frame,
+                            force=wrench.force, moment=wrench.moment,
+                            reference=wrench.reference, terms=terms, matrices=matrices,
+                            measured=given.measured, base_pose=given.base_pose,
+                            base_twist=base.base_twist, base_acc=base.base_acc,
+                            contacts=list(contacts.contacts) or None,
+                            friction_coefficient=contacts.mu)
+    result.notes += given.notes
+    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
+                                     loaded=loaded))
 
 
 @cli.command()
@@ -103,8 +114,11 @@ def inverse(options: dict[str, Any]) -> None:
               help="With --mass-matrix: τ_ext = Jᵀ F_ext (default 0).")
 @body_options(twist=True)
 @output_options
-@command_options
-def forward(options: dict[str, Any]) -> None:
+def forward(robot: str | None, sources: SourceOptions, state: StateOptions,
+            load: LoadOptions, wrench: WrenchOptions, mass_matrix: str | None,
+            bias: str | None, gravity_torque: str | None, external_torque: str | None,
+            base: BaseOptions, contacts: ContactOptions, stance: StanceOptions,
+            output: OutputOptions) -> None:
     """Joint accelerations q̈ that torques τ produce at (q, q̇): forward dynamics.
 
     Without ROBOT, solves M q̈ = τ − c − g − τ_ext for numbers given by hand.
@@ -118,35 +132,42 @@ def forward(options: dict[str, Any]) -> None:
           --gravity-torque "12 3" --tau "30 10"
       echo '{"pivot": "30 deg"}' | robodyn forward pendulum --state - --tau 1
     """
-    if options["robot"] is None:
-        if options["state"]:
+    if robot is None:
+        if state.state:
             raise click.UsageError("--state needs ROBOT")
-        return _forward_by_hand(options)
-    if options["mass_matrix"] or options["bias"] or options["gravity_torque"] or options[
-            "external_torque"]:
+        return _forward_by_hand(mass_matrix, bias, gravity_torque, state.tau,
+                                external_torque, output, inputs_of(None, load.rotors))
+    if mass_matrix or bias or gravity_torque or external_torque:
         raise click.UsageError("--mass-matrix, --bias, --gravity-torque and --external-torque "
                                "are for use without ROBOT")
-    robot = load_robot(options)
-    values = joint_state(options, robot, ("qd", "tau"))
-    require(values, "tau")
-    result = robot.forward(values["q"], values["qd"], values["tau"],
-                           **wrench_arguments(options),
-                           **{**body_arguments(options, "base_twist", "contacts"),
-                              "base_pose": values["base_pose"]})
-    result.notes += values.get("notes", [])
-    render(result, options)
+    loaded = load_robot(robot, sources, load, base)
+    given = joint_state(loaded, state, ("qd", "tau"), base, stance)
+    if given.tau is None:
+        raise click.UsageError("--tau is required")
+    result = loaded.forward(given.q, given.qd, given.tau, frame=wrench.frame,
+                            force=wrench.force, moment=wrench.moment,
+                            reference=wrench.reference, base_pose=given.base_pose,
+                            base_twist=base.base_twist,
+                            contacts=list(contacts.contacts) or None)
+    result.notes += given.notes
+    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
+                                     loaded=loaded))
 
 
-def _forward_by_hand(options: dict[str, Any]) -> None:
+def _forward_by_hand(mass_matrix: str | None, bias: str | None, gravity_torque: str | None,
+                     tau: str | None, external_torque: str | None,
+                     output: OutputOptions, inputs: list[str]) -> None:
     """forward without ROBOT: the hand calculation."""
     from robodyn.api import forward_by_hand
     from robodyn.values.vectors import parse_matrix
 
-    needed = ["mass_matrix", "bias", "gravity_torque", "tau"]
-    missing = [f"--{n.replace('_', '-')}" for n in needed if options[n] is None]
+    given = {"--mass-matrix": mass_matrix, "--bias": bias,
+             "--gravity-torque": gravity_torque, "--tau": tau}
+    missing = [flag for flag, value in given.items() if value is None]
     if missing:
         raise click.UsageError(f"give ROBOT, or {', '.join(missing)} for a hand calculation")
-    result = forward_by_hand(parse_matrix(options["mass_matrix"], "--mass-matrix"),
-                             options["bias"], options["gravity_torque"], options["tau"],
-                             options["external_torque"])
-    render(result, options)
+    assert mass_matrix is not None and bias is not None and gravity_torque is not None
+    assert tau is not None
+    result = forward_by_hand(parse_matrix(mass_matrix, "--mass-matrix"), bias,
+                             gravity_torque, tau, external_torque)
+    render(result, output, inputs)

@@ -1,13 +1,29 @@
-"""Options shared by the commands, each defined once as a decorator."""
+"""Options shared by the commands, each defined once as a decorator.
+
+Each decorator adds its click options and hands their values on to the command as one
+frozen record of `calc.options` (as black passes its `Mode`): `robot_argument` gives
+`robot` and `sources` (SourceOptions), `state_options` `state` (StateOptions),
+`load_options` `load`, `wrench_options` `wrench`, `body_options` `base`, `contacts` and
+`stance`, `output_options` `output`, `trajectory_options` `run` (RunReadingOptions).
+"""
 
 from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from typing import Any
-
 import click
 
+from robodyn.calc.options import (
+    BaseOptions,
+    ContactOptions,
+    LoadOptions,
+    OutputOptions,
+    RunReadingOptions,
+    SourceOptions,
+    StanceOptions,
+    StateOptions,
+    WrenchOptions,
+)
 from robodyn.cli.completion import (
     complete_contact,
     complete_frame,
@@ -38,6 +54,18 @@ def _stack(function: Callable, options: list[Callable]) -> Callable:
     return function
 
 
+def gather(into: str, make: Callable[..., object], names: tuple[str, ...]) -> Callable:
+    """A decorator: the command's parameters `names` (None where the command has no such
+    option) handed on as one record, `make(**those)`, under the keyword `into`."""
+    def decorate(function: Callable) -> Callable:
+        @functools.wraps(function)
+        def wrapper(*args: object, **params: object) -> object:
+            record = make(**{name: params.pop(name, None) for name in names})
+            return function(*args, **params, **{into: record})
+        return wrapper
+    return decorate
+
+
 def robot_argument(required: bool = True) -> Callable:
     """ROBOT (a .urdf or .urdf.xacro path, or a bundled robot's name) and the options
     of its sources: --xacro-arg, --package-path."""
@@ -63,7 +91,9 @@ def _pairs(separator: str, shape: str) -> Callable:
 
 
 def source_options(function: Callable) -> Callable:
-    """--xacro-arg NAME:=VALUE and --package-path NAME=DIR, both repeatable."""
+    """--xacro-arg NAME:=VALUE and --package-path NAME=DIR, both repeatable: `sources`."""
+    function = gather("sources", lambda xacro_args, package_paths: SourceOptions(
+        xacro_args or {}, package_paths or {}), ("xacro_args", "package_paths"))(function)
     return _stack(function, [
         click.option("--xacro-arg", "xacro_args", multiple=True, metavar="NAME:=VALUE",
                      callback=_pairs(":=", "NAME:=VALUE"),
@@ -76,8 +106,10 @@ def source_options(function: Callable) -> Callable:
 
 
 def state_options(*names: str) -> Callable:
-    """--q, --qd, --qdd, --tau as asked: per-joint vectors with optional units."""
+    """--q, --qd, --qdd, --tau as asked: per-joint vectors with optional units; with
+    --state (`state_option`), one `state` (StateOptions)."""
     def decorate(function: Callable) -> Callable:
+        function = gather("state", StateOptions, ("q", "qd", "qdd", "tau", "state"))(function)
         return _stack(function, [click.option(f"--{name}", name, metavar="VECTOR",
                                               help=STATE_HELP[name],
                                               shell_complete=complete_joint_values)
@@ -115,7 +147,10 @@ def lock_items(values: tuple[str, ...] | list[str]) -> dict[str, str | None]:
 
 
 def trajectory_options(function: Callable) -> Callable:
-    """--trajectory RUN and how to read it: topic, time source, units, smoothing."""
+    """--trajectory RUN and how to read it: topic, time source, units, smoothing: `run`
+    (RunReadingOptions)."""
+    function = gather("run", RunReadingOptions, ("trajectory", "topic", "time_source",
+                                                 "trajectory_units", "smooth"))(function)
     return _stack(function, [
         click.option("--trajectory", type=PATH_OR_DASH, metavar="RUN",
                      help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
@@ -138,8 +173,20 @@ def trajectory_options(function: Callable) -> Callable:
     ])
 
 
+def _load(gravity: str | None, payload: str | None, payload_frame: str | None,
+          payload_com: str | None, payload_inertia: str | None, rotors: str | None,
+          no_friction: bool | None) -> LoadOptions:
+    return LoadOptions(gravity, payload, payload_frame, payload_com, payload_inertia,
+                       rotors, friction=not no_friction)
+
+
+LOAD_NAMES = ("gravity", "payload", "payload_frame", "payload_com", "payload_inertia",
+              "rotors", "no_friction")
+
+
 def load_options(function: Callable) -> Callable:
-    """Gravity, payload, rotor inertia and friction options."""
+    """Gravity, payload, rotor inertia and friction options: `load` (LoadOptions)."""
+    function = gather("load", _load, LOAD_NAMES)(function)
     return _stack(function, [
         click.option("--gravity", metavar="\"GX GY GZ\"",
                      help="Gravity in the world frame [m/s²] (default \"0 0 -9.81\")."),
@@ -160,8 +207,16 @@ def load_options(function: Callable) -> Callable:
 
 def wrench_options(frame_required: bool, reference: str = "--reference") -> Callable:
     """The end-effector wrench: frame, force, moment, and the option naming its axes
-    (`--reference`, or another name where --reference means something else)."""
+    (`--reference`, or another name where --reference means something else): `wrench`
+    (WrenchOptions)."""
+    name = reference.removeprefix("--").replace("-", "_")
+
+    def make(frame: str | None, force: str | None, moment: str | None,
+             **axes: str | None) -> WrenchOptions:
+        return WrenchOptions(frame, force, moment, axes[name] or "local-world-aligned")
+
     def decorate(function: Callable) -> Callable:
+        function = gather("wrench", make, ("frame", "force", "moment", name))(function)
         return _stack(function, [
             click.option("--frame", required=frame_required, metavar="FRAME",
                          shell_complete=complete_frame,
@@ -171,7 +226,7 @@ def wrench_options(frame_required: bool, reference: str = "--reference") -> Call
                          help="Force the robot exerts on its environment [N]."),
             click.option("--moment", metavar="\"MX MY MZ\"",
                          help="Moment the robot exerts on its environment [N·m]."),
-            click.option(reference, reference.removeprefix("--").replace("-", "_"),
+            click.option(reference, name,
                          default="local-world-aligned", show_default=True,
                          type=click.Choice(["world", "local", "local-world-aligned"]),
                          help="Axes (and point) of force and moment."),
@@ -179,8 +234,15 @@ def wrench_options(frame_required: bool, reference: str = "--reference") -> Call
     return decorate
 
 
+def output_record(function: Callable) -> Callable:
+    """--format, --output and (where the command has it) --summary as one `output`
+    (OutputOptions)."""
+    return gather("output", OutputOptions, ("fmt", "output", "summary"))(function)
+
+
 def output_options(function: Callable) -> Callable:
-    """--format and --output (the format follows the suffix unless given)."""
+    """--format and --output (the format follows the suffix unless given): `output`."""
+    function = output_record(function)
     return _stack(function, [
         click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
                      help="Output format (default: from --output's suffix, else table)."),
@@ -190,35 +252,29 @@ def output_options(function: Callable) -> Callable:
     ])
 
 
-def command_options(function: Callable) -> Callable:
-    """Pass every option of a command as one dict `options`."""
-    @functools.wraps(function)
-    def wrapper(**options: Any) -> Any:
-        return function(options)
-    return wrapper
-
-
 CONTACT_NORMAL = click.option(
     "--contact-normal", metavar="\"NX NY NZ\"|frame",
     help="The ground's normal the friction cones are about, world axes (default 0 0 1), "
          "or 'frame' for each contact frame's z axis; FRAME@NX,NY,NZ sets one contact's.")
 
 
-def contact_texts(options: dict[str, Any]) -> list[str]:
-    """The --contact values, each given --contact-normal unless it names its own (@…)."""
-    normal = options.get("contact_normal")
-    contacts = list(options.get("contacts") or ())
-    if not normal:
-        return contacts
-    suffix = "@" + ",".join(normal.replace(",", " ").split())
-    return [text if "@" in text else text + suffix for text in contacts]
+def gather_body(function: Callable) -> Callable:
+    """--base … --stance as `base` (BaseOptions), `contacts` (ContactOptions, each given
+    --contact-normal unless it names its own) and `stance` (StanceOptions)."""
+    function = gather("stance", StanceOptions, ("srdf", "stance"))(function)
+    function = gather("contacts", ContactOptions.of,
+                      ("contacts", "contact_normal", "friction_coefficient"))(function)
+    return gather("base", BaseOptions, ("base", "base_pose", "base_twist",
+                                        "base_acc"))(function)
 
 
 def body_options(twist: bool = False, acceleration: bool = False,
                  contacts: bool = True, stance: bool = True, q: str = "--q") -> Callable:
     """A floating base (its pose, twist, acceleration), contacts, and an SRDF stance (over
-    which `q`, the command's joint positions, and --base-pose win)."""
+    which `q`, the command's joint positions, and --base-pose win): `base`, `contacts`,
+    `stance` (`gather_body`)."""
     def decorate(function: Callable) -> Callable:
+        function = gather_body(function)
         options = [
             click.option("--base", type=click.Choice(["fixed", "floating"]),
                          help="fixed: the root link welded to the world (default); "

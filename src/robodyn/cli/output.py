@@ -11,11 +11,14 @@ import contextlib
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
 from robodyn.errors import one_line
+
+if TYPE_CHECKING:
+    from robodyn.calc.options import OutputOptions
 
 SUFFIXES = {".json": "json", ".csv": "csv", ".md": "md", ".markdown": "md", ".txt": "table",
             ".html": "html", ".htm": "html", ".sarif": "sarif", ".xml": "junit"}
@@ -95,15 +98,15 @@ def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
         click.echo(text, nl=False)
 
 
-def check_summary(options: dict[str, Any], files: list[str], formats: Iterable[str]) -> None:
+def check_summary(output: OutputOptions, files: list[str], formats: Iterable[str]) -> None:
     """Refuse --summary (its format, its path) before the run is computed and written."""
     from robodyn.files import check_output
 
-    if options["summary"] not in (None, "-"):
-        check_output(options["summary"], files)  # an input: the first thing to say
-    resolve_format(options["fmt"], options["summary"], formats, "table", "--summary")
-    check_run_output(options["output"])
-    named = [options[name] for name in ("summary", "output") if options[name] not in (None, "-")]
+    if output.summary not in (None, "-"):
+        check_output(output.summary, files)  # an input: the first thing to say
+    resolve_format(output.fmt, output.summary, formats, "table", "--summary")
+    check_run_output(output.output)
+    named = [path for path in (output.summary, output.output) if path not in (None, "-")]
     if len(named) == 2 and _same_path(*named):
         raise click.UsageError("--summary and --output name the same file")
 

@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 import sys
-from typing import Any
 
 import click
 
+from robodyn.calc.options import (
+    BaseOptions,
+    CheckSettings,
+    ContactOptions,
+    LoadOptions,
+    SourceOptions,
+    StanceOptions,
+)
 from robodyn.cli import cli
-from robodyn.cli.options import FILE, command_options, load_options, robot_argument
+from robodyn.cli.options import FILE, load_options, robot_argument
 from robodyn.cli.output import resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
@@ -39,8 +46,9 @@ from robodyn.errors import one_line
 @click.option("--timestamp", is_flag=True,
               help="Record when the report was made (off: the same inputs give the same "
                    "bytes).")
-@command_options
-def report(options: dict[str, Any]) -> None:
+def report(robot: str, sources: SourceOptions, output: str, trajectory: str | None,
+           load: LoadOptions, base: BaseOptions, contacts: ContactOptions,
+           stance: StanceOptions, settings: CheckSettings, timestamp: bool) -> None:
     """Write a report of one robot a design review can read: the verdict, the findings,
     the model's links and joints, every diagnostic with its measured numbers, and plots
     (energy drift, holding torques against the effort limits, payload capacity, the
@@ -68,20 +76,21 @@ def report(options: dict[str, Any]) -> None:
     from robodyn.cli.output import SUFFIXES
     from robodyn.reports.robot_report import report as make_report
 
-    if Path(options["output"]).suffix.lower() in SUFFIXES:  # names another format
-        resolve_format(None, options["output"], ("html", "md"), "html")
-    if not options["output"].lower().endswith((".html", ".htm", ".md", ".markdown")):
-        raise click.UsageError(f"--output {options['output']}: a report is FILE.html or "
-                               "FILE.md")
-    settings, fail_on, config = check_settings(options, fail_on_default="never")
-    fields = {name: getattr(settings, name) for name in settings.__dataclass_fields__}
+    if Path(output).suffix.lower() in SUFFIXES:  # names another format
+        resolve_format(None, output, ("html", "md"), "html")
+    if not output.lower().endswith((".html", ".htm", ".md", ".markdown")):
+        raise click.UsageError(f"--output {output}: a report is FILE.html or FILE.md")
+    options, fail_on, config = check_settings(settings, load, sources, base, contacts,
+                                              stance, fail_on_default="never")
+    fields = {name: getattr(options, name) for name in options.__dataclass_fields__}
     made = make_report(
-        options["robot"], options["output"], trajectory=options["trajectory"],
-        rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
-        command=command_line(), config=None if config is None else str(config),
-        protected=tuple(inputs_of(options)), timestamp=options["timestamp"], **fields)
+        robot, output, trajectory=trajectory, rotors=load.rotors, friction=load.friction,
+        fail_on=fail_on, command=command_line(),
+        config=None if config is None else str(config),
+        protected=tuple(inputs_of(robot, load.rotors, trajectory, stance.srdf)),
+        timestamp=timestamp, **fields)
     from robodyn.reports.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
-    click.echo(one_line(f"{options['output']}: {verdict}"), err=True)
+    click.echo(one_line(f"{output}: {verdict}"), err=True)
     sys.exit(made.exit_code)

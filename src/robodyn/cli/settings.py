@@ -11,20 +11,34 @@ from __future__ import annotations
 import shlex
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, TypeVar
 
 import click
 
-from robodyn.cli.options import CONTACT_NORMAL, FILE, contact_texts, lock_option
+from robodyn.calc.options import (
+    BaseOptions,
+    CheckSettings,
+    ContactOptions,
+    LoadOptions,
+    SourceOptions,
+    StanceOptions,
+)
+from robodyn.cli.options import CONTACT_NORMAL, FILE, gather, gather_body, lock_option
+
+if TYPE_CHECKING:
+    from robodyn.checks.options import CheckOptions
 
 FAIL_ON = ("error", "warning", "never")
+T = TypeVar("T")
 
 
 def stance_options(function: Callable) -> Callable:
     """--base, --contact, --friction-coefficient, --srdf, --stance: how check and report
-    judge a floating robot (the whole body; the stance's balance)."""
+    judge a floating robot (the whole body; the stance's balance): `base`, `contacts`,
+    `stance`."""
     from robodyn.cli.completion import complete_contact
 
+    function = gather_body(function)
     options = [
         click.option("--base", type=click.Choice(["fixed", "floating"]),
                      help="floating: judge the whole body, base included (nothing is "
@@ -47,7 +61,11 @@ def stance_options(function: Callable) -> Callable:
 
 
 def check_settings_options(function: Callable) -> Callable:
-    """--select … --no-config: what to judge, how to sample and simulate, the config."""
+    """--select … --no-config: what to judge, how to sample and simulate, the config;
+    with the command's --fail-on and --jobs, one `settings` (CheckSettings)."""
+    function = gather("settings", CheckSettings, (
+        "select", "ignore", "samples", "seed", "integrator", "dt", "duration", "lock",
+        "config_path", "no_config", "fail_on", "jobs"))(function)
     options = [
         click.option("--select", multiple=True, metavar="RULES",
                      help="Only these rules: codes, prefixes or families, comma-separated."),
@@ -85,78 +103,81 @@ def _codes(values: tuple[str, ...], option: str) -> set[str]:
         raise click.BadParameter(f"no rule or family '{exc}'", param_hint=option) from None
 
 
-def configured_settings(options: dict[str, Any]
-                        ) -> tuple[dict[str, Any], str | None, Path | None]:
+def configured_settings(settings: CheckSettings, jobs: int | None = None
+                        ) -> tuple[CheckOptions, str | None, Path | None]:
     """The [tool.robodyn] settings --config names or that are found upward (none with
-    --no-config), as CheckOptions fields; the fail-on they set; the file read."""
+    --no-config) as CheckOptions (`jobs` unless they set it); the fail-on they set; the
+    file read."""
     from robodyn.checks.config import find_pyproject, load_config, option_fields
+    from robodyn.checks.options import CheckOptions
 
-    if options["no_config"]:
-        return {}, None, None
-    found = (Path(options["config_path"]) if options["config_path"]
-             else find_pyproject(Path.cwd()))
-    if found is None:
-        return {}, None, None
-    return (*option_fields(load_config(found)), found)
+    found = None if settings.no_config else (
+        Path(settings.config_path) if settings.config_path else find_pyproject(Path.cwd()))
+    fields, fail_on = option_fields(load_config(found)) if found else ({}, None)
+    if jobs is not None:
+        fields.setdefault("jobs", jobs)
+    return CheckOptions(**fields), fail_on, found
 
 
-def check_settings(options: dict[str, Any], fail_on_default: str = "error"
-                   ) -> tuple[Any, str, Path | None]:
+def check_settings(settings: CheckSettings, load: LoadOptions, sources: SourceOptions,
+                   base: BaseOptions, contacts: ContactOptions, stance: StanceOptions,
+                   fail_on_default: str = "error") -> tuple[CheckOptions, str, Path | None]:
     """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
     the configuration file used (or None)."""
     import os
+    from dataclasses import replace
 
-    from robodyn.checks.options import CheckOptions
+    from robodyn.description.packages import Sources
 
-    settings, configured, found = configured_settings(options)
-    fail_on = options["fail_on"] or configured or fail_on_default
-    for name in ("samples", "seed", "integrator", "dt", "duration", "jobs", "base",
-                 "friction_coefficient", "srdf", "stance"):
-        if options.get(name) is not None:
-            settings[name] = options[name]
-    if options.get("contacts"):
-        settings["contacts"] = contact_texts(options)
-    settings.setdefault("jobs", max(1, min(os.cpu_count() or 1, 8)))
-    if options["select"]:
-        settings["select"] = _codes(options["select"], "--select")
-    if options["ignore"]:
-        settings["ignore"] = set(settings.get("ignore", set())) | _codes(options["ignore"],
-                                                                        "--ignore")
-    if options["lock"]:
-        settings["lock"] = [j for value in options["lock"] for j in value.split(",")]
-    settings.update(_loads(options))
-    if "xacro_args" in options or "package_paths" in options:
-        from robodyn.description.packages import Sources
+    configured, configured_fail_on, found = configured_settings(
+        settings, max(1, min(os.cpu_count() or 1, 8)))
+    fail_on = settings.fail_on or configured_fail_on or fail_on_default
+    gravity, payload = _loads(load)
+    options = replace(
+        configured,
+        samples=given(settings.samples, configured.samples),
+        seed=given(settings.seed, configured.seed),
+        integrator=given(settings.integrator, configured.integrator),
+        dt=given(settings.dt, configured.dt),
+        duration=given(settings.duration, configured.duration),
+        jobs=given(settings.jobs, configured.jobs),
+        base=given(base.base, configured.base),
+        friction_coefficient=given(contacts.friction_coefficient,
+                                   configured.friction_coefficient),
+        srdf=given(stance.srdf, configured.srdf),
+        stance=given(stance.stance, configured.stance),
+        contacts=contacts.contacts or configured.contacts,
+        select=(frozenset(_codes(settings.select, "--select")) if settings.select
+                else configured.select),
+        ignore=(configured.ignore | _codes(settings.ignore, "--ignore") if settings.ignore
+                else configured.ignore),
+        lock=(tuple(j for value in settings.lock for j in value.split(","))
+              if settings.lock else configured.lock),
+        gravity=given(gravity, configured.gravity),
+        payload=given(payload, configured.payload),
+        sources=Sources.of(sources.xacro_args, sources.package_paths))
+    return options, fail_on, found
 
-        settings["sources"] = Sources.of(options.get("xacro_args"),
-                                         options.get("package_paths"))
-    for name in ("select", "ignore", "lock", "contacts"):
-        if name in settings:
-            settings[name] = (tuple(settings[name]) if name in ("lock", "contacts")
-                              else frozenset(settings[name]))
-    return CheckOptions(**settings), fail_on, found
+
+def given(value: T | None, default: T) -> T:
+    """The command line's value, or (where it gives none) the configured one."""
+    return default if value is None else value
 
 
-def _loads(options: dict[str, Any]) -> dict[str, Any]:
-    """Gravity and payload from the command line, SI."""
+def _loads(load: LoadOptions) -> tuple[tuple[float, ...] | None, object]:
+    """Gravity [m/s²] and the payload from the command line (None where not given)."""
     from robodyn.calc.loading import make_payload
     from robodyn.values import units
     from robodyn.values.coerce import as_vector
 
-    loads: dict[str, Any] = {}
-    if options.get("gravity"):
-        loads["gravity"] = tuple(as_vector(options["gravity"], units.ACCELERATION,
-                                           "--gravity", 3))
-    extras = [name for name in ("payload_frame", "payload_com", "payload_inertia")
-              if options.get(name)]
-    if not options.get("payload") and extras:
+    gravity = (tuple(as_vector(load.gravity, units.ACCELERATION, "--gravity", 3))
+               if load.gravity else None)
+    if load.payload_details_without_mass():
         raise click.UsageError("--payload-frame, --payload-com and --payload-inertia need "
                                "--payload MASS")
-    if options.get("payload"):
-        loads["payload"] = make_payload(options["payload"], options.get("payload_frame"),
-                                        options.get("payload_com"),
-                                        options.get("payload_inertia"))
-    return loads
+    payload = (make_payload(load.payload, load.payload_frame, load.payload_com,
+                            load.payload_inertia) if load.payload else None)
+    return gravity, payload
 
 
 def command_line() -> str:

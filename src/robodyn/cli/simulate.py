@@ -3,24 +3,36 @@
 from __future__ import annotations
 
 import sys
-from typing import Any
+from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.calc.options import (
+    BaseOptions,
+    ContactOptions,
+    LoadOptions,
+    OutputOptions,
+    SourceOptions,
+    StanceOptions,
+    WrenchOptions,
+)
 from robodyn.cli import cli
-from robodyn.cli.calculate import body_arguments, inputs_of, load_robot, posture
+from robodyn.cli.calculate import inputs_of, load_robot, posture
 from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
     FILE,
     FILE_OR_DASH,
     body_options,
-    command_options,
     load_options,
+    output_record,
     robot_argument,
     wrench_options,
 )
 from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
+
+if TYPE_CHECKING:
+    from robodyn.results import Result
 
 # The library's choices (dynamics.simulation.controllers.CONTROLLERS,
 # dynamics.simulation.integrators.INTEGRATORS),
@@ -72,8 +84,13 @@ INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
               help="Format of the summary (default: from --summary's suffix, else table).")
 @click.option("--fail-on-limits", is_flag=True,
               help="Exit 1 when τ, q̇ or q exceeds a URDF limit during the run.")
-@command_options
-def simulate(options: dict[str, Any]) -> None:
+@output_record
+def simulate(robot: str, sources: SourceOptions, q0: str | None, qd0: str | None,
+             duration: str | None, dt: str, controller: str, target: str | None,
+             reference: str | None, kp: str | None, kd: str | None, integrator: str,
+             saturate: bool, load: LoadOptions, wrench: WrenchOptions, base: BaseOptions,
+             contacts: ContactOptions, stance: StanceOptions, output: OutputOptions,
+             fail_on_limits: bool) -> None:
     """Integrate the equation of motion under a controller and summarise the run.
 
     The controllers use the robot as loaded (payload, rotors, friction, the wrench at
@@ -99,37 +116,38 @@ def simulate(options: dict[str, Any]) -> None:
           --q0 "0.6 -1.2 0.6 -1.2 0.6 -1.2 0.6 -1.2" --controller gravity --duration 0.2s \\
           --contact FL_foot --contact FR_foot --contact HL_foot --contact HR_foot
     """
-    robot = load_robot(options)
-    if options["srdf"] or options["stance"]:  # q0 (and the base pose) from the stance
-        options["q0"], options["base_pose"] = posture(robot, options, "q0")
-    files = inputs_of(options) + ([options["reference"]] if options["reference"] else [])
-    check_summary(options, files, CALCULATION_FORMATS)
-    wrench = {"frame": options["frame"], "force": options["force"],
-              "moment": options["moment"], "wrench_reference": options["wrench_reference"]}
+    loaded = load_robot(robot, sources, load, base)
+    start, pose = q0, base.base_pose
+    if stance.srdf or stance.stance:  # q0 (and the base pose) from the stance
+        given = posture(loaded, q0, base, stance, "--q0")
+        start, pose = given.q, given.base_pose
+    files = inputs_of(robot, load.rotors, stance.srdf, reference, loaded=loaded)
+    check_summary(output, files, CALCULATION_FORMATS)
     with progress_bar("simulate") as bar:
-        summary = robot.simulate(
-            options["q0"], options["qd0"], duration=options["duration"], dt=options["dt"],
-            controller=options["controller"], target=options["target"], kp=options["kp"],
-            kd=options["kd"], reference=options["reference"],
-            integrator=options["integrator"], saturate=options["saturate"], **wrench,
-            output=options["output"], inputs=files, on_progress=bar,
-            **body_arguments(options, "base_twist", "contacts", "friction_coefficient"))
-    _report(summary, options, files)
+        summary = loaded.simulate(
+            start, qd0, duration=duration, dt=dt, controller=controller, target=target,
+            kp=kp, kd=kd, reference=reference, integrator=integrator, saturate=saturate,
+            frame=wrench.frame, force=wrench.force, moment=wrench.moment,
+            wrench_reference=wrench.reference, output=output.output, inputs=files,
+            on_progress=bar, base_pose=pose, base_twist=base.base_twist,
+            contacts=list(contacts.contacts) or None, friction_coefficient=contacts.mu)
+    _report(summary, output, files, fail_on_limits)
 
 
-def _report(summary: Any, options: dict[str, Any], files: list[str]) -> None:
+def _report(summary: Result, output: OutputOptions, files: list[str],
+            fail_on_limits: bool) -> None:
     """Warnings to stderr; the summary to stdout, --summary, or stderr when stdout
     carries the run."""
     from robodyn.render import calculation_renderer
 
-    target = options["summary"]
-    fmt = resolve_format(options["fmt"], target, CALCULATION_FORMATS, "table", "--summary")
+    target = output.summary
+    fmt = resolve_format(output.fmt, target, CALCULATION_FORMATS, "table", "--summary")
     for message in summary.warnings:
         warn(message)
     text = calculation_renderer(fmt, target)(summary)
-    if target is None and options["output"] == "-":
+    if target is None and output.output == "-":
         click.echo(text, nl=False, err=True)
     else:
         emit(text, target, files)
-    if options["fail_on_limits"] and summary.info.get("limits_exceeded"):
+    if fail_on_limits and summary.info.get("limits_exceeded"):
         sys.exit(1)
