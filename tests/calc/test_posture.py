@@ -1,0 +1,119 @@
+"""calc/posture.py through the API: SRDF stances and joint-state files for Python users."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import robodyn
+from robodyn.calc.options import LoadOptions, SourceOptions
+from robodyn.errors import OptionError
+
+G, MB, LB = 9.81, 1.0, 0.5  # the pendulum sample: bob mass [kg], arm [m]
+SRDF = """<robot name="two_link_arm">
+  <group name="arm"><joint name="shoulder"/><joint name="elbow"/></group>
+  <group_state name="bent" group="arm">
+    <joint name="shoulder" value="0.3"/><joint name="elbow" value="-0.7"/>
+  </group_state>
+  <group_state name="other" group="arm">
+    <joint name="shoulder" value="1.1"/><joint name="elbow" value="0.2"/>
+    <joint name="not_a_joint_of_it" value="1"/>
+  </group_state>
+</robot>
+"""
+
+
+@pytest.fixture
+def srdf(tmp_path):  # type: ignore[no-untyped-def]
+    """The two-link arm's SRDF with two stances (the second names a foreign joint)."""
+    path = tmp_path / "arm.srdf"
+    path.write_text(SRDF)
+    return str(path)
+
+
+def test_gravity_at_an_srdf_stance_is_gravity_at_its_joint_values(srdf):
+    """gravity(srdf=, stance=) computes at the stance's q, the same τ as those q given."""
+    robot = robodyn.load("two_link_arm")
+    at_stance = robot.gravity(srdf=srdf, stance="bent")
+    given = robot.gravity(q={"shoulder": 0.3, "elbow": -0.7})
+    assert at_stance.inputs["q"] == pytest.approx([0.3, -0.7])
+    assert at_stance["tau"] == pytest.approx(given["tau"], rel=1e-15)
+
+
+@pytest.mark.parametrize(("q", "start"), [
+    (None, [0.3, -0.7]),              # the first <group_state>
+    ("elbow=0.5", [0.3, 0.5]),        # named values replace the stance's one by one
+    ({"elbow": 0.5}, [0.3, 0.5]),     # so do the keys of a map
+    ("0.1 0.2", [0.1, 0.2]),          # positional values replace it all
+])
+def test_q_overrides_the_stance(q, start, srdf):
+    """q over a stance: by name joint by joint, positional all at once."""
+    result = robodyn.load("two_link_arm").inverse(q, srdf=srdf)
+    assert result.inputs["q"] == pytest.approx(start)
+
+
+def test_stance_joints_the_robot_lacks_are_warned_of(srdf):
+    """A stance's joint that is not the robot's is ignored, and the result says so."""
+    result = robodyn.load("two_link_arm").gravity(srdf=srdf, stance="other")
+    assert result.inputs["q"] == pytest.approx([1.1, 0.2])
+    assert any("not_a_joint_of_it" in w and "ignored" in w for w in result.warnings)
+
+
+def test_simulate_starts_at_the_stance(srdf):
+    """simulate(srdf=) starts at the stance: the run's first row is its q."""
+    summary = robodyn.load("two_link_arm").simulate(srdf=srdf, stance="other",
+                                                    controller="gravity", duration=0.01)
+    assert summary.run.q[0] == pytest.approx([1.1, 0.2])
+
+
+def test_a_state_file_gives_q_and_the_measured_effort(tmp_path):
+    """gravity(state=FILE): q from the state, τ = m g l sin q, its effort as τ_meas."""
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"position": {"pivot": "30 deg"}, "effort": {"pivot": 2.5}}))
+    result = robodyn.load("pendulum").gravity(state=str(state))
+    expected = MB * G * LB * np.sin(np.pi / 6)
+    assert result["tau"] == pytest.approx([expected], rel=1e-12)
+    assert result["tau_measured"] == pytest.approx([2.5])
+    assert result["residual"] == pytest.approx([2.5 - expected], rel=1e-12)
+    assert any(note.startswith(f"state from {state}") for note in result.notes)
+
+
+def test_given_values_win_over_the_states(tmp_path):
+    """inverse(state=, qd=): the state's q, the given q̇ (not the state's velocity)."""
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"position": {"pivot": 0.0}, "velocity": {"pivot": 3.0}}))
+    robot = robodyn.load("pendulum", friction=False)
+    from_state = robot.inverse(state=str(state))
+    given = robot.inverse(state=str(state), qd="0")
+    assert from_state.inputs["qd"] == [3.0] and given.inputs["qd"] == [0.0]
+    assert any("no acceleration" in note for note in given.notes)
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda r, s: r.gravity("0", state=s), "--q and --state both give q"),
+    (lambda r, s: r.gravity(stance="bent"), "--stance needs --srdf FILE"),
+    (lambda r, s: r.gravity(), "--q is required"),
+    (lambda r, s: r.forward(state=s), "the joint state has no effort: give --tau"),
+])
+def test_missing_or_clashing_values_are_option_errors(call, message, tmp_path):
+    """q twice, a stance without its SRDF, no q, no τ: OptionError (the CLI's exit 2)."""
+    state = tmp_path / "state.json"
+    state.write_text(json.dumps({"pivot": 0.1}))
+    with pytest.raises(OptionError, match=message):
+        call(robodyn.load("pendulum"), str(state))
+
+
+def test_load_takes_the_options_record():
+    """load(options=LoadOptions(...)) is load with those arguments (gravity, payload)."""
+    record = robodyn.load("ir6", options=LoadOptions(gravity="0 0 -1.62", payload="1 kg"),
+                          sources=SourceOptions())
+    given = robodyn.load("ir6", gravity="0 0 -1.62", payload="1 kg")
+    q = "0, -45 deg, 90 deg, 0, 30 deg, 0"
+    assert record.loads == given.loads
+    assert record.gravity(q)["payload_delta"] == pytest.approx(
+        given.gravity(q)["payload_delta"], rel=1e-15)
+    assert np.abs(record.gravity(q)["payload_delta"]).max() > 0.1
+    with pytest.raises(TypeError):
+        robodyn.load("pendulum", payload="1 kg", options=LoadOptions())
