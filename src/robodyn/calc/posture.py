@@ -85,14 +85,12 @@ def posture(robot: Posed, q: Value | None, base_pose: Value | None = None, *,
     from robodyn.description.stance import read_stance
 
     chosen = read_stance(srdf, stance)
-    values: Value = {joint: value for joint, value in chosen.joints.items()
-                     if joint in robot.joints}
+    known = {joint: value for joint, value in chosen.joints.items() if joint in robot.joints}
     ignored = sorted(set(chosen.joints) - set(robot.joints))
     warnings = () if not ignored else (
         f"stance '{chosen.name}': {len(ignored)} joints are not the robot's own and are "
         f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})",)
-    if q is not None:
-        values = _over_stance(robot, q, values, flag)
+    values: Value = known if q is None else _over_stance(robot, q, known, flag)
     if base_pose is None and chosen.base is not None and robot.model.floating:
         base_pose = chosen.base
     return Posture(q=values, base_pose=base_pose, warnings=warnings)

@@ -472,7 +472,8 @@ class Robot:
 
     def posture(self, q: Value | None, uses: tuple[str, ...] = (), *, state: Any = None,
                 srdf: str | None = None, stance: str | None = None, flag: str = "--q",
-                **given: Value | None) -> Posture:
+                qd: Value | None = None, qdd: Value | None = None, tau: Value | None = None,
+                base_pose: Value | None = None) -> Posture:
         """The state a calculation runs at: `q` (and `base_pose`) over an SRDF stance,
         or a joint state merged with the values given (`calc.posture.joint_state`;
         `uses` says what the state's velocities and efforts serve as).
@@ -481,13 +482,13 @@ class Robot:
             OptionError: no q, q given twice, a stance without an SRDF.
         """
         if state is None and srdf is None and stance is None and q is not None:
-            return Posture(q=q, **given)
+            return Posture(q=q, qd=qd, qdd=qdd, tau=tau, base_pose=base_pose)
         return joint_state(self, state, uses, q=q, srdf=srdf, stance=stance, flag=flag,
-                           **given)
+                           qd=qd, qdd=qdd, tau=tau, base_pose=base_pose)
 
     # ---------------------------------------------------------------- helpers
 
-    def _state(self, q: Value, **others: Value | None) -> dict[str, np.ndarray]:
+    def _state(self, q: Value | None, **others: Value | None) -> dict[str, np.ndarray]:
         """SI vectors of the state given (q and others), each checked."""
         state = {"q": self.values(q, "q", "--q")}
         for name, value in others.items():

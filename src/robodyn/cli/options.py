@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
+
 import click
 
 from robodyn.calc.options import (

@@ -27,6 +27,7 @@ from robodyn.cli.options import CONTACT_NORMAL, FILE, gather, gather_body, lock_
 
 if TYPE_CHECKING:
     from robodyn.checks.options import CheckOptions
+    from robodyn.model import Payload
 
 FAIL_ON = ("error", "warning", "never")
 T = TypeVar("T")
@@ -164,14 +165,17 @@ def given(value: T | None, default: T) -> T:
     return default if value is None else value
 
 
-def _loads(load: LoadOptions) -> tuple[tuple[float, ...] | None, object]:
+def _loads(load: LoadOptions) -> tuple[tuple[float, float, float] | None, Payload | None]:
     """Gravity [m/s²] and the payload from the command line (None where not given)."""
     from robodyn.calc.loading import make_payload
     from robodyn.values import units
     from robodyn.values.coerce import as_vector
 
-    gravity = (tuple(as_vector(load.gravity, units.ACCELERATION, "--gravity", 3))
-               if load.gravity else None)
+    gravity = None
+    if load.gravity:
+        gx, gy, gz = (float(v) for v in as_vector(load.gravity, units.ACCELERATION,
+                                                  "--gravity", 3))
+        gravity = (gx, gy, gz)
     if load.payload_details_without_mass():
         raise click.UsageError("--payload-frame, --payload-com and --payload-inertia need "
                                "--payload MASS")

@@ -33,6 +33,7 @@ from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format
 
 if TYPE_CHECKING:
     from robodyn.results import Result
+    from robodyn.values.coerce import Value
 
 # The library's choices (dynamics.simulation.controllers.CONTROLLERS,
 # dynamics.simulation.integrators.INTEGRATORS),
@@ -117,7 +118,8 @@ def simulate(robot: str, sources: SourceOptions, q0: str | None, qd0: str | None
           --contact FL_foot --contact FR_foot --contact HL_foot --contact HR_foot
     """
     loaded = load_robot(robot, sources, load, base)
-    start, pose = q0, base.base_pose
+    start: Value | None = q0
+    pose: Value | None = base.base_pose
     if stance.srdf or stance.stance:  # q0 (and the base pose) from the stance
         given = posture(loaded, q0, base, stance, "--q0")
         start, pose = given.q, given.base_pose
