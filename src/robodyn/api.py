@@ -81,7 +81,8 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
-def fix(robot: str, *, from_meshes: bool = False, **settings: Any) -> Any:
+def fix(robot: str, options: Any = None, *, from_meshes: bool = False, **settings: Any
+        ) -> Any:
     """Plan the sure corrections of a URDF's mass properties, as `robodyn fix` does.
 
     Nothing is written: the plan holds the corrected bytes.
@@ -93,6 +94,7 @@ def fix(robot: str, *, from_meshes: bool = False, **settings: Any) -> Any:
             missing or open is refused, with the reason).
         settings: `checks.options.CheckOptions` fields (density_range, min_mass,
             triangle_tolerance, ignore …); no pyproject.toml is read.
+        options: those settings as one `checks.options.CheckOptions` instead.
 
     Returns:
         The `checks.fix.FixPlan`: `corrections` (each finding with the attribute
@@ -102,7 +104,10 @@ def fix(robot: str, *, from_meshes: bool = False, **settings: Any) -> Any:
     from robodyn.checks.fix import plan_fixes
     from robodyn.checks.options import CheckOptions
 
-    return plan_fixes(robot, CheckOptions(**settings), from_meshes=from_meshes)
+    if options is not None and settings:
+        raise TypeError("fix: give options= or settings, not both")
+    return plan_fixes(robot, options if options is not None else CheckOptions(**settings),
+                      from_meshes=from_meshes)
 
 
 def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,

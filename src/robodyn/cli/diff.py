@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import sys
-from typing import Any
 
 import click
 
+from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
-from robodyn.cli.options import FILE_OR_DASH, command_options, source_options
+from robodyn.cli.options import FILE_OR_DASH, source_options
 from robodyn.cli.settings import FAIL_ON
 
 DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
@@ -40,8 +40,9 @@ DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
               help="Poses sampled for the worst gravity change (then descended).")
 @click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
               help="Seed of the samples.")
-@command_options
-def diff(options: dict[str, Any]) -> None:
+def diff(old: str, new: str, sources: SourceOptions, q: str | None, trajectory: str | None,
+         payload: str | None, payload_frame: str | None, fmt: str, output: str | None,
+         fail_on: str, fail_above: tuple[str, ...], samples: int, seed: int) -> None:
     """Compare two versions of a robot: semantic changes, dynamic consequences, and the
     findings the change introduced.
 
@@ -61,15 +62,13 @@ def diff(options: dict[str, Any]) -> None:
     from robodyn.cli.output import emit
     from robodyn.render import diff_renderer
 
-    if options["output"] not in (None, "-"):
+    if output not in (None, "-"):
         from robodyn.files import check_output
 
-        check_output(options["output"], [options["old"], options["new"]])
-    result = compute(options["old"], options["new"], q=options["q"],
-                     trajectory=options["trajectory"], payload=options["payload"],
-                     payload_frame=options["payload_frame"], fail_on=options["fail_on"],
-                     fail_above=options["fail_above"], xacro_args=options["xacro_args"],
-                     package_paths=options["package_paths"], samples=options["samples"],
-                     seed=options["seed"])
-    emit(diff_renderer(options["fmt"])(result), options["output"])
+        check_output(output, [old, new])
+    result = compute(old, new, q=q, trajectory=trajectory, payload=payload,
+                     payload_frame=payload_frame, fail_on=fail_on, fail_above=fail_above,
+                     xacro_args=sources.xacro_args, package_paths=sources.package_paths,
+                     samples=samples, seed=seed)
+    emit(diff_renderer(fmt)(result), output)
     sys.exit(result.exit_code())

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import click
 
+from robodyn.calc.options import LoadOptions, OutputOptions, SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.calculate import inputs_of, load_robot
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
     FILE,
     FILE_OR_DASH,
-    command_options,
+    output_record,
     robot_argument,
 )
 from robodyn.cli.output import check_summary, emit, resolve_format, warn
@@ -40,8 +39,10 @@ from robodyn.cli.output import check_summary, emit, resolve_format, warn
               help="Write the summary to FILE (format from its suffix) instead of stdout.")
 @click.option("--format", "fmt", type=click.Choice(CALCULATION_FORMATS),
               help="Format of the summary (default: from --summary's suffix, else table).")
-@command_options
-def excite(options: dict[str, Any]) -> None:
+@output_record
+def excite(robot: str, sources: SourceOptions, duration: str, harmonics: int,
+           base_frequency: str | None, rate: str, seed: int, margin: str,
+           acceleration_limit: str | None, output: OutputOptions) -> None:
     """Write an excitation trajectory whose regressor is well conditioned.
 
     A finite Fourier series per joint (Swevers et al. 1997) that starts and ends at rest,
@@ -57,18 +58,17 @@ def excite(options: dict[str, Any]) -> None:
       robodyn excite ir6 --duration 10s -o excite.csv
       robodyn inverse ir6 --trajectory excite.csv
     """
-    robot = load_robot(options)
-    files = inputs_of(options)
-    check_summary(options, files, CALCULATION_FORMATS)
-    summary = robot.excite(duration=options["duration"], harmonics=options["harmonics"],
-                           base_frequency=options["base_frequency"], rate=options["rate"],
-                           seed=options["seed"], margin=options["margin"],
-                           acceleration_limit=options["acceleration_limit"],
-                           output=options["output"], inputs=files)
+    loaded = load_robot(robot, sources, LoadOptions())
+    files = inputs_of(robot, loaded=loaded)
+    check_summary(output, files, CALCULATION_FORMATS)
+    summary = loaded.excite(duration=duration, harmonics=harmonics,
+                            base_frequency=base_frequency, rate=rate, seed=seed,
+                            margin=margin, acceleration_limit=acceleration_limit,
+                            output=output.output, inputs=files)
     from robodyn.render import calculation_renderer
 
-    fmt = resolve_format(options["fmt"], options["summary"], CALCULATION_FORMATS, "table",
+    fmt = resolve_format(output.fmt, output.summary, CALCULATION_FORMATS, "table",
                          "--summary")
     for message in summary.warnings:
         warn(message)
-    emit(calculation_renderer(fmt, options["summary"])(summary), options["summary"], files)
+    emit(calculation_renderer(fmt, output.summary)(summary), output.summary, files)

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 import click
 
+from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
-from robodyn.cli.options import FILE, FILE_OR_DASH, command_options, robot_argument
+from robodyn.cli.options import FILE, FILE_OR_DASH, robot_argument
 
 FORMATS = ("table", "json", "md")
 
@@ -35,8 +34,10 @@ FORMATS = ("table", "json", "md")
               help="Write the summary to FILE instead of stdout.")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
               show_default=True, help="The summary's format.")
-@command_options
-def identify(options: dict[str, Any]) -> None:
+def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
+             output: str | None, rotors_output: str | None, validate: str | None,
+             holdout: str, rotors: str | None, no_offsets: bool, smooth: str,
+             summary: str | None, fmt: str) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
 
@@ -58,19 +59,14 @@ def identify(options: dict[str, Any]) -> None:
     from robodyn.cli.output import emit
     from robodyn.render.identification import RENDERERS
 
-    text: str = options["smooth"]
-    smooth: str | float = float(text) if text.replace(".", "", 1).isdigit() else text
-    inputs = [*options["trajectories"], *([options["validate"]] if options["validate"]
-                                          else [])]
-    if options["summary"] not in (None, "-"):
+    window: str | float = float(smooth) if smooth.replace(".", "", 1).isdigit() else smooth
+    inputs = [*trajectories, *([validate] if validate else [])]
+    if summary not in (None, "-"):
         from robodyn.files import check_output
 
-        check_output(options["summary"], inputs)
+        check_output(summary, inputs)
     found = run_identify(
-        options["robot"], list(options["trajectories"]), output=options["output"],
-        rotors_output=options["rotors_output"], validate=options["validate"],
-        holdout=options["holdout"], rotors=options["rotors"],
-        offsets=not options["no_offsets"], smooth=smooth,
-        xacro_args=options.get("xacro_args"), package_paths=options.get("package_paths"))
-    target = options["summary"]
-    emit(RENDERERS[options["fmt"]](found), None if target == "-" else target, inputs)
+        robot, list(trajectories), output=output, rotors_output=rotors_output,
+        validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
+        smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths)
+    emit(RENDERERS[fmt](found), None if summary == "-" else summary, inputs)
