@@ -1,4 +1,4 @@
-"""render.json writes JSON without importing `json`: the text must be json's, exactly."""
+"""render.json: the layout walker writes every key and leaf with `json`, so json's text exactly."""
 
 import json
 

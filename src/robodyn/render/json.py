@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from typing import TYPE_CHECKING, Any
 
@@ -43,78 +44,21 @@ def result_data(result: Result) -> dict[str, Any]:
 
 
 def dumps(value: Any, indent: str = "") -> str:
-    """JSON text, indented, with lists of plain values kept on one line."""
+    """JSON text, indented, with lists of plain values kept on one line; every key and
+    leaf is written by `json` (keys ASCII-escaped, values as UTF-8 text)."""
     inner = indent + "  "
     if isinstance(value, dict) and value:
         items = [f"{inner}{_key(k)}: {dumps(v, inner)}" for k, v in value.items()]
         return "{\n" + ",\n".join(items) + f"\n{indent}}}"
     if isinstance(value, list) and any(isinstance(v, dict | list) for v in value):
         return "[\n" + ",\n".join(inner + dumps(v, inner) for v in value) + f"\n{indent}]"
-    return _compact(value)
-
-
-# The text `json.dumps` writes, without importing `json` (its four modules cost a
-# one-off calculation ~1 ms of its start-up): the same escapes, `repr` of floats, and
-# "NaN"/"Infinity" for what it would write so. tests/render/test_json.py compares them.
-_ESCAPES = {**{code: f"\\u{code:04x}" for code in range(0x20)},
-            ord('"'): '\\"', ord("\\"): "\\\\", ord("\n"): "\\n", ord("\r"): "\\r",
-            ord("\t"): "\\t", ord("\b"): "\\b", ord("\f"): "\\f"}
-
-
-def _string(text: str, ascii_only: bool = False) -> str:
-    """A JSON string (`ensure_ascii` as `ascii_only`)."""
-    escaped = text.translate(_ESCAPES)
-    if ascii_only and (not escaped.isascii() or "\x7f" in escaped):
-        escaped = "".join(_ascii(char) for char in escaped)
-    return f'"{escaped}"'
-
-
-def _ascii(char: str) -> str:
-    code = ord(char)
-    if code < 0x7F:
-        return char
-    if code < 0x10000:
-        return f"\\u{code:04x}"
-    code -= 0x10000  # a UTF-16 surrogate pair
-    return f"\\u{0xD800 | code >> 10:04x}\\u{0xDC00 | code & 0x3FF:04x}"
+    return json.dumps(value, ensure_ascii=False)
 
 
 def _key(key: Any) -> str:
-    """A key of an indented object, as `json.dumps({key: …})` writes it (ASCII)."""
-    return _string(_key_text(key), ascii_only=True)
-
-
-def _key_text(key: Any) -> str:
-    """The text of a key of a one-line object, converted as `json.dumps` converts it."""
-    if isinstance(key, str):
-        return key
-    if key is None or isinstance(key, bool | int | float):
-        return _compact(key)
-    raise TypeError(f"keys must be str, int, float, bool or None, not {type(key).__name__}")
-
-
-def _compact(value: Any) -> str:
-    """`json.dumps(value, ensure_ascii=False)`: one line, ", " and ": " between items."""
-    if isinstance(value, str):
-        return _string(value)
-    if value is None:
-        return "null"
-    if value is True:
-        return "true"
-    if value is False:
-        return "false"
-    if isinstance(value, int):
-        return int.__repr__(value)
-    if isinstance(value, float):
-        if math.isfinite(value):
-            return float.__repr__(value)
-        return "NaN" if value != value else "Infinity" if value > 0 else "-Infinity"
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_compact(item) for item in value) + "]"
-    if isinstance(value, dict):
-        return "{" + ", ".join(f"{_string(_key_text(k))}: {_compact(v)}"
-                               for k, v in value.items()) + "}"
-    raise TypeError(f"Object of type {type(value).__name__} is not JSON serializable")
+    """A key of an indented object, exactly as `json.dumps({key: 0})` writes it (1 as "1",
+    None as "null"; a TypeError for keys JSON has no text for)."""
+    return json.dumps({key: 0})[1:-4]
 
 
 def render_json(result: Result) -> str:
