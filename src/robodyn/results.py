@@ -5,15 +5,19 @@ SI units, `result.units["tau"]` its unit per joint) and what every renderer cons
 It records the inputs it was computed for, so a pasted result says what it means.
 """
 
+from __future__ import annotations
+
 from collections.abc import Sequence
-from typing import Any, NamedTuple
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from robodyn.values.units import Kind
 
 
-class Column(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Column:
     """One per-joint quantity.
 
     Attributes:
@@ -41,7 +45,8 @@ class Column(NamedTuple):
         return [kind.si for kind in self.kinds]
 
 
-class ColumnGroup(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class ColumnGroup:
     """A further per-joint table of a result (measured torques against the model).
 
     Attributes:
@@ -58,6 +63,7 @@ class ColumnGroup(NamedTuple):
     nested: bool = False
 
 
+@dataclass(eq=False, slots=True)
 class Result:
     """The outcome of one calculation.
 
@@ -79,27 +85,21 @@ class Result:
             the desired positions, energies, limits), or None; renderers ignore it.
     """
 
-    # Compared by identity (its arrays have no single truth value). (A plain class: a
-    # dataclass costs start-up time on every run.)
+    # Compared by identity (its arrays have no single truth value); the calculations
+    # complete it after building it (a simulation's run, a trajectory's series).
 
-    def __init__(self, command: str, robot: str, joints: list[str], columns: list[Column],
-                 info: dict[str, Any] | None = None, inputs: dict[str, Any] | None = None,
-                 notes: list[str] | None = None, warnings: list[str] | None = None,
-                 matrices: dict[str, tuple[str, np.ndarray]] | None = None,
-                 groups: list[ColumnGroup] | None = None, series: Any = None,
-                 run: Any = None) -> None:
-        self.command = command
-        self.robot = robot
-        self.joints = joints
-        self.columns = columns
-        self.info: dict[str, Any] = {} if info is None else info
-        self.inputs: dict[str, Any] = {} if inputs is None else inputs
-        self.notes: list[str] = [] if notes is None else notes
-        self.warnings: list[str] = [] if warnings is None else warnings
-        self.matrices: dict[str, tuple[str, np.ndarray]] = {} if matrices is None else matrices
-        self.groups: list[ColumnGroup] = [] if groups is None else groups
-        self.series = series
-        self.run = run
+    command: str
+    robot: str
+    joints: list[str]
+    columns: list[Column]
+    info: dict[str, Any] = field(default_factory=dict)
+    inputs: dict[str, Any] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    matrices: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
+    groups: list[ColumnGroup] = field(default_factory=list)
+    series: Any = None
+    run: Any = None
 
     def __repr__(self) -> str:
         return (f"Result(command={self.command!r}, robot={self.robot!r}, "

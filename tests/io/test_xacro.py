@@ -3,6 +3,7 @@ was written, fails in one located line, and refuses hostile files."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 from xml.dom import minidom
@@ -225,7 +226,8 @@ def test_unknown_source_falls_back_to_the_expansion_line_and_says_so():
     from robodyn.findings import CheckReport
     from robodyn.render.github import render_github
 
-    description = load_description(str(XACRO / "ir6.urdf.xacro")).replace(source_map={})
+    description = dataclasses.replace(load_description(str(XACRO / "ir6.urdf.xacro")),
+                                      source_map={})
     line = description.link("forearm_link").inertial.line
     finding = Target(str(IR6_XACRO), description, None, CheckOptions()).finding(
         "U001", "forearm_link", "a message", line=line)

@@ -5,20 +5,23 @@ A description is built once per file (see `description.load.load_description`) a
 the exact text it was built from, from which the Pinocchio model is built too.
 """
 
+from __future__ import annotations
+
+from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 
 Vec3 = tuple[float, float, float]
 
-# The element records are named tuples (immutable, compared by value): a frozen dataclass
-# costs ~0.5 ms of start-up per class, a named tuple a tenth of that, provided its
-# annotations are objects (so no `from __future__ import annotations` in the modules
-# defining them: typing.NamedTuple would compile each annotation string).
+# The records are frozen dataclasses: immutable, compared by value, `dataclasses.replace`
+# for a changed copy. (Creating each class costs start-up time, measured in
+# benchmarks/startup.py; the standard form is worth it.)
 
 
-class Pose(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Pose:
     """A placement relative to a parent frame: translation xyz in [m], rpy in [rad]."""
 
     xyz: Vec3 = (0.0, 0.0, 0.0)
@@ -35,7 +38,8 @@ class Pose(NamedTuple):
         ])
 
 
-class Location(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Location:
     """Where an element was written: its file and line, and what the line counts.
 
     Attributes:
@@ -55,7 +59,8 @@ class Location(NamedTuple):
     calls: tuple[tuple[str, int, str], ...] = ()
 
 
-class Inertial(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Inertial:
     """A link's mass properties.
 
     Attributes:
@@ -76,7 +81,8 @@ class Inertial(NamedTuple):
         return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
 
 
-class Geometry(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Geometry:
     """A visual or collision shape.
 
     Attributes:
@@ -97,7 +103,8 @@ class Geometry(NamedTuple):
     line: int | None = None
 
 
-class Link(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Link:
     """A URDF link: its mass properties (None when it has no <inertial>) and shapes."""
 
     name: str
@@ -106,7 +113,8 @@ class Link(NamedTuple):
     line: int | None = None
 
 
-class Mimic(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Mimic:
     """q = multiplier · q_joint + offset."""
 
     joint: str
@@ -114,7 +122,8 @@ class Mimic(NamedTuple):
     offset: float = 0.0
 
 
-class Joint(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class Joint:
     """A URDF joint.
 
     Attributes:
@@ -150,6 +159,7 @@ class Joint(NamedTuple):
         return self.type != "fixed" and self.mimic is None
 
 
+@dataclass(frozen=True)
 class Description:
     """A whole robot as its URDF describes it; immutable, compared by what it says.
 
@@ -170,7 +180,8 @@ class Description:
         packages: the `description.packages.PackageResolver` that finds its meshes.
 
     Two descriptions are equal when name, path, source, links, joints and root are.
-    (A plain class: a frozen dataclass costs a millisecond of every run's start-up.)
+    A changed copy is `dataclasses.replace(description, source_map={})`. (No slots: the
+    cached properties below need the instance's dict.)
     """
 
     name: str
@@ -179,46 +190,12 @@ class Description:
     links: tuple[Link, ...]
     joints: tuple[Joint, ...]
     root: str
-    text: str
-    problems: tuple[Any, ...]
-    notes: tuple[str, ...]
-    source_map: dict[int, Location] | None
-    files: tuple[str, ...]
-    packages: Any
-
-    def __init__(self, name: str, path: str, source: bytes, links: tuple[Link, ...],
-                 joints: tuple[Joint, ...], root: str, text: str = "",
-                 problems: tuple[Any, ...] = (), notes: tuple[str, ...] = (),
-                 source_map: dict[int, Location] | None = None, files: tuple[str, ...] = (),
-                 packages: Any = None) -> None:
-        self.__dict__.update(
-            name=name, path=path, source=source, links=links, joints=joints, root=root,
-            text=text, problems=problems, notes=notes, source_map=source_map, files=files,
-            packages=packages)
-
-    def replace(self, **changes: Any) -> "Description":
-        """A copy with some attributes changed (`source_map={}`); an unknown name is a
-        TypeError, as for the constructor."""
-        kept = {name: value for name, value in self.__dict__.items()
-                if name in self.__annotations__}  # not the cached properties
-        return Description(**{**kept, **changes})
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise AttributeError(f"a Description is immutable: cannot set '{name}'")
-
-    def __delattr__(self, name: str) -> None:
-        raise AttributeError(f"a Description is immutable: cannot delete '{name}'")
-
-    def _identity(self) -> tuple:
-        return self.name, self.path, self.source, self.links, self.joints, self.root
-
-    def __eq__(self, other: object) -> bool:
-        if other.__class__ is not self.__class__:
-            return NotImplemented
-        return self._identity() == other._identity()
-
-    def __hash__(self) -> int:
-        return hash(self._identity())
+    text: str = field(default="", compare=False)
+    problems: tuple[Any, ...] = field(default=(), compare=False)
+    notes: tuple[str, ...] = field(default=(), compare=False)
+    source_map: dict[int, Location] | None = field(default=None, compare=False)
+    files: tuple[str, ...] = field(default=(), compare=False)
+    packages: Any = field(default=None, compare=False)
 
     def __repr__(self) -> str:
         return (f"Description(name={self.name!r}, path={self.path!r}, "
