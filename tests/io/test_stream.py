@@ -45,21 +45,52 @@ def test_message_info_and_lost_message_notices_are_skipped() -> None:
 
 
 @pytest.mark.parametrize("name", ["ros2_topic_echo.yaml", "ros2_topic_echo_flow.yaml"])
-def test_line_parser_agrees_with_a_yaml_parser(name: str) -> None:
-    """The echo layout read without a YAML library equals ruamel.yaml's safe reading."""
+def test_echo_reading_agrees_with_a_yaml_parser(name: str) -> None:
+    """The echo layout read by runs.echo equals ruamel.yaml's safe reading."""
     from ruamel.yaml import YAML
 
     for document in (ECHO / name).read_text().split("---\n")[:-1]:
-        ours = echo.document(document)
+        ours = echo.load(document, "test")
         theirs = YAML(typ="safe", pure=True).load(document)
         assert json.dumps(ours, default=str) == json.dumps(theirs, default=str)
 
 
-def test_yaml_the_line_parser_leaves_goes_to_a_parser() -> None:
-    """Anchors and YAML's bool words are not the echo layout: a YAML parser reads them."""
-    assert echo.document("a: &x 1\nb: *x\n") is None
-    assert echo.document("name: [on, off]\n") is None
+def test_anchors_and_yaml_words_are_read_as_yaml_reads_them() -> None:
+    """Anchors, aliases and YAML's bool words are YAML's."""
+    assert echo.load("a: &x 1\nb: *x\n", "test") == {"a": 1, "b": 1}
+    assert echo.load("name: [on, off]\n", "test") == {"name": [True, False]}
     assert parse_states("a: &x 1\nb: *x\n")[0].position == {"a": 1.0, "b": 1.0}
+
+
+def test_ros1_floats_are_floats_and_quoted_ones_text() -> None:
+    """rostopic echo's nan, inf and 1e-05 (words in YAML 1.1) are floats; quoted, text."""
+    value = echo.load("position: [nan, inf, -inf, 1e-05, .5, 2, '1e-05']\n", "test")
+    assert math.isnan(value["position"][0])
+    assert value["position"][1:] == [math.inf, -math.inf, 1e-05, 0.5, 2, "1e-05"]
+    assert isinstance(value["position"][5], int)
+
+
+@pytest.mark.parametrize("levels", [9, 40])
+def test_a_billion_laughs_is_refused_before_it_is_walked(levels: int) -> None:
+    """Aliases that expand a document beyond MAX_ALIASED values are an input error (the
+    size is counted on the node graph, each node once, never expanded)."""
+    lines = ["a0: &a0 [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"]
+    lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]" for i in range(1, levels)]
+    with pytest.raises(InputError, match=r"document 1: its aliases repeat more than 100000"):
+        parse_states("\n".join(lines) + "\n")
+
+
+def test_a_recursive_alias_is_refused() -> None:
+    """An alias inside its own anchor expands without end: an input error."""
+    with pytest.raises(InputError, match="aliases repeat"):
+        parse_states("position: &p [1.0, *p]\n")
+
+
+def test_aliases_within_the_bound_are_read() -> None:
+    """A few repeated values through aliases are YAML, and read."""
+    (state,) = parse_states("name: &n [a, b]\nposition: [1.0, 2.0]\nvelocity: &v [0.0, 0.0]\n"
+                            "effort: *v\n")
+    assert state.position == {"a": 1.0, "b": 2.0} and state.effort == {"a": 0.0, "b": 0.0}
 
 
 def test_ros1_rostopic_echo() -> None:

@@ -11,8 +11,8 @@ One state per item, in any of these forms:
 - JSON: one value, a list of them, or one per line; YAML: documents separated by `---`.
 
 Maps may give a time `t` [s] (for trajectories; JointState documents have their header
-stamp). The echo layout is read by `runs.echo`; other YAML by PyYAML's safe loader when
-installed, else by ruamel.yaml's (which rosbags brings): no YAML dependency of our own.
+stamp). YAML is read by PyYAML's C loader, one document at a time (`runs.echo`: the echo
+commands' floats, aliases bounded).
 """
 
 from __future__ import annotations
@@ -25,7 +25,6 @@ from numbers import Real
 from typing import Any, TextIO
 
 from robodyn.errors import InputError, one_line
-from robodyn.runs import echo
 from robodyn.runs.joint_states import MAX_SECONDS, stamp_problem
 
 MAX_BYTES = 512 * 1024**2
@@ -176,37 +175,11 @@ def _json_documents(text: str, source: str) -> list[tuple[int, Any]]:
 
 def _yaml_documents(text: str, source: str) -> list[tuple[int, Any]]:
     """The YAML documents, split on `---` lines (so an error names its document)."""
+    from robodyn.runs import echo  # PyYAML's import costs start-up time: only for YAML
+
     parts = [x for x in _SEPARATOR.split(_LOST.sub("---\n", text)) if x.strip()]
-    documents = []
-    for number, part in enumerate(parts, start=1):
-        value = echo.document(part)
-        documents.append((number, value if value is not None else
-                          _yaml_load(part, f"{source}: document {number}")))
-    return documents
-
-
-def _yaml_load(text: str, where: str) -> Any:
-    """A YAML document by PyYAML's safe loader, else ruamel.yaml's."""
-    try:
-        import yaml
-    except ImportError:
-        yaml = None
-    if yaml is not None:
-        try:
-            return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-        except yaml.YAMLError as exc:
-            raise InputError(f"{where}: not YAML: {one_line(str(exc).splitlines()[0])}"
-                             ) from None
-    try:
-        from ruamel.yaml import YAML
-        from ruamel.yaml.error import YAMLError
-    except ImportError as exc:
-        raise InputError(f"{where}: this YAML needs a YAML parser",
-                         "pip install pyyaml, or give JSON") from exc
-    try:
-        return YAML(typ="safe", pure=True).load(text)
-    except YAMLError as exc:
-        raise InputError(f"{where}: not YAML: {one_line(str(exc).splitlines()[0])}") from None
+    return [(number, echo.load(part, f"{source}: document {number}"))
+            for number, part in enumerate(parts, start=1)]
 
 
 def _state(value: Any, where: str) -> State | None:
