@@ -256,7 +256,6 @@ def test_progress_sees_every_sample_and_chunks_change_nothing(tmp_path, pendulum
     pendulum.inverse_trajectory(path, output=str(tmp_path / "whole.csv"))
     monkeypatch.setattr(trajectory, "CHUNK_ROWS", 300)
     monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)  # a small file in many batches
-    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)  # …read by pyarrow
     seen: list[tuple[int, int]] = []
     pendulum.inverse_trajectory(path, output=str(tmp_path / "chunked.csv"),
                                 on_progress=lambda done, total: seen.append((done, total)))
@@ -322,31 +321,12 @@ def _swing_file(tmp_path, rows):
                      np.column_stack([t, q, qd, qdd]))
 
 
-@pytest.mark.parametrize("output", ["tau.csv", "-"])
-def test_the_pyarrow_free_path_writes_the_same_bytes(tmp_path, pendulum, monkeypatch,
-                                                     capsysbinary, output):
-    """A short run read and written without pyarrow gives the bytes pyarrow gives."""
-    path = _swing_file(tmp_path, 500)
-
-    def run(name):
-        target = "-" if output == "-" else str(tmp_path / name)
-        pendulum.inverse_trajectory(path, output=target)
-        return capsysbinary.readouterr().out if output == "-" else (
-            tmp_path / name).read_bytes()
-
-    plain = run("plain.csv")
-    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)
-    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_ROWS", 0)
-    assert run("arrow.csv") == plain and plain.count(b"\n") == 501
-
-
 def test_a_large_file_is_counted_roughly_and_checked_as_read(tmp_path, pendulum,
                                                              monkeypatch):
     """Beyond COUNTED_BYTES the row count is an estimate (progress only): the torques are
     the same, and a file with too few rows is refused when its end is reached."""
     path = _swing_file(tmp_path, 3000)
     pendulum.inverse_trajectory(path, output=str(tmp_path / "counted.csv"))
-    monkeypatch.setattr("robodyn.runs.plain_csv.PLAIN_BYTES", 0)
     monkeypatch.setattr(trajectory, "COUNTED_BYTES", 0)
     monkeypatch.setattr(trajectory, "BLOCK_BYTES", 4096)
     layout = read_layout(path, pendulum.model)

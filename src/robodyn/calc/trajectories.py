@@ -75,8 +75,7 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
     else:
         protected = [path, robot.model.description.path, *inputs]
         extra = body.columns if body is not None else []
-        with TorqueWriter(output, robot.joints, protected, run.measured, run.rows,
-                          extra) as writer, \
+        with TorqueWriter(output, robot.joints, protected, run.measured, extra) as writer, \
                 WriteBehind(writer.write) as behind:  # …and the last one written
             summary = run_trajectory(robot.model, chunks, friction, behind.put,
                                      progress, run.measured, kept, body, source)

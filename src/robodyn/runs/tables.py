@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -30,7 +30,6 @@ from robodyn.errors import InputError, one_line
 from robodyn.model import RobotModel
 from robodyn.runs.derivatives import WINDOW_PROBE, Derivation
 from robodyn.runs.formats import FORMATS, format_of
-from robodyn.runs.plain_csv import PlainTable, read_plain
 from robodyn.runs.torque_writer import TorqueWriter
 from robodyn.runs.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.values import units
@@ -81,7 +80,6 @@ class Layout:
         ignored: known columns that are not inputs (a simulate run's qref_<joint> and
             energies).
         exact: whether `rows` is exact.
-        plain: a small CSV file of plain numbers, already read (`runs.plain_csv`), or None.
         absent: the joints without a q_<joint> column (`read_layout(holdable=True)`):
             read as 0, for the caller to hold.
     """
@@ -95,7 +93,6 @@ class Layout:
     measured: tuple[str, ...] = ()
     ignored: tuple[str, ...] = ()
     exact: bool = True
-    plain: PlainTable | None = field(default=None, repr=False, compare=False)
     absent: tuple[str, ...] = ()
 
 
@@ -132,11 +129,7 @@ def read_layout(path: str, robot: RobotModel,
     if info.st_size > MAX_BYTES:
         raise InputError(f"{path}: the trajectory has {info.st_size} bytes, more than the "
                          f"{MAX_BYTES} robodyn reads")
-    plain = read_plain(path) if path.lower().endswith(".csv") else None
-    if plain is not None:
-        names, rows, exact = plain.names, plain.num_rows, True
-    else:
-        names, rows, exact = _columns_and_rows(path, info.st_size)
+    names, rows, exact = _columns_and_rows(path, info.st_size)
     if len(names) > MAX_COLUMNS:
         raise InputError(f"{path}: {len(names)} columns; robodyn reads at most {MAX_COLUMNS}")
     joints = {name: i for i, name in enumerate(robot.names)}
@@ -201,7 +194,7 @@ def read_layout(path: str, robot: RobotModel,
     assert time is not None
     measured = tuple(name for i, name in enumerate(robot.names) if ("tau", i) in columns)
     return Layout(path, columns, time, scale, derived, rows, measured, tuple(ignored), exact,
-                  plain, absent_joints)
+                  absent_joints)
 
 
 def _base_columns(columns: dict[tuple[str, int], str], path: str) -> bool:
@@ -363,16 +356,13 @@ def _bad_cell(layout: Layout, message: str) -> InputError:
 
 def _numeric(batch: Any, name: str, layout: Layout, first_row: int) -> np.ndarray:
     """One column of a batch as SI float64, naming the first row that is not finite."""
-    if isinstance(batch, PlainTable):
-        values = batch.column(name)
-    else:
-        import pyarrow as pa
+    import pyarrow as pa
 
-        data = batch.column(name)
-        if not (pa.types.is_floating(data.type) or pa.types.is_integer(data.type)):
-            raise InputError(f"{layout.path}: column '{one_line(name)}' holds {data.type}, "
-                             "not numbers")
-        values = np.asarray(data.to_numpy(zero_copy_only=False), dtype=float)
+    data = batch.column(name)
+    if not (pa.types.is_floating(data.type) or pa.types.is_integer(data.type)):
+        raise InputError(f"{layout.path}: column '{one_line(name)}' holds {data.type}, "
+                         "not numbers")
+    values = np.asarray(data.to_numpy(zero_copy_only=False), dtype=float)
     if layout.scale[name] != 1.0:
         values = values * layout.scale[name]
     finite = np.isfinite(values)
@@ -404,8 +394,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
     the number of rows is checked at the end when it was only estimated."""
     first_row, last_t = 0, -np.inf
     last_quaternion: np.ndarray | None = None
-    tables = [layout.plain] if layout.plain is not None else _grouped(_batches(layout))
-    for batch in tables:
+    for batch in _grouped(_batches(layout)):
         t = _numeric(batch, layout.time, layout, first_row)
         with np.errstate(over="ignore"):
             steps = np.diff(t, prepend=last_t)

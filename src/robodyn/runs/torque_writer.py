@@ -1,8 +1,5 @@
-"""τ(t) written chunk by chunk to CSV or Parquet (or CSV on stdout), atomically.
-
-A short τ(t) (at most `plain_csv.PLAIN_ROWS` rows) is written as CSV without pyarrow,
-in the same bytes pyarrow writes.
-"""
+"""τ(t) written chunk by chunk to CSV or Parquet (or CSV on stdout), atomically, by
+pyarrow."""
 
 from __future__ import annotations
 
@@ -25,45 +22,30 @@ class TorqueWriter:
         names: the joints, in column order.
         inputs: files the output must not replace.
         measured: the joints with measured torques (their columns follow the model's).
-        rows: how many rows the run has (known or estimated), or None.
         extra: names of further columns (a floating base's wrench or contact forces),
             written last.
     """
 
     def __init__(self, path: str, names: list[str], inputs: list[str],
-                 measured: list[str] | tuple[str, ...] = (), rows: int | None = None,
+                 measured: list[str] | tuple[str, ...] = (),
                  extra: list[str] | tuple[str, ...] = ()) -> None:
         from robodyn.errors import visible
         from robodyn.files import atomic_path
-        from robodyn.runs.plain_csv import PLAIN_ROWS, plain_names
 
         self.path = path
         self.measured = [names.index(name) for name in measured]
         self.columns = [visible(c) for c in (  # a joint name's controls escaped
             ["t"] + [f"tau_{n}" for n in names]
             + [f"tau_measured_{names[i]}" for i in self.measured] + list(extra))]
-        self._plain = (rows is not None and rows <= PLAIN_ROWS and plain_names(self.columns)
-                       and not path.lower().endswith(".parquet"))
         self._stdout = path == "-"
         if not self._stdout:
             format_of(path)
         self._target = None if self._stdout else atomic_path(path, inputs)
         self._writer: Any = None
-        self._file: Any = None
 
     def __enter__(self) -> TorqueWriter:
         import sys
 
-        if self._plain:
-            from robodyn.runs.plain_csv import PlainWriter
-
-            if self._stdout:
-                self._writer = PlainWriter(sys.stdout.buffer, self.columns)
-                return self
-            assert self._target is not None
-            self._file = open(self._target.__enter__(), "wb")
-            self._writer = PlainWriter(self._file, self.columns)
-            return self
         import pyarrow as pa
         import pyarrow.csv as pacsv
 
@@ -92,9 +74,6 @@ class TorqueWriter:
             columns += [measured[:, i] for i in self.measured]
         if extra is not None:
             columns += [extra[:, i] for i in range(extra.shape[1])]
-        if self._plain:
-            self._writer.write(columns)
-            return
         import pyarrow as pa
 
         arrays = [pa.array(np.ascontiguousarray(c)) for c in columns]
@@ -103,11 +82,7 @@ class TorqueWriter:
     def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
         import sys
 
-        if self._plain:
-            if self._file is not None:
-                self._file.close()
-        else:
-            self._writer.close()
+        self._writer.close()
         if self._stdout:
             sys.stdout.buffer.flush()
             return
