@@ -1,4 +1,4 @@
-"""Reading ahead and writing behind: order, errors and early stops."""
+"""Reading ahead and writing behind (concurrent.futures): order, errors and early stops."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from robodyn.runs.background import WriteBehind, read_ahead
 
 
 def test_items_arrive_in_order_from_another_thread():
+    """The items arrive in order, all produced by one other thread."""
     threads = set()
 
     def produce():
@@ -19,10 +20,11 @@ def test_items_arrive_in_order_from_another_thread():
             yield i
 
     assert list(read_ahead(produce(), depth=3)) == list(range(100))
-    assert threads == {"robodyn-read-ahead"}
+    assert len(threads) == 1 and threads.pop().startswith("robodyn-read-ahead")
 
 
 def test_an_error_producing_an_item_is_raised_in_its_place():
+    """A producer's exception is raised after the items before it."""
     def produce():
         yield 1
         yield 2
@@ -36,6 +38,7 @@ def test_an_error_producing_an_item_is_raised_in_its_place():
 
 
 def test_stopping_early_stops_the_producer_and_closes_it():
+    """Closing the reader stops the producer, closes it and ends its thread."""
     produced, closed = [], []
 
     def produce():
@@ -50,10 +53,11 @@ def test_stopping_early_stops_the_producer_and_closes_it():
     assert next(items) == 0
     items.close()
     assert closed == [True] and len(produced) <= 5
-    assert not any(t.name == "robodyn-read-ahead" for t in threading.enumerate())
+    assert not any(t.name.startswith("robodyn-read-ahead") for t in threading.enumerate())
 
 
 def test_writes_happen_in_order_and_all_before_the_block_ends():
+    """Every write runs, in order, before the block ends."""
     written = []
 
     def write(value):
@@ -67,6 +71,7 @@ def test_writes_happen_in_order_and_all_before_the_block_ends():
 
 
 def test_a_failed_write_is_raised_to_the_caller():
+    """A write's error reaches the caller."""
     def write(value):
         if value == 3:
             raise OSError("disk full")
@@ -78,6 +83,7 @@ def test_a_failed_write_is_raised_to_the_caller():
 
 
 def test_an_error_in_the_block_drops_the_queued_writes():
+    """An error in the block drops the writes not yet started."""
     written = []
     gate = threading.Event()
 
@@ -91,3 +97,19 @@ def test_an_error_in_the_block_drops_the_queued_writes():
         raise KeyError("stop")
     gate.set()
     assert len(written) <= 1
+
+
+def test_the_writes_after_a_failed_one_are_skipped_and_its_error_raised_once():
+    """After a failed write no later one runs, and the block raises that error."""
+    written = []
+
+    def write(value):
+        if value == 2:
+            raise OSError("disk full")
+        written.append(value)
+
+    with pytest.raises(OSError, match="disk full"), WriteBehind(write, depth=8) as behind:
+        for i in range(6):
+            behind.put(i)
+    assert written == [0, 1]
+    assert not any(t.name.startswith("robodyn-write-behind") for t in threading.enumerate())

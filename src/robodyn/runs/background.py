@@ -1,34 +1,24 @@
-"""Reading ahead and writing behind in threads, so a long run's stages overlap.
+"""Reading ahead and writing behind in a thread, so a long run's stages overlap.
 
 pyarrow parses and formats CSV with the GIL released, numpy copies large arrays with it
 released, and Pinocchio computes a batch on its own threads: run side by side, reading
 the next chunk, computing this one and writing the last one share the machine's cores.
-The queues between the stages are bounded, so memory stays bounded at any length. An
-error in a stage reaches the caller as itself; a caller that stops early (an error of
-its own, Ctrl-C) stops the stage and waits for it, so nothing runs on afterwards.
+Each stage is a `concurrent.futures.ThreadPoolExecutor` of one worker (so its calls run
+in order) with at most `depth` futures outstanding, so memory stays bounded at any
+length. An error in a stage reaches the caller as itself, in its place; a caller that
+stops early (an error of its own, Ctrl-C) cancels what has not started and waits for
+what has, so nothing runs on afterwards.
 """
 
 from __future__ import annotations
 
-import queue
-import threading
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any, TypeVar
 
 T = TypeVar("T")
 _END = object()
-_POLL = 0.05  # [s] how often a blocked stage looks whether it should stop
-
-
-def _put(box: queue.Queue, item: Any, stop: threading.Event) -> bool:
-    """Put an item unless told to stop first; whether it was put."""
-    while not stop.is_set():
-        try:
-            box.put(item, timeout=_POLL)
-            return True
-        except queue.Full:
-            continue
-    return False
 
 
 def read_ahead(items: Iterable[T], depth: int = 2) -> Iterator[T]:
@@ -37,33 +27,18 @@ def read_ahead(items: Iterable[T], depth: int = 2) -> Iterator[T]:
     The items are produced in order, by one thread; an exception raised producing one is
     raised here, in its place.
     """
-    box: queue.Queue = queue.Queue(maxsize=depth)
-    stop = threading.Event()
     source = iter(items)
-
-    def produce() -> None:
-        try:
-            for item in source:
-                if not _put(box, (item, None), stop):
-                    return
-        except BaseException as exc:  # handed to the caller, raised there
-            _put(box, (_END, exc), stop)
-            return
-        _put(box, (_END, None), stop)
-
-    thread = threading.Thread(target=produce, name="robodyn-read-ahead", daemon=True)
-    thread.start()
+    executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="robodyn-read-ahead")
+    ahead: deque[Future] = deque(executor.submit(next, source, _END) for _ in range(depth))
     try:
         while True:
-            item, error = box.get()
+            item = ahead.popleft().result()  # the producer's exception, raised here
             if item is _END:
-                if error is not None:
-                    raise error
                 return
+            ahead.append(executor.submit(next, source, _END))
             yield item
     finally:
-        stop.set()
-        thread.join()
+        executor.shutdown(wait=True, cancel_futures=True)
         close = getattr(source, "close", None)
         if close is not None:  # a generator: its own finally blocks run now, here
             close()
@@ -73,50 +48,50 @@ class WriteBehind:
     """Calls `write(*args)` in a background thread, in order, at most `depth` calls
     behind the caller; use as a context manager.
 
-    `put` raises the error of a write that failed before it; leaving the block waits for
-    the writes still queued (when it ends with an error, they are dropped).
+    `put` raises the error of a write that failed before it (the writes after a failed
+    one are skipped); leaving the block waits for the writes still queued (when it ends
+    with an error, they are dropped).
     """
 
     def __init__(self, write: Callable[..., None], depth: int = 2) -> None:
         self._write = write
-        self._box: queue.Queue = queue.Queue(maxsize=depth)
-        self._stop = threading.Event()
-        self._error: BaseException | None = None
-        self._thread = threading.Thread(target=self._consume, name="robodyn-write-behind",
-                                        daemon=True)
+        self._depth = depth
+        self._pending: deque[Future] = deque()
+        self._failed = self._stopped = False
+        self._executor: ThreadPoolExecutor | None = None
 
-    def _consume(self) -> None:
-        while True:
-            try:
-                args = self._box.get(timeout=_POLL)
-            except queue.Empty:
-                if self._stop.is_set():
-                    return
-                continue
-            if args is _END:
-                return
-            if self._error is None and not self._stop.is_set():
-                try:
-                    self._write(*args)
-                except BaseException as exc:  # handed to the caller, raised there
-                    self._error = exc
+    def _call(self, args: tuple[Any, ...]) -> None:
+        if self._failed or self._stopped:
+            return
+        try:
+            self._write(*args)
+        except BaseException:
+            self._failed = True
+            raise
 
     def __enter__(self) -> WriteBehind:
-        self._thread.start()
+        self._executor = ThreadPoolExecutor(max_workers=1,
+                                            thread_name_prefix="robodyn-write-behind")
         return self
 
     def put(self, *args: Any) -> None:
         """Queue one call of `write`."""
-        if self._error is not None:
-            raise self._error
-        if not _put(self._box, args, self._stop):
+        if self._stopped or self._executor is None:
             raise RuntimeError("the writer has stopped")
+        while self._pending and (self._pending[0].done()
+                                 or len(self._pending) >= self._depth):
+            self._pending.popleft().result()  # a failed write's error, raised here
+        self._pending.append(self._executor.submit(self._call, args))
 
     def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
-        if kind is None:
-            _put(self._box, _END, self._stop)
-        else:
-            self._stop.set()
-        self._thread.join()
-        if kind is None and self._error is not None:
-            raise self._error
+        assert self._executor is not None
+        if kind is not None:
+            self._stopped = True
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            return
+        try:
+            while self._pending:
+                self._pending.popleft().result()
+        finally:
+            self._stopped = True
+            self._executor.shutdown(wait=True, cancel_futures=True)
