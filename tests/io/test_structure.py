@@ -152,3 +152,11 @@ def test_numbers_are_read_as_urdfdom_splits_them(raw):
     """The reading of an attribute by its characters and float() agrees with urdfdom's
     grammar field by field (float() alone would take "inf", "1_0" or "٣")."""
     assert parse_numbers(raw) == _fields_one_by_one(raw)
+
+
+@pytest.mark.parametrize("raw", ["1" * 200_000 + "x", "1." * 100_000, "1e" * 100_000,
+                                 " 1" * 100_000 + " e"])
+def test_a_hostile_attribute_is_refused_without_backtracking(raw):
+    """A long attribute that is almost numbers is refused (the grammar is matched in
+    linear time: a backtracking pattern would not finish)."""
+    assert parse_numbers(raw) is None

@@ -26,10 +26,11 @@ MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 MOVING = ("revolute", "continuous", "prismatic")
 NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z"  # urdfdom's grammar
-# Fields of NUMBER separated by spaces are text of these characters that float() reads
-# field by field: with no underscore, other white space, inf or nan possible, float()'s
-# grammar is NUMBER's. (Checked so, as a pattern costs start-up time to compile.)
-_NUMBER_CHARACTERS = frozenset("0123456789.eE+- ")
+# An attribute's numbers as urdfdom reads them: fields of NUMBER separated by spaces (only;
+# urdfdom splits at spaces and skips empty fields). The same grammar, without ambiguity and
+# possessive, so a hostile attribute of a million digits is matched in linear time.
+_FIELD = r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?"
+_NUMBERS = re.compile(rf" *+(?:{_FIELD}(?: ++{_FIELD})*+ *+)?+")
 SHAPES = ("box", "cylinder", "sphere", "mesh")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
@@ -74,12 +75,9 @@ def parse_numbers(raw: str) -> list[float] | None:
 
     urdfdom splits the text at spaces (only) and reads each non-empty field.
     """
-    if not _NUMBER_CHARACTERS.issuperset(raw):
+    if _NUMBERS.fullmatch(raw) is None:
         return None
-    try:
-        return [float(field) for field in raw.split(" ") if field]
-    except ValueError:
-        return None
+    return [float(field) for field in raw.split(" ") if field]
 
 
 def describe(element: Any) -> str:
