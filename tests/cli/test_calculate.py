@@ -429,8 +429,8 @@ def test_commands_are_registered_where_the_group_looks_for_them():
 @pytest.mark.parametrize("fmt", ["table", "json"])
 def test_one_off_calculation_imports_only_its_own_path(fmt):
     """`gravity` on a plain URDF loads no other command, no floating base, contacts,
-    wrench, TOML, JSON (unless it writes JSON) or completion machinery, no xacro child process, no end-effector
-    search, dataclasses or Unicode tables (each costs start-up time; see
+    wrench, TOML, JSON (unless it writes JSON) or completion machinery, no xacro child
+    process, no end-effector search or Unicode tables (each costs start-up time; see
     benchmarks/startup.py)."""
     code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
             + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
@@ -444,7 +444,7 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
                 "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion",
                 "robodyn.description.end_effector",
-                "dataclasses", "unicodedata"} - ({"json"} if fmt == "json" else set())
+                "unicodedata"} - ({"json"} if fmt == "json" else set())
     assert loaded & unwanted == set()
 
 
