@@ -106,3 +106,33 @@ def test_a_table_written_to_a_file_keeps_its_full_width(monkeypatch):
     assert max(cells(line) for line in calculation_renderer("table")(result).splitlines()) <= 40
     assert calculation_renderer("table", "tau.txt")(result) == full
     assert max(cells(line) for line in full.splitlines()) > 40
+
+
+def _rich(headings, rows, right):
+    """The same table drawn by rich (box.HEAVY_HEAD, no colour, no width limit)."""
+    import io
+
+    from rich import box
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(box=box.HEAVY_HEAD)
+    for heading, flush in zip(headings, right, strict=True):
+        table.add_column(heading, justify="right" if flush else "left")
+    for row in rows:
+        table.add_row(*row)
+    out = io.StringIO()
+    Console(width=10_000, color_system=None, file=out, highlight=False).print(table)
+    return out.getvalue()
+
+
+@pytest.mark.parametrize(("headings", "rows"), [
+    (["joint", "τ [N·m]", "g(q)"], [["shoulder", "1.5", "-2"], ["関節", "10.25", "0"]]),
+    (["name", "type", "lower", "upper"], [["wrist_3", "revolute", "-6.28319", "6.28319"]]),
+])
+def test_the_boxes_are_rich_heavy_head_tables(headings, rows):
+    """The box table (drawn without rich, which costs ~40 ms of start-up: benchmarks/
+    startup.py) is rich's HEAVY_HEAD table, byte for byte (where no heading is wider than
+    its cells: rich then wraps the heading, robodyn widens the column)."""
+    right = [index > 0 for index in range(len(headings))]
+    assert draw(headings, rows) == _rich(headings, rows, right)

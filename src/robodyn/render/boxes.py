@@ -6,7 +6,9 @@ with widths measured as a terminal shows them (combining marks take no cell, Eas
 wide characters two). A table wider than the terminal is drawn vertically (one block per
 row, "heading  value" lines), and long lines wrap at spaces, so no line is wider than
 the terminal and every number stays whole; piped output keeps its full width, so scripts
-and the README's examples see the same bytes on every terminal.
+and the README's examples see the same bytes on every terminal. Kept for its measured
+gain: benchmarks/startup.py (rich's import would be a tenth of a one-off `gravity`);
+tests/render/test_boxes.py holds the tables against rich's HEAVY_HEAD tables.
 """
 
 from __future__ import annotations

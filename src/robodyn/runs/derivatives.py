@@ -16,6 +16,11 @@ Two methods, chosen by `Derivation`:
 
 Each sample's value depends only on the samples of its own window, so a file read in
 chunks with half a window of context either side gives the whole-file result.
+
+Kept although scipy has `savgol_filter`: scipy has none for uneven steps (recorded runs
+have jitter). Its speed is measured by benchmarks/bag.py (a recorded run of 100,000
+messages, its q̈ fitted so); tests/io/test_derivatives.py holds it against
+scipy.signal.savgol_filter on uniform steps.
 """
 
 from __future__ import annotations

@@ -4,7 +4,9 @@ Messages of one topic nearly always share one byte layout (the same names, frame
 array sizes; only the stamp and the numbers change). Those are decoded together with
 numpy from one buffer, 3–4× faster than rosbags' per-message deserializer; any message
 that does not fit a repeated layout (and big-endian CDR) goes through rosbags' own
-deserializer, so results are exact either way (the tests compare both paths).
+deserializer, so results are exact either way (the tests compare both paths:
+tests/io/test_bags.py). Kept for its measured gain: benchmarks/bag.py (a 100,000-message
+bag against a rosbags script deserializing each message).
 
 Layouts: ROS 2 CDR (4-byte encapsulation header, alignment counted from byte 4, an empty
 float64 sequence has no padding) and ROS 1 (little endian, no alignment, `uint32 seq`

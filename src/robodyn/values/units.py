@@ -4,7 +4,9 @@ Inside robodyn every float is SI. The units engineers write every day (deg, mm, 
 N·m, rad/s², kg·m², °, rpm …, products, quotients and powers of them, in any of the
 spellings "N*m", "N m", "N·m", "Nm") are read by the small parser here, in
 microseconds and without importing pint. Anything else goes to pint (loaded on first
-use, ~0.3 s, no cache on disk); a test checks every unit of the table against pint.
+use, ~0.3 s, no cache on disk); a test checks every unit of the table against pint
+(tests/inputs/test_units.py). Kept for its measured gain: benchmarks/startup.py (a
+one-off `gravity --q "… deg"` would pay pint's import, most of its run).
 Angles are a dimension of their own here, so "3 kg" is never an angle and "30 deg" is
 never a number.
 """

@@ -1,6 +1,9 @@
 """Mesh file formats read from bytes into triangles: STL (binary and ASCII), OBJ and
 COLLADA here, with numpy and lxml only; PLY, OFF and glTF through trimesh (imported for
-them alone: it costs ~0.6 s with scipy).
+them alone: it costs ~0.6 s with scipy). Kept for its measured gain on the corpus:
+benchmarks/meshes.py (every example-robot-data STL, OBJ and COLLADA file, against
+trimesh's readers); tests/io/test_mesh_readers.py holds every one against trimesh and
+pycollada.
 
 Every reader returns the triangles' corners as one (m, 3, 3) float array in the file's
 units, placed as the file places them (COLLADA's node transforms). Only positions are
