@@ -18,8 +18,6 @@ from typing import Any
 import numpy as np
 
 from robodyn import __version__
-from robodyn.calc.diff import diff as diff  # the API's too
-from robodyn.calc.identify import identify as identify  # robodyn.identify
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
@@ -125,6 +123,24 @@ def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
         of the limits used per joint).
     """
     return load(robot, xacro_args=xacro_args, package_paths=package_paths).excite(**options)
+
+
+def diff(old: str, new: str, **options: Any) -> Any:
+    """What a change to a robot does, as `robodyn diff` computes it: see
+    `robodyn.calc.diff.diff` for the options; returns its `DiffResult`. (Imported on
+    use, so one-off calculations do not pay for it.)"""
+    from robodyn.calc.diff import diff as compute
+
+    return compute(old, new, **options)
+
+
+def identify(robot: str, trajectories: Any, **options: Any) -> Any:
+    """A robot's parameters fitted to recorded runs, as `robodyn identify` computes them:
+    see `robodyn.calc.identify.identify` for the options; returns its `Identification`.
+    (Imported on use.)"""
+    from robodyn.calc.identify import identify as compute
+
+    return compute(robot, trajectories, **options)
 
 
 __all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "identify",

@@ -126,14 +126,14 @@ def _check_storage_files(path: str, folder: Path) -> None:
     Raises:
         InputError: naming the entry.
     """
-    from robodyn.runs.stream import _yaml_load
+    from robodyn.runs.echo import load as yaml_load
 
     meta = folder / "metadata.yaml"
     where = f"{path}: metadata.yaml"
     if meta.stat().st_size > METADATA_BYTES:
         raise InputError(f"{where}: {meta.stat().st_size} bytes, more than the "
                          f"{METADATA_BYTES} of any metadata.yaml robodyn reads")
-    document = _yaml_load(meta.read_text(encoding="utf-8", errors="replace"), where)
+    document = yaml_load(meta.read_text(encoding="utf-8", errors="replace"), where)
     info = document.get("rosbag2_bagfile_information") if isinstance(document, dict) else None
     entries = info.get("relative_file_paths") if isinstance(info, dict) else None
     if not isinstance(entries, list):
