@@ -112,7 +112,8 @@ def ci_commands() -> list[str]:
                 for key, value in node.items():
                     if key in ("run", "script"):
                         lines = value if isinstance(value, list) else str(value).splitlines()
-                        commands.extend(line.strip() for line in lines
+                        text = "\n".join(str(line) for line in lines).replace("\\\n", " ")
+                        commands.extend(line.strip() for line in text.splitlines()
                                         if line.strip().startswith("robodyn "))
                     walk(value)
             elif isinstance(node, list):
@@ -134,15 +135,38 @@ def test_ci_doc_yaml_is_valid_and_its_commands_work(tmp_path, monkeypatch):
     shutil.copy(ROOT / "robots" / "ir6.urdf", tmp_path / "urdf" / "arm.urdf")
     shutil.copy(ROOT / "tests" / "data" / "bad_arm.urdf", tmp_path / "urdf" / "bad_arm.urdf")
     monkeypatch.chdir(tmp_path)
+    git_repository(tmp_path)  # the diff jobs compare a file with its base revision
+    shell = {'$(basename "$file")': "arm.urdf", '"$BASE:$file"': "HEAD:urdf/arm.urdf",
+             '"HEAD:$f"': "HEAD:urdf/arm.urdf", '"$file"': "urdf/arm.urdf",
+             '"$f"': "urdf/arm.urdf"}
+    ran = 0
     for command in commands:
-        result = CliRunner().invoke(cli, shlex.split(command)[1:], prog_name="robodyn")
+        for variable, value in shell.items():
+            command = command.replace(variable, value)
+        command = command.split(" || ")[0].split(" >> ")[0]
+        assert "$" not in command, command
+        args = shlex.split(command)[1:]
+        result = CliRunner().invoke(cli, args, prog_name="robodyn")
         assert result.exit_code in (0, 1), (command, result.output)
+        ran += args[0] == "diff"
+    assert ran >= 3  # the GitHub, pre-commit and GitLab diff jobs
     sarif = json.loads((tmp_path / "robodyn.sarif").read_text())
     assert sarif["version"] == "2.1.0" and sarif["runs"][0]["results"]
     assert {r["locations"][0]["physicalLocation"]["artifactLocation"]["uri"]
             for r in sarif["runs"][0]["results"]} == {"urdf/bad_arm.urdf"}
     suites = ET.parse(tmp_path / "robodyn-junit.xml").getroot()
     assert int(suites.get("failures")) >= 1
+
+
+def git_repository(folder: Path) -> None:
+    """`folder` as a git repository whose HEAD holds its files (for REV:path)."""
+    import subprocess
+
+    environment = {"GIT_CONFIG_NOSYSTEM": "1", "HOME": str(folder), "PATH": "/usr/bin:/bin",
+                   "GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@t", "GIT_COMMITTER_NAME": "t",
+                   "GIT_COMMITTER_EMAIL": "t@t"}
+    for args in (["init", "-q"], ["add", "-A"], ["commit", "-qm", "base"]):
+        subprocess.run(["git", *args], cwd=folder, env=environment, check=True)
 
 
 def test_ci_doc_names_the_hook_the_repository_ships():

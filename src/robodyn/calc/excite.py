@@ -68,8 +68,13 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     count = int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
                         * family.duration))
     samples = np.arange(max(count, 50)) * family.duration / max(count, 50)
-    try:
-        found = optimise(robot.model, family, bounds, samples, seed=seed, clearance=checked)
+    from threadpoolctl import threadpool_limits
+
+    try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
+        # summation order, so the same seed gives the same trajectory in the API too
+        with threadpool_limits(limits=1, user_api="blas"):
+            found = optimise(robot.model, family, bounds, samples, seed=seed,
+                             clearance=checked)
     except ValueError as exc:
         raise InputError(f"{robot.model.description.path}: {exc}", "lower --margin or check "
                          "the collision shapes") from None

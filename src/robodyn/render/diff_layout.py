@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from robodyn.changes.record import DiffResult
+from robodyn.checks.capacity import pose_words
 
 _UNITS = {"mass": "kg", "com": "m", "inertia": "kg·m²", "principal_moments": "kg·m²",
           "origin": "m, rad", "lower": "", "upper": "", "effort": "", "velocity": "",
@@ -76,8 +77,14 @@ def gravity_rows(result: DiffResult) -> list[list[str]]:
                      signed(result.gravity["delta"][j]),
                      "–" if w is None else f"{signed(w.delta)}"
                      + (f" ({100 * w.relative:.1f} %)" if w.relative is not None else ""),
-                     "–" if w is None else number(w.q), unit])
+                     "–" if w is None else where(w.q, w.delta), unit])
     return rows
+
+
+def where(pose: Any, delta: float) -> str:
+    """The pose of a worst change at two decimals (`pose_words`: alike on every install),
+    or "any" where nothing changed (below 1e-9 N·m, where the pose is rounding's pick)."""
+    return pose_words(pose) if abs(delta) > 1e-9 else "any"
 
 
 GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "unit"]
