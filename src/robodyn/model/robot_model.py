@@ -131,6 +131,8 @@ class RobotModel:
         self.coupling[self._order, np.arange(n)] = 1.0
         for mimic in self.mimics:
             self.coupling[mimic.idx_v, mimic.driver] += mimic.multiplier
+        self._maps = _CoordinateMaps(self.joints, self.model.nq, self.model.nv,
+                                     self.floating)
 
     @property
     def names(self) -> list[str]:
@@ -189,36 +191,37 @@ class RobotModel:
 
         Returns:
             Shape (nq, N): what `pin.integrate(model, pin.neutral(model), G q + offset)`
-            gives, computed joint by joint for a whole batch.
+            gives, computed for a whole batch (the joints' index maps made once).
         """
         positions = np.atleast_2d(np.asarray(positions, dtype=float))
         q = np.empty((self.model.nq, positions.shape[0]))
         if self.floating:
             pose = np.asarray(IDENTITY_POSE if base is None else base, dtype=float)
             q[:7] = np.broadcast_to(pose, (positions.shape[0], 7)).T
-        for joint in self.every_joint:
-            if joint.position is not None:
-                values = positions[:, joint.position]
-            else:
-                values = joint.multiplier * positions[:, joint.driver] + joint.offset
-            if joint.nq == 1:
-                q[joint.idx_q] = values
-            else:  # continuous: unit complex number
-                q[joint.idx_q] = np.cos(values)
-                q[joint.idx_q + 1] = np.sin(values)
+        self._maps.fill(q, positions.T, self.mimics)
         return q
 
     def configuration(self, positions: np.ndarray, base: np.ndarray | None = None
                       ) -> np.ndarray:
         """The Pinocchio configuration (nq,) of one vector of user joint positions (and,
         for a floating base, its pose x y z qx qy qz qw)."""
-        return self.configurations(np.asarray(positions, dtype=float)[None, :], base)[:, 0]
+        positions = np.asarray(positions, dtype=float)
+        maps = self._maps
+        if maps.identity:
+            return positions.copy()
+        q = np.empty(self.model.nq)
+        if self.floating:
+            q[:7] = IDENTITY_POSE if base is None else base
+        maps.fill(q, positions, self.mimics)
+        return q
 
     def expand(self, values: np.ndarray) -> np.ndarray:
         """Velocities or accelerations (…, n) of the user's joints → Pinocchio's (…, nv)."""
         values = np.asarray(values, dtype=float)
         if self.coupled:
             return values @ self.coupling.T
+        if self._maps.in_order:
+            return values.copy()
         full = np.zeros((*values.shape[:-1], self.model.nv))
         full[..., self._order] = values
         return full
@@ -228,11 +231,15 @@ class RobotModel:
         torques = np.asarray(torques, dtype=float)
         if self.coupled:
             return torques @ self.coupling
+        if self._maps.in_order:
+            return torques.copy()
         return torques[..., self._order]
 
     def gather(self, values: np.ndarray) -> np.ndarray:
         """The user's joints' entries of a motion vector (…, nv): positions' rates,
         velocities, accelerations (a mimic joint's follow from its driver's)."""
+        if self._maps.in_order:
+            return np.array(values)
         return np.asarray(values)[..., self._order]
 
     def reduce_matrix(self, matrix: np.ndarray) -> np.ndarray:
@@ -241,3 +248,47 @@ class RobotModel:
             return self.coupling.T @ matrix @ self.coupling
         return matrix[np.ix_(self._order, self._order)]
 
+
+
+class _CoordinateMaps:
+    """Where the user's joints sit in Pinocchio's vectors, as index arrays made once (so a
+    configuration is a few numpy calls, not a loop over joints).
+
+    Attributes:
+        linear_q, linear_from: the one-coordinate joints' places in q and in the user's
+            vector; circle_q, circle_from: the continuous joints' (cos at circle_q, sin
+            after it).
+        in_order: the user's joints are Pinocchio's velocities one to one, in order (no
+            base, no mimic joint), so velocities and torques need no reordering;
+        identity: also q (no continuous joint), so a configuration is the vector itself.
+    """
+
+    def __init__(self, joints: tuple[ModelJoint, ...], nq: int, nv: int,
+                 floating: bool) -> None:
+        linear = [j for j in joints if j.nq == 1]
+        circle = [j for j in joints if j.nq != 1]
+        self.linear_q = np.array([j.idx_q for j in linear], dtype=int)
+        self.linear_from = np.array([j.position for j in linear], dtype=int)
+        self.circle_q = np.array([j.idx_q for j in circle], dtype=int)
+        self.circle_from = np.array([j.position for j in circle], dtype=int)
+        count = len(joints)
+        self.in_order = (not floating and nv == count
+                         and [j.idx_v for j in joints] == list(range(count)))
+        self.identity = (self.in_order and nq == count and not circle
+                         and [j.idx_q for j in joints] == list(range(count)))
+
+    def fill(self, q: np.ndarray, positions: np.ndarray,
+             mimics: tuple[ModelJoint, ...]) -> None:
+        """Write the joints' coordinates into q (nq, …) from positions (n, …)."""
+        q[self.linear_q] = positions[self.linear_from]
+        if self.circle_q.size:
+            angles = positions[self.circle_from]
+            q[self.circle_q] = np.cos(angles)
+            q[self.circle_q + 1] = np.sin(angles)
+        for joint in mimics:
+            values = joint.multiplier * positions[joint.driver] + joint.offset
+            if joint.nq == 1:
+                q[joint.idx_q] = values
+            else:  # continuous: unit complex number
+                q[joint.idx_q] = np.cos(values)
+                q[joint.idx_q + 1] = np.sin(values)

@@ -150,3 +150,13 @@ class FloatingPlant:
         config, v = self.pinocchio_state(q, qd)
         return (float(pin.computeKineticEnergy(model, data, config, v)),
                 float(pin.computePotentialEnergy(model, data, config)))
+
+    def run_energies(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """(kinetic, potential) energy [J] of every row of a run's states, (N, 2)."""
+        return np.array([self.energies(a, b) for a, b in zip(q, qd, strict=True)]
+                        ).reshape(-1, 2)
+
+    def run_base_twist(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The base's world-axes twist [m/s, rad/s] in every row of a run's states, (N, 6)."""
+        return np.array([self.base_twist(a, b) for a, b in zip(q, qd, strict=True)]
+                        ).reshape(-1, TWIST)

@@ -31,7 +31,7 @@ from robodyn.dynamics.forward import forward_dynamics
 from robodyn.dynamics.simulation.controllers import Controller
 from robodyn.dynamics.simulation.integrators import step
 from robodyn.dynamics.simulation.stiction import StickSlip
-from robodyn.dynamics.wrench import Wrench
+from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import ModelError
 from robodyn.model import RobotModel
 
@@ -60,6 +60,14 @@ class Plant:
         self.robot, self.friction, self.wrench = robot, friction, wrench
         stick = StickSlip(robot, wrench) if friction else None
         self.stiction = stick if stick is not None and stick.sticky.any() else None
+        damping, coulomb = np.zeros(robot.model.nv), np.zeros(robot.model.nv)
+        for joint in robot.every_joint:
+            damping[joint.idx_v], coulomb[joint.idx_v] = joint.damping, joint.friction
+        # Pinocchio's ABA called directly (`forward_dynamics`' arithmetic, without its
+        # per-call checks and records): no stiction and no mimic coupling.
+        self.direct = self.stiction is None and not robot.coupled and not robot.floating
+        self._friction = (damping, coulomb) if friction and (damping.any() or coulomb.any()) \
+            else None
 
     pose_size, twist_size = 0, 0  # no base in the state
     contacts: list[Any] = []  # noqa: RUF012 (never written to)
@@ -77,8 +85,23 @@ class Plant:
         """q̈ [rad/s²] or [m/s²] under joint torques τ [N·m] or [N]."""
         if self.stiction is not None:
             return self.stiction.accelerations(q, qd, tau)
-        return forward_dynamics(self.robot, q, qd, tau, wrench=self.wrench,
-                                friction=self.friction, validate=False)
+        if not self.direct:
+            return forward_dynamics(self.robot, q, qd, tau, wrench=self.wrench,
+                                    friction=self.friction, validate=False)
+        import pinocchio as pin
+
+        robot = self.robot
+        config, v = robot.configuration(q), robot.expand(qd)
+        applied = robot.expand(tau)
+        if self.wrench is not None or self._friction is not None:
+            passive = np.zeros(robot.model.nv)
+            if self.wrench is not None:
+                passive += wrench_forces(robot, config, self.wrench)
+            if self._friction is not None:
+                damping, coulomb = self._friction
+                passive += damping * v + coulomb * np.sign(v)
+            applied = applied - passive
+        return robot.gather(pin.aba(robot.model, robot.data, config, v, applied))
 
     def settle(self, q: np.ndarray, passed: np.ndarray, after: np.ndarray,
                command: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
@@ -107,6 +130,22 @@ class Plant:
         kinetic = pin.computeKineticEnergy(robot.model, robot.data, config, v)
         return float(kinetic), float(pin.computePotentialEnergy(robot.model, robot.data,
                                                                 config))
+
+    def run_base_twist(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """The base's twist in every row (none: the base is fixed), (N, 0)."""
+        return np.zeros((len(q), 0))
+
+    def run_energies(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """(kinetic, potential) energy [J] of every row of a run, (N, 2): the rows'
+        configurations made in one batch, then two Pinocchio calls per row."""
+        import pinocchio as pin
+
+        robot = self.robot
+        model, data = robot.model, robot.data
+        configs, velocities = robot.configurations(q).T, robot.expand(qd)
+        kinetic, potential = pin.computeKineticEnergy, pin.computePotentialEnergy
+        return np.array([(kinetic(model, data, c, v), potential(model, data, c))
+                         for c, v in zip(configs, velocities, strict=True)]).reshape(-1, 2)
 
 
 @dataclass(frozen=True)
@@ -248,56 +287,86 @@ def simulate(plant: Plant | FloatingPlant, controller: Controller, q0: np.ndarra
     P, V = plant.pose_size, plant.twist_size  # the base's entries in q and q̇ (or 0)
     t = start + dt * np.arange(steps + 1)
     q_rows, qd_rows, qdd_rows, tau_rows = (np.empty((steps + 1, n)) for _ in range(4))
-    base_rows, twist_rows = np.empty((steps + 1, P)), np.empty((steps + 1, V))
+    state_rows = np.empty((steps + 1, P)), np.empty((steps + 1, V))  # the base's q, q̇
     force_rows = np.empty((steps + 1, sum(c.size for c in plant.contacts)))
     clipped = np.zeros((steps + 1, n), dtype=bool)
-    energies = np.empty((steps + 1, 2))
-    aims = controller.desired(start) is not None
-    desired = np.empty((steps + 1, n)) if aims else None
+    torques = controller.torques
 
     def command(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        tau = controller.torques(time, q, qd)
+        tau = torques(time, q, qd)
         return tau if bound is None else np.clip(tau, -bound, bound)
 
-    crossings = _Crossings(n)
-
-    def derivative(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        crossings.see(qd[V:])
-        return plant.accelerations(q, qd, command(time, q, qd))
+    crossings = _Crossings(n) if plant.sticky().any() else None
+    accelerations = plant.accelerations
+    if crossings is None:
+        def derivative(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+            return accelerations(q, qd, command(time, q, qd))
+    else:
+        def derivative(time: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+            crossings.see(qd[V:])
+            return accelerations(q, qd, command(time, q, qd))
 
     q, qd = np.asarray(q0, dtype=float).copy(), np.asarray(qd0, dtype=float).copy()
     every = max(1, steps // 100)
+    checked = 0  # rows before this one are known finite
+    # Pinocchio's ABA alone runs on with a NaN: its rows are checked in blocks; other
+    # plants (stiction, contacts) are checked row by row, before they see one.
+    check_every = _CHECK_EVERY if getattr(plant, "direct", False) else 1
     for k in range(steps + 1):
         try:
-            requested = controller.torques(t[k], q, qd)
+            requested = torques(t[k], q, qd)
             tau = requested if bound is None else np.clip(requested, -bound, bound)
             qdd, force_rows[k] = plant.motion(q, qd, tau)
-            _require_finite(robot, q, qd, qdd, tau, force_rows[k])
             q_rows[k], qd_rows[k], qdd_rows[k], tau_rows[k] = q[P:], qd[V:], qdd[V:], tau
             if P:
-                base_rows[k], twist_rows[k] = q[:P], plant.base_twist(q, qd)
-            clipped[k] = tau != requested
-            energies[k] = plant.energies(q, qd)
-            if desired is not None:
-                desired[k] = controller.desired(t[k])
+                state_rows[0][k], state_rows[1][k] = q[:P], qd[:V]
+            if bound is not None:
+                clipped[k] = tau != requested
+            if k - checked >= check_every or k == steps:
+                checked = _require_finite(robot, t, checked, k + 1, q_rows, qd_rows,
+                                          qdd_rows, tau_rows, force_rows, *state_rows)
             if k < steps:
-                crossings.start(qd[V:])
-                q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt, qdd,
-                             plant.chart)
-                crossings.see(qd[V:])
-                qd = plant.settle(q, crossings.passed, qd,
-                                  functools.partial(command, t[k + 1], q))
+                if crossings is None:
+                    q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt,
+                                 qdd, plant.chart)
+                else:
+                    crossings.start(qd[V:])
+                    q, qd = step(integrator, plant.integrate, derivative, t[k], q, qd, dt,
+                                 qdd, plant.chart)
+                    crossings.see(qd[V:])
+                    qd = plant.settle(q, crossings.passed, qd,
+                                      functools.partial(command, t[k + 1], q))
         except ModelError as exc:
+            _require_finite(robot, t, checked, k, q_rows, qd_rows, qdd_rows, tau_rows,
+                            force_rows, *state_rows)
             raise _diverged(robot, t[k], exc.message) from exc
         except np.linalg.LinAlgError as exc:  # a mass matrix singular mid-run
+            _require_finite(robot, t, checked, k, q_rows, qd_rows, qdd_rows, tau_rows,
+                            force_rows, *state_rows)
             raise _diverged(robot, t[k], "the mass matrix became singular") from exc
         if on_progress is not None and (k % every == 0 or k == steps):
             on_progress(k, steps)
+    full_q = np.hstack([state_rows[0], q_rows]) if P else q_rows
+    full_qd = np.hstack([state_rows[1], qd_rows]) if P else qd_rows
+    energies = plant.run_energies(full_q, full_qd)
+    desired = _desired(controller, t)
+    base_rows = state_rows[0] if P else None
+    twist_rows = plant.run_base_twist(full_q, full_qd) if P else None
     stuck = plant.sticky() & (qd_rows == 0) & (qdd_rows == 0)
     return Run(robot.names, robot.prismatic, controller.name, integrator, dt, saturate, t,
                q_rows, qd_rows, qdd_rows, tau_rows, desired, clipped, stuck, energies[:, 0],
-               energies[:, 1], limits, base_rows if P else None, twist_rows if P else None,
+               energies[:, 1], limits, base_rows, twist_rows,
                list(plant.contacts), force_rows if plant.contacts else None)
+
+
+_CHECK_EVERY = 256  # rows between finiteness checks (a diverged run stops within them)
+
+
+def _desired(controller: Controller, t: np.ndarray) -> np.ndarray | None:
+    """The positions the controller aims at in every row (N, n), or None without an aim."""
+    if controller.desired(float(t[0])) is None:
+        return None
+    return np.array([controller.desired(time) for time in t])
 
 
 class _Crossings:
@@ -317,10 +386,19 @@ class _Crossings:
         self.passed |= qd * self.sign < 0
 
 
-def _require_finite(robot: RobotModel, *values: np.ndarray) -> None:
-    """Every value finite, else a model error (never a NaN in a run)."""
-    if not all(np.isfinite(value).all() for value in values):
-        raise ModelError(f"{robot.description.path}: the state is not finite")
+def _require_finite(robot: RobotModel, t: np.ndarray, first: int, end: int,
+                    *rows: np.ndarray) -> int:
+    """Rows first … end − 1 of every series finite, else a model error naming the time of
+    the first row that is not (never a NaN in a run). Returns `end`."""
+    bad = np.zeros(end - first, dtype=bool)
+    for values in rows:
+        block = values[first:end]
+        if block.size:
+            bad |= ~np.isfinite(block).all(axis=1)
+    if bad.any():
+        time = t[first + int(np.argmax(bad))]
+        raise _diverged(robot, time, f"{robot.description.path}: the state is not finite")
+    return end
 
 
 def _diverged(robot: RobotModel, time: float, reason: str) -> ModelError:

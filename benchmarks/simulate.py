@@ -1,0 +1,150 @@
+"""Simulating: `robodyn simulate` against the loop a user would write by hand.
+
+The hand-written loop builds the model with Pinocchio, evaluates the controller at every
+RK4 stage (gravity compensation: computeGeneralizedGravity; pd-gravity: Kp e + Kd ė + g;
+computed-torque: rnea; none: 0), four `aba` calls per step, `pin.integrate`, the
+energies of every row, and writes the run with `numpy.savetxt`. robodyn writes the same
+columns (t, q, q̇, q̈, τ, the target, the energies) as CSV. Both are fresh processes,
+whole process to whole process, interleaved in this one invocation; goal ≤ 1.2×.
+MuJoCo's `mj_step` loop on the same robot (RK4, 1 ms, no contacts, inside one process)
+is printed for information: the engine's own speed.
+
+    python benchmarks/simulate.py [--repeats 3] [--controllers gravity,pd-gravity]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from _common import corpus_dir, interleaved, median, robodyn_executable
+
+SCRIPT = """
+import sys
+import numpy as np
+import pinocchio as pin
+path, controller, steps, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+model = pin.buildModelFromUrdf(path)
+data = model.createData()
+q = pin.neutral(model)
+v = np.zeros(model.nv)
+target, kp, kd, dt = q.copy(), 100.0, 20.0, 1e-3
+def torque(q, v):
+    if controller == "gravity":
+        return pin.computeGeneralizedGravity(model, data, q)
+    if controller == "pd-gravity":
+        e = pin.difference(model, q, target)
+        return kp * e - kd * v + pin.computeGeneralizedGravity(model, data, q)
+    if controller == "computed-torque":
+        return pin.rnea(model, data, q, v, kp * pin.difference(model, q, target) - kd * v)
+    return np.zeros(model.nv)
+rows = np.empty((steps + 1, 1 + model.nq + 3 * model.nv + model.nq + 3))
+for k in range(steps + 1):
+    tau = torque(q, v)
+    a = pin.aba(model, data, q, v, tau)
+    kinetic = pin.computeKineticEnergy(model, data, q, v)
+    potential = pin.computePotentialEnergy(model, data, q)
+    rows[k] = np.concatenate([[k * dt], q, v, a, tau, target,
+                              [kinetic, potential, kinetic + potential]])
+    if k == steps:
+        break
+    def f(q, v):
+        return pin.aba(model, data, q, v, torque(q, v))
+    k1v, k1a = v, a
+    k2v = v + 0.5 * dt * k1a
+    k2a = f(pin.integrate(model, q, 0.5 * dt * k1v), k2v)
+    k3v = v + 0.5 * dt * k2a
+    k3a = f(pin.integrate(model, q, 0.5 * dt * k2v), k3v)
+    k4v = v + dt * k3a
+    k4a = f(pin.integrate(model, q, dt * k3v), k4v)
+    q = pin.integrate(model, q, dt * (k1v + 2 * k2v + 2 * k3v + k4v) / 6)
+    v = v + dt * (k1a + 2 * k2a + 2 * k3a + k4a) / 6
+np.savetxt(out, rows, delimiter=",")
+"""
+
+ROBOTS = {  # name: (URDF under example-robot-data's robots/, steps)
+    "ur5": ("ur_description/urdf/ur5_robot.urdf", 20_000),
+    "tiago_dual": ("tiago_description/robots/tiago_dual.urdf", 1_000),
+}
+GAINS = {"pd-gravity": ("100", "20"), "computed-torque": ("100", "20")}
+
+
+def robodyn_argv(urdf: Path, controller: str, steps: int, out: str) -> list[str]:
+    """`robodyn simulate` from the neutral pose (0 for every joint), RK4 at 1 ms."""
+    import pinocchio as pin
+
+    joints = pin.buildModelFromUrdf(str(urdf)).njoints - 1
+    argv = [robodyn_executable(), "simulate", str(urdf), "--q0", " ".join(["0"] * joints),
+            "--controller", controller, "--duration", f"{steps / 1000:g}s", "--dt", "1ms",
+            "-o", out]
+    if controller in GAINS:
+        kp, kd = GAINS[controller]
+        argv += ["--target", " ".join(["0"] * joints), "--kp", kp, "--kd", kd]
+    return argv
+
+
+def mujoco_seconds(urdf: Path, steps: int) -> float | None:
+    """Seconds of `steps` RK4 mj_step calls on the robot (no contacts), or None."""
+    try:
+        import re
+
+        import mujoco
+    except ImportError:
+        return None
+    text = re.sub(r"<(visual|collision)\b.*?</\1>|<(visual|collision)\b[^>]*/>", "",
+                  urdf.read_text(), flags=re.S)
+    text = re.sub(r"(<robot\b[^>]*>)", r'\1<mujoco><compiler discardvisual="true" '
+                  r'balanceinertia="true" fusestatic="false"/></mujoco>', text, count=1)
+    try:
+        model = mujoco.MjModel.from_xml_string(text)
+    except ValueError:
+        return None
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    model.opt.timestep = 1e-3
+    model.opt.disableflags |= (mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+                               | mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    data = mujoco.MjData(model)
+    start = time.perf_counter()
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--controllers", default="gravity",
+                        help="comma-separated: none, gravity, pd-gravity, computed-torque")
+    parser.add_argument("--robots", default=",".join(ROBOTS))
+    args = parser.parse_args()
+    print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
+    with tempfile.TemporaryDirectory() as folder:
+        script = Path(folder, "loop.py")
+        script.write_text(SCRIPT)
+        for name in args.robots.split(","):
+            relative, steps = ROBOTS[name]
+            urdf = corpus_dir() / relative
+            for controller in args.controllers.split(","):
+                commands = {
+                    "robodyn": robodyn_argv(urdf, controller, steps,
+                                            str(Path(folder, "run.csv"))),
+                    "by hand": [sys.executable, str(script), str(urdf), controller,
+                                str(steps), str(Path(folder, "hand.csv"))],
+                }
+                runs = interleaved(commands, args.repeats)
+                mine = median([r[0] for r in runs["robodyn"]])
+                hand = median([r[0] for r in runs["by hand"]])
+                print(f"{name} ({steps} steps, {controller}): robodyn {mine:.2f} s, by hand "
+                      f"{hand:.2f} s, ratio {mine / hand:.2f}x (goal <= 1.2x)")
+            engine = mujoco_seconds(urdf, steps)
+            if engine is not None:
+                print(f"{name}: MuJoCo mj_step loop (RK4, in-process, no file) {engine:.2f} s")
+    print(f"load after: {os.getloadavg()[0]:.1f}")
+
+
+if __name__ == "__main__":
+    main()
