@@ -10,6 +10,7 @@ axes, at the base origin. Conversions (measured against finite differences):
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,15 +40,20 @@ class BaseState:
         return BaseState(np.asarray(IDENTITY_POSE if pose is None else pose, dtype=float),
                          np.zeros(6), np.zeros(6))
 
-    @property
+    @functools.cached_property
     def rotation(self) -> np.ndarray:
-        """The base's orientation in the world, a 3×3 rotation."""
+        """The base's orientation in the world, a 3×3 rotation (made once per state)."""
         return rotation(self.pose)
 
 
 def rotation(pose: np.ndarray) -> np.ndarray:
-    """The rotation of a pose's quaternion (x y z w)."""
-    return rotations(np.asarray(pose[3:7])[None, :])[0]
+    """The rotation of a pose's quaternion (x y z w): `rotations`' arithmetic on one
+    quaternion (without its batch's stacking)."""
+    quaternion = np.asarray(pose[3:7], dtype=float)
+    x, y, z, w = (quaternion / np.sqrt(np.add.reduce(quaternion * quaternion))).tolist()
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def rotations(quaternions: np.ndarray) -> np.ndarray:
@@ -94,6 +100,14 @@ def world_rates(quaternion: np.ndarray, rate: np.ndarray, second: np.ndarray
     return 2 * vector(rate), 2 * vector(second)
 
 
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b of two 3-vectors: `numpy.cross`'s products and differences, without its
+    axis handling (a tenth of its time on one pair)."""
+    a1, a2, a3 = a.tolist()
+    b1, b2, b3 = b.tolist()
+    return np.array([a2 * b3 - a3 * b2, a3 * b1 - a1 * b3, a1 * b2 - a2 * b1])
+
+
 def local_velocity(state: BaseState) -> np.ndarray:
     """Pinocchio's free-flyer velocity [Rᵀ ṗ, Rᵀ ω] of a world-axes twist."""
     R = state.rotation
@@ -104,7 +118,7 @@ def local_acceleration(state: BaseState) -> np.ndarray:
     """Pinocchio's free-flyer acceleration of world-axes p̈ and ω̇ (see the module)."""
     R = state.rotation
     velocity = local_velocity(state)
-    return np.concatenate([R.T @ state.acceleration[:3] - np.cross(velocity[3:], velocity[:3]),
+    return np.concatenate([R.T @ state.acceleration[:3] - cross(velocity[3:], velocity[:3]),
                            R.T @ state.acceleration[3:]])
 
 
@@ -112,7 +126,7 @@ def world_acceleration(state: BaseState, local: np.ndarray) -> np.ndarray:
     """World-axes p̈ and ω̇ of a free-flyer acceleration (the inverse of the above)."""
     R = state.rotation
     velocity = local_velocity(state)
-    return np.concatenate([R @ (local[:3] + np.cross(velocity[3:], velocity[:3])),
+    return np.concatenate([R @ (local[:3] + cross(velocity[3:], velocity[:3])),
                            R @ local[3:]])
 
 

@@ -59,11 +59,7 @@ def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
         v: (…, nv) Pinocchio's velocities; sign(0) = 0, so a joint at rest feels no
             Coulomb friction (stiction is not modelled).
     """
-    damping = np.zeros(robot.model.nv)
-    coulomb = np.zeros(robot.model.nv)
-    for joint in robot.every_joint:
-        damping[joint.idx_v] = joint.damping
-        coulomb[joint.idx_v] = joint.friction
+    damping, coulomb = robot.joint_friction()
     return damping * v + coulomb * np.sign(v)
 
 

@@ -131,6 +131,7 @@ class RobotModel:
         self.coupling[self._order, np.arange(n)] = 1.0
         for mimic in self.mimics:
             self.coupling[mimic.idx_v, mimic.driver] += mimic.multiplier
+        self._friction: tuple[np.ndarray, np.ndarray] | None = None
         self._maps = _CoordinateMaps(self.joints, self.model.nq, self.model.nv,
                                      self.floating)
 
@@ -158,6 +159,17 @@ class RobotModel:
     def every_joint(self) -> tuple[ModelJoint, ...]:
         """The user's joints, then the mimic joints."""
         return self.joints + self.mimics
+
+    def joint_friction(self) -> tuple[np.ndarray, np.ndarray]:
+        """The URDF's viscous damping and Coulomb friction per Pinocchio velocity (nv,)
+        [N·m·s/rad] and [N·m] (0 for a floating base), made once (read-only)."""
+        if self._friction is None:
+            damping, coulomb = np.zeros(self.model.nv), np.zeros(self.model.nv)
+            for joint in self.every_joint:
+                damping[joint.idx_v], coulomb[joint.idx_v] = joint.damping, joint.friction
+            damping.flags.writeable = coulomb.flags.writeable = False
+            self._friction = damping, coulomb
+        return self._friction
 
     def frame_names(self) -> list[str]:
         """Every frame a user may name: links, then joints, in file order."""

@@ -60,9 +60,7 @@ class Plant:
         self.robot, self.friction, self.wrench = robot, friction, wrench
         stick = StickSlip(robot, wrench) if friction else None
         self.stiction = stick if stick is not None and stick.sticky.any() else None
-        damping, coulomb = np.zeros(robot.model.nv), np.zeros(robot.model.nv)
-        for joint in robot.every_joint:
-            damping[joint.idx_v], coulomb[joint.idx_v] = joint.damping, joint.friction
+        damping, coulomb = robot.joint_friction()
         # Pinocchio's ABA called directly (`forward_dynamics`' arithmetic, without its
         # per-call checks and records): no stiction and no mimic coupling.
         self.direct = self.stiction is None and not robot.coupled and not robot.floating
