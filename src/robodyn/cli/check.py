@@ -11,7 +11,7 @@ import click
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
 from robodyn.cli.options import FILE_OR_DASH, command_options, source_options
-from robodyn.cli.output import emit, resolve_format
+from robodyn.cli.output import counted, emit, progress_bar, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -75,13 +75,8 @@ def check(options: dict[str, Any]) -> None:
     if fmt in REPORT_FORMATS:
         settings = replace(settings, collect=True)
     paths = find_urdfs(options["robots"])
-    if len(paths) >= 10 and sys.stderr.isatty():
-        from robodyn.render.text import progress
-
-        with progress(len(paths), "checking") as advance:
-            report = check_paths(paths, settings, advance)
-    else:
-        report = check_paths(paths, settings)
+    with progress_bar("checking") as update:
+        report = check_paths(paths, settings, counted(update, len(paths)))
     report.config = None if config is None else str(config)
     inputs = paths + ([str(config)] if config else [])
     if fmt in REPORT_FORMATS:

@@ -120,26 +120,33 @@ def tell(notes: Iterable[str]) -> None:
         warn(note)
 
 
+PROGRESS_DELAY = 2.0  # [s]: a job that takes longer shows a progress line on a terminal
+
+
 @contextlib.contextmanager
-def progress_bar(description: str, minimum: int = 50_000
+def progress_bar(description: str, delay: float = PROGRESS_DELAY
                  ) -> Iterator[Callable[[int, int], None] | None]:
-    """A callback `(done, total)` drawing a progress bar on a terminal's stderr for runs of
-    at least `minimum` items; None when stderr is not a terminal."""
+    """A callback `(done, total)` for a progress line on a terminal's stderr, which
+    appears once the job has run `delay` seconds (a shorter job shows none); None when
+    stderr is not a terminal."""
     if not sys.stderr.isatty():
         yield None
         return
-    from robodyn.render.text import progress
+    from robodyn.render.text import delayed_progress
 
-    with contextlib.ExitStack() as stack:
-        state: dict[str, Callable[[int], None]] = {}
-
-        def update(done: int, total: int) -> None:
-            if total < minimum:
-                return
-            if "advance" not in state:
-                state["advance"] = stack.enter_context(progress(total, description))
-                state["done"] = 0  # type: ignore[assignment]
-            state["advance"](done - state["done"])  # type: ignore[operator]
-            state["done"] = done  # type: ignore[assignment]
-
+    with delayed_progress(description, delay) as update:
         yield update
+
+
+def counted(update: Callable[[int, int], None] | None, total: int
+            ) -> Callable[[int], None] | None:
+    """A callback `advance(count)` (items finished) feeding `update(done, total)`."""
+    if update is None:
+        return None
+    done = [0]
+
+    def advance(count: int) -> None:
+        done[0] += count
+        update(done[0], total)
+
+    return advance

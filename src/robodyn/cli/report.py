@@ -9,7 +9,7 @@ import click
 
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, command_options, load_options, robot_argument
-from robodyn.cli.output import resolve_format
+from robodyn.cli.output import progress_bar, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -75,11 +75,13 @@ def report(options: dict[str, Any]) -> None:
                                "FILE.md")
     settings, fail_on, config = check_settings(options, fail_on_default="never")
     fields = {name: getattr(settings, name) for name in settings.__dataclass_fields__}
-    made = make_report(
-        options["robot"], options["output"], trajectory=options["trajectory"],
-        rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
-        command=command_line(), config=None if config is None else str(config),
-        protected=tuple(inputs_of(options)), timestamp=options["timestamp"], **fields)
+    with progress_bar("report") as bar:
+        made = make_report(
+            options["robot"], options["output"], trajectory=options["trajectory"],
+            rotors=options["rotors"], friction=not options["no_friction"], fail_on=fail_on,
+            command=command_line(), config=None if config is None else str(config),
+            protected=tuple(inputs_of(options)), timestamp=options["timestamp"],
+            on_progress=bar, **fields)
     from robodyn.reports.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"

@@ -26,14 +26,37 @@ def _console(file: io.StringIO) -> Any:
 
 
 @contextlib.contextmanager
-def progress(total: int, description: str) -> Iterator[Callable[[int], None]]:
-    """A progress bar on stderr while the block runs; yields `advance(count)`."""
+def delayed_progress(description: str, delay: float
+                     ) -> Iterator[Callable[[int, int], None]]:
+    """A progress line on stderr that appears once the block has run `delay` seconds (a
+    shorter block shows none) and refreshes itself while the block runs; yields
+    `update(done, total)`. It is gone when the block ends."""
+    import threading
+
     from rich.console import Console
     from rich.progress import Progress
 
-    with Progress(console=Console(stderr=True), transient=True) as bar:
-        task = bar.add_task(description, total=total)
-        yield lambda count: bar.advance(task, count)
+    bar = Progress(console=Console(stderr=True), transient=True)
+    task = bar.add_task(description, total=None)
+    lock, state = threading.Lock(), {"ended": False, "shown": False}
+
+    def show() -> None:
+        with lock:
+            if not state["ended"]:
+                bar.start()
+                state["shown"] = True
+
+    timer = threading.Timer(delay, show)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield lambda done, total: bar.update(task, completed=done, total=total)
+    finally:
+        timer.cancel()
+        with lock:
+            state["ended"] = True
+            if state["shown"]:
+                bar.stop()
 
 
 _STYLE = {"error": "bold red", "warning": "yellow", "info": "cyan"}

@@ -11,6 +11,7 @@ is what the renderers read; `check --format html|md` builds one per file from it
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -119,6 +120,7 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
            rotors: str | None = None, friction: bool = True, fail_on: str = "never",
            command: str | None = None, config: str | None = None,
            protected: tuple[str, ...] = (), timestamp: bool = False,
+           on_progress: Callable[[int, int], None] | None = None,
            **settings: Any) -> RobotReport:
     """Check one robot and make its report; write it to `output` (.html or .md).
 
@@ -139,6 +141,8 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         protected: files the output must never replace (the inputs are added).
         timestamp: record when the report was made (off: the same inputs give the same
             bytes, so reports can be committed and diffed).
+        on_progress: called with (stages done, stages in all): the check, the
+            trajectory, the page written.
         settings: `CheckOptions` fields (payload, gravity, samples, seed, …).
 
     Raises:
@@ -163,7 +167,10 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
     input_status(path, "URDF")  # a mistyped path is an error, not a report of one finding
     loaded = _loaded(robot, options, rotors, friction) if (
         trajectory or rotors or options.payload) else None
+    stages = 1 + (2 if trajectory and loaded is not None else 0) + (output is not None)
+    advance = _stages(on_progress, stages)
     result = check_file_result(robot, options)
+    advance()
     made = RobotReport(result, options, fail_on, command or _python_call(robot, output),
                        describe_settings(result, options, config), versions())
     if loaded is not None:
@@ -174,7 +181,9 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         made.trajectory = loaded.inverse_trajectory(
             trajectory, series=SERIES_POINTS, contacts=list(options.contacts) or None,
             friction_coefficient=options.friction_coefficient)
+        advance()
         made.targets = run_targets(trajectory, loaded.model)
+        advance()
         made.settings += [("trajectory", trajectory),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
     if timestamp:
@@ -186,7 +195,21 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
 
         inputs = [path, *(f for f in (trajectory, rotors, config) if f), *protected]
         write_report(made, output, inputs)
+        advance()
     return made
+
+
+def _stages(on_progress: Callable[[int, int], None] | None, total: int
+            ) -> Callable[[], None]:
+    """A callback marking one more of `total` stages done (nothing without on_progress)."""
+    done = [0]
+
+    def advance() -> None:
+        done[0] += 1
+        if on_progress is not None:
+            on_progress(done[0], total)
+
+    return advance
 
 
 def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Any:
