@@ -93,7 +93,7 @@ def gravity_torques(robot: RobotModel, positions: np.ndarray,
     import pinocchio as pin
 
     q = robot.configuration(positions, base)
-    return robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
+    return robot.reduce(pin.computeGeneralizedGravity(robot.model, robot.data, q))  # a copy
 
 
 def required_torques(

@@ -156,6 +156,12 @@ class RobotModel:
         return self.base == "floating"
 
     @property
+    def identity_coordinates(self) -> bool:
+        """Whether Pinocchio's q, v and τ are the user's vectors as they are (a fixed base,
+        one coordinate per joint in file order, no mimic joint)."""
+        return self._maps.identity
+
+    @property
     def every_joint(self) -> tuple[ModelJoint, ...]:
         """The user's joints, then the mimic joints."""
         return self.joints + self.mimics

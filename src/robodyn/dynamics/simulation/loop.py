@@ -89,8 +89,10 @@ class Plant:
         import pinocchio as pin
 
         robot = self.robot
-        config, v = robot.configuration(q), robot.expand(qd)
-        applied = robot.expand(tau)
+        if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
+            config, v, applied = q, qd, tau
+        else:
+            config, v, applied = robot.configuration(q), robot.expand(qd), robot.expand(tau)
         if self.wrench is not None or self._friction is not None:
             passive = np.zeros(robot.model.nv)
             if self.wrench is not None:
