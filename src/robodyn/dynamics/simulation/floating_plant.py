@@ -30,6 +30,7 @@ from robodyn.dynamics.base import BaseState, rotation
 from robodyn.dynamics.contacts import Contact
 from robodyn.dynamics.forward import forward_motion
 from robodyn.dynamics.wrench import Wrench
+from robodyn.errors import ModelError
 from robodyn.model import RobotModel
 
 POSE, TWIST = 7, 6  # the base's entries in q and q̇
@@ -100,6 +101,8 @@ class FloatingPlant:
                ) -> tuple[np.ndarray, np.ndarray]:
         """The state's acceleration [p̈, ω̇ (base axes), q̈] and the stacked contact forces
         on the robot (world axes; [N], and [N·m] for a 6d contact) under joint torques τ."""
+        if not self.contacts and not self.robot.coupled and self.wrench is None:
+            return self._flying(q, qd, tau), np.zeros(0)
         state = self.base_state(q, qd)
         joints = np.asarray(qd[TWIST:], dtype=float)
         torques = np.asarray(tau, dtype=float)
@@ -114,6 +117,31 @@ class FloatingPlant:
         forces = (np.concatenate(motion.contact_forces) if motion.contact_forces
                   else np.zeros(0))
         return rates, forces
+
+    def _flying(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """`motion`'s accelerations without contacts, coupling or wrench: forward_motion's
+        arithmetic, step for step, with Pinocchio's ABA called directly."""
+        import pinocchio as pin
+
+        from robodyn.dynamics.base import cross
+
+        robot = self.robot
+        pose = np.asarray(q[:POSE], dtype=float)
+        R = rotation(pose)
+        joints = np.asarray(qd[TWIST:], dtype=float)
+        torques = np.asarray(tau, dtype=float)
+        if self.friction:
+            torques = torques - friction_torques(robot, joints)
+        config = robot.configuration(q[POSE:], pose)
+        v = robot.expand(joints)
+        v[:3] = R.T @ qd[:3]
+        v[3:6] = R.T @ (R @ qd[3:TWIST])  # the world-axes ω back in base axes, as recorded
+        a = np.array(pin.aba(robot.model, robot.data, config, v, robot.expand(torques)))
+        if not np.isfinite(a).all():
+            raise ModelError(f"{robot.description.path}: q̈ is not finite: the mass matrix "
+                             "is singular or the inputs overflow")
+        linear = R @ (a[:3] + cross(v[3:6], v[:3]))
+        return np.concatenate([linear, R.T @ (R @ a[3:6]), robot.gather(a)])
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """The state's acceleration under joint torques τ [N·m] or [N]."""
