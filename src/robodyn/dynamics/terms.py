@@ -111,16 +111,21 @@ def required_torques(
     """
     import pinocchio as pin
 
-    q = robot.configuration(positions)
-    v_full = robot.expand(np.asarray(velocities, dtype=float))
-    full = np.array(pin.rnea(robot.model, robot.data, q, v_full, robot.expand(accelerations)))
+    if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
+        q, v_full, a_full = (np.asarray(values, dtype=float)
+                             for values in (positions, velocities, accelerations))
+    else:
+        q, v_full = robot.configuration(positions), robot.expand(np.asarray(velocities,
+                                                                            dtype=float))
+        a_full = robot.expand(accelerations)
+    full = np.array(pin.rnea(robot.model, robot.data, q, v_full, a_full))
     if wrench is not None:
         from robodyn.dynamics.wrench import wrench_forces
 
         full += wrench_forces(robot, q, wrench)
     if friction:
         full += friction_forces(robot, v_full)
-    return robot.reduce(full)
+    return full if robot.identity_coordinates else robot.reduce(full)
 
 
 def inverse_dynamics(
