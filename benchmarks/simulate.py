@@ -9,7 +9,11 @@ whole process to whole process, interleaved in this one invocation; goal ≤ 1.2
 MuJoCo's `mj_step` loop on the same robot (RK4, 1 ms, no contacts, inside one process)
 is printed for information: the engine's own speed.
 
-    python benchmarks/simulate.py [--repeats 3] [--controllers gravity,pd-gravity]
+    python benchmarks/simulate.py [--repeats 3] [--controllers gravity,pd-gravity] [--friction]
+
+robodyn runs with --no-friction unless --friction is given: the hand-written loop has no
+friction (with it, tiago_dual's joints at rest are held by static friction, a mass-matrix
+solve per stage that the loop does not do).
 """
 
 from __future__ import annotations
@@ -27,12 +31,16 @@ SCRIPT = """
 import sys
 import numpy as np
 import pinocchio as pin
-path, controller, steps, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-model = pin.buildModelFromUrdf(path)
+path, controller, steps, out, base, kp, kd = sys.argv[1:8]
+steps, kp, kd = int(steps), float(kp), float(kd)
+if base == "floating":
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+else:
+    model = pin.buildModelFromUrdf(path)
 data = model.createData()
 q = pin.neutral(model)
 v = np.zeros(model.nv)
-target, kp, kd, dt = q.copy(), 100.0, 20.0, 1e-3
+target, dt = q.copy(), 1e-3
 def torque(q, v):
     if controller == "gravity":
         return pin.computeGeneralizedGravity(model, data, q)
@@ -70,19 +78,25 @@ ROBOTS = {  # name: (URDF under example-robot-data's robots/, steps)
     "ur5": ("ur_description/urdf/ur5_robot.urdf", 20_000),
     "tiago_dual": ("tiago_description/robots/tiago_dual.urdf", 1_000),
 }
-GAINS = {"pd-gravity": ("100", "20"), "computed-torque": ("100", "20")}
+#: Kp, Kd per controller (pd-gravity: per robot; tiago_dual's light fingers want small
+#: gains at 1 ms). The hand-written loop reads the same from its arguments.
+GAINS = {("ur5", "pd-gravity"): ("100", "20"), ("tiago_dual", "pd-gravity"): ("1", "0.001"),
+         ("ur5", "computed-torque"): ("100", "20"),
+         ("tiago_dual", "computed-torque"): ("100", "20")}
 
 
-def robodyn_argv(urdf: Path, controller: str, steps: int, out: str) -> list[str]:
-    """`robodyn simulate` from the neutral pose (0 for every joint), RK4 at 1 ms."""
+def robodyn_argv(urdf: Path, controller: str, steps: int, out: str, base: str,
+                 friction: bool, gains: tuple[str, str] | None) -> list[str]:
+    """`robodyn simulate` from the neutral pose (0 for every joint), RK4 at 1 ms; without
+    `friction`, --no-friction (the hand-written loop has none)."""
     import pinocchio as pin
 
     joints = pin.buildModelFromUrdf(str(urdf)).njoints - 1
     argv = [robodyn_executable(), "simulate", str(urdf), "--q0", " ".join(["0"] * joints),
             "--controller", controller, "--duration", f"{steps / 1000:g}s", "--dt", "1ms",
-            "-o", out]
-    if controller in GAINS:
-        kp, kd = GAINS[controller]
+            "-o", out, "--base", base] + ([] if friction else ["--no-friction"])
+    if gains is not None:
+        kp, kd = gains
         argv += ["--target", " ".join(["0"] * joints), "--kp", kp, "--kd", kd]
     return argv
 
@@ -114,33 +128,46 @@ def mujoco_seconds(urdf: Path, steps: int) -> float | None:
     return time.perf_counter() - start
 
 
+CASES = [  # (robot, base, controller): the default run
+    ("ur5", "fixed", "gravity"), ("tiago_dual", "fixed", "gravity"), ("ur5", "floating", "none")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--controllers", default="gravity",
-                        help="comma-separated: none, gravity, pd-gravity, computed-torque")
-    parser.add_argument("--robots", default=",".join(ROBOTS))
+    parser.add_argument("--controllers", help="comma-separated, for every robot with a fixed "
+                        "base: none, gravity, pd-gravity, computed-torque (default: the "
+                        "default cases)")
+    parser.add_argument("--friction", action="store_true",
+                        help="robodyn with the URDF's friction (stick-slip), which the "
+                             "hand-written loop does not model")
     args = parser.parse_args()
+    cases = CASES if args.controllers is None else [
+        (name, "fixed", controller) for name in ROBOTS
+        for controller in args.controllers.split(",")]
     print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory() as folder:
         script = Path(folder, "loop.py")
         script.write_text(SCRIPT)
-        for name in args.robots.split(","):
+        for name, base, controller in cases:
             relative, steps = ROBOTS[name]
             urdf = corpus_dir() / relative
-            for controller in args.controllers.split(","):
-                commands = {
-                    "robodyn": robodyn_argv(urdf, controller, steps,
-                                            str(Path(folder, "run.csv"))),
-                    "by hand": [sys.executable, str(script), str(urdf), controller,
-                                str(steps), str(Path(folder, "hand.csv"))],
-                }
-                runs = interleaved(commands, args.repeats)
-                mine = median([r[0] for r in runs["robodyn"]])
-                hand = median([r[0] for r in runs["by hand"]])
-                print(f"{name} ({steps} steps, {controller}): robodyn {mine:.2f} s, by hand "
-                      f"{hand:.2f} s, ratio {mine / hand:.2f}x (goal <= 1.2x)")
-            engine = mujoco_seconds(urdf, steps)
+            gains = GAINS.get((name, controller))
+            commands = {
+                "robodyn": robodyn_argv(urdf, controller, steps, str(Path(folder, "run.csv")),
+                                        base, args.friction, gains),
+                "by hand": [sys.executable, str(script), str(urdf), controller, str(steps),
+                            str(Path(folder, "hand.csv")), base, *(gains or ("0", "0"))],
+            }
+            runs = interleaved(commands, args.repeats)
+            mine = median([r[0] for r in runs["robodyn"]])
+            hand = median([r[0] for r in runs["by hand"]])
+            print(f"{name} ({base} base, {steps} steps, {controller}"
+                  f"{', URDF friction' if args.friction else ''}): robodyn {mine:.2f} s, by "
+                  f"hand {hand:.2f} s, ratio {mine / hand:.2f}x (goal <= 1.2x)", flush=True)
+        for name in dict.fromkeys(case[0] for case in cases):
+            relative, steps = ROBOTS[name]
+            engine = mujoco_seconds(corpus_dir() / relative, steps)
             if engine is not None:
                 print(f"{name}: MuJoCo mj_step loop (RK4, in-process, no file) {engine:.2f} s")
     print(f"load after: {os.getloadavg()[0]:.1f}")
