@@ -64,8 +64,10 @@ with matplotlib.rc_context(style):
         position = holding["positions"][j] * 180 / np.pi
         ax.fill_between(position, low[j], high[j], alpha=0.25, linewidth=0)
         ax.plot(position, low[j]); ax.plot(position, high[j])
-        ax.axhline(holding["effort"][j], linestyle="--"); ax.axhline(-holding["effort"][j], linestyle="--")
-        ax.set_title(name, loc="left"); ax.set_xlabel("position [deg]"); ax.set_ylabel("torque [N·m]")
+        effort = holding["effort"][j]
+        ax.axhline(effort, linestyle="--"); ax.axhline(-effort, linestyle="--")
+        ax.set_title(name, loc="left"); ax.set_xlabel("position [deg]")
+        ax.set_ylabel("torque [N·m]")
     fig.legend(["holding torque", "effort limit"], loc="outside lower center")
     pages.append(fig)
     svgs = []
