@@ -118,3 +118,26 @@ def test_unreadable_meshes_are_s013(package, name, content, message):
     with pytest.raises(MeshProblem) as info:
         read_mesh(mesh_file(f"package://pkg/meshes/{name}", resolver), name)
     assert info.value.rule == "S013" and message in info.value.message
+
+
+def test_copies_of_a_mesh_are_parsed_once_and_a_changed_file_again(tmp_path):
+    """Two files with the same bytes share one surface (parsed once); rewriting one with
+    other bytes reads it anew."""
+    import os
+
+    from robodyn.description.meshes import surface as meshes
+
+    meshes.clear_cache()
+    triangle = ("solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n")
+    first, second = Path(tmp_path, "a.stl"), Path(tmp_path, "b.stl")
+    first.write_text(triangle)
+    second.write_text(triangle)
+    assert meshes.read_mesh(first, "a.stl") is meshes.read_mesh(second, "b.stl")
+    assert len(meshes._CACHE) == 1
+    second.write_text(triangle.replace("vertex 0 1 0", "vertex 0 2 0"))
+    os.utime(second, ns=(1, 1))  # another modification time, whatever the clock says
+    changed = meshes.read_mesh(second, "b.stl")
+    assert changed.triangles[0, 2, 1] == 2.0
+    assert len(meshes._CACHE) == 2
+    meshes.clear_cache()

@@ -16,7 +16,13 @@ import numpy as np
 
 from robodyn.checks import solids
 from robodyn.checks.solids import Fill
-from robodyn.description.meshes.surface import MeshProblem, file_key, mesh_file, read_mesh, vertices
+from robodyn.description.meshes.surface import (
+    MeshProblem,
+    content_key,
+    mesh_file,
+    read_mesh,
+    vertices,
+)
 from robodyn.description.packages import PackageResolver
 from robodyn.description.records import Geometry, Link
 
@@ -88,14 +94,15 @@ def mesh_shapes(link: Link) -> list[Geometry] | None:
 def mesh_body(shapes: list[Geometry], packages: PackageResolver) -> MeshBody | None:
     """The body the shapes make, or None when it has no volume (a flat or empty mesh).
 
-    Bodies are cached for the run by their files and placements: robot variants that
-    share a link share its body.
+    Bodies are cached for the run by their files' names and contents and placements:
+    robot variants that share a link share its body.
 
     Raises:
         MeshProblem: a mesh that cannot be found, may not be read, or cannot be read.
     """
     files = [mesh_file(s.filename, packages) if s.shape == "mesh" else None for s in shapes]
-    key = tuple((s.role, s.shape, s.size, s.origin, None if f is None else file_key(f))
+    key = tuple((s.role, s.shape, s.size, s.origin, s.filename,
+                 None if f is None else content_key(f))
                 for s, f in zip(shapes, files, strict=True))
     if key not in _BODIES:
         if len(_BODIES) > MAX_BODIES:

@@ -6,13 +6,15 @@ outside the allowed folders, anything but a regular file, more than 64 MiB. `rea
 reads the bytes itself and parses them (`mesh_readers`: STL, OBJ and COLLADA without
 trimesh), so no mesh can make a reader open textures or material files elsewhere; a
 COLLADA file that declares entities is refused, and its `<unit meter>` is applied.
-Meshes are cached by path, size and modification time for the whole run: a folder of
-robot variants shares its mesh files.
+Meshes are cached by their content for the whole run (a digest of the bytes, read once
+per path, size and modification time): robot variants that share mesh files, and
+packages that ship copies of the same mesh, read and parse each only once.
 """
 
 from __future__ import annotations
 
 import errno
+import hashlib
 import os
 import re
 from dataclasses import dataclass
@@ -29,9 +31,11 @@ FORMATS = {".stl": "stl", ".obj": "obj", ".dae": "dae", ".ply": "ply", ".off": "
            ".glb": "glb", ".gltf": "gltf"}
 _UNIT = re.compile(rb"<unit\b[^>]*\bmeter\s*=\s*[\"']([^\"']+)[\"']")
 _ENTITY = re.compile(rb"<!ENTITY|<!DOCTYPE", re.I)
-_CACHE: dict[tuple[str, int, int], Surface] = {}
+_CACHE: dict[tuple[str, str], Surface] = {}  # (digest, format) → its surface
+_DIGESTS: dict[tuple[str, int, int], str] = {}  # file_key → the digest of its bytes
 _CACHED_FACES = [0]
 MAX_CACHED_FACES = 20_000_000
+MAX_DIGESTS = 100_000
 MERGE_DIGITS = 8  # corners closer than 1e-8 (file units) are one vertex
 
 
@@ -113,31 +117,53 @@ def file_key(path: Path) -> tuple[str, int, int]:
     return str(path), status.st_size, status.st_mtime_ns
 
 
+def content_key(path: Path) -> tuple[str, str]:
+    """(digest of the bytes, format): what identifies a mesh's surface in a run, wherever
+    the file is (read and hashed once per `file_key`)."""
+    key = file_key(path)
+    if key not in _DIGESTS:
+        _digest(path.read_bytes(), key)
+    return _DIGESTS[key], path.suffix.lower()
+
+
+def _digest(data: bytes, key: tuple[str, int, int]) -> str:
+    """The digest of a file's bytes, remembered under its `file_key`."""
+    digest = hashlib.blake2b(data, digest_size=16).hexdigest()
+    if len(_DIGESTS) > MAX_DIGESTS:
+        _DIGESTS.clear()
+    _DIGESTS[key] = digest
+    return digest
+
+
 def read_mesh(path: Path, filename: str) -> Surface:
-    """The triangles in a mesh file, cached per run.
+    """The triangles in a mesh file, cached per run by content.
 
     Raises:
         MeshProblem: S013 for a format robodyn cannot read, a file that cannot be parsed,
             one with no triangles, or a COLLADA file that declares entities.
     """
     key = file_key(path)
-    if key not in _CACHE:
-        surface = _load(path, filename)
+    data = None
+    if key not in _DIGESTS:
+        data = path.read_bytes()
+        _digest(data, key)
+    content = (_DIGESTS[key], path.suffix.lower())
+    if content not in _CACHE:
+        surface = _load(path, filename, path.read_bytes() if data is None else data)
         if _CACHED_FACES[0] > MAX_CACHED_FACES:
             _CACHE.clear()
             _CACHED_FACES[0] = 0
-        _CACHE[key] = surface
+        _CACHE[content] = surface
         _CACHED_FACES[0] += len(surface.triangles)
-    return _CACHE[key]
+    return _CACHE[content]
 
 
-def _load(path: Path, filename: str) -> Surface:
+def _load(path: Path, filename: str, data: bytes) -> Surface:
     kind = FORMATS.get(path.suffix.lower())
     if kind is None:
         raise MeshProblem("S013", f"mesh '{filename}': robodyn cannot read {path.suffix} "
                           "files (STL, OBJ, DAE, PLY, OFF, glTF)",
                           "export the mesh as STL, OBJ or DAE")
-    data = path.read_bytes()
     data = as_utf8(data) if kind == "dae" else data
     if kind == "dae" and _ENTITY.search(data):
         raise MeshProblem("S013", f"mesh '{filename}': the COLLADA file declares entities "
@@ -217,4 +243,5 @@ def _closed(faces: np.ndarray, count: int) -> bool:
 def clear_cache() -> None:
     """Forget every mesh read (tests; a long-lived process)."""
     _CACHE.clear()
+    _DIGESTS.clear()
     _CACHED_FACES[0] = 0
