@@ -5,7 +5,9 @@ The script does the core diagnostics by hand, per robot: build the model, then a
 random configurations CRBA + eigvalsh + the Coriolis matrix + RNEA, then a 1000-step RK4
 simulation of ABA from rest. robodyn runs every rule (about 40) on top. Both are fresh
 processes, interleaved, in this one invocation; goal: within 1.5x on the corpus, and
-tiago_dual in under 0.5 s (16 samples) and 4 s (256 samples).
+tiago_dual in under 0.5 s (16 samples) and 4 s (256 samples). A second baseline runs
+the same rules over the same files in as many processes (robodyn's `check_file` mapped
+by a multiprocessing pool, findings printed as JSON): goal within 1.2x.
 
     python benchmarks/check_corpus.py [--repeats 3]
 """
@@ -60,6 +62,26 @@ for path in paths:
 """
 
 
+#: The same rules over the same files, by hand: robodyn's rule functions (`check_file`)
+#: mapped over the URDFs by a multiprocessing pool of as many processes as check's
+#: --jobs, the findings printed as JSON (the CLI's runner, ordering, evidence, rendering
+#: and progress are what this leaves out).
+SAME_RULES = """
+import json
+import multiprocessing
+import sys
+from pathlib import Path
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.runner import check_file
+jobs, folder = int(sys.argv[1]), Path(sys.argv[2])
+paths = sorted(str(p) for p in folder.rglob("*.urdf"))
+def findings(path):
+    return [(f.rule, f.severity.label, f.message) for f in check_file(path, CheckOptions())]
+with multiprocessing.get_context("fork").Pool(jobs) as pool:
+    print(json.dumps(dict(zip(paths, pool.map(findings, paths, chunksize=1)))))
+"""
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
@@ -67,11 +89,12 @@ def main() -> None:
     corpus = str(corpus_dir())
     tiago = str(corpus_dir() / "tiago_description" / "robots" / "tiago_dual.urdf")
     robodyn = robodyn_executable()
-    check = [robodyn, "check", "--format", "json", "--fail-on", "never"]
+    check = [robodyn, "check", "--format", "json", "--fail-on", "never", "--jobs", "2"]
     runs = interleaved({
         "script": [sys.executable, "-c", SCRIPT, corpus],
+        "same rules": [sys.executable, "-c", SAME_RULES, "2", corpus],
         "robodyn": [*check, corpus],
-        "robodyn -j 1": [*check, "--jobs", "1", corpus],
+        "robodyn -j 1": [*check[:-2], "--jobs", "1", corpus],
         "tiago 16": [*check, tiago],
         "tiago 256": [*check, "--samples", "256", tiago],
     }, args.repeats)
@@ -83,6 +106,10 @@ def main() -> None:
         ours = median([t for t, _ in runs[name]])
         title = f"{name} check, every rule"
         print(f"{title:32s} median {ours:6.2f} s   ratio {ours / script:.2f}x")
+    same = median([t for t, _ in runs["same rules"]])
+    ours = median([t for t, _ in runs["robodyn"]])
+    print(f"the same rules by hand, 2 procs  median {same:6.2f} s   robodyn --jobs 2 ratio "
+          f"{ours / same:.2f}x (goal <= 1.2x)")
     for name, goal in (("tiago 16", 0.5), ("tiago 256", 4.0)):
         ours = median([t for t, _ in runs[name]])
         print(f"check tiago_dual, {name.split()[1]:>3} samples    median {ours:6.2f} s   "
