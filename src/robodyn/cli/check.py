@@ -20,7 +20,7 @@ from robodyn.calc.options import (
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
 from robodyn.cli.options import FILE_OR_DASH, gather, output_record, source_options
-from robodyn.cli.output import emit, resolve_format
+from robodyn.cli.output import counted, emit, progress_bar, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -92,13 +92,8 @@ def check(robots: tuple[str, ...], sources: SourceOptions, output: OutputOptions
     if fmt in REPORT_FORMATS:
         options = replace(options, collect=True)
     paths = find_urdfs(robots)
-    if len(paths) >= 10 and sys.stderr.isatty():
-        from robodyn.render.text import progress
-
-        with progress(len(paths), "checking") as advance:
-            report = check_paths(paths, options, advance)
-    else:
-        report = check_paths(paths, options)
+    with progress_bar("checking") as update:
+        report = check_paths(paths, options, counted(update, len(paths)))
     report.config = None if config is None else str(config)
     inputs = paths + ([str(config)] if config else [])
     if fmt in REPORT_FORMATS:

@@ -16,7 +16,7 @@ from robodyn.calc.options import (
 )
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, load_options, robot_argument
-from robodyn.cli.output import resolve_format
+from robodyn.cli.output import progress_bar, resolve_format
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -83,12 +83,13 @@ def report(robot: str, sources: SourceOptions, output: str, trajectory: str | No
     options, fail_on, config = check_settings(settings, load, sources, base, contacts,
                                               stance, fail_on_default="never")
     fields = {name: getattr(options, name) for name in options.__dataclass_fields__}
-    made = make_report(
-        robot, output, trajectory=trajectory, rotors=load.rotors, friction=load.friction,
-        fail_on=fail_on, command=command_line(),
-        config=None if config is None else str(config),
-        protected=tuple(inputs_of(robot, load.rotors, trajectory, stance.srdf)),
-        timestamp=timestamp, **fields)
+    with progress_bar("report") as bar:
+        made = make_report(
+            robot, output, trajectory=trajectory, rotors=load.rotors, friction=load.friction,
+            fail_on=fail_on, command=command_line(),
+            config=None if config is None else str(config),
+            protected=tuple(inputs_of(robot, load.rotors, trajectory, stance.srdf)),
+            timestamp=timestamp, on_progress=bar, **fields)
     from robodyn.reports.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"

@@ -60,20 +60,13 @@ def friction_forces(robot: RobotModel, v: np.ndarray) -> np.ndarray:
         v: (…, nv) Pinocchio's velocities; sign(0) = 0, so a joint at rest feels no
             Coulomb friction (stiction is not modelled).
     """
-    damping = np.zeros(robot.model.nv)
-    coulomb = np.zeros(robot.model.nv)
-    for joint in robot.every_joint:
-        damping[joint.idx_v] = joint.damping
-        coulomb[joint.idx_v] = joint.friction
-    return damping * v + coulomb * np.sign(v) + joint_offsets(robot)
+    damping, coulomb = robot.joint_friction()
+    return damping * v + coulomb * np.sign(v) + robot.torque_offsets()
 
 
 def joint_offsets(robot: RobotModel) -> np.ndarray:
     """The constant torque offsets per joint of Pinocchio's model [N·m] or [N] (nv,)."""
-    offsets = np.zeros(robot.model.nv)
-    for joint in robot.every_joint:
-        offsets[joint.idx_v] = joint.torque_offset
-    return offsets
+    return robot.torque_offsets()
 
 
 def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
@@ -106,7 +99,7 @@ def gravity_torques(robot: RobotModel, positions: np.ndarray,
     import pinocchio as pin
 
     q = robot.configuration(positions, base)
-    return robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
+    return robot.reduce(pin.computeGeneralizedGravity(robot.model, robot.data, q))  # a copy
 
 
 def required_torques(
@@ -124,16 +117,21 @@ def required_torques(
     """
     import pinocchio as pin
 
-    q = robot.configuration(positions)
-    v_full = robot.expand(np.asarray(velocities, dtype=float))
-    full = np.array(pin.rnea(robot.model, robot.data, q, v_full, robot.expand(accelerations)))
+    if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
+        q, v_full, a_full = (np.asarray(values, dtype=float)
+                             for values in (positions, velocities, accelerations))
+    else:
+        q, v_full = robot.configuration(positions), robot.expand(np.asarray(velocities,
+                                                                            dtype=float))
+        a_full = robot.expand(accelerations)
+    full = np.array(pin.rnea(robot.model, robot.data, q, v_full, a_full))
     if wrench is not None:
         from robodyn.dynamics.wrench import wrench_forces
 
         full += wrench_forces(robot, q, wrench)
     if friction:
         full += friction_forces(robot, v_full)
-    return robot.reduce(full)
+    return full if robot.identity_coordinates else robot.reduce(full)
 
 
 def inverse_dynamics(
