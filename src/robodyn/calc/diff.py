@@ -40,6 +40,7 @@ CAPACITY_SAMPLES = 256  # poses of the payload capacity (then descended)
 #: A joint's |Δg| is relative to its largest old |g|, at least this share of the robot's
 #: largest old |g| (a joint gravity does not load: rounding is no 100 % change).
 RELATIVE_FLOOR = 1e-6
+MOST_PERCENT = 1e6  # a --fail-above beyond this is no limit but a typo (1e400 is inf)
 ROUNDING = 1e-12  # |Δg| below this share of the largest old |g|: the same torque
 
 
@@ -108,7 +109,8 @@ def parse_fail_above(item: str | tuple[str, float]) -> tuple[str, float]:
     """("gravity", 10.0) from "gravity 10%" (or a pair as it is).
 
     Raises:
-        InputError: an unknown quantity or a percentage that is not a number ≥ 0.
+        InputError: an unknown quantity or a percentage that is not a number from 0 to
+            MOST_PERCENT (1e400 is inf: no limit).
     """
     if isinstance(item, str):
         match = _LIMIT.match(item.lower())
@@ -125,8 +127,10 @@ def parse_fail_above(item: str | tuple[str, float]) -> tuple[str, float]:
     if name not in QUANTITIES:
         raise InputError(f"--fail-above: unknown quantity '{name}'",
                          f"use one of {', '.join(QUANTITIES)}")
-    if not (np.isfinite(percent) and percent >= 0):
-        raise InputError(f"--fail-above {name}: {percent:g}% must be a number ≥ 0")
+    if not (np.isfinite(percent) and 0 <= percent <= MOST_PERCENT):
+        given = item[1] if not isinstance(item, str) else text
+        raise InputError(f"--fail-above {name}: '{given}' % must be a number from 0 to "
+                         f"{MOST_PERCENT:g} %")
     return name, percent
 
 

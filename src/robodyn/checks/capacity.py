@@ -63,7 +63,7 @@ def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
     """Each joint's largest payload [kg] at each pose, from g₀, g₁ (..., n) [N·m] or [N]
     and the effort limits (n,) (inf: none); inf where the payload does not load a joint,
     0 where the robot alone already exceeds the limit."""
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(all="ignore"):  # a huge limit over a tiny lever: inf, not a warning
         bound = np.where(np.abs(g1) > LEVER, (limits - g0 * np.sign(g1)) / np.abs(g1), np.inf)
     return np.where(np.abs(g0) > limits, 0.0, bound)
 
@@ -142,8 +142,10 @@ def _binding(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.nd
     if abs(g1) <= LEVER:
         return np.inf, np.zeros(len(pose))
     sign = np.sign(g1)
-    bound = (limits[joint] - sign * g0[joint]) / abs(g1)
-    return float(bound), -sign * (d0[joint] + bound * d1) / abs(g1)
+    with np.errstate(all="ignore"):  # a huge or subnormal limit: inf or 0, not a warning
+        bound = (limits[joint] - sign * g0[joint]) / abs(g1)
+        gradient = -sign * (d0[joint] + bound * d1) / abs(g1)
+    return float(bound), gradient
 
 
 def _descent(bare: RobotModel, unit: RobotModel, limits: np.ndarray, joint: int,

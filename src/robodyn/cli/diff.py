@@ -26,9 +26,9 @@ DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
 @click.option("--payload", metavar="MASS", help="A payload both robots carry, e.g. \"2 kg\".")
 @click.option("--payload-frame", metavar="FRAME", shell_complete=complete_frame,
               help="Frame of the payload and of the capacity (default: the end effector).")
-@click.option("--format", "fmt", type=click.Choice(DIFF_FORMATS), default="table",
-              show_default=True, help="md: a pull-request comment; sarif and github: the "
-                                      "introduced findings only.")
+@click.option("--format", "fmt", type=click.Choice(DIFF_FORMATS), default=None,
+              help="Default: from --output's suffix, else table. md: a pull-request "
+                   "comment; sarif and github: the introduced findings only.")
 @click.option("--output", "-o", type=FILE_OR_DASH, metavar="FILE",
               help="Write to FILE (atomically); - is stdout.")
 @click.option("--fail-on", type=click.Choice(FAIL_ON), default="error", show_default=True,
@@ -41,7 +41,7 @@ DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
 @click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
               help="Seed of the samples.")
 def diff(old: str, new: str, sources: SourceOptions, q: str | None, trajectory: str | None,
-         payload: str | None, payload_frame: str | None, fmt: str, output: str | None,
+         payload: str | None, payload_frame: str | None, fmt: str | None, output: str | None,
          fail_on: str, fail_above: tuple[str, ...], samples: int, seed: int) -> None:
     """Compare two versions of a robot: semantic changes, dynamic consequences, and the
     findings the change introduced.
@@ -59,9 +59,10 @@ def diff(old: str, new: str, sources: SourceOptions, q: str | None, trajectory: 
       robodyn diff HEAD~1:robot.urdf robot.urdf --fail-above "gravity 10%"
     """
     from robodyn.calc.diff import diff as compute
-    from robodyn.cli.output import emit
+    from robodyn.cli.output import emit, resolve_format
     from robodyn.render import diff_renderer
 
+    fmt = resolve_format(fmt, output, DIFF_FORMATS, "table")
     if output not in (None, "-"):
         from robodyn.files import check_output
 

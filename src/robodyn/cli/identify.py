@@ -32,12 +32,12 @@ FORMATS = ("table", "json", "md")
               help="How derivatives are taken (as inverse --trajectory).")
 @click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
               help="Write the summary to FILE instead of stdout.")
-@click.option("--format", "fmt", type=click.Choice(FORMATS), default="table",
-              show_default=True, help="The summary's format.")
+@click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
+              help="The summary's format (default: from --summary's suffix, else table).")
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
              holdout: str, rotors: str | None, no_offsets: bool, smooth: str,
-             summary: str | None, fmt: str) -> None:
+             summary: str | None, fmt: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
 
@@ -57,10 +57,12 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
     """
     from robodyn.calc.identify import identify as run_identify
     from robodyn.cli.output import emit
+    from robodyn.errors import visible
     from robodyn.render.identification import RENDERERS
 
     window: str | float = float(smooth) if smooth.replace(".", "", 1).isdigit() else smooth
     inputs = [*trajectories, *([validate] if validate else [])]
+    fmt = check_outputs(trajectories, validate, output, rotors_output, summary, fmt)
     if summary not in (None, "-"):
         from robodyn.files import check_output
 
@@ -69,4 +71,32 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
         robot, list(trajectories), output=output, rotors_output=rotors_output,
         validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
         smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths)
-    emit(RENDERERS[fmt](found), None if summary == "-" else summary, inputs)
+    text = visible(RENDERERS[fmt](found), json=fmt == "json")
+    emit(text, None if summary == "-" else summary, inputs)
+
+
+def check_outputs(trajectories: tuple[str, ...], validate: str | None, output: str | None,
+                  rotors_output: str | None, summary: str | None, fmt: str | None) -> str:
+    """The summary's format, once the runs and outputs are known to make sense: no run
+    given twice or both fitted and held out, -o a .urdf (or .xml), --rotors-output a
+    .toml, --summary a suffix robodyn writes, and no two outputs one file.
+
+    Raises:
+        click.UsageError: any of these (exit 2), before anything is read or written.
+    """
+    from robodyn.cli.output import same_path, check_distinct, check_suffix, resolve_format
+
+    runs = [("--trajectory", path) for path in trajectories if path != "-"]
+    runs += [("--validate", validate)] if validate else []
+    for i, (first, a) in enumerate(runs):
+        for second, b in runs[i + 1:]:
+            if same_path(a, b):
+                raise click.UsageError(
+                    f"{first} {a} and {second} {b} are the same run"
+                    + ("; the held-out run must not be one that is fitted"
+                       if second == "--validate" else "; give each run once"))
+    check_distinct({"--output": output, "--rotors-output": rotors_output,
+                    "--summary": summary})
+    check_suffix("--output", output, (".urdf", ".xml"), "the identified URDF")
+    check_suffix("--rotors-output", rotors_output, (".toml",), "the rotor file (--rotors)")
+    return resolve_format(fmt, summary, FORMATS, "table", "--summary")

@@ -106,15 +106,48 @@ def check_summary(output: OutputOptions, files: list[str], formats: Iterable[str
         check_output(output.summary, files)  # an input: the first thing to say
     resolve_format(output.fmt, output.summary, formats, "table", "--summary")
     check_run_output(output.output)
-    named = [path for path in (output.summary, output.output) if path not in (None, "-")]
-    if len(named) == 2 and _same_path(*named):
-        raise click.UsageError("--summary and --output name the same file")
+    check_distinct({"--output": output.output, "--summary": output.summary})
 
 
-def _same_path(a: str, b: str) -> bool:
+def check_distinct(outputs: dict[str, str | None]) -> None:
+    """Refuse two of a command's outputs (option -> path; None or "-": none) that name one
+    file, by resolved path or by device and inode (a hard link, a symlink), before any
+    work: the second write would destroy the first.
+
+    Raises:
+        click.UsageError: two options name the same file (exit 2).
+    """
+    named = [(option, path) for option, path in outputs.items() if path not in (None, "-")]
+    for i, (first, a) in enumerate(named):
+        for second, b in named[i + 1:]:
+            if same_path(str(a), str(b)):
+                raise click.UsageError(f"{first} {a} and {second} {b} name the same file; "
+                                       "give each output its own path")
+
+
+def check_suffix(option: str, path: str | None, suffixes: tuple[str, ...], what: str) -> None:
+    """Refuse an output file whose suffix is not one of `suffixes` (".urdf", ".xml").
+
+    Raises:
+        click.UsageError: `path` ends otherwise (exit 2): robodyn would write `what` into
+            a file its name says is something else.
+    """
+    if path in (None, "-") or Path(str(path)).suffix.lower() in suffixes:
+        return
+    raise click.UsageError(f"{option} {path}: {what} is written to a "
+                           f"{' or '.join(suffixes)} file")
+
+
+def same_path(a: str, b: str) -> bool:
+    """Whether two paths name one file: the same resolved path, or the same inode."""
     import os
 
-    return os.path.realpath(a) == os.path.realpath(b)
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return False
 
 
 def tell(notes: Iterable[str]) -> None:

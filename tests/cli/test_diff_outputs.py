@@ -1,0 +1,95 @@
+"""robodyn diff's output: the format from -o's suffix, no raw numpy warning from extreme
+limits, a --fail-above percentage that is a real limit."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import pytest
+from click.testing import CliRunner
+
+from robodyn.calc.diff import diff
+from robodyn.cli import cli
+
+BASE = """<?xml version="1.0"?>
+<robot name="n">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 1 0"/><limit effort="10" velocity="1" lower="-1" upper="1"/></joint>
+  <link name="l2"><inertial><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
+    <axis xyz="1 0 0"/><limit effort="10" velocity="1" lower="-1" upper="1"/></joint>
+</robot>
+"""
+J1_LIMIT = 'effort="10" velocity="1" lower="-1" upper="1"/></joint>\n  <link name="l2">'
+
+
+def pair(tmp_path, new_limit: str) -> tuple[str, str]:
+    """old.urdf (BASE) and new.urdf whose j1 has `new_limit` as its <limit> attributes."""
+    old, new = tmp_path / "old.urdf", tmp_path / "new.urdf"
+    old.write_text(BASE)
+    assert J1_LIMIT in BASE
+    new.write_text(BASE.replace(J1_LIMIT, J1_LIMIT.replace(
+        'effort="10" velocity="1" lower="-1" upper="1"', new_limit)))
+    return str(old), str(new)
+
+
+def run(*arguments: str):
+    """The CLI's result for `diff` with the arguments."""
+    return CliRunner().invoke(cli, ["diff", "--samples", "16", *arguments])
+
+
+@pytest.mark.parametrize("limit", [
+    'effort="1e308" velocity="1" lower="-1" upper="1"',
+    'effort="10" velocity="1" lower="0" upper="5e-324"',
+])
+def test_extreme_limits_raise_no_numpy_warning(tmp_path, limit):
+    """An effort of 1e308 or a range of one subnormal: the diff (capacity included, with
+    a payload) runs with warnings as errors, both ways round."""
+    old, new = pair(tmp_path, limit)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for a, b in ((old, new), (new, old)):
+            found = diff(a, b, samples=16, payload="1 kg")
+            assert found.exit_code() == 0
+
+
+@pytest.mark.parametrize(("suffix", "check"), [
+    (".json", lambda text: json.loads(text)["command"] == "diff"),
+    (".sarif", lambda text: json.loads(text)["version"] == "2.1.0"),
+    (".md", lambda text: text.startswith("<!-- robodyn-diff -->")),
+    (".txt", lambda text: text.startswith("robodyn diff ")),
+])
+def test_output_suffix_sets_the_format(tmp_path, suffix, check):
+    """-o d.json is JSON, d.sarif SARIF, d.md the comment, d.txt the table."""
+    old, new = pair(tmp_path, 'effort="20" velocity="1" lower="-1" upper="1"')
+    target = tmp_path / f"d{suffix}"
+    done = run(old, new, "-o", str(target))
+    assert done.exit_code == 0, done.output
+    assert check(target.read_text())
+
+
+def test_unwritable_or_contradicting_suffix_is_a_usage_error(tmp_path):
+    """-o d.xlsx: exit 2 listing the formats; --format md -o d.json: exit 2; nothing
+    written."""
+    old, new = pair(tmp_path, 'effort="20" velocity="1" lower="-1" upper="1"')
+    done = run(old, new, "-o", str(tmp_path / "d.xlsx"))
+    assert done.exit_code == 2 and "'.xlsx'" in done.output and "sarif (.sarif)" in done.output
+    done = run(old, new, "--format", "md", "-o", str(tmp_path / "d.json"))
+    assert done.exit_code == 2 and "--format md" in done.output
+    assert not list(tmp_path.glob("d.*"))
+
+
+@pytest.mark.parametrize("percent", ["1e400", "2e6", "1e7"])
+def test_fail_above_must_be_a_real_limit(tmp_path, percent):
+    """--fail-above "gravity 1e400%" (inf), 2e6 % or 1e7 %: one Error line naming the value
+    as given, exit 3 (not "inf%")."""
+    old, new = pair(tmp_path, 'effort="20" velocity="1" lower="-1" upper="1"')
+    done = run(old, new, "--fail-above", f"gravity {percent}%")
+    assert done.exit_code == 3, done.output
+    assert done.output.startswith("Error: ") and done.output.count("\n") == 1
+    assert f"'{percent}'" in done.output and "inf%" not in done.output
