@@ -84,7 +84,7 @@ def check_outputs(trajectories: tuple[str, ...], validate: str | None, output: s
     Raises:
         click.UsageError: any of these (exit 2), before anything is read or written.
     """
-    from robodyn.cli.output import same_path, check_distinct, check_suffix, resolve_format
+    from robodyn.cli.output import check_distinct, check_suffix, resolve_format, same_path
 
     runs = [("--trajectory", path) for path in trajectories if path != "-"]
     runs += [("--validate", validate)] if validate else []
