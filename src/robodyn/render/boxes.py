@@ -92,6 +92,17 @@ def _vertical(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str
     return "\n".join(lines) + "\n"
 
 
+def escaped(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str | None = None
+            ) -> tuple[list[str], list[list[str]], str | None]:
+    """Headings, cells and title with control characters and bidi overrides escaped
+    (`errors.visible`), before their widths are measured: the escape `\\x1b` takes four
+    cells, and the renderers' final `visible` pass then finds nothing to lengthen."""
+    from robodyn.errors import visible
+
+    return ([visible(str(h)) for h in headings], [[visible(str(c)) for c in row] for row in rows],
+            None if title is None else visible(title))
+
+
 def _pad(text: str, size: int, right: bool) -> str:
     space = " " * (size - width(text))
     return space + text if right else text + space
@@ -110,6 +121,7 @@ def draw(headings: Sequence[str], rows: Sequence[Sequence[str]],
         limit: the widest line allowed [cells] (None: any); a wider table is drawn
             vertically.
     """
+    headings, rows, title = escaped(headings, rows, title)
     count = len(headings)
     right = [index > 0 for index in range(count)] if right is None else list(right)
     sizes = [max([width(headings[i])] + [width(row[i]) for row in rows]) for i in range(count)]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from robodyn.changes.record import DiffResult
+from robodyn.render.boxes import escaped, width
 from robodyn.render.diff_layout import (
     GRAVITY_TITLES,
     TRAJECTORY_TITLES,
@@ -17,9 +18,11 @@ from robodyn.render.diff_layout import (
 
 
 def table(titles: list[str], rows: list[list[str]]) -> list[str]:
-    """Columns padded to their widest cell, a rule under the titles."""
-    widths = [max(len(str(row[i])) for row in [titles, *rows]) for i in range(len(titles))]
-    lines = ["  ".join(str(cell).ljust(width) for cell, width in
+    """Columns padded to their widest cell [terminal cells], a rule under the titles;
+    names from files escaped first (`boxes.escaped`), so the escapes are measured."""
+    titles, rows, _ = escaped(titles, rows)
+    widths = [max(width(row[i]) for row in [titles, *rows]) for i in range(len(titles))]
+    lines = ["  ".join(cell + " " * (size - width(cell)) for cell, size in
                        zip(row, widths, strict=True)).rstrip() for row in [titles, *rows]]
     lines.insert(1, "  ".join("-" * width for width in widths))
     return lines

@@ -7,6 +7,7 @@ import json
 import numpy as np
 
 from robodyn.identification.result import Identification, Residuals
+from robodyn.render.boxes import escaped, width
 
 
 def _n(value: float) -> str:
@@ -49,11 +50,12 @@ def _rows(found: Identification) -> list[tuple[str, list[list[str]], list[str]]]
 def render_table(found: Identification) -> str:
     """Plain text tables."""
     out = [f"identify {found.robot}: {', '.join(found.runs)}"]
-    for title, rows, heads in _rows(found):
-        widths = [max(len(h), *(len(r[i]) for r in rows)) if rows else len(h)
+    for title, raw, names in _rows(found):
+        heads, rows, _ = escaped(names, raw)  # measured as shown (a joint's escapes)
+        widths = [max(width(h), *(width(r[i]) for r in rows)) if rows else width(h)
                   for i, h in enumerate(heads)]
-        out += ["", title, "  ".join(h.ljust(w) for h, w in zip(heads, widths, strict=True))]
-        out += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
+        out += ["", title, "  ".join(_pad(h, w) for h, w in zip(heads, widths, strict=True))]
+        out += ["  ".join(_pad(c, w) for c, w in zip(r, widths, strict=True)).rstrip()
                 for r in rows]
     out += [""] + [f"note: {n}" for n in found.notes] + _written(found)
     return "\n".join(out) + "\n"
@@ -73,6 +75,11 @@ def render_markdown(found: Identification) -> str:
 def render_json(found: Identification) -> str:
     """JSON, SI."""
     return json.dumps(found.as_dict(), indent=2, ensure_ascii=False) + "\n"
+
+
+def _pad(text: str, size: int) -> str:
+    """Text padded to `size` terminal cells."""
+    return text + " " * (size - width(text))
 
 
 def _written(found: Identification) -> list[str]:
