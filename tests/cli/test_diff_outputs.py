@@ -93,3 +93,33 @@ def test_fail_above_must_be_a_real_limit(tmp_path, percent):
     assert done.exit_code == 3, done.output
     assert done.output.startswith("Error: ") and done.output.count("\n") == 1
     assert f"'{percent}'" in done.output and "inf%" not in done.output
+
+
+def chain(joints: int, last_mass: float) -> str:
+    """A serial chain of revolute joints about y, each link 0.1 m on, the last heavier."""
+    parts = ['<robot name="c"><link name="l0"/>']
+    for i in range(1, joints + 1):
+        mass = last_mass if i == joints else 1.0
+        parts.append(f'<link name="l{i}"><inertial><origin xyz="0.1 0 0"/>'
+                     f'<mass value="{mass}"/><inertia ixx="0.01" iyy="0.01" izz="0.01" '
+                     'ixy="0" ixz="0" iyz="0"/></inertial></link>'
+                     f'<joint name="j{i}" type="revolute"><parent link="l{i - 1}"/>'
+                     f'<child link="l{i}"/><origin xyz="0.1 0 0"/><axis xyz="0 1 0"/>'
+                     '<limit effort="100" velocity="1" lower="-1" upper="1"/></joint>')
+    return "".join(parts) + "</robot>"
+
+
+def test_a_long_chain_shows_its_worst_pose_compactly(tmp_path):
+    """10 joints: the table's and the comment's "at q" cells give 8 values and "… (2
+    more; …)"; the JSON keeps all 10."""
+    old, new = tmp_path / "old.urdf", tmp_path / "new.urdf"
+    old.write_text(chain(10, 1.0))
+    new.write_text(chain(10, 2.0))
+    for fmt in ("table", "md"):
+        done = run(str(old), str(new), "--format", fmt)
+        assert done.exit_code == 0, done.output
+        assert "… (2 more; --format json has all)" in done.output
+        assert max(len(line) for line in done.output.splitlines()) < 200
+    done = run(str(old), str(new), "--format", "json")
+    worst = json.loads(done.output)["gravity"]["worst"]
+    assert {len(w["q"]) for w in worst} == {10}

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
+
 from robodyn.changes.record import DiffResult
 from robodyn.checks.capacity import pose_words
 
@@ -81,10 +83,20 @@ def gravity_rows(result: DiffResult) -> list[list[str]]:
     return rows
 
 
+POSE_SHOWN = 8  # joint values of a pose in a table cell; JSON keeps them all
+
+
 def where(pose: Any, delta: float) -> str:
     """The pose of a worst change at two decimals (`pose_words`: alike on every install),
+    its first POSE_SHOWN values only (a 100-joint robot's would make 700-character lines),
     or "any" where nothing changed (below 1e-9 N·m, where the pose is rounding's pick)."""
-    return pose_words(pose) if abs(delta) > 1e-9 else "any"
+    if abs(delta) <= 1e-9:
+        return "any"
+    values = np.asarray(pose, dtype=float)
+    if len(values) <= POSE_SHOWN:
+        return pose_words(values)
+    return (f"{pose_words(values[:POSE_SHOWN])} … ({len(values) - POSE_SHOWN} more; "
+            "--format json has all)")
 
 
 GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "unit"]
