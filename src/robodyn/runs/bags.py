@@ -99,19 +99,22 @@ def _kind(path: Path) -> str:
     if path.name == "metadata.yaml":
         raise InputError(f"{path}: give the rosbag2 folder, not its metadata.yaml",
                          f"use {path.parent}")
-    from robodyn.files import refuse_loop
+    from robodyn.files import input_status, refuse_loop
 
     refuse_loop(path, "bag")
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
     if path.is_dir():
-        if (path / "metadata.yaml").is_file():
+        meta = path / "metadata.yaml"
+        if meta.exists() or meta.is_symlink():
+            input_status(meta, "bag metadata")  # a FIFO or device: refused
             return "rosbag2"
         inside = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
         raise InputError(f"{path}: a folder without metadata.yaml is not a rosbag2 bag",
                          f"give the storage file itself, e.g. {path / inside[0]}" if inside
                          else "give a rosbag2 folder, a .mcap, .db3 or .bag file, a CSV or "
                          "Parquet file")
+    input_status(path, "bag")  # a FIFO, device or /dev/zero link would never end
     if path.suffix != path.suffix.lower():
         raise InputError(f"{path}: rosbags opens only lower-case suffixes",
                          f"rename it to {path.with_suffix(path.suffix.lower()).name}")
@@ -119,13 +122,15 @@ def _kind(path: Path) -> str:
 
 
 def _check_storage_files(path: str, folder: Path) -> None:
-    """Refuse a rosbag2 folder whose metadata.yaml lists a storage file twice or one
+    """Refuse a rosbag2 folder whose metadata.yaml lists a storage file twice, one
     resolving outside the folder (rosbags reads a file once per entry, by its name only:
-    Foxy's entries carry the folder's name).
+    Foxy's entries carry the folder's name), or one that is not a regular file (a FIFO
+    or device would be read without end).
 
     Raises:
         InputError: naming the entry.
     """
+    from robodyn.files import input_status
     from robodyn.runs.echo import load as yaml_load
 
     meta = folder / "metadata.yaml"
@@ -142,10 +147,12 @@ def _check_storage_files(path: str, folder: Path) -> None:
     for number, entry in enumerate(entries, 1):
         if not isinstance(entry, str):
             raise InputError(f"{where}: relative_file_paths entry {number} is not a file name")
-        resolved = (folder / PurePath(entry).name).resolve()  # rosbags keeps the name
+        named = folder / PurePath(entry).name  # rosbags keeps the name
+        resolved = named.resolve()
         if resolved.parent != root:
             raise InputError(f"{where}: relative_file_paths entry {number} "
                              f"{one_line(repr(entry))} resolves outside the bag folder")
+        input_status(named, "bag storage")  # rosbags would block on a FIFO
         if resolved in seen:
             raise InputError(f"{where}: relative_file_paths lists {one_line(repr(entry))} "
                              f"again (entry {number})",
