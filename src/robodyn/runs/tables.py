@@ -36,6 +36,16 @@ from robodyn.values import units
 
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
+#: Rows of a Parquet file: at most MAX_ROWS (what `excite` writes at most; a bag holds
+#: 5 000 000 messages), and at most ROWS_PER_BYTE a byte of the file or FREE_ROWS,
+#: whichever is more.
+#: A moving joint's float column takes about a byte a row or more however it is encoded,
+#: so real files stay 8× below the ratio, while a forged one (a delta-encoded t, constant
+#: q) can declare 10 000 000 rows in 355 kB and take a minute to read. A CSV's rows are
+#: bounded by its bytes (MAX_BYTES).
+MAX_ROWS = 10_000_000
+ROWS_PER_BYTE = 8
+FREE_ROWS = 1_000_000
 MAX_TIME = 1e12  # [s] |t| of any row (~32 000 years): steps stay finite, squares too
 MIMIC_TOLERANCE = 1e-4  # a mimic joint's column may be off its coupling by this × (1 + |value|)
 MIN_STEP = 1e-9  # [s] between rows (a ROS stamp's resolution): 1/step stays finite
@@ -327,7 +337,10 @@ def _columns_and_rows(path: str, size: int) -> tuple[list[str], int, bool]:
             import pyarrow.parquet as pq
 
             metadata = pq.ParquetFile(path).metadata
-            return list(metadata.schema.names), metadata.num_rows, True
+            rows = max(metadata.num_rows, sum(metadata.row_group(i).num_rows
+                                              for i in range(metadata.num_row_groups)))
+            _check_parquet_rows(path, rows, size)
+            return list(metadata.schema.names), rows, True
         reader = _csv_reader(path, {})
         names = list(reader.schema.names)
         if size > COUNTED_BYTES:
@@ -345,6 +358,25 @@ def _columns_and_rows(path: str, size: int) -> tuple[list[str], int, bool]:
     except (pa.ArrowInvalid, pa.ArrowTypeError, OSError) as exc:
         raise InputError(f"{path}: cannot read the trajectory: "
                          f"{one_line(str(exc).splitlines()[0])}") from exc
+
+
+def _check_parquet_rows(path: str, rows: int, size: int) -> None:
+    """Refuse a Parquet file declaring more rows than MAX_ROWS, or than the larger of
+    FREE_ROWS and ROWS_PER_BYTE a byte of its `size` [bytes] (see MAX_ROWS), before any
+    row is read.
+
+    Raises:
+        InputError: naming the rows, the bytes and the bound.
+    """
+    allowed = min(MAX_ROWS, max(FREE_ROWS, ROWS_PER_BYTE * size))
+    if rows <= allowed:
+        return
+    why = (f"robodyn reads at most {MAX_ROWS} rows" if allowed == MAX_ROWS else
+           f"robodyn reads at most {allowed} rows from a Parquet file of this size (the "
+           f"larger of {FREE_ROWS} and {ROWS_PER_BYTE} a byte: measured values take about "
+           "a byte a row or more)")
+    raise InputError(f"{path}: the Parquet file declares {rows} rows in {size} bytes; {why}",
+                     "split the run into shorter files")
 
 
 def _csv_reader(path: str, types: dict[str, Any], columns: list[str] | None = None) -> Any:
