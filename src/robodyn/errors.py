@@ -14,6 +14,9 @@ from collections.abc import Iterable
 _BIDI = "\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069"
 _CONTROL = f"[\\x00-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"
 _UNSAFE = f"[\\x00-\\x08\\x0b-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"  # tab and newline kept
+MAX_VALUE = 500  # characters of one value a message shows (a 1 MB column name is cut)
+MAX_LINE = 2000  # characters of a whole `Error:` or warning line
+MAX_LISTED = 20  # alternatives a message lists (topics, names)
 
 
 class RobodynError(Exception):
@@ -133,17 +136,26 @@ class NameNotFound(InputError):
         self.name = name
         self.names = list(names)
         close = difflib.get_close_matches(name, self.names, n=1, cutoff=0.5)
-        shown = ", ".join(self.names[:40]) + (" …" if len(self.names) > 40 else "")
-        hint = (f"did you mean '{close[0]}'? " if close else "") + f"the names are {shown}"
+        hint = (f"did you mean '{close[0]}'? " if close else "") + (
+            f"the names are {listed(self.names)}")
         super().__init__(f"{what}: no {kind} named '{name}'", hint)
 
 
-def one_line(text: str) -> str:
+def one_line(text: str, limit: int = MAX_VALUE) -> str:
     """A message safe to print as one line: control characters, newlines and bidi
-    marks escaped (`visible`)."""
-    if text.isprintable():  # the usual message: nothing to escape
-        return text
-    return re.sub(_CONTROL, _escaped, text)
+    marks escaped (`visible`), and at most `limit` characters of `text` shown (then
+    "… (N more characters)"): a value in a message, or (limit=MAX_LINE) a whole line."""
+    cut = text if len(text) <= limit else text[:limit]
+    shown = cut if cut.isprintable() else re.sub(_CONTROL, _escaped, cut)
+    return shown if cut is text else f"{shown}… ({len(text) - limit} more characters)"
+
+
+def listed(items: Iterable[str], limit: int = MAX_LISTED) -> str:
+    """'a, b, c' for at most `limit` items, then '… and N more'; each item cut as
+    `one_line` cuts a value."""
+    every = list(items)
+    shown = ", ".join(one_line(item) for item in every[:limit])
+    return shown + (f" … and {len(every) - limit} more" if len(every) > limit else "")
 
 
 def visible(text: str, json: bool = False) -> str:

@@ -18,7 +18,7 @@ from typing import Any
 import click
 
 from robodyn import __version__
-from robodyn.errors import OptionError, RobodynError, one_line
+from robodyn.errors import MAX_LINE, OptionError, RobodynError, one_line
 
 EXIT_FINDINGS = 1
 EXIT_USAGE = 2
@@ -63,10 +63,10 @@ class RobodynGroup(click.Group):
         try:
             return super().invoke(ctx)
         except OptionError as exc:  # a missing or clashing option: a usage error
-            click.echo(f"Error: {one_line(str(exc))}", err=True)
+            click.echo(f"Error: {one_line(str(exc), MAX_LINE)}", err=True)
             ctx.exit(EXIT_USAGE)
         except RobodynError as exc:
-            click.echo(f"Error: {one_line(str(exc))}", err=True)
+            click.echo(f"Error: {one_line(str(exc), MAX_LINE)}", err=True)
             ctx.exit(EXIT_INPUT_ERROR)
         except (click.exceptions.Exit, click.ClickException, click.Abort):
             raise

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import click
 
-from robodyn.errors import one_line
+from robodyn.errors import MAX_LINE, one_line
 
 if TYPE_CHECKING:
     from robodyn.calc.options import OutputOptions
@@ -26,7 +26,7 @@ SUFFIXES = {".json": "json", ".csv": "csv", ".md": "md", ".markdown": "md", ".tx
 
 def warn(message: str) -> None:
     """A warning on stderr, one line."""
-    click.echo(f"warning: {one_line(message)}", err=True)
+    click.echo(f"warning: {one_line(message, MAX_LINE)}", err=True)
 
 
 def resolve_format(fmt: str | None, output: str | None, allowed: Iterable[str],

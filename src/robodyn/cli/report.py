@@ -24,7 +24,7 @@ from robodyn.cli.settings import (
     command_line,
     stance_options,
 )
-from robodyn.errors import one_line
+from robodyn.errors import MAX_LINE, one_line
 
 
 @cli.command()
@@ -92,5 +92,5 @@ def report(robot: str, sources: SourceOptions, output: str, trajectory: str | No
     from robodyn.reports.verdict import HEADLINES, tally
 
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
-    click.echo(one_line(f"{output}: {verdict}"), err=True)
+    click.echo(one_line(f"{output}: {verdict}", MAX_LINE), err=True)
     sys.exit(made.exit_code)

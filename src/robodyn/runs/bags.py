@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.errors import InputError, one_line
+from robodyn.errors import InputError, listed, one_line
 from robodyn.runs.joint_states import JointStates, merge
 
 if TYPE_CHECKING:
@@ -192,9 +192,9 @@ def _reader(path: Path, kind: str) -> Any:
 
 
 def _describe(topics: dict[str, Any]) -> str:
-    return ", ".join(f"{name} ({info.msgtype}, {info.msgcount} message"
-                     f"{'' if info.msgcount == 1 else 's'})"
-                     for name, info in sorted(topics.items())) or "none"
+    return listed(f"{name} ({info.msgtype}, {info.msgcount} message"
+                  f"{'' if info.msgcount == 1 else 's'})"
+                  for name, info in sorted(topics.items())) or "none"
 
 
 def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
