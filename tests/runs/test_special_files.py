@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import threading
 from collections.abc import Callable, Iterator
@@ -45,10 +46,8 @@ def fifo() -> Iterator[Callable[[Path], Path]]:
         return path
     yield make
     for path in made:  # release a writer nobody read from
-        try:
+        with contextlib.suppress(OSError):
             os.close(os.open(path, os.O_RDONLY | os.O_NONBLOCK))
-        except OSError:
-            pass
 
 
 def small_bag(folder: Path, kind: str) -> Path:
@@ -94,7 +93,7 @@ def test_rosbag2_folder_whose_metadata_is_a_fifo_is_refused(tmp_path, fifo):
     folder = small_bag(tmp_path, "mcap")
     (folder / "metadata.yaml").unlink()
     fifo(folder / "metadata.yaml")
-    with pytest.raises(InputError, match="metadata.yaml: the bag metadata is not a regular"):
+    with pytest.raises(InputError, match=r"metadata\.yaml: the bag metadata is not a regular"):
         read_bag(str(folder), NAMES)
 
 
@@ -110,3 +109,43 @@ def test_regular_bags_still_read(tmp_path):
         (tmp_path / kind).mkdir()
         states = read_bag(str(small_bag(tmp_path / kind, kind)), NAMES)
         assert len(states.t) == 5
+
+
+
+def mcap_records(raw: bytes) -> list[tuple[int, bytes]]:
+    """The (opcode, body) records of an mcap file's bytes, between its magics."""
+    import struct
+
+    records, at = [], 8
+    while at < len(raw) - 8:
+        size = struct.unpack("<Q", raw[at + 1:at + 9])[0]
+        records.append((raw[at], raw[at + 9:at + 9 + size]))
+        at += 9 + size
+    return records
+
+
+@pytest.mark.parametrize("summary", [True, False])
+def test_record_length_beyond_any_file_is_named(tmp_path, summary):
+    """An mcap record declaring 2⁶² bytes is reported as such (it said '[Errno 22]
+    Invalid argument' without a summary section, 'MemoryError' with one)."""
+    import struct
+
+    def record(opcode: int, body: bytes) -> bytes:
+        return bytes([opcode]) + struct.pack("<Q", len(body)) + body
+
+    raw = next(small_bag(tmp_path, "mcap").glob("*.mcap")).read_bytes()
+    records = mcap_records(raw)
+    lie = bytes([0x80]) + struct.pack("<Q", 2**62) + b"\0" * 16  # an unknown opcode
+    out = bytearray(raw[:8]) + record(*records[0]) + lie  # after the Header record
+    if summary:
+        out += b"".join(record(*r) for r in records[1:]) + raw[-8:]
+    else:  # the data section, an empty DataEnd and a Footer pointing at no summary
+        out += b"".join(record(*r) for r in records[1:] if r[0] != 0x0F
+                        and records.index(r) < [o for o, _ in records].index(0x0F))
+        out += record(0x0F, struct.pack("<I", 0)) + record(0x02, struct.pack("<QQI", 0, 0, 0))
+        out += raw[:8]
+    forged = tmp_path / "forged.mcap"
+    forged.write_bytes(bytes(out))
+    with pytest.raises(InputError, match=r"a record declares (a length or offset beyond the "
+                       r"largest file the system allows|more bytes than memory can hold)"):
+        read_bag(str(forged), NAMES)

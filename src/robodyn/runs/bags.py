@@ -88,10 +88,22 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         raise InputError(f"{path}: {exc}", "robodyn bounds what a bag may inflate (see "
                          "docs/security.md); split the bag or record smaller chunks") from None
     except Exception as exc:  # rosbags raises ReaderError, struct, OS and apsw errors
-        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"{path}: cannot read the bag: {one_line(text)}",
+        raise InputError(f"{path}: cannot read the bag: {one_line(_reason(exc))}",
                          "is it a complete rosbag2 folder, .mcap, .db3 or ROS 1 .bag?"
                          ) from exc
+
+
+def _reason(exc: Exception) -> str:
+    """What a reader's exception says is wrong with the bag, in words."""
+    import errno
+
+    if isinstance(exc, OSError) and exc.errno == errno.EINVAL and exc.filename is None:
+        return ("a record declares a length or offset beyond the largest file the system "
+                "allows (the seek past it fails): the bag is corrupt or forged")
+    if isinstance(exc, MemoryError):  # rosbags reads a record's declared length at once
+        return ("a record declares more bytes than memory can hold: the bag is corrupt "
+                "or forged")
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 def _kind(path: Path) -> str:
