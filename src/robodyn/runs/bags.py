@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.errors import InputError, one_line
+from robodyn.errors import InputError, listed, one_line
 from robodyn.runs.joint_states import JointStates, merge
 
 if TYPE_CHECKING:
@@ -88,10 +88,22 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         raise InputError(f"{path}: {exc}", "robodyn bounds what a bag may inflate (see "
                          "docs/security.md); split the bag or record smaller chunks") from None
     except Exception as exc:  # rosbags raises ReaderError, struct, OS and apsw errors
-        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"{path}: cannot read the bag: {one_line(text)}",
+        raise InputError(f"{path}: cannot read the bag: {one_line(_reason(exc))}",
                          "is it a complete rosbag2 folder, .mcap, .db3 or ROS 1 .bag?"
                          ) from exc
+
+
+def _reason(exc: Exception) -> str:
+    """What a reader's exception says is wrong with the bag, in words."""
+    import errno
+
+    if isinstance(exc, OSError) and exc.errno == errno.EINVAL and exc.filename is None:
+        return ("a record declares a length or offset beyond the largest file the system "
+                "allows (the seek past it fails): the bag is corrupt or forged")
+    if isinstance(exc, MemoryError):  # rosbags reads a record's declared length at once
+        return ("a record declares more bytes than memory can hold: the bag is corrupt "
+                "or forged")
+    return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
 
 
 def _kind(path: Path) -> str:
@@ -99,19 +111,22 @@ def _kind(path: Path) -> str:
     if path.name == "metadata.yaml":
         raise InputError(f"{path}: give the rosbag2 folder, not its metadata.yaml",
                          f"use {path.parent}")
-    from robodyn.files import refuse_loop
+    from robodyn.files import input_status, refuse_loop
 
     refuse_loop(path, "bag")
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
     if path.is_dir():
-        if (path / "metadata.yaml").is_file():
+        meta = path / "metadata.yaml"
+        if meta.exists() or meta.is_symlink():
+            input_status(meta, "bag metadata")  # a FIFO or device: refused
             return "rosbag2"
         inside = sorted(p.name for p in path.iterdir() if p.suffix in (".mcap", ".db3"))
         raise InputError(f"{path}: a folder without metadata.yaml is not a rosbag2 bag",
                          f"give the storage file itself, e.g. {path / inside[0]}" if inside
                          else "give a rosbag2 folder, a .mcap, .db3 or .bag file, a CSV or "
                          "Parquet file")
+    input_status(path, "bag")  # a FIFO, device or /dev/zero link would never end
     if path.suffix != path.suffix.lower():
         raise InputError(f"{path}: rosbags opens only lower-case suffixes",
                          f"rename it to {path.with_suffix(path.suffix.lower()).name}")
@@ -119,13 +134,15 @@ def _kind(path: Path) -> str:
 
 
 def _check_storage_files(path: str, folder: Path) -> None:
-    """Refuse a rosbag2 folder whose metadata.yaml lists a storage file twice or one
+    """Refuse a rosbag2 folder whose metadata.yaml lists a storage file twice, one
     resolving outside the folder (rosbags reads a file once per entry, by its name only:
-    Foxy's entries carry the folder's name).
+    Foxy's entries carry the folder's name), or one that is not a regular file (a FIFO
+    or device would be read without end).
 
     Raises:
         InputError: naming the entry.
     """
+    from robodyn.files import input_status
     from robodyn.runs.echo import load as yaml_load
 
     meta = folder / "metadata.yaml"
@@ -142,10 +159,12 @@ def _check_storage_files(path: str, folder: Path) -> None:
     for number, entry in enumerate(entries, 1):
         if not isinstance(entry, str):
             raise InputError(f"{where}: relative_file_paths entry {number} is not a file name")
-        resolved = (folder / PurePath(entry).name).resolve()  # rosbags keeps the name
+        named = folder / PurePath(entry).name  # rosbags keeps the name
+        resolved = named.resolve()
         if resolved.parent != root:
             raise InputError(f"{where}: relative_file_paths entry {number} "
                              f"{one_line(repr(entry))} resolves outside the bag folder")
+        input_status(named, "bag storage")  # rosbags would block on a FIFO
         if resolved in seen:
             raise InputError(f"{where}: relative_file_paths lists {one_line(repr(entry))} "
                              f"again (entry {number})",
@@ -185,9 +204,9 @@ def _reader(path: Path, kind: str) -> Any:
 
 
 def _describe(topics: dict[str, Any]) -> str:
-    return ", ".join(f"{name} ({info.msgtype}, {info.msgcount} message"
-                     f"{'' if info.msgcount == 1 else 's'})"
-                     for name, info in sorted(topics.items())) or "none"
+    return listed(f"{name} ({info.msgtype}, {info.msgcount} message"
+                  f"{'' if info.msgcount == 1 else 's'})"
+                  for name, info in sorted(topics.items())) or "none"
 
 
 def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
