@@ -1,9 +1,14 @@
-"""Fixtures and options shared by every test."""
+"""Fixtures and options shared by every test; the session-wide ones (the hostile robot and
+its reports, a browser) are made once per run."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from robodyn.description.samples import samples_dir
+
+from support import EVIL_JOINT, EVIL_LINK
 
 
 def pytest_addoption(parser):  # type: ignore[no-untyped-def]
@@ -28,3 +33,54 @@ def elsewhere(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
     """Each test runs in its own empty folder: nothing it (or MuJoCo's log) writes lands
     in the source tree, and no pyproject.toml of the checkout configures check."""
     monkeypatch.chdir(tmp_path)
+
+
+def _xml(text: str) -> str:
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace(
+        '"', "&quot;")
+
+
+@pytest.fixture(scope="session")
+def hostile(tmp_path_factory):  # type: ignore[no-untyped-def]
+    """ir6 with a link named <script>alert(1)</script>, a joint named with mathtext, markup
+    and a comment end, a mass in grams on that link, and a trajectory for it."""
+    folder = tmp_path_factory.mktemp("hostile")
+    text = (samples_dir() / "ir6.urdf").read_text()
+    text = text.replace('"forearm_link"', f'"{_xml(EVIL_LINK)}"')
+    text = text.replace('<joint name="elbow"', f'<joint name="{_xml(EVIL_JOINT)}"')
+    text = text.replace('<mass value="2.3"/>', '<mass value="2300"/>')
+    urdf = folder / "hostile.urdf"
+    urdf.write_text(text)
+    names = ["shoulder_pan", "shoulder_lift", EVIL_JOINT, "wrist_1", "wrist_2", "wrist_3"]
+    t = np.linspace(0.0, 2.0, 401)
+    rows = [",".join(f"{v:.17g}" for v in [time, *(0.5 * np.sin((i + 1) * time)
+                                                    for i in range(6))]) for time in t]
+    trajectory = folder / "run.csv"
+    trajectory.write_text("t," + ",".join(f"q_{n}" for n in names) + "\n" + "\n".join(rows))
+    return urdf, trajectory
+
+
+@pytest.fixture(scope="session")
+def hostile_reports(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
+    """The hostile robot's report with a payload and its trajectory, as HTML and as
+    Markdown (with its plot folder)."""
+    from robodyn.model import Payload
+    from robodyn.reports.robot_report import report
+
+    urdf, trajectory = hostile
+    folder = tmp_path_factory.mktemp("reports")
+    for name in ("hostile.html", "hostile.md"):
+        report(str(urdf), str(folder / name), trajectory=str(trajectory),
+               payload=Payload(3.0, "tool0", (0.0, 0.0, 0.05)))
+    return folder / "hostile.html", folder / "hostile.md"
+
+
+@pytest.fixture(scope="session")
+def browser(tmp_path_factory):  # type: ignore[no-untyped-def]
+    """A headless Chromium for the whole session."""
+    from browser import Browser, chromium
+
+    chromium()
+    started = Browser(tmp_path_factory.mktemp("chromium"))
+    yield started
+    started.close()

@@ -11,6 +11,15 @@ import pytest
 
 from robodyn.description.samples import samples_dir
 
+#: tests/, its data/ folder, and the repository's root (the folder holding src/ and tests/)
+TESTS = Path(__file__).resolve().parent
+DATA = TESTS / "data"
+ROOT = TESTS.parent
+#: names of the hostile robot of the report tests (the `hostile` fixture): markup, a script,
+#: mathtext and a comment end, which every output must keep as text
+EVIL_LINK = "<script>alert(1)</script>"
+EVIL_JOINT = "$\\alpha$ <b>elbow</b> & -->"
+
 
 def normalized(text: str) -> str:
     """Output with the versions of robodyn and Pinocchio blanked, and numbers at the level

@@ -14,7 +14,9 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "src"
+from support import ROOT
+
+SRC = ROOT / "src"
 
 #: Top to bottom: a unit imports only from its own layer or those below it.
 LAYERS = (

@@ -14,7 +14,9 @@ from robodyn.checks.runner import check_file
 from robodyn.description.packages import Sources
 from robodyn.findings import Severity
 
-PACKAGE = Path(__file__).resolve().parents[1] / "data" / "mesharm_description"
+from support import DATA
+
+PACKAGE = DATA / "mesharm_description"
 MESHARM = str(PACKAGE / "urdf" / "mesharm.urdf.xacro")
 
 
@@ -68,7 +70,7 @@ def test_a_thousandfold_tensor_is_reported_at_its_link():
 
 def test_mesh_rules_can_be_left_out():
     """A mesh rule ignored reports nothing (the meshes are then not read: see
-    tests/cli/test_xacro_cli.py)."""
+    tests/cli/test_xacro.py)."""
     assert _findings("com_off", ignore=frozenset({"G001"})) == []
 
 

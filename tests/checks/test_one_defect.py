@@ -7,13 +7,12 @@ finding expected: the defect at its element, and at most the mass matrix's verdi
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
 from check_support import findings
+from support import DATA
 
-ARM = Path(__file__).resolve().parents[1] / "data" / "stranger_arm.urdf"
+ARM = DATA / "stranger_arm.urdf"
 L2 = ('<mass value="2.0"/><inertia ixx="0.0214833" ixy="0" ixz="0" iyy="0.0214833" iyz="0" '
       'izz="0.00213333"/>')
 L3 = ('<mass value="0.8"/><inertia ixx="0.00174" ixy="0" ixz="0" iyy="0.00174" iyz="0" '

@@ -15,6 +15,8 @@ from click.testing import CliRunner
 from robodyn.cli import cli
 from robodyn.description.samples import samples_dir
 
+from support import DATA
+
 EVIL_NAME = '<script>alert("x")</script>'
 
 
@@ -259,7 +261,7 @@ def test_a_robot_that_is_a_symlink_loop_is_an_s001_finding(tmp_path, monkeypatch
 def test_a_mesh_that_is_a_symlink_loop_is_s011(tmp_path, monkeypatch):
     """The mesh arm with its forearm mesh a symlink loop: S011 naming the loop, exit 0."""
     monkeypatch.chdir(tmp_path)
-    shutil.copytree(Path(__file__).parents[1] / "data/mesharm_description", "m")
+    shutil.copytree(DATA / "mesharm_description", "m")
     Path("m/meshes/forearm.obj").unlink()
     Path("m/meshes/forearm.obj").symlink_to("forearm.obj")
     result = check("m/urdf/mesharm.urdf.xacro", "--format", "json")

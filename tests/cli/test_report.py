@@ -9,7 +9,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-ROOT = Path(__file__).resolve().parents[2]
+from support import ROOT
+
 BAD = str(ROOT / "tests" / "data" / "bad_arm.urdf")
 SWING = str(ROOT / "tests" / "data" / "swing.csv")
 

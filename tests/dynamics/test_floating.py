@@ -17,16 +17,15 @@ import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from mujoco_floating import contact_forces, floating_model, site_jacobian, state
 from robodyn.api import load
 from robodyn.cli import cli
 from robodyn.description.stance import read_stance
 from robodyn.dynamics.base import BaseState, pose_from
 from robodyn.dynamics.contacts import Contact, balance
 
-from support import corpus_dir, corpus_urdf
+from mujoco_floating import contact_forces, floating_model, site_jacobian, state
+from support import DATA, corpus_dir, corpus_urdf
 
-DATA = Path(__file__).resolve().parents[1] / "data"
 G = 9.81
 FEET = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
 

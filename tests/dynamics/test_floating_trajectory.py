@@ -10,19 +10,19 @@ them from the sampled poses; the tolerance is that of second-order differences.
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 from click.testing import CliRunner
 
-from mujoco_floating import floating_model, state
 from robodyn.api import load
 from robodyn.cli import cli
 from robodyn.description.samples import samples_dir
 from robodyn.dynamics.base import BaseState, full_acceleration, full_velocity, pose_from
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+from mujoco_floating import floating_model, state
+from support import DATA
+
 FEET = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
 DT = 2e-4
 
@@ -254,7 +254,7 @@ def test_a_quaternion_that_is_not_unit_is_refused_by_row(tmp_path):
 def test_a_base_held_still_gives_the_fixed_base_torques(tmp_path):
     """A floating run without base columns holds the base at the origin: the joints need
     the torques of the robot bolted there, and the base wrench is what holds it."""
-    bag = str(Path(__file__).resolve().parents[1] / "data" / "ir6_run.mcap")
+    bag = str(DATA / "ir6_run.mcap")
     fixed, floating = tmp_path / "fixed.csv", tmp_path / "floating.csv"
     load("ir6").inverse_trajectory(bag, output=str(fixed))
     result = load("ir6", base="floating").inverse_trajectory(bag, output=str(floating))

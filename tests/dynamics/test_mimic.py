@@ -15,11 +15,10 @@ import pytest
 
 from robodyn.api import load
 
-from support import corpus_urdf, coupling, mujoco_model
+from support import DATA, corpus_urdf, coupling, mujoco_model
 
 mujoco = pytest.importorskip("mujoco")
 
-DATA = Path(__file__).resolve().parents[1] / "data"
 ROBOTS = [
     str(DATA / "mimic_chain.urdf"),
     "panda_description/urdf/panda.urdf",

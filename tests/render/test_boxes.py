@@ -6,6 +6,8 @@ import pytest
 
 from robodyn.render.boxes import draw, width
 
+from support import DATA
+
 
 def cells(text):
     """The width by the Unicode tables: combining marks none, East Asian wide two."""
@@ -34,12 +36,11 @@ def test_columns_line_up_with_wide_and_combining_text():
 
 def _results():
     """Tables of every shape: terms of a 6-axis arm, mixed units, matrices, a run summary."""
-    from pathlib import Path
 
     from robodyn.api import load
 
     ir6, scara = load("ir6"), load("scara")
-    swing = Path(__file__).resolve().parents[1] / "data" / "swing.csv"
+    swing = DATA / "swing.csv"
     runs = [load("pendulum").inverse_trajectory(str(swing))]
     return [ir6.inverse(q="0, -90 deg, 90 deg, 0, 0, 0", qdd=[1, 1, 1, 0, 0, 0], terms=True),
             scara.inverse(q="0 0 0.1 0", qdd="1 1 1 1", terms=True),

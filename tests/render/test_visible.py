@@ -21,13 +21,14 @@ from robodyn.reports.pages import check_pages
 from robodyn.results import Column, Result
 from robodyn.values.units import TORQUE
 
+from support import DATA
+
 # Written out here, not taken from robodyn: C0 but tab and newline, DEL, C1, the line and
 # paragraph separators, and the bidi marks, embeddings, overrides and isolates.
 UNSAFE = ({*range(0x00, 0x09), *range(0x0B, 0x20), *range(0x7F, 0xA0), 0x2028, 0x2029,
            0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)})
 HOSTILE = st.text(st.sampled_from([*map(chr, sorted(UNSAFE)), "a", "é", "τ", " ", "\\",
                                    "<", "&", "|", "%", ",", '"']), min_size=1, max_size=16)
-DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def raw(text: str, allowed: str = "\t\n") -> list[str]:

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-from support import corpus_dir, corpus_urdf
+from support import DATA, corpus_dir, corpus_urdf
 
 SOLO = "solo_description/robots/solo12.urdf"
 FEET = ["--contact", "FL_FOOT", "--contact", "FR_FOOT", "--contact", "HL_FOOT",
@@ -74,7 +73,7 @@ def test_an_arm_gets_no_legged_hint():
     ["gravity", "ir6", "--q", "0 0 0 0 0 0", "--contact", "tool0"],
     ["simulate", "ir6", "--q0", "0 0 0 0 0 0", "--duration", "0.01", "--contact", "tool0"],
     ["inverse", "pendulum", "--trajectory",
-     str(Path(__file__).parents[1] / "data" / "swing.csv"), "--contact", "bob"],
+     str(DATA / "swing.csv"), "--contact", "bob"],
 ])
 def test_base_options_without_a_floating_base_are_usage_errors(args):
     """--base-pose or --contact on a fixed base clash with it: exit 2, one line."""

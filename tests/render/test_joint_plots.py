@@ -17,7 +17,7 @@ from click.testing import CliRunner
 from robodyn.cli import cli
 from robodyn.render.plots import BLUE, ORANGE
 
-from conftest import EVIL_JOINT
+from support import DATA, EVIL_JOINT
 
 SIMULATE = ["simulate", "two_link_arm", "--q0", "0 0", "--controller", "pd-gravity",
             "--target", "45 deg, -30 deg", "--kp", "200", "--duration", "1"]
@@ -134,7 +134,7 @@ def test_a_bags_joint_state_effort_is_drawn_against_the_model(tmp_path, monkeypa
     from robodyn.render.joint_plots import measured_plot
     from robodyn.reports.robot_report import report
 
-    bag = str(Path(__file__).resolve().parents[1] / "data" / "ir6_run.mcap")
+    bag = str(DATA / "ir6_run.mcap")
     invoke("inverse", "ir6", "--trajectory", bag, "-o", str(tmp_path / "tau.csv"))
     tau = columns(tmp_path / "tau.csv")
     made = report("ir6", str(tmp_path / "bag.md"), trajectory=bag)
@@ -275,6 +275,7 @@ def test_run_plots_are_drawn_in_the_browser(browser, hostile_run):
 MAKE = """
 import sys
 from robodyn.reports.robot_report import report
+
 report("two_link_arm", sys.argv[1], trajectory=sys.argv[2])
 """
 

@@ -21,7 +21,7 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-from support import sample
+from support import ROOT, sample
 
 POSE = "0, -90 deg, 90 deg, 0, 0, 0"
 ROBODYN = [sys.executable, "-m", "robodyn"]
@@ -408,7 +408,7 @@ def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
 
 def test_tests_write_nothing_into_the_source_tree():
     """No log file (MuJoCo's MUJOCO_LOG.TXT) lands in the checkout's source tree."""
-    root = Path(__file__).resolve().parents[1]
+    root = ROOT
     assert not list((root / "src").rglob("MUJOCO_LOG.TXT"))
     assert not (root / "MUJOCO_LOG.TXT").exists()
 

@@ -2,7 +2,7 @@
 
 The commands below (listed in reports/README.md) are run in a scratch copy of robots/
 and tests/data/; every file they write must equal the one in reports/, and reports/ must
-hold nothing else. `python -m pytest tests/test_reports.py --regenerate` rewrites
+hold nothing else. `python -m pytest tests/e2e/test_reports.py --regenerate` rewrites
 reports/. The comparison blanks what another machine may print otherwise and is no
 content: the versions of robodyn and Pinocchio, residuals at the level of rounding
 (exponents of −9 and below, which differ with the CPU and BLAS), and the coordinates
@@ -21,7 +21,7 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-from support import normalized
+from support import ROOT, normalized
 
 COORDINATE = re.compile(r"-?\d+\.\d+")
 
@@ -32,7 +32,6 @@ def stable(text: str) -> str:
     return re.sub(r"<svg\b.*?</svg>", lambda m: COORDINATE.sub("#", m.group()), text,
                   flags=re.S)
 
-ROOT = Path(__file__).resolve().parents[1]
 REPORTS = ROOT / "reports"
 ROBOTS = "robots tests/data/bad_arm.urdf"
 

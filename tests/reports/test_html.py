@@ -10,7 +10,7 @@ import pytest
 
 from robodyn.reports.robot_report import report
 
-from conftest import EVIL_JOINT, EVIL_LINK
+from support import EVIL_JOINT, EVIL_LINK, ROOT
 
 PLOTS = {"spectrum", "energy", "holding", "capacity", "trajectory-tau", "trajectory-qd",
          "trajectory-power"}
@@ -71,9 +71,8 @@ def test_names_from_the_urdf_stay_text(browser, hostile_reports):
 ])
 def test_verdict_and_its_reason_on_the_first_screen(browser, tmp_path, robot, level, reason):
     """On a laptop screen, the verdict and what decides it are visible without scrolling."""
-    from pathlib import Path
 
-    source = Path(__file__).resolve().parents[2] / robot if "/" in robot else robot
+    source = ROOT / robot if "/" in robot else robot
     page_file = tmp_path / "report.html"
     report(str(source), str(page_file))
     with browser.page() as page:

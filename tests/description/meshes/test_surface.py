@@ -3,15 +3,15 @@ readers, refused when they are not what a mesh file should be."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from robodyn.description.meshes.surface import MeshProblem, mesh_file, read_mesh
 from robodyn.description.packages import PackageResolver, Sources
 
-MESHES = Path(__file__).resolve().parents[1] / "data" / "mesharm_description" / "meshes"
+from support import DATA
+
+MESHES = DATA / "mesharm_description" / "meshes"
 
 
 @pytest.fixture

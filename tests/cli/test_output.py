@@ -11,7 +11,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+from support import DATA
+
 XACRO = "m/urdf/mesharm.urdf.xacro"
 
 

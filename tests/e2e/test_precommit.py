@@ -19,7 +19,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from support import ROOT
+
 HOOKS = ROOT / ".pre-commit-hooks.yaml"
 NEEDED = ("pyproject.toml", "README.md", ".pre-commit-hooks.yaml", "src", "robots")
 

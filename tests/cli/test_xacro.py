@@ -15,9 +15,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import cli
 
-from support import stock_xacro
+from support import DATA, stock_xacro
 
-DATA = Path(__file__).resolve().parents[1] / "data"
 IR6 = DATA / "xacro" / "ir6.urdf.xacro"
 PACKAGE = DATA / "mesharm_description"
 MESHARM = PACKAGE / "urdf" / "mesharm.urdf.xacro"

@@ -16,14 +16,15 @@ from robodyn.dynamics.simulation.summary import ENERGY_DRIFT_LIMIT, settling_tim
 from robodyn.dynamics.terms import mass_matrix
 from robodyn.errors import InputError, ModelError
 
+from support import DATA
+
 PENDULUM_INERTIA = 1.0 * 0.5**2 + 0.001
 PENDULUM_MGL = 1.0 * 9.81 * 0.5
 
 
 def _mimic_chain() -> str:
-    from pathlib import Path
 
-    return str(Path(__file__).resolve().parents[1] / "data" / "mimic_chain.urdf")
+    return str(DATA / "mimic_chain.urdf")
 
 
 def _ellipk(k: float) -> float:

@@ -14,9 +14,8 @@ from robodyn.description.packages import Sources
 from robodyn.description.xacro.expansion import expand_xacro
 from robodyn.errors import URDFError
 
-from support import stock_xacro
+from support import DATA, stock_xacro
 
-DATA = Path(__file__).resolve().parents[1] / "data"
 XACRO = DATA / "xacro"
 MESHARM = DATA / "mesharm_description"
 IR6_XACRO = XACRO / "ir6.urdf.xacro"

@@ -7,19 +7,16 @@ the new q̇; without damping there is nothing implicit in it) and "rk4" is mjINT
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from robodyn.api import load
 
-from support import coupling, mujoco_model, mujoco_state
+from support import DATA, coupling, mujoco_model, mujoco_state
 
 mujoco = pytest.importorskip("mujoco")
 
 INTEGRATORS = {"semi-implicit": "mjINT_EULER", "rk4": "mjINT_RK4"}
-DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def _mujoco_run(robot, integrator, q0, qd0, steps, dt=1e-3, force=None):

@@ -10,7 +10,7 @@ from markdown_it import MarkdownIt
 
 from robodyn.reports.robot_report import report
 
-from conftest import EVIL_JOINT, EVIL_LINK
+from support import DATA, EVIL_JOINT, EVIL_LINK
 
 PLOTS = {"spectrum", "energy", "holding", "capacity", "trajectory-tau", "trajectory-qd",
          "trajectory-power"}
@@ -66,7 +66,7 @@ def test_names_stay_text_never_markup(hostile_reports):
 
 def test_verdict_is_an_alert_at_the_top(tmp_path):
     """The first block after the title is the verdict, with its reason."""
-    source = Path(__file__).resolve().parents[2] / "tests" / "data" / "bad_arm.urdf"
+    source = DATA / "bad_arm.urdf"
     page = tmp_path / "bad.md"
     report(str(source), str(page))
     lines = page.read_text().splitlines()

@@ -16,7 +16,8 @@ from robodyn.description.packages import Sources
 from robodyn.description.xacro import expansion as xacro_input
 from robodyn.description.xacro.expansion import expand_xacro
 
-DATA = Path(__file__).resolve().parents[1] / "data"
+from support import DATA
+
 IR6 = DATA / "xacro" / "ir6.urdf.xacro"
 CODE = str(Path(robodyn.__file__).resolve().parents[1])  # the folder holding robodyn/
 _LIST_MODULES = "\nsys.stderr.write('\\nMODULES ' + ' '.join(sorted(sys.modules)) + '\\n')\n"

@@ -12,9 +12,8 @@ from click.testing import CliRunner
 
 from robodyn.cli import COMMANDS, cli
 
-from support import normalized
+from support import ROOT, normalized
 
-ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 BLOCK = re.compile(r"```console\n(.*?)```", re.S)
 INSTALL = "python3 -m venv .venv && . .venv/bin/activate && python -m pip install . && "

@@ -11,10 +11,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mujoco_floating import contact_forces, floating_model, site_jacobian, state
 from robodyn.api import load
 from robodyn.dynamics.base import rotation
 from robodyn.errors import InputError
+
+from mujoco_floating import contact_forces, floating_model, site_jacobian, state
 
 FEET = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
 STANCE = [0.6, -1.2] * 4

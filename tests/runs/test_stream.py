@@ -19,7 +19,9 @@ from robodyn.errors import InputError
 from robodyn.runs import echo
 from robodyn.runs.stream import parse_states, read_first_state, read_state
 
-ECHO = Path(__file__).resolve().parents[1] / "data" / "echo"
+from support import DATA
+
+ECHO = DATA / "echo"
 NAMES = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"]
 
 

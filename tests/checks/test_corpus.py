@@ -16,9 +16,9 @@ from robodyn.checks.rules import RULES
 from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.findings import Severity
 
-from support import changed_values, corpus_dir
+from support import ROOT, changed_values, corpus_dir
 
-RULES_DOC = Path(__file__).resolve().parents[1] / "docs" / "rules.md"
+RULES_DOC = ROOT / "docs" / "rules.md"
 CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kinova.urdf",
          "so100.urdf", "ur3_robot.urdf", "ur10_robot.urdf", "talos_reduced.urdf",
          "g1_29dof_rev_1_0.urdf", "a1.urdf", "laikago.urdf", "solo.urdf"]

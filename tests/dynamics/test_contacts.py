@@ -17,7 +17,7 @@ from robodyn.api import load
 from robodyn.dynamics.contacts import Contact
 from robodyn.errors import InputError
 
-from support import corpus_dir, corpus_urdf
+from support import DATA, corpus_dir, corpus_urdf
 
 SOLO = "solo_description/robots/solo12.urdf"
 FEET = ["FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT"]
@@ -167,9 +167,8 @@ def test_a_run_that_moves_its_contacts_says_so(tmp_path):
     """The box on four feet over a run whose base slides with x = ½ t² (1 m/s²): every
     foot moves with it (peak speed 0.3 m/s at t = 0.3 s, acceleration 1 m/s²), a warning
     counts the rows; the same run held still moves nothing."""
-    from pathlib import Path
 
-    box = str(Path(__file__).resolve().parents[1] / "data" / "box4.urdf")
+    box = str(DATA / "box4.urdf")
     robot = load(box, base="floating")
     t = [float(v) for v in np.linspace(0.0, 0.3, 31)]
     rows = "\n".join(f"{v!r},{0.5 * v * v!r},0,0,0,0,0" for v in t)
