@@ -8,7 +8,7 @@ import pytest
 
 from robodyn.description.samples import samples_dir
 
-from support import EVIL_JOINT, EVIL_LINK
+from support import EVIL_JOINT, EVIL_LINK, corpus_dir
 
 
 def pytest_addoption(parser):  # type: ignore[no-untyped-def]
@@ -33,6 +33,45 @@ def elsewhere(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
     """Each test runs in its own empty folder: nothing it (or MuJoCo's log) writes lands
     in the source tree, and no pyproject.toml of the checkout configures check."""
     monkeypatch.chdir(tmp_path)
+
+
+@pytest.fixture(scope="session")
+def corpus_files() -> list[str]:
+    """The example-robot-data URDFs (a test dependency), as check finds them, found once."""
+    from robodyn.checks.runner import find_urdfs
+
+    files = find_urdfs([str(corpus_dir())])
+    if len(files) < 60:
+        pytest.fail(f"example-robot-data is a test dependency; {corpus_dir()} holds "
+                    f"{len(files)} URDFs, not ~69")
+    return files
+
+
+@pytest.fixture(scope="session")
+def corpus_report(corpus_files):  # type: ignore[no-untyped-def]
+    """One check run over the whole corpus, default options, shared by every test that
+    judges the corpus (checking it takes tens of seconds)."""
+    from robodyn.checks.options import CheckOptions
+    from robodyn.checks.runner import check_paths
+
+    return check_paths(corpus_files, CheckOptions())
+
+
+@pytest.fixture(scope="session")
+def corpus_meshes() -> dict:  # type: ignore[type-arg]
+    """Every STL, OBJ and COLLADA file of the corpus → (its bytes, the triangles robodyn's
+    own reader gives), read once; read-only, so no test can change another's input."""
+    from robodyn.description.meshes.readers import read_triangles
+    from robodyn.description.meshes.surface import FORMATS
+
+    meshes = {}
+    for path in sorted(corpus_dir().parent.rglob("*")):
+        if path.suffix.lower() in (".stl", ".obj", ".dae"):
+            data = path.read_bytes()
+            triangles = read_triangles(data, FORMATS[path.suffix.lower()])
+            triangles.setflags(write=False)
+            meshes[path] = (data, triangles)
+    return meshes
 
 
 def _xml(text: str) -> str:

@@ -13,10 +13,9 @@ import pytest
 
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import RULES
-from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.findings import Severity
 
-from support import ROOT, changed_values, corpus_dir
+from support import ROOT, changed_values
 
 RULES_DOC = ROOT / "docs" / "rules.md"
 CLEAN = ["panda.urdf", "solo12.urdf", "xarm7.urdf", "z1.urdf", "go2.urdf", "kinova.urdf",
@@ -47,10 +46,10 @@ KNOWN = [
 ]
 
 
-@pytest.fixture(scope="module")
-def report():
-    """One check run over the whole corpus, default options."""
-    return check_paths(find_urdfs([str(corpus_dir())]), CheckOptions())
+@pytest.fixture
+def report(corpus_report):  # type: ignore[no-untyped-def]
+    """The session's one check run over the whole corpus, default options."""
+    return corpus_report
 
 
 def _by_name(report):
@@ -142,13 +141,13 @@ def test_every_rule_is_documented(code):
 
 
 @pytest.fixture(scope="module")
-def plans():
+def plans(corpus_files):  # type: ignore[no-untyped-def]
     """robodyn fix planned on every corpus file that loads, default settings."""
     from robodyn.checks.fix import plan_fixes
     from robodyn.errors import InputError
 
     planned = {}
-    for path in find_urdfs([str(corpus_dir())]):
+    for path in corpus_files:
         try:
             planned[path] = plan_fixes(path, CheckOptions())
         except InputError:  # check reports it (S004); fix needs a file that loads
@@ -156,17 +155,16 @@ def plans():
     return planned
 
 
-def test_fix_on_the_corpus_changes_values_only_and_answers_every_finding(plans):
-    """Over the corpus: every finding of a rule fix answers is fixed or refused with a
-    reason; only <mass>/<inertia> values change; the re-check has none of the fixed."""
+def test_fix_on_the_corpus_changes_values_only_and_answers_every_finding(plans, report):
+    """Over the corpus: every finding of a rule fix answers (in check's own report of the
+    file) is fixed or refused with a reason; only <mass>/<inertia> values change; the
+    re-check has none of the fixed."""
     from robodyn.checks.corrections import FIXABLE
-    from robodyn.checks.runner import check_links
-    from robodyn.description.load import parse_description
 
     assert len(plans) >= 60
+    checked = report.by_file()
     for path, plan in plans.items():
-        before = check_links(parse_description(plan.original, path, lenient=True),
-                             CheckOptions())
+        before = checked[path]
         answered = [c.finding for c, _ in plan.corrections] + [r.finding for r in plan.unfixed]
         assert sorted((f.rule, f.subject) for f in before if f.rule in FIXABLE) == sorted(
             (f.rule, f.subject) for f in answered), path

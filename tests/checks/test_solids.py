@@ -13,13 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from robodyn.checks import solids
-from robodyn.description.meshes.readers import read_triangles
 from robodyn.description.meshes.surface import FORMATS, closed, vertices
-
-from support import corpus_dir
-
-CORPUS_MESHES = sorted(p for p in corpus_dir().parent.rglob("*")
-                       if p.suffix.lower() in (".stl", ".obj", ".dae"))
 
 
 def test_box_far_from_the_origin_has_the_closed_form_fill():
@@ -35,17 +29,16 @@ def test_box_far_from_the_origin_has_the_closed_form_fill():
     assert solids.fill(box[:, ::-1]).volume == pytest.approx(-a * b * c)  # wound inward
 
 
-def test_closed_corpus_meshes_fill_as_trimesh_integrates_them():
+@pytest.mark.slow
+def test_closed_corpus_meshes_fill_as_trimesh_integrates_them(corpus_meshes):
     """Volume, centroid and inertia of every closed STL and OBJ of the corpus against
     trimesh.triangles.mass_properties, to 1e-9 of the mesh's own scale."""
     from trimesh.triangles import mass_properties
 
     compared = 0
-    for path in CORPUS_MESHES:
-        kind = FORMATS[path.suffix.lower()]
-        if kind == "dae":
+    for path, (_, triangles) in corpus_meshes.items():
+        if FORMATS[path.suffix.lower()] == "dae":
             continue
-        triangles = read_triangles(path.read_bytes(), kind)
         if not closed(triangles):
             continue
         mine, theirs = solids.fill(triangles), mass_properties(triangles)
@@ -57,7 +50,8 @@ def test_closed_corpus_meshes_fill_as_trimesh_integrates_them():
     assert compared == 320
 
 
-def test_hulls_of_corpus_meshes_are_scipys():
+@pytest.mark.slow
+def test_hulls_of_corpus_meshes_are_scipys(corpus_meshes):
     """The hull through coal against scipy's ConvexHull integrated by trimesh: volume,
     centroid, inertia, diagonal, and the distance outside it of points around the mesh,
     on every 4th mesh file of the corpus (every format)."""
@@ -65,8 +59,8 @@ def test_hulls_of_corpus_meshes_are_scipys():
     from trimesh.triangles import mass_properties
 
     rng = np.random.default_rng(0)
-    for path in CORPUS_MESHES[::4]:
-        points = vertices(read_triangles(path.read_bytes(), FORMATS[path.suffix.lower()]))[0]
+    for path in sorted(corpus_meshes)[::4]:
+        points = vertices(corpus_meshes[path][1])[0]
         found = solids.hull(points)
         reference = ConvexHull(points)
         assert found is not None, path

@@ -84,6 +84,7 @@ def try_repo(hook: Path, robots: Path, *files: str) -> subprocess.CompletedProce
                           capture_output=True, text=True, timeout=1200)
 
 
+@pytest.mark.slow
 def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
     """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
     and passes good.urdf."""

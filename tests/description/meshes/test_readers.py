@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from robodyn.checks import solids
-from robodyn.description.meshes.readers import read_triangles
 from robodyn.description.meshes.surface import (
     FORMATS,
     MeshProblem,
@@ -24,10 +23,6 @@ from robodyn.description.meshes.surface import (
 )
 from robodyn.description.packages import PackageResolver, Sources
 
-from support import corpus_dir
-
-FILES = sorted(p for p in corpus_dir().parent.rglob("*")
-               if p.suffix.lower() in (".stl", ".obj", ".dae"))
 # pycollada reads COLLADA's numbers (and node matrices) as float32; robodyn as float64
 AGREEMENT = {"stl": 1e-12, "obj": 1e-12, "dae": 2e-4}
 
@@ -47,19 +42,19 @@ def _moments(triangles: np.ndarray) -> np.ndarray:
                            corners.max(0)])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["stl", "obj", "dae"])
-def test_every_corpus_mesh_reads_as_trimesh_reads_it(kind):
+def test_every_corpus_mesh_reads_as_trimesh_reads_it(kind, corpus_meshes):
     """Same triangles as trimesh's readers (pycollada for COLLADA), file by file: count,
     volume, moments, area and extent; the one COLLADA file pycollada reads as empty
     (anymal_foot.dae: it drops the node that instances its geometry) has triangles."""
     import trimesh
 
-    files = [p for p in FILES if FORMATS[p.suffix.lower()] == kind]
+    files = [p for p in corpus_meshes if FORMATS[p.suffix.lower()] == kind]
     assert len(files) > {"stl": 400, "obj": 80, "dae": 280}[kind]
     empty = []
     for path in files:
-        data = path.read_bytes()
-        mine = read_triangles(data, kind)
+        data, mine = corpus_meshes[path]
         theirs = trimesh.load(io.BytesIO(data), file_type=kind, force="mesh", process=False)
         if not isinstance(theirs, trimesh.Trimesh) or len(theirs.faces) == 0:
             empty.append(path.name)
@@ -71,15 +66,15 @@ def test_every_corpus_mesh_reads_as_trimesh_reads_it(kind):
     assert empty == ([] if kind != "dae" else ["anymal_foot.dae"])
 
 
-def test_closed_surfaces_are_those_trimesh_finds_watertight_by_position():
+@pytest.mark.slow
+def test_closed_surfaces_are_those_trimesh_finds_watertight_by_position(corpus_meshes):
     """`closed` agrees with trimesh's watertight test on every corpus mesh when trimesh
     joins corners by position alone (as robodyn does: normals and texture coordinates
     are rendering data): 426 of the 777 files are closed (280 STL, 106 COLLADA, 40 OBJ)."""
     import trimesh
 
     count = 0
-    for path in FILES:
-        triangles = read_triangles(path.read_bytes(), FORMATS[path.suffix.lower()])
+    for path, (_, triangles) in corpus_meshes.items():
         corners = triangles.reshape(-1, 3)
         theirs = trimesh.Trimesh(corners, np.arange(len(corners)).reshape(-1, 3))
         assert closed(triangles) == theirs.is_watertight, path
