@@ -474,12 +474,15 @@ def test_the_console_entry_keeps_exit_codes_and_every_byte(args, status, tmp_pat
 
 
 def test_the_console_entry_flushes_a_large_output_completely(tmp_path):
-    """A large JSON report through the console entry arrives whole."""
+    """A large JSON report through the console entry arrives whole: the corpus's units and
+    inertia findings, ~300 kB, several times a pipe's buffer (the rules that need no
+    model: the whole corpus's check is checks/test_corpus.py's)."""
     code = ("import sys; from robodyn.cli import main\n"
             f"sys.argv = ['robodyn', 'check', {str(corpus_dir())!r}, '--format', 'json',"
-            " '--fail-on', 'never']\nmain()")
+            " '--fail-on', 'never', '--select', 'U,I']\nmain()")
     result = console(code, tmp_path)
-    assert result.returncode == 0 and len(json.loads(result.stdout)["findings"]) > 100
+    assert result.returncode == 0 and len(result.stdout) > 3 * 65536
+    assert len(json.loads(result.stdout)["findings"]) > 100
 
 
 def test_gravity_shows_each_joints_effort_limit_and_the_share_holding_takes(tmp_path):

@@ -282,14 +282,18 @@ report("two_link_arm", sys.argv[1], trajectory=sys.argv[2])
 
 def test_reports_of_a_run_are_byte_identical_across_processes(simulated, tmp_path):
     """The same run's report made by two Python processes: the same bytes, page and plots."""
-    outputs = []
-    for name in ("one", "two"):
-        folder = tmp_path / name
+    folders = [tmp_path / "one", tmp_path / "two"]
+    children = []
+    for folder in folders:  # both at once: two interpreters, each with its own hash seed
         folder.mkdir()
-        subprocess.run([sys.executable, "-c", MAKE, "r.md", str(simulated[0])], check=True,
-                       cwd=folder, capture_output=True)
-        outputs.append({p.relative_to(folder): p.read_bytes()
-                        for p in sorted(folder.rglob("*")) if p.is_file()})
+        children.append(subprocess.Popen([sys.executable, "-c", MAKE, "r.md",
+                                          str(simulated[0])], cwd=folder,
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE))
+    for child in children:
+        stderr = child.communicate(timeout=600)[1]
+        assert child.returncode == 0, stderr.decode(errors="replace")
+    outputs = [{p.relative_to(folder): p.read_bytes()
+                for p in sorted(folder.rglob("*")) if p.is_file()} for folder in folders]
     assert outputs[0] == outputs[1]
     assert {p.stem for p in outputs[0] if p.suffix == ".svg"} >= RUN_PLOTS
     assert re.search(rb"RMS residual", outputs[0][Path("r.md")])

@@ -20,14 +20,17 @@ report("ir6", sys.argv[1], payload=__import__("robodyn.model").model.Payload(2.0
 
 def test_reports_are_byte_identical_across_processes(tmp_path):
     """The same report made by two Python processes: the same bytes, page and plots."""
-    outputs = []
-    for run in ("one", "two"):
-        folder = tmp_path / run
+    folders = [tmp_path / "one", tmp_path / "two"]
+    children = []
+    for folder in folders:  # both at once: two interpreters, each with its own hash seed
         folder.mkdir()
-        subprocess.run([sys.executable, "-c", MAKE, "ir6.md"], check=True,
-                       cwd=folder, capture_output=True)
-        outputs.append({p.relative_to(folder): p.read_bytes()
-                        for p in sorted(folder.rglob("*")) if p.is_file()})
+        children.append(subprocess.Popen([sys.executable, "-c", MAKE, "ir6.md"], cwd=folder,
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE))
+    for child in children:
+        stderr = child.communicate(timeout=600)[1]
+        assert child.returncode == 0, stderr.decode(errors="replace")
+    outputs = [{p.relative_to(folder): p.read_bytes()
+                for p in sorted(folder.rglob("*")) if p.is_file()} for folder in folders]
     assert outputs[0] == outputs[1] and len(outputs[0]) == 5
 
 
