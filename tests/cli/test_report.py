@@ -226,17 +226,19 @@ def test_report_reads_a_rosbag2_folder(tmp_path):
 
 def test_check_pages_never_replace_a_file_robodyn_did_not_write(tmp_path):
     """check -o DIR/index.html writes a page per robot beside the index: over its own
-    pages again, but never over someone else's file of that name."""
+    pages again, but never over someone else's file of that name (the two quickest
+    robots to report: what is tested is the writing)."""
     index = tmp_path / "index.html"
-    assert run("check", "ir6", "scara", "-o", str(index)).exit_code == 0
-    first = (tmp_path / "ir6.html").read_bytes()
-    assert run("check", "ir6", "scara", "-o", str(index)).exit_code == 0  # its own: fine
-    assert (tmp_path / "ir6.html").read_bytes() == first
-    mine = tmp_path / "scara.html"
+    robots = ("pendulum", "two_link_arm")
+    assert run("check", *robots, "-o", str(index)).exit_code == 0
+    first = (tmp_path / "pendulum.html").read_bytes()
+    assert run("check", *robots, "-o", str(index)).exit_code == 0  # its own: fine
+    assert (tmp_path / "pendulum.html").read_bytes() == first
+    mine = tmp_path / "two_link_arm.html"
     mine.write_text("<html>my notes</html>")
-    result = run("check", "ir6", "scara", "-o", str(index))
+    result = run("check", *robots, "-o", str(index))
     assert result.exit_code == 3
-    assert "scara.html exists and is not a robodyn report" in result.stderr
+    assert "two_link_arm.html exists and is not a robodyn report" in result.stderr
     assert mine.read_text() == "<html>my notes</html>"
 
 

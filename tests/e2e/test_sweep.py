@@ -6,6 +6,7 @@ one `Error:` line. Each command runs at a random state within the limits.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from pathlib import Path
@@ -33,19 +34,29 @@ def _finite(value) -> bool:
     return not isinstance(value, float) or math.isfinite(value)
 
 
-def _arguments(path: Path, command: str, rng) -> list[str]:
-    """Arguments for one command at a random state, or [] if the robot cannot load."""
+@functools.cache
+def _shape(path: Path) -> tuple[int, str] | None:
+    """(joint count, the last joint's child link) of a corpus robot, loaded once for its
+    five commands; None if it cannot load."""
     try:
         robot = load(str(path))
     except RobodynError:
+        return None
+    return len(robot.joints), robot.model.description.joint(robot.model.joints[-1].name).child
+
+
+def _arguments(path: Path, command: str, rng) -> list[str]:
+    """Arguments for one command at a random state, or [] if the robot cannot load."""
+    shape = _shape(path)
+    if shape is None:
         return ["gravity", str(path), "--q", "0"]  # must then fail with exit 3
-    n = len(robot.joints)
+    n, child = shape
 
     def vector(scale: float) -> str:
         return " ".join(repr(float(v)) for v in rng.uniform(-scale, scale, n))
 
     q = ["--q", vector(0.5)]
-    frame = ["--frame", robot.model.description.joint(robot.model.joints[-1].name).child]
+    frame = ["--frame", child]
     return {
         "inverse": ["inverse", str(path), *q, "--qd", vector(1), "--qdd", vector(2), "--terms",
                     "--matrices", *frame, "--force", "1 2 3"],
