@@ -20,6 +20,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 
@@ -137,3 +138,9 @@ class Browser:
             self.process.wait(timeout=30)
         except subprocess.TimeoutExpired:
             self.process.kill()
+
+
+def drawn_fraction(image) -> float:  # type: ignore[no-untyped-def]
+    """The share of pixels that are not (near) white."""
+    pixels = np.asarray(image)
+    return float((pixels.min(axis=2) < 200).mean()) if pixels.size else 0.0

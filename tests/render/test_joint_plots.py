@@ -262,7 +262,7 @@ def test_names_in_the_run_plots_and_tables_stay_text(hostile_run):
 
 def test_run_plots_are_drawn_in_the_browser(browser, hostile_run):
     """Chromium draws the two run plots with pixels in them."""
-    from test_report_html import drawn_fraction
+    from browser import drawn_fraction
 
     with browser.page() as page:
         page.open(hostile_run[0])

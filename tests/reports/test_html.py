@@ -5,23 +5,17 @@ from __future__ import annotations
 
 import base64
 
-import numpy as np
 import pytest
 
 from robodyn.reports.robot_report import report
 
+from browser import drawn_fraction
 from support import EVIL_JOINT, EVIL_LINK, ROOT
 
 PLOTS = {"spectrum", "energy", "holding", "capacity", "trajectory-tau", "trajectory-qd",
          "trajectory-power"}
 LAPTOP = (1366, 768)  # [CSS px]
 A4_PRINTABLE = 703  # [CSS px]: 210 mm less the 2 × 12 mm page margins, at 96 px/in
-
-
-def drawn_fraction(image) -> float:  # type: ignore[no-untyped-def]
-    """The share of pixels that are not (near) white."""
-    pixels = np.asarray(image)
-    return float((pixels.min(axis=2) < 200).mean()) if pixels.size else 0.0
 
 
 def test_the_page_is_self_contained(hostile_reports):
