@@ -2,7 +2,7 @@
 COLLADA here, with numpy and lxml only; PLY, OFF and glTF through trimesh (imported for
 them alone: it costs ~0.6 s with scipy). Kept for its measured gain on the corpus:
 benchmarks/meshes.py (every example-robot-data STL, OBJ and COLLADA file, against
-trimesh's readers); tests/io/test_mesh_readers.py holds every one against trimesh and
+trimesh's readers); tests/description/meshes/test_readers.py holds every one against trimesh and
 pycollada.
 
 Every reader returns the triangles' corners as one (m, 3, 3) float array in the file's

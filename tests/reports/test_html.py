@@ -5,23 +5,17 @@ from __future__ import annotations
 
 import base64
 
-import numpy as np
 import pytest
 
 from robodyn.reports.robot_report import report
 
-from conftest import EVIL_JOINT, EVIL_LINK
+from browser import drawn_fraction
+from support import EVIL_JOINT, EVIL_LINK, ROOT
 
 PLOTS = {"spectrum", "energy", "holding", "capacity", "trajectory-tau", "trajectory-qd",
          "trajectory-power"}
 LAPTOP = (1366, 768)  # [CSS px]
 A4_PRINTABLE = 703  # [CSS px]: 210 mm less the 2 × 12 mm page margins, at 96 px/in
-
-
-def drawn_fraction(image) -> float:  # type: ignore[no-untyped-def]
-    """The share of pixels that are not (near) white."""
-    pixels = np.asarray(image)
-    return float((pixels.min(axis=2) < 200).mean()) if pixels.size else 0.0
 
 
 def test_the_page_is_self_contained(hostile_reports):
@@ -71,9 +65,8 @@ def test_names_from_the_urdf_stay_text(browser, hostile_reports):
 ])
 def test_verdict_and_its_reason_on_the_first_screen(browser, tmp_path, robot, level, reason):
     """On a laptop screen, the verdict and what decides it are visible without scrolling."""
-    from pathlib import Path
 
-    source = Path(__file__).resolve().parents[2] / robot if "/" in robot else robot
+    source = ROOT / robot if "/" in robot else robot
     page_file = tmp_path / "report.html"
     report(str(source), str(page_file))
     with browser.page() as page:

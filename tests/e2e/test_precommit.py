@@ -19,7 +19,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from support import ROOT
+
 HOOKS = ROOT / ".pre-commit-hooks.yaml"
 NEEDED = ("pyproject.toml", "README.md", ".pre-commit-hooks.yaml", "src", "robots")
 
@@ -83,6 +84,7 @@ def try_repo(hook: Path, robots: Path, *files: str) -> subprocess.CompletedProce
                           capture_output=True, text=True, timeout=1200)
 
 
+@pytest.mark.slow
 def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
     """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
     and passes good.urdf."""

@@ -17,7 +17,7 @@ from click.testing import CliRunner
 from robodyn.cli import cli
 from robodyn.render.plots import BLUE, ORANGE
 
-from conftest import EVIL_JOINT
+from support import DATA, EVIL_JOINT
 
 SIMULATE = ["simulate", "two_link_arm", "--q0", "0 0", "--controller", "pd-gravity",
             "--target", "45 deg, -30 deg", "--kp", "200", "--duration", "1"]
@@ -134,7 +134,7 @@ def test_a_bags_joint_state_effort_is_drawn_against_the_model(tmp_path, monkeypa
     from robodyn.render.joint_plots import measured_plot
     from robodyn.reports.robot_report import report
 
-    bag = str(Path(__file__).resolve().parents[1] / "data" / "ir6_run.mcap")
+    bag = str(DATA / "ir6_run.mcap")
     invoke("inverse", "ir6", "--trajectory", bag, "-o", str(tmp_path / "tau.csv"))
     tau = columns(tmp_path / "tau.csv")
     made = report("ir6", str(tmp_path / "bag.md"), trajectory=bag)
@@ -262,7 +262,7 @@ def test_names_in_the_run_plots_and_tables_stay_text(hostile_run):
 
 def test_run_plots_are_drawn_in_the_browser(browser, hostile_run):
     """Chromium draws the two run plots with pixels in them."""
-    from test_report_html import drawn_fraction
+    from browser import drawn_fraction
 
     with browser.page() as page:
         page.open(hostile_run[0])
@@ -275,20 +275,25 @@ def test_run_plots_are_drawn_in_the_browser(browser, hostile_run):
 MAKE = """
 import sys
 from robodyn.reports.robot_report import report
+
 report("two_link_arm", sys.argv[1], trajectory=sys.argv[2])
 """
 
 
 def test_reports_of_a_run_are_byte_identical_across_processes(simulated, tmp_path):
     """The same run's report made by two Python processes: the same bytes, page and plots."""
-    outputs = []
-    for name in ("one", "two"):
-        folder = tmp_path / name
+    folders = [tmp_path / "one", tmp_path / "two"]
+    children = []
+    for folder in folders:  # both at once: two interpreters, each with its own hash seed
         folder.mkdir()
-        subprocess.run([sys.executable, "-c", MAKE, "r.md", str(simulated[0])], check=True,
-                       cwd=folder, capture_output=True)
-        outputs.append({p.relative_to(folder): p.read_bytes()
-                        for p in sorted(folder.rglob("*")) if p.is_file()})
+        children.append(subprocess.Popen([sys.executable, "-c", MAKE, "r.md",
+                                          str(simulated[0])], cwd=folder,
+                                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE))
+    for child in children:
+        stderr = child.communicate(timeout=600)[1]
+        assert child.returncode == 0, stderr.decode(errors="replace")
+    outputs = [{p.relative_to(folder): p.read_bytes()
+                for p in sorted(folder.rglob("*")) if p.is_file()} for folder in folders]
     assert outputs[0] == outputs[1]
     assert {p.stem for p in outputs[0] if p.suffix == ".svg"} >= RUN_PLOTS
     assert re.search(rb"RMS residual", outputs[0][Path("r.md")])
