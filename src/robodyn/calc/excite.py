@@ -21,6 +21,19 @@ if TYPE_CHECKING:
 
 SAMPLES_PER_PERIOD = 20  # optimisation samples per period of the highest harmonic
 MAX_ROWS = 10_000_000  # rows of the written trajectory
+MAX_HARMONICS = 50  # K: the basis has 2K − 1 columns per joint
+MAX_CELLS = 20_000_000  # rows × (3 joints + 3 (2K − 1) basis columns): ~160 MB per copy
+MIN_LIMIT = 1e-6  # [rad|m, /s, /s²] a position range, velocity or acceleration limit
+#                   below it moves nothing (its share of the limit would be 0/0)
+MAX_SEED = 2**32 - 1
+MAX_ITERATIONS = 60  # SLSQP's
+MAX_SECONDS = 120.0  # the optimisation's estimated worst case, refused beyond
+# The cost model (measured on a 2-core machine under one BLAS thread): per objective
+# evaluation, Pinocchio's regressor per sample and joint, then an SVD of the stacked
+# (samples·n) × (≤ 13 n) regressor; SLSQP's subproblem per constraint × variable².
+SAMPLE_SECONDS = 1e-5
+SVD_SECONDS = 3e-10
+QP_SECONDS = 1e-9
 CRITERION = ("condition number of the column-scaled base regressor (Pinocchio's "
              "computeJointTorqueRegressor plus rotor inertia, viscous and Coulomb friction "
              "per joint; base columns by QR with column pivoting) stacked over the samples")
@@ -52,29 +65,28 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     """
     from robodyn.calc.clearance import Clearance
     from robodyn.identification.excitation import optimise
-    from robodyn.runs.run_file import check_run_path, write_run
+    from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 
+    seed = _seed(seed)
     family = _family(duration, harmonics, base_frequency)
-    step = 1 / _positive(rate, units.RATE, "--rate")
-    rows = round(family.duration / step) + 1
-    if rows > MAX_ROWS:
-        raise InputError(f"--rate: {rows} rows at {1 / step:g} Hz over {family.duration:g} s; "
-                         f"at most {MAX_ROWS}")
+    rows = _rows(family, _positive(rate, units.RATE, "--rate"), len(robot.joints))
     if output is not None:
         check_run_path(output)
+        check_run_names([f"q_{name}" for name in robot.joints])
     bounds = _bounds(robot, _share(margin), acceleration_limit)
-    clearance = Clearance(robot.model, bounds.middle)
-    checked = clearance if clearance.checked else None
     count = int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
                         * family.duration))
     samples = np.arange(max(count, 50)) * family.duration / max(count, 50)
+    _check_work(robot, family, bounds, len(samples))
+    clearance = Clearance(robot.model, bounds.middle)
+    checked = clearance if clearance.checked else None
     from threadpoolctl import threadpool_limits
 
     try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
         # summation order, so the same seed gives the same trajectory in the API too
         with threadpool_limits(limits=1, user_api="blas"):
             found = optimise(robot.model, family, bounds, samples, seed=seed,
-                             clearance=checked)
+                             clearance=checked, max_iterations=MAX_ITERATIONS)
     except ValueError as exc:
         raise InputError(f"{robot.model.description.path}: {exc}", "lower --margin or check "
                          "the collision shapes") from None
@@ -89,6 +101,64 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     return _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output, seed)
 
 
+def _seed(seed: int) -> int:
+    """The random starts' seed, a whole number in [0, 2³² − 1]."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) \
+            or not 0 <= seed <= MAX_SEED:
+        raise InputError(f"--seed: {seed!r} is not a whole number in [0, {MAX_SEED}]")
+    return int(seed)
+
+
+def _rows(family: Fourier, rate: float, joints: int) -> int:
+    """The written trajectory's rows at `rate` [Hz]: at least two per period of the
+    highest harmonic (so it shows the motion), within `MAX_ROWS` and `MAX_CELLS`."""
+    rows = round(family.duration * rate) + 1
+    least = 2 * family.harmonics * family.base_frequency
+    if rate < least:
+        raise InputError(f"--rate: {rate:g} Hz writes fewer than 2 rows per period of the "
+                         f"highest harmonic ({family.harmonics} × {family.base_frequency:g} Hz)",
+                         f"give --rate {least:g} Hz or more")
+    if rows > MAX_ROWS:
+        raise InputError(f"--rate: {rows} rows at {rate:g} Hz over {family.duration:g} s; "
+                         f"at most {MAX_ROWS}")
+    cells = rows * (3 * joints + 3 * family.size)
+    if cells > MAX_CELLS:
+        raise InputError(f"--duration, --rate: {rows} rows of {joints} joints and {family.harmonics} "
+                         f"harmonics are {cells} values in memory; at most {MAX_CELLS}",
+                         f"lower --duration or --rate to at most "
+                         f"{MAX_CELLS // (3 * joints + 3 * family.size)} rows")
+    return rows
+
+
+def estimated_seconds(joints: int, harmonics: int, samples: int, constraints: int,
+                      iterations: int = MAX_ITERATIONS) -> float:
+    """The optimisation's worst case [s] on a 2-core machine: SLSQP's finite differences
+    take one objective evaluation per free coefficient (n (2K − 1)) and iteration."""
+    variables = joints * (2 * harmonics - 1)
+    evaluation = (SAMPLE_SECONDS * samples * joints
+                  + SVD_SECONDS * samples * joints * (13 * joints) ** 2)
+    return iterations * ((variables + 1) * evaluation
+                         + QP_SECONDS * constraints * variables ** 2)
+
+
+def _check_work(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int) -> None:
+    """Refuse an optimisation estimated to take over `MAX_SECONDS`."""
+    n = len(robot.joints)
+    limited = (np.isfinite(bounds.upper).sum() + np.isfinite(bounds.velocity).sum()
+               + np.isfinite(bounds.acceleration).sum())
+    seconds = estimated_seconds(n, family.harmonics, samples, int(2 * limited * samples))
+    if seconds > MAX_SECONDS:
+        raise InputError(
+            f"{robot.model.description.path}: excite's optimiser would take up to "
+            f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
+            f"{n * family.size} coefficients, {samples} samples: a {samples * n} × {13 * n} "
+            f"regressor per evaluation, {n * family.size + 1} evaluations per iteration, "
+            f"{MAX_ITERATIONS} iterations); at most ~{MAX_SECONDS:.0f} s",
+            "lower --harmonics (2 at least) or --duration × --base-frequency (the samples "
+            "are 20 per period of the highest harmonic); a robot with this many joints is "
+            "too large for excite's optimiser")
+
+
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
     """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
     from robodyn.identification.excitation import Fourier
@@ -97,6 +167,9 @@ def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fo
     if int(harmonics) != harmonics or harmonics < 2:
         raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
                          "fixed by starting and ending at rest: give 2 or more")
+    if harmonics > MAX_HARMONICS:
+        raise InputError(f"--harmonics: {harmonics} is above {MAX_HARMONICS}",
+                         f"give 2 … {MAX_HARMONICS} (5 is the default)")
     frequency = (1 / span if base_frequency is None
                  else _positive(base_frequency, units.RATE, "--base-frequency"))
     periods = span * frequency
@@ -142,6 +215,14 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
     lower, upper = np.where(upper > lower, lower, np.nan), np.where(upper > lower, upper, np.nan)
     velocity = np.array([np.inf if not j.velocity else j.velocity for j in model.joints])
     for j, joint in enumerate(model.joints):
+        if upper[j] - lower[j] < MIN_LIMIT:
+            raise InputError(f"{where}: joint '{joint.name}' has position range "
+                             f"[{lower[j]:g}, {upper[j]:g}], narrower than the {MIN_LIMIT:g} "
+                             "excite can move in", "widen its <limit lower upper>")
+        if velocity[j] < MIN_LIMIT:
+            raise InputError(f"{where}: joint '{joint.name}' has velocity limit "
+                             f"{velocity[j]:g}, below the {MIN_LIMIT:g} excite can move at",
+                             "give it a usable <limit velocity> (0 or none: no limit)")
         if not np.isfinite(upper[j]) and not np.isfinite(velocity[j]):
             raise InputError(f"{where}: joint '{joint.name}' has neither position nor "
                              "velocity limits, so nothing bounds its motion",
@@ -151,6 +232,9 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
         limit = _per_joint(robot, acceleration)
         if not (limit > 0).all():
             raise InputError("--acceleration-limit: every limit must be positive")
+        if (limit < MIN_LIMIT).any():
+            raise InputError(f"--acceleration-limit: {limit.min():g} is below the "
+                             f"{MIN_LIMIT:g} excite can move at")
     middle, half = (lower + upper) / 2, (upper - lower) / 2
     keep = 1 - share
     return Bounds(middle - keep * half, middle + keep * half, keep * velocity, keep * limit)

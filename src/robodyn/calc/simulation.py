@@ -79,7 +79,7 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
     """Simulate, summarise and (with `output`) write the run: see `Robot.simulate`."""
     from robodyn.dynamics.simulation.summary import summarise
     from robodyn.files import check_output
-    from robodyn.runs.run_file import check_run_path, write_run
+    from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 
     _choose(controller, CONTROLLERS, "--controller")
     _choose(integrator, INTEGRATORS, "--integrator")
@@ -103,6 +103,7 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
     protected = [robot.model.description.path, *inputs] + ([path] if path else [])
     if output is not None:
         check_run_path(output)
+        check_run_names([f"q_{name}" for name in robot.joints])
         if output != "-":
             check_output(output, protected)
     aim = _aim(robot, controller, target, aim_reference)

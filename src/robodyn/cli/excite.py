@@ -22,12 +22,12 @@ from robodyn.cli.output import check_summary, emit, resolve_format, warn
 @click.option("--duration", metavar="T", default="10 s", show_default=True,
               help="Length [s]: a whole number of base periods.")
 @click.option("--harmonics", type=int, default=5, show_default=True,
-              help="Harmonics K of the Fourier series (2 or more).")
+              help="Harmonics K of the Fourier series (2 … 50).")
 @click.option("--base-frequency", metavar="F",
               help="Base frequency [Hz] (default 1/T: one period).")
 @click.option("--rate", metavar="R", default="100 Hz", show_default=True,
               help="Rows per second of the written trajectory.")
-@click.option("--seed", type=int, default=0, show_default=True,
+@click.option("--seed", type=click.IntRange(0, 2**32 - 1), default=0, show_default=True,
               help="Seed of the random starts (the result is the same for a seed).")
 @click.option("--margin", default="10%", show_default=True,
               help="Share of each limit kept free (position about the range's middle).")

@@ -20,14 +20,33 @@ from robodyn.runs.tables import FORMATS
 
 
 def _table(columns: Mapping[str, np.ndarray]) -> Any:
-    """The columns as a pyarrow Table of float64 columns, their names `visible` (a joint
-    name's bidi override or control character is escaped in the header)."""
+    """The columns as a pyarrow Table of float64 columns, named exactly as given (checked
+    by `check_run_names`)."""
     import pyarrow as pa
 
+    check_run_names(columns)
+    return pa.table({key: pa.array(np.asarray(value, dtype=float), type=pa.float64())
+                     for key, value in columns.items()})
+
+
+def check_run_names(names: Iterable[str]) -> None:
+    """Refuse column names a trajectory header cannot hold as they are, so that
+    `inverse --trajectory` reads them back: control characters (tab and newline too),
+    bidi marks and overrides, or white space at either end.
+
+    Raises:
+        InputError: the first such name, escaped.
+    """
     from robodyn.errors import visible
 
-    return pa.table({visible(key): pa.array(np.asarray(value, dtype=float), type=pa.float64())
-                     for key, value in columns.items()})
+    for name in names:
+        if visible(name) != name or any(c in name for c in "\t\n\r") \
+                or name != name.strip():
+            shown = name.encode("unicode_escape").decode("ascii")
+            raise InputError(f"column '{shown}': a "
+                             "joint name with control characters or white space at an end "
+                             "cannot be written faithfully in a trajectory header",
+                             "rename the joint in the URDF")
 
 
 def check_run_path(path: str) -> None:

@@ -42,7 +42,7 @@ MIN_STEP = 1e-9  # [s] between rows (a ROS stamp's resolution): 1/step stays fin
 CHUNK_ROWS = 16_384  # rows per chunk: ~40 ms of work each, and ~240 MB peak at any length
 BLOCK_BYTES = 1 << 20  # pyarrow's CSV blocks: 1 MiB parses fastest and holds least memory
 COUNTED_BYTES = 64 * 1024**2  # up to this size, a CSV's rows are counted before reading
-_HEADER = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[([^\[\]]*)\])?\s*$")
+_HEADER = re.compile(r"^\s*(\S.*?)\s*(?:\[([^\[\]]*)\])?\s*$")
 _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qd": (units.ANGULAR_VELOCITY, units.VELOCITY),
                   "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION),
@@ -121,6 +121,14 @@ class Layout:
     coupled: tuple[Coupled, ...] = ()
 
 
+def _whole_names(robot: RobotModel) -> set[str]:
+    """The per-joint column names whose joint name has brackets (`q_j[1]`): read whole,
+    not as `q_j` in unit `1` (a unit then follows them: `q_j[1] [deg]`)."""
+    names = [*robot.names, *(joint.name for joint in robot.mimics)]
+    return {f"{p}_{name}" for name in names if "[" in name or "]" in name
+            for p in (*_QUANTITY_KIND, *RUN_QUANTITY_KIND)}
+
+
 def _header(name: str, path: str) -> tuple[str, str]:
     """'q_elbow [deg]' → ('q_elbow', 'deg')."""
     match = _HEADER.match(name)
@@ -165,8 +173,9 @@ def read_layout(path: str, robot: RobotModel,
     time = None
     seen: dict[str, str] = {}
     ignored: list[str] = []
+    whole = _whole_names(robot)
     for raw in names:
-        base, unit = _header(raw, path)
+        base, unit = (raw, "") if raw in whole else _header(raw, path)
         if base in seen:
             raise InputError(f"{path}: columns '{one_line(seen[base])}' and '{one_line(raw)}' "
                              "both give " + base, "keep one of them")

@@ -1,0 +1,166 @@
+"""excite's bounds on its input: work, memory, rate, seed, tiny limits, header names."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import robodyn
+from robodyn.calc.excite import MAX_CELLS, MAX_SECONDS, estimated_seconds
+from robodyn.cli import cli
+from robodyn.errors import InputError
+
+ARM = ["two_link_arm", "--duration", "2 s", "--harmonics", "3"]
+
+
+def run(*args: str, code: int = 0):
+    """Run robodyn with arguments; assert the exit code."""
+    result = CliRunner().invoke(cli, list(args), catch_exceptions=False)
+    assert result.exit_code == code, (result.stdout, result.stderr)
+    return result
+
+
+def chain(tmp_path, joints: int, names: list[str] | None = None, velocity: str = "1",
+          lower: str = "-1", upper: str = "1") -> str:
+    """A serial chain URDF of revolute joints (named `names`, else j0, j1, …)."""
+    names = names or [f"j{i}" for i in range(joints)]
+    inertial = ('<inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0.01" '
+                'iyy="0.02" izz="0.03" ixy="0" ixz="0" iyz="0"/></inertial>')
+    parts = ['<?xml version="1.0"?><robot name="chain">', f'<link name="l0">{inertial}</link>']
+    for i, name in enumerate(names):
+        axis = ("0 0 1", "0 1 0", "1 0 0")[i % 3]
+        parts += [f'<link name="l{i + 1}">{inertial}</link>',
+                  f'<joint name="{name}" type="revolute"><parent link="l{i}"/>'
+                  f'<child link="l{i + 1}"/><origin xyz="0.2 0 0"/><axis xyz="{axis}"/>'
+                  f'<limit effort="10" velocity="{velocity}" lower="{lower}" '
+                  f'upper="{upper}"/></joint>']
+    path = tmp_path / "chain.urdf"
+    path.write_text("".join(parts) + "</robot>")
+    return str(path)
+
+
+def test_a_large_robot_is_refused_up_front_with_the_numbers(tmp_path):
+    """A 24-joint chain: refused before optimising, naming joints, harmonics, samples."""
+    result = run("excite", chain(tmp_path, 24), "-o", str(tmp_path / "x.csv"), code=3)
+    assert result.stderr.startswith("Error: ") and result.stderr.count("\n") == 1
+    for words in ("24 joints", "5 harmonics", "100 samples", "2400 × 312", "--harmonics",
+                  "too large for excite's optimiser"):
+        assert words in result.stderr
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_cost_estimate_grows_with_every_factor():
+    """The estimate: linear in iterations, growing in joints, harmonics and samples."""
+    base = estimated_seconds(6, 5, 100, 2400)
+    assert estimated_seconds(6, 5, 100, 2400, iterations=30) == pytest.approx(base / 2)
+    assert estimated_seconds(12, 5, 100, 2400) > 4 * base  # twice the evaluations, each twice
+    assert estimated_seconds(6, 10, 100, 2400) > 1.9 * base
+    assert estimated_seconds(6, 5, 200, 4800) == pytest.approx(2 * base)
+    assert estimated_seconds(6, 5, 100, 2400) < MAX_SECONDS  # ir6's default runs
+
+
+@pytest.mark.parametrize("harmonics", ["51", "100000"])
+def test_too_many_harmonics_are_refused(harmonics):
+    """--harmonics above 50: one Error line naming the option, exit 3 (no MemoryError)."""
+    result = run("excite", "ir6", "--harmonics", harmonics, code=3)
+    assert result.stderr == f"Error: --harmonics: {harmonics} is above 50 (hint: give 2 … " \
+                            "50 (5 is the default))\n"
+
+
+def test_a_trajectory_too_large_for_memory_is_refused_before_optimising(tmp_path):
+    """10000 s at 100 Hz of ir6: 1e6 rows × (18 + 27) values is over MAX_CELLS: exit 3."""
+    assert 1_000_001 * (18 + 27) > MAX_CELLS
+    result = run("excite", "ir6", "--duration", "10000 s", "-o", str(tmp_path / "x.csv"),
+                 code=3)
+    assert result.stderr.startswith("Error: --duration, --rate: 1000001 rows")
+    assert not (tmp_path / "x.csv").exists()
+
+
+@pytest.mark.parametrize("rate", ["1e-300 Hz", "0.5 Hz"])
+def test_a_rate_below_two_rows_per_period_of_the_top_harmonic_is_refused(rate):
+    """--rate below 2 K f (here 2 · 3 · 0.5 Hz = 3 Hz): exit 3 naming --rate."""
+    result = run("excite", *ARM, "--rate", rate, code=3)
+    assert result.stderr.startswith("Error: --rate: ") and "give --rate 3 Hz" in result.stderr
+
+
+def test_a_negative_seed_is_an_error_on_seed():
+    """--seed -5: a usage error on --seed (exit 2), not one blaming the robot file."""
+    result = run("excite", *ARM, "--seed", "-5", code=2)
+    assert "--seed" in result.stderr and "urdf" not in result.stderr.lower()
+
+
+@pytest.mark.parametrize("seed", [-5, 2**32, 1.5, True])
+def test_the_api_checks_the_seed(seed):
+    """Robot.excite: a seed outside [0, 2³² − 1] or not whole raises an InputError on it."""
+    with pytest.raises(InputError, match="^--seed: "):
+        robodyn.load("two_link_arm").excite(duration=2.0, harmonics=3, seed=seed)
+
+
+def test_a_subnormal_velocity_limit_is_refused(tmp_path):
+    """velocity="5e-324": exit 3 naming the joint and its limit, no RuntimeWarning."""
+    path = chain(tmp_path, 2, velocity="5e-324")
+    result = run("excite", path, "--duration", "2 s", code=3)
+    assert result.stderr.startswith(f"Error: {path}: joint 'j0' has velocity limit 4.94066e-324")
+    assert "RuntimeWarning" not in result.stderr
+
+
+def test_a_subnormal_position_range_is_refused(tmp_path):
+    """lower 0, upper 5e-324: a range no motion fits, refused naming the joint."""
+    path = chain(tmp_path, 2, lower="0", upper="5e-324")
+    result = run("excite", path, "--duration", "2 s", code=3)
+    assert result.stderr.startswith(f"Error: {path}: joint 'j0' has position range")
+
+
+def test_a_tiny_acceleration_limit_is_refused():
+    """--acceleration-limit 1e-320: below what excite can move at, exit 3."""
+    result = run("excite", *ARM, "--acceleration-limit", "1e-320", code=3)
+    assert result.stderr.startswith("Error: --acceleration-limit: ")
+
+
+def test_joint_names_with_brackets_are_written_exactly_and_read_back(tmp_path):
+    """Joints j[1], k]2[: headers q_j[1] … exactly; inverse --trajectory reads them, and
+    its q̇ peak is the file's max |qd_j[1]|."""
+    import pyarrow.csv as pacsv
+
+    path = chain(tmp_path, 2, names=["j[1]", "k]2["])
+    out = str(tmp_path / "x.csv")
+    run("excite", path, "--duration", "2 s", "--harmonics", "3", "-o", out)
+    table = pacsv.read_csv(out)
+    assert table.column_names == ["t", "q_j[1]", "qd_j[1]", "qdd_j[1]",
+                                  "q_k]2[", "qd_k]2[", "qdd_k]2["]
+    result = run("inverse", path, "--trajectory", out, "--format", "json")
+    import json
+
+    rows = json.loads(result.stdout)
+    text = json.dumps(rows)
+    assert "j[1]" in text and "k]2[" in text
+    peak = np.abs(table.column("qd_j[1]").to_numpy()).max()
+    assert f"{peak:.6g}"[:5] in text.replace("\\u", "")
+
+
+def test_a_bracket_name_keeps_a_following_unit(tmp_path):
+    """q_j[1] [deg] is joint j[1]'s position in degrees (the unit after the name)."""
+    from robodyn.runs.tables import read_layout
+
+    path = chain(tmp_path, 1, names=["j[1]"])
+    csv = tmp_path / "deg.csv"
+    csv.write_text("t,q_j[1] [deg]\n0,0\n0.1,1\n0.2,2\n")
+    layout = read_layout(str(csv), robodyn.load(path).model)
+    assert layout.columns[("q", 0)] == "q_j[1] [deg]"
+    assert layout.scale["q_j[1] [deg]"] == pytest.approx(np.pi / 180)
+
+
+@pytest.mark.parametrize("command", [["excite", "--duration", "2 s"],
+                                     ["simulate", "--duration", "0.01 s", "--q0", "0"]])
+@pytest.mark.parametrize(("name", "shown"), [("a&#155;[31m", "a\\x9b[31m"),
+                                             ("a&#8238;b", "a\\u202eb"), ("a&#9;b", "a\\tb")])
+def test_a_joint_name_with_a_control_character_is_refused_before_writing(tmp_path, command,
+                                                                         name, shown):
+    """A C1 control, a bidi override or a tab in a joint name: excite and simulate refuse
+    to write its header (exit 3), and write nothing."""
+    path = chain(tmp_path, 1, names=[name])
+    out = tmp_path / "x.csv"
+    result = run(command[0], path, *command[1:], "-o", str(out), code=3)
+    assert result.stderr.startswith(f"Error: column 'q_{shown}'")
+    assert not out.exists()
