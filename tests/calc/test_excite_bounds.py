@@ -70,7 +70,7 @@ def test_too_many_harmonics_are_refused(harmonics):
 
 def test_a_trajectory_too_large_for_memory_is_refused_before_optimising(tmp_path):
     """10000 s at 100 Hz of ir6: 1e6 rows × (18 + 27) values is over MAX_CELLS: exit 3."""
-    assert 1_000_001 * (18 + 27) > MAX_CELLS
+    assert MAX_CELLS < 1_000_001 * (18 + 27)
     result = run("excite", "ir6", "--duration", "10000 s", "-o", str(tmp_path / "x.csv"),
                  code=3)
     assert result.stderr.startswith("Error: --duration, --rate: 1000001 rows")
@@ -93,7 +93,7 @@ def test_a_negative_seed_is_an_error_on_seed():
 @pytest.mark.parametrize("seed", [-5, 2**32, 1.5, True])
 def test_the_api_checks_the_seed(seed):
     """Robot.excite: a seed outside [0, 2³² − 1] or not whole raises an InputError on it."""
-    with pytest.raises(InputError, match="^--seed: "):
+    with pytest.raises(InputError, match=r"^--seed: "):
         robodyn.load("two_link_arm").excite(duration=2.0, harmonics=3, seed=seed)
 
 

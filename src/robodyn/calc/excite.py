@@ -123,8 +123,9 @@ def _rows(family: Fourier, rate: float, joints: int) -> int:
                          f"at most {MAX_ROWS}")
     cells = rows * (3 * joints + 3 * family.size)
     if cells > MAX_CELLS:
-        raise InputError(f"--duration, --rate: {rows} rows of {joints} joints and {family.harmonics} "
-                         f"harmonics are {cells} values in memory; at most {MAX_CELLS}",
+        raise InputError(f"--duration, --rate: {rows} rows of {joints} joints and "
+                         f"{family.harmonics} harmonics are {cells} values in memory; "
+                         f"at most {MAX_CELLS}",
                          f"lower --duration or --rate to at most "
                          f"{MAX_CELLS // (3 * joints + 3 * family.size)} rows")
     return rows
