@@ -3,6 +3,8 @@ readers, refused when they are not what a mesh file should be."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
