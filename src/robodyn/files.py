@@ -107,7 +107,9 @@ def input_status(path: str | Path, what: str) -> os.stat_result:
         raise InputError(f"{path}: cannot open the {what}: {reason}") from exc
     if not stat.S_ISREG(info.st_mode):
         kind = "a folder" if stat.S_ISDIR(info.st_mode) else "not a regular file"
-        raise InputError(f"{path}: the {what} is {kind}", f"give the path of a {what} file")
+        noun = what if what.endswith("file") else f"{what} file"
+        article = "an" if noun[:1].lower() in "aeiou" or noun.startswith("SRDF") else "a"
+        raise InputError(f"{path}: the {what} is {kind}", f"give the path of {article} {noun}")
     note_read(path, info)
     return info
 
@@ -199,7 +201,12 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = (),
     """
     target, existing = _target(Path(path), inputs, replacing)
     if existing is not None and not stat.S_ISREG(existing.st_mode):
-        yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
+        probe = _reader_held(path) if stat.S_ISFIFO(existing.st_mode) else None
+        try:  # the probe keeps the reader from seeing an end until the output is written
+            yield str(path)  # a device or FIFO, opened by the name given (/dev/stdout)
+        finally:
+            if probe is not None:
+                os.close(probe)
         return
     folder = target.parent if str(target.parent) else Path(".")
     temporary = str(folder / f".{target.name}.{os.urandom(6).hex()}.tmp")
@@ -220,6 +227,22 @@ def atomic_path(path: str | Path, inputs: Iterable[str | Path] = (),
         with contextlib.suppress(OSError):
             os.unlink(temporary)
         raise
+
+
+def _reader_held(path: str | Path) -> int:
+    """A descriptor writing to the FIFO `path`, open only if something reads it (opening
+    it to write would otherwise wait for ever); the caller closes it.
+
+    Raises:
+        InputError: no process has the FIFO open for reading.
+    """
+    try:
+        return os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        if exc.errno == errno.ENXIO:
+            raise InputError(f"{path}: a FIFO that nothing reads (writing would wait for "
+                             "ever)", "start its reader first, or give a file") from None
+        raise InputError(f"{path}: cannot write: {exc.strerror}") from exc
 
 
 def write_text(path: str | Path, text: str, inputs: Iterable[str | Path] = ()) -> None:

@@ -117,3 +117,18 @@ def test_load_takes_the_options_record():
     assert np.abs(record.gravity(q)["payload_delta"]).max() > 0.1
     with pytest.raises(TypeError):
         robodyn.load("pendulum", payload="1 kg", options=LoadOptions())
+
+
+def test_a_stance_that_names_none_of_the_robots_joints_is_an_error(tmp_path):
+    """An SRDF stance of another robot (none of its joints are this robot's) is an input
+    error naming the stance, not a quiet answer at q = 0."""
+    import pytest
+
+    import robodyn
+    from robodyn.errors import InputError
+
+    srdf = tmp_path / "other.srdf"
+    srdf.write_text('<robot name="other"><group_state name="home" group="arm">'
+                    '<joint name="not_a_joint" value="0.3"/></group_state></robot>')
+    with pytest.raises(InputError, match="names none of the robot's joints"):
+        robodyn.load("ir6").gravity(srdf=str(srdf), stance="home")

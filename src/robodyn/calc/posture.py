@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from robodyn.errors import OptionError
+from robodyn.errors import InputError, OptionError
 from robodyn.values.coerce import Value
 
 #: What a joint state's values can serve as, per command.
@@ -87,9 +87,15 @@ def posture(robot: Posed, q: Value | None, base_pose: Value | None = None, *,
     chosen = read_stance(srdf, stance)
     known = {joint: value for joint, value in chosen.joints.items() if joint in robot.joints}
     ignored = sorted(set(chosen.joints) - set(robot.joints))
+    if chosen.joints and not known:
+        raise InputError(f"{srdf}: stance '{chosen.name}' names none of the robot's joints "
+                         f"({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})",
+                         "is the SRDF for this robot?")
+    many = len(ignored) != 1
     warnings = () if not ignored else (
-        f"stance '{chosen.name}': {len(ignored)} joints are not the robot's own and are "
-        f"ignored ({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})",)
+        f"stance '{chosen.name}': {len(ignored)} joint{'s' * many} {'are' if many else 'is'} "
+        f"not the robot's own and {'are' if many else 'is'} ignored "
+        f"({', '.join(ignored[:6])}{' …' if len(ignored) > 6 else ''})",)
     values: Value = known if q is None else _over_stance(robot, q, known, flag)
     if base_pose is None and chosen.base is not None and robot.model.floating:
         base_pose = chosen.base
