@@ -44,8 +44,8 @@ CALCULATION_FORMATS = ("table", "json", "csv", "md")
 
 # click's parameter types hold no state, so every option shares one of each: making one
 # asks gettext for its name (~0.1 ms of a one-off run's start-up each).
-FILE = click.Path(dir_okay=False)
-FILE_OR_DASH = click.Path(dir_okay=False, allow_dash=True)
+FILE = click.Path()  # a folder is refused by the reader, as an input error (exit 3)
+FILE_OR_DASH = click.Path(allow_dash=True)
 PATH_OR_DASH = click.Path(allow_dash=True)
 
 
