@@ -13,7 +13,7 @@ parses strings into these functions and renders what they return.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -24,6 +24,10 @@ from robodyn.calc.robot import Loads, Robot
 from robodyn.results import Result, column
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_vector
+
+if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay for them
+    from robodyn.changes.record import DiffResult
+    from robodyn.identification.result import Identification
 
 
 def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,
@@ -125,7 +129,7 @@ def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
     return load(robot, xacro_args=xacro_args, package_paths=package_paths).excite(**options)
 
 
-def diff(old: str, new: str, **options: Any) -> Any:
+def diff(old: str, new: str, **options: Any) -> DiffResult:
     """What a change to a robot does, as `robodyn diff` computes it: see
     `robodyn.calc.diff.diff` for the options; returns its `DiffResult`. (Imported on
     use, so one-off calculations do not pay for it.)"""
@@ -134,7 +138,8 @@ def diff(old: str, new: str, **options: Any) -> Any:
     return compute(old, new, **options)
 
 
-def identify(robot: str, trajectories: Any, **options: Any) -> Any:
+def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **options: Any
+             ) -> Identification:
     """A robot's parameters fitted to recorded runs, as `robodyn identify` computes them:
     see `robodyn.calc.identify.identify` for the options; returns its `Identification`.
     (Imported on use.)"""
