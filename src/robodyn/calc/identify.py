@@ -20,11 +20,13 @@ import numpy as np
 
 from robodyn.errors import InputError, ModelError
 from robodyn.identification.result import (
+    TRACE_SAMPLES,
     BaseParameter,
     Identification,
     JointValues,
     LinkValues,
     Residuals,
+    Trace,
 )
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
@@ -34,24 +36,43 @@ SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is
 
 @dataclass
 class _Samples:
-    """Samples of one or more runs, SI: (N, n) each; measured: (n,) per joint."""
+    """Samples of one or more runs, SI: (N, n) each; measured: (n,) per joint; t: times
+    [s] (N,), for the report's plots."""
 
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
     tau: np.ndarray
     measured: np.ndarray
+    t: np.ndarray | None = None
 
     def part(self, rows: slice) -> _Samples:
         return _Samples(self.q[rows], self.qd[rows], self.qdd[rows], self.tau[rows],
-                        self.measured)
+                        self.measured, None if self.t is None else self.t[rows])
 
     @staticmethod
     def joined(parts: list[_Samples]) -> _Samples:
         measured = np.all([p.measured for p in parts], axis=0)
         q, qd, qdd, tau = (np.concatenate([getattr(p, k) for p in parts])
                            for k in ("q", "qd", "qdd", "tau"))
-        return _Samples(q, qd, qdd, tau, measured)
+        return _Samples(q, qd, qdd, tau, measured, _times(parts))
+
+
+def _times(parts: list[_Samples]) -> np.ndarray | None:
+    """The parts' times one after the other: each run starts one median step after the
+    previous one ends (None when a part has none)."""
+    if any(p.t is None for p in parts):
+        return None
+    out, end = [], None
+    for p in parts:
+        t = p.t
+        assert t is not None
+        if end is not None and len(t):
+            step = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+            t = t - t[0] + end + step
+        out.append(t)
+        end = float(t[-1]) if len(t) else end
+    return np.concatenate(out) if out else np.zeros(0)
 
 
 def read_samples(path: str, robot: object, options: object, notes: list[str]) -> _Samples:
@@ -87,7 +108,7 @@ def read_samples(path: str, robot: object, options: object, notes: list[str]) ->
     notes += [f"{path}: {note}" for note in run.notes]
     notes.append(f"{path}: {len(q)} samples; derivatives by {how.method}"
                  + (f" over {how.window:g} s" if getattr(how, "window", None) else ""))
-    return _Samples(q, qd, qdd, tau, measured)
+    return _Samples(q, qd, qdd, tau, measured, np.concatenate([c.t for c in chunks]))
 
 
 def _check_column(path: str, joint: object, tau: np.ndarray) -> None:
@@ -194,7 +215,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
               runs: list[str], notes: list[str]) -> Identification:
     """The identification proper on the samples read."""
     from robodyn.identification import base as bases
-    from robodyn.identification import fit, merge, regressor
+    from robodyn.identification import fit, merge, regressor, uncertainty
 
     model = loaded.model  # type: ignore[attr-defined]
     where = regressor.layout(model, offsets)
@@ -233,7 +254,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     wls = bases.determine(normal, used, structure, scale)
     fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
     _refuse_unexcited(where, structure, wls, runs[0], fitted)
-    R, z, _ = fit.reduce_data(normal)
+    R, z, rest = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
     consistent = fit.consistent_fit(R, z, prior, scale, carried, where)
     x = consistent.x
@@ -250,9 +271,10 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
                                float(wls.standard_error[j]), float(structure.values(x)[j]),
                                bool(wls.determined[j]))
                  for j in range(len(structure.independent))]
-    return Identification(
+    found = Identification(
         robot=model.description.name, source=model.description.path, runs=runs,
         validation="", joints=[j.name for j in model.joints],
+        prismatic=tuple(j.type == "prismatic" for j in model.joints),
         fit=_residuals(model, where, fit_part, measured, prior, x, Y),
         holdout=_residuals(model, where, held, measured, prior, x),
         joint_values=_joint_values(model, where, prior, x, noise),
@@ -260,6 +282,10 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
                            carries),
         base=base_rows, condition=wls.condition, prior_weight=fit.PRIOR_WEIGHT,
         solver=consistent.solver, notes=notes, x=x, names=where.names)
+    spread = uncertainty.posterior(R, z, rest, x, scale, fit.PRIOR_WEIGHT, used,
+                                   len(structure.independent))
+    return found.with_spreads(uncertainty.link_spreads(spread, x, carried, where),
+                              uncertainty.joint_spreads(spread, where))
 
 
 def _drivers(model: object, where: object) -> list[int]:
@@ -307,7 +333,11 @@ def _residuals(model: object, where: object, part: _Samples, measured: np.ndarra
         return np.where(measured, rms, np.nan), np.where(measured, peak, np.nan)
 
     before, after = stats(prior), stats(x)
-    return Residuals(len(part.q), before[0], before[1], after[0], after[1])
+    keep = slice(0, TRACE_SAMPLES)
+    t = part.t[keep] if part.t is not None else np.arange(min(len(part.q), TRACE_SAMPLES))
+    trace = Trace(t, np.where(measured, part.tau[keep], np.nan), Y[keep] @ prior,
+                  Y[keep] @ x, len(part.q))
+    return Residuals(len(part.q), before[0], before[1], after[0], after[1], trace)
 
 
 def _joint_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,

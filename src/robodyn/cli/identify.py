@@ -4,9 +4,22 @@ from __future__ import annotations
 
 import click
 
+from robodyn.calc.identify import identify as run_identify
 from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, robot_argument
+from robodyn.cli.output import (
+    check_distinct,
+    check_suffix,
+    emit,
+    resolve_format,
+    same_path,
+)
+from robodyn.errors import visible
+from robodyn.files import check_output
+from robodyn.render.identification import RENDERERS
+from robodyn.reports.identification import write_identification_report
+from robodyn.reports.pages import FORMATS as REPORT_FORMATS
 
 FORMATS = ("table", "json", "md")
 
@@ -34,10 +47,13 @@ FORMATS = ("table", "json", "md")
               help="Write the summary to FILE instead of stdout.")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default=None,
               help="The summary's format (default: from --summary's suffix, else table).")
+@click.option("--report", type=FILE, metavar="FILE",
+              help="Write the report with plots: FILE.html (one page) or FILE.md (its "
+                   "SVG plots in FILE-plots/).")
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
              holdout: str, rotors: str | None, no_offsets: bool, smooth: str,
-             summary: str | None, fmt: str | None) -> None:
+             summary: str | None, fmt: str | None, report: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
 
@@ -47,45 +63,44 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
     its <inertial> and <dynamics damping friction> replaced, comments and formatting
     kept; NEW.toml gives armature and offset per joint for --rotors. The summary shows
     per-joint residuals before and after, on the fit and the held-out part. Exit 3 for
-    a run that cannot be fitted (nothing is written).
+    a run that cannot be fitted (nothing is written). --report adds the plots:
+    measured against predicted torque, residual spectra, the parameter changes.
 
     \b
     Example:
       robodyn identify ir6 --trajectory run.csv --validate run3.csv \\
-          --output ir6.identified.urdf --rotors-output ir6.rotors.toml
+          --output ir6.identified.urdf --rotors-output ir6.rotors.toml \\
+          --report identify.html
       robodyn inverse ir6.identified.urdf --rotors ir6.rotors.toml --trajectory run3.csv
     """
-    from robodyn.calc.identify import identify as run_identify
-    from robodyn.cli.output import emit
-    from robodyn.errors import visible
-    from robodyn.render.identification import RENDERERS
-
     window: str | float = float(smooth) if smooth.replace(".", "", 1).isdigit() else smooth
     inputs = [*trajectories, *([validate] if validate else [])]
-    fmt = check_outputs(trajectories, validate, output, rotors_output, summary, fmt)
-    if summary not in (None, "-"):
-        from robodyn.files import check_output
-
-        check_output(summary, inputs)
+    fmt = check_outputs(trajectories, validate, output, rotors_output, summary, fmt, report)
+    for target in (summary, report):
+        if target not in (None, "-"):
+            check_output(target, [*inputs, robot, *([rotors] if rotors else [])])
     found = run_identify(
         robot, list(trajectories), output=output, rotors_output=rotors_output,
         validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
         smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths)
+    if report is not None:
+        write_identification_report(found, report, [*inputs, found.source,
+                                                    *([rotors] if rotors else [])])
     text = visible(RENDERERS[fmt](found), json=fmt == "json")
     emit(text, None if summary == "-" else summary, inputs)
 
 
 def check_outputs(trajectories: tuple[str, ...], validate: str | None, output: str | None,
-                  rotors_output: str | None, summary: str | None, fmt: str | None) -> str:
+                  rotors_output: str | None, summary: str | None, fmt: str | None,
+                  report: str | None = None) -> str:
     """The summary's format, once the runs and outputs are known to make sense: no run
     given twice or both fitted and held out, -o a .urdf (or .xml), --rotors-output a
-    .toml, --summary a suffix robodyn writes, and no two outputs one file.
+    .toml, --summary a suffix robodyn writes, --report .html or .md, and no two outputs
+    one file.
 
     Raises:
         click.UsageError: any of these (exit 2), before anything is read or written.
     """
-    from robodyn.cli.output import check_distinct, check_suffix, resolve_format, same_path
-
     runs = [("--trajectory", path) for path in trajectories if path != "-"]
     runs += [("--validate", validate)] if validate else []
     for i, (first, a) in enumerate(runs):
@@ -96,7 +111,8 @@ def check_outputs(trajectories: tuple[str, ...], validate: str | None, output: s
                     + ("; the held-out run must not be one that is fitted"
                        if second == "--validate" else "; give each run once"))
     check_distinct({"--output": output, "--rotors-output": rotors_output,
-                    "--summary": summary})
+                    "--summary": summary, "--report": report})
     check_suffix("--output", output, (".urdf", ".xml"), "the identified URDF")
     check_suffix("--rotors-output", rotors_output, (".toml",), "the rotor file (--rotors)")
+    check_suffix("--report", report, tuple(REPORT_FORMATS), "the report")
     return resolve_format(fmt, summary, FORMATS, "table", "--summary")

@@ -6,16 +6,63 @@ import json
 
 import numpy as np
 
-from robodyn.identification.result import Identification, Residuals
+from robodyn.identification.result import (
+    Identification,
+    JointValues,
+    LinkValues,
+    Residuals,
+)
+from robodyn.identification.uncertainty import Spread
 from robodyn.render.boxes import escaped, width
 
+KEPT = "kept from the prior"
 
-def _n(value: float) -> str:
+
+def _n(value: float | None) -> str:
     """A number for people: 4 significant digits, — for none."""
     return "—" if value is None or not np.isfinite(value) else f"{value:.4g}"
 
 
-def _rows(found: Identification) -> list[tuple[str, list[list[str]], list[str]]]:
+def _pm(value: float, spread: Spread | None, i: int = 0) -> str:
+    """An identified value with its standard error, or that the runs leave it to the
+    prior (no error claimed)."""
+    if spread is None:
+        return _n(value)
+    if not spread.determined[i]:
+        return f"{_n(value)} ({KEPT})"
+    return f"{_n(value)} ± {_n(spread.error[i])}"
+
+
+def _change(pair: tuple[float, float], spread: Spread | None) -> str:
+    """"URDF → identified ± σ"."""
+    return f"{_n(pair[0])} → {_pm(pair[1], spread)}"
+
+
+def _vector(pair: tuple[tuple[float, ...], tuple[float, ...]], spread: Spread | None) -> str:
+    """"x y z → x ± σ, y ± σ, z (kept from the prior)"."""
+    return (" ".join(map(_n, pair[0])) + " → "
+            + ", ".join(_pm(v, spread, i) for i, v in enumerate(pair[1])))
+
+
+def _joint_row(v: JointValues) -> list[str]:
+    spread = v.spread
+    return [v.name, _n(v.noise),
+            *(_change(getattr(v, kind), getattr(spread, kind) if spread else None)
+              for kind in ("viscous", "coulomb", "armature", "offset"))]
+
+
+def _link_row(v: LinkValues) -> list[str]:
+    spread = v.spread
+    return [v.name, _change(v.mass, spread.mass if spread else None),
+            _vector(v.com, spread.com if spread else None),
+            _vector(v.principal, spread.principal if spread else None),
+            _n(v.least_eigenvalue), ", ".join(v.carries) or "—"]
+
+
+Tables = list[tuple[str, list[list[str]], list[str]]]
+
+
+def summary_tables(found: Identification) -> Tables:
     """The summary's tables: title, rows, headings."""
     def residual(part: Residuals) -> list[list[str]]:
         return [[name, _n(part.rms_before[j]), _n(part.rms_after[j]),
@@ -23,13 +70,6 @@ def _rows(found: Identification) -> list[tuple[str, list[list[str]], list[str]]]
                 for j, name in enumerate(found.joints)]
 
     heads = ["joint", "RMS before", "RMS after", "peak before", "peak after"]
-    joints = [[v.name, _n(v.noise), *(f"{_n(a)} → {_n(b)}" for a, b in
-                                      (v.viscous, v.coulomb, v.armature, v.offset))]
-              for v in found.joint_values]
-    links = [[v.name, f"{_n(v.mass[0])} → {_n(v.mass[1])}",
-              " ".join(map(_n, v.com[0])) + " → " + " ".join(map(_n, v.com[1])),
-              " ".join(map(_n, v.principal[0])) + " → " + " ".join(map(_n, v.principal[1])),
-              _n(v.least_eigenvalue), ", ".join(v.carries) or "—"] for v in found.links]
     base = [[b.words, _n(b.prior), f"{_n(b.least_squares)} ± {_n(b.standard_error)}",
              _n(b.consistent), "yes" if b.determined else "no (kept near the URDF)"]
             for b in found.base]
@@ -38,9 +78,11 @@ def _rows(found: Identification) -> list[tuple[str, list[list[str]], list[str]]]
          residual(found.fit), heads),
         (f"residual on the held-out part ({found.validation}, {found.holdout.samples} "
          "samples) [N·m]", residual(found.holdout), heads),
-        ("joints: URDF → identified", joints,
+        ("joints: URDF → identified ± standard error", [_joint_row(v) for v in
+                                                         found.joint_values],
          ["joint", "noise σ", "damping b", "friction c", "armature", "offset"]),
-        ("links: URDF → identified (mass kg, COM m, principal moments kg·m²)", links,
+        ("links: URDF → identified ± standard error (mass kg, COM m, principal moments "
+         "kg·m²)", [_link_row(v) for v in found.links],
          ["link", "mass", "COM", "principal moments", "min eig J", "carries (fixed)"]),
         (f"base parameters (condition number {found.condition:.4g})", base,
          ["combination", "URDF", "least squares ± s.e.", "consistent fit", "determined"]),
@@ -50,25 +92,29 @@ def _rows(found: Identification) -> list[tuple[str, list[list[str]], list[str]]]
 def render_table(found: Identification) -> str:
     """Plain text tables."""
     out = [f"identify {found.robot}: {', '.join(found.runs)}"]
-    for title, raw, names in _rows(found):
+    for title, raw, names in summary_tables(found):
         heads, rows, _ = escaped(names, raw)  # measured as shown (a joint's escapes)
         widths = [max(width(h), *(width(r[i]) for r in rows)) if rows else width(h)
                   for i, h in enumerate(heads)]
         out += ["", title, "  ".join(_pad(h, w) for h, w in zip(heads, widths, strict=True))]
         out += ["  ".join(_pad(c, w) for c, w in zip(r, widths, strict=True)).rstrip()
                 for r in rows]
-    out += [""] + [f"note: {n}" for n in found.notes] + _written(found)
+    out += ["", f"± one standard error; '{KEPT}': the runs do not determine the value "
+            "(identification/uncertainty.py)"]
+    out += [f"note: {n}" for n in found.notes] + _written(found)
     return "\n".join(out) + "\n"
 
 
 def render_markdown(found: Identification) -> str:
     """Markdown tables."""
     out = [f"# identify {found.robot}", "", f"Runs: {', '.join(found.runs)}"]
-    for title, rows, heads in _rows(found):
+    for title, rows, heads in summary_tables(found):
         out += ["", f"## {title}", "", "| " + " | ".join(heads) + " |",
                 "|" + " --- |" * len(heads)]
         out += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
-    out += [""] + [f"- {n}" for n in found.notes] + _written(found)
+    out += ["", f"± one standard error; *{KEPT}*: the runs do not determine the value "
+            "(identification/uncertainty.py).", ""]
+    out += [f"- {n}" for n in found.notes] + _written(found)
     return "\n".join(out) + "\n"
 
 
@@ -83,6 +129,7 @@ def _pad(text: str, size: int) -> str:
 
 
 def _written(found: Identification) -> list[str]:
+    """The lines naming the files written."""
     return [f"wrote {what}: {path}" for what, path in found.outputs.items() if path]
 
 
