@@ -1,10 +1,13 @@
-"""`robodyn identify`: fit a robot's parameters to recorded runs, write them back."""
+"""`robodyn identify`: fit a robot's parameters to recorded runs, write them back.
+
+The command's body is a dispatch point: `robodyn --help` loads this module, so what
+needs numpy (the identification, its renderers and report) is imported when it runs.
+"""
 
 from __future__ import annotations
 
 import click
 
-from robodyn.calc.identify import identify as run_identify
 from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, robot_argument
@@ -17,11 +20,9 @@ from robodyn.cli.output import (
 )
 from robodyn.errors import visible
 from robodyn.files import check_output
-from robodyn.render.identification import RENDERERS
-from robodyn.reports.identification import write_identification_report
-from robodyn.reports.pages import FORMATS as REPORT_FORMATS
 
 FORMATS = ("table", "json", "md")
+REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
 
 
 @cli.command()
@@ -73,6 +74,10 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
           --report identify.html
       robodyn inverse ir6.identified.urdf --rotors ir6.rotors.toml --trajectory run3.csv
     """
+    from robodyn.calc.identify import identify as run_identify
+    from robodyn.render.identification import RENDERERS
+    from robodyn.reports.identification import write_identification_report
+
     window: str | float = float(smooth) if smooth.replace(".", "", 1).isdigit() else smooth
     inputs = [*trajectories, *([validate] if validate else [])]
     fmt = check_outputs(trajectories, validate, output, rotors_output, summary, fmt, report)
@@ -114,5 +119,5 @@ def check_outputs(trajectories: tuple[str, ...], validate: str | None, output: s
                     "--summary": summary, "--report": report})
     check_suffix("--output", output, (".urdf", ".xml"), "the identified URDF")
     check_suffix("--rotors-output", rotors_output, (".toml",), "the rotor file (--rotors)")
-    check_suffix("--report", report, tuple(REPORT_FORMATS), "the report")
+    check_suffix("--report", report, REPORT_SUFFIXES, "the report")
     return resolve_format(fmt, summary, FORMATS, "table", "--summary")
