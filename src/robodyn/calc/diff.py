@@ -1,14 +1,16 @@
 """`robodyn diff`: two robots (files, bundled robots or `REV:path`s) and what the change does.
 
-The semantic changes come from `changes.semantic`; the consequences are computed here,
-old → new: total mass and centre of mass, g(q) at --q, the largest |Δg| per joint over
-the new robot's joint ranges (seeded samples, then scipy's L-BFGS-B from each joint's
-worst samples on Pinocchio's analytic ∂g/∂q: `checks.capacity.descend`), the payload
-capacity (`checks.capacity.worst_case`), the mass matrix's condition over the samples,
-and with a run the change in peak and RMS τ and peak/limit. `check` runs on both sides;
-the findings only the new side has are the ones the change introduced (a baseline).
-Joints are matched by name, renames mapped; a joint only the new robot has gets no Δ,
-and an old joint the new robot lacks is held at 0 (within its range) in the old robot.
+The semantic changes come from `changes.semantic` (meshes by the digests of their bytes,
+`changes.meshes`); the consequences are computed here, old → new: total mass and centre
+of mass, g(q) at --q, the largest |Δg| per joint over the new robot's joint ranges and
+the payload capacity (`calc.diff_search`: a batched screen of sampled poses, then a
+numpy gradient climb from the best seeds only), the mass matrix's condition over the
+samples, and with a run the change in peak and RMS τ and peak/limit (a run whose
+columns name one side's joints is read on the other through the detected renames).
+`check` runs on both sides; the findings only the new side has are the ones the change
+introduced (a baseline). Joints are matched by name, renames mapped; a joint only the
+new robot has gets no Δ, and an old joint the new robot lacks is held at 0 (within its
+range) in the old robot. Either side failing to load is one error naming the side.
 """
 
 from __future__ import annotations
@@ -17,41 +19,63 @@ import os
 import re
 import tempfile
 from collections import Counter
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
 
-from robodyn.changes.record import QUANTITIES, DiffResult, WorstDelta
-from robodyn.changes.semantic import compare
+from robodyn.calc.diff_search import (
+    CAPACITY_JOINTS,
+    STARTS,
+    Pairing,
+    gravity_batch,
+    least_capacity,
+    worst_deltas,
+)
+from robodyn.calc.loading import make_payload
+from robodyn.calc.robot import Loads, Robot
+from robodyn.changes.meshes import Digests, mesh_digests
+from robodyn.changes.record import QUANTITIES, DiffResult
+from robodyn.changes.revision import materialise, split_spec
+from robodyn.changes.semantic import Changes, compare
+from robodyn.checks.capacity import Capacity
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.runner import check_file
+from robodyn.checks.sampling import joint_ranges, sample_positions
+from robodyn.description.end_effector import end_effector
+from robodyn.description.load import load_description
+from robodyn.description.packages import Sources
 from robodyn.description.records import Description
+from robodyn.dynamics.terms import gravity_torques, mass_matrix
 from robodyn.errors import InputError, RobodynError
 from robodyn.findings import Finding, Severity
 from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
+from robodyn.results import Result
 from robodyn.values.coerce import Value
 
-SAMPLES = 2048  # poses sampled for the worst |Δg| (then descended)
-STARTS = 1  # descents per joint, from its worst samples
-CAPACITY_JOINTS = 3  # joints whose capacity bound is descended: the lowest sampled
+SAMPLES = 2048  # poses sampled for the worst |Δg| (then climbed)
 CONDITION_SAMPLES = 64  # poses of the mass matrix's condition
-CAPACITY_SAMPLES = 256  # poses of the payload capacity (then descended)
-#: A joint's |Δg| is relative to its largest old |g|, at least this share of the robot's
-#: largest old |g| (a joint gravity does not load: rounding is no 100 % change).
-RELATIVE_FLOOR = 1e-6
+CAPACITY_SAMPLES = 256  # poses of the payload capacity (then climbed)
 MOST_PERCENT = 1e6  # a --fail-above beyond this is no limit but a typo (1e400 is inf)
-ROUNDING = 1e-12  # |Δg| below this share of the largest old |g|: the same torque
+RUN_QUANTITIES = ("peak_tau", "rms_tau", "peak_effort_ratio")
+
+Array = NDArray[np.float64]
 
 
 class Side(NamedTuple):
     """One of the two robots: as named, where its file is here, and what it says."""
 
+    role: str  # "OLD" or "NEW", as errors name it
     shown: str
     local: str
     description: Description
     model: RobotModel
     tree: tuple[str, str] | None  # (private folder, the repository's top) of a REV:path
+    meshes: Digests
 
 
 def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None = None,
@@ -66,7 +90,8 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
         old, new: a .urdf or .xacro file, a bundled robot, or `REV:path` (the file as
             it was at a git revision of the repository holding `path`).
         q: the pose of the gravity torques (the new robot's joints; default 0).
-        trajectory: a run (as `inverse --trajectory` reads) both robots follow.
+        trajectory: a run (as `inverse --trajectory` reads) both robots follow; its
+            columns may name either robot's joints (renames mapped, and said).
         payload: a payload mass at `payload_frame` (default the end effector) that the
             gravity torques and check include; the capacity is found at that frame.
         fail_on: "error", "warning" or "never": introduced findings at or above it fail.
@@ -77,22 +102,23 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
         check: run `check` on both sides (False: no findings).
 
     Raises:
-        InputError: a revision or file that does not exist, a file that is not a robot,
-            two robots with nothing in common, a bad value.
+        InputError: a side that does not load (a revision or file that does not exist,
+            a file that is not a robot, a failing xacro, an unreadable mesh), named
+            OLD or NEW; two robots with nothing in common; a bad value.
     """
-    from robodyn.description.packages import Sources
-
     limits = [parse_fail_above(item) for item in fail_above]
     sources = Sources.of(xacro_args, package_paths)
-    frame_payload = _payload(payload, payload_frame)
+    frame_payload = make_payload(payload, payload_frame)
     with tempfile.TemporaryDirectory(prefix="robodyn-diff-") as scratch:
-        before = _side(old, Path(scratch) / "old", sources, frame_payload)
-        after = _side(new, Path(scratch) / "new", sources, frame_payload)
-        found = compare(before.description, after.description)
-        _require_common(before, after, found.links, found.joints)
+        before = _side("OLD", old, Path(scratch) / "old", sources)
+        after = _side("NEW", new, Path(scratch) / "new", sources)
+        found = compare(before.description, after.description,
+                        (before.meshes, after.meshes))
+        _require_common(before, after, found.joints)
         result = _consequences(before, after, found, q, frame_payload, samples, seed)
         if trajectory is not None:
-            result.trajectory = _trajectory(before, after, found.joints, trajectory)
+            result.trajectory = _trajectory(before, after, found.joints, trajectory,
+                                            result.notes)
         if check:
             result.introduced, result.resolved = _findings(
                 before, after, found.links, found.joints, sources, frame_payload)
@@ -134,75 +160,99 @@ def parse_fail_above(item: str | tuple[str, float]) -> tuple[str, float]:
     return name, percent
 
 
-def _payload(mass: str | float | None, frame: str | None) -> Payload | None:
-    from robodyn.calc.loading import make_payload
+def _side(role: str, spec: str, folder: Path, sources: Sources) -> Side:
+    """Load one side (a `REV:path` materialised first) with its meshes' digests.
 
-    return make_payload(mass, frame)
-
-
-def _side(spec: str, folder: Path, sources: Any, payload: Payload | None) -> Side:
-    """Load one side: a `REV:path` materialised first, errors naming it as typed."""
-    from robodyn.changes.revision import materialise, split_spec
-    from robodyn.description.load import load_description
-
+    Raises:
+        InputError: one line naming the side (OLD or NEW), its file as typed, and why
+            it does not load.
+    """
     tree = None
     local = spec
-    if split_spec(spec) is not None:
-        path, top = materialise(spec, folder)
-        local, tree = str(path), (str(folder / "tree"), str(top))
     try:
+        if split_spec(spec) is not None:
+            path, top = materialise(spec, folder)
+            local, tree = str(path), (str(folder / "tree"), str(top))
         description = load_description(local, sources=sources)
         model = build_model(description, mimic=True)
+        meshes = mesh_digests(description)
     except RobodynError as exc:
-        if tree is None:
-            raise
-        raise InputError(_shown_text(exc.message, tree, spec), exc.hint) from None
-    return Side(spec, local, description, model, tree)
+        raise InputError(_side_message(role, spec, local, tree, exc.message),
+                         exc.hint) from None
+    return Side(role, spec, local, description, model, tree, meshes)
+
+
+def _side_message(role: str, spec: str, local: str, tree: tuple[str, str] | None,
+                  message: str) -> str:
+    """"OLD HEAD~1:arm.urdf: <why>": the side, its file as typed, then the message with
+    the private folder's paths put back as the user named them (and the file's own name
+    not repeated)."""
+    if tree is not None:
+        message, local = _shown_text(message, tree, spec), _shown_text(local, tree, spec)
+    for prefix in (spec, local):
+        if message.startswith(prefix + ": "):
+            message = message[len(prefix) + 2:]
+            break
+    return f"{role} {spec}: {message}"
 
 
 def _shown_text(text: str, tree: tuple[str, str], spec: str) -> str:
-    """A message with the private folder's paths put back as the user named them."""
-    revision = spec.partition(":")[0]
-    return text.replace(tree[0] + os.sep, f"{revision}:{tree[1]}{os.sep}")
+    """A text with the private folder's paths put back as the user named them
+    (REV:top/path)."""
+    return text.replace(tree[0] + os.sep, f"{spec.partition(':')[0]}:{tree[1]}{os.sep}")
 
 
-def _require_common(old: Side, new: Side, links: dict[str, str],
-                    joints: dict[str, str]) -> None:
+def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
     """Refuse two robots that share no link or joint (beyond their roots)."""
     named = {link.name for link in old.description.links} & {
         link.name for link in new.description.links}
     if not named and not joints:
-        raise InputError(f"{old.shown} and {new.shown} have no link or joint in common: "
-                         "they are different robots", "compare two versions of one robot")
+        raise InputError(f"OLD {old.shown} and NEW {new.shown} have no link or joint in "
+                         "common: they are different robots",
+                         "compare two versions of one robot")
 
 
-def _consequences(old: Side, new: Side, found: Any, q: Value | None,
+def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
                   payload: Payload | None, samples: int, seed: int) -> DiffResult:
-    """Mass, COM, g at q, the worst Δg, capacity and condition, old → new."""
-    from robodyn.calc.robot import Loads, Robot
-
+    """Mass, COM, g at q, the worst Δg, capacity and condition, old → new: one set of
+    sampled poses per side, shared by the searches and the condition."""
     robot = Robot(new.model, Loads(payload=payload))
     q_new = robot.values(q if q is not None else np.zeros(len(new.model.joints)), "q", "--q")
-    mapping = _mapping(old.model, new.model, found.joints)
-    q_old = _old_pose(old.model, mapping, q_new)
+    pairing = _pairing(old.model, new.model, found.joints)
+    mapping = pairing.mapping
+    q_old = pairing.old_poses(q_new)
     loaded_old, loaded_new = (_loaded(side, payload) for side in (old, new))
-    g_old = _gravity(loaded_old, q_old)
-    g_new = _gravity(loaded_new, q_new)
-    delta: list[float | None] = [None if mapping[j] < 0 else float(g_new[j] - g_old[mapping[j]])
-                                 for j in range(len(q_new))]
-    worst, notes = _worst(loaded_old, loaded_new, mapping, samples, seed)
-    shown = {old.model.names[i]: i for i in range(len(old.model.names))}
+    g_old = gravity_torques(loaded_old, q_old)
+    g_new = gravity_torques(loaded_new, q_new)
+    poses = sample_positions(new.model, samples, seed)
+    screen_new = gravity_batch(loaded_new, poses)
+    screen_old = gravity_batch(loaded_old, pairing.old_poses(poses))
+    worst, climbs = worst_deltas(loaded_old, loaded_new, pairing, poses, screen_new,
+                                 screen_old)
+    notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + a gradient "
+             f"climb from the {STARTS} best of each joint g changed for ({climbs} climbs)"]
+    if len(pairing.matched) < len(mapping):
+        notes.append("joints only the new robot has: " + ", ".join(
+            new.model.names[j] for j in np.flatnonzero(mapping < 0)))
+    old_poses = sample_positions(old.model, CAPACITY_SAMPLES, seed)
+    shared = {"old": (old_poses, None),
+              "new": (poses[:CAPACITY_SAMPLES],
+                      screen_new[:CAPACITY_SAMPLES] if payload is None else None)}
     gravity = {"q": q_new.tolist(),
                "old": [None if mapping[j] < 0 else float(g_old[mapping[j]])
                        for j in range(len(q_new))],
-               "new": g_new.tolist(), "delta": delta, "worst": worst,
-               "old_joints": list(shown)}
+               "new": g_new.tolist(),
+               "delta": [None if mapping[j] < 0 else float(g_new[j] - g_old[mapping[j]])
+                         for j in range(len(q_new))],
+               "worst": worst, "old_joints": list(old.model.names)}
     return DiffResult(
         old.shown, new.shown, (_annotated(new), _annotated(old)), found.changes, found.links,
         found.joints, list(new.model.names),
         ["prismatic" if j.prismatic else "revolute" for j in new.model.joints],
         (_mass(old.model), _mass(new.model)), (_com(old.model, q_old), _com(new.model, q_new)),
-        gravity, _capacities(old, new, payload), _conditions(old.model, new.model, seed),
+        gravity, _capacities(old, new, payload, shared),
+        {"old": _condition(old.model, old_poses[:CONDITION_SAMPLES]),
+         "new": _condition(new.model, poses[:CONDITION_SAMPLES])},
         None, [], [], notes=notes)
 
 
@@ -211,8 +261,7 @@ def _annotated(side: Side) -> str:
     repository, relative to the working folder when inside it)."""
     if side.tree is None:
         return side.description.path
-    shown = _as_shown(Finding(side.local, "", Severity.INFO, None, ""), side).path
-    return shown
+    return _as_shown(Finding(side.local, "", Severity.INFO, None, ""), side).path
 
 
 def _loaded(side: Side, payload: Payload | None) -> RobotModel:
@@ -222,120 +271,40 @@ def _loaded(side: Side, payload: Payload | None) -> RobotModel:
     return build_model(side.description, payload=payload, mimic=True)
 
 
-def _mapping(old: RobotModel, new: RobotModel, joints: dict[str, str]) -> np.ndarray:
-    """For each new joint, the index of its old counterpart (−1: a new joint)."""
+def _pairing(old: RobotModel, new: RobotModel, joints: dict[str, str]) -> Pairing:
+    """How new poses place the old robot: each new joint's old counterpart (−1: a new
+    joint), the old joints the new robot lacks held at 0 (within their ranges)."""
     back = {n: o for o, n in joints.items()}
     index = {name: i for i, name in enumerate(old.names)}
-    return np.array([index.get(back.get(name, ""), -1) for name in new.names], dtype=int)
-
-
-def _old_pose(old: RobotModel, mapping: np.ndarray, q_new: np.ndarray) -> np.ndarray:
-    """The old robot's pose for a new one: matched joints alike, the rest at 0 (within
-    their ranges)."""
-    from robodyn.checks.sampling import joint_ranges
-
+    mapping = np.array([index.get(back.get(name, ""), -1) for name in new.names], dtype=int)
     lower, upper = joint_ranges(old)
-    pose = np.clip(np.zeros(len(old.names)), lower, upper)
-    for j, i in enumerate(mapping):
-        if i >= 0:
-            pose[i] = q_new[j]
-    return pose
-
-
-def _selection(old: RobotModel, mapping: np.ndarray) -> np.ndarray:
-    """∂q_old/∂q_new (n_old, n_new): 1 where a new joint drives an old one."""
-    matrix = np.zeros((len(old.names), len(mapping)))
-    for j, i in enumerate(mapping):
-        if i >= 0:
-            matrix[i, j] = 1.0
-    return matrix
-
-
-def _gravity(model: RobotModel, q: np.ndarray) -> np.ndarray:
-    from robodyn.dynamics.terms import gravity_torques
-
-    return gravity_torques(model, q)
+    return Pairing(mapping, np.clip(np.zeros(len(old.names)), lower, upper))
 
 
 def _mass(model: RobotModel) -> float:
-    import pinocchio as pin
-
+    """The total mass [kg]."""
     return float(pin.computeTotalMass(model.model))
 
 
-def _com(model: RobotModel, q: np.ndarray) -> list[float]:
+def _com(model: RobotModel, q: Array) -> list[float]:
     """The centre of mass at q, world frame [m]."""
-    import pinocchio as pin
-
     return np.asarray(pin.centerOfMass(model.model, model.data,
                                        model.configuration(q))).tolist()
 
 
-def _worst(old: RobotModel, new: RobotModel, mapping: np.ndarray, samples: int, seed: int
-           ) -> tuple[list[WorstDelta], list[str]]:
-    """Each new joint's largest |g_new − g_old| over the new joint ranges: the samples,
-    then L-BFGS-B descents of −½Δ² from its STARTS worst samples."""
-    from robodyn.checks.capacity import descend, gravity_and_derivative
-    from robodyn.checks.sampling import joint_ranges, sample_positions
-
-    lower, upper = joint_ranges(new)
-    poses = sample_positions(new, samples, seed)
-    held = _old_pose(old, mapping, np.zeros(len(mapping)))
-    selection = _selection(old, mapping)
-    g_new = np.array([_gravity(new, p) for p in poses])
-    g_old = np.array([_gravity(old, _placed(held, selection, p)) for p in poses])
-    matched = np.flatnonzero(mapping >= 0)
-    floor = RELATIVE_FLOOR * float(np.abs(g_old).max(initial=0.0))
-    worst: list[WorstDelta] = []
-    descents = 0
-    for j, name in enumerate(new.names):
-        if mapping[j] < 0:
-            continue
-        i = int(mapping[j])
-        deltas = g_new[:, j] - g_old[:, i]
-        scale = max(float(np.abs(g_old[:, i]).max()), floor)
-
-        def objective(x: np.ndarray, j: int = j, i: int = i) -> tuple[float, np.ndarray]:
-            gn, dn = gravity_and_derivative(new, x)
-            go, do = gravity_and_derivative(old, _placed(held, selection, x))
-            value = gn[j] - go[i]
-            return -0.5 * value * value, -value * (dn[j] - do[i] @ selection)
-
-        best = int(np.argmax(np.abs(deltas)))
-        pose, value = poses[best], float(deltas[best])
-        unchanged = abs(value) <= ROUNDING * float(np.abs(g_old).max(initial=0.0))
-        for start in [] if unchanged else np.argsort(-np.abs(deltas), kind="stable")[:STARTS]:
-            found = descend(objective, poses[start], lower, upper)
-            descents += 1
-            at = float(_gravity(new, found)[j] - _gravity(old, _placed(held, selection, found))[i])
-            if abs(at) > abs(value):
-                pose, value = found, at
-        if abs(value) <= ROUNDING * float(np.abs(g_old).max(initial=0.0)):
-            value = 0.0  # rounding of the same torque
-        worst.append(WorstDelta(name, value, pose.tolist(),
-                                abs(value) / scale if scale > 0 else None))
-    notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + L-BFGS-B from "
-             f"the {STARTS} worst of each joint g changed for ({descents} descents)"]
-    if len(matched) < len(mapping):
-        notes.append("joints only the new robot has: " + ", ".join(
-            new.names[j] for j in np.flatnonzero(mapping < 0)))
-    return worst, notes
+#: A side's sampled poses for the capacity, with their g when already computed.
+Shared = dict[str, tuple[Array, Array | None]]
 
 
-def _placed(held: np.ndarray, selection: np.ndarray, q_new: np.ndarray) -> np.ndarray:
-    """The old robot's pose for a new pose: the held pose with matched joints set."""
-    moved = selection.sum(axis=1) > 0
-    return np.where(moved, selection @ q_new, held)
-
-
-def _capacities(old: Side, new: Side, payload: Payload | None) -> dict[str, Any]:
+def _capacities(old: Side, new: Side, payload: Payload | None, shared: Shared
+                ) -> dict[str, object]:
     """The payload capacity of both sides at the payload's frame (default: the end
     effector), {"old", "new", "frame", "old_joint", "new_joint"}; None where a side has
     no single end effector or no effort limit the payload loads."""
-    out: dict[str, Any] = {"old": None, "new": None, "frame": None}
+    out: dict[str, object] = {"old": None, "new": None, "frame": None}
     for key, side in (("old", old), ("new", new)):
         try:
-            found, frame = _capacity(side, payload)
+            found, frame = _capacity(side, payload, *shared[key])
         except RobodynError:
             continue
         out["frame"] = out["frame"] or frame
@@ -346,59 +315,77 @@ def _capacities(old: Side, new: Side, payload: Payload | None) -> dict[str, Any]
     return out
 
 
-def _capacity(side: Side, payload: Payload | None) -> tuple[Any, str]:
-    from robodyn.checks.capacity import worst_case
-    from robodyn.checks.sampling import sample_positions
-    from robodyn.description.end_effector import end_effector
-
+def _capacity(side: Side, payload: Payload | None, poses: Array, g0: Array | None
+              ) -> tuple[Capacity | None, str | None]:
+    """One side's least capacity found at the payload's frame, and that frame."""
     frame = (payload.frame if payload is not None and payload.frame else None) or \
         end_effector(side.description)
-    unit = build_model(side.description, mimic=True, payload=Payload(
-        1.0, frame, payload.com if payload else (0.0, 0.0, 0.0),
-        payload.inertia if payload else ((0.0,) * 3,) * 3))
     bare = side.model
     limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
                        for j in bare.joints])
     if not np.isfinite(limits).any():
         return None, frame
-    poses = sample_positions(bare, CAPACITY_SAMPLES, 0)
-    g0 = np.array([_gravity(bare, p) for p in poses])
-    g1 = np.array([_gravity(unit, p) for p in poses]) - g0
-    return worst_case(bare, unit, limits, poses, g0, g1, starts=1,
-                      most=CAPACITY_JOINTS), frame
+    unit = build_model(side.description, mimic=True, payload=Payload(
+        1.0, frame, payload.com if payload else (0.0, 0.0, 0.0),
+        payload.inertia if payload else ((0.0,) * 3,) * 3))
+    g0 = gravity_batch(bare, poses) if g0 is None else g0
+    g1 = gravity_batch(unit, poses) - g0
+    return least_capacity(bare, unit, limits, poses, g0, g1, CAPACITY_JOINTS), frame
 
 
-def _conditions(old: RobotModel, new: RobotModel, seed: int) -> dict[str, Any]:
-    """cond M(q) over sampled poses of each robot: min, median, max."""
-    from robodyn.checks.sampling import sample_positions
-    from robodyn.dynamics.terms import mass_matrix
-
-    out = {}
-    for key, model in (("old", old), ("new", new)):
-        poses = sample_positions(model, CONDITION_SAMPLES, seed)
-        values = np.array([np.linalg.cond(mass_matrix(model, p)) for p in poses])
-        out[key] = {"min": float(values.min()), "median": float(np.median(values)),
-                    "max": float(values.max())}
-    return out
+def _condition(model: RobotModel, poses: Array) -> dict[str, float]:
+    """cond M(q) over sampled poses: min, median, max."""
+    values = np.array([np.linalg.cond(mass_matrix(model, p)) for p in poses])
+    return {"min": float(values.min()), "median": float(np.median(values)),
+            "max": float(values.max())}
 
 
-def _trajectory(old: Side, new: Side, joints: dict[str, str], path: str) -> dict[str, Any]:
-    """Peak and RMS τ and peak/limit per new joint, both robots following the run."""
-    from robodyn.calc.robot import Loads, Robot
+def _trajectory(old: Side, new: Side, joints: dict[str, str], path: str,
+                notes: list[str]) -> dict[str, object]:
+    """Peak and RMS τ and peak/limit per new joint, both robots following the run.
 
-    results = {key: Robot(side.model, Loads(), source=side.shown).inverse_trajectory(path)
-               for key, side in (("old", old), ("new", new))}
-    back = {n: o for o, n in joints.items()}
-    out: dict[str, Any] = {"path": path}
-    for quantity in ("peak_tau", "rms_tau", "peak_effort_ratio"):
-        new_values = results["new"][quantity]
-        index = {name: i for i, name in enumerate(results["old"].joints)}
-        old_values = results["old"][quantity]
+    A run names one robot's joints; where the other robot's renamed joints are not in
+    it, that robot follows it under the first one's names (the detected renames), and
+    a note says so."""
+    renamed = {o: n for o, n in joints.items() if o != n}
+    results = {"old": _follow(old, path, renamed, notes, "new"),
+               "new": _follow(new, path, {n: o for o, n in renamed.items()}, notes, "old")}
+    mapping = _pairing(old.model, new.model, joints).mapping
+    out: dict[str, object] = {"path": path}
+    for quantity in RUN_QUANTITIES:
+        old_values, new_values = results["old"][quantity], results["new"][quantity]
         out[quantity] = {
-            "old": [None if back.get(n) not in index else _finite(old_values[index[back[n]]])
-                    for n in results["new"].joints],
+            "old": [None if i < 0 else _finite(old_values[i]) for i in mapping],
             "new": [_finite(v) for v in new_values]}
     return out
+
+
+def _follow(side: Side, path: str, renamed: dict[str, str], notes: list[str],
+            other: str) -> Result:
+    """The side's τ(t) summary of the run (its joints in its order): under its own
+    names, or, when the run holds none of its renamed joints but holds the other
+    side's names of them, under those (`renamed`: this side's name → the other's)."""
+    result = Robot(side.model, Loads(), source=side.shown).inverse_trajectory(path)
+    held = set(result.info.get("held", {}))
+    missing = [name for name in renamed if name in held]
+    if not missing:
+        return result
+    model = _renamed(side.model, renamed)
+    mapped = Robot(model, Loads(), source=side.shown).inverse_trajectory(path)
+    still = set(mapped.info.get("held", {}))
+    if len([n for n in renamed.values() if n in still]) >= len(missing):
+        return result
+    notes.append(f"the run names the {other} robot's joints: on the {side.role.lower()} "
+                 "robot, " + ", ".join(f"{renamed[n]} read as {n}" for n in missing)
+                 + " (renames detected by structure)")
+    return mapped
+
+
+def _renamed(model: RobotModel, names: dict[str, str]) -> RobotModel:
+    """The same model with some of its user joints under other names."""
+    joints = tuple(j._replace(name=names.get(j.name, j.name)) for j in model.joints)
+    return RobotModel(model.description, model.model, model.data, joints, model.mimics,
+                      model.payload_frame, list(model.notes), model.base, model.base_frame)
 
 
 def _finite(value: float) -> float | None:
@@ -406,13 +393,11 @@ def _finite(value: float) -> float | None:
 
 
 def _findings(old: Side, new: Side, links: dict[str, str], joints: dict[str, str],
-              sources: Any, payload: Payload | None) -> tuple[list[Finding], list[Finding]]:
+              sources: Sources, payload: Payload | None
+              ) -> tuple[list[Finding], list[Finding]]:
     """(introduced, resolved): findings of `check` on the new side that the old side
     has not (by rule and element, renames mapped; as many as each side has), and the
     reverse."""
-    from robodyn.checks.options import CheckOptions
-    from robodyn.checks.runner import check_file
-
     options = CheckOptions(payload=payload, sources=sources, gravity=STANDARD_GRAVITY)
     before = [_as_shown(f, old) for f in check_file(old.local, options)]
     after = [_as_shown(f, new) for f in check_file(new.local, options)]
@@ -427,7 +412,8 @@ def _findings(old: Side, new: Side, links: dict[str, str], joints: dict[str, str
             _unmatched(before, Counter(key(f, False) for f in after), lambda f: key(f, True)))
 
 
-def _unmatched(findings: list[Finding], others: Counter, key: Any) -> list[Finding]:
+def _unmatched(findings: list[Finding], others: Counter[tuple[str, str | None]],
+               key: Callable[[Finding], tuple[str, str | None]]) -> list[Finding]:
     """The findings beyond as many of each key as the other side has."""
     left = Counter(others)
     out = []

@@ -19,6 +19,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from robodyn.changes.meshes import Digests
 from robodyn.description.records import Description, Geometry, Joint, Link, Pose
 
 TOLERANCE = 1e-9  # relative, of each quantity's scale
@@ -85,8 +86,13 @@ def same_pose(a: Pose, b: Pose) -> bool:
         a.rotation(), b.rotation(), "angle")
 
 
-def compare(old: Description, new: Description) -> Changes:
-    """The semantic changes from `old` to `new`, with the pairing of their elements."""
+def compare(old: Description, new: Description,
+            meshes: tuple[Digests, Digests] | None = None) -> Changes:
+    """The semantic changes from `old` to `new`, with the pairing of their elements.
+
+    `meshes`: the digests of each side's mesh files (`changes.meshes`), so a mesh whose
+    bytes changed under the same filename is a visual or collision change; None compares
+    meshes by filename and scale only."""
     links, joints = pair(old, new)
     changes: list[Change] = []
     back_links = {n: o for o, n in links.items()}
@@ -96,7 +102,7 @@ def compare(old: Description, new: Description) -> Changes:
             before = old.link(back_links[link.name])
             if before.name != link.name:
                 changes.append(Change(link.name, "link", "name", before.name, link.name))
-            changes += link_changes(before, link)
+            changes += link_changes(before, link, meshes)
         else:
             changes.append(Change(link.name, "link", "added", None, link.name))
     changes += [Change(link.name, "link", "removed", link.name, None)
@@ -171,9 +177,11 @@ def _same_parameters(a: Joint, b: Joint, joints: dict[str, str]) -> bool:
     return not any(True for _ in _joint_fields(a, b, joints))
 
 
-def link_changes(old: Link, new: Link) -> Iterator[Change]:
+def link_changes(old: Link, new: Link, meshes: tuple[Digests, Digests] | None = None
+                 ) -> Iterator[Change]:
     """The changed fields of one link: mass, COM, inertia (tensor, principal moments and
-    axes, link frame), visual and collision geometry."""
+    axes, link frame), visual and collision geometry (mesh content by `meshes`' digests,
+    old side's and new side's)."""
     name = new.name
     a, b = old.inertial, new.inertial
     if (a is None) != (b is None):
@@ -197,7 +205,12 @@ def link_changes(old: Link, new: Link) -> Iterator[Change]:
     for role in ("visual", "collision"):
         mine = [g for g in old.geometries if g.role == role]
         theirs = [g for g in new.geometries if g.role == role]
-        if not _same_shapes(mine, theirs):
+        if _same_shapes(mine, theirs, None):
+            if meshes is None or _same_shapes(mine, theirs, meshes):
+                continue  # the same shapes (and the same bytes of their meshes)
+            yield Change(name, "link", role, [_content_words(g, meshes[0]) for g in mine],
+                         [_content_words(g, meshes[1]) for g in theirs])
+        else:
             yield Change(name, "link", role, [shape_words(g) for g in mine],
                          [shape_words(g) for g in theirs])
 
@@ -223,13 +236,16 @@ def _inertial_words(inertial: Any) -> Any:
     return None if inertial is None else {"mass": inertial.mass}
 
 
-def _same_shapes(a: list[Geometry], b: list[Geometry]) -> bool:
-    """Whether two lists of shapes are the same shapes, in any order."""
+def _same_shapes(a: list[Geometry], b: list[Geometry],
+                 meshes: tuple[Digests, Digests] | None) -> bool:
+    """Whether two lists of shapes are the same shapes, in any order (with `meshes`:
+    their mesh files' bytes too, where both sides' are known)."""
     if len(a) != len(b):
         return False
     left = list(b)
     for shape in a:
-        match = next((g for g in left if _same_shape(shape, g)), None)
+        match = next((g for g in left if _same_shape(shape, g)
+                      and (meshes is None or _same_content(shape, g, meshes))), None)
         if match is None:
             return False
         left.remove(match)
@@ -239,6 +255,21 @@ def _same_shapes(a: list[Geometry], b: list[Geometry]) -> bool:
 def _same_shape(a: Geometry, b: Geometry) -> bool:
     return (a.shape == b.shape and a.filename == b.filename
             and close_vectors(a.size, b.size, "length") and same_pose(a.origin, b.origin))
+
+
+def _same_content(a: Geometry, b: Geometry, meshes: tuple[Digests, Digests]) -> bool:
+    """Whether two meshes' files hold the same bytes (True where either is unknown)."""
+    if a.shape != "mesh":
+        return True
+    before, after = meshes[0].get(a.filename), meshes[1].get(b.filename)
+    return before is None or after is None or before == after
+
+
+def _content_words(shape: Geometry, digests: Digests) -> str:
+    """A shape's words with its mesh file's digest: 'mesh arm.stl (content 3f2a91c0)'."""
+    digest = digests.get(shape.filename) if shape.shape == "mesh" else None
+    words = shape_words(shape)
+    return words if digest is None else f"{words} (content {digest[:8]})"
 
 
 def shape_words(shape: Geometry) -> str:
