@@ -363,22 +363,44 @@ def _trajectory(old: Side, new: Side, joints: dict[str, str], path: str,
 def _follow(side: Side, path: str, renamed: dict[str, str], notes: list[str],
             other: str) -> Result:
     """The side's τ(t) summary of the run (its joints in its order): under its own
-    names, or, when the run holds none of its renamed joints but holds the other
-    side's names of them, under those (`renamed`: this side's name → the other's)."""
-    result = Robot(side.model, Loads(), source=side.shown).inverse_trajectory(path)
-    held = set(result.info.get("held", {}))
-    missing = [name for name in renamed if name in held]
-    if not missing:
-        return result
-    model = _renamed(side.model, renamed)
-    mapped = Robot(model, Loads(), source=side.shown).inverse_trajectory(path)
-    still = set(mapped.info.get("held", {}))
-    if len([n for n in renamed.values() if n in still]) >= len(missing):
-        return result
+    names, or, when the run lacks its renamed joints (a table refuses their columns, a
+    bag or stream holds them) but has the other side's names of them, under those
+    (`renamed`: this side's name → the other's); a note then says so.
+
+    Raises:
+        InputError: the run does not fit the side under either set of names (the error
+            of its own names).
+    """
+    own: Result | InputError
+    try:
+        own = _run(side.model, side, path)
+    except InputError as exc:
+        if not renamed:
+            raise
+        own = exc
+    missing = list(renamed) if isinstance(own, InputError) else [
+        name for name in renamed if name in own.info.get("held", {})]
+    if not missing and isinstance(own, Result):
+        return own
+    try:
+        mapped: Result | None = _run(_renamed(side.model, renamed), side, path)
+    except InputError:
+        mapped = None
+    read = [] if mapped is None else [
+        name for name in missing if renamed[name] not in mapped.info.get("held", {})]
+    if mapped is None or not read:
+        if isinstance(own, InputError):
+            raise own
+        return own
     notes.append(f"the run names the {other} robot's joints: on the {side.role.lower()} "
-                 "robot, " + ", ".join(f"{renamed[n]} read as {n}" for n in missing)
+                 "robot, " + ", ".join(f"{renamed[n]} is read as {n}" for n in read)
                  + " (renames detected by structure)")
     return mapped
+
+
+def _run(model: RobotModel, side: Side, path: str) -> Result:
+    """`inverse --trajectory`'s summary of a run on one model."""
+    return Robot(model, Loads(), source=side.shown).inverse_trajectory(path)
 
 
 def _renamed(model: RobotModel, names: dict[str, str]) -> RobotModel:

@@ -47,6 +47,6 @@ def _digest(description: Description, filename: str) -> str | None:
     except MeshProblem as problem:
         if problem.rule == "S011":
             return None
-        raise InputError(f"{description.path}: {problem.message}", problem.hint) from None
+        raise InputError(f"{description.path}: {problem.message}", problem.hint or None) from None
     data = read_input(path, "mesh", MAX_MESH_BYTES)
     return hashlib.blake2b(data, digest_size=16).hexdigest()
