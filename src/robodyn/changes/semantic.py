@@ -18,9 +18,10 @@ from collections.abc import Iterator
 from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from robodyn.changes.meshes import Digests
-from robodyn.description.records import Description, Geometry, Joint, Link, Pose
+from robodyn.description.records import Description, Geometry, Inertial, Joint, Link, Pose
 
 TOLERANCE = 1e-9  # relative, of each quantity's scale
 FLOOR = {"length": 1e-12, "angle": 1e-12, "mass": 1e-15, "inertia": 1e-18, "ratio": 1e-12,
@@ -70,13 +71,13 @@ def close(a: float | None, b: float | None, kind: str) -> bool:
     return abs(a - b) <= max(TOLERANCE * max(abs(a), abs(b)), FLOOR[kind])
 
 
-def close_vectors(a: Any, b: Any, kind: str) -> bool:
+def close_vectors(a: ArrayLike, b: ArrayLike, kind: str) -> bool:
     """Whether two vectors agree within TOLERANCE of the larger norm (or the floor)."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if a.shape != b.shape:
+    left, right = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if left.shape != right.shape:
         return False
-    scale = max(float(np.linalg.norm(a)), float(np.linalg.norm(b)))
-    return float(np.linalg.norm(a - b)) <= max(TOLERANCE * scale, FLOOR[kind])
+    scale = max(float(np.linalg.norm(left)), float(np.linalg.norm(right)))
+    return float(np.linalg.norm(left - right)) <= max(TOLERANCE * scale, FLOOR[kind])
 
 
 def same_pose(a: Pose, b: Pose) -> bool:
@@ -215,7 +216,7 @@ def link_changes(old: Link, new: Link, meshes: tuple[Digests, Digests] | None = 
                          [shape_words(g) for g in theirs])
 
 
-def link_tensor(inertial: Any) -> np.ndarray:
+def link_tensor(inertial: Inertial) -> np.ndarray:
     """The inertia tensor about the COM in the link frame's axes, R I Rᵀ [kg·m²]."""
     rotation = inertial.origin.rotation()
     return rotation @ inertial.tensor() @ rotation.T
@@ -232,7 +233,7 @@ def _distinct(moments: np.ndarray) -> bool:
     return bool(np.diff(np.sort(moments)).min() > 1e-6 * scale)
 
 
-def _inertial_words(inertial: Any) -> Any:
+def _inertial_words(inertial: Inertial | None) -> dict[str, float] | None:
     return None if inertial is None else {"mass": inertial.mass}
 
 
@@ -323,7 +324,7 @@ def _same_mimic(old: Joint, new: Joint, joints: dict[str, str]) -> bool:
             and close(a.offset, b.offset, "angle"))
 
 
-def _mimic(joint: Joint) -> Any:
+def _mimic(joint: Joint) -> dict[str, object] | None:
     mimic = joint.mimic
     return None if mimic is None else {"joint": mimic.joint, "multiplier": mimic.multiplier,
                                        "offset": mimic.offset}
