@@ -3,8 +3,8 @@
 The semantic changes come from `changes.semantic` (meshes by the digests of their bytes,
 `changes.meshes`); the consequences are computed here, old → new: total mass and centre
 of mass, g(q) at --q, the largest |Δg| per joint over the new robot's joint ranges and
-the payload capacity (`calc.diff_search`: a batched screen of sampled poses, then a
-numpy gradient climb from the best seeds only), the mass matrix's condition over the
+the payload capacity (`calc.diff_search`: a batched screen of sampled poses, then
+scipy's L-BFGS-B from the best seeds only), the mass matrix's condition over the
 samples, and with a run the change in peak and RMS τ and peak/limit (a run whose
 columns name one side's joints is read on the other through the detected renames).
 `check` runs on both sides; the findings only the new side has are the ones the change
@@ -229,8 +229,8 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
     screen_old = gravity_batch(loaded_old, pairing.old_poses(poses))
     worst, climbs = worst_deltas(loaded_old, loaded_new, pairing, poses, screen_new,
                                  screen_old)
-    notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + a gradient "
-             f"climb from the {STARTS} best of each joint g changed for ({climbs} climbs)"]
+    notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + L-BFGS-B "
+             f"from the {STARTS} best of each joint g changed for ({climbs} climbs)"]
     if len(pairing.matched) < len(mapping):
         notes.append("joints only the new robot has: " + ", ".join(
             new.model.names[j] for j in np.flatnonzero(mapping < 0)))

@@ -2,12 +2,11 @@
 
 Both are a screen and a few refinements. The screen evaluates g at many sampled poses in
 one `pin.rneaInParallel` call per robot (q̇ = q̈ = 0, so the RNEA is g); the refinement
-climbs from the best seeds only, inside the box of the joint ranges, by projected
-gradient ascent on Pinocchio's analytic ∂g/∂q with Barzilai–Borwein steps and Armijo
-backtracking (numpy only: no scipy to import). g is a trigonometric polynomial of the
-joint angles, smooth and cheap, so a climb from the best of a few thousand samples ends
-at least as high as the best of thousands of random poses (tests/calc/test_diff.py
-holds it against 5,000 drawn independently).
+climbs from the best seeds only, inside the box of the joint ranges, with scipy's
+L-BFGS-B on Pinocchio's analytic ∂g/∂q (scipy imported only when a climb runs). g is a
+trigonometric polynomial of the joint angles, smooth and cheap, so a climb from the best
+of a few thousand samples ends at least as high as the best of thousands of random poses
+(tests/calc/test_diff.py holds it against 5,000 drawn independently).
 """
 
 from __future__ import annotations
@@ -30,9 +29,6 @@ Array = NDArray[np.float64]
 Objective = Callable[[Array], tuple[float, Array]]
 
 ITERATIONS = 300  # steps of one climb, at most
-BACKTRACKS = 40  # step reductions within one step, at most
-ARMIJO = 1e-4  # the share of the first-order gain a step must realise
-CONVERGED = 1e-12  # a step's relative gain below this ends a climb
 STARTS = 1  # climbs per joint, from its best samples
 CAPACITY_JOINTS = 3  # joints whose capacity bound is refined: the lowest sampled
 #: A joint's |Δg| is relative to its largest old |g|, at least this share of the robot's
@@ -61,57 +57,37 @@ def gravity_and_derivative(robot: RobotModel, pose: Array) -> tuple[Array, Array
 def climb(function: Objective, start: Array, lower: Array, upper: Array,
           iterations: int = ITERATIONS) -> tuple[Array, float]:
     """The highest point found of a smooth function inside the box [lower, upper] from
-    `start` (`function` gives its value and gradient): projected gradient ascent, steps
-    of Barzilai–Borwein length, each backtracked until it gains ARMIJO of its
-    first-order promise. Returns the point and its value; never lower than the start's."""
-    with np.errstate(all="ignore"):  # a 1e308 limit overflows: such steps are refused
-        return _climb(function, np.clip(np.asarray(start, dtype=float), lower, upper),
-                      lower, upper, iterations)
+    `start` (`function` gives its value and gradient): scipy's L-BFGS-B on its negative
+    with the analytic gradient, at most `iterations` iterations. Returns the point and
+    its value; never lower than the start's (a failed or non-finite search keeps it)."""
+    from scipy.optimize import minimize  # heavy (~0.3 s): only when a climb is needed
 
-
-def _climb(function: Objective, x: Array, lower: Array, upper: Array, iterations: int
-           ) -> tuple[Array, float]:
-    """`climb`'s loop, from a point inside the box: projected BFGS. The joints at a bound
-    that the gradient pushes outward are held; the others step along H g (H the BFGS
-    estimate of the inverse of −∇²f, started as the identity scaled by the first
-    Barzilai–Borwein length), projected into the box and backtracked until the step
-    gains ARMIJO of its first-order promise."""
-    value, gradient = function(x)
-    norm = float(np.linalg.norm(gradient))
-    if not (np.isfinite(value) and np.isfinite(norm)) or norm == 0.0:
-        return x, value
-    inverse = np.eye(len(x)) * (0.1 * float(np.max(upper - lower, initial=1.0)) / norm)
-    for _ in range(iterations):
-        held = ((x <= lower) & (gradient < 0)) | ((x >= upper) & (gradient > 0))
-        free = ~held
-        direction = np.zeros(len(x))
-        direction[free] = inverse[np.ix_(free, free)] @ gradient[free]
-        if float(gradient @ direction) <= 0:  # not an ascent: restart from the gradient
-            inverse = np.eye(len(x)) * float(np.max(np.diag(inverse)))
-            direction = np.where(free, inverse[0, 0] * gradient, 0.0)
-        length = 1.0
-        for _ in range(BACKTRACKS):
-            trial = np.clip(x + length * direction, lower, upper)
-            move = trial - x
-            if not move.any():
-                return x, value
-            found, slope = function(trial)
-            if np.isfinite(found) and found >= value + ARMIJO * float(gradient @ move):
-                break
-            length *= 0.25
-        else:
-            return x, value
-        change = gradient - slope  # the change of −∇f
-        curvature = float(move @ change)
-        if curvature > 1e-12 * float(np.linalg.norm(move) * np.linalg.norm(change)):
-            rho = 1.0 / curvature
-            left = np.eye(len(x)) - rho * np.outer(move, change)
-            inverse = left @ inverse @ left.T + rho * np.outer(move, move)
-        gain = found - value
-        x, value, gradient = trial, found, slope
-        if gain <= CONVERGED * max(abs(value), 1e-300):
-            break
+    x0 = np.clip(np.asarray(start, dtype=float), lower, upper)
+    with np.errstate(all="ignore"):  # a 1e308 limit overflows: such points are refused
+        value0, _ = function(x0)
+        box = list(zip(_open(lower), _open(upper), strict=True))
+        result = minimize(_negated(function), x0, jac=True, method="L-BFGS-B", bounds=box,
+                          options={"maxiter": iterations})
+    x = np.clip(np.asarray(result.x, dtype=float), lower, upper)
+    value = -float(result.fun)
+    if not np.isfinite(value) or not value > value0:
+        return x0, value0
     return x, value
+
+
+def _negated(function: Objective) -> Objective:
+    """−f and −∇f of `function`, non-finite values made +inf (refused by the search)."""
+    def negative(x: Array) -> tuple[float, Array]:
+        value, gradient = function(x)
+        if not (np.isfinite(value) and np.all(np.isfinite(gradient))):
+            return float("inf"), np.zeros(len(x))
+        return -float(value), -np.asarray(gradient, dtype=float)
+    return negative
+
+
+def _open(bound: Array) -> list[float | None]:
+    """A box side for scipy: a joint without a usable limit (±1e300 and beyond) is open."""
+    return [None if not np.isfinite(b) or abs(b) >= 1e300 else float(b) for b in bound]
 
 
 class Pairing(NamedTuple):
