@@ -1,0 +1,92 @@
+"""benchmarks/identify.py is honest: its hand-written baseline computes robodyn's own
+unconstrained fit, and the script runs (--quick, no FIGAROH). Nothing here is timed."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robodyn.calc.identify import identify
+from robodyn.identification import base as bases
+from support_identify import IR6, noisy_run, truth_of
+
+SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "identify.py"
+
+
+def baseline():
+    """benchmarks/identify.py as a module."""
+    sys.path.insert(0, str(SCRIPT.parent))
+    try:
+        spec = importlib.util.spec_from_file_location("identify_benchmark", SCRIPT)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(SCRIPT.parent))
+    return module
+
+
+def test_hand_written_baseline_is_robodyns_weighted_least_squares(tmp_path, rng,
+                                                                  monkeypatch):
+    """On a small noisy ir6 run, the baseline's WLS parameters, mapped onto robodyn's
+    base set, equal robodyn's WLS base estimate within 1e-8 relative, and its per-joint
+    noise robodyn's."""
+    text = IR6.read_text()
+    truth = truth_of(text, rng)
+    run = noisy_run(tmp_path / "run.csv", truth, rng, seconds=20.0)
+    seen: dict[str, list] = {"structure": [], "determine": []}
+    structure, determine = bases.structure, bases.determine
+
+    def spy_structure(*args, **kwargs):
+        seen["structure"].append(structure(*args, **kwargs))
+        return seen["structure"][-1]
+
+    def spy_determine(*args, **kwargs):
+        seen["determine"].append(determine(*args, **kwargs))
+        return seen["determine"][-1]
+
+    monkeypatch.setattr(bases, "structure", spy_structure)
+    monkeypatch.setattr(bases, "determine", spy_determine)
+    found = identify(str(IR6), [str(run)], smooth=0.05)
+    base_set, wls = seen["structure"][-1], seen["determine"][-1]
+    mine = baseline().hand_written(str(IR6), str(run), 0.05)
+    theirs = base_set.values(mine["x"])
+    error = np.abs(theirs - wls.estimate) / np.maximum(np.abs(wls.estimate),
+                                                       wls.standard_error)
+    assert error.max() < 1e-8
+    noise = np.array([j.noise for j in found.joint_values])
+    assert np.allclose(mine["noise"], noise, rtol=1e-8)
+
+
+def test_quick_mode_runs_without_figaroh(tmp_path):
+    """`benchmarks/identify.py --quick` runs to its ratio and accuracy table, saying in
+    one line that FIGAROH is skipped."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(SCRIPT.parents[1] / "src"), os.environ.get("PYTHONPATH", "")])}
+    done = subprocess.run([sys.executable, str(SCRIPT), "--quick", "--figaroh-python",
+                           str(tmp_path / "absent")], capture_output=True, text=True,
+                          env=env, timeout=600)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert sum("FIGAROH skipped" in line for line in lines) == 1
+    assert any("ratio robodyn / hand-written" in line for line in lines)
+    robodyn = [line for line in lines if line.strip().startswith("robodyn  ")][-1]
+    errors = [float(v) for v in robodyn.split()[1:8]]
+    assert len(errors) == 7 and max(errors) < 0.2
+
+
+@pytest.mark.parametrize("samples", [31, 51])
+def test_numpy_savitzky_golay_is_scipys(samples):
+    """The baseline's numpy Savitzky–Golay derivative equals scipy's savgol_filter
+    (deriv=1, mode="interp") to rounding."""
+    from scipy.signal import savgol_filter
+
+    y = np.random.default_rng(samples).normal(size=(400, 3)).cumsum(axis=0)
+    ours = baseline().savgol_rate(y, samples, 0.005)
+    scipy = savgol_filter(y, samples, 4, deriv=1, delta=0.005, axis=0, mode="interp")
+    assert np.abs(ours - scipy).max() < 1e-10 * np.abs(scipy).max()
