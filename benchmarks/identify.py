@@ -44,7 +44,7 @@ import time
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as robodyn's CLI: small matrices
-import numpy as np  # noqa: E402
+import numpy as np
 
 ARM = [f"panda_joint{i}" for i in range(1, 8)]
 RATE = 200.0  # [Hz] of the synthetic run
@@ -548,7 +548,7 @@ def main() -> None:
     try:
         synthetic(args, folder, figaroh)
         if args.real:
-            from identify_real import real  # noqa: PLC0415
+            from identify_real import real
 
             real(args, folder, figaroh)
     finally:
