@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.terms import friction_torques
 from robodyn.model import RobotModel
@@ -54,8 +55,6 @@ def inverse_dynamics_batch(
 def generalized_forces(robot: RobotModel, q: np.ndarray, v: np.ndarray, a: np.ndarray,
                        threads: int = 2, pool: object | None = None) -> np.ndarray:
     """RNEA of many whole-model states: q (nq, N), v and a (nv, N) → (N, nv)."""
-    import pinocchio as pin
-
     count = q.shape[1]
     threads = max(1, threads if _MOST_THREADS is None else min(threads, _MOST_THREADS))
     if pool is None:

@@ -25,12 +25,16 @@ dynamics with contacts is Pinocchio's constraintDynamics.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.errors import InputError, ModelError, OptionError
 from robodyn.model import RobotModel
+
+if TYPE_CHECKING:
+    from scipy.optimize import OptimizeResult
 
 KINDS = ("point", "6d")
 BALANCE = 1e-9  # relative residual of the base rows above which nothing balances the base
@@ -163,8 +167,6 @@ class Balance:
 
 def jacobian(robot: RobotModel, q: np.ndarray, contacts: list[Contact]) -> np.ndarray:
     """The stacked Jacobians of the contacts (3 or 6 rows each), world axes at the frame."""
-    import pinocchio as pin
-
     rows = [np.asarray(pin.computeFrameJacobian(
         robot.model, robot.data, q, robot.frame_id(c.frame, "--contact"),
         pin.LOCAL_WORLD_ALIGNED)).reshape(6, robot.model.nv)[:c.size] for c in contacts]
@@ -174,8 +176,6 @@ def jacobian(robot: RobotModel, q: np.ndarray, contacts: list[Contact]) -> np.nd
 def normals(robot: RobotModel, q: np.ndarray, contacts: list[Contact]) -> list[np.ndarray]:
     """Each contact's ground normal, world axes (unit): its own, its frame's z axis at q,
     or world +z."""
-    import pinocchio as pin
-
     if any(c.normal == "frame" for c in contacts):
         pin.framesForwardKinematics(robot.model, robot.data, q)
     result = []
@@ -267,8 +267,6 @@ def _reason(forces: list[ContactForce], mu: float, held: bool, least: float | No
 
 def _reports(robot: RobotModel, q: np.ndarray, contacts: list[Contact],
              f: np.ndarray, axes: list[np.ndarray]) -> list[ContactForce]:
-    import pinocchio as pin
-
     pin.framesForwardKinematics(robot.model, robot.data, q)
     reports, start = [], 0
     tiny = 1e-12 * max(1.0, float(np.abs(f).max()))  # [N], [N·m]: 0 beside the largest
@@ -322,7 +320,7 @@ class Cones:
         self.normal = np.vstack(normal_rows)  # cos(π/K) n·f, the faces' apothem per μ
         self.push = np.vstack([row[:1] for row in normal_rows])  # n·f of each contact
 
-    def _solve(self, cost: np.ndarray, mu: float) -> Any:
+    def _solve(self, cost: np.ndarray, mu: float) -> OptimizeResult:
         from scipy.optimize import linprog
 
         upper = np.vstack([self.tangent - mu * self.normal, -self.push])
@@ -385,15 +383,13 @@ class ContactMotion:
 
 
 def contact_motion(robot: RobotModel, q: np.ndarray, v: np.ndarray, a: np.ndarray,
-                   contacts: list[Contact], data: Any = None) -> list[ContactMotion]:
+                   contacts: list[Contact], data: pin.Data | None = None) -> list[ContactMotion]:
     """Each contact frame's velocity and acceleration under Pinocchio's (q, q̇, q̈).
 
     The tolerances: 1e-9·max(1, |q̇|∞) for velocities, 1e-9·max(1, |q̈|∞, |q̇|∞², |g|) for
     accelerations (rounding of a state that keeps the contacts still is far below).
     `data`: Pinocchio's data to work in (default a new one).
     """
-    import pinocchio as pin
-
     model = robot.model
     data = model.createData() if data is None else data
     pin.forwardKinematics(model, data, q, v, a)
@@ -429,8 +425,6 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
     Raises:
         ModelError: a result that is not finite.
     """
-    import pinocchio as pin
-
     model = robot.model
     data = model.createData()
     pin.framesForwardKinematics(model, data, q)
@@ -449,9 +443,8 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
     return a, forces, bool(redundant)
 
 
-def _constraint(robot: RobotModel, data: Any, contact: Contact) -> Any:
-    import pinocchio as pin
-
+def _constraint(robot: RobotModel, data: pin.Data, contact: Contact
+                ) -> pin.RigidConstraintModel:
     index = robot.frame_id(contact.frame, "--contact")
     frame = robot.model.frames[index]
     kind = pin.ContactType.CONTACT_3D if contact.kind == "point" else pin.ContactType.CONTACT_6D

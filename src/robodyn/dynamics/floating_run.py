@@ -13,8 +13,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.base import rotations, world_rates
+from robodyn.dynamics.batch import generalized_forces
 from robodyn.dynamics.contacts import Contact, balance, contact_motion
 from robodyn.model import IDENTITY_POSE, RobotModel
 from robodyn.runs.windows import Chunk
@@ -173,8 +175,6 @@ class FloatingRun:
 
     def add(self, chunk: Chunk, threads: int, pool: object) -> tuple[np.ndarray, np.ndarray]:
         """A chunk's rigid-body joint torques (N, n) and its per-row columns."""
-        from robodyn.dynamics.batch import generalized_forces
-
         q, v, a, R = whole_body_states(self.robot, chunk)
         full = generalized_forces(self.robot, q, v, a, threads, pool)
         t = chunk.t
@@ -194,8 +194,6 @@ class FloatingRun:
 
     def describe(self, info: dict[str, object], warnings: list[str]) -> None:
         """The base's or the contacts' summary into a result's info (and warnings)."""
-        import pinocchio as pin
-
         info["total_mass"] = float(pin.computeTotalMass(self.robot.model))
         if self.tally is None:
             rms = np.sqrt(self.squares / max(self.rows, 1))

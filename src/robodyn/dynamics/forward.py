@@ -11,19 +11,17 @@ the contact forces.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.base import BaseState, full_velocity, world_acceleration
 from robodyn.dynamics.base import configuration as base_configuration
+from robodyn.dynamics.contacts import Contact, constrained_forward
 from robodyn.dynamics.terms import friction_forces, symmetric
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError, ModelError
 from robodyn.model import RobotModel
-
-if TYPE_CHECKING:
-    from robodyn.dynamics.contacts import Contact
 
 
 @dataclass(frozen=True)
@@ -90,8 +88,6 @@ def forward_motion(
     Raises:
         ModelError: M(q) is singular (massless joints), or the result is not finite.
     """
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     state = base if base is not None or not robot.floating else BaseState.at_rest()
     q = base_configuration(robot, positions, state)
@@ -115,8 +111,6 @@ def forward_motion(
         return _motion(robot, state, G @ reduced, None, [], False)
     applied = robot.expand(tau) - passive  # the joints' own torques scattered (no coupling)
     if contacts:
-        from robodyn.dynamics.contacts import constrained_forward
-
         a_full, forces, redundant = constrained_forward(robot, q, v_full, applied, contacts)
         return _motion(robot, state, a_full, forces, contacts, redundant)
     if validate:

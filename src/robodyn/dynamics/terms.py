@@ -13,6 +13,7 @@ term of its own.
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.model import RobotModel
 
@@ -86,8 +87,6 @@ def symmetric(upper: np.ndarray) -> np.ndarray:
 
 def mass_matrix(robot: RobotModel, positions: np.ndarray) -> np.ndarray:
     """M(q) = Gᵀ M_full G, symmetric, [kg·m²] or [kg] per joint pair."""
-    import pinocchio as pin
-
     full = pin.crba(robot.model, robot.data, robot.configuration(positions))
     return robot.reduce_matrix(symmetric(full))
 
@@ -96,8 +95,6 @@ def gravity_torques(robot: RobotModel, positions: np.ndarray,
                     base: np.ndarray | None = None) -> np.ndarray:
     """g(q): the holding torques of a pose [N·m] or [N] (a floating base's pose x y z qx qy
     qz qw, held by the world)."""
-    import pinocchio as pin
-
     q = robot.configuration(positions, base)
     return robot.reduce(pin.computeGeneralizedGravity(robot.model, robot.data, q))  # a copy
 
@@ -115,8 +112,6 @@ def required_torques(
 
     The τ of `inverse_dynamics`, at the cost of one rnea (for control loops).
     """
-    import pinocchio as pin
-
     if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
         q, v_full, a_full = (np.asarray(values, dtype=float)
                              for values in (positions, velocities, accelerations))
@@ -126,9 +121,7 @@ def required_torques(
         a_full = robot.expand(accelerations)
     full = np.array(pin.rnea(robot.model, robot.data, q, v_full, a_full))
     if wrench is not None:
-        from robodyn.dynamics.wrench import wrench_forces
-
-        full += wrench_forces(robot, q, wrench)
+        full += wrench.forces(robot, q)
     if friction:
         full += friction_forces(robot, v_full)
     return full if robot.identity_coordinates else robot.reduce(full)
@@ -163,12 +156,12 @@ def inverse_dynamics(
         τ and each of its terms; M q̈ + C q̇ + g + Jᵀ F_ext + τ_f + contact equals τ to
         rounding; for a floating base, the wrench the base needs and the contact forces.
     """
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     v, a = np.asarray(velocities, dtype=float), np.asarray(accelerations, dtype=float)
     state = None
     if robot.floating:
+        # dispatch point: a floating base's and the contacts' modules load only for a
+        # floating robot (a fixed base's gravity and inverse load neither)
         from robodyn.dynamics import base as floating
 
         state = base if base is not None else floating.BaseState.at_rest()
@@ -180,9 +173,7 @@ def inverse_dynamics(
     rnea = np.array(pin.rnea(model, data, q, v_full, a_full))
     external = np.zeros(model.nv)
     if wrench is not None:
-        from robodyn.dynamics.wrench import wrench_forces
-
-        external = wrench_forces(robot, q, wrench)
+        external = wrench.forces(robot, q)
     friction_term = friction_forces(robot, v_full) if friction else np.zeros(model.nv)
     M_full = symmetric(pin.crba(model, data, q))
     C_full = np.array(pin.computeCoriolisMatrix(model, data, q, v_full))
@@ -192,7 +183,7 @@ def inverse_dynamics(
     moving = None
     contact_term = np.zeros(model.nv)
     if contacts:
-        from robodyn.dynamics.contacts import balance, contact_motion
+        from robodyn.dynamics.contacts import balance, contact_motion  # dispatch point
 
         balanced = balance(robot, q, total, contacts, friction_coefficient)
         moving = contact_motion(robot, q, v_full, a_full, contacts)

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Iterable
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.batch import inverse_dynamics_batch
+from robodyn.dynamics.comparison import Comparison
 from robodyn.dynamics.run_guard import RunSource, check_inputs, check_torques
 from robodyn.dynamics.terms import friction_torques
 from robodyn.model import RobotModel
@@ -22,9 +24,10 @@ from robodyn.results import Result, column
 from robodyn.values import units
 
 if TYPE_CHECKING:
-    from robodyn.dynamics.comparison import Comparison
     from robodyn.dynamics.floating_run import FloatingRun
     from robodyn.dynamics.series import Series
+    from robodyn.runs.open import Run
+    from robodyn.runs.windows import Chunk
 
 
 class Summary:
@@ -125,7 +128,7 @@ def threads() -> int:
     return max(1, min(os.cpu_count() or 1, 8))
 
 
-def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
+def run_trajectory(robot: RobotModel, chunks: Iterable[Chunk], friction: bool,
                    write: Callable[..., None] | None = None,
                    progress: Callable[[int], None] | None = None,
                    measured: Iterable[str] = (), series: Series | None = None,
@@ -151,15 +154,11 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
             run's row, time and joint.
         ModelError: τ not finite (or beyond that bound) at a row.
     """
-    import pinocchio as pin
-
     count = threads()
     pool = pin.ModelPool(robot.model, count)
     summary = Summary(robot)
     mask = np.isin(robot.names, list(measured))
     if mask.any():
-        from robodyn.dynamics.comparison import Comparison
-
         summary.comparison = Comparison(robot, mask)
     summary.body = body
     source = source or RunSource()
@@ -175,6 +174,7 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
         with np.errstate(all="ignore"):
             summary.add(chunk.t, chunk.q, chunk.qd, tau)
         if summary.comparison is not None:
+            assert chunk.tau is not None  # a run with measured joints has them in every chunk
             summary.comparison.add(chunk.t, chunk.qd, tau, rigid, chunk.tau)
         if series is not None:
             series.add(chunk.t, chunk.qd, tau, chunk.tau)
@@ -183,8 +183,8 @@ def run_trajectory(robot: RobotModel, chunks: Iterable[Any], friction: bool,
     return summary
 
 
-def _torques(robot: RobotModel, chunk: Any, friction: bool, body: FloatingRun | None,
-             count: int, pool: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+def _torques(robot: RobotModel, chunk: Chunk, friction: bool, body: FloatingRun | None,
+             count: int, pool: pin.ModelPool) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """A chunk's τ, its rigid-body part, and a floating robot's per-row columns."""
     extra = None
     if body is not None:
@@ -196,7 +196,7 @@ def _torques(robot: RobotModel, chunk: Any, friction: bool, body: FloatingRun | 
     return tau, rigid, extra
 
 
-def describe_run(result: Result, run: Any, friction: bool) -> None:
+def describe_run(result: Result, run: Run, friction: bool) -> None:
     """Say in a trajectory's result what was read, derived and compared, and how (before
     the notes the summary already has)."""
     said: list[str] = []

@@ -7,9 +7,9 @@ joints Jᵀ F_ext; every output names the reference (axes and point) it was give
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.errors import InputError
 from robodyn.model import RobotModel
@@ -38,11 +38,23 @@ class Wrench:
         """(fx, fy, fz, mx, my, mz): Pinocchio's order, linear first."""
         return np.concatenate([self.force, self.moment])
 
+    def forces(self, robot: RobotModel, q: np.ndarray) -> np.ndarray:
+        """J_fullᵀ F: Pinocchio's generalized forces (nv) that balance it (`wrench_forces`;
+        what needs a wrench's forces calls this and imports nothing of this module).
 
-def reference_frame(reference: str) -> Any:
+        Args:
+            q: Pinocchio's configuration (nq,).
+        """
+        return wrench_forces(robot, q, self)
+
+    def torques(self, robot: RobotModel, positions: np.ndarray,
+                base: np.ndarray | None = None) -> np.ndarray:
+        """Jᵀ F: the joint torques [N·m] or [N] that balance it (`wrench_torques`)."""
+        return wrench_torques(robot, positions, self, base)
+
+
+def reference_frame(reference: str) -> pin.ReferenceFrame:
     """Pinocchio's ReferenceFrame of a reference's name."""
-    import pinocchio as pin
-
     frames = {"world": pin.WORLD, "local": pin.LOCAL,
               "local-world-aligned": pin.LOCAL_WORLD_ALIGNED}
     if reference not in frames:
@@ -56,8 +68,6 @@ def full_jacobian(robot: RobotModel, q: np.ndarray, frame: str, reference: str) 
     Args:
         q: Pinocchio's configuration (nq,).
     """
-    import pinocchio as pin
-
     jacobian = pin.computeFrameJacobian(robot.model, robot.data, q, robot.frame_id(frame),
                                         reference_frame(reference))
     return np.asarray(jacobian).reshape(6, robot.model.nv)  # Pinocchio squeezes nv = 1
