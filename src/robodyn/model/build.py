@@ -7,9 +7,9 @@ and the model is checked against the description it came from.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.description.records import Description, Joint
 from robodyn.errors import InputError, ModelError, NameNotFound
@@ -58,8 +58,6 @@ def build_model(
             disagrees with the description.
         InputError: an unknown payload frame or armature joint.
     """
-    import pinocchio as pin
-
     root_joint = _refuse_unsupported(description, base)
     with captured_stderr() as said:
         try:
@@ -152,7 +150,7 @@ def _drivers(description: Description, couple: bool) -> dict[str, tuple[str, flo
     return resolved
 
 
-def _model_joints(model: Any, description: Description, couple: bool, floating: bool
+def _model_joints(model: pin.Model, description: Description, couple: bool, floating: bool
                   ) -> tuple[tuple[ModelJoint, ...], tuple[ModelJoint, ...]]:
     """The user's joints (file order) and the mimic joints, checked against the model.
 
@@ -180,17 +178,18 @@ def _model_joints(model: Any, description: Description, couple: bool, floating: 
         entry = _model_joint(urdf, pinocchio[urdf.name])
         if urdf.name in drivers:
             driver, multiplier, offset = drivers[urdf.name]
-            mimics.append(ModelJoint(**{**entry, "driver": index[driver],
-                                        "multiplier": multiplier, "offset": offset}))
+            mimics.append(entry._replace(driver=index[driver], multiplier=multiplier,
+                                         offset=offset))
         else:
-            joints.append(ModelJoint(**entry, position=index[urdf.name]))
+            joints.append(entry._replace(position=index[urdf.name]))
     return tuple(joints), tuple(mimics)
 
 
-def _model_joint(urdf: Joint, pin_joint: Any) -> dict[str, Any]:
-    """The fields of a ModelJoint from the URDF joint and Pinocchio's."""
+def _model_joint(urdf: Joint, pin_joint: pin.JointModel) -> ModelJoint:
+    """A ModelJoint from the URDF joint and Pinocchio's (neither a user joint's place nor
+    a mimic's driver yet)."""
     continuous = urdf.type == "continuous"
-    return dict(name=urdf.name, type=urdf.type, idx_q=pin_joint.idx_q, nq=pin_joint.nq,
+    return ModelJoint(name=urdf.name, type=urdf.type, idx_q=pin_joint.idx_q, nq=pin_joint.nq,
                 idx_v=pin_joint.idx_v,
                 lower=None if continuous else urdf.lower,
                 upper=None if continuous else urdf.upper,
@@ -198,7 +197,7 @@ def _model_joint(urdf: Joint, pin_joint: Any) -> dict[str, Any]:
                 damping=urdf.damping, friction=urdf.friction)
 
 
-def _check_agreement(model: Any, description: Description) -> None:
+def _check_agreement(model: pin.Model, description: Description) -> None:
     """Pinocchio read the same masses robodyn did (else one of them misread the file)."""
     ours = sum(link.inertial.mass for link in description.links if link.inertial)
     theirs = sum(inertia.mass for inertia in model.inertias)
@@ -239,11 +238,13 @@ def _apply_armature(robot: RobotModel, armature: Mapping[str, float]) -> None:
 
 def _attach_payload(robot: RobotModel, payload: Payload) -> None:
     """Append the payload's inertia to the joint that carries its frame."""
-    import pinocchio as pin
+    name = payload.frame
+    if not name:
+        # dispatch point: the end-effector search (and its module) only for a payload
+        # without a frame
+        from robodyn.description.end_effector import end_effector
 
-    from robodyn.description.end_effector import end_effector
-
-    name = payload.frame or end_effector(robot.description)
+        name = end_effector(robot.description)
     frame = robot.model.frames[robot.frame_id(name, "--payload-frame")]
     if frame.parentJoint == 0:
         raise InputError(f"--payload-frame: frame '{name}' is fixed to the world: a payload "

@@ -9,6 +9,7 @@ from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.description.records import Description
 from robodyn.errors import NameNotFound
@@ -115,7 +116,7 @@ class RobotModel:
     # Compared by identity, as every model is its own. (A plain class: a dataclass costs
     # start-up time on every run.)
 
-    def __init__(self, description: Description, model: Any, data: Any,
+    def __init__(self, description: Description, model: pin.Model, data: pin.Data,
                  joints: tuple[ModelJoint, ...], mimics: tuple[ModelJoint, ...] = (),
                  payload_frame: str | None = None, notes: list[str] | None = None,
                  base: str = "fixed", base_frame: str | None = None) -> None:
@@ -203,8 +204,6 @@ class RobotModel:
         Raises:
             NameNotFound: no such frame; suggests the closest and lists them all.
         """
-        import pinocchio as pin
-
         if name not in self.frame_names() or not self.model.existFrame(name):
             raise NameNotFound(what, "frame", name, self.frame_names())
         if self.model.existFrame(name, pin.FrameType.BODY):

@@ -4,15 +4,14 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
 from collections.abc import Iterator
-from typing import Any
+from typing import IO
 
 
 def _urdfdom_words(text: str) -> str:
     """urdfdom's error lines without their source locations, joined with '; '."""
-    import re
-
     text = re.sub(r"\s+at line \d+ in \S+", "", text)
     parts = [re.sub(r"^Error:\s*", "", part.strip()) for part in text.splitlines()]
     return "; ".join(part for part in parts if part)
@@ -49,10 +48,10 @@ def captured_stderr() -> Iterator[_Captured]:
 
 
 
-def _sink() -> Any:
+def _sink() -> IO[bytes]:
     """An anonymous file in memory (Linux), or a temporary file elsewhere."""
     if hasattr(os, "memfd_create"):
         return open(os.memfd_create("robodyn-stderr"), "w+b")
-    import tempfile  # costs start-up time where memfd serves
+    import tempfile  # dispatch point: costs start-up time where memfd serves
 
     return tempfile.TemporaryFile()
