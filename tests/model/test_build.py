@@ -129,9 +129,9 @@ def test_too_many_moving_joints_is_a_clear_error(tmp_path):
 
 
 def test_end_effector_candidates_are_links_so_a_robot_without_foot_names_has_no_hint():
-    """`floating.mobile_hint` skips the end-effector search when no link is named like a
+    """`loading.mobile_hint` skips the end-effector search when no link is named like a
     foot: valid because every candidate is a link's name. Checked on the whole corpus."""
-    from robodyn.calc.floating import mobile_hint
+    from robodyn.calc.loading import mobile_hint
     from robodyn.description.end_effector import tool_candidates
     from robodyn.errors import RobodynError
 

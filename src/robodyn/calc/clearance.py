@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.description.records import Geometry
 
@@ -70,8 +71,6 @@ class Clearance:
     """
 
     def __init__(self, model: RobotModel, reference: np.ndarray) -> None:
-        import pinocchio as pin
-
         self.model = model
         self.data = model.model.createData()
         self.bodies: list[Spheres] = []
@@ -148,8 +147,6 @@ class Clearance:
 
     def _world(self, positions: np.ndarray) -> np.ndarray:
         """Every sphere's centre (M, S, 3) [m] in the world at each sample."""
-        import pinocchio as pin
-
         model, data = self.model.model, self.data
         frames = [b.frame for b in self.bodies]
         configurations = self.model.configurations(positions)

@@ -9,10 +9,13 @@ about its origin), zero when the contacts hold the robot.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
+from robodyn.dynamics.base import BaseState, configuration, full_velocity, pose_from
+from robodyn.dynamics.contacts import Contact, contact_motion
 from robodyn.errors import InputError, OptionError
 from robodyn.model import RobotModel
 from robodyn.values import units
@@ -20,10 +23,22 @@ from robodyn.values.coerce import Value, as_vector
 from robodyn.values.vectors import parse_items
 
 if TYPE_CHECKING:
-    from robodyn.dynamics.base import BaseState
-    from robodyn.dynamics.contacts import Balance, Contact, ContactForce, ContactMotion
+    from robodyn.dynamics.contacts import Balance, ContactForce, ContactMotion
 
-FEET = ("foot", "feet", "sole", "toe", "wheel", "contact", "ankle")
+
+def floating_inputs(robot: RobotModel, pose: Value | None = None, twist: Value | None = None,
+                    acceleration: Value | None = None, contacts: Sequence[str] | None = None,
+                    *, refuse_fixed: bool = True) -> tuple[BaseState | None, list[Contact]]:
+    """`base_state` and `contact_list` of the API's values, in that order.
+
+    Args:
+        refuse_fixed: False: a fixed base's contacts are parsed, not refused (forward
+            dynamics refuses them itself, naming them).
+    """
+    base = base_state(robot, pose, twist, acceleration)
+    if robot.floating or not contacts or refuse_fixed:
+        return base, contact_list(robot, contacts)
+    return base, [Contact.parse(c) for c in contacts]
 
 
 def base_state(robot: RobotModel, pose: Value | None = None, twist: Value | None = None,
@@ -45,8 +60,6 @@ def base_state(robot: RobotModel, pose: Value | None = None, twist: Value | None
         if given:
             raise OptionError(f"{given[0]} needs a floating base", "add --base floating")
         return None
-    from robodyn.dynamics.base import BaseState, pose_from
-
     state = BaseState.at_rest()
     return BaseState(
         state.pose if pose is None else pose_from(_pose_values(pose)),
@@ -88,8 +101,6 @@ def contact_list(robot: RobotModel, contacts: Sequence[str | Contact] | None) ->
     if not robot.floating:
         raise OptionError("--contact needs a floating base: with a fixed base the world "
                          "already carries the robot", "add --base floating")
-    from robodyn.dynamics.contacts import Contact
-
     parsed = [c if isinstance(c, Contact) else Contact.parse(c) for c in contacts]
     seen = set()
     for contact in parsed:
@@ -104,13 +115,13 @@ def _vector(values: np.ndarray | None) -> list[float] | None:
     return None if values is None else [float(v) for v in values]
 
 
-def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str, Any]:
+def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str, object]:
     """One contact's JSON: frame, kind, the ground's normal, force (and moment), normal
     force, friction ratio (of the minimum-norm force; null when it pulls, or when it is
     "unloaded", carrying nothing: 0/0; "slips": that force is outside the cone, which
     another distribution may avoid: see "held")."""
     ratio = force.friction_ratio
-    record: dict[str, Any] = {
+    record: dict[str, object] = {
         "frame": force.contact.frame, "kind": force.contact.kind,
         "normal": _vector(force.normal),
         "force": _vector(force.force),
@@ -125,13 +136,11 @@ def contact_record(force: ContactForce, friction_coefficient: float) -> dict[str
     return record
 
 
-def describe(robot: RobotModel, result_info: dict[str, Any], q: np.ndarray,
+def describe(robot: RobotModel, result_info: dict[str, object], q: np.ndarray,
              base_wrench: np.ndarray | None, balance: Balance | None,
              friction_coefficient: float,
              motion: list[ContactMotion] | None = None) -> list[str]:
     """Put the base, contacts and totals into a result's info; return its warnings."""
-    import pinocchio as pin
-
     warnings: list[str] = []
     if not robot.floating:
         return warnings
@@ -183,12 +192,12 @@ def _finite(value: float) -> float | None:
     return float(value) if np.isfinite(value) else None
 
 
-def _motion(result_info: dict[str, Any], motion: list[ContactMotion]) -> list[str]:
+def _motion(result_info: dict[str, object], motion: list[ContactMotion]) -> list[str]:
     """The contact frames' velocities and accelerations into info; a warning for each
     contact that the state moves."""
     records, warnings = [], []
     for item in motion:
-        record: dict[str, Any] = {"frame": item.contact.frame,
+        record: dict[str, object] = {"frame": item.contact.frame,
                                   "velocity": _vector(item.velocity[:3]),
                                   "acceleration": _vector(item.acceleration[:3]),
                                   "violated": item.violated}
@@ -216,25 +225,18 @@ def _motion(result_info: dict[str, Any], motion: list[ContactMotion]) -> list[st
     return warnings
 
 
-def mobile_hint(robot: RobotModel) -> str | None:
-    """For a fixed-base model of a robot that looks legged or wheeled, the note to give."""
-    description = robot.description
-    if robot.floating or description.root == "world":
-        return None
-    if not any(word in link.name.lower() for link in description.links for word in FEET):
-        return None  # the feet below are links named so: an arm is done without the search
-    from robodyn.description.end_effector import tool_candidates
 
-    feet = [name for name in tool_candidates(description)
-            if any(word in name.lower() for word in FEET)]
-    named = [link.name for link in description.links
-             if any(word in link.name.lower() for word in ("foot", "sole", "wheel"))
-             and link.name not in [j.parent for j in description.joints]]
-    feet = sorted(set(feet) | set(named))
-    if len(feet) < 2:
-        return None
-    kind = ":6d" if len(feet) == 2 else ""  # two point feet cannot balance a roll
-    options = " ".join(f"--contact {name}{kind}" for name in feet[:6])
-    return (f"robot '{description.name}' looks legged or wheeled (feet {', '.join(feet[:6])})"
-            f": computed with its root link '{description.root}' fixed to the world; for it "
-            f"standing on its feet give --base floating {options}")
+def moving_contacts(robot: RobotModel, state: dict[str, np.ndarray], base: BaseState | None,
+                    contacts: list[Contact]) -> list[str]:
+    """forward's contacts are held where they are: a warning for each frame the
+    state's velocities move (J q̇ ≠ 0), which no held contact does."""
+    if base is None or not robot.floating:
+        return []
+    q = configuration(robot, state["q"], base)
+    v = full_velocity(robot, base, state["qd"])
+    moving = contact_motion(robot, q, v, np.zeros(robot.model.nv), contacts)
+    return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} "
+            "m/s in this state (J q̇ ≠ 0, world axes): a held contact does not, so the "
+            "constrained q̈ keeps it moving as it is"
+            for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
+                np.abs(v).max()))]

@@ -6,13 +6,16 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from robodyn.calc.floating import mobile_hint
 from robodyn.calc.options import LoadOptions, SourceOptions
 from robodyn.calc.robot import Loads, Robot
+from robodyn.description.load import load_description
+from robodyn.description.packages import Sources
 from robodyn.errors import InputError
-from robodyn.model import STANDARD_GRAVITY, Payload, build_model
+from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar, as_vector
+
+FEET = ("foot", "feet", "sole", "toe", "wheel", "contact", "ankle")
 
 
 def load(robot: str, *, gravity: Value | None = None, payload: str | float | None = None,
@@ -51,9 +54,6 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         ModelError: a URDF that gives no usable model.
         TypeError: `options` or `sources` with the arguments they stand for.
     """
-    from robodyn.description.load import load_description
-    from robodyn.description.packages import Sources
-
     if options is not None:
         if (gravity, payload, payload_frame, payload_com, payload_inertia, rotors,
                 friction) != (None, None, None, None, None, None, True):
@@ -69,7 +69,7 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     armature: dict[str, float] = {}
     joint_friction: dict[str, dict[str, float]] = {}
     if isinstance(rotors, str):
-        from robodyn.values.rotors import load_rotors
+        from robodyn.values.rotors import load_rotors  # dispatch point: TOML, only for a file
 
         armature, joint_friction = load_rotors(rotors)
     elif rotors:
@@ -131,3 +131,28 @@ def _inertia(value: Value | None) -> tuple[tuple[float, ...], ...]:
         raise InputError(f"--payload-inertia: principal moments {shown} kg·m² are not those "
                          "of a rigid body (each ≥ 0, J1 + J2 ≥ J3)")
     return tensor
+
+
+def mobile_hint(robot: RobotModel) -> str | None:
+    """For a fixed-base model of a robot that looks legged or wheeled, the note to give."""
+    description = robot.description
+    if robot.floating or description.root == "world":
+        return None
+    if not any(word in link.name.lower() for link in description.links for word in FEET):
+        return None  # the feet below are links named so: an arm is done without the search
+    # dispatch point: the end-effector search only for a robot with links named as feet
+    from robodyn.description.end_effector import tool_candidates
+
+    feet = [name for name in tool_candidates(description)
+            if any(word in name.lower() for word in FEET)]
+    named = [link.name for link in description.links
+             if any(word in link.name.lower() for word in ("foot", "sole", "wheel"))
+             and link.name not in [j.parent for j in description.joints]]
+    feet = sorted(set(feet) | set(named))
+    if len(feet) < 2:
+        return None
+    kind = ":6d" if len(feet) == 2 else ""  # two point feet cannot balance a roll
+    options = " ".join(f"--contact {name}{kind}" for name in feet[:6])
+    return (f"robot '{description.name}' looks legged or wheeled (feet {', '.join(feet[:6])})"
+            f": computed with its root link '{description.root}' fixed to the world; for it "
+            f"standing on its feet give --base floating {options}")

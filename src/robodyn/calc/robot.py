@@ -3,33 +3,47 @@
 Each method is one command's calculation: it takes values as text with units, SI
 numbers or {joint: value} maps, runs the dynamics, and returns a `Result` that records
 the inputs it was computed for.
+
+A method that needs a big capability (a floating base and contacts, forward dynamics, a
+wrench, a run, a simulation, an excitation) imports the calc module that has it where it
+is used: those imports are the dispatch points, so a one-off `gravity` on a fixed base
+loads none of them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn import __version__
-from robodyn.calc.floating import base_state, contact_list, describe
+from robodyn.calc import joint_listing
 from robodyn.calc.limits import outside_limits
 from robodyn.calc.options import FRICTION_COEFFICIENT
 from robodyn.calc.posture import Posture, joint_state
-from robodyn.dynamics.terms import gravity_torques, inverse_dynamics
+from robodyn.dynamics.terms import InverseTerms, gravity_torques, inverse_dynamics, joint_offsets
 from robodyn.errors import InputError, ModelError
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
-from robodyn.values.coerce import Value, as_joint_vector, as_vector
+from robodyn.values.coerce import Value, as_joint_vector
 from robodyn.values.vectors import JOINT_QUANTITY_KINDS
 
 if TYPE_CHECKING:
+    from typing import TextIO
+
+    import numpy.typing as npt
+
     from robodyn.dynamics.base import BaseState
-    from robodyn.dynamics.contacts import Contact
+    from robodyn.dynamics.contacts import Balance, Contact, ContactMotion
     from robodyn.dynamics.wrench import Wrench
+    from robodyn.runs.stream import StateValues
+
+    # a joint state: a file, "-" for stdin, a text stream, or what `read_state` returns
+    JointState = str | TextIO | StateValues
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
 UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
@@ -93,24 +107,13 @@ class Robot:
                 raise InputError(f"{what} '{frame}' needs a force and/or a moment",
                                  "give --force and/or --moment")
             return None
-        from robodyn.description.end_effector import end_effector
-        from robodyn.dynamics.wrench import REFERENCES, Wrench
+        from robodyn.calc.wrenches import wrench_at  # dispatch point: a wrench
 
-        if reference not in REFERENCES:
-            raise InputError(f"unknown reference '{reference}'",
-                             f"use one of {', '.join(REFERENCES)}")
-        frame = frame or end_effector(self.model.description, "--frame")
-        self.model.frame_id(frame, what)
-        zero = np.zeros(3)
-        return Wrench(
-            frame=frame,
-            force=zero if force is None else as_vector(force, units.FORCE, "--force", 3),
-            moment=zero if moment is None else as_vector(moment, units.TORQUE, "--moment", 3),
-            reference=reference)
+        return wrench_at(self.model, frame, force, moment, reference, what)
 
     # ---------------------------------------------------------------- calculations
 
-    def read_state(self, source: str | Any = "-") -> Any:
+    def read_state(self, source: str | TextIO = "-") -> StateValues:
         """The first joint state of a file, of stdin ("-") or of a text stream:
         `ros2 topic echo` output, JSON, or a {joint: value} map (`runs.stream`).
 
@@ -119,7 +122,7 @@ class Robot:
             joints (qd, tau None when the state gives none); pass them as the q, qd and
             measured (inverse, gravity) or tau (forward) arguments.
         """
-        from robodyn.runs.stream import read_state
+        from robodyn.runs.stream import read_state  # dispatch point: JSON, YAML readers
 
         return read_state(source, self.joints)
 
@@ -131,8 +134,8 @@ class Robot:
                 base_twist: Value | None = None, base_acc: Value | None = None,
                 contacts: list[str] | None = None,
                 friction_coefficient: float = FRICTION_COEFFICIENT,
-                measured: Value | None = None, state: Any = None, srdf: str | None = None,
-                stance: str | None = None) -> Result:
+                measured: Value | None = None, state: JointState | None = None,
+                srdf: str | None = None, stance: str | None = None) -> Result:
         """Joint torques τ a state requires [N·m] or [N]: inverse dynamics.
 
         Args:
@@ -157,11 +160,10 @@ class Robot:
                              stance=stance, qd=qd, qdd=qdd, base_pose=base_pose)
         q, qd, qdd, base_pose = given.q, given.qd, given.qdd, given.base_pose
         measured = given.measured if measured is None else measured
-        state = self._state(q, qd=qd, qdd=qdd)
+        vectors = self._state(q, qd=qd, qdd=qdd)
         applied = self.make_wrench(frame, force, moment, reference)
-        base = base_state(self.model, base_pose, base_twist, base_acc)
-        touching = contact_list(self.model, contacts)
-        parts = inverse_dynamics(self.model, state["q"], state["qd"], state["qdd"],
+        base, touching = self._body(base_pose, base_twist, base_acc, contacts)
+        parts = inverse_dynamics(self.model, vectors["q"], vectors["qd"], vectors["qdd"],
                                  wrench=applied, friction=self.loads.friction, base=base,
                                  contacts=touching, friction_coefficient=friction_coefficient)
         kinds = self._kinds("tau")
@@ -175,9 +177,9 @@ class Robot:
             if touching:
                 columns.append(column("contact", "−Jᵀ f_contacts", parts.contact, kinds))
         columns += self._measured(measured, parts.tau)
-        result = self._result("inverse", columns, state, applied, base=base,
+        result = self._result("inverse", columns, vectors, applied, base=base,
                               contacts=touching)
-        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+        self._whole_body(result, vectors["q"], base, parts.base_wrench, parts.balance,
                          friction_coefficient, parts.contact_motion)
         if parts.balance is not None and parts.balance.redundant:
             result.notes.append(_INDETERMINATE)
@@ -191,7 +193,7 @@ class Robot:
                 frame: str | None = None, force: Value | None = None,
                 moment: Value | None = None, reference: str = "local-world-aligned",
                 base_pose: Value | None = None, base_twist: Value | None = None,
-                contacts: list[str] | None = None, state: Any = None,
+                contacts: list[str] | None = None, state: JointState | None = None,
                 srdf: str | None = None, stance: str | None = None) -> Result:
         """Joint accelerations q̈ [rad/s²] or [m/s²] that torques τ produce at (q, q̇).
 
@@ -207,23 +209,19 @@ class Robot:
         given = self.posture(q, ("qd", "tau"), state=state, srdf=srdf, stance=stance,
                              qd=qd, tau=tau, base_pose=base_pose)
         q, qd, tau, base_pose = given.q, given.qd, given.tau, given.base_pose
-        state = self._state(q, qd=qd, tau=tau)
+        vectors = self._state(q, qd=qd, tau=tau)
         applied = self.make_wrench(frame, force, moment, reference)
-        base = base_state(self.model, base_pose, base_twist)
-        if self.model.floating or not contacts:
-            touching = contact_list(self.model, contacts)
-        else:  # forward_motion refuses contacts of a fixed base, naming them
-            from robodyn.dynamics.contacts import Contact
+        # forward_motion refuses contacts of a fixed base, naming them
+        base, touching = self._body(base_pose, base_twist, contacts=contacts,
+                                    refuse_fixed=False)
+        from robodyn.dynamics.forward import forward_motion  # dispatch point
 
-            touching = [Contact.parse(c) for c in contacts]
-        from robodyn.dynamics.forward import forward_motion
-
-        motion = forward_motion(self.model, state["q"], state["qd"], state["tau"],
+        motion = forward_motion(self.model, vectors["q"], vectors["qd"], vectors["tau"],
                                 wrench=applied, friction=self.loads.friction, base=base,
                                 contacts=touching)
         result = self._result("forward", [column("qdd", "q̈", motion.qdd,
                                                  self._kinds("qdd"))],
-                              state, applied, base=base, contacts=touching)
+                              vectors, applied, base=base, contacts=touching)
         if motion.base_acceleration is not None:
             result.info["base"] = {"frame": self.model.base_frame, "axes": "world",
                                    "point": "base origin",
@@ -236,7 +234,9 @@ class Robot:
             if motion.redundant:
                 result.notes.append("the contacts are redundant: their forces are the "
                                     "minimum-norm solution of Pinocchio's proximal solver")
-            result.warnings += self._moving_contacts(state, base, touching)
+            from robodyn.calc.floating import moving_contacts  # dispatch point
+
+            result.warnings += moving_contacts(self.model, vectors, base, touching)
         if self.loads.friction:
             result.notes.append("Coulomb friction uses sign(q̇): none on a joint at rest")
         return _told(_finished(result, self.model), given)
@@ -246,8 +246,8 @@ class Robot:
                 reference: str = "local-world-aligned", base_pose: Value | None = None,
                 contacts: list[str] | None = None,
                 friction_coefficient: float = FRICTION_COEFFICIENT,
-                measured: Value | None = None, state: Any = None, srdf: str | None = None,
-                stance: str | None = None) -> Result:
+                measured: Value | None = None, state: JointState | None = None,
+                srdf: str | None = None, stance: str | None = None) -> Result:
         """Holding torques g(q) of a pose (plus Jᵀ F of a wrench) [N·m] or [N].
 
         With a payload, also the torques without it and the difference. A floating
@@ -277,14 +277,13 @@ class Robot:
                              base_pose=base_pose)
         q, base_pose = given.q, given.base_pose
         measured = given.measured if measured is None else measured
-        state = self._state(q)
+        vectors = self._state(q)
         applied = self.make_wrench(frame, force, moment, reference)
-        base = base_state(self.model, base_pose)
-        touching = contact_list(self.model, contacts)
+        base, touching = self._body(base_pose, contacts=contacts)
         zero = np.zeros(len(self.joints))
 
-        def holding(model: RobotModel) -> Any:
-            return inverse_dynamics(model, state["q"], zero, zero, wrench=applied,
+        def holding(model: RobotModel) -> InverseTerms:
+            return inverse_dynamics(model, vectors["q"], zero, zero, wrench=applied,
                                     friction=False, base=base, contacts=touching,
                                     friction_coefficient=friction_coefficient)
 
@@ -300,9 +299,9 @@ class Robot:
                        column("payload_delta", "Δ payload", tau - bare, kinds)]
         columns += self._limit_columns(tau)
         columns += self._measured(measured, tau)
-        result = self._result("gravity", columns, state, applied, friction=False, base=base,
+        result = self._result("gravity", columns, vectors, applied, friction=False, base=base,
                               contacts=touching)
-        self._whole_body(result, state["q"], base, parts.base_wrench, parts.balance,
+        self._whole_body(result, vectors["q"], base, parts.base_wrench, parts.balance,
                          friction_coefficient)
         if parts.balance is not None and parts.balance.redundant:
             result.notes.append(_INDETERMINATE)
@@ -311,37 +310,34 @@ class Robot:
     def _offsets(self) -> np.ndarray:
         """A rotor side file's constant torque offsets per joint [N·m] or [N] (zeros
         without one, or with friction off)."""
-        from robodyn.dynamics.terms import joint_offsets
-
         if not self.loads.friction:
             return np.zeros(len(self.joints))
         return self.model.reduce(joint_offsets(self.model))
 
     def wrench(self, q: Value | None = None, frame: str | None = None,
                force: Value | None = None, moment: Value | None = None,
-               reference: str = "local-world-aligned", *, state: Any = None) -> Result:
+               reference: str = "local-world-aligned", *,
+               state: JointState | None = None) -> Result:
         """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
 
         With a payload, τ also carries the payload's weight (the robot's own weight is
         left out: see `gravity`). `state`: a joint state giving q (as for `gravity`).
         """
         given = self.posture(q, (), state=state)
-        state = self._state(given.q)
+        vectors = self._state(given.q)
         applied = self.make_wrench(frame, force, moment, reference)
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
         kinds = self._kinds("tau")
-        from robodyn.dynamics.wrench import wrench_torques
-
-        balance = wrench_torques(self.model, state["q"], applied)
+        balance = applied.torques(self.model, vectors["q"])
         columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
         if self.loads.payload is not None:
-            carry = (gravity_torques(self.model, state["q"])
-                     - gravity_torques(self.unloaded, state["q"]))
+            carry = (gravity_torques(self.model, vectors["q"])
+                     - gravity_torques(self.unloaded, vectors["q"]))
             columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
                        column("wrench_torque", "Jᵀ F", balance, kinds),
                        column("payload_torque", "payload weight", carry, kinds)]
-        result = self._result("wrench", columns, state, applied, friction=False)
+        result = self._result("wrench", columns, vectors, applied, friction=False)
         return _told(_finished(result, self.model), given)
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
@@ -400,7 +396,7 @@ class Robot:
             "comparison" (residual_rms, residual_peak, explained) and "friction_fit",
             and `series` with τ_meas beside τ_model for plots.
         """
-        from robodyn.calc.trajectories import inverse_over_run
+        from robodyn.calc.trajectories import inverse_over_run  # dispatch point: a run
 
         return inverse_over_run(self, path, output=output, inputs=inputs,
                                 on_progress=on_progress, topic=topic,
@@ -412,7 +408,8 @@ class Robot:
     def simulate(self, q0: Value | None = None, qd0: Value | None = None, *,
                  duration: Value | None = None, dt: Value = 1e-3, controller: str = "none",
                  target: Value | None = None, kp: Value | None = None,
-                 kd: Value | None = None, reference: str | Mapping[str, Any] | None = None,
+                 kd: Value | None = None,
+                 reference: str | Mapping[str, npt.ArrayLike] | None = None,
                  integrator: str = "rk4", saturate: bool = False, frame: str | None = None,
                  force: Value | None = None, moment: Value | None = None,
                  wrench_reference: str = "local-world-aligned", output: str | None = None,
@@ -459,7 +456,7 @@ class Robot:
         Raises:
             InputError: bad values; ModelError: a singular model or a diverging run.
         """
-        from robodyn.calc.simulation import Body, run_simulation
+        from robodyn.calc.simulation import Body, run_simulation  # dispatch point
 
         given = Posture(q=q0, base_pose=base_pose)
         if srdf is not None or stance is not None:
@@ -480,7 +477,7 @@ class Robot:
                output: str | None = None, inputs: tuple[str, ...] | list[str] = ()
                ) -> Result:
         """An excitation trajectory for identification (see `calc.excite.excite`)."""
-        from robodyn.calc.excite import excite
+        from robodyn.calc.excite import excite  # dispatch point: identification
 
         return excite(self, duration=duration, harmonics=harmonics,
                       base_frequency=base_frequency, rate=rate, seed=seed, margin=margin,
@@ -489,11 +486,10 @@ class Robot:
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, frames (and which
         joints follow which)."""
-        from robodyn.calc.joint_listing import joint_table
+        return joint_listing.joint_table(self)
 
-        return joint_table(self)
-
-    def posture(self, q: Value | None, uses: tuple[str, ...] = (), *, state: Any = None,
+    def posture(self, q: Value | None, uses: tuple[str, ...] = (), *,
+                state: JointState | None = None,
                 srdf: str | None = None, stance: str | None = None, flag: str = "--q",
                 qd: Value | None = None, qdd: Value | None = None, tau: Value | None = None,
                 base_pose: Value | None = None) -> Posture:
@@ -546,34 +542,33 @@ class Robot:
         return [column("tau_measured", "τ_meas", values, kinds),
                 column("residual", "τ_meas − τ", values - tau, kinds)]
 
-    def _moving_contacts(self, state: dict[str, np.ndarray], base: BaseState | None,
-                         contacts: list[Contact]) -> list[str]:
-        """forward's contacts are held where they are: a warning for each frame the
-        state's velocities move (J q̇ ≠ 0), which no held contact does."""
-        from robodyn.dynamics import base as floating
-        from robodyn.dynamics.contacts import contact_motion
+    def _body(self, pose: Value | None = None, twist: Value | None = None,
+              acceleration: Value | None = None, contacts: list[str] | None = None, *,
+              refuse_fixed: bool = True) -> tuple[BaseState | None, list[Contact]]:
+        """A floating base's state and the contacts (`calc.floating.floating_inputs`);
+        None and none for a fixed base given neither."""
+        if (not self.model.floating and not contacts
+                and pose is None and twist is None and acceleration is None):
+            return None, []
+        # dispatch point: a floating base and contacts
+        from robodyn.calc.floating import floating_inputs
 
-        if base is None or not self.model.floating:
-            return []
-        q = floating.configuration(self.model, state["q"], base)
-        v = floating.full_velocity(self.model, base, state["qd"])
-        moving = contact_motion(self.model, q, v, np.zeros(self.model.model.nv), contacts)
-        return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} "
-                "m/s in this state (J q̇ ≠ 0, world axes): a held contact does not, so the "
-                "constrained q̈ keeps it moving as it is"
-                for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
-                    np.abs(v).max()))]
+        return floating_inputs(self.model, pose, twist, acceleration, contacts,
+                               refuse_fixed=refuse_fixed)
 
     def _kinds(self, quantity: str) -> list[units.Kind]:
         return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in self.model.prismatic]
 
     def _whole_body(self, result: Result, positions: np.ndarray, base: BaseState | None,
-                    base_wrench: np.ndarray | None, balance: Any,
-                    friction_coefficient: float, motion: Any = None) -> None:
+                    base_wrench: np.ndarray | None, balance: Balance | None,
+                    friction_coefficient: float,
+                    motion: list[ContactMotion] | None = None) -> None:
         """A floating robot's base wrench, contacts (and how the state moves them), total
         mass and CoM into a result."""
         if not self.model.floating:
             return
+        from robodyn.calc.floating import describe  # dispatch point: a floating base
+
         q = self.model.configuration(positions, None if base is None else base.pose)
         result.warnings += describe(self.model, result.info, q, base_wrench, balance,
                                     friction_coefficient, motion)
@@ -602,11 +597,9 @@ class Robot:
         return result
 
     def inputs(self, state: dict[str, np.ndarray] | None = None,
-               applied: Wrench | None = None, friction: bool = True) -> dict[str, Any]:
+               applied: Wrench | None = None, friction: bool = True) -> dict[str, object]:
         """The record of what a result was computed for (JSON-ready, SI units)."""
-        import pinocchio as pin
-
-        record: dict[str, Any] = {"robot": self.source}
+        record: dict[str, object] = {"robot": self.source}
         for name, values in (state or {}).items():
             record[name] = [float(v) for v in values]
         if state:

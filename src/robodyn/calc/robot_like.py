@@ -6,7 +6,7 @@ nothing from robot.py, which calls them: the imports point one way.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 if TYPE_CHECKING:
     import numpy as np
@@ -43,6 +43,6 @@ class RobotLike(Protocol):
         ...
 
     def inputs(self, state: dict[str, np.ndarray] | None = None,
-               applied: Wrench | None = None, friction: bool = True) -> dict[str, Any]:
+               applied: Wrench | None = None, friction: bool = True) -> dict[str, object]:
         """The record of what a result was computed for (JSON-ready, SI units)."""
         ...

@@ -9,7 +9,22 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
+from robodyn.calc.floating import contact_list
+from robodyn.dynamics.floating_run import FloatingRun
+from robodyn.dynamics.run_guard import RunSource
+from robodyn.dynamics.series import Series
+from robodyn.dynamics.trajectory import describe_run, run_trajectory
 from robodyn.results import Result
+from robodyn.runs.background import WriteBehind, read_ahead
+from robodyn.runs.open import (
+    RunOptions,
+    hold_values,
+    lock_values,
+    open_run,
+    parse_smooth,
+    parse_units,
+)
+from robodyn.runs.torque_writer import TorqueWriter
 
 if TYPE_CHECKING:
     from robodyn.calc.robot_like import RobotLike
@@ -26,19 +41,6 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
                      friction_coefficient: float = 0.5, hold: Value | None = None,
                      lock: Mapping[str, Value | None] | None = None) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
-    from robodyn.dynamics.run_guard import RunSource
-    from robodyn.dynamics.trajectory import describe_run, run_trajectory
-    from robodyn.runs.background import WriteBehind, read_ahead
-    from robodyn.runs.open import (
-        RunOptions,
-        hold_values,
-        lock_values,
-        open_run,
-        parse_smooth,
-        parse_units,
-    )
-    from robodyn.runs.torque_writer import TorqueWriter
-
     defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
     run = open_run(path, robot.model,
                    RunOptions(topic, time_source, defaults, parse_smooth(smooth),
@@ -54,15 +56,9 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
     friction = robot.loads.friction
     kept = None
     if series > 0 or run.measured:
-        from robodyn.dynamics.series import Series
-
         kept = Series(robot.joints, series or 1000, measured=bool(run.measured))
-    from robodyn.calc.floating import contact_list
-
     body = None
     if robot.model.floating:
-        from robodyn.dynamics.floating_run import FloatingRun
-
         body = FloatingRun(robot.model, contact_list(robot.model, contacts),
                          friction_coefficient)
     elif contacts:
