@@ -25,10 +25,11 @@ from __future__ import annotations
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
 
 from robodyn.errors import InputError
+from robodyn.files import read_input
 from robodyn.values import units
+from robodyn.values.vectors import MAX_MAGNITUDE, parse_scalar
 
 MAX_BYTES = 1024 * 1024
 MAX_MAGNITUDE_ARMATURE = 1e12  # [kg·m²]: J·G² of any real motor is far below
@@ -37,10 +38,8 @@ _KEYS = {"rotor_inertia", "gear_ratio", "armature", "damping", "friction", "offs
 _FRICTION_KEYS = ("damping", "friction", "offset")
 
 
-def _value(raw: Any, where: str, kind: units.Kind) -> float:
+def _value(raw: object, where: str, kind: units.Kind) -> float:
     """A number, or a string with a unit, as an SI float."""
-    from robodyn.values.vectors import MAX_MAGNITUDE, parse_scalar
-
     if isinstance(raw, bool) or not isinstance(raw, int | float | str):
         raise InputError(f"{where}: expected a number, got {raw!r}")
     value = parse_scalar(raw, kind, where) if isinstance(raw, str) else float(raw)
@@ -66,8 +65,6 @@ def load_rotors(path: str) -> tuple[dict[str, float], dict[str, dict[str, float]
     Raises:
         InputError: unreadable file, TOML errors, unknown keys, negative values.
     """
-    from robodyn.files import read_input
-
     raw = read_input(Path(path), "rotor file", MAX_BYTES)
     try:
         data = tomllib.loads(raw.decode("utf-8"))
@@ -105,7 +102,7 @@ def load_rotors(path: str) -> tuple[dict[str, float], dict[str, dict[str, float]
     return armature, friction
 
 
-def _friction(raw: Any, where: str) -> float:
+def _friction(raw: object, where: str) -> float:
     """A damping or friction coefficient: a number from 0 to 1e12, SI."""
     if isinstance(raw, bool) or not isinstance(raw, int | float):
         raise InputError(f"{where}: expected a number in SI units, got {raw!r}",
@@ -117,7 +114,7 @@ def _friction(raw: Any, where: str) -> float:
     return value
 
 
-def _offset(raw: Any, where: str) -> float:
+def _offset(raw: object, where: str) -> float:
     """A constant torque offset: a number of either sign, at most 1e12 in size, SI."""
     if isinstance(raw, bool) or not isinstance(raw, int | float):
         raise InputError(f"{where}: expected a number in SI units, got {raw!r}",

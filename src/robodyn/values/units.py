@@ -11,12 +11,17 @@ Angles are a dimension of their own here, so "3 kg" is never an angle and "30 de
 never a number.
 """
 
+from __future__ import annotations
+
 import math
 import re
 from functools import cache
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from robodyn.errors import InputError
+
+if TYPE_CHECKING:
+    import pint
 
 # Dimensions: (mass, length, time, angle).
 Dimension = tuple[int, int, int, int]
@@ -165,7 +170,7 @@ def _power(token: str) -> tuple[float, Dimension] | None:
 
 
 @cache
-def registry() -> Any:
+def registry() -> pint.UnitRegistry:
     """The one pint UnitRegistry, created on first use (no cache on disk)."""
     import pint
 

@@ -124,9 +124,9 @@ def _tokens(text: str, option: str) -> list[str]:
     pieces: list[str] = []
     chunks = text.split(",")
     for chunk in chunks:
-        if not chunk.strip() and len(chunks) > 1:
+        if not chunk.strip() and len(chunks) > 1:  # no hidden character: parse_items
             raise InputError(f"{option}: empty value at position {len(pieces) + 1} of "
-                             f"'{_escaped(shown)}'",
+                             f"'{visible(shown)}'",
                              "separate the values by one comma, or by spaces")
         start = len(pieces)
         for token in chunk.split():
@@ -149,36 +149,16 @@ def parse_items(text: str, option: str) -> list[Item]:
     return plain if plain is not None else _items(text, option)
 
 
-_HIDDEN = ("Cc", "Cf", "Cs", "Zl", "Zp")  # controls, format, lone surrogates, separators
-
-
 def _refuse_hidden(text: str, option: str) -> None:
-    """Refuse a control or format character (Unicode Cc, Cf: a bidi override U+202E, a
-    zero-width space, NUL, …), a line or paragraph separator or a lone surrogate: it hides
-    or reorders what the value shows ("1 \u202e deg" reads as 1 rad). Tab, newline and
-    carriage return are separators."""
+    """Refuse a hidden character (`hidden.refuse_hidden`): a control or format
+    character, a line or paragraph separator or a lone surrogate."""
     if text.isprintable():  # the usual value: nothing hidden
         return
-    import unicodedata  # only here: its tables cost start-up time
+    # Dispatch point: unicodedata's tables (robodyn.values.hidden) cost start-up time
+    # and only a value with a character that is not printable needs them.
+    from robodyn.values.hidden import refuse_hidden
 
-    for index, character in enumerate(text):
-        if character not in "\t\n\r" and unicodedata.category(character) in _HIDDEN:
-            raise InputError(
-                f"{option}: the invisible character '{_escaped(character)}' at position "
-                f"{index + 1} of '{_escaped(text)}'",
-                "retype the value: it may have been pasted with a hidden control or "
-                "direction mark")
-
-
-def _escaped(text: str) -> str:
-    """`visible(text)` with every other hidden character (U+200B, U+FEFF, a lone
-    surrogate) escaped too, as `\\u200b`."""
-    import unicodedata
-
-    return visible("".join(
-        character.encode("unicode_escape", "backslashreplace").decode("ascii")
-        if unicodedata.category(character) in _HIDDEN and character not in "\t\n\r"
-        else character for character in text))
+    refuse_hidden(text, option)
 
 
 def _items(text: str, option: str) -> list[Item]:
