@@ -15,7 +15,8 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
-from typing import Any, TypeVar
+from types import TracebackType
+from typing import TypeVar
 
 T = TypeVar("T")
 _END = object()
@@ -60,7 +61,7 @@ class WriteBehind:
         self._failed = self._stopped = False
         self._executor: ThreadPoolExecutor | None = None
 
-    def _call(self, args: tuple[Any, ...]) -> None:
+    def _call(self, args: tuple[object, ...]) -> None:
         if self._failed or self._stopped:
             return
         try:
@@ -74,7 +75,7 @@ class WriteBehind:
                                             thread_name_prefix="robodyn-write-behind")
         return self
 
-    def put(self, *args: Any) -> None:
+    def put(self, *args: object) -> None:
         """Queue one call of `write`."""
         if self._stopped or self._executor is None:
             raise RuntimeError("the writer has stopped")
@@ -83,7 +84,8 @@ class WriteBehind:
             self._pending.popleft().result()  # a failed write's error, raised here
         self._pending.append(self._executor.submit(self._call, args))
 
-    def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
+                 trace: TracebackType | None) -> None:
         assert self._executor is not None
         if kind is not None:
             self._stopped = True

@@ -28,11 +28,18 @@ of the smallest MCAP records, which rosbags walks one by one: 8.6 s, 143 MB).
 
 from __future__ import annotations
 
+import bz2
 import contextlib
 import functools
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from types import ModuleType
+from typing import IO, TYPE_CHECKING, BinaryIO, Protocol, cast
+
+from lz4.frame import LZ4FrameDecompressor
+
+if TYPE_CHECKING:
+    from rosbags.rosbag1.reader import Chunk, Reader
 
 MAX_CHUNK_BYTES = 256 * 1024**2  # [B] declared uncompressed size of one chunk, any bag
 CHUNK_FLOOR = 8 * 1024**2  # [B] a chunk of a small bag may always declare this much
@@ -41,6 +48,19 @@ TOTAL_FLOOR = 24 * 1024**2  # [B] inflated in all, for a small bag
 TOTAL_RATIO = 24  # inflated in all, per byte of the bag
 MAX_MESSAGE_BYTES = 1024**2  # a compressed rosbag2 message inflates to at most this
 MESSAGE_OVERHEAD = 32  # [B] counted per message read, besides its bytes (an empty one too)
+
+
+class Decompressor(Protocol):
+    """What bz2, lz4.frame and zstd decompressors share: bounded output, the end of a
+    frame, the bytes after it."""
+
+    eof: bool
+    unused_data: bytes
+
+    def decompress(self, data: bytes, max_length: int = -1) -> bytes: ...
+
+
+NewDecompressor = Callable[[], Decompressor]
 
 
 class InflateRefused(Exception):
@@ -91,7 +111,7 @@ def bag_size(path: Path) -> int:
     return path.stat().st_size
 
 
-def inflate(new: Callable[[], Any], data: bytes, limit: int, what: str) -> bytes:
+def inflate(new: NewDecompressor, data: bytes, limit: int, what: str) -> bytes:
     """Every frame of `data` decompressed by decompressors from `new`, at most `limit`
     bytes (bz2, lz4.frame and zstd decompressors share this interface).
 
@@ -111,17 +131,13 @@ def inflate(new: Callable[[], Any], data: bytes, limit: int, what: str) -> bytes
             return b"".join(pieces)
 
 
-def _decompressors(zstd: Any) -> dict[str, Callable[[], Any]]:
+def _decompressors(zstd: ModuleType) -> dict[str, NewDecompressor]:
     """New bounded-output decompressors by compression name (zstd: rosbags' module)."""
-    import bz2
-
-    from lz4.frame import LZ4FrameDecompressor
-
     return {"bz2": bz2.BZ2Decompressor, "lz4": LZ4FrameDecompressor,
             "zstd": zstd.ZstdDecompressor}
 
 
-def _chunk(budget: Budget, kind: str, new: Callable[[], Any], what: str, data: bytes,
+def _chunk(budget: Budget, kind: str, new: NewDecompressor, what: str, data: bytes,
            declared: int) -> bytes:
     """A chunk that declares its uncompressed size: checked, then inflated to it."""
     what = f"{what} ({kind}, {len(data)} bytes compressed)"
@@ -164,17 +180,18 @@ def bounded(size: int) -> Iterator[Budget]:
         ros2.zstd = saved_zstd
 
 
-def _ros1_read_chunk(budget: Budget, new: dict[str, Callable[[], Any]],
-                     read_chunk: Callable[[Any], Any]) -> Callable[[Any], Any]:
+def _ros1_read_chunk(budget: Budget, new: dict[str, NewDecompressor],
+                     read_chunk: Callable[[Reader], Chunk]) -> Callable[[Reader], Chunk]:
     """rosbags' ROS 1 `Reader.read_chunk`, its decompressor bounded by the chunk
     header's `size` (rosbags does not read it)."""
     from rosbags.rosbag1.reader import Header, RecordType
 
-    def bounded_read_chunk(reader: Any) -> Any:
-        start = reader.bio.tell()
-        header = Header.read(reader.bio, RecordType.CHUNK)
+    def bounded_read_chunk(reader: Reader) -> Chunk:
+        bio = cast("BinaryIO", reader.bio)  # open: rosbags reads chunks of an open bag
+        start = bio.tell()
+        header = Header.read(bio, RecordType.CHUNK)
         kind, declared = header.get_string("compression"), header.get_uint32("size")
-        reader.bio.seek(start)
+        bio.seek(start)
         chunk = read_chunk(reader)
         if kind == "none":
             return chunk
@@ -192,10 +209,10 @@ class _Rosbag2Zstd:
     """The `zstd` module as rosbags' rosbag2 reader sees it: a compressed message inflates
     to at most MAX_MESSAGE_BYTES, a compressed file to what is left of the budget."""
 
-    def __init__(self, budget: Budget, zstd: Any) -> None:
+    def __init__(self, budget: Budget, zstd: ModuleType) -> None:
         self._budget, self._zstd = budget, zstd
 
-    def __getattr__(self, name: str) -> Any:
+    def __getattr__(self, name: str) -> object:
         return getattr(self._zstd, name)
 
     def decompress(self, data: bytes) -> bytes:
@@ -204,7 +221,8 @@ class _Rosbag2Zstd:
         self._budget.take(what, len(raw))
         return raw
 
-    def open(self, file: Any, mode: str = "rb", **kwargs: Any) -> Any:
+    def open(self, file: str | Path | IO[bytes], mode: str = "rb",
+             **kwargs: object) -> _CountedReader:
         return _CountedReader(self._zstd.open(file, mode, **kwargs), self._budget,
                               getattr(file, "name", "the storage file"))
 
@@ -212,7 +230,7 @@ class _Rosbag2Zstd:
 class _CountedReader:
     """A decompressing file whose every byte read counts against the budget."""
 
-    def __init__(self, stream: Any, budget: Budget, name: object) -> None:
+    def __init__(self, stream: IO[bytes], budget: Budget, name: object) -> None:
         self._stream, self._budget = stream, budget
         self._what = f"the zstd-compressed file {Path(str(name)).name}"
 

@@ -21,17 +21,25 @@ into code.
 
 from __future__ import annotations
 
+import errno
 from pathlib import Path, PurePath
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robodyn.errors import InputError, listed, one_line
+from robodyn.files import input_status, refuse_loop
+from robodyn.runs.bag_inflate import Budget, InflateRefused, bag_size, bounded
+from robodyn.runs.echo import load as yaml_load
+from robodyn.runs.joint_state_codec import JOINT_STATE, Decoder
 from robodyn.runs.joint_states import JointStates, merge
 
 if TYPE_CHECKING:
-    from robodyn.runs.bag_inflate import Budget
-    from robodyn.runs.joint_state_codec import Decoder
+    from rosbags.interfaces import TopicInfo
+    from rosbags.rosbag1 import Reader as Ros1Reader
+    from rosbags.rosbag2 import Reader as Ros2Reader
+
+    BagReader = Ros1Reader | Ros2Reader
 
 BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 MAX_MESSAGES = 5_000_000
@@ -64,8 +72,6 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     Raises:
         InputError: naming the bag, the topic and what is wrong.
     """
-    from robodyn.runs.bag_inflate import InflateRefused, bag_size, bounded
-
     target = Path(path)
     kind = _kind(target)
     chosen = topic
@@ -75,8 +81,6 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         with bounded(bag_size(target)) as budget, _reader(target, kind) as reader:
             _check_chunk_indexes(path, reader)
             chosen = _choose_topic(path, reader.topics, topic)
-            from robodyn.runs.joint_state_codec import Decoder
-
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder, budget)
         return merge(groups, receive, joints, time, decoder.seen, holdable)
@@ -95,8 +99,6 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
 
 def _reason(exc: Exception) -> str:
     """What a reader's exception says is wrong with the bag, in words."""
-    import errno
-
     if isinstance(exc, OSError) and exc.errno == errno.EINVAL and exc.filename is None:
         return ("a record declares a length or offset beyond the largest file the system "
                 "allows (the seek past it fails): the bag is corrupt or forged")
@@ -111,8 +113,6 @@ def _kind(path: Path) -> str:
     if path.name == "metadata.yaml":
         raise InputError(f"{path}: give the rosbag2 folder, not its metadata.yaml",
                          f"use {path.parent}")
-    from robodyn.files import input_status, refuse_loop
-
     refuse_loop(path, "bag")
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
@@ -142,9 +142,6 @@ def _check_storage_files(path: str, folder: Path) -> None:
     Raises:
         InputError: naming the entry.
     """
-    from robodyn.files import input_status
-    from robodyn.runs.echo import load as yaml_load
-
     meta = folder / "metadata.yaml"
     where = f"{path}: metadata.yaml"
     if meta.stat().st_size > METADATA_BYTES:
@@ -172,7 +169,7 @@ def _check_storage_files(path: str, folder: Path) -> None:
         seen.add(resolved)
 
 
-def _check_chunk_indexes(path: str, reader: Any) -> None:
+def _check_chunk_indexes(path: str, reader: BagReader) -> None:
     """Refuse a bag whose summary lists one chunk more than once (rosbags would read its
     messages once per listing).
 
@@ -193,7 +190,7 @@ def _check_chunk_indexes(path: str, reader: Any) -> None:
             seen.add(offset)
 
 
-def _reader(path: Path, kind: str) -> Any:
+def _reader(path: Path, kind: str) -> BagReader:
     if kind == "ros1":
         from rosbags.rosbag1 import Reader as Ros1Reader
 
@@ -203,16 +200,14 @@ def _reader(path: Path, kind: str) -> Any:
     return Reader(path)
 
 
-def _describe(topics: dict[str, Any]) -> str:
+def _describe(topics: dict[str, TopicInfo]) -> str:
     return listed(f"{name} ({info.msgtype}, {info.msgcount} message"
                   f"{'' if info.msgcount == 1 else 's'})"
                   for name, info in sorted(topics.items())) or "none"
 
 
-def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
+def _choose_topic(path: str, topics: dict[str, TopicInfo], topic: str | None) -> str:
     """The topic asked for (checked to be a JointState), or the bag's only one."""
-    from robodyn.runs.joint_state_codec import JOINT_STATE
-
     states = {k: v for k, v in topics.items() if v.msgtype == JOINT_STATE}
     if topic is not None:
         if topic not in topics:
@@ -231,7 +226,7 @@ def _choose_topic(path: str, topics: dict[str, Any], topic: str | None) -> str:
                      "choose one with --topic")
 
 
-def _read_messages(path: str, reader: Any, topic: str, decoder: Decoder, budget: Budget
+def _read_messages(path: str, reader: BagReader, topic: str, decoder: Decoder, budget: Budget
                    ) -> tuple[list, np.ndarray]:
     """The topic's messages decoded in batches, and every receive time [ns]."""
     count = reader.topics[topic].msgcount

@@ -7,17 +7,20 @@ field order, block or, with --flow-style, flow lists; floats as `repr` with `.na
 read as floats here (quoted ones stay text). One document is read at a time
 (`yaml.CSafeLoader`, or `yaml.SafeLoader` where libyaml is missing), and aliases may
 repeat at most `MAX_ALIASED` values of it: a "billion laughs" document is refused
-before anything walks it.
+before anything walks it. PyYAML is imported on first use (its import costs start-up
+time): importing this module costs nothing.
 """
 
 from __future__ import annotations
 
+import functools
 import re
-from typing import Any
-
-import yaml
+from typing import TYPE_CHECKING
 
 from robodyn.errors import InputError, one_line
+
+if TYPE_CHECKING:
+    import yaml
 
 MAX_ALIASED = 100_000  # values that aliases may add to a document, beyond its own nodes
 
@@ -27,21 +30,28 @@ _FLOAT = re.compile(r"^(?:[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
 _FLOAT_TAG = "tag:yaml.org,2002:float"
 
 
-class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
-    """The safe loader, with the echo commands' floats."""
+@functools.cache
+def _loader() -> type[yaml.SafeLoader]:
+    """The safe loader (libyaml's where present), with the echo commands' floats."""
+    import yaml
+
+    class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+        """The safe loader, with the echo commands' floats."""
+
+    _Loader.add_implicit_resolver(_FLOAT_TAG, _FLOAT, list("-+0123456789.inIN"))
+    return _Loader
 
 
-_Loader.add_implicit_resolver(_FLOAT_TAG, _FLOAT, list("-+0123456789.inIN"))
-
-
-def load(text: str, where: str) -> Any:
+def load(text: str, where: str) -> object:
     """One YAML document (None when empty).
 
     Raises:
         InputError: naming `where`: not YAML, or aliases repeating more than
             `MAX_ALIASED` values.
     """
-    loader = _Loader(text)
+    import yaml
+
+    loader = _loader()(text)
     try:
         node = loader.get_single_node()
         if node is None:
@@ -86,6 +96,8 @@ def _sizes(root: yaml.Node) -> tuple[int, float]:
 
 
 def _children(node: yaml.Node) -> list[yaml.Node]:
+    import yaml
+
     if isinstance(node, yaml.SequenceNode):
         return list(node.value)
     if isinstance(node, yaml.MappingNode):

@@ -30,20 +30,22 @@ import sys
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robodyn.errors import InputError
+from robodyn.errors import InputError, NameNotFound
+from robodyn.files import read_input, refuse_loop
 from robodyn.model import RobotModel
+from robodyn.runs.bags import is_bag, read_bag
 from robodyn.runs.derivatives import Derivation, derive
 from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
+from robodyn.runs.stream import MAX_BYTES, parse_states
+from robodyn.runs.tables import CHUNK_ROWS, Layout, default_unit, open_chunks, read_layout
 from robodyn.runs.window_choice import resolve
 from robodyn.runs.windows import Chunk
 from robodyn.values import units
-
-if TYPE_CHECKING:
-    from robodyn.runs.tables import Layout
+from robodyn.values.coerce import as_joint_vector, as_scalar
+from robodyn.values.vectors import JOINT_QUANTITY_KINDS, parse_items
 
 STREAM_SUFFIXES = (".yaml", ".yml", ".json")
 HELD_NOTES = ("joint not in the run", "joints not in the run", "joint locked", "joints locked")
@@ -115,9 +117,6 @@ def rest_value(lower: float | None, upper: float | None) -> float:
 def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
     """--q beside a run: the values [rad] or [m] of the joints it gives (every joint when
     positional, the named ones of `name=value` pairs or a map), for joints the run lacks."""
-    from robodyn.values.coerce import as_joint_vector
-    from robodyn.values.vectors import parse_items
-
     if value is None:
         return {}
     names = robot.names
@@ -134,9 +133,6 @@ def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
 def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
     """--lock JOINT[=VALUE]: {joint: value [rad] or [m], or None (its --q value or
     `rest_value`)}, from a map of values (None or "" for none)."""
-    from robodyn.errors import NameNotFound
-    from robodyn.values.coerce import as_scalar
-
     out: dict[str, float | None] = {}
     for name, value in dict(lock).items():  # type: ignore[call-overload]
         if name not in robot.names:
@@ -177,8 +173,6 @@ def parse_smooth(value: str | float | None) -> str | float:
     elif value.strip().lower() in ("auto", "off"):
         return value.strip().lower()
     else:
-        from robodyn.values.coerce import as_scalar
-
         window = as_scalar(value, units.TIME, "--smooth")
     if not window > 0:
         raise InputError(f"--smooth: the window must be longer than 0 s, got {window:g}",
@@ -192,14 +186,9 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     Raises:
         InputError: an unreadable run, or one that does not fit the robot.
     """
-    from robodyn.files import refuse_loop
-    from robodyn.runs.bags import is_bag
-
     options = options or RunOptions()
     unknown = [name for name in [*options.hold, *options.lock] if name not in robot.names]
     if unknown:
-        from robodyn.errors import NameNotFound
-
         raise NameNotFound("--lock" if unknown[0] in options.lock else "--q", "joint",
                            unknown[0], robot.names)
     if options.time not in TIME_SOURCES:
@@ -210,8 +199,6 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
     if path == "-" or Path(path).suffix.lower() in STREAM_SUFFIXES:
         return _from_states(path, "stream", _read_stream(path, robot, options), robot, options)
     if is_bag(path):
-        from robodyn.runs.bags import read_bag
-
         _no_time_unit(path, options)
         states = read_bag(path, robot.names, options.topic, options.time, holdable=True)
         return _from_states(path, "bag", states, robot, options)
@@ -228,8 +215,6 @@ def _derivation(smooth: str | float) -> Derivation:
 
 
 def _from_table(path: str, robot: RobotModel, options: RunOptions) -> Run:
-    from robodyn.runs.tables import open_chunks, read_layout
-
     layout = read_layout(path, robot, options.units, holdable=True)
     how, chunks = open_chunks(layout, robot, _derivation(options.smooth))
     held = _held(robot, layout.absent, options)
@@ -332,8 +317,6 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
 
 def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) -> tuple:
     """Positions, velocities and efforts in SI, from the units the user says they are."""
-    from robodyn.runs.tables import default_unit
-
     if not defaults:
         return states.position, states.velocity, states.effort
     out: list[np.ndarray | None] = []
@@ -350,15 +333,11 @@ def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) ->
 
 
 def _kind(quantity: str, prismatic: bool) -> units.Kind:
-    from robodyn.values.vectors import JOINT_QUANTITY_KINDS
-
     return JOINT_QUANTITY_KINDS[quantity][int(prismatic)]
 
 
 def _slices(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
             tau: np.ndarray | None) -> Iterator[Chunk]:
-    from robodyn.runs.tables import CHUNK_ROWS
-
     for start in range(0, len(t), CHUNK_ROWS):
         rows = slice(start, start + CHUNK_ROWS)
         yield Chunk(t[rows], q[rows], qd[rows], qdd[rows], None if tau is None else tau[rows])
@@ -366,15 +345,11 @@ def _slices(t: np.ndarray, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray,
 
 def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStates:
     """The joint states of a YAML/JSON file, or of stdin ("-"), merged by time."""
-    from robodyn.runs.stream import MAX_BYTES, parse_states
-
     _no_time_unit(path, options)
     if path == "-":
         text = sys.stdin.read(MAX_BYTES + 1)
         source = "standard input"
     else:
-        from robodyn.files import read_input
-
         text = read_input(Path(path), "trajectory", MAX_BYTES).decode("utf-8", "replace")
         source = path
     if len(text) > MAX_BYTES:
@@ -427,8 +402,6 @@ def _group(key: tuple, items: list, robot: RobotModel, source: str) -> Group:
 def _si(value: object, kind: units.Kind, where: str) -> float:
     """A state's value: a number (SI), or text with a unit ("30 deg")."""
     if isinstance(value, str):
-        from robodyn.values.coerce import as_scalar
-
         return as_scalar(value, kind, where)
     return float(value)  # type: ignore[arg-type]
 

@@ -10,16 +10,21 @@ nothing appears unless the whole run is written.
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable, Mapping
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robodyn.errors import InputError
+from robodyn.errors import InputError, visible
+from robodyn.files import write_with
 from robodyn.runs.tables import FORMATS
 
+if TYPE_CHECKING:
+    import pyarrow as pa
 
-def _table(columns: Mapping[str, np.ndarray]) -> Any:
+
+def _table(columns: Mapping[str, np.ndarray]) -> pa.Table:
     """The columns as a pyarrow Table of float64 columns, named exactly as given (checked
     by `check_run_names`)."""
     import pyarrow as pa
@@ -37,8 +42,6 @@ def check_run_names(names: Iterable[str]) -> None:
     Raises:
         InputError: the first such name, escaped.
     """
-    from robodyn.errors import visible
-
     for name in names:
         if visible(name) != name or any(c in name for c in "\t\n\r") \
                 or name != name.strip():
@@ -74,13 +77,9 @@ def write_run(path: str, columns: Mapping[str, np.ndarray], inputs: Iterable[str
     """
     import pyarrow.csv as pacsv
 
-    from robodyn.files import write_with
-
     check_run_path(path)
     table = _table(columns)
     if path == "-":
-        import sys
-
         pacsv.write_csv(table, sys.stdout.buffer)
         sys.stdout.buffer.flush()
         return

@@ -12,13 +12,17 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from robodyn.errors import InputError, one_line
 from robodyn.model import RobotModel
+from robodyn.runs.tables import read_layout
 from robodyn.values import units
+
+if TYPE_CHECKING:
+    import pyarrow as pa
 
 CHUNK_ROWS = 16_384
 _HEADER = re.compile(r"^\s*([^\[\]]*?)\s*(?:\[([^\[\]]*)\])?\s*$")
@@ -50,8 +54,6 @@ def find_targets(path: str, robot: RobotModel) -> Targets | None:
     """
     if not path.lower().endswith((".csv", ".parquet")):
         return None
-    from robodyn.runs.tables import read_layout
-
     layout = read_layout(path, robot, holdable=True)
     if layout.absent:
         return None  # not a simulate run: those give every joint
@@ -94,13 +96,13 @@ def read_targets(targets: Targets) -> Iterator[tuple[np.ndarray, np.ndarray, np.
         yield _values(batch, targets.time, targets), q, qref
 
 
-def _values(batch: Any, name: str, targets: Targets) -> np.ndarray:
+def _values(batch: pa.RecordBatch, name: str, targets: Targets) -> np.ndarray:
     """One column of a batch, SI."""
     data = batch.column(name).to_numpy(zero_copy_only=False)
     return np.asarray(data, dtype=float) * targets.scale[name]
 
 
-def _batches(path: str, columns: list[str]) -> Iterator[Any]:
+def _batches(path: str, columns: list[str]) -> Iterator[pa.RecordBatch]:
     """The file's record batches of `columns`, as float64."""
     import pyarrow as pa
 

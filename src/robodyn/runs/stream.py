@@ -20,11 +20,15 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from dataclasses import dataclass
 from numbers import Real
+from pathlib import Path
 from typing import Any, TextIO
 
 from robodyn.errors import InputError, one_line
+from robodyn.files import read_input
+from robodyn.runs import echo
 from robodyn.runs.joint_states import MAX_SECONDS, stamp_problem
 
 MAX_BYTES = 512 * 1024**2
@@ -156,9 +160,9 @@ def _is_json(text: str) -> bool:
     return True
 
 
-def _json_documents(text: str, source: str) -> list[tuple[int, Any]]:
+def _json_documents(text: str, source: str) -> list[tuple[int, object]]:
     decoder, position, number = json.JSONDecoder(), 0, 0
-    documents: list[tuple[int, Any]] = []
+    documents: list[tuple[int, object]] = []
     while True:
         while position < len(text) and text[position].isspace():
             position += 1
@@ -173,16 +177,14 @@ def _json_documents(text: str, source: str) -> list[tuple[int, Any]]:
         documents.append((number, value))
 
 
-def _yaml_documents(text: str, source: str) -> list[tuple[int, Any]]:
+def _yaml_documents(text: str, source: str) -> list[tuple[int, object]]:
     """The YAML documents, split on `---` lines (so an error names its document)."""
-    from robodyn.runs import echo  # PyYAML's import costs start-up time: only for YAML
-
     parts = [x for x in _SEPARATOR.split(_LOST.sub("---\n", text)) if x.strip()]
     return [(number, echo.load(part, f"{source}: document {number}"))
             for number, part in enumerate(parts, start=1)]
 
 
-def _state(value: Any, where: str) -> State | None:
+def _state(value: object, where: str) -> State | None:
     """One state from a parsed document; None for a message-info document."""
     if not isinstance(value, dict):
         raise InputError(f"{where}: expected a JointState or a {{joint: position}} map, got "
@@ -202,7 +204,7 @@ def _state(value: Any, where: str) -> State | None:
     return State(_names_map(position, where), None, None, stamp, timed)
 
 
-def _time(value: dict[str, Any], where: str) -> int | None:
+def _time(value: dict[str, object], where: str) -> int | None:
     """The header stamp, or `t` [s], in [ns]; None without either (or a zero stamp).
 
     Raises:
@@ -229,7 +231,7 @@ def _time(value: dict[str, Any], where: str) -> int | None:
     return sec * 1_000_000_000 + nsec or None
 
 
-def _joint_state(value: dict[str, Any], where: str, stamp: int | None,
+def _joint_state(value: dict[str, object], where: str, stamp: int | None,
                  timed: bool = False) -> State:
     names = value.get("name") or []
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
@@ -246,7 +248,7 @@ def _joint_state(value: dict[str, Any], where: str, stamp: int | None,
                  _array(value, "effort", names, where) or None, stamp, timed)
 
 
-def _array(value: dict[str, Any], key: str, names: list[str], where: str) -> dict[str, float]:
+def _array(value: dict[str, object], key: str, names: list[str], where: str) -> dict[str, float]:
     values = value.get(key) or []
     if not isinstance(values, list):
         raise InputError(f"{where}: {key} is not a list")
@@ -260,13 +262,13 @@ def _array(value: dict[str, Any], key: str, names: list[str], where: str) -> dic
     return {} if key != "position" and all(math.isnan(v) for v in out.values()) else out
 
 
-def _names_map(value: Any, where: str) -> dict[str, Any]:
+def _names_map(value: object, where: str) -> dict[str, float | str]:
     """A {joint: value} map: numbers, or text with a unit."""
     if value is None:
         return {}
     if not isinstance(value, dict):
         raise InputError(f"{where}: expected a {{joint: value}} map")
-    out: dict[str, Any] = {}
+    out: dict[str, float | str] = {}
     for name, entry in value.items():
         if isinstance(entry, str):
             out[str(name)] = entry
@@ -275,7 +277,7 @@ def _names_map(value: Any, where: str) -> dict[str, Any]:
     return out
 
 
-def _number(value: Any, where: str) -> float:
+def _number(value: object, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, Real):
         if value == "...":
             raise InputError(f"{where}: the array was truncated by ros2 topic echo",
@@ -310,13 +312,7 @@ def read_state(source: str | TextIO, joints: list[str]) -> StateValues:
         InputError: no state, or a joint the state does not give a position of; a
             velocity or effort given for some of the joints only.
     """
-    import sys
-
     if isinstance(source, str) and source != "-":
-        from pathlib import Path
-
-        from robodyn.files import read_input
-
         text = read_input(Path(source), "joint state", MAX_BYTES).decode("utf-8", "replace")
         state, where = parse_states(text, source)[0], source
     else:
@@ -335,8 +331,8 @@ def read_state(source: str | TextIO, joints: list[str]) -> StateValues:
                        state.stamp, where)
 
 
-def _complete_field(values: dict[str, Any] | None, joints: list[str], what: str,
-                    where: str) -> dict[str, Any] | None:
+def _complete_field(values: dict[str, float | str] | None, joints: list[str], what: str,
+                    where: str) -> dict[str, float | str] | None:
     """A velocity or effort map of every joint, or None when the state gives none."""
     if values is None or not any(n in values for n in joints):
         return None

@@ -19,20 +19,29 @@ the origin.
 
 from __future__ import annotations
 
+import difflib
+import itertools
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from robodyn.errors import InputError, one_line
+from robodyn.files import input_status
 from robodyn.model import RobotModel
+from robodyn.model.rotations import quaternions_from_rpy
 from robodyn.runs.derivatives import WINDOW_PROBE, Derivation
 from robodyn.runs.formats import FORMATS, format_of
 from robodyn.runs.torque_writer import TorqueWriter
+from robodyn.runs.window_choice import PROBE_ROWS, resolve
 from robodyn.runs.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.values import units
+
+if TYPE_CHECKING:
+    import pyarrow as pa
+    import pyarrow.csv as pacsv
 
 MAX_BYTES = 4 * 1024**3  # a trajectory file robodyn reads at most (streamed)
 MAX_COLUMNS = 10_000
@@ -165,8 +174,6 @@ def read_layout(path: str, robot: RobotModel,
         InputError: unreadable file, unknown, duplicated or missing columns, a unit of
             the wrong kind, no data rows.
     """
-    from robodyn.files import input_status
-
     format_of(path)
     info = input_status(path, "trajectory")
     if info.st_size > MAX_BYTES:
@@ -309,8 +316,6 @@ def _run_column(base: str, unit: str, raw: str, path: str, robot: RobotModel) ->
 
 def _unknown_column(raw: str, base: str, path: str, robot: RobotModel) -> InputError:
     """The error for a column that is none of the known ones, with the closest name."""
-    import difflib
-
     expected = ([f"{p}_{name}" for p in (*_QUANTITY_KIND, *RUN_QUANTITY_KIND)
                  for name in robot.names] + list(ENERGY_COLUMNS))
     close = difflib.get_close_matches(base, expected, n=1)
@@ -388,7 +393,8 @@ def _check_parquet_rows(path: str, rows: int, size: int) -> None:
                      "split the run into shorter files")
 
 
-def _csv_reader(path: str, types: dict[str, Any], columns: list[str] | None = None) -> Any:
+def _csv_reader(path: str, types: dict[str, pa.DataType], columns: list[str] | None = None
+                ) -> pacsv.CSVStreamingReader:
     """pyarrow's streaming CSV reader, with the given columns typed (only `columns`, when
     given, converted)."""
     import pyarrow.csv as pacsv
@@ -399,7 +405,7 @@ def _csv_reader(path: str, types: dict[str, Any], columns: list[str] | None = No
                                              include_columns=columns or []))
 
 
-def _batches(layout: Layout) -> Iterator[Any]:
+def _batches(layout: Layout) -> Iterator[pa.RecordBatch]:
     """The file's record batches, numeric columns read as float64."""
     import pyarrow as pa
 
@@ -431,7 +437,7 @@ def _bad_cell(layout: Layout, message: str) -> InputError:
                       f"'{one_line(found.group(2))}' is not a number")
 
 
-def _numeric(batch: Any, name: str, layout: Layout, first_row: int) -> np.ndarray:
+def _numeric(batch: pa.Table, name: str, layout: Layout, first_row: int) -> np.ndarray:
     """One column of a batch as SI float64, naming the first row that is not finite."""
     import pyarrow as pa
 
@@ -450,7 +456,7 @@ def _numeric(batch: Any, name: str, layout: Layout, first_row: int) -> np.ndarra
     return values
 
 
-def _grouped(batches: Iterator[Any]) -> Iterator[Any]:
+def _grouped(batches: Iterator[pa.RecordBatch]) -> Iterator[pa.Table]:
     """The batches as tables of at least CHUNK_ROWS rows (the last may have fewer)."""
     import pyarrow as pa
 
@@ -494,7 +500,7 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
         _check_rows(layout.path, first_row, layout.derived)
 
 
-def _check_coupled(batch: Any, layout: Layout, arrays: dict[str, np.ndarray],
+def _check_coupled(batch: pa.Table, layout: Layout, arrays: dict[str, np.ndarray],
                    t: np.ndarray, first_row: int) -> None:
     """Refuse a mimic joint's q, q̇ or q̈ column off its coupling with its leader,
     q = multiplier · q_leader + offset (where the leader's value is given; τ unchecked).
@@ -546,13 +552,11 @@ def _check_times(path: str, t: np.ndarray, first_row: int, last_t: float) -> Non
                          "is t in seconds? rows this close make derivatives overflow")
 
 
-def _base_poses(batch: Any, layout: Layout, first_row: int, previous: np.ndarray | None
+def _base_poses(batch: pa.Table, layout: Layout, first_row: int, previous: np.ndarray | None
                 ) -> tuple[np.ndarray, np.ndarray]:
     """The base's poses (N, 7): x y z and a unit quaternion x y z w, each quaternion the
     sign of the one before (q and −q are one rotation; derivatives need the continuous
     one); and the last quaternion, for the next batch."""
-    from robodyn.model.rotations import quaternions_from_rpy
-
     rows = batch.num_rows
 
     def values(k: int) -> np.ndarray:
@@ -616,10 +620,6 @@ def _fixed(layout: Layout, pieces: Iterator[Piece], how: Derivation, robot: Robo
            ) -> tuple[Iterator[Piece], Derivation]:
     """The window's sample count from the first rows (which are then replayed); for
     "auto", the derivation itself, chosen from the first `PROBE_ROWS` rows."""
-    import itertools
-
-    from robodyn.runs.window_choice import PROBE_ROWS, resolve
-
     head: list[Piece] = []
     whole = True  # whether the head holds every row
     probe = PROBE_ROWS if how.method == "auto" else WINDOW_PROBE

@@ -3,10 +3,14 @@ pyarrow."""
 
 from __future__ import annotations
 
+import sys
+from types import TracebackType
 from typing import Any
 
 import numpy as np
 
+from robodyn.errors import visible
+from robodyn.files import atomic_path
 from robodyn.runs.formats import format_of
 
 
@@ -29,9 +33,6 @@ class TorqueWriter:
     def __init__(self, path: str, names: list[str], inputs: list[str],
                  measured: list[str] | tuple[str, ...] = (),
                  extra: list[str] | tuple[str, ...] = ()) -> None:
-        from robodyn.errors import visible
-        from robodyn.files import atomic_path
-
         self.path = path
         self.measured = [names.index(name) for name in measured]
         self.columns = [visible(c) for c in (  # a joint name's controls escaped
@@ -44,8 +45,6 @@ class TorqueWriter:
         self._writer: Any = None
 
     def __enter__(self) -> TorqueWriter:
-        import sys
-
         import pyarrow as pa
         import pyarrow.csv as pacsv
 
@@ -79,9 +78,8 @@ class TorqueWriter:
         arrays = [pa.array(np.ascontiguousarray(c)) for c in columns]
         self._writer.write(pa.RecordBatch.from_arrays(arrays, schema=self._schema))
 
-    def __exit__(self, kind: Any, error: Any, trace: Any) -> None:
-        import sys
-
+    def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
+                 trace: TracebackType | None) -> None:
         self._writer.close()
         if self._stdout:
             sys.stdout.buffer.flush()

@@ -34,7 +34,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from robodyn.runs.derivatives import DEFAULT_ORDER, DEFAULT_WINDOW, Derivation, _weights
+from robodyn.runs.derivatives import DEFAULT_ORDER, DEFAULT_WINDOW, Derivation, _weights, gradient
 
 MAX_MAGNITUDE = 1e100  # [SI] beyond any joint value, rate or torque; its square is finite
 # (`dynamics.run_guard` refuses such values with their row; this module only declines them)
@@ -161,8 +161,6 @@ def noise(t: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def _gradient_rate(t: np.ndarray, y: np.ndarray, order: np.ndarray) -> np.ndarray:
     """q̈ by numpy.gradient's formulas, per column."""
-    from robodyn.runs.derivatives import gradient
-
     first = gradient(y, t)
     return np.where(order == 2, gradient(first, t), first)
 
