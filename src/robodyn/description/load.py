@@ -11,7 +11,7 @@ milliseconds, and an answer can never come from a stale or poisoned cache.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from robodyn.description.packages import PackageResolver, Sources
 from robodyn.description.records import (
@@ -30,6 +30,8 @@ from robodyn.description.xml import declaration_problem, decode, parse_xml, read
 from robodyn.errors import URDFError
 
 if TYPE_CHECKING:
+    from lxml.etree import _Element
+
     from robodyn.description.xacro.expansion import Expansion
 
 
@@ -67,6 +69,7 @@ def load_description(robot: str, *, lenient: bool = False,
             return _describe(text, root, shown, data, lenient,
                              notes, packages=packages, files=(shown,))
         notes += (f"{shown} uses xacro macros: expanded with xacro",)
+    # Dispatch point: only a xacro file loads the expansion (subprocess, tempfile, json).
     from robodyn.description.xacro.expansion import expand_xacro
 
     expansion = expand_xacro(path, shown, sources)
@@ -110,7 +113,7 @@ def parse_description(data: bytes, path: str, *, lenient: bool = False,
     return _describe(text, root, path, data, lenient, notes)
 
 
-def _describe(text: str, root: Any, path: str, source: bytes, lenient: bool,
+def _describe(text: str, root: _Element, path: str, source: bytes, lenient: bool,
               notes: tuple[str, ...], *, packages: PackageResolver | None = None,
               files: tuple[str, ...] = (),
               source_map: dict[int, Location] | None = None) -> Description:
@@ -156,7 +159,7 @@ def _relocated(problem: URDFError, source_map: dict[int, Location]) -> URDFError
     return moved
 
 
-def _unexpanded(root: Any) -> bool:
+def _unexpanded(root: _Element) -> bool:
     """Whether a document still needs xacro: macros, properties or ${…} in link/joint values."""
     for element in root.iter():
         tag = element.tag if isinstance(element.tag, str) else ""
@@ -166,7 +169,7 @@ def _unexpanded(root: Any) -> bool:
                for node in element.iter() for value in node.attrib.values())
 
 
-def _vector(element: Any, attribute: str, default: tuple[float, ...]) -> tuple[float, ...]:
+def _vector(element: _Element, attribute: str, default: tuple[float, ...]) -> tuple[float, ...]:
     """An attribute's checked numbers, or the default when the element or it is absent."""
     raw = None if element is None else element.get(attribute)
     if raw is None:
@@ -176,18 +179,18 @@ def _vector(element: Any, attribute: str, default: tuple[float, ...]) -> tuple[f
     return tuple(values)
 
 
-def _scalar(element: Any, attribute: str, default: float | None) -> float | None:
+def _scalar(element: _Element, attribute: str, default: float | None) -> float | None:
     values = _vector(element, attribute, () if default is None else (default,))
     return values[0] if values else None
 
 
-def _pose(element: Any) -> Pose:
+def _pose(element: _Element) -> Pose:
     """The <origin> below an element (identity when absent)."""
     origin = None if element is None else element.find("origin")
     return Pose(_vector(origin, "xyz", (0.0,) * 3), _vector(origin, "rpy", (0.0,) * 3))  # type: ignore[arg-type]
 
 
-def _link(element: Any, some_unreadable: bool) -> Link:
+def _link(element: _Element, some_unreadable: bool) -> Link:
     """A <link>: its inertial (None when absent) and its readable shapes (when the
     structure check found `some_unreadable` shapes in the file, those are left out)."""
     inertial = None
@@ -208,7 +211,7 @@ def _link(element: Any, some_unreadable: bool) -> Link:
                 element.sourceline)
 
 
-def _geometry(shape: Any) -> Geometry | None:
+def _geometry(shape: _Element) -> Geometry | None:
     """A <visual>/<collision> shape, or None when urdfdom would skip it."""
     geometry = shape.find("geometry")
     kinds = [] if geometry is None else [c for c in geometry if isinstance(c.tag, str)]
@@ -231,7 +234,7 @@ def _geometry(shape: Any) -> Geometry | None:
     return Geometry(shape.tag, node.tag, size, origin, "", shape.sourceline)
 
 
-def _joint(element: Any, drop_mimic: bool) -> Joint:
+def _joint(element: _Element, drop_mimic: bool) -> Joint:
     """A <joint>, its axis normalised as Pinocchio does; its mimic unless dropped."""
     limit, dynamics, mimic = (element.find(tag) for tag in ("limit", "dynamics", "mimic"))
     axis = _vector(element.find("axis"), "xyz", (1.0, 0.0, 0.0))

@@ -13,7 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
+from robodyn.description.structure import parse_numbers
+from robodyn.description.xml import decode, parse_xml
 from robodyn.errors import InputError, NameNotFound
+from robodyn.files import read_input
 
 MAX_BYTES = 8 * 1024 * 1024
 ROOT = "root_joint"
@@ -41,10 +44,6 @@ def read_stance(path: str, name: str | None = None) -> Stance:
         InputError: unreadable or malformed file, no such stance (the names are listed),
             a value that is not a number.
     """
-    from robodyn.description.structure import parse_numbers
-    from robodyn.description.xml import decode, parse_xml
-    from robodyn.files import read_input
-
     data = read_input(Path(path), "SRDF", MAX_BYTES)
     root = parse_xml(decode(data, path), path)
     states = {state.get("name"): state for state in root.iterfind("group_state")}

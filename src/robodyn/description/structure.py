@@ -16,10 +16,13 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterator
-from typing import Any
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING
 
 from robodyn.errors import URDFError
+
+if TYPE_CHECKING:
+    from lxml.etree import _Element
 
 MAX_LINKS = 2000  # real robots have a few hundred; Pinocchio's parser slows superlinearly
 MAX_MAGNITUDE = 1e12  # no SI quantity of a robot (kg, m, kg·m², N·m, rad/s) is larger
@@ -80,7 +83,7 @@ def parse_numbers(raw: str) -> list[float] | None:
     return [float(field) for field in raw.split(" ") if field]
 
 
-def describe(element: Any) -> str:
+def describe(element: _Element) -> str:
     """'link 'arm'' or 'joint 'elbow'' for the <link>/<joint> containing an element."""
     while element is not None and element.tag not in ("link", "joint"):
         element = element.getparent()
@@ -89,7 +92,7 @@ def describe(element: Any) -> str:
     return f"{element.tag} '{element.get('name', '?')}'"
 
 
-def structure_problems(root: Any, path: str) -> list[URDFError]:
+def structure_problems(root: _Element, path: str) -> list[URDFError]:
     """Every structural problem of a parsed URDF, in document order.
 
     Covers: names of the robot, links and joints; duplicates; joint types, limits and
@@ -104,7 +107,7 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
     if not root.get("name"):
         problems.append(URDFError(path, root.sourceline, "<robot> has no name attribute"))
     links = _links(root, path, problems)
-    joints: dict[str, Any] = {}
+    joints: dict[str, _Element] = {}
     parent_of: dict[str, tuple[str, str]] = {}  # child link -> (joint, parent link)
     for joint in root.iterfind("joint"):
         for problem in _joint_problems(joint, joints, links, parent_of, path):
@@ -119,9 +122,9 @@ def structure_problems(root: Any, path: str) -> list[URDFError]:
     return problems
 
 
-def _links(root: Any, path: str, problems: list[URDFError]) -> dict[str, Any]:
+def _links(root: _Element, path: str, problems: list[URDFError]) -> dict[str, _Element]:
     """The links by name, appending the problems of each to `problems`."""
-    links: dict[str, Any] = {}
+    links: dict[str, _Element] = {}
     for link in root.iterfind("link"):
         name = link.get("name")
         if not name:
@@ -142,7 +145,7 @@ def _links(root: Any, path: str, problems: list[URDFError]) -> dict[str, Any]:
     return links
 
 
-def _inertial_problems(link: Any, path: str) -> Iterator[URDFError]:
+def _inertial_problems(link: _Element, path: str) -> Iterator[URDFError]:
     """An <inertial> needs <mass> and <inertia>: urdfdom drops it otherwise (mass 0)."""
     inertial = link.find("inertial")
     if inertial is None:
@@ -156,7 +159,7 @@ def _inertial_problems(link: Any, path: str) -> Iterator[URDFError]:
                             subject=link.get("name"))
 
 
-def shape_problems(link: Any, shape: Any, path: str) -> Iterator[URDFError]:
+def shape_problems(link: _Element, shape: _Element, path: str) -> Iterator[URDFError]:
     """A <visual>/<collision> urdfdom cannot read: it is skipped (no effect on dynamics)."""
     name = link.get("name")
     where = f"link '{name}': <{shape.tag}>"
@@ -199,8 +202,8 @@ _LINK_ELEMENTS, _SHAPE_ELEMENTS, _JOINT_ELEMENTS = (
     _by_element(specs) for specs in (_LINK_NUMBERS, _SHAPE_NUMBERS, _JOINT_NUMBERS))
 
 
-def _number_problems(element: Any, specs: tuple, path: str,
-                     owner: Any = None) -> Iterator[URDFError]:
+def _number_problems(element: _Element, specs: tuple, path: str,
+                     owner: _Element = None) -> Iterator[URDFError]:
     """Problems with the numeric attributes below an element (of a <link> or <joint>), in
     document order; `specs` grouped by `_by_element`."""
     owner = element if owner is None else owner
@@ -244,7 +247,7 @@ def _number_message(raw: str, count: int, bounded: bool) -> str | None:
 
 
 def _joint_problems(
-    joint: Any, joints: dict, links: dict, parent_of: dict[str, tuple[str, str]], path: str
+    joint: _Element, joints: dict, links: dict, parent_of: dict[str, tuple[str, str]], path: str
 ) -> Iterator[URDFError]:
     """Problems of one <joint>: name, type, limits, parent and child; records it if sound."""
     name = joint.get("name")
@@ -287,15 +290,15 @@ def _joint_problems(
     parent_of[ends["child"]] = (name, ends["parent"])
 
 
-def _closest(name: str, names: Any) -> str:
+def _closest(name: str, names: Iterable[str]) -> str:
     """'did you mean …?' for a name that does not exist."""
-    import difflib
+    import difflib  # only for a wrong name: the gravity path never loads difflib
 
     close = difflib.get_close_matches(name, list(names), n=1)
     return f"did you mean '{close[0]}'?" if close else "check the spelling"
 
 
-def _axis_problems(joint: Any, path: str) -> Iterator[URDFError]:
+def _axis_problems(joint: _Element, path: str) -> Iterator[URDFError]:
     """A moving joint's <axis> must have a non-zero xyz (urdfdom reads none as zero)."""
     axis = joint.find("axis")
     if axis is None or joint.get("type") not in MOVING:
@@ -313,7 +316,7 @@ def _axis_problems(joint: Any, path: str) -> Iterator[URDFError]:
                         subject=joint.get("name"))
 
 
-def _mimic_problems(joint: Any, joints: dict, path: str) -> Iterator[URDFError]:
+def _mimic_problems(joint: _Element, joints: dict, path: str) -> Iterator[URDFError]:
     """A <mimic> names an existing joint (a missing one is dropped, not fatal)."""
     mimic = joint.find("mimic")
     if mimic is None:

@@ -12,9 +12,11 @@ from __future__ import annotations
 import codecs
 import re
 from pathlib import Path
-from typing import Any
+
+from lxml import etree
 
 from robodyn.errors import InputError, URDFError
+from robodyn.files import read_input
 
 MAX_BYTES = 64 * 1024 * 1024
 _DECLARATION = r"""\A(\s*<\?xml\b[^>]*?)\s+encoding\s*=\s*(["'])([A-Za-z0-9._-]+)\2"""
@@ -36,8 +38,6 @@ _UNMARKED = ((b"<\x00\x00\x00", "utf-32-le"), (b"\x00\x00\x00<", "utf-32-be"),
 
 def read_bytes(path: Path) -> bytes:
     """Read a URDF file (see `files.read_input`), problems as rule S001 of check."""
-    from robodyn.files import read_input
-
     try:
         return read_input(path, "URDF", MAX_BYTES)
     except InputError as exc:
@@ -146,7 +146,7 @@ def _parsable(text: str) -> str:
     return "".join(pieces) + text[at:]
 
 
-def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
+def parse_xml(text: str, path: str, *, comments: bool = False) -> etree._Element:
     """Parse URDF text into an lxml root element, safely (comments kept if asked).
 
     An XML declaration after blank lines or with version "0.0" (both in pybullet_data)
@@ -156,8 +156,6 @@ def parse_xml(text: str, path: str, *, comments: bool = False) -> Any:
         URDFError: a DTD, entity or XInclude (S003); malformed XML (S002); a root that
             is not <robot> (S004).
     """
-    from lxml import etree
-
     found = [(at, token) for token in _REFUSED if (at := text.find(token)) >= 0]
     if found:
         at, token = min(found)

@@ -18,9 +18,10 @@ import io
 import re
 import warnings
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import TypeVar
 
 import numpy as np
+from lxml import etree
 
 MAX_TRIANGLES = 2_000_000  # per file, after COLLADA's instancing (144 MB of corners; the
 # largest binary STL under the 64 MiB file limit has 1.34 million, the corpus's 351,394)
@@ -146,8 +147,6 @@ def _collada(data: bytes) -> np.ndarray:
     """The triangles of every <instance_geometry> in the file's scene (its
     <instance_visual_scene>, else its first visual scene), through the node transforms:
     <triangles>, <polylist> and <polygons> (fans); lines and points have no volume."""
-    from lxml import etree
-
     parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
                              huge_tree=True)
     root = etree.fromstring(data, parser)
@@ -158,6 +157,9 @@ def _collada(data: bytes) -> np.ndarray:
     if not parts:
         return np.zeros((0, 3, 3))
     return np.concatenate(parts)
+
+
+_T = TypeVar("_T")
 
 
 class _Scope(dict):
@@ -176,7 +178,7 @@ class _Scope(dict):
         if self.budget[1] < 0:
             raise ValueError(f"more than {MAX_INSTANCES:,} nodes and geometries instanced")
 
-    def parsed(self, key: str, make: Callable[[], Any]) -> Any:
+    def parsed(self, key: str, make: Callable[[], _T]) -> _T:
         memo = self.setdefault("\0parsed", {})
         if key not in memo:
             memo[key] = make()

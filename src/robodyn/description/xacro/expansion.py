@@ -14,15 +14,25 @@ child answers with the expanded XML and, for each element, the xacro file and li
 wrote it and the macro calls that produced it.
 """
 
+from __future__ import annotations
+
+import json
 import os
 import re
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from robodyn.description.packages import Sources, real
 from robodyn.description.records import Location
+from robodyn.description.xml import decode, parse_xml, read_bytes
 from robodyn.errors import URDFError
+from robodyn.files import note_read
+
+if TYPE_CHECKING:
+    from robodyn.description.xacro.wire import Answer, Request
 
 TIMEOUT = 10.0  # [s] of one expansion
 MEMORY_BYTES = 1024**3
@@ -64,8 +74,6 @@ def is_macro_library(path: Path) -> bool:
     """Whether a xacro file only defines macros and properties for others to include:
     its <robot> has no name and holds nothing but macros, properties, includes and
     arguments (example-robot-data's hector quadrotor_base.urdf.xacro)."""
-    from robodyn.description.xml import decode, parse_xml, read_bytes
-
     try:
         root = parse_xml(decode(read_bytes(path), str(path)), str(path))
     except URDFError:
@@ -105,7 +113,7 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
         URDFError: rule S010, one line, at the xacro file and line where known.
     """
     code = str(Path(__file__).resolve().parents[3])  # the folder holding robodyn/
-    request = {"path": str(real(path)), "args": dict(sources.xacro_args),
+    request: Request = {"path": str(real(path)), "args": dict(sources.xacro_args),
                "package_paths": dict(sources.package_paths),
                "ros_package_path": [os.path.abspath(d) for d in sources.ros_package_path],
                "timeout": timeout,
@@ -114,13 +122,11 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
     show = _Display(path, shown)
     if "error" in answer:
         calls = tuple((show(f), n, m) for f, n, m in answer.get("calls") or ())
-        file = show(answer["file"]) if answer.get("file") else shown
+        file = show(named) if (named := answer.get("file")) else shown
         raise URDFError(shown, answer.get("line"), show.text(answer["error"]),
                         _hint(answer["error"]), rule="S010",
                         file=None if file == shown else file, line_kind="xacro-source",
                         calls=calls)
-    from robodyn.files import note_read
-
     for read in (*answer["files"], *answer["read"]):  # absolute: no output may replace them
         note_read(read)
     files = [show(f) for f in answer["files"]]
@@ -131,12 +137,8 @@ def expand_xacro(path: Path, shown: str, sources: Sources,
                      tuple(show.text(w) for w in answer["warnings"]))
 
 
-def _run(request: dict[str, Any], shown: str, timeout: float) -> dict[str, Any]:
+def _run(request: Request, shown: str, timeout: float) -> Answer:
     """The child's JSON answer; its crashes, kills and timeouts as S010 errors."""
-    import json
-    import subprocess
-    import tempfile
-
     command = [sys.executable, "-I", "-B", "-X", "utf8", "-c", _BOOTSTRAP,
                str(int(timeout) + 1), str(request["memory"])]
     try:

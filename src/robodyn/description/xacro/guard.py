@@ -15,7 +15,6 @@ from __future__ import annotations
 import ast
 import math
 from collections.abc import Callable, Mapping
-from typing import Any
 
 _DENIED_ATTRIBUTES = {"format", "format_map", "mro"}
 _DENIED_PREFIXES = ("_", "f_", "gi_", "co_", "cr_", "ag_", "tb_")
@@ -56,7 +55,7 @@ def check_expression(expression: str) -> ast.Expression:
     return tree
 
 
-def safe_eval(expression: str, symbols: dict, local: Mapping | None = None) -> Any:
+def safe_eval(expression: str, symbols: dict, local: Mapping | None = None) -> object:
     """xacro's `${…}` evaluation, guarded, with no builtins (xacro's own symbols only)."""
     code = compile(check_expression(expression), "<expression>", "eval")
     symbols.update(__builtins__={})

@@ -9,11 +9,14 @@ element being processed, with the macro calls that led there.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robodyn.description.packages import ResolveError
 from robodyn.description.xacro.failures import Refused, XacroFailure
 from robodyn.description.xacro.guard import UnsafeExpression
+
+if TYPE_CHECKING:
+    from xml.dom.minidom import Element
 
 
 def _one_line(text: object) -> str:
@@ -52,7 +55,7 @@ def message(exc: BaseException) -> str:
     return _one_line(str(exc) or type(exc).__name__)
 
 
-def describe(exc: BaseException, node: Any, active: list[tuple[str, int, str]],
+def describe(exc: BaseException, node: Element | None, active: list[tuple[str, int, str]],
              top: Path) -> XacroFailure:
     """A located failure for an exception raised while `node` was being processed."""
     source = getattr(node, "_rd_src", None) if node is not None else None

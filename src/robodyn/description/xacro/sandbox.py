@@ -32,7 +32,7 @@ import xml.dom.expatbuilder
 import xml.dom.minidom
 import xml.parsers.expat
 from pathlib import Path
-from typing import Any
+from typing import IO, TYPE_CHECKING, Any
 
 from robodyn.description.packages import PackageResolver, ResolveError, Sources, is_within
 from robodyn.description.xacro.dom import (
@@ -43,6 +43,13 @@ from robodyn.description.xacro.dom import (
 )
 from robodyn.description.xacro.failures import Refused, XacroFailure
 from robodyn.description.xacro.guard import UnsafeExpression, safe_eval, substitution_eval
+from robodyn.description.xacro.messages import describe
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Iterator
+    from xml.dom.minidom import Document, Element, Node
+
+    from robodyn.description.xacro.wire import Answer, Request
 
 MAX_FILE_BYTES = 8 * 1024 * 1024
 MAX_ELEMENTS = 200_000
@@ -56,17 +63,17 @@ class _LineBuilder(xml.dom.expatbuilder.ExpatBuilderNS):
         super().__init__()
         self._rd_file = filename
 
-    def start_element_handler(self, name: str, attributes: Any) -> None:
+    def start_element_handler(self, name: str, attributes: list[str]) -> None:
         super().start_element_handler(name, attributes)
         node: Any = self.curNode
         node._rd_src = (self._rd_file, self._parser.CurrentLineNumber)  # type: ignore[attr-defined]
 
-    def install(self, parser: Any) -> None:
+    def install(self, parser: xml.parsers.expat.XMLParserType) -> None:
         super().install(parser)
         parser.EntityDeclHandler = _refuse_entity
 
 
-def _refuse_entity(*_args: Any) -> None:
+def _refuse_entity(*_args: object) -> None:
     raise Refused("entity declarations are refused")
 
 
@@ -105,7 +112,7 @@ class _Session:
 
 
 @contextlib.contextmanager
-def _patched(session: _Session) -> Any:
+def _patched(session: _Session) -> Iterator[None]:
     """The sandbox installed into the xacro modules; everything restored afterwards."""
     import xacro
     import xacro.substitution_args as sa
@@ -146,12 +153,13 @@ def _patched(session: _Session) -> Any:
         xml.dom.minidom._clone_node = saved_clone  # type: ignore[attr-defined]
 
 
-def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
+def _hooks(session: _Session, saved: dict, saved_clone: Callable[[Node, bool, Document], Node]
+           ) -> dict[str, Callable]:
     """The replacement functions, bound to one session."""
     import xacro
     import xacro.substitution_args as sa
 
-    def parse(inp: Any, filename: str | None = None) -> Any:
+    def parse(inp: str | IO[str] | None, filename: str | None = None) -> Document:
         if inp is not None:
             return saved["parse"](inp, filename)
         try:
@@ -181,20 +189,20 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
         return default
 
     def evaluate(expression: str, context: dict) -> str:
-        def arg(name: str) -> Any:
+        def arg(name: str) -> object:
             return sa.convert_value(sa._eval_arg(name, args=context["arg"]), "auto")
 
         return substitution_eval(expression, context, {"arg": arg, "find": find, "env": env,
                                                        "optenv": optenv}, sa._DictWrapper)
 
-    def guarded_open(file: str, mode: str = "r", *args: Any, **kwargs: Any) -> Any:
+    def guarded_open(file: str, mode: str = "r", *args: Any, **kwargs: Any) -> IO:
         if any(c in mode for c in "wax+"):
             raise Refused("writing files is refused")
         path = session.check_read(file)
         session.files.append(str(path))
         return open(path, mode, *args, **kwargs)  # load_yaml closes it
 
-    def eval_all(node: Any, macros: Any, symbols: Any) -> None:
+    def eval_all(node: Element, macros: dict, symbols: dict) -> None:
         session.tick()
         session.stack.append(node)
         session.leaf = None
@@ -202,11 +210,12 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
         session.stack.pop()
         session.leaf = None
 
-    def check_attrs(tag: Any, required: Any, optional: Any) -> Any:
+    def check_attrs(tag: Element, required: list[str], optional: list[str]
+                    ) -> list[str | None]:
         session.leaf = tag
         return saved["check_attrs"](tag, required, optional)
 
-    def handle_macro_call(node: Any, macros: Any, symbols: Any) -> Any:
+    def handle_macro_call(node: Element, macros: dict, symbols: dict) -> bool:
         if node.nodeType != node.ELEMENT_NODE or not node.tagName.startswith("xacro:") \
                 or node.tagName == "xacro:call":
             return saved["handle_macro_call"](node, macros, symbols)  # xacro:call re-enters
@@ -218,14 +227,14 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
         done = saved["handle_macro_call"](node, macros, symbols)
         session.calls.pop()
         if done and site is not None:
-            child = before.nextSibling if before is not None else parent.firstChild
+            child = before.nextSibling if before is not None else parent.firstChild  # type: ignore[union-attr]
             while child is not None and child is not after:
                 add_call(child, (site[0], site[1], name))
                 child = child.nextSibling
         session.leaf = None
         return done
 
-    def clone(node: Any, deep: bool, owner: Any) -> Any:
+    def clone(node: Node, deep: bool, owner: Document) -> Node:
         copy = saved_clone(node, deep, owner)  # recurses through this function
         for attribute in ("_rd_src", "_rd_calls"):
             if hasattr(node, attribute):
@@ -237,7 +246,7 @@ def _hooks(session: _Session, saved: dict, saved_clone: Any) -> dict[str, Any]:
             "handle_macro_call": handle_macro_call, "clone": clone}
 
 
-def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
+def expand(path: Path, sources: Sources, timeout: float) -> Answer:
     """Expand a xacro file in the sandbox: {"xml", "files", "sources", "warnings"}.
 
     `sources` is one [file index, line, [[file index, line, macro], …]] per element of
@@ -247,8 +256,6 @@ def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
         XacroFailure: anything that stops the expansion, located where known.
     """
     import xacro
-
-    from robodyn.description.xacro.messages import describe
 
     top = Path(path).resolve()
     session = _Session(top, PackageResolver(top, sources), timeout)
@@ -275,7 +282,7 @@ def expand(path: Path, sources: Sources, timeout: float) -> dict[str, Any]:
             "read": list(dict.fromkeys(session.files))}
 
 
-def _located(element: Any, table: dict[str, int]) -> list | None:
+def _located(element: Element, table: dict[str, int]) -> list | None:
     """[file index, line, calls] of one output element, or None."""
     source = getattr(element, "_rd_src", None)
     if source is None:
@@ -285,7 +292,7 @@ def _located(element: Any, table: dict[str, int]) -> list | None:
     return [table.setdefault(source[0], len(table)), source[1], calls]
 
 
-def main(request: dict[str, Any]) -> None:
+def main(request: Request) -> None:
     """The subprocess's work: one request (read by the bootstrap), one JSON answer on
     stdout."""
     sources = Sources(request["args"], request["package_paths"],
