@@ -20,6 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.sampling import joint_ranges
 from robodyn.dynamics.terms import gravity_torques
@@ -124,8 +125,6 @@ def gravity_and_derivative(robot: RobotModel, pose: np.ndarray
                            ) -> tuple[np.ndarray, np.ndarray]:
     """g(q) [N·m] or [N] of the user's joints and its Jacobian ∂g/∂q (n, n), by
     Pinocchio's analytic derivatives (a continuous joint's derivative is by its angle)."""
-    import pinocchio as pin
-
     q = robot.configuration(pose, None)
     gravity = robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
     derivative = np.asarray(pin.computeGeneralizedGravityDerivatives(robot.model, robot.data, q))

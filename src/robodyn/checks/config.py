@@ -21,8 +21,10 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from robodyn.checks.options import CheckOptions
 from robodyn.checks.rules import expand
 from robodyn.errors import InputError
+from robodyn.files import read_input
 
 MAX_CONFIG_BYTES = 1024 * 1024
 
@@ -86,8 +88,6 @@ def _read(path: Path) -> dict[str, Any]:
         InputError: it cannot be read or is not valid TOML (robodyn cannot tell whether
             it meant to configure robodyn).
     """
-    from robodyn.files import read_input
-
     data = read_input(path, "configuration file", MAX_CONFIG_BYTES)
     try:
         table = tomllib.loads(data.decode("utf-8"))
@@ -147,8 +147,6 @@ def option_fields(settings: dict[str, Any]) -> tuple[dict[str, Any], str | None]
     Raises:
         InputError: a fail-on other than error, warning or never.
     """
-    from robodyn.checks.options import CheckOptions
-
     fields = dict(settings)
     fail_on = fields.pop("fail_on", None)
     if fail_on is not None and fail_on not in ("error", "warning", "never"):

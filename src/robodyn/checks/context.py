@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+import fnmatch
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -15,6 +16,9 @@ from robodyn.checks.rules import RULES
 from robodyn.description.records import Description, Joint, Link
 from robodyn.findings import Finding, Severity
 from robodyn.model import RobotModel
+
+if TYPE_CHECKING:
+    import pinocchio as pin
 
 _INVALID = {"I001", "I002", "I003"}
 _FLAGGING = _INVALID | {"U001", "U002", "U003", "U004", "U005", "U006"}
@@ -61,8 +65,6 @@ class Target:
     def wants(self, code: str) -> bool:
         """Whether the run reports rule `code` for this file (--select, --ignore and
         per-file ignores), so that costly work for unwanted rules is skipped."""
-        import fnmatch
-
         options = self.options
         if (options.select and code not in options.select) or code in options.ignore:
             return False
@@ -78,7 +80,7 @@ class Target:
             j.name for j in sorted(self.robot.every_joint, key=lambda j: j.idx_v)]
 
     @contextmanager
-    def gravity_off(self) -> Iterator[tuple[Any, Any]]:
+    def gravity_off(self) -> Iterator[tuple[pin.Model, pin.Data]]:
         """The robot's model and data with gravity off, for the block (a second Data
         would cost more than the checks that use it: 35 ms on a 101-joint robot)."""
         assert self.robot is not None

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.measures import HINTS, Worst, definiteness, joint_line
 from robodyn.dynamics.terms import symmetric
+from robodyn.errors import RobodynError
 from robodyn.findings import Finding
+from robodyn.model import RobotModel, build_model
 
 
 def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
@@ -19,9 +21,6 @@ def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
     The coupled model's numbers go to `evidence["coupled"]` (and where they occur to
     `evidence["coupled_where"]`).
     """
-    from robodyn.errors import RobodynError
-    from robodyn.model import build_model
-
     description = target.description
     if target.robot is None or not any(j.mimic and j.type != "fixed"
                                        for j in description.joints):
@@ -35,8 +34,6 @@ def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
         return
     if not coupled.mimics:
         return
-    import pinocchio as pin
-
     worst = Worst()
     independent = target.robot
     for positions in poses:
@@ -60,11 +57,13 @@ def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:
         HINTS["D011"])
 
 
-def _full_positions(coupled: Any, independent: Any, positions: np.ndarray) -> np.ndarray:
+def _full_positions(coupled: RobotModel, independent: RobotModel, positions: np.ndarray
+                    ) -> np.ndarray:
     """Positions of every joint (the independent model's order) for a sampled pose of
     the independent model, with each mimic joint moved to follow its driver."""
     values = dict(zip(independent.names, positions, strict=True))
     for mimic in coupled.mimics:
+        assert mimic.driver is not None  # every mimic joint follows a driver
         driver = coupled.joints[mimic.driver].name
         values[mimic.name] = mimic.multiplier * values[driver] + mimic.offset
     return np.array([values[name] for name in independent.names])

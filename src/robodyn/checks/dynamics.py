@@ -11,9 +11,10 @@ Gᵀ M G, judged (D011, `checks.coupled`); the energy drift is `checks.drift`.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.coupled import check_coupled
@@ -33,6 +34,9 @@ from robodyn.checks.measures import (
 from robodyn.checks.sampling import sample_positions
 from robodyn.dynamics.terms import symmetric
 from robodyn.findings import Finding
+
+if TYPE_CHECKING:
+    from robodyn.model import RobotModel
 
 RATE_STEP = 1e-3  # [s] of motion along q̇ for the central differences of M(q)
 UNPHYSICAL = "links with invalid inertia (I001–I003) make the model unphysical"
@@ -91,8 +95,6 @@ def check_dynamics(target: Target) -> Iterator[Finding]:
 def _sample(target: Target, positions: np.ndarray, rng: np.random.Generator,
             worst: Worst) -> np.ndarray | None:
     """Judge one configuration; its eigenvalues of M, or None if M is not finite."""
-    import pinocchio as pin
-
     robot = target.robot
     assert robot is not None
     model, data = robot.model, robot.data
@@ -144,14 +146,12 @@ def _sample(target: Target, positions: np.ndarray, rng: np.random.Generator,
     return eigenvalues
 
 
-def _mass_matrix_rate(robot: Any, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+def _mass_matrix_rate(robot: RobotModel, q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Ṁ = dM/dt along q̇ by Richardson-extrapolated central differences of CRBA.
 
     Four CRBA calls; truncation O(h⁴) and rounding O(ε/h) both far below the SKEW
     tolerance for h = RATE_STEP.
     """
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     h = RATE_STEP
 
@@ -166,8 +166,6 @@ def _mass_matrix_rate(robot: Any, q: np.ndarray, v: np.ndarray) -> np.ndarray:
 def _mass_matrix_checks(target: Target, q: np.ndarray, positions: np.ndarray,
                         M: np.ndarray, worst: Worst) -> np.ndarray:
     """D001 (M from RNEA columns symmetric, equal to CRBA's M), D002 (Cholesky), D003."""
-    import pinocchio as pin
-
     robot = target.robot
     assert robot is not None
     model, data = robot.model, robot.data
@@ -194,8 +192,6 @@ def _gradient_check(target: Target, q: np.ndarray, positions: np.ndarray, g: np.
     Measures the relative error of g(q) against ∂V/∂q ("gravity_gradient_error") and,
     to show the test tells the signs apart, against −∂V/∂q ("gravity_gradient_flipped").
     """
-    import pinocchio as pin
-
     robot = target.robot
     assert robot is not None
     model, data = robot.model, robot.data

@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from robodyn.checks.context import Target
-from robodyn.checks.corrections import FIXABLE, Correction, Refusal, Scaled, correct
+from robodyn.checks.corrections import FIXABLE, Correction, Refusal, Scaled, correct, tensor_values
+from robodyn.checks.mesh_inertia import inertia_from_meshes
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_links
 from robodyn.description.edit import (
@@ -28,8 +29,11 @@ from robodyn.description.edit import (
     shift_decimal,
     written,
 )
+from robodyn.description.load import parse_description
 from robodyn.description.packages import PackageResolver
 from robodyn.description.records import Description
+from robodyn.description.samples import resolve_robot
+from robodyn.description.xml import read_bytes
 from robodyn.errors import InputError
 from robodyn.findings import Finding, Severity
 
@@ -113,10 +117,6 @@ def plan_fixes(robot: str, options: CheckOptions, from_meshes: bool = False) -> 
         InputError: a xacro file; a file that cannot be read or loaded (fix needs a URDF
             that loads); an encoding that cannot be written back byte for byte.
     """
-    from robodyn.description.load import parse_description
-    from robodyn.description.samples import resolve_robot
-    from robodyn.description.xml import read_bytes
-
     file, _ = resolve_robot(robot)
     shown = robot  # a bundled robot by its name
     if file.name.endswith(".xacro"):
@@ -172,9 +172,6 @@ def _proposals(target: Target, findings: list[Finding]
 def _from_meshes(path: str, description: Description, packages: PackageResolver
                  ) -> tuple[dict[str, Correction], list[Refusal]]:
     """A correction from its meshes for every link with an <inertial>, or a refusal."""
-    from robodyn.checks.corrections import tensor_values
-    from robodyn.checks.mesh_inertia import inertia_from_meshes
-
     corrections: dict[str, Correction] = {}
     refusals = []
     for link in description.links:

@@ -14,8 +14,13 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
+from robodyn.description.stance import read_stance
+from robodyn.dynamics.base import BaseState, rotation
+from robodyn.dynamics.contacts import Contact
+from robodyn.dynamics.terms import inverse_dynamics, symmetric
 from robodyn.findings import Finding, Severity
 from robodyn.results import format_number
 
@@ -35,8 +40,6 @@ def check_floating(target: Target) -> Iterator[Finding]:
 
 def _stance(target: Target) -> tuple[np.ndarray, np.ndarray | None]:
     """The stance's joint positions and base pose."""
-    from robodyn.description.stance import read_stance
-
     assert target.robot is not None
     positions = np.zeros(len(target.robot.joints))
     if target.options.srdf is None:
@@ -49,11 +52,6 @@ def _stance(target: Target) -> tuple[np.ndarray, np.ndarray | None]:
 
 def _mass_and_centre(target: Target, q: np.ndarray) -> Iterator[Finding]:
     """D012: m and c from the mass matrix's base block against Pinocchio's own."""
-    import pinocchio as pin
-
-    from robodyn.dynamics.base import rotation
-    from robodyn.dynamics.terms import symmetric
-
     robot = target.robot
     assert robot is not None
     model, data = robot.model, robot.data
@@ -84,10 +82,6 @@ def _mass_and_centre(target: Target, q: np.ndarray) -> Iterator[Finding]:
 def _balance(target: Target, positions: np.ndarray, pose: np.ndarray | None
              ) -> Iterator[Finding]:
     """D013: the contacts hold the stance with push-only forces, within μ and the limits."""
-    from robodyn.dynamics.base import BaseState
-    from robodyn.dynamics.contacts import Contact
-    from robodyn.dynamics.terms import inverse_dynamics
-
     options, robot = target.options, target.robot
     assert robot is not None
     contacts = [Contact.parse(text) for text in options.contacts]

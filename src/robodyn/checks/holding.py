@@ -8,9 +8,10 @@ poses at each grid point. With a payload, τ = g₀ + m (g₁ − g₀) from the
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TypedDict
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.sampling import joint_ranges
 from robodyn.dynamics.batch import inverse_dynamics_batch
@@ -19,8 +20,20 @@ from robodyn.model import RobotModel
 GRID = 41  # positions per joint range
 
 
+class Envelope(TypedDict):
+    """`holding_envelope`'s result (see there)."""
+
+    names: list[str]
+    positions: np.ndarray
+    bare: tuple[np.ndarray, np.ndarray]
+    loaded: tuple[np.ndarray, np.ndarray] | None
+    effort: np.ndarray
+    prismatic: list[bool]
+    mass: float
+
+
 def holding_envelope(robot: RobotModel, poses: np.ndarray, unit: RobotModel | None = None,
-                     mass: float = 0.0, grid: int = GRID) -> dict[str, Any]:
+                     mass: float = 0.0, grid: int = GRID) -> Envelope:
     """The holding-torque envelope of every joint, without and with a payload.
 
     Args:
@@ -35,8 +48,6 @@ def holding_envelope(robot: RobotModel, poses: np.ndarray, unit: RobotModel | No
         a payload) as (lowest, highest) arrays (n, grid) [N·m] or [N], "effort" limits
         (NaN where none), "prismatic" per joint, "mass" [kg].
     """
-    import pinocchio as pin
-
     lower, upper = joint_ranges(robot)
     n, count = len(robot.names), len(poses)
     positions = np.linspace(lower, upper, grid).T

@@ -10,9 +10,9 @@ defects are reported as warnings (other tools, and a floating base, still reject
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.description.records import Link
@@ -74,14 +74,12 @@ def _link_findings(target: Target, link: Link) -> Iterator[Finding]:
             "J1 + J2 = J3 but never goes below", line, severity)
 
 
-def _body_inertia(target: Target, link: str) -> Any:
+def _body_inertia(target: Target, link: str) -> pin.Inertia:
     """The Pinocchio inertia of a link and all links welded below it, in its frame.
 
     Raises:
         RuntimeError: a tensor that is not positive semidefinite (reported by I002).
     """
-    import pinocchio as pin
-
     total = pin.Inertia.Zero()
     stack = [(link, pin.SE3.Identity())]
     while stack:

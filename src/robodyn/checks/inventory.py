@@ -8,14 +8,57 @@ of mass at the reference pose, by Pinocchio).
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TypedDict
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.inertia import principal_moments
 from robodyn.checks.plausibility import box_density, box_of
 from robodyn.checks.sampling import joint_ranges
+from robodyn.description.records import Joint, Link
+
+
+class LinkRow(TypedDict):
+    """One link of the inventory (`_link_row`)."""
+
+    name: str
+    moving: bool
+    mass: float | None
+    com: tuple[float, ...] | None
+    moments: tuple[float, ...] | None
+    density: float | None
+    line: int | None
+
+
+class JointRow(TypedDict):
+    """One joint of the inventory (`_joint_row`)."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    axis: tuple[float, ...]
+    lower: float | None
+    upper: float | None
+    effort: float | None
+    velocity: float | None
+    damping: float
+    friction: float
+    mimic: tuple[str, float, float] | None
+    line: int | None
+
+
+class Totals(TypedDict):
+    """The masses and centres of mass at the reference pose (`_totals`)."""
+
+    pose: np.ndarray
+    names: list[str]
+    moving_mass: float
+    moving_com: np.ndarray
+    mass: float
+    com: np.ndarray
 
 
 def collect_inventory(target: Target) -> None:
@@ -26,17 +69,17 @@ def collect_inventory(target: Target) -> None:
         target.evidence["totals"] = _totals(target)
 
 
-def _link_row(target: Target, link: Any) -> dict[str, Any]:
+def _link_row(target: Target, link: Link) -> LinkRow:
     """One link: mass [kg], CoM [m] (link frame), principal moments [kg·m²], density
     [kg/m³] of the uniform box with that mass and those moments (None if there is none)."""
-    row: dict[str, Any] = {"name": link.name, "moving": target.moves(link), "mass": None,
+    row: LinkRow = {"name": link.name, "moving": target.moves(link), "mass": None,
                            "com": None, "moments": None, "density": None, "line": link.line}
     inertial = link.inertial
     if inertial is None:
         return row
     moments = principal_moments(link)
-    row.update(mass=inertial.mass, com=tuple(inertial.origin.xyz), moments=tuple(moments),
-               line=inertial.line or link.line)
+    row["mass"], row["com"] = inertial.mass, tuple(inertial.origin.xyz)
+    row["moments"], row["line"] = tuple(moments), inertial.line or link.line
     if inertial.mass > 0 and moments[0] >= 0:
         box = box_of(inertial.mass, moments)
         if box is not None:
@@ -44,7 +87,7 @@ def _link_row(target: Target, link: Any) -> dict[str, Any]:
     return row
 
 
-def _joint_row(joint: Any) -> dict[str, Any]:
+def _joint_row(joint: Joint) -> JointRow:
     """One joint as the URDF gives it, SI: limits [rad] or [m], effort [N·m] or [N],
     velocity [rad/s] or [m/s], damping, Coulomb friction."""
     mimic = None if joint.mimic is None else (joint.mimic.joint, joint.mimic.multiplier,
@@ -70,12 +113,10 @@ def reference_pose(target: Target) -> np.ndarray:
     return np.array([values[name] for name in robot.names])
 
 
-def _totals(target: Target) -> dict[str, Any]:
+def _totals(target: Target) -> Totals:
     """Masses [kg] and centres of mass [m] (world frame) at the reference pose: of the
     moving bodies (Pinocchio's centerOfMass) and of the whole robot (with the bodies
     welded to the world)."""
-    import pinocchio as pin
-
     robot = target.robot
     assert robot is not None
     pose = reference_pose(target)

@@ -12,13 +12,15 @@ of these that applies. Meshes are read only when a link qualifies.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
 
 import numpy as np
 
 from robodyn.checks.context import Target
+from robodyn.checks.inertia import check_inertia
 from robodyn.checks.mesh_body import MeshBody, MeshProblem, mesh_body, mesh_shapes
-from robodyn.checks.mesh_rules import MESH_RULES, judge, metrics
+from robodyn.checks.mesh_rules import MESH_RULES, Metrics, judge, metrics
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.plausibility import check_plausibility
 from robodyn.description.meshes.surface import mesh_file
 from robodyn.description.records import Description, Link
 from robodyn.findings import Finding
@@ -67,7 +69,8 @@ def _qualifies(target: Target, link: Link) -> bool:
                 and np.trace(inertial.tensor()) > POINT_MASS)
 
 
-def _reading(target: Target, link: Link, unreadable: set[str]) -> Any:
+def _reading(target: Target, link: Link, unreadable: set[str]
+             ) -> tuple[MeshBody, np.ndarray, np.ndarray] | Finding | None:
     """(body, tensor [kg·m²] in link axes about the CoM, CoM [m]) of a qualifying link,
     an S013 finding, or None."""
     shapes = mesh_shapes(link)
@@ -89,12 +92,8 @@ def _reading(target: Target, link: Link, unreadable: set[str]) -> Any:
         link.inertial.origin.xyz, dtype=float)
 
 
-def measure(description: Description) -> Iterator[tuple[Link, dict[str, Any]]]:
+def measure(description: Description) -> Iterator[tuple[Link, Metrics]]:
     """Every qualifying link's metrics, with default options (calibration)."""
-    from robodyn.checks.inertia import check_inertia
-    from robodyn.checks.options import CheckOptions
-    from robodyn.checks.plausibility import check_plausibility
-
     target = Target(description.path, description, None, CheckOptions())
     with np.errstate(all="ignore"):
         list(check_inertia(target)) + list(check_plausibility(target))  # marks flagged links

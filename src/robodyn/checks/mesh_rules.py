@@ -10,7 +10,7 @@ link, the first that applies: G004 (the mesh's units), G001 (centre of mass), G0
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
+from typing import TypedDict
 
 import numpy as np
 
@@ -31,13 +31,39 @@ ANISOTROPY = 4.0  # a mesh whose moments differ this much has a definite long ax
 AXES_RATIO = 3.0  # the URDF's moment about it may exceed that about the broad axis so much
 
 
+class Metrics(TypedDict):
+    """What `metrics` measures of a link's mesh body against its <inertial>: the mass
+    [kg], both tensors row by row [kg·m²], ratios of traces, sizes and moments, relative
+    tensor distances, the COM's distance outside the hull [m] (and over the hull's
+    diagonal [m]), the density [kg/m³], the best axis swap and its fit."""
+
+    mass: float
+    given: list[float]
+    mesh: list[float]
+    hull_trace_ratio: float
+    solid: bool
+    trace_ratio: float
+    distance: float
+    origin_fit: float
+    origin_shift: float
+    outside: float
+    outside_rel: float
+    diagonal: float
+    density: float
+    size_ratio: float
+    anisotropy: float
+    axes_ratio: float
+    swap_fit: float
+    swap: str
+
+
 def distance(a: np.ndarray, b: np.ndarray) -> float:
     """Relative distance of two tensors: ‖a − b‖ / max(‖a‖, ‖b‖) (0 equal, ≤ √2)."""
     scale = max(np.linalg.norm(a), np.linalg.norm(b))
     return float(np.linalg.norm(a - b) / scale) if scale > 0 else 0.0
 
 
-def metrics(body: MeshBody, mass: float, given: np.ndarray, com: np.ndarray) -> dict[str, Any]:
+def metrics(body: MeshBody, mass: float, given: np.ndarray, com: np.ndarray) -> Metrics:
     """The numbers the rules judge (and the calibration script surveys)."""
     own = body.tensor(mass)
     about_origin = own + mass * (com @ com * np.eye(3) - np.outer(com, com))
@@ -45,6 +71,7 @@ def metrics(body: MeshBody, mass: float, given: np.ndarray, com: np.ndarray) -> 
     edges = [np.sqrt(max(0.0, 6 * (moments.sum() - 2 * m) / mass)) for m in moments]
     expected_moments, axes = np.linalg.eigh(own)
     long_axis, broad_axis = axes[:, 0], axes[:, -1]
+    swap_fit, swap = _best_swap(given, own)
     return {
         "mass": mass, "given": given.ravel().tolist(), "mesh": own.ravel().tolist(),
         "hull_trace_ratio": float(np.trace(given) / np.trace(body.hull.tensor(mass))),
@@ -57,7 +84,7 @@ def metrics(body: MeshBody, mass: float, given: np.ndarray, com: np.ndarray) -> 
         "anisotropy": float(expected_moments[-1] / max(expected_moments[0], 1e-300)),
         "axes_ratio": float((long_axis @ given @ long_axis)
                             / max(broad_axis @ given @ broad_axis, 1e-300)),
-        **dict(zip(("swap_fit", "swap"), _best_swap(given, own), strict=True)),
+        "swap_fit": swap_fit, "swap": swap,
     }
 
 
@@ -110,11 +137,11 @@ def _finding(target: Target, rule: str, link: Link, message: str, hint: str) -> 
                           link.inertial.line)
 
 
-def _mesh_tensor(found: dict[str, Any]) -> str:
+def _mesh_tensor(found: Metrics) -> str:
     return _tensor(np.reshape(found["mesh"], (3, 3)))
 
 
-def _scale(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _scale(target: Target, link: Link, body: MeshBody, found: Metrics,
            bodies: Bodies) -> Finding | None:
     """G004: a mesh 1000× too large (millimetres, no scale) or too small (scaled twice)."""
     low, high = DENSITY_RANGE
@@ -135,7 +162,7 @@ def _scale(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
     return None
 
 
-def _centre(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _centre(target: Target, link: Link, body: MeshBody, found: Metrics,
             bodies: Bodies) -> Finding | None:
     """G001: the centre of mass outside the mesh's convex hull, beyond the margin."""
     margin = max(COM_MARGIN, COM_FRACTION * body.diagonal)
@@ -152,7 +179,7 @@ def _centre(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
                     "mass in the link frame")
 
 
-def _density(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _density(target: Target, link: Link, body: MeshBody, found: Metrics,
              bodies: Bodies) -> Finding | None:
     """G005: mass / mesh volume outside the band of real parts."""
     low, high = DENSITY_RANGE
@@ -164,7 +191,7 @@ def _density(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
                     "check the mass, and the mesh's scale and units")
 
 
-def _other_body(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _other_body(target: Target, link: Link, body: MeshBody, found: Metrics,
                 bodies: Bodies) -> Finding | None:
     """G007: a tensor that fits another link's mesh, not its own."""
     if found["distance"] <= MISFIT:
@@ -186,7 +213,7 @@ def _other_body(target: Target, link: Link, body: MeshBody, found: dict[str, Any
     return None
 
 
-def _about_origin(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _about_origin(target: Target, link: Link, body: MeshBody, found: Metrics,
                   bodies: Bodies) -> Finding | None:
     """G006: a tensor about the link origin instead of the centre of mass."""
     if not (found["origin_fit"] < FIT and found["distance"] > MISFIT
@@ -200,7 +227,7 @@ def _about_origin(target: Target, link: Link, body: MeshBody, found: dict[str, A
                     "(subtract m(|c|²I − c cᵀ), c the <inertial> origin)")
 
 
-def _size(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _size(target: Target, link: Link, body: MeshBody, found: Metrics,
           bodies: Bodies) -> Finding | None:
     """G002: a tensor far larger or smaller than the mesh's (hull too, for solids)."""
     ratios = [found["trace_ratio"], found["hull_trace_ratio"]]
@@ -215,7 +242,7 @@ def _size(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
                     "recompute the inertia from the part's CAD, or check its units")
 
 
-def _axes(target: Target, link: Link, body: MeshBody, found: dict[str, Any],
+def _axes(target: Target, link: Link, body: MeshBody, found: Metrics,
           bodies: Bodies) -> Finding | None:
     """G003: the tensor in other axes: it fits the mesh's with two axes swapped, or it
     turns most easily about the mesh's broad axis."""

@@ -12,6 +12,7 @@ import math
 from collections.abc import Iterator
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.inertia import principal_moments
@@ -228,8 +229,6 @@ def _millimetres(target: Target) -> Iterator[Finding]:
 
 def _extent(target: Target) -> float:
     """The largest distance of any frame from the world origin at the neutral pose [m]."""
-    import pinocchio as pin
-
     assert target.robot is not None
     model, data = target.robot.model, target.robot.data
     pin.framesForwardKinematics(model, data, pin.neutral(model))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import fnmatch
 import os
 import re
@@ -9,20 +10,29 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+from lxml import etree
 
 from robodyn.checks.context import Target
 from robodyn.checks.dynamics import check_dynamics
 from robodyn.checks.floating import check_floating
 from robodyn.checks.geometry import check_geometry
 from robodyn.checks.inertia import check_inertia
+from robodyn.checks.inventory import collect_inventory
 from robodyn.checks.mesh_geometry import check_meshes
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.payload import check_payload
 from robodyn.checks.plausibility import check_plausibility
-from robodyn.checks.rules import RULES
+from robodyn.checks.rules import RULES, expand
+from robodyn.description.load import load_description
 from robodyn.description.records import Description, Joint
+from robodyn.description.samples import resolve_robot
+from robodyn.description.xacro.library import generated_from, is_macro_library
+from robodyn.description.xml import parse_xml
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
+from robodyn.files import note_read
 from robodyn.findings import CheckReport, FileResult, Finding, Severity
+from robodyn.model import build_model
+from robodyn.results import format_number
 
 LINK_FAMILIES: tuple[Callable[[Target], Iterator[Finding]], ...] = (
     check_inertia, check_plausibility, check_geometry)
@@ -45,11 +55,6 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     Raises:
         InputError: a path that does not exist, or a folder with no URDF in it.
     """
-    from robodyn.description.xacro.expansion import (
-        generated_from,
-        is_macro_library,
-    )
-
     found: list[str] = []
     for path in paths:
         folder = Path(path)
@@ -75,10 +80,6 @@ def _require_existing(path: str) -> None:
     Raises:
         InputError: no such file or folder; NameNotFound for a bare unknown name.
     """
-    import errno
-
-    from robodyn.description.samples import resolve_robot
-
     resolved, _ = resolve_robot(path)
     try:
         os.lstat(resolved)
@@ -99,8 +100,6 @@ def check_paths(paths: list[str], options: CheckOptions,
 
     The report keeps each file's `FileResult` (findings and evidence) in `results`.
     """
-    from robodyn.files import note_read
-
     report = CheckReport()
     for path, result in zip(paths, _results(paths, options, progress or _quiet), strict=True):
         for read in result.read:  # what a worker read is an input of this run too
@@ -126,86 +125,15 @@ def _results(paths: list[str], options: CheckOptions,
     jobs = min(options.jobs, len(paths))
     results: list[FileResult | None] = [None] * len(paths)
     if jobs > 1 and hasattr(os, "fork"):
-        results = _in_workers(paths, options, jobs, progress)
+        # Dispatch point: multiprocessing and concurrent.futures load only for --jobs.
+        from robodyn.checks.workers import in_workers
+
+        results = in_workers(paths, options, jobs, progress, check_file_result)
     for index, result in enumerate(results):
         if result is None:
             results[index] = check_file_result(paths[index], options)
             progress(1)
     return results  # type: ignore[return-value]
-
-
-_WORK: tuple[list[str], CheckOptions] | None = None  # what forked workers check
-
-
-def _in_workers(paths: list[str], options: CheckOptions, jobs: int,
-                progress: Callable[[int], None]) -> list[FileResult | None]:
-    """Results from forked workers (None where a worker could not give one).
-
-    A worker takes a folder's files together (robot variants share their meshes, which
-    it then reads once), the largest folders first.
-    """
-    import concurrent.futures as futures
-    import multiprocessing
-    import pickle
-
-    global _WORK
-    results: list[FileResult | None] = [None] * len(paths)
-    _WORK = (paths, options)  # inherited by the forked workers, not pickled to them
-    try:
-        context = multiprocessing.get_context("fork")
-        with futures.ProcessPoolExecutor(jobs, mp_context=context) as pool:
-            pending = [pool.submit(_check_in_worker, group) for group in _groups(paths)]
-            for done in futures.as_completed(pending):
-                for index, packed in done.result() if done.exception() is None else ():
-                    try:
-                        results[index] = pickle.loads(packed) if packed else None
-                    except Exception:  # checked here instead
-                        continue
-                    progress(1)
-    except futures.process.BrokenProcessPool:
-        pass  # a worker died: what it left is checked here
-    finally:
-        _WORK = None
-    return results
-
-
-def _groups(paths: list[str]) -> list[list[int]]:
-    """Indices of `paths` by folder, the largest folders (in bytes) first."""
-    folders: dict[str, list[int]] = {}
-    for index, path in enumerate(paths):
-        folders.setdefault(os.path.dirname(os.path.abspath(path)), []).append(index)
-    return sorted(folders.values(), key=lambda group: -sum(_size(paths[i]) for i in group))
-
-
-def _check_in_worker(group: list[int]) -> list[tuple[int, bytes | None]]:
-    """In a worker: each file's result, pickled (None where it cannot be; the parent
-    then checks that file itself)."""
-    from robodyn.dynamics.batch import limit_threads
-
-    assert _WORK is not None
-    paths, options = _WORK
-    limit_threads(1)
-    return [(index, _packed(paths[index], options)) for index in group]
-
-
-def _packed(path: str, options: CheckOptions) -> bytes | None:
-    import pickle
-
-    from robodyn.files import files_read
-
-    try:
-        result = check_file_result(path, options)
-        result.read = tuple(files_read())
-        return pickle.dumps(result)
-    except Exception:  # the parent repeats it, and reports it as serial would
-        return None
-
-
-def _size(path: str) -> int:
-    try:
-        return os.stat(path).st_size
-    except OSError:
-        return 0
 
 
 def check_file(path: str, options: CheckOptions) -> list[Finding]:
@@ -255,10 +183,6 @@ def _raw_findings(path: str, options: CheckOptions
                   ) -> tuple[list[Finding], dict, Target | None]:
     """Every finding of a file, its inline suppressions, and the target (None when the
     file could not be loaded)."""
-    from robodyn.checks.inventory import collect_inventory
-    from robodyn.description.load import load_description
-    from robodyn.model import build_model
-
     try:
         # lenient: judge the rest of a file
         description = load_description(path, lenient=True, sources=options.sources)
@@ -321,8 +245,6 @@ def _effort_finding(target: Target, joint: Joint) -> Iterator[Finding]:
     if effort is None or joint.type not in ("revolute", "continuous", "prismatic") or \
             joint.mimic is not None or effort >= MIN_EFFORT:
         return
-    from robodyn.results import format_number
-
     unit = "N" if joint.type == "prismatic" else "N·m"
     shown = f"effort limit {format_number(effort)} {unit}"
     if effort == 0:
@@ -354,11 +276,6 @@ def _suppressions(text: str, path: str) -> dict[str | None, set[str]]:
     The comment stands inside the <link> or <joint> it applies to, or directly before it.
     One pass over the tree: linear in the number of comments.
     """
-    from lxml import etree
-
-    from robodyn.checks.rules import expand
-    from robodyn.description.xml import parse_xml
-
     root = parse_xml(text, path, comments=True)
     suppressed: dict[str | None, set[str]] = {}
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 
 FLAT = 1e-9  # a point set thinner than this fraction of its extent spans no volume
@@ -99,8 +100,6 @@ def _qhull(unit: np.ndarray) -> Hull | None:
     hull; or scipy's Qhull when coal's hull cannot hold the result (coal keeps at most
     255 neighbours per corner). Qhull's precision reports are off ("Pp"): coal turns
     a report into a crash, and a report does not change the hull Qhull builds."""
-    import coal
-
     cloud = coal.StdVec_Vec3s()
     cloud.extend(unit)
     try:
