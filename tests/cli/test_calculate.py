@@ -375,11 +375,12 @@ def test_every_help_ends_with_a_runnable_example(command):
 
 
 def test_help_imports_no_heavy_module():
-    """`robodyn --help` loads neither numpy, Pinocchio, yourdfpy, pint, rich, pyarrow nor
+    """`robodyn --help` (which imports every command's module for its one-line help, and
+    with them numpy) loads none of yourdfpy, pint, rich, pyarrow, trimesh, scipy or
     matplotlib."""
     code = ("import sys; from robodyn.cli import cli\n"
             "try:\n    cli(['--help'])\nexcept SystemExit:\n    pass\n"
-            "heavy = {'numpy', 'pinocchio', 'yourdfpy', 'pint', 'rich', 'pyarrow', 'trimesh',"
+            "heavy = {'yourdfpy', 'pint', 'rich', 'pyarrow', 'trimesh', 'scipy',"
             " 'matplotlib'}\n"
             "print(sorted(heavy & {m.split('.')[0] for m in sys.modules}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

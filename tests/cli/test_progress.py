@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-from robodyn.cli import output
+from robodyn.cli import progress
 from robodyn.render import text
 
 
@@ -87,19 +87,19 @@ def test_a_job_shorter_than_the_delay_shows_nothing(fakes):
 def test_no_progress_line_when_stderr_is_not_a_terminal(monkeypatch):
     """progress_bar yields None off a terminal (pipes and CI logs stay clean)."""
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
-    with output.progress_bar("report") as bar:
+    with progress.progress_bar("report") as bar:
         assert bar is None
 
 
 def test_counted_turns_items_finished_into_done_of_total():
     """counted: advance(1) per file becomes update(done, total)."""
     seen: list[tuple[int, int]] = []
-    advance = output.counted(lambda done, total: seen.append((done, total)), 3)
+    advance = progress.counted(lambda done, total: seen.append((done, total)), 3)
     assert advance is not None
     for _ in range(3):
         advance(1)
     assert seen == [(1, 3), (2, 3), (3, 3)]
-    assert output.counted(None, 3) is None
+    assert progress.counted(None, 3) is None
 
 
 def test_report_tells_its_stages(tmp_path):

@@ -3,9 +3,10 @@
 Exit codes: 0 success; 1 check found findings at or above --fail-on (or a trajectory
 exceeded a limit with --fail-on-limits); 2 usage error; 3 input or model error (one
 `Error: …` line); 4 internal error; 130 interrupted (Ctrl-C); 141 output pipe closed.
-Heavy modules (numpy, pinocchio, lxml, pint, rich, pyarrow) are imported inside the
-commands, so `robodyn --help` is instant; a command's own module is imported only when it
-runs (or when --help lists them all).
+A command's module is imported only when the command runs (or when --help lists them
+all, which loads numpy with them): the group's `COMMANDS` registry is the CLI's dispatch
+point. The heavy libraries (pint, rich, pyarrow, matplotlib…) load only inside the
+commands that use them.
 """
 
 from __future__ import annotations
@@ -51,12 +52,12 @@ class RobodynGroup(click.Group):
             command.params.append(_debug_option())
         return command
 
-    def main(self, *args: Any, **kwargs: Any) -> Any:
+    def main(self, *args: Any, **kwargs: Any) -> Any:  # click's own, passed through
         if "_ROBODYN_COMPLETE" in os.environ:  # a shell asks for completions
             importlib.import_module("robodyn.cli.bash_completion")
         return super().main(*args, **kwargs)
 
-    def invoke(self, ctx: click.Context) -> Any:
+    def invoke(self, ctx: click.Context) -> object:
         files = sys.modules.get("robodyn.files")
         if files is not None:  # a command run before in this process (tests, the API)
             files.forget_reads()

@@ -4,11 +4,15 @@ shares: loading the robot, the state, rendering (`motion.py` has inverse and for
 from __future__ import annotations
 
 import contextlib
+import os
+import sys
 from collections.abc import Iterator
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.api import load as load_api
 from robodyn.calc.options import (
     BaseOptions,
     ContactOptions,
@@ -31,6 +35,10 @@ from robodyn.cli.options import (
     wrench_options,
 )
 from robodyn.cli.output import emit, resolve_format, tell, warn
+from robodyn.description.samples import resolve_robot
+from robodyn.errors import OptionError
+from robodyn.files import check_output
+from robodyn.render import calculation_renderer
 
 if TYPE_CHECKING:
     from robodyn.calc.posture import Posture
@@ -41,8 +49,6 @@ if TYPE_CHECKING:
 def load_robot(robot: str, sources: SourceOptions, load: LoadOptions,
                base: BaseOptions | None = None) -> Robot:
     """The API's Robot for ROBOT and the load options; its notes go to stderr."""
-    from robodyn.api import load as load_api
-
     if load.payload_details_without_mass():
         raise click.UsageError("--payload-frame, --payload-com and --payload-inertia need "
                                "--payload MASS")
@@ -55,8 +61,6 @@ def load_robot(robot: str, sources: SourceOptions, load: LoadOptions,
 @contextlib.contextmanager
 def usage_errors() -> Iterator[None]:
     """The API's OptionError (a missing or clashing value) as click's usage error."""
-    from robodyn.errors import OptionError
-
     try:
         yield
     except OptionError as exc:
@@ -79,11 +83,6 @@ def inputs_of(robot: str | None, *files: str | None, loaded: Robot | None = None
               ) -> list[str]:
     """The files a command reads (ROBOT, --rotors, --trajectory, --state, --srdf… and
     the robot's own), which its output must never replace."""
-    import os
-    from pathlib import Path
-
-    from robodyn.description.samples import resolve_robot
-
     named = [name for name in files if name and name != "-"]
     found = list(named)
     for name in named:
@@ -96,9 +95,6 @@ def inputs_of(robot: str | None, *files: str | None, loaded: Robot | None = None
 
 def render(result: Result, output: OutputOptions, inputs: list[str]) -> None:
     """Warnings to stderr, the result to stdout or --output in the format asked."""
-    from robodyn.files import check_output
-    from robodyn.render import calculation_renderer
-
     if output.output not in (None, "-"):
         check_output(output.output, inputs)  # an input: the first thing to say
     fmt = resolve_format(output.fmt, output.output, CALCULATION_FORMATS, "table")
@@ -110,8 +106,6 @@ def render(result: Result, output: OutputOptions, inputs: list[str]) -> None:
 
 def refuse_a_terminal(what: str) -> None:
     """Reading stdin from a terminal would wait for typing: a usage error instead."""
-    import sys
-
     if sys.stdin.isatty():
         raise click.UsageError(f"{what} reads standard input, which is a terminal: pipe joint "
                                "states in (ros2 topic echo --once /joint_states | robodyn …)")

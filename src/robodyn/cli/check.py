@@ -17,10 +17,12 @@ from robodyn.calc.options import (
     SourceOptions,
     StanceOptions,
 )
+from robodyn.checks.runner import check_paths, find_urdfs
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
 from robodyn.cli.options import FILE_OR_DASH, gather, output_record, source_options
-from robodyn.cli.output import counted, emit, progress_bar, resolve_format
+from robodyn.cli.output import emit, resolve_format
+from robodyn.cli.progress import counted, progress_bar
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -28,6 +30,10 @@ from robodyn.cli.settings import (
     command_line,
     stance_options,
 )
+from robodyn.files import check_output
+from robodyn.render import check_renderer
+from robodyn.reports import check_pages
+from robodyn.reports.robot_report import from_check
 
 if TYPE_CHECKING:
     from robodyn.checks.options import CheckOptions
@@ -80,10 +86,6 @@ def check(robots: tuple[str, ...], sources: SourceOptions, output: OutputOptions
       robodyn check ir6 scara --fail-on warning
       robodyn check ir6 scara -o check.html
     """
-    from robodyn.checks.runner import check_paths, find_urdfs
-    from robodyn.files import check_output
-    from robodyn.render import check_renderer
-
     options, fail_on, config = check_settings(settings, load, sources, base, contacts,
                                               stance)
     if output.output not in (None, "-"):  # naming an input: the first thing to say
@@ -106,9 +108,6 @@ def check(robots: tuple[str, ...], sources: SourceOptions, output: OutputOptions
 def _write_reports(report: CheckReport, settings: CheckOptions, fail_on: str, fmt: str,
                    output: str | None, inputs: list[str]) -> None:
     """check's HTML or Markdown: the full report of each robot (and an index)."""
-    from robodyn.reports import check_pages
-    from robodyn.reports.robot_report import from_check
-
     command = command_line()
     pages = [from_check(result, settings, fail_on, command, report.config)
              for result in report.results]

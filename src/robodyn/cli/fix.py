@@ -8,10 +8,16 @@ from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.api import fix as plan_fix
 from robodyn.calc.options import CheckSettings, SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
 from robodyn.cli.settings import configured_settings
+from robodyn.description.samples import resolve_robot, samples_dir
+from robodyn.description.xml import read_bytes
+from robodyn.errors import InputError, visible
+from robodyn.files import write_bytes
+from robodyn.render.fix import render_fix_report
 
 if TYPE_CHECKING:
     from robodyn.checks.fix import FixPlan
@@ -55,10 +61,6 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
       robodyn fix arm.urdf --in-place
       robodyn fix arm.urdf --from-meshes -o arm.meshes.urdf
     """
-    from robodyn.api import fix as plan_fix
-    from robodyn.errors import visible
-    from robodyn.render.fix import render_fix_report
-
     chosen = [flag for flag, value in (("--diff", as_diff), ("--output", output),
                                        ("--in-place", in_place)) if value]
     if len(chosen) > 1:
@@ -77,15 +79,11 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
 
 
 def _resolved(robot: str) -> Path:
-    from robodyn.description.samples import resolve_robot
-
     return resolve_robot(robot)[0]
 
 
 def _write_output(plan: FixPlan, output: str, robot: str) -> None:
     """The corrected bytes to FILE (atomically, never over the input) or stdout."""
-    from robodyn.files import write_bytes
-
     if output == "-":
         sys.stdout.buffer.write(plan.fixed)
         sys.stdout.flush()
@@ -99,11 +97,6 @@ def _write_in_place(plan: FixPlan, robot: str) -> None:
     Raises:
         InputError: a bundled robot, or a file that changed while it was being fixed.
     """
-    from robodyn.description.samples import samples_dir
-    from robodyn.description.xml import read_bytes
-    from robodyn.errors import InputError
-    from robodyn.files import write_bytes
-
     path = _resolved(robot)
     if path.resolve().parent == samples_dir().resolve():
         raise InputError(f"{robot}: a bundled robot is part of robodyn and is not corrected "

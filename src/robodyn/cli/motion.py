@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import click
 
+from robodyn.api import forward_by_hand
 from robodyn.calc.options import (
     BaseOptions,
     ContactOptions,
@@ -29,6 +30,8 @@ from robodyn.cli.options import (
     trajectory_options,
     wrench_options,
 )
+from robodyn.cli.trajectory import Trajectory, inverse_trajectory, refuse_trajectory_options
+from robodyn.values.vectors import parse_matrix
 
 
 @cli.command()
@@ -75,12 +78,6 @@ def inverse(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
       echo '{"position": {"pivot": "30 deg"}, "effort": {"pivot": 2.5}}' \\
           | robodyn inverse pendulum --state -
     """
-    from robodyn.cli.trajectory import (
-        Trajectory,
-        inverse_trajectory,
-        refuse_trajectory_options,
-    )
-
     if run.trajectory:
         return inverse_trajectory(Trajectory(robot, sources, state, load, wrench, terms,
                                              matrices, run, lock, fail_on_limits, base,
@@ -158,9 +155,6 @@ def _forward_by_hand(mass_matrix: str | None, bias: str | None, gravity_torque: 
                      tau: str | None, external_torque: str | None,
                      output: OutputOptions, inputs: list[str]) -> None:
     """forward without ROBOT: the hand calculation."""
-    from robodyn.api import forward_by_hand
-    from robodyn.values.vectors import parse_matrix
-
     given = {"--mass-matrix": mass_matrix, "--bias": bias,
              "--gravity-torque": gravity_torque, "--tau": tau}
     missing = [flag for flag, value in given.items() if value is None]

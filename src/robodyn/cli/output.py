@@ -7,15 +7,15 @@ a format that contradicts the suffix is a usage error; `-o -` is stdout.
 
 from __future__ import annotations
 
-import contextlib
-import sys
-from collections.abc import Callable, Iterable, Iterator
+import os
+from collections.abc import Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import click
 
-from robodyn.errors import MAX_LINE, one_line
+from robodyn.errors import MAX_LINE, InputError, one_line
+from robodyn.files import check_output, write_text
 
 if TYPE_CHECKING:
     from robodyn.calc.options import OutputOptions
@@ -77,8 +77,6 @@ def check_run_output(output: str | None, summary: str = "--summary") -> None:
         InputError: -o names a .json, .md, .txt… file (exit 3, as any run file robodyn
             cannot write).
     """
-    from robodyn.errors import InputError
-
     if not output or output == "-":
         return
     suffix = Path(output).suffix.lower()
@@ -90,8 +88,6 @@ def check_run_output(output: str | None, summary: str = "--summary") -> None:
 
 def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
     """Text to stdout (`output` None or "-") or, atomically, to a file."""
-    from robodyn.files import write_text
-
     if output and output != "-":
         write_text(output, text, inputs)
     else:
@@ -100,8 +96,6 @@ def emit(text: str, output: str | None, inputs: Iterable[str] = ()) -> None:
 
 def check_summary(output: OutputOptions, files: list[str], formats: Iterable[str]) -> None:
     """Refuse --summary (its format, its path) before the run is computed and written."""
-    from robodyn.files import check_output
-
     if output.summary not in (None, "-"):
         check_output(output.summary, files)  # an input: the first thing to say
     resolve_format(output.fmt, output.summary, formats, "table", "--summary")
@@ -140,8 +134,6 @@ def check_suffix(option: str, path: str | None, suffixes: tuple[str, ...], what:
 
 def same_path(a: str, b: str) -> bool:
     """Whether two paths name one file: the same resolved path, or the same inode."""
-    import os
-
     if os.path.realpath(a) == os.path.realpath(b):
         return True
     try:
@@ -154,35 +146,3 @@ def tell(notes: Iterable[str]) -> None:
     """Notes of loading and modelling, as warnings on stderr."""
     for note in notes:
         warn(note)
-
-
-PROGRESS_DELAY = 2.0  # [s]: a job that takes longer shows a progress line on a terminal
-
-
-@contextlib.contextmanager
-def progress_bar(description: str, delay: float = PROGRESS_DELAY
-                 ) -> Iterator[Callable[[int, int], None] | None]:
-    """A callback `(done, total)` for a progress line on a terminal's stderr, which
-    appears once the job has run `delay` seconds (a shorter job shows none); None when
-    stderr is not a terminal."""
-    if not sys.stderr.isatty():
-        yield None
-        return
-    from robodyn.render.text import delayed_progress
-
-    with delayed_progress(description, delay) as update:
-        yield update
-
-
-def counted(update: Callable[[int, int], None] | None, total: int
-            ) -> Callable[[int], None] | None:
-    """A callback `advance(count)` (items finished) feeding `update(done, total)`."""
-    if update is None:
-        return None
-    done = [0]
-
-    def advance(count: int) -> None:
-        done[0] += count
-        update(done[0], total)
-
-    return advance

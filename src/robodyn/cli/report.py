@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import click
 
@@ -15,8 +16,10 @@ from robodyn.calc.options import (
     StanceOptions,
 )
 from robodyn.cli import cli
+from robodyn.cli.calculate import inputs_of
 from robodyn.cli.options import FILE, load_options, robot_argument
-from robodyn.cli.output import progress_bar, resolve_format
+from robodyn.cli.output import SUFFIXES, resolve_format
+from robodyn.cli.progress import progress_bar
 from robodyn.cli.settings import (
     FAIL_ON,
     check_settings,
@@ -25,6 +28,8 @@ from robodyn.cli.settings import (
     stance_options,
 )
 from robodyn.errors import MAX_LINE, one_line
+from robodyn.reports.robot_report import report as make_report
+from robodyn.reports.verdict import HEADLINES, tally
 
 
 @cli.command()
@@ -70,12 +75,6 @@ def report(robot: str, sources: SourceOptions, output: str, trajectory: str | No
       robodyn report quadruped --base floating --contact FL_foot --contact FR_foot \
           --contact HL_foot --contact HR_foot -o quadruped.html
     """
-    from pathlib import Path
-
-    from robodyn.cli.calculate import inputs_of
-    from robodyn.cli.output import SUFFIXES
-    from robodyn.reports.robot_report import report as make_report
-
     if Path(output).suffix.lower() in SUFFIXES:  # names another format
         resolve_format(None, output, ("html", "md"), "html")
     if not output.lower().endswith((".html", ".htm", ".md", ".markdown")):
@@ -90,8 +89,6 @@ def report(robot: str, sources: SourceOptions, output: str, trajectory: str | No
             config=None if config is None else str(config),
             protected=tuple(inputs_of(robot, load.rotors, trajectory, stance.srdf)),
             timestamp=timestamp, on_progress=bar, **fields)
-    from robodyn.reports.verdict import HEADLINES, tally
-
     verdict = f"{HEADLINES[made.result.verdict]}: {tally(made.result.counts())}"
     click.echo(one_line(f"{output}: {verdict}", MAX_LINE), err=True)
     sys.exit(made.exit_code)

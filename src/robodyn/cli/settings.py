@@ -8,13 +8,17 @@ reports.
 
 from __future__ import annotations
 
+import os
 import shlex
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
 
 import click
+from click.core import ParameterSource
 
+from robodyn.calc.loading import make_payload
 from robodyn.calc.options import (
     BaseOptions,
     CheckSettings,
@@ -23,10 +27,16 @@ from robodyn.calc.options import (
     SourceOptions,
     StanceOptions,
 )
+from robodyn.checks.config import find_pyproject, load_config, option_fields
+from robodyn.checks.options import CheckOptions
+from robodyn.checks.rules import expand
+from robodyn.cli.completion import complete_contact
 from robodyn.cli.options import CONTACT_NORMAL, FILE, gather, gather_body, lock_option
+from robodyn.description.packages import Sources
+from robodyn.values import units
+from robodyn.values.coerce import as_vector
 
 if TYPE_CHECKING:
-    from robodyn.checks.options import CheckOptions
     from robodyn.model import Payload
 
 FAIL_ON = ("error", "warning", "never")
@@ -37,8 +47,6 @@ def stance_options(function: Callable) -> Callable:
     """--base, --contact, --friction-coefficient, --srdf, --stance: how check and report
     judge a floating robot (the whole body; the stance's balance): `base`, `contacts`,
     `stance`."""
-    from robodyn.cli.completion import complete_contact
-
     function = gather_body(function)
     options = [
         click.option("--base", type=click.Choice(["fixed", "floating"]),
@@ -95,8 +103,6 @@ def check_settings_options(function: Callable) -> Callable:
 
 def _codes(values: tuple[str, ...], option: str) -> set[str]:
     """Rule codes from --select/--ignore values (comma-separated codes or families)."""
-    from robodyn.checks.rules import expand
-
     names = [part for value in values for part in value.split(",") if part.strip()]
     try:
         return expand(names)
@@ -109,9 +115,6 @@ def configured_settings(settings: CheckSettings, jobs: int | None = None
     """The [tool.robodyn] settings --config names or that are found upward (none with
     --no-config) as CheckOptions (`jobs` unless they set it); the fail-on they set; the
     file read."""
-    from robodyn.checks.config import find_pyproject, load_config, option_fields
-    from robodyn.checks.options import CheckOptions
-
     found = None if settings.no_config else (
         Path(settings.config_path) if settings.config_path else find_pyproject(Path.cwd()))
     fields, fail_on = option_fields(load_config(found)) if found else ({}, None)
@@ -125,11 +128,6 @@ def check_settings(settings: CheckSettings, load: LoadOptions, sources: SourceOp
                    fail_on_default: str = "error") -> tuple[CheckOptions, str, Path | None]:
     """CheckOptions from [tool.robodyn] overridden by the command line, --fail-on, and
     the configuration file used (or None)."""
-    import os
-    from dataclasses import replace
-
-    from robodyn.description.packages import Sources
-
     configured, configured_fail_on, found = configured_settings(
         settings, max(1, min(os.cpu_count() or 1, 8)))
     fail_on = settings.fail_on or configured_fail_on or fail_on_default
@@ -167,10 +165,6 @@ def given(value: T | None, default: T) -> T:
 
 def _loads(load: LoadOptions) -> tuple[tuple[float, float, float] | None, Payload | None]:
     """Gravity [m/s²] and the payload from the command line (None where not given)."""
-    from robodyn.calc.loading import make_payload
-    from robodyn.values import units
-    from robodyn.values.coerce import as_vector
-
     gravity = None
     if load.gravity:
         gx, gy, gz = (float(v) for v in as_vector(load.gravity, units.ACCELERATION,
@@ -187,8 +181,6 @@ def _loads(load: LoadOptions) -> tuple[tuple[float, float, float] | None, Payloa
 def command_line() -> str:
     """The running command as a user would type it again: `robodyn COMMAND` and every
     argument and option given on the command line, in the command's order."""
-    from click.core import ParameterSource
-
     ctx = click.get_current_context()
     parts = ["robodyn", ctx.info_name or ""]
     for param in ctx.command.params:

@@ -29,7 +29,9 @@ from robodyn.cli.options import (
     robot_argument,
     wrench_options,
 )
-from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
+from robodyn.cli.output import check_summary, emit, resolve_format, warn
+from robodyn.cli.progress import progress_bar
+from robodyn.render import calculation_renderer
 
 if TYPE_CHECKING:
     from robodyn.results import Result
@@ -140,8 +142,6 @@ def _report(summary: Result, output: OutputOptions, files: list[str],
             fail_on_limits: bool) -> None:
     """Warnings to stderr; the summary to stdout, --summary, or stderr when stdout
     carries the run."""
-    from robodyn.render import calculation_renderer
-
     target = output.summary
     fmt = resolve_format(output.fmt, target, CALCULATION_FORMATS, "table", "--summary")
     for message in summary.warnings:

@@ -18,8 +18,12 @@ from robodyn.calc.options import (
     StateOptions,
     WrenchOptions,
 )
-from robodyn.cli.options import CALCULATION_FORMATS
-from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
+from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
+from robodyn.cli.options import CALCULATION_FORMATS, lock_items
+from robodyn.cli.output import check_summary, emit, resolve_format, warn
+from robodyn.cli.progress import progress_bar
+from robodyn.render import calculation_renderer
+from robodyn.runs.open import HELD_NOTES
 
 
 @dataclass(frozen=True)
@@ -68,11 +72,6 @@ def _clashing(given: Trajectory) -> list[str]:
 def inverse_trajectory(given: Trajectory) -> None:
     """τ(t) to --output, the summary to stdout (or stderr when τ(t) is on stdout) or to
     --summary; --fail-on-limits exits 1 when a limit is exceeded."""
-    from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
-    from robodyn.cli.options import lock_items
-    from robodyn.render import calculation_renderer
-    from robodyn.runs.open import HELD_NOTES
-
     clashing = _clashing(given)
     if clashing:
         raise click.UsageError(f"{clashing[0]} does not go with --trajectory")
