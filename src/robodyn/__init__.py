@@ -20,6 +20,7 @@ __all__ = ["check", "diff", "excite", "fix", "forward_by_hand", "identify", "loa
 
 
 def __getattr__(name: str) -> Any:
+    # Dispatch point: the API (numpy, Pinocchio) and the report load on first use.
     if name == "report":
         from robodyn.reports.robot_report import report
 

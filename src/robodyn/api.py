@@ -21,13 +21,21 @@ from robodyn import __version__
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
+from robodyn.checks.options import CheckOptions
+from robodyn.description.packages import Sources
 from robodyn.results import Result, column
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_vector
 
 if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay for them
     from robodyn.changes.record import DiffResult
+    from robodyn.checks.fix import FixPlan
+    from robodyn.findings import CheckReport
     from robodyn.identification.result import Identification
+
+# Dispatch points: each entry point below for a capability a one-off calculation never
+# uses (forward by hand, check, fix, diff, identify) imports its module when called, so
+# `robodyn gravity` does not load it.
 
 
 def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,
@@ -38,7 +46,7 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
         mass_matrix: M, symmetric positive definite [kg·m²]; bias: c = C q̇; gravity: g;
             tau: τ; external: τ_ext = Jᵀ F_ext (all [N·m]).
     """
-    from robodyn.dynamics.forward import solve_forward
+    from robodyn.dynamics.forward import solve_forward  # dispatch point (see above)
 
     M = np.asarray(mass_matrix, dtype=float)
 
@@ -60,7 +68,7 @@ def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: V
 
 
 def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None,
-          package_paths: Mapping[str, str] | None = None, **settings: Any) -> Any:
+          package_paths: Mapping[str, str] | None = None, **settings: Any) -> CheckReport:
     """Lint URDFs and run the engineering diagnostics, as `robodyn check` does.
 
     Args:
@@ -74,17 +82,15 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     Returns:
         The `CheckReport`: `findings`, `exit_code(fail_on)`, `summary()`.
     """
-    from robodyn.checks.options import CheckOptions
-    from robodyn.checks.runner import check_paths, find_urdfs
-    from robodyn.description.packages import Sources
+    from robodyn.checks.runner import check_paths, find_urdfs  # dispatch point
 
     found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
     sources = Sources.of(xacro_args, package_paths)
     return check_paths(found, CheckOptions(**settings, sources=sources))
 
 
-def fix(robot: str, options: Any = None, *, from_meshes: bool = False, **settings: Any
-        ) -> Any:
+def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = False,
+        **settings: Any) -> FixPlan:
     """Plan the sure corrections of a URDF's mass properties, as `robodyn fix` does.
 
     Nothing is written: the plan holds the corrected bytes.
@@ -103,8 +109,7 @@ def fix(robot: str, options: Any = None, *, from_meshes: bool = False, **setting
         changes answering it), `unfixed` (with why), `remaining` (the link rules'
         findings on the corrected file), `fixed` (bytes), `diff()`, `exit_code(fail_on)`.
     """
-    from robodyn.checks.fix import plan_fixes
-    from robodyn.checks.options import CheckOptions
+    from robodyn.checks.fix import plan_fixes  # dispatch point
 
     if options is not None and settings:
         raise TypeError("fix: give options= or settings, not both")
@@ -133,7 +138,7 @@ def diff(old: str, new: str, **options: Any) -> DiffResult:
     """What a change to a robot does, as `robodyn diff` computes it: see
     `robodyn.calc.diff.diff` for the options; returns its `DiffResult`. (Imported on
     use, so one-off calculations do not pay for it.)"""
-    from robodyn.calc.diff import diff as compute
+    from robodyn.calc.diff import diff as compute  # dispatch point
 
     return compute(old, new, **options)
 
@@ -143,7 +148,7 @@ def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **opti
     """A robot's parameters fitted to recorded runs, as `robodyn identify` computes them:
     see `robodyn.calc.identify.identify` for the options; returns its `Identification`.
     (Imported on use.)"""
-    from robodyn.calc.identify import identify as compute
+    from robodyn.calc.identify import identify as compute  # dispatch point
 
     return compute(robot, trajectories, **options)
 

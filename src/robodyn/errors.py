@@ -5,6 +5,7 @@ The command-line interface turns these into one `Error: …` line and exit code 
 
 from __future__ import annotations
 
+import difflib
 import re
 from collections.abc import Iterable
 
@@ -131,8 +132,6 @@ class NameNotFound(InputError):
     """
 
     def __init__(self, what: str, kind: str, name: str, names: Iterable[str]) -> None:
-        import difflib
-
         self.name = name
         self.names = list(names)
         close = difflib.get_close_matches(name, self.names, n=1, cutoff=0.5)
