@@ -9,13 +9,20 @@ its findings are escaped before they are drawn instead.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from functools import partial
 from importlib import import_module
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from robodyn.errors import visible
 
 if TYPE_CHECKING:
+    from robodyn.changes.record import DiffResult
     from robodyn.findings import CheckReport
     from robodyn.results import Result
+
+# The format dispatch: each renderer's module is imported (`import_module`) when its
+# format is asked for, so a one-off calculation loads its own renderer only.
 
 #: Format name -> "module:function" of the renderer of a calculation result.
 CALCULATION_FORMATS = {
@@ -30,8 +37,6 @@ def calculation_renderer(name: str, output: str | None = None) -> Callable[[Resu
     """The function that renders a calculation result in format `name`, control
     characters from files escaped (`errors.visible`); a table written to a file (`output`
     not None or "-") keeps its full width, whatever the terminal."""
-    from robodyn.errors import visible
-
     module, function = CALCULATION_FORMATS[name].split(":")
     renderer: Callable[..., str] = getattr(import_module(module), function)
     if name == "table" and output not in (None, "-"):
@@ -59,20 +64,16 @@ DIFF_FORMATS = {
 }
 
 
-def diff_renderer(name: str) -> Callable[[Any], str]:
+def diff_renderer(name: str) -> Callable[[DiffResult], str]:
     """The function that renders a `changes.record.DiffResult` in format `name`, control
     characters from files escaped (`errors.visible`)."""
-    from robodyn.errors import visible
-
     module, function = DIFF_FORMATS[name].split(":")
-    renderer: Callable[[Any], str] = getattr(import_module(module), function)
+    renderer: Callable[[DiffResult], str] = getattr(import_module(module), function)
     return lambda result: visible(renderer(result), json=name in ("json", "sarif"))
 
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
     """The function that renders a check report in format `name` (given --fail-on)."""
-    from robodyn.errors import visible
-
     module, function = CHECK_FORMATS[name].split(":")
     renderer: Callable[[CheckReport, str], str] = getattr(import_module(module), function)
 
@@ -84,10 +85,6 @@ def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
 
 def visible_report(report: CheckReport) -> CheckReport:
     """A copy of a check report whose paths, names, messages and hints are `visible`."""
-    from dataclasses import replace
-
-    from robodyn.errors import visible
-
     def shown(text: str | None) -> str | None:
         return None if text is None else visible(text)
 

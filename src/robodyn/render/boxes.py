@@ -13,7 +13,12 @@ tests/render/test_boxes.py holds the tables against rich's HEAVY_HEAD tables.
 
 from __future__ import annotations
 
+import os
+import shutil
+import sys
 from collections.abc import Sequence
+
+from robodyn.errors import visible
 
 # Latin and the Greek letters ("τ [N·m]") take one cell each (tests/render/test_boxes.py
 # checks it against unicodedata, whose import the common tables so avoid).
@@ -25,7 +30,7 @@ def width(text: str) -> int:
     """The cells a string takes on a terminal."""
     if _ONE_CELL.issuperset(text):
         return len(text)
-    import unicodedata  # only for other text: its import costs start-up time
+    import unicodedata  # lazy: only for other text; its import costs start-up time
 
     cells = 0
     for char in text:
@@ -38,10 +43,6 @@ def width(text: str) -> int:
 def terminal_width() -> int | None:
     """The columns of the terminal stdout is (COLUMNS wins), or None when stdout is piped
     or a file: then tables keep their full width."""
-    import os
-    import shutil
-    import sys
-
     try:
         if not sys.stdout.isatty():
             return None
@@ -97,8 +98,6 @@ def escaped(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str |
     """Headings, cells and title with control characters and bidi overrides escaped
     (`errors.visible`), before their widths are measured: the escape `\\x1b` takes four
     cells, and the renderers' final `visible` pass then finds nothing to lengthen."""
-    from robodyn.errors import visible
-
     return ([visible(str(h)) for h in headings], [[visible(str(c)) for c in row] for row in rows],
             None if title is None else visible(title))
 

@@ -3,14 +3,17 @@ finding left alone with why, and what the corrected file still has."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robodyn.checks.corrections import FIXABLE
 from robodyn.checks.rules import RULES
 from robodyn.findings import Finding
 
+if TYPE_CHECKING:
+    from robodyn.checks.fix import FixPlan
 
-def render_fix_report(plan: Any) -> str:
+
+def render_fix_report(plan: FixPlan) -> str:
     """The report of a `checks.fix.FixPlan`, one line per change or refusal."""
     lines = [f"robodyn fix: {plan.path}"]
     for correction, changes in plan.corrections:
@@ -29,7 +32,7 @@ def _finding(finding: Finding) -> str:
     return f"{finding.rule} {name} at link '{finding.subject}'{where}"
 
 
-def _tally(plan: Any) -> str:
+def _tally(plan: FixPlan) -> str:
     """'fixed 2 findings (7 values), 1 not fixed; still 1 error, 0 warnings …'."""
     fixed, values = len(plan.corrections), len(plan.changes)
     if not fixed and not plan.unfixed:

@@ -8,7 +8,7 @@ in degrees, prismatic ones in millimetres.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,6 +25,13 @@ from robodyn.render.plots import (
     small_multiples,
     svg_text,
 )
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from robodyn.dynamics.series import Bands, Series
 
 
 def _size(count: int) -> tuple[float, float]:
@@ -64,7 +71,7 @@ def holding_plot(holding: dict[str, Any], frame: str | None) -> str:
         return svg_text(fig)
 
 
-def trajectory_plot(series: Any, quantity: str, limits: np.ndarray,
+def trajectory_plot(series: Series, quantity: str, limits: np.ndarray,
                     prismatic: list[bool]) -> str:
     """A trajectory's τ(t), q̇(t) or power per joint, against the limits.
 
@@ -92,7 +99,7 @@ def trajectory_plot(series: Any, quantity: str, limits: np.ndarray,
         return svg_text(fig)
 
 
-def measured_plot(series: Any, prismatic: list[bool]) -> str:
+def measured_plot(series: Series, prismatic: list[bool]) -> str:
     """A recorded run's measured τ against the model's τ [N·m] or [N] per joint, over
     time, each panel's range the data's (the τ(t) plot has them against the limits).
 
@@ -108,7 +115,7 @@ def measured_plot(series: Any, prismatic: list[bool]) -> str:
                       [_unit_label("tau", p) for p in prismatic], None)
 
 
-def targets_plot(bands: Any, prismatic: list[bool]) -> str:
+def targets_plot(bands: Bands, prismatic: list[bool]) -> str:
     """A simulate run's q(t) against the controller's target qref(t) per joint, in
     degrees (revolute) or millimetres (prismatic).
 
@@ -128,7 +135,7 @@ def targets_plot(bands: Any, prismatic: list[bool]) -> str:
 Shown = tuple[tuple[np.ndarray, np.ndarray], str, str, str]
 
 
-def _over_time(bands: Any, shown: list[Shown], limits: np.ndarray, ylabels: list[str],
+def _over_time(bands: Bands, shown: list[Shown], limits: np.ndarray, ylabels: list[str],
                limit_label: str | None) -> str:
     """Small multiples of quantities over time per joint, against ±limits (None: none).
 
@@ -162,7 +169,7 @@ def _over_time(bands: Any, shown: list[Shown], limits: np.ndarray, ylabels: list
         return svg_text(fig)
 
 
-def _data_range(ax: Any, values: list[np.ndarray]) -> None:
+def _data_range(ax: Axes, values: list[np.ndarray]) -> None:
     """Y limits around the data with a margin, never zoomed into rounding noise (a span
     below 1e-9 of the largest value, or of 1, is widened to ±1)."""
     data = np.concatenate([v[np.isfinite(v)] for v in values] + [np.empty(0)])
@@ -193,9 +200,9 @@ def _unit_label(quantity: str, prismatic: bool) -> str:
     return "power [W]"
 
 
-def _legend(fig: Any, axes: list[Any]) -> None:
+def _legend(fig: Figure, axes: list[Axes]) -> None:
     """One legend for all panels, above them (each label once)."""
-    seen: dict[str, Any] = {}
+    seen: dict[str, Artist] = {}
     for ax in axes:
         for handle, text in zip(*ax.get_legend_handles_labels(), strict=True):
             seen.setdefault(text, handle)

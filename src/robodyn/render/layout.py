@@ -7,16 +7,17 @@ from typing import Any
 import numpy as np
 
 from robodyn.results import Column, Result, format_number
+from robodyn.values.units import Kind
 
 _SYMBOLS = {"q": "q", "qd": "q̇", "qdd": "q̈", "tau": "τ"}
 
 
-def _rotational_first(kind: Any) -> tuple[int, int]:
+def _rotational_first(kind: Kind) -> tuple[int, int]:
     """Sort key: a revolute joint's kind (angle, torque) before a prismatic one's."""
     return (-kind.dimension[3], -kind.dimension[1])
 
 
-def _column_units(col: Column) -> list[Any]:
+def _column_units(col: Column) -> list[Kind]:
     """A column's kinds, revolute's before prismatic's ([N·m, N] for τ)."""
     unique = {kind.pretty: kind for kind in col.kinds if kind.pretty}
     return sorted(unique.values(), key=_rotational_first)

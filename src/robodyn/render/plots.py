@@ -16,9 +16,13 @@ import math
 import re
 import warnings
 from collections.abc import Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 BLUE, ORANGE, RED, GREY, GREEN = "#1f5fa8", "#d9730d", "#b00020", "#6b6b6b", "#176b2c"
 WIDTH = 7.0  # [in] of a full-width figure
@@ -51,7 +55,7 @@ def plain(text: str) -> str:
 
 
 @contextlib.contextmanager
-def figure(width: float, height: float) -> Iterator[Any]:
+def figure(width: float, height: float) -> Iterator[Figure]:
     """A matplotlib Figure of `width` × `height` [in], drawn with the report's style."""
     import matplotlib
     from matplotlib.figure import Figure
@@ -61,7 +65,7 @@ def figure(width: float, height: float) -> Iterator[Any]:
         yield Figure(figsize=(width, height), layout="constrained")
 
 
-def svg_text(fig: Any) -> str:
+def svg_text(fig: Figure) -> str:
     """The figure as an SVG document: no metadata (no date, no creator, no version), ids
     from a fixed salt.
 
@@ -78,14 +82,14 @@ def panels(count: int) -> tuple[int, int]:
     return math.ceil(count / columns), columns
 
 
-def small_multiples(fig: Any, count: int) -> list[Any]:
+def small_multiples(fig: Figure, count: int) -> list[Axes]:
     """`count` axes in a grid (the unused cells of the last row left empty)."""
     rows, columns = panels(count)
     grid = fig.add_gridspec(rows, columns)
     return [fig.add_subplot(grid[i // columns, i % columns]) for i in range(count)]
 
 
-def limit_lines(ax: Any, limit: float, label: str | None = "limit") -> None:
+def limit_lines(ax: Axes, limit: float, label: str | None = "limit") -> None:
     """±limit as dashed red lines (nothing for NaN: no limit)."""
     if not np.isfinite(limit):
         return
@@ -93,7 +97,7 @@ def limit_lines(ax: Any, limit: float, label: str | None = "limit") -> None:
     ax.axhline(-limit, color=RED, linestyle="--", linewidth=0.9)
 
 
-def keep_visible(ax: Any, values: list[np.ndarray], limit: float) -> None:
+def keep_visible(ax: Axes, values: list[np.ndarray], limit: float) -> None:
     """Y limits that show the limit lines and the data, and never zoom into rounding
     noise (a span below 1e-9 of the largest value shown is widened)."""
     finite = [v[np.isfinite(v)] for v in values]
@@ -103,7 +107,7 @@ def keep_visible(ax: Any, values: list[np.ndarray], limit: float) -> None:
     ax.set_ylim(-1.12 * top, 1.12 * top)
 
 
-def band(ax: Any, x: np.ndarray, low: np.ndarray, high: np.ndarray, color: str,
+def band(ax: Axes, x: np.ndarray, low: np.ndarray, high: np.ndarray, color: str,
          label: str) -> None:
     """A min–max band with its edges drawn (a line where min = max)."""
     ax.fill_between(x, low, high, color=color, alpha=0.25, linewidth=0, label=label)

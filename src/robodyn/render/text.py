@@ -8,14 +8,18 @@ from __future__ import annotations
 import contextlib
 import io
 import sys
+import threading
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robodyn.checks.rules import RULES
 from robodyn.findings import CheckReport
 
+if TYPE_CHECKING:
+    from rich.console import Console
 
-def _console(file: io.StringIO) -> Any:
+
+def _console(file: io.StringIO) -> Console:
     """A console writing to `file`: the terminal's width and styles on a terminal; else
     plain text, never wrapped (paths and messages stay whole for grep and CI logs)."""
     from rich.console import Console
@@ -31,8 +35,6 @@ def delayed_progress(description: str, delay: float
     """A progress line on stderr that appears once the block has run `delay` seconds (a
     shorter block shows none) and refreshes itself while the block runs; yields
     `update(done, total)`. It is gone when the block ends."""
-    import threading
-
     from rich.console import Console
     from rich.progress import Progress
 
