@@ -1,6 +1,6 @@
 """Reports: a robot's findings, measured numbers, model and plots as HTML or Markdown.
 
-`document` builds a `blocks.Document` from a `reporting.RobotReport`, one module per
+`document` builds a `blocks.Document` from a `record.RobotReport`, one module per
 section (`verdict`, `model`, `diagnostics`, `holding`, `trajectory`, `measured`,
 `targets`); `html` and `markdown` write it; `pages` writes the files (a page, its
 plots, an index).

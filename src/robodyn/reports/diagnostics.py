@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robodyn.reports.blocks import Paragraph, Plot, Section, Table
+from robodyn.render.plots import energy_plot, spectrum_plot
+from robodyn.reports.blocks import Block, Paragraph, Plot, Section, Table
 from robodyn.reports.verdict import pose
+
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
 #: (measured quantity, rule, what it is, the tolerance's key, how the number reads)
 #: A residual this far below its tolerance is rounding: its digits, and which sampled
@@ -38,7 +42,7 @@ ROWS = [
 ]
 
 
-def _result(report: Any, rule: str, beyond: bool, judged: bool) -> tuple[str, str]:
+def _result(report: RobotReport, rule: str, beyond: bool, judged: bool) -> tuple[str, str]:
     """The result cell and its row class for a rule."""
     severities = [f.severity.label for f in report.result.findings if f.rule == rule]
     if severities:
@@ -51,7 +55,7 @@ def _result(report: Any, rule: str, beyond: bool, judged: bool) -> tuple[str, st
     return "pass", "pass"
 
 
-def diagnostics_section(report: Any, plots: bool) -> Section:
+def diagnostics_section(report: RobotReport, plots: bool) -> Section:
     """The measured numbers of D001–D011 with tolerances and poses, and their plots."""
     evidence = report.result.evidence
     section = Section("diagnostics", "Dynamics diagnostics")
@@ -69,8 +73,6 @@ def diagnostics_section(report: Any, plots: bool) -> Section:
         section.blocks.append(Paragraph(skipped["identities"] + ".", "note"))
     section.blocks.append(_table(report, evidence))
     if plots:
-        from robodyn.render.plots import spectrum_plot
-
         section.blocks.append(Plot(
             "spectrum", "Eigenvalues of M(q) at each sampled pose",
             spectrum_plot(evidence["spectrum"], report.options.condition_limit),
@@ -81,7 +83,7 @@ def diagnostics_section(report: Any, plots: bool) -> Section:
     return section
 
 
-def _table(report: Any, evidence: dict[str, Any]) -> Table:
+def _table(report: RobotReport, evidence: dict[str, Any]) -> Table:
     measured, where = evidence["measured"], evidence["where"]
     tolerances = evidence["tolerances"]
     identities = "identities" not in evidence.get("skipped", {})
@@ -119,7 +121,8 @@ def _table(report: Any, evidence: dict[str, Any]) -> Table:
                  rows, "llrlll", row_classes=classes)
 
 
-def _coupled_rows(report: Any, evidence: dict[str, Any], classes: list[str]) -> list[list[str]]:
+def _coupled_rows(report: RobotReport, evidence: dict[str, Any], classes: list[str]
+                  ) -> list[list[str]]:
     coupled = evidence.get("coupled")
     if not coupled:
         return []
@@ -141,8 +144,8 @@ def _coupled_rows(report: Any, evidence: dict[str, Any], classes: list[str]) -> 
     return rows
 
 
-def _energy(report: Any, evidence: dict[str, Any], skipped: dict[str, str],
-            plots: bool) -> list[Any]:
+def _energy(report: RobotReport, evidence: dict[str, Any], skipped: dict[str, str],
+            plots: bool) -> list[Block]:
     """The energy-drift run: its numbers and its plot."""
     options = report.options
     run = evidence.get("simulation")
@@ -150,7 +153,7 @@ def _energy(report: Any, evidence: dict[str, Any], skipped: dict[str, str],
         reason = skipped.get("simulation", "not simulated")
         return [Paragraph(f"Energy drift (D010): {reason}.", "note")]
     cell, _ = _result(report, "D010", run.drift > options.drift_limit, True)
-    blocks: list[Any] = [Table(
+    blocks: list[Block] = [Table(
         ["energy-drift run", "value"],
         [["released from rest at", pose(evidence.get("simulation_start"))],
          ["integrator, step, duration", f"{options.integrator}, {options.dt:g} s, "
@@ -160,8 +163,6 @@ def _energy(report: Any, evidence: dict[str, Any], skipped: dict[str, str],
          ["tolerance", f"{options.drift_limit:g}"],
          ["result (D010)", cell]], "lr")]
     if plots:
-        from robodyn.render.plots import energy_plot
-
         blocks.append(Plot(
             "energy", "Energy over the drift simulation",
             energy_plot(run.time, run.kinetic, run.potential, options.drift_limit,

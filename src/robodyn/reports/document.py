@@ -3,9 +3,9 @@ section; and the index of a check over several robots."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
-from robodyn.reports.blocks import Code, Document, Link, Paragraph, Section, Table, Verdict
+from robodyn.reports.blocks import Cell, Code, Document, Link, Paragraph, Section, Table, Verdict
 from robodyn.reports.diagnostics import diagnostics_section
 from robodyn.reports.holding import holding_section
 from robodyn.reports.measured import measured_section
@@ -21,8 +21,11 @@ from robodyn.reports.verdict import (
     verdict,
 )
 
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
-def build_document(report: Any, plots: bool = True) -> Document:
+
+def build_document(report: RobotReport, plots: bool = True) -> Document:
     """The document of one `RobotReport`; `plots` False leaves the plots out."""
     sections = [findings_section(report), model_section(report),
                 diagnostics_section(report, plots), holding_section(report, plots)]
@@ -39,7 +42,7 @@ def build_document(report: Any, plots: bool = True) -> Document:
                     sections)
 
 
-def build_index(reports: list[Any], pages: list[str], command: str, fail_on: str,
+def build_index(reports: list[RobotReport], pages: list[str], command: str, fail_on: str,
                 exit_code: int) -> Document:
     """The index of a check over several robots: one row per robot, linking its page.
 
@@ -50,7 +53,8 @@ def build_index(reports: list[Any], pages: list[str], command: str, fail_on: str
         fail_on: the check's --fail-on; exit_code: what it exits with.
     """
     counts = {"error": 0, "warning": 0, "info": 0}
-    rows, classes = [], []
+    rows: list[list[Cell]] = []
+    classes: list[str] = []
     for report, page in zip(reports, pages, strict=True):
         result = report.result
         mine = result.counts()

@@ -2,19 +2,24 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robodyn.checks.capacity import pose_words
+from robodyn.render.joint_plots import holding_plot
+from robodyn.render.plots import capacity_plot
 from robodyn.reports.blocks import Paragraph, Plot, Section, Table
+
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
 NO_PAYLOAD = ("No payload was assessed: --payload MASS (with --payload-frame on a robot with "
               "several end effectors, and --payload-com) adds the holding torques with the "
               "payload, the effort limits it exceeds and the payload capacity.")
 
 
-def holding_section(report: Any, plots: bool) -> Section:
+def holding_section(report: RobotReport, plots: bool) -> Section:
     """Holding torque over each joint's range; with a payload, its torques and capacity."""
     evidence = report.result.evidence
     section = Section("holding", "Holding torques and payload")
@@ -29,8 +34,6 @@ def holding_section(report: Any, plots: bool) -> Section:
         f"±180° or ±100 mm): at each position the band spans the torques over {count} "
         "sampled poses of the other joints. The dashed lines are the effort limits."))
     if plots:
-        from robodyn.render.joint_plots import holding_plot
-
         frame = None if payload is None else payload["frame"]
         section.blocks.append(Plot(
             "holding", "Holding torque of each joint over its range",
@@ -46,8 +49,6 @@ def holding_section(report: Any, plots: bool) -> Section:
     section.blocks.append(_payload_table(report, payload))
     capacity = payload.get("capacity")
     if capacity is not None and plots:
-        from robodyn.render.plots import capacity_plot
-
         section.blocks.append(Plot(
             "capacity", "Payload capacity per joint",
             capacity_plot(payload["names"], payload["per_joint"], capacity[0], capacity[1],
@@ -83,7 +84,7 @@ def _amount(values: np.ndarray, j: int, unit: str) -> str:
     return f"{value:.4g} {unit}"
 
 
-def _payload_table(report: Any, payload: dict[str, Any]) -> Table:
+def _payload_table(report: RobotReport, payload: dict[str, Any]) -> Table:
     exceeded = {f.subject for f in report.result.findings if f.rule == "P002"}
     rows, classes = [], []
     prismatic = _prismatic(report, payload["names"])
@@ -105,6 +106,6 @@ def _payload_table(report: Any, payload: dict[str, Any]) -> Table:
                  classes)
 
 
-def _prismatic(report: Any, names: list[str]) -> list[bool]:
+def _prismatic(report: RobotReport, names: list[str]) -> list[bool]:
     description = report.result.description
     return [description.joint(name).type == "prismatic" for name in names]

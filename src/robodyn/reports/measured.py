@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
+from robodyn.render.joint_plots import measured_plot
 from robodyn.render.layout import cells, headings
 from robodyn.reports.blocks import Paragraph, Plot, Section, Table
 from robodyn.reports.trajectory import how_drawn
 
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
-def measured_section(report: Any, plots: bool) -> Section | None:
+
+def measured_section(report: RobotReport, plots: bool) -> Section | None:
     """τ_meas against τ_model of a run with measured torques (tau_<joint> columns, a
     bag's JointState effort): the residual and friction-fit tables, and τ(t) of both;
     None for a run without them."""
@@ -30,8 +34,6 @@ def measured_section(report: Any, plots: bool) -> Section | None:
     series = summary.series
     if not plots or series is None or "tau_measured" not in series.quantities:
         return section
-    from robodyn.render.joint_plots import measured_plot
-
     prismatic = [kind.si == "N" for kind in summary.columns[0].kinds]
     section.blocks.append(Plot(
         "trajectory-measured", "Measured torque τ_meas(t) against the model's τ(t)",

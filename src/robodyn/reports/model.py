@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from robodyn.reports.blocks import Facts, Paragraph, Section, Table
 from robodyn.reports.verdict import pose
+
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
 
 def _number(value: float | None, digits: int = 4) -> str:
     return "—" if value is None else f"{value:.{digits}g}"
 
 
-def _triple(values: Any) -> str:
+def _triple(values: Sequence[float] | None) -> str:
     return "—" if values is None else " ".join(f"{v:.4g}" for v in values)
 
 
-def _flags(report: Any) -> dict[str, list[str]]:
+def _flags(report: RobotReport) -> dict[str, list[str]]:
     """Element name → the rule codes of its findings."""
     flags: dict[str, list[str]] = {}
     for finding in report.result.findings:
@@ -25,7 +29,7 @@ def _flags(report: Any) -> dict[str, list[str]]:
     return flags
 
 
-def model_section(report: Any) -> Section:
+def model_section(report: RobotReport) -> Section:
     """Totals at the reference pose, links and joints as the URDF gives them."""
     evidence = report.result.evidence
     section = Section("model", "The model")

@@ -11,12 +11,16 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from robodyn.errors import InputError, visible
+from robodyn.files import check_output, is_input, write_text
 from robodyn.reports.document import build_document, build_index
 from robodyn.reports.html import render_html
 from robodyn.reports.markdown import render_markdown, slug
+
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
 FORMATS = {".html": "html", ".htm": "html", ".md": "md", ".markdown": "md"}
 
@@ -40,7 +44,7 @@ def safe_stem(name: str) -> str:
     return stem[:80]
 
 
-def page_files(report: Any, page: str, fmt: str) -> dict[str, str]:
+def page_files(report: RobotReport, page: str, fmt: str) -> dict[str, str]:
     """The files of one robot's page (relative path → text), the page itself last."""
     document = build_document(report)
     if fmt == "html":
@@ -49,7 +53,7 @@ def page_files(report: Any, page: str, fmt: str) -> dict[str, str]:
     return {**plots, page: text}
 
 
-def write_report(report: Any, output: str, inputs: Iterable[str] = ()) -> None:
+def write_report(report: RobotReport, output: str, inputs: Iterable[str] = ()) -> None:
     """Write one robot's report to `output` (.html, or .md with its plot folder)."""
     target = Path(output)
     write_files(target.parent, page_files(report, target.name, format_of(output)), inputs)
@@ -58,8 +62,6 @@ def write_report(report: Any, output: str, inputs: Iterable[str] = ()) -> None:
 def write_files(folder: Path, files: dict[str, str], inputs: Iterable[str] = ()) -> None:
     """Write `files` (relative path → text) into `folder`, atomically, in order; remove
     the SVGs of their plot folders that are no longer part of a page."""
-    from robodyn.files import check_output, is_input, write_text
-
     inputs = list(inputs)
     for relative in files:  # every target refused or not before anything is written
         if (folder / relative).parent.is_dir():
@@ -83,7 +85,7 @@ def write_files(folder: Path, files: dict[str, str], inputs: Iterable[str] = ())
                 stale.unlink()
 
 
-def check_pages(reports: list[Any], output: str | None, fmt: str, command: str,
+def check_pages(reports: list[RobotReport], output: str | None, fmt: str, command: str,
                 fail_on: str, exit_code: int, inputs: Iterable[str] = ()) -> str | None:
     """`check --format html|md`: the text for stdout, or None when written to `output`.
 
@@ -131,7 +133,7 @@ def _refuse_foreign(path: Path, output: str) -> None:
                          "give -o a file in a folder of its own")
 
 
-def _page_names(reports: list[Any], index: str, fmt: str) -> list[str]:
+def _page_names(reports: list[RobotReport], index: str, fmt: str) -> list[str]:
     """A page name per robot, from its file's name, unique beside the index."""
     taken = {index.lower()}
     names = []
@@ -145,7 +147,7 @@ def _page_names(reports: list[Any], index: str, fmt: str) -> list[str]:
     return names
 
 
-def _one_stream(reports: list[Any], fmt: str, command: str, fail_on: str,
+def _one_stream(reports: list[RobotReport], fmt: str, command: str, fail_on: str,
                 exit_code: int) -> str:
     """Everything in one text for stdout."""
     if len(reports) == 1:

@@ -5,70 +5,43 @@ collected (`CheckOptions.collect`), optionally runs a trajectory through inverse
 dynamics keeping τ(t), q̇(t) and power for plots (τ_meas beside τ_model when the run
 has measured torques; q(t) beside its target when it is a simulate run with qref_
 columns), and writes the report as HTML or Markdown (`reports`). `RobotReport`
-is what the renderers read; `check --format html|md` builds one per file from its
-`FileResult`.
+(`record.py`) is what the renderers read; `check --format html|md` builds one per file
+from its `FileResult`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
-from typing import Any
+from dataclasses import replace
+from datetime import UTC, datetime
+from typing import TYPE_CHECKING, Any
+
+import pinocchio as pin
 
 from robodyn import __version__
+from robodyn.calc.loading import load, make_payload
 from robodyn.checks.options import CheckOptions
+from robodyn.checks.runner import check_file_result
+from robodyn.description.samples import resolve_robot
+from robodyn.dynamics.series import Bands
+from robodyn.files import input_status
 from robodyn.findings import FileResult
-from robodyn.results import Result
+from robodyn.model import Payload
+from robodyn.reports import write_report
+from robodyn.reports.record import RobotReport
+from robodyn.runs.run_targets import find_targets, read_targets
+from robodyn.values import units
+from robodyn.values.coerce import as_vector
+
+if TYPE_CHECKING:
+    from robodyn.calc.robot import Robot
+    from robodyn.model import RobotModel
 
 SERIES_POINTS = 1000  # buckets of a trajectory's τ(t), q̇(t) and power kept for plots
 
 
-@dataclass
-class RobotReport:
-    """Everything one robot's report shows.
-
-    Attributes:
-        result: the check's findings and evidence for the file.
-        options: the check settings used.
-        fail_on: the severity at which the command exits 1 ("never" for a report).
-        command: the command line that produced the report.
-        settings: what the report was made with, for people: (name, value) pairs.
-        versions: robodyn's and Pinocchio's versions.
-        armature: rotor inertia per joint from --rotors [kg·m²] or [kg].
-        trajectory: the summary of a trajectory run (with its `series`), or None.
-        targets: q(t) and the target qref(t) of a simulate run given as the trajectory,
-            decimated like its `series` (`dynamics.series.Bands` of "q" and "qref"), or
-            None when the run has no qref_ columns.
-    """
-
-    result: FileResult
-    options: CheckOptions
-    fail_on: str = "never"
-    command: str = ""
-    settings: list[tuple[str, str]] = field(default_factory=list)
-    versions: dict[str, str] = field(default_factory=dict)
-    armature: dict[str, float] = field(default_factory=dict)
-    trajectory: Result | None = None
-    targets: Any = None
-
-    @property
-    def title(self) -> str:
-        """The robot's name in its URDF, else the file's path."""
-        description = self.result.description
-        return self.result.path if description is None else description.name
-
-    @property
-    def exit_code(self) -> int:
-        """What the command exits with for this robot under `fail_on`."""
-        from robodyn.findings import CheckReport
-
-        return CheckReport(findings=self.result.findings).exit_code(self.fail_on)
-
-
 def versions() -> dict[str, str]:
     """robodyn's and Pinocchio's versions."""
-    import pinocchio as pin
-
     return {"robodyn": __version__, "pinocchio": pin.__version__}
 
 
@@ -150,14 +123,6 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             payload that cannot be placed (a robot with several end effectors needs its
             frame). A URDF that opens but does not parse is reported (its findings).
     """
-    from robodyn.calc.loading import make_payload
-    from robodyn.checks.runner import check_file_result
-    from robodyn.description.samples import resolve_robot
-    from robodyn.files import input_status
-    from robodyn.model import Payload
-    from robodyn.values import units
-    from robodyn.values.coerce import as_vector
-
     if payload is not None and not isinstance(payload, Payload):
         payload = make_payload(payload, payload_frame, payload_com, payload_inertia)
     if gravity is not None:
@@ -187,12 +152,8 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         made.settings += [("trajectory", trajectory),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
     if timestamp:
-        from datetime import UTC, datetime
-
         made.settings.append(("made", datetime.now(UTC).isoformat(timespec="seconds")))
     if output is not None:
-        from robodyn.reports import write_report
-
         inputs = [path, *(f for f in (trajectory, rotors, config) if f), *protected]
         write_report(made, output, inputs)
         advance()
@@ -212,11 +173,9 @@ def _stages(on_progress: Callable[[int, int], None] | None, total: int
     return advance
 
 
-def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Any:
+def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Robot:
     """The API's robot with the report's loads (a payload that cannot be placed, or an
     unknown rotor joint, is an input error here rather than a finding)."""
-    from robodyn.calc.loading import load
-
     payload = options.payload
     inertia = None
     if payload is not None:
@@ -231,13 +190,10 @@ def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: boo
                 package_paths=options.sources.package_paths)
 
 
-def run_targets(path: str, robot: Any, points: int = SERIES_POINTS) -> Any:
+def run_targets(path: str, robot: RobotModel, points: int = SERIES_POINTS) -> Bands | None:
     """q(t) [rad] or [m] and its target qref(t) of a run file with qref_ columns (what
     `robodyn simulate -o` writes), as min/max bands of about `points` buckets; None for
     a run without them."""
-    from robodyn.dynamics.series import Bands
-    from robodyn.runs.run_targets import find_targets, read_targets
-
     targets = find_targets(path, robot)
     if targets is None:
         return None

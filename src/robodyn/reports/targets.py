@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
+from robodyn.render.joint_plots import targets_plot
 from robodyn.reports.blocks import Paragraph, Plot, Section
 from robodyn.reports.trajectory import how_drawn
 
+if TYPE_CHECKING:
+    from robodyn.reports.record import RobotReport
 
-def targets_section(report: Any, plots: bool) -> Section | None:
+
+def targets_section(report: RobotReport, plots: bool) -> Section | None:
     """q(t) against qref(t) of a simulate run given with --trajectory (its qref_<joint>
     columns), or None for a run without them."""
     bands = report.targets
@@ -21,8 +25,6 @@ def targets_section(report: Any, plots: bool) -> Section | None:
         "trajectory section."))
     if not plots:
         return section
-    from robodyn.render.joint_plots import targets_plot
-
     description = report.result.description
     prismatic = [description.joint(name).type == "prismatic" for name in bands.names]
     section.blocks.append(Plot(

@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robodyn.render.joint_plots import trajectory_plot
 from robodyn.render.layout import cells, headings, info_lines
 from robodyn.reports.blocks import Paragraph, Plot, Section, Table
 
+if TYPE_CHECKING:
+    from robodyn.dynamics.series import Bands
+    from robodyn.reports.record import RobotReport
 
-def trajectory_section(report: Any, plots: bool) -> Section | None:
+
+def trajectory_section(report: RobotReport, plots: bool) -> Section | None:
     """τ(t), q̇(t) and power of the run given with --trajectory, or None without one."""
     summary = report.trajectory
     if summary is None:
@@ -26,8 +31,6 @@ def trajectory_section(report: Any, plots: bool) -> Section | None:
     series = summary.series
     if not plots or series is None:
         return section
-    from robodyn.render.joint_plots import trajectory_plot
-
     effort, velocity = summary["effort_limit"], summary["velocity_limit"]
     prismatic = [kind.si == "N" for kind in summary.columns[0].kinds]
     how = how_drawn(series)
@@ -42,7 +45,7 @@ def trajectory_section(report: Any, plots: bool) -> Section | None:
     return section
 
 
-def how_drawn(bands: Any) -> str:
+def how_drawn(bands: Bands) -> str:
     """How a plot over time shows its run: every sample, or min–max bands of buckets."""
     return ("every sample is drawn" if bands.exact else
             f"{bands.rows} samples are drawn as the min–max band of {len(bands.time)} "

@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robodyn.checks.capacity import pose_words
 from robodyn.checks.rules import RULES
 from robodyn.findings import Finding, Severity
-from robodyn.reports.blocks import Code, Facts, Paragraph, Section, Table, Verdict
+from robodyn.reports.blocks import Block, Code, Facts, Paragraph, Section, Table, Verdict
+
+if TYPE_CHECKING:
+    from robodyn.checks.options import CheckOptions
+    from robodyn.reports.record import RobotReport
 
 REASONS = 4  # findings named in the verdict; the table has them all
 HEADLINES = {"pass": "PASS", "warnings": "WARNINGS", "errors": "ERRORS"}
@@ -36,7 +40,7 @@ def tally(counts: dict[str, int]) -> str:
             f"warning{'s' * (counts['warning'] != 1)}, {counts['info']} info")
 
 
-def verdict(report: Any) -> Verdict:
+def verdict(report: RobotReport) -> Verdict:
     """Pass, warnings or errors, with the findings that decide it and the key numbers."""
     result = report.result
     level = result.verdict
@@ -52,7 +56,7 @@ def verdict(report: Any) -> Verdict:
                    key_numbers(result.evidence, report.options))
 
 
-def key_numbers(evidence: dict[str, Any], options: Any) -> list[str]:
+def key_numbers(evidence: dict[str, Any], options: CheckOptions) -> list[str]:
     """The measured numbers a reader wants first: M, energy drift, payload capacity."""
     lines = []
     measured = evidence.get("measured", {})
@@ -81,7 +85,7 @@ def key_numbers(evidence: dict[str, Any], options: Any) -> list[str]:
     return lines
 
 
-def findings_section(report: Any) -> Section:
+def findings_section(report: RobotReport) -> Section:
     """Every finding with its hint, worst first (then in file order)."""
     findings = sorted(report.result.findings, key=lambda f: -f.severity)
     section = Section("findings", "Findings")
@@ -96,11 +100,11 @@ def findings_section(report: Any) -> Section:
     return section
 
 
-def produced_section(report: Any) -> Section:
+def produced_section(report: RobotReport) -> Section:
     """The command, inputs, settings and versions that produced the report."""
     result = report.result
     exit_line = (f"{report.exit_code} (fail on {report.fail_on})")
-    blocks: list[Any] = [
+    blocks: list[Block] = [
         Code(report.command),
         Facts([*report.settings, ("exit code", exit_line),
                ("versions", ", ".join(f"{k} {v}" for k, v in report.versions.items()))]),
