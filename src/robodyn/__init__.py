@@ -13,13 +13,17 @@ stays light.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # the names' real types, for type checkers; loaded on use below
+    from robodyn.api import check, diff, excite, fix, forward_by_hand, identify, load
+    from robodyn.reports.robot_report import report
 
 __version__ = "0.1.0"
 __all__ = ["check", "diff", "excite", "fix", "forward_by_hand", "identify", "load", "report"]
 
 
-def __getattr__(name: str) -> Any:
+def __getattr__(name: str) -> object:
     # Dispatch point: the API (numpy, Pinocchio) and the report load on first use.
     if name == "report":
         from robodyn.reports.robot_report import report

@@ -39,7 +39,8 @@ if TYPE_CHECKING:
 
 # The library's choices (dynamics.simulation.controllers.CONTROLLERS,
 # dynamics.simulation.integrators.INTEGRATORS),
-# spelled out so that `robodyn --help` imports no numpy; a test keeps them equal.
+# spelled out so that the command's options load no simulation code; a test keeps them
+# equal.
 CONTROLLER_CHOICES = ("none", "gravity", "pd-gravity", "computed-torque")
 INTEGRATOR_CHOICES = ("rk4", "semi-implicit", "euler")
 
