@@ -21,7 +21,6 @@ from robodyn import __version__
 from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
-from robodyn.checks.options import CheckOptions
 from robodyn.description.packages import Sources
 from robodyn.results import Result, column
 from robodyn.values import units
@@ -30,6 +29,7 @@ from robodyn.values.coerce import Value, as_vector
 if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay for them
     from robodyn.changes.record import DiffResult
     from robodyn.checks.fix import FixPlan
+    from robodyn.checks.options import CheckOptions
     from robodyn.findings import CheckReport
     from robodyn.identification.result import Identification
 
@@ -82,7 +82,8 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     Returns:
         The `CheckReport`: `findings`, `exit_code(fail_on)`, `summary()`.
     """
-    from robodyn.checks.runner import check_paths, find_urdfs  # dispatch point
+    from robodyn.checks.options import CheckOptions  # dispatch point (see above)
+    from robodyn.checks.runner import check_paths, find_urdfs
 
     found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
     sources = Sources.of(xacro_args, package_paths)
@@ -110,6 +111,7 @@ def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = 
         findings on the corrected file), `fixed` (bytes), `diff()`, `exit_code(fail_on)`.
     """
     from robodyn.checks.fix import plan_fixes  # dispatch point
+    from robodyn.checks.options import CheckOptions
 
     if options is not None and settings:
         raise TypeError("fix: give options= or settings, not both")
