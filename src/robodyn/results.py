@@ -146,7 +146,7 @@ def text_column(key: str, title: str, words: Sequence[str]) -> Column:
                   tuple(words))
 
 
-def format_number(value: float, scale: float = 0.0) -> str:
+def format_number(value: float | None, scale: float = 0.0) -> str:
     """A number for people: six significant digits, "—" for none (NaN), "∞" for an
     infinite one (a ratio to a limit too small for a float), and 0 for rounding noise
     (below 1e-12 of `scale`, the largest magnitude beside it)."""

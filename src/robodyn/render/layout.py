@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 
@@ -10,6 +10,62 @@ from robodyn.results import Column, Result, format_number
 from robodyn.values.units import Kind
 
 _SYMBOLS = {"q": "q", "qd": "q̇", "qdd": "q̈", "tau": "τ"}
+
+
+# The facts of a result's info that the footer reads (see `calc.floating`, `calc.robot`,
+# `dynamics.floating_run`, `dynamics.simulation.floating_summary`, which write them).
+class BaseFacts(TypedDict, total=False):
+    """info["base"]: a floating base's wrench [N, N·m] or acceleration [m/s², rad/s²] at a
+    pose, or the peaks and RMS over a run [N, N·m, s]."""
+
+    frame: str
+    wrench: list[float] | None
+    acceleration: list[float] | None
+    peak_force: float
+    peak_force_time: float
+    rms_force: float
+    peak_moment: float
+    peak_moment_time: float
+    rms_moment: float
+
+
+class ContactFacts(TypedDict, total=False):
+    """One of info["contacts"]: the force [N] (and moment [N·m]) the environment applies
+    at a pose, or the normal force's range and the peak friction ratio over a run."""
+
+    frame: str
+    kind: str
+    force: list[float]
+    moment: list[float] | None
+    unloaded: bool
+    normal_force: float
+    friction_ratio: float | None
+    cop: list[float] | None
+    min_normal_force: float
+    peak_normal_force: float
+    peak_friction_ratio: float | None
+
+
+class TorqueRange(TypedDict):
+    """info["torque_range"]: each joint's least and largest torque [N·m] or [N] (None:
+    unbounded)."""
+
+    over: str
+    joints: dict[str, list[float | None]]
+
+
+class FrameMotion(TypedDict, total=False):
+    """One contact frame of info["contact_motion"]: whether the state moves it."""
+
+    frame: str
+    violated: bool
+
+
+class ContactMotion(TypedDict, total=False):
+    """info["contact_motion"]: whether the state keeps the contact frames still."""
+
+    violated: bool
+    contacts: list[FrameMotion]
 
 
 def _rotational_first(kind: Kind) -> tuple[int, int]:
@@ -170,11 +226,12 @@ def input_lines(inputs: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _base_line(base: dict[str, Any], weight: float) -> str:
+def _base_line(base: BaseFacts, weight: float) -> str:
     """A floating base's wrench or acceleration, with units (noise beside the weight: 0)."""
     where = f"base {base['frame']} (world axes, at its origin)"
-    if base.get("wrench") is not None:
-        f, m = base["wrench"][:3], base["wrench"][3:]
+    wrench = base.get("wrench")
+    if wrench is not None:
+        f, m = wrench[:3], wrench[3:]
         return (f"{where}: the environment must apply force {_fact(f, weight)} N, moment "
                 f"{_fact(m, weight)} N·m")
     if base.get("peak_force") is not None:  # over a run
@@ -188,7 +245,7 @@ def _base_line(base: dict[str, Any], weight: float) -> str:
     return f"{where}: acceleration {_fact(a[:3])} m/s², angular {_fact(a[3:])} rad/s²"
 
 
-def _contact_line(contact: dict[str, Any], scale: float) -> str:
+def _contact_line(contact: ContactFacts, scale: float) -> str:
     """One contact's force (applied by the environment to the robot), with units."""
     if "peak_normal_force" in contact:  # over a run
         return (f"contact {contact['frame']} ({contact['kind']}): normal force "
@@ -210,7 +267,7 @@ def _contact_line(contact: dict[str, Any], scale: float) -> str:
     return line
 
 
-def _range_line(ranges: dict[str, Any]) -> str:
+def _range_line(ranges: TorqueRange) -> str:
     """Each joint's least and largest torque over the valid contact forces."""
     def bound(value: float | None, sign: str) -> str:
         return f"{sign}∞" if value is None else format_number(value)
@@ -221,7 +278,7 @@ def _range_line(ranges: dict[str, Any]) -> str:
             + ", ".join(parts))
 
 
-def _motion_line(motion: dict[str, Any]) -> str:
+def _motion_line(motion: ContactMotion) -> str:
     """Whether the state keeps the contact frames still."""
     moving = [c["frame"] for c in motion["contacts"] if c["violated"]]
     if not moving:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, TypedDict
 
 import numpy as np
 
@@ -19,12 +19,32 @@ NO_PAYLOAD = ("No payload was assessed: --payload MASS (with --payload-frame on 
               "payload, the effort limits it exceeds and the payload capacity.")
 
 
+class PayloadEvidence(TypedDict, total=False):
+    """evidence["payload"] (`checks.payload`), as the section reads it: per joint (`names`)
+    its effort limit (inf: none), peak |τ| without and with the payload and what the
+    payload adds [N·m] or [N]; the capacity [kg] and the joint where it binds, each
+    joint's own bound [kg], the pose [rad] or [m], the samples' capacity and the method."""
+
+    frame: str | None
+    mass: float
+    names: list[str]
+    limits: np.ndarray
+    peak_without: np.ndarray
+    peak_with: np.ndarray
+    added: np.ndarray
+    capacity: tuple[float, str]
+    per_joint: np.ndarray
+    capacity_pose: np.ndarray
+    capacity_sampled: float
+    capacity_method: str
+
+
 def holding_section(report: RobotReport, plots: bool) -> Section:
     """Holding torque over each joint's range; with a payload, its torques and capacity."""
     evidence = report.result.evidence
     section = Section("holding", "Holding torques and payload")
     holding = evidence.get("holding")
-    payload = evidence.get("payload")
+    payload: PayloadEvidence | None = evidence.get("payload")
     if holding is None:
         section.blocks.append(Paragraph("Not computed: no model could be built.", "note"))
         return section
@@ -64,7 +84,7 @@ def holding_section(report: RobotReport, plots: bool) -> Section:
     return section
 
 
-def _capacity_text(payload: dict[str, Any]) -> str:
+def _capacity_text(payload: PayloadEvidence) -> str:
     """Where the capacity binds and how it was found."""
     mass, joint = payload["capacity"]
     pose = pose_words(payload["capacity_pose"])
@@ -84,7 +104,7 @@ def _amount(values: np.ndarray, j: int, unit: str) -> str:
     return f"{value:.4g} {unit}"
 
 
-def _payload_table(report: RobotReport, payload: dict[str, Any]) -> Table:
+def _payload_table(report: RobotReport, payload: PayloadEvidence) -> Table:
     exceeded = {f.subject for f in report.result.findings if f.rule == "P002"}
     rows, classes = [], []
     prismatic = _prismatic(report, payload["names"])

@@ -3,13 +3,45 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 from robodyn.reports.blocks import Facts, Paragraph, Section, Table
 from robodyn.reports.verdict import pose
 
 if TYPE_CHECKING:
     from robodyn.reports.record import RobotReport
+
+
+class LinkRow(TypedDict):
+    """One of evidence["links"] (`checks.inventory`): mass [kg], CoM [m] in the link
+    frame, principal moments [kg·m²], box density [kg/m³]; None where there is none."""
+
+    name: str
+    moving: bool
+    mass: float | None
+    com: Sequence[float] | None
+    moments: Sequence[float] | None
+    density: float | None
+    line: int | None
+
+
+class JointRow(TypedDict):
+    """One of evidence["joints"] (`checks.inventory`), SI: limits [rad] or [m], effort
+    [N·m] or [N], velocity [rad/s] or [m/s]; mimic: (driver, multiplier, offset)."""
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    axis: Sequence[float]
+    lower: float | None
+    upper: float | None
+    effort: float | None
+    velocity: float | None
+    damping: float
+    friction: float
+    mimic: tuple[str, float, float] | None
+    line: int | None
 
 
 def _number(value: float | None, digits: int = 4) -> str:
@@ -68,7 +100,7 @@ def _totals(evidence: dict[str, Any]) -> Facts:
     return Facts(items)
 
 
-def _links(links: list[dict[str, Any]], flags: dict[str, list[str]]) -> Table:
+def _links(links: list[LinkRow], flags: dict[str, list[str]]) -> Table:
     rows, classes = [], []
     for link in links:
         codes = flags.get(link["name"], [])
@@ -89,7 +121,7 @@ def _limit(value: float | None, unit: str) -> str:
     return "—" if value is None else f"{value:.4g} {unit}"
 
 
-def _joints(joints: list[dict[str, Any]], flags: dict[str, list[str]],
+def _joints(joints: list[JointRow], flags: dict[str, list[str]],
             armature: dict[str, float]) -> Table:
     rows, classes = [], []
     for joint in joints:
