@@ -8,7 +8,7 @@ in degrees, prismatic ones in millimetres.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, TypedDict
 
 import numpy as np
 
@@ -34,12 +34,27 @@ if TYPE_CHECKING:
     from robodyn.dynamics.series import Bands, Series
 
 
+class HoldingEnvelope(TypedDict):
+    """What `checks.holding.holding_envelope` returns: per joint (`names`), positions
+    (n, grid) [rad] or [m]; the lowest and highest holding torque there (n, grid) [N·m]
+    or [N] without and (None without one) with the payload of `mass` [kg]; effort limits
+    (NaN: none); whether each joint is prismatic."""
+
+    names: list[str]
+    positions: np.ndarray
+    bare: tuple[np.ndarray, np.ndarray]
+    loaded: tuple[np.ndarray, np.ndarray] | None
+    effort: np.ndarray
+    prismatic: list[bool]
+    mass: float
+
+
 def _size(count: int) -> tuple[float, float]:
     rows, columns = panels(count)
     return PANEL[0] * columns + 0.2, PANEL[1] * rows + 0.5
 
 
-def holding_plot(holding: dict[str, Any], frame: str | None) -> str:
+def holding_plot(holding: HoldingEnvelope, frame: str | None) -> str:
     """Each joint's holding torque over its range against its effort limit.
 
     Args:
