@@ -375,9 +375,8 @@ def test_every_help_ends_with_a_runnable_example(command):
 
 
 def test_help_imports_no_heavy_module():
-    """`robodyn --help` (which imports every command's module for its one-line help, and
-    with them numpy) loads none of yourdfpy, pint, rich, pyarrow, trimesh, scipy or
-    matplotlib."""
+    """`robodyn --help` loads none of yourdfpy, pint, rich, pyarrow, trimesh, scipy or
+    matplotlib (nor numpy: tests/cli/test_help.py)."""
     code = ("import sys; from robodyn.cli import cli\n"
             "try:\n    cli(['--help'])\nexcept SystemExit:\n    pass\n"
             "heavy = {'yourdfpy', 'pint', 'rich', 'pyarrow', 'trimesh', 'scipy',"

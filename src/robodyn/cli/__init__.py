@@ -36,6 +36,33 @@ COMMANDS = {  # each command → the module of robodyn.cli that defines it
     "identify": "identify",
 }
 
+# Each command's one-line help, as `robodyn --help` lists it without importing the
+# command modules (which load numpy and Pinocchio: ~0.25 s). The first paragraph of each
+# command's docstring; tests/cli/test_help.py holds them equal.
+SUMMARIES = {
+    "check": "Lint URDF mass properties and run engineering diagnostics on the model.",
+    "diff": "Compare two versions of a robot: semantic changes, dynamic consequences, and "
+            "the findings the change introduced.",
+    "excite": "Write an excitation trajectory whose regressor is well conditioned.",
+    "fix": "Correct the mass properties that have a sure correction; say why for the rest.",
+    "forward": "Joint accelerations q̈ that torques τ produce at (q, q̇): forward dynamics.",
+    "gravity": "Holding torques g(q) of a pose; with --payload, with and without it.",
+    "identify": "Identify a robot's link inertials, joint friction, rotor inertia and "
+                "torque offsets from runs with measured torques, and write them back.",
+    "inverse": "Joint torques τ that a state (q, q̇, q̈) requires: inverse dynamics.",
+    "joints": "The robot's joints in the order every vector follows, with type, limits "
+              "and links.",
+    "report": "Write a report of one robot a design review can read: the verdict, the "
+              "findings, the model's links and joints, every diagnostic with its measured "
+              "numbers, and plots (energy drift, holding torques against the effort "
+              "limits, payload capacity, the spectrum of M; with --trajectory, τ(t), q̇(t) "
+              "and power, τ_meas against the model for a recorded run, and q(t) against "
+              "the target for a simulate run).",
+    "simulate": "Integrate the equation of motion under a controller and summarise the "
+                "run.",
+    "wrench": "Joint torques τ = Jᵀ F that balance a wrench the robot exerts at a frame.",
+}
+
 
 class RobodynGroup(click.Group):
     """A click group that turns our errors into one line and the contract's exit code,
@@ -43,6 +70,16 @@ class RobodynGroup(click.Group):
 
     def list_commands(self, ctx: click.Context) -> list[str]:
         return sorted(COMMANDS)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """The command list of `robodyn --help`, from SUMMARIES: no command module (and so
+        no numpy or Pinocchio) is imported to print it."""
+        names = self.list_commands(ctx)
+        limit = formatter.width - 6 - max(len(name) for name in names)
+        rows = [(name, click.Command(name, help=SUMMARIES[name]).get_short_help_str(limit))
+                for name in names]
+        with formatter.section("Commands"):
+            formatter.write_dl(rows)
 
     def get_command(self, ctx: click.Context, name: str) -> click.Command | None:
         if name not in self.commands and name in COMMANDS:
