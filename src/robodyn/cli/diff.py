@@ -10,7 +10,10 @@ from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.completion import complete_frame, complete_robot
 from robodyn.cli.options import FILE_OR_DASH, source_options
+from robodyn.cli.output import emit, resolve_format
 from robodyn.cli.settings import FAIL_ON
+from robodyn.files import check_output
+from robodyn.render import diff_renderer
 
 DIFF_FORMATS = ("table", "md", "json", "sarif", "github")
 
@@ -58,14 +61,12 @@ def diff(old: str, new: str, sources: SourceOptions, q: str | None, trajectory: 
       robodyn diff origin/main:urdf/arm.urdf.xacro urdf/arm.urdf.xacro --format md
       robodyn diff HEAD~1:robot.urdf robot.urdf --fail-above "gravity 10%"
     """
+    # Dispatch point: robodyn.calc.diff loads numpy and Pinocchio, which `robodyn --help`
+    # must not.
     from robodyn.calc.diff import diff as compute
-    from robodyn.cli.output import emit, resolve_format
-    from robodyn.render import diff_renderer
 
     fmt = resolve_format(fmt, output, DIFF_FORMATS, "table")
     if output not in (None, "-"):
-        from robodyn.files import check_output
-
         check_output(output, [old, new])
     result = compute(old, new, q=q, trajectory=trajectory, payload=payload,
                      payload_frame=payload_frame, fail_on=fail_on, fail_above=fail_above,

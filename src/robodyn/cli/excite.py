@@ -15,6 +15,7 @@ from robodyn.cli.options import (
     robot_argument,
 )
 from robodyn.cli.output import check_summary, emit, resolve_format, warn
+from robodyn.render import calculation_renderer
 
 
 @cli.command()
@@ -65,8 +66,6 @@ def excite(robot: str, sources: SourceOptions, duration: str, harmonics: int,
                             base_frequency=base_frequency, rate=rate, seed=seed,
                             margin=margin, acceleration_limit=acceleration_limit,
                             output=output.output, inputs=files)
-    from robodyn.render import calculation_renderer
-
     fmt = resolve_format(output.fmt, output.summary, CALCULATION_FORMATS, "table",
                          "--summary")
     for message in summary.warnings:

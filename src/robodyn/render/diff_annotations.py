@@ -5,6 +5,9 @@ from __future__ import annotations
 
 from robodyn.changes.record import DiffResult
 from robodyn.findings import CheckReport
+from robodyn.render.diff_layout import headline, verdict
+from robodyn.render.github import _data, _property, render_github
+from robodyn.render.sarif import render_sarif
 
 
 def introduced_report(result: DiffResult) -> CheckReport:
@@ -14,16 +17,11 @@ def introduced_report(result: DiffResult) -> CheckReport:
 
 def render_diff_sarif(result: DiffResult) -> str:
     """SARIF 2.1.0 of the introduced findings."""
-    from robodyn.render.sarif import render_sarif
-
     return render_sarif(introduced_report(result), result.fail_on)
 
 
 def render_diff_github(result: DiffResult) -> str:
     """`::error file=…` lines of the introduced findings, then the verdict."""
-    from robodyn.render.diff_layout import headline, verdict
-    from robodyn.render.github import _data, _property, render_github
-
     lines = render_github(introduced_report(result), result.fail_on).splitlines()[:-1]
     for quantity, change, limit in result.exceeded:
         lines.append(f"::error file={_property(result.paths[0])},"
