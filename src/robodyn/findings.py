@@ -135,7 +135,7 @@ class CheckReport:
         """Number of findings per severity label."""
         return count_severities(self.findings)
 
-    def summary(self) -> dict[str, object]:
+    def summary(self) -> dict[str, int | str | None]:
         """The JSON summary: files checked, findings per severity, the config file used."""
         return {"files": len(self.files), **self.counts(), "config": self.config}
 

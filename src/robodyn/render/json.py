@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import json
 import math
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
@@ -12,25 +13,31 @@ if TYPE_CHECKING:
     from robodyn.findings import CheckReport
     from robodyn.results import Result
 
+#: What JSON text holds: null, true/false, numbers, strings, arrays and objects of them
+#: (read-only views, so a list[float] or a dict[str, str] is one).
+JSONValue: TypeAlias = (bool | int | float | str | Sequence["JSONValue"]
+                        | Mapping[str, "JSONValue"] | None)
+
 
 def _number(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def result_data(result: Result) -> dict[str, Any]:
+def result_data(result: Result) -> dict[str, JSONValue]:
     """The JSON-ready dict of a result: command, robot, joints, each column, units, info."""
-    data: dict[str, Any] = {"command": result.command, "robot": result.robot,
-                            "joints": result.joints}
+    data: dict[str, JSONValue] = {"command": result.command, "robot": result.robot,
+                                  "joints": result.joints}
     flat = result.columns + [c for g in result.groups if not g.nested for c in g.columns]
     for col in flat:
         data[col.key] = (list(col.text) if col.text is not None
                          else [_number(v) for v in col.values])
-    data["units"] = {col.key: col.units for col in flat if col.text is None}
+    units: dict[str, JSONValue] = {col.key: col.units for col in flat if col.text is None}
+    data["units"] = units
     for group in result.groups:
         if group.nested:
             data[group.key] = [{col.key: _number(col.values[i]) for col in group.columns}
                                for i in range(len(result.joints))]
-            data["units"][group.key] = {col.key: col.units for col in group.columns}
+            units[group.key] = {col.key: col.units for col in group.columns}
     for key, (_, matrix) in result.matrices.items():
         data[key] = np.asarray(matrix).tolist()
     clash = set(data) & (set(result.info) | {"inputs", "warnings", "notes"})
@@ -43,7 +50,7 @@ def result_data(result: Result) -> dict[str, Any]:
     return data
 
 
-def dumps(value: Any, indent: str = "") -> str:
+def dumps(value: JSONValue, indent: str = "") -> str:
     """JSON text, indented, with lists of plain values kept on one line; every key and
     leaf is written by `json` (keys ASCII-escaped, values as UTF-8 text)."""
     inner = indent + "  "
@@ -55,7 +62,7 @@ def dumps(value: Any, indent: str = "") -> str:
     return json.dumps(value, ensure_ascii=False)
 
 
-def _key(key: Any) -> str:
+def _key(key: object) -> str:
     """A key of an indented object, exactly as `json.dumps({key: 0})` writes it (1 as "1",
     None as "null"; a TypeError for keys JSON has no text for)."""
     return json.dumps({key: 0})[1:-4]
@@ -66,16 +73,17 @@ def render_json(result: Result) -> str:
     return dumps(result_data(result)) + "\n"
 
 
-def check_data(report: CheckReport, fail_on: str) -> dict[str, Any]:
+def check_data(report: CheckReport, fail_on: str) -> dict[str, JSONValue]:
     """The contract's shape: findings (path, rule, severity, subject, message, hint, line),
     and where the line is: `file` (the file it is in), `line_kind` ("urdf",
     "xacro-source", "xacro-expansion") and, for xacro sources, the macro `calls`."""
-    findings = [{"path": f.path, "rule": f.rule, "severity": f.severity.label,
-                 "subject": f.subject, "message": f.message, "hint": f.hint, "line": f.line,
-                 "file": f.source, "line_kind": f.line_kind if f.line is not None else None,
-                 "calls": [{"file": file, "line": line, "macro": name}
-                           for file, line, name in f.calls]}
-                for f in report.findings]
+    findings: list[JSONValue] = [
+        {"path": f.path, "rule": f.rule, "severity": f.severity.label, "subject": f.subject,
+         "message": f.message, "hint": f.hint, "line": f.line, "file": f.source,
+         "line_kind": f.line_kind if f.line is not None else None,
+         "calls": [{"file": file, "line": line, "macro": name}
+                   for file, line, name in f.calls]}
+        for f in report.findings]
     return {"findings": findings,
             "summary": {**report.summary(), "fail_on": fail_on,
                         "exit_code": report.exit_code(fail_on)}}
