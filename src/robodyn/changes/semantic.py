@@ -14,8 +14,8 @@ Element order, comments and whitespace never reach the records.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from typing import Any, NamedTuple
+from collections.abc import Iterator, Mapping, Sequence
+from typing import NamedTuple, TypeAlias
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -26,6 +26,11 @@ from robodyn.description.records import Description, Geometry, Inertial, Joint, 
 TOLERANCE = 1e-9  # relative, of each quantity's scale
 FLOOR = {"length": 1e-12, "angle": 1e-12, "mass": 1e-15, "inertia": 1e-18, "ratio": 1e-12,
          "torque": 1e-12}  # absolute floors [m], [rad], [kg], [kg·m²], [1], SI
+
+#: A changed field's value, SI and JSON-ready: a number or a name, a vector, a matrix or a
+#: list of shapes' words, or a small map (a pose's xyz and rpy, an inertial, a mimic).
+Value: TypeAlias = (float | str | Sequence[float | str | Sequence[float]]
+                    | Mapping[str, float | str | Sequence[float]] | None)
 
 
 class Change(NamedTuple):
@@ -44,8 +49,8 @@ class Change(NamedTuple):
     element: str
     kind: str
     field: str
-    old: Any
-    new: Any
+    old: Value
+    new: Value
 
 
 class Changes(NamedTuple):
@@ -298,7 +303,7 @@ def joint_changes(old: Joint, new: Joint, links: dict[str, str],
 
 
 def _joint_fields(old: Joint, new: Joint, joints: dict[str, str]
-                  ) -> Iterator[tuple[str, Any, Any]]:
+                  ) -> Iterator[tuple[str, Value, Value]]:
     """(field, old, new) of each joint parameter that differs."""
     if old.type != new.type:
         yield "type", old.type, new.type
@@ -324,7 +329,7 @@ def _same_mimic(old: Joint, new: Joint, joints: dict[str, str]) -> bool:
             and close(a.offset, b.offset, "angle"))
 
 
-def _mimic(joint: Joint) -> dict[str, object] | None:
+def _mimic(joint: Joint) -> dict[str, str | float] | None:
     mimic = joint.mimic
     return None if mimic is None else {"joint": mimic.joint, "multiplier": mimic.multiplier,
                                        "offset": mimic.offset}

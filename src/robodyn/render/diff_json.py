@@ -4,41 +4,44 @@ findings, units) and the rest of the comparison, SI values."""
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from robodyn.changes.record import DiffResult
 from robodyn.findings import Finding
-from robodyn.render.json import dumps
+from robodyn.render.json import JSONValue, dumps
 
 
-def _number(value: Any) -> Any:
+def _number(value: float) -> float | None:
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value
 
 
-def _delta(old: Any, new: Any) -> Any:
+def _delta(old: float | None, new: float | None) -> float | None:
+    """new − old, None where either is unknown."""
     if old is None or new is None:
         return None
-    if isinstance(old, list):
-        return [n - o for o, n in zip(old, new, strict=True)]
     return new - old
 
 
-def finding_data(f: Finding) -> dict[str, Any]:
+def _vector_delta(old: list[float], new: list[float]) -> list[float]:
+    """new − old per component."""
+    return [n - o for o, n in zip(old, new, strict=True)]
+
+
+def finding_data(f: Finding) -> dict[str, JSONValue]:
     """A finding as check's JSON gives it."""
     return {"path": f.path, "rule": f.rule, "severity": f.severity.label,
             "subject": f.subject, "message": f.message, "hint": f.hint, "line": f.line,
             "file": f.source, "line_kind": f.line_kind if f.line is not None else None}
 
 
-def diff_data(result: DiffResult) -> dict[str, Any]:
+def diff_data(result: DiffResult) -> dict[str, JSONValue]:
     """The JSON-ready dict of a diff."""
     gravity = result.gravity
     torque = ["N" if kind == "prismatic" else "N·m" for kind in result.kinds]
     position = ["m" if kind == "prismatic" else "rad" for kind in result.kinds]
     capacity = result.capacity
-    data: dict[str, Any] = {
+    data: dict[str, JSONValue] = {
         "command": "diff", "old": result.old, "new": result.new,
         "changes": [{"element": c.element, "kind": c.kind, "field": c.field,
                      "old": c.old, "new": c.new} for c in result.changes],
@@ -47,7 +50,7 @@ def diff_data(result: DiffResult) -> dict[str, Any]:
         "mass": {"old": result.mass[0], "new": result.mass[1],
                  "delta": result.mass[1] - result.mass[0]},
         "com": {"old": result.com[0], "new": result.com[1],
-                "delta": _delta(result.com[0], result.com[1])},
+                "delta": _vector_delta(result.com[0], result.com[1])},
         "gravity": {"q": gravity["q"], "old": gravity["old"], "new": gravity["new"],
                     "delta": gravity["delta"],
                     "worst": [{"joint": w.joint, "delta": w.delta, "q": w.q,

@@ -2,19 +2,20 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
 
 import numpy as np
 
 from robodyn.changes.record import DiffResult
 from robodyn.checks.capacity import pose_words
+from robodyn.render.json import JSONValue
 
 _UNITS = {"mass": "kg", "com": "m", "inertia": "kg·m²", "principal_moments": "kg·m²",
           "origin": "m, rad", "lower": "", "upper": "", "effort": "", "velocity": "",
           "damping": "", "friction": ""}
 
 
-def number(value: Any) -> str:
+def number(value: JSONValue) -> str:
     """A value in few characters: 4 significant digits, lists and maps compacted."""
     if value is None:
         return "–"
@@ -86,7 +87,7 @@ def gravity_rows(result: DiffResult) -> list[list[str]]:
 POSE_SHOWN = 8  # joint values of a pose in a table cell; JSON keeps them all
 
 
-def where(pose: Any, delta: float) -> str:
+def where(pose: Sequence[float], delta: float) -> str:
     """The pose of a worst change at two decimals (`pose_words`: alike on every install),
     its first POSE_SHOWN values only (a 100-joint robot's would make 700-character lines),
     or "any" where nothing changed (below 1e-9 N·m, where the pose is rounding's pick)."""
