@@ -16,8 +16,12 @@ import numpy as np
 
 from robodyn.values.units import Kind
 
+# Each generated method costs start-up time (Python 3.11 compiles it; benchmarks/startup.py),
+# so the records get those they use: a Column or ColumnGroup holds arrays, which have no
+# single truth value, so they are compared (and hashed) by identity, as a Result is.
 
-@dataclass(frozen=True, slots=True)
+
+@dataclass(frozen=True, eq=False)
 class Column:
     """One per-joint quantity.
 
@@ -49,7 +53,7 @@ class Column:
         return [kind.si for kind in self.kinds]
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, eq=False)
 class ColumnGroup:
     """A further per-joint table of a result (measured torques against the model).
 
@@ -67,7 +71,7 @@ class ColumnGroup:
     nested: bool = False
 
 
-@dataclass(eq=False, slots=True)
+@dataclass(eq=False, repr=False, slots=True)
 class Result:
     """The outcome of one calculation.
 

@@ -4,7 +4,14 @@ Each record is one group of `robodyn` options (their values as the user typed th
 text with units, or SI numbers); the CLI's decorators build them and the commands pass
 them on, and the API takes them too (`robodyn.load(..., options=LoadOptions(...))`).
 They hold no Pinocchio object and import nothing but the standard library, so the
-command line can build them before it imports numpy.
+command line can build them before it imports numpy. These are the options of a
+calculation (what every one-off command builds); `calc.check_settings` has check's and
+report's.
+
+Each record gets only the dataclass methods something uses, as creating each method costs
+start-up time (Python 3.11 compiles it; benchmarks/startup.py): all are frozen; those the
+tests compare by value (state, load, contacts, output) get __eq__ and __hash__, the others
+(sources, wrench, base, stance) are compared by identity, as nothing compares them.
 """
 
 from __future__ import annotations
@@ -16,7 +23,7 @@ FRICTION_COEFFICIENT = 0.5  # μ of the contacts, unless given: a conservative d
 WRENCH_REFERENCES = ("world", "local", "local-world-aligned")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class SourceOptions:
     """Where a robot file's sources come from (--xacro-arg, --package-path).
 
@@ -77,7 +84,7 @@ class StateOptions:
     state: str | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class WrenchOptions:
     """A wrench the robot exerts on its environment at a frame.
 
@@ -95,7 +102,7 @@ class WrenchOptions:
     reference: str = "local-world-aligned"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class BaseOptions:
     """A floating base: whether the root is free, its pose, twist and acceleration.
 
@@ -150,7 +157,7 @@ class ContactOptions:
                 else self.friction_coefficient)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class StanceOptions:
     """A named stance of an SRDF (`<group_state>`): joint positions and a base pose.
 
@@ -195,33 +202,3 @@ class RunReadingOptions:
     time_source: str | None = None
     trajectory_units: str | None = None
     smooth: str | None = None
-
-
-@dataclass(frozen=True)
-class CheckSettings:
-    """What check and report judge and how (--select … --no-config), before
-    [tool.robodyn] is merged in (`checks.options.CheckOptions` is the merged result).
-
-    Attributes:
-        select, ignore: rule codes, prefixes or families, each value comma-separated.
-        samples: configurations sampled; seed: their seed.
-        integrator, dt, duration: the energy-drift simulation's integrator, step [s]
-            and length [s].
-        lock: joints held in that simulation (comma-separated values).
-        config_path: the pyproject.toml to read; no_config: read none.
-        fail_on: the severity that makes the exit code 1 ("error", "warning", "never").
-        jobs: files checked at once.
-    """
-
-    select: tuple[str, ...] = ()
-    ignore: tuple[str, ...] = ()
-    samples: int | None = None
-    seed: int | None = None
-    integrator: str | None = None
-    dt: float | None = None
-    duration: float | None = None
-    lock: tuple[str, ...] = ()
-    config_path: str | None = None
-    no_config: bool = False
-    fail_on: str | None = None
-    jobs: int | None = None

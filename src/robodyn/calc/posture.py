@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from robodyn.errors import InputError, OptionError
 from robodyn.values.coerce import Value
@@ -19,27 +19,28 @@ from robodyn.values.coerce import Value
 #: What a joint state's values can serve as, per command.
 USES = ("qd", "qdd", "tau", "measured")
 
+if TYPE_CHECKING:  # a protocol only the type checker reads: creating it costs start-up time
 
-class Posed(Protocol):
-    """What `posture` and `joint_state` need of a robot (a `Robot`)."""
+    class Posed(Protocol):
+        """What `posture` and `joint_state` need of a robot (a `Robot`)."""
 
-    model: Any
+        model: Any
 
-    @property
-    def joints(self) -> list[str]:
-        """The joints every vector has one value for, in order."""
-        ...
+        @property
+        def joints(self) -> list[str]:
+            """The joints every vector has one value for, in order."""
+            ...
 
-    def values(self, value: Value | None, quantity: str, what: str | None = None) -> Any:
-        """One SI value per joint for a quantity."""
-        ...
+        def values(self, value: Value | None, quantity: str, what: str | None = None) -> Any:
+            """One SI value per joint for a quantity."""
+            ...
 
-    def read_state(self, source: Any = "-") -> Any:
-        """The first joint state of a file or stream."""
-        ...
+        def read_state(self, source: Any = "-") -> Any:
+            """The first joint state of a file or stream."""
+            ...
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # its values may be arrays: compared by identity
 class Posture:
     """The state a calculation runs at, with what the user should be told.
 

@@ -8,9 +8,9 @@ from typing import TYPE_CHECKING
 
 import click
 
+from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.options import (
     BaseOptions,
-    CheckSettings,
     ContactOptions,
     LoadOptions,
     OutputOptions,

@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING
 
 import click
 
-from robodyn.calc.options import CheckSettings, SourceOptions
+from robodyn.calc.check_settings import CheckSettings
+from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
 from robodyn.cli.settings import configured_settings

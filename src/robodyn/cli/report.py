@@ -6,9 +6,9 @@ import sys
 
 import click
 
+from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.options import (
     BaseOptions,
-    CheckSettings,
     ContactOptions,
     LoadOptions,
     SourceOptions,

@@ -15,9 +15,9 @@ from typing import TYPE_CHECKING, TypeVar
 
 import click
 
+from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.options import (
     BaseOptions,
-    CheckSettings,
     ContactOptions,
     LoadOptions,
     SourceOptions,

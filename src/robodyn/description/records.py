@@ -15,12 +15,15 @@ import numpy as np
 
 Vec3 = tuple[float, float, float]
 
-# The records are frozen dataclasses: immutable, compared by value, `dataclasses.replace`
-# for a changed copy. (Creating each class costs start-up time, measured in
-# benchmarks/startup.py; the standard form is worth it.)
+# The records are frozen dataclasses: immutable, compared by value (a description by what
+# it says; `checks.fix` compares joints and origins), `dataclasses.replace` for a changed
+# copy. Creating each class costs start-up time (Python 3.11 compiles every generated
+# method: ~0.2 ms each; benchmarks/startup.py), so a record gets only the methods it uses:
+# no slots (a URDF's few hundred records gain nothing measurable from them), and no
+# generated __repr__ where the class writes its own.
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Pose:
     """A placement relative to a parent frame: translation xyz in [m], rpy in [rad]."""
 
@@ -38,7 +41,7 @@ class Pose:
         ])
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Location:
     """Where an element was written: its file and line, and what the line counts.
 
@@ -59,7 +62,7 @@ class Location:
     calls: tuple[tuple[str, int, str], ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Inertial:
     """A link's mass properties.
 
@@ -81,7 +84,7 @@ class Inertial:
         return np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Geometry:
     """A visual or collision shape.
 
@@ -103,7 +106,7 @@ class Geometry:
     line: int | None = None
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Link:
     """A URDF link: its mass properties (None when it has no <inertial>) and shapes."""
 
@@ -113,7 +116,7 @@ class Link:
     line: int | None = None
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Mimic:
     """q = multiplier · q_joint + offset."""
 
@@ -122,7 +125,7 @@ class Mimic:
     offset: float = 0.0
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Joint:
     """A URDF joint.
 
@@ -159,7 +162,7 @@ class Joint:
         return self.type != "fixed" and self.mimic is None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Description:
     """A whole robot as its URDF describes it; immutable, compared by what it says.
 
@@ -181,7 +184,7 @@ class Description:
 
     Two descriptions are equal when name, path, source, links, joints and root are.
     A changed copy is `dataclasses.replace(description, source_map={})`. (No slots: the
-    cached properties below need the instance's dict.)
+    cached properties below need the instance's dict.) Its repr is short (below).
     """
 
     name: str
