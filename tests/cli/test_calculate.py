@@ -430,9 +430,10 @@ def test_commands_are_registered_where_the_group_looks_for_them():
 def test_one_off_calculation_imports_only_its_own_path(fmt):
     """`gravity` on a plain URDF loads no other command, no floating base, contacts,
     wrench, TOML, JSON (unless it writes JSON) or completion machinery, no xacro child
-    process, no end-effector search or Unicode tables (each costs start-up time; see
-    benchmarks/startup.py);
-    dataclasses may load: the options and records are frozen dataclasses."""
+    process, no end-effector search, shutil (piped: no terminal to measure) or Unicode
+    tables (each costs start-up time; see benchmarks/startup.py); dataclasses may load:
+    the options and records are frozen dataclasses (only the calculation's: check's
+    settings are created by check and report alone)."""
     code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
             + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
             f"'--format', '{fmt}']\nmain()")
@@ -444,8 +445,8 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.values.rotors",
                 "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
                 "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion",
-                "robodyn.description.end_effector",
-                "unicodedata"} - ({"json"} if fmt == "json" else set())
+                "robodyn.description.end_effector", "robodyn.calc.check_settings",
+                "shutil", "unicodedata"} - ({"json"} if fmt == "json" else set())
     assert loaded & unwanted == set()
 
 

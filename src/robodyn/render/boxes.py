@@ -37,9 +37,9 @@ def width(text: str) -> int:
 
 def terminal_width() -> int | None:
     """The columns of the terminal stdout is (COLUMNS wins), or None when stdout is piped
-    or a file: then tables keep their full width."""
+    or a file: then tables keep their full width. (os.get_terminal_size, which shutil's
+    wraps: importing shutil, with its compression modules, is ~1.5 ms of a one-off run.)"""
     import os
-    import shutil
     import sys
 
     try:
@@ -47,8 +47,13 @@ def terminal_width() -> int | None:
             return None
     except (AttributeError, ValueError):
         return None
-    columns = shutil.get_terminal_size(fallback=(80, 24)).columns
-    return max(int(os.environ.get("COLUMNS", "0") or 0) or columns, 20)
+    columns = int(os.environ.get("COLUMNS", "0") or 0)
+    if not columns:
+        try:
+            columns = os.get_terminal_size(sys.stdout.fileno()).columns or 80
+        except (AttributeError, ValueError, OSError):  # no real file (a test's stream)
+            columns = 80
+    return max(columns, 20)
 
 
 def wrap(line: str, limit: int | None, indent: str = "  ") -> list[str]:
