@@ -5,8 +5,8 @@ text with units, or SI numbers); the CLI's decorators build them and the command
 them on, and the API takes them too (`robodyn.load(..., options=LoadOptions(...))`).
 They hold no Pinocchio object and import nothing but the standard library, so the
 command line can build them before it imports numpy. These are the options of a
-calculation (what every one-off command builds); `calc.check_settings` has check's and
-report's.
+calculation (what every one-off command builds); `calc.run_options` has how a recorded
+run is read, `calc.check_settings` check's and report's settings.
 
 Each record gets only the dataclass methods something uses, as creating each method costs
 start-up time (Python 3.11 compiles it; benchmarks/startup.py): all are frozen; those the
@@ -183,22 +183,3 @@ class OutputOptions:
     fmt: str | None = None
     output: str | None = None
     summary: str | None = None
-
-
-@dataclass(frozen=True)
-class RunReadingOptions:
-    """A recorded run and how to read it (--trajectory, --topic, --time-source…).
-
-    Attributes:
-        trajectory: a CSV or Parquet table, a bag, a joint-state file, or "-" (stdin).
-        topic: a bag's sensor_msgs/JointState topic (default: its only one).
-        time_source: "auto", "header" (stamps) or "receive" (receive times).
-        trajectory_units: units of values whose header has none ("deg", "deg, ms").
-        smooth: "auto", "off" (numpy.gradient) or a Savitzky–Golay window ("50 ms", [s]).
-    """
-
-    trajectory: str | None = None
-    topic: str | None = None
-    time_source: str | None = None
-    trajectory_units: str | None = None
-    smooth: str | None = None

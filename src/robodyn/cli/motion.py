@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import click
 
 from robodyn.calc.options import (
@@ -9,26 +11,56 @@ from robodyn.calc.options import (
     ContactOptions,
     LoadOptions,
     OutputOptions,
-    RunReadingOptions,
     SourceOptions,
     StanceOptions,
     StateOptions,
     WrenchOptions,
 )
+from robodyn.calc.run_options import RunReadingOptions
 from robodyn.cli import cli
 from robodyn.cli.calculate import inputs_of, joint_state, load_robot, render
 from robodyn.cli.options import (
     FILE_OR_DASH,
+    PATH_OR_DASH,
     body_options,
+    gather,
     load_options,
     lock_option,
     output_options,
     robot_argument,
     state_option,
     state_options,
-    trajectory_options,
     wrench_options,
 )
+
+
+def trajectory_options(function: Callable) -> Callable:
+    """--trajectory RUN and how to read it: topic, time source, units, smoothing: `run`
+    (RunReadingOptions)."""
+    function = gather("run", RunReadingOptions, ("trajectory", "topic", "time_source",
+                                                 "trajectory_units", "smooth"))(function)
+    for option in reversed([
+        click.option("--trajectory", type=PATH_OR_DASH, metavar="RUN",
+                     help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
+                          "a rosbag2 folder, .mcap, .db3 or ROS 1 .bag; a .yaml/.json of "
+                          "joint states, or - for them on stdin."),
+        click.option("--topic", metavar="TOPIC",
+                     help="With a bag: the sensor_msgs/JointState topic (default: the "
+                          "bag's only one)."),
+        click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
+                     help="With a bag or stream: header stamps, or the receive times "
+                          "(default auto: stamps, or receive times when all are 0)."),
+        click.option("--trajectory-units", metavar="UNITS",
+                     help="Units of values whose header has none, e.g. \"deg\" or \"deg, "
+                          "ms\" (q_ in deg, qd_ in deg/s, qdd_ in deg/s², t in ms)."),
+        click.option("--smooth", metavar="auto|off|WINDOW",
+                     help="Derive q̇, q̈ by Savitzky–Golay fits (order 4) over WINDOW "
+                          "(\"50 ms\"), or off (numpy.gradient). Default auto: chosen "
+                          "from the data (numpy.gradient if noise-free, else the window "
+                          "of least estimated q̈ error); the output says which."),
+    ]):
+        function = option(function)
+    return function
 
 
 @cli.command()

@@ -4,7 +4,8 @@ Each decorator adds its click options and hands their values on to the command a
 frozen record of `calc.options` (as black passes its `Mode`): `robot_argument` gives
 `robot` and `sources` (SourceOptions), `state_options` `state` (StateOptions),
 `load_options` `load`, `wrench_options` `wrench`, `body_options` `base`, `contacts` and
-`stance`, `output_options` `output`, `trajectory_options` `run` (RunReadingOptions).
+`stance`, `output_options` `output` (inverse's `trajectory_options`, in cli/motion.py,
+`run`: a RunReadingOptions).
 """
 
 from __future__ import annotations
@@ -19,7 +20,6 @@ from robodyn.calc.options import (
     ContactOptions,
     LoadOptions,
     OutputOptions,
-    RunReadingOptions,
     SourceOptions,
     StanceOptions,
     StateOptions,
@@ -145,33 +145,6 @@ def lock_items(values: tuple[str, ...] | list[str]) -> dict[str, str | None]:
                                          param_hint="--lock")
             items[name.strip()] = given.strip() if equals else None
     return items
-
-
-def trajectory_options(function: Callable) -> Callable:
-    """--trajectory RUN and how to read it: topic, time source, units, smoothing: `run`
-    (RunReadingOptions)."""
-    function = gather("run", RunReadingOptions, ("trajectory", "topic", "time_source",
-                                                 "trajectory_units", "smooth"))(function)
-    return _stack(function, [
-        click.option("--trajectory", type=PATH_OR_DASH, metavar="RUN",
-                     help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
-                          "a rosbag2 folder, .mcap, .db3 or ROS 1 .bag; a .yaml/.json of "
-                          "joint states, or - for them on stdin."),
-        click.option("--topic", metavar="TOPIC",
-                     help="With a bag: the sensor_msgs/JointState topic (default: the "
-                          "bag's only one)."),
-        click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
-                     help="With a bag or stream: header stamps, or the receive times "
-                          "(default auto: stamps, or receive times when all are 0)."),
-        click.option("--trajectory-units", metavar="UNITS",
-                     help="Units of values whose header has none, e.g. \"deg\" or \"deg, "
-                          "ms\" (q_ in deg, qd_ in deg/s, qdd_ in deg/s², t in ms)."),
-        click.option("--smooth", metavar="auto|off|WINDOW",
-                     help="Derive q̇, q̈ by Savitzky–Golay fits (order 4) over WINDOW "
-                          "(\"50 ms\"), or off (numpy.gradient). Default auto: chosen "
-                          "from the data (numpy.gradient if noise-free, else the window "
-                          "of least estimated q̈ error); the output says which."),
-    ])
 
 
 def _load(gravity: str | None, payload: str | None, payload_frame: str | None,

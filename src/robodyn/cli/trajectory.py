@@ -12,12 +12,12 @@ from robodyn.calc.options import (
     ContactOptions,
     LoadOptions,
     OutputOptions,
-    RunReadingOptions,
     SourceOptions,
     StanceOptions,
     StateOptions,
     WrenchOptions,
 )
+from robodyn.calc.run_options import RunReadingOptions
 from robodyn.cli.options import CALCULATION_FORMATS
 from robodyn.cli.output import check_summary, emit, progress_bar, resolve_format, warn
 
