@@ -8,7 +8,11 @@ always does) costs the same as any other; the script shows both. Both sides end 
 Python programs do, with the interpreter's teardown (freeing Pinocchio's and numpy's
 modules), which every Pinocchio program pays alike.
 
-    python benchmarks/startup.py [--repeats 21]
+    python benchmarks/startup.py [--repeats 21] [--baseline OTHER/src]
+
+--baseline adds a row for another version of robodyn (its src folder: `git archive REV
+src | tar -x -C /tmp/old`, then /tmp/old/src) and one for this one started the same way,
+in the same rounds: a change's effect, before against after.
 """
 
 from __future__ import annotations
@@ -38,9 +42,18 @@ print(pin.computeGeneralizedGravity(model, data, q))
 FLOOR = "import os; os.environ['OPENBLAS_NUM_THREADS'] = '1'; import click, lxml.etree\n"
 
 
+def started_from(src: str, urdf: str) -> list[str]:
+    """`robodyn gravity` (table) of the robodyn in the folder `src`, as its console script
+    would start it."""
+    code = (f"import sys; sys.path.insert(0, {src!r}); sys.argv[0] = 'robodyn'\n"
+            "from robodyn.cli import main\nmain()")
+    return [sys.executable, "-c", code, "gravity", urdf, "--q", Q]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21)
+    parser.add_argument("--baseline", metavar="SRC", help="another robodyn's src folder")
     args = parser.parse_args()
     urdf = str(corpus_dir() / "panda_description" / "urdf" / "panda.urdf")
     robodyn = robodyn_executable()
@@ -49,20 +62,26 @@ def main() -> None:
     shutil.copy(urdf, fresh)
     # panda's finger mimic: the bare script takes the first 8 values of the 9 joints
     bare_q = "0 -0.785 0 -2.356 0 1.571 0.785 0.02 0.02"
-    runs = interleaved({
+    commands = {
         "bare": [sys.executable, "-c", BARE, urdf, bare_q],
         "floor": [sys.executable, "-c", FLOOR + BARE, urdf, bare_q],
         "table": [robodyn, "gravity", urdf, "--q", Q],
         "json": [robodyn, "gravity", urdf, "--q", Q, "--format", "json"],
         "fresh": [robodyn, "gravity", str(fresh), "--q", Q],
-    }, args.repeats)
+    }
+    rows = [("floor", "bare + click, lxml, 1 thread"), ("table", "robodyn gravity (table)"),
+            ("json", "robodyn gravity (json)"), ("fresh", "robodyn, a file never seen")]
+    if args.baseline:
+        here = str(Path(__file__).resolve().parents[1] / "src")
+        commands["before"] = started_from(args.baseline, urdf)
+        commands["after"] = started_from(here, urdf)
+        rows += [("before", "baseline (--baseline), table"), ("after", "this tree, the same way")]
+    runs = interleaved(commands, args.repeats)
     shutil.rmtree(folder, ignore_errors=True)
     bare = [t for t, _ in runs["bare"]]
     print(f"bare Pinocchio script          median {median(bare) * 1e3:7.1f} ms   "
           f"fastest {min(bare) * 1e3:7.1f} ms")
-    for name, title in (("floor", "bare + click, lxml, 1 thread"),
-                        ("table", "robodyn gravity (table)"), ("json", "robodyn gravity (json)"),
-                        ("fresh", "robodyn, a file never seen")):
+    for name, title in rows:
         ours = [t for t, _ in runs[name]]
         paired = median([o / b for o, b in zip(ours, bare, strict=True)])
         print(f"{title:30s} median {median(ours) * 1e3:7.1f} ms   fastest "
