@@ -446,7 +446,8 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
                 "robodyn.description.stance", "click.shell_completion", "tomllib", "tempfile",
                 "subprocess", "hashlib", "json", "robodyn.description.xacro.expansion",
                 "robodyn.description.end_effector", "robodyn.calc.check_settings",
-                "robodyn.calc.run_options", "shutil", "unicodedata"} - ({"json"} if fmt == "json" else set())
+                "robodyn.calc.run_options", "shutil", "unicodedata",
+                } - ({"json"} if fmt == "json" else set())
     assert loaded & unwanted == set()
 
 
