@@ -7,9 +7,9 @@ from pathlib import Path
 
 import click
 
+from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.options import (
     BaseOptions,
-    CheckSettings,
     ContactOptions,
     LoadOptions,
     SourceOptions,

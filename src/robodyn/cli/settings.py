@@ -18,10 +18,10 @@ from typing import TYPE_CHECKING, TypeVar
 import click
 from click.core import ParameterSource
 
+from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.loading import make_payload
 from robodyn.calc.options import (
     BaseOptions,
-    CheckSettings,
     ContactOptions,
     LoadOptions,
     SourceOptions,

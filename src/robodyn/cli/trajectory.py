@@ -12,12 +12,12 @@ from robodyn.calc.options import (
     ContactOptions,
     LoadOptions,
     OutputOptions,
-    RunReadingOptions,
     SourceOptions,
     StanceOptions,
     StateOptions,
     WrenchOptions,
 )
+from robodyn.calc.run_options import RunReadingOptions
 from robodyn.cli.calculate import inputs_of, load_robot, refuse_a_terminal
 from robodyn.cli.options import CALCULATION_FORMATS, lock_items
 from robodyn.cli.output import check_summary, emit, resolve_format, warn
