@@ -201,15 +201,27 @@ def local_fit(t: np.ndarray, y: np.ndarray, samples: int, order: int
         out[:, uniform] = _filter(t, y, uniform, samples, order)
     rest = np.setdiff1d(np.arange(n), uniform, assume_unique=True)
     batch = max(1, _BATCH // samples)
+    # changes[i]: how many of the steps before sample i change the value; a window whose
+    # count does not grow is still (every value equal), found without reading it again
+    changes = _still(y)
     for low in range(0, rest.size, batch):
         index = rest[low:low + batch]
         columns = starts[index, None] + np.arange(samples)
         weights = _weights(t[columns] - t[index, None], order)  # (c, 2, w)
-        values = y[columns]  # (c, w, k)
-        fitted = np.moveaxis(weights @ values, 1, 0)
-        fitted[:, np.ptp(values, axis=1) == 0] = 0.0  # a still window: exactly at rest
+        fitted = np.moveaxis(weights @ y[columns], 1, 0)  # y[columns]: (c, w, k)
+        still = changes[starts[index] + samples - 1] == changes[starts[index]]
+        fitted[:, still] = 0.0  # a still window: exactly at rest
         out[:, index] = fitted
     return out[0], out[1]
+
+
+def _still(y: np.ndarray) -> np.ndarray:
+    """(N, k): how many of the steps up to each sample change the value; the samples
+    a..b are all equal exactly when the count at b is the count at a (O(N), where
+    comparing each window's values would be O(N·w))."""
+    changes = np.zeros(y.shape, dtype=np.int64)
+    np.cumsum(np.diff(y, axis=0) != 0, axis=0, out=changes[1:])
+    return changes
 
 
 def _uniform_windows(t: np.ndarray, samples: int) -> np.ndarray:
@@ -231,7 +243,8 @@ def _filter(t: np.ndarray, y: np.ndarray, centres: np.ndarray, samples: int,
     second = (views @ unit[1])[centres - half] / (h**2)[:, None]
     # the weights sum to 0 only to rounding: a still window is set exactly at rest (a
     # held joint's encoder repeats its value, and sign(q̇) of 1e-12 is Coulomb's ±c)
-    still = (views.max(axis=2) == views.min(axis=2))[centres - half]
+    changes = _still(y)
+    still = changes[centres + half] == changes[centres - half]
     first[still] = 0.0
     second[still] = 0.0
     return np.stack([first, second])
@@ -239,8 +252,10 @@ def _filter(t: np.ndarray, y: np.ndarray, centres: np.ndarray, samples: int,
 
 def _weights(offsets: np.ndarray, order: int) -> np.ndarray:
     """Weights (c, 2, w) giving the 1st and 2nd derivatives at offset 0 of the degree-
-    `order` least-squares polynomial through samples at `offsets` (c, w)."""
-    scale = np.abs(offsets).max(axis=-1, keepdims=True)
+    `order` least-squares polynomial through samples at `offsets` (c, w), ascending
+    along w (the samples' times less the centre's)."""
+    # the times ascend, so the farthest sample from the centre is the first or the last
+    scale = np.maximum(np.abs(offsets[..., :1]), np.abs(offsets[..., -1:]))
     x = offsets / scale  # powers of O(1): well-conditioned normal equations
     powers = np.empty((2 * order + 1, *x.shape))  # x^p, p = 0 … 2·order
     powers[0] = 1.0
