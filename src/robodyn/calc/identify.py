@@ -198,7 +198,6 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
 
     model = loaded.model  # type: ignore[attr-defined]
     where = regressor.layout(model, offsets)
-    n = len(model.joints)
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
@@ -219,27 +218,33 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
                                 np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
     structure = bases.structure(model, where, scale)
     mask = np.broadcast_to(measured.astype(float), tau.shape)
-    rows = len(tau) * n
     used = int(mask.sum())
-    plain = bases.determine(bases.gram((Y * mask[..., None]).reshape(rows, -1),
-                                       (tau * mask).ravel()), used, structure, scale)
-    residual = (tau - Y[:, :, structure.independent] @ plain.estimate) * mask
+    bounds, held_blocks = fit.validation_blocks(len(tau))
+    plain = bases.determine(bases.summed(bases.block_grams(Y, mask, tau, bounds)), used,
+                            structure, scale)
+    first = np.zeros(where.size)
+    first[structure.independent] = plain.estimate
+    residual = (tau - Y @ first) * mask
     noise = fit.joint_noise(residual, len(structure.independent), rms)
     weights = regressor.row_weights(fit_part.qd, noise, regressor.slow_speeds(fit_part.qd))
     weights = weights * mask
-    weighted = (Y * weights[..., None]).reshape(rows, -1)
-    target = (tau * weights).ravel()
-    normal = bases.gram(weighted, target)
+    grams = bases.block_grams(Y, weights, tau, bounds)
+    normal = bases.summed(grams)
     wls = bases.determine(normal, used, structure, scale)
     fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
     _refuse_unexcited(where, structure, wls, runs[0], fitted)
-    R, z, _ = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
-    consistent = fit.consistent_fit(R, z, prior, scale, carried, where)
+    problem = fit.ConsistentProblem(prior, scale, carried, where)
+    counts = np.add.reduceat(np.count_nonzero(weights, axis=1), bounds[:-1])
+    choice = fit.choose_prior(problem, grams, held_blocks, counts)
+    consistent = problem.solve(normal, choice.weight)
     x = consistent.x
-    notes.append(f"prior: the URDF's values, weight λ = {fit.PRIOR_WEIGHT:g} (a Gaussian "
-                 "prior whose standard deviation is each parameter's size); "
-                 f"solved by {consistent.solver}")
+    notes.append(f"prior: the URDF's values, weight λ = {choice.weight:g} (a Gaussian prior "
+                 f"whose standard deviation is each parameter's size / √λ); {choice.rule}; "
+                 "validation error per λ (1 = the noise): "
+                 + ", ".join(f"{w:g}: {e:.4g}" for w, e in zip(choice.grid, choice.errors,
+                                                               strict=True))
+                 + f"; solved by {consistent.solver}")
     carries = merge.carries_fixed_links(model, where)
     if carries:
         notes.append("fixed links merged into their moving body; the change is written to "
@@ -258,8 +263,9 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
         joint_values=_joint_values(model, where, prior, x, noise),
         links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
                            carries),
-        base=base_rows, condition=wls.condition, prior_weight=fit.PRIOR_WEIGHT,
-        solver=consistent.solver, notes=notes, x=x, names=where.names)
+        base=base_rows, condition=wls.condition, prior_weight=choice.weight,
+        solver=consistent.solver, notes=notes, x=x, names=where.names,
+        prior_grid=choice.grid, prior_errors=choice.errors, prior_rule=choice.rule)
 
 
 def _drivers(model: object, where: object) -> list[int]:

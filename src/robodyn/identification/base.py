@@ -14,6 +14,7 @@ one larger than the parameter's size is not determined by the run.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -97,6 +98,32 @@ def gram(weighted: np.ndarray, target: np.ndarray) -> tuple[np.ndarray, np.ndarr
     """YᵀY, Yᵀτ and τᵀτ of a stacked, weighted regressor: all least squares needs
     (one pass over the rows; the rest is P×P)."""
     return weighted.T @ weighted, weighted.T @ target, float(target @ target)
+
+
+Normal = tuple[np.ndarray, np.ndarray, float]  # YᵀY, Yᵀτ, τᵀτ
+
+
+def block_grams(Y: np.ndarray, weights: np.ndarray, tau: np.ndarray,
+                bounds: np.ndarray) -> list[Normal]:
+    """`gram` of each block of samples [bounds[i], bounds[i + 1]) of the regressor
+    (N, n, P) with each row times its weight (N, n), without the weighted copy of the
+    whole regressor (a block at a time: memory and bandwidth of one block)."""
+    out = []
+    size = Y.shape[-1]
+    for start, end in pairwise(bounds):
+        w = weights[start:end]
+        rows = (Y[start:end] * w[..., None]).reshape(-1, size)
+        out.append(gram(rows, (tau[start:end] * w).ravel()))
+    return out
+
+
+def summed(grams: list[Normal]) -> Normal:
+    """The normal equations of the union of blocks: their sum."""
+    if not grams:
+        raise ValueError("no blocks to sum")
+    A = np.sum([g[0] for g in grams], axis=0)
+    b = np.sum([g[1] for g in grams], axis=0)
+    return A, b, float(sum(g[2] for g in grams))
 
 
 def determine(normal: tuple[np.ndarray, np.ndarray, float], rows: int, base: BaseSet,

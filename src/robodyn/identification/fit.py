@@ -13,26 +13,38 @@
    child link's own part (the body less the fixed links it carries, `merge`) ⪰ ε·1 with
    ε = 1e-3 of the smallest eigenvalue of its URDF pseudo-inertia (masses > 0 follow),
    and armature, viscous and Coulomb friction ≥ 0. x₀ is the URDF's own parameters (the
-   CAD prior; offsets 0) and s each parameter's size (`parameter_scale`). The prior's
-   strength is fixed, λ = 1: with the data term in units of the noise variance, it is a
-   Gaussian prior whose standard deviation is each parameter's own size (100 %), as
-   strong as one sample of one joint per parameter — far weaker than the data wherever
-   the run determines a parameter, and what keeps the combinations it cannot see at the
-   URDF's values. The data term is first reduced to its P×P triangular factor (QR), so
-   the SDP's size does not grow with the run. Clarabel solves it, SCS if Clarabel fails.
+   CAD prior; offsets 0) and s each parameter's size (`parameter_scale`). With the
+   data term in units of the noise variance, λ is a Gaussian prior whose standard
+   deviation is each parameter's size / √λ: λ = 1 weighs as one sample of one joint
+   per parameter. λ is chosen (`choose_prior`) from `GRID_SIZE` values on a log scale,
+   from 0.01 to the data's mean information per parameter (a prior as strong as the
+   whole run), by the error on a validation split of the fitting data (every 4th of 20
+   time blocks; the held-out part is never seen): the largest λ within one standard
+   error of the least, so a prior the data cannot tell from a weaker one stays. The
+   data enter as their P×P normal equations (summed per block), so the SDP's size does
+   not grow with the run; it is a quadratic objective over PSD cones, solved by
+   Clarabel's own interface (its constraints built once for the whole grid), by cvxpy
+   with SCS if Clarabel fails.
 """
 
 from __future__ import annotations
 
+from contextlib import suppress
 from dataclasses import dataclass
 
 import numpy as np
 
 from robodyn.errors import ModelError
+from robodyn.identification.base import Normal, summed
 from robodyn.identification.merge import pseudo_inertia
 from robodyn.identification.regressor import JOINT_PARAMETERS, Layout
 
-PRIOR_WEIGHT = 1.0  # λ: the prior's standard deviation is each parameter's size
+PRIOR_WEIGHT = 1.0  # λ = 1: the prior's standard deviation is each parameter's size
+GRID_SIZE = 6  # values of λ tried
+WEAKEST_PRIOR = 0.01  # the weakest λ tried
+STRONGEST_PRIOR_FLOOR = 100.0  # the strongest λ tried is at least this
+VALIDATION_BLOCKS = 20  # the fitting data cut into this many blocks in time
+VALIDATION_EVERY = 4  # every 4th block is the validation split (25 %)
 MARGIN_SHARE = 1e-3  # ε: this share of the URDF pseudo-inertia's smallest eigenvalue
 SMALLEST_MARGIN = 1e-9  # ε when the URDF body is not itself consistent
 
@@ -95,6 +107,7 @@ def reduce_data(normal: tuple[np.ndarray, np.ndarray, float]
     return R, z, max(tt - float(z @ z), 0.0)
 
 
+
 @dataclass(frozen=True)
 class ConsistentFit:
     """The physically consistent parameters.
@@ -123,57 +136,230 @@ def body_margins(prior: np.ndarray, carried: np.ndarray, where: Layout) -> np.nd
     return margins
 
 
-def consistent_fit(R: np.ndarray, z: np.ndarray, prior: np.ndarray, scale: np.ndarray,
-                   carried: np.ndarray, where: Layout,
+def _svec_map() -> np.ndarray:
+    """(10, 10): the 10 dynamic parameters → the pseudo-inertia's upper triangle, column
+    by column, off-diagonal entries × √2 (Clarabel's PSD triangle)."""
+    rows, columns = np.triu_indices(4)
+    order = np.lexsort((rows, columns))  # column-major
+    rows, columns = rows[order], columns[order]
+    factor = np.where(rows == columns, 1.0, np.sqrt(2.0))
+    out = np.empty((10, 10))
+    for i in range(10):
+        unit = np.zeros(10)
+        unit[i] = 1.0
+        out[:, i] = pseudo_inertia(unit)[rows, columns] * factor
+    return out
+
+
+class ConsistentProblem:
+    """The SDP of one layout and prior, its constraints built once, solved for any data
+    (the normal equations of the weighted regressor) and prior weight λ.
+
+    minimise ‖W (Y x − τ)‖² + λ ‖(x − x₀)/s‖², in u = x/s (numbers near 1), as the
+    quadratic program ½ uᵀ P u + qᵀ u with P = 2 (S YᵀW²Y S + λ·1) over each link's
+    pseudo-inertia − ε·1 in the PSD cone and friction and armature ≥ 0, for Clarabel's
+    own interface (milliseconds; the data enter as a P×P matrix, so the run's length
+    does not matter). If Clarabel fails, cvxpy solves the same problem with SCS.
+    """
+
+    def __init__(self, prior: np.ndarray, scale: np.ndarray, carried: np.ndarray,
+                 where: Layout) -> None:
+        from scipy import sparse
+
+        self.where, self.scale, self.carried, self.prior = where, scale, carried, prior
+        self.margins = body_margins(prior, carried, where)
+        size = where.size
+        svec = _svec_map()
+        rows, columns = np.triu_indices(4)
+        order = np.lexsort((rows, columns))
+        identity = (rows[order] == columns[order]).astype(float)  # svec of 1
+        blocks, offsets = [], []
+        for k in range(len(where.bodies)):
+            s = where.body_slice(k)
+            block = np.zeros((10, size))
+            block[:, s] = -svec * scale[s]  # b − A u = svec(J(x) − J(carried) − ε·1)
+            blocks.append(block)
+            offsets.append(-(svec @ carried[k]) - self.margins[k] * identity)
+        self.bounded = np.array([where.joint_column(kind, j) for j in range(len(where.joints))
+                                 for kind in JOINT_PARAMETERS], dtype=int)
+        bounds = np.zeros((self.bounded.size, size))
+        bounds[np.arange(self.bounded.size), self.bounded] = -1.0
+        self.A = sparse.csc_matrix(np.vstack([*blocks, bounds]))
+        self.b = np.concatenate([*offsets, np.zeros(self.bounded.size)])
+        self.bodies = len(where.bodies)
+
+    def solve(self, normal: tuple[np.ndarray, np.ndarray, float],
+              weight: float) -> ConsistentFit:
+        """The consistent fit of the data `normal` (YᵀW²Y, YᵀW²τ, τᵀW²τ) with weight λ.
+
+        Raises:
+            ModelError: neither Clarabel nor SCS solves it.
+        """
+        values, solved = self._clarabel(normal, weight), "CLARABEL"
+        if values is None:
+            values, solved = self._scs(normal, weight), "SCS"
+        values = values * self.scale
+        # the solver's −1e-12 of a zero bound
+        values[self.bounded] = np.maximum(values[self.bounded], 0.0)
+        where = self.where
+        least = np.array([np.linalg.eigvalsh(pseudo_inertia(values[where.body_slice(k)]
+                                                            - self.carried[k]))[0]
+                          for k in range(len(where.bodies))])
+        return ConsistentFit(values, solved, self.margins, least)
+
+    def _clarabel(self, normal: tuple[np.ndarray, np.ndarray, float],
+                  weight: float) -> np.ndarray | None:
+        """u by Clarabel's own interface, or None when it does not solve.
+
+        The data term is ‖w‖² with w = R S u − z (R the square root of YᵀW²Y): as
+        cvxpy would pose it, so the quadratic's curvature is 1 and λ, and the run's
+        condition number enters only as the square root in R.
+        """
+        import clarabel
+        from scipy import sparse
+
+        R, z, _ = reduce_data(normal)
+        size, rank = self.where.size, len(z)
+        P = sparse.diags(np.r_[np.full(size, 2.0 * weight), np.full(rank, 2.0)]).tocsc()
+        q = np.r_[-2.0 * weight * self.prior / self.scale, np.zeros(rank)]
+        data = sparse.hstack([sparse.csc_matrix(R * self.scale), -sparse.eye(rank)])
+        constraints = sparse.hstack([self.A, sparse.csc_matrix((self.A.shape[0], rank))])
+        A = sparse.vstack([data, constraints]).tocsc()
+        b = np.r_[z, self.b]
+        cones = [clarabel.ZeroConeT(rank), *[clarabel.PSDTriangleConeT(4)] * self.bodies]
+        if self.bounded.size:
+            cones.append(clarabel.NonnegativeConeT(self.bounded.size))
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
+        try:
+            solution = clarabel.DefaultSolver(P, q, A, b, cones, settings).solve()
+        except (ValueError, RuntimeError):
+            return None
+        if str(solution.status) not in ("Solved", "AlmostSolved"):
+            return None
+        return np.asarray(solution.x[:size], dtype=float)
+
+    def _scs(self, normal: tuple[np.ndarray, np.ndarray, float],
+             weight: float) -> np.ndarray:
+        """u by cvxpy with SCS (Clarabel failed).
+
+        Raises:
+            ModelError: SCS fails too.
+        """
+        import cvxpy as cp
+
+        R, z, _ = reduce_data(normal)
+        where, scale, carried = self.where, self.scale, self.carried
+        u = cp.Variable(where.size)
+        x = cp.multiply(scale, u)
+        objective = (cp.sum_squares((R * scale) @ u - z)
+                     + weight * cp.sum_squares(u - self.prior / scale))
+        constraints = []
+        for k in range(len(where.bodies)):
+            s = where.body_slice(k)
+            m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz = (x[s.start + i] - carried[k][i]
+                                                           for i in range(10))
+            half = 0.5 * (ixx + iyy + izz)
+            J = cp.bmat([[half - ixx, -ixy, -ixz, hx], [-ixy, half - iyy, -iyz, hy],
+                         [-ixz, -iyz, half - izz, hz], [hx, hy, hz, m]])
+            constraints.append(J - self.margins[k] * np.eye(4) >> 0)
+        if self.bounded.size:
+            constraints.append(u[self.bounded] >= 0)
+        problem = cp.Problem(cp.Minimize(objective), constraints)
+        with suppress(cp.SolverError, ValueError):
+            problem.solve(solver="SCS")
+        if problem.status not in ("optimal", "optimal_inaccurate") or u.value is None:
+            raise ModelError(f"the physically consistent fit failed: {problem.status}",
+                             "report this run: neither Clarabel nor SCS solved it")
+        return np.asarray(u.value, dtype=float)
+
+
+def consistent_fit(normal: tuple[np.ndarray, np.ndarray, float], prior: np.ndarray,
+                   scale: np.ndarray, carried: np.ndarray, where: Layout,
                    weight: float = PRIOR_WEIGHT) -> ConsistentFit:
-    """The SDP: least squares with the CAD prior, each link's pseudo-inertia ≻ ε·1,
-    friction and armature ≥ 0.
+    """The SDP solved once (see `ConsistentProblem`).
 
     Raises:
         ModelError: neither Clarabel nor SCS solves it.
     """
-    import cvxpy as cp
+    return ConsistentProblem(prior, scale, carried, where).solve(normal, weight)
 
-    size = where.size
-    margins = body_margins(prior, carried, where)
-    # unknowns in units of their sizes, so the solver sees numbers near 1
-    u = cp.Variable(size)
-    x = cp.multiply(scale, u)
-    u0 = prior / scale
-    objective = cp.sum_squares((R * scale) @ u - z) + weight * cp.sum_squares(u - u0)
-    constraints = []
-    for k in range(len(where.bodies)):
-        s = where.body_slice(k)
-        phi = [x[s.start + i] - carried[k][i] for i in range(10)]
-        m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz = phi
-        half = 0.5 * (ixx + iyy + izz)
-        J = cp.bmat([[half - ixx, -ixy, -ixz, hx],
-                     [-ixy, half - iyy, -iyz, hy],
-                     [-ixz, -iyz, half - izz, hz],
-                     [hx, hy, hz, m]])
-        constraints.append(J - margins[k] * np.eye(4) >> 0)
-    for j in range(len(where.joints)):
-        for kind in JOINT_PARAMETERS:
-            constraints.append(u[where.joint_column(kind, j)] >= 0)
-    problem = cp.Problem(cp.Minimize(objective), constraints)
-    solved = None
-    for solver in ("CLARABEL", "SCS"):
-        try:
-            problem.solve(solver=solver)
-        except (cp.SolverError, ValueError):
-            continue
-        if problem.status in ("optimal", "optimal_inaccurate") and u.value is not None:
-            solved = solver
-            break
-    if solved is None:
-        raise ModelError(f"the physically consistent fit failed: {problem.status}",
-                         "report this run: neither Clarabel nor SCS solved it")
-    values = np.asarray(u.value) * scale
-    for j in range(len(where.joints)):  # the solver's −1e-12 of a zero bound
-        for kind in JOINT_PARAMETERS:
-            column = where.joint_column(kind, j)
-            values[column] = max(values[column], 0.0)
-    least = np.array([np.linalg.eigvalsh(pseudo_inertia(values[where.body_slice(k)]
-                                                        - carried[k]))[0]
-                      for k in range(len(where.bodies))])
-    return ConsistentFit(values, solved, margins, least)
+
+def validation_blocks(samples: int) -> tuple[np.ndarray, np.ndarray]:
+    """The fitting data cut into `VALIDATION_BLOCKS` blocks in time (fewer for a short
+    run, at least 2 samples each): their bounds (B + 1,) and whether each is in the
+    validation split (every `VALIDATION_EVERY`-th, the rest trains)."""
+    count = max(min(VALIDATION_BLOCKS, samples // 2), 1)
+    bounds = (np.arange(count + 1) * samples) // count
+    held = np.arange(count) % VALIDATION_EVERY == VALIDATION_EVERY - 1
+    return bounds, held
+
+
+@dataclass(frozen=True)
+class PriorChoice:
+    """How strong the prior is and how it was chosen.
+
+    Attributes:
+        weight: the λ chosen.
+        grid: the λ tried.
+        errors: per λ, the mean squared weighted residual on the validation split (in
+            units of the noise variance: 1 is a fit at the noise).
+        standard_error: the standard error of the least of them (over the blocks).
+        rule: the rule in words.
+    """
+
+    weight: float
+    grid: tuple[float, ...]
+    errors: tuple[float, ...]
+    standard_error: float
+    rule: str
+
+
+def choose_prior(problem: ConsistentProblem, grams: list[Normal], held: np.ndarray,
+                 rows: np.ndarray, grid: tuple[float, ...] | None = None) -> PriorChoice:
+    """λ by the error on the validation split of the fitting data.
+
+    The SDP is solved on the training blocks for each λ of the grid; each fit's mean
+    squared weighted residual is taken on every validation block (from that block's
+    normal equations: xᵀAx − 2bᵀx + τᵀτ, no rows kept). The λ chosen is the largest
+    whose mean error is within one standard error (over the blocks) of the least: the
+    one-standard-error rule, so a prior the data cannot tell from a weaker one is kept
+    (what the data do not see stays at the URDF's values).
+
+    Args:
+        grams: `gram` of each block's weighted rows; held: per block, whether it is
+            in the validation split; rows: per block, its weighted rows.
+        grid: the λ tried (default `prior_grid` of the training data).
+    """
+    train = summed([g for g, h in zip(grams, held, strict=True) if not h])
+    checks = [(g, r) for g, h, r in zip(grams, held, rows, strict=True) if h]
+    if not checks:
+        return PriorChoice(PRIOR_WEIGHT, (PRIOR_WEIGHT,), (float("nan"),), 0.0,
+                           "λ = 1: the run is too short to hold part of it out")
+    grid = prior_grid(train, problem.scale) if grid is None else grid
+    errors, spreads = [], []
+    for weight in grid:
+        x = problem.solve(train, weight).x
+        per_block = np.array([max(float(x @ A @ x - 2 * b @ x + tt), 0.0) / max(count, 1)
+                              for (A, b, tt), count in checks])
+        errors.append(float(per_block.mean()))
+        spreads.append(float(per_block.std(ddof=1) / np.sqrt(len(per_block)))
+                       if len(per_block) > 1 else 0.0)
+    best = int(np.argmin(errors))
+    chosen = max(i for i, e in enumerate(errors) if e <= errors[best] + spreads[best])
+    rule = (f"λ chosen from {len(grid)} values {grid[0]:.3g} … {grid[-1]:.3g} (log scale, "
+            "up to the data's mean information per parameter) by the weighted error on a "
+            f"validation split of the fitting data (every {VALIDATION_EVERY}th of "
+            f"{len(held)} time blocks; the held-out part stays unseen): the largest λ "
+            "within one standard error of the least error")
+    return PriorChoice(grid[chosen], tuple(grid), tuple(errors), spreads[best], rule)
+
+
+def prior_grid(train: Normal, scale: np.ndarray) -> tuple[float, ...]:
+    """`GRID_SIZE` values of λ on a log scale from `WEAKEST_PRIOR` to the data's mean
+    information per parameter (the mean diagonal of S YᵀW²Y S: a prior as strong as
+    the whole run on an average parameter), at least `STRONGEST_PRIOR_FLOOR`."""
+    information = float(np.mean(np.diag(train[0]) * scale**2))
+    top = max(information, STRONGEST_PRIOR_FLOOR)
+    return tuple(float(v) for v in np.geomspace(WEAKEST_PRIOR, top, GRID_SIZE))

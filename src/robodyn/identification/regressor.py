@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.model import RobotModel
 
@@ -110,30 +111,40 @@ def regressor(robot: RobotModel, where: Layout, q: np.ndarray, qd: np.ndarray,
     Args:
         q, qd, qdd: (N, n) user joint positions [rad] or [m], velocities, accelerations.
     """
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     n_samples = len(q)
     configurations = robot.configurations(q).T
     v_full = robot.expand(qd)
     a_full = robot.expand(qdd)
     nb = 10 * len(where.bodies)
-    full = np.empty((n_samples, model.nv, where.size))
-    for i in range(n_samples):
-        full[i, :, :nb] = pin.computeJointTorqueRegressor(
-            model, data, configurations[i], v_full[i], a_full[i])
-    full[:, :, nb:] = 0.0
+    full = np.zeros((n_samples, model.nv, where.size))
+    bodies = full[:, :, :nb]
+    torque_regressor = pin.computeJointTorqueRegressor
+    for i in range(n_samples):  # Pinocchio has no batched form of the regressor
+        bodies[i] = torque_regressor(model, data, configurations[i], v_full[i], a_full[i])
     idx = {joint.name: joint.idx_v for joint in robot.every_joint}
     for j, name in enumerate(where.joints):
         v = idx[name]
         full[:, v, where.joint_column("viscous", j)] = v_full[:, v]
         full[:, v, where.joint_column("coulomb", j)] = np.sign(v_full[:, v])
         full[:, v, where.joint_column("armature", j)] = a_full[:, v]
-    reduced = robot.reduce(full.transpose(0, 2, 1)).transpose(0, 2, 1)
+    reduced = _to_user_joints(robot, full)
     if where.offsets:
         for j in range(len(where.user_joints)):
             reduced[:, j, where.offset_column(j)] = 1.0
-    return np.ascontiguousarray(reduced)
+    return reduced
+
+
+def _to_user_joints(robot: RobotModel, full: np.ndarray) -> np.ndarray:
+    """Rows of Pinocchio's joints (N, nv, P) → the user's (N, n, P), contiguous: Gᵀ per
+    sample (one matrix product), a reordering, or the array itself (no copy)."""
+    if robot.coupled:
+        return np.matmul(robot.coupling.T, full)
+    users = np.arange(full.shape[1])
+    order = robot.gather(users).astype(int)
+    if len(order) == full.shape[1] and np.array_equal(order, users):
+        return full
+    return np.ascontiguousarray(full[:, order, :])
 
 
 def slow_speeds(qd: np.ndarray) -> np.ndarray:

@@ -86,7 +86,8 @@ class Identification:
         joint_values, links, base: the parameters, per joint, per link, per base
             combination.
         condition: the weighted base regressor's condition number (columns scaled by
-            their sizes); prior_weight: λ; solver: the SDP's solver.
+            their sizes); prior_weight: λ, chosen from prior_grid (the validation
+            error of each in prior_errors) by prior_rule; solver: the SDP's solver.
         outputs: the files written ("urdf", "rotors").
         notes: what was chosen and why (derivatives, held joints, prior, rule).
         seconds: wall time of the identification proper.
@@ -111,6 +112,9 @@ class Identification:
     seconds: float = 0.0
     x: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
     names: tuple[str, ...] = field(default=(), repr=False)
+    prior_grid: tuple[float, ...] = ()
+    prior_errors: tuple[float, ...] = ()
+    prior_rule: str = ""
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready: SI numbers, None for NaN."""
@@ -144,6 +148,9 @@ class Identification:
             "base_parameters": [{key: clean(value) for key, value in vars(b).items()}
                                 for b in self.base],
             "condition_number": clean(self.condition), "prior_weight": self.prior_weight,
+            "prior": {"weight": self.prior_weight, "grid": list(self.prior_grid),
+                      "validation_errors": clean(list(self.prior_errors)),
+                      "rule": self.prior_rule},
             "solver": self.solver, "outputs": self.outputs, "notes": self.notes,
             "seconds": round(self.seconds, 3),
         }
