@@ -117,7 +117,8 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
              rotors: str | None = None, offsets: bool = True, smooth: str | float = "auto",
              units: str | Mapping[str, str] | None = None, topic: str | None = None,
              time_source: str = "auto", xacro_args: Mapping[str, str] | None = None,
-             package_paths: Mapping[str, str] | None = None) -> Identification:
+             package_paths: Mapping[str, str] | None = None,
+             base: str = "fixed") -> Identification:
     """Identify a robot's parameters from runs with measured torques.
 
     Args:
@@ -128,6 +129,8 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
             of each run's end.
         rotors: a rotor side file whose armature and friction are part of the prior.
         offsets: identify a constant torque offset per joint.
+        base: "fixed" only: a floating base ("floating", or a URDF whose root joint is
+            floating) is refused.
 
     Returns:
         The Identification, with the residuals before and after on both parts.
@@ -135,7 +138,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     Raises:
         InputError: bad runs (no torques, NaN, constant or saturated torque columns, a
             run of another robot), a run too short or too little excited, outputs over
-            an input.
+            an input, a floating-base robot.
     """
     from robodyn.calc.loading import load
     from robodyn.files import check_output
@@ -145,10 +148,16 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     if not runs:
         raise InputError("identify needs at least one --trajectory")
     share = _share(holdout)
-    loaded = load(robot, rotors=rotors, xacro_args=xacro_args, package_paths=package_paths)
+    if base != "fixed":
+        raise InputError(f"--base {base}: identification is for fixed-base robots today "
+                         "(a floating base's parameters are not identified)",
+                         "identify a robot whose root link is fixed to the world")
+    try:
+        loaded = load(robot, rotors=rotors, xacro_args=xacro_args,
+                      package_paths=package_paths)
+    except ModelError as error:
+        raise _floating_refusal(robot, xacro_args, package_paths) or error from error
     model = loaded.model
-    if model.floating:
-        raise ModelError(f"{model.description.path}: identify fits fixed-base robots only")
     inputs = [model.description.path, *runs, *([validate] if validate else []),
               *([rotors] if rotors else [])]
     for target in (output, rotors_output):
@@ -176,6 +185,23 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     found.seconds = time.perf_counter() - started
     _write(found, loaded, output, rotors_output, inputs)
     return found
+
+
+def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
+                      package_paths: Mapping[str, str] | None) -> InputError | None:
+    """The error for a robot whose URDF roots it on a floating joint (which Pinocchio's
+    fixed-base model refuses), else None (after a model error: read once more)."""
+    from robodyn.description.load import load_description
+    from robodyn.description.packages import Sources
+
+    description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
+    for joint in description.joints:
+        if joint.type == "floating" and joint.parent == description.root:
+            return InputError(f"{description.where(joint.line)}: joint '{joint.name}' is "
+                              f"floating: robot '{description.name}' has a floating base, "
+                              "and identification is for fixed-base robots today",
+                              "identify a robot whose root link is fixed to the world")
+    return None
 
 
 def _share(holdout: float | str) -> float:
@@ -375,9 +401,16 @@ def _write(found: Identification, loaded: object, output: str | None,
     offsets = ({name: float(x[where.offset_column(j)])
                 for j, name in enumerate(where.user_joints)} if where.offsets else {})
     if output is not None:
-        data = urdf_bytes(model.description.path, model.description.text, links, dynamics)
+        description = model.description
+        from_xacro = description.source_map is not None
+        data = urdf_bytes(description.path, description.text, links, dynamics, from_xacro)
         write_bytes(output, data, inputs)
         found.outputs["urdf"] = output
+        if from_xacro:
+            found.notes.append(f"{output}: the expanded URDF of the xacro file "
+                               f"{description.path} with the identified values (the xacro "
+                               "source is not changed: carry them into its macros or "
+                               "properties)")
     if rotors_output is not None:
         write_text(rotors_output, rotors_text(", ".join(found.runs), armature, offsets),
                    inputs)

@@ -15,6 +15,7 @@ import re
 from pathlib import Path
 
 from robodyn.description.edit import Document, read_source, replace_spans
+from robodyn.description.xml import read_bytes
 from robodyn.errors import InputError
 from robodyn.identification.merge import LinkInertial
 
@@ -125,13 +126,12 @@ def edited_urdf(text: str, links: dict[str, LinkInertial],
 
 
 def urdf_bytes(description_path: str, expanded: str, links: dict[str, LinkInertial],
-               dynamics: dict[str, tuple[float, float]]) -> bytes:
-    """The new URDF's bytes: the input file's own text edited (a xacro's expansion)."""
-    from robodyn.description.xml import read_bytes
-
-    path = Path(description_path)
-    if path.suffix.lower() == ".xacro" or path.name.endswith(".urdf.xacro"):
+               dynamics: dict[str, tuple[float, float]], from_xacro: bool) -> bytes:
+    """The new URDF's bytes: the input file's own text edited, or for a xacro input
+    (`from_xacro`: the file was expanded, whatever its suffix) its expansion edited."""
+    if from_xacro:
         return edited_urdf(expanded, links, dynamics).encode("utf-8")
+    path = Path(description_path)
     source = read_source(read_bytes(path), str(path))
     return source.encode(edited_urdf(source.text, links, dynamics))
 

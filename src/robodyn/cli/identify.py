@@ -28,6 +28,10 @@ FORMATS = ("table", "json", "md")
 @click.option("--rotors", type=FILE, metavar="TOML",
               help="A rotor side file whose armature and friction join the URDF's prior.")
 @click.option("--no-offsets", is_flag=True, help="Identify no constant torque offsets.")
+@click.option("--base", type=click.Choice(["fixed", "floating"]), default="fixed",
+              show_default=True,
+              help="The robot's base; identification is for fixed-base robots today "
+                   "(floating is refused, exit 3).")
 @click.option("--smooth", default="auto", metavar="auto|off|SECONDS",
               help="How derivatives are taken (as inverse --trajectory).")
 @click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
@@ -36,7 +40,7 @@ FORMATS = ("table", "json", "md")
               help="The summary's format (default: from --summary's suffix, else table).")
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
-             holdout: str, rotors: str | None, no_offsets: bool, smooth: str,
+             holdout: str, rotors: str | None, no_offsets: bool, base: str, smooth: str,
              summary: str | None, fmt: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
@@ -70,7 +74,8 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
     found = run_identify(
         robot, list(trajectories), output=output, rotors_output=rotors_output,
         validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
-        smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths)
+        smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths,
+        base=base)
     text = visible(RENDERERS[fmt](found), json=fmt == "json")
     emit(text, None if summary == "-" else summary, inputs)
 
