@@ -77,3 +77,125 @@ def test_fix_from_meshes_writes_the_mesh_tensors_and_refuses_the_rest(tmp_path):
     assert [r.finding.subject for r in plan.unfixed] == ["hand"]
     assert "missing.stl" in plan.unfixed[0].reason
     assert {c.element for c in plan.changes} == {"inertia"}
+
+
+def _obj(path: Path, triangles: np.ndarray) -> None:
+    """An OBJ file of the triangles (each corner its own vertex line)."""
+    corners = triangles.reshape(-1, 3)
+    lines = [f"v {float(x)!r} {float(y)!r} {float(z)!r}" for x, y, z in corners]
+    lines += [f"f {3 * k + 1} {3 * k + 2} {3 * k + 3}" for k in range(len(triangles))]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _boxes(shift: tuple[float, float, float]) -> np.ndarray:
+    """Two closed 8×6×4 cm boxes, the second moved by `shift` [m]: one surface."""
+    from robodyn.checks.solids import box
+
+    one = box((0.08, 0.06, 0.04))
+    return np.concatenate([one, one + np.asarray(shift)])
+
+
+def test_a_self_intersecting_mesh_is_refused(tmp_path):
+    """Two closed boxes pushed into each other in one OBJ (every edge shared by two
+    triangles, so closed): refused as self-intersecting, naming the file; and fix
+    --from-meshes leaves the link's inertia unchanged with that reason."""
+    path = _arm(tmp_path, "crossed.obj")
+    _obj(Path(path).parents[1] / "meshes" / "crossed.obj", _boxes((0.03, 0.02, 0.01)))
+    found = inertia_from_meshes(*_link(path, "hand"))
+    assert isinstance(found, str)
+    assert "crossed.obj intersects itself" in found and "cross" in found
+    plan = robodyn.fix(path, from_meshes=True)
+    assert "hand" in [r.finding.subject for r in plan.unfixed]
+    assert all(c.link != "hand" for c in plan.changes)
+
+
+def test_boxes_apart_are_not_refused(tmp_path):
+    """The same two boxes apart in one OBJ: filled, the centre of mass midway."""
+    path = _arm(tmp_path, "two.obj")
+    _obj(Path(path).parents[1] / "meshes" / "two.obj", _boxes((0.2, 0.0, 0.0)))
+    found = inertia_from_meshes(*_link(path, "hand"))
+    assert isinstance(found, Inertial), found
+    assert np.allclose(found.origin.xyz, (0.1, 0, 0), atol=1e-9)
+
+
+def test_crossing_pairs_found_and_not_found():
+    """The predicate itself: two boxes crossing at any of several offsets are found; a
+    sphere, a box, nested boxes (no triangle crosses) and coplanar neighbours are not."""
+    from robodyn.checks.solids import box, cylinder, sphere
+    from robodyn.description.meshes.intersection import self_intersection
+
+    one = box((1.0, 1.0, 1.0))
+    for shift in ((0.5, 0.3, 0.2), (0.9, 0.83, 0.71), (0.0, 0.1, 0.5), (0.2, 0.03, 0.0)):
+        assert self_intersection(np.concatenate([one, one + np.array(shift)])) is not None
+    rotated = one @ np.array([[np.cos(0.3), -np.sin(0.3), 0], [np.sin(0.3), np.cos(0.3), 0],
+                              [0, 0, 1]]).T
+    assert self_intersection(np.concatenate([one, rotated])) is not None
+    for clean in (one, sphere(1.0), cylinder(0.1, 1.0), np.concatenate([one, one * 0.5]),
+                  np.concatenate([one, one + np.array([1.0, 0.0, 0.0])])):
+        assert self_intersection(clean) is None
+
+
+def _winding(mesh, points: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """trimesh's ray casts: the signed count of the surface's crossings from each point
+    along `direction` (exit +1, entry −1): the winding number of a closed oriented
+    surface."""
+    rays = np.tile(direction, (len(points), 1))
+    _, which, faces = mesh.ray.intersects_location(points, rays, multiple_hits=True)
+    signs = np.sign(mesh.face_normals[faces] @ direction)
+    return np.bincount(which, signs, minlength=len(points))
+
+
+def _piercing_point(edges: np.ndarray, triangle: np.ndarray) -> np.ndarray | None:
+    """Where an edge of one triangle passes through the inside of another, by plain
+    linear algebra (the plane's crossing, then barycentric coordinates), or None."""
+    normal = np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0])
+    frame = np.array([triangle[1] - triangle[0], triangle[2] - triangle[0], normal]).T
+    for start, stop in ((0, 1), (1, 2), (2, 0)):
+        p, q = edges[start], edges[stop]
+        dp, dq = normal @ (p - triangle[0]), normal @ (q - triangle[0])
+        if dp * dq < 0:
+            x = p + (q - p) * dp / (dp - dq)
+            u, v, _ = np.linalg.solve(frame, x - triangle[0])
+            if min(u, v, 1 - u - v) > 0:
+                return x
+    return None
+
+
+@pytest.mark.slow
+def test_self_intersection_agrees_with_trimesh_on_the_corpus(corpus_meshes):
+    """Every closed corpus mesh trimesh calls a volume that robodyn refuses as
+    self-intersecting truly is: at the crossing robodyn names (found again by plain
+    linear algebra), trimesh's ray casts give the four quadrants around the two
+    triangles' planes winding numbers w, w ± 1, …, one of them outside {0, 1}, i.e.
+    material counted twice or negatively: no false refusal."""
+    trimesh = pytest.importorskip("trimesh")
+    from robodyn.description.meshes.intersection import self_intersection
+    from robodyn.description.meshes.surface import closed
+
+    checked, refused, wrong = 0, 0, []
+    directions = np.array([[0.6, 0.48, 0.64], [-0.36, 0.8, -0.48]])
+    for path, (_, triangles) in corpus_meshes.items():
+        if not closed(triangles):
+            continue
+        mesh = trimesh.Trimesh(**trimesh.triangles.to_kwargs(np.asarray(triangles)))
+        if not mesh.is_volume:
+            continue
+        checked += 1
+        pair = self_intersection(triangles)
+        if pair is None:
+            continue
+        refused += 1
+        a, b = (np.asarray(triangles[k], dtype=float) for k in pair)
+        x = _piercing_point(a, b)
+        x = _piercing_point(b, a) if x is None else x
+        assert x is not None, (path, pair)
+        na, nb = (np.cross(t[1] - t[0], t[2] - t[0]) for t in (a, b))
+        na, nb = na / np.linalg.norm(na), nb / np.linalg.norm(nb)
+        eps = 1e-4 * min(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
+        quadrants = np.array([x + eps * (sa * na + sb * nb) for sa in (-1, 1)
+                              for sb in (-1, 1)])
+        windings = [_winding(mesh, quadrants, d) for d in directions]
+        if not any(np.any((w >= 2) | (w <= -1)) for w in windings):
+            wrong.append((path.name, pair, [w.tolist() for w in windings]))
+    assert checked > 300 and refused < checked
+    assert not wrong, wrong

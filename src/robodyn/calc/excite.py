@@ -9,15 +9,25 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robodyn import __version__
+from robodyn.calc.clearance import Clearance
 from robodyn.errors import InputError
+from robodyn.identification.excitation import (
+    Bounds,
+    Excitation,
+    Fourier,
+    amplitude_scale,
+    clear,
+    optimise,
+    scaled,
+)
 from robodyn.results import Result, column
+from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar
+from robodyn.values.vectors import JOINT_QUANTITY_KINDS
 
 if TYPE_CHECKING:
-    from robodyn.calc.clearance import Clearance
     from robodyn.calc.robot_like import RobotLike
-    from robodyn.identification.excitation import Bounds, Excitation, Fourier
 
 SAMPLES_PER_PERIOD = 20  # optimisation samples per period of the highest harmonic
 MAX_ROWS = 10_000_000  # rows of the written trajectory
@@ -63,10 +73,6 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         InputError: a bad value, a robot without moving joints or with a floating base,
             a joint without position and velocity limits, no trajectory clear of collisions.
     """
-    from robodyn.calc.clearance import Clearance
-    from robodyn.identification.excitation import optimise
-    from robodyn.runs.run_file import check_run_names, check_run_path, write_run
-
     seed = _seed(seed)
     family = _family(duration, harmonics, base_frequency)
     rows = _rows(family, _positive(rate, units.RATE, "--rate"), len(robot.joints))
@@ -162,8 +168,6 @@ def _check_work(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int)
 
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
     """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
-    from robodyn.identification.excitation import Fourier
-
     span = _positive(duration, units.TIME, "--duration")
     if int(harmonics) != harmonics or harmonics < 2:
         raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
@@ -202,8 +206,6 @@ def _share(margin: Value) -> float:
 
 def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bounds:
     """The limits with the margin: positions, velocities, given accelerations."""
-    from robodyn.identification.excitation import Bounds
-
     model = robot.model
     where = model.description.path
     if model.floating:
@@ -255,7 +257,6 @@ def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearan
             ) -> tuple[np.ndarray, str | None]:
     """The coefficients scaled into the limits on the written samples too, and shrunk
     until clear there; the contact left, if any."""
-    from robodyn.identification.excitation import amplitude_scale, clear, scaled
 
     x = scaled(found.coefficients,
                np.minimum(1.0, amplitude_scale(found.family, found.coefficients, bounds, t)))
@@ -315,6 +316,5 @@ def _collision_words(clearance: Clearance, contact: str | None) -> str:
 
 
 def _kinds(robot: RobotLike, quantity: str) -> list[units.Kind]:
-    from robodyn.values.vectors import JOINT_QUANTITY_KINDS
 
     return [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in robot.model.prismatic]

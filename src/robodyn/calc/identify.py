@@ -18,7 +18,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robodyn.calc.identify_files import rotors_text, urdf_bytes
+from robodyn.calc.loading import load
+from robodyn.description.load import load_description
+from robodyn.description.packages import Sources
 from robodyn.errors import InputError, ModelError
+from robodyn.files import check_output, write_bytes, write_text
+from robodyn.identification import base as bases
+from robodyn.identification import fit, merge
+from robodyn.identification import regressor as regressors
+from robodyn.identification.merge import carried_parameters, inertial_of
+from robodyn.identification.regressor import layout, regressor
 from robodyn.identification.result import (
     BaseParameter,
     Identification,
@@ -26,6 +36,7 @@ from robodyn.identification.result import (
     LinkValues,
     Residuals,
 )
+from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
 HOLDOUT = 0.3
@@ -35,7 +46,6 @@ SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is
 @dataclass
 class _Samples:
     """Samples of one or more runs, SI: (N, n) each; measured: (n,) per joint."""
-
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
@@ -60,8 +70,6 @@ def read_samples(path: str, robot: object, options: object, notes: list[str]) ->
     Raises:
         InputError: no measured torque, NaN, constant or saturated torque columns.
     """
-    from robodyn.runs.open import open_run
-
     run = open_run(path, robot.model, options)  # type: ignore[attr-defined, arg-type]
     joints = robot.model.joints  # type: ignore[attr-defined]
     chunks = list(run.chunks)
@@ -140,10 +148,6 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
             run of another robot), a run too short or too little excited, outputs over
             an input, a floating-base robot.
     """
-    from robodyn.calc.loading import load
-    from robodyn.files import check_output
-    from robodyn.runs.open import RunOptions, parse_smooth, parse_units
-
     runs = [trajectories] if isinstance(trajectories, str) else list(trajectories)
     if not runs:
         raise InputError("identify needs at least one --trajectory")
@@ -191,8 +195,6 @@ def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
                       package_paths: Mapping[str, str] | None) -> InputError | None:
     """The error for a robot whose URDF roots it on a floating joint (which Pinocchio's
     fixed-base model refuses), else None (after a model error: read once more)."""
-    from robodyn.description.load import load_description
-    from robodyn.description.packages import Sources
 
     description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
     for joint in description.joints:
@@ -219,11 +221,8 @@ def _share(holdout: float | str) -> float:
 def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
               runs: list[str], notes: list[str]) -> Identification:
     """The identification proper on the samples read."""
-    from robodyn.identification import base as bases
-    from robodyn.identification import fit, merge, regressor
-
     model = loaded.model  # type: ignore[attr-defined]
-    where = regressor.layout(model, offsets)
+    where = regressors.layout(model, offsets)
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
@@ -235,8 +234,8 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
                          f"barely move{'s' * (len(still) == 1)}: the run cannot determine "
                          "their friction, rotor inertia or the bodies they carry", EXCITE)
-    prior = regressor.prior_parameters(model, where)
-    Y = regressor.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
+    prior = regressors.prior_parameters(model, where)
+    Y = regressors.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
     tau = np.where(measured, fit_part.tau, 0.0)
     order = _drivers(model, where)
     rms = np.sqrt(np.mean(tau**2, axis=0))
@@ -252,7 +251,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     first[structure.independent] = plain.estimate
     residual = (tau - Y @ first) * mask
     noise = fit.joint_noise(residual, len(structure.independent), rms)
-    weights = regressor.row_weights(fit_part.qd, noise, regressor.slow_speeds(fit_part.qd))
+    weights = regressors.row_weights(fit_part.qd, noise, regressors.slow_speeds(fit_part.qd))
     weights = weights * mask
     grams = bases.block_grams(Y, weights, tau, bounds)
     normal = bases.summed(grams)
@@ -324,8 +323,6 @@ def _refuse_unexcited(where: object, structure: object, wls: object, run: str,
 def _residuals(model: object, where: object, part: _Samples, measured: np.ndarray,
                prior: np.ndarray, x: np.ndarray, Y: np.ndarray | None = None) -> Residuals:
     """RMS and peak of τ_meas − Y x before (URDF) and after (identified)."""
-    from robodyn.identification.regressor import regressor
-
     if len(part.q) == 0:
         empty = np.full(len(measured), np.nan)
         return Residuals(0, empty, empty, empty, empty)
@@ -367,8 +364,6 @@ def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
                  carried: np.ndarray, least: np.ndarray,
                  carries: dict[str, list[str]]) -> list[LinkValues]:
     """Per moving joint's child link, mass, COM and principal moments before → after."""
-    from robodyn.identification.merge import inertial_of
-
     out = []
     for k, link in enumerate(where.links):  # type: ignore[attr-defined]
         s = where.body_slice(k)  # type: ignore[attr-defined]
@@ -382,11 +377,6 @@ def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
 def _write(found: Identification, loaded: object, output: str | None,
            rotors_output: str | None, inputs: list[str]) -> None:
     """The new URDF and rotor file, atomically, never over an input."""
-    from robodyn.calc.identify_files import rotors_text, urdf_bytes
-    from robodyn.files import write_bytes, write_text
-    from robodyn.identification.merge import carried_parameters, inertial_of
-    from robodyn.identification.regressor import layout
-
     model = loaded.model  # type: ignore[attr-defined]
     where = layout(model, bool(found.names and found.names[-1].startswith("offset:")))
     x = found.x

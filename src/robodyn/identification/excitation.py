@@ -24,9 +24,10 @@ optional clearance (self-collision, ground) as a nonlinear one.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
+import pinocchio as pin
 
 if TYPE_CHECKING:
     from robodyn.model.robot_model import RobotModel
@@ -129,8 +130,6 @@ class Regressor:
     def stacked(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """The full regressor (M·n, 10·bodies + 3n) of states (M, n) of the user's joints
         [rad|m, /s, /s²], Gᵀ Y per sample (mimic joints follow their drivers)."""
-        import pinocchio as pin
-
         robot = self.model
         configurations = robot.configurations(q)
         v, a = robot.expand(qd), robot.expand(qdd)
@@ -282,7 +281,7 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         kappa = regressor.condition(*family.states(flat.reshape(shape), samples))
         return float(np.log(kappa)) if np.isfinite(kappa) else 1e3
 
-    constraints: list[dict[str, Any]] = [_linear_limits(family, bounds, samples)]
+    constraints: list[dict[str, object]] = [_linear_limits(family, bounds, samples)]
     if clearance is not None:
         constraints.append(_clearance_constraint(clearance, family, samples, shape))
     answer = minimize(objective, best.ravel(), method="SLSQP", constraints=constraints,
@@ -299,7 +298,7 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
 
 
 def _clearance_constraint(clearance: Clearance, family: Fourier, t: np.ndarray,
-                          shape: tuple[int, ...]) -> dict[str, Any]:
+                          shape: tuple[int, ...]) -> dict[str, object]:
     """The clearance as SLSQP's nonlinear inequality with its (sub)gradient: each value
     is a least over the samples, so it moves with the positions of the sample where it
     is reached (`gradient` of the clearance gives their derivative)."""
@@ -314,7 +313,7 @@ def _clearance_constraint(clearance: Clearance, family: Fourier, t: np.ndarray,
             "fun": lambda flat: clearance(family.states(flat.reshape(shape), t)[0])}
 
 
-def _linear_limits(family: Fourier, bounds: Bounds, t: np.ndarray) -> dict[str, Any]:
+def _linear_limits(family: Fourier, bounds: Bounds, t: np.ndarray) -> dict[str, object]:
     """The bounds on the samples as SLSQP's linear inequalities c − A x ≥ 0 (x flat)."""
     P, V, A = family.basis(t)
     n, p = len(bounds.lower), family.size

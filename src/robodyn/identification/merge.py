@@ -18,6 +18,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.description.records import Description, Link
 from robodyn.identification.regressor import Layout
@@ -46,8 +47,6 @@ class LinkInertial(NamedTuple):
 def link_parameters(link: Link) -> np.ndarray:
     """The 10 dynamic parameters of a link's own inertial, about its frame (zeros when it
     has none)."""
-    import pinocchio as pin
-
     if link.inertial is None:
         return np.zeros(10)
     inertial = link.inertial
@@ -90,8 +89,6 @@ def carries_fixed_links(robot: RobotModel, where: Layout) -> dict[str, list[str]
 
 def inertial_of(parameters: np.ndarray) -> LinkInertial:
     """A link's mass, centre of mass and inertia about it from its 10 parameters."""
-    import pinocchio as pin
-
     inertia = pin.Inertia.FromDynamicParameters(np.asarray(parameters, dtype=float))
     tensor = np.asarray(inertia.inertia)
     com = np.asarray(inertia.lever)
