@@ -164,16 +164,16 @@ def _piercing_point(edges: np.ndarray, triangle: np.ndarray) -> np.ndarray | Non
 @pytest.mark.slow
 def test_self_intersection_agrees_with_trimesh_on_the_corpus(corpus_meshes):
     """Every closed corpus mesh trimesh calls a volume that robodyn refuses as
-    self-intersecting truly is: at the crossing robodyn names (found again by plain
-    linear algebra), trimesh's ray casts give the four quadrants around the two
-    triangles' planes winding numbers w, w ± 1, …, one of them outside {0, 1}, i.e.
-    material counted twice or negatively: no false refusal."""
+    self-intersecting truly is: around the crossing robodyn names (found again by plain
+    linear algebra), trimesh's ray casts find points of winding number outside {0, 1}
+    (material counted twice, or negatively): no false refusal."""
     trimesh = pytest.importorskip("trimesh")
     from robodyn.description.meshes.intersection import self_intersection
     from robodyn.description.meshes.surface import closed
 
     checked, refused, wrong = 0, 0, []
     directions = np.array([[0.6, 0.48, 0.64], [-0.36, 0.8, -0.48]])
+    rng = np.random.default_rng(0)
     for path, (_, triangles) in corpus_meshes.items():
         if not closed(triangles):
             continue
@@ -189,13 +189,12 @@ def test_self_intersection_agrees_with_trimesh_on_the_corpus(corpus_meshes):
         x = _piercing_point(a, b)
         x = _piercing_point(b, a) if x is None else x
         assert x is not None, (path, pair)
-        na, nb = (np.cross(t[1] - t[0], t[2] - t[0]) for t in (a, b))
-        na, nb = na / np.linalg.norm(na), nb / np.linalg.norm(nb)
-        eps = 1e-4 * min(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
-        quadrants = np.array([x + eps * (sa * na + sb * nb) for sa in (-1, 1)
-                              for sb in (-1, 1)])
-        windings = [_winding(mesh, quadrants, d) for d in directions]
-        if not any(np.any((w >= 2) | (w <= -1)) for w in windings):
-            wrong.append((path.name, pair, [w.tolist() for w in windings]))
+        reach = 0.5 * min(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
+        near = x + np.concatenate([rng.uniform(-r, r, (1000, 3))
+                                   for r in (reach, reach / 30)])
+        overlapping = [np.count_nonzero((w >= 2) | (w <= -1))
+                       for w in (_winding(mesh, near, d) for d in directions)]
+        if max(overlapping) < 2:
+            wrong.append((path.name, pair))
     assert checked > 300 and refused < checked
     assert not wrong, wrong

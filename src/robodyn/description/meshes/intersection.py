@@ -35,6 +35,7 @@ from robodyn.description.meshes.surface import vertices
 PAIR_CHUNK = 1_000_000  # candidate pairs tested at once
 RELATIVE_ZERO = 1e-9  # a product below this share of its factors' sizes is 0
 FILE_PRECISION = 2.0**-21  # coordinates as a float32 file holds them: ~8 ulps of the largest
+TOUCH_SHARE = 1e-4  # a crossing shallower than this share of the mesh's size is a touch
 ENTRIES_PER_TRIANGLE = 32  # grid cells per triangle, on average, at most
 
 
@@ -65,7 +66,11 @@ class _Mesh:
         # a position is known to the file's precision: an STL's float32 rounds each
         # coordinate, so a corner on another triangle's edge (a T-junction) may poke
         # through by that much; below it, sides and products count as zero
-        self.blur = FILE_PRECISION * float(np.abs(welded).max(initial=0.0))
+        # and a poke shallower than `TOUCH_SHARE` of the mesh's size (CAD parts meeting
+        # within their tolerance) changes no mass property: a touch
+        diagonal = float(np.linalg.norm(self.high.max(axis=0) - self.low.min(axis=0)))
+        self.blur = max(FILE_PRECISION * float(np.abs(welded).max(initial=0.0)),
+                        TOUCH_SHARE * diagonal)
 
     def first_crossing(self, i: np.ndarray, j: np.ndarray) -> tuple[int, int] | None:
         """The first pair (i[k], j[k]) whose triangles cross, or None."""
