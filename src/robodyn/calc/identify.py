@@ -18,7 +18,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robodyn.calc.identify_files import rotors_text, urdf_bytes
+from robodyn.calc.loading import load
+from robodyn.description.load import load_description
+from robodyn.description.packages import Sources
 from robodyn.errors import InputError, ModelError
+from robodyn.files import check_output, write_bytes, write_text
+from robodyn.identification import base as bases
+from robodyn.identification import fit, merge, uncertainty
+from robodyn.identification import regressor as regressors
+from robodyn.identification.merge import carried_parameters, inertial_of
+from robodyn.identification.regressor import layout, regressor
 from robodyn.identification.result import (
     TRACE_SAMPLES,
     BaseParameter,
@@ -28,6 +38,7 @@ from robodyn.identification.result import (
     Residuals,
     Trace,
 )
+from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
 HOLDOUT = 0.3
@@ -81,8 +92,6 @@ def read_samples(path: str, robot: object, options: object, notes: list[str]) ->
     Raises:
         InputError: no measured torque, NaN, constant or saturated torque columns.
     """
-    from robodyn.runs.open import open_run
-
     run = open_run(path, robot.model, options)  # type: ignore[attr-defined, arg-type]
     joints = robot.model.joints  # type: ignore[attr-defined]
     chunks = list(run.chunks)
@@ -138,7 +147,8 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
              rotors: str | None = None, offsets: bool = True, smooth: str | float = "auto",
              units: str | Mapping[str, str] | None = None, topic: str | None = None,
              time_source: str = "auto", xacro_args: Mapping[str, str] | None = None,
-             package_paths: Mapping[str, str] | None = None) -> Identification:
+             package_paths: Mapping[str, str] | None = None,
+             base: str = "fixed") -> Identification:
     """Identify a robot's parameters from runs with measured torques.
 
     Args:
@@ -149,6 +159,8 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
             of each run's end.
         rotors: a rotor side file whose armature and friction are part of the prior.
         offsets: identify a constant torque offset per joint.
+        base: "fixed" only: a floating base ("floating", or a URDF whose root joint is
+            floating) is refused.
 
     Returns:
         The Identification, with the residuals before and after on both parts.
@@ -156,20 +168,22 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     Raises:
         InputError: bad runs (no torques, NaN, constant or saturated torque columns, a
             run of another robot), a run too short or too little excited, outputs over
-            an input.
+            an input, a floating-base robot.
     """
-    from robodyn.calc.loading import load
-    from robodyn.files import check_output
-    from robodyn.runs.open import RunOptions, parse_smooth, parse_units
-
     runs = [trajectories] if isinstance(trajectories, str) else list(trajectories)
     if not runs:
         raise InputError("identify needs at least one --trajectory")
     share = _share(holdout)
-    loaded = load(robot, rotors=rotors, xacro_args=xacro_args, package_paths=package_paths)
+    if base != "fixed":
+        raise InputError(f"--base {base}: identification is for fixed-base robots today "
+                         "(a floating base's parameters are not identified)",
+                         "identify a robot whose root link is fixed to the world")
+    try:
+        loaded = load(robot, rotors=rotors, xacro_args=xacro_args,
+                      package_paths=package_paths)
+    except ModelError as error:
+        raise _floating_refusal(robot, xacro_args, package_paths) or error from error
     model = loaded.model
-    if model.floating:
-        raise ModelError(f"{model.description.path}: identify fits fixed-base robots only")
     inputs = [model.description.path, *runs, *([validate] if validate else []),
               *([rotors] if rotors else [])]
     for target in (output, rotors_output):
@@ -199,6 +213,21 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     return found
 
 
+def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
+                      package_paths: Mapping[str, str] | None) -> InputError | None:
+    """The error for a robot whose URDF roots it on a floating joint (which Pinocchio's
+    fixed-base model refuses), else None (after a model error: read once more)."""
+
+    description = load_description(robot, sources=Sources.of(xacro_args, package_paths))
+    for joint in description.joints:
+        if joint.type == "floating" and joint.parent == description.root:
+            return InputError(f"{description.where(joint.line)}: joint '{joint.name}' is "
+                              f"floating: robot '{description.name}' has a floating base, "
+                              "and identification is for fixed-base robots today",
+                              "identify a robot whose root link is fixed to the world")
+    return None
+
+
 def _share(holdout: float | str) -> float:
     """--holdout as a share in (0, 1): 0.3, "30%", "30 %"."""
     text = str(holdout).strip()
@@ -214,12 +243,8 @@ def _share(holdout: float | str) -> float:
 def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
               runs: list[str], notes: list[str]) -> Identification:
     """The identification proper on the samples read."""
-    from robodyn.identification import base as bases
-    from robodyn.identification import fit, merge, regressor, uncertainty
-
     model = loaded.model  # type: ignore[attr-defined]
-    where = regressor.layout(model, offsets)
-    n = len(model.joints)
+    where = regressors.layout(model, offsets)
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
@@ -231,8 +256,8 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
                          f"barely move{'s' * (len(still) == 1)}: the run cannot determine "
                          "their friction, rotor inertia or the bodies they carry", EXCITE)
-    prior = regressor.prior_parameters(model, where)
-    Y = regressor.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
+    prior = regressors.prior_parameters(model, where)
+    Y = regressors.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
     tau = np.where(measured, fit_part.tau, 0.0)
     order = _drivers(model, where)
     rms = np.sqrt(np.mean(tau**2, axis=0))
@@ -240,27 +265,34 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
                                 np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
     structure = bases.structure(model, where, scale)
     mask = np.broadcast_to(measured.astype(float), tau.shape)
-    rows = len(tau) * n
     used = int(mask.sum())
-    plain = bases.determine(bases.gram((Y * mask[..., None]).reshape(rows, -1),
-                                       (tau * mask).ravel()), used, structure, scale)
-    residual = (tau - Y[:, :, structure.independent] @ plain.estimate) * mask
+    bounds, held_blocks = fit.validation_blocks(len(tau))
+    plain = bases.determine(bases.summed(bases.block_grams(Y, mask, tau, bounds)), used,
+                            structure, scale)
+    first = np.zeros(where.size)
+    first[structure.independent] = plain.estimate
+    residual = (tau - Y @ first) * mask
     noise = fit.joint_noise(residual, len(structure.independent), rms)
-    weights = regressor.row_weights(fit_part.qd, noise, regressor.slow_speeds(fit_part.qd))
+    weights = regressors.row_weights(fit_part.qd, noise, regressors.slow_speeds(fit_part.qd))
     weights = weights * mask
-    weighted = (Y * weights[..., None]).reshape(rows, -1)
-    target = (tau * weights).ravel()
-    normal = bases.gram(weighted, target)
+    grams = bases.block_grams(Y, weights, tau, bounds)
+    normal = bases.summed(grams)
     wls = bases.determine(normal, used, structure, scale)
     fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
     _refuse_unexcited(where, structure, wls, runs[0], fitted)
     R, z, rest = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
-    consistent = fit.consistent_fit(R, z, prior, scale, carried, where)
+    problem = fit.ConsistentProblem(prior, scale, carried, where)
+    counts = np.add.reduceat(np.count_nonzero(weights, axis=1), bounds[:-1])
+    choice = fit.choose_prior(problem, grams, held_blocks, counts)
+    consistent = problem.solve(normal, choice.weight)
     x = consistent.x
-    notes.append(f"prior: the URDF's values, weight λ = {fit.PRIOR_WEIGHT:g} (a Gaussian "
-                 "prior whose standard deviation is each parameter's size); "
-                 f"solved by {consistent.solver}")
+    notes.append(f"prior: the URDF's values, weight λ = {choice.weight:g} (a Gaussian prior "
+                 f"whose standard deviation is each parameter's size / √λ); {choice.rule}; "
+                 "validation error per λ (1 = the noise): "
+                 + ", ".join(f"{w:g}: {e:.4g}" for w, e in zip(choice.grid, choice.errors,
+                                                               strict=True))
+                 + f"; solved by {consistent.solver}")
     carries = merge.carries_fixed_links(model, where)
     if carries:
         notes.append("fixed links merged into their moving body; the change is written to "
@@ -280,9 +312,10 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
         joint_values=_joint_values(model, where, prior, x, noise),
         links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
                            carries),
-        base=base_rows, condition=wls.condition, prior_weight=fit.PRIOR_WEIGHT,
-        solver=consistent.solver, notes=notes, x=x, names=where.names)
-    spread = uncertainty.posterior(R, z, rest, x, scale, fit.PRIOR_WEIGHT, used,
+        base=base_rows, condition=wls.condition, prior_weight=choice.weight,
+        solver=consistent.solver, notes=notes, x=x, names=where.names,
+        prior_grid=choice.grid, prior_errors=choice.errors, prior_rule=choice.rule)
+    spread = uncertainty.posterior(R, z, rest, x, scale, choice.weight, used,
                                    len(structure.independent))
     return found.with_spreads(uncertainty.link_spreads(spread, x, carried, where),
                               uncertainty.joint_spreads(spread, where))
@@ -318,8 +351,6 @@ def _refuse_unexcited(where: object, structure: object, wls: object, run: str,
 def _residuals(model: object, where: object, part: _Samples, measured: np.ndarray,
                prior: np.ndarray, x: np.ndarray, Y: np.ndarray | None = None) -> Residuals:
     """RMS and peak of τ_meas − Y x before (URDF) and after (identified)."""
-    from robodyn.identification.regressor import regressor
-
     if len(part.q) == 0:
         empty = np.full(len(measured), np.nan)
         return Residuals(0, empty, empty, empty, empty)
@@ -365,8 +396,6 @@ def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
                  carried: np.ndarray, least: np.ndarray,
                  carries: dict[str, list[str]]) -> list[LinkValues]:
     """Per moving joint's child link, mass, COM and principal moments before → after."""
-    from robodyn.identification.merge import inertial_of
-
     out = []
     for k, link in enumerate(where.links):  # type: ignore[attr-defined]
         s = where.body_slice(k)  # type: ignore[attr-defined]
@@ -380,11 +409,6 @@ def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
 def _write(found: Identification, loaded: object, output: str | None,
            rotors_output: str | None, inputs: list[str]) -> None:
     """The new URDF and rotor file, atomically, never over an input."""
-    from robodyn.calc.identify_files import rotors_text, urdf_bytes
-    from robodyn.files import write_bytes, write_text
-    from robodyn.identification.merge import carried_parameters, inertial_of
-    from robodyn.identification.regressor import layout
-
     model = loaded.model  # type: ignore[attr-defined]
     where = layout(model, bool(found.names and found.names[-1].startswith("offset:")))
     x = found.x
@@ -399,9 +423,16 @@ def _write(found: Identification, loaded: object, output: str | None,
     offsets = ({name: float(x[where.offset_column(j)])
                 for j, name in enumerate(where.user_joints)} if where.offsets else {})
     if output is not None:
-        data = urdf_bytes(model.description.path, model.description.text, links, dynamics)
+        description = model.description
+        from_xacro = description.source_map is not None
+        data = urdf_bytes(description.path, description.text, links, dynamics, from_xacro)
         write_bytes(output, data, inputs)
         found.outputs["urdf"] = output
+        if from_xacro:
+            found.notes.append(f"{output}: the expanded URDF of the xacro file "
+                               f"{description.path} with the identified values (the xacro "
+                               "source is not changed: carry them into its macros or "
+                               "properties)")
     if rotors_output is not None:
         write_text(rotors_output, rotors_text(", ".join(found.runs), armature, offsets),
                    inputs)

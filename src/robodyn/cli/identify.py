@@ -42,6 +42,10 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
 @click.option("--rotors", type=FILE, metavar="TOML",
               help="A rotor side file whose armature and friction join the URDF's prior.")
 @click.option("--no-offsets", is_flag=True, help="Identify no constant torque offsets.")
+@click.option("--base", type=click.Choice(["fixed", "floating"]), default="fixed",
+              show_default=True,
+              help="The robot's base; identification is for fixed-base robots today "
+                   "(floating is refused, exit 3).")
 @click.option("--smooth", default="auto", metavar="auto|off|SECONDS",
               help="How derivatives are taken (as inverse --trajectory).")
 @click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
@@ -53,7 +57,7 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
                    "SVG plots in FILE-plots/).")
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
-             holdout: str, rotors: str | None, no_offsets: bool, smooth: str,
+             holdout: str, rotors: str | None, no_offsets: bool, base: str, smooth: str,
              summary: str | None, fmt: str | None, report: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
@@ -87,7 +91,8 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
     found = run_identify(
         robot, list(trajectories), output=output, rotors_output=rotors_output,
         validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
-        smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths)
+        smooth=window, xacro_args=sources.xacro_args, package_paths=sources.package_paths,
+        base=base)
     if report is not None:
         write_identification_report(found, report, [*inputs, found.source,
                                                     *([rotors] if rotors else [])])

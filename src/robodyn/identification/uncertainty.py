@@ -21,9 +21,13 @@ gradient by central differences (step 1e-6 of each parameter's size; an eigenval
 derivative is smooth except where two moments coincide). The same quantity's prior
 standard deviation is ∇f Σ_prior ∇fᵀ with Σ_prior = S² / λ. A quantity is *determined*
 by the runs when the data shrink its standard deviation to at most half the prior's
-(`DETERMINED_SHARE`): the rest keep the prior's spread, and the summary says "kept from
-the prior" instead of showing an error the run did not earn (a revolute chain's link
-masses, for one, are only seen in combinations with the previous link's moments).
+(`DETERMINED_SHARE`), judged at the reference strength λ = 1 (a prior of each
+parameter's size), whatever λ the fit chose: what the data determine does not depend on
+how strongly the fit was then pulled toward the URDF. Undetermined quantities keep the
+prior's spread at that reference (about the parameter's own size, not size/√λ of a λ
+the data could not inform), and the summary says "kept from the prior" instead of
+showing an error the run did not earn (a revolute chain's link masses, for one, are only
+seen in combinations with the previous link's moments).
 
 Not accounted for: the constraints (where a bound is active — an armature or friction
 at 0, a body at its pseudo-inertia margin — the error is the unconstrained one), the
@@ -41,7 +45,8 @@ import numpy as np
 from robodyn.identification.merge import inertial_of
 from robodyn.identification.regressor import JOINT_PARAMETERS, Layout
 
-DETERMINED_SHARE = 0.5  # determined: σ at most this share of the prior's σ
+DETERMINED_SHARE = 0.5  # determined: σ at most this share of the prior's σ (at λ = 1)
+REFERENCE_WEIGHT = 1.0  # the prior strength at which "determined" is judged
 STEP = 1e-6  # central-difference step, a share of each parameter's size
 
 
@@ -86,19 +91,23 @@ class Posterior:
 
     Attributes:
         covariance: Σ_u (P, P); scale: s (P,); weight: λ; variance: σ̂².
+        reference: Σ_u at λ = REFERENCE_WEIGHT, which decides what is determined.
     """
 
     covariance: np.ndarray
     scale: np.ndarray
     weight: float
     variance: float
+    reference: np.ndarray
 
     def spread(self, gradient: np.ndarray) -> Spread:
         """The spreads of quantities whose gradients in x are the rows of `gradient`."""
         g = np.atleast_2d(gradient) * self.scale  # gradients in u
         error = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", g, self.covariance, g), 0.0))
-        prior = np.sqrt(np.einsum("ij,ij->i", g, g) / self.weight)
-        determined = error <= DETERMINED_SHARE * prior
+        seen = np.sqrt(np.maximum(np.einsum("ij,jk,ik->i", g, self.reference, g), 0.0))
+        prior = np.sqrt(np.einsum("ij,ij->i", g, g) / REFERENCE_WEIGHT)
+        determined = seen <= DETERMINED_SHARE * prior
+        error = np.where(determined, error, seen)  # the rest: the prior's own spread
         return Spread(tuple(float(e) for e in error), tuple(bool(d) for d in determined))
 
 
@@ -115,10 +124,15 @@ def posterior(R: np.ndarray, z: np.ndarray, rest: float, x: np.ndarray, scale: n
     residual = float(np.sum((R @ x - z) ** 2)) + rest
     variance = max(residual / max(rows - rank, 1), 1e-300)
     Rs = R * scale
-    H = Rs.T @ Rs / variance + weight * np.eye(len(scale))
-    values, vectors = np.linalg.eigh(H)
-    covariance = (vectors / values) @ vectors.T
-    return Posterior(covariance, scale, weight, variance)
+    information = Rs.T @ Rs / variance
+    return Posterior(_inverse(information, weight), scale, weight, variance,
+                     _inverse(information, REFERENCE_WEIGHT))
+
+
+def _inverse(information: np.ndarray, weight: float) -> np.ndarray:
+    """(information + λ 1)⁻¹, symmetric positive definite for λ > 0."""
+    values, vectors = np.linalg.eigh(information + weight * np.eye(len(information)))
+    return (vectors / values) @ vectors.T
 
 
 def link_quantities(phi: np.ndarray) -> np.ndarray:
