@@ -141,10 +141,14 @@ def main() -> None:
     parser.add_argument("--friction", action="store_true",
                         help="robodyn with the URDF's friction (stick-slip), which the "
                              "hand-written loop does not model")
+    parser.add_argument("--cases", help="comma-separated ROBOT:BASE:CONTROLLER, e.g. "
+                        "ur5:floating:none (default: the default cases)")
     args = parser.parse_args()
     cases = CASES if args.controllers is None else [
         (name, "fixed", controller) for name in ROBOTS
         for controller in args.controllers.split(",")]
+    if args.cases is not None:
+        cases = [tuple(case.split(":")) for case in args.cases.split(",")]  # type: ignore[misc]
     print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory() as folder:
         script = Path(folder, "loop.py")

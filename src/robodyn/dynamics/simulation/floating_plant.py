@@ -18,30 +18,43 @@ so it is fourth order when the base tumbles too (error ×1/16 per halved step).
 Coulomb friction uses sign(q̇) with joints slower than `REST` counted at rest (no
 stiction model here): a robot held at rest by its controller does not chatter on the
 1e-16 rad/s that rounding leaves.
+
+Without contacts, mimic joints or a wrench, and with the joints in Pinocchio's order (one
+coordinate each), the plant is `direct`: its state *is* the configuration and velocity
+of a copy of the model whose root joint is a translation then a spherical joint
+(`state_model`: q = [p, quaternion], v = [ṗ world axes, ω base axes], this state's very
+coordinates). Pinocchio's ABA on that model returns the state's acceleration
+[p̈, ω̇, q̈] in one call, its `integrate` is R³ × SO(3)'s, and the chart's inverse
+Jacobian is in closed form (`inverse_right_jacobian`): the same equations as the
+general path (which converts to and from the free flyer's base-axes twist), to rounding
+(≤ 1e-13 relative per step; the tests hold the two against each other).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
+import pinocchio as pin
 
-from robodyn.dynamics.base import BaseState, rotation
+from robodyn.dynamics.base import BaseState, cross, rotation, rotations
 from robodyn.dynamics.contacts import Contact
 from robodyn.dynamics.forward import forward_motion
+from robodyn.dynamics.terms import friction_forces
 from robodyn.dynamics.wrench import Wrench
 from robodyn.errors import ModelError
 from robodyn.model import RobotModel
 
 POSE, TWIST = 7, 6  # the base's entries in q and q̇
 REST = 1e-9  # [rad/s] or [m/s]: below it a joint feels no Coulomb friction
+_NO_FORCES = np.zeros(0)  # the contact forces of a plant without contacts (never written)
+_NO_FORCES.flags.writeable = False
 
 
 def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
     """τ_f = Gᵀ (damping·q̇ + friction·sign(q̇)) [N·m] or [N], joints slower than `REST`
     counted at rest (their damping, below REST·damping, left out with it)."""
-    from robodyn.dynamics.terms import friction_forces
-
     v = robot.expand(velocities)
     return robot.reduce(friction_forces(robot, np.where(np.abs(v) < REST, 0.0, v)))
 
@@ -60,11 +73,19 @@ class FloatingPlant:
 
     def __init__(self, robot: RobotModel, friction: bool = True,
                  wrench: Wrench | None = None, contacts: list[Contact] | None = None) -> None:
-        import pinocchio as pin
-
         self.robot, self.friction, self.wrench = robot, friction, wrench
         self.contacts = list(contacts or [])
         self.group = pin.liegroups.R3() * pin.liegroups.SO3()
+        #: Whether the state is a Pinocchio state of `state_model` (see the module).
+        self.direct = (not self.contacts and wrench is None and not robot.coupled
+                       and _joints_in_order(robot))
+        if self.direct:
+            self._model = state_model(robot.model)
+            self._data = self._model.createData()
+            self._torques = np.zeros(robot.model.nv)  # the base's rows stay 0
+            damping, coulomb = robot.joint_friction()
+            self._dissipates = friction and bool(
+                damping.any() or coulomb.any() or robot.torque_offsets().any())
 
     # ---------------------------------------------------------------- the state
 
@@ -101,6 +122,8 @@ class FloatingPlant:
                ) -> tuple[np.ndarray, np.ndarray]:
         """The state's acceleration [p̈, ω̇ (base axes), q̈] and the stacked contact forces
         on the robot (world axes; [N], and [N·m] for a 6d contact) under joint torques τ."""
+        if self.direct:
+            return self._direct(q, qd, tau), _NO_FORCES
         if not self.contacts and not self.robot.coupled and self.wrench is None:
             return self._flying(q, qd, tau), np.zeros(0)
         state = self.base_state(q, qd)
@@ -121,10 +144,6 @@ class FloatingPlant:
     def _flying(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """`motion`'s accelerations without contacts, coupling or wrench: forward_motion's
         arithmetic, step for step, with Pinocchio's ABA called directly."""
-        import pinocchio as pin
-
-        from robodyn.dynamics.base import cross
-
         robot = self.robot
         pose = np.asarray(q[:POSE], dtype=float)
         R = rotation(pose)
@@ -143,8 +162,20 @@ class FloatingPlant:
         linear = R @ (a[:3] + cross(v[3:6], v[:3]))
         return np.concatenate([linear, R.T @ (R @ a[3:6]), robot.gather(a)])
 
+    def _direct(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The state's acceleration [p̈, ω̇, q̈] of a direct plant: one ABA of the state
+        model (no finiteness check here: the loop checks the rows in blocks)."""
+        torques = self._torques
+        if self._dissipates:
+            torques[TWIST:] = tau - friction_torques(self.robot, qd[TWIST:])
+        else:
+            torques[TWIST:] = tau
+        return pin.aba(self._model, self._data, q, qd, torques)
+
     def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """The state's acceleration under joint torques τ [N·m] or [N]."""
+        if self.direct:
+            return self._direct(q, qd, tau)
         return self.motion(q, qd, tau)[0]
 
     def settle(self, q: np.ndarray, passed: np.ndarray, after: np.ndarray,
@@ -158,12 +189,18 @@ class FloatingPlant:
 
     def integrate(self, q: np.ndarray, displacement: np.ndarray) -> np.ndarray:
         """The state's positions advanced by Δ = Δt·q̇: the base on R³ × SO(3)."""
+        if self.direct:
+            return pin.integrate(self._model, q, displacement)
         pose = self.group.integrate(np.asarray(q[:POSE], dtype=float), displacement[:TWIST])
         return np.concatenate([pose, q[POSE:] + displacement[TWIST:]])
 
     def chart(self, q: np.ndarray, displacement: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """δ̇ of a displacement δ from q moving at q̇: the base's ω through
         (∂(R ⊕ δ)/∂δ)⁻¹, the rest as it is (see `dynamics.simulation.integrators`)."""
+        if self.direct:
+            rate = qd.copy()
+            rate[3:TWIST] = inverse_right_jacobian(displacement[3:TWIST], qd[3:TWIST])
+            return rate
         jacobian = self.group.dIntegrate_dv(np.asarray(q[:POSE], dtype=float),
                                             displacement[:TWIST])
         rate = np.array(qd, dtype=float)
@@ -172,19 +209,76 @@ class FloatingPlant:
 
     def energies(self, q: np.ndarray, qd: np.ndarray) -> tuple[float, float]:
         """(kinetic, potential) energy [J] of the whole body."""
-        import pinocchio as pin
-
         model, data = self.robot.model, self.robot.data
         config, v = self.pinocchio_state(q, qd)
         return (float(pin.computeKineticEnergy(model, data, config, v)),
                 float(pin.computePotentialEnergy(model, data, config)))
 
     def run_energies(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """(kinetic, potential) energy [J] of every row of a run's states, (N, 2)."""
+        """(kinetic, potential) energy [J] of every row of a run's states, (N, 2) (a
+        direct plant's from its state model, the rows as they are)."""
+        if self.direct:
+            model, data = self._model, self._data
+            kinetic, potential = pin.computeKineticEnergy, pin.computePotentialEnergy
+            return np.array([(kinetic(model, data, a, b), potential(model, data, a))
+                             for a, b in zip(q, qd, strict=True)]).reshape(-1, 2)
         return np.array([self.energies(a, b) for a, b in zip(q, qd, strict=True)]
                         ).reshape(-1, 2)
 
     def run_base_twist(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """The base's world-axes twist [m/s, rad/s] in every row of a run's states, (N, 6)."""
+        """The base's world-axes twist [m/s, rad/s] in every row of a run's states, (N, 6)
+        (a direct plant's in one batch)."""
+        if self.direct:
+            q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+            omega = np.einsum("nij,nj->ni", rotations(q[:, 3:POSE]), qd[:, 3:TWIST])
+            return np.hstack([qd[:, :3], omega])
         return np.array([self.base_twist(a, b) for a, b in zip(q, qd, strict=True)]
                         ).reshape(-1, TWIST)
+
+
+def state_model(model: pin.Model) -> pin.Model:
+    """A copy of a floating model whose root joint (the free flyer) is a translation then
+    a spherical joint: its q and v are the floating plant's state ([p, quaternion] and
+    [ṗ world axes, ω base axes]); bodies, placements, armature and gravity as the
+    model's (frames are not copied: it serves the dynamics only)."""
+    root = pin.JointModelComposite(2)
+    root.addJoint(pin.JointModelTranslation())
+    root.addJoint(pin.JointModelSpherical())
+    copy = pin.Model()
+    copy.name = model.name
+    copy.gravity = model.gravity
+    for i in range(1, model.njoints):
+        joint = copy.addJoint(int(model.parents[i]), root if i == 1 else model.joints[i],
+                              model.jointPlacements[i], model.names[i])
+        copy.appendBodyToJoint(joint, model.inertias[i], pin.SE3.Identity())
+    copy.armature = np.array(model.armature)
+    return copy
+
+
+def _joints_in_order(robot: RobotModel) -> bool:
+    """Whether the user's joints are Pinocchio's after the base, one coordinate each, in
+    order (so the plant's state is a Pinocchio state as it is)."""
+    model, joints = robot.model, robot.joints
+    return (model.nq == POSE + len(joints) and model.nv == TWIST + len(joints)
+            and model.njoints == 2 + len(joints)
+            and [j.idx_q for j in joints] == list(range(POSE, model.nq))
+            and [j.idx_v for j in joints] == list(range(TWIST, model.nv))
+            and all(j.nq == 1 for j in joints))
+
+
+def inverse_right_jacobian(delta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Jr(δ)⁻¹ ω, SO(3)'s inverse right Jacobian of the exponential at δ [rad] applied to
+    ω: ω + ½ δ × ω + (1/θ² − (1 + cos θ)/(2 θ sin θ)) δ × (δ × ω), θ = |δ| (the
+    coefficient's series below θ = 1e-3, where the closed form loses digits)."""
+    d1, d2, d3 = delta.tolist()
+    w1, w2, w3 = omega.tolist()
+    angle2 = d1 * d1 + d2 * d2 + d3 * d3
+    if angle2 < 1e-6:
+        c = 1 / 12 + angle2 * (1 / 720 + angle2 / 30240)
+    else:
+        angle = math.sqrt(angle2)
+        c = 1 / angle2 - (1 + math.cos(angle)) / (2 * angle * math.sin(angle))
+    u1, u2, u3 = d2 * w3 - d3 * w2, d3 * w1 - d1 * w3, d1 * w2 - d2 * w1
+    return np.array([w1 + 0.5 * u1 + c * (d2 * u3 - d3 * u2),
+                     w2 + 0.5 * u2 + c * (d3 * u1 - d1 * u3),
+                     w3 + 0.5 * u3 + c * (d1 * u2 - d2 * u1)])

@@ -15,6 +15,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.contacts import normals
 from robodyn.dynamics.simulation.loop import Run
@@ -24,20 +25,22 @@ from robodyn.results import Result
 PULL = 1e-9  # a normal force below −PULL·max(1, weight) [N] counts as pulling
 
 
-def _frames(robot: RobotModel, run: Run) -> tuple[np.ndarray, list[np.ndarray], list[Any]]:
-    """The CoM (N, 3) and, per contact, its frame's positions (N, 3) and rotations."""
-    import pinocchio as pin
-
+def _frames(robot: RobotModel, run: Run
+            ) -> tuple[np.ndarray, list[np.ndarray], list[list[np.ndarray]]]:
+    """The CoM at the first and last rows (2, 3) and, per contact, its frame's positions
+    (N, 3) and rotations in every row (the frames' kinematics only where there are
+    contacts)."""
     assert run.base is not None
     model, data = robot.model, robot.data
+    com = np.array([pin.centerOfMass(model, data, robot.configuration(run.q[k], run.base[k]))
+                    for k in (0, -1)])
     ids = [robot.frame_id(c.frame, "--contact") for c in run.contacts]
-    com = np.empty((len(run.t), 3))
     places = [np.empty((len(run.t), 3)) for _ in ids]
-    turns: list[Any] = [[] for _ in ids]
+    turns: list[list[np.ndarray]] = [[] for _ in ids]
+    if not ids:
+        return com, places, turns
     for k in range(len(run.t)):
-        config = robot.configuration(run.q[k], run.base[k])
-        com[k] = pin.centerOfMass(model, data, config)
-        pin.framesForwardKinematics(model, data, config)
+        pin.framesForwardKinematics(model, data, robot.configuration(run.q[k], run.base[k]))
         for i, frame in enumerate(ids):
             places[i][k] = data.oMf[frame].translation
             turns[i].append(data.oMf[frame].rotation.copy())
@@ -60,8 +63,6 @@ def describe_run(robot: RobotModel, run: Run, result: Result,
                  friction_coefficient: float) -> None:
     """Put the base and contact facts into the summary: info (JSON, SI), notes and
     warnings (with units)."""
-    import pinocchio as pin
-
     assert run.base is not None
     com, places, turns = _frames(robot, run)
     mass = float(pin.computeTotalMass(robot.model))
@@ -88,7 +89,7 @@ def _triple(values: np.ndarray) -> str:
 
 
 def _contacts(robot: RobotModel, run: Run, result: Result, places: list[np.ndarray],
-              turns: list[Any], weight: float, mu: float) -> None:
+              turns: list[list[np.ndarray]], weight: float, mu: float) -> None:
     """The per-contact numbers, their sum against the weight, and the warnings."""
     assert run.forces is not None and run.base is not None
     axes = normals(robot, robot.configuration(run.q[0], run.base[0]), run.contacts)
