@@ -31,13 +31,33 @@ SCRIPT = """
 import sys
 import numpy as np
 import pinocchio as pin
-path, controller, steps, out, base, kp, kd = sys.argv[1:8]
-steps, kp, kd = int(steps), float(kp), float(kd)
+path, controller, steps, out, base, kp, kd, friction = sys.argv[1:9]
+steps, kp, kd, friction = int(steps), float(kp), float(kd), friction == "friction"
 if base == "floating":
     model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
 else:
     model = pin.buildModelFromUrdf(path)
 data = model.createData()
+damping, coulomb = np.array(model.damping), np.array(model.friction)
+sticky = coulomb > 0
+def aba(model, data, q, v, tau):
+    if not friction:
+        return pin.aba(model, data, q, v, tau)
+    tau = tau - damping * v - coulomb * np.sign(v)
+    held = sticky & (v == 0)
+    if not held.any():
+        return pin.aba(model, data, q, v, tau)
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    rest = tau - pin.rnea(model, data, q, v, np.zeros(model.nv))
+    while True:
+        free = ~held
+        a = np.zeros(model.nv)
+        a[free] = np.linalg.solve(M[np.ix_(free, free)], rest[free])
+        excess = np.where(held, np.abs(rest - M @ a) - coulomb, -np.inf)
+        if not held.any() or excess.max() <= 0:
+            return a
+        held[np.argmax(excess)] = False
 q = pin.neutral(model)
 v = np.zeros(model.nv)
 target, dt = q.copy(), 1e-3
@@ -53,7 +73,7 @@ def torque(q, v):
 rows = np.empty((steps + 1, 1 + model.nq + 3 * model.nv + model.nq + 3))
 for k in range(steps + 1):
     tau = torque(q, v)
-    a = pin.aba(model, data, q, v, tau)
+    a = aba(model, data, q, v, tau)
     kinetic = pin.computeKineticEnergy(model, data, q, v)
     potential = pin.computePotentialEnergy(model, data, q)
     rows[k] = np.concatenate([[k * dt], q, v, a, tau, target,
@@ -61,7 +81,7 @@ for k in range(steps + 1):
     if k == steps:
         break
     def f(q, v):
-        return pin.aba(model, data, q, v, torque(q, v))
+        return aba(model, data, q, v, torque(q, v))
     k1v, k1a = v, a
     k2v = v + 0.5 * dt * k1a
     k2a = f(pin.integrate(model, q, 0.5 * dt * k1v), k2v)
@@ -161,7 +181,8 @@ def main() -> None:
                 "robodyn": robodyn_argv(urdf, controller, steps, str(Path(folder, "run.csv")),
                                         base, args.friction, gains),
                 "by hand": [sys.executable, str(script), str(urdf), controller, str(steps),
-                            str(Path(folder, "hand.csv")), base, *(gains or ("0", "0"))],
+                            str(Path(folder, "hand.csv")), base, *(gains or ("0", "0")),
+                            "friction" if args.friction else "none"],
             }
             runs = interleaved(commands, args.repeats)
             mine = median([r[0] for r in runs["robodyn"]])

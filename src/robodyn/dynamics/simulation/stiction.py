@@ -21,9 +21,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.forward import forward_dynamics
-from robodyn.dynamics.terms import mass_matrix, required_torques
+from robodyn.dynamics.terms import friction_forces, mass_matrix, required_torques
 from robodyn.dynamics.wrench import Wrench
 from robodyn.model import RobotModel
 
@@ -47,6 +48,11 @@ class StickSlip:
         self.robot, self.wrench = robot, wrench
         self.levels = coulomb_levels(robot)
         self.sticky = self.levels > 0
+        # Without mimic joints or a wrench, M(q) and the other terms come from one
+        # configuration, one crba and one rnea: `_index` picks Gᵀ sym(M) G out of crba's
+        # upper triangle in one take (the same numbers as `mass_matrix`).
+        self._index = None if robot.coupled or wrench is not None else _user_index(robot)
+        self._zero = np.zeros(robot.model.nv)  # q̈ = 0 for the rnea (never written)
 
     def accelerations(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """q̈ [rad/s²] or [m/s²] under τ, joints at rest held while friction can."""
@@ -99,9 +105,39 @@ class StickSlip:
     def _system(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray]:
         """M(q) and τ minus every other term (C q̇ + g + Jᵀ F + sliding friction)."""
+        if self._index is not None:
+            return self._direct_system(q, qd, tau)
         others = required_torques(self.robot, q, qd, np.zeros_like(qd), wrench=self.wrench,
                                   friction=True)
         return mass_matrix(self.robot, q), tau - others
+
+
+    def _direct_system(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+        """`_system` without mimic joints or a wrench: `mass_matrix` and
+        `required_torques`' arithmetic from one configuration (bit for bit)."""
+        robot = self.robot
+        model, data = robot.model, robot.data
+        assert self._index is not None
+        if robot.identity_coordinates:
+            config, v = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        else:
+            config, v = robot.configuration(q), robot.expand(qd)
+        M = pin.crba(model, data, config).take(self._index) + 0.0  # sym(M)'s x + 0
+        full = np.array(pin.rnea(model, data, config, v, self._zero))
+        full += friction_forces(robot, v)
+        others = full if robot.identity_coordinates else robot.reduce(full)
+        return M, tau - others
+
+
+def _user_index(robot: RobotModel) -> np.ndarray:
+    """Flat indices into crba's matrix (nv × nv, upper triangle filled) of Gᵀ M G per
+    user joint pair, without mimic joints: entry (i, j) is M[min(a, b), max(a, b)] of the
+    joints' velocity indices a, b (what `symmetric` then `reduce_matrix` pick)."""
+    nv = robot.model.nv
+    places = robot.reduce_matrix(np.arange(nv * nv).reshape(nv, nv))
+    rows, columns = np.divmod(places, nv)
+    return np.minimum(rows, columns) * nv + np.maximum(rows, columns)
 
 
 def _solve(M: np.ndarray, rest: np.ndarray, at_rest: np.ndarray, levels: np.ndarray
@@ -114,10 +150,10 @@ def _solve(M: np.ndarray, rest: np.ndarray, at_rest: np.ndarray, levels: np.ndar
     held = at_rest.copy()
     n = len(rest)
     while True:
-        free = ~held
+        free = np.flatnonzero(~held)  # (indices: a take is a tenth of np.ix_'s time)
         qdd = np.zeros(n)
-        if free.any():
-            qdd[free] = np.linalg.solve(M[np.ix_(free, free)], rest[free])
+        if free.size:
+            qdd[free] = np.linalg.solve(M.take(free, 0).take(free, 1), rest[free])
         need = np.abs(rest - M @ qdd)
         excess = np.where(held, need - levels, -np.inf)
         if not held.any() or excess.max() <= 0:
