@@ -11,12 +11,14 @@ recorded and summarised (`dynamics.simulation.floating_summary`).
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
+import numpy.typing as npt
 
 from robodyn.calc.floating import base_state, contact_list
 from robodyn.dynamics.forward import forward_dynamics
+from robodyn.dynamics.simulation import whole_body
 from robodyn.dynamics.simulation.controllers import (
     CONTROLLERS,
     GAIN_KINDS,
@@ -30,12 +32,18 @@ from robodyn.dynamics.simulation.controllers import (
     linearised,
 )
 from robodyn.dynamics.simulation.floating_plant import FloatingPlant
+from robodyn.dynamics.simulation.floating_summary import describe_run
 from robodyn.dynamics.simulation.integrators import INTEGRATORS
 from robodyn.dynamics.simulation.loop import MAX_STEPS, Plant, simulate
 from robodyn.dynamics.simulation.references import Reference, Target
+from robodyn.dynamics.simulation.summary import summarise
+from robodyn.dynamics.simulation.whole_body import require_contacts
 from robodyn.dynamics.wrench import Wrench
 from robodyn.errors import InputError, ModelError, NameNotFound, OptionError
+from robodyn.files import check_output
 from robodyn.results import Result
+from robodyn.runs.run_file import check_run_names, check_run_path, write_run
+from robodyn.runs.tables import read_chunks, read_layout
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar
 from robodyn.values.vectors import Item, parse_items
@@ -71,23 +79,18 @@ FIXED = Body()  # nothing given: a fixed base, or a floating one at rest at the 
 def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
                    duration: Value | None, dt: Value, controller: str,
                    target: Value | None, kp: Value | None, kd: Value | None,
-                   reference: str | Mapping[str, Any] | None, integrator: str,
+                   reference: str | Mapping[str, npt.ArrayLike] | None, integrator: str,
                    saturate: bool, wrench: Wrench | None, output: str | None,
                    inputs: tuple[str, ...] | list[str],
                    on_progress: Callable[[int, int], None] | None,
                    body: Body = FIXED) -> Result:
     """Simulate, summarise and (with `output`) write the run: see `Robot.simulate`."""
-    from robodyn.dynamics.simulation.summary import summarise
-    from robodyn.files import check_output
-    from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 
     _choose(controller, CONTROLLERS, "--controller")
     _choose(integrator, INTEGRATORS, "--integrator")
     base = base_state(robot.model, body.pose, body.twist)
     contacts = contact_list(robot.model, body.contacts)
     if base is not None:
-        from robodyn.dynamics.simulation.whole_body import require_contacts
-
         require_contacts(controller, contacts)
     if contacts and robot.model.coupled:
         raise ModelError(f"{robot.model.description.path}: the constrained dynamics of "
@@ -134,8 +137,6 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
     result.inputs["simulation"] = _settings(controller, integrator, dt_value, steps, saturate,
                                             path, aim, gains, robot.model.prismatic)
     if base is not None:
-        from robodyn.dynamics.simulation.floating_summary import describe_run
-
         _body_inputs(robot, result, base, contacts, body.friction_coefficient)
         describe_run(robot.model, run, result, body.friction_coefficient)
     result.notes = notes + result.notes
@@ -153,12 +154,10 @@ def _choose(value: str, allowed: tuple[str, ...], what: str) -> None:
         raise InputError(f"{what}: unknown choice '{value}'", f"use one of {', '.join(allowed)}")
 
 
-def _reference(robot: RobotLike, reference: str | Mapping[str, Any], notes: list[str]
+def _reference(robot: RobotLike, reference: str | Mapping[str, npt.ArrayLike], notes: list[str]
                ) -> Reference:
     """A Reference from a trajectory file or a {"t", "q"[, "qd", "qdd"]} map of arrays."""
     if isinstance(reference, str):
-        from robodyn.runs.tables import read_chunks, read_layout
-
         layout = read_layout(reference, robot.model)
         chunks = list(read_chunks(layout, robot.model))
         if layout.derived:
@@ -173,7 +172,8 @@ def _reference(robot: RobotLike, reference: str | Mapping[str, Any], notes: list
                          f"{', '.join(sorted(map(str, reference)))}")
     q = np.atleast_2d(np.asarray(reference["q"], dtype=float))
     zero = np.zeros_like(q)
-    return Reference(reference["t"], q, reference.get("qd", zero), reference.get("qdd", zero))
+    qd, qdd = (np.asarray(reference.get(key, zero), dtype=float) for key in ("qd", "qdd"))
+    return Reference(np.asarray(reference["t"], dtype=float), q, qd, qdd)
 
 
 def _start(robot: RobotLike, q0: Value | None, qd0: Value | None, reference: Reference | None
@@ -334,8 +334,6 @@ def _whole_body(plant: FloatingPlant, robot: RobotLike, name: str, q_start: np.n
                 aim: Target | Reference | None, gains: Gains | None,
                 wrench: Wrench | None) -> Controller:
     """The controller of a floating robot (`dynamics.simulation.whole_body`)."""
-    from robodyn.dynamics.simulation import whole_body
-
     if name == "none":
         return NoTorque(len(robot.joints))
     if name == "gravity":
@@ -366,9 +364,9 @@ def _dissipates(robot: RobotLike) -> bool:
 
 def _settings(controller: str, integrator: str, dt: float, steps: int, saturate: bool,
               reference: str | None, aim: Target | Reference | None, gains: Gains | None,
-              prismatic: list[bool]) -> dict[str, Any]:
+              prismatic: list[bool]) -> dict[str, object]:
     """The simulation's settings for the result's inputs (JSON-ready, SI)."""
-    record: dict[str, Any] = {"controller": controller, "integrator": integrator, "dt": dt,
+    record: dict[str, object] = {"controller": controller, "integrator": integrator, "dt": dt,
                               "steps": steps, "saturate": saturate}
     if reference is not None:
         record["reference"] = reference

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.simulation.integrators import Chart
 from robodyn.dynamics.simulation.integrators import step as advance
@@ -19,11 +20,9 @@ from robodyn.model import RobotModel
 CURVED = ("JointModelFreeFlyer", "JointModelSpherical", "JointModelPlanar")
 
 
-def _chart(model: object) -> Chart | None:
+def _chart(model: pin.Model) -> Chart | None:
     """RK4's chart of a model with a curved joint: δ̇ = (∂(q0 ⊕ δ)/∂δ)⁻¹ q̇; else None."""
-    import pinocchio as pin
-
-    joints = model.joints  # type: ignore[attr-defined]
+    joints = model.joints
     if not any(joints[i].shortname() in CURVED for i in range(1, len(joints))):
         return None
 
@@ -65,8 +64,6 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
         dt: step [s]; duration: simulated time [s].
         lock: joints held at their start position.
     """
-    import pinocchio as pin
-
     model = robot.model
     q = robot.configuration(start)
     every = [joint.name for joint in robot.every_joint]

@@ -21,23 +21,22 @@ floating base) is advanced on its manifold by `pin.integrate`:
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
 INTEGRATORS = ("rk4", "semi-implicit", "euler")
 
 #: f(t, q, q̇) → q̈: the accelerations at a state, SI.
-Derivative = Callable[[float, Any, np.ndarray], np.ndarray]
+Derivative = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 #: integrate(q, Δ) → q ⊕ Δ: positions advanced by a displacement Δ = Δt·q̇.
-Integrate = Callable[[Any, np.ndarray], Any]
+Integrate = Callable[[np.ndarray, np.ndarray], np.ndarray]
 #: chart(q0, δ, q̇) → δ̇: the rate of a displacement δ from q0 (q = q0 ⊕ δ) moving at q̇.
-Chart = Callable[[Any, np.ndarray, np.ndarray], np.ndarray]
+Chart = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
-def step(integrator: str, integrate: Integrate, derivative: Derivative, t: float, q: Any,
+def step(integrator: str, integrate: Integrate, derivative: Derivative, t: float, q: np.ndarray,
          v: np.ndarray, dt: float, first: np.ndarray | None = None,
-         chart: Chart | None = None) -> tuple[Any, np.ndarray]:
+         chart: Chart | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Advance the state (q, q̇) from t to t + dt.
 
     Args:
@@ -82,6 +81,6 @@ def step(integrator: str, integrate: Integrate, derivative: Derivative, t: float
             v + dt * (k1a + 2 * k2a + 2 * k3a + k4a) / 6)
 
 
-def _flat(q: Any, displacement: np.ndarray, v: np.ndarray) -> np.ndarray:
+def _flat(q: np.ndarray, displacement: np.ndarray, v: np.ndarray) -> np.ndarray:
     """δ̇ = q̇ on a flat configuration space."""
     return v

@@ -23,10 +23,12 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
+from robodyn.dynamics.contacts import Contact
 from robodyn.dynamics.forward import forward_dynamics
 from robodyn.dynamics.simulation.controllers import Controller
 from robodyn.dynamics.simulation.integrators import step
@@ -34,6 +36,7 @@ from robodyn.dynamics.simulation.stiction import StickSlip
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import ModelError
 from robodyn.model import RobotModel
+from robodyn.runs.tables import ENERGY_COLUMNS
 
 if TYPE_CHECKING:
     from robodyn.dynamics.simulation.floating_plant import FloatingPlant
@@ -69,7 +72,7 @@ class Plant:
             damping.any() or coulomb.any() or offsets.any()) else None
 
     pose_size, twist_size = 0, 0  # no base in the state
-    contacts: list[Any] = []  # noqa: RUF012 (never written to)
+    contacts: list[Contact] = []  # noqa: RUF012 (never written to)
 
     def motion(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray]:
@@ -87,8 +90,6 @@ class Plant:
         if not self.direct:
             return forward_dynamics(self.robot, q, qd, tau, wrench=self.wrench,
                                     friction=self.friction, validate=False)
-        import pinocchio as pin
-
         robot = self.robot
         if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
             config, v, applied = q, qd, tau
@@ -124,8 +125,6 @@ class Plant:
 
     def energies(self, q: np.ndarray, qd: np.ndarray) -> tuple[float, float]:
         """(kinetic, potential) energy [J], rotor inertia included."""
-        import pinocchio as pin
-
         robot = self.robot
         config, v = robot.configuration(q), robot.expand(qd)
         kinetic = pin.computeKineticEnergy(robot.model, robot.data, config, v)
@@ -139,8 +138,6 @@ class Plant:
     def run_energies(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """(kinetic, potential) energy [J] of every row of a run, (N, 2): the rows'
         configurations made in one batch, then two Pinocchio calls per row."""
-        import pinocchio as pin
-
         robot = self.robot
         model, data = robot.model, robot.data
         configs, velocities = robot.configurations(q).T, robot.expand(qd)
@@ -214,7 +211,7 @@ class Run:
     limits: Limits
     base: np.ndarray | None = None
     base_twist: np.ndarray | None = None
-    contacts: list[Any] = field(default_factory=list)
+    contacts: list[Contact] = field(default_factory=list)
     forces: np.ndarray | None = None
 
     @property
@@ -232,8 +229,6 @@ class Run:
         tau_ (and qref_, the desired positions, with an aim), a floating base's pose
         (`BASE_COLUMNS`), per contact f_<frame>_x/_y/_z [N] (and m_<frame>_x/_y/_z [N·m]
         for a 6d contact), then the energies [J]."""
-        from robodyn.runs.tables import ENERGY_COLUMNS
-
         columns = {"t": self.t}
         series = [("q", self.q), ("qd", self.qd), ("qdd", self.qdd), ("tau", self.tau)]
         if self.desired is not None:

@@ -19,16 +19,21 @@ the user's joints; the base is unactuated, so every law commands the joints only
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.contacts import Contact, jacobian
 from robodyn.dynamics.simulation.controllers import Aim, Controller, Gains
-from robodyn.dynamics.simulation.floating_plant import POSE, TWIST, FloatingPlant
+from robodyn.dynamics.simulation.floating_plant import (
+    POSE,
+    TWIST,
+    FloatingPlant,
+    friction_torques,
+)
 from robodyn.dynamics.terms import symmetric
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError
+from robodyn.model import RobotModel
 
 
 def require_contacts(controller: str, contacts: list[Contact]) -> None:
@@ -62,8 +67,6 @@ class _WholeBody(Controller):
         """The user's joint torques of generalized forces `full` [N·m] or [N]: the contact
         forces (minimum norm) take what the base rows need; without contacts and with
         `base_free`, the base accelerates as the base rows say instead."""
-        import pinocchio as pin
-
         robot = self.robot
         contacts = self.plant.contacts
         if contacts:
@@ -78,8 +81,6 @@ class _WholeBody(Controller):
 
     def holding(self, q: np.ndarray) -> np.ndarray:
         """The torques that hold the posture of state positions q at rest [N·m] or [N]."""
-        import pinocchio as pin
-
         robot = self.robot
         config = robot.configuration(q[POSE:], q[:POSE])
         full = np.array(pin.computeGeneralizedGravity(robot.model, robot.data, config))
@@ -140,10 +141,6 @@ class WholeBodyComputedTorque(_WholeBody):
         self.aim, self.gains, self.friction = aim, gains, friction
 
     def torques(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        import pinocchio as pin
-
-        from robodyn.dynamics.simulation.floating_plant import friction_torques
-
         robot = self.robot
         q_d, qd_d, qdd_d = self.aim.at(t)
         command = qdd_d + self.gains.kd * (qd_d - qd[TWIST:]) + self.gains.kp * (q_d - q[POSE:])
@@ -168,12 +165,10 @@ class WholeBodyComputedTorque(_WholeBody):
         return self.aim.at(t)[0]
 
 
-def _contact_drift(robot: Any, config: np.ndarray, v: np.ndarray,
+def _contact_drift(robot: RobotModel, config: np.ndarray, v: np.ndarray,
                    contacts: list[Contact]) -> np.ndarray:
     """J̇ q̇ of the stacked contacts (world axes): a point's classical acceleration, a 6d
     contact's spatial one, at q̈ = 0."""
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, config, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
