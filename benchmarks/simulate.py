@@ -3,17 +3,29 @@
 The hand-written loop builds the model with Pinocchio, evaluates the controller at every
 RK4 stage (gravity compensation: computeGeneralizedGravity; pd-gravity: Kp e + Kd ė + g;
 computed-torque: rnea; none: 0), four `aba` calls per step, `pin.integrate`, the
-energies of every row, and writes the run with `numpy.savetxt`. robodyn writes the same
-columns (t, q, q̇, q̈, τ, the target, the energies) as CSV. Both are fresh processes,
+energies of every row, and writes the run with `numpy.savetxt`. On a floating base
+(`--cases ur5:floating:none`) the model has a free flyer, RK4 runs on `pin.integrate`
+(robodyn's runs in the chart at each step's start: MuJoCo's scheme), and gravity
+compensation holds the joints while the base falls, as robodyn's law does:
+g + M[:, :6] a_b with M_bb a_b = −g_b (crba, `numpy.linalg.solve`), the base rows 0.
+
+With --friction the loop gets robodyn's friction model by hand: τ − damping·q̇ −
+friction·sign(q̇), and joints at rest (q̇ = 0) with Coulomb friction held (q̈ = 0) while
+the torque holding them is within their friction: crba, rnea(q, q̇, 0) and
+`numpy.linalg.solve` of the free joints' block per stage, the joint needing most
+released first. It leaves out robodyn's stop of a joint whose velocity changes sign
+within a step (in the gravity case no joint moves, so the two are the same model).
+
+robodyn writes the same columns (t, q, q̇, q̈, τ, the target, the energies) as CSV. Both
+are fresh processes,
 whole process to whole process, interleaved in this one invocation; goal ≤ 1.2×.
 MuJoCo's `mj_step` loop on the same robot (RK4, 1 ms, no contacts, inside one process)
 is printed for information: the engine's own speed.
 
     python benchmarks/simulate.py [--repeats 3] [--controllers gravity,pd-gravity] [--friction]
 
-robodyn runs with --no-friction unless --friction is given: the hand-written loop has no
-friction (with it, tiago_dual's joints at rest are held by static friction, a mass-matrix
-solve per stage that the loop does not do).
+robodyn runs with --no-friction unless --friction is given (then both model the URDF's
+friction, above).
 """
 
 from __future__ import annotations
@@ -61,12 +73,22 @@ def aba(model, data, q, v, tau):
 q = pin.neutral(model)
 v = np.zeros(model.nv)
 target, dt = q.copy(), 1e-3
+def holding(q):
+    g = pin.computeGeneralizedGravity(model, data, q)
+    if base != "floating":
+        return g
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    g = g + M[:, :6] @ np.linalg.solve(M[:6, :6], -g[:6])
+    g[:6] = 0
+    return g
 def torque(q, v):
     if controller == "gravity":
-        return pin.computeGeneralizedGravity(model, data, q)
+        return holding(q)
     if controller == "pd-gravity":
-        e = pin.difference(model, q, target)
-        return kp * e - kd * v + pin.computeGeneralizedGravity(model, data, q)
+        e = kp * pin.difference(model, q, target) - kd * v
+        e[:6] = 0 if base == "floating" else e[:6]
+        return e + holding(q)
     if controller == "computed-torque":
         return pin.rnea(model, data, q, v, kp * pin.difference(model, q, target) - kd * v)
     return np.zeros(model.nv)
@@ -159,8 +181,8 @@ def main() -> None:
                         "base: none, gravity, pd-gravity, computed-torque (default: the "
                         "default cases)")
     parser.add_argument("--friction", action="store_true",
-                        help="robodyn with the URDF's friction (stick-slip), which the "
-                             "hand-written loop does not model")
+                        help="the URDF's friction in both: robodyn's stick-slip, and the "
+                             "same held-at-rest law written into the loop")
     parser.add_argument("--cases", help="comma-separated ROBOT:BASE:CONTROLLER, e.g. "
                         "ur5:floating:none (default: the default cases)")
     args = parser.parse_args()

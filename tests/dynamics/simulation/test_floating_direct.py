@@ -26,7 +26,10 @@ from robodyn.dynamics.simulation.floating_plant import (
 )
 from robodyn.dynamics.simulation.integrators import step
 from robodyn.dynamics.simulation.loop import simulate
+from robodyn.dynamics.simulation.whole_body import WholeBodyGravity
 from robodyn.dynamics.wrench import Wrench
+
+from support import corpus_urdf
 
 Q0 = np.array([0.6, -1.2, 0.5, -1.0, 0.7, -1.3, 0.4, -0.9])
 QD0 = np.array([1.0, -1.0, 0.5, 0.0, 0.0, 0.0, 2.0, 0.3])
@@ -138,3 +141,25 @@ def test_the_direct_plant_keeps_the_general_path_where_it_must():
     assert not FloatingPlant(robot, contacts=[Contact("FL_foot", "point")]).direct
     push = Wrench("FL_foot", np.array([0.0, 0.0, 1.0]), np.zeros(3), "local-world-aligned")
     assert not FloatingPlant(robot, wrench=push).direct
+
+
+@pytest.mark.parametrize("name", ["quadruped", "ur5"])
+def test_the_direct_holding_torques_are_the_general_ones_bit_for_bit(name):
+    """gravity and pd-gravity without contacts: the holding torques of a direct plant (the
+    base's columns of M by one take) are `_joint_torques`' with the base free, bit for
+    bit, at tumbling poses."""
+    path = "quadruped" if name == "quadruped" else str(
+        corpus_urdf("ur_description/urdf/ur5_robot.urdf"))
+    robot = load(path, base="floating").model
+    plant = FloatingPlant(robot)
+    fast = WholeBodyGravity(plant, np.zeros(len(robot.joints)), None)
+    assert fast._columns is not None
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        turn = rng.normal(size=4)
+        pose = np.r_[rng.normal(size=3), turn / np.linalg.norm(turn)]
+        q = np.r_[pose, rng.uniform(-2.0, 2.0, len(robot.joints))]
+        config = robot.configuration(q[7:], q[:7])
+        full = np.array(pin.computeGeneralizedGravity(robot.model, robot.data, config))
+        expected = fast._joint_torques(config, full + np.zeros(robot.model.nv), base_free=True)
+        assert np.array_equal(fast.holding(q), expected)

@@ -55,6 +55,9 @@ class _WholeBody(Controller):
     def __init__(self, plant: FloatingPlant, wrench: Wrench | None) -> None:
         self.plant, self.wrench = plant, wrench
         self.robot = plant.robot
+        # A direct plant (no contacts, no wrench, joints in order: the state's positions
+        # are the configuration) takes the base's columns of sym(M) out of one crba.
+        self._columns = _base_columns(self.robot.model.nv) if plant.direct else None
 
     def _external(self, config: np.ndarray) -> np.ndarray:
         """Jᵀ F of the wrench the robot exerts, as generalized forces (nv)."""
@@ -82,6 +85,12 @@ class _WholeBody(Controller):
     def holding(self, q: np.ndarray) -> np.ndarray:
         """The torques that hold the posture of state positions q at rest [N·m] or [N]."""
         robot = self.robot
+        if self._columns is not None:  # `_joint_torques`' arithmetic with base_free, bit for bit
+            model, data = robot.model, robot.data
+            full = pin.computeGeneralizedGravity(model, data, q) + 0.0  # (+ no wrench)
+            columns = pin.crba(model, data, q).take(self._columns) + 0.0  # sym(M)[:, :6]
+            a_base = np.linalg.solve(columns[:6], -full[:6])
+            return (full + columns @ a_base)[TWIST:]
         config = robot.configuration(q[POSE:], q[:POSE])
         full = np.array(pin.computeGeneralizedGravity(robot.model, robot.data, config))
         return self._joint_torques(config, full + self._external(config), base_free=True)
@@ -163,6 +172,13 @@ class WholeBodyComputedTorque(_WholeBody):
 
     def desired(self, t: float) -> np.ndarray:
         return self.aim.at(t)[0]
+
+
+def _base_columns(nv: int) -> np.ndarray:
+    """Flat indices into crba's matrix (nv × nv, upper triangle filled) of the symmetric
+    matrix's first six columns, (nv, 6): entry (i, j) is M[min(i, j), max(i, j)]."""
+    rows, columns = np.meshgrid(np.arange(nv), np.arange(6), indexing="ij")
+    return np.minimum(rows, columns) * nv + np.maximum(rows, columns)
 
 
 def _contact_drift(robot: RobotModel, config: np.ndarray, v: np.ndarray,
