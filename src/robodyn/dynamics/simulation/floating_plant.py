@@ -269,7 +269,11 @@ def _joints_in_order(robot: RobotModel) -> bool:
 def inverse_right_jacobian(delta: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """Jr(δ)⁻¹ ω, SO(3)'s inverse right Jacobian of the exponential at δ [rad] applied to
     ω: ω + ½ δ × ω + (1/θ² − (1 + cos θ)/(2 θ sin θ)) δ × (δ × ω), θ = |δ| (the
-    coefficient's series below θ = 1e-3, where the closed form loses digits)."""
+    coefficient's series below θ = 1e-3, where the closed form loses digits). Written
+    out because Pinocchio's forms are slower or lose digits at a step's small angles:
+    `pin.Jlog3(pin.exp3(δ)) @ ω` is off by 1e-9 at θ = 1e-4, `solve(pin.Jexp3(δ), ω)`
+    by 1e-13 with a LAPACK call per stage; tests/dynamics/simulation/
+    test_floating_direct.py holds this one to a long-double reference and the old path."""
     d1, d2, d3 = delta.tolist()
     w1, w2, w3 = omega.tolist()
     angle2 = d1 * d1 + d2 * d2 + d3 * d3
