@@ -19,16 +19,21 @@ the user's joints; the base is unactuated, so every law commands the joints only
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
+import pinocchio as pin
 
 from robodyn.dynamics.contacts import Contact, jacobian
 from robodyn.dynamics.simulation.controllers import Aim, Controller, Gains
-from robodyn.dynamics.simulation.floating_plant import POSE, TWIST, FloatingPlant
+from robodyn.dynamics.simulation.floating_plant import (
+    POSE,
+    TWIST,
+    FloatingPlant,
+    friction_torques,
+)
 from robodyn.dynamics.terms import symmetric
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError
+from robodyn.model import RobotModel
 
 
 def require_contacts(controller: str, contacts: list[Contact]) -> None:
@@ -50,6 +55,9 @@ class _WholeBody(Controller):
     def __init__(self, plant: FloatingPlant, wrench: Wrench | None) -> None:
         self.plant, self.wrench = plant, wrench
         self.robot = plant.robot
+        # A direct plant (no contacts, no wrench, joints in order: the state's positions
+        # are the configuration) takes the base's columns of sym(M) out of one crba.
+        self._columns = _base_columns(self.robot.model.nv) if plant.direct else None
 
     def _external(self, config: np.ndarray) -> np.ndarray:
         """Jᵀ F of the wrench the robot exerts, as generalized forces (nv)."""
@@ -62,8 +70,6 @@ class _WholeBody(Controller):
         """The user's joint torques of generalized forces `full` [N·m] or [N]: the contact
         forces (minimum norm) take what the base rows need; without contacts and with
         `base_free`, the base accelerates as the base rows say instead."""
-        import pinocchio as pin
-
         robot = self.robot
         contacts = self.plant.contacts
         if contacts:
@@ -78,9 +84,13 @@ class _WholeBody(Controller):
 
     def holding(self, q: np.ndarray) -> np.ndarray:
         """The torques that hold the posture of state positions q at rest [N·m] or [N]."""
-        import pinocchio as pin
-
         robot = self.robot
+        if self._columns is not None:  # `_joint_torques`' arithmetic with base_free, bit for bit
+            model, data = robot.model, robot.data
+            full = pin.computeGeneralizedGravity(model, data, q) + 0.0  # (+ no wrench)
+            columns = pin.crba(model, data, q).take(self._columns) + 0.0  # sym(M)[:, :6]
+            a_base = np.linalg.solve(columns[:6], -full[:6])
+            return (full + columns @ a_base)[TWIST:]
         config = robot.configuration(q[POSE:], q[:POSE])
         full = np.array(pin.computeGeneralizedGravity(robot.model, robot.data, config))
         return self._joint_torques(config, full + self._external(config), base_free=True)
@@ -140,10 +150,6 @@ class WholeBodyComputedTorque(_WholeBody):
         self.aim, self.gains, self.friction = aim, gains, friction
 
     def torques(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        import pinocchio as pin
-
-        from robodyn.dynamics.simulation.floating_plant import friction_torques
-
         robot = self.robot
         q_d, qd_d, qdd_d = self.aim.at(t)
         command = qdd_d + self.gains.kd * (qd_d - qd[TWIST:]) + self.gains.kp * (q_d - q[POSE:])
@@ -168,12 +174,17 @@ class WholeBodyComputedTorque(_WholeBody):
         return self.aim.at(t)[0]
 
 
-def _contact_drift(robot: Any, config: np.ndarray, v: np.ndarray,
+def _base_columns(nv: int) -> np.ndarray:
+    """Flat indices into crba's matrix (nv × nv, upper triangle filled) of the symmetric
+    matrix's first six columns, (nv, 6): entry (i, j) is M[min(i, j), max(i, j)]."""
+    rows, columns = np.meshgrid(np.arange(nv), np.arange(6), indexing="ij")
+    return np.minimum(rows, columns) * nv + np.maximum(rows, columns)
+
+
+def _contact_drift(robot: RobotModel, config: np.ndarray, v: np.ndarray,
                    contacts: list[Contact]) -> np.ndarray:
     """J̇ q̇ of the stacked contacts (world axes): a point's classical acceleration, a 6d
     contact's spatial one, at q̈ = 0."""
-    import pinocchio as pin
-
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, config, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
