@@ -6,20 +6,26 @@ matplotlib directly (the mass matrix's spectrum over the sampled poses, the ener
 the drift run, each joint's holding torque over its range: constrained layout, SVG with
 glyphs as paths, as the report draws them) into one HTML page. Both are fresh processes,
 interleaved in this one invocation; goal: ≤ 2× the baseline, and ≤ 2 s on an idle
-machine.
+machine. Each process's CPU time (user + system, from `wait4`) is printed beside its
+wall time: on a shared machine the CPU time is the steadier figure. `--against SRC`
+also times robodyn from another source tree (e.g. an export of main's `src`), in the
+same interleaving, for before/after figures.
 
     python benchmarks/report.py [--repeats 3] [--robot panda_description/urdf/panda.urdf]
+                                [--against /tmp/main/src]
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
-from _common import corpus_dir, interleaved, median, robodyn_executable
+from _common import corpus_dir, installed_environment, median, robodyn_executable
 
 SCRIPT = """
 import io
@@ -80,27 +86,66 @@ with open(out, "w") as file:
 """
 
 
+def timed(argv: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall-clock and CPU seconds (user + system) of one run, which must succeed."""
+    start = time.perf_counter()
+    process = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                               env=env)
+    _, status, usage = os.wait4(process.pid, 0)
+    elapsed = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) not in (0, 1):
+        sys.exit(f"benchmark command failed: {' '.join(argv)}")
+    return elapsed, usage.ru_utime + usage.ru_stime
+
+
+def interleaved(commands: dict[str, tuple[list[str], dict[str, str]]],
+                repeats: int) -> dict[str, list[tuple[float, float]]]:
+    """(wall, CPU) of each command run `repeats` times, interleaved, after one
+    unrecorded run of each (bytecode caches, page cache)."""
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
+    for argv, env in commands.values():
+        timed(argv, env)
+    for _ in range(repeats):
+        for name, (argv, env) in commands.items():
+            runs[name].append(timed(argv, env))
+    return runs
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--robot", default="panda_description/urdf/panda.urdf",
                         help="a URDF under example-robot-data's robots/")
+    parser.add_argument("--against", metavar="SRC",
+                        help="also time robodyn imported from this source folder")
     args = parser.parse_args()
     urdf = corpus_dir() / args.robot
     print(f"load: {os.getloadavg()[0]:.1f} (1-minute average, {os.cpu_count()} cores)")
     with tempfile.TemporaryDirectory() as folder:
         script = Path(folder, "by_hand.py")
         script.write_text(SCRIPT)
+        env = installed_environment()
+        report = [robodyn_executable(), "report", str(urdf), "-o",
+                  str(Path(folder, "report.html"))]
         commands = {
-            "robodyn": [robodyn_executable(), "report", str(urdf), "-o",
-                        str(Path(folder, "report.html"))],
-            "by hand": [sys.executable, str(script), str(urdf), str(Path(folder, "hand.html"))],
+            "robodyn": (report, env),
+            "by hand": ([sys.executable, str(script), str(urdf), str(Path(folder, "hand.html"))],
+                        env),
         }
+        if args.against:
+            commands["against"] = (report, {**env, "PYTHONPATH": args.against})
         runs = interleaved(commands, args.repeats)
-    mine = median([r[0] for r in runs["robodyn"]])
-    hand = median([r[0] for r in runs["by hand"]])
-    print(f"report {urdf.stem}: robodyn {mine:.2f} s, check + matplotlib by hand {hand:.2f} s, "
-          f"ratio {mine / hand:.2f}x (goal <= 2x; <= 2 s idle)")
+    wall = {name: median([r[0] for r in rows]) for name, rows in runs.items()}
+    cpu = {name: median([r[1] for r in rows]) for name, rows in runs.items()}
+    print(f"report {urdf.stem}: robodyn {wall['robodyn']:.2f} s (CPU {cpu['robodyn']:.2f} s), "
+          f"check + matplotlib by hand {wall['by hand']:.2f} s (CPU {cpu['by hand']:.2f} s), "
+          f"ratio {wall['robodyn'] / wall['by hand']:.2f}x, CPU "
+          f"{cpu['robodyn'] / cpu['by hand']:.2f}x (goal <= 2x; <= 2 s idle)")
+    if args.against:
+        print(f"robodyn from {args.against}: {wall['against']:.2f} s (CPU "
+              f"{cpu['against']:.2f} s); this one / that one: wall "
+              f"{wall['robodyn'] / wall['against']:.2f}x, CPU "
+              f"{cpu['robodyn'] / cpu['against']:.2f}x")
     print(f"load after: {os.getloadavg()[0]:.1f}")
 
 

@@ -54,19 +54,29 @@ def plain(text: str) -> str:
 def figure(width: float, height: float) -> Iterator[Any]:
     """A matplotlib Figure of `width` × `height` [in], drawn with the report's style."""
     import matplotlib
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
     from matplotlib.figure import Figure
 
     with matplotlib.rc_context(_STYLE), warnings.catch_warnings():  # type: ignore[arg-type]
         warnings.simplefilter("ignore")  # missing glyphs of exotic names: boxes are drawn
-        yield Figure(figsize=(width, height), layout="constrained")
+        made = Figure(figsize=(width, height), layout="constrained")
+        FigureCanvasSVG(made)  # the layout measures text as the SVG renderer draws it
+        yield made
 
 
 def svg_text(fig: Any) -> str:
     """The figure as an SVG document: no metadata (no date, no creator, no version), ids
     from a fixed salt.
 
-    Call it inside `figure(...)`, so that the style applies to the saving too.
+    Call it inside `figure(...)`, so that the style applies to the saving too. The
+    constrained layout runs once, here, with the SVG renderer; the figure is then saved
+    without a layout engine, which spares `savefig` a whole dry-run draw of the figure
+    before the real one (the bytes are the same: the layout is the same).
     """
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+        fig.set_layout_engine(None)
     buffer = io.StringIO()
     fig.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None})
     return _METADATA.sub("", buffer.getvalue(), count=1)
