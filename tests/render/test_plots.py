@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from xml.etree import ElementTree as ET
 
 import numpy as np
 
-from robodyn.render.plots import capacity_plot, energy_plot, plain
+from robodyn.render.plots import (
+    capacity_plot,
+    energy_plot,
+    plain,
+    plain_log_label,
+    spectrum_plot,
+)
 
 SVG = "{http://www.w3.org/2000/svg}"
 MAKE = """
@@ -53,3 +60,29 @@ def test_hostile_names_are_text_in_the_svg():
                                                 "clipPath", "rect"}
     assert "alert(1)" in svg  # in the comment matplotlib writes before each text
     assert plain("$5 \\$") == "\\$5 \\\\$"
+
+
+def test_log_axes_are_labelled_without_mathtext():
+    """The drift and spectrum plots' log labels are plain text (10⁻⁴), not mathtext
+    (whose parsing took a third of a report's drawing), and say what matplotlib says."""
+    t = np.linspace(0, 1, 11)
+    svgs = [energy_plot(t, t**2, -t, 1e-4, 1.0),
+            spectrum_plot(np.array([[1e-3, 2.0], [2e-3, 5.0]]), 1e6)]
+    for svg in svgs:
+        assert "mathdefault" not in svg and "$" not in svg
+    labels = set(re.findall(r"<!-- (.*?) -->", svgs[0]))
+    assert {"10⁻⁴", "10⁻¹⁶"} <= labels
+
+
+def test_plain_log_labels_match_matplotlibs_mathtext():
+    """Each form of matplotlib's scientific log label becomes the same number in text."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    major, minor = LogFormatterSciNotation(10.0), LogFormatterSciNotation(
+        10.0, labelOnlyBase=False)
+    assert plain_log_label(major(1e-4)) == "10⁻⁴"
+    assert plain_log_label(major(1e12)) == "10¹²"
+    assert plain_log_label(major(1.0)) == "10⁰"
+    assert plain_log_label(minor(3e-7)) == "3×10⁻⁷"
+    assert plain_log_label(minor(2e5)) == "2×10⁵"
+    assert plain_log_label("position [deg]") == "position [deg]"

@@ -5,7 +5,10 @@ made with matplotlib's object-oriented API (`matplotlib.figure.Figure`, no pyplo
 GUI backend), so nothing global changes and nothing is shown. The same data always
 give the same bytes: fixed `svg.hashsalt` (element ids), no date or creator metadata,
 glyphs drawn as paths from the DejaVu Sans font matplotlib ships (a page looks the same
-on every machine and needs no font). Text from a URDF is never read as mathtext.
+on every machine and needs no font). Text from a URDF is never read as mathtext, and log
+axes are labelled in plain text (10⁻⁴ with Unicode superscripts, as DejaVu Sans draws
+them): matplotlib's own log labels are mathtext, and parsing them is a third of the time
+a report's check figures take to draw.
 """
 
 from __future__ import annotations
@@ -25,6 +28,9 @@ WIDTH = 7.0  # [in] of a full-width figure
 PANEL = (2.3, 1.75)  # [in] of one small multiple
 COLUMNS = 3
 _METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
+_MATHDEFAULT = re.compile(r"\$\\mathdefault\{(.*)\}\$")
+_EXPONENT = re.compile(r"\^\{(-?\d+)\}")
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _STYLE: dict[str, Any] = {
     "svg.hashsalt": "robodyn",
     "svg.fonttype": "path",
@@ -62,6 +68,32 @@ def figure(width: float, height: float) -> Iterator[Any]:
         made = Figure(figsize=(width, height), layout="constrained")
         FigureCanvasSVG(made)  # the layout measures text as the SVG renderer draws it
         yield made
+
+
+def plain_log_label(label: str) -> str:
+    """A label of matplotlib's log formatter (`$\\mathdefault{2\\times10^{-3}}$`) as
+    plain text (`2×10⁻³`); other labels unchanged."""
+    body = _MATHDEFAULT.fullmatch(label)
+    if body is None:
+        return label
+    text = body.group(1).replace(r"\times", "×")
+    return _EXPONENT.sub(lambda m: m.group(1).translate(_SUPERSCRIPT), text)
+
+
+def log_y(ax: Any) -> None:
+    """A log-scale y axis labelled in plain text (see the module): matplotlib's log
+    locators and its scientific-notation labels, written without mathtext."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class PlainLogFormatter(LogFormatterSciNotation):
+        """`LogFormatterSciNotation`'s labels as plain text."""
+
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return plain_log_label(super().__call__(x, pos))
+
+    ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(PlainLogFormatter(10.0))
+    ax.yaxis.set_minor_formatter(PlainLogFormatter(10.0, labelOnlyBase=False))
 
 
 def svg_text(fig: Any) -> str:
@@ -140,7 +172,8 @@ def energy_plot(time: np.ndarray, kinetic: np.ndarray, potential: np.ndarray,
         left.plot(time, potential, color=ORANGE, label="potential")
         left.set(xlabel="t [s]", ylabel="energy [J]", title="energy of the unforced run")
         left.legend(loc="best")
-        right.semilogy(time, drift, color="black", label="|E(t) − E(0)| / max kinetic")
+        log_y(right)
+        right.plot(time, drift, color="black", label="|E(t) − E(0)| / max kinetic")
         right.axhline(drift_limit, color=RED, linestyle="--", linewidth=0.9,
                       label=f"tolerance {drift_limit:g}")
         right.set_ylim(1e-16, max(10 * drift_limit, 10 * float(drift.max())))
@@ -176,7 +209,7 @@ def spectrum_plot(spectrum: np.ndarray, condition_limit: float) -> str:
         if bad.any():
             ax.scatter(x[bad], np.full(int(bad.sum()), floor), marker="v", s=30, color=RED,
                        label="λ ≤ 0: not positive definite", zorder=3)
-        ax.set_yscale("log")
+        log_y(ax)
         ax.set(xlabel="sampled pose", ylabel="eigenvalues of M(q) [SI]",
                title="spectrum of the mass matrix over the sampled poses")
         ax.set_xticks(x if count <= 32 else np.linspace(1, count, 9).round())
