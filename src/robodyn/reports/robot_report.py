@@ -13,12 +13,26 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from datetime import UTC, datetime
 from typing import Any
 
+import pinocchio as pin
+
 from robodyn import __version__
+from robodyn.calc.loading import load, make_payload
+from robodyn.calc.robot import Robot
 from robodyn.checks.options import CheckOptions
-from robodyn.findings import FileResult
+from robodyn.checks.runner import check_file_result
+from robodyn.description.samples import resolve_robot
+from robodyn.dynamics.series import Bands
+from robodyn.files import input_status
+from robodyn.findings import CheckReport, FileResult
+from robodyn.model import Payload, RobotModel
+from robodyn.reports.pages import write_report
 from robodyn.results import Result
+from robodyn.runs.run_targets import find_targets, read_targets
+from robodyn.values import units
+from robodyn.values.coerce import Value, as_vector
 
 SERIES_POINTS = 1000  # buckets of a trajectory's τ(t), q̇(t) and power kept for plots
 
@@ -49,7 +63,7 @@ class RobotReport:
     versions: dict[str, str] = field(default_factory=dict)
     armature: dict[str, float] = field(default_factory=dict)
     trajectory: Result | None = None
-    targets: Any = None
+    targets: Bands | None = None
 
     @property
     def title(self) -> str:
@@ -60,15 +74,11 @@ class RobotReport:
     @property
     def exit_code(self) -> int:
         """What the command exits with for this robot under `fail_on`."""
-        from robodyn.findings import CheckReport
-
         return CheckReport(findings=self.result.findings).exit_code(self.fail_on)
 
 
 def versions() -> dict[str, str]:
     """robodyn's and Pinocchio's versions."""
-    import pinocchio as pin
-
     return {"robodyn": __version__, "pinocchio": pin.__version__}
 
 
@@ -115,8 +125,9 @@ def _payload_text(result: FileResult, options: CheckOptions) -> str:
 
 
 def report(robot: str, output: str | None = None, *, trajectory: str | None = None,
-           payload: Any = None, payload_frame: str | None = None, payload_com: Any = None,
-           payload_inertia: Any = None, gravity: Any = None,
+           payload: str | float | Payload | None = None, payload_frame: str | None = None,
+           payload_com: Value | None = None, payload_inertia: Value | None = None,
+           gravity: Value | None = None,
            rotors: str | None = None, friction: bool = True, fail_on: str = "never",
            command: str | None = None, config: str | None = None,
            protected: tuple[str, ...] = (), timestamp: bool = False,
@@ -143,21 +154,14 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             bytes, so reports can be committed and diffed).
         on_progress: called with (stages done, stages in all): the check, the
             trajectory, the page written.
-        settings: `CheckOptions` fields (payload, gravity, samples, seed, …).
+        settings: `CheckOptions` fields (samples, seed, integrator, …), each of its own
+            type (hence `Any`).
 
     Raises:
         InputError: a robot, trajectory or rotor file that cannot be opened, or a
             payload that cannot be placed (a robot with several end effectors needs its
             frame). A URDF that opens but does not parse is reported (its findings).
     """
-    from robodyn.calc.loading import make_payload
-    from robodyn.checks.runner import check_file_result
-    from robodyn.description.samples import resolve_robot
-    from robodyn.files import input_status
-    from robodyn.model import Payload
-    from robodyn.values import units
-    from robodyn.values.coerce import as_vector
-
     if payload is not None and not isinstance(payload, Payload):
         payload = make_payload(payload, payload_frame, payload_com, payload_inertia)
     if gravity is not None:
@@ -187,12 +191,8 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
         made.settings += [("trajectory", trajectory),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
     if timestamp:
-        from datetime import UTC, datetime
-
         made.settings.append(("made", datetime.now(UTC).isoformat(timespec="seconds")))
     if output is not None:
-        from robodyn.reports import write_report
-
         inputs = [path, *(f for f in (trajectory, rotors, config) if f), *protected]
         write_report(made, output, inputs)
         advance()
@@ -212,11 +212,9 @@ def _stages(on_progress: Callable[[int, int], None] | None, total: int
     return advance
 
 
-def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Any:
+def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: bool) -> Robot:
     """The API's robot with the report's loads (a payload that cannot be placed, or an
     unknown rotor joint, is an input error here rather than a finding)."""
-    from robodyn.calc.loading import load
-
     payload = options.payload
     inertia = None
     if payload is not None:
@@ -231,13 +229,10 @@ def _loaded(robot: str, options: CheckOptions, rotors: str | None, friction: boo
                 package_paths=options.sources.package_paths)
 
 
-def run_targets(path: str, robot: Any, points: int = SERIES_POINTS) -> Any:
+def run_targets(path: str, robot: RobotModel, points: int = SERIES_POINTS) -> Bands | None:
     """q(t) [rad] or [m] and its target qref(t) of a run file with qref_ columns (what
     `robodyn simulate -o` writes), as min/max bands of about `points` buckets; None for
     a run without them."""
-    from robodyn.dynamics.series import Bands
-    from robodyn.runs.run_targets import find_targets, read_targets
-
     targets = find_targets(path, robot)
     if targets is None:
         return None
