@@ -8,7 +8,9 @@ import sys
 from xml.etree import ElementTree as ET
 
 import numpy as np
+import pytest
 
+from robodyn.render import plots
 from robodyn.render.plots import (
     capacity_plot,
     energy_plot,
@@ -86,3 +88,26 @@ def test_plain_log_labels_match_matplotlibs_mathtext():
     assert plain_log_label(minor(3e-7)) == "3×10⁻⁷"
     assert plain_log_label(minor(2e5)) == "2×10⁵"
     assert plain_log_label("position [deg]") == "position [deg]"
+
+
+def _holding(scale: float) -> dict:
+    """A holding envelope of four joints with torques of about `scale` [N·m]."""
+    positions = np.tile(np.linspace(-1.0, 1.0, 41), (4, 1))
+    low, high = -scale * np.abs(np.sin(3 * positions)), scale * (1 + np.cos(positions))
+    return {"names": ["a", "b", "c", "d"], "positions": positions, "bare": (low, high),
+            "loaded": None, "effort": np.full(4, np.nan), "prismatic": [False] * 4,
+            "mass": 0.0}
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-8, 1e8])
+def test_titles_are_placed_as_matplotlib_places_them(monkeypatch, scale):
+    """Titles at the axes' top (placed once) give the bytes of matplotlib's automatic
+    placement, also when a y multiplier (1e-8, 1e8) sits above the axes and lifts them."""
+    from robodyn.render.joint_plots import holding_plot
+
+    t = np.linspace(0, 1, 11)
+    fixed = [holding_plot(_holding(scale), None),
+             energy_plot(t, scale * t**2, -scale * t, 1e-4, scale)]
+    monkeypatch.setitem(plots._STYLE, "axes.titley", None)  # matplotlib's default
+    assert fixed == [holding_plot(_holding(scale), None),
+                     energy_plot(t, scale * t**2, -scale * t, 1e-4, scale)]

@@ -48,6 +48,10 @@ _STYLE: dict[str, Any] = {
     "axes.spines.right": False,
     "lines.linewidth": 1.2,
     "figure.dpi": 72.0,
+    # Titles sit at the top of their axes (where matplotlib's automatic placement puts
+    # them unless something is drawn above the axes: see `svg_text`), so the layout does
+    # not measure every y axis again for each title.
+    "axes.titley": 1.0,
 }
 
 
@@ -103,15 +107,42 @@ def svg_text(fig: Any) -> str:
     Call it inside `figure(...)`, so that the style applies to the saving too. The
     constrained layout runs once, here, with the SVG renderer; the figure is then saved
     without a layout engine, which spares `savefig` a whole dry-run draw of the figure
-    before the real one (the bytes are the same: the layout is the same).
+    before the real one (the bytes are the same: the layout is the same). Titles are
+    placed at the top of their axes (`axes.titley`), as matplotlib's automatic placement
+    places them unless an axis draws above its axes (a y multiplier such as "1e-6", top
+    tick labels); a figure with one gets the automatic placement.
     """
     engine = fig.get_layout_engine()
     if engine is not None:
+        automatic = _automatic_titles(fig, any(_above(ax) for ax in fig.axes))
         engine.execute(fig)
+        # a multiplier that only the laid-out size of an axis shows: lay out again
+        if not automatic and _automatic_titles(fig, any(_above(ax) for ax in fig.axes)):
+            engine.execute(fig)
         fig.set_layout_engine(None)
     buffer = io.StringIO()
     fig.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None})
     return _METADATA.sub("", buffer.getvalue(), count=1)
+
+
+def _above(ax: Any) -> bool:
+    """Whether an axis draws text above the axes, where a title sits: a y offset or
+    multiplier (from the ticks at the axes' present size), or x tick labels or a label
+    at the top."""
+    ax.yaxis.get_majorticklabels()  # updates the ticks and the formatter's offset
+    offset = ax.yaxis.get_visible() and ax.yaxis.offsetText.get_visible() and \
+        ax.yaxis.get_major_formatter().get_offset()
+    return bool(offset) or ax.xaxis.get_ticks_position() in ("top", "unknown") or \
+        ax.xaxis.get_label_position() == "top"
+
+
+def _automatic_titles(fig: Any, automatic: bool) -> bool:
+    """Give the figure's titles matplotlib's automatic placement (lifted over what an
+    axis draws above its axes) when `automatic`; returns `automatic`."""
+    if automatic:
+        for ax in fig.axes:
+            ax._autotitlepos = True  # what `axes.titley: None` would have set
+    return automatic
 
 
 def panels(count: int) -> tuple[int, int]:
