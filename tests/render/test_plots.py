@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from xml.etree import ElementTree as ET
 
 import numpy as np
+import pytest
 
-from robodyn.render.plots import capacity_plot, energy_plot, plain
+from robodyn.render import plots
+from robodyn.render.plots import (
+    capacity_plot,
+    energy_plot,
+    plain,
+    plain_log_label,
+    spectrum_plot,
+)
 
 SVG = "{http://www.w3.org/2000/svg}"
 MAKE = """
@@ -53,3 +62,52 @@ def test_hostile_names_are_text_in_the_svg():
                                                 "clipPath", "rect"}
     assert "alert(1)" in svg  # in the comment matplotlib writes before each text
     assert plain("$5 \\$") == "\\$5 \\\\$"
+
+
+def test_log_axes_are_labelled_without_mathtext():
+    """The drift and spectrum plots' log labels are plain text (10⁻⁴), not mathtext
+    (whose parsing took a third of a report's drawing), and say what matplotlib says."""
+    t = np.linspace(0, 1, 11)
+    svgs = [energy_plot(t, t**2, -t, 1e-4, 1.0),
+            spectrum_plot(np.array([[1e-3, 2.0], [2e-3, 5.0]]), 1e6)]
+    for svg in svgs:
+        assert "mathdefault" not in svg and "$" not in svg
+    labels = set(re.findall(r"<!-- (.*?) -->", svgs[0]))
+    assert {"10⁻⁴", "10⁻¹⁶"} <= labels
+
+
+def test_plain_log_labels_match_matplotlibs_mathtext():
+    """Each form of matplotlib's scientific log label becomes the same number in text."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    major, minor = LogFormatterSciNotation(10.0), LogFormatterSciNotation(
+        10.0, labelOnlyBase=False)
+    assert plain_log_label(major(1e-4)) == "10⁻⁴"
+    assert plain_log_label(major(1e12)) == "10¹²"
+    assert plain_log_label(major(1.0)) == "10⁰"
+    assert plain_log_label(minor(3e-7)) == "3×10⁻⁷"
+    assert plain_log_label(minor(2e5)) == "2×10⁵"
+    assert plain_log_label("position [deg]") == "position [deg]"
+
+
+def _holding(scale: float) -> dict:
+    """A holding envelope of four joints with torques of about `scale` [N·m]."""
+    positions = np.tile(np.linspace(-1.0, 1.0, 41), (4, 1))
+    low, high = -scale * np.abs(np.sin(3 * positions)), scale * (1 + np.cos(positions))
+    return {"names": ["a", "b", "c", "d"], "positions": positions, "bare": (low, high),
+            "loaded": None, "effort": np.full(4, np.nan), "prismatic": [False] * 4,
+            "mass": 0.0}
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e-8, 1e8])
+def test_titles_are_placed_as_matplotlib_places_them(monkeypatch, scale):
+    """Titles at the axes' top (placed once) give the bytes of matplotlib's automatic
+    placement, also when a y multiplier (1e-8, 1e8) sits above the axes and lifts them."""
+    from robodyn.render.joint_plots import holding_plot
+
+    t = np.linspace(0, 1, 11)
+    fixed = [holding_plot(_holding(scale), None),
+             energy_plot(t, scale * t**2, -scale * t, 1e-4, scale)]
+    monkeypatch.setitem(plots._STYLE, "axes.titley", None)  # matplotlib's default
+    assert fixed == [holding_plot(_holding(scale), None),
+                     energy_plot(t, scale * t**2, -scale * t, 1e-4, scale)]

@@ -5,7 +5,10 @@ made with matplotlib's object-oriented API (`matplotlib.figure.Figure`, no pyplo
 GUI backend), so nothing global changes and nothing is shown. The same data always
 give the same bytes: fixed `svg.hashsalt` (element ids), no date or creator metadata,
 glyphs drawn as paths from the DejaVu Sans font matplotlib ships (a page looks the same
-on every machine and needs no font). Text from a URDF is never read as mathtext.
+on every machine and needs no font). Text from a URDF is never read as mathtext, and log
+axes are labelled in plain text (10⁻⁴ with Unicode superscripts, as DejaVu Sans draws
+them): matplotlib's own log labels are mathtext, and parsing them is a third of the time
+a report's check figures take to draw.
 """
 
 from __future__ import annotations
@@ -29,6 +32,9 @@ WIDTH = 7.0  # [in] of a full-width figure
 PANEL = (2.3, 1.75)  # [in] of one small multiple
 COLUMNS = 3
 _METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
+_MATHDEFAULT = re.compile(r"\$\\mathdefault\{(.*)\}\$")
+_EXPONENT = re.compile(r"\^\{(-?\d+)\}")
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _STYLE: dict[str, Any] = {
     "svg.hashsalt": "robodyn",
     "svg.fonttype": "path",
@@ -46,6 +52,10 @@ _STYLE: dict[str, Any] = {
     "axes.spines.right": False,
     "lines.linewidth": 1.2,
     "figure.dpi": 72.0,
+    # Titles sit at the top of their axes (where matplotlib's automatic placement puts
+    # them unless something is drawn above the axes: see `svg_text`), so the layout does
+    # not measure every y axis again for each title.
+    "axes.titley": 1.0,
 }
 
 
@@ -58,22 +68,85 @@ def plain(text: str) -> str:
 def figure(width: float, height: float) -> Iterator[Figure]:
     """A matplotlib Figure of `width` × `height` [in], drawn with the report's style."""
     import matplotlib
+    from matplotlib.backends.backend_svg import FigureCanvasSVG
     from matplotlib.figure import Figure
 
     with matplotlib.rc_context(_STYLE), warnings.catch_warnings():  # type: ignore[arg-type]
         warnings.simplefilter("ignore")  # missing glyphs of exotic names: boxes are drawn
-        yield Figure(figsize=(width, height), layout="constrained")
+        made = Figure(figsize=(width, height), layout="constrained")
+        FigureCanvasSVG(made)  # the layout measures text as the SVG renderer draws it
+        yield made
+
+
+def plain_log_label(label: str) -> str:
+    """A label of matplotlib's log formatter (`$\\mathdefault{2\\times10^{-3}}$`) as
+    plain text (`2×10⁻³`); other labels unchanged."""
+    body = _MATHDEFAULT.fullmatch(label)
+    if body is None:
+        return label
+    text = body.group(1).replace(r"\times", "×")
+    return _EXPONENT.sub(lambda m: m.group(1).translate(_SUPERSCRIPT), text)
+
+
+def log_y(ax: Any) -> None:
+    """A log-scale y axis labelled in plain text (see the module): matplotlib's log
+    locators and its scientific-notation labels, written without mathtext."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class PlainLogFormatter(LogFormatterSciNotation):
+        """`LogFormatterSciNotation`'s labels as plain text."""
+
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return plain_log_label(super().__call__(x, pos))
+
+    ax.set_yscale("log")
+    ax.yaxis.set_major_formatter(PlainLogFormatter(10.0))
+    ax.yaxis.set_minor_formatter(PlainLogFormatter(10.0, labelOnlyBase=False))
 
 
 def svg_text(fig: Figure) -> str:
     """The figure as an SVG document: no metadata (no date, no creator, no version), ids
     from a fixed salt.
 
-    Call it inside `figure(...)`, so that the style applies to the saving too.
+    Call it inside `figure(...)`, so that the style applies to the saving too. The
+    constrained layout runs once, here, with the SVG renderer; the figure is then saved
+    without a layout engine, which spares `savefig` a whole dry-run draw of the figure
+    before the real one (the bytes are the same: the layout is the same). Titles are
+    placed at the top of their axes (`axes.titley`), as matplotlib's automatic placement
+    places them unless an axis draws above its axes (a y multiplier such as "1e-6", top
+    tick labels); a figure with one gets the automatic placement.
     """
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        automatic = _automatic_titles(fig, any(_above(ax) for ax in fig.axes))
+        engine.execute(fig)
+        # a multiplier that only the laid-out size of an axis shows: lay out again
+        if not automatic and _automatic_titles(fig, any(_above(ax) for ax in fig.axes)):
+            engine.execute(fig)
+        fig.set_layout_engine(None)
     buffer = io.StringIO()
     fig.savefig(buffer, format="svg", metadata={"Date": None, "Creator": None})
     return _METADATA.sub("", buffer.getvalue(), count=1)
+
+
+def _above(ax: Any) -> bool:
+    """Whether an axis draws text above the axes, where a title sits: a y offset or
+    multiplier (from the ticks at the axes' present size), or x tick labels or a label
+    at the top."""
+    ax.yaxis.get_majorticklabels()  # updates the ticks and the formatter's offset
+    offset = ax.yaxis.get_visible() and ax.yaxis.offsetText.get_visible() and \
+        ax.yaxis.get_major_formatter().get_offset()
+    return bool(offset) or ax.xaxis.get_ticks_position() in ("top", "unknown") or \
+        ax.xaxis.get_label_position() == "top"
+
+
+def _automatic_titles(fig: Any, automatic: bool) -> bool:
+    """Give the figure's titles matplotlib's automatic placement (lifted over what an
+    axis draws above its axes) when `automatic`; returns `automatic`."""
+    if automatic:
+        for ax in fig.axes:
+            ax._autotitlepos = True  # what `axes.titley: None` would have set
+    return automatic
 
 
 def panels(count: int) -> tuple[int, int]:
@@ -134,7 +207,8 @@ def energy_plot(time: np.ndarray, kinetic: np.ndarray, potential: np.ndarray,
         left.plot(time, potential, color=ORANGE, label="potential")
         left.set(xlabel="t [s]", ylabel="energy [J]", title="energy of the unforced run")
         left.legend(loc="best")
-        right.semilogy(time, drift, color="black", label="|E(t) − E(0)| / max kinetic")
+        log_y(right)
+        right.plot(time, drift, color="black", label="|E(t) − E(0)| / max kinetic")
         right.axhline(drift_limit, color=RED, linestyle="--", linewidth=0.9,
                       label=f"tolerance {drift_limit:g}")
         right.set_ylim(1e-16, max(10 * drift_limit, 10 * float(drift.max())))
@@ -170,7 +244,7 @@ def spectrum_plot(spectrum: np.ndarray, condition_limit: float) -> str:
         if bad.any():
             ax.scatter(x[bad], np.full(int(bad.sum()), floor), marker="v", s=30, color=RED,
                        label="λ ≤ 0: not positive definite", zorder=3)
-        ax.set_yscale("log")
+        log_y(ax)
         ax.set(xlabel="sampled pose", ylabel="eigenvalues of M(q) [SI]",
                title="spectrum of the mass matrix over the sampled poses")
         ax.set_xticks(x if count <= 32 else np.linspace(1, count, 9).round())

@@ -31,7 +31,7 @@ from robodyn.reports import write_report
 from robodyn.reports.record import RobotReport
 from robodyn.runs.run_targets import find_targets, read_targets
 from robodyn.values import units
-from robodyn.values.coerce import as_vector
+from robodyn.values.coerce import Value, as_vector
 
 if TYPE_CHECKING:
     from robodyn.calc.robot import Robot
@@ -88,8 +88,9 @@ def _payload_text(result: FileResult, options: CheckOptions) -> str:
 
 
 def report(robot: str, output: str | None = None, *, trajectory: str | None = None,
-           payload: Any = None, payload_frame: str | None = None, payload_com: Any = None,
-           payload_inertia: Any = None, gravity: Any = None,
+           payload: str | float | Payload | None = None, payload_frame: str | None = None,
+           payload_com: Value | None = None, payload_inertia: Value | None = None,
+           gravity: Value | None = None,
            rotors: str | None = None, friction: bool = True, fail_on: str = "never",
            command: str | None = None, config: str | None = None,
            protected: tuple[str, ...] = (), timestamp: bool = False,
@@ -116,7 +117,8 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             bytes, so reports can be committed and diffed).
         on_progress: called with (stages done, stages in all): the check, the
             trajectory, the page written.
-        settings: `CheckOptions` fields (payload, gravity, samples, seed, …).
+        settings: `CheckOptions` fields (samples, seed, integrator, …), each of its own
+            type (hence `Any`).
 
     Raises:
         InputError: a robot, trajectory or rotor file that cannot be opened, or a
