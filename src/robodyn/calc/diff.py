@@ -29,24 +29,23 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from robodyn.calc.diff_search import (
-    CAPACITY_JOINTS,
     STARTS,
+    Canonical,
     Pairing,
+    canonical,
     gravity_batch,
-    least_capacity,
     worst_deltas,
 )
 from robodyn.calc.loading import make_payload
 from robodyn.calc.robot import Loads, Robot
 from robodyn.changes.meshes import Digests, mesh_digests
-from robodyn.changes.record import QUANTITIES, DiffResult
+from robodyn.changes.record import QUANTITIES, DiffResult, WorstDelta
 from robodyn.changes.revision import materialise, split_spec
 from robodyn.changes.semantic import Changes, compare
-from robodyn.checks.capacity import Capacity
+from robodyn.checks.capacity import capacity
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file
 from robodyn.checks.sampling import joint_ranges, sample_positions
-from robodyn.description.end_effector import end_effector
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
 from robodyn.description.records import Description
@@ -59,7 +58,6 @@ from robodyn.values.coerce import Value
 
 SAMPLES = 2048  # poses sampled for the worst |Δg| (then climbed)
 CONDITION_SAMPLES = 64  # poses of the mass matrix's condition
-CAPACITY_SAMPLES = 256  # poses of the payload capacity (then climbed)
 MOST_PERCENT = 1e6  # a --fail-above beyond this is no limit but a typo (1e400 is inf)
 RUN_QUANTITIES = ("peak_tau", "rms_tau", "peak_effort_ratio")
 
@@ -214,8 +212,11 @@ def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
 
 def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
                   payload: Payload | None, samples: int, seed: int) -> DiffResult:
-    """Mass, COM, g at q, the worst Δg, capacity and condition, old → new: one set of
-    sampled poses per side, shared by the searches and the condition."""
+    """Mass, COM, g at q, the worst Δg, capacity and condition, old → new.
+
+    The sampled poses and the searches run on each side's joints in Pinocchio's order
+    (`diff_search.canonical`), so a file and its copy with the elements reordered give
+    the same numbers to the bit; poses are reported in the user's (file) order."""
     robot = Robot(new.model, Loads(payload=payload))
     q_new = robot.values(q if q is not None else np.zeros(len(new.model.joints)), "q", "--q")
     pairing = _pairing(old.model, new.model, found.joints)
@@ -224,36 +225,45 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
     loaded_old, loaded_new = (_loaded(side, payload) for side in (old, new))
     g_old = gravity_torques(loaded_old, q_old)
     g_new = gravity_torques(loaded_new, q_new)
-    poses = sample_positions(new.model, samples, seed)
-    screen_new = gravity_batch(loaded_new, poses)
-    screen_old = gravity_batch(loaded_old, pairing.old_poses(poses))
-    worst, climbs = worst_deltas(loaded_old, loaded_new, pairing, poses, screen_new,
-                                 screen_old)
+    view_old, view_new = canonical(loaded_old), canonical(loaded_new)
+    searched = _pairing(view_old.robot, view_new.robot, found.joints)
+    poses = sample_positions(view_new.robot, samples, seed)
+    screen_new = gravity_batch(view_new.robot, poses)
+    screen_old = gravity_batch(view_old.robot, searched.old_poses(poses))
+    worst, climbs = worst_deltas(view_old.robot, view_new.robot, searched, poses,
+                                 screen_new, screen_old)
     notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + L-BFGS-B "
              f"from the {STARTS} best of each joint g changed for ({climbs} climbs)"]
     if len(pairing.matched) < len(mapping):
         notes.append("joints only the new robot has: " + ", ".join(
             new.model.names[j] for j in np.flatnonzero(mapping < 0)))
-    old_poses = sample_positions(old.model, CAPACITY_SAMPLES, seed)
-    shared = {"old": (old_poses, None),
-              "new": (poses[:CAPACITY_SAMPLES],
-                      screen_new[:CAPACITY_SAMPLES] if payload is None else None)}
     gravity = {"q": q_new.tolist(),
                "old": [None if mapping[j] < 0 else float(g_old[mapping[j]])
                        for j in range(len(q_new))],
                "new": g_new.tolist(),
                "delta": [None if mapping[j] < 0 else float(g_new[j] - g_old[mapping[j]])
                          for j in range(len(q_new))],
-               "worst": worst, "old_joints": list(old.model.names)}
+               "worst": _in_user_order(worst, view_new), "old_joints": list(old.model.names)}
+    bare_old, bare_new = canonical(old.model), canonical(new.model)
     return DiffResult(
         old.shown, new.shown, (_annotated(new), _annotated(old)), found.changes, found.links,
         found.joints, list(new.model.names),
         ["prismatic" if j.prismatic else "revolute" for j in new.model.joints],
         (_mass(old.model), _mass(new.model)), (_com(old.model, q_old), _com(new.model, q_new)),
-        gravity, _capacities(old, new, payload, shared),
-        {"old": _condition(old.model, old_poses[:CONDITION_SAMPLES]),
-         "new": _condition(new.model, poses[:CONDITION_SAMPLES])},
+        gravity, _capacities(old, new, payload, seed),
+        {"old": _condition(bare_old.robot, sample_positions(bare_old.robot,
+                                                            CONDITION_SAMPLES, seed)),
+         "new": _condition(bare_new.robot, poses[:CONDITION_SAMPLES])},
         None, [], [], notes=notes)
+
+
+def _in_user_order(worst: list[WorstDelta], view: Canonical) -> list[WorstDelta]:
+    """The worst Δg found on the canonical view, by the user's joints and in their
+    order, each pose in the user's order."""
+    by_name = {w.joint: w for w in worst}
+    names = [view.robot.names[k] for k in np.argsort(view.order, kind="stable")]
+    return [replace(by_name[name], q=view.user(np.array(by_name[name].q)).tolist())
+            for name in names if name in by_name]
 
 
 def _annotated(side: Side) -> str:
@@ -292,45 +302,38 @@ def _com(model: RobotModel, q: Array) -> list[float]:
                                        model.configuration(q))).tolist()
 
 
-#: A side's sampled poses for the capacity, with their g when already computed.
-Shared = dict[str, tuple[Array, Array | None]]
-
-
-def _capacities(old: Side, new: Side, payload: Payload | None, shared: Shared
+def _capacities(old: Side, new: Side, payload: Payload | None, seed: int
                 ) -> dict[str, object]:
     """The payload capacity of both sides at the payload's frame (default: the end
-    effector), {"old", "new", "frame", "old_joint", "new_joint"}; None where a side has
-    no single end effector or no effort limit the payload loads."""
+    effector), {"old", "new", "frame", "old_joint", "new_joint", "old_q", "new_q"}, by
+    `check`'s search (P003, `checks.capacity.capacity`: its models, its samples, this
+    seed); None where a side has no single end effector or no effort limit the payload
+    loads."""
     out: dict[str, object] = {"old": None, "new": None, "frame": None}
+    samples = CheckOptions().samples
     for key, side in (("old", old), ("new", new)):
         try:
-            found, frame = _capacity(side, payload, *shared[key])
+            bare = canonical(build_model(side.description, gravity=STANDARD_GRAVITY,
+                                         mimic=False))
+            unit = canonical(build_model(side.description, gravity=STANDARD_GRAVITY,
+                                         mimic=False, payload=_unit(payload)))
         except RobodynError:
             continue
-        out["frame"] = out["frame"] or frame
+        out["frame"] = out["frame"] or unit.robot.payload_frame
+        found = capacity(bare.robot, unit.robot, samples, seed)
         if found is not None:
             out[key] = found.mass
-            out[f"{key}_joint"] = side.model.names[found.joint]
-            out[f"{key}_q"] = found.pose.tolist()
+            out[f"{key}_joint"] = bare.robot.names[found.joint]
+            out[f"{key}_q"] = bare.user(found.pose).tolist()
     return out
 
 
-def _capacity(side: Side, payload: Payload | None, poses: Array, g0: Array | None
-              ) -> tuple[Capacity | None, str | None]:
-    """One side's least capacity found at the payload's frame, and that frame."""
-    frame = (payload.frame if payload is not None and payload.frame else None) or \
-        end_effector(side.description)
-    bare = side.model
-    limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
-                       for j in bare.joints])
-    if not np.isfinite(limits).any():
-        return None, frame
-    unit = build_model(side.description, mimic=True, payload=Payload(
-        1.0, frame, payload.com if payload else (0.0, 0.0, 0.0),
-        payload.inertia if payload else ((0.0,) * 3,) * 3))
-    g0 = gravity_batch(bare, poses) if g0 is None else g0
-    g1 = gravity_batch(unit, poses) - g0
-    return least_capacity(bare, unit, limits, poses, g0, g1, CAPACITY_JOINTS), frame
+def _unit(payload: Payload | None) -> Payload:
+    """A 1 kg payload at the payload's frame, with its COM and inertia (as `check`
+    places it for the capacity)."""
+    if payload is None:
+        return Payload(1.0)
+    return Payload(1.0, payload.frame, payload.com, payload.inertia)
 
 
 def _condition(model: RobotModel, poses: Array) -> dict[str, float]:

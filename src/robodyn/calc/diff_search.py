@@ -1,6 +1,8 @@
-"""The searches of `robodyn diff`: each joint's worst |Δg| and the payload capacity.
+"""The search of `robodyn diff`: each joint's worst |Δg| (the payload capacity is
+`check`'s own search, `checks.capacity`), on each robot's joints in Pinocchio's order
+(`canonical`: a reordered file gives the same numbers).
 
-Both are a screen and a few refinements. The screen evaluates g at many sampled poses in
+It is a screen and a few refinements. The screen evaluates g at many sampled poses in
 one `pin.rneaInParallel` call per robot (q̇ = q̈ = 0, so the RNEA is g); the refinement
 climbs from the best seeds only, inside the box of the joint ranges, with scipy's
 L-BFGS-B on Pinocchio's analytic ∂g/∂q (scipy imported only when a climb runs). g is a
@@ -19,7 +21,6 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from robodyn.changes.record import WorstDelta
-from robodyn.checks.capacity import LEVER, Capacity, bounds
 from robodyn.checks.sampling import joint_ranges
 from robodyn.dynamics.batch import generalized_forces
 from robodyn.dynamics.terms import gravity_torques
@@ -30,7 +31,6 @@ Objective = Callable[[Array], tuple[float, Array]]
 
 ITERATIONS = 300  # steps of one climb, at most
 STARTS = 1  # climbs per joint, from its best samples
-CAPACITY_JOINTS = 3  # joints whose capacity bound is refined: the lowest sampled
 #: A joint's |Δg| is relative to its largest old |g|, at least this share of the robot's
 #: largest old |g| (a joint gravity does not load: rounding is no 100 % change).
 RELATIVE_FLOOR = 1e-6
@@ -88,6 +88,43 @@ def _negated(function: Objective) -> Objective:
 def _open(bound: Array) -> list[float | None]:
     """A box side for scipy: a joint without a usable limit (±1e300 and beyond) is open."""
     return [None if not np.isfinite(b) or abs(b) >= 1e300 else float(b) for b in bound]
+
+
+class Canonical(NamedTuple):
+    """A robot with its joints in Pinocchio's order (its tree's, depth first with each
+    link's children by joint name: the same for a file and its reordered copy), so
+    sampled poses, searches and matrices are the same numbers whatever the file's order.
+
+    Attributes:
+        robot: the view (the same Pinocchio model and data, joints reordered).
+        order: for each joint of the view, its index in the user's (file) order.
+    """
+
+    robot: RobotModel
+    order: NDArray[np.int_]
+
+    def user(self, values: Array) -> Array:
+        """Values (…, n) by the view's joints as values by the user's joints."""
+        values = np.asarray(values, dtype=float)
+        out = np.empty_like(values)
+        out[..., self.order] = values
+        return out
+
+
+def canonical(robot: RobotModel) -> Canonical:
+    """The robot with its joints in Pinocchio's order (`Canonical`); itself when the
+    file's order is already that."""
+    order = np.argsort([joint.idx_v for joint in robot.joints], kind="stable")
+    if np.array_equal(order, np.arange(len(order))):
+        return Canonical(robot, order)
+    place = np.empty(len(order), dtype=int)
+    place[order] = np.arange(len(order))
+    joints = tuple(robot.joints[i]._replace(position=k) for k, i in enumerate(order))
+    mimics = tuple(m._replace(driver=int(place[m.driver])) if m.driver is not None else m
+                   for m in robot.mimics)
+    view = RobotModel(robot.description, robot.model, robot.data, joints, mimics,
+                      robot.payload_frame, list(robot.notes), robot.base, robot.base_frame)
+    return Canonical(view, order)
 
 
 class Pairing(NamedTuple):
@@ -167,56 +204,3 @@ def _climb_delta(old: RobotModel, new: RobotModel, pairing: Pairing, j: int, i: 
         return sign * value, sign * gradient
 
     return climb(signed, start, lower, upper)[0]
-
-
-def least_capacity(bare: RobotModel, unit: RobotModel, limits: Array, poses: Array,
-                   g0: Array, g1: Array, most: int = CAPACITY_JOINTS) -> Capacity | None:
-    """The smallest payload capacity found [kg] (`checks.capacity`'s closed form per
-    pose): the sampled poses (S, n) with g₀ and g₁ (the 1 kg payload's share), then a
-    climb down each of the `most` joints' bounds whose samples are lowest, from their
-    lowest sample. None when no joint the payload loads has a limit."""
-    sampled = bounds(limits, g0, g1)
-    per_pose = sampled.min(axis=1)
-    if not np.isfinite(per_pose).any():
-        return None
-    per_joint = sampled.min(axis=0)
-    best_pose, best = poses[int(np.argmin(per_pose))], float(per_pose.min())
-    lower, upper = joint_ranges(bare)
-    loaded = np.flatnonzero(np.isfinite(per_joint))
-    chosen = loaded[np.argsort(per_joint[loaded], kind="stable")[:most]]
-    for joint in chosen:
-        start = poses[int(np.argmin(sampled[:, joint]))]
-        pose = climb(_lowering(bare, unit, limits, int(joint)), start, lower, upper)[0]
-        found = _bounds_at(bare, unit, limits, pose)
-        per_joint = np.minimum(per_joint, found)
-        if found.min() < best:
-            best_pose, best = pose, float(found.min())
-    final = _bounds_at(bare, unit, limits, best_pose)
-    method = (f"{len(poses)} sampled poses + a projected gradient descent of the "
-              f"{len(chosen)} lowest joints' bounds from their lowest sample")
-    return Capacity(max(best, 0.0), int(np.argmin(final)), np.array(best_pose, dtype=float),
-                    np.maximum(per_joint, 0.0), max(float(per_pose.min()), 0.0), method)
-
-
-def _bounds_at(bare: RobotModel, unit: RobotModel, limits: Array, pose: Array) -> Array:
-    """Each joint's bound [kg] at one pose."""
-    g0 = gravity_torques(bare, pose)
-    return bounds(limits, g0, gravity_torques(unit, pose) - g0)
-
-
-def _lowering(bare: RobotModel, unit: RobotModel, limits: Array, joint: int) -> Objective:
-    """−b of one joint's bound b = (L − s g₀ⱼ)/|g₁ⱼ| (s = sign g₁ⱼ) [kg] and its
-    gradient, −∇b = s (∇g₀ⱼ + b ∇g₁ⱼ)/|g₁ⱼ|; −inf where the payload does not load it."""
-    def value(x: Array) -> tuple[float, Array]:
-        g0, d0 = gravity_and_derivative(bare, x)
-        gu, du = gravity_and_derivative(unit, x)
-        g1, d1 = gu[joint] - g0[joint], du[joint] - d0[joint]
-        if abs(g1) <= LEVER:
-            return -np.inf, np.zeros(len(x))
-        sign = np.sign(g1)
-        with np.errstate(all="ignore"):  # a huge or subnormal limit: inf or 0
-            bound = (limits[joint] - sign * g0[joint]) / abs(g1)
-            gradient = sign * (d0[joint] + bound * d1) / abs(g1)
-        return -float(bound), gradient
-
-    return value

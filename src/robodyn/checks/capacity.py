@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from robodyn.checks.sampling import joint_ranges
+from robodyn.checks.sampling import joint_ranges, sample_positions
 from robodyn.dynamics.terms import gravity_torques
 from robodyn.model import RobotModel
 
@@ -67,6 +67,33 @@ def bounds(limits: np.ndarray, g0: np.ndarray, g1: np.ndarray) -> np.ndarray:
     with np.errstate(all="ignore"):  # a huge limit over a tiny lever: inf, not a warning
         bound = np.where(np.abs(g1) > LEVER, (limits - g0 * np.sign(g1)) / np.abs(g1), np.inf)
     return np.where(np.abs(g0) > limits, 0.0, bound)
+
+
+def effort_limits(robot: RobotModel) -> np.ndarray:
+    """Each joint's effort limit [N·m] or [N]; inf where it has none (absent or ≤ 0)."""
+    return np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
+                     for j in robot.joints])
+
+
+def sampled_gravity(bare: RobotModel, unit: RobotModel, poses: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """g₀ and g₁ (S, n) at sampled poses (S, n): the robot's own holding torques and
+    the 1 kg payload's share [N·m] or [N]."""
+    g0 = np.array([gravity_torques(bare, q) for q in poses])
+    return g0, np.array([gravity_torques(unit, q) for q in poses]) - g0
+
+
+def capacity(bare: RobotModel, unit: RobotModel, samples: int, seed: int
+             ) -> Capacity | None:
+    """`check`'s payload capacity (P003): `samples` poses drawn with `seed`
+    (`checks.sampling`), then `worst_case`; None when no joint has an effort limit or
+    none the payload loads. `robodyn diff` calls it for both robots, so the two commands
+    agree."""
+    limits = effort_limits(bare)
+    if not np.isfinite(limits).any():
+        return None
+    poses = sample_positions(bare, samples, seed)
+    return worst_case(bare, unit, limits, poses, *sampled_gravity(bare, unit, poses))
 
 
 def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np.ndarray,

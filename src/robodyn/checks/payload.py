@@ -12,7 +12,13 @@ from collections.abc import Iterator
 
 import numpy as np
 
-from robodyn.checks.capacity import Capacity, pose_words, worst_case
+from robodyn.checks.capacity import (
+    Capacity,
+    effort_limits,
+    pose_words,
+    sampled_gravity,
+    worst_case,
+)
 from robodyn.checks.context import Target
 from robodyn.checks.holding import holding_envelope
 from robodyn.checks.sampling import sample_positions
@@ -47,8 +53,7 @@ def check_payload(target: Target) -> Iterator[Finding]:
             bare, poses, unit, 0.0 if payload is None else payload.mass)
     if unit is None or payload is None:
         return
-    g0 = np.array([gravity_torques(bare, q) for q in poses])
-    g1 = np.array([gravity_torques(unit, q) for q in poses]) - g0
+    g0, g1 = sampled_gravity(bare, unit, poses)
     loaded = g0 + payload.mass * g1
     frame = unit.payload_frame
     names = bare.names
@@ -63,8 +68,7 @@ def check_payload(target: Target) -> Iterator[Finding]:
         "P001", None, f"a {payload.mass:g} kg payload at '{frame}' adds up to "
         + ", ".join(f"{n} {d:.4g} {u}" for n, d, u in zip(names, delta, suffix, strict=True))
         + f" of holding torque over {len(poses)} sampled poses")
-    limits = np.array([np.inf if j.effort is None or j.effort <= 0 else j.effort
-                       for j in bare.joints])
+    limits = effort_limits(bare)
     target.evidence["payload"]["limits"] = limits
     found = worst_case(bare, unit, limits, poses, g0, g1) if np.isfinite(limits).any() \
         else None

@@ -22,6 +22,14 @@ def joint_ranges(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
 
 
 def sample_positions(robot: RobotModel, count: int, seed: int) -> np.ndarray:
-    """`count` joint-position vectors drawn uniformly within the ranges, shape (count, n)."""
+    """`count` joint-position vectors drawn uniformly within the ranges, shape (count, n)
+    in the user's joint order; drawn joint by joint in Pinocchio's order (the tree's,
+    each link's children by name), so a file with its elements reordered gets the same
+    poses."""
     lower, upper = joint_ranges(robot)
-    return np.random.default_rng(seed).uniform(lower, upper, (count, len(lower)))
+    order = np.argsort([joint.idx_v for joint in robot.joints], kind="stable")
+    drawn = np.random.default_rng(seed).uniform(lower[order], upper[order],
+                                                (count, len(lower)))
+    poses = np.empty_like(drawn)
+    poses[:, order] = drawn
+    return poses
