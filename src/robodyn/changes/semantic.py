@@ -4,12 +4,19 @@ Links and joints are paired by name, then by structure: an unpaired joint of the
 robot and one of the new are the same joint renamed when their type, origin, axis,
 limits, dynamics and mimic agree and their parent and child links are paired (or both
 unpaired, which pairs them too); the links at the two ends of a paired joint are the
-same links, whatever their names. Numbers are compared with tolerances relative to
-each quantity's scale (TOLERANCE of the larger magnitude, with a floor per kind), so
-"0.1", "1e-1" and `${0.3/3}` are the same number, and poses are compared as
-transforms (two rpy triples of one rotation are one pose); the inertia tensor is
-compared in the link frame (its `rpy` axes applied), so are principal moments and axes.
-Element order, comments and whitespace never reach the records.
+same links, whatever their names. Numbers are the same when they differ by at most
+TOLERANCE (1e-5) of their quantity's scale (with a tiny absolute floor per kind), so
+"0.1", "1e-1", `${0.3/3}` and a number rounded to 6 significant digits are the same
+number (that rounding moves a number by at most 5e-6 of itself). The scales: a mass, a
+limit (lower, upper, effort, velocity, damping, friction), a mimic multiplier and a
+shape's size, their own magnitude (the larger of the two); a position (COM, an origin's
+xyz), the robot's size (`robot_size`: its longest chain of joint offsets, at least its
+largest offset); an inertia tensor and its principal moments, component by component,
+the link's largest principal moment; an angle (a pose's rotation, compared as a
+rotation matrix, so two rpy triples of one rotation are one pose; a mimic offset), π
+rad; an axis, its largest component. The inertia tensor is compared in the link frame
+(its `rpy` axes applied), so are principal moments and axes. Element order, comments
+and whitespace never reach the records.
 """
 
 from __future__ import annotations
@@ -23,7 +30,8 @@ from numpy.typing import ArrayLike
 from robodyn.changes.meshes import Digests
 from robodyn.description.records import Description, Geometry, Inertial, Joint, Link, Pose
 
-TOLERANCE = 1e-9  # relative, of each quantity's scale
+TOLERANCE = 1e-5  # relative, of each quantity's scale (6-digit rounding moves ≤ 5e-6)
+ANGLE = float(np.pi)  # [rad]: the scale of an angle
 FLOOR = {"length": 1e-12, "angle": 1e-12, "mass": 1e-15, "inertia": 1e-18, "ratio": 1e-12,
          "torque": 1e-12}  # absolute floors [m], [rad], [kg], [kg·m²], [1], SI
 
@@ -66,30 +74,61 @@ class Changes(NamedTuple):
     joints: dict[str, str]
 
 
-def close(a: float | None, b: float | None, kind: str) -> bool:
-    """Whether two numbers agree within TOLERANCE of the larger magnitude (the floor of
-    their kind at least); None agrees only with None."""
+def close(a: float | None, b: float | None, kind: str, scale: float = 0.0) -> bool:
+    """Whether two numbers agree within TOLERANCE of their scale: the larger magnitude,
+    or `scale` where larger (the floor of their kind at least); None agrees only with
+    None."""
     if a is None or b is None:
         return a is b
     if not (np.isfinite(a) and np.isfinite(b)):
         return a == b
-    return abs(a - b) <= max(TOLERANCE * max(abs(a), abs(b)), FLOOR[kind])
+    return abs(a - b) <= max(TOLERANCE * max(abs(a), abs(b), scale), FLOOR[kind])
 
 
-def close_vectors(a: ArrayLike, b: ArrayLike, kind: str) -> bool:
-    """Whether two vectors agree within TOLERANCE of the larger norm (or the floor)."""
+def close_vectors(a: ArrayLike, b: ArrayLike, kind: str, scale: float | None = None
+                  ) -> bool:
+    """Whether two vectors agree component by component within TOLERANCE of `scale`
+    (None: their largest component's magnitude), the floor of their kind at least."""
     left, right = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if left.shape != right.shape:
         return False
-    scale = max(float(np.linalg.norm(left)), float(np.linalg.norm(right)))
-    return float(np.linalg.norm(left - right)) <= max(TOLERANCE * scale, FLOOR[kind])
+    if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
+        return bool(np.array_equal(left, right))
+    if scale is None:
+        scale = max(float(np.abs(left).max(initial=0.0)), float(np.abs(right).max(initial=0.0)))
+    return float(np.abs(left - right).max(initial=0.0)) <= max(TOLERANCE * scale, FLOOR[kind])
 
 
-def same_pose(a: Pose, b: Pose) -> bool:
-    """Whether two poses are one transform (translation within tolerance, rotations
-    within TOLERANCE rad of each other)."""
-    return close_vectors(a.xyz, b.xyz, "length") and close_vectors(
-        a.rotation(), b.rotation(), "angle")
+def same_pose(a: Pose, b: Pose, size: float) -> bool:
+    """Whether two poses are one transform: translations within TOLERANCE of the robot's
+    `size` [m], rotation matrices within TOLERANCE of π (rad) of each other."""
+    return close_vectors(a.xyz, b.xyz, "length", size) and close_vectors(
+        a.rotation(), b.rotation(), "angle", ANGLE)
+
+
+def robot_size(description: Description) -> float:
+    """The robot's length scale [m]: its longest chain of joint offsets from the root (the
+    sum of |xyz| of the joints' origins), at least its largest offset of any kind (joint
+    and COM origins, shapes' origins)."""
+    below: dict[str, list[Joint]] = {}
+    for joint in description.joints:
+        below.setdefault(joint.parent, []).append(joint)
+    reach: dict[str, float] = {}
+    stack = [(description.root, 0.0)]
+    while stack:  # depth first; a link reached twice (a cycle) keeps its first length
+        name, length = stack.pop()
+        if name in reach:
+            continue
+        reach[name] = length
+        stack += [(j.child, length + float(np.linalg.norm(j.origin.xyz)))
+                  for j in below.get(name, [])]
+    offsets = [float(np.linalg.norm(j.origin.xyz)) for j in description.joints]
+    for link in description.links:
+        if link.inertial is not None:
+            offsets.append(float(np.linalg.norm(link.inertial.origin.xyz)))
+        offsets += [float(np.linalg.norm(g.origin.xyz)) for g in link.geometries]
+    finite = [v for v in [*reach.values(), *offsets] if np.isfinite(v)]
+    return max(finite, default=0.0)
 
 
 def compare(old: Description, new: Description,
@@ -99,7 +138,8 @@ def compare(old: Description, new: Description,
     `meshes`: the digests of each side's mesh files (`changes.meshes`), so a mesh whose
     bytes changed under the same filename is a visual or collision change; None compares
     meshes by filename and scale only."""
-    links, joints = pair(old, new)
+    size = max(robot_size(old), robot_size(new))
+    links, joints = pair(old, new, size)
     changes: list[Change] = []
     back_links = {n: o for o, n in links.items()}
     back_joints = {n: o for o, n in joints.items()}
@@ -108,7 +148,7 @@ def compare(old: Description, new: Description,
             before = old.link(back_links[link.name])
             if before.name != link.name:
                 changes.append(Change(link.name, "link", "name", before.name, link.name))
-            changes += link_changes(before, link, meshes)
+            changes += link_changes(before, link, meshes, size)
         else:
             changes.append(Change(link.name, "link", "added", None, link.name))
     changes += [Change(link.name, "link", "removed", link.name, None)
@@ -118,7 +158,7 @@ def compare(old: Description, new: Description,
             was = old.joint(back_joints[joint.name])
             if was.name != joint.name:
                 changes.append(Change(joint.name, "joint", "name", was.name, joint.name))
-            changes += joint_changes(was, joint, links, joints)
+            changes += joint_changes(was, joint, links, joints, size)
         else:
             changes.append(Change(joint.name, "joint", "added", None, joint.name))
     changes += [Change(joint.name, "joint", "removed", joint.name, None)
@@ -126,9 +166,11 @@ def compare(old: Description, new: Description,
     return Changes(changes, links, joints)
 
 
-def pair(old: Description, new: Description) -> tuple[dict[str, str], dict[str, str]]:
+def pair(old: Description, new: Description, size: float
+         ) -> tuple[dict[str, str], dict[str, str]]:
     """Old name → new name of the links and of the joints that are the same element:
-    by name, then by structure until nothing more pairs."""
+    by name, then by structure until nothing more pairs (`size`: the robots' length
+    scale [m], `robot_size`)."""
     new_links = {link.name for link in new.links}
     new_joints = {joint.name for joint in new.joints}
     links = {link.name: link.name for link in old.links if link.name in new_links}
@@ -138,7 +180,7 @@ def pair(old: Description, new: Description) -> tuple[dict[str, str], dict[str, 
     while True:
         before = (len(links), len(joints))
         _pair_ends(old, new, links, joints)
-        _pair_renamed_joints(old, new, links, joints)
+        _pair_renamed_joints(old, new, links, joints, size)
         if (len(links), len(joints)) == before:
             return links, joints
 
@@ -156,7 +198,7 @@ def _pair_ends(old: Description, new: Description, links: dict[str, str],
 
 
 def _pair_renamed_joints(old: Description, new: Description, links: dict[str, str],
-                         joints: dict[str, str]) -> None:
+                         joints: dict[str, str], size: float) -> None:
     """Unpaired joints whose parameters agree and whose ends are paired alike (or both
     unpaired), paired when exactly one candidate fits."""
     taken_links = set(links.values())
@@ -165,7 +207,7 @@ def _pair_renamed_joints(old: Description, new: Description, links: dict[str, st
     for joint in old.joints:
         if joint.name in joints:
             continue
-        fits = [j for j in free if _same_parameters(joint, j, joints)
+        fits = [j for j in free if _same_parameters(joint, j, joints, size)
                 and _ends_fit(joint.parent, j.parent, links, taken_links)
                 and _ends_fit(joint.child, j.child, links, taken_links)]
         if len(fits) == 1:
@@ -178,16 +220,16 @@ def _ends_fit(mine: str, theirs: str, links: dict[str, str], taken: set[str]) ->
     return links.get(mine) == theirs if mine in links else theirs not in taken
 
 
-def _same_parameters(a: Joint, b: Joint, joints: dict[str, str]) -> bool:
+def _same_parameters(a: Joint, b: Joint, joints: dict[str, str], size: float) -> bool:
     """Whether two joints agree in everything but their names and ends."""
-    return not any(True for _ in _joint_fields(a, b, joints))
+    return not any(True for _ in _joint_fields(a, b, joints, size))
 
 
-def link_changes(old: Link, new: Link, meshes: tuple[Digests, Digests] | None = None
-                 ) -> Iterator[Change]:
+def link_changes(old: Link, new: Link, meshes: tuple[Digests, Digests] | None = None,
+                 size: float = 0.0) -> Iterator[Change]:
     """The changed fields of one link: mass, COM, inertia (tensor, principal moments and
     axes, link frame), visual and collision geometry (mesh content by `meshes`' digests,
-    old side's and new side's)."""
+    old side's and new side's); `size`: the robots' length scale [m]."""
     name = new.name
     a, b = old.inertial, new.inertial
     if (a is None) != (b is None):
@@ -195,24 +237,25 @@ def link_changes(old: Link, new: Link, meshes: tuple[Digests, Digests] | None = 
     elif a is not None and b is not None:
         if not close(a.mass, b.mass, "mass"):
             yield Change(name, "link", "mass", a.mass, b.mass)
-        if not close_vectors(a.origin.xyz, b.origin.xyz, "length"):
+        if not close_vectors(a.origin.xyz, b.origin.xyz, "length", size):
             yield Change(name, "link", "com", list(a.origin.xyz), list(b.origin.xyz))
         ta, tb = link_tensor(a), link_tensor(b)
-        if not close_vectors(ta, tb, "inertia"):
+        ma, axes_a = _eigen(ta)
+        mb, axes_b = _eigen(tb)
+        largest = max(float(np.abs(ma).max()), float(np.abs(mb).max()))
+        if not close_vectors(ta, tb, "inertia", largest):
             yield Change(name, "link", "inertia", _six(ta), _six(tb))
-            ma, axes_a = np.linalg.eigh(ta)
-            mb, axes_b = np.linalg.eigh(tb)
-            if not close_vectors(ma, mb, "inertia"):
+            if not close_vectors(ma, mb, "inertia", largest):
                 yield Change(name, "link", "principal_moments", ma.tolist(), mb.tolist())
             if _distinct(ma) and _distinct(mb) and not close_vectors(
-                    np.abs(np.sum(axes_a * axes_b, axis=0)), np.ones(3), "angle"):
+                    np.abs(np.sum(axes_a * axes_b, axis=0)), np.ones(3), "angle", 1.0):
                 yield Change(name, "link", "principal_axes", axes_a.T.tolist(),
                              axes_b.T.tolist())
     for role in ("visual", "collision"):
         mine = [g for g in old.geometries if g.role == role]
         theirs = [g for g in new.geometries if g.role == role]
-        if _same_shapes(mine, theirs, None):
-            if meshes is None or _same_shapes(mine, theirs, meshes):
+        if _same_shapes(mine, theirs, None, size):
+            if meshes is None or _same_shapes(mine, theirs, meshes, size):
                 continue  # the same shapes (and the same bytes of their meshes)
             yield Change(name, "link", role, [_content_words(g, meshes[0]) for g in mine],
                          [_content_words(g, meshes[1]) for g in theirs])
@@ -225,6 +268,15 @@ def link_tensor(inertial: Inertial) -> np.ndarray:
     """The inertia tensor about the COM in the link frame's axes, R I Rᵀ [kg·m²]."""
     rotation = inertial.origin.rotation()
     return rotation @ inertial.tensor() @ rotation.T
+
+
+def _eigen(tensor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Principal moments (ascending) and axes (columns) of a tensor; NaN where it is not
+    finite (then compared as they are)."""
+    if not np.all(np.isfinite(tensor)):
+        return np.full(3, np.nan), np.full((3, 3), np.nan)
+    moments, axes = np.linalg.eigh(tensor)
+    return moments, axes
 
 
 def _six(tensor: np.ndarray) -> list[float]:
@@ -243,14 +295,14 @@ def _inertial_words(inertial: Inertial | None) -> dict[str, float] | None:
 
 
 def _same_shapes(a: list[Geometry], b: list[Geometry],
-                 meshes: tuple[Digests, Digests] | None) -> bool:
+                 meshes: tuple[Digests, Digests] | None, size: float) -> bool:
     """Whether two lists of shapes are the same shapes, in any order (with `meshes`:
     their mesh files' bytes too, where both sides' are known)."""
     if len(a) != len(b):
         return False
     left = list(b)
     for shape in a:
-        match = next((g for g in left if _same_shape(shape, g)
+        match = next((g for g in left if _same_shape(shape, g, size)
                       and (meshes is None or _same_content(shape, g, meshes))), None)
         if match is None:
             return False
@@ -258,9 +310,11 @@ def _same_shapes(a: list[Geometry], b: list[Geometry],
     return True
 
 
-def _same_shape(a: Geometry, b: Geometry) -> bool:
+def _same_shape(a: Geometry, b: Geometry, size: float) -> bool:
+    """The same shape, file and size (within TOLERANCE of the size itself) at the same
+    pose (`same_pose` at the robots' `size`)."""
     return (a.shape == b.shape and a.filename == b.filename
-            and close_vectors(a.size, b.size, "length") and same_pose(a.origin, b.origin))
+            and close_vectors(a.size, b.size, "length") and same_pose(a.origin, b.origin, size))
 
 
 def _same_content(a: Geometry, b: Geometry, meshes: tuple[Digests, Digests]) -> bool:
@@ -291,23 +345,24 @@ def shape_words(shape: Geometry) -> str:
 
 
 def joint_changes(old: Joint, new: Joint, links: dict[str, str],
-                  joints: dict[str, str]) -> Iterator[Change]:
+                  joints: dict[str, str], size: float = 0.0) -> Iterator[Change]:
     """The changed fields of one joint: type, parent, child, origin, axis, limits,
-    dynamics, mimic (ends and mimic compared through the pairing)."""
+    dynamics, mimic (ends and mimic compared through the pairing; `size`: the robots'
+    length scale [m])."""
     if links.get(old.parent) != new.parent:
         yield Change(new.name, "joint", "parent", old.parent, new.parent)
     if links.get(old.child) != new.child:
         yield Change(new.name, "joint", "child", old.child, new.child)
-    for field, before, after in _joint_fields(old, new, joints):
+    for field, before, after in _joint_fields(old, new, joints, size):
         yield Change(new.name, "joint", field, before, after)
 
 
-def _joint_fields(old: Joint, new: Joint, joints: dict[str, str]
+def _joint_fields(old: Joint, new: Joint, joints: dict[str, str], size: float
                   ) -> Iterator[tuple[str, Value, Value]]:
     """(field, old, new) of each joint parameter that differs."""
     if old.type != new.type:
         yield "type", old.type, new.type
-    if not same_pose(old.origin, new.origin):
+    if not same_pose(old.origin, new.origin, size):
         yield "origin", _pose(old.origin), _pose(new.origin)
     if old.type != "fixed" and not close_vectors(old.axis, new.axis, "ratio"):
         yield "axis", list(old.axis), list(new.axis)
@@ -326,7 +381,7 @@ def _same_mimic(old: Joint, new: Joint, joints: dict[str, str]) -> bool:
     if a is None or b is None:
         return a is b
     return (joints.get(a.joint) == b.joint and close(a.multiplier, b.multiplier, "ratio")
-            and close(a.offset, b.offset, "angle"))
+            and close(a.offset, b.offset, "angle", ANGLE))
 
 
 def _mimic(joint: Joint) -> dict[str, str | float] | None:

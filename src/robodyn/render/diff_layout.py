@@ -15,20 +15,34 @@ _UNITS = {"mass": "kg", "com": "m", "inertia": "kg·m²", "principal_moments": "
           "damping": "", "friction": ""}
 
 
-def number(value: JSONValue) -> str:
-    """A value in few characters: 4 significant digits, lists and maps compacted."""
+DIGITS = 4  # significant digits of a value in a table
+MOST_DIGITS = 17  # enough for any double to print as itself
+
+
+def number(value: JSONValue, digits: int = DIGITS) -> str:
+    """A value in few characters: `digits` significant digits, lists and maps compacted."""
     if value is None:
         return "–"
     if isinstance(value, (bool, str)):
         return str(value)
     if isinstance(value, int | float):
-        return "0" if value == 0 else f"{value:.4g}"
+        return "0" if value == 0 else f"{value:.{digits}g}"
     if isinstance(value, dict):
-        return ", ".join(f"{k} {number(v)}" for k, v in value.items())
+        return ", ".join(f"{k} {number(v, digits)}" for k, v in value.items())
     if isinstance(value, list | tuple):
-        return "(" + ", ".join(number(v) for v in value) + ")" if not value or not \
+        return "(" + ", ".join(number(v, digits) for v in value) + ")" if not value or not \
             isinstance(value[0], str) else "; ".join(value)
     return str(value)
+
+
+def distinct(old: JSONValue, new: JSONValue) -> tuple[str, str]:
+    """An old and a new value as words, with as few significant digits (DIGITS at least)
+    as tell them apart: a change is never printed as the same value twice."""
+    for digits in range(DIGITS, MOST_DIGITS + 1):
+        words = number(old, digits), number(new, digits)
+        if words[0] != words[1]:
+            return words
+    return words
 
 
 def signed(value: float | None) -> str:
@@ -51,21 +65,23 @@ def headline(result: DiffResult) -> str:
     words = [f"{count} change{'s' * (count != 1)}" if count else "no semantic change"]
     old, new = result.mass
     if abs(new - old) > 1e-12 * max(old, new, 1e-300):
-        words.append(f"total mass {number(old)} → {number(new)} kg ({percent(old, new)})")
+        before, after = distinct(old, new)
+        words.append(f"total mass {before} → {after} kg ({percent(old, new)})")
     capacity = result.capacity
     if capacity["old"] is not None and capacity["new"] is not None and \
             abs(capacity["new"] - capacity["old"]) > 1e-9 * max(capacity["old"], 1e-300):
-        words.append(f"payload capacity {number(capacity['old'])} → "
-                     f"{number(capacity['new'])} kg")
+        before, after = distinct(capacity["old"], capacity["new"])
+        words.append(f"payload capacity {before} → {after} kg")
     words.append(f"{len(result.introduced)} finding{'s' * (len(result.introduced) != 1)} "
                  f"introduced, {len(result.resolved)} resolved")
     return "; ".join(words)
 
 
 def change_rows(result: DiffResult) -> list[list[str]]:
-    """element, kind, field, old, new of each change."""
+    """element, kind, field, old, new of each change (old and new with the digits that
+    tell them apart, `distinct`)."""
     return [[c.element, c.kind, c.field + (f" [{_UNITS[c.field]}]" if _UNITS.get(c.field)
-                                            else ""), number(c.old), number(c.new)]
+                                            else ""), *distinct(c.old, c.new)]
             for c in result.changes]
 
 
@@ -106,15 +122,15 @@ GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "u
 def consequence_rows(result: DiffResult) -> list[list[str]]:
     """quantity, old, new, Δ of the whole robot."""
     old, new = result.mass
-    rows = [["total mass [kg]", number(old), number(new), signed(new - old)],
+    rows = [["total mass [kg]", *distinct(old, new), signed(new - old)],
             ["centre of mass at q [m]", number(result.com[0]), number(result.com[1]),
              number([b - a for a, b in zip(*result.com, strict=True)])]]
     capacity = result.capacity
     if capacity["old"] is not None or capacity["new"] is not None:
         delta = None if capacity["old"] is None or capacity["new"] is None else \
             capacity["new"] - capacity["old"]
-        rows.append([f"payload capacity at {capacity['frame']} [kg]", number(capacity["old"]),
-                     number(capacity["new"]), signed(delta)])
+        rows.append([f"payload capacity at {capacity['frame']} [kg]",
+                     *distinct(capacity["old"], capacity["new"]), signed(delta)])
     for key in ("median", "max"):
         rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
                      number(result.condition["new"][key]),
