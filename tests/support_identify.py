@@ -149,3 +149,19 @@ def noisy_run(path: Path, truth: Truth, rng: np.random.Generator, seconds: float
     return write_run(path, truth.joints, t, q + rng.normal(0, q_noise, q.shape),
                      qd + rng.normal(0, qd_noise, qd.shape),
                      tau + rng.normal(0, tau_noise, tau.shape))
+
+
+def held_run(path: Path, truth: Truth, rng: np.random.Generator, held: set[str],
+             seconds: float = 20.0, rate: float = 200.0, centre: np.ndarray | None = None,
+             tau_noise: float = 0.05) -> Path:
+    """A run of the truth whose `held` joints never move (at 0) and are not logged: the
+    other joints' q, q̇ and τ (noise on τ), each about `centre` [rad] (default 0)."""
+    t, q, qd, qdd = multisine(len(truth.joints), seconds, rate, rng, amplitude=0.5)
+    if centre is not None:
+        q = q + centre
+    keep = np.array([name not in held for name in truth.joints])
+    for array in (q, qd, qdd):
+        array[:, ~keep] = 0.0
+    tau = truth.torques(q, qd, qdd) + rng.normal(0, tau_noise, q.shape)
+    names = [name for name, k in zip(truth.joints, keep, strict=True) if k]
+    return write_run(path, names, t, q[:, keep], qd[:, keep], tau[:, keep])

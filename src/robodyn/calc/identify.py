@@ -43,6 +43,7 @@ from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
+STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is held
 
 
 @dataclass
@@ -250,7 +251,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", EXCITE)
     still = [j.name for j, moving, fitted in zip(model.joints, np.ptp(fit_part.q, axis=0)
-                                                 > 1e-3, measured, strict=True)
+                                                 > STILL, measured, strict=True)
              if fitted and not moving]
     if still:
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
@@ -263,7 +264,9 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     rms = np.sqrt(np.mean(tau**2, axis=0))
     scale = fit.parameter_scale(where, prior, rms, np.sqrt(np.mean(fit_part.qd**2, axis=0)),
                                 np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
-    structure = bases.structure(model, where, scale)
+    moving = np.ptp(fit_part.q, axis=0) > STILL
+    held_positions = {j: np.unique(fit_part.q[:, j]) for j in np.flatnonzero(~moving)}
+    structure = bases.structure(model, where, scale, held=held_positions, measured=measured)
     mask = np.broadcast_to(measured.astype(float), tau.shape)
     used = int(mask.sum())
     bounds, held_blocks = fit.validation_blocks(len(tau))
@@ -272,8 +275,10 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     first = np.zeros(where.size)
     first[structure.independent] = plain.estimate
     residual = (tau - Y @ first) * mask
-    noise = fit.joint_noise(residual, len(structure.independent), rms)
-    weights = regressors.row_weights(fit_part.qd, noise, regressors.slow_speeds(fit_part.qd))
+    noise = np.where(measured, fit.joint_noise(residual, len(structure.independent), rms),
+                     np.nan)  # no noise claimed for a joint whose torque is not measured
+    weights = regressors.row_weights(fit_part.qd, np.where(measured, noise, 1.0),
+                                     regressors.slow_speeds(fit_part.qd))
     weights = weights * mask
     grams = bases.block_grams(Y, weights, tau, bounds)
     normal = bases.summed(grams)

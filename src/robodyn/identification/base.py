@@ -6,6 +6,14 @@ parameter's size, factored by `scipy.linalg.qr(pivoting=True)`; the columns whos
 is above 1e-8 of the first are independent (B), every other one (D) is an exact
 combination of them, Y_D = Y_B β, so the torques see x only through x_B + β x_D.
 
+A run sees less than the model: joints it holds (not logged: held still) move in none
+of its states, and joints whose torque it does not measure give no rows. The structure
+of a run is therefore taken from random states that hold those joints where the run holds
+them (q̇ = q̈ = 0) and from the measured joints' rows only: what only the held joints'
+motion or the unmeasured rows carry (their friction, armature, offsets; the fingers'
+own motion) is then a zero column, dependent with β = 0, in no base parameter; the
+bodies they carry merge, at the held position, with the body that carries them.
+
 A run determines less than the structure allows when it moves too little: its own
 weighted regressor on the base columns gives each base parameter a standard error;
 one larger than the parameter's size is not determined by the run.
@@ -14,6 +22,7 @@ one larger than the parameter's size is not determined by the run.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from collections.abc import Mapping
 from itertools import pairwise
 
 import numpy as np
@@ -23,6 +32,8 @@ from robodyn.model import RobotModel
 
 RANK_TOLERANCE = 1e-8  # a pivot below this share of the first: a dependent column
 STRUCTURE_SAMPLES = 60  # at least this many random states for the structure
+NULL_SHARE = 1e-14  # an eigenvalue of the normal matrix below this share of the largest
+UNSEEN_SHARE = 1e-6  # a base parameter with this much of its weight in such a direction
 
 
 @dataclass(frozen=True)
@@ -53,19 +64,32 @@ class BaseSet:
         return " ".join(words)
 
 
-def structure(robot: RobotModel, where: Layout, scale: np.ndarray, seed: int = 0) -> BaseSet:
-    """The base set of a model, from random states (deterministic for a seed)."""
+def structure(robot: RobotModel, where: Layout, scale: np.ndarray, seed: int = 0, *,
+              held: Mapping[int, np.ndarray] | None = None,
+              measured: np.ndarray | None = None) -> BaseSet:
+    """The base set of a model, from random states (deterministic for a seed).
+
+    Args:
+        scale: each column's parameter size.
+        held: user joint index → the positions a run holds it at [rad] or [m]: in every
+            state the joint sits at one of them, at rest (default: none held).
+        measured: per user joint, whether its rows count (default: all).
+    """
     from scipy.linalg import qr, solve_triangular
 
     rng = np.random.default_rng(seed)
     n = len(robot.joints)
+    rows = np.ones(n, dtype=bool) if measured is None else np.asarray(measured, dtype=bool)
     lower = np.array([-np.pi if j.lower is None else j.lower for j in robot.joints])
     upper = np.array([np.pi if j.upper is None else j.upper for j in robot.joints])
-    count = max(STRUCTURE_SAMPLES, 8 * where.size // max(n, 1))
+    count = max(STRUCTURE_SAMPLES, 8 * where.size // max(int(rows.sum()), 1))
     q = lower + (upper - lower) * rng.random((count, n))
     qd, qdd = rng.normal(size=(count, n)), rng.normal(size=(count, n))
     qd[::7] = 0.0  # some states at rest, so Coulomb columns are not all ±1
-    Y = regressor(robot, where, q, qd, qdd).reshape(count * n, where.size) * scale
+    for j, positions in (held or {}).items():
+        q[:, j] = rng.choice(np.asarray(positions, dtype=float), count)
+        qd[:, j] = qdd[:, j] = 0.0
+    Y = regressor(robot, where, q, qd, qdd)[:, rows, :].reshape(-1, where.size) * scale
     _, R, pivots = qr(Y, mode="economic", pivoting=True)
     diagonal = np.abs(np.diag(R))
     rank = int(np.sum(diagonal > RANK_TOLERANCE * diagonal[0]))
@@ -85,7 +109,8 @@ class Determined:
         standard_error: their standard errors (from the per-joint noise).
         determined: per base parameter, whether its standard error is below its size.
         condition: the condition number of the weighted base regressor, columns scaled
-            by the parameters' sizes.
+            by the parameters' sizes, over the directions the run sees (eigenvalues of
+            its normal matrix above `NULL_SHARE` of the largest).
     """
 
     estimate: np.ndarray
@@ -143,12 +168,14 @@ def determine(normal: tuple[np.ndarray, np.ndarray, float], rows: int, base: Bas
     bb = b[chosen] * sizes
     values, vectors = np.linalg.eigh(Ab)
     top = float(values[-1])
-    condition = float(np.sqrt(top / values[0])) if values[0] > 0 else float("inf")
-    keep = values > 1e-14 * top
+    keep = values > NULL_SHARE * top
+    condition = float(np.sqrt(top / values[keep][0])) if keep.any() else float("inf")
     inverse = (vectors[:, keep] / values[keep]) @ vectors[:, keep].T
     coefficients = inverse @ bb
     residual = max(tt - 2 * coefficients @ bb + coefficients @ Ab @ coefficients, 0.0)
     variance = residual / max(rows - len(chosen), 1)
     error = np.sqrt(np.maximum(variance * np.diag(inverse), 0.0))
-    error = np.where(keep.all(), error, np.where(np.diag(inverse) > 0, error, np.inf))
+    # a base parameter with a share in a direction the run does not see: not determined
+    unseen = np.sum(vectors[:, ~keep] ** 2, axis=1) > UNSEEN_SHARE
+    error = np.where(unseen, np.inf, error)
     return Determined(coefficients * sizes, error * sizes, error < 1.0, condition)

@@ -53,7 +53,8 @@ class JointValues:
     """A joint's friction, rotor inertia and offset, before → after (SI).
 
     Attributes:
-        name: the joint; noise: its torque noise σ estimated from the fit [N·m].
+        name: the joint; noise: its torque noise σ estimated from the fit [N·m] (NaN for
+            a joint whose torque the runs do not measure).
         viscous, coulomb, armature, offset: (URDF, identified) each.
     """
 
