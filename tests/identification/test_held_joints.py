@@ -8,8 +8,9 @@ import numpy as np
 from robodyn.calc.identify import identify
 from robodyn.calc.loading import load
 from robodyn.identification.regressor import layout, regressor
-from support import corpus_urdf
 from support_identify import IR6, held_run, truth_of
+
+from support import corpus_urdf
 
 OWN = ("viscous", "coulomb", "armature", "offset")
 

@@ -21,8 +21,8 @@ one larger than the parameter's size is not determined by the run.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from collections.abc import Mapping
+from dataclasses import dataclass
 from itertools import pairwise
 
 import numpy as np
