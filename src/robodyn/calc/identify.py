@@ -15,6 +15,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -39,6 +40,12 @@ from robodyn.identification.result import (
     Trace,
 )
 from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
+
+if TYPE_CHECKING:
+    from robodyn.calc.robot import Robot
+    from robodyn.identification.base import BaseSet, Determined
+    from robodyn.identification.regressor import Layout
+    from robodyn.model import ModelJoint, RobotModel
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
 HOLDOUT = 0.3
@@ -87,14 +94,15 @@ def _times(parts: list[_Samples]) -> np.ndarray | None:
     return np.concatenate(out) if out else np.zeros(0)
 
 
-def read_samples(path: str, robot: object, options: object, notes: list[str]) -> _Samples:
+def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
+                 ) -> _Samples:
     """A run's samples with its measured torques, checked.
 
     Raises:
         InputError: no measured torque, NaN, constant or saturated torque columns.
     """
-    run = open_run(path, robot.model, options)  # type: ignore[attr-defined, arg-type]
-    joints = robot.model.joints  # type: ignore[attr-defined]
+    run = open_run(path, robot.model, options)
+    joints = robot.model.joints
     chunks = list(run.chunks)
     if not run.measured:
         raise InputError(f"{path}: the run has no measured torques (tau_<joint> columns, "
@@ -121,9 +129,9 @@ def read_samples(path: str, robot: object, options: object, notes: list[str]) ->
     return _Samples(q, qd, qdd, tau, measured, np.concatenate([c.t for c in chunks]))
 
 
-def _check_column(path: str, joint: object, tau: np.ndarray) -> None:
+def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
     """A measured torque column that cannot be fitted: NaN, constant or saturated."""
-    name = joint.name  # type: ignore[attr-defined]
+    name = joint.name
     bad = np.flatnonzero(~np.isfinite(tau))
     if bad.size:
         raise InputError(f"{path}: tau_{name}: sample {bad[0] + 1} is not a number "
@@ -131,7 +139,7 @@ def _check_column(path: str, joint: object, tau: np.ndarray) -> None:
     if np.ptp(tau) == 0:
         raise InputError(f"{path}: tau_{name}: the measured torque is constant "
                          f"({tau[0]:g}): a dead or unlogged sensor", "check the log")
-    effort = joint.effort  # type: ignore[attr-defined]
+    effort = joint.effort
     for extreme in (tau.max(), tau.min()):
         count = int(np.sum(tau == extreme))
         share = count / len(tau)
@@ -241,10 +249,10 @@ def _share(holdout: float | str) -> float:
     return value
 
 
-def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
+def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
               runs: list[str], notes: list[str]) -> Identification:
     """The identification proper on the samples read."""
-    model = loaded.model  # type: ignore[attr-defined]
+    model = loaded.model
     where = regressors.layout(model, offsets)
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
@@ -265,7 +273,7 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
     scale = fit.parameter_scale(where, prior, rms, np.sqrt(np.mean(fit_part.qd**2, axis=0)),
                                 np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
     moving = np.ptp(fit_part.q, axis=0) > STILL
-    held_positions = {j: np.unique(fit_part.q[:, j]) for j in np.flatnonzero(~moving)}
+    held_positions = {int(j): np.unique(fit_part.q[:, j]) for j in np.flatnonzero(~moving)}
     structure = bases.structure(model, where, scale, held=held_positions, measured=measured)
     mask = np.broadcast_to(measured.astype(float), tau.shape)
     used = int(mask.sum())
@@ -326,41 +334,42 @@ def _identify(loaded: object, fit_part: _Samples, held: _Samples, offsets: bool,
                               uncertainty.joint_spreads(spread, where))
 
 
-def _drivers(model: object, where: object) -> list[int]:
+def _drivers(model: RobotModel, where: Layout) -> list[int]:
     """Per model joint of the layout, the user joint that drives it."""
-    by_name = {j.name: j for j in model.every_joint}  # type: ignore[attr-defined]
+    by_name = {j.name: j for j in model.every_joint}
     out = []
-    for name in where.joints:  # type: ignore[attr-defined]
+    for name in where.joints:
         joint = by_name[name]
-        out.append(joint.position if joint.position is not None else joint.driver)
+        user = joint.position if joint.position is not None else joint.driver
+        assert user is not None  # a mimic joint has a driver
+        out.append(user)
     return out
 
 
-def _refuse_unexcited(where: object, structure: object, wls: object, run: str,
+def _refuse_unexcited(where: Layout, structure: BaseSet, wls: Determined, run: str,
                       fitted: set[str]) -> None:
     """A run that leaves a measured joint's friction or offset, or most of the base
     parameters, undetermined is refused, naming them (a held joint's keep the prior)."""
-    names = where.names  # type: ignore[attr-defined]
-    words = [structure.describe(names, j)  # type: ignore[attr-defined]
-             for j, ok in enumerate(wls.determined) if not ok]  # type: ignore[attr-defined]
+    names = where.names
+    words = [structure.describe(names, j) for j, ok in enumerate(wls.determined) if not ok]
     joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")
                    and w.split(" ")[0].split(":", 1)[1] in fitted]
-    if joint_terms or len(words) > len(wls.determined) / 2:  # type: ignore[attr-defined]
+    if joint_terms or len(words) > len(wls.determined) / 2:
         shown = joint_terms or words
         more = f" and {len(shown) - 6} more" if len(shown) > 6 else ""
         raise InputError(f"{run}: the run does not determine {', '.join(shown[:6])}{more} "
                          f"(standard error above their size; condition number "
-                         f"{wls.condition:.3g})", EXCITE)  # type: ignore[attr-defined]
+                         f"{wls.condition:.3g})", EXCITE)
 
 
-def _residuals(model: object, where: object, part: _Samples, measured: np.ndarray,
+def _residuals(model: RobotModel, where: Layout, part: _Samples, measured: np.ndarray,
                prior: np.ndarray, x: np.ndarray, Y: np.ndarray | None = None) -> Residuals:
     """RMS and peak of τ_meas − Y x before (URDF) and after (identified)."""
     if len(part.q) == 0:
         empty = np.full(len(measured), np.nan)
         return Residuals(0, empty, empty, empty, empty)
     if Y is None:
-        Y = regressor(model, where, part.q, part.qd, part.qdd)  # type: ignore[arg-type]
+        Y = regressor(model, where, part.q, part.qd, part.qdd)
 
     def stats(parameters: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         error = part.tau - Y @ parameters
@@ -376,34 +385,34 @@ def _residuals(model: object, where: object, part: _Samples, measured: np.ndarra
     return Residuals(len(part.q), before[0], before[1], after[0], after[1], trace)
 
 
-def _joint_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
+def _joint_values(model: RobotModel, where: Layout, prior: np.ndarray, x: np.ndarray,
                   noise: np.ndarray) -> list[JointValues]:
     """Friction, armature and offset per user joint, URDF → identified."""
     out = []
-    index = {name: j for j, name in enumerate(where.joints)}  # type: ignore[attr-defined]
-    for u, joint in enumerate(model.joints):  # type: ignore[attr-defined]
+    index = {name: j for j, name in enumerate(where.joints)}
+    for u, joint in enumerate(model.joints):
         j = index[joint.name]
 
         def pair(kind: str, j: int = j) -> tuple[float, float]:
-            column = where.joint_column(kind, j)  # type: ignore[attr-defined]
+            column = where.joint_column(kind, j)
             return float(prior[column]), float(x[column])
 
         offset = (0.0, 0.0)
-        if where.offsets:  # type: ignore[attr-defined]
-            column = where.offset_column(u)  # type: ignore[attr-defined]
+        if where.offsets:
+            column = where.offset_column(u)
             offset = (float(prior[column]), float(x[column]))
         out.append(JointValues(joint.name, float(noise[u]), pair("viscous"),
                                pair("coulomb"), pair("armature"), offset))
     return out
 
 
-def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
+def _link_values(model: RobotModel, where: Layout, prior: np.ndarray, x: np.ndarray,
                  carried: np.ndarray, least: np.ndarray,
                  carries: dict[str, list[str]]) -> list[LinkValues]:
     """Per moving joint's child link, mass, COM and principal moments before → after."""
     out = []
-    for k, link in enumerate(where.links):  # type: ignore[attr-defined]
-        s = where.body_slice(k)  # type: ignore[attr-defined]
+    for k, link in enumerate(where.links):
+        s = where.body_slice(k)
         old, new = inertial_of(prior[s] - carried[k]), inertial_of(x[s] - carried[k])
         out.append(LinkValues(link, (old.mass, new.mass), (old.com, new.com),
                               (tuple(old.principal()), tuple(new.principal())),
@@ -411,10 +420,10 @@ def _link_values(model: object, where: object, prior: np.ndarray, x: np.ndarray,
     return out
 
 
-def _write(found: Identification, loaded: object, output: str | None,
+def _write(found: Identification, loaded: Robot, output: str | None,
            rotors_output: str | None, inputs: list[str]) -> None:
     """The new URDF and rotor file, atomically, never over an input."""
-    model = loaded.model  # type: ignore[attr-defined]
+    model = loaded.model
     where = layout(model, bool(found.names and found.names[-1].startswith("offset:")))
     x = found.x
     carried = carried_parameters(model, where)
