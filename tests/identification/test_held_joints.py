@@ -89,3 +89,23 @@ def test_a_held_mimic_pair_is_in_no_base_parameter(tmp_path, rng):
     assert np.isnan(noise["panda_finger_joint1"])
     assert all(np.isfinite(v) for k, v in noise.items() if k not in fingers)
 
+
+
+def test_a_joint_without_measured_torque_is_in_no_base_parameter(tmp_path, rng):
+    """ir6 whose wrist_3 moves but has no tau_ column: its friction, armature and offset
+    (seen only in its own rows) are in no base parameter; the base count is the rank of
+    the run's regressor on the measured rows; no noise σ for wrist_3."""
+    truth = truth_of(IR6.read_text(), rng)
+    full = held_run(tmp_path / "full.csv", truth, rng, set())
+    data = np.genfromtxt(full, delimiter=",", names=True)
+    names = [n for n in data.dtype.names if n != "tau_wrist_3"]
+    run = tmp_path / "run.csv"
+    np.savetxt(run, np.column_stack([data[n] for n in names]), delimiter=",",
+               header=",".join(names), comments="", fmt="%.10g")
+    found = identify(str(IR6), [str(run)], smooth=0.05)
+    q = np.column_stack([data[f"q_{n}"] for n in truth.joints])
+    qd = np.column_stack([data[f"qd_{n}"] for n in truth.joints])
+    qdd = np.gradient(qd, data["t"], axis=0)
+    measured = np.array([name != "wrist_3" for name in truth.joints])
+    cut = round(len(q) * 0.7)
+    _check(found, {"wrist_3"}, _run_rank(str(IR6), q[:cut], qd[:cut], qdd[:cut], measured))
