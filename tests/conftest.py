@@ -16,6 +16,20 @@ def pytest_addoption(parser):  # type: ignore[no-untyped-def]
                      help="Rewrite golden files (README examples, reports) from current output.")
 
 
+#: Session fixtures costly enough that their tests share one pytest-xdist worker, so each
+#: is made once per run rather than once per worker (`--dist loadgroup`, pyproject.toml).
+GROUPED = ("corpus_report", "corpus_meshes", "hostile_reports")
+
+
+def pytest_collection_modifyitems(items):  # type: ignore[no-untyped-def]
+    """Put the tests of each costly session fixture in one xdist group."""
+    for item in items:
+        for name in GROUPED:
+            if name in getattr(item, "fixturenames", ()):
+                item.add_marker(pytest.mark.xdist_group(name))
+                break
+
+
 @pytest.fixture
 def regenerate(request) -> bool:  # type: ignore[no-untyped-def]
     """Whether to rewrite golden files instead of comparing with them."""

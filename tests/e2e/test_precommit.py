@@ -77,8 +77,12 @@ def repositories(tmp_path):
 
 def try_repo(hook: Path, robots: Path, *files: str) -> subprocess.CompletedProcess:
     """`pre-commit try-repo HOOK robodyn-check --files FILES` in the description repo."""
+    # pip installs without byte-compiling the hook environment's packages (numpy, scipy,
+    # matplotlib, …: much of the install's CPU time; PIP_COMPILE=0 is --no-compile, while
+    # PIP_NO_COMPILE=1 would mean compile) and without asking for a newer pip
     env = {**os.environ, "PRE_COMMIT_HOME": str(robots.parent / "pre-commit-home"),
-           "PRE_COMMIT_COLOR": "never"}
+           "PRE_COMMIT_COLOR": "never", "PIP_COMPILE": "0",
+           "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
     return subprocess.run([sys.executable, "-m", "pre_commit", "try-repo", str(hook),
                            "robodyn-check", "--files", *files], cwd=robots, env=env,
                           capture_output=True, text=True, timeout=1200)
