@@ -16,18 +16,34 @@ def pytest_addoption(parser):  # type: ignore[no-untyped-def]
                      help="Rewrite golden files (README examples, reports) from current output.")
 
 
-#: Session fixtures costly enough that their tests share one pytest-xdist worker, so each
-#: is made once per run rather than once per worker (`--dist loadgroup`, pyproject.toml).
+#: Session fixtures of this file costly enough that their tests share one pytest-xdist
+#: worker, so each is made once per run rather than once per worker (`--dist loadgroup`).
 GROUPED = ("corpus_report", "corpus_meshes", "hostile_reports")
 
 
+def _shares_a_module_fixture(item) -> bool:  # type: ignore[no-untyped-def]
+    """Whether the test uses a fixture of its own module that outlives one test (module-
+    or session-scoped, e.g. a simulated run and its reports)."""
+    definitions = getattr(getattr(item, "_fixtureinfo", None), "name2fixturedefs", {})
+    module = getattr(getattr(item, "module", None), "__name__", None)
+    return any(d.scope != "function" and d.func.__module__ == module
+               for defs in definitions.values() for d in defs)
+
+
 def pytest_collection_modifyitems(items):  # type: ignore[no-untyped-def]
-    """Put the tests of each costly session fixture in one xdist group."""
+    """One xdist group per costly shared fixture: the tests of a module that shares a
+    fixture among its tests run on one worker, and every module using one of GROUPED
+    joins that fixture's group (so a module using both makes each once)."""
+    shared: dict[str, str] = {}
     for item in items:
         for name in GROUPED:
-            if name in getattr(item, "fixturenames", ()):
-                item.add_marker(pytest.mark.xdist_group(name))
-                break
+            if name in item.fixturenames:
+                shared.setdefault(item.nodeid.split("::")[0], name)
+    for item in items:
+        path = item.nodeid.split("::")[0]
+        if any(name in item.fixturenames for name in GROUPED) or _shares_a_module_fixture(
+                item):
+            item.add_marker(pytest.mark.xdist_group(shared.get(path, path)))
 
 
 @pytest.fixture
