@@ -130,3 +130,22 @@ def test_json_carries_the_standard_errors(arm):
             assert joint["standard_error"][kind] >= 0
             assert isinstance(joint["determined"][kind], bool)
     assert any(j["determined"]["coulomb"] for j in data["joints"])
+
+
+def test_an_undetermined_value_that_moved_is_not_called_kept(arm):
+    """A value the runs do not determine alone but the fit moved (its share of a
+    combination they determine) is labelled so, never "kept from the prior"; one that
+    kept the URDF's value is labelled kept."""
+    from robodyn.render.identification import KEPT, MOVED, summary_tables
+
+    rows = {row[0]: row for title, rows, _ in summary_tables(arm) if "link" in title.lower()
+            for row in rows}
+    labels = []
+    for link in arm.links:
+        old, new = link.mass
+        cell = rows[link.name][1]
+        if link.spread is not None and not link.spread.mass.determined[0]:
+            moved = f"{old:.4g}" != f"{new:.4g}"
+            assert (MOVED in cell) == moved and (KEPT in cell) == (not moved), cell
+            labels.append(moved)
+    assert labels and any(labels)  # ir6's revolute chain moves some undetermined masses

@@ -16,6 +16,10 @@ from robodyn.identification.uncertainty import Spread
 from robodyn.render.boxes import escaped, width
 
 KEPT = "kept from the prior"
+#: an undetermined value the fit still moved: its share of a combination the runs do
+#: determine (a revolute chain's link mass with the previous link's moments), placed by
+#: the prior's metric, not measured on its own
+MOVED = "not determined alone: moved with a combination the runs determine"
 
 
 def _n(value: float | None) -> str:
@@ -23,25 +27,27 @@ def _n(value: float | None) -> str:
     return "—" if value is None or not np.isfinite(value) else f"{value:.4g}"
 
 
-def _pm(value: float, spread: Spread | None, i: int = 0) -> str:
-    """An identified value with its standard error, or that the runs leave it to the
-    prior (no error claimed)."""
+def _pm(value: float, spread: Spread | None, i: int = 0, old: float | None = None) -> str:
+    """An identified value with its standard error, or, where the runs do not determine
+    it, that it kept the prior's value or moved only with a combination (no error
+    claimed either way)."""
     if spread is None:
         return _n(value)
     if not spread.determined[i]:
-        return f"{_n(value)} ({KEPT})"
+        moved = old is not None and _n(old) != _n(value)
+        return f"{_n(value)} ({MOVED if moved else KEPT})"
     return f"{_n(value)} ± {_n(spread.error[i])}"
 
 
 def _change(pair: tuple[float, float], spread: Spread | None) -> str:
     """"URDF → identified ± σ"."""
-    return f"{_n(pair[0])} → {_pm(pair[1], spread)}"
+    return f"{_n(pair[0])} → {_pm(pair[1], spread, old=pair[0])}"
 
 
 def _vector(pair: tuple[tuple[float, ...], tuple[float, ...]], spread: Spread | None) -> str:
     """"x y z → x ± σ, y ± σ, z (kept from the prior)"."""
     return (" ".join(map(_n, pair[0])) + " → "
-            + ", ".join(_pm(v, spread, i) for i, v in enumerate(pair[1])))
+            + ", ".join(_pm(v, spread, i, pair[0][i]) for i, v in enumerate(pair[1])))
 
 
 def _joint_row(v: JointValues) -> list[str]:
@@ -100,7 +106,8 @@ def render_table(found: Identification) -> str:
         out += ["  ".join(_pad(c, w) for c, w in zip(r, widths, strict=True)).rstrip()
                 for r in rows]
     out += ["", f"± one standard error; '{KEPT}': the runs do not determine the value "
-            "(identification/uncertainty.py)"]
+            f"and it kept the URDF's; '{MOVED.split(':')[0]}': it moved only as its share of "
+            "a combination the runs determine (identification/uncertainty.py)"]
     out += [f"note: {n}" for n in found.notes] + _written(found)
     return "\n".join(out) + "\n"
 
@@ -113,7 +120,8 @@ def render_markdown(found: Identification) -> str:
                 "|" + " --- |" * len(heads)]
         out += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
     out += ["", f"± one standard error; *{KEPT}*: the runs do not determine the value "
-            "(identification/uncertainty.py).", ""]
+            f"and it kept the URDF's; *{MOVED.split(':')[0]}*: it moved only as its share "
+            "of a combination the runs determine (identification/uncertainty.py).", ""]
     out += [f"- {n}" for n in found.notes] + _written(found)
     return "\n".join(out) + "\n"
 

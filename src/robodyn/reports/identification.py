@@ -141,11 +141,13 @@ def _parameters(found: Identification,
         Paragraph("Values ± one standard error (the fit's posterior, "
                   "identification/uncertainty.py: the weighted least squares' covariance "
                   "carried through the prior to each quantity). 'kept from the prior' "
-                  "marks a value the runs do not determine: its spread is at least half "
-                  "the prior's, and no error is claimed for it."),
+                  "marks a value the runs do not determine (its spread is at least half "
+                  "the prior's) that kept the URDF's; 'not determined alone' one that "
+                  "moved only as its share of a combination the runs determine. No error "
+                  "is claimed for either."),
         Plot("links", "Link parameters, URDF → identified", links_plot(found),
              "Orange squares: the URDF; blue: identified with ±1σ bars, hollow where the "
-             "runs do not determine the value (kept from the prior)."),
+             "runs do not determine the value alone."),
         Plot("joints", "Friction, armature and offset, URDF → identified",
              joints_plot(found),
              "Orange squares: the URDF (the rotor file's values where given); blue: "
