@@ -6,7 +6,10 @@
 - `PDGravity` ("pd-gravity"): τ = Kp (q_d − q) + Kd (q̇_d − q̇) + g(q) + Jᵀ F_ext; about a
   target the error obeys M(q*) ë + (Kd + B) ė + Kp e = 0 (B the URDF's viscous damping).
 - `ComputedTorque` ("computed-torque"): τ = M(q) (q̈_d + Kd (q̇_d − q̇) + Kp (q_d − q))
-  + C(q, q̇) q̇ + g(q) + Jᵀ F_ext + τ_f(q̇); the error obeys ë + Kd ė + Kp e = 0 exactly.
+  + C(q, q̇) q̇ + g(q) + Jᵀ F_ext + τ_f; the error obeys ë + Kd ė + Kp e = 0 exactly. τ_f
+  is the plant's damping·q̇ + friction·sign(q̇), except that a joint at rest takes its
+  Coulomb friction in the direction its reference moves (`coulomb_direction`): static
+  friction would otherwise hold it while the reference leaves.
 
 The model-based terms use the robot as loaded (payload, rotors, friction, the wrench the
 robot exerts at a frame): the same numbers `robodyn gravity` and `robodyn inverse` print.
@@ -121,7 +124,8 @@ class PDGravity(Controller):
 
 
 class ComputedTorque(Controller):
-    """τ = inverse dynamics of (q, q̇, q̈_d + Kd (q̇_d − q̇) + Kp (q_d − q)).
+    """τ = inverse dynamics of (q, q̇, q̈_d + Kd (q̇_d − q̇) + Kp (q_d − q)), its Coulomb
+    friction taken in the direction the joint is to move (`coulomb_direction`).
 
     Args:
         robot: the model; aim: a target or a reference; gains: Kp [1/s²], Kd [1/s];
@@ -135,15 +139,45 @@ class ComputedTorque(Controller):
                  friction: bool) -> None:
         self.robot, self.aim, self.gains = robot, aim, gains
         self.wrench, self.friction = wrench, friction
+        coulomb = robot.joint_friction()[1]
+        self._coulomb = coulomb if friction and coulomb.any() else None
 
     def torques(self, t: float, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         q_d, qd_d, qdd_d = self.aim.at(t)
         command = qdd_d + self.gains.kd * (qd_d - qd) + self.gains.kp * (q_d - q)
-        return required_torques(self.robot, q, qd, command, wrench=self.wrench,
-                                friction=self.friction)
+        tau = required_torques(self.robot, q, qd, command, wrench=self.wrench,
+                               friction=self.friction)
+        if self._coulomb is None or (qd != 0).all():
+            return tau
+        return tau + break_away(self.robot, self._coulomb, qd,
+                                coulomb_direction(qd, qd_d, qdd_d))
 
     def desired(self, t: float) -> np.ndarray:
         return self.aim.at(t)[0]
+
+
+def coulomb_direction(qd: np.ndarray, qd_ref: np.ndarray, qdd_ref: np.ndarray
+                      ) -> np.ndarray:
+    """The direction (−1, 0, 1) per joint in which computed torque takes Coulomb friction.
+
+    A sliding joint feels friction·sign(q̇), so that is what cancels it exactly. A joint at
+    rest (q̇ = 0, held by static friction) feels none until it breaks away, so sign(q̇) = 0
+    would leave it held until the feedback alone exceeds its Coulomb level: it is given
+    the friction of the way its reference moves, sign(q̇_ref) (sign(q̈_ref) where the
+    reference itself is momentarily at rest: the way it is about to move), which breaks
+    it away as the reference leaves.
+    """
+    reference = np.sign(qd_ref)
+    reference = np.where(reference == 0, np.sign(qdd_ref), reference)
+    return np.where(qd == 0, reference, np.sign(qd))
+
+
+def break_away(robot: RobotModel, coulomb: np.ndarray, qd: np.ndarray,
+               direction: np.ndarray) -> np.ndarray:
+    """The Coulomb torque [N·m] or [N] per user joint that `direction` adds to
+    friction·sign(q̇): Gᵀ friction·(sign(G d) − sign(G q̇)), nonzero at joints at rest."""
+    moving, wanted = robot.expand(qd), robot.expand(direction)
+    return robot.reduce(coulomb * (np.sign(wanted) - np.sign(moving)))
 
 
 def holding_torques(robot: RobotModel, q: np.ndarray, wrench: Wrench | None) -> np.ndarray:

@@ -5,8 +5,11 @@ linearised ω_n and ζ (pd-gravity, computed-torque), the peak torque against th
 limit and, with saturation, how many rows were clipped. The settling time of a joint is
 the time from the start after which |e(t)| stays within 2 % of |e(0)|; it is undefined
 (—) when e(0) = 0 or when the error has not settled by the end of the run. Exceeded
-velocity limits and crossed position limits are warnings; for an unforced run without
-friction or wrench, the energy drift is measured as check's rule D010 measures it.
+velocity limits and crossed position limits are warnings, and so is a joint that static
+friction held at rest in more than 1 % of the rows while its aim moved (the controller
+could not break it away); one that ends held short of a fixed target is a note. For an
+unforced run without friction or wrench, the energy drift is measured as check's rule
+D010 measures it.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from robodyn.values import units
 
 SETTLING_BAND = 0.02  # of the initial error
 ENERGY_DRIFT_LIMIT = 1e-4  # check's default drift-limit (rule D010)
+STUCK_SHARE = 0.01  # of the rows: more held while the aim moves is warned of
 
 
 def settling_times(t: np.ndarray, error: np.ndarray, band: float = SETTLING_BAND
@@ -81,6 +85,7 @@ def summarise(run: Run, linear: tuple[np.ndarray, np.ndarray] | None = None,
                        energy_start=_rounded(run.energy[0], scale),
                        energy_end=_rounded(run.energy[-1], scale))
     exceeded = _limit_warnings(run, result, torque)
+    _stiction_warnings(run, result)
     if conservative:
         drift = energy_drift(run)
         result.info["energy_drift"] = drift
@@ -151,3 +156,29 @@ def _limit_warnings(run: Run, result: Result, torque: list[units.Kind]) -> bool:
                 f"{run.t[first]:g} s (outside in {outside[:, i].sum()} of {rows} rows); the "
                 "simulation does not stop at limits")
     return exceeded
+
+
+def _stiction_warnings(run: Run, result: Result) -> None:
+    """A warning per joint that static friction held at rest in more than `STUCK_SHARE`
+    of the rows while its aim moved; a note per joint that ends held away from a fixed
+    aim (its steady error is friction's dead band)."""
+    if run.desired is None or not run.stuck.any():
+        return
+    rows = len(run.t)
+    moving = np.zeros_like(run.stuck)
+    moving[:-1] = run.desired[1:] != run.desired[:-1]  # the aim moves on from this row
+    held = run.stuck & moving
+    error = np.abs(run.desired - run.q)
+    for i, name in enumerate(run.joints):
+        length = "m" if run.prismatic[i] else "rad"
+        count = int(held[:, i].sum())
+        if count > STUCK_SHARE * rows:
+            first = run.t[np.argmax(held[:, i])]
+            result.warnings.append(
+                f"joint '{name}': static friction held it at rest in {count} of {rows} rows "
+                f"while its reference moved (first at t = {first:g} s; max |e| "
+                f"{error[:, i].max():.4g} {length}): its Coulomb friction is not overcome")
+        elif not moving[:, i].any() and run.stuck[-1, i] and error[-1, i] > 0:
+            result.notes.append(
+                f"joint '{name}' ends held by static friction {error[-1, i]:.4g} {length} "
+                "from its target")
