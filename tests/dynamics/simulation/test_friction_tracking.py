@@ -122,3 +122,14 @@ def test_no_warning_where_nothing_was_meant_to_move(controller):
     result = load("pendulum").simulate(q0=0.01, controller=controller, duration=0.2)
     assert result.run.stuck.all()
     assert not any("static friction held" in warning for warning in result.warnings)
+
+
+def test_pd_gravity_held_short_of_its_target_is_noted():
+    """Kp·e = 1 N·m/rad · 0.05 rad is half the pendulum's 0.1 N·m of friction: it never
+    leaves q = 0, and the summary notes it ends held 0.05 rad from its target."""
+    result = load("pendulum").simulate(q0=0.0, controller="pd-gravity", target=0.05, kp=1,
+                                       duration=0.2)
+    assert result.run.stuck.all() and (result.run.q == 0).all()
+    assert any("ends held by static friction 0.05 rad from its target" in note
+               for note in result.notes)
+    assert not any("static friction held" in warning for warning in result.warnings)

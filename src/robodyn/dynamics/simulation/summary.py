@@ -6,8 +6,8 @@ limit and, with saturation, how many rows were clipped. The settling time of a j
 the time from the start after which |e(t)| stays within 2 % of |e(0)|; it is undefined
 (—) when e(0) = 0 or when the error has not settled by the end of the run. Exceeded
 velocity limits and crossed position limits are warnings, and so is a joint that static
-friction held at rest in more than 1 % of the rows while its aim moved (the controller
-could not break it away); one that ends held short of a fixed target is a note. For an
+friction held at rest in more than 5 % of the rows while its aim moved (the controller
+did not break it away); one that ends held short of a fixed target is a note. For an
 unforced run without friction or wrench, the energy drift is measured as check's rule
 D010 measures it.
 """
@@ -22,7 +22,7 @@ from robodyn.values import units
 
 SETTLING_BAND = 0.02  # of the initial error
 ENERGY_DRIFT_LIMIT = 1e-4  # check's default drift-limit (rule D010)
-STUCK_SHARE = 0.01  # of the rows: more held while the aim moves is warned of
+STUCK_SHARE = 0.05  # of the rows: more held while the aim moves is warned of
 
 
 def settling_times(t: np.ndarray, error: np.ndarray, band: float = SETTLING_BAND
