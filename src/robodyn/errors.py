@@ -167,6 +167,15 @@ def visible(text: str, json: bool = False) -> str:
     return re.sub(_UNSAFE, _json_escaped if json else _escaped, text)
 
 
+def inline(text: str) -> str:
+    """`visible`, and tab, newline and carriage return escaped too (`\\n`): a name or
+    value from a file as one line of a table row, a Markdown row, an annotation or a
+    message, whatever it holds (no length cut: `one_line` cuts)."""
+    if re.search(_CONTROL, text) is None:
+        return text
+    return re.sub(_CONTROL, _escaped, text)
+
+
 def _escaped(match: re.Match[str]) -> str:
     return match.group().encode("unicode_escape").decode("ascii")
 

@@ -13,10 +13,18 @@ from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from robodyn.changes.record import DiffResult, WorstDelta
+from robodyn.changes.semantic import Change
 from robodyn.cli import cli
-from robodyn.errors import one_line, visible
+from robodyn.errors import inline, one_line, visible
 from robodyn.findings import CheckReport, Finding, Severity
-from robodyn.render import CALCULATION_FORMATS, CHECK_FORMATS, calculation_renderer, check_renderer
+from robodyn.render import (
+    CALCULATION_FORMATS,
+    CHECK_FORMATS,
+    calculation_renderer,
+    check_renderer,
+    diff_renderer,
+)
 from robodyn.reports.pages import check_pages
 from robodyn.results import Column, Result
 from robodyn.values.units import TORQUE
@@ -129,3 +137,102 @@ def test_a_csv_header_bidi_override_is_escaped_in_the_error_line(tmp_path):
     result = CliRunner().invoke(cli, ["inverse", "pendulum", "--trajectory", str(run)])
     assert result.exit_code == 3 and raw(result.stderr, allowed="\n") == [], result.stderr
     assert "\\u202e" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+
+
+# Any text, newlines, carriage returns and tabs included: a name from a file.
+LINE_BREAKING = st.text(st.sampled_from([*map(chr, sorted(UNSAFE)), "\n", "\r", "\t", "a",
+                                         "é", "|", "%", ",", '"', "\\"]),
+                        min_size=1, max_size=12)
+
+
+def lines_of(text: str) -> list[str]:
+    """`text`'s lines as any reader splits them (\\r, \\x85, U+2028 included)."""
+    return text.splitlines()
+
+
+def gravity_result(joint: str, robot: str, note: str) -> Result:
+    """A gravity result of two joints, the first named `joint`."""
+    column = Column("tau", "τ", np.array([1.5, 2.0]), (TORQUE, TORQUE))
+    return Result("gravity", robot, [joint, "b"], [column], notes=[note], warnings=[note],
+                  inputs={"q": [0.0, 0.0], "units": {"q": ["rad", "rad"]}})
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(LINE_BREAKING, LINE_BREAKING, LINE_BREAKING)
+@pytest.mark.parametrize("fmt", ["table", "md", "csv"])
+def test_a_name_with_line_breaks_stays_on_its_row(fmt, joint, robot, note):
+    """A joint, robot or note holding newlines or any control character: as many lines
+    as with plain names, the joint's row one line, nothing raw; JSON keeps the name."""
+    render = calculation_renderer(fmt, output="file")
+    text = render(gravity_result(joint, robot, note))
+    plain = render(gravity_result("j", "r", "n"))
+    assert len(lines_of(text)) == len(lines_of(plain)), text
+    assert raw(text) == [] and "\t" not in text
+    row = [line for line in lines_of(text) if "1.5" in line]
+    assert len(row) == 1 and (fmt != "table" or inline(joint) in row[0]), row
+    data = json.loads(calculation_renderer("json")(gravity_result(joint, robot, note)))
+    assert data["joints"][0] == joint
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(LINE_BREAKING, LINE_BREAKING, LINE_BREAKING)
+def test_a_finding_with_line_breaks_is_one_annotation_and_one_sarif_line(subject, message,
+                                                                        hint):
+    """check --format github: one line per finding plus the tally; SARIF's message texts
+    hold no control character (newline included) once parsed."""
+    report = report_of("robot.urdf", subject, message, hint)
+    github = check_renderer("github")(report, "error")
+    assert len(lines_of(github)) == len(report.findings) + 1, github
+    assert raw(github, allowed="\n") == [] and "\t" not in github
+    sarif = json.loads(check_renderer("sarif")(report, "error"))
+    for found in sarif["runs"][0]["results"]:
+        assert raw(found["message"]["text"], allowed="") == [], found
+    junit = check_renderer("junit")(report, "error")
+    assert raw(junit, allowed="\n") == []
+
+
+def diff_result(joint: str, message: str) -> DiffResult:
+    """A diff of one renamed joint `joint` and one introduced finding about it."""
+    worst = WorstDelta(joint, 0.5, [0.0], 0.1)
+    finding = Finding("new.urdf", "S001", Severity.ERROR, joint, message, message, 3)
+    return DiffResult("old.urdf", "new.urdf", ("new.urdf", "old.urdf"),
+                      [Change(joint, "joint", "name", "elbow", joint)], {}, {"elbow": joint},
+                      [joint], ["revolute"], (1.0, 2.0), ([0.0] * 3, [0.0] * 3),
+                      {"q": [0.0], "old": [1.0], "new": [1.5], "delta": [0.5],
+                       "worst": [worst]},
+                      {"old": None, "new": None, "frame": None},
+                      {k: {"min": 1.0, "median": 1.0, "max": 1.0} for k in ("old", "new")},
+                      None, [finding], [], notes=[message])
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(LINE_BREAKING, LINE_BREAKING)
+@pytest.mark.parametrize("fmt", ["table", "md", "github", "sarif"])
+def test_a_diff_of_a_name_with_line_breaks_keeps_its_rows(fmt, joint, message):
+    """robodyn diff with a joint renamed to any text: as many lines as a plain rename,
+    nothing raw; SARIF's messages one line once parsed; JSON keeps the name."""
+    render = diff_renderer(fmt)
+    text, plain = render(diff_result(joint, message)), render(diff_result("j", "m"))
+    assert raw(text, allowed="\n") == [] and "\t" not in text
+    if fmt == "sarif":
+        for found in json.loads(text)["runs"][0]["results"]:
+            assert raw(found["message"]["text"], allowed="") == []
+    else:
+        assert len(lines_of(text)) == len(lines_of(plain)), text
+    data = json.loads(diff_renderer("json")(diff_result(joint, message)))
+    assert data["changes"][0]["element"] == joint
+
+
+def test_a_joint_name_with_a_newline_is_one_row_of_gravity_and_check(tmp_path):
+    """The tester's URDF: a joint named 'el\\x9b2Jbow&#10;x' (C1 control, character
+    reference of a newline): one row of gravity's table and md, escaped as \\n."""
+    urdf = (DATA.parent.parent / "robots/pendulum.urdf").read_text()
+    path = tmp_path / "nl.urdf"
+    path.write_text(urdf.replace('"pivot"', '"el\u009b2Jbow&#10;x"'))
+    runner = CliRunner()
+    for fmt in ("table", "md", "csv"):
+        result = runner.invoke(cli, ["gravity", str(path), "--q", "0", "--format", fmt])
+        assert result.exit_code == 0, result.output
+        rows = [line for line in lines_of(result.stdout) if "bow" in line]
+        assert len(rows) == 1 and "el\\x9b2Jbow\\nx" in rows[0], result.stdout
+        assert not any(line.startswith("x") for line in lines_of(result.stdout))

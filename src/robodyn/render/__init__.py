@@ -2,19 +2,23 @@
 
 What a renderer returns passes through `errors.visible` here, the one place: no control
 character, C1 control or bidi override from a file (a mesh's bytes, a CSV header, a
-joint name) reaches a terminal or a report raw. Check's text keeps rich's colours, so
-its findings are escaped before they are drawn instead.
+joint name) reaches a terminal or a report raw. Before that, every text of the result
+(names, notes, warnings, messages, inputs) is `errors.inline`d, tab, newline and carriage
+return included, so a joint named "a\nb" stays on its table row, its Markdown row, its
+annotation line (`inline_copy`; JSON of a calculation or diff keeps the names
+themselves, JSON's own escape). Check's text keeps rich's colours, so its findings are
+escaped before they are drawn instead.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import fields, is_dataclass, replace
 from functools import partial
 from importlib import import_module
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, TypeVar, cast
 
-from robodyn.errors import visible
+from robodyn.errors import inline, visible
 
 if TYPE_CHECKING:
     from robodyn.changes.record import DiffResult
@@ -41,7 +45,9 @@ def calculation_renderer(name: str, output: str | None = None) -> Callable[[Resu
     renderer: Callable[..., str] = getattr(import_module(module), function)
     if name == "table" and output not in (None, "-"):
         renderer = partial(renderer, fit=False)
-    return lambda result: visible(renderer(result), json=name == "json")
+    if name == "json":
+        return lambda result: visible(renderer(result), json=True)
+    return lambda result: visible(renderer(inline_result(result)))
 
 
 #: Format name -> "module:function" of the renderer of a check report.
@@ -69,7 +75,9 @@ def diff_renderer(name: str) -> Callable[[DiffResult], str]:
     characters from files escaped (`errors.visible`)."""
     module, function = DIFF_FORMATS[name].split(":")
     renderer: Callable[[DiffResult], str] = getattr(import_module(module), function)
-    return lambda result: visible(renderer(result), json=name in ("json", "sarif"))
+    if name == "json":
+        return lambda result: visible(renderer(result), json=True)
+    return lambda result: visible(renderer(inline_copy(result)), json=name == "sarif")
 
 
 def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
@@ -84,13 +92,35 @@ def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
 
 
 def visible_report(report: CheckReport) -> CheckReport:
-    """A copy of a check report whose paths, names, messages and hints are `visible`."""
-    def shown(text: str | None) -> str | None:
-        return None if text is None else visible(text)
+    """A copy of a check report whose paths, names, messages and hints are `inline`:
+    one line each, whatever a file's names hold."""
+    return inline_copy(report)
 
-    findings = [replace(f, path=visible(f.path), subject=shown(f.subject),
-                        message=visible(f.message), hint=visible(f.hint), file=shown(f.file),
-                        calls=tuple((visible(a), n, visible(m)) for a, n, m in f.calls))
-                for f in report.findings]
-    return replace(report, files=[visible(p) for p in report.files], findings=findings,
-                   config=shown(report.config))
+
+T = TypeVar("T")
+
+
+def inline_copy(value: T) -> T:
+    """`value` with every string in it `errors.inline`d: in lists, tuples (named ones
+    too), dicts (keys too) and dataclasses (their init fields), recursively; anything
+    else (numbers, arrays, enums) as it is."""
+    if isinstance(value, str):
+        return cast(T, inline(value))
+    if isinstance(value, list):
+        return cast(T, [inline_copy(item) for item in value])
+    if isinstance(value, tuple):
+        items = [inline_copy(item) for item in value]
+        return cast(T, type(value)(*items) if hasattr(value, "_fields") else tuple(items))
+    if isinstance(value, dict):
+        return cast(T, {inline_copy(k): inline_copy(v) for k, v in value.items()})
+    if is_dataclass(value) and not isinstance(value, type):
+        return cast(T, replace(value, **{f.name: inline_copy(getattr(value, f.name))
+                                         for f in fields(value) if f.init}))
+    return value
+
+
+def inline_result(result: Result) -> Result:
+    """A copy of a calculation result whose texts are `inline` (`inline_copy`); its
+    series and run (time series for plots, which renderers ignore) as they are."""
+    return replace(result, **{f.name: inline_copy(getattr(result, f.name))
+                              for f in fields(result) if f.name not in ("series", "run")})

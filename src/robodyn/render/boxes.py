@@ -17,7 +17,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from robodyn.errors import visible
+from robodyn.errors import inline
 
 # Latin and the Greek letters ("τ [N·m]") take one cell each (tests/render/test_boxes.py
 # checks it against unicodedata, whose import the common tables so avoid).
@@ -100,11 +100,12 @@ def _vertical(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str
 
 def escaped(headings: Sequence[str], rows: Sequence[Sequence[str]], title: str | None = None
             ) -> tuple[list[str], list[list[str]], str | None]:
-    """Headings, cells and title with control characters and bidi overrides escaped
-    (`errors.visible`), before their widths are measured: the escape `\\x1b` takes four
-    cells, and the renderers' final `visible` pass then finds nothing to lengthen."""
-    return ([visible(str(h)) for h in headings], [[visible(str(c)) for c in row] for row in rows],
-            None if title is None else visible(title))
+    """Headings, cells and title with control characters (newlines and tabs too) and
+    bidi overrides escaped (`errors.inline`), before their widths are measured: the
+    escape `\\x1b` takes four cells, a cell stays on its row, and the renderers' final
+    `visible` pass then finds nothing to lengthen."""
+    return ([inline(str(h)) for h in headings], [[inline(str(c)) for c in row] for row in rows],
+            None if title is None else inline(title))
 
 
 def _pad(text: str, size: int, right: bool) -> str:
