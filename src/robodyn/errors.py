@@ -176,6 +176,12 @@ def inline(text: str) -> str:
     return re.sub(_CONTROL, _escaped, text)
 
 
+def unsafe_characters(text: str) -> list[str]:
+    """The distinct characters of `text` that `inline` escapes (controls, newlines and
+    tabs included, DEL, C1, U+2028/9, bidi marks), in order of first appearance."""
+    return list(dict.fromkeys(re.findall(_CONTROL, text)))
+
+
 def _escaped(match: re.Match[str]) -> str:
     return match.group().encode("unicode_escape").decode("ascii")
 

@@ -167,3 +167,27 @@ def test_an_implausible_effort_limit_is_flagged(variant, effort, severity, words
 def test_a_plausible_effort_limit_is_not_flagged(variant, effort):
     """S015 is quiet for a real actuator's limit, 10⁻⁶ itself and the 1e16 'unlimited' idiom."""
     assert not only(variant("pendulum", 'effort="10"', f'effort="{effort}"'), "S015")
+
+
+@pytest.mark.parametrize("old, new, kind, shown", [
+    ('name="pivot"', 'name="pi\u202evot"', "joint", "pi\\u202evot"),
+    ('name="pivot"', 'name="el\u009b2Jbow&#10;x"', "joint", "el\\x9b2Jbow\\nx"),
+    ('<link name="bob">', '<link name="b&#9;ob">', "link", "b\\tob"),
+])
+def test_a_name_with_a_control_or_bidi_character_is_an_error(variant, old, new, kind, shown):
+    """S016: a joint or link named with U+202E, a C1 control and a newline (a character
+    reference), or a tab: an error naming the element, its name escaped, at its line."""
+    replacements = [old, new] + (['<child link="bob"/>', '<child link="b&#9;ob"/>']
+                                 if kind == "link" else [])
+    path = variant("pendulum", *replacements)
+    (f,) = only(path, "S016")
+    assert f.severity == Severity.ERROR and f.line == line_of(path, new)
+    assert f"{kind} '{shown}'" in f.message and f.subject is not None
+    assert ("bidi" in f.message) == ("\u202e" in new)
+    assert f.subject.replace("\n", "&#10;").replace("\t", "&#9;") == new.split('"')[1]
+
+
+def test_printable_names_are_not_flagged(variant):
+    """S016 is quiet for names of letters from any script, digits, spaces and punctuation."""
+    path = variant("pendulum", 'name="pivot"', 'name="Gelenk ä-τ_1 (Ω) 关节"')
+    assert not only(path, "S016")

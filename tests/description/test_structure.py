@@ -9,9 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robodyn.description.structure import NUMBER, parse_numbers, structure_problems
+from robodyn.description.structure import NUMBER, name_problems, parse_numbers, structure_problems
 from robodyn.description.xml import decode, parse_xml
-from robodyn.errors import URDFError
+from robodyn.errors import URDFError, inline
 
 LINK = '<link name="{0}"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" ' \
        'iyy="1" iyz="0" izz="1"/></inertial></link>'
@@ -160,3 +160,27 @@ def test_a_hostile_attribute_is_refused_without_backtracking(raw):
     """A long attribute that is almost numbers is refused (the grammar is matched in
     linear time: a backtracking pattern would not finish)."""
     assert parse_numbers(raw) is None
+
+
+UNSAFE_NAMES = st.text(st.sampled_from(["a", "é", "τ", " ", "\t", "\n", "\r", "\x85", "\x7f",
+                                        "\x9b", "\u2028", "\u202e", "\u2066", "\u200f"]),
+                       min_size=1, max_size=8)
+
+
+@settings(max_examples=80, deadline=None)
+@given(UNSAFE_NAMES)
+def test_an_unsafe_name_is_one_s016_problem_shown_escaped(name):
+    """Any joint name: an S016 problem exactly when it holds a control, DEL, C1, U+2028
+    or bidi character (XML 1.0 has no other C0), naming the joint with the name escaped (one line, nothing raw)."""
+    referenced = "".join(f"&#{ord(c)};" for c in name)  # raw tabs, newlines: normalised
+    root = parse(robot(LINK.format("a") + LINK.format("b")
+                       + joint(referenced, "a", "b")))
+    found = name_problems(root, "x.urdf")
+    assert root.find("joint").get("name") == name
+    if name.strip("aéτ ") == "" and "\t" not in name:
+        assert found == []
+        return
+    (problem,) = found
+    assert problem.rule == "S016" and problem.subject == name and not problem.fatal
+    assert f"joint '{inline(name)}'" in problem.detail
+    assert inline(problem.detail) == problem.detail  # nothing left to escape

@@ -105,7 +105,7 @@ def test_no_unsafe_character_survives_a_check_report_page(fmt):
 def test_mesh_bytes_and_bidi_names_reach_no_output_raw(tmp_path, monkeypatch):
     """A mesh holding NUL, DEL and ESC (its parse error quotes them) and a URDF joint named
     with U+202E and a C1 control: escaped on stdout, on stderr, in every check format,
-    the report, and in a CSV run's header."""
+    the report, and in a CSV run's header; check fails on the name (S016)."""
     monkeypatch.chdir(tmp_path)
     shutil.copytree(DATA / "mesharm_description", "m")
     Path("m/meshes/forearm.obj").write_bytes(b"v 1 2 3\nv 1 x\x00\x7f\x1b[31m\nf 1 2 3\n")
@@ -122,7 +122,7 @@ def test_mesh_bytes_and_bidi_names_reach_no_output_raw(tmp_path, monkeypatch):
                  ["simulate", "bidi.urdf", "--q0", "0", "--duration", "0.01", "--dt",
                   "0.005", "-o", "-"], ["gravity", "bidi.urdf", "--q", "0 0"]):
         result = runner.invoke(cli, args)
-        assert result.exit_code in (0, 3), result.output
+        assert result.exit_code in ((1,) if args[0] == "check" else (0, 3)), result.output
         assert raw(result.stdout) == [] and raw(result.stderr) == [], args
     assert runner.invoke(cli, ["report", "bidi.urdf", "-o", "r.md"]).exit_code == 0
     written = [p.read_text() for p in Path(".").glob("r*") if p.is_file()]

@@ -59,6 +59,8 @@ _RULES = [
          "an XML declaration after blank lines or with a version other than 1.x (read)"),
     Rule("S015", "implausible-effort-limit", "structure", WARN,
          "a moving joint's effort limit that is zero, negative or below 1e-6 N·m or N"),
+    Rule("S016", "unsafe-character-in-name", "structure", ERR,
+         "a robot, link or joint name with a control character or a bidi override"),
     Rule("I001", "nonpositive-mass", "inertia", ERR, "a body with mass ≤ 0"),
     Rule("I002", "inertia-not-psd", "inertia", ERR,
          "a negative principal moment of inertia"),

@@ -25,7 +25,13 @@ from robodyn.description.records import (
     Pose,
 )
 from robodyn.description.samples import resolve_robot
-from robodyn.description.structure import SHAPES, parse_numbers, shape_problems, structure_problems
+from robodyn.description.structure import (
+    SHAPES,
+    name_problems,
+    parse_numbers,
+    shape_problems,
+    structure_problems,
+)
 from robodyn.description.xml import declaration_problem, decode, parse_xml, read_bytes
 from robodyn.errors import URDFError
 
@@ -135,6 +141,14 @@ def _describe(text: str, root: _Element, path: str, source: bytes, lenient: bool
     if declaration is not None:  # read as XML 1.0: a warning, nothing left out
         problems = [declaration, *problems]
         notes = (*notes, str(declaration))
+    named = name_problems(root, path)  # built as written: a finding, nothing left out
+    if named:
+        if source_map is not None:
+            named = [_relocated(p, source_map) for p in named]
+        problems = [*problems, *named]
+        more = f" (and {len(named) - 1} more: robodyn check lists them)" if len(named) > 1 \
+            else ""
+        notes = (*notes, f"{named[0]}{more}")
     links = tuple(_link(element, bool(cosmetic)) for element in root.iterfind("link"))
     joints = tuple(_joint(element, element.get("name") in dropped)
                    for element in root.iterfind("joint"))

@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING
 
-from robodyn.errors import URDFError
+from robodyn.errors import URDFError, inline, unsafe_characters
 
 if TYPE_CHECKING:
     from lxml.etree import _Element
@@ -120,6 +121,43 @@ def structure_problems(root: _Element, path: str) -> list[URDFError]:
     if links and not any(p.fatal for p in problems):
         problems.extend(_tree_problems(links, parent_of, path))
     return problems
+
+
+def name_problems(root: _Element, path: str) -> list[URDFError]:
+    """S016 (an error, not blocking: the robot is built as written): the robot, a link
+    or a joint whose name holds a control character (a newline, a tab, ESC, C1), DEL,
+    U+2028/9 or a bidirectional mark or override (U+202E reverses the text after it, the
+    "Trojan Source" spoofing of what a reviewer reads). Each names the element and shows
+    the name escaped, with the characters."""
+    problems = []
+    for element in (root, *root.iterfind("link"), *root.iterfind("joint")):
+        name = element.get("name") or ""
+        found = unsafe_characters(name)
+        if not found:
+            continue
+        kind = "robot" if element is root else element.tag
+        problems.append(URDFError(
+            path, element.sourceline,
+            f"{kind} '{inline(name)}' has {_characters(found)} in its name: "
+            + ("it displays reordered or hidden (bidi spoofing), " if _bidi(found) else "")
+            + "outputs show it escaped and a command line cannot easily type it",
+            "rename it with printable characters only", rule="S016",
+            subject=None if element is root else name, fatal=False))
+    return problems
+
+
+def _characters(found: list[str]) -> str:
+    """'U+202E RIGHT-TO-LEFT OVERRIDE and U+000A' for the characters found."""
+    named = [f"U+{ord(c):04X}" + (f" {unicodedata.name(c)}" if unicodedata.name(c, "") else "")
+             for c in found]
+    return ("the character " if len(named) == 1 else "the characters ") + ", ".join(named)
+
+
+def _bidi(found: list[str]) -> bool:
+    """Whether any of the characters is a bidirectional mark, embedding or override."""
+    return any(unicodedata.bidirectional(c) in ("LRE", "RLE", "LRO", "RLO", "PDF", "LRI",
+                                                "RLI", "FSI", "PDI", "LRM", "RLM", "ALM")
+               or c in "\u200e\u200f\u061c" for c in found)
 
 
 def _links(root: _Element, path: str, problems: list[URDFError]) -> dict[str, _Element]:
