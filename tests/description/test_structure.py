@@ -170,8 +170,9 @@ UNSAFE_NAMES = st.text(st.sampled_from(["a", "é", "τ", " ", "\t", "\n", "\r", 
 @settings(max_examples=80, deadline=None)
 @given(UNSAFE_NAMES)
 def test_an_unsafe_name_is_one_s016_problem_shown_escaped(name):
-    """Any joint name: an S016 problem exactly when it holds a control, DEL, C1, U+2028
-    or bidi character (XML 1.0 has no other C0), naming the joint with the name escaped (one line, nothing raw)."""
+    """Any joint name: an S016 problem exactly when it holds a control (XML 1.0 has tab,
+    newline and CR of C0), DEL, C1, U+2028 or bidi character, naming the joint with the
+    name escaped (one line, nothing raw)."""
     referenced = "".join(f"&#{ord(c)};" for c in name)  # raw tabs, newlines: normalised
     root = parse(robot(LINK.format("a") + LINK.format("b")
                        + joint(referenced, "a", "b")))
