@@ -41,13 +41,86 @@ def chain(tmp_path, joints: int, names: list[str] | None = None, velocity: str =
 
 
 def test_a_large_robot_is_refused_up_front_with_the_numbers(tmp_path):
-    """A 24-joint chain: refused before optimising, naming joints, harmonics, samples."""
-    result = run("excite", chain(tmp_path, 24), "-o", str(tmp_path / "x.csv"), code=3)
+    """A 24-joint chain whose random starts alone exceed --max-seconds 10 by the cost
+    model's bound: refused before anything runs, naming the sizes and the way out."""
+    result = run("excite", chain(tmp_path, 24), "-o", str(tmp_path / "x.csv"),
+                 "--max-seconds", "10", code=3)
     assert result.stderr.startswith("Error: ") and result.stderr.count("\n") == 1
     for words in ("24 joints", "5 harmonics", "100 samples", "2400 × 312", "--harmonics",
-                  "too large for excite's optimiser"):
+                  "at most 10 s (--max-seconds)", "give --max-seconds "):
         assert words in result.stderr
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_search_is_judged_by_the_measured_cost_of_an_evaluation(tmp_path):
+    """budget: 12 joints at the defaults (109 evaluations per iteration, 60 iterations)
+    pass at 5 ms an evaluation (~33 s) and are refused at 50 ms, with --max-seconds in
+    the hint; a larger --max-seconds allows them."""
+    from robodyn.calc.excite import _bounds, _family, budget
+
+    robot = robodyn.load(chain(tmp_path, 12))
+    family, bounds = _family(10.0, 5, None), _bounds(robot, 0.1, None)
+    budget(robot, family, bounds, 100, MAX_SECONDS)(0.005)
+    with pytest.raises(InputError, match=r"50 ms per evaluation as measured") as refused:
+        budget(robot, family, bounds, 100, MAX_SECONDS)(0.05)
+    assert "give --max-seconds 3" in refused.value.hint  # 109 × 60 × 0.05 s ≈ 330 s
+    budget(robot, family, bounds, 100, 400.0)(0.05)
+
+
+def test_the_optimiser_reports_its_measured_evaluation_before_searching():
+    """optimise calls `measured` once, before SLSQP, with a positive cost [s]; raising
+    there stops it."""
+    from robodyn.calc.excite import _bounds, _family
+    from robodyn.identification.excitation import optimise
+
+    robot = robodyn.load("two_link_arm")
+    family, bounds = _family(2.0, 3, None), _bounds(robot, 0.1, None)
+    seen: list[float] = []
+
+    def stop(seconds: float) -> None:
+        seen.append(seconds)
+        raise InputError("stopped")
+
+    with pytest.raises(InputError, match="stopped"):
+        optimise(robot.model, family, bounds, np.linspace(0, 2, 50, endpoint=False),
+                 measured=stop)
+    assert len(seen) == 1 and seen[0] > 0
+
+
+def test_an_unsuccessful_search_is_a_warning_and_keeps_every_limit(tmp_path, monkeypatch):
+    """SLSQP stopped after 1 iteration ("Iteration limit reached", not a success): exit
+    0 with a warning quoting the optimiser, and every written row within the limits."""
+    import pyarrow.csv as pacsv
+
+    monkeypatch.setattr("robodyn.calc.excite.MAX_ITERATIONS", 1)
+    out = tmp_path / "x.csv"
+    result = run("excite", *ARM, "-o", str(out))
+    assert "warning: scipy's SLSQP ended without success after 1 iterations: Iteration " \
+           "limit reached" in result.stderr
+    assert "keeps every limit" in result.stderr
+    table = pacsv.read_csv(out)
+    for joint in robodyn.load("two_link_arm").model.joints:
+        middle, half = (joint.lower + joint.upper) / 2, (joint.upper - joint.lower) / 2
+        q = table.column(f"q_{joint.name}").to_numpy()
+        qd = table.column(f"qd_{joint.name}").to_numpy()
+        assert np.abs(q - middle).max() <= 0.9 * half + 1e-9
+        assert np.abs(qd).max() <= 0.9 * joint.velocity + 1e-9
+
+
+def test_a_trajectory_beyond_a_limit_is_refused_and_not_written(tmp_path, monkeypatch):
+    """Were the fitted trajectory to leave a limit (its motion tripled here), excite
+    refuses it, naming the joint and the limit, and writes nothing."""
+    from robodyn.calc import excite as module
+    from robodyn.identification.excitation import scaled
+
+    fitted = module._fitted
+    monkeypatch.setattr(module, "_fitted",
+                        lambda *args: (scaled(fitted(*args)[0], 3.0), None))
+    out = tmp_path / "x.csv"
+    result = run("excite", *ARM, "-o", str(out), code=3)
+    assert "of joint 'shoulder' (with the margin); not written" in result.stderr \
+        or "of joint 'elbow' (with the margin); not written" in result.stderr
+    assert not out.exists()
 
 
 def test_the_cost_estimate_grows_with_every_factor():
@@ -157,10 +230,12 @@ def test_a_bracket_name_keeps_a_following_unit(tmp_path):
                                              ("a&#8238;b", "a\\u202eb"), ("a&#9;b", "a\\tb")])
 def test_a_joint_name_with_a_control_character_is_refused_before_writing(tmp_path, command,
                                                                          name, shown):
-    """A C1 control, a bidi override or a tab in a joint name: excite and simulate refuse
-    to write its header (exit 3), and write nothing."""
+    """A C1 control, a bidi override or a tab in a joint name: a warning (S016), then
+    excite and simulate refuse to write its header (exit 3), and write nothing."""
     path = chain(tmp_path, 1, names=[name])
     out = tmp_path / "x.csv"
     result = run(command[0], path, *command[1:], "-o", str(out), code=3)
-    assert result.stderr.startswith(f"Error: column 'q_{shown}'")
+    warning, error = result.stderr.splitlines()  # the name's S016, then the refusal
+    assert warning.startswith("warning: ") and f"joint '{shown}'" in warning
+    assert error.startswith(f"Error: column 'q_{shown}'")
     assert not out.exists()

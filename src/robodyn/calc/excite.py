@@ -3,7 +3,8 @@ its summary (see `identification.excitation` for the family and the criterion)."
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -12,6 +13,7 @@ from robodyn import __version__
 from robodyn.calc.clearance import Clearance
 from robodyn.errors import InputError
 from robodyn.identification.excitation import (
+    RANDOM_SETS,
     Bounds,
     Excitation,
     Fourier,
@@ -37,10 +39,13 @@ MIN_LIMIT = 1e-6  # [rad|m, /s, /s²] a position range, velocity or acceleration
 #                   below it moves nothing (its share of the limit would be 0/0)
 MAX_SEED = 2**32 - 1
 MAX_ITERATIONS = 60  # SLSQP's
-MAX_SECONDS = 120.0  # the optimisation's estimated worst case, refused beyond
-# The cost model (measured on a 2-core machine under one BLAS thread): per objective
-# evaluation, Pinocchio's regressor per sample and joint, then an SVD of the stacked
-# (samples·n) × (≤ 13 n) regressor; SLSQP's subproblem per constraint × variable².
+MAX_SECONDS = 120.0  # [s] the default --max-seconds: the search's estimate refused beyond
+LIMIT_TOLERANCE = 1e-9  # a written row may use 1 + this share of a limit (rounding)
+# The cost model, an upper bound per objective evaluation (measured on a 2-core machine
+# under one BLAS thread): Pinocchio's regressor per sample and joint, then an SVD of the
+# stacked (samples·n) × (≤ 13 n) regressor; SLSQP's subproblem per constraint × variable².
+# It bounds the random starts before they run; the search is then estimated from the
+# evaluations the random starts took (`budget`).
 SAMPLE_SECONDS = 1e-5
 SVD_SECONDS = 3e-10
 QP_SECONDS = 1e-9
@@ -52,7 +57,8 @@ CRITERION = ("condition number of the column-scaled base regressor (Pinocchio's 
 def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
            base_frequency: Value | None = None, rate: Value = 100.0, seed: int = 0,
            margin: Value = 0.1, acceleration_limit: Value | None = None,
-           output: str | None = None, inputs: Sequence[str] = ()) -> Result:
+           output: str | None = None, inputs: Sequence[str] = (),
+           max_seconds: Value = MAX_SECONDS) -> Result:
     """An excitation trajectory of the robot, optimised for identification.
 
     Args:
@@ -64,6 +70,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         acceleration_limit: |q̈| limits [rad/s²|m/s²], one for all or one per joint.
         output: a .csv or .parquet file of t, q_, qd_, qdd_ (written atomically, never over
             one of `inputs`), or None.
+        max_seconds: the longest optimisation allowed [s], estimated from the measured
+            cost of one evaluation before the search starts (refused beyond).
 
     Returns:
         The summary: per joint the shares of its limits used; the condition number, what
@@ -71,7 +79,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
 
     Raises:
         InputError: a bad value, a robot without moving joints or with a floating base,
-            a joint without position and velocity limits, no trajectory clear of collisions.
+            a joint without position and velocity limits, no trajectory clear of
+            collisions, an optimisation estimated over `max_seconds`.
     """
     seed = _seed(seed)
     family = _family(duration, harmonics, base_frequency)
@@ -83,7 +92,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     count = int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
                         * family.duration))
     samples = np.arange(max(count, 50)) * family.duration / max(count, 50)
-    _check_work(robot, family, bounds, len(samples))
+    limit = _positive(max_seconds, units.TIME, "--max-seconds")
+    _check_starts(robot, family, bounds, len(samples), limit)
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
     from threadpoolctl import threadpool_limits
@@ -92,13 +102,15 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         # summation order, so the same seed gives the same trajectory in the API too
         with threadpool_limits(limits=1, user_api="blas"):
             found = optimise(robot.model, family, bounds, samples, seed=seed,
-                             clearance=checked, max_iterations=MAX_ITERATIONS)
+                             clearance=checked, max_iterations=MAX_ITERATIONS,
+                             measured=budget(robot, family, bounds, len(samples), limit))
     except ValueError as exc:
         raise InputError(f"{robot.model.description.path}: {exc}", "lower --margin or check "
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
     q, qd, qdd = family.states(x, t)
+    _check_limits(robot, bounds, q, qd, qdd)
     if output is not None:
         columns = {"t": t}
         for j, name in enumerate(robot.joints):
@@ -138,32 +150,90 @@ def _rows(family: Fourier, rate: float, joints: int) -> int:
 
 
 def estimated_seconds(joints: int, harmonics: int, samples: int, constraints: int,
-                      iterations: int = MAX_ITERATIONS) -> float:
-    """The optimisation's worst case [s] on a 2-core machine: SLSQP's finite differences
-    take one objective evaluation per free coefficient (n (2K − 1)) and iteration."""
+                      iterations: int = MAX_ITERATIONS, evaluation: float | None = None
+                      ) -> float:
+    """The search's worst case [s]: SLSQP's finite differences take one objective
+    evaluation per free coefficient (n (2K − 1)) and iteration, each `evaluation` [s]
+    (None: the cost model's upper bound on a 2-core machine)."""
     variables = joints * (2 * harmonics - 1)
-    evaluation = (SAMPLE_SECONDS * samples * joints
-                  + SVD_SECONDS * samples * joints * (13 * joints) ** 2)
+    if evaluation is None:
+        evaluation = evaluation_bound(joints, samples)
     return iterations * ((variables + 1) * evaluation
                          + QP_SECONDS * constraints * variables ** 2)
 
 
-def _check_work(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int) -> None:
-    """Refuse an optimisation estimated to take over `MAX_SECONDS`."""
-    n = len(robot.joints)
+def evaluation_bound(joints: int, samples: int) -> float:
+    """The cost model's upper bound on one objective evaluation [s]: the regressor of
+    every sample, an SVD of the (samples·n) × 13n stack."""
+    return (SAMPLE_SECONDS * samples * joints
+            + SVD_SECONDS * samples * joints * (13 * joints) ** 2)
+
+
+def _constraints(bounds: Bounds, samples: int) -> int:
+    """SLSQP's linear inequalities: two per finite limit and sample."""
     limited = (np.isfinite(bounds.upper).sum() + np.isfinite(bounds.velocity).sum()
                + np.isfinite(bounds.acceleration).sum())
-    seconds = estimated_seconds(n, family.harmonics, samples, int(2 * limited * samples))
-    if seconds > MAX_SECONDS:
+    return int(2 * limited * samples)
+
+
+def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int,
+                  limit: float) -> None:
+    """Refuse, before anything runs, random starts (and the search's one iteration)
+    whose cost model's upper bound is over `limit` [s]."""
+    n = len(robot.joints)
+    seconds = ((RANDOM_SETS + 3) * evaluation_bound(n, samples)
+               + estimated_seconds(n, family.harmonics, samples,
+                                   _constraints(bounds, samples), iterations=1))
+    if seconds > limit:
         raise InputError(
-            f"{robot.model.description.path}: excite's optimiser would take up to "
-            f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
-            f"{n * family.size} coefficients, {samples} samples: a {samples * n} × {13 * n} "
-            f"regressor per evaluation, {n * family.size + 1} evaluations per iteration, "
-            f"{MAX_ITERATIONS} iterations); at most ~{MAX_SECONDS:.0f} s",
-            "lower --harmonics (2 at least) or --duration × --base-frequency (the samples "
-            "are 20 per period of the highest harmonic); a robot with this many joints is "
-            "too large for excite's optimiser")
+            f"{robot.model.description.path}: excite's random starts and first iteration "
+            f"would take up to ~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics "
+            f"= {n * family.size} coefficients, {samples} samples: a {samples * n} × "
+            f"{13 * n} regressor per evaluation, {n * family.size + 1} evaluations per "
+            f"iteration); at most {limit:g} s (--max-seconds)",
+            _way_out(seconds))
+
+
+def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limit: float
+           ) -> Callable[[float], None]:
+    """What `optimise` calls with the measured seconds of one evaluation: refuses the
+    search when its estimate (`MAX_ITERATIONS` iterations at that cost) is over `limit`."""
+    n = len(robot.joints)
+
+    def check(evaluation: float) -> None:
+        seconds = estimated_seconds(n, family.harmonics, samples,
+                                    _constraints(bounds, samples), evaluation=evaluation)
+        if seconds > limit:
+            raise InputError(
+                f"{robot.model.description.path}: excite's optimiser would take up to "
+                f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
+                f"{n * family.size} coefficients, {samples} samples: a {samples * n} × "
+                f"{13 * n} regressor, {evaluation * 1e3:.3g} ms per evaluation as measured, "
+                f"{n * family.size + 1} evaluations per iteration, up to {MAX_ITERATIONS} "
+                f"iterations); at most {limit:g} s (--max-seconds)", _way_out(seconds))
+    return check
+
+
+def _way_out(seconds: float) -> str:
+    """The hint of a refused optimisation: allow it, or make it smaller."""
+    return (f"give --max-seconds {math.ceil(seconds)} to allow it, or lower --harmonics "
+            "(2 at least) or --duration × --base-frequency (the samples are 20 per period "
+            "of the highest harmonic)")
+
+
+def _check_limits(robot: RobotLike, bounds: Bounds, q: np.ndarray, qd: np.ndarray,
+                  qdd: np.ndarray) -> None:
+    """Refuse a trajectory whose written rows leave a limit (with the margin): whatever
+    the optimiser said, what is written keeps every one."""
+    used = bounds.used(q, qd, qdd)
+    over = np.argwhere(used > 1 + LIMIT_TOLERANCE)
+    if len(over):
+        kind, j = over[0]
+        what = ("position range", "velocity limit", "acceleration limit")[kind]
+        raise InputError(
+            f"{robot.model.description.path}: excite's trajectory uses {used[kind, j]:.6g} "
+            f"of the {what} of joint '{robot.joints[j]}' (with the margin); not written",
+            "lower --harmonics or --margin, or give another --seed")
 
 
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
@@ -300,6 +370,15 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
                         "URDF's (position about the middle of its range)")
     if contact is not None:
         result.warnings.append(f"the trajectory touches: {contact}")
+    if not found.converged:
+        start = found.condition >= found.start_condition
+        result.warnings.append(
+            f"scipy's SLSQP ended without success after {found.iterations} iterations: "
+            f"{found.message}; the trajectory is "
+            + ("the best random start" if start else "the best point it reached")
+            + f" (condition number {found.condition:.6g}; random median "
+            f"{float(np.median(random)):.6g}) and keeps every limit with the margin on "
+            "every written row (checked); another --seed or --harmonics may do better")
     return result
 
 

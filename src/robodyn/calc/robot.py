@@ -474,14 +474,15 @@ class Robot:
     def excite(self, *, duration: Value = 10.0, harmonics: int = 5,
                base_frequency: Value | None = None, rate: Value = 100.0, seed: int = 0,
                margin: Value = 0.1, acceleration_limit: Value | None = None,
-               output: str | None = None, inputs: tuple[str, ...] | list[str] = ()
-               ) -> Result:
+               output: str | None = None, inputs: tuple[str, ...] | list[str] = (),
+               max_seconds: Value = 120.0) -> Result:
         """An excitation trajectory for identification (see `calc.excite.excite`)."""
         from robodyn.calc.excite import excite  # dispatch point: identification
 
         return excite(self, duration=duration, harmonics=harmonics,
                       base_frequency=base_frequency, rate=rate, seed=seed, margin=margin,
-                      acceleration_limit=acceleration_limit, output=output, inputs=inputs)
+                      acceleration_limit=acceleration_limit, output=output, inputs=inputs,
+                      max_seconds=max_seconds)
 
     def joint_table(self) -> Result:
         """The joints every vector follows, in order: type, limits, frames (and which

@@ -34,6 +34,9 @@ from robodyn.render import calculation_renderer
               help="Share of each limit kept free (position about the range's middle).")
 @click.option("--acceleration-limit", metavar="A",
               help="|q̈| limit [rad/s²|m/s²], one for all joints or one per joint.")
+@click.option("--max-seconds", metavar="S", default="120 s", show_default=True,
+              help="Longest optimisation allowed, estimated from the measured cost of "
+                   "one evaluation before the search (refused beyond).")
 @click.option("--output", "-o", type=FILE, metavar="TRAJ",
               help="Write t, q_<joint>, qd_<joint>, qdd_<joint> to TRAJ (.csv or .parquet).")
 @click.option("--summary", type=FILE_OR_DASH, metavar="FILE",
@@ -43,7 +46,7 @@ from robodyn.render import calculation_renderer
 @output_record
 def excite(robot: str, sources: SourceOptions, duration: str, harmonics: int,
            base_frequency: str | None, rate: str, seed: int, margin: str,
-           acceleration_limit: str | None, output: OutputOptions) -> None:
+           acceleration_limit: str | None, max_seconds: str, output: OutputOptions) -> None:
     """Write an excitation trajectory whose regressor is well conditioned.
 
     A finite Fourier series per joint (Swevers et al. 1997) that starts and ends at rest,
@@ -65,7 +68,7 @@ def excite(robot: str, sources: SourceOptions, duration: str, harmonics: int,
     summary = loaded.excite(duration=duration, harmonics=harmonics,
                             base_frequency=base_frequency, rate=rate, seed=seed,
                             margin=margin, acceleration_limit=acceleration_limit,
-                            output=output.output, inputs=files)
+                            output=output.output, inputs=files, max_seconds=max_seconds)
     fmt = resolve_format(output.fmt, output.summary, CALCULATION_FORMATS, "table",
                          "--summary")
     for message in summary.warnings:

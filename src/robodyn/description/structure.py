@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import re
-import unicodedata
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING
 
@@ -36,6 +35,9 @@ NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z"  # urdfdom's
 _FIELD = r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?"
 _NUMBERS = re.compile(rf" *+(?:{_FIELD}(?: ++{_FIELD})*+ *+)?+")
 SHAPES = ("box", "cylinder", "sphere", "mesh")
+# The bidirectional marks (ALM, LRM, RLM), embeddings, overrides and isolates.
+_BIDI_MARKS = frozenset("\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e"
+                        "\u2066\u2067\u2068\u2069")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
 _LINK_NUMBERS = (
@@ -147,17 +149,18 @@ def name_problems(root: _Element, path: str) -> list[URDFError]:
 
 
 def _characters(found: list[str]) -> str:
-    """'U+202E RIGHT-TO-LEFT OVERRIDE and U+000A' for the characters found."""
+    """'the characters U+202E RIGHT-TO-LEFT OVERRIDE, U+000A' for the characters found."""
+    import unicodedata  # only for a hostile name: the gravity path never loads it
+
     named = [f"U+{ord(c):04X}" + (f" {unicodedata.name(c)}" if unicodedata.name(c, "") else "")
              for c in found]
     return ("the character " if len(named) == 1 else "the characters ") + ", ".join(named)
 
 
 def _bidi(found: list[str]) -> bool:
-    """Whether any of the characters is a bidirectional mark, embedding or override."""
-    return any(unicodedata.bidirectional(c) in ("LRE", "RLE", "LRO", "RLO", "PDF", "LRI",
-                                                "RLI", "FSI", "PDI", "LRM", "RLM", "ALM")
-               or c in "\u200e\u200f\u061c" for c in found)
+    """Whether any of the characters is a bidirectional mark, embedding, override or
+    isolate."""
+    return any(c in _BIDI_MARKS for c in found)
 
 
 def _links(root: _Element, path: str, problems: list[URDFError]) -> dict[str, _Element]:

@@ -23,6 +23,8 @@ optional clearance (self-collision, ground) as a nonlinear one.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol
 
@@ -249,8 +251,8 @@ class Excitation:
 
 
 def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.ndarray,
-             seed: int = 0, clearance: Clearance | None = None, max_iterations: int = 60
-             ) -> Excitation:
+             seed: int = 0, clearance: Clearance | None = None, max_iterations: int = 60,
+             measured: Callable[[float], None] | None = None) -> Excitation:
     """The member of the family of least regressor condition number within the bounds.
 
     Args:
@@ -258,6 +260,8 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         samples: times [s] where limits, clearance and κ are evaluated.
         seed: the random starts' seed (the result is deterministic for it).
         clearance: positions (M, n) → clearances [m] that must stay ≥ 0, or None.
+        measured: called before the search with the seconds one objective evaluation
+            took (the mean over the random starts' κ); it may raise to stop there.
 
     Raises:
         ValueError: no random start is clear of collisions.
@@ -273,7 +277,10 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         raise ValueError("no random trajectory of the family is clear of collisions")
     W = np.vstack([regressor.stacked(*family.states(x, samples)) for x in usable[:3]])
     columns = regressor.choose_columns(W)
+    started = time.perf_counter()
     random = [regressor.condition(*family.states(x, samples)) for x in usable]
+    if measured is not None:
+        measured((time.perf_counter() - started) / len(usable))
     best = usable[int(np.argmin(random))]
     shape = best.shape
 
