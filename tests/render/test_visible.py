@@ -225,7 +225,8 @@ def test_a_diff_of_a_name_with_line_breaks_keeps_its_rows(fmt, joint, message):
 
 def test_a_joint_name_with_a_newline_is_one_row_of_gravity_and_check(tmp_path):
     """The tester's URDF: a joint named 'el\\x9b2Jbow&#10;x' (C1 control, character
-    reference of a newline): one row of gravity's table and md, escaped as \\n."""
+    reference of a newline): one row of gravity's table, md and csv, escaped as \\n, and
+    one name in the report's HTML and Markdown (tables, findings, plot labels)."""
     urdf = (DATA.parent.parent / "robots/pendulum.urdf").read_text()
     path = tmp_path / "nl.urdf"
     path.write_text(urdf.replace('"pivot"', '"el\u009b2Jbow&#10;x"'))
@@ -236,3 +237,10 @@ def test_a_joint_name_with_a_newline_is_one_row_of_gravity_and_check(tmp_path):
         rows = [line for line in lines_of(result.stdout) if "bow" in line]
         assert len(rows) == 1 and "el\\x9b2Jbow\\nx" in rows[0], result.stdout
         assert not any(line.startswith("x") for line in lines_of(result.stdout))
+    for page in ("r.html", "r.md"):  # the report's tables, findings and plots' labels
+        assert runner.invoke(cli, ["report", str(path), "-o", str(tmp_path / page)]
+                             ).exit_code == 0
+        written = [(tmp_path / page).read_text()] + [
+            svg.read_text() for svg in tmp_path.glob("r-plots/*.svg")]
+        assert any("el\\x9b2Jbow\\nx" in text for text in written)
+        assert not any("Jbow\n" in text or "Jbow x" in text for text in written), page

@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from robodyn.errors import inline
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -50,8 +52,9 @@ _STYLE: dict[str, Any] = {
 
 
 def plain(text: str) -> str:
-    """Text for a label that matplotlib must not read as mathtext ($ escaped)."""
-    return text.replace("$", r"\$")
+    """Text for a label that matplotlib must not read as mathtext ($ escaped), on one
+    line (a name's newlines and controls escaped, `errors.inline`)."""
+    return inline(text).replace("$", r"\$")
 
 
 @contextlib.contextmanager

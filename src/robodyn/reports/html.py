@@ -9,8 +9,9 @@ prints on A4 (`@page`, figures kept whole).
 from __future__ import annotations
 
 import re
-from html import escape
+from html import escape as escape_markup
 
+from robodyn.errors import inline
 from robodyn.reports.blocks import (
     Block,
     Cell,
@@ -23,6 +24,12 @@ from robodyn.reports.blocks import (
     Section,
     Table,
 )
+
+
+def escape(text: str) -> str:
+    """Text as HTML: markup escaped, and a name's controls, newlines and bidi marks
+    escaped too (`errors.inline`), so a joint named "a\\nb" reads as one name."""
+    return escape_markup(inline(text))
 
 STYLE = """
 :root{--error:#b00020;--warning:#8a5a00;--pass:#176b2c;--rule:#d0d0d0;--shade:#f4f4f2}

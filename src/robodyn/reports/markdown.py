@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 
+from robodyn.errors import inline
 from robodyn.reports.blocks import (
     Block,
     Cell,
@@ -28,8 +29,9 @@ _UNDERSCORE = re.compile(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])")
 
 
 def text(value: str) -> str:
-    """Plain text safe in Markdown: markup characters escaped, no HTML, one line."""
-    value = " ".join(value.split())
+    """Plain text safe in Markdown: markup characters escaped, no HTML, one line (a
+    name's newlines, tabs and controls escaped, `errors.inline`; spaces collapsed)."""
+    value = " ".join(inline(value).split())
     value = value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     value = _SPECIAL.sub(r"\\\1", value)
     return _UNDERSCORE.sub(r"\\_", value)
