@@ -19,7 +19,7 @@ import re
 from collections.abc import Iterable, Iterator
 from typing import TYPE_CHECKING
 
-from robodyn.errors import URDFError
+from robodyn.errors import URDFError, inline, unsafe_characters
 
 if TYPE_CHECKING:
     from lxml.etree import _Element
@@ -35,6 +35,9 @@ NUMBER = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\Z"  # urdfdom's
 _FIELD = r"[+-]?(?:[0-9]++(?:\.[0-9]*+)?|\.[0-9]++)(?:[eE][+-]?[0-9]++)?"
 _NUMBERS = re.compile(rf" *+(?:{_FIELD}(?: ++{_FIELD})*+ *+)?+")
 SHAPES = ("box", "cylinder", "sphere", "mesh")
+# The bidirectional marks (ALM, LRM, RLM), embeddings, overrides and isolates.
+_BIDI_MARKS = frozenset("\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e"
+                        "\u2066\u2067\u2068\u2069")
 
 # Numeric attributes: (element path below <link> or <joint>, attribute, count, required).
 _LINK_NUMBERS = (
@@ -120,6 +123,44 @@ def structure_problems(root: _Element, path: str) -> list[URDFError]:
     if links and not any(p.fatal for p in problems):
         problems.extend(_tree_problems(links, parent_of, path))
     return problems
+
+
+def name_problems(root: _Element, path: str) -> list[URDFError]:
+    """S016 (an error, not blocking: the robot is built as written): the robot, a link
+    or a joint whose name holds a control character (a newline, a tab, ESC, C1), DEL,
+    U+2028/9 or a bidirectional mark or override (U+202E reverses the text after it, the
+    "Trojan Source" spoofing of what a reviewer reads). Each names the element and shows
+    the name escaped, with the characters."""
+    problems = []
+    for element in (root, *root.iterfind("link"), *root.iterfind("joint")):
+        name = element.get("name") or ""
+        found = unsafe_characters(name)
+        if not found:
+            continue
+        kind = "robot" if element is root else element.tag
+        problems.append(URDFError(
+            path, element.sourceline,
+            f"{kind} '{inline(name)}' has {_characters(found)} in its name: "
+            + ("it displays reordered or hidden (bidi spoofing), " if _bidi(found) else "")
+            + "outputs show it escaped and a command line cannot easily type it",
+            "rename it with printable characters only", rule="S016",
+            subject=None if element is root else name, fatal=False))
+    return problems
+
+
+def _characters(found: list[str]) -> str:
+    """'the characters U+202E RIGHT-TO-LEFT OVERRIDE, U+000A' for the characters found."""
+    import unicodedata  # only for a hostile name: the gravity path never loads it
+
+    named = [f"U+{ord(c):04X}" + (f" {unicodedata.name(c)}" if unicodedata.name(c, "") else "")
+             for c in found]
+    return ("the character " if len(named) == 1 else "the characters ") + ", ".join(named)
+
+
+def _bidi(found: list[str]) -> bool:
+    """Whether any of the characters is a bidirectional mark, embedding, override or
+    isolate."""
+    return any(c in _BIDI_MARKS for c in found)
 
 
 def _links(root: _Element, path: str, problems: list[URDFError]) -> dict[str, _Element]:
