@@ -1,10 +1,21 @@
 """Base parameters: the combinations of x that torques determine, by QR with pivoting.
 
 The structure comes from the model alone: the regressor of random states (uniform within
-the joint limits, normal velocities and accelerations) with each column scaled by its
-parameter's size, factored by `scipy.linalg.qr(pivoting=True)`; the columns whose pivot
-is above 1e-8 of the first are independent (B), every other one (D) is an exact
-combination of them, Y_D = Y_B β, so the torques see x only through x_B + β x_D.
+the joint limits, normal velocities and accelerations), factored by
+`scipy.linalg.qr(pivoting=True)`. The rank decision (`independent_columns`) does not
+depend on units: a column whose norm, at its parameter's size, is at most `ZERO_SHARE`
+of the largest is zero; of the rest, each scaled to unit norm, as many columns are
+independent as pivots exceed `RANK_TOLERANCE` = 1e-4 of |R_00|. Those columns (B) are
+the first pivots of the regressor with each column at its parameter's size; every other
+one (D) is a combination of them, Y_D ≈ Y_B β (least squares), so the torques see x
+only through x_B + β x_D.
+
+The tolerance is chosen from the numbers: a URDF angle rounded to four decimals
+(rpy="1.5708" for π/2, 3.7e-6 rad off) turns an exact dependence of xarm7 into a
+direction with a unit-norm pivot of 4e-6 (a condition number of 1e6 for any run: no
+measurement determines it), while the weakest genuine direction of ir6, panda, ur5 and
+xarm7 has a pivot of 2.5e-2 or more; the count equals an SVD rank at the same
+tolerance. excite's condition number takes its base columns by the same rule.
 
 A run sees less than the model: joints it holds (not logged: held still) move in none
 of its states, and joints whose torque it does not measure give no rows. The structure
@@ -30,7 +41,8 @@ import numpy as np
 from robodyn.identification.regressor import Layout, regressor
 from robodyn.model import RobotModel
 
-RANK_TOLERANCE = 1e-8  # a pivot below this share of the first: a dependent column
+RANK_TOLERANCE = 1e-4  # a unit-norm column's pivot at most this share of the first: dependent
+ZERO_SHARE = 1e-10  # a column at most this share of the largest column norm: a zero column
 STRUCTURE_SAMPLES = 60  # at least this many random states for the structure
 NULL_SHARE = 1e-14  # an eigenvalue of the normal matrix below this share of the largest
 UNSEEN_SHARE = 1e-6  # a base parameter with this much of its weight in such a direction
@@ -75,7 +87,7 @@ def structure(robot: RobotModel, where: Layout, scale: np.ndarray, seed: int = 0
             state the joint sits at one of them, at rest (default: none held).
         measured: per user joint, whether its rows count (default: all).
     """
-    from scipy.linalg import qr, solve_triangular
+    from scipy.linalg import solve_triangular
 
     rng = np.random.default_rng(seed)
     n = len(robot.joints)
@@ -89,15 +101,50 @@ def structure(robot: RobotModel, where: Layout, scale: np.ndarray, seed: int = 0
     for j, positions in (held or {}).items():
         q[:, j] = rng.choice(np.asarray(positions, dtype=float), count)
         qd[:, j] = qdd[:, j] = 0.0
-    Y = regressor(robot, where, q, qd, qdd)[:, rows, :].reshape(-1, where.size) * scale
-    _, R, pivots = qr(Y, mode="economic", pivoting=True)
-    diagonal = np.abs(np.diag(R))
-    rank = int(np.sum(diagonal > RANK_TOLERANCE * diagonal[0]))
+    Y = regressor(robot, where, q, qd, qdd)[:, rows, :].reshape(-1, where.size)
+    R, pivots, rank, factor = independent_columns(Y, scale)
     independent, dependent = pivots[:rank], pivots[rank:]
     scaled = solve_triangular(R[:rank, :rank], R[:rank, rank:])
-    beta = scaled * scale[independent][:, None] / scale[dependent][None, :]
+    beta = scaled * factor[independent][:, None] / factor[dependent][None, :]
     beta[np.abs(beta) < 1e-10 * max(1.0, float(np.abs(beta).max(initial=0)))] = 0.0
     return BaseSet(np.asarray(independent), np.asarray(dependent), beta)
+
+
+def independent_columns(Y: np.ndarray, scale: np.ndarray | None = None
+                        ) -> tuple[np.ndarray, np.ndarray, int, np.ndarray]:
+    """The rank decision and the choice of independent columns of a stacked regressor
+    (rows, P), by QR with pivoting.
+
+    The decision is scale-free: a column whose norm times its parameter's size (`scale`,
+    default 1) is at most `ZERO_SHARE` of the largest such is zero (rounding, not
+    signal); the others at unit norm, the rank is the number of pivots with
+    |R_ii| > `RANK_TOLERANCE`·|R_00|. The columns: the first `rank` pivots of Y·scale
+    (each column at its parameter's size: the best conditioned choice for the fit), kept
+    when those columns at unit norm have singular values above `RANK_TOLERANCE` of their
+    largest; else (and without `scale`) the unit-norm pivots.
+
+    Returns:
+        R (P, P) of the columns times `factor`, the pivots (P,), the rank, and `factor`
+        (P,): Y[:, p]·factor[p] = (Q R)[:, k] for p = pivots[k].
+    """
+    from scipy.linalg import qr
+
+    norms = np.linalg.norm(Y, axis=0)
+    size = np.ones(Y.shape[1]) if scale is None else np.asarray(scale, dtype=float)
+    weighed = norms * size
+    zero = weighed <= ZERO_SHARE * float(weighed.max(initial=0.0))
+    unit = 1.0 / np.where(zero, 1.0, norms)
+    _, R, pivots = qr(np.where(zero, 0.0, Y * unit), mode="economic", pivoting=True)
+    diagonal = np.abs(np.diag(R))
+    top = float(diagonal[0]) if diagonal.size else 0.0
+    rank = int(np.sum(diagonal > RANK_TOLERANCE * top)) if top > 0 else 0
+    if scale is None or rank == 0:
+        return R, np.asarray(pivots), rank, unit
+    _, R_sized, by_size = qr(np.where(zero, 0.0, Y * size), mode="economic", pivoting=True)
+    values = np.linalg.svd(Y[:, by_size[:rank]] * unit[by_size[:rank]], compute_uv=False)
+    if values[-1] > RANK_TOLERANCE * values[0]:
+        return R_sized, np.asarray(by_size), rank, size
+    return R, np.asarray(pivots), rank, unit
 
 
 @dataclass(frozen=True)

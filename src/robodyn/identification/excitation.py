@@ -29,10 +29,11 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 import pinocchio as pin
 
+from robodyn.identification.base import independent_columns
+
 if TYPE_CHECKING:
     from robodyn.model.robot_model import RobotModel
 
-RANK_TOLERANCE = 1e-8  # |R_ii| below this fraction of |R_00|: a dependent column
 RANDOM_SETS = 20  # random coefficient sets compared against (and the starts tried)
 SHRINK = 0.8  # amplitude factor per step while a trajectory is not clear
 
@@ -147,17 +148,10 @@ class Regressor:
         return W.reshape(M * n, -1)
 
     def choose_columns(self, W: np.ndarray) -> np.ndarray:
-        """The base columns of a well-excited stacked regressor: QR with column pivoting,
-        the pivots whose |R_ii| exceed `RANK_TOLERANCE`·|R_00| (sorted)."""
-        import scipy.linalg
-
-        scale = np.linalg.norm(W, axis=0)
-        used = np.flatnonzero(scale > 0)
-        _, R, pivots = scipy.linalg.qr(W[:, used] / scale[used], mode="economic",
-                                       pivoting=True)
-        diagonal = np.abs(np.diag(R))
-        rank = int(np.sum(diagonal > RANK_TOLERANCE * diagonal[0]))
-        self.columns = np.sort(used[pivots[:rank]])
+        """The base columns of a well-excited stacked regressor (sorted), by the rank
+        decision of the base parameters (`base.independent_columns`)."""
+        _, pivots, rank, _ = independent_columns(W)
+        self.columns = np.sort(pivots[:rank])
         return self.columns
 
     def condition(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> float:
