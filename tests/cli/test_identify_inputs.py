@@ -70,6 +70,8 @@ def test_a_xacro_robot_writes_its_expanded_urdf_and_says_so(tmp_path):
     ("floating_urdf", "joint 'base_float' is floating: robot 'ir6' has a floating base, "
                       "and identification is for fixed-base robots today"),
     ("base_floating", "--base floating: identification is for fixed-base robots today"),
+    ("base_columns", "column 'base_x' is a floating base's pose: identification is for "
+                     "fixed-base robots today"),
     ("joint_mismatch", "unknown column 'q_elbw'"),
     ("other_robot", "unknown column 'q_pivot'"),
     ("nan", "data row 6, column 'tau_elbow': the value is missing or not finite"),
@@ -90,6 +92,12 @@ def test_bad_inputs_exit_3_with_one_line_and_nothing_written(tmp_path, case, wor
     elif case == "base_floating":
         extra = ["--base", "floating"]
         _run(run)
+    elif case == "base_columns":  # a floating-base run (simulate --base floating)
+        _run(run)
+        lines = run.read_text().splitlines()
+        pose = ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"]
+        run.write_text("\n".join([",".join([lines[0], *pose])]
+                                 + [line + ",0,0,0.5,0,0,0,1" for line in lines[1:]]) + "\n")
     elif case == "joint_mismatch":
         names = list(truth_of(IR6.read_text(), np.random.default_rng(0)).joints)
         names[2] = "elbw"
@@ -122,5 +130,6 @@ def test_bad_inputs_exit_3_with_one_line_and_nothing_written(tmp_path, case, wor
     assert done.exit_code == 3, done.output
     assert done.output.startswith("Error: ") and done.output.count("\n") == 1, done.output
     assert words in done.output
+    assert "add --base floating" not in done.output  # a hint identify would refuse
     for name in ("new.urdf", "new.toml", "summary.json"):
         assert not (tmp_path / name).exists(), name

@@ -23,7 +23,7 @@ from robodyn.calc.identify_files import rotors_text, urdf_bytes
 from robodyn.calc.loading import load
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
-from robodyn.errors import InputError, ModelError
+from robodyn.errors import InputError, ModelError, one_line
 from robodyn.files import check_output, write_bytes, write_text
 from robodyn.identification import base as bases
 from robodyn.identification import fit, merge, uncertainty
@@ -40,6 +40,7 @@ from robodyn.identification.result import (
     Trace,
 )
 from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
+from robodyn.runs.tables import FloatingPoseError
 
 if TYPE_CHECKING:
     from robodyn.calc.robot import Robot
@@ -48,6 +49,9 @@ if TYPE_CHECKING:
     from robodyn.model import ModelJoint, RobotModel
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
+FIXED_ONLY = ("identification is for fixed-base robots today (a floating base's "
+              "parameters are not identified)")
+FIXED_HINT = "identify a robot whose root link is fixed to the world"
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
 STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is held
@@ -101,7 +105,11 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
     Raises:
         InputError: no measured torque, NaN, constant or saturated torque columns.
     """
-    run = open_run(path, robot.model, options)
+    try:
+        run = open_run(path, robot.model, options)
+    except FloatingPoseError as error:
+        raise InputError(f"{path}: column '{one_line(error.column)}' is a floating base's "
+                         f"pose: {FIXED_ONLY}", FIXED_HINT) from None
     joints = robot.model.joints
     chunks = list(run.chunks)
     if not run.measured:
@@ -184,9 +192,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         raise InputError("identify needs at least one --trajectory")
     share = _share(holdout)
     if base != "fixed":
-        raise InputError(f"--base {base}: identification is for fixed-base robots today "
-                         "(a floating base's parameters are not identified)",
-                         "identify a robot whose root link is fixed to the world")
+        raise InputError(f"--base {base}: {FIXED_ONLY}", FIXED_HINT)
     try:
         loaded = load(robot, rotors=rotors, xacro_args=xacro_args,
                       package_paths=package_paths)
@@ -233,7 +239,7 @@ def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
             return InputError(f"{description.where(joint.line)}: joint '{joint.name}' is "
                               f"floating: robot '{description.name}' has a floating base, "
                               "and identification is for fixed-base robots today",
-                              "identify a robot whose root link is fixed to the world")
+                              FIXED_HINT)
     return None
 
 

@@ -67,8 +67,8 @@ _QUANTITY_KIND = {"q": (units.ANGLE, units.LENGTH),
                   "qdd": (units.ANGULAR_ACCELERATION, units.ACCELERATION),
                   "tau": (units.TORQUE, units.FORCE)}
 QUANTITIES = tuple(_QUANTITY_KIND)
-__all__ = ["FORMATS", "Chunk", "Layout", "TorqueWriter", "format_of", "open_chunks", "read_chunks",
-           "read_layout"]
+__all__ = ["FORMATS", "Chunk", "FloatingPoseError", "Layout", "TorqueWriter", "format_of",
+           "open_chunks", "read_chunks", "read_layout"]
 #: Per-joint columns a simulate run adds besides tau_<joint> (the controller's desired q):
 #: known, their units checked, and not used as inputs.
 RUN_QUANTITY_KIND = {"qref": (units.ANGLE, units.LENGTH)}
@@ -84,6 +84,14 @@ _BASE_KIND = {**dict.fromkeys(BASE_POSITION, units.LENGTH), **dict.fromkeys(BASE
 #: A simulate run's contact forces f_<frame>_x|y|z [N] and moments m_<frame>_x|y|z [N·m]
 #: (world axes), known and not used.
 _CONTACT_FORCE = re.compile(r"^([fm])_(.+)_[xyz]$")
+
+
+class FloatingPoseError(InputError):
+    """A run gives a floating base's pose (`column`) for a robot fixed to the world."""
+
+    def __init__(self, message: str, hint: str, column: str) -> None:
+        super().__init__(message, hint)
+        self.column = column
 
 
 @dataclass(frozen=True)
@@ -203,9 +211,10 @@ def read_layout(path: str, robot: RobotModel,
             continue
         if base in _BASE_KIND:
             if not robot.floating:
-                raise InputError(f"{path}: column '{one_line(raw)}' is a floating base's pose, "
-                                 "and the robot's base is fixed to the world",
-                                 "add --base floating, or leave the base_ columns out")
+                raise FloatingPoseError(f"{path}: column '{one_line(raw)}' is a floating base's "
+                                        "pose, and the robot's base is fixed to the world",
+                                        "add --base floating, or leave the base_ columns out",
+                                        raw)
             columns[("base", BASE_COLUMNS.index(base))] = raw
             unit = unit or (default_units or {}).get(
                 {units.LENGTH: "length", units.ANGLE: "angle"}.get(_BASE_KIND[base], ""), "")
