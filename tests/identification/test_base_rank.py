@@ -103,3 +103,15 @@ def test_excite_condition_does_not_see_the_rounding(tmp_path):
     assert rounded_columns == exact_columns
     assert 0.5 < rounded / exact < 2.0
     assert exact < 1e3
+
+
+def test_a_sized_choice_that_fails_at_unit_norm_falls_back(rng):
+    """Columns a, a + 1e-6·e and b with b's size 1e-8: the sizes' pivots would take a and
+    its near copy; the decision keeps rank 2 with a unit-norm choice (one of a, a', and
+    b), and R is the factor of the chosen columns times `factor`."""
+    a, e, b = rng.standard_normal((3, 50))
+    Y = np.column_stack([a, a + 1e-6 * e, b])
+    R, pivots, rank, factor = base.independent_columns(Y, np.array([1.0, 1.0, 1e-8]))
+    assert rank == 2 and 2 in pivots[:rank]
+    Q = np.linalg.qr(Y[:, pivots] * factor[pivots])[0]
+    assert np.allclose(np.abs(Q.T @ (Y[:, pivots] * factor[pivots])), np.abs(R), atol=1e-9)

@@ -120,8 +120,8 @@ def independent_columns(Y: np.ndarray, scale: np.ndarray | None = None
     signal); the others at unit norm, the rank is the number of pivots with
     |R_ii| > `RANK_TOLERANCE`·|R_00|. The columns: the first `rank` pivots of Y·scale
     (each column at its parameter's size: the best conditioned choice for the fit), kept
-    when those columns at unit norm have singular values above `RANK_TOLERANCE` of their
-    largest; else (and without `scale`) the unit-norm pivots.
+    when they pass the same decision at unit norm; else (and without `scale`) the
+    unit-norm pivots. One QR of Y; the unit-norm ones are of its R (P × P), rescaled.
 
     Returns:
         R (P, P) of the columns times `factor`, the pivots (P,), the rank, and `factor`
@@ -134,17 +134,23 @@ def independent_columns(Y: np.ndarray, scale: np.ndarray | None = None
     weighed = norms * size
     zero = weighed <= ZERO_SHARE * float(weighed.max(initial=0.0))
     unit = 1.0 / np.where(zero, 1.0, norms)
-    _, R, pivots = qr(np.where(zero, 0.0, Y * unit), mode="economic", pivoting=True)
+    factor = unit if scale is None else size
+    _, R, pivots = qr(np.where(zero, 0.0, Y * factor), mode="economic", pivoting=True)
+    if scale is None:
+        return R, np.asarray(pivots), _rank(R), unit
+    M = R * (unit / size)[pivots]  # the R of Y at unit norm, columns in `pivots` order
+    _, R_unit, order = qr(M, mode="economic", pivoting=True)
+    rank = _rank(R_unit)
+    if rank == 0 or _rank(qr(M[:rank, :rank], mode="r", pivoting=True)[0]) == rank:
+        return R, np.asarray(pivots), rank, size
+    return R_unit, np.asarray(pivots)[order], rank, unit
+
+
+def _rank(R: np.ndarray) -> int:
+    """The pivots of a pivoted QR's R above `RANK_TOLERANCE` of the first (0 if none)."""
     diagonal = np.abs(np.diag(R))
     top = float(diagonal[0]) if diagonal.size else 0.0
-    rank = int(np.sum(diagonal > RANK_TOLERANCE * top)) if top > 0 else 0
-    if scale is None or rank == 0:
-        return R, np.asarray(pivots), rank, unit
-    _, R_sized, by_size = qr(np.where(zero, 0.0, Y * size), mode="economic", pivoting=True)
-    values = np.linalg.svd(Y[:, by_size[:rank]] * unit[by_size[:rank]], compute_uv=False)
-    if values[-1] > RANK_TOLERANCE * values[0]:
-        return R_sized, np.asarray(by_size), rank, size
-    return R, np.asarray(pivots), rank, unit
+    return int(np.sum(diagonal > RANK_TOLERANCE * top)) if top > 0 else 0
 
 
 @dataclass(frozen=True)
