@@ -133,3 +133,33 @@ def test_bad_inputs_exit_3_with_one_line_and_nothing_written(tmp_path, case, wor
     assert "add --base floating" not in done.output  # a hint identify would refuse
     for name in ("new.urdf", "new.toml", "summary.json"):
         assert not (tmp_path / name).exists(), name
+
+
+def test_undetermined_offsets_name_no_offsets_which_then_fits(tmp_path):
+    """A run too small to tell wrist_1's offset from its other torques: the refusal's hint
+    names --no-offsets, and identify with --no-offsets fits the same run (exit 0)."""
+    run = _run(tmp_path / "run.csv", scale=0.2)
+    done = CliRunner().invoke(cli, ["identify", "ir6", "--trajectory", str(run),
+                                    *_outputs(tmp_path)])
+    assert done.exit_code == 3 and done.output.count("\n") == 1, done.output
+    assert "does not determine offset:" in done.output and "--no-offsets" in done.output
+    again = CliRunner().invoke(cli, ["identify", "ir6", "--trajectory", str(run),
+                                     "--no-offsets", *_outputs(tmp_path)])
+    assert again.exit_code == 0, again.output
+
+
+def test_a_robot_excite_refuses_is_not_sent_to_excite(tmp_path):
+    """ir6 with wrist_3 continuous and without a velocity limit (excite refuses it): the
+    refusal of a poor run says why excite cannot help instead of suggesting it."""
+    text = IR6.read_text().replace('<limit effort="28" velocity="3.2"/>',
+                                   '<limit effort="28" velocity="0"/>', 1)
+    assert text != IR6.read_text()
+    robot = tmp_path / "unlimited.urdf"
+    robot.write_text(text)
+    run = _run(tmp_path / "run.csv", scale=0.03)
+    done = CliRunner().invoke(cli, ["identify", str(robot), "--trajectory", str(run),
+                                    *_outputs(tmp_path)])
+    assert done.exit_code == 3 and done.output.count("\n") == 1, done.output
+    assert ("robodyn excite cannot make one for this robot: joint 'wrist_3' has neither "
+            "position nor velocity limits") in done.output
+    assert "robodyn excite ROBOT" not in done.output

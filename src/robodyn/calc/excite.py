@@ -80,9 +80,7 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         check_run_path(output)
         check_run_names([f"q_{name}" for name in robot.joints])
     bounds = _bounds(robot, _share(margin), acceleration_limit)
-    count = int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
-                        * family.duration))
-    samples = np.arange(max(count, 50)) * family.duration / max(count, 50)
+    samples = _sample_times(family)
     _check_work(robot, family, bounds, len(samples))
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
@@ -105,6 +103,26 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
             columns |= {f"q_{name}": q[:, j], f"qd_{name}": qd[:, j], f"qdd_{name}": qdd[:, j]}
         write_run(output, columns, [robot.model.description.path, *inputs])
     return _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output, seed)
+
+
+def refusal(robot: RobotLike, duration: float = 60.0) -> str | None:
+    """Why `excite ROBOT --duration DURATION` (other options at their defaults) refuses
+    the robot before optimising (a floating base, a joint without limits, too many
+    joints), or None: for other commands' hints, without running the optimiser."""
+    family = _family(duration, 5, None)
+    try:
+        _check_work(robot, family, _bounds(robot, 0.1, None), len(_sample_times(family)))
+    except InputError as error:
+        return error.message
+    return None
+
+
+def _sample_times(family: Fourier) -> np.ndarray:
+    """The optimisation's sample times [s]: `SAMPLES_PER_PERIOD` per period of the
+    highest harmonic, at least 50."""
+    count = max(int(np.ceil(SAMPLES_PER_PERIOD * family.harmonics * family.base_frequency
+                            * family.duration)), 50)
+    return np.arange(count) * family.duration / count
 
 
 def _seed(seed: int) -> int:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robodyn.calc.excite import refusal as excite_refusal
 from robodyn.calc.identify_files import rotors_text, urdf_bytes
 from robodyn.calc.loading import load
 from robodyn.description.load import load_description
@@ -298,7 +299,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     normal = bases.summed(grams)
     wls = bases.determine(normal, used, structure, scale)
     fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
-    _refuse_unexcited(where, structure, wls, runs[0], fitted)
+    _refuse_unexcited(where, structure, wls, runs[0], fitted, loaded)
     R, z, rest = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
     problem = fit.ConsistentProblem(prior, scale, carried, where)
@@ -353,9 +354,11 @@ def _drivers(model: RobotModel, where: Layout) -> list[int]:
 
 
 def _refuse_unexcited(where: Layout, structure: BaseSet, wls: Determined, run: str,
-                      fitted: set[str]) -> None:
+                      fitted: set[str], robot: Robot) -> None:
     """A run that leaves a measured joint's friction or offset, or most of the base
-    parameters, undetermined is refused, naming them (a held joint's keep the prior)."""
+    parameters, undetermined is refused, naming them (a held joint's keep the prior);
+    the hint names --no-offsets when offsets are among them, and excite only for a
+    robot excite does not refuse."""
     names = where.names
     words = [structure.describe(names, j) for j, ok in enumerate(wls.determined) if not ok]
     joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")
@@ -363,9 +366,23 @@ def _refuse_unexcited(where: Layout, structure: BaseSet, wls: Determined, run: s
     if joint_terms or len(words) > len(wls.determined) / 2:
         shown = joint_terms or words
         more = f" and {len(shown) - 6} more" if len(shown) > 6 else ""
+        offsets = any(w.startswith("offset:") for w in shown)
         raise InputError(f"{run}: the run does not determine {', '.join(shown[:6])}{more} "
                          f"(standard error above their size; condition number "
-                         f"{wls.condition:.3g})", EXCITE)
+                         f"{wls.condition:.3g})", richer_run(robot, offsets))
+
+
+def richer_run(robot: Robot, offsets: bool = False) -> str:
+    """What to do about a run that determines too little: fit no offsets (when they are
+    among what it misses), or record a richer run, by excite unless excite refuses the
+    robot (then why)."""
+    refused = excite_refusal(robot)
+    record = EXCITE if refused is None else (
+        "record a richer run (robodyn excite cannot make one for this robot: "
+        f"{refused.split(': ', 1)[-1]})")
+    if not offsets:
+        return record
+    return f"fit no torque offsets (--no-offsets: they stay 0), or {record}"
 
 
 def _residuals(model: RobotModel, where: Layout, part: _Samples, measured: np.ndarray,
