@@ -132,3 +132,32 @@ def test_output_over_an_input_is_refused(tmp_path):
     with pytest.raises(InputError):
         robodyn.identify("ir6", [str(run)], output=str(run))
     assert run.read_bytes() == before
+
+
+def test_an_inaccurate_sdp_solution_is_a_note_not_a_warning(tmp_path, rng, monkeypatch):
+    """Clarabel failing and SCS stopped early (cvxpy's 'Solution may be inaccurate'): the
+    fit goes on by SCS, the summary's notes say so once, and no warning escapes."""
+    import warnings
+
+    import clarabel
+    import cvxpy
+
+    def failing(*args, **kwargs):
+        raise RuntimeError("Clarabel forced to fail by the test")
+
+    solve = cvxpy.Problem.solve
+
+    def early(self, *args, **kwargs):
+        return solve(self, *args, max_iters=30, **kwargs)
+
+    monkeypatch.setattr(clarabel, "DefaultSolver", failing)
+    monkeypatch.setattr(cvxpy.Problem, "solve", early)
+    run = noisy_run(tmp_path / "run.csv", truth_of(IR6.read_text(), rng), rng, seconds=10.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        found = robodyn.identify(str(IR6), [str(run)])
+    assert found.solver == "SCS"
+    said = [n for n in found.notes if n.startswith("the SDP solver reports an inaccurate "
+                                                   "solution: SCS: Solution may be inaccurate")]
+    assert len(said) == 1, found.notes
+    assert f"{found.prior_weight:g}" in said[0]

@@ -264,14 +264,15 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
-                         f"{where.size} parameters", EXCITE)
+                         f"{where.size} parameters", richer_run(loaded))
     still = [j.name for j, moving, fitted in zip(model.joints, np.ptp(fit_part.q, axis=0)
                                                  > STILL, measured, strict=True)
              if fitted and not moving]
     if still:
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
                          f"barely move{'s' * (len(still) == 1)}: the run cannot determine "
-                         "their friction, rotor inertia or the bodies they carry", EXCITE)
+                         "their friction, rotor inertia or the bodies they carry",
+                         richer_run(loaded))
     prior = regressors.prior_parameters(model, where)
     Y = regressors.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
     tau = np.where(measured, fit_part.tau, 0.0)
@@ -313,6 +314,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
                  + ", ".join(f"{w:g}: {e:.4g}" for w, e in zip(choice.grid, choice.errors,
                                                                strict=True))
                  + f"; solved by {consistent.solver}")
+    notes += problem.notes
     carries = merge.carries_fixed_links(model, where)
     if carries:
         notes.append("fixed links merged into their moving body; the change is written to "

@@ -24,11 +24,14 @@
    data enter as their P×P normal equations (summed per block), so the SDP's size does
    not grow with the run; it is a quadratic objective over PSD cones, solved by
    Clarabel's own interface (its constraints built once for the whole grid), by cvxpy
-   with SCS if Clarabel fails.
+   with SCS if Clarabel fails. A solver's report of an inaccurate solution (Clarabel's
+   AlmostSolved, SCS's optimal_inaccurate and cvxpy's warnings) becomes a note of the
+   summary, never a raw warning on stderr.
 """
 
 from __future__ import annotations
 
+import warnings
 from contextlib import suppress
 from dataclasses import dataclass
 
@@ -115,6 +118,7 @@ class ConsistentFit:
     Attributes:
         x: all parameters (the regressor's layout).
         solver: "CLARABEL" or "SCS".
+        notes: what the solver reported about an inaccurate solution (empty: none).
         margins: per body, ε of its pseudo-inertia constraint.
         least_eigenvalues: per body, the smallest eigenvalue of the fitted link's
             pseudo-inertia.
@@ -124,6 +128,7 @@ class ConsistentFit:
     solver: str
     margins: np.ndarray
     least_eigenvalues: np.ndarray
+    notes: tuple[str, ...] = ()
 
 
 def body_margins(prior: np.ndarray, carried: np.ndarray, where: Layout) -> np.ndarray:
@@ -160,6 +165,9 @@ class ConsistentProblem:
     pseudo-inertia − ε·1 in the PSD cone and friction and armature ≥ 0, for Clarabel's
     own interface (milliseconds; the data enter as a P×P matrix, so the run's length
     does not matter). If Clarabel fails, cvxpy solves the same problem with SCS.
+
+    `reports`: per solver report of an inaccurate solution, the λ it was given at, over
+    every solve of the problem (the λ grid too); `notes` words them for the summary.
     """
 
     def __init__(self, prior: np.ndarray, scale: np.ndarray, carried: np.ndarray,
@@ -167,6 +175,7 @@ class ConsistentProblem:
         from scipy import sparse
 
         self.where, self.scale, self.carried, self.prior = where, scale, carried, prior
+        self.reports: dict[str, list[float]] = {}
         self.margins = body_margins(prior, carried, where)
         size = where.size
         svec = _svec_map()
@@ -195,9 +204,12 @@ class ConsistentProblem:
         Raises:
             ModelError: neither Clarabel nor SCS solves it.
         """
-        values, solved = self._clarabel(normal, weight), "CLARABEL"
+        values, said = self._clarabel(normal, weight)
+        solved = "CLARABEL"
         if values is None:
-            values, solved = self._scs(normal, weight), "SCS"
+            (values, said), solved = self._scs(normal, weight), "SCS"
+        for report in said:
+            self.reports.setdefault(report, []).append(weight)
         values = values * self.scale
         # the solver's −1e-12 of a zero bound
         values[self.bounded] = np.maximum(values[self.bounded], 0.0)
@@ -205,11 +217,19 @@ class ConsistentProblem:
         least = np.array([np.linalg.eigvalsh(pseudo_inertia(values[where.body_slice(k)]
                                                             - self.carried[k]))[0]
                           for k in range(len(where.bodies))])
-        return ConsistentFit(values, solved, self.margins, least)
+        return ConsistentFit(values, solved, self.margins, least, tuple(said))
+
+    @property
+    def notes(self) -> list[str]:
+        """One summary note per distinct solver report, with the λ it came at."""
+        return [f"the SDP solver reports an inaccurate solution: {report} (at λ = "
+                + ", ".join(f"{w:g}" for w in weights) + ")"
+                for report, weights in self.reports.items()]
 
     def _clarabel(self, normal: tuple[np.ndarray, np.ndarray, float],
-                  weight: float) -> np.ndarray | None:
-        """u by Clarabel's own interface, or None when it does not solve.
+                  weight: float) -> tuple[np.ndarray | None, list[str]]:
+        """u by Clarabel's own interface, or None when it does not solve; what it
+        reports of an inaccurate solution.
 
         The data term is ‖w‖² with w = R S u − z (R the square root of YᵀW²Y): as
         cvxpy would pose it, so the quadratic's curvature is 1 and λ, and the run's
@@ -235,14 +255,17 @@ class ConsistentProblem:
         try:
             solution = clarabel.DefaultSolver(P, q, A, b, cones, settings).solve()
         except (ValueError, RuntimeError):
-            return None
-        if str(solution.status) not in ("Solved", "AlmostSolved"):
-            return None
-        return np.asarray(solution.x[:size], dtype=float)
+            return None, []
+        status = str(solution.status)
+        if status not in ("Solved", "AlmostSolved"):
+            return None, []
+        said = [] if status == "Solved" else [f"Clarabel: status {status}"]
+        return np.asarray(solution.x[:size], dtype=float), said
 
     def _scs(self, normal: tuple[np.ndarray, np.ndarray, float],
-             weight: float) -> np.ndarray:
-        """u by cvxpy with SCS (Clarabel failed).
+             weight: float) -> tuple[np.ndarray, list[str]]:
+        """u by cvxpy with SCS (Clarabel failed), and what SCS and cvxpy report of an
+        inaccurate solution (their warnings caught, not printed).
 
         Raises:
             ModelError: SCS fails too.
@@ -267,12 +290,17 @@ class ConsistentProblem:
         if self.bounded.size:
             constraints.append(u[self.bounded] >= 0)
         problem = cp.Problem(cp.Minimize(objective), constraints)
-        with suppress(cp.SolverError, ValueError):
-            problem.solve(solver="SCS")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            with suppress(cp.SolverError, ValueError):
+                problem.solve(solver="SCS")
         if problem.status not in ("optimal", "optimal_inaccurate") or u.value is None:
             raise ModelError(f"the physically consistent fit failed: {problem.status}",
                              "report this run: neither Clarabel nor SCS solved it")
-        return np.asarray(u.value, dtype=float)
+        said = [f"SCS: {' '.join(str(w.message).split())}" for w in caught]
+        if problem.status == "optimal_inaccurate" and not said:
+            said.append("SCS: status optimal_inaccurate")
+        return np.asarray(u.value, dtype=float), list(dict.fromkeys(said))
 
 
 def consistent_fit(normal: tuple[np.ndarray, np.ndarray, float], prior: np.ndarray,
