@@ -134,10 +134,13 @@ def independent_columns(Y: np.ndarray, scale: np.ndarray | None = None
     weighed = norms * size
     zero = weighed <= ZERO_SHARE * float(weighed.max(initial=0.0))
     unit = 1.0 / np.where(zero, 1.0, norms)
-    factor = unit if scale is None else size
-    _, R, pivots = qr(np.where(zero, 0.0, Y * factor), mode="economic", pivoting=True)
-    if scale is None:
-        return R, np.asarray(pivots), _rank(R), unit
+    if scale is None:  # the nonzero columns alone, the zero ones last
+        kept, dropped = np.flatnonzero(~zero), np.flatnonzero(zero)
+        _, R_kept, order = qr(Y[:, kept] * unit[kept], mode="economic", pivoting=True)
+        R = np.zeros((R_kept.shape[0], Y.shape[1]))
+        R[:, :kept.size] = R_kept
+        return R, np.concatenate([kept[order], dropped]), _rank(R_kept), unit
+    _, R, pivots = qr(np.where(zero, 0.0, Y * size), mode="economic", pivoting=True)
     M = R * (unit / size)[pivots]  # the R of Y at unit norm, columns in `pivots` order
     _, R_unit, order = qr(M, mode="economic", pivoting=True)
     rank = _rank(R_unit)
