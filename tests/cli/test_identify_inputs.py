@@ -70,6 +70,8 @@ def test_a_xacro_robot_writes_its_expanded_urdf_and_says_so(tmp_path):
     ("floating_urdf", "joint 'base_float' is floating: robot 'ir6' has a floating base, "
                       "and identification is for fixed-base robots today"),
     ("base_floating", "--base floating: identification is for fixed-base robots today"),
+    ("base_columns", "column 'base_x' is a floating base's pose: identification is for "
+                     "fixed-base robots today"),
     ("joint_mismatch", "unknown column 'q_elbw'"),
     ("other_robot", "unknown column 'q_pivot'"),
     ("nan", "data row 6, column 'tau_elbow': the value is missing or not finite"),
@@ -90,6 +92,12 @@ def test_bad_inputs_exit_3_with_one_line_and_nothing_written(tmp_path, case, wor
     elif case == "base_floating":
         extra = ["--base", "floating"]
         _run(run)
+    elif case == "base_columns":  # a floating-base run (simulate --base floating)
+        _run(run)
+        lines = run.read_text().splitlines()
+        pose = ["base_x", "base_y", "base_z", "base_qx", "base_qy", "base_qz", "base_qw"]
+        run.write_text("\n".join([",".join([lines[0], *pose])]
+                                 + [line + ",0,0,0.5,0,0,0,1" for line in lines[1:]]) + "\n")
     elif case == "joint_mismatch":
         names = list(truth_of(IR6.read_text(), np.random.default_rng(0)).joints)
         names[2] = "elbw"
@@ -122,5 +130,36 @@ def test_bad_inputs_exit_3_with_one_line_and_nothing_written(tmp_path, case, wor
     assert done.exit_code == 3, done.output
     assert done.output.startswith("Error: ") and done.output.count("\n") == 1, done.output
     assert words in done.output
+    assert "add --base floating" not in done.output  # a hint identify would refuse
     for name in ("new.urdf", "new.toml", "summary.json"):
         assert not (tmp_path / name).exists(), name
+
+
+def test_undetermined_offsets_name_no_offsets_which_then_fits(tmp_path):
+    """A run too small to tell wrist_1's offset from its other torques: the refusal's hint
+    names --no-offsets, and identify with --no-offsets fits the same run (exit 0)."""
+    run = _run(tmp_path / "run.csv", scale=0.2)
+    done = CliRunner().invoke(cli, ["identify", "ir6", "--trajectory", str(run),
+                                    *_outputs(tmp_path)])
+    assert done.exit_code == 3 and done.output.count("\n") == 1, done.output
+    assert "does not determine offset:" in done.output and "--no-offsets" in done.output
+    again = CliRunner().invoke(cli, ["identify", "ir6", "--trajectory", str(run),
+                                     "--no-offsets", *_outputs(tmp_path)])
+    assert again.exit_code == 0, again.output
+
+
+def test_a_robot_excite_refuses_is_not_sent_to_excite(tmp_path):
+    """ir6 with wrist_3 continuous and without a velocity limit (excite refuses it): the
+    refusal of a poor run says why excite cannot help instead of suggesting it."""
+    text = IR6.read_text().replace('<limit effort="28" velocity="3.2"/>',
+                                   '<limit effort="28" velocity="0"/>', 1)
+    assert text != IR6.read_text()
+    robot = tmp_path / "unlimited.urdf"
+    robot.write_text(text)
+    run = _run(tmp_path / "run.csv", scale=0.03)
+    done = CliRunner().invoke(cli, ["identify", str(robot), "--trajectory", str(run),
+                                    *_outputs(tmp_path)])
+    assert done.exit_code == 3 and done.output.count("\n") == 1, done.output
+    assert ("robodyn excite cannot make one for this robot: joint 'wrist_3' has neither "
+            "position nor velocity limits") in done.output
+    assert "robodyn excite ROBOT" not in done.output

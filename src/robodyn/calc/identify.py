@@ -19,11 +19,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robodyn.calc.excite import refusal as excite_refusal
 from robodyn.calc.identify_files import rotors_text, urdf_bytes
 from robodyn.calc.loading import load
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
-from robodyn.errors import InputError, ModelError
+from robodyn.errors import InputError, ModelError, one_line
 from robodyn.files import check_output, write_bytes, write_text
 from robodyn.identification import base as bases
 from robodyn.identification import fit, merge, uncertainty
@@ -40,6 +41,7 @@ from robodyn.identification.result import (
     Trace,
 )
 from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
+from robodyn.runs.tables import FloatingPoseError
 
 if TYPE_CHECKING:
     from robodyn.calc.robot import Robot
@@ -48,6 +50,9 @@ if TYPE_CHECKING:
     from robodyn.model import ModelJoint, RobotModel
 
 EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excite.csv"
+FIXED_ONLY = ("identification is for fixed-base robots today (a floating base's "
+              "parameters are not identified)")
+FIXED_HINT = "identify a robot whose root link is fixed to the world"
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
 STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is held
@@ -101,7 +106,11 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
     Raises:
         InputError: no measured torque, NaN, constant or saturated torque columns.
     """
-    run = open_run(path, robot.model, options)
+    try:
+        run = open_run(path, robot.model, options)
+    except FloatingPoseError as error:
+        raise InputError(f"{path}: column '{one_line(error.column)}' is a floating base's "
+                         f"pose: {FIXED_ONLY}", FIXED_HINT) from None
     joints = robot.model.joints
     chunks = list(run.chunks)
     if not run.measured:
@@ -184,9 +193,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         raise InputError("identify needs at least one --trajectory")
     share = _share(holdout)
     if base != "fixed":
-        raise InputError(f"--base {base}: identification is for fixed-base robots today "
-                         "(a floating base's parameters are not identified)",
-                         "identify a robot whose root link is fixed to the world")
+        raise InputError(f"--base {base}: {FIXED_ONLY}", FIXED_HINT)
     try:
         loaded = load(robot, rotors=rotors, xacro_args=xacro_args,
                       package_paths=package_paths)
@@ -233,7 +240,7 @@ def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
             return InputError(f"{description.where(joint.line)}: joint '{joint.name}' is "
                               f"floating: robot '{description.name}' has a floating base, "
                               "and identification is for fixed-base robots today",
-                              "identify a robot whose root link is fixed to the world")
+                              FIXED_HINT)
     return None
 
 
@@ -257,14 +264,15 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     measured = fit_part.measured & held.measured
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
-                         f"{where.size} parameters", EXCITE)
+                         f"{where.size} parameters", richer_run(loaded))
     still = [j.name for j, moving, fitted in zip(model.joints, np.ptp(fit_part.q, axis=0)
                                                  > STILL, measured, strict=True)
              if fitted and not moving]
     if still:
         raise InputError(f"{runs[0]}: joint{'s' * (len(still) > 1)} {', '.join(still)} "
                          f"barely move{'s' * (len(still) == 1)}: the run cannot determine "
-                         "their friction, rotor inertia or the bodies they carry", EXCITE)
+                         "their friction, rotor inertia or the bodies they carry",
+                         richer_run(loaded))
     prior = regressors.prior_parameters(model, where)
     Y = regressors.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
     tau = np.where(measured, fit_part.tau, 0.0)
@@ -292,7 +300,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     normal = bases.summed(grams)
     wls = bases.determine(normal, used, structure, scale)
     fitted = {j.name for j, m in zip(model.joints, measured, strict=True) if m}
-    _refuse_unexcited(where, structure, wls, runs[0], fitted)
+    _refuse_unexcited(where, structure, wls, runs[0], fitted, loaded)
     R, z, rest = fit.reduce_data(normal)
     carried = merge.carried_parameters(model, where)
     problem = fit.ConsistentProblem(prior, scale, carried, where)
@@ -306,6 +314,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
                  + ", ".join(f"{w:g}: {e:.4g}" for w, e in zip(choice.grid, choice.errors,
                                                                strict=True))
                  + f"; solved by {consistent.solver}")
+    notes += problem.notes
     carries = merge.carries_fixed_links(model, where)
     if carries:
         notes.append("fixed links merged into their moving body; the change is written to "
@@ -347,9 +356,11 @@ def _drivers(model: RobotModel, where: Layout) -> list[int]:
 
 
 def _refuse_unexcited(where: Layout, structure: BaseSet, wls: Determined, run: str,
-                      fitted: set[str]) -> None:
+                      fitted: set[str], robot: Robot) -> None:
     """A run that leaves a measured joint's friction or offset, or most of the base
-    parameters, undetermined is refused, naming them (a held joint's keep the prior)."""
+    parameters, undetermined is refused, naming them (a held joint's keep the prior);
+    the hint names --no-offsets when offsets are among them, and excite only for a
+    robot excite does not refuse."""
     names = where.names
     words = [structure.describe(names, j) for j, ok in enumerate(wls.determined) if not ok]
     joint_terms = [w for w in words if w.split(":")[0] in ("viscous", "coulomb", "offset")
@@ -357,9 +368,23 @@ def _refuse_unexcited(where: Layout, structure: BaseSet, wls: Determined, run: s
     if joint_terms or len(words) > len(wls.determined) / 2:
         shown = joint_terms or words
         more = f" and {len(shown) - 6} more" if len(shown) > 6 else ""
+        offsets = any(w.startswith("offset:") for w in shown)
         raise InputError(f"{run}: the run does not determine {', '.join(shown[:6])}{more} "
                          f"(standard error above their size; condition number "
-                         f"{wls.condition:.3g})", EXCITE)
+                         f"{wls.condition:.3g})", richer_run(robot, offsets))
+
+
+def richer_run(robot: Robot, offsets: bool = False) -> str:
+    """What to do about a run that determines too little: fit no offsets (when they are
+    among what it misses), or record a richer run, by excite unless excite refuses the
+    robot (then why)."""
+    refused = excite_refusal(robot)
+    record = EXCITE if refused is None else (
+        "record a richer run (robodyn excite cannot make one for this robot: "
+        f"{refused.split(': ', 1)[-1]})")
+    if not offsets:
+        return record
+    return f"fit no torque offsets (--no-offsets: they stay 0), or {record}"
 
 
 def _residuals(model: RobotModel, where: Layout, part: _Samples, measured: np.ndarray,
