@@ -62,6 +62,62 @@ def test_agrees_with_scipy_savgol_filter() -> None:
         np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-9 * np.abs(theirs).max())
 
 
+def _polyfit_derivatives(t: np.ndarray, y: np.ndarray, samples: int, order: int
+                         ) -> tuple[np.ndarray, np.ndarray]:
+    """The straightforward formulation: per sample, numpy.polyfit (an SVD least squares)
+    of degree `order` over its window (centred, shifted inwards at the ends), in times
+    less the sample's own scaled by the window's largest offset, differentiated at 0; of
+    the values less the sample's own (exact for neighbours, and no rounding of a large
+    offset in the fit)."""
+    first, second = np.empty_like(y), np.empty_like(y)
+    for i in range(len(t)):
+        start = min(max(i - samples // 2, 0), len(t) - samples)
+        x = t[start:start + samples] - t[i]
+        scale = np.abs(x).max()
+        coefficients = np.polyfit(x / scale, y[start:start + samples] - y[i], order)
+        first[i] = coefficients[-2] / scale
+        second[i] = 2 * coefficients[-3] / scale**2
+    return first, second
+
+
+@pytest.mark.parametrize(("samples", "order"), [(5, 2), (7, 3), (9, 4), (15, 4), (31, 3),
+                                                (51, 4), (101, 5)])
+def test_uneven_fits_equal_per_sample_polyfits(samples: int, order: int) -> None:
+    """Jittered steps (0.3–3 ms, no two windows alike): every sample, ends included,
+    gets numpy.polyfit's derivatives of its own window, to 1e-11 of each column's
+    largest, for columns far from 0 (an offset of 1e3) and near it."""
+    rng = np.random.default_rng(samples * 10 + order)
+    t = 5.0 + np.cumsum(rng.uniform(3e-4, 3e-3, 400))
+    y = np.column_stack([1e3 + np.sin(7 * t), rng.normal(size=t.size),
+                         0.2 * np.cos(40 * t) + 1e-3 * rng.normal(size=t.size)])
+    first, second = local_fit(t, y, samples, order)
+    expected_first, expected_second = _polyfit_derivatives(t, y, samples, order)
+    for ours, theirs in ((first, expected_first), (second, expected_second)):
+        np.testing.assert_array_less(np.abs(ours - theirs).max(axis=0),
+                                     1e-11 * np.abs(theirs).max(axis=0))
+
+
+def test_an_uneven_window_sees_only_its_own_samples() -> None:
+    """A NaN sample makes NaN exactly the derivatives whose windows hold it; every other
+    sample keeps its value to rounding (no sum shared between windows carries it on;
+    sample 145 is the one the windows of samples 160–169 are taken relative to), and a
+    column held at one value has derivatives of exactly 0."""
+    rng = np.random.default_rng(4)
+    t = np.cumsum(rng.uniform(5e-4, 2e-3, 300))
+    y = np.column_stack([np.sin(3 * t), np.full(t.size, 0.7312)])
+    spoilt = y.copy()
+    spoilt[145, 0] = np.nan
+    samples = 41
+    clean, spoilt_fits = np.array(local_fit(t, y, samples, 4)), np.array(
+        local_fit(t, spoilt, samples, 4))
+    starts = np.clip(np.arange(t.size) - samples // 2, 0, t.size - samples)
+    holds = (starts <= 145) & (starts + samples > 145)
+    assert np.isnan(spoilt_fits[:, holds, 0]).all()
+    for ours, theirs in zip(spoilt_fits[:, ~holds, 0], clean[:, ~holds, 0], strict=True):
+        np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-11 * np.abs(theirs).max())
+    assert not clean[:, :, 1].any() and not spoilt_fits[:, :, 1].any()
+
+
 def test_smoothing_beats_plain_differences_on_noisy_data() -> None:
     """1 kHz positions with 1e-4 rad of noise: q̈ by SG order 4 over 0.05 s is within
     1 rad/s² RMS, plain differences twice are off by tens."""

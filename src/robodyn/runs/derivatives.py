@@ -11,7 +11,8 @@ Two methods, chosen by `Derivation`:
   seconds, shifted inwards at the two ends of the run) and differentiated at that
   sample's time. The fit is non-causal (it uses samples after t) and has no lag. With
   uniform steps inside a window it is the Savitzky–Golay filter (one set of weights);
-  with uneven steps each sample gets its own fit. q̇ and q̈ come from the positions'
+  with uneven steps each sample gets its own fit, its normal equations from sums shared
+  by neighbouring windows (`runs.block_fits`). q̇ and q̈ come from the positions'
   fit; where a velocity is recorded, q̈ is the first derivative of that velocity's fit.
 
 Each sample's value depends only on the samples of its own window, so a file read in
@@ -30,6 +31,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
+
+from robodyn.runs.block_fits import block_fits
 
 DEFAULT_WINDOW = 0.05  # [s]: order 4 over 0.05 s keeps content up to ~5 Hz (docs)
 DEFAULT_ORDER = 4
@@ -200,19 +203,40 @@ def local_fit(t: np.ndarray, y: np.ndarray, samples: int, order: int
     if uniform.size:
         out[:, uniform] = _filter(t, y, uniform, samples, order)
     rest = np.setdiff1d(np.arange(n), uniform, assume_unique=True)
-    batch = max(1, _BATCH // samples)
-    # changes[i]: how many of the steps before sample i change the value; a window whose
-    # count does not grow is still (every value equal), found without reading it again
+    if rest.size:
+        out[:, rest] = _uneven(t, y, rest, starts, samples, order)
+    return out[0], out[1]
+
+
+def _uneven(t: np.ndarray, y: np.ndarray, centres: np.ndarray, starts: np.ndarray,
+            samples: int, order: int) -> np.ndarray:
+    """Least-squares derivatives (2, c, k) at `centres` (ascending) of windows starting
+    at `starts` (N,), from sums shared by neighbouring windows (`block_fits`); where
+    those give no finite value (an overflow, or a non-finite value at a block's
+    reference sample), from the window's own weights (`_direct_fits`)."""
+    fitted = block_fits(t, y, centres, starts, samples, order)
+    bad = ~np.isfinite(fitted).all(axis=(0, 2))
+    if bad.any():
+        fitted[:, bad] = _direct_fits(t, y, centres[bad], starts, samples, order)
+    # a still window (a held joint's encoder repeats its value): exactly at rest, where
+    # the fit gives 0 only to rounding and sign(q̇) of 1e-12 would be Coulomb's ±c
     changes = _still(y)
-    for low in range(0, rest.size, batch):
-        index = rest[low:low + batch]
+    fitted[:, changes[starts[centres] + samples - 1] == changes[starts[centres]]] = 0.0
+    return fitted
+
+
+def _direct_fits(t: np.ndarray, y: np.ndarray, centres: np.ndarray, starts: np.ndarray,
+                 samples: int, order: int) -> np.ndarray:
+    """Least-squares derivatives (2, c, k) at `centres`, each window's weights computed
+    and applied on its own (`_weights`): O(c·samples·order)."""
+    out = np.empty((2, len(centres), y.shape[1]))
+    batch = max(1, _BATCH // samples)
+    for low in range(0, centres.size, batch):
+        index = centres[low:low + batch]
         columns = starts[index, None] + np.arange(samples)
         weights = _weights(t[columns] - t[index, None], order)  # (c, 2, w)
-        fitted = np.moveaxis(weights @ y[columns], 1, 0)  # y[columns]: (c, w, k)
-        still = changes[starts[index] + samples - 1] == changes[starts[index]]
-        fitted[:, still] = 0.0  # a still window: exactly at rest
-        out[:, index] = fitted
-    return out[0], out[1]
+        out[:, low:low + batch] = np.moveaxis(weights @ y[columns], 1, 0)
+    return out
 
 
 def _still(y: np.ndarray) -> np.ndarray:
