@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import importlib.util
 import re
 import sysconfig
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pytest
@@ -19,6 +21,19 @@ ROOT = TESTS.parent
 #: mathtext and a comment end, which every output must keep as text
 EVIL_LINK = "<script>alert(1)</script>"
 EVIL_JOINT = "$\\alpha$ <b>elbow</b> & -->"
+
+
+def benchmark(name: str) -> ModuleType:
+    """benchmarks/NAME.py as a module, without putting benchmarks/ on sys.path: its
+    scripts are named like packages (`identify` is pre-commit's file-type library, `diff`
+    a common word), and a folder left on sys.path shadows them for every later test of
+    the worker (pre-commit's manifest test once skipped for that)."""
+    spec = importlib.util.spec_from_file_location(f"benchmarks_{name}",
+                                                  ROOT / "benchmarks" / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def normalized(text: str) -> str:

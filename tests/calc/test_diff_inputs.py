@@ -4,7 +4,6 @@ and the worst Δg search on a long chain against random poses."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,10 +17,11 @@ from robodyn.cli import cli
 from robodyn.description.samples import samples_dir
 from robodyn.errors import InputError
 
+from support import benchmark
+
 IR6 = (samples_dir() / "ir6.urdf").read_text()
 RENAMED = IR6.replace('name="elbow"', 'name="elbow_joint"')
 JOINTS = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
 
 
 def swing(path: Path, names: list[str]) -> str:
@@ -165,7 +165,7 @@ def configuration(model: pin.Model, angles: np.ndarray) -> np.ndarray:
 def test_the_worst_delta_g_of_a_long_chain_beats_5000_random_poses(tmp_path):
     """On the benchmark's 30-link chain (one link twice as heavy), each joint's worst |Δg|
     is at least the largest over 5,000 random poses (Pinocchio), and happens there."""
-    from diff import chain  # benchmarks/diff.py
+    chain = benchmark("diff").chain
 
     (tmp_path / "old.urdf").write_text(chain())
     (tmp_path / "new.urdf").write_text(chain(12))

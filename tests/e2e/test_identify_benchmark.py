@@ -3,7 +3,6 @@ unconstrained fit, and the script runs (--quick, no FIGAROH). Nothing here is ti
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import subprocess
 import sys
@@ -16,19 +15,9 @@ from robodyn.calc.identify import identify
 from robodyn.identification import base as bases
 from support_identify import IR6, noisy_run, truth_of
 
+from support import benchmark
+
 SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "identify.py"
-
-
-def baseline():
-    """benchmarks/identify.py as a module."""
-    sys.path.insert(0, str(SCRIPT.parent))
-    try:
-        spec = importlib.util.spec_from_file_location("identify_benchmark", SCRIPT)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(SCRIPT.parent))
-    return module
 
 
 def test_hand_written_baseline_is_robodyns_weighted_least_squares(tmp_path, rng,
@@ -54,7 +43,7 @@ def test_hand_written_baseline_is_robodyns_weighted_least_squares(tmp_path, rng,
     monkeypatch.setattr(bases, "determine", spy_determine)
     found = identify(str(IR6), [str(run)], smooth=0.05)
     base_set, wls = seen["structure"][-1], seen["determine"][-1]
-    mine = baseline().hand_written(str(IR6), str(run), 0.05)
+    mine = benchmark("identify").hand_written(str(IR6), str(run), 0.05)
     theirs = base_set.values(mine["x"])
     error = np.abs(theirs - wls.estimate) / np.maximum(np.abs(wls.estimate),
                                                        wls.standard_error)
@@ -87,6 +76,6 @@ def test_numpy_savitzky_golay_is_scipys(samples):
     from scipy.signal import savgol_filter
 
     y = np.random.default_rng(samples).normal(size=(400, 3)).cumsum(axis=0)
-    ours = baseline().savgol_rate(y, samples, 0.005)
+    ours = benchmark("identify").savgol_rate(y, samples, 0.005)
     scipy = savgol_filter(y, samples, 4, deriv=1, delta=0.005, axis=0, mode="interp")
     assert np.abs(ours - scipy).max() < 1e-10 * np.abs(scipy).max()

@@ -10,6 +10,7 @@ dependencies, which takes a while (about 30 s here, from pip's cache).
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
 import shutil
@@ -25,11 +26,18 @@ HOOKS = ROOT / ".pre-commit-hooks.yaml"
 NEEDED = ("pyproject.toml", "README.md", ".pre-commit-hooks.yaml", "src", "robots")
 
 
+def installed() -> None:
+    """Skip unless pre-commit (a test dependency) is installed."""
+    if importlib.util.find_spec("pre_commit") is None:
+        pytest.skip("pre-commit is a test dependency: pip install '.[test]'")
+
+
 def test_manifest_is_valid_and_matches_robot_descriptions():
     """pre-commit accepts the manifest; the hook takes .urdf and .urdf.xacro files only
     (xacro macro files are not robots of their own)."""
-    clientlib = pytest.importorskip("pre_commit.clientlib", reason="pre-commit is a test "
-                                    "dependency: pip install '.[test]'")
+    installed()
+    from pre_commit import clientlib  # installed: an import error is a failure, not a skip
+
     (hook,) = clientlib.load_manifest(str(HOOKS))
     assert hook["id"] == "robodyn-check" and hook["language"] == "python"
     assert hook["entry"] == "robodyn check"
@@ -50,8 +58,7 @@ def git(*args: str, cwd: Path) -> None:
 def repositories(tmp_path):
     """(hook repository: a commit of the working tree's installable files, a robot
     description repository with a good and a bad URDF staged)."""
-    pytest.importorskip("pre_commit", reason="pre-commit is a test dependency: "
-                        "pip install '.[test]'")
+    installed()
     if shutil.which("git") is None:
         pytest.skip("git is not installed")
     hook = tmp_path / "hook"

@@ -27,6 +27,11 @@ from robodyn.dynamics.terms import gravity_torques
 from robodyn.model import RobotModel
 
 STARTS = 2  # descents per joint, from this many of its worst samples
+# joints descended, those whose sampled bound is lowest: the capacity is the least bound,
+# and on each of example-robot-data's 22 robots with one (≤ 7 loaded joints) and on a
+# 29-joint chain the two lowest already give the full search's answer to the digit
+# (benchmarks/diff.py: the chain's search in 1/7 of the time; tests/checks/test_capacity)
+MOST = 4
 ITERATIONS = 100  # L-BFGS-B iterations of one descent, at most
 LEVER = 1e-12  # |g₁ⱼ| [N·m/kg] below this: the payload does not load the joint
 
@@ -98,7 +103,7 @@ def capacity(bare: RobotModel, unit: RobotModel, samples: int, seed: int
 
 def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np.ndarray,
                g0: np.ndarray, g1: np.ndarray, starts: int = STARTS,
-               most: int | None = None) -> Capacity | None:
+               most: int | None = MOST) -> Capacity | None:
     """The smallest capacity over the joint ranges; None when no joint the payload loads
     has a limit.
 
@@ -113,7 +118,7 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
         starts: descents per joint, from this many of its worst samples.
         most: descend only this many joints, those whose sampled bound is lowest (None:
             every loaded joint); the capacity is the least bound, so the others rarely
-            decide it (`robodyn diff` on long chains).
+            decide it (long chains: `MOST`).
     """
     sampled = bounds(limits, g0, g1)
     per_pose = sampled.min(axis=1)
@@ -124,6 +129,7 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
     lower, upper = joint_ranges(bare)
     descended = 0
     loaded = np.flatnonzero(np.isfinite(per_joint))
+    every = len(loaded)
     if most is not None:
         loaded = loaded[np.argsort(per_joint[loaded], kind="stable")[:most]]
     for joint in loaded:
@@ -135,8 +141,11 @@ def worst_case(bare: RobotModel, unit: RobotModel, limits: np.ndarray, poses: np
             if found.min() < best:
                 best_pose, best = pose, float(found.min())
     final = _at(bare, unit, limits, best_pose)
-    method = (f"{len(poses)} sampled poses + L-BFGS-B descent on each loaded joint's bound "
-              f"from its {min(starts, len(poses))} worst ({descended} descents)")
+    which = ("each loaded joint's bound from its" if len(loaded) == every else
+             f"the bounds of the {len(loaded)} of {every} loaded joints lowest there, each "
+             "from its")
+    method = (f"{len(poses)} sampled poses + L-BFGS-B descent on {which} "
+              f"{min(starts, len(poses))} worst ({descended} descents)")
     return Capacity(max(best, 0.0), int(np.argmin(final)), np.array(best_pose, dtype=float),
                     np.maximum(per_joint, 0.0), max(float(per_pose.min()), 0.0), method)
 
@@ -151,11 +160,11 @@ def _at(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.ndarray
 def gravity_and_derivative(robot: RobotModel, pose: np.ndarray
                            ) -> tuple[np.ndarray, np.ndarray]:
     """g(q) [N·m] or [N] of the user's joints and its Jacobian ∂g/∂q (n, n), by
-    Pinocchio's analytic derivatives (a continuous joint's derivative is by its angle)."""
+    Pinocchio's analytic derivatives (a continuous joint's derivative is by its angle);
+    g is the one the derivative pass leaves in `data.g` (no second pass)."""
     q = robot.configuration(pose, None)
-    gravity = robot.reduce(np.array(pin.computeGeneralizedGravity(robot.model, robot.data, q)))
     derivative = np.asarray(pin.computeGeneralizedGravityDerivatives(robot.model, robot.data, q))
-    return gravity, robot.reduce_matrix(derivative)
+    return robot.reduce(np.array(robot.data.g)), robot.reduce_matrix(derivative)
 
 
 def _binding(bare: RobotModel, unit: RobotModel, limits: np.ndarray, pose: np.ndarray,

@@ -278,6 +278,8 @@ class RobotModel:
         """A matrix of Pinocchio's velocity space (nv × nv) → the user's: Gᵀ A G."""
         if self.coupled:
             return self.coupling.T @ matrix @ self.coupling
+        if self._maps.in_order:
+            return np.array(matrix, dtype=float)
         return matrix[np.ix_(self._order, self._order)]
 
 
