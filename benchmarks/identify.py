@@ -19,7 +19,9 @@ and q̇. Three identifications run as fresh processes, interleaved, in this one 
 - FIGAROH (benchmarks/identify_figaroh.py, with the python of a separate venv,
   `--figaroh-python`, default /work/scratch/figaroh-venv/bin/python; skipped when it is
   absent): its regressor, QR base parameters, WLS, and its direct LMI fit
-  (`physical_fit.solve_direct_effort_fit`, picos + cvxopt).
+  (`physical_fit.solve_direct_effort_fit`, picos + cvxopt); and that LMI fit's problem
+  with viscous, Coulomb and armature ≥ 0 added ("FIGAROH LMI b≥0", rebuilt in cvxpy and
+  solved by Clarabel in robodyn's environment: `identify_figaroh.bounded_lmi`).
 
 Printed: the wall time of each and robodyn / hand-written (goal ≤ 2×); per joint, the RMS
 of each model's torque less the truth's on an unseen, noise-free trajectory; physicality
@@ -447,6 +449,12 @@ def evaluate(folder: Path, nominal: object, truth: Truth | None,
         found["FIGAROH WLS"] = figaroh["wls"]
         if figaroh["lmi"].size:
             found["FIGAROH LMI"] = figaroh["lmi"]
+        if "R" in figaroh.files:
+            from identify_figaroh import bounded_lmi
+
+            bounded = bounded_lmi(figaroh, nominal.nv)  # type: ignore[attr-defined]
+            if bounded.size:
+                found["FIGAROH LMI b≥0"] = bounded
         results["_figaroh_status"] = {"status": str(figaroh["status"])}
     if truth is not None:
         found = {"URDF (before)": parameters(nominal, np.asarray(nominal.damping),

@@ -15,7 +15,9 @@ armature unconstrained, pulled toward the URDF with its default weight, picos + 
 Its input is the same run, on the same first 70 % robodyn fits, with q̈ from the recorded
 q̇ by the same Savitzky–Golay window (so the estimators, not the filters, are compared).
 Writes OUT.npz: `wls` and `lmi` (robodyn's parameter layout, `lmi` empty when the SDP
-failed) and `status`. cyipopt (FIGAROH's trajectory optimisation) is not used.
+failed) and `status`, and the weighted problem the LMI fit solves (`R`, `Qt_tau`,
+`coord_scale`, `prior`, `names`: FIGAROH's order) for `bounded_lmi`, which the benchmark
+runs in robodyn's environment. cyipopt (FIGAROH's trajectory optimisation) is not used.
 """
 
 from __future__ import annotations
@@ -87,7 +89,47 @@ def main() -> None:
     status = (f"direct LMI fit: {record.solver_status}, accepted {record.accepted}"
               + (f" ({record.exception})" if record.exception else ""))
     lmi = np.array([]) if record.theta is None else to_layout(record.theta, nv)
-    np.savez(out, wls=to_layout(theta, nv), lmi=lmi, status=status)
+    np.savez(out, wls=to_layout(theta, nv), lmi=lmi, status=status, R=wls.R,
+             Qt_tau=wls.Qt_tau, coord_scale=wls.coord_scale, prior=wls.theta_prior,
+             names=np.array(wls.params_std))
+
+
+def bounded_lmi(saved: object, nv: int) -> np.ndarray:
+    """FIGAROH's direct LMI fit with its viscous, Coulomb and armature values bounded
+    ≥ 0 (robodyn's layout): its objective ‖R θ − Qᵀτ_w‖² + 1e-6 ‖z‖², θ = θ₀ + D z,
+    each link's pseudo-inertia ⪰ 0 and mass ≥ 1e-6 (`physical_fit._solve_core`,
+    "direct", PhysicalPolicy's defaults), rebuilt in cvxpy and solved by Clarabel: cvxopt
+    stops with a math domain error on the real run's bounded problem. Without the bounds
+    the rebuild gives FIGAROH's own solution (the held-out RMS to 0.1 %). Run with
+    robodyn's python (cvxpy), from `saved` = the npz `main` wrote.
+    """
+    import cvxpy as cp
+
+    names = [str(n) for n in saved["names"]]  # type: ignore[index]
+    prior, scale = np.asarray(saved["prior"]), np.asarray(saved["coord_scale"])  # type: ignore[index]
+    R, target = np.asarray(saved["R"]), np.asarray(saved["Qt_tau"]).ravel()  # type: ignore[index]
+    z = cp.Variable(len(names))
+    theta = prior + cp.multiply(scale, z)
+    constraints = []
+    for k in range(nv):
+        at = [10 * k + i for i in range(10)]  # FIGAROH's KEYS order, as robodyn's
+        m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz = (theta[i] for i in at)
+        half = 0.5 * (ixx + iyy + izz)
+        constraints += [m >= 1e-6, cp.bmat([[half - ixx, -ixy, -ixz, hx],
+                                            [-ixy, half - iyy, -iyz, hy],
+                                            [-ixz, -iyz, half - izz, hz],
+                                            [hx, hy, hz, m]]) >> 0]
+    bounded = [i for i, n in enumerate(names) if n.split("_")[0] in ("fv", "fs", "ia")]
+    constraints.append(theta[bounded] >= 0)
+    residual = (R * scale) @ z + (R @ prior - target)
+    problem = cp.Problem(cp.Minimize(cp.sum_squares(residual) + 1e-6 * cp.sum_squares(z)),
+                         constraints)
+    problem.solve(solver="CLARABEL")
+    if z.value is None:
+        return np.array([])
+    values = prior + scale * np.asarray(z.value)
+    values[bounded] = np.maximum(values[bounded], 0.0)  # the solver's −1e-12 of a bound
+    return to_layout(values, nv)
 
 
 if __name__ == "__main__":

@@ -90,3 +90,35 @@ def test_numpy_savitzky_golay_is_scipys(samples):
     ours = baseline().savgol_rate(y, samples, 0.005)
     scipy = savgol_filter(y, samples, 4, deriv=1, delta=0.005, axis=0, mode="interp")
     assert np.abs(ours - scipy).max() < 1e-10 * np.abs(scipy).max()
+
+
+def test_figaroh_bounded_lmi_keeps_friction_and_armature_physical():
+    """`identify_figaroh.bounded_lmi` solves FIGAROH's direct LMI objective with viscous,
+    Coulomb and armature ≥ 0: a physical least-squares solution comes back (in robodyn's
+    layout), and one with a negative armature comes back with it at 0 and the body's
+    pseudo-inertia positive semidefinite."""
+    sys.path.insert(0, str(SCRIPT.parent))
+    try:
+        spec = importlib.util.spec_from_file_location("identify_figaroh_module",
+                                                      SCRIPT.parent / "identify_figaroh.py")
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(SCRIPT.parent))
+    rng = np.random.default_rng(3)
+    body = np.array([2.0, 0.02, -0.01, 0.1, 0.03, 0.0, 0.03, 0.0, 0.0, 0.02])
+    names = [f"{k}_j" for k in module.KEYS] + [f"{e}_j" for e in module.EXTRAS]
+    R = np.triu(rng.normal(size=(14, 14))) + 5 * np.eye(14)
+    for armature, expected in ((0.05, 0.05), (-0.05, 0.0)):
+        theta = np.concatenate([body, [0.3, 0.5, armature, 0.1]])  # fv, fs, ia, off
+        saved = {"R": R, "Qt_tau": R @ theta, "coord_scale": np.ones(14),
+                 "prior": np.concatenate([body * 1.1, np.zeros(4)]), "names": np.array(names)}
+        x = module.bounded_lmi(saved, 1)
+        assert x.shape == (14,)
+        assert x[12] == pytest.approx(expected, abs=1e-5)  # robodyn's layout: b, c, armature
+        assert np.all(x[10:13] >= 0)
+        if armature > 0:
+            assert np.allclose(x, np.concatenate([body, [0.3, 0.5, armature, 0.1]]),
+                               atol=1e-5)
+        pseudo = baseline().pseudo_inertia(x[:10])
+        assert np.linalg.eigvalsh(pseudo)[0] > -1e-8
