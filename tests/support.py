@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import sys
 import sysconfig
 from pathlib import Path
 from types import ModuleType
@@ -24,15 +25,24 @@ EVIL_JOINT = "$\\alpha$ <b>elbow</b> & -->"
 
 
 def benchmark(name: str) -> ModuleType:
-    """benchmarks/NAME.py as a module, without putting benchmarks/ on sys.path: its
-    scripts are named like packages (`identify` is pre-commit's file-type library, `diff`
-    a common word), and a folder left on sys.path shadows them for every later test of
-    the worker (pre-commit's manifest test once skipped for that)."""
-    spec = importlib.util.spec_from_file_location(f"benchmarks_{name}",
-                                                  ROOT / "benchmarks" / f"{name}.py")
+    """benchmarks/NAME.py as a module, leaving neither benchmarks/ on sys.path nor its
+    scripts in sys.modules: they are named like packages (`identify` is pre-commit's
+    file-type library, `diff` a common word), and one left behind shadows them for every
+    later test of the worker (pre-commit's manifest test once skipped for that). A
+    script that imports a sibling (`from identify import …`) gets it while it loads."""
+    folder = ROOT / "benchmarks"
+    spec = importlib.util.spec_from_file_location(f"benchmarks_{name}", folder / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    before = set(sys.modules)
+    sys.path.insert(0, str(folder))
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        sys.path.remove(str(folder))
+        for key in set(sys.modules) - before:
+            if Path(getattr(sys.modules[key], "__file__", None) or "/").parent == folder:
+                del sys.modules[key]
     return module
 
 

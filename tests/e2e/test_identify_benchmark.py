@@ -86,14 +86,7 @@ def test_figaroh_bounded_lmi_keeps_friction_and_armature_physical():
     Coulomb and armature ≥ 0: a physical least-squares solution comes back (in robodyn's
     layout), and one with a negative armature comes back with it at 0 and the body's
     pseudo-inertia positive semidefinite."""
-    sys.path.insert(0, str(SCRIPT.parent))
-    try:
-        spec = importlib.util.spec_from_file_location("identify_figaroh_module",
-                                                      SCRIPT.parent / "identify_figaroh.py")
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    finally:
-        sys.path.remove(str(SCRIPT.parent))
+    module = benchmark("identify_figaroh")
     rng = np.random.default_rng(3)
     body = np.array([2.0, 0.02, -0.01, 0.1, 0.03, 0.0, 0.03, 0.0, 0.0, 0.02])
     names = [f"{k}_j" for k in module.KEYS] + [f"{e}_j" for e in module.EXTRAS]
@@ -109,5 +102,5 @@ def test_figaroh_bounded_lmi_keeps_friction_and_armature_physical():
         if armature > 0:
             assert np.allclose(x, np.concatenate([body, [0.3, 0.5, armature, 0.1]]),
                                atol=1e-5)
-        pseudo = baseline().pseudo_inertia(x[:10])
+        pseudo = benchmark("identify").pseudo_inertia(x[:10])
         assert np.linalg.eigvalsh(pseudo)[0] > -1e-8
