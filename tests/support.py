@@ -34,12 +34,12 @@ def benchmark(name: str) -> ModuleType:
     spec = importlib.util.spec_from_file_location(f"benchmarks_{name}", folder / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    before = set(sys.modules)
+    before, path = set(sys.modules), list(sys.path)
     sys.path.insert(0, str(folder))
     try:
         spec.loader.exec_module(module)
     finally:
-        sys.path.remove(str(folder))
+        sys.path[:] = path  # as it was, whatever the script added (identify_figaroh does)
         for key in set(sys.modules) - before:
             if Path(getattr(sys.modules[key], "__file__", None) or "/").parent == folder:
                 del sys.modules[key]

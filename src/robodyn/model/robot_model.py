@@ -279,7 +279,7 @@ class RobotModel:
         if self.coupled:
             return self.coupling.T @ matrix @ self.coupling
         if self._maps.in_order:
-            return np.array(matrix, dtype=float)
+            return np.array(matrix)
         return matrix[np.ix_(self._order, self._order)]
 
 
