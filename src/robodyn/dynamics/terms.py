@@ -113,8 +113,9 @@ def required_torques(
     The τ of `inverse_dynamics`, at the cost of one rnea (for control loops).
     """
     if robot.identity_coordinates:  # Pinocchio reads the vectors as they are
-        q, v_full, a_full = (np.asarray(values, dtype=float)
-                             for values in (positions, velocities, accelerations))
+        q = np.asarray(positions, dtype=float)
+        v_full = np.asarray(velocities, dtype=float)
+        a_full = np.asarray(accelerations, dtype=float)
     else:
         q, v_full = robot.configuration(positions), robot.expand(np.asarray(velocities,
                                                                             dtype=float))

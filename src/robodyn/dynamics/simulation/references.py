@@ -10,7 +10,7 @@ position, both at rest.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,6 +22,12 @@ class Target:
     """A fixed set point: q* per joint [rad] or [m], at rest."""
 
     q: np.ndarray
+    _zero: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        zero = np.zeros_like(self.q)
+        zero.flags.writeable = False  # shared by every call: a caller cannot change it
+        object.__setattr__(self, "_zero", zero)
 
     @property
     def start(self) -> float:
@@ -29,9 +35,8 @@ class Target:
         return 0.0
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(q*, 0, 0) at any time."""
-        zero = np.zeros_like(self.q)
-        return self.q, zero, zero
+        """(q*, 0, 0) at any time (the zeros made once: `at` runs at every stage)."""
+        return self.q, self._zero, self._zero
 
 
 class Reference:
