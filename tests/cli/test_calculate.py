@@ -451,6 +451,25 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
     assert loaded & unwanted == set()
 
 
+def test_a_table_run_loads_no_bag_reader_and_no_masked_arrays(tmp_path):
+    """`inverse --trajectory` of a CSV table writing a CSV: no bag machinery (lz4, the CDR
+    codec, rosbags) and no numpy.ma (pyarrow's `pa.array` imports it; the writer hands
+    pyarrow its buffers instead); benchmarks/trajectory.py's 1,000-row case."""
+    run = tmp_path / "run.csv"
+    run.write_text("t,q_shoulder_pan\n0,0\n0.01,0.01\n0.02,0.03\n0.03,0.06\n")
+    code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
+            + f"sys.argv = ['robodyn', 'inverse', 'ir6', '--trajectory', {str(run)!r}, "
+            f"'--output', {str(tmp_path / 'tau.csv')!r}, '--format', 'json']\nmain()")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    loaded = set(out.strip().splitlines()[-1].split())
+    assert "robodyn.runs.tables" in loaded and "pyarrow" in loaded  # it did read the run
+    unwanted = {"robodyn.runs.bags", "robodyn.runs.bag_inflate", "lz4", "rosbags",
+                "robodyn.runs.joint_state_codec", "numpy.ma"}
+    assert loaded & unwanted == set()
+    assert (tmp_path / "tau.csv").read_text().startswith('"t","tau_shoulder_pan"')
+
+
 def console(code: str, cwd) -> subprocess.CompletedProcess:
     """Run `code` in a fresh interpreter, as the console script would."""
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

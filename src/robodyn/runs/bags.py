@@ -41,19 +41,11 @@ if TYPE_CHECKING:
 
     BagReader = Ros1Reader | Ros2Reader
 
-BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 MAX_MESSAGES = 5_000_000
 MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
 BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
 BATCH_BYTES = 64 * 1024**2
 METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
-
-
-def is_bag(path: str) -> bool:
-    """Whether a trajectory path names a bag (a folder, or a .mcap/.db3/.bag file)."""
-    target = Path(path)
-    return target.is_dir() or target.suffix.lower() in BAG_SUFFIXES or (
-        target.name == "metadata.yaml")
 
 
 def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",

@@ -1,4 +1,5 @@
-"""The table formats of trajectories and τ(t) files, chosen by the file's suffix."""
+"""The formats of runs: the table formats of trajectories and τ(t) files, chosen by the
+file's suffix, and what names a bag (read by `runs.bags`)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ from pathlib import Path
 from robodyn.errors import InputError
 
 FORMATS = (".csv", ".parquet")
+BAG_SUFFIXES = (".mcap", ".db3", ".bag")
 
 
 def format_of(path: str) -> str:
@@ -16,3 +18,10 @@ def format_of(path: str) -> str:
         raise InputError(f"{path}: unknown trajectory format '{suffix}'",
                          f"use {' or '.join(FORMATS)}")
     return suffix
+
+
+def is_bag(path: str) -> bool:
+    """Whether a trajectory path names a bag (a folder, or a .mcap/.db3/.bag file)."""
+    target = Path(path)
+    return target.is_dir() or target.suffix.lower() in BAG_SUFFIXES or (
+        target.name == "metadata.yaml")

@@ -36,8 +36,8 @@ import numpy as np
 from robodyn.errors import InputError, NameNotFound
 from robodyn.files import read_input, refuse_loop
 from robodyn.model import RobotModel
-from robodyn.runs.bags import is_bag, read_bag
 from robodyn.runs.derivatives import Derivation, derive
+from robodyn.runs.formats import is_bag
 from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.runs.stream import MAX_BYTES, parse_states
 from robodyn.runs.tables import CHUNK_ROWS, Layout, default_unit, open_chunks, read_layout
@@ -200,6 +200,9 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
         return _from_states(path, "stream", _read_stream(path, robot, options), robot, options)
     if is_bag(path):
         _no_time_unit(path, options)
+        # bags only: their readers (lz4, the CDR codec, rosbags) stay off a table's path
+        from robodyn.runs.bags import read_bag
+
         states = read_bag(path, robot.names, options.topic, options.time, holdable=True)
         return _from_states(path, "bag", states, robot, options)
     if options.topic is not None:

@@ -75,7 +75,11 @@ class TorqueWriter:
             columns += [extra[:, i] for i in range(extra.shape[1])]
         import pyarrow as pa
 
-        arrays = [pa.array(np.ascontiguousarray(c)) for c in columns]
+        # the columns' own buffers as float64 arrays: pa.array(ndarray) would do the same
+        # but looks for numpy.ma's masked arrays first, importing numpy.ma (11 ms)
+        buffers = [np.ascontiguousarray(column, dtype=np.float64) for column in columns]
+        arrays = [pa.Array.from_buffers(pa.float64(), len(b), [None, pa.py_buffer(b)])
+                  for b in buffers]
         self._writer.write(pa.RecordBatch.from_arrays(arrays, schema=self._schema))
 
     def __exit__(self, kind: type[BaseException] | None, error: BaseException | None,
