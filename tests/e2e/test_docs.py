@@ -173,3 +173,79 @@ def test_ci_doc_names_the_hook_the_repository_ships():
     hooks = (ROOT / ".pre-commit-hooks.yaml").read_text(encoding="utf-8")
     assert "id: robodyn-check" in hooks and "id: robodyn-check" in CI_DOC.read_text(
         encoding="utf-8")
+
+
+def _github_diff_script() -> str:
+    """The shell of docs/ci.md's GitHub Actions diff step."""
+    yaml = pytest.importorskip("yaml", reason="PyYAML comes with pre-commit, a test "
+                               "dependency")
+    for block in re.findall(r"```yaml\n(.*?)```", CI_DOC.read_text(encoding="utf-8"), re.S):
+        data = yaml.safe_load(block)
+        if isinstance(data, dict) and data.get("name") == "robodyn diff":
+            steps = data["jobs"]["diff"]["steps"]
+            return next(step["run"] for step in steps if "BASE" in step.get("env", {}))
+    raise AssertionError("docs/ci.md has no GitHub Actions diff job")
+
+
+STUB_GH = """#!/bin/sh
+# gh as the job calls it: records each call; no comment exists yet
+echo "$*" >> "$GH_LOG"
+case "$1 $2" in
+  "pr comment") cat "$5" > "$GH_POSTED.$(wc -l < "$GH_LOG")";;
+esac
+exit 0
+"""
+
+
+@pytest.mark.parametrize("factor, status, posted", [("${2 * m}", 1, 1), ("${1 * m}", 0, 0),
+                                                    ("${nowhere * m}", 1, 0)])
+def test_ci_docs_github_job_diffs_a_robot_whose_include_changed(tmp_path, factor, status,
+                                                                 posted):
+    """docs/ci.md's GitHub job, run as Actions runs it (bash -eo pipefail, gh stubbed), on
+    a pull request that changes only a xacro include of the robot: the robot is diffed;
+    a doubled mass (gravity far above 25 %) posts one comment, marked with the file, and
+    fails the job; an include refactored to the same robot posts nothing and passes; an
+    include that no longer expands (exit 3) fails the job and posts nothing stale."""
+    import os
+    import subprocess
+    import sys
+
+    data = ROOT / "tests" / "data" / "xacro"
+    repo = tmp_path / "repo"
+    (repo / "urdf").mkdir(parents=True)
+    shutil.copy(data / "ir6.urdf.xacro", repo / "urdf" / "ir6.urdf.xacro")
+    macros = (data / "ir6_macros.xacro").read_text()
+    (repo / "urdf" / "ir6_macros.xacro").write_text(macros)
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-c", "commit.gpgsign=false"]
+    subprocess.run([*git, "init", "-q"], cwd=repo, check=True)
+    subprocess.run([*git, "add", "-A"], cwd=repo, check=True)
+    subprocess.run([*git, "commit", "-qm", "base"], cwd=repo, check=True)
+    base = subprocess.run(["git", "rev-parse", "HEAD"], cwd=repo, check=True,
+                          capture_output=True, text=True).stdout.strip()
+    assert "${m}" in macros
+    (repo / "urdf" / "ir6_macros.xacro").write_text(macros.replace("${m}", factor, 1))
+    subprocess.run([*git, "commit", "-qam", "pull request"], cwd=repo, check=True)
+    stubs = tmp_path / "bin"
+    stubs.mkdir()
+    (stubs / "gh").write_text(STUB_GH)
+    (stubs / "gh").chmod(0o755)
+    log = tmp_path / "gh.log"
+    environment = {"PATH": os.pathsep.join([str(stubs), str(Path(sys.executable).parent),
+                                            "/usr/bin", "/bin"]),
+                   "HOME": str(tmp_path), "BASE": base, "PR": "7", "GH_LOG": str(log),
+                   "GH_POSTED": str(tmp_path / "posted")}
+    done = subprocess.run(["bash", "--noprofile", "--norc", "-eo", "pipefail", "-c",
+                           _github_diff_script()], cwd=repo, env=environment,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == status, done.stdout + done.stderr
+    calls = log.read_text().splitlines() if log.exists() else []
+    looked = any(c.startswith("api repos/{owner}/{repo}/issues/7/comments") for c in calls)
+    assert looked == ("nowhere" not in factor)  # a robot that cannot be compared: no gh
+    if "nowhere" in factor:
+        assert "::error file=urdf/ir6.urdf.xacro::" in done.stdout
+    bodies = sorted(tmp_path.glob("posted.*"))
+    assert len(bodies) == posted, calls
+    if posted:
+        body = bodies[0].read_text()
+        assert body.startswith("<!-- robodyn-diff: urdf/ir6.urdf.xacro -->\n")
+        assert "robodyn diff" in body and "gravity" in body.lower()
