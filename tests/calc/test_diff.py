@@ -54,7 +54,7 @@ def test_a_mass_change_gives_pinocchios_delta_g(files):
     expected = pinocchio_gravity(HEAVY, Q) - pinocchio_gravity(IR6, Q)
     assert np.allclose(result.gravity["delta"], expected, rtol=1e-12, atol=1e-12)
     assert np.allclose(result.gravity["new"], pinocchio_gravity(HEAVY, Q), atol=1e-12)
-    assert result.mass == pytest.approx((17.05, 19.35))
+    assert result.mass == pytest.approx((21.05, 23.35))  # the 4 kg base link included
     assert [(c.element, c.field, c.old, c.new) for c in result.changes] == [
         ("forearm_link", "mass", 2.3, 4.6)]
 
@@ -173,3 +173,43 @@ def test_xacro_includes_resolve_at_the_revision(tmp_path, monkeypatch):
     assert result.changes and {c.field for c in result.changes} >= {"mass"}
     same = robodyn.diff("HEAD~1:ir6.urdf.xacro", "HEAD~1:ir6.urdf.xacro", check=False)
     assert same.changes == []
+
+
+@pytest.mark.parametrize("relative", ["ur_description/urdf/ur5_robot.urdf",
+                                      "solo_description/robots/solo12.urdf",
+                                      "panda_description/urdf/panda.urdf"])
+def test_total_mass_and_com_are_the_whole_robots(relative):
+    """The total mass is the sum of every <mass> of the file (the root link and what is
+    welded to it included, which Pinocchio's sums leave out), and the centre of mass at
+    q = 0 is yourdfpy's links placed by their transforms: Σ m p / Σ m."""
+    from xml.etree import ElementTree
+
+    from support import corpus_urdf
+
+    yourdfpy = pytest.importorskip("yourdfpy")
+    path = corpus_urdf(relative)
+    masses = [float(m.get("value")) for m in ElementTree.parse(path).iter("mass")]
+    result = robodyn.diff(str(path), str(path))
+    assert result.mass[1] == pytest.approx(sum(masses), rel=1e-12)
+    urdf = yourdfpy.URDF.load(str(path), load_meshes=False, build_scene_graph=True)
+    weighted, total = np.zeros(3), 0.0
+    for link in urdf.robot.links:
+        if link.inertial is None or link.inertial.mass == 0:
+            continue
+        origin = np.eye(4) if link.inertial.origin is None else link.inertial.origin
+        place = urdf.get_transform(link.name, urdf.base_link) @ origin
+        weighted += link.inertial.mass * place[:3, 3]
+        total += link.inertial.mass
+    np.testing.assert_allclose(result.com[1], weighted / total, atol=1e-9)
+
+
+def test_a_heavier_base_link_changes_the_total_mass(tmp_path):
+    """two_link_arm's fixed base from 5 to 10 kg: the change is listed, and the total mass
+    goes 6.5 → 11.5 kg (not 1.5 → 1.5)."""
+    text = (samples_dir() / "two_link_arm.urdf").read_text()
+    assert text.count('<mass value="5.0"/>') == 1
+    old, new = tmp_path / "old.urdf", tmp_path / "new.urdf"
+    old.write_text(text)
+    new.write_text(text.replace('<mass value="5.0"/>', '<mass value="10.0"/>'))
+    result = robodyn.diff(str(old), str(new))
+    assert result.mass == pytest.approx((6.5, 11.5), rel=1e-12)

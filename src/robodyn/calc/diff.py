@@ -292,14 +292,22 @@ def _pairing(old: RobotModel, new: RobotModel, joints: dict[str, str]) -> Pairin
 
 
 def _mass(model: RobotModel) -> float:
-    """The total mass [kg]."""
-    return float(pin.computeTotalMass(model.model))
+    """The whole robot's mass [kg]: the moving bodies' (`computeTotalMass`) and what is
+    fixed to the world (a fixed base's root link and the links welded to it, which
+    Pinocchio keeps as the universe's inertia and its sums leave out)."""
+    return float(pin.computeTotalMass(model.model)) + float(model.model.inertias[0].mass)
 
 
 def _com(model: RobotModel, q: Array) -> list[float]:
-    """The centre of mass at q, world frame [m]."""
-    return np.asarray(pin.centerOfMass(model.model, model.data,
-                                       model.configuration(q))).tolist()
+    """The whole robot's centre of mass at q, world frame [m] (the part fixed to the
+    world included, as in `_mass`)."""
+    moving = np.asarray(pin.centerOfMass(model.model, model.data, model.configuration(q)))
+    fixed = model.model.inertias[0]
+    total = float(pin.computeTotalMass(model.model)) + float(fixed.mass)
+    if fixed.mass == 0.0 or total <= 0.0:
+        return moving.tolist()
+    mass = float(pin.computeTotalMass(model.model))
+    return ((mass * moving + fixed.mass * np.asarray(fixed.lever)) / total).tolist()
 
 
 def _capacities(old: Side, new: Side, payload: Payload | None, seed: int
