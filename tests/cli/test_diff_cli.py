@@ -10,10 +10,11 @@ import pytest
 from click.testing import CliRunner
 
 from git_support import commit_files
-from robodyn.changes.record import DiffResult
+from robodyn.changes.record import DiffResult, WorstDelta
 from robodyn.changes.semantic import Change
 from robodyn.cli import cli
 from robodyn.description.samples import samples_dir
+from robodyn.findings import Finding, Severity
 from robodyn.render.diff_markdown import render_diff_markdown
 
 IR6 = (samples_dir() / "ir6.urdf").read_text()
@@ -132,3 +133,59 @@ def test_markdown_stays_within_githubs_comment_limit():
     assert "Truncated" in text and text.rstrip().endswith("_")
     small = render_diff_markdown(empty_result(changes[:3]))
     assert "Truncated" not in small
+
+
+def chain_result(links: int = 121) -> DiffResult:
+    """A serial chain whose every link got heavier, with a larger COM and inertia: 3 changes
+    a link, a gravity row and worst |Δg| per joint, 96 introduced findings with long
+    messages, two resolved ones: far more than a comment holds."""
+    joints = [f"joint_{i}" for i in range(links - 1)]
+    changes = [change for i in range(links) for change in (
+        Change(f"link_{i}", "link", "mass", 1.0, 1.5),
+        Change(f"link_{i}", "link", "com", [0.05, 0.0, 0.0], [0.0612345, 0.0, 0.0]),
+        Change(f"link_{i}", "link", "inertia", [0.01, 0.0, 0.0, 0.01, 0.0, 0.01],
+               [0.015, 0.0, 0.0, 0.015, 0.0, 0.015]))]
+    worst = [WorstDelta(name, -(links - 1 - j) * 7.5, [0.5] * len(joints), 0.5)
+             for j, name in enumerate(joints)]
+    message = "gravity torque exceeds the effort limit somewhere in the joint range " * 4
+    introduced = [Finding("new.urdf", "D020", Severity.ERROR, name, message)
+                  for name in joints[:96]]
+    resolved = [Finding("old.urdf", "D011", Severity.WARNING, "link_3", "resolved one"),
+                Finding("old.urdf", "I003", Severity.WARNING, "link_4", "resolved two")]
+    g_old = [(links - 1 - j) * 10.0 for j in range(len(joints))]
+    g_new = [g * 1.5 for g in g_old]
+    return DiffResult("old.urdf", "new.urdf", ("new.urdf", "old.urdf"), changes, {}, {},
+                      joints, ["revolute"] * len(joints), (121.0, 181.5),
+                      ([6.0, 0.0, 0.0], [6.1, 0.0, 0.0]),
+                      {"q": [0.0] * len(joints), "old": g_old, "new": g_new,
+                       "delta": [b - a for a, b in zip(g_old, g_new, strict=True)],
+                       "worst": worst},
+                      {"old": 0.5, "new": 0.25, "frame": "link_120"},
+                      {k: {"min": 1.0, "median": 2.0, "max": 3.0} for k in ("old", "new")},
+                      None, introduced, resolved)
+
+
+def test_a_cut_comment_keeps_the_consequences_and_names_what_it_cut():
+    """A 120-joint chain's diff, too long for a comment: the headline, the consequences
+    and every joint's gravity row with its worst Δg stay; the lists are cut, and the note
+    counts what of each is left out (the introduced and resolved findings before the
+    long list of changes)."""
+    result = chain_result()
+    full = render_diff_markdown(result, limit=10**7)
+    assert len(full) > 65_536 and "Truncated" not in full
+    text = render_diff_markdown(result)
+    assert len(text) <= 65_536
+    assert "**363 changes; total mass 121 → 181.5 kg (+50.0 %)" in text
+    assert "| total mass [kg] |" in text and "| payload capacity at link_120 [kg] |" in text
+    assert "gravity torques per joint" in text
+    for j in range(120):
+        worst = (120 - j) * 7.5
+        assert f"| joint_{j} | {(120 - j) * 10:g} | {(120 - j) * 15:g} |" in text, j
+        assert f"{worst:.4g} (50.0 %)" in text, j
+    assert text.count("| introduced | error | D020 |") == 96
+    assert "D011" in text and "I003" in text  # the resolved findings, before the changes
+    shown = text.count("| link | ") - 20  # the rows of "all changes" beyond the compact 20
+    note = next(line for line in text.splitlines() if "**Truncated**" in line)
+    assert f"{363 - shown} of 363 changes not shown" in note, note
+    assert "findings" not in note and "gravity" not in note
+    assert text.rstrip().endswith("_")

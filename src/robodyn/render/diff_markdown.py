@@ -39,50 +39,104 @@ def _details(summary: str, body: list[str]) -> list[str]:
 
 
 def render_diff_markdown(result: DiffResult, limit: int = LIMIT) -> str:
-    """The comment; past `limit` characters the details are cut with a note saying so."""
-    top = [MARKER, f"### robodyn diff: `{_escape(result.old)}` → `{_escape(result.new)}`",
-           "", f"**{_escape(headline(result))}**", ""]
+    """The comment. The headline and the consequences (the robot's mass, COM, capacity,
+    condition; gravity per joint with the worst |Δg|; a run's effects) always come; the
+    long lists (changes, findings) get what room is left under `limit` characters, in
+    that order of priority: the first COMPACT changes, the introduced findings, the
+    resolved ones, then all the changes. Whatever is cut is named in a note."""
     rows = change_rows(result)
-    if rows:
-        top += [*_table(["element", "kind", "field", "old", "new"], rows[:COMPACT]), ""]
-    top += [*_table(["quantity", "old", "new", "Δ"], consequence_rows(result)), ""]
-    introduced = [r for r in finding_rows(result) if r[0] == "introduced"]
-    if introduced:
-        top += ["**Findings introduced**", "",
-                *_table(["", "severity", "rule", "element", "message"], introduced), ""]
-    details: list[list[str]] = []
-    if len(rows) > COMPACT:
-        details.append(_details(f"all {len(rows)} changes", _table(
-            ["element", "kind", "field", "old", "new"], rows)))
-    if result.joint_names:
-        details.append(_details("gravity torques per joint (at q, and the worst over the "
-                                "workspace)", _table(GRAVITY_TITLES, gravity_rows(result))))
+    findings = finding_rows(result)
+    lists = {"compact": rows[:COMPACT],
+             "introduced": [r for r in findings if r[0] == "introduced"],
+             "resolved": [r for r in findings if r[0] == "resolved"],
+             "all": rows if len(rows) > COMPACT else []}
+    gravity, run = gravity_rows(result), trajectory_rows(result)
+    shown = {key: len(value) for key, value in lists.items()}
+    joints = _worst_first(result, len(gravity))
+    text = _compose(result, lists, shown, gravity, run, joints, cut=False)
+    if len(text) <= limit:
+        return text
+    # The essentials alone, with the longest note there could be; the lists in the rest.
+    for key in shown:
+        shown[key] = 0
+    while joints and len(_compose(result, lists, shown, gravity, run, joints, cut=True)) \
+            > limit:  # only a robot of some thousand joints: its smallest |Δg| go first
+        joints = joints[:len(joints) * 9 // 10]
+    for key in ("compact", "introduced", "resolved", "all"):
+        low, high = 0, len(lists[key])
+        while low < high:  # the most rows of this list that fit
+            shown[key] = (low + high + 1) // 2
+            if len(_compose(result, lists, shown, gravity, run, joints, cut=True)) <= limit:
+                low = shown[key]
+            else:
+                high = shown[key] - 1
+        shown[key] = low
+    text = _compose(result, lists, shown, gravity, run, joints, cut=True)
+    return text if len(text) <= limit else text[:limit - 1].rsplit("\n", 1)[0] + "\n"
+
+
+def _worst_first(result: DiffResult, count: int) -> list[int]:
+    """The joints' indices, the largest worst |Δg| first (the gravity rows kept longest)."""
+    worst = {w.joint: abs(w.delta) for w in result.gravity["worst"]}
+    return sorted(range(count), key=lambda j: -worst.get(result.joint_names[j], 0.0))
+
+
+def _compose(result: DiffResult, lists: dict[str, list[list[str]]], shown: dict[str, int],
+             gravity: list[list[str]], run: list[list[str]], joints: list[int],
+             cut: bool) -> str:
+    """The comment with the first `shown[key]` rows of each list and the gravity and run
+    rows of `joints` (in the robot's order); `cut`: a note names what is left out."""
+    findings = ["", "severity", "rule", "element", "message"]
+    changes = ["element", "kind", "field", "old", "new"]
+    kept = sorted(joints)
+    lines = [MARKER, f"### robodyn diff: `{_escape(result.old)}` → `{_escape(result.new)}`",
+             "", f"**{_escape(headline(result))}**", ""]
+    if shown["compact"]:
+        lines += [*_table(changes, lists["compact"][:shown["compact"]]), ""]
+    lines += [*_table(["quantity", "old", "new", "Δ"], consequence_rows(result)), ""]
+    if shown["introduced"]:
+        lines += ["**Findings introduced**", "",
+                  *_table(findings, lists["introduced"][:shown["introduced"]]), ""]
+    if shown["all"] > shown["compact"]:  # more than the compact table has
+        every = len(lists["all"])
+        lines += _details(f"all {every} changes" if shown["all"] == every else
+                          f"the first {shown['all']} of {every} changes",
+                          _table(changes, lists["all"][:shown["all"]]))
+    hidden = len(gravity) - len(kept)
+    if gravity:
+        lines += _details("gravity torques per joint (at q, and the worst over the "
+                          "workspace)" + (f"; the {len(kept)} joints of largest worst |Δg|"
+                                          if hidden else ""),
+                          _table(GRAVITY_TITLES, [gravity[j] for j in kept]))
     if result.trajectory is not None:
-        details.append(_details(f"run {result.trajectory['path']}",
-                                _table(TRAJECTORY_TITLES, trajectory_rows(result))))
-    resolved = [r for r in finding_rows(result) if r[0] == "resolved"]
-    if resolved:
-        details.append(_details(f"{len(resolved)} findings resolved", _table(
-            ["", "severity", "rule", "element", "message"], resolved)))
-    end = [f"- {_escape(note)}" for note in result.notes] + ["", f"_{_escape(verdict(result))}_"]
-    return _fit(top, details, end, limit)
-
-
-def _fit(top: list[str], details: list[list[str]], end: list[str], limit: int) -> str:
-    """The parts joined, the details (then the top's rows) cut to fit `limit`."""
-    tail = "\n".join(end) + "\n"
-    text = "\n".join(top) + "\n"
-    cut = False
-    for block in details:
-        piece = "\n".join(block) + "\n"
-        if len(text) + len(piece) + len(tail) + 200 > limit:
-            cut = True
-            break
-        text += piece
-    if len(text) + len(tail) + 200 > limit:
-        text = text[:max(limit - len(tail) - 200, 0)].rsplit("\n", 1)[0] + "\n"
-        cut = True
+        lines += _details(f"run {result.trajectory['path']}",
+                          _table(TRAJECTORY_TITLES, [run[j] for j in kept if j < len(run)]))
+    if shown["resolved"]:
+        every = len(lists["resolved"])
+        lines += _details((f"{every} finding{'s' * (every != 1)}" if shown["resolved"] == every
+                           else f"{shown['resolved']} of {every} findings") + " resolved",
+                          _table(findings, lists["resolved"][:shown["resolved"]]))
     if cut:
-        text += ("\n> **Truncated** to stay within GitHub's 65,536-character comment limit; "
-                 "`robodyn diff --format json` has everything.\n\n")
-    return text + tail
+        lines += [f"> **Truncated** to stay within GitHub's 65,536-character comment limit: "
+                  f"{_left_out(lists, shown, hidden, len(gravity))} not shown; "
+                  "`robodyn diff --format json` has everything.", ""]
+    lines += [f"- {_escape(note)}" for note in result.notes] + ["", f"_{_escape(verdict(result))}_"]
+    return "\n".join(lines) + "\n"
+
+
+def _left_out(lists: dict[str, list[list[str]]], shown: dict[str, int], hidden: int,
+              joints: int) -> str:
+    """What a cut comment leaves out, in words ("101 of 121 changes and 3 resolved
+    findings")."""
+    changes = len(lists["all"]) or len(lists["compact"])
+    words = []
+    if (missing := changes - max(shown["compact"], shown["all"])) > 0:
+        words.append(f"{missing} of {changes} changes")
+    for key in ("introduced", "resolved"):
+        if (missing := len(lists[key]) - shown[key]) > 0:
+            words.append(f"{missing} of {len(lists[key])} {key} findings")
+    if hidden:
+        words.append(f"the gravity rows of {hidden} of {joints} joints")
+    if not words:
+        return "nothing"
+    return ", ".join(words[:-1]) + " and " + words[-1] if len(words) > 1 else words[0]
