@@ -15,7 +15,9 @@ from robodyn.changes.semantic import Change
 from robodyn.cli import cli
 from robodyn.description.samples import samples_dir
 from robodyn.findings import Finding, Severity
+from robodyn.render.diff_layout import distinct
 from robodyn.render.diff_markdown import render_diff_markdown
+from robodyn.render.diff_text import render_diff_table
 
 IR6 = (samples_dir() / "ir6.urdf").read_text()
 DEFECT = IR6.replace('izz="0.00184"', 'izz="0.4"').replace('<mass value="2.3"/>',
@@ -189,3 +191,22 @@ def test_a_cut_comment_keeps_the_consequences_and_names_what_it_cut():
     assert f"{363 - shown} of 363 changes not shown" in note, note
     assert "findings" not in note and "gravity" not in note
     assert text.rstrip().endswith("_")
+
+
+def test_values_print_with_the_tables_digits():
+    """Values alike on both sides, and a mass change below the tolerance (no semantic
+    change): 4 significant digits in the table and the comment, never a float's repr; a
+    change's list shows the digits that tell its changed element apart, the rest with 4."""
+    result = empty_result([])
+    result.mass = (1.5, 1.5000000001)
+    result.capacity = {"old": 3.1968399592418164, "new": 3.1968399592418164, "frame": "tool"}
+    for text in (render_diff_table(result), render_diff_markdown(result)):
+        assert "no semantic change; total mass 1.5 → 1.5 kg" in text, text
+        assert "16.822132" not in text and "3.19683995" not in text and "1.5000000001" not in text
+        assert "3.197" in text
+    assert distinct([16.822132000000003, 0.1, 0.0], [16.822132000000003, 0.1000001, 0.0]) \
+        == ("(16.82, 0.1, 0)", "(16.82, 0.1000001, 0)")
+    assert distinct({"xyz": [1.0, 2.0]}, {"xyz": [1.0, 2.00001]}) == \
+        ("xyz (1, 2)", "xyz (1, 2.00001)")
+    assert distinct(16.822132000000003, 16.822132000000003) == ("16.82", "16.82")
+    assert distinct(1.5, 1.5000000001) == ("1.5", "1.5000000001")

@@ -37,12 +37,23 @@ def number(value: JSONValue, digits: int = DIGITS) -> str:
 
 def distinct(old: JSONValue, new: JSONValue) -> tuple[str, str]:
     """An old and a new value as words, with as few significant digits (DIGITS at least)
-    as tell them apart: a change is never printed as the same value twice."""
+    as tell them apart: a change is never printed as the same value twice. Lists and maps
+    go element by element (an unchanged element keeps DIGITS), and equal values print
+    with DIGITS (never as 16.822132000000003)."""
+    if isinstance(old, list | tuple) and isinstance(new, list | tuple) and \
+            len(old) == len(new) and old and not isinstance(old[0], str):
+        pairs = [distinct(a, b) for a, b in zip(old, new, strict=True)]
+        return ("(" + ", ".join(a for a, _ in pairs) + ")",
+                "(" + ", ".join(b for _, b in pairs) + ")")
+    if isinstance(old, dict) and isinstance(new, dict) and list(old) == list(new):
+        pairs = [distinct(old[k], new[k]) for k in old]
+        return (", ".join(f"{k} {a}" for k, (a, _) in zip(old, pairs, strict=True)),
+                ", ".join(f"{k} {b}" for k, (_, b) in zip(old, pairs, strict=True)))
     for digits in range(DIGITS, MOST_DIGITS + 1):
         words = number(old, digits), number(new, digits)
         if words[0] != words[1]:
             return words
-    return words
+    return number(old), number(new)
 
 
 def signed(value: float | None) -> str:
@@ -65,13 +76,12 @@ def headline(result: DiffResult) -> str:
     words = [f"{count} change{'s' * (count != 1)}" if count else "no semantic change"]
     old, new = result.mass
     if abs(new - old) > 1e-12 * max(old, new, 1e-300):
-        before, after = distinct(old, new)
-        words.append(f"total mass {before} → {after} kg ({percent(old, new)})")
+        words.append(f"total mass {number(old)} → {number(new)} kg ({percent(old, new)})")
     capacity = result.capacity
     if capacity["old"] is not None and capacity["new"] is not None and \
             abs(capacity["new"] - capacity["old"]) > 1e-9 * max(capacity["old"], 1e-300):
-        before, after = distinct(capacity["old"], capacity["new"])
-        words.append(f"payload capacity {before} → {after} kg")
+        words.append(f"payload capacity {number(capacity['old'])} → "
+                     f"{number(capacity['new'])} kg")
     words.append(f"{len(result.introduced)} finding{'s' * (len(result.introduced) != 1)} "
                  f"introduced, {len(result.resolved)} resolved")
     return "; ".join(words)
@@ -122,7 +132,7 @@ GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "u
 def consequence_rows(result: DiffResult) -> list[list[str]]:
     """quantity, old, new, Δ of the whole robot."""
     old, new = result.mass
-    rows = [["total mass [kg]", *distinct(old, new), signed(new - old)],
+    rows = [["total mass [kg]", number(old), number(new), signed(new - old)],
             ["centre of mass at q [m]", number(result.com[0]), number(result.com[1]),
              number([b - a for a, b in zip(*result.com, strict=True)])]]
     capacity = result.capacity
@@ -130,7 +140,7 @@ def consequence_rows(result: DiffResult) -> list[list[str]]:
         delta = None if capacity["old"] is None or capacity["new"] is None else \
             capacity["new"] - capacity["old"]
         rows.append([f"payload capacity at {capacity['frame']} [kg]",
-                     *distinct(capacity["old"], capacity["new"]), signed(delta)])
+                     number(capacity["old"]), number(capacity["new"]), signed(delta)])
     for key in ("median", "max"):
         rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
                      number(result.condition["new"][key]),
