@@ -210,3 +210,16 @@ def test_values_print_with_the_tables_digits():
         ("xyz (1, 2)", "xyz (1, 2.00001)")
     assert distinct(16.822132000000003, 16.822132000000003) == ("16.82", "16.82")
     assert distinct(1.5, 1.5000000001) == ("1.5", "1.5000000001")
+
+
+def test_the_delta_column_has_one_minus():
+    """Negative Δ (mass, capacity, g at q, worst Δg, a COM's components): the ASCII minus
+    of the poses and percentages, never U+2212, in the table and the comment."""
+    result = chain_result(6)
+    result.mass = (2.0, 1.0)
+    result.com = ([0.5, 0.5, 0.5], [0.25, 0.5, 0.75])
+    result.gravity["delta"] = [-1.5] * 5
+    for text in (render_diff_table(result), render_diff_markdown(result)):
+        assert "\u2212" not in text
+        assert "-1" in text and "-0.25" in text and "-1.5" in text and "-37.5" in text
+        assert "-50.0 %" in text

@@ -57,10 +57,11 @@ def distinct(old: JSONValue, new: JSONValue) -> tuple[str, str]:
 
 
 def signed(value: float | None) -> str:
-    """A difference with its sign ("+2.3", "−0.1")."""
+    """A difference with its sign ("+2.3", "-0.1"): the ASCII minus of every other number
+    of the diff (a COM's Δ, a pose, a percentage), so the Δ column has one."""
     if value is None:
         return "–"
-    return ("+" if value >= 0 else "−") + number(abs(value))
+    return ("+" if value >= 0 else "-") + number(abs(value))
 
 
 def percent(old: float | None, new: float | None) -> str:
