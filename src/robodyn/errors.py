@@ -10,11 +10,16 @@ import re
 from collections.abc import Iterable
 
 # What must never reach a terminal or a reader raw: C0 and C1 controls, DEL, the line and
-# paragraph separators, and the bidirectional marks and overrides (a "Trojan Source"
-# U+202E reverses the text after it). Compiled on first use.
+# paragraph separators, the bidirectional marks and overrides (a "Trojan Source"
+# U+202E reverses the text after it) and the invisible characters. Compiled on first use.
 _BIDI = "\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069"
-_CONTROL = f"[\\x00-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"
-_UNSAFE = f"[\\x00-\\x08\\x0b-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}]"  # tab and newline kept
+# invisible characters that make two names look alike ("base\u200blink"): soft hyphen,
+# zero-width space, word joiner and invisible operators, zero-width no-break space
+# (ZWJ and ZWNJ stay: scripts and emoji need them)
+_INVISIBLE = "\u00ad\u200b\u2060-\u2064\ufeff"
+_CONTROL = f"[\\x00-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}{_INVISIBLE}]"
+# tab and newline kept:
+_UNSAFE = f"[\\x00-\\x08\\x0b-\\x1f\\x7f-\\x9f\\u2028\\u2029{_BIDI}{_INVISIBLE}]"
 MAX_VALUE = 500  # characters of one value a message shows (a 1 MB column name is cut)
 MAX_LINE = 2000  # characters of a whole `Error:` or warning line
 MAX_LISTED = 20  # alternatives a message lists (topics, names)
@@ -178,7 +183,8 @@ def inline(text: str) -> str:
 
 def unsafe_characters(text: str) -> list[str]:
     """The distinct characters of `text` that `inline` escapes (controls, newlines and
-    tabs included, DEL, C1, U+2028/9, bidi marks), in order of first appearance."""
+    tabs included, DEL, C1, U+2028/9, bidi marks, invisible characters), in order of
+    first appearance."""
     return list(dict.fromkeys(re.findall(_CONTROL, text)))
 
 

@@ -163,7 +163,8 @@ def test_a_hostile_attribute_is_refused_without_backtracking(raw):
 
 
 UNSAFE_NAMES = st.text(st.sampled_from(["a", "é", "τ", " ", "\t", "\n", "\r", "\x85", "\x7f",
-                                        "\x9b", "\u2028", "\u202e", "\u2066", "\u200f"]),
+                                        "\x9b", "\u2028", "\u202e", "\u2066", "\u200f",
+                                        "\u200b", "\ufeff", "\u00ad", "\u2060", "\u200d"]),
                        min_size=1, max_size=8)
 
 
@@ -171,14 +172,15 @@ UNSAFE_NAMES = st.text(st.sampled_from(["a", "é", "τ", " ", "\t", "\n", "\r", 
 @given(UNSAFE_NAMES)
 def test_an_unsafe_name_is_one_s016_problem_shown_escaped(name):
     """Any joint name: an S016 problem exactly when it holds a control (XML 1.0 has tab,
-    newline and CR of C0), DEL, C1, U+2028 or bidi character, naming the joint with the
-    name escaped (one line, nothing raw)."""
+    newline and CR of C0), DEL, C1, U+2028, a bidi or an invisible character (a
+    zero-width space, BOM, soft hyphen, word joiner; not the joiner U+200D that scripts
+    need), naming the joint with the name escaped (one line, nothing raw)."""
     referenced = "".join(f"&#{ord(c)};" for c in name)  # raw tabs, newlines: normalised
     root = parse(robot(LINK.format("a") + LINK.format("b")
                        + joint(referenced, "a", "b")))
     found = name_problems(root, "x.urdf")
     assert root.find("joint").get("name") == name
-    if name.strip("aéτ ") == "" and "\t" not in name:
+    if name.strip("aéτ \u200d") == "" and "\t" not in name:
         assert found == []
         return
     (problem,) = found
