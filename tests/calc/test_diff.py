@@ -213,3 +213,17 @@ def test_a_heavier_base_link_changes_the_total_mass(tmp_path):
     new.write_text(text.replace('<mass value="5.0"/>', '<mass value="10.0"/>'))
     result = robodyn.diff(str(old), str(new))
     assert result.mass == pytest.approx((6.5, 11.5), rel=1e-12)
+
+
+def test_robots_sharing_only_their_root_name_are_refused():
+    """ur5 and solo12 both start at a `base_link` and share nothing else: different
+    robots, refused (exit 3), not 57 changes."""
+    from support import corpus_urdf
+
+    ur5 = corpus_urdf("ur_description/urdf/ur5_robot.urdf")
+    solo = corpus_urdf("solo_description/robots/solo12.urdf")
+    with pytest.raises(InputError, match="no link or joint in common"):
+        robodyn.diff(str(ur5), str(solo))
+    # a robot and its variant with more links still compare (solo → solo12)
+    result = robodyn.diff(str(corpus_urdf("solo_description/robots/solo.urdf")), str(solo))
+    assert any(change.field == "added" for change in result.changes)

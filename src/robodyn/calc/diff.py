@@ -201,9 +201,12 @@ def _shown_text(text: str, tree: tuple[str, str], spec: str) -> str:
 
 
 def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
-    """Refuse two robots that share no link or joint (beyond their roots)."""
-    named = {link.name for link in old.description.links} & {
-        link.name for link in new.description.links}
+    """Refuse two robots that share no link or joint beyond their roots: every robot
+    has a `base_link` or a `world`, so a shared root name alone (ir6 and scara, ur5 and
+    solo12) is nothing in common; joints matched by structure (renames) are."""
+    roots = {old.description.root, new.description.root}
+    named = ({link.name for link in old.description.links}
+             & {link.name for link in new.description.links}) - roots
     if not named and not joints:
         raise InputError(f"OLD {old.shown} and NEW {new.shown} have no link or joint in "
                          "common: they are different robots",
