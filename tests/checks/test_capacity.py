@@ -15,6 +15,18 @@ from robodyn.model import Payload, build_model
 from support import corpus_urdf
 
 
+def _agrees_with_pinocchio(model, q: np.ndarray) -> None:  # type: ignore[no-untyped-def]
+    """`gravity_and_derivative` at q: g is `gravity_torques`' (computeGeneralizedGravity)
+    and ∂g/∂q its central differences."""
+    g, d = C.gravity_and_derivative(model, q)
+    np.testing.assert_allclose(g, gravity_torques(model, q), rtol=0, atol=1e-12)
+    h = 1e-6
+    numeric = np.column_stack([
+        (gravity_torques(model, q + h * e) - gravity_torques(model, q - h * e)) / (2 * h)
+        for e in np.eye(len(q))])
+    np.testing.assert_allclose(d, numeric, rtol=1e-6, atol=1e-6)
+
+
 @pytest.mark.parametrize("robot", ["ir6", "scara", "two_link_arm"])
 def test_gravity_and_derivative_are_pinocchios(robot):
     """g from the derivative pass's `data.g` is computeGeneralizedGravity's (through
@@ -24,13 +36,7 @@ def test_gravity_and_derivative_are_pinocchios(robot):
     lower, upper = model.model.lowerPositionLimit, model.model.upperPositionLimit
     for _ in range(3):
         q = rng.uniform(np.maximum(lower, -3), np.minimum(upper, 3))[: len(model.joints)]
-        g, d = C.gravity_and_derivative(model, q)
-        np.testing.assert_allclose(g, gravity_torques(model, q), rtol=0, atol=1e-12)
-        h = 1e-6
-        numeric = np.column_stack([
-            (gravity_torques(model, q + h * e) - gravity_torques(model, q - h * e)) / (2 * h)
-            for e in np.eye(len(q))])
-        np.testing.assert_allclose(d, numeric, rtol=1e-6, atol=1e-6)
+        _agrees_with_pinocchio(model, q)
 
 
 def test_gravity_derivative_follows_continuous_joints():
@@ -39,14 +45,7 @@ def test_gravity_derivative_follows_continuous_joints():
     path = corpus_urdf("kinova_description/robots/kinova.urdf")
     model = build_model(load_description(str(path)))
     assert any(j.type == "continuous" for j in model.joints)
-    q = np.random.default_rng(5).uniform(-1, 1, len(model.joints))
-    g, d = C.gravity_and_derivative(model, q)
-    np.testing.assert_allclose(g, gravity_torques(model, q), rtol=0, atol=1e-12)
-    h = 1e-6
-    numeric = np.column_stack([
-        (gravity_torques(model, q + h * e) - gravity_torques(model, q - h * e)) / (2 * h)
-        for e in np.eye(len(q))])
-    np.testing.assert_allclose(d, numeric, rtol=1e-6, atol=1e-6)
+    _agrees_with_pinocchio(model, np.random.default_rng(5).uniform(-1, 1, len(model.joints)))
 
 
 def _chain(joints: int) -> str:

@@ -426,6 +426,15 @@ def test_commands_are_registered_where_the_group_looks_for_them():
     assert cli.list_commands(click.Context(cli)) == sorted(COMMANDS)
 
 
+def modules_at_exit(args: list[str]) -> set[str]:
+    """The modules a fresh `robodyn ARGS` process has loaded when it exits."""
+    code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
+            + f"sys.argv = ['robodyn', *{args!r}]\nmain()")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    return set(out.strip().splitlines()[-1].split())
+
+
 @pytest.mark.parametrize("fmt", ["table", "json"])
 def test_one_off_calculation_imports_only_its_own_path(fmt):
     """`gravity` on a plain URDF loads no other command, no floating base, contacts,
@@ -434,12 +443,7 @@ def test_one_off_calculation_imports_only_its_own_path(fmt):
     tables (each costs start-up time; see benchmarks/startup.py); dataclasses may load:
     the options and records are frozen dataclasses (only the calculation's: check's
     settings are created by check and report alone)."""
-    code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
-            + f"sys.argv = ['robodyn', 'gravity', 'ir6', '--q', '0 0 0 0 0 0', "
-            f"'--format', '{fmt}']\nmain()")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout
-    loaded = set(out.strip().splitlines()[-1].split())
+    loaded = modules_at_exit(["gravity", "ir6", "--q", "0 0 0 0 0 0", "--format", fmt])
     unwanted = {"robodyn.cli.check", "robodyn.cli.report", "robodyn.cli.simulate",
                 "robodyn.cli.fix", "robodyn.dynamics.contacts", "robodyn.dynamics.base",
                 "robodyn.dynamics.wrench", "robodyn.dynamics.forward", "robodyn.values.rotors",
@@ -457,12 +461,8 @@ def test_a_table_run_loads_no_bag_reader_and_no_masked_arrays(tmp_path):
     pyarrow its buffers instead); benchmarks/trajectory.py's 1,000-row case."""
     run = tmp_path / "run.csv"
     run.write_text("t,q_shoulder_pan\n0,0\n0.01,0.01\n0.02,0.03\n0.03,0.06\n")
-    code = (AT_EXIT.format("' '.join(sorted(sys.modules))")
-            + f"sys.argv = ['robodyn', 'inverse', 'ir6', '--trajectory', {str(run)!r}, "
-            f"'--output', {str(tmp_path / 'tau.csv')!r}, '--format', 'json']\nmain()")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout
-    loaded = set(out.strip().splitlines()[-1].split())
+    loaded = modules_at_exit(["inverse", "ir6", "--trajectory", str(run), "--output",
+                              str(tmp_path / "tau.csv"), "--format", "json"])
     assert "robodyn.runs.tables" in loaded and "pyarrow" in loaded  # it did read the run
     unwanted = {"robodyn.runs.bags", "robodyn.runs.bag_inflate", "lz4", "rosbags",
                 "robodyn.runs.joint_state_codec", "numpy.ma"}
