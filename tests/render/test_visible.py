@@ -244,3 +244,23 @@ def test_a_joint_name_with_a_newline_is_one_row_of_gravity_and_check(tmp_path):
             svg.read_text() for svg in tmp_path.glob("r-plots/*.svg")]
         assert any("el\\x9b2Jbow\\nx" in text for text in written)
         assert not any("Jbow\n" in text or "Jbow x" in text for text in written), page
+
+
+def test_the_check_formats_copy_escapes_findings_and_leaves_the_evidence():
+    """`visible_report`: the files, findings and config of a check report come back with
+    their controls escaped; the per-file evidence (which no check format prints) is not
+    walked, so the copy has none, and the report itself is untouched."""
+    from robodyn.findings import CheckReport, FileResult, Finding, Severity
+    from robodyn.render import visible_report
+
+    finding = Finding("a\nb.urdf", "S016", Severity.ERROR, "el\x1bbow", "bad \u202e name",
+                      "rename it")
+    result = FileResult("a\nb.urdf", [finding], {"payload": {"names": ["el\x1bbow"]}}, None)
+    report = CheckReport(["a\nb.urdf"], [finding], "robodyn\t.toml", [result])
+    shown = visible_report(report)
+    assert shown.files == ["a\\nb.urdf"] and shown.config == "robodyn\\t.toml"
+    (copy,) = shown.findings
+    assert (copy.path, copy.subject, copy.message) == ("a\\nb.urdf", "el\\x1bbow",
+                                                       "bad \\u202e name")
+    assert shown.results == [] and report.results == [result]
+    assert report.findings[0].subject == "el\x1bbow"

@@ -93,8 +93,14 @@ def check_renderer(name: str) -> Callable[[CheckReport, str], str]:
 
 def visible_report(report: CheckReport) -> CheckReport:
     """A copy of a check report whose paths, names, messages and hints are `inline`:
-    one line each, whatever a file's names hold."""
-    return inline_copy(report)
+    one line each, whatever a file's names hold. The check formats print the files and
+    findings only, so the per-file evidence is left out of the copy rather than walked
+    (tiago_dual's is some 12,000 values: 0.12 s); the md and html reports escape what
+    they show of it themselves."""
+    return replace(report, files=inline_copy(report.files),
+                   findings=inline_copy(report.findings),
+                   config=None if report.config is None else inline(report.config),
+                   results=[])
 
 
 T = TypeVar("T")
