@@ -1,0 +1,49 @@
+"""dynamics.forward: q̈ from τ against Pinocchio's ABA on the raw URDF, inverse dynamics
+undone, and a singular mass matrix named by its joints."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from robodyn.description.load import load_description
+from robodyn.description.samples import samples_dir
+from robodyn.dynamics import terms
+from robodyn.dynamics.forward import cholesky, forward_dynamics, singular_joints, solve_forward
+from robodyn.errors import ModelError
+from robodyn.model import build_model
+
+
+def test_forward_is_abas_and_undoes_inverse(rng):
+    """Without friction q̈ is ABA's on a model straight from the URDF; with it, forward
+    then inverse gives the torques back."""
+    robot = build_model(load_description("scara"))
+    model = pin.buildModelFromUrdf(str(samples_dir() / "scara.urdf"))
+    data = model.createData()
+    for _ in range(4):
+        q, v, tau = (rng.uniform(-0.3, 0.3, model.nv) for _ in range(3))
+        qdd = forward_dynamics(robot, q, v, tau, friction=False)
+        np.testing.assert_allclose(qdd, pin.aba(model, data, q, v, tau), rtol=1e-9,
+                                   atol=1e-9)
+        with_friction = forward_dynamics(robot, q, v, tau)
+        np.testing.assert_allclose(terms.required_torques(robot, q, v, with_friction), tau,
+                                   rtol=1e-9, atol=1e-9)
+
+
+def test_numbers_by_hand_solve_the_equation():
+    M = np.array([[2.0, 0.5], [0.5, 1.0]])
+    bias, gravity, tau = np.array([0.1, -0.2]), np.array([1.0, 0.5]), np.array([3.0, 1.0])
+    qdd = solve_forward(M, bias, gravity, tau)
+    np.testing.assert_allclose(M @ qdd, tau - bias - gravity, atol=1e-14)
+
+
+def test_a_singular_mass_matrix_names_the_joints_without_mass():
+    M = np.diag([2.0, 0.0, 1.0])
+    assert singular_joints(M, ["a", "b", "c"]) == ["b"]
+    with pytest.raises(ModelError, match="joint b moves no mass or inertia"):
+        cholesky(M, ["a", "b", "c"], "arm.urdf")
+    coupled = np.array([[1.0, 1.0], [1.0, 1.0]])  # no zero diagonal: the null direction
+    assert singular_joints(coupled, ["a", "b"]) == ["a", "b"]
+    with pytest.raises(ModelError, match="not finite"):
+        cholesky(np.array([[np.inf]]), ["a"], "arm.urdf")
