@@ -25,7 +25,6 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import NDArray
 
 from robodyn.calc.diff_search import (
@@ -49,6 +48,7 @@ from robodyn.checks.sampling import joint_ranges, sample_positions
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
 from robodyn.description.records import Description
+from robodyn.dynamics.mass_properties import mass_properties
 from robodyn.dynamics.terms import gravity_torques, mass_matrix
 from robodyn.errors import InputError, RobodynError
 from robodyn.findings import Finding, Severity
@@ -248,11 +248,12 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
                          for j in range(len(q_new))],
                "worst": _in_user_order(worst, view_new), "old_joints": list(old.model.names)}
     bare_old, bare_new = canonical(old.model), canonical(new.model)
+    whole_old, whole_new = mass_properties(old.model, q_old), mass_properties(new.model, q_new)
     return DiffResult(
         old.shown, new.shown, (_annotated(new), _annotated(old)), found.changes, found.links,
         found.joints, list(new.model.names),
         ["prismatic" if j.prismatic else "revolute" for j in new.model.joints],
-        (_mass(old.model), _mass(new.model)), (_com(old.model, q_old), _com(new.model, q_new)),
+        (whole_old.mass, whole_new.mass), (whole_old.com.tolist(), whole_new.com.tolist()),
         gravity, _capacities(old, new, payload, seed),
         {"old": _condition(bare_old.robot, sample_positions(bare_old.robot,
                                                             CONDITION_SAMPLES, seed)),
@@ -292,25 +293,6 @@ def _pairing(old: RobotModel, new: RobotModel, joints: dict[str, str]) -> Pairin
     mapping = np.array([index.get(back.get(name, ""), -1) for name in new.names], dtype=int)
     lower, upper = joint_ranges(old)
     return Pairing(mapping, np.clip(np.zeros(len(old.names)), lower, upper))
-
-
-def _mass(model: RobotModel) -> float:
-    """The whole robot's mass [kg]: the moving bodies' (`computeTotalMass`) and what is
-    fixed to the world (a fixed base's root link and the links welded to it, which
-    Pinocchio keeps as the universe's inertia and its sums leave out)."""
-    return float(pin.computeTotalMass(model.model)) + float(model.model.inertias[0].mass)
-
-
-def _com(model: RobotModel, q: Array) -> list[float]:
-    """The whole robot's centre of mass at q, world frame [m] (the part fixed to the
-    world included, as in `_mass`)."""
-    moving = np.asarray(pin.centerOfMass(model.model, model.data, model.configuration(q)))
-    fixed = model.model.inertias[0]
-    total = float(pin.computeTotalMass(model.model)) + float(fixed.mass)
-    if fixed.mass == 0.0 or total <= 0.0:
-        return moving.tolist()
-    mass = float(pin.computeTotalMass(model.model))
-    return ((mass * moving + fixed.mass * np.asarray(fixed.lever)) / total).tolist()
 
 
 def _capacities(old: Side, new: Side, payload: Payload | None, seed: int

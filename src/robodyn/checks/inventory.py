@@ -11,13 +11,13 @@ from __future__ import annotations
 from typing import TypedDict
 
 import numpy as np
-import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.inertia import principal_moments
 from robodyn.checks.plausibility import box_density, box_of
 from robodyn.checks.sampling import joint_ranges
 from robodyn.description.records import Joint, Link
+from robodyn.dynamics.mass_properties import mass_properties
 
 
 class LinkRow(TypedDict):
@@ -115,16 +115,10 @@ def reference_pose(target: Target) -> np.ndarray:
 
 def _totals(target: Target) -> Totals:
     """Masses [kg] and centres of mass [m] (world frame) at the reference pose: of the
-    moving bodies (Pinocchio's centerOfMass) and of the whole robot (with the bodies
-    welded to the world)."""
+    moving bodies and of the whole robot (`dynamics.mass_properties`)."""
     robot = target.robot
     assert robot is not None
     pose = reference_pose(target)
-    q = robot.configuration(pose)
-    moving_com = np.array(pin.centerOfMass(robot.model, robot.data, q))
-    moving = float(robot.data.mass[0])
-    fixed = robot.model.inertias[0]
-    total = moving + float(fixed.mass)
-    com = (moving * moving_com + float(fixed.mass) * np.array(fixed.lever)) / max(total, 1e-300)
-    return {"pose": pose, "names": list(robot.names), "moving_mass": moving,
-            "moving_com": moving_com, "mass": total, "com": com}
+    found = mass_properties(robot, pose)
+    return {"pose": pose, "names": list(robot.names), "moving_mass": found.moving_mass,
+            "moving_com": found.moving_com, "mass": found.mass, "com": found.com}
