@@ -123,3 +123,33 @@ def test_a_long_chain_shows_its_worst_pose_compactly(tmp_path):
     done = run(str(old), str(new), "--format", "json")
     worst = json.loads(done.output)["gravity"]["worst"]
     assert {len(w["q"]) for w in worst} == {10}
+
+
+MASSLESS = """<robot name="m"><link name="base"/><link name="a"/>{b}
+<joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+<joint name="j2" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.1 0 0"/>
+<axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"""
+
+
+def test_a_massless_robot_has_no_centre_and_the_json_stays_json(tmp_path):
+    """Old: no link has mass (no centre of mass, a singular mass matrix); new: 1 kg at b.
+    The JSON parses strictly (no NaN or Infinity: null), the table and comment show "–"
+    and "∞" for them, and the headline no empty percentage."""
+    old, new = tmp_path / "old.urdf", tmp_path / "new.urdf"
+    old.write_text(MASSLESS.format(b='<link name="b"/>'))
+    new.write_text(MASSLESS.format(b='<link name="b"><inertial><mass value="1"/><inertia '
+                                     'ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" '
+                                     'iyz="0"/></inertial></link>'))
+
+    def refuse(constant: str) -> None:
+        raise ValueError(f"not JSON: {constant}")
+
+    data = json.loads(run(str(old), str(new), "--format", "json").output,
+                      parse_constant=refuse)
+    assert data["com"]["old"] == [None, None, None] and data["com"]["new"] == [0.1, 0, 0]
+    assert data["condition"]["old"]["max"] is None and data["mass"]["new"] == 1.0
+    for fmt in ("table", "md"):
+        text = run(str(old), str(new), "--format", fmt).output
+        assert "nan" not in text.lower() and "(–, –, –)" in text and "∞" in text
+        assert "total mass 0 → 1 kg;" in text

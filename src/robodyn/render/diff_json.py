@@ -10,9 +10,15 @@ from robodyn.findings import Finding
 from robodyn.render.json import JSONValue, dumps
 
 
-def _number(value: float) -> float | None:
+def _finite(value: JSONValue) -> JSONValue:
+    """`value` with every NaN or infinity, however deep, as None: JSON has no text for
+    them (a massless robot's centre of mass, a singular mass matrix's condition)."""
     if isinstance(value, float) and not math.isfinite(value):
         return None
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
     return value
 
 
@@ -36,7 +42,7 @@ def finding_data(f: Finding) -> dict[str, JSONValue]:
 
 
 def diff_data(result: DiffResult) -> dict[str, JSONValue]:
-    """The JSON-ready dict of a diff."""
+    """The JSON-ready dict of a diff (numbers JSON cannot write as null)."""
     gravity = result.gravity
     torque = ["N" if kind == "prismatic" else "N·m" for kind in result.kinds]
     position = ["m" if kind == "prismatic" else "rad" for kind in result.kinds]
@@ -63,7 +69,7 @@ def diff_data(result: DiffResult) -> dict[str, JSONValue]:
         "findings": {"introduced": [finding_data(f) for f in result.introduced],
                      "resolved": [finding_data(f) for f in result.resolved]},
         "fail_on": result.fail_on,
-        "exceeded": [{"quantity": q, "change": _number(c), "limit": limit}
+        "exceeded": [{"quantity": q, "change": c, "limit": limit}
                      for q, c, limit in result.exceeded],
         "exit_code": result.exit_code(),
         "units": {"mass": "kg", "com": "m", "gravity": torque, "q": position,
@@ -74,7 +80,7 @@ def diff_data(result: DiffResult) -> dict[str, JSONValue]:
                   "changes": "SI: kg, m, rad, kg·m², N·m or N, m/s or rad/s"},
         "notes": result.notes,
     }
-    return data
+    return {key: _finite(value) for key, value in data.items()}
 
 
 def render_diff_json(result: DiffResult) -> str:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -25,6 +26,10 @@ def number(value: JSONValue, digits: int = DIGITS) -> str:
         return "–"
     if isinstance(value, (bool, str)):
         return str(value)
+    if isinstance(value, float) and math.isnan(value):
+        return "–"  # none: a massless robot's centre of mass
+    if isinstance(value, float) and math.isinf(value):
+        return "∞" if value > 0 else "-∞"  # a singular mass matrix's condition
     if isinstance(value, int | float):
         return "0" if value == 0 else f"{value:.{digits}g}"
     if isinstance(value, dict):
@@ -66,7 +71,7 @@ def signed(value: float | None) -> str:
 
 def percent(old: float | None, new: float | None) -> str:
     """The relative change in %, or "" without one."""
-    if old is None or new is None or old == 0:
+    if old is None or new is None or old == 0 or not math.isfinite(new - old):
         return ""
     return f"{100 * (new - old) / abs(old):+.1f} %"
 
@@ -77,7 +82,9 @@ def headline(result: DiffResult) -> str:
     words = [f"{count} change{'s' * (count != 1)}" if count else "no semantic change"]
     old, new = result.mass
     if abs(new - old) > 1e-12 * max(old, new, 1e-300):
-        words.append(f"total mass {number(old)} → {number(new)} kg ({percent(old, new)})")
+        change = percent(old, new)
+        words.append(f"total mass {number(old)} → {number(new)} kg"
+                     + (f" ({change})" if change else ""))
     capacity = result.capacity
     if capacity["old"] is not None and capacity["new"] is not None and \
             abs(capacity["new"] - capacity["old"]) > 1e-9 * max(capacity["old"], 1e-300):
