@@ -4,8 +4,13 @@
 uncommitted changes (it makes a shadow commit of `git add -u`); untracked files are left
 out. So the test commits a copy of exactly what `pip install .` needs from the working
 tree into a throwaway repository and tries that: it tests the code on disk, committed or
-not. pre-commit then builds a virtual environment and pip-installs robodyn with its
-dependencies, which takes a while (about 30 s here, from pip's cache).
+not. pre-commit then builds a virtual environment and pip-installs robodyn into it.
+
+Its dependencies (Pinocchio, numpy, scipy, cvxpy, …: ~45 s of unpacking from pip's
+cache) are found on PYTHONPATH instead, from this test run's own environment with robodyn,
+pip and setuptools left out: pip counts them as installed, so it installs only robodyn,
+from the hook repository, as pre-commit would; the hook runs that robodyn. That the
+dependencies install from pyproject.toml into a fresh environment is `.ci/run`'s own test.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import importlib.util
 import os
 import re
 import shutil
+import site
 import subprocess
 import sys
 from pathlib import Path
@@ -82,14 +88,36 @@ def repositories(tmp_path):
     return hook, robots
 
 
-def try_repo(hook: Path, robots: Path, *files: str) -> subprocess.CompletedProcess:
-    """`pre-commit try-repo HOOK robodyn-check --files FILES` in the description repo."""
+# what pip or the hook must find in the hook's own environment, not in this one's
+OWN = ("robodyn", "pip", "setuptools", "_distutils_hack", "wheel", "pkg_resources")
+
+
+def dependencies(folder: Path) -> str:
+    """A PYTHONPATH holding this environment's packages but robodyn (and pip's own tools):
+    a folder of links to each site-packages entry, then the folders its .pth files add
+    (PYTHONPATH folders' .pth files are not read: cmeel's puts Pinocchio on the path)."""
+    folder.mkdir()
+    paths = [str(folder)]
+    for packages in map(Path, site.getsitepackages()):
+        for entry in packages.iterdir():
+            name = entry.name.split("-")[0].split(".")[0].lower()
+            if entry.suffix != ".pth" and name not in OWN and entry.name != "__pycache__":
+                (folder / entry.name).symlink_to(entry)
+    paths += [entry for entry in sys.path if entry.startswith(tuple(site.getsitepackages()))
+              and entry not in site.getsitepackages()]
+    return os.pathsep.join(paths)
+
+
+def try_repo(hook: Path, robots: Path, python_path: str,
+             *files: str) -> subprocess.CompletedProcess:
+    """`pre-commit try-repo HOOK robodyn-check --files FILES` in the description repo,
+    its dependencies found on `python_path`."""
     # pip installs without byte-compiling the hook environment's packages (numpy, scipy,
     # matplotlib, …: much of the install's CPU time; PIP_COMPILE=0 is --no-compile, while
     # PIP_NO_COMPILE=1 would mean compile) and without asking for a newer pip
     env = {**os.environ, "PRE_COMMIT_HOME": str(robots.parent / "pre-commit-home"),
            "PRE_COMMIT_COLOR": "never", "PIP_COMPILE": "0",
-           "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
+           "PIP_DISABLE_PIP_VERSION_CHECK": "1", "PYTHONPATH": python_path}
     return subprocess.run([sys.executable, "-m", "pre_commit", "try-repo", str(hook),
                            "robodyn-check", "--files", *files], cwd=robots, env=env,
                           capture_output=True, text=True, timeout=1200)
@@ -100,9 +128,23 @@ def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
     """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
     and passes good.urdf."""
     hook, robots = repositories
-    good = try_repo(hook, robots, "urdf/good.urdf")
+    python_path = dependencies(robots.parent / "dependencies")
+    good = try_repo(hook, robots, python_path, "urdf/good.urdf")
     assert good.returncode == 0, good.stdout + good.stderr
     assert "robodyn check" in good.stdout and "Passed" in good.stdout
-    bad = try_repo(hook, robots, "urdf/bad.urdf", "urdf/good.urdf")
+    bad = try_repo(hook, robots, python_path, "urdf/bad.urdf", "urdf/good.urdf")
     assert bad.returncode == 1, bad.stdout + bad.stderr
     assert "Failed" in bad.stdout and "I003 error triangle-inequality" in bad.stdout
+
+
+
+def test_the_hooks_dependencies_path_offers_no_robodyn(tmp_path):
+    """The PYTHONPATH the try-repo test gives the hook's environment has Pinocchio (from
+    cmeel's folder) and numpy, but no robodyn, pip or setuptools: the robodyn the hook
+    runs can only be the one pre-commit installed from the hook repository."""
+    path = dependencies(tmp_path / "dependencies")
+    code = ("import importlib.util as u; print([u.find_spec(n) is not None for n in "
+            "('pinocchio', 'numpy', 'robodyn', 'pip', 'setuptools')])")
+    found = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True,
+                           env={"PYTHONPATH": path}, check=True).stdout.strip()
+    assert found == "[True, True, False, False, False]"
