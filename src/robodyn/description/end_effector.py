@@ -75,8 +75,9 @@ def tool_candidates(description: Description) -> list[str]:
             continue
         if not any(tree.drives_arm(j) for j in tree.below.get(joint.child, [])):
             ends.append(joint.child)
-    if not ends:  # every moving joint is a finger (a hand): its fingertips
+    if not ends:  # every moving joint is a finger (a hand): its fingertips, one per finger
         ends = [j.child for j in description.joints if j.type != "fixed"]
+        return _one_per_chain(tree, ends, tree.chain)
     return _one_per_chain(tree, ends, lambda name: tree.chain(name, skip_fingers=True))
 
 
