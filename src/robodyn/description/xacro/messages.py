@@ -49,8 +49,8 @@ def message(exc: BaseException) -> str:
         return "out of memory (a huge string or list?)" + tail
     if isinstance(exc, RecursionError):
         return "recursion too deep (a macro or include that calls itself?)"
-    if isinstance(exc, xacro.XacroException) and inner is not None and not str(
-            super(xacro.XacroException, exc).__str__()):
+    if isinstance(exc, xacro.XacroException) and inner is not None and str(
+            super(xacro.XacroException, exc).__str__()) in ("", "None"):  # no text of its own
         return _one_line(f"{type(inner).__name__}: {inner}") + tail
     return _one_line(str(exc) or type(exc).__name__)
 
