@@ -1,0 +1,216 @@
+"""The collision check of excitation trajectories (calc/clearance.py): covering spheres
+against points drawn inside boxes and cylinders, and a two-joint arm's heights above the
+ground and gap to its base against their closed forms (values, derivatives, the first
+contact), with the pairs and links left out as the module says."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robodyn.calc.clearance import Clearance, covering
+from robodyn.description.load import load_description, parse_description
+from robodyn.description.records import Geometry, Pose
+from robodyn.model import build_model
+
+INERTIAL = ('<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" '
+            'ixy="0" ixz="0" iyz="0"/></inertial>')
+
+
+def _sphere(xyz: str, radius: float) -> str:
+    return (f'<collision><origin xyz="{xyz}"/><geometry><sphere radius="{radius}"/>'
+            "</geometry></collision>")
+
+
+def _arm(base_radius: float = 0.1, pivot: float = 1.0, extra: str = "") -> str:
+    """A base sphere (radius `base_radius`) at the shoulder, `pivot` m above the ground;
+    j1 tilts about y (range ±1, middle 0), link1 carries a 0.05 m sphere 0.5 m out; j2,
+    1 m out, turns about link1's z (range ±3), link2 a 0.1 m sphere 1 m beyond it.
+
+    With q = (q1, q2): link1's lowest point is at pivot − 0.05 − 0.5 sin q1, link2's at
+    pivot − 0.1 − (1 + cos q2) sin q1, and link2's sphere is √(2 + 2 cos q2) m from the
+    base sphere's centre (both rotations keep the shoulder fixed)."""
+    return f"""<robot name="arm">
+  <link name="base">{_sphere(f"0 0 {pivot}", base_radius)}</link>
+  <link name="link1">{INERTIAL}{_sphere("0.5 0 0", 0.05)}</link>
+  <link name="link2">{INERTIAL}{_sphere("1 0 0", 0.1)}</link>{extra}
+  <joint name="j1" type="revolute"><parent link="base"/><child link="link1"/>
+    <origin xyz="0 0 {pivot}"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="link1"/><child link="link2"/>
+    <origin xyz="1 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"""
+
+
+def _clearance(text: str) -> Clearance:
+    model = build_model(parse_description(text.encode(), "arm.urdf"))
+    return Clearance(model, np.zeros(len(model.joints)))
+
+
+def _closed_form(positions: np.ndarray, pivot: float = 1.0) -> np.ndarray:
+    """(M, 3): link1's and link2's heights and link2's gap to the base [m]."""
+    q1, q2 = positions.T
+    return np.column_stack([pivot - 0.05 - 0.5 * np.sin(q1),
+                            pivot - 0.1 - (1 + np.cos(q2)) * np.sin(q1),
+                            np.sqrt(2 + 2 * np.cos(q2)) - 0.2])
+
+
+@pytest.fixture(scope="module")
+def arm() -> Clearance:
+    return _clearance(_arm())
+
+
+def _inside(points: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Whether each point lies in some sphere (to 1e-12 m)."""
+    distance = np.linalg.norm(points[:, None, :] - centres[None], axis=2)
+    return (distance <= radii[None] + 1e-12).any(axis=1)
+
+
+@pytest.mark.parametrize("shape", [
+    Geometry("collision", "box", (0.325, 0.08, 0.06), Pose()),
+    Geometry("collision", "box", (0.1, 0.5, 0.2), Pose((0.1, -0.2, 0.3), (0.3, -0.7, 1.2))),
+    Geometry("collision", "cylinder", (0.04, 0.392), Pose((0.0, 0.0, 0.2), (1.5708, 0, 0))),
+    Geometry("collision", "cylinder", (0.2, 0.05), Pose()),
+])
+def test_covering_spheres_contain_the_shape(shape, rng):
+    """Points drawn in a box or cylinder (corners and rims included), placed by the
+    shape's origin, all lie inside the covering spheres; each sphere is at most √5/2 of
+    the shape's half-width across its long axis (a chain, not one large sphere)."""
+    centres, radii = covering(shape)
+    if shape.shape == "box":
+        half = np.asarray(shape.size) / 2
+        local = rng.uniform(-half, half, (4000, 3))
+        corners = np.array(np.meshgrid(*[[-h, h] for h in half])).reshape(3, -1).T
+        local = np.vstack([local, corners])
+        across = np.hypot(*np.delete(half * 2, np.argmax(half))) / 2
+    else:
+        radius, length = shape.size
+        angle = rng.uniform(0, 2 * np.pi, 4000)
+        reach = radius * np.sqrt(rng.uniform(0, 1, 4000))
+        reach[:200] = radius  # the rim
+        height = rng.uniform(-length / 2, length / 2, 4000)
+        height[:100] = length / 2
+        local = np.column_stack([reach * np.cos(angle), reach * np.sin(angle), height])
+        across = radius
+    points = local @ shape.origin.rotation().T + np.asarray(shape.origin.xyz)
+    assert _inside(points, centres, radii).all()
+    assert radii.max() <= np.sqrt(5) / 2 * across + 1e-12
+
+
+def test_a_sphere_is_covered_by_itself():
+    """A sphere's covering is the sphere, at its origin."""
+    centres, radii = covering(Geometry("collision", "sphere", (0.07,), Pose((1.0, 2.0, 3.0))))
+    np.testing.assert_array_equal(centres, [[1.0, 2.0, 3.0]])
+    np.testing.assert_array_equal(radii, [0.07])
+
+
+def test_checked_links_and_pairs(arm):
+    """Every link with a sphere is a body; the moving links are checked against the
+    ground (not the root); only link2–base is a pair (link1 touches both others through
+    a joint)."""
+    assert [b.link for b in arm.bodies] == ["base", "link1", "link2"]
+    assert arm.grounded == [1, 2]
+    assert arm.pairs == [(2, 0)]
+    assert arm.checked and arm.skipped_meshes == []
+
+
+def test_the_files_link_order_changes_nothing(arm):
+    """The links written child first (link2, link1, base): the same pair and links are
+    checked, whichever body of a pair comes first."""
+    text = _arm()
+    links = [text[text.index(f'  <link name="{name}">'):text.index("</link>",
+             text.index(f'  <link name="{name}">')) + len("</link>\n")]
+             for name in ("base", "link1", "link2")]
+    reversed_text = text.replace("".join(links), "".join(links[::-1]))
+    assert reversed_text != text
+    backwards = _clearance(reversed_text)
+    assert [b.link for b in backwards.bodies] == ["link2", "link1", "base"]
+    assert backwards.pairs == [(2, 0)] and backwards.grounded == [0, 1]
+    poses = np.array([[0.3, 1.0], [0.1, 2.9]])
+    np.testing.assert_allclose(backwards.per_sample(poses)[:, [1, 0, 2]],
+                               arm.per_sample(poses), atol=1e-12)
+
+
+def test_clearances_are_the_closed_forms(arm):
+    """Per sample, the heights and the gap are the closed forms; the call gives each
+    one's least over the samples."""
+    poses = np.array([[0.0, 0.0], [0.3, 1.0], [0.6, 0.0], [0.0, 2.9], [-0.8, -2.5]])
+    expected = _closed_form(poses)
+    np.testing.assert_allclose(arm.per_sample(poses), expected, atol=1e-12)
+    np.testing.assert_allclose(arm(poses), expected.min(axis=0), atol=1e-12)
+
+
+def test_gradient_is_the_closed_forms_derivative(arm):
+    """Each clearance's sample is where it is least, and its derivative there is the
+    closed form's: ∂h1/∂q1 = −0.5 cos q1, ∂h2/∂q = (−(1 + cos q2) cos q1, sin q2 sin q1),
+    ∂gap/∂q = (0, −sin q2 / √(2 + 2 cos q2))."""
+    poses = np.array([[0.0, 0.0], [0.3, 1.0], [0.6, 0.4], [0.1, 2.9]])
+    values, where, derivative = arm.gradient(poses)
+    expected = _closed_form(poses)
+    np.testing.assert_array_equal(where, expected.argmin(axis=0))
+    np.testing.assert_allclose(values, expected.min(axis=0), atol=1e-12)
+    (q1, _), (r1, r2), (_, s2) = poses[where]
+    np.testing.assert_allclose(derivative, [
+        [-0.5 * np.cos(q1), 0.0],
+        [-(1 + np.cos(r2)) * np.cos(r1), np.sin(r2) * np.sin(r1)],
+        [0.0, -np.sin(s2) / np.sqrt(2 + 2 * np.cos(s2))]], atol=1e-6)
+
+
+def test_first_contact_names_the_links_and_the_time(arm):
+    """q2 ramping to 3 rad brings link2 onto the base once √(2 + 2 cos q2) < 0.2; tilting
+    q1 to 1 rad puts link2 on the ground once 0.9 < 2 sin q1; a clear run is None."""
+    t = np.linspace(0.0, 3.0, 301)
+    ramp = np.column_stack([np.zeros_like(t), t])
+    hit = int(np.flatnonzero(np.sqrt(2 + 2 * np.cos(t)) < 0.2)[0])
+    assert arm.first_contact(t, ramp) == f"link2 and base at t = {t[hit]:.4g} s"
+    tilt = np.column_stack([t / 3, np.zeros_like(t)])
+    down = int(np.flatnonzero(2 * np.sin(t / 3) > 0.9)[0])
+    assert arm.first_contact(t, tilt) == f"link2 and the ground at t = {t[down]:.4g} s"
+    assert arm.first_contact(t, np.zeros_like(ramp)) is None
+
+
+def test_what_touches_at_the_reference_is_not_checked():
+    """A base sphere reaching past link2 at the middle of the ranges (radius 2.5 m) drops
+    that pair; a shoulder 0.04 m up puts both links' spheres partly below the ground at
+    the reference, so neither is checked against it (the pair still is)."""
+    big = _clearance(_arm(base_radius=2.5))
+    assert big.pairs == [] and big.grounded == [1, 2]
+    low = _clearance(_arm(pivot=0.04))
+    assert low.grounded == [] and low.pairs == [(2, 0)]
+    poses = np.array([[0.2, 2.0]])
+    np.testing.assert_allclose(low.per_sample(poses), _closed_form(poses, 0.04)[:, 2:],
+                               atol=1e-12)
+
+
+def test_meshes_are_skipped_and_said():
+    """A link whose collision is a mesh is listed as skipped and is no body; with a
+    sphere beside the mesh it is a body too."""
+    mesh = ('<collision><geometry><mesh filename="part.stl"/></geometry></collision>')
+    extra = (f'<link name="shell">{INERTIAL}{mesh}</link>'
+             f'<link name="both">{INERTIAL}{mesh}{_sphere("0 0 0", 0.01)}</link>'
+             '<joint name="s" type="fixed"><parent link="link2"/><child link="shell"/></joint>'
+             '<joint name="b" type="fixed"><parent link="link1"/><child link="both"/></joint>')
+    clearance = _clearance(_arm(extra=extra))
+    assert clearance.skipped_meshes == ["shell", "both"]
+    assert [b.link for b in clearance.bodies] == ["base", "link1", "link2", "both"]
+
+
+def test_a_robot_without_shapes_checks_nothing():
+    """No collision primitives: no bodies, nothing checked, (M, 0) clearances, no
+    contact."""
+    bare = _arm().replace("<collision>", "<visual>").replace("</collision>", "</visual>")
+    clearance = _clearance(bare)
+    assert clearance.bodies == [] and not clearance.checked
+    poses = np.zeros((3, 2))
+    assert clearance.per_sample(poses).shape == (3, 0)
+    assert clearance.first_contact(np.arange(3.0), poses) is None
+
+
+def test_the_pendulum_checks_nothing():
+    """The pendulum's bob hangs 0.55 m below the ground plane at the reference, and bob
+    and base are joined by the pivot: nothing left to check."""
+    model = build_model(load_description("pendulum"))
+    clearance = Clearance(model, np.zeros(1))
+    assert [b.link for b in clearance.bodies] == ["base", "bob"]
+    assert not clearance.checked
