@@ -265,7 +265,7 @@ def gain_vector(robot: RobotLike, value: Value, kinds: tuple[units.Kind, units.K
         values = np.array([item.to_si(kind, f"{what} of joint '{name}'")
                            for item, kind, name in zip(items, per_joint, names, strict=True)])
     else:
-        values = _numeric_gains(value, names, what)
+        values = _numeric_gains(value, names, per_joint, what)
     if (values < 0).any():
         raise InputError(f"{what}: gains must be ≥ 0, got {', '.join(f'{v:g}' for v in values)}")
     return values
@@ -299,8 +299,10 @@ def _gain_items(text: str, names: list[str], what: str) -> list[Item]:
     return [by_name[name] for name in names]
 
 
-def _numeric_gains(value: Value, names: list[str], what: str) -> np.ndarray:
-    """Gains given as numbers (SI): a scalar, a sequence, or {joint: value} for all."""
+def _numeric_gains(value: Value, names: list[str], kinds: list[units.Kind],
+                   what: str) -> np.ndarray:
+    """Gains given as numbers (SI): a scalar, a sequence, or {joint: value} for all (a
+    value of the map may be text with a unit of its joint's kind, as in `kinds`)."""
     if isinstance(value, Mapping):
         missing = [name for name in names if name not in value]
         for name in value:
@@ -308,7 +310,8 @@ def _numeric_gains(value: Value, names: list[str], what: str) -> np.ndarray:
                 raise NameNotFound(what, "joint", str(name), names)
         if missing:
             raise InputError(f"{what}: no gain for {', '.join(missing)}")
-        return np.array([as_scalar(value[name], units.NUMBER, what) for name in names])
+        return np.array([as_scalar(value[name], kind, f"{what} of joint '{name}'")
+                         for name, kind in zip(names, kinds, strict=True)])
     values = np.atleast_1d(np.asarray(value, dtype=float)).reshape(-1)
     if values.size == 1:
         values = np.full(len(names), values[0])
