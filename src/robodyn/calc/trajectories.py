@@ -76,14 +76,14 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
             summary = run_trajectory(robot.model, chunks, friction, behind.put,
                                      progress, run.measured, kept, body, source)
     result = summary.result()
+    result.inputs = robot.inputs()
+    result.inputs["trajectory"] = path
     if body is not None:
-        if contacts:
+        if contacts:  # after the inputs record is made, which would replace it
             result.inputs["contacts"] = [c.text for c in body.contacts]
         if not run.base:
             result.notes.append("no base_ columns: the base is held at the origin, at rest")
     result.series = kept
-    result.inputs = robot.inputs()
-    result.inputs["trajectory"] = path
     result.info["torques"] = output
     if run.held:
         result.info["held"] = dict(run.held)
