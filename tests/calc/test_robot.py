@@ -1,0 +1,380 @@
+"""calc/robot.py: `Robot`'s calculations against closed forms (the pendulum, the two-link
+arm with point masses at its tips), against each other (forward inverts inverse, the
+terms sum to τ) and against the weight of a floating quadruped; the columns, notes,
+warnings and input records each method adds, and its refusals."""
+
+from __future__ import annotations
+
+import json
+import re
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import robodyn
+from robodyn.calc.robot import WRENCH_CONVENTION, Robot, _finished
+from robodyn.errors import InputError, ModelError, OptionError
+from robodyn.results import Result, column
+from robodyn.values import units
+
+from support import sample
+
+G = 9.81
+# the pendulum sample: bob mass [kg], arm [m], inertia about the pivot [kg·m²], damping,
+# Coulomb friction, effort limit
+MB, LB, IB, DAMP, COULOMB, PIVOT_LIMIT = 1.0, 0.5, 0.001 + 1.0 * 0.5**2, 0.05, 0.1, 10.0
+# the two-link arm sample: tip masses [kg], lengths [m], their own inertias [kg·m²]
+M1, M2, L1, L2, I1, I2 = 1.0, 0.5, 1.0, 0.8, 0.001, 0.0005
+
+
+def _arm(q: np.ndarray, qd: np.ndarray):  # type: ignore[no-untyped-def]
+    """The two-link arm's M(q), C(q, q̇) q̇ and g(q), angles from the horizontal."""
+    c1, c2, s2 = np.cos(q[0]), np.cos(q[1]), np.sin(q[1])
+    c12 = np.cos(q[0] + q[1])
+    m11 = M1 * L1**2 + I1 + M2 * (L1**2 + L2**2 + 2 * L1 * L2 * c2) + I2
+    m12 = M2 * (L2**2 + L1 * L2 * c2) + I2
+    mass = np.array([[m11, m12], [m12, M2 * L2**2 + I2]])
+    h = M2 * L1 * L2 * s2
+    coriolis = np.array([-h * (2 * qd[0] * qd[1] + qd[1] ** 2), h * qd[0] ** 2])
+    gravity = G * np.array([(M1 + M2) * L1 * c1 + M2 * L2 * c12, M2 * L2 * c12])
+    return mass, coriolis, gravity
+
+
+def _tip_jacobian_transpose_z(q: np.ndarray) -> np.ndarray:
+    """Jᵀ e_z of the arm's tip: the torques a unit upward force at the tip takes [m]."""
+    return np.array([L1 * np.cos(q[0]) + L2 * np.cos(q[0] + q[1]), L2 * np.cos(q[0] + q[1])])
+
+
+@pytest.fixture(scope="module")
+def arm() -> Robot:
+    """The two-link arm, no payload (it has no <dynamics>: no friction)."""
+    return robodyn.load("two_link_arm")
+
+
+@pytest.fixture(scope="module")
+def pendulum() -> Robot:
+    """The pendulum with its damping and Coulomb friction."""
+    return robodyn.load("pendulum")
+
+
+Q, QD, QDD = np.array([0.3, 0.4]), np.array([1.2, -0.7]), np.array([0.5, 2.0])
+
+
+def test_inverse_is_the_closed_form_term_by_term(arm):
+    """τ = M q̈ + C q̇ + g of the textbook arm; each term column is its closed form, and
+    they sum to τ."""
+    mass, coriolis, gravity = _arm(Q, QD)
+    result = arm.inverse(Q, QD, QDD, terms=True)
+    np.testing.assert_allclose(result["tau"], mass @ QDD + coriolis + gravity, rtol=1e-12)
+    np.testing.assert_allclose(result["inertial"], mass @ QDD, rtol=1e-12)
+    np.testing.assert_allclose(result["coriolis"], coriolis, rtol=1e-12)
+    np.testing.assert_allclose(result["gravity"], gravity, rtol=1e-12)
+    np.testing.assert_array_equal(result["external"], [0.0, 0.0])
+    np.testing.assert_array_equal(result["friction"], [0.0, 0.0])
+    total = sum(result[k] for k in ("inertial", "coriolis", "gravity", "external",
+                                    "friction"))
+    np.testing.assert_allclose(total, result["tau"], rtol=1e-13, atol=1e-13)
+    assert result.units["tau"] == ["N*m", "N*m"]
+
+
+def test_inverse_matrices_are_m_and_c(arm):
+    """matrices=True adds M(q) (the closed form, symmetric) and C(q, q̇) with C q̇ the
+    Coriolis term."""
+    mass, coriolis, _ = _arm(Q, QD)
+    result = arm.inverse(Q, QD, QDD, matrices=True)
+    np.testing.assert_allclose(result["mass_matrix"], mass, rtol=1e-12)
+    np.testing.assert_allclose(result["coriolis_matrix"] @ QD, coriolis, rtol=1e-12)
+
+
+def test_inverse_with_a_wrench_adds_jt_f(arm):
+    """A force the robot exerts at its tip adds Jᵀ F to τ: an upward 5 N push at the tip
+    (world-aligned) needs 5·(l1 c1 + l2 c12, l2 c12) more; the info names the convention."""
+    plain = arm.inverse(Q, QD, QDD)
+    pushed = arm.inverse(Q, QD, QDD, frame="tip", force="0 0 5", terms=True)
+    np.testing.assert_allclose(pushed["tau"] - plain["tau"], 5 * _tip_jacobian_transpose_z(Q),
+                               rtol=1e-12)
+    np.testing.assert_allclose(pushed["external"], 5 * _tip_jacobian_transpose_z(Q),
+                               rtol=1e-12)
+    assert pushed.info["wrench"] == {"frame": "tip", "reference": "local-world-aligned",
+                                     "convention": WRENCH_CONVENTION}
+    assert pushed.inputs["wrench"]["force"] == [0.0, 0.0, 5.0]
+
+
+def test_inverse_of_the_pendulum_with_friction(pendulum):
+    """τ = I q̈ + m g l sin q + b q̇ + f sign(q̇) for the pendulum (friction on)."""
+    q, qd, qdd = 0.4, -0.8, 1.5
+    result = pendulum.inverse([q], [qd], [qdd], terms=True)
+    expected = IB * qdd + MB * G * LB * np.sin(q) + DAMP * qd + COULOMB * np.sign(qd)
+    np.testing.assert_allclose(result["tau"], [expected], rtol=1e-6)  # I_yy as rounded
+    np.testing.assert_allclose(result["friction"], [DAMP * qd - COULOMB], rtol=1e-12)
+
+
+def test_inverse_measured_gives_the_residual(pendulum):
+    """A measured τ is shown beside the model's, with τ_meas − τ."""
+    result = pendulum.inverse([0.4], measured=[2.5])
+    tau = MB * G * LB * np.sin(0.4)
+    np.testing.assert_allclose(result["tau_measured"], [2.5])
+    np.testing.assert_allclose(result["residual"], [2.5 - tau], rtol=1e-9)
+
+
+def test_forward_inverts_inverse(arm, pendulum):
+    """forward(q, q̇, inverse(q, q̇, q̈).τ) gives q̈ back, friction included."""
+    tau = arm.inverse(Q, QD, QDD)["tau"]
+    np.testing.assert_allclose(arm.forward(Q, QD, tau)["qdd"], QDD, rtol=1e-10)
+    tau = pendulum.inverse([0.4], [-0.8], [1.5])["tau"]
+    back = pendulum.forward([0.4], [-0.8], tau)
+    np.testing.assert_allclose(back["qdd"], [1.5], rtol=1e-10)
+    assert back.units["qdd"] == ["rad/s^2"]
+    assert any("sign(q̇)" in note for note in back.notes)  # friction on: said
+
+
+def test_forward_of_a_falling_pendulum(pendulum):
+    """τ = 0: q̈ = −(m g l sin q + b q̇ + f sign q̇) / I."""
+    result = pendulum.forward([0.3], [1.0], [0.0])
+    expected = -(MB * G * LB * np.sin(0.3) + DAMP + COULOMB) / IB
+    np.testing.assert_allclose(result["qdd"], [expected], rtol=1e-5)
+
+
+def test_gravity_is_m_g_l_sin_q_with_its_limit_ratio(pendulum):
+    """g(q) = m g l sin q; the limit column is the URDF effort and the ratio |τ|/limit."""
+    q = np.array([-0.9])
+    result = pendulum.gravity(q)
+    tau = MB * G * LB * np.sin(q)
+    np.testing.assert_allclose(result["tau"], tau, rtol=1e-12)
+    np.testing.assert_array_equal(result["effort_limit"], [PIVOT_LIMIT])
+    np.testing.assert_allclose(result["effort_ratio"], np.abs(tau) / PIVOT_LIMIT, rtol=1e-12)
+    assert result.command == "gravity" and result.warnings == []
+
+
+def test_gravity_with_a_payload_splits_its_share():
+    """A 2 kg payload at the tip: τ with it, τ without it (the bare arm's g) and their
+    difference 2 g (l1 c1 + l2 c12, l2 c12)."""
+    robot = robodyn.load("two_link_arm", payload="2 kg", payload_frame="tip")
+    result = robot.gravity(Q)
+    bare = _arm(Q, QD)[2]
+    delta = 2.0 * G * _tip_jacobian_transpose_z(Q)
+    np.testing.assert_allclose(result["tau_without_payload"], bare, rtol=1e-12)
+    np.testing.assert_allclose(result["payload_delta"], delta, rtol=1e-12)
+    np.testing.assert_allclose(result["tau"], bare + delta, rtol=1e-12)
+    assert result.inputs["payload"] == {"mass": 2.0, "frame": "tip", "com": [0.0, 0.0, 0.0],
+                                        "inertia": [[0.0] * 3] * 3}
+
+
+def test_unloaded_is_the_robot_without_its_payload():
+    """`unloaded` weighs the payload less and keeps the gravity; its g is the bare arm's."""
+    robot = robodyn.load("two_link_arm", payload="2 kg", payload_frame="tip",
+                         gravity="0 0 -3")
+    loaded, bare = robot.model.model, robot.unloaded.model
+    assert pin.computeTotalMass(loaded) - pin.computeTotalMass(bare) == pytest.approx(2.0)
+    np.testing.assert_array_equal(bare.gravity.linear, [0.0, 0.0, -3.0])
+    g = pin.computeGeneralizedGravity(bare, robot.unloaded.data, Q)
+    np.testing.assert_allclose(g, _arm(Q, QD)[2] * 3.0 / G, rtol=1e-12)
+
+
+def test_gravity_beyond_the_effort_limit_is_warned_of(tmp_path):
+    """A 2 kg payload at the bob: 3 kg at 0.5 m, horizontal, needs 14.7 N·m, above the
+    pivot's 10 N·m: a warning with both numbers."""
+    robot = robodyn.load("pendulum", payload="2 kg", payload_frame="bob",
+                         payload_com="0 0 -0.5")
+    result = robot.gravity("90 deg")
+    tau = 3.0 * G * LB
+    np.testing.assert_allclose(result["tau"], [tau], rtol=1e-12)
+    assert result.warnings == [f"joint 'pivot' needs |τ| = {tau:.4g} N·m, above its effort "
+                               "limit 10 N·m"]
+    np.testing.assert_allclose(result["effort_ratio"], [tau / PIVOT_LIMIT], rtol=1e-12)
+
+
+def test_gravity_adds_a_rotor_files_offset_unless_friction_is_off(tmp_path):
+    """A side file's constant offset is added to the holding torque; --no-friction drops
+    it."""
+    rotors = tmp_path / "rotors.toml"
+    rotors.write_text("[pivot]\noffset = -0.05\n")
+    tau = MB * G * LB * np.sin(0.7)
+    with_offset = robodyn.load("pendulum", rotors=str(rotors)).gravity([0.7])
+    np.testing.assert_allclose(with_offset["tau"], [tau - 0.05], rtol=1e-12)
+    without = robodyn.load("pendulum", rotors=str(rotors), friction=False).gravity([0.7])
+    np.testing.assert_allclose(without["tau"], [tau], rtol=1e-12)
+
+
+def test_gravity_without_q_is_refused(pendulum):
+    """No q, no state, no SRDF: an OptionError naming --q."""
+    with pytest.raises(OptionError, match="--q is required"):
+        pendulum.gravity()
+
+
+def test_wrench_is_jt_f(arm):
+    """wrench: τ = Jᵀ F alone (no gravity) for an upward 5 N force at the tip."""
+    result = arm.wrench(Q, "tip", force="0 0 5")
+    np.testing.assert_allclose(result["tau"], 5 * _tip_jacobian_transpose_z(Q), rtol=1e-12)
+    assert result.keys() == ["tau"] and result.command == "wrench"
+
+
+def test_wrench_with_a_payload_carries_its_weight():
+    """With a payload, τ = Jᵀ F + the payload's weight; both parts are columns."""
+    robot = robodyn.load("two_link_arm", payload="1 kg", payload_frame="tip")
+    result = robot.wrench(Q, "tip", force="0 0 5")
+    np.testing.assert_allclose(result["wrench_torque"], 5 * _tip_jacobian_transpose_z(Q),
+                               rtol=1e-12)
+    np.testing.assert_allclose(result["payload_torque"], G * _tip_jacobian_transpose_z(Q),
+                               rtol=1e-12)
+    np.testing.assert_allclose(result["tau"], (5 + G) * _tip_jacobian_transpose_z(Q),
+                               rtol=1e-12)
+
+
+def test_wrench_needs_a_force_or_a_moment(arm):
+    """wrench without force and moment is refused; so is a frame given alone anywhere."""
+    with pytest.raises(InputError, match="wrench needs a force and/or a moment"):
+        arm.wrench(Q)
+    with pytest.raises(InputError, match="--frame 'tip' needs a force and/or a moment"):
+        arm.gravity(Q, frame="tip")
+    assert arm.make_wrench() is None
+
+
+def test_values_convert_by_each_joints_kind():
+    """values(): a revolute joint's q in rad, the prismatic quill's in m, absent ones 0."""
+    scara = robodyn.load("scara")
+    values = scara.values({"quill": "10 cm", "j1": "90 deg"}, "q")
+    np.testing.assert_allclose(values, [np.pi / 2, 0.0, 0.1, 0.0], rtol=1e-15)
+    with pytest.raises(InputError, match=r"--q of joint 'quill'.*is not a length"):
+        scara.values({"quill": "1 deg"}, "q", "--q")
+
+
+def test_inputs_record_the_state_in_si_and_is_json(tmp_path):
+    """The inputs record: robot, each state vector in SI with its units (m for the
+    prismatic joint), gravity, payload, friction, versions; JSON-ready."""
+    scara = robodyn.load("scara", gravity="0 0 -9")
+    result = scara.inverse("0, 0, 20 mm, 0", qd="0 0 0.1 0")
+    record = json.loads(json.dumps(result.inputs))
+    assert record["robot"] == "scara"
+    assert record["q"] == pytest.approx([0.0, 0.0, 0.02, 0.0])
+    assert record["units"]["q"] == ["rad", "rad", "m", "rad"]
+    assert record["units"]["qd"] == ["rad/s", "rad/s", "m/s", "rad/s"]
+    assert record["gravity"] == [0.0, 0.0, -9.0]
+    assert record["payload"] is None and record["friction"] is True
+    assert record["versions"]["pinocchio"] == pin.__version__
+    path = str(sample("pendulum"))
+    assert robodyn.load(path).inputs()["robot"] == path
+
+
+# a tree whose file order (j1, j2, j3) is not Pinocchio's depth-first one (j1, j3, j2)
+_BRANCHED = """<robot name="branched">
+  <link name="base"/>
+  <link name="a"><inertial><origin xyz="0.5 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="b"><inertial><origin xyz="0.3 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="c"><inertial><origin xyz="0.2 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <axis xyz="0 -1 0"/><limit lower="-3" upper="3" effort="100" velocity="1"/></joint>
+  <joint name="j2" type="continuous"><parent link="base"/><child link="b"/>
+    <axis xyz="0 -1 0"/></joint>
+  <joint name="j3" type="revolute"><parent link="a"/><child link="c"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 -1 0"/>
+    <limit lower="-3" upper="3" effort="100" velocity="1"/></joint>
+</robot>
+"""
+
+
+@pytest.fixture
+def branched(tmp_path) -> Robot:
+    path = tmp_path / "branched.urdf"
+    path.write_text(_BRANCHED)
+    return robodyn.load(str(path))
+
+
+def test_positional_values_in_file_order_are_noted_where_pinocchio_differs(branched):
+    """Positional values follow the file's joint order even where Pinocchio's differs
+    (they reach the joints a map names), and a note says so; named values need none."""
+    assert branched.joints == ["j1", "j2", "j3"] and branched.order_differs
+    q = [0.2, -0.5, 0.9]
+    positional = branched.gravity(q)
+    named = branched.gravity({"j1": 0.2, "j2": -0.5, "j3": 0.9})
+    np.testing.assert_allclose(positional["tau"], named["tau"], rtol=1e-15)
+    # j2 carries b alone: 2 kg at 0.3 m; j3 carries c: 1 kg at 0.2 m
+    np.testing.assert_allclose(named["tau"][1:], [2 * G * 0.3 * np.cos(-0.5),
+                                                  G * 0.2 * np.cos(0.2 + 0.9)], rtol=1e-12)
+    assert any("positional values are in the URDF file's joint order" in n
+               for n in positional.notes)
+    assert not any("joint order" in n for n in named.notes)
+
+
+def test_a_joint_without_an_effort_limit_has_no_ratio(branched):
+    """The continuous joint j2 has no <limit>: its limit and ratio are NaN (null in JSON),
+    which is not an error, and no warning is made for it."""
+    result = branched.gravity([0.0, 0.0, 0.0])
+    assert np.isnan(result["effort_limit"][1]) and np.isnan(result["effort_ratio"][1])
+    assert result["effort_limit"][0] == 100.0
+    assert result.warnings == []
+
+
+def test_a_non_finite_result_is_a_model_error(pendulum):
+    """_finished refuses a column that is not finite, naming the file and the column,
+    but lets NaN stand in the effort-limit columns."""
+    tau = column("tau", "τ", np.array([np.inf]), [units.TORQUE])
+    message = f"{pendulum.model.description.path}: tau is not finite"
+    with pytest.raises(ModelError, match=re.escape(message)):
+        _finished(Result("gravity", "pendulum", ["pivot"], [tau]), pendulum.model)
+    limit = column("effort_limit", "limit", np.array([np.nan]), [units.TORQUE])
+    ok = Result("gravity", "pendulum", ["pivot"],
+                [column("tau", "τ", np.array([1.0]), [units.TORQUE]), limit])
+    assert _finished(ok, pendulum.model) is ok
+
+
+POSE = np.array([0.1, 0.2, 0.3])  # the floating quadruped's base position [m], yawed 0.5 rad
+YAW = 0.5
+
+
+@pytest.fixture(scope="module")
+def floating():  # type: ignore[no-untyped-def]
+    """The floating quadruped held by its base alone, at the origin and at POSE, yawed."""
+    robot = robodyn.load("quadruped", base="floating")
+    q = [0.5, -1.0] * 4
+    return robot, robot.gravity(q), robot.gravity(q, base_pose=f"{' '.join(map(str, POSE))} 0 0 "
+                                                              f"{YAW}")
+
+
+def test_a_floating_base_carries_the_whole_weight(floating):
+    """Without contacts the base needs the robot's weight (its URDF masses summed, times
+    g) upward and the moment (c − p) × F about its origin."""
+    robot, _, moved = floating
+    masses = [float(m.get("value")) for m in ET.parse(robot.model.description.path)
+              .getroot().iter("mass")]
+    assert moved.info["total_mass"] == pytest.approx(sum(masses), rel=1e-12)
+    force = np.array([0.0, 0.0, sum(masses) * G])
+    wrench = np.array(moved.info["base"]["wrench"])
+    np.testing.assert_allclose(wrench[:3], force, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(wrench[3:], np.cross(np.array(moved.info["com"]) - POSE, force),
+                               rtol=1e-9, atol=1e-9)
+    assert moved.info["base"]["axes"] == "world"
+
+
+def test_a_floating_robots_com_moves_with_its_base(floating):
+    """The CoM at the moved base is the base position plus the yawed CoM at the origin, and
+    the joint torques do not change with the base's pose about the vertical."""
+    _, home, moved = floating
+    c, s = np.cos(YAW), np.sin(YAW)
+    yaw = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    np.testing.assert_allclose(moved.info["com"], POSE + yaw @ np.array(home.info["com"]),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(moved["tau"], home["tau"], rtol=1e-10, atol=1e-12)
+
+
+def test_a_floating_robots_inputs_name_its_base(floating):
+    """The inputs record the base's pose (a quaternion of the yaw), at rest."""
+    robot, _, moved = floating
+    quaternion = [0.0, 0.0, np.sin(YAW / 2), np.cos(YAW / 2)]
+    assert moved.inputs["base"]["type"] == "floating"
+    assert moved.inputs["base"]["frame"] == robot.model.base_frame
+    assert moved.inputs["base"]["pose"] == pytest.approx([*POSE, *quaternion], abs=1e-15)
+    assert moved.inputs["base"]["twist"] == moved.inputs["base"]["acceleration"] == [0.0] * 6
+
+
+def test_notes_are_the_descriptions_and_the_models():
+    """`notes` joins what loading the URDF and building the model said: the fixed
+    quadruped is told it looks legged."""
+    fixed = robodyn.load("quadruped")
+    assert fixed.notes == list(fixed.model.description.notes) + fixed.model.notes
+    assert any("looks legged" in note for note in fixed.notes)
