@@ -107,7 +107,7 @@ def test_inverse_of_the_pendulum_with_friction(pendulum):
     q, qd, qdd = 0.4, -0.8, 1.5
     result = pendulum.inverse([q], [qd], [qdd], terms=True)
     expected = IB * qdd + MB * G * LB * np.sin(q) + DAMP * qd + COULOMB * np.sign(qd)
-    np.testing.assert_allclose(result["tau"], [expected], rtol=1e-6)  # I_yy as rounded
+    np.testing.assert_allclose(result["tau"], [expected], rtol=1e-12)
     np.testing.assert_allclose(result["friction"], [DAMP * qd - COULOMB], rtol=1e-12)
 
 
@@ -134,7 +134,7 @@ def test_forward_of_a_falling_pendulum(pendulum):
     """τ = 0: q̈ = −(m g l sin q + b q̇ + f sign q̇) / I."""
     result = pendulum.forward([0.3], [1.0], [0.0])
     expected = -(MB * G * LB * np.sin(0.3) + DAMP + COULOMB) / IB
-    np.testing.assert_allclose(result["qdd"], [expected], rtol=1e-5)
+    np.testing.assert_allclose(result["qdd"], [expected], rtol=1e-12)
 
 
 def test_gravity_is_m_g_l_sin_q_with_its_limit_ratio(pendulum):
