@@ -143,12 +143,12 @@ def test_measured_torques_are_compared_with_the_model(pendulum):
     np.testing.assert_array_equal(np.concatenate([w[2] for w in written]), measured)
 
 
-def test_a_bad_row_of_a_later_chunk_is_counted_over_the_run(pendulum):
-    """A NaN q̈ in the second chunk: the error names its row among all the run's rows and
-    the source's path."""
+def test_a_bad_row_of_the_last_chunk_is_counted_over_the_run(pendulum):
+    """A NaN q̈ in the third of three chunks of 10 rows: the error names its row among all
+    the run's rows (26th) and the source's path."""
     t, q, qd, qdd = _motion(rows=30)
-    qdd[17, 0] = np.nan
-    with pytest.raises(InputError, match=r"^run\.csv: sample 18 \(t = 1\.75862 s\), joint "
+    qdd[25, 0] = np.nan
+    with pytest.raises(InputError, match=r"^run\.csv: sample 26 \(t = 2\.58621 s\), joint "
                        r"'pivot': acceleration qdd_pivot = nan is not finite"):
         run_trajectory(pendulum, _chunks(t, q, qd, qdd), True,
                        source=RunSource("run.csv"))
