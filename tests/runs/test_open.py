@@ -1,0 +1,153 @@
+"""Opening a run of any kind for the two-link arm and the pendulum: the option parsers
+(units, smoothing, held and locked joints), joints held still where the run lacks them,
+streams of joint states with units, and the errors that name the option or file."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from robodyn.description.load import load_description
+from robodyn.errors import InputError, NameNotFound
+from robodyn.model import build_model
+from robodyn.runs.open import (
+    RunOptions,
+    hold_values,
+    lock_values,
+    open_run,
+    parse_smooth,
+    parse_units,
+    rest_value,
+)
+
+
+@pytest.fixture(scope="module")
+def arm():  # type: ignore[no-untyped-def]
+    """The two-link arm's model (shoulder, elbow: revolute, ±3.14159 rad)."""
+    return build_model(load_description("two_link_arm"))
+
+
+def _csv(path, header: str, rows) -> str:  # type: ignore[no-untyped-def]
+    path.write_text(header + "\n" + "\n".join(",".join(f"{v:.17g}" for v in row)
+                                              for row in rows))
+    return str(path)
+
+
+def _all(run):  # type: ignore[no-untyped-def]
+    chunks = list(run.chunks)
+    return tuple(np.concatenate([getattr(c, name) for c in chunks])
+                 for name in ("t", "q", "qd", "qdd"))
+
+
+@pytest.mark.parametrize(("lower", "upper", "value"), [
+    (None, None, 0.0), (-1.0, 1.0, 0.0), (0.2, 1.0, 0.2), (-1.0, -0.5, -0.5), (None, -2.0, -2.0),
+])
+def test_rest_value_is_zero_moved_into_the_limits(lower, upper, value):
+    """0, or the limit nearest to it when 0 lies outside [lower, upper]."""
+    assert rest_value(lower, upper) == value
+
+
+def test_parse_units_one_per_kind():
+    """Comma- or space-separated units keyed by kind; two of a kind, or something not a
+    unit of angle, length, time, torque or force, are errors naming it."""
+    assert parse_units("deg, ms") == {"angle": "deg", "time": "ms"}
+    assert parse_units("mm N") == {"length": "mm", "force": "N"}
+    assert parse_units("N*m") == {"torque": "N*m"}
+    assert parse_units(None) == {} and parse_units("  ") == {}
+    with pytest.raises(InputError, match="two angle units: deg and rad"):
+        parse_units("deg, rad")
+    with pytest.raises(InputError, match="'kg' is not a unit of angle, length"):
+        parse_units("kg")
+
+
+def test_parse_smooth_auto_off_or_a_window():
+    """None is auto, the words whatever their case, a window in s from a number or with
+    a unit; a window not longer than 0 is refused."""
+    assert parse_smooth(None) == "auto" and parse_smooth(" OFF ") == "off"
+    assert parse_smooth("50 ms") == pytest.approx(0.05) and parse_smooth(0.02) == 0.02
+    with pytest.raises(InputError, match="longer than 0 s, got 0"):
+        parse_smooth("0 s")
+    with pytest.raises(InputError):
+        parse_smooth(-1)
+
+
+def test_hold_and_lock_values(arm):
+    """--q gives the named joints, or every joint when positional, in rad (units allowed);
+    --lock values are converted too, None or "" left for later, unknown joints refused."""
+    assert hold_values(arm, "elbow=0.5") == {"elbow": 0.5}
+    assert hold_values(arm, "0.1 -0.2") == {"shoulder": 0.1, "elbow": -0.2}
+    held = hold_values(arm, "elbow=90 deg")
+    assert held == {"elbow": pytest.approx(math.pi / 2)}
+    assert hold_values(arm, {"shoulder": 0.25}) == {"shoulder": 0.25}
+    assert hold_values(arm, None) == {}
+    locked = lock_values(arm, {"elbow": "30 deg", "shoulder": ""})
+    assert locked == {"elbow": pytest.approx(math.pi / 6), "shoulder": None}
+    with pytest.raises(NameNotFound, match="wrist"):
+        lock_values(arm, {"wrist": 0})
+
+
+def test_a_table_lacking_a_joint_holds_it_still(arm, tmp_path):
+    """A run of the shoulder only: the elbow is held at its --q value (q̇ = q̈ = 0), its
+    derivatives not listed, a note saying so; the shoulder's own q passes through."""
+    t = np.linspace(0, 1, 51)
+    path = _csv(tmp_path / "run.csv", "t,q_shoulder", np.column_stack([t, 0.2 * t]))
+    run = open_run(path, arm, RunOptions(hold={"elbow": 0.3}))
+    assert (run.kind, run.rows, run.held) == ("table", 51, {"elbow": 0.3})
+    assert run.derived == ("qd_shoulder", "qdd_shoulder")
+    assert any(n.startswith("joint not in the run, held still (q̇ = q̈ = 0): elbow = 0.3 rad")
+               for n in run.notes)
+    times, q, qd, qdd = _all(run)
+    np.testing.assert_allclose(q[:, 0], 0.2 * times, atol=1e-15)
+    assert (q[:, 1] == 0.3).all() and (qd[:, 1] == 0).all() and (qdd[:, 1] == 0).all()
+    np.testing.assert_allclose(qd[:, 0], 0.2, rtol=1e-9)
+
+
+def test_a_locked_joint_is_held_whatever_the_run_says(arm, tmp_path):
+    """--lock elbow=0.7 replaces the run's elbow column; without a value, its --q value."""
+    t = np.linspace(0, 1, 21)
+    path = _csv(tmp_path / "run.csv", "t,q_shoulder,q_elbow", np.column_stack([t, t, -t]))
+    run = open_run(path, arm, RunOptions(lock={"elbow": 0.7}))
+    assert run.held == {"elbow": 0.7}
+    assert any(n.startswith("joint locked, held still") for n in run.notes)
+    assert (_all(run)[1][:, 1] == 0.7).all()
+    run = open_run(path, arm, RunOptions(lock={"elbow": None}, hold={"elbow": -0.1}))
+    assert run.held == {"elbow": -0.1}
+
+
+def test_a_stream_of_joint_states_with_units(arm, tmp_path):
+    """JSON maps with t [s] and positions in degrees: the stream's q in rad, t as given,
+    derivatives derived for both joints."""
+    t = np.linspace(0, 0.5, 26)
+    states = [{"t": float(s), "position": {"shoulder": f"{10 * s} deg", "elbow": 0.1}}
+              for s in t]
+    path = tmp_path / "states.json"
+    path.write_text(json.dumps(states))
+    run = open_run(str(path), arm, RunOptions(smooth="off"))
+    assert run.kind == "stream" and run.rows == 26 and run.measured == ()
+    assert run.derived == ("qd_shoulder", "qd_elbow", "qdd_shoulder", "qdd_elbow")
+    times, q, qd, _ = _all(run)
+    np.testing.assert_allclose(times, t, atol=1e-9)
+    np.testing.assert_allclose(q[:, 0], np.radians(10 * t), rtol=1e-12)
+    np.testing.assert_allclose(qd[:, 0], np.radians(10), rtol=1e-9)
+
+
+def test_errors_name_the_option_or_the_file(arm, tmp_path):
+    """An unknown --q joint, time source, --topic on a table, a time unit for joint
+    states and too short a stream are input errors saying which."""
+    path = _csv(tmp_path / "run.csv", "t,q_shoulder", [[0, 0], [0.1, 0.1], [0.2, 0.2]])
+    with pytest.raises(NameNotFound, match="knee"):
+        open_run(path, arm, RunOptions(hold={"knee": 0.0}))
+    with pytest.raises(InputError, match="unknown time source 'wall'"):
+        open_run(path, arm, RunOptions(time="wall"))
+    with pytest.raises(InputError, match="--topic is for bags, not tables"):
+        open_run(path, arm, RunOptions(topic="/joint_states"))
+    stream = tmp_path / "s.json"
+    stream.write_text(json.dumps([{"t": 0.0, "shoulder": 0.0, "elbow": 0.0},
+                                  {"t": 0.1, "shoulder": 0.1, "elbow": 0.0}]))
+    with pytest.raises(InputError, match="the times of joint states are stamps"):
+        open_run(str(stream), arm, RunOptions(units={"time": "ms"}))
+    with pytest.raises(InputError, match="2 samples are too few to derive q̈"):
+        open_run(str(stream), arm, RunOptions(smooth="off"))
