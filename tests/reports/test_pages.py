@@ -77,15 +77,16 @@ def test_one_robot_is_written_to_the_output(tmp_path):
 
 
 def test_several_robots_get_an_index_linking_unique_pages(tmp_path):
-    """Two files named alike and one named like the index: each page gets its own name
-    (numbered), the index links them in order, every page is written beside it."""
+    """Three files named alike (whatever their case) and one named like the index: each
+    page gets its own name, numbered in turn; the index links them in order, every page
+    is written beside it."""
     reports = [_report("x/arm.urdf", "one"), _report("y/arm.urdf", "two", Severity.ERROR),
-                _report("index.urdf", "three")]
+               _report("index.urdf", "three"), _report("z/ARM.urdf", "four")]
     index = tmp_path / "index.html"
     assert P.check_pages(reports, str(index), "html", "robodyn check", "error", 1) is None
     links = re.findall(r'href="([^"#]+\.html)"', index.read_text())
-    assert links == ["arm.html", "arm-2.html", "index-2.html"]
-    for link, name in zip(links, ("one", "two", "three"), strict=True):
+    assert links == ["arm.html", "arm-2.html", "index-2.html", "ARM-3.html"]
+    for link, name in zip(links, ("one", "two", "three", "four"), strict=True):
         assert f"<title>robodyn report: {name}</title>" in (tmp_path / link).read_text()
 
 
