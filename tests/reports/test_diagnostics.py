@@ -16,6 +16,7 @@ from robodyn.checks.runner import check_file_result
 from robodyn.description.load import load_description
 from robodyn.findings import FileResult, Finding, Severity
 from robodyn.model import build_model
+from robodyn.reports import diagnostics
 from robodyn.reports.blocks import Paragraph, Plot, Table
 from robodyn.reports.diagnostics import diagnostics_section
 from robodyn.reports.record import RobotReport
@@ -116,15 +117,21 @@ def test_not_run_and_not_simulated_say_why(arm):
         "Energy drift (D010): a locked joint.", "note")
 
 
-def test_the_energy_run_and_plots(arm):
+def test_the_energy_run_and_plots(arm, monkeypatch):
     """The drift run's table shows its integrator and tolerance; with plots, the
-    spectrum and energy plots are SVG; without, there is no plot."""
+    spectrum plot gets the spectrum and condition limit, the energy plot the run's
+    energies and drift tolerance; without plots, there is none."""
     run = arm.result.evidence["simulation"]
+    drawn = []
+    monkeypatch.setattr(diagnostics, "spectrum_plot", lambda spectrum, limit: drawn.append(
+        ("spectrum", spectrum is arm.result.evidence["spectrum"], limit)) or "<svg/>")
+    monkeypatch.setattr(diagnostics, "energy_plot", lambda t, kinetic, potential, limit, peak:
+                        drawn.append(("energy", t is run.time, limit, peak)) or "<svg/>")
     blocks = diagnostics_section(arm, True).blocks
     energy = blocks[-2]
     assert isinstance(energy, Table) and energy.rows[1][1] == "rk4, 0.001 s, 0.05 s"
     assert energy.rows[3][1] == f"{run.drift:.3g}" and energy.rows[5][1] == "pass"
     plots = [b for b in blocks if isinstance(b, Plot)]
     assert [p.key for p in plots] == ["spectrum", "energy"]
-    assert all(p.svg.lstrip().startswith("<?xml") and "<svg" in p.svg for p in plots)
+    assert drawn == [("spectrum", True, 1e10), ("energy", True, 1e-4, run.peak_kinetic)]
     assert not any(isinstance(b, Plot) for b in diagnostics_section(arm, False).blocks)

@@ -11,6 +11,7 @@ from robodyn.calc.loading import load
 from robodyn.checks.options import CheckOptions
 from robodyn.description.load import load_description
 from robodyn.findings import FileResult
+from robodyn.reports import measured
 from robodyn.reports.blocks import Paragraph, Plot, Table
 from robodyn.reports.measured import measured_section
 from robodyn.reports.record import RobotReport
@@ -60,9 +61,13 @@ def test_tables_compare_the_measured_torque_with_the_model(recorded):
     assert all(t.align == "l" + "r" * (len(t.header) - 1) for t in tables)
 
 
-def test_the_plot_is_there_only_with_plots(recorded):
-    """With plots, one τ_meas(t) against τ(t) plot saying how the run is drawn."""
+def test_the_plot_is_there_only_with_plots(recorded, monkeypatch):
+    """With plots, one τ_meas(t) against τ(t) plot of the run's series (the joint
+    revolute) saying how the run is drawn."""
+    drawn = []
+    monkeypatch.setattr(measured, "measured_plot", lambda series, prismatic: drawn.append(
+        (series is recorded.trajectory.series, prismatic)) or "<svg/>")
     plots = [b for b in measured_section(recorded, True).blocks if isinstance(b, Plot)]
     assert [p.key for p in plots] == ["trajectory-measured"]
-    assert "every sample is drawn" in plots[0].caption
+    assert "every sample is drawn" in plots[0].caption and drawn == [(True, [False])]
     assert not any(isinstance(b, Plot) for b in measured_section(recorded, False).blocks)
