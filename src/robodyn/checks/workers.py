@@ -38,8 +38,10 @@ def in_workers(paths: list[str], options: CheckOptions, jobs: int,
             pending = [pool.submit(_check_in_worker, group) for group in _groups(paths)]
             for done in futures.as_completed(pending):
                 for index, packed in done.result() if done.exception() is None else ():
+                    if not packed:  # checked here instead, and counted then
+                        continue
                     try:
-                        results[index] = pickle.loads(packed) if packed else None
+                        results[index] = pickle.loads(packed)
                     except Exception:  # checked here instead
                         continue
                     progress(1)
