@@ -88,3 +88,28 @@ def test_kept_text_and_answer_make_the_whole_completion(monkeypatch):
     full = "a=1,b=2.5"
     kind, answer = complete.format_completion(CompletionItem(full)).split(",", 1)
     assert kind == "plain" and complete._before + answer == full
+
+
+@pytest.mark.parametrize("words, cword, before", [
+    (["robodyn", "wrench", "ir6", "--frame", "="], 4, "--frame="),
+    (["robodyn", "check", "quadruped", "--contact", "FL_foot", ":"], 5, "FL_foot:"),
+    (["robodyn", "gravity", "ir6", "--q", "a", "=", "1,b", "="], 7, "a=1,b="),
+])
+def test_on_a_break_bash_replaces_nothing_of_the_word(monkeypatch, words, cword, before):
+    """With the cursor right after "=" or ":" bash's current word is that character, but
+    the text it replaces is the empty one after it (a pty-driven bash 5 completes
+    `--frame=` into `--frame==` when answered "=…"): all of the word is kept."""
+    complete, got = _complete(monkeypatch, words, cword)
+    assert got[1] == before and complete._before == before
+
+
+@pytest.mark.parametrize("words, cword, item, expected", [
+    (["robodyn", "wrench", "ir6", "--frame", "="], 4, CompletionItem("tool0"), "plain,tool0"),
+    (["robodyn", "check", "quadruped", "--contact", "FL_foot", ":"], 5,
+     CompletionItem("FL_foot:point"), "plain,point"),
+])
+def test_answers_after_a_break_do_not_repeat_it(monkeypatch, words, cword, item, expected):
+    """`--frame=` and `FL_foot:` are answered with the value alone, which bash puts after
+    the "=" or ":" already typed."""
+    complete, _ = _complete(monkeypatch, words, cword)
+    assert complete.format_completion(item) == expected

@@ -23,7 +23,8 @@ class EqualsAwareBash(BashComplete):
 
     Bash breaks words at "=" and ":" (COMP_WORDBREAKS), so it hands click `elbow`, `=`,
     `0.5,sh`; this glues them back for click and answers with the part after the last
-    break, which is the word bash replaces.
+    break, which is the word bash replaces (nothing, when the word is the break itself:
+    `--frame=` is completed after its "=").
     """
 
     def get_completion_args(self) -> tuple[list[str], str]:
@@ -38,9 +39,9 @@ class EqualsAwareBash(BashComplete):
             else:
                 typed = 0
                 merged.append(word)
-            if index == cword:
+            if index == cword:  # what bash does not replace: on a break, none of it
                 position = len(merged) - 1
-                self._before = merged[-1][:typed]  # what bash does not replace
+                self._before = merged[-1] if word in _BREAKS else merged[-1][:typed]
         if cword >= len(words):
             position, self._before = len(merged), ""
         self._word = merged[position] if position < len(merged) else ""
