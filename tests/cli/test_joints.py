@@ -1,0 +1,105 @@
+"""cli/joints.py: `robodyn joints` against independent readings of the same URDF:
+yourdfpy's joints (order, types, limits, links), Pinocchio's velocity indices, and an
+inline robot with a mimic joint and a prismatic one, read back from JSON and CSV."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+
+import pinocchio as pin
+import yourdfpy
+from click.testing import CliRunner
+
+from robodyn.cli import cli
+
+from support import sample
+
+MIMIC = """<robot name="g"><link name="base"/><link name="a"/><link name="b"/><link name="c"/>
+<joint name="drive" type="revolute"><parent link="base"/><child link="a"/>
+  <axis xyz="0 0 1"/><limit effort="5" velocity="2" lower="-1" upper="1"/></joint>
+<joint name="follower" type="revolute"><parent link="a"/><child link="b"/>
+  <axis xyz="0 0 1"/><limit effort="5" velocity="2" lower="-2" upper="2"/>
+  <mimic joint="drive" multiplier="2" offset="0.1"/></joint>
+<joint name="slide" type="prismatic"><parent link="b"/><child link="c"/>
+  <axis xyz="1 0 0"/><limit effort="50" velocity="0.5" lower="0" upper="0.2"/></joint>
+</robot>"""
+
+
+def _joints(*args: str) -> dict:  # type: ignore[type-arg]
+    result = CliRunner().invoke(cli, ["joints", *args, "--format", "json"],
+                                catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_the_table_is_the_urdfs_movable_joints_in_file_order():
+    """ir6: the movable joints as yourdfpy reads them, in the file's order, with their
+    types, limits (none for the continuous wrist_3), effort, velocity and links."""
+    robot = yourdfpy.URDF.load(str(sample("ir6")), load_meshes=False,
+                               build_scene_graph=False).robot
+    movable = [j for j in robot.joints if j.type != "fixed"]
+    got = _joints("ir6")
+    assert got["joints"] == [j.name for j in movable]
+    assert got["type"] == [j.type for j in movable]
+    assert got["parent"] == [j.parent for j in movable]
+    assert got["child"] == [j.child for j in movable]
+    assert got["effort"] == [j.limit.effort for j in movable]
+    assert got["velocity"] == [j.limit.velocity for j in movable]
+    for i, joint in enumerate(movable):
+        if joint.type == "continuous":
+            assert got["lower"][i] is None and got["upper"][i] is None
+        else:
+            assert (got["lower"][i], got["upper"][i]) == (joint.limit.lower,
+                                                          joint.limit.upper)
+
+
+def test_pinocchio_indices_are_the_velocity_indices():
+    """Each joint's Pinocchio # is its index in Pinocchio's velocity vector."""
+    model = pin.buildModelFromUrdf(str(sample("ir6")))
+    got = _joints("ir6")
+    assert got["pinocchio_index"] == [model.joints[model.getJointId(name)].idx_v
+                                      for name in got["joints"]]
+
+
+def test_mimic_joints_take_no_value_and_prismatic_ones_are_in_metres(tmp_path):
+    """The follower is left out of the order (a note says what it follows and how); the
+    slide's limits are in m, its effort in N."""
+    path = tmp_path / "g.urdf"
+    path.write_text(MIMIC)
+    got = _joints(str(path))
+    assert got["joints"] == ["drive", "slide"]
+    assert got["units"]["lower"] == ["rad", "m"] and got["units"]["effort"] == ["N*m", "N"]
+    assert (got["lower"], got["upper"]) == ([-1.0, 0.0], [1.0, 0.2])
+    assert "joint 'follower' follows 'drive': q = 2·q_drive + 0.1" in got["notes"]
+
+
+def test_the_output_format_follows_the_suffix(tmp_path):
+    """-o joints.csv writes CSV (read by the csv module): one row per joint, in order."""
+    path = tmp_path / "g.urdf"
+    path.write_text(MIMIC)
+    result = CliRunner().invoke(cli, ["joints", str(path), "-o", "joints.csv"])
+    assert result.exit_code == 0 and result.stdout == ""
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "joints.csv").read_text())))
+    assert [(r["joint"], r["type"], r["child"]) for r in rows] == [
+        ("drive", "revolute", "a"), ("slide", "prismatic", "c")]
+    assert float(rows[1]["upper"]) == 0.2 and rows[1]["upper_unit"] == "m"
+
+
+def test_an_unknown_robot_is_one_error_line():
+    """A name that is neither a file nor a bundled robot: exit 3 listing the robots."""
+    result = CliRunner().invoke(cli, ["joints", "nosuch"])
+    assert result.exit_code == 3 and result.stderr.strip() == (
+        "Error: ROBOT: no file or bundled robot named 'nosuch' (hint: the names are ir6, "
+        "pendulum, quadruped, scara, two_link_arm)")
+
+
+def test_a_broken_urdf_is_one_error_line_naming_it(tmp_path):
+    """A file that is not XML: exit 3, one `Error:` line naming the file."""
+    path = tmp_path / "broken.urdf"
+    path.write_text("<robot")
+    result = CliRunner().invoke(cli, ["joints", str(path)])
+    assert result.exit_code == 3
+    (line,) = result.stderr.strip().splitlines()
+    assert line.startswith("Error: ") and "broken.urdf" in line
