@@ -1,15 +1,16 @@
-"""cli/joints.py: `robodyn joints` against independent readings of the same URDF:
-yourdfpy's joints (order, types, limits, links), Pinocchio's velocity indices, and an
-inline robot with a mimic joint and a prismatic one, read back from JSON and CSV."""
+"""cli/joints.py: `robodyn joints` against independent readings of the same URDF (the
+standard library's XML parser for order, types, limits and links; Pinocchio's velocity
+indices) and an inline robot with a mimic joint and a prismatic one, read back from JSON
+and CSV."""
 
 from __future__ import annotations
 
 import csv
 import io
 import json
+from xml.etree import ElementTree
 
 import pinocchio as pin
-import yourdfpy
 from click.testing import CliRunner
 
 from robodyn.cli import cli
@@ -35,24 +36,24 @@ def _joints(*args: str) -> dict:  # type: ignore[type-arg]
 
 
 def test_the_table_is_the_urdfs_movable_joints_in_file_order():
-    """ir6: the movable joints as yourdfpy reads them, in the file's order, with their
+    """ir6: the movable joints as the XML has them, in the file's order, with their
     types, limits (none for the continuous wrist_3), effort, velocity and links."""
-    robot = yourdfpy.URDF.load(str(sample("ir6")), load_meshes=False,
-                               build_scene_graph=False).robot
-    movable = [j for j in robot.joints if j.type != "fixed"]
+    movable = [j for j in ElementTree.parse(sample("ir6")).getroot().iter("joint")
+               if j.get("type") != "fixed"]
+    limit = [j.find("limit") for j in movable]
     got = _joints("ir6")
-    assert got["joints"] == [j.name for j in movable]
-    assert got["type"] == [j.type for j in movable]
-    assert got["parent"] == [j.parent for j in movable]
-    assert got["child"] == [j.child for j in movable]
-    assert got["effort"] == [j.limit.effort for j in movable]
-    assert got["velocity"] == [j.limit.velocity for j in movable]
+    assert got["joints"] == [j.get("name") for j in movable]
+    assert got["type"] == [j.get("type") for j in movable]
+    assert got["parent"] == [j.find("parent").get("link") for j in movable]
+    assert got["child"] == [j.find("child").get("link") for j in movable]
+    assert got["effort"] == [float(x.get("effort")) for x in limit]
+    assert got["velocity"] == [float(x.get("velocity")) for x in limit]
     for i, joint in enumerate(movable):
-        if joint.type == "continuous":
+        if joint.get("type") == "continuous":
             assert got["lower"][i] is None and got["upper"][i] is None
         else:
-            assert (got["lower"][i], got["upper"][i]) == (joint.limit.lower,
-                                                          joint.limit.upper)
+            assert (got["lower"][i], got["upper"][i]) == (float(limit[i].get("lower")),
+                                                          float(limit[i].get("upper")))
 
 
 def test_pinocchio_indices_are_the_velocity_indices():

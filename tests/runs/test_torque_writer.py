@@ -30,7 +30,8 @@ def _columns(rng: np.random.Generator, rows: int):  # type: ignore[no-untyped-de
 @pytest.mark.parametrize("suffix", [".csv", ".parquet"])
 def test_measured_and_extra_columns_follow_the_models(tmp_path, rng, suffix):
     """Columns are t, tau_<joint> in order, tau_measured_<joint> for the measured joints in
-    the joints' order, then the extra ones; every value lands in its own column."""
+    the order they are named (each from its joint's column of the (N, n) measured
+    array), then the extra ones; every value lands in its own column."""
     t, tau, measured, extra = _columns(rng, 7)
     path = tmp_path / f"tau{suffix}"
     with TorqueWriter(str(path), ["a", "b", "c"], [], measured=["c", "a"],
