@@ -171,3 +171,12 @@ def test_a_bad_fail_on_and_out_of_bounds_values_are_refused(tmp_path):
     with pytest.raises(InputError, match="check setting samples = 0: expected from 1"):
         CheckOptions(**fields)
     assert set(C.option_fields({"ignore": list(RULES)})[0]["ignore"]) == set(RULES)
+
+
+def test_a_bad_fail_on_in_the_file_is_refused_naming_the_file(tmp_path):
+    """load_config refuses a fail-on that is not error, warning or never, naming the
+    pyproject.toml it is in, as every other bad setting is."""
+    with pytest.raises(InputError, match=r"pyproject\.toml: \[tool\.robodyn\] fail-on = "
+                                         "'warnings': use error, warning, never"):
+        _load(tmp_path, '[tool.robodyn]\nfail-on = "warnings"\n')
+    assert _load(tmp_path, '[tool.robodyn]\nfail-on = "never"\n')["fail_on"] == "never"

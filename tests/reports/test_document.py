@@ -88,4 +88,12 @@ def test_an_index_of_passing_files_passes():
     index = D.build_index([_report("a.urdf", Severity.INFO)], ["#a"], "c", "warning", 0)
     assert index.verdict.level == "pass"
     assert index.verdict.headline == "PASS: 1 file, 0 errors, 0 warnings, 1 info"
-    assert index.verdict.reasons[0].endswith("pass: no finding at warning or error")
+    assert index.verdict.reasons == ["1 file passes: no finding at warning or error"]
+    assert index.subtitle == "1 file"
+
+
+def test_an_index_of_one_failing_file_counts_in_the_singular():
+    """One file with a warning: "1 of 1 file has …", and the subtitle "1 file"."""
+    index = D.build_index([_report("w.urdf", Severity.WARNING)], ["#w"], "c", "warning", 1)
+    assert index.verdict.reasons == ["1 of 1 file has errors or warnings: w.urdf"]
+    assert index.subtitle == "1 file"

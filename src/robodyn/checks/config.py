@@ -100,6 +100,9 @@ def _read(path: Path) -> dict[str, Any]:
     return table
 
 
+FAIL_ON = ("error", "warning", "never")  # the levels `fail-on` takes
+
+
 def load_config(path: Path) -> dict[str, Any]:
     """The [tool.robodyn] settings of a pyproject.toml, checked, by CheckOptions field.
 
@@ -127,6 +130,9 @@ def load_config(path: Path) -> dict[str, Any]:
                              "number")
         if isinstance(raw, list) and not all(isinstance(v, str) for v in raw):
             raise InputError(f"{path}: [tool.robodyn] {key}: expected a list of strings")
+        if name == "fail_on" and value not in FAIL_ON:
+            raise InputError(f"{path}: [tool.robodyn] fail-on = {value!r}: use "
+                             + ", ".join(FAIL_ON))
         settings[name] = value
     try:
         for name in ("select", "ignore"):
@@ -149,7 +155,7 @@ def option_fields(settings: dict[str, Any]) -> tuple[dict[str, Any], str | None]
     """
     fields = dict(settings)
     fail_on = fields.pop("fail_on", None)
-    if fail_on is not None and fail_on not in ("error", "warning", "never"):
+    if fail_on is not None and fail_on not in FAIL_ON:
         raise InputError(f"[tool.robodyn] fail-on = '{fail_on}': use error, warning or never")
     if "density_min" in fields or "density_max" in fields:
         low, high = CheckOptions().density_range

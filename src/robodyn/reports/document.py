@@ -68,15 +68,18 @@ def build_index(reports: list[RobotReport], pages: list[str], command: str, fail
         classes.append({"errors": "error", "warnings": "warning"}.get(result.verdict, "pass"))
     level = ("errors" if counts["error"] else "warnings" if counts["warning"] else "pass")
     failing = [r.result.path for r in reports if r.result.verdict != "pass"]
-    reasons = ([f"{len(failing)} of {len(reports)} files have errors or warnings: "
+    files = len(reports)
+    plural = "s" * (files != 1)
+    reasons = ([f"{len(failing)} of {files} file{plural} "
+                f"{'has' if len(failing) == 1 else 'have'} errors or warnings: "
                 + ", ".join(failing)] if failing else
-               [f"all {len(reports)} files pass: no finding at warning or error"])
+               [f"{'all ' * (files != 1)}{files} file{plural} "
+                f"pass{'es' * (files == 1)}: no finding at warning or error"])
     table = Table(["file", "robot", "verdict", "errors", "warnings", "info", "first reason"],
                   rows, "lllrrrl", row_classes=classes)
     made = Section("produced", "How this index was made", [
         Code(command), Paragraph(f"exit code {exit_code} (fail on {fail_on})")])
     summary = Section("robots", "Robots", [table])
-    files = len(reports)
-    headline = f"{HEADLINES[level]}: {files} file{'s' * (files != 1)}, {tally(counts)}"
-    return Document("robodyn check", f"{files} files", Verdict(level, headline, reasons, []),
+    headline = f"{HEADLINES[level]}: {files} file{plural}, {tally(counts)}"
+    return Document("robodyn check", f"{files} file{plural}", Verdict(level, headline, reasons, []),
                     [summary, made])
