@@ -3,6 +3,8 @@ the consequences, the details folded in <details>, within GitHub's comment limit
 
 from __future__ import annotations
 
+import re
+
 from robodyn.changes.record import DiffResult
 from robodyn.render.diff_layout import (
     GRAVITY_TITLES,
@@ -27,6 +29,24 @@ def _escape(text: str) -> str:
             .replace("|", "\\|").replace("\n", " ").replace("`", "\\`"))
 
 
+def _html(text: str) -> str:
+    """Text safe in raw HTML (a <summary>): GitHub shows an HTML block as it is, so a
+    Markdown escape there (`\\|`) would show its backslash."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace(
+        "\n", " ")
+
+
+def _code(text: str) -> str:
+    """Text as a Markdown code span, shown as it is: a code span's content is literal (an
+    entity or a backslash escape there would show), so it is fenced by more backticks
+    than any run of them in it, padded where it starts or ends with one."""
+    text = text.replace("\n", " ")
+    fence = "`" * (max((len(run) for run in re.findall("`+", text)), default=0) + 1)
+    pad = " " if text[:1] == "`" or text[-1:] == "`" or (
+        text[:1] == " " and text[-1:] == " ") else ""
+    return f"{fence}{pad}{text}{pad}{fence}"
+
+
 def _table(titles: list[str], rows: list[list[str]]) -> list[str]:
     lines = ["| " + " | ".join(_escape(t) for t in titles) + " |",
              "|" + "|".join(" --- " for _ in titles) + "|"]
@@ -34,7 +54,7 @@ def _table(titles: list[str], rows: list[list[str]]) -> list[str]:
 
 
 def _details(summary: str, body: list[str]) -> list[str]:
-    return ["<details>", f"<summary>{_escape(summary)}</summary>", "", *body, "",
+    return ["<details>", f"<summary>{_html(summary)}</summary>", "", *body, "",
             "</details>", ""]
 
 
@@ -89,7 +109,7 @@ def _compose(result: DiffResult, lists: dict[str, list[list[str]]], shown: dict[
     findings = ["", "severity", "rule", "element", "message"]
     changes = ["element", "kind", "field", "old", "new"]
     kept = sorted(joints)
-    lines = [MARKER, f"### robodyn diff: `{_escape(result.old)}` → `{_escape(result.new)}`",
+    lines = [MARKER, f"### robodyn diff: {_code(result.old)} → {_code(result.new)}",
              "", f"**{_escape(headline(result))}**", ""]
     if shown["compact"]:
         lines += [*_table(changes, lists["compact"][:shown["compact"]]), ""]
