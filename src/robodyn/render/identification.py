@@ -112,17 +112,25 @@ def render_table(found: Identification) -> str:
     return "\n".join(out) + "\n"
 
 
+def _escape(text: str) -> str:
+    """Text safe in Markdown: no HTML tags or entities (a joint named <b>…</b> stays
+    text), no table pipes."""
+    return (text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+            .replace("|", "\\|"))
+
+
 def render_markdown(found: Identification) -> str:
     """Markdown tables."""
-    out = [f"# identify {found.robot}", "", f"Runs: {', '.join(found.runs)}"]
+    out = [f"# identify {_escape(found.robot)}", "",
+           f"Runs: {_escape(', '.join(found.runs))}"]
     for title, rows, heads in summary_tables(found):
-        out += ["", f"## {title}", "", "| " + " | ".join(heads) + " |",
+        out += ["", f"## {_escape(title)}", "", "| " + " | ".join(heads) + " |",
                 "|" + " --- |" * len(heads)]
-        out += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
+        out += ["| " + " | ".join(_escape(c) for c in r) + " |" for r in rows]
     out += ["", f"± one standard error; *{KEPT}*: the runs do not determine the value "
             f"and it kept the URDF's; *{MOVED.split(':')[0]}*: it moved only as its share "
             "of a combination the runs determine (identification/uncertainty.py).", ""]
-    out += [f"- {n}" for n in found.notes] + _written(found)
+    out += [f"- {_escape(line)}" for line in found.notes + _written(found)]
     return "\n".join(out) + "\n"
 
 
