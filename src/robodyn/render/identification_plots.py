@@ -83,7 +83,9 @@ def amplitude_spectrum(t: np.ndarray, residual: np.ndarray) -> tuple[np.ndarray,
     step = float(np.median(np.diff(t)))
     if not step > 0:
         return np.zeros(0), np.zeros(0)
-    grid = t[0] + step * np.arange(int((t[-1] - t[0]) / step) + 1)
+    # the span in steps, rounding's shortfall forgiven: 1.99 / 0.01 is 198.99999999999997,
+    # and truncating it dropped a uniform run's last sample (bins of N − 1 samples)
+    grid = t[0] + step * np.arange(int((t[-1] - t[0]) / step + 1e-9) + 1)
     uniform = np.interp(grid, t, residual)
     amplitude = np.abs(np.fft.rfft(uniform)) / len(uniform)
     amplitude[1:] *= 2.0
