@@ -372,6 +372,34 @@ def test_a_floating_robots_inputs_name_its_base(floating):
     assert moved.inputs["base"]["twist"] == moved.inputs["base"]["acceleration"] == [0.0] * 6
 
 
+def test_a_floating_robots_wrench_is_jt_f_at_its_base_pose():
+    """wrench of a floating robot (its base held at --base-pose): τ = Jᵀ F over the joints'
+    columns of Pinocchio's own free-flyer Jacobian of the raw URDF, world-aligned (it was
+    an AssertionError), and the inputs name the base."""
+    robot = robodyn.load("quadruped", base="floating")
+    q = np.array([0.5, -1.0, 0.3, -0.7, -0.2, -1.1, 0.4, -0.9])
+    pose = [*POSE, 0.3, -0.2, YAW]
+    force, moment = np.array([1.0, -2.0, 5.0]), np.array([0.3, 0.1, -0.4])
+    result = robot.wrench(q, "FL_foot", force=force, moment=moment, base_pose=pose)
+    model = pin.buildModelFromXML(robot.model.description.text, pin.JointModelFreeFlyer())
+    data = model.createData()
+    rotation = pin.rpy.rpyToMatrix(*pose[3:])
+    configuration = pin.neutral(model)
+    configuration[:7] = pin.SE3ToXYZQUAT(pin.SE3(rotation, np.array(POSE)))
+    for name, value in zip(robot.joints, q, strict=True):
+        configuration[model.joints[model.getJointId(name)].idx_q] = value
+    jacobian = pin.computeFrameJacobian(model, data, configuration,
+                                        model.getFrameId("FL_foot"), pin.LOCAL_WORLD_ALIGNED)
+    columns = [model.joints[model.getJointId(name)].idx_v for name in robot.joints]
+    expected = jacobian[:, columns].T @ np.r_[force, moment]
+    np.testing.assert_allclose(result["tau"], expected, rtol=1e-12, atol=1e-12)
+    assert result.inputs["base"]["type"] == "floating"
+    assert robot.wrench(q, "FL_foot", force=force)["tau"] == pytest.approx(
+        pin.computeFrameJacobian(model, data, np.r_[0, 0, 0, 0, 0, 0, 1, configuration[7:]],
+                                 model.getFrameId("FL_foot"), pin.LOCAL_WORLD_ALIGNED)
+        [:3, columns].T @ force, abs=1e-12)  # no pose: the base at the origin, unrotated
+
+
 def test_notes_are_the_descriptions_and_the_models():
     """`notes` joins what loading the URDF and building the model said: the fixed
     quadruped is told it looks legged."""

@@ -317,27 +317,32 @@ class Robot:
     def wrench(self, q: Value | None = None, frame: str | None = None,
                force: Value | None = None, moment: Value | None = None,
                reference: str = "local-world-aligned", *,
-               state: JointState | None = None) -> Result:
+               state: JointState | None = None, base_pose: Value | None = None) -> Result:
         """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
 
         With a payload, τ also carries the payload's weight (the robot's own weight is
         left out: see `gravity`). `state`: a joint state giving q (as for `gravity`).
+        `base_pose`: a floating base's pose, held by the world ("x y z roll pitch yaw" or
+        x y z qx qy qz qw; default the origin, unrotated), which a world-aligned wrench's
+        torques depend on.
         """
         given = self.posture(q, (), state=state)
         vectors = self._state(given.q)
         applied = self.make_wrench(frame, force, moment, reference)
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
+        base, _ = self._body(base_pose)
+        pose = None if base is None else base.pose
         kinds = self._kinds("tau")
-        balance = applied.torques(self.model, vectors["q"])
+        balance = applied.torques(self.model, vectors["q"], pose)
         columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
         if self.loads.payload is not None:
-            carry = (gravity_torques(self.model, vectors["q"])
-                     - gravity_torques(self.unloaded, vectors["q"]))
+            carry = (gravity_torques(self.model, vectors["q"], pose)
+                     - gravity_torques(self.unloaded, vectors["q"], pose))
             columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
                        column("wrench_torque", "Jᵀ F", balance, kinds),
                        column("payload_torque", "payload weight", carry, kinds)]
-        result = self._result("wrench", columns, vectors, applied, friction=False)
+        result = self._result("wrench", columns, vectors, applied, friction=False, base=base)
         return _told(_finished(result, self.model), given)
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
