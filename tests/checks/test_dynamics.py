@@ -21,6 +21,18 @@ def test_singular_mass_matrix_names_the_joint(variant):
     assert "not positive definite" in f.message
 
 
+def test_a_kinetic_energy_that_is_not_positive_says_so(variant):
+    """D004 on the same massless pivot: ½ q̇ᵀ M q̇ and Pinocchio's energy agree (both 0 J);
+    the message says the energy is not positive, not that the two differ."""
+    path = variant("pendulum", '<origin xyz="0 0 -0.5"/>\n      <mass value="1.0"/>\n      '
+                   '<inertia ixx="0.001" ixy="0" ixz="0" iyy="0.001" iyz="0" izz="0.001"/>',
+                   '<origin xyz="0 0 0"/>\n      <mass value="1.0"/>\n      '
+                   '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>')
+    (f,) = only(path, "D004")
+    assert "is not positive" in f.message and "0 J" in f.message
+    assert " but " not in f.message
+
+
 def test_gravity_pointing_up_is_caught_and_explained():
     """D009: gravity "0 0 9.81" is reported with the reason."""
     (f,) = only(str(samples_dir() / "ir6.urdf"), "D009", gravity=(0.0, 0.0, 9.81))

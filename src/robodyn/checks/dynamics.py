@@ -109,9 +109,13 @@ def _sample(target: Target, positions: np.ndarray, rng: np.random.Generator,
     quadratic = 0.5 * v @ M @ v
     error = abs(energy - quadratic) / max(abs(quadratic), 1e-12)
     worst.measure("kinetic_energy_error", error, positions)
-    if not energy > 0 or error > EXACT:
+    if error > EXACT:
         worst.note("D004", error, f"at {pose_text(positions)}, ½ q̇ᵀ M q̇ = {quadratic:.6g} J but "
                    f"the kinetic energy is {energy:.6g} J")
+    elif not energy > 0:  # the two agree, on an energy that is not positive
+        worst.note("D004", error, f"at {pose_text(positions)}, the kinetic energy at a random "
+                   f"q̇ ({energy:.6g} J, as ½ q̇ᵀ M q̇) is not positive: M is singular or "
+                   "indefinite")
     C = np.array(pin.computeCoriolisMatrix(model, data, q, v))
     dM = _mass_matrix_rate(robot, q, v)
     N = dM - 2 * C
