@@ -38,6 +38,16 @@ def test_numbers_by_hand_solve_the_equation():
     np.testing.assert_allclose(M @ qdd, tau - bias - gravity, atol=1e-14)
 
 
+def test_a_floating_base_without_mass_is_named_once():
+    """A point mass at the base origin (no rotational inertia): the base's three rotation
+    rows of M are zero; the message names "base" once, not once per row."""
+    M = np.diag([3.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0])
+    names = ["base"] * 6 + ["hinge"]
+    assert singular_joints(M, names) == ["base", "hinge"]
+    with pytest.raises(ModelError, match="joints base, hinge move no mass"):
+        cholesky(M, names, "point.urdf")
+
+
 def test_a_singular_mass_matrix_names_the_joints_without_mass():
     M = np.diag([2.0, 0.0, 1.0])
     assert singular_joints(M, ["a", "b", "c"]) == ["b"]

@@ -150,15 +150,17 @@ def _motion(robot: RobotModel, state: BaseState | None, a_full: np.ndarray,
 
 def singular_joints(M: np.ndarray, names: list[str]) -> list[str]:
     """The joints a (nearly) singular M leaves without mass: a zero diagonal, else the
-    joints of the eigenvector of the smallest eigenvalue."""
+    joints of the eigenvector of the smallest eigenvalue; each name once (a floating
+    base's six rows are all "base")."""
     diagonal = np.abs(np.diag(M))
     scale = max(float(diagonal.max(initial=0.0)), 1e-300)
     empty = [name for name, d in zip(names, diagonal, strict=True) if d <= 1e-12 * scale]
     if empty:
-        return empty
+        return list(dict.fromkeys(empty))
     _, vectors = np.linalg.eigh(M)
     weights = np.abs(vectors[:, 0])
-    return [name for name, w in zip(names, weights, strict=True) if w >= 0.3 * weights.max()]
+    return list(dict.fromkeys(name for name, w in zip(names, weights, strict=True)
+                              if w >= 0.3 * weights.max()))
 
 
 def cholesky(M: np.ndarray, names: list[str], path: str) -> np.ndarray:
