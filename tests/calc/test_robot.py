@@ -400,6 +400,26 @@ def test_a_floating_robots_wrench_is_jt_f_at_its_base_pose():
         [:3, columns].T @ force, abs=1e-12)  # no pose: the base at the origin, unrotated
 
 
+def test_a_mimic_joint_named_in_a_vector_is_said_to_follow_its_driver():
+    """A mimic joint takes no value of its own: naming it (text or a map) says whom it
+    follows and how (slide = 0.01·q_j1·0.5 … through j2, resolved to j1), not that no
+    joint of that name exists."""
+    from support import DATA
+
+    robot = robodyn.load(str(DATA / "mimic_chain.urdf"))
+    for value in ("slide=0.1", {"slide": 0.1}):
+        with pytest.raises(InputError) as raised:
+            robot.gravity(q=value)
+        message = str(raised.value)
+        assert "no joint named" not in message
+        assert "'slide' is a mimic joint" in message and "follows 'j1'" in message
+        assert "q = 0.005·q_j1 + 0.003" in message and "give j1" in message
+    with pytest.raises(InputError, match="'twist' is a mimic joint.*follows 'spin'"):
+        robot.inverse(q="j1=0.2", qd="twist=1")
+    with pytest.raises(InputError, match="no joint named 'elbow'"):
+        robot.gravity(q="elbow=0.1")  # a name that is nowhere stays "no joint named"
+
+
 def test_notes_are_the_descriptions_and_the_models():
     """`notes` joins what loading the URDF and building the model said: the fixed
     quadruped is told it looks legged."""

@@ -25,7 +25,7 @@ from robodyn.calc.limits import outside_limits
 from robodyn.calc.options import FRICTION_COEFFICIENT
 from robodyn.calc.posture import Posture, joint_state
 from robodyn.dynamics.terms import InverseTerms, gravity_torques, inverse_dynamics, joint_offsets
-from robodyn.errors import InputError, ModelError
+from robodyn.errors import InputError, ModelError, NameNotFound
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
@@ -94,9 +94,25 @@ class Robot:
     # ---------------------------------------------------------------- inputs
 
     def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
-        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau")."""
-        return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
-                               what or quantity)
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau").
+
+        Raises:
+            InputError: a bad value; a name that is no joint, or a mimic joint's (it
+                follows its driver and takes no value: the message says whom and how).
+        """
+        try:
+            return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
+                                   what or quantity)
+        except NameNotFound as missing:
+            for mimic in self.model.mimics:
+                if mimic.name == missing.name:
+                    driver = self.joints[mimic.driver or 0]
+                    raise InputError(
+                        f"{what or quantity}: joint '{mimic.name}' is a mimic joint: it "
+                        f"follows '{driver}' (q = {mimic.multiplier:g}·q_{driver} + "
+                        f"{mimic.offset:g}) and takes no value of its own",
+                        f"give {driver} instead") from None
+            raise
 
     def make_wrench(self, frame: str | None = None, force: Value | None = None,
                     moment: Value | None = None, reference: str = "local-world-aligned",
