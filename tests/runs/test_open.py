@@ -89,6 +89,24 @@ def test_hold_and_lock_values(arm):
         lock_values(arm, {"wrist": 0})
 
 
+def test_holding_or_locking_a_mimic_joint_says_it_follows_its_driver():
+    """--q beside a run and --lock naming a mimic joint: it follows its driver (named, with
+    the coupling), not "no joint named"; a name that is nowhere stays NameNotFound."""
+    from support import DATA
+
+    chain = build_model(load_description(str(DATA / "mimic_chain.urdf")))
+    with pytest.raises(InputError, match=r"--q: joint 'slide' is a mimic joint: it follows "
+                                         r"'j1' \(q = 0.005·q_j1 \+ 0.003\)") as held:
+        hold_values(chain, "slide=0.1")
+    assert not isinstance(held.value, NameNotFound)
+    with pytest.raises(InputError, match="--lock: joint 'twist' is a mimic joint: it follows "
+                                         "'spin'") as locked:
+        lock_values(chain, {"twist": None})
+    assert not isinstance(locked.value, NameNotFound)
+    with pytest.raises(NameNotFound, match="wrist"):
+        lock_values(chain, {"wrist": 0})
+
+
 def test_a_table_lacking_a_joint_holds_it_still(arm, tmp_path):
     """A run of the shoulder only: the elbow is held at its --q value (q̇ = q̈ = 0), its
     derivatives not listed, a note saying so; the shoulder's own q passes through."""

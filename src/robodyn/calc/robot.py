@@ -104,15 +104,7 @@ class Robot:
             return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
                                    what or quantity)
         except NameNotFound as missing:
-            for mimic in self.model.mimics:
-                if mimic.name == missing.name:
-                    driver = self.joints[mimic.driver or 0]
-                    raise InputError(
-                        f"{what or quantity}: joint '{mimic.name}' is a mimic joint: it "
-                        f"follows '{driver}' (q = {mimic.multiplier:g}·q_{driver} + "
-                        f"{mimic.offset:g}) and takes no value of its own",
-                        f"give {driver} instead") from None
-            raise
+            raise self.model.unknown_joint(missing, what or quantity) from None
 
     def make_wrench(self, frame: str | None = None, force: Value | None = None,
                     moment: Value | None = None, reference: str = "local-world-aligned",

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from robodyn.description.records import Description
-from robodyn.errors import NameNotFound
+from robodyn.errors import InputError, NameNotFound
 
 MOVING_TYPES = ("revolute", "continuous", "prismatic")
 MAX_JOINTS = 150  # Pinocchio's data grows ~ n³: 300 joints take 1.8 GB, 1000 exhaust 24 GB
@@ -170,6 +170,19 @@ class RobotModel:
     def every_joint(self) -> tuple[ModelJoint, ...]:
         """The user's joints, then the mimic joints."""
         return self.joints + self.mimics
+
+    def unknown_joint(self, missing: NameNotFound, what: str) -> InputError:
+        """The error for a name given where a joint's value goes that is none of the
+        user's joints: a mimic joint's (it follows its driver and takes no value: the
+        message says whom and how), else `missing` as it is."""
+        for mimic in self.mimics:
+            if mimic.name == missing.name:
+                driver = self.names[mimic.driver or 0]
+                return InputError(
+                    f"{what}: joint '{mimic.name}' is a mimic joint: it follows '{driver}' "
+                    f"(q = {mimic.multiplier:g}·q_{driver} + {mimic.offset:g}) and takes no "
+                    "value of its own", f"give {driver} instead")
+        return missing
 
     def joint_friction(self) -> tuple[np.ndarray, np.ndarray]:
         """The URDF's viscous damping and Coulomb friction per Pinocchio velocity (nv,)

@@ -125,8 +125,11 @@ def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
         named = {i.name for i in items} if all(i.name for i in items) else set(names)
     else:
         named = {str(k) for k in value} if isinstance(value, dict) else set(names)
-    vector = as_joint_vector(value, names, [j.prismatic for j in robot.joints],  # type: ignore[arg-type]
-                             "q", "--q")
+    try:
+        vector = as_joint_vector(value, names, [j.prismatic for j in robot.joints],  # type: ignore[arg-type]
+                                 "q", "--q")
+    except NameNotFound as missing:
+        raise robot.unknown_joint(missing, "--q") from None
     return {n: float(v) for n, v in zip(names, vector, strict=True) if n in named}
 
 
@@ -136,7 +139,8 @@ def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
     out: dict[str, float | None] = {}
     for name, value in dict(lock).items():  # type: ignore[call-overload]
         if name not in robot.names:
-            raise NameNotFound("--lock", "joint", str(name), robot.names)
+            raise robot.unknown_joint(NameNotFound("--lock", "joint", str(name), robot.names),
+                                      "--lock")
         joint = robot.joints[robot.names.index(name)]
         out[name] = None if value is None or value == "" else as_scalar(
             value, _kind("q", joint.prismatic), f"--lock {name}")
