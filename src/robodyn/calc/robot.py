@@ -25,7 +25,7 @@ from robodyn.calc.limits import outside_limits
 from robodyn.calc.options import FRICTION_COEFFICIENT
 from robodyn.calc.posture import Posture, joint_state
 from robodyn.dynamics.terms import InverseTerms, gravity_torques, inverse_dynamics, joint_offsets
-from robodyn.errors import InputError, ModelError
+from robodyn.errors import InputError, ModelError, NameNotFound
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
@@ -94,9 +94,17 @@ class Robot:
     # ---------------------------------------------------------------- inputs
 
     def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
-        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau")."""
-        return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
-                               what or quantity)
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau").
+
+        Raises:
+            InputError: a bad value; a name that is no joint, or a mimic joint's (it
+                follows its driver and takes no value: the message says whom and how).
+        """
+        try:
+            return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
+                                   what or quantity)
+        except NameNotFound as missing:
+            raise self.model.unknown_joint(missing, what or quantity) from None
 
     def make_wrench(self, frame: str | None = None, force: Value | None = None,
                     moment: Value | None = None, reference: str = "local-world-aligned",
@@ -317,27 +325,32 @@ class Robot:
     def wrench(self, q: Value | None = None, frame: str | None = None,
                force: Value | None = None, moment: Value | None = None,
                reference: str = "local-world-aligned", *,
-               state: JointState | None = None) -> Result:
+               state: JointState | None = None, base_pose: Value | None = None) -> Result:
         """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
 
         With a payload, τ also carries the payload's weight (the robot's own weight is
         left out: see `gravity`). `state`: a joint state giving q (as for `gravity`).
+        `base_pose`: a floating base's pose, held by the world ("x y z roll pitch yaw" or
+        x y z qx qy qz qw; default the origin, unrotated), which a world-aligned wrench's
+        torques depend on.
         """
         given = self.posture(q, (), state=state)
         vectors = self._state(given.q)
         applied = self.make_wrench(frame, force, moment, reference)
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
+        base, _ = self._body(base_pose)
+        pose = None if base is None else base.pose
         kinds = self._kinds("tau")
-        balance = applied.torques(self.model, vectors["q"])
+        balance = applied.torques(self.model, vectors["q"], pose)
         columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
         if self.loads.payload is not None:
-            carry = (gravity_torques(self.model, vectors["q"])
-                     - gravity_torques(self.unloaded, vectors["q"]))
+            carry = (gravity_torques(self.model, vectors["q"], pose)
+                     - gravity_torques(self.unloaded, vectors["q"], pose))
             columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
                        column("wrench_torque", "Jᵀ F", balance, kinds),
                        column("payload_torque", "payload weight", carry, kinds)]
-        result = self._result("wrench", columns, vectors, applied, friction=False)
+        result = self._result("wrench", columns, vectors, applied, friction=False, base=base)
         return _told(_finished(result, self.model), given)
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,
