@@ -548,3 +548,34 @@ def test_a_subnormal_effort_limit_is_shown_as_given_and_its_ratio_infinite(tmp_p
     assert data["effort_limit"] == [1e-320] and data["effort_ratio"] == [None]
     row = next(line for line in text.splitlines() if "pivot" in line)
     assert re.search(r"1e-320\s*│\s*∞", row), row
+
+
+def test_wrench_of_a_floating_robot_holds_its_base_at_the_base_pose():
+    """`wrench --base floating --base-pose …` (every calculation command takes them,
+    DESIGN.md): τ = Jᵀ F over the joints' columns of Pinocchio's own free-flyer Jacobian of
+    the quadruped's URDF at that base pose, world-aligned; a different pose, different τ;
+    the JSON names the floating base."""
+    import pinocchio as pin
+
+    joints = "FL_hip=0.3, FL_knee=-0.8"
+    force = [2.0, -1.0, -10.0]
+    model = pin.buildModelFromUrdf(str(sample("quadruped")), pin.JointModelFreeFlyer())
+    data = model.createData()
+    answers = []
+    for pose in ([0.0, 0.0, 0.3, 0.0, 0.0, 0.0], [0.1, 0.0, 0.3, 0.2, 0.4, 0.5]):
+        out = run_json("wrench", "quadruped", "--base", "floating", "--base-pose",
+                       " ".join(map(str, pose)), "--q", joints, "--frame", "FL_foot",
+                       "--force", " ".join(map(str, force)))
+        configuration = pin.neutral(model)
+        configuration[:7] = pin.SE3ToXYZQUAT(pin.SE3(pin.rpy.rpyToMatrix(*pose[3:]),
+                                                     np.array(pose[:3])))
+        for name, value in (("FL_hip", 0.3), ("FL_knee", -0.8)):
+            configuration[model.joints[model.getJointId(name)].idx_q] = value
+        jacobian = pin.computeFrameJacobian(model, data, configuration,
+                                            model.getFrameId("FL_foot"), pin.LOCAL_WORLD_ALIGNED)
+        columns = [model.joints[model.getJointId(name)].idx_v for name in out["joints"]]
+        expected = jacobian[:3, columns].T @ np.array(force)
+        np.testing.assert_allclose(out["tau"], expected, rtol=1e-12, atol=1e-12)
+        assert out["inputs"]["base"]["type"] == "floating"
+        answers.append(out["tau"])
+    assert not np.allclose(answers[0], answers[1])  # the pose matters
