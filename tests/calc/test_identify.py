@@ -106,6 +106,24 @@ def test_bad_runs_are_refused_and_nothing_is_written(tmp_path, change, words):
     assert not (tmp_path / "new.urdf").exists() and not (tmp_path / "new.toml").exists()
 
 
+def test_a_quantized_torque_column_is_not_taken_for_saturated(tmp_path):
+    """Torques logged at 0.05 N·m resolution dwell on their top level at every peak (here
+    over 1 % of samples), about as often as on the level below: fitted; the same run
+    clipped 0.4 N·m below a joint's peak piles up at the clip: refused as saturated."""
+    rng = np.random.default_rng(3)
+    truth = truth_of(IR6.read_text(), rng)
+    t, q, qd, qdd = multisine(6, 20, 50, rng)
+    tau = np.round((truth.torques(q, qd, qdd) + rng.normal(0, 0.005, q.shape)) / 0.05) * 0.05
+    assert np.mean(tau[:, 4] == tau[:, 4].max()) > 0.01  # over the share the rule allows
+    run = write_run(tmp_path / "quantized.csv", truth.joints, t, q, qd, tau)
+    found = robodyn.identify("ir6", [str(run)])
+    assert np.nanmax(found.holdout.rms_after) < 0.05  # the quantization's 0.05/√12 ≈ 0.014
+    tau[:, 4] = np.minimum(tau[:, 4], tau[:, 4].max() - 0.4)
+    clipped = write_run(tmp_path / "clipped.csv", truth.joints, t, q, qd, tau)
+    with pytest.raises(InputError, match="tau_wrist_2: saturated"):
+        robodyn.identify("ir6", [str(clipped)])
+
+
 def test_too_short_run_names_excite(tmp_path):
     """A run of a few samples is refused with `robodyn excite` as the way out."""
     run = _run_of(tmp_path, "short.csv", lambda tau, q: None)

@@ -55,6 +55,9 @@ FIXED_ONLY = ("identification is for fixed-base robots today (a floating base's 
 FIXED_HINT = "identify a robot whose root link is fixed to the world"
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
+PILE_UP = 8  # ... when that value holds this many times the samples of the next one in
+# (a quantized column's top level holds at most ~2.4× the next at a parabolic peak, ~5×
+# at a flat quartic one; a clip k quanta below the peak gathers ~2k×)
 STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is held
 
 
@@ -139,7 +142,10 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
 
 
 def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
-    """A measured torque column that cannot be fitted: NaN, constant or saturated."""
+    """A measured torque column that cannot be fitted: NaN, constant or saturated (its
+    extreme value held by over 1 % of samples, 0.1 % at the effort limit, and piled up
+    there: PILE_UP times the samples of the next value in, so that a column logged at a
+    coarse resolution, whose top level a peak dwells on, is not taken for clipped)."""
     name = joint.name
     bad = np.flatnonzero(~np.isfinite(tau))
     if bad.size:
@@ -149,11 +155,13 @@ def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
         raise InputError(f"{path}: tau_{name}: the measured torque is constant "
                          f"({tau[0]:g}): a dead or unlogged sensor", "check the log")
     effort = joint.effort
-    for extreme in (tau.max(), tau.min()):
-        count = int(np.sum(tau == extreme))
+    values, counts = np.unique(tau, return_counts=True)  # ≥ 2 values: the column varies
+    for extreme, count, inner in ((values[-1], counts[-1], counts[-2]),
+                                  (values[0], counts[0], counts[1])):
         share = count / len(tau)
         at_limit = effort is not None and abs(extreme) >= effort
-        if count > 2 and (share > SATURATED_SHARE or (at_limit and share > 1e-3)):
+        piled = count > 2 and count > PILE_UP * inner  # not a quantized column's top level
+        if piled and (share > SATURATED_SHARE or (at_limit and share > 1e-3)):
             raise InputError(f"{path}: tau_{name}: saturated: {100 * share:.1f} % of samples "
                              f"sit at {extreme:g}", "fit a run that stays within the "
                              "drive's torque range")
