@@ -11,7 +11,7 @@ from robodyn.calc.loading import load
 from robodyn.errors import InputError
 from robodyn.identification.merge import link_parameters, pseudo_inertia
 from robodyn.identification.regressor import layout, regressor
-from support_identify import IR6, multisine, noisy_run, perturbed, truth_of, write_run
+from support_identify import IR6, ROBOTS, multisine, noisy_run, perturbed, truth_of, write_run
 
 TAU_NOISE = 0.05
 
@@ -122,6 +122,20 @@ def test_a_quantized_torque_column_is_not_taken_for_saturated(tmp_path):
     clipped = write_run(tmp_path / "clipped.csv", truth.joints, t, q, qd, tau)
     with pytest.raises(InputError, match="tau_wrist_2: saturated"):
         robodyn.identify("ir6", [str(clipped)])
+
+
+def test_a_legged_robot_is_fitted_fixed_at_its_root_and_the_summary_says_so(tmp_path):
+    """quadruped (no world joint, links named as feet) is identified with its trunk fixed,
+    as on a test stand: the notes say so, and that a run while it stands or walks cannot
+    be fitted; not inverse's advice of --base floating, which identify refuses."""
+    rng = np.random.default_rng(5)
+    robot = ROBOTS / "quadruped.urdf"
+    truth = truth_of(perturbed(robot.read_text(), rng), rng)
+    run = noisy_run(tmp_path / "stand.csv", truth, rng, seconds=20, rate=100)
+    found = robodyn.identify(str(robot), [str(run)])
+    said = [n for n in found.notes if "looks legged or wheeled" in n]
+    assert len(said) == 1 and "its root link 'trunk' fixed to the world" in said[0]
+    assert "stands or walks" in said[0] and "--base floating" not in said[0]
 
 
 def test_too_short_run_names_excite(tmp_path):

@@ -21,7 +21,7 @@ import numpy as np
 
 from robodyn.calc.excite import refusal as excite_refusal
 from robodyn.calc.identify_files import rotors_text, urdf_bytes
-from robodyn.calc.loading import load
+from robodyn.calc.loading import load, mobile_hint
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
 from robodyn.errors import InputError, ModelError, one_line
@@ -53,6 +53,9 @@ EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excit
 FIXED_ONLY = ("identification is for fixed-base robots today (a floating base's "
               "parameters are not identified)")
 FIXED_HINT = "identify a robot whose root link is fixed to the world"
+ON_A_STAND = ("right for a run recorded with it held still there (on a test stand); a run "
+              "recorded while it stands or walks on its feet cannot be fitted so, and "
+              f"{FIXED_ONLY}")
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
 PILE_UP = 8  # ... when that value holds this many times the samples of the next one in
@@ -217,7 +220,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         raise InputError(f"{output}: the URDF and the rotor file cannot be one file")
     defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
     options = RunOptions(topic, time_source, defaults, parse_smooth(smooth))
-    notes: list[str] = []
+    notes = loading_notes(loaded)
     started = time.perf_counter()
     read = [read_samples(path, loaded, options, notes) for path in runs]
     if validate is not None:
@@ -235,6 +238,14 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     found.seconds = time.perf_counter() - started
     _write(found, loaded, output, rotors_output, inputs)
     return found
+
+
+def loading_notes(loaded: Robot) -> list[str]:
+    """What loading the robot left to say (as other commands warn of it), a legged or
+    wheeled robot's note with identify's own advice: it is fitted fixed at its root."""
+    hint = mobile_hint(loaded.model)
+    return [mobile_hint(loaded.model, ON_A_STAND) or note if note == hint else note
+            for note in loaded.notes]
 
 
 def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,

@@ -133,8 +133,10 @@ def _inertia(value: Value | None) -> tuple[tuple[float, ...], ...]:
     return tensor
 
 
-def mobile_hint(robot: RobotModel) -> str | None:
-    """For a fixed-base model of a robot that looks legged or wheeled, the note to give."""
+def mobile_hint(robot: RobotModel, advice: str | None = None) -> str | None:
+    """For a fixed-base model of a robot that looks legged or wheeled, the note to give:
+    what was computed, then `advice` (default: the --base floating and --contact options
+    for the robot on its feet)."""
     description = robot.description
     if robot.floating or description.root == "world":
         return None
@@ -153,6 +155,6 @@ def mobile_hint(robot: RobotModel) -> str | None:
         return None
     kind = ":6d" if len(feet) == 2 else ""  # two point feet cannot balance a roll
     options = " ".join(f"--contact {name}{kind}" for name in feet[:6])
+    advice = advice or f"for it standing on its feet give --base floating {options}"
     return (f"robot '{description.name}' looks legged or wheeled (feet {', '.join(feet[:6])})"
-            f": computed with its root link '{description.root}' fixed to the world; for it "
-            f"standing on its feet give --base floating {options}")
+            f": computed with its root link '{description.root}' fixed to the world; {advice}")
