@@ -151,3 +151,29 @@ def test_errors_name_the_option_or_the_file(arm, tmp_path):
         open_run(str(stream), arm, RunOptions(units={"time": "ms"}))
     with pytest.raises(InputError, match="2 samples are too few to derive q̈"):
         open_run(str(stream), arm, RunOptions(smooth="off"))
+
+
+def test_a_joint_state_streams_wrapped_continuous_angle_is_unwrapped(tmp_path):
+    """ros2 topic echo of ir6 whose continuous wrist_3 turns at 1.5 rad/s, its position
+    wrapped into (−π, π] as a driver publishes it, no velocity: the q̇ and q̈ derived are
+    the turn's, not its 2π jumps'."""
+    model = build_model(load_description("ir6"))
+    names = model.names
+    t = np.arange(0, 4, 0.01)
+    wrapped = np.angle(np.exp(1j * (1.5 * t - 1.0)))
+    assert np.sum(np.abs(np.diff(wrapped)) > 6) >= 1
+    messages = []
+    for k, when in enumerate(t):
+        position = [0.1 * float(when)] * 5 + [float(wrapped[k])]
+        stamp = round(when * 1e9)
+        messages.append("header:\n  stamp:\n    sec: " + str(1700000000 + stamp // 10**9)
+                        + "\n    nanosec: " + str(stamp % 10**9) + "\n  frame_id: ''\nname:\n"
+                        + "".join(f"- {n}\n" for n in names) + "position:\n"
+                        + "".join(f"- {p!r}\n" for p in position)
+                        + "velocity: []\neffort: []\n")
+    path = tmp_path / "turn.yaml"
+    path.write_text("---\n".join(messages))
+    _, q, qd, qdd = _all(open_run(str(path), model, RunOptions(smooth="off")))
+    np.testing.assert_allclose(qd[:, 5], 1.5, rtol=1e-6)
+    np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-4)
+    np.testing.assert_allclose(qd[:, 0], 0.1, rtol=1e-6)

@@ -128,6 +128,33 @@ def test_chunked_derivatives_equal_whole_file_gradients(tmp_path_factory, rows, 
     np.testing.assert_array_equal(whole_qd, qd)
 
 
+@pytest.mark.parametrize("chunk", [7, 100_000])
+def test_a_continuous_joints_wrapped_angle_is_unwrapped_before_derivatives(tmp_path, chunk):
+    """ir6's continuous wrist_3 turning at 1.5 rad/s, logged wrapped into (−π, π] as
+    encoders and ROS drivers give it: q̇ and q̈ derived are the turn's (1.5, 0), not the
+    spikes of its 2π jumps; in chunks of 7 rows too (jumps across chunk boundaries); the
+    revolute joints' columns are not changed."""
+    robot = load("ir6")
+    t = np.arange(0, 10, 0.01)
+    turn = 1.5 * t - 3.0
+    wrapped = np.angle(np.exp(1j * turn))
+    assert np.sum(np.abs(np.diff(wrapped)) > 6) >= 2  # it wraps, more than once
+    lift = 0.3 * np.sin(t)
+    header = ["t", *(f"q_{name}" for name in robot.joints)]
+    rows = np.column_stack([t, *([0.5 * np.ones_like(t), lift] + [0.2 * t] * 3), wrapped])
+    path = write_csv(tmp_path / "turn.csv", header, rows)
+    original = trajectory.CHUNK_ROWS
+    trajectory.CHUNK_ROWS = chunk
+    try:
+        _, q, qd, qdd = states(path, robot)
+    finally:
+        trajectory.CHUNK_ROWS = original
+    np.testing.assert_allclose(qd[:, 5], 1.5, rtol=1e-9)
+    np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-6)
+    np.testing.assert_allclose(np.cos(q[:, 5]), np.cos(turn), atol=1e-12)
+    np.testing.assert_array_equal(q[:, 1], lift)
+
+
 def test_header_units_give_the_si_torques(tmp_path):
     """The same motion in degrees and milliseconds, with header units, gives the SI τ."""
     robot = load("pendulum")

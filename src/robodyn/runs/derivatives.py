@@ -147,6 +147,31 @@ def _derive(t: np.ndarray, q: np.ndarray, qd: np.ndarray | None, qdd: np.ndarray
     return speed, acceleration
 
 
+def unwrapped(q: np.ndarray, continuous: np.ndarray, previous: np.ndarray | None = None
+              ) -> np.ndarray:
+    """Positions (N, n) with each continuous joint's angle [rad] made continuous: a step
+    over π between rows is taken as a wrap (encoders and ROS drivers log a continuous
+    joint in (−π, π]) and undone by ±2π, as `numpy.unwrap` does, so that derivatives see
+    the turn and not a jump; the dynamics, which see cos and sin, do not change.
+
+    Args:
+        q: positions [rad] or [m], one column per joint.
+        continuous: (n,) which joints are continuous.
+        previous: the row before the first (the last chunk's, unwrapped), or None.
+    """
+    if not continuous.any() or len(q) == 0:
+        return q
+    columns = np.flatnonzero(continuous)
+    block = q[:, columns]
+    if previous is not None:
+        block = np.unwrap(np.vstack([previous[columns], block]), axis=0)[1:]
+    else:
+        block = np.unwrap(block, axis=0)
+    out = q.copy()
+    out[:, columns] = block
+    return out
+
+
 def gradient(y: np.ndarray, t: np.ndarray) -> np.ndarray:
     """dy/dt (N, n) by second-order differences at any spacing, at the ends too: the
     formulas of `numpy.gradient(y, t, axis=0, edge_order=2)` for unequal steps, written

@@ -36,7 +36,7 @@ import numpy as np
 from robodyn.errors import InputError, NameNotFound
 from robodyn.files import read_input, refuse_loop
 from robodyn.model import RobotModel
-from robodyn.runs.derivatives import Derivation, derive
+from robodyn.runs.derivatives import Derivation, derive, unwrapped
 from robodyn.runs.formats import is_bag
 from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.runs.stream import MAX_BYTES, parse_states
@@ -295,6 +295,7 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     """A run of merged joint states: scaled, derivatives derived on the whole arrays."""
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
+    q = unwrapped(q, np.array([j.type == "continuous" for j in robot.joints], dtype=bool))
     rows = len(states.t)
     how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
                   np.array([not j.prismatic for j in robot.joints]))
