@@ -138,6 +138,29 @@ def test_a_legged_robot_is_fitted_fixed_at_its_root_and_the_summary_says_so(tmp_
     assert "stands or walks" in said[0] and "--base floating" not in said[0]
 
 
+def test_a_validation_run_without_a_joints_torque_leaves_the_fit_its_torque(tmp_path):
+    """--validate RUN3 whose log lacks tau_elbow: the fit still uses the elbow torque its
+    own run measured (the elbow's friction found as with a full RUN3, not kept at the
+    URDF's), and only the held-out residual of the elbow is left blank."""
+    rng = np.random.default_rng(8)
+    truth = truth_of(perturbed(IR6.read_text(), rng), rng)
+    fit = noisy_run(tmp_path / "fit.csv", truth, rng, seconds=30, rate=100)
+    check = noisy_run(tmp_path / "check.csv", truth, rng, seconds=10, rate=100)
+    lines = [line.split(",") for line in check.read_text().splitlines()]
+    drop = lines[0].index("tau_elbow")
+    partial = tmp_path / "partial.csv"
+    partial.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
+                                 for line in lines) + "\n")
+    full = robodyn.identify("ir6", [str(fit)], validate=str(check))
+    found = robodyn.identify("ir6", [str(fit)], validate=str(partial))
+    elbow = 2
+    assert found.joint_values[elbow].viscous == full.joint_values[elbow].viscous
+    assert abs(found.joint_values[elbow].viscous[1] - truth.damping[elbow]) < 0.05
+    assert np.isfinite(found.fit.rms_after[elbow]) and np.isnan(found.holdout.rms_after[elbow])
+    np.testing.assert_array_equal(np.delete(found.holdout.rms_after, elbow),
+                                  np.delete(full.holdout.rms_after, elbow))
+
+
 def test_too_short_run_names_excite(tmp_path):
     """A run of a few samples is refused with `robodyn excite` as the way out."""
     run = _run_of(tmp_path, "short.csv", lambda tau, q: None)

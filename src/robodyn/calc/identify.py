@@ -280,7 +280,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     """The identification proper on the samples read."""
     model = loaded.model
     where = regressors.layout(model, offsets)
-    measured = fit_part.measured & held.measured
+    measured = fit_part.measured  # what the held-out part lacks only blanks its residuals
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", richer_run(loaded))
@@ -349,7 +349,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
         validation="", joints=[j.name for j in model.joints],
         prismatic=tuple(j.type == "prismatic" for j in model.joints),
         fit=_residuals(model, where, fit_part, measured, prior, x, Y),
-        holdout=_residuals(model, where, held, measured, prior, x),
+        holdout=_residuals(model, where, held, measured & held.measured, prior, x),
         joint_values=_joint_values(model, where, prior, x, noise),
         links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
                            carries),
