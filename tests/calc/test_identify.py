@@ -11,7 +11,7 @@ from robodyn.calc.loading import load
 from robodyn.errors import InputError
 from robodyn.identification.merge import link_parameters, pseudo_inertia
 from robodyn.identification.regressor import layout, regressor
-from support_identify import IR6, multisine, noisy_run, perturbed, truth_of, write_run
+from support_identify import IR6, ROBOTS, multisine, noisy_run, perturbed, truth_of, write_run
 
 TAU_NOISE = 0.05
 
@@ -104,6 +104,61 @@ def test_bad_runs_are_refused_and_nothing_is_written(tmp_path, change, words):
         robodyn.identify("ir6", [str(run)], output=str(tmp_path / "new.urdf"),
                          rotors_output=str(tmp_path / "new.toml"))
     assert not (tmp_path / "new.urdf").exists() and not (tmp_path / "new.toml").exists()
+
+
+def test_a_quantized_torque_column_is_not_taken_for_saturated(tmp_path):
+    """Torques logged at 0.05 N·m resolution dwell on their top level at every peak (here
+    over 1 % of samples), about as often as on the level below: fitted; the same run
+    clipped 0.4 N·m below a joint's peak piles up at the clip: refused as saturated."""
+    rng = np.random.default_rng(3)
+    truth = truth_of(IR6.read_text(), rng)
+    t, q, qd, qdd = multisine(6, 20, 50, rng)
+    tau = np.round((truth.torques(q, qd, qdd) + rng.normal(0, 0.005, q.shape)) / 0.05) * 0.05
+    assert np.mean(tau[:, 4] == tau[:, 4].max()) > 0.01  # over the share the rule allows
+    run = write_run(tmp_path / "quantized.csv", truth.joints, t, q, qd, tau)
+    found = robodyn.identify("ir6", [str(run)])
+    assert np.nanmax(found.holdout.rms_after) < 0.05  # the quantization's 0.05/√12 ≈ 0.014
+    tau[:, 4] = np.minimum(tau[:, 4], tau[:, 4].max() - 0.4)
+    clipped = write_run(tmp_path / "clipped.csv", truth.joints, t, q, qd, tau)
+    with pytest.raises(InputError, match="tau_wrist_2: saturated"):
+        robodyn.identify("ir6", [str(clipped)])
+
+
+def test_a_legged_robot_is_fitted_fixed_at_its_root_and_the_summary_says_so(tmp_path):
+    """quadruped (no world joint, links named as feet) is identified with its trunk fixed,
+    as on a test stand: the notes say so, and that a run while it stands or walks cannot
+    be fitted; not inverse's advice of --base floating, which identify refuses."""
+    rng = np.random.default_rng(5)
+    robot = ROBOTS / "quadruped.urdf"
+    truth = truth_of(perturbed(robot.read_text(), rng), rng)
+    run = noisy_run(tmp_path / "stand.csv", truth, rng, seconds=20, rate=100)
+    found = robodyn.identify(str(robot), [str(run)])
+    said = [n for n in found.notes if "looks legged or wheeled" in n]
+    assert len(said) == 1 and "its root link 'trunk' fixed to the world" in said[0]
+    assert "stands or walks" in said[0] and "--base floating" not in said[0]
+
+
+def test_a_validation_run_without_a_joints_torque_leaves_the_fit_its_torque(tmp_path):
+    """--validate RUN3 whose log lacks tau_elbow: the fit still uses the elbow torque its
+    own run measured (the elbow's friction found as with a full RUN3, not kept at the
+    URDF's), and only the held-out residual of the elbow is left blank."""
+    rng = np.random.default_rng(8)
+    truth = truth_of(perturbed(IR6.read_text(), rng), rng)
+    fit = noisy_run(tmp_path / "fit.csv", truth, rng, seconds=30, rate=100)
+    check = noisy_run(tmp_path / "check.csv", truth, rng, seconds=10, rate=100)
+    lines = [line.split(",") for line in check.read_text().splitlines()]
+    drop = lines[0].index("tau_elbow")
+    partial = tmp_path / "partial.csv"
+    partial.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
+                                 for line in lines) + "\n")
+    full = robodyn.identify("ir6", [str(fit)], validate=str(check))
+    found = robodyn.identify("ir6", [str(fit)], validate=str(partial))
+    elbow = 2
+    assert found.joint_values[elbow].viscous == full.joint_values[elbow].viscous
+    assert abs(found.joint_values[elbow].viscous[1] - truth.damping[elbow]) < 0.05
+    assert np.isfinite(found.fit.rms_after[elbow]) and np.isnan(found.holdout.rms_after[elbow])
+    np.testing.assert_array_equal(np.delete(found.holdout.rms_after, elbow),
+                                  np.delete(full.holdout.rms_after, elbow))
 
 
 def test_too_short_run_names_excite(tmp_path):

@@ -21,7 +21,7 @@ import numpy as np
 
 from robodyn.calc.excite import refusal as excite_refusal
 from robodyn.calc.identify_files import rotors_text, urdf_bytes
-from robodyn.calc.loading import load
+from robodyn.calc.loading import load, mobile_hint
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
 from robodyn.errors import InputError, ModelError, one_line
@@ -53,8 +53,14 @@ EXCITE = "record a richer run: robodyn excite ROBOT --duration 60 --output excit
 FIXED_ONLY = ("identification is for fixed-base robots today (a floating base's "
               "parameters are not identified)")
 FIXED_HINT = "identify a robot whose root link is fixed to the world"
+ON_A_STAND = ("right for a run recorded with it held still there (on a test stand); a run "
+              "recorded while it stands or walks on its feet cannot be fitted so, and "
+              f"{FIXED_ONLY}")
 HOLDOUT = 0.3
 SATURATED_SHARE = 0.01  # a torque column at its own extreme value this often is clipped
+PILE_UP = 8  # ... when that value holds this many times the samples of the next one in
+# (a quantized column's top level holds at most ~2.4× the next at a parabolic peak, ~5×
+# at a flat quartic one; a clip k quanta below the peak gathers ~2k×)
 STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is held
 
 
@@ -139,7 +145,10 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
 
 
 def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
-    """A measured torque column that cannot be fitted: NaN, constant or saturated."""
+    """A measured torque column that cannot be fitted: NaN, constant or saturated (its
+    extreme value held by over 1 % of samples, 0.1 % at the effort limit, and piled up
+    there: PILE_UP times the samples of the next value in, so that a column logged at a
+    coarse resolution, whose top level a peak dwells on, is not taken for clipped)."""
     name = joint.name
     bad = np.flatnonzero(~np.isfinite(tau))
     if bad.size:
@@ -149,11 +158,13 @@ def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
         raise InputError(f"{path}: tau_{name}: the measured torque is constant "
                          f"({tau[0]:g}): a dead or unlogged sensor", "check the log")
     effort = joint.effort
-    for extreme in (tau.max(), tau.min()):
-        count = int(np.sum(tau == extreme))
+    values, counts = np.unique(tau, return_counts=True)  # ≥ 2 values: the column varies
+    for extreme, count, inner in ((values[-1], counts[-1], counts[-2]),
+                                  (values[0], counts[0], counts[1])):
         share = count / len(tau)
         at_limit = effort is not None and abs(extreme) >= effort
-        if count > 2 and (share > SATURATED_SHARE or (at_limit and share > 1e-3)):
+        piled = count > 2 and count > PILE_UP * inner  # not a quantized column's top level
+        if piled and (share > SATURATED_SHARE or (at_limit and share > 1e-3)):
             raise InputError(f"{path}: tau_{name}: saturated: {100 * share:.1f} % of samples "
                              f"sit at {extreme:g}", "fit a run that stays within the "
                              "drive's torque range")
@@ -209,7 +220,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         raise InputError(f"{output}: the URDF and the rotor file cannot be one file")
     defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
     options = RunOptions(topic, time_source, defaults, parse_smooth(smooth))
-    notes: list[str] = []
+    notes = loading_notes(loaded)
     started = time.perf_counter()
     read = [read_samples(path, loaded, options, notes) for path in runs]
     if validate is not None:
@@ -227,6 +238,14 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     found.seconds = time.perf_counter() - started
     _write(found, loaded, output, rotors_output, inputs)
     return found
+
+
+def loading_notes(loaded: Robot) -> list[str]:
+    """What loading the robot left to say (as other commands warn of it), a legged or
+    wheeled robot's note with identify's own advice: it is fitted fixed at its root."""
+    hint = mobile_hint(loaded.model)
+    return [mobile_hint(loaded.model, ON_A_STAND) or note if note == hint else note
+            for note in loaded.notes]
 
 
 def _floating_refusal(robot: str, xacro_args: Mapping[str, str] | None,
@@ -261,7 +280,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     """The identification proper on the samples read."""
     model = loaded.model
     where = regressors.layout(model, offsets)
-    measured = fit_part.measured & held.measured
+    measured = fit_part.measured  # what the held-out part lacks only blanks its residuals
     if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", richer_run(loaded))
@@ -330,7 +349,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
         validation="", joints=[j.name for j in model.joints],
         prismatic=tuple(j.type == "prismatic" for j in model.joints),
         fit=_residuals(model, where, fit_part, measured, prior, x, Y),
-        holdout=_residuals(model, where, held, measured, prior, x),
+        holdout=_residuals(model, where, held, measured & held.measured, prior, x),
         joint_values=_joint_values(model, where, prior, x, noise),
         links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
                            carries),
