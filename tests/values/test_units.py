@@ -30,12 +30,18 @@ CASES = [
 ]
 
 
-@pytest.mark.parametrize("unit, kind, pint_unit", CASES, ids=[c[0] for c in CASES])
-def test_table_units_equal_pints(unit, kind, pint_unit):
-    """Each unit robodyn reads without pint converts exactly as pint converts it."""
+@pytest.fixture(scope="module")
+def registry():  # type: ignore[no-untyped-def]
+    """One pint registry for the module (each takes ~0.5 s to build)."""
     import pint
 
-    expected = pint.UnitRegistry().Quantity(2.5, pint_unit).to(kind.si).magnitude
+    return pint.UnitRegistry()
+
+
+@pytest.mark.parametrize("unit, kind, pint_unit", CASES, ids=[c[0] for c in CASES])
+def test_table_units_equal_pints(registry, unit, kind, pint_unit):
+    """Each unit robodyn reads without pint converts exactly as pint converts it."""
+    expected = registry.Quantity(2.5, pint_unit).to(kind.si).magnitude
     assert parse_unit(unit) is not None, unit
     assert to_si(2.5, unit, kind, "x") == pytest.approx(expected, rel=1e-14)
 
