@@ -55,7 +55,8 @@ def test_selectors_ignore_case_and_surrounding_space(selector, expected):
 def test_selectors_add_up():
     """Several selectors select the union of what each names; overlaps count once."""
     assert expand(["payload", "P001", "S01"]) == {"P001", "P002", "P003", "S010", "S011",
-                                                  "S012", "S013", "S014", "S015", "S016"}
+                                                  "S012", "S013", "S014", "S015", "S016",
+                                                  "S017"}
     assert expand([]) == set()
     assert expand(list(LETTERS)) == set(RULES)
 

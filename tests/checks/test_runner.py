@@ -191,3 +191,23 @@ def test_printable_names_are_not_flagged(variant):
     """S016 is quiet for names of letters from any script, digits, spaces and punctuation."""
     path = variant("pendulum", 'name="pivot"', 'name="Gelenk ä-τ_1 (Ω) 关节"')
     assert not only(path, "S016")
+
+
+@pytest.mark.parametrize("old, new, joint, words", [
+    ('lower="-3.14159" upper="3.14159"', 'lower="1" upper="-1"', "pivot",
+     "lower limit 1 rad above its upper limit -1 rad"),
+])
+def test_reversed_position_limits_are_an_error(variant, old, new, joint, words):
+    """S017: a joint whose lower limit is above its upper one, at the joint's line; the
+    pose check in every calculation would otherwise be the only sign of it."""
+    path = variant("pendulum", old, new)
+    (f,) = only(path, "S017")
+    assert (f.subject, f.severity, f.line) == (joint, Severity.ERROR,
+                                               line_of(path, '<joint name="pivot"'))
+    assert words in f.message and "swap" in f.hint
+
+
+@pytest.mark.parametrize("limits", ['lower="-1" upper="1"', 'lower="0.5" upper="0.5"'])
+def test_ordered_or_equal_limits_are_not_reversed(variant, limits):
+    """S017 is quiet for lower < upper and for lower == upper (a joint held in place)."""
+    assert not only(variant("pendulum", 'lower="-3.14159" upper="3.14159"', limits), "S017")

@@ -61,6 +61,8 @@ _RULES = [
          "a moving joint's effort limit that is zero, negative or below 1e-6 N·m or N"),
     Rule("S016", "unsafe-character-in-name", "structure", ERR,
          "a robot, link or joint name with a control character or a bidi override"),
+    Rule("S017", "reversed-position-limits", "structure", ERR,
+         "a revolute or prismatic joint whose lower limit is above its upper limit"),
     Rule("I001", "nonpositive-mass", "inertia", ERR, "a body with mass ≤ 0"),
     Rule("I002", "inertia-not-psd", "inertia", ERR,
          "a negative principal moment of inertia"),

@@ -222,8 +222,9 @@ def _model_finding(target: Target, error: ModelError) -> Finding:
 
 
 def _limit_findings(target: Target) -> Iterator[Finding]:
-    """S008: revolute or prismatic joints whose <limit> has no lower/upper; S015: effort
-    limits that are not a plausible positive number."""
+    """S008: revolute or prismatic joints whose <limit> has no lower/upper; S017: ones
+    whose lower is above their upper; S015: effort limits that are not a plausible
+    positive number."""
     for joint in target.description.joints:
         if joint.type in ("revolute", "prismatic") and joint.mimic is None and (
                 joint.lower is None or joint.upper is None):
@@ -231,6 +232,16 @@ def _limit_findings(target: Target) -> Iterator[Finding]:
                 "S008", joint.name, f"{joint.type} joint '{joint.name}' has no lower/upper "
                 "limits; URDF parsers take them as 0, 0 (the joint cannot move)",
                 "add lower= and upper= to its <limit>, or make it continuous", joint.line)
+        elif joint.type in ("revolute", "prismatic") and joint.mimic is None and \
+                joint.lower is not None and joint.upper is not None and \
+                joint.lower > joint.upper:
+            unit = "m" if joint.type == "prismatic" else "rad"
+            yield target.finding(
+                "S017", joint.name, f"{joint.type} joint '{joint.name}' has lower limit "
+                f"{format_number(joint.lower)} {unit} above its upper limit "
+                f"{format_number(joint.upper)} {unit}: no position is within both, so every "
+                "pose is outside its limits", "swap lower= and upper= in its <limit>",
+                joint.line)
         yield from _effort_finding(target, joint)
 
 
