@@ -161,6 +161,32 @@ def test_a_validation_run_without_a_joints_torque_leaves_the_fit_its_torque(tmp_
                                   np.delete(full.holdout.rms_after, elbow))
 
 
+def test_a_fit_run_without_a_joints_torque_leaves_the_others_runs_of_it(tmp_path):
+    """Two fit runs, the second logged without tau_elbow: the elbow's torque of the first
+    run still enters the fit (its damping found near the truth, not kept at the URDF's),
+    every row of the second run still fits the other joints, and the fit's residuals of
+    the elbow are over the first run's samples only."""
+    rng = np.random.default_rng(9)
+    truth = truth_of(perturbed(IR6.read_text(), rng), rng)
+    first = noisy_run(tmp_path / "a.csv", truth, rng, seconds=20, rate=100)
+    second = noisy_run(tmp_path / "b.csv", truth, rng, seconds=20, rate=100)
+    check = noisy_run(tmp_path / "check.csv", truth, rng, seconds=10, rate=100)
+    lines = [line.split(",") for line in second.read_text().splitlines()]
+    drop = lines[0].index("tau_elbow")
+    partial = tmp_path / "b_partial.csv"
+    partial.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
+                                 for line in lines) + "\n")
+    found = robodyn.identify("ir6", [str(first), str(partial)], validate=str(check))
+    elbow = 2
+    prior, fitted = found.joint_values[elbow].viscous
+    assert abs(fitted - truth.damping[elbow]) < 0.05 < abs(prior - truth.damping[elbow])
+    assert np.all(np.isfinite(found.holdout.rms_after))
+    noise = 0.05  # noisy_run's torque noise [N·m]
+    assert np.all(found.holdout.rms_after < 3 * noise), found.holdout.rms_after
+    alone = robodyn.identify("ir6", [str(first)], validate=str(check))
+    assert abs(found.fit.rms_after[elbow] - alone.fit.rms_after[elbow]) < 0.2 * noise
+
+
 def test_too_short_run_names_excite(tmp_path):
     """A run of a few samples is refused with `robodyn excite` as the way out."""
     run = _run_of(tmp_path, "short.csv", lambda tau, q: None)

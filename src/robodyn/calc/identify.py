@@ -66,8 +66,9 @@ STILL = 1e-3  # [rad] or [m]: a joint whose positions span no more than this is 
 
 @dataclass
 class _Samples:
-    """Samples of one or more runs, SI: (N, n) each; measured: (n,) per joint; t: times
-    [s] (N,), for the report's plots."""
+    """Samples of one or more runs, SI: (N, n) each; measured: (N, n), whether a sample's
+    torque of a joint was measured (runs may measure different joints); t: times [s]
+    (N,), for the report's plots."""
 
     q: np.ndarray
     qd: np.ndarray
@@ -78,13 +79,12 @@ class _Samples:
 
     def part(self, rows: slice) -> _Samples:
         return _Samples(self.q[rows], self.qd[rows], self.qdd[rows], self.tau[rows],
-                        self.measured, None if self.t is None else self.t[rows])
+                        self.measured[rows], None if self.t is None else self.t[rows])
 
     @staticmethod
     def joined(parts: list[_Samples]) -> _Samples:
-        measured = np.all([p.measured for p in parts], axis=0)
-        q, qd, qdd, tau = (np.concatenate([getattr(p, k) for p in parts])
-                           for k in ("q", "qd", "qdd", "tau"))
+        q, qd, qdd, tau, measured = (np.concatenate([getattr(p, k) for p in parts])
+                                     for k in ("q", "qd", "qdd", "tau", "measured"))
         return _Samples(q, qd, qdd, tau, measured, _times(parts))
 
 
@@ -141,7 +141,8 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
     notes += [f"{path}: {note}" for note in run.notes]
     notes.append(f"{path}: {len(q)} samples; derivatives by {how.method}"
                  + (f" over {how.window:g} s" if getattr(how, "window", None) else ""))
-    return _Samples(q, qd, qdd, tau, measured, np.concatenate([c.t for c in chunks]))
+    return _Samples(q, qd, qdd, tau, np.repeat(measured[None, :], len(q), axis=0),
+                    np.concatenate([c.t for c in chunks]))
 
 
 def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
@@ -280,8 +281,10 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     """The identification proper on the samples read."""
     model = loaded.model
     where = regressors.layout(model, offsets)
-    measured = fit_part.measured  # what the held-out part lacks only blanks its residuals
-    if len(fit_part.q) * max(int(measured.sum()), 1) < 3 * where.size:
+    rows = fit_part.measured  # each sample's measured torques: the runs may differ
+    measured = rows.any(axis=0)  # what the held-out part lacks only blanks its residuals
+    counts = rows.sum(axis=0)
+    if max(int(rows.sum()), len(fit_part.q)) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", richer_run(loaded))
     still = [j.name for j, moving, fitted in zip(model.joints, np.ptp(fit_part.q, axis=0)
@@ -294,15 +297,15 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
                          richer_run(loaded))
     prior = regressors.prior_parameters(model, where)
     Y = regressors.regressor(model, where, fit_part.q, fit_part.qd, fit_part.qdd)
-    tau = np.where(measured, fit_part.tau, 0.0)
+    tau = np.where(rows, fit_part.tau, 0.0)
     order = _drivers(model, where)
-    rms = np.sqrt(np.mean(tau**2, axis=0))
+    rms = np.sqrt((tau**2).sum(axis=0) / np.maximum(counts, 1))
     scale = fit.parameter_scale(where, prior, rms, np.sqrt(np.mean(fit_part.qd**2, axis=0)),
                                 np.sqrt(np.mean(fit_part.qdd**2, axis=0)), order)
     moving = np.ptp(fit_part.q, axis=0) > STILL
     held_positions = {int(j): np.unique(fit_part.q[:, j]) for j in np.flatnonzero(~moving)}
     structure = bases.structure(model, where, scale, held=held_positions, measured=measured)
-    mask = np.broadcast_to(measured.astype(float), tau.shape)
+    mask = rows.astype(float)
     used = int(mask.sum())
     bounds, held_blocks = fit.validation_blocks(len(tau))
     plain = bases.determine(bases.summed(bases.block_grams(Y, mask, tau, bounds)), used,
@@ -310,8 +313,9 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     first = np.zeros(where.size)
     first[structure.independent] = plain.estimate
     residual = (tau - Y @ first) * mask
-    noise = np.where(measured, fit.joint_noise(residual, len(structure.independent), rms),
-                     np.nan)  # no noise claimed for a joint whose torque is not measured
+    noise = np.where(measured,  # no noise claimed for a joint whose torque is not measured
+                     fit.joint_noise(residual, len(structure.independent), rms, counts),
+                     np.nan)
     weights = regressors.row_weights(fit_part.qd, np.where(measured, noise, 1.0),
                                      regressors.slow_speeds(fit_part.qd))
     weights = weights * mask
@@ -349,7 +353,7 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
         validation="", joints=[j.name for j in model.joints],
         prismatic=tuple(j.type == "prismatic" for j in model.joints),
         fit=_residuals(model, where, fit_part, measured, prior, x, Y),
-        holdout=_residuals(model, where, held, measured & held.measured, prior, x),
+        holdout=_residuals(model, where, held, measured, prior, x),
         joint_values=_joint_values(model, where, prior, x, noise),
         links=_link_values(model, where, prior, x, carried, consistent.least_eigenvalues,
                            carries),
@@ -408,23 +412,28 @@ def richer_run(robot: Robot, offsets: bool = False) -> str:
 
 def _residuals(model: RobotModel, where: Layout, part: _Samples, measured: np.ndarray,
                prior: np.ndarray, x: np.ndarray, Y: np.ndarray | None = None) -> Residuals:
-    """RMS and peak of τ_meas − Y x before (URDF) and after (identified)."""
+    """RMS and peak of τ_meas − Y x before (URDF) and after (identified), per joint over
+    the samples that measure it (of the joints `measured` marks; NaN for the others)."""
     if len(part.q) == 0:
         empty = np.full(len(measured), np.nan)
         return Residuals(0, empty, empty, empty, empty)
     if Y is None:
         Y = regressor(model, where, part.q, part.qd, part.qdd)
 
+    mask = part.measured & measured[None, :]
+    counts = mask.sum(axis=0)
+    seen = counts > 0
+
     def stats(parameters: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        error = part.tau - Y @ parameters
-        rms = np.sqrt(np.mean(error**2, axis=0))
+        error = np.where(mask, part.tau - Y @ parameters, 0.0)
+        rms = np.sqrt((error**2).sum(axis=0) / np.maximum(counts, 1))
         peak = np.abs(error).max(axis=0)
-        return np.where(measured, rms, np.nan), np.where(measured, peak, np.nan)
+        return np.where(seen, rms, np.nan), np.where(seen, peak, np.nan)
 
     before, after = stats(prior), stats(x)
     keep = slice(0, TRACE_SAMPLES)
     t = part.t[keep] if part.t is not None else np.arange(min(len(part.q), TRACE_SAMPLES))
-    trace = Trace(t, np.where(measured, part.tau[keep], np.nan), Y[keep] @ prior,
+    trace = Trace(t, np.where(mask[keep], part.tau[keep], np.nan), Y[keep] @ prior,
                   Y[keep] @ x, len(part.q))
     return Residuals(len(part.q), before[0], before[1], after[0], after[1], trace)
 

@@ -87,12 +87,16 @@ def parameter_scale(where: Layout, prior: np.ndarray, tau_rms: np.ndarray,
     return scale
 
 
-def joint_noise(residual: np.ndarray, used: int, tau_rms: np.ndarray) -> np.ndarray:
+def joint_noise(residual: np.ndarray, used: int, tau_rms: np.ndarray,
+                counts: np.ndarray | None = None) -> np.ndarray:
     """Per joint noise σ_j from a least-squares residual (N, n), the fit's `used`
     degrees of freedom shared among the joints; at least 1e-6 of the joint's RMS torque
-    (noise-free data would otherwise weigh rows by 1e12 and the solver lose digits)."""
+    (noise-free data would otherwise weigh rows by 1e12 and the solver lose digits).
+    `counts`: each joint's number of measured samples (its residual is 0 elsewhere;
+    default all N)."""
     samples, joints = residual.shape
-    dof = max(samples - used / max(joints, 1), 1.0)
+    counts = np.full(joints, samples) if counts is None else np.asarray(counts)
+    dof = np.maximum(counts - used / max(joints, 1), 1.0)
     sigma = np.sqrt((residual**2).sum(axis=0) / dof)
     return np.maximum(sigma, np.maximum(1e-6 * np.asarray(tau_rms), 1e-9))
 
