@@ -151,3 +151,32 @@ def test_errors_name_the_option_or_the_file(arm, tmp_path):
         open_run(str(stream), arm, RunOptions(units={"time": "ms"}))
     with pytest.raises(InputError, match="2 samples are too few to derive q̈"):
         open_run(str(stream), arm, RunOptions(smooth="off"))
+
+
+def _wrapped(angle):  # type: ignore[no-untyped-def]
+    """An angle as a driver publishing continuous joints in [−π, π) writes it."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def test_a_continuous_joints_wrapped_angle_counts_turns_in_a_bag(tmp_path):
+    """ir6's wrist_3 (continuous) turning at 4 rad/s, published wrapped into [−π, π):
+    its q̇ is 4 and its q̈ 0 through both wraps (not a 2π jump read as 600 rad/s), its
+    pose unchanged (q ≡ the recorded angle mod 2π), and a note names the joint."""
+    from bag_support import write_joint_state_bag
+
+    robot = build_model(load_description("ir6"))
+    t = np.arange(300) * 0.01
+    q = np.tile([0.1, -1.0, 1.2, 0.3, -0.4, 0.0], (len(t), 1))
+    q[:, 5] = 4.0 * t - 1.0
+    recorded = q.copy()
+    recorded[:, 5] = _wrapped(q[:, 5])
+    bag = write_joint_state_bag(tmp_path / "run.mcap", "mcap-file", t, robot.names, recorded)
+    run = open_run(str(bag), robot, RunOptions(smooth="off"))
+    _, got, qd, qdd = _all(run)
+    np.testing.assert_allclose(qd[:, 5], 4.0, rtol=1e-6)
+    np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-4)
+    np.testing.assert_allclose(np.cos(got[:, 5]), np.cos(q[:, 5]), atol=1e-12)
+    np.testing.assert_allclose(np.sin(got[:, 5]), np.sin(q[:, 5]), atol=1e-12)
+    np.testing.assert_array_equal(got[:, :5], recorded[:, :5])
+    assert any(n.startswith("joint 'wrist_3' (continuous): its angle wraps by a turn in 2 "
+                            "steps") for n in run.notes), run.notes

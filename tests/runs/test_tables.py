@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -396,3 +397,39 @@ def test_a_joint_held_still_has_no_friction_chatter(tmp_path, smooth):
     tau = np.genfromtxt(out, delimiter=",", skip_header=1)[:, 1:]
     holding = robot.gravity(q[0])["tau"]
     np.testing.assert_allclose(tau, np.tile(holding, (len(t), 1)), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("chunk", [7, 16_384])
+def test_a_continuous_joints_wrapped_angle_counts_turns(tmp_path, chunk):
+    """ir6's wrist_3 (continuous) turning at −3 rad/s, written wrapped into [−π, π):
+    q̇ = −3 and q̈ = 0 through every wrap, whatever the chunks (a wrap at a chunk's
+    edge too), its pose unchanged; τ equals Pinocchio's rnea of the unwrapped motion."""
+    import pinocchio as pin
+
+    robot = load("ir6", friction=False)
+    names = robot.model.names
+    t = np.arange(200) * 0.01
+    q = np.tile([0.1, -1.0, 1.2, 0.3, -0.4, 0.0], (len(t), 1))
+    q[:, 5] = 2.5 - 3.0 * t
+    recorded = q.copy()
+    recorded[:, 5] = (q[:, 5] + np.pi) % (2 * np.pi) - np.pi
+    path = write_csv(tmp_path / "run.csv", ["t", *[f"q_{n}" for n in names]],
+                     np.column_stack([t, recorded]))
+    original = trajectory.CHUNK_ROWS
+    trajectory.CHUNK_ROWS = chunk
+    try:
+        _, got, qd, qdd = states(path, robot)
+        robot.inverse_trajectory(path, output=str(tmp_path / "tau.csv"), smooth="off")
+    finally:
+        trajectory.CHUNK_ROWS = original
+    np.testing.assert_allclose(qd[:, 5], -3.0, rtol=1e-9)
+    np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-6)
+    np.testing.assert_allclose(np.cos(got[:, 5]), np.cos(q[:, 5]), atol=1e-12)
+    np.testing.assert_allclose(np.sin(got[:, 5]), np.sin(q[:, 5]), atol=1e-12)
+    model = pin.buildModelFromUrdf(str(Path(__file__).parents[2] / "robots" / "ir6.urdf"))
+    data = model.createData()
+    expected = np.array([pin.rnea(model, data, np.r_[q[k, :5], np.cos(q[k, 5]), np.sin(q[k, 5])],
+                                  np.r_[0, 0, 0, 0, 0, -3.0], np.zeros(6)) for k in range(len(t))])
+    written = read_torques(tmp_path / "tau.csv")
+    tau = np.column_stack([written[f"tau_{n}"] for n in names])
+    np.testing.assert_allclose(tau, expected, atol=1e-9 * np.abs(expected).max())

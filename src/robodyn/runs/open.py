@@ -41,6 +41,7 @@ from robodyn.runs.formats import is_bag
 from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.runs.stream import MAX_BYTES, parse_states
 from robodyn.runs.tables import CHUNK_ROWS, Layout, default_unit, open_chunks, read_layout
+from robodyn.runs.turns import count_turns
 from robodyn.runs.window_choice import resolve
 from robodyn.runs.windows import Chunk
 from robodyn.values import units
@@ -295,6 +296,7 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     """A run of merged joint states: scaled, derivatives derived on the whole arrays."""
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
+    q, wraps = count_turns(q, np.array([j.type == "continuous" for j in robot.joints]))
     rows = len(states.t)
     how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
                   np.array([not j.prismatic for j in robot.joints]))
@@ -312,10 +314,18 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
                             + [f"qdd_{n}" for n in names]), held)
     measured = () if tau is None else tuple(
         n for n, col in zip(names, tau.T, strict=True) if not np.isnan(col).all())
-    notes = states.notes + _held_notes(robot, held, states.absent)
+    notes = states.notes + _turn_notes(names, wraps) + _held_notes(robot, held, states.absent)
     chunks = _holding(_slices(states.t, q, speed, acceleration, tau if measured else None),
                       robot, held)
     return Run(path, kind, rows, derived, how, measured, notes, chunks, held=held)
+
+
+def _turn_notes(names: list[str], wraps: np.ndarray) -> list[str]:
+    """One note per continuous joint whose recorded angle wraps (`runs.turns`)."""
+    return [f"joint '{name}' (continuous): its angle wraps by a turn in {count} step"
+            f"{'s' * (count > 1)} (a jump of more than π between samples): counted in turns "
+            "for its derivatives (the pose is the same)"
+            for name, count in zip(names, wraps.tolist(), strict=True) if count]
 
 
 def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) -> tuple:

@@ -35,6 +35,7 @@ from robodyn.model.rotations import quaternions_from_rpy
 from robodyn.runs.derivatives import WINDOW_PROBE, Derivation
 from robodyn.runs.formats import FORMATS, format_of
 from robodyn.runs.torque_writer import TorqueWriter
+from robodyn.runs.turns import count_turns
 from robodyn.runs.window_choice import PROBE_ROWS, resolve
 from robodyn.runs.windows import Chunk, Piece, concatenate, derived_chunks
 from robodyn.values import units
@@ -481,11 +482,14 @@ def _grouped(batches: Iterator[pa.RecordBatch]) -> Iterator[pa.Table]:
         yield pa.Table.from_batches(held)
 
 
-def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, np.ndarray]]]:
-    """(t, {"q": …, "qd": … or absent, …}) per chunk of rows, SI, t checked to increase;
-    the number of rows is checked at the end when it was only estimated."""
+def _raw_chunks(layout: Layout, n: int, continuous: np.ndarray
+                ) -> Iterator[tuple[np.ndarray, dict[str, np.ndarray]]]:
+    """(t, {"q": …, "qd": … or absent, …}) per chunk of rows, SI, t checked to increase,
+    continuous joints' angles counting turns across wraps (`runs.turns`; across chunks
+    too); the number of rows is checked at the end when it was only estimated."""
     first_row, last_t = 0, -np.inf
     last_quaternion: np.ndarray | None = None
+    last_q: np.ndarray | None = None
     for batch in _grouped(_batches(layout)):
         t = _numeric(batch, layout.time, layout, first_row)
         _check_times(layout.path, t, first_row, last_t)
@@ -499,6 +503,8 @@ def _raw_chunks(layout: Layout, n: int) -> Iterator[tuple[np.ndarray, dict[str, 
                                                else 0.0) for i in range(n)])
         arrays.setdefault("q", np.empty((batch.num_rows, n)))  # a robot with no joints
         _check_coupled(batch, layout, arrays, t, first_row)
+        arrays["q"], _ = count_turns(arrays["q"], continuous, last_q)
+        last_q = arrays["q"][-1] if len(t) else last_q
         if any(key[0] == "base" for key in layout.columns):
             arrays["base"], last_quaternion = _base_poses(batch, layout, first_row,
                                                           last_quaternion)
@@ -617,7 +623,8 @@ def open_chunks(layout: Layout, robot: RobotModel, how: Derivation | None = None
         InputError: bad rows, or fewer rows than a Savitzky–Golay window.
     """
     how = how or Derivation()
-    pieces = _raw_chunks(layout, len(robot.joints))
+    pieces = _raw_chunks(layout, len(robot.joints),
+                         np.array([j.type == "continuous" for j in robot.joints], dtype=bool))
     if layout.derived and how.method != "gradient":
         pieces, how = _fixed(layout, pieces, how, robot)
     elif how.method == "auto":  # nothing to derive (held joints' rates are 0)
