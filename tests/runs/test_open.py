@@ -180,3 +180,44 @@ def test_a_continuous_joints_wrapped_angle_counts_turns_in_a_bag(tmp_path):
     np.testing.assert_array_equal(got[:, :5], recorded[:, :5])
     assert any(n.startswith("joint 'wrist_3' (continuous): its angle wraps by a turn in 2 "
                             "steps") for n in run.notes), run.notes
+
+
+def test_a_bags_mimic_joints_are_checked_against_their_leaders(tmp_path):
+    """mimic_chain's j2 = 0.5·j1 + 0.2 and twist = −spin recorded in a bag: values on
+    the coupling pass (and change nothing), a position or velocity off it is refused
+    naming the sample, the joint and both values, as a table's mimic column is; a bag
+    of mimic joints only is refused."""
+    from pathlib import Path
+
+    from bag_support import write_joint_state_bag
+
+    robot = build_model(load_description(
+        str(Path(__file__).parents[1] / "data" / "mimic_chain.urdf")))
+    assert robot.names == ["j1", "spin"]
+    t = np.arange(40) * 0.01
+    j1, spin = 0.3 * np.sin(t), 0.2 * t
+    names = ["j1", "j2", "spin", "twist"]
+    position = np.column_stack([j1, 0.5 * j1 + 0.2, spin, -spin])
+    velocity = np.column_stack([0.3 * np.cos(t), 0.15 * np.cos(t), 0.2 + 0 * t, -0.2 + 0 * t])
+    bag = write_joint_state_bag(tmp_path / "good.mcap", "mcap-file", t, names, position,
+                                velocity)
+    _, q, qd, _ = _all(open_run(str(bag), robot, RunOptions(smooth="off")))
+    np.testing.assert_array_equal(q, position[:, [0, 2]])
+    np.testing.assert_array_equal(qd, velocity[:, [0, 2]])
+    off = position.copy()
+    off[12, 1] += 0.05
+    bag = write_joint_state_bag(tmp_path / "off.mcap", "mcap-file", t, names, off, velocity)
+    with pytest.raises(InputError, match=r"off\.mcap: sample 13 \(t = 0\.12 s\), mimic joint "
+                       r"'j2': position 0\.26\d+, but its coupling gives 0\.21\d+ \(0\.5 × "
+                       r"the position of 'j1' \+ 0\.2\)"):
+        open_run(str(bag), robot)
+    fast = velocity.copy()
+    fast[5, 3] = 0.2
+    bag = write_joint_state_bag(tmp_path / "fast.mcap", "mcap-file", t, names, position, fast)
+    with pytest.raises(InputError, match=r"sample 6 \(t = 0\.05 s\), mimic joint 'twist': "
+                       r"velocity 0\.2, but its coupling gives -0\.2"):
+        open_run(str(bag), robot)
+    bag = write_joint_state_bag(tmp_path / "mimics.mcap", "mcap-file", t, ["j2", "twist"],
+                                np.ascontiguousarray(position[:, [1, 3]]))
+    with pytest.raises(InputError, match="no joints j1, spin in the joint states, only mimic"):
+        open_run(str(bag), robot)

@@ -21,14 +21,16 @@ the whole run, q̇ = q̈ = 0, at its `RunOptions.hold` value (`--q`), or else at
 into its limits when 0 lies outside them (`rest_value`); `RunOptions.lock` holds a joint
 at a value whatever the run says (`--lock JOINT=VALUE`). `Run.held` and a note say which
 joints were held and where. Mimic joints follow their leaders through the model's
-coupling. A run that carries none of the robot's joints is an error naming them.
+coupling; a bag's or stream's mimic joints are read and checked against it (as a table's
+mimic columns are), then dropped. A run that carries none of the robot's joints is an
+error naming them.
 """
 
 from __future__ import annotations
 
 import sys
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +42,14 @@ from robodyn.runs.derivatives import Derivation, derive
 from robodyn.runs.formats import is_bag
 from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.runs.stream import MAX_BYTES, parse_states
-from robodyn.runs.tables import CHUNK_ROWS, Layout, default_unit, open_chunks, read_layout
+from robodyn.runs.tables import (
+    CHUNK_ROWS,
+    MIMIC_TOLERANCE,
+    Layout,
+    default_unit,
+    open_chunks,
+    read_layout,
+)
 from robodyn.runs.turns import count_turns
 from robodyn.runs.window_choice import resolve
 from robodyn.runs.windows import Chunk
@@ -204,7 +213,8 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
         # bags only: their readers (lz4, the CDR codec, rosbags) stay off a table's path
         from robodyn.runs.bags import read_bag
 
-        states = read_bag(path, robot.names, options.topic, options.time, holdable=True)
+        states = read_bag(path, _every_name(robot), options.topic, options.time,
+                          holdable=True)
         return _from_states(path, "bag", states, robot, options)
     if options.topic is not None:
         raise InputError(f"{path}: --topic is for bags, not tables")
@@ -296,6 +306,7 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     """A run of merged joint states: scaled, derivatives derived on the whole arrays."""
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
+    states, (q, qd, tau), followers = _followers(path, states, robot, (q, qd, tau))
     q, wraps = count_turns(q, np.array([j.type == "continuous" for j in robot.joints]))
     rows = len(states.t)
     how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
@@ -309,6 +320,7 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     given = np.zeros(len(names), dtype=bool) if qd is None else ~np.isnan(qd).all(axis=0)
     held = _held(robot, states.absent, options)
     q[:, [names.index(n) for n in held]] = list(held.values())
+    _check_followers(path, robot, states.t, q, qd, followers)
     speed, acceleration = derive(states.t, q, qd, None, how)
     derived = _unheld(tuple([f"qd_{n}" for n, g in zip(names, given, strict=True) if not g]
                             + [f"qdd_{n}" for n in names]), held)
@@ -320,6 +332,61 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     return Run(path, kind, rows, derived, how, measured, notes, chunks, held=held)
 
 
+def _every_name(robot: RobotModel) -> list[str]:
+    """The joints a run's messages are read for: the user's, then the mimic joints (whose
+    values are checked against their leaders, `_check_followers`)."""
+    return [joint.name for joint in robot.every_joint]
+
+
+def _followers(path: str, states: JointStates, robot: RobotModel, arrays: tuple
+               ) -> tuple[JointStates, tuple, tuple]:
+    """The states of the user's joints only, their (q, q̇, τ) arrays, and the mimic
+    joints' recorded (q, q̇) columns (NaN where a message lacks them; q̇ None if none).
+
+    Raises:
+        InputError: messages that carry mimic joints but none of the user's joints.
+    """
+    n = len(robot.names)
+    absent = tuple(name for name in states.absent if name in robot.names)
+    if len(absent) == n and n:
+        raise InputError(f"{path}: no joint{'s' * (n > 1)} {', '.join(robot.names[:12])}"
+                         f"{' …' if n > 12 else ''} in the joint states, only mimic joints",
+                         "a mimic joint follows its leader: record the leaders")
+    q, qd, tau = arrays
+    followers = (q[:, n:], None if qd is None else qd[:, n:])
+    trimmed = (q[:, :n], None if qd is None else qd[:, :n], None if tau is None else tau[:, :n])
+    kept = replace(states, position=trimmed[0], velocity=trimmed[1], effort=trimmed[2],
+                   absent=absent)
+    return kept, trimmed, followers
+
+
+def _check_followers(path: str, robot: RobotModel, t: np.ndarray, q: np.ndarray,
+                     qd: np.ndarray | None, followers: tuple) -> None:
+    """Refuse a recorded mimic joint's position (or velocity) off its coupling with its
+    leader, q = multiplier · q_leader + offset, as a table's mimic columns are.
+
+    Raises:
+        InputError: naming the sample, its t, the joint, its value and the coupled one.
+    """
+    for k, mimic in enumerate(robot.mimics):
+        for what, values, leader, offset in (
+                ("position", followers[0], q, mimic.offset),
+                ("velocity", followers[1], qd, 0.0)):
+            if values is None or leader is None:
+                continue
+            expected = mimic.multiplier * leader[:, mimic.driver] + offset
+            with np.errstate(invalid="ignore"):
+                off = np.abs(values[:, k] - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
+            if off.any():
+                row = int(np.argmax(off))
+                raise InputError(
+                    f"{path}: sample {row + 1} (t = {t[row]:.9g} s), mimic joint "
+                    f"'{mimic.name}': {what} {values[row, k]:g}, but its coupling gives "
+                    f"{expected[row]:g} ({mimic.multiplier:g} × the {what} of "
+                    f"'{robot.names[mimic.driver]}' + {offset:g})",  # type: ignore[index]
+                    "a mimic joint follows its leader: is the URDF's <mimic> the robot's?")
+
+
 def _turn_notes(names: list[str], wraps: np.ndarray) -> list[str]:
     """One note per continuous joint whose recorded angle wraps (`runs.turns`)."""
     return [f"joint '{name}' (continuous): its angle wraps by a turn in {count} step"
@@ -329,7 +396,8 @@ def _turn_notes(names: list[str], wraps: np.ndarray) -> list[str]:
 
 
 def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) -> tuple:
-    """Positions, velocities and efforts in SI, from the units the user says they are."""
+    """Positions, velocities and efforts in SI, from the units the user says they are
+    (columns: the user's joints, then the mimic joints)."""
     if not defaults:
         return states.position, states.velocity, states.effort
     out: list[np.ndarray | None] = []
@@ -340,7 +408,7 @@ def _scaled(states: JointStates, robot: RobotModel, defaults: dict[str, str]) ->
             continue
         factors = [units.to_si(1.0, unit, _kind(quantity, j.prismatic), "--trajectory-units")
                    if (unit := default_unit(defaults, quantity, j.prismatic)) else 1.0
-                   for j in robot.joints]
+                   for j in robot.every_joint]
         out.append(values * np.array(factors))
     return tuple(out)
 
@@ -368,7 +436,7 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
     if len(text) > MAX_BYTES:
         raise InputError(f"{source}: more than {MAX_BYTES} bytes of joint states")
     states = parse_states(text, source)
-    wanted = set(robot.names)
+    wanted = set(_every_name(robot))
     seen: set[str] = set()
     buckets: dict[tuple, list[tuple[int, int, object]]] = {}
     for number, state in enumerate(states):
@@ -385,7 +453,7 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
     time = ("given" if all(s.timed for s in states) else
             "header" if options.time != "receive" else "receive")
     try:
-        return merge(groups, receive, robot.names, time, seen, holdable=True)
+        return merge(groups, receive, _every_name(robot), time, seen, holdable=True)
     except InputError as exc:
         raise InputError(f"{source}: {exc.message}", exc.hint) from None
 
@@ -393,7 +461,7 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
 def _group(key: tuple, items: list, robot: RobotModel, source: str) -> Group:
     """States of the same joints as one group, their values in SI."""
     names, has_v, has_e = key
-    prismatic = {j.name: j.prismatic for j in robot.joints}
+    prismatic = {j.name: j.prismatic for j in robot.every_joint}
 
     def rows(field_name: str, quantity: str) -> np.ndarray:
         out = np.full((len(items), len(names)), np.nan)
