@@ -13,6 +13,7 @@ from robodyn.runs.joint_states import (
     Group,
     check_stamps,
     merge,
+    seconds,
     stamp_problem,
 )
 
@@ -151,3 +152,21 @@ def test_clashes_nan_positions_and_partial_velocities():
     assert states.effort is None
     assert "joint 'b': velocity missing or not finite in 1 of 3 samples: not used" in (
         states.notes)
+
+
+def test_times_in_messages_are_the_exact_stamps():
+    """A stamp of 1700000000.33 s is named as that, digit for digit, in a clash, a NaN
+    position, a bad stamp and the time origin (ns / 1e9 printed 1700000000.329999924)."""
+    stamp = 1_700_000_000 * S + 330_000_000
+    assert seconds(stamp) == "1700000000.330000000" and seconds(-1) == "-0.000000001"
+    clash = [_group([0, 1], [stamp, stamp], ["a"], [[1], [2]])]
+    with pytest.raises(InputError, match=r"at the same time 1700000000\.330000000 s"):
+        merge(clash, _receive(2), ["a"], "header", {"a"})
+    with pytest.raises(InputError, match=r"message 2 \(t = 1700000000\.330000000 s\)"):
+        merge([_group([0, 1], [stamp - S, stamp], ["a"], [[1], [np.nan]])], _receive(2),
+              ["a"], "header", {"a"})
+    with pytest.raises(InputError, match=r"message 1 \(received 1700000000\.330000000 s\)"):
+        check_stamps(np.array([-1]), np.array([0]), np.array([0]), [stamp])
+    states = merge([_group([0, 1], [stamp, stamp + S], ["a"], [[1], [2]])], _receive(2),
+                   ["a"], "header", {"a"})
+    assert "t = 0 is the header stamp 1700000000.330000000 s" in states.notes

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from robodyn.errors import InputError, one_line
-from robodyn.runs.joint_states import Group, check_stamps
+from robodyn.runs.joint_states import Group, check_stamps, seconds
 
 JOINT_STATE = "sensor_msgs/msg/JointState"
 MAX_LAYOUTS = 64  # distinct layouts decoded with numpy before rosbags takes the rest
@@ -117,7 +117,7 @@ class Decoder:
                 msg = decode(raws[i], JOINT_STATE)
             except Exception as exc:  # rosbags raises assorted errors on bad bytes
                 raise InputError(f"message {first + i + 1} (received "
-                                 f"{receive[first + i] / 1e9:.9f} s): not a decodable "
+                                 f"{seconds(receive[first + i])} s): not a decodable "
                                  f"JointState: {one_line(str(exc))}") from exc
             names = tuple(msg.name)
             _check_sizes(names, len(msg.position), len(msg.velocity), len(msg.effort),
@@ -204,7 +204,7 @@ def _walk(raw: bytes, ros1: bool) -> _Layout | None:
 def _check_sizes(names: tuple, positions: int, velocities: int, efforts: int, message: int,
                  receive: Sequence[int]) -> None:
     """A JointState's arrays: one position per name; velocity and effort empty or full."""
-    where = f"message {message + 1} (received {receive[message] / 1e9:.9f} s)"
+    where = f"message {message + 1} (received {seconds(receive[message])} s)"
     if len(set(names)) != len(names):
         twice = next(x for x in names if names.count(x) > 1)
         raise InputError(f"{where}: joint '{one_line(twice)}' appears twice")

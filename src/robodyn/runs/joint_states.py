@@ -73,6 +73,14 @@ class JointStates:
     absent: tuple[str, ...] = ()
 
 
+def seconds(ns: int | np.integer) -> str:
+    """A time [ns] as exact seconds, "1700000000.330000000" (ns / 1e9 in float64 would
+    print 1700000000.329999924: a float holds only ~16 digits)."""
+    ns = int(ns)
+    sign, ns = ("-", -ns) if ns < 0 else ("", ns)
+    return f"{sign}{ns // 1_000_000_000}.{ns % 1_000_000_000:09d}"
+
+
 def stamp_problem(sec: int, nanosec: int) -> str | None:
     """What is wrong with a header stamp (seconds, nanoseconds), or None: seconds in
     0 … 2³² − 1, nanoseconds in 0 … 10⁹ − 1 (builtin_interfaces/Time)."""
@@ -96,7 +104,7 @@ def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
     if bad.any():
         row = int(np.argmax(bad))
         message = int(index[row])
-        raise InputError(f"message {message + 1} (received {receive[message] / 1e9:.9f} s): "
+        raise InputError(f"message {message + 1} (received {seconds(receive[message])} s): "
                          f"{stamp_problem(int(sec[row]), int(nanosec[row]))}",
                          "a stamp is seconds and nanoseconds below one second since "
                          "the epoch: the recorder wrote something else")
@@ -181,8 +189,7 @@ def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: st
         times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes)
     qd = _given(qd, joints, "velocity", notes)
     tau = _given(tau, joints, "effort", notes)
-    origin = int(times[0])
-    notes.append(f"t = 0 is the {source} {origin // 10**9}.{origin % 10**9:09d} s")
+    notes.append(f"t = 0 is the {source} {seconds(times[0])} s")
     return JointStates((times - times[0]).astype(np.float64) / 1e9, int(times[0]), q, qd, tau,
                        notes)
 
@@ -194,7 +201,7 @@ def _finite_positions(group: Group, joints: list[str], cols: list[int],
         row, col = map(int, np.argwhere(bad)[0])
         message = int(group.index[row])
         raise InputError(f"joint '{joints[cols[col]]}': position {group.position[row, col]} "
-                         f"in message {message + 1} (t = {stamps[message] / 1e9:.9f} s)",
+                         f"in message {message + 1} (t = {seconds(stamps[message])} s)",
                          "every position must be a number")
 
 
@@ -236,7 +243,7 @@ def _combine(values: np.ndarray, starts: np.ndarray, times: np.ndarray, joints: 
     if clash.any():
         row, col = map(int, np.argwhere(clash)[0])
         raise InputError(f"joint '{joints[col]}' has two {what}s ({low[row, col]:g} and "
-                         f"{high[row, col]:g}) at the same time {times[row] / 1e9:.9f} s",
+                         f"{high[row, col]:g}) at the same time {seconds(times[row])} s",
                          "use the receive times (--time-source receive) if stamps repeat")
     return high
 
