@@ -55,3 +55,40 @@ def test_help_ends_with_a_runnable_example():
     """identify --help shows its example."""
     done = CliRunner().invoke(cli, ["identify", "--help"])
     assert done.exit_code == 0 and "robodyn identify ir6 --trajectory" in done.output
+
+
+def test_a_bag_of_two_joint_state_topics_is_read_by_topic(tmp_path):
+    """A bag with a second JointState topic (ir6's run, and a copy at half the values):
+    without --topic the error's hint names --topic, which identify takes; with it the
+    chosen topic is fitted; --time-source receive reads a bag whose stamps jump back."""
+    from pathlib import Path
+
+    from robodyn.runs.bags import read_bag
+
+    from bag_support import Message, write_messages
+
+    data = Path(__file__).parents[1] / "data" / "ir6_run.mcap"
+    names = ["shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"]
+    states = read_bag(str(data), names)
+    stamps = states.origin_ns + np.round(states.t * 1e9).astype(np.int64)
+    messages = []
+    for k, stamp in enumerate(stamps.tolist()):
+        jumped = stamp - (5_000_000_000 if k >= 300 else 0)  # a clock reset halfway
+        messages += [Message(stamp + 1000, jumped, names, states.position[k],
+                             states.velocity[k], states.effort[k]),  # type: ignore[index]
+                     Message(stamp + 2000, jumped, names, 0.5 * states.position[k],
+                             topic="/other/joint_states")]
+    bag = write_messages(tmp_path / "two.mcap", "mcap-file", messages)
+    runner = CliRunner()
+    done = runner.invoke(cli, ["identify", "ir6", "--trajectory", str(bag)])
+    assert done.exit_code == 3 and "2 JointState topics" in done.output, done.output
+    assert "--topic" in done.output
+    done = runner.invoke(cli, ["identify", "ir6", "--trajectory", str(bag), "--topic",
+                               "/joint_states"])
+    assert done.exit_code == 3 and "jump back by 4.990 s" in done.output, done.output
+    assert "--time-source receive" in done.output
+    done = runner.invoke(cli, ["identify", "ir6", "--trajectory", str(bag), "--topic",
+                               "/joint_states", "--time-source", "receive", "--format",
+                               "json"])
+    assert done.exit_code == 0, done.output
+    assert json.loads(done.output)["holdout"]["per_joint"][0]["rms_after"] < 0.1
