@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -255,3 +256,32 @@ def test_a_report_never_prints_nan(tmp_path):
     text = page.read_text()
     assert "— (not finite)" in text
     assert not re.search(r"\bnan\b", text, re.I)
+
+
+def test_a_bag_of_two_joint_state_topics_is_reported_by_topic(tmp_path):
+    """A bag with a second JointState topic: without --topic the error's hint names
+    --topic, which report takes; with it (and --time-source receive for stamps that
+    jump back) the page has the run's section and records the topic."""
+    from bag_support import Message, write_messages
+
+    t = np.arange(100) * 0.01
+    messages = []
+    for k, s in enumerate(t):
+        stamp = 1_700_000_000_000_000_000 + round(s * 1e9)
+        jumped = stamp - (5_000_000_000 if k >= 50 else 0)  # a clock reset halfway
+        messages += [Message(stamp + 1000, jumped, ["pivot"], [0.8 * np.sin(2 * s)]),
+                     Message(stamp + 2000, jumped, ["pivot"], [0.1], topic="/other")]
+    bag = str(write_messages(tmp_path / "two.mcap", "mcap-file", messages))
+    out = str(tmp_path / "p.md")
+    result = run("report", "pendulum", "--trajectory", bag, "-o", out)
+    assert result.exit_code == 3 and "2 JointState topics" in result.output
+    assert "--topic" in result.output and not Path(out).exists()
+    result = run("report", "pendulum", "--trajectory", bag, "--topic", "/joint_states",
+                 "-o", out)
+    assert result.exit_code == 3 and "--time-source receive" in result.output
+    result = run("report", "pendulum", "--trajectory", bag, "--topic", "/joint_states",
+                 "--time-source", "receive", "-o", out)
+    assert result.exit_code == 0, result.output
+    text = Path(out).read_text()
+    assert "## Trajectory: torque, speed and power against the limits" in text
+    assert "/joint_states" in text and "receive" in text

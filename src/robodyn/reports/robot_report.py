@@ -95,6 +95,7 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
            command: str | None = None, config: str | None = None,
            protected: tuple[str, ...] = (), timestamp: bool = False,
            on_progress: Callable[[int, int], None] | None = None,
+           topic: str | None = None, time_source: str = "auto",
            **settings: Any) -> RobotReport:
     """Check one robot and make its report; write it to `output` (.html or .md).
 
@@ -117,6 +118,9 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             bytes, so reports can be committed and diffed).
         on_progress: called with (stages done, stages in all): the check, the
             trajectory, the page written.
+        topic: a bag's JointState topic (default: its only one).
+        time_source: how a bag's or stream's samples are timed: "auto" (header stamps,
+            or receive times when all are 0), "header" or "receive".
         settings: `CheckOptions` fields (samples, seed, integrator, …), each of its own
             type (hence `Any`).
 
@@ -147,11 +151,14 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
     if trajectory and loaded is not None:
         made.trajectory = loaded.inverse_trajectory(
             trajectory, series=SERIES_POINTS, contacts=list(options.contacts) or None,
-            friction_coefficient=options.friction_coefficient)
+            friction_coefficient=options.friction_coefficient, topic=topic,
+            time_source=time_source)
         advance()
         made.targets = run_targets(trajectory, loaded.model)
         advance()
         made.settings += [("trajectory", trajectory),
+                          *([("topic", topic)] if topic else []),
+                          *([("time source", time_source)] if time_source != "auto" else []),
                           ("friction in τ(t)", "URDF <dynamics>" if friction else "off")]
     if timestamp:
         made.settings.append(("made", datetime.now(UTC).isoformat(timespec="seconds")))
