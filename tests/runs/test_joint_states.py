@@ -170,3 +170,22 @@ def test_times_in_messages_are_the_exact_stamps():
     states = merge([_group([0, 1], [stamp, stamp + S], ["a"], [[1], [2]])], _receive(2),
                    ["a"], "header", {"a"})
     assert "t = 0 is the header stamp 1700000000.330000000 s" in states.notes
+
+
+def test_messages_of_none_of_the_joints_are_ignored_whatever_their_stamps():
+    """Messages of other joints on the topic (a base's wheels: no group of the robot's
+    joints) are dropped with a note; their stamps are neither read as 0 nor as a clock
+    jump (they were uninitialised memory), and a zero stamp or jump among the robot's
+    messages is still named by its message number."""
+    arm = _group([0, 2, 4], [S, 2 * S, 3 * S], ["a"], [[1], [2], [3]])
+    for _ in range(20):  # np.empty's memory differs from call to call
+        states = merge([arm], _receive(5), ["a"], "header", {"a", "wheel"})
+        assert states.position[:, 0].tolist() == [1, 2, 3]
+        assert "2 messages carry none of the robot's joints: ignored" in states.notes
+    zero = _group([0, 2, 4], [S, 0, 3 * S], ["a"], [[1], [2], [3]])
+    with pytest.raises(InputError, match=r"1 of 3 messages have header stamp 0 "
+                                         r"\(first: message 3\)"):
+        merge([zero], _receive(5), ["a"], "header", {"a", "wheel"})
+    back = _group([0, 2, 4], [5 * S, 6 * S, 2 * S], ["a"], [[1], [2], [3]])
+    with pytest.raises(InputError, match=r"jump back by 4\.000 s at message 5 "):
+        merge([back], _receive(5), ["a"], "header", {"a", "wheel"})

@@ -207,27 +207,34 @@ def _finite_positions(group: Group, joints: list[str], cols: list[int],
 
 def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
            ) -> tuple[np.ndarray, str]:
-    """Each message's time [ns] (its stamp, or its receive time), and which it is."""
+    """Each message's time [ns] (its stamp, or its receive time), and which it is.
+
+    Only the stamps of messages in `groups` (those carrying some robot joint) are judged:
+    the others (a mobile base's wheels on the same topic) are dropped by `_merge`, and
+    their time is returned as 0."""
     if time in ("receive", "given"):
         return receive.copy(), "receive time" if time == "receive" else "given t"
-    stamp = np.empty(len(receive), dtype=np.int64)
+    stamp = np.zeros(len(receive), dtype=np.int64)
+    known = np.zeros(len(receive), dtype=bool)
     for group in groups:
         stamp[group.index] = group.stamp
-    zero = stamp == 0
+        known[group.index] = True
+    number = np.flatnonzero(known)  # the judged messages' numbers (0-based)
+    zero = stamp[number] == 0
     if time == "auto" and zero.all():
         notes.append("every header stamp is 0: the receive times are used")
         return receive.copy(), "receive time"
     if zero.any():
-        first = int(np.argmax(zero))
+        first = int(number[np.argmax(zero)])
         raise InputError(f"{int(zero.sum())} of {len(zero)} messages have header stamp 0 "
                          f"(first: message {first + 1})",
                          "use the receive times (--time-source receive)")
-    steps = np.diff(stamp)
+    steps = np.diff(stamp[number])
     if (steps < 0).any():
         worst = int(np.argmin(steps))
         if -steps[worst] > CLOCK_JUMP_NS:
             raise InputError(f"header stamps jump back by {-steps[worst] / 1e9:.3f} s at "
-                             f"message {worst + 2} (a clock reset?)",
+                             f"message {int(number[worst + 1]) + 1} (a clock reset?)",
                              "use --time-source receive, or cut the bag")
         notes.append(f"{int((steps < 0).sum())} messages have a header stamp earlier than the "
                      f"one before (by up to {-steps[worst] / 1e6:.3f} ms): sorted by stamp")
