@@ -189,3 +189,20 @@ def test_messages_of_none_of_the_joints_are_ignored_whatever_their_stamps():
     back = _group([0, 2, 4], [5 * S, 6 * S, 2 * S], ["a"], [[1], [2], [3]])
     with pytest.raises(InputError, match=r"jump back by 4\.000 s at message 5 "):
         merge([back], _receive(5), ["a"], "header", {"a", "wheel"})
+
+
+def test_a_clash_hints_by_what_the_times_are():
+    """Two values of a joint at one time: with header stamps the hint is the receive
+    times; with receive times it is not (they are in use), nor for a stream's own t."""
+    clash = [_group([0, 1], [S, S], ["a"], [[1], [2]])]
+    same = np.array([S, S], dtype=np.int64)
+    with pytest.raises(InputError, match=r"two positions") as header:
+        merge(clash, _receive(2), ["a"], "header", {"a"})
+    assert "--time-source receive" in str(header.value.hint)
+    with pytest.raises(InputError, match=r"two positions") as receive:
+        merge(clash, same, ["a"], "receive", {"a"})
+    assert "--time-source receive" not in str(receive.value.hint)
+    assert "--time-source header" in str(receive.value.hint)
+    with pytest.raises(InputError, match=r"two positions") as given:
+        merge(clash, same, ["a"], "given", {"a"})
+    assert given.value.hint == "give each t once"

@@ -30,6 +30,12 @@ from robodyn.errors import InputError
 CLOCK_JUMP_NS = 1_000_000_000  # a header stamp going back further than this is an error
 MAX_SECONDS = 2**32  # a ROS time's seconds fit 32 bits (uint32 in ROS 1, int32 in ROS 2)
 TIME_SOURCES = ("auto", "header", "receive")
+_CLASH_HINTS = {  # what to do about two values of a joint at one time, by the time's source
+    "header stamp": "use the receive times (--time-source receive) if stamps repeat",
+    "receive time": "two messages received in the same nanosecond disagree: were two "
+                    "recordings merged? use the header stamps (--time-source header)",
+    "given t": "give each t once",
+}
 
 
 @dataclass
@@ -179,9 +185,9 @@ def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: st
                      "ignored")
     order = np.flatnonzero(keep)[np.argsort(stamps[keep], kind="stable")]
     times, starts = np.unique(stamps[order], return_index=True)
-    q = _combine(q[order], starts, times, joints, "position")
-    qd = None if qd is None else _combine(qd[order], starts, times, joints, "velocity")
-    tau = None if tau is None else _combine(tau[order], starts, times, joints, "effort")
+    q = _combine(q[order], starts, times, joints, "position", source)
+    qd = None if qd is None else _combine(qd[order], starts, times, joints, "velocity", source)
+    tau = None if tau is None else _combine(tau[order], starts, times, joints, "effort", source)
     have = np.logical_or.reduceat(carried[order], starts, axis=0)
     if len(times) < len(order):
         notes.append(f"{len(order)} messages give {len(times)} distinct times: merged by time")
@@ -242,8 +248,9 @@ def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
 
 
 def _combine(values: np.ndarray, starts: np.ndarray, times: np.ndarray, joints: list[str],
-             what: str) -> np.ndarray:
-    """Rows of equal time merged (NaN: not carried); two different values are an error."""
+             what: str, source: str = "header stamp") -> np.ndarray:
+    """Rows of equal time merged (NaN: not carried); two different values are an error,
+    its hint chosen by what the times are (`source`, as `_times` names it)."""
     high = np.fmax.reduceat(values, starts, axis=0)
     low = np.fmin.reduceat(values, starts, axis=0)
     clash = (high != low) & np.isfinite(high)
@@ -251,7 +258,7 @@ def _combine(values: np.ndarray, starts: np.ndarray, times: np.ndarray, joints: 
         row, col = map(int, np.argwhere(clash)[0])
         raise InputError(f"joint '{joints[col]}' has two {what}s ({low[row, col]:g} and "
                          f"{high[row, col]:g}) at the same time {seconds(times[row])} s",
-                         "use the receive times (--time-source receive) if stamps repeat")
+                         _CLASH_HINTS.get(source, _CLASH_HINTS["header stamp"]))
     return high
 
 
