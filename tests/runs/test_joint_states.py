@@ -206,3 +206,25 @@ def test_a_clash_hints_by_what_the_times_are():
     with pytest.raises(InputError, match=r"two positions") as given:
         merge(clash, same, ["a"], "given", {"a"})
     assert given.value.hint == "give each t once"
+
+
+def test_a_continuous_joint_in_other_messages_is_interpolated_through_its_wraps():
+    """A continuous joint 'c' turning at 4 rad/s, wrapped into [−π, π) and sent at half
+    the rate of 'a', 3 ms off: interpolated onto a's times it is the turning angle (mod
+    2π), not a value between π and −π near 0 where it wraps; without `turns` (a
+    revolute joint) its samples are taken as they are."""
+    ms = S // 1000
+    ta = np.arange(100) * 10 * ms
+    tc = np.arange(50) * 20 * ms + 3 * ms
+    angle = 4.0 * tc / S + 2.0
+    wrapped = (angle + np.pi) % (2 * np.pi) - np.pi
+    groups = [_group(np.arange(100), ta + S, ["a"], np.zeros((100, 1))),
+              _group(np.arange(100, 150), tc + S, ["c"], wrapped[:, None])]
+    receive = np.concatenate([ta, tc]) + S
+    states = merge(groups, receive, ["a", "c"], "header", {"a", "c"}, turns={"c"})
+    t = states.t + (states.origin_ns - S) / 1e9
+    truth = 4.0 * t + 2.0
+    np.testing.assert_allclose(np.cos(states.position[:, 1]), np.cos(truth), atol=1e-9)
+    np.testing.assert_allclose(np.sin(states.position[:, 1]), np.sin(truth), atol=1e-9)
+    plain = merge(groups, receive, ["a", "c"], "header", {"a", "c"})
+    assert np.abs(np.cos(plain.position[:, 1]) - np.cos(truth)).max() > 0.5

@@ -22,6 +22,7 @@ into code.
 from __future__ import annotations
 
 import errno
+from collections.abc import Collection
 from pathlib import Path, PurePath
 from typing import TYPE_CHECKING
 
@@ -49,7 +50,8 @@ METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
 
 
 def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",
-             fast: bool = True, holdable: bool = False) -> JointStates:
+             fast: bool = True, holdable: bool = False, turns: Collection[str] = ()
+             ) -> JointStates:
     """The joint states of a bag's JointState topic, one column per robot joint.
 
     Args:
@@ -60,6 +62,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
             "receive".
         fast: decode repeated layouts with numpy (False: rosbags for every message).
         holdable: allow joints no message carries (`joint_states.merge`).
+        turns: the continuous joints (unwrapped before interpolation: `merge`).
 
     Raises:
         InputError: naming the bag, the topic and what is wrong.
@@ -75,7 +78,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
             chosen = _choose_topic(path, reader.topics, topic)
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder, budget)
-        return merge(groups, receive, joints, time, decoder.seen, holdable)
+        return merge(groups, receive, joints, time, decoder.seen, holdable, turns)
     except InputError as exc:
         if exc.message.startswith(path):
             raise

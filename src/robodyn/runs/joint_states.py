@@ -20,12 +20,13 @@ them an error always) and merged by time:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from robodyn.errors import InputError
+from robodyn.runs.turns import count_turns
 
 CLOCK_JUMP_NS = 1_000_000_000  # a header stamp going back further than this is an error
 MAX_SECONDS = 2**32  # a ROS time's seconds fit 32 bits (uint32 in ROS 1, int32 in ROS 2)
@@ -117,7 +118,8 @@ def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
 
 
 def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
-          seen: set[str], holdable: bool = False) -> JointStates:
+          seen: set[str], holdable: bool = False, turns: Collection[str] = ()
+          ) -> JointStates:
     """The messages' samples of `joints`, by time.
 
     Args:
@@ -130,6 +132,9 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         holdable: whether joints the messages never carry are allowed (their columns
             NaN, named in `JointStates.absent`, for the caller to hold); a run of none
             of the joints is an error still.
+        turns: the continuous joints, whose angles are unwrapped (`runs.turns`) before
+            they are interpolated onto other messages' times (a wrap read as motion
+            would put a sample between π and −π near 0).
 
     Raises:
         InputError: a missing joint (any, or all when holdable), clashing values, a NaN
@@ -142,9 +147,9 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
                          f"{' …' if len(missing) > 12 else ''} in the joint states",
                          f"they carry {shown or 'no joints'}")
     if not missing:
-        return _merge(groups, receive, joints, time)
+        return _merge(groups, receive, joints, time, turns)
     present = [name for name in joints if name in seen]
-    states = _merge(groups, receive, present, time)
+    states = _merge(groups, receive, present, time, turns)
     columns = [joints.index(name) for name in present]
 
     def widened(values: np.ndarray | None) -> np.ndarray | None:
@@ -159,8 +164,8 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
                        tuple(missing))
 
 
-def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
-           ) -> JointStates:
+def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
+           turns: Collection[str] = ()) -> JointStates:
     """`merge` of joints that every one appears in some message."""
     notes: list[str] = []
     n, column = len(joints), {name: j for j, name in enumerate(joints)}
@@ -192,7 +197,7 @@ def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: st
     if len(times) < len(order):
         notes.append(f"{len(order)} messages give {len(times)} distinct times: merged by time")
     if not have.all():
-        times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes)
+        times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes, turns)
     qd = _given(qd, joints, "velocity", notes)
     tau = _given(tau, joints, "effort", notes)
     notes.append(f"t = 0 is the {source} {seconds(times[0])} s")
@@ -264,8 +269,9 @@ def _combine(values: np.ndarray, starts: np.ndarray, times: np.ndarray, joints: 
 
 def _interpolate(times: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
                  tau: np.ndarray | None, have: np.ndarray, joints: list[str],
-                 notes: list[str]) -> tuple:
-    """Each joint linearly interpolated onto the times of the most frequent joint set."""
+                 notes: list[str], turns: Collection[str] = ()) -> tuple:
+    """Each joint linearly interpolated onto the times of the most frequent joint set
+    (a continuous joint's angles, in `turns`, unwrapped first)."""
     patterns, first, counts = np.unique(have, axis=0, return_index=True, return_counts=True)
     best = max(range(len(patterns)), key=lambda i: (counts[i], -first[i]))
     reference = (have >= patterns[best]).all(axis=1)
@@ -286,7 +292,10 @@ def _interpolate(times: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
             if source is None or target is None:
                 continue
             ok = own & np.isfinite(source[:, j])
-            target[:, j] = (np.interp(base, times[ok], source[ok, j])
+            values = source[ok, j]
+            if source is q and name in turns:
+                values = count_turns(values[:, None], np.array([True]))[0][:, 0]
+            target[:, j] = (np.interp(base, times[ok], values)
                             if ok.sum() == own.sum() else np.nan)
     others = [x for j, x in enumerate(joints) if not patterns[best][j]]
     dropped = int(reference.sum()) - len(base)

@@ -214,7 +214,7 @@ def open_run(path: str, robot: RobotModel, options: RunOptions | None = None) ->
         from robodyn.runs.bags import read_bag
 
         states = read_bag(path, _every_name(robot), options.topic, options.time,
-                          holdable=True)
+                          holdable=True, turns=_continuous(robot))
         return _from_states(path, "bag", states, robot, options)
     if options.topic is not None:
         raise InputError(f"{path}: --topic is for bags, not tables")
@@ -307,7 +307,7 @@ def _from_states(path: str, kind: str, states: JointStates, robot: RobotModel,
     names = robot.names
     q, qd, tau = _scaled(states, robot, options.units)
     states, (q, qd, tau), followers = _followers(path, states, robot, (q, qd, tau))
-    q, wraps = count_turns(q, np.array([j.type == "continuous" for j in robot.joints]))
+    q, wraps = count_turns(q, np.array([j.name in _continuous(robot) for j in robot.joints]))
     rows = len(states.t)
     how = resolve(_derivation(options.smooth), states.t, q, qd, kind,
                   np.array([not j.prismatic for j in robot.joints]))
@@ -336,6 +336,11 @@ def _every_name(robot: RobotModel) -> list[str]:
     """The joints a run's messages are read for: the user's, then the mimic joints (whose
     values are checked against their leaders, `_check_followers`)."""
     return [joint.name for joint in robot.every_joint]
+
+
+def _continuous(robot: RobotModel) -> set[str]:
+    """The continuous joints' names (their angles count turns: `runs.turns`)."""
+    return {joint.name for joint in robot.every_joint if joint.type == "continuous"}
 
 
 def _followers(path: str, states: JointStates, robot: RobotModel, arrays: tuple
@@ -453,7 +458,8 @@ def _read_stream(path: str, robot: RobotModel, options: RunOptions) -> JointStat
     time = ("given" if all(s.timed for s in states) else
             "header" if options.time != "receive" else "receive")
     try:
-        return merge(groups, receive, _every_name(robot), time, seen, holdable=True)
+        return merge(groups, receive, _every_name(robot), time, seen, holdable=True,
+                     turns=_continuous(robot))
     except InputError as exc:
         raise InputError(f"{source}: {exc.message}", exc.hint) from None
 
