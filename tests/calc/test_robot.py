@@ -414,7 +414,7 @@ def test_a_mimic_joint_named_in_a_vector_is_said_to_follow_its_driver():
         assert "no joint named" not in message
         assert "'slide' is a mimic joint" in message and "follows 'j1'" in message
         assert "q = 0.005·q_j1 + 0.003" in message and "give j1" in message
-    with pytest.raises(InputError, match="'twist' is a mimic joint.*follows 'spin'"):
+    with pytest.raises(InputError, match=r"'twist' is a mimic joint.*follows 'spin'"):
         robot.inverse(q="j1=0.2", qd="twist=1")
     with pytest.raises(InputError, match="no joint named 'elbow'"):
         robot.gravity(q="elbow=0.1")  # a name that is nowhere stays "no joint named"

@@ -13,6 +13,7 @@ from robodyn.runs.joint_states import (
     Group,
     check_stamps,
     merge,
+    seconds,
     stamp_problem,
 )
 
@@ -151,3 +152,79 @@ def test_clashes_nan_positions_and_partial_velocities():
     assert states.effort is None
     assert "joint 'b': velocity missing or not finite in 1 of 3 samples: not used" in (
         states.notes)
+
+
+def test_times_in_messages_are_the_exact_stamps():
+    """A stamp of 1700000000.33 s is named as that, digit for digit, in a clash, a NaN
+    position, a bad stamp and the time origin (ns / 1e9 printed 1700000000.329999924)."""
+    stamp = 1_700_000_000 * S + 330_000_000
+    assert seconds(stamp) == "1700000000.330000000" and seconds(-1) == "-0.000000001"
+    clash = [_group([0, 1], [stamp, stamp], ["a"], [[1], [2]])]
+    with pytest.raises(InputError, match=r"at the same time 1700000000\.330000000 s"):
+        merge(clash, _receive(2), ["a"], "header", {"a"})
+    with pytest.raises(InputError, match=r"message 2 \(t = 1700000000\.330000000 s\)"):
+        merge([_group([0, 1], [stamp - S, stamp], ["a"], [[1], [np.nan]])], _receive(2),
+              ["a"], "header", {"a"})
+    with pytest.raises(InputError, match=r"message 1 \(received 1700000000\.330000000 s\)"):
+        check_stamps(np.array([-1]), np.array([0]), np.array([0]), [stamp])
+    states = merge([_group([0, 1], [stamp, stamp + S], ["a"], [[1], [2]])], _receive(2),
+                   ["a"], "header", {"a"})
+    assert "t = 0 is the header stamp 1700000000.330000000 s" in states.notes
+
+
+def test_messages_of_none_of_the_joints_are_ignored_whatever_their_stamps():
+    """Messages of other joints on the topic (a base's wheels: no group of the robot's
+    joints) are dropped with a note; their stamps are neither read as 0 nor as a clock
+    jump (they were uninitialised memory), and a zero stamp or jump among the robot's
+    messages is still named by its message number."""
+    arm = _group([0, 2, 4], [S, 2 * S, 3 * S], ["a"], [[1], [2], [3]])
+    for _ in range(20):  # np.empty's memory differs from call to call
+        states = merge([arm], _receive(5), ["a"], "header", {"a", "wheel"})
+        assert states.position[:, 0].tolist() == [1, 2, 3]
+        assert "2 messages carry none of the robot's joints: ignored" in states.notes
+    zero = _group([0, 2, 4], [S, 0, 3 * S], ["a"], [[1], [2], [3]])
+    with pytest.raises(InputError, match=r"1 of 3 messages have header stamp 0 "
+                                         r"\(first: message 3\)"):
+        merge([zero], _receive(5), ["a"], "header", {"a", "wheel"})
+    back = _group([0, 2, 4], [5 * S, 6 * S, 2 * S], ["a"], [[1], [2], [3]])
+    with pytest.raises(InputError, match=r"jump back by 4\.000 s at message 5 "):
+        merge([back], _receive(5), ["a"], "header", {"a", "wheel"})
+
+
+def test_a_clash_hints_by_what_the_times_are():
+    """Two values of a joint at one time: with header stamps the hint is the receive
+    times; with receive times it is not (they are in use), nor for a stream's own t."""
+    clash = [_group([0, 1], [S, S], ["a"], [[1], [2]])]
+    same = np.array([S, S], dtype=np.int64)
+    with pytest.raises(InputError, match=r"two positions") as header:
+        merge(clash, _receive(2), ["a"], "header", {"a"})
+    assert "--time-source receive" in str(header.value.hint)
+    with pytest.raises(InputError, match=r"two positions") as receive:
+        merge(clash, same, ["a"], "receive", {"a"})
+    assert "--time-source receive" not in str(receive.value.hint)
+    assert "--time-source header" in str(receive.value.hint)
+    with pytest.raises(InputError, match=r"two positions") as given:
+        merge(clash, same, ["a"], "given", {"a"})
+    assert given.value.hint == "give each t once"
+
+
+def test_a_continuous_joint_in_other_messages_is_interpolated_through_its_wraps():
+    """A continuous joint 'c' turning at 4 rad/s, wrapped into [−π, π) and sent at half
+    the rate of 'a', 3 ms off: interpolated onto a's times it is the turning angle (mod
+    2π), not a value between π and −π near 0 where it wraps; without `turns` (a
+    revolute joint) its samples are taken as they are."""
+    ms = S // 1000
+    ta = np.arange(100) * 10 * ms
+    tc = np.arange(50) * 20 * ms + 3 * ms
+    angle = 4.0 * tc / S + 2.0
+    wrapped = (angle + np.pi) % (2 * np.pi) - np.pi
+    groups = [_group(np.arange(100), ta + S, ["a"], np.zeros((100, 1))),
+              _group(np.arange(100, 150), tc + S, ["c"], wrapped[:, None])]
+    receive = np.concatenate([ta, tc]) + S
+    states = merge(groups, receive, ["a", "c"], "header", {"a", "c"}, turns={"c"})
+    t = states.t + (states.origin_ns - S) / 1e9
+    truth = 4.0 * t + 2.0
+    np.testing.assert_allclose(np.cos(states.position[:, 1]), np.cos(truth), atol=1e-9)
+    np.testing.assert_allclose(np.sin(states.position[:, 1]), np.sin(truth), atol=1e-9)
+    plain = merge(groups, receive, ["a", "c"], "header", {"a", "c"})
+    assert np.abs(np.cos(plain.position[:, 1]) - np.cos(truth)).max() > 0.5

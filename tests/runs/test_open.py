@@ -191,7 +191,77 @@ def test_a_joint_state_streams_wrapped_continuous_angle_is_unwrapped(tmp_path):
                         + "velocity: []\neffort: []\n")
     path = tmp_path / "turn.yaml"
     path.write_text("---\n".join(messages))
-    _, q, qd, qdd = _all(open_run(str(path), model, RunOptions(smooth="off")))
+    _, _, qd, qdd = _all(open_run(str(path), model, RunOptions(smooth="off")))
     np.testing.assert_allclose(qd[:, 5], 1.5, rtol=1e-6)
     np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-4)
     np.testing.assert_allclose(qd[:, 0], 0.1, rtol=1e-6)
+
+
+def _wrapped(angle):  # type: ignore[no-untyped-def]
+    """An angle as a driver publishing continuous joints in [−π, π) writes it."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
+
+
+def test_a_continuous_joints_wrapped_angle_counts_turns_in_a_bag(tmp_path):
+    """ir6's wrist_3 (continuous) turning at 4 rad/s, published wrapped into [−π, π):
+    its q̇ is 4 and its q̈ 0 through both wraps (not a 2π jump read as 600 rad/s), its
+    pose unchanged (q ≡ the recorded angle mod 2π), and a note names the joint."""
+    from bag_support import write_joint_state_bag
+
+    robot = build_model(load_description("ir6"))
+    t = np.arange(300) * 0.01
+    q = np.tile([0.1, -1.0, 1.2, 0.3, -0.4, 0.0], (len(t), 1))
+    q[:, 5] = 4.0 * t - 1.0
+    recorded = q.copy()
+    recorded[:, 5] = _wrapped(q[:, 5])
+    bag = write_joint_state_bag(tmp_path / "run.mcap", "mcap-file", t, robot.names, recorded)
+    run = open_run(str(bag), robot, RunOptions(smooth="off"))
+    _, got, qd, qdd = _all(run)
+    np.testing.assert_allclose(qd[:, 5], 4.0, rtol=1e-6)
+    np.testing.assert_allclose(qdd[:, 5], 0.0, atol=1e-4)
+    np.testing.assert_allclose(np.cos(got[:, 5]), np.cos(q[:, 5]), atol=1e-12)
+    np.testing.assert_allclose(np.sin(got[:, 5]), np.sin(q[:, 5]), atol=1e-12)
+    np.testing.assert_array_equal(got[:, :5], recorded[:, :5])
+    assert any(n.startswith("joint 'wrist_3' (continuous): its angle wraps by a turn in 2 "
+                            "steps") for n in run.notes), run.notes
+
+
+def test_a_bags_mimic_joints_are_checked_against_their_leaders(tmp_path):
+    """mimic_chain's j2 = 0.5·j1 + 0.2 and twist = −spin recorded in a bag: values on
+    the coupling pass (and change nothing), a position or velocity off it is refused
+    naming the sample, the joint and both values, as a table's mimic column is; a bag
+    of mimic joints only is refused."""
+    from pathlib import Path
+
+    from bag_support import write_joint_state_bag
+
+    robot = build_model(load_description(
+        str(Path(__file__).parents[1] / "data" / "mimic_chain.urdf")))
+    assert robot.names == ["j1", "spin"]
+    t = np.arange(40) * 0.01
+    j1, spin = 0.3 * np.sin(t), 0.2 * t
+    names = ["j1", "j2", "spin", "twist"]
+    position = np.column_stack([j1, 0.5 * j1 + 0.2, spin, -spin])
+    velocity = np.column_stack([0.3 * np.cos(t), 0.15 * np.cos(t), 0.2 + 0 * t, -0.2 + 0 * t])
+    bag = write_joint_state_bag(tmp_path / "good.mcap", "mcap-file", t, names, position,
+                                velocity)
+    _, q, qd, _ = _all(open_run(str(bag), robot, RunOptions(smooth="off")))
+    np.testing.assert_array_equal(q, position[:, [0, 2]])
+    np.testing.assert_array_equal(qd, velocity[:, [0, 2]])
+    off = position.copy()
+    off[12, 1] += 0.05
+    bag = write_joint_state_bag(tmp_path / "off.mcap", "mcap-file", t, names, off, velocity)
+    with pytest.raises(InputError, match=r"off\.mcap: sample 13 \(t = 0\.12 s\), mimic joint "
+                       r"'j2': position 0\.26\d+, but its coupling gives 0\.21\d+ \(0\.5 × "
+                       r"the position of 'j1' \+ 0\.2\)"):
+        open_run(str(bag), robot)
+    fast = velocity.copy()
+    fast[5, 3] = 0.2
+    bag = write_joint_state_bag(tmp_path / "fast.mcap", "mcap-file", t, names, position, fast)
+    with pytest.raises(InputError, match=r"sample 6 \(t = 0\.05 s\), mimic joint 'twist': "
+                       r"velocity 0\.2, but its coupling gives -0\.2"):
+        open_run(str(bag), robot)
+    bag = write_joint_state_bag(tmp_path / "mimics.mcap", "mcap-file", t, ["j2", "twist"],
+                                np.ascontiguousarray(position[:, [1, 3]]))
+    with pytest.raises(InputError, match="no joints j1, spin in the joint states, only mimic"):
+        open_run(str(bag), robot)

@@ -282,8 +282,8 @@ def _identify(loaded: Robot, fit_part: _Samples, held: _Samples, offsets: bool,
     model = loaded.model
     where = regressors.layout(model, offsets)
     rows = fit_part.measured  # each sample's measured torques: the runs may differ
-    measured = rows.any(axis=0)  # what the held-out part lacks only blanks its residuals
     counts = rows.sum(axis=0)
+    measured = counts > 0  # what the held-out part lacks only blanks its residuals
     if max(int(rows.sum()), len(fit_part.q)) < 3 * where.size:
         raise InputError(f"{runs[0]}: {len(fit_part.q)} samples are too few to determine "
                          f"{where.size} parameters", richer_run(loaded))

@@ -20,16 +20,23 @@ them an error always) and merged by time:
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from robodyn.errors import InputError
+from robodyn.runs.turns import count_turns
 
 CLOCK_JUMP_NS = 1_000_000_000  # a header stamp going back further than this is an error
 MAX_SECONDS = 2**32  # a ROS time's seconds fit 32 bits (uint32 in ROS 1, int32 in ROS 2)
 TIME_SOURCES = ("auto", "header", "receive")
+_CLASH_HINTS = {  # what to do about two values of a joint at one time, by the time's source
+    "header stamp": "use the receive times (--time-source receive) if stamps repeat",
+    "receive time": "two messages received in the same nanosecond disagree: were two "
+                    "recordings merged? use the header stamps (--time-source header)",
+    "given t": "give each t once",
+}
 
 
 @dataclass
@@ -73,6 +80,14 @@ class JointStates:
     absent: tuple[str, ...] = ()
 
 
+def seconds(ns: int | np.integer) -> str:
+    """A time [ns] as exact seconds, "1700000000.330000000" (ns / 1e9 in float64 would
+    print 1700000000.329999924: a float holds only ~16 digits)."""
+    ns = int(ns)
+    sign, ns = ("-", -ns) if ns < 0 else ("", ns)
+    return f"{sign}{ns // 1_000_000_000}.{ns % 1_000_000_000:09d}"
+
+
 def stamp_problem(sec: int, nanosec: int) -> str | None:
     """What is wrong with a header stamp (seconds, nanoseconds), or None: seconds in
     0 … 2³² − 1, nanoseconds in 0 … 10⁹ − 1 (builtin_interfaces/Time)."""
@@ -96,14 +111,15 @@ def check_stamps(sec: np.ndarray, nanosec: np.ndarray, index: np.ndarray,
     if bad.any():
         row = int(np.argmax(bad))
         message = int(index[row])
-        raise InputError(f"message {message + 1} (received {receive[message] / 1e9:.9f} s): "
+        raise InputError(f"message {message + 1} (received {seconds(receive[message])} s): "
                          f"{stamp_problem(int(sec[row]), int(nanosec[row]))}",
                          "a stamp is seconds and nanoseconds below one second since "
                          "the epoch: the recorder wrote something else")
 
 
 def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
-          seen: set[str], holdable: bool = False) -> JointStates:
+          seen: set[str], holdable: bool = False, turns: Collection[str] = ()
+          ) -> JointStates:
     """The messages' samples of `joints`, by time.
 
     Args:
@@ -116,6 +132,9 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
         holdable: whether joints the messages never carry are allowed (their columns
             NaN, named in `JointStates.absent`, for the caller to hold); a run of none
             of the joints is an error still.
+        turns: the continuous joints, whose angles are unwrapped (`runs.turns`) before
+            they are interpolated onto other messages' times (a wrap read as motion
+            would put a sample between π and −π near 0).
 
     Raises:
         InputError: a missing joint (any, or all when holdable), clashing values, a NaN
@@ -128,9 +147,9 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
                          f"{' …' if len(missing) > 12 else ''} in the joint states",
                          f"they carry {shown or 'no joints'}")
     if not missing:
-        return _merge(groups, receive, joints, time)
+        return _merge(groups, receive, joints, time, turns)
     present = [name for name in joints if name in seen]
-    states = _merge(groups, receive, present, time)
+    states = _merge(groups, receive, present, time, turns)
     columns = [joints.index(name) for name in present]
 
     def widened(values: np.ndarray | None) -> np.ndarray | None:
@@ -145,8 +164,8 @@ def merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
                        tuple(missing))
 
 
-def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str
-           ) -> JointStates:
+def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: str,
+           turns: Collection[str] = ()) -> JointStates:
     """`merge` of joints that every one appears in some message."""
     notes: list[str] = []
     n, column = len(joints), {name: j for j, name in enumerate(joints)}
@@ -171,18 +190,17 @@ def _merge(groups: list[Group], receive: np.ndarray, joints: list[str], time: st
                      "ignored")
     order = np.flatnonzero(keep)[np.argsort(stamps[keep], kind="stable")]
     times, starts = np.unique(stamps[order], return_index=True)
-    q = _combine(q[order], starts, times, joints, "position")
-    qd = None if qd is None else _combine(qd[order], starts, times, joints, "velocity")
-    tau = None if tau is None else _combine(tau[order], starts, times, joints, "effort")
+    q = _combine(q[order], starts, times, joints, "position", source)
+    qd = None if qd is None else _combine(qd[order], starts, times, joints, "velocity", source)
+    tau = None if tau is None else _combine(tau[order], starts, times, joints, "effort", source)
     have = np.logical_or.reduceat(carried[order], starts, axis=0)
     if len(times) < len(order):
         notes.append(f"{len(order)} messages give {len(times)} distinct times: merged by time")
     if not have.all():
-        times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes)
+        times, q, qd, tau = _interpolate(times, q, qd, tau, have, joints, notes, turns)
     qd = _given(qd, joints, "velocity", notes)
     tau = _given(tau, joints, "effort", notes)
-    origin = int(times[0])
-    notes.append(f"t = 0 is the {source} {origin // 10**9}.{origin % 10**9:09d} s")
+    notes.append(f"t = 0 is the {source} {seconds(times[0])} s")
     return JointStates((times - times[0]).astype(np.float64) / 1e9, int(times[0]), q, qd, tau,
                        notes)
 
@@ -194,33 +212,40 @@ def _finite_positions(group: Group, joints: list[str], cols: list[int],
         row, col = map(int, np.argwhere(bad)[0])
         message = int(group.index[row])
         raise InputError(f"joint '{joints[cols[col]]}': position {group.position[row, col]} "
-                         f"in message {message + 1} (t = {stamps[message] / 1e9:.9f} s)",
+                         f"in message {message + 1} (t = {seconds(stamps[message])} s)",
                          "every position must be a number")
 
 
 def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
            ) -> tuple[np.ndarray, str]:
-    """Each message's time [ns] (its stamp, or its receive time), and which it is."""
+    """Each message's time [ns] (its stamp, or its receive time), and which it is.
+
+    Only the stamps of messages in `groups` (those carrying some robot joint) are judged:
+    the others (a mobile base's wheels on the same topic) are dropped by `_merge`, and
+    their time is returned as 0."""
     if time in ("receive", "given"):
         return receive.copy(), "receive time" if time == "receive" else "given t"
-    stamp = np.empty(len(receive), dtype=np.int64)
+    stamp = np.zeros(len(receive), dtype=np.int64)
+    known = np.zeros(len(receive), dtype=bool)
     for group in groups:
         stamp[group.index] = group.stamp
-    zero = stamp == 0
+        known[group.index] = True
+    number = np.flatnonzero(known)  # the judged messages' numbers (0-based)
+    zero = stamp[number] == 0
     if time == "auto" and zero.all():
         notes.append("every header stamp is 0: the receive times are used")
         return receive.copy(), "receive time"
     if zero.any():
-        first = int(np.argmax(zero))
+        first = int(number[np.argmax(zero)])
         raise InputError(f"{int(zero.sum())} of {len(zero)} messages have header stamp 0 "
                          f"(first: message {first + 1})",
                          "use the receive times (--time-source receive)")
-    steps = np.diff(stamp)
+    steps = np.diff(stamp[number])
     if (steps < 0).any():
         worst = int(np.argmin(steps))
         if -steps[worst] > CLOCK_JUMP_NS:
             raise InputError(f"header stamps jump back by {-steps[worst] / 1e9:.3f} s at "
-                             f"message {worst + 2} (a clock reset?)",
+                             f"message {int(number[worst + 1]) + 1} (a clock reset?)",
                              "use --time-source receive, or cut the bag")
         notes.append(f"{int((steps < 0).sum())} messages have a header stamp earlier than the "
                      f"one before (by up to {-steps[worst] / 1e6:.3f} ms): sorted by stamp")
@@ -228,23 +253,25 @@ def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
 
 
 def _combine(values: np.ndarray, starts: np.ndarray, times: np.ndarray, joints: list[str],
-             what: str) -> np.ndarray:
-    """Rows of equal time merged (NaN: not carried); two different values are an error."""
+             what: str, source: str = "header stamp") -> np.ndarray:
+    """Rows of equal time merged (NaN: not carried); two different values are an error,
+    its hint chosen by what the times are (`source`, as `_times` names it)."""
     high = np.fmax.reduceat(values, starts, axis=0)
     low = np.fmin.reduceat(values, starts, axis=0)
     clash = (high != low) & np.isfinite(high)
     if clash.any():
         row, col = map(int, np.argwhere(clash)[0])
         raise InputError(f"joint '{joints[col]}' has two {what}s ({low[row, col]:g} and "
-                         f"{high[row, col]:g}) at the same time {times[row] / 1e9:.9f} s",
-                         "use the receive times (--time-source receive) if stamps repeat")
+                         f"{high[row, col]:g}) at the same time {seconds(times[row])} s",
+                         _CLASH_HINTS.get(source, _CLASH_HINTS["header stamp"]))
     return high
 
 
 def _interpolate(times: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
                  tau: np.ndarray | None, have: np.ndarray, joints: list[str],
-                 notes: list[str]) -> tuple:
-    """Each joint linearly interpolated onto the times of the most frequent joint set."""
+                 notes: list[str], turns: Collection[str] = ()) -> tuple:
+    """Each joint linearly interpolated onto the times of the most frequent joint set
+    (a continuous joint's angles, in `turns`, unwrapped first)."""
     patterns, first, counts = np.unique(have, axis=0, return_index=True, return_counts=True)
     best = max(range(len(patterns)), key=lambda i: (counts[i], -first[i]))
     reference = (have >= patterns[best]).all(axis=1)
@@ -265,7 +292,10 @@ def _interpolate(times: np.ndarray, q: np.ndarray, qd: np.ndarray | None,
             if source is None or target is None:
                 continue
             ok = own & np.isfinite(source[:, j])
-            target[:, j] = (np.interp(base, times[ok], source[ok, j])
+            values = source[ok, j]
+            if source is q and name in turns:
+                values = count_turns(values[:, None], np.array([True]))[0][:, 0]
+            target[:, j] = (np.interp(base, times[ok], values)
                             if ok.sum() == own.sum() else np.nan)
     others = [x for j, x in enumerate(joints) if not patterns[best][j]]
     dropped = int(reference.sum()) - len(base)
