@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import json
 
-from robodyn.changes.record import DiffResult, WorstDelta
 from robodyn.findings import CheckReport, Finding, Severity
 from robodyn.render.diff_annotations import (
     introduced_report,
@@ -17,27 +16,11 @@ from robodyn.render.diff_layout import headline, verdict
 from robodyn.render.github import render_github
 from robodyn.render.sarif import render_sarif
 
+from diff_support import diff
+
 INTRODUCED = [Finding("new.urdf", "I003", Severity.ERROR, "forearm", "broken", line=9),
               Finding("new.urdf", "U002", Severity.WARNING, "base", "grams")]
 RESOLVED = [Finding("old.urdf", "D011", Severity.INFO, None, "coupled")]
-
-
-def diff(**fields) -> DiffResult:  # type: ignore[no-untyped-def]
-    """A diff of a two-joint robot (a revolute shoulder, a prismatic slide) whose mass
-    went 2 → 3 kg, with `fields` replaced."""
-    values = dict(
-        old="old.urdf", new="new.urdf", paths=("new.urdf", "old.urdf"), changes=[],
-        links={}, joints={}, joint_names=["shoulder", "slide"],
-        kinds=["revolute", "prismatic"], mass=(2.0, 3.0),
-        com=([0.0, 0.0, 0.5], [0.0, 0.25, 0.5]),
-        gravity={"q": [0.0, 0.0], "old": [4.0, 19.62], "new": [6.0, 29.43],
-                 "delta": [2.0, 9.81],
-                 "worst": [WorstDelta("shoulder", -3.0, [0.5, 0.1], 0.25)]},
-        capacity={"old": 4.0, "new": 3.0, "frame": "tool"},
-        condition={"old": {"min": 1.0, "median": 10.0, "max": 100.0},
-                   "new": {"min": 1.0, "median": 20.0, "max": 100.0}},
-        trajectory=None, introduced=[], resolved=[])
-    return DiffResult(**{**values, **fields})
 
 
 def test_the_introduced_report_is_of_the_new_file_with_the_introduced_findings():

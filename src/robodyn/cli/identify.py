@@ -10,7 +10,7 @@ import click
 
 from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
-from robodyn.cli.options import FILE, FILE_OR_DASH, robot_argument
+from robodyn.cli.options import FILE, FILE_OR_DASH, TIME_SOURCE, TOPIC, robot_argument
 from robodyn.cli.output import (
     check_distinct,
     check_suffix,
@@ -48,13 +48,8 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
                    "(floating is refused, exit 3).")
 @click.option("--smooth", default="auto", metavar="auto|off|SECONDS",
               help="How derivatives are taken (as inverse --trajectory).")
-@click.option("--topic", metavar="TOPIC",
-              help="With bags: the sensor_msgs/JointState topic (default: each bag's only "
-                   "one).")
-@click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
-              default="auto",
-              help="With bags or streams: header stamps, or the receive times (default "
-                   "auto: stamps, or receive times when all are 0).")
+@TOPIC
+@TIME_SOURCE
 @click.option("--trajectory-units", metavar="UNITS",
               help="Units of values whose header has none, e.g. \"deg\" or \"deg, ms\" "
                    "(as inverse --trajectory).")
@@ -68,7 +63,7 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
              holdout: str, rotors: str | None, no_offsets: bool, base: str, smooth: str,
-             topic: str | None, time_source: str, trajectory_units: str | None,
+             topic: str | None, time_source: str | None, trajectory_units: str | None,
              summary: str | None, fmt: str | None, report: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
     offsets from runs with measured torques, and write them back.
@@ -102,7 +97,7 @@ def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
     found = run_identify(
         robot, list(trajectories), output=output, rotors_output=rotors_output,
         validate=validate, holdout=holdout, rotors=rotors, offsets=not no_offsets,
-        smooth=window, units=trajectory_units, topic=topic, time_source=time_source,
+        smooth=window, units=trajectory_units, topic=topic, time_source=time_source or "auto",
         xacro_args=sources.xacro_args, package_paths=sources.package_paths, base=base)
     if report is not None:
         write_identification_report(found, report, [*inputs, found.source,

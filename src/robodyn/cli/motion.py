@@ -23,6 +23,8 @@ from robodyn.cli.calculate import inputs_of, joint_state, load_robot, render
 from robodyn.cli.options import (
     FILE_OR_DASH,
     PATH_OR_DASH,
+    TIME_SOURCE,
+    TOPIC,
     body_options,
     gather,
     load_options,
@@ -47,12 +49,8 @@ def trajectory_options(function: Callable) -> Callable:
                      help="A run: CSV or Parquet of t, q_<joint> [, qd_, qdd_, tau_<joint>]; "
                           "a rosbag2 folder, .mcap, .db3 or ROS 1 .bag; a .yaml/.json of "
                           "joint states, or - for them on stdin."),
-        click.option("--topic", metavar="TOPIC",
-                     help="With a bag: the sensor_msgs/JointState topic (default: the "
-                          "bag's only one)."),
-        click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
-                     help="With a bag or stream: header stamps, or the receive times "
-                          "(default auto: stamps, or receive times when all are 0)."),
+        TOPIC,
+        TIME_SOURCE,
         click.option("--trajectory-units", metavar="UNITS",
                      help="Units of values whose header has none, e.g. \"deg\" or \"deg, "
                           "ms\" (q_ in deg, qd_ in deg/s, qdd_ in deg/s², t in ms)."),

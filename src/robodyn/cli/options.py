@@ -226,6 +226,14 @@ def output_options(function: Callable) -> Callable:
     ])
 
 
+# How a bag's or stream's samples are read: inverse --trajectory, report, identify
+TOPIC = click.option("--topic", metavar="TOPIC",
+                     help="With a bag: the sensor_msgs/JointState topic (default: the bag's "
+                          "only one).")
+TIME_SOURCE = click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
+                           help="With a bag or stream: header stamps, or the receive times "
+                                "(default auto: stamps, or receive times when all are 0).")
+
 CONTACT_NORMAL = click.option(
     "--contact-normal", metavar="\"NX NY NZ\"|frame",
     help="The ground's normal the friction cones are about, world axes (default 0 0 1), "

@@ -17,7 +17,7 @@ from robodyn.calc.options import (
 )
 from robodyn.cli import cli
 from robodyn.cli.calculate import inputs_of
-from robodyn.cli.options import FILE, load_options, robot_argument
+from robodyn.cli.options import FILE, TIME_SOURCE, TOPIC, load_options, robot_argument
 from robodyn.cli.output import SUFFIXES, resolve_format
 from robodyn.cli.progress import progress_bar
 from robodyn.cli.settings import (
@@ -43,13 +43,8 @@ from robodyn.reports.verdict import HEADLINES, tally
                    "a bag) against the limits; with measured torques (tau_<joint>, "
                    "JointState effort), τ_meas against the model; for a simulate run, "
                    "q(t) against its target (qref_<joint>).")
-@click.option("--topic", metavar="TOPIC",
-              help="With a bag: the sensor_msgs/JointState topic (default: the bag's only "
-                   "one).")
-@click.option("--time-source", type=click.Choice(["auto", "header", "receive"]),
-              default="auto",
-              help="With a bag or stream: header stamps, or the receive times (default "
-                   "auto: stamps, or receive times when all are 0).")
+@TOPIC
+@TIME_SOURCE
 @load_options
 @stance_options
 @check_settings_options
@@ -59,7 +54,7 @@ from robodyn.reports.verdict import HEADLINES, tally
               help="Record when the report was made (off: the same inputs give the same "
                    "bytes).")
 def report(robot: str, sources: SourceOptions, output: str, trajectory: str | None,
-           topic: str | None, time_source: str, load: LoadOptions, base: BaseOptions,
+           topic: str | None, time_source: str | None, load: LoadOptions, base: BaseOptions,
            contacts: ContactOptions,
            stance: StanceOptions, settings: CheckSettings, timestamp: bool) -> None:
     """Write a report of one robot a design review can read: the verdict, the findings,
@@ -92,7 +87,7 @@ def report(robot: str, sources: SourceOptions, output: str, trajectory: str | No
     fields = {name: getattr(options, name) for name in options.__dataclass_fields__}
     with progress_bar("report") as bar:
         made = make_report(
-            robot, output, trajectory=trajectory, topic=topic, time_source=time_source,
+            robot, output, trajectory=trajectory, topic=topic, time_source=time_source or "auto",
             rotors=load.rotors, friction=load.friction,
             fail_on=fail_on, command=command_line(),
             config=None if config is None else str(config),
