@@ -222,3 +222,27 @@ def test_zero_gravity_leaves_every_contact_unloaded():
         assert contact["friction_ratio"] is None
     assert not any("slip" in w or "pull" in w for w in result.warnings)
     assert "slip" not in result.info.get("reason", "")
+
+
+def test_redundant_contacts_a_state_moves_apart_are_refused():
+    """The quadruped's legs swing fore and aft only, so its four held feet keep their
+    lateral spacing rigidly (the contacts are redundant). Yawing at 0.5 rad/s, the feet
+    move on circles about the trunk: keeping each foot's velocity (J q̈ + J̇ q̇ = 0) would
+    need the left and right feet to stop accelerating towards each other, which no q̈
+    does — forward and simulate say the contacts conflict (exit 3) instead of giving
+    the 10⁴ N internal forces the proximal solver reaches; a base translating at 0.2 m/s
+    (every foot with it) and one at rest still solve, to rounding."""
+    from robodyn.errors import ModelError
+
+    robot = load("quadruped", base="floating")
+    with pytest.raises(ModelError, match=r"FL_foot.*conflict.*J q̈ \+ J̇ q̇"):
+        robot.forward(STANCE, base_pose="0 0 0.35 0 0 0", base_twist="0 0 0 0 0 0.5",
+                      contacts=QUADRUPED_FEET)
+    with pytest.raises(ModelError, match="conflict"):
+        robot.simulate(q0=STANCE, base_pose="0 0 0.35 0 0 0", base_twist="0 0 0 0 0 0.5",
+                       contacts=QUADRUPED_FEET, duration=0.01)
+    for twist in ["0.2 0 0 0 0 0", "0 0 0 0 0 0"]:
+        result = robot.forward(STANCE, base_pose="0 0 0.35 0 0 0", base_twist=twist,
+                               contacts=QUADRUPED_FEET)
+        forces = np.concatenate([c["force"] for c in result.info["contacts"]])
+        assert np.abs(forces).max() < 9.8 * 9.81  # no internal force beyond the weight

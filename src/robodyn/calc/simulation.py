@@ -118,6 +118,8 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
         law = _controller(robot, controller, q_start, aim, gains, wrench)
         state = q_start, qd_start
     else:
+        if contacts:
+            _require_holdable(robot, q_start, qd_start, base, contacts)
         plant = FloatingPlant(robot.model, robot.loads.friction, wrench, contacts)
         law = _whole_body(plant, robot, controller, q_start, aim, gains, wrench)
         state = FloatingPlant.start(base.pose, base.twist, q_start, qd_start)
@@ -345,6 +347,24 @@ def _whole_body(plant: FloatingPlant, robot: RobotLike, name: str, q_start: np.n
     if name == "pd-gravity":
         return whole_body.WholeBodyPD(plant, aim, gains, wrench)
     return whole_body.WholeBodyComputedTorque(plant, aim, gains, wrench, robot.loads.friction)
+
+
+def _require_holdable(robot: RobotLike, q_start: np.ndarray, qd_start: np.ndarray,
+                      base: BaseState, contacts: list[Contact]) -> None:
+    """Refuse a start state whose contacts no motion holds: redundant contacts that its
+    velocities move relative to each other (whether J q̈ + J̇ q̇ = 0 has a solution does
+    not depend on the torques, so one constrained solve at τ = 0 tells).
+
+    Raises:
+        ModelError: they conflict (the message of `constrained_forward`).
+    """
+    from robodyn.dynamics.base import configuration, full_velocity
+    from robodyn.dynamics.contacts import constrained_forward
+
+    model = robot.model
+    constrained_forward(model, configuration(model, q_start, base),
+                        full_velocity(model, base, qd_start), np.zeros(model.model.nv),
+                        contacts)
 
 
 def _body_inputs(robot: RobotLike, result: Result, base: BaseState, contacts: list[Contact],

@@ -440,7 +440,51 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
     if not (np.isfinite(a).all() and np.isfinite(forces).all()):
         raise ModelError(f"{robot.description.path}: the constrained dynamics are not finite: "
                          "the mass matrix is singular or the contacts conflict")
+    if redundant:
+        _require_consistent(robot, q, v, a, contacts)
     return a, forces, bool(redundant)
+
+
+def _require_consistent(robot: RobotModel, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                        contacts: list[Contact]) -> None:
+    """Refuse redundant contacts whose constraints J q̈ + J̇ q̇ = 0 have no solution.
+
+    Dependent contacts (four feet on legs that cannot move sideways) are consistent at
+    rest, but a state that moves them relative to each other (a yawing trunk) asks for
+    accelerations no q̈ gives; the proximal solver then returns the least-squares q̈ and
+    forces that grow with its iterations (10⁴ N), not minimum-norm ones. The residual is
+    each contact's acceleration in Pinocchio's constraint (a point's classical one, a 6d
+    frame's spatial one, world axes), against `MOTION` relative to the state as in
+    `contact_motion`; a consistent solve leaves ~1e-14.
+
+    Raises:
+        ModelError: the residual is above that tolerance.
+    """
+    model = robot.model
+    data = model.createData()
+    pin.forwardKinematics(model, data, q, v, a)
+    scale = max(1.0, float(np.abs(a).max()), float(np.abs(v).max()) ** 2,
+                float(np.linalg.norm(model.gravity.linear)))
+    worst, names = 0.0, []
+    for contact in contacts:
+        frame = robot.frame_id(contact.frame, "--contact")
+        if contact.kind == "point":
+            residual = pin.getFrameClassicalAcceleration(model, data, frame,
+                                                         pin.LOCAL_WORLD_ALIGNED).linear
+        else:
+            residual = pin.getFrameAcceleration(model, data, frame,
+                                                pin.LOCAL_WORLD_ALIGNED).vector
+        size = float(np.abs(residual).max())
+        if size > MOTION * scale:
+            names.append(contact.frame)
+            worst = max(worst, size)
+    if names:
+        raise ModelError(
+            f"{robot.description.path}: the contacts {', '.join(names)} conflict: they are "
+            "redundant, and this state's velocities move them relative to each other so "
+            f"that no q̈ keeps them all held (J q̈ + J̇ q̇ is {worst:.3g} m/s² from 0, world "
+            "axes)", "start the contacts at rest (J q̇ = 0: a base twist and joint "
+            "velocities that leave the feet still), or hold fewer frames")
 
 
 def _constraint(robot: RobotModel, data: pin.Data, contact: Contact
