@@ -265,3 +265,21 @@ def test_run_simulation_directly_with_the_fixed_body(arm):
     assert result.robot == "two_link_arm" and result.run.t.shape == (11,)
     np.testing.assert_allclose(result.run.q[-1], [0.1, 0.2], atol=1e-12)
     assert "base" not in result.inputs
+
+
+def test_a_start_state_that_moves_a_held_contact_says_so():
+    """The quadruped on its four feet with the trunk starting at 0.2 m/s along x: every
+    foot moves with it (J q̇0 = (0.2, 0, 0) m/s), so the run, which keeps each contact's
+    velocity, slides them 0.2 m/s × 0.05 s = 10 mm instead of holding them where they
+    were; a warning per foot says so. Started at rest, no such warning."""
+    robot = robodyn.load("quadruped", base="floating")
+    feet = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
+    start = {"q0": [0.6, -1.2] * 4, "base_pose": "0 0 0.35 0 0 0", "contacts": feet,
+             "controller": "gravity", "duration": 0.05}
+    moving = robot.simulate(base_twist="0.2 0 0 0 0 0", **start)
+    warned = [w for w in moving.warnings if "moves at 0.2 m/s at the start" in w]
+    assert [w.split("'")[1] for w in warned] == feet
+    for contact in moving.info["contact_forces"]["contacts"]:
+        assert contact["drift"] == pytest.approx(0.01, rel=1e-6)
+    still = robot.simulate(**start)
+    assert not any("at the start" in w for w in still.warnings)

@@ -113,6 +113,7 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
     gains = _gains(robot, controller, kp, kd, aim, start, notes)
     forward_dynamics(robot.model, q_start, qd_start, np.zeros(len(q_start)),
                      friction=False)  # a singular mass matrix fails here, naming joints
+    moving: list[str] = []  # warnings: contacts the start state moves
     if base is None:
         plant: Plant | FloatingPlant = Plant(robot.model, robot.loads.friction, wrench)
         law = _controller(robot, controller, q_start, aim, gains, wrench)
@@ -120,6 +121,7 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
     else:
         if contacts:
             _require_holdable(robot, q_start, qd_start, base, contacts)
+            moving = _moving_at_start(robot, q_start, qd_start, base, contacts)
         plant = FloatingPlant(robot.model, robot.loads.friction, wrench, contacts)
         law = _whole_body(plant, robot, controller, q_start, aim, gains, wrench)
         state = FloatingPlant.start(base.pose, base.twist, q_start, qd_start)
@@ -142,6 +144,7 @@ def run_simulation(robot: RobotLike, q0: Value | None, qd0: Value | None, *,
         _body_inputs(robot, result, base, contacts, body.friction_coefficient)
         describe_run(robot.model, run, result, body.friction_coefficient)
     result.notes = notes + result.notes
+    result.warnings = moving + result.warnings
     result.run = run
     if output is not None:
         write_run(output, run.columns(), protected)
@@ -365,6 +368,25 @@ def _require_holdable(robot: RobotLike, q_start: np.ndarray, qd_start: np.ndarra
     constrained_forward(model, configuration(model, q_start, base),
                         full_velocity(model, base, qd_start), np.zeros(model.model.nv),
                         contacts)
+
+
+def _moving_at_start(robot: RobotLike, q_start: np.ndarray, qd_start: np.ndarray,
+                     base: BaseState, contacts: list[Contact]) -> list[str]:
+    """A warning for each contact the start velocities move (J q̇0 ≠ 0): the run keeps
+    its velocity (J q̈ = −J̇ q̇) rather than holding it where it was at t = 0."""
+    from robodyn.dynamics.base import configuration, full_velocity
+    from robodyn.dynamics.contacts import contact_motion
+
+    model = robot.model
+    v = full_velocity(model, base, qd_start)
+    motion = contact_motion(model, configuration(model, q_start, base), v,
+                            np.zeros(model.model.nv), contacts)
+    tolerance = 1e-9 * max(1.0, float(np.abs(v).max()))
+    return [f"contact '{m.contact.frame}' moves at {np.linalg.norm(m.velocity[:3]):.3g} m/s "
+            "at the start (J q̇0 ≠ 0, world axes): the run keeps it moving as it was "
+            "instead of holding it where it is at t = 0 (its drift is in the summary); "
+            "give a --base-twist and --qd0 that leave it still"
+            for m in motion if np.abs(m.velocity).max() > tolerance]
 
 
 def _body_inputs(robot: RobotLike, result: Result, base: BaseState, contacts: list[Contact],
