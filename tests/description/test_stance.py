@@ -95,3 +95,22 @@ def test_unreadable_files_are_input_errors(tmp_path):
         read_stance(str(tmp_path / "nothing.srdf"))
     with pytest.raises(InputError, match=r"biped\.srdf"):
         read_stance(_srdf(tmp_path, "<robot><group_state name='a'></robot>"))
+
+
+def test_the_srdf_floating_virtual_joint_is_the_base_whatever_its_name(tmp_path):
+    """An SRDF whose `<virtual_joint type="floating">` is named `floating_base` (not
+    Pinocchio's `root_joint`) gives that joint's 7 values as the base pose, read as
+    x y z qx qy qz qw, never as a joint of the robot; a planar virtual joint is not a
+    floating base, and its entry stays a joint value."""
+    text = SRDF.replace('<group name="all"/>', '<group name="all"/><virtual_joint '
+                        'name="floating_base" type="floating" parent_frame="world" '
+                        'child_link="pelvis"/>').replace('name="root_joint"',
+                                                         'name="floating_base"')
+    stance = read_stance(_srdf(tmp_path, text))
+    np.testing.assert_array_equal(stance.base,
+                                  [0.1, -0.2, 0.85, 0, 0, 0.3826834, 0.9238795])
+    assert stance.joints == {"knee": 0.5, "slide": -0.02}
+    planar = text.replace('type="floating"', 'type="planar"').replace(
+        "0.1 -0.2 0.85 0 0 0.3826834 0.9238795", "0.5")
+    stance = read_stance(_srdf(tmp_path, planar))
+    assert stance.base is None and stance.joints["floating_base"] == 0.5

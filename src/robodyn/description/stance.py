@@ -1,7 +1,8 @@
 """Named stances from an SRDF: `<group_state name="standing">` joint values and base pose.
 
 An SRDF (the semantic description beside a URDF) names configurations such as
-"standing" or "half_sitting". A `root_joint` entry, where present, is the floating base's
+"standing" or "half_sitting". A `root_joint` entry (Pinocchio's name for the free-flyer),
+or one naming the SRDF's own `<virtual_joint type="floating">`, is the floating base's
 pose x y z qx qy qz qw (Pinocchio's order); the other entries are joint positions [rad]
 or [m]. The file is read like a URDF: safely, bounded.
 """
@@ -52,6 +53,8 @@ def read_stance(path: str, name: str | None = None) -> Stance:
     chosen = name or next(iter(states))
     if chosen not in states:
         raise NameNotFound(f"{path}: --stance", "stance", chosen, list(states))
+    roots = {ROOT} | {str(joint.get("name")) for joint in root.iterfind("virtual_joint")
+                      if joint.get("type") == "floating"}
     joints: dict[str, float] = {}
     base = None
     for entry in states[chosen].iterfind("joint"):
@@ -59,10 +62,10 @@ def read_stance(path: str, name: str | None = None) -> Stance:
         if not values:
             raise InputError(f"{path}:{entry.sourceline}: joint '{entry.get('name')}' of "
                              f"stance '{chosen}' has no numeric value")
-        if entry.get("name") == ROOT:
+        if entry.get("name") in roots:
             if len(values) != 7:
-                raise InputError(f"{path}:{entry.sourceline}: {ROOT} takes 7 values "
-                                 "(x y z qx qy qz qw)")
+                raise InputError(f"{path}:{entry.sourceline}: {entry.get('name')} takes 7 "
+                                 "values (x y z qx qy qz qw)")
             base = np.array(values)
         else:
             joints[str(entry.get("name"))] = values[0]
