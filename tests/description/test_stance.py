@@ -114,3 +114,16 @@ def test_the_srdf_floating_virtual_joint_is_the_base_whatever_its_name(tmp_path)
         "0.1 -0.2 0.85 0 0 0.3826834 0.9238795", "0.5")
     stance = read_stance(_srdf(tmp_path, planar))
     assert stance.base is None and stance.joints["floating_base"] == 0.5
+
+
+@pytest.mark.parametrize("quaternion, length", [("0 0 0 0", "0"), ("0 0 0 2", "2")])
+def test_a_root_quaternion_far_from_unit_length_names_the_srdf(tmp_path, quaternion, length):
+    """A base quaternion of length 0 or 2 is no rotation: the error names the SRDF's
+    file:line, the joint and the stance (it named --base-pose, which was not given)."""
+    text = SRDF.replace("0 0 0.3826834 0.9238795", quaternion)
+    path = _srdf(tmp_path, text)
+    with pytest.raises(InputError) as info:
+        read_stance(path)
+    assert str(info.value).startswith(
+        f"{path}:5: root_joint of stance 'standing': the quaternion "
+        f"({quaternion.replace(' ', ', ')}) has length {length}, not 1")

@@ -21,6 +21,7 @@ from robodyn.files import read_input
 
 MAX_BYTES = 8 * 1024 * 1024
 ROOT = "root_joint"
+UNIT = (0.9, 1.1)  # the lengths a base quaternion may have (it is then normalised)
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,12 @@ def read_stance(path: str, name: str | None = None) -> Stance:
             if len(values) != 7:
                 raise InputError(f"{path}:{entry.sourceline}: {entry.get('name')} takes 7 "
                                  "values (x y z qx qy qz qw)")
+            norm = float(np.linalg.norm(values[3:]))
+            if not UNIT[0] < norm < UNIT[1]:  # as --base-pose's quaternion is judged
+                raise InputError(f"{path}:{entry.sourceline}: {entry.get('name')} of stance "
+                                 f"'{chosen}': the quaternion "
+                                 f"({', '.join(f'{v:g}' for v in values[3:])}) has length "
+                                 f"{norm:g}, not 1", "give qx qy qz qw of a rotation")
             base = np.array(values)
         else:
             joints[str(entry.get("name"))] = values[0]
