@@ -149,3 +149,50 @@ def test_end_effector_candidates_are_links_so_a_robot_without_foot_names_has_no_
         legged += mobile_hint(robot) is not None
         seen += 1
     assert seen >= 50 and legged >= 5
+
+
+OWN_FLOATING = """<robot name="own">
+  <link name="world"/>
+  <joint name="float" type="floating"><parent link="world"/><child link="trunk"/>
+    <origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="trunk"><inertial><mass value="2"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="swing" type="revolute"><parent link="trunk"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit effort="10" velocity="1" lower="-1" upper="1"/></joint>
+  <link name="arm"><inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>
+"""
+
+
+def test_an_own_floating_root_joint_takes_the_base_pose_as_the_world_pose(tmp_path):
+    """A URDF's floating root joint whose <origin> lifts the trunk 1 m and turns it 90°
+    about z: --base-pose is the trunk's pose in the world, as for a free-flyer, so the pose
+    (0, 0, 1, yaw 90°) is the very state Pinocchio gives the raw URDF at its neutral
+    configuration: the same centre of mass, joint torque and base wrench in world axes
+    (the arm reaching along world y, its weight a moment about world x), not the origin
+    composed with the pose a second time; a note says the <origin> is replaced."""
+    import pinocchio as pin
+
+    from robodyn.api import load
+
+    path = tmp_path / "own.urdf"
+    path.write_text(OWN_FLOATING)
+    raw = pin.buildModelFromUrdf(str(path))
+    data = raw.createData()
+    q = pin.neutral(raw)
+    q[7] = 0.3
+    tau = pin.computeGeneralizedGravity(raw, data, q)
+    pin.forwardKinematics(raw, data, q)
+    R = data.oMi[1].rotation
+    robot = load(str(path), base="floating")
+    result = robot.gravity([0.3], base_pose="0 0 1 0 0 1.5707963267948966")
+    np.testing.assert_allclose(result.info["com"], pin.centerOfMass(raw, data, q), atol=1e-12)
+    np.testing.assert_allclose(result["tau"], tau[6:], atol=1e-12)
+    np.testing.assert_allclose(result.info["base"]["wrench"], np.r_[R @ tau[:3], R @ tau[3:6]],
+                               atol=1e-12)
+    assert abs(result.info["base"]["wrench"][3]) > 0.9  # about world x
+    assert robot.notes == [f"{path}:3: the floating root joint 'float' places 'trunk' at xyz "
+                           "0 0 1 rpy 0 0 1.5708 in its <origin>; the base pose (--base-pose, "
+                           "default the world origin) is that link's pose in the world and "
+                           "replaces it"]

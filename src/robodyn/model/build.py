@@ -74,9 +74,11 @@ def build_model(
     if friction:
         joints, mimics = _replace_friction(joints, mimics, friction)
     _check_agreement(model, description)
+    notes = [] if root_joint is None else _world_pose_root(model, description, root_joint)
     robot = RobotModel(description, model, None, joints, mimics, base=base,
                        base_frame=None if base == "fixed" else (
-                           description.root if root_joint is None else root_joint.child))
+                           description.root if root_joint is None else root_joint.child),
+                       notes=notes)
     if armature:
         _apply_armature(robot, armature)
     if payload is not None:
@@ -116,6 +118,30 @@ def _refuse_unsupported(description: Description, base: str) -> Joint | None:
                 else "make the joint fixed, or split the robot at it")
     return root_joint
 
+
+
+def _world_pose_root(model: pin.Model, description: Description, joint: Joint) -> list[str]:
+    """Make the URDF's own floating root joint's pose the base's pose in the world.
+
+    Pinocchio places that joint at its <origin> and composes the configuration's pose
+    after it; robodyn's base pose (--base-pose, a run's base columns, the twist and
+    wrench in world axes) is the base link's pose in the world, as for a free-flyer
+    root. The joint's placement becomes the identity, and a note says what the <origin>
+    said.
+
+    Returns:
+        The note, or none when the <origin> is the identity.
+    """
+    placement = pin.SE3(model.jointPlacements[1])  # a copy: the model's is replaced
+    if placement.isIdentity(1e-12):
+        return []
+    model.jointPlacements[1] = pin.SE3.Identity()
+    xyz = " ".join(f"{v + 0.0:g}" for v in placement.translation)  # + 0.0: no −0
+    rpy = " ".join(f"{v + 0.0:g}" for v in pin.rpy.matrixToRpy(placement.rotation))
+    return [f"{description.where(joint.line)}: the floating root joint '{joint.name}' "
+            f"places '{joint.child}' at xyz {xyz} rpy {rpy} in its <origin>; the base pose "
+            "(--base-pose, default the world origin) is that link's pose in the world and "
+            "replaces it"]
 
 
 def _drivers(description: Description, couple: bool) -> dict[str, tuple[str, float, float]]:
