@@ -378,3 +378,39 @@ def test_notes_are_the_descriptions_and_the_models():
     fixed = robodyn.load("quadruped")
     assert fixed.notes == list(fixed.model.description.notes) + fixed.model.notes
     assert any("looks legged" in note for note in fixed.notes)
+
+
+def test_wrench_on_a_floating_robot_gives_the_base_its_share(floating):
+    """A floating quadruped pressing its front-left foot down with 10 N (F = (0, 0, −10),
+    world axes at the foot): the joints take J_jointsᵀ F and the base the rest, J_baseᵀ F
+    in world axes — the ground pushes the foot up, so the base must be held down by 10 N
+    with the moment (p_foot − p_base) × (0, 0, −10) — from Pinocchio's free-flyer
+    Jacobian directly; on the other three feet, their forces carry that share instead
+    (the base needs nothing) and sum to the 10 N down. It raised an AssertionError (no
+    base state)."""
+    robot = floating[0]
+    q = [0.5, -1.0] * 4
+    pose = f"{' '.join(map(str, POSE))} 0 0 {YAW}"
+    result = robot.wrench(q, "FL_foot", force="0 0 -10", base_pose=pose)
+    model = robot.model.model
+    data = model.createData()
+    q_full = robot.model.configuration(np.array(q), np.r_[POSE, 0, 0, np.sin(YAW / 2),
+                                                          np.cos(YAW / 2)])
+    J = pin.computeFrameJacobian(model, data, q_full, model.getFrameId("FL_foot"),
+                                 pin.LOCAL_WORLD_ALIGNED)[:3]
+    generalized = J.T @ np.array([0.0, 0.0, -10.0])
+    index = [robot.model.joints[i].idx_v for i in range(len(robot.joints))]
+    np.testing.assert_allclose(result["tau"], generalized[index], atol=1e-12)
+    R = data.oMi[1].rotation
+    foot = data.oMf[model.getFrameId("FL_foot")].translation
+    wrench = np.array(result.info["base"]["wrench"])
+    np.testing.assert_allclose(wrench, np.r_[R @ generalized[:3], R @ generalized[3:6]],
+                               atol=1e-12)
+    np.testing.assert_allclose(wrench, np.r_[0, 0, -10, np.cross(foot - POSE, [0, 0, -10])],
+                               atol=1e-12)
+    standing = robot.wrench(q, "FL_foot", force="0 0 -10", base_pose=pose,
+                            contacts=["FR_foot", "HL_foot", "HR_foot"])
+    np.testing.assert_allclose(standing.info["base"]["wrench"], 0.0, atol=1e-12)
+    forces = np.array([c["force"] for c in standing.info["contacts"]])
+    np.testing.assert_allclose(forces.sum(axis=0), [0, 0, -10], atol=1e-9)
+    assert standing.inputs["contacts"] == ["FR_foot:point", "HL_foot:point", "HR_foot:point"]

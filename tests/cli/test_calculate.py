@@ -135,6 +135,24 @@ def test_wrench_with_payload_adds_the_payload_weight():
     assert data["tau"][1] == pytest.approx((2 * G - 50) * 0.425, rel=1e-12)
 
 
+def test_wrench_takes_a_floating_base_and_contacts():
+    """wrench --base floating: the quadruped's front-left foot pressing 10 N down leaves
+    the base to be held down by 10 N (world axes, the moment (p_foot − p_base) ×
+    (0, 0, −10), the trunk at the origin); with the other three feet as contacts their
+    forces take it (10 N down in all) and the base needs nothing. Before, --base was
+    no option of wrench (the API raised an AssertionError)."""
+    stance = ["--q", "0.5 -1 0.5 -1 0.5 -1 0.5 -1", "--frame", "FL_foot", "--force",
+              "0 0 -10", "--base", "floating"]
+    free = run_json("wrench", "quadruped", *stance)
+    assert free["base"]["wrench"][:3] == pytest.approx([0, 0, -10], abs=1e-12)
+    assert free["inputs"]["base"]["type"] == "floating"
+    held = run_json("wrench", "quadruped", *stance, "--contact", "FR_foot", "--contact",
+                    "HL_foot", "--contact", "HR_foot")
+    assert held["base"]["wrench"] == pytest.approx([0.0] * 6, abs=1e-12)
+    assert np.sum([c["force"] for c in held["contacts"]], axis=0) == pytest.approx(
+        [0, 0, -10], abs=1e-9)
+
+
 def test_prismatic_units_in_every_format():
     """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json;
     tables keep one style: both units in the heading (revolute's first), bare cells, a

@@ -9,13 +9,13 @@ about its origin), zero when the contacts hold the robot.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from robodyn.dynamics.base import BaseState, configuration, full_velocity, pose_from
-from robodyn.dynamics.contacts import Contact, contact_motion
+from robodyn.dynamics.base import BaseState, configuration, full_velocity, pose_from, world_wrench
+from robodyn.dynamics.contacts import Contact, balance, contact_motion
 from robodyn.errors import InputError, OptionError
 from robodyn.model import RobotModel
 from robodyn.values import units
@@ -24,6 +24,7 @@ from robodyn.values.vectors import parse_items
 
 if TYPE_CHECKING:
     from robodyn.dynamics.contacts import Balance, ContactForce, ContactMotion
+    from robodyn.dynamics.wrench import Wrench
 
 
 def floating_inputs(robot: RobotModel, pose: Value | None = None, twist: Value | None = None,
@@ -240,3 +241,52 @@ def moving_contacts(robot: RobotModel, state: dict[str, np.ndarray], base: BaseS
             "constrained q̈ keeps it moving as it is"
             for m in moving if np.abs(m.velocity).max() > 1e-9 * max(1.0, float(
                 np.abs(v).max()))]
+
+
+class CarriedWrench(NamedTuple):
+    """A wrench (and a payload's weight) on a floating robot, carried by its joints and
+    its base or contacts.
+
+    Attributes:
+        tau: joint torques [N·m] or [N] of Jᵀ F and the payload's weight.
+        wrench_torque: those of Jᵀ F alone.
+        base_wrench: what the base still needs, world axes at its origin [N, N·m].
+        balance: the contacts' forces, or None without contacts.
+    """
+
+    tau: np.ndarray
+    wrench_torque: np.ndarray
+    base_wrench: np.ndarray
+    balance: Balance | None
+
+
+def carried_wrench(robot: RobotModel, unloaded: RobotModel | None, positions: np.ndarray,
+                   wrench: Wrench, base: BaseState, contacts: list[Contact],
+                   friction_coefficient: float) -> CarriedWrench:
+    """`wrench` of a floating robot: Jᵀ F over the free-flyer (and the payload's weight,
+    g of `robot` less g of `unloaded`), its base rows balanced by the contacts' minimum-
+    norm forces (`contacts.balance`) or left to the base.
+
+    Args:
+        robot: the floating model (with its payload); unloaded: the same without it, or
+            None without a payload.
+        positions: the user's joint positions [rad] or [m]; base: the base's pose.
+        wrench: what the robot exerts; contacts, friction_coefficient: as `gravity`'s.
+    """
+    from robodyn.dynamics.wrench import wrench_forces  # loaded already: `wrench` is given
+
+    model = robot.model
+    q = configuration(robot, positions, base)
+    exerted = wrench_forces(robot, q, wrench)
+    total = exerted.copy()
+    if unloaded is not None:
+        total += (np.array(pin.computeGeneralizedGravity(model, robot.data, q))
+                  - np.array(pin.computeGeneralizedGravity(unloaded.model, unloaded.data, q)))
+    balanced = None
+    if contacts:
+        balanced = balance(robot, q, total, contacts, friction_coefficient)
+        total = balanced.joint_forces
+        exerted = balance(robot, q, exerted, contacts, friction_coefficient,
+                          detail=False).joint_forces
+    return CarriedWrench(robot.reduce(total), robot.reduce(exerted),
+                         world_wrench(base, total[:6]), balanced)

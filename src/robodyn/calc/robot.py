@@ -317,27 +317,53 @@ class Robot:
     def wrench(self, q: Value | None = None, frame: str | None = None,
                force: Value | None = None, moment: Value | None = None,
                reference: str = "local-world-aligned", *,
-               state: JointState | None = None) -> Result:
+               state: JointState | None = None, base_pose: Value | None = None,
+               contacts: list[str] | None = None,
+               friction_coefficient: float = FRICTION_COEFFICIENT,
+               srdf: str | None = None, stance: str | None = None) -> Result:
         """Joint torques τ = Jᵀ F [N·m] or [N] that balance a wrench exerted at a frame.
 
         With a payload, τ also carries the payload's weight (the robot's own weight is
-        left out: see `gravity`). `state`: a joint state giving q (as for `gravity`).
+        left out: see `gravity`). `state`: a joint state giving q (as for `gravity`). A
+        floating robot: the base takes the rest of Jᵀ F (its wrench, world axes), or the
+        `contacts` do (as `gravity`'s base_pose, contacts, friction_coefficient, srdf and
+        stance).
         """
-        given = self.posture(q, (), state=state)
+        given = self.posture(q, (), state=state, srdf=srdf, stance=stance,
+                             base_pose=base_pose)
         vectors = self._state(given.q)
         applied = self.make_wrench(frame, force, moment, reference)
         if applied is None:
             raise InputError("wrench needs a force and/or a moment", "give --force or --moment")
+        base, touching = self._body(given.base_pose, contacts=contacts)
         kinds = self._kinds("tau")
-        balance = applied.torques(self.model, vectors["q"])
-        columns = [column("tau", "τ = Jᵀ F", balance, kinds)]
+        parts = None
+        if base is None:
+            balance = applied.torques(self.model, vectors["q"])
+            carry = np.zeros(len(self.joints))
+            if self.loads.payload is not None:
+                carry = (gravity_torques(self.model, vectors["q"])
+                         - gravity_torques(self.unloaded, vectors["q"]))
+            total = balance + carry
+        else:
+            from robodyn.calc.floating import carried_wrench  # dispatch point: a floating base
+
+            parts = carried_wrench(self.model, self.unloaded if self.loads.payload else None,
+                                   vectors["q"], applied, base, touching,
+                                   friction_coefficient)
+            balance, total = parts.wrench_torque, parts.tau
+        columns = [column("tau", "τ = Jᵀ F", total, kinds)]
         if self.loads.payload is not None:
-            carry = (gravity_torques(self.model, vectors["q"])
-                     - gravity_torques(self.unloaded, vectors["q"]))
-            columns = [column("tau", "τ = Jᵀ F + payload", balance + carry, kinds),
+            columns = [column("tau", "τ = Jᵀ F + payload", total, kinds),
                        column("wrench_torque", "Jᵀ F", balance, kinds),
-                       column("payload_torque", "payload weight", carry, kinds)]
-        result = self._result("wrench", columns, vectors, applied, friction=False)
+                       column("payload_torque", "payload weight", total - balance, kinds)]
+        result = self._result("wrench", columns, vectors, applied, friction=False, base=base,
+                              contacts=touching)
+        if parts is not None:
+            self._whole_body(result, vectors["q"], base, parts.base_wrench, parts.balance,
+                             friction_coefficient)
+            if parts.balance is not None and parts.balance.redundant:
+                result.notes.append(_INDETERMINATE)
         return _told(_finished(result, self.model), given)
 
     def inverse_trajectory(self, path: str, *, output: str | None = None,

@@ -179,16 +179,19 @@ def gravity(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
 @state_option
 @wrench_options(frame_required=True)
 @load_options
+@body_options()
 @output_options
 def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: WrenchOptions,
-           load: LoadOptions, output: OutputOptions) -> None:
+           load: LoadOptions, base: BaseOptions, contacts: ContactOptions,
+           stance: StanceOptions, output: OutputOptions) -> None:
     """Joint torques τ = Jᵀ F that balance a wrench the robot exerts at a frame.
 
     F is the wrench the robot exerts on its environment (pushing down on a table is a
     force along -z in world axes); the output names the reference used. With --payload,
     τ also carries the payload's weight (the robot's own weight is left out: see gravity).
 
-    With --state, q comes from a joint state.
+    With --state, q comes from a joint state. A floating robot (--base floating): its base
+    takes the rest of Jᵀ F (its wrench is shown), or the --contact frames do.
 
     \b
     Examples:
@@ -197,11 +200,15 @@ def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: Wren
     """
     if wrench.force is None and wrench.moment is None:
         raise click.UsageError("give --force and/or --moment")
-    if not state.state and state.q is None:
+    if not state.state and state.q is None and not stance.srdf:
         raise click.UsageError("--q is required")
-    loaded = load_robot(robot, sources, load)
-    given = joint_state(loaded, state, ())
+    loaded = load_robot(robot, sources, load, base)
+    given = joint_state(loaded, state, (), base, stance)
     result = loaded.wrench(given.q, frame=wrench.frame, force=wrench.force,
-                           moment=wrench.moment, reference=wrench.reference)
+                           moment=wrench.moment, reference=wrench.reference,
+                           base_pose=given.base_pose,
+                           contacts=list(contacts.contacts) or None,
+                           friction_coefficient=contacts.mu)
     result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, loaded=loaded))
+    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
+                                     loaded=loaded))
