@@ -132,3 +132,33 @@ def test_a_stance_that_names_none_of_the_robots_joints_is_an_error(tmp_path):
                     '<joint name="not_a_joint" value="0.3"/></group_state></robot>')
     with pytest.raises(InputError, match="names none of the robot's joints"):
         robodyn.load("ir6").gravity(srdf=str(srdf), stance="home")
+
+
+def test_velocities_accelerations_and_torques_given_over_a_stance_are_kept(srdf):
+    """At the 'bent' stance with q̇ = (1, −2), q̈ = (0.5, 3) given: inverse computes with
+    them, the same τ as at the stance's q given by name (they were dropped, so inverse
+    silently computed at rest and forward refused --tau as missing); forward's q̈ at the
+    τ so found gives back the q̈."""
+    from robodyn.calc.posture import joint_state
+
+    robot = robodyn.load("two_link_arm")
+    q = {"shoulder": 0.3, "elbow": -0.7}
+    given = joint_state(robot, None, ("qd", "qdd"), qd="1 -2", qdd="0.5 3", tau="4 5",
+                        srdf=srdf, stance="bent")
+    assert (given.qd, given.qdd, given.tau) == ("1 -2", "0.5 3", "4 5")
+    posed = robot.posture(None, ("qd", "qdd"), srdf=srdf, qd="1 -2", qdd="0.5 3")
+    assert (posed.qd, posed.qdd) == ("1 -2", "0.5 3")
+    from click.testing import CliRunner
+
+    from robodyn.cli import cli
+
+    out = CliRunner().invoke(cli, ["inverse", "two_link_arm", "--srdf", srdf, "--qd", "1 -2",
+                                   "--qdd", "0.5 3", "--no-friction", "--format", "json"])
+    assert out.exit_code == 0, out.stderr
+    expected = robodyn.load("two_link_arm", friction=False).inverse(q, "1 -2", "0.5 3")["tau"]
+    assert json.loads(out.stdout)["tau"] == pytest.approx(list(expected), rel=1e-14)
+    tau = " ".join(repr(float(v)) for v in expected)
+    back = CliRunner().invoke(cli, ["forward", "two_link_arm", "--srdf", srdf, "--qd", "1 -2",
+                                    "--tau", tau, "--no-friction", "--format", "json"])
+    assert back.exit_code == 0, back.stderr
+    assert json.loads(back.stdout)["qdd"] == pytest.approx([0.5, 3.0], rel=1e-10)

@@ -9,6 +9,7 @@ CLI calls them itself (before the calculation) to say its usage errors as click 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
@@ -143,8 +144,9 @@ def joint_state(robot: Posed, state: Any, uses: tuple[str, ...] = (), *,
             neither given nor in the state.
         InputError: an unreadable state, a joint it lacks.
     """
-    if state is None:
-        return posture(robot, q, base_pose, srdf=srdf, stance=stance, flag=flag)
+    if state is None:  # the stance gives q (and the base pose); the rest is as given
+        return dataclasses.replace(posture(robot, q, base_pose, srdf=srdf, stance=stance,
+                                           flag=flag), qd=qd, qdd=qdd, tau=tau)
     for name, value in (("q", q), ("srdf", srdf), ("stance", stance)):
         if value is not None:
             raise OptionError(f"--{name} and --state both give q: use one")

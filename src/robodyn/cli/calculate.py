@@ -68,12 +68,16 @@ def usage_errors() -> Iterator[None]:
 
 
 def posture(robot: Robot, q: str | None, base: BaseOptions, stance: StanceOptions,
-            flag: str = "--q") -> Posture:
+            flag: str = "--q", state: StateOptions | None = None) -> Posture:
     """--q (simulate's --q0: `flag`) and --base-pose, over an SRDF --stance when one is
-    given; the stance's joints the robot lacks are warned of now."""
+    given, with `state`'s --qd, --qdd and --tau; the stance's joints the robot lacks are
+    warned of now."""
     with usage_errors():
         given = robot.posture(q, srdf=stance.srdf, stance=stance.stance, flag=flag,
-                              base_pose=base.base_pose)
+                              base_pose=base.base_pose,
+                              qd=None if state is None else state.qd,
+                              qdd=None if state is None else state.qdd,
+                              tau=None if state is None else state.tau)
     for message in given.warnings:
         warn(message)
     return given
@@ -127,7 +131,7 @@ def joint_state(robot: Robot, state: StateOptions, uses: tuple[str, ...],
     if state.state == "-" and not (state.q or stance.srdf or stance.stance):
         refuse_a_terminal("--state -")
     if state.state is None and (stance.srdf or stance.stance):
-        given = posture(robot, state.q, base or BaseOptions(), stance)
+        given = posture(robot, state.q, base or BaseOptions(), stance, state=state)
         if given.q is None:
             raise click.UsageError("--q is required")
         return given
