@@ -153,6 +153,27 @@ def test_wrench_takes_a_floating_base_and_contacts():
         [0, 0, -10], abs=1e-9)
 
 
+@pytest.mark.parametrize("command", [
+    ["gravity"], ["inverse"], ["wrench", "--frame", "FL_FOOT", "--force", "0 0 -1"],
+    ["forward", "--tau", "0 0 0 0 0 0 0 0 0 0 0 0"],
+    ["simulate", "--duration", "0.002", "--format", "json"]])
+def test_a_stance_joint_the_robot_lacks_is_one_warning_in_every_format(tmp_path, command):
+    """An SRDF stance naming a joint solo12 does not have: the warning is on stderr once
+    and in the JSON's warnings (it reached stderr only, so JSON readers never saw it)."""
+    srdf = tmp_path / "solo.srdf"
+    srdf.write_text((corpus_dir() / "solo_description/srdf/solo.srdf").read_text().replace(
+        '<joint name="FL_HAA" value="0.1" />',
+        '<joint name="FL_HAA" value="0.1" /><joint name="tail" value="0.2" />', 1))
+    path = str(corpus_dir() / "solo_description/robots/solo12.urdf")
+    args = [command[0], path, *command[1:], "--base", "floating", "--srdf", str(srdf)]
+    if command[0] != "simulate":
+        args += ["--format", "json"]
+    result = run(*args)
+    message = "stance 'standing': 1 joint is not the robot's own and is ignored (tail)"
+    assert result.stderr.count(message) == 1
+    assert message in json.loads(result.stdout)["warnings"]
+
+
 def test_prismatic_units_in_every_format():
     """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json;
     tables keep one style: both units in the heading (revolute's first), bare cells, a

@@ -71,16 +71,22 @@ def posture(robot: Robot, q: str | None, base: BaseOptions, stance: StanceOption
             flag: str = "--q", state: StateOptions | None = None) -> Posture:
     """--q (simulate's --q0: `flag`) and --base-pose, over an SRDF --stance when one is
     given, with `state`'s --qd, --qdd and --tau; the stance's joints the robot lacks are
-    warned of now."""
+    the posture's warnings, which the command puts first in its result's (`told`)."""
     with usage_errors():
         given = robot.posture(q, srdf=stance.srdf, stance=stance.stance, flag=flag,
                               base_pose=base.base_pose,
                               qd=None if state is None else state.qd,
                               qdd=None if state is None else state.qdd,
                               tau=None if state is None else state.tau)
-    for message in given.warnings:
-        warn(message)
     return given
+
+
+def told(result: Result, given: Posture) -> Result:
+    """`result` with the notes and warnings of where its state came from (a stance's
+    joints the robot lacks), so stderr and every format carry them once."""
+    result.notes += given.notes
+    result.warnings[:0] = given.warnings
+    return result
 
 
 def inputs_of(robot: str | None, *files: str | None, loaded: Robot | None = None
@@ -172,9 +178,8 @@ def gravity(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
                             measured=given.measured, base_pose=given.base_pose,
                             contacts=list(contacts.contacts) or None,
                             friction_coefficient=contacts.mu)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))
 
 
 @cli.command()
@@ -213,6 +218,5 @@ def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: Wren
                            base_pose=given.base_pose,
                            contacts=list(contacts.contacts) or None,
                            friction_coefficient=contacts.mu)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))

@@ -19,7 +19,7 @@ from robodyn.calc.options import (
 )
 from robodyn.calc.run_options import RunReadingOptions
 from robodyn.cli import cli
-from robodyn.cli.calculate import inputs_of, joint_state, load_robot, render
+from robodyn.cli.calculate import inputs_of, joint_state, load_robot, render, told
 from robodyn.cli.options import (
     FILE_OR_DASH,
     PATH_OR_DASH,
@@ -124,9 +124,8 @@ def inverse(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
                             base_twist=base.base_twist, base_acc=base.base_acc,
                             contacts=list(contacts.contacts) or None,
                             friction_coefficient=contacts.mu)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))
 
 
 @cli.command()
@@ -178,9 +177,8 @@ def forward(robot: str | None, sources: SourceOptions, state: StateOptions,
                             reference=wrench.reference, base_pose=given.base_pose,
                             base_twist=base.base_twist,
                             contacts=list(contacts.contacts) or None)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))
 
 
 def _forward_by_hand(mass_matrix: str | None, bias: str | None, gravity_torque: str | None,

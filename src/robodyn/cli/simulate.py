@@ -17,7 +17,7 @@ from robodyn.calc.options import (
     WrenchOptions,
 )
 from robodyn.cli import cli
-from robodyn.cli.calculate import inputs_of, load_robot, posture
+from robodyn.cli.calculate import inputs_of, load_robot, posture, told
 from robodyn.cli.completion import complete_joint_values
 from robodyn.cli.options import (
     CALCULATION_FORMATS,
@@ -123,6 +123,7 @@ def simulate(robot: str, sources: SourceOptions, q0: str | None, qd0: str | None
     loaded = load_robot(robot, sources, load, base)
     start: Value | None = q0
     pose: Value | None = base.base_pose
+    given = None
     if stance.srdf or stance.stance:  # q0 (and the base pose) from the stance
         given = posture(loaded, q0, base, stance, "--q0")
         start, pose = given.q, given.base_pose
@@ -136,7 +137,7 @@ def simulate(robot: str, sources: SourceOptions, q0: str | None, qd0: str | None
             wrench_reference=wrench.reference, output=output.output, inputs=files,
             on_progress=bar, base_pose=pose, base_twist=base.base_twist,
             contacts=list(contacts.contacts) or None, friction_coefficient=contacts.mu)
-    _report(summary, output, files, fail_on_limits)
+    _report(summary if given is None else told(summary, given), output, files, fail_on_limits)
 
 
 def _report(summary: Result, output: OutputOptions, files: list[str],
