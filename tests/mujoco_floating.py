@@ -90,7 +90,11 @@ def state(model, robot, q, v=None, a=None, force=None):
         data.qacc[0:3] = R @ (a[0:3] + np.cross(v[3:6], v[0:3]))
     for index in range(2, pin_model.njoints):
         joint = model.joint(pin_model.names[index])
-        data.qpos[joint.qposadr[0]] = q[pin_model.joints[index].idx_q]
+        start = pin_model.joints[index].idx_q
+        if pin_model.joints[index].nq == 2:  # a continuous joint: Pinocchio's (cos θ, sin θ)
+            data.qpos[joint.qposadr[0]] = np.arctan2(q[start + 1], q[start])
+        else:
+            data.qpos[joint.qposadr[0]] = q[start]
     if force is not None:
         applied = np.array(force, dtype=float)
         applied[0:3] = R @ applied[0:3]

@@ -345,3 +345,32 @@ def test_a_urdf_with_its_own_floating_root_joint_uses_it(tmp_path):
     result = robot.gravity(q=[], contacts=FEET)
     np.testing.assert_allclose([c["normal_force"] for c in result.info["contacts"]],
                                [G] * 4, atol=1e-12)
+
+
+def test_mujocos_state_of_a_wheeled_robot_sets_the_wheel_angles(rng):
+    """tiago's wheels are continuous joints (Pinocchio stores cos θ, sin θ): the MuJoCo
+    helper's state puts θ in qpos (it wrote cos θ), so the floating inverse of the mobile
+    base agrees with mj_inverse to 1e-10 with the wheels turned."""
+    import mujoco
+
+    path = "tiago_description/robots/tiago.urdf"
+    robot = load(str(corpus_urdf(path)), base="floating", friction=False)
+    model = floating_model(corpus_urdf(path).read_text())
+    n = len(robot.joints)
+    q = rng.uniform(-0.5, 0.5, n)
+    q[[robot.joints.index("wheel_left_joint"), robot.joints.index("wheel_right_joint")]] = 2.0
+    base = BaseState(pose_from(np.r_[0.1, 0.2, 0.0, 0.1, -0.2, 0.3]), rng.normal(size=6),
+                     rng.normal(size=6))
+    v, a = rng.normal(size=n), rng.normal(size=n)
+    from robodyn.dynamics.base import full_acceleration, full_velocity
+
+    data = state(model, robot.model, robot.model.configuration(q, base.pose),
+                 full_velocity(robot.model, base, v), full_acceleration(robot.model, base, a))
+    assert data.qpos[model.joint("wheel_left_joint").qposadr[0]] == pytest.approx(2.0)
+    mujoco.mj_inverse(model, data)
+    result = robot.inverse(q, v, a, base_pose=base.pose, base_twist=base.twist,
+                           base_acc=base.acceleration)
+    theirs = data.qfrc_inverse
+    scale = max(1.0, np.abs(theirs).max())
+    for joint, tau in zip(robot.joints, result["tau"], strict=True):
+        assert tau == pytest.approx(theirs[model.joint(joint).dofadr[0]], abs=1e-10 * scale)
