@@ -104,3 +104,29 @@ def test_a_broken_urdf_is_one_error_line_naming_it(tmp_path):
     assert result.exit_code == 3
     (line,) = result.stderr.strip().splitlines()
     assert line.startswith("Error: ") and "broken.urdf" in line
+
+
+OWN_FLOATING = """<robot name="own"><link name="world"/>
+<joint name="free" type="floating"><parent link="world"/><child link="trunk"/></joint>
+<link name="trunk"><inertial><mass value="2"/>
+  <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="swing" type="revolute"><parent link="trunk"/><child link="arm"/>
+  <axis xyz="0 1 0"/><limit effort="10" velocity="1" lower="-1" upper="1"/></joint>
+<link name="arm"><inertial><mass value="1"/>
+  <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"""
+
+
+def test_a_urdf_rooted_on_a_floating_joint_is_listed_with_base_floating(tmp_path):
+    """A URDF whose root joint is floating: `joints --base floating` lists its one user
+    joint (Pinocchio's model of the file has it and the floating joint, which is no user
+    joint); without --base it is refused, and the hint's --base floating is an option of
+    joints (it was not: the hint led nowhere)."""
+    path = tmp_path / "own.urdf"
+    path.write_text(OWN_FLOATING)
+    model = pin.buildModelFromUrdf(str(path))
+    assert list(model.names) == ["universe", "free", "swing"]
+    got = _joints(str(path), "--base", "floating")
+    assert got["joints"] == ["swing"] and got["type"] == ["revolute"]
+    refused = CliRunner().invoke(cli, ["joints", str(path)])
+    assert refused.exit_code == 3 and "give --base floating" in refused.stderr
