@@ -135,6 +135,45 @@ def test_wrench_with_payload_adds_the_payload_weight():
     assert data["tau"][1] == pytest.approx((2 * G - 50) * 0.425, rel=1e-12)
 
 
+def test_wrench_takes_a_floating_base_and_contacts():
+    """wrench --base floating: the quadruped's front-left foot pressing 10 N down leaves
+    the base to be held down by 10 N (world axes, the moment (p_foot − p_base) ×
+    (0, 0, −10), the trunk at the origin); with the other three feet as contacts their
+    forces take it (10 N down in all) and the base needs nothing. Before, --base was
+    no option of wrench (the API raised an AssertionError)."""
+    stance = ["--q", "0.5 -1 0.5 -1 0.5 -1 0.5 -1", "--frame", "FL_foot", "--force",
+              "0 0 -10", "--base", "floating"]
+    free = run_json("wrench", "quadruped", *stance)
+    assert free["base"]["wrench"][:3] == pytest.approx([0, 0, -10], abs=1e-12)
+    assert free["inputs"]["base"]["type"] == "floating"
+    held = run_json("wrench", "quadruped", *stance, "--contact", "FR_foot", "--contact",
+                    "HL_foot", "--contact", "HR_foot")
+    assert held["base"]["wrench"] == pytest.approx([0.0] * 6, abs=1e-12)
+    assert np.sum([c["force"] for c in held["contacts"]], axis=0) == pytest.approx(
+        [0, 0, -10], abs=1e-9)
+
+
+@pytest.mark.parametrize("command", [
+    ["gravity"], ["inverse"], ["wrench", "--frame", "FL_FOOT", "--force", "0 0 -1"],
+    ["forward", "--tau", "0 0 0 0 0 0 0 0 0 0 0 0"],
+    ["simulate", "--duration", "0.002", "--format", "json"]])
+def test_a_stance_joint_the_robot_lacks_is_one_warning_in_every_format(tmp_path, command):
+    """An SRDF stance naming a joint solo12 does not have: the warning is on stderr once
+    and in the JSON's warnings (it reached stderr only, so JSON readers never saw it)."""
+    srdf = tmp_path / "solo.srdf"
+    srdf.write_text((corpus_dir() / "solo_description/srdf/solo.srdf").read_text().replace(
+        '<joint name="FL_HAA" value="0.1" />',
+        '<joint name="FL_HAA" value="0.1" /><joint name="tail" value="0.2" />', 1))
+    path = str(corpus_dir() / "solo_description/robots/solo12.urdf")
+    args = [command[0], path, *command[1:], "--base", "floating", "--srdf", str(srdf)]
+    if command[0] != "simulate":
+        args += ["--format", "json"]
+    result = run(*args)
+    message = "stance 'standing': 1 joint is not the robot's own and is ignored (tail)"
+    assert result.stderr.count(message) == 1
+    assert message in json.loads(result.stdout)["warnings"]
+
+
 def test_prismatic_units_in_every_format():
     """scara: the quill's torque is in N, the others in N·m, in table, csv, md and json;
     tables keep one style: both units in the heading (revolute's first), bare cells, a

@@ -68,15 +68,25 @@ def usage_errors() -> Iterator[None]:
 
 
 def posture(robot: Robot, q: str | None, base: BaseOptions, stance: StanceOptions,
-            flag: str = "--q") -> Posture:
+            flag: str = "--q", state: StateOptions | None = None) -> Posture:
     """--q (simulate's --q0: `flag`) and --base-pose, over an SRDF --stance when one is
-    given; the stance's joints the robot lacks are warned of now."""
+    given, with `state`'s --qd, --qdd and --tau; the stance's joints the robot lacks are
+    the posture's warnings, which the command puts first in its result's (`told`)."""
     with usage_errors():
         given = robot.posture(q, srdf=stance.srdf, stance=stance.stance, flag=flag,
-                              base_pose=base.base_pose)
-    for message in given.warnings:
-        warn(message)
+                              base_pose=base.base_pose,
+                              qd=None if state is None else state.qd,
+                              qdd=None if state is None else state.qdd,
+                              tau=None if state is None else state.tau)
     return given
+
+
+def told(result: Result, given: Posture) -> Result:
+    """`result` with the notes and warnings of where its state came from (a stance's
+    joints the robot lacks), so stderr and every format carry them once."""
+    result.notes += given.notes
+    result.warnings[:0] = given.warnings
+    return result
 
 
 def inputs_of(robot: str | None, *files: str | None, loaded: Robot | None = None
@@ -127,7 +137,7 @@ def joint_state(robot: Robot, state: StateOptions, uses: tuple[str, ...],
     if state.state == "-" and not (state.q or stance.srdf or stance.stance):
         refuse_a_terminal("--state -")
     if state.state is None and (stance.srdf or stance.stance):
-        given = posture(robot, state.q, base or BaseOptions(), stance)
+        given = posture(robot, state.q, base or BaseOptions(), stance, state=state)
         if given.q is None:
             raise click.UsageError("--q is required")
         return given
@@ -168,9 +178,8 @@ def gravity(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
                             measured=given.measured, base_pose=given.base_pose,
                             contacts=list(contacts.contacts) or None,
                             friction_coefficient=contacts.mu)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))
 
 
 @cli.command()
@@ -179,7 +188,7 @@ def gravity(robot: str, sources: SourceOptions, state: StateOptions, load: LoadO
 @state_option
 @wrench_options(frame_required=True)
 @load_options
-@body_options(contacts=False)
+@body_options()
 @output_options
 def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: WrenchOptions,
            load: LoadOptions, base: BaseOptions, contacts: ContactOptions,
@@ -190,9 +199,8 @@ def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: Wren
     force along -z in world axes); the output names the reference used. With --payload,
     τ also carries the payload's weight (the robot's own weight is left out: see gravity).
 
-    With --state, q comes from a joint state. With --base floating, the base is held
-    where --base-pose puts it (default the origin), which a world-aligned wrench's
-    torques depend on.
+    With --state, q comes from a joint state. A floating robot (--base floating): its base
+    takes the rest of Jᵀ F (its wrench is shown), or the --contact frames do.
 
     \b
     Examples:
@@ -201,13 +209,14 @@ def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: Wren
     """
     if wrench.force is None and wrench.moment is None:
         raise click.UsageError("give --force and/or --moment")
-    if not state.state and state.q is None:
+    if not state.state and state.q is None and not stance.srdf:
         raise click.UsageError("--q is required")
     loaded = load_robot(robot, sources, load, base)
     given = joint_state(loaded, state, (), base, stance)
     result = loaded.wrench(given.q, frame=wrench.frame, force=wrench.force,
                            moment=wrench.moment, reference=wrench.reference,
-                           base_pose=given.base_pose)
-    result.notes += given.notes
-    render(result, output, inputs_of(robot, load.rotors, state.state, stance.srdf,
-                                     loaded=loaded))
+                           base_pose=given.base_pose,
+                           contacts=list(contacts.contacts) or None,
+                           friction_coefficient=contacts.mu)
+    render(told(result, given), output, inputs_of(robot, load.rotors, state.state,
+                                                  stance.srdf, loaded=loaded))

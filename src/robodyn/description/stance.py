@@ -1,7 +1,8 @@
 """Named stances from an SRDF: `<group_state name="standing">` joint values and base pose.
 
 An SRDF (the semantic description beside a URDF) names configurations such as
-"standing" or "half_sitting". A `root_joint` entry, where present, is the floating base's
+"standing" or "half_sitting". A `root_joint` entry (Pinocchio's name for the free-flyer),
+or one naming the SRDF's own `<virtual_joint type="floating">`, is the floating base's
 pose x y z qx qy qz qw (Pinocchio's order); the other entries are joint positions [rad]
 or [m]. The file is read like a URDF: safely, bounded.
 """
@@ -20,6 +21,7 @@ from robodyn.files import read_input
 
 MAX_BYTES = 8 * 1024 * 1024
 ROOT = "root_joint"
+UNIT = (0.9, 1.1)  # the lengths a base quaternion may have (it is then normalised)
 
 
 @dataclass(frozen=True)
@@ -52,6 +54,8 @@ def read_stance(path: str, name: str | None = None) -> Stance:
     chosen = name or next(iter(states))
     if chosen not in states:
         raise NameNotFound(f"{path}: --stance", "stance", chosen, list(states))
+    roots = {ROOT} | {str(joint.get("name")) for joint in root.iterfind("virtual_joint")
+                      if joint.get("type") == "floating"}
     joints: dict[str, float] = {}
     base = None
     for entry in states[chosen].iterfind("joint"):
@@ -59,10 +63,16 @@ def read_stance(path: str, name: str | None = None) -> Stance:
         if not values:
             raise InputError(f"{path}:{entry.sourceline}: joint '{entry.get('name')}' of "
                              f"stance '{chosen}' has no numeric value")
-        if entry.get("name") == ROOT:
+        if entry.get("name") in roots:
             if len(values) != 7:
-                raise InputError(f"{path}:{entry.sourceline}: {ROOT} takes 7 values "
-                                 "(x y z qx qy qz qw)")
+                raise InputError(f"{path}:{entry.sourceline}: {entry.get('name')} takes 7 "
+                                 "values (x y z qx qy qz qw)")
+            norm = float(np.linalg.norm(values[3:]))
+            if not UNIT[0] < norm < UNIT[1]:  # as --base-pose's quaternion is judged
+                raise InputError(f"{path}:{entry.sourceline}: {entry.get('name')} of stance "
+                                 f"'{chosen}': the quaternion "
+                                 f"({', '.join(f'{v:g}' for v in values[3:])}) has length "
+                                 f"{norm:g}, not 1", "give qx qy qz qw of a rotation")
             base = np.array(values)
         else:
             joints[str(entry.get("name"))] = values[0]
