@@ -17,6 +17,8 @@ import numpy as np
 import numpy.typing as npt
 
 from robodyn.calc.floating import base_state, contact_list
+from robodyn.dynamics.base import configuration, full_velocity
+from robodyn.dynamics.contacts import constrained_forward, contact_motion
 from robodyn.dynamics.forward import forward_dynamics
 from robodyn.dynamics.simulation import whole_body
 from robodyn.dynamics.simulation.controllers import (
@@ -361,8 +363,6 @@ def _require_holdable(robot: RobotLike, q_start: np.ndarray, qd_start: np.ndarra
     Raises:
         ModelError: they conflict (the message of `constrained_forward`).
     """
-    from robodyn.dynamics.base import configuration, full_velocity
-    from robodyn.dynamics.contacts import constrained_forward
 
     model = robot.model
     constrained_forward(model, configuration(model, q_start, base),
@@ -374,8 +374,6 @@ def _moving_at_start(robot: RobotLike, q_start: np.ndarray, qd_start: np.ndarray
                      base: BaseState, contacts: list[Contact]) -> list[str]:
     """A warning for each contact the start velocities move (J q̇0 ≠ 0): the run keeps
     its velocity (J q̈ = −J̇ q̇) rather than holding it where it was at t = 0."""
-    from robodyn.dynamics.base import configuration, full_velocity
-    from robodyn.dynamics.contacts import contact_motion
 
     model = robot.model
     v = full_velocity(model, base, qd_start)
