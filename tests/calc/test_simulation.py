@@ -156,6 +156,32 @@ def test_computed_torque_tracks_a_reference_map(arm):
     assert result.inputs["simulation"]["gain_units"]["kp"] == ["1/s^2"] * 2
 
 
+@pytest.mark.parametrize("q, message", [
+    (np.zeros((3, 1)), "reference: q must have one column per joint (shoulder, elbow), "
+                       "got shape (3, 1)"),
+    (np.zeros((3, 3)), "reference: q must have one column per joint (shoulder, elbow), "
+                       "got shape (3, 3)"),
+    ([["a", "b"]] * 3, "reference: q holds values that are not numbers"),
+])
+def test_a_reference_map_of_the_wrong_shape_is_an_input_error(arm, q, message):
+    """A reference map whose q has too few or too many columns, or words, is refused
+    naming it (an InputError), not a Pinocchio ValueError from deep in the first step."""
+    with pytest.raises(InputError, match=re.escape(message)):
+        arm.simulate(reference={"t": [0.0, 0.1, 0.2], "q": q}, controller="computed-torque",
+                     kp=100)
+
+
+def test_a_one_joint_reference_map_may_give_q_as_a_flat_sequence():
+    """For a robot with one joint, a flat q (one value per sample) is that joint's column,
+    as q[:, None] is."""
+    pendulum = robodyn.load("pendulum", friction=False)
+    t = np.linspace(0.0, 0.2, 21)
+    runs = [pendulum.simulate(reference={"t": t, "q": q}, controller="computed-torque",
+                              kp=100).run for q in (0.1 * t, list(0.1 * t), 0.1 * t[:, None])]
+    for run in runs[:2]:
+        np.testing.assert_array_equal(run.q, runs[2].q)
+
+
 def test_a_reference_file_gives_start_and_duration(arm, tmp_path):
     """A reference CSV (t, q_<joint>): the run starts at its first row, its derived q̇
     noted; a duration past its end is noted as holding the last position."""

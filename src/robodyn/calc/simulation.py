@@ -177,10 +177,27 @@ def _reference(robot: RobotLike, reference: str | Mapping[str, npt.ArrayLike], n
     if unknown or not {"t", "q"} <= set(reference):
         raise InputError("reference: expected a map of arrays t, q [, qd, qdd], got keys "
                          f"{', '.join(sorted(map(str, reference)))}")
-    q = np.atleast_2d(np.asarray(reference["q"], dtype=float))
+    names = robot.model.names
+    arrays = {key: _reference_array(reference[key], key, len(names))
+              for key in ("t", "q", "qd", "qdd") if key in reference}
+    q = arrays["q"]
+    if q.ndim != 2 or q.shape[1] != len(names):
+        raise InputError(f"reference: q must have one column per joint ({', '.join(names)}), "
+                         f"got shape {q.shape}")
     zero = np.zeros_like(q)
-    qd, qdd = (np.asarray(reference.get(key, zero), dtype=float) for key in ("qd", "qdd"))
-    return Reference(np.asarray(reference["t"], dtype=float), q, qd, qdd)
+    return Reference(arrays["t"], q, arrays.get("qd", zero), arrays.get("qdd", zero))
+
+
+def _reference_array(values: npt.ArrayLike, key: str, joints: int) -> np.ndarray:
+    """One array of a reference map as floats: a flat q, q̇ or q̈ of a one-joint robot is
+    its column (one value per sample), any other flat one a single sample."""
+    try:
+        array = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"reference: {key} holds values that are not numbers") from None
+    if key == "t" or array.ndim != 1:
+        return array
+    return array.reshape(-1, 1) if joints == 1 else np.atleast_2d(array)
 
 
 def _start(robot: RobotLike, q0: Value | None, qd0: Value | None, reference: Reference | None
