@@ -28,3 +28,19 @@ def test_columns_from_any_sequence():
     words = text_column("type", "type", ["revolute", "prismatic"])
     assert np.isnan(words.values).all() and words.text == ("revolute", "prismatic")
     assert values.uniform_kind is NUMBER and values.text is None
+
+
+def test_a_result_answers_in_and_iterates_its_keys():
+    """`"tau" in result` and `list(result)` go by its keys (columns, groups' and matrices),
+    as for a mapping: Python's fallback to result[0], result[1], … raised a KeyError
+    naming 0."""
+    from robodyn.results import ColumnGroup, Result
+
+    tau = column("tau", "τ [N·m]", [1, 2], (NUMBER, NUMBER))
+    rms = column("residual_rms", "rms", [0.1, 0.2], (NUMBER, NUMBER))
+    result = Result("inverse", "arm", ["a", "b"], [tau],
+                    groups=[ColumnGroup("comparison", "measured", [rms])],
+                    matrices={"mass_matrix": ("M", np.eye(2))})
+    assert "tau" in result and "residual_rms" in result and "mass_matrix" in result
+    assert "qdd" not in result and 0 not in result
+    assert list(result) == ["tau", "residual_rms", "mass_matrix"] == result.keys()

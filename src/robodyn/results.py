@@ -8,7 +8,7 @@ It records the inputs it was computed for, so a pasted result says what it means
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -129,6 +129,15 @@ class Result:
     def keys(self) -> list[str]:
         """The keys of its columns (groups' included) and matrices."""
         return [col.key for col in self.all_columns()] + list(self.matrices)
+
+    def __contains__(self, key: object) -> bool:
+        """Whether result[key] gives a column or a matrix (without it, `in` would fall
+        back to result[0], result[1], … and raise a KeyError)."""
+        return key in self.keys()
+
+    def __iter__(self) -> Iterator[str]:
+        """Its keys, as a mapping's."""
+        return iter(self.keys())
 
     @property
     def units(self) -> dict[str, list[str]]:
