@@ -161,3 +161,20 @@ def test_explicit_format_and_plain_names_still_write(tmp_path, monkeypatch):
     assert "robodyn gravity" in Path("x").read_text()
     assert invoke("check", "pendulum", "-o", "x.txt").exit_code == 0
     assert "checked 1 file" in Path("x.txt").read_text()
+
+
+@pytest.mark.parametrize("command", [
+    ["simulate", "pendulum", "--q0", "0.5", "--duration", "0.01", "--dt", "0.005"],
+    ["inverse", "pendulum", "--trajectory", str(DATA / "swing.csv")],
+])
+def test_a_run_and_its_summary_may_not_both_go_to_stdout(tmp_path, monkeypatch, command):
+    """-o - --summary -: the run's CSV and the summary would be one stream on stdout that
+    no reader can split (a table after the CSV's rows); a usage error before the run,
+    nothing on stdout. Either alone still goes to stdout (the summary then to stderr)."""
+    monkeypatch.chdir(tmp_path)
+    result = invoke(*command, "-o", "-", "--summary", "-")
+    assert result.exit_code == 2, result.output
+    assert "--output - and --summary - both write to stdout" in result.stderr
+    assert result.stdout == ""
+    alone = invoke(*command, "-o", "-")
+    assert alone.exit_code == 0 and alone.stdout.startswith('"t",')

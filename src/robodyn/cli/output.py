@@ -100,6 +100,11 @@ def check_summary(output: OutputOptions, files: list[str], formats: Iterable[str
         check_output(output.summary, files)  # an input: the first thing to say
     resolve_format(output.fmt, output.summary, formats, "table", "--summary")
     check_run_output(output.output)
+    if output.output == "-" and output.summary == "-":
+        raise click.UsageError("--output - and --summary - both write to stdout, where the "
+                               "run's rows and the summary could not be told apart; give "
+                               "one of them a file (with --output - alone the summary goes "
+                               "to stderr)")
     check_distinct({"--output": output.output, "--summary": output.summary})
 
 
