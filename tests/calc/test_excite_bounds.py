@@ -239,3 +239,23 @@ def test_a_joint_name_with_a_control_character_is_refused_before_writing(tmp_pat
     assert warning.startswith("warning: ") and f"joint '{shown}'" in warning
     assert error.startswith(f"Error: column 'q_{shown}'")
     assert not out.exists()
+
+
+def test_the_first_call_in_a_process_gives_the_same_trajectory_as_later_ones(tmp_path):
+    """The API's first excite in a fresh interpreter (BLAS on two threads, scipy not yet
+    imported) writes the bytes its second call and the CLI write: the one-BLAS-thread
+    limit also holds scipy's own OpenBLAS, which the search loads."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import robodyn.api as a, sys\n"
+            "for name in sys.argv[1:]:\n"
+            "    a.excite('two_link_arm', duration='2 s', harmonics=3, output=name)\n")
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="2")
+    subprocess.run([sys.executable, "-c", code, "first.csv", "second.csv"], cwd=tmp_path,
+                   env=env, check=True)
+    run("excite", *ARM, "-o", str(tmp_path / "cli.csv"))
+    first = (tmp_path / "first.csv").read_bytes()
+    assert first == (tmp_path / "second.csv").read_bytes()
+    assert first == (tmp_path / "cli.csv").read_bytes()

@@ -94,10 +94,13 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     _check_starts(robot, family, bounds, len(samples), limit)
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
+    import scipy.linalg  # noqa: F401  (loaded before the limit, which holds only the
+    import scipy.optimize  # noqa: F401  BLAS libraries loaded when it is entered)
     from threadpoolctl import threadpool_limits
 
     try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
-        # summation order, so the same seed gives the same trajectory in the API too
+        # summation order, so the same seed gives the same trajectory in the API too,
+        # on its first call (scipy brings an OpenBLAS of its own beside numpy's)
         with threadpool_limits(limits=1, user_api="blas"):
             found = optimise(robot.model, family, bounds, samples, seed=seed,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
