@@ -259,3 +259,27 @@ def test_the_first_call_in_a_process_gives_the_same_trajectory_as_later_ones(tmp
     first = (tmp_path / "first.csv").read_bytes()
     assert first == (tmp_path / "second.csv").read_bytes()
     assert first == (tmp_path / "cli.csv").read_bytes()
+
+
+def test_mimic_joints_keep_their_own_limits_with_the_margin(tmp_path):
+    """A mimic joint's URDF limits bind its driver: mimic_chain's 'twist' (= −spin,
+    continuous) stays within 90 % of its ±3 rad and 4 rad/s, 'j2' (= 0.5·j1 + 0.2) and
+    'slide' (= 0.005·j1 + 0.003) within theirs, on every written row."""
+    import csv
+
+    from support import ROOT
+
+    out = tmp_path / "mimic.csv"
+    run("excite", str(ROOT / "tests" / "data" / "mimic_chain.urdf"), "--duration", "2 s",
+        "--harmonics", "3", "-o", str(out))
+    rows = list(csv.reader(out.open()))
+    table = {name: np.array([float(row[k]) for row in rows[1:]])
+             for k, name in enumerate(rows[0])}
+    followers = {"twist": (-table["q_spin"], table["qd_spin"], -3, 3, 4),
+                 "j2": (0.5 * table["q_j1"] + 0.2, 0.5 * table["qd_j1"], -2, 2, 3),
+                 "slide": (0.005 * table["q_j1"] + 0.003, 0.005 * table["qd_j1"],
+                           -0.05, 0.05, 0.5)}
+    for name, (q, qd, lower, upper, velocity) in followers.items():
+        middle, half = (lower + upper) / 2, 0.9 * (upper - lower) / 2
+        assert np.abs(q - middle).max() <= half * (1 + 1e-9), name
+        assert np.abs(qd).max() <= 0.9 * velocity * (1 + 1e-9), name

@@ -318,6 +318,11 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
             raise InputError(f"{where}: joint '{joint.name}' has velocity limit "
                              f"{velocity[j]:g}, below the {MIN_LIMIT:g} excite can move at",
                              "give it a usable <limit velocity> (0 or none: no limit)")
+    middle, half = (lower + upper) / 2, (upper - lower) / 2
+    keep = 1 - share
+    lower, upper, velocity = _followed(robot, middle - keep * half, middle + keep * half,
+                                       keep * velocity, keep)
+    for j, joint in enumerate(model.joints):
         if not np.isfinite(upper[j]) and not np.isfinite(velocity[j]):
             raise InputError(f"{where}: joint '{joint.name}' has neither position nor "
                              "velocity limits, so nothing bounds its motion",
@@ -330,9 +335,39 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
         if (limit < MIN_LIMIT).any():
             raise InputError(f"--acceleration-limit: {limit.min():g} is below the "
                              f"{MIN_LIMIT:g} excite can move at")
-    middle, half = (lower + upper) / 2, (upper - lower) / 2
-    keep = 1 - share
-    return Bounds(middle - keep * half, middle + keep * half, keep * velocity, keep * limit)
+    return Bounds(lower, upper, velocity, keep * limit)
+
+
+def _followed(robot: RobotLike, lower: np.ndarray, upper: np.ndarray,
+              velocity: np.ndarray, keep: float
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The drivers' bounds with the margin, positions [rad|m] and |q̇| [/s], narrowed
+    so that each mimic joint (q = multiplier·q_driver + offset) keeps its own limits
+    with the margin (`keep` of its half range about its middle, of its |q̇| limit)."""
+    model = robot.model
+    lower, upper, velocity = lower.copy(), upper.copy(), velocity.copy()
+    for mimic in model.mimics:
+        d, m = mimic.driver, mimic.multiplier
+        if d is None or m == 0:
+            continue
+        if mimic.velocity:
+            velocity[d] = min(velocity[d], keep * mimic.velocity / abs(m))
+        if mimic.lower is None or mimic.upper is None or not mimic.upper > mimic.lower:
+            continue
+        middle, half = (mimic.lower + mimic.upper) / 2, keep * (mimic.upper - mimic.lower) / 2
+        low, high = sorted(((middle - half - mimic.offset) / m,
+                            (middle + half - mimic.offset) / m))
+        lower[d] = low if np.isnan(lower[d]) else max(lower[d], low)
+        upper[d] = high if np.isnan(upper[d]) else min(upper[d], high)
+        if not upper[d] - lower[d] >= MIN_LIMIT:
+            driver = model.joints[d].name
+            raise InputError(
+                f"{model.description.path}: joint '{driver}' has no range of width "
+                f"{MIN_LIMIT:g} within its limits where its mimic joint '{mimic.name}' "
+                f"(q = {m:g}·q_{driver} + {mimic.offset:g}) keeps its own "
+                f"[{mimic.lower:g}, {mimic.upper:g}] (with the margin)",
+                "lower --margin, or widen the limits of one of the two")
+    return lower, upper, velocity
 
 
 def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
@@ -390,6 +425,9 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
     result.inputs = {"robot": robot.source, "versions": {"robodyn": __version__}}
     result.notes.append("used: the share of each limit with the margin taken off the "
                         "URDF's (position about the middle of its range)")
+    if robot.model.mimics:
+        result.notes.append("a joint's limits include its mimic joints' (with the margin), "
+                            "mapped through their coupling, where those are tighter")
     if contact is not None:
         result.warnings.append(f"the trajectory touches: {contact}")
     if not found.converged:
