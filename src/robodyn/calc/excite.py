@@ -94,8 +94,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     _check_starts(robot, family, bounds, len(samples), limit)
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
-    import scipy.linalg  # noqa: F401  (loaded before the limit, which holds only the
-    import scipy.optimize  # noqa: F401  BLAS libraries loaded when it is entered)
+    # scipy's OpenBLAS is loaded before the limit, which holds only those loaded by then
+    from scipy import linalg, optimize  # noqa: F401
     from threadpoolctl import threadpool_limits
 
     try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
