@@ -283,3 +283,48 @@ def test_mimic_joints_keep_their_own_limits_with_the_margin(tmp_path):
         middle, half = (lower + upper) / 2, 0.9 * (upper - lower) / 2
         assert np.abs(q - middle).max() <= half * (1 + 1e-9), name
         assert np.abs(qd).max() <= 0.9 * velocity * (1 + 1e-9), name
+
+
+def test_the_condition_number_is_that_of_the_written_trajectory(tmp_path, monkeypatch):
+    """The summary's κ is the written file's: its series (refitted from the rows) on the
+    optimisation samples, Pinocchio's regressor plus rotor and friction columns on the
+    chosen base columns, each at unit norm. scara at 2 s, K = 3 has its motion scaled
+    by ~0.1 % after the search to keep the limits on the 100 Hz rows."""
+    import pinocchio as pin
+
+    from robodyn.identification.excitation import Regressor
+
+    from support import ROOT
+
+    chosen = []
+    choose = Regressor.choose_columns
+    monkeypatch.setattr(Regressor, "choose_columns",
+                        lambda self, W: chosen.append(choose(self, W)) or chosen[-1])
+    out = tmp_path / "scara.csv"
+    info = robodyn.excite("scara", duration="2 s", harmonics=3, output=str(out)).info
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    model = pin.buildModelFromUrdf(str(ROOT / "robots" / "scara.urdf"))
+    names = list(model.names[1:])
+    w, K = 2 * np.pi * info["base_frequency"], info["harmonics"]
+    k = np.arange(1, K + 1)
+
+    def basis(t):
+        t = np.asarray(t)[:, None]
+        wk = w * k
+        return (np.hstack([np.ones_like(t), np.sin(wk * t), np.cos(wk * t)]),
+                np.hstack([np.zeros_like(t), wk * np.cos(wk * t), -wk * np.sin(wk * t)]),
+                np.hstack([np.zeros_like(t), -(w * k) ** 2 * np.sin(w * k * t),
+                           -(w * k) ** 2 * np.cos(w * k * t)]))
+
+    q_rows = np.column_stack([table[f"q_{name}"] for name in names])
+    x = np.linalg.lstsq(basis(table["t"])[0], q_rows, rcond=None)[0]
+    t = np.arange(info["samples"]) * info["duration"] / info["samples"]
+    q, qd, qdd = (B @ x for B in basis(t))
+    qd = np.where(np.abs(qd) < 1e-9, 0.0, qd)  # at rest at t = 0: no Coulomb sign
+    data = model.createData()
+    W = np.vstack([np.hstack([pin.computeJointTorqueRegressor(model, data, q[i], qd[i], qdd[i]),
+                              np.diag(qdd[i]), np.diag(qd[i]), np.diag(np.sign(qd[i]))])
+                   for i in range(len(t))])
+    B = W[:, chosen[-1]]
+    sigma = np.linalg.svd(B / np.linalg.norm(B, axis=0), compute_uv=False)
+    assert info["condition_number"] == pytest.approx(sigma[0] / sigma[-1], rel=1e-9)

@@ -110,6 +110,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
+    if not np.array_equal(x, found.coefficients):  # the summary's κ is the written one's
+        found = found.refitted(robot.model, x)
     q, qd, qdd = family.states(x, t)
     _check_limits(robot, bounds, q, qd, qdd)
     if output is not None:

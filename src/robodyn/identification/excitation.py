@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
@@ -228,7 +228,7 @@ class Excitation:
         random_conditions: κ of each random set scaled into the limits.
         base_columns: how many base columns the regressor has (of `total_columns`).
         iterations, converged, message: what SLSQP said.
-        samples: the optimisation samples' times [s].
+        samples: the optimisation samples' times [s]; columns: the base columns.
     """
 
     family: Fourier
@@ -242,6 +242,15 @@ class Excitation:
     converged: bool
     message: str
     samples: np.ndarray = field(repr=False)
+    columns: np.ndarray = field(repr=False)
+
+    def refitted(self, model: RobotModel, coefficients: np.ndarray) -> Excitation:
+        """This excitation with other coefficients (its motion scaled or shrunk after the
+        search) and their κ, on the same samples and base columns."""
+        regressor = Regressor(model)
+        regressor.columns = self.columns
+        kappa = regressor.condition(*self.family.states(coefficients, self.samples))
+        return replace(self, coefficients=coefficients, condition=kappa)
 
 
 def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.ndarray,
@@ -295,7 +304,7 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         kept, kappa = best, min(random)
     return Excitation(family, kept, float(kappa), float(min(random)), random,
                       len(columns), W.shape[1], int(answer.nit),
-                      bool(answer.success), str(answer.message), samples)
+                      bool(answer.success), str(answer.message), samples, columns)
 
 
 def _clearance_constraint(clearance: Clearance, family: Fourier, t: np.ndarray,
