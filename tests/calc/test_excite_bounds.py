@@ -77,7 +77,7 @@ def test_the_optimiser_reports_its_measured_evaluation_before_searching():
     family, bounds = _family(2.0, 3, None), _bounds(robot, 0.1, None)
     seen: list[float] = []
 
-    def stop(seconds: float) -> None:
+    def stop(seconds: float, clearance: float) -> None:
         seen.append(seconds)
         raise InputError("stopped")
 
@@ -328,3 +328,27 @@ def test_the_condition_number_is_that_of_the_written_trajectory(tmp_path, monkey
     B = W[:, chosen[-1]]
     sigma = np.linalg.svd(B / np.linalg.norm(B, axis=0), compute_uv=False)
     assert info["condition_number"] == pytest.approx(sigma[0] / sigma[-1], rel=1e-9)
+
+
+def test_the_collision_check_counts_in_the_search_estimate(monkeypatch):
+    """ir6's clearance (its value and gradient once per SLSQP iteration) is part of the
+    search's cost: made 50 ms slower per call, the search is refused by --max-seconds
+    before it starts, with the clearance's measured cost in the message."""
+    import time
+
+    from robodyn.calc.clearance import Clearance
+
+    def slow(method):
+        def wrapped(self, *args, **kwargs):
+            time.sleep(0.05)
+            return method(self, *args, **kwargs)
+        return wrapped
+
+    monkeypatch.setattr(Clearance, "__call__", slow(Clearance.__call__))
+    monkeypatch.setattr(Clearance, "gradient", slow(Clearance.gradient))
+    searched = []
+    monkeypatch.setattr("scipy.optimize.minimize",
+                        lambda *args, **kwargs: searched.append(1) or pytest.fail("searched"))
+    with pytest.raises(InputError, match=r"collision check") as refused:
+        robodyn.excite("ir6", duration="2 s", harmonics=2, max_seconds="8 s")
+    assert not searched and "--max-seconds" in refused.value.message

@@ -219,22 +219,26 @@ def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: in
 
 
 def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limit: float
-           ) -> Callable[[float], None]:
-    """What `optimise` calls with the measured seconds of one evaluation: refuses the
-    search when its estimate (`MAX_ITERATIONS` iterations at that cost) is over `limit`."""
+           ) -> Callable[[float, float], None]:
+    """What `optimise` calls with the measured seconds of one evaluation and of the
+    collision check per iteration: refuses the search when its estimate
+    (`MAX_ITERATIONS` iterations at those costs) is over `limit`."""
     n = len(robot.joints)
 
-    def check(evaluation: float) -> None:
-        seconds = estimated_seconds(n, family.harmonics, samples,
-                                    _constraints(bounds, samples), evaluation=evaluation)
+    def check(evaluation: float, clearance: float = 0.0) -> None:
+        seconds = MAX_ITERATIONS * clearance + estimated_seconds(
+            n, family.harmonics, samples, _constraints(bounds, samples), evaluation=evaluation)
         if seconds > limit:
+            checked = (f", the collision check {clearance * 1e3:.3g} ms per iteration"
+                       if clearance else "")
             raise InputError(
                 f"{robot.model.description.path}: excite's optimiser would take up to "
                 f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
                 f"{n * family.size} coefficients, {samples} samples: a {samples * n} × "
                 f"{13 * n} regressor, {evaluation * 1e3:.3g} ms per evaluation as measured, "
-                f"{n * family.size + 1} evaluations per iteration, up to {MAX_ITERATIONS} "
-                f"iterations); at most {limit:g} s (--max-seconds)", _way_out(seconds))
+                f"{n * family.size + 1} evaluations per iteration{checked}, up to "
+                f"{MAX_ITERATIONS} iterations); at most {limit:g} s (--max-seconds)",
+                _way_out(seconds))
     return check
 
 

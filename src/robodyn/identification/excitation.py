@@ -255,7 +255,7 @@ class Excitation:
 
 def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.ndarray,
              seed: int = 0, clearance: Clearance | None = None, max_iterations: int = 60,
-             measured: Callable[[float], None] | None = None) -> Excitation:
+             measured: Callable[[float, float], None] | None = None) -> Excitation:
     """The member of the family of least regressor condition number within the bounds.
 
     Args:
@@ -264,7 +264,9 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         seed: the random starts' seed (the result is deterministic for it).
         clearance: positions (M, n) → clearances [m] that must stay ≥ 0, or None.
         measured: called before the search with the seconds one objective evaluation
-            took (the mean over the random starts' κ); it may raise to stop there.
+            took (the mean over the random starts' κ) and the seconds the clearance costs
+            per iteration (its value twice and its gradient, at the start; 0 without
+            one); it may raise to stop there.
 
     Raises:
         ValueError: no random start is clear of collisions.
@@ -282,9 +284,10 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
     columns = regressor.choose_columns(W)
     started = time.perf_counter()
     random = [regressor.condition(*family.states(x, samples)) for x in usable]
-    if measured is not None:
-        measured((time.perf_counter() - started) / len(usable))
+    evaluation = (time.perf_counter() - started) / len(usable)
     best = usable[int(np.argmin(random))]
+    if measured is not None:
+        measured(evaluation, _clearance_seconds(clearance, family.states(best, samples)[0]))
     shape = best.shape
 
     def objective(flat: np.ndarray) -> float:
@@ -305,6 +308,19 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
     return Excitation(family, kept, float(kappa), float(min(random)), random,
                       len(columns), W.shape[1], int(answer.nit),
                       bool(answer.success), str(answer.message), samples, columns)
+
+
+def _clearance_seconds(clearance: Clearance | None, positions: np.ndarray) -> float:
+    """The clearance's cost per SLSQP iteration [s]: its value twice (the iterate and a
+    line-search step) and its gradient, timed at `positions` (0 without a clearance)."""
+    if clearance is None:
+        return 0.0
+    started = time.perf_counter()
+    clearance(positions)
+    value = time.perf_counter() - started
+    started = time.perf_counter()
+    clearance.gradient(positions)
+    return 2 * value + time.perf_counter() - started
 
 
 def _clearance_constraint(clearance: Clearance, family: Fourier, t: np.ndarray,
