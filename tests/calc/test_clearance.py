@@ -214,3 +214,31 @@ def test_the_pendulum_checks_nothing():
     clearance = Clearance(model, np.zeros(1))
     assert [b.link for b in clearance.bodies] == ["base", "bob"]
     assert not clearance.checked
+
+
+def test_pair_gaps_are_the_least_over_every_sphere_pair(rng):
+    """Each pair's gap is the least, over the two links' covering spheres, of the world
+    distance between centres minus both radii (Pinocchio's frame placements, sphere by
+    sphere); ir6 over random poses, twice (the second reuses the pairs' spheres)."""
+    import pinocchio as pin
+
+    import robodyn
+
+    model = robodyn.load("ir6").model
+    clearance = Clearance(model, np.zeros(len(model.joints)))
+    positions = rng.uniform(-1.5, 1.5, (7, len(model.joints)))
+    data = model.model.createData()
+    expected = np.full((len(positions), len(clearance.pairs)), np.inf)
+    for m, q in enumerate(positions):
+        pin.framesForwardKinematics(model.model, data, model.configuration(q))
+        world = [b.centres @ data.oMf[b.frame].rotation.T + data.oMf[b.frame].translation
+                 for b in clearance.bodies]
+        for index, (i, k) in enumerate(clearance.pairs):
+            for a, ra in zip(world[i], clearance.bodies[i].radii, strict=True):
+                for b, rb in zip(world[k], clearance.bodies[k].radii, strict=True):
+                    expected[m, index] = min(expected[m, index],
+                                             np.linalg.norm(a - b) - ra - rb)
+    assert clearance.pairs
+    for _ in range(2):
+        gaps = clearance.per_sample(positions)[:, len(clearance.grounded):]
+        np.testing.assert_allclose(gaps, expected, rtol=0, atol=1e-12)

@@ -91,6 +91,8 @@ class Clearance:
                                       for k, b in enumerate(self.bodies)] or [np.zeros(0, int)])
         self._local = np.vstack([b.centres for b in self.bodies] or [np.zeros((0, 3))])
         self._radii = np.concatenate([b.radii for b in self.bodies] or [np.zeros(0)])
+        self._pairs_key: tuple[tuple[int, int], ...] | None = None
+        self._pairs_spheres = (np.zeros(0, int), np.zeros(0, int), np.zeros(0, int))
         everything = [(i, k) for i in range(len(self.bodies)) for k in range(i)]
         ground, gaps = self._gaps(np.asarray(reference, dtype=float)[None, :], everything)
         parents = model.model.parents
@@ -171,23 +173,30 @@ class Clearance:
         ground = np.column_stack([low[:, self._owner == k].min(axis=1) for k in range(count)])
         gaps = np.full((M, len(pairs)), np.inf)
         if pairs:
-            first, second, which = self._sphere_pairs(pairs)
-            apart = np.linalg.norm(world[:, first] - world[:, second], axis=2)
+            first, second, starts = self._sphere_pairs(pairs)
+            step = world[:, first] - world[:, second]
+            apart = np.sqrt(np.einsum("msp,msp->ms", step, step))
             apart -= self._radii[first] + self._radii[second]
-            for index in range(len(pairs)):
-                gaps[:, index] = apart[:, which == index].min(axis=1)
+            gaps = np.minimum.reduceat(apart, starts, axis=1)  # each pair's spheres in a row
         return ground, gaps
 
     def _sphere_pairs(self, pairs: list[tuple[int, int]]
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The sphere indices of body pairs, and the pair each belongs to."""
-        first, second, which = [], [], []
-        for index, (i, k) in enumerate(pairs):
-            a, b = np.flatnonzero(self._owner == i), np.flatnonzero(self._owner == k)
-            first.append(np.repeat(a, len(b)))
-            second.append(np.tile(b, len(a)))
-            which.append(np.full(len(a) * len(b), index))
-        return np.concatenate(first), np.concatenate(second), np.concatenate(which)
+        """The sphere indices of body pairs, pair after pair, and where each pair's
+        sphere pairs start (every body has a sphere); kept for the pairs last asked."""
+        key = tuple(pairs)
+        if self._pairs_key != key:
+            first, second, starts, count = [], [], [], 0
+            for i, k in pairs:
+                a, b = np.flatnonzero(self._owner == i), np.flatnonzero(self._owner == k)
+                first.append(np.repeat(a, len(b)))
+                second.append(np.tile(b, len(a)))
+                starts.append(count)
+                count += len(a) * len(b)
+            self._pairs_key = key
+            self._pairs_spheres = (np.concatenate(first), np.concatenate(second),
+                                   np.array(starts))
+        return self._pairs_spheres
 
 
 def _adjacent(a: int, b: int, parents: list[int]) -> bool:
