@@ -110,3 +110,14 @@ def test_a_robot_without_moving_joints_exits_3(tmp_path):
         '<joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint></robot>')
     result = run("excite", "still.urdf", "-o", "out.csv", code=3)
     assert "no moving joint" in result.stderr and not (tmp_path / "out.csv").exists()
+
+
+def test_dash_writes_the_trajectory_alone_to_stdout_and_the_summary_to_stderr():
+    """-o -: stdout is the trajectory's CSV alone (as simulate and inverse write a run),
+    the summary goes to stderr."""
+    result = run("excite", *ARM, "-o", "-")
+    lines = result.stdout.splitlines()
+    assert lines[0] == ('"t","q_shoulder","qd_shoulder","qdd_shoulder","q_elbow","qd_elbow",'
+                        '"qdd_elbow"')
+    assert len(lines) == 1 + 501 and all(len(line.split(",")) == 7 for line in lines)
+    assert "robodyn excite: two_link_arm" in result.stderr

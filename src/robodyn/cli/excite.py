@@ -73,4 +73,8 @@ def excite(robot: str, sources: SourceOptions, duration: str, harmonics: int,
                          "--summary")
     for message in summary.warnings:
         warn(message)
-    emit(calculation_renderer(fmt, output.summary)(summary), output.summary, files)
+    text = calculation_renderer(fmt, output.summary)(summary)
+    if output.summary is None and output.output == "-":  # stdout carries the trajectory
+        click.echo(text, nl=False, err=True)
+    else:
+        emit(text, output.summary, files)
