@@ -352,3 +352,12 @@ def test_the_collision_check_counts_in_the_search_estimate(monkeypatch):
     with pytest.raises(InputError, match=r"collision check") as refused:
         robodyn.excite("ir6", duration="2 s", harmonics=2, max_seconds="8 s")
     assert not searched and "--max-seconds" in refused.value.message
+
+
+@pytest.mark.parametrize("harmonics", [2.5, "3", 7.0001])
+def test_harmonics_that_are_not_a_whole_number_say_so(harmonics):
+    """The API's harmonics=2.5 (or the text "3") is refused as not a whole number, not
+    as "below 2"."""
+    with pytest.raises(InputError, match=r"--harmonics: .* is not a whole number") as refused:
+        robodyn.excite("two_link_arm", duration="2 s", harmonics=harmonics)
+    assert "below" not in refused.value.message

@@ -267,7 +267,11 @@ def _check_limits(robot: RobotLike, bounds: Bounds, q: np.ndarray, qd: np.ndarra
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
     """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
     span = _positive(duration, units.TIME, "--duration")
-    if int(harmonics) != harmonics or harmonics < 2:
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, float, np.number)) \
+            or not float(harmonics).is_integer():
+        raise InputError(f"--harmonics: {harmonics!r} is not a whole number",
+                         f"give 2 … {MAX_HARMONICS} (5 is the default)")
+    if harmonics < 2:
         raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
                          "fixed by starting and ending at rest: give 2 or more")
     if harmonics > MAX_HARMONICS:
