@@ -361,3 +361,27 @@ def test_harmonics_that_are_not_a_whole_number_say_so(harmonics):
     with pytest.raises(InputError, match=r"--harmonics: .* is not a whole number") as refused:
         robodyn.excite("two_link_arm", duration="2 s", harmonics=harmonics)
     assert "below" not in refused.value.message
+
+
+def test_one_acceleration_limit_is_checked_against_each_joints_dimension():
+    """One --acceleration-limit with a unit holds for every joint in that joint's own
+    dimension: "3 rad/s^2" on scara (its quill is prismatic) is refused at the quill
+    instead of becoming 3 m/s²; a bare number holds for all; "0.5 m/s^2" is refused at
+    j1."""
+    from robodyn.calc.excite import _bounds
+
+    robot = robodyn.load("scara")
+    with pytest.raises(InputError, match=r"joint 'quill'.*not an acceleration"):
+        _bounds(robot, 0.1, "3 rad/s^2")
+    with pytest.raises(InputError, match=r"joint 'j1'.*not an angular acceleration"):
+        _bounds(robot, 0.1, "0.5 m/s^2")
+    np.testing.assert_allclose(_bounds(robot, 0.1, "2").acceleration, 0.9 * 2.0)
+
+
+def test_acceleration_limits_named_for_some_joints_leave_the_others_unlimited():
+    """--acceleration-limit "quill=0.5": the quill's |q̈| ≤ 0.9·0.5 m/s², the other joints
+    without an acceleration limit (not a limit of 0, which was refused)."""
+    from robodyn.calc.excite import _bounds
+
+    limit = _bounds(robodyn.load("scara"), 0.1, "quill=0.5").acceleration
+    assert limit[2] == pytest.approx(0.45) and np.isinf(np.delete(limit, 2)).all()

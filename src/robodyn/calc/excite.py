@@ -26,7 +26,7 @@ from robodyn.results import Result, column
 from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar
-from robodyn.values.vectors import JOINT_QUANTITY_KINDS
+from robodyn.values.vectors import JOINT_QUANTITY_KINDS, parse_items
 
 if TYPE_CHECKING:
     from robodyn.calc.robot_like import RobotLike
@@ -381,13 +381,27 @@ def _followed(robot: RobotLike, lower: np.ndarray, upper: np.ndarray,
 
 
 def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
-    """Acceleration limits [rad/s²|m/s²]: one value for every joint, or one per joint."""
-    try:
-        one = as_scalar(value, units.ANGULAR_ACCELERATION,  # type: ignore[arg-type]
-                        "--acceleration-limit")
-    except (InputError, TypeError, ValueError):
-        return robot.values(value, "qdd", "--acceleration-limit")
-    return np.full(len(robot.joints), one)
+    """Acceleration limits [rad/s²|m/s²]: one value for every joint (each in its own
+    dimension: "3 rad/s^2" is no limit for a prismatic joint), one per joint, or
+    `name=value` for some joints (the others unlimited)."""
+    what = "--acceleration-limit"
+    if not isinstance(value, str):
+        try:
+            return np.full(len(robot.joints), as_scalar(
+                value, units.ANGULAR_ACCELERATION, what))  # type: ignore[arg-type]
+        except (InputError, TypeError, ValueError):
+            return robot.values(value, "qdd", what)
+    items = parse_items(value, what)
+    kinds = JOINT_QUANTITY_KINDS["qdd"]
+    if len(items) == 1 and items[0].name is None:
+        return np.array([items[0].to_si(kinds[int(prismatic)], f"{what} of joint '{name}'")
+                         for name, prismatic in zip(robot.joints, robot.model.prismatic,
+                                                    strict=True)])
+    limit = robot.values(value, "qdd", what)
+    named = {item.name for item in items if item.name is not None}
+    if named:  # a joint not named has no limit (a vector's others-0 would be a limit of 0)
+        limit = np.where([name in named for name in robot.joints], limit, np.inf)
+    return limit
 
 
 def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearance | None

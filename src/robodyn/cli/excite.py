@@ -33,7 +33,8 @@ from robodyn.render import calculation_renderer
 @click.option("--margin", default="10%", show_default=True,
               help="Share of each limit kept free (position about the range's middle).")
 @click.option("--acceleration-limit", metavar="A",
-              help="|q̈| limit [rad/s²|m/s²], one for all joints or one per joint.")
+              help="|q̈| limit [rad/s²|m/s²], one for all joints (in each joint's "
+                   "dimension), one per joint, or NAME=VALUE for some (others unlimited).")
 @click.option("--max-seconds", metavar="S", default="120 s", show_default=True,
               help="Longest optimisation allowed, estimated from the measured cost of "
                    "one evaluation before the search (refused beyond).")
