@@ -77,7 +77,7 @@ def test_the_optimiser_reports_its_measured_evaluation_before_searching():
     family, bounds = _family(2.0, 3, None), _bounds(robot, 0.1, None)
     seen: list[float] = []
 
-    def stop(seconds: float) -> None:
+    def stop(seconds: float, clearance: float) -> None:
         seen.append(seconds)
         raise InputError("stopped")
 
@@ -239,3 +239,149 @@ def test_a_joint_name_with_a_control_character_is_refused_before_writing(tmp_pat
     assert warning.startswith("warning: ") and f"joint '{shown}'" in warning
     assert error.startswith(f"Error: column 'q_{shown}'")
     assert not out.exists()
+
+
+def test_the_first_call_in_a_process_gives_the_same_trajectory_as_later_ones(tmp_path):
+    """The API's first excite in a fresh interpreter (BLAS on two threads, scipy not yet
+    imported) writes the bytes its second call and the CLI write: the one-BLAS-thread
+    limit also holds scipy's own OpenBLAS, which the search loads."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import robodyn.api as a, sys\n"
+            "for name in sys.argv[1:]:\n"
+            "    a.excite('two_link_arm', duration='2 s', harmonics=3, output=name)\n")
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="2")
+    subprocess.run([sys.executable, "-c", code, "first.csv", "second.csv"], cwd=tmp_path,
+                   env=env, check=True)
+    run("excite", *ARM, "-o", str(tmp_path / "cli.csv"))
+    first = (tmp_path / "first.csv").read_bytes()
+    assert first == (tmp_path / "second.csv").read_bytes()
+    assert first == (tmp_path / "cli.csv").read_bytes()
+
+
+def test_mimic_joints_keep_their_own_limits_with_the_margin(tmp_path):
+    """A mimic joint's URDF limits bind its driver: mimic_chain's 'twist' (= −spin,
+    continuous) stays within 90 % of its ±3 rad and 4 rad/s, 'j2' (= 0.5·j1 + 0.2) and
+    'slide' (= 0.005·j1 + 0.003) within theirs, on every written row."""
+    import csv
+
+    from support import ROOT
+
+    out = tmp_path / "mimic.csv"
+    run("excite", str(ROOT / "tests" / "data" / "mimic_chain.urdf"), "--duration", "2 s",
+        "--harmonics", "3", "-o", str(out))
+    rows = list(csv.reader(out.open()))
+    table = {name: np.array([float(row[k]) for row in rows[1:]])
+             for k, name in enumerate(rows[0])}
+    followers = {"twist": (-table["q_spin"], table["qd_spin"], -3, 3, 4),
+                 "j2": (0.5 * table["q_j1"] + 0.2, 0.5 * table["qd_j1"], -2, 2, 3),
+                 "slide": (0.005 * table["q_j1"] + 0.003, 0.005 * table["qd_j1"],
+                           -0.05, 0.05, 0.5)}
+    for name, (q, qd, lower, upper, velocity) in followers.items():
+        middle, half = (lower + upper) / 2, 0.9 * (upper - lower) / 2
+        assert np.abs(q - middle).max() <= half * (1 + 1e-9), name
+        assert np.abs(qd).max() <= 0.9 * velocity * (1 + 1e-9), name
+
+
+def test_the_condition_number_is_that_of_the_written_trajectory(tmp_path, monkeypatch):
+    """The summary's κ is the written file's: its series (refitted from the rows) on the
+    optimisation samples, Pinocchio's regressor plus rotor and friction columns on the
+    chosen base columns, each at unit norm. scara at 2 s, K = 3 has its motion scaled
+    by ~0.1 % after the search to keep the limits on the 100 Hz rows."""
+    import pinocchio as pin
+
+    from robodyn.identification.excitation import Regressor
+
+    from support import ROOT
+
+    chosen = []
+    choose = Regressor.choose_columns
+    monkeypatch.setattr(Regressor, "choose_columns",
+                        lambda self, W: chosen.append(choose(self, W)) or chosen[-1])
+    out = tmp_path / "scara.csv"
+    info = robodyn.excite("scara", duration="2 s", harmonics=3, output=str(out)).info
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    model = pin.buildModelFromUrdf(str(ROOT / "robots" / "scara.urdf"))
+    names = list(model.names[1:])
+    w, K = 2 * np.pi * info["base_frequency"], info["harmonics"]
+    k = np.arange(1, K + 1)
+
+    def basis(t):
+        t = np.asarray(t)[:, None]
+        wk = w * k
+        return (np.hstack([np.ones_like(t), np.sin(wk * t), np.cos(wk * t)]),
+                np.hstack([np.zeros_like(t), wk * np.cos(wk * t), -wk * np.sin(wk * t)]),
+                np.hstack([np.zeros_like(t), -(w * k) ** 2 * np.sin(w * k * t),
+                           -(w * k) ** 2 * np.cos(w * k * t)]))
+
+    q_rows = np.column_stack([table[f"q_{name}"] for name in names])
+    x = np.linalg.lstsq(basis(table["t"])[0], q_rows, rcond=None)[0]
+    t = np.arange(info["samples"]) * info["duration"] / info["samples"]
+    q, qd, qdd = (B @ x for B in basis(t))
+    qd = np.where(np.abs(qd) < 1e-9, 0.0, qd)  # at rest at t = 0: no Coulomb sign
+    data = model.createData()
+    W = np.vstack([np.hstack([pin.computeJointTorqueRegressor(model, data, q[i], qd[i], qdd[i]),
+                              np.diag(qdd[i]), np.diag(qd[i]), np.diag(np.sign(qd[i]))])
+                   for i in range(len(t))])
+    B = W[:, chosen[-1]]
+    sigma = np.linalg.svd(B / np.linalg.norm(B, axis=0), compute_uv=False)
+    assert info["condition_number"] == pytest.approx(sigma[0] / sigma[-1], rel=1e-9)
+
+
+def test_the_collision_check_counts_in_the_search_estimate(monkeypatch):
+    """ir6's clearance (its value and gradient once per SLSQP iteration) is part of the
+    search's cost: made 50 ms slower per call, the search is refused by --max-seconds
+    before it starts, with the clearance's measured cost in the message."""
+    import time
+
+    from robodyn.calc.clearance import Clearance
+
+    def slow(method):
+        def wrapped(self, *args, **kwargs):
+            time.sleep(0.05)
+            return method(self, *args, **kwargs)
+        return wrapped
+
+    monkeypatch.setattr(Clearance, "__call__", slow(Clearance.__call__))
+    monkeypatch.setattr(Clearance, "gradient", slow(Clearance.gradient))
+    searched = []
+    monkeypatch.setattr("scipy.optimize.minimize",
+                        lambda *args, **kwargs: searched.append(1) or pytest.fail("searched"))
+    with pytest.raises(InputError, match=r"collision check") as refused:
+        robodyn.excite("ir6", duration="2 s", harmonics=2, max_seconds="8 s")
+    assert not searched and "--max-seconds" in refused.value.message
+
+
+@pytest.mark.parametrize("harmonics", [2.5, "3", 7.0001])
+def test_harmonics_that_are_not_a_whole_number_say_so(harmonics):
+    """The API's harmonics=2.5 (or the text "3") is refused as not a whole number, not
+    as "below 2"."""
+    with pytest.raises(InputError, match=r"--harmonics: .* is not a whole number") as refused:
+        robodyn.excite("two_link_arm", duration="2 s", harmonics=harmonics)
+    assert "below" not in refused.value.message
+
+
+def test_one_acceleration_limit_is_checked_against_each_joints_dimension():
+    """One --acceleration-limit with a unit holds for every joint in that joint's own
+    dimension: "3 rad/s^2" on scara (its quill is prismatic) is refused at the quill
+    instead of becoming 3 m/s²; a bare number holds for all; "0.5 m/s^2" is refused at
+    j1."""
+    from robodyn.calc.excite import _bounds
+
+    robot = robodyn.load("scara")
+    with pytest.raises(InputError, match=r"joint 'quill'.*not an acceleration"):
+        _bounds(robot, 0.1, "3 rad/s^2")
+    with pytest.raises(InputError, match=r"joint 'j1'.*not an angular acceleration"):
+        _bounds(robot, 0.1, "0.5 m/s^2")
+    np.testing.assert_allclose(_bounds(robot, 0.1, "2").acceleration, 0.9 * 2.0)
+
+
+def test_acceleration_limits_named_for_some_joints_leave_the_others_unlimited():
+    """--acceleration-limit "quill=0.5": the quill's |q̈| ≤ 0.9·0.5 m/s², the other joints
+    without an acceleration limit (not a limit of 0, which was refused)."""
+    from robodyn.calc.excite import _bounds
+
+    limit = _bounds(robodyn.load("scara"), 0.1, "quill=0.5").acceleration
+    assert limit[2] == pytest.approx(0.45) and np.isinf(np.delete(limit, 2)).all()

@@ -26,7 +26,7 @@ from robodyn.results import Result, column
 from robodyn.runs.run_file import check_run_names, check_run_path, write_run
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar
-from robodyn.values.vectors import JOINT_QUANTITY_KINDS
+from robodyn.values.vectors import JOINT_QUANTITY_KINDS, parse_items
 
 if TYPE_CHECKING:
     from robodyn.calc.robot_like import RobotLike
@@ -94,10 +94,13 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     _check_starts(robot, family, bounds, len(samples), limit)
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
+    # scipy's OpenBLAS is loaded before the limit, which holds only those loaded by then
+    from scipy import linalg, optimize  # noqa: F401
     from threadpoolctl import threadpool_limits
 
     try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
-        # summation order, so the same seed gives the same trajectory in the API too
+        # summation order, so the same seed gives the same trajectory in the API too,
+        # on its first call (scipy brings an OpenBLAS of its own beside numpy's)
         with threadpool_limits(limits=1, user_api="blas"):
             found = optimise(robot.model, family, bounds, samples, seed=seed,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
@@ -107,6 +110,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
+    if not np.array_equal(x, found.coefficients):  # the summary's κ is the written one's
+        found = found.refitted(robot.model, x)
     q, qd, qdd = family.states(x, t)
     _check_limits(robot, bounds, q, qd, qdd)
     if output is not None:
@@ -214,22 +219,26 @@ def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: in
 
 
 def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limit: float
-           ) -> Callable[[float], None]:
-    """What `optimise` calls with the measured seconds of one evaluation: refuses the
-    search when its estimate (`MAX_ITERATIONS` iterations at that cost) is over `limit`."""
+           ) -> Callable[[float, float], None]:
+    """What `optimise` calls with the measured seconds of one evaluation and of the
+    collision check per iteration: refuses the search when its estimate
+    (`MAX_ITERATIONS` iterations at those costs) is over `limit`."""
     n = len(robot.joints)
 
-    def check(evaluation: float) -> None:
-        seconds = estimated_seconds(n, family.harmonics, samples,
-                                    _constraints(bounds, samples), evaluation=evaluation)
+    def check(evaluation: float, clearance: float = 0.0) -> None:
+        seconds = MAX_ITERATIONS * clearance + estimated_seconds(
+            n, family.harmonics, samples, _constraints(bounds, samples), evaluation=evaluation)
         if seconds > limit:
+            checked = (f", the collision check {clearance * 1e3:.3g} ms per iteration"
+                       if clearance else "")
             raise InputError(
                 f"{robot.model.description.path}: excite's optimiser would take up to "
                 f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
                 f"{n * family.size} coefficients, {samples} samples: a {samples * n} × "
                 f"{13 * n} regressor, {evaluation * 1e3:.3g} ms per evaluation as measured, "
-                f"{n * family.size + 1} evaluations per iteration, up to {MAX_ITERATIONS} "
-                f"iterations); at most {limit:g} s (--max-seconds)", _way_out(seconds))
+                f"{n * family.size + 1} evaluations per iteration{checked}, up to "
+                f"{MAX_ITERATIONS} iterations); at most {limit:g} s (--max-seconds)",
+                _way_out(seconds))
     return check
 
 
@@ -258,7 +267,11 @@ def _check_limits(robot: RobotLike, bounds: Bounds, q: np.ndarray, qd: np.ndarra
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
     """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
     span = _positive(duration, units.TIME, "--duration")
-    if int(harmonics) != harmonics or harmonics < 2:
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, float, np.number)) \
+            or not float(harmonics).is_integer():
+        raise InputError(f"--harmonics: {harmonics!r} is not a whole number",
+                         f"give 2 … {MAX_HARMONICS} (5 is the default)")
+    if harmonics < 2:
         raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
                          "fixed by starting and ending at rest: give 2 or more")
     if harmonics > MAX_HARMONICS:
@@ -315,6 +328,11 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
             raise InputError(f"{where}: joint '{joint.name}' has velocity limit "
                              f"{velocity[j]:g}, below the {MIN_LIMIT:g} excite can move at",
                              "give it a usable <limit velocity> (0 or none: no limit)")
+    middle, half = (lower + upper) / 2, (upper - lower) / 2
+    keep = 1 - share
+    lower, upper, velocity = _followed(robot, middle - keep * half, middle + keep * half,
+                                       keep * velocity, keep)
+    for j, joint in enumerate(model.joints):
         if not np.isfinite(upper[j]) and not np.isfinite(velocity[j]):
             raise InputError(f"{where}: joint '{joint.name}' has neither position nor "
                              "velocity limits, so nothing bounds its motion",
@@ -327,19 +345,63 @@ def _bounds(robot: RobotLike, share: float, acceleration: Value | None) -> Bound
         if (limit < MIN_LIMIT).any():
             raise InputError(f"--acceleration-limit: {limit.min():g} is below the "
                              f"{MIN_LIMIT:g} excite can move at")
-    middle, half = (lower + upper) / 2, (upper - lower) / 2
-    keep = 1 - share
-    return Bounds(middle - keep * half, middle + keep * half, keep * velocity, keep * limit)
+    return Bounds(lower, upper, velocity, keep * limit)
+
+
+def _followed(robot: RobotLike, lower: np.ndarray, upper: np.ndarray,
+              velocity: np.ndarray, keep: float
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The drivers' bounds with the margin, positions [rad|m] and |q̇| [/s], narrowed
+    so that each mimic joint (q = multiplier·q_driver + offset) keeps its own limits
+    with the margin (`keep` of its half range about its middle, of its |q̇| limit)."""
+    model = robot.model
+    lower, upper, velocity = lower.copy(), upper.copy(), velocity.copy()
+    for mimic in model.mimics:
+        d, m = mimic.driver, mimic.multiplier
+        if d is None or m == 0:
+            continue
+        if mimic.velocity:
+            velocity[d] = min(velocity[d], keep * mimic.velocity / abs(m))
+        if mimic.lower is None or mimic.upper is None or not mimic.upper > mimic.lower:
+            continue
+        middle, half = (mimic.lower + mimic.upper) / 2, keep * (mimic.upper - mimic.lower) / 2
+        low, high = sorted(((middle - half - mimic.offset) / m,
+                            (middle + half - mimic.offset) / m))
+        lower[d] = low if np.isnan(lower[d]) else max(lower[d], low)
+        upper[d] = high if np.isnan(upper[d]) else min(upper[d], high)
+        if not upper[d] - lower[d] >= MIN_LIMIT:
+            driver = model.joints[d].name
+            raise InputError(
+                f"{model.description.path}: joint '{driver}' has no range of width "
+                f"{MIN_LIMIT:g} within its limits where its mimic joint '{mimic.name}' "
+                f"(q = {m:g}·q_{driver} + {mimic.offset:g}) keeps its own "
+                f"[{mimic.lower:g}, {mimic.upper:g}] (with the margin)",
+                "lower --margin, or widen the limits of one of the two")
+    return lower, upper, velocity
 
 
 def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
-    """Acceleration limits [rad/s²|m/s²]: one value for every joint, or one per joint."""
-    try:
-        one = as_scalar(value, units.ANGULAR_ACCELERATION,  # type: ignore[arg-type]
-                        "--acceleration-limit")
-    except (InputError, TypeError, ValueError):
-        return robot.values(value, "qdd", "--acceleration-limit")
-    return np.full(len(robot.joints), one)
+    """Acceleration limits [rad/s²|m/s²]: one value for every joint (each in its own
+    dimension: "3 rad/s^2" is no limit for a prismatic joint), one per joint, or
+    `name=value` for some joints (the others unlimited)."""
+    what = "--acceleration-limit"
+    if not isinstance(value, str):
+        try:
+            return np.full(len(robot.joints), as_scalar(
+                value, units.ANGULAR_ACCELERATION, what))  # type: ignore[arg-type]
+        except (InputError, TypeError, ValueError):
+            return robot.values(value, "qdd", what)
+    items = parse_items(value, what)
+    kinds = JOINT_QUANTITY_KINDS["qdd"]
+    if len(items) == 1 and items[0].name is None:
+        return np.array([items[0].to_si(kinds[int(prismatic)], f"{what} of joint '{name}'")
+                         for name, prismatic in zip(robot.joints, robot.model.prismatic,
+                                                    strict=True)])
+    limit = robot.values(value, "qdd", what)
+    named = {item.name for item in items if item.name is not None}
+    if named:  # a joint not named has no limit (a vector's others-0 would be a limit of 0)
+        limit = np.where([name in named for name in robot.joints], limit, np.inf)
+    return limit
 
 
 def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearance | None
@@ -387,6 +449,9 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
     result.inputs = {"robot": robot.source, "versions": {"robodyn": __version__}}
     result.notes.append("used: the share of each limit with the margin taken off the "
                         "URDF's (position about the middle of its range)")
+    if robot.model.mimics:
+        result.notes.append("a joint's limits include its mimic joints' (with the margin), "
+                            "mapped through their coupling, where those are tighter")
     if contact is not None:
         result.warnings.append(f"the trajectory touches: {contact}")
     if not found.converged:
