@@ -127,7 +127,7 @@ def test_payload_inertia_of_three_or_six_values():
                                        "need a payload mass"),
     ({"mass": None, "inertia": "1 1 1"}, "need a payload mass"),
     ({"mass": -1.0}, "--payload: mass -1 kg is negative"),
-    ({"mass": "2 m"}, "--payload entry 1: '2 m' is not a mass"),
+    ({"mass": "2 m"}, "--payload: '2 m' is not a mass"),
     ({"mass": 1.0, "inertia": "1 2 3 4"}, "--payload-inertia: expected 3 values"),
     ({"mass": 1.0, "inertia": "1 1 3"}, "principal moments 1, 1, 3 kg·m² are not those of a "
                                        "rigid body"),

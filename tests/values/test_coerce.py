@@ -138,3 +138,52 @@ def test_joint_vector_numbers_must_be_finite():
     """Numbers in joint order with an inf are refused."""
     with pytest.raises(InputError, match="--q: values must be finite"):
         as_joint_vector(np.array([0.0, np.inf]), NAMES, PRISMATIC, "q", "--q")
+
+
+def test_joint_vector_sequence_of_texts_converts_each_by_its_joint():
+    """A list of texts with units, in joint order, is converted entry by entry as a map's
+    values are (["90 deg", "10 cm"] → π/2 rad, 0.1 m); bare numbers in it are SI."""
+    values = as_joint_vector(["90 deg", "10 cm"], NAMES, PRISMATIC, "q", "--q")
+    np.testing.assert_allclose(values, [np.pi / 2, 0.1], rtol=1e-15)
+    np.testing.assert_array_equal(as_joint_vector(["0.5", 2], NAMES, PRISMATIC, "q", "--q"),
+                                  [0.5, 2.0])
+    with pytest.raises(InputError, match=r"--q of joint 'slide'.*'2 deg' is not a length"):
+        as_joint_vector([0, "2 deg"], NAMES, PRISMATIC, "q", "--q")
+
+
+def test_vector_sequence_of_texts_converts_each():
+    """as_vector takes a list of texts with units too (["1 N", "2 kN"] → 1, 2000 N)."""
+    np.testing.assert_allclose(as_vector(["1 N", "2 kN", 0], units.FORCE, "--force", 3),
+                               [1.0, 2000.0, 0.0], rtol=1e-15)
+
+
+@pytest.mark.parametrize("value", [["a", "b"], [1j, 0], [[0, 1], [2]], [None, {}],
+                                   b"0 0", {1, 2}, object(), (x for x in (1, 2))])
+def test_values_that_are_not_numbers_are_input_errors(value):
+    """Entries that are neither numbers nor texts with units (words, complex numbers,
+    nested lists, bytes, sets, objects, generators) are refused as an InputError naming
+    the option, never a bare ValueError or TypeError from NumPy."""
+    with pytest.raises(InputError, match=r"^--q") as caught:
+        as_joint_vector(value, NAMES, PRISMATIC, "q", "--q")
+    assert "\n" not in str(caught.value)
+    with pytest.raises(InputError, match=r"^--x"):
+        as_vector(value, units.LENGTH, "--x")
+
+
+@pytest.mark.parametrize("value", [[1.0], None, np.array([0.5]), {"a": 1}, 1j])
+def test_scalar_that_is_not_a_number_is_an_input_error(value):
+    """as_scalar (a map's entry, a payload mass) of a list, None, an array, a dict, a
+    complex number: an InputError naming the option and the value."""
+    with pytest.raises(InputError, match=r"^--payload: expected a number"):
+        as_scalar(value, units.MASS, "--payload")
+
+
+def test_one_value_of_the_wrong_kind_is_named_by_its_option_alone():
+    """A scalar, a map's entry or a list's entry of the wrong kind is named once: "--q of
+    joint 'slide': '2 deg'", "--force entry 2: '1 kg'" (no "entry 1" after it)."""
+    with pytest.raises(InputError, match=r"^--q of joint 'slide': '2 deg' is not a length"):
+        as_joint_vector({"slide": "2 deg"}, NAMES, PRISMATIC, "q", "--q")
+    with pytest.raises(InputError, match=r"^--force entry 2: '1 kg' is not a force"):
+        as_vector([0, "1 kg", 0], units.FORCE, "--force", 3)
+    with pytest.raises(InputError, match=r"^--payload: '3 s' is not a mass"):
+        as_scalar("3 s", units.MASS, "--payload")

@@ -226,7 +226,8 @@ def parse_vector(text: str, kind: Kind, option: str, size: int | None = None) ->
     for index, item in enumerate(items):
         if shared and not item.unit:
             item = Item(None, item.number, shared, item.text)
-        values.append(item.to_si(kind, f"{option} entry {index + 1}"))
+        # one value (a scalar, a map's or a list's entry) is the option itself
+        values.append(item.to_si(kind, option if size == 1 else f"{option} entry {index + 1}"))
     return np.array(values, dtype=float)
 
 
