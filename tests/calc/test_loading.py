@@ -180,3 +180,20 @@ def test_two_feet_need_six_dimensional_contacts():
     assert "--contact left_foot:6d --contact right_foot:6d" in hint
     one = biped.replace("right_foot", "right_hand")
     assert mobile_hint(build_model(parse_description(one.encode(), "one.urdf"))) is None
+
+
+def test_rotor_map_values_are_checked_as_a_rotor_files_are():
+    """A {joint: armature} map takes numbers [kg·m²] or texts with a unit ("0.3 kg*m^2"
+    is 0.3, as in a rotor file); a negative, NaN, list or word value, or a rotors= that is
+    neither a path nor a map, is an InputError naming the joint, never NumPy's error
+    or a negative armature in the model."""
+    texts = load("pendulum", rotors={"pivot": "0.3 kg*m^2"})
+    np.testing.assert_allclose(texts.model.model.armature, [0.3], rtol=1e-15)
+    for value, message in ((-0.1, "armature -0.1 kg·m² is negative"),
+                           (float("nan"), "nan is not a finite number"),
+                           ([1.0], "expected a number"), ("abc", "'abc' is not a number"),
+                           ("2 kg", "'2 kg' is not a moment of inertia")):
+        with pytest.raises(InputError, match=f"^--rotors of joint 'pivot': {message}"):
+            load("pendulum", rotors={"pivot": value})
+    with pytest.raises(InputError, match=r"^--rotors: expected a rotor file's path or a"):
+        load("pendulum", rotors=["pivot"])  # type: ignore[arg-type]

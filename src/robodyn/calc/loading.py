@@ -72,8 +72,8 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         from robodyn.values.rotors import load_rotors  # dispatch point: TOML, only for a file
 
         armature, joint_friction = load_rotors(rotors)
-    elif rotors:
-        armature = dict(rotors)
+    elif rotors is not None:
+        armature = _armature_map(rotors)
     spec = Loads(
         gravity=STANDARD_GRAVITY if gravity is None else tuple(
             as_vector(gravity, units.ACCELERATION, "gravity", 3)),
@@ -90,6 +90,27 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
     if hint is not None:
         model.notes.append(hint)
     return Robot(model, spec, mimic, source=robot)
+
+
+def _armature_map(rotors: object) -> dict[str, float]:
+    """The API's {joint: armature} map checked as a rotor file's values are: each a number
+    [kg·m²] (SI; [kg] for a prismatic joint) or a text with a unit, finite and ≥ 0.
+
+    Raises:
+        InputError: not a map, or a value that is not an armature.
+    """
+    if not isinstance(rotors, Mapping):
+        raise InputError(f"--rotors: expected a rotor file's path or a {{joint: armature}} "
+                         f"map, got {type(rotors).__name__}")
+    armature: dict[str, float] = {}
+    for name, value in rotors.items():
+        what = f"--rotors of joint '{name}'"
+        number = as_scalar(value, units.INERTIA, what)
+        if number < 0:
+            raise InputError(f"{what}: armature {number:g} kg·m² is negative",
+                             "a rotor's inertia reflected through its gear is ≥ 0")
+        armature[str(name)] = number
+    return armature
 
 
 def make_payload(mass: str | float | None, frame: str | None = None, com: Value | None = None,
