@@ -265,3 +265,17 @@ def test_moving_contacts_warn_of_feet_the_state_moves(quadruped, ir6):
     assert moving_contacts(quadruped, state, None, contacts) == []
     assert moving_contacts(ir6, {"q": np.zeros(6), "qd": np.ones(6)}, None,
                            [Contact("tool0")]) == []
+
+
+def test_one_contact_given_alone_is_that_contact(quadruped):
+    """contacts="FL_foot" (a string, not a list) is the one contact FL_foot, not the
+    frames "F", "L", … of its letters; a Contact alone likewise."""
+    assert contact_list(quadruped, "FL_foot:6d") == [Contact("FL_foot", "6d")]
+    assert contact_list(quadruped, Contact("HL_foot")) == [Contact("HL_foot")]
+    assert floating_inputs(quadruped, contacts="FR_foot")[1] == [Contact("FR_foot")]
+    robot = load("quadruped", base="floating")
+    alone = robot.forward(q=np.zeros(len(robot.joints)), base_pose="0 0 0.35 0 0 0",
+                          contacts="FL_foot:6d")
+    listed = robot.forward(q=np.zeros(len(robot.joints)), base_pose="0 0 0.35 0 0 0",
+                           contacts=["FL_foot:6d"])
+    assert alone.info["contacts"] == listed.info["contacts"]

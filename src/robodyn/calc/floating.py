@@ -27,7 +27,8 @@ if TYPE_CHECKING:
 
 
 def floating_inputs(robot: RobotModel, pose: Value | None = None, twist: Value | None = None,
-                    acceleration: Value | None = None, contacts: Sequence[str] | None = None,
+                    acceleration: Value | None = None,
+                    contacts: Sequence[str] | str | None = None,
                     *, refuse_fixed: bool = True) -> tuple[BaseState | None, list[Contact]]:
     """`base_state` and `contact_list` of the API's values, in that order.
 
@@ -38,7 +39,13 @@ def floating_inputs(robot: RobotModel, pose: Value | None = None, twist: Value |
     base = base_state(robot, pose, twist, acceleration)
     if robot.floating or not contacts or refuse_fixed:
         return base, contact_list(robot, contacts)
-    return base, [Contact.parse(c) for c in contacts]
+    return base, [c if isinstance(c, Contact) else Contact.parse(c) for c in _listed(contacts)]
+
+
+def _listed(contacts: Sequence[str | Contact] | str | Contact) -> Sequence[str | Contact]:
+    """One contact ("FL_foot", a Contact) as a list of it; a list as it is (a string is
+    a sequence of letters, never meant as contacts "F", "L" …)."""
+    return [contacts] if isinstance(contacts, str | Contact) else contacts
 
 
 def base_state(robot: RobotModel, pose: Value | None = None, twist: Value | None = None,
@@ -94,14 +101,16 @@ def _mixed(value: Value, linear: units.Kind, angular: units.Kind, what: str) -> 
                      for i, (item, kind) in enumerate(zip(items, kinds, strict=True))])
 
 
-def contact_list(robot: RobotModel, contacts: Sequence[str | Contact] | None) -> list[Contact]:
-    """Contacts from "FRAME", "FRAME:point", "FRAME:6d" or Contact values, checked."""
+def contact_list(robot: RobotModel, contacts: Sequence[str | Contact] | str | Contact | None
+                 ) -> list[Contact]:
+    """Contacts from "FRAME", "FRAME:point", "FRAME:6d" or Contact values (or one of
+    them alone), checked."""
     if not contacts:
         return []
     if not robot.floating:
         raise OptionError("--contact needs a floating base: with a fixed base the world "
                          "already carries the robot", "add --base floating")
-    parsed = [c if isinstance(c, Contact) else Contact.parse(c) for c in contacts]
+    parsed = [c if isinstance(c, Contact) else Contact.parse(c) for c in _listed(contacts)]
     seen = set()
     for contact in parsed:
         robot.frame_id(contact.frame, "--contact")
