@@ -426,3 +426,29 @@ def test_notes_are_the_descriptions_and_the_models():
     fixed = robodyn.load("quadruped")
     assert fixed.notes == list(fixed.model.description.notes) + fixed.model.notes
     assert any("looks legged" in note for note in fixed.notes)
+
+
+@pytest.mark.parametrize(("mu", "message"), [
+    (-1.0, "--friction-coefficient: -1 is negative"),
+    (float("nan"), "--friction-coefficient: nan is not a finite number"),
+    ("slippery", "--friction-coefficient: 'slippery' is not a number"),
+])
+def test_friction_coefficient_is_checked_as_the_command_lines(mu, message):
+    """μ of the API is refused as --friction-coefficient is (negative, NaN, a word), by
+    gravity, inverse, a run and a simulation, before any dynamics: never a NaN judged in
+    scipy's linprog (its ValueError) or a str compared with floats (TypeError)."""
+    robot = robodyn.load("quadruped", base="floating")
+    feet = ["FL_foot", "FR_foot", "HL_foot", "HR_foot"]
+    q = {"FL_knee": -1.2}
+    calls = [lambda: robot.gravity(q=q, base_pose="0 0 0.35 0 0 0", contacts=feet,
+                                   friction_coefficient=mu),
+             lambda: robot.inverse(q=q, base_pose="0 0 0.35 0 0 0", contacts=feet,
+                                   friction_coefficient=mu),
+             lambda: robot.simulate(q0=np.zeros(len(robot.joints)), duration=0.01,
+                                    contacts=feet, friction_coefficient=mu),
+             lambda: robot.inverse_trajectory("no-such-run.csv", friction_coefficient=mu)]
+    for call in calls:
+        with pytest.raises(InputError, match=f"^{re.escape(message)}"):
+            call()
+    assert robot.gravity(q=q, base_pose="0 0 0.35 0 0 0", contacts=feet,
+                         friction_coefficient="0.8").info["friction_coefficient"] == 0.8

@@ -29,7 +29,7 @@ from robodyn.errors import InputError, ModelError, NameNotFound
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
-from robodyn.values.coerce import Value, as_joint_vector
+from robodyn.values.coerce import Value, as_joint_vector, as_scalar
 from robodyn.values.vectors import JOINT_QUANTITY_KINDS
 
 if TYPE_CHECKING:
@@ -164,6 +164,7 @@ class Robot:
             state, srdf, stance: as for `gravity` (the state's velocities are q̇ unless
                 `qd` is given; its efforts are `measured`).
         """
+        friction_coefficient = contact_friction(friction_coefficient)
         given = self.posture(q, ("qd", "qdd", "measured"), state=state, srdf=srdf,
                              stance=stance, qd=qd, qdd=qdd, base_pose=base_pose)
         q, qd, qdd, base_pose = given.q, given.qd, given.qdd, given.base_pose
@@ -281,6 +282,7 @@ class Robot:
             OptionError: no q (none given, no state, no SRDF), or q given twice (`q`,
                 `srdf` or `stance` with `state`), or `stance` without `srdf`.
         """
+        friction_coefficient = contact_friction(friction_coefficient)
         given = self.posture(q, ("measured",), state=state, srdf=srdf, stance=stance,
                              base_pose=base_pose)
         q, base_pose = given.q, given.base_pose
@@ -411,6 +413,7 @@ class Robot:
         """
         from robodyn.calc.trajectories import inverse_over_run  # dispatch point: a run
 
+        friction_coefficient = contact_friction(friction_coefficient)
         return inverse_over_run(self, path, output=output, inputs=inputs,
                                 on_progress=on_progress, topic=topic,
                                 time_source=time_source, units=units, smooth=smooth,
@@ -471,6 +474,7 @@ class Robot:
         """
         from robodyn.calc.simulation import Body, run_simulation  # dispatch point
 
+        friction_coefficient = contact_friction(friction_coefficient)
         given = Posture(q=q0, base_pose=base_pose)
         if srdf is not None or stance is not None:
             given = self.posture(q0, srdf=srdf, stance=stance, flag="--q0",
@@ -634,6 +638,20 @@ class Robot:
                                 "moment": [float(v) for v in applied.moment]}
         record["versions"] = {"robodyn": __version__, "pinocchio": pin.__version__}
         return record
+
+
+def contact_friction(value: float | str) -> float:
+    """μ the contacts are judged against, as given (a number or a text), checked as the
+    command line's --friction-coefficient is: finite and ≥ 0.
+
+    Raises:
+        InputError: not a number, not finite, or negative.
+    """
+    mu = as_scalar(value, units.NUMBER, "--friction-coefficient")
+    if mu < 0:
+        raise InputError(f"--friction-coefficient: {mu:g} is negative",
+                         "a friction coefficient is 0 or more")
+    return mu
 
 
 def _told(result: Result, given: Posture) -> Result:
