@@ -97,3 +97,31 @@ def test_simulate_returns_a_summary_with_the_run_for_plots():
     assert run.desired[0].tolist() == [0.3, -0.2]
     assert run.limits.effort.tolist() == [50.0, 20.0] and run.limits.upper[0] == 3.14159
     assert seen[-1] == (200, 200) and len(seen) > 10
+
+
+def test_paths_may_be_pathlib_paths(tmp_path):
+    """Every API function that takes a file takes a pathlib.Path as its text (load,
+    check, fix, diff, report, a state, an SRDF, a run and its output), the result's
+    inputs staying JSON; before, each failed with a bare TypeError or AttributeError."""
+    from pathlib import Path
+
+    from support import DATA, ROOT
+
+    urdf = ROOT / "robots" / "ir6.urdf"
+    heavy = DATA / "ir6_heavy_forearm.urdf"
+    robot = robodyn.load(urdf)
+    assert robot.source == str(urdf)
+    json.dumps(robot.gravity(q=[0] * 6).inputs, allow_nan=False)
+    assert robodyn.check(urdf, samples=2).files == [str(urdf)]
+    assert robodyn.check([urdf], samples=2).files == [str(urdf)]
+    assert robodyn.fix(urdf).path == str(urdf)
+    assert robodyn.diff(urdf, heavy).new == str(heavy)
+    state = robot.read_state(DATA / "ir6_state.yaml")
+    np.testing.assert_array_equal(robot.gravity(state=DATA / "ir6_state.yaml")["tau"],
+                                  robot.gravity(q=state.q)["tau"])
+    out = tmp_path / "tau.csv"
+    summary = robot.inverse_trajectory(DATA / "ir6_run.mcap", output=out)
+    assert out.is_file() and isinstance(summary.inputs["trajectory"], str)
+    json.dumps(summary.inputs, allow_nan=False)
+    made = robodyn.report(Path(urdf), tmp_path / "ir6.md")
+    assert (tmp_path / "ir6.md").is_file() and made.result.path == str(urdf)

@@ -6,12 +6,14 @@
     >>> result["tau"], result.units["tau"]
 
 Values may be text as a user types it (units allowed), plain numbers in SI units, or
-{joint: value} maps; the checks and errors are those of the command line, which only
-parses strings into these functions and renders what they return.
+{joint: value} maps; files are paths as text or `pathlib.Path`s. The checks and errors
+are those of the command line, which only parses strings into these functions and
+renders what they return.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
@@ -22,6 +24,7 @@ from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
 from robodyn.description.packages import Sources
+from robodyn.files import path_text
 from robodyn.results import Result, column
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_vector
@@ -85,7 +88,8 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     from robodyn.checks.options import CheckOptions  # dispatch point (see above)
     from robodyn.checks.runner import check_paths, find_urdfs
 
-    found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
+    given = [paths] if isinstance(paths, str | os.PathLike) else list(paths)
+    found = find_urdfs([path_text(path) for path in given])
     sources = Sources.of(xacro_args, package_paths)
     return check_paths(found, CheckOptions(**settings, sources=sources))
 
@@ -115,8 +119,8 @@ def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = 
 
     if options is not None and settings:
         raise TypeError("fix: give options= or settings, not both")
-    return plan_fixes(robot, options if options is not None else CheckOptions(**settings),
-                      from_meshes=from_meshes)
+    chosen = options if options is not None else CheckOptions(**settings)
+    return plan_fixes(path_text(robot), chosen, from_meshes=from_meshes)
 
 
 def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
@@ -142,7 +146,7 @@ def diff(old: str, new: str, **options: Any) -> DiffResult:
     use, so one-off calculations do not pay for it.)"""
     from robodyn.calc.diff import diff as compute  # dispatch point
 
-    return compute(old, new, **options)
+    return compute(path_text(old), path_text(new), **options)
 
 
 def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **options: Any
@@ -152,7 +156,9 @@ def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **opti
     (Imported on use.)"""
     from robodyn.calc.identify import identify as compute  # dispatch point
 
-    return compute(robot, trajectories, **options)
+    runs = (path_text(trajectories) if isinstance(trajectories, str | os.PathLike)
+            else [path_text(run) for run in trajectories])
+    return compute(path_text(robot), runs, **options)
 
 
 __all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "identify",

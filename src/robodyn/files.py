@@ -20,8 +20,22 @@ import os
 import stat
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
+from typing import TypeVar, overload
 
 from robodyn.errors import InputError
+
+_T = TypeVar("_T")
+
+
+@overload
+def path_text(value: os.PathLike[str]) -> str: ...
+@overload
+def path_text(value: _T) -> _T: ...
+def path_text(value: object) -> object:
+    """A path the API was given as an `os.PathLike` (a `pathlib.Path`) as its text, which
+    every reader, message and JSON record takes; anything else as it is."""
+    return os.fspath(value) if isinstance(value, os.PathLike) else value
+
 
 _READ: dict[tuple[int, int], str] = {}  # (st_dev, st_ino) of each file read → its path
 _READ_PATHS: set[str] = set()  # their resolved paths

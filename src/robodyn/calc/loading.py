@@ -11,6 +11,7 @@ from robodyn.calc.robot import Loads, Robot
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
 from robodyn.errors import InputError
+from robodyn.files import path_text
 from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_scalar, as_vector
@@ -54,6 +55,7 @@ def load(robot: str, *, gravity: Value | None = None, payload: str | float | Non
         ModelError: a URDF that gives no usable model.
         TypeError: `options` or `sources` with the arguments they stand for.
     """
+    robot, rotors = path_text(robot), path_text(rotors)
     if options is not None:
         if (gravity, payload, payload_frame, payload_com, payload_inertia, rotors,
                 friction) != (None, None, None, None, None, None, True):

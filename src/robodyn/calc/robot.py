@@ -26,6 +26,7 @@ from robodyn.calc.options import FRICTION_COEFFICIENT
 from robodyn.calc.posture import Posture, joint_state
 from robodyn.dynamics.terms import InverseTerms, gravity_torques, inverse_dynamics, joint_offsets
 from robodyn.errors import InputError, ModelError, NameNotFound
+from robodyn.files import path_text
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
@@ -132,7 +133,7 @@ class Robot:
         """
         from robodyn.runs.stream import read_state  # dispatch point: JSON, YAML readers
 
-        return read_state(source, self.joints)
+        return read_state(path_text(source), self.joints)
 
     def inverse(self, q: Value | None = None, qd: Value | None = None,
                 qdd: Value | None = None, *,
@@ -414,7 +415,8 @@ class Robot:
         from robodyn.calc.trajectories import inverse_over_run  # dispatch point: a run
 
         friction_coefficient = contact_friction(friction_coefficient)
-        return inverse_over_run(self, path, output=output, inputs=inputs,
+        return inverse_over_run(self, path_text(path), output=path_text(output),
+                                inputs=[path_text(i) for i in inputs],
                                 on_progress=on_progress, topic=topic,
                                 time_source=time_source, units=units, smooth=smooth,
                                 series=series, contacts=contacts,
@@ -482,9 +484,10 @@ class Robot:
         q0, base_pose = given.q, given.base_pose
         applied = self.make_wrench(frame, force, moment, wrench_reference)
         return _told(run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
-                              target=target, kp=kp, kd=kd, reference=reference,
+                              target=target, kp=kp, kd=kd, reference=path_text(reference),
                               integrator=integrator, saturate=saturate, wrench=applied,
-                              output=output, inputs=inputs, on_progress=on_progress,
+                              output=path_text(output),
+                              inputs=[path_text(i) for i in inputs], on_progress=on_progress,
                               body=Body(base_pose, base_twist, contacts,
                                         friction_coefficient)), given)
 
@@ -498,7 +501,8 @@ class Robot:
 
         return excite(self, duration=duration, harmonics=harmonics,
                       base_frequency=base_frequency, rate=rate, seed=seed, margin=margin,
-                      acceleration_limit=acceleration_limit, output=output, inputs=inputs,
+                      acceleration_limit=acceleration_limit, output=path_text(output),
+                      inputs=[path_text(i) for i in inputs],
                       max_seconds=max_seconds)
 
     def joint_table(self) -> Result:
@@ -518,6 +522,7 @@ class Robot:
         Raises:
             OptionError: no q, q given twice, a stance without an SRDF.
         """
+        state, srdf = path_text(state), path_text(srdf)
         if state is None and srdf is None and stance is None and q is not None:
             return Posture(q=q, qd=qd, qdd=qdd, tau=tau, base_pose=base_pose)
         return joint_state(self, state, uses, q=q, srdf=srdf, stance=stance, flag=flag,

@@ -24,7 +24,7 @@ from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file_result
 from robodyn.description.samples import resolve_robot
 from robodyn.dynamics.series import Bands
-from robodyn.files import input_status
+from robodyn.files import input_status, path_text
 from robodyn.findings import FileResult
 from robodyn.model import Payload
 from robodyn.reports import write_report
@@ -129,6 +129,8 @@ def report(robot: str, output: str | None = None, *, trajectory: str | None = No
             payload that cannot be placed (a robot with several end effectors needs its
             frame). A URDF that opens but does not parse is reported (its findings).
     """
+    robot = path_text(robot)
+    output, trajectory, rotors = path_text(output), path_text(trajectory), path_text(rotors)
     if payload is not None and not isinstance(payload, Payload):
         payload = make_payload(payload, payload_frame, payload_com, payload_inertia)
     if gravity is not None:
