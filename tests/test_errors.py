@@ -99,3 +99,16 @@ def test_a_urdf_error_names_file_line_and_macro():
     assert error.message == ("arm.xacro:12: mass -1 (in macro 'arm' called at "
                              "robot.urdf.xacro:40)")
     assert error.detail == "mass -1" and error.rule == "S004" and error.fatal
+
+
+def test_name_not_found_of_a_name_that_is_not_text():
+    """A name given as a number (the API's frame=3, payload_frame=5) is reported as the
+    text it shows as, with the names that exist, not a TypeError from difflib."""
+    import robodyn
+
+    error = NameNotFound("--frame", "frame", 3, ["tool0", "base"])  # type: ignore[arg-type]
+    assert str(error) == "--frame: no frame named '3' (hint: the names are tool0, base)"
+    with pytest.raises(NameNotFound, match=r"^--frame: no frame named '3'"):
+        robodyn.load("ir6").wrench(q=[0] * 6, frame=3, force="0 0 1")  # type: ignore[arg-type]
+    with pytest.raises(NameNotFound, match=r"^--payload-frame: no frame named '5'"):
+        robodyn.load("ir6", payload=1, payload_frame=5)  # type: ignore[arg-type]

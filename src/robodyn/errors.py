@@ -137,6 +137,7 @@ class NameNotFound(InputError):
     """
 
     def __init__(self, what: str, kind: str, name: str, names: Iterable[str]) -> None:
+        name = str(name)  # an API caller's frame=3 is "no frame named '3'", not a TypeError
         self.name = name
         self.names = list(names)
         close = difflib.get_close_matches(name, self.names, n=1, cutoff=0.5)
