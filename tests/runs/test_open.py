@@ -265,3 +265,16 @@ def test_a_bags_mimic_joints_are_checked_against_their_leaders(tmp_path):
                                 np.ascontiguousarray(position[:, [1, 3]]))
     with pytest.raises(InputError, match="no joints j1, spin in the joint states, only mimic"):
         open_run(str(bag), robot)
+
+
+def test_lock_by_joint_names_alone(arm):
+    """lock=["elbow"] or lock="elbow" (names alone, as --lock elbow) holds each at its
+    --q value later (None), as {"elbow": None} does; a lock that is neither names nor a
+    map is an InputError, not a bare ValueError from dict()."""
+    assert lock_values(arm, ["elbow", "shoulder"]) == {"elbow": None, "shoulder": None}
+    assert lock_values(arm, "elbow") == {"elbow": None}
+    assert lock_values(arm, ("elbow",)) == lock_values(arm, {"elbow": None})
+    with pytest.raises(NameNotFound, match="--lock: no joint named 'elbw'"):
+        lock_values(arm, ["elbw"])
+    with pytest.raises(InputError, match=r"^--lock: expected joint names or a"):
+        lock_values(arm, 3)

@@ -404,7 +404,7 @@ class Robot:
                 not name is held at 0, or at the limit nearest 0 when 0 is outside its
                 limits. `info["held"]` and a note say which joints were held, and where.
             lock: joints held still whether or not the run has them, {name: value, or
-                None for its `hold` value}.
+                None for its `hold` value}, or their names alone (["elbow"]).
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits

@@ -29,7 +29,7 @@ error naming them.
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -145,9 +145,17 @@ def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
 
 def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
     """--lock JOINT[=VALUE]: {joint: value [rad] or [m], or None (its --q value or
-    `rest_value`)}, from a map of values (None or "" for none)."""
+    `rest_value`)}, from a map of values (None or "" for none), or from joint names
+    alone (a list of them, or one), each then None."""
+    if isinstance(lock, str):
+        lock = [lock]
+    if not isinstance(lock, Mapping):
+        if not isinstance(lock, Iterable):
+            raise InputError(f"--lock: expected joint names or a {{joint: value}} map, got "
+                             f"{type(lock).__name__}")
+        lock = dict.fromkeys(lock)
     out: dict[str, float | None] = {}
-    for name, value in dict(lock).items():  # type: ignore[call-overload]
+    for name, value in lock.items():
         if name not in robot.names:
             raise robot.unknown_joint(NameNotFound("--lock", "joint", str(name), robot.names),
                                       "--lock")
