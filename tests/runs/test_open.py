@@ -278,3 +278,34 @@ def test_lock_by_joint_names_alone(arm):
         lock_values(arm, ["elbw"])
     with pytest.raises(InputError, match=r"^--lock: expected joint names or a"):
         lock_values(arm, 3)
+
+
+def test_run_units_as_a_map_are_checked_by_kind():
+    """{"angle": "deg", "time": "ms"} is what "deg, ms" gives; a key that is no kind
+    ("angles": a typo that left the run's degrees read as radians) or a unit of another
+    kind is refused, naming it and the kinds."""
+    from robodyn.runs.open import run_units
+
+    assert run_units({"angle": "deg", "time": "ms"}) == parse_units("deg, ms")
+    assert run_units("deg") == {"angle": "deg"} and run_units(None) == {}
+    with pytest.raises(InputError, match="no kind 'angles'") as caught:
+        run_units({"angles": "deg"})
+    assert "angle, length, time, torque, force" in str(caught.value.hint)
+    for given in ({"angle": "kg"}, {"angle": "ms"}, {"time": 5}):
+        with pytest.raises(InputError, match=r"^--trajectory-units: .*'.*' is not a unit of"):
+            run_units(given)  # type: ignore[arg-type]
+
+
+def test_a_run_read_with_a_mistyped_unit_map_is_refused(arm, tmp_path):
+    """inverse_trajectory(units={"angles": "deg"}) is refused before the run is read,
+    where it used to read the degrees as radians without a word."""
+    import robodyn
+
+    path = _csv(tmp_path / "run.csv", "t,q_shoulder,q_elbow",
+                [(i * 0.01, 10.0 * i, 0.0) for i in range(50)])
+    robot = robodyn.load("two_link_arm")
+    with pytest.raises(InputError, match="no kind 'angles'"):
+        robot.inverse_trajectory(path, units={"angles": "deg"})
+    by_map = robot.inverse_trajectory(path, units={"angle": "deg"})
+    assert by_map["peak_qd"].tolist() == robot.inverse_trajectory(path, units="deg")[
+        "peak_qd"].tolist()

@@ -40,7 +40,7 @@ from robodyn.identification.result import (
     Residuals,
     Trace,
 )
-from robodyn.runs.open import RunOptions, open_run, parse_smooth, parse_units
+from robodyn.runs.open import RunOptions, open_run, parse_smooth, run_units
 from robodyn.runs.tables import FloatingPoseError
 
 if TYPE_CHECKING:
@@ -219,7 +219,7 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
             check_output(target, inputs)
     if output is not None and output == rotors_output:
         raise InputError(f"{output}: the URDF and the rotor file cannot be one file")
-    defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
+    defaults = run_units(units)
     options = RunOptions(topic, time_source, defaults, parse_smooth(smooth))
     notes = loading_notes(loaded)
     started = time.perf_counter()

@@ -22,7 +22,7 @@ from robodyn.runs.open import (
     lock_values,
     open_run,
     parse_smooth,
-    parse_units,
+    run_units,
 )
 from robodyn.runs.torque_writer import TorqueWriter
 
@@ -41,7 +41,7 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
                      friction_coefficient: float = 0.5, hold: Value | None = None,
                      lock: Mapping[str, Value | None] | None = None) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
-    defaults = parse_units(units) if units is None or isinstance(units, str) else dict(units)
+    defaults = run_units(units)
     run = open_run(path, robot.model,
                    RunOptions(topic, time_source, defaults, parse_smooth(smooth),
                               hold_values(robot.model, hold),

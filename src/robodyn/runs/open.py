@@ -60,6 +60,7 @@ from robodyn.values.vectors import JOINT_QUANTITY_KINDS, parse_items
 STREAM_SUFFIXES = (".yaml", ".yml", ".json")
 HELD_NOTES = ("joint not in the run", "joints not in the run", "joint locked", "joints locked")
 _BASE_KINDS = (units.ANGLE, units.LENGTH, units.TIME, units.TORQUE, units.FORCE)
+_EXAMPLES = {"angle": "deg", "length": "mm", "time": "ms", "torque": "N*m", "force": "N"}
 
 
 @dataclass(frozen=True)
@@ -163,6 +164,31 @@ def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
         out[name] = None if value is None or value == "" else as_scalar(
             value, _kind("q", joint.prismatic), f"--lock {name}")
     return out
+
+
+def run_units(given: str | Mapping[str, str] | None) -> dict[str, str]:
+    """The units of a run's values without one, as text ("deg, ms": `parse_units`) or as
+    the API's {kind: unit} map ({"angle": "deg"}), whose every key must be a kind (angle,
+    length, time, torque, force) and every value a unit of that kind.
+
+    Raises:
+        InputError: an unknown kind (a typo would leave its values in SI unsaid), or a
+            unit of another kind.
+    """
+    if given is None or isinstance(given, str):
+        return parse_units(given)
+    kinds = [kind.name for kind in _BASE_KINDS]
+    found: dict[str, str] = {}
+    for kind, unit in given.items():
+        if kind not in kinds:
+            raise InputError(f"--trajectory-units: no kind '{kind}'",
+                             f"the kinds are {', '.join(kinds)}")
+        parsed = parse_units(unit) if isinstance(unit, str) else {}
+        if list(parsed) != [kind]:
+            raise InputError(f"--trajectory-units: {kind} '{unit}' is not a unit of {kind}",
+                             f"e.g. {{\"{kind}\": \"{_EXAMPLES[kind]}\"}}")
+        found[kind] = parsed[kind]
+    return found
 
 
 def parse_units(text: str | None) -> dict[str, str]:
