@@ -190,3 +190,16 @@ def test_a_floating_runs_contacts_are_in_its_inputs(quadruped, tmp_path):
                                                                                rel=1e-12)
     assert result.inputs["contacts"] == [f"{foot}:point" for foot in feet]
     assert result.inputs["trajectory"] == path
+
+
+@pytest.mark.parametrize("series", [-1, "10", 2.5, True])
+def test_series_must_be_a_whole_number_of_points(pendulum, motion, tmp_path, series):
+    """series= of a negative number, a text, a fraction or a bool is refused as an
+    InputError before the run is read (-1 used to keep none silently, "10" raised a
+    bare TypeError)."""
+    from robodyn.errors import InputError
+
+    path = _write(tmp_path / "run.csv", motion, measured=False)
+    with pytest.raises(InputError, match=r"^series: expected a whole number of points"):
+        inverse_over_run(pendulum, path, series=series)
+    assert inverse_over_run(pendulum, path, series=np.int64(5)).series is not None

@@ -6,6 +6,7 @@ The run is a CSV or Parquet table, a bag of joint states, or joint states on std
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable, Mapping
 from typing import TYPE_CHECKING
 
@@ -14,6 +15,7 @@ from robodyn.dynamics.floating_run import FloatingRun
 from robodyn.dynamics.run_guard import RunSource
 from robodyn.dynamics.series import Series
 from robodyn.dynamics.trajectory import describe_run, run_trajectory
+from robodyn.errors import InputError
 from robodyn.results import Result
 from robodyn.runs.background import WriteBehind, read_ahead
 from robodyn.runs.open import (
@@ -41,6 +43,9 @@ def inverse_over_run(robot: RobotLike, path: str, *, output: str | None = None,
                      friction_coefficient: float = 0.5, hold: Value | None = None,
                      lock: Mapping[str, Value | None] | None = None) -> Result:
     """τ(t) of every sample of a run and its summary (see `Robot.inverse_trajectory`)."""
+    if isinstance(series, bool) or not isinstance(series, numbers.Integral) or series < 0:
+        raise InputError(f"series: expected a whole number of points, 0 or more, got "
+                         f"{series!r}", "0 keeps no series; 1000 is about a plot's width")
     defaults = run_units(units)
     run = open_run(path, robot.model,
                    RunOptions(topic, time_source, defaults, parse_smooth(smooth),
