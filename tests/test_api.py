@@ -125,3 +125,23 @@ def test_paths_may_be_pathlib_paths(tmp_path):
     json.dumps(summary.inputs, allow_nan=False)
     made = robodyn.report(Path(urdf), tmp_path / "ir6.md")
     assert (tmp_path / "ir6.md").is_file() and made.result.path == str(urdf)
+
+
+def test_check_takes_the_loads_as_load_and_report_do():
+    """robodyn.check(..., payload="2 kg", gravity="0 0 -1.62") assesses that payload under
+    that gravity (what CheckOptions gets is the Payload and the vector), where it failed
+    with AttributeError ('str' object has no attribute 'mass') and NumPy's ValueError;
+    fix() likewise; a payload_frame without a payload is refused as load refuses it."""
+    from robodyn.checks.options import CheckOptions
+    from robodyn.model import Payload
+
+    by_text = robodyn.check("ir6", samples=2, payload="2 kg", payload_com="0 0 5 cm",
+                            gravity="0 0 -1.62")
+    typed = robodyn.check("ir6", samples=2, gravity=(0.0, 0.0, -1.62),
+                          payload=Payload(2.0, None, (0.0, 0.0, 0.05), ((0.0,) * 3,) * 3))
+    assert [f.message for f in by_text.findings] == [f.message for f in typed.findings]
+    assert any("2 kg payload" in f.message for f in by_text.findings)
+    assert robodyn.fix("ir6", payload="2 kg", gravity="0 0 -9.81").path == "ir6"
+    with pytest.raises(InputError, match="need a payload mass"):
+        robodyn.check("ir6", payload_frame="tool0")
+    assert CheckOptions().payload is None

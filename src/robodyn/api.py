@@ -79,8 +79,9 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
             bundled robots' names.
         xacro_args, package_paths: as for `load`.
         settings: `checks.options.CheckOptions` fields (samples, seed, integrator, dt,
-            duration, gravity, payload, lock, select, ignore, jobs …); no pyproject.toml
-            is read.
+            duration, gravity, payload, lock, select, ignore, jobs …), the loads as for
+            `load` (payload "5 kg" with payload_frame, payload_com, payload_inertia;
+            gravity [m/s²]); no pyproject.toml is read.
 
     Returns:
         The `CheckReport`: `findings`, `exit_code(fail_on)`, `summary()`.
@@ -91,7 +92,27 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     given = [paths] if isinstance(paths, str | os.PathLike) else list(paths)
     found = find_urdfs([path_text(path) for path in given])
     sources = Sources.of(xacro_args, package_paths)
-    return check_paths(found, CheckOptions(**settings, sources=sources))
+    return check_paths(found, CheckOptions(**_loads(settings), sources=sources))
+
+
+def _loads(settings: dict[str, Any]) -> dict[str, Any]:
+    """Check settings with the loads given as `load` and `report` take them: `payload` a
+    mass ("5 kg", or kg; with payload_frame, payload_com, payload_inertia) or a
+    `model.Payload`, `gravity` text or numbers [m/s²]; the rest as they are."""
+    from robodyn.model import Payload
+
+    settings = dict(settings)
+    details = {key: settings.pop(key) for key in ("payload_frame", "payload_com",
+                                                   "payload_inertia") if key in settings}
+    payload = settings.get("payload")
+    if not isinstance(payload, Payload) and (payload is not None or details):
+        settings["payload"] = make_payload(payload, details.get("payload_frame"),
+                                           details.get("payload_com"),
+                                           details.get("payload_inertia"))
+    if settings.get("gravity") is not None:
+        settings["gravity"] = tuple(float(v) for v in as_vector(
+            settings["gravity"], units.ACCELERATION, "gravity", 3))
+    return settings
 
 
 def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = False,
@@ -119,7 +140,7 @@ def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = 
 
     if options is not None and settings:
         raise TypeError("fix: give options= or settings, not both")
-    chosen = options if options is not None else CheckOptions(**settings)
+    chosen = options if options is not None else CheckOptions(**_loads(settings))
     return plan_fixes(path_text(robot), chosen, from_meshes=from_meshes)
 
 
