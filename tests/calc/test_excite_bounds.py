@@ -239,3 +239,14 @@ def test_a_joint_name_with_a_control_character_is_refused_before_writing(tmp_pat
     assert warning.startswith("warning: ") and f"joint '{shown}'" in warning
     assert error.startswith(f"Error: column 'q_{shown}'")
     assert not out.exists()
+
+
+@pytest.mark.parametrize("harmonics", ["3", 2.5, True, None])
+def test_harmonics_that_are_not_whole_numbers_are_named_so(harmonics):
+    """harmonics="3", 2.5, True or None is "not a whole number", not "3 is below 2" (the
+    message a text or a fraction used to get, or a bare TypeError for None)."""
+    robot = robodyn.load("two_link_arm")
+    with pytest.raises(InputError, match=r"^--harmonics: .* is not a whole number"):
+        robot.excite(duration=2.0, harmonics=harmonics)
+    with pytest.raises(InputError, match=r"^--harmonics: 1 is below 2"):
+        robot.excite(duration=2.0, harmonics=1)

@@ -4,6 +4,7 @@ its summary (see `identification.excitation` for the family and the criterion)."
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
@@ -258,7 +259,13 @@ def _check_limits(robot: RobotLike, bounds: Bounds, q: np.ndarray, qd: np.ndarra
 def _family(duration: Value, harmonics: int, base_frequency: Value | None) -> Fourier:
     """The series' shape, checked: T > 0, K ≥ 2, T a whole number of periods 1/f."""
     span = _positive(duration, units.TIME, "--duration")
-    if int(harmonics) != harmonics or harmonics < 2:
+    given: object = harmonics  # from the API: anything
+    whole = isinstance(given, numbers.Integral) or (
+        isinstance(given, float) and given.is_integer())
+    if isinstance(given, bool) or not whole:
+        raise InputError(f"--harmonics: {harmonics!r} is not a whole number",
+                         f"give 2 … {MAX_HARMONICS} (5 is the default)")
+    if harmonics < 2:
         raise InputError(f"--harmonics: {harmonics} is below 2", "the first harmonic is "
                          "fixed by starting and ending at rest: give 2 or more")
     if harmonics > MAX_HARMONICS:
