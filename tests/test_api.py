@@ -145,3 +145,12 @@ def test_check_takes_the_loads_as_load_and_report_do():
     with pytest.raises(InputError, match="need a payload mass"):
         robodyn.check("ir6", payload_frame="tool0")
     assert CheckOptions().payload is None
+
+
+def test_forward_by_hand_takes_m_as_the_command_line_writes_it():
+    """forward_by_hand("4 1; 1 2", …) is the array [[4, 1], [1, 2]] (the CLI's text);
+    a matrix with words in it is an InputError, not NumPy's ValueError."""
+    by_text = robodyn.forward_by_hand("4 1; 1 2", "0.5 -0.2", [12, 3], [30, 10])
+    np.testing.assert_allclose(by_text["qdd"], [27.8 / 7, 11.3 / 7], rtol=1e-14)
+    with pytest.raises(InputError, match=r"^--mass-matrix: expected a square matrix of numbers"):
+        robodyn.forward_by_hand([["a", 1], [1, 2]], [0, 0], [0, 0], [1, 1])

@@ -24,10 +24,12 @@ from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
 from robodyn.description.packages import Sources
+from robodyn.errors import InputError
 from robodyn.files import path_text
 from robodyn.results import Result, column
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_vector
+from robodyn.values.vectors import parse_matrix
 
 if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay for them
     from robodyn.changes.record import DiffResult
@@ -41,17 +43,25 @@ if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay f
 # `robodyn gravity` does not load it.
 
 
-def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,
+def forward_by_hand(mass_matrix: np.ndarray | str, bias: Value, gravity: Value, tau: Value,
                     external: Value | None = None) -> Result:
     """q̈ of M q̈ = τ − c − g − τ_ext for numbers given by hand (no URDF).
 
     Args:
-        mass_matrix: M, symmetric positive definite [kg·m²]; bias: c = C q̇; gravity: g;
+        mass_matrix: M, symmetric positive definite [kg·m²] (an array, rows, or text
+            "4 1; 1 2" as on the command line); bias: c = C q̇; gravity: g;
             tau: τ; external: τ_ext = Jᵀ F_ext (all [N·m]).
     """
     from robodyn.dynamics.forward import solve_forward  # dispatch point (see above)
 
-    M = np.asarray(mass_matrix, dtype=float)
+    if isinstance(mass_matrix, str):  # as the command line's --mass-matrix: "4 1; 1 2"
+        M = parse_matrix(mass_matrix, "--mass-matrix")
+    else:
+        try:
+            M = np.asarray(mass_matrix, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("--mass-matrix: expected a square matrix of numbers [kg·m²]",
+                             "give a NumPy array, a list of rows, or \"4 1; 1 2\"") from None
 
     def vector(value: Value | None, what: str) -> np.ndarray | None:
         return None if value is None else as_vector(value, units.TORQUE, what)

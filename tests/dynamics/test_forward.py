@@ -57,3 +57,20 @@ def test_a_singular_mass_matrix_names_the_joints_without_mass():
     assert singular_joints(coupled, ["a", "b"]) == ["a", "b"]
     with pytest.raises(ModelError, match="not finite"):
         cholesky(np.array([[np.inf]]), ["a"], "arm.urdf")
+
+
+@pytest.mark.parametrize(("matrix", "message"), [
+    (np.array([4.0, 1.0]), "expected a square matrix, got 2"),
+    (np.zeros((0, 0)), "expected a square matrix, got 0×0"),
+    (np.zeros((2, 2, 2)), "expected a square matrix, got 2×2×2"),
+    (np.array(3.0), "expected a square matrix, got one number"),
+    (np.array([[np.nan, 1.0], [1.0, 2.0]]), "values must be finite"),
+])
+def test_hand_mass_matrix_of_a_wrong_shape_or_not_finite(matrix, message):
+    """A 1-D, empty, 3-D or scalar M, or one holding NaN, is an InputError saying so
+    (not an IndexError, NumPy's ValueError, or "not symmetric" for a NaN)."""
+    from robodyn.errors import InputError
+
+    zeros = np.zeros(2)
+    with pytest.raises(InputError, match=f"^--mass-matrix: {message}"):
+        solve_forward(matrix, zeros, zeros, zeros)

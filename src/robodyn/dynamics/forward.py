@@ -213,12 +213,16 @@ def solve_forward(
             definite.
     """
     M = np.asarray(mass_matrix, dtype=float)
-    n = M.shape[0]
+    n = M.shape[0] if M.ndim else 0
     vectors = {"--bias": bias, "--gravity-torque": gravity, "--tau": torques}
     if external is not None:
         vectors["--external-torque"] = external
-    if M.shape != (n, n):
-        raise InputError(f"--mass-matrix: expected a square matrix, got {M.shape[0]}×{M.shape[1]}")
+    if n == 0 or M.shape != (n, n):
+        shape = "×".join(str(size) for size in M.shape) or "one number"
+        raise InputError(f"--mass-matrix: expected a square matrix, got {shape}",
+                         "write rows separated by ';': \"4 1; 1 2\"")
+    if not np.isfinite(M).all():
+        raise InputError("--mass-matrix: values must be finite")
     for option, vector in vectors.items():
         if np.shape(vector) != (n,):
             raise InputError(f"{option}: expected {n} values to match the {n}×{n} mass matrix, "
