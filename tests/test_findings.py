@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from robodyn.errors import InputError
 from robodyn.findings import CheckReport, Finding, Severity, count_severities
 
 
@@ -14,7 +15,7 @@ def finding(path: str, severity: Severity, rule: str = "I001") -> Finding:
 def test_severities_are_ordered_and_read_from_their_labels():
     assert Severity.INFO < Severity.WARNING < Severity.ERROR
     assert [Severity.parse(s.label) for s in Severity] == list(Severity)
-    with pytest.raises(KeyError):
+    with pytest.raises(InputError, match="'fatal' is not a severity"):
         Severity.parse("fatal")
 
 
@@ -43,3 +44,12 @@ def test_the_exit_code_is_the_worst_finding_against_fail_on(fail_on, code):
     assert REPORT.exit_code(fail_on) == code
     errors = CheckReport(["a.urdf"], [finding("a.urdf", Severity.ERROR)])
     assert errors.exit_code("error") == 1 and errors.exit_code("never") == 0
+
+
+@pytest.mark.parametrize("fail_on", ["severe", "", None])
+def test_an_unknown_fail_on_is_an_input_error(fail_on):
+    """exit_code("severe") (the API's fail_on, which no click.Choice checks) is an
+    InputError listing the severities, not a bare KeyError from the enum."""
+    with pytest.raises(InputError, match=r"^--fail-on: .* is not a severity") as caught:
+        REPORT.exit_code(fail_on)  # type: ignore[arg-type]
+    assert "error, warning, info, never" in str(caught.value)

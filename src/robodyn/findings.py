@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 from enum import IntEnum
 from typing import Any
 
+from robodyn.errors import InputError
+
 
 class Severity(IntEnum):
     """How bad a finding is; ordered, so `--fail-on` compares them."""
@@ -21,8 +23,16 @@ class Severity(IntEnum):
 
     @staticmethod
     def parse(text: str) -> Severity:
-        """A severity from its label."""
-        return Severity[text.upper()]
+        """A severity from its label ("error", "warning", "info"; any case).
+
+        Raises:
+            InputError: another text (a `fail_on` of the API is not checked by click).
+        """
+        try:
+            return Severity[text.upper()]
+        except (KeyError, AttributeError):
+            raise InputError(f"--fail-on: {text!r} is not a severity",
+                             "use one of error, warning, info, never") from None
 
 
 @dataclass(frozen=True)
