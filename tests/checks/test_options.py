@@ -96,3 +96,17 @@ def test_options_are_frozen_and_replace_rechecks():
     assert dataclasses.replace(options, samples=3).samples == 3
     with pytest.raises(InputError, match="check setting samples = 0"):
         dataclasses.replace(options, samples=0)
+
+
+@pytest.mark.parametrize(("name", "value", "expected"), [
+    ("samples", "16", "a whole number"), ("seed", 1.5, "a whole number"),
+    ("jobs", True, "a whole number"), ("dt", "1 ms", "a number"),
+    ("friction_coefficient", None, "a number"), ("density_range", (1.0,), "two numbers"),
+    ("density_range", ("a", "b"), "two numbers"),
+])
+def test_a_setting_of_the_wrong_type_is_named(name, value, expected):
+    """robodyn.check(..., samples="16") and the like: an InputError naming the setting and
+    what it takes, not a bare TypeError from the bounds' comparisons."""
+    shown = name.replace("_", "-")
+    with pytest.raises(InputError, match=f"^check setting {shown} = .*: expected {expected}"):
+        CheckOptions(**{name: value})

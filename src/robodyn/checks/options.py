@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, field
 
 from robodyn.description.packages import Sources
@@ -68,6 +69,7 @@ class CheckOptions:
 
     def __post_init__(self) -> None:
         """Refuse settings out of bounds, wherever they came from (options or config)."""
+        self._refuse_wrong_types()
         low, high = self.density_range
         bounds = [
             ("samples", self.samples, 1 <= self.samples <= 100_000, "from 1 to 100000"),
@@ -104,3 +106,23 @@ class CheckOptions:
                              "add --base floating")
         if self.payload is not None and not 0.0 <= self.payload.mass <= 1e6:
             raise InputError(f"--payload: mass {self.payload.mass:g} kg must be from 0 to 1e6")
+
+    def _refuse_wrong_types(self) -> None:
+        """A setting of the wrong type (the API's samples="16"), named before the bounds
+        compare it (a bare TypeError from `<=` otherwise)."""
+        whole = ("samples", "seed", "jobs")
+        real = ("min_mass", "triangle_tolerance", "condition_limit", "dt", "duration",
+                "drift_limit", "friction_coefficient")
+        for name in whole + real:
+            value = getattr(self, name)
+            kind = numbers.Integral if name in whole else numbers.Real
+            if isinstance(value, bool) or not isinstance(value, kind):
+                expected = "a whole number" if name in whole else "a number (SI units)"
+                raise InputError(f"check setting {name.replace('_', '-')} = {value!r}: "
+                                 f"expected {expected}")
+        density = self.density_range
+        if (not isinstance(density, tuple | list) or len(density) != 2
+                or not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                           for v in density)):
+            raise InputError(f"check setting density-range = {density!r}: expected two "
+                             "numbers (min, max) [kg/m³]")
