@@ -265,3 +265,17 @@ def test_run_simulation_directly_with_the_fixed_body(arm):
     assert result.robot == "two_link_arm" and result.run.t.shape == (11,)
     np.testing.assert_allclose(result.run.q[-1], [0.1, 0.2], atol=1e-12)
     assert "base" not in result.inputs
+
+
+@pytest.mark.parametrize("reference", [
+    {"t": ["a", "b"], "q": [[0.0, 0.0], [1.0, 1.0]]},
+    {"t": [0.0, 1.0], "q": [[0.0, 0.0], [1.0]]},
+    {"t": [0.0, 1.0], "q": [[0.0, 0.0], [1.0, 1.0]], "qd": [["x", 0.0], [0.0, 0.0]]},
+])
+def test_a_reference_map_of_what_are_not_numbers_is_refused(arm, reference):
+    """A reference map whose t, q or qd holds words or ragged rows is an InputError
+    naming the key, not NumPy's bare ValueError."""
+    from robodyn.errors import InputError
+
+    with pytest.raises(InputError, match=r"^reference: (t|q|qd) is not an array of numbers"):
+        arm.simulate(reference=reference, controller="computed-torque", kp=100)

@@ -170,10 +170,18 @@ def _reference(robot: RobotLike, reference: str | Mapping[str, npt.ArrayLike], n
     if unknown or not {"t", "q"} <= set(reference):
         raise InputError("reference: expected a map of arrays t, q [, qd, qdd], got keys "
                          f"{', '.join(sorted(map(str, reference)))}")
-    q = np.atleast_2d(np.asarray(reference["q"], dtype=float))
-    zero = np.zeros_like(q)
-    qd, qdd = (np.asarray(reference.get(key, zero), dtype=float) for key in ("qd", "qdd"))
-    return Reference(np.asarray(reference["t"], dtype=float), q, qd, qdd)
+
+    def array(key: str) -> np.ndarray:
+        try:
+            return np.asarray(reference[key], dtype=float)
+        except (TypeError, ValueError):  # words, ragged rows, None
+            raise InputError(f"reference: {key} is not an array of numbers",
+                             "give SI numbers: t [s], one row of q per time") from None
+
+    q = np.atleast_2d(array("q"))
+    qd, qdd = (np.zeros_like(q) if reference.get(key) is None else array(key)
+               for key in ("qd", "qdd"))
+    return Reference(array("t"), q, qd, qdd)
 
 
 def _start(robot: RobotLike, q0: Value | None, qd0: Value | None, reference: Reference | None
