@@ -132,3 +132,18 @@ def test_a_stance_that_names_none_of_the_robots_joints_is_an_error(tmp_path):
                     '<joint name="not_a_joint" value="0.3"/></group_state></robot>')
     with pytest.raises(InputError, match="names none of the robot's joints"):
         robodyn.load("ir6").gravity(srdf=str(srdf), stance="home")
+
+
+@pytest.mark.parametrize("state", [{"elbow": 1.0}, 3, [0.0] * 6])
+def test_a_state_that_is_no_joint_state_is_refused(state):
+    """state= of a dict, a number or a list (positions belong in q=) is an InputError
+    saying what a state is, not an AttributeError ('dict' has no attribute 'stamp');
+    read_state of one likewise (not "expected a JointState … got str")."""
+    from robodyn.errors import InputError
+
+    robot = robodyn.load("ir6")
+    with pytest.raises(InputError, match=r"^--state: expected a joint state file") as caught:
+        robot.gravity(state=state)
+    assert "q=" in str(caught.value.hint)
+    with pytest.raises(InputError, match=r"^read_state: expected a joint state file"):
+        robot.read_state(state)

@@ -150,6 +150,10 @@ def joint_state(robot: Posed, state: Any, uses: tuple[str, ...] = (), *,
             raise OptionError(f"--{name} and --state both give q: use one")
     read = robot.read_state(state) if isinstance(state, str) or hasattr(
         state, "read") else state
+    if not all(hasattr(read, key) for key in ("q", "qd", "tau", "stamp", "source")):
+        raise InputError(f"--state: expected a joint state file, \"-\" (stdin), a text "
+                         f"stream or what read_state returns, got {type(state).__name__}",
+                         "give positions as q= (text, numbers or a {joint: value} map)")
     notes: list[str] = []
     if "qd" in uses and qd is None:
         qd = read.qd

@@ -131,9 +131,14 @@ class Robot:
             joints (qd, tau None when the state gives none); pass them as the q, qd and
             measured (inverse, gravity) or tau (forward) arguments.
         """
+        source = path_text(source)
+        if not isinstance(source, str) and not hasattr(source, "read"):
+            raise InputError(f"read_state: expected a joint state file, \"-\" (stdin) or a "
+                             f"text stream, got {type(source).__name__}",
+                             "give positions as q= (text, numbers or a {joint: value} map)")
         from robodyn.runs.stream import read_state  # dispatch point: JSON, YAML readers
 
-        return read_state(path_text(source), self.joints)
+        return read_state(source, self.joints)
 
     def inverse(self, q: Value | None = None, qd: Value | None = None,
                 qdd: Value | None = None, *,
