@@ -4,6 +4,7 @@ and the worst Δg search on a long chain against random poses."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -181,3 +182,19 @@ def test_the_worst_delta_g_of_a_long_chain_beats_5000_random_poses(tmp_path):
         delta = (pin.computeGeneralizedGravity(new, nd, configuration(new, at))
                  - pin.computeGeneralizedGravity(old, od, configuration(old, at)))[j]
         assert delta == pytest.approx(worst.delta, abs=1e-9)
+
+
+@pytest.mark.parametrize(("settings", "message"), [
+    ({"samples": "64"}, "--samples: expected a whole number from 16 to 100000, got '64'"),
+    ({"samples": 4}, "--samples: expected a whole number from 16 to 100000, got 4"),
+    ({"seed": -1}, "--seed: expected a whole number from 0 to 4294967295, got -1"),
+    ({"fail_on": "bogus"}, "--fail-on: 'bogus' is not a severity"),
+])
+def test_the_apis_settings_are_checked_as_the_command_lines(settings, message):
+    """diff(samples="64") raised NumPy's TypeError deep in the sampler, and a fail_on
+    that is no severity was only found at exit_code(): each is an InputError at once,
+    in the command line's bounds."""
+    from robodyn.calc.diff import diff
+
+    with pytest.raises(InputError, match=f"^{re.escape(message)}"):
+        diff("ir6", "ir6", **settings)

@@ -15,6 +15,7 @@ range) in the old robot. Either side failing to load is one error naming the sid
 
 from __future__ import annotations
 
+import numbers
 import os
 import re
 import tempfile
@@ -104,6 +105,7 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
             a file that is not a robot, a failing xacro, an unreadable mesh), named
             OLD or NEW; two robots with nothing in common; a bad value.
     """
+    _refuse_bad_settings(fail_on, samples, seed)
     limits = [parse_fail_above(item) for item in fail_above]
     sources = Sources.of(xacro_args, package_paths)
     frame_payload = make_payload(payload, payload_frame)
@@ -156,6 +158,24 @@ def parse_fail_above(item: str | tuple[str, float]) -> tuple[str, float]:
         raise InputError(f"--fail-above {name}: '{given}' % must be a number from 0 to "
                          f"{MOST_PERCENT:g} %")
     return name, percent
+
+
+def _refuse_bad_settings(fail_on: str, samples: int, seed: int) -> None:
+    """The API's fail_on, samples and seed, checked as the command line's click types
+    check them, before anything is loaded.
+
+    Raises:
+        InputError: a fail_on that is no severity, a samples or seed that is not a whole
+            number in its range.
+    """
+    if fail_on != "never":
+        Severity.parse(fail_on)
+    for name, value, low, high in (("samples", samples, 16, 100_000),
+                                   ("seed", seed, 0, 2**32 - 1)):
+        if (isinstance(value, bool) or not isinstance(value, numbers.Integral)
+                or not low <= value <= high):
+            raise InputError(f"--{name}: expected a whole number from {low} to {high}, got "
+                             f"{value!r}")
 
 
 def _side(role: str, spec: str, folder: Path, sources: Sources) -> Side:
