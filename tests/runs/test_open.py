@@ -309,3 +309,12 @@ def test_a_run_read_with_a_mistyped_unit_map_is_refused(arm, tmp_path):
     by_map = robot.inverse_trajectory(path, units={"angle": "deg"})
     assert by_map["peak_qd"].tolist() == robot.inverse_trajectory(path, units="deg")[
         "peak_qd"].tolist()
+
+
+@pytest.mark.parametrize("smooth", [[0.05], True, math.inf, {"window": 0.05}])
+def test_a_smoothing_window_of_the_wrong_type_is_refused(smooth):
+    """smooth=[0.05], True, inf or a dict is an InputError naming --smooth, not an
+    AttributeError ('list' object has no attribute 'strip'), a 1 s window from True or
+    an infinite one."""
+    with pytest.raises(InputError, match=r"^--smooth: "):
+        parse_smooth(smooth)  # type: ignore[arg-type]

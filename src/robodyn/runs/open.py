@@ -216,12 +216,9 @@ def parse_smooth(value: str | float | None) -> str | float:
     """--smooth: "auto", "off", or a window ("50 ms", "0.05") in [s]."""
     if value is None:
         return "auto"
-    if isinstance(value, int | float):
-        window = float(value)
-    elif value.strip().lower() in ("auto", "off"):
+    if isinstance(value, str) and value.strip().lower() in ("auto", "off"):
         return value.strip().lower()
-    else:
-        window = as_scalar(value, units.TIME, "--smooth")
+    window = as_scalar(value, units.TIME, "--smooth")  # refuses bools, lists, inf too
     if not window > 0:
         raise InputError(f"--smooth: the window must be longer than 0 s, got {window:g}",
                          "give e.g. --smooth \"50 ms\", or --smooth off")
