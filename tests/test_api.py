@@ -97,3 +97,60 @@ def test_simulate_returns_a_summary_with_the_run_for_plots():
     assert run.desired[0].tolist() == [0.3, -0.2]
     assert run.limits.effort.tolist() == [50.0, 20.0] and run.limits.upper[0] == 3.14159
     assert seen[-1] == (200, 200) and len(seen) > 10
+
+
+def test_paths_may_be_pathlib_paths(tmp_path):
+    """Every API function that takes a file takes a pathlib.Path as its text (load,
+    check, fix, diff, report, a state, an SRDF, a run and its output), the result's
+    inputs staying JSON; before, each failed with a bare TypeError or AttributeError."""
+    from pathlib import Path
+
+    from support import DATA, ROOT
+
+    urdf = ROOT / "robots" / "ir6.urdf"
+    heavy = DATA / "ir6_heavy_forearm.urdf"
+    robot = robodyn.load(urdf)
+    assert robot.source == str(urdf)
+    json.dumps(robot.gravity(q=[0] * 6).inputs, allow_nan=False)
+    assert robodyn.check(urdf, samples=2).files == [str(urdf)]
+    assert robodyn.check([urdf], samples=2).files == [str(urdf)]
+    assert robodyn.fix(urdf).path == str(urdf)
+    assert robodyn.diff(urdf, heavy).new == str(heavy)
+    state = robot.read_state(DATA / "ir6_state.yaml")
+    np.testing.assert_array_equal(robot.gravity(state=DATA / "ir6_state.yaml")["tau"],
+                                  robot.gravity(q=state.q)["tau"])
+    out = tmp_path / "tau.csv"
+    summary = robot.inverse_trajectory(DATA / "ir6_run.mcap", output=out)
+    assert out.is_file() and isinstance(summary.inputs["trajectory"], str)
+    json.dumps(summary.inputs, allow_nan=False)
+    made = robodyn.report(Path(urdf), tmp_path / "ir6.md")
+    assert (tmp_path / "ir6.md").is_file() and made.result.path == str(urdf)
+
+
+def test_check_takes_the_loads_as_load_and_report_do():
+    """robodyn.check(..., payload="2 kg", gravity="0 0 -1.62") assesses that payload under
+    that gravity (what CheckOptions gets is the Payload and the vector), where it failed
+    with AttributeError ('str' object has no attribute 'mass') and NumPy's ValueError;
+    fix() likewise; a payload_frame without a payload is refused as load refuses it."""
+    from robodyn.checks.options import CheckOptions
+    from robodyn.model import Payload
+
+    by_text = robodyn.check("ir6", samples=2, payload="2 kg", payload_com="0 0 5 cm",
+                            gravity="0 0 -1.62")
+    typed = robodyn.check("ir6", samples=2, gravity=(0.0, 0.0, -1.62),
+                          payload=Payload(2.0, None, (0.0, 0.0, 0.05), ((0.0,) * 3,) * 3))
+    assert [f.message for f in by_text.findings] == [f.message for f in typed.findings]
+    assert any("2 kg payload" in f.message for f in by_text.findings)
+    assert robodyn.fix("ir6", payload="2 kg", gravity="0 0 -9.81").path == "ir6"
+    with pytest.raises(InputError, match="need a payload mass"):
+        robodyn.check("ir6", payload_frame="tool0")
+    assert CheckOptions().payload is None
+
+
+def test_forward_by_hand_takes_m_as_the_command_line_writes_it():
+    """forward_by_hand("4 1; 1 2", …) is the array [[4, 1], [1, 2]] (the CLI's text);
+    a matrix with words in it is an InputError, not NumPy's ValueError."""
+    by_text = robodyn.forward_by_hand("4 1; 1 2", "0.5 -0.2", [12, 3], [30, 10])
+    np.testing.assert_allclose(by_text["qdd"], [27.8 / 7, 11.3 / 7], rtol=1e-14)
+    with pytest.raises(InputError, match=r"^--mass-matrix: expected a square matrix of numbers"):
+        robodyn.forward_by_hand([["a", 1], [1, 2]], [0, 0], [0, 0], [1, 1])

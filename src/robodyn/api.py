@@ -6,12 +6,14 @@
     >>> result["tau"], result.units["tau"]
 
 Values may be text as a user types it (units allowed), plain numbers in SI units, or
-{joint: value} maps; the checks and errors are those of the command line, which only
-parses strings into these functions and renders what they return.
+{joint: value} maps; files are paths as text or `pathlib.Path`s. The checks and errors
+are those of the command line, which only parses strings into these functions and
+renders what they return.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
@@ -22,9 +24,12 @@ from robodyn.calc.loading import load
 from robodyn.calc.loading import make_payload as make_payload  # the API's too
 from robodyn.calc.robot import Loads, Robot
 from robodyn.description.packages import Sources
+from robodyn.errors import InputError
+from robodyn.files import path_text
 from robodyn.results import Result, column
 from robodyn.values import units
 from robodyn.values.coerce import Value, as_vector
+from robodyn.values.vectors import parse_matrix
 
 if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay for them
     from robodyn.changes.record import DiffResult
@@ -38,17 +43,25 @@ if TYPE_CHECKING:  # imported on use below, so one-off calculations do not pay f
 # `robodyn gravity` does not load it.
 
 
-def forward_by_hand(mass_matrix: np.ndarray, bias: Value, gravity: Value, tau: Value,
+def forward_by_hand(mass_matrix: np.ndarray | str, bias: Value, gravity: Value, tau: Value,
                     external: Value | None = None) -> Result:
     """q̈ of M q̈ = τ − c − g − τ_ext for numbers given by hand (no URDF).
 
     Args:
-        mass_matrix: M, symmetric positive definite [kg·m²]; bias: c = C q̇; gravity: g;
+        mass_matrix: M, symmetric positive definite [kg·m²] (an array, rows, or text
+            "4 1; 1 2" as on the command line); bias: c = C q̇; gravity: g;
             tau: τ; external: τ_ext = Jᵀ F_ext (all [N·m]).
     """
     from robodyn.dynamics.forward import solve_forward  # dispatch point (see above)
 
-    M = np.asarray(mass_matrix, dtype=float)
+    if isinstance(mass_matrix, str):  # as the command line's --mass-matrix: "4 1; 1 2"
+        M = parse_matrix(mass_matrix, "--mass-matrix")
+    else:
+        try:
+            M = np.asarray(mass_matrix, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError("--mass-matrix: expected a square matrix of numbers [kg·m²]",
+                             "give a NumPy array, a list of rows, or \"4 1; 1 2\"") from None
 
     def vector(value: Value | None, what: str) -> np.ndarray | None:
         return None if value is None else as_vector(value, units.TORQUE, what)
@@ -76,8 +89,9 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
             bundled robots' names.
         xacro_args, package_paths: as for `load`.
         settings: `checks.options.CheckOptions` fields (samples, seed, integrator, dt,
-            duration, gravity, payload, lock, select, ignore, jobs …); no pyproject.toml
-            is read.
+            duration, gravity, payload, lock, select, ignore, jobs …), the loads as for
+            `load` (payload "5 kg" with payload_frame, payload_com, payload_inertia;
+            gravity [m/s²]); no pyproject.toml is read.
 
     Returns:
         The `CheckReport`: `findings`, `exit_code(fail_on)`, `summary()`.
@@ -85,9 +99,30 @@ def check(paths: str | list[str], *, xacro_args: Mapping[str, str] | None = None
     from robodyn.checks.options import CheckOptions  # dispatch point (see above)
     from robodyn.checks.runner import check_paths, find_urdfs
 
-    found = find_urdfs([paths] if isinstance(paths, str) else list(paths))
+    given = [paths] if isinstance(paths, str | os.PathLike) else list(paths)
+    found = find_urdfs([path_text(path) for path in given])
     sources = Sources.of(xacro_args, package_paths)
-    return check_paths(found, CheckOptions(**settings, sources=sources))
+    return check_paths(found, CheckOptions(**_loads(settings), sources=sources))
+
+
+def _loads(settings: dict[str, Any]) -> dict[str, Any]:
+    """Check settings with the loads given as `load` and `report` take them: `payload` a
+    mass ("5 kg", or kg; with payload_frame, payload_com, payload_inertia) or a
+    `model.Payload`, `gravity` text or numbers [m/s²]; the rest as they are."""
+    from robodyn.model import Payload
+
+    settings = dict(settings)
+    details = {key: settings.pop(key) for key in ("payload_frame", "payload_com",
+                                                   "payload_inertia") if key in settings}
+    payload = settings.get("payload")
+    if not isinstance(payload, Payload) and (payload is not None or details):
+        settings["payload"] = make_payload(payload, details.get("payload_frame"),
+                                           details.get("payload_com"),
+                                           details.get("payload_inertia"))
+    if settings.get("gravity") is not None:
+        settings["gravity"] = tuple(float(v) for v in as_vector(
+            settings["gravity"], units.ACCELERATION, "gravity", 3))
+    return settings
 
 
 def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = False,
@@ -115,8 +150,8 @@ def fix(robot: str, options: CheckOptions | None = None, *, from_meshes: bool = 
 
     if options is not None and settings:
         raise TypeError("fix: give options= or settings, not both")
-    return plan_fixes(robot, options if options is not None else CheckOptions(**settings),
-                      from_meshes=from_meshes)
+    chosen = options if options is not None else CheckOptions(**_loads(settings))
+    return plan_fixes(path_text(robot), chosen, from_meshes=from_meshes)
 
 
 def excite(robot: str, *, xacro_args: Mapping[str, str] | None = None,
@@ -142,7 +177,7 @@ def diff(old: str, new: str, **options: Any) -> DiffResult:
     use, so one-off calculations do not pay for it.)"""
     from robodyn.calc.diff import diff as compute  # dispatch point
 
-    return compute(old, new, **options)
+    return compute(path_text(old), path_text(new), **options)
 
 
 def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **options: Any
@@ -152,7 +187,9 @@ def identify(robot: str, trajectories: str | list[str] | tuple[str, ...], **opti
     (Imported on use.)"""
     from robodyn.calc.identify import identify as compute  # dispatch point
 
-    return compute(robot, trajectories, **options)
+    runs = (path_text(trajectories) if isinstance(trajectories, str | os.PathLike)
+            else [path_text(run) for run in trajectories])
+    return compute(path_text(robot), runs, **options)
 
 
 __all__ = ["Loads", "Robot", "check", "diff", "excite", "fix", "forward_by_hand", "identify",

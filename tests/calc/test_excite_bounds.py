@@ -385,3 +385,14 @@ def test_acceleration_limits_named_for_some_joints_leave_the_others_unlimited():
 
     limit = _bounds(robodyn.load("scara"), 0.1, "quill=0.5").acceleration
     assert limit[2] == pytest.approx(0.45) and np.isinf(np.delete(limit, 2)).all()
+
+
+@pytest.mark.parametrize("harmonics", ["3", 2.5, True, None])
+def test_harmonics_that_are_not_whole_numbers_are_named_so(harmonics):
+    """harmonics="3", 2.5, True or None is "not a whole number", not "3 is below 2" (the
+    message a text or a fraction used to get, or a bare TypeError for None)."""
+    robot = robodyn.load("two_link_arm")
+    with pytest.raises(InputError, match=r"^--harmonics: .* is not a whole number"):
+        robot.excite(duration=2.0, harmonics=harmonics)
+    with pytest.raises(InputError, match=r"^--harmonics: 1 is below 2"):
+        robot.excite(duration=2.0, harmonics=1)

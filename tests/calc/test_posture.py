@@ -162,3 +162,18 @@ def test_velocities_accelerations_and_torques_given_over_a_stance_are_kept(srdf)
                                     "--tau", tau, "--no-friction", "--format", "json"])
     assert back.exit_code == 0, back.stderr
     assert json.loads(back.stdout)["qdd"] == pytest.approx([0.5, 3.0], rel=1e-10)
+
+
+@pytest.mark.parametrize("state", [{"elbow": 1.0}, 3, [0.0] * 6])
+def test_a_state_that_is_no_joint_state_is_refused(state):
+    """state= of a dict, a number or a list (positions belong in q=) is an InputError
+    saying what a state is, not an AttributeError ('dict' has no attribute 'stamp');
+    read_state of one likewise (not "expected a JointState … got str")."""
+    from robodyn.errors import InputError
+
+    robot = robodyn.load("ir6")
+    with pytest.raises(InputError, match=r"^--state: expected a joint state file") as caught:
+        robot.gravity(state=state)
+    assert "q=" in str(caught.value.hint)
+    with pytest.raises(InputError, match=r"^read_state: expected a joint state file"):
+        robot.read_state(state)

@@ -309,3 +309,17 @@ def test_a_start_state_that_moves_a_held_contact_says_so():
         assert contact["drift"] == pytest.approx(0.01, rel=1e-6)
     still = robot.simulate(**start)
     assert not any("at the start" in w for w in still.warnings)
+
+
+@pytest.mark.parametrize("reference", [
+    {"t": ["a", "b"], "q": [[0.0, 0.0], [1.0, 1.0]]},
+    {"t": [0.0, 1.0], "q": [[0.0, 0.0], [1.0]]},
+    {"t": [0.0, 1.0], "q": [[0.0, 0.0], [1.0, 1.0]], "qd": [["x", 0.0], [0.0, 0.0]]},
+])
+def test_a_reference_map_of_what_are_not_numbers_is_refused(arm, reference):
+    """A reference map whose t, q or qd holds words or ragged rows is an InputError
+    naming the key, not NumPy's bare ValueError."""
+    from robodyn.errors import InputError
+
+    with pytest.raises(InputError, match=r"^reference: (t|q|qd) holds values that are not numbers"):
+        arm.simulate(reference=reference, controller="computed-torque", kp=100)

@@ -26,10 +26,11 @@ from robodyn.calc.options import FRICTION_COEFFICIENT
 from robodyn.calc.posture import Posture, joint_state
 from robodyn.dynamics.terms import InverseTerms, gravity_torques, inverse_dynamics, joint_offsets
 from robodyn.errors import InputError, ModelError, NameNotFound
+from robodyn.files import path_text
 from robodyn.model import Loads, RobotModel, build_model
 from robodyn.results import Result, column, format_number
 from robodyn.values import units
-from robodyn.values.coerce import Value, as_joint_vector
+from robodyn.values.coerce import Value, as_joint_vector, as_scalar
 from robodyn.values.vectors import JOINT_QUANTITY_KINDS
 
 if TYPE_CHECKING:
@@ -130,6 +131,11 @@ class Robot:
             joints (qd, tau None when the state gives none); pass them as the q, qd and
             measured (inverse, gravity) or tau (forward) arguments.
         """
+        source = path_text(source)
+        if not isinstance(source, str) and not hasattr(source, "read"):
+            raise InputError(f"read_state: expected a joint state file, \"-\" (stdin) or a "
+                             f"text stream, got {type(source).__name__}",
+                             "give positions as q= (text, numbers or a {joint: value} map)")
         from robodyn.runs.stream import read_state  # dispatch point: JSON, YAML readers
 
         return read_state(source, self.joints)
@@ -164,6 +170,7 @@ class Robot:
             state, srdf, stance: as for `gravity` (the state's velocities are q̇ unless
                 `qd` is given; its efforts are `measured`).
         """
+        friction_coefficient = contact_friction(friction_coefficient)
         given = self.posture(q, ("qd", "qdd", "measured"), state=state, srdf=srdf,
                              stance=stance, qd=qd, qdd=qdd, base_pose=base_pose)
         q, qd, qdd, base_pose = given.q, given.qd, given.qdd, given.base_pose
@@ -281,6 +288,7 @@ class Robot:
             OptionError: no q (none given, no state, no SRDF), or q given twice (`q`,
                 `srdf` or `stance` with `state`), or `stance` without `srdf`.
         """
+        friction_coefficient = contact_friction(friction_coefficient)
         given = self.posture(q, ("measured",), state=state, srdf=srdf, stance=stance,
                              base_pose=base_pose)
         q, base_pose = given.q, given.base_pose
@@ -422,7 +430,7 @@ class Robot:
                 not name is held at 0, or at the limit nearest 0 when 0 is outside its
                 limits. `info["held"]` and a note say which joints were held, and where.
             lock: joints held still whether or not the run has them, {name: value, or
-                None for its `hold` value}.
+                None for its `hold` value}, or their names alone (["elbow"]).
 
         Returns:
             The summary: peak and RMS τ, peak speed and power against the URDF limits
@@ -432,7 +440,9 @@ class Robot:
         """
         from robodyn.calc.trajectories import inverse_over_run  # dispatch point: a run
 
-        return inverse_over_run(self, path, output=output, inputs=inputs,
+        friction_coefficient = contact_friction(friction_coefficient)
+        return inverse_over_run(self, path_text(path), output=path_text(output),
+                                inputs=[path_text(i) for i in inputs],
                                 on_progress=on_progress, topic=topic,
                                 time_source=time_source, units=units, smooth=smooth,
                                 series=series, contacts=contacts,
@@ -492,6 +502,7 @@ class Robot:
         """
         from robodyn.calc.simulation import Body, run_simulation  # dispatch point
 
+        friction_coefficient = contact_friction(friction_coefficient)
         given = Posture(q=q0, base_pose=base_pose)
         if srdf is not None or stance is not None:
             given = self.posture(q0, srdf=srdf, stance=stance, flag="--q0",
@@ -499,9 +510,10 @@ class Robot:
         q0, base_pose = given.q, given.base_pose
         applied = self.make_wrench(frame, force, moment, wrench_reference)
         return _told(run_simulation(self, q0, qd0, duration=duration, dt=dt, controller=controller,
-                              target=target, kp=kp, kd=kd, reference=reference,
+                              target=target, kp=kp, kd=kd, reference=path_text(reference),
                               integrator=integrator, saturate=saturate, wrench=applied,
-                              output=output, inputs=inputs, on_progress=on_progress,
+                              output=path_text(output),
+                              inputs=[path_text(i) for i in inputs], on_progress=on_progress,
                               body=Body(base_pose, base_twist, contacts,
                                         friction_coefficient)), given)
 
@@ -515,7 +527,8 @@ class Robot:
 
         return excite(self, duration=duration, harmonics=harmonics,
                       base_frequency=base_frequency, rate=rate, seed=seed, margin=margin,
-                      acceleration_limit=acceleration_limit, output=output, inputs=inputs,
+                      acceleration_limit=acceleration_limit, output=path_text(output),
+                      inputs=[path_text(i) for i in inputs],
                       max_seconds=max_seconds)
 
     def joint_table(self) -> Result:
@@ -535,6 +548,7 @@ class Robot:
         Raises:
             OptionError: no q, q given twice, a stance without an SRDF.
         """
+        state, srdf = path_text(state), path_text(srdf)
         if state is None and srdf is None and stance is None and q is not None:
             return Posture(q=q, qd=qd, qdd=qdd, tau=tau, base_pose=base_pose)
         return joint_state(self, state, uses, q=q, srdf=srdf, stance=stance, flag=flag,
@@ -655,6 +669,20 @@ class Robot:
                                 "moment": [float(v) for v in applied.moment]}
         record["versions"] = {"robodyn": __version__, "pinocchio": pin.__version__}
         return record
+
+
+def contact_friction(value: float | str) -> float:
+    """μ the contacts are judged against, as given (a number or a text), checked as the
+    command line's --friction-coefficient is: finite and ≥ 0.
+
+    Raises:
+        InputError: not a number, not finite, or negative.
+    """
+    mu = as_scalar(value, units.NUMBER, "--friction-coefficient")
+    if mu < 0:
+        raise InputError(f"--friction-coefficient: {mu:g} is negative",
+                         "a friction coefficient is 0 or more")
+    return mu
 
 
 def _told(result: Result, given: Posture) -> Result:

@@ -29,7 +29,7 @@ error naming them.
 from __future__ import annotations
 
 import sys
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -60,6 +60,7 @@ from robodyn.values.vectors import JOINT_QUANTITY_KINDS, parse_items
 STREAM_SUFFIXES = (".yaml", ".yml", ".json")
 HELD_NOTES = ("joint not in the run", "joints not in the run", "joint locked", "joints locked")
 _BASE_KINDS = (units.ANGLE, units.LENGTH, units.TIME, units.TORQUE, units.FORCE)
+_EXAMPLES = {"angle": "deg", "length": "mm", "time": "ms", "torque": "N*m", "force": "N"}
 
 
 @dataclass(frozen=True)
@@ -145,9 +146,17 @@ def hold_values(robot: RobotModel, value: object) -> dict[str, float]:
 
 def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
     """--lock JOINT[=VALUE]: {joint: value [rad] or [m], or None (its --q value or
-    `rest_value`)}, from a map of values (None or "" for none)."""
+    `rest_value`)}, from a map of values (None or "" for none), or from joint names
+    alone (a list of them, or one), each then None."""
+    if isinstance(lock, str):
+        lock = [lock]
+    if not isinstance(lock, Mapping):
+        if not isinstance(lock, Iterable):
+            raise InputError(f"--lock: expected joint names or a {{joint: value}} map, got "
+                             f"{type(lock).__name__}")
+        lock = dict.fromkeys(lock)
     out: dict[str, float | None] = {}
-    for name, value in dict(lock).items():  # type: ignore[call-overload]
+    for name, value in lock.items():
         if name not in robot.names:
             raise robot.unknown_joint(NameNotFound("--lock", "joint", str(name), robot.names),
                                       "--lock")
@@ -155,6 +164,31 @@ def lock_values(robot: RobotModel, lock: object) -> dict[str, float | None]:
         out[name] = None if value is None or value == "" else as_scalar(
             value, _kind("q", joint.prismatic), f"--lock {name}")
     return out
+
+
+def run_units(given: str | Mapping[str, str] | None) -> dict[str, str]:
+    """The units of a run's values without one, as text ("deg, ms": `parse_units`) or as
+    the API's {kind: unit} map ({"angle": "deg"}), whose every key must be a kind (angle,
+    length, time, torque, force) and every value a unit of that kind.
+
+    Raises:
+        InputError: an unknown kind (a typo would leave its values in SI unsaid), or a
+            unit of another kind.
+    """
+    if given is None or isinstance(given, str):
+        return parse_units(given)
+    kinds = [kind.name for kind in _BASE_KINDS]
+    found: dict[str, str] = {}
+    for kind, unit in given.items():
+        if kind not in kinds:
+            raise InputError(f"--trajectory-units: no kind '{kind}'",
+                             f"the kinds are {', '.join(kinds)}")
+        parsed = parse_units(unit) if isinstance(unit, str) else {}
+        if list(parsed) != [kind]:
+            raise InputError(f"--trajectory-units: {kind} '{unit}' is not a unit of {kind}",
+                             f"e.g. {{\"{kind}\": \"{_EXAMPLES[kind]}\"}}")
+        found[kind] = parsed[kind]
+    return found
 
 
 def parse_units(text: str | None) -> dict[str, str]:
@@ -182,12 +216,9 @@ def parse_smooth(value: str | float | None) -> str | float:
     """--smooth: "auto", "off", or a window ("50 ms", "0.05") in [s]."""
     if value is None:
         return "auto"
-    if isinstance(value, int | float):
-        window = float(value)
-    elif value.strip().lower() in ("auto", "off"):
+    if isinstance(value, str) and value.strip().lower() in ("auto", "off"):
         return value.strip().lower()
-    else:
-        window = as_scalar(value, units.TIME, "--smooth")
+    window = as_scalar(value, units.TIME, "--smooth")  # refuses bools, lists, inf too
     if not window > 0:
         raise InputError(f"--smooth: the window must be longer than 0 s, got {window:g}",
                          "give e.g. --smooth \"50 ms\", or --smooth off")
