@@ -3,6 +3,8 @@ fixed links written back by the rule, bad runs refused with nothing written."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -138,6 +140,15 @@ def test_a_legged_robot_is_fitted_fixed_at_its_root_and_the_summary_says_so(tmp_
     assert "stands or walks" in said[0] and "--base floating" not in said[0]
 
 
+def _without(run: Path, column: str, path: Path) -> Path:
+    """A copy of a CSV run at `path` without one of its columns."""
+    lines = [line.split(",") for line in run.read_text().splitlines()]
+    drop = lines[0].index(column)
+    path.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
+                              for line in lines) + "\n")
+    return path
+
+
 def test_a_validation_run_without_a_joints_torque_leaves_the_fit_its_torque(tmp_path):
     """--validate RUN3 whose log lacks tau_elbow: the fit still uses the elbow torque its
     own run measured (the elbow's friction found as with a full RUN3, not kept at the
@@ -146,11 +157,7 @@ def test_a_validation_run_without_a_joints_torque_leaves_the_fit_its_torque(tmp_
     truth = truth_of(perturbed(IR6.read_text(), rng), rng)
     fit = noisy_run(tmp_path / "fit.csv", truth, rng, seconds=30, rate=100)
     check = noisy_run(tmp_path / "check.csv", truth, rng, seconds=10, rate=100)
-    lines = [line.split(",") for line in check.read_text().splitlines()]
-    drop = lines[0].index("tau_elbow")
-    partial = tmp_path / "partial.csv"
-    partial.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
-                                 for line in lines) + "\n")
+    partial = _without(check, "tau_elbow", tmp_path / "partial.csv")
     full = robodyn.identify("ir6", [str(fit)], validate=str(check))
     found = robodyn.identify("ir6", [str(fit)], validate=str(partial))
     elbow = 2
@@ -171,11 +178,7 @@ def test_a_fit_run_without_a_joints_torque_leaves_the_others_runs_of_it(tmp_path
     first = noisy_run(tmp_path / "a.csv", truth, rng, seconds=20, rate=100)
     second = noisy_run(tmp_path / "b.csv", truth, rng, seconds=20, rate=100)
     check = noisy_run(tmp_path / "check.csv", truth, rng, seconds=10, rate=100)
-    lines = [line.split(",") for line in second.read_text().splitlines()]
-    drop = lines[0].index("tau_elbow")
-    partial = tmp_path / "b_partial.csv"
-    partial.write_text("\n".join(",".join(c for i, c in enumerate(line) if i != drop)
-                                 for line in lines) + "\n")
+    partial = _without(second, "tau_elbow", tmp_path / "b_partial.csv")
     found = robodyn.identify("ir6", [str(first), str(partial)], validate=str(check))
     elbow = 2
     prior, fitted = found.joint_values[elbow].viscous
