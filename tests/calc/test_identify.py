@@ -245,3 +245,15 @@ def test_an_inaccurate_sdp_solution_is_a_note_not_a_warning(tmp_path, rng, monke
                                                    "solution: SCS: Solution may be inaccurate")]
     assert len(said) == 1, found.notes
     assert f"{found.prior_weight:g}" in said[0]
+
+
+def test_holdout_and_validate_together_are_refused(tmp_path):
+    """--validate RUN3 says what is held out, so a --holdout beside it (silently ignored
+    before) is an OptionError (the command line's exit 2), with nothing written."""
+    from robodyn.errors import OptionError
+
+    run = _run_of(tmp_path, "fit.csv", lambda tau, q: None)
+    with pytest.raises(OptionError, match="--holdout and --validate"):
+        robodyn.identify("ir6", [str(run)], validate=str(run), holdout="20%",
+                         output=str(tmp_path / "new.urdf"))
+    assert not (tmp_path / "new.urdf").exists()

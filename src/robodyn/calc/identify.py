@@ -24,7 +24,7 @@ from robodyn.calc.identify_files import rotors_text, urdf_bytes
 from robodyn.calc.loading import load, mobile_hint
 from robodyn.description.load import load_description
 from robodyn.description.packages import Sources
-from robodyn.errors import InputError, ModelError, one_line
+from robodyn.errors import InputError, ModelError, OptionError, one_line
 from robodyn.files import check_output, write_bytes, write_text
 from robodyn.identification import base as bases
 from robodyn.identification import fit, merge, uncertainty
@@ -173,7 +173,7 @@ def _check_column(path: str, joint: ModelJoint, tau: np.ndarray) -> None:
 
 def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
              output: str | None = None, rotors_output: str | None = None,
-             validate: str | None = None, holdout: float | str = HOLDOUT,
+             validate: str | None = None, holdout: float | str | None = None,
              rotors: str | None = None, offsets: bool = True, smooth: str | float = "auto",
              units: str | Mapping[str, str] | None = None, topic: str | None = None,
              time_source: str = "auto", xacro_args: Mapping[str, str] | None = None,
@@ -185,8 +185,8 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
         robot: a URDF or xacro file, or a bundled robot.
         trajectories: the runs to fit (tables, bags, streams) with tau_<joint> columns.
         output: the new URDF to write (None: none); rotors_output: the rotor file.
-        validate: a run held out for validation; else `holdout` (a share, 0.3 or "30%")
-            of each run's end.
+        validate: a run held out for validation; else `holdout` (a share, 0.3 or "30%";
+            default 30 %) of each run's end. Giving both is an OptionError.
         rotors: a rotor side file whose armature and friction are part of the prior.
         offsets: identify a constant torque offset per joint.
         base: "fixed" only: a floating base ("floating", or a URDF whose root joint is
@@ -203,7 +203,10 @@ def identify(robot: str, trajectories: list[str] | tuple[str, ...] | str, *,
     runs = [trajectories] if isinstance(trajectories, str) else list(trajectories)
     if not runs:
         raise InputError("identify needs at least one --trajectory")
-    share = _share(holdout)
+    if validate is not None and holdout is not None:
+        raise OptionError("--holdout and --validate both say what is held out",
+                          "give one: --validate RUN3, or --holdout SHARE of each run")
+    share = _share(HOLDOUT if holdout is None else holdout)
     if base != "fixed":
         raise InputError(f"--base {base}: {FIXED_ONLY}", FIXED_HINT)
     try:

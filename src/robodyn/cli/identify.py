@@ -37,8 +37,9 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
               help="Write each joint's armature and offset (the --rotors format).")
 @click.option("--validate", type=FILE, metavar="RUN3",
               help="A run held out for validation (default: the last --holdout of each).")
-@click.option("--holdout", default="30%", show_default=True, metavar="SHARE",
-              help="The share of each run's end held out when no --validate is given.")
+@click.option("--holdout", metavar="SHARE",
+              help="The share of each run's end held out when no --validate is given "
+                   "(default 30%; not with --validate).")
 @click.option("--rotors", type=FILE, metavar="TOML",
               help="A rotor side file whose armature and friction join the URDF's prior.")
 @click.option("--no-offsets", is_flag=True, help="Identify no constant torque offsets.")
@@ -62,7 +63,7 @@ REPORT_SUFFIXES = (".html", ".htm", ".md", ".markdown")  # reports.pages.FORMATS
                    "SVG plots in FILE-plots/).")
 def identify(robot: str, sources: SourceOptions, trajectories: tuple[str, ...],
              output: str | None, rotors_output: str | None, validate: str | None,
-             holdout: str, rotors: str | None, no_offsets: bool, base: str, smooth: str,
+             holdout: str | None, rotors: str | None, no_offsets: bool, base: str, smooth: str,
              topic: str | None, time_source: str | None, trajectory_units: str | None,
              summary: str | None, fmt: str | None, report: str | None) -> None:
     """Identify a robot's link inertials, joint friction, rotor inertia and torque
