@@ -95,7 +95,7 @@ def test_torque_over_the_effort_limit_is_warned_of_and_saturation_noted():
     saturated[[10, 12], 1] = True
     result = summarise(_run(tau=tau, saturate=True, saturated=saturated))
     assert result.warnings == ["joint 'swing': |τ| exceeds its effort limit 5 N·m in 20 of "
-                               "101 rows (first at t = 0.4 s); --saturate clips it"]
+                               "101 rows (first at t = 0.4 s); --saturate would clip it"]
     assert result.notes == ["joint 'slide': τ saturated at ±50 N in 2 of 101 rows (first at "
                             "t = 0.1 s)"]
     assert list(result["saturated"]) == [0.0, 2.0]

@@ -137,7 +137,7 @@ def _limit_warnings(run: Run, result: Result, torque: list[units.Kind]) -> bool:
             result.warnings.append(
                 f"joint '{name}': |τ| exceeds its effort limit {limits.effort[i]:g} {unit} in "
                 f"{over_effort[:, i].sum()} of {rows} rows (first at t = {first:g} s); "
-                "--saturate clips it")
+                "--saturate would clip it")
         if over_speed[:, i].any():
             exceeded = True
             speed = "m/s" if run.prismatic[i] else "rad/s"
