@@ -55,6 +55,22 @@ def test_names_with_markup_and_pipes_are_shown_as_text():
     assert items == ["warning: <b>x</b> over its limit", *footer(result)]
 
 
+def test_names_with_emphasis_code_or_link_markup_are_shown_as_written():
+    """Joint and robot names holding *, _ at a word's edge, backticks, brackets and a
+    backslash render as those characters (no <em>, <code> or <a>), in the table and the
+    title; an underscore inside a word (wrist_1) is left as it is, as CommonMark keeps it."""
+    joints = ["*wrist*", "_base_", "`j`[1](x)", "a\\b", "wrist_1"]
+    result = Result("gravity", "**bot**", joints,
+                    [column("tau", "τ", [1.0] * 5, [TORQUE] * 5)])
+    text = render_markdown(result)
+    page = shown(text)
+    assert not any(page.iter("em", "strong", "code", "a"))
+    assert page.find(".//h3").text_content() == "robodyn gravity: **bot**"
+    _, rows = read(page.find(".//table"))
+    assert [row[0] for row in rows] == joints
+    assert "| wrist_1 |" in text
+
+
 def test_numbers_are_right_aligned_and_names_left():
     """The first column left as written, every value column right-aligned."""
     result = Result("gravity", "arm", ["a"], [column("tau", "τ", [1.0], [TORQUE]),

@@ -235,7 +235,8 @@ def test_a_joint_name_with_a_newline_is_one_row_of_gravity_and_check(tmp_path):
         result = runner.invoke(cli, ["gravity", str(path), "--q", "0", "--format", fmt])
         assert result.exit_code == 0, result.output
         rows = [line for line in lines_of(result.stdout) if "bow" in line]
-        assert len(rows) == 1 and "el\\x9b2Jbow\\nx" in rows[0], result.stdout
+        shown = "el\\x9b2Jbow\\nx" if fmt != "md" else "el\\\\x9b2Jbow\\\\nx"  # md: \\ is \
+        assert len(rows) == 1 and shown in rows[0], result.stdout
         assert not any(line.startswith("x") for line in lines_of(result.stdout))
     for page in ("r.html", "r.md"):  # the report's tables, findings and plots' labels
         assert runner.invoke(cli, ["report", str(path), "-o", str(tmp_path / page)]

@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
+import re
+from collections.abc import Callable
+
 from robodyn.render.layout import cells, footer, headings, matrix_rows
 from robodyn.results import Result
+
+_MARKUP = re.compile(r"([\\`*\[\]~])")  # emphasis, code, links, strike-through
+_LONE_UNDERSCORE = re.compile(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])")  # emphasis by _
 
 
 def _escape(text: str) -> str:
@@ -11,27 +17,33 @@ def _escape(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def _row(items: list[str]) -> str:
-    return "| " + " | ".join(_escape(item).replace("|", "\\|") for item in items) + " |"
+def _name(text: str) -> str:
+    """A name from the file (a joint, a link, the robot) as text: no HTML, no markup
+    (`*`, `_` at a word's edge, backticks, brackets), so `*wrist*` stays the name."""
+    return _LONE_UNDERSCORE.sub(r"\\_", _MARKUP.sub(r"\\\1", _escape(text)))
+
+
+def _row(items: list[str], escape: Callable[[str], str] = _escape) -> str:
+    return "| " + " | ".join(escape(item).replace("|", "\\|") for item in items) + " |"
 
 
 def render_markdown(result: Result) -> str:
     """The result as a Markdown section: heading, table, facts, notes, matrices."""
     titles = headings(result)
-    lines = [f"### robodyn {result.command}: {_escape(result.robot)}", "", _row(titles),
+    lines = [f"### robodyn {result.command}: {_name(result.robot)}", "", _row(titles),
              "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
-    lines += [_row(row) for row in cells(result)]
+    lines += [_row(row, _name) for row in cells(result)]
     for group in result.groups:
         titles = headings(result, group.columns)
         lines += ["", f"**{_escape(group.title)}**", "", _row(titles),
                   "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
-        lines += [_row(row) for row in cells(result, group.columns)]
+        lines += [_row(row, _name) for row in cells(result, group.columns)]
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)
-        lines += [_row(["", *result.joints[:size]]),
+        lines += [_row(["", *result.joints[:size]], _name),
                   "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
-        lines += [_row(row) for row in matrix_rows(result.joints[:size], matrix)]
+        lines += [_row(row, _name) for row in matrix_rows(result.joints[:size], matrix)]
     extra = [f"warning: {w}" for w in result.warnings] + footer(result)
     if extra:
         lines.append("")
