@@ -396,3 +396,11 @@ def test_harmonics_that_are_not_whole_numbers_are_named_so(harmonics):
         robot.excite(duration=2.0, harmonics=harmonics)
     with pytest.raises(InputError, match=r"^--harmonics: 1 is below 2"):
         robot.excite(duration=2.0, harmonics=1)
+
+
+def test_a_refusal_names_the_robot_as_the_user_named_it():
+    """A bundled robot's budget refusal starts with 'ir6:', what the user typed, not the
+    path of the URDF inside the installed package."""
+    result = run("excite", "ir6", "--max-seconds", "1", "-o", "e.csv", code=3)
+    assert result.stderr.startswith("Error: ir6: excite's "), result.stderr
+    assert "site-packages" not in result.stderr and "robots/ir6.urdf" not in result.stderr

@@ -257,3 +257,24 @@ def test_holdout_and_validate_together_are_refused(tmp_path):
         robodyn.identify("ir6", [str(run)], validate=str(run), holdout="20%",
                          output=str(tmp_path / "new.urdf"))
     assert not (tmp_path / "new.urdf").exists()
+
+
+def test_the_notes_say_what_was_derived_and_what_was_recorded(tmp_path):
+    """A run with q̇ columns has its q̈ derived (the note names how, and how many
+    columns); the same run with q̈ columns too derives nothing, and the note says the
+    rates are as recorded instead of naming a method that did not run."""
+    rng = np.random.default_rng(5)
+    truth = truth_of(IR6.read_text(), rng)
+    t, q, qd, qdd = multisine(6, 20, 50, rng)
+    tau = truth.torques(q, qd, qdd)
+    derived = write_run(tmp_path / "d.csv", truth.joints, t, q, qd, tau)
+    lines = derived.read_text().splitlines()
+    lines[0] += "," + ",".join(f"qdd_{j}" for j in truth.joints)
+    lines[1:] = [line + "," + ",".join(f"{v:.10g}" for v in row)
+                 for line, row in zip(lines[1:], qdd, strict=True)]
+    recorded = tmp_path / "r.csv"
+    recorded.write_text("\n".join(lines) + "\n")
+    note = [n for n in robodyn.identify("ir6", [str(derived)]).notes if "samples" in n]
+    assert len(note) == 1 and "derived from q(t) by" in note[0] and "6 columns" in note[0]
+    note = [n for n in robodyn.identify("ir6", [str(recorded)]).notes if "samples" in n]
+    assert len(note) == 1 and note[0].endswith("q̇ and q̈ as recorded"), note

@@ -106,7 +106,7 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
                              measured=budget(robot, family, bounds, len(samples), limit))
     except ValueError as exc:
-        raise InputError(f"{robot.model.description.path}: {exc}", "lower --margin or check "
+        raise InputError(f"{robot.source}: {exc}", "lower --margin or check "
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
@@ -210,7 +210,7 @@ def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: in
                                    _constraints(bounds, samples), iterations=1))
     if seconds > limit:
         raise InputError(
-            f"{robot.model.description.path}: excite's random starts and first iteration "
+            f"{robot.source}: excite's random starts and first iteration "
             f"would take up to ~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics "
             f"= {n * family.size} coefficients, {samples} samples: a {samples * n} × "
             f"{13 * n} regressor per evaluation, {n * family.size + 1} evaluations per "
@@ -232,7 +232,7 @@ def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limi
             checked = (f", the collision check {clearance * 1e3:.3g} ms per iteration"
                        if clearance else "")
             raise InputError(
-                f"{robot.model.description.path}: excite's optimiser would take up to "
+                f"{robot.source}: excite's optimiser would take up to "
                 f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
                 f"{n * family.size} coefficients, {samples} samples: a {samples * n} × "
                 f"{13 * n} regressor, {evaluation * 1e3:.3g} ms per evaluation as measured, "
@@ -259,7 +259,7 @@ def _check_limits(robot: RobotLike, bounds: Bounds, q: np.ndarray, qd: np.ndarra
         kind, j = over[0]
         what = ("position range", "velocity limit", "acceleration limit")[kind]
         raise InputError(
-            f"{robot.model.description.path}: excite's trajectory uses {used[kind, j]:.6g} "
+            f"{robot.source}: excite's trajectory uses {used[kind, j]:.6g} "
             f"of the {what} of joint '{robot.joints[j]}' (with the margin); not written",
             "lower --harmonics or --margin, or give another --seed")
 

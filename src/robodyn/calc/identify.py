@@ -137,10 +137,11 @@ def read_samples(path: str, robot: Robot, options: RunOptions, notes: list[str]
             row, j = bad[0]
             raise InputError(f"{path}: sample {row + 1}: joint '{joints[j].name}' is not "
                              "finite", "remove or fill the gap")
-    how = run.derivation
     notes += [f"{path}: {note}" for note in run.notes]
-    notes.append(f"{path}: {len(q)} samples; derivatives by {how.method}"
-                 + (f" over {how.window:g} s" if getattr(how, "window", None) else ""))
+    notes.append(f"{path}: {len(q)} samples; "
+                 + (f"derived from q(t) by {run.derivation.describe()}: "
+                    f"{len(run.derived)} columns" if run.derived
+                    else "q̇ and q̈ as recorded"))
     return _Samples(q, qd, qdd, tau, np.repeat(measured[None, :], len(q), axis=0),
                     np.concatenate([c.t for c in chunks]))
 
