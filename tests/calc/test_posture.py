@@ -177,3 +177,16 @@ def test_a_state_that_is_no_joint_state_is_refused(state):
     assert "q=" in str(caught.value.hint)
     with pytest.raises(InputError, match=r"^read_state: expected a joint state file"):
         robot.read_state(state)
+
+
+def test_the_result_says_which_stance_gave_q(srdf):
+    """A result computed at an SRDF stance says so in its notes (every format shows
+    them): the stance, the file, '(its first)' when none was named, and '--q over it'
+    when named values replace some of its joints; a q given alone adds no such note."""
+    robot = robodyn.load("two_link_arm")
+    first = robot.gravity(srdf=srdf)
+    assert f"joint positions from stance 'bent' of {srdf} (its first)" in first.notes
+    named = robot.gravity(srdf=srdf, stance="bent", q="elbow=0.1")
+    assert f"joint positions from stance 'bent' of {srdf}, --q over it" in named.notes
+    assert named.inputs["q"] == pytest.approx([0.3, 0.1])
+    assert not any("stance" in n for n in robot.gravity(q="0.3 0.1").notes)

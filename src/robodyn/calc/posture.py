@@ -101,7 +101,10 @@ def posture(robot: Posed, q: Value | None, base_pose: Value | None = None, *,
     values: Value = known if q is None else _over_stance(robot, q, known, flag)
     if base_pose is None and chosen.base is not None and robot.model.floating:
         base_pose = chosen.base
-    return Posture(q=values, base_pose=base_pose, warnings=warnings)
+    first = " (its first)" if stance is None else ""
+    note = (f"joint positions from stance '{chosen.name}' of {srdf}{first}"
+            + ("" if q is None else f", {flag} over it"))
+    return Posture(q=values, base_pose=base_pose, notes=(note,), warnings=warnings)
 
 
 def _over_stance(robot: Posed, q: Value, stance: dict[str, float], flag: str) -> Value:
