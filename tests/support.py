@@ -216,3 +216,21 @@ def changed_values(original: str, fixed: str) -> list[tuple[str, str, str]]:
             changed.append((before[index + 1], old[1:-1], new[1:-1]))
     assert before[-1] == after[-1]
     return changed
+
+
+def piercing_point(edges: np.ndarray, triangle: np.ndarray,
+                   inside: float = 0.0) -> np.ndarray | None:
+    """Where an edge of one triangle (3, 3) passes through the inside of another, by plain
+    linear algebra (the edge's crossing of the plane, then its barycentric coordinates,
+    each above `inside`), or None: the independent check of mesh self-intersections."""
+    normal = np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0])
+    frame = np.array([triangle[1] - triangle[0], triangle[2] - triangle[0], normal]).T
+    for start, stop in ((0, 1), (1, 2), (2, 0)):
+        p, q = edges[start], edges[stop]
+        dp, dq = normal @ (p - triangle[0]), normal @ (q - triangle[0])
+        if dp * dq < 0:
+            x = p + (q - p) * dp / (dp - dq)
+            u, v, _ = np.linalg.solve(frame, x - triangle[0])
+            if min(u, v, 1 - u - v) > inside:
+                return x
+    return None

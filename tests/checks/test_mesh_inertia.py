@@ -13,6 +13,8 @@ from robodyn.checks.mesh_inertia import inertia_from_meshes
 from robodyn.description.load import load_description
 from robodyn.description.records import Inertial
 
+from support import piercing_point
+
 PACKAGE = Path(__file__).resolve().parents[1] / "data" / "mesharm_description"
 
 
@@ -145,22 +147,6 @@ def _winding(mesh, points: np.ndarray, direction: np.ndarray) -> np.ndarray:
     return np.bincount(which, signs, minlength=len(points))
 
 
-def _piercing_point(edges: np.ndarray, triangle: np.ndarray) -> np.ndarray | None:
-    """Where an edge of one triangle passes through the inside of another, by plain
-    linear algebra (the plane's crossing, then barycentric coordinates), or None."""
-    normal = np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0])
-    frame = np.array([triangle[1] - triangle[0], triangle[2] - triangle[0], normal]).T
-    for start, stop in ((0, 1), (1, 2), (2, 0)):
-        p, q = edges[start], edges[stop]
-        dp, dq = normal @ (p - triangle[0]), normal @ (q - triangle[0])
-        if dp * dq < 0:
-            x = p + (q - p) * dp / (dp - dq)
-            u, v, _ = np.linalg.solve(frame, x - triangle[0])
-            if min(u, v, 1 - u - v) > 0:
-                return x
-    return None
-
-
 @pytest.mark.slow
 def test_self_intersection_agrees_with_trimesh_on_the_corpus(corpus_meshes):
     """Every closed corpus mesh trimesh calls a volume that robodyn refuses as
@@ -186,8 +172,8 @@ def test_self_intersection_agrees_with_trimesh_on_the_corpus(corpus_meshes):
             continue
         refused += 1
         a, b = (np.asarray(triangles[k], dtype=float) for k in pair)
-        x = _piercing_point(a, b)
-        x = _piercing_point(b, a) if x is None else x
+        x = piercing_point(a, b)
+        x = piercing_point(b, a) if x is None else x
         assert x is not None, (path, pair)
         reach = 0.5 * min(np.ptp(a, axis=0).max(), np.ptp(b, axis=0).max())
         near = x + np.concatenate([rng.uniform(-r, r, (1000, 3))

@@ -12,6 +12,8 @@ from robodyn.checks.solids import box
 from robodyn.description.meshes import intersection
 from robodyn.description.meshes.intersection import self_intersection
 
+from support import piercing_point
+
 #: a triangle in the plane z = 0 holding (0, -0.5, 0) well inside it
 FLOOR = np.array([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]])
 #: a triangle in the plane x = 0 whose vertical edge passes through FLOOR at (0, -0.5, 0)
@@ -19,18 +21,9 @@ WALL = np.array([[0.0, -0.5, -1.0], [0.0, -0.5, 1.0], [0.0, 2.0, 0.0]])
 
 
 def _pierces(edges: np.ndarray, triangle: np.ndarray) -> bool:
-    """Whether an edge of one triangle passes through the inside of the other: where the
-    edge meets the plane, then that point's barycentric coordinates (all > 0)."""
-    normal = np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0])
-    frame = np.array([triangle[1] - triangle[0], triangle[2] - triangle[0], normal]).T
-    for start, stop in ((0, 1), (1, 2), (2, 0)):
-        p, q = edges[start], edges[stop]
-        dp, dq = normal @ (p - triangle[0]), normal @ (q - triangle[0])
-        if dp * dq < 0:
-            u, v, _ = np.linalg.solve(frame, p + (q - p) * dp / (dp - dq) - triangle[0])
-            if min(u, v, 1 - u - v) > 1e-9:
-                return True
-    return False
+    """Whether an edge of one triangle passes through the inside of the other (its
+    barycentric coordinates all above 1e-9: `support.piercing_point`)."""
+    return piercing_point(edges, triangle, 1e-9) is not None
 
 
 def _crossing(a: np.ndarray, b: np.ndarray) -> bool:
