@@ -91,6 +91,17 @@ def test_output_over_the_input_is_refused(grams):
     assert grams.read_bytes() == before
 
 
+@pytest.mark.parametrize("name", ["fixed.json", "fixed.xlsx", "fixed.urdf.xacro", "fixed"])
+def test_output_not_named_as_a_urdf_is_a_usage_error(grams, tmp_path, name):
+    """-o naming a file that is not a .urdf or .xml (x.json, x.xlsx): exit 2 before any
+    work, nothing written (it got the URDF's bytes under a name saying JSON)."""
+    result = fix(str(grams), "-o", str(tmp_path / name))
+    assert result.exit_code == 2, result.output
+    assert f"--output {tmp_path / name}: the corrected URDF is written to a .urdf or .xml" \
+        in result.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["grams.urdf"]
+
+
 def test_in_place_rewrites_atomically_keeping_the_mode(grams):
     """--in-place: the file is corrected, keeps its permissions, no temporary is left."""
     os.chmod(grams, 0o640)

@@ -13,6 +13,7 @@ from robodyn.calc.check_settings import CheckSettings
 from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
+from robodyn.cli.output import check_suffix
 from robodyn.cli.settings import configured_settings
 from robodyn.description.samples import resolve_robot, samples_dir
 from robodyn.description.xml import read_bytes
@@ -66,6 +67,7 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
                                        ("--in-place", in_place)) if value]
     if len(chosen) > 1:
         raise click.UsageError(f"{chosen[0]} and {chosen[1]} exclude each other")
+    check_suffix("--output", output, (".urdf", ".xml"), "the corrected URDF")
     configured, configured_fail_on, _ = configured_settings(settings)
     fail_on = settings.fail_on or configured_fail_on or "error"
     plan = plan_fix(robot, options=configured, from_meshes=from_meshes)
