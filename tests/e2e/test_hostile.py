@@ -385,6 +385,20 @@ def test_broken_pipe_exits_quietly(tmp_path):
     assert result.stderr == "" and result.stdout.strip() in ("0", "141")
 
 
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full")
+@pytest.mark.parametrize("args", [["gravity", "pendulum", "--q", "1", "--format", "json"],
+                                  ["joints", "ir6"], ["--help"], ["check", "--help"]])
+def test_a_full_standard_output_is_one_error_line(tmp_path, args):
+    """stdout on a full disk (/dev/full): one 'Error: standard output: …' line, exit 3,
+    never 'Internal error' (exit 4) or click's traceback (--help)."""
+    with open("/dev/full", "w") as full:
+        result = subprocess.run([*ROBODYN, *args], stdout=full, stderr=subprocess.PIPE,
+                                text=True, cwd=tmp_path)
+    assert result.returncode == 3, result.stderr
+    assert result.stderr == ("Error: standard output: cannot write: No space left on "
+                             "device\n")
+
+
 def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
     """SIGINT during a long check: exit 130 (not 1, the code of findings), no output file."""
     started = ("import sys\nimport robodyn.checks.runner as runner\n"

@@ -11,6 +11,7 @@ commands that use them.
 
 from __future__ import annotations
 
+import errno
 import importlib
 import os
 import sys
@@ -27,6 +28,9 @@ EXIT_INPUT_ERROR = 3
 EXIT_INTERNAL_ERROR = 4
 EXIT_INTERRUPTED = 130
 EXIT_BROKEN_PIPE = 141
+# A write that fails for want of room: robodyn's own file writes name their path
+# (robodyn.files), so one without a path is the write to stdout (`> /dev/full`).
+FULL_ERRNOS = (errno.ENOSPC, errno.EDQUOT, errno.EFBIG)
 
 
 COMMANDS = {  # each command → the module of robodyn.cli that defines it
@@ -115,6 +119,9 @@ class RobodynGroup(click.Group):
             _silence_stdout()
             ctx.exit(EXIT_BROKEN_PIPE)
         except Exception as exc:
+            if _stdout_full(exc):  # not a defect of robodyn's: no traceback, no exit 4
+                _report_stdout_full(exc)
+                ctx.exit(EXIT_INPUT_ERROR)
             if (ctx.obj or {}).get("debug") or os.environ.get("ROBODYN_DEBUG"):
                 raise
             if isinstance(exc, OSError) and exc.filename is not None:  # a path the system
@@ -135,6 +142,17 @@ def _debug_option() -> click.Option:
             ctx.ensure_object(dict)["debug"] = True
     return click.Option(["--debug"], is_flag=True, expose_value=False, is_eager=True,
                         callback=set_debug, help="Show a traceback for internal errors.")
+
+
+def _stdout_full(exc: BaseException) -> bool:
+    """Whether `exc` is stdout's disk being full (an OSError of FULL_ERRNOS, no path)."""
+    return isinstance(exc, OSError) and exc.filename is None and exc.errno in FULL_ERRNOS
+
+
+def _report_stdout_full(exc: OSError) -> None:
+    """The one error line of a full stdout; what is left unwritten goes nowhere."""
+    _silence_stdout()
+    click.echo(f"Error: standard output: cannot write: {exc.strerror}", err=True)
 
 
 def _silence_stdout() -> None:
@@ -181,6 +199,11 @@ def main() -> None:
     except BrokenPipeError:
         _silence_stdout()
         sys.exit(EXIT_BROKEN_PIPE)
+    except OSError as exc:  # while click parses: --help, --version into a full disk
+        if not _stdout_full(exc):
+            raise
+        _report_stdout_full(exc)
+        sys.exit(EXIT_INPUT_ERROR)
     except SystemExit:  # click ends every run so; Python's own exit follows
         _flush_stdout()
         raise
