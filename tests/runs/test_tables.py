@@ -460,3 +460,30 @@ def test_a_continuous_joints_wrapped_angle_counts_turns(tmp_path, chunk):
     written = read_torques(tmp_path / "tau.csv")
     tau = np.column_stack([written[f"tau_{n}"] for n in names])
     np.testing.assert_allclose(tau, expected, atol=1e-9 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_a_run_whose_file_name_is_not_utf8_is_read(tmp_path, suffix):
+    """A run named with bytes that are not UTF-8 (the system gives them to Python as
+    surrogates, which pyarrow cannot encode): read like any other, the same τ(t)."""
+    import os
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    robot = load("pendulum", friction=False)
+    t = np.linspace(0, 2, 201)
+    q, qd, qdd = swing(t)
+    plain = write_csv(tmp_path / "swing.csv", ["t", "q_pivot", "qd_pivot", "qdd_pivot"],
+                      np.column_stack([t, q, qd, qdd]))
+    odd = os.path.join(str(tmp_path), os.fsdecode(b"r\xff") + suffix)
+    if suffix == ".csv":
+        Path(odd).write_bytes(Path(plain).read_bytes())
+    else:
+        with open(odd, "wb") as file:  # pyarrow cannot encode the name either
+            pq.write_table(pa.table({"t": t, "q_pivot": q, "qd_pivot": qd,
+                                     "qdd_pivot": qdd}), file)
+    robot.inverse_trajectory(plain, output=str(tmp_path / "a.csv"))
+    robot.inverse_trajectory(odd, output=str(tmp_path / "b.csv"))
+    np.testing.assert_array_equal(read_torques(tmp_path / "a.csv")["tau_pivot"],
+                                  read_torques(tmp_path / "b.csv")["tau_pivot"])

@@ -15,7 +15,7 @@ import errno
 import importlib
 import os
 import sys
-from typing import Any
+from typing import Any, TypeGuard
 
 import click
 
@@ -144,7 +144,7 @@ def _debug_option() -> click.Option:
                         callback=set_debug, help="Show a traceback for internal errors.")
 
 
-def _stdout_full(exc: BaseException) -> bool:
+def _stdout_full(exc: BaseException) -> TypeGuard[OSError]:
     """Whether `exc` is stdout's disk being full (an OSError of FULL_ERRNOS, no path)."""
     return isinstance(exc, OSError) and exc.filename is None and exc.errno in FULL_ERRNOS
 

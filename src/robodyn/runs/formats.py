@@ -4,6 +4,7 @@ file's suffix, and what names a bag (read by `runs.bags`)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import BinaryIO
 
 from robodyn.errors import InputError
 
@@ -25,3 +26,14 @@ def is_bag(path: str) -> bool:
     target = Path(path)
     return target.is_dir() or target.suffix.lower() in BAG_SUFFIXES or (
         target.name == "metadata.yaml")
+
+
+def arrow_source(path: str) -> str | BinaryIO:
+    """What pyarrow's readers take for `path`: the path itself, or, for a name that is not
+    UTF-8 (bytes the system gave as surrogates, which pyarrow cannot encode), the file
+    opened for reading."""
+    try:
+        path.encode()
+    except UnicodeEncodeError:
+        return open(path, "rb")  # noqa: SIM115: the reader holds it while it reads
+    return path

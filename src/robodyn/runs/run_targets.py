@@ -18,6 +18,7 @@ import numpy as np
 
 from robodyn.errors import InputError, one_line
 from robodyn.model import RobotModel
+from robodyn.runs.formats import arrow_source
 from robodyn.runs.tables import read_layout
 from robodyn.values import units
 
@@ -110,12 +111,12 @@ def _batches(path: str, columns: list[str]) -> Iterator[pa.RecordBatch]:
         if path.lower().endswith(".parquet"):
             import pyarrow.parquet as pq
 
-            yield from pq.ParquetFile(path).iter_batches(batch_size=CHUNK_ROWS,
+            yield from pq.ParquetFile(arrow_source(path)).iter_batches(batch_size=CHUNK_ROWS,
                                                           columns=columns)
             return
         import pyarrow.csv as pacsv
 
-        yield from pacsv.open_csv(path, convert_options=pacsv.ConvertOptions(
+        yield from pacsv.open_csv(arrow_source(path), convert_options=pacsv.ConvertOptions(
             column_types=dict.fromkeys(columns, pa.float64()), include_columns=columns))
     except (pa.ArrowInvalid, pa.ArrowTypeError, OSError) as exc:
         raise InputError(f"{path}: cannot read the run's targets: "

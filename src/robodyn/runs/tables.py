@@ -33,7 +33,7 @@ from robodyn.files import input_status
 from robodyn.model import RobotModel
 from robodyn.model.rotations import quaternions_from_rpy
 from robodyn.runs.derivatives import WINDOW_PROBE, Derivation
-from robodyn.runs.formats import FORMATS, format_of
+from robodyn.runs.formats import FORMATS, arrow_source, format_of
 from robodyn.runs.torque_writer import TorqueWriter
 from robodyn.runs.turns import count_turns
 from robodyn.runs.window_choice import PROBE_ROWS, resolve
@@ -360,7 +360,7 @@ def _columns_and_rows(path: str, size: int) -> tuple[list[str], int, bool]:
         if path.lower().endswith(".parquet"):
             import pyarrow.parquet as pq
 
-            metadata = pq.ParquetFile(path).metadata
+            metadata = pq.ParquetFile(arrow_source(path)).metadata
             rows = max(metadata.num_rows, sum(metadata.row_group(i).num_rows
                                               for i in range(metadata.num_row_groups)))
             _check_parquet_rows(path, rows, size)
@@ -410,7 +410,7 @@ def _csv_reader(path: str, types: dict[str, pa.DataType], columns: list[str] | N
     import pyarrow.csv as pacsv
 
     return pacsv.open_csv(
-        path, read_options=pacsv.ReadOptions(block_size=BLOCK_BYTES),
+        arrow_source(path), read_options=pacsv.ReadOptions(block_size=BLOCK_BYTES),
         convert_options=pacsv.ConvertOptions(column_types=types, strings_can_be_null=True,
                                              include_columns=columns or []))
 
@@ -423,7 +423,8 @@ def _batches(layout: Layout) -> Iterator[pa.RecordBatch]:
         if layout.path.lower().endswith(".parquet"):
             import pyarrow.parquet as pq
 
-            yield from pq.ParquetFile(layout.path).iter_batches(batch_size=CHUNK_ROWS)
+            yield from pq.ParquetFile(arrow_source(layout.path)).iter_batches(
+                batch_size=CHUNK_ROWS)
             return
         types = dict.fromkeys(layout.scale, pa.float64())
         try:
