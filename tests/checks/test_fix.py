@@ -278,3 +278,20 @@ def _tensor(text: str, link: str) -> np.ndarray:
     robot = yourdfpy.URDF.load(io.BytesIO(text.encode()), load_meshes=False,
                                build_scene_graph=False)
     return np.asarray(robot.link_map[link].inertial.inertia)
+
+
+def test_diff_splits_lines_at_line_feeds_only(variant):
+    """A comment holding U+2028 or NEL (latin-1's byte 0x85, cp1252's "…") is one line
+    of the file, as `patch` and the line numbers fix reports count them: the diff must not
+    break it, nor mark its pieces "no newline at end of file"."""
+    comment = "<!-- was 2300 g\u2028 weighed\x85 -->"
+    path = variant("ir6", FOREARM_MASS, comment + '\n      <mass value="2300"/>')
+    plan = robodyn.fix(path)
+    [change] = plan.changes
+    old, new = plan.original_text.split("\n"), plan.fixed_text.split("\n")
+    start = change.line - 3  # three lines of context before the changed one
+    expected = ([f"@@ -{start},7 +{start},7 @@"] + [" " + line for line in old[start - 1:start + 2]]
+                + ["-" + old[change.line - 1], "+" + new[change.line - 1]]
+                + [" " + line for line in old[change.line:change.line + 3]])
+    assert plan.diff().split("\n")[2:-1] == expected
+    assert "       " + comment in expected

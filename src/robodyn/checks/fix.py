@@ -91,11 +91,15 @@ class FixPlan:
                       key=lambda change: change.span)
 
     def diff(self) -> str:
-        """The unified diff of the file and its corrected text ("" when nothing changed)."""
-        old = self.original_text.splitlines(keepends=True)
-        new = self.fixed_text.splitlines(keepends=True)
+        """The unified diff of the file and its corrected text ("" when nothing changed).
+
+        Lines end at line feeds only, as `patch` and the reported line numbers count them
+        (str.splitlines would also break at U+2028, NEL and other separators).
+        """
+        old = _lines(self.original_text)
+        new = _lines(self.fixed_text)
         lines = difflib.unified_diff(old, new, self.path, self.path)
-        return "".join(line if line.endswith(("\n", "\r")) else
+        return "".join(line if line.endswith("\n") else
                        line + "\n\\ No newline at end of file\n" for line in lines)
 
     def exit_code(self, fail_on: str) -> int:
@@ -104,6 +108,12 @@ class FixPlan:
             return 0
         threshold = Severity.parse(fail_on)
         return int(any(f.severity >= threshold for f in self.remaining))
+
+
+def _lines(text: str) -> list[str]:
+    """The text's lines, each with its line feed (the last one may have none)."""
+    lines = text.split("\n")
+    return [line + "\n" for line in lines[:-1]] + ([lines[-1]] if lines[-1] else [])
 
 
 def plan_fixes(robot: str, options: CheckOptions, from_meshes: bool = False) -> FixPlan:
