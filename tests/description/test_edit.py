@@ -125,3 +125,15 @@ def test_significant_digits_ignore_sign_point_exponent_and_leading_zeros():
     assert significant_digits("0.00895833") == 6
     assert significant_digits("-4.16666666667e-06") == 12
     assert significant_digits("0") == 1
+
+
+def test_elements_are_found_by_the_name_the_parser_reads():
+    """A name written with references (&amp;, &#233;, &apos;) or with a tab, which XML
+    reads as a space, names the element the parser reports."""
+    document = Document("<robot name='r'><link name=\"fore&amp;arm\"/>"
+                        "<link name='caf&#233;&apos;s&#x80;'/><link name=\"a\tb\"/></robot>")
+    root = document.child(None, "robot")
+    assert document.child(root, "link", named="fore&arm") == 1
+    assert document.child(root, "link", named="café's\x80") == 2
+    assert document.child(root, "link", named="a b") == 3
+    assert document.child(root, "link", named="fore&amp;arm") is None

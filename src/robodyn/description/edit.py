@@ -23,6 +23,8 @@ _DECLARED = re.compile(rb"""\A\s*<\?xml\b[^>]*?\sencoding\s*=\s*["']([A-Za-z0-9.
 _TOKEN = re.compile(
     r"""<!--.*?-->|<!\[CDATA\[.*?\]\]>|<\?.*?\?>|<![^>]*>|</[^>]*>"""
     r"""|<([^\s/>!?]+)((?:\s+[^\s=/>]+\s*=\s*(?:"[^"]*"|'[^']*'))*)\s*(/?)>""", re.S)
+_REFERENCE = re.compile(r"&(#[0-9]+|#x[0-9a-fA-F]+|amp|lt|gt|quot|apos);")
+_PREDEFINED = {"amp": "&", "lt": "<", "gt": ">", "quot": '"', "apos": "'"}
 _ATTRIBUTE = re.compile(r"""([^\s=/>]+)\s*=\s*(?:"([^"]*)"|'([^']*)')""")
 
 
@@ -129,7 +131,7 @@ class Document:
         """The first element `name` directly inside element `parent` (None: the root's
         level), with attribute name="`named`" when given; None when there is none."""
         for index in self._children.get((parent, name), []):
-            if named is None or self.value(index, "name") == named:
+            if named is None or _read_as(self.value(index, "name")) == named:
                 return index
         return None
 
@@ -137,6 +139,22 @@ class Document:
         """The raw text of an attribute's value, or None when the element has none."""
         span = self.tags[index].values.get(attribute)
         return None if span is None else self.text[span[0]:span[1]]
+
+
+def _read_as(raw: str | None) -> str | None:
+    """An attribute's raw text as an XML parser reads it: tabs and line breaks become
+    spaces, then the references (&amp;, &#233;) are replaced. The document has no
+    entity declarations (`description.load` refuses them), so these are all there are."""
+    if raw is None:
+        return None
+    return _REFERENCE.sub(_referred, re.sub(r"\r\n|[\t\n\r]", " ", raw))
+
+
+def _referred(reference: re.Match[str]) -> str:
+    name = reference.group(1)
+    if name.startswith("#"):
+        return chr(int(name[2:], 16) if name[1] in "xX" else int(name[1:]))
+    return _PREDEFINED[name]
 
 
 def line_of(text: str, offset: int) -> int:
