@@ -157,3 +157,32 @@ def test_missing_file_is_an_input_error(tmp_path):
     """A path that does not exist: exit 3."""
     result = fix(str(Path(tmp_path) / "nope.urdf"))
     assert result.exit_code == 3 and "no such file" in result.stderr
+
+
+def test_package_path_finds_the_meshes_of_from_meshes(tmp_path):
+    """--package-path reaches fix as it reaches check: a package:// mesh outside the
+    file's own package is read, not refused as "package not found (give --package-path)"."""
+    package = tmp_path / "parts"
+    (package / "meshes").mkdir(parents=True)
+    (package / "package.xml").write_text("<package><name>parts</name></package>")
+    side = 0.1  # a 0.1 m cube of 1 kg: side² / 6 = 0.00166667 kg·m² about each axis
+    box = __import__("trimesh").creation.box(extents=(side, side, side))
+    box.export(package / "meshes" / "cube.stl")
+    urdf = tmp_path / "robot" / "cube.urdf"
+    urdf.parent.mkdir()
+    urdf.write_text(
+        '<robot name="c"><link name="base"/>'
+        '<joint name="j" type="revolute"><parent link="base"/><child link="cube"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>'
+        '<link name="cube"><inertial><mass value="1"/>'
+        '<inertia ixx="0.002" ixy="0" ixz="0" iyy="0.002" iyz="0" izz="0.002"/></inertial>'
+        '<collision><geometry><mesh filename="package://parts/meshes/cube.stl"/></geometry>'
+        '</collision></link></robot>')
+    env = {k: v for k, v in os.environ.items() if k != "ROS_PACKAGE_PATH"}
+    result = CliRunner().invoke(cli, ["fix", str(urdf), "--from-meshes", "--package-path",
+                                      f"parts={package}", "-o", str(tmp_path / "out.urdf")],
+                                env=env)
+    assert "not found" not in result.output, result.output
+    written = (tmp_path / "out.urdf").read_text()
+    assert changed_values(urdf.read_text(), written) == [
+        (name, "0.002", "0.00166667") for name in ("ixx", "iyy", "izz")]

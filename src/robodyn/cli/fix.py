@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -14,6 +15,7 @@ from robodyn.calc.options import SourceOptions
 from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
 from robodyn.cli.settings import configured_settings
+from robodyn.description.packages import Sources
 from robodyn.description.samples import resolve_robot, samples_dir
 from robodyn.description.xml import read_bytes
 from robodyn.errors import InputError, visible
@@ -67,6 +69,8 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
     if len(chosen) > 1:
         raise click.UsageError(f"{chosen[0]} and {chosen[1]} exclude each other")
     configured, configured_fail_on, _ = configured_settings(settings)
+    configured = replace(configured, sources=Sources.of(sources.xacro_args,
+                                                        sources.package_paths))
     fail_on = settings.fail_on or configured_fail_on or "error"
     plan = plan_fix(robot, options=configured, from_meshes=from_meshes)
     if in_place:
