@@ -54,6 +54,7 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
     valid tensor for a slightly broken one (I002, I003). Only those attribute values
     change; formatting, comments and line count stay. The input is never modified
     without --in-place. Each change, and each finding left alone, is listed on stderr.
+    A .urdf.xacro is refused (its values can be expressions): fix the expanded URDF.
     Exit 0: the corrected file has no link-rule finding at or above --fail-on; 1: it
     has; 3: the URDF cannot be read.
 
