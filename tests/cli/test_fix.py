@@ -186,3 +186,20 @@ def test_package_path_finds_the_meshes_of_from_meshes(tmp_path):
     written = (tmp_path / "out.urdf").read_text()
     assert changed_values(urdf.read_text(), written) == [
         (name, "0.002", "0.00166667") for name in ("ixx", "iyy", "izz")]
+
+
+def test_diff_of_a_latin1_file_is_in_its_encoding(tmp_path):
+    """A file declared ISO-8859-1 gets its diff in ISO-8859-1: the lines are the file's
+    bytes, so `patch` applies it (in UTF-8 the context line "Käfer" would not match)."""
+    text = (samples_dir() / "ir6.urdf").read_text().replace(
+        '<mass value="2.3"/>', '<!-- gewogen: 2,3 kg (Käfer) -->\n      <mass value="2300"/>')
+    text = text.replace('<?xml version="1.0"?>',
+                        '<?xml version="1.0" encoding="ISO-8859-1"?>')
+    assert 'encoding="ISO-8859-1"' in text
+    path = tmp_path / "latin.urdf"
+    path.write_bytes(text.encode("latin-1"))
+    result = CliRunner().invoke(cli, ["fix", str(path)])
+    lines = result.stdout_bytes.split(b"\n")
+    assert "      <!-- gewogen: 2,3 kg (Käfer) -->".encode("latin-1") in [
+        line[1:] for line in lines]
+    assert b'-      <mass value="2300"/>' in lines and b'+      <mass value="2.3"/>' in lines

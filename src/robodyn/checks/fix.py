@@ -73,6 +73,7 @@ class FixPlan:
         corrections: the findings answered, each with the changes that answer it.
         unfixed: the findings of the rules fix answers that it leaves alone, with why.
         remaining: the link rules' findings on the corrected file.
+        codec: the file's encoding (its byte-order mark aside).
     """
 
     path: str
@@ -83,6 +84,7 @@ class FixPlan:
     corrections: list[tuple[Correction, list[Change]]]
     unfixed: list[Refusal]
     remaining: list[Finding]
+    codec: str = "utf-8"
 
     @property
     def changes(self) -> list[Change]:
@@ -101,6 +103,19 @@ class FixPlan:
         lines = difflib.unified_diff(old, new, self.path, self.path)
         return "".join(line if line.endswith("\n") else
                        line + "\n\\ No newline at end of file\n" for line in lines)
+
+    def diff_bytes(self) -> bytes:
+        """The diff in the file's own encoding when it is an ASCII-compatible one
+        (ISO-8859-1, cp1252 …), so its lines are the file's bytes and `patch` applies it;
+        in UTF-8 otherwise (a UTF-16 diff would be no diff to any tool)."""
+        text = self.diff()
+        try:
+            ascii_compatible = "<\n".encode(self.codec) == b"<\n"
+        except LookupError:
+            ascii_compatible = False
+        if ascii_compatible:
+            return text.encode(self.codec, errors="backslashreplace")
+        return text.encode("utf-8", errors="backslashreplace")
 
     def exit_code(self, fail_on: str) -> int:
         """1 when a finding at or above `fail_on` remains in the corrected file, else 0."""
@@ -158,7 +173,7 @@ def plan_fixes(robot: str, options: CheckOptions, from_meshes: bool = False) -> 
     _same_elsewhere(description, after_description, set(edits))
     return FixPlan(shown, data, fixed, source.text, text,
                    [(corrections[link], edits[link]) for link in edits],
-                   sorted(unfixed, key=lambda r: r.finding.line or 0), after)
+                   sorted(unfixed, key=lambda r: r.finding.line or 0), after, source.codec)
 
 
 def _proposals(target: Target, findings: list[Finding]

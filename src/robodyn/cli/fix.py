@@ -78,8 +78,10 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
         _write_in_place(plan, robot)
     elif output:
         _write_output(plan, output, robot)
-    else:
-        click.echo(plan.diff(), nl=False)
+    else:  # the file's own bytes where its encoding allows: patch applies it
+        sys.stdout.flush()
+        sys.stdout.buffer.write(plan.diff_bytes())
+        sys.stdout.flush()
     click.echo(visible(render_fix_report(plan)), err=True, nl=False)
     sys.exit(plan.exit_code(fail_on))
 
