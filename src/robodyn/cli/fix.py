@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -15,6 +16,7 @@ from robodyn.cli import cli
 from robodyn.cli.options import FILE, FILE_OR_DASH, gather, robot_argument
 from robodyn.cli.output import check_suffix
 from robodyn.cli.settings import configured_settings
+from robodyn.description.packages import Sources
 from robodyn.description.samples import resolve_robot, samples_dir
 from robodyn.description.xml import read_bytes
 from robodyn.errors import InputError, visible
@@ -53,6 +55,7 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
     valid tensor for a slightly broken one (I002, I003). Only those attribute values
     change; formatting, comments and line count stay. The input is never modified
     without --in-place. Each change, and each finding left alone, is listed on stderr.
+    A .urdf.xacro is refused (its values can be expressions): fix the expanded URDF.
     Exit 0: the corrected file has no link-rule finding at or above --fail-on; 1: it
     has; 3: the URDF cannot be read.
 
@@ -69,14 +72,18 @@ def fix(robot: str, sources: SourceOptions, as_diff: bool, output: str | None,
         raise click.UsageError(f"{chosen[0]} and {chosen[1]} exclude each other")
     check_suffix("--output", output, (".urdf", ".xml"), "the corrected URDF")
     configured, configured_fail_on, _ = configured_settings(settings)
+    configured = replace(configured, sources=Sources.of(sources.xacro_args,
+                                                        sources.package_paths))
     fail_on = settings.fail_on or configured_fail_on or "error"
     plan = plan_fix(robot, options=configured, from_meshes=from_meshes)
     if in_place:
         _write_in_place(plan, robot)
     elif output:
         _write_output(plan, output, robot)
-    else:
-        click.echo(plan.diff(), nl=False)
+    else:  # the file's own bytes where its encoding allows: patch applies it
+        sys.stdout.flush()
+        sys.stdout.buffer.write(plan.diff_bytes())
+        sys.stdout.flush()
     click.echo(visible(render_fix_report(plan)), err=True, nl=False)
     sys.exit(plan.exit_code(fail_on))
 
