@@ -35,5 +35,5 @@ def arrow_source(path: str) -> str | BinaryIO:
     try:
         path.encode()
     except UnicodeEncodeError:
-        return open(path, "rb")  # noqa: SIM115  (pyarrow reads from it after this returns)
+        return open(path, "rb")  # pyarrow reads from it after this returns
     return path
