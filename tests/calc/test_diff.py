@@ -227,3 +227,31 @@ def test_robots_sharing_only_their_root_name_are_refused():
     # a robot and its variant with more links still compare (solo → solo12)
     result = robodyn.diff(str(corpus_urdf("solo_description/robots/solo.urdf")), str(solo))
     assert any(change.field == "added" for change in result.changes)
+
+
+def test_a_capacity_found_at_another_end_effector_names_both_frames(tmp_path):
+    """ir6 without its tool0 flange: the new robot's end effector is wrist_3_link, so its
+    capacity (10.77 kg, as `check` finds there) is not 'at tool0': each side's frame is
+    named, and a note says the end effector changed. A renamed tool0 is the same frame."""
+    import re
+
+    from robodyn.render.diff_layout import consequence_rows
+
+    no_tool = re.sub(r'  <joint name="flange".*?</joint>\n', "",
+                     IR6.replace('<link name="tool0"/>', ""), flags=re.S)
+    old, new, renamed = tmp_path / "old.urdf", tmp_path / "new.urdf", tmp_path / "ee.urdf"
+    old.write_text(IR6)
+    new.write_text(no_tool)
+    renamed.write_text(IR6.replace('"tool0"', '"ee_link"'))
+    result = robodyn.diff(str(old), str(new), check=False)
+    capacity = result.capacity
+    assert (capacity["old_frame"], capacity["new_frame"]) == ("tool0", "wrist_3_link")
+    label = [row[0] for row in consequence_rows(result) if "capacity" in row[0]]
+    assert label == ["payload capacity at tool0 → wrist_3_link [kg]"]
+    assert any("end effector" in note and "wrist_3_link" in note for note in result.notes)
+    same = robodyn.diff(str(old), str(renamed), check=False).capacity
+    assert (same["old_frame"], same["new_frame"], same["frame"]) == ("tool0", "ee_link",
+                                                                      "ee_link")
+    assert [row[0] for row in consequence_rows(robodyn.diff(str(old), str(renamed),
+                                                            check=False))
+            if "capacity" in row[0]] == ["payload capacity at ee_link [kg]"]

@@ -101,3 +101,12 @@ def test_renames_exceeded_limits_and_notes():
     data = loaded(result)
     assert data["exceeded"] == [{"quantity": "gravity", "change": 50.0, "limit": 10.0}]
     assert data["exit_code"] == 1 and data["notes"] == ["slide is new"]
+
+
+def test_a_capacity_at_another_end_effector_names_each_sides_frame():
+    """Where the new robot's end effector is another link ("moved"), old_frame and
+    new_frame say where each capacity is."""
+    data = loaded(diff(capacity={"old": 4.0, "new": 5.0, "frame": "wrist", "old_frame": "tool",
+                                 "new_frame": "wrist", "moved": True}))
+    assert data["payload_capacity"] == {"old": 4.0, "new": 5.0, "delta": 1.0, "frame": "wrist",
+                                        "old_frame": "tool", "new_frame": "wrist"}

@@ -274,7 +274,7 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
         found.joints, list(new.model.names),
         ["prismatic" if j.prismatic else "revolute" for j in new.model.joints],
         (whole_old.mass, whole_new.mass), (whole_old.com.tolist(), whole_new.com.tolist()),
-        gravity, _capacities(old, new, payload, seed),
+        gravity, _capacities(old, new, payload, seed, found.links, notes),
         {"old": _condition(bare_old.robot, sample_positions(bare_old.robot,
                                                             CONDITION_SAMPLES, seed)),
          "new": _condition(bare_new.robot, poses[:CONDITION_SAMPLES])},
@@ -315,14 +315,17 @@ def _pairing(old: RobotModel, new: RobotModel, joints: dict[str, str]) -> Pairin
     return Pairing(mapping, np.clip(np.zeros(len(old.names)), lower, upper))
 
 
-def _capacities(old: Side, new: Side, payload: Payload | None, seed: int
-                ) -> dict[str, object]:
+def _capacities(old: Side, new: Side, payload: Payload | None, seed: int,
+                links: dict[str, str], notes: list[str]) -> dict[str, object]:
     """The payload capacity of both sides at the payload's frame (default: the end
-    effector), {"old", "new", "frame", "old_joint", "new_joint", "old_q", "new_q"}, by
-    `check`'s search (P003, `checks.capacity.capacity`: its models, its samples, this
-    seed); None where a side has no single end effector or no effort limit the payload
-    loads."""
-    out: dict[str, object] = {"old": None, "new": None, "frame": None}
+    effector), {"old", "new", "frame", "old_frame", "new_frame", "moved", "old_joint",
+    "new_joint", "old_q", "new_q"}, by `check`'s search (P003,
+    `checks.capacity.capacity`: its models, its samples, this seed); None where a side
+    has no single end effector or no effort limit the payload loads. "frame" is the new
+    side's (the old one's where the new has none); where the two frames are not the same
+    link (`links`: old → new names), "moved" is True and a note says so."""
+    out: dict[str, object] = {"old": None, "new": None, "frame": None,
+                              "old_frame": None, "new_frame": None}
     samples = CheckOptions().samples
     for key, side in (("old", old), ("new", new)):
         try:
@@ -332,12 +335,19 @@ def _capacities(old: Side, new: Side, payload: Payload | None, seed: int
                                          mimic=False, payload=_unit(payload)))
         except RobodynError:
             continue
-        out["frame"] = out["frame"] or unit.robot.payload_frame
+        out[f"{key}_frame"] = unit.robot.payload_frame
         found = capacity(bare.robot, unit.robot, samples, seed)
         if found is not None:
             out[key] = found.mass
             out[f"{key}_joint"] = bare.robot.names[found.joint]
             out[f"{key}_q"] = bare.user(found.pose).tolist()
+    before, after = out["old_frame"], out["new_frame"]
+    out["frame"] = after or before
+    out["moved"] = (before is not None and after is not None
+                    and links.get(str(before)) != after)
+    if out["moved"]:
+        notes.append(f"payload capacity: the end effector changed, old {before}, new "
+                     f"{after}: the two capacities are at different links")
     return out
 
 

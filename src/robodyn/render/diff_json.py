@@ -4,6 +4,7 @@ findings, units) and the rest of the comparison, SI values."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from robodyn.changes.record import DiffResult
 from robodyn.findings import Finding
@@ -61,9 +62,7 @@ def diff_data(result: DiffResult) -> dict[str, JSONValue]:
                     "delta": gravity["delta"],
                     "worst": [{"joint": w.joint, "delta": w.delta, "q": w.q,
                                "relative": w.relative} for w in gravity["worst"]]},
-        "payload_capacity": {"old": capacity["old"], "new": capacity["new"],
-                             "delta": _delta(capacity["old"], capacity["new"]),
-                             "frame": capacity["frame"]},
+        "payload_capacity": _capacity(capacity),
         "condition": result.condition,
         "trajectory": result.trajectory,
         "findings": {"introduced": [finding_data(f) for f in result.introduced],
@@ -86,3 +85,14 @@ def diff_data(result: DiffResult) -> dict[str, JSONValue]:
 def render_diff_json(result: DiffResult) -> str:
     """A diff as JSON text."""
     return dumps(diff_data(result)) + "\n"
+
+
+def _capacity(capacity: dict[str, Any]) -> dict[str, JSONValue]:
+    """old, new, new − old and the frame; where the end effector is another link on the
+    new side ("moved"), each side's frame too."""
+    out: dict[str, JSONValue] = {"old": capacity["old"], "new": capacity["new"],
+                                 "delta": _delta(capacity["old"], capacity["new"]),
+                                 "frame": capacity["frame"]}
+    if capacity.get("moved"):
+        out.update(old_frame=capacity["old_frame"], new_frame=capacity["new_frame"])
+    return out

@@ -147,13 +147,21 @@ def consequence_rows(result: DiffResult) -> list[list[str]]:
     if capacity["old"] is not None or capacity["new"] is not None:
         delta = None if capacity["old"] is None or capacity["new"] is None else \
             capacity["new"] - capacity["old"]
-        rows.append([f"payload capacity at {capacity['frame']} [kg]",
+        rows.append([f"payload capacity at {_capacity_frames(capacity)} [kg]",
                      number(capacity["old"]), number(capacity["new"]), signed(delta)])
     for key in ("median", "max"):
         rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
                      number(result.condition["new"][key]),
                      percent(result.condition["old"][key], result.condition["new"][key])])
     return rows
+
+
+def _capacity_frames(capacity: dict[str, object]) -> str:
+    """Where the capacities are: one frame (a renamed link: its new name), or "old → new"
+    where the end effector is another link."""
+    if capacity.get("moved"):
+        return f"{capacity['old_frame']} → {capacity['new_frame']}"
+    return str(capacity["frame"])
 
 
 def trajectory_rows(result: DiffResult) -> list[list[str]]:
