@@ -255,3 +255,22 @@ def test_a_capacity_found_at_another_end_effector_names_both_frames(tmp_path):
     assert [row[0] for row in consequence_rows(robodyn.diff(str(old), str(renamed),
                                                             check=False))
             if "capacity" in row[0]] == ["payload capacity at ee_link [kg]"]
+
+
+def test_fail_above_capacity_says_which_side_has_none_and_why(tmp_path):
+    """scara with its quill welded: a payload at tool0 loads only the vertical-axis joints,
+    which gravity never loads, so the new robot has no capacity (as `check` gives no
+    P003). The refusal names NEW and the reason, not 'an end effector is needed'."""
+    text = (samples_dir() / "scara.urdf").read_text()
+    welded = text.replace('<joint name="quill" type="prismatic">',
+                          '<joint name="quill" type="fixed">')
+    assert welded != text
+    old, new = tmp_path / "old.urdf", tmp_path / "new.urdf"
+    old.write_text(text)
+    new.write_text(welded)
+    with pytest.raises(InputError) as raised:
+        robodyn.diff(str(old), str(new), fail_above=["payload-capacity 5%"], check=False)
+    message = raised.value.message
+    assert f"NEW {new} has no payload capacity" in message
+    assert "'tool0' loads no joint with an effort limit" in message
+    assert "OLD" not in message

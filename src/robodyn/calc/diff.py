@@ -333,11 +333,17 @@ def _capacities(old: Side, new: Side, payload: Payload | None, seed: int,
                                          mimic=False))
             unit = canonical(build_model(side.description, gravity=STANDARD_GRAVITY,
                                          mimic=False, payload=_unit(payload)))
-        except RobodynError:
+        except RobodynError as error:
+            out[f"{key}_missing"] = (f"{side.role} {side.shown} has no payload capacity: "
+                                     f"{error.message}")
             continue
         out[f"{key}_frame"] = unit.robot.payload_frame
         found = capacity(bare.robot, unit.robot, samples, seed)
-        if found is not None:
+        if found is None:
+            out[f"{key}_missing"] = (
+                f"{side.role} {side.shown} has no payload capacity: a payload at "
+                f"'{unit.robot.payload_frame}' loads no joint with an effort limit")
+        else:
             out[key] = found.mass
             out[f"{key}_joint"] = bare.robot.names[found.joint]
             out[f"{key}_q"] = bare.user(found.pose).tolist()
@@ -517,8 +523,10 @@ def _exceeds(result: DiffResult, quantity: str, percent: float
     else:
         old, new = result.capacity["old"], result.capacity["new"]
         if old is None or new is None:
-            raise InputError("--fail-above payload-capacity: no payload capacity is known "
-                             "for both robots (an end effector and effort limits are needed)",
-                             "give --payload-frame")
+            why = "; ".join(str(result.capacity.get(f"{key}_missing", f"{key.upper()} has "
+                                                     "no payload capacity"))
+                            for key, value in (("old", old), ("new", new)) if value is None)
+            raise InputError(f"--fail-above payload-capacity: {why}",
+                             "give --payload-frame, or leave payload-capacity out")
         change = 100.0 * abs(new - old) / old if old > 0 else (0.0 if new == old else np.inf)
     return (quantity, float(change), percent) if change > percent else None
