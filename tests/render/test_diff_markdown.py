@@ -190,3 +190,15 @@ def test_a_robot_of_many_joints_keeps_the_gravity_rows_of_its_largest_changes():
     assert kept == names[count - len(kept):]  # the largest |Δg|, in order
     assert f"the gravity rows of {count - len(kept)} of {count} joints not shown" in text
     assert f"; the {len(kept)} joints of largest worst |Δg|</summary>" in text
+
+
+def test_a_cut_comment_leaves_room_for_a_jobs_marker_line():
+    """docs/ci.md's workflow posts its own first line, `<!-- robodyn-diff: FILE -->`,
+    above the comment: with a 200-character path the body still fits GitHub's 65,536
+    characters (the comment alone filled them to within one row)."""
+    changes = [Change(f"link_with_a_rather_long_name_{i}", "link", "mass", 1.0, 1.3)
+               for i in range(2000)]
+    text = render_diff_markdown(diff(changes=changes))
+    assert "not shown" in text
+    marker = f"<!-- robodyn-diff: {'robots/' + 'a' * 193} -->"
+    assert len(marker + "\n" + text) <= 65_536

@@ -18,7 +18,9 @@ from robodyn.render.diff_layout import (
     verdict,
 )
 
-LIMIT = 65_536  # characters of a GitHub comment
+# characters of a GitHub comment (65,536), less room for a CI job's own first line
+# above it: docs/ci.md's workflow posts `<!-- robodyn-diff: FILE -->` first
+LIMIT = 65_536 - 1_024
 COMPACT = 20  # changes shown before the rest fold into <details>
 MARKER = "<!-- robodyn-diff -->"  # lets a CI job find and update its own comment
 
