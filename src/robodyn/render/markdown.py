@@ -8,42 +8,45 @@ from collections.abc import Callable
 from robodyn.render.layout import cells, footer, headings, matrix_rows
 from robodyn.results import Result
 
-_MARKUP = re.compile(r"([\\`*\[\]~])")  # emphasis, code, links, strike-through
+_MARKUP = re.compile(r"([\\`*\[\]|~])")  # emphasis, code, links, tables, strike-through
 _LONE_UNDERSCORE = re.compile(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])")  # emphasis by _
 
 
 def _escape(text: str) -> str:
     """Text safe in Markdown: no HTML tags or entities, no stray table pipes."""
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace(
+        "|", "\\|")
 
 
-def _name(text: str) -> str:
-    """A name from the file (a joint, a link, the robot) as text: no HTML, no markup
-    (`*`, `_` at a word's edge, backticks, brackets), so `*wrist*` stays the name."""
-    return _LONE_UNDERSCORE.sub(r"\\_", _MARKUP.sub(r"\\\1", _escape(text)))
+def escaped(text: str) -> str:
+    """A name from the file (a joint, a link, the robot) as Markdown text: no HTML, no
+    markup (`*`, `_` at a word's edge, backticks, brackets, pipes), so `*wrist*` stays the
+    name. The reports' Markdown escapes its texts with it too."""
+    html = text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    return _LONE_UNDERSCORE.sub(r"\\_", _MARKUP.sub(r"\\\1", html))
 
 
 def _row(items: list[str], escape: Callable[[str], str] = _escape) -> str:
-    return "| " + " | ".join(escape(item).replace("|", "\\|") for item in items) + " |"
+    return "| " + " | ".join(escape(item) for item in items) + " |"
 
 
 def render_markdown(result: Result) -> str:
     """The result as a Markdown section: heading, table, facts, notes, matrices."""
     titles = headings(result)
-    lines = [f"### robodyn {result.command}: {_name(result.robot)}", "", _row(titles),
+    lines = [f"### robodyn {result.command}: {escaped(result.robot)}", "", _row(titles),
              "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
-    lines += [_row(row, _name) for row in cells(result)]
+    lines += [_row(row, escaped) for row in cells(result)]
     for group in result.groups:
         titles = headings(result, group.columns)
         lines += ["", f"**{_escape(group.title)}**", "", _row(titles),
                   "|" + "|".join([" --- "] + [" ---: "] * (len(titles) - 1)) + "|"]
-        lines += [_row(row, _name) for row in cells(result, group.columns)]
+        lines += [_row(row, escaped) for row in cells(result, group.columns)]
     for _, (title, matrix) in result.matrices.items():
         lines += ["", f"**{title}**", ""]
         size = len(matrix)
-        lines += [_row(["", *result.joints[:size]], _name),
+        lines += [_row(["", *result.joints[:size]], escaped),
                   "|" + "|".join([" --- "] + [" ---: "] * size) + "|"]
-        lines += [_row(row, _name) for row in matrix_rows(result.joints[:size], matrix)]
+        lines += [_row(row, escaped) for row in matrix_rows(result.joints[:size], matrix)]
     extra = [f"warning: {w}" for w in result.warnings] + footer(result)
     if extra:
         lines.append("")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 
 from robodyn.errors import inline
+from robodyn.render.markdown import escaped
 from robodyn.reports.blocks import (
     Block,
     Cell,
@@ -24,17 +25,12 @@ from robodyn.reports.blocks import (
 )
 
 ALERTS = {"errors": "CAUTION", "warnings": "WARNING", "pass": "TIP"}
-_SPECIAL = re.compile(r"([\\`*\[\]|~])")
-_UNDERSCORE = re.compile(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])")
 
 
 def text(value: str) -> str:
     """Plain text safe in Markdown: markup characters escaped, no HTML, one line (a
     name's newlines, tabs and controls escaped, `errors.inline`; spaces collapsed)."""
-    value = " ".join(inline(value).split())
-    value = value.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-    value = _SPECIAL.sub(r"\\\1", value)
-    return _UNDERSCORE.sub(r"\\_", value)
+    return escaped(" ".join(inline(value).split()))
 
 
 def slug(title: str) -> str:
