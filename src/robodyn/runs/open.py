@@ -44,9 +44,9 @@ from robodyn.runs.joint_states import TIME_SOURCES, Group, JointStates, merge
 from robodyn.runs.stream import MAX_BYTES, parse_states
 from robodyn.runs.tables import (
     CHUNK_ROWS,
-    MIMIC_TOLERANCE,
     Layout,
     default_unit,
+    off_coupling,
     open_chunks,
     read_layout,
 )
@@ -415,10 +415,8 @@ def _check_followers(path: str, robot: RobotModel, t: np.ndarray, q: np.ndarray,
             if values is None or leader is None:
                 continue
             expected = mimic.multiplier * leader[:, mimic.driver] + offset
-            with np.errstate(invalid="ignore"):
-                off = np.abs(values[:, k] - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
-            if off.any():
-                row = int(np.argmax(off))
+            row = off_coupling(values[:, k], expected)
+            if row is not None:
                 raise InputError(
                     f"{path}: sample {row + 1} (t = {t[row]:.9g} s), mimic joint "
                     f"'{mimic.name}': {what} {values[row, k]:g}, but its coupling gives "

@@ -530,15 +530,23 @@ def _check_coupled(batch: pa.Table, layout: Layout, arrays: dict[str, np.ndarray
         values = _numeric(batch, mimic.column, layout, first_row)
         offset = mimic.offset if mimic.quantity == "q" else 0.0
         expected = mimic.multiplier * arrays[mimic.quantity][:, mimic.driver] + offset
-        off = np.abs(values - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
-        if off.any():
-            bad = int(np.argmax(off))
+        bad = off_coupling(values, expected)
+        if bad is not None:
             raise InputError(
                 f"{layout.path}: data row {first_row + bad + 1} (t = {t[bad]:g} s), mimic "
                 f"joint '{mimic.joint}': {mimic.column} = {values[bad]:g}, but its coupling "
                 f"gives {expected[bad]:g} ({mimic.multiplier:g} × {mimic.quantity}_"
                 f"{mimic.leader} + {offset:g})",
                 "a mimic joint follows its leader: fix the column, or leave it out")
+
+
+def off_coupling(values: np.ndarray, expected: np.ndarray) -> int | None:
+    """The first sample of a mimic joint's recorded values off what its coupling gives
+    (by more than `MIMIC_TOLERANCE` × (1 + |expected|); a missing value, NaN, is not off),
+    or None: the one rule of tables, bags and streams."""
+    with np.errstate(invalid="ignore"):
+        off = np.abs(values - expected) > MIMIC_TOLERANCE * (1 + np.abs(expected))
+    return int(np.argmax(off)) if off.any() else None
 
 
 def _check_times(path: str, t: np.ndarray, first_row: int, last_t: float) -> None:
