@@ -13,9 +13,13 @@ _LONE_UNDERSCORE = re.compile(r"(?<![A-Za-z0-9])_|_(?![A-Za-z0-9])")  # emphasis
 
 
 def _escape(text: str) -> str:
-    """Text safe in Markdown: no HTML tags or entities, no stray table pipes."""
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace(
-        "|", "\\|")
+    """Text safe in Markdown: no HTML tags or entities."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _cell(text: str) -> str:
+    """A table cell of robodyn's own text: no HTML, no stray table pipes."""
+    return _escape(text).replace("|", "\\|")
 
 
 def escaped(text: str) -> str:
@@ -26,7 +30,7 @@ def escaped(text: str) -> str:
     return _LONE_UNDERSCORE.sub(r"\\_", _MARKUP.sub(r"\\\1", html))
 
 
-def _row(items: list[str], escape: Callable[[str], str] = _escape) -> str:
+def _row(items: list[str], escape: Callable[[str], str] = _cell) -> str:
     return "| " + " | ".join(escape(item) for item in items) + " |"
 
 
