@@ -388,13 +388,16 @@ def robodyn_parameters(urdf: Path, rotors: Path) -> np.ndarray:
 
 
 def chosen_window(summary: Path) -> float:
-    """The Savitzky–Golay window robodyn chose [s] (its summary's notes), else 0.05."""
+    """The Savitzky–Golay window robodyn chose [s], read from its summary's note on the
+    derivatives ("… (458 ms window, …"). A summary without that note stops the
+    benchmark: a silent default would give the other fits another q̈ than robodyn's."""
     notes = json.loads(summary.read_text()).get("notes", [])
     for note in notes:
-        found = re.search(r"derivatives by savgol over ([0-9.e+-]+) s", note)
+        found = re.search(r"\(([0-9.]+(?:e[+-]?[0-9]+)?) (ms|s) window", note)
         if found:
-            return float(found.group(1))
-    return 0.05
+            return float(found.group(1)) * (1e-3 if found.group(2) == "ms" else 1.0)
+    raise SystemExit(f"{summary}: no note names the window robodyn chose for q̈ "
+                     "(the note's wording changed?): " + " | ".join(notes))
 
 
 def figaroh_python(given: str | None) -> str | None:

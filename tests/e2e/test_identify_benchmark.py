@@ -3,15 +3,19 @@ unconstrained fit, and the script runs (--quick, no FIGAROH). Nothing here is ti
 
 from __future__ import annotations
 
+import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
 from robodyn.calc.identify import identify
+from robodyn.cli import cli
 from robodyn.identification import base as bases
 from support_identify import IR6, noisy_run, truth_of
 
@@ -67,6 +71,27 @@ def test_quick_mode_runs_without_figaroh(tmp_path):
     robodyn = [line for line in lines if line.strip().startswith("robodyn  ")][-1]
     errors = [float(v) for v in robodyn.split()[1:8]]
     assert len(errors) == 7 and max(errors) < 0.2
+
+
+def test_the_window_given_to_the_others_is_the_one_robodyn_chose(tmp_path, rng):
+    """The benchmark reads robodyn's chosen q̈ window from the note identify writes today
+    (it once fell back to 50 ms in silence when the note's wording changed, so the
+    other fits got another q̈ than robodyn's on the real run), and stops when no note
+    names it."""
+    text = IR6.read_text()
+    run = noisy_run(tmp_path / "run.csv", truth_of(text, rng), rng, seconds=20.0)
+    summary = tmp_path / "summary.json"
+    done = CliRunner().invoke(cli, ["identify", str(IR6), "--trajectory", str(run),
+                                    "--summary", str(summary)])
+    assert done.exit_code == 0, done.output
+    notes = json.loads(summary.read_text())["notes"]
+    said = [float(m.group(1)) for n in notes
+            for m in [re.search(r"\(([0-9.]+) ms window", n)] if m]
+    assert len(said) == 1
+    assert benchmark("identify").chosen_window(summary) == pytest.approx(said[0] * 1e-3)
+    summary.write_text(json.dumps({"notes": ["no derivatives here"]}))
+    with pytest.raises(SystemExit, match="no note names the window"):
+        benchmark("identify").chosen_window(summary)
 
 
 @pytest.mark.parametrize("samples", [31, 51])
