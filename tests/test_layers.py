@@ -10,6 +10,7 @@ other one way only, and no chain of module imports comes back to where it starte
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 import pytest
@@ -73,19 +74,25 @@ def unit(name: str) -> str:
     return parts[1] if len(parts) > 1 else "robodyn"
 
 
-GRAPH = {name: imports(name, path, set(modules())) for name, path in modules().items()}
+MODULES = modules()
+
+
+@functools.cache
+def graph() -> dict[str, set[str]]:
+    """Each module's robodyn imports (read once, when a test first asks, not at collection)."""
+    return {name: imports(name, path, set(MODULES)) for name, path in MODULES.items()}
 
 
 def test_every_package_has_a_layer():
     """Each top-level package and module of src/robodyn is placed in a layer."""
-    unplaced = sorted({unit(name) for name in GRAPH} - set(LAYER))
+    unplaced = sorted({unit(name) for name in graph()} - set(LAYER))
     assert unplaced == [], f"add to LAYERS (or move into a package): {unplaced}"
 
 
-@pytest.mark.parametrize("name", sorted(GRAPH))
+@pytest.mark.parametrize("name", sorted(MODULES))
 def test_no_import_goes_up_a_layer(name):
     """A module imports only from its own layer or the layers below it."""
-    upward = sorted(target for target in GRAPH[name]
+    upward = sorted(target for target in graph()[name]
                     if LAYER.get(unit(target), 0) < LAYER.get(unit(name), 0))
     assert upward == [], f"{name} (layer {LAYER.get(unit(name))}) imports from above: {upward}"
 
@@ -125,7 +132,7 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_packages_import_each_other_one_way():
     """No two top-level packages import each other, directly or through others."""
     packages: dict[str, set[str]] = {}
-    for name, targets in GRAPH.items():
+    for name, targets in graph().items():
         packages.setdefault(unit(name), set()).update(
             unit(t) for t in targets if unit(t) != unit(name))
     assert cycles(packages) == []
@@ -133,10 +140,10 @@ def test_packages_import_each_other_one_way():
 
 def test_no_module_import_cycle():
     """No chain of module imports (in functions and TYPE_CHECKING blocks too) comes back."""
-    assert cycles(GRAPH) == []
+    assert cycles(graph()) == []
 
 
 def test_the_walk_sees_imports_inside_functions_and_type_checking():
     """The graph holds an import made only inside a function and one only for types."""
-    assert "robodyn.calc.trajectories" in GRAPH["robodyn.calc.robot"]  # inside a method
-    assert "robodyn.calc.robot_like" in GRAPH["robodyn.calc.trajectories"]  # TYPE_CHECKING
+    assert "robodyn.calc.trajectories" in graph()["robodyn.calc.robot"]  # inside a method
+    assert "robodyn.calc.robot_like" in graph()["robodyn.calc.trajectories"]  # TYPE_CHECKING

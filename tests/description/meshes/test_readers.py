@@ -77,8 +77,9 @@ def test_closed_surfaces_are_those_trimesh_finds_watertight_by_position(corpus_m
     for path, (_, triangles) in corpus_meshes.items():
         corners = triangles.reshape(-1, 3)
         theirs = trimesh.Trimesh(corners, np.arange(len(corners)).reshape(-1, 3))
-        assert closed(triangles) == theirs.is_watertight, path
-        count += closed(triangles)
+        mine = closed(triangles)
+        assert mine == theirs.is_watertight, path
+        count += mine
     assert count == 426
 
 
