@@ -535,15 +535,26 @@ def test_the_console_entry_keeps_exit_codes_and_every_byte(args, status, tmp_pat
 
 
 def test_the_console_entry_flushes_a_large_output_completely(tmp_path):
-    """A large JSON report through the console entry arrives whole: the corpus's units and
-    inertia findings, ~300 kB, several times a pipe's buffer (the rules that need no
-    model: the whole corpus's check is checks/test_corpus.py's)."""
+    """A large JSON report through the console entry arrives whole: a 600-link chain whose
+    every inertia breaks the triangle inequality, ~300 kB of findings, several times a
+    pipe's buffer (the whole corpus's check is checks/test_corpus.py's)."""
+    links = "".join(f'<link name="l{i}"><inertial><mass value="1"/><inertia ixx="1" '
+                    'iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>'
+                    for i in range(600))
+    joints = "".join(f'<joint name="j{i}" type="revolute"><parent link="'
+                     f'{"base" if i == 0 else f"l{i - 1}"}"/><child link="l{i}"/>'
+                     '<origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit effort="10" '
+                     'velocity="1" lower="-1" upper="1"/></joint>' for i in range(600))
+    urdf = tmp_path / "long.urdf"
+    urdf.write_text(f'<robot name="long"><link name="base"/>{links}{joints}</robot>')
     code = ("import sys; from robodyn.cli import main\n"
-            f"sys.argv = ['robodyn', 'check', {str(corpus_dir())!r}, '--format', 'json',"
+            f"sys.argv = ['robodyn', 'check', {str(urdf)!r}, '--format', 'json',"
             " '--fail-on', 'never', '--select', 'U,I']\nmain()")
     result = console(code, tmp_path)
     assert result.returncode == 0 and len(result.stdout) > 3 * 65536
-    assert len(json.loads(result.stdout)["findings"]) > 100
+    findings = json.loads(result.stdout)["findings"]
+    assert len(findings) >= 600
+    assert {f"l{i}" for i in range(600)} <= {f["subject"] for f in findings}
 
 
 def test_gravity_shows_each_joints_effort_limit_and_the_share_holding_takes(tmp_path):
