@@ -33,6 +33,7 @@ class Column:
         text: words instead of numbers (a joint's type), or None.
         given: values the description gives (a URDF limit), printed as they are: never
             rounded to 0 as noise beside larger ones, as computed values are.
+        integer: counts or indices (a joint's Pinocchio index): JSON integers, not floats.
     """
 
     key: str
@@ -41,6 +42,7 @@ class Column:
     kinds: tuple[Kind, ...]
     text: tuple[str, ...] | None = None
     given: bool = False
+    integer: bool = False
 
     @property
     def uniform_kind(self) -> Kind | None:
@@ -146,9 +148,11 @@ class Result:
 
 
 def column(key: str, title: str, values: Sequence[float] | np.ndarray,
-           kinds: Sequence[Kind], given: bool = False) -> Column:
-    """A Column from any sequence of values (`given`: as the description gives them)."""
-    return Column(key, title, np.asarray(values, dtype=float), tuple(kinds), given=given)
+           kinds: Sequence[Kind], given: bool = False, integer: bool = False) -> Column:
+    """A Column from any sequence of values (`given`: as the description gives them;
+    `integer`: whole numbers, written as JSON integers)."""
+    return Column(key, title, np.asarray(values, dtype=float), tuple(kinds), given=given,
+                  integer=integer)
 
 
 def text_column(key: str, title: str, words: Sequence[str]) -> Column:

@@ -62,6 +62,8 @@ def test_pinocchio_indices_are_the_velocity_indices():
     got = _joints("ir6")
     assert got["pinocchio_index"] == [model.joints[model.getJointId(name)].idx_v
                                       for name in got["joints"]]
+    # indices are JSON integers (0, not 0.0): a Python user indexes with them
+    assert all(type(i) is int for i in got["pinocchio_index"])
 
 
 def test_mimic_joints_take_no_value_and_prismatic_ones_are_in_metres(tmp_path):

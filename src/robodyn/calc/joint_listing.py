@@ -36,7 +36,7 @@ def joint_table(robot: RobotLike) -> Result:
             text_column("child", "child link", [description.joint(j.name).child
                                                 for j in joints]),
             column("pinocchio_index", "Pinocchio #", [pin_order.index(j) for j in joints],
-                   [units.NUMBER] * len(joints)),
+                   [units.NUMBER] * len(joints), integer=True),
         ]
         result = Result("joints", robot.name, robot.joints, columns,
                         inputs={"robot": robot.source})

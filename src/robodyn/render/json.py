@@ -19,8 +19,10 @@ JSONValue: TypeAlias = (bool | int | float | str | Sequence["JSONValue"]
                         | Mapping[str, "JSONValue"] | None)
 
 
-def _number(value: float) -> float | None:
-    return float(value) if math.isfinite(value) else None
+def _number(value: float, integer: bool = False) -> float | int | None:
+    if not math.isfinite(value):
+        return None
+    return int(value) if integer else float(value)
 
 
 def result_data(result: Result) -> dict[str, JSONValue]:
@@ -30,12 +32,13 @@ def result_data(result: Result) -> dict[str, JSONValue]:
     flat = result.columns + [c for g in result.groups if not g.nested for c in g.columns]
     for col in flat:
         data[col.key] = (list(col.text) if col.text is not None
-                         else [_number(v) for v in col.values])
+                         else [_number(v, col.integer) for v in col.values])
     units: dict[str, JSONValue] = {col.key: col.units for col in flat if col.text is None}
     data["units"] = units
     for group in result.groups:
         if group.nested:
-            data[group.key] = [{col.key: _number(col.values[i]) for col in group.columns}
+            data[group.key] = [{col.key: _number(col.values[i], col.integer)
+                                for col in group.columns}
                                for i in range(len(result.joints))]
             units[group.key] = {col.key: col.units for col in group.columns}
     for key, (_, matrix) in result.matrices.items():
