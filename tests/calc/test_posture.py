@@ -9,7 +9,7 @@ import pytest
 
 import robodyn
 from robodyn.calc.options import LoadOptions, SourceOptions
-from robodyn.errors import OptionError
+from robodyn.errors import InputError, OptionError
 
 G, MB, LB = 9.81, 1.0, 0.5  # the pendulum sample: bob mass [kg], arm [m]
 SRDF = """<robot name="two_link_arm">
@@ -78,6 +78,25 @@ def test_a_state_file_gives_q_and_the_measured_effort(tmp_path):
     assert result["tau_measured"] == pytest.approx([2.5])
     assert result["residual"] == pytest.approx([2.5 - expected], rel=1e-12)
     assert any(note.startswith(f"state from {state}") for note in result.notes)
+
+
+def test_a_state_effort_that_is_nan_is_not_measured(tmp_path):
+    """A joint state whose effort of one joint is NaN (a joint with no torque sensor) is
+    compared on the others, with a note, as a run's NaN effort column is; forward, which
+    applies the efforts, still refuses it."""
+    state = tmp_path / "state.yaml"
+    state.write_text("name: [shoulder_pan, shoulder_lift, elbow, wrist_1, wrist_2, wrist_3]\n"
+                     "position: [0.0, 0.3, 0.5, 0.0, 0.0, 0.0]\n"
+                     "effort: [0.0, -22.0, .nan, 0.0, 0.0, 0.0]\n---\n")
+    robot = robodyn.load("ir6")
+    result = robot.inverse(state=str(state))
+    elbow = result.joints.index("elbow")
+    assert np.isnan(result["tau_measured"][elbow]) and np.isnan(result["residual"][elbow])
+    assert result["tau_measured"][1] == -22.0
+    assert result["residual"][1] == pytest.approx(-22.0 - result["tau"][1], abs=1e-12)
+    assert any("no effort (NaN) for elbow" in note for note in result.notes)
+    with pytest.raises(InputError, match="elbow"):
+        robot.forward(state=str(state))
 
 
 def test_given_values_win_over_the_states(tmp_path):

@@ -119,6 +119,28 @@ def test_inverse_measured_gives_the_residual(pendulum):
     np.testing.assert_allclose(result["residual"], [2.5 - tau], rtol=1e-9)
 
 
+@pytest.mark.parametrize("measured", [{"elbow": 2.0}, "elbow=2"])
+def test_joints_a_measurement_does_not_name_are_not_measured(arm, measured):
+    """A measured map (or name=value text) naming one joint leaves the others unmeasured:
+    no τ_meas and no residual there (NaN: "—" in tables, null in JSON), not a residual
+    against a fabricated 0; the named joint's residual is 2 − g(q) of the closed form."""
+    from robodyn.render.json import result_data
+
+    result = arm.inverse(Q, measured=measured)
+    gravity = _arm(Q, np.zeros(2))[2]
+    assert result["tau_measured"][1] == 2.0
+    assert result["residual"][1] == pytest.approx(2.0 - gravity[1], rel=1e-9)
+    assert np.isnan(result["tau_measured"][0]) and np.isnan(result["residual"][0])
+    data = result_data(result)
+    assert data["tau_measured"] == [None, 2.0] and data["residual"][0] is None  # type: ignore[index]
+
+
+def test_a_measurement_with_a_nan_is_still_refused(pendulum):
+    """NaN given as a value (not left out) is a bad input, as before."""
+    with pytest.raises(InputError, match="finite"):
+        pendulum.inverse([0.4], measured=[float("nan")])
+
+
 def test_forward_inverts_inverse(arm, pendulum):
     """forward(q, q̇, inverse(q, q̇, q̈).τ) gives q̈ back, friction included."""
     tau = arm.inverse(Q, QD, QDD)["tau"]

@@ -14,6 +14,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
+import numpy as np
+
 from robodyn.errors import InputError, OptionError
 from robodyn.values.coerce import Value
 
@@ -170,10 +172,26 @@ def joint_state(robot: Posed, state: Any, uses: tuple[str, ...] = (), *,
         tau = read.tau
     if "qdd" in uses and qdd is None:
         notes.append("a joint state has no acceleration: q̈ = 0 (give --qdd)")
+    measured = None
+    if "measured" in uses and read.tau is not None:
+        measured = _measured_efforts(robot, read.tau, notes)
     stamp = "" if read.stamp is None else f" (stamp {seconds(read.stamp)} s)"
     return Posture(q=read.q, qd=qd, qdd=qdd, tau=tau, base_pose=base_pose,
-                   measured=read.tau if "measured" in uses else None,
-                   notes=(f"state from {read.source}{stamp}", *notes))
+                   measured=measured, notes=(f"state from {read.source}{stamp}", *notes))
+
+
+def _measured_efforts(robot: Posed, efforts: Value, notes: list[str]) -> Value:
+    """A joint state's efforts ({joint: value}) as the measurement: a joint whose effort
+    is NaN (one with no torque sensor, as a gripper's) was not measured, as in a run."""
+    if not isinstance(efforts, Mapping):
+        return efforts
+    missing = [str(name) for name, v in efforts.items()
+               if isinstance(v, float) and np.isnan(v)]
+    if not missing:
+        return efforts
+    notes.append("the joint state has no effort (NaN) for " + ", ".join(missing)
+                 + ": not measured")
+    return {name: v for name, v in efforts.items() if str(name) not in missing}
 
 
 def seconds(stamp: int) -> str:

@@ -47,7 +47,8 @@ if TYPE_CHECKING:
     JointState = str | TextIO | StateValues
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
-UNLIMITED = ("effort_limit", "effort_ratio")  # columns that are NaN where a joint has no limit
+# columns that may be NaN: where a joint has no limit, or its torque was not measured
+UNLIMITED = ("effort_limit", "effort_ratio", "tau_measured", "residual")
 _INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
                   "minimum-norm solution; \"held\" asks whether "
                   "any distribution inside the friction cones exists, and when one does the "
@@ -94,8 +95,10 @@ class Robot:
 
     # ---------------------------------------------------------------- inputs
 
-    def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
-        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau").
+    def values(self, value: Value | None, quantity: str, what: str | None = None,
+               missing: float = 0.0) -> np.ndarray:
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau"); joints a
+        name=value form leaves out get `missing`.
 
         Raises:
             InputError: a bad value; a name that is no joint, or a mimic joint's (it
@@ -103,7 +106,7 @@ class Robot:
         """
         try:
             return as_joint_vector(value, self.joints, self.model.prismatic, quantity,
-                                   what or quantity)
+                                   what or quantity, missing)
         except NameNotFound as missing:
             raise self.model.unknown_joint(missing, what or quantity) from None
 
@@ -166,7 +169,8 @@ class Robot:
                 "FRAME:point" or "FRAME:6d"); their forces balance the base.
             friction_coefficient: μ the contacts' friction ratios are judged against.
             measured: measured torques [N·m] or [N] (a joint state's effort), shown
-                beside τ with the residual τ_meas − τ.
+                beside τ with the residual τ_meas − τ; joints a {name: value} map
+                leaves out are not measured (no value, no residual).
             state, srdf, stance: as for `gravity` (the state's velocities are q̇ unless
                 `qd` is given; its efforts are `measured`).
         """
@@ -586,7 +590,8 @@ class Robot:
         """Columns τ_meas and τ_meas − τ, or none without a measurement."""
         if measured is None:
             return []
-        values = self.values(measured, "tau", "measured effort")
+        # a joint a name=value measurement leaves out was not measured: no residual
+        values = self.values(measured, "tau", "measured effort", missing=np.nan)
         kinds = self._kinds("tau")
         return [column("tau_measured", "τ_meas", values, kinds),
                 column("residual", "τ_meas − τ", values - tau, kinds)]
@@ -696,7 +701,7 @@ def _finished(result: Result, model: RobotModel) -> Result:
     """The result, unless a value is not finite (then a model error: never print NaN);
     torques beyond a joint's URDF effort limit are warnings."""
     for col in result.columns:
-        if col.key in UNLIMITED:  # NaN: the URDF gives no limit
+        if col.key in UNLIMITED:  # NaN: no limit in the URDF, or not measured
             continue
         if col.text is None and not np.isfinite(col.values).all():
             raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "

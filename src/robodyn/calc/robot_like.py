@@ -38,8 +38,10 @@ class RobotLike(Protocol):
         """The joints every vector has one value for, in order (the URDF file's)."""
         ...
 
-    def values(self, value: Value | None, quantity: str, what: str | None = None) -> np.ndarray:
-        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau")."""
+    def values(self, value: Value | None, quantity: str, what: str | None = None,
+               missing: float = 0.0) -> np.ndarray:
+        """One SI value per joint for a quantity ("q", "qd", "qdd", "tau"); joints a
+        name=value form leaves out get `missing`."""
         ...
 
     def inputs(self, state: dict[str, np.ndarray] | None = None,

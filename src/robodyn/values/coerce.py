@@ -86,18 +86,19 @@ def as_scalar(value: str | float, kind: Kind, what: str) -> float:
 
 
 def as_joint_vector(value: Value | None, names: Sequence[str], prismatic: Sequence[bool],
-                    quantity: str, what: str) -> np.ndarray:
+                    quantity: str, what: str, missing: float = 0.0) -> np.ndarray:
     """One SI value per joint from text, numbers in joint order, or {name: value}.
 
-    None gives zeros.
+    None gives zeros; joints a {name: value} map (or name=value text) leaves out get
+    `missing` (0 for a state; NaN for a measurement: not measured).
     """
     if value is None:
         return np.zeros(len(names))
     if isinstance(value, str):
-        return parse_joint_vector(value, names, prismatic, quantity, what)
+        return parse_joint_vector(value, names, prismatic, quantity, what, missing)
     if isinstance(value, Mapping):
         index = {name: i for i, name in enumerate(names)}
-        values = np.zeros(len(names))
+        values = np.full(len(names), missing)
         for name, entry in value.items():
             if name not in index:
                 raise NameNotFound(what, "joint", str(name), names)

@@ -242,8 +242,9 @@ def parse_joint_vector(
     prismatic: Sequence[bool],
     quantity: str,
     option: str,
+    missing: float = 0.0,
 ) -> np.ndarray:
-    """Read one value per joint: positional, or `name=value` pairs (others 0).
+    """Read one value per joint: positional, or `name=value` pairs (others `missing`).
 
     Args:
         text: what the user typed.
@@ -251,6 +252,8 @@ def parse_joint_vector(
         prismatic: per joint, whether it is prismatic (else revolute or continuous).
         quantity: "q", "qd", "qdd" or "tau": sets the kind of each value.
         option: the option it came from, for messages.
+        missing: the value of a joint name=value pairs leave out: 0 for a state (a
+            joint at rest), NaN for a measurement (not measured).
 
     Returns:
         One SI value per joint (rad or m, rad/s or m/s, …, N·m or N).
@@ -260,7 +263,7 @@ def parse_joint_vector(
     """
     items = parse_items(text, option)
     kinds = [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in prismatic]
-    values = np.zeros(len(names))
+    values = np.full(len(names), missing)
     named = [item.name is not None for item in items]
     if all(named):
         index_of = {name: i for i, name in enumerate(names)}
