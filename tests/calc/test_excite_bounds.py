@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -22,7 +24,7 @@ def run(*args: str, code: int = 0):
 
 
 def chain(tmp_path, joints: int, names: list[str] | None = None, velocity: str = "1",
-          lower: str = "-1", upper: str = "1") -> str:
+          lower: str = "-1", upper: str = "1", effort: str = "10", dynamics: str = "") -> str:
     """A serial chain URDF of revolute joints (named `names`, else j0, j1, …)."""
     names = names or [f"j{i}" for i in range(joints)]
     inertial = ('<inertial><origin xyz="0.1 0 0"/><mass value="1"/><inertia ixx="0.01" '
@@ -33,8 +35,8 @@ def chain(tmp_path, joints: int, names: list[str] | None = None, velocity: str =
         parts += [f'<link name="l{i + 1}">{inertial}</link>',
                   f'<joint name="{name}" type="revolute"><parent link="l{i}"/>'
                   f'<child link="l{i + 1}"/><origin xyz="0.2 0 0"/><axis xyz="{axis}"/>'
-                  f'<limit effort="10" velocity="{velocity}" lower="{lower}" '
-                  f'upper="{upper}"/></joint>']
+                  f'<limit effort="{effort}" velocity="{velocity}" lower="{lower}" '
+                  f'upper="{upper}"/>{dynamics}</joint>']
     path = tmp_path / "chain.urdf"
     path.write_text("".join(parts) + "</robot>")
     return str(path)
@@ -404,3 +406,76 @@ def test_a_refusal_names_the_robot_as_the_user_named_it():
     result = run("excite", "ir6", "--max-seconds", "1", "-o", "e.csv", code=3)
     assert result.stderr.startswith("Error: ir6: excite's "), result.stderr
     assert "site-packages" not in result.stderr and "robots/ir6.urdf" not in result.stderr
+
+
+def _written_torques(urdf: str, path) -> tuple[list[str], np.ndarray]:
+    """τ of every written row by Pinocchio's rnea on the raw URDF, plus its <dynamics>
+    friction (b q̇ + c sign q̇), independently of robodyn's inverse."""
+    import pinocchio as pin
+
+    model = pin.buildModelFromUrdf(urdf)
+    data = model.createData()
+    table = np.genfromtxt(path, delimiter=",", names=True)
+    names = [str(model.names[i]) for i in range(1, model.njoints)]
+    q, qd, qdd = (np.column_stack([table[f"{k}_{n}"] for n in names])
+                  for k in ("q", "qd", "qdd"))
+    tau = np.array([pin.rnea(model, data, *row) for row in zip(q, qd, qdd, strict=True)])
+    tau += np.asarray(model.damping) * qd + np.asarray(model.friction) * np.sign(qd)
+    return names, tau
+
+
+def _vertical(urdf: str) -> str:
+    """The chain with every axis vertical: gravity loads no joint."""
+    path = Path(urdf)
+    path.write_text(path.read_text().replace('<axis xyz="0 1 0"/>', '<axis xyz="0 0 1"/>')
+                    .replace('<axis xyz="1 0 0"/>', '<axis xyz="0 0 1"/>'))
+    return urdf
+
+
+def test_the_written_torques_keep_every_effort_limit_with_the_margin(tmp_path):
+    """A light 3-joint chain whose 1 N·m effort limits its fastest motions would exceed:
+    every written row's τ (Pinocchio's rnea on the raw URDF plus its friction) keeps
+    |τ| ≤ 0.9 N·m, the summary's effort share is that maximum, and the bound was what
+    held the motion back (a share near 1, a velocity limit no longer filled)."""
+    urdf = _vertical(chain(tmp_path, 3, effort="1", velocity="3",
+                           dynamics='<dynamics damping="0.01" friction="0.02"/>'))
+    out = tmp_path / "x.csv"
+    result = robodyn.load(urdf).excite(duration=4.0, harmonics=4, output=str(out))
+    names, tau = _written_torques(urdf, out)
+    assert names == result.joints
+    peak = np.abs(tau).max(axis=0)
+    assert peak.max() <= 0.9 * (1 + 1e-9)
+    np.testing.assert_allclose(result["effort_used"], peak / 0.9, rtol=1e-9)
+    assert result["effort_used"].max() > 0.8
+    assert result["velocity_used"].min() < 0.9  # shrunk for the effort, not the speed
+
+
+def test_a_joint_whose_friction_takes_its_whole_effort_is_held_still(tmp_path):
+    """A joint whose Coulomb friction (1 N·m) is its effort limit cannot move within it:
+    it is held still (its column constant, so its friction is 0 at rest), with a warning
+    saying so; the other joints move and keep their limits."""
+    urdf = _vertical(chain(tmp_path, 2, effort="1", velocity="1",
+                           dynamics='<dynamics damping="0" friction="1"/>'))
+    text = Path(urdf).read_text().replace('<dynamics damping="0" friction="1"/>', "", 1)
+    Path(urdf).write_text(text)  # only the second joint keeps its friction
+    out = tmp_path / "x.csv"
+    result = robodyn.load(urdf).excite(duration=4.0, harmonics=3, output=str(out))
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    assert np.ptp(table["q_j1"]) == 0 and np.ptp(table["q_j0"]) > 0.1
+    assert any("joint 'j1' is held still" in w for w in result.warnings)
+    _, tau = _written_torques(urdf, out)
+    assert np.abs(tau).max() <= 0.9 * (1 + 1e-9)
+
+
+def test_a_robot_that_cannot_hold_its_start_within_its_effort_is_refused(tmp_path):
+    """Gravity at the middle of the ranges needs 2 × 9.81 × 0.3 N·m ≈ 5.9 N·m of the
+    first joint of a chain whose effort limit is 1 N·m (y axis: gravity loads it): one
+    line naming the joint and both torques, exit 3, nothing written."""
+    urdf = chain(tmp_path, 2, effort="1")
+    text = Path(urdf).read_text().replace('<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>', 1)
+    Path(urdf).write_text(text)
+    result = run("excite", urdf, "-o", str(tmp_path / "x.csv"), code=3)
+    assert result.stderr.count("\n") == 1
+    assert "joint 'j0' needs |τ| =" in result.stderr
+    assert "above its effort limit with the margin (0.9 N·m)" in result.stderr
+    assert not (tmp_path / "x.csv").exists()

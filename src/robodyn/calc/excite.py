@@ -11,9 +11,11 @@ import numpy as np
 
 from robodyn import __version__
 from robodyn.calc.clearance import Clearance
+from robodyn.dynamics.batch import inverse_dynamics_batch
 from robodyn.errors import InputError
 from robodyn.identification.excitation import (
     RANDOM_SETS,
+    SHRINK,
     Bounds,
     Excitation,
     Fourier,
@@ -88,10 +90,13 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     if output is not None:
         check_run_path(output)
         check_run_names([f"q_{name}" for name in robot.joints])
-    bounds = _bounds(robot, _share(margin), acceleration_limit)
+    share = _share(margin)
+    bounds = _bounds(robot, share, acceleration_limit)
+    effort = _effort(robot, share)
     samples = _sample_times(family)
     limit = _positive(max_seconds, units.TIME, "--max-seconds")
     _check_starts(robot, family, bounds, len(samples), limit)
+    _check_holding(robot, bounds, effort)
     clearance = Clearance(robot.model, bounds.middle)
     checked = clearance if clearance.checked else None
     # scipy's OpenBLAS is loaded before the limit, which holds only those loaded by then
@@ -110,16 +115,32 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
+    x, held = _within_effort(robot, family, x, t, effort)
+    if checked is not None and contact is None:
+        kept = clear(x, family, t, checked)  # shrinking for effort keeps it clear
+        x, contact = (kept, None) if kept is not None else (
+            x, checked.first_contact(t, family.states(x, t)[0]))
     if not np.array_equal(x, found.coefficients):  # the summary's κ is the written one's
         found = found.refitted(robot.model, x)
     q, qd, qdd = family.states(x, t)
     _check_limits(robot, bounds, q, qd, qdd)
+    tau = _torques(robot, q, qd, qdd)
+    _check_effort(robot, effort, tau)
     if output is not None:
         columns = {"t": t}
         for j, name in enumerate(robot.joints):
             columns |= {f"q_{name}": q[:, j], f"qd_{name}": qd[:, j], f"qdd_{name}": qdd[:, j]}
         write_run(output, columns, [robot.model.description.path, *inputs])
-    return _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output, seed)
+    result = _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output,
+                      seed, effort_used=np.abs(tau).max(axis=0) / effort)
+    for name in held:
+        j = robot.joints.index(name)
+        result.warnings.append(
+            f"joint '{name}' is held still at {x[j, 0]:.6g}: moving it needs more than its "
+            f"effort limit with the margin ({effort[j]:.4g}; its URDF friction is "
+            f"{robot.model.joints[j].friction:.4g}), so the run cannot identify its own "
+            "friction and rotor inertia")
+    return result
 
 
 def refusal(robot: RobotLike, duration: float = 60.0) -> str | None:
@@ -404,6 +425,84 @@ def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
     return limit
 
 
+def _effort(robot: RobotLike, share: float) -> np.ndarray:
+    """Each joint's largest |τ| [N·m|N]: its URDF effort limit less the margin (inf
+    where the URDF gives none, or 0, which URDFs write for "unlimited")."""
+    return np.array([(1 - share) * j.effort if j.effort else np.inf
+                     for j in robot.model.joints])
+
+
+def _torques(robot: RobotLike, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+             ) -> np.ndarray:
+    """τ (M, n) of the rows: Pinocchio's RNEA (rotor inertia included) with the URDF's
+    friction, as `inverse --trajectory` computes it."""
+    return inverse_dynamics_batch(robot.model, q, qd, qdd, threads=1)
+
+
+def _check_holding(robot: RobotLike, bounds: Bounds, effort: np.ndarray) -> None:
+    """Refuse a robot that cannot hold the middle of its ranges, where every trajectory
+    of the family starts and ends: there the joints' gravity torques are all it needs."""
+    still = np.zeros((1, len(robot.joints)))
+    tau = np.abs(_torques(robot, bounds.middle[None, :], still, still))[0]
+    over = np.flatnonzero(tau > effort)
+    if len(over):
+        j = int(over[0])
+        unit = "N" if robot.model.prismatic[j] else "N·m"
+        raise InputError(
+            f"{robot.source}: joint '{robot.joints[j]}' needs |τ| = {tau[j]:.4g} {unit} to "
+            f"hold the middle of the ranges against gravity, where excite's trajectory "
+            f"starts, above its effort limit with the margin ({effort[j]:.4g} {unit})",
+            "lower --margin, or check the joint's <limit effort> and its links' masses")
+
+
+EFFORT_GRID = 20_000  # times where the effort is checked while shrinking, at most
+OWN_SHRINKS = 10  # shrinks of a joint's own motion before it is held still instead
+
+
+def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarray,
+                   effort: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """x with its motion about q0 shrunk until the torques of inverse dynamics keep every
+    effort limit on the written rows, and the joints held still for it.
+
+    A joint over its limit has its own motion shrunk by `SHRINK`; after `OWN_SHRINKS`
+    shrinks it is held still at q0 (its friction or gravity leaves no effort to move it:
+    at rest its Coulomb friction is 0); while joints are over with their own motion
+    gone, every joint's motion shrinks. q0 holds (`_check_holding`), so this ends."""
+    held: list[str] = []
+    if not np.isfinite(effort).any():
+        return x, held
+    grid = t if len(t) <= EFFORT_GRID else np.linspace(t[0], t[-1], EFFORT_GRID)
+    shrinks = np.zeros(len(effort), dtype=int)
+    for _ in range(400):
+        over = np.abs(_torques(robot, *family.states(x, grid))).max(axis=0) > effort
+        if not over.any():
+            if grid is t:
+                break
+            grid = t  # the written rows too
+            continue
+        moving = over & (np.abs(x[:, 1:]).max(axis=1) > 0)
+        if not moving.any():  # the others' motion loads them: shrink everything
+            x = scaled(x, SHRINK)
+            continue
+        hold = moving & (shrinks >= OWN_SHRINKS)
+        x = scaled(x, np.where(hold, 0.0, np.where(moving, SHRINK, 1.0)))
+        shrinks += moving
+        held += [robot.joints[j] for j in np.flatnonzero(hold)]
+    return x, held
+
+
+def _check_effort(robot: RobotLike, effort: np.ndarray, tau: np.ndarray) -> None:
+    """Refuse written rows whose torques leave an effort limit (with the margin)."""
+    used = np.abs(tau).max(axis=0) / effort
+    over = np.flatnonzero(used > 1 + LIMIT_TOLERANCE)
+    if len(over):
+        j = int(over[0])
+        raise InputError(
+            f"{robot.source}: excite's trajectory uses {used[j]:.6g} of the effort limit "
+            f"of joint '{robot.joints[j]}' (with the margin); not written",
+            "lower --harmonics or --margin, or give another --seed")
+
+
 def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearance | None
             ) -> tuple[np.ndarray, str | None]:
     """The coefficients scaled into the limits on the written samples too, and shrunk
@@ -421,17 +520,19 @@ def _fitted(found: Excitation, bounds: Bounds, t: np.ndarray, clearance: Clearan
 
 def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
              run: tuple[np.ndarray, ...], clearance: Clearance, contact: str | None,
-             output: str | None, seed: int) -> Result:
+             output: str | None, seed: int, effort_used: np.ndarray) -> Result:
     """The per-joint shares of the limits, the conditioning and the checks, as a Result."""
     t, q, qd, qdd = run
     n = len(robot.joints)
     used = bounds.used(q, qd, qdd)
     keep = found.family
+    effort_used = np.where(np.isfinite(effort_used), effort_used, np.nan)  # no limit: —
     columns = [column("q_min", "q min", q.min(axis=0), _kinds(robot, "q")),
                column("q_max", "q max", q.max(axis=0), _kinds(robot, "q")),
                column("position_used", "range used", used[0], [units.NUMBER] * n),
                column("velocity_used", "q̇ limit used", used[1], [units.NUMBER] * n),
-               column("acceleration_used", "q̈ limit used", used[2], [units.NUMBER] * n)]
+               column("acceleration_used", "q̈ limit used", used[2], [units.NUMBER] * n),
+               column("effort_used", "effort used", effort_used, [units.NUMBER] * n)]
     result = Result("excite", robot.name, robot.joints, columns)
     random = np.array(found.random_conditions)
     result.info = {
@@ -448,7 +549,9 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
         result.info["trajectory"] = output
     result.inputs = {"robot": robot.source, "versions": {"robodyn": __version__}}
     result.notes.append("used: the share of each limit with the margin taken off the "
-                        "URDF's (position about the middle of its range)")
+                        "URDF's (position about the middle of its range; effort: the "
+                        "largest |τ| of inverse dynamics with the URDF's friction over "
+                        "the written rows)")
     if robot.model.mimics:
         result.notes.append("a joint's limits include its mimic joints' (with the margin), "
                             "mapped through their coupling, where those are tighter")

@@ -10,6 +10,9 @@ what sign(q̇) = 0 in the feed-forward let it do.
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -104,8 +107,15 @@ def test_ur5_with_rotor_friction_tracks_an_excitation(tmp_path):
 
 def test_talos_gripper_breaks_away_with_its_reference(tmp_path):
     """Talos's left arm (1 N·m of URDF friction per joint) on an excitation from rest: the
-    gripper no longer sticks (0.48 rad of error before), every error below 0.02 rad."""
-    urdf = str(corpus_urdf("talos_data/robots/talos_left_arm.urdf"))
+    gripper no longer sticks (0.48 rad of error before), every error below 0.02 rad.
+    The copy's effort limits are doubled: its gripper's friction equals its effort limit
+    and its shoulder holds the middle of its range at 97 % of its own, so excite would
+    hold the gripper still (and refuse the default margin) on the URDF as it is."""
+    text = corpus_urdf("talos_data/robots/talos_left_arm.urdf").read_text()
+    text = re.sub(r'effort="([0-9.eE+-]+)"', lambda m: f'effort="{2 * float(m.group(1))}"',
+                  text)
+    urdf = str(tmp_path / "talos_left_arm.urdf")
+    Path(urdf).write_text(text)
     reference = _excited(tmp_path, urdf, 2.0)
     result = load(urdf).simulate(controller="computed-torque", reference=reference, kp=400,
                                  duration=2.0, dt=0.002)
