@@ -58,6 +58,15 @@ def test_bad_joint_vectors_are_named(text, message):
     assert message in str(caught.value)
 
 
+def test_values_for_a_robot_without_joints_are_refused_by_count():
+    """A vector given to a robot with no joint (a free body) is one value too many: an
+    input error saying none were expected, not a crash on the hint's joint name."""
+    with pytest.raises(InputError) as caught:
+        parse_joint_vector("1", [], [], "q", "--q")
+    assert caught.value.message == "--q: expected no values (the robot has no joint), got 1: 1"
+    assert caught.value.hint == "give none"
+
+
 def test_torque_units_by_joint_type():
     """τ takes N·m on revolute and N on prismatic joints."""
     tau = parse_joint_vector("1 N*m, 2000 mN*m, 3 N", NAMES, PRISMATIC, "tau", "--tau")

@@ -279,6 +279,9 @@ def parse_joint_vector(
         raise InputError(
             f"{option}: mix of positional and name=value entries in '{text}'",
             "give one value per joint, or only name=value pairs")
+    if not names:  # a free body: no value is expected, and no joint to name in a hint
+        raise InputError(f"{option}: expected no values (the robot has no joint), got "
+                         f"{len(items)}: {_understood(items)}", "give none")
     if len(items) != len(names):
         shown = ", ".join(names[:12]) + (" …" if len(names) > 12 else "")
         raise InputError(
