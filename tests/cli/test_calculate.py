@@ -343,6 +343,31 @@ def test_bad_urdfs_give_one_clear_line_and_exit_3(tmp_path, text, fragments):
     assert "root:" not in result.stderr  # /etc/passwd never leaks
 
 
+FREE_CUBE = ("<robot name='cube'><link name='body'><inertial><origin xyz='0 0 0.1'/>"
+             "<mass value='2'/><inertia ixx='0.1' ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/>"
+             "</inertial></link></robot>")
+
+
+def test_a_free_body_without_joints_is_computed_on_a_floating_base(tmp_path):
+    """A rigid body with no joint (most of pybullet_data's objects) floats: gravity,
+    inverse and forward take no joint values (--q "" or none at all) and give the
+    closed-form base wrench m·g and base acceleration g."""
+    urdf = tmp_path / "cube.urdf"
+    urdf.write_text(FREE_CUBE)
+    floating = ("--base", "floating", "--base-pose", "1 2 3 0 0 0")
+    for q in (("--q", ""), ()):
+        held = run_json("gravity", str(urdf), *q, *floating)
+        assert held["joints"] == [] and held["tau"] == []
+        force, moment = np.array(held["base"]["wrench"][:3]), held["base"]["wrench"][3:]
+        np.testing.assert_allclose(force, [0, 0, 2 * G], rtol=1e-12)
+        np.testing.assert_allclose(moment, [0, 0, 0], atol=1e-12)  # COM above the origin
+        pushed = run_json("inverse", str(urdf), *q, *floating, "--base-acc", "1 0 0 0 0 0")
+        np.testing.assert_allclose(pushed["base"]["wrench"][:3], [2, 0, 2 * G], rtol=1e-12)
+        falling = run_json("forward", str(urdf), *q, *(("--tau", "") if q else ()), *floating)
+        np.testing.assert_allclose(falling["base"]["acceleration"], [0, 0, -G, 0, 0, 0],
+                                   atol=1e-12)
+
+
 @pytest.mark.parametrize("args, fragment", [
     (["gravity", "ir6"], "--q is required"),
     (["forward", "--tau", "1"], "give ROBOT, or --mass-matrix"),

@@ -67,6 +67,13 @@ def test_values_for_a_robot_without_joints_are_refused_by_count():
     assert caught.value.hint == "give none"
 
 
+def test_no_joints_take_the_empty_vector():
+    """A robot without joints (a free rigid body) takes "" for each vector: zero values,
+    as expected."""
+    assert parse_joint_vector("", [], [], "q", "--q").shape == (0,)
+    assert parse_joint_vector("  ", [], [], "tau", "--tau").shape == (0,)
+
+
 def test_torque_units_by_joint_type():
     """τ takes N·m on revolute and N on prismatic joints."""
     tau = parse_joint_vector("1 N*m, 2000 mN*m, 3 N", NAMES, PRISMATIC, "tau", "--tau")

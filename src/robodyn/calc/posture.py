@@ -72,7 +72,7 @@ def posture(robot: Posed, q: Value | None, base_pose: Value | None = None, *,
 
     Named values of `q` ("elbow=0.3") replace the stance's joints one by one; positional
     values replace the whole stance. The stance's base pose applies to a floating robot
-    only. Without `srdf`, `q` is required.
+    only. Without `srdf`, `q` is required, unless the robot has no joint (a free body).
 
     Raises:
         OptionError: a stance without an SRDF, or no `q` and no SRDF (`flag` named).
@@ -81,7 +81,7 @@ def posture(robot: Posed, q: Value | None, base_pose: Value | None = None, *,
     if stance and not srdf:
         raise OptionError("--stance needs --srdf FILE")
     if not srdf:
-        if q is None:
+        if q is None and robot.joints:
             raise OptionError(f"{flag} is required")
         return Posture(q=q, base_pose=base_pose)
     from robodyn.description.stance import read_stance

@@ -168,7 +168,7 @@ def forward(robot: str | None, sources: SourceOptions, state: StateOptions,
                                "are for use without ROBOT")
     loaded = load_robot(robot, sources, load, base)
     given = joint_state(loaded, state, ("qd", "tau"), base, stance)
-    if given.tau is None:
+    if given.tau is None and loaded.joints:
         raise click.UsageError("--tau is required")
     result = loaded.forward(given.q, given.qd, given.tau, frame=wrench.frame,
                             force=wrench.force, moment=wrench.moment,

@@ -258,6 +258,8 @@ def parse_joint_vector(
     Raises:
         InputError: a wrong count, an unknown or repeated joint name, a wrong unit.
     """
+    if not names and not text.strip():
+        return np.zeros(0)  # a robot without joints (a free body): nothing to give
     items = parse_items(text, option)
     kinds = [JOINT_QUANTITY_KINDS[quantity][int(p)] for p in prismatic]
     values = np.zeros(len(names))
