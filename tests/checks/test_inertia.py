@@ -102,3 +102,33 @@ def test_joint_moving_no_mass_is_an_error_at_the_joint(variant):
     assert "tool0 has no <inertial>" in f.message
     assert f.line == line_of(path, '<joint name="wrist_3"')
     assert only(path, "D002") or only(path, "D003")  # and the model says so too
+
+
+ROD = ("<robot name='blob'><link name='rod'><inertial><mass value='0.1'/>"
+       "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='0'/></inertial></link></robot>")
+
+
+def test_a_floating_base_body_is_judged_as_a_moving_body(tmp_path):
+    """With --base floating the root body moves too: pybullet_data's random_urdfs give a
+    free object the rod tensor (1, 1, 0) kg·m², whose base M is singular about z (D002);
+    I004 names the body, as it does for a body a joint moves. Fixed, it is welded: quiet."""
+    path = tmp_path / "rod.urdf"
+    path.write_text(ROD)
+    (f,) = only(str(path), "I004", base="floating")
+    assert f.severity == Severity.WARNING and f.subject == "rod"
+    assert "the floating base moves ('rod')" in f.message and f.line == 1
+    assert only(str(path), "I004") == []
+
+
+def test_a_massless_floating_base_body_is_reported(tmp_path):
+    """With --base floating, a root link without <inertial> that a revolute joint joins to
+    a massive link (pybullet_data's pendulum5 'world') is a massless moving body: I005."""
+    path = tmp_path / "pendulum.urdf"
+    path.write_text("<robot name='p'><link name='world'/><link name='bob'><inertial>"
+                    "<mass value='1'/><inertia ixx='0.01' ixy='0' ixz='0' iyy='0.01' iyz='0' "
+                    "izz='0.01'/></inertial></link><joint name='pivot' type='continuous'>"
+                    "<parent link='world'/><child link='bob'/><axis xyz='0 1 0'/></joint>"
+                    "</robot>")
+    (f,) = only(str(path), "I005", base="floating")
+    assert f.subject == "world" and "the floating base" in f.message
+    assert only(str(path), "I005") == []

@@ -96,43 +96,59 @@ def _body_inertia(target: Target, link: str) -> pin.Inertia:
     return total
 
 
-def _moving_bodies(target: Target) -> Iterator[Finding]:
-    """Per moving joint, the rigid body it carries: I006, I001, I005, I004."""
+def _carriers(target: Target) -> Iterator[tuple[str, str, str, int | None]]:
+    """What moves a rigid body: (child link, the carrier as messages name it, the
+    subject of I006, its line), for each moving joint and, with --base floating, for the
+    floating base, which moves the root body."""
     description = target.description
+    if target.options.base == "floating":
+        root = description.link(description.root)
+        yield root.name, "the floating base", root.name, root.line
     for joint in description.joints:
-        if not joint.moves:
-            continue
-        subtree = list(target.subtree(joint.child))
-        child = description.link(joint.child)
+        if joint.moves:
+            yield joint.child, f"joint '{joint.name}'", joint.name, joint.line
+
+
+def _moving_bodies(target: Target) -> Iterator[Finding]:
+    """Per moving joint (and floating base), the rigid body it carries: I006, I001, I005,
+    I004."""
+    description = target.description
+    for link, carrier, subject, carrier_line in _carriers(target):
+        subtree = list(target.subtree(link))
+        child = description.link(link)
         if sum(target.mass(name) for name in subtree) <= 0:
+            if carrier == "the floating base":
+                continue  # a robot with no mass at all: I001 and D002 say so
+            joint = next(j for j in description.joints if j.name == subject)
             bare = [name for name in subtree if description.link(name).inertial is None]
             why = (f" ({', '.join(bare)} {'has' if len(bare) == 1 else 'have'} no <inertial>)"
                    if bare else "")
             yield target.finding(
-                "I006", joint.name, f"joint '{joint.name}' ({joint.type}) moves links "
+                "I006", subject, f"{carrier} ({joint.type}) moves links "
                 f"{', '.join(subtree)} with no mass at all{why}: the mass matrix is singular",
                 "give the links below it their mass and inertia, or make the joint fixed",
-                joint.line)
+                carrier_line)
             continue
-        if any(name in target.flagged for name in target.rigid_body(joint.child)):
+        if any(name in target.flagged for name in target.rigid_body(link)):
             continue  # a link of this body is invalid: I001–I003 reported it
         try:
-            body = _body_inertia(target, joint.child)
+            body = _body_inertia(target, link)
         except RuntimeError:  # a tensor Pinocchio refuses: I002 has reported it
             continue
-        welded = [name for name in target.rigid_body(joint.child) if name != child.name]
+        welded = [name for name in target.rigid_body(link) if name != child.name]
         carried = f"'{child.name}'" + (f" with {', '.join(welded)} welded to it"
                                         if welded else "")
         if body.mass <= 0:
             if child.inertial is None:
                 yield target.finding(
-                    "I005", child.name, f"moving link '{child.name}' (below joint "
-                    f"'{joint.name}') has no <inertial>: the body {carried} is massless",
+                    "I005", child.name, f"moving link '{child.name}' ("
+                    + (f"below {carrier}" if carrier != "the floating base" else carrier)
+                    + f") has no <inertial>: the body {carried} is massless",
                     "add its <inertial>, or merge it into a neighbour with a fixed joint",
                     child.line)
             else:
                 yield target.finding(
-                    "I001", child.name, f"the body joint '{joint.name}' moves ({carried}) "
+                    "I001", child.name, f"the body {carrier} moves ({carried}) "
                     "has mass 0 kg", "give the link its real mass and inertia",
                     child.inertial.line)
             continue
@@ -141,7 +157,7 @@ def _moving_bodies(target: Target) -> Iterator[Finding]:
         if eigenvalues[0] <= 1e-9 * eigenvalues[-1]:
             line = child.inertial.line if child.inertial is not None else child.line
             yield target.finding(
-                "I004", child.name, f"the body joint '{joint.name}' moves ({carried}) has a "
+                "I004", child.name, f"the body {carrier} moves ({carried}) has a "
                 f"pseudo-inertia that is only semidefinite (smallest eigenvalue "
                 f"{eigenvalues[0]:.3g} of {eigenvalues[-1]:.3g}): it is a point mass, a rod "
                 "or a lamina", "fine as an idealisation, but it can make M singular; give "
