@@ -274,3 +274,18 @@ def test_fail_above_capacity_says_which_side_has_none_and_why(tmp_path):
     assert f"NEW {new} has no payload capacity" in message
     assert "'tool0' loads no joint with an effort limit" in message
     assert "OLD" not in message
+
+
+def test_a_side_refused_at_a_line_names_its_file_once(tmp_path):
+    """A side whose file is refused at a line (pybullet_data's bike.urdf writes
+    xyz="0.07, 0, -0.69") is named once, with the line: "OLD FILE:LINE: …", not
+    "OLD FILE: FILE:LINE: …"."""
+    good = (samples_dir() / "pendulum.urdf").read_text()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(good.replace('<origin xyz="0 0 0"', '<origin xyz="0, 0, 0"', 1))
+    assert bad.read_text() != good
+    with pytest.raises(InputError) as caught:
+        robodyn.diff(str(bad), str(samples_dir() / "pendulum.urdf"))
+    message = caught.value.message
+    assert message.startswith(f"OLD {bad}:") and message.count(str(bad)) == 1, message
+    assert "'0,' is not a number" in message

@@ -133,13 +133,13 @@ def broken(tmp_path, monkeypatch):
 @pytest.mark.parametrize("side", ["OLD", "NEW"])
 def test_a_side_that_does_not_load_is_one_error_naming_it(broken, bad, words, side):
     """Either side not loading: exit 3, one `Error:` line naming OLD or NEW, the file as
-    typed and why — not a finding introduced."""
+    typed (with the line it was refused at, if any) and why — not a finding introduced."""
     arguments = [bad, "ir6.urdf"] if side == "OLD" else ["ir6.urdf", bad]
     result = CliRunner().invoke(cli, ["diff", *arguments])
     assert result.exit_code == 3, result.output
     line = result.stderr.strip()
     assert len(line.splitlines()) == 1
-    assert line.startswith(f"Error: {side} {bad}: ") and words in line
+    assert re.match(rf"Error: {side} {re.escape(bad)}(:\d+)?: ", line) and words in line
 
 
 def test_two_robots_with_nothing_in_common_exit_3(broken):
@@ -151,7 +151,7 @@ def test_two_robots_with_nothing_in_common_exit_3(broken):
 
 def test_the_api_names_the_side_too(broken):
     """robodyn.diff raises an InputError whose message starts with the side."""
-    with pytest.raises(InputError, match=r"^NEW x\.urdf: "):
+    with pytest.raises(InputError, match=r"^NEW x\.urdf:1: the root element is <html>"):
         robodyn.diff("ir6.urdf", "x.urdf", check=False)
 
 

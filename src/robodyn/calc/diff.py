@@ -204,13 +204,16 @@ def _side_message(role: str, spec: str, local: str, tree: tuple[str, str] | None
                   message: str) -> str:
     """"OLD HEAD~1:arm.urdf: <why>": the side, its file as typed, then the message with
     the private folder's paths put back as the user named them (and the file's own name
-    not repeated)."""
+    not repeated, its line kept: "OLD arm.urdf:12: <why>")."""
     if tree is not None:
         message, local = _shown_text(message, tree, spec), _shown_text(local, tree, spec)
     for prefix in (spec, local):
         if message.startswith(prefix + ": "):
             message = message[len(prefix) + 2:]
             break
+        at_line = re.match(re.escape(prefix) + r":(\d+): ", message)
+        if at_line:  # refused at a line: "OLD FILE:LINE: why", the file named once
+            return f"{role} {spec}:{at_line.group(1)}: {message[at_line.end():]}"
     return f"{role} {spec}: {message}"
 
 
