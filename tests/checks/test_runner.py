@@ -207,6 +207,15 @@ def test_reversed_position_limits_are_an_error(variant, old, new, joint, words):
     assert words in f.message and "swap" in f.hint
 
 
+def test_reversed_limits_hint_names_bullets_no_limit_convention(variant):
+    """S017's hint does not only say swap: Bullet reads lower > upper as "no limit"
+    (pybullet_data's cube_no_rotation slides x, y, z on lower="1" upper="-1"), and
+    swapping would quietly bound such a joint to [-1, 1]; the hint says what then."""
+    (f,) = only(variant("pendulum", 'lower="-3.14159" upper="3.14159"',
+                        'lower="1" upper="-1"'), "S017")
+    assert "swap" in f.hint and "Bullet" in f.hint and "no limit" in f.hint
+
+
 @pytest.mark.parametrize("limits", ['lower="-1" upper="1"', 'lower="0.5" upper="0.5"'])
 def test_ordered_or_equal_limits_are_not_reversed(variant, limits):
     """S017 is quiet for lower < upper and for lower == upper (a joint held in place)."""

@@ -240,8 +240,9 @@ def _limit_findings(target: Target) -> Iterator[Finding]:
                 "S017", joint.name, f"{joint.type} joint '{joint.name}' has lower limit "
                 f"{format_number(joint.lower)} {unit} above its upper limit "
                 f"{format_number(joint.upper)} {unit}: no position is within both, so every "
-                "pose is outside its limits", "swap lower= and upper= in its <limit>",
-                joint.line)
+                "pose is outside its limits", "swap lower= and upper= in its <limit>; if it "
+                "means Bullet's no limit (lower > upper), make a revolute joint continuous, "
+                "or give a prismatic one limits wider than its travel", joint.line)
         yield from _effort_finding(target, joint)
 
 
