@@ -136,3 +136,18 @@ def test_notes_without_holding_or_payload():
     bare.result.findings.append(failed)
     assert holding_section(bare, False).blocks[-1] == Paragraph(
         "the payload cannot be placed: no.", "note")
+
+
+def test_a_free_body_has_no_joint_to_hold(tmp_path):
+    """A floating robot with no joint (pybullet_data's objects, `report cube.urdf --base
+    floating`): the section says so in a note, with no plot of zero panels (which was
+    matplotlib's "Number of rows must be a positive integer", exit 4)."""
+    cube = tmp_path / "cube.urdf"
+    cube.write_text("<robot name='cube'><link name='body'><inertial><mass value='1'/><inertia "
+                    "ixx='0.002' ixy='0' ixz='0' iyy='0.002' iyz='0' izz='0.002'/></inertial>"
+                    "</link></robot>")
+    options = replace(OPTIONS, base="floating")
+    report = RobotReport(check_file_result(str(cube), options), options)
+    blocks = holding_section(report, True).blocks
+    assert blocks == [Paragraph("No joint holds anything: the robot is one free body, whose "
+                                "weight (D012) its floating base carries.", "note")]

@@ -48,6 +48,11 @@ def holding_section(report: RobotReport, plots: bool) -> Section:
     if holding is None:
         section.blocks.append(Paragraph("Not computed: no model could be built.", "note"))
         return section
+    if "names" in holding and not holding["names"]:  # one free body: nothing to hold
+        section.blocks.append(Paragraph(
+            "No joint holds anything: the robot is one free body, whose weight (D012) "
+            "its floating base carries.", "note"))
+        return section
     count = len(evidence.get("poses", [])) or report.options.samples
     section.blocks.append(Paragraph(
         f"The gravity torque each joint must hold over its range (the URDF limits, else "
