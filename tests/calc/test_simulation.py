@@ -323,3 +323,17 @@ def test_a_reference_map_of_what_are_not_numbers_is_refused(arm, reference):
 
     with pytest.raises(InputError, match=r"^reference: (t|q|qd) holds values that are not numbers"):
         arm.simulate(reference=reference, controller="computed-torque", kp=100)
+
+
+def test_a_free_body_without_joints_falls_freely(tmp_path):
+    """A floating robot with no joint (pybullet_data's objects) needs no q0: unforced, it
+    falls as z(t) = −g t²/2 without turning ("--q0 is required" refused it)."""
+    cube = tmp_path / "cube.urdf"
+    cube.write_text("<robot name='cube'><link name='body'><inertial><mass value='2'/><inertia "
+                    "ixx='0.01' ixy='0' ixz='0' iyy='0.02' iyz='0' izz='0.03'/></inertial>"
+                    "</link></robot>")
+    robot = robodyn.load(str(cube), base="floating")
+    run = robot.simulate(duration=0.2, base_pose="0 0 1 0 0 0").run
+    assert run.q.shape == (201, 0)
+    np.testing.assert_allclose(run.base[:, 2], 1 - G * run.t**2 / 2, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(run.base[:, 3:], [[0, 0, 0, 1]] * 201, rtol=0, atol=1e-15)

@@ -368,6 +368,17 @@ def test_a_free_body_without_joints_is_computed_on_a_floating_base(tmp_path):
                                    atol=1e-12)
 
 
+def test_a_free_body_takes_a_wrench_without_joint_values(tmp_path):
+    """wrench on a free body needs no --q (it was "--q is required" before loading):
+    the base takes the whole wrench, the robot exerting F at its origin."""
+    urdf = tmp_path / "cube.urdf"
+    urdf.write_text(FREE_CUBE)
+    data = run_json("wrench", str(urdf), "--base", "floating", "--frame", "body",
+                    "--force", "1 2 3")
+    assert data["tau"] == []
+    np.testing.assert_allclose(data["base"]["wrench"], [1, 2, 3, 0, 0, 0], atol=1e-12)
+
+
 @pytest.mark.parametrize("args, fragment", [
     (["gravity", "ir6"], "--q is required"),
     (["forward", "--tau", "1"], "give ROBOT, or --mass-matrix"),

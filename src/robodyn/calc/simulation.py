@@ -203,6 +203,8 @@ def _reference_array(values: npt.ArrayLike, key: str, joints: int) -> np.ndarray
 def _start(robot: RobotLike, q0: Value | None, qd0: Value | None, reference: Reference | None
            ) -> tuple[np.ndarray, np.ndarray]:
     """The initial state: as given, else the reference's first row."""
+    if q0 is None and reference is None and not robot.joints:
+        return np.zeros(0), np.zeros(0)  # a free body (floating, no joint): nothing to give
     if q0 is None:
         if reference is None:
             raise OptionError("--q0 is required", "give the start pose, or --reference FILE")

@@ -209,9 +209,9 @@ def wrench(robot: str, sources: SourceOptions, state: StateOptions, wrench: Wren
     """
     if wrench.force is None and wrench.moment is None:
         raise click.UsageError("give --force and/or --moment")
-    if not state.state and state.q is None and not stance.srdf:
-        raise click.UsageError("--q is required")
     loaded = load_robot(robot, sources, load, base)
+    if not state.state and state.q is None and not stance.srdf and loaded.joints:
+        raise click.UsageError("--q is required")
     given = joint_state(loaded, state, (), base, stance)
     result = loaded.wrench(given.q, frame=wrench.frame, force=wrench.force,
                            moment=wrench.moment, reference=wrench.reference,
