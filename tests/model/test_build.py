@@ -65,6 +65,16 @@ def test_robot_without_moving_joint_is_refused(tmp_path):
         build_model(description)
 
 
+def test_robot_without_moving_joint_is_pointed_to_a_floating_base(tmp_path):
+    """The refusal's hint names --base floating, under which a free body (pybullet_data's
+    1,050 jointless objects) computes; and it does build floating."""
+    description = _variant(tmp_path, "pendulum", 'type="revolute"', 'type="fixed"')
+    with pytest.raises(ModelError) as caught:
+        build_model(description)
+    assert caught.value.hint is not None and "--base floating" in caught.value.hint
+    assert build_model(description, base="floating").joints == ()
+
+
 def test_default_payload_frame_is_the_tool_flange():
     """The payload goes to the frame named like a tool: tool0 on both arms."""
     assert end_effector(load_description("ir6")) == "tool0"

@@ -196,7 +196,9 @@ def _model_joints(model: pin.Model, description: Description, couple: bool, floa
     if not index and not floating:
         raise ModelError(
             f"{description.path}: robot '{description.name}' has no moving joint",
-            "every joint is fixed (or follows another): there is nothing to compute")
+            "every joint is fixed (or follows another): there is nothing to compute with "
+            "the root welded to the world; a free body (an object) computes with --base "
+            "floating")
     joints, mimics = [], []
     for urdf in description.joints:
         if urdf.type not in MOVING_TYPES:
