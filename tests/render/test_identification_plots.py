@@ -186,3 +186,11 @@ def test_the_plot_is_an_svg_document():
     """Written for real: an SVG document of one figure."""
     text = torque_plot(trace(50), ["shoulder", "slide"], [False, True])
     assert etree.fromstring(text.encode()).tag == "{http://www.w3.org/2000/svg}svg"
+
+
+def test_spectrum_plot_labels_its_log_axes_in_plain_text():
+    """The spectrum's log amplitude axis is labelled without mathtext (10⁻³, as every
+    other robodyn plot: render.plots.log_y), so the SVG holds no $\\mathdefault label."""
+    text = spectrum_plot(trace(1001), ["shoulder", "slide"], [False, True])
+    assert "mathdefault" not in text and "$" not in text
+    assert "10⁰" in text or "10⁻¹" in text

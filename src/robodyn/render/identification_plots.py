@@ -22,6 +22,7 @@ from robodyn.render.plots import (
     ORANGE,
     PANEL,
     figure,
+    log_y,
     panels,
     plain,
     small_multiples,
@@ -115,7 +116,7 @@ def spectrum_plot(trace: Trace, joints: Sequence[str], prismatic: Sequence[bool]
                                         (trace.after, BLUE, AFTER_LABEL)):
                 f, a = binned(*amplitude_spectrum(trace.t, measured - model[:, j]))
                 ax.plot(f, np.maximum(a, 1e-12), color=color, linewidth=0.8, label=label)
-            ax.set_yscale("log")
+            log_y(ax)
             ax.set_title(plain(name), loc="left")
             ax.set_xlabel("frequency [Hz]")
             ax.set_ylabel("amplitude [N]" if prismatic[j] else "amplitude [N·m]")
