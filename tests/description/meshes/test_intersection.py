@@ -5,6 +5,8 @@ crossing, whatever the chunking and grid."""
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 import pytest
 
@@ -127,3 +129,228 @@ def test_one_large_triangle_through_a_fine_patch(monkeypatch, entries):
     assert found is not None and found[1] == len(patch)
     assert patch[found[0]][:, 0].min() == pytest.approx(0.5)  # the column x ∈ [0.5, 0.55]
     assert self_intersection(patch) is None
+
+
+def _brute_force(triangles: np.ndarray) -> tuple[int, int] | None:
+    """The first crossing pair (i, j), i < j, in lexicographic order, testing every pair
+    of triangles whose boxes overlap with the module's own pair test: no grid."""
+    points, faces = intersection.vertices(np.asarray(triangles, dtype=float))
+    mesh = intersection._Mesh(points[faces], faces)
+    i, j = np.triu_indices(len(triangles), 1)
+    keep = np.all((mesh.low[j] <= mesh.high[i]) & (mesh.low[i] <= mesh.high[j]), axis=1)
+    found = [pair for k in range(0, int(keep.sum()), 10_000)
+             if (pair := mesh.first_crossing(i[keep][k:k + 10_000], j[keep][k:k + 10_000]))]
+    return min(found, default=None)
+
+
+def _random_cases(seed: int) -> list[np.ndarray]:
+    """Two icospheres pushed into each other, a box through a rotated box, a wavy sheet
+    folded back through itself, and a soup of triangles of sizes over three decades
+    (needles among them), all at a random scale and offset."""
+    from robodyn.checks.solids import sphere
+
+    rng = np.random.default_rng(seed)
+    scale, offset = 10.0 ** rng.uniform(-3, 2), rng.normal(size=3) * 5
+    one = sphere(1.0, 2) @ _rotation(rng).T
+    two = sphere(rng.uniform(0.3, 1.5), 2) @ _rotation(rng).T + rng.normal(size=3) * 0.6
+    boxes = np.concatenate([box((1.0, 1.0, 1.0)),
+                            box((0.5, 2.0, 0.7)) @ _rotation(rng).T + rng.normal(size=3) * 0.4])
+    n = 12
+    x, y = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n), indexing="ij")
+    z = 0.05 * np.sin(6 * x + rng.uniform(0, 6)) * np.cos(5 * y)
+    grid = np.stack([x, y, z], axis=-1)
+    quads = [(grid[a, b], grid[a + 1, b], grid[a + 1, b + 1], grid[a, b + 1])
+             for a in range(n - 1) for b in range(n - 1)]
+    sheet = np.array([t for p, q, r, s in quads for t in ((p, q, r), (p, r, s))])
+    tilt = rng.uniform(0.05, 0.3)  # the sheet folded back over itself, dipping through it
+    folded = sheet * np.array([-1.0, 1.0, 1.0]) + np.array([1.0, 0.0, 0.0])
+    folded[..., 2] = -folded[..., 2] + tilt * (folded[..., 0] - 0.5)
+    fold = np.concatenate([sheet, folded[:, ::-1]])
+    sizes = 10.0 ** rng.uniform(-3, 0, (300, 1, 1))
+    soup = rng.uniform(-1, 1, (300, 1, 3)) + rng.normal(size=(300, 3, 3)) * sizes
+    soup[:20] = soup[:20, [0]] + np.linspace(0, 1, 3)[:, None] * rng.normal(size=(20, 1, 3))
+    return [c * scale + offset for c in (np.concatenate([one, two]), boxes, fold, soup)]
+
+
+@pytest.mark.parametrize("chunk", [37, intersection.PAIR_CHUNK])
+@pytest.mark.parametrize("entries", [2, intersection.ENTRIES_PER_TRIANGLE])
+def test_the_pair_named_is_the_first_of_all_pairs(monkeypatch, chunk, entries):
+    """On random meshes (shells through each other, a fold, a soup of needles and flakes)
+    the pair named is the one testing every pair of overlapping boxes names, whatever the
+    chunk of pairs and the grid's budget; each kind crosses on some seeds."""
+    monkeypatch.setattr(intersection, "PAIR_CHUNK", chunk)
+    monkeypatch.setattr(intersection, "ENTRIES_PER_TRIANGLE", entries)
+    crossed = [0, 0, 0, 0]
+    for seed in range(12):
+        for kind, triangles in enumerate(_random_cases(seed)):
+            expected = _brute_force(triangles)
+            assert self_intersection(triangles) == expected, (seed, kind)
+            crossed[kind] += expected is not None
+    assert all(c > 0 for c in crossed), crossed
+
+
+# The implementation before the grid's sweep (commit 40d9498), the reference for the
+# corpus: every pair sharing a grid cell, sorted and de-duplicated, then box-tested.
+
+
+def _old_self_intersection(triangles: np.ndarray) -> tuple[int, int] | None:
+    """As 40d9498 did, except that it stopped at the first chunk of pairs with a crossing
+    and named that chunk's first: the first over all chunks is named here (the same, but
+    on centauro's mesh_wheel23.stl, whose 5 M candidates took several chunks)."""
+    if len(triangles) < 2:
+        return None
+    points, faces = intersection.vertices(np.asarray(triangles, dtype=float))
+    mesh = _OldMesh(points[faces], faces)
+    found = [pair for i, j in _old_candidates(mesh)
+             if (pair := mesh.first_crossing(i, j)) is not None]
+    return min(found, default=None)
+
+
+class _OldMesh:
+    """Per triangle, what the pair tests need: corners, plane normal, box, size."""
+
+    def __init__(self, welded: np.ndarray, faces: np.ndarray) -> None:
+        self.corners, self.faces = welded, faces
+        self.low, self.high = welded.min(axis=1), welded.max(axis=1)
+        self.normal = np.cross(welded[:, 1] - welded[:, 0], welded[:, 2] - welded[:, 0])
+        edges = welded[:, [1, 2, 0]] - welded
+        self.size = np.linalg.norm(edges, axis=2).max(axis=1)  # its longest edge
+        # a position is known to the file's precision: an STL's float32 rounds each
+        # coordinate, so a corner on another triangle's edge (a T-junction) may poke
+        # through by that much; below it, sides and products count as zero
+        # and a poke shallower than `intersection.TOUCH_SHARE` of the mesh's size (CAD parts meeting
+        # within their tolerance) changes no mass property: a touch
+        diagonal = float(np.linalg.norm(self.high.max(axis=0) - self.low.min(axis=0)))
+        self.blur = max(intersection.FILE_PRECISION * float(np.abs(welded).max(initial=0.0)),
+                        intersection.TOUCH_SHARE * diagonal)
+
+    def first_crossing(self, i: np.ndarray, j: np.ndarray) -> tuple[int, int] | None:
+        """The first pair (i[k], j[k]) whose triangles cross, or None."""
+        keep = np.all((self.low[j] <= self.high[i]) & (self.low[i] <= self.high[j]), axis=1)
+        i, j = i[keep], j[keep]
+        shared = (self.faces[i][:, :, None] == self.faces[j][:, None, :]).any(axis=2)
+        i, j = i[shared.sum(axis=1) < 2], j[shared.sum(axis=1) < 2]  # edge neighbours touch
+        if not len(i):
+            return None
+        reach = self.size[i] + self.size[j]  # bounds every distance within the pair
+        of_j = self._sides(i, j, reach)  # j's corners against i's plane
+        of_i = self._sides(j, i, reach)
+        apart = (np.abs(of_j.sum(axis=1)) == 3) | (np.abs(of_i.sum(axis=1)) == 3)
+        flat = ~of_j.any(axis=1)  # coplanar: touching, not crossing
+        maybe = ~apart & ~flat
+        i, j, of_j, of_i, reach = i[maybe], j[maybe], of_j[maybe], of_i[maybe], reach[maybe]
+        crossing = self._pierces(j, i, of_j, reach) | self._pierces(i, j, of_i, reach)
+        if not crossing.any():
+            return None
+        k = int(np.argmax(crossing))
+        a, b = sorted((int(i[k]), int(j[k])))
+        return a, b
+
+    def _sides(self, plane: np.ndarray, of: np.ndarray, reach: np.ndarray) -> np.ndarray:
+        """(k, 3): the side (−1, 0, 1) of triangle `of`'s corners against `plane`'s."""
+        offsets = self.corners[of] - self.corners[plane][:, None, 0]
+        value = np.einsum("kd,kcd->kc", self.normal[plane], offsets)
+        zero = np.linalg.norm(self.normal[plane], axis=1) * np.maximum(
+            intersection.RELATIVE_ZERO * reach, self.blur)
+        return np.where(np.abs(value) <= zero[:, None], 0, np.sign(value)).astype(np.int8)
+
+    def _pierces(self, edges_of: np.ndarray, triangle: np.ndarray, sides: np.ndarray,
+                 reach: np.ndarray) -> np.ndarray:
+        """Per pair: whether an edge of `edges_of` (its corners' `sides` of the other's
+        plane) passes strictly through `triangle`."""
+        out = np.zeros(len(edges_of), dtype=bool)
+        U, V, W = (self.corners[triangle][:, c] for c in range(3))
+        zero = 3 * reach**2 * np.maximum(intersection.RELATIVE_ZERO * reach, self.blur)
+        for start, stop in ((0, 1), (1, 2), (2, 0)):
+            across = sides[:, start].astype(int) * sides[:, stop] < 0
+            if not across.any():
+                continue
+            k = np.flatnonzero(across)
+            P, Q = self.corners[edges_of[k], start], self.corners[edges_of[k], stop]
+            signs = [_old_triple(P, Q, a[k], b[k], zero[k]) for a, b in ((U, V), (V, W), (W, U))]
+            inside = ((signs[0] > 0) & (signs[1] > 0) & (signs[2] > 0)) | (
+                (signs[0] < 0) & (signs[1] < 0) & (signs[2] < 0))
+            out[k] |= inside
+        return out
+
+
+def _old_triple(P: np.ndarray, Q: np.ndarray, U: np.ndarray, V: np.ndarray,
+            zero: np.ndarray) -> np.ndarray:
+    """The sign of (Q − P) · ((U − P) × (V − P)): on which side of the line PQ the
+    directed edge UV passes; 0 within `zero`."""
+    value = np.einsum("kd,kd->k", Q - P, np.cross(U - P, V - P))
+    return np.where(np.abs(value) <= zero, 0, np.sign(value))
+
+
+def _old_candidates(mesh: _OldMesh) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Chunks (i, j) of triangle pairs that may overlap: those sharing a cell of a
+    uniform grid (cells the size of a typical triangle's box, doubled while the
+    triangles would overlap more than `intersection.ENTRIES_PER_TRIANGLE` cells on average), each
+    pair once per chunk."""
+    low, high = mesh.low, mesh.high
+    count = len(low)
+    cell = float(np.median((high - low).max(axis=1)))
+    if not cell > 0:
+        cell = float((high.max(axis=0) - low.min(axis=0)).max()) or 1.0
+    while True:  # cells doubled until the entries are linear in the triangles
+        first = np.floor((low - low.min(axis=0)) / cell).astype(np.int64)
+        last = np.floor((high - low.min(axis=0)) / cell).astype(np.int64)
+        span = last - first + 1
+        cells = span.prod(axis=1)
+        if cells.sum() <= intersection.ENTRIES_PER_TRIANGLE * count:
+            break
+        cell *= 2
+    # every (triangle, cell) it overlaps, as one integer key per cell
+    owner = np.repeat(np.arange(count), cells)
+    step = np.arange(len(owner)) - np.repeat(np.cumsum(cells) - cells, cells)
+    sx, sy = span[owner, 0], span[owner, 1]
+    offset = np.stack([step % sx, (step // sx) % sy, step // (sx * sy)], axis=1)
+    where = first[owner] + offset
+    dims = last.max(axis=0) + 1
+    key = (where[:, 0] * dims[1] + where[:, 1]) * dims[2] + where[:, 2]
+    order = np.argsort(key, kind="stable")
+    key, owner = key[order], owner[order]
+    bounds = np.flatnonzero(np.diff(key)) + 1
+    ends = np.repeat(np.concatenate([bounds, [len(key)]]),
+                     np.diff(np.concatenate([[0], bounds, [len(key)]])))
+    after = ends - np.arange(len(key)) - 1  # later members of the same cell
+    total = np.cumsum(after)
+    first_member = 0
+    while first_member < len(key):  # member a with each later member of its cell
+        stop = int(np.searchsorted(total, (total[first_member - 1] if first_member else 0)
+                                   + intersection.PAIR_CHUNK, side="right"))
+        stop = min(max(stop, first_member + 1), len(key))
+        counts = after[first_member:stop]
+        a = np.repeat(np.arange(first_member, stop), counts)
+        b = a + 1 + np.arange(len(a)) - np.repeat(np.cumsum(counts) - counts, counts)
+        i, j = owner[a], owner[b]
+        yield from _old_split(_old_distinct(np.minimum(i, j) * count + np.maximum(i, j)), count)
+        first_member = stop
+
+
+def _old_distinct(codes: np.ndarray) -> np.ndarray:
+    """The distinct values, sorted (a sort: numpy's hashing unique is slower here)."""
+    codes = np.sort(codes)
+    return codes[np.concatenate([[True], codes[1:] != codes[:-1]])] if len(codes) else codes
+
+
+def _old_split(pairs: np.ndarray, count: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """Pair codes i·count + j as (i, j) chunks."""
+    for chunk in range(0, len(pairs), intersection.PAIR_CHUNK):
+        part = pairs[chunk:chunk + intersection.PAIR_CHUNK]
+        yield part // count, part % count
+
+
+@pytest.mark.slow
+def test_the_sweep_names_the_pair_the_old_grid_named_on_the_corpus(corpus_meshes):
+    """On every closed corpus mesh, the same verdict and the same pair as the grid before
+    the sweep (`_old_self_intersection`): some crossing, most not."""
+    from robodyn.description.meshes.surface import closed
+
+    verdicts = []
+    for path, (_, triangles) in corpus_meshes.items():
+        if closed(triangles):
+            expected = _old_self_intersection(triangles)
+            assert self_intersection(triangles) == expected, path.name
+            verdicts.append(expected is not None)
+    assert len(verdicts) > 400 and 10 < sum(verdicts) < len(verdicts) / 2

@@ -4,8 +4,9 @@ A closed surface whose triangles cross (two shells pushed into each other in one
 a fold) bounds no single solid: the divergence theorem then counts the overlap twice,
 or a region with the wrong sign, so its volume and inertia are not a body's.
 
-Candidate pairs are the triangles sharing a cell of a uniform grid (cells the size of a
-typical triangle's box), then whose axis-aligned boxes overlap; a pair crosses when an
+Candidate pairs are the triangles whose axis-aligned boxes overlap, each found once: in
+the one cell of a uniform grid holding the low corner of the two boxes' intersection, by a
+sweep on x among that cell's triangles; a pair crosses when an
 edge of one passes strictly through the other (two triangles in general position meet
 exactly when an edge of one pierces the other), judged by signs of scalar triple
 products:
@@ -21,7 +22,8 @@ grid `surface.vertices` uses, so shared corners are bitwise equal); a product be
 crossings. So an overlap whose every contact is degenerate (two shells whose faces
 coincide, or whose edges meet exactly on each other's edges) is not found, nor shells
 nested without touching: what is found is surfaces that pass through each other.
-Everything is numpy, in chunks of pairs, so memory stays bounded.
+Everything is numpy, in chunks of pairs, so memory stays bounded; the pair named is the
+crossing one first in (lower index, higher index) order, whatever the chunks.
 """
 
 from __future__ import annotations
@@ -36,31 +38,40 @@ PAIR_CHUNK = 1_000_000  # candidate pairs tested at once
 RELATIVE_ZERO = 1e-9  # a product below this share of its factors' sizes is 0
 FILE_PRECISION = 2.0**-21  # coordinates as a float32 file holds them: ~8 ulps of the largest
 TOUCH_SHARE = 1e-4  # a crossing shallower than this share of the mesh's size is a touch
+CELL_SHARE = 2.0  # grid cells this many times a typical triangle's box (fastest: 2-4)
 ENTRIES_PER_TRIANGLE = 32  # grid cells per triangle, on average, at most
 
 
 def self_intersection(triangles: np.ndarray) -> tuple[int, int] | None:
-    """The first pair of crossing triangles (indices into `triangles`, (m, 3, 3)), or
-    None when no two cross."""
+    """The first pair (a, b), a < b, of crossing triangles (indices into `triangles`,
+    (m, 3, 3)) in lexicographic order, or None when no two cross."""
     if len(triangles) < 2:
         return None
     points, faces = vertices(np.asarray(triangles, dtype=float))
     welded = points[faces]  # (m, 3, 3): shared corners bitwise equal
     mesh = _Mesh(welded, faces)
+    best: tuple[int, int] | None = None
     for i, j in _candidates(mesh):
+        if best is not None:  # only pairs before the one found can change the answer
+            keep = (i < best[0]) | ((i == best[0]) & (j < best[1]))
+            i, j = i[keep], j[keep]
         found = mesh.first_crossing(i, j)
         if found is not None:
-            return found
-    return None
+            best = found  # before `best`, by the filter
+    return best
 
 
 class _Mesh:
     """Per triangle, what the pair tests need: corners, plane normal, box, size."""
 
     def __init__(self, welded: np.ndarray, faces: np.ndarray) -> None:
-        self.corners, self.faces = welded, faces
-        self.low, self.high = welded.min(axis=1), welded.max(axis=1)
+        self.corners = welded
+        self.columns = [np.ascontiguousarray(faces[:, c]) for c in range(3)]
+        self.low = np.minimum(np.minimum(welded[:, 0], welded[:, 1]), welded[:, 2])
+        self.high = np.maximum(np.maximum(welded[:, 0], welded[:, 1]), welded[:, 2])
         self.normal = np.cross(welded[:, 1] - welded[:, 0], welded[:, 2] - welded[:, 0])
+        self.scale = np.linalg.norm(self.normal, axis=1)
+        self.origin = np.ascontiguousarray(welded[:, 0])
         edges = welded[:, [1, 2, 0]] - welded
         self.size = np.linalg.norm(edges, axis=2).max(axis=1)  # its longest edge
         # a position is known to the file's precision: an STL's float32 rounds each
@@ -73,53 +84,62 @@ class _Mesh:
                         TOUCH_SHARE * diagonal)
 
     def first_crossing(self, i: np.ndarray, j: np.ndarray) -> tuple[int, int] | None:
-        """The first pair (i[k], j[k]) whose triangles cross, or None."""
-        keep = np.all((self.low[j] <= self.high[i]) & (self.low[i] <= self.high[j]), axis=1)
-        i, j = i[keep], j[keep]
-        shared = (self.faces[i][:, :, None] == self.faces[j][:, None, :]).any(axis=2)
-        i, j = i[shared.sum(axis=1) < 2], j[shared.sum(axis=1) < 2]  # edge neighbours touch
-        if not len(i):
-            return None
+        """The lexicographically first pair (i[k], j[k]) whose triangles cross, or None
+        (pairs i < j whose boxes overlap)."""
+        fi, fj = [f[i] for f in self.columns], [f[j] for f in self.columns]
+        shared = sum(((c == fj[0]) | (c == fj[1]) | (c == fj[2])).view(np.int8) for c in fi)
+        apart = shared >= 2  # edge neighbours touch
+        i, j = i[~apart], j[~apart]
         reach = self.size[i] + self.size[j]  # bounds every distance within the pair
         of_j = self._sides(i, j, reach)  # j's corners against i's plane
+        # j on one side of i's plane, or coplanar (touching, not crossing)
+        flat = (of_j[:, 0] == 0) & (of_j[:, 1] == 0) & (of_j[:, 2] == 0)
+        apart = (np.abs(of_j[:, 0] + of_j[:, 1] + of_j[:, 2]) == 3) | flat
+        i, j, of_j, reach = i[~apart], j[~apart], of_j[~apart], reach[~apart]
         of_i = self._sides(j, i, reach)
-        apart = (np.abs(of_j.sum(axis=1)) == 3) | (np.abs(of_i.sum(axis=1)) == 3)
-        flat = ~of_j.any(axis=1)  # coplanar: touching, not crossing
-        maybe = ~apart & ~flat
-        i, j, of_j, of_i, reach = i[maybe], j[maybe], of_j[maybe], of_i[maybe], reach[maybe]
+        apart = np.abs(of_i[:, 0] + of_i[:, 1] + of_i[:, 2]) == 3
+        i, j, of_j, of_i, reach = i[~apart], j[~apart], of_j[~apart], of_i[~apart], reach[
+            ~apart]
         crossing = self._pierces(j, i, of_j, reach) | self._pierces(i, j, of_i, reach)
         if not crossing.any():
             return None
-        k = int(np.argmax(crossing))
-        a, b = sorted((int(i[k]), int(j[k])))
-        return a, b
+        k = np.flatnonzero(crossing)
+        k = k[np.lexsort((j[k], i[k]))[0]]
+        return int(i[k]), int(j[k])
 
     def _sides(self, plane: np.ndarray, of: np.ndarray, reach: np.ndarray) -> np.ndarray:
         """(k, 3): the side (−1, 0, 1) of triangle `of`'s corners against `plane`'s."""
-        offsets = self.corners[of] - self.corners[plane][:, None, 0]
-        value = np.einsum("kd,kcd->kc", self.normal[plane], offsets)
-        zero = np.linalg.norm(self.normal[plane], axis=1) * np.maximum(
-            RELATIVE_ZERO * reach, self.blur)
-        return np.where(np.abs(value) <= zero[:, None], 0, np.sign(value)).astype(np.int8)
+        offsets = _take(self.corners, of) - _take(self.origin, plane)[:, None]
+        value = np.einsum("kd,kcd->kc", _take(self.normal, plane), offsets)
+        zero = self.scale[plane] * np.maximum(RELATIVE_ZERO * reach, self.blur)
+        zero = zero[:, None]
+        return (value > zero).view(np.int8) - (value < -zero).view(np.int8)
 
     def _pierces(self, edges_of: np.ndarray, triangle: np.ndarray, sides: np.ndarray,
                  reach: np.ndarray) -> np.ndarray:
         """Per pair: whether an edge of `edges_of` (its corners' `sides` of the other's
         plane) passes strictly through `triangle`."""
         out = np.zeros(len(edges_of), dtype=bool)
-        U, V, W = (self.corners[triangle][:, c] for c in range(3))
+        corners = _take(self.corners, triangle)
+        U, V, W = corners[:, 0], corners[:, 1], corners[:, 2]
         zero = 3 * reach**2 * np.maximum(RELATIVE_ZERO * reach, self.blur)
         for start, stop in ((0, 1), (1, 2), (2, 0)):
             across = sides[:, start].astype(int) * sides[:, stop] < 0
             if not across.any():
                 continue
             k = np.flatnonzero(across)
-            P, Q = self.corners[edges_of[k], start], self.corners[edges_of[k], stop]
+            ends = _take(self.corners, edges_of[k])
+            P, Q = ends[:, start], ends[:, stop]
             signs = [_triple(P, Q, a[k], b[k], zero[k]) for a, b in ((U, V), (V, W), (W, U))]
             inside = ((signs[0] > 0) & (signs[1] > 0) & (signs[2] > 0)) | (
                 (signs[0] < 0) & (signs[1] < 0) & (signs[2] < 0))
             out[k] |= inside
         return out
+
+
+def _take(values: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """values[index] along the first axis (np.take: faster on rows than indexing)."""
+    return np.take(values, index, axis=0)
 
 
 def _triple(P: np.ndarray, Q: np.ndarray, U: np.ndarray, V: np.ndarray,
@@ -131,13 +151,19 @@ def _triple(P: np.ndarray, Q: np.ndarray, U: np.ndarray, V: np.ndarray,
 
 
 def _candidates(mesh: _Mesh) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """Chunks (i, j) of triangle pairs that may overlap: those sharing a cell of a
-    uniform grid (cells the size of a typical triangle's box, doubled while the
-    triangles would overlap more than `ENTRIES_PER_TRIANGLE` cells on average), each
-    pair once per chunk."""
+    """Chunks (i, j), i < j, of the triangle pairs whose axis-aligned boxes overlap, each
+    pair once over all chunks.
+
+    The triangles are entered in the cells of a uniform grid their boxes overlap (cells the
+    size of a typical triangle's box, doubled while the triangles would overlap more than
+    `ENTRIES_PER_TRIANGLE` cells on average); in each cell, sorted by their boxes' low x, a
+    triangle meets the later ones whose low x is within its box (a sweep on x), and the
+    pair is kept in the one cell holding the low corner of the two boxes' intersection
+    (the cell of their componentwise larger low corner, shared by both), so no pair comes
+    twice and none needs sorting out."""
     low, high = mesh.low, mesh.high
     count = len(low)
-    cell = float(np.median((high - low).max(axis=1)))
+    cell = CELL_SHARE * float(np.median((high - low).max(axis=1)))
     if not cell > 0:
         cell = float((high.max(axis=0) - low.min(axis=0)).max()) or 1.0
     while True:  # cells doubled until the entries are linear in the triangles
@@ -148,42 +174,65 @@ def _candidates(mesh: _Mesh) -> Iterator[tuple[np.ndarray, np.ndarray]]:
         if cells.sum() <= ENTRIES_PER_TRIANGLE * count:
             break
         cell *= 2
-    # every (triangle, cell) it overlaps, as one integer key per cell
-    owner = np.repeat(np.arange(count), cells)
-    step = np.arange(len(owner)) - np.repeat(np.cumsum(cells) - cells, cells)
-    sx, sy = span[owner, 0], span[owner, 1]
-    offset = np.stack([step % sx, (step // sx) % sy, step // (sx * sy)], axis=1)
-    where = first[owner] + offset
     dims = last.max(axis=0) + 1
-    key = (where[:, 0] * dims[1] + where[:, 1]) * dims[2] + where[:, 2]
-    order = np.argsort(key, kind="stable")
-    key, owner = key[order], owner[order]
-    bounds = np.flatnonzero(np.diff(key)) + 1
-    ends = np.repeat(np.concatenate([bounds, [len(key)]]),
-                     np.diff(np.concatenate([[0], bounds, [len(key)]])))
-    after = ends - np.arange(len(key)) - 1  # later members of the same cell
-    total = np.cumsum(after)
-    first_member = 0
-    while first_member < len(key):  # member a with each later member of its cell
-        stop = int(np.searchsorted(total, (total[first_member - 1] if first_member else 0)
-                                   + PAIR_CHUNK, side="right"))
-        stop = min(max(stop, first_member + 1), len(key))
-        counts = after[first_member:stop]
-        a = np.repeat(np.arange(first_member, stop), counts)
-        b = a + 1 + np.arange(len(a)) - np.repeat(np.cumsum(counts) - counts, counts)
-        i, j = owner[a], owner[b]
-        yield from _split(_distinct(np.minimum(i, j) * count + np.maximum(i, j)), count)
-        first_member = stop
-
-
-def _distinct(codes: np.ndarray) -> np.ndarray:
-    """The distinct values, sorted (a sort: numpy's hashing unique is slower here)."""
-    codes = np.sort(codes)
-    return codes[np.concatenate([[True], codes[1:] != codes[:-1]])] if len(codes) else codes
-
-
-def _split(pairs: np.ndarray, count: int) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """Pair codes i·count + j as (i, j) chunks."""
-    for chunk in range(0, len(pairs), PAIR_CHUNK):
-        part = pairs[chunk:chunk + PAIR_CHUNK]
-        yield part // count, part % count
+    lows, highs = [np.ascontiguousarray(low[:, d]) for d in range(3)], [
+        np.ascontiguousarray(high[:, d]) for d in range(3)]
+    # the triangles in order of their boxes' low x (`place`: where each comes); `reach`:
+    # the last place whose low x is within the triangle's box
+    by_x = np.argsort(lows[0], kind="stable")
+    place = np.empty(count, dtype=np.int64)
+    place[by_x] = np.arange(count)
+    reach = np.searchsorted(lows[0][by_x], highs[0], side="right") - 1
+    # every (triangle, cell) it overlaps, in that order, with the axes along which the
+    # cell is the triangle's first (bits 1, 2, 4 of `starts`)
+    cells = cells[by_x]
+    owner = np.repeat(by_x, cells)
+    where = [first[:, d][owner] for d in range(3)]
+    starts = np.full(len(owner), 7)
+    several = np.flatnonzero(np.repeat(cells > 1, cells))  # entries of multi-cell ones
+    step = several - np.repeat(np.cumsum(cells) - cells, cells)[several]
+    sx, sy = span[:, 0][owner[several]], span[:, 1][owner[several]]
+    for d, offset in enumerate((step % sx, (step // sx) % sy, step // (sx * sy))):
+        where[d][several] += offset
+        starts[several] -= (offset != 0) << d
+    key = (where[0] * dims[1] + where[1]) * dims[2] + where[2]
+    del where, several, step, sx, sy
+    if int(dims[0]) * int(dims[1]) * int(dims[2]) >= 2**59:  # room for the 3 bits
+        key = np.unique(key, return_inverse=True)[1].ravel()
+    order = np.argsort(key * 8 + starts, kind="stable")  # by cell, starts, then place
+    key, owner, starts = key[order], owner[order], starts[order]
+    cell_index = np.concatenate([[0], np.cumsum(key[1:] != key[:-1])])
+    code = (cell_index * 8 + starts) * count + place[owner]
+    present = np.zeros((cell_index[-1] + 1, 8), dtype=bool)
+    present[cell_index, starts] = True
+    found: list[tuple[np.ndarray, np.ndarray]] = []
+    held = 0
+    for other in range(8):  # the members starting along the axes `starts` misses
+        a = np.flatnonzero(((starts | other) == 7) & present[cell_index, other])
+        if not len(a):
+            continue
+        base = (cell_index[a] * 8 + other) * count
+        begin = np.searchsorted(code, base + place[owner[a]], side="right")
+        counts = np.searchsorted(code, base + reach[owner[a]], side="right") - begin
+        total = np.cumsum(counts)
+        done = 0
+        while done < len(a):
+            stop = int(np.searchsorted(total, (total[done - 1] if done else 0) + PAIR_CHUNK,
+                                       side="right"))
+            stop = min(max(stop, done + 1), len(a))
+            part = counts[done:stop]
+            b = np.repeat(begin[done:stop] - np.cumsum(part) + part, part) + np.arange(
+                int(part.sum()))
+            i, j = np.repeat(owner[a[done:stop]], part), owner[b]
+            for d in (1, 2):  # their boxes overlap in x: in y and z too?
+                keep = (lows[d][j] <= highs[d][i]) & (lows[d][i] <= highs[d][j])
+                i, j = i[keep], j[keep]
+            found.append((np.minimum(i, j), np.maximum(i, j)))
+            held += len(i)
+            if held >= PAIR_CHUNK:  # tested together: fewer, larger calls
+                yield np.concatenate([f[0] for f in found]), np.concatenate(
+                    [f[1] for f in found])
+                found, held = [], 0
+            done = stop
+    if found:
+        yield np.concatenate([f[0] for f in found]), np.concatenate([f[1] for f in found])
