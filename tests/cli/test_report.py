@@ -243,6 +243,23 @@ def test_check_pages_never_replace_a_file_robodyn_did_not_write(tmp_path):
     assert mine.read_text() == "<html>my notes</html>"
 
 
+def test_a_page_over_someone_elses_file_is_refused_before_any_robot_is_checked(
+        tmp_path, monkeypatch):
+    """The refusal comes before the diagnostics run (it took a whole check before)."""
+    import robodyn.cli.check as check_command
+
+    def never(*args, **kwargs):  # type: ignore[no-untyped-def]
+        raise AssertionError("the robots were checked before the refusal")
+
+    monkeypatch.setattr(check_command, "check_paths", never)
+    (tmp_path / "two_link_arm.html").write_text("<html>my notes</html>")
+    result = run("check", "pendulum", "two_link_arm", "-o", str(tmp_path / "index.html"))
+    assert result.exit_code == 3
+    assert "two_link_arm.html exists and is not a robodyn report" in result.stderr
+    assert (tmp_path / "two_link_arm.html").read_text() == "<html>my notes</html>"
+    assert not (tmp_path / "index.html").exists()
+
+
 def test_a_report_never_prints_nan(tmp_path):
     """romeo_laas_small's M is singular, so ABA's zero-gravity acceleration is not finite:
     the report says so instead of printing nan."""

@@ -117,3 +117,20 @@ def test_several_robots_on_stdout_are_one_text():
     assert html is not None and html.count("<html") == 1
     for anchor in ("robot1", "robot2"):
         assert f'href="#{anchor}"' in html and f'id="{anchor}' in html
+
+
+def test_page_names_of_the_files_are_the_pages_check_writes(tmp_path):
+    """`page_names` of the robot files gives the names `check_pages` writes (the same
+    stems, numbered when two files share one), so a refusal before the work refuses
+    exactly the page that would replace a foreign file."""
+    from robodyn.reports.pages import page_names, refuse_foreign_pages
+
+    paths = [str(tmp_path / "a" / "arm.urdf"), str(tmp_path / "b" / "arm.urdf"),
+             str(tmp_path / "index.urdf")]
+    assert page_names(paths, "index.html", "html") == ["arm.html", "arm-2.html",
+                                                       "index-2.html"]
+    (tmp_path / "arm-2.html").write_text("mine")
+    with pytest.raises(InputError, match=re.escape("arm-2.html exists and is not a robodyn")):
+        refuse_foreign_pages(paths, str(tmp_path / "index.html"), "html")
+    refuse_foreign_pages(paths[:1], str(tmp_path / "index.html"), "html")  # one: no pages
+    refuse_foreign_pages(paths, "-", "html")  # stdout: no pages

@@ -33,6 +33,7 @@ from robodyn.cli.settings import (
 from robodyn.files import check_output
 from robodyn.render import check_renderer
 from robodyn.reports import check_pages
+from robodyn.reports.pages import refuse_foreign_pages
 from robodyn.reports.robot_report import from_check
 
 if TYPE_CHECKING:
@@ -94,6 +95,8 @@ def check(robots: tuple[str, ...], sources: SourceOptions, output: OutputOptions
     if fmt in REPORT_FORMATS:
         options = replace(options, collect=True)
     paths = find_urdfs(robots)
+    if fmt in REPORT_FORMATS:  # a page that would replace someone's file: before any work
+        refuse_foreign_pages(paths, output.output, fmt)
     with progress_bar("checking") as update:
         report = check_paths(paths, options, counted(update, len(paths)))
     report.config = None if config is None else str(config)

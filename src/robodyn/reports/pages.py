@@ -133,12 +133,28 @@ def _refuse_foreign(path: Path, output: str) -> None:
                          "give -o a file in a folder of its own")
 
 
+def refuse_foreign_pages(paths: list[str], output: str | None, fmt: str) -> None:
+    """Before any work: the pages `check_pages` will write beside the index `output` for
+    the robot files `paths` replace no file robodyn did not write (InputError)."""
+    if len(paths) < 2 or output in (None, "-"):
+        return
+    assert output is not None
+    target = Path(output)
+    for name in page_names(paths, target.name, fmt):
+        _refuse_foreign(target.parent / name, output)
+
+
 def _page_names(reports: list[RobotReport], index: str, fmt: str) -> list[str]:
     """A page name per robot, from its file's name, unique beside the index."""
+    return page_names([report.result.path for report in reports], index, fmt)
+
+
+def page_names(paths: list[str], index: str, fmt: str) -> list[str]:
+    """A page name per robot file, from its name, unique beside the index."""
     taken = {index.lower()}
     names = []
-    for report in reports:
-        stem = safe_stem(Path(report.result.path).stem)
+    for path in paths:
+        stem = safe_stem(Path(path).stem)
         name, number = f"{stem}.{fmt}", 2
         while name.lower() in taken:
             name, number = f"{stem}-{number}.{fmt}", number + 1
