@@ -479,3 +479,27 @@ def test_a_robot_that_cannot_hold_its_start_within_its_effort_is_refused(tmp_pat
     assert "joint 'j0' needs |τ| =" in result.stderr
     assert "above its effort limit with the margin (0.9 N·m)" in result.stderr
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_effort_constraints_gradient_is_its_finite_difference():
+    """SLSQP's effort inequality (limit less the largest |τ| over the samples) has the
+    gradient of its central finite differences, on ir6 (a continuous joint, friction off)
+    and on the pendulum (viscous and Coulomb friction): RNEA derivatives chained through
+    the Fourier basis."""
+    from robodyn.calc.excite import _effort, _effort_constraint
+    from robodyn.identification.excitation import Fourier
+
+    family = Fourier(3, 0.5, 2.0)
+    t = np.linspace(0.0, 2.0, 40)
+    rng = np.random.default_rng(1)
+    for name in ("ir6", "pendulum"):
+        robot = robodyn.load(name)
+        (constraint,) = _effort_constraint(robot, family, t, _effort(robot, 0.1))
+        x = rng.normal(size=len(robot.joints) * family.size) * 0.3
+        analytic = constraint["jac"](x)
+        numeric = np.zeros_like(analytic)
+        for i in range(len(x)):
+            step = np.zeros_like(x)
+            step[i] = 1e-6
+            numeric[:, i] = (constraint["fun"](x + step) - constraint["fun"](x - step)) / 2e-6
+        assert np.abs(analytic - numeric).max() <= 1e-6 * max(1.0, np.abs(numeric).max())

@@ -8,6 +8,7 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from robodyn import __version__
 from robodyn.calc.clearance import Clearance
@@ -109,13 +110,14 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         with threadpool_limits(limits=1, user_api="blas"):
             found = optimise(robot.model, family, bounds, samples, seed=seed,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
-                             measured=budget(robot, family, bounds, len(samples), limit))
+                             measured=budget(robot, family, bounds, len(samples), limit),
+                             extra=_effort_constraint(robot, family, samples, effort))
     except ValueError as exc:
         raise InputError(f"{robot.source}: {exc}", "lower --margin or check "
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
-    x, held = _within_effort(robot, family, x, t, effort)
+    x, held = _within_effort(robot, family, x, t, effort, bounds.middle)
     if checked is not None and contact is None:
         kept = clear(x, family, t, checked)  # shrinking for effort keeps it clear
         x, contact = (kept, None) if kept is not None else (
@@ -439,6 +441,44 @@ def _torques(robot: RobotLike, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
     return inverse_dynamics_batch(robot.model, q, qd, qdd, threads=1)
 
 
+def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
+                       effort: np.ndarray) -> list[dict[str, object]]:
+    """The effort limits as SLSQP's nonlinear inequalities (none without a limit): per
+    limited joint, its limit less the largest |τ| over the samples t, with the gradient
+    at the sample of that largest |τ| (Pinocchio's RNEA derivatives, reduced to the
+    user's joints, plus the viscous friction's; Coulomb's is 0 off q̇ = 0)."""
+    limited = np.flatnonzero(np.isfinite(effort))
+    if not len(limited):
+        return []
+    model = robot.model
+    n, size = len(robot.joints), family.size
+    P, V, A = family.basis(t)
+    data = model.model.createData()
+    viscous = model.reduce_matrix(np.diag(model.joint_friction()[0]))
+
+    def values(flat: np.ndarray) -> np.ndarray:
+        tau = _torques(robot, *family.states(flat.reshape(n, size), t))
+        return effort[limited] - np.abs(tau[:, limited]).max(axis=0)
+
+    def jacobian(flat: np.ndarray) -> np.ndarray:
+        q, qd, qdd = family.states(flat.reshape(n, size), t)
+        tau = _torques(robot, q, qd, qdd)
+        configurations = model.configurations(q)
+        v, a = model.expand(qd), model.expand(qdd)
+        rows = np.zeros((len(limited), n * size))
+        for r, j in enumerate(limited):
+            k = int(np.argmax(np.abs(tau[:, j])))
+            dq, dv, da = (model.reduce_matrix(np.asarray(d)) for d in
+                          pin.computeRNEADerivatives(model.model, data, configurations[:, k],
+                                                     v[k], a[k]))
+            gradient = (dq[j][:, None] * P[k] + (dv + viscous)[j][:, None] * V[k]
+                        + da[j][:, None] * A[k])
+            rows[r] = -np.sign(tau[k, j]) * gradient.ravel()
+        return rows
+
+    return [{"type": "ineq", "fun": values, "jac": jacobian}]
+
+
 def _check_holding(robot: RobotLike, bounds: Bounds, effort: np.ndarray) -> None:
     """Refuse a robot that cannot hold the middle of its ranges, where every trajectory
     of the family starts and ends: there the joints' gravity torques are all it needs."""
@@ -460,14 +500,15 @@ OWN_SHRINKS = 10  # shrinks of a joint's own motion before it is held still inst
 
 
 def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarray,
-                   effort: np.ndarray) -> tuple[np.ndarray, list[str]]:
+                   effort: np.ndarray, middle: np.ndarray) -> tuple[np.ndarray, list[str]]:
     """x with its motion about q0 shrunk until the torques of inverse dynamics keep every
     effort limit on the written rows, and the joints held still for it.
 
     A joint over its limit has its own motion shrunk by `SHRINK`; after `OWN_SHRINKS`
     shrinks it is held still at q0 (its friction or gravity leaves no effort to move it:
     at rest its Coulomb friction is 0); while joints are over with their own motion
-    gone, every joint's motion shrinks. q0 holds (`_check_holding`), so this ends."""
+    gone, every joint's motion shrinks and q0 moves toward the middle of the ranges by
+    the same factor. The middle holds (`_check_holding`), so this ends within them."""
     held: list[str] = []
     if not np.isfinite(effort).any():
         return x, held
@@ -481,8 +522,9 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
             grid = t  # the written rows too
             continue
         moving = over & (np.abs(x[:, 1:]).max(axis=1) > 0)
-        if not moving.any():  # the others' motion loads them: shrink everything
+        if not moving.any():  # the others' motion or q0 loads them: shrink everything
             x = scaled(x, SHRINK)
+            x[:, 0] = middle + SHRINK * (x[:, 0] - middle)
             continue
         hold = moving & (shrinks >= OWN_SHRINKS)
         x = scaled(x, np.where(hold, 0.0, np.where(moving, SHRINK, 1.0)))

@@ -24,7 +24,7 @@ optional clearance (self-collision, ground) as a nonlinear one.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Protocol
 
@@ -255,7 +255,8 @@ class Excitation:
 
 def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.ndarray,
              seed: int = 0, clearance: Clearance | None = None, max_iterations: int = 60,
-             measured: Callable[[float, float], None] | None = None) -> Excitation:
+             measured: Callable[[float, float], None] | None = None,
+             extra: Sequence[dict[str, object]] = ()) -> Excitation:
     """The member of the family of least regressor condition number within the bounds.
 
     Args:
@@ -263,6 +264,8 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         samples: times [s] where limits, clearance and κ are evaluated.
         seed: the random starts' seed (the result is deterministic for it).
         clearance: positions (M, n) → clearances [m] that must stay ≥ 0, or None.
+        extra: further SLSQP inequality constraints on the flat coefficients (n·size),
+            e.g. the effort limits (`calc.excite`).
         measured: called before the search with the seconds one objective evaluation
             took (the mean over the random starts' κ) and the seconds the clearance costs
             per iteration (its value twice and its gradient, at the start; 0 without
@@ -297,6 +300,7 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
     constraints: list[dict[str, object]] = [_linear_limits(family, bounds, samples)]
     if clearance is not None:
         constraints.append(_clearance_constraint(clearance, family, samples, shape))
+    constraints += list(extra)
     answer = minimize(objective, best.ravel(), method="SLSQP", constraints=constraints,
                       options={"maxiter": max_iterations, "ftol": 1e-4})
     x = answer.x.reshape(shape)
