@@ -503,3 +503,10 @@ def test_the_effort_constraints_gradient_is_its_finite_difference():
             step[i] = 1e-6
             numeric[:, i] = (constraint["fun"](x + step) - constraint["fun"](x - step)) / 2e-6
         assert np.abs(analytic - numeric).max() <= 1e-6 * max(1.0, np.abs(numeric).max())
+
+
+def test_a_joint_without_an_effort_limit_shows_no_effort_share(tmp_path):
+    """effort="0" (URDFs' "unlimited") bounds nothing: its share is NaN ("—"), not 0."""
+    urdf = _vertical(chain(tmp_path, 2, effort="0"))
+    result = robodyn.load(urdf).excite(duration=2.0, harmonics=3)
+    assert np.isnan(result["effort_used"]).all()

@@ -134,7 +134,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
             columns |= {f"q_{name}": q[:, j], f"qd_{name}": qd[:, j], f"qdd_{name}": qdd[:, j]}
         write_run(output, columns, [robot.model.description.path, *inputs])
     result = _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output,
-                      seed, effort_used=np.abs(tau).max(axis=0) / effort)
+                      seed, effort_used=np.where(np.isfinite(effort),
+                                                 np.abs(tau).max(axis=0) / effort, np.nan))
     for name in held:
         j = robot.joints.index(name)
         result.warnings.append(
@@ -568,7 +569,6 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
     n = len(robot.joints)
     used = bounds.used(q, qd, qdd)
     keep = found.family
-    effort_used = np.where(np.isfinite(effort_used), effort_used, np.nan)  # no limit: —
     columns = [column("q_min", "q min", q.min(axis=0), _kinds(robot, "q")),
                column("q_max", "q max", q.max(axis=0), _kinds(robot, "q")),
                column("position_used", "range used", used[0], [units.NUMBER] * n),
