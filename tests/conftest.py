@@ -134,13 +134,15 @@ def hostile_reports(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
     """The hostile robot's report with a payload and its trajectory, as HTML and as
     Markdown (with its plot folder)."""
     from robodyn.model import Payload
+    from robodyn.reports.pages import write_report
     from robodyn.reports.robot_report import report
 
     urdf, trajectory = hostile
     folder = tmp_path_factory.mktemp("reports")
-    for name in ("hostile.html", "hostile.md"):
-        report(str(urdf), str(folder / name), trajectory=str(trajectory),
-               payload=Payload(3.0, "tool0", (0.0, 0.0, 0.05)))
+    made = report(str(urdf), trajectory=str(trajectory),
+                  payload=Payload(3.0, "tool0", (0.0, 0.0, 0.05)))
+    for name in ("hostile.html", "hostile.md"):  # both pages of the one report
+        write_report(made, str(folder / name), [str(urdf), str(trajectory)])
     return folder / "hostile.html", folder / "hostile.md"
 
 

@@ -40,15 +40,20 @@ def columns(path: Path) -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="session")
 def simulated(tmp_path_factory):  # type: ignore[no-untyped-def]
-    """A pd-gravity run of two_link_arm to 45°, −30°, what `inverse` makes of it, and its
-    reports as HTML and Markdown."""
+    """A pd-gravity run of two_link_arm to 45°, −30°, what `inverse` makes of it, its
+    RobotReport (what the renderers read) and that report's pages as HTML and Markdown
+    (made once: `report` writes its pages from the one report it makes)."""
+    from robodyn.reports.pages import write_report
+    from robodyn.reports.robot_report import report
+
     folder = tmp_path_factory.mktemp("simulated")
     run, tau = folder / "RUN.csv", folder / "tau.csv"
     invoke(*SIMULATE, "-o", str(run))
     invoke("inverse", "two_link_arm", "--trajectory", str(run), "-o", str(tau))
+    made = report("two_link_arm", trajectory=str(run))
     for page in ("r.html", "r.md"):
-        invoke("report", "two_link_arm", "--trajectory", str(run), "-o", str(folder / page))
-    return run, tau, folder / "r.html", folder / "r.md"
+        write_report(made, str(folder / page), [str(run)])
+    return run, tau, folder / "r.html", folder / "r.md", made
 
 
 def drawn(monkeypatch, plot, *args):  # type: ignore[no-untyped-def]
@@ -79,9 +84,7 @@ def bands(lines, color):  # type: ignore[no-untyped-def]
 @pytest.fixture(scope="session")
 def made(simulated):  # type: ignore[no-untyped-def]
     """The RobotReport of the simulate run (what the renderers read)."""
-    from robodyn.reports.robot_report import report
-
-    return report("two_link_arm", trajectory=str(simulated[0]))
+    return simulated[4]
 
 
 def test_measured_torque_is_the_files_and_the_model_is_inverses(simulated, made,
@@ -238,8 +241,11 @@ def hostile_run(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
     folder = tmp_path_factory.mktemp("hostile-run")
     run = folder / "run.csv"
     run.write_text("\n".join([header, *rows]) + "\n")
+    from robodyn.reports.pages import write_report
+
+    made = report(str(urdf), trajectory=str(run))
     for page in ("hostile.html", "hostile.md"):
-        report(str(urdf), str(folder / page), trajectory=str(run))
+        write_report(made, str(folder / page), [str(urdf), str(run)])
     return folder / "hostile.html", folder / "hostile.md"
 
 
