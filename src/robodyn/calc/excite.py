@@ -141,8 +141,9 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         result.warnings.append(
             f"joint '{name}' is held still at {x[j, 0]:.6g}: moving it needs more than its "
             f"effort limit with the margin ({effort[j]:.4g}; its URDF friction is "
-            f"{robot.model.joints[j].friction:.4g}), so the run cannot identify its own "
-            "friction and rotor inertia")
+            f"{robot.model.joints[j].friction:.4g}); identify refuses a run in which a "
+            "joint whose torque it fits does not move: leave that joint's torque out of "
+            "the recorded run (it is then held, as joints a run lacks are)")
     return result
 
 
