@@ -175,6 +175,46 @@ def test_xacro_includes_resolve_at_the_revision(tmp_path, monkeypatch):
     assert same.changes == []
 
 
+
+def _drop_object(repo, spec):
+    """Delete the loose object of `spec` (REV:path), as a partial or damaged clone lacks it."""
+    from git_support import git
+
+    blob = git(repo, "rev-parse", spec).strip()
+    (repo / ".git" / "objects" / blob[:2] / blob[2:]).unlink()
+
+
+MESHED = IR6.replace('<link name="forearm_link">', '<link name="forearm_link"><visual><geometry>'
+                     '<mesh filename="meshes/forearm.stl"/></geometry></visual>')
+
+
+def test_a_revision_whose_repository_lacks_an_unused_object(tmp_path, monkeypatch):
+    """A blob the robot does not use is missing (a mirror's or partial clone's large
+    file): the revisions still compare (it was exit 4, a ValueError on ls-tree's size)."""
+    repo = tmp_path / "repo"
+    commit_files(repo, {"urdf/robot.urdf": IR6, "docs/props.zip": "zip"}, "first")
+    commit_files(repo, {"urdf/robot.urdf": HEAVY}, "second")
+    _drop_object(repo, "HEAD:docs/props.zip")
+    monkeypatch.chdir(repo)
+    result = robodyn.diff("HEAD~1:urdf/robot.urdf", "HEAD:urdf/robot.urdf", check=False)
+    assert ("forearm_link", "mass") in [(c.element, c.field) for c in result.changes]
+
+
+def test_a_revision_whose_repository_lacks_a_mesh_it_uses(tmp_path, monkeypatch):
+    """A mesh the robot names whose blob git lacks: refused, naming the file and why,
+    never compared as a mesh that changed or vanished."""
+    repo = tmp_path / "repo"
+    commit_files(repo, {"urdf/robot.urdf": MESHED, "urdf/meshes/forearm.stl": "solid a"},
+                 "first")
+    commit_files(repo, {"urdf/robot.urdf": MESHED.replace('<mass value="2.3"/>',
+                                                          '<mass value="4.6"/>')}, "second")
+    _drop_object(repo, "HEAD:urdf/meshes/forearm.stl")
+    monkeypatch.chdir(repo)
+    with pytest.raises(InputError, match=r"OLD HEAD~1:urdf/robot.urdf: .*git has no object for "
+                                         r"urdf/meshes/forearm.stl"):
+        robodyn.diff("HEAD~1:urdf/robot.urdf", "urdf/robot.urdf", check=False)
+
+
 @pytest.mark.parametrize("relative", ["ur_description/urdf/ur5_robot.urdf",
                                       "solo_description/robots/solo12.urdf",
                                       "panda_description/urdf/panda.urdf"])

@@ -35,11 +35,11 @@ def test_split_spec():
 def test_the_file_at_a_revision_is_materialised_with_its_package(repo, tmp_path):
     """HEAD~1:path gives the first commit's bytes, the package's files beside it."""
     os.chdir(repo)
-    path, top = materialise("HEAD~1:urdf/robot.urdf", tmp_path / "out")
+    path, top, _missing = materialise("HEAD~1:urdf/robot.urdf", tmp_path / "out")
     assert path.read_text() == IR6
     assert (path.parent.parent / "package.xml").is_file()
     assert top.resolve() == repo.resolve()
-    newer, _ = materialise("HEAD:urdf/robot.urdf", tmp_path / "out2")
+    newer, _top, _missing = materialise("HEAD:urdf/robot.urdf", tmp_path / "out2")
     assert '<mass value="4.6"/>' in newer.read_text()
 
 
@@ -79,6 +79,35 @@ def test_a_hostile_repository_config_runs_nothing(repo, tmp_path):
     commit_files(repo, {".gitattributes": "* filter=evil diff=evil\n"}, "attributes")
     marker.unlink(missing_ok=True)
     os.chdir(repo)
-    path, _ = materialise("HEAD:urdf/robot.urdf", tmp_path / "out")
+    path, _top, _missing = materialise("HEAD:urdf/robot.urdf", tmp_path / "out")
     assert '<mass value="4.6"/>' in path.read_text()
     assert not marker.exists()
+
+
+def _drop_object(repo, spec):
+    """Delete the loose object of `spec` (REV:path), as a partial or damaged clone lacks it."""
+    blob = git(repo, "rev-parse", spec).strip()
+    (repo / ".git" / "objects" / blob[:2] / blob[2:]).unlink()
+    return blob
+
+
+def test_an_object_the_repository_lacks_is_left_out(repo, tmp_path):
+    """A blob git does not have (a partial clone's, a mirror's large file): materialised
+    without it, and named as missing (it was a ValueError on ls-tree's "BAD" size)."""
+    commit_files(repo, {"docs/mass_props.zip": "zip bytes"}, "a document")
+    _drop_object(repo, "HEAD:docs/mass_props.zip")
+    os.chdir(repo)
+    done = materialise("HEAD:urdf/robot.urdf", tmp_path / "out")
+    assert '<mass value="4.6"/>' in done.path.read_text()
+    assert done.missing == ("docs/mass_props.zip",)
+    assert not (tmp_path / "out" / "tree" / "docs" / "mass_props.zip").exists()
+    assert (tmp_path / "out" / "tree" / "README").read_text() == "x"
+
+
+def test_a_robot_file_whose_object_is_missing_is_refused(repo, tmp_path):
+    """The robot file's own blob missing: an InputError that says so and why."""
+    commit_files(repo, {"urdf/robot.urdf": IR6 + "\n"}, "third")
+    _drop_object(repo, "HEAD:urdf/robot.urdf")
+    os.chdir(repo)
+    with pytest.raises(InputError, match=r"git has no object for urdf/robot\.urdf"):
+        materialise("HEAD:urdf/robot.urdf", tmp_path / "out")

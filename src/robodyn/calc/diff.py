@@ -40,14 +40,19 @@ from robodyn.calc.loading import make_payload
 from robodyn.calc.robot import Loads, Robot
 from robodyn.changes.meshes import Digests, mesh_digests
 from robodyn.changes.record import QUANTITIES, DiffResult, WorstDelta
-from robodyn.changes.revision import materialise, split_spec
+from robodyn.changes.revision import (
+    MISSING_HINT,
+    materialise,
+    missing_object,
+    split_spec,
+)
 from robodyn.changes.semantic import Changes, compare
 from robodyn.checks.capacity import capacity
 from robodyn.checks.options import CheckOptions
 from robodyn.checks.runner import check_file
 from robodyn.checks.sampling import joint_ranges, sample_positions
 from robodyn.description.load import load_description
-from robodyn.description.packages import Sources
+from robodyn.description.packages import ResolveError, Sources
 from robodyn.description.records import Description
 from robodyn.dynamics.mass_properties import mass_properties
 from robodyn.dynamics.terms import gravity_torques, mass_matrix
@@ -187,17 +192,47 @@ def _side(role: str, spec: str, folder: Path, sources: Sources) -> Side:
     """
     tree = None
     local = spec
+    missing: dict[str, str] = {}  # local path → repository path, of blobs git lacks
     try:
         if split_spec(spec) is not None:
-            path, top = materialise(spec, folder)
-            local, tree = str(path), (str(folder / "tree"), str(top))
+            done = materialise(spec, folder)
+            local, tree = str(done.path), (str(folder / "tree"), str(done.top))
+            missing = {str(folder / "tree" / name): name for name in done.missing}
         description = load_description(local, sources=sources)
         model = build_model(description, mimic=True)
         meshes = mesh_digests(description)
+        _refuse_missing_meshes(description, meshes, missing, spec)
     except RobodynError as exc:
-        raise InputError(_side_message(role, spec, local, tree, exc.message),
-                         exc.hint) from None
+        message, hint = exc.message, exc.hint
+        lacking = [name for path, name in missing.items() if path in message]
+        if lacking:  # an include whose blob git lacks: say why it is not there
+            message += "; " + missing_object(lacking[0], spec.partition(":")[0])
+            hint = MISSING_HINT
+        raise InputError(_side_message(role, spec, local, tree, message), hint) from None
     return Side(role, spec, local, description, model, tree, meshes)
+
+
+def _refuse_missing_meshes(description: Description, meshes: Digests,
+                           missing: dict[str, str], spec: str) -> None:
+    """Refuse a mesh the robot names that is absent only because git lacks its blob: it
+    would otherwise compare as a mesh that vanished or changed.
+
+    Raises:
+        InputError: naming the mesh and why.
+    """
+    if not missing or description.packages is None:
+        return
+    for filename, digest in meshes.items():
+        if digest is not None:
+            continue
+        try:
+            path = str(description.packages.resolve_uri(filename))
+        except ResolveError:
+            continue
+        if path in missing:
+            raise InputError(f"mesh {filename}: "
+                             f"{missing_object(missing[path], spec.partition(':')[0])}",
+                             MISSING_HINT)
 
 
 def _side_message(role: str, spec: str, local: str, tree: tuple[str, str] | None,

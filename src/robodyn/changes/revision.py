@@ -17,6 +17,7 @@ import re
 import shutil
 import subprocess
 from pathlib import Path, PurePosixPath
+from typing import NamedTuple
 
 from robodyn.errors import InputError
 
@@ -29,6 +30,25 @@ SAFE_CONFIG = ("core.fsmonitor=false", "core.hooksPath=/dev/null", "core.pager=c
                "protocol.allow=never", "core.sshCommand=false", "credential.helper=",
                "core.askPass=false", "diff.external=", "core.untrackedCache=false")
 _SPEC = re.compile(r"^([^:\s][^:]*):(.+)$")
+MISSING = -1  # the size `_tree` gives a blob the repository lacks
+MISSING_HINT = ("fetch the object (git show REV:FILE fetches it in a partial clone), or check "
+                "out the revision and compare the files; robodyn never fetches")
+
+
+class Materialised(NamedTuple):
+    """A `REV:path` written out.
+
+    Attributes:
+        path: the robot file's local copy.
+        top: the repository's top folder (the tree's files stand where they are in it).
+        missing: files of the copied folder whose blobs the repository lacks (a partial
+            clone's, a mirror's large files; no lazy fetch is done), repository-relative:
+            they are absent from the copy.
+    """
+
+    path: Path
+    top: Path
+    missing: tuple[str, ...] = ()
 
 
 def split_spec(text: str) -> tuple[str, str] | None:
@@ -74,17 +94,18 @@ def run_git(repo: Path, arguments: list[str], home: str, what: str,
     return done.stdout
 
 
-def materialise(spec: str, folder: Path) -> tuple[Path, Path]:
+def materialise(spec: str, folder: Path) -> Materialised:
     """Write the file a `REV:path` names, with its package's files at that revision,
-    under `folder / "tree"`; the local path of the robot file and the repository's top
-    folder (the tree's files stand where they are in it).
+    under `folder / "tree"`; the local path of the robot file, the repository's top
+    folder (the tree's files stand where they are in it) and the files left out because
+    git lacks their blobs.
 
     `path` is relative to the working folder (or absolute); the repository is the one
     holding that folder.
 
     Raises:
         InputError: not a repository, a revision or path that does not exist there,
-            or more than MAX_FILES / MAX_BYTES to copy.
+            the robot file's own blob missing, or more than MAX_FILES / MAX_BYTES to copy.
     """
     parts = split_spec(spec)
     if parts is None:
@@ -104,11 +125,22 @@ def materialise(spec: str, folder: Path) -> tuple[Path, Path]:
     if str(relative) not in listing:
         raise InputError(f"{spec}: no file '{relative}' at revision '{revision}' ({commit[:12]})",
                          f"git -C {top} ls-tree {revision} lists the files there")
+    if listing[str(relative)][1] == MISSING:
+        raise InputError(f"{spec}: {missing_object(str(relative), revision)}",
+                         MISSING_HINT)
     scope = _scope(relative, listing)
     wanted = {name: entry for name, entry in listing.items()
               if scope == PurePosixPath(".") or PurePosixPath(name).is_relative_to(scope)}
-    _copy(top, wanted, folder / "tree", home, spec)
-    return folder / "tree" / relative, top
+    missing = tuple(sorted(name for name, (_, size) in wanted.items() if size == MISSING))
+    _copy(top, {n: e for n, e in wanted.items() if e[1] != MISSING}, folder / "tree", home,
+          spec)
+    return Materialised(folder / "tree" / relative, top, missing)
+
+
+def missing_object(name: str, revision: str) -> str:
+    """Why a file of a revision cannot be read: its blob is not in the repository."""
+    return (f"git has no object for {name} at revision '{revision}': the repository lacks "
+            "it (a partial or incomplete clone)")
 
 
 def _inside(target: Path, top: Path, spec: str) -> PurePosixPath:
@@ -122,7 +154,8 @@ def _inside(target: Path, top: Path, spec: str) -> PurePosixPath:
 
 
 def _tree(top: Path, commit: str, home: str, spec: str) -> dict[str, tuple[str, int]]:
-    """Every regular file of the commit: path → (blob id, size)."""
+    """Every regular file of the commit: path → (blob id, size); the size is MISSING
+    for a blob the repository lacks (ls-tree -l prints "BAD" or "-" for it)."""
     out = run_git(top, ["ls-tree", "-r", "-l", "-z", "--full-tree", commit], home, spec)
     files: dict[str, tuple[str, int]] = {}
     for entry in out.split(b"\0"):
@@ -131,7 +164,8 @@ def _tree(top: Path, commit: str, home: str, spec: str) -> dict[str, tuple[str, 
         meta, _, name = entry.partition(b"\t")
         mode, kind, blob, size = meta.split()
         if kind == b"blob" and mode in (b"100644", b"100755"):  # no symlink, no submodule
-            files[name.decode("utf-8", "surrogateescape")] = (blob.decode(), int(size))
+            files[name.decode("utf-8", "surrogateescape")] = (
+                blob.decode(), int(size) if size.isdigit() else MISSING)
     return files
 
 
