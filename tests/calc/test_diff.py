@@ -215,6 +215,35 @@ def test_a_revision_whose_repository_lacks_a_mesh_it_uses(tmp_path, monkeypatch)
         robodyn.diff("HEAD~1:urdf/robot.urdf", "urdf/robot.urdf", check=False)
 
 
+
+def test_a_sibling_package_of_the_repository_is_read_at_the_revision(tmp_path, monkeypatch):
+    """An include from another package of the same repository (talos_robot's
+    talos_description_inertial beside talos_description) is read at the revision, not
+    from the working tree: a mass changed there since HEAD is a change (it compared
+    the working copy with itself: no change)."""
+    data = samples_dir().parent / "tests" / "data" / "xacro"
+    main = (data / "ir6.urdf.xacro").read_text().replace(
+        '<xacro:include filename="ir6_macros.xacro"/>',
+        '<xacro:include filename="$(find arm_inertial)/urdf/ir6_macros.xacro"/>')
+    repo = tmp_path / "repo"
+    commit_files(repo, {
+        "arm_description/package.xml": "<package><name>arm_description</name></package>",
+        "arm_description/urdf/arm.urdf.xacro": main,
+        "arm_inertial/package.xml": "<package><name>arm_inertial</name></package>",
+        "arm_inertial/urdf/ir6_macros.xacro": (data / "ir6_macros.xacro").read_text()},
+        "first")
+    macros = repo / "arm_inertial" / "urdf" / "ir6_macros.xacro"
+    macros.write_text(macros.read_text().replace("${m}", "${2 * m}", 1))  # not committed
+    monkeypatch.chdir(repo)
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(repo))
+    result = robodyn.diff("HEAD:arm_description/urdf/arm.urdf.xacro",
+                          "arm_description/urdf/arm.urdf.xacro", check=False)
+    assert ("forearm_link", "mass") in [(c.element, c.field) for c in result.changes]
+    same = robodyn.diff("HEAD:arm_description/urdf/arm.urdf.xacro",
+                        "HEAD:arm_description/urdf/arm.urdf.xacro", check=False)
+    assert same.changes == []
+
+
 @pytest.mark.parametrize("relative", ["ur_description/urdf/ur5_robot.urdf",
                                       "solo_description/robots/solo12.urdf",
                                       "panda_description/urdf/panda.urdf"])

@@ -198,6 +198,9 @@ def _side(role: str, spec: str, folder: Path, sources: Sources) -> Side:
             done = materialise(spec, folder)
             local, tree = str(done.path), (str(folder / "tree"), str(done.top))
             missing = {str(folder / "tree" / name): name for name in done.missing}
+            # the repository's other packages, as they were at the revision, come first
+            sources = sources._replace(ros_package_path=(str(folder / "tree"),
+                                                         *sources.ros_package_path))
         description = load_description(local, sources=sources)
         model = build_model(description, mimic=True)
         meshes = mesh_digests(description)

@@ -1,10 +1,12 @@
 """`REV:path` arguments: a robot file as it was at a git revision, with its package.
 
 The file's folder (its package's folder when one holds a package.xml within 5 levels
-above it, as `description.packages` looks) is copied out of git's object store into a
+above it, as `description.packages` looks), with every other package of the repository
+when they fit the bounds, is copied out of git's object store into a
 private temporary folder, blob by blob (`git ls-tree` and `git cat-file --batch`:
 plumbing that runs no filter, textconv, hook, pager or fsmonitor), so xacro includes and
-meshes resolve at that revision. Nothing there is ever run: it is read as any robot
+meshes resolve at that revision (the caller puts the copy first on the package path, so
+a sibling package's are the revision's too). Nothing there is ever run: it is read as any robot
 folder is, xacro through its sandbox. git itself runs with an argument list, a timeout,
 an environment of its own (no system or global config, no lazy fetch, no prompt) and
 the options that turn off what a hostile repository config could start (docs/security.md).
@@ -128,9 +130,7 @@ def materialise(spec: str, folder: Path) -> Materialised:
     if listing[str(relative)][1] == MISSING:
         raise InputError(f"{spec}: {missing_object(str(relative), revision)}",
                          MISSING_HINT)
-    scope = _scope(relative, listing)
-    wanted = {name: entry for name, entry in listing.items()
-              if scope == PurePosixPath(".") or PurePosixPath(name).is_relative_to(scope)}
+    wanted = _wanted(relative, listing)
     missing = tuple(sorted(name for name, (_, size) in wanted.items() if size == MISSING))
     _copy(top, {n: e for n, e in wanted.items() if e[1] != MISSING}, folder / "tree", home,
           spec)
@@ -169,6 +169,26 @@ def _tree(top: Path, commit: str, home: str, spec: str) -> dict[str, tuple[str, 
     return files
 
 
+def _wanted(relative: PurePosixPath, listing: dict[str, tuple[str, int]]
+            ) -> dict[str, tuple[str, int]]:
+    """The files to copy: the robot's package (`_scope`) and every other package of the
+    repository (a folder with a package.xml), so that `$(find sibling)` and
+    `package://sibling/…` read the revision too (talos_robot keeps its inertias in
+    talos_description_inertial beside talos_description); the robot's package alone when
+    the repository's packages together pass MAX_FILES or MAX_BYTES."""
+    scope = _scope(relative, listing)
+    folders = [scope] + [PurePosixPath(name).parent for name in listing
+                         if PurePosixPath(name).name == "package.xml"]
+    if PurePosixPath(".") in folders:
+        return listing
+    every = {name: entry for name, entry in listing.items()
+             if any(PurePosixPath(name).is_relative_to(f) for f in folders)}
+    if len(every) <= MAX_FILES and sum(max(size, 0) for _, size in every.values()) <= MAX_BYTES:
+        return every
+    return {name: entry for name, entry in listing.items()
+            if PurePosixPath(name).is_relative_to(scope)}
+
+
 def _scope(relative: PurePosixPath, listing: dict[str, tuple[str, int]]) -> PurePosixPath:
     """The folder to copy: the package's (nearest package.xml above the file), else the
     file's own."""
@@ -187,7 +207,7 @@ def _copy(top: Path, wanted: dict[str, tuple[str, int]], root: Path, home: str,
           spec: str) -> None:
     """Write the blobs under `root` (one `git cat-file --batch`), bounded in count and
     size; names that would leave `root` are skipped."""
-    if len(wanted) > MAX_FILES or sum(size for _, size in wanted.values()) > MAX_BYTES:
+    if len(wanted) > MAX_FILES or sum(max(size, 0) for _, size in wanted.values()) > MAX_BYTES:
         raise InputError(f"{spec}: the robot's folder at that revision holds more than "
                          f"{MAX_FILES} files or {MAX_BYTES >> 20} MiB",
                          "check out the revision and diff the files")

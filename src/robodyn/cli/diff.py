@@ -51,8 +51,9 @@ def diff(old: str, new: str, sources: SourceOptions, q: str | None, trajectory: 
 
     OLD and NEW are each a .urdf or .urdf.xacro file, a bundled robot, or REV:path (the
     file at a git revision, read from the repository holding path, with its package's
-    includes and meshes at that revision). Reformatting is no change. Exit 0: nothing
-    introduced at or above --fail-on and no --fail-above exceeded; 1: something is;
+    includes and meshes, and the repository's other packages', at that revision).
+    Reformatting is no change. Exit 0: nothing introduced at or above --fail-on and no
+    --fail-above exceeded; 1: something is;
     3: bad input (a revision or file that does not exist, not a robot, two unrelated
     robots).
 
