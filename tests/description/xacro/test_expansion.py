@@ -235,3 +235,37 @@ def test_unknown_source_falls_back_to_the_expansion_line_and_says_so():
     assert description.where(line).endswith(f"(line {line} of its xacro expansion)")
     annotation = render_github(CheckReport([finding.path], [finding]), "error").splitlines()[0]
     assert ",line=" not in annotation and f"(expansion line {line} of " in annotation
+
+
+def test_yaml_keys_named_like_internals_expand_as_stock_xacro(tmp_path):
+    """`${p.dyn.f_c}` and `${p.cam.format}` on a loaded YAML file: the keys' values, as
+    stock xacro gives them (the sandbox refused them as Python internals)."""
+    (tmp_path / "p.yaml").write_text("dyn: {f_c: 0.25, co_x: 0.125}\ncam: {format: rgb8}\n")
+    path = tmp_path / "r.urdf.xacro"
+    path.write_text(
+        '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <xacro:property name="p" value="${xacro.load_yaml(\'p.yaml\')}"/>\n'
+        '  <link name="${p.cam.format}"><inertial><mass value="${p.dyn.f_c}"/>\n'
+        '    <inertia ixx="${p.dyn.co_x}" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/>\n'
+        '  </inertial></link>\n</robot>\n')
+    text = _expand(path).text
+    assert _body(text) == _body(stock_xacro(path, {}))
+    assert '<link name="rgb8">' in text and '<mass value="0.25"/>' in text
+
+
+def test_an_include_namespaces_property_named_like_an_internal_is_read(tmp_path):
+    """`<xacro:include ns="arm">` then `${arm.f_offset}`: the included property, as stock
+    xacro gives it."""
+    (tmp_path / "arm.xacro").write_text(
+        '<robot xmlns:xacro="http://www.ros.org/wiki/xacro">'
+        '<xacro:property name="f_offset" value="0.75"/></robot>')
+    path = tmp_path / "r.urdf.xacro"
+    path.write_text(
+        '<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+        '  <xacro:include filename="arm.xacro" ns="arm"/>\n'
+        '  <link name="a"><inertial><mass value="${arm.f_offset}"/>\n'
+        '    <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/>\n'
+        '  </inertial></link>\n</robot>\n')
+    text = _expand(path).text
+    assert _body(text) == _body(stock_xacro(path, {}))
+    assert '<mass value="0.75"/>' in text

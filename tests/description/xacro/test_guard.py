@@ -97,3 +97,36 @@ def test_substitution_eval_has_no_other_builtin():
             _eval(expression)
     with pytest.raises(UnsafeExpression, match="name '__import__' is not allowed"):
         _eval("__import__('os')")
+
+
+def test_a_yaml_key_that_looks_private_is_read_with_dotted_access():
+    """xacro reads `${params.link.f_c}` as the YAML key `f_c` (dotted access to loaded
+    YAML): keys named like frame, code or generator attributes (`f_c`, `co_x`, `tb_gain`),
+    private names (`_offset`) or `format` are data there, and read as stock xacro does
+    (they were refused as Python internals)."""
+    from xacro import YamlDictWrapper
+
+    params = YamlDictWrapper({"link": {"f_c": 0.3, "co_x": 0.1, "tb_gain": 2,
+                                       "_offset": 0.5, "format": "rgb8", "mro": [1]}})
+    symbols = {"p": params}
+    assert safe_eval("p.link.f_c + p.link.co_x", symbols) == 0.3 + 0.1
+    assert safe_eval("p.link.tb_gain * p.link._offset", symbols) == 1.0
+    assert safe_eval("p.link.format + str(p.link.mro[0])", {**symbols, "str": str}) == "rgb81"
+    with pytest.raises(AttributeError, match="no key 'f_x'"):  # stock xacro's own error
+        safe_eval("p.link.f_x", symbols)
+
+
+@pytest.mark.parametrize("expression, said", [
+    ("(x for x in [1]).gi_frame", "attribute '.gi_frame' is not allowed"),
+    ("'{0.__class__}'.format(1)", "attribute '.format' is not allowed"),
+    ("'{}'.format_map(d)", "attribute '.format_map' is not allowed"),
+    ("d.f_c", "attribute '.f_c' is not allowed"),  # a plain dict: no dotted access
+    ("s._offset", "attribute '._offset' is not allowed"),
+])
+def test_such_attributes_of_anything_but_yaml_are_still_refused(expression, said):
+    """The same names on a generator, a string, a plain dict or any other object are
+    refused when evaluated, with the static refusal's message."""
+    symbols = {"d": {"f_c": 1}, "s": "text"}
+    with pytest.raises(UnsafeExpression) as info:
+        safe_eval(expression, symbols)
+    assert str(info.value) == said
