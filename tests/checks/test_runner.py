@@ -220,3 +220,20 @@ def test_reversed_limits_hint_names_bullets_no_limit_convention(variant):
 def test_ordered_or_equal_limits_are_not_reversed(variant, limits):
     """S017 is quiet for lower < upper and for lower == upper (a joint held in place)."""
     assert not only(variant("pendulum", 'lower="-3.14159" upper="3.14159"', limits), "S017")
+
+
+def test_a_folder_search_skips_the_fragments_its_robots_include(tmp_path):
+    """check FOLDER on a package whose robots include fragments (legs, transmissions,
+    gazebo blocks: no top-level link) checks the robots only (talos_description gave 19
+    errors on its fragments: no <link>, undefined macro arguments)."""
+    xmlns = 'xmlns:xacro="http://www.ros.org/wiki/xacro"'
+    (tmp_path / "robots").mkdir()
+    (tmp_path / "urdf").mkdir()
+    (tmp_path / "robots" / "arm.urdf.xacro").write_text(
+        f'<robot name="arm" {xmlns}><xacro:include filename="$(find arm)/urdf/parts.urdf.xacro"/>'
+        '<xacro:part name="a"/></robot>')
+    (tmp_path / "urdf" / "parts.urdf.xacro").write_text(
+        f'<robot name="arm" {xmlns}><xacro:macro name="part" params="name"><link name="${{name}}"/>'
+        '</xacro:macro><transmission name="${name}_t"/></robot>')
+    found = find_urdfs([str(tmp_path)])
+    assert [p.rsplit("/", 1)[-1] for p in found] == ["arm.urdf.xacro"]

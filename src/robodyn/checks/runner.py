@@ -26,7 +26,11 @@ from robodyn.checks.rules import RULES, expand
 from robodyn.description.load import load_description
 from robodyn.description.records import Description, Joint
 from robodyn.description.samples import resolve_robot
-from robodyn.description.xacro.library import generated_from, is_macro_library
+from robodyn.description.xacro.library import (
+    generated_from,
+    included_fragments,
+    is_macro_library,
+)
 from robodyn.description.xml import parse_xml
 from robodyn.errors import InputError, ModelError, RobodynError, URDFError
 from robodyn.files import note_read
@@ -46,7 +50,8 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
     In a folder, a `robot.urdf` whose xacro banner says it was generated from a
     `.urdf.xacro` file found too is skipped (the xacro file is checked, and its findings
     point at its lines), and so are `.urdf.xacro` macro libraries (files that only
-    define macros for others to include).
+    define macros for others to include) and the fragments the folder's xacro files
+    include (no top-level <link>: legs, transmissions, gazebo blocks).
 
     A path that does not exist at all (and names no bundled robot) is an input error,
     whatever --fail-on: a mistyped path must not pass CI. One that exists but cannot be
@@ -67,7 +72,9 @@ def find_urdfs(paths: Iterable[str]) -> list[str]:
         if not inside:
             raise InputError(f"{path}: the folder holds no .urdf or .urdf.xacro file",
                              "give the folder of the robot's URDFs, or the files")
-        xacros = {p.name for p in inside if p.suffix == ".xacro" and not is_macro_library(p)}
+        fragments = included_fragments(p for p in inside if p.suffix == ".xacro")
+        xacros = {p.name for p in inside if p.suffix == ".xacro" and p not in fragments
+                  and not is_macro_library(p)}
         found += [str(p) for p in inside if (p.name in xacros if p.suffix == ".xacro"
                                              else generated_from(p) not in xacros)]
     return found

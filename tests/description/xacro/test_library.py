@@ -59,3 +59,34 @@ def test_the_ir6_macro_file_is_a_library_and_its_robot_is_not(tmp_path):
     assert is_macro_library(DATA / "xacro" / "ir6_macros.xacro") is True
     assert is_macro_library(DATA / "xacro" / "ir6.urdf.xacro") is False
     assert is_macro_library(tmp_path / "absent.xacro") is False
+
+
+def test_fragments_other_files_include_are_found(tmp_path):
+    """talos_description's layout: robots/ include urdf/ fragments by $(find), by a
+    relative path and by a name built from an argument; a fragment (no top-level <link>)
+    that a file includes is one, a robot with links is not even when included, and a
+    file nobody includes is not."""
+    from robodyn.description.xacro.library import included_fragments
+
+    (tmp_path / "robots").mkdir()
+    (tmp_path / "urdf" / "leg").mkdir(parents=True)
+    top = tmp_path / "robots" / "talos.urdf.xacro"
+    top.write_text(f'<robot name="talos" {XACRO}>'
+                   '<xacro:include filename="$(find talos_description)/urdf/leg/leg.urdf.xacro"/>'
+                   '<xacro:include filename="../urdf/arm.urdf.xacro"/>'
+                   '<xacro:include filename="$(find talos_description)/urdf/leg/'
+                   'foot_$(arg foot).urdf.xacro"/>'
+                   "<xacro:include filename='${prefix}/unrelated.urdf.xacro'/>"
+                   '<xacro:include filename="../urdf/single.urdf.xacro"/></robot>')
+    fragment = f'<robot name="talos" {XACRO}><xacro:macro name="m"><link name="a"/>' \
+               '</xacro:macro><transmission name="${name}"/></robot>'
+    leg, arm = tmp_path / "urdf" / "leg" / "leg.urdf.xacro", tmp_path / "urdf" / "arm.urdf.xacro"
+    foot = tmp_path / "urdf" / "leg" / "foot_thinbox.urdf.xacro"
+    for path in (leg, arm, foot):
+        path.write_text(fragment)
+    single = tmp_path / "urdf" / "single.urdf.xacro"  # a whole robot, also included
+    single.write_text(f'<robot name="one" {XACRO}><link name="base"/></robot>')
+    alone = tmp_path / "urdf" / "alone.urdf.xacro"  # included by nobody
+    alone.write_text(fragment)
+    paths = [top, leg, arm, foot, single, alone]
+    assert included_fragments(paths) == {leg, arm, foot}
