@@ -468,17 +468,37 @@ def test_a_joint_whose_friction_takes_its_whole_effort_is_held_still(tmp_path):
 
 
 def test_a_robot_that_cannot_hold_its_start_within_its_effort_is_refused(tmp_path):
-    """Gravity at the middle of the ranges needs 2 × 9.81 × 0.3 N·m ≈ 5.9 N·m of the
-    first joint of a chain whose effort limit is 1 N·m (y axis: gravity loads it): one
-    line naming the joint and both torques, exit 3, nothing written."""
+    """Gravity at the middle of the ranges needs 9.81 × (0.1 + 0.3) ≈ 3.92 N·m of the
+    first joint of a chain whose effort limit is 1 N·m (y axis: gravity loads it), and
+    no pose within ±0.9 rad needs under 0.9: one line naming the joint and both
+    torques, exit 3, nothing written."""
     urdf = chain(tmp_path, 2, effort="1")
     text = Path(urdf).read_text().replace('<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>', 1)
     Path(urdf).write_text(text)
     result = run("excite", urdf, "-o", str(tmp_path / "x.csv"), code=3)
     assert result.stderr.count("\n") == 1
-    assert "joint 'j0' needs |τ| =" in result.stderr
-    assert "above its effort limit with the margin (0.9 N·m)" in result.stderr
+    assert ("joint 'j0' cannot hold its weight within its effort limit with the margin "
+            "(0.9 N·m) at any pose found within the position limits") in result.stderr
+    assert "at the middle of the ranges joint 'j0' needs 3.924" in result.stderr
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_the_motion_is_centred_where_the_joints_hold_their_weight(tmp_path):
+    """Two horizontal links on y axes whose ranges' middle (−0.7 rad) needs ~3 N·m of
+    a 1 N·m first joint, but which hang nearly vertical at the lower end of the range:
+    the motion is centred there (a note says where and why) and every written row's τ
+    (Pinocchio's rnea on the raw URDF) keeps 0.9 N·m."""
+    urdf = chain(tmp_path, 2, effort="1", lower="-1.6", upper="0.2")
+    text = Path(urdf).read_text().replace('<axis xyz="0 0 1"/>', '<axis xyz="0 1 0"/>', 1)
+    Path(urdf).write_text(text)
+    out = tmp_path / "x.csv"
+    result = robodyn.load(urdf).excite(duration=4.0, harmonics=3, output=str(out))
+    assert any(note.startswith("the motion is centred at q = ") and "joint 'j0' needs"
+               in note for note in result.notes)
+    _, tau = _written_torques(urdf, out)
+    assert np.abs(tau).max() <= 0.9 * (1 + 1e-9)
+    table = np.genfromtxt(out, delimiter=",", names=True)
+    assert np.ptp(table["q_j0"]) > 0.05 and np.ptp(table["q_j1"]) > 0.05  # both move
 
 
 def test_the_effort_constraints_gradient_is_its_finite_difference():

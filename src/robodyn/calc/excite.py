@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -97,9 +98,6 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     samples = _sample_times(family)
     limit = _positive(max_seconds, units.TIME, "--max-seconds")
     _check_starts(robot, family, bounds, len(samples), limit)
-    _check_holding(robot, bounds, effort)
-    clearance = Clearance(robot.model, bounds.middle)
-    checked = clearance if clearance.checked else None
     # scipy's OpenBLAS is loaded before the limit, which holds only those loaded by then
     from scipy import linalg, optimize  # noqa: F401
     from threadpoolctl import threadpool_limits
@@ -108,6 +106,9 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         # summation order, so the same seed gives the same trajectory in the API too,
         # on its first call (scipy brings an OpenBLAS of its own beside numpy's)
         with threadpool_limits(limits=1, user_api="blas"):
+            bounds, centred = _held_centre(robot, bounds, effort)
+            clearance = Clearance(robot.model, bounds.start)
+            checked = clearance if clearance.checked else None
             found = optimise(robot.model, family, bounds, samples, seed=seed,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
                              measured=budget(robot, family, bounds, len(samples), limit),
@@ -117,12 +118,15 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                          "the collision shapes") from None
     t = np.linspace(0.0, family.duration, rows)
     x, contact = _fitted(found, bounds, t, checked)
-    x, held = _within_effort(robot, family, x, t, effort, bounds.middle)
+    x, held = _within_effort(robot, family, x, t, effort, bounds.start)
     if checked is not None and contact is None:
         kept = clear(x, family, t, checked)  # shrinking for effort keeps it clear
         x, contact = (kept, None) if kept is not None else (
             x, checked.first_contact(t, family.states(x, t)[0]))
-    if not np.array_equal(x, found.coefficients):  # the summary's κ is the written one's
+    if held:  # a joint held still excites none of its own rotor and friction columns
+        excited = _without_own_columns(robot, found.columns, held)
+        found = replace(found, columns=excited, base_columns=len(excited))
+    if not np.array_equal(x, found.coefficients) or held:  # the written one's κ
         found = found.refitted(robot.model, x)
     q, qd, qdd = family.states(x, t)
     _check_limits(robot, bounds, q, qd, qdd)
@@ -136,12 +140,15 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     result = _summary(robot, found, bounds, (t, q, qd, qdd), clearance, contact, output,
                       seed, effort_used=np.where(np.isfinite(effort),
                                                  np.abs(tau).max(axis=0) / effort, np.nan))
+    if centred is not None:
+        result.notes.append(centred)
     for name in held:
         j = robot.joints.index(name)
         result.warnings.append(
             f"joint '{name}' is held still at {x[j, 0]:.6g}: moving it needs more than its "
             f"effort limit with the margin ({effort[j]:.4g}; its URDF friction is "
-            f"{robot.model.joints[j].friction:.4g}); identify refuses a run in which a "
+            f"{robot.model.joints[j].friction:.4g}; the condition number leaves out its "
+            "rotor inertia and friction); identify refuses a run in which a "
             "joint whose torque it fits does not move: leave that joint's torque out of "
             "the recorded run (it is then held, as joints a run lacks are)")
     return result
@@ -429,6 +436,17 @@ def _per_joint(robot: RobotLike, value: Value) -> np.ndarray:
     return limit
 
 
+def _without_own_columns(robot: RobotLike, columns: np.ndarray, held: list[str]
+                         ) -> np.ndarray:
+    """The base columns without the rotor inertia, viscous and Coulomb columns of the
+    joints held still (`identification.excitation.Regressor.stacked`'s layout: after
+    the bodies' 10 each, n of each kind)."""
+    n = len(robot.joints)
+    inertial = 10 * (robot.model.model.njoints - 1)
+    own = [inertial + k * n + robot.joints.index(name) for name in held for k in range(3)]
+    return np.setdiff1d(columns, own)
+
+
 def _effort(robot: RobotLike, share: float) -> np.ndarray:
     """Each joint's largest |τ| [N·m|N]: its URDF effort limit less the margin (inf
     where the URDF gives none, or 0, which URDFs write for "unlimited")."""
@@ -481,20 +499,81 @@ def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
     return [{"type": "ineq", "fun": values, "jac": jacobian}]
 
 
-def _check_holding(robot: RobotLike, bounds: Bounds, effort: np.ndarray) -> None:
-    """Refuse a robot that cannot hold the middle of its ranges, where every trajectory
-    of the family starts and ends: there the joints' gravity torques are all it needs."""
+def _holding(robot: RobotLike, q: np.ndarray) -> np.ndarray:
+    """|τ| (n,) of holding the pose q still: the gravity torques."""
     still = np.zeros((1, len(robot.joints)))
-    tau = np.abs(_torques(robot, bounds.middle[None, :], still, still))[0]
-    over = np.flatnonzero(tau > effort)
-    if len(over):
-        j = int(over[0])
-        unit = "N" if robot.model.prismatic[j] else "N·m"
+    return np.abs(_torques(robot, q[None, :], still, still))[0]
+
+
+HOLDING_SHARES = (0.5, 0.75, 1.0)  # of the effort limit a centre may take to hold, tried
+
+
+def _held_centre(robot: RobotLike, bounds: Bounds, effort: np.ndarray
+                 ) -> tuple[Bounds, str | None]:
+    """The bounds with the motion's centre at a pose every joint holds within its effort
+    limit less the margin: the middle of the ranges where it holds, else the pose
+    nearest the middle (in half ranges) that holds with half the limit to spare (then a
+    quarter, then none) to move with: scipy's SLSQP on Pinocchio's gravity torques and
+    their derivatives. A note says where and why.
+
+    Raises:
+        InputError: no pose found holds (the joint and its torque named).
+    """
+    middle = bounds.middle
+    tau = _holding(robot, middle)
+    if not (tau > effort).any():
+        return bounds, None
+    from scipy.optimize import minimize
+
+    limited = np.flatnonzero(np.isfinite(effort))
+    model = robot.model
+    data = model.model.createData()
+    lower = np.where(np.isfinite(bounds.lower), bounds.lower, middle - np.pi)
+    upper = np.where(np.isfinite(bounds.upper), bounds.upper, middle + np.pi)
+    half = (upper - lower) / 2
+
+    def shares(q: np.ndarray) -> np.ndarray:  # g_j(q) / limit_j of the limited joints
+        gravity = model.reduce(np.asarray(pin.computeGeneralizedGravity(
+            model.model, data, model.configurations(q[None, :])[:, 0])))
+        return gravity[limited] / effort[limited]
+
+    def slopes(q: np.ndarray) -> np.ndarray:  # d shares / dq
+        derivative = np.asarray(pin.computeGeneralizedGravityDerivatives(
+            model.model, data, model.configurations(q[None, :])[:, 0]))
+        return model.reduce_matrix(derivative)[limited] / effort[limited, None]
+
+    centre, held = middle, tau
+    for share in HOLDING_SHARES:
+        answer = minimize(
+            lambda q: float(np.sum(((q - middle) / half) ** 2)), centre,
+            jac=lambda q: 2 * (q - middle) / half**2, method="SLSQP",
+            bounds=list(zip(lower, upper, strict=True)),
+            constraints=[{"type": "ineq", "fun": lambda q, s=share: s - shares(q),
+                          "jac": lambda q: -slopes(q)},
+                         {"type": "ineq", "fun": lambda q, s=share: s + shares(q),
+                          "jac": slopes}],
+            options={"maxiter": 200, "ftol": 1e-12})
+        centre = np.clip(answer.x, lower, upper)
+        held = _holding(robot, centre)
+        if not (held > effort * (1 - 1e-9)).any():
+            break
+    worst = int(np.argmax(tau - effort))
+    unit = "N" if model.prismatic[worst] else "N·m"
+    if (held > effort * (1 - 1e-9)).any():
+        j = int(np.argmax(held / effort))
         raise InputError(
-            f"{robot.source}: joint '{robot.joints[j]}' needs |τ| = {tau[j]:.4g} {unit} to "
-            f"hold the middle of the ranges against gravity, where excite's trajectory "
-            f"starts, above its effort limit with the margin ({effort[j]:.4g} {unit})",
+            f"{robot.source}: joint '{robot.joints[j]}' cannot hold its weight within its "
+            f"effort limit with the margin ({effort[j]:.4g} {unit}) at any pose found "
+            f"within the position limits (at least {held[j]:.4g} {unit}; at the middle of "
+            f"the ranges joint '{robot.joints[worst]}' needs {tau[worst]:.4g})",
             "lower --margin, or check the joint's <limit effort> and its links' masses")
+    shown = " ".join(f"{v:.4g}" for v in centre)
+    note = (f"the motion is centred at q = {shown}, the pose nearest the middle of the "
+            f"ranges where every joint holds its weight within its effort limit, not at "
+            f"the middle, where joint '{robot.joints[worst]}' needs |τ| = "
+            f"{tau[worst]:.4g} {unit} to hold, above its effort limit with the margin "
+            f"({effort[worst]:.4g} {unit})")
+    return replace(bounds, centre=centre), note
 
 
 EFFORT_GRID = 20_000  # times where the effort is checked while shrinking, at most
@@ -502,15 +581,15 @@ OWN_SHRINKS = 10  # shrinks of a joint's own motion before it is held still inst
 
 
 def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarray,
-                   effort: np.ndarray, middle: np.ndarray) -> tuple[np.ndarray, list[str]]:
+                   effort: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, list[str]]:
     """x with its motion about q0 shrunk until the torques of inverse dynamics keep every
     effort limit on the written rows, and the joints held still for it.
 
     A joint over its limit has its own motion shrunk by `SHRINK`; after `OWN_SHRINKS`
     shrinks it is held still at q0 (its friction or gravity leaves no effort to move it:
     at rest its Coulomb friction is 0); while joints are over with their own motion
-    gone, every joint's motion shrinks and q0 moves toward the middle of the ranges by
-    the same factor. The middle holds (`_check_holding`), so this ends within them."""
+    gone, every joint's motion shrinks and q0 moves toward `centre` by the same factor.
+    The centre holds (`_held_centre`), so this ends within them."""
     held: list[str] = []
     if not np.isfinite(effort).any():
         return x, held
@@ -526,7 +605,7 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
         moving = over & (np.abs(x[:, 1:]).max(axis=1) > 0)
         if not moving.any():  # the others' motion or q0 loads them: shrink everything
             x = scaled(x, SHRINK)
-            x[:, 0] = middle + SHRINK * (x[:, 0] - middle)
+            x[:, 0] = centre + SHRINK * (x[:, 0] - centre)
             continue
         hold = moving & (shrinks >= OWN_SHRINKS)
         x = scaled(x, np.where(hold, 0.0, np.where(moving, SHRINK, 1.0)))

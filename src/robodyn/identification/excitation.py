@@ -95,18 +95,26 @@ class Bounds:
     Attributes:
         lower, upper: positions [rad|m] (NaN: none).
         velocity, acceleration: the largest |q̇|, |q̈| (inf: none).
+        centre: where the motion is centred (None: the middle of the ranges).
     """
 
     lower: np.ndarray
     upper: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
+    centre: np.ndarray | None = None
 
     @property
     def middle(self) -> np.ndarray:
         """The middle of each position range (0 without one) [rad|m]."""
         middle = (self.lower + self.upper) / 2
         return np.where(np.isfinite(middle), middle, 0.0)
+
+    @property
+    def start(self) -> np.ndarray:
+        """Where the random starts centre their motion: `centre` where one is given
+        (a pose the drives can hold, `calc.excite`), else the middle of the ranges."""
+        return self.middle if self.centre is None else self.centre
 
     def used(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """(3, n): the share of each limit a trajectory uses (position about the range's
@@ -213,7 +221,7 @@ def random_coefficients(family: Fourier, bounds: Bounds, rng: np.random.Generato
     """A random member of the family (normal a, b about the ranges' middles) scaled
     per joint to fill its limits on the samples t [s], shrunk until clear."""
     n = len(bounds.lower)
-    x = np.column_stack([bounds.middle, rng.standard_normal((n, family.size - 1))])
+    x = np.column_stack([bounds.start, rng.standard_normal((n, family.size - 1))])
     return clear(scaled(x, amplitude_scale(family, x, bounds, t)), family, t, clearance)
 
 
