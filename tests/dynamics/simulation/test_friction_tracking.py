@@ -109,8 +109,8 @@ def test_talos_gripper_breaks_away_with_its_reference(tmp_path):
     """Talos's left arm (1 N·m of URDF friction per joint) on an excitation from rest: the
     gripper no longer sticks (0.48 rad of error before), every error below 0.02 rad.
     The copy's effort limits are doubled: its gripper's friction equals its effort limit
-    and its shoulder holds the middle of its range at 97 % of its own, so excite would
-    hold the gripper still (and refuse the default margin) on the URDF as it is."""
+    (and its shoulder holds the middle of its range at 97 % of its own), so on the URDF
+    as it is excite holds the gripper still."""
     text = corpus_urdf("talos_data/robots/talos_left_arm.urdf").read_text()
     text = re.sub(r'effort="([0-9.eE+-]+)"', lambda m: f'effort="{2 * float(m.group(1))}"',
                   text)
