@@ -7,6 +7,7 @@ Kinds: "sqlite3" (a rosbag2 folder, .db3), "mcap" (a rosbag2 folder, .mcap),
 from __future__ import annotations
 
 import shutil
+import struct
 import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -125,3 +126,45 @@ def write_joint_state_bag(path: Path, kind: str, t: np.ndarray, names: Sequence[
         Message(int(stamp[k]) + latency_ns, int(stamp[k]) if stamps else 0, names,
                 position[k], () if velocity is None else velocity[k],
                 () if effort is None else effort[k], topic) for k in range(len(stamp))))
+
+
+def _mcap_summary(data: bytes) -> tuple[int, int, list[bytes]]:
+    """An MCAP's footer position, summary start and summary records (up to the summary
+    offsets or the footer)."""
+    footer = len(data) - 8 - 29
+    (start,) = struct.unpack_from("<Q", data, footer + 9)
+    records, at = [], start
+    while start and data[at] not in (0x02, 0x0E):
+        (size,) = struct.unpack_from("<Q", data, at + 1)
+        records.append(bytes(data[at:at + 9 + size]))
+        at += 9 + size
+    return footer, start, records
+
+
+def _without_message_indexes(record: bytes) -> bytes:
+    """A chunk index record whose message index offsets are empty (a writer asked for
+    chunk indexes only: mcap's `index_types=IndexType.CHUNK`)."""
+    body = record[9:]
+    (size,) = struct.unpack_from("<I", body, 32)
+    rest = body[36 + size:]
+    new = body[:32] + struct.pack("<I", 0) + struct.pack("<Q", 0) + rest[8:]
+    return bytes([record[0]]) + struct.pack("<Q", len(new)) + new
+
+
+def reindex_mcap(path: Path, mode: str) -> Path:
+    """Rewrite an MCAP's summary as other writers leave it: "no-summary" (the footer's
+    summary start 0, as a writer asked for no index, or a recorder killed before it
+    closed the file and recovered without one), "chunk-indexes-only" (chunk indexes
+    without message index offsets). The footer's summary offset and CRC are zeroed."""
+    data = path.read_bytes()
+    footer, start, records = _mcap_summary(data)
+    tail = bytearray(data[footer:])
+    tail[9:29] = bytes(20)
+    if mode == "no-summary":
+        path.write_bytes(data[:start] + bytes(tail))
+        return path
+    assert mode == "chunk-indexes-only", mode
+    kept = [_without_message_indexes(r) if r[0] == 0x08 else r for r in records]
+    struct.pack_into("<Q", tail, 9, start)
+    path.write_bytes(data[:start] + b"".join(kept) + bytes(tail))
+    return path

@@ -18,6 +18,7 @@ from bag_support import (
     Message,
     Other,
     bag_path,
+    reindex_mcap,
     write_joint_state_bag,
     write_messages,
 )
@@ -365,3 +366,33 @@ def test_stamps_at_the_end_of_32_bit_seconds_are_read(tmp_path: Path, kind: str)
     got = read_bag(str(write_messages(bag_path(tmp_path, kind), kind, messages)), NAMES)
     np.testing.assert_allclose(got.t, np.arange(20) * 1e-3, rtol=0, atol=1e-12)
     assert got.origin_ns == start
+
+
+@pytest.mark.parametrize("mode", ["no-summary", "chunk-indexes-only"])
+def test_mcap_without_message_indexes_reads_every_message(tmp_path: Path, mode: str) -> None:
+    """An MCAP without a summary, or whose chunk indexes have no message indexes (mcap's
+    Writer with index_types=CHUNK), reads all its messages (rosbags found none in the
+    second: "topic /joint_states has no messages")."""
+    t = np.arange(50) * 1e-3
+    q, qd, _ = motion(t)
+    path = write_joint_state_bag(tmp_path / "run.mcap", "mcap-file", t, NAMES, q, qd)
+    got = read_bag(str(reindex_mcap(path, mode)), NAMES)
+    np.testing.assert_array_equal(got.position, q)
+    np.testing.assert_array_equal(got.velocity, qd)
+
+
+def test_unindexed_mcap_out_of_log_time_order_reads(tmp_path: Path) -> None:
+    """An MCAP without a summary whose messages are not in log-time order (valid MCAP;
+    mcap's own reader reads it) is read and put in time order, even when the file's order
+    jumps back by seconds (rosbags refused: "not in timestamp order")."""
+    t = np.arange(4000) * 1e-3
+    q = motion(t)[0]
+    order = np.r_[2000:4000, 0:2000]  # the second half written first: 2 s back
+    messages = [Message(T0 + int(k) * 10**6 + 1000, T0 + int(k) * 10**6, NAMES, q[k])
+                for k in order]
+    path = reindex_mcap(write_messages(tmp_path / "run.mcap", "mcap-file", messages),
+                        "no-summary")
+    for time in ("header", "receive"):
+        got = read_bag(str(path), NAMES, time=time)
+        np.testing.assert_array_equal(got.position, q)
+        np.testing.assert_allclose(got.t, t, rtol=0, atol=1e-12)

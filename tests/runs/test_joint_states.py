@@ -228,3 +228,16 @@ def test_a_continuous_joint_in_other_messages_is_interpolated_through_its_wraps(
     np.testing.assert_allclose(np.sin(states.position[:, 1]), np.sin(truth), atol=1e-9)
     plain = merge(groups, receive, ["a", "c"], "header", {"a", "c"})
     assert np.abs(np.cos(plain.position[:, 1]) - np.cos(truth)).max() > 0.5
+
+
+def test_stamps_are_judged_in_receive_order_not_file_order():
+    """Messages read in file order (an unindexed MCAP written out of log-time order) whose
+    stamps go back by seconds in that order but not in receive order are no clock reset;
+    a stamp going back in receive order still is one."""
+    group = _group([0, 1, 2, 3], [3 * S, 4 * S, S, 2 * S], ["a"], [[3], [4], [1], [2]])
+    receive = np.array([3, 4, 1, 2], dtype=np.int64) * S + 1000
+    states = merge([group], receive, ["a"], "header", {"a"})
+    assert states.position[:, 0].tolist() == [1, 2, 3, 4]
+    reset = _group([0, 1, 2, 3], [3 * S, 4 * S, S, 2 * S], ["a"], [[3], [4], [1], [2]])
+    with pytest.raises(InputError, match=r"jump back by 3\.000 s at message 3"):
+        merge([reset], _receive(4), ["a"], "header", {"a"})

@@ -4,7 +4,9 @@ Kinds, by path: a rosbag2 folder (metadata.yaml with sqlite3 `.db3` or `.mcap`
 storage), a bare `.mcap` or `.db3` file, a ROS 1 `.bag`. Compressed bags (ROS 1
 bz2/lz4 chunks; rosbag2 zstd files, messages or mcap chunks) are read as they are,
 through rosbags' decompressors bounded by `runs.bag_inflate` (a chunk declaring more than
-the bag's size allows is refused before it is inflated).
+the bag's size allows is refused before it is inflated). An MCAP file whose summary
+does not index every chunk's messages (none, or chunk indexes only) is read by a scan in
+file order, which may differ from log-time order.
 
 The topic is `topic` or the bag's one sensor_msgs/msg/JointState topic. Its messages
 are read in batches of `BATCH` raw messages, each decoded at once into arrays of the
@@ -75,6 +77,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     try:
         with bounded(bag_size(target)) as budget, _reader(target, kind) as reader:
             _check_chunk_indexes(path, reader)
+            _scan_unindexed(reader)
             chosen = _choose_topic(path, reader.topics, topic)
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder, budget)
@@ -171,10 +174,8 @@ def _check_chunk_indexes(path: str, reader: BagReader) -> None:
     Raises:
         InputError: naming the chunk's byte offset.
     """
-    storage = getattr(reader, "storage", None)
-    storages = getattr(storage, "storages", [storage]) if storage is not None else []
     lists = [[c.pos for c in reader.chunk_infos]] if hasattr(reader, "chunk_infos") else []
-    lists += [[c.chunk_start_offset for c in s.chunks] for s in storages
+    lists += [[c.chunk_start_offset for c in s.chunks] for s in _storages(reader)
               if isinstance(getattr(s, "chunks", None), list)]
     for offsets in lists:
         seen: set[int] = set()
@@ -183,6 +184,27 @@ def _check_chunk_indexes(path: str, reader: BagReader) -> None:
                 raise InputError(f"{path}: the summary lists the chunk at byte {offset} more than "
                                  "once", "is the bag's index forged? reindex the bag")
             seen.add(offset)
+
+
+def _storages(reader: BagReader) -> list:
+    """The storage readers (one per .mcap or .db3 file) of a rosbag2 reader; [] for ROS 1."""
+    storage = getattr(reader, "storage", None)
+    return getattr(storage, "storages", [storage]) if storage is not None else []
+
+
+def _scan_unindexed(reader: BagReader) -> None:
+    """Read each MCAP file whose summary does not index every chunk's messages by a scan
+    in file order. rosbags' indexed read skips a chunk without message indexes (mcap's
+    Writer with `index_types=IndexType.CHUNK`: it found no message at all), and its scan
+    of a file without chunk indexes refuses messages out of log-time order, which MCAP
+    allows (mcap's reader reads both); `joint_states.merge` puts messages in time order.
+    A scan inflates each chunk once, through `bag_inflate`'s bounded decompressors."""
+    from rosbags.rosbag2.storage_mcap import McapReader
+
+    for storage in _storages(reader):
+        if isinstance(storage, McapReader) and not (
+                storage.chunks and all(c.message_index_offsets for c in storage.chunks)):
+            storage.messages = storage.messages_scan  # type: ignore[method-assign]
 
 
 def _reader(path: Path, kind: str) -> BagReader:

@@ -8,7 +8,8 @@ them an error always) and merged by time:
 - Time is the header stamp; if every stamp is 0, the receive time (a note says so);
   some stamps 0 is an error; a stamp outside builtin_interfaces/Time's range (seconds
   0 … 2³² − 1, nanoseconds below 10⁹) is an error naming the message. Stamps out of
-  order are sorted (a note); a jump back of more than 1 s is an error (a clock reset).
+  order are sorted (a note); a jump back of more than 1 s from the message received
+  before is an error (a clock reset), whatever order the file holds them in.
 - Messages at one time are merged (two drivers that stamp alike); an exact duplicate is
   dropped, two different values of one joint at one time are an error.
 - If some time lacks a joint, each joint is interpolated linearly onto the times of the
@@ -230,7 +231,8 @@ def _times(groups: list[Group], receive: np.ndarray, time: str, notes: list[str]
     for group in groups:
         stamp[group.index] = group.stamp
         known[group.index] = True
-    number = np.flatnonzero(known)  # the judged messages' numbers (0-based)
+    number = np.flatnonzero(known)  # the judged messages' numbers (0-based), judged in
+    number = number[np.argsort(receive[number], kind="stable")]  # receive order (not a file's)
     zero = stamp[number] == 0
     if time == "auto" and zero.all():
         notes.append("every header stamp is 0: the receive times are used")
