@@ -33,6 +33,7 @@ import numpy as np
 from robodyn.errors import InputError, listed, one_line
 from robodyn.files import input_status, refuse_loop
 from robodyn.runs.bag_inflate import Budget, InflateRefused, bag_size, bounded
+from robodyn.runs.bag_schemas import any_schema_encoding, check_topic
 from robodyn.runs.echo import load as yaml_load
 from robodyn.runs.joint_state_codec import JOINT_STATE, Decoder
 from robodyn.runs.joint_states import JointStates, merge
@@ -75,10 +76,13 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     if target.is_dir():
         _check_storage_files(path, target)
     try:
-        with bounded(bag_size(target)) as budget, _reader(target, kind) as reader:
+        with (bounded(bag_size(target)) as budget, any_schema_encoding(),
+              _reader(target, kind) as reader):
             _check_chunk_indexes(path, reader)
             _scan_unindexed(reader)
             chosen = _choose_topic(path, reader.topics, topic)
+            check_topic(path, chosen, [c for c in reader.connections if c.topic == chosen],
+                        kind == "ros1")
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder, budget)
         return merge(groups, receive, joints, time, decoder.seen, holdable, turns)

@@ -1,0 +1,109 @@
+"""A bag's own word on its JointState topic: MCAPs mixing other schema encodings read,
+a topic in another message encoding or under a definition that is not JointState's is
+refused in one line (hand-made MCAPs, as Foxglove's writer lays them out; ROS 1 bags by
+rosbags' writer)."""
+
+from __future__ import annotations
+
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robodyn.errors import InputError
+from robodyn.runs.bags import read_bag
+
+from bag_support import T0
+
+NAMES = ["a", "b"]
+MAGIC = b"\x89MCAP0\r\n"
+JOINT_STATE_MSG = """std_msgs/Header header
+string[] name
+float64[] position
+float64[] velocity
+float64[] effort
+
+================================================================================
+MSG: std_msgs/Header
+builtin_interfaces/Time stamp
+string frame_id
+
+================================================================================
+MSG: builtin_interfaces/Time
+int32 sec
+uint32 nanosec
+"""
+JOINT_STATE_IDL = ("module sensor_msgs { module msg { struct JointState { "
+                   "std_msgs::msg::Header header; sequence<string> name; sequence<double> "
+                   "position; sequence<double> velocity; sequence<double> effort; }; }; };")
+
+
+def _record(op: int, body: bytes) -> bytes:
+    return bytes([op]) + struct.pack("<Q", len(body)) + body
+
+
+def _string(text: str | bytes) -> bytes:
+    data = text.encode() if isinstance(text, str) else text
+    return struct.pack("<I", len(data)) + data
+
+
+def _cdr(k: int, q: np.ndarray, effort: np.ndarray) -> bytes:
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    types = store.types
+    stamp = T0 + k * 10**6
+    msg = types["sensor_msgs/msg/JointState"](
+        header=types["std_msgs/msg/Header"](stamp=types["builtin_interfaces/msg/Time"](
+            sec=stamp // 10**9, nanosec=stamp % 10**9), frame_id=""),
+        name=NAMES, position=q, velocity=np.zeros(0), effort=effort)
+    return bytes(store.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
+
+
+def _mcap(path: Path, channels: list[tuple[str, str, str, str, str]], count: int = 20
+          ) -> tuple[Path, np.ndarray]:
+    """An unindexed MCAP (profile ros2): per channel (topic, schema name, schema encoding,
+    schema text, message encoding) `count` messages; CDR ones carry JointStates of q,
+    others b'{}'. Returns the path and q."""
+    q = np.column_stack([np.linspace(0, 1, count), np.linspace(1, 2, count)])
+    out = MAGIC + _record(0x01, _string("ros2") + _string("test"))
+    for number, (topic, name, encoding, text, message_encoding) in enumerate(channels, 1):
+        out += _record(0x03, struct.pack("<H", number) + _string(name) + _string(encoding)
+                       + _string(text))
+        out += _record(0x04, struct.pack("<HH", number, number) + _string(topic)
+                       + _string(message_encoding) + struct.pack("<I", 0))
+    for k in range(count):
+        for number, (*_, message_encoding) in enumerate(channels, 1):
+            data = _cdr(k, q[k], 2 * q[k]) if message_encoding == "cdr" else b"{}"
+            log = T0 + k * 10**6 + 1000 + number
+            out += _record(0x05, struct.pack("<HIQQ", number, k, log, log) + data)
+    out += _record(0x0F, struct.pack("<I", 0)) + _record(0x02, struct.pack("<QQI", 0, 0, 0))
+    path.write_bytes(out + MAGIC)
+    return path, q
+
+
+JOINT_STATES = ("/joint_states", "sensor_msgs/msg/JointState", "ros2msg", JOINT_STATE_MSG,
+                "cdr")
+
+
+@pytest.mark.parametrize(("encoding", "message_encoding"), [
+    ("jsonschema", "json"), ("protobuf", "protobuf"), ("flatbuffer", "flatbuffer")])
+def test_channels_of_other_schema_encodings_do_not_fail_the_file(
+        tmp_path: Path, encoding: str, message_encoding: str) -> None:
+    """A Foxglove-style MCAP with a jsonschema, protobuf or flatbuffer channel beside the
+    JointState topic reads that topic exactly (rosbags failed the file: "'jsonschema'")."""
+    path, q = _mcap(tmp_path / "run.mcap", [
+        ("/diagnostics", "foxglove.Log", encoding, "{}", message_encoding), JOINT_STATES])
+    got = read_bag(str(path), NAMES)
+    np.testing.assert_array_equal(got.position, q)
+    np.testing.assert_array_equal(got.effort, 2 * q)
+
+
+def test_a_json_encoded_joint_state_topic_is_refused_by_its_encoding(tmp_path: Path) -> None:
+    """A JointState channel in JSON is refused naming its encoding, not decoded as CDR."""
+    path, _ = _mcap(tmp_path / "run.mcap", [
+        ("/joint_states", "sensor_msgs/msg/JointState", "jsonschema", "{}", "json")])
+    with pytest.raises(InputError, match=r"run\.mcap: topic /joint_states holds 'json'-"
+                                         r"encoded messages; robodyn decodes JointState in CDR"):
+        read_bag(str(path), NAMES)
