@@ -107,3 +107,65 @@ def test_a_json_encoded_joint_state_topic_is_refused_by_its_encoding(tmp_path: P
     with pytest.raises(InputError, match=r"run\.mcap: topic /joint_states holds 'json'-"
                                          r"encoded messages; robodyn decodes JointState in CDR"):
         read_bag(str(path), NAMES)
+
+
+def test_ros2msg_and_ros2idl_definitions_of_joint_state_read(tmp_path: Path) -> None:
+    """JointState's definition as rosbag2 records it (ros2msg with its MSG: sections) or
+    as IDL reads exactly."""
+    for encoding, text in (("ros2msg", JOINT_STATE_MSG), ("ros2idl", JOINT_STATE_IDL)):
+        path, q = _mcap(tmp_path / f"{encoding}.mcap", [
+            ("/joint_states", "sensor_msgs/msg/JointState", encoding, text, "cdr")])
+        np.testing.assert_array_equal(read_bag(str(path), NAMES).position, q)
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    (JOINT_STATE_MSG.replace("float64[] position\nfloat64[] velocity\nfloat64[] effort",
+                             "float64[] effort\nfloat64[] velocity\nfloat64[] position"),
+     r"field 3 of sensor_msgs/msg/JointState in the bag's definition is float64\[\] effort, "
+     r"ROS's is float64\[\] position"),
+    (JOINT_STATE_MSG.replace("float64[] position", "float32[] position"),
+     r"field 3 .* is float32\[\] position, ROS's is float64\[\] position"),
+    (JOINT_STATE_MSG.replace("uint32 nanosec", "uint32 nanosec\nuint32 extra"),
+     r"the bag's builtin_interfaces/msg/Time has 3 fields \(int32 sec, uint32 nanosec, "
+     r"uint32 extra\), ROS's 2"),
+    ("float64[] data\n",
+     r"field 1 .* is float64\[\] data, ROS's is std_msgs/msg/Header header"),
+])
+def test_a_definition_that_is_not_joint_states_is_refused(tmp_path: Path, text: str,
+                                                          message: str) -> None:
+    """A topic of type sensor_msgs/msg/JointState whose definition in the bag differs
+    (fields swapped: efforts were read as positions, exit 0; float32 positions; another
+    message) is refused naming the first field that differs."""
+    path, _ = _mcap(tmp_path / "run.mcap", [
+        ("/joint_states", "sensor_msgs/msg/JointState", "ros2msg", text, "cdr")])
+    with pytest.raises(InputError, match=r"run\.mcap: topic /joint_states: " + message):
+        read_bag(str(path), NAMES)
+
+
+def test_a_ros1_connection_with_another_md5_sum_is_refused(tmp_path: Path) -> None:
+    """A ROS 1 connection of type JointState whose definition's MD5 sum is not
+    JointState's is refused; JointState's own reads."""
+    from rosbags.rosbag1 import Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS1_NOETIC)
+    types = store.types
+    msg = types["sensor_msgs/msg/JointState"](
+        header=types["std_msgs/msg/Header"](seq=0, stamp=types["builtin_interfaces/msg/Time"](
+            sec=T0 // 10**9, nanosec=0), frame_id=""),
+        name=NAMES, position=np.array([1.0, 2.0]), velocity=np.zeros(0), effort=np.zeros(0))
+    raw = store.serialize_ros1(msg, "sensor_msgs/msg/JointState")
+    for md5, ok in (("0123456789abcdef0123456789abcdef", False), (None, True)):
+        path = tmp_path / f"{ok}.bag"
+        with Writer(path) as writer:
+            kwargs = {"msgdef": "float64[] data", "md5sum": md5} if md5 else {"typestore": store}
+            connection = writer.add_connection("/joint_states", "sensor_msgs/msg/JointState",
+                                               **kwargs)
+            writer.write(connection, T0 + 1000, raw)
+        if ok:
+            assert read_bag(str(path), NAMES).position.tolist() == [[1.0, 2.0]]
+        else:
+            with pytest.raises(InputError, match=r"topic /joint_states: its definition's MD5 "
+                                                 r"sum is 0123456789abcdef0123456789abcdef, "
+                                                 r"not JointState's 3066dcd7"):
+                read_bag(str(path), NAMES)

@@ -9,6 +9,10 @@ encoded and, mostly, their definition:
   reader fails the whole file on such a schema with a bare KeyError ('jsonschema');
   `any_schema_encoding` lets it read them as definitions it does not know, and
   `check_topic` refuses only a chosen topic whose messages are not CDR.
+- A definition that is not JointState's under its name (fields reordered, float32
+  positions, another message) would be decoded as JointState: efforts read as positions
+  without a word. `check_topic` compares the definition the bag carries (ros2msg or
+  ros2idl text; a ROS 1 connection's MD5 sum) with JointState's, field by field.
 """
 
 from __future__ import annotations
@@ -18,11 +22,15 @@ from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 from robodyn.errors import InputError, one_line
+from robodyn.runs.joint_state_codec import JOINT_STATE
 
 if TYPE_CHECKING:
     from rosbags.interfaces import Connection
 
 ROS_SCHEMA_ENCODINGS = ("ros2msg", "ros2idl", "omgidl", "")  # what rosbags' MCAP reader parses
+TYPES = (JOINT_STATE, "std_msgs/msg/Header", "builtin_interfaces/msg/Time")
+_HINT = ("robodyn reads sensor_msgs/msg/JointState as ROS defines it; was another message "
+         "recorded under its name?")
 
 
 @contextlib.contextmanager
@@ -47,10 +55,12 @@ def any_schema_encoding() -> Iterator[None]:
 
 
 def check_topic(path: str, topic: str, connections: Sequence[Connection], ros1: bool) -> None:
-    """Refuse a JointState topic whose messages are not CDR (ROS 2).
+    """Refuse a JointState topic whose messages are not CDR (ROS 2) or whose definition
+    in the bag is not JointState's.
 
     Raises:
-        InputError: naming the bag, the topic and the encoding.
+        InputError: naming the bag, the topic and the encoding or the first field that
+            differs.
     """
     for connection in connections:
         where = f"{path}: topic {topic}"
@@ -59,3 +69,80 @@ def check_topic(path: str, topic: str, connections: Sequence[Connection], ros1: 
             raise InputError(f"{where} holds {one_line(repr(encoding))}-encoded messages; "
                              "robodyn decodes JointState in CDR, as ROS 2 records it",
                              "record the topic with ros2 bag record (or convert it to CDR)")
+        problem = _md5_problem(connection) if ros1 else _definition_problem(connection)
+        if problem:
+            raise InputError(f"{where}: {problem}", _HINT)
+
+
+def _md5_problem(connection: Connection) -> str | None:
+    """What is wrong with a ROS 1 connection's MD5 sum of its definition, or None."""
+    digest = connection.digest
+    expected = _typestore(True).generate_msgdef(JOINT_STATE)[1]
+    if digest and digest != "*" and digest != expected:
+        return (f"its definition's MD5 sum is {one_line(digest)}, not JointState's "
+                f"{expected}")
+    return None
+
+
+def _definition_problem(connection: Connection) -> str | None:
+    """How a ROS 2 connection's definition of JointState (and of the Header and Time it
+    uses, where the text defines them) differs from ROS's, or None (also when the bag
+    carries no definition or one rosbags cannot parse: the decoder judges the bytes)."""
+    from rosbags.interfaces import MessageDefinitionFormat
+    from rosbags.typesys import get_types_from_idl, get_types_from_msg
+    from rosbags.typesys.base import TypesysError
+
+    form, text = connection.msgdef.format, connection.msgdef.data
+    if form == MessageDefinitionFormat.NONE or not text.strip():
+        return None
+    try:
+        parsed = (get_types_from_msg(text, JOINT_STATE) if form == MessageDefinitionFormat.MSG
+                  else get_types_from_idl(text))
+    except (TypesysError, ValueError, IndexError, KeyError):
+        return None
+    if JOINT_STATE not in parsed:
+        return f"its definition defines {', '.join(sorted(parsed)) or 'nothing'}, not {JOINT_STATE}"
+    known = _typestore(False).fielddefs
+    for name in TYPES:
+        if name in parsed:
+            problem = _fields_problem(name, parsed[name][1], known[name][1])
+            if problem:
+                return problem
+    return None
+
+
+def _fields_problem(name: str, given: list, expected: list) -> str | None:
+    """The first field of `name` that differs from ROS's, in words, or None."""
+    for number, (mine, theirs) in enumerate(zip(given, expected, strict=False), 1):
+        if mine != theirs:
+            return (f"field {number} of {name} in the bag's definition is {_field(mine)}, "
+                    f"ROS's is {_field(theirs)}")
+    if len(given) != len(expected):
+        return (f"the bag's {name} has {len(given)} fields ({_fields(given)}), ROS's "
+                f"{len(expected)} ({_fields(expected)})")
+    return None
+
+
+def _fields(fields: list) -> str:
+    return ", ".join(_field(f) for f in fields)
+
+
+def _field(field: tuple) -> str:
+    """A rosbags field definition as a .msg line reads: "float64[] position"."""
+    return f"{_type(field[1])} {one_line(str(field[0]))}"
+
+
+def _type(node: tuple) -> str:
+    kind, detail = node[0].name, node[1]
+    if kind == "BASE":
+        return str(detail[0])
+    if kind in ("SEQUENCE", "ARRAY"):
+        inner, count = detail
+        return f"{_type(inner)}[{count if kind == 'ARRAY' else ''}]"
+    return str(detail)
+
+
+def _typestore(ros1: bool) -> Any:
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
