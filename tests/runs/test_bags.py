@@ -293,6 +293,10 @@ def test_path_errors(tmp_path: Path) -> None:
     with pytest.raises(InputError, match=r"lower-case suffixes \(hint: rename it to LOUD.mcap"):
         read_bag(str(tmp_path / "LOUD.MCAP"), NAMES)
     (tmp_path / "broken.mcap").write_bytes(b"\x89MCAP0\r\nnot really")
+    with pytest.raises(InputError, match=r"broken.mcap: ends after 18 bytes without MCAP's"):
+        read_bag(str(tmp_path / "broken.mcap"), NAMES)
+    (tmp_path / "broken.mcap").write_bytes(b"\x89MCAP0\r\n" + b"not really" * 9
+                                           + b"\x89MCAP0\r\n")
     with pytest.raises(InputError, match=r"broken.mcap: cannot read the bag: "):
         read_bag(str(tmp_path / "broken.mcap"), NAMES)
     (tmp_path / "broken.bag").write_bytes(b"#ROSBAG V2.0\n" + b"\0" * 20)
@@ -396,3 +400,19 @@ def test_unindexed_mcap_out_of_log_time_order_reads(tmp_path: Path) -> None:
         got = read_bag(str(path), NAMES, time=time)
         np.testing.assert_array_equal(got.position, q)
         np.testing.assert_allclose(got.t, t, rtol=0, atol=1e-12)
+
+
+def test_an_mcap_cut_short_is_refused_as_cut_short(tmp_path: Path) -> None:
+    """An MCAP cut anywhere after its magic (mid-chunk, mid-summary, in the footer, right
+    after the magic) is refused as a recording cut short, with the way to recover it
+    (rosbags said "File end magic is invalid", or "ord() expected a character")."""
+    t = np.arange(200) * 1e-3
+    path = write_joint_state_bag(tmp_path / "run.mcap", "mcap-file", t, NAMES, motion(t)[0])
+    data = path.read_bytes()
+    for cut in (8, 20, len(data) // 2, len(data) - 60, len(data) - 20, len(data) - 1):
+        short = tmp_path / f"cut{cut}.mcap"
+        short.write_bytes(data[:cut])
+        with pytest.raises(InputError, match=rf"cut{cut}\.mcap: ends after {cut} bytes without "
+                                             r"MCAP's footer: a recording cut short .*hint: "
+                                             r"`mcap recover"):
+            read_bag(str(short), NAMES)

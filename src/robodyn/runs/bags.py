@@ -50,6 +50,8 @@ MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
 BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
 BATCH_BYTES = 64 * 1024**2
 METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+MCAP_SMALLEST = 2 * 8 + 9 + 8 + 9 + 20  # [B] magic, header (empty strings), footer, magic
 
 
 def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",
@@ -75,6 +77,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     chosen = topic
     if target.is_dir():
         _check_storage_files(path, target)
+    _check_mcap_ends(path, target)
     try:
         with (bounded(bag_size(target)) as budget, any_schema_encoding(),
               _reader(target, kind) as reader):
@@ -169,6 +172,30 @@ def _check_storage_files(path: str, folder: Path) -> None:
                              f"again (entry {number})",
                              "each storage file is listed once; is metadata.yaml forged?")
         seen.add(resolved)
+
+
+def _check_mcap_ends(path: str, target: Path) -> None:
+    """Refuse an MCAP file that begins as one but does not end with MCAP's footer and
+    magic: a recording cut short (rosbags says only "File end magic is invalid", or
+    fails on a bare `ord()` when nothing follows the magic).
+
+    Raises:
+        InputError: naming the file and its size, with the way to recover it.
+    """
+    files = sorted(target.glob("*.mcap")) if target.is_dir() else [target]
+    for file in (f for f in files if f.suffix == ".mcap" and f.is_file()):
+        size = file.stat().st_size
+        with file.open("rb") as stream:
+            head = stream.read(len(MCAP_MAGIC))
+            stream.seek(max(0, size - len(MCAP_MAGIC)))
+            tail = stream.read()
+        if head == MCAP_MAGIC and (size < MCAP_SMALLEST or tail != MCAP_MAGIC):
+            where = path if file == target else f"{path}: {file.name}"
+            raise InputError(f"{where}: ends after {size} bytes without MCAP's footer: a "
+                             "recording cut short (stopped before the recorder closed the "
+                             "file?) or a partial copy",
+                             f"`mcap recover {file} -o complete.mcap` (the mcap CLI) "
+                             "rewrites the messages it holds into a complete file")
 
 
 def _check_chunk_indexes(path: str, reader: BagReader) -> None:
