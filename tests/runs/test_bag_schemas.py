@@ -61,13 +61,13 @@ def _cdr(k: int, q: np.ndarray, effort: np.ndarray) -> bytes:
     return bytes(store.serialize_cdr(msg, "sensor_msgs/msg/JointState"))
 
 
-def _mcap(path: Path, channels: list[tuple[str, str, str, str, str]], count: int = 20
-          ) -> tuple[Path, np.ndarray]:
+def _mcap(path: Path, channels: list[tuple[str, str, str, str, str]], count: int = 20,
+          profile: str = "ros2") -> tuple[Path, np.ndarray]:
     """An unindexed MCAP (profile ros2): per channel (topic, schema name, schema encoding,
     schema text, message encoding) `count` messages; CDR ones carry JointStates of q,
-    others b'{}'. Returns the path and q."""
+    others b'{}'; the header's `profile`. Returns the path and q."""
     q = np.column_stack([np.linspace(0, 1, count), np.linspace(1, 2, count)])
-    out = MAGIC + _record(0x01, _string("ros2") + _string("test"))
+    out = MAGIC + _record(0x01, _string(profile) + _string("test"))
     for number, (topic, name, encoding, text, message_encoding) in enumerate(channels, 1):
         out += _record(0x03, struct.pack("<H", number) + _string(name) + _string(encoding)
                        + _string(text))
@@ -169,3 +169,13 @@ def test_a_ros1_connection_with_another_md5_sum_is_refused(tmp_path: Path) -> No
                                                  r"sum is 0123456789abcdef0123456789abcdef, "
                                                  r"not JointState's 3066dcd7"):
                 read_bag(str(path), NAMES)
+
+
+@pytest.mark.parametrize("profile", ["", "x-custom"])
+def test_an_mcap_of_another_profile_reads_its_ros2_channels(tmp_path: Path,
+                                                            profile: str) -> None:
+    """mcap's own Writer starts a file with profile "" unless told "ros2"; its ROS 2
+    JointState channel reads exactly, as mcap's reader reads it (rosbags refused the file:
+    "Profile is not ros2.")."""
+    path, q = _mcap(tmp_path / "run.mcap", [JOINT_STATES], profile=profile)
+    np.testing.assert_array_equal(read_bag(str(path), NAMES).position, q)

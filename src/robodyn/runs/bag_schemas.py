@@ -8,7 +8,9 @@ encoded and, mostly, their definition:
   channels of other schema encodings (jsonschema, protobuf, flatbuffer). rosbags' MCAP
   reader fails the whole file on such a schema with a bare KeyError ('jsonschema');
   `any_schema_encoding` lets it read them as definitions it does not know, and
-  `check_topic` refuses only a chosen topic whose messages are not CDR.
+  `check_topic` refuses only a chosen topic whose messages are not CDR. mcap's own Writer
+  starts a file with profile "" unless told "ros2": rosbags refused such a file whole,
+  `any_profile` opens it.
 - A definition that is not JointState's under its name (fields reordered, float32
   positions, another message) would be decoded as JointState: efforts read as positions
   without a word. `check_topic` compares the definition the bag carries (ros2msg or
@@ -52,6 +54,40 @@ def any_schema_encoding() -> Iterator[None]:
         yield
     finally:
         mcap.get_msgdef = saved
+
+
+@contextlib.contextmanager
+def any_profile() -> Iterator[None]:
+    """rosbags' MCAP reader opening a file of any header profile: mcap's own Writer
+    starts files with profile "" unless told "ros2", and mcap's reader reads their ROS 2
+    channels; rosbags refused them whole ("Profile is not ros2."). What each channel is
+    stays judged by its own encodings (`check_topic`). Restored after."""
+    import rosbags.rosbag2.storage_mcap as mcap
+
+    saved_open, read_string = mcap.McapReader._open, mcap.read_string
+
+    def open_any(reader: Any) -> None:
+        first = True
+
+        def profile_as_ros2(bio: Any) -> str:  # the header's profile is read first
+            nonlocal first
+            text = read_string(bio)
+            if first:
+                first = False
+                return "ros2"
+            return text
+
+        mcap.read_string = profile_as_ros2
+        try:
+            saved_open(reader)
+        finally:
+            mcap.read_string = read_string
+
+    mcap.McapReader._open = open_any  # type: ignore[method-assign, assignment]
+    try:
+        yield
+    finally:
+        mcap.McapReader._open = saved_open  # type: ignore[method-assign]
 
 
 def check_topic(path: str, topic: str, connections: Sequence[Connection], ros1: bool) -> None:
