@@ -62,17 +62,19 @@ def _cdr(k: int, q: np.ndarray, effort: np.ndarray) -> bytes:
 
 
 def _mcap(path: Path, channels: list[tuple[str, str, str, str, str]], count: int = 20,
-          profile: str = "ros2") -> tuple[Path, np.ndarray]:
+          profile: str = "ros2", metadata: bytes = struct.pack("<I", 0)
+          ) -> tuple[Path, np.ndarray]:
     """An unindexed MCAP (profile ros2): per channel (topic, schema name, schema encoding,
     schema text, message encoding) `count` messages; CDR ones carry JointStates of q,
-    others b'{}'; the header's `profile`. Returns the path and q."""
+    others b'{}'; the header's `profile`, each channel's `metadata` (a serialized map).
+    Returns the path and q."""
     q = np.column_stack([np.linspace(0, 1, count), np.linspace(1, 2, count)])
     out = MAGIC + _record(0x01, _string(profile) + _string("test"))
     for number, (topic, name, encoding, text, message_encoding) in enumerate(channels, 1):
         out += _record(0x03, struct.pack("<H", number) + _string(name) + _string(encoding)
                        + _string(text))
         out += _record(0x04, struct.pack("<HH", number, number) + _string(topic)
-                       + _string(message_encoding) + struct.pack("<I", 0))
+                       + _string(message_encoding) + metadata)
     for k in range(count):
         for number, (*_, message_encoding) in enumerate(channels, 1):
             data = _cdr(k, q[k], 2 * q[k]) if message_encoding == "cdr" else b"{}"
@@ -178,4 +180,14 @@ def test_an_mcap_of_another_profile_reads_its_ros2_channels(tmp_path: Path,
     JointState channel reads exactly, as mcap's reader reads it (rosbags refused the file:
     "Profile is not ros2.")."""
     path, q = _mcap(tmp_path / "run.mcap", [JOINT_STATES], profile=profile)
+    np.testing.assert_array_equal(read_bag(str(path), NAMES).position, q)
+
+
+def test_a_channel_whose_qos_metadata_is_not_yaml_does_not_fail_the_file(
+        tmp_path: Path) -> None:
+    """A channel whose offered_qos_profiles is not YAML (robodyn uses no QoS; mcap's
+    reader ignores it) reads (rosbags failed the file: "Could not load YAML")."""
+    entry = _string("offered_qos_profiles") + _string("- history: [unclosed")
+    path, q = _mcap(tmp_path / "run.mcap", [JOINT_STATES],
+                    metadata=struct.pack("<I", len(entry)) + entry)
     np.testing.assert_array_equal(read_bag(str(path), NAMES).position, q)

@@ -10,7 +10,7 @@ encoded and, mostly, their definition:
   `any_schema_encoding` lets it read them as definitions it does not know, and
   `check_topic` refuses only a chosen topic whose messages are not CDR. mcap's own Writer
   starts a file with profile "" unless told "ros2": rosbags refused such a file whole,
-  `any_profile` opens it.
+  `any_profile` opens it; `any_qos` reads a channel whose QoS metadata is not YAML.
 - A definition that is not JointState's under its name (fields reordered, float32
   positions, another message) would be decoded as JointState: efforts read as positions
   without a word. `check_topic` compares the definition the bag carries (ros2msg or
@@ -54,6 +54,28 @@ def any_schema_encoding() -> Iterator[None]:
         yield
     finally:
         mcap.get_msgdef = saved
+
+
+@contextlib.contextmanager
+def any_qos() -> Iterator[None]:
+    """rosbags' MCAP reader taking a channel's QoS metadata that is not YAML as none:
+    robodyn uses no QoS, and rosbags failed the whole file on one channel's (mcap's
+    reader ignores it). Restored after."""
+    import rosbags.rosbag2.storage_mcap as mcap
+
+    saved = mcap.get_qos
+
+    def get_qos(metadata: bytes) -> list:
+        try:
+            return saved(metadata)
+        except Exception:  # rosbags raises ReaderError and YAML errors on bad metadata
+            return []
+
+    mcap.get_qos = get_qos
+    try:
+        yield
+    finally:
+        mcap.get_qos = saved
 
 
 @contextlib.contextmanager

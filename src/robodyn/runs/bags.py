@@ -33,7 +33,7 @@ import numpy as np
 from robodyn.errors import InputError, listed, one_line
 from robodyn.files import input_status, refuse_loop
 from robodyn.runs.bag_inflate import Budget, InflateRefused, bag_size, bounded
-from robodyn.runs.bag_schemas import any_profile, any_schema_encoding, check_topic
+from robodyn.runs.bag_schemas import any_profile, any_qos, any_schema_encoding, check_topic
 from robodyn.runs.echo import load as yaml_load
 from robodyn.runs.joint_state_codec import JOINT_STATE, Decoder
 from robodyn.runs.joint_states import JointStates, merge
@@ -80,7 +80,7 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     _check_mcap_ends(path, target)
     try:
         with (bounded(bag_size(target)) as budget, any_schema_encoding(), any_profile(),
-              _reader(target, kind) as reader):
+              any_qos(), _reader(target, kind) as reader):
             _check_chunk_indexes(path, reader)
             _scan_unindexed(reader)
             chosen = _choose_topic(path, reader.topics, topic)
