@@ -4,7 +4,9 @@ Kinds, by path: a rosbag2 folder (metadata.yaml with sqlite3 `.db3` or `.mcap`
 storage), a bare `.mcap` or `.db3` file, a ROS 1 `.bag`. Compressed bags (ROS 1
 bz2/lz4 chunks; rosbag2 zstd files, messages or mcap chunks) are read as they are,
 through rosbags' decompressors bounded by `runs.bag_inflate` (a chunk declaring more than
-the bag's size allows is refused before it is inflated).
+the bag's size allows is refused before it is inflated). An MCAP file whose summary
+does not index every chunk's messages (none, or chunk indexes only) is read by a scan in
+file order, which may differ from log-time order.
 
 The topic is `topic` or the bag's one sensor_msgs/msg/JointState topic. Its messages
 are read in batches of `BATCH` raw messages, each decoded at once into arrays of the
@@ -31,6 +33,7 @@ import numpy as np
 from robodyn.errors import InputError, listed, one_line
 from robodyn.files import input_status, refuse_loop
 from robodyn.runs.bag_inflate import Budget, InflateRefused, bag_size, bounded
+from robodyn.runs.bag_schemas import any_profile, any_qos, any_schema_encoding, check_topic
 from robodyn.runs.echo import load as yaml_load
 from robodyn.runs.joint_state_codec import JOINT_STATE, Decoder
 from robodyn.runs.joint_states import JointStates, merge
@@ -47,6 +50,8 @@ MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
 BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
 BATCH_BYTES = 64 * 1024**2
 METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+MCAP_SMALLEST = 2 * 8 + 9 + 8 + 9 + 20  # [B] magic, header (empty strings), footer, magic
 
 
 def read_bag(path: str, joints: list[str], topic: str | None = None, time: str = "auto",
@@ -72,10 +77,15 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
     chosen = topic
     if target.is_dir():
         _check_storage_files(path, target)
+    _check_mcap_ends(path, target)
     try:
-        with bounded(bag_size(target)) as budget, _reader(target, kind) as reader:
+        with (bounded(bag_size(target)) as budget, any_schema_encoding(), any_profile(),
+              any_qos(), _reader(target, kind) as reader):
             _check_chunk_indexes(path, reader)
+            _scan_unindexed(reader)
             chosen = _choose_topic(path, reader.topics, topic)
+            check_topic(path, chosen, [c for c in reader.connections if c.topic == chosen],
+                        kind == "ros1")
             decoder = Decoder(kind == "ros1", joints, fast)
             groups, receive = _read_messages(path, reader, chosen, decoder, budget)
         return merge(groups, receive, joints, time, decoder.seen, holdable, turns)
@@ -164,6 +174,30 @@ def _check_storage_files(path: str, folder: Path) -> None:
         seen.add(resolved)
 
 
+def _check_mcap_ends(path: str, target: Path) -> None:
+    """Refuse an MCAP file that begins as one but does not end with MCAP's footer and
+    magic: a recording cut short (rosbags says only "File end magic is invalid", or
+    fails on a bare `ord()` when nothing follows the magic).
+
+    Raises:
+        InputError: naming the file and its size, with the way to recover it.
+    """
+    files = sorted(target.glob("*.mcap")) if target.is_dir() else [target]
+    for file in (f for f in files if f.suffix == ".mcap" and f.is_file()):
+        size = file.stat().st_size
+        with file.open("rb") as stream:
+            head = stream.read(len(MCAP_MAGIC))
+            stream.seek(max(0, size - len(MCAP_MAGIC)))
+            tail = stream.read()
+        if head == MCAP_MAGIC and (size < MCAP_SMALLEST or tail != MCAP_MAGIC):
+            where = path if file == target else f"{path}: {file.name}"
+            raise InputError(f"{where}: ends after {size} bytes without MCAP's footer: a "
+                             "recording cut short (stopped before the recorder closed the "
+                             "file?) or a partial copy",
+                             f"`mcap recover {file} -o complete.mcap` (the mcap CLI) "
+                             "rewrites the messages it holds into a complete file")
+
+
 def _check_chunk_indexes(path: str, reader: BagReader) -> None:
     """Refuse a bag whose summary lists one chunk more than once (rosbags would read its
     messages once per listing).
@@ -171,10 +205,8 @@ def _check_chunk_indexes(path: str, reader: BagReader) -> None:
     Raises:
         InputError: naming the chunk's byte offset.
     """
-    storage = getattr(reader, "storage", None)
-    storages = getattr(storage, "storages", [storage]) if storage is not None else []
     lists = [[c.pos for c in reader.chunk_infos]] if hasattr(reader, "chunk_infos") else []
-    lists += [[c.chunk_start_offset for c in s.chunks] for s in storages
+    lists += [[c.chunk_start_offset for c in s.chunks] for s in _storages(reader)
               if isinstance(getattr(s, "chunks", None), list)]
     for offsets in lists:
         seen: set[int] = set()
@@ -183,6 +215,27 @@ def _check_chunk_indexes(path: str, reader: BagReader) -> None:
                 raise InputError(f"{path}: the summary lists the chunk at byte {offset} more than "
                                  "once", "is the bag's index forged? reindex the bag")
             seen.add(offset)
+
+
+def _storages(reader: BagReader) -> list:
+    """The storage readers (one per .mcap or .db3 file) of a rosbag2 reader; [] for ROS 1."""
+    storage = getattr(reader, "storage", None)
+    return getattr(storage, "storages", [storage]) if storage is not None else []
+
+
+def _scan_unindexed(reader: BagReader) -> None:
+    """Read each MCAP file whose summary does not index every chunk's messages by a scan
+    in file order. rosbags' indexed read skips a chunk without message indexes (mcap's
+    Writer with `index_types=IndexType.CHUNK`: it found no message at all), and its scan
+    of a file without chunk indexes refuses messages out of log-time order, which MCAP
+    allows (mcap's reader reads both); `joint_states.merge` puts messages in time order.
+    A scan inflates each chunk once, through `bag_inflate`'s bounded decompressors."""
+    from rosbags.rosbag2.storage_mcap import McapReader
+
+    for storage in _storages(reader):
+        if isinstance(storage, McapReader) and not (
+                storage.chunks and all(c.message_index_offsets for c in storage.chunks)):
+            storage.messages = storage.messages_scan  # type: ignore[method-assign]
 
 
 def _reader(path: Path, kind: str) -> BagReader:

@@ -1,0 +1,206 @@
+"""What a bag says its JointState topic is, judged before its messages are decoded.
+
+robodyn decodes sensor_msgs/msg/JointState with typestores of its own choosing
+(`runs.joint_state_codec`), by the type's name. A bag also carries how its messages are
+encoded and, mostly, their definition:
+
+- MCAP files from other writers (Foxglove's, foxglove_bridge) mix ROS 2 channels with
+  channels of other schema encodings (jsonschema, protobuf, flatbuffer). rosbags' MCAP
+  reader fails the whole file on such a schema with a bare KeyError ('jsonschema');
+  `any_schema_encoding` lets it read them as definitions it does not know, and
+  `check_topic` refuses only a chosen topic whose messages are not CDR. mcap's own Writer
+  starts a file with profile "" unless told "ros2": rosbags refused such a file whole,
+  `any_profile` opens it; `any_qos` reads a channel whose QoS metadata is not YAML.
+- A definition that is not JointState's under its name (fields reordered, float32
+  positions, another message) would be decoded as JointState: efforts read as positions
+  without a word. `check_topic` compares the definition the bag carries (ros2msg or
+  ros2idl text; a ROS 1 connection's MD5 sum) with JointState's, field by field.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING, Any
+
+from robodyn.errors import InputError, one_line
+from robodyn.runs.joint_state_codec import JOINT_STATE
+
+if TYPE_CHECKING:
+    from rosbags.interfaces import Connection
+
+ROS_SCHEMA_ENCODINGS = ("ros2msg", "ros2idl", "omgidl", "")  # what rosbags' MCAP reader parses
+TYPES = (JOINT_STATE, "std_msgs/msg/Header", "builtin_interfaces/msg/Time")
+_HINT = ("robodyn reads sensor_msgs/msg/JointState as ROS defines it; was another message "
+         "recorded under its name?")
+
+
+@contextlib.contextmanager
+def any_schema_encoding() -> Iterator[None]:
+    """rosbags' MCAP reader taking a schema of any encoding as a definition it does not
+    know (its own map knows only ROS's and fails the file otherwise); restored after."""
+    import rosbags.rosbag2.storage_mcap as mcap
+    from rosbags.interfaces import MessageDefinition, MessageDefinitionFormat
+
+    saved = mcap.get_msgdef
+
+    def get_msgdef(schema: Any) -> MessageDefinition:
+        if schema is not None and schema.encoding not in ROS_SCHEMA_ENCODINGS:
+            return MessageDefinition(MessageDefinitionFormat.NONE, "")
+        return saved(schema)
+
+    mcap.get_msgdef = get_msgdef
+    try:
+        yield
+    finally:
+        mcap.get_msgdef = saved
+
+
+@contextlib.contextmanager
+def any_qos() -> Iterator[None]:
+    """rosbags' MCAP reader taking a channel's QoS metadata that is not YAML as none:
+    robodyn uses no QoS, and rosbags failed the whole file on one channel's (mcap's
+    reader ignores it). Restored after."""
+    import rosbags.rosbag2.storage_mcap as mcap
+
+    saved = mcap.get_qos
+
+    def get_qos(metadata: bytes) -> list:
+        try:
+            return saved(metadata)
+        except Exception:  # rosbags raises ReaderError and YAML errors on bad metadata
+            return []
+
+    mcap.get_qos = get_qos
+    try:
+        yield
+    finally:
+        mcap.get_qos = saved
+
+
+@contextlib.contextmanager
+def any_profile() -> Iterator[None]:
+    """rosbags' MCAP reader opening a file of any header profile: mcap's own Writer
+    starts files with profile "" unless told "ros2", and mcap's reader reads their ROS 2
+    channels; rosbags refused them whole ("Profile is not ros2."). What each channel is
+    stays judged by its own encodings (`check_topic`). Restored after."""
+    import rosbags.rosbag2.storage_mcap as mcap
+
+    saved_open, read_string = mcap.McapReader._open, mcap.read_string
+
+    def open_any(reader: Any) -> None:
+        first = True
+
+        def profile_as_ros2(bio: Any) -> str:  # the header's profile is read first
+            nonlocal first
+            text = read_string(bio)
+            if first:
+                first = False
+                return "ros2"
+            return text
+
+        mcap.read_string = profile_as_ros2
+        try:
+            saved_open(reader)
+        finally:
+            mcap.read_string = read_string
+
+    mcap.McapReader._open = open_any  # type: ignore[method-assign, assignment]
+    try:
+        yield
+    finally:
+        mcap.McapReader._open = saved_open  # type: ignore[method-assign]
+
+
+def check_topic(path: str, topic: str, connections: Sequence[Connection], ros1: bool) -> None:
+    """Refuse a JointState topic whose messages are not CDR (ROS 2) or whose definition
+    in the bag is not JointState's.
+
+    Raises:
+        InputError: naming the bag, the topic and the encoding or the first field that
+            differs.
+    """
+    for connection in connections:
+        where = f"{path}: topic {topic}"
+        encoding = getattr(connection.ext, "serialization_format", "cdr")
+        if not ros1 and encoding != "cdr":
+            raise InputError(f"{where} holds {one_line(repr(encoding))}-encoded messages; "
+                             "robodyn decodes JointState in CDR, as ROS 2 records it",
+                             "record the topic with ros2 bag record (or convert it to CDR)")
+        problem = _md5_problem(connection) if ros1 else _definition_problem(connection)
+        if problem:
+            raise InputError(f"{where}: {problem}", _HINT)
+
+
+def _md5_problem(connection: Connection) -> str | None:
+    """What is wrong with a ROS 1 connection's MD5 sum of its definition, or None."""
+    digest = connection.digest
+    expected = _typestore(True).generate_msgdef(JOINT_STATE)[1]
+    if digest and digest != "*" and digest != expected:
+        return (f"its definition's MD5 sum is {one_line(digest)}, not JointState's "
+                f"{expected}")
+    return None
+
+
+def _definition_problem(connection: Connection) -> str | None:
+    """How a ROS 2 connection's definition of JointState (and of the Header and Time it
+    uses, where the text defines them) differs from ROS's, or None (also when the bag
+    carries no definition or one rosbags cannot parse: the decoder judges the bytes)."""
+    from rosbags.interfaces import MessageDefinitionFormat
+    from rosbags.typesys import get_types_from_idl, get_types_from_msg
+    from rosbags.typesys.base import TypesysError
+
+    form, text = connection.msgdef.format, connection.msgdef.data
+    if form == MessageDefinitionFormat.NONE or not text.strip():
+        return None
+    try:
+        parsed = (get_types_from_msg(text, JOINT_STATE) if form == MessageDefinitionFormat.MSG
+                  else get_types_from_idl(text))
+    except (TypesysError, ValueError, IndexError, KeyError):
+        return None
+    if JOINT_STATE not in parsed:
+        return f"its definition defines {', '.join(sorted(parsed)) or 'nothing'}, not {JOINT_STATE}"
+    known = _typestore(False).fielddefs
+    for name in TYPES:
+        if name in parsed:
+            problem = _fields_problem(name, parsed[name][1], known[name][1])
+            if problem:
+                return problem
+    return None
+
+
+def _fields_problem(name: str, given: list, expected: list) -> str | None:
+    """The first field of `name` that differs from ROS's, in words, or None."""
+    for number, (mine, theirs) in enumerate(zip(given, expected, strict=False), 1):
+        if mine != theirs:
+            return (f"field {number} of {name} in the bag's definition is {_field(mine)}, "
+                    f"ROS's is {_field(theirs)}")
+    if len(given) != len(expected):
+        return (f"the bag's {name} has {len(given)} fields ({_fields(given)}), ROS's "
+                f"{len(expected)} ({_fields(expected)})")
+    return None
+
+
+def _fields(fields: list) -> str:
+    return ", ".join(_field(f) for f in fields)
+
+
+def _field(field: tuple) -> str:
+    """A rosbags field definition as a .msg line reads: "float64[] position"."""
+    return f"{_type(field[1])} {one_line(str(field[0]))}"
+
+
+def _type(node: tuple) -> str:
+    kind, detail = node[0].name, node[1]
+    if kind == "BASE":
+        return str(detail[0])
+    if kind in ("SEQUENCE", "ARRAY"):
+        inner, count = detail
+        return f"{_type(inner)}[{count if kind == 'ARRAY' else ''}]"
+    return str(detail)
+
+
+def _typestore(ros1: bool) -> Any:
+    from rosbags.typesys import Stores, get_typestore
+
+    return get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
