@@ -12,6 +12,8 @@ from git_support import commit_files
 from robodyn.description.samples import samples_dir
 from robodyn.errors import InputError
 
+from support import ROOT
+
 IR6 = (samples_dir() / "ir6.urdf").read_text()
 HEAVY = IR6.replace('<mass value="2.3"/>', '<mass value="4.6"/>')
 Q = [0.3, -0.7, 1.1, 0.2, -0.4, 0.5]
@@ -160,9 +162,7 @@ def test_two_revisions_of_a_git_repository(tmp_path, monkeypatch):
 
 def test_xacro_includes_resolve_at_the_revision(tmp_path, monkeypatch):
     """A change in an included xacro file between revisions is found."""
-    data = samples_dir().parent / "tests" / "data" / "xacro"
-    if not (data / "ir6.urdf.xacro").is_file():
-        pytest.skip("the xacro test data is not beside the samples")
+    data = ROOT / "tests" / "data" / "xacro"
     main = (data / "ir6.urdf.xacro").read_text()
     macros = (data / "ir6_macros.xacro").read_text()
     repo = tmp_path / "repo"
@@ -221,7 +221,7 @@ def test_a_sibling_package_of_the_repository_is_read_at_the_revision(tmp_path, m
     talos_description_inertial beside talos_description) is read at the revision, not
     from the working tree: a mass changed there since HEAD is a change (it compared
     the working copy with itself: no change)."""
-    data = samples_dir().parent / "tests" / "data" / "xacro"
+    data = ROOT / "tests" / "data" / "xacro"
     main = (data / "ir6.urdf.xacro").read_text().replace(
         '<xacro:include filename="ir6_macros.xacro"/>',
         '<xacro:include filename="$(find arm_inertial)/urdf/ir6_macros.xacro"/>')
