@@ -191,3 +191,22 @@ def test_a_channel_whose_qos_metadata_is_not_yaml_does_not_fail_the_file(
     path, q = _mcap(tmp_path / "run.mcap", [JOINT_STATES],
                     metadata=struct.pack("<I", len(entry)) + entry)
     np.testing.assert_array_equal(read_bag(str(path), NAMES).position, q)
+
+
+def test_threads_reading_bags_at_once_do_not_unwrap_each_others_reader(
+        tmp_path: Path) -> None:
+    """Threads reading bags at once (an API user's): each reads what it reads alone. The
+    wrapping of rosbags' reader (module attributes replaced for a read, then restored)
+    is held by one read at a time, so no read sees another's restored original ("Profile
+    is not ros2." for the "" profile, "'jsonschema'" beside a Foxglove channel)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    files = [_mcap(tmp_path / "profile.mcap", [JOINT_STATES], profile="")[0],
+             _mcap(tmp_path / "foxglove.mcap", [
+                 ("/log", "foxglove.Log", "jsonschema", "{}", "json"), JOINT_STATES])[0]]
+    alone = [read_bag(str(f), NAMES).position for f in files]
+    with ThreadPoolExecutor(8) as pool:
+        together = list(pool.map(lambda k: read_bag(str(files[k % 2]), NAMES).position,
+                                 range(64)))
+    for k, got in enumerate(together):
+        np.testing.assert_array_equal(got, alone[k % 2])

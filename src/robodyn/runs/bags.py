@@ -24,6 +24,7 @@ into code.
 from __future__ import annotations
 
 import errno
+import threading
 from collections.abc import Collection
 from pathlib import Path, PurePath
 from typing import TYPE_CHECKING
@@ -50,6 +51,10 @@ MAX_MESSAGE_BYTES = 1024**2  # a JointState of 150 joints is ~10 kB
 BATCH = 65_536  # raw messages decoded at once (or BATCH_BYTES of them)
 BATCH_BYTES = 64 * 1024**2
 METADATA_BYTES = 16 * 1024**2  # [B] a rosbag2 metadata.yaml
+# rosbags' readers are wrapped from the inside for the read (bounded decompressors,
+# schemas, profile, QoS: module attributes of rosbags, replaced and restored): one read at
+# a time per process, so threads of an API user reading two bags cannot unwrap each other
+_ONE_READ = threading.Lock()
 MCAP_MAGIC = b"\x89MCAP0\r\n"
 MCAP_SMALLEST = 2 * 8 + 9 + 8 + 9 + 20  # [B] magic, header (empty strings), footer, magic
 
@@ -79,8 +84,8 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         _check_storage_files(path, target)
     _check_mcap_ends(path, target)
     try:
-        with (bounded(bag_size(target)) as budget, any_schema_encoding(), any_profile(),
-              any_qos(), _reader(target, kind) as reader):
+        with (_ONE_READ, bounded(bag_size(target)) as budget, any_schema_encoding(),
+              any_profile(), any_qos(), _reader(target, kind) as reader):
             _check_chunk_indexes(path, reader)
             _scan_unindexed(reader)
             chosen = _choose_topic(path, reader.topics, topic)
