@@ -416,3 +416,18 @@ def test_an_mcap_cut_short_is_refused_as_cut_short(tmp_path: Path) -> None:
                                              r"MCAP's footer: a recording cut short .*hint: "
                                              r"`mcap recover"):
             read_bag(str(short), NAMES)
+
+
+def test_a_ros1_bag_cut_short_is_refused_with_rosbag_reindex_as_the_way_out(tmp_path):
+    """A ROS 1 bag cut anywhere after its first chunk (a recorder stopped before it wrote
+    the index): one line saying the index is damaged, and `rosbag reindex` as the hint."""
+    t = np.arange(200) * 0.01
+    whole = write_joint_state_bag(tmp_path / "b.bag", "ros1", t, NAMES, motion(t)[0])
+    data = whole.read_bytes()
+    for share in (0.5, 0.9, 0.99):
+        cut = tmp_path / f"cut{share}.bag"
+        cut.write_bytes(data[:int(len(data) * share)])
+        with pytest.raises(InputError, match="Bag index looks damaged") as refused:
+            read_bag(str(cut), NAMES)
+        assert refused.value.hint is not None
+        assert f"rosbag reindex {cut}" in refused.value.hint

@@ -102,9 +102,11 @@ def read_bag(path: str, joints: list[str], topic: str | None = None, time: str =
         raise InputError(f"{path}: {exc}", "robodyn bounds what a bag may inflate (see "
                          "docs/security.md); split the bag or record smaller chunks") from None
     except Exception as exc:  # rosbags raises ReaderError, struct, OS and apsw errors
-        raise InputError(f"{path}: cannot read the bag: {one_line(_reason(exc))}",
-                         "is it a complete rosbag2 folder, .mcap, .db3 or ROS 1 .bag?"
-                         ) from exc
+        reason = _reason(exc)
+        hint = ("a ROS 1 bag whose recording was cut short has no index: `rosbag reindex "
+                f"{target}` (ROS 1) rebuilds it" if kind == "ros1" and "index" in reason
+                else "is it a complete rosbag2 folder, .mcap, .db3 or ROS 1 .bag?")
+        raise InputError(f"{path}: cannot read the bag: {one_line(reason)}", hint) from exc
 
 
 def _reason(exc: Exception) -> str:
