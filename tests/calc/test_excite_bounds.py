@@ -502,8 +502,8 @@ def test_the_motion_is_centred_where_the_joints_hold_their_weight(tmp_path):
 
 
 def test_the_effort_constraints_gradient_is_its_finite_difference():
-    """SLSQP's effort inequality (limit less the largest |τ| over the samples) has the
-    gradient of its central finite differences, on ir6 (a continuous joint, friction off)
+    """SLSQP's effort inequalities (per joint and sample, the limit ∓ τ) have the
+    gradient of their central finite differences, on ir6 (a continuous joint, friction off)
     and on the pendulum (viscous and Coulomb friction): RNEA derivatives chained through
     the Fourier basis."""
     from robodyn.calc.excite import _effort, _effort_constraint

@@ -97,7 +97,7 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     effort = _effort(robot, share)
     samples = _sample_times(family)
     limit = _positive(max_seconds, units.TIME, "--max-seconds")
-    _check_starts(robot, family, bounds, len(samples), limit)
+    _check_starts(robot, family, bounds, len(samples), limit, effort)
     # scipy's OpenBLAS is loaded before the limit, which holds only those loaded by then
     from scipy import linalg, optimize  # noqa: F401
     from threadpoolctl import threadpool_limits
@@ -111,7 +111,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
             checked = clearance if clearance.checked else None
             found = optimise(robot.model, family, bounds, samples, seed=seed,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
-                             measured=budget(robot, family, bounds, len(samples), limit),
+                             measured=budget(robot, family, bounds, len(samples), limit,
+                                             effort),
                              extra=_effort_constraint(robot, family, samples, effort))
     except ValueError as exc:
         raise InputError(f"{robot.source}: {exc}", "lower --margin or check "
@@ -225,21 +226,23 @@ def evaluation_bound(joints: int, samples: int) -> float:
             + SVD_SECONDS * samples * joints * (13 * joints) ** 2)
 
 
-def _constraints(bounds: Bounds, samples: int) -> int:
-    """SLSQP's linear inequalities: two per finite limit and sample."""
+def _constraints(bounds: Bounds, samples: int, effort: np.ndarray | None = None) -> int:
+    """SLSQP's inequalities: two per finite limit (positions, velocities, accelerations
+    and, given, efforts) and sample."""
     limited = (np.isfinite(bounds.upper).sum() + np.isfinite(bounds.velocity).sum()
-               + np.isfinite(bounds.acceleration).sum())
+               + np.isfinite(bounds.acceleration).sum()
+               + (0 if effort is None else np.isfinite(effort).sum()))
     return int(2 * limited * samples)
 
 
 def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int,
-                  limit: float) -> None:
+                  limit: float, effort: np.ndarray | None = None) -> None:
     """Refuse, before anything runs, random starts (and the search's one iteration)
     whose cost model's upper bound is over `limit` [s]."""
     n = len(robot.joints)
     seconds = ((RANDOM_SETS + 3) * evaluation_bound(n, samples)
                + estimated_seconds(n, family.harmonics, samples,
-                                   _constraints(bounds, samples), iterations=1))
+                                   _constraints(bounds, samples, effort), iterations=1))
     if seconds > limit:
         raise InputError(
             f"{robot.source}: excite's random starts and first iteration "
@@ -250,8 +253,8 @@ def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: in
             _way_out(seconds))
 
 
-def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limit: float
-           ) -> Callable[[float, float], None]:
+def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limit: float,
+           effort: np.ndarray | None = None) -> Callable[[float, float], None]:
     """What `optimise` calls with the measured seconds of one evaluation and of the
     collision check per iteration: refuses the search when its estimate
     (`MAX_ITERATIONS` iterations at those costs) is over `limit`."""
@@ -259,7 +262,8 @@ def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limi
 
     def check(evaluation: float, clearance: float = 0.0) -> None:
         seconds = MAX_ITERATIONS * clearance + estimated_seconds(
-            n, family.harmonics, samples, _constraints(bounds, samples), evaluation=evaluation)
+            n, family.harmonics, samples, _constraints(bounds, samples, effort),
+            evaluation=evaluation)
         if seconds > limit:
             checked = (f", the collision check {clearance * 1e3:.3g} ms per iteration"
                        if clearance else "")
@@ -464,9 +468,10 @@ def _torques(robot: RobotLike, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
 def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
                        effort: np.ndarray) -> list[dict[str, object]]:
     """The effort limits as SLSQP's nonlinear inequalities (none without a limit): per
-    limited joint, its limit less the largest |τ| over the samples t, with the gradient
-    at the sample of that largest |τ| (Pinocchio's RNEA derivatives, reduced to the
-    user's joints, plus the viscous friction's; Coulomb's is 0 off q̇ = 0)."""
+    limited joint and sample, limit − τ ≥ 0 and limit + τ ≥ 0 (smooth, as the kinematic
+    limits are per sample), with their gradients: Pinocchio's RNEA derivatives at each
+    sample, reduced to the user's joints, plus the viscous friction's (Coulomb's is 0
+    off q̇ = 0), through the Fourier basis."""
     limited = np.flatnonzero(np.isfinite(effort))
     if not len(limited):
         return []
@@ -475,26 +480,25 @@ def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
     P, V, A = family.basis(t)
     data = model.model.createData()
     viscous = model.reduce_matrix(np.diag(model.joint_friction()[0]))
+    bound = np.tile(effort[limited], len(t))
 
     def values(flat: np.ndarray) -> np.ndarray:
-        tau = _torques(robot, *family.states(flat.reshape(n, size), t))
-        return effort[limited] - np.abs(tau[:, limited]).max(axis=0)
+        tau = _torques(robot, *family.states(flat.reshape(n, size), t))[:, limited].ravel()
+        return np.concatenate([bound - tau, bound + tau])
 
     def jacobian(flat: np.ndarray) -> np.ndarray:
         q, qd, qdd = family.states(flat.reshape(n, size), t)
-        tau = _torques(robot, q, qd, qdd)
         configurations = model.configurations(q)
         v, a = model.expand(qd), model.expand(qdd)
-        rows = np.zeros((len(limited), n * size))
-        for r, j in enumerate(limited):
-            k = int(np.argmax(np.abs(tau[:, j])))
-            dq, dv, da = (model.reduce_matrix(np.asarray(d)) for d in
+        rows = np.empty((len(t), len(limited), n, size))
+        for k in range(len(t)):
+            dq, dv, da = (model.reduce_matrix(np.asarray(d))[limited] for d in
                           pin.computeRNEADerivatives(model.model, data, configurations[:, k],
                                                      v[k], a[k]))
-            gradient = (dq[j][:, None] * P[k] + (dv + viscous)[j][:, None] * V[k]
-                        + da[j][:, None] * A[k])
-            rows[r] = -np.sign(tau[k, j]) * gradient.ravel()
-        return rows
+            rows[k] = (dq[:, :, None] * P[k] + (dv + viscous[limited])[:, :, None] * V[k]
+                       + da[:, :, None] * A[k])
+        gradient = rows.reshape(len(t) * len(limited), n * size)
+        return np.vstack([-gradient, gradient])
 
     return [{"type": "ineq", "fun": values, "jac": jacobian}]
 
