@@ -472,10 +472,13 @@ def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
     limits are per sample), with their gradients: Pinocchio's RNEA derivatives at each
     sample, reduced to the user's joints, plus the viscous friction's (Coulomb's is 0
     off q̇ = 0), through the Fourier basis."""
-    limited = np.flatnonzero(np.isfinite(effort))
+    model = robot.model
+    coulomb = np.array([joint.friction for joint in model.joints])
+    # a joint whose Coulomb friction alone takes its limit cannot move within it: no
+    # constraint could hold (SLSQP would only fail on it); `_within_effort` holds it still
+    limited = np.flatnonzero(np.isfinite(effort) & (coulomb < effort))
     if not len(limited):
         return []
-    model = robot.model
     n, size = len(robot.joints), family.size
     P, V, A = family.basis(t)
     data = model.model.createData()
