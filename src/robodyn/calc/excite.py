@@ -147,8 +147,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
         j = robot.joints.index(name)
         result.warnings.append(
             f"joint '{name}' is held still at {x[j, 0]:.6g}: moving it needs more than its "
-            f"effort limit with the margin ({effort[j]:.4g}; its URDF friction is "
-            f"{robot.model.joints[j].friction:.4g}; the condition number leaves out its "
+            f"effort limit with the margin ({effort[j]:.4g}; its Coulomb friction is "
+            f"{_coulomb(robot)[j]:.4g}; the condition number leaves out its "
             "rotor inertia and friction); identify refuses a run in which a "
             "joint whose torque it fits does not move: leave that joint's torque out of "
             "the recorded run (it is then held, as joints a run lacks are)")
@@ -473,7 +473,7 @@ def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
     sample, reduced to the user's joints, plus the viscous friction's (Coulomb's is 0
     off q̇ = 0), through the Fourier basis."""
     model = robot.model
-    coulomb = np.array([joint.friction for joint in model.joints])
+    coulomb = _coulomb(robot)
     # a joint whose Coulomb friction alone takes its limit cannot move within it: no
     # constraint could hold (SLSQP would only fail on it); `_within_effort` holds it still
     limited = np.flatnonzero(np.isfinite(effort) & (coulomb < effort))
@@ -504,6 +504,12 @@ def _effort_constraint(robot: RobotLike, family: Fourier, t: np.ndarray,
         return np.vstack([-gradient, gradient])
 
     return [{"type": "ineq", "fun": values, "jac": jacobian}]
+
+
+def _coulomb(robot: RobotLike) -> np.ndarray:
+    """Each user joint's Coulomb friction [N·m|N] as `_torques` applies it (the URDF's,
+    or a rotor file's)."""
+    return np.abs(robot.model.reduce(robot.model.joint_friction()[1]))
 
 
 def _holding(robot: RobotLike, q: np.ndarray) -> np.ndarray:
@@ -585,6 +591,7 @@ def _held_centre(robot: RobotLike, bounds: Bounds, effort: np.ndarray
 
 EFFORT_GRID = 20_000  # times where the effort is checked while shrinking, at most
 OWN_SHRINKS = 10  # shrinks of a joint's own motion before it is held still instead
+WRITTEN_STEPS = 10  # shrinks judged on the written rows, once the grid's pass
 
 
 def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarray,
@@ -602,13 +609,17 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
         return x, held
     grid = t if len(t) <= EFFORT_GRID else np.linspace(t[0], t[-1], EFFORT_GRID)
     shrinks = np.zeros(len(effort), dtype=int)
+    on_rows = 0  # steps judged on more rows than the grid (up to MAX_ROWS): a few at most
     for _ in range(400):
         over = np.abs(_torques(robot, *family.states(x, grid))).max(axis=0) > effort
+        on_rows += len(grid) > EFFORT_GRID
         if not over.any():
             if grid is t:
                 break
             grid = t  # the written rows too
             continue
+        if on_rows > WRITTEN_STEPS:
+            break  # `_check_effort` refuses what is still over
         moving = over & (np.abs(x[:, 1:]).max(axis=1) > 0)
         if not moving.any():  # the others' motion or q0 loads them: shrink everything
             x = scaled(x, SHRINK)
