@@ -47,8 +47,8 @@ if TYPE_CHECKING:
     JointState = str | TextIO | StateValues
 
 WRENCH_CONVENTION = "exerted by the robot on its environment; tau includes J^T F"
-# columns that may be NaN: where a joint has no limit, or its torque was not measured
-UNLIMITED = ("effort_limit", "effort_ratio", "tau_measured", "residual")
+UNLIMITED = ("effort_limit", "effort_ratio")  # NaN where a joint has no limit (∞: a tiny one)
+UNMEASURED = ("tau_measured", "residual")  # NaN where a joint's torque was not measured
 _INDETERMINATE = ("the contacts are statically indeterminate: the forces shown are the "
                   "minimum-norm solution; \"held\" asks whether "
                   "any distribution inside the friction cones exists, and when one does the "
@@ -701,9 +701,10 @@ def _finished(result: Result, model: RobotModel) -> Result:
     """The result, unless a value is not finite (then a model error: never print NaN);
     torques beyond a joint's URDF effort limit are warnings."""
     for col in result.columns:
-        if col.key in UNLIMITED:  # NaN: no limit in the URDF, or not measured
+        if col.key in UNLIMITED:
             continue
-        if col.text is None and not np.isfinite(col.values).all():
+        values = col.values[~np.isnan(col.values)] if col.key in UNMEASURED else col.values
+        if col.text is None and not np.isfinite(values).all():
             raise ModelError(f"{model.description.path}: {col.key} is not finite: the inputs "
                              "or the model's numbers overflow")
     if result.command in ("inverse", "gravity", "wrench"):
