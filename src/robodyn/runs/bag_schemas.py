@@ -49,11 +49,8 @@ def any_schema_encoding() -> Iterator[None]:
             return MessageDefinition(MessageDefinitionFormat.NONE, "")
         return saved(schema)
 
-    mcap.get_msgdef = get_msgdef
-    try:
+    with _replaced(mcap, "get_msgdef", get_msgdef):
         yield
-    finally:
-        mcap.get_msgdef = saved
 
 
 @contextlib.contextmanager
@@ -71,11 +68,8 @@ def any_qos() -> Iterator[None]:
         except Exception:  # rosbags raises ReaderError and YAML errors on bad metadata
             return []
 
-    mcap.get_qos = get_qos
-    try:
+    with _replaced(mcap, "get_qos", get_qos):
         yield
-    finally:
-        mcap.get_qos = saved
 
 
 @contextlib.contextmanager
@@ -99,17 +93,23 @@ def any_profile() -> Iterator[None]:
                 return "ros2"
             return text
 
-        mcap.read_string = profile_as_ros2
-        try:
+        with _replaced(mcap, "read_string", profile_as_ros2):
             saved_open(reader)
-        finally:
-            mcap.read_string = read_string
 
-    mcap.McapReader._open = open_any  # type: ignore[method-assign, assignment]
+    with _replaced(mcap.McapReader, "_open", open_any):
+        yield
+
+
+@contextlib.contextmanager
+def _replaced(owner: Any, name: str, value: Any) -> Iterator[None]:
+    """`owner.name` is `value` inside the block, what it was after (bags.py holds one
+    read at a time, so no other thread sees it)."""
+    saved = getattr(owner, name)
+    setattr(owner, name, value)
     try:
         yield
     finally:
-        mcap.McapReader._open = saved_open  # type: ignore[method-assign]
+        setattr(owner, name, saved)
 
 
 def check_topic(path: str, topic: str, connections: Sequence[Connection], ros1: bool) -> None:
