@@ -18,7 +18,9 @@ in the same rounds: a change's effect, before against after.
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -41,6 +43,54 @@ print(pin.computeGeneralizedGravity(model, data, q))
 # of robodyn imports (its command line, its hardened XML parser).
 FLOOR = "import os; os.environ['OPENBLAS_NUM_THREADS'] = '1'; import click, lxml.etree\n"
 
+# What a gravity run leaves behind: robodyn's dataclasses (issue 20 asks for frozen
+# dataclasses as its records and options), as (name, decorator arguments, fields).
+RECORDS = """
+import contextlib, dataclasses, json, os, sys
+sys.argv = ['robodyn', 'gravity', *sys.argv[1:]]
+from robodyn.cli import main
+with open(os.devnull, 'w') as sink, contextlib.redirect_stdout(sink):
+    try:
+        main()
+    except SystemExit:
+        pass
+found = []
+for name, module in sorted(sys.modules.items()):
+    if not name.startswith('robodyn'):
+        continue
+    for value in vars(module).values():
+        if (isinstance(value, type) and value.__module__ == name
+                and dataclasses.is_dataclass(value)):
+            p = value.__dataclass_params__
+            found.append([value.__qualname__,
+                          {k: getattr(p, k) for k in ('init', 'repr', 'eq', 'order',
+                                                      'unsafe_hash', 'frozen')},
+                          [[f.name, f.default is not dataclasses.MISSING
+                            or f.default_factory is not dataclasses.MISSING,
+                            f.init, f.repr, f.compare] for f in dataclasses.fields(value)]])
+print(json.dumps(found))
+"""
+
+
+def records_floor(urdf: str) -> tuple[str, int]:
+    """The floor program plus look-alikes of the dataclasses a `robodyn gravity` run
+    creates (same names, decorator arguments and fields, each with or without a default):
+    what those records cost any program before it does anything, and how many there are."""
+    found = json.loads(subprocess.run(
+        [sys.executable, "-c", RECORDS, urdf, "--q", Q], check=True, capture_output=True,
+        text=True).stdout)
+    lines = ["from dataclasses import dataclass, field"]
+    for name, params, fields in found:
+        arguments = ", ".join(f"{k}={v}" for k, v in params.items())
+        lines += [f"@dataclass({arguments})", f"class {name}:", "    'A record.'"]
+        for field_name, default, init, show, compare in fields:
+            given = "default=None, " if default else ""
+            lines.append(f"    {field_name}: 'object' = field({given}init={init}, "
+                         f"repr={show}, compare={compare})")
+        if not fields:
+            lines.append("    pass")
+    return "\n".join(lines) + "\n", len(found)
+
 
 def started_from(src: str, urdf: str) -> list[str]:
     """`robodyn gravity` (table) of the robodyn in the folder `src`, as its console script
@@ -62,14 +112,17 @@ def main() -> None:
     shutil.copy(urdf, fresh)
     # panda's finger mimic: the bare script takes the first 8 values of the 9 joints
     bare_q = "0 -0.785 0 -2.356 0 1.571 0.785 0.02 0.02"
+    records, count = records_floor(urdf)
     commands = {
         "bare": [sys.executable, "-c", BARE, urdf, bare_q],
         "floor": [sys.executable, "-c", FLOOR + BARE, urdf, bare_q],
+        "records": [sys.executable, "-c", FLOOR + records + BARE, urdf, bare_q],
         "table": [robodyn, "gravity", urdf, "--q", Q],
         "json": [robodyn, "gravity", urdf, "--q", Q, "--format", "json"],
         "fresh": [robodyn, "gravity", str(fresh), "--q", Q],
     }
-    rows = [("floor", "bare + click, lxml, 1 thread"), ("table", "robodyn gravity (table)"),
+    rows = [("floor", "bare + click, lxml, 1 thread"),
+            ("records", f"floor + {count} records' classes"), ("table", "robodyn gravity (table)"),
             ("json", "robodyn gravity (json)"), ("fresh", "robodyn, a file never seen")]
     if args.baseline:
         here = str(Path(__file__).resolve().parents[1] / "src")

@@ -3,6 +3,14 @@ its reports, a browser) are made once per run."""
 
 from __future__ import annotations
 
+import os
+
+# One BLAS thread in every test process, as robodyn's console script runs (cli.main): the
+# suite's two pytest-xdist workers fill both cores, and OpenBLAS's idle threads spin on
+# them. Set before numpy is imported here, and inherited by the workers and by every
+# robodyn process a test starts; a test that wants more threads says so.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import numpy as np
 import pytest
 
