@@ -250,6 +250,8 @@ def _fan_out(depth: int) -> str:
                                                       "<vcount>-999999996 1000000000 4 "
                                                       "4</vcount>"), "negative <vcount>"),
     ("huge.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + "f 1 2 3\n" * 2_000_001,
+     "2,000,001 faces, more than the 2,000,000 triangles"),
+    ("wide.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + "f 1 2 3 1 2 3\n" * 500_001,
      "more than 2,000,000 triangles"),
 ])
 def test_meshes_that_multiply_are_refused_before_they_fill_memory(tmp_path, name, content,

@@ -66,6 +66,9 @@ def _obj(data: bytes) -> np.ndarray:
     vertex_lines = _OBJ_VERTEX.findall(data)
     vertices = _rows(vertex_lines, "a vertex", least=3)[:, :3]
     faces = list(_OBJ_FACE.finditer(data))
+    if len(faces) > MAX_TRIANGLES:  # before a list, a split and a count per face
+        raise ValueError(f"{len(faces):,} faces, more than the {MAX_TRIANGLES:,} triangles "
+                         "robodyn reads (simplify the mesh)")
     lines = [face.group(1) for face in faces]
     before = None  # vertices defined before each face, for negative indices
     if any(b"-" in line for line in lines):
