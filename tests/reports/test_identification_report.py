@@ -135,8 +135,7 @@ def test_report_over_an_input_is_refused(reports):
     is a usage error (exit 2)."""
     run = reports / "fit.csv"
     before = run.read_bytes()
-    done = _identify(reports, "--report", str(run.with_suffix(".html")))
-    assert done.exit_code == 0  # a new file beside it is fine
+    assert (reports / "a.html").is_file()  # the fixture's report beside the run was fine
     refused = CliRunner().invoke(cli, ["identify", "ir6", "--trajectory", str(run),
                                        "--report", str(run)])
     assert refused.exit_code == 2  # .csv is no report suffix
