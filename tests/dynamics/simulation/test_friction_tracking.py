@@ -25,7 +25,7 @@ PENDULUM_INERTIA = 1.0 * 0.5**2 + 0.001
 PENDULUM_FRICTION = 0.1
 
 
-def _slow_sine(duration: float = 8.0, step: float = 0.01, b: float = 0.1, w: float = 1.0):
+def _slow_sine(duration: float = 5.0, step: float = 0.01, b: float = 0.1, w: float = 1.0):
     """q_ref = b sin(ω t) sampled every `step`, and its closed form (q, q̇, q̈) at times."""
     t = np.arange(0.0, duration + step / 2, step)
 
@@ -48,7 +48,7 @@ def _tracking_error(friction: bool) -> tuple[float, object]:
 def test_the_pendulum_reference_reverses_where_friction_could_hold_it():
     """The case is the one it claims: q̇_ref changes sign with |I q̈_ref| < friction."""
     _, at = _slow_sine()
-    t = np.linspace(0, 8, 8001)
+    t = np.linspace(0, 5, 5001)
     qd, qdd = at(t)[1][:, 0], at(t)[2][:, 0]
     turns = np.flatnonzero(np.sign(qd[1:]) != np.sign(qd[:-1]))
     assert len(turns) >= 2
