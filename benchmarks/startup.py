@@ -10,6 +10,10 @@ modules), which every Pinocchio program pays alike.
 
     python benchmarks/startup.py [--repeats 21] [--baseline OTHER/src]
 
+--instructions counts instead the instructions each command executes, once, under
+valgrind's cachegrind (~15 s a command), every side on one BLAS thread: a figure a busy
+or uneven machine does not move.
+
 --baseline adds a row for another version of robodyn (its src folder: `git archive REV
 src | tar -x -C /tmp/old`, then /tmp/old/src) and one for this one started the same way,
 in the same rounds: a change's effect, before against after.
@@ -19,13 +23,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from _common import corpus_dir, interleaved, median, robodyn_executable
+from _common import corpus_dir, installed_environment, interleaved, median, robodyn_executable
 
 Q = "0 -0.785 0 -2.356 0 1.571 0.785 0.02"
 BARE = """
@@ -92,6 +97,22 @@ def records_floor(urdf: str) -> tuple[str, int]:
     return "\n".join(lines) + "\n", len(found)
 
 
+def instructions(argv: list[str]) -> int:
+    """The instructions a command executes (all its threads), counted by cachegrind, with
+    BLAS on one thread."""
+    if shutil.which("valgrind") is None:
+        sys.exit("--instructions needs valgrind")
+    with tempfile.TemporaryDirectory() as scratch:
+        done = subprocess.run(
+            ["valgrind", "--tool=cachegrind", "--cache-sim=no",
+             f"--cachegrind-out-file={scratch}/out", *argv], capture_output=True, text=True,
+            env={**installed_environment(), "OPENBLAS_NUM_THREADS": "1"})
+    found = re.search(r"I\s+refs:\s+([\d,]+)", done.stderr)
+    if done.returncode not in (0, 1) or found is None:
+        sys.exit(f"cachegrind failed on {' '.join(argv)}: {done.stderr[-300:]}")
+    return int(found.group(1).replace(",", ""))
+
+
 def started_from(src: str, urdf: str) -> list[str]:
     """`robodyn gravity` (table) of the robodyn in the folder `src`, as its console script
     would start it."""
@@ -104,6 +125,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21)
     parser.add_argument("--baseline", metavar="SRC", help="another robodyn's src folder")
+    parser.add_argument("--instructions", action="store_true",
+                        help="count instructions under cachegrind instead of timing")
     args = parser.parse_args()
     urdf = str(corpus_dir() / "panda_description" / "urdf" / "panda.urdf")
     robodyn = robodyn_executable()
@@ -129,6 +152,14 @@ def main() -> None:
         commands["before"] = started_from(args.baseline, urdf)
         commands["after"] = started_from(here, urdf)
         rows += [("before", "baseline (--baseline), table"), ("after", "this tree, the same way")]
+    if args.instructions:
+        counted = {name: instructions(argv) for name, argv in commands.items()}
+        shutil.rmtree(folder, ignore_errors=True)
+        print(f"bare Pinocchio script, 1 thread {counted['bare'] / 1e6:8.1f} M instructions")
+        for name, title in rows:
+            print(f"{title:30s}  {counted[name] / 1e6:8.1f} M instructions   ratio "
+                  f"{counted[name] / counted['bare']:.3f}x")
+        return
     runs = interleaved(commands, args.repeats)
     shutil.rmtree(folder, ignore_errors=True)
     bare = [t for t, _ in runs["bare"]]
