@@ -3,6 +3,8 @@ baseline of findings, --fail-above, renames and bad input."""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -358,3 +360,53 @@ def test_a_side_refused_at_a_line_names_its_file_once(tmp_path):
     message = caught.value.message
     assert message.startswith(f"OLD {bad}:") and message.count(str(bad)) == 1, message
     assert "'0,' is not a number" in message
+
+
+def _object(mass_a: float, mass_b: float, offset: float) -> str:
+    """A two-part object (a table top on a leg, welded): no moving joint."""
+    return f"""<robot name="table">
+  <link name="top"><inertial><origin xyz="0 0 0.1"/><mass value="{mass_a}"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <link name="leg"><inertial><origin xyz="0 0 -0.2"/><mass value="{mass_b}"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+  <joint name="weld" type="fixed"><parent link="top"/><child link="leg"/>
+    <origin xyz="{offset} 0 0"/></joint>
+</robot>"""
+
+
+def test_an_object_without_moving_joints_is_compared_as_a_free_body(tmp_path):
+    """Two versions of a welded two-part object: the change, the total mass and the
+    centre of mass (closed form: (m1 c1 + m2 c2) / (m1 + m2)), a note that there are no
+    joint torques; options that need joints are refused in one line each."""
+    (tmp_path / "old.urdf").write_text(_object(3.0, 1.0, 0.0))
+    (tmp_path / "new.urdf").write_text(_object(3.0, 2.0, 0.3))
+    old, new = str(tmp_path / "old.urdf"), str(tmp_path / "new.urdf")
+    result = robodyn.diff(old, new)
+    assert result.mass == pytest.approx((4.0, 5.0))
+    assert result.com[0] == pytest.approx([0.0, 0.0, (3 * 0.1 + 1 * -0.2) / 4])
+    assert result.com[1] == pytest.approx([2 * 0.3 / 5, 0.0, (3 * 0.1 + 2 * -0.2) / 5])
+    assert {(c.element, c.field) for c in result.changes} >= {("leg", "mass")}
+    assert result.joint_names == [] and result.gravity["worst"] == []
+    assert any("no moving joint" in note and "free body" in note for note in result.notes)
+    assert result.exit_code() == 0
+    for option, value in (("q", [0.0]), ("trajectory", "run.csv"), ("payload", "1 kg")):
+        with pytest.raises(InputError, match=f"--{option}: OLD .* no moving joint"):
+            robodyn.diff(old, new, **{option: value}, check=False)
+
+
+def test_a_robot_whose_joints_were_all_welded_is_compared_with_its_old_self(tmp_path):
+    """ir6 against a copy with every joint fixed: the changes and the mass (Pinocchio's
+    total), the old side's centre of mass at its joints' zero; the note names NEW."""
+    welded = re.sub(r'type="(revolute|continuous|prismatic)"', 'type="fixed"', IR6)
+    (tmp_path / "old.urdf").write_text(IR6)
+    (tmp_path / "new.urdf").write_text(welded)
+    result = robodyn.diff(str(tmp_path / "old.urdf"), str(tmp_path / "new.urdf"), check=False)
+    model = pin.buildModelFromXML(IR6, pin.JointModelFreeFlyer())  # every body moving
+    data = model.createData()
+    com = pin.centerOfMass(model, data, pin.neutral(model))  # joints at 0, in their ranges
+    total = pin.computeTotalMass(model)
+    assert result.mass == pytest.approx((total, total))
+    assert result.com[0] == pytest.approx(list(com), abs=1e-12)
+    assert result.com[1] == pytest.approx(list(com), abs=1e-12)  # welded at zero
+    assert any(c.field == "type" for c in result.changes)
+    assert any(note.startswith("NEW ") and "no moving joint" in note for note in result.notes)

@@ -153,3 +153,26 @@ def test_a_massless_robot_has_no_centre_and_the_json_stays_json(tmp_path):
         text = run(str(old), str(new), "--format", fmt).output
         assert "nan" not in text.lower() and "(–, –, –)" in text and "∞" in text
         assert "total mass 0 → 1 kg;" in text
+
+
+@pytest.mark.parametrize("form", ["table", "md", "json", "github"])
+def test_a_pybullet_object_diffs_in_every_format(tmp_path, form):
+    """A one-link object (pybullet_data's cube, written here) made heavier: exit 0 in each
+    format, the mass change shown, no gravity table or condition row, the note; JSON that
+    reads back with null conditions."""
+    cube = ('<robot name="cube"><link name="baseLink"><inertial><mass value="{}"/>'
+            '<inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>'
+            '<collision><geometry><box size="1 1 1"/></geometry></collision></link></robot>')
+    (tmp_path / "old.urdf").write_text(cube.format(1.0))
+    (tmp_path / "new.urdf").write_text(cube.format(2.0))
+    done = CliRunner().invoke(cli, ["diff", str(tmp_path / "old.urdf"),
+                                    str(tmp_path / "new.urdf"), "--format", form])
+    assert done.exit_code == 0, done.output
+    if form == "json":
+        data = json.loads(done.output)
+        assert data["mass"] == {"old": 1.0, "new": 2.0, "delta": 1.0}
+        assert data["condition"] == {"old": None, "new": None} and data["joints"] == []
+        assert any("no moving joint" in note for note in data["notes"])
+    elif form != "github":
+        assert "no moving joint" in done.output and "cond M" not in done.output
+        assert "Gravity torques" not in done.output and "baseLink" in done.output

@@ -59,6 +59,7 @@ from robodyn.dynamics.terms import gravity_torques, mass_matrix
 from robodyn.errors import InputError, RobodynError
 from robodyn.findings import Finding, Severity
 from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
+from robodyn.model.robot_model import MOVING_TYPES
 from robodyn.results import Result
 from robodyn.values.coerce import Value
 
@@ -120,7 +121,10 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
         found = compare(before.description, after.description,
                         (before.meshes, after.meshes))
         _require_common(before, after, found.joints)
-        result = _consequences(before, after, found, q, frame_payload, samples, seed)
+        if _rigid(before) or _rigid(after):
+            result = _rigid_consequences(before, after, found, q, trajectory, frame_payload)
+        else:
+            result = _consequences(before, after, found, q, frame_payload, samples, seed)
         if trajectory is not None:
             result.trajectory = _trajectory(before, after, found.joints, trajectory,
                                             result.notes)
@@ -202,7 +206,10 @@ def _side(role: str, spec: str, folder: Path, sources: Sources) -> Side:
             sources = sources._replace(ros_package_path=(str(folder / "tree"),
                                                          *sources.ros_package_path))
         description = load_description(local, sources=sources)
-        model = build_model(description, mimic=True)
+        # an object (no moving joint: a table, a tool, a part) is a free body, whose
+        # changes, mass and centre of mass are still compared
+        moving = any(joint.type in MOVING_TYPES for joint in description.joints)
+        model = build_model(description, mimic=True, base="fixed" if moving else "floating")
         meshes = mesh_digests(description)
         _refuse_missing_meshes(description, meshes, missing, spec)
     except RobodynError as exc:
@@ -268,7 +275,10 @@ def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
     roots = {old.description.root, new.description.root}
     named = ({link.name for link in old.description.links}
              & {link.name for link in new.description.links}) - roots
-    if not named and not joints:
+    # two objects of one link each: the same root, and the same robot name, are theirs
+    same_object = _rigid(old) and _rigid(new) and len(roots) == 1 and \
+        old.description.name == new.description.name
+    if not named and not joints and not same_object:
         raise InputError(f"OLD {old.shown} and NEW {new.shown} have no link or joint in "
                          "common: they are different robots",
                          "compare two versions of one robot")
@@ -320,6 +330,48 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
                                                             CONDITION_SAMPLES, seed)),
          "new": _condition(bare_new.robot, poses[:CONDITION_SAMPLES])},
         None, [], [], notes=notes)
+
+
+def _rigid(side: Side) -> bool:
+    """Whether a side has no moving joint (an object: built as a free body)."""
+    return not side.model.joints
+
+
+def _rigid_consequences(old: Side, new: Side, found: Changes, q: Value | None,
+                        trajectory: str | None, payload: Payload | None) -> DiffResult:
+    """Mass and centre of mass, old → new, where a side has no moving joint: no joint
+    torque, payload capacity or mass-matrix condition to compare (a note says so). A side
+    with joints is placed at its joints' zero, within their ranges, as `_pairing` places
+    an old robot's joints the new one lacks.
+
+    Raises:
+        InputError: --q, --trajectory or --payload, which need joints to act on.
+    """
+    rigid = [side for side in (old, new) if _rigid(side)]
+    what = " and ".join(f"{side.role} {side.shown}" for side in rigid)
+    for given, option in ((q, "--q"), (trajectory, "--trajectory"), (payload, "--payload")):
+        if given is not None:
+            raise InputError(f"{option}: {what} ha{'ve' if len(rigid) > 1 else 's'} no "
+                             "moving joint to act on",
+                             "leave it out: the changes, mass and centre of mass are compared")
+    properties = [mass_properties(side.model, np.clip(np.zeros(len(side.model.joints)),
+                                                      *joint_ranges(side.model)))
+                  for side in (old, new)]
+    notes = [f"{what} ha{'ve' if len(rigid) > 1 else 's'} no moving joint: the changes, "
+             "mass and centre of mass are compared as a free body's, no joint torques"]
+    if len(rigid) == 1:
+        other = new if rigid[0] is old else old
+        notes.append(f"{other.role}'s centre of mass is at its joints' zero (within their "
+                     "ranges)")
+    capacity_none: dict[str, object] = {"old": None, "new": None, "frame": None,
+                                        "old_frame": None, "new_frame": None, "moved": False}
+    return DiffResult(
+        old.shown, new.shown, (_annotated(new), _annotated(old)), found.changes, found.links,
+        found.joints, [], [], (properties[0].mass, properties[1].mass),
+        (properties[0].com.tolist(), properties[1].com.tolist()),
+        {"q": [], "old": [], "new": [], "delta": [], "worst": [],
+         "old_joints": list(old.model.names)},
+        capacity_none, {"old": None, "new": None}, None, [], [], notes=notes)
 
 
 def _in_user_order(worst: list[WorstDelta], view: Canonical) -> list[WorstDelta]:

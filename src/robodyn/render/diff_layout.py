@@ -149,7 +149,7 @@ def consequence_rows(result: DiffResult) -> list[list[str]]:
             capacity["new"] - capacity["old"]
         rows.append([f"payload capacity at {_capacity_frames(capacity)} [kg]",
                      number(capacity["old"]), number(capacity["new"]), signed(delta)])
-    for key in ("median", "max"):
+    for key in ("median", "max") if result.condition["old"] is not None else ():
         rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
                      number(result.condition["new"][key]),
                      percent(result.condition["old"][key], result.condition["new"][key])])
