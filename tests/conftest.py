@@ -52,15 +52,18 @@ def pytest_collection_modifyitems(items):  # type: ignore[no-untyped-def]
         if any(name in item.fixturenames for name in GROUPED) or _shares_a_module_fixture(
                 item):
             item.add_marker(pytest.mark.xdist_group(shared.get(path, path)))
-    # the longest single tests first: xdist hands out the groups (largest first), then the
-    # other tests in this order, so a worker no longer idles at the end while the other
-    # runs an end-to-end test of 15 s that came last
-    items.sort(key=_lasts_long, reverse=True)
+    # the modules of the longest single tests first (slow-marked, end-to-end): xdist hands
+    # out the groups (largest first), then the other tests in this order, so a worker no
+    # longer idles at the end while the other runs an end-to-end test of 15 s that came
+    # last; whole modules move, so a module-scoped fixture is still made once
+    long = {_module(item) for item in items if item.get_closest_marker("slow") is not None
+            or item.nodeid.startswith("tests/e2e/")}
+    items.sort(key=lambda item: _module(item) not in long)
 
 
-def _lasts_long(item) -> bool:  # type: ignore[no-untyped-def]
-    """Whether a test is one of the long ones: slow-marked, or end-to-end (tests/e2e)."""
-    return item.get_closest_marker("slow") is not None or item.nodeid.startswith("tests/e2e/")
+def _module(item) -> str:  # type: ignore[no-untyped-def]
+    """The test's module, as its node id names it."""
+    return str(item.nodeid.split("::")[0])
 
 
 @pytest.fixture
