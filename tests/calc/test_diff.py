@@ -12,7 +12,7 @@ import pytest
 import robodyn
 from git_support import commit_files
 from robodyn.description.samples import samples_dir
-from robodyn.errors import InputError
+from robodyn.errors import InputError, OptionError
 
 from support import ROOT
 
@@ -389,9 +389,24 @@ def test_an_object_without_moving_joints_is_compared_as_a_free_body(tmp_path):
     assert result.joint_names == [] and result.gravity["worst"] == []
     assert any("no moving joint" in note and "free body" in note for note in result.notes)
     assert result.exit_code() == 0
-    for option, value in (("q", [0.0]), ("trajectory", "run.csv"), ("payload", "1 kg")):
-        with pytest.raises(InputError, match=f"--{option}: OLD .* no moving joint"):
+    for option, value in (("q", [0.0]), ("trajectory", "run.csv"), ("payload", "1 kg"),
+                          ("payload_frame", "top"), ("fail_above", ["gravity 5%"]),
+                          ("fail_above", ["payload-capacity 5%"])):
+        shown = option.replace("_", "-") + (f" {value[0].split()[0]}" if
+                                            option == "fail_above" else "")
+        with pytest.raises(OptionError, match=f"^--{shown}: OLD .* no moving joint"):
             robodyn.diff(old, new, **{option: value}, check=False)
+
+
+def test_two_versions_of_a_one_link_object_are_compared_whatever_their_names(tmp_path):
+    """A one-link object renamed (its robot name) and made heavier: its one link, its
+    root, is what the two have in common."""
+    body = ('<robot name="{}"><link name="body"><inertial><mass value="{}"/><inertia '
+            'ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>')
+    (tmp_path / "box.urdf").write_text(body.format("box", 1.0))
+    (tmp_path / "box_v2.urdf").write_text(body.format("box_v2", 1.0000001))
+    result = robodyn.diff(str(tmp_path / "box.urdf"), str(tmp_path / "box_v2.urdf"))
+    assert result.mass == (1.0, 1.0000001) and result.exit_code() == 0
 
 
 def test_a_robot_whose_joints_were_all_welded_is_compared_with_its_old_self(tmp_path):
@@ -410,3 +425,23 @@ def test_a_robot_whose_joints_were_all_welded_is_compared_with_its_old_self(tmp_
     assert result.com[1] == pytest.approx(list(com), abs=1e-12)  # welded at zero
     assert any(c.field == "type" for c in result.changes)
     assert any(note.startswith("NEW ") and "no moving joint" in note for note in result.notes)
+    # the old side keeps its capacity and condition (check's own search finds the same)
+    assert result.capacity["new"] is None and "no moving joint" in result.capacity[
+        "new_missing"]
+    assert result.capacity["old"] == pytest.approx(robodyn.diff(
+        str(tmp_path / "old.urdf"), str(tmp_path / "old.urdf"), check=False).capacity["old"])
+    assert result.condition["new"] is None and result.condition["old"]["min"] >= 1.0
+
+
+def test_a_payload_frame_alone_places_the_capacity_and_loads_nothing(files):
+    """--payload-frame without --payload: the capacity at that frame (a unit payload's
+    search, whatever the mass), the gravity torques without a payload."""
+    alone = robodyn.diff(*files, q=Q, payload_frame="wrist_3_link", check=False)
+    carried = robodyn.diff(*files, q=Q, payload="2 kg", payload_frame="wrist_3_link",
+                           check=False)
+    bare = robodyn.diff(*files, q=Q, check=False)
+    assert alone.capacity["new"] == carried.capacity["new"]
+    assert alone.capacity["frame"] == "wrist_3_link"
+    assert alone.gravity["new"] == bare.gravity["new"] != carried.gravity["new"]
+    with pytest.raises(InputError, match="--payload-frame: no frame named 'nowhere'"):
+        robodyn.diff(*files, payload_frame="nowhere", check=False)

@@ -223,3 +223,15 @@ def test_the_delta_column_has_one_minus():
         assert "\u2212" not in text
         assert "-1" in text and "-0.25" in text and "-1.5" in text and "-37.5" in text
         assert "-50.0 %" in text
+
+
+def test_a_centre_of_mass_moved_by_rounding_shows_no_change():
+    """A coordinate the change left alone moves by ~1e-17 m through the weighted mean: its
+    Δ shows 0; a picometre's change and more shows; one side's missing condition shows –."""
+    result = empty_result([])
+    result.com = ([0.0, 0.1, 0.4], [0.0, 0.1 + 1.4e-17, 0.4 + 2e-9])
+    result.condition = {"old": {"min": 1.0, "median": 9487.0, "max": 2e4}, "new": None}
+    text = render_diff_table(result)
+    assert "(0, 0, 2e-09)" in text and "e-17" not in text, text
+    assert "centre of mass [m]" in text  # no joints: no pose
+    assert "9487" in text and "cond M(q), median of samples" in text

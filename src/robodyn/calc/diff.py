@@ -56,7 +56,7 @@ from robodyn.description.packages import ResolveError, Sources
 from robodyn.description.records import Description
 from robodyn.dynamics.mass_properties import mass_properties
 from robodyn.dynamics.terms import gravity_torques, mass_matrix
-from robodyn.errors import InputError, RobodynError
+from robodyn.errors import InputError, OptionError, RobodynError
 from robodyn.findings import Finding, Severity
 from robodyn.model import STANDARD_GRAVITY, Payload, RobotModel, build_model
 from robodyn.model.robot_model import MOVING_TYPES
@@ -114,17 +114,26 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
     _refuse_bad_settings(fail_on, samples, seed)
     limits = [parse_fail_above(item) for item in fail_above]
     sources = Sources.of(xacro_args, package_paths)
-    frame_payload = make_payload(payload, payload_frame)
+    # a frame alone places the capacity (the torques carry no payload)
+    frame_payload = make_payload(payload, payload_frame) if payload is not None else None
+    capacity_at = frame_payload if frame_payload is not None else (
+        None if payload_frame is None else Payload(0.0, payload_frame))
     with tempfile.TemporaryDirectory(prefix="robodyn-diff-") as scratch:
         before = _side("OLD", old, Path(scratch) / "old", sources)
         after = _side("NEW", new, Path(scratch) / "new", sources)
         found = compare(before.description, after.description,
                         (before.meshes, after.meshes))
         _require_common(before, after, found.joints)
+        if frame_payload is None and capacity_at is not None and not (
+                _rigid(before) or _rigid(after)):
+            for side in (before, after):  # a frame that does not exist is refused
+                _loaded(side, capacity_at)
         if _rigid(before) or _rigid(after):
-            result = _rigid_consequences(before, after, found, q, trajectory, frame_payload)
+            result = _rigid_consequences(before, after, found, q, trajectory, frame_payload,
+                                         payload_frame, seed, limits)
         else:
-            result = _consequences(before, after, found, q, frame_payload, samples, seed)
+            result = _consequences(before, after, found, q, frame_payload, capacity_at,
+                                   samples, seed)
         if trajectory is not None:
             result.trajectory = _trajectory(before, after, found.joints, trajectory,
                                             result.notes)
@@ -275,17 +284,18 @@ def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
     roots = {old.description.root, new.description.root}
     named = ({link.name for link in old.description.links}
              & {link.name for link in new.description.links}) - roots
-    # two objects of one link each: the same root, and the same robot name, are theirs
-    same_object = _rigid(old) and _rigid(new) and len(roots) == 1 and \
-        old.description.name == new.description.name
-    if not named and not joints and not same_object:
+    if _rigid(old) or _rigid(new):  # an object's only link may be its root: it counts
+        named = ({link.name for link in old.description.links}
+                 & {link.name for link in new.description.links})
+    if not named and not joints:
         raise InputError(f"OLD {old.shown} and NEW {new.shown} have no link or joint in "
                          "common: they are different robots",
                          "compare two versions of one robot")
 
 
 def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
-                  payload: Payload | None, samples: int, seed: int) -> DiffResult:
+                  payload: Payload | None, capacity_at: Payload | None, samples: int,
+                  seed: int) -> DiffResult:
     """Mass, COM, g at q, the worst Δg, capacity and condition, old → new.
 
     The sampled poses and the searches run on each side's joints in Pinocchio's order
@@ -307,7 +317,8 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
     worst, climbs = worst_deltas(view_old.robot, view_new.robot, searched, poses,
                                  screen_new, screen_old)
     notes = [f"worst |Δg|: {samples} sampled poses of the new joint ranges + L-BFGS-B "
-             f"from the {STARTS} best of each joint g changed for ({climbs} climbs)"]
+             f"from the {STARTS} best of each joint g changed for ({climbs} climb"
+             f"{'s' * (climbs != 1)})"]
     if len(pairing.matched) < len(mapping):
         notes.append("joints only the new robot has: " + ", ".join(
             new.model.names[j] for j in np.flatnonzero(mapping < 0)))
@@ -325,7 +336,7 @@ def _consequences(old: Side, new: Side, found: Changes, q: Value | None,
         found.joints, list(new.model.names),
         ["prismatic" if j.prismatic else "revolute" for j in new.model.joints],
         (whole_old.mass, whole_new.mass), (whole_old.com.tolist(), whole_new.com.tolist()),
-        gravity, _capacities(old, new, payload, seed, found.links, notes),
+        gravity, _capacities(old, new, capacity_at, seed, found.links, notes),
         {"old": _condition(bare_old.robot, sample_positions(bare_old.robot,
                                                             CONDITION_SAMPLES, seed)),
          "new": _condition(bare_new.robot, poses[:CONDITION_SAMPLES])},
@@ -338,22 +349,30 @@ def _rigid(side: Side) -> bool:
 
 
 def _rigid_consequences(old: Side, new: Side, found: Changes, q: Value | None,
-                        trajectory: str | None, payload: Payload | None) -> DiffResult:
+                        trajectory: str | None, payload: Payload | None,
+                        payload_frame: str | None, seed: int,
+                        limits: list[tuple[str, float]]) -> DiffResult:
     """Mass and centre of mass, old → new, where a side has no moving joint: no joint
-    torque, payload capacity or mass-matrix condition to compare (a note says so). A side
-    with joints is placed at its joints' zero, within their ranges, as `_pairing` places
-    an old robot's joints the new one lacks.
+    torques to compare (a note says so); a side with joints keeps its payload capacity
+    and mass-matrix condition, the other side has none. A side with joints is placed at
+    its joints' zero, within their ranges, as `_pairing` places an old robot's joints the
+    new one lacks.
 
     Raises:
-        InputError: --q, --trajectory or --payload, which need joints to act on.
+        OptionError: --q, --trajectory, --payload, --payload-frame or --fail-above,
+            which need joints on both sides to act on.
     """
     rigid = [side for side in (old, new) if _rigid(side)]
     what = " and ".join(f"{side.role} {side.shown}" for side in rigid)
-    for given, option in ((q, "--q"), (trajectory, "--trajectory"), (payload, "--payload")):
-        if given is not None:
-            raise InputError(f"{option}: {what} ha{'ve' if len(rigid) > 1 else 's'} no "
-                             "moving joint to act on",
-                             "leave it out: the changes, mass and centre of mass are compared")
+    has = "have" if len(rigid) > 1 else "has"
+    given = [(q, "--q"), (trajectory, "--trajectory"), (payload, "--payload"),
+             (payload_frame, "--payload-frame"),
+             *((quantity, f"--fail-above {quantity}") for quantity, _ in limits)]
+    for value, option in given:
+        if value is not None:
+            raise OptionError(f"{option}: {what} {has} no moving joint: no joint torques "
+                              "to compare", "leave it out: the changes, mass and centre of "
+                              "mass are compared")
     properties = [mass_properties(side.model, np.clip(np.zeros(len(side.model.joints)),
                                                       *joint_ranges(side.model)))
                   for side in (old, new)]
@@ -363,15 +382,17 @@ def _rigid_consequences(old: Side, new: Side, found: Changes, q: Value | None,
         other = new if rigid[0] is old else old
         notes.append(f"{other.role}'s centre of mass is at its joints' zero (within their "
                      "ranges)")
-    capacity_none: dict[str, object] = {"old": None, "new": None, "frame": None,
-                                        "old_frame": None, "new_frame": None, "moved": False}
+    condition = {side.role.lower(): None if _rigid(side) else _condition(
+        side.model, sample_positions(side.model, CONDITION_SAMPLES, seed))
+        for side in (old, new)}
     return DiffResult(
         old.shown, new.shown, (_annotated(new), _annotated(old)), found.changes, found.links,
         found.joints, [], [], (properties[0].mass, properties[1].mass),
         (properties[0].com.tolist(), properties[1].com.tolist()),
         {"q": [], "old": [], "new": [], "delta": [], "worst": [],
          "old_joints": list(old.model.names)},
-        capacity_none, {"old": None, "new": None}, None, [], [], notes=notes)
+        _capacities(old, new, None, seed, found.links, notes), condition, None, [], [],
+        notes=notes)
 
 
 def _in_user_order(worst: list[WorstDelta], view: Canonical) -> list[WorstDelta]:
@@ -608,7 +629,7 @@ def _exceeds(result: DiffResult, quantity: str, percent: float
         change = 100.0 * max(values, default=0.0)
     elif quantity == "peak-torque":
         if result.trajectory is None:
-            raise InputError("--fail-above peak-torque needs --trajectory RUN")
+            raise OptionError("--fail-above peak-torque needs --trajectory RUN")
         peaks = result.trajectory["peak_tau"]
         change = 100.0 * max((abs(n - o) / o for o, n in zip(peaks["old"], peaks["new"],
                                                              strict=True)

@@ -140,20 +140,33 @@ GRAVITY_TITLES = ["joint", "g old", "g new", "Δg at q", "worst Δg", "at q", "u
 def consequence_rows(result: DiffResult) -> list[list[str]]:
     """quantity, old, new, Δ of the whole robot."""
     old, new = result.mass
+    where = " at q" if result.joint_names else ""  # a free body's has no pose
     rows = [["total mass [kg]", number(old), number(new), signed(new - old)],
-            ["centre of mass at q [m]", number(result.com[0]), number(result.com[1]),
-             number([b - a for a, b in zip(*result.com, strict=True)])]]
+            [f"centre of mass{where} [m]", number(result.com[0]), number(result.com[1]),
+             number([_moved(a, b) for a, b in zip(*result.com, strict=True)])]]
     capacity = result.capacity
     if capacity["old"] is not None or capacity["new"] is not None:
         delta = None if capacity["old"] is None or capacity["new"] is None else \
             capacity["new"] - capacity["old"]
         rows.append([f"payload capacity at {_capacity_frames(capacity)} [kg]",
                      number(capacity["old"]), number(capacity["new"]), signed(delta)])
-    for key in ("median", "max") if result.condition["old"] is not None else ():
-        rows.append([f"cond M(q), {key} of samples", number(result.condition["old"][key]),
-                     number(result.condition["new"][key]),
-                     percent(result.condition["old"][key], result.condition["new"][key])])
+    sides = [result.condition[side] for side in ("old", "new")]
+    for key in ("median", "max") if any(sides) else ():  # none where no side has joints
+        before, after = (None if side is None else side[key] for side in sides)
+        rows.append([f"cond M(q), {key} of samples", number(before), number(after),
+                     percent(before, after)])
     return rows
+
+
+COM_ROUNDING = 1e-12  # [m]: a centre of mass's Δ below this is rounding, shown as 0
+
+
+def _moved(old: float | None, new: float | None) -> float | None:
+    """A centre-of-mass coordinate's change, rounding's (below COM_ROUNDING) shown as 0:
+    the weighted mean of changed masses moves an unchanged coordinate by ~1e-17 m."""
+    if old is None or new is None:
+        return None
+    return 0.0 if abs(new - old) < COM_ROUNDING else new - old
 
 
 def _capacity_frames(capacity: dict[str, object]) -> str:

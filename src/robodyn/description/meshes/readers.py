@@ -29,6 +29,14 @@ MAX_INSTANCES = 100_000  # COLLADA nodes and geometries visited in one scene
 _STL_VERTEX = re.compile(rb"vertex\s+(\S+)\s+(\S+)\s+(\S+)", re.I)
 
 
+class Unreadable(ValueError):
+    """A mesh file these readers cannot read, in words (no exception class to show)."""
+
+
+class TooLarge(Unreadable):
+    """A mesh over the triangles or instances robodyn reads (before they exist)."""
+
+
 def read_triangles(data: bytes, kind: str) -> np.ndarray:
     """The (m, 3, 3) triangle corners of a mesh file's bytes; `kind` as in
     `meshes.FORMATS` ("stl", "obj", "dae", …)."""
@@ -50,10 +58,10 @@ def _stl(data: bytes) -> np.ndarray:
             return records["corners"].astype(float)
     found = _STL_VERTEX.findall(data)
     if not found and not data.lstrip().lower().startswith(b"solid"):
-        raise ValueError("neither binary STL (its size does not match its triangle count) "
+        raise Unreadable("neither binary STL (its size does not match its triangle count) "
                          "nor ASCII STL")
     if len(found) % 3:
-        raise ValueError(f"ASCII STL with {len(found)} vertices, not a multiple of 3")
+        raise Unreadable(f"ASCII STL with {len(found)} vertices, not a multiple of 3")
     return np.array(found, dtype=float)
 
 
@@ -67,8 +75,8 @@ def _obj(data: bytes) -> np.ndarray:
     vertices = _rows(vertex_lines, "a vertex", least=3)[:, :3]
     faces = list(_OBJ_FACE.finditer(data))
     if len(faces) > MAX_TRIANGLES:  # before a list, a split and a count per face
-        raise ValueError(f"{len(faces):,} faces, more than the {MAX_TRIANGLES:,} triangles "
-                         "robodyn reads (simplify the mesh)")
+        raise TooLarge(f"{len(faces):,} faces, more than the {MAX_TRIANGLES:,} triangles "
+                       "robodyn reads")
     lines = [face.group(1) for face in faces]
     before = None  # vertices defined before each face, for negative indices
     if any(b"-" in line for line in lines):
@@ -86,16 +94,16 @@ def _obj(data: bytes) -> np.ndarray:
             continue
         indices = _parse(b" ".join(bare[k] for k in group), np.int64)
         if indices.size != len(group) * count:
-            raise ValueError("a face corner without its vertex index (as in '/2')")
+            raise Unreadable("a face corner without its vertex index (as in '/2')")
         indices = indices.reshape(-1, count)
         if (indices == 0).any():
-            raise ValueError("a face refers to vertex 0 (OBJ counts from 1)")
+            raise Unreadable("a face refers to vertex 0 (OBJ counts from 1)")
         base = before[group][:, None] if before is not None else 0
         indices = np.where(indices > 0, indices - 1, base + indices)
         corners.append(indices[:, _fans(np.array([count]))].reshape(-1))
     flat = np.concatenate(corners) if corners else np.zeros(0, np.int64)
     if flat.size and (flat.min() < 0 or flat.max() >= len(vertices)):
-        raise ValueError("a face refers to a vertex that is not defined")
+        raise Unreadable("a face refers to a vertex that is not defined")
     return vertices[flat]
 
 
@@ -115,7 +123,7 @@ def _rows(lines: list[bytes], what: str, least: int, kind: type = float) -> np.n
     rows = [_parse(line, kind) for line in lines]
     width = min(row.size for row in rows)
     if width < least:
-        raise ValueError(f"{what} with {width} numbers")
+        raise Unreadable(f"{what} with {width} numbers")
     return np.array([row[:width] for row in rows])
 
 
@@ -126,13 +134,13 @@ def _parse(text: bytes, kind: type = float) -> np.ndarray:
         try:
             return np.fromstring(text, dtype=kind, sep=" ")
         except (DeprecationWarning, ValueError):
-            raise ValueError(f"not a number in '{text[:40].decode('utf-8', 'replace')}"
+            raise Unreadable(f"not a number in '{text[:40].decode('utf-8', 'replace')}"
                              "…'") from None
 
 
 def _afford(triangles: int) -> None:
     if triangles > MAX_TRIANGLES:
-        raise ValueError(f"more than {MAX_TRIANGLES:,} triangles (simplify the mesh)")
+        raise TooLarge(f"more than {MAX_TRIANGLES:,} triangles")
 
 
 def as_utf8(data: bytes) -> bytes:
@@ -177,9 +185,9 @@ class _Scope(dict):
         self.budget[0] -= triangles
         self.budget[1] -= 1
         if self.budget[0] < 0:
-            raise ValueError(f"more than {MAX_TRIANGLES:,} triangles after instancing")
+            raise TooLarge(f"more than {MAX_TRIANGLES:,} triangles after instancing")
         if self.budget[1] < 0:
-            raise ValueError(f"more than {MAX_INSTANCES:,} nodes and geometries instanced")
+            raise TooLarge(f"more than {MAX_INSTANCES:,} nodes and geometries instanced")
 
     def parsed(self, key: str, make: Callable[[], _T]) -> _T:
         memo = self.setdefault("\0parsed", {})
@@ -214,7 +222,7 @@ def _scene(root: object, ids: _Scope) -> object | None:
 def _instances(node: object, parent: np.ndarray, ids: _Scope, depth: int) -> Iterator[np.ndarray]:
     """The triangles under a node (or visual scene), placed by its transforms."""
     if depth > 64:
-        raise ValueError("nodes nested more than 64 deep (a node that instances itself?)")
+        raise Unreadable("nodes nested more than 64 deep (a node that instances itself?)")
     ids.spend(0)
     matrix = parent @ _transform(node)
     for child in node:  # type: ignore[attr-defined]
@@ -258,7 +266,7 @@ def _transform(node: object) -> np.ndarray:
         elif name == "rotate" and values.size == 4:
             step[:3, :3] = _rotation(values[:3], np.radians(values[3]))
         else:
-            raise ValueError(f"<{name}> with {values.size} numbers")
+            raise Unreadable(f"<{name}> with {values.size} numbers")
         matrix = matrix @ step
     return matrix
 
@@ -308,15 +316,15 @@ def _primitive(primitive: object, kind: str, ids: _Scope) -> np.ndarray | None:
             vcount = next(_children(primitive, "vcount"), None)
             counts = _numbers(vcount, np.int64)
             if (counts < 0).any():
-                raise ValueError("<polylist> with a negative <vcount>")
+                raise Unreadable("<polylist> with a negative <vcount>")
         else:
             counts = np.full(indices.size // (3 * stride), 3, dtype=np.int64)
     if indices.size % stride or counts.sum() * stride != indices.size:
-        raise ValueError(f"<{kind}> has {indices.size} indices for {counts.sum()} corners "
+        raise Unreadable(f"<{kind}> has {indices.size} indices for {counts.sum()} corners "
                          f"of {stride} inputs")
     corner = indices[offset::stride]
     if corner.size and (corner.min() < 0 or corner.max() >= len(positions)):
-        raise ValueError(f"<{kind}> refers to a vertex that is not defined")
+        raise Unreadable(f"<{kind}> refers to a vertex that is not defined")
     _afford(int(np.maximum(counts - 2, 0).sum()))
     return positions[corner[_fans(counts)]]
 
@@ -335,16 +343,16 @@ def _fans(counts: np.ndarray) -> np.ndarray:
 def _positions(vertices: object, ids: _Scope) -> np.ndarray:
     """The POSITION source of a <vertices> element as (n, 3)."""
     if vertices is None:
-        raise ValueError("a VERTEX input refers to no <vertices>")
+        raise Unreadable("a VERTEX input refers to no <vertices>")
     for put in _children(vertices, "input"):
         if put.get("semantic") == "POSITION":
             return _source(_target(put.get("source"), ids))
-    raise ValueError("<vertices> has no POSITION input")
+    raise Unreadable("<vertices> has no POSITION input")
 
 
 def _source(source: object) -> np.ndarray:
     if source is None:
-        raise ValueError("a POSITION input refers to no <source>")
+        raise Unreadable("a POSITION input refers to no <source>")
     array = next(_children(source, "float_array"), None)
     values = _numbers(array)
     stride = 3
@@ -352,7 +360,7 @@ def _source(source: object) -> np.ndarray:
         for accessor in _children(technique, "accessor"):
             stride = int(accessor.get("stride", "3"))
     if stride < 3 or values.size % stride:
-        raise ValueError(f"a position <source> of {values.size} numbers in rows of {stride}")
+        raise Unreadable(f"a position <source> of {values.size} numbers in rows of {stride}")
     return values.reshape(-1, stride)[:, :3]
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robodyn.description.meshes.readers import as_utf8, read_triangles
+from robodyn.description.meshes.readers import TooLarge, Unreadable, as_utf8, read_triangles
 from robodyn.description.packages import PackageResolver, ResolveError
 from robodyn.files import note_read
 
@@ -171,7 +171,13 @@ def _load(path: Path, filename: str, data: bytes) -> Surface:
     try:
         with np.errstate(all="ignore"):
             triangles = read_triangles(data, kind)
-    except Exception as exc:  # a parser (lxml, numpy, trimesh) on a broken file
+    except TooLarge as exc:
+        raise MeshProblem("S013", f"mesh '{filename}' is too large: {exc}",
+                          "simplify the mesh (fewer triangles), or leave it out") from None
+    except Unreadable as exc:  # the readers' own words
+        raise MeshProblem("S013", f"mesh '{filename}' cannot be read: {exc}",
+                          "export the mesh again") from None
+    except Exception as exc:  # a parser (lxml, numpy) on a broken file
         first = (str(exc).splitlines() or [""])[0][:160]
         raise MeshProblem("S013", f"mesh '{filename}' cannot be read: "
                           f"{type(exc).__name__}: {first}", "export the mesh again") from None
