@@ -76,6 +76,9 @@ def test_a_file_below_the_working_folder_is_a_relative_uri(tmp_path):
     assert location["logicalLocations"] == [{"name": "forearm"}]
     assert result["message"]["text"] == ("moments break the triangle inequality. "
                                          "Hint: swap ixx and izz.")
+    [bare] = results(CheckReport(["urdf/robot.urdf"], [
+        finding(path="urdf/robot.urdf", message="no moving joint", hint="weld less")]))
+    assert bare["message"]["text"] == "no moving joint. Hint: weld less"
 
 
 def test_a_file_elsewhere_is_an_absolute_file_uri(tmp_path_factory):

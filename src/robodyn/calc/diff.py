@@ -173,8 +173,8 @@ def parse_fail_above(item: str | tuple[str, float]) -> tuple[str, float]:
                          f"use one of {', '.join(QUANTITIES)}")
     if not (np.isfinite(percent) and 0 <= percent <= MOST_PERCENT):
         given = item[1] if not isinstance(item, str) else text
-        raise InputError(f"--fail-above {name}: '{given}' % must be a number from 0 to "
-                         f"{MOST_PERCENT:g} %")
+        raise InputError(f"--fail-above {name}: '{given}' is not a percentage from 0 to "
+                         f"{MOST_PERCENT:g}")
     return name, percent
 
 

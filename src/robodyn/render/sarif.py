@@ -36,7 +36,9 @@ def sarif_data(report: CheckReport) -> dict[str, JSONValue]:
         location: dict[str, JSONValue] = {"artifactLocation": {"uri": _uri(f.source)}}
         if f.source_line is not None:
             location["region"] = {"startLine": f.source_line}
-        text = f.message + (f" Hint: {f.hint}" if f.hint else "")
+        # the hint its own sentence: a message seldom ends with a full stop
+        stop = "" if f.message.rstrip().endswith((".", "!", "?")) else "."
+        text = f.message + (f"{stop} Hint: {f.hint}" if f.hint else "")
         if f.line is not None and f.source_line is None:
             text += f" ({f.where} of {f.path}.)"
         physical: dict[str, JSONValue] = {"physicalLocation": location}
