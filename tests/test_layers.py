@@ -147,3 +147,47 @@ def test_the_walk_sees_imports_inside_functions_and_type_checking():
     """The graph holds an import made only inside a function and one only for types."""
     assert "robodyn.calc.trajectories" in graph()["robodyn.calc.robot"]  # inside a method
     assert "robodyn.calc.robot_like" in graph()["robodyn.calc.trajectories"]  # TYPE_CHECKING
+
+
+#: Libraries that may be imported inside functions without counting (issue 20): each costs
+#: start-up time a run that does not use it should not pay.
+HEAVY = {"pint", "pyarrow", "scipy", "trimesh", "matplotlib", "rich", "xacro", "rosbags"}
+MOST_INSIDE_IMPORTS = 60
+MOST_ANY_SIGNATURES = 30
+
+
+def _functions() -> list[tuple[str, ast.FunctionDef | ast.AsyncFunctionDef]]:
+    """Every function of robodyn, with its module's name."""
+    return [(name, node) for name, path in modules().items()
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef)]
+
+
+def test_imports_stay_at_the_top_but_for_the_heavy_libraries():
+    """At most MOST_INSIDE_IMPORTS imports inside functions, the heavy libraries aside
+    (relative and robodyn's own imports count), so the graph stays visible to readers."""
+    inside = []
+    for module, function in _functions():
+        for node in ast.walk(function):
+            names = ([alias.name for alias in node.names] if isinstance(node, ast.Import)
+                     else [node.module or "."] if isinstance(node, ast.ImportFrom) else [])
+            inside += [f"{module}.{function.name}: {name}" for name in names
+                       if name.split(".")[0] not in HEAVY]
+    assert 0 < len(inside) <= MOST_INSIDE_IMPORTS, "\n".join(inside)
+
+
+def test_few_signatures_say_any():
+    """At most MOST_ANY_SIGNATURES function signatures mention `Any`."""
+    said = []
+    for module, function in _functions():
+        arguments = function.args
+        annotated = [a.annotation for a in (*arguments.posonlyargs, *arguments.args,
+                                            *arguments.kwonlyargs, arguments.vararg,
+                                            arguments.kwarg) if a is not None]
+        annotated.append(function.returns)
+        if any(node is not None and "Any" in {n.id for n in ast.walk(node)
+                                              if isinstance(n, ast.Name)} | {
+                   n.attr for n in ast.walk(node) if isinstance(n, ast.Attribute)}
+               for node in annotated):
+            said.append(f"{module}.{function.name}")
+    assert 0 < len(said) <= MOST_ANY_SIGNATURES, "\n".join(said)

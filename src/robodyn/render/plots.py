@@ -91,7 +91,7 @@ def plain_log_label(label: str) -> str:
     return _EXPONENT.sub(lambda m: m.group(1).translate(_SUPERSCRIPT), text)
 
 
-def log_y(ax: Any) -> None:
+def log_y(ax: Axes) -> None:
     """A log-scale y axis labelled in plain text (see the module): matplotlib's log
     locators and its scientific-notation labels, written without mathtext."""
     from matplotlib.ticker import LogFormatterSciNotation
@@ -132,7 +132,7 @@ def svg_text(fig: Figure) -> str:
     return _METADATA.sub("", buffer.getvalue(), count=1)
 
 
-def _above(ax: Any) -> bool:
+def _above(ax: Axes) -> bool:
     """Whether an axis draws text above the axes, where a title sits: a y offset or
     multiplier (from the ticks at the axes' present size), or x tick labels or a label
     at the top."""
@@ -143,12 +143,13 @@ def _above(ax: Any) -> bool:
         ax.xaxis.get_label_position() == "top"
 
 
-def _automatic_titles(fig: Any, automatic: bool) -> bool:
+def _automatic_titles(fig: Figure, automatic: bool) -> bool:
     """Give the figure's titles matplotlib's automatic placement (lifted over what an
     axis draws above its axes) when `automatic`; returns `automatic`."""
     if automatic:
         for ax in fig.axes:
-            ax._autotitlepos = True  # what `axes.titley: None` would have set
+            # what `axes.titley: None` would have set (private: matplotlib has no API)
+            ax._autotitlepos = True  # type: ignore[attr-defined]
     return automatic
 
 

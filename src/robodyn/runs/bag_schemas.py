@@ -101,7 +101,7 @@ def any_profile() -> Iterator[None]:
 
 
 @contextlib.contextmanager
-def _replaced(owner: Any, name: str, value: Any) -> Iterator[None]:
+def _replaced(owner: object, name: str, value: object) -> Iterator[None]:
     """`owner.name` is `value` inside the block, what it was after (bags.py holds one
     read at a time, so no other thread sees it)."""
     saved = getattr(owner, name)
