@@ -400,12 +400,15 @@ def test_a_full_standard_output_is_one_error_line(tmp_path, args):
 
 
 def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
-    """SIGINT during a long check: exit 130 (not 1, the code of findings), no output file."""
+    """SIGINT during a long check: exit 130 (not 1, the code of findings), no output file.
+    The check is repeated until the signal comes, so however fast the machine (or slow
+    this test's process), it is interrupted while checking."""
     started = ("import sys\nimport robodyn.checks.runner as runner\n"
                "original = runner.check_file_result\n"
                "def announced(*args):\n"
                "    print('checking', file=sys.stderr, flush=True)\n"
-               "    return original(*args)\n"
+               "    while True:\n"
+               "        original(*args)\n"
                "runner.check_file_result = announced\n"
                "from robodyn.cli import main\n"
                "sys.argv = ['robodyn', 'check', 'pendulum', '--samples', '100000',"
