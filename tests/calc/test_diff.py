@@ -122,7 +122,8 @@ def test_fail_above_gravity(files):
 
 
 @pytest.mark.parametrize("item, words", [
-    ("gravity", "expected"), ("torque 5%", "unknown quantity"), ("gravity -3%", "must be a number"),
+    ("gravity", "expected"), ("torque 5%", "unknown quantity"),
+    ("gravity -3%", "is not a percentage"),
 ])
 def test_a_bad_fail_above_is_refused(files, item, words):
     """A --fail-above that is not "QUANTITY PERCENT": an InputError."""

@@ -413,8 +413,12 @@ def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
                "from robodyn.cli import main\n"
                "sys.argv = ['robodyn', 'check', 'pendulum', '--samples', '100000',"
                " '-o', 'report.json']\nmain()")
+    # as a terminal starts it: Ctrl-C's default action, though this test may itself run
+    # in the background, where the shell ignores SIGINT for its children (Python then
+    # keeps it ignored)
     process = subprocess.Popen([sys.executable, "-c", started], cwd=tmp_path,
-                               stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+                               stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     while process.stderr.readline().strip() not in ("checking", ""):  # no clock: the
         pass                                                # check itself says it began
     process.send_signal(signal.SIGINT)
