@@ -419,10 +419,14 @@ def test_ctrl_c_exits_130_and_writes_nothing(tmp_path):
     process = subprocess.Popen([sys.executable, "-c", started], cwd=tmp_path,
                                stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
                                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    while process.stderr.readline().strip() not in ("checking", ""):  # no clock: the
-        pass                                                # check itself says it began
-    process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
+    try:
+        while process.stderr.readline().strip() not in ("checking", ""):  # no clock: the
+            pass                                                # check itself says it began
+        process.send_signal(signal.SIGINT)
+        _, err = process.communicate(timeout=60)
+    finally:  # a signal lost would leave the repeating check running on
+        process.kill()
+        process.wait()
     assert process.returncode == 130, err
     assert "Traceback" not in err and list(tmp_path.iterdir()) == []
 
