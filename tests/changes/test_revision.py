@@ -51,8 +51,9 @@ def test_the_file_at_a_revision_is_materialised_with_its_package(repo, tmp_path)
 def test_a_revision_or_path_that_does_not_exist_is_refused(repo, tmp_path, spec, words):
     """A missing revision or path: an InputError naming it."""
     os.chdir(repo)
-    with pytest.raises(InputError, match=words):
+    with pytest.raises(InputError, match=words) as info:
         materialise(spec, tmp_path / "out")
+    assert "exit 1" not in str(info.value)  # git's quiet failure: no status number
 
 
 def test_outside_a_repository_is_refused(tmp_path):

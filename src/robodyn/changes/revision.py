@@ -91,8 +91,9 @@ def run_git(repo: Path, arguments: list[str], home: str, what: str,
         raise InputError(f"{what}: git took more than {TIMEOUT:g} s") from None
     if done.returncode != 0:
         words = done.stderr.decode("utf-8", "replace").strip().splitlines()
-        reason = words[0].removeprefix("fatal: ") if words else f"exit {done.returncode}"
-        raise InputError(f"{what}: {reason}")
+        if not words:  # a quiet query (`rev-parse --quiet`): `what` says it all
+            raise InputError(what)
+        raise InputError(f"{what}: {words[0].removeprefix('fatal: ')}")
     return done.stdout
 
 
