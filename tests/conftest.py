@@ -63,7 +63,7 @@ def pytest_collection_modifyitems(items):  # type: ignore[no-untyped-def]
 
 def _module(item) -> str:  # type: ignore[no-untyped-def]
     """The test's module, as its node id names it."""
-    return str(item.nodeid.split("::")[0])
+    return item.nodeid.split("::")[0]
 
 
 @pytest.fixture

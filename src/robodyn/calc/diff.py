@@ -124,11 +124,11 @@ def diff(old: str, new: str, *, q: Value | None = None, trajectory: str | None =
         found = compare(before.description, after.description,
                         (before.meshes, after.meshes))
         _require_common(before, after, found.joints)
-        if frame_payload is None and capacity_at is not None and not (
-                _rigid(before) or _rigid(after)):
+        rigid = _rigid(before) or _rigid(after)
+        if frame_payload is None and capacity_at is not None and not rigid:
             for side in (before, after):  # a frame that does not exist is refused
                 _loaded(side, capacity_at)
-        if _rigid(before) or _rigid(after):
+        if rigid:
             result = _rigid_consequences(before, after, found, q, trajectory, frame_payload,
                                          payload_frame, seed, limits)
         else:
@@ -281,12 +281,11 @@ def _require_common(old: Side, new: Side, joints: dict[str, str]) -> None:
     """Refuse two robots that share no link or joint beyond their roots: every robot
     has a `base_link` or a `world`, so a shared root name alone (ir6 and scara, ur5 and
     solo12) is nothing in common; joints matched by structure (renames) are."""
-    roots = {old.description.root, new.description.root}
+    # an object's only link may be its root: there, the root counts
+    roots = set() if _rigid(old) or _rigid(new) else {old.description.root,
+                                                      new.description.root}
     named = ({link.name for link in old.description.links}
              & {link.name for link in new.description.links}) - roots
-    if _rigid(old) or _rigid(new):  # an object's only link may be its root: it counts
-        named = ({link.name for link in old.description.links}
-                 & {link.name for link in new.description.links})
     if not named and not joints:
         raise InputError(f"OLD {old.shown} and NEW {new.shown} have no link or joint in "
                          "common: they are different robots",
@@ -376,8 +375,8 @@ def _rigid_consequences(old: Side, new: Side, found: Changes, q: Value | None,
     properties = [mass_properties(side.model, np.clip(np.zeros(len(side.model.joints)),
                                                       *joint_ranges(side.model)))
                   for side in (old, new)]
-    notes = [f"{what} ha{'ve' if len(rigid) > 1 else 's'} no moving joint: the changes, "
-             "mass and centre of mass are compared as a free body's, no joint torques"]
+    notes = [f"{what} {has} no moving joint: the changes, mass and centre of mass are "
+             "compared as a free body's, no joint torques"]
     if len(rigid) == 1:
         other = new if rigid[0] is old else old
         notes.append(f"{other.role}'s centre of mass is at its joints' zero (within their "

@@ -161,11 +161,10 @@ def consequence_rows(result: DiffResult) -> list[list[str]]:
 COM_ROUNDING = 1e-12  # [m]: a centre of mass's Δ below this is rounding, shown as 0
 
 
-def _moved(old: float | None, new: float | None) -> float | None:
+def _moved(old: float, new: float) -> float:
     """A centre-of-mass coordinate's change, rounding's (below COM_ROUNDING) shown as 0:
-    the weighted mean of changed masses moves an unchanged coordinate by ~1e-17 m."""
-    if old is None or new is None:
-        return None
+    the weighted mean of changed masses moves an unchanged coordinate by ~1e-17 m (a
+    massless robot's NaN stays NaN)."""
     return 0.0 if abs(new - old) < COM_ROUNDING else new - old
 
 
