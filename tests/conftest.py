@@ -16,7 +16,23 @@ import pytest
 
 from robodyn.description.samples import samples_dir
 
+import support_plots
 from support import EVIL_JOINT, EVIL_LINK, corpus_dir
+
+
+def pytest_configure(config):  # type: ignore[no-untyped-def]
+    """Report plots drawn once per distinct input per process (support_plots), unless
+    ROBODYN_FRESH_PLOTS=1 asks for every drawing."""
+    if os.environ.get("ROBODYN_FRESH_PLOTS") != "1":
+        support_plots.install()
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_runtest_setup(item):  # type: ignore[no-untyped-def]
+    """Before any fixture of the test: whether its plots may come from the memo — not
+    under tests/render/ (the drawings' own tests) nor for a test marked fresh_plots."""
+    support_plots.active = not (item.nodeid.startswith("tests/render/")
+                                or item.get_closest_marker("fresh_plots") is not None)
 
 
 def pytest_addoption(parser):  # type: ignore[no-untyped-def]

@@ -49,6 +49,7 @@ def test_trajectory_adds_its_section_and_plots():
         assert f"(pendulum-plots/trajectory-{key}.svg)" in text
 
 
+@pytest.mark.fresh_plots
 def test_same_inputs_same_bytes_and_a_timestamp_only_when_asked():
     """Two runs give identical files; --timestamp adds when it was made."""
     run("report", "scara", "-o", "a.html")

@@ -15,6 +15,8 @@ from robodyn.cli import cli
 from robodyn.render.identification_plots import amplitude_spectrum
 from support_identify import IR6, noisy_run, perturbed, truth_of
 
+import support_plots
+
 PLOTS = {"torque-fit", "torque-holdout", "spectrum-fit", "spectrum-holdout", "links",
          "joints"}
 TITLES = ("Measured and predicted torque, on the fitted runs",
@@ -32,14 +34,19 @@ def _identify(folder, *extra: str):
 
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory):
-    """A perturbed ir6's run identified twice into an HTML report and once into Markdown."""
+    """A perturbed ir6's run identified twice into an HTML report and once into Markdown
+    (the two pages drawn afresh, since their bytes are compared; the Markdown report's
+    plots are the first page's, support_plots)."""
     folder = tmp_path_factory.mktemp("identify-report")
     rng = np.random.default_rng(12)
     truth = truth_of(perturbed(IR6.read_text(), rng), rng)
     noisy_run(folder / "fit.csv", truth, rng, seconds=20, rate=100)
-    for name in ("a.html", "b.html", "a.md"):
-        done = _identify(folder, "--report", str(folder / name))
+    for name in ("a.html", "b.html"):
+        with support_plots.fresh():
+            done = _identify(folder, "--report", str(folder / name))
         assert done.exit_code == 0, done.output
+    done = _identify(folder, "--report", str(folder / "a.md"))
+    assert done.exit_code == 0, done.output
     return folder
 
 

@@ -1,0 +1,84 @@
+"""One drawing per distinct plot per test process: the report plots, memoized by their
+inputs for the tests that judge reports rather than the drawing.
+
+A report test renders its robot's plots through matplotlib (0.1–1 s a plot), and most
+report tests draw plots another test of the same worker has drawn already: the same
+robot, the same run, the same numbers (a suite run drew 279 plots, 180 of them the very
+bytes of an earlier one). The plots are deterministic — the same inputs give the same
+bytes, in one process and across processes, which tests/render proves with real
+drawings — so a test that reads a report's text, tables, links or files may take an
+earlier drawing of the same inputs. The memo is keyed by the plot function and its
+arguments, pickled (numpy arrays by dtype, shape and bytes); arguments that cannot be
+pickled are drawn. Tests under tests/render/ and tests marked `fresh_plots` (the ones
+that compare bytes of two renderings) always draw, and what they draw is kept for later
+tests. ROBODYN_FRESH_PLOTS=1 draws every plot in every test.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import hashlib
+import importlib
+import pickle
+import sys
+from collections.abc import Callable, Iterator
+
+#: The modules whose `*_plot` functions draw a report's figures.
+MODULES = ("robodyn.render.plots", "robodyn.render.joint_plots",
+           "robodyn.render.identification_plots")
+LIMIT = 512  # drawings kept per process (each an SVG text of 20–300 kB)
+
+active = False
+_drawn: dict[str, str] = {}
+
+
+def _memoized(draw: Callable[..., str]) -> Callable[..., str]:
+    """`draw`, answering from the memo while `active` (see the module)."""
+    @functools.wraps(draw)
+    def plot(*args: object, **kwargs: object) -> str:
+        try:
+            key = hashlib.sha256(pickle.dumps(
+                (draw.__module__, draw.__qualname__, args, sorted(kwargs.items())),
+                protocol=5)).hexdigest()
+        except Exception:  # not picklable (a model, a lambda): drawn
+            return draw(*args, **kwargs)
+        if not active or key not in _drawn:  # a fresh drawing is kept for later tests
+            if len(_drawn) >= LIMIT:
+                _drawn.clear()
+            _drawn[key] = draw(*args, **kwargs)
+        return _drawn[key]
+
+    plot.__wrapped_plot__ = draw  # type: ignore[attr-defined]
+    return plot
+
+
+@contextlib.contextmanager
+def fresh() -> Iterator[None]:
+    """Draw every plot within, whatever the test (for fixtures that compare renderings)."""
+    global active
+    before, active = active, False
+    try:
+        yield
+    finally:
+        active = before
+
+
+def install() -> list[str]:
+    """Wrap every `*_plot` function of MODULES, in its module and in every robodyn module
+    loaded that imported it by name; the names wrapped (none already wrapped)."""
+    originals: dict[int, Callable[..., str]] = {}
+    for name in MODULES:
+        module = importlib.import_module(name)
+        for attribute, value in list(vars(module).items()):
+            if (attribute.endswith("_plot") and callable(value)
+                    and getattr(value, "__module__", None) == name
+                    and not hasattr(value, "__wrapped_plot__")):
+                originals[id(value)] = value
+    wrapped = {key: _memoized(draw) for key, draw in originals.items()}
+    for name, module in list(sys.modules.items()):
+        if name == "robodyn" or name.startswith("robodyn."):
+            for attribute, value in list(vars(module).items()):
+                if id(value) in wrapped and originals[id(value)] is value:
+                    setattr(module, attribute, wrapped[id(value)])
+    return sorted(f"{d.__module__}.{d.__qualname__}" for d in originals.values())
