@@ -30,7 +30,8 @@ def pytest_configure(config):  # type: ignore[no-untyped-def]
 @pytest.hookimpl(tryfirst=True)
 def pytest_runtest_setup(item):  # type: ignore[no-untyped-def]
     """Before any fixture of the test: whether its plots may come from the memo — not
-    under tests/render/ (the drawings' own tests) nor for a test marked fresh_plots."""
+    under tests/render/ (the drawings' own tests, which patch the renderer) nor for a
+    test marked fresh_plots."""
     support_plots.active = not (item.nodeid.startswith("tests/render/")
                                 or item.get_closest_marker("fresh_plots") is not None)
 

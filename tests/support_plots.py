@@ -9,9 +9,10 @@ bytes, in one process and across processes, which tests/render proves with real
 drawings — so a test that reads a report's text, tables, links or files may take an
 earlier drawing of the same inputs. The memo is keyed by the plot function and its
 arguments, pickled (numpy arrays by dtype, shape and bytes); arguments that cannot be
-pickled are drawn. Tests under tests/render/ and tests marked `fresh_plots` (the ones
-that compare bytes of two renderings) always draw, and what they draw is kept for later
-tests. ROBODYN_FRESH_PLOTS=1 draws every plot in every test.
+pickled are drawn. The tests of the drawings (tests/render/, which patch the renderer
+to inspect figures) and tests marked `fresh_plots` (the ones that compare bytes of two
+renderings) always draw, and what they draw is not kept. ROBODYN_FRESH_PLOTS=1 draws
+every plot in every test.
 """
 
 from __future__ import annotations
@@ -37,13 +38,15 @@ def _memoized(draw: Callable[..., str]) -> Callable[..., str]:
     """`draw`, answering from the memo while `active` (see the module)."""
     @functools.wraps(draw)
     def plot(*args: object, **kwargs: object) -> str:
+        if not active:  # drawn, and not kept: the test may have patched the renderer
+            return draw(*args, **kwargs)
         try:
             key = hashlib.sha256(pickle.dumps(
                 (draw.__module__, draw.__qualname__, args, sorted(kwargs.items())),
                 protocol=5)).hexdigest()
         except Exception:  # not picklable (a model, a lambda): drawn
             return draw(*args, **kwargs)
-        if not active or key not in _drawn:  # a fresh drawing is kept for later tests
+        if key not in _drawn:
             if len(_drawn) >= LIMIT:
                 _drawn.clear()
             _drawn[key] = draw(*args, **kwargs)

@@ -35,8 +35,7 @@ def _identify(folder, *extra: str):
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory):
     """A perturbed ir6's run identified twice into an HTML report and once into Markdown
-    (the two pages drawn afresh, since their bytes are compared; the Markdown report's
-    plots are the first page's, support_plots)."""
+    (the two pages drawn afresh, since their bytes are compared)."""
     folder = tmp_path_factory.mktemp("identify-report")
     rng = np.random.default_rng(12)
     truth = truth_of(perturbed(IR6.read_text(), rng), rng)
