@@ -57,14 +57,25 @@ def _memoized(draw: Callable[..., str]) -> Callable[..., str]:
 
 
 @contextlib.contextmanager
-def fresh() -> Iterator[None]:
-    """Draw every plot within, whatever the test (for fixtures that compare renderings)."""
+def _memo(on: bool) -> Iterator[None]:
+    """The memo on or off within, whatever the test."""
     global active
-    before, active = active, False
+    before, active = active, on
     try:
         yield
     finally:
         active = before
+
+
+def fresh() -> contextlib.AbstractContextManager[None]:
+    """Every plot within drawn (for a fixture whose renderings' bytes are compared)."""
+    return _memo(False)
+
+
+def shared() -> contextlib.AbstractContextManager[None]:
+    """The memo's answers within, whatever the test: for a fixture of tests/render/ that
+    writes one report twice, as HTML and Markdown, before any test patches the renderer."""
+    return _memo(True)
 
 
 def install() -> list[str]:

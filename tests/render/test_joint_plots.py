@@ -17,6 +17,7 @@ from click.testing import CliRunner
 from robodyn.cli import cli
 from robodyn.render.plots import BLUE, ORANGE
 
+import support_plots
 from support import DATA, EVIL_JOINT
 
 SIMULATE = ["simulate", "two_link_arm", "--q0", "0 0", "--controller", "pd-gravity",
@@ -51,8 +52,9 @@ def simulated(tmp_path_factory):  # type: ignore[no-untyped-def]
     invoke(*SIMULATE, "-o", str(run))
     invoke("inverse", "two_link_arm", "--trajectory", str(run), "-o", str(tau))
     made = report("two_link_arm", trajectory=str(run))
-    for page in ("r.html", "r.md"):
-        write_report(made, str(folder / page), [str(run)])
+    with support_plots.shared():  # the Markdown page's plots are the HTML page's
+        for page in ("r.html", "r.md"):
+            write_report(made, str(folder / page), [str(run)])
     return run, tau, folder / "r.html", folder / "r.md", made
 
 
@@ -244,8 +246,9 @@ def hostile_run(hostile, tmp_path_factory):  # type: ignore[no-untyped-def]
     from robodyn.reports.pages import write_report
 
     made = report(str(urdf), trajectory=str(run))
-    for page in ("hostile.html", "hostile.md"):
-        write_report(made, str(folder / page), [str(urdf), str(run)])
+    with support_plots.shared():  # the Markdown page's plots are the HTML page's
+        for page in ("hostile.html", "hostile.md"):
+            write_report(made, str(folder / page), [str(urdf), str(run)])
     return folder / "hostile.html", folder / "hostile.md"
 
 

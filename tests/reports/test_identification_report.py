@@ -35,17 +35,17 @@ def _identify(folder, *extra: str):
 @pytest.fixture(scope="module")
 def reports(tmp_path_factory):
     """A perturbed ir6's run identified twice into an HTML report and once into Markdown
-    (the two pages drawn afresh, since their bytes are compared)."""
+    (the second page drawn afresh, since the two pages' bytes are compared; the Markdown
+    report's plots are the first page's)."""
     folder = tmp_path_factory.mktemp("identify-report")
     rng = np.random.default_rng(12)
     truth = truth_of(perturbed(IR6.read_text(), rng), rng)
     noisy_run(folder / "fit.csv", truth, rng, seconds=20, rate=100)
-    for name in ("a.html", "b.html"):
-        with support_plots.fresh():
+    for name, plots in (("a.html", support_plots.shared), ("b.html", support_plots.fresh),
+                        ("a.md", support_plots.shared)):
+        with plots():
             done = _identify(folder, "--report", str(folder / name))
         assert done.exit_code == 0, done.output
-    done = _identify(folder, "--report", str(folder / "a.md"))
-    assert done.exit_code == 0, done.output
     return folder
 
 
