@@ -82,6 +82,25 @@ def test_log_axes_are_labelled_without_mathtext():
     assert {"10⁻⁴", "10⁻¹⁶"} <= labels
 
 
+@pytest.mark.parametrize(("top", "minor"), [(10.0, True), (1e3, True), (1.1e3, False),
+                                            (1e5, False)])
+def test_log_axes_have_minor_ticks_over_at_most_three_decades(top, minor):
+    """Minor ticks (2–9 × 10ᵏ) where the axis spans ≤ 3 decades, as matplotlib places
+    them there; none over more (unlabelled marks, most of a spectrum's drawing time)."""
+    from matplotlib.ticker import LogLocator
+
+    with plots.figure(3.0, 2.0) as fig:
+        ax = fig.add_subplot()
+        plots.log_y(ax)
+        ax.plot([0.0, 1.0], [1.0, top])
+        ax.set_ylim(1.0, top)
+        ours = list(ax.yaxis.get_minorticklocs())
+        ax.yaxis.set_minor_locator(LogLocator(10.0, subs="auto"))
+        theirs = list(ax.yaxis.get_minorticklocs())
+    assert len(theirs) > 0
+    assert ours == (theirs if minor else [])
+
+
 def test_plain_log_labels_match_matplotlibs_mathtext():
     """Each form of matplotlib's scientific log label becomes the same number in text."""
     from matplotlib.ticker import LogFormatterSciNotation

@@ -18,7 +18,7 @@ import io
 import math
 import re
 import warnings
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -33,6 +33,7 @@ BLUE, ORANGE, RED, GREY, GREEN = "#1f5fa8", "#d9730d", "#b00020", "#6b6b6b", "#1
 WIDTH = 7.0  # [in] of a full-width figure
 PANEL = (2.3, 1.75)  # [in] of one small multiple
 COLUMNS = 3
+MINOR_DECADES = 3.0  # a log axis spanning more decades has no minor ticks
 _METADATA = re.compile(r"\s*<metadata>.*?</metadata>", re.S)
 _MATHDEFAULT = re.compile(r"\$\\mathdefault\{(.*)\}\$")
 _EXPONENT = re.compile(r"\^\{(-?\d+)\}")
@@ -93,8 +94,11 @@ def plain_log_label(label: str) -> str:
 
 def log_y(ax: Axes) -> None:
     """A log-scale y axis labelled in plain text (see the module): matplotlib's log
-    locators and its scientific-notation labels, written without mathtext."""
-    from matplotlib.ticker import LogFormatterSciNotation
+    locators and its scientific-notation labels, written without mathtext; minor ticks
+    (2–9 × 10ᵏ) only where the axis spans at most `MINOR_DECADES` decades, where they
+    carry labels or help read a value. Over more, they are unlabelled marks, 8 a decade,
+    and drawing them was 40% of a 6-panel residual spectrum's time."""
+    from matplotlib.ticker import LogFormatterSciNotation, LogLocator
 
     class PlainLogFormatter(LogFormatterSciNotation):
         """`LogFormatterSciNotation`'s labels as plain text."""
@@ -102,9 +106,20 @@ def log_y(ax: Axes) -> None:
         def __call__(self, x: float, pos: int | None = None) -> str:
             return plain_log_label(super().__call__(x, pos))
 
+    class FewDecadesMinorLocator(LogLocator):
+        """matplotlib's minor log locator, with no ticks on an axis spanning more than
+        `MINOR_DECADES` decades."""
+
+        def __call__(self) -> Sequence[float]:
+            low, high = sorted(self.axis.get_view_interval()) if self.axis else (0, 0)
+            if low > 0 and math.log10(high / low) > MINOR_DECADES:
+                return []
+            return super().__call__()
+
     ax.set_yscale("log")
     ax.yaxis.set_major_formatter(PlainLogFormatter(10.0))
     ax.yaxis.set_minor_formatter(PlainLogFormatter(10.0, labelOnlyBase=False))
+    ax.yaxis.set_minor_locator(FewDecadesMinorLocator(10.0, subs="auto"))
 
 
 def svg_text(fig: Figure) -> str:
