@@ -136,3 +136,19 @@ def test_titles_are_placed_as_matplotlib_places_them(monkeypatch, scale):
     monkeypatch.setitem(plots._STYLE, "axes.titley", None)  # matplotlib's default
     assert fixed == [holding_plot(_holding(scale), None),
                      energy_plot(t, scale * t**2, -scale * t, 1e-4, scale)]
+
+
+@pytest.mark.parametrize("values", [[0.0, 1.0], [1e-8, 3e-8], [1e8, 5e8], [1000.0, 1000.001],
+                                    [-2e-9, 7e-9]])
+def test_an_offset_is_seen_as_updating_the_ticks_shows_it(values):
+    """Whether a y multiplier or offset sits above the axes is decided from the
+    formatter's offset for the locator's ticks, without updating every tick: the same
+    answer as after matplotlib updates the tick labels."""
+    with plots.figure(3.0, 2.0) as fig:
+        ax = fig.add_subplot()
+        ax.plot([0.0, 1.0], values)
+        ours = plots._above(ax)
+        ax.yaxis.get_majorticklabels()  # matplotlib's update of the ticks and the offset
+        offset = ax.yaxis.get_major_formatter().get_offset()
+    assert ours == bool(offset)
+    assert ours == (values[0] != 0.0)

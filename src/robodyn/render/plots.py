@@ -151,9 +151,13 @@ def _above(ax: Axes) -> bool:
     """Whether an axis draws text above the axes, where a title sits: a y offset or
     multiplier (from the ticks at the axes' present size), or x tick labels or a label
     at the top."""
-    ax.yaxis.get_majorticklabels()  # updates the ticks and the formatter's offset
+    formatter = ax.yaxis.get_major_formatter()
+    # the formatter's offset, as updating the ticks sets it (`Axis._update_ticks` formats
+    # the locator's locations), without laying out a label per tick: that is done once,
+    # by the layout, instead of once more here
+    formatter.format_ticks(list(ax.yaxis.get_majorticklocs()))
     offset = ax.yaxis.get_visible() and ax.yaxis.offsetText.get_visible() and \
-        ax.yaxis.get_major_formatter().get_offset()
+        formatter.get_offset()
     return bool(offset) or ax.xaxis.get_ticks_position() in ("top", "unknown") or \
         ax.xaxis.get_label_position() == "top"
 
