@@ -32,7 +32,9 @@ VALUES = st.recursive(LEAVES, lambda inner: st.lists(inner, max_size=4)
                       max_leaves=25)
 
 
-@settings(max_examples=1500, deadline=None)
+# 300 examples: every key and leaf is json's own text (`dumps` calls json for them), so
+# what varies is the layout walker's nesting, which values of up to 25 leaves cover
+@settings(max_examples=300, deadline=None)
 @given(VALUES)
 def test_the_text_is_what_json_writes(value):
     assert dumps(value) == json_dumps(value)
