@@ -126,16 +126,16 @@ def try_repo(hook: Path, robots: Path, python_path: str,
 @pytest.mark.slow
 def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
     """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
-    and passes good.urdf."""
+    and finds nothing in good.urdf, checked in the same run (one run: try-repo builds
+    its environment afresh each time, the whole cost of the test)."""
     hook, robots = repositories
     python_path = dependencies(robots.parent / "dependencies")
-    good = try_repo(hook, robots, python_path, "urdf/good.urdf")
-    assert good.returncode == 0, good.stdout + good.stderr
-    assert "robodyn check" in good.stdout and "Passed" in good.stdout
-    bad = try_repo(hook, robots, python_path, "urdf/bad.urdf", "urdf/good.urdf")
-    assert bad.returncode == 1, bad.stdout + bad.stderr
-    assert "Failed" in bad.stdout and "I003 error triangle-inequality" in bad.stdout
-
+    run = try_repo(hook, robots, python_path, "urdf/bad.urdf", "urdf/good.urdf")
+    assert run.returncode == 1, run.stdout + run.stderr
+    assert "robodyn check" in run.stdout and "Failed" in run.stdout
+    bad, good = run.stdout.split("urdf/bad.urdf\n")[1].split("urdf/good.urdf\n")
+    assert "I003 error triangle-inequality" in bad
+    assert good.startswith("  no findings\n") and "checked 2 files: 1 error" in good
 
 
 def test_the_hooks_dependencies_path_offers_no_robodyn(tmp_path):
