@@ -52,8 +52,13 @@ def _memoized(draw: Callable[..., str]) -> Callable[..., str]:
             _drawn[key] = draw(*args, **kwargs)
         return _drawn[key]
 
-    plot.__wrapped_plot__ = draw  # type: ignore[attr-defined]
-    return plot
+    return plot  # functools.wraps: plot.__wrapped__ is `draw`
+
+
+def memoized(function: object) -> bool:
+    """Whether a function is a plot wrapped by `install` (its code is this module's)."""
+    code = getattr(function, "__code__", None)
+    return code is not None and code.co_filename == __file__
 
 
 @contextlib.contextmanager
@@ -87,7 +92,7 @@ def install() -> list[str]:
         for attribute, value in list(vars(module).items()):
             if (attribute.endswith("_plot") and callable(value)
                     and getattr(value, "__module__", None) == name
-                    and not hasattr(value, "__wrapped_plot__")):
+                    and not memoized(value)):
                 originals[id(value)] = value
     wrapped = {key: _memoized(draw) for key, draw in originals.items()}
     for name, module in list(sys.modules.items()):

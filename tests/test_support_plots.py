@@ -12,7 +12,7 @@ from robodyn.reports import diagnostics, holding
 
 import support_plots
 
-pytestmark = pytest.mark.skipif(not hasattr(plots.spectrum_plot, "__wrapped_plot__"),
+pytestmark = pytest.mark.skipif(not support_plots.memoized(plots.spectrum_plot),
                                 reason="ROBODYN_FRESH_PLOTS=1: no memo installed")
 
 
@@ -29,7 +29,7 @@ def test_the_memo_gives_the_drawings_bytes_and_draws_new_inputs(monkeypatch):
     assert changed != first and len(saved) == 2
     monkeypatch.setattr(support_plots, "active", False)
     assert plots.spectrum_plot(spectrum, 1e4) == first and len(saved) == 3
-    direct = plots.spectrum_plot.__wrapped_plot__(spectrum, 1e4)  # type: ignore[attr-defined]
+    direct = plots.spectrum_plot.__wrapped__(spectrum, 1e4)  # type: ignore[attr-defined]
     assert direct == first and len(saved) == 4
 
 
@@ -38,7 +38,8 @@ def test_every_plot_is_wrapped_where_the_reports_call_it():
     for module in (plots, joint_plots, identification_plots):
         for name, value in vars(module).items():
             if name.endswith("_plot") and callable(value):
-                assert hasattr(value, "__wrapped_plot__"), (module.__name__, name)
+                assert support_plots.memoized(value), (module.__name__, name)
     assert diagnostics.spectrum_plot is plots.spectrum_plot
     assert holding.holding_plot is joint_plots.holding_plot
-    assert hasattr(holding.capacity_plot, "__wrapped_plot__")
+    assert support_plots.memoized(holding.capacity_plot)
+    assert not support_plots.memoized(plots.spectrum_plot.__wrapped__)  # type: ignore[attr-defined]

@@ -290,7 +290,6 @@ write_report(report("two_link_arm", trajectory=sys.argv[2]), sys.argv[1], [sys.a
 """  # as `simulated` makes its pages
 
 
-@pytest.mark.fresh_plots
 def test_reports_of_a_run_are_byte_identical_across_processes(simulated, tmp_path):
     """The same run's report made by another Python process (its own hash seed, none of
     this one's state) as by this one: the same bytes, page and plots."""
