@@ -124,7 +124,7 @@ def try_repo(hook: Path, robots: Path, python_path: str,
 
 
 @pytest.mark.slow
-def test_try_repo_fails_on_a_bad_urdf_and_passes_a_good_one(repositories):
+def test_try_repo_fails_on_a_bad_urdf_and_finds_nothing_in_a_good_one(repositories):
     """The hook, installed as pre-commit installs it, fails on bad.urdf (an I003 error)
     and finds nothing in good.urdf, checked in the same run (one run: try-repo builds
     its environment afresh each time, the whole cost of the test)."""
