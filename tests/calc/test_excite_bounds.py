@@ -55,8 +55,8 @@ def test_a_large_robot_is_refused_up_front_with_the_numbers(tmp_path):
 
 
 def test_the_search_is_judged_by_the_measured_cost_of_an_evaluation(tmp_path):
-    """budget: 12 joints at the defaults (109 evaluations per iteration, 60 iterations)
-    pass at 5 ms an evaluation (~33 s) and are refused at 50 ms, with --max-seconds in
+    """budget: 12 joints at the defaults (62 evaluations per iteration, 60 iterations)
+    pass at 5 ms an evaluation (~22 s) and are refused at 50 ms, with --max-seconds in
     the hint; a larger --max-seconds allows them."""
     from robodyn.calc.excite import _bounds, _family, budget
 
@@ -65,7 +65,8 @@ def test_the_search_is_judged_by_the_measured_cost_of_an_evaluation(tmp_path):
     budget(robot, family, bounds, 100, MAX_SECONDS)(0.005)
     with pytest.raises(InputError, match=r"50 ms per evaluation as measured") as refused:
         budget(robot, family, bounds, 100, MAX_SECONDS)(0.05)
-    assert "give --max-seconds 3" in refused.value.hint  # 109 × 60 × 0.05 s ≈ 330 s
+    assert "62 evaluations per iteration" in str(refused.value)
+    assert "give --max-seconds 19" in refused.value.hint  # 62 × 60 × 0.05 s + QPs ≈ 190 s
     budget(robot, family, bounds, 100, 400.0)(0.05)
 
 
@@ -126,11 +127,13 @@ def test_a_trajectory_beyond_a_limit_is_refused_and_not_written(tmp_path, monkey
 
 
 def test_the_cost_estimate_grows_with_every_factor():
-    """The estimate: linear in iterations, growing in joints, harmonics and samples."""
+    """The estimate: linear in iterations, growing in joints, harmonics and samples (the
+    gradient's evaluations grow with the joints, not the harmonics: those grow SLSQP's
+    subproblem)."""
     base = estimated_seconds(6, 5, 100, 2400)
     assert estimated_seconds(6, 5, 100, 2400, iterations=30) == pytest.approx(base / 2)
     assert estimated_seconds(12, 5, 100, 2400) > 4 * base  # twice the evaluations, each twice
-    assert estimated_seconds(6, 10, 100, 2400) > 1.9 * base
+    assert estimated_seconds(6, 10, 100, 2400) > 1.05 * base
     assert estimated_seconds(6, 5, 200, 4800) == pytest.approx(2 * base)
     assert estimated_seconds(6, 5, 100, 2400) < MAX_SECONDS  # ir6's default runs
 

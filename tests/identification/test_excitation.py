@@ -6,7 +6,16 @@ import numpy as np
 import pytest
 
 import robodyn
-from robodyn.identification.excitation import Bounds, Fourier, condition_number, optimise
+from robodyn.identification.excitation import (
+    Bounds,
+    Fourier,
+    Regressor,
+    condition_number,
+    optimise,
+    random_coefficients,
+)
+
+from support import DATA
 
 FAMILY = Fourier(harmonics=4, base_frequency=0.2, duration=5.0)
 
@@ -75,3 +84,45 @@ def test_the_same_seed_gives_the_same_trajectory(arm_excitation):
     robot, bounds, found = arm_excitation
     again = optimise(robot.model, FAMILY, bounds, found.samples, seed=3)
     assert np.array_equal(again.coefficients, found.coefficients)
+
+
+@pytest.mark.parametrize("robot_name", ["two_link_arm", "ir6", "scara", "mimic_chain"])
+def test_the_gradient_is_the_derivative_of_log_kappa(robot_name, rng):
+    """`log_condition_gradient` carried through the basis (what SLSQP is given) equals
+    central differences of log κ in the coefficients, the columns' norms moving with them,
+    on fixed base columns (a revolute and prismatic arm; a mimic joint follows its
+    driver), to 1e-6 of its largest entry."""
+    from scipy.optimize._numdiff import approx_derivative
+
+    path = str(DATA / "mimic_chain.urdf") if robot_name == "mimic_chain" else robot_name
+    model = robodyn.load(path).model
+    n = len(model.joints)
+    bounds = Bounds(np.full(n, -0.8), np.full(n, 0.8), np.full(n, 1.5), np.full(n, np.inf))
+    samples = np.arange(60) * FAMILY.duration / 60
+    x = random_coefficients(FAMILY, bounds, rng, samples)
+    regressor = Regressor(model)
+    regressor.choose_columns(regressor.stacked(*FAMILY.states(x, samples)))
+    P, V, A = FAMILY.basis(samples)
+
+    def log_kappa(flat: np.ndarray) -> float:
+        return float(np.log(regressor.condition(*FAMILY.states(flat.reshape(x.shape),
+                                                                samples))))
+
+    gq, gv, ga = regressor.log_condition_gradient(*FAMILY.states(x, samples))
+    analytic = (gq.T @ P + gv.T @ V + ga.T @ A).ravel()
+    numeric = approx_derivative(log_kappa, x.ravel(), method="3-point", rel_step=1e-5)
+    assert np.abs(analytic - numeric).max() <= 1e-6 * np.abs(numeric).max()
+    assert np.abs(numeric).max() > 0.01  # a gradient that could be wrong
+
+
+def test_a_singular_regressor_has_no_slope():
+    """Where κ is infinite (a joint that never moves: its columns are 0), the objective
+    is flat and the gradient zero rather than NaN."""
+    model = robodyn.load("two_link_arm").model
+    samples = np.arange(40) * FAMILY.duration / 40
+    x = np.zeros((2, FAMILY.size))
+    x[0, 1:] = 0.3
+    regressor = Regressor(model)
+    regressor.columns = np.arange(regressor.stacked(*FAMILY.states(x, samples)).shape[1])
+    slopes = regressor.log_condition_gradient(*FAMILY.states(x, samples))
+    assert all(np.array_equal(s, np.zeros((40, 2))) for s in slopes)

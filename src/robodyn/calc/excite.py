@@ -23,6 +23,7 @@ from robodyn.identification.excitation import (
     Fourier,
     amplitude_scale,
     clear,
+    evaluations_per_iteration,
     optimise,
     scaled,
 )
@@ -102,7 +103,7 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
     from scipy import linalg, optimize  # noqa: F401
     from threadpoolctl import threadpool_limits
 
-    try:  # one BLAS thread: SLSQP's path (finite differences of SVDs) depends on the
+    try:  # one BLAS thread: SLSQP's path (SVDs and their gradients) depends on the
         # summation order, so the same seed gives the same trajectory in the API too,
         # on its first call (scipy brings an OpenBLAS of its own beside numpy's)
         with threadpool_limits(limits=1, user_api="blas"):
@@ -209,13 +210,14 @@ def _rows(family: Fourier, rate: float, joints: int) -> int:
 def estimated_seconds(joints: int, harmonics: int, samples: int, constraints: int,
                       iterations: int = MAX_ITERATIONS, evaluation: float | None = None
                       ) -> float:
-    """The search's worst case [s]: SLSQP's finite differences take one objective
-    evaluation per free coefficient (n (2K − 1)) and iteration, each `evaluation` [s]
-    (None: the cost model's upper bound on a 2-core machine)."""
+    """The search's worst case [s]: per iteration the objective and its gradient, the
+    regressor at 5n + 2 states per sample (`evaluations_per_iteration`), each
+    `evaluation` [s] (None: the cost model's upper bound on a 2-core machine), and
+    SLSQP's subproblem over the n (2K − 1) coefficients."""
     variables = joints * (2 * harmonics - 1)
     if evaluation is None:
         evaluation = evaluation_bound(joints, samples)
-    return iterations * ((variables + 1) * evaluation
+    return iterations * (evaluations_per_iteration(joints) * evaluation
                          + QP_SECONDS * constraints * variables ** 2)
 
 
@@ -248,8 +250,8 @@ def _check_starts(robot: RobotLike, family: Fourier, bounds: Bounds, samples: in
             f"{robot.source}: excite's random starts and first iteration "
             f"would take up to ~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics "
             f"= {n * family.size} coefficients, {samples} samples: a {samples * n} × "
-            f"{13 * n} regressor per evaluation, {n * family.size + 1} evaluations per "
-            f"iteration); at most {limit:g} s (--max-seconds)",
+            f"{13 * n} regressor per evaluation, {evaluations_per_iteration(n)} evaluations "
+            f"per iteration); at most {limit:g} s (--max-seconds)",
             _way_out(seconds))
 
 
@@ -272,7 +274,7 @@ def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limi
                 f"~{seconds:.0f} s ({n} joints × {family.harmonics} harmonics = "
                 f"{n * family.size} coefficients, {samples} samples: a {samples * n} × "
                 f"{13 * n} regressor, {evaluation * 1e3:.3g} ms per evaluation as measured, "
-                f"{n * family.size + 1} evaluations per iteration{checked}, up to "
+                f"{evaluations_per_iteration(n)} evaluations per iteration{checked}, up to "
                 f"{MAX_ITERATIONS} iterations); at most {limit:g} s (--max-seconds)",
                 _way_out(seconds))
     return check

@@ -18,7 +18,10 @@ joint, the columns of a rotor inertia (q̈), viscous (q̇) and Coulomb (sign q̇
 the base columns are chosen once by a QR decomposition with column pivoting of the
 regressor stacked over random states. scipy's SLSQP minimises log κ from the best of
 the seeded random starts, with the limits as linear constraints on the samples and an
-optional clearance (self-collision, ground) as a nonlinear one.
+optional clearance (self-collision, ground) as a nonlinear one. Its gradient is the
+singular values' (`Regressor.log_condition_gradient`): the regressor at 5n + 1 states per
+sample, where finite differences in the n (2K − 1) coefficients took an SVD and the
+regressor of every sample per coefficient (solo12 at the defaults: 16 → 6 s).
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ if TYPE_CHECKING:
 
 RANDOM_SETS = 20  # random coefficient sets compared against (and the starts tried)
 SHRINK = 0.8  # amplitude factor per step while a trajectory is not clear
+STATE_STEP = 1e-5  # [rad|m] the central difference of the regressor in q (~ε^⅓)
 
 
 class Clearance(Protocol):
@@ -138,24 +142,23 @@ class Regressor:
         self.data = model.model.createData()
         self.columns: np.ndarray | None = None  # the base columns, once chosen
 
-    def stacked(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """The full regressor (M·n, 10·bodies + 3n) of states (M, n) of the user's joints
-        [rad|m, /s, /s²], Gᵀ Y per sample (mimic joints follow their drivers)."""
+    def inertial(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+        """Pinocchio's inertial regressor (M, n, 10·bodies) of states (M, n) of the user's
+        joints [rad|m, /s, /s²], Gᵀ Y per sample (mimic joints follow their drivers)."""
         robot = self.model
         configurations = robot.configurations(q)
         v, a = robot.expand(qd), robot.expand(qdd)
-        M, n = q.shape
-        inertial = 10 * (robot.model.njoints - 1)
-        W = np.zeros((M, n, inertial + 3 * n))
-        eye = np.eye(n)
-        for i in range(M):
-            Y = pin.computeJointTorqueRegressor(robot.model, self.data, configurations[:, i],
-                                                v[i], a[i])
-            W[i, :, :inertial] = robot.reduce(Y.T).T
-        W[:, :, inertial:inertial + n] = qdd[:, :, None] * eye
-        W[:, :, inertial + n:inertial + 2 * n] = qd[:, :, None] * eye
-        W[:, :, inertial + 2 * n:] = np.sign(qd)[:, :, None] * eye
-        return W.reshape(M * n, -1)
+        Y = np.empty((len(q), robot.model.nv, 10 * (robot.model.njoints - 1)))
+        for i in range(len(q)):
+            Y[i] = pin.computeJointTorqueRegressor(robot.model, self.data, configurations[:, i],
+                                                   v[i], a[i])
+        return np.swapaxes(robot.reduce(np.swapaxes(Y, 1, 2)), 1, 2)
+
+    def stacked(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+        """The full regressor (M·n, 10·bodies + 3n) of states (M, n) of the user's joints
+        [rad|m, /s, /s²]: the inertial columns, then per joint its rotor inertia (q̈),
+        viscous (q̇) and Coulomb (sign q̇) friction columns."""
+        return _with_friction(self.inertial(q, qd, qdd), qd, qdd)
 
     def choose_columns(self, W: np.ndarray) -> np.ndarray:
         """The base columns of a well-excited stacked regressor (sorted), by the rank
@@ -169,6 +172,64 @@ class Regressor:
         assert self.columns is not None
         return condition_number(self.stacked(q, qd, qdd)[:, self.columns])
 
+    def log_condition_gradient(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+                               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """d log κ / d(q, q̇, q̈) (each (M, n)) at the states (zeros where κ is inf).
+
+        With W̃ = S D⁻¹ (S the base columns, D their norms) and σ = uᵀ W̃ v a simple
+        singular value, dσ = Σ G ∘ dS with G = u ṽᵀ − σ W̃ diag(v ∘ ṽ), ṽ = D⁻¹ v (the
+        second term is the columns' norms moving). dS by state: the inertial columns are
+        quadratic in q̇ and linear in q̈ (central and forward differences of unit steps
+        are exact there), central differences of `STATE_STEP` in q; the friction columns
+        are q̈, q̇ (slope 1) and sign q̇ (slope 0)."""
+        assert self.columns is not None
+        M, n = q.shape
+        zeros = np.zeros((M, n))
+        base = self.inertial(q, qd, qdd)
+        width = base.shape[2] + 3 * n
+        S = _with_friction(base, qd, qdd)[:, self.columns]
+        norms = np.linalg.norm(S, axis=0)
+        if not (norms > 0).all():
+            return zeros, zeros, zeros
+        scaled = S / norms
+        U, sigma, Vt = np.linalg.svd(scaled, full_matrices=False)
+        if not sigma[-1] > 0:
+            return zeros, zeros, zeros
+        G = np.zeros_like(S)
+        for k, sign in ((0, 1.0), (-1, -1.0)):
+            v = Vt[k] / norms
+            G += sign / sigma[k] * (np.outer(U[:, k], v) - sigma[k] * scaled * (Vt[k] * v))
+        H = np.zeros((M * n, width))
+        H[:, self.columns] = G
+        H = H.reshape(M, n, width)
+        inertial = base.shape[2]
+        h_inertial = H[:, :, :inertial]
+        gq, gv, ga = zeros.copy(), zeros.copy(), zeros.copy()
+        for j in range(n):
+            step = np.zeros(n)
+            step[j] = STATE_STEP
+            plus = self.inertial(q + step, qd, qdd)
+            minus = self.inertial(q - step, qd, qdd)
+            gq[:, j] = np.einsum("mrc,mrc->m", h_inertial, plus - minus) / (2 * STATE_STEP)
+            step[j] = 1.0
+            plus = self.inertial(q, qd + step, qdd)
+            minus = self.inertial(q, qd - step, qdd)
+            gv[:, j] = np.einsum("mrc,mrc->m", h_inertial, plus - minus) / 2 + H[
+                :, j, inertial + n + j]
+            ga[:, j] = np.einsum("mrc,mrc->m", h_inertial,
+                                 self.inertial(q, qd, qdd + step) - base) + H[:, j, inertial + j]
+        return gq, gv, ga
+
+
+def _with_friction(inertial: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
+    """The inertial regressor (M, n, p) stacked (M·n, p + 3n) with each joint's rotor
+    inertia (q̈), viscous (q̇) and Coulomb (sign q̇) friction columns."""
+    M, n = qd.shape
+    eye = np.eye(n)
+    W = np.concatenate([inertial, qdd[:, :, None] * eye, qd[:, :, None] * eye,
+                        np.sign(qd)[:, :, None] * eye], axis=2)
+    return W.reshape(M * n, -1)
+
 
 def condition_number(W: np.ndarray) -> float:
     """κ = σ_max/σ_min of W with each column scaled to unit norm (inf when singular)."""
@@ -177,6 +238,13 @@ def condition_number(W: np.ndarray) -> float:
         return float("inf")
     sigma = np.linalg.svd(W / norms, compute_uv=False)
     return float(sigma[0] / sigma[-1]) if sigma[-1] > 0 else float("inf")
+
+
+def evaluations_per_iteration(joints: int) -> int:
+    """The regressor's evaluations (over every sample) an SLSQP iteration costs: the
+    objective once, and its gradient (`Regressor.log_condition_gradient`) at the states
+    and 5 n nearby ones."""
+    return 5 * joints + 2
 
 
 def amplitude_scale(family: Fourier, x: np.ndarray, bounds: Bounds, t: np.ndarray
@@ -305,11 +373,19 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
         kappa = regressor.condition(*family.states(flat.reshape(shape), samples))
         return float(np.log(kappa)) if np.isfinite(kappa) else 1e3
 
+    P, V, A = family.basis(samples)
+
+    def gradient(flat: np.ndarray) -> np.ndarray:  # q = P xⱼ, q̇ = V xⱼ, q̈ = A xⱼ
+        gq, gv, ga = regressor.log_condition_gradient(*family.states(flat.reshape(shape),
+                                                                     samples))
+        return (gq.T @ P + gv.T @ V + ga.T @ A).ravel()
+
     constraints: list[dict[str, object]] = [_linear_limits(family, bounds, samples)]
     if clearance is not None:
         constraints.append(_clearance_constraint(clearance, family, samples, shape))
     constraints += list(extra)
-    answer = minimize(objective, best.ravel(), method="SLSQP", constraints=constraints,
+    answer = minimize(objective, best.ravel(), jac=gradient, method="SLSQP",
+                      constraints=constraints,
                       options={"maxiter": max_iterations, "ftol": 1e-4})
     x = answer.x.reshape(shape)
     x = scaled(x, np.minimum(1.0, amplitude_scale(family, x, bounds, samples)))
