@@ -246,3 +246,57 @@ def test_redundant_contacts_a_state_moves_apart_are_refused():
                                contacts=QUADRUPED_FEET)
         forces = np.concatenate([c["force"] for c in result.info["contacts"]])
         assert np.abs(forces).max() < 9.8 * 9.81  # no internal force beyond the weight
+
+
+def _kkt(model, q, v, tau, frames):
+    """q̈ and the minimum-norm forces of M q̈ + h = τ + Jᵀ λ, J q̈ = −J̇ q̇ for point
+    contacts (LOCAL_WORLD_ALIGNED), from numpy's least squares on Pinocchio's M, h, J."""
+    import pinocchio as pin
+
+    data = model.createData()
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    h = pin.nonLinearEffects(model, data, q, v)
+    pin.computeJointJacobians(model, data, q)
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    ids = [model.getFrameId(frame) for frame in frames]
+    J = np.vstack([pin.getFrameJacobian(model, data, i, pin.LOCAL_WORLD_ALIGNED)[:3]
+                   for i in ids])
+    gamma = np.concatenate([pin.getFrameClassicalAcceleration(
+        model, data, i, pin.LOCAL_WORLD_ALIGNED).linear for i in ids])
+    K = np.block([[M, J.T], [J, np.zeros((len(J), len(J)))]])
+    solution = np.linalg.lstsq(K, np.r_[tau - h, -gamma], rcond=1e-12)[0]
+    return solution[:model.nv], -solution[model.nv:], J
+
+
+def test_redundant_contacts_give_the_exact_accelerations_and_minimum_norm_forces():
+    """The quadruped's 2-joint legs on four point contacts: J (12 rows) has rank 11, so
+    the contacts are redundant. At states that keep them (q̇ in J's null space) and
+    random τ, q̈ and the forces equal the KKT system's least-squares solution (q̈ unique,
+    λ of least norm) to 1e-10 relative. Pinocchio's proximal iterations at μ = 1e-3 missed
+    q̈ by up to 4e-7 relative (their 500 iterations not converged), which drifted the
+    README's stance's feet 7e-5 m in 0.3 s whatever the step."""
+    import scipy.linalg
+
+    from robodyn.dynamics.contacts import constrained_forward
+
+    robot = load("quadruped", base="floating", friction=False).model
+    contacts = [Contact(frame, "point") for frame in QUADRUPED_FEET]
+    rng = np.random.default_rng(1)
+    errors = []
+    for _ in range(12):
+        joints = np.array([0.5, -1.1, 0.6, -1.2, 0.6, -1.2, 0.7, -1.3]) + rng.normal(0, 0.1, 8)
+        q = np.r_[0.0, 0.0, 0.35, 0.0, 0.0, 0.0, 1.0, joints]
+        _, _, J = _kkt(robot.model, q, np.zeros(14), np.zeros(14), QUADRUPED_FEET)
+        null = scipy.linalg.null_space(J)
+        v = null @ rng.normal(0, 1, null.shape[1])
+        tau = np.r_[np.zeros(6), rng.normal(0, 5, 8)]
+        a_ref, f_ref, J = _kkt(robot.model, q, v, tau, QUADRUPED_FEET)
+        assert np.linalg.matrix_rank(J) == 11
+        a, forces, redundant = constrained_forward(robot, q, v, tau, contacts)
+        assert redundant
+        errors.append((np.abs(a - a_ref).max() / np.abs(a_ref).max(),
+                       np.abs(forces - f_ref).max() / np.abs(f_ref).max()))
+    worst_a, worst_f = np.max(errors, axis=0)
+    assert worst_a < 1e-10 and worst_f < 1e-9, (worst_a, worst_f)

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from robodyn.dynamics.terms import symmetric
 from robodyn.errors import InputError, ModelError, OptionError
 from robodyn.model import RobotModel
 
@@ -41,6 +42,11 @@ BALANCE = 1e-9  # relative residual of the base rows above which nothing balance
 FACETS = 64  # faces of the pyramid inscribed in each friction cone
 UP = (0.0, 0.0, 1.0)  # the ground's normal unless a contact gives its own (world axes)
 LARGEST_MU = 1e6  # a pose needing more friction than this is not held by friction
+#: Pinocchio's proximal parameter for redundant contacts: small, so that its iterations
+#: hold the frames still (J q̈ = −J̇ q̇) even where the contacts' rank changes along the
+#: motion; 1e-3 left a quadruped's feet on the README's stance drifting 7e-5 m in 0.3 s
+#: whatever the step.
+REDUNDANT_MU = 1e-9
 MOTION = 1e-9  # a contact frame moving faster than this (relative) violates the contact
 
 
@@ -432,11 +438,18 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
     datas = [c.createData() for c in constraints]
     J = jacobian(robot, q, contacts)
     redundant = np.linalg.matrix_rank(J, tol=1e-10 * max(1.0, float(np.abs(J).max()))) < len(J)
-    settings = (pin.ProximalSettings(1e-12, 1e-3, 500) if redundant
+    settings = (pin.ProximalSettings(1e-12, REDUNDANT_MU, 500) if redundant
                 else pin.ProximalSettings(1e-14, 0.0, 1))
     pin.initConstraintDynamics(model, data, constraints, datas)
     a = np.array(pin.constraintDynamics(model, data, q, v, tau, constraints, datas, settings))
     forces = np.array(data.lambda_c)
+    if redundant and np.isfinite(a).all():
+        # The proximal iterations' forces carry what they did not converge (and, where
+        # the redundant contacts' J̇ q̇ leaves J's range, grow with each iteration): the
+        # forces are the minimum-norm solution of Jᵀ λ = M q̈ + h − τ of the q̈ found.
+        M = symmetric(pin.crba(model, data, q))
+        h = np.array(pin.nonLinearEffects(model, data, q, v))
+        forces = np.linalg.lstsq(J.T, M @ a + h - tau, rcond=1e-12)[0]
     if not (np.isfinite(a).all() and np.isfinite(forces).all()):
         raise ModelError(f"{robot.description.path}: the constrained dynamics are not finite: "
                          "the mass matrix is singular or the contacts conflict")
