@@ -422,8 +422,9 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
     """q̈ (Pinocchio's) and the contact forces on the robot for applied forces `tau`.
 
     Pinocchio's constraintDynamics with rigid contacts anchored where the frames are (the
-    contacts must not move: J q̇ = 0); redundant contacts are solved by its proximal
-    iterations, which converge to the minimum-norm forces.
+    contacts must not move: J q̇ = 0); for redundant contacts q̈ comes from its proximal
+    iterations (μ = `REDUNDANT_MU`) and the forces are the minimum-norm solution of
+    Jᵀ λ = M q̈ + h − τ.
 
     Returns:
         q̈ (nv), the stacked forces (world axes), and whether the contacts were redundant.
