@@ -8,7 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robodyn.calc.clearance import Clearance, covering
+from robodyn.calc import clearance as module
+from robodyn.calc.clearance import MAX_SPHERES_PER_SHAPE, Clearance, covering, sphere_count
 from robodyn.description.load import load_description, parse_description
 from robodyn.description.records import Geometry, Pose
 from robodyn.model import build_model
@@ -242,3 +243,74 @@ def test_pair_gaps_are_the_least_over_every_sphere_pair(rng):
     for _ in range(2):
         gaps = clearance.per_sample(positions)[:, len(clearance.grounded):]
         np.testing.assert_allclose(gaps, expected, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("size, shape", [((1.0, 0.0, 0.0), "box"), ((0.0, 0.0, 2.0), "box"),
+                                         ((1.0, 1e-9, 1e-9), "box"), ((1e-12, 1000.0), "cylinder"),
+                                         ((0.01, 1.0), "cylinder")])
+def test_a_shape_far_longer_than_wide_gets_at_most_the_cap_of_spheres(size, shape, rng):
+    """A box of zero or 1e-9 m thickness, or a cylinder 1e15 times longer than wide, was
+    covered by a sphere per width (10⁹ of them: 24 GB, then the kernel killed excite): it
+    gets at most MAX_SPHERES_PER_SHAPE larger spheres, counted before any is made, that
+    still contain every point of it."""
+    geometry = Geometry("collision", shape, size, Pose((0.1, 0.0, 0.2), (0.3, 0.2, 0.1)))
+    centres, radii = covering(geometry)
+    assert len(radii) == sphere_count(geometry) <= MAX_SPHERES_PER_SHAPE
+    if shape == "box":
+        half = np.asarray(size) / 2
+        local = rng.uniform(-half, half, (2000, 3))
+    else:
+        radius, length = size
+        angle = rng.uniform(0, 2 * np.pi, 2000)
+        local = np.column_stack([radius * np.cos(angle), radius * np.sin(angle),
+                                 rng.uniform(-length / 2, length / 2, 2000)])
+    points = local @ geometry.origin.rotation().T + np.asarray(geometry.origin.xyz)
+    scale = max(size)
+    distance = np.linalg.norm(points[:, None, :] - centres[None], axis=2)
+    assert (distance <= radii[None] + 1e-12 * scale).any(axis=1).all()
+
+
+def test_too_many_spheres_check_nothing_and_say_so(monkeypatch):
+    """A robot whose primitives would take more covering spheres than MAX_SPHERES (here
+    lowered to 2; the arm's three take 3) makes none and checks nothing; excite's summary
+    says why instead of claiming there are no primitives."""
+    from robodyn.calc.excite import _collision_words
+
+    monkeypatch.setattr(module, "MAX_SPHERES", 2)
+    clearance = _clearance(_arm())
+    assert clearance.too_many == 3 and clearance.bodies == [] and not clearance.checked
+    assert clearance.per_sample(np.zeros((4, 2))).shape == (4, 0)
+    assert _collision_words(clearance, None) == (
+        "not checked: the collision primitives take 3 covering spheres, more than 2048")
+
+
+def test_samples_are_judged_in_bounded_chunks_with_the_same_answers(monkeypatch, rng):
+    """ir6 over 50 poses (10 at the reference, then random) with CHUNK lowered so that 3
+    samples are judged at a time (and at most that many reach `_gaps`): the clearances,
+    the per-sample values, the gradient and the first contact are those of one chunk,
+    exactly; a contact in a later
+    chunk is timed from its own sample."""
+    import robodyn
+
+    model = robodyn.load("ir6").model
+    clearance = Clearance(model, np.zeros(len(model.joints)))
+    positions = rng.uniform(-2.5, 2.5, (50, len(model.joints)))
+    positions[:10] = 0.0  # the reference: clear, so the first contact is in a later chunk
+    t = np.arange(50) * 0.1
+    whole = (clearance(positions), clearance.per_sample(positions),
+             clearance.gradient(positions), clearance.first_contact(t, positions))
+    widest = max(len(clearance._radii), len(clearance._sphere_pairs(clearance.pairs)[0]))
+    monkeypatch.setattr(module, "CHUNK", 3 * widest)
+    seen = []
+    gaps = clearance._gaps
+    monkeypatch.setattr(clearance, "_gaps", lambda p, pairs: seen.append(len(p)) or gaps(p, pairs))
+    chunked = (clearance(positions), clearance.per_sample(positions),
+               clearance.gradient(positions), clearance.first_contact(t, positions))
+    assert max(seen) == 3
+    np.testing.assert_array_equal(chunked[0], whole[0])
+    np.testing.assert_array_equal(chunked[1], whole[1])
+    for a, b in zip(chunked[2], whole[2], strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert chunked[3] == whole[3] and whole[3] is not None
+    late = np.flatnonzero((whole[1] < 0).any(axis=1))[0]
+    assert late >= 10 and whole[3].endswith(f"at t = {t[late]:.4g} s")

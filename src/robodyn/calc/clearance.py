@@ -9,10 +9,16 @@ pairs that may: links carried by the same joint or by a joint and its parent, an
 that already overlap (or lie below the ground) at the reference configuration (the
 middle of the joint ranges), which the URDF's shapes draw in contact. Collision meshes
 are not checked (said so).
+
+Memory is bounded whatever the file: a primitive gets at most `MAX_SPHERES_PER_SHAPE`
+spheres (a longer one gets larger spheres: still a cover), a robot's primitives at most
+`MAX_SPHERES` in all (beyond, nothing is checked and the summary says why; counted before
+any sphere is made), and samples are judged in chunks of `CHUNK` sphere distances.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -23,6 +29,10 @@ from robodyn.description.records import Geometry
 
 if TYPE_CHECKING:
     from robodyn.model.robot_model import RobotModel
+
+MAX_SPHERES_PER_SHAPE = 32  # a box or cylinder 32 times longer than wide gets larger ones
+MAX_SPHERES = 2048  # a robot's covering spheres: 2 M pairs at the reference (anymal: 190)
+CHUNK = 1_000_000  # sphere distances (or centres) held at once: ~24 MB a temporary
 
 
 @dataclass(frozen=True)
@@ -51,13 +61,29 @@ def covering(shape: Geometry) -> tuple[np.ndarray, np.ndarray]:
             axis = int(np.argmax(extents))
             across = float(np.hypot(*np.delete(extents, axis)) / 2)
         length = extents[axis]
-        count = max(1, int(np.ceil(length / max(across, 1e-9))))
+        count = sphere_count(shape)
         along = -length / 2 + length * (np.arange(count) + 0.5) / count
         centres = np.zeros((count, 3))
         centres[:, axis] = along
         radii = np.full(count, np.hypot(across, length / (2 * count)))
     rotation, offset = shape.origin.rotation(), np.asarray(shape.origin.xyz, dtype=float)
     return centres @ rotation.T + offset, radii
+
+
+def sphere_count(shape: Geometry) -> int:
+    """How many spheres `covering` gives a primitive (counted before any is made): one for
+    a sphere, else one per width along the longest axis, at most `MAX_SPHERES_PER_SHAPE`."""
+    if shape.shape == "sphere":
+        return 1
+    if shape.shape == "cylinder":
+        length, across = float(shape.size[1]), float(shape.size[0])
+    else:
+        extents = np.asarray(shape.size, dtype=float)
+        axis = int(np.argmax(extents))
+        length, across = float(extents[axis]), float(np.hypot(*np.delete(extents, axis)) / 2)
+    if not length / MAX_SPHERES_PER_SHAPE < across:  # also NaN
+        return MAX_SPHERES_PER_SHAPE
+    return max(1, int(np.ceil(length / across)))
 
 
 class Clearance:
@@ -75,13 +101,19 @@ class Clearance:
         self.data = model.model.createData()
         self.bodies: list[Spheres] = []
         self.skipped_meshes: list[str] = []
+        self.too_many: int | None = None  # the covering spheres, when over MAX_SPHERES
+        chosen = []
         for link in model.description.links:
             shapes = [g for g in link.geometries if g.role == "collision"]
             if any(g.shape == "mesh" for g in shapes):
                 self.skipped_meshes.append(link.name)
             shapes = [g for g in shapes if g.shape in ("sphere", "box", "cylinder")]
-            if not shapes or not model.model.existFrame(link.name, pin.FrameType.BODY):
-                continue
+            if shapes and model.model.existFrame(link.name, pin.FrameType.BODY):
+                chosen.append((link, shapes))
+        total = sum(sphere_count(g) for _, shapes in chosen for g in shapes)
+        if total > MAX_SPHERES:
+            self.too_many, chosen = total, []
+        for link, shapes in chosen:
             frame = int(model.model.getFrameId(link.name, pin.FrameType.BODY))
             parts = [covering(g) for g in shapes]
             self.bodies.append(Spheres(link.name, frame, int(model.model.frames[frame].parentJoint),
@@ -108,13 +140,25 @@ class Clearance:
         return bool(self.grounded or self.pairs)
 
     def __call__(self, positions: np.ndarray) -> np.ndarray:
-        return self.per_sample(positions).min(axis=0)
+        least = np.full(len(self.grounded) + len(self.pairs), np.inf)
+        for _, values in self._chunks(positions):
+            least = np.minimum(least, values.min(axis=0))
+        return least
 
     def per_sample(self, positions: np.ndarray) -> np.ndarray:
         """(M, C): each checked link's height above the ground and each checked pair's
         gap [m], at each sample."""
-        ground, gaps = self._gaps(positions, self.pairs)
-        return np.hstack([ground[:, self.grounded], gaps])
+        return np.vstack([values for _, values in self._chunks(positions)])
+
+    def _chunks(self, positions: np.ndarray) -> Iterator[tuple[int, np.ndarray]]:
+        """(first sample, `per_sample` of the samples from it) over chunks of samples
+        whose sphere distances (and centres) number at most `CHUNK`."""
+        pairs = len(self._sphere_pairs(self.pairs)[0]) if self.pairs else 0
+        widest = max(len(self._radii), pairs, 1)
+        rows = max(1, CHUNK // widest)
+        for start in range(0, max(len(positions), 1), rows):
+            ground, gaps = self._gaps(positions[start:start + rows], self.pairs)
+            yield start, np.hstack([ground[:, self.grounded], gaps])
 
     def gradient(self, positions: np.ndarray, step: float = 1e-7
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -135,17 +179,19 @@ class Clearance:
     def first_contact(self, t: np.ndarray, positions: np.ndarray) -> str | None:
         """The first sample's contact in words ("forearm_link and the ground at t = 2.3
         s"), or None when the run is clear."""
-        values = self.per_sample(positions)
-        hit = np.flatnonzero((values < 0).any(axis=1))
-        if not len(hit):
-            return None
-        index = int(np.flatnonzero(values[hit[0]] < 0)[0])
+        for start, values in self._chunks(positions):
+            hit = np.flatnonzero((values < 0).any(axis=1))
+            if len(hit):
+                return f"{self._touching(values[hit[0]])} at t = {t[start + hit[0]]:.4g} s"
+        return None
+
+    def _touching(self, values: np.ndarray) -> str:
+        """The first clearance below 0 of one sample's (C,), in words."""
+        index = int(np.flatnonzero(values < 0)[0])
         if index < len(self.grounded):
-            what = f"{self.bodies[self.grounded[index]].link} and the ground"
-        else:
-            i, k = self.pairs[index - len(self.grounded)]
-            what = f"{self.bodies[i].link} and {self.bodies[k].link}"
-        return f"{what} at t = {t[hit[0]]:.4g} s"
+            return f"{self.bodies[self.grounded[index]].link} and the ground"
+        i, k = self.pairs[index - len(self.grounded)]
+        return f"{self.bodies[i].link} and {self.bodies[k].link}"
 
     def _world(self, positions: np.ndarray) -> np.ndarray:
         """Every sphere's centre (M, S, 3) [m] in the world at each sample."""

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from robodyn import __version__
-from robodyn.calc.clearance import Clearance
+from robodyn.calc.clearance import MAX_SPHERES, Clearance
 from robodyn.dynamics.batch import inverse_dynamics_batch
 from robodyn.errors import InputError
 from robodyn.identification.excitation import (
@@ -713,6 +713,9 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
 
 def _collision_words(clearance: Clearance, contact: str | None) -> str:
     """What the collision check covered, in words."""
+    if clearance.too_many is not None:
+        return (f"not checked: the collision primitives take {clearance.too_many} covering "
+                f"spheres, more than {MAX_SPHERES}")
     if not clearance.bodies:
         return "not checked: the URDF has no primitive collision geometry"
     words = (f"{len(clearance.pairs)} link pairs and {len(clearance.grounded)} links "
