@@ -56,8 +56,8 @@ def test_a_large_robot_is_refused_up_front_with_the_numbers(tmp_path):
 
 def test_the_search_is_judged_by_the_measured_cost_of_an_evaluation(tmp_path):
     """budget: 12 joints at the defaults (62 evaluations per iteration, 60 iterations)
-    pass at 5 ms an evaluation (~22 s) and are refused at 50 ms, with --max-seconds in
-    the hint; a larger --max-seconds allows them."""
+    pass at 5 ms an evaluation (~36 s with SLSQP's subproblems) and are refused at
+    50 ms, with --max-seconds in the hint; a larger --max-seconds allows them."""
     from robodyn.calc.excite import _bounds, _family, budget
 
     robot = robodyn.load(chain(tmp_path, 12))
@@ -66,7 +66,7 @@ def test_the_search_is_judged_by_the_measured_cost_of_an_evaluation(tmp_path):
     with pytest.raises(InputError, match=r"50 ms per evaluation as measured") as refused:
         budget(robot, family, bounds, 100, MAX_SECONDS)(0.05)
     assert "62 evaluations per iteration" in str(refused.value)
-    assert "give --max-seconds 19" in refused.value.hint  # 62 × 60 × 0.05 s + QPs ≈ 190 s
+    assert "give --max-seconds 20" in refused.value.hint  # 62 × 60 × 0.05 s + QPs ≈ 203 s
     budget(robot, family, bounds, 100, 400.0)(0.05)
 
 
@@ -533,3 +533,16 @@ def test_a_joint_without_an_effort_limit_shows_no_effort_share(tmp_path):
     urdf = _vertical(chain(tmp_path, 2, effort="0"))
     result = robodyn.load(urdf).excite(duration=2.0, harmonics=3)
     assert np.isnan(result["effort_used"]).all()
+
+
+def test_a_joint_loaded_by_the_others_motion_is_not_held_still():
+    """two_link_arm at --margin 0.5 (seed 0): SLSQP's point leaves the shoulder's effort
+    limit on the written rows, mostly by the elbow's motion. The shoulder used to be
+    shrunk ten times and then held still, which left the condition number infinite;
+    standing still does not free a joint its neighbours load (only friction does), so
+    every joint's motion shrinks instead: no joint held, a finite κ, every limit kept."""
+    result = robodyn.load("two_link_arm").excite(duration=2.0, margin=0.5)
+    assert not any("held still" in warning for warning in result.warnings)
+    assert np.isfinite(result.info["condition_number"])
+    used = {c.key: c.values for c in result.columns}
+    assert (used["velocity_used"] > 0.01).all() and (used["effort_used"] <= 1 + 1e-9).all()

@@ -53,7 +53,7 @@ LIMIT_TOLERANCE = 1e-9  # a written row may use 1 + this share of a limit (round
 # evaluations the random starts took (`budget`).
 SAMPLE_SECONDS = 1e-5
 SVD_SECONDS = 3e-10
-QP_SECONDS = 1e-9
+QP_SECONDS = 5e-9  # per iteration: 1.0–1.1e-9 for ir6, ur5, z1, 1.9e-9 ur10, 4.2e-9 panda
 CRITERION = ("condition number of the column-scaled base regressor (Pinocchio's "
              "computeJointTorqueRegressor plus rotor inertia, viscous and Coulomb friction "
              "per joint; base columns by QR with column pivoting) stacked over the samples")
@@ -593,6 +593,7 @@ def _held_centre(robot: RobotLike, bounds: Bounds, effort: np.ndarray
 
 EFFORT_GRID = 20_000  # times where the effort is checked while shrinking, at most
 OWN_SHRINKS = 10  # shrinks of a joint's own motion before it is held still instead
+CREEP = 1e-6  # a joint's motion shrunk this far: still over only by its friction
 WRITTEN_STEPS = 10  # shrinks judged on the written rows, once the grid's pass
 
 
@@ -602,9 +603,11 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
     effort limit on the written rows, and the joints held still for it.
 
     A joint over its limit has its own motion shrunk by `SHRINK`; after `OWN_SHRINKS`
-    shrinks it is held still at q0 (its friction or gravity leaves no effort to move it:
-    at rest its Coulomb friction is 0); while joints are over with their own motion
-    gone, every joint's motion shrinks and q0 moves toward `centre` by the same factor.
+    shrinks it is held still at q0 if standing still brings it within its limit while
+    its motion shrunk to `CREEP` of itself does not (its friction leaves no effort to
+    move it: at rest its Coulomb friction is 0); while joints are over with their own
+    motion gone, or are over for another reason (the others' motion or gravity loads
+    them), every joint's motion shrinks and q0 moves toward `centre` by the same factor.
     The centre holds (`_held_centre`), so this ends within them."""
     held: list[str] = []
     if not np.isfinite(effort).any():
@@ -628,6 +631,17 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
             x[:, 0] = centre + SHRINK * (x[:, 0] - centre)
             continue
         hold = moving & (shrinks >= OWN_SHRINKS)
+        if hold.any():  # held only where any motion of its own, however small, is over
+            # and standing still is not: its Coulomb friction takes its effort; else
+            # (the others' motion or gravity loads it) every joint's motion shrinks
+            within, creeping = (
+                np.abs(_torques(robot, *family.states(scaled(x, np.where(hold, share, 1.0)),
+                                                      grid))).max(axis=0) <= effort
+                for share in (0.0, CREEP))
+            if (hold & ~(within & ~creeping)).any():
+                x = scaled(x, SHRINK)
+                x[:, 0] = centre + SHRINK * (x[:, 0] - centre)
+                continue
         x = scaled(x, np.where(hold, 0.0, np.where(moving, SHRINK, 1.0)))
         shrinks += moving
         held += [robot.joints[j] for j in np.flatnonzero(hold)]
@@ -700,11 +714,10 @@ def _summary(robot: RobotLike, found: Excitation, bounds: Bounds,
     if contact is not None:
         result.warnings.append(f"the trajectory touches: {contact}")
     if not found.converged:
-        start = found.condition >= found.start_condition
         result.warnings.append(
             f"scipy's SLSQP ended without success after {found.iterations} iterations: "
             f"{found.message}; the trajectory is "
-            + ("the best random start" if start else "the best point it reached")
+            + ("the best random start" if found.from_start else "the best point it reached")
             + f" (condition number {found.condition:.6g}; random median "
             f"{float(np.median(random)):.6g}) and keeps every limit with the margin on "
             "every written row (checked); another --seed or --harmonics may do better")

@@ -305,6 +305,8 @@ class Excitation:
         base_columns: how many base columns the regressor has (of `total_columns`).
         iterations, converged, message: what SLSQP said.
         samples: the optimisation samples' times [s]; columns: the base columns.
+        from_start: whether the coefficients are the best random start's (SLSQP's point
+            did no better).
     """
 
     family: Fourier
@@ -319,6 +321,7 @@ class Excitation:
     message: str
     samples: np.ndarray = field(repr=False)
     columns: np.ndarray = field(repr=False)
+    from_start: bool = False
 
     def refitted(self, model: RobotModel, coefficients: np.ndarray) -> Excitation:
         """This excitation with other coefficients (its motion scaled or shrunk after the
@@ -391,11 +394,13 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
     x = scaled(x, np.minimum(1.0, amplitude_scale(family, x, bounds, samples)))
     kept = clear(x, family, samples, clearance)
     kappa = np.inf if kept is None else regressor.condition(*family.states(kept, samples))
-    if kept is None or not kappa < min(random):
+    from_start = kept is None or not kappa < min(random)
+    if from_start:
         kept, kappa = best, min(random)
     return Excitation(family, kept, float(kappa), float(min(random)), random,
                       len(columns), W.shape[1], int(answer.nit),
-                      bool(answer.success), str(answer.message), samples, columns)
+                      bool(answer.success), str(answer.message), samples, columns,
+                      from_start)
 
 
 def _clearance_seconds(clearance: Clearance | None, positions: np.ndarray) -> float:
