@@ -395,7 +395,7 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
     kept = clear(x, family, samples, clearance)
     kappa = np.inf if kept is None else regressor.condition(*family.states(kept, samples))
     from_start = kept is None or not kappa < min(random)
-    if from_start:
+    if kept is None or from_start:
         kept, kappa = best, min(random)
     return Excitation(family, kept, float(kappa), float(min(random)), random,
                       len(columns), W.shape[1], int(answer.nit),
