@@ -30,7 +30,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from robodyn.dynamics.terms import symmetric
 from robodyn.errors import InputError, ModelError, OptionError
 from robodyn.model import RobotModel
 
@@ -448,7 +447,8 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
         # The proximal iterations' forces carry what they did not converge (and, where
         # the redundant contacts' J̇ q̇ leaves J's range, grow with each iteration): the
         # forces are the minimum-norm solution of Jᵀ λ = M q̈ + h − τ of the q̈ found.
-        M = symmetric(pin.crba(model, data, q))
+        M = pin.crba(model, data, q)  # its upper triangle
+        M = np.triu(M) + np.triu(M, 1).T
         h = np.array(pin.nonLinearEffects(model, data, q, v))
         forces = np.linalg.lstsq(J.T, M @ a + h - tau, rcond=1e-12)[0]
     if not (np.isfinite(a).all() and np.isfinite(forces).all()):
