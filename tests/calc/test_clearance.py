@@ -314,3 +314,34 @@ def test_samples_are_judged_in_bounded_chunks_with_the_same_answers(monkeypatch,
     assert chunked[3] == whole[3] and whole[3] is not None
     late = np.flatnonzero((whole[1] < 0).any(axis=1))[0]
     assert late >= 10 and whole[3].endswith(f"at t = {t[late]:.4g} s")
+
+
+def test_links_on_fixed_joints_are_placed_through_their_joint(rng):
+    """Links carried by fixed joints (spheres at offsets, origins rotated) are placed
+    through the moving joint that carries them: every checked height and gap equals the
+    one from Pinocchio's own frame placements (oMf), sphere by sphere, over random poses."""
+    import pinocchio as pin
+
+    extra = "".join(
+        f'<link name="f{i}">{_sphere(f"0.1 {0.05 * i} 0.02", 0.03)}</link>'
+        f'<joint name="fj{i}" type="fixed"><parent link="{("link1", "link2")[i % 2]}"/>'
+        f'<child link="f{i}"/><origin xyz="0.3 0 {0.1 * i}" rpy="0.3 {0.2 * i} 0.1"/></joint>'
+        for i in range(4))
+    clearance = _clearance(_arm(extra=extra))
+    model = clearance.model
+    positions = rng.uniform(-1.0, 1.0, (9, 2))
+    data = model.model.createData()
+    expected = []
+    for q in positions:
+        pin.framesForwardKinematics(model.model, data, model.configuration(q))
+        world = [b.centres @ data.oMf[b.frame].rotation.T + data.oMf[b.frame].translation
+                 for b in clearance.bodies]
+        heights = [float((w[:, 2] - b.radii).min()) for w, b in zip(world, clearance.bodies,
+                                                                     strict=True)]
+        gaps = [min(np.linalg.norm(a - c) - ra - rc
+                    for a, ra in zip(world[i], clearance.bodies[i].radii, strict=True)
+                    for c, rc in zip(world[k], clearance.bodies[k].radii, strict=True))
+                for i, k in clearance.pairs]
+        expected.append([heights[i] for i in clearance.grounded] + gaps)
+    assert len(clearance.bodies) == 7 and clearance.pairs and clearance.grounded
+    np.testing.assert_allclose(clearance.per_sample(positions), expected, rtol=0, atol=1e-12)

@@ -123,6 +123,18 @@ class Clearance:
                                       for k, b in enumerate(self.bodies)] or [np.zeros(0, int)])
         self._local = np.vstack([b.centres for b in self.bodies] or [np.zeros((0, 3))])
         self._radii = np.concatenate([b.radii for b in self.bodies] or [np.zeros(0)])
+        # each sphere's centre in the frame of the joint that carries its link: a sample
+        # needs the joints' placements only (fewer than the links: fixed ones share them)
+        frames = model.model.frames
+        in_joint = [b.centres @ frames[b.frame].placement.rotation.T
+                    + frames[b.frame].placement.translation for b in self.bodies]
+        self._in_joint = np.vstack(in_joint or [np.zeros((0, 3))])
+        joints, carrier = np.unique(np.array([b.joint for b in self.bodies], dtype=int),
+                                    return_inverse=True)
+        self._joints = [int(j) for j in joints]  # Pinocchio's oMi takes Python ints
+        self._carrier = carrier.reshape(-1)[self._owner] if len(self.bodies) else self._owner
+        self._first_sphere = np.concatenate(
+            [[0], np.cumsum([len(b.radii) for b in self.bodies])[:-1]]).astype(int)
         self._pairs_key: tuple[tuple[int, int], ...] | None = None
         self._pairs_spheres = (np.zeros(0, int), np.zeros(0, int), np.zeros(0, int))
         everything = [(i, k) for i in range(len(self.bodies)) for k in range(i)]
@@ -196,15 +208,14 @@ class Clearance:
     def _world(self, positions: np.ndarray) -> np.ndarray:
         """Every sphere's centre (M, S, 3) [m] in the world at each sample."""
         model, data = self.model.model, self.data
-        frames = [b.frame for b in self.bodies]
         configurations = self.model.configurations(positions)
-        placements = np.empty((configurations.shape[1], len(frames), 3, 4))
+        placements = np.empty((configurations.shape[1], len(self._joints), 3, 4))
         for i, column in enumerate(configurations.T):
-            pin.framesForwardKinematics(model, data, column)
-            for k, frame in enumerate(frames):
-                placements[i, k] = data.oMf[frame].homogeneous[:3]
-        chosen = placements[:, self._owner]
-        return (np.einsum("mspq,sq->msp", chosen[..., :3], self._local)
+            pin.forwardKinematics(model, data, column)
+            for k, joint in enumerate(self._joints):
+                placements[i, k] = data.oMi[joint].homogeneous[:3]
+        chosen = placements[:, self._carrier]
+        return (np.einsum("mspq,sq->msp", chosen[..., :3], self._in_joint)
                 + chosen[..., 3])
 
     def _gaps(self, positions: np.ndarray, pairs: list[tuple[int, int]]
@@ -216,7 +227,7 @@ class Clearance:
             return np.zeros((M, 0)), np.zeros((M, len(pairs)))
         world = self._world(positions)
         low = world[:, :, 2] - self._radii
-        ground = np.column_stack([low[:, self._owner == k].min(axis=1) for k in range(count)])
+        ground = np.minimum.reduceat(low, self._first_sphere, axis=1)  # a body's are in a row
         gaps = np.full((M, len(pairs)), np.inf)
         if pairs:
             first, second, starts = self._sphere_pairs(pairs)
@@ -231,17 +242,17 @@ class Clearance:
         """The sphere indices of body pairs, pair after pair, and where each pair's
         sphere pairs start (every body has a sphere); kept for the pairs last asked."""
         key = tuple(pairs)
-        if self._pairs_key != key:
-            first, second, starts, count = [], [], [], 0
-            for i, k in pairs:
-                a, b = np.flatnonzero(self._owner == i), np.flatnonzero(self._owner == k)
-                first.append(np.repeat(a, len(b)))
-                second.append(np.tile(b, len(a)))
-                starts.append(count)
-                count += len(a) * len(b)
+        if self._pairs_key != key:  # a body's spheres are consecutive (`_owner`)
+            counts = np.bincount(self._owner, minlength=len(self.bodies))
+            offsets = np.concatenate([[0], np.cumsum(counts)[:-1]])
+            i, k = np.array(pairs, dtype=int).reshape(-1, 2).T
+            sizes = counts[i] * counts[k]
+            starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+            within = np.arange(int(sizes.sum())) - np.repeat(starts, sizes)
+            across = np.repeat(counts[k], sizes)
             self._pairs_key = key
-            self._pairs_spheres = (np.concatenate(first), np.concatenate(second),
-                                   np.array(starts))
+            self._pairs_spheres = (np.repeat(offsets[i], sizes) + within // across,
+                                   np.repeat(offsets[k], sizes) + within % across, starts)
         return self._pairs_spheres
 
 
