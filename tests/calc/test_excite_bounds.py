@@ -546,3 +546,36 @@ def test_a_joint_loaded_by_the_others_motion_is_not_held_still():
     assert np.isfinite(result.info["condition_number"])
     used = {c.key: c.values for c in result.columns}
     assert (used["velocity_used"] > 0.01).all() and (used["effort_used"] <= 1 + 1e-9).all()
+
+
+def test_the_random_starts_are_judged_by_their_pace():
+    """optimise reports each random start (how many, the seconds so far); raising there
+    stops it. `_starts_within` refuses when the starts so far, at their pace, put all 20
+    over --max-seconds: minitaur's 450 covering spheres took 110 s of starts before its
+    search was refused at --max-seconds 30; one 4.7 s start now says ~94 s."""
+    from robodyn.calc.clearance import Clearance
+    from robodyn.calc.excite import _bounds, _family, _starts_within
+    from robodyn.identification.excitation import RANDOM_SETS, optimise
+
+    robot = robodyn.load("two_link_arm")
+    family, bounds = _family(2.0, 3, None), _bounds(robot, 0.1, None)
+    seen: list[tuple[int, float]] = []
+    optimise(robot.model, family, bounds, np.linspace(0, 2, 50, endpoint=False),
+             max_iterations=1, starting=lambda done, seconds: seen.append((done, seconds)))
+    assert [done for done, _ in seen] == list(range(1, RANDOM_SETS + 1))
+    seconds = [s for _, s in seen]
+    assert seconds == sorted(seconds)
+    check = _starts_within(robot, Clearance(robot.model, bounds.start), 30.0)
+    check(10, 2.0)  # 4 s for the 20
+    with pytest.raises(InputError, match=r"20 random starts would take ~94 s \(1 took 4\.7 s") \
+            as refused:
+        check(1, 4.7)
+    assert "at most 30 s (--max-seconds)" in str(refused.value)
+    assert "give --max-seconds 94" in refused.value.hint
+    with pytest.raises(InputError, match="stopped"):
+        optimise(robot.model, family, bounds, np.linspace(0, 2, 50, endpoint=False),
+                 starting=_stop)
+
+
+def _stop(done: int, seconds: float) -> None:
+    raise InputError("stopped")

@@ -147,6 +147,11 @@ class Clearance:
                       and gap > 0]
 
     @property
+    def spheres(self) -> int:
+        """How many covering spheres the checked links have."""
+        return len(self._radii)
+
+    @property
     def checked(self) -> bool:
         """Whether anything is checked (links with primitives that can collide)."""
         return bool(self.grounded or self.pairs)

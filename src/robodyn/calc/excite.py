@@ -114,7 +114,8 @@ def excite(robot: RobotLike, *, duration: Value = 10.0, harmonics: int = 5,
                              clearance=checked, max_iterations=MAX_ITERATIONS,
                              measured=budget(robot, family, bounds, len(samples), limit,
                                              effort),
-                             extra=_effort_constraint(robot, family, samples, effort))
+                             extra=_effort_constraint(robot, family, samples, effort),
+                             starting=_starts_within(robot, clearance, limit))
     except ValueError as exc:
         raise InputError(f"{robot.source}: {exc}", "lower --margin or check "
                          "the collision shapes") from None
@@ -277,6 +278,26 @@ def budget(robot: RobotLike, family: Fourier, bounds: Bounds, samples: int, limi
                 f"{evaluations_per_iteration(n)} evaluations per iteration{checked}, up to "
                 f"{MAX_ITERATIONS} iterations); at most {limit:g} s (--max-seconds)",
                 _way_out(seconds))
+    return check
+
+
+def _starts_within(robot: RobotLike, clearance: Clearance, limit: float
+                   ) -> Callable[[int, float], None]:
+    """What `optimise` calls after each random start: refuses the search when the starts
+    made so far, at their pace, put all `RANDOM_SETS` over `limit` [s] (each is shrunk
+    until the collision check finds it clear, which on many covering spheres costs the
+    most)."""
+
+    def check(done: int, seconds: float) -> None:
+        projected = seconds * RANDOM_SETS / done
+        if projected > limit:
+            raise InputError(
+                f"{robot.source}: excite's {RANDOM_SETS} random starts would take ~"
+                f"{projected:.0f} s ({done} took {seconds:.3g} s, each shrunk until the "
+                f"collision check of {len(clearance.pairs)} link pairs and "
+                f"{len(clearance.grounded)} links with {clearance.spheres} covering "
+                f"spheres finds it clear); at most {limit:g} s (--max-seconds)",
+                _way_out(projected))
     return check
 
 

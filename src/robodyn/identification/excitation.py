@@ -335,7 +335,8 @@ class Excitation:
 def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.ndarray,
              seed: int = 0, clearance: Clearance | None = None, max_iterations: int = 60,
              measured: Callable[[float, float], None] | None = None,
-             extra: Sequence[dict[str, object]] = ()) -> Excitation:
+             extra: Sequence[dict[str, object]] = (),
+             starting: Callable[[int, float], None] | None = None) -> Excitation:
     """The member of the family of least regressor condition number within the bounds.
 
     Args:
@@ -349,6 +350,9 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
             took (the mean over the random starts' κ) and the seconds the clearance costs
             per iteration (its value twice and its gradient, at the start; 0 without
             one); it may raise to stop there.
+        starting: called after each random start with how many are made and the seconds
+            they took (each is shrunk until clear: the clearance may cost most); it may
+            raise to stop there.
 
     Raises:
         ValueError: no random start is clear of collisions.
@@ -357,8 +361,12 @@ def optimise(model: RobotModel, family: Fourier, bounds: Bounds, samples: np.nda
 
     regressor = Regressor(model)
     rng = np.random.default_rng(seed)
-    starts = [random_coefficients(family, bounds, rng, samples, clearance)
-              for _ in range(RANDOM_SETS)]
+    starts: list[np.ndarray | None] = []
+    began = time.perf_counter()
+    for _ in range(RANDOM_SETS):
+        starts.append(random_coefficients(family, bounds, rng, samples, clearance))
+        if starting is not None:
+            starting(len(starts), time.perf_counter() - began)
     usable = [x for x in starts if x is not None]
     if not usable:
         raise ValueError("no random trajectory of the family is clear of collisions")
