@@ -4,6 +4,7 @@ its reports, a browser) are made once per run."""
 from __future__ import annotations
 
 import os
+import tempfile
 
 # One BLAS thread in every test process, as robodyn's console script runs (cli.main): the
 # suite's two pytest-xdist workers fill both cores, and OpenBLAS's idle threads spin on
@@ -95,11 +96,22 @@ def rng() -> np.random.Generator:
     return np.random.default_rng(20261212)
 
 
+@pytest.fixture(scope="session")
+def _folders(tmp_path_factory):  # type: ignore[no-untyped-def]
+    """Where the tests that do not ask for `tmp_path` get their empty folders."""
+    return tmp_path_factory.mktemp("elsewhere")
+
+
 @pytest.fixture(autouse=True)
-def elsewhere(tmp_path, monkeypatch):  # type: ignore[no-untyped-def]
+def elsewhere(request, monkeypatch, _folders):  # type: ignore[no-untyped-def]
     """Each test runs in its own empty folder: nothing it (or MuJoCo's log) writes lands
-    in the source tree, and no pyproject.toml of the checkout configures check."""
-    monkeypatch.chdir(tmp_path)
+    in the source tree, and no pyproject.toml of the checkout configures check. A test
+    that asks for `tmp_path` runs in it; the others in a folder of their own made by
+    `tempfile.mkdtemp` (a pytest `tmp_path` costs ~0.8 ms a test: 3.6 CPU-s a run)."""
+    if "tmp_path" in request.fixturenames:
+        monkeypatch.chdir(request.getfixturevalue("tmp_path"))
+    else:
+        monkeypatch.chdir(tempfile.mkdtemp(dir=_folders))
 
 
 @pytest.fixture(scope="session")
