@@ -9,10 +9,9 @@ import pinocchio as pin
 
 from robodyn.checks.context import Target
 from robodyn.checks.measures import HINTS, Worst, definiteness, joint_line
-from robodyn.dynamics.terms import symmetric
 from robodyn.errors import RobodynError
 from robodyn.findings import Finding
-from robodyn.model import RobotModel, build_model
+from robodyn.model import RobotModel, build_model, symmetric
 
 
 def check_coupled(target: Target, poses: np.ndarray) -> Iterator[Finding]:

@@ -32,8 +32,8 @@ from robodyn.checks.measures import (
     relative,
 )
 from robodyn.checks.sampling import sample_positions
-from robodyn.dynamics.terms import symmetric
 from robodyn.findings import Finding
+from robodyn.model import symmetric
 
 if TYPE_CHECKING:
     from robodyn.model import RobotModel

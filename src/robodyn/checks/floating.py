@@ -20,8 +20,9 @@ from robodyn.checks.context import Target
 from robodyn.description.stance import read_stance
 from robodyn.dynamics.base import BaseState, rotation
 from robodyn.dynamics.contacts import Contact
-from robodyn.dynamics.terms import inverse_dynamics, symmetric
+from robodyn.dynamics.terms import inverse_dynamics
 from robodyn.findings import Finding, Severity
+from robodyn.model import symmetric
 from robodyn.results import format_number
 
 EXACT = 1e-9

@@ -14,7 +14,7 @@ import pinocchio as pin
 from robodyn.dynamics.simulation.integrators import Chart
 from robodyn.dynamics.simulation.integrators import step as advance
 from robodyn.errors import NameNotFound
-from robodyn.model import RobotModel
+from robodyn.model import RobotModel, symmetric
 
 #: Pinocchio's joints whose configuration space is curved (not a vector space, nor SO(2)).
 CURVED = ("JointModelFreeFlyer", "JointModelSpherical", "JointModelPlanar")
@@ -83,8 +83,7 @@ def simulate(robot: RobotModel, start: np.ndarray, integrator: str, dt: float,
         if unlocked:
             return np.asarray(pin.aba(model, data, q, v, tau))
         # locked joints keep q̇ = q̈ = 0, so the free ones obey M_ff q̈_f = −(C q̇ + g)_f
-        M = np.asarray(pin.crba(model, data, q))
-        M = np.triu(M) + np.triu(M, 1).T
+        M = symmetric(pin.crba(model, data, q))
         bias = np.asarray(pin.nonLinearEffects(model, data, q, v))
         a = np.zeros(model.nv)
         a[free] = np.linalg.solve(M[np.ix_(free, free)], -bias[free])

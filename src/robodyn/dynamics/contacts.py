@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from robodyn.errors import InputError, ModelError, OptionError
-from robodyn.model import RobotModel
+from robodyn.model import RobotModel, symmetric
 
 if TYPE_CHECKING:
     from scipy.optimize import OptimizeResult
@@ -447,8 +447,7 @@ def constrained_forward(robot: RobotModel, q: np.ndarray, v: np.ndarray, tau: np
         # The proximal iterations' forces carry what they did not converge (and, where
         # the redundant contacts' J̇ q̇ leaves J's range, grow with each iteration): the
         # forces are the minimum-norm solution of Jᵀ λ = M q̈ + h − τ of the q̈ found.
-        M = pin.crba(model, data, q)  # its upper triangle
-        M = np.triu(M) + np.triu(M, 1).T
+        M = symmetric(pin.crba(model, data, q))
         h = np.array(pin.nonLinearEffects(model, data, q, v))
         forces = np.linalg.lstsq(J.T, M @ a + h - tau, rcond=1e-12)[0]
     if not (np.isfinite(a).all() and np.isfinite(forces).all()):

@@ -18,10 +18,10 @@ import pinocchio as pin
 from robodyn.dynamics.base import BaseState, full_velocity, world_acceleration
 from robodyn.dynamics.base import configuration as base_configuration
 from robodyn.dynamics.contacts import Contact, constrained_forward
-from robodyn.dynamics.terms import friction_forces, symmetric
+from robodyn.dynamics.terms import friction_forces
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError, ModelError
-from robodyn.model import RobotModel
+from robodyn.model import RobotModel, symmetric
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from robodyn.model import RobotModel
+from robodyn.model import RobotModel, symmetric
 
 if TYPE_CHECKING:
     from robodyn.dynamics.base import BaseState
@@ -77,12 +77,6 @@ def friction_torques(robot: RobotModel, velocities: np.ndarray) -> np.ndarray:
         velocities: (…, n) user joint velocities [rad/s] or [m/s].
     """
     return robot.reduce(friction_forces(robot, robot.expand(velocities)))
-
-
-def symmetric(upper: np.ndarray) -> np.ndarray:
-    """The symmetric matrix of Pinocchio's crba, which fills only the upper triangle."""
-    upper = np.asarray(upper)
-    return np.triu(upper) + np.triu(upper, 1).T
 
 
 def mass_matrix(robot: RobotModel, positions: np.ndarray) -> np.ndarray:

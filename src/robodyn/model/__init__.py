@@ -26,9 +26,10 @@ from robodyn.model.robot_model import (
     ModelJoint,
     Payload,
     RobotModel,
+    symmetric,
 )
 from robodyn.model.urdfdom import _urdfdom_words, captured_stderr
 
 __all__ = ["BASES", "IDENTITY_POSE", "MAX_JOINTS", "MOVING_TYPES", "STANDARD_GRAVITY",
            "Loads", "ModelJoint", "Payload", "RobotModel", "_urdfdom_words", "build_model",
-           "captured_stderr"]
+           "captured_stderr", "symmetric"]

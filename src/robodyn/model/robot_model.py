@@ -99,6 +99,12 @@ class Loads(NamedTuple):
     joint_friction: Mapping[str, Mapping[str, float]] = _NONE
 
 
+def symmetric(upper: np.ndarray) -> np.ndarray:
+    """The symmetric matrix of Pinocchio's crba, which fills only the upper triangle."""
+    upper = np.asarray(upper)
+    return np.triu(upper) + np.triu(upper, 1).T
+
+
 class RobotModel:
     """A description with its (uncoupled) Pinocchio model, data and joint coupling.
 

@@ -22,10 +22,9 @@ from robodyn.dynamics.simulation.whole_body import (
     _base_columns,
     require_contacts,
 )
-from robodyn.dynamics.terms import symmetric
 from robodyn.dynamics.wrench import Wrench
 from robodyn.errors import InputError
-from robodyn.model import build_model
+from robodyn.model import build_model, symmetric
 
 FEET = [Contact(f"{leg}_foot") for leg in ("FL", "FR", "HL", "HR")]
 STANCE = np.array([0.3, -0.6] * 4)

@@ -30,10 +30,9 @@ from robodyn.dynamics.simulation.floating_plant import (
     FloatingPlant,
     friction_torques,
 )
-from robodyn.dynamics.terms import symmetric
 from robodyn.dynamics.wrench import Wrench, wrench_forces
 from robodyn.errors import InputError
-from robodyn.model import RobotModel
+from robodyn.model import RobotModel, symmetric
 
 
 def require_contacts(controller: str, contacts: list[Contact]) -> None:
