@@ -52,15 +52,7 @@ def covering(shape: Geometry) -> tuple[np.ndarray, np.ndarray]:
     if shape.shape == "sphere":
         centres, radii = np.zeros((1, 3)), np.array([shape.size[0]])
     else:
-        if shape.shape == "cylinder":
-            extents = np.array([2 * shape.size[0], 2 * shape.size[0], shape.size[1]])
-            axis = 2
-            across = shape.size[0]
-        else:  # box
-            extents = np.asarray(shape.size, dtype=float)
-            axis = int(np.argmax(extents))
-            across = float(np.hypot(*np.delete(extents, axis)) / 2)
-        length = extents[axis]
+        axis, length, across = _long_axis(shape)
         count = sphere_count(shape)
         along = -length / 2 + length * (np.arange(count) + 0.5) / count
         centres = np.zeros((count, 3))
@@ -75,15 +67,20 @@ def sphere_count(shape: Geometry) -> int:
     a sphere, else one per width along the longest axis, at most `MAX_SPHERES_PER_SHAPE`."""
     if shape.shape == "sphere":
         return 1
-    if shape.shape == "cylinder":
-        length, across = float(shape.size[1]), float(shape.size[0])
-    else:
-        extents = np.asarray(shape.size, dtype=float)
-        axis = int(np.argmax(extents))
-        length, across = float(extents[axis]), float(np.hypot(*np.delete(extents, axis)) / 2)
+    _, length, across = _long_axis(shape)
     if not length / MAX_SPHERES_PER_SHAPE < across:  # also NaN
         return MAX_SPHERES_PER_SHAPE
     return max(1, int(np.ceil(length / across)))
+
+
+def _long_axis(shape: Geometry) -> tuple[int, float, float]:
+    """A box's or cylinder's longest axis (a cylinder's is its own, z), its length and the
+    half-width across it [m] (a box's half-diagonal of the other two sides)."""
+    if shape.shape == "cylinder":
+        return 2, float(shape.size[1]), float(shape.size[0])
+    extents = np.asarray(shape.size, dtype=float)
+    axis = int(np.argmax(extents))
+    return axis, float(extents[axis]), float(np.hypot(*np.delete(extents, axis)) / 2)
 
 
 class Clearance:
@@ -121,7 +118,6 @@ class Clearance:
                                        np.concatenate([r for _, r in parts])))
         self._owner = np.concatenate([np.full(len(b.radii), k)
                                       for k, b in enumerate(self.bodies)] or [np.zeros(0, int)])
-        self._local = np.vstack([b.centres for b in self.bodies] or [np.zeros((0, 3))])
         self._radii = np.concatenate([b.radii for b in self.bodies] or [np.zeros(0)])
         # each sphere's centre in the frame of the joint that carries its link: a sample
         # needs the joints' placements only (fewer than the links: fixed ones share them)

@@ -293,10 +293,12 @@ def _starts_within(robot: RobotLike, clearance: Clearance, limit: float
         if projected > limit:
             raise InputError(
                 f"{robot.source}: excite's {RANDOM_SETS} random starts would take ~"
-                f"{projected:.0f} s ({done} took {seconds:.3g} s, each shrunk until the "
-                f"collision check of {len(clearance.pairs)} link pairs and "
-                f"{len(clearance.grounded)} links with {clearance.spheres} covering "
-                f"spheres finds it clear); at most {limit:g} s (--max-seconds)",
+                f"{projected:.0f} s ({done} took {seconds:.3g} s, each "
+                + (f"shrunk until the collision check of {len(clearance.pairs)} link pairs "
+                   f"and {len(clearance.grounded)} links with {clearance.spheres} covering "
+                   "spheres finds it clear" if clearance.checked else
+                   "scaled into the limits on the samples")
+                + f"); at most {limit:g} s (--max-seconds)",
                 _way_out(projected))
     return check
 
@@ -647,26 +649,31 @@ def _within_effort(robot: RobotLike, family: Fourier, x: np.ndarray, t: np.ndarr
         if on_rows > WRITTEN_STEPS:
             break  # `_check_effort` refuses what is still over
         moving = over & (np.abs(x[:, 1:]).max(axis=1) > 0)
-        if not moving.any():  # the others' motion or q0 loads them: shrink everything
+        hold = moving & (shrinks >= OWN_SHRINKS)
+        if not moving.any() or (hold & ~_freed_by_holding(robot, family, x, grid, effort,
+                                                          hold)).any():
+            # the others' motion, q0 or gravity load them: everything shrinks
             x = scaled(x, SHRINK)
             x[:, 0] = centre + SHRINK * (x[:, 0] - centre)
             continue
-        hold = moving & (shrinks >= OWN_SHRINKS)
-        if hold.any():  # held only where any motion of its own, however small, is over
-            # and standing still is not: its Coulomb friction takes its effort; else
-            # (the others' motion or gravity loads it) every joint's motion shrinks
-            within, creeping = (
-                np.abs(_torques(robot, *family.states(scaled(x, np.where(hold, share, 1.0)),
-                                                      grid))).max(axis=0) <= effort
-                for share in (0.0, CREEP))
-            if (hold & ~(within & ~creeping)).any():
-                x = scaled(x, SHRINK)
-                x[:, 0] = centre + SHRINK * (x[:, 0] - centre)
-                continue
         x = scaled(x, np.where(hold, 0.0, np.where(moving, SHRINK, 1.0)))
         shrinks += moving
         held += [robot.joints[j] for j in np.flatnonzero(hold)]
     return x, held
+
+
+def _freed_by_holding(robot: RobotLike, family: Fourier, x: np.ndarray, grid: np.ndarray,
+                      effort: np.ndarray, hold: np.ndarray) -> np.ndarray:
+    """Per joint: within its effort limit standing still, and over with its motion shrunk
+    to `CREEP` of itself (the joints of `hold` only; the others as they move): its Coulomb
+    friction takes its effort, so only holding it frees it."""
+    if not hold.any():
+        return np.ones(len(hold), dtype=bool)
+    within, creeping = (
+        np.abs(_torques(robot, *family.states(scaled(x, np.where(hold, share, 1.0)),
+                                              grid))).max(axis=0) <= effort
+        for share in (0.0, CREEP))
+    return within & ~creeping
 
 
 def _check_effort(robot: RobotLike, effort: np.ndarray, tau: np.ndarray) -> None:
