@@ -107,7 +107,7 @@ def elsewhere(request, monkeypatch, _folders):  # type: ignore[no-untyped-def]
     """Each test runs in its own empty folder: nothing it (or MuJoCo's log) writes lands
     in the source tree, and no pyproject.toml of the checkout configures check. A test
     that asks for `tmp_path` runs in it; the others in a folder of their own made by
-    `tempfile.mkdtemp` (a pytest `tmp_path` costs ~0.8 ms a test: 3.6 CPU-s a run)."""
+    `tempfile.mkdtemp` (pytest's numbered `tmp_path` costs ~0.9 ms a test more)."""
     if "tmp_path" in request.fixturenames:
         monkeypatch.chdir(request.getfixturevalue("tmp_path"))
     else:
